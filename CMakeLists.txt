@@ -1,0 +1,122 @@
+cmake_minimum_required(VERSION 3.18)
+project(aqmesh VERSION 0.1.0 LANGUAGES C CXX)
+
+# ---------------------------------------------------------------------------
+# Options
+#   AQ_WERROR      warnings are errors (CI turns it on)
+#   AQ_WITH_VTK    ON / OFF / AUTO: VTK XML writer and reader (io/)
+#   AQ_WITH_TETGEN ON / OFF / AUTO: TetGen volume check (extrude/)
+#   AQ_WITH_GDAL   ON / OFF / AUTO: raster surfaces through GDAL (layers/)
+# With a dependency off, its C entry points stay and return AQ_ERR_UNAVAILABLE.
+# ---------------------------------------------------------------------------
+option(AQ_WERROR "Treat warnings as errors" OFF)
+set(AQ_WITH_VTK AUTO CACHE STRING "Use VTK (ON/OFF/AUTO)")
+set(AQ_WITH_TETGEN AUTO CACHE STRING "Use TetGen (ON/OFF/AUTO)")
+set(AQ_WITH_GDAL AUTO CACHE STRING "Use GDAL (ON/OFF/AUTO)")
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(AQ_WARN -Wall -Wextra -Wshadow -Wno-unused-parameter)
+if(AQ_WERROR)
+  list(APPEND AQ_WARN -Werror)
+endif()
+set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG")
+
+# Helper: one library target per module, sources found in its folder.
+function(aq_module name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.c)
+  foreach(extra ${ARGN})
+    if(EXISTS ${extra})
+      list(APPEND srcs ${extra})
+    endif()
+  endforeach()
+  add_library(${name} STATIC ${srcs})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${dir})
+  target_compile_options(${name} PRIVATE ${AQ_WARN})
+  target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L)
+endfunction()
+
+# --- optional dependencies --------------------------------------------------
+function(aq_find var pkg)
+  if(${var} STREQUAL "OFF")
+    set(${var}_FOUND FALSE PARENT_SCOPE)
+    return()
+  endif()
+  if(${var} STREQUAL "ON")
+    find_package(${pkg} ${ARGN} REQUIRED)
+  else()
+    find_package(${pkg} ${ARGN} QUIET)
+  endif()
+  set(${var}_FOUND ${${pkg}_FOUND} PARENT_SCOPE)
+endfunction()
+
+aq_find(AQ_WITH_VTK VTK COMPONENTS CommonCore CommonDataModel IOXML)
+aq_find(AQ_WITH_GDAL GDAL)
+set(AQ_WITH_TETGEN_FOUND FALSE)
+if(NOT AQ_WITH_TETGEN STREQUAL "OFF")
+  find_path(TETGEN_INCLUDE_DIR tetgen.h)
+  find_library(TETGEN_LIBRARY NAMES tet tetgen)
+  if(TETGEN_INCLUDE_DIR AND TETGEN_LIBRARY)
+    set(AQ_WITH_TETGEN_FOUND TRUE)
+  elseif(AQ_WITH_TETGEN STREQUAL "ON")
+    message(FATAL_ERROR "TetGen requested but not found (Debian: libtet1.5-dev)")
+  endif()
+endif()
+message(STATUS "aqmesh: VTK=${AQ_WITH_VTK_FOUND} TetGen=${AQ_WITH_TETGEN_FOUND} GDAL=${AQ_WITH_GDAL_FOUND}")
+
+# --- modules ------------------------------------------------------------------
+# The predicates must never be compiled with fast-math or FP contraction:
+# their error bounds assume every operation is rounded once.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src2d/aq_predicates.c
+  PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-fast-math;-fexcess-precision=standard")
+
+aq_module(aq_src2d src2d)
+target_link_libraries(aq_src2d PUBLIC m)
+
+aq_module(aq_layers layers)
+target_link_libraries(aq_layers PUBLIC aq_src2d)
+if(AQ_WITH_GDAL_FOUND)
+  target_compile_definitions(aq_layers PRIVATE AQ_HAVE_GDAL=1)
+  target_link_libraries(aq_layers PRIVATE GDAL::GDAL)
+endif()
+
+# io/: VTK XML adapter (C++ inside, C interface outside).
+if(AQ_WITH_VTK_FOUND)
+  aq_module(aq_io io ${CMAKE_CURRENT_SOURCE_DIR}/io/aq_vtk_adapter.cpp)
+  target_compile_definitions(aq_io PRIVATE AQ_HAVE_VTK=1)
+  target_link_libraries(aq_io PRIVATE ${VTK_LIBRARIES})
+else()
+  aq_module(aq_io io)
+endif()
+target_link_libraries(aq_io PUBLIC aq_src2d)
+
+if(AQ_WITH_TETGEN_FOUND)
+  aq_module(aq_extrude extrude ${CMAKE_CURRENT_SOURCE_DIR}/extrude/aq_tetgen_adapter.cpp)
+  target_compile_definitions(aq_extrude PRIVATE AQ_HAVE_TETGEN=1)
+  target_include_directories(aq_extrude PRIVATE ${TETGEN_INCLUDE_DIR})
+  target_link_libraries(aq_extrude PRIVATE ${TETGEN_LIBRARY})
+else()
+  aq_module(aq_extrude extrude)
+endif()
+target_link_libraries(aq_extrude PUBLIC aq_layers aq_io aq_src2d)
+
+# --- the program --------------------------------------------------------------
+file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.c)
+add_executable(aqmesh ${cli_srcs})
+target_compile_options(aqmesh PRIVATE ${AQ_WARN})
+target_compile_definitions(aqmesh PRIVATE _POSIX_C_SOURCE=200809L
+  AQ_EXAMPLES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/examples")
+target_link_libraries(aqmesh PRIVATE aq_extrude aq_layers aq_io aq_src2d)
+
+# --- tests ----------------------------------------------------------------------
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,1 @@
+typedef int aq_extrude_placeholder_t;

@@ -1,0 +1,1 @@
+typedef int aq_io_placeholder_t;

@@ -1,0 +1,76 @@
+/* aq_vtk.h -- VTK XML unstructured-grid (.vtu) writing and reading.
+ *
+ * The C interface of a small C++ adapter (aq_vtk_adapter.cpp): every VTK
+ * call is made there, every exception is caught and turned into a status.
+ * Built without VTK, each function returns AQ_ERR_UNAVAILABLE.
+ *
+ * Writing is atomic: the file is written under a temporary name in the
+ * same folder and renamed over `path` only when complete; on failure
+ * nothing is left behind.
+ */
+#ifndef AQ_VTK_H
+#define AQ_VTK_H
+
+#include <stdint.h>
+
+#include "aq_status.h"
+
+typedef enum aq_vtk_type { AQ_VTK_INT32 = 0, AQ_VTK_FLOAT64 = 1 } aq_vtk_type;
+typedef enum aq_vtk_compress {
+  AQ_VTK_LZ4 = 0,  /* default: fast; ParaView and VTK >= 8 read it */
+  AQ_VTK_ZLIB = 1, /* slower; readable by meshio and older tools   */
+  AQ_VTK_NONE = 2
+} aq_vtk_compress;
+
+/* A named data array (point or cell data).  Not owned: points to the
+ * caller's memory, which must stay valid during the call. */
+typedef struct aq_vtk_array {
+  const char *name;
+  aq_vtk_type type;
+  int ncomp;          /* components per tuple (1 for scalars)     */
+  const void *data;   /* [ntuples*ncomp] int32_t or double         */
+} aq_vtk_array;
+
+/* An unstructured grid as flat arrays.  Not owned (caller's memory).
+ * Cell c has nodes conn[offsets[c] .. offsets[c+1]), types[c] a VTK id. */
+typedef struct aq_vtk_grid {
+  int64_t npoints;
+  const double *xyz;        /* [3*npoints]                 */
+  int64_t ncells;
+  const uint8_t *types;     /* [ncells]                    */
+  const int32_t *offsets;   /* [ncells+1], offsets[0] = 0  */
+  const int32_t *conn;      /* [offsets[ncells]]           */
+  int ncell_arrays;
+  const aq_vtk_array *cell_arrays;
+  int npoint_arrays;
+  const aq_vtk_array *point_arrays;
+} aq_vtk_grid;
+
+/* Write g to path as binary appended XML (.vtu) with the given
+ * compression.  AQ_ERR_IO if the file cannot be written, AQ_ERR_EXTERNAL
+ * if VTK fails, AQ_ERR_UNAVAILABLE without VTK. */
+aq_status aq_vtk_write(const char *path, const aq_vtk_grid *g,
+                       aq_vtk_compress compress, aq_diag *d);
+
+/* A grid read back from a file: everything owned by it. */
+typedef struct aq_vtk_read_grid {
+  int64_t npoints, ncells;
+  double *xyz;       /* [3*npoints] */
+  uint8_t *types;    /* [ncells]    */
+  int32_t *offsets;  /* [ncells+1]  */
+  int32_t *conn;
+  int narrays;       /* cell arrays then point arrays */
+  char **array_name;
+  int *array_is_point;   /* 1: point data, 0: cell data */
+  int *array_ncomp;
+  double **array_data;   /* values converted to double  */
+} aq_vtk_read_grid;
+
+/* Read a .vtu file (for tests and tools).  Out: *out, free with
+ * aq_vtk_read_grid_destroy. */
+aq_status aq_vtk_read(const char *path, aq_vtk_read_grid **out, aq_diag *d);
+void aq_vtk_read_grid_destroy(aq_vtk_read_grid *g);
+/* Index of the named array (point or cell data), or -1. */
+int aq_vtk_read_grid_find(const aq_vtk_read_grid *g, const char *name, int is_point);
+
+#endif /* AQ_VTK_H */

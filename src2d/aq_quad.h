@@ -1,0 +1,51 @@
+/* aq_quad.h -- complete conversion of a triangle mesh to quadrilaterals
+ * (third stage of the 2D generator).
+ *
+ * Advancing-front pairing of triangles, residual-triangle movement and
+ * recombination, the single-residual template on an outer edge,
+ * topological clean-up and smoothing.  Triangles are paired only inside
+ * their own domain and interface edges are never removed, so the result
+ * stays conforming across domains.
+ */
+#ifndef AQ_QUAD_H
+#define AQ_QUAD_H
+
+#include "aq_boundary.h"
+#include "aq_types.h"
+
+typedef struct aq_quad_opts {
+  int smoothing_passes; /* In: default 8                                  */
+  int cleanup;          /* In: 1 (default) topological clean-up           */
+} aq_quad_opts;
+
+aq_quad_opts aq_quad_opts_default(void);
+
+/* Per-domain figures of one conversion (Out). */
+typedef struct aq_quad_stats {
+  int32_t triangles;                 /* triangles in the input            */
+  int32_t residual_after_combination;/* left after the advancing front    */
+  int32_t moves;                     /* residual-movement steps           */
+  int32_t template_points;           /* points added by the single-residual template */
+  int32_t quads, triangles_left;
+  double sj_min, sj_mean, sj_ge_0_5; /* scaled Jacobian: min, mean, share >= 0.5 */
+  double irregular_share;            /* interior nodes with valence != 4  */
+  double max_angle_deg;              /* largest interior angle            */
+} aq_quad_stats;
+
+/* Convert `m` (triangles) in place to an all-quad mesh.  bnd is the
+ * boundary m was built from (for boundary-node geometry and outer edges).
+ * stats: array of m->ndomains entries, may be NULL.  Returns AQ_ERR_QUAD
+ * naming the domain if any triangle cannot be removed. */
+aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
+                          const aq_quad_opts *opts, aq_quad_stats *stats,
+                          aq_diag *d);
+
+/* Quality of one quad: scaled Jacobian, minimum over the four corners of
+ * the cross product of the two unit edge vectors at the corner. */
+double aq_quad_scaled_jacobian(const double p0[2], const double p1[2],
+                               const double p2[2], const double p3[2]);
+
+/* Quality figures of domain dom (all domains if dom < 0) of a mesh. */
+void aq_quad_quality(const aq_mesh2d *m, int32_t dom, aq_quad_stats *out);
+
+#endif /* AQ_QUAD_H */

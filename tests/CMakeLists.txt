@@ -1,0 +1,30 @@
+# Every tests/unit/test_*.c is one test program, linked against all modules.
+# Shared test helpers (random model generator, ...) live in tests/unit/support/.
+file(GLOB support_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/support/*.c)
+add_library(aq_testsupport STATIC ${support_srcs} ${CMAKE_CURRENT_SOURCE_DIR}/unit/support/aq_test.h)
+set_target_properties(aq_testsupport PROPERTIES LINKER_LANGUAGE C)
+target_include_directories(aq_testsupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/unit/support)
+target_compile_options(aq_testsupport PRIVATE ${AQ_WARN})
+target_compile_definitions(aq_testsupport PRIVATE _POSIX_C_SOURCE=200809L)
+target_link_libraries(aq_testsupport PUBLIC aq_extrude aq_layers aq_io aq_src2d)
+
+file(GLOB unit_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.c)
+foreach(src ${unit_tests})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_compile_options(${name} PRIVATE ${AQ_WARN})
+  target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L
+    AQ_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    AQ_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  target_link_libraries(${name} PRIVATE aq_testsupport)
+  add_test(NAME ${name} COMMAND ${name})
+endforeach()
+
+# CLI tests: each tests/cli/*.cmake registers its own add_test() calls,
+# with $<TARGET_FILE:aqmesh> as the program.
+set(AQ_CLI_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set(AQ_EXAMPLES ${PROJECT_SOURCE_DIR}/examples)
+file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cmake)
+foreach(f ${cli_tests})
+  include(${f})
+endforeach()
