@@ -115,6 +115,9 @@ target_compile_definitions(aqmesh PRIVATE _POSIX_C_SOURCE=200809L
   AQ_EXAMPLES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/examples")
 target_link_libraries(aqmesh PRIVATE aq_extrude aq_layers aq_io aq_src2d)
 
+# --- benchmarks (bench/run.sh prints the tables) -------------------------------
+add_subdirectory(bench)
+
 # --- tests ----------------------------------------------------------------------
 include(CTest)
 if(BUILD_TESTING)
