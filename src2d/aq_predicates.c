@@ -1,9 +1,270 @@
-/* aq_predicates.c -- TEMPORARY plain floating-point predicates so the tree
- * builds; being replaced by the adaptive-exact implementation. */
+/* aq_predicates.c -- adaptive-exact orient2d and incircle.
+ *
+ * Method (the idea of Shewchuk's adaptive predicates, written afresh):
+ *
+ *   1. Fast path.  Evaluate the determinant in plain double arithmetic and
+ *      bound its rounding error by a constant times the "permanent" (the
+ *      same expression with every term replaced by its absolute value).
+ *      If |det| exceeds the bound, its sign is certain and it is returned.
+ *   2. Exact path (rare: nearly or exactly degenerate input).  Recompute
+ *      the determinant exactly as a floating-point expansion -- a sum of
+ *      non-overlapping doubles, ordered by increasing magnitude -- built
+ *      with error-free transformations (two-sum, Dekker two-product).  The
+ *      sign of an expansion is the sign of its largest component.
+ *
+ * Error bounds (u = 2^-53, round-to-nearest, no FP contraction: CMake
+ * compiles this file with -ffp-contract=off -fno-fast-math).
+ *   orient2d: det = L - R with L, R products of rounded differences.  Each
+ *     of Lc, Rc carries 3 roundings (two differences, one product), the
+ *     final subtraction one more: |det_c - det| <= (4u + O(u^2)) (|L|+|R|).
+ *     We use (4 + 64u) u, which also covers the rounding of the bound.
+ *   incircle: each lifted term alift*(bdx*cdy - cdx*bdy) carries at most
+ *     9 roundings relative to its permanent, the two final additions 2
+ *     more: |det_c - det| <= (11u + O(u^2)) * permanent.  We use 12u.
+ * The bounds assume no underflow or overflow in the products (true for
+ * any coordinates between about 1e-70 and 1e70 in magnitude and spacing).
+ */
 #include "aq_predicates.h"
 
+#include <math.h>
+
+/* ---------------------------------------------------------------------------
+ * Error-free transformations
+ * ------------------------------------------------------------------------- */
+
+#define AQ_U (0x1p-53)                   /* unit roundoff                  */
+#define AQ_SPLITTER (134217729.0)        /* 2^27 + 1, Dekker's split       */
+#define AQ_ORIENT_BOUND ((4.0 + 64.0 * AQ_U) * AQ_U)
+#define AQ_INCIRCLE_BOUND ((12.0 + 256.0 * AQ_U) * AQ_U)
+
+/* x + y == a + b exactly, x = fl(a + b). */
+static inline void two_sum(double a, double b, double *x, double *y) {
+  double s = a + b;
+  double bv = s - a;
+  double av = s - bv;
+  *x = s;
+  *y = (a - av) + (b - bv);
+}
+
+/* x + y == a - b exactly, x = fl(a - b). */
+static inline void two_diff(double a, double b, double *x, double *y) {
+  double s = a - b;
+  double bv = a - s;
+  double av = s + bv;
+  *x = s;
+  *y = (a - av) + (bv - b);
+}
+
+/* hi + lo == a, each half with at most 26 significant bits. */
+static inline void split(double a, double *hi, double *lo) {
+  double c = AQ_SPLITTER * a;
+  double big = c - a;
+  *hi = c - big;
+  *lo = a - *hi;
+}
+
+/* x + y == a * b exactly, x = fl(a * b) (Dekker). */
+static inline void two_prod(double a, double b, double *x, double *y) {
+  double p = a * b;
+  double ah, al, bh, bl;
+  split(a, &ah, &al);
+  split(b, &bh, &bl);
+  double err = p - ah * bh;
+  err -= al * bh;
+  err -= ah * bl;
+  *x = p;
+  *y = al * bl - err;
+}
+
+/* ---------------------------------------------------------------------------
+ * Expansion arithmetic.  An expansion is an array of doubles, increasing in
+ * magnitude, non-overlapping, zero components removed; its value is their
+ * exact sum.  Every routine returns the length of its output.
+ * ------------------------------------------------------------------------- */
+
+/* h = e + f.  h must not alias e or f; room for ne + nf components. */
+static int exp_sum(int ne, const double *e, int nf, const double *f, double *h) {
+  if (ne == 0) {
+    for (int i = 0; i < nf; i++) h[i] = f[i];
+    return nf;
+  }
+  if (nf == 0) {
+    for (int i = 0; i < ne; i++) h[i] = e[i];
+    return ne;
+  }
+  /* Merge by magnitude, adding each next component into a running sum Q;
+   * the rounding error of each addition is an output component. */
+  int i = 0, j = 0, n = 0;
+  double q;
+  if (fabs(e[0]) < fabs(f[0])) q = e[i++];
+  else q = f[j++];
+  while (i < ne || j < nf) {
+    double g;
+    if (j >= nf || (i < ne && fabs(e[i]) < fabs(f[j]))) g = e[i++];
+    else g = f[j++];
+    double s, t;
+    two_sum(q, g, &s, &t);
+    if (t != 0.0) h[n++] = t;
+    q = s;
+  }
+  if (q != 0.0 || n == 0) h[n++] = q;
+  if (n == 1 && h[0] == 0.0) n = 0;
+  return n;
+}
+
+/* h = e * b for a double b.  Room for 2 ne components; h != e. */
+static int exp_scale(int ne, const double *e, double b, double *h) {
+  if (ne == 0 || b == 0.0) return 0;
+  int n = 0;
+  double q, t;
+  two_prod(e[0], b, &q, &t);
+  if (t != 0.0) h[n++] = t;
+  for (int i = 1; i < ne; i++) {
+    double ph, pl, s;
+    two_prod(e[i], b, &ph, &pl);
+    two_sum(q, pl, &s, &t);
+    if (t != 0.0) h[n++] = t;
+    two_sum(ph, s, &q, &t);
+    if (t != 0.0) h[n++] = t;
+  }
+  if (q != 0.0) h[n++] = q;
+  return n;
+}
+
+/* h = e * f.  tmp needs 2 ne components, acc/h need 2 ne nf each; h is
+ * where the result lands (h, acc, tmp pairwise distinct). */
+static int exp_mul(int ne, const double *e, int nf, const double *f, double *h,
+                   double *acc, double *tmp) {
+  int nh = 0;
+  for (int j = 0; j < nf; j++) {
+    int nt = exp_scale(ne, e, f[j], tmp);
+    for (int i = 0; i < nh; i++) acc[i] = h[i];
+    nh = exp_sum(nh, acc, nt, tmp, h);
+  }
+  return nh;
+}
+
+/* h = -e, in place allowed. */
+static void exp_negate(int ne, const double *e, double *h) {
+  for (int i = 0; i < ne; i++) h[i] = -e[i];
+}
+
+/* Approximate value whose sign is exactly the sign of the expansion. */
+static double exp_estimate(int ne, const double *e) {
+  if (ne == 0) return 0.0;
+  double s = 0.0;
+  for (int i = 0; i < ne; i++) s += e[i];
+  double top = e[ne - 1];
+  if ((s > 0.0) != (top > 0.0) || s == 0.0) return top;
+  return s;
+}
+
+/* Exact a - b as an expansion of length 0..2. */
+static int exp_diff_of(double a, double b, double *h) {
+  double x, y;
+  two_diff(a, b, &x, &y);
+  int n = 0;
+  if (y != 0.0) h[n++] = y;
+  if (x != 0.0) h[n++] = x;
+  return n;
+}
+
+/* Exact (e * f) for two expansions of length <= 2: result <= 8 terms. */
+static int exp_mul2(int ne, const double *e, int nf, const double *f, double *h) {
+  double acc[8], tmp[4];
+  return exp_mul(ne, e, nf, f, h, acc, tmp);
+}
+
+/* ---------------------------------------------------------------------------
+ * Exact determinants
+ * ------------------------------------------------------------------------- */
+
+/* Exact orient2d as an approximation with exactly the right sign. */
+static double orient2d_exact(const double a[2], const double b[2],
+                             const double c[2]) {
+  double acx[2], acy[2], bcx[2], bcy[2];
+  int nacx = exp_diff_of(a[0], c[0], acx), nacy = exp_diff_of(a[1], c[1], acy);
+  int nbcx = exp_diff_of(b[0], c[0], bcx), nbcy = exp_diff_of(b[1], c[1], bcy);
+  double l[8], r[8], det[16];
+  int nl = exp_mul2(nacx, acx, nbcy, bcy, l);
+  int nr = exp_mul2(nacy, acy, nbcx, bcx, r);
+  exp_negate(nr, r, r);
+  int nd = exp_sum(nl, l, nr, r, det);
+  return exp_estimate(nd, det);
+}
+
+/* Exact 2x2 minor px*qy - qx*py from difference expansions: <= 16 terms. */
+static int minor2(int npx, const double *px, int npy, const double *py,
+                  int nqx, const double *qx, int nqy, const double *qy,
+                  double *h) {
+  double s[8], t[8];
+  int ns = exp_mul2(npx, px, nqy, qy, s);
+  int nt = exp_mul2(nqx, qx, npy, py, t);
+  exp_negate(nt, t, t);
+  return exp_sum(ns, s, nt, t, h);
+}
+
+/* Exact lift px^2 + py^2: <= 16 terms. */
+static int lift2(int npx, const double *px, int npy, const double *py, double *h) {
+  double s[8], t[8];
+  int ns = exp_mul2(npx, px, npx, px, s);
+  int nt = exp_mul2(npy, py, npy, py, t);
+  return exp_sum(ns, s, nt, t, h);
+}
+
+/* Exact incircle as an approximation with exactly the right sign. */
+static double incircle_exact(const double a[2], const double b[2],
+                             const double c[2], const double d[2]) {
+  double adx[2], ady[2], bdx[2], bdy[2], cdx[2], cdy[2];
+  int nadx = exp_diff_of(a[0], d[0], adx), nady = exp_diff_of(a[1], d[1], ady);
+  int nbdx = exp_diff_of(b[0], d[0], bdx), nbdy = exp_diff_of(b[1], d[1], bdy);
+  int ncdx = exp_diff_of(c[0], d[0], cdx), ncdy = exp_diff_of(c[1], d[1], cdy);
+
+  double mbc[16], mca[16], mab[16], la[16], lb[16], lc[16];
+  int nbc = minor2(nbdx, bdx, nbdy, bdy, ncdx, cdx, ncdy, cdy, mbc);
+  int nca = minor2(ncdx, cdx, ncdy, cdy, nadx, adx, nady, ady, mca);
+  int nab = minor2(nadx, adx, nady, ady, nbdx, bdx, nbdy, bdy, mab);
+  int nla = lift2(nadx, adx, nady, ady, la);
+  int nlb = lift2(nbdx, bdx, nbdy, bdy, lb);
+  int nlc = lift2(ncdx, cdx, ncdy, cdy, lc);
+
+  /* Each product: <= 2*16*16 = 512 terms; the sum of three <= 1536. */
+  double pa[512], pb[512], pc[512], acc[512], tmp[32], s2[1024], det[1536];
+  int npa = exp_mul(nla, la, nbc, mbc, pa, acc, tmp);
+  int npb = exp_mul(nlb, lb, nca, mca, pb, acc, tmp);
+  int npc = exp_mul(nlc, lc, nab, mab, pc, acc, tmp);
+  int ns2 = exp_sum(npa, pa, npb, pb, s2);
+  int nd = exp_sum(ns2, s2, npc, pc, det);
+  return exp_estimate(nd, det);
+}
+
+/* ---------------------------------------------------------------------------
+ * Public predicates
+ * ------------------------------------------------------------------------- */
+
+#if defined(__GNUC__)
+#define AQ_COLD __attribute__((noinline, cold))
+#else
+#define AQ_COLD
+#endif
+
+static AQ_COLD double orient2d_slow(const double a[2], const double b[2],
+                                    const double c[2]) {
+  return orient2d_exact(a, b, c);
+}
+
+static AQ_COLD double incircle_slow(const double a[2], const double b[2],
+                                    const double c[2], const double d[2]) {
+  return incircle_exact(a, b, c, d);
+}
+
 double aq_orient2d(const double a[2], const double b[2], const double c[2]) {
-  return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+  double l = (a[0] - c[0]) * (b[1] - c[1]);
+  double r = (a[1] - c[1]) * (b[0] - c[0]);
+  double det = l - r;
+  double bound = AQ_ORIENT_BOUND * (fabs(l) + fabs(r));
+  if (fabs(det) > bound) return det;
+  return orient2d_slow(a, b, c);
 }
 
 double aq_incircle(const double a[2], const double b[2], const double c[2],
@@ -11,15 +272,26 @@ double aq_incircle(const double a[2], const double b[2], const double c[2],
   double adx = a[0] - d[0], ady = a[1] - d[1];
   double bdx = b[0] - d[0], bdy = b[1] - d[1];
   double cdx = c[0] - d[0], cdy = c[1] - d[1];
-  double al = adx * adx + ady * ady, bl = bdx * bdx + bdy * bdy, cl = cdx * cdx + cdy * cdy;
-  return adx * (bdy * cl - bl * cdy) - ady * (bdx * cl - bl * cdx) + al * (bdx * cdy - bdy * cdx);
+  double bc1 = bdx * cdy, bc2 = cdx * bdy;
+  double ca1 = cdx * ady, ca2 = adx * cdy;
+  double ab1 = adx * bdy, ab2 = bdx * ady;
+  double la = adx * adx + ady * ady;
+  double lb = bdx * bdx + bdy * bdy;
+  double lc = cdx * cdx + cdy * cdy;
+  double det = la * (bc1 - bc2) + lb * (ca1 - ca2) + lc * (ab1 - ab2);
+  double perm = la * (fabs(bc1) + fabs(bc2)) + lb * (fabs(ca1) + fabs(ca2)) +
+                lc * (fabs(ab1) + fabs(ab2));
+  if (fabs(det) > AQ_INCIRCLE_BOUND * perm) return det;
+  return incircle_slow(a, b, c, d);
 }
 
-static int sgn(double v) { return (v > 0) - (v < 0); }
+static int sign_of(double v) { return (v > 0.0) - (v < 0.0); }
+
 int aq_orient2d_exact_sign(const double a[2], const double b[2], const double c[2]) {
-  return sgn(aq_orient2d(a, b, c));
+  return sign_of(orient2d_exact(a, b, c));
 }
+
 int aq_incircle_exact_sign(const double a[2], const double b[2], const double c[2],
                            const double d[2]) {
-  return sgn(aq_incircle(a, b, c, d));
+  return sign_of(incircle_exact(a, b, c, d));
 }

@@ -1,0 +1,420 @@
+/* test_predicates.c -- aq_orient2d / aq_incircle against an exact integer
+ * reference.
+ *
+ * Every double used here is converted to an exact integer multiple of a
+ * common power of two (mantissa << shift), and the determinants are
+ * computed in fixed-width two's complement integers of 1024 bits, which is
+ * more than enough for the coordinate spans generated below (checked). */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aq_predicates.h"
+#include "aq_test.h"
+
+/* ---------------------------------------------------------------------------
+ * A tiny fixed-width big integer (two's complement, 16 x 64-bit limbs).
+ * ------------------------------------------------------------------------- */
+#define BN 16
+typedef struct { uint64_t w[BN]; } big;
+
+static big big_from_i64(int64_t v) {
+  big r;
+  uint64_t fill = v < 0 ? ~(uint64_t)0 : 0;
+  for (int i = 0; i < BN; i++) r.w[i] = fill;
+  r.w[0] = (uint64_t)v;
+  return r;
+}
+
+static big big_add(big a, big b) {
+  big r;
+  unsigned __int128 c = 0;
+  for (int i = 0; i < BN; i++) {
+    c += (unsigned __int128)a.w[i] + b.w[i];
+    r.w[i] = (uint64_t)c;
+    c >>= 64;
+  }
+  return r;
+}
+
+static big big_neg(big a) {
+  for (int i = 0; i < BN; i++) a.w[i] = ~a.w[i];
+  return big_add(a, big_from_i64(1));
+}
+
+static big big_sub(big a, big b) { return big_add(a, big_neg(b)); }
+
+/* a * b modulo 2^(64 BN): the exact signed product when it fits. */
+static big big_mul(big a, big b) {
+  big r;
+  memset(&r, 0, sizeof r);
+  for (int i = 0; i < BN; i++) {
+    unsigned __int128 c = 0;
+    for (int j = 0; i + j < BN; j++) {
+      c += (unsigned __int128)a.w[i] * b.w[j] + r.w[i + j];
+      r.w[i + j] = (uint64_t)c;
+      c >>= 64;
+    }
+  }
+  return r;
+}
+
+static big big_shl(big a, int s) {
+  big r;
+  memset(&r, 0, sizeof r);
+  int q = s / 64, b = s % 64;
+  for (int i = BN - 1; i >= q; i--) {
+    uint64_t v = a.w[i - q] << b;
+    if (b && i - q - 1 >= 0) v |= a.w[i - q - 1] >> (64 - b);
+    r.w[i] = v;
+  }
+  return r;
+}
+
+static int big_sign(big a) {
+  if (a.w[BN - 1] >> 63) return -1;
+  for (int i = 0; i < BN; i++)
+    if (a.w[i]) return 1;
+  return 0;
+}
+
+/* Number of significant bits of |a| (to check the headroom). */
+static int big_bits(big a) {
+  if (big_sign(a) < 0) a = big_neg(a);
+  for (int i = BN - 1; i >= 0; i--)
+    if (a.w[i]) return 64 * i + 64 - __builtin_clzll(a.w[i]);
+  return 0;
+}
+
+/* ---------------------------------------------------------------------------
+ * Exact reference determinants
+ * ------------------------------------------------------------------------- */
+
+/* Convert n doubles to integers in units of 2^emin (emin = the smallest
+ * exponent of their last mantissa bit).  Returns 0 if the span is too wide. */
+static int to_ints(int n, const double *v, big *out) {
+  int64_t mant[8];
+  int ex[8];
+  int emin = 1 << 30;
+  for (int i = 0; i < n; i++) {
+    int e;
+    double f = frexp(v[i], &e);
+    mant[i] = (int64_t)ldexp(f, 53);
+    ex[i] = e - 53;
+    if (mant[i] != 0) {
+      while ((mant[i] & 1) == 0) { mant[i] /= 2; ex[i]++; }
+      if (ex[i] < emin) emin = ex[i];
+    }
+  }
+  for (int i = 0; i < n; i++) {
+    if (mant[i] == 0) { out[i] = big_from_i64(0); continue; }
+    int s = ex[i] - emin;
+    if (s > 180) return 0;
+    out[i] = big_shl(big_from_i64(mant[i]), s);
+  }
+  return 1;
+}
+
+static int max_bits_seen = 0;
+
+static int ref_orient(const double a[2], const double b[2], const double c[2]) {
+  double v[6] = {a[0], a[1], b[0], b[1], c[0], c[1]};
+  big z[6];
+  if (!to_ints(6, v, z)) return 99;
+  big acx = big_sub(z[0], z[4]), acy = big_sub(z[1], z[5]);
+  big bcx = big_sub(z[2], z[4]), bcy = big_sub(z[3], z[5]);
+  big det = big_sub(big_mul(acx, bcy), big_mul(acy, bcx));
+  int nb = big_bits(det);
+  if (nb > max_bits_seen) max_bits_seen = nb;
+  return big_sign(det);
+}
+
+static int ref_incircle(const double a[2], const double b[2], const double c[2],
+                        const double d[2]) {
+  double v[8] = {a[0], a[1], b[0], b[1], c[0], c[1], d[0], d[1]};
+  big z[8];
+  if (!to_ints(8, v, z)) return 99;
+  big adx = big_sub(z[0], z[6]), ady = big_sub(z[1], z[7]);
+  big bdx = big_sub(z[2], z[6]), bdy = big_sub(z[3], z[7]);
+  big cdx = big_sub(z[4], z[6]), cdy = big_sub(z[5], z[7]);
+  big la = big_add(big_mul(adx, adx), big_mul(ady, ady));
+  big lb = big_add(big_mul(bdx, bdx), big_mul(bdy, bdy));
+  big lc = big_add(big_mul(cdx, cdx), big_mul(cdy, cdy));
+  big bc = big_sub(big_mul(bdx, cdy), big_mul(cdx, bdy));
+  big ca = big_sub(big_mul(cdx, ady), big_mul(adx, cdy));
+  big ab = big_sub(big_mul(adx, bdy), big_mul(bdx, ady));
+  big det = big_add(big_add(big_mul(la, bc), big_mul(lb, ca)), big_mul(lc, ab));
+  int nb = big_bits(det);
+  if (nb > max_bits_seen) max_bits_seen = nb;
+  return big_sign(det);
+}
+
+static int sgn(double v) { return (v > 0) - (v < 0); }
+
+/* ---------------------------------------------------------------------------
+ * Random numbers (xorshift, fixed seed: reproducible)
+ * ------------------------------------------------------------------------- */
+static uint64_t rng = 0x9E3779B97F4A7C15ull;
+static uint64_t rnd(void) {
+  rng ^= rng << 13;
+  rng ^= rng >> 7;
+  rng ^= rng << 17;
+  return rng;
+}
+/* Uniform integer in [-(2^bits - 1), 2^bits - 1]. */
+static int64_t rnd_int(int bits) {
+  int64_t m = (int64_t)(rnd() & ((1ull << bits) - 1));
+  return (rnd() & 1) ? -m : m;
+}
+static int rnd_range(int lo, int hi) { return lo + (int)(rnd() % (uint64_t)(hi - lo + 1)); }
+
+/* An exact double: integer (|v| < 2^24) times 2^k. */
+static double rnd_exact(int kmin, int kmax) {
+  return ldexp((double)rnd_int(24), rnd_range(kmin, kmax));
+}
+
+/* Move one coordinate of one of n points by one ulp up or down. */
+static void perturb(double (*p)[2], int n) {
+  int i = rnd_range(0, n - 1), j = rnd_range(0, 1);
+  p[i][j] = nextafter(p[i][j], (rnd() & 1) ? INFINITY : -INFINITY);
+}
+
+/* ---------------------------------------------------------------------------
+ * Checks of one configuration: fast, exact and reference agree; symmetry.
+ * ------------------------------------------------------------------------- */
+static int orient_mismatch = 0, incircle_mismatch = 0;
+
+static void check_orient(const double a[2], const double b[2], const double c[2]) {
+  int ref = ref_orient(a, b, c);
+  if (ref == 99) return;
+  int f = sgn(aq_orient2d(a, b, c));
+  int x = aq_orient2d_exact_sign(a, b, c);
+  int sw = sgn(aq_orient2d(b, a, c));
+  int rot = sgn(aq_orient2d(b, c, a));
+  if (f != ref || x != ref || sw != -ref || rot != ref) {
+    if (orient_mismatch++ < 5)
+      fprintf(stderr, "orient mismatch (%.17g,%.17g) (%.17g,%.17g) (%.17g,%.17g): "
+                      "ref %d fast %d exact %d swapped %d rotated %d\n",
+              a[0], a[1], b[0], b[1], c[0], c[1], ref, f, x, sw, rot);
+  }
+}
+
+static void check_incircle(const double a[2], const double b[2], const double c[2],
+                           const double d[2]) {
+  int ref = ref_incircle(a, b, c, d);
+  if (ref == 99) return;
+  int f = sgn(aq_incircle(a, b, c, d));
+  int x = aq_incircle_exact_sign(a, b, c, d);
+  int sw = sgn(aq_incircle(b, a, c, d));     /* swap two of a, b, c */
+  int sd = sgn(aq_incircle(a, b, d, c));     /* swap c and d        */
+  int rot = sgn(aq_incircle(b, c, a, d));
+  if (f != ref || x != ref || sw != -ref || sd != -ref || rot != ref) {
+    if (incircle_mismatch++ < 5)
+      fprintf(stderr, "incircle mismatch (%.17g,%.17g) (%.17g,%.17g) (%.17g,%.17g) "
+                      "(%.17g,%.17g): ref %d fast %d exact %d sw %d sd %d rot %d\n",
+              a[0], a[1], b[0], b[1], c[0], c[1], d[0], d[1], ref, f, x, sw, sd, rot);
+  }
+}
+
+/* ---------------------------------------------------------------------------
+ * Hand-made cases
+ * ------------------------------------------------------------------------- */
+static void test_basic(void) {
+  double a[2] = {0, 0}, b[2] = {1, 0}, c[2] = {0, 1}, d[2] = {0.25, 0.25};
+  AQ_CHECK(aq_orient2d(a, b, c) > 0);
+  AQ_CHECK(aq_orient2d(a, c, b) < 0);
+  AQ_CHECK(aq_orient2d_exact_sign(a, b, c) == 1);
+  AQ_CHECK(aq_incircle(a, b, c, d) > 0);
+  AQ_CHECK(aq_incircle(a, c, b, d) < 0);
+  double far[2] = {5, 5};
+  AQ_CHECK(aq_incircle(a, b, c, far) < 0);
+  AQ_CHECK(aq_incircle_exact_sign(a, b, c, far) == -1);
+}
+
+static void test_collinear(void) {
+  /* Exactly collinear, including through non-representable-looking values. */
+  double a[2] = {0.1, 0.1}, b[2] = {0.2, 0.2}, c[2] = {0.3, 0.3};
+  AQ_CHECK(aq_orient2d(a, b, c) == 0);
+  AQ_CHECK(aq_orient2d_exact_sign(a, b, c) == 0);
+  double p[2] = {1, 2}, q[2] = {3, 6}, r[2] = {-7, -14};
+  AQ_CHECK(aq_orient2d(p, q, r) == 0);
+  /* Nudge r by one ulp in y: the sign must follow. */
+  double r_up[2] = {-7, nextafter(-14.0, 0.0)};   /* above the line */
+  double r_dn[2] = {-7, nextafter(-14.0, -INFINITY)};
+  AQ_CHECK(sgn(aq_orient2d(p, q, r_up)) == -sgn(aq_orient2d(p, r_up, q)));
+  AQ_CHECK(sgn(aq_orient2d(p, q, r_up)) == ref_orient(p, q, r_up));
+  AQ_CHECK(sgn(aq_orient2d(p, q, r_dn)) == ref_orient(p, q, r_dn));
+  AQ_CHECK(sgn(aq_orient2d(p, q, r_up)) == -sgn(aq_orient2d(p, q, r_dn)));
+  AQ_CHECK(aq_orient2d(p, q, r_up) != 0);
+  /* Points a few ulps apart along x = y near 0.5. */
+  double x0 = 0.5;
+  double x1 = nextafter(x0, 1), x2 = nextafter(x1, 1), x3 = nextafter(x2, 1);
+  double u[2] = {x0, x0}, v[2] = {x1, x1}, w[2] = {x3, x3};
+  AQ_CHECK(aq_orient2d(u, v, w) == 0);
+  double w2[2] = {x3, x2};
+  AQ_CHECK(sgn(aq_orient2d(u, v, w2)) == ref_orient(u, v, w2));
+  AQ_CHECK(aq_orient2d(u, v, w2) < 0); /* below the diagonal: clockwise */
+  /* The classic failure of naive evaluation: a grid of points near
+   * (0.5, 0.5) tested against the line through (12,12) and (24,24). */
+  double l0[2] = {12, 12}, l1[2] = {24, 24};
+  int bad = 0;
+  for (int i = 0; i < 64; i++)
+    for (int j = 0; j < 64; j++) {
+      double t[2] = {0.5 + i * 0x1p-53, 0.5 + j * 0x1p-53};
+      int want = (t[1] > t[0]) - (t[1] < t[0]);
+      if (sgn(aq_orient2d(t, l0, l1)) != want) bad++;
+      if (aq_orient2d_exact_sign(t, l0, l1) != want) bad++;
+    }
+  AQ_CHECK_MSG(bad == 0, "%d wrong signs on the near-diagonal grid", bad);
+}
+
+static void test_cocircular(void) {
+  /* A rectangle's corners are cocircular. */
+  double r0[2] = {0, 0}, r1[2] = {3, 0}, r2[2] = {3, 2}, r3[2] = {0, 2};
+  AQ_CHECK(aq_incircle(r0, r1, r2, r3) == 0);
+  AQ_CHECK(aq_incircle_exact_sign(r0, r1, r2, r3) == 0);
+  /* Integer points on x^2 + y^2 = 25. */
+  double c[][2] = {{5, 0}, {3, 4}, {0, 5}, {-4, 3}, {-5, 0}, {-3, -4}, {4, -3}};
+  for (int i = 0; i + 3 < 7; i++) {
+    AQ_CHECK(aq_incircle(c[i], c[i + 1], c[i + 2], c[i + 3]) == 0);
+    AQ_CHECK(aq_incircle_exact_sign(c[i], c[i + 1], c[i + 2], c[i + 3]) == 0);
+  }
+  /* Same circle shifted to UTM-like coordinates and scaled by 2^-10. */
+  double s[4][2];
+  for (int i = 0; i < 4; i++) {
+    s[i][0] = 500000.0 + ldexp(c[i][0], -10);
+    s[i][1] = 6000000.0 + ldexp(c[i][1], -10);
+  }
+  AQ_CHECK(aq_incircle(s[0], s[1], s[2], s[3]) == 0);
+  s[3][0] = nextafter(s[3][0], INFINITY); /* moves towards the centre */
+  AQ_CHECK(aq_incircle(s[0], s[1], s[2], s[3]) > 0);
+  AQ_CHECK(ref_incircle(s[0], s[1], s[2], s[3]) == 1);
+  s[3][0] = nextafter(nextafter(s[3][0], -INFINITY), -INFINITY);
+  AQ_CHECK(aq_incircle(s[0], s[1], s[2], s[3]) < 0);
+}
+
+static void test_large_offsets(void) {
+  /* UTM-like coordinates: 1e6 + multiples of 1e-3 (not exact doubles). */
+  int bad = 0, cases = 0;
+  for (int k = 0; k < 20000; k++) {
+    double p[4][2];
+    for (int i = 0; i < 4; i++) {
+      p[i][0] = 1e6 + 1e-3 * (double)rnd_range(-50, 50);
+      p[i][1] = 5e6 + 1e-3 * (double)rnd_range(-50, 50);
+    }
+    if (k % 2) {
+      /* collinear in decimal, not in binary: the reference decides */
+      p[2][0] = 1e6 + 1e-3 * 2 * rnd_range(-20, 20);
+      p[2][1] = p[2][0] + 4e6;
+      p[1][0] = 1e6 + 1e-3 * rnd_range(-20, 20);
+      p[1][1] = p[1][0] + 4e6;
+    }
+    int before = orient_mismatch + incircle_mismatch;
+    check_orient(p[0], p[1], p[2]);
+    check_incircle(p[0], p[1], p[2], p[3]);
+    if (orient_mismatch + incircle_mismatch != before) bad++;
+    cases++;
+  }
+  AQ_CHECK_MSG(bad == 0, "%d of %d large-offset cases wrong", bad, cases);
+}
+
+/* Lattice points on the circle x^2 + y^2 = 5525 (many of them). */
+static int circle_points(int out[][2]) {
+  int n = 0;
+  for (int x = -75; x <= 75; x++)
+    for (int y = -75; y <= 75; y++)
+      if (x * x + y * y == 5525) { out[n][0] = x; out[n][1] = y; n++; }
+  return n;
+}
+
+static void test_random(void) {
+  int pts[256][2];
+  int npts = circle_points(pts);
+  AQ_CHECK(npts >= 24);
+  const int N = 1000000;
+  int before_o = orient_mismatch, before_i = incircle_mismatch;
+  for (int k = 0; k < N; k++) {
+    double p[4][2];
+    int mode = k % 5;
+    if (mode == 0) {
+      /* general position, wildly different scales per coordinate */
+      for (int i = 0; i < 4; i++) {
+        p[i][0] = rnd_exact(-30, 30);
+        p[i][1] = rnd_exact(-30, 30);
+      }
+    } else if (mode == 1) {
+      /* exactly collinear a, b, c (integer lattice), maybe 1 ulp off */
+      int sc = rnd_range(-20, 20);
+      int64_t ax = rnd_int(20), ay = rnd_int(20), dx = rnd_int(8), dy = rnd_int(8);
+      int64_t s = rnd_int(10), t = rnd_int(10);
+      p[0][0] = ldexp((double)ax, sc); p[0][1] = ldexp((double)ay, sc);
+      p[1][0] = ldexp((double)(ax + s * dx), sc); p[1][1] = ldexp((double)(ay + s * dy), sc);
+      p[2][0] = ldexp((double)(ax + t * dx), sc); p[2][1] = ldexp((double)(ay + t * dy), sc);
+      p[3][0] = rnd_exact(sc - 5, sc + 5); p[3][1] = rnd_exact(sc - 5, sc + 5);
+      if (rnd() & 1) perturb(p, 3);
+    } else if (mode == 2) {
+      /* cocircular lattice points on a shifted, scaled circle, maybe 1 ulp off */
+      int sc = rnd_range(-20, 10);
+      double cx = (double)rnd_int(24), cy = (double)rnd_int(24);
+      int off = rnd_range(0, 30);
+      for (int i = 0; i < 4; i++) {
+        int j = (int)(rnd() % (uint64_t)npts);
+        p[i][0] = ldexp(cx, off) + ldexp((double)pts[j][0], sc);
+        p[i][1] = ldexp(cy, off) + ldexp((double)pts[j][1], sc);
+      }
+      if (rnd() & 1) perturb(p, 4);
+    } else if (mode == 3) {
+      /* rectangle corners (cocircular) rotated by the 3-4-5 triangle */
+      int64_t ox = rnd_int(22), oy = rnd_int(22), al = rnd_int(10), be = rnd_int(10);
+      int sc = rnd_range(-25, 5);
+      int64_t q[4][2] = {{ox, oy}, {ox + 3 * al, oy + 4 * al},
+                         {ox + 3 * al - 4 * be, oy + 4 * al + 3 * be}, {ox - 4 * be, oy + 3 * be}};
+      for (int i = 0; i < 4; i++) {
+        p[i][0] = ldexp((double)q[i][0], sc);
+        p[i][1] = ldexp((double)q[i][1], sc);
+      }
+      for (int r = rnd_range(0, 2); r > 0; r--) perturb(p, 4);
+    } else {
+      /* tiny triangle far from the origin: inexact differences */
+      double bx = rnd_exact(10, 30), by = rnd_exact(10, 30);
+      for (int i = 0; i < 4; i++) {
+        p[i][0] = bx + rnd_exact(-40, -20);
+        p[i][1] = by + rnd_exact(-40, -20);
+      }
+      if (rnd() & 1) { p[3][0] = p[0][0]; p[3][1] = p[1][1]; }
+    }
+    check_orient(p[0], p[1], p[2]);
+    check_incircle(p[0], p[1], p[2], p[3]);
+  }
+  AQ_CHECK_MSG(orient_mismatch == before_o, "%d orient mismatches", orient_mismatch - before_o);
+  AQ_CHECK_MSG(incircle_mismatch == before_i, "%d incircle mismatches",
+               incircle_mismatch - before_i);
+  /* The reference must have had headroom: 16 limbs = 1024 bits. */
+  AQ_CHECK_MSG(max_bits_seen < 64 * BN - 8, "reference used %d bits", max_bits_seen);
+}
+
+/* The reference itself must be able to tell a wrong answer: a plain
+ * double evaluation disagrees with it on some near-degenerate input. */
+static void test_reference_discriminates(void) {
+  int naive_wrong = 0;
+  for (int i = 0; i < 256 && !naive_wrong; i++)
+    for (int j = 0; j < 256 && !naive_wrong; j++) {
+      double t[2] = {0.5 + i * 0x1p-53, 0.5 + j * 0x1p-53};
+      double l0[2] = {12, 12}, l1[2] = {24, 24};
+      double naive = (l0[0] - t[0]) * (l1[1] - t[1]) - (l0[1] - t[1]) * (l1[0] - t[0]);
+      if (sgn(naive) != ref_orient(t, l0, l1)) naive_wrong = 1;
+    }
+  AQ_CHECK(naive_wrong);
+}
+
+int main(void) {
+  test_basic();
+  test_collinear();
+  test_cocircular();
+  test_large_offsets();
+  test_reference_discriminates();
+  test_random();
+  printf("largest reference determinant: %d bits\n", max_bits_seen);
+  return aq_test_result("test_predicates");
+}
