@@ -135,12 +135,18 @@ static int exp_scale(int ne, const double *e, double b, double *h) {
  * where the result lands (h, acc, tmp pairwise distinct). */
 static int exp_mul(int ne, const double *e, int nf, const double *f, double *h,
                    double *acc, double *tmp) {
+  /* Ping-pong between h and acc; copy once at the end if needed. */
+  double *cur = h, *other = acc;
   int nh = 0;
   for (int j = 0; j < nf; j++) {
     int nt = exp_scale(ne, e, f[j], tmp);
-    for (int i = 0; i < nh; i++) acc[i] = h[i];
-    nh = exp_sum(nh, acc, nt, tmp, h);
+    nh = exp_sum(nh, cur, nt, tmp, other);
+    double *swap = cur;
+    cur = other;
+    other = swap;
   }
+  if (cur != h)
+    for (int i = 0; i < nh; i++) h[i] = cur[i];
   return nh;
 }
 
