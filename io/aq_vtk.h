@@ -73,4 +73,15 @@ void aq_vtk_read_grid_destroy(aq_vtk_read_grid *g);
 /* Index of the named array (point or cell data), or -1. */
 int aq_vtk_read_grid_find(const aq_vtk_read_grid *g, const char *name, int is_point);
 
+struct aq_mesh2d;
+
+/* Write a 2D mesh (src2d/aq_types.h) as a .vtu: points at z = 0,
+ * VTK_TRIANGLE / VTK_QUAD cells, cell data "DomainIDs" (Int32, the
+ * element's domain) and, when domain_material is not NULL, "MaterialIDs"
+ * (Int32, domain_material[domain]).  In: m, domain_material[m->ndomains]
+ * (not owned).  Same errors as aq_vtk_write, AQ_ERR_ARG for a bad mesh. */
+aq_status aq_mesh2d_write_vtu(const char *path, const struct aq_mesh2d *m,
+                              const int32_t *domain_material, aq_vtk_compress c,
+                              aq_diag *d);
+
 #endif /* AQ_VTK_H */

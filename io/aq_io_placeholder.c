@@ -1,1 +1,0 @@
-typedef int aq_io_placeholder_t;
