@@ -1,4 +1,99 @@
-/* main.c -- the aqmesh program (being written). */
+/* main.c -- the aqmesh program: command line, messages, exit status.
+ *
+ *   aqmesh [MODEL.aqm] [-o DIR] [--elements quad|tri] [--compress lz4|zlib|none]
+ *          [--check-volume] [--quiet]
+ *
+ * Without MODEL the bundled example (examples/basin.aqm) is meshed. */
 #include <stdio.h>
-#include "aq_status.h"
-int main(void) { printf("%s\n", aq_strerror(AQ_OK)); return 0; }
+#include <stdlib.h>
+#include <string.h>
+
+#include "aq_run.h"
+
+#ifndef AQ_EXAMPLES_DIR
+#define AQ_EXAMPLES_DIR "examples"
+#endif
+#define AQ_DEFAULT_MODEL AQ_EXAMPLES_DIR "/basin.aqm"
+
+static void usage(FILE *f) {
+  fprintf(f,
+          "usage: aqmesh [MODEL.aqm] [-o DIR] [options]\n"
+          "\n"
+          "Meshes the model (default: the bundled example %s) and writes\n"
+          "DIR/mesh2d.vtu, DIR/mesh2d.svg, DIR/report.json and, when the model has\n"
+          "layers, DIR/mesh3d.vtu.  DIR defaults to ./aqmesh-out.\n"
+          "\n"
+          "options:\n"
+          "  -o, --output DIR        output folder (created if missing)\n"
+          "  --elements quad|tri     final 2D elements (overrides `option elements`)\n"
+          "  --compress lz4|zlib|none  compression of mesh3d.vtu (default lz4)\n"
+          "  --check-volume          compare the 3D mesh volume with TetGen's\n"
+          "  --no-parity-control     skip boundary parity control (for testing)\n"
+          "  -q, --quiet             no progress messages\n"
+          "  -h, --help              this text\n"
+          "  --version               print the version\n",
+          AQ_DEFAULT_MODEL);
+}
+
+static int bad_arg(const char *fmt, const char *arg) {
+  fprintf(stderr, "aqmesh: ");
+  fprintf(stderr, fmt, arg);
+  fprintf(stderr, "\n(try 'aqmesh --help')\n");
+  return 2;
+}
+
+int main(int argc, char **argv) {
+  aq_run run;
+  memset(&run, 0, sizeof run);
+  aq_run_opts *o = &run.opt;
+  o->outdir = "aqmesh-out";
+  o->elements = -1;
+  o->compress = AQ_VTK_LZ4;
+  o->parity_control = 1;
+
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i];
+    const char *next = i + 1 < argc ? argv[i + 1] : NULL;
+    if (!strcmp(a, "-h") || !strcmp(a, "--help")) { usage(stdout); return 0; }
+    if (!strcmp(a, "--version")) { printf("aqmesh 0.1.0\n"); return 0; }
+    if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) { o->quiet = 1; continue; }
+    if (!strcmp(a, "--check-volume")) { o->check_volume = 1; continue; }
+    if (!strcmp(a, "--no-parity-control")) { o->parity_control = 0; continue; }
+    if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
+      if (!next) return bad_arg("%s needs a folder", a);
+      o->outdir = next; i++; continue;
+    }
+    if (!strcmp(a, "--elements")) {
+      if (next && !strcmp(next, "quad")) o->elements = AQ_ELEM_QUAD;
+      else if (next && !strcmp(next, "tri")) o->elements = AQ_ELEM_TRI;
+      else return bad_arg("--elements takes quad or tri, not '%s'", next ? next : "");
+      i++; continue;
+    }
+    if (!strcmp(a, "--compress")) {
+      if (next && !strcmp(next, "lz4")) o->compress = AQ_VTK_LZ4;
+      else if (next && !strcmp(next, "zlib")) o->compress = AQ_VTK_ZLIB;
+      else if (next && !strcmp(next, "none")) o->compress = AQ_VTK_NONE;
+      else return bad_arg("--compress takes lz4, zlib or none, not '%s'", next ? next : "");
+      i++; continue;
+    }
+    if (a[0] == '-' && a[1] != '\0') return bad_arg("unknown option '%s'", a);
+    if (o->model_path) return bad_arg("only one model file may be given ('%s')", a);
+    o->model_path = a;
+  }
+  if (!o->model_path) o->model_path = AQ_DEFAULT_MODEL;
+
+  aq_diag d;
+  aq_diag_clear(&d);
+  aq_status s = aq_run_all(&run, &d);
+  if (s != AQ_OK) {
+    char buf[2048];
+    if (d.status == AQ_OK) d.status = s;
+    aq_diag_format(&d, buf, sizeof buf);
+    fprintf(stderr, "%s\n", buf);
+    aq_run_free(&run);
+    return 1;
+  }
+  aq_run_progress(&run, "done: results in %s/", o->outdir);
+  aq_run_free(&run);
+  return 0;
+}

@@ -1,0 +1,33 @@
+/* aq_json.h -- a minimal streaming JSON writer for report.json (CLI only).
+ * Keys and values are written in order; the writer inserts commas and
+ * indentation.  Strings are escaped.  Non-finite numbers become null. */
+#ifndef AQ_JSON_H
+#define AQ_JSON_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+typedef struct aq_json {
+  FILE *f;         /* not owned                                    */
+  int depth;       /* current nesting depth                        */
+  int first[64];   /* 1 while no item was written at that depth    */
+} aq_json;
+
+void aq_json_init(aq_json *j, FILE *f);
+void aq_json_key(aq_json *j, const char *key);      /* "key": (inside an object) */
+void aq_json_begin_object(aq_json *j);
+void aq_json_end_object(aq_json *j);
+void aq_json_begin_array(aq_json *j);
+void aq_json_end_array(aq_json *j);
+void aq_json_string(aq_json *j, const char *s);
+void aq_json_int(aq_json *j, int64_t v);
+void aq_json_double(aq_json *j, double v);
+void aq_json_bool(aq_json *j, int v);
+
+/* Shorthands for "key": value inside an object. */
+void aq_json_kv_string(aq_json *j, const char *key, const char *s);
+void aq_json_kv_int(aq_json *j, const char *key, int64_t v);
+void aq_json_kv_double(aq_json *j, const char *key, double v);
+void aq_json_kv_bool(aq_json *j, const char *key, int v);
+
+#endif

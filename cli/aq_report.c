@@ -1,0 +1,89 @@
+/* aq_report.c -- DIR/report.json: what was built, per domain and loop. */
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "aq_json.h"
+#include "aq_run.h"
+
+static void write_domain(aq_json *j, const aq_run *r, int32_t dom) {
+  const aq_model *m = r->model;
+  const aq_boundary *b = r->bnd;
+  aq_json_begin_object(j);
+  aq_json_kv_string(j, "name", m->domain_name[dom]);
+  aq_json_kv_int(j, "material", m->domain_material[dom]);
+  aq_json_kv_int(j, "boundary_edges", aq_boundary_domain_edges(b, dom));
+  aq_json_key(j, "loops");
+  aq_json_begin_array(j);
+  for (int32_t l = b->domain_loop_start[dom]; l < b->domain_loop_start[dom + 1]; l++) {
+    aq_json_begin_object(j);
+    aq_json_kv_int(j, "edges", b->loop_start[l + 1] - b->loop_start[l]);
+    aq_json_kv_string(j, "kind", aq_loop_kind_name((aq_loop_kind)b->loop_kind[l]));
+    aq_json_kv_int(j, "points_inserted_for_parity", b->loop_parity_points[l]);
+    aq_json_end_object(j);
+  }
+  aq_json_end_array(j);
+  if (r->tris_per_domain) {
+    aq_json_kv_int(j, "triangles", r->tris_per_domain[dom]);
+    aq_json_kv_int(j, "nodes", r->tri_nodes_per_domain[dom]);
+  }
+  if (r->qstats) {
+    const aq_quad_stats *q = &r->qstats[dom];
+    aq_json_kv_int(j, "residual_after_combination", q->residual_after_combination);
+    aq_json_kv_int(j, "moves", q->moves);
+    aq_json_kv_int(j, "template_points", q->template_points);
+    aq_json_kv_int(j, "quads", q->quads);
+    aq_json_kv_int(j, "triangles_left", q->triangles_left);
+    aq_json_kv_double(j, "sj_min", q->sj_min);
+    aq_json_kv_double(j, "sj_mean", q->sj_mean);
+    aq_json_kv_double(j, "sj_ge_0_5", q->sj_ge_0_5);
+    aq_json_kv_double(j, "irregular_share", q->irregular_share);
+    aq_json_kv_double(j, "max_angle_deg", q->max_angle_deg);
+  }
+  aq_json_end_object(j);
+}
+
+aq_status aq_report_write(const aq_run *r, const char *path, aq_diag *d) {
+  char *tmp;
+  void *fp;
+  aq_status s = aq_file_begin(path, &tmp, &fp, d);
+  if (s) return s;
+  aq_json j;
+  aq_json_init(&j, fp);
+  aq_json_begin_object(&j);
+  aq_json_kv_string(&j, "model", r->model->path);
+  aq_json_kv_string(&j, "elements", r->qstats ? "quad" : "tri");
+  aq_json_key(&j, "boundary");
+  aq_json_begin_object(&j);
+  aq_spacing_stats st = aq_boundary_spacing_stats(r->bnd);
+  aq_json_kv_int(&j, "nodes", r->bnd->nnodes);
+  aq_json_kv_int(&j, "edges", r->bnd->nedges);
+  aq_json_kv_int(&j, "characteristic_points", r->bnd->nchar);
+  aq_json_key(&j, "spacing_ratio");
+  aq_json_begin_object(&j);
+  aq_json_kv_double(&j, "mean", st.mean);
+  aq_json_kv_double(&j, "min", st.min);
+  aq_json_kv_double(&j, "max", st.max);
+  aq_json_kv_int(&j, "edges", st.nedges);
+  aq_json_end_object(&j);
+  aq_json_end_object(&j);
+  aq_json_key(&j, "mesh2d");
+  aq_json_begin_object(&j);
+  aq_json_kv_int(&j, "nodes", r->mesh->nnodes);
+  aq_json_kv_int(&j, "triangle_mesh_nodes", r->tri_nodes_total);
+  aq_json_kv_int(&j, "triangles", aq_mesh2d_count_tris(r->mesh, -1));
+  aq_json_kv_int(&j, "quads", aq_mesh2d_count_quads(r->mesh, -1));
+  aq_json_end_object(&j);
+  aq_json_key(&j, "domains");
+  aq_json_begin_array(&j);
+  for (int32_t dom = 0; dom < r->model->ndomains; dom++) write_domain(&j, r, dom);
+  aq_json_end_array(&j);
+  aq_json_key(&j, "seconds");
+  aq_json_begin_object(&j);
+  aq_json_kv_double(&j, "boundary", r->t_boundary);
+  aq_json_kv_double(&j, "triangles", r->t_tri);
+  aq_json_kv_double(&j, "quads", r->t_quad);
+  aq_json_kv_double(&j, "write", r->t_write);
+  aq_json_end_object(&j);
+  aq_json_end_object(&j);
+  return aq_file_commit(path, tmp, fp, d);
+}

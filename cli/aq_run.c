@@ -1,0 +1,190 @@
+/* aq_run.c -- the aqmesh pipeline: model -> boundary -> triangles ->
+ * quads -> (layers -> 3D) -> files.  Every stage runs before any file is
+ * written, so a failing run leaves the output folder as it was. */
+#include "aq_run.h"
+
+#include <errno.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "aq_svg.h"
+#include "aq_tri.h"
+
+static double now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void aq_run_progress(const aq_run *r, const char *fmt, ...) {
+  if (r->opt.quiet) return;
+  va_list ap;
+  va_start(ap, fmt);
+  fputs("aqmesh: ", stderr);
+  vfprintf(stderr, fmt, ap);
+  fputc('\n', stderr);
+  va_end(ap);
+}
+
+aq_status aq_file_begin(const char *path, char **tmp, void **fp, aq_diag *d) {
+  size_t n = strlen(path) + 32;
+  char *t = malloc(n);
+  if (!t) return aq_diag_set(d, AQ_ERR_NOMEM, path, 0, "out of memory");
+  snprintf(t, n, "%s.tmp-%ld", path, (long)getpid());
+  FILE *f = fopen(t, "wb");
+  if (!f) {
+    aq_status s = aq_diag_set(d, AQ_ERR_IO, path, 0, "cannot write: %s", strerror(errno));
+    free(t);
+    return s;
+  }
+  *tmp = t;
+  *fp = f;
+  return AQ_OK;
+}
+
+aq_status aq_file_commit(const char *path, char *tmp, void *fp, aq_diag *d) {
+  FILE *f = fp;
+  int bad = ferror(f);
+  if (fclose(f) != 0) bad = 1;
+  aq_status s = AQ_OK;
+  if (bad || rename(tmp, path) != 0) {
+    s = aq_diag_set(d, AQ_ERR_IO, path, 0, "cannot write: %s", strerror(errno));
+    remove(tmp);
+  }
+  free(tmp);
+  return s;
+}
+
+/* Count, per domain, the distinct nodes its elements use. */
+static void nodes_per_domain(const aq_mesh2d *m, int32_t *out) {
+  int32_t *mark = malloc((size_t)m->nnodes * sizeof *mark);
+  for (int32_t dom = 0; dom < m->ndomains; dom++) out[dom] = 0;
+  if (!mark) return;
+  for (int32_t i = 0; i < m->nnodes; i++) mark[i] = -1;
+  /* elements of one domain are not contiguous: mark by (domain) per pass */
+  for (int32_t dom = 0; dom < m->ndomains; dom++) {
+    for (int32_t e = 0; e < m->nelems; e++) {
+      if (m->elem_domain[e] != dom) continue;
+      for (int k = 0; k < 4; k++) {
+        int32_t v = m->conn[4 * e + k];
+        if (v >= 0 && mark[v] != dom) { mark[v] = dom; out[dom]++; }
+      }
+    }
+  }
+  free(mark);
+}
+
+static aq_status make_dir(const char *dir, aq_diag *d) {
+  if (mkdir(dir, 0777) == 0 || errno == EEXIST) {
+    struct stat st;
+    if (stat(dir, &st) == 0 && S_ISDIR(st.st_mode)) return AQ_OK;
+    return aq_diag_set(d, AQ_ERR_IO, dir, 0, "output path exists and is not a folder");
+  }
+  return aq_diag_set(d, AQ_ERR_IO, dir, 0, "cannot create output folder: %s", strerror(errno));
+}
+
+static char *join(const char *dir, const char *name) {
+  size_t n = strlen(dir) + strlen(name) + 2;
+  char *p = malloc(n);
+  if (p) snprintf(p, n, "%s/%s", dir, name);
+  return p;
+}
+
+static aq_status write_outputs(aq_run *r, aq_diag *d) {
+  double t0 = now();
+  aq_status s = make_dir(r->opt.outdir, d);
+  if (s) return s;
+  char *p2d = join(r->opt.outdir, "mesh2d.vtu");
+  char *psvg = join(r->opt.outdir, "mesh2d.svg");
+  char *prep = join(r->opt.outdir, "report.json");
+  if (!p2d || !psvg || !prep) { s = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory"); goto done; }
+  s = aq_mesh2d_write_vtu(p2d, r->mesh, r->model->domain_material, AQ_VTK_LZ4, d);
+  if (s) goto done;
+  aq_run_progress(r, "wrote %s", p2d);
+  s = aq_svg_write(psvg, r->mesh, r->bnd, d);
+  if (s) goto done;
+  aq_run_progress(r, "wrote %s", psvg);
+  r->t_write = now() - t0;
+  s = aq_report_write(r, prep, d);
+  if (s) goto done;
+  aq_run_progress(r, "wrote %s", prep);
+done:
+  free(p2d);
+  free(psvg);
+  free(prep);
+  return s;
+}
+
+aq_status aq_run_all(aq_run *r, aq_diag *d) {
+  aq_status s;
+  double t0 = now();
+  s = aq_model_read(r->opt.model_path, &r->model, d);
+  if (s) return s;
+  aq_model *m = r->model;
+  aq_run_progress(r, "model %s: %d points, %d domains, %d loops, %d layers", m->path,
+                  (int)m->npoints, (int)m->ndomains, (int)m->nloops, (int)m->nlayers);
+  int elements = r->opt.elements >= 0 ? r->opt.elements : (int)m->elements;
+
+  aq_boundary_opts bo = aq_boundary_opts_default();
+  bo.parity_control = r->opt.parity_control;
+  s = aq_boundary_build(m, &bo, &r->bnd, d);
+  if (s) return s;
+  r->t_boundary = now() - t0;
+  int32_t parity_pts = 0;
+  for (int32_t l = 0; l < r->bnd->nsegs; l++) parity_pts += r->bnd->seg_parity_points[l];
+  aq_run_progress(r, "boundary: %d nodes, %d edges, %d points added for parity (%.3f s)",
+                  (int)r->bnd->nnodes, (int)r->bnd->nedges, (int)parity_pts, r->t_boundary);
+
+  t0 = now();
+  aq_tri_opts to = aq_tri_opts_default();
+  if (m->smoothing >= 0) to.smoothing_passes = m->smoothing;
+  s = aq_tri_mesh(r->bnd, &to, &r->mesh, d);
+  if (s) return s;
+  r->t_tri = now() - t0;
+  s = aq_mesh2d_check(r->mesh, r->bnd, r->opt.parity_control ? AQ_CHECK_PARITY : 0, d);
+  if (s) return s;
+  int32_t nd = m->ndomains;
+  r->tris_per_domain = calloc((size_t)nd, sizeof(int32_t));
+  r->tri_nodes_per_domain = calloc((size_t)nd, sizeof(int32_t));
+  if (!r->tris_per_domain || !r->tri_nodes_per_domain)
+    return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory");
+  for (int32_t dom = 0; dom < nd; dom++)
+    r->tris_per_domain[dom] = aq_mesh2d_count_tris(r->mesh, dom);
+  nodes_per_domain(r->mesh, r->tri_nodes_per_domain);
+  r->tri_nodes_total = r->mesh->nnodes;
+  aq_run_progress(r, "triangles: %d triangles, %d nodes (%.3f s)", (int)r->mesh->nelems,
+                  (int)r->mesh->nnodes, r->t_tri);
+
+  if (elements == AQ_ELEM_QUAD) {
+    t0 = now();
+    r->qstats = calloc((size_t)nd, sizeof *r->qstats);
+    if (!r->qstats) return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory");
+    aq_quad_opts qo = aq_quad_opts_default();
+    if (m->smoothing >= 0) qo.smoothing_passes = m->smoothing;
+    s = aq_quad_convert(r->mesh, r->bnd, &qo, r->qstats, d);
+    if (s) return s;
+    r->t_quad = now() - t0;
+    s = aq_mesh2d_check(r->mesh, r->bnd, AQ_CHECK_ALLQUAD, d);
+    if (s) return s;
+    aq_quad_stats all;
+    aq_quad_quality(r->mesh, -1, &all);
+    aq_run_progress(r, "quads: %d quads, %d nodes, 0 triangles left, scaled Jacobian min %.3f mean %.3f (%.3f s)",
+                    (int)r->mesh->nelems, (int)r->mesh->nnodes, all.sj_min, all.sj_mean, r->t_quad);
+  }
+  return write_outputs(r, d);
+}
+
+void aq_run_free(aq_run *r) {
+  aq_mesh2d_destroy(r->mesh);
+  aq_boundary_destroy(r->bnd);
+  aq_model_destroy(r->model);
+  free(r->tris_per_domain);
+  free(r->tri_nodes_per_domain);
+  free(r->qstats);
+  memset(r, 0, sizeof *r);
+}

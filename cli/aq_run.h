@@ -1,0 +1,60 @@
+/* aq_run.h -- one run of the aqmesh program: options, the pipeline stages
+ * and their results.  CLI only: this is the one place that prints. */
+#ifndef AQ_RUN_H
+#define AQ_RUN_H
+
+#include <stdint.h>
+
+#include "aq_boundary.h"
+#include "aq_model.h"
+#include "aq_quad.h"
+#include "aq_types.h"
+#include "aq_vtk.h"
+
+typedef struct aq_run_opts {
+  const char *model_path;  /* model file (the bundled example if none given) */
+  const char *outdir;      /* output folder                                  */
+  int elements;            /* -1: from the model; else aq_elements          */
+  aq_vtk_compress compress;/* 3D .vtu compression                           */
+  int check_volume;        /* --check-volume                                 */
+  int parity_control;      /* 1; --no-parity-control turns it off (testing)  */
+  int quiet;               /* no progress lines                              */
+} aq_run_opts;
+
+/* Results of each stage, owned by the run (aq_run_free). */
+typedef struct aq_run {
+  aq_run_opts opt;
+  aq_model *model;
+  aq_boundary *bnd;
+  aq_mesh2d *mesh;
+  int32_t *tris_per_domain;   /* [ndomains] triangles of the Delaunay mesh  */
+  int32_t *tri_nodes_per_domain; /* [ndomains] nodes of the Delaunay mesh   */
+  int32_t tri_nodes_total;    /* nodes of the triangle mesh                 */
+  aq_quad_stats *qstats;      /* [ndomains] or NULL for --elements tri      */
+  void *mesh3d;               /* the 3D mesh, when the model has layers     */
+  void *volume;               /* volume check figures, with --check-volume  */
+  double t_boundary, t_tri, t_quad, t_3d, t_volume, t_write;
+} aq_run;
+
+/* Print a progress line to stderr unless quiet. */
+void aq_run_progress(const aq_run *r, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* Run every stage and write the outputs.  0 on success; on failure the
+ * message is in d and no output file is left half-written. */
+aq_status aq_run_all(aq_run *r, aq_diag *d);
+void aq_run_free(aq_run *r);
+
+/* Write DIR/report.json (atomically). */
+aq_status aq_report_write(const aq_run *r, const char *path, aq_diag *d);
+
+/* Open PATH.tmp-PID for writing; on success *tmp holds its name (caller
+ * frees).  aq_file_commit() closes and renames it over path; on any error
+ * it removes the temporary file. */
+aq_status aq_file_begin(const char *path, char **tmp, void **fp, aq_diag *d);
+aq_status aq_file_commit(const char *path, char *tmp, void *fp, aq_diag *d);
+
+#endif

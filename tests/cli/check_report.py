@@ -1,0 +1,57 @@
+#!/usr/bin/env python3
+"""Check the invariants of an aqmesh output folder.
+
+  check_report.py DIR [--elements quad|tri] [--layers]
+
+report.json: every domain has an even boundary edge count, every loop an
+even edge count, the kinds are known, and (quad) zero triangles left with
+quad counts that add up; mesh2d.vtu and mesh2d.svg exist and are not
+empty; with --layers, mesh3d.vtu exists.  Exit 1 with a message on the
+first broken invariant."""
+import json, os, sys
+
+def fail(msg):
+    print("check_report: " + msg)
+    sys.exit(1)
+
+out = sys.argv[1]
+elements = "quad"
+if "--elements" in sys.argv:
+    elements = sys.argv[sys.argv.index("--elements") + 1]
+r = json.load(open(os.path.join(out, "report.json")))
+for f in ["mesh2d.vtu", "mesh2d.svg"] + (["mesh3d.vtu"] if "--layers" in sys.argv else []):
+    p = os.path.join(out, f)
+    if not os.path.isfile(p) or os.path.getsize(p) == 0:
+        fail("missing or empty " + f)
+leftovers = [f for f in os.listdir(out) if ".tmp-" in f]
+if leftovers:
+    fail("temporary files left: %s" % leftovers)
+sr = r["boundary"]["spacing_ratio"]
+if not (0.85 <= sr["mean"] <= 1.2 and sr["min"] >= 0.5 and sr["max"] <= 2.0):
+    fail("spacing ratio out of bounds: %s" % sr)
+quads = 0
+for d in r["domains"]:
+    if d["boundary_edges"] % 2:
+        fail("domain %s has %d boundary edges (odd)" % (d["name"], d["boundary_edges"]))
+    if sum(l["edges"] for l in d["loops"]) != d["boundary_edges"]:
+        fail("domain %s: loop edges do not add up" % d["name"])
+    for l in d["loops"]:
+        if l["edges"] % 2:
+            fail("domain %s has a loop with %d edges" % (d["name"], l["edges"]))
+        if l["kind"] not in ("special", "common1", "common2", "common3"):
+            fail("unknown loop kind " + l["kind"])
+    if d["triangles"] % 2:
+        fail("domain %s has an odd triangle count %d" % (d["name"], d["triangles"]))
+    if elements == "quad":
+        if d["triangles_left"] != 0:
+            fail("domain %s: %d triangles left" % (d["name"], d["triangles_left"]))
+        if d["quads"] <= 0:
+            fail("domain %s: no quads" % d["name"])
+        quads += d["quads"]
+if elements == "quad":
+    if r["mesh2d"]["triangles"] != 0 or r["mesh2d"]["quads"] != quads:
+        fail("mesh2d counts disagree with the domains")
+else:
+    if r["mesh2d"]["quads"] != 0:
+        fail("quads in a triangle mesh")
+print("check_report: %s ok (%d domains)" % (out, len(r["domains"])))

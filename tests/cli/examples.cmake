@@ -1,0 +1,19 @@
+# CLI tests on the bundled examples: the program runs, writes every output,
+# and the report's invariants hold (tests/cli/check_report.py).
+find_package(Python3 COMPONENTS Interpreter)
+set(_aq_check ${CMAKE_CURRENT_LIST_DIR}/check_report.py)
+foreach(ex two_domains basin)
+  set(_out ${CMAKE_CURRENT_BINARY_DIR}/cli_out/${ex})
+  add_test(NAME cli_${ex}_quad
+    COMMAND ${CMAKE_COMMAND} -E chdir ${CMAKE_CURRENT_BINARY_DIR}
+      sh -c "rm -rf '${_out}' && '$<TARGET_FILE:aqmesh>' '${AQ_EXAMPLES}/${ex}.aqm' -o '${_out}' --quiet && '${Python3_EXECUTABLE}' '${_aq_check}' '${_out}'")
+  add_test(NAME cli_${ex}_tri
+    COMMAND sh -c "rm -rf '${_out}_tri' && '$<TARGET_FILE:aqmesh>' '${AQ_EXAMPLES}/${ex}.aqm' -o '${_out}_tri' --elements tri --quiet && '${Python3_EXECUTABLE}' '${_aq_check}' '${_out}_tri' --elements tri")
+endforeach()
+# No model argument: the bundled example.
+add_test(NAME cli_default_example
+  COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/cli_out/default' && '$<TARGET_FILE:aqmesh>' -o '${CMAKE_CURRENT_BINARY_DIR}/cli_out/default' --quiet && '${Python3_EXECUTABLE}' '${_aq_check}' '${CMAKE_CURRENT_BINARY_DIR}/cli_out/default'")
+# Bad command lines are refused with status 2 and a hint; a missing model
+# file with status 1, a message naming it, and no output folder.
+add_test(NAME cli_bad_option COMMAND sh -c "out=$('$<TARGET_FILE:aqmesh>' --bogus 2>&1); st=$?; echo \"$out\"; test $st -eq 2 && echo \"$out\" | grep -q \"unknown option '--bogus'\"")
+add_test(NAME cli_missing_model COMMAND sh -c "d='${CMAKE_CURRENT_BINARY_DIR}/cli_out/none'; rm -rf \"$d\"; out=$('$<TARGET_FILE:aqmesh>' /nonexistent/model.aqm -o \"$d\" 2>&1); st=$?; echo \"$out\"; test $st -eq 1 && test ! -e \"$d\" && echo \"$out\" | grep -q '/nonexistent/model.aqm: error:'")
