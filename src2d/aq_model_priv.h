@@ -1,0 +1,83 @@
+/* aq_model_priv.h -- internals shared by the model parser (aq_model.c),
+ * its semantic validator (aq_model_validate.c) and its geometric checks
+ * (aq_model_geom.c).  Not part of the public API.
+ *
+ * The parser fills an aq_model whose point references are still USER ids
+ * (loop_pts, curve_pts, river_pts, well_pt) and whose layer surfaces are
+ * still names (in aq_model_build); aq_model_validate_() resolves them to
+ * indices, checks everything and orients the loops.
+ */
+#ifndef AQ_MODEL_PRIV_H
+#define AQ_MODEL_PRIV_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "aq_model.h"
+
+/* Parser state handed to the validator.  Owns the two name arrays. */
+typedef struct aq_model_build {
+  aq_model *m;              /* In/Out: the model being built (owned by the caller of validate) */
+  const char *file;         /* In: name used in messages (not owned)  */
+  char **layer_top_name;    /* [m->nlayers] owned strings             */
+  char **layer_bottom_name; /* [m->nlayers] owned strings             */
+  int aqmesh_line;          /* line of the `aqmesh 1` statement        */
+} aq_model_build;
+
+/* Resolve references, run every semantic and geometric check and orient
+ * the loops.  AQ_OK, or an error status with d filled. */
+aq_status aq_model_validate_(aq_model_build *b, aq_diag *d);
+
+/* Geometric checks on a model whose references are resolved and whose
+ * topology is checked: crossings, T-junctions, orientation (loops are
+ * reversed so that their domain lies on the left), holes inside their
+ * outer loop, interface directions, areas, overlaps, wells (fills
+ * well_domain).  AQ_OK, AQ_ERR_GEOMETRY or AQ_ERR_NOMEM with d filled. */
+aq_status aq_model_geom_check_(aq_model *m, const char *file, aq_diag *d);
+
+/* --- small open-addressing hash map from a 64-bit key to an int32 ------- */
+typedef struct aq_hmap {
+  uint64_t *keys; /* owned; slot empty when vals[i] < 0 */
+  int32_t *vals;  /* owned                               */
+  size_t cap;     /* power of two                        */
+  size_t n;
+} aq_hmap;
+
+/* Make an empty map sized for about `expect` keys.  AQ_OK or AQ_ERR_NOMEM. */
+aq_status aq_hmap_init(aq_hmap *h, size_t expect);
+/* Free the map's arrays (the struct itself is the caller's). */
+void aq_hmap_free(aq_hmap *h);
+/* Value stored for key, or -1. */
+int32_t aq_hmap_get(const aq_hmap *h, uint64_t key);
+/* Store key -> val (val >= 0) unless key is present; *old receives the
+ * present value or -1.  AQ_OK or AQ_ERR_NOMEM. */
+aq_status aq_hmap_put(aq_hmap *h, uint64_t key, int32_t val, int32_t *old);
+
+/* Undirected edge key of point indices a, b. */
+static inline uint64_t aq_edge_key(int32_t a, int32_t b) {
+  uint32_t lo = (uint32_t)(a < b ? a : b), hi = (uint32_t)(a < b ? b : a);
+  return ((uint64_t)hi << 32) | lo;
+}
+
+/* --- unique undirected edges of all loops, with their users ----------- */
+typedef struct aq_edges {
+  int32_t n;          /* number of unique edges                         */
+  int32_t *a, *b;     /* [n] point indices, a < b                       */
+  int32_t *use_start; /* [n+1] CSR into use_loop / use_fwd              */
+  int32_t *use_loop;  /* loop using the edge                            */
+  int8_t *use_fwd;    /* 1 if that loop runs a -> b                     */
+  int32_t *loop_domain; /* [nloops] domain of each loop                 */
+  aq_hmap map;        /* edge key -> edge index                         */
+} aq_edges;
+
+/* Build the edge table of m's loops (point references resolved, no loop
+ * repeats a point).  AQ_OK or AQ_ERR_NOMEM; free with aq_edges_free. */
+aq_status aq_edges_build(const aq_model *m, aq_edges *e);
+/* Free an edge table (the struct itself is the caller's). */
+void aq_edges_free(aq_edges *e);
+
+/* Exact orientation of loop l: +1 counter-clockwise, -1 clockwise, 0 if
+ * degenerate (all points collinear or coincident). */
+int aq_loop_orientation(const aq_model *m, int32_t l);
+
+#endif /* AQ_MODEL_PRIV_H */

@@ -1,0 +1,340 @@
+/* test_model_parse.c -- the model-file parser and validator.
+ *
+ * Good files (tests/data/good) must parse into the right counts, values and
+ * orientations; every file in tests/data/bad must be refused with the status,
+ * line and message substring written in its header comments:
+ *   # expect-status: AQ_ERR_GEOMETRY
+ *   # expect-line: 7
+ *   # expect: crosses
+ */
+#include <dirent.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "aq_model.h"
+#include "aq_predicates.h"
+#include "aq_test.h"
+
+#ifndef AQ_TEST_DATA
+#define AQ_TEST_DATA "tests/data"
+#endif
+
+/* Twice the signed area of loop l (positive: counter-clockwise). */
+static double loop_area2(const aq_model *m, int32_t l) {
+  double a = 0;
+  int32_t s = m->loop_start[l], n = m->loop_start[l + 1] - s;
+  for (int32_t k = 0; k < n; k++) {
+    const double *p = m->point_xy + 2 * m->loop_pts[s + k];
+    const double *q = m->point_xy + 2 * m->loop_pts[s + (k + 1) % n];
+    a += p[0] * q[1] - q[0] * p[1];
+  }
+  return a;
+}
+
+static aq_model *read_good(const char *name) {
+  char path[1024];
+  aq_diag d;
+  aq_model *m = NULL;
+  snprintf(path, sizeof path, "%s/good/%s", AQ_TEST_DATA, name);
+  aq_status s = aq_model_read(path, &m, &d);
+  AQ_CHECK_MSG(s == AQ_OK && m, "%s: %s:%d: %s", name, d.file, d.line, d.msg);
+  if (m) AQ_CHECK(aq_model_check(m, &d) == AQ_OK);
+  return m;
+}
+
+static void check_two_domains(const aq_model *m) {
+  AQ_CHECK(m->npoints == 12);
+  AQ_CHECK(m->ncurves == 1 && m->curve_start[1] == 9);
+  AQ_CHECK(m->curve_pts[0] == m->curve_pts[8]); /* closed curve */
+  AQ_CHECK(m->ndomains == 2 && m->nloops == 3);
+  AQ_CHECK(strcmp(m->domain_name[0], "A") == 0 && strcmp(m->domain_name[1], "B") == 0);
+  AQ_CHECK(m->domain_material[0] == 1 && m->domain_material[1] == 2);
+  AQ_CHECK(m->domain_loop_start[1] == 2 && m->domain_loop_start[2] == 3);
+  AQ_CHECK(loop_area2(m, 0) > 0); /* outer CCW */
+  AQ_CHECK(loop_area2(m, 1) < 0); /* hole CW    */
+  AQ_CHECK(loop_area2(m, 2) > 0); /* B's outer  */
+  AQ_CHECK(fabs(loop_area2(m, 1) + loop_area2(m, 2)) < 1e-12); /* hole == B, reversed */
+  /* the hole was given clockwise (9 12 11 10): it is kept as written */
+  int32_t h = m->loop_start[1];
+  AQ_CHECK(m->point_id[m->loop_pts[h]] == 9 && m->point_id[m->loop_pts[h + 1]] == 12);
+  AQ_CHECK(m->nsurfaces == 3 && m->surface_kind[0] == AQ_SURF_PLANE);
+  AQ_CHECK(m->surface_param[0] == 20 && m->surface_param[1] == 0.1 && m->surface_param[2] == 0);
+  AQ_CHECK(m->surface_kind[2] == AQ_SURF_CONSTANT && m->surface_param[6] == -10);
+  AQ_CHECK(m->surface_path[0] == NULL);
+  AQ_CHECK(m->nlayers == 2);
+  AQ_CHECK(m->layer_top[0] == 0 && m->layer_bottom[0] == 1);
+  AQ_CHECK(m->layer_top[1] == 1 && m->layer_bottom[1] == 2);
+  AQ_CHECK(m->layer_sublayers[0] == 3 && m->layer_sublayers[1] == 2);
+  AQ_CHECK(m->layer_material[0] == 1 && m->layer_material[1] == 2);
+  AQ_CHECK(m->elements == AQ_ELEM_QUAD && !m->has_min_thickness && m->smoothing == -1);
+  AQ_CHECK(m->river_nodes == AQ_RIVER_SHARED && !m->fill_rivers);
+  AQ_CHECK(m->nrivers == 0 && m->nwells == 0);
+  AQ_CHECK(aq_model_find_point(m, 12) >= 0 && m->point_id[aq_model_find_point(m, 12)] == 12);
+  AQ_CHECK(aq_model_find_point(m, 13) == -1);
+  AQ_CHECK(m->point_spacing[aq_model_find_point(m, 3)] == 0.45);
+  AQ_CHECK(m->loop_line[0] == 19 && m->domain_line[1] == 21);
+}
+
+static char *slurp(const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *buf = malloc((size_t)n + 1);
+  if (buf && fread(buf, 1, (size_t)n, f) != (size_t)n) n = 0;
+  if (buf) buf[n] = '\0';
+  fclose(f);
+  return buf;
+}
+
+static void test_good_files(void) {
+  aq_model *m = read_good("two_domains.aqm");
+  if (m) {
+    check_two_domains(m);
+    AQ_CHECK(strstr(m->path, "two_domains.aqm") != NULL);
+  }
+  aq_model_destroy(m);
+
+  /* the same text with CRLF line ends and extra comments */
+  char path[1024];
+  snprintf(path, sizeof path, "%s/good/two_domains.aqm", AQ_TEST_DATA);
+  char *txt = slurp(path);
+  AQ_CHECK(txt != NULL);
+  if (txt) {
+    size_t n = strlen(txt);
+    char *crlf = malloc(3 * n + 64), *o = crlf;
+    for (size_t i = 0; i < n; i++) {
+      if (txt[i] == '\n') {
+        memcpy(o, "   # trailing comment\r\n", 23);
+        o += 23;
+      } else {
+        *o++ = txt[i];
+      }
+    }
+    *o = '\0';
+    aq_diag d;
+    m = NULL;
+    aq_status s = aq_model_parse(crlf, NULL, &m, &d);
+    AQ_CHECK_MSG(s == AQ_OK, "CRLF: %d: %s", d.line, d.msg);
+    if (m) {
+      check_two_domains(m);
+      AQ_CHECK(strcmp(m->path, "<string>") == 0);
+    }
+    aq_model_destroy(m);
+    free(crlf);
+    free(txt);
+  }
+
+  m = read_good("grid_2x2.aqm");
+  if (m) {
+    AQ_CHECK(m->ndomains == 4 && m->nloops == 4);
+    for (int32_t l = 0; l < 4; l++) AQ_CHECK(fabs(loop_area2(m, l) - 2.0) < 1e-12);
+    AQ_CHECK(m->elements == AQ_ELEM_TRI && m->smoothing == 3);
+    AQ_CHECK(m->domain_material[3] == 4);
+  }
+  aq_model_destroy(m);
+
+  m = read_good("two_holes.aqm");
+  if (m) {
+    AQ_CHECK(m->ndomains == 1 && m->nloops == 3);
+    AQ_CHECK(loop_area2(m, 0) > 0 && loop_area2(m, 1) < 0 && loop_area2(m, 2) < 0);
+    AQ_CHECK(fabs(loop_area2(m, 0) - 400) < 1e-9 && fabs(loop_area2(m, 1) + 32) < 1e-9);
+    AQ_CHECK(m->has_min_thickness && m->min_thickness == 0.5);
+  }
+  aq_model_destroy(m);
+
+  m = read_good("wells.aqm");
+  if (m) {
+    AQ_CHECK(m->nwells == 2);
+    AQ_CHECK(m->point_id[m->well_pt[0]] == 200 && m->well_domain[0] == 1);
+    AQ_CHECK(m->point_id[m->well_pt[1]] == 100 && m->well_domain[1] == 0);
+    AQ_CHECK(m->well_line[0] == 14);
+  }
+  aq_model_destroy(m);
+
+  m = read_good("river_interface.aqm");
+  if (m) {
+    AQ_CHECK(m->nrivers == 2);
+    AQ_CHECK(strcmp(m->river_name[0], "main") == 0 && m->river_width[0] == 2.5);
+    AQ_CHECK(m->river_width[1] == 0);
+    AQ_CHECK(m->river_start[1] == 3 && m->river_start[2] == 5);
+    AQ_CHECK(m->point_id[m->river_pts[1]] == 7);
+    AQ_CHECK(m->river_nodes == AQ_RIVER_SPLIT && m->fill_rivers == 1);
+    AQ_CHECK(m->nlayers == 1 && m->layer_sublayers[0] == 2);
+  }
+  aq_model_destroy(m);
+}
+
+/* A raster path is resolved against the model file's folder. */
+static void test_raster_path(void) {
+  const char *txt = "aqmesh 1\npoint 1 0 0 1\npoint 2 1 0 1\npoint 3 0 1 1\n"
+                    "domain D material 1\nloop 1 2 3\nsurface dem raster two_holes.aqm\n";
+  char name[1024];
+  snprintf(name, sizeof name, "%s/good/in_memory.aqm", AQ_TEST_DATA);
+  aq_model *m = NULL;
+  aq_diag d;
+  aq_status s = aq_model_parse(txt, name, &m, &d);
+  AQ_CHECK_MSG(s == AQ_OK, "%s", d.msg);
+  if (m) {
+    char want[1024];
+    snprintf(want, sizeof want, "%s/good/two_holes.aqm", AQ_TEST_DATA);
+    AQ_CHECK(m->surface_kind[0] == AQ_SURF_RASTER);
+    AQ_CHECK(m->surface_path[0] && strcmp(m->surface_path[0], want) == 0);
+  }
+  aq_model_destroy(m);
+  m = (aq_model *)&d; /* must be reset to NULL on failure */
+  s = aq_model_read(AQ_TEST_DATA "/good/no_such_file.aqm", &m, &d);
+  AQ_CHECK(s == AQ_ERR_IO && m == NULL && strstr(d.file, "no_such_file") != NULL);
+}
+
+static int status_of(const char *name) {
+  for (int s = 0; s < AQ_STATUS_COUNT; s++) {
+    static const char *const names[] = {
+        "AQ_OK", "AQ_ERR_NOMEM", "AQ_ERR_IO", "AQ_ERR_SYNTAX", "AQ_ERR_MODEL",
+        "AQ_ERR_GEOMETRY", "AQ_ERR_MESH", "AQ_ERR_QUAD", "AQ_ERR_LAYERS", "AQ_ERR_VOLUME",
+        "AQ_ERR_UNAVAILABLE", "AQ_ERR_EXTERNAL", "AQ_ERR_ARG", "AQ_ERR_INTERNAL"};
+    if (s < (int)(sizeof names / sizeof names[0]) && strcmp(names[s], name) == 0) return s;
+  }
+  return -1;
+}
+
+/* Read the expectation header of a bad file. */
+static int read_expect(const char *path, int *status, int *line, char *sub, size_t nsub) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return 0;
+  char buf[512];
+  int got = 0;
+  while (fgets(buf, sizeof buf, f) && buf[0] == '#') {
+    buf[strcspn(buf, "\r\n")] = '\0';
+    if (strncmp(buf, "# expect-status: ", 17) == 0) {
+      *status = status_of(buf + 17);
+      got |= 1;
+    } else if (strncmp(buf, "# expect-line: ", 15) == 0) {
+      *line = atoi(buf + 15);
+      got |= 2;
+    } else if (strncmp(buf, "# expect: ", 10) == 0) {
+      snprintf(sub, nsub, "%s", buf + 10);
+      got |= 4;
+    }
+  }
+  fclose(f);
+  return got == 7;
+}
+
+static int by_str(const void *a, const void *b) {
+  return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+static void test_bad_files(void) {
+  char dir[1024];
+  snprintf(dir, sizeof dir, "%s/bad", AQ_TEST_DATA);
+  DIR *dd = opendir(dir);
+  AQ_CHECK(dd != NULL);
+  if (!dd) return;
+  char *names[512];
+  int n = 0;
+  struct dirent *de;
+  while ((de = readdir(dd)) && n < 512) {
+    size_t len = strlen(de->d_name);
+    if (len > 4 && strcmp(de->d_name + len - 4, ".aqm") == 0) {
+      names[n] = malloc(len + 1);
+      if (names[n]) strcpy(names[n++], de->d_name);
+    }
+  }
+  closedir(dd);
+  qsort(names, (size_t)n, sizeof names[0], by_str);
+  AQ_CHECK_MSG(n >= 25, "only %d bad inputs", n);
+  for (int i = 0; i < n; i++) {
+    char path[1200], sub[512];
+    int want_status = -1, want_line = -1;
+    snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+    AQ_CHECK_MSG(read_expect(path, &want_status, &want_line, sub, sizeof sub),
+                 "%s: missing expect header", names[i]);
+    aq_model *m = (aq_model *)path; /* any non-NULL value: must come back NULL */
+    aq_diag d;
+    aq_status s = aq_model_read(path, &m, &d);
+    AQ_CHECK_MSG((int)s == want_status, "%s: status %s, expected status %d (%s:%d: %s)",
+                 names[i], aq_strerror(s), want_status, d.file, d.line, d.msg);
+    AQ_CHECK_MSG(d.status == s, "%s: diag status", names[i]);
+    AQ_CHECK_MSG(d.line == want_line, "%s: line %d, expected %d (%s)", names[i], d.line,
+                 want_line, d.msg);
+    AQ_CHECK_MSG(strstr(d.msg, sub) != NULL, "%s: message '%s' lacks '%s'", names[i], d.msg,
+                 sub);
+    AQ_CHECK_MSG(strcmp(d.file, path) == 0, "%s: diag file '%s'", names[i], d.file);
+    AQ_CHECK_MSG(m == NULL, "%s: *out not NULL", names[i]);
+    free(names[i]);
+  }
+}
+
+/* Append " first..last" (consecutive ids) to t. */
+static size_t put_ids(char *t, size_t len, size_t cap, int first, int last) {
+  for (int i = first; i <= last; i++) len += (size_t)snprintf(t + len, cap - len, " %d", i);
+  return len;
+}
+
+/* Two concentric discretised circles: an outer domain with a hole and the
+ * domain filling it, about npts points and edges (a scaling check; the time
+ * is printed, not asserted). */
+static void test_large(int npts) {
+  int half = npts / 2;
+  size_t cap = (size_t)npts * 64 + 1024, len = 0;
+  char *t = malloc(cap);
+  AQ_CHECK(t != NULL);
+  if (!t) return;
+  len += (size_t)snprintf(t + len, cap - len, "aqmesh 1\n");
+  for (int r = 0; r < 2; r++)
+    for (int i = 0; i < half; i++) {
+      double a = 2 * 3.14159265358979323846 * i / half, rad = r ? 50.0 : 100.0;
+      len += (size_t)snprintf(t + len, cap - len, "point %d %.17g %.17g 0.1\n", r * half + i + 1,
+                              rad * cos(a), rad * sin(a));
+    }
+  len += (size_t)snprintf(t + len, cap - len, "domain outer material 1\nloop");
+  len = put_ids(t, len, cap, 1, half);
+  len += (size_t)snprintf(t + len, cap - len, "\nloop");
+  len = put_ids(t, len, cap, half + 1, 2 * half);
+  len += (size_t)snprintf(t + len, cap - len, "\ndomain inner material 2\nloop");
+  len = put_ids(t, len, cap, half + 1, 2 * half);
+  len += (size_t)snprintf(t + len, cap - len, "\npoint %d 0 0 0.1\nwell %d\n", 2 * half + 1,
+                          2 * half + 1);
+  clock_t c0 = clock();
+  aq_model *m = NULL;
+  aq_diag d;
+  aq_status s = aq_model_parse(t, "large", &m, &d);
+  double sec = (double)(clock() - c0) / CLOCKS_PER_SEC;
+  AQ_CHECK_MSG(s == AQ_OK, "large: %d: %s", d.line, d.msg);
+  if (m) {
+    AQ_CHECK(m->npoints == 2 * half + 1 && m->nloops == 3);
+    AQ_CHECK(loop_area2(m, 0) > 0 && loop_area2(m, 1) < 0 && loop_area2(m, 2) > 0);
+    AQ_CHECK(m->nwells == 1 && m->well_domain[0] == 1);
+  }
+  printf("large model: %d points, parse+validate %.3f s (informative)\n", 2 * half + 1, sec);
+  aq_model_destroy(m);
+
+  /* the same with the inner circle's first point moved outside the outer one */
+  char key[64];
+  snprintf(key, sizeof key, "\npoint %d ", half + 1);
+  char *p = strstr(t, key);
+  AQ_CHECK(p != NULL);
+  if (p) {
+    /* "50..." -> "250...": the point is now far outside the outer circle */
+    memmove(p + strlen(key) + 1, p + strlen(key), strlen(p + strlen(key)) + 1);
+    p[strlen(key)] = '2';
+    m = NULL;
+    s = aq_model_parse(t, "large", &m, &d);
+    AQ_CHECK_MSG(s == AQ_ERR_GEOMETRY && m == NULL, "large/crossing: %s", d.msg);
+    AQ_CHECK_MSG(strstr(d.msg, "cross") != NULL, "large/crossing: %s", d.msg);
+  }
+  free(t);
+}
+
+int main(void) {
+  test_good_files();
+  test_raster_path();
+  test_bad_files();
+  test_large(100000);
+  return aq_test_result("test_model_parse");
+}
