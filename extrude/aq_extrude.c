@@ -1,0 +1,317 @@
+/* aq_extrude.c -- 2D mesh x layer stack -> columns of 3D cells
+ * (aq_extrude.h describes the numbering and the pinch-out cases). */
+#include <stdlib.h>
+#include <string.h>
+
+#include "aq_extrude.h"
+
+void aq_mesh3d_destroy(aq_mesh3d *m) {
+  if (!m) return;
+  free(m->xyz);
+  free(m->elevation);
+  free(m->node2d);
+  free(m->node_level);
+  free(m->types);
+  free(m->offsets);
+  free(m->conn);
+  free(m->material);
+  free(m->layer);
+  free(m->sublayer);
+  free(m->domain);
+  free(m);
+}
+
+int32_t aq_mesh3d_count_type(const aq_mesh3d *m, int type) {
+  if (!m) return 0;
+  if (type == 0) return m->ncells;
+  int32_t n = 0;
+  for (int32_t c = 0; c < m->ncells; c++) n += m->types[c] == type;
+  return n;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Cell emission: one pass counts, a second pass fills.                      */
+/* ------------------------------------------------------------------------ */
+
+typedef struct emitter {
+  int counting;       /* 1: only count cells and connectivity      */
+  int64_t nc, nconn;  /* cells and connectivity entries so far     */
+  int64_t ndropped;
+  aq_mesh3d *m;       /* filled when !counting                     */
+  int32_t mat, lay, sub, dom; /* cell data of the current slot     */
+} emitter;
+
+static void put(emitter *E, uint8_t type, const int32_t *v, int n) {
+  if (!E->counting) {
+    aq_mesh3d *m = E->m;
+    int32_t c = (int32_t)E->nc;
+    m->types[c] = type;
+    memcpy(m->conn + E->nconn, v, sizeof(int32_t) * (size_t)n);
+    m->offsets[c + 1] = (int32_t)(E->nconn + n);
+    m->material[c] = E->mat;
+    m->layer[c] = E->lay;
+    m->sublayer[c] = E->sub;
+    m->domain[c] = E->dom;
+  }
+  E->nc++;
+  E->nconn += n;
+}
+
+/* One triangle column slot: bottom nodes b[], top nodes t[] over a CCW
+ * 2D triangle.  b[j] == t[j] where vertical edge j collapsed. */
+static void emit_tri(emitter *E, const int32_t b[3], const int32_t t[3]) {
+  int mask = (b[0] == t[0]) | (b[1] == t[1]) << 1 | (b[2] == t[2]) << 2;
+  int32_t v[6];
+  switch (mask) {
+  case 0:
+    v[0] = b[0]; v[1] = b[2]; v[2] = b[1];
+    v[3] = t[0]; v[4] = t[2]; v[5] = t[1];
+    put(E, AQ_VTK_WEDGE, v, 6);
+    return;
+  case 1: case 2: case 4: { /* one collapsed edge j: pyramid on the opposite face */
+    int j = mask == 1 ? 0 : mask == 2 ? 1 : 2, j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+    v[0] = b[j2]; v[1] = b[j1]; v[2] = t[j1]; v[3] = t[j2]; v[4] = b[j];
+    put(E, AQ_VTK_PYRAMID, v, 5);
+    return;
+  }
+  case 3: case 5: case 6: { /* only edge j left: tetrahedron */
+    int j = mask == 6 ? 0 : mask == 5 ? 1 : 2, j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+    v[0] = b[j]; v[1] = b[j1]; v[2] = b[j2]; v[3] = t[j];
+    put(E, AQ_VTK_TETRA, v, 4);
+    return;
+  }
+  default:
+    E->ndropped++;
+    return;
+  }
+}
+
+/* Collapse mask of a quad slot: bit j set where vertical edge j collapsed. */
+static int quad_mask(const int32_t b[4], const int32_t t[4]) {
+  return (b[0] == t[0]) | (b[1] == t[1]) << 1 | (b[2] == t[2]) << 2 | (b[3] == t[3]) << 3;
+}
+
+/* 1 if a quad collapse pattern has no single standard cell. */
+static int mask_needs_split(int mask) {
+  return !(mask == 0 || mask == 15 || mask == 3 || mask == 6 || mask == 12 || mask == 9);
+}
+
+/* One unsplit quad column slot (mask: none, 2 adjacent or all collapsed). */
+static void emit_quad(emitter *E, const int32_t b[4], const int32_t t[4]) {
+  int mask = quad_mask(b, t);
+  int32_t v[8];
+  if (mask == 0) {
+    memcpy(v, b, 4 * sizeof(int32_t));
+    memcpy(v + 4, t, 4 * sizeof(int32_t));
+    put(E, AQ_VTK_HEXAHEDRON, v, 8);
+    return;
+  }
+  if (mask == 15) {
+    E->ndropped++;
+    return;
+  }
+  /* edges j and j+1 collapsed: wedge on its side; its triangles are the
+   * lateral faces over 2D edges (j+1, j+2) and (j+3, j). */
+  int j = mask == 3 ? 0 : mask == 6 ? 1 : mask == 12 ? 2 : 3;
+  int j1 = (j + 1) & 3, j2 = (j + 2) & 3, j3 = (j + 3) & 3;
+  v[0] = b[j1]; v[1] = b[j2]; v[2] = t[j2];
+  v[3] = b[j];  v[4] = b[j3]; v[5] = t[j3];
+  put(E, AQ_VTK_WEDGE, v, 6);
+}
+
+/* ------------------------------------------------------------------------ */
+/* Driver                                                                    */
+/* ------------------------------------------------------------------------ */
+
+typedef struct ctx {
+  const aq_mesh2d *m2;
+  const aq_stack *st;
+  const int32_t *map;    /* [nlevels*nnodes2d] or NULL: identity   */
+  const uint8_t *split;  /* [nelems] 0, 1 (0-2) or 2 (1-3); NULL: none */
+} ctx;
+
+static inline int32_t node_at(const ctx *X, int32_t k, int32_t i) {
+  size_t id = (size_t)k * (size_t)X->m2->nnodes + (size_t)i;
+  return X->map ? X->map[id] : (int32_t)id;
+}
+
+/* Emit every cell, sublayer by sublayer, element by element. */
+static void emit_all(emitter *E, const ctx *X) {
+  const aq_mesh2d *m2 = X->m2;
+  const aq_stack *st = X->st;
+  for (int32_t s = 0; s + 1 < st->nlevels; s++) {
+    E->mat = st->sub_material[s];
+    E->lay = st->sub_layer[s];
+    E->sub = st->sub_index[s];
+    for (int32_t e = 0; e < m2->nelems; e++) {
+      const int32_t *q = m2->conn + 4 * (size_t)e;
+      int nv = q[3] < 0 ? 3 : 4;
+      int32_t b[4], t[4];
+      for (int j = 0; j < nv; j++) {
+        b[j] = node_at(X, s + 1, q[j]);
+        t[j] = node_at(X, s, q[j]);
+      }
+      E->dom = m2->elem_domain[e];
+      if (nv == 3) {
+        emit_tri(E, b, t);
+      } else if (!X->split || !X->split[e]) {
+        emit_quad(E, b, t);
+      } else {
+        int a0 = X->split[e] == 1 ? 0 : 1, a1 = a0 + 1, a2 = a0 + 2, a3 = (a0 + 3) & 3;
+        int32_t tb[3] = {b[a0], b[a1], b[a2]}, tt[3] = {t[a0], t[a1], t[a2]};
+        emit_tri(E, tb, tt);
+        int32_t ub[3] = {b[a0], b[a2], b[a3]}, ut[3] = {t[a0], t[a2], t[a3]};
+        emit_tri(E, ub, ut);
+      }
+    }
+  }
+}
+
+/* Merge map of coincident levels (see aq_extrude.h); *nnodes gets the
+ * number of distinct 3D nodes.  NULL on OOM. */
+static int32_t *build_map(const aq_stack *st, int64_t *nnodes) {
+  size_t n2 = (size_t)st->nnodes, L = (size_t)st->nlevels;
+  int32_t *map = malloc(sizeof(int32_t) * (L * n2 > 0 ? L * n2 : 1));
+  if (!map) return NULL;
+  int64_t next = 0;
+  for (size_t k = 0; k < L; k++) {
+    const double *z = st->z + k * n2;
+    for (size_t i = 0; i < n2; i++) {
+      if (k > 0 && z[i] == st->z[(k - 1) * n2 + i]) {
+        map[k * n2 + i] = map[(k - 1) * n2 + i];
+      } else {
+        map[k * n2 + i] = next > INT32_MAX ? -1 : (int32_t)next;
+        next++;
+      }
+    }
+  }
+  *nnodes = next;
+  return map;
+}
+
+/* Decide which quad columns split and along which diagonal. */
+static void choose_splits(const ctx *X, uint8_t *split, int32_t *nsplit) {
+  const aq_mesh2d *m2 = X->m2;
+  *nsplit = 0;
+  for (int32_t e = 0; e < m2->nelems; e++) {
+    const int32_t *q = m2->conn + 4 * (size_t)e;
+    split[e] = 0;
+    if (q[3] < 0) continue;
+    int need = 0;
+    for (int32_t s = 0; s + 1 < X->st->nlevels && !need; s++) {
+      int32_t b[4], t[4];
+      for (int j = 0; j < 4; j++) {
+        b[j] = node_at(X, s + 1, q[j]);
+        t[j] = node_at(X, s, q[j]);
+      }
+      need = mask_needs_split(quad_mask(b, t));
+    }
+    if (!need) continue;
+    const double *p0 = m2->xy + 2 * (size_t)q[0], *p1 = m2->xy + 2 * (size_t)q[1];
+    const double *p2 = m2->xy + 2 * (size_t)q[2], *p3 = m2->xy + 2 * (size_t)q[3];
+    double d02 = (p2[0] - p0[0]) * (p2[0] - p0[0]) + (p2[1] - p0[1]) * (p2[1] - p0[1]);
+    double d13 = (p3[0] - p1[0]) * (p3[0] - p1[0]) + (p3[1] - p1[1]) * (p3[1] - p1[1]);
+    split[e] = d02 <= d13 ? 1 : 2;
+    (*nsplit)++;
+  }
+}
+
+aq_status aq_extrude(const aq_mesh2d *m2, const aq_stack *st, aq_mesh3d **out,
+                     aq_diag *d) {
+  if (!out) return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "aq_extrude: out is NULL");
+  *out = NULL;
+  if (!m2 || !st || st->nnodes != m2->nnodes || st->nlevels < 2)
+    return aq_diag_set(d, AQ_ERR_ARG, NULL, 0,
+                       "aq_extrude: the stack was not built over this 2D mesh");
+  for (int64_t k = 0; k < 4 * (int64_t)m2->nelems; k++) {
+    int32_t v = m2->conn[k];
+    if (v >= m2->nnodes || (v < 0 && !(k % 4 == 3 && v == -1)))
+      return aq_diag_set(d, AQ_ERR_ARG, NULL, 0,
+                         "aq_extrude: element %d has a bad node index %d", (int)(k / 4), (int)v);
+  }
+  aq_status status = AQ_OK;
+  ctx X = {m2, st, NULL, NULL};
+  int32_t *map = NULL;
+  uint8_t *split = NULL;
+  aq_mesh3d *m = calloc(1, sizeof *m);
+  if (!m) return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (3D mesh)");
+  m->nnodes2d = m2->nnodes;
+  m->nlevels = st->nlevels;
+
+  int64_t nn = (int64_t)st->nlevels * m2->nnodes;
+  if (st->has_coincident) {
+    map = build_map(st, &nn);
+    split = malloc(m2->nelems > 0 ? (size_t)m2->nelems : 1);
+    if (!map || !split) goto nomem;
+    X.map = map;
+    X.split = split;
+  }
+  if (nn > INT32_MAX) {
+    status = aq_diag_set(d, AQ_ERR_ARG, NULL, 0,
+                         "3D mesh too large: %lld nodes (limit 2^31-1)", (long long)nn);
+    goto fail;
+  }
+  if (split) choose_splits(&X, split, &m->nsplit_columns);
+
+  emitter E = {1, 0, 0, 0, m, 0, 0, 0, 0};
+  emit_all(&E, &X);
+  if (E.nc > INT32_MAX - 1 || E.nconn > INT32_MAX) {
+    status = aq_diag_set(d, AQ_ERR_ARG, NULL, 0,
+                         "3D mesh too large: %lld cells, %lld connectivity entries",
+                         (long long)E.nc, (long long)E.nconn);
+    goto fail;
+  }
+
+  /* nodes */
+  m->nnodes = (int32_t)nn;
+  size_t nnz = nn > 0 ? (size_t)nn : 1;
+  m->xyz = malloc(sizeof(double) * 3 * nnz);
+  m->elevation = malloc(sizeof(double) * nnz);
+  m->node2d = malloc(sizeof(int32_t) * nnz);
+  m->node_level = malloc(sizeof(int32_t) * nnz);
+  if (!m->xyz || !m->elevation || !m->node2d || !m->node_level) goto nomem;
+  {
+    size_t n2 = (size_t)m2->nnodes, next = 0;
+    for (size_t k = 0; k < (size_t)st->nlevels; k++)
+      for (size_t i = 0; i < n2; i++) {
+        if (map && (size_t)map[k * n2 + i] != next) continue; /* merged */
+        double z = st->z[k * n2 + i];
+        m->xyz[3 * next] = m2->xy[2 * i];
+        m->xyz[3 * next + 1] = m2->xy[2 * i + 1];
+        m->xyz[3 * next + 2] = z;
+        m->elevation[next] = z;
+        m->node2d[next] = (int32_t)i;
+        m->node_level[next] = (int32_t)k;
+        next++;
+      }
+  }
+
+  /* cells */
+  size_t nc = E.nc > 0 ? (size_t)E.nc : 1;
+  m->types = malloc(nc);
+  m->offsets = malloc(sizeof(int32_t) * (nc + 1));
+  m->conn = malloc(sizeof(int32_t) * (E.nconn > 0 ? (size_t)E.nconn : 1));
+  m->material = malloc(sizeof(int32_t) * nc);
+  m->layer = malloc(sizeof(int32_t) * nc);
+  m->sublayer = malloc(sizeof(int32_t) * nc);
+  m->domain = malloc(sizeof(int32_t) * nc);
+  if (!m->types || !m->offsets || !m->conn || !m->material || !m->layer || !m->sublayer ||
+      !m->domain)
+    goto nomem;
+  m->offsets[0] = 0;
+  emitter F = {0, 0, 0, 0, m, 0, 0, 0, 0};
+  emit_all(&F, &X);
+  m->ncells = (int32_t)F.nc;
+  m->ndropped = (int32_t)F.ndropped;
+  free(map);
+  free(split);
+  *out = m;
+  return AQ_OK;
+nomem:
+  status = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (3D mesh)");
+fail:
+  free(map);
+  free(split);
+  aq_mesh3d_destroy(m);
+  return status;
+}

@@ -1,1 +1,0 @@
-typedef int aq_extrude_placeholder_t;

@@ -1,0 +1,337 @@
+/* aq_volume.c -- cell geometry (faces, exact volumes, corner Jacobians)
+ * and the TetGen comparison of material-region volumes (aq_extrude.h). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aq_extrude.h"
+#include "aq_faces.h"
+#include "aq_tetgen.h"
+
+/* ------------------------------------------------------------------------ */
+/* Local tables (VTK node order, faces with outward right-hand normals)      */
+/* ------------------------------------------------------------------------ */
+
+static const int hex_faces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
+                                    {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+static const int wedge_faces[5][4] = {
+    {0, 1, 2, -1}, {3, 5, 4, -1}, {0, 3, 4, 1}, {1, 4, 5, 2}, {2, 5, 3, 0}};
+static const int pyr_faces[5][4] = {
+    {0, 3, 2, 1}, {0, 1, 4, -1}, {1, 2, 4, -1}, {2, 3, 4, -1}, {3, 0, 4, -1}};
+static const int tet_faces[4][4] = {{0, 2, 1, -1}, {0, 1, 3, -1}, {1, 2, 3, -1}, {0, 3, 2, -1}};
+
+/* Corner c and its three neighbours a, b, e with (a-c) x (b-c) . (e-c) > 0. */
+static const int hex_corners[8][4] = {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
+                                      {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}};
+static const int wedge_corners[6][4] = {{0, 2, 1, 3}, {1, 0, 2, 4}, {2, 1, 0, 5},
+                                        {3, 4, 5, 0}, {4, 5, 3, 1}, {5, 3, 4, 2}};
+static const int pyr_corners[4][4] = {{0, 1, 3, 4}, {1, 2, 0, 4}, {2, 3, 1, 4}, {3, 0, 2, 4}};
+static const int tet_corners[1][4] = {{0, 1, 2, 3}};
+
+int aq_cell_nnodes(int type) {
+  switch (type) {
+  case AQ_VTK_HEXAHEDRON: return 8;
+  case AQ_VTK_WEDGE: return 6;
+  case AQ_VTK_PYRAMID: return 5;
+  case AQ_VTK_TETRA: return 4;
+  default: return 0;
+  }
+}
+
+int aq_cell_nfaces(int type) {
+  switch (type) {
+  case AQ_VTK_HEXAHEDRON: return 6;
+  case AQ_VTK_WEDGE: return 5;
+  case AQ_VTK_PYRAMID: return 5;
+  case AQ_VTK_TETRA: return 4;
+  default: return 0;
+  }
+}
+
+int aq_cell_face(int type, int f, int out[4]) {
+  const int *row;
+  switch (type) {
+  case AQ_VTK_HEXAHEDRON: row = hex_faces[f]; break;
+  case AQ_VTK_WEDGE: row = wedge_faces[f]; break;
+  case AQ_VTK_PYRAMID: row = pyr_faces[f]; break;
+  case AQ_VTK_TETRA: row = tet_faces[f]; break;
+  default: return 0;
+  }
+  int n = row[3] < 0 ? 3 : 4;
+  for (int j = 0; j < n; j++) out[j] = row[j];
+  return n;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Volume and Jacobians                                                      */
+/* ------------------------------------------------------------------------ */
+
+static double triple(const double a[3], const double b[3], const double c[3]) {
+  return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+         a[2] * (b[0] * c[1] - b[1] * c[0]);
+}
+
+/* Cell nodes relative to its first node (keeps large coordinates exact). */
+static int load(int type, const int32_t *nodes, const double *xyz, double p[8][3]) {
+  int n = aq_cell_nnodes(type);
+  const double *o = xyz + 3 * (size_t)nodes[0];
+  for (int i = 0; i < n; i++)
+    for (int k = 0; k < 3; k++) p[i][k] = xyz[3 * (size_t)nodes[i] + k] - o[k];
+  return n;
+}
+
+double aq_cell_volume(int type, const int32_t *nodes, const double *xyz) {
+  double p[8][3];
+  if (!load(type, nodes, xyz, p)) return 0.0;
+  /* V = 1/3 sum over faces of the flux of x through the face */
+  static const double g[2] = {0.21132486540518711775, 0.78867513459481288225};
+  double flux = 0.0;
+  int nf = aq_cell_nfaces(type), f4[4];
+  for (int f = 0; f < nf; f++) {
+    int n = aq_cell_face(type, f, f4);
+    const double *a = p[f4[0]], *b = p[f4[1]], *c = p[f4[2]];
+    if (n == 3) {
+      flux += triple(a, b, c) / 2.0;
+      continue;
+    }
+    const double *e = p[f4[3]];
+    for (int iu = 0; iu < 2; iu++)
+      for (int iv = 0; iv < 2; iv++) {
+        double u = g[iu], v = g[iv], X[3], Xu[3], Xv[3];
+        for (int k = 0; k < 3; k++) {
+          X[k] = (1 - u) * (1 - v) * a[k] + u * (1 - v) * b[k] + u * v * c[k] + (1 - u) * v * e[k];
+          Xu[k] = (1 - v) * (b[k] - a[k]) + v * (c[k] - e[k]);
+          Xv[k] = (1 - u) * (e[k] - a[k]) + u * (c[k] - b[k]);
+        }
+        flux += 0.25 * triple(X, Xu, Xv);
+      }
+  }
+  return flux / 3.0;
+}
+
+double aq_cell_min_jacobian(int type, const int32_t *nodes, const double *xyz) {
+  double p[8][3];
+  const int(*cor)[4];
+  int nc;
+  switch (type) {
+  case AQ_VTK_HEXAHEDRON: cor = hex_corners; nc = 8; break;
+  case AQ_VTK_WEDGE: cor = wedge_corners; nc = 6; break;
+  case AQ_VTK_PYRAMID: cor = pyr_corners; nc = 4; break;
+  case AQ_VTK_TETRA: cor = tet_corners; nc = 1; break;
+  default: return -INFINITY;
+  }
+  load(type, nodes, xyz, p);
+  double best = INFINITY;
+  for (int i = 0; i < nc; i++) {
+    double u[3], v[3], w[3];
+    const double *c = p[cor[i][0]];
+    for (int k = 0; k < 3; k++) {
+      u[k] = p[cor[i][1]][k] - c[k];
+      v[k] = p[cor[i][2]][k] - c[k];
+      w[k] = p[cor[i][3]][k] - c[k];
+    }
+    double j = triple(u, v, w);
+    if (j < best) best = j;
+  }
+  return best;
+}
+
+aq_status aq_mesh3d_volumes(const aq_mesh3d *m, double *vol, double *total) {
+  if (!m) return AQ_ERR_ARG;
+  double sum = 0.0;
+  for (int32_t c = 0; c < m->ncells; c++) {
+    double v = aq_cell_volume(m->types[c], m->conn + m->offsets[c], m->xyz);
+    if (vol) vol[c] = v;
+    sum += v;
+  }
+  if (total) *total = sum;
+  return AQ_OK;
+}
+
+/* ------------------------------------------------------------------------ */
+/* TetGen comparison                                                         */
+/* ------------------------------------------------------------------------ */
+
+void aq_volume_check_destroy(aq_volume_check *v) {
+  if (!v) return;
+  free(v->material);
+  free(v->mesh_volume);
+  free(v->tetgen_volume);
+  free(v->tetgen_ntets);
+  free(v->boundary_tris);
+  free(v->rel_error);
+  free(v);
+}
+
+static int cmp_i32(const void *a, const void *b) {
+  int32_t x = *(const int32_t *)a, y = *(const int32_t *)b;
+  return (x > y) - (x < y);
+}
+
+/* 1 if quad a, b, c, e is not planar to 1e-12 relative to its size. */
+static int nonplanar(const double *a, const double *b, const double *c, const double *e) {
+  double u[3], v[3], w[3], s = 0.0;
+  for (int k = 0; k < 3; k++) {
+    u[k] = b[k] - a[k];
+    v[k] = c[k] - a[k];
+    w[k] = e[k] - a[k];
+    s = fmax(s, fmax(fabs(u[k]), fmax(fabs(v[k]), fabs(w[k]))));
+  }
+  return fabs(triple(u, v, w)) > 1e-12 * s * s * s;
+}
+
+/* A growable surface: points and triangles of one region. */
+typedef struct surf {
+  double *xyz;
+  int32_t *tri;
+  int32_t np, nt, cap_p, cap_t;
+} surf;
+
+static int surf_point(surf *S, const double *x) {
+  if (S->np == S->cap_p) {
+    int32_t cap = S->cap_p ? 2 * S->cap_p : 1024;
+    double *q = realloc(S->xyz, sizeof(double) * 3 * (size_t)cap);
+    if (!q) return -1;
+    S->xyz = q;
+    S->cap_p = cap;
+  }
+  memcpy(S->xyz + 3 * (size_t)S->np, x, 3 * sizeof(double));
+  return S->np++;
+}
+
+static int surf_tri(surf *S, int32_t a, int32_t b, int32_t c) {
+  if (S->nt == S->cap_t) {
+    int32_t cap = S->cap_t ? 2 * S->cap_t : 1024;
+    int32_t *q = realloc(S->tri, sizeof(int32_t) * 3 * (size_t)cap);
+    if (!q) return 0;
+    S->tri = q;
+    S->cap_t = cap;
+  }
+  S->tri[3 * (size_t)S->nt] = a;
+  S->tri[3 * (size_t)S->nt + 1] = b;
+  S->tri[3 * (size_t)S->nt + 2] = c;
+  S->nt++;
+  return 1;
+}
+
+/* Boundary surface of the region of material `mat`: faces of its cells
+ * whose partner is absent or of another material.  local[] maps mesh
+ * nodes to surface points (-1 = none; reset on return). */
+static aq_status region_surface(const aq_mesh3d *m, const int64_t *P, int32_t mat,
+                                int32_t *local, surf *S, int64_t *nonplanar_count) {
+  S->np = S->nt = 0;
+  aq_status st = AQ_OK;
+  for (int32_t c = 0; c < m->ncells && st == AQ_OK; c++) {
+    if (m->material[c] != mat) continue;
+    int nf = aq_cell_nfaces(m->types[c]);
+    for (int f = 0; f < nf; f++) {
+      int64_t o = P[6 * (int64_t)c + f];
+      if (o >= 0 && m->material[o / 6] == mat) continue;
+      int32_t v[4], q[4];
+      int n = aq_faces_nodes(m, 6 * (int64_t)c + f, v);
+      for (int j = 0; j < n; j++) {
+        if (local[v[j]] < 0) local[v[j]] = surf_point(S, m->xyz + 3 * (size_t)v[j]);
+        q[j] = local[v[j]];
+        if (q[j] < 0) { st = AQ_ERR_NOMEM; break; }
+      }
+      if (st != AQ_OK) break;
+      if (n == 3) {
+        if (!surf_tri(S, q[0], q[1], q[2])) st = AQ_ERR_NOMEM;
+        continue;
+      }
+      const double *a = m->xyz + 3 * (size_t)v[0], *b = m->xyz + 3 * (size_t)v[1];
+      const double *cc = m->xyz + 3 * (size_t)v[2], *e = m->xyz + 3 * (size_t)v[3];
+      *nonplanar_count += nonplanar(a, b, cc, e);
+      double mid[3];
+      for (int k = 0; k < 3; k++) mid[k] = 0.25 * (a[k] + b[k] + cc[k] + e[k]);
+      int32_t ic = surf_point(S, mid);
+      if (ic < 0) { st = AQ_ERR_NOMEM; break; }
+      for (int j = 0; j < 4 && st == AQ_OK; j++)
+        if (!surf_tri(S, q[j], q[(j + 1) & 3], ic)) st = AQ_ERR_NOMEM;
+    }
+  }
+  /* reset the map through the points' original nodes */
+  for (int32_t c = 0; c < m->ncells; c++) {
+    if (m->material[c] != mat) continue;
+    for (int32_t k = m->offsets[c]; k < m->offsets[c + 1]; k++) local[m->conn[k]] = -1;
+  }
+  return st;
+}
+
+aq_status aq_volume_check_run(const aq_mesh3d *m, aq_volume_check **out, aq_diag *d) {
+  if (!out || !m) return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "aq_volume_check_run: NULL");
+  *out = NULL;
+  aq_status st = AQ_OK;
+  int64_t *P = NULL;
+  int32_t *local = NULL, *mats = NULL;
+  surf S = {0};
+  aq_volume_check *v = calloc(1, sizeof *v);
+  if (!v) return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (volume check)");
+
+  /* distinct materials, ascending */
+  mats = malloc(sizeof(int32_t) * (size_t)(m->ncells > 0 ? m->ncells : 1));
+  if (!mats) goto nomem;
+  memcpy(mats, m->material, sizeof(int32_t) * (size_t)m->ncells);
+  qsort(mats, (size_t)m->ncells, sizeof(int32_t), cmp_i32);
+  int32_t nm = 0;
+  for (int32_t c = 0; c < m->ncells; c++)
+    if (c == 0 || mats[c] != mats[c - 1]) mats[nm++] = mats[c];
+  size_t nmz = nm > 0 ? (size_t)nm : 1;
+  v->nmaterials = nm;
+  v->material = malloc(sizeof(int32_t) * nmz);
+  v->mesh_volume = calloc(nmz, sizeof(double));
+  v->tetgen_volume = calloc(nmz, sizeof(double));
+  v->tetgen_ntets = calloc(nmz, sizeof(int64_t));
+  v->boundary_tris = calloc(nmz, sizeof(int32_t));
+  v->rel_error = calloc(nmz, sizeof(double));
+  if (!v->material || !v->mesh_volume || !v->tetgen_volume || !v->tetgen_ntets ||
+      !v->boundary_tris || !v->rel_error)
+    goto nomem;
+  memcpy(v->material, mats, sizeof(int32_t) * (size_t)nm);
+
+  /* exact cell volumes per material */
+  for (int32_t c = 0; c < m->ncells; c++) {
+    int32_t *hit = bsearch(&m->material[c], v->material, (size_t)nm, sizeof(int32_t), cmp_i32);
+    double cv = aq_cell_volume(m->types[c], m->conn + m->offsets[c], m->xyz);
+    v->mesh_volume[hit - v->material] += cv;
+    v->total_mesh += cv;
+  }
+
+  st = aq_faces_match(m, &P, d);
+  if (st != AQ_OK) goto fail;
+  local = malloc(sizeof(int32_t) * (size_t)(m->nnodes > 0 ? m->nnodes : 1));
+  if (!local) goto nomem;
+  for (int32_t i = 0; i < m->nnodes; i++) local[i] = -1;
+  for (int32_t r = 0; r < nm; r++) {
+    st = region_surface(m, P, v->material[r], local, &S, &v->nonplanar_faces);
+    if (st == AQ_ERR_NOMEM) goto nomem;
+    v->boundary_tris[r] = S.nt;
+    st = aq_tetgen_volume(S.np, S.xyz, S.nt, S.tri, &v->tetgen_volume[r],
+                          &v->tetgen_ntets[r], d);
+    if (st != AQ_OK) goto fail;
+    v->total_tetgen += v->tetgen_volume[r];
+    double mv = v->mesh_volume[r];
+    v->rel_error[r] = mv != 0.0 ? fabs(mv - v->tetgen_volume[r]) / fabs(mv)
+                                : fabs(v->tetgen_volume[r]);
+  }
+  v->total_rel_error = v->total_mesh != 0.0
+                           ? fabs(v->total_mesh - v->total_tetgen) / fabs(v->total_mesh)
+                           : fabs(v->total_tetgen);
+  free(P);
+  free(local);
+  free(mats);
+  free(S.xyz);
+  free(S.tri);
+  *out = v;
+  return AQ_OK;
+nomem:
+  st = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (volume check)");
+fail:
+  free(P);
+  free(local);
+  free(mats);
+  free(S.xyz);
+  free(S.tri);
+  aq_volume_check_destroy(v);
+  return st;
+}

@@ -1,0 +1,288 @@
+/* aq_layers.c -- surface evaluation and the layer stack (aq_layers.h). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aq_layers.h"
+
+/* ------------------------------------------------------------------------ */
+/* Surfaces                                                                  */
+/* ------------------------------------------------------------------------ */
+
+static const char *model_path(const aq_model *m) {
+  return m->path ? m->path : "<string>";
+}
+
+/* Sample a raster surface at every node (see aq_surface_eval). */
+static aq_status eval_raster(const aq_model *m, int32_t s, const aq_mesh2d *mesh,
+                             double *z, aq_diag *d) {
+  (void)mesh;
+  (void)z;
+  return aq_diag_set(d, AQ_ERR_UNAVAILABLE, model_path(m), m->surface_line[s],
+                     "surface '%s': raster surfaces are not available in this build",
+                     m->surface_name[s]);
+}
+
+aq_status aq_surface_eval(const aq_model *m, int32_t s, const aq_mesh2d *mesh,
+                          double *z, aq_diag *d) {
+  if (!m || !mesh || !z || s < 0 || s >= m->nsurfaces)
+    return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "aq_surface_eval: bad argument");
+  const double *p = m->surface_param + 3 * (size_t)s;
+  int32_t n = mesh->nnodes;
+  switch (m->surface_kind[s]) {
+  case AQ_SURF_CONSTANT:
+    for (int32_t i = 0; i < n; i++) z[i] = p[0];
+    return AQ_OK;
+  case AQ_SURF_PLANE:
+    for (int32_t i = 0; i < n; i++)
+      z[i] = p[0] + p[1] * mesh->xy[2 * (size_t)i] + p[2] * mesh->xy[2 * (size_t)i + 1];
+    return AQ_OK;
+  case AQ_SURF_RASTER:
+    return eval_raster(m, s, mesh, z, d);
+  }
+  return aq_diag_set(d, AQ_ERR_ARG, model_path(m), m->surface_line[s],
+                     "surface '%s': unknown surface kind", m->surface_name[s]);
+}
+
+int aq_layers_any_raster(const aq_model *m) {
+  if (!m) return 0;
+  for (int32_t l = 0; l < m->nlayers; l++) {
+    int32_t a = m->layer_top[l], b = m->layer_bottom[l];
+    if (a >= 0 && a < m->nsurfaces && m->surface_kind[a] == AQ_SURF_RASTER) return 1;
+    if (b >= 0 && b < m->nsurfaces && m->surface_kind[b] == AQ_SURF_RASTER) return 1;
+  }
+  return 0;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Stack                                                                     */
+/* ------------------------------------------------------------------------ */
+
+void aq_stack_destroy(aq_stack *st) {
+  if (!st) return;
+  free(st->layer_level);
+  free(st->sub_layer);
+  free(st->sub_index);
+  free(st->sub_material);
+  free(st->z);
+  free(st);
+}
+
+/* Check the layer list of m: surfaces in range, sublayers >= 1, each
+ * layer's bottom is the next layer's top.  AQ_OK or AQ_ERR_MODEL. */
+static aq_status check_layer_list(const aq_model *m, aq_diag *d) {
+  if (m->nlayers < 1)
+    return aq_diag_set(d, AQ_ERR_MODEL, model_path(m), 0,
+                       "the model has no layer statement: nothing to extrude");
+  int64_t nsub = 0;
+  for (int32_t l = 0; l < m->nlayers; l++) {
+    int line = m->layer_line ? m->layer_line[l] : 0;
+    if (m->layer_top[l] < 0 || m->layer_top[l] >= m->nsurfaces ||
+        m->layer_bottom[l] < 0 || m->layer_bottom[l] >= m->nsurfaces)
+      return aq_diag_set(d, AQ_ERR_MODEL, model_path(m), line,
+                         "layer '%s': surface index out of range", m->layer_name[l]);
+    if (m->layer_sublayers[l] < 1)
+      return aq_diag_set(d, AQ_ERR_MODEL, model_path(m), line,
+                         "layer '%s': sublayers must be >= 1", m->layer_name[l]);
+    if (l + 1 < m->nlayers && m->layer_bottom[l] != m->layer_top[l + 1])
+      return aq_diag_set(d, AQ_ERR_MODEL, model_path(m), m->layer_line[l + 1],
+                         "layer '%s': its top surface must be the bottom surface '%s' "
+                         "of the layer above ('%s')",
+                         m->layer_name[l + 1], m->surface_name[m->layer_bottom[l]],
+                         m->layer_name[l]);
+    nsub += m->layer_sublayers[l];
+  }
+  if (nsub >= INT32_MAX)
+    return aq_diag_set(d, AQ_ERR_MODEL, model_path(m), 0, "too many sublayers");
+  return AQ_OK;
+}
+
+/* Crossing-surface error for layer l at node i (zt: its top, zb: its bottom). */
+static aq_status crossing_error(const aq_model *m, const aq_mesh2d *mesh, int32_t l,
+                                int32_t top_s, int32_t bot_s, int32_t i, double zt,
+                                double zb, aq_diag *d) {
+  return aq_diag_set(d, AQ_ERR_LAYERS, model_path(m), m->layer_line[l],
+                     "layer '%s': surface '%s' (z = %.9g) lies above surface '%s' "
+                     "(z = %.9g) at (x, y) = (%.9g, %.9g); crossing surfaces need "
+                     "`option min-thickness`",
+                     m->layer_name[l], m->surface_name[bot_s], zb, m->surface_name[top_s],
+                     zt, mesh->xy[2 * (size_t)i], mesh->xy[2 * (size_t)i + 1]);
+}
+
+/* Clip and pinch the layer surfaces at one node.  s[0..n] are the surface
+ * elevations top down (In/Out); thin[n] is scratch.  T < 0: no clipping
+ * (only zero-thickness layers coincide).  Returns the pinched count. */
+static int32_t pinch_node(double *s, int32_t n, double T, unsigned char *thin) {
+  if (T >= 0.0) {
+    for (int32_t j = 1; j < n; j++) {
+      if (s[j] > s[j - 1]) s[j] = s[j - 1];
+      if (s[j] < s[n]) s[j] = s[n];
+    }
+  }
+  int32_t count = 0;
+  for (int32_t l = 0; l < n; l++) {
+    double t = s[l] - s[l + 1];
+    thin[l] = (unsigned char)(t <= 0.0 || t < T);
+    count += thin[l];
+  }
+  if (count == 0) return 0;
+  if (count == n && s[0] > s[n]) { /* keep the thickest layer */
+    int32_t best = 0;
+    for (int32_t l = 1; l < n; l++)
+      if (s[l] - s[l + 1] > s[best] - s[best + 1]) best = l;
+    thin[best] = 0;
+    count--;
+  }
+  for (int32_t a = 0; a < n;) {
+    if (!thin[a]) { a++; continue; }
+    int32_t b = a;
+    while (b < n && thin[b]) b++; /* layers a..b-1, surfaces a..b */
+    double pos = a == 0 ? s[0] : b == n ? s[n] : 0.5 * (s[a] + s[b]);
+    for (int32_t j = a; j <= b; j++) s[j] = pos;
+    a = b;
+  }
+  return count;
+}
+
+aq_status aq_stack_build(const aq_model *m, const aq_mesh2d *mesh, aq_stack **out,
+                         aq_diag *d) {
+  if (!out) return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "aq_stack_build: out is NULL");
+  *out = NULL;
+  if (!m || !mesh || mesh->nnodes < 0)
+    return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "aq_stack_build: bad argument");
+  aq_status st = check_layer_list(m, d);
+  if (st != AQ_OK) return st;
+
+  int32_t nl = m->nlayers, nn = mesh->nnodes, nsub = 0;
+  for (int32_t l = 0; l < nl; l++) nsub += m->layer_sublayers[l];
+  aq_stack *k = calloc(1, sizeof *k);
+  double *s = NULL;
+  unsigned char *thin = NULL;
+  if (!k) return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (layer stack)");
+  k->nnodes = nn;
+  k->nlayers = nl;
+  k->nlevels = nsub + 1;
+  k->layer_level = malloc(sizeof(int32_t) * (size_t)(nl + 1));
+  k->sub_layer = malloc(sizeof(int32_t) * (size_t)nsub);
+  k->sub_index = malloc(sizeof(int32_t) * (size_t)nsub);
+  k->sub_material = malloc(sizeof(int32_t) * (size_t)nsub);
+  k->z = malloc(sizeof(double) * (size_t)k->nlevels * (size_t)(nn > 0 ? nn : 1));
+  s = malloc(sizeof(double) * (size_t)(nl + 1));
+  thin = malloc((size_t)nl);
+  if (!k->layer_level || !k->sub_layer || !k->sub_index || !k->sub_material || !k->z ||
+      !s || !thin) {
+    st = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (layer stack)");
+    goto fail;
+  }
+  for (int32_t l = 0, lev = 0; l < nl; l++) {
+    k->layer_level[l] = lev;
+    for (int32_t j = 0; j < m->layer_sublayers[l]; j++, lev++) {
+      k->sub_layer[lev] = l;
+      k->sub_index[lev] = j;
+      k->sub_material[lev] = m->layer_material[l];
+    }
+  }
+  k->layer_level[nl] = nsub;
+  k->any_raster = aq_layers_any_raster(m);
+
+  /* Evaluate each layer surface into its level's row (level rows of
+   * distinct layers are distinct, so every surface is evaluated once). */
+  for (int32_t j = 0; j <= nl; j++) {
+    int32_t surf = j < nl ? m->layer_top[j] : m->layer_bottom[nl - 1];
+    st = aq_surface_eval(m, surf, mesh, k->z + (size_t)k->layer_level[j] * (size_t)nn, d);
+    if (st != AQ_OK) goto fail;
+  }
+
+  /* Per node: check crossings, clip, pinch, fill the sublayer levels. */
+  double T = m->has_min_thickness ? m->min_thickness : -1.0;
+  if (T >= 0.0 && !(T < INFINITY)) T = INFINITY;
+  for (int32_t i = 0; i < nn; i++) {
+    for (int32_t j = 0; j <= nl; j++) {
+      s[j] = k->z[(size_t)k->layer_level[j] * (size_t)nn + (size_t)i];
+      if (!isfinite(s[j])) {
+        int32_t surf = j < nl ? m->layer_top[j] : m->layer_bottom[nl - 1];
+        st = aq_diag_set(d, AQ_ERR_LAYERS, model_path(m), m->surface_line[surf],
+                         "surface '%s': elevation is not finite at (x, y) = (%.9g, %.9g)",
+                         m->surface_name[surf], mesh->xy[2 * (size_t)i],
+                         mesh->xy[2 * (size_t)i + 1]);
+        goto fail;
+      }
+    }
+    if (T < 0.0) {
+      for (int32_t l = 0; l < nl; l++)
+        if (s[l + 1] > s[l]) {
+          st = crossing_error(m, mesh, l, m->layer_top[l], m->layer_bottom[l], i, s[l],
+                              s[l + 1], d);
+          goto fail;
+        }
+    } else if (s[nl] > s[0]) {
+      st = aq_diag_set(d, AQ_ERR_LAYERS, model_path(m), m->layer_line[nl - 1],
+                       "the model's bottom surface '%s' (z = %.9g) lies above its top "
+                       "surface '%s' (z = %.9g) at (x, y) = (%.9g, %.9g); min-thickness "
+                       "never moves these two",
+                       m->surface_name[m->layer_bottom[nl - 1]], s[nl],
+                       m->surface_name[m->layer_top[0]], s[0], mesh->xy[2 * (size_t)i],
+                       mesh->xy[2 * (size_t)i + 1]);
+      goto fail;
+    }
+    int32_t np = pinch_node(s, nl, T, thin);
+    k->npinched += np;
+    for (int32_t l = 0; l < nl; l++) {
+      int32_t l0 = k->layer_level[l], l1 = k->layer_level[l + 1], ns = l1 - l0;
+      double a = s[l], b = s[l + 1];
+      if (a == b) k->has_coincident = 1;
+      k->z[(size_t)l0 * (size_t)nn + (size_t)i] = a;
+      for (int32_t j = 1; j < ns; j++) {
+        double v = a + (b - a) * ((double)j / (double)ns);
+        if (v > a) v = a;
+        if (v < b) v = b;
+        k->z[(size_t)(l0 + j) * (size_t)nn + (size_t)i] = v;
+      }
+    }
+    k->z[(size_t)nsub * (size_t)nn + (size_t)i] = s[nl];
+  }
+  if (!k->has_coincident) { /* sublayer rounding may still make levels meet */
+    for (int32_t lev = 0; lev < nsub && !k->has_coincident; lev++) {
+      const double *za = k->z + (size_t)lev * (size_t)nn, *zb = za + nn;
+      for (int32_t i = 0; i < nn; i++)
+        if (za[i] == zb[i]) { k->has_coincident = 1; break; }
+    }
+  }
+  free(s);
+  free(thin);
+  *out = k;
+  return AQ_OK;
+fail:
+  free(s);
+  free(thin);
+  aq_stack_destroy(k);
+  return st;
+}
+
+aq_status aq_stack_check(const aq_stack *st, aq_diag *d) {
+  if (!st || st->nlayers < 1 || st->nlevels < 2)
+    return aq_diag_set(d, AQ_ERR_INTERNAL, NULL, 0, "stack: empty or NULL");
+  if (st->layer_level[0] != 0 || st->layer_level[st->nlayers] != st->nlevels - 1)
+    return aq_diag_set(d, AQ_ERR_INTERNAL, NULL, 0, "stack: layer levels do not span");
+  for (int32_t l = 0; l < st->nlayers; l++) {
+    if (st->layer_level[l + 1] <= st->layer_level[l])
+      return aq_diag_set(d, AQ_ERR_INTERNAL, NULL, 0, "stack: layer %d is empty", (int)l);
+    for (int32_t lev = st->layer_level[l]; lev < st->layer_level[l + 1]; lev++)
+      if (st->sub_layer[lev] != l || st->sub_index[lev] != lev - st->layer_level[l])
+        return aq_diag_set(d, AQ_ERR_INTERNAL, NULL, 0,
+                           "stack: sublayer %d has a wrong layer or index", (int)lev);
+  }
+  size_t nn = (size_t)st->nnodes;
+  for (int32_t lev = 0; lev < st->nlevels; lev++)
+    for (size_t i = 0; i < nn; i++) {
+      double v = st->z[(size_t)lev * nn + i];
+      if (!isfinite(v))
+        return aq_diag_set(d, AQ_ERR_INTERNAL, NULL, 0,
+                           "stack: level %d at node %zu is not finite", (int)lev, i);
+      if (lev > 0 && v > st->z[(size_t)(lev - 1) * nn + i])
+        return aq_diag_set(d, AQ_ERR_INTERNAL, NULL, 0,
+                           "stack: level %d lies above level %d at node %zu", (int)lev,
+                           (int)(lev - 1), i);
+    }
+  return AQ_OK;
+}
