@@ -434,7 +434,7 @@ static aq_status st_river(parser *p) {
   m->river_start[n] = end;
   if (p->ntoks - k < 2)
     return aq_diag_set(p->d, AQ_ERR_MODEL, p->file, p->line,
-                       "river '%s' has %d points; at least 2 are needed",
+                       "river '%s' lists %d point(s); at least 2 are needed",
                        m->river_name[n - 1], (int)(p->ntoks - k));
   return AQ_OK;
 }

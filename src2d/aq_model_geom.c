@@ -229,10 +229,10 @@ static aq_status pair_error(geom *g, int32_t i, int32_t j, int32_t tpt, int32_t 
     j = t;
   }
   return aq_diag_set(g->d, AQ_ERR_GEOMETRY, g->file, line,
-                     "loop of domain '%s' crosses loop of domain '%s' (line %d) (edge %d-%d "
-                     "crosses edge %d-%d)",
-                     loop_dom(g, li), loop_dom(g, lj), (int)m->loop_line[lj], (int)id[g->e.a[i]],
-                     (int)id[g->e.b[i]], (int)id[g->e.a[j]], (int)id[g->e.b[j]]);
+                     "loop of domain '%s' crosses loop of domain '%s' (edge %d-%d crosses edge "
+                     "%d-%d; the other loop is on line %d)",
+                     loop_dom(g, li), loop_dom(g, lj), (int)id[g->e.a[i]], (int)id[g->e.b[i]],
+                     (int)id[g->e.a[j]], (int)id[g->e.b[j]], (int)m->loop_line[lj]);
 }
 
 /* Test edges i and j (distinct undirected edges) for any forbidden contact. */
