@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "aq_layers.h"
+#include "aq_raster.h"
 
 /* ------------------------------------------------------------------------ */
 /* Surfaces                                                                  */
@@ -16,11 +17,34 @@ static const char *model_path(const aq_model *m) {
 /* Sample a raster surface at every node (see aq_surface_eval). */
 static aq_status eval_raster(const aq_model *m, int32_t s, const aq_mesh2d *mesh,
                              double *z, aq_diag *d) {
-  (void)mesh;
-  (void)z;
-  return aq_diag_set(d, AQ_ERR_UNAVAILABLE, model_path(m), m->surface_line[s],
-                     "surface '%s': raster surfaces are not available in this build",
-                     m->surface_name[s]);
+  const char *path = m->surface_path ? m->surface_path[s] : NULL;
+  if (!path)
+    return aq_diag_set(d, AQ_ERR_MODEL, model_path(m), m->surface_line[s],
+                       "surface '%s': raster without a path", m->surface_name[s]);
+  aq_raster *r = NULL;
+  aq_diag rd;
+  aq_diag_clear(&rd);
+  aq_status st = aq_raster_open(path, &r, &rd);
+  if (st != AQ_OK)
+    return aq_diag_set(d, st, model_path(m), m->surface_line[s],
+                       "surface '%s': cannot read raster '%s': %s", m->surface_name[s], path,
+                       rd.msg[0] ? rd.msg : aq_strerror(st));
+  for (int32_t i = 0; i < mesh->nnodes; i++) {
+    double x = mesh->xy[2 * (size_t)i], y = mesh->xy[2 * (size_t)i + 1];
+    aq_raster_hit h = aq_raster_sample(r, x, y, &z[i]);
+    if (h == AQ_RASTER_INSIDE) continue;
+    double x0, x1, y0, y1;
+    aq_raster_extent(r, &x0, &x1, &y0, &y1);
+    st = aq_diag_set(d, AQ_ERR_LAYERS, model_path(m), m->surface_line[s],
+                     "surface '%s': mesh node at (x, y) = (%.9g, %.9g) %s raster '%s' "
+                     "(extent x %.9g .. %.9g, y %.9g .. %.9g)",
+                     m->surface_name[s], x, y,
+                     h == AQ_RASTER_OUTSIDE ? "lies outside" : "falls on no-data cells of",
+                     path, x0, x1, y0, y1);
+    break;
+  }
+  aq_raster_close(r);
+  return st;
 }
 
 aq_status aq_surface_eval(const aq_model *m, int32_t s, const aq_mesh2d *mesh,

@@ -1,8 +1,10 @@
 /* test_layers.c -- surfaces and the layer stack (layers/aq_layers.h), on
  * hand-made models and meshes (independent of the 2D pipeline). */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "aq_layers.h"
 #include "aq_test.h"
@@ -235,6 +237,79 @@ static void test_pinch_rules(void) {
   aq_mesh2d_destroy(g);
 }
 
+
+/* Write an ESRI ASCII grid of z = 3 + 0.5 x - 0.25 y sampled at the cell
+ * centres of a 6 x 5 grid of 2 x 2 cells from (0, 0); cell (col 2, row 1)
+ * holds no-data when `hole`. */
+static int write_asc(const char *path, int hole) {
+  FILE *f = fopen(path, "w");
+  if (!f) return 0;
+  fprintf(f, "ncols 6\nnrows 5\nxllcorner 0\nyllcorner 0\ncellsize 2\nNODATA_value -9999\n");
+  for (int r = 0; r < 5; r++) {
+    double y = 9.0 - 2.0 * r;
+    for (int c = 0; c < 6; c++) {
+      double x = 1.0 + 2.0 * c;
+      fprintf(f, "%s%.17g", c ? " " : "", hole && r == 1 && c == 2 ? -9999.0 : 3 + 0.5 * x - 0.25 * y);
+    }
+    fprintf(f, "\n");
+  }
+  return fclose(f) == 0;
+}
+
+static void test_raster(void) {
+  char dir[] = "/tmp/aq_test_layers_XXXXXX";
+  if (!mkdtemp(dir)) { AQ_CHECK(!"mkdtemp"); return; }
+  char p1[256], p2[256];
+  snprintf(p1, sizeof p1, "%s/plane.asc", dir);
+  snprintf(p2, sizeof p2, "%s/hole.asc", dir);
+  AQ_CHECK(write_asc(p1, 0) && write_asc(p2, 1));
+  fixture F;
+  fx_init(&F);
+  int r = fx_surface(&F, "dem", AQ_SURF_RASTER, 0, 0, 0);
+  F.spath[r] = p1;
+  int h = fx_surface(&F, "holey", AQ_SURF_RASTER, 0, 0, 0);
+  F.spath[h] = p2;
+  int base = fx_surface(&F, "base", AQ_SURF_CONSTANT, -20, 0, 0);
+  fx_layer(&F, "aquifer", r, base, 2, 1);
+  AQ_CHECK(aq_layers_any_raster(&F.m) == 1);
+  aq_diag d;
+  /* nodes inside the hull of the cell centres: a plane is sampled exactly */
+  aq_mesh2d *g = grid(5, 4, 10.0, 8.0);
+  for (int i = 0; i < g->nnodes; i++) { g->xy[2 * i] += 1.0; g->xy[2 * i + 1] += 1.0; }
+  double z[64];
+  aq_status s = aq_surface_eval(&F.m, r, g, z, &d);
+  if (s == AQ_ERR_UNAVAILABLE) {
+    fprintf(stderr, "test_layers: raster checks skipped (built without GDAL)\n");
+  } else {
+    AQ_CHECK_MSG(s == AQ_OK, "%s", d.msg);
+    for (int i = 0; i < g->nnodes; i++)
+      AQ_CHECK(fabs(z[i] - (3 + 0.5 * g->xy[2 * i] - 0.25 * g->xy[2 * i + 1])) < 1e-12);
+    aq_stack *st = NULL;
+    AQ_CHECK(aq_stack_build(&F.m, g, &st, &d) == AQ_OK);
+    if (st) {
+      AQ_CHECK(st->any_raster == 1 && aq_stack_check(st, &d) == AQ_OK);
+      aq_stack_destroy(st);
+    }
+    /* a no-data cell under the mesh */
+    s = aq_surface_eval(&F.m, h, g, z, &d);
+    AQ_CHECK_MSG(s == AQ_ERR_LAYERS && strstr(d.msg, "holey") && strstr(d.msg, "no-data"),
+                 "%s", d.msg);
+    /* a mesh reaching past the raster: error naming the node and the extent */
+    aq_mesh2d *w = grid(7, 4, 14.0, 8.0);
+    s = aq_stack_build(&F.m, w, &st, &d);
+    AQ_CHECK_MSG(s == AQ_ERR_LAYERS && st == NULL && strstr(d.msg, "dem") &&
+                     strstr(d.msg, "(x, y) = (14, 0)") && strstr(d.msg, "outside") &&
+                     strstr(d.msg, "extent x 0 .. 12, y 0 .. 10"),
+                 "%s", d.msg);
+    AQ_CHECK(strcmp(d.file, "hand.aqm") == 0 && d.line == 10);
+    aq_mesh2d_destroy(w);
+  }
+  aq_mesh2d_destroy(g);
+  remove(p1);
+  remove(p2);
+  rmdir(dir);
+}
+
 static void test_bad_lists(void) {
   fixture F;
   fx_init(&F);
@@ -257,5 +332,6 @@ int main(void) {
   test_crossing();
   test_pinch_rules();
   test_bad_lists();
+  test_raster();
   return aq_test_result("test_layers");
 }
