@@ -184,10 +184,12 @@ static void perturb(double (*p)[2], int n) {
  * Checks of one configuration: fast, exact and reference agree; symmetry.
  * ------------------------------------------------------------------------- */
 static int orient_mismatch = 0, incircle_mismatch = 0;
+static long orient_zero = 0, incircle_zero = 0; /* exactly degenerate cases seen */
 
 static void check_orient(const double a[2], const double b[2], const double c[2]) {
   int ref = ref_orient(a, b, c);
   if (ref == 99) return;
+  orient_zero += ref == 0;
   int f = sgn(aq_orient2d(a, b, c));
   int x = aq_orient2d_exact_sign(a, b, c);
   int sw = sgn(aq_orient2d(b, a, c));
@@ -204,6 +206,7 @@ static void check_incircle(const double a[2], const double b[2], const double c[
                            const double d[2]) {
   int ref = ref_incircle(a, b, c, d);
   if (ref == 99) return;
+  incircle_zero += ref == 0;
   int f = sgn(aq_incircle(a, b, c, d));
   int x = aq_incircle_exact_sign(a, b, c, d);
   int sw = sgn(aq_incircle(b, a, c, d));     /* swap two of a, b, c */
@@ -334,6 +337,7 @@ static void test_random(void) {
   AQ_CHECK(npts >= 24);
   const int N = 1000000;
   int before_o = orient_mismatch, before_i = incircle_mismatch;
+  long zo = orient_zero, zi = incircle_zero;
   for (int k = 0; k < N; k++) {
     double p[4][2];
     int mode = k % 5;
@@ -390,6 +394,11 @@ static void test_random(void) {
   AQ_CHECK_MSG(orient_mismatch == before_o, "%d orient mismatches", orient_mismatch - before_o);
   AQ_CHECK_MSG(incircle_mismatch == before_i, "%d incircle mismatches",
                incircle_mismatch - before_i);
+  /* The generator must really produce degenerate input (the hard part). */
+  printf("random: %ld exactly collinear, %ld exactly cocircular of %d\n", orient_zero - zo,
+         incircle_zero - zi, N);
+  AQ_CHECK(orient_zero - zo > N / 20);
+  AQ_CHECK(incircle_zero - zi > N / 20);
   /* The reference must have had headroom: 16 limbs = 1024 bits. */
   AQ_CHECK_MSG(max_bits_seen < 64 * BN - 8, "reference used %d bits", max_bits_seen);
 }
