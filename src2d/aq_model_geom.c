@@ -1,8 +1,8 @@
 /* aq_model_geom.c -- geometric validation of a model: coincident points,
  * crossing / touching / overlapping loop edges and T-junctions (uniform
- * grid over the edges), loop orientation, holes inside their outer loop,
+ * hierarchy of edge boxes), loop orientation, holes inside their outer loop,
  * interface directions, domain areas, domain overlaps and wells (ray
- * casting through the same grid).  Every sign decision uses the exact
+ * casting through the same hierarchy).  Every sign decision uses the exact
  * orientation predicate; curved edges are checked as straight chords.
  */
 #include <math.h>
@@ -18,13 +18,13 @@ typedef struct geom {
   const char *file;
   aq_diag *d;
   aq_edges e;
-  /* uniform grid of edge bounding boxes */
-  double x0, y0, inv;
-  int32_t nx, ny;
-  int32_t *cell_start; /* [nx*ny+1] */
-  int32_t *cell_edge;
+  /* bounding-volume hierarchy over the edges */
+  double *ebb;           /* [4*e.n] edge boxes: xmin ymin xmax ymax */
+  double *cen;           /* [2*e.n] box centres                    */
+  int32_t *order;        /* [e.n] edges in leaf order              */
+  struct bvh_node *nodes;
+  int32_t nnodes;
   /* ray-query scratch */
-  int32_t *estamp, qid;  /* [e.n] last query that saw the edge */
   uint8_t *lpar;         /* [nloops] crossing parity          */
   int32_t *ltouch, nlt;  /* loops with a toggled parity       */
   uint8_t *ltouched;     /* [nloops]                          */
@@ -116,79 +116,94 @@ static aq_status check_coincident(geom *g) {
 }
 
 /* ---------------------------------------------------------------------- */
-/* grid                                                                     */
+/* bounding-volume hierarchy: median splits of the edge boxes' centres; it
+ * keeps pair search and ray queries near n log n even when a few edges
+ * are long or most edges crowd into a small part of the model.           */
 
-static int32_t cx(const geom *g, double x) {
-  double t = (x - g->x0) * g->inv;
-  if (!(t > 0)) return 0;
-  if (t >= g->nx - 1) return g->nx - 1;
-  return (int32_t)t;
-}
-static int32_t cy(const geom *g, double y) {
-  double t = (y - g->y0) * g->inv;
-  if (!(t > 0)) return 0;
-  if (t >= g->ny - 1) return g->ny - 1;
-  return (int32_t)t;
+#define AQ_BVH_LEAF 4
+
+typedef struct bvh_node {
+  double bb[4];         /* box of every edge below                     */
+  int32_t left, right;  /* children, -1 for a leaf                     */
+  int32_t start, count; /* range of g->order                           */
+} bvh_node;
+
+/* Reorder a[lo..hi] so that a[k] has the k-th smallest key (Hoare). */
+static void select_k(int32_t *a, int32_t lo, int32_t hi, int32_t k, const double *cen, int axis) {
+  while (lo < hi) {
+    double pv = cen[2 * a[lo + (hi - lo) / 2] + axis];
+    int32_t i = lo, j = hi;
+    while (i <= j) {
+      while (cen[2 * a[i] + axis] < pv) i++;
+      while (cen[2 * a[j] + axis] > pv) j--;
+      if (i <= j) {
+        int32_t t = a[i];
+        a[i++] = a[j];
+        a[j--] = t;
+      }
+    }
+    if (k <= j) hi = j;
+    else if (k >= i) lo = i;
+    else return;
+  }
 }
 
-static void ebox(const geom *g, int32_t i, double bb[4]) {
-  const double *a = P(g->m, g->e.a[i]), *b = P(g->m, g->e.b[i]);
-  bb[0] = fmin(a[0], b[0]);
-  bb[1] = fmin(a[1], b[1]);
-  bb[2] = fmax(a[0], b[0]);
-  bb[3] = fmax(a[1], b[1]);
+static int32_t bvh_build(geom *g, int32_t start, int32_t count) {
+  int32_t id = g->nnodes++;
+  bvh_node *nd = &g->nodes[id];
+  double c[4] = {INFINITY, INFINITY, -INFINITY, -INFINITY};
+  nd->bb[0] = nd->bb[1] = INFINITY;
+  nd->bb[2] = nd->bb[3] = -INFINITY;
+  for (int32_t k = start; k < start + count; k++) {
+    const double *b = g->ebb + 4 * g->order[k], *m = g->cen + 2 * g->order[k];
+    nd->bb[0] = fmin(nd->bb[0], b[0]);
+    nd->bb[1] = fmin(nd->bb[1], b[1]);
+    nd->bb[2] = fmax(nd->bb[2], b[2]);
+    nd->bb[3] = fmax(nd->bb[3], b[3]);
+    c[0] = fmin(c[0], m[0]);
+    c[1] = fmin(c[1], m[1]);
+    c[2] = fmax(c[2], m[0]);
+    c[3] = fmax(c[3], m[1]);
+  }
+  nd->start = start;
+  nd->count = count;
+  nd->left = nd->right = -1;
+  if (count <= AQ_BVH_LEAF) return id;
+  int axis = (c[2] - c[0]) >= (c[3] - c[1]) ? 0 : 1;
+  int32_t half = count / 2;
+  select_k(g->order, start, start + count - 1, start + half, g->cen, axis);
+  int32_t l = bvh_build(g, start, half);
+  int32_t r = bvh_build(g, start + half, count - half);
+  g->nodes[id].left = l;
+  g->nodes[id].right = r;
+  return id;
 }
 
-static aq_status build_grid(geom *g) {
-  const aq_model *m = g->m;
-  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+static aq_status build_bvh(geom *g) {
+  size_t n = (size_t)g->e.n;
+  g->ebb = malloc((4 * n + 4) * sizeof *g->ebb);
+  g->cen = malloc((2 * n + 2) * sizeof *g->cen);
+  g->order = malloc((n + 1) * sizeof *g->order);
+  g->nodes = malloc((2 * n + 2) * sizeof *g->nodes);
+  if (!g->ebb || !g->cen || !g->order || !g->nodes) return AQ_ERR_NOMEM;
   for (int32_t i = 0; i < g->e.n; i++) {
-    double bb[4];
-    ebox(g, i, bb);
-    lo[0] = fmin(lo[0], bb[0]);
-    lo[1] = fmin(lo[1], bb[1]);
-    hi[0] = fmax(hi[0], bb[2]);
-    hi[1] = fmax(hi[1], bb[3]);
+    const double *a = P(g->m, g->e.a[i]), *b = P(g->m, g->e.b[i]);
+    double *bb = g->ebb + 4 * i;
+    bb[0] = fmin(a[0], b[0]);
+    bb[1] = fmin(a[1], b[1]);
+    bb[2] = fmax(a[0], b[0]);
+    bb[3] = fmax(a[1], b[1]);
+    g->cen[2 * i] = 0.5 * (bb[0] + bb[2]);
+    g->cen[2 * i + 1] = 0.5 * (bb[1] + bb[3]);
+    g->order[i] = i;
   }
-  (void)m;
-  double w = hi[0] - lo[0], h = hi[1] - lo[1], side = fmax(w, h);
-  double target = g->e.n > 0 ? (double)g->e.n : 1.0;
-  double cell = (w > 0 && h > 0) ? sqrt(w * h / target) : side / target;
-  if (!(cell > 0)) cell = 1;
-  g->x0 = lo[0];
-  g->y0 = lo[1];
-  g->inv = 1.0 / cell;
-  g->nx = (int32_t)fmin(w / cell + 1, 4096);
-  g->ny = (int32_t)fmin(h / cell + 1, 4096);
-  if (g->nx < 1) g->nx = 1;
-  if (g->ny < 1) g->ny = 1;
-  size_t nc = (size_t)g->nx * (size_t)g->ny;
-  g->cell_start = calloc(nc + 1, sizeof *g->cell_start);
-  if (!g->cell_start) return AQ_ERR_NOMEM;
-  size_t total = 0;
-  for (int pass = 0; pass < 2; pass++) {
-    for (int32_t i = 0; i < g->e.n; i++) {
-      double bb[4];
-      ebox(g, i, bb);
-      int32_t i0 = cx(g, bb[0]), i1 = cx(g, bb[2]), j0 = cy(g, bb[1]), j1 = cy(g, bb[3]);
-      for (int32_t j = j0; j <= j1; j++)
-        for (int32_t k = i0; k <= i1; k++) {
-          size_t c = (size_t)j * (size_t)g->nx + (size_t)k;
-          if (pass == 0) g->cell_start[c + 1]++;
-          else g->cell_edge[g->cell_start[c]++] = i;
-        }
-    }
-    if (pass == 0) {
-      for (size_t c = 0; c < nc; c++) g->cell_start[c + 1] += g->cell_start[c];
-      total = (size_t)g->cell_start[nc];
-      if (total > (size_t)INT32_MAX) return AQ_ERR_NOMEM;
-      g->cell_edge = malloc((total + 1) * sizeof *g->cell_edge);
-      if (!g->cell_edge) return AQ_ERR_NOMEM;
-    }
-  }
-  for (size_t c = nc; c > 0; c--) g->cell_start[c] = g->cell_start[c - 1];
-  g->cell_start[0] = 0;
+  g->nnodes = 0;
+  if (g->e.n > 0) bvh_build(g, 0, g->e.n);
   return AQ_OK;
+}
+
+static int boxes_meet(const double *a, const double *b) {
+  return !(a[0] > b[2] || b[0] > a[2] || a[1] > b[3] || b[1] > a[3]);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -259,27 +274,35 @@ static aq_status test_pair(geom *g, int32_t i, int32_t j) {
   return AQ_OK;
 }
 
-static aq_status check_crossings(geom *g) {
-  size_t nc = (size_t)g->nx * (size_t)g->ny;
-  for (size_t c = 0; c < nc; c++) {
-    int32_t s = g->cell_start[c], t = g->cell_start[c + 1];
-    for (int32_t u = s; u < t; u++) {
-      double bu[4];
-      ebox(g, g->cell_edge[u], bu);
-      for (int32_t v = u + 1; v < t; v++) {
-        double bv[4];
-        ebox(g, g->cell_edge[v], bv);
-        if (bu[0] > bv[2] || bv[0] > bu[2] || bu[1] > bv[3] || bv[1] > bu[3]) continue;
-        /* test each pair once: in the cell holding the low corner of the box overlap */
-        size_t home = (size_t)cy(g, fmax(bu[1], bv[1])) * (size_t)g->nx +
-                      (size_t)cx(g, fmax(bu[0], bv[0]));
-        if (home != c) continue;
-        aq_status st = test_pair(g, g->cell_edge[u], g->cell_edge[v]);
-        if (st) return st;
+/* Test every pair of edges below nodes x and y (x == y: pairs within x). */
+static aq_status pairs(geom *g, int32_t x, int32_t y) {
+  const bvh_node *A = &g->nodes[x], *B = &g->nodes[y];
+  if (!boxes_meet(A->bb, B->bb)) return AQ_OK;
+  aq_status s;
+  if (A->left < 0 && B->left < 0) {
+    for (int32_t u = A->start; u < A->start + A->count; u++) {
+      int32_t i = g->order[u];
+      for (int32_t v = (x == y ? u + 1 : B->start); v < B->start + B->count; v++) {
+        int32_t j = g->order[v];
+        if (boxes_meet(g->ebb + 4 * i, g->ebb + 4 * j) && (s = test_pair(g, i, j))) return s;
       }
     }
+    return AQ_OK;
   }
-  return AQ_OK;
+  if (x == y) {
+    if ((s = pairs(g, A->left, A->left)) || (s = pairs(g, A->right, A->right))) return s;
+    return pairs(g, A->left, A->right);
+  }
+  if (A->left < 0 || (B->left >= 0 && B->count > A->count)) {
+    if ((s = pairs(g, x, B->left))) return s;
+    return pairs(g, x, B->right);
+  }
+  if ((s = pairs(g, A->left, y))) return s;
+  return pairs(g, A->right, y);
+}
+
+static aq_status check_crossings(geom *g) {
+  return g->nnodes ? pairs(g, 0, 0) : AQ_OK;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -294,14 +317,19 @@ static void query(geom *g, const double *p, int32_t skip) {
   for (int32_t k = 0; k < g->ndt; k++) g->dtouched[g->dtouch[k]] = 0, g->dpar[g->dtouch[k]] = 0;
   g->nlt = g->ndt = 0;
   g->on_edge = -1;
-  g->qid++;
-  int32_t j = cy(g, p[1]);
-  for (int32_t i = cx(g, p[0]); i < g->nx; i++) {
-    size_t c = (size_t)j * (size_t)g->nx + (size_t)i;
-    for (int32_t u = g->cell_start[c]; u < g->cell_start[c + 1]; u++) {
-      int32_t ed = g->cell_edge[u];
-      if (g->estamp[ed] == g->qid || ed == skip) continue;
-      g->estamp[ed] = g->qid;
+  int32_t stack[256], top = 0;
+  if (g->nnodes) stack[top++] = 0;
+  while (top > 0) {
+    const bvh_node *nd = &g->nodes[stack[--top]];
+    if (nd->bb[1] > p[1] || nd->bb[3] < p[1] || nd->bb[2] < p[0]) continue;
+    if (nd->left >= 0) {
+      stack[top++] = nd->left; /* depth <= 2 log2(n) + 2: fits */
+      stack[top++] = nd->right;
+      continue;
+    }
+    for (int32_t u = nd->start; u < nd->start + nd->count; u++) {
+      int32_t ed = g->order[u];
+      if (ed == skip) continue;
       const double *a = P(m, g->e.a[ed]), *b = P(m, g->e.b[ed]);
       int o = orient(a, b, p);
       if (o == 0 && on_seg(a, b, p)) g->on_edge = ed;
@@ -468,9 +496,10 @@ static aq_status check_wells(geom *g) {
 
 static void geom_free(geom *g) {
   aq_edges_free(&g->e);
-  free(g->cell_start);
-  free(g->cell_edge);
-  free(g->estamp);
+  free(g->ebb);
+  free(g->cen);
+  free(g->order);
+  free(g->nodes);
   free(g->lpar);
   free(g->ltouch);
   free(g->ltouched);
@@ -488,17 +517,16 @@ aq_status aq_model_geom_check_(aq_model *m, const char *file, aq_diag *d) {
   aq_status s = aq_edges_build(m, &g.e);
   if (s) return s;
   size_t nl = (size_t)m->nloops + 1, nd = (size_t)m->ndomains + 1;
-  g.estamp = calloc((size_t)g.e.n + 1, sizeof *g.estamp);
   g.lpar = calloc(nl, 1);
   g.ltouched = calloc(nl, 1);
   g.ltouch = malloc(nl * sizeof *g.ltouch);
   g.dpar = calloc(nd, 1);
   g.dtouched = calloc(nd, 1);
   g.dtouch = malloc(nd * sizeof *g.dtouch);
-  if (!g.estamp || !g.lpar || !g.ltouched || !g.ltouch || !g.dpar || !g.dtouched || !g.dtouch)
+  if (!g.lpar || !g.ltouched || !g.ltouch || !g.dpar || !g.dtouched || !g.dtouch)
     s = AQ_ERR_NOMEM;
   if (!s) s = check_coincident(&g);
-  if (!s) s = build_grid(&g);
+  if (!s) s = build_bvh(&g);
   if (!s) s = check_crossings(&g);
   if (!s) s = check_holes(&g);
   if (!s) s = orient_loops(&g);

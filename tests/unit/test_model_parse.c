@@ -129,6 +129,22 @@ static void test_good_files(void) {
     free(txt);
   }
 
+  /* aq_model_check notices a broken invariant: a reversed loop, a bad index */
+  m = read_good("two_domains.aqm");
+  if (m) {
+    aq_diag d;
+    int32_t s0 = m->loop_start[2], t0 = m->loop_pts[s0 + 1];
+    m->loop_pts[s0 + 1] = m->loop_pts[s0 + 3];
+    m->loop_pts[s0 + 3] = t0;
+    AQ_CHECK(aq_model_check(m, &d) == AQ_ERR_INTERNAL);
+    m->loop_pts[s0 + 3] = m->loop_pts[s0 + 1];
+    m->loop_pts[s0 + 1] = t0;
+    AQ_CHECK(aq_model_check(m, &d) == AQ_OK);
+    m->layer_bottom[0] = 7;
+    AQ_CHECK(aq_model_check(m, &d) == AQ_ERR_INTERNAL);
+  }
+  aq_model_destroy(m);
+
   m = read_good("grid_2x2.aqm");
   if (m) {
     AQ_CHECK(m->ndomains == 4 && m->nloops == 4);
