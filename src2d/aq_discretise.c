@@ -1,0 +1,348 @@
+/* aq_discretise.c -- boundary nodes on every segment (paper section 2.3.1).
+ *
+ * The required spacing h varies linearly in arc length between the model
+ * points a segment passes through (the paper's Eq. 6).  Instead of the
+ * paper's repeated bisection, every model edge (one piece of a segment)
+ * gets n = max(1, round(I)) boundary edges, where I is the integral of 1/h
+ * over its arc length, and the nodes sit at equal increments of that
+ * integral.  Then each boundary edge is about one local spacing long, also
+ * where the spacing is strongly graded.  On a curve the arc length comes
+ * from adaptive quadrature of the B-spline and is inverted to a parameter.
+ * Each segment is discretised once, so an interface's nodes are shared by
+ * the two domains.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aq_boundary_internal.h"
+#include "aq_predicates.h"
+
+void aq_bgeom_free(aq_bgeom *g) {
+  if (!g) return;
+  for (int32_t c = 0; c < g->ncurves; c++) aq_bspline_destroy(g->spline[c]);
+  free(g->spline);
+  free(g->pt_start); free(g->pt_u); free(g->pt_s); free(g->pt_h); free(g->pt_xy);
+  free(g->edge_u);
+  free(g);
+}
+
+aq_status aq_bgeom_build(const aq_model *m, const aq_ganalysis *a, aq_bspline **splines,
+                         aq_bgeom **out) {
+  aq_bgeom *g = calloc(1, sizeof *g);
+  if (!g) return AQ_ERR_NOMEM;
+  size_t npt = (size_t)a->seg_start[a->nsegs] + (size_t)a->nsegs + 1;
+  g->nsegs = a->nsegs;
+  g->pt_start = malloc(sizeof(int32_t) * ((size_t)a->nsegs + 1));
+  g->pt_u = malloc(sizeof(double) * npt);
+  g->pt_s = malloc(sizeof(double) * npt);
+  g->pt_h = malloc(sizeof(double) * npt);
+  g->pt_xy = malloc(sizeof(double) * 2 * npt);
+  if (!g->pt_start || !g->pt_u || !g->pt_s || !g->pt_h || !g->pt_xy) {
+    aq_bgeom_free(g);
+    return AQ_ERR_NOMEM;
+  }
+  for (int32_t s = 0; s <= a->nsegs; s++) g->pt_start[s] = a->seg_start[s] + s;
+  for (int32_t s = 0; s < a->nsegs; s++) {
+    int32_t i0 = g->pt_start[s], i1 = a->seg_start[s + 1] + s; /* last point */
+    const aq_bspline *sp = a->seg_curve[s] >= 0 ? splines[a->seg_curve[s]] : NULL;
+    for (int32_t i = i0; i <= i1; i++) {
+      int32_t p = a->seg_pts[i];
+      g->pt_u[i] = a->seg_pu[i];
+      g->pt_h[i] = m->point_spacing[p];
+      g->pt_xy[2 * i] = m->point_xy[2 * p];
+      g->pt_xy[2 * i + 1] = m->point_xy[2 * p + 1];
+      if (i == i0) { g->pt_s[i] = 0.0; continue; }
+      double len;
+      if (sp) {
+        len = fabs(aq_bspline_arclen(sp, g->pt_u[i - 1], g->pt_u[i]));
+      } else {
+        double dx = g->pt_xy[2 * i] - g->pt_xy[2 * i - 2], dy = g->pt_xy[2 * i + 1] - g->pt_xy[2 * i - 1];
+        len = sqrt(dx * dx + dy * dy);
+      }
+      g->pt_s[i] = g->pt_s[i - 1] + len;
+    }
+  }
+  g->ncurves = m->ncurves;
+  g->spline = splines; /* ownership moves to the geometry */
+  *out = g;
+  return AQ_OK;
+}
+
+/* Integral of 1/h over length L with h linear from ha to hb. */
+static double inv_integral(double L, double ha, double hb) {
+  if (fabs(hb - ha) <= 1e-12 * ha) return L / (0.5 * (ha + hb));
+  return L * log(hb / ha) / (hb - ha);
+}
+
+double aq_bgeom_piece_integral(const aq_bgeom *g, int32_t s, int32_t k) {
+  int32_t i = g->pt_start[s] + k;
+  return inv_integral(g->pt_s[i + 1] - g->pt_s[i], g->pt_h[i], g->pt_h[i + 1]);
+}
+
+void aq_discretise_counts(const aq_ganalysis *a, const aq_bgeom *g, int32_t *ne, double *ideal) {
+  for (int32_t s = 0; s < a->nsegs; s++) {
+    for (int32_t k = a->seg_start[s]; k < a->seg_start[s + 1]; k++) {
+      int32_t e = a->seg_edges[k];
+      double I = aq_bgeom_piece_integral(g, s, k - a->seg_start[s]);
+      ideal[e] = I;
+      long n = lround(I);
+      ne[e] = (int32_t)(n < 1 ? 1 : n);
+    }
+  }
+}
+
+/* ---- public evaluation --------------------------------------------------- */
+
+/* Piece k of segment s containing u (parameters may decrease along s). */
+static int32_t find_piece(const aq_bgeom *g, int32_t s, double u) {
+  int32_t i0 = g->pt_start[s], i1 = g->pt_start[s + 1] - 1;
+  int up = g->pt_u[i1] >= g->pt_u[i0];
+  for (int32_t i = i0; i < i1 - 1; i++) {
+    if (up ? u <= g->pt_u[i + 1] : u >= g->pt_u[i + 1]) return i - i0;
+  }
+  return i1 - 1 - i0;
+}
+
+void aq_boundary_eval(const aq_boundary *b, int32_t seg, double u, double xy[2]) {
+  const aq_bgeom *g = b->geom;
+  if (b->seg_curved[seg]) {
+    aq_bspline_eval(g->spline[b->seg_curve[seg]], u, xy);
+    return;
+  }
+  int32_t i = g->pt_start[seg];
+  xy[0] = g->pt_xy[2 * i] + u * (g->pt_xy[2 * i + 2] - g->pt_xy[2 * i]);
+  xy[1] = g->pt_xy[2 * i + 1] + u * (g->pt_xy[2 * i + 3] - g->pt_xy[2 * i + 1]);
+}
+
+double aq_boundary_spacing_at(const aq_boundary *b, int32_t seg, double u) {
+  const aq_bgeom *g = b->geom;
+  int32_t i = g->pt_start[seg];
+  if (!b->seg_curved[seg]) {
+    double t = u < 0.0 ? 0.0 : (u > 1.0 ? 1.0 : u);
+    return g->pt_h[i] + t * (g->pt_h[i + 1] - g->pt_h[i]);
+  }
+  i += find_piece(g, seg, u);
+  const aq_bspline *sp = g->spline[b->seg_curve[seg]];
+  double L = g->pt_s[i + 1] - g->pt_s[i];
+  double lo = g->pt_u[i] < g->pt_u[i + 1] ? g->pt_u[i] : g->pt_u[i + 1];
+  double hi = g->pt_u[i] < g->pt_u[i + 1] ? g->pt_u[i + 1] : g->pt_u[i];
+  double uc = u < lo ? lo : (u > hi ? hi : u);
+  double sl = fabs(aq_bspline_arclen(sp, g->pt_u[i], uc));
+  double t = L > 0.0 ? sl / L : 0.0;
+  if (t > 1.0) t = 1.0;
+  return g->pt_h[i] + t * (g->pt_h[i + 1] - g->pt_h[i]);
+}
+
+/* ---- node placement --------------------------------------------------------- */
+
+/* Arc length positions of the n-1 interior nodes of a piece of length L
+ * with spacing from ha to hb (equal steps of the integral of 1/h). */
+static void piece_positions(double L, double ha, double hb, int32_t n, double *sj) {
+  double I = inv_integral(L, ha, hb);
+  for (int32_t j = 1; j < n; j++) {
+    double F = I * (double)j / (double)n;
+    if (fabs(hb - ha) <= 1e-12 * ha) sj[j] = L * (double)j / (double)n;
+    else sj[j] = (ha * exp(F * (hb - ha) / L) - ha) * L / (hb - ha);
+  }
+}
+
+aq_status aq_discretise_nodes(const aq_model *m, const aq_ganalysis *a, const int32_t *ne,
+                              aq_boundary *b) {
+  aq_bgeom *g = b->geom;
+  int32_t np = m->npoints, nE = a->nedges;
+  int32_t *pnode = malloc(sizeof(int32_t) * ((size_t)np + 1));
+  int32_t *en_start = malloc(sizeof(int32_t) * ((size_t)nE + 1));
+  int32_t *loop_dom = malloc(sizeof(int32_t) * ((size_t)m->nloops + 1));
+  if (!pnode || !en_start || !loop_dom) goto nomem;
+  for (int32_t dm = 0; dm < m->ndomains; dm++)
+    for (int32_t l = m->domain_loop_start[dm]; l < m->domain_loop_start[dm + 1]; l++) loop_dom[l] = dm;
+  int32_t nfix = 0;
+  for (int32_t p = 0; p < np; p++) pnode[p] = a->pdeg[p] > 0 ? nfix++ : -1;
+  int64_t nn = nfix, nb = 0;
+  en_start[0] = 0;
+  for (int32_t e = 0; e < nE; e++) {
+    nn += ne[e] - 1;
+    nb += ne[e];
+    en_start[e + 1] = en_start[e] + ne[e] + 1;
+  }
+  if (nn > INT32_MAX / 4 || nb > INT32_MAX / 4) goto nomem;
+  b->nnodes = (int32_t)nn;
+  b->nedges = (int32_t)nb;
+  b->xy = malloc(sizeof(double) * 2 * (size_t)nn);
+  b->spacing = malloc(sizeof(double) * (size_t)nn);
+  b->kind = malloc((size_t)nn);
+  b->seg = malloc(sizeof(int32_t) * (size_t)nn);
+  b->u = malloc(sizeof(double) * (size_t)nn);
+  b->model_point = malloc(sizeof(int32_t) * (size_t)nn);
+  b->edge = malloc(sizeof(int32_t) * 2 * (size_t)nb);
+  b->edge_left = malloc(sizeof(int32_t) * (size_t)nb);
+  b->edge_right = malloc(sizeof(int32_t) * (size_t)nb);
+  b->edge_seg = malloc(sizeof(int32_t) * (size_t)nb);
+  g->edge_u = malloc(sizeof(double) * 2 * (size_t)nb);
+  b->seg_node_start = malloc(sizeof(int32_t) * ((size_t)a->nsegs + 1));
+  b->seg_nodes = malloc(sizeof(int32_t) * ((size_t)nb + (size_t)a->nsegs));
+  int32_t *en = malloc(sizeof(int32_t) * (size_t)en_start[nE] + 1);
+  double *eu = malloc(sizeof(double) * (size_t)en_start[nE] + 1);
+  int32_t maxn = 1;
+  for (int32_t e = 0; e < nE; e++) if (ne[e] > maxn) maxn = ne[e];
+  double *sj = malloc(sizeof(double) * ((size_t)maxn + 1));
+  double *uj = malloc(sizeof(double) * ((size_t)maxn + 1));
+  b->loop_start = malloc(sizeof(int32_t) * ((size_t)m->nloops + 1));
+  int64_t nln = 0;
+  for (int32_t i = 0; i < m->loop_start[m->nloops]; i++) nln += ne[a->loop_edge[i]];
+  b->loop_nodes = malloc(sizeof(int32_t) * ((size_t)nln + 1));
+  if (!b->xy || !b->spacing || !b->kind || !b->seg || !b->u || !b->model_point || !b->edge ||
+      !b->edge_left || !b->edge_right || !b->edge_seg || !g->edge_u || !b->seg_node_start ||
+      !b->seg_nodes || !en || !eu || !sj || !uj || !b->loop_start || !b->loop_nodes) {
+    free(en); free(eu); free(sj); free(uj);
+    goto nomem;
+  }
+  for (int32_t p = 0; p < np; p++) {
+    int32_t v = pnode[p];
+    if (v < 0) continue;
+    b->xy[2 * v] = m->point_xy[2 * p];
+    b->xy[2 * v + 1] = m->point_xy[2 * p + 1];
+    b->spacing[v] = m->point_spacing[p];
+    b->kind[v] = AQ_NODE_FIXED;
+    b->seg[v] = -1;
+    b->u[v] = 0.0;
+    b->model_point[v] = p;
+  }
+  int32_t next = nfix, sn = 0;
+  for (int32_t s = 0; s < a->nsegs; s++) {
+    const aq_bspline *sp = a->seg_curve[s] >= 0 ? g->spline[a->seg_curve[s]] : NULL;
+    b->seg_node_start[s] = sn;
+    for (int32_t k = a->seg_start[s]; k < a->seg_start[s + 1]; k++) {
+      int32_t e = a->seg_edges[k], n = ne[e];
+      int32_t i = g->pt_start[s] + (k - a->seg_start[s]);
+      double uP = g->pt_u[i], uQ = g->pt_u[i + 1], hP = g->pt_h[i], hQ = g->pt_h[i + 1];
+      double L = g->pt_s[i + 1] - g->pt_s[i];
+      piece_positions(L, hP, hQ, n, sj);
+      sj[0] = 0.0;
+      sj[n] = L;
+      uj[0] = uP;
+      uj[n] = uQ;
+      if (!sp) {
+        for (int32_t j = 1; j < n; j++) uj[j] = uP + (uQ - uP) * sj[j] / L;
+      } else if (uQ >= uP) {
+        for (int32_t j = 1; j < n; j++)
+          uj[j] = aq_bspline_param_at_length(sp, uj[j - 1], sj[j] - sj[j - 1]);
+      } else {
+        for (int32_t j = n - 1; j >= 1; j--)
+          uj[j] = aq_bspline_param_at_length(sp, uj[j + 1], sj[j + 1] - sj[j]);
+      }
+      /* nodes in segment order: P, interior..., (Q is the next piece's P) */
+      int32_t base = en_start[e];
+      int fwd = a->seg_efwd[k];
+      for (int32_t j = 0; j <= n; j++) {
+        int32_t v;
+        if (j == 0) v = pnode[a->seg_pts[i]];
+        else if (j == n) v = pnode[a->seg_pts[i + 1]];
+        else {
+          v = next++;
+          if (sp) aq_bspline_eval(sp, uj[j], b->xy + 2 * v);
+          else {
+            double t = sj[j] / L;
+            b->xy[2 * v] = g->pt_xy[2 * i] + t * (g->pt_xy[2 * i + 2] - g->pt_xy[2 * i]);
+            b->xy[2 * v + 1] = g->pt_xy[2 * i + 1] + t * (g->pt_xy[2 * i + 3] - g->pt_xy[2 * i + 1]);
+          }
+          b->spacing[v] = hP + (hQ - hP) * sj[j] / L;
+          b->kind[v] = (int8_t)(sp ? AQ_NODE_CURVE : AQ_NODE_LINE);
+          b->seg[v] = s;
+          b->u[v] = uj[j];
+          b->model_point[v] = -1;
+        }
+        if (j < n || k == a->seg_start[s + 1] - 1) b->seg_nodes[sn++] = v;
+        int32_t slot = base + (fwd ? j : n - j);
+        en[slot] = v;
+        eu[slot] = uj[j];
+      }
+    }
+  }
+  b->seg_node_start[a->nsegs] = sn;
+  /* boundary edges, model edge by model edge */
+  int32_t be = 0;
+  for (int32_t e = 0; e < nE; e++) {
+    int32_t l = loop_dom[a->eloop_l[e]], r = a->eloop_r[e] >= 0 ? loop_dom[a->eloop_r[e]] : -1;
+    for (int32_t j = 0; j < ne[e]; j++, be++) {
+      b->edge[2 * be] = en[en_start[e] + j];
+      b->edge[2 * be + 1] = en[en_start[e] + j + 1];
+      g->edge_u[2 * be] = eu[en_start[e] + j];
+      g->edge_u[2 * be + 1] = eu[en_start[e] + j + 1];
+      b->edge_left[be] = l;
+      b->edge_right[be] = r;
+      b->edge_seg[be] = a->eseg[e];
+    }
+  }
+  /* loops */
+  int32_t ln = 0;
+  for (int32_t l = 0; l < m->nloops; l++) {
+    b->loop_start[l] = ln;
+    for (int32_t i = m->loop_start[l]; i < m->loop_start[l + 1]; i++) {
+      int32_t e = a->loop_edge[i], n = ne[e];
+      for (int32_t j = 0; j < n; j++)
+        b->loop_nodes[ln++] = a->loop_fwd[i] ? en[en_start[e] + j] : en[en_start[e] + n - j];
+    }
+  }
+  b->loop_start[m->nloops] = ln;
+  free(en); free(eu); free(sj); free(uj);
+  free(pnode); free(en_start); free(loop_dom);
+  return AQ_OK;
+nomem:
+  free(pnode); free(en_start); free(loop_dom);
+  return AQ_ERR_NOMEM;
+}
+
+/* ---- crossing check ------------------------------------------------------------ */
+
+typedef struct ebox { double x0, x1, y0, y1; int32_t e; } ebox;
+
+static int cmp_box(const void *pa, const void *pb) {
+  const ebox *a = pa, *b = pb;
+  return a->x0 < b->x0 ? -1 : (a->x0 > b->x0);
+}
+
+/* 1 if edges (p,q) and (r,s) (no shared node) touch or cross. */
+static int edges_meet(const double *p, const double *q, const double *r, const double *s) {
+  int o1 = aq_orient2d_exact_sign(p, q, r), o2 = aq_orient2d_exact_sign(p, q, s);
+  int o3 = aq_orient2d_exact_sign(r, s, p), o4 = aq_orient2d_exact_sign(r, s, q);
+  /* collinear edges whose boxes overlap (tested by the caller) overlap */
+  return !(o1 * o2 > 0 || o3 * o4 > 0);
+}
+
+aq_status aq_discretise_check_crossings(const aq_model *m, const aq_boundary *b, aq_diag *d) {
+  int32_t n = b->nedges;
+  ebox *bx = malloc(sizeof *bx * ((size_t)n + 1));
+  if (!bx) return AQ_ERR_NOMEM;
+  for (int32_t e = 0; e < n; e++) {
+    const double *p = b->xy + 2 * b->edge[2 * e], *q = b->xy + 2 * b->edge[2 * e + 1];
+    bx[e].x0 = p[0] < q[0] ? p[0] : q[0];
+    bx[e].x1 = p[0] < q[0] ? q[0] : p[0];
+    bx[e].y0 = p[1] < q[1] ? p[1] : q[1];
+    bx[e].y1 = p[1] < q[1] ? q[1] : p[1];
+    bx[e].e = e;
+  }
+  qsort(bx, (size_t)n, sizeof *bx, cmp_box);
+  for (int32_t i = 0; i < n; i++) {
+    int32_t e = bx[i].e;
+    for (int32_t j = i + 1; j < n && bx[j].x0 <= bx[i].x1; j++) {
+      int32_t f = bx[j].e;
+      if (bx[j].y0 > bx[i].y1 || bx[j].y1 < bx[i].y0) continue;
+      if (!b->seg_curved[b->edge_seg[e]] && !b->seg_curved[b->edge_seg[f]]) continue;
+      int32_t a0 = b->edge[2 * e], a1 = b->edge[2 * e + 1];
+      int32_t c0 = b->edge[2 * f], c1 = b->edge[2 * f + 1];
+      if (a0 == c0 || a0 == c1 || a1 == c0 || a1 == c1) continue;
+      if (edges_meet(b->xy + 2 * a0, b->xy + 2 * a1, b->xy + 2 * c0, b->xy + 2 * c1)) {
+        int32_t cs = b->seg_curved[b->edge_seg[e]] ? b->edge_seg[e] : b->edge_seg[f];
+        int32_t c = b->seg_curve[cs];
+        free(bx);
+        return aq_diag_set(d, AQ_ERR_GEOMETRY, m->path, m->curve_line[c],
+                           "curve crosses another boundary edge once discretised "
+                           "(it bulges over a nearby edge; add points to the curve)");
+      }
+    }
+  }
+  free(bx);
+  return AQ_OK;
+}
