@@ -11,6 +11,7 @@
  * The spacing of a new point is interpolated linearly in the triangle
  * that contains it. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 
 #include "aq_predicates.h"
@@ -22,65 +23,59 @@
  * edge is refused. */
 #define AQ_MIN_DIST_BOUNDARY 0.40
 
+/* The front: a FIFO ring of (triangle, stamp).  Points are created next
+ * to the triangle that asked for them, so serving the front in order of
+ * arrival advances it layer by layer and keeps memory access local. */
 typedef struct heap_item {
-  float key;
   int32_t t;
   uint32_t stamp;
 } heap_item;
 
 typedef struct heap {
   heap_item *a;
-  int64_t n, cap;
+  int64_t head, n, cap; /* items a[(head + i) % cap], i < n */
 } heap;
 
 static int heap_push(heap *hp, float key, int32_t t, uint32_t stamp) {
+  (void)key;
   if (hp->n >= hp->cap) {
-    int64_t want = hp->cap * 2 + 1024;
-    heap_item *p = realloc(hp->a, sizeof(heap_item) * (size_t)want);
+    int64_t want = hp->cap * 2 + 4096;
+    heap_item *p = malloc(sizeof(heap_item) * (size_t)want);
     if (!p) return 0;
+    for (int64_t i = 0; i < hp->n; i++) p[i] = hp->a[(hp->head + i) % hp->cap];
+    free(hp->a);
     hp->a = p;
+    hp->head = 0;
     hp->cap = want;
   }
-  int64_t i = hp->n++;
-  heap_item it = {key, t, stamp};
-  while (i > 0) {
-    int64_t parent = (i - 1) / 2;
-    if (hp->a[parent].key >= key) break;
-    hp->a[i] = hp->a[parent];
-    i = parent;
-  }
-  hp->a[i] = it;
+  int64_t i = hp->head + hp->n++;
+  if (i >= hp->cap) i -= hp->cap;
+  hp->a[i].t = t;
+  hp->a[i].stamp = stamp;
   return 1;
 }
 
 static heap_item heap_pop(heap *hp) {
-  heap_item top = hp->a[0], last = hp->a[--hp->n];
-  int64_t i = 0, n = hp->n;
-  for (;;) {
-    int64_t l = 2 * i + 1;
-    if (l >= n) break;
-    if (l + 1 < n && hp->a[l + 1].key > hp->a[l].key) l++;
-    if (hp->a[l].key <= last.key) break;
-    hp->a[i] = hp->a[l];
-    i = l;
-  }
-  if (n > 0) hp->a[i] = last;
+  heap_item top = hp->a[hp->head];
+  if (++hp->head == hp->cap) hp->head = 0;
+  hp->n--;
   return top;
 }
 
-/* rho = R sqrt(3) / h of triangle t (h: mean of its vertices' spacing). */
-static double tri_rho(const aq_cdt *c, int32_t t) {
+/* rho^2 where rho = R sqrt(3) / h of triangle t (h: mean of its
+ * vertices' spacing): 1 for an equilateral triangle of side h. */
+static double tri_rho2(const aq_cdt *c, int32_t t) {
   const int32_t *v = c->tv + 3 * t;
   const double *a = c->xy + 2 * v[0], *b = c->xy + 2 * v[1], *p = c->xy + 2 * v[2];
   double abx = b[0] - a[0], aby = b[1] - a[1];
   double bcx = p[0] - b[0], bcy = p[1] - b[1];
   double cax = a[0] - p[0], cay = a[1] - p[1];
-  double area2 = abx * (-cay) - aby * (-cax); /* cross(ab, ac) */
+  double area2 = aby * cax - abx * cay; /* cross(ab, ac) */
   double l2 = (abx * abx + aby * aby) * (bcx * bcx + bcy * bcy) * (cax * cax + cay * cay);
   double h = (c->h[v[0]] + c->h[v[1]] + c->h[v[2]]) * (1.0 / 3.0);
-  if (!(area2 > 0)) return 1e30;
-  /* R = |ab||bc||ca| / (2 * area2) */
-  return sqrt(l2) / area2 * 0.5 * 1.7320508075688772 / h;
+  if (!(area2 > 0)) return 1e300;
+  /* R^2 = l2 / (4 area2^2), rho^2 = 3 R^2 / h^2 */
+  return 0.75 * l2 / (area2 * area2 * h * h);
 }
 
 /* Is triangle t (not accepted) on the front? */
@@ -99,7 +94,7 @@ static int consider(aq_cdt *c, heap *hp, int32_t t) {
   if (c->tdom[t] < 0 || (c->tf[t] & (AQ_TF_ACCEPT | AQ_TF_HEAP | AQ_TF_DEAD))) return 1;
   if (!on_front(c, t)) return 1;
   c->tf[t] |= AQ_TF_HEAP;
-  return heap_push(hp, (float)tri_rho(c, t), t, c->tstamp[t]);
+  return heap_push(hp, 0.0f, t, c->tstamp[t]);
 }
 
 /* Accept t and queue its neighbours that now lie on the front. */
@@ -183,14 +178,14 @@ static double interp_h(const aq_cdt *c, int32_t t, const double p[2]) {
 }
 
 aq_status aq_refine_frontal(aq_cdt *c, aq_diag *d) {
-  heap hp = {NULL, 0, 0};
+  heap hp = {NULL, 0, 0, 0};
   aq_status st = AQ_OK;
   /* estimate the final size and reserve once */
   double est = 0;
   for (int32_t t = 0; t < c->nt; t++) {
     if (c->tdom[t] < 0 || (c->tf[t] & AQ_TF_DEAD)) continue;
     const int32_t *v = c->tv + 3 * t;
-    double ar = 0.5 * aq_orient2d(c->xy + 2 * v[0], c->xy + 2 * v[1], c->xy + 2 * v[2]);
+    double ar = 0.5 * aq_tri_orient(c->xy + 2 * v[0], c->xy + 2 * v[1], c->xy + 2 * v[2]);
     double h = (c->h[v[0]] + c->h[v[1]] + c->h[v[2]]) / 3.0;
     est += ar / (0.4330127 * h * h);
   }
@@ -202,17 +197,27 @@ aq_status aq_refine_frontal(aq_cdt *c, aq_diag *d) {
   for (int32_t t = 0; t < c->nt; t++) {
     c->tf[t] &= (uint8_t)~(AQ_TF_ACCEPT | AQ_TF_HEAP);
     if (c->tdom[t] < 0 || (c->tf[t] & AQ_TF_DEAD)) continue;
-    if (tri_rho(c, t) < AQ_RHO_ACCEPT) c->tf[t] |= AQ_TF_ACCEPT;
+    if (tri_rho2(c, t) < AQ_RHO_ACCEPT * AQ_RHO_ACCEPT) c->tf[t] |= AQ_TF_ACCEPT;
   }
   for (int32_t t = 0; t < c->nt; t++)
     if (!consider(c, &hp, t)) goto nomem;
 
   int64_t max_points = (int64_t)(4.0 * est) + 10000;
   int64_t added = 0;
+#ifdef AQ_TRI_STATS
+  int64_t npop = 0, nstale = 0, nrej = 0, ncavsum = 0;
+#define STAT(x) x
+#else
+#define STAT(x)
+#endif
   while (hp.n > 0) {
     heap_item it = heap_pop(&hp);
     int32_t t = it.t;
-    if (c->tstamp[t] != it.stamp || (c->tf[t] & (AQ_TF_DEAD | AQ_TF_ACCEPT))) continue;
+    STAT(npop++);
+    if (c->tstamp[t] != it.stamp || (c->tf[t] & (AQ_TF_DEAD | AQ_TF_ACCEPT))) {
+      STAT(nstale++);
+      continue;
+    }
     c->tf[t] &= (uint8_t)~AQ_TF_HEAP;
     double x[2];
     if (added >= max_points || !frontal_point(c, t, x)) {
@@ -230,14 +235,16 @@ aq_status aq_refine_frontal(aq_cdt *c, aq_diag *d) {
     int r = aq_cdt_insert(c, ip, tl, 1, AQ_MIN_DIST_BOUNDARY * h);
     if (r < 0) goto nomem;
     if (r == AQ_INS_REJECT) {
+      STAT(nrej++);
       c->np--;
       if (!accept_tri(c, &hp, t)) goto nomem;
       continue;
     }
     added++;
+    STAT(ncavsum += c->ncav);
     for (int32_t k = 0; k < c->nnew; k++) {
       int32_t s = c->newt[k];
-      if (tri_rho(c, s) < AQ_RHO_ACCEPT) c->tf[s] |= AQ_TF_ACCEPT;
+      if (tri_rho2(c, s) < AQ_RHO_ACCEPT * AQ_RHO_ACCEPT) c->tf[s] |= AQ_TF_ACCEPT;
     }
     for (int32_t k = 0; k < c->nnew; k++) {
       int32_t s = c->newt[k];
@@ -249,6 +256,10 @@ aq_status aq_refine_frontal(aq_cdt *c, aq_diag *d) {
       }
     }
   }
+#ifdef AQ_TRI_STATS
+  fprintf(stderr, "refine: pops %lld stale %lld added %lld rejected %lld cavity tris %lld\n",
+          (long long)npop, (long long)nstale, (long long)added, (long long)nrej, (long long)ncavsum);
+#endif
   free(hp.a);
   return st;
 nomem:

@@ -6,6 +6,7 @@
 #include <time.h>
 
 #include "aq_boundary.h"
+#include "aq_types.h"
 #include "aq_tri.h"
 #include "aq_tri_internal.h"
 
@@ -18,49 +19,74 @@ aq_tri_opts aq_tri_opts_default(void) {
 
 static double now_s(void) {
   struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* Copy the live domain triangles of c into a new aq_mesh2d. */
-static aq_status make_output(const aq_cdt *c, const aq_boundary *b, aq_mesh2d **out) {
+/* Move the live domain triangles of c into a new aq_mesh2d.  The point
+ * arrays and two triangle arrays of c are handed over to the mesh (no
+ * copy); c can only be freed afterwards. */
+static aq_status make_output(aq_cdt *c, const aq_boundary *b, aq_mesh2d **out) {
   int32_t ntri = 0;
   for (int32_t t = 0; t < c->nt; t++)
     if (!(c->tf[t] & AQ_TF_DEAD) && c->tdom[t] >= 0) ntri++;
-  int32_t nn = c->np - 3;
-  aq_mesh2d *m = aq_mesh2d_new(b->ndomains, nn, ntri);
-  if (!m) return AQ_ERR_NOMEM;
-  m->nnodes = nn;
-  m->nbnodes = b->nnodes;
-  const int32_t f = c->frame;
-  memcpy(m->xy, c->xy, sizeof(double) * 2 * (size_t)f);
-  memcpy(m->xy + 2 * (size_t)f, c->xy + 2 * (size_t)(f + 3),
-         sizeof(double) * 2 * (size_t)(nn - f));
-  memcpy(m->spacing, c->h, sizeof(double) * (size_t)f);
-  memcpy(m->spacing + f, c->h + f + 3, sizeof(double) * (size_t)(nn - f));
-  for (int32_t i = 0; i < nn; i++) {
-    if (i < b->nnodes) {
-      m->node_kind[i] = b->kind ? b->kind[i] : AQ_NODE_FIXED;
-      m->node_seg[i] = b->seg ? b->seg[i] : -1;
-      m->node_u[i] = b->u ? b->u[i] : 0.0;
-    } else {
-      m->node_kind[i] = (int8_t)(i < f ? AQ_NODE_FIXED : AQ_NODE_INTERIOR);
-      m->node_seg[i] = -1;
-      m->node_u[i] = 0.0;
-    }
+  const int32_t f = c->frame, nn = c->np - 3;
+  aq_mesh2d *m = calloc(1, sizeof *m);
+  int32_t *conn = realloc(c->tn, sizeof(int32_t) * 4 * ((size_t)ntri + 1));
+  if (conn) c->tn = NULL;
+  int8_t *kind = malloc((size_t)nn + 1);
+  int32_t *seg = malloc(sizeof(int32_t) * ((size_t)nn + 1));
+  double *u = malloc(sizeof(double) * ((size_t)nn + 1));
+  if (!m || !conn || !kind || !seg || !u) {
+    free(m);
+    free(conn);
+    free(kind);
+    free(seg);
+    free(u);
+    return AQ_ERR_NOMEM;
   }
   int32_t e = 0;
   for (int32_t t = 0; t < c->nt; t++) {
     if ((c->tf[t] & AQ_TF_DEAD) || c->tdom[t] < 0) continue;
-    for (int k = 0; k < 3; k++) {
-      int32_t v = c->tv[3 * t + k];
-      m->conn[4 * e + k] = v < f ? v : v - 3;
-    }
-    m->conn[4 * e + 3] = -1;
-    m->elem_domain[e] = c->tdom[t];
+    const int32_t *v = c->tv + 3 * t;
+    int32_t *q = conn + 4 * e;
+    q[0] = v[0] < f ? v[0] : v[0] - 3;
+    q[1] = v[1] < f ? v[1] : v[1] - 3;
+    q[2] = v[2] < f ? v[2] : v[2] - 3;
+    q[3] = -1;
+    c->tdom[e] = c->tdom[t]; /* e <= t: in-place compaction */
     e++;
   }
+  memmove(c->xy + 2 * (size_t)f, c->xy + 2 * (size_t)(f + 3),
+          sizeof(double) * 2 * (size_t)(nn - f));
+  memmove(c->h + f, c->h + f + 3, sizeof(double) * (size_t)(nn - f));
+  for (int32_t i = 0; i < nn; i++) {
+    if (i < b->nnodes) {
+      kind[i] = b->kind ? b->kind[i] : AQ_NODE_FIXED;
+      seg[i] = b->seg ? b->seg[i] : -1;
+      u[i] = b->u ? b->u[i] : 0.0;
+    } else {
+      kind[i] = (int8_t)(i < f ? AQ_NODE_FIXED : AQ_NODE_INTERIOR);
+      seg[i] = -1;
+      u[i] = 0.0;
+    }
+  }
+  m->ndomains = b->ndomains;
+  m->nnodes = nn;
+  m->nbnodes = b->nnodes;
+  m->xy = c->xy;
+  m->spacing = c->h;
+  m->node_kind = kind;
+  m->node_seg = seg;
+  m->node_u = u;
+  m->cap_nodes = nn + 1; /* the smallest capacity of the node arrays */
   m->nelems = e;
+  m->conn = conn;
+  m->elem_domain = c->tdom;
+  m->cap_elems = ntri + 1;
+  c->xy = NULL;
+  c->h = NULL;
+  c->tdom = NULL;
   *out = m;
   return AQ_OK;
 }

@@ -58,7 +58,7 @@ aq_status aq_tri_smooth(aq_cdt *c, int passes) {
         if (c->tdom[t] < 0 || (c->tf[t] & AQ_TF_DEAD)) continue;
         const int32_t *v = c->tv + 3 * t;
         if (v[0] < first && v[1] < first && v[2] < first) continue;
-        if (aq_orient2d(nxy + 2 * v[0], nxy + 2 * v[1], nxy + 2 * v[2]) > 0) continue;
+        if (aq_tri_orient(nxy + 2 * v[0], nxy + 2 * v[1], nxy + 2 * v[2]) > 0) continue;
         for (int i = 0; i < 3; i++) {
           int32_t p = v[i];
           if (p < first) continue;

@@ -58,6 +58,10 @@ static void check_mesh(const char *name, const aq_boundary *b, const aq_mesh2d *
   memset(q, 0, sizeof *q);
   q->min_ratio = 1e30;
   q->min_angle = 180;
+  aq_diag d;
+  aq_diag_clear(&d);
+  aq_status cst = aq_mesh2d_check(m, b, AQ_CHECK_DELAUNAY | AQ_CHECK_PARITY, &d);
+  AQ_CHECK_MSG(cst == AQ_OK, "%s: aq_mesh2d_check: %s", name, d.msg);
   AQ_CHECK(m->nbnodes == b->nnodes);
   AQ_CHECK(m->nnodes >= b->nnodes + b->nwells);
   for (int32_t i = 0; i < b->nnodes; i++)

@@ -55,7 +55,7 @@ static double spacing_at(aq_fixture_spacing_fn fn, void *ctx, double h, double x
 /* Fractions in (0, 1) of the interior nodes of segment p->q: equal steps of
  * the integral of 1/h along it.  Returns the count, fills t (may be NULL). */
 static int32_t cut_segment(const double *p, const double *q, double h, aq_fixture_spacing_fn fn,
-                           void *ctx, double *t) {
+                           void *ctx, double *t, int32_t force) {
   enum { NS = 512 };
   double cum[NS + 1];
   double len = hypot(q[0] - p[0], q[1] - p[1]);
@@ -68,6 +68,7 @@ static int32_t cut_segment(const double *p, const double *q, double h, aq_fixtur
   }
   int32_t n = (int32_t)floor(cum[NS] + 0.5);
   if (n < 1) n = 1;
+  if (force > 0) n = force + 1;
   if (t) {
     int j = 0;
     for (int32_t k = 1; k < n; k++) {
@@ -134,10 +135,22 @@ aq_status aq_fixture_polygons(const aq_fixture_poly *polys, int32_t npolys, int3
       }
     }
   }
+  /* pieces per segment; a domain with an odd edge count gets one more
+   * piece on its longest outer segment (a cheap parity control) */
+  for (int32_t s = 0; s < ns; s++)
+    sg[s].nint = cut_segment(cxy + 2 * sg[s].c0, cxy + 2 * sg[s].c1, h, fn, ctx, NULL, 0);
+  for (int32_t dm = 0; dm < ndomains; dm++) {
+    int32_t cnt = 0, best = -1;
+    for (int32_t s = 0; s < ns; s++) {
+      if (sg[s].left != dm && sg[s].right != dm) continue;
+      cnt += sg[s].nint + 1;
+      if (sg[s].right < 0 && (best < 0 || sg[s].nint > sg[best].nint)) best = s;
+    }
+    if (cnt % 2 == 1 && best >= 0) sg[best].nint++;
+  }
   /* nodes: corners, then the interior nodes of every segment */
   int32_t nn = nc;
   for (int32_t s = 0; s < ns; s++) {
-    sg[s].nint = cut_segment(cxy + 2 * sg[s].c0, cxy + 2 * sg[s].c1, h, fn, ctx, NULL);
     sg[s].first = nn;
     nn += sg[s].nint;
   }
@@ -192,7 +205,7 @@ aq_status aq_fixture_polygons(const aq_fixture_poly *polys, int32_t npolys, int3
   for (int32_t s = 0; s < ns; s++) {
     const double *p = cxy + 2 * sg[s].c0, *q = cxy + 2 * sg[s].c1;
     double len = hypot(q[0] - p[0], q[1] - p[1]);
-    cut_segment(p, q, h, fn, ctx, tt);
+    cut_segment(p, q, h, fn, ctx, tt, sg[s].nint);
     for (int32_t k = 0; k < sg[s].nint; k++) {
       int32_t v = sg[s].first + k;
       double x = p[0] + tt[k] * (q[0] - p[0]), y = p[1] + tt[k] * (q[1] - p[1]);
