@@ -296,6 +296,109 @@ static void test_grid(void) {
   aq_mesh2d_destroy(m);
 }
 
+
+/* Outer boundary of grid(n), counter-clockwise, as a hand-filled boundary. */
+typedef struct grid_bnd {
+  aq_boundary b;
+  int32_t *edge, *left, *right, dls[2], ls[2], *ln;
+} grid_bnd;
+
+static void grid_bnd_init(grid_bnd *g, const aq_mesh2d *m, int n) {
+  memset(g, 0, sizeof *g);
+  int nb = 4 * n;
+  g->edge = malloc(sizeof(int32_t) * 2 * (size_t)nb);
+  g->left = malloc(sizeof(int32_t) * (size_t)nb);
+  g->right = malloc(sizeof(int32_t) * (size_t)nb);
+  g->ln = malloc(sizeof(int32_t) * (size_t)nb);
+  int k = 0;
+  for (int i = 0; i < n; i++) g->ln[k++] = i;                         /* bottom */
+  for (int j = 0; j < n; j++) g->ln[k++] = j * (n + 1) + n;           /* right  */
+  for (int i = n; i > 0; i--) g->ln[k++] = n * (n + 1) + i;           /* top    */
+  for (int j = n; j > 0; j--) g->ln[k++] = j * (n + 1);               /* left   */
+  for (k = 0; k < nb; k++) {
+    g->edge[2 * k] = g->ln[k];
+    g->edge[2 * k + 1] = g->ln[(k + 1) % nb];
+    g->left[k] = 0;
+    g->right[k] = -1;
+  }
+  g->dls[0] = 0; g->dls[1] = 1;
+  g->ls[0] = 0; g->ls[1] = nb;
+  g->b.ndomains = 1;
+  g->b.nnodes = m->nnodes; /* all grid nodes count as "boundary" nodes here */
+  g->b.nedges = nb;
+  g->b.edge = g->edge;
+  g->b.edge_left = g->left;
+  g->b.edge_right = g->right;
+  g->b.nloops = 1;
+  g->b.domain_loop_start = g->dls;
+  g->b.loop_start = g->ls;
+  g->b.loop_nodes = g->ln;
+}
+
+static void grid_bnd_free(grid_bnd *g) {
+  free(g->edge);
+  free(g->left);
+  free(g->right);
+  free(g->ln);
+}
+
+/* Random jitter and diagonal choices; random single defects must be caught. */
+static void test_random_defects(void) {
+  const int n = 40;
+  uint64_t r = 12345;
+  aq_mesh2d *m = grid(n);
+  if (aq_mesh2d_reserve(m, m->nnodes, m->nelems + 1) != AQ_OK) abort();
+  m->nbnodes = m->nnodes;
+  for (int v = 0; v < m->nnodes; v++) {
+    int i = v % (n + 1), j = v / (n + 1);
+    if (i == 0 || j == 0 || i == n || j == n) continue;
+    r = r * 6364136223846793005ull + 1442695040888963407ull;
+    m->xy[2 * v] += 0.05 * ((double)(r >> 40) / (double)(1ull << 24) - 0.5);
+    r = r * 6364136223846793005ull + 1442695040888963407ull;
+    m->xy[2 * v + 1] += 0.05 * ((double)(r >> 40) / (double)(1ull << 24) - 0.5);
+  }
+  for (int e = 0; e < m->nelems; e += 2) {  /* flip about half the diagonals */
+    r = r * 6364136223846793005ull + 1442695040888963407ull;
+    if ((r >> 33) & 1) {
+      int32_t a = m->conn[4 * e], b = m->conn[4 * e + 1], c = m->conn[4 * e + 2];
+      int32_t dd = m->conn[4 * e + 6];
+      int32_t t[8] = {a, b, dd, -1, b, c, dd, -1};
+      memcpy(m->conn + 4 * e, t, sizeof t);
+    }
+  }
+  grid_bnd g;
+  grid_bnd_init(&g, m, n);
+  AQ_CHECK(check(m, &g.b, AQ_CHECK_PARITY, NULL) == 1);
+  int32_t *keep = malloc(sizeof(int32_t) * 4 * (size_t)m->nelems);
+  memcpy(keep, m->conn, sizeof(int32_t) * 4 * (size_t)m->nelems);
+  int missed = 0;
+  for (int trial = 0; trial < 300; trial++) {
+    r = r * 6364136223846793005ull + 1442695040888963407ull;
+    int32_t e = (int32_t)((r >> 20) % (uint64_t)m->nelems);
+    int kind = trial % 3;
+    if (kind == 0) {            /* reverse one triangle */
+      int32_t t = m->conn[4 * e];
+      m->conn[4 * e] = m->conn[4 * e + 1];
+      m->conn[4 * e + 1] = t;
+    } else if (kind == 1) {     /* delete one element (swap with the last) */
+      memcpy(m->conn + 4 * e, m->conn + 4 * (m->nelems - 1), 4 * sizeof(int32_t));
+      m->nelems--;
+    } else {                    /* duplicate one element */
+      memcpy(m->conn + 4 * m->nelems, m->conn + 4 * e, 4 * sizeof(int32_t));
+      m->elem_domain[m->nelems] = 0;
+      m->nelems++;
+    }
+    if (check(m, &g.b, 0, "") != 0) missed++;
+    m->nelems = 2 * n * n;
+    memcpy(m->conn, keep, sizeof(int32_t) * 4 * (size_t)m->nelems);
+  }
+  AQ_CHECK_MSG(missed == 0, "%d of 300 defects not reported", missed);
+  AQ_CHECK(check(m, &g.b, AQ_CHECK_PARITY, NULL) == 1);
+  free(keep);
+  grid_bnd_free(&g);
+  aq_mesh2d_destroy(m);
+}
+
 int main(void) {
   test_two_triangles();
   test_two_quads_two_domains();
@@ -303,5 +406,6 @@ int main(void) {
   test_delaunay();
   test_parity();
   test_grid();
+  test_random_defects();
   return aq_test_result("test_mesh2d_check");
 }
