@@ -197,11 +197,16 @@ static aq_status check_loops(vctx *v) {
                       "well point %d lies on a loop (it is a vertex of the loop on line %d); "
                       "a well must be strictly inside a domain",
                       (int)m->point_id[p], (int)m->loop_line[seen[p]]);
-    for (int32_t u = 0; u < w && !s; u++)
-      if (m->well_pt[u] == p)
-        s = aq_diag_set(v->d, AQ_ERR_MODEL, v->file, m->well_line[w],
-                        "point %d is a well twice (also on line %d)", (int)m->point_id[p],
-                        (int)m->well_line[u]);
+  }
+  /* a point is a well at most once: reuse `seen` as point -> well index */
+  for (int32_t i = 0; i < m->npoints; i++) seen[i] = -1;
+  for (int32_t w = 0; w < m->nwells && !s; w++) {
+    int32_t p = m->well_pt[w];
+    if (seen[p] >= 0)
+      s = aq_diag_set(v->d, AQ_ERR_MODEL, v->file, m->well_line[w],
+                      "point %d is a well twice (also on line %d)", (int)m->point_id[p],
+                      (int)m->well_line[seen[p]]);
+    seen[p] = w;
   }
   free(seen);
   return s;
