@@ -1,0 +1,263 @@
+/* aq_quad.c -- driver of the triangle-to-quad conversion, quality
+ * figures and mixed-mesh adjacency.
+ *
+ * Order: advancing-front pairing -> residual movement (augmenting paths)
+ * -> the single residual of an odd domain moved to an outer edge ->
+ * quads built from the pairs -> leftover triangles removed by templates
+ * -> topological clean-up -> smoothing -> figures per domain.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aq_quad_internal.h"
+
+#define AQ_PI 3.14159265358979323846
+
+aq_quad_opts aq_quad_opts_default(void) {
+  aq_quad_opts o;
+  o.smoothing_passes = 8;
+  o.cleanup = 1;
+  return o;
+}
+
+double aq_quad_scaled_jacobian(const double p0[2], const double p1[2],
+                               const double p2[2], const double p3[2]) {
+  const double *p[4] = {p0, p1, p2, p3};
+  double q = 1.0;
+  for (int i = 0; i < 4; i++) {
+    double c = aq_q_corner_sj(p[(i + 3) & 3], p[i], p[(i + 1) & 3]);
+    if (c < q) q = c;
+  }
+  return q;
+}
+
+aq_status aq_q_adjacency(const aq_mesh2d *m, int32_t **out) {
+  int32_t nn = m->nnodes, ne = m->nelems;
+  int32_t *start = calloc((size_t)nn + 1, sizeof *start);
+  int32_t *cnt = calloc((size_t)nn + 1, sizeof *cnt);
+  int32_t *list = malloc((size_t)(4 * ne + 1) * sizeof *list);
+  int32_t *nbr = malloc((size_t)(4 * ne + 1) * sizeof *nbr);
+  if (!start || !cnt || !list || !nbr) {
+    free(start);
+    free(cnt);
+    free(list);
+    free(nbr);
+    return AQ_ERR_NOMEM;
+  }
+  for (int32_t e = 0; e < ne; e++) {
+    int k = m->conn[4 * e + 3] < 0 ? 3 : 4;
+    for (int j = 0; j < k; j++) start[m->conn[4 * e + j] + 1]++;
+  }
+  for (int32_t v = 0; v < nn; v++) start[v + 1] += start[v];
+  for (int32_t e = 0; e < ne; e++) {
+    int k = m->conn[4 * e + 3] < 0 ? 3 : 4;
+    for (int j = 0; j < k; j++) {
+      int32_t v = m->conn[4 * e + j];
+      list[start[v] + cnt[v]++] = e;
+    }
+  }
+  for (int32_t e = 0; e < ne; e++) {
+    int k = m->conn[4 * e + 3] < 0 ? 3 : 4;
+    nbr[4 * e + 3] = -1;
+    for (int j = 0; j < k; j++) {
+      int32_t a = m->conn[4 * e + j], b = m->conn[4 * e + (j + 1) % k], f = -1;
+      for (int32_t i = start[b]; i < start[b + 1] && f < 0; i++) {
+        int32_t s = list[i];
+        if (s == e) continue;
+        int ks = m->conn[4 * s + 3] < 0 ? 3 : 4;
+        for (int l = 0; l < ks; l++)
+          if (m->conn[4 * s + l] == b && m->conn[4 * s + (l + 1) % ks] == a) f = s;
+      }
+      nbr[4 * e + j] = f;
+    }
+  }
+  free(start);
+  free(cnt);
+  free(list);
+  *out = nbr;
+  return AQ_OK;
+}
+
+void aq_quad_quality(const aq_mesh2d *m, int32_t dom, aq_quad_stats *out) {
+  int32_t nq = 0, nt = 0, good = 0;
+  double smin = INFINITY, ssum = 0.0, amax = 0.0;
+  int32_t *val = calloc((size_t)m->nnodes + 1, sizeof *val);
+  int32_t *ndom = malloc(((size_t)m->nnodes + 1) * sizeof *ndom);
+  for (int32_t e = 0; e < m->nelems; e++) {
+    int k = m->conn[4 * e + 3] < 0 ? 3 : 4;
+    if (val)
+      for (int j = 0; j < k; j++) {
+        int32_t v = m->conn[4 * e + j];
+        if (val[v]++ == 0 && ndom) ndom[v] = m->elem_domain[e];
+      }
+    if (dom >= 0 && m->elem_domain[e] != dom) continue;
+    if (k == 3) {
+      nt++;
+      continue;
+    }
+    const int32_t *c = m->conn + 4 * e;
+    const double *x = m->xy;
+    double q = aq_quad_scaled_jacobian(x + 2 * c[0], x + 2 * c[1], x + 2 * c[2], x + 2 * c[3]);
+    for (int j = 0; j < 4; j++) {
+      const double *a = x + 2 * c[(j + 3) & 3], *b = x + 2 * c[j], *d = x + 2 * c[(j + 1) & 3];
+      double ux = d[0] - b[0], uy = d[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
+      double ang = atan2(ux * vy - uy * vx, ux * vx + uy * vy);
+      if (ang < 0) ang += 2.0 * AQ_PI;
+      ang *= 180.0 / AQ_PI;
+      if (ang > amax) amax = ang;
+    }
+    nq++;
+    ssum += q;
+    if (q < smin) smin = q;
+    if (q >= 0.5) good++;
+  }
+  int32_t nint = 0, nirr = 0;
+  if (val && ndom)
+    for (int32_t v = 0; v < m->nnodes; v++) {
+      if (m->node_kind[v] != AQ_NODE_INTERIOR || val[v] == 0) continue;
+      if (dom >= 0 && ndom[v] != dom) continue;
+      nint++;
+      if (val[v] != 4) nirr++;
+    }
+  free(val);
+  free(ndom);
+  out->quads = nq;
+  out->triangles_left = nt;
+  out->sj_min = nq ? smin : 0.0;
+  out->sj_mean = nq ? ssum / nq : 0.0;
+  out->sj_ge_0_5 = nq ? (double)good / nq : 0.0;
+  out->irregular_share = nint ? (double)nirr / nint : 0.0;
+  out->max_angle_deg = amax;
+}
+
+/* Replace the triangles of m by the quads of the matching (residual
+ * triangles stay). */
+static aq_status build_quads(aq_mesh2d *m, const aq_qt *c) {
+  int32_t nt = c->nt, ne = 0;
+  int32_t *conn = malloc((size_t)(4 * nt + 4) * sizeof *conn);
+  int32_t *dom = malloc((size_t)(nt + 1) * sizeof *dom);
+  if (!conn || !dom) {
+    free(conn);
+    free(dom);
+    return AQ_ERR_NOMEM;
+  }
+  for (int32_t t = 0; t < nt; t++) {
+    int32_t n = c->mate[t];
+    const int32_t *ct = m->conn + 4 * t;
+    if (n < 0) {
+      memcpy(conn + 4 * ne, ct, 4 * sizeof *conn);
+      dom[ne++] = m->elem_domain[t];
+      continue;
+    }
+    if (n < t) continue;
+    int j = -1;
+    for (int k = 0; k < 3; k++)
+      if (c->nbr[3 * t + k] == n) j = k;
+    if (j < 0) {
+      free(conn);
+      free(dom);
+      return AQ_ERR_INTERNAL;
+    }
+    int32_t a = ct[j], b = ct[(j + 1) % 3], cc = ct[(j + 2) % 3], d = -1;
+    for (int k = 0; k < 3; k++) {
+      int32_t v = m->conn[4 * n + k];
+      if (v != a && v != b) d = v;
+    }
+    conn[4 * ne] = a;
+    conn[4 * ne + 1] = d;
+    conn[4 * ne + 2] = b;
+    conn[4 * ne + 3] = cc;
+    dom[ne++] = m->elem_domain[t];
+  }
+  memcpy(m->conn, conn, (size_t)(4 * ne) * sizeof *conn);
+  memcpy(m->elem_domain, dom, (size_t)ne * sizeof *dom);
+  m->nelems = ne;
+  free(conn);
+  free(dom);
+  return AQ_OK;
+}
+
+aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
+                          const aq_quad_opts *opts, aq_quad_stats *stats,
+                          aq_diag *d) {
+  aq_quad_opts o = opts ? *opts : aq_quad_opts_default();
+  if (!m) return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "no mesh given");
+  for (int32_t e = 0; e < m->nelems; e++)
+    if (m->conn[4 * e + 3] >= 0)
+      return aq_diag_set(d, AQ_ERR_ARG, NULL, 0,
+                         "element %d is not a triangle: aq_quad_convert needs a "
+                         "triangle mesh", (int)e);
+  int32_t nd = m->ndomains;
+  int32_t *tris = calloc((size_t)nd + 1, sizeof *tris);
+  int32_t *resid = calloc((size_t)nd + 1, sizeof *resid);
+  int32_t *tpts = calloc((size_t)nd + 1, sizeof *tpts);
+  int32_t *moves = calloc((size_t)nd + 1, sizeof *moves);
+  aq_qt c;
+  memset(&c, 0, sizeof c);
+  aq_status s = (!tris || !resid || !tpts || !moves) ? AQ_ERR_NOMEM : AQ_OK;
+  if (s == AQ_OK) s = aq_mesh2d_reserve(m, m->nnodes + 16, m->nelems + 16);
+  if (s == AQ_OK) s = aq_qt_init(&c, m, bnd);
+  if (s == AQ_OK) {
+    for (int32_t e = 0; e < m->nelems; e++) tris[m->elem_domain[e]]++;
+    aq_quad_front_combine(&c);
+    for (int32_t t = 0; t < c.nt; t++)
+      if (c.mate[t] < 0) resid[m->elem_domain[t]]++;
+    aq_quad_residual_move(&c);
+    /* an odd domain: its last residual goes next to an outer edge */
+    int32_t *left = calloc((size_t)nd + 1, sizeof *left);
+    int32_t *last = malloc(((size_t)nd + 1) * sizeof *last);
+    if (!left || !last) s = AQ_ERR_NOMEM;
+    for (int32_t t = 0; s == AQ_OK && t < c.nt; t++)
+      if (c.mate[t] < 0) {
+        left[m->elem_domain[t]]++;
+        last[m->elem_domain[t]] = t;
+      }
+    for (int32_t dd = 0; s == AQ_OK && dd < nd; dd++) {
+      if (left[dd] % 2 == 0) continue;
+      int j;
+      if (aq_quad_residual_to_outer(&c, last[dd], &j) < 0)
+        s = aq_diag_set(d, AQ_ERR_QUAD, NULL, 0,
+                        "domain %d: one residual triangle is left and the domain "
+                        "has no outer (non-interface) boundary edge to convert it "
+                        "on; parity control must give it an even triangle count",
+                        (int)dd);
+    }
+    free(left);
+    free(last);
+    for (int32_t dd = 0; dd < nd; dd++) moves[dd] = c.moves[dd];
+    if (s == AQ_OK) s = build_quads(m, &c);
+  }
+  aq_qt_free(&c);
+  if (s == AQ_OK) s = aq_quad_remove_triangles(m, bnd, tpts, d);
+  if (s == AQ_OK && o.cleanup) s = aq_quad_cleanup(m, bnd);
+  if (s == AQ_OK && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, o.smoothing_passes);
+  if (s == AQ_OK) {
+    for (int32_t e = 0; e < m->nelems && s == AQ_OK; e++) {
+      const int32_t *q = m->conn + 4 * e;
+      const double *x = m->xy;
+      if (q[3] < 0)
+        s = aq_diag_set(d, AQ_ERR_QUAD, NULL, 0, "domain %d: a triangle is left",
+                        (int)m->elem_domain[e]);
+      else if (aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]) <= 0.0)
+        s = aq_diag_set(d, AQ_ERR_QUAD, NULL, 0,
+                        "domain %d: quad %d is not convex after smoothing",
+                        (int)m->elem_domain[e], (int)e);
+    }
+  }
+  if (stats)
+    for (int32_t dd = 0; dd < nd; dd++) {
+      aq_quad_stats *st = &stats[dd];
+      memset(st, 0, sizeof *st);
+      aq_quad_quality(m, dd, st);
+      st->triangles = tris ? tris[dd] : 0;
+      st->residual_after_combination = resid ? resid[dd] : 0;
+      st->moves = moves ? moves[dd] : 0;
+      st->template_points = tpts ? tpts[dd] : 0;
+    }
+  free(tris);
+  free(resid);
+  free(tpts);
+  free(moves);
+  return s;
+}

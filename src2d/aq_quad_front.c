@@ -1,0 +1,306 @@
+/* aq_quad_front.c -- triangle adjacency and the advancing-front initial
+ * combination of triangles into quads (first quad stage).
+ *
+ * The first front is made of the constrained edges (mesh boundary,
+ * interfaces, boundary edges of aq_boundary, edges between domains).
+ * Each layer pairs triangles touching the current front with, in this
+ * order: (a) a triangle with two front edges and its only candidate;
+ * (b) two adjacent triangles whose front edges meet at a node; (c) a
+ * triangle with one front edge and the better (scaled Jacobian) of its
+ * two candidates.  The next front is the boundary of what is unpaired.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aq_quad_internal.h"
+
+int32_t aq_q_bnd_edge(const aq_boundary *bnd, const int32_t *bstart,
+                      const int32_t *blist, int32_t nbnodes, int32_t a, int32_t b) {
+  if (!bnd || !bstart || a < 0 || b < 0 || a >= nbnodes || b >= nbnodes) return -1;
+  if (a >= bnd->nnodes || b >= bnd->nnodes) return -1;
+  for (int32_t k = bstart[a]; k < bstart[a + 1]; k++) {
+    int32_t e = blist[k];
+    int32_t p = bnd->edge[2 * e], q = bnd->edge[2 * e + 1];
+    if ((p == a && q == b) || (p == b && q == a)) return e;
+  }
+  return -1;
+}
+
+aq_status aq_q_bnd_csr(const aq_boundary *bnd, int32_t **bstart, int32_t **blist) {
+  *bstart = NULL;
+  *blist = NULL;
+  if (!bnd || bnd->nedges <= 0) return AQ_OK;
+  int32_t nb = bnd->nnodes;
+  int32_t *st = calloc((size_t)nb + 1, sizeof *st);
+  int32_t *li = malloc((size_t)(2 * bnd->nedges) * sizeof *li);
+  int32_t *cnt = calloc((size_t)nb + 1, sizeof *cnt);
+  if (!st || !li || !cnt) {
+    free(st);
+    free(li);
+    free(cnt);
+    return AQ_ERR_NOMEM;
+  }
+  for (int32_t e = 0; e < bnd->nedges; e++) {
+    st[bnd->edge[2 * e] + 1]++;
+    st[bnd->edge[2 * e + 1] + 1]++;
+  }
+  for (int32_t v = 0; v < nb; v++) st[v + 1] += st[v];
+  for (int32_t e = 0; e < bnd->nedges; e++)
+    for (int k = 0; k < 2; k++) {
+      int32_t v = bnd->edge[2 * e + k];
+      li[st[v] + cnt[v]++] = e;
+    }
+  free(cnt);
+  *bstart = st;
+  *blist = li;
+  return AQ_OK;
+}
+
+/* Build node -> triangle CSR and the neighbour across every edge. */
+static aq_status build_adjacency(aq_qt *c) {
+  const aq_mesh2d *m = c->m;
+  int32_t nn = m->nnodes, nt = c->nt;
+  int32_t *start = calloc((size_t)nn + 1, sizeof *start);
+  int32_t *list = malloc((size_t)(3 * nt + 1) * sizeof *list);
+  if (!start || !list) {
+    free(start);
+    free(list);
+    return AQ_ERR_NOMEM;
+  }
+  for (int32_t t = 0; t < nt; t++)
+    for (int k = 0; k < 3; k++) start[m->conn[4 * t + k] + 1]++;
+  for (int32_t v = 0; v < nn; v++) start[v + 1] += start[v];
+  int32_t *cnt = calloc((size_t)nn, sizeof *cnt);
+  if (!cnt) {
+    free(start);
+    free(list);
+    return AQ_ERR_NOMEM;
+  }
+  for (int32_t t = 0; t < nt; t++)
+    for (int k = 0; k < 3; k++) {
+      int32_t v = m->conn[4 * t + k];
+      list[start[v] + cnt[v]++] = t;
+    }
+  free(cnt);
+  for (int32_t t = 0; t < nt; t++) {
+    for (int j = 0; j < 3; j++) {
+      int32_t a = m->conn[4 * t + j], b = m->conn[4 * t + (j + 1) % 3];
+      int32_t found = -1;
+      for (int32_t k = start[b]; k < start[b + 1] && found < 0; k++) {
+        int32_t s = list[k];
+        if (s == t) continue;
+        for (int i = 0; i < 3; i++)
+          if (m->conn[4 * s + i] == b && m->conn[4 * s + (i + 1) % 3] == a) found = s;
+      }
+      c->nbr[3 * t + j] = found;
+    }
+  }
+  free(start);
+  free(list);
+  return AQ_OK;
+}
+
+aq_status aq_qt_init(aq_qt *c, aq_mesh2d *m, const aq_boundary *bnd) {
+  memset(c, 0, sizeof *c);
+  c->m = m;
+  c->bnd = bnd;
+  c->nt = m->nelems;
+  size_t nt = (size_t)c->nt + 1;
+  c->nbr = malloc(3 * nt * sizeof *c->nbr);
+  c->open = malloc(3 * nt);
+  c->mate = malloc(nt * sizeof *c->mate);
+  c->stamp = calloc(nt, sizeof *c->stamp);
+  c->prev = malloc(nt * sizeof *c->prev);
+  c->via = malloc(nt * sizeof *c->via);
+  c->queue = malloc(nt * sizeof *c->queue);
+  c->moves = calloc((size_t)m->ndomains + 1, sizeof *c->moves);
+  if (!c->nbr || !c->open || !c->mate || !c->stamp || !c->prev || !c->via ||
+      !c->queue || !c->moves)
+    return AQ_ERR_NOMEM;
+  if (aq_q_bnd_csr(bnd, &c->bstart, &c->blist) != AQ_OK) return AQ_ERR_NOMEM;
+  aq_status s = build_adjacency(c);
+  if (s != AQ_OK) return s;
+  for (int32_t t = 0; t < c->nt; t++) {
+    c->mate[t] = -1;
+    for (int j = 0; j < 3; j++) {
+      int32_t n = c->nbr[3 * t + j];
+      int ok = n >= 0 && m->elem_domain[n] == m->elem_domain[t];
+      if (ok) {
+        int32_t a = m->conn[4 * t + j], b = m->conn[4 * t + (j + 1) % 3];
+        if (aq_q_bnd_edge(bnd, c->bstart, c->blist, m->nbnodes, a, b) >= 0) ok = 0;
+      }
+      c->open[3 * t + j] = (uint8_t)ok;
+    }
+  }
+  return AQ_OK;
+}
+
+void aq_qt_free(aq_qt *c) {
+  free(c->nbr);
+  free(c->open);
+  free(c->mate);
+  free(c->stamp);
+  free(c->prev);
+  free(c->via);
+  free(c->queue);
+  free(c->bstart);
+  free(c->blist);
+  free(c->moves);
+  memset(c, 0, sizeof *c);
+}
+
+double aq_q_corner_sj(const double *a, const double *b, const double *c) {
+  /* corner at b, edges to c (next) and a (previous) */
+  double ux = c[0] - b[0], uy = c[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
+  double lu = sqrt(ux * ux + uy * uy), lv = sqrt(vx * vx + vy * vy);
+  if (lu <= 0.0 || lv <= 0.0) return -1.0;
+  return (ux * vy - uy * vx) / (lu * lv);
+}
+
+double aq_qt_pair_quality(const aq_qt *c, int32_t t, int j) {
+  int32_t n = c->nbr[3 * t + j];
+  if (n < 0) return -2.0;
+  const int32_t *ct = c->m->conn + 4 * t;
+  int32_t a = ct[j], b = ct[(j + 1) % 3], cc = ct[(j + 2) % 3], dd = -1;
+  for (int i = 0; i < 3; i++) {
+    int32_t v = c->m->conn[4 * n + i];
+    if (v != a && v != b) dd = v;
+  }
+  const double *x = c->m->xy;
+  return aq_quad_scaled_jacobian(x + 2 * a, x + 2 * dd, x + 2 * b, x + 2 * cc);
+}
+
+/* 1 if edge j of unpaired triangle t lies on the front (the boundary of
+ * the unpaired region, or a constrained edge). */
+static int is_front(const aq_qt *c, int32_t t, int j) {
+  if (!c->open[3 * t + j]) return 1;
+  return c->mate[c->nbr[3 * t + j]] >= 0;
+}
+
+static void pair(aq_qt *c, int32_t t, int32_t n) {
+  c->mate[t] = n;
+  c->mate[n] = t;
+}
+
+/* Can t be paired across edge j now? */
+static int can_pair(const aq_qt *c, int32_t t, int j) {
+  return c->open[3 * t + j] && c->mate[c->nbr[3 * t + j]] < 0;
+}
+
+/* Front mask of unpaired t (bit j: edge j on the front); 0 when t has no
+ * open edge left (then it cannot be paired in this stage). */
+static uint8_t front_mask(const aq_qt *c, int32_t t) {
+  uint8_t f = 0;
+  int any_open = 0;
+  for (int j = 0; j < 3; j++) {
+    if (is_front(c, t, j)) f |= (uint8_t)(1u << j);
+    else any_open = 1;
+  }
+  return any_open ? f : 0;
+}
+
+void aq_quad_front_combine(aq_qt *c) {
+  int32_t nt = c->nt;
+  uint8_t *fmask = calloc((size_t)nt + 1, 1); /* front edges at layer start */
+  int32_t *list = c->queue, *next = c->prev;
+  if (!fmask) return; /* residual movement pairs everything instead */
+  int32_t nl = 0;
+  for (int32_t t = 0; t < nt; t++) {
+    fmask[t] = front_mask(c, t);
+    if (fmask[t]) list[nl++] = t;
+  }
+  while (nl > 0) {
+    int32_t made = 0;
+    /* (a) two front edges: the third edge is the only candidate */
+    for (int32_t i = 0; i < nl; i++) {
+      int32_t t = list[i];
+      uint8_t f = fmask[t];
+      if (c->mate[t] >= 0 || (f != 3 && f != 5 && f != 6)) continue;
+      int j = (f == 3) ? 2 : (f == 5) ? 1 : 0;
+      if (can_pair(c, t, j) && aq_qt_pair_quality(c, t, j) > AQ_QUAD_QMIN) {
+        pair(c, t, c->nbr[3 * t + j]);
+        made++;
+      }
+    }
+    /* (b) two adjacent triangles, each with one front edge, the two
+     * front edges sharing a node */
+    for (int32_t i = 0; i < nl; i++) {
+      int32_t t = list[i];
+      uint8_t f = fmask[t];
+      if (c->mate[t] >= 0 || (f != 1 && f != 2 && f != 4)) continue;
+      int fj = (f == 1) ? 0 : (f == 2) ? 1 : 2;
+      int best = -1;
+      double bq = -10.0;
+      for (int j = 0; j < 3; j++) {
+        if (j == fj || !can_pair(c, t, j)) continue;
+        int32_t n = c->nbr[3 * t + j];
+        uint8_t g = fmask[n];
+        if (g != 1 && g != 2 && g != 4) continue;
+        int gj = (g == 1) ? 0 : (g == 2) ? 1 : 2;
+        const int32_t *ct = c->m->conn + 4 * t, *cn = c->m->conn + 4 * n;
+        int32_t t0 = ct[fj], t1 = ct[(fj + 1) % 3];
+        int32_t n0 = cn[gj], n1 = cn[(gj + 1) % 3];
+        if (t0 != n0 && t0 != n1 && t1 != n0 && t1 != n1) continue;
+        double q = aq_qt_pair_quality(c, t, j);
+        if (q > bq) {
+          bq = q;
+          best = j;
+        }
+      }
+      if (best >= 0 && bq > AQ_QUAD_QMIN) {
+        pair(c, t, c->nbr[3 * t + best]);
+        made++;
+      }
+    }
+    /* (c) one front edge: better of the two candidates */
+    for (int32_t i = 0; i < nl; i++) {
+      int32_t t = list[i];
+      if (c->mate[t] >= 0) continue;
+      int best = -1;
+      double bq = -10.0;
+      for (int j = 0; j < 3; j++) {
+        if (!can_pair(c, t, j)) continue;
+        double q = aq_qt_pair_quality(c, t, j);
+        if (q > bq) {
+          bq = q;
+          best = j;
+        }
+      }
+      if (best >= 0 && bq > AQ_QUAD_QMIN) {
+        pair(c, t, c->nbr[3 * t + best]);
+        made++;
+      }
+    }
+    if (made == 0) break;
+    /* next front: boundary of the unpaired region near this layer */
+    c->cur++;
+    int32_t nn = 0;
+    for (int32_t i = 0; i < nl; i++) {
+      int32_t t = list[i];
+      int32_t cand[6];
+      int nc = 0;
+      if (c->mate[t] < 0) {
+        cand[nc++] = t;
+      } else {
+        int32_t mt = c->mate[t];
+        for (int j = 0; j < 3; j++) {
+          if (c->nbr[3 * t + j] >= 0) cand[nc++] = c->nbr[3 * t + j];
+          if (c->nbr[3 * mt + j] >= 0) cand[nc++] = c->nbr[3 * mt + j];
+        }
+      }
+      for (int k = 0; k < nc; k++) {
+        int32_t n = cand[k];
+        if (c->mate[n] >= 0 || c->stamp[n] == c->cur) continue;
+        c->stamp[n] = c->cur;
+        fmask[n] = front_mask(c, n);
+        if (fmask[n]) next[nn++] = n;
+      }
+    }
+    int32_t *tmp = list;
+    list = next;
+    next = tmp;
+    nl = nn;
+  }
+  free(fmask);
+}

@@ -1,0 +1,100 @@
+/* aq_quad_internal.h -- shared state of the quad conversion stages
+ * (aq_quad*.c only; not part of the public contract).
+ *
+ * Stage 1 (aq_quad_front.c) and stage 2 (aq_quad_residual.c) work on the
+ * triangle mesh and a matching: mate[t] is the triangle t is paired with
+ * (the two form one quad), -1 for a residual triangle.  Stage 3 builds
+ * the mixed mesh (quads + leftover triangles) and removes the leftovers
+ * with node-adding templates; stages 4-5 (clean-up, smoothing) work on
+ * the all-quad mesh.
+ */
+#ifndef AQ_QUAD_INTERNAL_H
+#define AQ_QUAD_INTERNAL_H
+
+#include <stdint.h>
+
+#include "aq_boundary.h"
+#include "aq_quad.h"
+#include "aq_types.h"
+
+/* Pairs whose quad has a scaled Jacobian at or below this are not formed
+ * unless nothing else works (stage 2 fallback). */
+#define AQ_QUAD_QMIN 0.15
+
+/* Triangle-stage context.  All arrays owned by the context
+ * (aq_qt_free); m and bnd are borrowed. */
+typedef struct aq_qt {
+  aq_mesh2d *m;            /* In/Out: the mesh (triangles)               */
+  const aq_boundary *bnd;  /* In: may be NULL                            */
+  int32_t nt;              /* triangles = m->nelems                       */
+  int32_t *nbr;            /* [3nt] triangle across edge j, -1 none       */
+  uint8_t *open;           /* [3nt] 1: edge j may be removed by pairing   */
+  int32_t *mate;           /* [nt] partner triangle, -1 residual          */
+  int32_t *stamp;          /* [nt] visit marks (stamp == cur: visited)    */
+  int32_t cur;
+  int32_t *prev;           /* [nt] BFS parent position                   */
+  int32_t *via;            /* [nt] BFS: neighbour crossed into a position */
+  int32_t *queue;          /* [nt]                                        */
+  int32_t *bstart, *blist; /* CSR boundary node -> boundary edges (bnd)   */
+  int32_t moves_total;
+  int32_t *moves;          /* [ndomains] residual-movement steps          */
+} aq_qt;
+
+aq_status aq_qt_init(aq_qt *c, aq_mesh2d *m, const aq_boundary *bnd);
+void aq_qt_free(aq_qt *c);
+
+/* CSR boundary node -> boundary edges of bnd (both NULL if bnd is NULL
+ * or has no edges); caller frees.  AQ_ERR_NOMEM. */
+aq_status aq_q_bnd_csr(const aq_boundary *bnd, int32_t **bstart, int32_t **blist);
+
+/* Index of the boundary edge joining mesh nodes a, b, or -1. */
+int32_t aq_q_bnd_edge(const aq_boundary *bnd, const int32_t *bstart,
+                      const int32_t *blist, int32_t nbnodes, int32_t a, int32_t b);
+
+/* Scaled Jacobian of the quad formed by triangle t and its neighbour
+ * across edge j (negative if the quad is not convex). */
+double aq_qt_pair_quality(const aq_qt *c, int32_t t, int j);
+
+/* Stage 1: advancing-front initial combination (fills mate). */
+void aq_quad_front_combine(aq_qt *c);
+
+/* Stage 2: residual movement and recombination inside every domain.
+ * Leaves at most the residuals it could not pair; moves counted. */
+void aq_quad_residual_move(aq_qt *c);
+
+/* Move the single residual r of its domain next to an outer boundary
+ * edge; returns the triangle that now is residual and has an outer edge
+ * (its edge index in *edge), or -1 if the domain has none reachable. */
+int32_t aq_quad_residual_to_outer(aq_qt *c, int32_t r, int *edge);
+
+/* --- mixed-mesh stage -------------------------------------------------- */
+
+/* Element adjacency of a mixed mesh: nbr[4e+j] element across edge j
+ * (edge j joins corner j and j+1 mod k), -1 none.  nbr allocated here
+ * (caller frees).  AQ_ERR_NOMEM. */
+aq_status aq_q_adjacency(const aq_mesh2d *m, int32_t **nbr);
+
+/* Remove the triangles of the mixed mesh: pairs of residuals of one
+ * domain joined by a path of quads (split along the path, new nodes on
+ * interior edges only) and single residuals on outer edges (the
+ * template, one new boundary node + one interior node).  outer_edge[t]
+ * for triangle t: edge index j of an outer edge to use, or -1.
+ * tpts[dom] counts the points added.  AQ_ERR_QUAD names the domain. */
+aq_status aq_quad_remove_triangles(aq_mesh2d *m, const aq_boundary *bnd,
+                                   int32_t *tpts, aq_diag *d);
+
+/* Parameter interval ends of segment s at boundary node v (its u if it
+ * lies inside s, else the end parameter found by evaluation). */
+double aq_q_node_u_on_seg(const aq_mesh2d *m, const aq_boundary *bnd,
+                          int32_t v, int32_t s);
+
+/* Stage 4: topological clean-up of an all-quad mesh. */
+aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd);
+
+/* Stage 5: smoothing of an all-quad mesh (never inverts an element). */
+aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes);
+
+/* Geometry helpers. */
+double aq_q_corner_sj(const double *a, const double *b, const double *c);
+
+#endif /* AQ_QUAD_INTERNAL_H */

@@ -1,0 +1,264 @@
+/* aq_quad_smooth.c -- node smoothing of an all-quad mesh (last stage).
+ *
+ * Each pass moves every free node towards a target that blends the
+ * Laplacian (mean of the edge neighbours) with the parallelogram
+ * estimate of each incident quad (a + c - b for corner neighbours a, c
+ * and opposite node b), which is exact on a regular grid.  Interior nodes
+ * move freely; LINE/CURVE boundary nodes move along their own segment
+ * (their parameter u changes, the position comes from aq_boundary_eval),
+ * kept between their boundary neighbours.  A move is kept only if the
+ * worst scaled Jacobian of the incident quads does not drop (below 0.5).
+ * Afterwards the nodes of the worst quads get a local pattern search
+ * maximising that worst value.  FIXED nodes never move; no move ever
+ * makes a quad non-convex.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aq_quad_internal.h"
+
+typedef struct sm_ctx {
+  aq_mesh2d *m;
+  const aq_boundary *bnd;
+  int32_t *start, *list;   /* node -> (element*4 + corner) */
+  int32_t *bn;             /* [2 nnodes] boundary neighbours on the same segment (-1) */
+  uint8_t *movable;        /* 0 fixed, 1 interior, 2 on a segment */
+} sm_ctx;
+
+static double quad_sj(const aq_mesh2d *m, int32_t e) {
+  const int32_t *q = m->conn + 4 * e;
+  const double *x = m->xy;
+  return aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]);
+}
+
+/* Worst scaled Jacobian of the quads around v. */
+static double local_min(const sm_ctx *c, int32_t v) {
+  double q = 1.0;
+  for (int32_t k = c->start[v]; k < c->start[v + 1]; k++) {
+    double s = quad_sj(c->m, c->list[k] >> 2);
+    if (s < q) q = s;
+  }
+  return q;
+}
+
+static aq_status sm_init(sm_ctx *c, aq_mesh2d *m, const aq_boundary *bnd) {
+  memset(c, 0, sizeof *c);
+  c->m = m;
+  c->bnd = bnd;
+  int32_t nn = m->nnodes, ne = m->nelems;
+  c->start = calloc((size_t)nn + 1, sizeof *c->start);
+  c->list = malloc((size_t)(4 * ne + 1) * sizeof *c->list);
+  c->bn = malloc((size_t)(2 * nn + 2) * sizeof *c->bn);
+  c->movable = calloc((size_t)nn + 1, 1);
+  int32_t *cnt = calloc((size_t)nn + 1, sizeof *cnt);
+  if (!c->start || !c->list || !c->bn || !c->movable || !cnt) {
+    free(cnt);
+    return AQ_ERR_NOMEM;
+  }
+  for (int32_t e = 0; e < ne; e++)
+    for (int j = 0; j < 4; j++) c->start[m->conn[4 * e + j] + 1]++;
+  for (int32_t v = 0; v < nn; v++) c->start[v + 1] += c->start[v];
+  for (int32_t e = 0; e < ne; e++)
+    for (int j = 0; j < 4; j++) {
+      int32_t v = m->conn[4 * e + j];
+      c->list[c->start[v] + cnt[v]++] = 4 * e + j;
+    }
+  free(cnt);
+  for (int32_t v = 0; v < 2 * nn; v++) c->bn[v] = -1;
+  /* boundary neighbours: edges used by one element or by two domains */
+  for (int32_t e = 0; e < ne; e++)
+    for (int j = 0; j < 4; j++) {
+      int32_t a = m->conn[4 * e + j], b = m->conn[4 * e + ((j + 1) & 3)];
+      int shared = 0, other = 0;
+      for (int32_t k = c->start[b]; k < c->start[b + 1]; k++) {
+        int32_t f = c->list[k] >> 2, i = c->list[k] & 3;
+        if (f != e && m->conn[4 * f + ((i + 1) & 3)] == a) {
+          shared = 1;
+          if (m->elem_domain[f] != m->elem_domain[e]) other = 1;
+        }
+      }
+      if (shared && !other) continue;
+      int32_t ends[2] = {a, b};
+      for (int s = 0; s < 2; s++) {
+        int32_t v = ends[s], w = ends[1 - s];
+        if (c->bn[2 * v] == w || c->bn[2 * v + 1] == w) continue;
+        if (c->bn[2 * v] < 0) c->bn[2 * v] = w;
+        else if (c->bn[2 * v + 1] < 0) c->bn[2 * v + 1] = w;
+        else c->bn[2 * v] = -2; /* more than two: do not slide */
+      }
+    }
+  for (int32_t v = 0; v < nn; v++) {
+    int k = m->node_kind[v];
+    if (c->start[v + 1] == c->start[v]) continue;
+    if (k == AQ_NODE_INTERIOR) c->movable[v] = 1;
+    else if ((k == AQ_NODE_LINE || k == AQ_NODE_CURVE) && bnd && m->node_seg[v] >= 0 &&
+             c->bn[2 * v] >= 0 && c->bn[2 * v + 1] >= 0)
+      c->movable[v] = 2;
+  }
+  return AQ_OK;
+}
+
+static void sm_free(sm_ctx *c) {
+  free(c->start);
+  free(c->list);
+  free(c->bn);
+  free(c->movable);
+}
+
+/* Smoothing target of v (see file comment). */
+static void target(const sm_ctx *c, int32_t v, double t[2]) {
+  const aq_mesh2d *m = c->m;
+  const double *x = m->xy;
+  double lap[2] = {0, 0}, par[2] = {0, 0};
+  int n = 0;
+  for (int32_t k = c->start[v]; k < c->start[v + 1]; k++) {
+    int32_t e = c->list[k] >> 2, i = c->list[k] & 3;
+    const int32_t *q = m->conn + 4 * e;
+    int32_t a = q[(i + 1) & 3], b = q[(i + 2) & 3], d = q[(i + 3) & 3];
+    for (int l = 0; l < 2; l++) {
+      lap[l] += 0.5 * (x[2 * a + l] + x[2 * d + l]);
+      par[l] += x[2 * a + l] + x[2 * d + l] - x[2 * b + l];
+    }
+    n++;
+  }
+  for (int l = 0; l < 2; l++) t[l] = 0.5 * (lap[l] + par[l]) / n;
+}
+
+/* Interval of u for a segment node (between its boundary neighbours). */
+static void u_range(const sm_ctx *c, int32_t v, double *lo, double *hi) {
+  int32_t s = c->m->node_seg[v];
+  double u0 = aq_q_node_u_on_seg(c->m, c->bnd, c->bn[2 * v], s);
+  double u1 = aq_q_node_u_on_seg(c->m, c->bnd, c->bn[2 * v + 1], s);
+  if (u0 > u1) {
+    double t = u0;
+    u0 = u1;
+    u1 = t;
+  }
+  double mg = 0.15 * (u1 - u0);
+  *lo = u0 + mg;
+  *hi = u1 - mg;
+}
+
+/* Try placing v at xy (interior) or at parameter u (segment node); keep
+ * it if the local worst quality stays acceptable.  Returns 1 if kept. */
+static int try_move(sm_ctx *c, int32_t v, const double xy[2], double u, double old_q,
+                    double floor_q) {
+  aq_mesh2d *m = c->m;
+  double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u[v];
+  if (c->movable[v] == 2) {
+    double p[2];
+    aq_boundary_eval(c->bnd, m->node_seg[v], u, p);
+    m->xy[2 * v] = p[0];
+    m->xy[2 * v + 1] = p[1];
+    m->node_u[v] = u;
+  } else {
+    m->xy[2 * v] = xy[0];
+    m->xy[2 * v + 1] = xy[1];
+  }
+  double q = local_min(c, v);
+  double need = old_q < floor_q ? old_q : floor_q;
+  if (q >= need - 1e-12 && (q > 0.0 || q > old_q + 1e-12)) return 1;
+  m->xy[2 * v] = ox;
+  m->xy[2 * v + 1] = oy;
+  m->node_u[v] = ou;
+  return 0;
+}
+
+/* Parameter that moves segment node v closest to the point t. */
+static double u_towards(const sm_ctx *c, int32_t v, const double t[2]) {
+  const aq_mesh2d *m = c->m;
+  double lo, hi;
+  u_range(c, v, &lo, &hi);
+  if (!(hi > lo)) return m->node_u[v];
+  double u = m->node_u[v], h = 1e-3 * (hi - lo), p0[2], p1[2];
+  aq_boundary_eval(c->bnd, m->node_seg[v], u - h, p0);
+  aq_boundary_eval(c->bnd, m->node_seg[v], u + h, p1);
+  double tx = (p1[0] - p0[0]) / (2 * h), ty = (p1[1] - p0[1]) / (2 * h);
+  double tt = tx * tx + ty * ty;
+  if (tt <= 0) return u;
+  double du = ((t[0] - m->xy[2 * v]) * tx + (t[1] - m->xy[2 * v + 1]) * ty) / tt;
+  u += du;
+  if (u < lo) u = lo;
+  if (u > hi) u = hi;
+  return u;
+}
+
+/* Local pattern search on v maximising the worst quality around it. */
+static void optimise_node(sm_ctx *c, int32_t v) {
+  aq_mesh2d *m = c->m;
+  double best = local_min(c, v);
+  /* step: a fraction of the mean edge length around v */
+  double len = 0;
+  int n = 0;
+  for (int32_t k = c->start[v]; k < c->start[v + 1]; k++) {
+    int32_t e = c->list[k] >> 2, i = c->list[k] & 3;
+    int32_t a = m->conn[4 * e + ((i + 1) & 3)];
+    len += hypot(m->xy[2 * a] - m->xy[2 * v], m->xy[2 * a + 1] - m->xy[2 * v + 1]);
+    n++;
+  }
+  if (!n) return;
+  double step = 0.2 * len / n;
+  for (int it = 0; it < 24 && step > 1e-4 * len / n; it++) {
+    int improved = 0;
+    for (int d = 0; d < 8; d++) {
+      double ang = d * 0.7853981633974483;
+      double xy[2] = {m->xy[2 * v] + step * cos(ang), m->xy[2 * v + 1] + step * sin(ang)};
+      double u = m->node_u[v];
+      if (c->movable[v] == 2) {
+        if (d >= 2) break;
+        double lo, hi;
+        u_range(c, v, &lo, &hi);
+        u += (d == 0 ? 1 : -1) * step / (len / n) * 0.25 * (hi - lo);
+        if (u < lo || u > hi) continue;
+      }
+      double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u[v];
+      if (try_move(c, v, xy, u, best, 1.0)) {
+        double q = local_min(c, v);
+        if (q > best + 1e-9) {
+          best = q;
+          improved = 1;
+          break;
+        }
+        m->xy[2 * v] = ox;
+        m->xy[2 * v + 1] = oy;
+        m->node_u[v] = ou;
+      }
+    }
+    if (!improved) step *= 0.5;
+  }
+}
+
+aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes) {
+  sm_ctx c;
+  aq_status s = sm_init(&c, m, bnd);
+  if (s != AQ_OK) {
+    sm_free(&c);
+    return s;
+  }
+  for (int p = 0; p < passes; p++) {
+    for (int32_t v = 0; v < m->nnodes; v++) {
+      if (!c.movable[v]) continue;
+      double t[2], q0 = local_min(&c, v);
+      target(&c, v, t);
+      double u = c.movable[v] == 2 ? u_towards(&c, v, t) : 0.0;
+      if (!try_move(&c, v, t, u, q0, 0.5)) {
+        double h[2] = {0.5 * (t[0] + m->xy[2 * v]), 0.5 * (t[1] + m->xy[2 * v + 1])};
+        double uh = 0.5 * (u + m->node_u[v]);
+        try_move(&c, v, h, uh, q0, 0.5);
+      }
+    }
+  }
+  /* worst quads: local optimisation of their nodes */
+  for (int round = 0; round < 3; round++) {
+    for (int32_t e = 0; e < m->nelems; e++) {
+      if (quad_sj(m, e) >= 0.5) continue;
+      for (int j = 0; j < 4; j++) {
+        int32_t v = m->conn[4 * e + j];
+        if (c.movable[v]) optimise_node(&c, v);
+      }
+    }
+  }
+  sm_free(&c);
+  return AQ_OK;
+}

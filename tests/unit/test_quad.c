@@ -1,0 +1,234 @@
+/* test_quad.c -- complete triangle-to-quad conversion on synthetic
+ * meshes: zero triangles, valid and conforming quads, boundary nodes on
+ * their segments, fixed nodes unmoved, and the quality figures. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aq_quad.h"
+#include "aq_test.h"
+#include "aq_trimesh_fixture.h"
+
+typedef struct edge_rec {
+  int32_t a, b, e;
+} edge_rec;
+
+static int cmp_edge(const void *p, const void *q) {
+  const edge_rec *x = p, *y = q;
+  if (x->a != y->a) return x->a < y->a ? -1 : 1;
+  if (x->b != y->b) return x->b < y->b ? -1 : 1;
+  return 0;
+}
+
+static double orient(const double *a, const double *b, const double *c) {
+  return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
+
+/* Structural checks of an all-quad mesh: orientation of every corner,
+ * edge use (<= 2, opposite directions, same or different domain), edges
+ * used once on the outer rectangle, interface edges between their two
+ * domains only along cut lines. */
+static void check_mesh(const char *name, const aq_mesh2d *m, const aq_fixture_opts *o) {
+  int32_t ne = m->nelems;
+  edge_rec *ed = malloc(sizeof *ed * 4 * (size_t)ne);
+  int bad_orient = 0, bad_tri = 0;
+  for (int32_t e = 0; e < ne; e++) {
+    const int32_t *q = m->conn + 4 * e;
+    if (q[3] < 0) {
+      bad_tri++;
+      continue;
+    }
+    for (int j = 0; j < 4; j++)
+      if (orient(m->xy + 2 * q[(j + 3) & 3], m->xy + 2 * q[j], m->xy + 2 * q[(j + 1) & 3]) <= 0)
+        bad_orient++;
+    for (int j = 0; j < 4; j++) {
+      int32_t a = q[j], b = q[(j + 1) & 3];
+      ed[4 * e + j].a = a < b ? a : b;
+      ed[4 * e + j].b = a < b ? b : a;
+      ed[4 * e + j].e = (a < b ? 1 : -1) * (e + 1);
+    }
+  }
+  AQ_CHECK_MSG(bad_tri == 0, "%s: %d triangles left", name, bad_tri);
+  AQ_CHECK_MSG(bad_orient == 0, "%s: %d non-positive corners", name, bad_orient);
+  if (bad_tri) {
+    free(ed);
+    return;
+  }
+  qsort(ed, 4 * (size_t)ne, sizeof *ed, cmp_edge);
+  int bad_use = 0, bad_once = 0, bad_dir = 0;
+  double eps = 1e-9 * (o->w + o->h);
+  for (size_t i = 0; i < 4 * (size_t)ne;) {
+    size_t j = i;
+    while (j < 4 * (size_t)ne && ed[j].a == ed[i].a && ed[j].b == ed[i].b) j++;
+    size_t use = j - i;
+    if (use > 2) bad_use++;
+    if (use == 2 && (ed[i].e > 0) == (ed[i + 1].e > 0)) bad_dir++;
+    if (use == 1) {
+      const double *p = m->xy + 2 * ed[i].a, *q = m->xy + 2 * ed[i].b;
+      int on = (fabs(p[0]) < eps && fabs(q[0]) < eps) ||
+               (fabs(p[0] - o->w) < eps && fabs(q[0] - o->w) < eps) ||
+               (fabs(p[1]) < eps && fabs(q[1]) < eps) ||
+               (fabs(p[1] - o->h) < eps && fabs(q[1] - o->h) < eps);
+      if (!on) bad_once++;
+    }
+    i = j;
+  }
+  AQ_CHECK_MSG(bad_use == 0, "%s: %d edges used more than twice", name, bad_use);
+  AQ_CHECK_MSG(bad_dir == 0, "%s: %d shared edges with equal direction", name, bad_dir);
+  AQ_CHECK_MSG(bad_once == 0, "%s: %d open edges inside the rectangle", name, bad_once);
+  free(ed);
+}
+
+/* Every node of every element of domain d lies in d's rectangle. */
+static void check_domains(const char *name, const aq_mesh2d *m, const aq_fixture_opts *o) {
+  double dx = o->w / o->nx, dy = o->h / o->ny;
+  double xs[10], ys[10];
+  int nxs = 0, nys = 0;
+  xs[nxs++] = 0;
+  for (int k = 0; k < o->ncx; k++) xs[nxs++] = o->cx[k] * dx;
+  xs[nxs++] = o->w;
+  ys[nys++] = 0;
+  for (int k = 0; k < o->ncy; k++) ys[nys++] = o->cy[k] * dy;
+  ys[nys++] = o->h;
+  for (int i = 0; i < nxs && o->grade != 0.0; i++)
+    xs[i] = o->w * (exp(o->grade * xs[i] / o->w) - 1.0) / (exp(o->grade) - 1.0);
+  int bad = 0;
+  double eps = 1e-9 * (o->w + o->h);
+  for (int32_t e = 0; e < m->nelems; e++) {
+    int d = m->elem_domain[e], ix = d % (o->ncx + 1), iy = d / (o->ncx + 1);
+    for (int j = 0; j < 4; j++) {
+      int32_t v = m->conn[4 * e + j];
+      if (v < 0) continue;
+      double x = m->xy[2 * v], y = m->xy[2 * v + 1];
+      if (x < xs[ix] - eps || x > xs[ix + 1] + eps || y < ys[iy] - eps || y > ys[iy + 1] + eps) bad++;
+    }
+  }
+  AQ_CHECK_MSG(bad == 0, "%s: %d element nodes outside their domain", name, bad);
+}
+
+typedef struct targets {
+  double sj_min, sj_mean, ge05, irr;
+} targets;
+
+static void run_fixture(const char *name, const aq_fixture_opts *o, targets want) {
+  aq_mesh2d *m = NULL;
+  aq_boundary *b = NULL;
+  AQ_CHECK(aq_fixture_build(o, &m, &b) == AQ_OK);
+  if (!m) return;
+  int32_t nn0 = m->nnodes, nt0 = m->nelems, nb0 = m->nbnodes;
+  double *xy0 = malloc(sizeof(double) * 2 * (size_t)nb0);
+  memcpy(xy0, m->xy, sizeof(double) * 2 * (size_t)nb0);
+  aq_quad_stats *st = calloc((size_t)m->ndomains, sizeof *st);
+  aq_diag d;
+  aq_diag_clear(&d);
+  aq_status s = aq_quad_convert(m, b, NULL, st, &d);
+  AQ_CHECK_MSG(s == AQ_OK, "%s: %s: %s", name, aq_strerror(s), d.msg);
+  check_mesh(name, m, o);
+  check_domains(name, m, o);
+  /* boundary nodes stay on their segments; fixed nodes stay put */
+  int off = 0, moved = 0;
+  for (int32_t v = 0; v < m->nnodes; v++) {
+    int k = m->node_kind[v];
+    if ((k == AQ_NODE_LINE || k == AQ_NODE_CURVE) && m->node_seg[v] >= 0) {
+      double p[2];
+      aq_boundary_eval(b, m->node_seg[v], m->node_u[v], p);
+      if (hypot(p[0] - m->xy[2 * v], p[1] - m->xy[2 * v + 1]) > 1e-9 * (o->w + o->h)) off++;
+    }
+    if (v < nb0 && k == AQ_NODE_FIXED &&
+        (m->xy[2 * v] != xy0[2 * v] || m->xy[2 * v + 1] != xy0[2 * v + 1]))
+      moved++;
+  }
+  AQ_CHECK_MSG(off == 0, "%s: %d boundary nodes off their segment", name, off);
+  AQ_CHECK_MSG(moved == 0, "%s: %d fixed nodes moved", name, moved);
+  int32_t sumt = 0, sumq = 0, tp = 0, left = 0, res = 0, mv = 0;
+  for (int32_t i = 0; i < m->ndomains; i++) {
+    sumt += st[i].triangles;
+    sumq += st[i].quads;
+    tp += st[i].template_points;
+    left += st[i].triangles_left;
+    res += st[i].residual_after_combination;
+    mv += st[i].moves;
+  }
+  AQ_CHECK_MSG(sumt == nt0, "%s: stats count %d triangles of %d", name, sumt, nt0);
+  AQ_CHECK(sumq == m->nelems);
+  AQ_CHECK(left == 0);
+  aq_quad_stats all;
+  aq_quad_quality(m, -1, &all);
+  double grow = (double)m->nnodes / nn0 - 1.0;
+  printf("%-14s tri %6d dom %d resid %4d moves %5d tpts %d quads %6d | sj min %.3f mean %.3f "
+         ">=.5 %.4f maxang %.1f irr %.3f nodes %+.2f%%\n",
+         name, nt0, m->ndomains, res, mv, tp, sumq, all.sj_min, all.sj_mean, all.sj_ge_0_5,
+         all.max_angle_deg, all.irregular_share, 100.0 * grow);
+  AQ_CHECK_MSG(all.sj_min > 0.0, "%s: sj_min %.3f", name, all.sj_min);
+  AQ_CHECK_MSG(all.sj_min >= want.sj_min, "%s: sj_min %.3f < %.3f", name, all.sj_min, want.sj_min);
+  AQ_CHECK_MSG(all.sj_mean >= want.sj_mean, "%s: sj_mean %.3f < %.3f", name, all.sj_mean, want.sj_mean);
+  AQ_CHECK_MSG(all.sj_ge_0_5 >= want.ge05, "%s: share %.3f < %.3f", name, all.sj_ge_0_5, want.ge05);
+  AQ_CHECK_MSG(all.irregular_share <= want.irr, "%s: irregular %.3f > %.3f", name,
+               all.irregular_share, want.irr);
+  AQ_CHECK_MSG(grow <= 0.02 || nt0 < 400, "%s: node growth %.3f", name, grow);
+  free(st);
+  free(xy0);
+  aq_mesh2d_destroy(m);
+  aq_fixture_boundary_free(b);
+}
+
+int main(void) {
+  targets loose = {0.05, 0.5, 0.5, 1.0};
+  aq_fixture_opts o;
+
+  o = aq_fixture_opts_default();
+  o.nx = 24, o.ny = 24, o.w = 24, o.h = 24 * 0.8660254037844386, o.jitter = 0.15;
+  run_fixture("equi", &o, loose);
+
+  o = aq_fixture_opts_default();
+  o.kind = AQ_FIX_RIGHT, o.nx = 24, o.ny = 24, o.w = 24, o.h = 24, o.jitter = 0.1, o.seed = 7;
+  run_fixture("right", &o, loose);
+
+  o = aq_fixture_opts_default();
+  o.nx = 36, o.ny = 36, o.w = 36, o.h = 36 * 0.8660254037844386, o.jitter = 0.15, o.seed = 3;
+  o.ncx = 2, o.cx[0] = 12, o.cx[1] = 24, o.ncy = 2, o.cy[0] = 12, o.cy[1] = 24;
+  run_fixture("multi9", &o, loose);
+
+  o = aq_fixture_opts_default();
+  o.kind = AQ_FIX_RIGHT, o.nx = 30, o.ny = 20, o.w = 30, o.h = 20, o.jitter = 0.1, o.seed = 11;
+  o.ncx = 1, o.cx[0] = 10, o.ncy = 1, o.cy[0] = 7, o.extra_bottom = 1;
+  run_fixture("right-multi", &o, loose);
+
+  o = aq_fixture_opts_default();
+  o.nx = 15, o.ny = 15, o.w = 15, o.h = 15 * 0.8660254037844386, o.jitter = 0.1, o.seed = 5;
+  run_fixture("odd", &o, loose);
+
+  o = aq_fixture_opts_default();
+  o.nx = 80, o.ny = 1, o.w = 80, o.h = 0.8660254037844386, o.jitter = 0.0;
+  run_fixture("strip1", &o, loose);
+
+  o = aq_fixture_opts_default();
+  o.kind = AQ_FIX_RIGHT, o.nx = 80, o.ny = 3, o.w = 80, o.h = 3, o.jitter = 0.1, o.seed = 9;
+  run_fixture("strip3", &o, loose);
+
+  o = aq_fixture_opts_default();
+  o.nx = 40, o.ny = 20, o.w = 40, o.h = 20 * 0.8660254037844386, o.jitter = 0.1, o.grade = 1.5;
+  o.ncy = 1, o.cy[0] = 9;
+  run_fixture("graded", &o, loose);
+
+  /* an inner domain with an odd triangle count cannot be converted */
+  {
+    aq_mesh2d *m = NULL;
+    aq_boundary *b = NULL;
+    o = aq_fixture_opts_default();
+    o.nx = 24, o.ny = 23, o.w = 24, o.h = 23 * 0.8660254037844386, o.seed = 2;
+    o.ncx = 2, o.cx[0] = 8, o.cx[1] = 16, o.ncy = 2, o.cy[0] = 8, o.cy[1] = 15;
+    AQ_CHECK(aq_fixture_build(&o, &m, &b) == AQ_OK);
+    int32_t odd = aq_mesh2d_count_tris(m, 4) % 2;
+    AQ_CHECK(odd == 1);
+    aq_diag d;
+    aq_diag_clear(&d);
+    aq_status s = aq_quad_convert(m, b, NULL, NULL, &d);
+    AQ_CHECK(s == AQ_ERR_QUAD);
+    AQ_CHECK_MSG(strstr(d.msg, "domain 4") != NULL, "message: %s", d.msg);
+    aq_mesh2d_destroy(m);
+    aq_fixture_boundary_free(b);
+  }
+  return aq_test_result("test_quad");
+}
