@@ -3,8 +3,8 @@
  *
  * Every double used here is converted to an exact integer multiple of a
  * common power of two (mantissa << shift), and the determinants are
- * computed in fixed-width two's complement integers of 1024 bits, which is
- * more than enough for the coordinate spans generated below (checked). */
+ * computed in fixed-width two's complement integers of 640 bits, which is
+ * enough for the coordinate spans generated below (checked). */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -43,21 +43,46 @@ static big big_neg(big a) {
   return big_add(a, big_from_i64(1));
 }
 
-static big big_sub(big a, big b) { return big_add(a, big_neg(b)); }
+static big big_sub(big a, big b) {
+  big r;
+  uint64_t borrow = 0;
+  for (int i = 0; i < BN; i++) {
+    uint64_t x = a.w[i], y = b.w[i];
+    r.w[i] = x - y - borrow;
+    borrow = (x < y) || (x - y < borrow);
+  }
+  return r;
+}
 
-/* a * b modulo 2^(64 BN): the exact signed product when it fits. */
+static int big_sign(big a);
+
+/* Limbs in use by a non-negative value. */
+static int big_used(const big *a) {
+  int n = BN;
+  while (n > 0 && a->w[n - 1] == 0) n--;
+  return n;
+}
+
+/* a * b (exact while it fits in BN limbs): magnitudes limb by limb, over
+ * the used limbs only, then the sign. */
 static big big_mul(big a, big b) {
+  int neg = 0;
+  if (big_sign(a) < 0) { a = big_neg(a); neg = !neg; }
+  if (big_sign(b) < 0) { b = big_neg(b); neg = !neg; }
+  int na = big_used(&a), nb = big_used(&b);
   big r;
   memset(&r, 0, sizeof r);
-  for (int i = 0; i < BN; i++) {
+  for (int i = 0; i < na; i++) {
     unsigned __int128 c = 0;
-    for (int j = 0; i + j < BN; j++) {
+    int j = 0;
+    for (; j < nb && i + j < BN; j++) {
       c += (unsigned __int128)a.w[i] * b.w[j] + r.w[i + j];
       r.w[i + j] = (uint64_t)c;
       c >>= 64;
     }
+    if (i + j < BN) r.w[i + j] = (uint64_t)c;
   }
-  return r;
+  return neg ? big_neg(r) : r;
 }
 
 static big big_shl(big a, int s) {
@@ -103,25 +128,28 @@ static int to_ints(int n, const double *v, big *out) {
     mant[i] = (int64_t)ldexp(f, 53);
     ex[i] = e - 53;
     if (mant[i] != 0) {
-      while ((mant[i] & 1) == 0) { mant[i] /= 2; ex[i]++; }
+      int tz = __builtin_ctzll((unsigned long long)mant[i]);
+      mant[i] /= (int64_t)1 << tz; /* exact: drop trailing zero bits */
+      ex[i] += tz;
       if (ex[i] < emin) emin = ex[i];
     }
   }
   for (int i = 0; i < n; i++) {
     if (mant[i] == 0) { out[i] = big_from_i64(0); continue; }
     int s = ex[i] - emin;
-    if (s > 180) return 0;
+    if (s > 100) return 0; /* 153-bit coordinates: determinants < 2^620 */
     out[i] = big_shl(big_from_i64(mant[i]), s);
   }
   return 1;
 }
 
 static int max_bits_seen = 0;
+static long ref_skipped = 0; /* cases too wide for the reference */
 
 static int ref_orient(const double a[2], const double b[2], const double c[2]) {
   double v[6] = {a[0], a[1], b[0], b[1], c[0], c[1]};
   big z[6];
-  if (!to_ints(6, v, z)) return 99;
+  if (!to_ints(6, v, z)) { ref_skipped++; return 99; }
   big acx = big_sub(z[0], z[4]), acy = big_sub(z[1], z[5]);
   big bcx = big_sub(z[2], z[4]), bcy = big_sub(z[3], z[5]);
   big det = big_sub(big_mul(acx, bcy), big_mul(acy, bcx));
@@ -134,7 +162,7 @@ static int ref_incircle(const double a[2], const double b[2], const double c[2],
                         const double d[2]) {
   double v[8] = {a[0], a[1], b[0], b[1], c[0], c[1], d[0], d[1]};
   big z[8];
-  if (!to_ints(8, v, z)) return 99;
+  if (!to_ints(8, v, z)) { ref_skipped++; return 99; }
   big adx = big_sub(z[0], z[6]), ady = big_sub(z[1], z[7]);
   big bdx = big_sub(z[2], z[6]), bdy = big_sub(z[3], z[7]);
   big cdx = big_sub(z[4], z[6]), cdy = big_sub(z[5], z[7]);
@@ -399,7 +427,8 @@ static void test_random(void) {
          incircle_zero - zi, N);
   AQ_CHECK(orient_zero - zo > N / 20);
   AQ_CHECK(incircle_zero - zi > N / 20);
-  /* The reference must have had headroom: 16 limbs = 1024 bits. */
+  AQ_CHECK_MSG(ref_skipped == 0, "%ld cases too wide for the reference", ref_skipped);
+  /* The reference must have had headroom: 10 limbs = 640 bits. */
   AQ_CHECK_MSG(max_bits_seen < 64 * BN - 8, "reference used %d bits", max_bits_seen);
 }
 
