@@ -105,6 +105,9 @@ static aq_status validate(const aq_mesh2d *m, const aq_boundary *b, aq_diag *d) 
         return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "element %d has node %d outside [0, %d)",
                            e, m->conn[4 * e + j], m->nnodes);
   }
+  if (b && ((b->nnodes > 0 && !b->xy) ||
+            (b->nedges > 0 && (!b->edge || !b->edge_left || !b->edge_right))))
+    return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "boundary arrays missing");
   if (b)
     for (int32_t k = 0; k < b->nedges; k++)
       if (b->edge[2 * k] < 0 || b->edge[2 * k] >= b->nnodes || b->edge[2 * k + 1] < 0 ||

@@ -10,7 +10,14 @@
  *      bnd (directed with their left domain to the left), every interface
  *      edge of bnd has edge_left's domain on a->b and edge_right's on b->a,
  *      and two elements of different domains meet only on an interface edge;
- *   5. flags: AQ_CHECK_ALLQUAD, AQ_CHECK_PARITY, AQ_CHECK_DELAUNAY.
+ *   5. flags: AQ_CHECK_ALLQUAD, AQ_CHECK_PARITY (all-triangle domains only;
+ *      a domain holding quads is skipped), AQ_CHECK_DELAUNAY.
+ *
+ * The signs come from aq_orient2d / aq_incircle: their signs are exact (the
+ * exact path runs whenever the filter cannot decide), and they are much
+ * faster than the always-exact variants on ordinary input.  With a boundary,
+ * the mesh must number its nodes as the aq_mesh2d contract says: nodes
+ * [0, nbnodes) are the boundary's nodes, so bnd->nnodes == m->nbnodes.
  *
  * Edges are grouped in O(n): half-edges are bucketed by their smaller node
  * (counting sort), each bucket (a node's few edges) sorted by the larger.
