@@ -409,6 +409,9 @@ aq_status aq_mesh2d_check(const aq_mesh2d *m, const struct aq_boundary *bnd, int
       m->nbnodes > m->nnodes || (m->nnodes > 0 && !m->xy) ||
       (m->nelems > 0 && (!m->conn || !m->elem_domain)))
     return aq_diag_set(d, AQ_ERR_INTERNAL, NULL, 0, "mesh header is malformed");
+  if (m->nelems > INT32_MAX / 4)
+    return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "too many elements for the checker (%d)",
+                       m->nelems);
   if ((flags & AQ_CHECK_PARITY) && !bnd)
     return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "the parity check needs the boundary");
   aq_status st = check_elements(m, d);
