@@ -8,6 +8,8 @@
 #include <string.h>
 
 #include "aq_fixture.h"
+#include "aq_model.h"
+#include "aq_randmodel.h"
 #include "aq_predicates.h"
 #include "aq_test.h"
 #include "aq_tri.h"
@@ -268,6 +270,85 @@ static aq_boundary *ulp_square(void) {
   return b;
 }
 
+/* Random model text -> model -> boundary -> triangle mesh, checked. */
+static void run_model_text(const char *name, char *text) {
+  AQ_CHECK_MSG(text != NULL, "%s: generator", name);
+  if (!text) return;
+  aq_model *m = NULL;
+  aq_diag d;
+  aq_diag_clear(&d);
+  aq_status st = aq_randmodel_parse(text, &m, &d);
+  free(text);
+  if (st != AQ_OK) return; /* the generator may produce a text the parser refuses */
+  aq_boundary *b = NULL;
+  st = aq_boundary_build(m, NULL, &b, &d);
+  AQ_CHECK_MSG(st == AQ_OK, "%s: boundary: %s", name, d.msg);
+  if (st == AQ_OK) {
+    aq_mesh2d *mesh = NULL;
+    st = aq_tri_mesh(b, NULL, &mesh, &d);
+    AQ_CHECK_MSG(st == AQ_OK, "%s: aq_tri_mesh: %s: %s", name, aq_strerror(st), d.msg);
+    if (st == AQ_OK) {
+      quality q;
+      check_mesh(name, b, mesh, &q);
+      AQ_CHECK_MSG(q.mean_ratio >= 0.8 && q.mean_ratio <= 1.25, "%s: mean ratio %.3f", name,
+                   q.mean_ratio);
+      AQ_CHECK_MSG(q.bad_angles == 0, "%s: %d triangles below 20 degrees", name, q.bad_angles);
+      if (q.mean_ratio < worst_mean_lo) worst_mean_lo = q.mean_ratio;
+      if (q.mean_ratio > worst_mean_hi) worst_mean_hi = q.mean_ratio;
+      if (q.min_angle < worst.min_angle) worst.min_angle = q.min_angle;
+      if (q.min_ratio < worst.min_ratio) worst.min_ratio = q.min_ratio;
+      if (q.max_ratio > worst.max_ratio) worst.max_ratio = q.max_ratio;
+    }
+    aq_mesh2d_destroy(mesh);
+  }
+  aq_boundary_destroy(b);
+  aq_model_destroy(m);
+}
+
+static void random_models(void) {
+  char name[64];
+  for (uint64_t seed = 1; seed <= 40; seed++) {
+    snprintf(name, sizeof name, "polar seed %llu", (unsigned long long)seed);
+    aq_model *m = NULL;
+    aq_diag d;
+    aq_diag_clear(&d);
+    if (aq_randmodel_polar_model(seed, &m, NULL, NULL, &d) != AQ_OK) continue;
+    aq_boundary *b = NULL;
+    aq_status st = aq_boundary_build(m, NULL, &b, &d);
+    AQ_CHECK_MSG(st == AQ_OK, "%s: boundary: %s", name, d.msg);
+    if (st == AQ_OK) {
+      aq_mesh2d *mesh = NULL;
+      st = aq_tri_mesh(b, NULL, &mesh, &d);
+      AQ_CHECK_MSG(st == AQ_OK, "%s: aq_tri_mesh: %s: %s", name, aq_strerror(st), d.msg);
+      if (st == AQ_OK) {
+        quality q;
+        check_mesh(name, b, mesh, &q);
+        AQ_CHECK_MSG(q.mean_ratio >= 0.8 && q.mean_ratio <= 1.25, "%s: mean ratio %.3f", name,
+                     q.mean_ratio);
+        AQ_CHECK_MSG(q.bad_angles == 0, "%s: %d triangles below 20 degrees", name, q.bad_angles);
+        if (q.mean_ratio < worst_mean_lo) worst_mean_lo = q.mean_ratio;
+        if (q.mean_ratio > worst_mean_hi) worst_mean_hi = q.mean_ratio;
+        if (q.min_angle < worst.min_angle) worst.min_angle = q.min_angle;
+      }
+      aq_mesh2d_destroy(mesh);
+    }
+    aq_boundary_destroy(b);
+    aq_model_destroy(m);
+  }
+  for (uint64_t seed = 1; seed <= 3; seed++) {
+    snprintf(name, sizeof name, "grid 4x3 seed %llu", (unsigned long long)seed);
+    run_model_text(name, aq_randmodel_grid(seed, 4, 3));
+    snprintf(name, sizeof name, "touching seed %llu", (unsigned long long)seed);
+    run_model_text(name, aq_randmodel_touching(seed));
+    snprintf(name, sizeof name, "holes seed %llu", (unsigned long long)seed);
+    run_model_text(name, aq_randmodel_holes(seed, 4));
+    snprintf(name, sizeof name, "strip seed %llu", (unsigned long long)seed);
+    run_model_text(name, aq_randmodel_strip(seed));
+  }
+  /* about 1.1 million triangles: one is enough */
+  run_model_text("graded seed 1", aq_randmodel_graded(1));
+}
+
 int main(void) {
   run_case("square h=0.1", aq_fixture_square(0, 0, 1, 0.1), 1);
   run_case("square h=0.02", aq_fixture_square(0, 0, 1, 0.02), 1);
@@ -332,7 +413,8 @@ int main(void) {
     AQ_CHECK(st == AQ_ERR_MESH && m == NULL);
     aq_fixture_free(b);
   }
-  printf("worst over fixtures: mean ratio in [%.3f, %.3f], edge ratio in [%.3f, %.3f], "
+  random_models();
+  printf("worst over fixtures and random models: mean ratio in [%.3f, %.3f], edge ratio in [%.3f, %.3f], "
          "min angle %.2f\n",
          worst_mean_lo, worst_mean_hi, worst.min_ratio, worst.max_ratio, worst.min_angle);
   return aq_test_result("test_tri");
