@@ -77,11 +77,47 @@ aq_status aq_report_write(const aq_run *r, const char *path, aq_diag *d) {
   aq_json_begin_array(&j);
   for (int32_t dom = 0; dom < r->model->ndomains; dom++) write_domain(&j, r, dom);
   aq_json_end_array(&j);
+  if (r->mesh3d) {
+    const aq_mesh3d *m3 = r->mesh3d;
+    aq_json_key(&j, "mesh3d");
+    aq_json_begin_object(&j);
+    aq_json_kv_int(&j, "nodes", m3->nnodes);
+    aq_json_kv_int(&j, "cells", m3->ncells);
+    aq_json_kv_int(&j, "hexahedra", aq_mesh3d_count_type(m3, AQ_VTK_HEXAHEDRON));
+    aq_json_kv_int(&j, "wedges", aq_mesh3d_count_type(m3, AQ_VTK_WEDGE));
+    aq_json_kv_int(&j, "pyramids", aq_mesh3d_count_type(m3, AQ_VTK_PYRAMID));
+    aq_json_kv_int(&j, "tetrahedra", aq_mesh3d_count_type(m3, AQ_VTK_TETRA));
+    aq_json_kv_int(&j, "split_columns", m3->nsplit_columns);
+    aq_json_end_object(&j);
+  }
+  if (r->volume) {
+    const aq_volume_check *v = r->volume;
+    aq_json_key(&j, "volume");
+    aq_json_begin_object(&j);
+    aq_json_kv_double(&j, "mesh", v->total_mesh);
+    aq_json_kv_double(&j, "tetgen", v->total_tetgen);
+    aq_json_kv_double(&j, "rel_error", v->total_rel_error);
+    aq_json_kv_double(&j, "bound", r->volume_bound);
+    aq_json_key(&j, "materials");
+    aq_json_begin_array(&j);
+    for (int32_t i = 0; i < v->nmaterials; i++) {
+      aq_json_begin_object(&j);
+      aq_json_kv_int(&j, "material", v->material[i]);
+      aq_json_kv_double(&j, "mesh", v->mesh_volume[i]);
+      aq_json_kv_double(&j, "tetgen", v->tetgen_volume[i]);
+      aq_json_kv_double(&j, "rel_error", v->rel_error[i]);
+      aq_json_end_object(&j);
+    }
+    aq_json_end_array(&j);
+    aq_json_end_object(&j);
+  }
   aq_json_key(&j, "seconds");
   aq_json_begin_object(&j);
   aq_json_kv_double(&j, "boundary", r->t_boundary);
   aq_json_kv_double(&j, "triangles", r->t_tri);
   aq_json_kv_double(&j, "quads", r->t_quad);
+  aq_json_kv_double(&j, "layers_3d", r->t_3d);
+  aq_json_kv_double(&j, "volume_check", r->t_volume);
   aq_json_kv_double(&j, "write", r->t_write);
   aq_json_end_object(&j);
   aq_json_end_object(&j);

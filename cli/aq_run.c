@@ -109,6 +109,14 @@ static aq_status write_outputs(aq_run *r, aq_diag *d) {
   s = aq_svg_write(psvg, r->mesh, r->bnd, d);
   if (s) goto done;
   aq_run_progress(r, "wrote %s", psvg);
+  if (r->mesh3d) {
+    char *p3d = join(r->opt.outdir, "mesh3d.vtu");
+    if (!p3d) { s = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory"); goto done; }
+    s = aq_mesh3d_write_vtu(p3d, r->mesh3d, r->opt.compress, d);
+    if (!s) aq_run_progress(r, "wrote %s", p3d);
+    free(p3d);
+    if (s) goto done;
+  }
   r->t_write = now() - t0;
   s = aq_report_write(r, prep, d);
   if (s) goto done;
@@ -118,6 +126,50 @@ done:
   free(psvg);
   free(prep);
   return s;
+}
+
+/* Layers -> 3D mesh -> (optional) TetGen volume check. */
+static aq_status run_3d(aq_run *r, aq_diag *d) {
+  double t0 = now();
+  aq_stack *st = NULL;
+  aq_status s = aq_stack_build(r->model, r->mesh, &st, d);
+  if (s) return s;
+  s = aq_extrude(r->mesh, st, &r->mesh3d, d);
+  aq_stack_destroy(st);
+  if (s) return s;
+  s = aq_mesh3d_check(r->mesh3d, r->mesh, d);
+  if (s) return s;
+  r->t_3d = now() - t0;
+  aq_run_progress(r, "3D: %d cells (%d hexahedra, %d wedges, %d pyramids, %d tetrahedra), %d nodes (%.3f s)",
+                  (int)r->mesh3d->ncells, (int)aq_mesh3d_count_type(r->mesh3d, AQ_VTK_HEXAHEDRON),
+                  (int)aq_mesh3d_count_type(r->mesh3d, AQ_VTK_WEDGE),
+                  (int)aq_mesh3d_count_type(r->mesh3d, AQ_VTK_PYRAMID),
+                  (int)aq_mesh3d_count_type(r->mesh3d, AQ_VTK_TETRA), (int)r->mesh3d->nnodes, r->t_3d);
+  if (!r->opt.check_volume) return AQ_OK;
+  t0 = now();
+  aq_run_progress(r, "volume check: tetrahedralising each material region with TetGen ...");
+  s = aq_volume_check_run(r->mesh3d, &r->volume, d);
+  if (s) return s;
+  r->t_volume = now() - t0;
+  /* Planar surfaces give planar faces, so both volumes agree to round-off;
+   * raster surfaces give twisted quadrilateral faces that the two surface
+   * descriptions treat slightly differently. */
+  r->volume_bound = aq_layers_any_raster(r->model) ? 1e-6 : 1e-9;
+  aq_run_progress(r, "volume: mesh %.9g, TetGen %.9g, relative difference %.2e (bound %.0e) (%.3f s)",
+                  r->volume->total_mesh, r->volume->total_tetgen, r->volume->total_rel_error,
+                  r->volume_bound, r->t_volume);
+  for (int32_t i = 0; i < r->volume->nmaterials; i++)
+    if (!(r->volume->rel_error[i] <= r->volume_bound))
+      return aq_diag_set(d, AQ_ERR_VOLUME, r->model->path, 0,
+                         "volume check failed for material %d: mesh %.12g, TetGen %.12g, "
+                         "relative difference %.3e above %.0e",
+                         (int)r->volume->material[i], r->volume->mesh_volume[i],
+                         r->volume->tetgen_volume[i], r->volume->rel_error[i], r->volume_bound);
+  if (!(r->volume->total_rel_error <= r->volume_bound))
+    return aq_diag_set(d, AQ_ERR_VOLUME, r->model->path, 0,
+                       "volume check failed: relative difference %.3e above %.0e",
+                       r->volume->total_rel_error, r->volume_bound);
+  return AQ_OK;
 }
 
 aq_status aq_run_all(aq_run *r, aq_diag *d) {
@@ -176,6 +228,10 @@ aq_status aq_run_all(aq_run *r, aq_diag *d) {
     aq_run_progress(r, "quads: %d quads, %d nodes, 0 triangles left, scaled Jacobian min %.3f mean %.3f (%.3f s)",
                     (int)r->mesh->nelems, (int)r->mesh->nnodes, all.sj_min, all.sj_mean, r->t_quad);
   }
+  if (m->nlayers > 0) {
+    s = run_3d(r, d);
+    if (s) return s;
+  }
   return write_outputs(r, d);
 }
 
@@ -186,5 +242,7 @@ void aq_run_free(aq_run *r) {
   free(r->tris_per_domain);
   free(r->tri_nodes_per_domain);
   free(r->qstats);
+  aq_mesh3d_destroy(r->mesh3d);
+  aq_volume_check_destroy(r->volume);
   memset(r, 0, sizeof *r);
 }

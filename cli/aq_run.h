@@ -6,6 +6,7 @@
 #include <stdint.h>
 
 #include "aq_boundary.h"
+#include "aq_extrude.h"
 #include "aq_model.h"
 #include "aq_quad.h"
 #include "aq_types.h"
@@ -31,8 +32,9 @@ typedef struct aq_run {
   int32_t *tri_nodes_per_domain; /* [ndomains] nodes of the Delaunay mesh   */
   int32_t tri_nodes_total;    /* nodes of the triangle mesh                 */
   aq_quad_stats *qstats;      /* [ndomains] or NULL for --elements tri      */
-  void *mesh3d;               /* the 3D mesh, when the model has layers     */
-  void *volume;               /* volume check figures, with --check-volume  */
+  aq_mesh3d *mesh3d;          /* the 3D mesh, when the model has layers     */
+  aq_volume_check *volume;    /* volume check figures, with --check-volume  */
+  double volume_bound;        /* the relative bound the check was held to   */
   double t_boundary, t_tri, t_quad, t_3d, t_volume, t_write;
 } aq_run;
 
