@@ -1,0 +1,77 @@
+/* aq_river_json.c -- rivers.json, the 1D river network and its mapping to
+ * the 2D overland mesh (see aq_river.h for the meaning of the fields):
+ *
+ *   {"river_nodes": "shared" | "split",
+ *    "reaches": [{"name": "...", "width": W,
+ *                 "nodes": [{"x": X, "y": Y, "junction": true|false,
+ *                            "overland": [{"node": N, "domain": "NAME"}, ...]}, ...],
+ *                 "elements": [[i, j], ...]}, ...]}
+ *
+ * "node" is the 0-based node id in mesh2d.vtu (and the 2D footprint of the
+ * 3D mesh); "elements" index that reach's own "nodes" list.  The file is
+ * written to PATH.tmp-PID and renamed over PATH, so a reader never sees a
+ * half-written file and a failure leaves nothing behind.
+ */
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "aq_river.h"
+
+/* Write a JSON string (names are [A-Za-z0-9_.-], but escape anyway). */
+static void put_str(FILE *f, const char *s) {
+  fputc('"', f);
+  for (; s && *s; s++) {
+    unsigned char c = (unsigned char)*s;
+    if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
+    else if (c < 0x20) fprintf(f, "\\u%04x", c);
+    else fputc(c, f);
+  }
+  fputc('"', f);
+}
+
+static void write_net(FILE *f, const aq_river_net *n) {
+  fprintf(f, "{\n  \"river_nodes\": \"%s\",\n  \"reaches\": [", n->split ? "split" : "shared");
+  for (int32_t r = 0; r < n->nreaches; r++) {
+    fprintf(f, "%s\n    {\"name\": ", r ? "," : "");
+    put_str(f, n->name[r]);
+    fprintf(f, ", \"width\": %.17g,\n     \"nodes\": [", n->width[r]);
+    for (int32_t i = n->node_start[r]; i < n->node_start[r + 1]; i++) {
+      fprintf(f, "%s\n      {\"x\": %.17g, \"y\": %.17g, \"junction\": %s, \"overland\": [",
+              i > n->node_start[r] ? "," : "", n->xy[2 * i], n->xy[2 * i + 1],
+              n->junction[i] ? "true" : "false");
+      for (int32_t t = n->ov_start[i]; t < n->ov_start[i + 1]; t++) {
+        fprintf(f, "%s{\"node\": %d, \"domain\": ", t > n->ov_start[i] ? ", " : "", (int)n->ov_node[t]);
+        int32_t dm = n->ov_domain[t];
+        put_str(f, dm >= 0 && dm < n->ndomains ? n->domain_name[dm] : "");
+        fputc('}', f);
+      }
+      fputs("]}", f);
+    }
+    fputs("],\n     \"elements\": [", f);
+    for (int32_t e = n->elem_start[r]; e < n->elem_start[r + 1]; e++)
+      fprintf(f, "%s[%d, %d]", e > n->elem_start[r] ? ", " : "", (int)n->elem[2 * e],
+              (int)n->elem[2 * e + 1]);
+    fputs("]}", f);
+  }
+  fputs("\n  ]\n}\n", f);
+}
+
+aq_status aq_river_write_json(const char *path, const aq_river_net *net, aq_diag *d) {
+  if (!path || !net) return aq_diag_set(d, AQ_ERR_ARG, path, 0, "aq_river_write_json: bad argument");
+  char tmp[4096];
+  int len = snprintf(tmp, sizeof tmp, "%s.tmp-%ld", path, (long)getpid());
+  if (len < 0 || (size_t)len >= sizeof tmp) return aq_diag_set(d, AQ_ERR_IO, path, 0, "path too long");
+  FILE *f = fopen(tmp, "w");
+  if (!f) return aq_diag_set(d, AQ_ERR_IO, path, 0, "cannot write rivers file: %s", strerror(errno));
+  write_net(f, net);
+  int bad = ferror(f);
+  if (fclose(f) != 0) bad = 1;
+  if (bad || rename(tmp, path) != 0) {
+    int e = errno;
+    remove(tmp);
+    return aq_diag_set(d, AQ_ERR_IO, path, 0, "cannot write rivers file: %s", strerror(e));
+  }
+  return AQ_OK;
+}

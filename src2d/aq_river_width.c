@@ -1,0 +1,1037 @@
+/* aq_river_width.c -- rivers with a width: the model transformation that
+ * gives every such reach two real banks (aq_river_apply_width, see
+ * aq_river.h).
+ *
+ * Method.  Every loop edge gets a half width h: W/2 if it is an edge of a
+ * reach with width W, else 0.  At every point J that touches a width edge
+ * the edges at J are sorted counter-clockwise; between two consecutive
+ * edges lies a sector (one domain, or outside).  The sector's corner is
+ * where the two edges, each offset by its h into the sector, meet (a mitre;
+ * nearly straight sectors give the two offset foot points instead).  So:
+ *   - an ordinary centreline point gives one bank point on each side;
+ *   - a junction (three or more width edges) gives one corner per domain
+ *     and the corners, in counter-clockwise order, outline the junction
+ *     polygon;
+ *   - a mouth on the outline gives the bank ends on the outline edges (the
+ *     offset line meets the outline edge, taken straight), and the mouth
+ *     point itself stays on the outline of the river strip;
+ *   - on an h = 0 interface edge that meets a width edge, both domains
+ *     must end at the same point: the farther corner is added to the
+ *     nearer domain's corner too.
+ * Each domain loop then replaces each of its points by the corner of its
+ * own sector there (in loop order), which shortens its edges to the banks.
+ * With fill-rivers, every reach becomes one strip domain per run between
+ * break points (its ends and junctions it passes through): right bank
+ * forward, end cap, left bank backward, start cap; every junction with a
+ * polygon of at least three points becomes a junction domain.  Strip
+ * material = AQ_RIVER_STRIP_MATERIAL + reach index, junction material =
+ * AQ_RIVER_JUNCTION_MATERIAL + junction index; names "river_NAME" and
+ * "junction_ID" (made unique with a suffix when taken).
+ *
+ * The new model is written as model-file text and parsed back with
+ * aq_model_parse(), so it is validated exactly like a user's file (bank
+ * crossings, overlaps, orientation, interfaces).  Errors found that way
+ * are reported at the original file and line (the river statement for
+ * anything made from a river).  Curved edges that touch a width point
+ * become straight; curves keep their untouched runs of >= 2 edges.
+ */
+#include <ctype.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aq_river.h"
+
+/* ---------------------------------------------------------------------------
+ * Text buffer with a line map (generated line -> original line)
+ * ------------------------------------------------------------------------- */
+
+typedef struct tbuf {
+  char *s;
+  size_t n, cap;
+  int32_t *line;  /* [nlines+1] original line of generated line i (1-based) */
+  int32_t *owner; /* [nlines+1] river index a line comes from, or -1       */
+  int32_t nlines, cap_lines;
+  int oom;
+} tbuf;
+
+static void tb_line(tbuf *t, int32_t orig, int32_t owner, const char *fmt, ...) {
+  if (t->oom) return;
+  va_list ap;
+  for (;;) {
+    va_start(ap, fmt);
+    int k = vsnprintf(t->s ? t->s + t->n : NULL, t->s ? t->cap - t->n : 0, fmt, ap);
+    va_end(ap);
+    if (k < 0) { t->oom = 1; return; }
+    if (t->s && t->n + (size_t)k + 2 < t->cap) {
+      t->n += (size_t)k;
+      t->s[t->n++] = '\n';
+      t->s[t->n] = 0;
+      break;
+    }
+    size_t c = (t->cap + (size_t)k + 64) * 2;
+    char *ns = realloc(t->s, c);
+    if (!ns) { t->oom = 1; return; }
+    t->s = ns;
+    t->cap = c;
+  }
+  if (t->nlines + 2 >= t->cap_lines) {
+    int32_t c = t->cap_lines * 2 + 64;
+    int32_t *a = realloc(t->line, (size_t)c * sizeof *a), *b = NULL;
+    if (a) t->line = a;
+    if (a) b = realloc(t->owner, (size_t)c * sizeof *b);
+    if (b) t->owner = b;
+    if (!a || !b) { t->oom = 1; return; }
+    t->cap_lines = c;
+  }
+  t->nlines++;
+  t->line[t->nlines] = orig;
+  t->owner[t->nlines] = owner;
+}
+
+/* ---------------------------------------------------------------------------
+ * Working data
+ * ------------------------------------------------------------------------- */
+
+#define MAXC 6 /* points in one sector corner */
+
+typedef struct sector {
+  int32_t dom;     /* domain owning the sector, -1 outside          */
+  int32_t np;      /* corner points, counter-clockwise              */
+  int32_t pt[MAXC];/* indices into the point table                  */
+} sector;
+
+typedef struct apt {  /* a point touching a width edge */
+  int32_t p;          /* original point index            */
+  int32_t k;          /* edges at p                      */
+  int32_t *nbr;       /* [k] neighbour points, CCW order  */
+  double *h;          /* [k] half widths                 */
+  int32_t *reach;     /* [k] width reach of the edge, -1 */
+  sector *sec;        /* [k] sector i between edge i and i+1 */
+  int32_t w;          /* width edges at p                */
+  int brk;            /* 1 if a strip breaks here (reach end or junction) */
+} apt;
+
+typedef struct wctx {
+  const aq_model *in;
+  aq_diag *d;
+  int32_t np_tab, cap_tab;
+  double *txy;        /* [2*cap] point table: originals first          */
+  double *tsp;        /* spacing                                      */
+  int32_t *tline;     /* original line for the point statement          */
+  int32_t *towner;    /* river a new point belongs to, -1              */
+  int32_t *tid;       /* id in the generated text                     */
+  uint8_t *tused;     /* referenced by the new model                   */
+  int32_t *aff;       /* [npoints] index into pts or -1                */
+  apt *pts;
+  int32_t npts;
+  uint64_t *ekeys;    /* sorted width-edge keys                        */
+  int32_t *ereach;    /* reach of each                                 */
+  int32_t nekeys;
+  int32_t next_id;
+} wctx;
+
+static uint64_t key2(int32_t a, int32_t b) {
+  uint32_t lo = (uint32_t)(a < b ? a : b), hi = (uint32_t)(a < b ? b : a);
+  return ((uint64_t)hi << 32) | lo;
+}
+
+static int cmp_u64(const void *a, const void *b) {
+  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+  return (x > y) - (x < y);
+}
+
+/* Reach whose width edge is a-b, or -1. */
+static int32_t width_reach(const wctx *c, int32_t a, int32_t b) {
+  uint64_t k = key2(a, b);
+  int32_t lo = 0, hi = c->nekeys;
+  while (lo < hi) {
+    int32_t mid = (lo + hi) / 2;
+    if (c->ekeys[mid] < k) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo < c->nekeys && c->ekeys[lo] == k ? c->ereach[lo] : -1;
+}
+
+static aq_status nomem(wctx *c) {
+  return aq_diag_set(c->d, AQ_ERR_NOMEM, c->in->path, 0, "out of memory applying river widths");
+}
+
+/* New point in the table (or the existing one at exactly these coordinates
+ * made for the same point J). */
+static int32_t add_point(wctx *c, apt *a, double x, double y, int32_t owner) {
+  (void)a;
+  for (int32_t i = c->in->npoints; i < c->np_tab; i++)
+    if (c->txy[2 * i] == x && c->txy[2 * i + 1] == y) return i;
+  if (c->np_tab == c->cap_tab) {
+    int32_t cap = c->cap_tab * 2 + 16;
+    double *xy = realloc(c->txy, 2 * (size_t)cap * sizeof *xy);
+    if (xy) c->txy = xy;
+    double *sp = xy ? realloc(c->tsp, (size_t)cap * sizeof *sp) : NULL;
+    if (sp) c->tsp = sp;
+    int32_t *ln = sp ? realloc(c->tline, (size_t)cap * sizeof *ln) : NULL;
+    if (ln) c->tline = ln;
+    int32_t *ow = ln ? realloc(c->towner, (size_t)cap * sizeof *ow) : NULL;
+    if (ow) c->towner = ow;
+    int32_t *id = ow ? realloc(c->tid, (size_t)cap * sizeof *id) : NULL;
+    if (id) c->tid = id;
+    uint8_t *us = id ? realloc(c->tused, (size_t)cap) : NULL;
+    if (us) c->tused = us;
+    if (!us) return -1;
+    c->cap_tab = cap;
+  }
+  int32_t i = c->np_tab++;
+  c->txy[2 * i] = x;
+  c->txy[2 * i + 1] = y;
+  c->tsp[i] = c->in->point_spacing[a->p];
+  c->tline[i] = owner >= 0 ? c->in->river_line[owner] : c->in->point_line[a->p];
+  c->towner[i] = owner;
+  c->tid[i] = c->next_id++;
+  c->tused[i] = 0;
+  return i;
+}
+
+/* ---------------------------------------------------------------------------
+ * Corners at one point
+ * ------------------------------------------------------------------------- */
+
+static const char *rname(const wctx *c, int32_t r) { return r >= 0 ? c->in->river_name[r] : "?"; }
+
+/* Corner of sector i at a (edges i and i+1). */
+static aq_status sector_corner(wctx *c, apt *a, int32_t i) {
+  const aq_model *m = c->in;
+  int32_t j = (i + 1) % a->k;
+  const double *J = m->point_xy + 2 * a->p;
+  const double *Pi = m->point_xy + 2 * a->nbr[i], *Pj = m->point_xy + 2 * a->nbr[j];
+  double li = hypot(Pi[0] - J[0], Pi[1] - J[1]), lj = hypot(Pj[0] - J[0], Pj[1] - J[1]);
+  double ui[2] = {(Pi[0] - J[0]) / li, (Pi[1] - J[1]) / li};
+  double uj[2] = {(Pj[0] - J[0]) / lj, (Pj[1] - J[1]) / lj};
+  double ni[2] = {-ui[1], ui[0]};  /* left of edge i: into the sector  */
+  double nj[2] = {uj[1], -uj[0]};  /* right of edge j: into the sector */
+  double hi = a->h[i], hj = a->h[j];
+  sector *s = &a->sec[i];
+  s->np = 0;
+  int32_t owner = a->reach[j] >= 0 && (a->reach[i] < 0 || a->h[j] > a->h[i]) ? a->reach[j] : a->reach[i];
+  if (hi == 0 && hj == 0) {
+    s->pt[s->np++] = a->p;
+    return AQ_OK;
+  }
+  double cr = ui[0] * uj[1] - ui[1] * uj[0], dt = ui[0] * uj[0] + ui[1] * uj[1];
+  double X[2][2];
+  int nx = 0;
+  if (fabs(cr) < 1e-3 && dt < 0) { /* straight through: the two foot points */
+    X[0][0] = J[0] + hi * ni[0]; X[0][1] = J[1] + hi * ni[1];
+    X[1][0] = J[0] + hj * nj[0]; X[1][1] = J[1] + hj * nj[1];
+    nx = 2;
+    if (fabs(hi - hj) <= 1e-12 * (hi + hj)) {
+      X[0][0] = 0.5 * (X[0][0] + X[1][0]);
+      X[0][1] = 0.5 * (X[0][1] + X[1][1]);
+      nx = 1;
+    }
+  } else if (fabs(cr) < 1e-9) {
+    return aq_diag_set(c->d, AQ_ERR_GEOMETRY, m->path, m->river_line[owner],
+                       "river '%s': edges at point %d overlap", rname(c, owner), (int)m->point_id[a->p]);
+  } else {
+    /* J + hi ni + s ui = J + hj nj + t uj */
+    double rx = hj * nj[0] - hi * ni[0], ry = hj * nj[1] - hi * ni[1];
+    double sp = (rx * uj[1] - ry * uj[0]) / cr; /* along edge i */
+    double tp = (rx * ui[1] - ry * ui[0]) / cr; /* along edge j */
+    if ((cr > 0 && (sp >= li || tp >= lj)) || sp >= li || tp >= lj) {
+      return aq_diag_set(c->d, AQ_ERR_GEOMETRY, m->path, m->river_line[owner],
+                         "river '%s': width %g is too large at point %d (the bank corner lies "
+                         "beyond edge %d-%d)", rname(c, owner), 2 * (hi > hj ? hi : hj),
+                         (int)m->point_id[a->p], (int)m->point_id[a->p],
+                         (int)m->point_id[sp >= li ? a->nbr[i] : a->nbr[j]]);
+    }
+    X[0][0] = J[0] + hi * ni[0] + sp * ui[0];
+    X[0][1] = J[1] + hi * ni[1] + sp * ui[1];
+    nx = 1;
+  }
+  for (int q = 0; q < nx; q++) {
+    int32_t t = (X[q][0] == J[0] && X[q][1] == J[1]) ? a->p : add_point(c, a, X[q][0], X[q][1], owner);
+    if (t < 0) return nomem(c);
+    if (s->np == 0 || s->pt[s->np - 1] != t) s->pt[s->np++] = t;
+  }
+  return AQ_OK;
+}
+
+static double along(const wctx *c, const apt *a, int32_t i, int32_t t) {
+  const double *J = c->in->point_xy + 2 * a->p, *Q = c->in->point_xy + 2 * a->nbr[i];
+  double ux = Q[0] - J[0], uy = Q[1] - J[1], l = hypot(ux, uy);
+  return ((c->txy[2 * t] - J[0]) * ux + (c->txy[2 * t + 1] - J[1]) * uy) / l;
+}
+
+/* On h = 0 interface edges at a, both neighbouring domains must end at
+ * the same (farther) corner. */
+static aq_status unify_zero_edges(wctx *c, apt *a) {
+  for (int32_t i = 0; i < a->k; i++) {
+    if (a->h[i] != 0) continue;
+    sector *sb = &a->sec[(i + a->k - 1) % a->k], *sa = &a->sec[i];
+    if (sb->dom < 0 || sa->dom < 0 || sb == sa) continue;
+    int32_t pb = sb->pt[sb->np - 1], pa = sa->pt[0];
+    if (pb == pa) continue;
+    double tb = along(c, a, i, pb), ta = along(c, a, i, pa);
+    if (sb->np >= MAXC || sa->np >= MAXC)
+      return aq_diag_set(c->d, AQ_ERR_GEOMETRY, c->in->path, c->in->point_line[a->p],
+                         "too many edges meet the river at point %d", (int)c->in->point_id[a->p]);
+    if (ta < tb) { /* sector a is nearer: prepend b's corner */
+      memmove(sa->pt + 1, sa->pt, (size_t)sa->np * sizeof *sa->pt);
+      sa->pt[0] = pb;
+      sa->np++;
+    } else {
+      sb->pt[sb->np++] = pa;
+    }
+  }
+  return AQ_OK;
+}
+
+typedef struct nbr_ang { int32_t q; double ang; } nbr_ang;
+
+static int by_angle(const void *x, const void *y) {
+  const nbr_ang *a = x, *b = y;
+  return (a->ang > b->ang) - (a->ang < b->ang);
+}
+
+/* Build the edges, sectors and corners of every point touching a width edge. */
+static aq_status build_points(wctx *c) {
+  const aq_model *m = c->in;
+  int32_t nl = m->loop_start[m->nloops];
+  /* neighbours of every point, from the loops */
+  uint64_t *dir = malloc(2 * ((size_t)nl + 1) * sizeof *dir);
+  int32_t *ldom = malloc(((size_t)m->nloops + 1) * sizeof *ldom);
+  if (!dir || !ldom) { free(dir); free(ldom); return nomem(c); }
+  for (int32_t dm = 0; dm < m->ndomains; dm++)
+    for (int32_t l = m->domain_loop_start[dm]; l < m->domain_loop_start[dm + 1]; l++) ldom[l] = dm;
+  size_t nd = 0;
+  for (int32_t l = 0; l < m->nloops; l++) {
+    int32_t s0 = m->loop_start[l], n = m->loop_start[l + 1] - s0;
+    for (int32_t k = 0; k < n; k++) {
+      uint32_t p = (uint32_t)m->loop_pts[s0 + k], q = (uint32_t)m->loop_pts[s0 + (k + 1) % n];
+      dir[nd++] = ((uint64_t)p << 32) | q;
+      dir[nd++] = ((uint64_t)q << 32) | p;
+    }
+  }
+  qsort(dir, nd, sizeof *dir, cmp_u64);
+  size_t u = 0;
+  for (size_t i = 0; i < nd; i++)
+    if (u == 0 || dir[i] != dir[u - 1]) dir[u++] = dir[i];
+  nd = u;
+  aq_status s = AQ_OK;
+  c->pts = calloc((size_t)m->npoints + 1, sizeof *c->pts);
+  if (!c->pts) s = nomem(c);
+  for (size_t i = 0; i < nd && !s;) {
+    int32_t p = (int32_t)(dir[i] >> 32);
+    size_t j = i;
+    int32_t w = 0;
+    while (j < nd && (int32_t)(dir[j] >> 32) == p) {
+      if (width_reach(c, p, (int32_t)(dir[j] & 0xffffffffu)) >= 0) w++;
+      j++;
+    }
+    if (w > 0) {
+      apt *a = &c->pts[c->npts];
+      a->p = p;
+      a->k = (int32_t)(j - i);
+      a->w = w;
+      nbr_ang *na = malloc((size_t)a->k * sizeof *na);
+      a->nbr = malloc((size_t)a->k * sizeof *a->nbr);
+      a->h = malloc((size_t)a->k * sizeof *a->h);
+      a->reach = malloc((size_t)a->k * sizeof *a->reach);
+      a->sec = calloc((size_t)a->k, sizeof *a->sec);
+      if (!na || !a->nbr || !a->h || !a->reach || !a->sec) {
+        free(na);
+        s = nomem(c);
+        break;
+      }
+      c->aff[p] = c->npts++;
+      const double *J = m->point_xy + 2 * p;
+      for (int32_t t = 0; t < a->k; t++) {
+        int32_t q = (int32_t)(dir[i + (size_t)t] & 0xffffffffu);
+        na[t].q = q;
+        na[t].ang = atan2(m->point_xy[2 * q + 1] - J[1], m->point_xy[2 * q] - J[0]);
+      }
+      qsort(na, (size_t)a->k, sizeof *na, by_angle);
+      for (int32_t t = 0; t < a->k; t++) {
+        a->nbr[t] = na[t].q;
+        a->reach[t] = width_reach(c, p, na[t].q);
+        a->h[t] = a->reach[t] >= 0 ? 0.5 * m->river_width[a->reach[t]] : 0.0;
+        a->sec[t].dom = -1;
+      }
+      free(na);
+    }
+    i = j;
+  }
+  free(dir);
+  /* sector owners: loop ... A, J, B ... owns the sector from J->B to J->A */
+  for (int32_t l = 0; l < m->nloops && !s; l++) {
+    int32_t s0 = m->loop_start[l], n = m->loop_start[l + 1] - s0;
+    for (int32_t k = 0; k < n; k++) {
+      int32_t J = m->loop_pts[s0 + k];
+      if (c->aff[J] < 0) continue;
+      apt *a = &c->pts[c->aff[J]];
+      int32_t A = m->loop_pts[s0 + (k + n - 1) % n], B = m->loop_pts[s0 + (k + 1) % n];
+      for (int32_t t = 0; t < a->k; t++)
+        if (a->nbr[t] == B && a->nbr[(t + 1) % a->k] == A) a->sec[t].dom = ldom[l];
+    }
+  }
+  free(ldom);
+  for (int32_t i = 0; i < c->npts && !s; i++) {
+    apt *a = &c->pts[i];
+    for (int32_t t = 0; t < a->k && !s; t++) s = sector_corner(c, a, t);
+    if (!s) s = unify_zero_edges(c, a);
+  }
+  return s;
+}
+
+/* Index of neighbour q among a's edges. */
+static int32_t edge_ix(const apt *a, int32_t q) {
+  for (int32_t t = 0; t < a->k; t++)
+    if (a->nbr[t] == q) return t;
+  return -1;
+}
+
+/* ---------------------------------------------------------------------------
+ * Loops
+ * ------------------------------------------------------------------------- */
+
+typedef struct ibuf { int32_t *v; int32_t n, cap; int oom; } ibuf;
+
+static void ib_push(ibuf *b, int32_t x) {
+  if (b->oom) return;
+  if (b->n > 0 && b->v[b->n - 1] == x) return;
+  if (b->n == b->cap) {
+    int32_t c = b->cap * 2 + 32;
+    int32_t *nv = realloc(b->v, (size_t)c * sizeof *nv);
+    if (!nv) { b->oom = 1; return; }
+    b->v = nv;
+    b->cap = c;
+  }
+  b->v[b->n++] = x;
+}
+
+/* Close a loop buffer: drop a last point equal to the first. */
+static void ib_close(ibuf *b, int32_t from) {
+  while (b->n - from > 1 && b->v[b->n - 1] == b->v[from]) b->n--;
+}
+
+static void push_sector(ibuf *b, const sector *s, int reverse) {
+  for (int32_t q = 0; q < s->np; q++) ib_push(b, s->pt[reverse ? s->np - 1 - q : q]);
+}
+
+/* All sectors of a CCW from sector i0 round to sector i0-1. */
+static void push_all(ibuf *b, const apt *a, int32_t i0) {
+  for (int32_t t = 0; t < a->k; t++) push_sector(b, &a->sec[(i0 + t) % a->k], 0);
+}
+
+/* Sectors i0, i0+1, ... up to but not including i1 (CCW). */
+static void push_range(ibuf *b, const apt *a, int32_t i0, int32_t i1) {
+  for (int32_t t = i0; t != i1; t = (t + 1) % a->k) push_sector(b, &a->sec[t], 0);
+}
+
+static const sector *sec_at(const apt *a, int32_t i) { return &a->sec[((i % a->k) + a->k) % a->k]; }
+
+/* ---------------------------------------------------------------------------
+ * Entry point
+ * ------------------------------------------------------------------------- */
+
+/* Rewrite "line N" in a message with original lines. */
+static void remap_lines(char *msg, size_t cap, const tbuf *t) {
+  char out[1024];
+  size_t o = 0;
+  for (const char *p = msg; *p && o + 16 < sizeof out;) {
+    if (strncmp(p, "line ", 5) == 0 && isdigit((unsigned char)p[5])) {
+      long v = strtol(p + 5, (char **)&p, 10);
+      long w = v >= 1 && v <= t->nlines ? t->line[v] : v;
+      o += (size_t)snprintf(out + o, sizeof out - o, "line %ld", w);
+    } else {
+      out[o++] = *p++;
+    }
+  }
+  out[o] = 0;
+  snprintf(msg, cap, "%s", out);
+}
+
+static int name_taken(const aq_model *m, char **extra, int32_t nextra, const char *s) {
+  for (int32_t i = 0; i < m->ndomains; i++)
+    if (strcmp(m->domain_name[i], s) == 0) return 1;
+  for (int32_t i = 0; i < nextra; i++)
+    if (strcmp(extra[i], s) == 0) return 1;
+  return 0;
+}
+
+static char *unique_name(const aq_model *m, char **extra, int32_t nextra, const char *base) {
+  char buf[600];
+  snprintf(buf, sizeof buf, "%s", base);
+  for (int k = 2; name_taken(m, extra, nextra, buf); k++) snprintf(buf, sizeof buf, "%s_%d", base, k);
+  return strdup(buf);
+}
+
+typedef struct newdom {
+  char *name;
+  int32_t material, line, owner;
+  int32_t lstart, lend; /* range in the loop buffer */
+} newdom;
+
+static void free_ctx(wctx *c) {
+  for (int32_t i = 0; i < c->npts; i++) {
+    free(c->pts[i].nbr); free(c->pts[i].h); free(c->pts[i].reach); free(c->pts[i].sec);
+  }
+  free(c->pts); free(c->txy); free(c->tsp); free(c->tline); free(c->towner); free(c->tid);
+  free(c->tused); free(c->aff); free(c->ekeys); free(c->ereach);
+}
+
+static aq_status map_alloc(aq_river_map *mp, const aq_model *in) {
+  memset(mp, 0, sizeof *mp);
+  int32_t nr = in->nrivers, ns = in->river_start[nr], np = in->npoints;
+  mp->nreaches = nr;
+  mp->npoints_in = np;
+  mp->ndomains_in = in->ndomains;
+  mp->point_new = malloc(((size_t)np + 1) * sizeof(int32_t));
+  mp->reach_new = malloc(((size_t)nr + 1) * sizeof(int32_t));
+  mp->reach_start = malloc(((size_t)nr + 1) * sizeof(int32_t));
+  mp->reach_name = calloc((size_t)nr + 1, sizeof(char *));
+  mp->reach_width = malloc(((size_t)nr + 1) * sizeof(double));
+  mp->cl_point = malloc(((size_t)ns + 1) * sizeof(int32_t));
+  mp->cl_xy = malloc(2 * ((size_t)ns + 1) * sizeof(double));
+  mp->cl_junction = calloc((size_t)ns + 1, 1);
+  int32_t **pp[] = {&mp->left_a, &mp->left_b, &mp->right_a, &mp->right_b, &mp->left_dom, &mp->right_dom};
+  int ok = mp->point_new && mp->reach_new && mp->reach_start && mp->reach_name && mp->reach_width &&
+           mp->cl_point && mp->cl_xy && mp->cl_junction;
+  for (int i = 0; i < 6; i++) {
+    *pp[i] = malloc(((size_t)ns + 1) * sizeof(int32_t));
+    if (!*pp[i]) ok = 0;
+    else for (int32_t k = 0; k < ns; k++) (*pp[i])[k] = -1;
+  }
+  mp->corner_start = calloc((size_t)ns + 2, sizeof(int32_t));
+  mp->strip_domain = malloc(((size_t)nr + 1) * sizeof(int32_t));
+  if (!ok || !mp->corner_start || !mp->strip_domain) return AQ_ERR_NOMEM;
+  for (int32_t r = 0; r <= nr; r++) mp->reach_start[r] = in->river_start[r];
+  for (int32_t r = 0; r < nr; r++) {
+    mp->reach_width[r] = in->river_width[r];
+    mp->strip_domain[r] = -1;
+    if (!(mp->reach_name[r] = strdup(in->river_name[r]))) return AQ_ERR_NOMEM;
+  }
+  for (int32_t k = 0; k < ns; k++) {
+    int32_t p = in->river_pts[k];
+    mp->cl_point[k] = p;
+    mp->cl_xy[2 * k] = in->point_xy[2 * p];
+    mp->cl_xy[2 * k + 1] = in->point_xy[2 * p + 1];
+  }
+  /* junctions: >= 2 reaches or >= 3 domains at the point */
+  int32_t *nreach = calloc((size_t)np + 1, sizeof *nreach), *ndom = calloc((size_t)np + 1, sizeof *ndom);
+  int32_t *lastr = malloc(((size_t)np + 1) * sizeof *lastr), *lastd = malloc(((size_t)np + 1) * sizeof *lastd);
+  if (!nreach || !ndom || !lastr || !lastd) {
+    free(nreach); free(ndom); free(lastr); free(lastd);
+    return AQ_ERR_NOMEM;
+  }
+  for (int32_t p = 0; p < np; p++) lastr[p] = lastd[p] = -1;
+  for (int32_t r = 0; r < nr; r++)
+    for (int32_t k = in->river_start[r]; k < in->river_start[r + 1]; k++) {
+      int32_t p = in->river_pts[k];
+      if (lastr[p] != r) { lastr[p] = r; nreach[p]++; }
+    }
+  for (int32_t dm = 0; dm < in->ndomains; dm++)
+    for (int32_t l = in->domain_loop_start[dm]; l < in->domain_loop_start[dm + 1]; l++)
+      for (int32_t k = in->loop_start[l]; k < in->loop_start[l + 1]; k++) {
+        int32_t p = in->loop_pts[k];
+        if (lastd[p] != dm) { lastd[p] = dm; ndom[p]++; }
+      }
+  for (int32_t k = 0; k < ns; k++) {
+    int32_t p = in->river_pts[k];
+    mp->cl_junction[k] = (int8_t)(nreach[p] >= 2 || ndom[p] >= 3);
+  }
+  free(nreach); free(ndom); free(lastr); free(lastd);
+  return AQ_OK;
+}
+
+/* Widths must be >= 0 (0: on the interface); a NaN or negative width is refused. */
+static aq_status m_check_widths(const aq_model *in, aq_diag *d) {
+  for (int32_t r = 0; r < in->nrivers; r++)
+    if (!(in->river_width[r] >= 0) || isinf(in->river_width[r]))
+      return aq_diag_set(d, AQ_ERR_MODEL, in->path, in->river_line[r],
+                         "width of river '%s' must be > 0 (got %g)", in->river_name[r], in->river_width[r]);
+  return AQ_OK;
+}
+
+aq_status aq_river_apply_width(const aq_model *in, aq_model **out, aq_river_map *mp, aq_diag *d) {
+  if (out) *out = NULL;
+  if (!in || !out || !mp) return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "aq_river_apply_width: bad argument");
+  aq_diag_clear(d);
+  wctx c;
+  memset(&c, 0, sizeof c);
+  c.in = in;
+  c.d = d;
+  tbuf t;
+  memset(&t, 0, sizeof t);
+  ibuf lb;
+  memset(&lb, 0, sizeof lb);
+  newdom *nds = NULL;
+  int32_t nnd = 0;
+  char **ndnames = NULL;
+  int32_t *loop_of_dom = NULL; /* [nloops+1] loop ranges in lb for original loops */
+  aq_model *tm = NULL;
+  aq_status s = map_alloc(mp, in);
+  if (s) { s = nomem(&c); goto fail; }
+  if (m_check_widths(in, d)) { s = d ? d->status : AQ_ERR_MODEL; goto fail; }
+  const aq_model *m = in;
+  int32_t np = m->npoints, nr = m->nrivers;
+  /* point table: the originals first */
+  c.cap_tab = np + 16;
+  c.np_tab = np;
+  c.txy = malloc(2 * (size_t)c.cap_tab * sizeof *c.txy);
+  c.tsp = malloc((size_t)c.cap_tab * sizeof *c.tsp);
+  c.tline = malloc((size_t)c.cap_tab * sizeof *c.tline);
+  c.towner = malloc((size_t)c.cap_tab * sizeof *c.towner);
+  c.tid = malloc((size_t)c.cap_tab * sizeof *c.tid);
+  c.tused = calloc((size_t)c.cap_tab, 1);
+  c.aff = malloc(((size_t)np + 1) * sizeof *c.aff);
+  int32_t nwe = 0;
+  for (int32_t r = 0; r < nr; r++)
+    if (m->river_width[r] > 0) nwe += m->river_start[r + 1] - m->river_start[r] - 1;
+  c.ekeys = malloc(((size_t)nwe + 1) * sizeof *c.ekeys);
+  c.ereach = malloc(((size_t)nwe + 1) * sizeof *c.ereach);
+  if (!c.txy || !c.tsp || !c.tline || !c.towner || !c.tid || !c.tused || !c.aff || !c.ekeys || !c.ereach) {
+    s = nomem(&c);
+    goto fail;
+  }
+  c.next_id = 1;
+  for (int32_t p = 0; p < np; p++) {
+    c.txy[2 * p] = m->point_xy[2 * p];
+    c.txy[2 * p + 1] = m->point_xy[2 * p + 1];
+    c.tsp[p] = m->point_spacing[p];
+    c.tline[p] = m->point_line[p];
+    c.towner[p] = -1;
+    c.tid[p] = m->point_id[p];
+    c.aff[p] = -1;
+    if (m->point_id[p] >= c.next_id) c.next_id = m->point_id[p] + 1;
+  }
+  /* width edges; an edge in two width reaches is an error */
+  {
+    for (int32_t r = 0; r < nr; r++) {
+      if (!(m->river_width[r] > 0)) continue;
+      int32_t k0 = m->river_start[r], k1 = m->river_start[r + 1];
+      if (m->river_pts[k0] == m->river_pts[k1 - 1]) {
+        s = aq_diag_set(d, AQ_ERR_MODEL, m->path, m->river_line[r],
+                        "river '%s' with a width is closed (first point = last); a reach with a width must have two ends",
+                        m->river_name[r]);
+        goto fail;
+      }
+    }
+    /* sort keys with their reach: encode reach in a parallel sort */
+    int32_t idx = 0;
+    for (int32_t r = 0; r < nr; r++) {
+      if (!(m->river_width[r] > 0)) continue;
+      for (int32_t k = m->river_start[r]; k + 1 < m->river_start[r + 1]; k++) {
+        c.ekeys[idx] = key2(m->river_pts[k], m->river_pts[k + 1]);
+        c.ereach[idx] = r;
+        idx++;
+      }
+    }
+    /* shell sort of the (key, reach) pairs */
+    for (int32_t gap = idx / 2; gap > 0; gap /= 2)
+      for (int32_t i = gap; i < idx; i++) {
+        uint64_t kk = c.ekeys[i];
+        int32_t rr = c.ereach[i], j = i;
+        while (j >= gap && c.ekeys[j - gap] > kk) {
+          c.ekeys[j] = c.ekeys[j - gap];
+          c.ereach[j] = c.ereach[j - gap];
+          j -= gap;
+        }
+        c.ekeys[j] = kk;
+        c.ereach[j] = rr;
+      }
+    c.nekeys = idx;
+    for (int32_t i = 1; i < idx; i++)
+      if (c.ekeys[i] == c.ekeys[i - 1]) {
+        int32_t r = c.ereach[i] > c.ereach[i - 1] ? c.ereach[i] : c.ereach[i - 1];
+        s = aq_diag_set(d, AQ_ERR_MODEL, m->path, m->river_line[r],
+                        "river '%s': edge %d-%d is already part of river '%s'", m->river_name[r],
+                        (int)m->point_id[(int32_t)(c.ekeys[i] & 0xffffffffu)],
+                        (int)m->point_id[(int32_t)(c.ekeys[i] >> 32)],
+                        m->river_name[c.ereach[i] == r ? c.ereach[i - 1] : c.ereach[i]]);
+        goto fail;
+      }
+  }
+  if ((s = build_points(&c))) goto fail;
+
+  /* break points of the strips and junction polygons */
+  for (int32_t r = 0; r < nr; r++) {
+    if (!(m->river_width[r] > 0)) continue;
+    int32_t k0 = m->river_start[r], k1 = m->river_start[r + 1];
+    for (int32_t k = k0; k < k1; k++) {
+      apt *a = &c.pts[c.aff[m->river_pts[k]]];
+      if (k == k0 || k == k1 - 1 || a->w >= 3) a->brk = 1;
+    }
+  }
+
+  /* ---- new domain loops (original domains) --------------------------- */
+  loop_of_dom = malloc(((size_t)m->nloops + 1) * 2 * sizeof *loop_of_dom);
+  if (!loop_of_dom) { s = nomem(&c); goto fail; }
+  for (int32_t l = 0; l < m->nloops; l++) {
+    int32_t s0 = m->loop_start[l], n = m->loop_start[l + 1] - s0, from = lb.n, ldm = 0;
+    while (ldm + 1 < m->ndomains && m->domain_loop_start[ldm + 1] <= l) ldm++;
+    for (int32_t k = 0; k < n; k++) {
+      int32_t J = m->loop_pts[s0 + k];
+      if (c.aff[J] < 0) { ib_push(&lb, J); continue; }
+      apt *a = &c.pts[c.aff[J]];
+      int32_t A = m->loop_pts[s0 + (k + n - 1) % n], B = m->loop_pts[s0 + (k + 1) % n];
+      int32_t ib = edge_ix(a, B);
+      if (ib < 0 || a->nbr[(ib + 1) % a->k] != A) { s = aq_diag_set(d, AQ_ERR_INTERNAL, m->path, m->loop_line[l], "river width: sector not found"); goto fail; }
+      push_sector(&lb, &a->sec[ib], 1);
+    }
+    ib_close(&lb, from);
+    loop_of_dom[2 * l] = from;
+    loop_of_dom[2 * l + 1] = lb.n;
+    if (lb.n - from < 3) {
+      s = aq_diag_set(d, AQ_ERR_GEOMETRY, m->path, m->loop_line[l],
+                      "the river banks leave this loop of domain '%s' with fewer than 3 points",
+                      m->domain_name[ldm]);
+      goto fail;
+    }
+  }
+
+  /* ---- strips and junctions ------------------------------------------ */
+  nds = calloc((size_t)m->river_start[nr] + (size_t)c.npts + 1, sizeof *nds);
+  ndnames = calloc((size_t)m->river_start[nr] + (size_t)c.npts + 1, sizeof *ndnames);
+  mp->junction_domain = malloc(((size_t)c.npts + 1) * sizeof(int32_t));
+  mp->junction_point = malloc(((size_t)c.npts + 1) * sizeof(int32_t));
+  if (!nds || !ndnames || !mp->junction_domain || !mp->junction_point) { s = nomem(&c); goto fail; }
+  for (int32_t i = 0; i < c.npts; i++) {
+    apt *a = &c.pts[i];
+    if (!a->brk || a->w < 2) continue;
+    int32_t from = lb.n;
+    push_all(&lb, a, 0);
+    ib_close(&lb, from);
+    int32_t npoly = lb.n - from;
+    int32_t owner = -1;
+    for (int32_t q = 0; q < a->k && owner < 0; q++) owner = a->reach[q];
+    if (npoly >= 3) {
+      int32_t jx = mp->njunctions++;
+      mp->junction_point[jx] = a->p;
+      mp->junction_domain[jx] = -1;
+      if (m->fill_rivers) {
+        char base[64];
+        snprintf(base, sizeof base, "junction_%d", (int)m->point_id[a->p]);
+        newdom *nd = &nds[nnd];
+        nd->name = unique_name(m, ndnames, nnd, base);
+        if (!nd->name) { s = nomem(&c); goto fail; }
+        ndnames[nnd] = nd->name;
+        nd->material = AQ_RIVER_JUNCTION_MATERIAL + jx;
+        nd->line = m->river_line[owner];
+        nd->owner = owner;
+        nd->lstart = from;
+        nd->lend = lb.n;
+        mp->junction_domain[jx] = m->ndomains + nnd;
+        nnd++;
+        continue;
+      }
+    }
+    lb.n = from; /* not kept */
+  }
+  for (int32_t r = 0; r < nr && m->fill_rivers; r++) {
+    if (!(m->river_width[r] > 0)) continue;
+    int32_t k0 = m->river_start[r], k1 = m->river_start[r + 1];
+    int32_t piece = 0;
+    for (int32_t ka = k0; ka + 1 < k1;) {
+      int32_t kb = ka + 1;
+      while (kb < k1 - 1 && !c.pts[c.aff[m->river_pts[kb]]].brk) kb++;
+      int32_t from = lb.n;
+      /* start cap at ka: from the left bank to the right bank */
+      const apt *a0 = &c.pts[c.aff[m->river_pts[ka]]];
+      int32_t io = edge_ix(a0, m->river_pts[ka + 1]);
+      if (a0->w >= 2) {
+        ib_push(&lb, sec_at(a0, io)->pt[0]);
+        const sector *sb = sec_at(a0, io - 1);
+        ib_push(&lb, sb->pt[sb->np - 1]);
+      } else {
+        push_all(&lb, a0, io);
+      }
+      /* right bank forward */
+      for (int32_t k = ka + 1; k < kb; k++) {
+        const apt *a = &c.pts[c.aff[m->river_pts[k]]];
+        push_range(&lb, a, edge_ix(a, m->river_pts[k - 1]), edge_ix(a, m->river_pts[k + 1]));
+      }
+      /* end cap at kb */
+      const apt *a1 = &c.pts[c.aff[m->river_pts[kb]]];
+      int32_t ii = edge_ix(a1, m->river_pts[kb - 1]);
+      if (a1->w >= 2) {
+        ib_push(&lb, sec_at(a1, ii)->pt[0]);
+        const sector *sb = sec_at(a1, ii - 1);
+        ib_push(&lb, sb->pt[sb->np - 1]);
+      } else {
+        push_all(&lb, a1, ii);
+      }
+      /* left bank backward */
+      for (int32_t k = kb - 1; k > ka; k--) {
+        const apt *a = &c.pts[c.aff[m->river_pts[k]]];
+        push_range(&lb, a, edge_ix(a, m->river_pts[k + 1]), edge_ix(a, m->river_pts[k - 1]));
+      }
+      ib_close(&lb, from);
+      char base[600];
+      if (piece == 0 && kb == k1 - 1) snprintf(base, sizeof base, "river_%s", m->river_name[r]);
+      else snprintf(base, sizeof base, "river_%s_%d", m->river_name[r], (int)piece + 1);
+      newdom *nd = &nds[nnd];
+      nd->name = unique_name(m, ndnames, nnd, base);
+      if (!nd->name) { s = nomem(&c); goto fail; }
+      ndnames[nnd] = nd->name;
+      nd->material = AQ_RIVER_STRIP_MATERIAL + r;
+      nd->line = m->river_line[r];
+      nd->owner = r;
+      nd->lstart = from;
+      nd->lend = lb.n;
+      if (piece == 0) mp->strip_domain[r] = m->ndomains + nnd;
+      nnd++;
+      piece++;
+      ka = kb;
+    }
+  }
+  if (lb.oom) { s = nomem(&c); goto fail; }
+
+  /* ---- map: banks and corners per centreline point --------------------- */
+  {
+    int32_t ns = m->river_start[nr], ncap = 16, ncor = 0;
+    mp->corner_pt = malloc((size_t)ncap * sizeof(int32_t));
+    mp->corner_dom = malloc((size_t)ncap * sizeof(int32_t));
+    if (!mp->corner_pt || !mp->corner_dom) { s = nomem(&c); goto fail; }
+    for (int32_t r = 0; r < nr; r++) {
+      int32_t k0 = m->river_start[r], k1 = m->river_start[r + 1];
+      for (int32_t k = k0; k < k1; k++) {
+        mp->corner_start[k] = ncor;
+        if (!(m->river_width[r] > 0)) continue;
+        const apt *a = &c.pts[c.aff[m->river_pts[k]]];
+        const double *J = m->point_xy + 2 * a->p;
+        for (int32_t q = 0; q < a->k; q++) {
+          const sector *sc = &a->sec[q];
+          if (sc->dom < 0) continue;
+          int32_t best = sc->pt[0];
+          for (int32_t z = 1; z < sc->np; z++) {
+            int32_t pz = sc->pt[z];
+            if (hypot(c.txy[2 * pz] - J[0], c.txy[2 * pz + 1] - J[1]) <
+                hypot(c.txy[2 * best] - J[0], c.txy[2 * best + 1] - J[1]))
+              best = pz;
+          }
+          if (ncor == ncap) {
+            ncap *= 2;
+            int32_t *x1 = realloc(mp->corner_pt, (size_t)ncap * sizeof *x1);
+            if (x1) mp->corner_pt = x1;
+            int32_t *x2 = x1 ? realloc(mp->corner_dom, (size_t)ncap * sizeof *x2) : NULL;
+            if (x2) mp->corner_dom = x2;
+            if (!x2) { s = nomem(&c); goto fail; }
+          }
+          mp->corner_pt[ncor] = best; /* table index, renumbered below */
+          mp->corner_dom[ncor++] = sc->dom;
+        }
+        if (k + 1 < k1) {
+          const apt *b2 = &c.pts[c.aff[m->river_pts[k + 1]]];
+          int32_t io = edge_ix(a, m->river_pts[k + 1]), ii = edge_ix(b2, m->river_pts[k]);
+          const sector *la = sec_at(a, io), *ra = sec_at(a, io - 1);
+          const sector *lbs = sec_at(b2, ii - 1), *rb = sec_at(b2, ii);
+          mp->left_a[k] = la->pt[0];
+          mp->right_a[k] = ra->pt[ra->np - 1];
+          mp->left_b[k] = lbs->pt[lbs->np - 1];
+          mp->right_b[k] = rb->pt[0];
+          mp->left_dom[k] = la->dom;
+          mp->right_dom[k] = ra->dom;
+        }
+      }
+    }
+    mp->corner_start[ns] = ncor;
+  }
+
+  /* ---- used points ------------------------------------------------------ */
+  for (int32_t i = 0; i < lb.n; i++) c.tused[lb.v[i]] = 1;
+  for (int32_t w = 0; w < m->nwells; w++) c.tused[m->well_pt[w]] = 1;
+  for (int32_t r = 0; r < nr; r++)
+    if (!(m->river_width[r] > 0))
+      for (int32_t k = m->river_start[r]; k < m->river_start[r + 1]; k++) c.tused[m->river_pts[k]] = 1;
+
+  /* ---- text ------------------------------------------------------------- */
+  tb_line(&t, 0, -1, "aqmesh 1");
+  for (int32_t i = 0; i < c.np_tab; i++)
+    if (c.tused[i])
+      tb_line(&t, c.tline[i], c.towner[i], "point %d %.17g %.17g %.17g", (int)c.tid[i], c.txy[2 * i],
+              c.txy[2 * i + 1], c.tsp[i]);
+  for (int32_t cv = 0; cv < m->ncurves; cv++) {
+    int32_t c0 = m->curve_start[cv], n = m->curve_start[cv + 1] - c0;
+    int closed = m->curve_pts[c0] == m->curve_pts[c0 + n - 1];
+    int32_t rot = 0, any = 0;
+    for (int32_t k = 0; k < n; k++)
+      if (c.aff[m->curve_pts[c0 + k]] >= 0) { any = 1; rot = k; break; }
+    if (!any) {
+      char buf[64];
+      size_t cap = 64 + (size_t)n * 12, o = 0;
+      char *line = malloc(cap);
+      if (!line) { s = nomem(&c); goto fail; }
+      o += (size_t)snprintf(line, cap, "curve");
+      for (int32_t k = 0; k < n; k++) {
+        snprintf(buf, sizeof buf, " %d", (int)m->point_id[m->curve_pts[c0 + k]]);
+        o += (size_t)snprintf(line + o, cap - o, "%s", buf);
+      }
+      tb_line(&t, m->curve_line[cv], -1, "%s", line);
+      free(line);
+      continue;
+    }
+    /* runs of untouched edges, starting at a touched point */
+    int32_t len = closed ? n - 1 : n;
+    int32_t start = closed ? rot : 0;
+    int32_t *run = malloc(((size_t)len + 2) * sizeof *run);
+    if (!run) { s = nomem(&c); goto fail; }
+    int32_t nrun = 0;
+    for (int32_t q = 0; q <= (closed ? len : len - 1); q++) {
+      int32_t p = m->curve_pts[c0 + (start + q) % (closed ? len : n)];
+      int touched = c.aff[p] >= 0;
+      if (touched) {
+        nrun = 0; /* a touched point ends a run and its edges are straight */
+        continue;
+      }
+      if (nrun == 0 && q > 0) {
+        int32_t pp = m->curve_pts[c0 + (start + q - 1) % (closed ? len : n)];
+        if (c.aff[pp] < 0) run[nrun++] = pp;
+      }
+      run[nrun++] = p;
+      int32_t nxt = q + 1 <= (closed ? len : len - 1) ? m->curve_pts[c0 + (start + q + 1) % (closed ? len : n)] : -1;
+      if (nxt < 0 || c.aff[nxt] >= 0) {
+        if (nrun >= 3) {
+          size_t cap = 64 + (size_t)nrun * 12, o = 0;
+          char *line = malloc(cap);
+          if (!line) { free(run); s = nomem(&c); goto fail; }
+          o += (size_t)snprintf(line, cap, "curve");
+          for (int32_t z = 0; z < nrun; z++)
+            o += (size_t)snprintf(line + o, cap - o, " %d", (int)m->point_id[run[z]]);
+          tb_line(&t, m->curve_line[cv], -1, "%s", line);
+          free(line);
+        }
+        nrun = 0;
+      }
+    }
+    free(run);
+  }
+  for (int32_t dm = 0; dm < m->ndomains; dm++) {
+    tb_line(&t, m->domain_line[dm], -1, "domain %s material %d", m->domain_name[dm], (int)m->domain_material[dm]);
+    for (int32_t l = m->domain_loop_start[dm]; l < m->domain_loop_start[dm + 1]; l++) {
+      int32_t a = loop_of_dom[2 * l], b = loop_of_dom[2 * l + 1];
+      size_t cap = 16 + (size_t)(b - a) * 12, o = 0;
+      char *line = malloc(cap);
+      if (!line) { s = nomem(&c); goto fail; }
+      o += (size_t)snprintf(line, cap, "loop");
+      for (int32_t z = a; z < b; z++) o += (size_t)snprintf(line + o, cap - o, " %d", (int)c.tid[lb.v[z]]);
+      tb_line(&t, m->loop_line[l], -1, "%s", line);
+      free(line);
+    }
+  }
+  for (int32_t i = 0; i < nnd; i++) {
+    newdom *nd = &nds[i];
+    tb_line(&t, nd->line, nd->owner, "domain %s material %d", nd->name, (int)nd->material);
+    size_t cap = 16 + (size_t)(nd->lend - nd->lstart) * 12, o = 0;
+    char *line = malloc(cap);
+    if (!line) { s = nomem(&c); goto fail; }
+    o += (size_t)snprintf(line, cap, "loop");
+    for (int32_t z = nd->lstart; z < nd->lend; z++) o += (size_t)snprintf(line + o, cap - o, " %d", (int)c.tid[lb.v[z]]);
+    tb_line(&t, nd->line, nd->owner, "%s", line);
+    free(line);
+  }
+  int32_t nkept = 0;
+  for (int32_t r = 0; r < nr; r++) {
+    mp->reach_new[r] = -1;
+    if (m->river_width[r] > 0) continue;
+    mp->reach_new[r] = nkept++;
+    int32_t k0 = m->river_start[r], n = m->river_start[r + 1] - k0;
+    size_t cap = 64 + strlen(m->river_name[r]) + (size_t)n * 12, o = 0;
+    char *line = malloc(cap);
+    if (!line) { s = nomem(&c); goto fail; }
+    o += (size_t)snprintf(line, cap, "river %s", m->river_name[r]);
+    for (int32_t k = 0; k < n; k++) o += (size_t)snprintf(line + o, cap - o, " %d", (int)m->point_id[m->river_pts[k0 + k]]);
+    tb_line(&t, m->river_line[r], r, "%s", line);
+    free(line);
+  }
+  for (int32_t w = 0; w < m->nwells; w++) tb_line(&t, m->well_line[w], -1, "well %d", (int)m->point_id[m->well_pt[w]]);
+  for (int32_t i = 0; i < m->nsurfaces; i++) {
+    const double *q = m->surface_param + 3 * i;
+    if (m->surface_kind[i] == AQ_SURF_CONSTANT)
+      tb_line(&t, m->surface_line[i], -1, "surface %s constant %.17g", m->surface_name[i], q[0]);
+    else if (m->surface_kind[i] == AQ_SURF_PLANE)
+      tb_line(&t, m->surface_line[i], -1, "surface %s plane %.17g %.17g %.17g", m->surface_name[i], q[0], q[1], q[2]);
+    else
+      tb_line(&t, m->surface_line[i], -1, "surface %s raster %s", m->surface_name[i], m->surface_path[i]);
+  }
+  for (int32_t l = 0; l < m->nlayers; l++)
+    tb_line(&t, m->layer_line[l], -1, "layer %s %s %s sublayers %d material %d", m->layer_name[l],
+            m->surface_name[m->layer_top[l]], m->surface_name[m->layer_bottom[l]],
+            (int)m->layer_sublayers[l], (int)m->layer_material[l]);
+  tb_line(&t, 0, -1, "option elements %s", m->elements == AQ_ELEM_TRI ? "tri" : "quad");
+  if (m->has_min_thickness) tb_line(&t, 0, -1, "option min-thickness %.17g", m->min_thickness);
+  if (m->smoothing >= 0) tb_line(&t, 0, -1, "option smoothing %d", m->smoothing);
+  tb_line(&t, 0, -1, "option river-nodes %s", m->river_nodes == AQ_RIVER_SPLIT ? "split" : "shared");
+  tb_line(&t, 0, -1, "option fill-rivers %s", m->fill_rivers ? "yes" : "no");
+  if (t.oom) { s = nomem(&c); goto fail; }
+
+  /* ---- parse back (full validation) --------------------------------------- */
+  {
+    aq_diag pd;
+    aq_diag_clear(&pd);
+    s = aq_model_parse(t.s, in->path, &tm, &pd);
+    if (s) {
+      int32_t gl = pd.line;
+      int32_t ol = gl >= 1 && gl <= t.nlines ? t.line[gl] : 0;
+      int32_t owner = gl >= 1 && gl <= t.nlines ? t.owner[gl] : -1;
+      /* attribute to a river through any new point the message names */
+      for (const char *p = pd.msg; *p && owner < 0; p++) {
+        if (!isdigit((unsigned char)*p) || (p > pd.msg && isdigit((unsigned char)p[-1]))) continue;
+        long v = strtol(p, NULL, 10);
+        for (int32_t i = np; i < c.np_tab; i++)
+          if (c.tid[i] == v && c.towner[i] >= 0) { owner = c.towner[i]; break; }
+      }
+      remap_lines(pd.msg, sizeof pd.msg, &t);
+      if (owner >= 0)
+        s = aq_diag_set(d, s == AQ_ERR_NOMEM ? s : AQ_ERR_GEOMETRY, in->path, m->river_line[owner],
+                        "the banks of river '%s' (width %g) do not fit: %s", m->river_name[owner],
+                        m->river_width[owner], pd.msg);
+      else
+        s = aq_diag_set(d, s, in->path, ol, "after applying river widths: %s", pd.msg);
+      tm = NULL;
+      goto fail;
+    }
+  }
+  /* original lines and paths */
+  {
+    int32_t *arrs[] = {tm->point_line, tm->curve_line, tm->domain_line, tm->loop_line,
+                       tm->river_line, tm->well_line, tm->surface_line, tm->layer_line};
+    int32_t cnt[] = {tm->npoints, tm->ncurves, tm->ndomains, tm->nloops,
+                     tm->nrivers, tm->nwells, tm->nsurfaces, tm->nlayers};
+    for (int q = 0; q < 8; q++)
+      for (int32_t i = 0; i < cnt[q]; i++)
+        if (arrs[q][i] >= 1 && arrs[q][i] <= t.nlines) arrs[q][i] = t.line[arrs[q][i]];
+    for (int32_t i = 0; i < tm->nsurfaces && i < m->nsurfaces; i++)
+      if (m->surface_path[i]) {
+        char *p = strdup(m->surface_path[i]);
+        if (!p) { s = nomem(&c); goto fail; }
+        free(tm->surface_path[i]);
+        tm->surface_path[i] = p;
+      }
+  }
+  /* point indices of the map in the new model */
+  for (int32_t p = 0; p < np; p++) mp->point_new[p] = c.tused[p] ? aq_model_find_point(tm, c.tid[p]) : -1;
+  {
+    int32_t ns = m->river_start[nr];
+    int32_t *arr[] = {mp->left_a, mp->left_b, mp->right_a, mp->right_b};
+    for (int q = 0; q < 4; q++)
+      for (int32_t k = 0; k < ns; k++)
+        if (arr[q][k] >= 0) arr[q][k] = aq_model_find_point(tm, c.tid[arr[q][k]]);
+    for (int32_t z = 0; z < mp->corner_start[ns]; z++)
+      mp->corner_pt[z] = aq_model_find_point(tm, c.tid[mp->corner_pt[z]]);
+  }
+  for (int32_t i = 0; i < nnd; i++) free(nds[i].name);
+  free(nds); free(ndnames); free(loop_of_dom); free(lb.v); free(t.s); free(t.line); free(t.owner);
+  free_ctx(&c);
+  *out = tm;
+  return AQ_OK;
+fail:
+  if (nds)
+    for (int32_t i = 0; i < nnd; i++) free(nds[i].name);
+  free(nds); free(ndnames); free(loop_of_dom); free(lb.v); free(t.s); free(t.line); free(t.owner);
+  free_ctx(&c);
+  aq_model_destroy(tm);
+  aq_river_map_free(mp);
+  return s ? s : AQ_ERR_INTERNAL;
+}

@@ -1,0 +1,426 @@
+/* test_river.c -- river reaches: the 1D nodes along interfaces, shared and
+ * split overland nodes, rivers with a width (banks, junction polygons,
+ * filled strips), rivers.json, and the errors of width rivers.
+ *
+ * Each case runs the real 2D pipeline (boundary, triangles, quads) on the
+ * examples and on generated polar models (aq_randmodel: a river along a
+ * radial interface), then checks the mapping against the mesh.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aq_boundary.h"
+#include "aq_model.h"
+#include "aq_quad.h"
+#include "aq_randmodel.h"
+#include "aq_svg.h"
+#include "aq_river.h"
+#include "aq_test.h"
+#include "aq_tri.h"
+
+typedef struct run {
+  aq_model *md, *tm;
+  aq_river_map map;
+  aq_boundary *b;
+  aq_mesh2d *m;
+  int32_t *origin;
+  aq_river_net *net;
+} run;
+
+static void run_free(run *r) {
+  aq_river_net_destroy(r->net);
+  free(r->origin);
+  aq_mesh2d_destroy(r->m);
+  aq_boundary_destroy(r->b);
+  aq_river_map_free(&r->map);
+  aq_model_destroy(r->tm);
+  aq_model_destroy(r->md);
+  memset(r, 0, sizeof *r);
+}
+
+/* The CLI's sequence: width transformation, 2D mesh, split, network. */
+static aq_status run_model(aq_model *md, run *r, aq_diag *d) {
+  memset(r, 0, sizeof *r);
+  r->md = md;
+  aq_status s = aq_river_apply_width(md, &r->tm, &r->map, d);
+  if (!s) s = aq_boundary_build(r->tm, NULL, &r->b, d);
+  if (!s) s = aq_tri_mesh(r->b, NULL, &r->m, d);
+  if (!s) s = aq_quad_convert(r->m, r->b, NULL, NULL, d);
+  if (!s && r->tm->river_nodes == AQ_RIVER_SPLIT) s = aq_river_split_nodes(r->m, r->b, r->tm, &r->origin, d);
+  if (!s) s = aq_river_build_net(r->tm, &r->map, r->b, r->m, r->origin, &r->net, d);
+  return s;
+}
+
+static char *read_text(const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *s = malloc((size_t)n + 1);
+  if (s && fread(s, 1, (size_t)n, f) != (size_t)n) { free(s); s = NULL; }
+  if (s) s[n] = 0;
+  fclose(f);
+  return s;
+}
+
+/* Model text with one line replaced / options appended. */
+static char *patched(const char *text, const char *from, const char *to, const char *append) {
+  size_t n = strlen(text) + (to ? strlen(to) : 0) + (append ? strlen(append) : 0) + 8;
+  char *s = malloc(n);
+  const char *p = from ? strstr(text, from) : NULL;
+  if (p) {
+    size_t a = (size_t)(p - text);
+    memcpy(s, text, a);
+    strcpy(s + a, to);
+    strcat(s, p + strlen(from));
+  } else {
+    strcpy(s, text);
+  }
+  if (append) strcat(s, append);
+  return s;
+}
+
+static int32_t count_domains_at(const aq_mesh2d *m, int32_t v, int32_t ndom) {
+  int32_t n = 0;
+  for (int32_t dm = 0; dm < ndom; dm++)
+    for (int32_t e = 0; e < m->nelems; e++) {
+      int hit = 0;
+      for (int j = 0; j < 4; j++)
+        if (m->conn[4 * e + j] == v) hit = 1;
+      if (hit && m->elem_domain[e] == dm) { n++; break; }
+    }
+  return n;
+}
+
+/* ------------------------------------------------------------------ JSON */
+
+/* Structural scan: balanced brackets outside strings, and the sequence of
+ * "node" values equals the network's overland nodes. */
+static void check_json(const char *path, const aq_river_net *net) {
+  char *s = read_text(path);
+  AQ_CHECK_MSG(s != NULL, "%s not written", path);
+  if (!s) return;
+  int depth = 0, bad = 0, instr = 0;
+  for (const char *p = s; *p; p++) {
+    if (instr) {
+      if (*p == '\\') p++;
+      else if (*p == '"') instr = 0;
+      continue;
+    }
+    if (*p == '"') instr = 1;
+    else if (*p == '{' || *p == '[') depth++;
+    else if (*p == '}' || *p == ']') { if (--depth < 0) bad = 1; }
+  }
+  AQ_CHECK_MSG(depth == 0 && !bad && !instr, "rivers.json is not balanced");
+  int32_t nov = net->ov_start[net->nnodes], i = 0, mismatch = 0, nj = 0;
+  for (const char *p = strstr(s, "\"node\": "); p; p = strstr(p + 1, "\"node\": ")) {
+    long v = strtol(p + 8, NULL, 10);
+    if (i >= nov || v != net->ov_node[i]) mismatch = 1;
+    i++;
+  }
+  for (const char *p = strstr(s, "\"junction\": true"); p; p = strstr(p + 1, "\"junction\": true")) nj++;
+  int32_t want_j = 0;
+  for (int32_t k = 0; k < net->nnodes; k++) want_j += net->junction[k];
+  AQ_CHECK_MSG(i == nov && !mismatch, "rivers.json: %d node entries, network has %d", (int)i, (int)nov);
+  AQ_CHECK_MSG(nj == want_j, "rivers.json: %d junctions, network %d", nj, (int)want_j);
+  AQ_CHECK(strstr(s, net->split ? "\"river_nodes\": \"split\"" : "\"river_nodes\": \"shared\"") != NULL);
+  free(s);
+}
+
+/* ------------------------------------------------------- width-0 checks */
+
+typedef struct counts {
+  int32_t nodes, junctions, ov, ov_ordinary_bad, ov_junction;
+} counts;
+
+/* Shared: every entry of a node is the one mesh node at its position, one
+ * entry per domain touching it.  Split: distinct nodes, one per bank. */
+static counts check_interface_net(const run *r, const char *what) {
+  counts c = {0, 0, 0, 0, 0};
+  const aq_river_net *n = r->net;
+  int split = r->tm->river_nodes == AQ_RIVER_SPLIT;
+  AQ_CHECK(n->split == split);
+  for (int32_t rr = 0; rr < n->nreaches; rr++) {
+    int32_t a = n->node_start[rr], b = n->node_start[rr + 1];
+    AQ_CHECK_MSG(b - a >= 2, "%s: reach %d has %d nodes", what, (int)rr, (int)(b - a));
+    AQ_CHECK(n->elem_start[rr + 1] - n->elem_start[rr] == b - a - 1);
+    for (int32_t i = a; i < b; i++) {
+      int32_t k = n->ov_start[i + 1] - n->ov_start[i];
+      c.nodes++;
+      c.ov += k;
+      if (n->junction[i]) { c.junctions++; c.ov_junction += k; }
+      else if (k != 2) c.ov_ordinary_bad++;
+      AQ_CHECK_MSG(k >= 2, "%s: river node %d has %d overland nodes", what, (int)i, (int)k);
+      for (int32_t t = n->ov_start[i]; t < n->ov_start[i + 1]; t++) {
+        int32_t v = n->ov_node[t];
+        AQ_CHECK(v >= 0 && v < r->m->nnodes);
+        if (v < 0 || v >= r->m->nnodes) continue;
+        AQ_CHECK_MSG(r->m->xy[2 * v] == n->xy[2 * i] && r->m->xy[2 * v + 1] == n->xy[2 * i + 1],
+                     "%s: overland node %d is not at its river node", what, (int)v);
+        if (!split) AQ_CHECK(v == n->ov_node[n->ov_start[i]]);
+        if (split)
+          for (int32_t t2 = n->ov_start[i]; t2 < t; t2++) AQ_CHECK(n->ov_node[t2] != v || n->ov_domain[t2] != n->ov_domain[t]);
+        /* the node really is used by that domain */
+        int used = 0;
+        for (int32_t e = 0; e < r->m->nelems && !used; e++)
+          if (r->m->elem_domain[e] == n->ov_domain[t])
+            for (int j = 0; j < 4; j++)
+              if (r->m->conn[4 * e + j] == v) used = 1;
+        AQ_CHECK_MSG(used, "%s: node %d not in domain %d", what, (int)v, (int)n->ov_domain[t]);
+      }
+      if (!split) {
+        int32_t v = n->ov_node[n->ov_start[i]];
+        AQ_CHECK(count_domains_at(r->m, v, r->tm->ndomains) == k);
+      }
+    }
+    /* consecutive nodes of a reach are joined by a boundary edge */
+    for (int32_t i = a; i + 1 < b; i++) {
+      double dx = n->xy[2 * i + 2] - n->xy[2 * i], dy = n->xy[2 * i + 3] - n->xy[2 * i + 1];
+      AQ_CHECK(hypot(dx, dy) > 0);
+    }
+  }
+  AQ_CHECK_MSG(c.ov_ordinary_bad == 0, "%s: %d ordinary river nodes without exactly 2 overland nodes",
+               what, (int)c.ov_ordinary_bad);
+  return c;
+}
+
+static void case_three_reaches(int split) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/three_reaches.aqm", AQ_EXAMPLES_DIR);
+  char *text = read_text(path);
+  AQ_CHECK(text != NULL);
+  if (!text) return;
+  char *t2 = patched(text, NULL, NULL, split ? "option river-nodes split\n" : NULL);
+  aq_model *md = NULL;
+  aq_diag d;
+  aq_status s = aq_model_parse(t2, path, &md, &d);
+  AQ_CHECK_MSG(s == AQ_OK, "parse: %s", d.msg);
+  free(t2);
+  free(text);
+  if (s) return;
+  run r;
+  s = run_model(md, &r, &d);
+  AQ_CHECK_MSG(s == AQ_OK, "pipeline: %s:%d: %s", d.file, d.line, d.msg);
+  if (!s) {
+    AQ_CHECK(aq_mesh2d_count_tris(r.m, -1) == 0);
+    if (split) {
+      s = aq_river_check_split(r.m, r.b, r.tm, r.origin, &d);
+      AQ_CHECK_MSG(s == AQ_OK, "split check: %s", d.msg);
+      AQ_CHECK(aq_mesh2d_check(r.m, NULL, AQ_CHECK_ALLQUAD, &d) == AQ_OK);
+    } else {
+      AQ_CHECK_MSG(aq_mesh2d_check(r.m, r.b, AQ_CHECK_ALLQUAD, &d) == AQ_OK, "%s", d.msg);
+    }
+    counts c = check_interface_net(&r, split ? "three_reaches split" : "three_reaches shared");
+    AQ_CHECK(r.net->nreaches == 3);
+    /* the junction (point 9) is in all three reaches, with 3 domains */
+    AQ_CHECK_MSG(c.junctions == 3, "junction nodes %d", (int)c.junctions);
+    AQ_CHECK(c.ov_junction == 9);
+    if (getenv("AQ_RIVER_SVG")) aq_svg_write(split ? "three_split.svg" : "three.svg", r.m, r.b, &d);
+    char out[256];
+    snprintf(out, sizeof out, "rivers_three_%s.json", split ? "split" : "shared");
+    AQ_CHECK(aq_river_write_json(out, r.net, &d) == AQ_OK);
+    check_json(out, r.net);
+    printf("three_reaches %s: %d river nodes (%d junction), %d overland entries, %d mesh nodes, %d quads\n",
+           split ? "split" : "shared", (int)c.nodes, (int)c.junctions, (int)c.ov, (int)r.m->nnodes,
+           (int)r.m->nelems);
+  }
+  run_free(&r);
+}
+
+static void case_polar(uint64_t seed, int split) {
+  aq_model *md = NULL;
+  char *text = NULL;
+  aq_diag d;
+  aq_status s = aq_randmodel_polar_model(seed, &md, &text, NULL, &d);
+  AQ_CHECK_MSG(s == AQ_OK, "polar %llu: %s", (unsigned long long)seed, d.msg);
+  if (s) return;
+  if (md->nrivers == 0) {
+    aq_model_destroy(md);
+    free(text);
+    return;
+  }
+  if (split) md->river_nodes = AQ_RIVER_SPLIT;
+  run r;
+  s = run_model(md, &r, &d);
+  if (s == AQ_ERR_QUAD || s == AQ_ERR_MESH) { /* not this module's business */
+    run_free(&r);
+    free(text);
+    return;
+  }
+  AQ_CHECK_MSG(s == AQ_OK, "polar %llu: %s:%d: %s", (unsigned long long)seed, d.file, d.line, d.msg);
+  if (!s) {
+    char what[64];
+    snprintf(what, sizeof what, "polar %llu %s", (unsigned long long)seed, split ? "split" : "shared");
+    check_interface_net(&r, what);
+    if (split) {
+      s = aq_river_check_split(r.m, r.b, r.tm, r.origin, &d);
+      AQ_CHECK_MSG(s == AQ_OK, "%s: %s", what, d.msg);
+    }
+  }
+  run_free(&r);
+  free(text);
+}
+
+/* --------------------------------------------------------- width checks */
+
+static double dist_line(const double *p, const double *a, const double *b, double *side) {
+  double ux = b[0] - a[0], uy = b[1] - a[1], l = hypot(ux, uy);
+  double cr = (ux * (p[1] - a[1]) - uy * (p[0] - a[0])) / l;
+  *side = cr;
+  return fabs(cr);
+}
+
+static void case_width(int with_fill) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/three_reaches_width.aqm", AQ_EXAMPLES_DIR);
+  char *text = read_text(path);
+  AQ_CHECK(text != NULL);
+  if (!text) return;
+  char *t2 = with_fill ? patched(text, NULL, NULL, NULL) : patched(text, "option fill-rivers yes", "option fill-rivers no", NULL);
+  aq_model *md = NULL;
+  aq_diag d;
+  aq_status s = aq_model_parse(t2, path, &md, &d);
+  AQ_CHECK_MSG(s == AQ_OK, "parse: %s", d.msg);
+  free(t2);
+  free(text);
+  if (s) return;
+  AQ_CHECK(md->fill_rivers == with_fill);
+  run r;
+  s = run_model(md, &r, &d);
+  AQ_CHECK_MSG(s == AQ_OK, "width pipeline: %s:%d: %s", d.file, d.line, d.msg);
+  if (s) { run_free(&r); return; }
+  AQ_CHECK_MSG(aq_mesh2d_check(r.m, r.b, AQ_CHECK_ALLQUAD, &d) == AQ_OK, "%s", d.msg);
+  AQ_CHECK(aq_mesh2d_count_tris(r.m, -1) == 0);
+  int32_t nd0 = r.map.ndomains_in;
+  AQ_CHECK(nd0 == 3);
+  AQ_CHECK(r.tm->ndomains == (with_fill ? 3 + 3 + 1 : 3));
+  AQ_CHECK(r.map.njunctions == 1);
+  int32_t strip_quads = 0;
+  for (int32_t dm = nd0; dm < r.tm->ndomains; dm++) {
+    AQ_CHECK_MSG(aq_mesh2d_count_tris(r.m, dm) == 0, "strip %s has triangles", r.tm->domain_name[dm]);
+    AQ_CHECK(aq_mesh2d_count_quads(r.m, dm) > 0);
+    strip_quads += aq_mesh2d_count_quads(r.m, dm);
+    AQ_CHECK(r.tm->domain_material[dm] >= AQ_RIVER_STRIP_MATERIAL);
+  }
+  const aq_river_net *n = r.net;
+  int32_t nodes = 0, ov = 0, bad_dist = 0, bad_side = 0, nj = 0, ovj = 0;
+  for (int32_t rr = 0; rr < n->nreaches; rr++) {
+    double h = 0.5 * n->width[rr];
+    AQ_CHECK(h > 0);
+    int32_t k0 = r.map.reach_start[rr], k1 = r.map.reach_start[rr + 1];
+    for (int32_t i = n->node_start[rr]; i < n->node_start[rr + 1]; i++) {
+      nodes++;
+      int32_t k = n->ov_start[i + 1] - n->ov_start[i];
+      ov += k;
+      if (n->junction[i]) { nj++; ovj += k; AQ_CHECK(k == 3); continue; }
+      AQ_CHECK_MSG(k == 2, "width node %d has %d overland nodes", (int)i, (int)k);
+      /* the centreline piece the node lies on */
+      int32_t best = k0;
+      double bd = 1e300;
+      for (int32_t q = k0; q + 1 < k1; q++) {
+        double sd;
+        const double *a = r.map.cl_xy + 2 * q, *b = a + 2;
+        double dd = dist_line(n->xy + 2 * i, a, b, &sd);
+        double t = ((n->xy[2 * i] - a[0]) * (b[0] - a[0]) + (n->xy[2 * i + 1] - a[1]) * (b[1] - a[1])) /
+                   ((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]));
+        if (t >= -1e-9 && t <= 1 + 1e-9 && dd < bd) { bd = dd; best = q; }
+      }
+      int sides = 0;
+      for (int32_t t = n->ov_start[i]; t < n->ov_start[i + 1]; t++) {
+        const double *p = r.m->xy + 2 * n->ov_node[t];
+        double side;
+        const double *a = r.map.cl_xy + 2 * best, *b = a + 2;
+        double dd = dist_line(p, a, b, &side);
+        /* a bank node at a centreline point (mitre) is at h from both pieces */
+        int ok = fabs(dd - h) < 1e-6 * h;
+        if (!ok && best > k0) {
+          double s2; ok = fabs(dist_line(p, a - 2, a, &s2) - h) < 1e-6 * h;
+        }
+        if (!ok && best + 2 < k1) {
+          double s2; ok = fabs(dist_line(p, b, b + 2, &s2) - h) < 1e-6 * h;
+        }
+        if (!ok) bad_dist++;
+        int32_t dom = n->ov_domain[t];
+        if (side > 0 && dom == r.map.left_dom[best]) sides |= 1;
+        if (side < 0 && dom == r.map.right_dom[best]) sides |= 2;
+      }
+      if (sides != 3) bad_side++;
+    }
+  }
+  AQ_CHECK_MSG(bad_dist == 0, "%d bank nodes not at W/2 from the centreline", (int)bad_dist);
+  AQ_CHECK_MSG(bad_side == 0, "%d river nodes without one bank node on each side", (int)bad_side);
+  AQ_CHECK(nj == 3);
+  if (getenv("AQ_RIVER_SVG")) aq_svg_write(with_fill ? "width_fill.svg" : "width.svg", r.m, r.b, &d);
+  AQ_CHECK(aq_river_write_json(with_fill ? "rivers_width_fill.json" : "rivers_width.json", n, &d) == AQ_OK);
+  check_json(with_fill ? "rivers_width_fill.json" : "rivers_width.json", n);
+  printf("three_reaches_width fill=%d: %d river nodes (%d junction), %d overland entries (%d at junctions), "
+         "%d domains, %d mesh nodes, %d quads (%d in strips/junction)\n",
+         with_fill, (int)nodes, (int)nj, (int)ov, (int)ovj, (int)r.tm->ndomains, (int)r.m->nnodes,
+         (int)r.m->nelems, (int)strip_quads);
+  run_free(&r);
+}
+
+/* --------------------------------------------------------------- errors */
+
+static void expect_error(const char *text, aq_status want, int line, const char *what) {
+  aq_model *md = NULL, *tm = NULL;
+  aq_diag d;
+  aq_river_map map;
+  aq_status s = aq_model_parse(text, "err.aqm", &md, &d);
+  if (s == AQ_OK) {
+    s = aq_river_apply_width(md, &tm, &map, &d);
+    if (s == AQ_OK) aq_river_map_free(&map);
+  }
+  AQ_CHECK_MSG(s == want, "%s: status %d (%s) want %d", what, (int)s, d.msg, (int)want);
+  AQ_CHECK_MSG(d.line == line, "%s: line %d want %d (%s)", what, d.line, line, d.msg);
+  AQ_CHECK(tm == NULL || s == AQ_OK);
+  printf("  %s -> %s:%d: %s\n", what, d.file, d.line, d.msg);
+  aq_model_destroy(tm);
+  aq_model_destroy(md);
+}
+
+static void case_errors(void) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/three_reaches_width.aqm", AQ_EXAMPLES_DIR);
+  char *text = read_text(path);
+  AQ_CHECK(text != NULL);
+  if (!text) return;
+  int main_line = 0, ln = 1;
+  for (const char *p = text; *p; p++) {
+    if (strncmp(p, "river Main", 10) == 0 && (p == text || p[-1] == '\n')) main_line = ln;
+    if (*p == '\n') ln++;
+  }
+  /* a width that makes the banks cross the outline / other edges */
+  char *t = patched(text, "river Main     width 60", "river Main     width 900", NULL);
+  expect_error(t, AQ_ERR_GEOMETRY, main_line, "huge width");
+  free(t);
+  /* banks of a moderate width leave the basin near the outlet's short edge */
+  t = patched(text, "river Main     width 60", "river Main     width 400", NULL);
+  expect_error(t, AQ_ERR_GEOMETRY, main_line, "width 400");
+  free(t);
+  /* W <= 0 */
+  t = patched(text, "river Main     width 60", "river Main     width -5", NULL);
+  expect_error(t, AQ_ERR_MODEL, main_line, "negative width");
+  free(t);
+  t = patched(text, "river Main     width 60", "river Main     width 0", NULL);
+  expect_error(t, AQ_ERR_MODEL, main_line, "zero width");
+  free(t);
+  /* a width river not on an interface (point 2-3 is an outline edge) */
+  t = patched(text, "river Main     width 60 9 10 11 1", "river Main     width 60 9 10 11 1 2", NULL);
+  expect_error(t, AQ_ERR_MODEL, main_line, "not an interface");
+  free(t);
+  free(text);
+}
+
+int main(void) {
+  case_three_reaches(0);
+  case_three_reaches(1);
+  case_width(1);
+  case_width(0);
+  case_errors();
+  for (uint64_t seed = 1; seed <= 12; seed++) case_polar(seed, (int)(seed & 1));
+  return aq_test_result("test_river");
+}
