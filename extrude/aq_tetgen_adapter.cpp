@@ -149,7 +149,9 @@ void sum_volumes(const tetgenio &out, child_result &r) {
 
 /* The child's work: self-intersection test, then the tetrahedralisation. */
 child_result child_run(int32_t npoints, const double *xyz, int32_t ntris, const int32_t *tris) {
-  child_result r = {AQ_ERR_EXTERNAL, 0, 0, 0, 0.0};
+  child_result r;
+  std::memset(&r, 0, sizeof r); /* padding too: the bytes go down a pipe */
+  r.status = AQ_ERR_EXTERNAL;
   try {
     {
       tetgenio in, out;

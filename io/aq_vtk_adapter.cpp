@@ -187,6 +187,11 @@ aq_status write_grid(const char *path, const std::string &tmp, const aq_vtk_grid
     comp = vtkSmartPointer<vtkZLibDataCompressor>::New();
   if (comp) observe(comp, obs);
   w->SetCompressor(comp);
+  /* 1 MiB blocks instead of VTK's 32 KiB, and zlib level 1 instead of 5.
+   * Measured on 10M extruded hexahedra (regular, repetitive indices): zlib
+   * 150 s -> 23 s with a smaller file, LZ4 ~4.5 s -> ~3.3 s, 10% smaller. */
+  w->SetBlockSize(1 << 20);
+  if (compress == AQ_VTK_ZLIB) w->SetCompressionLevel(1);
 
   int ok = w->Write();
   unsigned long code = w->GetErrorCode();
