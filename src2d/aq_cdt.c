@@ -3,9 +3,16 @@
  * that stop at constrained edges, edge flips, Lawson flipping and the
  * Hilbert order of the boundary nodes.  Every topological decision goes
  * through aq_orient2d / aq_incircle. */
+#ifndef _DEFAULT_SOURCE
+#define _DEFAULT_SOURCE /* madvise */
+#endif
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#if defined(__linux__)
+#include <stdint.h>
+#include <sys/mman.h>
+#endif
 
 #include "aq_predicates.h"
 #include "aq_tri_internal.h"
@@ -14,11 +21,27 @@
  * Storage
  * ------------------------------------------------------------------------ */
 
-/* Grow *p (items of `size` bytes) from `old` to `n` items; 0 on OOM. */
+/* Ask for transparent huge pages on a large block (Linux, when the
+ * system allows it on request): far fewer page faults on first touch. */
+static void advise_huge(void *p, size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  const uintptr_t page = 4096;
+  if (bytes < ((size_t)4 << 20)) return;
+  uintptr_t lo = ((uintptr_t)p + page - 1) & ~(page - 1);
+  uintptr_t hi = ((uintptr_t)p + bytes) & ~(page - 1);
+  if (hi > lo) (void)madvise((void *)lo, hi - lo, MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
+/* Grow *p to `n` items of `size` bytes (keeps contents); 0 on OOM. */
 static int grow(void **p, size_t n, size_t size) {
   void *q = realloc(*p, n * size);
   if (!q) return 0;
   *p = q;
+  advise_huge(q, n * size);
   return 1;
 }
 
@@ -371,39 +394,44 @@ void aq_cdt_flip(aq_cdt *c, int32_t t, int e) {
   c->vtri[b] = u;
 }
 
-int64_t aq_cdt_lawson(aq_cdt *c, int domains_only) {
-  int64_t flips = 0;
-  c->nstk = 0;
-  for (int32_t t = 0; t < c->nt; t++) {
-    if (c->tf[t] & AQ_TF_DEAD) continue;
-    if (domains_only && c->tdom[t] < 0) continue;
-    for (int e = 0; e < 3; e++) {
-      int32_t n = c->tn[3 * t + e];
-      if (n < 0 || n / 3 < t || (c->tf[t] & (1 << e))) continue;
-      if (!buf_room(&c->stk, &c->cap_stk, c->nstk, 1)) return flips;
-      c->stk[c->nstk++] = 3 * t + e;
-    }
-  }
-  int64_t limit = 50 * (int64_t)c->nt + 1000; /* guard against inexact predicates */
-  while (c->nstk > 0 && flips < limit) {
-    int32_t h = c->stk[--c->nstk];
-    int32_t t = h / 3, e = h % 3;
-    if (c->tf[t] & (AQ_TF_DEAD | (1 << e))) continue;
-    int32_t n = c->tn[h];
-    if (n < 0) continue;
-    int32_t u = n / 3;
-    if (domains_only && (c->tdom[t] < 0 || c->tdom[u] < 0)) continue;
-    const int32_t *v = c->tv + 3 * t;
-    int32_t d = c->tv[3 * u + aq_cdt_prevv(n % 3)];
-    const double *xy = c->xy;
-    if (aq_tri_incircle(xy + 2 * v[0], xy + 2 * v[1], xy + 2 * v[2], xy + 2 * d) <= 0) continue;
-    aq_cdt_flip(c, t, e);
-    flips++;
-    if (!buf_room(&c->stk, &c->cap_stk, c->nstk, 4)) return flips;
+/* Flip handle h if its edge is not locally Delaunay; returns 1 if flipped
+ * (then pushes the four outer edges of the new pair on c->stk). */
+static int lawson_edge(aq_cdt *c, int32_t h, int domains_only) {
+  int32_t t = h / 3, e = h % 3;
+  if (c->tf[t] & (AQ_TF_DEAD | (1 << e))) return 0;
+  int32_t n = c->tn[h];
+  if (n < 0) return 0;
+  int32_t u = n / 3;
+  if (domains_only && (c->tdom[t] < 0 || c->tdom[u] < 0)) return 0;
+  const int32_t *v = c->tv + 3 * t;
+  int32_t d = c->tv[3 * u + aq_cdt_prevv(n % 3)];
+  const double *xy = c->xy;
+  if (aq_tri_incircle(xy + 2 * v[0], xy + 2 * v[1], xy + 2 * v[2], xy + 2 * d) <= 0) return 0;
+  aq_cdt_flip(c, t, e);
+  if (buf_room(&c->stk, &c->cap_stk, c->nstk, 4)) {
     c->stk[c->nstk++] = 3 * t;
     c->stk[c->nstk++] = 3 * t + 1;
     c->stk[c->nstk++] = 3 * u;
     c->stk[c->nstk++] = 3 * u + 1;
+  }
+  return 1;
+}
+
+int64_t aq_cdt_lawson(aq_cdt *c, int domains_only) {
+  /* sweep the triangles in memory order; each flip's consequences are
+   * settled at once through a small stack */
+  int64_t flips = 0;
+  int64_t limit = 50 * (int64_t)c->nt + 1000; /* guard against a broken predicate */
+  c->nstk = 0;
+  for (int32_t t = 0; t < c->nt && flips < limit; t++) {
+    if (c->tf[t] & AQ_TF_DEAD) continue;
+    if (domains_only && c->tdom[t] < 0) continue;
+    for (int e = 0; e < 3; e++) {
+      int32_t n = c->tn[3 * t + e];
+      if (n < 0 || n / 3 < t) continue;
+      flips += lawson_edge(c, 3 * t + e, domains_only);
+      while (c->nstk > 0 && flips < limit) flips += lawson_edge(c, c->stk[--c->nstk], domains_only);
+    }
   }
   return flips;
 }
