@@ -1,9 +1,32 @@
 /* aq_extrude.c -- 2D mesh x layer stack -> columns of 3D cells
  * (aq_extrude.h describes the numbering and the pinch-out cases). */
+#if defined(__linux__) && !defined(_DEFAULT_SOURCE)
+#define _DEFAULT_SOURCE /* madvise(MADV_HUGEPAGE) */
+#endif
 #include <stdlib.h>
 #include <string.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "aq_extrude.h"
+
+/* malloc for big arrays: on Linux, 2 MiB aligned and advised to use
+ * transparent huge pages (first-touch page faults dominate otherwise).
+ * The result is released with free().  NULL on OOM. */
+static void *big_alloc(size_t bytes) {
+  if (bytes == 0) bytes = 1;
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  if (bytes >= ((size_t)8 << 20)) {
+    void *p = NULL;
+    size_t huge = (size_t)2 << 20;
+    if (posix_memalign(&p, huge, bytes) != 0) return NULL;
+    (void)madvise(p, (bytes + huge - 1) / huge * huge, MADV_HUGEPAGE);
+    return p;
+  }
+#endif
+  return malloc(bytes);
+}
 
 void aq_mesh3d_destroy(aq_mesh3d *m) {
   if (!m) return;
@@ -167,11 +190,48 @@ static void emit_all(emitter *E, const ctx *X) {
   }
 }
 
+/* emit_all without collapses (no merge map): straight loops. */
+static void emit_plain(emitter *E, const ctx *X) {
+  const aq_mesh2d *m2 = X->m2;
+  const aq_stack *st = X->st;
+  aq_mesh3d *m = E->m;
+  int32_t n2 = m2->nnodes, ne = m2->nelems;
+  int32_t *conn = m->conn, *off = m->offsets;
+  int64_t c = 0, k = 0;
+  for (int32_t s = 0; s + 1 < st->nlevels; s++) {
+    int32_t top = s * n2, bot = (s + 1) * n2;
+    int32_t mat = st->sub_material[s], lay = st->sub_layer[s], sub = st->sub_index[s];
+    for (int32_t e = 0; e < ne; e++, c++) {
+      const int32_t *q = m2->conn + 4 * (size_t)e;
+      if (q[3] >= 0) {
+        conn[k] = bot + q[0]; conn[k + 1] = bot + q[1];
+        conn[k + 2] = bot + q[2]; conn[k + 3] = bot + q[3];
+        conn[k + 4] = top + q[0]; conn[k + 5] = top + q[1];
+        conn[k + 6] = top + q[2]; conn[k + 7] = top + q[3];
+        k += 8;
+        m->types[c] = AQ_VTK_HEXAHEDRON;
+      } else {
+        conn[k] = bot + q[0]; conn[k + 1] = bot + q[2]; conn[k + 2] = bot + q[1];
+        conn[k + 3] = top + q[0]; conn[k + 4] = top + q[2]; conn[k + 5] = top + q[1];
+        k += 6;
+        m->types[c] = AQ_VTK_WEDGE;
+      }
+      off[c + 1] = (int32_t)k;
+      m->material[c] = mat;
+      m->layer[c] = lay;
+      m->sublayer[c] = sub;
+      m->domain[c] = m2->elem_domain[e];
+    }
+  }
+  E->nc = c;
+  E->nconn = k;
+}
+
 /* Merge map of coincident levels (see aq_extrude.h); *nnodes gets the
  * number of distinct 3D nodes.  NULL on OOM. */
 static int32_t *build_map(const aq_stack *st, int64_t *nnodes) {
   size_t n2 = (size_t)st->nnodes, L = (size_t)st->nlevels;
-  int32_t *map = malloc(sizeof(int32_t) * (L * n2 > 0 ? L * n2 : 1));
+  int32_t *map = big_alloc(sizeof(int32_t) * L * n2);
   if (!map) return NULL;
   int64_t next = 0;
   for (size_t k = 0; k < L; k++) {
@@ -254,7 +314,14 @@ aq_status aq_extrude(const aq_mesh2d *m2, const aq_stack *st, aq_mesh3d **out,
   if (split) choose_splits(&X, split, &m->nsplit_columns);
 
   emitter E = {1, 0, 0, 0, m, 0, 0, 0, 0};
-  emit_all(&E, &X);
+  if (map) {
+    emit_all(&E, &X);
+  } else { /* no collapse anywhere: one hexahedron or wedge per slot */
+    int64_t nt = 0, ns = st->nlevels - 1;
+    for (int32_t e = 0; e < m2->nelems; e++) nt += m2->conn[4 * (size_t)e + 3] < 0;
+    E.nc = ns * m2->nelems;
+    E.nconn = ns * (8 * (m2->nelems - nt) + 6 * nt);
+  }
   if (E.nc > INT32_MAX - 1 || E.nconn > INT32_MAX) {
     status = aq_diag_set(d, AQ_ERR_ARG, NULL, 0,
                          "3D mesh too large: %lld cells, %lld connectivity entries",
@@ -265,10 +332,10 @@ aq_status aq_extrude(const aq_mesh2d *m2, const aq_stack *st, aq_mesh3d **out,
   /* nodes */
   m->nnodes = (int32_t)nn;
   size_t nnz = nn > 0 ? (size_t)nn : 1;
-  m->xyz = malloc(sizeof(double) * 3 * nnz);
-  m->elevation = malloc(sizeof(double) * nnz);
-  m->node2d = malloc(sizeof(int32_t) * nnz);
-  m->node_level = malloc(sizeof(int32_t) * nnz);
+  m->xyz = big_alloc(sizeof(double) * 3 * nnz);
+  m->elevation = big_alloc(sizeof(double) * nnz);
+  m->node2d = big_alloc(sizeof(int32_t) * nnz);
+  m->node_level = big_alloc(sizeof(int32_t) * nnz);
   if (!m->xyz || !m->elevation || !m->node2d || !m->node_level) goto nomem;
   {
     size_t n2 = (size_t)m2->nnodes, next = 0;
@@ -288,19 +355,19 @@ aq_status aq_extrude(const aq_mesh2d *m2, const aq_stack *st, aq_mesh3d **out,
 
   /* cells */
   size_t nc = E.nc > 0 ? (size_t)E.nc : 1;
-  m->types = malloc(nc);
-  m->offsets = malloc(sizeof(int32_t) * (nc + 1));
-  m->conn = malloc(sizeof(int32_t) * (E.nconn > 0 ? (size_t)E.nconn : 1));
-  m->material = malloc(sizeof(int32_t) * nc);
-  m->layer = malloc(sizeof(int32_t) * nc);
-  m->sublayer = malloc(sizeof(int32_t) * nc);
-  m->domain = malloc(sizeof(int32_t) * nc);
+  m->types = big_alloc(nc);
+  m->offsets = big_alloc(sizeof(int32_t) * (nc + 1));
+  m->conn = big_alloc(sizeof(int32_t) * (E.nconn > 0 ? (size_t)E.nconn : 1));
+  m->material = big_alloc(sizeof(int32_t) * nc);
+  m->layer = big_alloc(sizeof(int32_t) * nc);
+  m->sublayer = big_alloc(sizeof(int32_t) * nc);
+  m->domain = big_alloc(sizeof(int32_t) * nc);
   if (!m->types || !m->offsets || !m->conn || !m->material || !m->layer || !m->sublayer ||
       !m->domain)
     goto nomem;
   m->offsets[0] = 0;
   emitter F = {0, 0, 0, 0, m, 0, 0, 0, 0};
-  emit_all(&F, &X);
+  if (map) emit_all(&F, &X); else emit_plain(&F, &X);
   m->ncells = (int32_t)F.nc;
   m->ndropped = (int32_t)F.ndropped;
   free(map);

@@ -1,10 +1,32 @@
 /* aq_layers.c -- surface evaluation and the layer stack (aq_layers.h). */
+#if defined(__linux__) && !defined(_DEFAULT_SOURCE)
+#define _DEFAULT_SOURCE /* madvise(MADV_HUGEPAGE) */
+#endif
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "aq_layers.h"
 #include "aq_raster.h"
+
+/* malloc for big arrays: on Linux 2 MiB aligned and advised to use
+ * transparent huge pages.  Released with free().  NULL on OOM. */
+static void *big_alloc(size_t bytes) {
+  if (bytes == 0) bytes = 1;
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  if (bytes >= ((size_t)8 << 20)) {
+    void *p = NULL;
+    size_t huge = (size_t)2 << 20;
+    if (posix_memalign(&p, huge, bytes) != 0) return NULL;
+    (void)madvise(p, (bytes + huge - 1) / huge * huge, MADV_HUGEPAGE);
+    return p;
+  }
+#endif
+  return malloc(bytes);
+}
 
 /* ------------------------------------------------------------------------ */
 /* Surfaces                                                                  */
@@ -190,7 +212,7 @@ aq_status aq_stack_build(const aq_model *m, const aq_mesh2d *mesh, aq_stack **ou
   k->sub_layer = malloc(sizeof(int32_t) * (size_t)nsub);
   k->sub_index = malloc(sizeof(int32_t) * (size_t)nsub);
   k->sub_material = malloc(sizeof(int32_t) * (size_t)nsub);
-  k->z = malloc(sizeof(double) * (size_t)k->nlevels * (size_t)(nn > 0 ? nn : 1));
+  k->z = big_alloc(sizeof(double) * (size_t)k->nlevels * (size_t)(nn > 0 ? nn : 1));
   s = malloc(sizeof(double) * (size_t)(nl + 1));
   thin = malloc((size_t)nl);
   if (!k->layer_level || !k->sub_layer || !k->sub_index || !k->sub_material || !k->z ||
@@ -251,19 +273,23 @@ aq_status aq_stack_build(const aq_model *m, const aq_mesh2d *mesh, aq_stack **ou
     }
     int32_t np = pinch_node(s, nl, T, thin);
     k->npinched += np;
-    for (int32_t l = 0; l < nl; l++) {
-      int32_t l0 = k->layer_level[l], l1 = k->layer_level[l + 1], ns = l1 - l0;
-      double a = s[l], b = s[l + 1];
-      if (a == b) k->has_coincident = 1;
-      k->z[(size_t)l0 * (size_t)nn + (size_t)i] = a;
-      for (int32_t j = 1; j < ns; j++) {
-        double v = a + (b - a) * ((double)j / (double)ns);
-        if (v > a) v = a;
-        if (v < b) v = b;
-        k->z[(size_t)(l0 + j) * (size_t)nn + (size_t)i] = v;
+    for (int32_t j = 0; j <= nl; j++) {
+      k->z[(size_t)k->layer_level[j] * (size_t)nn + (size_t)i] = s[j];
+      if (j < nl && s[j] == s[j + 1]) k->has_coincident = 1;
+    }
+  }
+  /* sublayer levels, row by row (linear between the layer's surfaces) */
+  for (int32_t l = 0; l < nl; l++) {
+    int32_t l0 = k->layer_level[l], ns = k->layer_level[l + 1] - l0;
+    const double *za = k->z + (size_t)l0 * (size_t)nn, *zb = za + (size_t)ns * (size_t)nn;
+    for (int32_t j = 1; j < ns; j++) {
+      double f = (double)j / (double)ns;
+      double *zj = k->z + (size_t)(l0 + j) * (size_t)nn;
+      for (int32_t i = 0; i < nn; i++) {
+        double a = za[i], b = zb[i], v = a + (b - a) * f;
+        zj[i] = v > a ? a : v < b ? b : v;
       }
     }
-    k->z[(size_t)nsub * (size_t)nn + (size_t)i] = s[nl];
   }
   if (!k->has_coincident) { /* sublayer rounding may still make levels meet */
     for (int32_t lev = 0; lev < nsub && !k->has_coincident; lev++) {
