@@ -48,7 +48,8 @@ typedef struct aq_vtk_grid {
 
 /* Write g to path as binary appended XML (.vtu) with the given
  * compression.  AQ_ERR_IO if the file cannot be written, AQ_ERR_EXTERNAL
- * if VTK fails, AQ_ERR_UNAVAILABLE without VTK. */
+ * if VTK fails, AQ_ERR_ARG for an inconsistent grid (bad counts, offsets
+ * or node indices), AQ_ERR_UNAVAILABLE without VTK. */
 aq_status aq_vtk_write(const char *path, const aq_vtk_grid *g,
                        aq_vtk_compress compress, aq_diag *d);
 

@@ -125,6 +125,10 @@ aq_status check_grid(const char *path, const aq_vtk_grid *g, aq_diag *d) {
   for (int64_t c = 0; c < g->ncells; c++)
     if (g->offsets[c + 1] < g->offsets[c])
       return aq_diag_set(d, AQ_ERR_ARG, path, 0, "offsets decrease at cell %lld", (long long)c);
+  for (int64_t k = 0; k < g->offsets[g->ncells]; k++)
+    if (g->conn[k] < 0 || g->conn[k] >= g->npoints)
+      return aq_diag_set(d, AQ_ERR_ARG, path, 0, "connectivity entry %lld is %d, not a point",
+                         (long long)k, (int)g->conn[k]);
   aq_status s = check_arrays(path, g->ncell_arrays, g->cell_arrays, g->ncells, "cell", d);
   if (s == AQ_OK)
     s = check_arrays(path, g->npoint_arrays, g->point_arrays, g->npoints, "point", d);

@@ -178,6 +178,17 @@ static void test_failures(void) {
   AQ_CHECK(!exists(path));
   AQ_CHECK(count_temp_files() == 0);
 
+  /* A node index out of range is refused before anything is written. */
+  int32_t conn_bad[23];
+  memcpy(conn_bad, conn3, sizeof conn_bad);
+  conn_bad[20] = 14;
+  aq_vtk_grid gb = g;
+  gb.conn = conn_bad;
+  snprintf(path, sizeof path, "%s/bad3d.vtu", g_dir);
+  AQ_CHECK(aq_vtk_write(path, &gb, AQ_VTK_NONE, &d) == AQ_ERR_ARG);
+  AQ_CHECK(!exists(path) && count_temp_files() == 0);
+  snprintf(path, sizeof path, "%s/missing/grid.vtu", g_dir);
+
   /* Reading: a missing file is an I/O error, garbage is VTK's error. */
   aq_vtk_read_grid *r = NULL;
   AQ_CHECK(aq_vtk_read(path, &r, &d) == AQ_ERR_IO && r == NULL);
