@@ -459,6 +459,39 @@ static void test_vtu_roundtrip(void) {
   aq_mesh2d_destroy(g);
 }
 
+/* Without min-thickness: a layer of zero thickness everywhere vanishes,
+ * and a layer whose thickness reaches zero on the boundary line x = 0
+ * gives wedges on their side there. */
+static void test_zero_thickness(void) {
+  fixture F;
+  fx_init(&F);
+  int a = fx_plane(&F, "top", 10, 0, 0), b = fx_plane(&F, "s1", 3, 0.5, 0);
+  int c = fx_plane(&F, "s2", 3, 0, 0), c2 = fx_plane(&F, "s2b", 3, 0, 0);
+  int e = fx_plane(&F, "base", 0, 0, 0);
+  fx_layer(&F, "A", a, b, 2, 1);
+  fx_layer(&F, "B", b, c, 2, 2);  /* thickness 0.5 x, zero at x = 0 */
+  fx_layer(&F, "Z", c, c2, 3, 4); /* zero thickness everywhere */
+  fx_layer(&F, "C", c2, e, 1, 3);
+  aq_mesh2d *g = grid(6, 4, 6.0, 4.0, 0.3, 0);
+  aq_stack *st = NULL;
+  aq_mesh3d *m3 = build(&F, g, &st);
+  if (!m3) { aq_mesh2d_destroy(g); return; }
+  AQ_CHECK(st->has_coincident && m3->nsplit_columns == 0);
+  double total = check_all(m3, g);
+  AQ_CHECK_MSG(rel(total, 24.0 * 10) < 1e-9, "%.17g", total);
+  AQ_CHECK(material_volume(m3, 4) == 0.0);
+  for (int32_t cc = 0; cc < m3->ncells; cc++) AQ_CHECK(m3->material[cc] != 4);
+  AQ_CHECK(rel(material_volume(m3, 2), 0.5 * 3.0 * 24.0) < 1e-9);
+  /* B's wedges sit in the column next to x = 0: 4 elements x 2 sublayers */
+  int wedges = 0;
+  for (int32_t cc = 0; cc < m3->ncells; cc++) wedges += m3->material[cc] == 2 && m3->types[cc] == AQ_VTK_WEDGE;
+  AQ_CHECK(wedges == 8);
+  AQ_CHECK(m3->ndropped == 3 * g->nelems);
+  aq_mesh3d_destroy(m3);
+  aq_stack_destroy(st);
+  aq_mesh2d_destroy(g);
+}
+
 /* Crossing surfaces without min-thickness stop before extrusion. */
 static void test_crossing(void) {
   fixture F;
@@ -484,5 +517,6 @@ int main(void) {
   test_tetgen();
   test_vtu_roundtrip();
   test_crossing();
+  test_zero_thickness();
   return aq_test_result("test_extrude");
 }

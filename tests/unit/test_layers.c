@@ -310,6 +310,33 @@ static void test_raster(void) {
   rmdir(dir);
 }
 
+/* Every layer thinner than T while top > bottom: the thickest stays. */
+static void test_keep_thickest(void) {
+  fixture F;
+  fx_init(&F);
+  int a = fx_surface(&F, "a", AQ_SURF_CONSTANT, 3, 0, 0);
+  int b = fx_surface(&F, "b", AQ_SURF_CONSTANT, 2, 0, 0);
+  int c = fx_surface(&F, "c", AQ_SURF_CONSTANT, 1.2, 0, 0);
+  int e = fx_surface(&F, "e", AQ_SURF_CONSTANT, 0, 0, 0);
+  fx_layer(&F, "l0", a, b, 1, 1);
+  fx_layer(&F, "l1", b, c, 2, 1);
+  fx_layer(&F, "l2", c, e, 2, 1);
+  F.m.has_min_thickness = 1;
+  F.m.min_thickness = 5;
+  aq_mesh2d *g = grid(2, 2, 1, 1);
+  aq_stack *st = NULL;
+  aq_diag d;
+  AQ_CHECK(aq_stack_build(&F.m, g, &st, &d) == AQ_OK);
+  if (st) {
+    int n = g->nnodes;
+    double want[6] = {3, 3, 3, 3, 1.5, 0};
+    for (int k = 0; k < 6; k++) AQ_CHECK_MSG(st->z[k * n] == want[k], "level %d: %g", k, st->z[k * n]);
+    AQ_CHECK(st->npinched == 2 * n);
+    aq_stack_destroy(st);
+  }
+  aq_mesh2d_destroy(g);
+}
+
 static void test_bad_lists(void) {
   fixture F;
   fx_init(&F);
@@ -332,6 +359,7 @@ int main(void) {
   test_crossing();
   test_pinch_rules();
   test_bad_lists();
+  test_keep_thickest();
   test_raster();
   return aq_test_result("test_layers");
 }
