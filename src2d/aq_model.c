@@ -8,9 +8,7 @@
  */
 #include "aq_model.h"
 
-#include <ctype.h>
 #include <errno.h>
-#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -20,83 +18,8 @@
 #include "aq_model_priv.h"
 
 /* ======================================================================
- * Hash map (used here for point ids, in the validator for edges)
+ * Parser state and token helpers that report errors
  * ==================================================================== */
-
-static uint64_t hmix(uint64_t k) {
-  k ^= k >> 33;
-  k *= 0xff51afd7ed558ccdULL;
-  k ^= k >> 33;
-  k *= 0xc4ceb9fe1a85ec53ULL;
-  k ^= k >> 33;
-  return k;
-}
-
-aq_status aq_hmap_init(aq_hmap *h, size_t expect) {
-  size_t cap = 16;
-  while (cap < 2 * expect + 2) cap *= 2;
-  h->keys = malloc(cap * sizeof *h->keys);
-  h->vals = malloc(cap * sizeof *h->vals);
-  h->cap = cap;
-  h->n = 0;
-  if (!h->keys || !h->vals) {
-    aq_hmap_free(h);
-    return AQ_ERR_NOMEM;
-  }
-  for (size_t i = 0; i < cap; i++) h->vals[i] = -1;
-  return AQ_OK;
-}
-
-void aq_hmap_free(aq_hmap *h) {
-  free(h->keys);
-  free(h->vals);
-  h->keys = NULL;
-  h->vals = NULL;
-  h->cap = h->n = 0;
-}
-
-int32_t aq_hmap_get(const aq_hmap *h, uint64_t key) {
-  if (!h->cap) return -1;
-  size_t mask = h->cap - 1, i = (size_t)hmix(key) & mask;
-  while (h->vals[i] >= 0) {
-    if (h->keys[i] == key) return h->vals[i];
-    i = (i + 1) & mask;
-  }
-  return -1;
-}
-
-aq_status aq_hmap_put(aq_hmap *h, uint64_t key, int32_t val, int32_t *old) {
-  if (2 * (h->n + 1) > h->cap) { /* grow to keep the load under 1/2 */
-    aq_hmap bigger;
-    if (aq_hmap_init(&bigger, h->cap) != AQ_OK) return AQ_ERR_NOMEM;
-    for (size_t i = 0; i < h->cap; i++)
-      if (h->vals[i] >= 0) aq_hmap_put(&bigger, h->keys[i], h->vals[i], NULL);
-    aq_hmap_free(h);
-    *h = bigger;
-  }
-  size_t mask = h->cap - 1, i = (size_t)hmix(key) & mask;
-  while (h->vals[i] >= 0) {
-    if (h->keys[i] == key) {
-      if (old) *old = h->vals[i];
-      return AQ_OK;
-    }
-    i = (i + 1) & mask;
-  }
-  h->keys[i] = key;
-  h->vals[i] = val;
-  h->n++;
-  if (old) *old = -1;
-  return AQ_OK;
-}
-
-/* ======================================================================
- * Tokens
- * ==================================================================== */
-
-typedef struct tok {
-  const char *s; /* not NUL-terminated */
-  size_t n;
-} tok;
 
 /* Parser state: the model being built plus growth capacities. */
 typedef struct parser {
@@ -105,35 +28,13 @@ typedef struct parser {
   const char *file;
   int line;
   aq_diag *d;
-  tok *toks;
+  aq_tok *toks;
   size_t ntoks, captoks;
   aq_hmap ids; /* user id -> point index */
   size_t cap_pts, cap_curves, cap_cpts, cap_domains, cap_loops, cap_lpts;
   size_t cap_rivers, cap_rpts, cap_wells, cap_surf, cap_layers;
   int seen_elements, seen_minth, seen_smoothing, seen_rnodes, seen_fill;
 } parser;
-
-static int tok_is(const tok *t, const char *w) {
-  size_t n = strlen(w);
-  return t->n == n && memcmp(t->s, w, n) == 0;
-}
-
-static char *tok_dup(const tok *t) {
-  char *s = malloc(t->n + 1);
-  if (s) {
-    memcpy(s, t->s, t->n);
-    s[t->n] = '\0';
-  }
-  return s;
-}
-
-/* Copy a token into buf for messages, shortened if long. */
-static const char *tok_show(const tok *t, char *buf, size_t n) {
-  size_t k = t->n < n - 1 ? t->n : n - 1;
-  memcpy(buf, t->s, k);
-  buf[k] = '\0';
-  return buf;
-}
 
 #if defined(__GNUC__)
 __attribute__((format(printf, 3, 4)))
@@ -147,100 +48,37 @@ static aq_status err(parser *p, aq_status s, const char *fmt, ...) {
   return aq_diag_set(p->d, s, p->file, p->line, "%s", msg);
 }
 
-/* Parse a strict decimal number (no hex, nan, inf, no trailing junk). */
-static int parse_number(const tok *t, double *out) {
-  size_t i = 0, n = t->n;
-  const char *s = t->s;
-  if (i < n && (s[i] == '+' || s[i] == '-')) i++;
-  size_t d0 = i;
-  while (i < n && isdigit((unsigned char)s[i])) i++;
-  size_t nd = i - d0;
-  if (i < n && s[i] == '.') {
-    i++;
-    size_t f0 = i;
-    while (i < n && isdigit((unsigned char)s[i])) i++;
-    nd += i - f0;
-  }
-  if (nd == 0) return 0;
-  if (i < n && (s[i] == 'e' || s[i] == 'E')) {
-    i++;
-    if (i < n && (s[i] == '+' || s[i] == '-')) i++;
-    size_t e0 = i;
-    while (i < n && isdigit((unsigned char)s[i])) i++;
-    if (i == e0) return 0;
-  }
-  if (i != n || n >= 64) return 0;
-  char buf[64];
-  memcpy(buf, s, n);
-  buf[n] = '\0';
-  errno = 0;
-  double v = strtod(buf, NULL);
-  if (!isfinite(v)) return 0;
-  *out = v;
-  return 1;
-}
-
-/* Parse a decimal integer that fits an int32. */
-static int parse_int(const tok *t, int32_t *out) {
-  size_t i = 0, n = t->n;
-  const char *s = t->s;
-  int neg = 0;
-  if (i < n && (s[i] == '+' || s[i] == '-')) neg = s[i++] == '-';
-  if (i == n) return 0;
-  long long v = 0;
-  for (; i < n; i++) {
-    if (!isdigit((unsigned char)s[i])) return 0;
-    v = v * 10 + (s[i] - '0');
-    if (v > (long long)INT32_MAX + 1) return 0;
-  }
-  if (neg) v = -v;
-  if (v > INT32_MAX || v < INT32_MIN) return 0;
-  *out = (int32_t)v;
-  return 1;
-}
-
-static int valid_name(const tok *t) {
-  if (t->n == 0) return 0;
-  unsigned char c = (unsigned char)t->s[0];
-  if (!(isalpha(c) || c == '_')) return 0;
-  for (size_t i = 1; i < t->n; i++) {
-    c = (unsigned char)t->s[i];
-    if (!(isalnum(c) || c == '_' || c == '.' || c == '-')) return 0;
-  }
-  return 1;
-}
-
 /* Token helpers that report their own errors. */
 static aq_status get_number(parser *p, size_t k, const char *what, double *v) {
   char buf[64];
-  if (!parse_number(&p->toks[k], v))
+  if (!aq_tok_number(&p->toks[k], v))
     return err(p, AQ_ERR_SYNTAX, "%s must be a decimal number, got '%s'", what,
-               tok_show(&p->toks[k], buf, sizeof buf));
+               aq_tok_show(&p->toks[k], buf, sizeof buf));
   return AQ_OK;
 }
 
 static aq_status get_int(parser *p, size_t k, const char *what, int32_t *v) {
   char buf[64];
-  if (!parse_int(&p->toks[k], v))
+  if (!aq_tok_int(&p->toks[k], v))
     return err(p, AQ_ERR_SYNTAX, "%s must be an integer, got '%s'", what,
-               tok_show(&p->toks[k], buf, sizeof buf));
+               aq_tok_show(&p->toks[k], buf, sizeof buf));
   return AQ_OK;
 }
 
 static aq_status get_id(parser *p, size_t k, int32_t *v) {
   char buf[64];
-  if (!parse_int(&p->toks[k], v) || *v < 1)
+  if (!aq_tok_int(&p->toks[k], v) || *v < 1)
     return err(p, AQ_ERR_SYNTAX, "point id must be a positive integer, got '%s'",
-               tok_show(&p->toks[k], buf, sizeof buf));
+               aq_tok_show(&p->toks[k], buf, sizeof buf));
   return AQ_OK;
 }
 
 static aq_status get_name(parser *p, size_t k, const char *what, char **out) {
   char buf[64];
-  if (!valid_name(&p->toks[k]))
+  if (!aq_tok_name(&p->toks[k]))
     return err(p, AQ_ERR_SYNTAX, "%s must be a name ([A-Za-z_][A-Za-z0-9_.-]*), got '%s'",
-               what, tok_show(&p->toks[k], buf, sizeof buf));
-  *out = tok_dup(&p->toks[k]);
+               what, aq_tok_show(&p->toks[k], buf, sizeof buf));
+  *out = aq_tok_dup(&p->toks[k]);
   return *out ? AQ_OK : AQ_ERR_NOMEM;
 }
 
@@ -354,9 +192,9 @@ static aq_status st_domain(parser *p) {
   aq_status s = nargs(p, 4, "domain NAME material M");
   if (s) return s;
   char buf[64];
-  if (!tok_is(&p->toks[2], "material"))
+  if (!aq_tok_is(&p->toks[2], "material"))
     return err(p, AQ_ERR_SYNTAX, "expected 'material' after the domain name, got '%s'",
-               tok_show(&p->toks[2], buf, sizeof buf));
+               aq_tok_show(&p->toks[2], buf, sizeof buf));
   int32_t mat;
   if ((s = get_int(p, 3, "material", &mat))) return s;
   size_t n = (size_t)m->ndomains + 1, cap = p->cap_domains;
@@ -422,7 +260,7 @@ static aq_status st_river(parser *p) {
   aq_status s = get_name(p, 1, "river name", &m->river_name[n - 1]);
   if (s) return s;
   size_t k = 2;
-  if (p->ntoks > 2 && tok_is(&p->toks[2], "width")) {
+  if (p->ntoks > 2 && aq_tok_is(&p->toks[2], "width")) {
     if (p->ntoks < 4) return nargs(p, 6, "river NAME width W ID1 ID2 ...");
     double w;
     if ((s = get_number(p, 3, "river width", &w))) return s;
@@ -483,27 +321,27 @@ static aq_status st_surface(parser *p) {
   m->nsurfaces = (int32_t)n;
   aq_status s = get_name(p, 1, "surface name", &m->surface_name[n - 1]);
   if (s) return s;
-  const tok *kind = &p->toks[2];
-  if (tok_is(kind, "constant")) {
+  const aq_tok *kind = &p->toks[2];
+  if (aq_tok_is(kind, "constant")) {
     m->surface_kind[n - 1] = AQ_SURF_CONSTANT;
     if ((s = nargs(p, 4, "surface NAME constant Z"))) return s;
     return get_number(p, 3, "Z", &par[0]);
   }
-  if (tok_is(kind, "plane")) {
+  if (aq_tok_is(kind, "plane")) {
     m->surface_kind[n - 1] = AQ_SURF_PLANE;
     if ((s = nargs(p, 6, "surface NAME plane Z0 DZDX DZDY"))) return s;
     if ((s = get_number(p, 3, "Z0", &par[0])) || (s = get_number(p, 4, "DZDX", &par[1])))
       return s;
     return get_number(p, 5, "DZDY", &par[2]);
   }
-  if (tok_is(kind, "raster")) {
+  if (aq_tok_is(kind, "raster")) {
     m->surface_kind[n - 1] = AQ_SURF_RASTER;
     if ((s = nargs(p, 4, "surface NAME raster PATH"))) return s;
-    m->surface_path[n - 1] = tok_dup(&p->toks[3]); /* resolved by the validator */
+    m->surface_path[n - 1] = aq_tok_dup(&p->toks[3]); /* resolved by the validator */
     return m->surface_path[n - 1] ? AQ_OK : AQ_ERR_NOMEM;
   }
   return err(p, AQ_ERR_SYNTAX, "unknown surface kind '%s' (expected constant, plane or raster)",
-             tok_show(kind, buf, sizeof buf));
+             aq_tok_show(kind, buf, sizeof buf));
 }
 
 static aq_status st_layer(parser *p) {
@@ -511,12 +349,12 @@ static aq_status st_layer(parser *p) {
   char buf[64];
   aq_status s = nargs(p, 8, "layer NAME TOP BOTTOM sublayers N material M");
   if (s) return s;
-  if (!tok_is(&p->toks[4], "sublayers"))
+  if (!aq_tok_is(&p->toks[4], "sublayers"))
     return err(p, AQ_ERR_SYNTAX, "expected 'sublayers' in layer statement, got '%s'",
-               tok_show(&p->toks[4], buf, sizeof buf));
-  if (!tok_is(&p->toks[6], "material"))
+               aq_tok_show(&p->toks[4], buf, sizeof buf));
+  if (!aq_tok_is(&p->toks[6], "material"))
     return err(p, AQ_ERR_SYNTAX, "expected 'material' in layer statement, got '%s'",
-               tok_show(&p->toks[6], buf, sizeof buf));
+               aq_tok_show(&p->toks[6], buf, sizeof buf));
   size_t n = (size_t)m->nlayers + 1, cap = p->cap_layers;
   SETCAP(n, p->cap_layers);
   if (p->cap_layers != cap) {
@@ -559,18 +397,18 @@ static aq_status st_option(parser *p) {
   char kb[64], vb[64];
   aq_status s = nargs(p, 3, "option KEY VALUE");
   if (s) return s;
-  const tok *k = &p->toks[1], *v = &p->toks[2];
-  tok_show(k, kb, sizeof kb);
-  tok_show(v, vb, sizeof vb);
-  if (tok_is(k, "elements")) {
-    if (tok_is(v, "quad")) m->elements = AQ_ELEM_QUAD;
-    else if (tok_is(v, "tri")) m->elements = AQ_ELEM_TRI;
+  const aq_tok *k = &p->toks[1], *v = &p->toks[2];
+  aq_tok_show(k, kb, sizeof kb);
+  aq_tok_show(v, vb, sizeof vb);
+  if (aq_tok_is(k, "elements")) {
+    if (aq_tok_is(v, "quad")) m->elements = AQ_ELEM_QUAD;
+    else if (aq_tok_is(v, "tri")) m->elements = AQ_ELEM_TRI;
     else return err(p, AQ_ERR_SYNTAX, "bad value '%s' for option 'elements' (expected quad or tri)", vb);
     return once(p, &p->seen_elements, kb);
   }
-  if (tok_is(k, "min-thickness")) {
+  if (aq_tok_is(k, "min-thickness")) {
     double t;
-    if (!parse_number(v, &t))
+    if (!aq_tok_number(v, &t))
       return err(p, AQ_ERR_SYNTAX, "bad value '%s' for option 'min-thickness' (expected a number >= 0)", vb);
     if (!(t >= 0))
       return err(p, AQ_ERR_MODEL, "bad value '%s' for option 'min-thickness' (expected a number >= 0)", vb);
@@ -578,24 +416,24 @@ static aq_status st_option(parser *p) {
     m->min_thickness = t;
     return once(p, &p->seen_minth, kb);
   }
-  if (tok_is(k, "smoothing")) {
+  if (aq_tok_is(k, "smoothing")) {
     int32_t n;
-    if (!parse_int(v, &n))
+    if (!aq_tok_int(v, &n))
       return err(p, AQ_ERR_SYNTAX, "bad value '%s' for option 'smoothing' (expected an integer >= 0)", vb);
     if (n < 0)
       return err(p, AQ_ERR_MODEL, "bad value '%s' for option 'smoothing' (expected an integer >= 0)", vb);
     m->smoothing = n;
     return once(p, &p->seen_smoothing, kb);
   }
-  if (tok_is(k, "river-nodes")) {
-    if (tok_is(v, "shared")) m->river_nodes = AQ_RIVER_SHARED;
-    else if (tok_is(v, "split")) m->river_nodes = AQ_RIVER_SPLIT;
+  if (aq_tok_is(k, "river-nodes")) {
+    if (aq_tok_is(v, "shared")) m->river_nodes = AQ_RIVER_SHARED;
+    else if (aq_tok_is(v, "split")) m->river_nodes = AQ_RIVER_SPLIT;
     else return err(p, AQ_ERR_SYNTAX, "bad value '%s' for option 'river-nodes' (expected shared or split)", vb);
     return once(p, &p->seen_rnodes, kb);
   }
-  if (tok_is(k, "fill-rivers")) {
-    if (tok_is(v, "yes")) m->fill_rivers = 1;
-    else if (tok_is(v, "no")) m->fill_rivers = 0;
+  if (aq_tok_is(k, "fill-rivers")) {
+    if (aq_tok_is(v, "yes")) m->fill_rivers = 1;
+    else if (aq_tok_is(v, "no")) m->fill_rivers = 0;
     else return err(p, AQ_ERR_SYNTAX, "bad value '%s' for option 'fill-rivers' (expected yes or no)", vb);
     return once(p, &p->seen_fill, kb);
   }
@@ -604,33 +442,33 @@ static aq_status st_option(parser *p) {
 
 /* Run one statement (p->toks holds its tokens, at least one). */
 static aq_status statement(parser *p) {
-  const tok *kw = &p->toks[0];
+  const aq_tok *kw = &p->toks[0];
   char buf[64];
-  if (tok_is(kw, "aqmesh")) {
+  if (aq_tok_is(kw, "aqmesh")) {
     if (p->b.aqmesh_line)
       return err(p, AQ_ERR_SYNTAX, "'aqmesh' given twice (it must appear once, first)");
     aq_status s = nargs(p, 2, "aqmesh 1");
     if (s) return s;
     int32_t v;
-    if (!parse_int(&p->toks[1], &v) || v != 1)
+    if (!aq_tok_int(&p->toks[1], &v) || v != 1)
       return err(p, AQ_ERR_SYNTAX, "unsupported format version '%s' (this program reads 'aqmesh 1')",
-                 tok_show(&p->toks[1], buf, sizeof buf));
+                 aq_tok_show(&p->toks[1], buf, sizeof buf));
     p->b.aqmesh_line = p->line;
     return AQ_OK;
   }
   if (!p->b.aqmesh_line)
     return err(p, AQ_ERR_SYNTAX, "the first statement must be 'aqmesh 1', got '%s'",
-               tok_show(kw, buf, sizeof buf));
-  if (tok_is(kw, "point")) return st_point(p);
-  if (tok_is(kw, "curve")) return st_curve(p);
-  if (tok_is(kw, "domain")) return st_domain(p);
-  if (tok_is(kw, "loop")) return st_loop(p);
-  if (tok_is(kw, "river")) return st_river(p);
-  if (tok_is(kw, "well")) return st_well(p);
-  if (tok_is(kw, "surface")) return st_surface(p);
-  if (tok_is(kw, "layer")) return st_layer(p);
-  if (tok_is(kw, "option")) return st_option(p);
-  return err(p, AQ_ERR_SYNTAX, "unknown statement '%s'", tok_show(kw, buf, sizeof buf));
+               aq_tok_show(kw, buf, sizeof buf));
+  if (aq_tok_is(kw, "point")) return st_point(p);
+  if (aq_tok_is(kw, "curve")) return st_curve(p);
+  if (aq_tok_is(kw, "domain")) return st_domain(p);
+  if (aq_tok_is(kw, "loop")) return st_loop(p);
+  if (aq_tok_is(kw, "river")) return st_river(p);
+  if (aq_tok_is(kw, "well")) return st_well(p);
+  if (aq_tok_is(kw, "surface")) return st_surface(p);
+  if (aq_tok_is(kw, "layer")) return st_layer(p);
+  if (aq_tok_is(kw, "option")) return st_option(p);
+  return err(p, AQ_ERR_SYNTAX, "unknown statement '%s'", aq_tok_show(kw, buf, sizeof buf));
 }
 
 /* Split text into lines and statements. */

@@ -53,6 +53,26 @@ int32_t aq_hmap_get(const aq_hmap *h, uint64_t key);
  * present value or -1.  AQ_OK or AQ_ERR_NOMEM. */
 aq_status aq_hmap_put(aq_hmap *h, uint64_t key, int32_t val, int32_t *old);
 
+/* --- tokens (aq_model_lex.c) ------------------------------------------- */
+typedef struct aq_tok {
+  const char *s; /* not owned, not NUL-terminated */
+  size_t n;
+} aq_tok;
+
+/* 1 if the token is exactly the word w. */
+int aq_tok_is(const aq_tok *t, const char *w);
+/* A NUL-terminated copy (caller frees), or NULL when out of memory. */
+char *aq_tok_dup(const aq_tok *t);
+/* Copy the token into buf[n] for messages (cut when long); return buf. */
+const char *aq_tok_show(const aq_tok *t, char *buf, size_t n);
+/* Strict decimal number: [+-]digits[.digits][e[+-]digits], finite; no hex,
+ * nan or inf.  1 and *out set, or 0. */
+int aq_tok_number(const aq_tok *t, double *out);
+/* Decimal integer that fits an int32.  1 and *out set, or 0. */
+int aq_tok_int(const aq_tok *t, int32_t *out);
+/* 1 if the token is a name [A-Za-z_][A-Za-z0-9_.-]*. */
+int aq_tok_name(const aq_tok *t);
+
 /* Undirected edge key of point indices a, b. */
 static inline uint64_t aq_edge_key(int32_t a, int32_t b) {
   uint32_t lo = (uint32_t)(a < b ? a : b), hi = (uint32_t)(a < b ? b : a);
