@@ -93,7 +93,11 @@ static void check_mesh(const char *name, const aq_boundary *b, const aq_mesh2d *
     be[k].k = 0;
   }
   qsort(be, (size_t)b->nedges, sizeof *be, cmp_edge);
-  /* sharp corners: boundary nodes with an angle below 40 degrees in a loop */
+  /* sharp corners: boundary nodes with an angle below 40 degrees in a
+   * loop.  Near such a corner the wedge between its two sides is narrower
+   * than two spacings up to a distance h / tan(angle / 2); triangles with
+   * a node in that zone are exempt from the angle target (no boundary
+   * node may be added there). */
   char *sharp = calloc((size_t)m->nnodes, 1);
   for (int32_t l = 0; l < b->nloops; l++) {
     int32_t s = b->loop_start[l], n = b->loop_start[l + 1] - s;
@@ -103,7 +107,11 @@ static void check_mesh(const char *name, const aq_boundary *b, const aq_mesh2d *
       double ang = angle_at(b->xy + 2 * p, b->xy + 2 * a, b->xy + 2 * z);
       double o = aq_orient2d(b->xy + 2 * z, b->xy + 2 * p, b->xy + 2 * a);
       if (o < 0) ang = 360 - ang; /* reflex */
-      if (ang < 40) sharp[p] = 1;
+      if (ang >= 40) continue;
+      double r = b->spacing[p] / tan(ang * PI / 360.0);
+      for (int32_t v = 0; v < m->nnodes; v++)
+        if (hypot(m->xy[2 * v] - b->xy[2 * p], m->xy[2 * v + 1] - b->xy[2 * p + 1]) < r)
+          sharp[v] = 1;
     }
   }
   /* all element edges */
@@ -384,6 +392,52 @@ int main(void) {
       aq_fixture_add_well(b, 0.8, 0.2, 0.02, 0);
     }
     run_case("square with wells", b, 1);
+  }
+  /* comb: long teeth 0.1 apart with coarse spacing along them, so most
+   * boundary edges are missing from the Delaunay triangulation of the
+   * boundary nodes and must be recovered by flips */
+  {
+    enum { NT = 12 };
+    double xy[2 * (4 * NT + 2)];
+    int n = 0;
+    for (int k = 0; k < NT; k++) {
+      double x0 = 0.3 * k;
+      xy[2 * n] = x0; xy[2 * n + 1] = 0; n++;
+      xy[2 * n] = x0 + 0.2; xy[2 * n + 1] = 0; n++;
+      xy[2 * n] = x0 + 0.2; xy[2 * n + 1] = 3; n++;
+      xy[2 * n] = x0 + 0.3; xy[2 * n + 1] = 3; n++;
+    }
+    xy[2 * n] = 0.3 * NT; xy[2 * n + 1] = 3.5; n++;
+    /* close along the top back to the start: replace the last corner */
+    double poly[2 * (4 * NT + 4)];
+    int m = 0;
+    for (int i = 0; i < n; i++) { poly[2 * m] = xy[2 * i]; poly[2 * m + 1] = xy[2 * i + 1]; m++; }
+    poly[2 * m] = -0.1; poly[2 * m + 1] = 3.5; m++;
+    poly[2 * m] = -0.1; poly[2 * m + 1] = 0; m++;
+    /* the first corner (0,0) follows (-0.1,0): drop the duplicate edge */
+    aq_fixture_poly p = {0, m, poly};
+    aq_boundary *b = NULL;
+    aq_fixture_polygons(&p, 1, 1, 0.6, NULL, NULL, &b);
+    run_case("comb (coarse, recovery)", b, 0);
+    b = NULL;
+    aq_fixture_polygons(&p, 1, 1, 0.05, NULL, NULL, &b);
+    run_case("comb (fine)", b, 1);
+  }
+  /* star with 7 sharp spikes (about 10 degrees) */
+  {
+    enum { NS = 7 };
+    double poly[4 * NS];
+    for (int k = 0; k < NS; k++) {
+      double a0 = 2 * PI * k / NS, a1 = a0 + PI / NS;
+      poly[4 * k] = 3 * cos(a0);
+      poly[4 * k + 1] = 3 * sin(a0);
+      poly[4 * k + 2] = 0.8 * cos(a1);
+      poly[4 * k + 3] = 0.8 * sin(a1);
+    }
+    aq_fixture_poly p = {0, 2 * NS, poly};
+    aq_boundary *b = NULL;
+    aq_fixture_polygons(&p, 1, 1, 0.1, NULL, NULL, &b);
+    run_case("star 7 spikes", b, 1);
   }
   /* boundary only: still a valid constrained Delaunay mesh */
   {

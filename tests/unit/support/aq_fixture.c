@@ -119,6 +119,7 @@ aq_status aq_fixture_polygons(const aq_fixture_poly *polys, int32_t npolys, int3
     for (int32_t i = 0; i < polys[k].n; i++) {
       int32_t a = pc[o + i], z = pc[o + (i + 1) % polys[k].n];
       int32_t s = -1;
+      if (a == z) goto fail; /* repeated corner */
       for (int32_t j = 0; j < ns; j++)
         if ((sg[j].c0 == a && sg[j].c1 == z) || (sg[j].c0 == z && sg[j].c1 == a)) s = j;
       if (s < 0) {
