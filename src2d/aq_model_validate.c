@@ -402,5 +402,16 @@ aq_status aq_model_check(const aq_model *m, aq_diag *d) {
       if (aq_loop_orientation(m, l) != want)
         return bad(d, m, "loop orientation (outer loops CCW, holes CW)");
     }
-  return AQ_OK;
+  /* an edge has at most two users, and two users run it in opposite directions */
+  aq_edges e;
+  if (aq_edges_build(m, &e) != AQ_OK)
+    return aq_diag_set(d, AQ_ERR_NOMEM, m->path, 0, "model check: out of memory");
+  aq_status s = AQ_OK;
+  for (int32_t i = 0; i < e.n && !s; i++) {
+    int32_t u0 = e.use_start[i], nu = e.use_start[i + 1] - u0;
+    if (nu > 2 || (nu == 2 && e.use_fwd[u0] == e.use_fwd[u0 + 1]))
+      s = bad(d, m, "interface edge with more than two users or the same direction twice");
+  }
+  aq_edges_free(&e);
+  return s;
 }

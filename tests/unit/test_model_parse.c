@@ -16,6 +16,7 @@
 
 #include "aq_model.h"
 #include "aq_predicates.h"
+#include "aq_randmodel.h"
 #include "aq_test.h"
 
 #ifndef AQ_TEST_DATA
@@ -347,10 +348,39 @@ static void test_large(int npts) {
   free(t);
 }
 
+/* Generated valid models (tests/unit/support/aq_randmodel.h) are accepted,
+ * and come out with every outer loop CCW and every hole CW. */
+static void test_generated(void) {
+  for (uint64_t seed = 1; seed <= 60; seed++) {
+    char *txt[6] = {aq_randmodel_polar(seed), aq_randmodel_grid(seed, 1 + (int)(seed % 5), 2),
+                    aq_randmodel_touching(seed), aq_randmodel_holes(seed, 1 + (int)(seed % 4)),
+                    aq_randmodel_strip(seed), aq_randmodel_graded(seed)};
+    for (int k = 0; k < 6; k++) {
+      aq_model *m = NULL;
+      aq_diag d;
+      AQ_CHECK(txt[k] != NULL);
+      aq_status s = txt[k] ? aq_model_parse(txt[k], "gen", &m, &d) : AQ_ERR_NOMEM;
+      AQ_CHECK_MSG(s == AQ_OK, "generator %d seed %llu: line %d: %s", k,
+                   (unsigned long long)seed, d.line, d.msg);
+      if (m) {
+        AQ_CHECK(aq_model_check(m, &d) == AQ_OK);
+        for (int32_t dm = 0; dm < m->ndomains; dm++)
+          for (int32_t l = m->domain_loop_start[dm]; l < m->domain_loop_start[dm + 1]; l++)
+            AQ_CHECK((loop_area2(m, l) > 0) == (l == m->domain_loop_start[dm]));
+        for (int32_t w = 0; w < m->nwells; w++)
+          AQ_CHECK(m->well_domain[w] >= 0 && m->well_domain[w] < m->ndomains);
+      }
+      aq_model_destroy(m);
+      free(txt[k]);
+    }
+  }
+}
+
 int main(void) {
   test_good_files();
   test_raster_path();
   test_bad_files();
+  test_generated();
   test_large(100000);
   return aq_test_result("test_model_parse");
 }
