@@ -23,7 +23,7 @@ void aq_river_map_free(aq_river_map *mp) {
   free(mp->reach_name); free(mp->reach_width); free(mp->cl_xy);
   free(mp->point_new); free(mp->reach_new); free(mp->reach_start); free(mp->cl_point);
   free(mp->cl_junction); free(mp->left_a); free(mp->left_b); free(mp->right_a);
-  free(mp->right_b); free(mp->left_dom); free(mp->right_dom); free(mp->corner_start);
+  free(mp->right_b); free(mp->cl_new); free(mp->left_dom); free(mp->right_dom); free(mp->corner_start);
   free(mp->corner_pt); free(mp->corner_dom); free(mp->strip_domain);
   free(mp->junction_domain); free(mp->junction_point);
   memset(mp, 0, sizeof *mp);
@@ -469,10 +469,10 @@ static aq_status ov_of_node(netbuf *nb, const aq_mesh2d *m, const int32_t *cstar
   return s;
 }
 
-/* Index of slot k0..k1 whose centreline point maps to new point p, or -1. */
+/* Index of slot k0..k1 (a width-0 reach) standing for new point p, or -1. */
 static int32_t slot_of(const aq_river_map *mp, int32_t k0, int32_t k1, int32_t p) {
   for (int32_t k = k0; k < k1; k++)
-    if (mp->point_new[mp->cl_point[k]] == p) return k;
+    if (mp->cl_new[k] == p) return k;
   return -1;
 }
 

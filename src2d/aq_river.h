@@ -71,6 +71,10 @@ typedef struct aq_river_map {
   double *reach_width;    /* [nreaches] original widths                    */
   int32_t *cl_point;      /* [nslots] original point index of each centreline point */
   double *cl_xy;          /* [2*nslots] its position                       */
+  int32_t *cl_new;        /* [nslots] width-0 reaches: the point standing for
+                           * it in the new model (a reach ending where width
+                           * reaches meet starts at the domains' common
+                           * corner instead); -1 for width reaches          */
   int8_t *cl_junction;    /* [nslots] 1 if junction (rule above)           */
   /* width reaches, per piece: new-model points at the two ends of the bank
    * segment left / right of the piece (direction of the reach), and the

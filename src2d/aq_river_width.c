@@ -495,10 +495,10 @@ static aq_status map_alloc(aq_river_map *mp, const aq_model *in) {
   mp->cl_point = malloc(((size_t)ns + 1) * sizeof(int32_t));
   mp->cl_xy = malloc(2 * ((size_t)ns + 1) * sizeof(double));
   mp->cl_junction = calloc((size_t)ns + 1, 1);
-  int32_t **pp[] = {&mp->left_a, &mp->left_b, &mp->right_a, &mp->right_b, &mp->left_dom, &mp->right_dom};
+  int32_t **pp[] = {&mp->left_a, &mp->left_b, &mp->right_a, &mp->right_b, &mp->left_dom, &mp->right_dom, &mp->cl_new};
   int ok = mp->point_new && mp->reach_new && mp->reach_start && mp->reach_name && mp->reach_width &&
            mp->cl_point && mp->cl_xy && mp->cl_junction;
-  for (int i = 0; i < 6; i++) {
+  for (int i = 0; i < 7; i++) {
     *pp[i] = malloc(((size_t)ns + 1) * sizeof(int32_t));
     if (!*pp[i]) ok = 0;
     else for (int32_t k = 0; k < ns; k++) (*pp[i])[k] = -1;
@@ -706,6 +706,19 @@ aq_status aq_river_apply_width(const aq_model *in, aq_model **out, aq_river_map 
     int32_t npoly = lb.n - from;
     int32_t owner = -1;
     for (int32_t q = 0; q < a->k && owner < 0; q++) owner = a->reach[q];
+    double area2 = 0;
+    for (int32_t z = from; z < lb.n; z++) {
+      int32_t p0 = lb.v[z], p1 = lb.v[z + 1 < lb.n ? z + 1 : from];
+      area2 += c.txy[2 * p0] * c.txy[2 * p1 + 1] - c.txy[2 * p1] * c.txy[2 * p0 + 1];
+    }
+    if (npoly >= 3 && !(area2 > 0)) {
+      s = aq_diag_set(d, AQ_ERR_GEOMETRY, m->path, m->river_line[owner],
+                      "river '%s': no room for a junction polygon at point %d (the banks of "
+                      "the reaches meeting there overlap: use smaller widths, and a width on "
+                      "every reach meeting there)",
+                      m->river_name[owner], (int)m->point_id[a->p]);
+      goto fail;
+    }
     if (npoly >= 3) {
       int32_t jx = mp->njunctions++;
       mp->junction_point[jx] = a->p;
@@ -833,6 +846,26 @@ aq_status aq_river_apply_width(const aq_model *in, aq_model **out, aq_river_map 
           mp->right_b[k] = rb->pt[0];
           mp->left_dom[k] = la->dom;
           mp->right_dom[k] = ra->dom;
+          /* both banks must run the same way as the centreline piece */
+          const double *P0 = m->point_xy + 2 * a->p, *P1 = m->point_xy + 2 * b2->p;
+          double ux = P1[0] - P0[0], uy = P1[1] - P0[1];
+          double dl = (c.txy[2 * mp->left_b[k]] - c.txy[2 * mp->left_a[k]]) * ux +
+                      (c.txy[2 * mp->left_b[k] + 1] - c.txy[2 * mp->left_a[k] + 1]) * uy;
+          double dr = (c.txy[2 * mp->right_b[k]] - c.txy[2 * mp->right_a[k]]) * ux +
+                      (c.txy[2 * mp->right_b[k] + 1] - c.txy[2 * mp->right_a[k] + 1]) * uy;
+          if (!(dl > 0) || !(dr > 0)) {
+            s = aq_diag_set(d, AQ_ERR_GEOMETRY, m->path, m->river_line[r],
+                            "river '%s': width %g is too large for its edge %d-%d (a bank would "
+                            "run backwards between the corners at its ends)", m->river_name[r],
+                            m->river_width[r], (int)m->point_id[a->p], (int)m->point_id[b2->p]);
+            goto fail;
+          }
+          if (la->dom < 0 || ra->dom < 0) {
+            s = aq_diag_set(d, AQ_ERR_MODEL, m->path, m->river_line[r],
+                            "river '%s': edge %d-%d is not between two domains", m->river_name[r],
+                            (int)m->point_id[a->p], (int)m->point_id[b2->p]);
+            goto fail;
+          }
         }
       }
     }
@@ -842,9 +875,6 @@ aq_status aq_river_apply_width(const aq_model *in, aq_model **out, aq_river_map 
   /* ---- used points ------------------------------------------------------ */
   for (int32_t i = 0; i < lb.n; i++) c.tused[lb.v[i]] = 1;
   for (int32_t w = 0; w < m->nwells; w++) c.tused[m->well_pt[w]] = 1;
-  for (int32_t r = 0; r < nr; r++)
-    if (!(m->river_width[r] > 0))
-      for (int32_t k = m->river_start[r]; k < m->river_start[r + 1]; k++) c.tused[m->river_pts[k]] = 1;
 
   /* ---- text ------------------------------------------------------------- */
   tb_line(&t, 0, -1, "aqmesh 1");
@@ -941,7 +971,27 @@ aq_status aq_river_apply_width(const aq_model *in, aq_model **out, aq_river_map 
     char *line = malloc(cap);
     if (!line) { s = nomem(&c); goto fail; }
     o += (size_t)snprintf(line, cap, "river %s", m->river_name[r]);
-    for (int32_t k = 0; k < n; k++) o += (size_t)snprintf(line + o, cap - o, " %d", (int)m->point_id[m->river_pts[k0 + k]]);
+    for (int32_t k = 0; k < n; k++) {
+      /* a width-0 reach ending where reaches with a width meet starts at the
+       * common corner of the two domains on its first edge */
+      int32_t p = m->river_pts[k0 + k], tp = p;
+      if (c.aff[p] >= 0) {
+        const apt *a = &c.pts[c.aff[p]];
+        int32_t q = k == 0 ? m->river_pts[k0 + 1] : m->river_pts[k0 + k - 1];
+        int32_t ie = edge_ix(a, q);
+        if ((k > 0 && k < n - 1) || ie < 0) {
+          free(line);
+          s = aq_diag_set(d, AQ_ERR_MODEL, m->path, m->river_line[r],
+                          "river '%s' (width 0) passes through point %d where reaches with a width meet; "
+                          "split it there into two reaches", m->river_name[r], (int)m->point_id[p]);
+          goto fail;
+        }
+        tp = a->sec[ie].pt[0];
+      }
+      mp->cl_new[k0 + k] = tp;
+      c.tused[tp] = 1;
+      o += (size_t)snprintf(line + o, cap - o, " %d", (int)c.tid[tp]);
+    }
     tb_line(&t, m->river_line[r], r, "%s", line);
     free(line);
   }
@@ -1020,6 +1070,8 @@ aq_status aq_river_apply_width(const aq_model *in, aq_model **out, aq_river_map 
         if (arr[q][k] >= 0) arr[q][k] = aq_model_find_point(tm, c.tid[arr[q][k]]);
     for (int32_t z = 0; z < mp->corner_start[ns]; z++)
       mp->corner_pt[z] = aq_model_find_point(tm, c.tid[mp->corner_pt[z]]);
+    for (int32_t k = 0; k < ns; k++)
+      if (mp->cl_new[k] >= 0) mp->cl_new[k] = aq_model_find_point(tm, c.tid[mp->cl_new[k]]);
   }
   for (int32_t i = 0; i < nnd; i++) free(nds[i].name);
   free(nds); free(ndnames); free(loop_of_dom); free(lb.v); free(t.s); free(t.line); free(t.owner);

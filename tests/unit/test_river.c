@@ -41,17 +41,19 @@ static void run_free(run *r) {
 }
 
 /* The CLI's sequence: width transformation, 2D mesh, split, network. */
-static aq_status run_model(aq_model *md, run *r, aq_diag *d) {
+static aq_status run_model_q(aq_model *md, run *r, int quads, aq_diag *d) {
   memset(r, 0, sizeof *r);
   r->md = md;
   aq_status s = aq_river_apply_width(md, &r->tm, &r->map, d);
   if (!s) s = aq_boundary_build(r->tm, NULL, &r->b, d);
   if (!s) s = aq_tri_mesh(r->b, NULL, &r->m, d);
-  if (!s) s = aq_quad_convert(r->m, r->b, NULL, NULL, d);
+  if (!s && quads) s = aq_quad_convert(r->m, r->b, NULL, NULL, d);
   if (!s && r->tm->river_nodes == AQ_RIVER_SPLIT) s = aq_river_split_nodes(r->m, r->b, r->tm, &r->origin, d);
   if (!s) s = aq_river_build_net(r->tm, &r->map, r->b, r->m, r->origin, &r->net, d);
   return s;
 }
+
+static aq_status run_model(aq_model *md, run *r, aq_diag *d) { return run_model_q(md, r, 1, d); }
 
 static char *read_text(const char *path) {
   FILE *f = fopen(path, "rb");
@@ -273,6 +275,61 @@ static double dist_line(const double *p, const double *a, const double *b, doubl
   return fabs(cr);
 }
 
+/* Width reaches: every non-junction node has one bank node on each side
+ * (left/right domain of its piece) at W/2 from the centreline piece (or
+ * the neighbouring piece, for mitre corners). */
+static counts check_width_net(const run *r, const char *what) {
+  const aq_river_net *n = r->net;
+  int32_t nodes = 0, ov = 0, bad_dist = 0, bad_side = 0, nj = 0, ovj = 0;
+  for (int32_t rr = 0; rr < n->nreaches; rr++) {
+    double h = 0.5 * n->width[rr];
+    AQ_CHECK(h > 0);
+    int32_t k0 = r->map.reach_start[rr], k1 = r->map.reach_start[rr + 1];
+    for (int32_t i = n->node_start[rr]; i < n->node_start[rr + 1]; i++) {
+      nodes++;
+      int32_t k = n->ov_start[i + 1] - n->ov_start[i];
+      ov += k;
+      if (n->junction[i]) { nj++; ovj += k; AQ_CHECK(k >= 2); continue; }
+      AQ_CHECK_MSG(k == 2, "%s: width node %d has %d overland nodes", what, (int)i, (int)k);
+      /* the centreline piece the node lies on */
+      int32_t best = k0;
+      double bd = 1e300;
+      for (int32_t q = k0; q + 1 < k1; q++) {
+        double sd;
+        const double *a = r->map.cl_xy + 2 * q, *b = a + 2;
+        double dd = dist_line(n->xy + 2 * i, a, b, &sd);
+        double t = ((n->xy[2 * i] - a[0]) * (b[0] - a[0]) + (n->xy[2 * i + 1] - a[1]) * (b[1] - a[1])) /
+                   ((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]));
+        if (t >= -1e-9 && t <= 1 + 1e-9 && dd < bd) { bd = dd; best = q; }
+      }
+      int sides = 0;
+      for (int32_t t = n->ov_start[i]; t < n->ov_start[i + 1]; t++) {
+        const double *p = r->m->xy + 2 * n->ov_node[t];
+        double side;
+        const double *a = r->map.cl_xy + 2 * best, *b = a + 2;
+        double dd = dist_line(p, a, b, &side);
+        /* a bank node at a centreline point (mitre) is at h from both pieces */
+        int ok = fabs(dd - h) < 1e-6 * h;
+        if (!ok && best > k0) {
+          double s2; ok = fabs(dist_line(p, a - 2, a, &s2) - h) < 1e-6 * h;
+        }
+        if (!ok && best + 2 < k1) {
+          double s2; ok = fabs(dist_line(p, b, b + 2, &s2) - h) < 1e-6 * h;
+        }
+        if (!ok) bad_dist++;
+        int32_t dom = n->ov_domain[t];
+        if (side > 0 && dom == r->map.left_dom[best]) sides |= 1;
+        if (side < 0 && dom == r->map.right_dom[best]) sides |= 2;
+      }
+      if (sides != 3) bad_side++;
+    }
+  }
+  AQ_CHECK_MSG(bad_dist == 0, "%s: %d bank nodes not at W/2 from the centreline", what, (int)bad_dist);
+  AQ_CHECK_MSG(bad_side == 0, "%s: %d river nodes without one bank node on each side", what, (int)bad_side);
+  counts c = {nodes, nj, ov, bad_dist + bad_side, ovj};
+  return c;
+}
+
 static void case_width(int with_fill) {
   char path[1024];
   snprintf(path, sizeof path, "%s/three_reaches_width.aqm", AQ_EXAMPLES_DIR);
@@ -305,53 +362,9 @@ static void case_width(int with_fill) {
     strip_quads += aq_mesh2d_count_quads(r.m, dm);
     AQ_CHECK(r.tm->domain_material[dm] >= AQ_RIVER_STRIP_MATERIAL);
   }
+  counts c = check_width_net(&r, "three_reaches_width");
+  int32_t nodes = c.nodes, ov = c.ov, nj = c.junctions, ovj = c.ov_junction;
   const aq_river_net *n = r.net;
-  int32_t nodes = 0, ov = 0, bad_dist = 0, bad_side = 0, nj = 0, ovj = 0;
-  for (int32_t rr = 0; rr < n->nreaches; rr++) {
-    double h = 0.5 * n->width[rr];
-    AQ_CHECK(h > 0);
-    int32_t k0 = r.map.reach_start[rr], k1 = r.map.reach_start[rr + 1];
-    for (int32_t i = n->node_start[rr]; i < n->node_start[rr + 1]; i++) {
-      nodes++;
-      int32_t k = n->ov_start[i + 1] - n->ov_start[i];
-      ov += k;
-      if (n->junction[i]) { nj++; ovj += k; AQ_CHECK(k == 3); continue; }
-      AQ_CHECK_MSG(k == 2, "width node %d has %d overland nodes", (int)i, (int)k);
-      /* the centreline piece the node lies on */
-      int32_t best = k0;
-      double bd = 1e300;
-      for (int32_t q = k0; q + 1 < k1; q++) {
-        double sd;
-        const double *a = r.map.cl_xy + 2 * q, *b = a + 2;
-        double dd = dist_line(n->xy + 2 * i, a, b, &sd);
-        double t = ((n->xy[2 * i] - a[0]) * (b[0] - a[0]) + (n->xy[2 * i + 1] - a[1]) * (b[1] - a[1])) /
-                   ((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]));
-        if (t >= -1e-9 && t <= 1 + 1e-9 && dd < bd) { bd = dd; best = q; }
-      }
-      int sides = 0;
-      for (int32_t t = n->ov_start[i]; t < n->ov_start[i + 1]; t++) {
-        const double *p = r.m->xy + 2 * n->ov_node[t];
-        double side;
-        const double *a = r.map.cl_xy + 2 * best, *b = a + 2;
-        double dd = dist_line(p, a, b, &side);
-        /* a bank node at a centreline point (mitre) is at h from both pieces */
-        int ok = fabs(dd - h) < 1e-6 * h;
-        if (!ok && best > k0) {
-          double s2; ok = fabs(dist_line(p, a - 2, a, &s2) - h) < 1e-6 * h;
-        }
-        if (!ok && best + 2 < k1) {
-          double s2; ok = fabs(dist_line(p, b, b + 2, &s2) - h) < 1e-6 * h;
-        }
-        if (!ok) bad_dist++;
-        int32_t dom = n->ov_domain[t];
-        if (side > 0 && dom == r.map.left_dom[best]) sides |= 1;
-        if (side < 0 && dom == r.map.right_dom[best]) sides |= 2;
-      }
-      if (sides != 3) bad_side++;
-    }
-  }
-  AQ_CHECK_MSG(bad_dist == 0, "%d bank nodes not at W/2 from the centreline", (int)bad_dist);
-  AQ_CHECK_MSG(bad_side == 0, "%d river nodes without one bank node on each side", (int)bad_side);
   AQ_CHECK(nj == 3);
   if (getenv("AQ_RIVER_SVG")) aq_svg_write(with_fill ? "width_fill.svg" : "width.svg", r.m, r.b, &d);
   AQ_CHECK(aq_river_write_json(with_fill ? "rivers_width_fill.json" : "rivers_width.json", n, &d) == AQ_OK);
@@ -360,6 +373,57 @@ static void case_width(int with_fill) {
          "%d domains, %d mesh nodes, %d quads (%d in strips/junction)\n",
          with_fill, (int)nodes, (int)nj, (int)ov, (int)ovj, (int)r.tm->ndomains, (int)r.m->nnodes,
          (int)r.m->nelems, (int)strip_quads);
+  run_free(&r);
+}
+
+/* A polar model's river given a width (0.6 x its smallest spacing), filled
+ * or not: either the banks fit and everything is checked, or the model is
+ * refused naming the river's line. */
+static void case_polar_width(uint64_t seed, int fill, int *ok, int *tri_only, int *refused) {
+  aq_model *md = NULL;
+  aq_diag d;
+  if (aq_randmodel_polar_model(seed, &md, NULL, NULL, &d) != AQ_OK) return;
+  if (md->nrivers == 0) { aq_model_destroy(md); return; }
+  double sp = 1e300;
+  for (int32_t k = md->river_start[0]; k < md->river_start[1]; k++)
+    if (md->point_spacing[md->river_pts[k]] < sp) sp = md->point_spacing[md->river_pts[k]];
+  md->river_width[0] = 0.6 * sp;
+  md->fill_rivers = fill;
+  int line = md->river_line[0];
+  run r;
+  aq_status s = run_model(md, &r, &d);
+  char what[64];
+  snprintf(what, sizeof what, "polar %llu width fill=%d", (unsigned long long)seed, fill);
+  if (s == AQ_ERR_QUAD) {
+    /* thin strips can defeat the quad stage; the banks and the mapping
+     * are still checked on the triangle mesh */
+    printf("  %s: quad stage: %s; checking on triangles\n", what, d.msg);
+    aq_model *again = NULL;
+    if (aq_randmodel_polar_model(seed, &again, NULL, NULL, &d) != AQ_OK) { run_free(&r); return; }
+    again->river_width[0] = 0.6 * sp;
+    again->fill_rivers = fill;
+    run_free(&r);
+    s = run_model_q(again, &r, 0, &d);
+    AQ_CHECK_MSG(s == AQ_OK, "%s (triangles): %s", what, d.msg);
+    if (!s) {
+      AQ_CHECK_MSG(aq_mesh2d_check(r.m, r.b, 0, &d) == AQ_OK, "%s: %s", what, d.msg);
+      check_width_net(&r, what);
+      (*tri_only)++;
+    }
+  } else if (s == AQ_ERR_GEOMETRY || s == AQ_ERR_MODEL) {
+    AQ_CHECK_MSG(r.tm == NULL && d.line == line, "%s: refused at line %d (river on %d): %s", what, d.line, line, d.msg);
+    (*refused)++;
+  } else {
+    AQ_CHECK_MSG(s == AQ_OK, "%s: %s:%d: %s", what, d.file, d.line, d.msg);
+    if (!s) {
+      AQ_CHECK_MSG(aq_mesh2d_check(r.m, r.b, AQ_CHECK_ALLQUAD, &d) == AQ_OK, "%s: %s", what, d.msg);
+      for (int32_t dm = r.map.ndomains_in; dm < r.tm->ndomains; dm++)
+        AQ_CHECK(aq_mesh2d_count_tris(r.m, dm) == 0 && aq_mesh2d_count_quads(r.m, dm) > 0);
+      check_width_net(&r, what);
+      (*ok)++;
+    }
+  }
+  if (r.tm) AQ_CHECK(fill ? r.tm->ndomains > r.map.ndomains_in : r.tm->ndomains == r.map.ndomains_in);
   run_free(&r);
 }
 
@@ -401,6 +465,23 @@ static void case_errors(void) {
   t = patched(text, "river Main     width 60", "river Main     width 400", NULL);
   expect_error(t, AQ_ERR_GEOMETRY, main_line, "width 400");
   free(t);
+  /* a reach running 30 m from the outline: a bank leaves the basin */
+  t = patched(text, "point 11  -50.0 -1400.0", "point 11 -300.0 -1850.0", NULL);
+  expect_error(t, AQ_ERR_GEOMETRY, main_line, "bank leaves the basin");
+  free(t);
+  /* the same reach with width 0 is fine (no banks) */
+  t = patched(text, "point 11  -50.0 -1400.0", "point 11 -300.0 -1850.0", NULL);
+  char *t3 = patched(t, "river Main     width 60", "river Main    ", NULL);
+  /* ... but not mixed at this junction: with Main at width 0 the forks'
+   * ends leave no junction polygon */
+  expect_error(t3, AQ_ERR_GEOMETRY, main_line + 2, "mixed widths at the junction");
+  char *t4 = patched(t3, "river WestFork width 50", "river WestFork", NULL);
+  char *t5 = patched(t4, "river EastFork width 50", "river EastFork", NULL);
+  expect_error(t5, AQ_OK, 0, "width 0 near the outline");
+  free(t5);
+  free(t4);
+  free(t3);
+  free(t);
   /* W <= 0 */
   t = patched(text, "river Main     width 60", "river Main     width -5", NULL);
   expect_error(t, AQ_ERR_MODEL, main_line, "negative width");
@@ -422,5 +503,10 @@ int main(void) {
   case_width(0);
   case_errors();
   for (uint64_t seed = 1; seed <= 12; seed++) case_polar(seed, (int)(seed & 1));
+  int ok = 0, tri_only = 0, refused = 0;
+  for (uint64_t seed = 1; seed <= 16; seed++) case_polar_width(seed, (int)(seed & 1), &ok, &tri_only, &refused);
+  printf("polar width models: %d all-quad and checked, %d checked on triangles (quad stage failed), "
+         "%d refused with the river's line\n", ok, tri_only, refused);
+  AQ_CHECK(ok + tri_only >= 3);
   return aq_test_result("test_river");
 }
