@@ -79,13 +79,27 @@ static void nodes_per_domain(const aq_mesh2d *m, int32_t *out) {
   free(mark);
 }
 
+/* Create dir and any missing parents (like mkdir -p). */
 static aq_status make_dir(const char *dir, aq_diag *d) {
-  if (mkdir(dir, 0777) == 0 || errno == EEXIST) {
-    struct stat st;
-    if (stat(dir, &st) == 0 && S_ISDIR(st.st_mode)) return AQ_OK;
-    return aq_diag_set(d, AQ_ERR_IO, dir, 0, "output path exists and is not a folder");
+  size_t n = strlen(dir);
+  char *p = malloc(n + 1);
+  if (!p) return aq_diag_set(d, AQ_ERR_NOMEM, dir, 0, "out of memory");
+  memcpy(p, dir, n + 1);
+  for (size_t i = 1; i <= n; i++) {
+    if (p[i] != '/' && p[i] != '\0') continue;
+    char c = p[i];
+    p[i] = '\0';
+    if (mkdir(p, 0777) != 0 && errno != EEXIST) {
+      aq_status s = aq_diag_set(d, AQ_ERR_IO, p, 0, "cannot create output folder: %s", strerror(errno));
+      free(p);
+      return s;
+    }
+    p[i] = c;
   }
-  return aq_diag_set(d, AQ_ERR_IO, dir, 0, "cannot create output folder: %s", strerror(errno));
+  free(p);
+  struct stat st;
+  if (stat(dir, &st) == 0 && S_ISDIR(st.st_mode)) return AQ_OK;
+  return aq_diag_set(d, AQ_ERR_IO, dir, 0, "output path exists and is not a folder");
 }
 
 static char *join(const char *dir, const char *name) {
