@@ -6,11 +6,17 @@
  *      bound its rounding error by a constant times the "permanent" (the
  *      same expression with every term replaced by its absolute value).
  *      If |det| exceeds the bound, its sign is certain and it is returned.
- *   2. Exact path (rare: nearly or exactly degenerate input).  Recompute
- *      the determinant exactly as a floating-point expansion -- a sum of
- *      non-overlapping doubles, ordered by increasing magnitude -- built
- *      with error-free transformations (two-sum, Dekker two-product).  The
- *      sign of an expansion is the sign of its largest component.
+ *   2. Middle stage (rare: nearly or exactly degenerate input).  The
+ *      determinant of the rounded differences, computed exactly, plus a
+ *      first-order correction for the rounding errors of the differences,
+ *      with its own bound (see orient2d_slow).  Exact when no difference
+ *      was rounded.
+ *   3. Exact path (rarer still).  Recompute the determinant exactly as a
+ *      floating-point expansion -- a sum of non-overlapping doubles,
+ *      ordered by increasing magnitude -- built with error-free
+ *      transformations (two-sum, Dekker two-product).  The sign of an
+ *      expansion is the sign of its largest component.
+ *   aq_orient2d_exact_sign / aq_incircle_exact_sign always take path 3.
  *
  * Error bounds (u = 2^-53, round-to-nearest, no FP contraction: CMake
  * compiles this file with -ffp-contract=off -fno-fast-math).
@@ -21,8 +27,9 @@
  *   incircle: each lifted term alift*(bdx*cdy - cdx*bdy) carries at most
  *     9 roundings relative to its permanent, the two final additions 2
  *     more: |det_c - det| <= (11u + O(u^2)) * permanent.  We use 12u.
- * The bounds assume no underflow or overflow in the products (true for
- * any coordinates between about 1e-70 and 1e70 in magnitude and spacing).
+ * All stages assume that no product underflows or overflows, which holds
+ * when coordinates and their differences lie between about 1e-50 and 1e50
+ * in magnitude (or are zero) -- far beyond any model in metres.
  */
 #include "aq_predicates.h"
 
@@ -185,15 +192,39 @@ static int exp_mul2(int ne, const double *e, int nf, const double *f, double *h)
  * Exact determinants
  * ------------------------------------------------------------------------- */
 
-/* Exact orient2d as an approximation with exactly the right sign. */
-static double orient2d_exact(const double a[2], const double b[2],
-                             const double c[2]) {
-  double acx[2], acy[2], bcx[2], bcy[2];
-  int nacx = exp_diff_of(a[0], c[0], acx), nacy = exp_diff_of(a[1], c[1], acy);
-  int nbcx = exp_diff_of(b[0], c[0], bcx), nbcy = exp_diff_of(b[1], c[1], bcy);
+/* The differences a predicate needs, each as an exact expansion of length
+ * 0..2 (tail first, head last). */
+typedef struct diffs {
+  int n[6];
+  double v[6][2];
+} diffs;
+
+/* Fill k differences p[i] - q[i]; return 1 if some difference is inexact. */
+static int diffs_of(diffs *x, int k, const double *const *p, const double *const *q) {
+  int tail = 0;
+  for (int i = 0; i < k; i++) {
+    x->n[i] = exp_diff_of(p[i / 2][i % 2], q[i / 2][i % 2], x->v[i]);
+    tail |= x->n[i] == 2;
+  }
+  return tail;
+}
+
+/* The same differences with their tails dropped (the rounded values). */
+static diffs diffs_heads(const diffs *x, int k) {
+  diffs h;
+  for (int i = 0; i < k; i++) {
+    h.n[i] = x->n[i] > 0;
+    h.v[i][0] = x->n[i] > 0 ? x->v[i][x->n[i] - 1] : 0.0;
+  }
+  return h;
+}
+
+/* Exact acx*bcy - acy*bcx of x = (acx, acy, bcx, bcy); approximation with
+ * exactly the right sign. */
+static double orient2d_of(const diffs *x) {
   double l[8], r[8], det[16];
-  int nl = exp_mul2(nacx, acx, nbcy, bcy, l);
-  int nr = exp_mul2(nacy, acy, nbcx, bcx, r);
+  int nl = exp_mul2(x->n[0], x->v[0], x->n[3], x->v[3], l);
+  int nr = exp_mul2(x->n[1], x->v[1], x->n[2], x->v[2], r);
   exp_negate(nr, r, r);
   int nd = exp_sum(nl, l, nr, r, det);
   return exp_estimate(nd, det);
@@ -218,21 +249,17 @@ static int lift2(int npx, const double *px, int npy, const double *py, double *h
   return exp_sum(ns, s, nt, t, h);
 }
 
-/* Exact incircle as an approximation with exactly the right sign. */
-static double incircle_exact(const double a[2], const double b[2],
-                             const double c[2], const double d[2]) {
-  double adx[2], ady[2], bdx[2], bdy[2], cdx[2], cdy[2];
-  int nadx = exp_diff_of(a[0], d[0], adx), nady = exp_diff_of(a[1], d[1], ady);
-  int nbdx = exp_diff_of(b[0], d[0], bdx), nbdy = exp_diff_of(b[1], d[1], bdy);
-  int ncdx = exp_diff_of(c[0], d[0], cdx), ncdy = exp_diff_of(c[1], d[1], cdy);
-
+/* Exact incircle determinant of x = (adx, ady, bdx, bdy, cdx, cdy);
+ * approximation with exactly the right sign. */
+static double incircle_of(const diffs *x) {
+  const int *n = x->n;
   double mbc[16], mca[16], mab[16], la[16], lb[16], lc[16];
-  int nbc = minor2(nbdx, bdx, nbdy, bdy, ncdx, cdx, ncdy, cdy, mbc);
-  int nca = minor2(ncdx, cdx, ncdy, cdy, nadx, adx, nady, ady, mca);
-  int nab = minor2(nadx, adx, nady, ady, nbdx, bdx, nbdy, bdy, mab);
-  int nla = lift2(nadx, adx, nady, ady, la);
-  int nlb = lift2(nbdx, bdx, nbdy, bdy, lb);
-  int nlc = lift2(ncdx, cdx, ncdy, cdy, lc);
+  int nbc = minor2(n[2], x->v[2], n[3], x->v[3], n[4], x->v[4], n[5], x->v[5], mbc);
+  int nca = minor2(n[4], x->v[4], n[5], x->v[5], n[0], x->v[0], n[1], x->v[1], mca);
+  int nab = minor2(n[0], x->v[0], n[1], x->v[1], n[2], x->v[2], n[3], x->v[3], mab);
+  int nla = lift2(n[0], x->v[0], n[1], x->v[1], la);
+  int nlb = lift2(n[2], x->v[2], n[3], x->v[3], lb);
+  int nlc = lift2(n[4], x->v[4], n[5], x->v[5], lc);
 
   /* Each product: <= 2*16*16 = 512 terms; the sum of three <= 1536. */
   double pa[512], pb[512], pc[512], acc[512], tmp[32], s2[1024], det[1536];
@@ -242,6 +269,21 @@ static double incircle_exact(const double a[2], const double b[2],
   int ns2 = exp_sum(npa, pa, npb, pb, s2);
   int nd = exp_sum(ns2, s2, npc, pc, det);
   return exp_estimate(nd, det);
+}
+
+static double orient2d_exact(const double a[2], const double b[2], const double c[2]) {
+  diffs x;
+  const double *p[2] = {a, b}, *q[2] = {c, c};
+  diffs_of(&x, 4, p, q);
+  return orient2d_of(&x);
+}
+
+static double incircle_exact(const double a[2], const double b[2], const double c[2],
+                             const double d[2]) {
+  diffs x;
+  const double *p[3] = {a, b, c}, *q[3] = {d, d, d};
+  diffs_of(&x, 6, p, q);
+  return incircle_of(&x);
 }
 
 /* ---------------------------------------------------------------------------
@@ -254,23 +296,77 @@ static double incircle_exact(const double a[2], const double b[2],
 #define AQ_COLD
 #endif
 
+/* Middle stage, when the filter fails.  Write every difference as
+ * head + tail (|tail| <= u |head|).  If all tails are zero, the exact
+ * determinant B of the heads is the answer.  Otherwise C = B + (the terms
+ * of first order in the tails, in floating point) decides when
+ *   |C| > c2 u^2 * permanent + 16 u |C|.
+ * The right side bounds, for a degree-k determinant (k = 2 orient2d, 4
+ * incircle): the terms of second and higher order in the tails
+ * (<= (k(k-1)/2 + 1) u^2 per unit of permanent); the rounding of the
+ * first-order terms (each <= u |monomial|, so together <= k u * permanent,
+ * computed with a few roundings); the error of B's floating-point estimate
+ * (<= 8 u |B|: B is a strongly non-overlapping expansion, so its top
+ * component is at most 2 |B|), with |B| <= |C| + k u * permanent; and the
+ * final addition.  Counted term by term that is below 32 u^2 (orient2d) and
+ * 100 u^2 (incircle) per unit of permanent plus 13 u |C|; we use c2 = 64
+ * and 128.  Otherwise: the exact determinant of the full differences. */
+#define AQ_ORIENT_BOUND_C (64.0 * AQ_U * AQ_U)
+#define AQ_INCIRCLE_BOUND_C (128.0 * AQ_U * AQ_U)
+#define AQ_RESULT_BOUND_C (16.0 * AQ_U)
+
+/* Head and tail of difference i of x. */
+static double head_of(const diffs *x, int i) { return x->n[i] ? x->v[i][x->n[i] - 1] : 0.0; }
+static double tail_of(const diffs *x, int i) { return x->n[i] == 2 ? x->v[i][0] : 0.0; }
+
 static AQ_COLD double orient2d_slow(const double a[2], const double b[2],
-                                    const double c[2]) {
-  return orient2d_exact(a, b, c);
+                                    const double c[2], double sum) {
+  diffs x;
+  const double *p[2] = {a, b}, *q[2] = {c, c};
+  if (!diffs_of(&x, 4, p, q)) return orient2d_of(&x);
+  diffs h = diffs_heads(&x, 4);
+  double det = orient2d_of(&h);
+  double acx = head_of(&x, 0), acy = head_of(&x, 1), bcx = head_of(&x, 2), bcy = head_of(&x, 3);
+  double tacx = tail_of(&x, 0), tacy = tail_of(&x, 1), tbcx = tail_of(&x, 2),
+         tbcy = tail_of(&x, 3);
+  det += (acx * tbcy + bcy * tacx) - (acy * tbcx + bcx * tacy);
+  if (fabs(det) > AQ_ORIENT_BOUND_C * sum + AQ_RESULT_BOUND_C * fabs(det)) return det;
+  return orient2d_of(&x);
 }
 
 static AQ_COLD double incircle_slow(const double a[2], const double b[2],
-                                    const double c[2], const double d[2]) {
-  return incircle_exact(a, b, c, d);
+                                    const double c[2], const double d[2], double perm) {
+  diffs x;
+  const double *p[3] = {a, b, c}, *q[3] = {d, d, d};
+  if (!diffs_of(&x, 6, p, q)) return incircle_of(&x);
+  diffs h = diffs_heads(&x, 6);
+  double det = incircle_of(&h);
+  double adx = head_of(&x, 0), ady = head_of(&x, 1), bdx = head_of(&x, 2);
+  double bdy = head_of(&x, 3), cdx = head_of(&x, 4), cdy = head_of(&x, 5);
+  double tadx = tail_of(&x, 0), tady = tail_of(&x, 1), tbdx = tail_of(&x, 2);
+  double tbdy = tail_of(&x, 3), tcdx = tail_of(&x, 4), tcdy = tail_of(&x, 5);
+  double la = adx * adx + ady * ady, lb = bdx * bdx + bdy * bdy, lc = cdx * cdx + cdy * cdy;
+  double mbc = bdx * cdy - cdx * bdy, mca = cdx * ady - adx * cdy, mab = adx * bdy - bdx * ady;
+  /* d/dt of L_a M_bc = 2 (a . ta) M_bc + L_a dM_bc, and cyclically */
+  double corr =
+      (2.0 * (adx * tadx + ady * tady) * mbc +
+       la * ((bdx * tcdy + cdy * tbdx) - (cdx * tbdy + bdy * tcdx))) +
+      (2.0 * (bdx * tbdx + bdy * tbdy) * mca +
+       lb * ((cdx * tady + ady * tcdx) - (adx * tcdy + cdy * tadx))) +
+      (2.0 * (cdx * tcdx + cdy * tcdy) * mab +
+       lc * ((adx * tbdy + bdy * tadx) - (bdx * tady + ady * tbdx)));
+  det += corr;
+  if (fabs(det) > AQ_INCIRCLE_BOUND_C * perm + AQ_RESULT_BOUND_C * fabs(det)) return det;
+  return incircle_of(&x);
 }
 
 double aq_orient2d(const double a[2], const double b[2], const double c[2]) {
   double l = (a[0] - c[0]) * (b[1] - c[1]);
   double r = (a[1] - c[1]) * (b[0] - c[0]);
   double det = l - r;
-  double bound = AQ_ORIENT_BOUND * (fabs(l) + fabs(r));
-  if (fabs(det) > bound) return det;
-  return orient2d_slow(a, b, c);
+  double sum = fabs(l) + fabs(r);
+  if (fabs(det) > AQ_ORIENT_BOUND * sum) return det;
+  return orient2d_slow(a, b, c, sum);
 }
 
 double aq_incircle(const double a[2], const double b[2], const double c[2],
@@ -288,7 +384,7 @@ double aq_incircle(const double a[2], const double b[2], const double c[2],
   double perm = la * (fabs(bc1) + fabs(bc2)) + lb * (fabs(ca1) + fabs(ca2)) +
                 lc * (fabs(ab1) + fabs(ab2));
   if (fabs(det) > AQ_INCIRCLE_BOUND * perm) return det;
-  return incircle_slow(a, b, c, d);
+  return incircle_slow(a, b, c, d, perm);
 }
 
 static int sign_of(double v) { return (v > 0.0) - (v < 0.0); }

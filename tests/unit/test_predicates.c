@@ -3,7 +3,7 @@
  *
  * Every double used here is converted to an exact integer multiple of a
  * common power of two (mantissa << shift), and the determinants are
- * computed in fixed-width two's complement integers of 640 bits, which is
+ * computed in fixed-width two's complement integers of 1024 bits, which is
  * enough for the coordinate spans generated below (checked). */
 #include <math.h>
 #include <stdint.h>
@@ -137,7 +137,10 @@ static int to_ints(int n, const double *v, big *out) {
   for (int i = 0; i < n; i++) {
     if (mant[i] == 0) { out[i] = big_from_i64(0); continue; }
     int s = ex[i] - emin;
-    if (s > 100) return 0; /* 153-bit coordinates: determinants < 2^620 */
+    if (s > 180) { /* 233-bit coordinates: determinants < 2^940 */
+      fprintf(stderr, "too wide: %a (shift %d)\n", v[i], s);
+      return 0;
+    }
     out[i] = big_shl(big_from_i64(mant[i]), s);
   }
   return 1;
@@ -202,10 +205,15 @@ static double rnd_exact(int kmin, int kmax) {
   return ldexp((double)rnd_int(24), rnd_range(kmin, kmax));
 }
 
-/* Move one coordinate of one of n points by one ulp up or down. */
+/* Move one nonzero coordinate of one of n points by one ulp up or down
+ * (a zero would become a subnormal, outside the predicates' range). */
 static void perturb(double (*p)[2], int n) {
-  int i = rnd_range(0, n - 1), j = rnd_range(0, 1);
-  p[i][j] = nextafter(p[i][j], (rnd() & 1) ? INFINITY : -INFINITY);
+  for (int tries = 0; tries < 8; tries++) {
+    int i = rnd_range(0, n - 1), j = rnd_range(0, 1);
+    if (p[i][j] == 0.0) continue;
+    p[i][j] = nextafter(p[i][j], (rnd() & 1) ? INFINITY : -INFINITY);
+    return;
+  }
 }
 
 /* ---------------------------------------------------------------------------
@@ -368,7 +376,7 @@ static void test_random(void) {
   long zo = orient_zero, zi = incircle_zero;
   for (int k = 0; k < N; k++) {
     double p[4][2];
-    int mode = k % 5;
+    int mode = k % 6;
     if (mode == 0) {
       /* general position, wildly different scales per coordinate */
       for (int i = 0; i < 4; i++) {
@@ -407,6 +415,16 @@ static void test_random(void) {
         p[i][1] = ldexp((double)q[i][1], sc);
       }
       for (int r = rnd_range(0, 2); r > 0; r--) perturb(p, 4);
+    } else if (mode == 5) {
+      /* collinear on y = s x (s a power of two, so exact) with coordinates
+       * of very different magnitudes: inexact differences; maybe 1 ulp off */
+      static const double slope[] = {1, -1, 2, 0.5, -4, 0.25};
+      double sl = slope[rnd() % 6];
+      for (int i = 0; i < 4; i++) {
+        p[i][0] = rnd_exact(-30, 15);
+        p[i][1] = sl * p[i][0];
+      }
+      if (rnd() & 1) perturb(p, 3);
     } else {
       /* tiny triangle far from the origin: inexact differences */
       double bx = rnd_exact(10, 30), by = rnd_exact(10, 30);
@@ -428,7 +446,7 @@ static void test_random(void) {
   AQ_CHECK(orient_zero - zo > N / 20);
   AQ_CHECK(incircle_zero - zi > N / 20);
   AQ_CHECK_MSG(ref_skipped == 0, "%ld cases too wide for the reference", ref_skipped);
-  /* The reference must have had headroom: 10 limbs = 640 bits. */
+  /* The reference must have had headroom: 16 limbs = 1024 bits. */
   AQ_CHECK_MSG(max_bits_seen < 64 * BN - 8, "reference used %d bits", max_bits_seen);
 }
 
