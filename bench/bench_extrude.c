@@ -131,7 +131,13 @@ int main(int argc, char **argv) {
          c2 - c0 + cw[0]);
   printf("  peak memory        %8.1f MB  %.1f bytes/cell (target <= 150)\n", peak / 1e6,
          peak / m3->ncells);
+  /* the checker the CLI runs after every extrusion (own peak reported) */
+  double a = now(), ca = cpu();
+  s = aq_mesh3d_check(m3, g, &d);
+  getrusage(RUSAGE_SELF, &ru);
+  printf("  aq_mesh3d_check    %8.3f s  cpu %7.3f s  %s, peak now %.1f MB\n", now() - a,
+         cpu() - ca, s == AQ_OK ? "ok" : d.msg, ru.ru_maxrss * 1024.0 / 1e6);
   aq_mesh3d_destroy(m3);
   aq_mesh2d_destroy(g);
-  return 0;
+  return s == AQ_OK ? 0 : 1;
 }

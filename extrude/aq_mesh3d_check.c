@@ -42,6 +42,43 @@ static int32_t *boundary_edges(const aq_mesh2d *m2, int32_t *nb) {
   return E;
 }
 
+/* Context of the unshared-face test. */
+typedef struct unshared {
+  const aq_mesh3d *m;
+  int32_t *B;      /* sorted 2D boundary edges */
+  int32_t nb;
+  int32_t *bottom; /* [nnodes2d] lowest 3D node of each column */
+  aq_diag *d;
+} unshared;
+
+/* Face visitor: an unshared face must lie on the model's top (all nodes
+ * on level 0), its bottom (all nodes lowest in their columns) or over a
+ * 2D boundary edge.  Returns 1 (d filled) otherwise. */
+static int check_unshared(void *ctx, int64_t s, int64_t other) {
+  if (other >= 0) return 0;
+  unshared *U = ctx;
+  const aq_mesh3d *m = U->m;
+  int32_t v[4], dn[4];
+  int n = aq_faces_nodes(m, s, v), top = 1, bot = 1, nd = 0;
+  for (int j = 0; j < n; j++) {
+    int32_t i2 = m->node2d[v[j]];
+    top &= m->node_level[v[j]] == 0;
+    bot &= U->bottom[i2] == v[j];
+    int seen = 0;
+    for (int k = 0; k < nd; k++) seen |= dn[k] == i2;
+    if (!seen) dn[nd++] = i2;
+  }
+  if (top || bot) return 0;
+  if (nd == 2) {
+    int32_t key[2] = {dn[0] < dn[1] ? dn[0] : dn[1], dn[0] < dn[1] ? dn[1] : dn[0]};
+    if (bsearch(key, U->B, (size_t)U->nb, 2 * sizeof(int32_t), cmp_edge)) return 0;
+  }
+  aq_diag_set(U->d, AQ_ERR_INTERNAL, NULL, 0,
+              "mesh3d not conforming: face %d of cell %d is unmatched inside the model",
+              (int)(s % 6), (int)(s / 6));
+  return 1;
+}
+
 aq_status aq_mesh3d_check(const aq_mesh3d *m, const aq_mesh2d *m2, aq_diag *d) {
   if (!m || !m2 || m->nnodes2d != m2->nnodes)
     return aq_diag_set(d, AQ_ERR_INTERNAL, NULL, 0, "mesh3d check: bad arguments");
@@ -78,47 +115,21 @@ aq_status aq_mesh3d_check(const aq_mesh3d *m, const aq_mesh2d *m2, aq_diag *d) {
   }
 
   /* conformity */
-  int64_t *P = NULL;
-  aq_status st = aq_faces_match(m, &P, d);
-  if (st != AQ_OK) return st;
-  int32_t nb = 0, *B = boundary_edges(m2, &nb);
-  int32_t *bottom = malloc(sizeof(int32_t) * (size_t)(m2->nnodes > 0 ? m2->nnodes : 1));
-  if (!B || !bottom) {
-    free(P);
-    free(B);
-    free(bottom);
+  unshared U = {m, NULL, 0, NULL, d};
+  U.B = boundary_edges(m2, &U.nb);
+  U.bottom = malloc(sizeof(int32_t) * (size_t)(m2->nnodes > 0 ? m2->nnodes : 1));
+  if (!U.B || !U.bottom) {
+    free(U.B);
+    free(U.bottom);
     return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (mesh3d check)");
   }
-  for (int32_t i = 0; i < m2->nnodes; i++) bottom[i] = -1;
+  for (int32_t i = 0; i < m2->nnodes; i++) U.bottom[i] = -1;
   for (int32_t i = 0; i < m->nnodes; i++) {
     int32_t i2 = m->node2d[i];
-    if (bottom[i2] < 0 || m->node_level[i] > m->node_level[bottom[i2]]) bottom[i2] = i;
+    if (U.bottom[i2] < 0 || m->node_level[i] > m->node_level[U.bottom[i2]]) U.bottom[i2] = i;
   }
-  for (int64_t s = 0; s < 6 * (int64_t)m->ncells && st == AQ_OK; s++) {
-    int32_t v[4];
-    int n = aq_faces_nodes(m, s, v);
-    if (!n || P[s] >= 0) continue;
-    int top = 1, bot = 1, nd = 0;
-    int32_t dn[4];
-    for (int j = 0; j < n; j++) {
-      int32_t i2 = m->node2d[v[j]];
-      top &= m->node_level[v[j]] == 0;
-      bot &= bottom[i2] == v[j];
-      int seen = 0;
-      for (int k = 0; k < nd; k++) seen |= dn[k] == i2;
-      if (!seen) dn[nd++] = i2;
-    }
-    if (top || bot) continue;
-    if (nd == 2) {
-      int32_t key[2] = {dn[0] < dn[1] ? dn[0] : dn[1], dn[0] < dn[1] ? dn[1] : dn[0]};
-      if (bsearch(key, B, (size_t)nb, 2 * sizeof(int32_t), cmp_edge)) continue;
-    }
-    st = aq_diag_set(d, AQ_ERR_INTERNAL, NULL, 0,
-                     "mesh3d not conforming: face %d of cell %d is unmatched inside the model",
-                     (int)(s % 6), (int)(s / 6));
-  }
-  free(P);
-  free(B);
-  free(bottom);
+  aq_status st = aq_faces_scan(m, check_unshared, &U, d);
+  free(U.B);
+  free(U.bottom);
   return st;
 }
