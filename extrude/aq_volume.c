@@ -214,46 +214,77 @@ static int surf_tri(surf *S, int32_t a, int32_t b, int32_t c) {
   return 1;
 }
 
-/* Boundary surface of the region of material `mat`: faces of its cells
- * whose partner is absent or of another material.  local[] maps mesh
+/* Growable list of face slots on region boundaries (both sides). */
+typedef struct bfaces {
+  const aq_mesh3d *m;
+  int64_t *slot;
+  int64_t n, cap;
+  int nomem;
+} bfaces;
+
+static int bf_push(bfaces *B, int64_t s) {
+  if (B->n == B->cap) {
+    int64_t cap = B->cap ? 2 * B->cap : 4096;
+    int64_t *q = realloc(B->slot, sizeof(int64_t) * (size_t)cap);
+    if (!q) return 0;
+    B->slot = q;
+    B->cap = cap;
+  }
+  B->slot[B->n++] = s;
+  return 1;
+}
+
+/* Face visitor: keep faces with no neighbour or a neighbour of another
+ * material (one entry per side). */
+static int collect_boundary(void *ctx, int64_t s, int64_t other) {
+  bfaces *B = ctx;
+  const int32_t *mat = B->m->material;
+  if (other >= 0 && mat[s / 6] == mat[other / 6]) return 0;
+  if (!bf_push(B, s) || (other >= 0 && !bf_push(B, other))) {
+    B->nomem = 1;
+    return 1;
+  }
+  return 0;
+}
+
+/* Boundary surface of the region of material `mat` from the boundary
+ * face list (quads as 4 triangles around their centre).  local[] maps mesh
  * nodes to surface points (-1 = none; reset on return). */
-static aq_status region_surface(const aq_mesh3d *m, const int64_t *P, int32_t mat,
+static aq_status region_surface(const aq_mesh3d *m, const bfaces *B, int32_t mat,
                                 int32_t *local, surf *S, int64_t *nonplanar_count) {
   S->np = S->nt = 0;
   aq_status st = AQ_OK;
-  for (int32_t c = 0; c < m->ncells && st == AQ_OK; c++) {
-    if (m->material[c] != mat) continue;
-    int nf = aq_cell_nfaces(m->types[c]);
-    for (int f = 0; f < nf; f++) {
-      int64_t o = P[6 * (int64_t)c + f];
-      if (o >= 0 && m->material[o / 6] == mat) continue;
-      int32_t v[4], q[4];
-      int n = aq_faces_nodes(m, 6 * (int64_t)c + f, v);
-      for (int j = 0; j < n; j++) {
-        if (local[v[j]] < 0) local[v[j]] = surf_point(S, m->xyz + 3 * (size_t)v[j]);
-        q[j] = local[v[j]];
-        if (q[j] < 0) { st = AQ_ERR_NOMEM; break; }
-      }
-      if (st != AQ_OK) break;
-      if (n == 3) {
-        if (!surf_tri(S, q[0], q[1], q[2])) st = AQ_ERR_NOMEM;
-        continue;
-      }
-      const double *a = m->xyz + 3 * (size_t)v[0], *b = m->xyz + 3 * (size_t)v[1];
-      const double *cc = m->xyz + 3 * (size_t)v[2], *e = m->xyz + 3 * (size_t)v[3];
-      *nonplanar_count += nonplanar(a, b, cc, e);
-      double mid[3];
-      for (int k = 0; k < 3; k++) mid[k] = 0.25 * (a[k] + b[k] + cc[k] + e[k]);
-      int32_t ic = surf_point(S, mid);
-      if (ic < 0) { st = AQ_ERR_NOMEM; break; }
-      for (int j = 0; j < 4 && st == AQ_OK; j++)
-        if (!surf_tri(S, q[j], q[(j + 1) & 3], ic)) st = AQ_ERR_NOMEM;
+  for (int64_t k = 0; k < B->n && st == AQ_OK; k++) {
+    int64_t slot = B->slot[k];
+    if (m->material[slot / 6] != mat) continue;
+    int32_t v[4], q[4];
+    int n = aq_faces_nodes(m, slot, v);
+    for (int j = 0; j < n; j++) {
+      if (local[v[j]] < 0) local[v[j]] = surf_point(S, m->xyz + 3 * (size_t)v[j]);
+      q[j] = local[v[j]];
+      if (q[j] < 0) { st = AQ_ERR_NOMEM; break; }
     }
+    if (st != AQ_OK) break;
+    if (n == 3) {
+      if (!surf_tri(S, q[0], q[1], q[2])) st = AQ_ERR_NOMEM;
+      continue;
+    }
+    const double *a = m->xyz + 3 * (size_t)v[0], *b = m->xyz + 3 * (size_t)v[1];
+    const double *cc = m->xyz + 3 * (size_t)v[2], *e = m->xyz + 3 * (size_t)v[3];
+    *nonplanar_count += nonplanar(a, b, cc, e);
+    double mid[3];
+    for (int c = 0; c < 3; c++) mid[c] = 0.25 * (a[c] + b[c] + cc[c] + e[c]);
+    int32_t ic = surf_point(S, mid);
+    if (ic < 0) { st = AQ_ERR_NOMEM; break; }
+    for (int j = 0; j < 4 && st == AQ_OK; j++)
+      if (!surf_tri(S, q[j], q[(j + 1) & 3], ic)) st = AQ_ERR_NOMEM;
   }
-  /* reset the map through the points' original nodes */
-  for (int32_t c = 0; c < m->ncells; c++) {
-    if (m->material[c] != mat) continue;
-    for (int32_t k = m->offsets[c]; k < m->offsets[c + 1]; k++) local[m->conn[k]] = -1;
+  for (int64_t k = 0; k < B->n; k++) { /* reset the map */
+    int64_t slot = B->slot[k];
+    if (m->material[slot / 6] != mat) continue;
+    int32_t v[4];
+    int n = aq_faces_nodes(m, slot, v);
+    for (int j = 0; j < n; j++) local[v[j]] = -1;
   }
   return st;
 }
@@ -262,7 +293,7 @@ aq_status aq_volume_check_run(const aq_mesh3d *m, aq_volume_check **out, aq_diag
   if (!out || !m) return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "aq_volume_check_run: NULL");
   *out = NULL;
   aq_status st = AQ_OK;
-  int64_t *P = NULL;
+  bfaces B = {m, NULL, 0, 0, 0};
   int32_t *local = NULL, *mats = NULL;
   surf S = {0};
   aq_volume_check *v = calloc(1, sizeof *v);
@@ -297,13 +328,14 @@ aq_status aq_volume_check_run(const aq_mesh3d *m, aq_volume_check **out, aq_diag
     v->total_mesh += cv;
   }
 
-  st = aq_faces_match(m, &P, d);
+  st = aq_faces_scan(m, collect_boundary, &B, d);
+  if (B.nomem) goto nomem;
   if (st != AQ_OK) goto fail;
   local = malloc(sizeof(int32_t) * (size_t)(m->nnodes > 0 ? m->nnodes : 1));
   if (!local) goto nomem;
   for (int32_t i = 0; i < m->nnodes; i++) local[i] = -1;
   for (int32_t r = 0; r < nm; r++) {
-    st = region_surface(m, P, v->material[r], local, &S, &v->nonplanar_faces);
+    st = region_surface(m, &B, v->material[r], local, &S, &v->nonplanar_faces);
     if (st == AQ_ERR_NOMEM) goto nomem;
     v->boundary_tris[r] = S.nt;
     st = aq_tetgen_volume(S.np, S.xyz, S.nt, S.tri, &v->tetgen_volume[r],
@@ -317,7 +349,7 @@ aq_status aq_volume_check_run(const aq_mesh3d *m, aq_volume_check **out, aq_diag
   v->total_rel_error = v->total_mesh != 0.0
                            ? fabs(v->total_mesh - v->total_tetgen) / fabs(v->total_mesh)
                            : fabs(v->total_tetgen);
-  free(P);
+  free(B.slot);
   free(local);
   free(mats);
   free(S.xyz);
@@ -327,7 +359,7 @@ aq_status aq_volume_check_run(const aq_mesh3d *m, aq_volume_check **out, aq_diag
 nomem:
   st = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (volume check)");
 fail:
-  free(P);
+  free(B.slot);
   free(local);
   free(mats);
   free(S.xyz);
