@@ -9,6 +9,7 @@
  */
 #include "aq_bspline.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -240,7 +241,8 @@ static double gl5(const aq_bspline *s, double a, double b) {
 static double adapt(const aq_bspline *s, double a, double b, double whole, double tol, int depth) {
   double m = 0.5 * (a + b);
   double l = gl5(s, a, m), r = gl5(s, m, b);
-  if (depth <= 0 || fabs(l + r - whole) <= tol) return l + r;
+  double err = fabs(l + r - whole);
+  if (depth <= 0 || err <= tol || err <= 64.0 * DBL_EPSILON * fabs(l + r)) return l + r;
   return adapt(s, a, m, l, 0.5 * tol, depth - 1) + adapt(s, m, b, r, 0.5 * tol, depth - 1);
 }
 
@@ -270,7 +272,7 @@ double aq_bspline_arclen(const aq_bspline *s, double u0, double u1) {
     double nb = next_break(s, u);
     double e = nb < u1 && nb > u ? nb : u1;
     double whole = gl5(s, u, e);
-    total += adapt(s, u, e, whole, 1e-13 * (fabs(whole) + 1e-300), 30);
+    total += adapt(s, u, e, whole, 1e-12 * (fabs(whole) + 1e-300), 20);
     u = e;
   }
   return total;
@@ -278,18 +280,20 @@ double aq_bspline_arclen(const aq_bspline *s, double u0, double u1) {
 
 double aq_bspline_param_at_length(const aq_bspline *s, double u0, double len) {
   if (len <= 0.0) return u0;
-  double lo = u0, hi;
-  if (s->closed) {
-    double per = aq_bspline_arclen(s, s->umin, s->umax);
-    hi = u0 + (floor(len / per) + 1.0) * (s->umax - s->umin);
-  } else {
-    hi = s->umax;
+  /* bracket [lo, hi] locally: grow a step from the speed at u0 */
+  double sp0 = speed(s, u0);
+  double step = sp0 > 0.0 ? 1.5 * len / sp0 : 0.01 * (s->umax - s->umin);
+  double lo = u0, hi = u0 + step, cur_hi = aq_bspline_arclen(s, u0, hi);
+  while (cur_hi < len) {
+    if (!s->closed && hi >= s->umax) return s->umax;
+    double nh = hi + 2.0 * (hi - u0);
+    if (!s->closed && nh > s->umax) nh = s->umax;
+    cur_hi += aq_bspline_arclen(s, hi, nh);
+    hi = nh;
   }
-  double total = aq_bspline_arclen(s, u0, hi);
-  if (len >= total) return hi;
-  double u = u0 + (hi - u0) * len / total;
+  double u = u0 + (hi - u0) * len / cur_hi;
   double cur = aq_bspline_arclen(s, u0, u);
-  double tol = 1e-13 * (total + len);
+  double tol = 1e-12 * len;
   for (int it = 0; it < 60; it++) {
     double f = cur - len;
     if (fabs(f) <= tol) break;
