@@ -162,7 +162,6 @@ static aq_status nomem(wctx *c) {
 /* New point in the table (or the existing one at exactly these coordinates
  * made for the same point J). */
 static int32_t add_point(wctx *c, apt *a, double x, double y, int32_t owner) {
-  (void)a;
   for (int32_t i = c->in->npoints; i < c->np_tab; i++)
     if (c->txy[2 * i] == x && c->txy[2 * i + 1] == y) return i;
   if (c->np_tab == c->cap_tab) {
@@ -330,7 +329,7 @@ static aq_status build_points(wctx *c) {
       j++;
     }
     if (w > 0) {
-      apt *a = &c->pts[c->npts];
+      apt *a = &c->pts[c->npts++]; /* counted first: free_ctx frees a partial one */
       a->p = p;
       a->k = (int32_t)(j - i);
       a->w = w;
@@ -344,7 +343,7 @@ static aq_status build_points(wctx *c) {
         s = nomem(c);
         break;
       }
-      c->aff[p] = c->npts++;
+      c->aff[p] = c->npts - 1;
       const double *J = m->point_xy + 2 * p;
       for (int32_t t = 0; t < a->k; t++) {
         int32_t q = (int32_t)(dir[i + (size_t)t] & 0xffffffffu);
