@@ -162,12 +162,22 @@ static void exp_negate(int ne, const double *e, double *h) {
   for (int i = 0; i < ne; i++) h[i] = -e[i];
 }
 
-/* Approximate value whose sign is exactly the sign of the expansion. */
-static double exp_estimate(int ne, const double *e) {
-  if (ne == 0) return 0.0;
+/* Floating-point sum of the components, smallest first; for a
+ * non-overlapping expansion its error is at most 4u times the magnitude of
+ * the top component (the middle stage relies on this). */
+static double exp_value(int ne, const double *e) {
   double s = 0.0;
   for (int i = 0; i < ne; i++) s += e[i];
+  return s;
+}
+
+/* Approximate value whose sign is exactly the sign of the expansion (the
+ * sign of its top component); `raw` returns the plain sum instead. */
+static double exp_estimate(int ne, const double *e, int raw) {
+  if (ne == 0) return 0.0;
+  double s = exp_value(ne, e);
   double top = e[ne - 1];
+  if (raw) return s;
   if ((s > 0.0) != (top > 0.0) || s == 0.0) return top;
   return s;
 }
@@ -220,14 +230,14 @@ static diffs diffs_heads(const diffs *x, int k) {
 }
 
 /* Exact acx*bcy - acy*bcx of x = (acx, acy, bcx, bcy); approximation with
- * exactly the right sign. */
-static double orient2d_of(const diffs *x) {
+ * exactly the right sign (raw: the plain sum, see exp_estimate). */
+static double orient2d_of(const diffs *x, int raw) {
   double l[8], r[8], det[16];
   int nl = exp_mul2(x->n[0], x->v[0], x->n[3], x->v[3], l);
   int nr = exp_mul2(x->n[1], x->v[1], x->n[2], x->v[2], r);
   exp_negate(nr, r, r);
   int nd = exp_sum(nl, l, nr, r, det);
-  return exp_estimate(nd, det);
+  return exp_estimate(nd, det, raw);
 }
 
 /* Exact 2x2 minor px*qy - qx*py from difference expansions: <= 16 terms. */
@@ -250,8 +260,8 @@ static int lift2(int npx, const double *px, int npy, const double *py, double *h
 }
 
 /* Exact incircle determinant of x = (adx, ady, bdx, bdy, cdx, cdy);
- * approximation with exactly the right sign. */
-static double incircle_of(const diffs *x) {
+ * approximation with exactly the right sign (raw: see exp_estimate). */
+static double incircle_of(const diffs *x, int raw) {
   const int *n = x->n;
   double mbc[16], mca[16], mab[16], la[16], lb[16], lc[16];
   int nbc = minor2(n[2], x->v[2], n[3], x->v[3], n[4], x->v[4], n[5], x->v[5], mbc);
@@ -268,14 +278,14 @@ static double incircle_of(const diffs *x) {
   int npc = exp_mul(nlc, lc, nab, mab, pc, acc, tmp);
   int ns2 = exp_sum(npa, pa, npb, pb, s2);
   int nd = exp_sum(ns2, s2, npc, pc, det);
-  return exp_estimate(nd, det);
+  return exp_estimate(nd, det, raw);
 }
 
 static double orient2d_exact(const double a[2], const double b[2], const double c[2]) {
   diffs x;
   const double *p[2] = {a, b}, *q[2] = {c, c};
   diffs_of(&x, 4, p, q);
-  return orient2d_of(&x);
+  return orient2d_of(&x, 0);
 }
 
 static double incircle_exact(const double a[2], const double b[2], const double c[2],
@@ -283,7 +293,7 @@ static double incircle_exact(const double a[2], const double b[2], const double 
   diffs x;
   const double *p[3] = {a, b, c}, *q[3] = {d, d, d};
   diffs_of(&x, 6, p, q);
-  return incircle_of(&x);
+  return incircle_of(&x, 0);
 }
 
 /* ---------------------------------------------------------------------------
@@ -323,24 +333,24 @@ static AQ_COLD double orient2d_slow(const double a[2], const double b[2],
                                     const double c[2], double sum) {
   diffs x;
   const double *p[2] = {a, b}, *q[2] = {c, c};
-  if (!diffs_of(&x, 4, p, q)) return orient2d_of(&x);
+  if (!diffs_of(&x, 4, p, q)) return orient2d_of(&x, 0);
   diffs h = diffs_heads(&x, 4);
-  double det = orient2d_of(&h);
+  double det = orient2d_of(&h, 1);
   double acx = head_of(&x, 0), acy = head_of(&x, 1), bcx = head_of(&x, 2), bcy = head_of(&x, 3);
   double tacx = tail_of(&x, 0), tacy = tail_of(&x, 1), tbcx = tail_of(&x, 2),
          tbcy = tail_of(&x, 3);
   det += (acx * tbcy + bcy * tacx) - (acy * tbcx + bcx * tacy);
   if (fabs(det) > AQ_ORIENT_BOUND_C * sum + AQ_RESULT_BOUND_C * fabs(det)) return det;
-  return orient2d_of(&x);
+  return orient2d_of(&x, 0);
 }
 
 static AQ_COLD double incircle_slow(const double a[2], const double b[2],
                                     const double c[2], const double d[2], double perm) {
   diffs x;
   const double *p[3] = {a, b, c}, *q[3] = {d, d, d};
-  if (!diffs_of(&x, 6, p, q)) return incircle_of(&x);
+  if (!diffs_of(&x, 6, p, q)) return incircle_of(&x, 0);
   diffs h = diffs_heads(&x, 6);
-  double det = incircle_of(&h);
+  double det = incircle_of(&h, 1);
   double adx = head_of(&x, 0), ady = head_of(&x, 1), bdx = head_of(&x, 2);
   double bdy = head_of(&x, 3), cdx = head_of(&x, 4), cdy = head_of(&x, 5);
   double tadx = tail_of(&x, 0), tady = tail_of(&x, 1), tbdx = tail_of(&x, 2);
@@ -357,7 +367,7 @@ static AQ_COLD double incircle_slow(const double a[2], const double b[2],
        lc * ((adx * tbdy + bdy * tadx) - (bdx * tady + ady * tbdx)));
   det += corr;
   if (fabs(det) > AQ_INCIRCLE_BOUND_C * perm + AQ_RESULT_BOUND_C * fabs(det)) return det;
-  return incircle_of(&x);
+  return incircle_of(&x, 0);
 }
 
 double aq_orient2d(const double a[2], const double b[2], const double c[2]) {
