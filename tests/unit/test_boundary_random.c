@@ -57,6 +57,30 @@ int main(void) {
     }
     free(in);
     AQ_CHECK_MSG(bad == 0, "seed %llu: %d interface nodes not shared", (unsigned long long)seed, bad);
+    /* spacing_at agrees with the spacing stored at every segment node, and
+     * eval/spacing_at work between nodes too */
+    int badh = 0;
+    for (int32_t v = 0; v < b->nnodes; v++) {
+      if (b->seg[v] < 0) continue;
+      double h = aq_boundary_spacing_at(b, b->seg[v], b->u[v]);
+      badh += !(fabs(h - b->spacing[v]) <= 1e-6 * b->spacing[v]);
+    }
+    AQ_CHECK_MSG(badh == 0, "seed %llu: %d nodes where spacing_at disagrees", (unsigned long long)seed, badh);
+    for (int32_t s = 0; s < b->nsegs; s++) {
+      int32_t k0 = b->seg_node_start[s], k1 = b->seg_node_start[s + 1];
+      for (int32_t k = k0 + 1; k + 2 < k1; k++) {
+        int32_t v = b->seg_nodes[k], w = b->seg_nodes[k + 1];
+        if (b->seg[v] != s || b->seg[w] != s) continue;
+        double um = 0.5 * (b->u[v] + b->u[w]), xy[2];
+        aq_boundary_eval(b, s, um, xy);
+        double hv = b->spacing[v], hw = b->spacing[w], h = aq_boundary_spacing_at(b, s, um);
+        double lv = hypot(xy[0] - b->xy[2 * v], xy[1] - b->xy[2 * v + 1]);
+        double lw = hypot(xy[0] - b->xy[2 * w], xy[1] - b->xy[2 * w + 1]);
+        badh += !(h >= fmin(hv, hw) * (1 - 1e-9) && h <= fmax(hv, hw) * (1 + 1e-9));
+        badh += !(fabs(lv - lw) <= 0.2 * (lv + lw)); /* the mid parameter is near the middle */
+      }
+    }
+    AQ_CHECK_MSG(badh == 0, "seed %llu: %d bad mid-edge evaluations", (unsigned long long)seed, badh);
     aq_spacing_stats ss = aq_boundary_spacing_stats(b);
     AQ_CHECK_MSG(ss.mean >= 0.85 && ss.mean <= 1.2 && ss.min >= 0.5 && ss.max <= 2.0,
                  "seed %llu: spacing ratio mean %g in [%g, %g]", (unsigned long long)seed, ss.mean,
