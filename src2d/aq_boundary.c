@@ -287,6 +287,19 @@ aq_status aq_boundary_check(const aq_boundary *b, int require_parity, aq_diag *d
     }
     if (!(b->spacing[v] > 0.0)) FAIL("node %d has no spacing", v);
   }
+  { /* each model point is at most one fixed node */
+    int32_t maxp = -1;
+    for (int32_t v = 0; v < nn; v++) if (b->model_point[v] > maxp) maxp = b->model_point[v];
+    int8_t *seen = calloc((size_t)maxp + 2, 1);
+    if (!seen) { st = AQ_ERR_NOMEM; goto done; }
+    for (int32_t v = 0; v < nn; v++) {
+      int32_t p = b->model_point[v];
+      if (p < 0) continue;
+      if (seen[p]) { free(seen); FAIL("model point %d has two nodes", p); }
+      seen[p] = 1;
+    }
+    free(seen);
+  }
   /* edges */
   for (int32_t e = 0; e < nE; e++) {
     int32_t p = b->edge[2 * e], q = b->edge[2 * e + 1];

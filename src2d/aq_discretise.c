@@ -332,8 +332,19 @@ aq_status aq_discretise_check_crossings(const aq_model *m, const aq_boundary *b,
       if (!b->seg_curved[b->edge_seg[e]] && !b->seg_curved[b->edge_seg[f]]) continue;
       int32_t a0 = b->edge[2 * e], a1 = b->edge[2 * e + 1];
       int32_t c0 = b->edge[2 * f], c1 = b->edge[2 * f + 1];
-      if (a0 == c0 || a0 == c1 || a1 == c0 || a1 == c1) continue;
-      if (edges_meet(b->xy + 2 * a0, b->xy + 2 * a1, b->xy + 2 * c0, b->xy + 2 * c1)) {
+      int meet;
+      if (a0 == c0 || a0 == c1 || a1 == c0 || a1 == c1) {
+        /* one shared node s: the edges must not fold onto each other */
+        int32_t sn = (a0 == c0 || a0 == c1) ? a0 : a1, p = sn == a0 ? a1 : a0,
+                q = (c0 == sn) ? c1 : c0;
+        if (p == q) continue;
+        const double *xs = b->xy + 2 * sn, *xp = b->xy + 2 * p, *xq = b->xy + 2 * q;
+        meet = aq_orient2d_exact_sign(xs, xp, xq) == 0 &&
+               (xp[0] - xs[0]) * (xq[0] - xs[0]) + (xp[1] - xs[1]) * (xq[1] - xs[1]) > 0.0;
+      } else {
+        meet = edges_meet(b->xy + 2 * a0, b->xy + 2 * a1, b->xy + 2 * c0, b->xy + 2 * c1);
+      }
+      if (meet) {
         int32_t cs = b->seg_curved[b->edge_seg[e]] ? b->edge_seg[e] : b->edge_seg[f];
         int32_t c = b->seg_curve[cs];
         free(bx);

@@ -228,6 +228,28 @@ static void test_spec(void) {
     AQ_CHECK(h >= 0.35 - 1e-12 && h <= 0.6 + 1e-12);
     AQ_CHECK(fabs(xy[0]) < 8 && fabs(xy[1]) < 5);
   }
+  /* the checker catches broken boundaries */
+  {
+    int32_t t = b->edge[0];
+    b->edge[0] = b->edge[1];
+    b->edge[1] = t;
+    AQ_CHECK(aq_boundary_check(b, 1, &d) != AQ_OK);
+    b->edge[1] = b->edge[0];
+    b->edge[0] = t;
+    AQ_CHECK(aq_boundary_check(b, 1, &d) == AQ_OK);
+    int32_t ie = -1;
+    for (int32_t e = 0; e < b->nedges && ie < 0; e++) if (b->edge_right[e] >= 0) ie = e;
+    b->edge_right[ie] = -1;
+    AQ_CHECK(aq_boundary_check(b, 1, &d) != AQ_OK);
+    b->edge_right[ie] = 1;
+    int32_t lv = -1;
+    for (int32_t v = 0; v < b->nnodes && lv < 0; v++) if (b->kind[v] == AQ_NODE_LINE) lv = v;
+    b->xy[2 * lv] += 0.01;
+    AQ_CHECK(aq_boundary_check(b, 1, &d) != AQ_OK);
+    b->xy[2 * lv] -= 0.01;
+    AQ_CHECK(aq_boundary_check(b, 1, &d) == AQ_OK);
+    AQ_CHECK(aq_boundary_check(b0, 1, &d) != AQ_OK); /* L1 is odd without parity control */
+  }
   /* the parsed model gives the same boundary */
   aq_model *mp = NULL;
   if (aq_randmodel_parse(spec_text, &mp, &d) == AQ_OK) {
