@@ -271,7 +271,11 @@ static aq_status region_surface(const aq_mesh3d *m, const bfaces *B, int32_t mat
     }
     const double *a = m->xyz + 3 * (size_t)v[0], *b = m->xyz + 3 * (size_t)v[1];
     const double *cc = m->xyz + 3 * (size_t)v[2], *e = m->xyz + 3 * (size_t)v[3];
-    *nonplanar_count += nonplanar(a, b, cc, e);
+    if (!nonplanar(a, b, cc, e)) { /* planar: two triangles are exact */
+      if (!surf_tri(S, q[0], q[1], q[2]) || !surf_tri(S, q[0], q[2], q[3])) st = AQ_ERR_NOMEM;
+      continue;
+    }
+    (*nonplanar_count)++;
     double mid[3];
     for (int c = 0; c < 3; c++) mid[c] = 0.25 * (a[c] + b[c] + cc[c] + e[c]);
     int32_t ic = surf_point(S, mid);
