@@ -136,13 +136,15 @@ typedef struct aq_volume_check {
   double *rel_error;       /* [nmaterials] |mesh - tetgen| / mesh               */
   double total_mesh, total_tetgen, total_rel_error;
   int64_t nonplanar_faces; /* boundary quads that are not planar (to 1e-12
-                              relative): the surfaces differ there by the
-                              quad's twist, so expect more than round-off   */
+                              relative): bilinear face and 4-triangle fan
+                              differ there; expect more than round-off      */
 } aq_volume_check;
 
 /* Build the closed boundary surface of every material region (faces whose
- * neighbour has another material or none; quads as 4 triangles around
- * their centre), have TetGen (extrude/aq_tetgen.h) measure each, and
+ * neighbour has another material or none; planar quads as 2 triangles,
+ * twisted quads as 4 triangles around their centre -- centre points on
+ * planar faces upset TetGen's coplanarity tolerance), have TetGen
+ * (extrude/aq_tetgen.h) measure each, and
  * compare with the sum of cell volumes.  The caller judges the errors
  * (aq_layers_any_raster() tells planar from raster models).  Out: *out
  * owned by the caller.  Errors: AQ_ERR_NOMEM, AQ_ERR_UNAVAILABLE (no
