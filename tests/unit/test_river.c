@@ -20,6 +20,11 @@
 #include "aq_test.h"
 #include "aq_tri.h"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+static void mkdir_p(const char *p) { mkdir(p, 0755); }
+
 typedef struct run {
   aq_model *md, *tm;
   aq_river_map map;
@@ -225,6 +230,18 @@ static void case_three_reaches(int split) {
     snprintf(out, sizeof out, "rivers_three_%s.json", split ? "split" : "shared");
     AQ_CHECK(aq_river_write_json(out, r.net, &d) == AQ_OK);
     check_json(out, r.net);
+    if (!split) { /* a failed write leaves nothing behind */
+      char tmp[300];
+      AQ_CHECK(aq_river_write_json("no_such_dir/rivers.json", r.net, &d) == AQ_ERR_IO);
+      remove("rivers_target_dir");
+      mkdir_p("rivers_target_dir");
+      AQ_CHECK(aq_river_write_json("rivers_target_dir", r.net, &d) == AQ_ERR_IO);
+      snprintf(tmp, sizeof tmp, "rivers_target_dir.tmp-%ld", (long)getpid());
+      FILE *f = fopen(tmp, "r");
+      AQ_CHECK_MSG(f == NULL, "temporary file %s left behind", tmp);
+      if (f) fclose(f);
+      rmdir("rivers_target_dir");
+    }
     printf("three_reaches %s: %d river nodes (%d junction), %d overland entries, %d mesh nodes, %d quads\n",
            split ? "split" : "shared", (int)c.nodes, (int)c.junctions, (int)c.ov, (int)r.m->nnodes,
            (int)r.m->nelems);
@@ -371,6 +388,8 @@ static void case_width(int with_fill) {
     if (quads) AQ_CHECK_MSG(aq_mesh2d_count_tris(r.m, dm) == 0, "strip %s has triangles", r.tm->domain_name[dm]);
     AQ_CHECK(aq_mesh2d_count_quads(r.m, dm) + aq_mesh2d_count_tris(r.m, dm) > 0);
     strip_quads += aq_mesh2d_count_quads(r.m, dm);
+    printf("  domain %s (material %d): %d quads, %d triangles\n", r.tm->domain_name[dm],
+           (int)r.tm->domain_material[dm], (int)aq_mesh2d_count_quads(r.m, dm), (int)aq_mesh2d_count_tris(r.m, dm));
     AQ_CHECK(r.tm->domain_material[dm] >= AQ_RIVER_STRIP_MATERIAL);
   }
   counts c = check_width_net(&r, "three_reaches_width");
