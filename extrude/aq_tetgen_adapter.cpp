@@ -1,9 +1,12 @@
 /* aq_tetgen_adapter.cpp -- the only file of aqmesh that talks to TetGen.
  *
  * The surface becomes a piecewise linear complex (one facet per triangle).
- * TetGen first looks for self-intersections ("d"), then tetrahedralises
- * it ("p": respect the PLC, "z": 0-based, "Q": quiet), and the volumes of
- * the output tetrahedra are summed here from TetGen's points.
+ * TetGen tetrahedralises it ("p": respect the PLC, "z": 0-based, "Q":
+ * quiet), and the volumes of the output tetrahedra are summed here from
+ * TetGen's points.  Only when that fails, and the surface is small, a
+ * second run looks for self-intersections ("d") to explain the failure:
+ * that test is far slower than the meshing (8 s against 0.9 s for 19,200
+ * triangles, and it grows faster than linearly).
  *
  * TetGen runs in a forked child process.  TetGen 1.5.0 (Debian's libtet)
  * reports a failure by freeing its memory and throwing an int, and then
@@ -147,27 +150,23 @@ void sum_volumes(const tetgenio &out, child_result &r) {
   r.status = AQ_OK;
 }
 
-/* The child's work: self-intersection test, then the tetrahedralisation. */
-child_result child_run(int32_t npoints, const double *xyz, int32_t ntris, const int32_t *tris) {
+/* The child's work: detect self-intersections (detect = 1) or mesh. */
+child_result child_run(int detect, int32_t npoints, const double *xyz, int32_t ntris,
+                       const int32_t *tris) {
   child_result r;
   std::memset(&r, 0, sizeof r); /* padding too: the bytes go down a pipe */
   r.status = AQ_ERR_EXTERNAL;
   try {
-    {
-      tetgenio in, out;
-      fill_plc(in, npoints, xyz, ntris, tris);
-      char detect[] = "dzQ";
-      tetrahedralize(detect, &in, &out);
-      if (out.numberoftrifaces > 0) {
-        r.nself = out.numberoftrifaces;
-        return r;
-      }
-    }
     tetgenio in, out;
     fill_plc(in, npoints, xyz, ntris, tris);
-    char mesh[] = "pzQ";
-    tetrahedralize(mesh, &in, &out);
-    sum_volumes(out, r);
+    char sw_detect[] = "dzQ", sw_mesh[] = "pzQ";
+    tetrahedralize(detect ? sw_detect : sw_mesh, &in, &out);
+    if (detect) {
+      r.nself = out.numberoftrifaces;
+      r.status = AQ_OK;
+    } else {
+      sum_volumes(out, r);
+    }
   } catch (const std::bad_alloc &) {
     r.status = AQ_ERR_NOMEM;
   } catch (int code) {
@@ -179,19 +178,19 @@ child_result child_run(int32_t npoints, const double *xyz, int32_t ntris, const 
   return r;
 }
 
-/* Fork, run TetGen in the child, collect its result. */
-aq_status run_isolated(int32_t npoints, const double *xyz, int32_t ntris, const int32_t *tris,
-                       double *volume, int64_t *ntets, aq_diag *d) {
+/* Fork, run child_run in the child, collect its result into *r.  Returns
+ * 1 if the child sent a result, 0 if it died first (*wst: its wait status),
+ * -1 if no child could be started. */
+int run_child(int detect, int32_t npoints, const double *xyz, int32_t ntris,
+              const int32_t *tris, child_result *r, int *wst) {
   int fds[2];
-  if (pipe(fds) != 0)
-    return aq_diag_set(d, AQ_ERR_EXTERNAL, NULL, 0, "cannot create a pipe: %s",
-                       std::strerror(errno));
+  *wst = 0;
+  if (pipe(fds) != 0) return -1;
   pid_t pid = fork();
   if (pid < 0) {
     close(fds[0]);
     close(fds[1]);
-    return aq_diag_set(d, AQ_ERR_EXTERNAL, NULL, 0, "cannot start TetGen: %s",
-                       std::strerror(errno));
+    return -1;
   }
   if (pid == 0) { /* child: never returns */
     close(fds[0]);
@@ -200,11 +199,12 @@ aq_status run_isolated(int32_t npoints, const double *xyz, int32_t ntris, const 
       dup2(nul, STDOUT_FILENO);
       dup2(nul, STDERR_FILENO);
     }
-    child_result r = child_run(npoints, xyz, ntris, tris);
-    const char *p = reinterpret_cast<const char *>(&r);
-    size_t left = sizeof r;
+    child_result res = child_run(detect, npoints, xyz, ntris, tris);
+    const char *p = reinterpret_cast<const char *>(&res);
+    size_t left = sizeof res;
     while (left > 0) {
       ssize_t n = write(fds[1], p, left);
+      if (n < 0 && errno == EINTR) continue;
       if (n <= 0) break;
       p += n;
       left -= (size_t)n;
@@ -212,38 +212,59 @@ aq_status run_isolated(int32_t npoints, const double *xyz, int32_t ntris, const 
     _exit(0);
   }
   close(fds[1]);
-  child_result r;
-  char *p = reinterpret_cast<char *>(&r);
+  char *p = reinterpret_cast<char *>(r);
   size_t got = 0;
-  while (got < sizeof r) {
-    ssize_t n = read(fds[0], p + got, sizeof r - got);
+  while (got < sizeof *r) {
+    ssize_t n = read(fds[0], p + got, sizeof *r - got);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;
     got += (size_t)n;
   }
   close(fds[0]);
-  int wst = 0;
-  while (waitpid(pid, &wst, 0) < 0 && errno == EINTR) {
+  while (waitpid(pid, wst, 0) < 0 && errno == EINTR) {
   }
-  if (got < sizeof r)
-    return aq_diag_set(d, AQ_ERR_EXTERNAL, NULL, 0,
-                       "TetGen stopped abnormally (%s %d): the surface is probably "
-                       "degenerate (nearly touching facets or tiny features)",
-                       WIFSIGNALED(wst) ? "signal" : "exit status",
-                       WIFSIGNALED(wst) ? WTERMSIG(wst) : WEXITSTATUS(wst));
-  if (r.nself > 0)
-    return aq_diag_set(d, AQ_ERR_EXTERNAL, NULL, 0,
-                       "the surface intersects itself (TetGen marks %d triangles)", r.nself);
-  if (r.status == AQ_ERR_INTERNAL)
+  return got == sizeof *r ? 1 : 0;
+}
+
+/* Surfaces up to this many triangles get the self-intersection test when
+ * the meshing fails (a few seconds at most). */
+const int32_t detect_max_tris = 20000;
+
+/* Mesh in a child; on failure explain it as well as we can. */
+aq_status run_isolated(int32_t npoints, const double *xyz, int32_t ntris, const int32_t *tris,
+                       double *volume, int64_t *ntets, aq_diag *d) {
+  child_result r;
+  int wst;
+  int got = run_child(0, npoints, xyz, ntris, tris, &r, &wst);
+  if (got < 0)
+    return aq_diag_set(d, AQ_ERR_EXTERNAL, NULL, 0, "cannot start TetGen: %s",
+                       std::strerror(errno));
+  if (got == 1 && r.status == AQ_OK) {
+    *volume = r.volume;
+    if (ntets) *ntets = r.ntets;
+    return AQ_OK;
+  }
+  if (got == 1 && r.status == AQ_ERR_NOMEM)
+    return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "TetGen ran out of memory");
+  if (got == 1 && r.status == AQ_ERR_INTERNAL)
     return aq_diag_set(d, AQ_ERR_EXTERNAL, NULL, 0, "TetGen returned a bad point index");
-  if (r.status != AQ_OK && r.code != 0)
-    return aq_diag_set(d, (aq_status)r.status, NULL, 0, "TetGen failed (code %d): %s", r.code,
+
+  child_result dr;
+  int dwst;
+  if (ntris <= detect_max_tris && run_child(1, npoints, xyz, ntris, tris, &dr, &dwst) == 1 &&
+      dr.status == AQ_OK && dr.nself > 0)
+    return aq_diag_set(d, AQ_ERR_EXTERNAL, NULL, 0,
+                       "the surface intersects itself (TetGen marks %d triangles)", dr.nself);
+  if (got == 1 && r.code != 0)
+    return aq_diag_set(d, AQ_ERR_EXTERNAL, NULL, 0, "TetGen failed (code %d): %s", r.code,
                        tetgen_reason(r.code));
-  if (r.status != AQ_OK)
-    return aq_diag_set(d, (aq_status)r.status, NULL, 0, "TetGen produced no tetrahedra");
-  *volume = r.volume;
-  if (ntets) *ntets = r.ntets;
-  return AQ_OK;
+  if (got == 1)
+    return aq_diag_set(d, AQ_ERR_EXTERNAL, NULL, 0, "TetGen produced no tetrahedra");
+  return aq_diag_set(d, AQ_ERR_EXTERNAL, NULL, 0,
+                     "TetGen stopped abnormally (%s %d): the surface probably intersects "
+                     "itself or has nearly touching facets",
+                     WIFSIGNALED(wst) ? "signal" : "exit status",
+                     WIFSIGNALED(wst) ? WTERMSIG(wst) : WEXITSTATUS(wst));
 }
 
 } /* namespace */
