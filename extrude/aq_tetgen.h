@@ -2,7 +2,9 @@
  *
  * The C interface of extrude/aq_tetgen_adapter.cpp (C++, the only file that
  * includes tetgen.h).  Built without TetGen, aq_tetgen_volume returns
- * AQ_ERR_UNAVAILABLE (extrude/aq_tetgen_stub.c).
+ * AQ_ERR_UNAVAILABLE (extrude/aq_tetgen_stub.c).  TetGen runs in a forked
+ * child process, so a TetGen crash or its printing never reaches the
+ * caller; the surface is copied into TetGen's own arrays there.
  */
 #ifndef AQ_TETGEN_H
 #define AQ_TETGEN_H
