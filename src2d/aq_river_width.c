@@ -112,6 +112,7 @@ typedef struct apt {  /* a point touching a width edge */
   sector *sec;        /* [k] sector i between edge i and i+1 */
   int32_t w;          /* width edges at p                */
   int brk;            /* 1 if a strip breaks here (reach end or junction) */
+  int32_t first_new;  /* first point-table entry made for this point   */
 } apt;
 
 typedef struct wctx {
@@ -160,9 +161,9 @@ static aq_status nomem(wctx *c) {
 }
 
 /* New point in the table (or the existing one at exactly these coordinates
- * made for the same point J). */
+ * made for the same point J: J's points are made one after the other). */
 static int32_t add_point(wctx *c, apt *a, double x, double y, int32_t owner) {
-  for (int32_t i = c->in->npoints; i < c->np_tab; i++)
+  for (int32_t i = a->first_new; i < c->np_tab; i++)
     if (c->txy[2 * i] == x && c->txy[2 * i + 1] == y) return i;
   if (c->np_tab == c->cap_tab) {
     int32_t cap = c->cap_tab * 2 + 16;
@@ -377,6 +378,7 @@ static aq_status build_points(wctx *c) {
   free(ldom);
   for (int32_t i = 0; i < c->npts && !s; i++) {
     apt *a = &c->pts[i];
+    a->first_new = c->np_tab;
     for (int32_t t = 0; t < a->k && !s; t++) s = sector_corner(c, a, t);
     if (!s) s = unify_zero_edges(c, a);
   }
