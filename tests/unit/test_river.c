@@ -219,6 +219,11 @@ static void case_three_reaches(int split) {
       AQ_CHECK(aq_mesh2d_check(r.m, NULL, AQ_CHECK_ALLQUAD, &d) == AQ_OK);
     } else {
       AQ_CHECK_MSG(aq_mesh2d_check(r.m, r.b, AQ_CHECK_ALLQUAD, &d) == AQ_OK, "%s", d.msg);
+      /* the split checker must refuse a mesh whose banks still share nodes */
+      int32_t *id = malloc((size_t)r.m->nnodes * sizeof *id);
+      for (int32_t v = 0; id && v < r.m->nnodes; v++) id[v] = v;
+      AQ_CHECK(id && aq_river_check_split(r.m, r.b, r.tm, id, &d) == AQ_ERR_INTERNAL);
+      free(id);
     }
     counts c = check_interface_net(&r, split ? "three_reaches split" : "three_reaches shared");
     AQ_CHECK(r.net->nreaches == 3);
@@ -457,6 +462,45 @@ static void case_polar_width(uint64_t seed, int fill, int *ok, int *tri_only, in
   run_free(&r);
 }
 
+/* One reach (Stem) runs through the junction, the other ends there: the
+ * stem's strip is cut in two at the junction polygon. */
+static void case_width_stem(void) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/three_reaches_width.aqm", AQ_EXAMPLES_DIR);
+  char *text = read_text(path);
+  AQ_CHECK(text != NULL);
+  if (!text) return;
+  char *t1 = patched(text, "river Main     width 60 9 10 11 1", "river Stem width 60 6 12 13 9 10 11 1", NULL);
+  char *t2 = patched(t1, "river WestFork width 50 6 12 13 9", "", NULL);
+  aq_model *md = NULL;
+  aq_diag d;
+  AQ_CHECK(aq_model_parse(t2, path, &md, &d) == AQ_OK);
+  run r;
+  aq_status s = md ? run_model(md, &r, &d) : AQ_ERR_INTERNAL;
+  int quads = 1;
+  if (s == AQ_ERR_QUAD) {
+    printf("  stem: quad stage: %s; checking on triangles\n", d.msg);
+    run_free(&r);
+    md = NULL;
+    AQ_CHECK(aq_model_parse(t2, path, &md, &d) == AQ_OK);
+    quads = 0;
+    s = md ? run_model_q(md, &r, 0, &d) : AQ_ERR_INTERNAL;
+  }
+  AQ_CHECK_MSG(s == AQ_OK, "stem: %s:%d: %s", d.file, d.line, d.msg);
+  if (!s) {
+    AQ_CHECK(r.tm->ndomains == 3 + 2 + 1 + 1); /* overland, stem strips, fork strip, junction */
+    AQ_CHECK(r.map.njunctions == 1);
+    AQ_CHECK_MSG(aq_mesh2d_check(r.m, r.b, quads ? AQ_CHECK_ALLQUAD : 0, &d) == AQ_OK, "stem: %s", d.msg);
+    counts c = check_width_net(&r, "stem");
+    AQ_CHECK(c.junctions == 2 && c.ov_junction == 6); /* point 9 in both reaches, 3 domains */
+    AQ_CHECK(r.net->nreaches == 2);
+  }
+  run_free(&r);
+  free(t2);
+  free(t1);
+  free(text);
+}
+
 /* --------------------------------------------------------------- errors */
 
 static void expect_error(const char *text, aq_status want, int line, const char *what) {
@@ -532,6 +576,7 @@ int main(void) {
   case_width(1);
   case_width(0);
   case_errors();
+  case_width_stem();
   for (uint64_t seed = 1; seed <= 12; seed++) case_polar(seed, (int)(seed & 1));
   int ok = 0, tri_only = 0, refused = 0;
   for (uint64_t seed = 1; seed <= 16; seed++) case_polar_width(seed, (int)(seed & 1), &ok, &tri_only, &refused);
