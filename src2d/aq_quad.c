@@ -239,7 +239,7 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
       if (q[3] < 0)
         s = aq_diag_set(d, AQ_ERR_QUAD, NULL, 0, "domain %d: a triangle is left",
                         (int)m->elem_domain[e]);
-      else if (aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]) <= 0.0)
+      else if (aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]) <= 1e-6)
         s = aq_diag_set(d, AQ_ERR_QUAD, NULL, 0,
                         "domain %d: quad %d is not convex after smoothing",
                         (int)m->elem_domain[e], (int)e);

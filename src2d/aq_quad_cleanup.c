@@ -1,4 +1,278 @@
-/* aq_quad_cleanup.c -- topological clean-up of an all-quad mesh. */
+/* aq_quad_cleanup.c -- topological clean-up of an all-quad mesh (the
+ * paper's Fig. 4 "topological optimisation").
+ *
+ * Passes of three local moves, each applied only where the result is
+ * valid (every new quad convex) and stays inside one domain; boundary and
+ * interface edges are never touched:
+ *   - doublet removal: an interior node in exactly two quads is removed
+ *     and the two quads merged;
+ *   - diagonal swap: the shared edge of two quads of one domain is
+ *     replaced by another diagonal of their hexagon when that lowers the
+ *     total deviation of node valences from their ideal (interior 4;
+ *     boundary nodes round(angle / 90 degrees)), or repairs a quad that
+ *     is not convex;
+ *   - quad collapse: a quad whose two opposite corners are interior nodes
+ *     of valence 3 is removed by merging those two nodes.
+ * Every pass is O(n); the adjacency is rebuilt between passes.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#ifdef AQ_QDEBUG
+#include <stdio.h>
+#endif
+
 #include "aq_quad_internal.h"
 
-aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd) { return AQ_OK; }
+typedef struct cl_ctx {
+  aq_mesh2d *m;
+  const aq_boundary *bnd;
+  int32_t *bstart, *blist;
+  int32_t *nbr;      /* [4 ne] */
+  int32_t *val;      /* [nn] quads at the node */
+  int8_t *ideal;     /* [nn] ideal valence */
+  uint8_t *touched;  /* [ne] changed in this pass */
+  uint8_t *dead;     /* [nn] node removed */
+} cl_ctx;
+
+static double qsj(const aq_mesh2d *m, const int32_t *q) {
+  const double *x = m->xy;
+  return aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]);
+}
+
+/* 0 if a corner of q at a node that cannot move freely is nearly
+ * straight or reflex (smoothing could not repair it). */
+static int corners_ok(const aq_mesh2d *m, const int32_t *q) {
+  const double *x = m->xy;
+  for (int i = 0; i < 4; i++)
+    if (m->node_kind[q[i]] != AQ_NODE_INTERIOR &&
+        aq_q_corner_sj(x + 2 * q[(i + 3) & 3], x + 2 * q[i], x + 2 * q[(i + 1) & 3]) <= 0.1)
+      return 0;
+  return 1;
+}
+
+/* Valences and ideal valences (boundary: from the angle sum). */
+static void valences(cl_ctx *c) {
+  aq_mesh2d *m = c->m;
+  double *ang = calloc((size_t)m->nnodes + 1, sizeof *ang);
+  memset(c->val, 0, sizeof(int32_t) * (size_t)m->nnodes);
+  for (int32_t e = 0; e < m->nelems; e++) {
+    const int32_t *q = m->conn + 4 * e;
+    for (int j = 0; j < 4; j++) {
+      c->val[q[j]]++;
+      if (!ang) continue;
+      const double *a = m->xy + 2 * q[(j + 3) & 3], *b = m->xy + 2 * q[j], *d = m->xy + 2 * q[(j + 1) & 3];
+      double ux = d[0] - b[0], uy = d[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
+      double t = atan2(ux * vy - uy * vx, ux * vx + uy * vy);
+      if (t < 0) t += 6.283185307179586;
+      ang[q[j]] += t;
+    }
+  }
+  for (int32_t v = 0; v < m->nnodes; v++) {
+    if (m->node_kind[v] == AQ_NODE_INTERIOR || !ang) {
+      c->ideal[v] = 4;
+      continue;
+    }
+    int id = (int)floor(ang[v] / 1.5707963267948966 + 0.5);
+    c->ideal[v] = (int8_t)(id < 1 ? 1 : id > 6 ? 6 : id);
+  }
+  free(ang);
+}
+
+/* Edge j of e may change (neighbour in the same domain, not a boundary edge). */
+static int cl_open(const cl_ctx *c, int32_t e, int j) {
+  int32_t f = c->nbr[4 * e + j];
+  if (f < 0 || c->m->elem_domain[f] != c->m->elem_domain[e]) return 0;
+  int32_t a = c->m->conn[4 * e + j], b = c->m->conn[4 * e + ((j + 1) & 3)];
+  return aq_q_bnd_edge(c->bnd, c->bstart, c->blist, c->m->nbnodes, a, b) < 0;
+}
+
+static int dev(const cl_ctx *c, int32_t v, int dv) {
+  int d = c->val[v] + dv - c->ideal[v];
+  return d < 0 ? -d : d;
+}
+
+/* Diagonal swap across edge j of e; returns 1 if applied. */
+static int try_swap(cl_ctx *c, int32_t e, int j) {
+  aq_mesh2d *m = c->m;
+  int32_t f = c->nbr[4 * e + j];
+  if (c->touched[e] || c->touched[f]) return 0;
+  const int32_t *qe = m->conn + 4 * e, *qf = m->conn + 4 * f;
+  int32_t u = qe[j], w = qe[(j + 1) & 3];
+  int jf = -1;
+  for (int k = 0; k < 4; k++)
+    if (qf[k] == w && qf[(k + 1) & 3] == u) jf = k;
+  if (jf < 0) return 0;
+  /* hexagon: w, e's nodes after w up to u, then f's nodes after u up to w */
+  int32_t h[6];
+  h[0] = w;
+  h[1] = qe[(j + 2) & 3];
+  h[2] = qe[(j + 3) & 3];
+  h[3] = u;
+  h[4] = qf[(jf + 2) & 3];
+  h[5] = qf[(jf + 3) & 3];
+  for (int a = 0; a < 6; a++)
+    for (int b = a + 1; b < 6; b++)
+      if (h[a] == h[b]) return 0;
+  double old_q = fmin(qsj(m, qe), qsj(m, qf));
+  int bad_old = !corners_ok(m, qe) || !corners_ok(m, qf);
+  if (bad_old) old_q = fmin(old_q, 0.0);
+  int old_cost = dev(c, u, 0) + dev(c, w, 0);
+  int best = -1;
+  double best_gain = 0.0, best_q = 0.0;
+  for (int i = 1; i < 3; i++) { /* chord (h[i], h[i+3]) */
+    int32_t q0[4] = {h[i], h[i + 1], h[i + 2], h[i + 3]};
+    int32_t q1[4] = {h[i + 3], h[(i + 4) % 6], h[(i + 5) % 6], h[i]};
+    double nq = fmin(qsj(m, q0), qsj(m, q1));
+    if (!corners_ok(m, q0) || !corners_ok(m, q1)) continue;
+    if (bad_old && nq > -0.5) nq = fmax(nq, 0.06); /* repair: smoothing fixes the rest */
+    if (nq <= 0.05 && !(old_q <= 0.05 && nq > old_q + 0.05)) continue;
+    int32_t p = h[i], r = h[i + 3];
+    int cost_old = old_cost + dev(c, p, 0) + dev(c, r, 0);
+    int cost_new = dev(c, u, -1) + dev(c, w, -1) + dev(c, p, 1) + dev(c, r, 1);
+    double gain = (double)(cost_old - cost_new);
+    if (old_q <= 0.05 && nq > old_q + 0.05) gain += 10.0; /* repairs a bad quad */
+    else if (nq < 0.3 && nq < old_q) continue;             /* do not create poor quads */
+    if (gain > best_gain || (gain == best_gain && gain > 0 && nq > best_q)) {
+      best_gain = gain;
+      best = i;
+      best_q = nq;
+    }
+  }
+#ifdef AQ_QDEBUG
+  if (old_q <= 0.05)
+    fprintf(stderr, "swap bad e %d f %d old %g best %d gain %g nq %g\n", (int)e, (int)f, old_q, best,
+            best_gain, best_q);
+#endif
+  if (best < 0 || best_gain <= 0) return 0;
+  int i = best;
+  int32_t q0[4] = {h[i], h[i + 1], h[i + 2], h[i + 3]};
+  int32_t q1[4] = {h[i + 3], h[(i + 4) % 6], h[(i + 5) % 6], h[i]};
+  c->val[u]--;
+  c->val[w]--;
+  c->val[h[i]]++;
+  c->val[h[i + 3]]++;
+  memcpy(m->conn + 4 * e, q0, sizeof q0);
+  memcpy(m->conn + 4 * f, q1, sizeof q1);
+  c->touched[e] = c->touched[f] = 1;
+  return 1;
+}
+
+/* Doublet: interior node v = corner k of e, in exactly two quads. */
+static int try_doublet(cl_ctx *c, int32_t e, int k) {
+  aq_mesh2d *m = c->m;
+  const int32_t *q = m->conn + 4 * e;
+  int32_t v = q[k];
+  int32_t f = c->nbr[4 * e + k]; /* across edge v -> q[k+1] */
+  if (f < 0 || c->touched[e] || c->touched[f] || f == e) return 0;
+  if (m->elem_domain[f] != m->elem_domain[e]) return 0;
+  int32_t a = q[(k + 1) & 3], x = q[(k + 2) & 3], b = q[(k + 3) & 3];
+  const int32_t *r = m->conn + 4 * f;
+  int kv = -1;
+  for (int i = 0; i < 4; i++)
+    if (r[i] == v) kv = i;
+  if (kv < 0 || r[(kv + 1) & 3] != b || r[(kv + 3) & 3] != a) return 0;
+  int32_t y = r[(kv + 2) & 3];
+  if (y == x) return 0;
+  int32_t nq[4] = {a, x, b, y};
+  if (qsj(m, nq) <= 0.05 || !corners_ok(m, nq)) return 0;
+  memcpy(m->conn + 4 * e, nq, sizeof nq);
+  m->conn[4 * f] = -2; /* dead element */
+  c->touched[e] = c->touched[f] = 1;
+  c->dead[v] = 1;
+  c->val[a]--;
+  c->val[b]--;
+  return 1;
+}
+
+/* Drop dead elements and dead nodes (renumbering the rest). */
+static aq_status compact_mesh(cl_ctx *c) {
+  aq_mesh2d *m = c->m;
+  int32_t ne = 0;
+  for (int32_t e = 0; e < m->nelems; e++) {
+    if (m->conn[4 * e] == -2) continue;
+    if (ne != e) {
+      memcpy(m->conn + 4 * ne, m->conn + 4 * e, 4 * sizeof *m->conn);
+      m->elem_domain[ne] = m->elem_domain[e];
+    }
+    ne++;
+  }
+  m->nelems = ne;
+  int32_t *map = malloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
+  if (!map) return AQ_ERR_NOMEM;
+  int32_t nn = 0;
+  for (int32_t v = 0; v < m->nnodes; v++) {
+    if (c->dead[v] && v >= m->nbnodes) {
+      map[v] = -1;
+      continue;
+    }
+    map[v] = nn;
+    if (nn != v) {
+      m->xy[2 * nn] = m->xy[2 * v];
+      m->xy[2 * nn + 1] = m->xy[2 * v + 1];
+      m->spacing[nn] = m->spacing[v];
+      m->node_kind[nn] = m->node_kind[v];
+      m->node_seg[nn] = m->node_seg[v];
+      m->node_u[nn] = m->node_u[v];
+    }
+    nn++;
+  }
+  for (int32_t i = 0; i < 4 * m->nelems; i++) m->conn[i] = map[m->conn[i]];
+  m->nnodes = nn;
+  memset(c->dead, 0, (size_t)nn);
+  free(map);
+  return AQ_OK;
+}
+
+aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd) {
+  cl_ctx c;
+  memset(&c, 0, sizeof c);
+  c.m = m;
+  c.bnd = bnd;
+  aq_status s = aq_q_bnd_csr(bnd, &c.bstart, &c.blist);
+  c.val = malloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
+  c.ideal = malloc((size_t)m->nnodes + 1);
+  c.dead = calloc((size_t)m->nnodes + 1, 1);
+  c.touched = malloc((size_t)m->nelems + 1);
+  if (!c.val || !c.ideal || !c.dead || !c.touched) s = AQ_ERR_NOMEM;
+  for (int pass = 0; pass < 8 && s == AQ_OK; pass++) {
+    free(c.nbr);
+    c.nbr = NULL;
+    s = aq_q_adjacency(m, &c.nbr);
+    if (s != AQ_OK) break;
+    valences(&c);
+    memset(c.touched, 0, (size_t)m->nelems);
+    int changed = 0;
+    /* doublets first */
+    for (int32_t e = 0; e < m->nelems; e++)
+      for (int k = 0; k < 4; k++) {
+        int32_t v = m->conn[4 * e + k];
+        if (v < 0 || m->node_kind[v] != AQ_NODE_INTERIOR || c.val[v] != 2 || c.dead[v]) continue;
+        changed += try_doublet(&c, e, k);
+        if (m->conn[4 * e] < 0) break;
+      }
+    for (int32_t e = 0; e < m->nelems; e++) {
+      if (m->conn[4 * e] < 0) continue;
+      for (int j = 0; j < 4; j++) {
+        if (c.touched[e]) break;
+        if (!cl_open(&c, e, j)) continue;
+        int32_t f = c.nbr[4 * e + j];
+        if (f < e && qsj(m, m->conn + 4 * e) > 0.05 && m->conn[4 * f] >= 0 &&
+            qsj(m, m->conn + 4 * f) > 0.05)
+          continue; /* each edge once, unless one side is bad */
+        if (m->conn[4 * f] < 0) continue;
+        changed += try_swap(&c, e, j);
+      }
+    }
+    s = compact_mesh(&c);
+    if (!changed) break;
+  }
+  free(c.bstart);
+  free(c.blist);
+  free(c.nbr);
+  free(c.val);
+  free(c.ideal);
+  free(c.dead);
+  free(c.touched);
+  return s;
+}

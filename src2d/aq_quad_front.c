@@ -168,6 +168,14 @@ double aq_qt_pair_quality(const aq_qt *c, int32_t t, int j) {
     if (v != a && v != b) dd = v;
   }
   const double *x = c->m->xy;
+  /* a corner at a node that cannot move freely must not be (nearly)
+   * straight or reflex: smoothing could never repair it */
+  const int32_t q[4] = {a, dd, b, cc};
+  const int8_t *kind = c->m->node_kind;
+  for (int i = 0; i < 4; i++)
+    if (kind[q[i]] != AQ_NODE_INTERIOR &&
+        aq_q_corner_sj(x + 2 * q[(i + 3) & 3], x + 2 * q[i], x + 2 * q[(i + 1) & 3]) <= 0.1)
+      return AQ_QUAD_INVALID;
   return aq_quad_scaled_jacobian(x + 2 * a, x + 2 * dd, x + 2 * b, x + 2 * cc);
 }
 

@@ -20,6 +20,9 @@
 /* Pairs whose quad has a scaled Jacobian at or below this are not formed
  * unless nothing else works (stage 2 fallback). */
 #define AQ_QUAD_QMIN 0.15
+/* Pair quality of a quad that must never be formed (a boundary corner
+ * that is straight or reflex). */
+#define AQ_QUAD_INVALID (-5.0)
 
 /* Triangle-stage context.  All arrays owned by the context
  * (aq_qt_free); m and bnd are borrowed. */
@@ -52,7 +55,8 @@ int32_t aq_q_bnd_edge(const aq_boundary *bnd, const int32_t *bstart,
                       const int32_t *blist, int32_t nbnodes, int32_t a, int32_t b);
 
 /* Scaled Jacobian of the quad formed by triangle t and its neighbour
- * across edge j (negative if the quad is not convex). */
+ * across edge j (negative if the quad is not convex; AQ_QUAD_INVALID if
+ * a corner at a boundary node is nearly straight or reflex). */
 double aq_qt_pair_quality(const aq_qt *c, int32_t t, int j);
 
 /* Stage 1: advancing-front initial combination (fills mate). */

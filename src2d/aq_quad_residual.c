@@ -90,6 +90,69 @@ static double template_quality(const aq_qt *c, int32_t x, int j) {
   return best;
 }
 
+/* Flip the diagonal of the quad made of n and its partner (it must be
+ * strictly convex); afterwards the two new triangles are each other's
+ * partners.  Returns 1 if flipped. */
+static int flip_pair(aq_qt *c, int32_t n) {
+  aq_mesh2d *m = c->m;
+  int32_t np = c->mate[n], q[4];
+  pair_quad(c, n, q);
+  const double *x = m->xy;
+  for (int i = 0; i < 4; i++)
+    if (aq_q_corner_sj(x + 2 * q[(i + 3) & 3], x + 2 * q[i], x + 2 * q[(i + 1) & 3]) <= 0.05)
+      return 0;
+  /* outside neighbour and open flag of each quad edge q[i] -> q[i+1] */
+  int32_t onb[4];
+  uint8_t oop[4];
+  for (int i = 0; i < 4; i++) {
+    int32_t a = q[i], b = q[(i + 1) & 3];
+    onb[i] = -1;
+    oop[i] = 0;
+    for (int s = 0; s < 2; s++) {
+      int32_t t = s ? np : n;
+      for (int k = 0; k < 3; k++)
+        if (m->conn[4 * t + k] == a && m->conn[4 * t + (k + 1) % 3] == b) {
+          onb[i] = c->nbr[3 * t + k];
+          oop[i] = c->open[3 * t + k];
+        }
+    }
+  }
+  /* new triangles: n = (q1, q2, q3), np = (q3, q0, q1) */
+  int32_t tri[2] = {n, np};
+  int32_t nodes[2][3] = {{q[1], q[2], q[3]}, {q[3], q[0], q[1]}};
+  int edges[2][2] = {{1, 2}, {3, 0}}; /* quad edges used as triangle edges 0, 1 */
+  for (int s = 0; s < 2; s++) {
+    int32_t t = tri[s];
+    for (int k = 0; k < 3; k++) m->conn[4 * t + k] = nodes[s][k];
+    for (int k = 0; k < 2; k++) {
+      int e = edges[s][k];
+      c->nbr[3 * t + k] = onb[e];
+      c->open[3 * t + k] = oop[e];
+      int32_t o = onb[e];
+      if (o >= 0) {
+        int32_t a = q[e], b = q[(e + 1) & 3];
+        for (int l = 0; l < 3; l++)
+          if (m->conn[4 * o + l] == b && m->conn[4 * o + (l + 1) % 3] == a) c->nbr[3 * o + l] = t;
+      }
+    }
+    c->nbr[3 * t + 2] = tri[1 - s];
+    c->open[3 * t + 2] = 1;
+  }
+  return 1;
+}
+
+/* 1 if pairing x across edge j would leave a nearly straight or reflex
+ * corner at a boundary node (cheap: only such nodes are looked at). */
+static int pair_invalid(const aq_qt *c, int32_t x, int j) {
+  const int8_t *kind = c->m->node_kind;
+  int32_t n = c->nbr[3 * x + j];
+  int any = 0;
+  for (int k = 0; k < 3; k++)
+    if (kind[c->m->conn[4 * x + k]] != AQ_NODE_INTERIOR || kind[c->m->conn[4 * n + k]] != AQ_NODE_INTERIOR)
+      any = 1;
+  return any && aq_qt_pair_quality(c, x, j) <= AQ_QUAD_INVALID;
+}
+
 /* Nearest other residual of t's domain, by a breadth-first search of the
  * dual graph limited to `limit` triangles; -1 if none found. */
 static int32_t nearest_residual(aq_qt *c, int32_t r, int32_t limit) {
@@ -125,7 +188,7 @@ static int combine_here(aq_qt *c, int32_t x) {
       best = j;
     }
   }
-  if (best < 0) return 0;
+  if (best < 0 || bq <= AQ_QUAD_INVALID) return 0;
   pair(c, x, c->nbr[3 * x + best]);
   return 1;
 }
@@ -192,14 +255,17 @@ static int greedy_walk(aq_qt *c, int32_t *pr, int32_t target, int32_t maxsteps,
  * lower quality are not formed.  Returns the end position (goal 1) or the
  * position next to the partner (goal 0), -1 if none; *endn = partner. */
 static int32_t alt_bfs(aq_qt *c, int32_t r, int goal, double qmin, int32_t *endn,
-                       int *outer_j) {
+                       int *outer_j, int rot) {
+  /* a search with the quality floor stops early: the fallback without
+   * it follows */
+  int32_t limit = qmin > -1.5 ? 3000 : c->nt + 1;
   c->cur++;
   int32_t head = 0, tail = 0;
   c->queue[tail++] = r;
   c->stamp[r] = c->cur;
   c->prev[r] = -1;
   const aq_mesh2d *m = c->m;
-  while (head < tail) {
+  while (head < tail && head < limit) {
     int32_t x = c->queue[head++];
     if (goal >= 1) {
       for (int j = 0; j < 3; j++) {
@@ -219,11 +285,16 @@ static int32_t alt_bfs(aq_qt *c, int32_t r, int goal, double qmin, int32_t *endn
         }
       }
     }
-    for (int j = 0; j < 3; j++) {
+    for (int jj = 0; jj < 3; jj++) {
+      int j = (jj + rot + (int)(x % 3) * (rot > 0)) % 3;
       if (!c->open[3 * x + j]) continue;
       int32_t n = c->nbr[3 * x + j];
       if (c->stamp[n] == c->cur) continue;
-      if (qmin > -1.5 && aq_qt_pair_quality(c, x, j) <= qmin) continue;
+      if (qmin > -1.5) {
+        if (aq_qt_pair_quality(c, x, j) <= qmin) continue;
+      } else if (qmin > -9.0 && pair_invalid(c, x, j)) {
+        continue;
+      }
       int32_t np = c->mate[n];
       if (np < 0) {
         if (goal == 0) {
@@ -255,26 +326,115 @@ static int32_t apply_path(aq_qt *c, int32_t x) {
 
 void aq_quad_residual_move(aq_qt *c) {
   aq_mesh2d *m = c->m;
+  /* residuals per domain: a domain's last residual is not searched for a
+   * partner (it goes to an outer edge) */
+  int32_t *cnt = calloc((size_t)m->ndomains + 1, sizeof *cnt);
+  if (!cnt) return;
+  for (int32_t t = 0; t < c->nt; t++)
+    if (c->mate[t] < 0) cnt[m->elem_domain[t]]++;
   for (int32_t r = 0; r < c->nt; r++) {
     if (c->mate[r] >= 0) continue;
     int32_t dom = m->elem_domain[r];
+    if (cnt[dom] < 2) continue;
     int32_t *mv = &c->moves[dom];
-    if (combine_here(c, r)) continue;
+    if (combine_here(c, r)) {
+      cnt[dom] -= 2;
+      continue;
+    }
     int32_t target = nearest_residual(c, r, 4096);
     int32_t x = r;
-    if (target >= 0 && greedy_walk(c, &x, target, 256, mv)) continue;
+    if (target >= 0 && greedy_walk(c, &x, target, 256, mv)) {
+      cnt[dom] -= 2;
+      continue;
+    }
     /* systematic search from where the walk stopped */
     for (int pass = 0; pass < 2; pass++) {
       int32_t endn = -1;
       int dummy;
-      int32_t y = alt_bfs(c, x, 0, pass == 0 ? AQ_QUAD_QMIN : -2.0, &endn, &dummy);
+      int32_t y = alt_bfs(c, x, 0, pass == 0 ? AQ_QUAD_QMIN : -2.0, &endn, &dummy, 0);
       if (y < 0) continue;
       c->mate[y] = -1; /* y is re-paired below */
       *mv += apply_path(c, y);
       pair(c, y, endn);
+      cnt[dom] -= 2;
       break;
     }
   }
+  /* still unpaired: change the graph by flipping the diagonal of a
+   * neighbouring quad (the paper's diagonal exchange), then search again */
+  for (int32_t r = 0; r < c->nt; r++) {
+    if (c->mate[r] >= 0 || cnt[m->elem_domain[r]] < 2) continue;
+    int32_t x = r;
+    for (int attempt = 0; attempt < 40 && x >= 0 && c->mate[x] < 0; attempt++) {
+      int j = (attempt + (int)(x % 3)) % 3;
+      if (!c->open[3 * x + j]) continue;
+      int32_t n = c->nbr[3 * x + j];
+      if (c->mate[n] < 0 || !flip_pair(c, n)) continue;
+      /* the edge of x now belongs to one of the two new triangles */
+      int32_t t1 = c->nbr[3 * x + j], t2 = c->mate[t1];
+      if (aq_qt_pair_quality(c, x, j) <= AQ_QUAD_INVALID) {
+        flip_pair(c, t1); /* undo */
+        continue;
+      }
+      c->mate[t1] = x;
+      c->mate[x] = t1;
+      c->mate[t2] = -1;
+      c->moves[m->elem_domain[r]]++;
+      x = t2;
+      if (combine_here(c, x)) {
+        cnt[m->elem_domain[r]] -= 2;
+        break;
+      }
+      int32_t endn = -1;
+      int dummy;
+      int32_t y = alt_bfs(c, x, 0, -2.0, &endn, &dummy, attempt);
+      if (y < 0) continue;
+      c->mate[y] = -1;
+      c->moves[m->elem_domain[r]] += apply_path(c, y);
+      pair(c, y, endn);
+      cnt[m->elem_domain[r]] -= 2;
+      break;
+    }
+  }
+  /* residuals whose search failed (alternating paths through odd cycles
+   * are missed by a plain BFS): retry from the others' new positions with
+   * other neighbour orders */
+  for (int round = 1; round < 6; round++) {
+    int left = 0, fixed = 0;
+    for (int32_t r = 0; r < c->nt; r++) {
+      if (c->mate[r] >= 0 || cnt[m->elem_domain[r]] < 2) continue;
+      left++;
+      if (combine_here(c, r)) {
+        cnt[m->elem_domain[r]] -= 2;
+        fixed++;
+        continue;
+      }
+      int32_t endn = -1;
+      int dummy;
+      int32_t y = alt_bfs(c, r, 0, round % 2 ? -2.0 : AQ_QUAD_QMIN, &endn, &dummy, round);
+      if (y < 0) continue;
+      c->mate[y] = -1;
+      c->moves[m->elem_domain[r]] += apply_path(c, y);
+      pair(c, y, endn);
+      cnt[m->elem_domain[r]] -= 2;
+      fixed++;
+    }
+    if (fixed == 0 || left == fixed) break;
+  }
+  /* last resort: allow quads with a straight corner at a boundary node
+   * (the clean-up's diagonal swaps repair them) */
+  for (int32_t r = 0; r < c->nt; r++) {
+    if (c->mate[r] >= 0 || cnt[m->elem_domain[r]] < 2) continue;
+    int32_t endn = -1;
+    int dummy;
+    int32_t y = alt_bfs(c, r, 0, -10.0, &endn, &dummy, 0);
+    if (y < 0) continue;
+    c->mate[y] = -1;
+    c->moves[m->elem_domain[r]] += apply_path(c, y);
+    pair(c, y, endn);
+    cnt[m->elem_domain[r]] -= 2;
+  }
+  free(cnt);
 }
 
 int32_t aq_quad_residual_to_outer(aq_qt *c, int32_t r, int *edge) {
@@ -286,7 +446,7 @@ int32_t aq_quad_residual_to_outer(aq_qt *c, int32_t r, int *edge) {
   for (int pass = 0; pass < 3; pass++) {
     int32_t endn;
     int j = -1;
-    int32_t y = alt_bfs(c, r, pass == 2 ? 2 : 1, pass == 0 ? AQ_QUAD_QMIN : -2.0, &endn, &j);
+    int32_t y = alt_bfs(c, r, pass == 2 ? 2 : 1, pass == 0 ? AQ_QUAD_QMIN : -2.0, &endn, &j, 0);
     if (y < 0) continue;
     c->mate[y] = -1;
     c->moves[c->m->elem_domain[r]] += apply_path(c, y);
@@ -733,6 +893,59 @@ static aq_status apply_template(rm_ctx *r, int32_t t, int j, int k, int32_t *add
   return s;
 }
 
+/* Corner index of quad e at a boundary node whose angle is nearly
+ * straight or reflex (it cannot be repaired by smoothing), or -1. */
+static int flat_corner(const aq_mesh2d *m, int32_t e) {
+  const int32_t *q = m->conn + 4 * e;
+  const double *x = m->xy;
+  for (int i = 0; i < 4; i++)
+    if (m->node_kind[q[i]] != AQ_NODE_INTERIOR &&
+        aq_q_corner_sj(x + 2 * q[(i + 3) & 3], x + 2 * q[i], x + 2 * q[(i + 1) & 3]) <= 0.1)
+      return i;
+  return -1;
+}
+
+/* Repair quad e with a flat boundary corner k: merged with a quad
+ * neighbour into a hexagon (the flat node marked) and split again by the
+ * hexagon plans (chord from the flat node, or new interior nodes).
+ * Returns 1 if repaired. */
+static aq_status repair_flat(rm_ctx *r, int32_t e, int k, int *done, int32_t *added) {
+  aq_mesh2d *m = r->m;
+  *done = 0;
+  double best = -INFINITY;
+  int bj = -1;
+  int32_t bp[8];
+  int bf[8];
+  for (int j = 0; j < 4; j++) {
+    if (!rm_open(r, e, j)) continue;
+    int32_t f = r->nbr[4 * e + j];
+    if (nverts(m, f) != 4) continue;
+    int32_t pe[4], pf[4], p[8];
+    int fe[4] = {0, 0, 0, 0}, ff[4] = {0, 0, 0, 0}, fp[8];
+    for (int i = 0; i < 4; i++) {
+      pe[i] = m->conn[4 * e + i];
+      pf[i] = m->conn[4 * f + i];
+    }
+    fe[k] = 1;
+    if (merge_poly(pe, fe, 4, pf, ff, 4, pe[j], pe[(j + 1) & 3], p, fp) != 6) continue;
+    int ch, fa, db;
+    double q = hex_plan(m, p, fp, &ch, &fa, &db);
+    if (q > best) {
+      best = q;
+      bj = j;
+      memcpy(bp, p, sizeof p);
+      memcpy(bf, fp, sizeof fp);
+    }
+  }
+  if (bj < 0 || best == -INFINITY) return AQ_OK;
+  int32_t f = r->nbr[4 * e + bj];
+  aq_status s = split_hex(m, m->elem_domain[e], bp, bf, f, added);
+  m->conn[4 * e] = -2;
+  compact(m);
+  *done = 1;
+  return s;
+}
+
 /* Shortest path of open edges from triangle t through quads to another
  * triangle of its domain.  The two triangles merge into the first and
  * last quads of the path, a new node goes on every edge between two
@@ -751,13 +964,11 @@ static aq_status split_path(rm_ctx *r, int32_t t, int *found, int32_t *added) {
       if (!rm_open(r, x, j)) continue;
       int32_t n = r->nbr[4 * x + j];
       if (r->stamp[n] == r->cur) continue;
+      if (nverts(m, n) == 3 && x == t) continue; /* reached again through a quad */
       r->stamp[n] = r->cur;
       r->prev[n] = x;
-      if (nverts(m, n) == 3) {
-        if (x != t) end = n; /* two adjacent triangles cannot be left here */
-      } else {
-        r->queue[tail++] = n;
-      }
+      if (nverts(m, n) == 3) end = n;
+      else r->queue[tail++] = n;
     }
   }
   *found = end >= 0;
@@ -878,6 +1089,24 @@ aq_status aq_quad_remove_triangles(aq_mesh2d *m, const aq_boundary *bnd, int32_t
       }
       s = rm_refresh(&r);
     }
+  }
+  /* quads with a straight corner at a boundary node (a last-resort
+   * pairing made them): re-split with a neighbour */
+  for (int round = 0; round < 3 && s == AQ_OK; round++) {
+    int any = 0;
+    for (int32_t e = 0; e < m->nelems && s == AQ_OK; e++) {
+      if (nverts(m, e) != 4) continue;
+      int k = flat_corner(m, e);
+      if (k < 0) continue;
+      int done = 0;
+      int32_t dummy = 0;
+      s = repair_flat(&r, e, k, &done, tpts ? &tpts[m->elem_domain[e]] : &dummy);
+      if (done) {
+        any = 1;
+        if (s == AQ_OK) s = rm_refresh(&r);
+      }
+    }
+    if (!any) break;
   }
   free(r.bstart);
   free(r.blist);

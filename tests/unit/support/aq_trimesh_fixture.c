@@ -2,14 +2,16 @@
  * the quad-conversion tests (see aq_trimesh_fixture.h). */
 #include "aq_trimesh_fixture.h"
 
+#include "aq_boundary_internal.h" /* aq_bgeom: straight segments for aq_boundary_eval */
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-aq_fixture_opts aq_fixture_opts_default(void) {
-  aq_fixture_opts o;
+aq_trifix_opts aq_trifix_opts_default(void) {
+  aq_trifix_opts o;
   memset(&o, 0, sizeof o);
-  o.kind = AQ_FIX_EQUI;
+  o.kind = AQ_TRIFIX_EQUI;
   o.nx = 10;
   o.ny = 10;
   o.w = 10.0;
@@ -17,18 +19,6 @@ aq_fixture_opts aq_fixture_opts_default(void) {
   o.jitter = 0.1;
   o.seed = 1;
   return o;
-}
-
-/* TEMPORARY: straight-segment evaluation used while the real
- * aq_boundary_eval (src2d/aq_boundary.c) is not in the tree.  Weak, so
- * the real one wins once it lands; remove this then.  The fixture's
- * segments are straight, u in [0,1] from the first to the last node. */
-__attribute__((weak)) void aq_boundary_eval(const aq_boundary *b, int32_t seg, double u,
-                                            double xy[2]) {
-  int32_t p = b->seg_nodes[b->seg_node_start[seg]];
-  int32_t q = b->seg_nodes[b->seg_node_start[seg + 1] - 1];
-  xy[0] = (1.0 - u) * b->xy[2 * p] + u * b->xy[2 * q];
-  xy[1] = (1.0 - u) * b->xy[2 * p + 1] + u * b->xy[2 * q + 1];
 }
 
 static uint32_t rnd_next(uint32_t *s) {
@@ -39,8 +29,18 @@ static uint32_t rnd_next(uint32_t *s) {
 }
 static double rnd01(uint32_t *s) { return (rnd_next(s) & 0xffffff) / 16777216.0; }
 
-void aq_fixture_boundary_free(aq_boundary *b) {
+void aq_trifix_boundary_free(aq_boundary *b) {
   if (!b) return;
+  aq_bgeom *g = b->geom;
+  if (g) {
+    free(g->pt_start);
+    free(g->pt_u);
+    free(g->pt_s);
+    free(g->pt_h);
+    free(g->pt_xy);
+    free(g->edge_u);
+    free(g);
+  }
   free(b->xy);
   free(b->spacing);
   free(b->kind);
@@ -118,10 +118,10 @@ static double orient(const fx_work *w, const int32_t *t) {
 }
 
 /* Build the hand-filled boundary from the mesh's boundary edges. */
-static aq_status build_boundary(const aq_fixture_opts *o, aq_mesh2d *m, int32_t nb,
+static aq_status build_boundary(const aq_trifix_opts *o, aq_mesh2d *m, int32_t nb,
                                 const int32_t *nbr, aq_boundary **out);
 
-aq_status aq_fixture_build(const aq_fixture_opts *o, aq_mesh2d **mout, aq_boundary **bout) {
+aq_status aq_trifix_build(const aq_trifix_opts *o, aq_mesh2d **mout, aq_boundary **bout) {
   *mout = NULL;
   *bout = NULL;
   if (o->nx < 1 || o->ny < 1 || o->ncx > 8 || o->ncy > 8) return AQ_ERR_ARG;
@@ -144,7 +144,7 @@ aq_status aq_fixture_build(const aq_fixture_opts *o, aq_mesh2d **mout, aq_bounda
   /* rows of nodes (x in lattice units) */
   for (int j = 0; j <= ny; j++) {
     rstart[j] = w.nn;
-    int odd = o->kind == AQ_FIX_EQUI && (j % 2 == 1);
+    int odd = o->kind == AQ_TRIFIX_EQUI && (j % 2 == 1);
     int ycut = j == 0 || j == ny || is_cut(o->cy, o->ncy, j);
     double xs[4096 + 16];
     int n = 0;
@@ -283,7 +283,7 @@ aq_status aq_fixture_build(const aq_fixture_opts *o, aq_mesh2d **mout, aq_bounda
   return AQ_OK;
 }
 
-static aq_status build_boundary(const aq_fixture_opts *o, aq_mesh2d *m, int32_t nb,
+static aq_status build_boundary(const aq_trifix_opts *o, aq_mesh2d *m, int32_t nb,
                                 const int32_t *nbr, aq_boundary **out) {
   aq_boundary *b = calloc(1, sizeof *b);
   if (!b) return AQ_ERR_NOMEM;
@@ -392,6 +392,32 @@ static aq_status build_boundary(const aq_fixture_opts *o, aq_mesh2d *m, int32_t 
     }
   }
   b->nsegs = ns;
+  /* segment geometry in the boundary stage's layout: two points per
+   * straight segment, u in [0, 1] (what aq_boundary_eval reads) */
+  aq_bgeom *g = calloc(1, sizeof *g);
+  if (!g) return AQ_ERR_NOMEM;
+  g->nsegs = ns;
+  g->pt_start = malloc(sizeof(int32_t) * (size_t)(ns + 1));
+  g->pt_u = malloc(sizeof(double) * 2 * (size_t)(ns + 1));
+  g->pt_s = malloc(sizeof(double) * 2 * (size_t)(ns + 1));
+  g->pt_h = malloc(sizeof(double) * 2 * (size_t)(ns + 1));
+  g->pt_xy = malloc(sizeof(double) * 4 * (size_t)(ns + 1));
+  b->geom = g;
+  if (!g->pt_start || !g->pt_u || !g->pt_s || !g->pt_h || !g->pt_xy) return AQ_ERR_NOMEM;
+  for (int32_t s = 0; s <= ns; s++) g->pt_start[s] = 2 * s;
+  for (int32_t s = 0; s < ns; s++) {
+    int32_t p = b->seg_nodes[b->seg_node_start[s]], q = b->seg_nodes[b->seg_node_start[s + 1] - 1];
+    g->pt_u[2 * s] = 0.0;
+    g->pt_u[2 * s + 1] = 1.0;
+    g->pt_s[2 * s] = 0.0;
+    g->pt_s[2 * s + 1] = hypot(b->xy[2 * q] - b->xy[2 * p], b->xy[2 * q + 1] - b->xy[2 * p + 1]);
+    g->pt_h[2 * s] = b->spacing[p];
+    g->pt_h[2 * s + 1] = b->spacing[q];
+    g->pt_xy[4 * s] = b->xy[2 * p];
+    g->pt_xy[4 * s + 1] = b->xy[2 * p + 1];
+    g->pt_xy[4 * s + 2] = b->xy[2 * q];
+    g->pt_xy[4 * s + 3] = b->xy[2 * q + 1];
+  }
   free(used);
   free(deg);
   free(inc);

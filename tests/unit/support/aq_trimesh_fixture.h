@@ -6,7 +6,9 @@
  * Domains are the cells of a grid of x cuts and y cuts (cut lines are
  * mesh edges).  Nodes on the outer boundary and on the cuts are boundary
  * nodes (LINE inside a segment, FIXED at corners and crossings), numbered
- * first, in the order of the aq_boundary.
+ * first, in the order of the aq_boundary.  The boundary's private
+ * geometry uses the boundary stage's layout (straight segments only), so
+ * the real aq_boundary_eval works on it.
  */
 #ifndef AQ_TRIMESH_FIXTURE_H
 #define AQ_TRIMESH_FIXTURE_H
@@ -16,13 +18,13 @@
 #include "aq_boundary.h"
 #include "aq_types.h"
 
-typedef enum aq_fixture_kind {
-  AQ_FIX_EQUI = 0,  /* rows offset by half a step: nearly equilateral     */
-  AQ_FIX_RIGHT = 1  /* aligned rows: right triangles, random diagonals    */
-} aq_fixture_kind;
+typedef enum aq_trifix_kind {
+  AQ_TRIFIX_EQUI = 0,  /* rows offset by half a step: nearly equilateral     */
+  AQ_TRIFIX_RIGHT = 1  /* aligned rows: right triangles, random diagonals    */
+} aq_trifix_kind;
 
-typedef struct aq_fixture_opts {
-  aq_fixture_kind kind;
+typedef struct aq_trifix_opts {
+  aq_trifix_kind kind;
   int nx, ny;          /* cells along x and y                              */
   double w, h;         /* rectangle size                                   */
   double jitter;       /* interior node jitter, fraction of the step       */
@@ -32,15 +34,15 @@ typedef struct aq_fixture_opts {
   double grade;        /* 0: uniform; else x -> (e^{g x/w}-1)/(e^g-1) w    */
   int extra_bottom;    /* 1: one more node on the bottom edge, in the first
                           cell (one more triangle: flips that domain's parity) */
-} aq_fixture_opts;
+} aq_trifix_opts;
 
-aq_fixture_opts aq_fixture_opts_default(void);
+aq_trifix_opts aq_trifix_opts_default(void);
 
 /* Build the mesh (Out: *m, aq_mesh2d_destroy) and its boundary (Out: *b,
- * aq_fixture_boundary_free).  AQ_ERR_NOMEM or AQ_ERR_ARG. */
-aq_status aq_fixture_build(const aq_fixture_opts *o, aq_mesh2d **m, aq_boundary **b);
+ * aq_trifix_boundary_free).  AQ_ERR_NOMEM or AQ_ERR_ARG. */
+aq_status aq_trifix_build(const aq_trifix_opts *o, aq_mesh2d **m, aq_boundary **b);
 
-/* Free a boundary made by aq_fixture_build. */
-void aq_fixture_boundary_free(aq_boundary *b);
+/* Free a boundary made by aq_trifix_build. */
+void aq_trifix_boundary_free(aq_boundary *b);
 
 #endif /* AQ_TRIMESH_FIXTURE_H */
