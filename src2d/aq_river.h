@@ -36,9 +36,21 @@
  *   aq_river_write_json(out_dir/rivers.json, net)
  *   aq_river_net_destroy(net); aq_river_map_free(&wmap); free(origin)
  *
+ * Every stage after aq_river_apply_width works on tm, not md (layers,
+ * wells, options are copied; points no loop, well or river uses are
+ * dropped).  After a split, aq_mesh2d_check(m, b, ...) no longer applies
+ * (river edges are boundary edges b does not list): use
+ * aq_mesh2d_check(m, NULL, AQ_CHECK_ALLQUAD) and aq_river_check_split().
+ *
  * Domain numbering: tm keeps md's domains at the same indices; filled
  * strips and junction polygons are appended after them (see
  * aq_river_map.strip_domain / junction_domain for names and materials).
+ *
+ * Limits: curved edges that touch a point of a width reach become
+ * straight (so do outline edges at a mouth); a closed reach with a width
+ * is refused; a width-0 reach may end, but not pass through, a point where
+ * width reaches meet; `river-nodes split` acts on width-0 reaches only
+ * (the banks of a width reach are apart already).
  */
 #ifndef AQ_RIVER_H
 #define AQ_RIVER_H
