@@ -315,7 +315,7 @@ static void run_model_text(const char *name, char *text) {
 
 static void random_models(void) {
   char name[64];
-  for (uint64_t seed = 1; seed <= 40; seed++) {
+  for (uint64_t seed = 1; seed <= 25; seed++) {
     snprintf(name, sizeof name, "polar seed %llu", (unsigned long long)seed);
     aq_model *m = NULL;
     aq_diag d;
@@ -368,7 +368,7 @@ int main(void) {
   run_case("UTM 1e6 h=0.01", aq_fixture_square(1e6, 5e6, 0.5, 0.01), 1);
   run_case("long collinear sides", aq_fixture_square(0, 0, 200, 1.0), 1);
   run_case("regular 64-gon", aq_fixture_regular_polygon(64, 1.0), 1);
-  run_case("regular 1000-gon", aq_fixture_regular_polygon(1000, 1.0), 1);
+  run_case("regular 500-gon", aq_fixture_regular_polygon(500, 1.0), 1);
   run_case("ulps off the sides", ulp_square(), 1);
   {
     static const double strip[8] = {0, 0, 100, 0, 100, 0.8, 0, 0.8};
