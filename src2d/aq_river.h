@@ -186,4 +186,10 @@ void aq_river_net_destroy(aq_river_net *net);
  * then rename.  AQ_ERR_IO with d filled on failure (no file left behind). */
 aq_status aq_river_write_json(const char *path, const aq_river_net *net, aq_diag *d);
 
+/* Convenience for the CLI: aq_river_build_net + aq_river_write_json to
+ * `path` + aq_river_net_destroy (arguments as there). */
+aq_status aq_river_output(const char *path, const aq_model *tm, const aq_river_map *map,
+                          const aq_boundary *b, const aq_mesh2d *m, const int32_t *origin,
+                          aq_diag *d);
+
 #endif /* AQ_RIVER_H */
