@@ -132,6 +132,9 @@ typedef struct aq_volume_check {
   double *mesh_volume;     /* [nmaterials] sum of exact cell volumes           */
   double *tetgen_volume;   /* [nmaterials] TetGen's volume of the region        */
   int64_t *tetgen_ntets;   /* [nmaterials] tetrahedra TetGen made               */
+  double *surface_volume;  /* [nmaterials] volume inside the triangulated region
+                              surface given to TetGen (divergence theorem):
+                              tells a surface fault from a TetGen fault      */
   int32_t *boundary_tris;  /* [nmaterials] triangles of the region's surface    */
   double *rel_error;       /* [nmaterials] |mesh - tetgen| / mesh               */
   double total_mesh, total_tetgen, total_rel_error;

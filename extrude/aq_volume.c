@@ -158,6 +158,7 @@ void aq_volume_check_destroy(aq_volume_check *v) {
   free(v->mesh_volume);
   free(v->tetgen_volume);
   free(v->tetgen_ntets);
+  free(v->surface_volume);
   free(v->boundary_tris);
   free(v->rel_error);
   free(v);
@@ -178,6 +179,45 @@ static int nonplanar(const double *a, const double *b, const double *c, const do
     s = fmax(s, fmax(fabs(u[k]), fmax(fabs(v[k]), fabs(w[k]))));
   }
   return fabs(triple(u, v, w)) > 1e-12 * s * s * s;
+}
+
+/* Centre point of the 4-triangle fan that replaces the twisted bilinear
+ * quad a, b, c, e: the vertex average, moved along the quad's vector area
+ * so that the fan's flux of x (hence the volume it bounds) equals the
+ * bilinear face's exactly.  The fan's flux is linear in the centre m:
+ * m . W with W the vector area of the boundary, shared by both surfaces. */
+static void fan_centre(const double *a, const double *b, const double *c, const double *e,
+                       double mid[3]) {
+  double q[4][3];
+  for (int k = 0; k < 3; k++) {
+    q[0][k] = 0.0; /* origin at a */
+    q[1][k] = b[k] - a[k];
+    q[2][k] = c[k] - a[k];
+    q[3][k] = e[k] - a[k];
+  }
+  static const double g[2] = {0.21132486540518711775, 0.78867513459481288225};
+  double fb = 0.0; /* flux of x through the bilinear face, 2x2 Gauss (exact) */
+  for (int iu = 0; iu < 2; iu++)
+    for (int iv = 0; iv < 2; iv++) {
+      double u = g[iu], v = g[iv], X[3], Xu[3], Xv[3];
+      for (int k = 0; k < 3; k++) {
+        X[k] = u * (1 - v) * q[1][k] + u * v * q[2][k] + (1 - u) * v * q[3][k];
+        Xu[k] = (1 - v) * q[1][k] + v * (q[2][k] - q[3][k]);
+        Xv[k] = (1 - u) * q[3][k] + u * (q[2][k] - q[1][k]);
+      }
+      fb += 0.25 * triple(X, Xu, Xv);
+    }
+  double W[3] = {0, 0, 0}, m0[3];
+  for (int j = 0; j < 4; j++) {
+    const double *p = q[j], *r = q[(j + 1) & 3];
+    W[0] += 0.5 * (p[1] * r[2] - p[2] * r[1]);
+    W[1] += 0.5 * (p[2] * r[0] - p[0] * r[2]);
+    W[2] += 0.5 * (p[0] * r[1] - p[1] * r[0]);
+  }
+  for (int k = 0; k < 3; k++) m0[k] = 0.25 * (q[1][k] + q[2][k] + q[3][k]);
+  double ww = W[0] * W[0] + W[1] * W[1] + W[2] * W[2];
+  double t = ww > 0.0 ? (fb - (m0[0] * W[0] + m0[1] * W[1] + m0[2] * W[2])) / ww : 0.0;
+  for (int k = 0; k < 3; k++) mid[k] = a[k] + m0[k] + t * W[k];
 }
 
 /* A growable surface: points and triangles of one region. */
@@ -277,7 +317,7 @@ static aq_status region_surface(const aq_mesh3d *m, const bfaces *B, int32_t mat
     }
     (*nonplanar_count)++;
     double mid[3];
-    for (int c = 0; c < 3; c++) mid[c] = 0.25 * (a[c] + b[c] + cc[c] + e[c]);
+    fan_centre(a, b, cc, e, mid);
     int32_t ic = surf_point(S, mid);
     if (ic < 0) { st = AQ_ERR_NOMEM; break; }
     for (int j = 0; j < 4 && st == AQ_OK; j++)
@@ -317,10 +357,11 @@ aq_status aq_volume_check_run(const aq_mesh3d *m, aq_volume_check **out, aq_diag
   v->mesh_volume = calloc(nmz, sizeof(double));
   v->tetgen_volume = calloc(nmz, sizeof(double));
   v->tetgen_ntets = calloc(nmz, sizeof(int64_t));
+  v->surface_volume = calloc(nmz, sizeof(double));
   v->boundary_tris = calloc(nmz, sizeof(int32_t));
   v->rel_error = calloc(nmz, sizeof(double));
   if (!v->material || !v->mesh_volume || !v->tetgen_volume || !v->tetgen_ntets ||
-      !v->boundary_tris || !v->rel_error)
+      !v->surface_volume || !v->boundary_tris || !v->rel_error)
     goto nomem;
   memcpy(v->material, mats, sizeof(int32_t) * (size_t)nm);
 
@@ -342,6 +383,17 @@ aq_status aq_volume_check_run(const aq_mesh3d *m, aq_volume_check **out, aq_diag
     st = region_surface(m, &B, v->material[r], local, &S, &v->nonplanar_faces);
     if (st == AQ_ERR_NOMEM) goto nomem;
     v->boundary_tris[r] = S.nt;
+    for (int32_t t = 0; t < S.nt; t++) {
+      const int32_t *q = S.tri + 3 * (size_t)t;
+      const double *o = S.xyz; /* relative to the first point */
+      double p0[3], p1[3], p2[3];
+      for (int k = 0; k < 3; k++) {
+        p0[k] = S.xyz[3 * (size_t)q[0] + k] - o[k];
+        p1[k] = S.xyz[3 * (size_t)q[1] + k] - o[k];
+        p2[k] = S.xyz[3 * (size_t)q[2] + k] - o[k];
+      }
+      v->surface_volume[r] += triple(p0, p1, p2) / 6.0;
+    }
     st = aq_tetgen_volume(S.np, S.xyz, S.nt, S.tri, &v->tetgen_volume[r],
                           &v->tetgen_ntets[r], d);
     if (st != AQ_OK) goto fail;

@@ -365,6 +365,7 @@ static void test_tetgen(void) {
         AQ_CHECK_MSG(vc->rel_error[r] < 1e-9 && vc->tetgen_ntets[r] > 0 && vc->boundary_tris[r] > 0,
                      "material %d: %.3g", r, vc->rel_error[r]);
       AQ_CHECK(vc->total_rel_error < 1e-9 && vc->nonplanar_faces == 0);
+      for (int r = 0; r < 2; r++) AQ_CHECK(rel(vc->surface_volume[r], vc->mesh_volume[r]) < 1e-12);
       AQ_CHECK(rel(vc->total_mesh, 2400 * (25 + 0.08 * 30 - 0.08 * 20)) < 1e-9);
       aq_volume_check_destroy(vc);
     }
@@ -385,6 +386,11 @@ static void test_tetgen(void) {
       AQ_CHECK_MSG(s == AQ_OK, "%s", d.msg);
       if (vc) {
         AQ_CHECK_MSG(vc->total_rel_error < 1e-6, "pinch total %.3g", vc->total_rel_error);
+        AQ_CHECK(vc->nonplanar_faces > 0);
+        /* twisted faces: the fan centres keep the surface's volume exact */
+        for (int r = 0; r < vc->nmaterials; r++)
+          AQ_CHECK_MSG(rel(vc->surface_volume[r], vc->mesh_volume[r]) < 1e-12, "material %d: %.3g",
+                       r, rel(vc->surface_volume[r], vc->mesh_volume[r]));
         for (int r = 0; r < vc->nmaterials; r++)
           AQ_CHECK_MSG(vc->rel_error[r] < 1e-6, "pinch material %d: %.3g", r, vc->rel_error[r]);
         aq_volume_check_destroy(vc);
