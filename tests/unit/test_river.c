@@ -12,6 +12,8 @@
 #include <string.h>
 
 #include "aq_boundary.h"
+#include "aq_extrude.h"
+#include "aq_layers.h"
 #include "aq_model.h"
 #include "aq_quad.h"
 #include "aq_randmodel.h"
@@ -217,6 +219,20 @@ static void case_three_reaches(int split) {
       s = aq_river_check_split(r.m, r.b, r.tm, r.origin, &d);
       AQ_CHECK_MSG(s == AQ_OK, "split check: %s", d.msg);
       AQ_CHECK(aq_mesh2d_check(r.m, NULL, AQ_CHECK_ALLQUAD, &d) == AQ_OK);
+      /* the 3D mesh extrudes the split nodes: the banks stay apart in 3D */
+      aq_stack *st = NULL;
+      aq_mesh3d *m3 = NULL;
+      s = aq_stack_build(r.tm, r.m, &st, &d);
+      if (!s) s = aq_extrude(r.m, st, &m3, &d);
+      AQ_CHECK_MSG(s == AQ_OK, "3D: %s", d.msg);
+      if (!s) {
+        AQ_CHECK_MSG(aq_mesh3d_check(m3, r.m, &d) == AQ_OK, "3D check: %s", d.msg);
+        AQ_CHECK(m3->nnodes2d == r.m->nnodes && m3->nnodes == r.m->nnodes * m3->nlevels);
+        AQ_CHECK(aq_mesh3d_count_type(m3, AQ_VTK_HEXAHEDRON) == m3->ncells);
+        printf("three_reaches split 3D: %d nodes, %d hexahedra\n", (int)m3->nnodes, (int)m3->ncells);
+      }
+      aq_mesh3d_destroy(m3);
+      aq_stack_destroy(st);
     } else {
       AQ_CHECK_MSG(aq_mesh2d_check(r.m, r.b, AQ_CHECK_ALLQUAD, &d) == AQ_OK, "%s", d.msg);
       /* the split checker must refuse a mesh whose banks still share nodes */
