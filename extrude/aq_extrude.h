@@ -138,20 +138,20 @@ typedef struct aq_volume_check {
   int32_t *boundary_tris;  /* [nmaterials] triangles of the region's surface    */
   double *rel_error;       /* [nmaterials] |mesh - tetgen| / mesh               */
   double total_mesh, total_tetgen, total_rel_error;
-  int64_t nonplanar_faces; /* boundary quads that are not planar (to 1e-12
-                              relative): bilinear face and 4-triangle fan
-                              differ there; expect more than round-off      */
+  int64_t nonplanar_faces; /* twisted boundary quads (not planar to 1e-12
+                              relative), given to TetGen as 4-triangle fans */
 } aq_volume_check;
 
 /* Build the closed boundary surface of every material region (faces whose
  * neighbour has another material or none; planar quads as 2 triangles,
- * twisted quads as 4 triangles around their centre -- centre points on
- * planar faces upset TetGen's coplanarity tolerance), have TetGen
- * (extrude/aq_tetgen.h) measure each, and
- * compare with the sum of cell volumes.  The caller judges the errors
- * (aq_layers_any_raster() tells planar from raster models).  Out: *out
- * owned by the caller.  Errors: AQ_ERR_NOMEM, AQ_ERR_UNAVAILABLE (no
- * TetGen), AQ_ERR_EXTERNAL (TetGen failed). */
+ * twisted quads as 4 triangles around their vertex average, which bound
+ * exactly the same volume as the bilinear face), have TetGen
+ * (extrude/aq_tetgen.h) measure each, and compare with the sum of cell
+ * volumes.  surface_volume[] is the volume inside the surface handed to
+ * TetGen, so any difference beyond round-off is TetGen's.  The caller
+ * judges the errors (aq_layers_any_raster() tells planar from raster
+ * models).  Out: *out owned by the caller.  Errors: AQ_ERR_NOMEM,
+ * AQ_ERR_UNAVAILABLE (no TetGen), AQ_ERR_EXTERNAL (TetGen failed). */
 aq_status aq_volume_check_run(const aq_mesh3d *m, aq_volume_check **out, aq_diag *d);
 void aq_volume_check_destroy(aq_volume_check *v);
 

@@ -181,45 +181,6 @@ static int nonplanar(const double *a, const double *b, const double *c, const do
   return fabs(triple(u, v, w)) > 1e-12 * s * s * s;
 }
 
-/* Centre point of the 4-triangle fan that replaces the twisted bilinear
- * quad a, b, c, e: the vertex average, moved along the quad's vector area
- * so that the fan's flux of x (hence the volume it bounds) equals the
- * bilinear face's exactly.  The fan's flux is linear in the centre m:
- * m . W with W the vector area of the boundary, shared by both surfaces. */
-static void fan_centre(const double *a, const double *b, const double *c, const double *e,
-                       double mid[3]) {
-  double q[4][3];
-  for (int k = 0; k < 3; k++) {
-    q[0][k] = 0.0; /* origin at a */
-    q[1][k] = b[k] - a[k];
-    q[2][k] = c[k] - a[k];
-    q[3][k] = e[k] - a[k];
-  }
-  static const double g[2] = {0.21132486540518711775, 0.78867513459481288225};
-  double fb = 0.0; /* flux of x through the bilinear face, 2x2 Gauss (exact) */
-  for (int iu = 0; iu < 2; iu++)
-    for (int iv = 0; iv < 2; iv++) {
-      double u = g[iu], v = g[iv], X[3], Xu[3], Xv[3];
-      for (int k = 0; k < 3; k++) {
-        X[k] = u * (1 - v) * q[1][k] + u * v * q[2][k] + (1 - u) * v * q[3][k];
-        Xu[k] = (1 - v) * q[1][k] + v * (q[2][k] - q[3][k]);
-        Xv[k] = (1 - u) * q[3][k] + u * (q[2][k] - q[1][k]);
-      }
-      fb += 0.25 * triple(X, Xu, Xv);
-    }
-  double W[3] = {0, 0, 0}, m0[3];
-  for (int j = 0; j < 4; j++) {
-    const double *p = q[j], *r = q[(j + 1) & 3];
-    W[0] += 0.5 * (p[1] * r[2] - p[2] * r[1]);
-    W[1] += 0.5 * (p[2] * r[0] - p[0] * r[2]);
-    W[2] += 0.5 * (p[0] * r[1] - p[1] * r[0]);
-  }
-  for (int k = 0; k < 3; k++) m0[k] = 0.25 * (q[1][k] + q[2][k] + q[3][k]);
-  double ww = W[0] * W[0] + W[1] * W[1] + W[2] * W[2];
-  double t = ww > 0.0 ? (fb - (m0[0] * W[0] + m0[1] * W[1] + m0[2] * W[2])) / ww : 0.0;
-  for (int k = 0; k < 3; k++) mid[k] = a[k] + m0[k] + t * W[k];
-}
-
 /* A growable surface: points and triangles of one region. */
 typedef struct surf {
   double *xyz;
@@ -316,8 +277,11 @@ static aq_status region_surface(const aq_mesh3d *m, const bfaces *B, int32_t mat
       continue;
     }
     (*nonplanar_count)++;
+    /* The fan around the vertex average bounds exactly the volume of the
+     * bilinear face: with the origin at a, A = b-a, B = e-a, C = a-b+c-e,
+     * both fluxes of x equal -det(A, B, C)/4. */
     double mid[3];
-    fan_centre(a, b, cc, e, mid);
+    for (int c = 0; c < 3; c++) mid[c] = 0.25 * (a[c] + b[c] + cc[c] + e[c]);
     int32_t ic = surf_point(S, mid);
     if (ic < 0) { st = AQ_ERR_NOMEM; break; }
     for (int j = 0; j < 4 && st == AQ_OK; j++)

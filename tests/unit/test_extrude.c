@@ -387,7 +387,7 @@ static void test_tetgen(void) {
       if (vc) {
         AQ_CHECK_MSG(vc->total_rel_error < 1e-6, "pinch total %.3g", vc->total_rel_error);
         AQ_CHECK(vc->nonplanar_faces > 0);
-        /* twisted faces: the fan centres keep the surface's volume exact */
+        /* twisted faces: fans around the vertex average keep volumes exact */
         for (int r = 0; r < vc->nmaterials; r++)
           AQ_CHECK_MSG(rel(vc->surface_volume[r], vc->mesh_volume[r]) < 1e-12, "material %d: %.3g",
                        r, rel(vc->surface_volume[r], vc->mesh_volume[r]));
