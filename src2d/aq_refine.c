@@ -7,9 +7,12 @@
  * new point on the perpendicular bisector of its front edge, at the
  * distance that makes an equilateral triangle of the local spacing, but
  * never beyond the triangle's circumcentre (so the triangle is always
- * destroyed by the insertion).  The largest front triangle goes first.
- * The spacing of a new point is interpolated linearly in the triangle
- * that contains it. */
+ * destroyed by the insertion).  The front is served first come, first
+ * served (Rebay takes the largest triangle first; FIFO order gave the same
+ * quality here and keeps memory access local).  The spacing of a new
+ * point is interpolated linearly in the triangle that contains it.  A
+ * point that falls behind a boundary edge, or nearer than 0.4 spacing to
+ * one, is refused and its triangle accepted as it is. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -26,21 +29,20 @@
 /* The front: a FIFO ring of (triangle, stamp).  Points are created next
  * to the triangle that asked for them, so serving the front in order of
  * arrival advances it layer by layer and keeps memory access local. */
-typedef struct heap_item {
+typedef struct front_item {
   int32_t t;
   uint32_t stamp;
-} heap_item;
+} front_item;
 
-typedef struct heap {
-  heap_item *a;
+typedef struct front_queue {
+  front_item *a;
   int64_t head, n, cap; /* items a[(head + i) % cap], i < n */
-} heap;
+} front_queue;
 
-static int heap_push(heap *hp, float key, int32_t t, uint32_t stamp) {
-  (void)key;
+static int front_push(front_queue *hp, int32_t t, uint32_t stamp) {
   if (hp->n >= hp->cap) {
     int64_t want = hp->cap * 2 + 4096;
-    heap_item *p = malloc(sizeof(heap_item) * (size_t)want);
+    front_item *p = malloc(sizeof(front_item) * (size_t)want);
     if (!p) return 0;
     for (int64_t i = 0; i < hp->n; i++) p[i] = hp->a[(hp->head + i) % hp->cap];
     free(hp->a);
@@ -55,8 +57,8 @@ static int heap_push(heap *hp, float key, int32_t t, uint32_t stamp) {
   return 1;
 }
 
-static heap_item heap_pop(heap *hp) {
-  heap_item top = hp->a[hp->head];
+static front_item front_pop(front_queue *hp) {
+  front_item top = hp->a[hp->head];
   if (++hp->head == hp->cap) hp->head = 0;
   hp->n--;
   return top;
@@ -90,15 +92,15 @@ static int on_front(const aq_cdt *c, int32_t t) {
 
 /* Queue t if it is a domain triangle, not accepted, not queued, on the
  * front. */
-static int consider(aq_cdt *c, heap *hp, int32_t t) {
+static int consider(aq_cdt *c, front_queue *hp, int32_t t) {
   if (c->tdom[t] < 0 || (c->tf[t] & (AQ_TF_ACCEPT | AQ_TF_HEAP | AQ_TF_DEAD))) return 1;
   if (!on_front(c, t)) return 1;
   c->tf[t] |= AQ_TF_HEAP;
-  return heap_push(hp, 0.0f, t, c->tstamp[t]);
+  return front_push(hp, t, c->tstamp[t]);
 }
 
 /* Accept t and queue its neighbours that now lie on the front. */
-static int accept_tri(aq_cdt *c, heap *hp, int32_t t) {
+static int accept_tri(aq_cdt *c, front_queue *hp, int32_t t) {
   c->tf[t] |= AQ_TF_ACCEPT;
   for (int e = 0; e < 3; e++) {
     int32_t n = c->tn[3 * t + e];
@@ -123,7 +125,7 @@ static int frontal_point(const aq_cdt *c, int32_t t, double x[2]) {
   double cc[2];
   circumcentre(c, t, cc);
   const int32_t *v = c->tv + 3 * t;
-  double best_q = -1e300, best[2] = {0, 0}, best_d = 0;
+  double best_q = -1e300, best[2] = {0, 0};
   int found = 0;
   for (int e = 0; e < 3; e++) {
     int32_t n = c->tn[3 * t + e];
@@ -142,6 +144,8 @@ static int frontal_point(const aq_cdt *c, int32_t t, double x[2]) {
     if (q > 0.05 * len) {
       if (d > q) d = q;
     } else {
+      /* circumcentre behind the edge: stay well inside the circumcircle,
+       * which meets the bisector at distance q + R */
       double rr = sqrt((cc[0] - a[0]) * (cc[0] - a[0]) + (cc[1] - a[1]) * (cc[1] - a[1]));
       double lim = 0.5 * (q + rr);
       if (d > lim) d = lim;
@@ -150,11 +154,9 @@ static int frontal_point(const aq_cdt *c, int32_t t, double x[2]) {
       best_q = q / len;
       best[0] = mx + d * nx;
       best[1] = my + d * ny;
-      best_d = d;
       found = 1;
     }
   }
-  (void)best_d;
   x[0] = best[0];
   x[1] = best[1];
   return found;
@@ -178,7 +180,7 @@ static double interp_h(const aq_cdt *c, int32_t t, const double p[2]) {
 }
 
 aq_status aq_refine_frontal(aq_cdt *c, aq_diag *d) {
-  heap hp = {NULL, 0, 0, 0};
+  front_queue hp = {NULL, 0, 0, 0};
   aq_status st = AQ_OK;
   /* estimate the final size and reserve once */
   double est = 0;
@@ -211,7 +213,7 @@ aq_status aq_refine_frontal(aq_cdt *c, aq_diag *d) {
 #define STAT(x)
 #endif
   while (hp.n > 0) {
-    heap_item it = heap_pop(&hp);
+    front_item it = front_pop(&hp);
     int32_t t = it.t;
     STAT(npop++);
     if (c->tstamp[t] != it.stamp || (c->tf[t] & (AQ_TF_DEAD | AQ_TF_ACCEPT))) {
