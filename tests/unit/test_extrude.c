@@ -498,6 +498,65 @@ static void test_zero_thickness(void) {
   aq_mesh2d_destroy(g);
 }
 
+/* A raster top surface (a bumpy .asc written here): the extrusion stays
+ * valid, the region surfaces bound the cell volumes exactly, and TetGen
+ * agrees within the raster bound of the CLI (1e-6). */
+static void test_raster_extrusion(void) {
+  char dir[] = "/tmp/aq_test_extrude_r_XXXXXX";
+  if (!mkdtemp(dir)) return;
+  char path[256];
+  snprintf(path, sizeof path, "%s/dem.asc", dir);
+  FILE *f = fopen(path, "w");
+  if (!f) { rmdir(dir); return; }
+  fprintf(f, "ncols 14\nnrows 10\nxllcorner -1\nyllcorner -1\ncellsize 1\n");
+  for (int r = 0; r < 10; r++)
+    for (int c = 0; c < 14; c++)
+      fprintf(f, "%.12g%s", 10 + 0.8 * sin(0.9 * c) * cos(0.7 * r), c == 13 ? "\n" : " ");
+  fclose(f);
+  fixture F;
+  fx_init(&F);
+  int a = fx_plane(&F, "dem", 0, 0, 0);
+  F.kind[a] = AQ_SURF_RASTER;
+  F.spath[a] = path;
+  int b = fx_plane(&F, "mid", 6, 0.5, 0), c = fx_plane(&F, "base", 0, 0, 0);
+  fx_layer(&F, "upper", a, b, 2, 1);
+  fx_layer(&F, "lower", b, c, 2, 2);
+  F.m.has_min_thickness = 1;
+  F.m.min_thickness = 0.2;
+  aq_mesh2d *g = grid(10, 6, 10.0, 6.0, 0.4, 3);
+  aq_stack *st = NULL;
+  aq_diag d;
+  aq_status s = aq_stack_build(&F.m, g, &st, &d);
+  if (s == AQ_ERR_UNAVAILABLE) {
+    fprintf(stderr, "test_extrude: raster checks skipped (built without GDAL)\n");
+  } else {
+    AQ_CHECK_MSG(s == AQ_OK, "%s", d.msg);
+    aq_mesh3d *m3 = NULL;
+    if (st) AQ_CHECK(aq_extrude(g, st, &m3, &d) == AQ_OK);
+    if (m3) {
+      AQ_CHECK(st->any_raster && st->npinched > 0);
+      double total = check_all(m3, g);
+      AQ_CHECK(total > 0);
+      aq_volume_check *vc = NULL;
+      s = aq_volume_check_run(m3, &vc, &d);
+      AQ_CHECK_MSG(s == AQ_OK || s == AQ_ERR_UNAVAILABLE, "%s", d.msg);
+      if (vc) {
+        AQ_CHECK(vc->nonplanar_faces > 0);
+        for (int r = 0; r < vc->nmaterials; r++) {
+          AQ_CHECK_MSG(rel(vc->surface_volume[r], vc->mesh_volume[r]) < 1e-12, "material %d", r);
+          AQ_CHECK_MSG(vc->rel_error[r] < 1e-6, "raster material %d: %.3g", r, vc->rel_error[r]);
+        }
+        aq_volume_check_destroy(vc);
+      }
+      aq_mesh3d_destroy(m3);
+    }
+  }
+  aq_stack_destroy(st);
+  aq_mesh2d_destroy(g);
+  remove(path);
+  rmdir(dir);
+}
+
 /* Crossing surfaces without min-thickness stop before extrusion. */
 static void test_crossing(void) {
   fixture F;
@@ -524,5 +583,6 @@ int main(void) {
   test_vtu_roundtrip();
   test_crossing();
   test_zero_thickness();
+  test_raster_extrusion();
   return aq_test_result("test_extrude");
 }
