@@ -223,7 +223,7 @@ static int reject(aq_cdt *c) {
 
 int aq_cdt_insert(aq_cdt *c, int32_t ip, int32_t start, int block, double min_dist) {
   const double *p = c->xy + 2 * ip;
-  int32_t t0 = aq_cdt_locate(c, p, start, block);
+  int32_t t0 = block == 2 ? start : aq_cdt_locate(c, p, start, block);
   if (t0 < 0) return AQ_INS_REJECT;
   const int cons = c->constrained;
   int32_t *tv = c->tv, *tn = c->tn;

@@ -234,7 +234,7 @@ aq_status aq_refine_frontal(aq_cdt *c, aq_diag *d) {
     double h = interp_h(c, tl, x);
     int32_t ip = aq_cdt_add_point(c, x[0], x[1], h);
     if (ip < 0) goto nomem;
-    int r = aq_cdt_insert(c, ip, tl, 1, AQ_MIN_DIST_BOUNDARY * h);
+    int r = aq_cdt_insert(c, ip, tl, 2, AQ_MIN_DIST_BOUNDARY * h);
     if (r < 0) goto nomem;
     if (r == AQ_INS_REJECT) {
       STAT(nrej++);

@@ -134,7 +134,8 @@ int32_t aq_cdt_locate(aq_cdt *c, const double p[2], int32_t start, int block);
 
 /* Insert existing point ip (Bowyer-Watson) starting the search at `start`
  * (-1: last).  Cavities never cross constrained edges once c->constrained
- * is set; with block != 0 the walk may not cross one either.  With
+ * is set; with block == 1 the walk may not cross one either; block == 2
+ * means `start` is the triangle containing p (from aq_cdt_locate).  With
  * min_dist > 0 a point closer than min_dist to a constrained cavity edge
  * is rejected.  Returns AQ_INS_OK (c->newt lists the new triangles),
  * AQ_INS_REJECT (nothing changed) or -AQ_ERR_NOMEM. */
