@@ -175,7 +175,10 @@ static int try_doublet(cl_ctx *c, int32_t e, int k) {
   int32_t y = r[(kv + 2) & 3];
   if (y == x) return 0;
   int32_t nq[4] = {a, x, b, y};
-  if (qsj(m, nq) <= 0.05 || !corners_ok(m, nq)) return 0;
+  /* a valence-2 interior node can never be valid (its two angles sum to
+   * 360 degrees), so it goes whenever the merged quad has sound boundary
+   * corners; smoothing repairs interior corners */
+  if (!corners_ok(m, nq)) return 0;
   memcpy(m->conn + 4 * e, nq, sizeof nq);
   m->conn[4 * f] = -2; /* dead element */
   c->touched[e] = c->touched[f] = 1;

@@ -110,7 +110,7 @@ static void check_domains(const char *name, const aq_mesh2d *m, const aq_trifix_
 }
 
 typedef struct targets {
-  double sj_min, sj_mean, ge05, irr;
+  double sj_min, sj_mean, ge05, irr, max_angle;
 } targets;
 
 static void run_fixture(const char *name, const aq_trifix_opts *o, targets want) {
@@ -168,7 +168,9 @@ static void run_fixture(const char *name, const aq_trifix_opts *o, targets want)
   AQ_CHECK_MSG(all.sj_ge_0_5 >= want.ge05, "%s: share %.3f < %.3f", name, all.sj_ge_0_5, want.ge05);
   AQ_CHECK_MSG(all.irregular_share <= want.irr, "%s: irregular %.3f > %.3f", name,
                all.irregular_share, want.irr);
-  AQ_CHECK_MSG(grow <= 0.02 || nt0 < 400, "%s: node growth %.3f", name, grow);
+  AQ_CHECK_MSG(all.max_angle_deg <= want.max_angle, "%s: max angle %.1f > %.1f", name,
+               all.max_angle_deg, want.max_angle);
+  AQ_CHECK_MSG(grow <= 0.02, "%s: node growth %.3f", name, grow);
   free(st);
   free(xy0);
   aq_mesh2d_destroy(m);
@@ -323,7 +325,10 @@ static void pipeline_tests(void) {
 }
 
 int main(void) {
-  targets loose = {0.05, 0.5, 0.5, 1.0};
+  /* the project's quality targets, met on every fixture */
+  targets loose = {0.30, 0.90, 0.98, 0.20, 165.0};
+  /* a one-row strip has only the two interior nodes the template adds */
+  targets strip = {0.30, 0.90, 0.98, 1.00, 165.0};
   aq_trifix_opts o;
 
   o = aq_trifix_opts_default();
@@ -350,7 +355,7 @@ int main(void) {
 
   o = aq_trifix_opts_default();
   o.nx = 80, o.ny = 1, o.w = 80, o.h = 0.8660254037844386, o.jitter = 0.0;
-  run_fixture("strip1", &o, loose);
+  run_fixture("strip1", &o, strip);
 
   o = aq_trifix_opts_default();
   o.kind = AQ_TRIFIX_RIGHT, o.nx = 80, o.ny = 3, o.w = 80, o.h = 3, o.jitter = 0.1, o.seed = 9;
