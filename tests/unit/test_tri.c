@@ -468,6 +468,31 @@ int main(void) {
     aq_fixture_free(b);
   }
   random_models();
+  /* invalid boundaries are reported, not meshed: a node on another
+   * boundary edge, and two boundary edges that cross */
+  for (int kind = 0; kind < 2; kind++) {
+    aq_boundary *b = aq_fixture_square(0, 0, 1, 0.1);
+    int32_t u = -1, v = -1; /* two LINE nodes of the bottom side */
+    for (int32_t i = 0; i < b->nnodes; i++)
+      if (b->kind[i] == AQ_NODE_LINE && b->xy[2 * i + 1] == 0) {
+        if (u < 0) u = i;
+        else if (v < 0) v = i;
+      }
+    if (kind == 0) { /* swap two collinear nodes: edges overlap */
+      double t = b->xy[2 * u];
+      b->xy[2 * u] = b->xy[2 * v];
+      b->xy[2 * v] = t;
+    } else { /* pull one node across the square: edges cross others */
+      b->xy[2 * u + 1] = 1.5;
+    }
+    aq_mesh2d *m = NULL;
+    aq_diag d;
+    aq_diag_clear(&d);
+    aq_status st = aq_tri_mesh(b, NULL, &m, &d);
+    AQ_CHECK_MSG(st == AQ_ERR_MESH && m == NULL, "invalid boundary %d: %s", kind, aq_strerror(st));
+    aq_mesh2d_destroy(m);
+    aq_fixture_free(b);
+  }
   printf("worst over fixtures and random models: mean ratio in [%.3f, %.3f], edge ratio in [%.3f, %.3f], "
          "min angle %.2f\n",
          worst_mean_lo, worst_mean_hi, worst.min_ratio, worst.max_ratio, worst.min_angle);
