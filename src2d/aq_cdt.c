@@ -163,6 +163,7 @@ int32_t aq_cdt_add_point(aq_cdt *c, double x, double y, double h) {
 static int32_t new_slot(aq_cdt *c) {
   if (c->nfree > 0) return c->freel[--c->nfree];
   if (c->nt >= c->cap_t && aq_cdt_reserve_tris(c, c->nt + 1) != AQ_OK) return -1;
+  c->tstamp[c->nt] = 0;
   return c->nt++;
 }
 
