@@ -43,53 +43,7 @@
 #include <string.h>
 
 #include "aq_river.h"
-
-/* ---------------------------------------------------------------------------
- * Text buffer with a line map (generated line -> original line)
- * ------------------------------------------------------------------------- */
-
-typedef struct tbuf {
-  char *s;
-  size_t n, cap;
-  int32_t *line;  /* [nlines+1] original line of generated line i (1-based) */
-  int32_t *owner; /* [nlines+1] river index a line comes from, or -1       */
-  int32_t nlines, cap_lines;
-  int oom;
-} tbuf;
-
-static void tb_line(tbuf *t, int32_t orig, int32_t owner, const char *fmt, ...) {
-  if (t->oom) return;
-  va_list ap;
-  for (;;) {
-    va_start(ap, fmt);
-    int k = vsnprintf(t->s ? t->s + t->n : NULL, t->s ? t->cap - t->n : 0, fmt, ap);
-    va_end(ap);
-    if (k < 0) { t->oom = 1; return; }
-    if (t->s && t->n + (size_t)k + 2 < t->cap) {
-      t->n += (size_t)k;
-      t->s[t->n++] = '\n';
-      t->s[t->n] = 0;
-      break;
-    }
-    size_t c = (t->cap + (size_t)k + 64) * 2;
-    char *ns = realloc(t->s, c);
-    if (!ns) { t->oom = 1; return; }
-    t->s = ns;
-    t->cap = c;
-  }
-  if (t->nlines + 2 >= t->cap_lines) {
-    int32_t c = t->cap_lines * 2 + 64;
-    int32_t *a = realloc(t->line, (size_t)c * sizeof *a), *b = NULL;
-    if (a) t->line = a;
-    if (a) b = realloc(t->owner, (size_t)c * sizeof *b);
-    if (b) t->owner = b;
-    if (!a || !b) { t->oom = 1; return; }
-    t->cap_lines = c;
-  }
-  t->nlines++;
-  t->line[t->nlines] = orig;
-  t->owner[t->nlines] = owner;
-}
+#include "aq_river_internal.h"
 
 /* ---------------------------------------------------------------------------
  * Working data
@@ -436,23 +390,6 @@ static const sector *sec_at(const apt *a, int32_t i) { return &a->sec[((i % a->k
  * Entry point
  * ------------------------------------------------------------------------- */
 
-/* Rewrite "line N" in a message with original lines. */
-static void remap_lines(char *msg, size_t cap, const tbuf *t) {
-  char out[1024];
-  size_t o = 0;
-  for (const char *p = msg; *p && o + 16 < sizeof out;) {
-    if (strncmp(p, "line ", 5) == 0 && isdigit((unsigned char)p[5])) {
-      long v = strtol(p + 5, (char **)&p, 10);
-      long w = v >= 1 && v <= t->nlines ? t->line[v] : v;
-      o += (size_t)snprintf(out + o, sizeof out - o, "line %ld", w);
-    } else {
-      out[o++] = *p++;
-    }
-  }
-  out[o] = 0;
-  snprintf(msg, cap, "%s", out);
-}
-
 static int name_taken(const aq_model *m, char **extra, int32_t nextra, const char *s) {
   for (int32_t i = 0; i < m->ndomains; i++)
     if (strcmp(m->domain_name[i], s) == 0) return 1;
@@ -468,11 +405,6 @@ static char *unique_name(const aq_model *m, char **extra, int32_t nextra, const 
   return strdup(buf);
 }
 
-typedef struct newdom {
-  char *name;
-  int32_t material, line, owner;
-  int32_t lstart, lend; /* range in the loop buffer */
-} newdom;
 
 static void free_ctx(wctx *c) {
   for (int32_t i = 0; i < c->npts; i++) {
@@ -563,8 +495,6 @@ aq_status aq_river_apply_width(const aq_model *in, aq_model **out, aq_river_map 
   memset(&c, 0, sizeof c);
   c.in = in;
   c.d = d;
-  tbuf t;
-  memset(&t, 0, sizeof t);
   ibuf lb;
   memset(&lb, 0, sizeof lb);
   newdom *nds = NULL;
@@ -873,193 +803,64 @@ aq_status aq_river_apply_width(const aq_model *in, aq_model **out, aq_river_map 
     mp->corner_start[ns] = ncor;
   }
 
+  /* ---- width-0 reaches kept in the new model ----------------------------- */
+  {
+    int32_t nkept = 0;
+    for (int32_t r = 0; r < nr; r++) {
+      mp->reach_new[r] = -1;
+      if (m->river_width[r] > 0) continue;
+      mp->reach_new[r] = nkept++;
+      int32_t k0 = m->river_start[r], n = m->river_start[r + 1] - k0;
+      for (int32_t k = 0; k < n; k++) {
+        /* a width-0 reach ending where reaches with a width meet starts at
+         * the common corner of the two domains on its first edge */
+        int32_t p = m->river_pts[k0 + k], tp = p;
+        if (c.aff[p] >= 0) {
+          const apt *a = &c.pts[c.aff[p]];
+          int32_t q = k == 0 ? m->river_pts[k0 + 1] : m->river_pts[k0 + k - 1];
+          int32_t ie = edge_ix(a, q);
+          if ((k > 0 && k < n - 1) || ie < 0) {
+            s = aq_diag_set(d, AQ_ERR_MODEL, m->path, m->river_line[r],
+                            "river '%s' (width 0) passes through point %d where reaches with a width meet; "
+                            "split it there into two reaches", m->river_name[r], (int)m->point_id[p]);
+            goto fail;
+          }
+          tp = a->sec[ie].pt[0];
+        }
+        mp->cl_new[k0 + k] = tp;
+      }
+    }
+  }
+
   /* ---- used points ------------------------------------------------------ */
   for (int32_t i = 0; i < lb.n; i++) c.tused[lb.v[i]] = 1;
   for (int32_t w = 0; w < m->nwells; w++) c.tused[m->well_pt[w]] = 1;
+  for (int32_t k = 0; k < m->river_start[nr]; k++)
+    if (mp->cl_new[k] >= 0) c.tused[mp->cl_new[k]] = 1;
 
-  /* ---- text ------------------------------------------------------------- */
-  tb_line(&t, 0, -1, "aqmesh 1");
-  for (int32_t i = 0; i < c.np_tab; i++)
-    if (c.tused[i])
-      tb_line(&t, c.tline[i], c.towner[i], "point %d %.17g %.17g %.17g", (int)c.tid[i], c.txy[2 * i],
-              c.txy[2 * i + 1], c.tsp[i]);
-  for (int32_t cv = 0; cv < m->ncurves; cv++) {
-    int32_t c0 = m->curve_start[cv], n = m->curve_start[cv + 1] - c0;
-    int closed = m->curve_pts[c0] == m->curve_pts[c0 + n - 1];
-    int32_t rot = 0, any = 0;
-    for (int32_t k = 0; k < n; k++)
-      if (c.aff[m->curve_pts[c0 + k]] >= 0) { any = 1; rot = k; break; }
-    if (!any) {
-      char buf[64];
-      size_t cap = 64 + (size_t)n * 12, o = 0;
-      char *line = malloc(cap);
-      if (!line) { s = nomem(&c); goto fail; }
-      o += (size_t)snprintf(line, cap, "curve");
-      for (int32_t k = 0; k < n; k++) {
-        snprintf(buf, sizeof buf, " %d", (int)m->point_id[m->curve_pts[c0 + k]]);
-        o += (size_t)snprintf(line + o, cap - o, "%s", buf);
-      }
-      tb_line(&t, m->curve_line[cv], -1, "%s", line);
-      free(line);
-      continue;
-    }
-    /* runs of untouched edges, starting at a touched point */
-    int32_t len = closed ? n - 1 : n;
-    int32_t start = closed ? rot : 0;
-    int32_t *run = malloc(((size_t)len + 2) * sizeof *run);
-    if (!run) { s = nomem(&c); goto fail; }
-    int32_t nrun = 0;
-    for (int32_t q = 0; q <= (closed ? len : len - 1); q++) {
-      int32_t p = m->curve_pts[c0 + (start + q) % (closed ? len : n)];
-      int touched = c.aff[p] >= 0;
-      if (touched) {
-        nrun = 0; /* a touched point ends a run and its edges are straight */
-        continue;
-      }
-      if (nrun == 0 && q > 0) {
-        int32_t pp = m->curve_pts[c0 + (start + q - 1) % (closed ? len : n)];
-        if (c.aff[pp] < 0) run[nrun++] = pp;
-      }
-      run[nrun++] = p;
-      int32_t nxt = q + 1 <= (closed ? len : len - 1) ? m->curve_pts[c0 + (start + q + 1) % (closed ? len : n)] : -1;
-      if (nxt < 0 || c.aff[nxt] >= 0) {
-        if (nrun >= 3) {
-          size_t cap = 64 + (size_t)nrun * 12, o = 0;
-          char *line = malloc(cap);
-          if (!line) { free(run); s = nomem(&c); goto fail; }
-          o += (size_t)snprintf(line, cap, "curve");
-          for (int32_t z = 0; z < nrun; z++)
-            o += (size_t)snprintf(line + o, cap - o, " %d", (int)m->point_id[run[z]]);
-          tb_line(&t, m->curve_line[cv], -1, "%s", line);
-          free(line);
-        }
-        nrun = 0;
-      }
-    }
-    free(run);
-  }
-  for (int32_t dm = 0; dm < m->ndomains; dm++) {
-    tb_line(&t, m->domain_line[dm], -1, "domain %s material %d", m->domain_name[dm], (int)m->domain_material[dm]);
-    for (int32_t l = m->domain_loop_start[dm]; l < m->domain_loop_start[dm + 1]; l++) {
-      int32_t a = loop_of_dom[2 * l], b = loop_of_dom[2 * l + 1];
-      size_t cap = 16 + (size_t)(b - a) * 12, o = 0;
-      char *line = malloc(cap);
-      if (!line) { s = nomem(&c); goto fail; }
-      o += (size_t)snprintf(line, cap, "loop");
-      for (int32_t z = a; z < b; z++) o += (size_t)snprintf(line + o, cap - o, " %d", (int)c.tid[lb.v[z]]);
-      tb_line(&t, m->loop_line[l], -1, "%s", line);
-      free(line);
-    }
-  }
-  for (int32_t i = 0; i < nnd; i++) {
-    newdom *nd = &nds[i];
-    tb_line(&t, nd->line, nd->owner, "domain %s material %d", nd->name, (int)nd->material);
-    size_t cap = 16 + (size_t)(nd->lend - nd->lstart) * 12, o = 0;
-    char *line = malloc(cap);
-    if (!line) { s = nomem(&c); goto fail; }
-    o += (size_t)snprintf(line, cap, "loop");
-    for (int32_t z = nd->lstart; z < nd->lend; z++) o += (size_t)snprintf(line + o, cap - o, " %d", (int)c.tid[lb.v[z]]);
-    tb_line(&t, nd->line, nd->owner, "%s", line);
-    free(line);
-  }
-  int32_t nkept = 0;
-  for (int32_t r = 0; r < nr; r++) {
-    mp->reach_new[r] = -1;
-    if (m->river_width[r] > 0) continue;
-    mp->reach_new[r] = nkept++;
-    int32_t k0 = m->river_start[r], n = m->river_start[r + 1] - k0;
-    size_t cap = 64 + strlen(m->river_name[r]) + (size_t)n * 12, o = 0;
-    char *line = malloc(cap);
-    if (!line) { s = nomem(&c); goto fail; }
-    o += (size_t)snprintf(line, cap, "river %s", m->river_name[r]);
-    for (int32_t k = 0; k < n; k++) {
-      /* a width-0 reach ending where reaches with a width meet starts at the
-       * common corner of the two domains on its first edge */
-      int32_t p = m->river_pts[k0 + k], tp = p;
-      if (c.aff[p] >= 0) {
-        const apt *a = &c.pts[c.aff[p]];
-        int32_t q = k == 0 ? m->river_pts[k0 + 1] : m->river_pts[k0 + k - 1];
-        int32_t ie = edge_ix(a, q);
-        if ((k > 0 && k < n - 1) || ie < 0) {
-          free(line);
-          s = aq_diag_set(d, AQ_ERR_MODEL, m->path, m->river_line[r],
-                          "river '%s' (width 0) passes through point %d where reaches with a width meet; "
-                          "split it there into two reaches", m->river_name[r], (int)m->point_id[p]);
-          goto fail;
-        }
-        tp = a->sec[ie].pt[0];
-      }
-      mp->cl_new[k0 + k] = tp;
-      c.tused[tp] = 1;
-      o += (size_t)snprintf(line + o, cap - o, " %d", (int)c.tid[tp]);
-    }
-    tb_line(&t, m->river_line[r], r, "%s", line);
-    free(line);
-  }
-  for (int32_t w = 0; w < m->nwells; w++) tb_line(&t, m->well_line[w], -1, "well %d", (int)m->point_id[m->well_pt[w]]);
-  for (int32_t i = 0; i < m->nsurfaces; i++) {
-    const double *q = m->surface_param + 3 * i;
-    if (m->surface_kind[i] == AQ_SURF_CONSTANT)
-      tb_line(&t, m->surface_line[i], -1, "surface %s constant %.17g", m->surface_name[i], q[0]);
-    else if (m->surface_kind[i] == AQ_SURF_PLANE)
-      tb_line(&t, m->surface_line[i], -1, "surface %s plane %.17g %.17g %.17g", m->surface_name[i], q[0], q[1], q[2]);
-    else
-      tb_line(&t, m->surface_line[i], -1, "surface %s raster %s", m->surface_name[i], m->surface_path[i]);
-  }
-  for (int32_t l = 0; l < m->nlayers; l++)
-    tb_line(&t, m->layer_line[l], -1, "layer %s %s %s sublayers %d material %d", m->layer_name[l],
-            m->surface_name[m->layer_top[l]], m->surface_name[m->layer_bottom[l]],
-            (int)m->layer_sublayers[l], (int)m->layer_material[l]);
-  tb_line(&t, 0, -1, "option elements %s", m->elements == AQ_ELEM_TRI ? "tri" : "quad");
-  if (m->has_min_thickness) tb_line(&t, 0, -1, "option min-thickness %.17g", m->min_thickness);
-  if (m->smoothing >= 0) tb_line(&t, 0, -1, "option smoothing %d", m->smoothing);
-  tb_line(&t, 0, -1, "option river-nodes %s", m->river_nodes == AQ_RIVER_SPLIT ? "split" : "shared");
-  tb_line(&t, 0, -1, "option fill-rivers %s", m->fill_rivers ? "yes" : "no");
-  if (t.oom) { s = nomem(&c); goto fail; }
-
-  /* ---- parse back (full validation) --------------------------------------- */
+  /* ---- model text, parsed back (validation), original lines ------------ */
   {
-    aq_diag pd;
-    aq_diag_clear(&pd);
-    s = aq_model_parse(t.s, in->path, &tm, &pd);
-    if (s) {
-      int32_t gl = pd.line;
-      int32_t ol = gl >= 1 && gl <= t.nlines ? t.line[gl] : 0;
-      int32_t owner = gl >= 1 && gl <= t.nlines ? t.owner[gl] : -1;
-      /* attribute to a river through any new point the message names */
-      for (const char *p = pd.msg; *p && owner < 0; p++) {
-        if (!isdigit((unsigned char)*p) || (p > pd.msg && isdigit((unsigned char)p[-1]))) continue;
-        long v = strtol(p, NULL, 10);
-        for (int32_t i = np; i < c.np_tab; i++)
-          if (c.tid[i] == v && c.towner[i] >= 0) { owner = c.towner[i]; break; }
-      }
-      remap_lines(pd.msg, sizeof pd.msg, &t);
-      if (owner >= 0)
-        s = aq_diag_set(d, s == AQ_ERR_NOMEM ? s : AQ_ERR_GEOMETRY, in->path, m->river_line[owner],
-                        "the banks of river '%s' (width %g) do not fit: %s", m->river_name[owner],
-                        m->river_width[owner], pd.msg);
-      else
-        s = aq_diag_set(d, s, in->path, ol, "after applying river widths: %s", pd.msg);
-      tm = NULL;
-      goto fail;
-    }
-  }
-  /* original lines and paths */
-  {
-    int32_t *arrs[] = {tm->point_line, tm->curve_line, tm->domain_line, tm->loop_line,
-                       tm->river_line, tm->well_line, tm->surface_line, tm->layer_line};
-    int32_t cnt[] = {tm->npoints, tm->ncurves, tm->ndomains, tm->nloops,
-                     tm->nrivers, tm->nwells, tm->nsurfaces, tm->nlayers};
-    for (int q = 0; q < 8; q++)
-      for (int32_t i = 0; i < cnt[q]; i++)
-        if (arrs[q][i] >= 1 && arrs[q][i] <= t.nlines) arrs[q][i] = t.line[arrs[q][i]];
-    for (int32_t i = 0; i < tm->nsurfaces && i < m->nsurfaces; i++)
-      if (m->surface_path[i]) {
-        char *p = strdup(m->surface_path[i]);
-        if (!p) { s = nomem(&c); goto fail; }
-        free(tm->surface_path[i]);
-        tm->surface_path[i] = p;
-      }
+    uint8_t *touched = malloc((size_t)np + 1);
+    if (!touched) { s = nomem(&c); goto fail; }
+    for (int32_t p = 0; p < np; p++) touched[p] = c.aff[p] >= 0;
+    aq_river_text_in ti;
+    ti.m = m;
+    ti.npt = c.np_tab;
+    ti.xy = c.txy;
+    ti.sp = c.tsp;
+    ti.line = c.tline;
+    ti.owner = c.towner;
+    ti.id = c.tid;
+    ti.used = c.tused;
+    ti.touched = touched;
+    ti.loop_pts = lb.v;
+    ti.loop_range = loop_of_dom;
+    ti.nnew = nnd;
+    ti.nd = nds;
+    ti.cl_new = mp->cl_new;
+    s = aq_river_text_model_(&ti, &tm, d);
+    free(touched);
+    if (s) { tm = NULL; goto fail; }
   }
   /* point indices of the map in the new model */
   for (int32_t p = 0; p < np; p++) mp->point_new[p] = c.tused[p] ? aq_model_find_point(tm, c.tid[p]) : -1;
@@ -1075,14 +876,14 @@ aq_status aq_river_apply_width(const aq_model *in, aq_model **out, aq_river_map 
       if (mp->cl_new[k] >= 0) mp->cl_new[k] = aq_model_find_point(tm, c.tid[mp->cl_new[k]]);
   }
   for (int32_t i = 0; i < nnd; i++) free(nds[i].name);
-  free(nds); free(ndnames); free(loop_of_dom); free(lb.v); free(t.s); free(t.line); free(t.owner);
+  free(nds); free(ndnames); free(loop_of_dom); free(lb.v);
   free_ctx(&c);
   *out = tm;
   return AQ_OK;
 fail:
   if (nds)
     for (int32_t i = 0; i < nnd; i++) free(nds[i].name);
-  free(nds); free(ndnames); free(loop_of_dom); free(lb.v); free(t.s); free(t.line); free(t.owner);
+  free(nds); free(ndnames); free(loop_of_dom); free(lb.v);
   free_ctx(&c);
   aq_model_destroy(tm);
   aq_river_map_free(mp);

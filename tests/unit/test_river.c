@@ -574,6 +574,11 @@ static void case_errors(void) {
   free(t4);
   free(t3);
   free(t);
+  /* a centreline point 14 m from outline edge 2-3: the validator of the
+   * transformed model finds the crossing, reported at the river's line */
+  t = patched(text, "point 10  100.0  -800.0", "point 10 1510.0 -1340.0", NULL);
+  expect_error(t, AQ_ERR_GEOMETRY, main_line, "bank crosses the outline");
+  free(t);
   /* W <= 0 */
   t = patched(text, "river Main     width 60", "river Main     width -5", NULL);
   expect_error(t, AQ_ERR_MODEL, main_line, "negative width");

@@ -1,0 +1,258 @@
+/* aq_river_text.c -- the second half of aq_river_apply_width(): write the
+ * transformed model as model-file text, parse it back with aq_model_parse()
+ * (so it is validated exactly like a user's file), and report errors and
+ * line numbers in terms of the ORIGINAL file: every generated line records
+ * the original line it stands for and the river it comes from.
+ */
+#include <ctype.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aq_river_internal.h"
+
+/* ---------------------------------------------------------------------------
+ * Text buffer with a line map (generated line -> original line)
+ * ------------------------------------------------------------------------- */
+
+typedef struct tbuf {
+  char *s;
+  size_t n, cap;
+  int32_t *line;  /* [nlines+1] original line of generated line i (1-based) */
+  int32_t *owner; /* [nlines+1] river index a line comes from, or -1       */
+  int32_t nlines, cap_lines;
+  int oom;
+} tbuf;
+
+static void tb_line(tbuf *t, int32_t orig, int32_t owner, const char *fmt, ...) {
+  if (t->oom) return;
+  va_list ap;
+  for (;;) {
+    va_start(ap, fmt);
+    int k = vsnprintf(t->s ? t->s + t->n : NULL, t->s ? t->cap - t->n : 0, fmt, ap);
+    va_end(ap);
+    if (k < 0) { t->oom = 1; return; }
+    if (t->s && t->n + (size_t)k + 2 < t->cap) {
+      t->n += (size_t)k;
+      t->s[t->n++] = '\n';
+      t->s[t->n] = 0;
+      break;
+    }
+    size_t c = (t->cap + (size_t)k + 64) * 2;
+    char *ns = realloc(t->s, c);
+    if (!ns) { t->oom = 1; return; }
+    t->s = ns;
+    t->cap = c;
+  }
+  if (t->nlines + 2 >= t->cap_lines) {
+    int32_t c = t->cap_lines * 2 + 64;
+    int32_t *a = realloc(t->line, (size_t)c * sizeof *a), *b = NULL;
+    if (a) t->line = a;
+    if (a) b = realloc(t->owner, (size_t)c * sizeof *b);
+    if (b) t->owner = b;
+    if (!a || !b) { t->oom = 1; return; }
+    t->cap_lines = c;
+  }
+  t->nlines++;
+  t->line[t->nlines] = orig;
+  t->owner[t->nlines] = owner;
+}
+
+/* Rewrite "line N" in a message with original lines. */
+static void remap_lines(char *msg, size_t cap, const tbuf *t) {
+  char out[1024];
+  size_t o = 0;
+  for (const char *p = msg; *p && o + 16 < sizeof out;) {
+    if (strncmp(p, "line ", 5) == 0 && isdigit((unsigned char)p[5])) {
+      long v = strtol(p + 5, (char **)&p, 10);
+      long w = v >= 1 && v <= t->nlines ? t->line[v] : v;
+      o += (size_t)snprintf(out + o, sizeof out - o, "line %ld", w);
+    } else {
+      out[o++] = *p++;
+    }
+  }
+  out[o] = 0;
+  snprintf(msg, cap, "%s", out);
+}
+
+aq_status aq_river_text_model_(const aq_river_text_in *ti, aq_model **out, aq_diag *d) {
+  const aq_model *m = ti->m;
+  aq_model *tm = NULL;
+  aq_status s = AQ_OK;
+  tbuf t;
+  memset(&t, 0, sizeof t);
+  *out = NULL;
+  tb_line(&t, 0, -1, "aqmesh 1");
+  for (int32_t i = 0; i < ti->npt; i++)
+    if (ti->used[i])
+      tb_line(&t, ti->line[i], ti->owner[i], "point %d %.17g %.17g %.17g", (int)ti->id[i], ti->xy[2 * i],
+              ti->xy[2 * i + 1], ti->sp[i]);
+  for (int32_t cv = 0; cv < m->ncurves; cv++) {
+    int32_t c0 = m->curve_start[cv], n = m->curve_start[cv + 1] - c0;
+    int closed = m->curve_pts[c0] == m->curve_pts[c0 + n - 1];
+    int32_t rot = 0, any = 0;
+    for (int32_t k = 0; k < n; k++)
+      if (ti->touched[m->curve_pts[c0 + k]]) { any = 1; rot = k; break; }
+    if (!any) {
+      char buf[64];
+      size_t cap = 64 + (size_t)n * 12, o = 0;
+      char *line = malloc(cap);
+      if (!line) { s = AQ_ERR_NOMEM; goto done; }
+      o += (size_t)snprintf(line, cap, "curve");
+      for (int32_t k = 0; k < n; k++) {
+        snprintf(buf, sizeof buf, " %d", (int)m->point_id[m->curve_pts[c0 + k]]);
+        o += (size_t)snprintf(line + o, cap - o, "%s", buf);
+      }
+      tb_line(&t, m->curve_line[cv], -1, "%s", line);
+      free(line);
+      continue;
+    }
+    /* runs of untouched edges, starting at a touched point */
+    int32_t len = closed ? n - 1 : n;
+    int32_t start = closed ? rot : 0;
+    int32_t *run = malloc(((size_t)len + 2) * sizeof *run);
+    if (!run) { s = AQ_ERR_NOMEM; goto done; }
+    int32_t nrun = 0;
+    for (int32_t q = 0; q <= (closed ? len : len - 1); q++) {
+      int32_t p = m->curve_pts[c0 + (start + q) % (closed ? len : n)];
+      int touched = ti->touched[p];
+      if (touched) {
+        nrun = 0; /* a touched point ends a run and its edges are straight */
+        continue;
+      }
+      if (nrun == 0 && q > 0) {
+        int32_t pp = m->curve_pts[c0 + (start + q - 1) % (closed ? len : n)];
+        if (!ti->touched[pp]) run[nrun++] = pp;
+      }
+      run[nrun++] = p;
+      int32_t nxt = q + 1 <= (closed ? len : len - 1) ? m->curve_pts[c0 + (start + q + 1) % (closed ? len : n)] : -1;
+      if (nxt < 0 || ti->touched[nxt]) {
+        if (nrun >= 3) {
+          size_t cap = 64 + (size_t)nrun * 12, o = 0;
+          char *line = malloc(cap);
+          if (!line) { free(run); s = AQ_ERR_NOMEM; goto done; }
+          o += (size_t)snprintf(line, cap, "curve");
+          for (int32_t z = 0; z < nrun; z++)
+            o += (size_t)snprintf(line + o, cap - o, " %d", (int)m->point_id[run[z]]);
+          tb_line(&t, m->curve_line[cv], -1, "%s", line);
+          free(line);
+        }
+        nrun = 0;
+      }
+    }
+    free(run);
+  }
+  for (int32_t dm = 0; dm < m->ndomains; dm++) {
+    tb_line(&t, m->domain_line[dm], -1, "domain %s material %d", m->domain_name[dm], (int)m->domain_material[dm]);
+    for (int32_t l = m->domain_loop_start[dm]; l < m->domain_loop_start[dm + 1]; l++) {
+      int32_t a = ti->loop_range[2 * l], b = ti->loop_range[2 * l + 1];
+      size_t cap = 16 + (size_t)(b - a) * 12, o = 0;
+      char *line = malloc(cap);
+      if (!line) { s = AQ_ERR_NOMEM; goto done; }
+      o += (size_t)snprintf(line, cap, "loop");
+      for (int32_t z = a; z < b; z++) o += (size_t)snprintf(line + o, cap - o, " %d", (int)ti->id[ti->loop_pts[z]]);
+      tb_line(&t, m->loop_line[l], -1, "%s", line);
+      free(line);
+    }
+  }
+  for (int32_t i = 0; i < ti->nnew; i++) {
+    const newdom *nd = &ti->nd[i];
+    tb_line(&t, nd->line, nd->owner, "domain %s material %d", nd->name, (int)nd->material);
+    size_t cap = 16 + (size_t)(nd->lend - nd->lstart) * 12, o = 0;
+    char *line = malloc(cap);
+    if (!line) { s = AQ_ERR_NOMEM; goto done; }
+    o += (size_t)snprintf(line, cap, "loop");
+    for (int32_t z = nd->lstart; z < nd->lend; z++) o += (size_t)snprintf(line + o, cap - o, " %d", (int)ti->id[ti->loop_pts[z]]);
+    tb_line(&t, nd->line, nd->owner, "%s", line);
+    free(line);
+  }
+  for (int32_t r = 0; r < m->nrivers; r++) {
+    if (m->river_width[r] > 0) continue;
+    int32_t k0 = m->river_start[r], n = m->river_start[r + 1] - k0;
+    size_t cap = 64 + strlen(m->river_name[r]) + (size_t)n * 12, o = 0;
+    char *line = malloc(cap);
+    if (!line) { s = AQ_ERR_NOMEM; goto done; }
+    o += (size_t)snprintf(line, cap, "river %s", m->river_name[r]);
+    for (int32_t k = 0; k < n; k++) o += (size_t)snprintf(line + o, cap - o, " %d", (int)ti->id[ti->cl_new[k0 + k]]);
+    tb_line(&t, m->river_line[r], r, "%s", line);
+    free(line);
+  }
+  for (int32_t w = 0; w < m->nwells; w++) tb_line(&t, m->well_line[w], -1, "well %d", (int)m->point_id[m->well_pt[w]]);
+  for (int32_t i = 0; i < m->nsurfaces; i++) {
+    const double *q = m->surface_param + 3 * i;
+    if (m->surface_kind[i] == AQ_SURF_CONSTANT)
+      tb_line(&t, m->surface_line[i], -1, "surface %s constant %.17g", m->surface_name[i], q[0]);
+    else if (m->surface_kind[i] == AQ_SURF_PLANE)
+      tb_line(&t, m->surface_line[i], -1, "surface %s plane %.17g %.17g %.17g", m->surface_name[i], q[0], q[1], q[2]);
+    else
+      tb_line(&t, m->surface_line[i], -1, "surface %s raster %s", m->surface_name[i], m->surface_path[i]);
+  }
+  for (int32_t l = 0; l < m->nlayers; l++)
+    tb_line(&t, m->layer_line[l], -1, "layer %s %s %s sublayers %d material %d", m->layer_name[l],
+            m->surface_name[m->layer_top[l]], m->surface_name[m->layer_bottom[l]],
+            (int)m->layer_sublayers[l], (int)m->layer_material[l]);
+  tb_line(&t, 0, -1, "option elements %s", m->elements == AQ_ELEM_TRI ? "tri" : "quad");
+  if (m->has_min_thickness) tb_line(&t, 0, -1, "option min-thickness %.17g", m->min_thickness);
+  if (m->smoothing >= 0) tb_line(&t, 0, -1, "option smoothing %d", m->smoothing);
+  tb_line(&t, 0, -1, "option river-nodes %s", m->river_nodes == AQ_RIVER_SPLIT ? "split" : "shared");
+  tb_line(&t, 0, -1, "option fill-rivers %s", m->fill_rivers ? "yes" : "no");
+  if (t.oom) { s = AQ_ERR_NOMEM; goto done; }
+
+  /* ---- parse back (full validation) --------------------------------------- */
+  {
+    aq_diag pd;
+    aq_diag_clear(&pd);
+    s = aq_model_parse(t.s, m->path, &tm, &pd);
+    if (s) {
+      int32_t gl = pd.line;
+      int32_t ol = gl >= 1 && gl <= t.nlines ? t.line[gl] : 0;
+      int32_t owner = gl >= 1 && gl <= t.nlines ? t.owner[gl] : -1;
+      /* attribute to a river through any new point the message names */
+      for (const char *p = pd.msg; *p && owner < 0; p++) {
+        if (!isdigit((unsigned char)*p) || (p > pd.msg && isdigit((unsigned char)p[-1]))) continue;
+        long v = strtol(p, NULL, 10);
+        for (int32_t i = m->npoints; i < ti->npt; i++)
+          if (ti->id[i] == v && ti->owner[i] >= 0) { owner = ti->owner[i]; break; }
+      }
+      remap_lines(pd.msg, sizeof pd.msg, &t);
+      if (owner >= 0)
+        s = aq_diag_set(d, s == AQ_ERR_NOMEM ? s : AQ_ERR_GEOMETRY, m->path, m->river_line[owner],
+                        "the banks of river '%s' (width %g) do not fit: %s", m->river_name[owner],
+                        m->river_width[owner], pd.msg);
+      else
+        s = aq_diag_set(d, s, m->path, ol, "after applying river widths: %s", pd.msg);
+      tm = NULL;
+      goto done;
+    }
+  }
+  /* original lines and paths */
+  {
+    int32_t *arrs[] = {tm->point_line, tm->curve_line, tm->domain_line, tm->loop_line,
+                       tm->river_line, tm->well_line, tm->surface_line, tm->layer_line};
+    int32_t cnt[] = {tm->npoints, tm->ncurves, tm->ndomains, tm->nloops,
+                     tm->nrivers, tm->nwells, tm->nsurfaces, tm->nlayers};
+    for (int q = 0; q < 8; q++)
+      for (int32_t i = 0; i < cnt[q]; i++)
+        if (arrs[q][i] >= 1 && arrs[q][i] <= t.nlines) arrs[q][i] = t.line[arrs[q][i]];
+    for (int32_t i = 0; i < tm->nsurfaces && i < m->nsurfaces; i++)
+      if (m->surface_path[i]) {
+        char *p = strdup(m->surface_path[i]);
+        if (!p) { s = AQ_ERR_NOMEM; goto done; }
+        free(tm->surface_path[i]);
+        tm->surface_path[i] = p;
+      }
+  }
+done:
+  free(t.s);
+  free(t.line);
+  free(t.owner);
+  if (s == AQ_ERR_NOMEM && (!d || d->status != AQ_ERR_NOMEM))
+    aq_diag_set(d, s, m->path, 0, "out of memory applying river widths");
+  if (s) {
+    aq_model_destroy(tm);
+    return s;
+  }
+  *out = tm;
+  return AQ_OK;
+}
