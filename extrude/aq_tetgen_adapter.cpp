@@ -1,7 +1,9 @@
 /* aq_tetgen_adapter.cpp -- the only file of aqmesh that talks to TetGen.
  *
  * The surface becomes a piecewise linear complex (one facet per triangle).
- * TetGen tetrahedralises it ("p": respect the PLC, "z": 0-based, "Q":
+ * TetGen tetrahedralises it ("p": respect the PLC, "Y": add no Steiner
+ * point on the surface, so the surface it fills is exactly ours, "z":
+ * 0-based, "O0": no mesh optimisation, which a volume does not need, "Q":
  * quiet), and the volumes of the output tetrahedra are summed here from
  * TetGen's points.  Only when that fails, and the surface is small, a
  * second run looks for self-intersections ("d") to explain the failure:
@@ -159,7 +161,7 @@ child_result child_run(int detect, int32_t npoints, const double *xyz, int32_t n
   try {
     tetgenio in, out;
     fill_plc(in, npoints, xyz, ntris, tris);
-    char sw_detect[] = "dzQ", sw_mesh[] = "pzQ";
+    char sw_detect[] = "dzQ", sw_mesh[] = "pYzQO0";
     tetrahedralize(detect ? sw_detect : sw_mesh, &in, &out);
     if (detect) {
       r.nself = out.numberoftrifaces;
