@@ -139,9 +139,9 @@ static aq_status st_point(parser *p) {
   if (!(sp > 0))
     return aq_diag_set(p->d, AQ_ERR_MODEL, p->file, p->line,
                        "spacing of point %d must be > 0 (got %g)", (int)id, sp);
-  if (fabs(x) > 1e100 || fabs(y) > 1e100) /* keeps the predicates far from overflow */
+  if (fabs(x) > 1e50 || fabs(y) > 1e50) /* incircle terms grow with the 4th power: no overflow below 1e50 */
     return aq_diag_set(p->d, AQ_ERR_MODEL, p->file, p->line,
-                       "coordinates of point %d are out of range (|x|, |y| <= 1e100)", (int)id);
+                       "coordinates of point %d are out of range (|x|, |y| <= 1e50)", (int)id);
   int32_t old;
   if (aq_hmap_put(&p->ids, (uint64_t)(uint32_t)id, m->npoints, &old)) return AQ_ERR_NOMEM;
   if (old >= 0)

@@ -16,18 +16,23 @@
  *
  *   wedge / prism (VTK_WEDGE = 13)     hexahedron (VTK_HEXAHEDRON = 12)
  *
- *        5                                 7 ------ 6
+ *        4                                 7 ------ 6
  *       /|\          top    3,4,5         /|       /|      top    4,5,6,7
- *      3 --- 4                          4 ------ 5 |
- *      | 2   |       bottom 0,1,2       |  3 ----|- 2      bottom 0,1,2,3
- *      |/  \ |       (CCW seen from     | /      | /       (CCW seen from +z)
- *      0 --- 1        +z; node i+3      0 ------ 1         node i+4 above i
- *                     above node i)
+ *      3 --- 5                          4 ------ 5 |
+ *      | 1   |       bottom 0,1,2       |  3 ----|- 2      bottom 0,1,2,3
+ *      |/  \ |       CLOCKWISE seen     | /      | /       (CCW seen from +z)
+ *      0 --- 2       from +z (VTK: its  0 ------ 1         node i+4 above i
+ *                    normal points away
+ *                    from the top); node i+3 above node i.  A CCW 2D
+ *                    triangle (a,b,c) gives the wedge (a,c,b, a',c',b').
+ *
+ *   pyramid (VTK_PYRAMID = 14): base 0,1,2,3 whose right-hand normal points
+ *   towards the apex 4.   tetra (VTK_TETRA = 10): 0,1,2 with its normal
+ *   towards 3.
  *
  *   Extruded cells take bottom nodes from the lower level and top nodes
- *   from the upper level, so a positive 2D orientation gives a positive
- *   Jacobian at every corner.  Degenerate columns (pinch-out) use
- *   VTK_PYRAMID = 14 (base 0,1,2,3 CCW from +z... apex 4) and VTK_TETRA = 10.
+ *   from the upper level; with the orders above a positive 2D orientation
+ *   gives a positive Jacobian at every corner (extrude/aq_extrude.h).
  */
 #ifndef AQ_TYPES_H
 #define AQ_TYPES_H
