@@ -230,6 +230,10 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   }
   aq_qt_free(&c);
   if (s == AQ_OK) s = aq_quad_remove_triangles(m, bnd, tpts, d);
+  /* clean-up judges quads by their shape, so it runs again once the
+   * nodes have been smoothed */
+  if (s == AQ_OK && o.cleanup) s = aq_quad_cleanup(m, bnd);
+  if (s == AQ_OK && o.cleanup && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, 3);
   if (s == AQ_OK && o.cleanup) s = aq_quad_cleanup(m, bnd);
   if (s == AQ_OK && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, o.smoothing_passes);
   /* a quad still not convex: one more round of clean-up (now on smoothed

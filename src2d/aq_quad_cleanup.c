@@ -132,7 +132,7 @@ static int try_swap(cl_ctx *c, int32_t e, int j) {
     int cost_new = dev(c, u, -1) + dev(c, w, -1) + dev(c, p, 1) + dev(c, r, 1);
     double gain = (double)(cost_old - cost_new);
     if (old_q <= 0.05 && nq > old_q + 0.05) gain += 10.0; /* repairs a bad quad */
-    else if (nq < 0.3 && nq < old_q) continue;             /* do not create poor quads */
+    else if (nq < 0.15) continue; /* do not create poor quads */
     if (gain > best_gain || (gain == best_gain && gain > 0 && nq > best_q)) {
       best_gain = gain;
       best = i;
@@ -183,6 +183,60 @@ static int try_doublet(cl_ctx *c, int32_t e, int k) {
   m->conn[4 * f] = -2; /* dead element */
   c->touched[e] = c->touched[f] = 1;
   c->dead[v] = 1;
+  c->val[a]--;
+  c->val[b]--;
+  return 1;
+}
+
+/* Quad collapse: quad e whose corners k and k+2 are interior nodes of
+ * valence 3; the two merge at their midpoint and e disappears.  Needs
+ * the node -> element lists st/li.  Returns 1 if applied. */
+static int try_collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const int32_t *li) {
+  aq_mesh2d *m = c->m;
+  int32_t *q = m->conn + 4 * e;
+  int32_t v1 = q[k], v2 = q[k + 2], a = q[k + 1], b = q[(k + 3) & 3];
+  if (m->node_kind[v1] != AQ_NODE_INTERIOR || m->node_kind[v2] != AQ_NODE_INTERIOR) return 0;
+  if (c->val[v1] != 3 || c->val[v2] != 3 || c->dead[v1] || c->dead[v2]) return 0;
+  /* valence deviation: v1 3 -> 4, v2 gone, a and b lose one quad */
+  int before = dev(c, v1, 0) + dev(c, v2, 0) + dev(c, a, 0) + dev(c, b, 0);
+  int after = dev(c, v1, 1) + dev(c, a, -1) + dev(c, b, -1);
+  if (after >= before || c->val[a] <= 2 || c->val[b] <= 2) return 0;
+  int32_t vs[2] = {v1, v2};
+  for (int s = 0; s < 2; s++)
+    for (int32_t i = st[vs[s]]; i < st[vs[s] + 1]; i++)
+      if (c->touched[li[i]]) return 0;
+  double ox = m->xy[2 * v1], oy = m->xy[2 * v1 + 1];
+  m->xy[2 * v1] = 0.5 * (ox + m->xy[2 * v2]);
+  m->xy[2 * v1 + 1] = 0.5 * (oy + m->xy[2 * v2 + 1]);
+  int ok = 1;
+  for (int s = 0; s < 2 && ok; s++)
+    for (int32_t i = st[vs[s]]; i < st[vs[s] + 1] && ok; i++) {
+      int32_t f = li[i];
+      if (f == e) continue;
+      int32_t nq[4];
+      int has1 = 0, has2 = 0;
+      for (int j = 0; j < 4; j++) {
+        nq[j] = m->conn[4 * f + j] == v2 ? v1 : m->conn[4 * f + j];
+        has1 |= m->conn[4 * f + j] == v1;
+        has2 |= m->conn[4 * f + j] == v2;
+      }
+      if ((has1 && has2) || qsj(m, nq) <= 0.1 || !corners_ok(m, nq)) ok = 0;
+    }
+  if (!ok) {
+    m->xy[2 * v1] = ox;
+    m->xy[2 * v1 + 1] = oy;
+    return 0;
+  }
+  for (int32_t i = st[v2]; i < st[v2 + 1]; i++) {
+    int32_t f = li[i];
+    for (int j = 0; j < 4; j++)
+      if (m->conn[4 * f + j] == v2) m->conn[4 * f + j] = v1;
+  }
+  for (int s = 0; s < 2; s++)
+    for (int32_t i = st[vs[s]]; i < st[vs[s] + 1]; i++) c->touched[li[i]] = 1;
+  q[0] = -2; /* e is dead */
+  c->dead[v2] = 1;
+  c->val[v1] = 4;
   c->val[a]--;
   c->val[b]--;
   return 1;
@@ -267,6 +321,33 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd) {
         changed += try_swap(&c, e, j);
       }
     }
+    /* quad collapses (node -> element lists of this pass) */
+    int32_t *st = calloc((size_t)m->nnodes + 1, sizeof *st);
+    int32_t *li = malloc(sizeof(int32_t) * (4 * (size_t)m->nelems + 1));
+    int32_t *cn = calloc((size_t)m->nnodes + 1, sizeof *cn);
+    if (st && li && cn) {
+      for (int32_t e = 0; e < m->nelems; e++)
+        if (m->conn[4 * e] >= 0)
+          for (int j = 0; j < 4; j++) st[m->conn[4 * e + j] + 1]++;
+      for (int32_t v = 0; v < m->nnodes; v++) st[v + 1] += st[v];
+      for (int32_t e = 0; e < m->nelems; e++)
+        if (m->conn[4 * e] >= 0)
+          for (int j = 0; j < 4; j++) {
+            int32_t v = m->conn[4 * e + j];
+            li[st[v] + cn[v]++] = e;
+          }
+      for (int32_t e = 0; e < m->nelems; e++) {
+        if (m->conn[4 * e] < 0 || c.touched[e]) continue;
+        for (int k = 0; k < 2; k++)
+          if (try_collapse(&c, e, k, st, li)) {
+            changed++;
+            break;
+          }
+      }
+    }
+    free(st);
+    free(li);
+    free(cn);
     s = compact_mesh(&c);
     if (!changed) break;
   }
