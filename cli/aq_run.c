@@ -123,6 +123,14 @@ static aq_status write_outputs(aq_run *r, aq_diag *d) {
   s = aq_svg_write(psvg, r->mesh, r->bnd, d);
   if (s) goto done;
   aq_run_progress(r, "wrote %s", psvg);
+  if (r->river_net) {
+    char *priv = join(r->opt.outdir, "rivers.json");
+    if (!priv) { s = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory"); goto done; }
+    s = aq_river_write_json(priv, r->river_net, d);
+    if (!s) aq_run_progress(r, "wrote %s", priv);
+    free(priv);
+    if (s) goto done;
+  }
   if (r->mesh3d) {
     char *p3d = join(r->opt.outdir, "mesh3d.vtu");
     if (!p3d) { s = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory"); goto done; }
@@ -140,6 +148,26 @@ done:
   free(psvg);
   free(prep);
   return s;
+}
+
+/* River nodes (split when asked) and the 1D network with its mapping. */
+static aq_status run_rivers(aq_run *r, aq_diag *d) {
+  aq_status s;
+  if (r->model->river_nodes == AQ_RIVER_SPLIT) {
+    s = aq_river_split_nodes(r->mesh, r->bnd, r->model, &r->river_origin, d);
+    if (s) return s;
+    s = aq_river_check_split(r->mesh, r->bnd, r->model, r->river_origin, d);
+    if (s) return s;
+  }
+  s = aq_river_build_net(r->model, &r->rivers, r->bnd, r->mesh, r->river_origin, &r->river_net, d);
+  if (s) return s;
+  int32_t nj = 0;
+  for (int32_t i = 0; i < r->river_net->nnodes; i++) nj += r->river_net->junction[i];
+  aq_run_progress(r, "rivers: %d reaches, %d river nodes (%d at junctions), %d overland links, nodes %s",
+                  (int)r->river_net->nreaches, (int)r->river_net->nnodes, (int)nj,
+                  (int)r->river_net->ov_start[r->river_net->nnodes],
+                  r->river_net->split ? "split" : "shared");
+  return AQ_OK;
 }
 
 /* Layers -> 3D mesh -> (optional) TetGen volume check. */
@@ -174,13 +202,13 @@ static aq_status run_3d(aq_run *r, aq_diag *d) {
                   r->volume_bound, r->t_volume);
   for (int32_t i = 0; i < r->volume->nmaterials; i++)
     if (!(r->volume->rel_error[i] <= r->volume_bound))
-      return aq_diag_set(d, AQ_ERR_VOLUME, r->model->path, 0,
+      return aq_diag_set(d, AQ_ERR_VOLUME, r->source->path, 0,
                          "volume check failed for material %d: mesh %.12g, TetGen %.12g, "
                          "relative difference %.3e above %.0e",
                          (int)r->volume->material[i], r->volume->mesh_volume[i],
                          r->volume->tetgen_volume[i], r->volume->rel_error[i], r->volume_bound);
   if (!(r->volume->total_rel_error <= r->volume_bound))
-    return aq_diag_set(d, AQ_ERR_VOLUME, r->model->path, 0,
+    return aq_diag_set(d, AQ_ERR_VOLUME, r->source->path, 0,
                        "volume check failed: relative difference %.3e above %.0e",
                        r->volume->total_rel_error, r->volume_bound);
   return AQ_OK;
@@ -189,7 +217,9 @@ static aq_status run_3d(aq_run *r, aq_diag *d) {
 aq_status aq_run_all(aq_run *r, aq_diag *d) {
   aq_status s;
   double t0 = now();
-  s = aq_model_read(r->opt.model_path, &r->model, d);
+  s = aq_model_read(r->opt.model_path, &r->source, d);
+  if (s) return s;
+  s = aq_river_apply_width(r->source, &r->model, &r->rivers, d);
   if (s) return s;
   aq_model *m = r->model;
   aq_run_progress(r, "model %s: %d points, %d domains, %d loops, %d layers", m->path,
@@ -242,6 +272,10 @@ aq_status aq_run_all(aq_run *r, aq_diag *d) {
     aq_run_progress(r, "quads: %d quads, %d nodes, 0 triangles left, scaled Jacobian min %.3f mean %.3f (%.3f s)",
                     (int)r->mesh->nelems, (int)r->mesh->nnodes, all.sj_min, all.sj_mean, r->t_quad);
   }
+  if (r->source->nrivers > 0) {
+    s = run_rivers(r, d);
+    if (s) return s;
+  }
   if (m->nlayers > 0) {
     s = run_3d(r, d);
     if (s) return s;
@@ -253,6 +287,10 @@ void aq_run_free(aq_run *r) {
   aq_mesh2d_destroy(r->mesh);
   aq_boundary_destroy(r->bnd);
   aq_model_destroy(r->model);
+  aq_model_destroy(r->source);
+  aq_river_map_free(&r->rivers);
+  free(r->river_origin);
+  aq_river_net_destroy(r->river_net);
   free(r->tris_per_domain);
   free(r->tri_nodes_per_domain);
   free(r->qstats);

@@ -9,6 +9,7 @@
 #include "aq_extrude.h"
 #include "aq_model.h"
 #include "aq_quad.h"
+#include "aq_river.h"
 #include "aq_types.h"
 #include "aq_vtk.h"
 
@@ -25,7 +26,12 @@ typedef struct aq_run_opts {
 /* Results of each stage, owned by the run (aq_run_free). */
 typedef struct aq_run {
   aq_run_opts opt;
-  aq_model *model;
+  aq_model *source;           /* the model file as read                    */
+  aq_model *model;            /* the model that is meshed: the source with
+                                 rivers of a width turned into banks        */
+  aq_river_map rivers;        /* what that transformation did               */
+  int32_t *river_origin;      /* after river-nodes split: node -> original  */
+  aq_river_net *river_net;    /* the 1D rivers and their overland nodes     */
   aq_boundary *bnd;
   aq_mesh2d *mesh;
   int32_t *tris_per_domain;   /* [ndomains] triangles of the Delaunay mesh  */

@@ -54,4 +54,26 @@ if elements == "quad":
 else:
     if r["mesh2d"]["quads"] != 0:
         fail("quads in a triangle mesh")
+if "--rivers" in sys.argv:
+    rv = json.load(open(os.path.join(out, "rivers.json")))
+    split = rv["river_nodes"] == "split"
+    if not rv["reaches"]:
+        fail("rivers.json has no reach")
+    for reach in rv["reaches"]:
+        nodes = reach["nodes"]
+        if len(nodes) < 2 or len(reach["elements"]) != len(nodes) - 1:
+            fail("reach %s: %d nodes, %d elements" % (reach["name"], len(nodes), len(reach["elements"])))
+        for n in nodes:
+            ids = [o["node"] for o in n["overland"]]
+            doms = [o["domain"] for o in n["overland"]]
+            if not n["junction"] and len(ids) != 2:
+                fail("reach %s: ordinary river node with %d overland nodes" % (reach["name"], len(ids)))
+            if n["junction"] and len(ids) < 2:
+                fail("reach %s: junction with %d overland nodes" % (reach["name"], len(ids)))
+            if len(set(doms)) != len(doms):
+                fail("reach %s: a domain mapped twice at one river node" % reach["name"])
+            if split and len(set(ids)) != len(ids):
+                fail("reach %s: split river node shares an overland node" % reach["name"])
+            if not split and reach.get("width", 0) == 0 and len(set(ids)) != 1:
+                fail("reach %s: shared river node maps to several nodes" % reach["name"])
 print("check_report: %s ok (%d domains)" % (out, len(r["domains"])))
