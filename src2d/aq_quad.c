@@ -4,7 +4,8 @@
  * Order: advancing-front pairing -> residual movement (augmenting paths)
  * -> the single residual of an odd domain moved to an outer edge ->
  * quads built from the pairs -> leftover triangles removed by templates
- * -> topological clean-up -> smoothing -> figures per domain.
+ * -> clean-up, a first smoothing, clean-up again (swaps and collapses are
+ * judged on smoothed shapes) -> smoothing -> figures per domain.
  */
 #include <math.h>
 #include <stdlib.h>

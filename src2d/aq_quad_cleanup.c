@@ -18,9 +18,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#ifdef AQ_QDEBUG
-#include <stdio.h>
-#endif
 
 #include "aq_quad_internal.h"
 
@@ -139,11 +136,6 @@ static int try_swap(cl_ctx *c, int32_t e, int j) {
       best_q = nq;
     }
   }
-#ifdef AQ_QDEBUG
-  if (old_q <= 0.05)
-    fprintf(stderr, "swap bad e %d f %d old %g best %d gain %g nq %g\n", (int)e, (int)f, old_q, best,
-            best_gain, best_q);
-#endif
   if (best < 0 || best_gain <= 0) return 0;
   int i = best;
   int32_t q0[4] = {h[i], h[i + 1], h[i + 2], h[i + 3]};

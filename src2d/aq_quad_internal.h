@@ -78,11 +78,12 @@ int32_t aq_quad_residual_to_outer(aq_qt *c, int32_t r, int *edge);
  * (caller frees).  AQ_ERR_NOMEM. */
 aq_status aq_q_adjacency(const aq_mesh2d *m, int32_t **nbr);
 
-/* Remove the triangles of the mixed mesh: pairs of residuals of one
- * domain joined by a path of quads (split along the path, new nodes on
- * interior edges only) and single residuals on outer edges (the
- * template, one new boundary node + one interior node).  outer_edge[t]
- * for triangle t: edge index j of an outer edge to use, or -1.
+/* Remove the triangles left in the mixed mesh (quads + triangles), and
+ * repair quads with a straight corner at a boundary node.  An odd domain
+ * gets the single-residual template on an outer edge (one new boundary
+ * node on the edge's segment, plus interior nodes if the hexagon needs
+ * them); remaining pairs of triangles are joined along a shortest path of
+ * quads, the path's quads re-split with new nodes on interior edges only.
  * tpts[dom] counts the points added.  AQ_ERR_QUAD names the domain. */
 aq_status aq_quad_remove_triangles(aq_mesh2d *m, const aq_boundary *bnd,
                                    int32_t *tpts, aq_diag *d);

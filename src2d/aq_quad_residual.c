@@ -9,13 +9,21 @@
  * residual, choosing the edge by the scaled-Jacobian rule (the edge whose
  * triangle with the target centre is the most negative); if the walk is
  * blocked, a breadth-first search of alternating paths finds a path.
+ *
+ * A plain breadth-first search misses alternating paths through odd
+ * cycles of the dual graph; residuals still blocked then flip the
+ * diagonal of a neighbouring quad (the paper's diagonal exchange) and
+ * search again, and as a last resort pairs with a straight boundary
+ * corner are allowed (repaired later).
+ *
+ * The second half of the file works on the mixed mesh: hexagon plans
+ * (chord, centre fan, or two new nodes), the single-residual template on
+ * an outer edge, the path split between two residuals, and the repair of
+ * quads with a straight boundary corner.
  */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#ifdef AQ_QDEBUG
-#include <stdio.h>
-#endif
 
 #include "aq_quad_internal.h"
 
@@ -438,11 +446,6 @@ void aq_quad_residual_move(aq_qt *c) {
 }
 
 int32_t aq_quad_residual_to_outer(aq_qt *c, int32_t r, int *edge) {
-#ifdef AQ_QDEBUG
-  for (int32_t t = 0; t < c->nt; t++)
-    for (int j = 0; j < 3; j++)
-      if (c->nbr[3 * t + j] < 0) fprintf(stderr, "tq %d %d: %g\n", t, j, template_quality(c, t, j));
-#endif
   for (int pass = 0; pass < 3; pass++) {
     int32_t endn;
     int j = -1;
@@ -450,9 +453,6 @@ int32_t aq_quad_residual_to_outer(aq_qt *c, int32_t r, int *edge) {
     if (y < 0) continue;
     c->mate[y] = -1;
     c->moves[c->m->elem_domain[r]] += apply_path(c, y);
-#ifdef AQ_QDEBUG
-    fprintf(stderr, "to_outer: r %d -> %d pass %d tq %g\n", r, y, pass, template_quality(c, y, j));
-#endif
     *edge = j;
     return y;
   }
@@ -710,11 +710,6 @@ static aq_status split_hex(aq_mesh2d *m, int32_t dom, const int32_t *p, const in
     if (s == AQ_OK) s = add_elem(m, dom, q3, -1);
     return s;
   }
-#ifdef AQ_QDEBUG
-  fprintf(stderr, "hex:");
-  for (int k = 0; k < 6; k++) fprintf(stderr, " %d%s", p[k], flat[k] ? "*" : "");
-  fprintf(stderr, " best %d bq %g fan %d\n", best, bq, fan);
-#endif
   if (best < 0 && fan < 0) {
     /* no clean plan: the chord through the first marked node (smoothing
      * has to repair it) */
@@ -908,7 +903,7 @@ static int flat_corner(const aq_mesh2d *m, int32_t e) {
 /* Repair quad e with a flat boundary corner k: merged with a quad
  * neighbour into a hexagon (the flat node marked) and split again by the
  * hexagon plans (chord from the flat node, or new interior nodes).
- * Returns 1 if repaired. */
+ * *done = 1 if repaired; AQ_ERR_NOMEM on allocation failure. */
 static aq_status repair_flat(rm_ctx *r, int32_t e, int k, int *done, int32_t *added) {
   aq_mesh2d *m = r->m;
   *done = 0;
