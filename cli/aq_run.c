@@ -179,8 +179,13 @@ static aq_status run_3d(aq_run *r, aq_diag *d) {
   s = aq_extrude(r->mesh, st, &r->mesh3d, d);
   aq_stack_destroy(st);
   if (s) return s;
-  s = aq_mesh3d_check(r->mesh3d, r->mesh, d);
-  if (s) return s;
+  /* The full 3D validator costs about as much as the extrusion itself
+   * (8 s on 10 million cells): run it on ordinary meshes, and on big ones
+   * only when asked (--check). */
+  if (r->opt.full_check || r->mesh3d->ncells <= AQ_RUN_CHECK3D_CELLS) {
+    s = aq_mesh3d_check(r->mesh3d, r->mesh, d);
+    if (s) return s;
+  }
   r->t_3d = now() - t0;
   aq_run_progress(r, "3D: %d cells (%d hexahedra, %d wedges, %d pyramids, %d tetrahedra), %d nodes (%.3f s)",
                   (int)r->mesh3d->ncells, (int)aq_mesh3d_count_type(r->mesh3d, AQ_VTK_HEXAHEDRON),

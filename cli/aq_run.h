@@ -21,7 +21,11 @@ typedef struct aq_run_opts {
   int check_volume;        /* --check-volume                                 */
   int parity_control;      /* 1; --no-parity-control turns it off (testing)  */
   int quiet;               /* no progress lines                              */
+  int full_check;          /* --check: validate big 3D meshes too            */
 } aq_run_opts;
+
+/* 3D meshes up to this many cells are always validated. */
+#define AQ_RUN_CHECK3D_CELLS 2000000
 
 /* Results of each stage, owned by the run (aq_run_free). */
 typedef struct aq_run {

@@ -28,6 +28,7 @@ static void usage(FILE *f) {
           "  --elements quad|tri     final 2D elements (overrides `option elements`)\n"
           "  --compress lz4|zlib|none  compression of mesh3d.vtu (default lz4)\n"
           "  --check-volume          compare the 3D mesh volume with TetGen's\n"
+          "  --check                 validate the 3D mesh even when it is big (> 2M cells)\n"
           "  --no-parity-control     skip boundary parity control (for testing)\n"
           "  -q, --quiet             no progress messages\n"
           "  -h, --help              this text\n"
@@ -58,6 +59,7 @@ int main(int argc, char **argv) {
     if (!strcmp(a, "--version")) { printf("aqmesh 0.1.0\n"); return 0; }
     if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) { o->quiet = 1; continue; }
     if (!strcmp(a, "--check-volume")) { o->check_volume = 1; continue; }
+    if (!strcmp(a, "--check")) { o->full_check = 1; continue; }
     if (!strcmp(a, "--no-parity-control")) { o->parity_control = 0; continue; }
     if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
       if (!next) return bad_arg("%s needs a folder", a);
