@@ -2,10 +2,19 @@
  *
  * The control points come from one linear system: one row per data point
  * (the curve passes through it at its chord-length parameter) plus, for open
- * curves, two rows asking for a zero second derivative at the ends.  The
- * system is small (one row per listed point), so it is solved densely with
- * partial pivoting.  Evaluation sums the four basis functions that are
- * non-zero on the knot span of u, each computed by the Cox-de Boor recursion.
+ * curves, two rows asking for a zero second derivative at the ends.  Every
+ * row touches at most three consecutive control points, so the system is
+ * solved in O(n) time and memory:
+ *   open:   rows ordered (P0, C''(umin), P1 .. P(n-2), C''(umax), P(n-1))
+ *           make the matrix tridiagonal; LU with partial pivoting.
+ *   closed: with the unknowns shifted by one, row i touches i-1, i, i+1
+ *           (mod n): a cyclic tridiagonal matrix.  Without its two corner
+ *           entries it is the collocation matrix of n consecutive B-splines
+ *           at points satisfying the Schoenberg-Whitney condition, hence
+ *           non-singular; the corners are put back with the rank-2
+ *           Sherman-Morrison-Woodbury correction.
+ * Evaluation sums the four basis functions that are non-zero on the knot
+ * span of u, each computed by the Cox-de Boor recursion.
  */
 #include "aq_bspline.h"
 
@@ -90,37 +99,61 @@ double aq_bspline_param(const aq_bspline *s, int32_t i) {
   return s->t[i];
 }
 
-/* Solve A x = b for two right-hand sides (b is [n][2], overwritten by x).
- * A is n x n row-major, destroyed.  Returns 0 when singular. */
-static int solve2(double *A, double *b, int32_t n) {
-  for (int32_t c = 0; c < n; c++) {
-    int32_t piv = c;
-    for (int32_t r = c + 1; r < n; r++)
-      if (fabs(A[r * n + c]) > fabs(A[piv * n + c])) piv = r;
-    if (fabs(A[piv * n + c]) < 1e-300) return 0;
-    if (piv != c) {
-      for (int32_t j = 0; j < n; j++) {
-        double tmp = A[c * n + j]; A[c * n + j] = A[piv * n + j]; A[piv * n + j] = tmp;
+/* Tridiagonal system with partial pivoting (as LAPACK's gtsv): dl[n-1]
+ * sub-, d[n] main, du[n-1] super-diagonal, du2[n] scratch for the fill-in;
+ * all destroyed.  b is [n][nrhs] (nrhs <= 4), overwritten by the solution.
+ * Returns 0 when singular. */
+static int solve_tri(double *dl, double *d, double *du, double *du2, double *b,
+                     int32_t n, int nrhs) {
+  for (int32_t i = 0; i < n; i++) du2[i] = 0.0;
+  for (int32_t i = 0; i + 1 < n; i++) {
+    if (fabs(d[i]) >= fabs(dl[i])) { /* no row swap */
+      if (fabs(d[i]) < 1e-300) return 0;
+      double f = dl[i] / d[i];
+      d[i + 1] -= f * du[i];
+      for (int j = 0; j < nrhs; j++) b[nrhs * (i + 1) + j] -= f * b[nrhs * i + j];
+      dl[i] = 0.0;
+    } else { /* swap rows i and i+1 */
+      double f = d[i] / dl[i];
+      d[i] = dl[i];
+      double t = d[i + 1];
+      d[i + 1] = du[i] - f * t;
+      if (i + 2 < n) {
+        du2[i] = du[i + 1];
+        du[i + 1] = -f * du2[i];
       }
-      for (int j = 0; j < 2; j++) {
-        double tmp = b[2 * c + j]; b[2 * c + j] = b[2 * piv + j]; b[2 * piv + j] = tmp;
+      du[i] = t;
+      for (int j = 0; j < nrhs; j++) {
+        double bi = b[nrhs * i + j];
+        b[nrhs * i + j] = b[nrhs * (i + 1) + j];
+        b[nrhs * (i + 1) + j] = bi - f * b[nrhs * (i + 1) + j];
       }
-    }
-    for (int32_t r = c + 1; r < n; r++) {
-      double f = A[r * n + c] / A[c * n + c];
-      if (f == 0.0) continue;
-      for (int32_t j = c; j < n; j++) A[r * n + j] -= f * A[c * n + j];
-      b[2 * r] -= f * b[2 * c];
-      b[2 * r + 1] -= f * b[2 * c + 1];
     }
   }
-  for (int32_t r = n - 1; r >= 0; r--) {
-    for (int j = 0; j < 2; j++) {
-      double acc = b[2 * r + j];
-      for (int32_t c = r + 1; c < n; c++) acc -= A[r * n + c] * b[2 * c + j];
-      b[2 * r + j] = acc / A[r * n + r];
+  if (fabs(d[n - 1]) < 1e-300) return 0;
+  for (int j = 0; j < nrhs; j++) {
+    for (int32_t i = n - 1; i >= 0; i--) {
+      double acc = b[nrhs * i + j];
+      if (i + 1 < n) acc -= du[i] * b[nrhs * (i + 1) + j];
+      if (i + 2 < n) acc -= du2[i] * b[nrhs * (i + 2) + j];
+      b[nrhs * i + j] = acc / d[i];
     }
   }
+  return 1;
+}
+
+/* Put value v at (row, col) of the tridiagonal matrix (dl, d, du), or of
+ * the corners (closed curves: c[0] = A[0][n-1], c[1] = A[n-1][0]).
+ * Returns 0 if the entry lies outside that structure. */
+static int put(double *dl, double *d, double *du, double *c, int32_t n,
+               int32_t row, int32_t col, double v) {
+  if (v == 0.0) return 1;
+  if (col == row) d[row] += v;
+  else if (col == row + 1) du[row] += v;
+  else if (col == row - 1) dl[col] += v;
+  else if (c && n >= 3 && row == 0 && col == n - 1) c[0] += v;
+  else if (c && n >= 3 && row == n - 1 && col == 0) c[1] += v;
+  else return 0;
   return 1;
 }
 
@@ -148,10 +181,13 @@ aq_status aq_bspline_create(const double *xy, int32_t n, int closed, aq_bspline 
   s->cp = malloc(sizeof(double) * 2 * (size_t)s->ncp);
   s->knots = malloc(sizeof(double) * (size_t)s->nknots);
   int32_t nu = closed ? n : s->ncp; /* unknowns */
-  double *A = calloc((size_t)nu * (size_t)nu, sizeof(double));
-  double *b = calloc(2 * (size_t)nu, sizeof(double));
+  int nrhs = closed ? 4 : 2;         /* closed: x, y and the two Woodbury columns */
+  double *w = malloc(sizeof(double) * (size_t)nu * (size_t)(4 + nrhs));
   aq_status st = AQ_ERR_NOMEM;
-  if (!s->t || !s->cp || !s->knots || !A || !b) goto fail;
+  if (!s->t || !s->cp || !s->knots || !w) goto fail;
+  double *dl = w, *dg = w + nu, *du = w + 2 * (size_t)nu, *du2 = w + 3 * (size_t)nu;
+  double *b = w + 4 * (size_t)nu;
+  memset(w, 0, sizeof(double) * (size_t)nu * (size_t)(4 + nrhs));
   st = AQ_ERR_ARG;
   /* chord-length parameters */
   s->t[0] = 0.0;
@@ -184,38 +220,62 @@ aq_status aq_bspline_create(const double *xy, int32_t n, int closed, aq_bspline 
     s->umin = s->t[0];
     s->umax = s->t[n - 1];
   }
-  /* interpolation rows */
+  /* interpolation rows (open: row j+1 for interior points; closed: the
+   * unknown of control point c is column (c - 1) mod n) */
+  double corner[2] = {0.0, 0.0};
   for (int32_t i = 0; i < n; i++) {
     double u = s->t[i];
     int32_t k = find_span(s, u);
+    int32_t row = closed ? i : (i == 0 ? 0 : (i == n - 1 ? n + 1 : i + 1));
     for (int32_t c = k - 3; c <= k; c++) {
       double v = cdb(U, c, 3, u, 0, k, 0.0);
-      A[(size_t)i * (size_t)nu + (size_t)(closed ? c % n : c)] += v;
+      int32_t col = closed ? (c % n + n - 1) % n : c;
+      if (!put(dl, dg, du, closed ? corner : NULL, nu, row, col, v)) { st = AQ_ERR_INTERNAL; goto fail; }
     }
-    b[2 * i] = xy[2 * i];
-    b[2 * i + 1] = xy[2 * i + 1];
+    b[nrhs * row] = xy[2 * i];
+    b[nrhs * row + 1] = xy[2 * i + 1];
   }
   if (!closed) { /* natural ends: C'' = 0 */
     for (int e = 0; e < 2; e++) {
       double u = e ? s->umax : s->umin;
-      int32_t k = find_span(s, u), row = n + e;
+      int32_t k = find_span(s, u), row = e ? n : 1;
       for (int32_t c = k - 3; c <= k; c++)
-        A[(size_t)row * (size_t)nu + (size_t)c] = cdb(U, c, 3, u, 2, k, 0.0);
+        if (!put(dl, dg, du, NULL, nu, row, c, cdb(U, c, 3, u, 2, k, 0.0))) {
+          st = AQ_ERR_INTERNAL;
+          goto fail;
+        }
+    }
+  } else {
+    /* A = T + e0 c0 e_{n-1}^T + e_{n-1} c1 e0^T: solve T [x y z0 z1] =
+     * [bx by e0 e_{n-1}], then x -= Z (I + V^T Z)^-1 V^T x with
+     * V^T x = (c0 x[n-1], c1 x[0]). */
+    b[2] = 1.0;
+    b[nrhs * (n - 1) + 3] = 1.0;
+  }
+  if (!solve_tri(dl, dg, du, du2, b, nu, nrhs)) goto fail;
+  if (closed) {
+    const double *z0 = b + nrhs * (size_t)(n - 1), *zf = b; /* rows n-1 and 0 */
+    double m00 = 1.0 + corner[0] * z0[2], m01 = corner[0] * z0[3];
+    double m10 = corner[1] * zf[2], m11 = 1.0 + corner[1] * zf[3];
+    double det = m00 * m11 - m01 * m10;
+    if (!(fabs(det) > 1e-14 * (fabs(m00 * m11) + fabs(m01 * m10)))) goto fail;
+    for (int j = 0; j < 2; j++) {
+      double r0 = corner[0] * z0[j], r1 = corner[1] * zf[j];
+      double y0 = (m11 * r0 - m01 * r1) / det, y1 = (m00 * r1 - m10 * r0) / det;
+      for (int32_t i = 0; i < n; i++)
+        b[nrhs * i + j] -= b[nrhs * i + 2] * y0 + b[nrhs * i + 3] * y1;
     }
   }
-  if (!solve2(A, b, nu)) goto fail;
   for (int32_t c = 0; c < s->ncp; c++) {
-    int32_t j = closed ? c % n : c;
-    s->cp[2 * c] = b[2 * j];
-    s->cp[2 * c + 1] = b[2 * j + 1];
+    int32_t j = closed ? (c % n + n - 1) % n : c;
+    s->cp[2 * c] = b[nrhs * j];
+    s->cp[2 * c + 1] = b[nrhs * j + 1];
   }
-  free(A);
-  free(b);
+  free(w);
   *out = s;
   return AQ_OK;
 fail:
-  free(A);
-  free(b);
+  free(w);
   aq_bspline_destroy(s);
   return st;
 }
@@ -256,9 +316,13 @@ static double next_break(const aq_bspline *s, double u) {
     w = u - shift;
     if (w >= s->umax) { w -= T; shift += T; }
   }
-  for (int32_t j = 0; j <= last; j++)
-    if (s->t[j] > w) return s->t[j] + shift;
-  return INFINITY;
+  if (!(s->t[last] > w)) return INFINITY;
+  int32_t lo = 0, hi = last; /* smallest j with t[j] > w lies in [lo, hi] */
+  while (lo < hi) {
+    int32_t mid = lo + (hi - lo) / 2;
+    if (s->t[mid] > w) hi = mid; else lo = mid + 1;
+  }
+  return s->t[lo] + shift;
 }
 
 double aq_bspline_arclen(const aq_bspline *s, double u0, double u1) {
