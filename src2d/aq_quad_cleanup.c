@@ -89,8 +89,25 @@ static int dev(const cl_ctx *c, int32_t v, int dv) {
   return d < 0 ? -d : d;
 }
 
+/* 1 if p and r are joined by an edge, or if that cannot be told safely
+ * (a quad around them changed in this pass).  st/li: node -> elements
+ * at the start of the pass. */
+static int connected(const cl_ctx *c, int32_t p, int32_t r, const int32_t *st, const int32_t *li) {
+  const aq_mesh2d *m = c->m;
+  int32_t vs[2] = {p, r};
+  for (int s = 0; s < 2; s++)
+    for (int32_t i = st[vs[s]]; i < st[vs[s] + 1]; i++)
+      if (c->touched[li[i]]) return 1;
+  for (int32_t i = st[p]; i < st[p + 1]; i++) {
+    const int32_t *q = m->conn + 4 * li[i];
+    for (int j = 0; j < 4; j++)
+      if (q[j] == p && (q[(j + 1) & 3] == r || q[(j + 3) & 3] == r)) return 1;
+  }
+  return 0;
+}
+
 /* Diagonal swap across edge j of e; returns 1 if applied. */
-static int try_swap(cl_ctx *c, int32_t e, int j) {
+static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_t *li) {
   aq_mesh2d *m = c->m;
   int32_t f = c->nbr[4 * e + j];
   if (c->touched[e] || c->touched[f]) return 0;
@@ -125,6 +142,7 @@ static int try_swap(cl_ctx *c, int32_t e, int j) {
     if (bad_old && nq > -0.5) nq = fmax(nq, 0.06); /* repair: smoothing fixes the rest */
     if (nq <= 0.05 && !(old_q <= 0.05 && nq > old_q + 0.05)) continue;
     int32_t p = h[i], r = h[i + 3];
+    if (connected(c, p, r, st, li)) continue;
     int cost_old = old_cost + dev(c, p, 0) + dev(c, r, 0);
     int cost_new = dev(c, u, -1) + dev(c, w, -1) + dev(c, p, 1) + dev(c, r, 1);
     double gain = (double)(cost_old - cost_new);
@@ -197,6 +215,29 @@ static int try_collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const in
   for (int s = 0; s < 2; s++)
     for (int32_t i = st[vs[s]]; i < st[vs[s] + 1]; i++)
       if (c->touched[li[i]]) return 0;
+  /* the merged node must not get the same neighbour twice */
+  int32_t nb1[16];
+  int n1 = 0;
+  for (int32_t i = st[v1]; i < st[v1 + 1]; i++) {
+    const int32_t *r = m->conn + 4 * li[i];
+    for (int j = 0; j < 4; j++)
+      if (r[j] == v1 && n1 < 14) {
+        nb1[n1++] = r[(j + 1) & 3];
+        nb1[n1++] = r[(j + 3) & 3];
+      }
+  }
+  for (int32_t i = st[v2]; i < st[v2 + 1]; i++) {
+    const int32_t *r = m->conn + 4 * li[i];
+    for (int j = 0; j < 4; j++) {
+      if (r[j] != v2) continue;
+      int32_t w[3] = {r[(j + 1) & 3], r[(j + 3) & 3], r[(j + 2) & 3]};
+      for (int t = 0; t < 3; t++) {
+        if (w[t] == a || w[t] == b) continue;
+        for (int l = 0; l < n1; l++)
+          if (nb1[l] == w[t]) return 0;
+      }
+    }
+  }
   double ox = m->xy[2 * v1], oy = m->xy[2 * v1 + 1];
   m->xy[2 * v1] = 0.5 * (ox + m->xy[2 * v2]);
   m->xy[2 * v1 + 1] = 0.5 * (oy + m->xy[2 * v2 + 1]);
@@ -292,6 +333,23 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd) {
     valences(&c);
     memset(c.touched, 0, (size_t)m->nelems);
     int changed = 0;
+    /* node -> element lists at the start of the pass */
+    int32_t *st = calloc((size_t)m->nnodes + 1, sizeof *st);
+    int32_t *li = malloc(sizeof(int32_t) * (4 * (size_t)m->nelems + 1));
+    int32_t *cn = calloc((size_t)m->nnodes + 1, sizeof *cn);
+    if (st && li && cn) {
+      for (int32_t e = 0; e < m->nelems; e++)
+        if (m->conn[4 * e] >= 0)
+          for (int j = 0; j < 4; j++) st[m->conn[4 * e + j] + 1]++;
+      for (int32_t v = 0; v < m->nnodes; v++) st[v + 1] += st[v];
+      for (int32_t e = 0; e < m->nelems; e++)
+        if (m->conn[4 * e] >= 0)
+          for (int j = 0; j < 4; j++) {
+            int32_t v = m->conn[4 * e + j];
+            li[st[v] + cn[v]++] = e;
+          }
+    }
+
     /* doublets first */
     for (int32_t e = 0; e < m->nelems; e++)
       for (int k = 0; k < 4; k++) {
@@ -310,24 +368,11 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd) {
             qsj(m, m->conn + 4 * f) > 0.05)
           continue; /* each edge once, unless one side is bad */
         if (m->conn[4 * f] < 0) continue;
-        changed += try_swap(&c, e, j);
+        if (st && li) changed += try_swap(&c, e, j, st, li);
       }
     }
-    /* quad collapses (node -> element lists of this pass) */
-    int32_t *st = calloc((size_t)m->nnodes + 1, sizeof *st);
-    int32_t *li = malloc(sizeof(int32_t) * (4 * (size_t)m->nelems + 1));
-    int32_t *cn = calloc((size_t)m->nnodes + 1, sizeof *cn);
+    /* quad collapses */
     if (st && li && cn) {
-      for (int32_t e = 0; e < m->nelems; e++)
-        if (m->conn[4 * e] >= 0)
-          for (int j = 0; j < 4; j++) st[m->conn[4 * e + j] + 1]++;
-      for (int32_t v = 0; v < m->nnodes; v++) st[v + 1] += st[v];
-      for (int32_t e = 0; e < m->nelems; e++)
-        if (m->conn[4 * e] >= 0)
-          for (int j = 0; j < 4; j++) {
-            int32_t v = m->conn[4 * e + j];
-            li[st[v] + cn[v]++] = e;
-          }
       for (int32_t e = 0; e < m->nelems; e++) {
         if (m->conn[4 * e] < 0 || c.touched[e]) continue;
         for (int k = 0; k < 2; k++)

@@ -27,6 +27,10 @@
 
 #include "aq_quad_internal.h"
 
+#ifndef REPAIR_ROUNDS
+#define REPAIR_ROUNDS 3
+#endif
+
 static void centroid(const aq_qt *c, int32_t t, double p[2]) {
   const int32_t *ct = c->m->conn + 4 * t;
   const double *x = c->m->xy;
@@ -945,26 +949,84 @@ static aq_status repair_flat(rm_ctx *r, int32_t e, int k, int *done, int32_t *ad
  * triangle of its domain.  The two triangles merge into the first and
  * last quads of the path, a new node goes on every edge between two
  * quads of the path, and each resulting hexagon is split into quads. */
+/* Would the path (r->prev chain from end back to t) give simple
+ * hexagons?  Checked with placeholder ids for the new nodes; returns the
+ * first element of the path that fails, or -1. */
+static int32_t path_bad_elem(rm_ctx *r, int32_t t, int32_t end) {
+  aq_mesh2d *m = r->m;
+  int32_t path[4096], np = 0;
+  for (int32_t y = end; y >= 0 && np < 4096; y = r->prev[y]) path[np++] = y;
+  if (np >= 4096) return -1;
+  int32_t (*mids)[4] = malloc((size_t)np * sizeof *mids);
+  if (!mids) return -1;
+  for (int32_t i = 0; i < np; i++)
+    for (int j = 0; j < 4; j++) mids[i][j] = -1;
+  for (int32_t i = 1; i + 2 < np; i++) {
+    int j0 = edge_to(r, path[i], path[i + 1]), j1 = edge_to(r, path[i + 1], path[i]);
+    if (j0 >= 0) mids[i][j0] = m->nnodes + (int32_t)i;
+    if (j1 >= 0) mids[i + 1][j1] = m->nnodes + (int32_t)i;
+  }
+  int32_t bad = -1;
+  for (int32_t i = 1; i + 1 < np && bad < 0; i++) {
+    int32_t p[12], pa[8], pb[12];
+    int fpv[12], fa[8], fb[12];
+    int n = elem_poly(m, path[i], mids[i], p, fpv);
+    for (int side = 0; side < 2 && n; side++) {
+      int32_t tri = side == 0 ? path[0] : path[np - 1];
+      int32_t nb = side == 0 ? path[1] : path[np - 2];
+      if (nb != path[i]) continue;
+      int j = edge_to(r, tri, path[i]);
+      int32_t none[4] = {-1, -1, -1, -1};
+      int nt = elem_poly(m, tri, none, pa, fa);
+      memcpy(pb, p, sizeof(int32_t) * (size_t)n);
+      memcpy(fb, fpv, sizeof(int) * (size_t)n);
+      n = j < 0 ? 0 : merge_poly(pa, fa, nt, pb, fb, n, m->conn[4 * tri + j], m->conn[4 * tri + (j + 1) % 3], p, fpv);
+    }
+    int dup = n != 6;
+    for (int a = 0; a < n && !dup; a++)
+      for (int b = a + 1; b < n; b++)
+        if (p[a] == p[b]) dup = 1;
+    if (dup) bad = path[i];
+  }
+  free(mids);
+  return bad;
+}
+
+/* Shortest path of open edges from triangle t through quads to another
+ * triangle of its domain, avoiding quads whose hexagon would not be
+ * simple.  The two triangles merge into the first and last quads of the
+ * path, a new node goes on every edge between two quads of the path, and
+ * each resulting hexagon is split into quads. */
 static aq_status split_path(rm_ctx *r, int32_t t, int *found, int32_t *added) {
   aq_mesh2d *m = r->m;
-  r->cur++;
-  int32_t head = 0, tail = 0, end = -1;
-  r->queue[tail++] = t;
-  r->stamp[t] = r->cur;
-  r->prev[t] = -1;
-  while (head < tail && end < 0) {
-    int32_t x = r->queue[head++];
-    int k = nverts(m, x);
-    for (int j = 0; j < k && end < 0; j++) {
-      if (!rm_open(r, x, j)) continue;
-      int32_t n = r->nbr[4 * x + j];
-      if (r->stamp[n] == r->cur) continue;
-      if (nverts(m, n) == 3 && x == t) continue; /* reached again through a quad */
-      r->stamp[n] = r->cur;
-      r->prev[n] = x;
-      if (nverts(m, n) == 3) end = n;
-      else r->queue[tail++] = n;
+  int32_t end = -1, nblocked = 0, blocked[16];
+  for (int attempt = 0; attempt < 16; attempt++) {
+    r->cur++;
+    int32_t head = 0, tail = 0;
+    end = -1;
+    for (int32_t b = 0; b < nblocked; b++) r->stamp[blocked[b]] = r->cur;
+    r->queue[tail++] = t;
+    r->stamp[t] = r->cur;
+    r->prev[t] = -1;
+    while (head < tail && end < 0) {
+      int32_t x = r->queue[head++];
+      int k = nverts(m, x);
+      for (int j = 0; j < k && end < 0; j++) {
+        if (!rm_open(r, x, j)) continue;
+        int32_t n = r->nbr[4 * x + j];
+        if (r->stamp[n] == r->cur) continue;
+        if (nverts(m, n) == 3 && x == t) continue; /* reached again through a quad */
+        r->stamp[n] = r->cur;
+        r->prev[n] = x;
+        if (nverts(m, n) == 3) end = n;
+        else r->queue[tail++] = n;
+      }
     }
+    if (end < 0) break;
+    int32_t bad = path_bad_elem(r, t, end);
+    if (bad < 0) break;
+    blocked[nblocked++] = bad;
+    end = -1;
   }
   *found = end >= 0;
   if (end < 0) return AQ_OK;
@@ -1087,7 +1149,7 @@ aq_status aq_quad_remove_triangles(aq_mesh2d *m, const aq_boundary *bnd, int32_t
   }
   /* quads with a straight corner at a boundary node (a last-resort
    * pairing made them): re-split with a neighbour */
-  for (int round = 0; round < 3 && s == AQ_OK; round++) {
+  for (int round = 0; round < REPAIR_ROUNDS && s == AQ_OK; round++) {
     int any = 0;
     for (int32_t e = 0; e < m->nelems && s == AQ_OK; e++) {
       if (nverts(m, e) != 4) continue;
