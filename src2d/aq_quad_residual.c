@@ -27,9 +27,6 @@
 
 #include "aq_quad_internal.h"
 
-#ifndef REPAIR_ROUNDS
-#define REPAIR_ROUNDS 3
-#endif
 
 static void centroid(const aq_qt *c, int32_t t, double p[2]) {
   const int32_t *ct = c->m->conn + 4 * t;
@@ -47,6 +44,7 @@ static int merge_poly(const int32_t *p, const int *fp, int np, const int32_t *q,
                       const int *fq, int nq, int32_t a, int32_t b, int32_t *out, int *fout);
 static double hex_plan(const aq_mesh2d *m, const int32_t *p, const int *flat_in, int *chord,
                        int *fan, int *dbl);
+static int poly_simple(const int32_t *p, int n);
 
 /* CCW corners of the quad formed by t and its partner. */
 static void pair_quad(const aq_qt *c, int32_t t, int32_t q[4]) {
@@ -94,7 +92,7 @@ static double template_quality(const aq_qt *c, int32_t x, int j) {
     int fq[4] = {0, 0, 0, 0}, fp[8];
     pair_quad(c, n, q);
     int nn = merge_poly(pt, ft, 4, q, fq, 4, m->conn[4 * x + k], m->conn[4 * x + (k + 1) % 3], p, fp);
-    if (nn != 6) continue;
+    if (nn != 6 || !poly_simple(p, 6)) continue;
     int ch, fa, db;
     double v = hex_plan(m, p, fp, &ch, &fa, &db);
     if (v > best) best = v;
@@ -565,6 +563,14 @@ static int elem_poly(const aq_mesh2d *m, int32_t e, const int32_t mid[4], int32_
   return np;
 }
 
+/* 1 if the n nodes of polygon p are all different. */
+static int poly_simple(const int32_t *p, int n) {
+  for (int a = 0; a < n; a++)
+    for (int b = a + 1; b < n; b++)
+      if (p[a] == p[b]) return 0;
+  return 1;
+}
+
 /* Union of two CCW polygons that share the edge a-b (a->b in P, b->a in
  * Q).  Returns the node count of out, 0 if the edge is not found. */
 static int merge_poly(const int32_t *p, const int *fp, int np, const int32_t *q,
@@ -591,6 +597,21 @@ static int merge_poly(const int32_t *p, const int *fp, int np, const int32_t *q,
 static double poly_quad_sj(const aq_mesh2d *m, int32_t a, int32_t b, int32_t c, int32_t d) {
   const double *x = m->xy;
   return aq_quad_scaled_jacobian(x + 2 * a, x + 2 * b, x + 2 * c, x + 2 * d);
+}
+
+/* 1 if nodes a and b are joined by an edge of some element (a scan of
+ * the whole mesh: used only for the rare hexagon splits). */
+static int nodes_joined(const aq_mesh2d *m, int32_t a, int32_t b) {
+  for (int32_t e = 0; e < m->nelems; e++) {
+    const int32_t *q = m->conn + 4 * e;
+    int k = q[3] < 0 ? 3 : 4;
+    if (q[0] < 0) continue;
+    for (int j = 0; j < k; j++) {
+      int32_t u = q[j], v = q[(j + 1) % k];
+      if ((u == a && v == b) || (u == b && v == a)) return 1;
+    }
+  }
+  return 0;
 }
 
 /* Positions of the two new nodes of the double template (flats at
@@ -628,7 +649,7 @@ static double hex_plan(const aq_mesh2d *m, const int32_t *p, const int *flat_in,
     int ok = 1;
     for (int k = 0; k < 6; k++)
       if (flat[k] && k != i && k != i + 3) ok = 0;
-    if (!ok) continue;
+    if (!ok || nodes_joined(m, p[i], p[i + 3])) continue;
     double q0 = poly_quad_sj(m, p[i], p[i + 1], p[i + 2], p[i + 3]);
     double q1 = poly_quad_sj(m, p[i + 3], p[(i + 4) % 6], p[(i + 5) % 6], p[i]);
     double q = q0 < q1 ? q0 : q1;
@@ -809,7 +830,8 @@ static int tmpl_hex(const rm_ctx *r, int32_t t, int j, int32_t mv, int k, int32_
   mids[j] = mv;
   int nt = elem_poly(m, t, mids, pt, ft);
   elem_poly(m, qn, none, pq, fq);
-  return merge_poly(pt, ft, nt, pq, fq, 4, m->conn[4 * t + k], m->conn[4 * t + (k + 1) % 3], p, fp);
+  int n = merge_poly(pt, ft, nt, pq, fq, 4, m->conn[4 * t + k], m->conn[4 * t + (k + 1) % 3], p, fp);
+  return poly_simple(p, n) ? n : 0;
 }
 
 /* Quality of the template on triangle t, outer edge j; *kbest: the quad
@@ -926,7 +948,8 @@ static aq_status repair_flat(rm_ctx *r, int32_t e, int k, int *done, int32_t *ad
       pf[i] = m->conn[4 * f + i];
     }
     fe[k] = 1;
-    if (merge_poly(pe, fe, 4, pf, ff, 4, pe[j], pe[(j + 1) & 3], p, fp) != 6) continue;
+    if (merge_poly(pe, fe, 4, pf, ff, 4, pe[j], pe[(j + 1) & 3], p, fp) != 6 || !poly_simple(p, 6))
+      continue;
     int ch, fa, db;
     double q = hex_plan(m, p, fp, &ch, &fa, &db);
     if (q > best) {
@@ -962,8 +985,12 @@ static int32_t path_bad_elem(rm_ctx *r, int32_t t, int32_t end) {
   for (int32_t i = 0; i < np; i++)
     for (int j = 0; j < 4; j++) mids[i][j] = -1;
   for (int32_t i = 1; i + 2 < np; i++) {
-    int j0 = edge_to(r, path[i], path[i + 1]), j1 = edge_to(r, path[i + 1], path[i]);
-    if (j0 >= 0) mids[i][j0] = m->nnodes + (int32_t)i;
+    int j0 = edge_to(r, path[i], path[i + 1]), j1 = -1;
+    if (j0 < 0) continue;
+    int32_t a = m->conn[4 * path[i] + j0], b = m->conn[4 * path[i] + (j0 + 1) % 4];
+    for (int k = 0; k < 4; k++)
+      if (m->conn[4 * path[i + 1] + k] == b && m->conn[4 * path[i + 1] + (k + 1) % 4] == a) j1 = k;
+    mids[i][j0] = m->nnodes + (int32_t)i;
     if (j1 >= 0) mids[i + 1][j1] = m->nnodes + (int32_t)i;
   }
   int32_t bad = -1;
@@ -1042,12 +1069,14 @@ static aq_status split_path(rm_ctx *r, int32_t t, int *found, int32_t *added) {
   /* new nodes on the edges between consecutive quads */
   for (int32_t i = 1; i + 2 < np && s == AQ_OK; i++) {
     int32_t e0 = path[i], e1 = path[i + 1];
-    int j0 = edge_to(r, e0, e1), j1 = edge_to(r, e1, e0);
+    int j0 = edge_to(r, e0, e1), j1 = -1;
+    int32_t a = j0 < 0 ? -1 : m->conn[4 * e0 + j0], b = j0 < 0 ? -1 : m->conn[4 * e0 + (j0 + 1) % 4];
+    for (int k = 0; k < 4; k++) /* the same edge seen from e1 (two quads may share two edges) */
+      if (m->conn[4 * e1 + k] == b && m->conn[4 * e1 + (k + 1) % 4] == a) j1 = k;
     if (j0 < 0 || j1 < 0) {
       s = AQ_ERR_INTERNAL;
       break;
     }
-    int32_t a = m->conn[4 * e0 + j0], b = m->conn[4 * e0 + (j0 + 1) % 4];
     double xy[2] = {0.5 * (m->xy[2 * a] + m->xy[2 * b]), 0.5 * (m->xy[2 * a + 1] + m->xy[2 * b + 1])};
     int32_t v;
     s = add_node(m, xy, AQ_NODE_INTERIOR, -1, 0.0, 0.5 * (m->spacing[a] + m->spacing[b]), &v);
@@ -1149,7 +1178,7 @@ aq_status aq_quad_remove_triangles(aq_mesh2d *m, const aq_boundary *bnd, int32_t
   }
   /* quads with a straight corner at a boundary node (a last-resort
    * pairing made them): re-split with a neighbour */
-  for (int round = 0; round < REPAIR_ROUNDS && s == AQ_OK; round++) {
+  for (int round = 0; round < 3 && s == AQ_OK; round++) {
     int any = 0;
     for (int32_t e = 0; e < m->nelems && s == AQ_OK; e++) {
       if (nverts(m, e) != 4) continue;
