@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # bench/run.sh -- build aqmesh in Release and print the benchmark tables.
 #
-#   bash bench/run.sh [SPACING]
+#   bash bench/run.sh [SPACING]      (AQ_BENCH_STAGES=0: pipeline table only)
 #
 # 1. the stage benchmarks (bench_tri, bench_quad, bench_extrude), each of
 #    which prints its own table;
@@ -24,7 +24,10 @@ trap 'rm -rf "$work"' EXIT
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF >/dev/null
 cmake --build "$build" -j2 >/dev/null
 
+# AQ_BENCH_STAGES=0 skips the stage benchmarks (the 10-million-cell
+# extrusion needs about 1.1 GB of memory and a minute).
 for b in bench_tri bench_quad bench_extrude; do
+  [ "${AQ_BENCH_STAGES:-1}" = 1 ] || break
   if [ -x "$build/bench/$b" ]; then
     echo "== $b"
     "$build/bench/$b"
@@ -35,31 +38,48 @@ done
 python3 "$here/grid_model.py" 3 1000 "$h" "$work/grid"
 timer() { if [ -x /usr/bin/time ]; then /usr/bin/time -f "%e %M" "$@" 2>"$work/time" >/dev/null; tail -1 "$work/time"; else local t0=$(date +%s.%N); "$@" >/dev/null 2>&1; echo "$(echo "$(date +%s.%N) - $t0" | bc) 0"; fi; }
 
-echo "== whole 2D pipeline, 3x3 domains, 1000 x 1000, spacing $h"
-printf '%-28s %10s %10s %10s %7s %7s %8s %9s %9s %8s\n' mesher tris_left quads nodes sj_min sj_mean sj>=0.5 irregular seconds peak_MB
-read -r secs kb < <(timer "$build/aqmesh" "$work/grid.aqm" -o "$work/aq" --quiet)
-python3 - "$work/aq/report.json" "$secs" "$kb" <<'PY'
+echo "== 2D pipeline on one geometry: 3x3 domains, 1000 x 1000, spacing $h"
+echo "   (2D s: aqmesh's own stage times from report.json (boundary + triangles [+ quads]);"
+echo "    gmsh: its wall time, which includes writing the .msh file)"
+fmt='%-30s %9s %9s %9s %7s %7s %8s %9s %8s %8s %8s\n'
+printf "$fmt" mesher triangles quads nodes sj_min sj_mean 'sj>=0.5' irregular '2D s' 'wall s' peak_MB
+aq_row() { # elements label
+  read -r secs kb < <(timer "$build/aqmesh" "$work/grid.aqm" -o "$work/aq_$1" --elements "$1" --quiet)
+  python3 - "$work/aq_$1/report.json" "$secs" "$kb" "$2" <<'PY'
 import json, sys
-r = json.load(open(sys.argv[1])); d = r["domains"]
-q = sum(x["quads"] for x in d); tl = sum(x["triangles_left"] for x in d)
-smin = min(x["sj_min"] for x in d); smean = sum(x["sj_mean"] * x["quads"] for x in d) / q
-ge = sum(x["sj_ge_0_5"] * x["quads"] for x in d) / q
-irr = sum(x["irregular_share"] * x["quads"] for x in d) / q
-print("%-28s %10d %10d %10d %7.3f %7.3f %8.3f %9.3f %9.2f %8.0f" % ("aqmesh", tl, q, r["mesh2d"]["nodes"], smin, smean, ge, irr, float(sys.argv[2]), int(sys.argv[3]) / 1024))
+r = json.load(open(sys.argv[1])); d = r["domains"]; t = r["seconds"]
+m = r["mesh2d"]; q = m["quads"]
+two_d = t["boundary"] + t["triangles"] + t["quads"]
+if q:
+    smin = min(x["sj_min"] for x in d)
+    w = lambda k: sum(x[k] * x["quads"] for x in d) / q
+    qual = "%7.3f %7.3f %8.3f %9.3f" % (smin, w("sj_mean"), w("sj_ge_0_5"), w("irregular_share"))
+else:
+    qual = "%7s %7s %8s %9s" % ("-", "-", "-", "-")
+print("%-30s %9d %9d %9d %s %8.2f %8.2f %8.0f" % (sys.argv[4], m["triangles"], q, m["nodes"], qual,
+      two_d, float(sys.argv[2]), int(sys.argv[3]) / 1024))
 PY
-if command -v gmsh >/dev/null; then
-  for cfg in "6 0" "5 0" "6 1" "6 3"; do
-    set -- $cfg
-    args=(-setnumber Mesh.Algorithm "$1")
-    name="gmsh alg $1"
-    if [ "$2" != 0 ]; then
-      args+=(-setnumber Mesh.RecombineAll 1 -setnumber Mesh.RecombinationAlgorithm "$2")
-      [ "$2" = 1 ] && name="$name blossom" || name="$name full-quad"
-    fi
-    read -r secs kb < <(timer gmsh -2 "$work/grid.geo" -o "$work/g.msh" -format msh2 "${args[@]}")
-    read -r nt nq nn smin smean ge irr < <("$build/bench/bench_msh_quality" "$work/g.msh")
-    printf '%-28s %10d %10d %10d %7.3f %7.3f %8.3f %9.3f %9.2f %8.0f\n' "$name" "$nt" "$nq" "$nn" "$smin" "$smean" "$ge" "$irr" "$secs" "$((kb / 1024))"
-  done
+}
+gmsh_row() { # label geo args...
+  local label=$1 geo=$2; shift 2
+  read -r secs kb < <(timer gmsh -2 "$geo" -o "$work/g.msh" -format msh2 "$@")
+  read -r nt nq nn smin smean ge irr < <("$build/bench/bench_msh_quality" "$work/g.msh")
+  if [ "$nq" = 0 ]; then smin=-; smean=-; ge=-; irr=-; fi
+  printf "$fmt" "$label" "$nt" "$nq" "$nn" "$smin" "$smean" "$ge" "$irr" "$secs" "$secs" "$((kb / 1024))"
+}
+aq_row tri "aqmesh triangles"
+have_gmsh=0
+command -v gmsh >/dev/null && have_gmsh=1
+if [ $have_gmsh = 1 ]; then
+  gmsh_row "gmsh -2 Algorithm 6" "$work/grid.geo" -setnumber Mesh.Algorithm 6
+  gmsh_row "gmsh -2 Algorithm 5" "$work/grid.geo" -setnumber Mesh.Algorithm 5
+fi
+aq_row quad "aqmesh all-quad"
+if [ $have_gmsh = 1 ]; then
+  gmsh_row "gmsh alg 6 + Blossom" "$work/grid.geo" -setnumber Mesh.Algorithm 6 \
+    -setnumber Mesh.RecombineAll 1 -setnumber Mesh.RecombinationAlgorithm 1
+  gmsh_row "gmsh alg 6 + Blossom full-quad" "$work/grid.geo" -setnumber Mesh.Algorithm 6 \
+    -setnumber Mesh.RecombineAll 1 -setnumber Mesh.RecombinationAlgorithm 3
 else
   echo "(gmsh not installed: apt-get install gmsh to compare)"
 fi
