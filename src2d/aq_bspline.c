@@ -13,8 +13,9 @@
  *           at points satisfying the Schoenberg-Whitney condition, hence
  *           non-singular; the corners are put back with the rank-2
  *           Sherman-Morrison-Woodbury correction.
- * Evaluation sums the four basis functions that are non-zero on the knot
- * span of u, each computed by the Cox-de Boor recursion.
+ * Evaluation runs de Boor's algorithm on the four control points of the
+ * knot span of u; the Cox-de Boor recursion builds the system's rows and
+ * answers aq_bspline_basis.
  */
 #include "aq_bspline.h"
 
@@ -76,15 +77,44 @@ static double norm_u(const aq_bspline *s, double u) {
   return w;
 }
 
+/* Derivative of order der (0..2) at u by de Boor's algorithm: the der-th
+ * derivative is a spline of degree 3-der on the same knots whose control
+ * points are scaled differences of the curve's; evaluating it on the knot
+ * span of u costs a few dozen flops (same values as summing the Cox-de Boor
+ * basis functions, up to rounding).  w is in range, k its knot span. */
+static void eval_span(const aq_bspline *s, double w, int32_t k, int der, double out[2]) {
+  const double *U = s->knots;
+  double d[4][2];
+  for (int j = 0; j < 4; j++) {
+    d[j][0] = s->cp[2 * (k - 3 + j)];
+    d[j][1] = s->cp[2 * (k - 3 + j) + 1];
+  }
+  int p = 3, lo = 0; /* d[lo..3] hold control points k-3+lo .. k */
+  for (int r = 0; r < der; r++, p--) {
+    lo++;
+    for (int j = 3; j >= lo; j--) {
+      int32_t g = k - 3 + j; /* Q_g = p (P_g - P_{g-1}) / (U_{g+p} - U_g) */
+      double f = (double)p / (U[g + p] - U[g]);
+      d[j][0] = f * (d[j][0] - d[j - 1][0]);
+      d[j][1] = f * (d[j][1] - d[j - 1][1]);
+    }
+  }
+  for (int r = 1; r <= p; r++) {
+    for (int j = 3; j >= lo + r; j--) {
+      int32_t g = k - 3 + j;
+      double a = (w - U[g]) / (U[g + p + 1 - r] - U[g]);
+      d[j][0] = (1.0 - a) * d[j - 1][0] + a * d[j][0];
+      d[j][1] = (1.0 - a) * d[j - 1][1] + a * d[j][1];
+    }
+  }
+  out[0] = d[3][0];
+  out[1] = d[3][1];
+}
+
+/* Derivative of order der at any u (wrapped or clamped first). */
 static void eval_der(const aq_bspline *s, double u, int der, double out[2]) {
   double w = norm_u(s, u);
-  int32_t k = find_span(s, w);
-  out[0] = out[1] = 0.0;
-  for (int32_t i = k - 3; i <= k; i++) {
-    double n = cdb(s->knots, i, 3, w, der, k, 0.0);
-    out[0] += n * s->cp[2 * i];
-    out[1] += n * s->cp[2 * i + 1];
-  }
+  eval_span(s, w, find_span(s, w), der, out);
 }
 
 void aq_bspline_eval(const aq_bspline *s, double u, double xy[2]) { eval_der(s, u, 0, xy); }
@@ -293,8 +323,16 @@ static double gl5(const aq_bspline *s, double a, double b) {
                               0.9061798459386640, -0.9061798459386640};
   static const double w[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665,
                               0.2369268850561891, 0.2369268850561891};
-  double h = 0.5 * (b - a), m = 0.5 * (a + b), acc = 0.0;
-  for (int i = 0; i < 5; i++) acc += w[i] * speed(s, m + h * x[i]);
+  /* [a, b] lies within one knot span (callers split at the knots): find it
+   * once, at the midpoint */
+  double h = 0.5 * (b - a), wm = norm_u(s, 0.5 * (a + b)), acc = 0.0;
+  int32_t k = find_span(s, wm);
+  for (int i = 0; i < 5; i++) {
+    double d[2], wi = wm + h * x[i];
+    if (wi >= s->knots[k] && wi <= s->knots[k + 1]) eval_span(s, wi, k, 1, d);
+    else eval_der(s, a + (1.0 + x[i]) * h, 1, d); /* not within the span */
+    acc += w[i] * sqrt(d[0] * d[0] + d[1] * d[1]);
+  }
   return acc * h;
 }
 
@@ -322,7 +360,13 @@ static double next_break(const aq_bspline *s, double u) {
     int32_t mid = lo + (hi - lo) / 2;
     if (s->t[mid] > w) hi = mid; else lo = mid + 1;
   }
-  return s->t[lo] + shift;
+  double nb = s->t[lo] + shift;
+  if (!(nb > u)) { /* rounding of the shift: take the break after it */
+    if (lo < last) nb = s->t[lo + 1] + shift;
+    else if (s->closed) nb = s->t[1] + shift + (s->umax - s->umin);
+    else nb = INFINITY;
+  }
+  return nb;
 }
 
 double aq_bspline_arclen(const aq_bspline *s, double u0, double u1) {

@@ -98,10 +98,14 @@ void aq_discretise_counts(const aq_ganalysis *a, const aq_bgeom *g, int32_t *ne,
 static int32_t find_piece(const aq_bgeom *g, int32_t s, double u) {
   int32_t i0 = g->pt_start[s], i1 = g->pt_start[s + 1] - 1;
   int up = g->pt_u[i1] >= g->pt_u[i0];
-  for (int32_t i = i0; i < i1 - 1; i++) {
-    if (up ? u <= g->pt_u[i + 1] : u >= g->pt_u[i + 1]) return i - i0;
+  /* first piece i in [i0, i1-1) whose end pt_u[i+1] is at or past u, else
+   * the last one; binary search as the parameters are monotonic */
+  int32_t lo = i0, hi = i1 - 1;
+  while (lo < hi) {
+    int32_t mid = lo + (hi - lo) / 2;
+    if (up ? u <= g->pt_u[mid + 1] : u >= g->pt_u[mid + 1]) hi = mid; else lo = mid + 1;
   }
-  return i1 - 1 - i0;
+  return lo - i0;
 }
 
 void aq_boundary_eval(const aq_boundary *b, int32_t seg, double u, double xy[2]) {
