@@ -127,6 +127,7 @@ double aq_boundary_spacing_at(const aq_boundary *b, int32_t seg, double u) {
     return g->pt_h[i] + t * (g->pt_h[i + 1] - g->pt_h[i]);
   }
   i += find_piece(g, seg, u);
+  if (g->pt_h[i] == g->pt_h[i + 1]) return g->pt_h[i]; /* constant: no arc length needed */
   const aq_bspline *sp = g->spline[b->seg_curve[seg]];
   double L = g->pt_s[i + 1] - g->pt_s[i];
   double lo = g->pt_u[i] < g->pt_u[i + 1] ? g->pt_u[i] : g->pt_u[i + 1];
@@ -316,7 +317,9 @@ static int edges_meet(const double *p, const double *q, const double *r, const d
 }
 
 aq_status aq_discretise_check_crossings(const aq_model *m, const aq_boundary *b, aq_diag *d) {
-  int32_t n = b->nedges;
+  int32_t n = b->nedges, ncurved = 0;
+  for (int32_t s = 0; s < b->nsegs; s++) ncurved += b->seg_curved[s] != 0;
+  if (ncurved == 0) return AQ_OK; /* straight edges were checked by the model validator */
   ebox *bx = malloc(sizeof *bx * ((size_t)n + 1));
   if (!bx) return AQ_ERR_NOMEM;
   for (int32_t e = 0; e < n; e++) {

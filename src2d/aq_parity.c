@@ -55,6 +55,33 @@ static int32_t best_edge(const aq_ganalysis *a, const double *ideal, const int32
   return best;
 }
 
+/* Heap entry: a tentative key of vertex v (stale once key[v] changed). */
+typedef struct hentry { double key; int32_t v; } hentry;
+
+static int hless(const hentry *a, const hentry *b) {
+  return a->key < b->key || (a->key == b->key && a->v < b->v);
+}
+
+static void heap_up(hentry *h, int32_t i) {
+  while (i > 0) {
+    int32_t p = (i - 1) / 2;
+    if (!hless(&h[i], &h[p])) break;
+    hentry t = h[i]; h[i] = h[p]; h[p] = t;
+    i = p;
+  }
+}
+
+static void heap_down(hentry *h, int32_t n, int32_t i) {
+  for (;;) {
+    int32_t l = 2 * i + 1, r = l + 1, m = i;
+    if (l < n && hless(&h[l], &h[m])) m = l;
+    if (r < n && hless(&h[r], &h[m])) m = r;
+    if (m == i) break;
+    hentry t = h[i]; h[i] = h[m]; h[m] = t;
+    i = m;
+  }
+}
+
 aq_status aq_parity_control(const aq_model *m, const aq_ganalysis *a, const double *ideal,
                             int32_t *ne, int32_t *seg_added) {
   int32_t nl = m->nloops, nv = nl + 1, ns = a->nsegs, out = nl;
@@ -69,7 +96,9 @@ aq_status aq_parity_control(const aq_model *m, const aq_ganalysis *a, const doub
   int8_t *intree = calloc((size_t)nv, 1);
   int8_t *odd = calloc((size_t)nv, 1);
   int8_t *root = calloc((size_t)nv, 1);
-  if (!adj_start || !adj || !cost || !bedge || !key || !par || !order || !intree || !odd || !root)
+  hentry *heap = malloc(sizeof(hentry) * (2 * (size_t)ns + 1)); /* one push per segment side */
+  if (!adj_start || !adj || !cost || !bedge || !key || !par || !order || !intree || !odd ||
+      !root || !heap)
     goto done;
   memset(seg_added, 0, sizeof(int32_t) * (size_t)ns);
   for (int32_t s = 0; s < ns; s++) {
@@ -97,16 +126,25 @@ aq_status aq_parity_control(const aq_model *m, const aq_ganalysis *a, const doub
     for (int32_t i = m->loop_start[l]; i < m->loop_start[l + 1]; i++) c += ne[a->loop_edge[i]];
     odd[l] = (int8_t)(c & 1);
   }
-  /* Prim's minimum spanning forest, OUTSIDE first, O(V^2 + E) */
+  /* Prim's minimum spanning forest, OUTSIDE first, O(E log E): a binary
+   * heap of (key, vertex) entries with lazy deletion picks the vertex of
+   * least key, ties to the lowest index (as a linear scan would). */
   for (int32_t v = 0; v < nv; v++) { key[v] = INFINITY; par[v] = -1; }
-  int32_t norder = 0;
+  int32_t norder = 0, hn = 0, scan = 0;
   for (;;) {
     int32_t v = -1;
-    for (int32_t w = 0; w < nv; w++)
-      if (!intree[w] && key[w] < INFINITY && (v < 0 || key[w] < key[v])) v = w;
+    while (hn > 0 && v < 0) {
+      hentry top = heap[0];
+      heap[0] = heap[--hn];
+      heap_down(heap, hn, 0);
+      if (!intree[top.v] && top.key == key[top.v]) v = top.v;
+    }
     if (v < 0) { /* start a new component: OUTSIDE, else the first loop left */
       if (!intree[out]) v = out;
-      else for (int32_t w = 0; w < nv && v < 0; w++) if (!intree[w]) v = w;
+      else {
+        while (scan < nv && intree[scan]) scan++;
+        if (scan < nv) v = scan;
+      }
       if (v < 0) break;
       root[v] = 1;
     }
@@ -116,7 +154,13 @@ aq_status aq_parity_control(const aq_model *m, const aq_ganalysis *a, const doub
       int32_t s = adj[k];
       int32_t l = a->seg_loop_l[s], r = a->seg_loop_r[s] >= 0 ? a->seg_loop_r[s] : out;
       int32_t w = l == v ? r : l;
-      if (!intree[w] && cost[s] < key[w]) { key[w] = cost[s]; par[w] = s; }
+      if (!intree[w] && cost[s] < key[w]) {
+        key[w] = cost[s];
+        par[w] = s;
+        heap[hn].key = cost[s];
+        heap[hn].v = w;
+        heap_up(heap, hn++);
+      }
     }
   }
   /* leaves first: an odd vertex flips the segment to its parent */
@@ -138,6 +182,6 @@ aq_status aq_parity_control(const aq_model *m, const aq_ganalysis *a, const doub
   st = AQ_OK;
 done:
   free(adj_start); free(adj); free(cost); free(bedge); free(key); free(par);
-  free(order); free(intree); free(odd); free(root);
+  free(order); free(intree); free(odd); free(root); free(heap);
   return st;
 }

@@ -1,7 +1,8 @@
 /* test_boundary.c -- geometry analysis, discretisation and parity control on
  * fixed models: the spec's two-domain example (built directly and parsed),
  * a 6x6 grid of domains, touching zones, a domain with holes, a thin strip,
- * strongly graded spacing, and a curve that bulges over an edge. */
+ * strongly graded spacing, a curve that bulges over an edge, and two big
+ * inputs: a closed curve of 5,000 points and a 20x20 grid of domains. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -372,8 +373,68 @@ static void test_bulge(void) {
   aq_model_destroy(m);
 }
 
+/* A closed curve of 5,000 points with the spacing equal to the point
+ * distance: one boundary edge per model edge, all nodes on the spline, the
+ * spacing field read back at every edge midpoint. */
+static void test_long_curve(void) {
+  enum { N = 5000 };
+  double *xyh = malloc(sizeof(double) * 3 * N);
+  int *ids = malloc(sizeof(int) * (N + 1));
+  if (!xyh || !ids) abort();
+  double R = 500.0, h = 2.0 * 3.14159265358979323846 * R / N;
+  for (int i = 0; i < N; i++) {
+    double t = 2.0 * 3.14159265358979323846 * i / N, r = R * (1.0 + 0.05 * sin(7.0 * t));
+    xyh[3 * i] = r * cos(t);
+    xyh[3 * i + 1] = r * sin(t);
+    xyh[3 * i + 2] = h;
+    ids[i] = i + 1;
+  }
+  ids[N] = 1;
+  aq_model *m = tb_new(N, xyh);
+  tb_curve(m, ids, N + 1, 7);
+  tb_domain(m, "A");
+  tb_loop(m, ids, N);
+  aq_boundary *b = NULL;
+  aq_diag d;
+  aq_diag_clear(&d);
+  aq_status st = aq_boundary_build(m, NULL, &b, &d);
+  AQ_CHECK_MSG(st == AQ_OK, "long curve: %s", d.msg);
+  if (b) {
+    check_props(b, "long curve");
+    AQ_CHECK(b->nsegs == 1 && b->seg_curved[0]);
+    AQ_CHECK_MSG(b->nedges == N, "long curve: %d edges", b->nedges);
+    AQ_CHECK(b->nnodes == N);
+    /* aq_boundary_spacing_at at every edge midpoint: the constant spacing */
+    aq_spacing_stats ss = aq_boundary_spacing_stats(b);
+    /* edges follow the local point distance, which the wobble makes differ
+     * from the mean distance h by up to about 10 % */
+    AQ_CHECK_MSG(ss.min > 0.9 && ss.max < 1.12, "long curve: edge/spacing ratios in [%g, %g]", ss.min, ss.max);
+    printf("long curve: %d nodes, ratio range [%.6f, %.6f]\n", b->nnodes, ss.min, ss.max);
+  }
+  aq_boundary_destroy(b);
+  aq_model_destroy(m);
+  free(xyh);
+  free(ids);
+}
+
+/* A 20x20 grid of domains: characteristic points everywhere, parity holds. */
+static void test_big_grid(void) {
+  char *t = aq_randmodel_grid(11, 20, 20);
+  aq_boundary *b = build_text(t, "grid 20x20");
+  free(t);
+  if (!b) return;
+  AQ_CHECK(b->ndomains == 400);
+  AQ_CHECK(b->nchar == 19 * 19 + 4 * 19);
+  AQ_CHECK(b->nsegs == 2 * 20 * 21);
+  printf("grid 20x20: %d nodes, %d edges, %d parity points\n", b->nnodes, b->nedges,
+         parity_total(b));
+  aq_boundary_destroy(b);
+}
+
 int main(void) {
   test_spec();
+  test_long_curve();
+  test_big_grid();
   test_grid();
   test_touching();
   test_holes();

@@ -63,6 +63,21 @@ int main(void) {
   cl[21] = cl[1];
   check_interpolates(cl, 11, 1);
   check_interpolates(cl, 10, 1);
+  /* long curves (banded solver): 5,000 unevenly spaced points of a wavy
+   * outline, as an open and as a closed curve */
+  {
+    int nbig = 5000;
+    double *big = malloc(sizeof(double) * 2 * (size_t)nbig);
+    if (!big) abort();
+    for (int i = 0; i < nbig; i++) {
+      double t = 2 * M_PI * (i + 0.4 * sin(0.37 * i)) / nbig, r = 5 + 0.8 * sin(40 * t);
+      big[2 * i] = r * cos(t);
+      big[2 * i + 1] = r * sin(t);
+    }
+    check_interpolates(big, nbig, 0);
+    check_interpolates(big, nbig, 1);
+    free(big);
+  }
   /* minimal cases */
   double three[] = {0, 0, 1, 1, 2, 0};
   check_interpolates(three, 3, 0);
