@@ -303,11 +303,6 @@ nomem:
 
 typedef struct ebox { double x0, x1, y0, y1; int32_t e; } ebox;
 
-static int cmp_box(const void *pa, const void *pb) {
-  const ebox *a = pa, *b = pb;
-  return a->x0 < b->x0 ? -1 : (a->x0 > b->x0);
-}
-
 /* 1 if edges (p,q) and (r,s) (no shared node) touch or cross. */
 static int edges_meet(const double *p, const double *q, const double *r, const double *s) {
   int o1 = aq_orient2d_exact_sign(p, q, r), o2 = aq_orient2d_exact_sign(p, q, s);
@@ -316,12 +311,42 @@ static int edges_meet(const double *p, const double *q, const double *r, const d
   return !(o1 * o2 > 0 || o3 * o4 > 0);
 }
 
+/* 1 if boundary edges e and f (boxes overlapping) touch improperly. */
+static int pair_meets(const aq_boundary *b, int32_t e, int32_t f) {
+  int32_t a0 = b->edge[2 * e], a1 = b->edge[2 * e + 1];
+  int32_t c0 = b->edge[2 * f], c1 = b->edge[2 * f + 1];
+  if (a0 == c0 || a0 == c1 || a1 == c0 || a1 == c1) {
+    /* one shared node s: the edges must not fold onto each other */
+    int32_t sn = (a0 == c0 || a0 == c1) ? a0 : a1, p = sn == a0 ? a1 : a0,
+            q = (c0 == sn) ? c1 : c0;
+    if (p == q) return 0;
+    const double *xs = b->xy + 2 * sn, *xp = b->xy + 2 * p, *xq = b->xy + 2 * q;
+    return aq_orient2d_exact_sign(xs, xp, xq) == 0 &&
+           (xp[0] - xs[0]) * (xq[0] - xs[0]) + (xp[1] - xs[1]) * (xq[1] - xs[1]) > 0.0;
+  }
+  return edges_meet(b->xy + 2 * a0, b->xy + 2 * a1, b->xy + 2 * c0, b->xy + 2 * c1);
+}
+
+static int32_t cell_of(double v, double lo, double cs, int32_t n) {
+  double c = (v - lo) / cs;
+  if (!(c > 0.0)) return 0;
+  if (c >= (double)n) return n - 1;
+  return (int32_t)c;
+}
+
+/* The pairs are found with a uniform grid over the box of the curved
+ * edges: every edge that reaches that box is listed in the cells its box
+ * covers, and a pair with at least one curved edge is tested once, in the
+ * cell holding the low corner of the intersection of their boxes.  About
+ * one edge per cell, so the work is linear in the number of edges for
+ * boundaries whose edges are about as long as their neighbours. */
 aq_status aq_discretise_check_crossings(const aq_model *m, const aq_boundary *b, aq_diag *d) {
   int32_t n = b->nedges, ncurved = 0;
   for (int32_t s = 0; s < b->nsegs; s++) ncurved += b->seg_curved[s] != 0;
   if (ncurved == 0) return AQ_OK; /* straight edges were checked by the model validator */
   ebox *bx = malloc(sizeof *bx * ((size_t)n + 1));
   if (!bx) return AQ_ERR_NOMEM;
+  double X0 = INFINITY, X1 = -INFINITY, Y0 = INFINITY, Y1 = -INFINITY;
   for (int32_t e = 0; e < n; e++) {
     const double *p = b->xy + 2 * b->edge[2 * e], *q = b->xy + 2 * b->edge[2 * e + 1];
     bx[e].x0 = p[0] < q[0] ? p[0] : q[0];
@@ -329,38 +354,78 @@ aq_status aq_discretise_check_crossings(const aq_model *m, const aq_boundary *b,
     bx[e].y0 = p[1] < q[1] ? p[1] : q[1];
     bx[e].y1 = p[1] < q[1] ? q[1] : p[1];
     bx[e].e = e;
+    if (b->seg_curved[b->edge_seg[e]]) {
+      if (bx[e].x0 < X0) X0 = bx[e].x0;
+      if (bx[e].x1 > X1) X1 = bx[e].x1;
+      if (bx[e].y0 < Y0) Y0 = bx[e].y0;
+      if (bx[e].y1 > Y1) Y1 = bx[e].y1;
+    }
   }
-  qsort(bx, (size_t)n, sizeof *bx, cmp_box);
-  for (int32_t i = 0; i < n; i++) {
-    int32_t e = bx[i].e;
-    for (int32_t j = i + 1; j < n && bx[j].x0 <= bx[i].x1; j++) {
-      int32_t f = bx[j].e;
-      if (bx[j].y0 > bx[i].y1 || bx[j].y1 < bx[i].y0) continue;
-      if (!b->seg_curved[b->edge_seg[e]] && !b->seg_curved[b->edge_seg[f]]) continue;
-      int32_t a0 = b->edge[2 * e], a1 = b->edge[2 * e + 1];
-      int32_t c0 = b->edge[2 * f], c1 = b->edge[2 * f + 1];
-      int meet;
-      if (a0 == c0 || a0 == c1 || a1 == c0 || a1 == c1) {
-        /* one shared node s: the edges must not fold onto each other */
-        int32_t sn = (a0 == c0 || a0 == c1) ? a0 : a1, p = sn == a0 ? a1 : a0,
-                q = (c0 == sn) ? c1 : c0;
-        if (p == q) continue;
-        const double *xs = b->xy + 2 * sn, *xp = b->xy + 2 * p, *xq = b->xy + 2 * q;
-        meet = aq_orient2d_exact_sign(xs, xp, xq) == 0 &&
-               (xp[0] - xs[0]) * (xq[0] - xs[0]) + (xp[1] - xs[1]) * (xq[1] - xs[1]) > 0.0;
-      } else {
-        meet = edges_meet(b->xy + 2 * a0, b->xy + 2 * a1, b->xy + 2 * c0, b->xy + 2 * c1);
-      }
-      if (meet) {
-        int32_t cs = b->seg_curved[b->edge_seg[e]] ? b->edge_seg[e] : b->edge_seg[f];
-        int32_t c = b->seg_curve[cs];
-        free(bx);
-        return aq_diag_set(d, AQ_ERR_GEOMETRY, m->path, m->curve_line[c],
-                           "curve crosses another boundary edge once discretised "
-                           "(it bulges over a nearby edge; add points to the curve)");
+  /* candidates: edges whose box reaches the curved edges' box */
+  int32_t nc = 0;
+  double ext = 0.0;
+  for (int32_t e = 0; e < n; e++) {
+    if (bx[e].x1 < X0 || bx[e].x0 > X1 || bx[e].y1 < Y0 || bx[e].y0 > Y1) continue;
+    bx[nc++] = bx[e];
+    ext += fmax(bx[e].x1 - bx[e].x0, bx[e].y1 - bx[e].y0);
+  }
+  double W = X1 - X0, H = Y1 - Y0;
+  double cs = fmax(ext / (double)nc, sqrt(W * H / (double)nc));
+  if (!(cs > 0.0)) cs = fmax(W, H) > 0.0 ? fmax(W, H) / (double)nc : 1.0;
+  double fx = W / cs + 1.0, fy = H / cs + 1.0;
+  double cap = 4.0 * (double)nc + 16.0;
+  if (fx * fy > cap) { double r = sqrt(fx * fy / cap); fx /= r; fy /= r; }
+  int32_t nx = fx < 1.0 ? 1 : (int32_t)fx, ny = fy < 1.0 ? 1 : (int32_t)fy;
+  double csx = W > 0.0 ? W / nx : 1.0, csy = H > 0.0 ? H / ny : 1.0;
+  size_t ncell = (size_t)nx * (size_t)ny;
+  int64_t *cstart = calloc(ncell + 1, sizeof(int64_t));
+  if (!cstart) { free(bx); return AQ_ERR_NOMEM; }
+  for (int32_t i = 0; i < nc; i++) {
+    int32_t ix0 = cell_of(bx[i].x0, X0, csx, nx), ix1 = cell_of(bx[i].x1, X0, csx, nx);
+    int32_t iy0 = cell_of(bx[i].y0, Y0, csy, ny), iy1 = cell_of(bx[i].y1, Y0, csy, ny);
+    for (int32_t iy = iy0; iy <= iy1; iy++)
+      for (int32_t ix = ix0; ix <= ix1; ix++) cstart[(size_t)iy * (size_t)nx + (size_t)ix + 1]++;
+  }
+  for (size_t c = 0; c < ncell; c++) cstart[c + 1] += cstart[c];
+  int32_t *cl = malloc(sizeof(int32_t) * ((size_t)cstart[ncell] + 1));
+  int64_t *fill = malloc(sizeof(int64_t) * (ncell + 1));
+  if (!cl || !fill) { free(bx); free(cstart); free(cl); free(fill); return AQ_ERR_NOMEM; }
+  memcpy(fill, cstart, sizeof(int64_t) * ncell);
+  for (int32_t i = 0; i < nc; i++) {
+    int32_t ix0 = cell_of(bx[i].x0, X0, csx, nx), ix1 = cell_of(bx[i].x1, X0, csx, nx);
+    int32_t iy0 = cell_of(bx[i].y0, Y0, csy, ny), iy1 = cell_of(bx[i].y1, Y0, csy, ny);
+    for (int32_t iy = iy0; iy <= iy1; iy++)
+      for (int32_t ix = ix0; ix <= ix1; ix++) cl[fill[(size_t)iy * (size_t)nx + (size_t)ix]++] = i;
+  }
+  free(fill);
+  int32_t hit_seg = -1;
+  for (size_t c = 0; c < ncell && hit_seg < 0; c++) {
+    int32_t cx = (int32_t)(c % (size_t)nx), cy = (int32_t)(c / (size_t)nx);
+    for (int64_t p = cstart[c]; p < cstart[c + 1] && hit_seg < 0; p++) {
+      const ebox *A = &bx[cl[p]];
+      int ca = b->seg_curved[b->edge_seg[A->e]] != 0;
+      for (int64_t q = p + 1; q < cstart[c + 1]; q++) {
+        const ebox *B = &bx[cl[q]];
+        int cb = b->seg_curved[b->edge_seg[B->e]] != 0;
+        if (!ca && !cb) continue;
+        if (B->x0 > A->x1 || B->x1 < A->x0 || B->y0 > A->y1 || B->y1 < A->y0) continue;
+        /* test the pair only in the cell of its boxes' common low corner */
+        if (cell_of(fmax(A->x0, B->x0), X0, csx, nx) != cx ||
+            cell_of(fmax(A->y0, B->y0), Y0, csy, ny) != cy)
+          continue;
+        if (pair_meets(b, A->e, B->e)) {
+          hit_seg = ca ? b->edge_seg[A->e] : b->edge_seg[B->e];
+          break;
+        }
       }
     }
   }
   free(bx);
+  free(cstart);
+  free(cl);
+  if (hit_seg >= 0)
+    return aq_diag_set(d, AQ_ERR_GEOMETRY, m->path, m->curve_line[b->seg_curve[hit_seg]],
+                       "curve crosses another boundary edge once discretised "
+                       "(it bulges over a nearby edge; add points to the curve)");
   return AQ_OK;
 }
