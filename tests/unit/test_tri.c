@@ -313,14 +313,23 @@ static void run_model_text(const char *name, char *text) {
   aq_model_destroy(m);
 }
 
+/* The property test of the triangulation: 200 random polar models (the
+ * random-model family of the boundary tests) must all mesh, pass the
+ * checker with DELAUNAY | PARITY, and meet the spacing and angle targets. */
+enum { N_RANDOM_POLAR = 200 };
+
 static void random_models(void) {
   char name[64];
-  for (uint64_t seed = 1; seed <= 25; seed++) {
+  int meshed = 0;
+  for (uint64_t seed = 1; seed <= N_RANDOM_POLAR; seed++) {
     snprintf(name, sizeof name, "polar seed %llu", (unsigned long long)seed);
     aq_model *m = NULL;
     aq_diag d;
     aq_diag_clear(&d);
-    if (aq_randmodel_polar_model(seed, &m, NULL, NULL, &d) != AQ_OK) continue;
+    aq_status gs = aq_randmodel_polar_model(seed, &m, NULL, NULL, &d);
+    AQ_CHECK_MSG(gs == AQ_OK, "%s: generator: %s", name, d.msg);
+    if (gs != AQ_OK) continue;
+    meshed++;
     aq_boundary *b = NULL;
     aq_status st = aq_boundary_build(m, NULL, &b, &d);
     AQ_CHECK_MSG(st == AQ_OK, "%s: boundary: %s", name, d.msg);
@@ -343,6 +352,7 @@ static void random_models(void) {
     aq_boundary_destroy(b);
     aq_model_destroy(m);
   }
+  printf("random polar models meshed and checked: %d of %d\n", meshed, N_RANDOM_POLAR);
   for (uint64_t seed = 1; seed <= 3; seed++) {
     snprintf(name, sizeof name, "grid 4x3 seed %llu", (unsigned long long)seed);
     run_model_text(name, aq_randmodel_grid(seed, 4, 3));
