@@ -1,32 +1,10 @@
 /* aq_extrude.c -- 2D mesh x layer stack -> columns of 3D cells
  * (aq_extrude.h describes the numbering and the pinch-out cases). */
-#if defined(__linux__) && !defined(_DEFAULT_SOURCE)
-#define _DEFAULT_SOURCE /* madvise(MADV_HUGEPAGE) */
-#endif
 #include <stdlib.h>
 #include <string.h>
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
 
+#include "aq_alloc.h"
 #include "aq_extrude.h"
-
-/* malloc for big arrays: on Linux, 2 MiB aligned and advised to use
- * transparent huge pages (first-touch page faults dominate otherwise).
- * The result is released with free().  NULL on OOM. */
-static void *big_alloc(size_t bytes) {
-  if (bytes == 0) bytes = 1;
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  if (bytes >= ((size_t)8 << 20)) {
-    void *p = NULL;
-    size_t huge = (size_t)2 << 20;
-    if (posix_memalign(&p, huge, bytes) != 0) return NULL;
-    (void)madvise(p, (bytes + huge - 1) / huge * huge, MADV_HUGEPAGE);
-    return p;
-  }
-#endif
-  return malloc(bytes);
-}
 
 void aq_mesh3d_destroy(aq_mesh3d *m) {
   if (!m) return;
@@ -231,7 +209,7 @@ static void emit_plain(emitter *E, const ctx *X) {
  * number of distinct 3D nodes.  NULL on OOM. */
 static int32_t *build_map(const aq_stack *st, int64_t *nnodes) {
   size_t n2 = (size_t)st->nnodes, L = (size_t)st->nlevels;
-  int32_t *map = big_alloc(sizeof(int32_t) * L * n2);
+  int32_t *map = aq_big_alloc(sizeof(int32_t) * L * n2);
   if (!map) return NULL;
   int64_t next = 0;
   for (size_t k = 0; k < L; k++) {
@@ -332,10 +310,10 @@ aq_status aq_extrude(const aq_mesh2d *m2, const aq_stack *st, aq_mesh3d **out,
   /* nodes */
   m->nnodes = (int32_t)nn;
   size_t nnz = nn > 0 ? (size_t)nn : 1;
-  m->xyz = big_alloc(sizeof(double) * 3 * nnz);
-  m->elevation = big_alloc(sizeof(double) * nnz);
-  m->node2d = big_alloc(sizeof(int32_t) * nnz);
-  m->node_level = big_alloc(sizeof(int32_t) * nnz);
+  m->xyz = aq_big_alloc(sizeof(double) * 3 * nnz);
+  m->elevation = aq_big_alloc(sizeof(double) * nnz);
+  m->node2d = aq_big_alloc(sizeof(int32_t) * nnz);
+  m->node_level = aq_big_alloc(sizeof(int32_t) * nnz);
   if (!m->xyz || !m->elevation || !m->node2d || !m->node_level) goto nomem;
   {
     size_t n2 = (size_t)m2->nnodes, next = 0;
@@ -355,13 +333,13 @@ aq_status aq_extrude(const aq_mesh2d *m2, const aq_stack *st, aq_mesh3d **out,
 
   /* cells */
   size_t nc = E.nc > 0 ? (size_t)E.nc : 1;
-  m->types = big_alloc(nc);
-  m->offsets = big_alloc(sizeof(int32_t) * (nc + 1));
-  m->conn = big_alloc(sizeof(int32_t) * (E.nconn > 0 ? (size_t)E.nconn : 1));
-  m->material = big_alloc(sizeof(int32_t) * nc);
-  m->layer = big_alloc(sizeof(int32_t) * nc);
-  m->sublayer = big_alloc(sizeof(int32_t) * nc);
-  m->domain = big_alloc(sizeof(int32_t) * nc);
+  m->types = aq_big_alloc(nc);
+  m->offsets = aq_big_alloc(sizeof(int32_t) * (nc + 1));
+  m->conn = aq_big_alloc(sizeof(int32_t) * (E.nconn > 0 ? (size_t)E.nconn : 1));
+  m->material = aq_big_alloc(sizeof(int32_t) * nc);
+  m->layer = aq_big_alloc(sizeof(int32_t) * nc);
+  m->sublayer = aq_big_alloc(sizeof(int32_t) * nc);
+  m->domain = aq_big_alloc(sizeof(int32_t) * nc);
   if (!m->types || !m->offsets || !m->conn || !m->material || !m->layer || !m->sublayer ||
       !m->domain)
     goto nomem;

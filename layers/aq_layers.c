@@ -1,32 +1,12 @@
 /* aq_layers.c -- surface evaluation and the layer stack (aq_layers.h). */
-#if defined(__linux__) && !defined(_DEFAULT_SOURCE)
-#define _DEFAULT_SOURCE /* madvise(MADV_HUGEPAGE) */
-#endif
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
 
+#include "aq_alloc.h"
 #include "aq_layers.h"
 #include "aq_raster.h"
 
-/* malloc for big arrays: on Linux 2 MiB aligned and advised to use
- * transparent huge pages.  Released with free().  NULL on OOM. */
-static void *big_alloc(size_t bytes) {
-  if (bytes == 0) bytes = 1;
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  if (bytes >= ((size_t)8 << 20)) {
-    void *p = NULL;
-    size_t huge = (size_t)2 << 20;
-    if (posix_memalign(&p, huge, bytes) != 0) return NULL;
-    (void)madvise(p, (bytes + huge - 1) / huge * huge, MADV_HUGEPAGE);
-    return p;
-  }
-#endif
-  return malloc(bytes);
-}
 
 /* ------------------------------------------------------------------------ */
 /* Surfaces                                                                  */
@@ -212,7 +192,7 @@ aq_status aq_stack_build(const aq_model *m, const aq_mesh2d *mesh, aq_stack **ou
   k->sub_layer = malloc(sizeof(int32_t) * (size_t)nsub);
   k->sub_index = malloc(sizeof(int32_t) * (size_t)nsub);
   k->sub_material = malloc(sizeof(int32_t) * (size_t)nsub);
-  k->z = big_alloc(sizeof(double) * (size_t)k->nlevels * (size_t)(nn > 0 ? nn : 1));
+  k->z = aq_big_alloc(sizeof(double) * (size_t)k->nlevels * (size_t)(nn > 0 ? nn : 1));
   s = malloc(sizeof(double) * (size_t)(nl + 1));
   thin = malloc((size_t)nl);
   if (!k->layer_level || !k->sub_layer || !k->sub_index || !k->sub_material || !k->z ||

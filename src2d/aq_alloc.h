@@ -1,0 +1,16 @@
+/* aq_alloc.h -- allocation of big arrays.
+ *
+ * On Linux, arrays of 8 MiB or more are 2 MiB aligned and advised to use
+ * transparent huge pages: filling fresh memory is otherwise dominated by
+ * first-touch page faults (about half the extrusion time of a 10-million-
+ * cell mesh here).  Elsewhere it is plain malloc. */
+#ifndef AQ_ALLOC_H
+#define AQ_ALLOC_H
+
+#include <stddef.h>
+
+/* Like malloc(bytes) (bytes 0 gives a valid 1-byte block); release with
+ * free().  NULL when out of memory. */
+void *aq_big_alloc(size_t bytes);
+
+#endif
