@@ -239,7 +239,7 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   if (s == AQ_OK && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, o.smoothing_passes);
   /* a quad still not convex: one more round of clean-up (now on smoothed
    * positions) and smoothing */
-  for (int round = 0; round < 2 && s == AQ_OK && o.cleanup; round++) {
+  for (int round = 0; round < 4 && s == AQ_OK && o.cleanup; round++) {
     int bad = 0;
     for (int32_t e = 0; e < m->nelems && !bad; e++) {
       const int32_t *q = m->conn + 4 * e;
@@ -248,7 +248,12 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
             aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]) <= 1e-6;
     }
     if (!bad) break;
-    s = aq_quad_cleanup(m, bnd);
+    /* flat boundary corners (smoothing moved a neighbour) get the
+     * hexagon re-split of the mixed-mesh stage, then the ring split */
+    s = aq_quad_remove_triangles(m, bnd, tpts, d);
+    if (s == AQ_OK) s = aq_quad_cleanup(m, bnd);
+    int nring = 0;
+    if (s == AQ_OK && round > 0) s = aq_quad_ring_repair(m, tpts, &nring);
     if (s == AQ_OK) s = aq_quad_smooth(m, bnd, o.smoothing_passes > 0 ? o.smoothing_passes : 4);
   }
   if (s == AQ_OK) {

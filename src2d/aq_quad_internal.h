@@ -99,6 +99,12 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd);
 /* Stage 5: smoothing of an all-quad mesh (never inverts an element). */
 aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes);
 
+/* Ring split of every quad with a straight or reflex corner at a
+ * non-interior node: the quad becomes four ring quads and an inner quad
+ * (four new interior nodes, counted in tpts[dom] if tpts is not NULL;
+ * *nsplit quads split).  Conforming: no edge changes.  AQ_ERR_NOMEM. */
+aq_status aq_quad_ring_repair(aq_mesh2d *m, int32_t *tpts, int *nsplit);
+
 /* Geometry helpers. */
 double aq_q_corner_sj(const double *a, const double *b, const double *c);
 

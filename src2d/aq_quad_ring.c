@@ -1,0 +1,200 @@
+/* aq_quad_ring.c -- ring split of quads with a straight or reflex corner
+ * at a node that smoothing cannot move freely (a boundary node that lies
+ * in only this quad of its domain, so its corner is the boundary angle).
+ *
+ * The quad p0..p3 is replaced by five quads without touching its edges
+ * (the mesh stays conforming): four new interior nodes g_i between the
+ * corners and the centroid, a ring of quads (p_i, p_i+1, g_i+1, g_i) and
+ * the inner quad g0..g3.  Each corner node gets an edge into the quad,
+ * which halves its angle; the inner nodes are
+ * placed by a small pattern search on the worst of the five quads.  A
+ * split is made only if all five quads are convex.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aq_quad_internal.h"
+
+/* Cross and dot product of the unit edge vectors at corner b of a-b-c. */
+static void corner_cd(const double *a, const double *b, const double *c, double *cr,
+                      double *dt) {
+  double ux = c[0] - b[0], uy = c[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
+  double lu = hypot(ux, uy), lv = hypot(vx, vy);
+  if (lu <= 0.0 || lv <= 0.0) {
+    *cr = 0.0;
+    *dt = -1.0;
+    return;
+  }
+  *cr = (ux * vy - uy * vx) / (lu * lv);
+  *dt = (ux * vx + uy * vy) / (lu * lv);
+}
+
+/* 1 if corner i of quad q is at a non-interior node and is straight
+ * (within about 174 degrees) or reflex. */
+static int bad_bnd_corner(const aq_mesh2d *m, const int32_t *q, int i) {
+  if (m->node_kind[q[i]] == AQ_NODE_INTERIOR) return 0;
+  const double *x = m->xy;
+  double cr, dt;
+  corner_cd(x + 2 * q[(i + 3) & 3], x + 2 * q[i], x + 2 * q[(i + 1) & 3], &cr, &dt);
+  return cr <= 0.0 || (cr <= 0.1 && dt < 0.0);
+}
+
+/* Worst scaled Jacobian of the five quads of the ring split of p with
+ * inner nodes g. */
+static double ring_quality(const double *x, const int32_t *p, double g[4][2]) {
+  double q = aq_quad_scaled_jacobian(g[0], g[1], g[2], g[3]);
+  for (int i = 0; i < 4; i++) {
+    int k = (i + 1) & 3;
+    double v = aq_quad_scaled_jacobian(x + 2 * p[i], x + 2 * p[k], g[k], g[i]);
+    if (v < q) q = v;
+  }
+  return q;
+}
+
+/* Ring split of the CCW quad p0..p3: the inner quad goes to slot e, the
+ * first ring quad to slot f if f >= 0, node v (interior, unused once the
+ * split is made) becomes the first inner node if v >= 0.  *done = 1 if
+ * made.  The inner nodes start halfway to the centroid and are improved
+ * by a pattern search on the worst of the five quads.  AQ_ERR_NOMEM. */
+static aq_status ring_split(aq_mesh2d *m, const int32_t p[4], int32_t e, int32_t f0,
+                            int32_t v0, int *done) {
+  *done = 0;
+  const double *x = m->xy;
+  double c[2] = {0.0, 0.0}, sp = 0.0, size = 0.0;
+  for (int i = 0; i < 4; i++) {
+    c[0] += 0.25 * x[2 * p[i]];
+    c[1] += 0.25 * x[2 * p[i] + 1];
+    sp += 0.25 * m->spacing[p[i]];
+  }
+  for (int i = 0; i < 4; i++) size += 0.25 * hypot(x[2 * p[i]] - c[0], x[2 * p[i] + 1] - c[1]);
+  double g[4][2];
+  for (int i = 0; i < 4; i++) {
+    double t = bad_bnd_corner(m, p, i) ? 0.3 : 0.5;
+    g[i][0] = c[0] + t * (x[2 * p[i]] - c[0]);
+    g[i][1] = c[1] + t * (x[2 * p[i] + 1] - c[1]);
+  }
+  double q = ring_quality(x, p, g), h = 0.1 * size;
+  static const double dir[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1},
+                                   {0.7071, 0.7071}, {-0.7071, 0.7071},
+                                   {0.7071, -0.7071}, {-0.7071, -0.7071}};
+  for (int it = 0; it < 200 && h > 1e-4 * size; it++) {
+    int better = 0;
+    for (int i = 0; i < 4; i++)
+      for (int k = 0; k < 8; k++) {
+        double o0 = g[i][0], o1 = g[i][1];
+        g[i][0] = o0 + h * dir[k][0];
+        g[i][1] = o1 + h * dir[k][1];
+        double v = ring_quality(x, p, g);
+        if (v > q + 1e-12) {
+          q = v;
+          better = 1;
+        } else {
+          g[i][0] = o0;
+          g[i][1] = o1;
+        }
+      }
+    if (!better) h *= 0.5;
+  }
+  if (q <= 0.02) return AQ_OK;
+  if (m->nnodes + 4 > m->cap_nodes || m->nelems + 4 > m->cap_elems) {
+    aq_status s = aq_mesh2d_reserve(m, m->cap_nodes * 2 + 16, m->cap_elems * 2 + 16);
+    if (s != AQ_OK) return s;
+  }
+  int32_t gv[4];
+  for (int i = 0; i < 4; i++) {
+    int32_t v = (i == 0 && v0 >= 0) ? v0 : m->nnodes++;
+    m->xy[2 * v] = g[i][0];
+    m->xy[2 * v + 1] = g[i][1];
+    m->node_kind[v] = AQ_NODE_INTERIOR;
+    m->node_seg[v] = -1;
+    m->node_u[v] = 0.0;
+    m->spacing[v] = sp;
+    gv[i] = v;
+  }
+  int32_t dom = m->elem_domain[e];
+  for (int i = 0; i < 4; i++) {
+    int k = (i + 1) & 3;
+    int32_t f = (i == 0 && f0 >= 0) ? f0 : m->nelems++;
+    int32_t r[4] = {p[i], p[k], gv[k], gv[i]};
+    memcpy(m->conn + 4 * f, r, sizeof r);
+    m->elem_domain[f] = dom;
+  }
+  memcpy(m->conn + 4 * e, gv, sizeof gv);
+  *done = 1;
+  return AQ_OK;
+}
+
+/* Doublets left by the clean-up (an interior node v in exactly two
+ * quads, which can never both be convex) whose merged quad would have a
+ * straight boundary corner: the merged quad is ring split instead (v is
+ * reused as an inner node).  cnt/e1/e2: scratch [nnodes]. */
+static aq_status ring_doublets(aq_mesh2d *m, int32_t *tpts, int *nsplit, int32_t *cnt,
+                               int32_t *e1, int32_t *e2) {
+  int32_t nn = m->nnodes, ne = m->nelems;
+  for (int32_t v = 0; v < nn; v++) cnt[v] = 0;
+  for (int32_t e = 0; e < ne; e++)
+    for (int j = 0; j < 4; j++) {
+      int32_t v = m->conn[4 * e + j];
+      if (v < 0) continue;
+      if (cnt[v] == 0) e1[v] = e;
+      else if (cnt[v] == 1) e2[v] = e;
+      cnt[v]++;
+    }
+  for (int32_t v = 0; v < nn; v++) {
+    if (cnt[v] != 2 || m->node_kind[v] != AQ_NODE_INTERIOR) continue;
+    int32_t e = e1[v], f = e2[v];
+    if (m->elem_domain[e] != m->elem_domain[f] || m->conn[4 * e + 3] < 0 || m->conn[4 * f + 3] < 0)
+      continue;
+    const int32_t *q = m->conn + 4 * e, *r = m->conn + 4 * f;
+    int k = -1, kv = -1;
+    for (int i = 0; i < 4; i++) {
+      if (q[i] == v) k = i;
+      if (r[i] == v) kv = i;
+    }
+    if (k < 0 || kv < 0) continue;
+    int32_t a = q[(k + 1) & 3], x = q[(k + 2) & 3], b = q[(k + 3) & 3];
+    if (r[(kv + 1) & 3] != b || r[(kv + 3) & 3] != a) continue;
+    int32_t y = r[(kv + 2) & 3];
+    if (y == x) continue;
+    int32_t p[4] = {a, x, b, y};
+    int done = 0;
+    aq_status s = ring_split(m, p, e, f, v, &done);
+    if (s != AQ_OK) return s;
+    if (done) {
+      (*nsplit)++;
+      if (tpts) tpts[m->elem_domain[e]] += 3;
+      cnt[a] = cnt[b] = cnt[x] = cnt[y] = -1; /* their element lists changed */
+    }
+  }
+  return AQ_OK;
+}
+
+aq_status aq_quad_ring_repair(aq_mesh2d *m, int32_t *tpts, int *nsplit) {
+  *nsplit = 0;
+  int32_t ne = m->nelems;
+  for (int32_t e = 0; e < ne; e++) {
+    int32_t q[4];
+    memcpy(q, m->conn + 4 * e, sizeof q);
+    if (q[3] < 0) continue;
+    int bad = 0;
+    for (int i = 0; i < 4 && !bad; i++) bad = bad_bnd_corner(m, q, i);
+    if (!bad) continue;
+    int32_t dom = m->elem_domain[e];
+    int done = 0;
+    aq_status s = ring_split(m, q, e, -1, -1, &done);
+    if (s != AQ_OK) return s;
+    if (done) {
+      (*nsplit)++;
+      if (tpts) tpts[dom] += 4;
+    }
+  }
+  size_t nn = (size_t)m->nnodes + 1;
+  int32_t *cnt = malloc(nn * sizeof *cnt), *e1 = malloc(nn * sizeof *e1);
+  int32_t *e2 = malloc(nn * sizeof *e2);
+  aq_status s = (cnt && e1 && e2) ? ring_doublets(m, tpts, nsplit, cnt, e1, e2) : AQ_ERR_NOMEM;
+  free(cnt);
+  free(e1);
+  free(e2);
+  return s;
+}
