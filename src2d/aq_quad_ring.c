@@ -55,10 +55,11 @@ static double ring_quality(const double *x, const int32_t *p, double g[4][2]) {
 /* Ring split of the CCW quad p0..p3: the inner quad goes to slot e, the
  * first ring quad to slot f if f >= 0, node v (interior, unused once the
  * split is made) becomes the first inner node if v >= 0.  *done = 1 if
- * made.  The inner nodes start halfway to the centroid and are improved
+ * made, which needs the worst scaled Jacobian of the five quads above
+ * `need`.  The inner nodes start halfway to the centroid and are improved
  * by a pattern search on the worst of the five quads.  AQ_ERR_NOMEM. */
 static aq_status ring_split(aq_mesh2d *m, const int32_t p[4], int32_t e, int32_t f0,
-                            int32_t v0, int *done) {
+                            int32_t v0, double need, int *done) {
   *done = 0;
   const double *x = m->xy;
   double c[2] = {0.0, 0.0}, sp = 0.0, size = 0.0;
@@ -96,7 +97,7 @@ static aq_status ring_split(aq_mesh2d *m, const int32_t p[4], int32_t e, int32_t
       }
     if (!better) h *= 0.5;
   }
-  if (q <= 0.02) return AQ_OK;
+  if (q <= need) return AQ_OK;
   if (m->nnodes + 4 > m->cap_nodes || m->nelems + 4 > m->cap_elems) {
     aq_status s = aq_mesh2d_reserve(m, m->cap_nodes * 2 + 16, m->cap_elems * 2 + 16);
     if (s != AQ_OK) return s;
@@ -126,12 +127,13 @@ static aq_status ring_split(aq_mesh2d *m, const int32_t p[4], int32_t e, int32_t
 }
 
 /* Doublets left by the clean-up (an interior node v in exactly two
- * quads, which can never both be convex) whose merged quad would have a
- * straight boundary corner: the merged quad is ring split instead (v is
- * reused as an inner node).  cnt/e1/e2: scratch [nnodes]. */
+ * quads, which can never both be convex; the clean-up refuses them when
+ * the merged quad has a straight boundary corner): the merged quad is
+ * ring split (v reused as an inner node), or else merged anyway (v
+ * removed, nodes renumbered).  cnt/e1/e2: scratch [nnodes]. */
 static aq_status ring_doublets(aq_mesh2d *m, int32_t *tpts, int *nsplit, int32_t *cnt,
                                int32_t *e1, int32_t *e2) {
-  int32_t nn = m->nnodes, ne = m->nelems;
+  int32_t nn = m->nnodes, ne = m->nelems, merged = 0;
   for (int32_t v = 0; v < nn; v++) cnt[v] = 0;
   for (int32_t e = 0; e < ne; e++)
     for (int j = 0; j < 4; j++) {
@@ -158,15 +160,57 @@ static aq_status ring_doublets(aq_mesh2d *m, int32_t *tpts, int *nsplit, int32_t
     int32_t y = r[(kv + 2) & 3];
     if (y == x) continue;
     int32_t p[4] = {a, x, b, y};
+    /* the doublet itself is never valid: any improvement is taken (a
+     * negative corner left at an interior node of p is for smoothing) */
+    double old = fmin(aq_quad_scaled_jacobian(m->xy + 2 * q[0], m->xy + 2 * q[1], m->xy + 2 * q[2],
+                                              m->xy + 2 * q[3]),
+                      aq_quad_scaled_jacobian(m->xy + 2 * r[0], m->xy + 2 * r[1], m->xy + 2 * r[2],
+                                              m->xy + 2 * r[3]));
+    double need = fmax(old, -0.9);
     int done = 0;
-    aq_status s = ring_split(m, p, e, f, v, &done);
+    aq_status s = ring_split(m, p, e, f, v, need, &done);
     if (s != AQ_OK) return s;
     if (done) {
       (*nsplit)++;
       if (tpts) tpts[m->elem_domain[e]] += 3;
-      cnt[a] = cnt[b] = cnt[x] = cnt[y] = -1; /* their element lists changed */
+    } else {
+      /* no ring: plain merge (a doublet of a chain merges next; the
+       * clean-up and smoothing repair the rest) */
+      memcpy(m->conn + 4 * e, p, sizeof p);
+      m->conn[4 * f] = -2;
+      merged++;
     }
+    cnt[a] = cnt[b] = cnt[x] = cnt[y] = -1; /* their element lists changed */
+    cnt[v] = done ? -1 : -7;                /* -7: node removed */
   }
+  if (!merged) return AQ_OK;
+  /* drop merged-away elements and nodes */
+  int32_t ne2 = 0, nn_now = m->nnodes, ne_now = m->nelems; /* ring splits appended */
+  for (int32_t e = 0; e < ne_now; e++) {
+    if (m->conn[4 * e] == -2) continue;
+    memmove(m->conn + 4 * ne2, m->conn + 4 * e, 4 * sizeof *m->conn);
+    m->elem_domain[ne2++] = m->elem_domain[e];
+  }
+  m->nelems = ne2;
+  int32_t nn2 = 0, *map = malloc(((size_t)nn_now + 1) * sizeof *map);
+  if (!map) return AQ_ERR_NOMEM;
+  for (int32_t v = 0; v < nn_now; v++) {
+    if (v < nn && cnt[v] == -7 && v >= m->nbnodes) {
+      map[v] = -1;
+      continue;
+    }
+    map[v] = nn2;
+    m->xy[2 * nn2] = m->xy[2 * v];
+    m->xy[2 * nn2 + 1] = m->xy[2 * v + 1];
+    m->spacing[nn2] = m->spacing[v];
+    m->node_kind[nn2] = m->node_kind[v];
+    m->node_seg[nn2] = m->node_seg[v];
+    m->node_u[nn2] = m->node_u[v];
+    nn2++;
+  }
+  for (int32_t i = 0; i < 4 * m->nelems; i++) m->conn[i] = map[m->conn[i]];
+  m->nnodes = nn2;
+  free(map);
   return AQ_OK;
 }
 
@@ -182,7 +226,7 @@ aq_status aq_quad_ring_repair(aq_mesh2d *m, int32_t *tpts, int *nsplit) {
     if (!bad) continue;
     int32_t dom = m->elem_domain[e];
     int done = 0;
-    aq_status s = ring_split(m, q, e, -1, -1, &done);
+    aq_status s = ring_split(m, q, e, -1, -1, 0.02, &done);
     if (s != AQ_OK) return s;
     if (done) {
       (*nsplit)++;
