@@ -33,8 +33,7 @@ typedef struct cl_ctx {
 } cl_ctx;
 
 static double qsj(const aq_mesh2d *m, const int32_t *q) {
-  const double *x = m->xy;
-  return aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]);
+  return aq_q_quad_sj(m->xy, q);
 }
 
 /* 0 if a corner of q at a node that cannot move freely is nearly

@@ -114,13 +114,15 @@ aq_status aq_qt_init(aq_qt *c, aq_mesh2d *m, const aq_boundary *bnd) {
   c->prev = malloc(nt * sizeof *c->prev);
   c->via = malloc(nt * sizeof *c->via);
   c->queue = malloc(nt * sizeof *c->queue);
+  c->pq = malloc(3 * nt * sizeof *c->pq);
   c->moves = calloc((size_t)m->ndomains + 1, sizeof *c->moves);
   if (!c->nbr || !c->open || !c->mate || !c->stamp || !c->prev || !c->via ||
-      !c->queue || !c->moves)
+      !c->queue || !c->pq || !c->moves)
     return AQ_ERR_NOMEM;
   if (aq_q_bnd_csr(bnd, &c->bstart, &c->blist) != AQ_OK) return AQ_ERR_NOMEM;
   aq_status s = build_adjacency(c);
   if (s != AQ_OK) return s;
+  for (size_t i = 0; i < 3 * nt; i++) c->pq[i] = NAN;
   for (int32_t t = 0; t < c->nt; t++) {
     c->mate[t] = -1;
     for (int j = 0; j < 3; j++) {
@@ -144,21 +146,14 @@ void aq_qt_free(aq_qt *c) {
   free(c->prev);
   free(c->via);
   free(c->queue);
+  free(c->pq);
   free(c->bstart);
   free(c->blist);
   free(c->moves);
   memset(c, 0, sizeof *c);
 }
 
-double aq_q_corner_sj(const double *a, const double *b, const double *c) {
-  /* corner at b, edges to c (next) and a (previous) */
-  double ux = c[0] - b[0], uy = c[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
-  double lu = sqrt(ux * ux + uy * uy), lv = sqrt(vx * vx + vy * vy);
-  if (lu <= 0.0 || lv <= 0.0) return -1.0;
-  return (ux * vy - uy * vx) / (lu * lv);
-}
-
-double aq_qt_pair_quality(const aq_qt *c, int32_t t, int j) {
+static double pair_quality_now(const aq_qt *c, int32_t t, int j) {
   int32_t n = c->nbr[3 * t + j];
   if (n < 0) return -2.0;
   const int32_t *ct = c->m->conn + 4 * t;
@@ -177,6 +172,22 @@ double aq_qt_pair_quality(const aq_qt *c, int32_t t, int j) {
         aq_q_corner_sj(x + 2 * q[(i + 3) & 3], x + 2 * q[i], x + 2 * q[(i + 1) & 3]) <= 0.1)
       return AQ_QUAD_INVALID;
   return aq_quad_scaled_jacobian(x + 2 * a, x + 2 * dd, x + 2 * b, x + 2 * cc);
+}
+
+double aq_qt_pair_quality(const aq_qt *c, int32_t t, int j) {
+  double *q = c->pq + 3 * t + j;
+  if (isnan(*q)) *q = pair_quality_now(c, t, j);
+  return *q;
+}
+
+void aq_qt_forget(aq_qt *c, int32_t t) {
+  for (int k = 0; k < 3; k++) {
+    c->pq[3 * t + k] = NAN;
+    int32_t n = c->nbr[3 * t + k];
+    if (n < 0) continue;
+    for (int l = 0; l < 3; l++)
+      if (c->nbr[3 * n + l] == t) c->pq[3 * n + l] = NAN;
+  }
 }
 
 /* 1 if edge j of unpaired triangle t lies on the front (the boundary of

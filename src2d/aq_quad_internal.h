@@ -11,6 +11,7 @@
 #ifndef AQ_QUAD_INTERNAL_H
 #define AQ_QUAD_INTERNAL_H
 
+#include <math.h>
 #include <stdint.h>
 
 #include "aq_boundary.h"
@@ -38,6 +39,7 @@ typedef struct aq_qt {
   int32_t *prev;           /* [nt] BFS parent position                   */
   int32_t *via;            /* [nt] BFS: neighbour crossed into a position */
   int32_t *queue;          /* [nt]                                        */
+  double *pq;              /* [3nt] cached aq_qt_pair_quality, NAN: unknown */
   int32_t *bstart, *blist; /* CSR boundary node -> boundary edges (bnd)   */
   int32_t moves_total;
   int32_t *moves;          /* [ndomains] residual-movement steps          */
@@ -56,8 +58,13 @@ int32_t aq_q_bnd_edge(const aq_boundary *bnd, const int32_t *bstart,
 
 /* Scaled Jacobian of the quad formed by triangle t and its neighbour
  * across edge j (negative if the quad is not convex; AQ_QUAD_INVALID if
- * a corner at a boundary node is nearly straight or reflex). */
+ * a corner at a boundary node is nearly straight or reflex).  Cached in
+ * c->pq; whoever changes a triangle calls aq_qt_forget. */
 double aq_qt_pair_quality(const aq_qt *c, int32_t t, int j);
+
+/* Drop the cached pair qualities of triangle t and of its neighbours
+ * towards t (t's nodes or neighbours changed). */
+void aq_qt_forget(aq_qt *c, int32_t t);
 
 /* Stage 1: advancing-front initial combination (fills mate). */
 void aq_quad_front_combine(aq_qt *c);
@@ -105,7 +112,26 @@ aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes);
  * *nsplit quads split).  Conforming: no edge changes.  AQ_ERR_NOMEM. */
 aq_status aq_quad_ring_repair(aq_mesh2d *m, int32_t *tpts, int *nsplit);
 
-/* Geometry helpers. */
-double aq_q_corner_sj(const double *a, const double *b, const double *c);
+/* Geometry helpers (inline: the smoothing and the searches call them
+ * millions of times). */
+
+/* Cross product of the unit edge vectors at corner b of a-b-c (edges to
+ * c, next, and a, previous); -1 for a zero-length edge. */
+static inline double aq_q_corner_sj(const double *a, const double *b, const double *c) {
+  double ux = c[0] - b[0], uy = c[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
+  double lu = sqrt(ux * ux + uy * uy), lv = sqrt(vx * vx + vy * vy);
+  if (lu <= 0.0 || lv <= 0.0) return -1.0;
+  return (ux * vy - uy * vx) / (lu * lv);
+}
+
+/* Scaled Jacobian of quad q (node ids into xy). */
+static inline double aq_q_quad_sj(const double *xy, const int32_t *q) {
+  double r = 1.0;
+  for (int i = 0; i < 4; i++) {
+    double v = aq_q_corner_sj(xy + 2 * q[(i + 3) & 3], xy + 2 * q[i], xy + 2 * q[(i + 1) & 3]);
+    if (v < r) r = v;
+  }
+  return r;
+}
 
 #endif /* AQ_QUAD_INTERNAL_H */

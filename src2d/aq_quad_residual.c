@@ -148,6 +148,8 @@ static int flip_pair(aq_qt *c, int32_t n) {
     c->nbr[3 * t + 2] = tri[1 - s];
     c->open[3 * t + 2] = 1;
   }
+  aq_qt_forget(c, n);
+  aq_qt_forget(c, np);
   return 1;
 }
 

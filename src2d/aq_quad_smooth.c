@@ -27,9 +27,7 @@ typedef struct sm_ctx {
 } sm_ctx;
 
 static double quad_sj(const aq_mesh2d *m, int32_t e) {
-  const int32_t *q = m->conn + 4 * e;
-  const double *x = m->xy;
-  return aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]);
+  return aq_q_quad_sj(m->xy, m->conn + 4 * e);
 }
 
 /* Worst scaled Jacobian of the quads around v. */
