@@ -294,33 +294,52 @@ static void pipeline_tests(void) {
     free(t);
   }
   print_sum("examples", &ex);
-  int npolar = getenv("AQ_QUAD_MANY") ? 200 : 12;
-  for (int i = 0; i < npolar + 10; i++) {
+  /* 12 polar models (200 with AQ_QUAD_MANY), one graded model (large),
+   * and 27 seeds of each of the seven small families: over 200 models */
+  int npolar = getenv("AQ_QUAD_MANY") ? 200 : 12, nfam = 27;
+  for (int i = 0; i < npolar + 1 + 7 * nfam; i++) {
     char name[64], *t;
-    uint64_t seed = 1000 + (uint64_t)i;
-    switch (i < npolar ? 0 : i - npolar) {
-    case 0: t = aq_randmodel_polar(seed); break;
-    case 1: t = aq_randmodel_grid(seed, 3, 2); break;
-    case 2: t = aq_randmodel_touching(seed); break;
-    case 3: t = aq_randmodel_holes(seed, 3); break;
-    case 4: t = aq_randmodel_strip(seed); break;
-    case 5: t = aq_randmodel_graded(seed); break;
-    case 6: t = aq_randmodel_grid(seed, 4, 4); break;
-    case 7: t = aq_randmodel_holes(seed, 1); break;
-    case 8: t = aq_randmodel_strip(seed + 7); break;
-    default: t = aq_randmodel_touching(seed + 7); break;
+    int fam = i < npolar ? -1 : i == npolar ? 7 : (i - npolar - 1) / nfam;
+    uint64_t seed = 1000 + (uint64_t)(i < npolar ? i : i == npolar ? npolar + 5 : (i - npolar - 1) % nfam);
+    switch (fam) {
+    case -1: t = aq_randmodel_polar(seed); break;
+    case 0: t = aq_randmodel_grid(seed, 3, 2); break;
+    case 1: t = aq_randmodel_touching(seed); break;
+    case 2: t = aq_randmodel_holes(seed, 3); break;
+    case 3: t = aq_randmodel_strip(seed); break;
+    case 4: t = aq_randmodel_grid(seed, 4, 4); break;
+    case 5: t = aq_randmodel_holes(seed, 1); break;
+    case 6: t = aq_randmodel_grid(seed, 6, 6); break;
+    default: t = aq_randmodel_graded(seed); break;
     }
     snprintf(name, sizeof name, "rand%d", i);
     if (!t) continue;
     run_model(name, t, 1, &rnd);
-    if (i % 3 == 0) run_model(name, t, 0, &nopar);
+    if (i % 3 == 0 && fam != 7) run_model(name, t, 0, &nopar); /* graded: large, once */
     free(t);
+  }
+  /* the benchmark's model (bench/grid_model.py 3 1000 10): 3 x 3 square
+   * domains, interior grid points where four domains meet */
+  {
+    char text[4096];
+    int n = 3, len = snprintf(text, sizeof text, "aqmesh 1\n");
+    for (int j = 0; j <= n; j++)
+      for (int i = 0; i <= n; i++)
+        len += snprintf(text + len, sizeof text - (size_t)len, "point %d %.6f %.6f 10\n",
+                        1 + j * (n + 1) + i, 1000.0 * i / n, 1000.0 * j / n);
+    for (int j = 0; j < n; j++)
+      for (int i = 0; i < n; i++) {
+        int p0 = 1 + j * (n + 1) + i;
+        len += snprintf(text + len, sizeof text - (size_t)len, "domain d%d_%d material %d\nloop %d %d %d %d\n",
+                        i, j, 1 + j * n + i, p0, p0 + 1, p0 + n + 2, p0 + n + 1);
+      }
+    run_model("bench-grid", text, 1, &rnd);
   }
   print_sum("random models", &rnd);
   print_sum("random, no parity", &nopar);
-  /* Known weakness (see the report): on some random models a quad keeps a
-   * nearly straight corner.  Ratchet: no more failures than today. */
-  AQ_CHECK_MSG(rnd.fail * 4 <= rnd.runs, "%d of %d random models failed", rnd.fail, rnd.runs);
+  /* with parity control every model must convert */
+  AQ_CHECK_MSG(rnd.fail == 0, "%d of %d random models failed", rnd.fail, rnd.runs);
+  AQ_CHECK_MSG(rnd.runs >= 200, "only %d random models ran", rnd.runs);
   AQ_CHECK(ex.ok == ex.runs);
 }
 
