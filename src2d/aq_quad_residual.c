@@ -42,8 +42,9 @@ static void pair(aq_qt *c, int32_t t, int32_t n) {
 
 static int merge_poly(const int32_t *p, const int *fp, int np, const int32_t *q,
                       const int *fq, int nq, int32_t a, int32_t b, int32_t *out, int *fout);
-static double hex_plan(const aq_mesh2d *m, const int32_t *p, const int *flat_in, int *chord,
-                       int *fan, int *dbl);
+struct rm_ctx;
+static double hex_plan(const aq_mesh2d *m, const struct rm_ctx *r, const int32_t *p,
+                       const int *flat_in, int *chord, int *fan, int *dbl);
 static int poly_simple(const int32_t *p, int n);
 
 /* CCW corners of the quad formed by t and its partner. */
@@ -94,7 +95,7 @@ static double template_quality(const aq_qt *c, int32_t x, int j) {
     int nn = merge_poly(pt, ft, 4, q, fq, 4, m->conn[4 * x + k], m->conn[4 * x + (k + 1) % 3], p, fp);
     if (nn != 6 || !poly_simple(p, 6)) continue;
     int ch, fa, db;
-    double v = hex_plan(m, p, fp, &ch, &fa, &db);
+    double v = hex_plan(m, NULL, p, fp, &ch, &fa, &db);
     if (v > best) best = v;
   }
   return best;
@@ -474,6 +475,10 @@ typedef struct rm_ctx {
   int32_t *nbr;   /* [4 nelems] */
   int32_t *stamp, *prev, *queue;
   int32_t cur, cap;
+  /* node -> elements at the last refresh (nn0 nodes, ne0 elements), and
+   * the elements rewritten since (dirty); for edge look-ups */
+  int32_t *estart, *elist, nn0, ne0;
+  int32_t *dirty, ndirty, capdirty;
 } rm_ctx;
 
 static int nverts(const aq_mesh2d *m, int32_t e) { return m->conn[4 * e + 3] < 0 ? 3 : 4; }
@@ -503,6 +508,22 @@ static aq_status rm_refresh(rm_ctx *r) {
   r->nbr = NULL;
   aq_status s = aq_q_adjacency(r->m, &r->nbr);
   if (s != AQ_OK) return s;
+  const aq_mesh2d *m = r->m;
+  free(r->estart);
+  free(r->elist);
+  r->nn0 = m->nnodes;
+  r->ne0 = m->nelems;
+  r->ndirty = 0;
+  r->estart = calloc((size_t)m->nnodes + 2, sizeof *r->estart);
+  r->elist = malloc((4 * (size_t)m->nelems + 1) * sizeof *r->elist);
+  if (!r->estart || !r->elist) return AQ_ERR_NOMEM;
+  for (int32_t e = 0; e < m->nelems; e++)
+    for (int j = 0; j < 4; j++)
+      if (m->conn[4 * e + j] >= 0) r->estart[m->conn[4 * e + j] + 2]++;
+  for (int32_t v = 0; v < m->nnodes; v++) r->estart[v + 2] += r->estart[v + 1];
+  for (int32_t e = 0; e < m->nelems; e++)
+    for (int j = 0; j < 4; j++)
+      if (m->conn[4 * e + j] >= 0) r->elist[r->estart[m->conn[4 * e + j] + 1]++] = e;
   if (r->m->nelems > r->cap) {
     int32_t cap = r->m->nelems * 2 + 16;
     free(r->stamp);
@@ -603,16 +624,32 @@ static double poly_quad_sj(const aq_mesh2d *m, int32_t a, int32_t b, int32_t c, 
 
 /* 1 if nodes a and b are joined by an edge of some element (a scan of
  * the whole mesh: used only for the rare hexagon splits). */
-static int nodes_joined(const aq_mesh2d *m, int32_t a, int32_t b) {
-  for (int32_t e = 0; e < m->nelems; e++) {
-    const int32_t *q = m->conn + 4 * e;
-    int k = q[3] < 0 ? 3 : 4;
-    if (q[0] < 0) continue;
-    for (int j = 0; j < k; j++) {
-      int32_t u = q[j], v = q[(j + 1) % k];
-      if ((u == a && v == b) || (u == b && v == a)) return 1;
-    }
+static int elem_has_edge(const aq_mesh2d *m, int32_t e, int32_t a, int32_t b) {
+  const int32_t *q = m->conn + 4 * e;
+  int k = q[3] < 0 ? 3 : 4;
+  if (q[0] < 0) return 0;
+  for (int j = 0; j < k; j++) {
+    int32_t u = q[j], v = q[(j + 1) % k];
+    if ((u == a && v == b) || (u == b && v == a)) return 1;
   }
+  return 0;
+}
+
+static int nodes_joined(const aq_mesh2d *m, const rm_ctx *r, int32_t a, int32_t b) {
+  if (!r || !r->estart || r->ndirty < 0) {
+    for (int32_t e = 0; e < m->nelems; e++)
+      if (elem_has_edge(m, e, a, b)) return 1;
+    return 0;
+  }
+  /* elements at a when the index was built, elements added or rewritten
+   * since */
+  if (a < r->nn0)
+    for (int32_t i = r->estart[a]; i < r->estart[a + 1]; i++)
+      if (elem_has_edge(m, r->elist[i], a, b)) return 1;
+  for (int32_t e = r->ne0; e < m->nelems; e++)
+    if (elem_has_edge(m, e, a, b)) return 1;
+  for (int32_t i = 0; i < r->ndirty; i++)
+    if (elem_has_edge(m, r->dirty[i], a, b)) return 1;
   return 0;
 }
 
@@ -632,8 +669,8 @@ static void dbl_nodes(const double *x, const int32_t *p, int i, double g1[2], do
  * flat, or whose polygon angle is nearly straight, must end the chord or
  * a spoke.  Returns the worst scaled Jacobian of the result (-INFINITY
  * if no plan exists). */
-static double hex_plan(const aq_mesh2d *m, const int32_t *p, const int *flat_in, int *chord,
-                       int *fan, int *dbl) {
+static double hex_plan(const aq_mesh2d *m, const rm_ctx *r, const int32_t *p,
+                       const int *flat_in, int *chord, int *fan, int *dbl) {
   const double *x = m->xy;
   int flat[6];
   for (int k = 0; k < 6; k++) {
@@ -651,7 +688,7 @@ static double hex_plan(const aq_mesh2d *m, const int32_t *p, const int *flat_in,
     int ok = 1;
     for (int k = 0; k < 6; k++)
       if (flat[k] && k != i && k != i + 3) ok = 0;
-    if (!ok || nodes_joined(m, p[i], p[i + 3])) continue;
+    if (!ok || nodes_joined(m, r, p[i], p[i + 3])) continue;
     double q0 = poly_quad_sj(m, p[i], p[i + 1], p[i + 2], p[i + 3]);
     double q1 = poly_quad_sj(m, p[i + 3], p[(i + 4) % 6], p[(i + 5) % 6], p[i]);
     double q = q0 < q1 ? q0 : q1;
@@ -713,11 +750,29 @@ static double hex_plan(const aq_mesh2d *m, const int32_t *p, const int *flat_in,
 
 /* Split hexagon p into quads of domain dom by its plan (hex_plan); the
  * first quad goes to element `replace`. */
-static aq_status split_hex(aq_mesh2d *m, int32_t dom, const int32_t *p, const int *flat,
-                           int32_t replace, int32_t *added) {
+/* Element e (an old slot) is rewritten: the edge index must look at it
+ * (on allocation failure the index is dropped: full scans). */
+static void mark_dirty(rm_ctx *r, int32_t e) {
+  if (!r || r->ndirty < 0 || e < 0 || e >= r->ne0) return;
+  if (r->ndirty == r->capdirty) {
+    int32_t cap = 2 * r->capdirty + 64;
+    int32_t *d = realloc(r->dirty, (size_t)cap * sizeof *d);
+    if (!d) {
+      r->ndirty = -1;
+      return;
+    }
+    r->dirty = d;
+    r->capdirty = cap;
+  }
+  r->dirty[r->ndirty++] = e;
+}
+
+static aq_status split_hex(aq_mesh2d *m, rm_ctx *r, int32_t dom, const int32_t *p,
+                           const int *flat, int32_t replace, int32_t *added) {
   int best, fan, dbl;
   aq_status s;
-  double bq = hex_plan(m, p, flat, &best, &fan, &dbl);
+  mark_dirty(r, replace);
+  double bq = hex_plan(m, r, p, flat, &best, &fan, &dbl);
   if (dbl >= 0) {
     double g1[2], g2[2];
     int32_t v1, v2;
@@ -851,7 +906,7 @@ static double tmpl_eval(rm_ctx *r, int32_t t, int j, int *kbest) {
     int32_t p[8];
     int fp[8], ch, fa, db;
     if (tmpl_hex(r, t, j, mv, k, p, fp) != 6) continue;
-    double q = hex_plan(m, p, fp, &ch, &fa, &db);
+    double q = hex_plan(m, r, p, fp, &ch, &fa, &db);
     if (q > best || *kbest < 0) {
       best = q;
       *kbest = k;
@@ -902,7 +957,7 @@ static aq_status apply_template(rm_ctx *r, int32_t t, int j, int k, int32_t *add
       (*added)++;
     }
     elem_poly(m, t, mids, pt, ft);
-    return split_hex(m, dom, pt, ft, t, added);
+    return split_hex(m, r, dom, pt, ft, t, added);
   }
   int32_t mv, p[8];
   int fp[8];
@@ -910,7 +965,7 @@ static aq_status apply_template(rm_ctx *r, int32_t t, int j, int k, int32_t *add
   if (s != AQ_OK) return s;
   (*added)++;
   if (tmpl_hex(r, t, j, mv, k, p, fp) != 6) return AQ_ERR_INTERNAL;
-  s = split_hex(m, dom, p, fp, r->nbr[4 * t + k], added);
+  s = split_hex(m, r, dom, p, fp, r->nbr[4 * t + k], added);
   m->conn[4 * t] = -2;
   compact(m);
   return s;
@@ -953,7 +1008,7 @@ static aq_status repair_flat(rm_ctx *r, int32_t e, int k, int *done, int32_t *ad
     if (merge_poly(pe, fe, 4, pf, ff, 4, pe[j], pe[(j + 1) & 3], p, fp) != 6 || !poly_simple(p, 6))
       continue;
     int ch, fa, db;
-    double q = hex_plan(m, p, fp, &ch, &fa, &db);
+    double q = hex_plan(m, r, p, fp, &ch, &fa, &db);
     if (q > best) {
       best = q;
       bj = j;
@@ -963,7 +1018,7 @@ static aq_status repair_flat(rm_ctx *r, int32_t e, int k, int *done, int32_t *ad
   }
   if (bj < 0 || best == -INFINITY) return AQ_OK;
   int32_t f = r->nbr[4 * e + bj];
-  aq_status s = split_hex(m, m->elem_domain[e], bp, bf, f, added);
+  aq_status s = split_hex(m, r, m->elem_domain[e], bp, bf, f, added);
   m->conn[4 * e] = -2;
   compact(m);
   *done = 1;
@@ -1110,7 +1165,7 @@ static aq_status split_path(rm_ctx *r, int32_t t, int *found, int32_t *added) {
       s = AQ_ERR_INTERNAL;
       break;
     }
-    s = split_hex(m, dom, p, fpv, path[i], added);
+    s = split_hex(m, r, dom, p, fpv, path[i], added);
   }
   if (s == AQ_OK) {
     m->conn[4 * path[0]] = -2;
@@ -1202,5 +1257,8 @@ aq_status aq_quad_remove_triangles(aq_mesh2d *m, const aq_boundary *bnd, int32_t
   free(r.stamp);
   free(r.prev);
   free(r.queue);
+  free(r.estart);
+  free(r.elist);
+  free(r.dirty);
   return s;
 }
