@@ -127,13 +127,20 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
   for (int a = 0; a < 6; a++)
     for (int b = a + 1; b < 6; b++)
       if (h[a] == h[b]) return 0;
+  /* valence gains first (cheap): a swap of two sound quads needs one */
+  int old_cost = dev(c, u, 0) + dev(c, w, 0), vgain[3] = {0, 0, 0};
+  for (int i = 1; i < 3; i++)
+    vgain[i] = old_cost + dev(c, h[i], 0) + dev(c, h[i + 3], 0) -
+               (dev(c, u, -1) + dev(c, w, -1) + dev(c, h[i], 1) + dev(c, h[i + 3], 1));
   double old_q = fmin(qsj(m, qe), qsj(m, qf));
+  if (vgain[1] <= 0 && vgain[2] <= 0 && old_q > 0.05 && corners_ok(m, qe) && corners_ok(m, qf))
+    return 0;
   int bad_old = !corners_ok(m, qe) || !corners_ok(m, qf);
   if (bad_old) old_q = fmin(old_q, 0.0);
-  int old_cost = dev(c, u, 0) + dev(c, w, 0);
   int best = -1;
   double best_gain = 0.0, best_q = 0.0;
   for (int i = 1; i < 3; i++) { /* chord (h[i], h[i+3]) */
+    if (vgain[i] <= 0 && old_q > 0.05) continue; /* could only be taken as a repair */
     int32_t q0[4] = {h[i], h[i + 1], h[i + 2], h[i + 3]};
     int32_t q1[4] = {h[i + 3], h[(i + 4) % 6], h[(i + 5) % 6], h[i]};
     double nq = fmin(qsj(m, q0), qsj(m, q1));
@@ -357,19 +364,27 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd) {
         changed += try_doublet(&c, e, k);
         if (m->conn[4 * e] < 0) break;
       }
+    /* quality of each element untouched by the doublets (only those can
+     * swap), so each is computed once per pass */
+    double *eq = malloc(sizeof(double) * ((size_t)m->nelems + 1));
+    if (eq)
+      for (int32_t e = 0; e < m->nelems; e++)
+        eq[e] = (m->conn[4 * e] < 0 || c.touched[e]) ? -1.0 : qsj(m, m->conn + 4 * e);
     for (int32_t e = 0; e < m->nelems; e++) {
       if (m->conn[4 * e] < 0) continue;
       for (int j = 0; j < 4; j++) {
         if (c.touched[e]) break;
         if (!cl_open(&c, e, j)) continue;
         int32_t f = c.nbr[4 * e + j];
-        if (f < e && qsj(m, m->conn + 4 * e) > 0.05 && m->conn[4 * f] >= 0 &&
-            qsj(m, m->conn + 4 * f) > 0.05)
+        if (f < e && m->conn[4 * f] >= 0 && !c.touched[f] &&
+            (eq ? eq[e] : qsj(m, m->conn + 4 * e)) > 0.05 &&
+            (eq ? eq[f] : qsj(m, m->conn + 4 * f)) > 0.05)
           continue; /* each edge once, unless one side is bad */
         if (m->conn[4 * f] < 0) continue;
         if (st && li) changed += try_swap(&c, e, j, st, li);
       }
     }
+    free(eq);
     /* quad collapses */
     if (st && li && cn) {
       for (int32_t e = 0; e < m->nelems; e++) {
