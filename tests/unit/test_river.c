@@ -398,6 +398,7 @@ static void case_width(int with_fill) {
     s = again ? run_model_q(again, &r, 0, &d) : AQ_ERR_INTERNAL;
   }
   free(t2);
+  AQ_CHECK_MSG(quads, "three_reaches_width fill=%d: not converted to all-quad", with_fill);
   AQ_CHECK_MSG(s == AQ_OK, "width pipeline: %s:%d: %s", d.file, d.line, d.msg);
   if (s) { run_free(&r); return; }
   AQ_CHECK_MSG(aq_mesh2d_check(r.m, r.b, quads ? AQ_CHECK_ALLQUAD : 0, &d) == AQ_OK, "%s", d.msg);
@@ -605,6 +606,8 @@ int main(void) {
   for (uint64_t seed = 1; seed <= 16; seed++) case_polar_width(seed, (int)(seed & 1), &ok, &tri_only, &refused);
   printf("polar width models: %d all-quad and checked, %d checked on triangles (quad stage failed), "
          "%d refused with the river's line\n", ok, tri_only, refused);
-  AQ_CHECK(ok + tri_only >= 3);
+  /* rivers must keep the full conversion: every width model all-quad */
+  AQ_CHECK_MSG(tri_only == 0, "%d width models were not converted to all-quad", tri_only);
+  AQ_CHECK(ok >= 3);
   return aq_test_result("test_river");
 }
