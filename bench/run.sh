@@ -11,6 +11,8 @@
 #    (Frontal-Delaunay 6 and Delaunay 5; recombination with Blossom (1) and
 #    Blossom full-quad (3)), with quality measured by bench_msh_quality the
 #    same way aqmesh measures its own.
+# gmsh runs longer than AQ_GMSH_TIMEOUT seconds (default 900) are stopped
+# (Blossom needs more than 20 minutes for a million triangles here).
 # Timings are wall-clock seconds on this machine; peak memory from
 # /usr/bin/time when available.
 set -euo pipefail
@@ -54,7 +56,7 @@ GEO
 fi
 
 python3 "$here/grid_model.py" 3 1000 "$h" "$work/grid"
-timer() { if [ -x /usr/bin/time ]; then /usr/bin/time -f "%e %M" "$@" 2>"$work/time" >/dev/null; tail -1 "$work/time"; else local t0=$(date +%s.%N); "$@" >/dev/null 2>&1; echo "$(echo "$(date +%s.%N) - $t0" | bc) 0"; fi; }
+timer() { if [ -x /usr/bin/time ]; then /usr/bin/time -f "%e %M" "$@" 2>"$work/time" >/dev/null || true; tail -1 "$work/time"; else local t0=$(date +%s.%N); "$@" >/dev/null 2>&1 || true; python3 -c "import sys; print('%.2f 0' % ($(date +%s.%N) - $t0))"; fi; }
 
 echo "== 2D pipeline on one geometry: 3x3 domains, 1000 x 1000, spacing $h"
 echo "   (2D s: aqmesh's own stage times from report.json (boundary + triangles [+ quads]);"
@@ -78,9 +80,14 @@ print("%-30s %9d %9d %9d %s %8.2f %8.2f %8.0f" % (sys.argv[4], m["triangles"], q
       two_d, float(sys.argv[2]), int(sys.argv[3]) / 1024))
 PY
 }
-gmsh_row() { # label geo args...
+gmsh_row() { # label geo args...   (a run longer than AQ_GMSH_TIMEOUT s is stopped)
   local label=$1 geo=$2; shift 2
-  read -r secs kb < <(timer gmsh -2 "$geo" -o "$work/g.msh" -format msh2 "$@")
+  rm -f "$work/g.msh"
+  read -r secs kb < <(timer timeout "${AQ_GMSH_TIMEOUT:-900}" gmsh -2 "$geo" -o "$work/g.msh" -format msh2 "$@")
+  if [ ! -s "$work/g.msh" ]; then
+    printf '%-30s   (stopped or failed after %s s)\n' "$label" "$secs"
+    return 0
+  fi
   read -r nt nq nn smin smean ge irr < <("$build/bench/bench_msh_quality" "$work/g.msh")
   if [ "$nq" = 0 ]; then smin=-; smean=-; ge=-; irr=-; fi
   printf "$fmt" "$label" "$nt" "$nq" "$nn" "$smin" "$smean" "$ge" "$irr" "$secs" "$secs" "$((kb / 1024))"
