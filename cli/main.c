@@ -90,6 +90,9 @@ int main(int argc, char **argv) {
   if (s != AQ_OK) {
     char buf[2048];
     if (d.status == AQ_OK) d.status = s;
+    /* meshing errors carry no file of their own: name the model */
+    if (!d.file[0] && run.source && run.source->path)
+      snprintf(d.file, sizeof d.file, "%s", run.source->path);
     aq_diag_format(&d, buf, sizeof buf);
     fprintf(stderr, "%s\n", buf);
     aq_run_free(&run);

@@ -17,3 +17,9 @@ add_test(NAME cli_default_example
 # file with status 1, a message naming it, and no output folder.
 add_test(NAME cli_bad_option COMMAND sh -c "out=$('$<TARGET_FILE:aqmesh>' --bogus 2>&1); st=$?; echo \"$out\"; test $st -eq 2 && echo \"$out\" | grep -q \"unknown option '--bogus'\"")
 add_test(NAME cli_missing_model COMMAND sh -c "d='${CMAKE_CURRENT_BINARY_DIR}/cli_out/none'; rm -rf \"$d\"; out=$('$<TARGET_FILE:aqmesh>' /nonexistent/model.aqm -o \"$d\" 2>&1); st=$?; echo \"$out\"; test $st -eq 1 && test ! -e \"$d\" && echo \"$out\" | grep -q '/nonexistent/model.aqm: error:'")
+# An enclosed domain with an odd loop: all-quad with parity control; without
+# it the run must fail naming the domain, exit 1 and write nothing.
+set(_odd ${AQ_CLI_DATA}/models/odd_enclosed.aqm)
+add_test(NAME cli_odd_enclosed_parity
+  COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/cli_out/odd' && '$<TARGET_FILE:aqmesh>' '${_odd}' -o '${CMAKE_CURRENT_BINARY_DIR}/cli_out/odd' --quiet && '${Python3_EXECUTABLE}' '${_aq_check}' '${CMAKE_CURRENT_BINARY_DIR}/cli_out/odd'")
+add_test(NAME cli_odd_enclosed_no_parity COMMAND sh -c "d='${CMAKE_CURRENT_BINARY_DIR}/cli_out/odd_np'; rm -rf \"$d\"; out=$('$<TARGET_FILE:aqmesh>' '${_odd}' -o \"$d\" --no-parity-control 2>&1); st=$?; echo \"$out\"; test $st -eq 1 && test ! -e \"$d\" && echo \"$out\" | grep -q 'odd_enclosed.aqm: error: domain 1: one residual triangle'")
