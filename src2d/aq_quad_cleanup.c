@@ -284,16 +284,7 @@ static int try_collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const in
 /* Drop dead elements and dead nodes (renumbering the rest). */
 static aq_status compact_mesh(cl_ctx *c) {
   aq_mesh2d *m = c->m;
-  int32_t ne = 0;
-  for (int32_t e = 0; e < m->nelems; e++) {
-    if (m->conn[4 * e] == -2) continue;
-    if (ne != e) {
-      memcpy(m->conn + 4 * ne, m->conn + 4 * e, 4 * sizeof *m->conn);
-      m->elem_domain[ne] = m->elem_domain[e];
-    }
-    ne++;
-  }
-  m->nelems = ne;
+  aq_q_compact_elems(m);
   int32_t *map = malloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
   if (!map) return AQ_ERR_NOMEM;
   int32_t nn = 0;

@@ -112,6 +112,10 @@ aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes);
  * *nsplit quads split).  Conforming: no edge changes.  AQ_ERR_NOMEM. */
 aq_status aq_quad_ring_repair(aq_mesh2d *m, int32_t *tpts, int *nsplit);
 
+/* Drop the elements marked dead (conn[4e] == -2), keeping the order of
+ * the others; nodes are untouched. */
+void aq_q_compact_elems(aq_mesh2d *m);
+
 /* Geometry helpers (inline: the smoothing and the searches call them
  * millions of times). */
 

@@ -825,8 +825,8 @@ static aq_status split_hex(aq_mesh2d *m, rm_ctx *r, int32_t dom, const int32_t *
   return AQ_OK;
 }
 
-/* Drop elements marked dead (conn[4e] == -2). */
-static void compact(aq_mesh2d *m) {
+/* Drop elements marked dead (conn[4e] == -2) (aq_quad_internal.h). */
+void aq_q_compact_elems(aq_mesh2d *m) {
   int32_t ne = 0;
   for (int32_t e = 0; e < m->nelems; e++) {
     if (m->conn[4 * e] == -2) continue;
@@ -967,7 +967,7 @@ static aq_status apply_template(rm_ctx *r, int32_t t, int j, int k, int32_t *add
   if (tmpl_hex(r, t, j, mv, k, p, fp) != 6) return AQ_ERR_INTERNAL;
   s = split_hex(m, r, dom, p, fp, r->nbr[4 * t + k], added);
   m->conn[4 * t] = -2;
-  compact(m);
+  aq_q_compact_elems(m);
   return s;
 }
 
@@ -1020,7 +1020,7 @@ static aq_status repair_flat(rm_ctx *r, int32_t e, int k, int *done, int32_t *ad
   int32_t f = r->nbr[4 * e + bj];
   aq_status s = split_hex(m, r, m->elem_domain[e], bp, bf, f, added);
   m->conn[4 * e] = -2;
-  compact(m);
+  aq_q_compact_elems(m);
   *done = 1;
   return s;
 }
@@ -1170,7 +1170,7 @@ static aq_status split_path(rm_ctx *r, int32_t t, int *found, int32_t *added) {
   if (s == AQ_OK) {
     m->conn[4 * path[0]] = -2;
     m->conn[4 * path[np - 1]] = -2;
-    compact(m);
+    aq_q_compact_elems(m);
   }
   free(mids);
   return s;

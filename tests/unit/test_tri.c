@@ -227,10 +227,9 @@ static void check_mesh(const char *name, const aq_boundary *b, const aq_mesh2d *
 static quality worst = {0, 1e30, 0, 180, 0, 0};
 static double worst_mean_lo = 10, worst_mean_hi = 0;
 
-/* Mesh b, check it and the quality targets, free b. */
-static void run_case(const char *name, aq_boundary *b, int quality_targets) {
-  AQ_CHECK_MSG(b != NULL, "%s: fixture", name);
-  if (!b) return;
+/* Mesh b, check the mesh and (if asked) the quality targets, and record
+ * the worst figures.  b stays the caller's. */
+static void mesh_and_check(const char *name, const aq_boundary *b, int quality_targets) {
   aq_mesh2d *m = NULL;
   aq_diag d;
   aq_diag_clear(&d);
@@ -251,7 +250,27 @@ static void run_case(const char *name, aq_boundary *b, int quality_targets) {
     }
   }
   aq_mesh2d_destroy(m);
+}
+
+/* Mesh a fixture, check it, free it. */
+static void run_case(const char *name, aq_boundary *b, int quality_targets) {
+  AQ_CHECK_MSG(b != NULL, "%s: fixture", name);
+  if (!b) return;
+  mesh_and_check(name, b, quality_targets);
   aq_fixture_free(b);
+}
+
+/* Model -> boundary -> checked triangle mesh with the quality targets;
+ * frees the model. */
+static void check_model(const char *name, aq_model *m) {
+  aq_diag d;
+  aq_diag_clear(&d);
+  aq_boundary *b = NULL;
+  aq_status st = aq_boundary_build(m, NULL, &b, &d);
+  AQ_CHECK_MSG(st == AQ_OK, "%s: boundary: %s", name, d.msg);
+  if (st == AQ_OK) mesh_and_check(name, b, 1);
+  aq_boundary_destroy(b);
+  aq_model_destroy(m);
 }
 
 static double graded(double x, double y, void *ctx) {
@@ -288,29 +307,7 @@ static void run_model_text(const char *name, char *text) {
   aq_status st = aq_randmodel_parse(text, &m, &d);
   free(text);
   if (st != AQ_OK) return; /* the generator may produce a text the parser refuses */
-  aq_boundary *b = NULL;
-  st = aq_boundary_build(m, NULL, &b, &d);
-  AQ_CHECK_MSG(st == AQ_OK, "%s: boundary: %s", name, d.msg);
-  if (st == AQ_OK) {
-    aq_mesh2d *mesh = NULL;
-    st = aq_tri_mesh(b, NULL, &mesh, &d);
-    AQ_CHECK_MSG(st == AQ_OK, "%s: aq_tri_mesh: %s: %s", name, aq_strerror(st), d.msg);
-    if (st == AQ_OK) {
-      quality q;
-      check_mesh(name, b, mesh, &q);
-      AQ_CHECK_MSG(q.mean_ratio >= 0.8 && q.mean_ratio <= 1.25, "%s: mean ratio %.3f", name,
-                   q.mean_ratio);
-      AQ_CHECK_MSG(q.bad_angles == 0, "%s: %d triangles below 20 degrees", name, q.bad_angles);
-      if (q.mean_ratio < worst_mean_lo) worst_mean_lo = q.mean_ratio;
-      if (q.mean_ratio > worst_mean_hi) worst_mean_hi = q.mean_ratio;
-      if (q.min_angle < worst.min_angle) worst.min_angle = q.min_angle;
-      if (q.min_ratio < worst.min_ratio) worst.min_ratio = q.min_ratio;
-      if (q.max_ratio > worst.max_ratio) worst.max_ratio = q.max_ratio;
-    }
-    aq_mesh2d_destroy(mesh);
-  }
-  aq_boundary_destroy(b);
-  aq_model_destroy(m);
+  check_model(name, m);
 }
 
 /* The property test of the triangulation: 200 random polar models (the
@@ -330,27 +327,7 @@ static void random_models(void) {
     AQ_CHECK_MSG(gs == AQ_OK, "%s: generator: %s", name, d.msg);
     if (gs != AQ_OK) continue;
     meshed++;
-    aq_boundary *b = NULL;
-    aq_status st = aq_boundary_build(m, NULL, &b, &d);
-    AQ_CHECK_MSG(st == AQ_OK, "%s: boundary: %s", name, d.msg);
-    if (st == AQ_OK) {
-      aq_mesh2d *mesh = NULL;
-      st = aq_tri_mesh(b, NULL, &mesh, &d);
-      AQ_CHECK_MSG(st == AQ_OK, "%s: aq_tri_mesh: %s: %s", name, aq_strerror(st), d.msg);
-      if (st == AQ_OK) {
-        quality q;
-        check_mesh(name, b, mesh, &q);
-        AQ_CHECK_MSG(q.mean_ratio >= 0.8 && q.mean_ratio <= 1.25, "%s: mean ratio %.3f", name,
-                     q.mean_ratio);
-        AQ_CHECK_MSG(q.bad_angles == 0, "%s: %d triangles below 20 degrees", name, q.bad_angles);
-        if (q.mean_ratio < worst_mean_lo) worst_mean_lo = q.mean_ratio;
-        if (q.mean_ratio > worst_mean_hi) worst_mean_hi = q.mean_ratio;
-        if (q.min_angle < worst.min_angle) worst.min_angle = q.min_angle;
-      }
-      aq_mesh2d_destroy(mesh);
-    }
-    aq_boundary_destroy(b);
-    aq_model_destroy(m);
+    check_model(name, m);
   }
   printf("random polar models meshed and checked: %d of %d\n", meshed, N_RANDOM_POLAR);
   for (uint64_t seed = 1; seed <= 3; seed++) {
