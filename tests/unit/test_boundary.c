@@ -11,6 +11,7 @@
 #include "aq_boundary.h"
 #include "aq_model.h"
 #include "aq_randmodel.h"
+#include "aq_bnd_test.h"
 #include "aq_test.h"
 
 /* ---- a small in-test model builder (loops given already oriented) -------- */
@@ -91,22 +92,7 @@ static void check_props(const aq_boundary *b, const char *what) {
   for (int32_t dm = 0; dm < b->ndomains; dm++)
     AQ_CHECK_MSG(aq_boundary_domain_edges(b, dm) % 2 == 0, "%s: domain %d odd", what, dm);
   /* interface nodes are the same node indices in both domains */
-  unsigned char *in = calloc((size_t)b->nnodes * (size_t)b->ndomains, 1);
-  for (int32_t dm = 0; dm < b->ndomains; dm++)
-    for (int32_t l = b->domain_loop_start[dm]; l < b->domain_loop_start[dm + 1]; l++)
-      for (int32_t k = b->loop_start[l]; k < b->loop_start[l + 1]; k++)
-        in[(size_t)b->loop_nodes[k] * (size_t)b->ndomains + (size_t)dm] = 1;
-  int bad = 0;
-  for (int32_t s = 0; s < b->nsegs; s++) {
-    if (b->seg_right[s] < 0) continue;
-    for (int32_t k = b->seg_node_start[s]; k < b->seg_node_start[s + 1]; k++) {
-      size_t v = (size_t)b->seg_nodes[k];
-      if (!in[v * (size_t)b->ndomains + (size_t)b->seg_left[s]] ||
-          !in[v * (size_t)b->ndomains + (size_t)b->seg_right[s]])
-        bad++;
-    }
-  }
-  free(in);
+  int bad = aq_bnd_test_unshared_interface_nodes(b);
   AQ_CHECK_MSG(bad == 0, "%s: %d interface nodes not shared", what, bad);
   aq_spacing_stats ss = aq_boundary_spacing_stats(b);
   AQ_CHECK_MSG(ss.mean >= 0.85 && ss.mean <= 1.2, "%s: mean spacing ratio %g", what, ss.mean);
