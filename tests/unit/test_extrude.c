@@ -8,55 +8,15 @@
 #include <unistd.h>
 
 #include "aq_extrude.h"
+#include "aq_layer_fixture.h"
 #include "aq_test.h"
 #include "aq_vtk.h"
 
 /* ---- hand-made model: surfaces and layers only ------------------------- */
 
-#define MAXS 8
-typedef struct fixture {
-  aq_model m;
-  char *sname[MAXS], *lname[MAXS], *spath[MAXS];
-  aq_surface_kind kind[MAXS];
-  double param[3 * MAXS];
-  int32_t sline[MAXS], top[MAXS], bot[MAXS], nsub[MAXS], mat[MAXS], lline[MAXS];
-} fixture;
-
-static void fx_init(fixture *F) {
-  memset(F, 0, sizeof *F);
-  F->m.path = "hand.aqm";
-  F->m.surface_name = F->sname;
-  F->m.surface_kind = F->kind;
-  F->m.surface_param = F->param;
-  F->m.surface_path = F->spath;
-  F->m.surface_line = F->sline;
-  F->m.layer_name = F->lname;
-  F->m.layer_top = F->top;
-  F->m.layer_bottom = F->bot;
-  F->m.layer_sublayers = F->nsub;
-  F->m.layer_material = F->mat;
-  F->m.layer_line = F->lline;
-}
-
-static int fx_plane(fixture *F, char *name, double a, double b, double c) {
-  int s = F->m.nsurfaces++;
-  F->sname[s] = name;
-  F->kind[s] = (b == 0 && c == 0) ? AQ_SURF_CONSTANT : AQ_SURF_PLANE;
-  F->param[3 * s] = a;
-  F->param[3 * s + 1] = b;
-  F->param[3 * s + 2] = c;
-  F->sline[s] = 10 + s;
-  return s;
-}
-
-static void fx_layer(fixture *F, char *name, int top, int bot, int nsub, int mat) {
-  int l = F->m.nlayers++;
-  F->lname[l] = name;
-  F->top[l] = top;
-  F->bot[l] = bot;
-  F->nsub[l] = nsub;
-  F->mat[l] = mat;
-  F->lline[l] = 20 + l;
+/* constant when both slopes are 0, plane otherwise */
+static int fx_plane(aq_lfx *F, char *name, double a, double b, double c) {
+  return aq_lfx_surface(F, name, (b == 0 && c == 0) ? AQ_SURF_CONSTANT : AQ_SURF_PLANE, a, b, c);
 }
 
 /* ---- hand-made 2D meshes ------------------------------------------------ */
@@ -134,7 +94,7 @@ static double check_all(const aq_mesh3d *m3, const aq_mesh2d *m2) {
 
 static double rel(double a, double b) { return fabs(a - b) / fabs(b); }
 
-static aq_mesh3d *build(const fixture *F, const aq_mesh2d *g, aq_stack **stp) {
+static aq_mesh3d *build(const aq_lfx *F, const aq_mesh2d *g, aq_stack **stp) {
   aq_stack *st = NULL;
   aq_mesh3d *m3 = NULL;
   aq_diag d;
@@ -159,12 +119,12 @@ static double material_volume(const aq_mesh3d *m3, int32_t mat) {
 
 /* Hexahedra: counts, numbering, cell data, closed-form volumes. */
 static void test_hex_stack(void) {
-  fixture F;
-  fx_init(&F);
+  aq_lfx F;
+  aq_lfx_init(&F);
   int a = fx_plane(&F, "top", 10, 0, 0), b = fx_plane(&F, "mid", 4, 0, 0);
   int c = fx_plane(&F, "base", -2, 0, 0);
-  fx_layer(&F, "upper", a, b, 3, 5);
-  fx_layer(&F, "lower", b, c, 2, 6);
+  aq_lfx_layer(&F, "upper", a, b, 3, 5);
+  aq_lfx_layer(&F, "lower", b, c, 2, 6);
   aq_mesh2d *g = grid(6, 4, 600.0, 400.0, 0.4, 0);
   aq_stack *st = NULL;
   aq_mesh3d *m3 = build(&F, g, &st);
@@ -205,12 +165,12 @@ static void test_hex_stack(void) {
 
 /* Mixed quads and triangles, tilted planes, large coordinates. */
 static void test_mixed_planes(void) {
-  fixture F;
-  fx_init(&F);
+  aq_lfx F;
+  aq_lfx_init(&F);
   int a = fx_plane(&F, "top", 20, 0.1, -0.05), b = fx_plane(&F, "mid", 5, 0, 0);
   int c = fx_plane(&F, "base", -5, 0.02, 0.03);
-  fx_layer(&F, "upper", a, b, 2, 1);
-  fx_layer(&F, "lower", b, c, 4, 2);
+  aq_lfx_layer(&F, "upper", a, b, 2, 1);
+  aq_lfx_layer(&F, "lower", b, c, 4, 2);
   double W = 90, H = 60, X0 = 500000, Y0 = 4000000;
   aq_mesh2d *g = grid(9, 6, W, H, 0.5, 3);
   for (int i = 0; i < g->nnodes; i++) { g->xy[2 * i] += X0; g->xy[2 * i + 1] += Y0; }
@@ -240,13 +200,13 @@ static void test_mixed_planes(void) {
  * beyond it; also with triangles, and with T = 0. */
 static void test_pinch_out(void) {
   for (int variant = 0; variant < 3; variant++) {
-    fixture F;
-    fx_init(&F);
+    aq_lfx F;
+    aq_lfx_init(&F);
     int a = fx_plane(&F, "top", 10, 0, 0), b = fx_plane(&F, "s1", 6, -0.4, -0.2);
     int c = fx_plane(&F, "s2", 3, 0, 0), e = fx_plane(&F, "base", 0, 0, 0);
-    fx_layer(&F, "A", a, b, 2, 1);
-    fx_layer(&F, "B", b, c, 3, 2);
-    fx_layer(&F, "C", c, e, 2, 3);
+    aq_lfx_layer(&F, "A", a, b, 2, 1);
+    aq_lfx_layer(&F, "B", b, c, 3, 2);
+    aq_lfx_layer(&F, "C", c, e, 2, 3);
     F.m.has_min_thickness = 1;
     F.m.min_thickness = variant == 2 ? 0.0 : 0.3;
     aq_mesh2d *g = grid(12, 8, 12.0, 8.0, 0.4, variant == 1 ? 4 : 0);
@@ -287,8 +247,8 @@ static void test_pinch_out(void) {
 static void test_pinch_random(void) {
   int seen[15] = {0};
   for (int trial = 0; trial < 40; trial++) {
-    fixture F;
-    fx_init(&F);
+    aq_lfx F;
+    aq_lfx_init(&F);
     char *names[6] = {"s0", "s1", "s2", "s3", "s4", "s5"};
     int s[6];
     s[0] = fx_plane(&F, names[0], 12, 0.05, -0.03);
@@ -296,7 +256,7 @@ static void test_pinch_random(void) {
       s[j] = fx_plane(&F, names[j], 12 - 2.4 * j + 3 * (urand() - 0.5), 0.6 * (urand() - 0.5),
                       0.6 * (urand() - 0.5));
     s[5] = fx_plane(&F, names[5], -1, -0.02, 0.04);
-    for (int l = 0; l < 5; l++) fx_layer(&F, names[l], s[l], s[l + 1], 1 + (l + trial) % 3, l + 1);
+    for (int l = 0; l < 5; l++) aq_lfx_layer(&F, names[l], s[l], s[l + 1], 1 + (l + trial) % 3, l + 1);
     F.m.has_min_thickness = 1;
     F.m.min_thickness = 0.6 * urand();
     aq_mesh2d *g = grid(8, 6, 16.0, 12.0, 0.5, trial % 2 ? 3 : 0);
@@ -314,10 +274,10 @@ static void test_pinch_random(void) {
 
 /* The checker must catch an inverted cell and a broken face. */
 static void test_checker_fails(void) {
-  fixture F;
-  fx_init(&F);
+  aq_lfx F;
+  aq_lfx_init(&F);
   int a = fx_plane(&F, "top", 1, 0, 0), b = fx_plane(&F, "base", 0, 0, 0);
-  fx_layer(&F, "only", a, b, 2, 1);
+  aq_lfx_layer(&F, "only", a, b, 2, 1);
   aq_mesh2d *g = grid(3, 3, 3, 3, 0.3, 2);
   aq_mesh3d *m3 = build(&F, g, NULL);
   if (!m3) { aq_mesh2d_destroy(g); return; }
@@ -343,12 +303,12 @@ static void test_checker_fails(void) {
 
 /* TetGen's volume of each material region against the cell volumes. */
 static void test_tetgen(void) {
-  fixture F;
-  fx_init(&F);
+  aq_lfx F;
+  aq_lfx_init(&F);
   int a = fx_plane(&F, "top", 20, 0.1, -0.05), b = fx_plane(&F, "mid", 5, 0, 0);
   int c = fx_plane(&F, "base", -5, 0.02, 0.03);
-  fx_layer(&F, "upper", a, b, 2, 1);
-  fx_layer(&F, "lower", b, c, 2, 2);
+  aq_lfx_layer(&F, "upper", a, b, 2, 1);
+  aq_lfx_layer(&F, "lower", b, c, 2, 2);
   aq_mesh2d *g = grid(6, 4, 60, 40, 0.4, 3);
   aq_mesh3d *m3 = build(&F, g, NULL);
   if (!m3) { aq_mesh2d_destroy(g); return; }
@@ -370,13 +330,13 @@ static void test_tetgen(void) {
       aq_volume_check_destroy(vc);
     }
     /* the pinch-out model: planar surfaces, clipped (faces may twist) */
-    fixture P;
-    fx_init(&P);
+    aq_lfx P;
+    aq_lfx_init(&P);
     int pa = fx_plane(&P, "top", 10, 0, 0), pb = fx_plane(&P, "s1", 6, -0.4, -0.2);
     int pc = fx_plane(&P, "s2", 3, 0, 0), pe = fx_plane(&P, "base", 0, 0, 0);
-    fx_layer(&P, "A", pa, pb, 2, 1);
-    fx_layer(&P, "B", pb, pc, 2, 2);
-    fx_layer(&P, "C", pc, pe, 1, 3);
+    aq_lfx_layer(&P, "A", pa, pb, 2, 1);
+    aq_lfx_layer(&P, "B", pb, pc, 2, 2);
+    aq_lfx_layer(&P, "C", pc, pe, 1, 3);
     P.m.has_min_thickness = 1;
     P.m.min_thickness = 0.3;
     aq_mesh2d *h = grid(8, 6, 12.0, 8.0, 0.3, 4);
@@ -405,13 +365,13 @@ static void test_tetgen(void) {
 
 /* Write and read back: counts, connectivity and every array must match. */
 static void test_vtu_roundtrip(void) {
-  fixture F;
-  fx_init(&F);
+  aq_lfx F;
+  aq_lfx_init(&F);
   int a = fx_plane(&F, "top", 10, 0, 0), b = fx_plane(&F, "s1", 6, -0.4, -0.2);
   int c = fx_plane(&F, "s2", 3, 0, 0), e = fx_plane(&F, "base", 0, 0.01, 0);
-  fx_layer(&F, "A", a, b, 2, 11);
-  fx_layer(&F, "B", b, c, 2, 12);
-  fx_layer(&F, "C", c, e, 1, 13);
+  aq_lfx_layer(&F, "A", a, b, 2, 11);
+  aq_lfx_layer(&F, "B", b, c, 2, 12);
+  aq_lfx_layer(&F, "C", c, e, 1, 13);
   F.m.has_min_thickness = 1;
   F.m.min_thickness = 0.3;
   aq_mesh2d *g = grid(8, 6, 12.0, 8.0, 0.3, 4);
@@ -469,15 +429,15 @@ static void test_vtu_roundtrip(void) {
  * and a layer whose thickness reaches zero on the boundary line x = 0
  * gives wedges on their side there. */
 static void test_zero_thickness(void) {
-  fixture F;
-  fx_init(&F);
+  aq_lfx F;
+  aq_lfx_init(&F);
   int a = fx_plane(&F, "top", 10, 0, 0), b = fx_plane(&F, "s1", 3, 0.5, 0);
   int c = fx_plane(&F, "s2", 3, 0, 0), c2 = fx_plane(&F, "s2b", 3, 0, 0);
   int e = fx_plane(&F, "base", 0, 0, 0);
-  fx_layer(&F, "A", a, b, 2, 1);
-  fx_layer(&F, "B", b, c, 2, 2);  /* thickness 0.5 x, zero at x = 0 */
-  fx_layer(&F, "Z", c, c2, 3, 4); /* zero thickness everywhere */
-  fx_layer(&F, "C", c2, e, 1, 3);
+  aq_lfx_layer(&F, "A", a, b, 2, 1);
+  aq_lfx_layer(&F, "B", b, c, 2, 2);  /* thickness 0.5 x, zero at x = 0 */
+  aq_lfx_layer(&F, "Z", c, c2, 3, 4); /* zero thickness everywhere */
+  aq_lfx_layer(&F, "C", c2, e, 1, 3);
   aq_mesh2d *g = grid(6, 4, 6.0, 4.0, 0.3, 0);
   aq_stack *st = NULL;
   aq_mesh3d *m3 = build(&F, g, &st);
@@ -513,14 +473,14 @@ static void test_raster_extrusion(void) {
     for (int c = 0; c < 14; c++)
       fprintf(f, "%.12g%s", 10 + 0.8 * sin(0.9 * c) * cos(0.7 * r), c == 13 ? "\n" : " ");
   fclose(f);
-  fixture F;
-  fx_init(&F);
+  aq_lfx F;
+  aq_lfx_init(&F);
   int a = fx_plane(&F, "dem", 0, 0, 0);
   F.kind[a] = AQ_SURF_RASTER;
   F.spath[a] = path;
   int b = fx_plane(&F, "mid", 6, 0.5, 0), c = fx_plane(&F, "base", 0, 0, 0);
-  fx_layer(&F, "upper", a, b, 2, 1);
-  fx_layer(&F, "lower", b, c, 2, 2);
+  aq_lfx_layer(&F, "upper", a, b, 2, 1);
+  aq_lfx_layer(&F, "lower", b, c, 2, 2);
   F.m.has_min_thickness = 1;
   F.m.min_thickness = 0.2;
   aq_mesh2d *g = grid(10, 6, 10.0, 6.0, 0.4, 3);
@@ -559,12 +519,12 @@ static void test_raster_extrusion(void) {
 
 /* Crossing surfaces without min-thickness stop before extrusion. */
 static void test_crossing(void) {
-  fixture F;
-  fx_init(&F);
+  aq_lfx F;
+  aq_lfx_init(&F);
   int a = fx_plane(&F, "ground", 10, 0, 0), b = fx_plane(&F, "clay_top", 4, 1.0, 0);
   int c = fx_plane(&F, "bedrock", 0, 0, 0);
-  fx_layer(&F, "sand", a, b, 1, 1);
-  fx_layer(&F, "clay", b, c, 1, 2);
+  aq_lfx_layer(&F, "sand", a, b, 1, 1);
+  aq_lfx_layer(&F, "clay", b, c, 1, 2);
   aq_mesh2d *g = grid(4, 2, 8.0, 2.0, 0, 0);
   aq_stack *st = NULL;
   aq_diag d;

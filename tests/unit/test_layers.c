@@ -7,56 +7,11 @@
 #include <unistd.h>
 
 #include "aq_layers.h"
+#include "aq_layer_fixture.h"
 #include "aq_test.h"
 
 /* ---- hand-made model: surfaces and layers only ------------------------- */
 
-#define MAXS 6
-typedef struct fixture {
-  aq_model m;
-  char *sname[MAXS], *lname[MAXS], *spath[MAXS];
-  aq_surface_kind kind[MAXS];
-  double param[3 * MAXS];
-  int32_t sline[MAXS], top[MAXS], bot[MAXS], nsub[MAXS], mat[MAXS], lline[MAXS];
-} fixture;
-
-static void fx_init(fixture *F) {
-  memset(F, 0, sizeof *F);
-  F->m.path = "hand.aqm";
-  F->m.surface_name = F->sname;
-  F->m.surface_kind = F->kind;
-  F->m.surface_param = F->param;
-  F->m.surface_path = F->spath;
-  F->m.surface_line = F->sline;
-  F->m.layer_name = F->lname;
-  F->m.layer_top = F->top;
-  F->m.layer_bottom = F->bot;
-  F->m.layer_sublayers = F->nsub;
-  F->m.layer_material = F->mat;
-  F->m.layer_line = F->lline;
-}
-
-static int fx_surface(fixture *F, char *name, aq_surface_kind k, double a, double b,
-                      double c) {
-  int s = F->m.nsurfaces++;
-  F->sname[s] = name;
-  F->kind[s] = k;
-  F->param[3 * s] = a;
-  F->param[3 * s + 1] = b;
-  F->param[3 * s + 2] = c;
-  F->sline[s] = 10 + s;
-  return s;
-}
-
-static void fx_layer(fixture *F, char *name, int top, int bot, int nsub, int mat) {
-  int l = F->m.nlayers++;
-  F->lname[l] = name;
-  F->top[l] = top;
-  F->bot[l] = bot;
-  F->nsub[l] = nsub;
-  F->mat[l] = mat;
-  F->lline[l] = 20 + l;
-}
 
 /* nx x ny quad grid over [0, w] x [0, h]. */
 static aq_mesh2d *grid(int nx, int ny, double w, double h) {
@@ -82,10 +37,10 @@ static aq_mesh2d *grid(int nx, int ny, double w, double h) {
 }
 
 static void test_surfaces(void) {
-  fixture F;
-  fx_init(&F);
-  int c = fx_surface(&F, "flat", AQ_SURF_CONSTANT, 7.5, 0, 0);
-  int p = fx_surface(&F, "tilt", AQ_SURF_PLANE, 2.0, 0.25, -0.5);
+  aq_lfx F;
+  aq_lfx_init(&F);
+  int c = aq_lfx_surface(&F, "flat", AQ_SURF_CONSTANT, 7.5, 0, 0);
+  int p = aq_lfx_surface(&F, "tilt", AQ_SURF_PLANE, 2.0, 0.25, -0.5);
   aq_mesh2d *g = grid(4, 3, 8.0, 3.0);
   double z[20];
   aq_diag d;
@@ -100,13 +55,13 @@ static void test_surfaces(void) {
 }
 
 static void test_stack_sublayers(void) {
-  fixture F;
-  fx_init(&F);
-  int top = fx_surface(&F, "top", AQ_SURF_PLANE, 20, 0.1, 0);
-  int mid = fx_surface(&F, "mid", AQ_SURF_CONSTANT, 5, 0, 0);
-  int base = fx_surface(&F, "base", AQ_SURF_CONSTANT, -10, 0, 0);
-  fx_layer(&F, "upper", top, mid, 3, 1);
-  fx_layer(&F, "lower", mid, base, 2, 7);
+  aq_lfx F;
+  aq_lfx_init(&F);
+  int top = aq_lfx_surface(&F, "top", AQ_SURF_PLANE, 20, 0.1, 0);
+  int mid = aq_lfx_surface(&F, "mid", AQ_SURF_CONSTANT, 5, 0, 0);
+  int base = aq_lfx_surface(&F, "base", AQ_SURF_CONSTANT, -10, 0, 0);
+  aq_lfx_layer(&F, "upper", top, mid, 3, 1);
+  aq_lfx_layer(&F, "lower", mid, base, 2, 7);
   aq_mesh2d *g = grid(5, 2, 10.0, 4.0);
   aq_stack *st = NULL;
   aq_diag d;
@@ -134,13 +89,13 @@ static void test_stack_sublayers(void) {
 }
 
 static void test_crossing(void) {
-  fixture F;
-  fx_init(&F);
-  int top = fx_surface(&F, "ground", AQ_SURF_CONSTANT, 10, 0, 0);
-  int mid = fx_surface(&F, "clay_top", AQ_SURF_PLANE, 4, 1.0, 0); /* above 10 for x > 6 */
-  int base = fx_surface(&F, "bedrock", AQ_SURF_CONSTANT, 0, 0, 0);
-  fx_layer(&F, "sand", top, mid, 2, 1);
-  fx_layer(&F, "clay", mid, base, 1, 2);
+  aq_lfx F;
+  aq_lfx_init(&F);
+  int top = aq_lfx_surface(&F, "ground", AQ_SURF_CONSTANT, 10, 0, 0);
+  int mid = aq_lfx_surface(&F, "clay_top", AQ_SURF_PLANE, 4, 1.0, 0); /* above 10 for x > 6 */
+  int base = aq_lfx_surface(&F, "bedrock", AQ_SURF_CONSTANT, 0, 0, 0);
+  aq_lfx_layer(&F, "sand", top, mid, 2, 1);
+  aq_lfx_layer(&F, "clay", mid, base, 1, 2);
   aq_mesh2d *g = grid(4, 2, 8.0, 2.0);
   aq_stack *st = NULL;
   aq_diag d;
@@ -184,17 +139,17 @@ static void test_crossing(void) {
 /* Intermediate surfaces: clipping between top and bottom, runs of pinched
  * layers, non-pinched layers never thinner than T. */
 static void test_pinch_rules(void) {
-  fixture F;
-  fx_init(&F);
-  int s0 = fx_surface(&F, "s0", AQ_SURF_CONSTANT, 10, 0, 0);
-  int s1 = fx_surface(&F, "s1", AQ_SURF_PLANE, 9, -0.1, 0);
-  int s2 = fx_surface(&F, "s2", AQ_SURF_PLANE, 8, 0.15, 0.05);
-  int s3 = fx_surface(&F, "s3", AQ_SURF_PLANE, -2, 0.5, 0.3);
-  int s4 = fx_surface(&F, "s4", AQ_SURF_CONSTANT, 0, 0, 0);
-  fx_layer(&F, "a", s0, s1, 2, 1);
-  fx_layer(&F, "b", s1, s2, 3, 2);
-  fx_layer(&F, "c", s2, s3, 1, 3);
-  fx_layer(&F, "d", s3, s4, 2, 4);
+  aq_lfx F;
+  aq_lfx_init(&F);
+  int s0 = aq_lfx_surface(&F, "s0", AQ_SURF_CONSTANT, 10, 0, 0);
+  int s1 = aq_lfx_surface(&F, "s1", AQ_SURF_PLANE, 9, -0.1, 0);
+  int s2 = aq_lfx_surface(&F, "s2", AQ_SURF_PLANE, 8, 0.15, 0.05);
+  int s3 = aq_lfx_surface(&F, "s3", AQ_SURF_PLANE, -2, 0.5, 0.3);
+  int s4 = aq_lfx_surface(&F, "s4", AQ_SURF_CONSTANT, 0, 0, 0);
+  aq_lfx_layer(&F, "a", s0, s1, 2, 1);
+  aq_lfx_layer(&F, "b", s1, s2, 3, 2);
+  aq_lfx_layer(&F, "c", s2, s3, 1, 3);
+  aq_lfx_layer(&F, "d", s3, s4, 2, 4);
   aq_mesh2d *g = grid(20, 10, 20.0, 10.0);
   double T = 0.75;
   F.m.has_min_thickness = 1;
@@ -220,13 +175,13 @@ static void test_pinch_rules(void) {
   aq_stack_destroy(st);
 
   /* zero thickness without min-thickness: accepted, levels coincide */
-  fixture G;
-  fx_init(&G);
-  int t0 = fx_surface(&G, "t0", AQ_SURF_CONSTANT, 5, 0, 0);
-  int t1 = fx_surface(&G, "t1", AQ_SURF_PLANE, 0, 1.0, 0); /* touches t0 at x = 5 only */
-  int t2 = fx_surface(&G, "t2", AQ_SURF_CONSTANT, -5, 0, 0);
-  fx_layer(&G, "x", t0, t1, 1, 1);
-  fx_layer(&G, "y", t1, t2, 1, 2);
+  aq_lfx G;
+  aq_lfx_init(&G);
+  int t0 = aq_lfx_surface(&G, "t0", AQ_SURF_CONSTANT, 5, 0, 0);
+  int t1 = aq_lfx_surface(&G, "t1", AQ_SURF_PLANE, 0, 1.0, 0); /* touches t0 at x = 5 only */
+  int t2 = aq_lfx_surface(&G, "t2", AQ_SURF_CONSTANT, -5, 0, 0);
+  aq_lfx_layer(&G, "x", t0, t1, 1, 1);
+  aq_lfx_layer(&G, "y", t1, t2, 1, 2);
   aq_mesh2d *h = grid(5, 1, 5.0, 1.0);
   AQ_CHECK(aq_stack_build(&G.m, h, &st, &d) == AQ_OK);
   if (st) {
@@ -263,14 +218,14 @@ static void test_raster(void) {
   snprintf(p1, sizeof p1, "%s/plane.asc", dir);
   snprintf(p2, sizeof p2, "%s/hole.asc", dir);
   AQ_CHECK(write_asc(p1, 0) && write_asc(p2, 1));
-  fixture F;
-  fx_init(&F);
-  int r = fx_surface(&F, "dem", AQ_SURF_RASTER, 0, 0, 0);
+  aq_lfx F;
+  aq_lfx_init(&F);
+  int r = aq_lfx_surface(&F, "dem", AQ_SURF_RASTER, 0, 0, 0);
   F.spath[r] = p1;
-  int h = fx_surface(&F, "holey", AQ_SURF_RASTER, 0, 0, 0);
+  int h = aq_lfx_surface(&F, "holey", AQ_SURF_RASTER, 0, 0, 0);
   F.spath[h] = p2;
-  int base = fx_surface(&F, "base", AQ_SURF_CONSTANT, -20, 0, 0);
-  fx_layer(&F, "aquifer", r, base, 2, 1);
+  int base = aq_lfx_surface(&F, "base", AQ_SURF_CONSTANT, -20, 0, 0);
+  aq_lfx_layer(&F, "aquifer", r, base, 2, 1);
   AQ_CHECK(aq_layers_any_raster(&F.m) == 1);
   aq_diag d;
   /* nodes inside the hull of the cell centres: a plane is sampled exactly */
@@ -312,15 +267,15 @@ static void test_raster(void) {
 
 /* Every layer thinner than T while top > bottom: the thickest stays. */
 static void test_keep_thickest(void) {
-  fixture F;
-  fx_init(&F);
-  int a = fx_surface(&F, "a", AQ_SURF_CONSTANT, 3, 0, 0);
-  int b = fx_surface(&F, "b", AQ_SURF_CONSTANT, 2, 0, 0);
-  int c = fx_surface(&F, "c", AQ_SURF_CONSTANT, 1.2, 0, 0);
-  int e = fx_surface(&F, "e", AQ_SURF_CONSTANT, 0, 0, 0);
-  fx_layer(&F, "l0", a, b, 1, 1);
-  fx_layer(&F, "l1", b, c, 2, 1);
-  fx_layer(&F, "l2", c, e, 2, 1);
+  aq_lfx F;
+  aq_lfx_init(&F);
+  int a = aq_lfx_surface(&F, "a", AQ_SURF_CONSTANT, 3, 0, 0);
+  int b = aq_lfx_surface(&F, "b", AQ_SURF_CONSTANT, 2, 0, 0);
+  int c = aq_lfx_surface(&F, "c", AQ_SURF_CONSTANT, 1.2, 0, 0);
+  int e = aq_lfx_surface(&F, "e", AQ_SURF_CONSTANT, 0, 0, 0);
+  aq_lfx_layer(&F, "l0", a, b, 1, 1);
+  aq_lfx_layer(&F, "l1", b, c, 2, 1);
+  aq_lfx_layer(&F, "l2", c, e, 2, 1);
   F.m.has_min_thickness = 1;
   F.m.min_thickness = 5;
   aq_mesh2d *g = grid(2, 2, 1, 1);
@@ -338,17 +293,17 @@ static void test_keep_thickest(void) {
 }
 
 static void test_bad_lists(void) {
-  fixture F;
-  fx_init(&F);
+  aq_lfx F;
+  aq_lfx_init(&F);
   aq_mesh2d *g = grid(2, 2, 1, 1);
   aq_stack *st = NULL;
   aq_diag d;
   AQ_CHECK(aq_stack_build(&F.m, g, &st, &d) == AQ_ERR_MODEL); /* no layers */
-  int a = fx_surface(&F, "a", AQ_SURF_CONSTANT, 3, 0, 0);
-  int b = fx_surface(&F, "b", AQ_SURF_CONSTANT, 2, 0, 0);
-  int c = fx_surface(&F, "c", AQ_SURF_CONSTANT, 1, 0, 0);
-  fx_layer(&F, "one", a, b, 1, 1);
-  fx_layer(&F, "two", a, c, 1, 1); /* top is not the bottom above */
+  int a = aq_lfx_surface(&F, "a", AQ_SURF_CONSTANT, 3, 0, 0);
+  int b = aq_lfx_surface(&F, "b", AQ_SURF_CONSTANT, 2, 0, 0);
+  int c = aq_lfx_surface(&F, "c", AQ_SURF_CONSTANT, 1, 0, 0);
+  aq_lfx_layer(&F, "one", a, b, 1, 1);
+  aq_lfx_layer(&F, "two", a, c, 1, 1); /* top is not the bottom above */
   AQ_CHECK(aq_stack_build(&F.m, g, &st, &d) == AQ_ERR_MODEL && d.line == 21);
   aq_mesh2d_destroy(g);
 }
