@@ -76,8 +76,10 @@ int main(int argc, char **argv) {
     aq_diag d;
     aq_boundary *bb = NULL;
     aq_mesh2d *mm = NULL;
+    aq_tri_opts to = aq_tri_opts_default();
+    to.square_points = 1; /* as the aqmesh program does for quads */
     if (aq_model_parse(text, path, &mod, &d) == AQ_OK && aq_boundary_build(mod, NULL, &bb, &d) == AQ_OK &&
-        aq_tri_mesh(bb, NULL, &mm, &d) == AQ_OK)
+        aq_tri_mesh(bb, &to, &mm, &d) == AQ_OK)
       report("model", mm, bb, mm->nnodes);
     else
       printf("model: %s\n", d.msg);

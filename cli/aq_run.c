@@ -244,6 +244,9 @@ aq_status aq_run_all(aq_run *r, aq_diag *d) {
   t0 = now();
   aq_tri_opts to = aq_tri_opts_default();
   if (m->smoothing >= 0) to.smoothing_passes = m->smoothing;
+  /* quad output: rows of right-angled triangles, which pair into squares */
+  int want = r->opt.elements >= 0 ? r->opt.elements : (int)m->elements;
+  to.square_points = want == AQ_ELEM_QUAD;
   s = aq_tri_mesh(r->bnd, &to, &r->mesh, d);
   if (s) return s;
   r->t_tri = now() - t0;

@@ -12,7 +12,16 @@
  * quality here and keeps memory access local).  The spacing of a new
  * point is interpolated linearly in the triangle that contains it.  A
  * point that falls behind a boundary edge, or nearer than 0.4 spacing to
- * one, is refused and its triangle accepted as it is. */
+ * one, is refused and its triangle accepted as it is.
+ *
+ * For quad meshes (square mode) the point is placed to make right-angled
+ * triangles aligned with a cross field carried by the front (see
+ * square_point): the triangles then pair into squares, and the quad
+ * stage starts from a mesh that is already nearly all regular quads away
+ * from the places where fronts meet.  A square point may lie outside its
+ * triangle's circumcircle; the triangle then stays and asks again, and a
+ * point that would land within 0.55 spacing of an existing node is
+ * replaced by the equilateral one. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -162,6 +171,116 @@ static int frontal_point(const aq_cdt *c, int32_t t, double x[2]) {
   return found;
 }
 
+/* Square placement (quad meshes).  A direction field (a cross field:
+ * an angle modulo 90 degrees, stored as the unit vector of 4 * angle)
+ * starts on the boundary edges and is carried by the front: a new point
+ * takes the mean of its front edge's two ends.  For front edge a-b of t:
+ * when the edge runs along a field axis, the point goes one spacing
+ * along the inward axis from a (which 0) or b (which 1); when it runs
+ * across the axes, it is the field-aligned right-angle corner over the
+ * edge (the square's fourth corner).  The front then advances in rows of
+ * right-angled triangle pairs.  0 if t has no front edge. */
+typedef struct sq_field {
+  double *f; /* [2 * cap] (cos 4a, sin 4a) per point */
+  int32_t cap;
+} sq_field;
+
+static int field_grow(sq_field *F, int32_t np) {
+  if (np <= F->cap) return 1;
+  int32_t cap = 2 * np + 1024;
+  double *g = realloc(F->f, sizeof(double) * 2 * (size_t)cap);
+  if (!g) return 0;
+  for (int32_t i = 2 * F->cap; i < 2 * cap; i++) g[i] = 0.0;
+  F->f = g;
+  F->cap = cap;
+  return 1;
+}
+
+/* Field of every point from the constrained (boundary) edges. */
+static int field_init(const aq_cdt *c, sq_field *F) {
+  if (!field_grow(F, c->np)) return 0;
+  for (int32_t t = 0; t < c->nt; t++) {
+    if (c->tf[t] & AQ_TF_DEAD) continue;
+    for (int e = 0; e < 3; e++) {
+      if (!((c->tf[t] >> e) & 1)) continue;
+      int32_t ia = c->tv[3 * t + e], ib = c->tv[3 * t + aq_cdt_nextv(e)];
+      double dx = c->xy[2 * ib] - c->xy[2 * ia], dy = c->xy[2 * ib + 1] - c->xy[2 * ia + 1];
+      double ang = 4.0 * atan2(dy, dx), cx = cos(ang), sy = sin(ang);
+      F->f[2 * ia] += cx;
+      F->f[2 * ia + 1] += sy;
+      F->f[2 * ib] += cx;
+      F->f[2 * ib + 1] += sy;
+    }
+  }
+  return 1;
+}
+
+static int square_point(const aq_cdt *c, const sq_field *F, int32_t t, int which,
+                        double x[2], double fx[2]) {
+  const int32_t *v = c->tv + 3 * t;
+  for (int e = 0; e < 3; e++) {
+    int32_t n = c->tn[3 * t + e];
+    int front = ((c->tf[t] >> e) & 1) || (n >= 0 && (c->tf[n / 3] & AQ_TF_ACCEPT));
+    if (!front) continue;
+    int32_t ia = v[e], ib = v[aq_cdt_nextv(e)];
+    const double *a = c->xy + 2 * ia, *b = c->xy + 2 * ib;
+    double ex = b[0] - a[0], ey = b[1] - a[1];
+    double len = sqrt(ex * ex + ey * ey);
+    if (!(len > 0)) continue;
+    double nx = -ey / len, ny = ex / len; /* inward (left) normal */
+    double f0 = F->f[2 * ia] + F->f[2 * ib], f1 = F->f[2 * ia + 1] + F->f[2 * ib + 1];
+    double fl = sqrt(f0 * f0 + f1 * f1);
+    double th = fl > 1e-9 ? 0.25 * atan2(f1, f0) : atan2(ey, ex);
+    fx[0] = fl > 1e-9 ? f0 / fl : cos(4.0 * th);
+    fx[1] = fl > 1e-9 ? f1 / fl : sin(4.0 * th);
+    double ux = cos(th), uy = sin(th);
+    /* the field axis pointing most inwards */
+    double ax[4][2] = {{ux, uy}, {-uy, ux}, {-ux, -uy}, {uy, -ux}};
+    int k = 0;
+    for (int i = 1; i < 4; i++)
+      if (ax[i][0] * nx + ax[i][1] * ny > ax[k][0] * nx + ax[k][1] * ny) k = i;
+    double dn = ax[k][0] * nx + ax[k][1] * ny; /* cos of the angle to the normal */
+    double hm = 0.5 * (c->h[ia] + c->h[ib]);
+    if (dn > 0.92388) { /* within 22.5 degrees: the edge runs along an axis */
+      const double *o = which == 0 ? a : b;
+      x[0] = o[0] + hm * ax[k][0];
+      x[1] = o[1] + hm * ax[k][1];
+      return 1;
+    }
+    if (which) continue;
+    /* across the axes: the corner of the field-aligned rectangle on the
+     * diagonal a-b, on the inner side */
+    for (int i = 0; i < 2; i++) {
+      double dx = ax[i][0], dy = ax[i][1], s = ex * dx + ey * dy;
+      double px = a[0] + s * dx, py = a[1] + s * dy;
+      if (ex * (py - a[1]) - ey * (px - a[0]) > 0.1 * len * len) {
+        x[0] = px;
+        x[1] = py;
+        return 1;
+      }
+    }
+  }
+  return 0;
+}
+
+/* 1 if p is nearer than lim to a vertex of triangle t or of its three
+ * neighbours (a square point where two fronts meet). */
+static int near_vertex(const aq_cdt *c, int32_t t, const double p[2], double lim) {
+  const int32_t *v = c->tv + 3 * t;
+  for (int k = 0; k < 3; k++) {
+    const double *q = c->xy + 2 * v[k];
+    if ((q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) < lim * lim) return 1;
+    int32_t n = c->tn[3 * t + k];
+    if (n < 0) continue;
+    const int32_t *w = c->tv + 3 * (n / 3);
+    for (int l = 0; l < 3; l++) {
+      const double *r = c->xy + 2 * w[l];
+      if ((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) < lim * lim) return 1;
+    }
+  }
+  return 0;
+}
+
 /* Spacing at p interpolated linearly in triangle t. */
 static double interp_h(const aq_cdt *c, int32_t t, const double p[2]) {
   const int32_t *v = c->tv + 3 * t;
@@ -179,8 +298,9 @@ static double interp_h(const aq_cdt *c, int32_t t, const double p[2]) {
   return (1 - l1 - l2) * c->h[v[0]] + l1 * c->h[v[1]] + l2 * c->h[v[2]];
 }
 
-aq_status aq_refine_frontal(aq_cdt *c, aq_diag *d) {
+aq_status aq_refine_frontal(aq_cdt *c, int square, aq_diag *d) {
   front_queue hp = {NULL, 0, 0, 0};
+  sq_field F = {NULL, 0};
   aq_status st = AQ_OK;
   /* estimate the final size and reserve once */
   double est = 0;
@@ -212,6 +332,7 @@ aq_status aq_refine_frontal(aq_cdt *c, aq_diag *d) {
 #else
 #define STAT(x)
 #endif
+  if (square && !field_init(c, &F)) goto nomem;
   while (hp.n > 0) {
     front_item it = front_pop(&hp);
     int32_t t = it.t;
@@ -222,14 +343,27 @@ aq_status aq_refine_frontal(aq_cdt *c, aq_diag *d) {
     }
     c->tf[t] &= (uint8_t)~AQ_TF_HEAP;
     double x[2];
-    if (added >= max_points || !frontal_point(c, t, x)) {
-      if (!accept_tri(c, &hp, t)) goto nomem;
-      continue;
+    int32_t tl = -1;
+    /* square placement: start, then end of the front edge; then the
+     * equilateral point */
+    double fx[2] = {1.0, 0.0};
+    for (int which = 0; square && which < 2 && tl < 0 && added < max_points; which++) {
+      if (!square_point(c, &F, t, which, x, fx)) continue;
+      tl = aq_cdt_locate(c, x, t, 1);
+      if (tl >= 0 && (c->tdom[tl] != c->tdom[t] ||
+                      near_vertex(c, tl, x, 0.55 * c->h[c->tv[3 * t]])))
+        tl = -1;
     }
-    int32_t tl = aq_cdt_locate(c, x, t, 1);
-    if (tl < 0 || c->tdom[tl] != c->tdom[t]) {
-      if (!accept_tri(c, &hp, t)) goto nomem;
-      continue;
+    if (tl < 0) {
+      if (added >= max_points || !frontal_point(c, t, x)) {
+        if (!accept_tri(c, &hp, t)) goto nomem;
+        continue;
+      }
+      tl = aq_cdt_locate(c, x, t, 1);
+      if (tl < 0 || c->tdom[tl] != c->tdom[t]) {
+        if (!accept_tri(c, &hp, t)) goto nomem;
+        continue;
+      }
     }
     double h = interp_h(c, tl, x);
     int32_t ip = aq_cdt_add_point(c, x[0], x[1], h);
@@ -243,6 +377,11 @@ aq_status aq_refine_frontal(aq_cdt *c, aq_diag *d) {
       continue;
     }
     added++;
+    if (square) {
+      if (!field_grow(&F, c->np)) goto nomem;
+      F.f[2 * ip] = fx[0];
+      F.f[2 * ip + 1] = fx[1];
+    }
     STAT(ncavsum += c->ncav);
     for (int32_t k = 0; k < c->nnew; k++) {
       int32_t s = c->newt[k];
@@ -257,15 +396,19 @@ aq_status aq_refine_frontal(aq_cdt *c, aq_diag *d) {
         goto nomem;
       }
     }
+    /* a square point may leave t standing: t asks again */
+    if (!(c->tf[t] & AQ_TF_DEAD) && c->tstamp[t] == it.stamp && !consider(c, &hp, t)) goto nomem;
   }
 #ifdef AQ_TRI_STATS
   fprintf(stderr, "refine: pops %lld stale %lld added %lld rejected %lld cavity tris %lld\n",
           (long long)npop, (long long)nstale, (long long)added, (long long)nrej, (long long)ncavsum);
 #endif
   free(hp.a);
+  free(F.f);
   return st;
 nomem:
   free(hp.a);
+  free(F.f);
   (void)d;
   return AQ_ERR_NOMEM;
 }

@@ -14,6 +14,7 @@ aq_tri_opts aq_tri_opts_default(void) {
   aq_tri_opts o;
   o.interior_points = 1;
   o.smoothing_passes = 4;
+  o.square_points = 0;
   return o;
 }
 
@@ -175,7 +176,7 @@ aq_status aq_tri_mesh_timed(const aq_boundary *b, const aq_tri_opts *opts,
 
   /* 3. interior points */
   if (o.interior_points) {
-    st = aq_refine_frontal(&c, d);
+    st = aq_refine_frontal(&c, o.square_points, d);
     if (st != AQ_OK) goto done;
   }
   t1 = now_s();
@@ -183,7 +184,9 @@ aq_status aq_tri_mesh_timed(const aq_boundary *b, const aq_tri_opts *opts,
   t0 = t1;
 
   /* 4. smoothing */
-  st = aq_tri_smooth(&c, o.interior_points ? o.smoothing_passes : 0);
+  /* square mode: smoothing towards equilateral shapes would spoil the
+   * right angles (the quad stage smooths instead) */
+  st = aq_tri_smooth(&c, o.interior_points && !o.square_points ? o.smoothing_passes : 0);
   if (st != AQ_OK) goto done;
   t1 = now_s();
   tm[3] = t1 - t0;

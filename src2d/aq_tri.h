@@ -15,6 +15,8 @@
 typedef struct aq_tri_opts {
   int interior_points;  /* In: 1 (default) refine to the spacing field; 0 boundary only */
   int smoothing_passes; /* In: node smoothing passes (default 4)                   */
+  int square_points;    /* In: 1 place interior points in rows of squares (for
+                         * quad meshes); 0 (default) near-equilateral      */
 } aq_tri_opts;
 
 aq_tri_opts aq_tri_opts_default(void);

@@ -175,7 +175,7 @@ aq_status aq_cdt_mark_domains(aq_cdt *c, const struct aq_boundary *b, aq_diag *d
 /* --- aq_refine.c ------------------------------------------------------------ */
 /* Insert interior points (frontal Delaunay) until every domain triangle
  * has the size of the spacing field. */
-aq_status aq_refine_frontal(aq_cdt *c, aq_diag *d);
+aq_status aq_refine_frontal(aq_cdt *c, int square, aq_diag *d);
 
 /* --- aq_tri_smooth.c -------------------------------------------------------- */
 /* `passes` passes of Laplacian smoothing of interior points that never

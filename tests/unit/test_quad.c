@@ -200,7 +200,7 @@ static char *read_text(const char *path) {
 /* Run the whole 2D pipeline on a model text.  With parity control every
  * domain must convert; without it, a failure must be AQ_ERR_QUAD naming
  * a domain.  Invariants are asserted; quality figures are accumulated. */
-static void run_model(const char *name, const char *text, int parity, pipe_sum *ps) {
+static void run_model(const char *name, const char *text, int parity, int square, pipe_sum *ps) {
   aq_model *mod = NULL;
   aq_boundary *b = NULL;
   aq_mesh2d *m = NULL;
@@ -212,7 +212,9 @@ static void run_model(const char *name, const char *text, int parity, pipe_sum *
   aq_boundary_opts bo = aq_boundary_opts_default();
   bo.parity_control = parity;
   s = aq_boundary_build(mod, &bo, &b, &d);
-  if (s == AQ_OK) s = aq_tri_mesh(b, NULL, &m, &d);
+  aq_tri_opts to = aq_tri_opts_default();
+  to.square_points = square;
+  if (s == AQ_OK) s = aq_tri_mesh(b, &to, &m, &d);
   if (s != AQ_OK) { /* not this stage's business: counted, not asserted */
     printf("%-14s skipped: earlier stage: %s\n", name, d.msg);
     aq_boundary_destroy(b);
@@ -283,14 +285,14 @@ static void print_sum(const char *what, const pipe_sum *ps) {
 }
 
 static void pipeline_tests(void) {
-  pipe_sum ex = {0}, rnd = {0}, nopar = {0};
+  pipe_sum ex = {0}, rnd = {0}, equi = {0}, nopar = {0};
   const char *examples[] = {"basin.aqm", "two_domains.aqm"};
   for (int i = 0; i < 2; i++) {
     char path[1024];
     snprintf(path, sizeof path, "%s/%s", AQ_EXAMPLES_DIR, examples[i]);
     char *t = read_text(path);
     if (!t) continue;
-    run_model(examples[i], t, 1, &ex);
+    run_model(examples[i], t, 1, 1, &ex);
     free(t);
   }
   print_sum("examples", &ex);
@@ -314,8 +316,14 @@ static void pipeline_tests(void) {
     }
     snprintf(name, sizeof name, "rand%d", i);
     if (!t) continue;
-    run_model(name, t, 1, &rnd);
-    if (i % 3 == 0 && fam != 7) run_model(name, t, 0, &nopar); /* graded: large, once */
+    /* the CLI's path (square points); every third model also from a
+     * near-equilateral triangle mesh, with and without parity control
+     * (graded: large, once) */
+    run_model(name, t, 1, 1, &rnd);
+    if (i % 3 == 0 && fam != 7) {
+      run_model(name, t, 1, 0, &equi);
+      run_model(name, t, 0, 0, &nopar);
+    }
     free(t);
   }
   /* the benchmark's model (bench/grid_model.py 3 1000 10): 3 x 3 square
@@ -333,12 +341,16 @@ static void pipeline_tests(void) {
         len += snprintf(text + len, sizeof text - (size_t)len, "domain d%d_%d material %d\nloop %d %d %d %d\n",
                         i, j, 1 + j * n + i, p0, p0 + 1, p0 + n + 2, p0 + n + 1);
       }
-    run_model("bench-grid", text, 1, &rnd);
+    run_model("bench-grid", text, 1, 1, &rnd);
+    run_model("bench-grid-eq", text, 1, 0, &equi);
   }
   print_sum("random models", &rnd);
+  print_sum("random, equilateral", &equi);
   print_sum("random, no parity", &nopar);
   /* with parity control every model must convert */
   AQ_CHECK_MSG(rnd.fail == 0, "%d of %d random models failed", rnd.fail, rnd.runs);
+  AQ_CHECK_MSG(equi.fail == 0, "%d of %d random models failed from equilateral triangles",
+               equi.fail, equi.runs);
   AQ_CHECK_MSG(rnd.runs >= 200, "only %d random models ran", rnd.runs);
   AQ_CHECK(ex.ok == ex.runs);
 }

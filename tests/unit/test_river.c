@@ -53,7 +53,9 @@ static aq_status run_model_q(aq_model *md, run *r, int quads, aq_diag *d) {
   r->md = md;
   aq_status s = aq_river_apply_width(md, &r->tm, &r->map, d);
   if (!s) s = aq_boundary_build(r->tm, NULL, &r->b, d);
-  if (!s) s = aq_tri_mesh(r->b, NULL, &r->m, d);
+  aq_tri_opts to = aq_tri_opts_default();
+  to.square_points = quads;
+  if (!s) s = aq_tri_mesh(r->b, &to, &r->m, d);
   if (!s && quads) s = aq_quad_convert(r->m, r->b, NULL, NULL, d);
   if (!s && r->tm->river_nodes == AQ_RIVER_SPLIT) s = aq_river_split_nodes(r->m, r->b, r->tm, &r->origin, d);
   if (!s) s = aq_river_build_net(r->tm, &r->map, r->b, r->m, r->origin, &r->net, d);

@@ -229,16 +229,32 @@ static double worst_mean_lo = 10, worst_mean_hi = 0;
 
 /* Mesh b, check the mesh and (if asked) the quality targets, and record
  * the worst figures.  b stays the caller's. */
+static int square_mode; /* 1: the quad pipeline's square points */
+static quality worst_sq = {0, 1e30, 0, 180, 0, 0};
+static long sq_bad; /* triangles below 20 degrees in square mode */
+
 static void mesh_and_check(const char *name, const aq_boundary *b, int quality_targets) {
   aq_mesh2d *m = NULL;
   aq_diag d;
   aq_diag_clear(&d);
-  aq_status st = aq_tri_mesh(b, NULL, &m, &d);
+  aq_tri_opts to = aq_tri_opts_default();
+  to.square_points = square_mode;
+  aq_status st = aq_tri_mesh(b, &to, &m, &d);
   AQ_CHECK_MSG(st == AQ_OK, "%s: aq_tri_mesh: %s: %s", name, aq_strerror(st), d.msg);
   if (st == AQ_OK) {
     quality q;
     check_mesh(name, b, m, &q);
-    if (quality_targets) {
+    if (quality_targets && square_mode) {
+      /* right-angled pairs: no sliver, sizes still follow the spacing */
+      AQ_CHECK_MSG(q.mean_ratio >= 0.8 && q.mean_ratio <= 1.3, "%s (square points): mean ratio %.3f",
+                   name, q.mean_ratio);
+      /* a few sharp triangles where two fronts meet are the quad
+       * stage's to pair; none nearly flat */
+      AQ_CHECK_MSG(q.min_angle >= 5.0, "%s (square points): min angle %.2f", name, q.min_angle);
+      sq_bad += q.bad_angles;
+      if (q.min_angle < worst_sq.min_angle) worst_sq.min_angle = q.min_angle;
+      if (q.mean_ratio > worst_sq.max_ratio) worst_sq.max_ratio = q.mean_ratio;
+    } else if (quality_targets) {
       AQ_CHECK_MSG(q.mean_ratio >= 0.8 && q.mean_ratio <= 1.25, "%s: mean ratio %.3f", name,
                    q.mean_ratio);
       AQ_CHECK_MSG(q.bad_angles == 0, "%s: %d triangles below 20 degrees", name, q.bad_angles);
@@ -330,6 +346,17 @@ static void random_models(void) {
     check_model(name, m);
   }
   printf("random polar models meshed and checked: %d of %d\n", meshed, N_RANDOM_POLAR);
+  /* the quad pipeline's triangle meshes (square points) pass the same
+   * checker */
+  square_mode = 1;
+  for (uint64_t seed = 1; seed <= 60; seed++) {
+    snprintf(name, sizeof name, "polar seed %llu", (unsigned long long)seed);
+    aq_model *m = NULL;
+    if (aq_randmodel_polar_model(seed, &m, NULL, NULL, NULL) == AQ_OK) check_model(name, m);
+  }
+  printf("square points, 60 polar models: worst min angle %.1f, %ld triangles below 20 degrees, "
+         "largest mean edge ratio %.3f\n", worst_sq.min_angle, sq_bad, worst_sq.max_ratio);
+  square_mode = 0;
   for (uint64_t seed = 1; seed <= 3; seed++) {
     snprintf(name, sizeof name, "grid 4x3 seed %llu", (unsigned long long)seed);
     run_model_text(name, aq_randmodel_grid(seed, 4, 3));
