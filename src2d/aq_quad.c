@@ -33,49 +33,56 @@ double aq_quad_scaled_jacobian(const double p0[2], const double p1[2],
   return q;
 }
 
+/* Half-edges grouped by their first node (CSR): for node v, the entries
+ * start[v] .. start[v+1]-1 hold the end node and 4e+j of each edge j of
+ * an element e that leaves v.  The twin of a->b is the entry b->a, found
+ * in b's short list without touching the connectivity again. */
 aq_status aq_q_adjacency(const aq_mesh2d *m, int32_t **out) {
   int32_t nn = m->nnodes, ne = m->nelems;
-  int32_t *start = calloc((size_t)nn + 1, sizeof *start);
-  int32_t *cnt = calloc((size_t)nn + 1, sizeof *cnt);
-  int32_t *list = malloc((size_t)(4 * ne + 1) * sizeof *list);
+  int32_t *start = calloc((size_t)nn + 2, sizeof *start);
+  int32_t *to = malloc((size_t)(4 * ne + 1) * sizeof *to);
+  int32_t *he = malloc((size_t)(4 * ne + 1) * sizeof *he);
   int32_t *nbr = malloc((size_t)(4 * ne + 1) * sizeof *nbr);
-  if (!start || !cnt || !list || !nbr) {
+  if (!start || !to || !he || !nbr) {
     free(start);
-    free(cnt);
-    free(list);
+    free(to);
+    free(he);
     free(nbr);
     return AQ_ERR_NOMEM;
   }
   for (int32_t e = 0; e < ne; e++) {
-    int k = m->conn[4 * e + 3] < 0 ? 3 : 4;
-    for (int j = 0; j < k; j++) start[m->conn[4 * e + j] + 1]++;
+    const int32_t *q = m->conn + 4 * e;
+    if (q[0] < 0) continue; /* dead slot */
+    int k = q[3] < 0 ? 3 : 4;
+    for (int j = 0; j < k; j++) start[q[j] + 2]++;
   }
-  for (int32_t v = 0; v < nn; v++) start[v + 1] += start[v];
+  for (int32_t v = 0; v < nn; v++) start[v + 2] += start[v + 1];
   for (int32_t e = 0; e < ne; e++) {
-    int k = m->conn[4 * e + 3] < 0 ? 3 : 4;
+    const int32_t *q = m->conn + 4 * e;
+    nbr[4 * e] = nbr[4 * e + 1] = nbr[4 * e + 2] = nbr[4 * e + 3] = -1;
+    if (q[0] < 0) continue;
+    int k = q[3] < 0 ? 3 : 4;
     for (int j = 0; j < k; j++) {
-      int32_t v = m->conn[4 * e + j];
-      list[start[v] + cnt[v]++] = e;
+      int32_t i = start[q[j] + 1]++;
+      to[i] = q[j + 1 < k ? j + 1 : 0];
+      he[i] = 4 * e + j;
     }
   }
-  for (int32_t e = 0; e < ne; e++) {
-    int k = m->conn[4 * e + 3] < 0 ? 3 : 4;
-    nbr[4 * e + 3] = -1;
-    for (int j = 0; j < k; j++) {
-      int32_t a = m->conn[4 * e + j], b = m->conn[4 * e + (j + 1) % k], f = -1;
-      for (int32_t i = start[b]; i < start[b + 1] && f < 0; i++) {
-        int32_t s = list[i];
-        if (s == e) continue;
-        int ks = m->conn[4 * s + 3] < 0 ? 3 : 4;
-        for (int l = 0; l < ks; l++)
-          if (m->conn[4 * s + l] == b && m->conn[4 * s + (l + 1) % ks] == a) f = s;
-      }
-      nbr[4 * e + j] = f;
+  /* start[v] .. start[v + 1] is now v's list */
+  for (int32_t v = 0; v < nn; v++)
+    for (int32_t i = start[v]; i < start[v + 1]; i++) {
+      int32_t b = to[i];
+      if (b < v) continue; /* each pair once, from its smaller node */
+      for (int32_t k = start[b]; k < start[b + 1]; k++)
+        if (to[k] == v) {
+          nbr[he[i]] = he[k] >> 2;
+          nbr[he[k]] = he[i] >> 2;
+          break;
+        }
     }
-  }
   free(start);
-  free(cnt);
-  free(list);
+  free(to);
+  free(he);
   *out = nbr;
   return AQ_OK;
 }

@@ -42,7 +42,7 @@ static int corners_ok(const aq_mesh2d *m, const int32_t *q) {
   const double *x = m->xy;
   for (int i = 0; i < 4; i++)
     if (m->node_kind[q[i]] != AQ_NODE_INTERIOR &&
-        aq_q_corner_sj(x + 2 * q[(i + 3) & 3], x + 2 * q[i], x + 2 * q[(i + 1) & 3]) <= 0.1)
+        aq_q_corner_flat(x + 2 * q[(i + 3) & 3], x + 2 * q[i], x + 2 * q[(i + 1) & 3]))
       return 0;
   return 1;
 }

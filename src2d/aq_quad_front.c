@@ -169,7 +169,7 @@ static double pair_quality_now(const aq_qt *c, int32_t t, int j) {
   const int8_t *kind = c->m->node_kind;
   for (int i = 0; i < 4; i++)
     if (kind[q[i]] != AQ_NODE_INTERIOR &&
-        aq_q_corner_sj(x + 2 * q[(i + 3) & 3], x + 2 * q[i], x + 2 * q[(i + 1) & 3]) <= 0.1)
+        aq_q_corner_flat(x + 2 * q[(i + 3) & 3], x + 2 * q[i], x + 2 * q[(i + 1) & 3]))
       return AQ_QUAD_INVALID;
   return aq_quad_scaled_jacobian(x + 2 * a, x + 2 * dd, x + 2 * b, x + 2 * cc);
 }

@@ -116,6 +116,62 @@ aq_status aq_quad_ring_repair(aq_mesh2d *m, int32_t *tpts, int *nsplit);
  * the others; nodes are untouched. */
 void aq_q_compact_elems(aq_mesh2d *m);
 
+/* --- mixed-mesh state and hexagon plans (aq_quad_mixed.c, aq_quad_hex.c) */
+
+/* Corners of element e: 3 or 4, 0 for a dead slot (conn[4e] == -2). */
+static inline int aq_q_nverts(const aq_mesh2d *m, int32_t e) {
+  return m->conn[4 * e] < 0 ? 0 : m->conn[4 * e + 3] < 0 ? 3 : 4;
+}
+
+/* State of the mixed-mesh stage.  All arrays owned (freed at the end of
+ * aq_quad_remove_triangles).  Elements are never renumbered during the
+ * stage: removed ones become dead slots, new ones are appended, and nbr
+ * is updated locally after each change (aq_quad_mixed.c). */
+typedef struct aq_q_rm {
+  aq_mesh2d *m;
+  const aq_boundary *bnd;
+  int32_t *bstart, *blist;
+  int32_t *nbr;                 /* [4 cap] element across edge j, -1 none  */
+  int32_t *stamp, *prev, *queue; /* [cap] search work arrays            */
+  int32_t cur, cap;
+  /* node -> elements when the index was built (nn0 nodes, ne0 elements),
+   * and linked lists node -> elements written since (lhead[v] first
+   * entry, lnext, lelem); lfail: an allocation failed, look-ups scan */
+  int32_t *estart, *elist, nn0, ne0;
+  int32_t *lhead, *lnext, *lelem, lcapn, lcap, nl, lfail;
+  /* the change being made: old elements (rewritten or removed), their
+   * neighbours, and the element count before it */
+  int32_t *chg, nchg, capchg, nold, ne_before;
+} aq_q_rm;
+
+/* New node / element (replace >= 0: rewrite that slot).  AQ_ERR_NOMEM. */
+aq_status aq_q_add_node(aq_mesh2d *m, const double xy[2], int kind, int32_t seg,
+                        double u, double spacing, int32_t *out);
+aq_status aq_q_add_elem(aq_mesh2d *m, int32_t dom, const int32_t q[4], int32_t replace);
+/* Polygon of element e with node mid[j] (-1 none) inserted on edge j;
+ * flat[i] = 1 for an inserted node.  Returns the node count. */
+int aq_q_elem_poly(const aq_mesh2d *m, int32_t e, const int32_t mid[4], int32_t *poly, int *flat);
+/* 1 if the n nodes of p are all different. */
+int aq_q_poly_simple(const int32_t *p, int n);
+/* Union of CCW polygons p, q sharing edge a-b (a->b in p); node count
+ * (0 if they do not share it). */
+int aq_q_merge_poly(const int32_t *p, const int *fp, int np, const int32_t *q, const int *fq,
+                    int nq, int32_t a, int32_t b, int32_t *out, int *fout);
+/* 1 if a and b are joined by an edge of some element (r may be NULL: a
+ * full scan). */
+int aq_q_nodes_joined(const aq_mesh2d *m, const aq_q_rm *r, int32_t a, int32_t b);
+/* Best plan for hexagon p (flat_in marks inserted nodes): a chord
+ * (*chord), a centre fan (*fan) or two new nodes (*dbl), -1 when unused;
+ * returns its worst scaled Jacobian (-INFINITY if none is valid). */
+double aq_q_hex_plan(const aq_mesh2d *m, const aq_q_rm *r, const int32_t *p,
+                     const int *flat_in, int *chord, int *fan, int *dbl);
+/* Element e was written: add it to the look-up of its nodes. */
+void aq_q_index_elem(aq_q_rm *r, int32_t e);
+/* Split hexagon p into quads of domain dom by its plan; the first quad
+ * goes to slot `replace`; new nodes counted in *added. */
+aq_status aq_q_split_hex(aq_mesh2d *m, aq_q_rm *r, int32_t dom, const int32_t *p,
+                         const int *flat, int32_t replace, int32_t *added);
+
 /* Geometry helpers (inline: the smoothing and the searches call them
  * millions of times). */
 
@@ -126,6 +182,23 @@ static inline double aq_q_corner_sj(const double *a, const double *b, const doub
   double lu = sqrt(ux * ux + uy * uy), lv = sqrt(vx * vx + vy * vy);
   if (lu <= 0.0 || lv <= 0.0) return -1.0;
   return (ux * vy - uy * vx) / (lu * lv);
+}
+
+/* Scaled Jacobian at or below which an obtuse corner at a node that
+ * cannot move freely (boundary, interface) is refused: about 162.5
+ * degrees.  Smoothing cannot open such a corner, and the node wants one
+ * more quad. */
+#define AQ_QUAD_FLAT_SJ 0.30
+
+/* 1 if corner b of a-b-c must not be formed at a boundary node: reflex,
+ * nearly straight (obtuse with sj below AQ_QUAD_FLAT_SJ), or a sliver
+ * (sj at most 0.1). */
+static inline int aq_q_corner_flat(const double *a, const double *b, const double *c) {
+  double ux = c[0] - b[0], uy = c[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
+  double lu = sqrt(ux * ux + uy * uy), lv = sqrt(vx * vx + vy * vy);
+  if (lu <= 0.0 || lv <= 0.0) return 1;
+  double cr = (ux * vy - uy * vx) / (lu * lv), dt = ux * vx + uy * vy;
+  return cr <= 0.1 || (cr < AQ_QUAD_FLAT_SJ && dt < 0.0);
 }
 
 /* Scaled Jacobian of quad q (node ids into xy). */

@@ -30,14 +30,14 @@ static void corner_cd(const double *a, const double *b, const double *c, double 
   *dt = (ux * vx + uy * vy) / (lu * lv);
 }
 
-/* 1 if corner i of quad q is at a non-interior node and is straight
- * (within about 174 degrees) or reflex. */
+/* 1 if corner i of quad q is at a non-interior node and is nearly
+ * straight (sj below AQ_QUAD_FLAT_SJ, obtuse) or reflex. */
 static int bad_bnd_corner(const aq_mesh2d *m, const int32_t *q, int i) {
   if (m->node_kind[q[i]] == AQ_NODE_INTERIOR) return 0;
   const double *x = m->xy;
   double cr, dt;
   corner_cd(x + 2 * q[(i + 3) & 3], x + 2 * q[i], x + 2 * q[(i + 1) & 3], &cr, &dt);
-  return cr <= 0.0 || (cr <= 0.1 && dt < 0.0);
+  return cr <= 0.0 || (cr < AQ_QUAD_FLAT_SJ && dt < 0.0);
 }
 
 /* Worst scaled Jacobian of the five quads of the ring split of p with

@@ -10,7 +10,9 @@
  * worst scaled Jacobian of the incident quads does not drop (below 0.5).
  * Afterwards the nodes of the worst quads get a local pattern search
  * maximising that worst value.  FIXED nodes never move; no move ever
- * makes a quad non-convex.
+ * makes a quad non-convex.  A pass visits only the nodes near a node
+ * that moved in the pass before, so regions that are already regular
+ * (square points) cost one pass.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -234,9 +236,15 @@ aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes) {
     sm_free(&c);
     return s;
   }
+  /* active[v] & 1: v is visited in this pass; & 2: in the next one (v or
+   * a node of a quad around it moved by more than 1e-4 of an edge) */
+  uint8_t *active = malloc((size_t)m->nnodes + 1);
+  if (active) memset(active, 1, (size_t)m->nnodes + 1);
   for (int p = 0; p < passes; p++) {
+    int any = 0;
     for (int32_t v = 0; v < m->nnodes; v++) {
-      if (!c.movable[v]) continue;
+      if (!c.movable[v] || (active && !(active[v] & 1))) continue;
+      double x0 = m->xy[2 * v], y0 = m->xy[2 * v + 1];
       double t[2], q0 = local_min(&c, v);
       target(&c, v, t);
       double u = c.movable[v] == 2 ? u_towards(&c, v, t) : 0.0;
@@ -245,8 +253,26 @@ aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes) {
         double uh = 0.5 * (u + m->node_u[v]);
         try_move(&c, v, h, uh, q0, 0.5);
       }
+      if (!active) continue;
+      double dx = m->xy[2 * v] - x0, dy = m->xy[2 * v + 1] - y0;
+      int32_t k0 = c.start[v];
+      if (k0 == c.start[v + 1]) continue;
+      int32_t e0 = c.list[k0] >> 2, i0 = c.list[k0] & 3;
+      int32_t w = m->conn[4 * e0 + ((i0 + 1) & 3)];
+      double lx = m->xy[2 * w] - x0, ly = m->xy[2 * w + 1] - y0;
+      if (dx * dx + dy * dy <= 1e-8 * (lx * lx + ly * ly)) continue;
+      any = 1;
+      for (int32_t k = k0; k < c.start[v + 1]; k++) {
+        const int32_t *q = m->conn + 4 * (c.list[k] >> 2);
+        for (int j = 0; j < 4; j++) active[q[j]] |= 2;
+      }
+    }
+    if (active) {
+      for (int32_t v = 0; v < m->nnodes; v++) active[v] >>= 1;
+      if (!any) break;
     }
   }
+  free(active);
   /* worst quads: local optimisation of their nodes */
   for (int round = 0; round < 3; round++) {
     for (int32_t e = 0; e < m->nelems; e++) {

@@ -316,6 +316,11 @@ static void pipeline_tests(void) {
     }
     snprintf(name, sizeof name, "rand%d", i);
     if (!t) continue;
+    /* AQ_QUAD_ONLY=randN: that model alone (debugging) */
+    if (getenv("AQ_QUAD_ONLY") && strcmp(getenv("AQ_QUAD_ONLY"), name) != 0) {
+      free(t);
+      continue;
+    }
     /* the CLI's path (square points); every third model also from a
      * near-equilateral triangle mesh, with and without parity control
      * (graded: large, once) */

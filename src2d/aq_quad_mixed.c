@@ -1,0 +1,612 @@
+/* aq_quad_mixed.c -- the mixed-mesh stage of the quad conversion: the
+ * quads built from the matching plus the triangles it could not pair.
+ * An odd domain's last triangle gets the single-residual template on an
+ * outer edge (a new boundary node); every other triangle is joined to
+ * another one of its domain along a shortest path of quads, whose quads
+ * are re-split with new nodes on the path's inner edges; quads with a
+ * straight boundary corner are re-split with a neighbour.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aq_quad_internal.h"
+
+/* Edge j of element e may be crossed (same domain, not a boundary edge). */
+static int rm_open(const aq_q_rm *r, int32_t e, int j) {
+  int32_t n = r->nbr[4 * e + j];
+  if (n < 0 || r->m->elem_domain[n] != r->m->elem_domain[e]) return 0;
+  int k = aq_q_nverts(r->m, e);
+  int32_t a = r->m->conn[4 * e + j], b = r->m->conn[4 * e + (j + 1) % k];
+  return aq_q_bnd_edge(r->bnd, r->bstart, r->blist, r->m->nbnodes, a, b) < 0;
+}
+
+/* Outer edge: no neighbour and (with a boundary) an edge with no domain on
+ * its right. Returns the boundary edge index, -2 without bnd, -1 if not. */
+static int32_t rm_outer(const aq_q_rm *r, int32_t e, int j) {
+  if (r->nbr[4 * e + j] >= 0) return -1;
+  if (!r->bnd) return -2;
+  int k = aq_q_nverts(r->m, e);
+  int32_t be = aq_q_bnd_edge(r->bnd, r->bstart, r->blist, r->m->nbnodes,
+                             r->m->conn[4 * e + j], r->m->conn[4 * e + (j + 1) % k]);
+  return (be >= 0 && r->bnd->edge_right[be] < 0) ? be : -1;
+}
+
+/* Per-element arrays (nbr, search arrays) sized for m->nelems. */
+static aq_status rm_grow(aq_q_rm *r) {
+  int32_t ne = r->m->nelems;
+  if (ne <= r->cap && r->stamp) return AQ_OK;
+  int32_t cap = 2 * ne + 16, old = r->stamp ? r->cap : 0;
+  int32_t *st = realloc(r->stamp, (size_t)cap * sizeof *st);
+  if (!st) return AQ_ERR_NOMEM;
+  r->stamp = st;
+  int32_t *pv = realloc(r->prev, (size_t)cap * sizeof *pv);
+  if (!pv) return AQ_ERR_NOMEM;
+  r->prev = pv;
+  int32_t *qu = realloc(r->queue, (size_t)cap * sizeof *qu);
+  if (!qu) return AQ_ERR_NOMEM;
+  r->queue = qu;
+  int32_t *nb = realloc(r->nbr, 4 * (size_t)cap * sizeof *nb);
+  if (!nb) return AQ_ERR_NOMEM;
+  r->nbr = nb;
+  for (int32_t e = old; e < cap; e++) st[e] = 0;
+  for (int32_t i = 4 * ne; i < 4 * cap; i++) nb[i] = -1;
+  r->cap = cap;
+  return AQ_OK;
+}
+
+/* Full rebuild of the adjacency and the node -> element index. */
+static aq_status rm_refresh(aq_q_rm *r) {
+  free(r->nbr);
+  r->nbr = NULL;
+  aq_status s = aq_q_adjacency(r->m, &r->nbr);
+  if (s != AQ_OK) return s;
+  const aq_mesh2d *m = r->m;
+  free(r->estart);
+  free(r->elist);
+  r->nn0 = m->nnodes;
+  r->ne0 = m->nelems;
+  r->nl = 0;
+  r->lfail = 0;
+  for (int32_t v = 0; v < r->lcapn; v++) r->lhead[v] = -1;
+  r->estart = calloc((size_t)m->nnodes + 2, sizeof *r->estart);
+  r->elist = malloc((4 * (size_t)m->nelems + 1) * sizeof *r->elist);
+  if (!r->estart || !r->elist) return AQ_ERR_NOMEM;
+  for (int32_t e = 0; e < m->nelems; e++)
+    for (int j = 0; j < 4; j++)
+      if (m->conn[4 * e + j] >= 0) r->estart[m->conn[4 * e + j] + 2]++;
+  for (int32_t v = 0; v < m->nnodes; v++) r->estart[v + 2] += r->estart[v + 1];
+  for (int32_t e = 0; e < m->nelems; e++)
+    for (int j = 0; j < 4; j++)
+      if (m->conn[4 * e + j] >= 0) r->elist[r->estart[m->conn[4 * e + j] + 1]++] = e;
+  r->cap = 0; /* nbr is exactly 4 nelems long now */
+  return rm_grow(r);
+}
+
+static int edge_key_cmp(const void *pa, const void *pb) {
+  const int32_t *a = pa, *b = pb;
+  if (a[0] != b[0]) return a[0] < b[0] ? -1 : 1;
+  if (a[1] != b[1]) return a[1] < b[1] ? -1 : 1;
+  return 0;
+}
+
+static aq_status chg_push(aq_q_rm *r, int32_t e) {
+  if (r->nchg == r->capchg) {
+    int32_t cap = 2 * r->capchg + 64;
+    int32_t *c = realloc(r->chg, (size_t)cap * sizeof *c);
+    if (!c) return AQ_ERR_NOMEM;
+    r->chg = c;
+    r->capchg = cap;
+  }
+  r->chg[r->nchg++] = e;
+  return AQ_OK;
+}
+
+/* A local change starts: the n old elements (to be rewritten or removed)
+ * and their neighbours are recorded, and the element count. */
+static aq_status rm_begin(aq_q_rm *r, const int32_t *olds, int32_t n) {
+  r->nchg = 0;
+  r->ne_before = r->m->nelems;
+  int32_t mark = ++r->cur;
+  for (int32_t i = 0; i < n; i++) {
+    int32_t e = olds[i];
+    if (e < 0 || r->stamp[e] == mark) continue;
+    r->stamp[e] = mark;
+    if (chg_push(r, e) != AQ_OK) return AQ_ERR_NOMEM;
+  }
+  r->nold = r->nchg;
+  for (int32_t i = 0; i < r->nold; i++) {
+    int32_t e = r->chg[i];
+    for (int j = 0; j < 4; j++) {
+      int32_t f = r->nbr[4 * e + j];
+      if (f < 0 || r->stamp[f] == mark) continue;
+      r->stamp[f] = mark;
+      if (chg_push(r, f) != AQ_OK) return AQ_ERR_NOMEM;
+    }
+  }
+  return AQ_OK;
+}
+
+/* The change is made: the adjacency of the old elements, the new ones
+ * (appended since rm_begin) and the neighbours is rebuilt among them.
+ * The neighbours keep their other edges; edges of old and new elements
+ * with no partner in the set are on the boundary (-1). */
+static aq_status rm_end(aq_q_rm *r) {
+  aq_mesh2d *m = r->m;
+  aq_status s = rm_grow(r);
+  for (int32_t e = r->ne_before; e < m->nelems && s == AQ_OK; e++) s = chg_push(r, e);
+  if (s != AQ_OK) return s;
+  int32_t ne = 0;
+  for (int32_t i = 0; i < r->nchg; i++) ne += aq_q_nverts(m, r->chg[i]);
+  int32_t (*key)[3] = malloc(((size_t)ne + 1) * sizeof *key);
+  if (!key) return AQ_ERR_NOMEM;
+  int32_t nk = 0;
+  for (int32_t i = 0; i < r->nchg; i++) {
+    int32_t e = r->chg[i];
+    int k = aq_q_nverts(m, e);
+    int fresh = i < r->nold || e >= r->ne_before;
+    if (fresh)
+      for (int j = 0; j < 4; j++) r->nbr[4 * e + j] = -1;
+    for (int j = 0; j < k; j++) {
+      int32_t a = m->conn[4 * e + j], b = m->conn[4 * e + (j + 1) % k];
+      key[nk][0] = a < b ? a : b;
+      key[nk][1] = a < b ? b : a;
+      key[nk][2] = 4 * e + j;
+      nk++;
+    }
+  }
+  qsort(key, (size_t)nk, sizeof *key, edge_key_cmp);
+  for (int32_t i = 0; i + 1 < nk; i++) {
+    if (key[i][0] != key[i + 1][0] || key[i][1] != key[i + 1][1]) continue;
+    int32_t h0 = key[i][2], h1 = key[i + 1][2];
+    r->nbr[h0] = h1 >> 2;
+    r->nbr[h1] = h0 >> 2;
+    i++;
+  }
+  free(key);
+  return AQ_OK;
+}
+
+/* Drop elements marked dead (conn[4e] == -2) (aq_quad_internal.h). */
+void aq_q_compact_elems(aq_mesh2d *m) {
+  int32_t ne = 0;
+  for (int32_t e = 0; e < m->nelems; e++) {
+    if (m->conn[4 * e] == -2) continue;
+    if (ne != e) {
+      memcpy(m->conn + 4 * ne, m->conn + 4 * e, 4 * sizeof *m->conn);
+      m->elem_domain[ne] = m->elem_domain[e];
+    }
+    ne++;
+  }
+  m->nelems = ne;
+}
+
+double aq_q_node_u_on_seg(const aq_mesh2d *m, const aq_boundary *bnd, int32_t v,
+                          int32_t s) {
+  if ((m->node_kind[v] == AQ_NODE_LINE || m->node_kind[v] == AQ_NODE_CURVE) &&
+      m->node_seg[v] == s)
+    return m->node_u[v];
+  /* an end node of the segment: try the usual parameter conventions */
+  double cand[4] = {0.0, 1.0, 0.0, 0.0};
+  int nc = 2;
+  if (bnd->seg_node_start && bnd->seg_nodes) {
+    double len = 0.0;
+    for (int32_t k = bnd->seg_node_start[s]; k + 1 < bnd->seg_node_start[s + 1]; k++) {
+      int32_t a = bnd->seg_nodes[k], b = bnd->seg_nodes[k + 1];
+      len += hypot(bnd->xy[2 * b] - bnd->xy[2 * a], bnd->xy[2 * b + 1] - bnd->xy[2 * a + 1]);
+    }
+    cand[nc++] = len;
+  }
+  double best = cand[0], bd = INFINITY;
+  for (int i = 0; i < nc; i++) {
+    double p[2];
+    aq_boundary_eval(bnd, s, cand[i], p);
+    double dd = hypot(p[0] - m->xy[2 * v], p[1] - m->xy[2 * v + 1]);
+    if (dd < bd) {
+      bd = dd;
+      best = cand[i];
+    }
+  }
+  return best;
+}
+
+/* Index j of the edge of element e whose neighbour is n. */
+static int edge_to(const aq_q_rm *r, int32_t e, int32_t n) {
+  for (int j = 0; j < aq_q_nverts(r->m, e); j++)
+    if (r->nbr[4 * e + j] == n) return j;
+  return -1;
+}
+
+/* Hexagon of triangle t (with node mv inserted on edge j) and its quad
+ * neighbour across edge k; returns its node count (6) or 0. */
+static int tmpl_hex(const aq_q_rm *r, int32_t t, int j, int32_t mv, int k, int32_t *p, int *fp) {
+  const aq_mesh2d *m = r->m;
+  if (k == j || !rm_open(r, t, k)) return 0;
+  int32_t qn = r->nbr[4 * t + k];
+  if (aq_q_nverts(m, qn) != 4) return 0;
+  int32_t mids[4] = {-1, -1, -1, -1}, none[4] = {-1, -1, -1, -1}, pt[8], pq[8];
+  int ft[8], fq[8];
+  mids[j] = mv;
+  int nt = aq_q_elem_poly(m, t, mids, pt, ft);
+  aq_q_elem_poly(m, qn, none, pq, fq);
+  int n = aq_q_merge_poly(pt, ft, nt, pq, fq, 4, m->conn[4 * t + k], m->conn[4 * t + (k + 1) % 3], p, fp);
+  return aq_q_poly_simple(p, n) ? n : 0;
+}
+
+/* Quality of the template on triangle t, outer edge j; *kbest: the quad
+ * neighbour to merge with (-1: none, lone triangle).  The trial node is
+ * written just past the last node (capacity must allow it). */
+static double tmpl_eval(aq_q_rm *r, int32_t t, int j, int *kbest) {
+  aq_mesh2d *m = r->m;
+  int32_t mv = m->nnodes;
+  int32_t a = m->conn[4 * t + j], b = m->conn[4 * t + (j + 1) % 3];
+  m->xy[2 * mv] = 0.5 * (m->xy[2 * a] + m->xy[2 * b]);
+  m->xy[2 * mv + 1] = 0.5 * (m->xy[2 * a + 1] + m->xy[2 * b + 1]);
+  double best = -INFINITY;
+  *kbest = -1;
+  for (int k = 0; k < 3; k++) {
+    int32_t p[8];
+    int fp[8], ch, fa, db;
+    if (tmpl_hex(r, t, j, mv, k, p, fp) != 6) continue;
+    double q = aq_q_hex_plan(m, r, p, fp, &ch, &fa, &db);
+    if (q > best || *kbest < 0) {
+      best = q;
+      *kbest = k;
+    }
+  }
+  if (*kbest < 0) {
+    int all_outer = 1;
+    for (int k = 0; k < 3; k++)
+      if (rm_outer(r, t, k) == -1) all_outer = 0;
+    if (all_outer) best = 0.5;
+  }
+  return best;
+}
+
+/* New boundary node on outer edge j of t (bnd edge be, -2 without bnd),
+ * at the middle of the edge's parameter interval. */
+static aq_status add_bnd_mid(aq_q_rm *r, int32_t t, int j, int32_t be, int32_t *mv) {
+  aq_mesh2d *m = r->m;
+  int32_t a = m->conn[4 * t + j], b = m->conn[4 * t + (j + 1) % 3];
+  double xy[2] = {0.5 * (m->xy[2 * a] + m->xy[2 * b]), 0.5 * (m->xy[2 * a + 1] + m->xy[2 * b + 1])};
+  int kind = AQ_NODE_FIXED;
+  int32_t seg = -1;
+  double u = 0.0;
+  if (be >= 0 && r->bnd->edge_seg && r->bnd->edge_seg[be] >= 0) {
+    seg = r->bnd->edge_seg[be];
+    u = 0.5 * (aq_q_node_u_on_seg(m, r->bnd, a, seg) + aq_q_node_u_on_seg(m, r->bnd, b, seg));
+    aq_boundary_eval(r->bnd, seg, u, xy);
+    kind = (r->bnd->seg_curved && r->bnd->seg_curved[seg]) ? AQ_NODE_CURVE : AQ_NODE_LINE;
+  }
+  return aq_q_add_node(m, xy, kind, seg, u, 0.5 * (m->spacing[a] + m->spacing[b]), mv);
+}
+
+/* The single-residual template: triangle t with outer boundary edge j.
+ * A node goes on that edge; the triangle and its quad neighbour across
+ * edge k then form a hexagon split into quads (tmpl_eval chose k).  A
+ * lone triangle (all edges outer) gets a node on each edge and a centre
+ * node. */
+static aq_status apply_template(aq_q_rm *r, int32_t t, int j, int k, int32_t *added) {
+  aq_mesh2d *m = r->m;
+  int32_t dom = m->elem_domain[t];
+  int32_t olds[2] = {t, k < 0 ? -1 : r->nbr[4 * t + k]};
+  aq_status s = rm_begin(r, olds, 2);
+  if (s != AQ_OK) return s;
+  if (k < 0) {
+    int32_t mids[4] = {-1, -1, -1, -1}, pt[8];
+    int ft[8];
+    for (int jj = 0; jj < 3; jj++) {
+      s = add_bnd_mid(r, t, jj, rm_outer(r, t, jj), &mids[jj]);
+      if (s != AQ_OK) return s;
+      (*added)++;
+    }
+    aq_q_elem_poly(m, t, mids, pt, ft);
+    s = aq_q_split_hex(m, r, dom, pt, ft, t, added);
+    return s == AQ_OK ? rm_end(r) : s;
+  }
+  int32_t mv, p[8];
+  int fp[8];
+  s = add_bnd_mid(r, t, j, rm_outer(r, t, j), &mv);
+  if (s != AQ_OK) return s;
+  (*added)++;
+  if (tmpl_hex(r, t, j, mv, k, p, fp) != 6) return AQ_ERR_INTERNAL;
+  s = aq_q_split_hex(m, r, dom, p, fp, r->nbr[4 * t + k], added);
+  m->conn[4 * t] = -2;
+  return s == AQ_OK ? rm_end(r) : s;
+}
+
+/* Corner index of quad e at a boundary node whose angle is nearly
+ * straight or reflex (it cannot be repaired by smoothing), or -1. */
+static int flat_corner(const aq_mesh2d *m, int32_t e) {
+  const int32_t *q = m->conn + 4 * e;
+  const double *x = m->xy;
+  for (int i = 0; i < 4; i++)
+    if (m->node_kind[q[i]] != AQ_NODE_INTERIOR &&
+        aq_q_corner_flat(x + 2 * q[(i + 3) & 3], x + 2 * q[i], x + 2 * q[(i + 1) & 3]))
+      return i;
+  return -1;
+}
+
+/* Repair quad e with a flat boundary corner k: merged with a quad
+ * neighbour into a hexagon (the flat node marked) and split again by the
+ * hexagon plans (chord from the flat node, or new interior nodes).
+ * *done = 1 if repaired; AQ_ERR_NOMEM on allocation failure. */
+static aq_status repair_flat(aq_q_rm *r, int32_t e, int k, int *done, int32_t *added) {
+  aq_mesh2d *m = r->m;
+  *done = 0;
+  double best = -INFINITY;
+  int bj = -1;
+  int32_t bp[8];
+  int bf[8];
+  for (int j = 0; j < 4; j++) {
+    if (!rm_open(r, e, j)) continue;
+    int32_t f = r->nbr[4 * e + j];
+    if (aq_q_nverts(m, f) != 4) continue;
+    int32_t pe[4], pf[4], p[8];
+    int fe[4] = {0, 0, 0, 0}, ff[4] = {0, 0, 0, 0}, fp[8];
+    for (int i = 0; i < 4; i++) {
+      pe[i] = m->conn[4 * e + i];
+      pf[i] = m->conn[4 * f + i];
+    }
+    fe[k] = 1;
+    if (aq_q_merge_poly(pe, fe, 4, pf, ff, 4, pe[j], pe[(j + 1) & 3], p, fp) != 6 || !aq_q_poly_simple(p, 6))
+      continue;
+    int ch, fa, db;
+    double q = aq_q_hex_plan(m, r, p, fp, &ch, &fa, &db);
+    if (q > best) {
+      best = q;
+      bj = j;
+      memcpy(bp, p, sizeof p);
+      memcpy(bf, fp, sizeof fp);
+    }
+  }
+  if (bj < 0 || best == -INFINITY) return AQ_OK;
+  int32_t f = r->nbr[4 * e + bj], olds[2] = {e, f};
+  aq_status s = rm_begin(r, olds, 2);
+  if (s == AQ_OK) s = aq_q_split_hex(m, r, m->elem_domain[e], bp, bf, f, added);
+  m->conn[4 * e] = -2;
+  if (s == AQ_OK) s = rm_end(r);
+  *done = 1;
+  return s;
+}
+
+/* Shortest path of open edges from triangle t through quads to another
+ * triangle of its domain.  The two triangles merge into the first and
+ * last quads of the path, a new node goes on every edge between two
+ * quads of the path, and each resulting hexagon is split into quads. */
+/* Would the path (r->prev chain from end back to t) give simple
+ * hexagons?  Checked with placeholder ids for the new nodes; returns the
+ * first element of the path that fails, or -1. */
+static int32_t path_bad_elem(aq_q_rm *r, int32_t t, int32_t end) {
+  aq_mesh2d *m = r->m;
+  int32_t path[4096], np = 0;
+  for (int32_t y = end; y >= 0 && np < 4096; y = r->prev[y]) path[np++] = y;
+  if (np >= 4096) return -1;
+  int32_t (*mids)[4] = malloc((size_t)np * sizeof *mids);
+  if (!mids) return -1;
+  for (int32_t i = 0; i < np; i++)
+    for (int j = 0; j < 4; j++) mids[i][j] = -1;
+  for (int32_t i = 1; i + 2 < np; i++) {
+    int j0 = edge_to(r, path[i], path[i + 1]), j1 = -1;
+    if (j0 < 0) continue;
+    int32_t a = m->conn[4 * path[i] + j0], b = m->conn[4 * path[i] + (j0 + 1) % 4];
+    for (int k = 0; k < 4; k++)
+      if (m->conn[4 * path[i + 1] + k] == b && m->conn[4 * path[i + 1] + (k + 1) % 4] == a) j1 = k;
+    mids[i][j0] = m->nnodes + (int32_t)i;
+    if (j1 >= 0) mids[i + 1][j1] = m->nnodes + (int32_t)i;
+  }
+  int32_t bad = -1;
+  for (int32_t i = 1; i + 1 < np && bad < 0; i++) {
+    int32_t p[12], pa[8], pb[12];
+    int fpv[12], fa[8], fb[12];
+    int n = aq_q_elem_poly(m, path[i], mids[i], p, fpv);
+    for (int side = 0; side < 2 && n; side++) {
+      int32_t tri = side == 0 ? path[0] : path[np - 1];
+      int32_t nb = side == 0 ? path[1] : path[np - 2];
+      if (nb != path[i]) continue;
+      int j = edge_to(r, tri, path[i]);
+      int32_t none[4] = {-1, -1, -1, -1};
+      int nt = aq_q_elem_poly(m, tri, none, pa, fa);
+      memcpy(pb, p, sizeof(int32_t) * (size_t)n);
+      memcpy(fb, fpv, sizeof(int) * (size_t)n);
+      n = j < 0 ? 0 : aq_q_merge_poly(pa, fa, nt, pb, fb, n, m->conn[4 * tri + j], m->conn[4 * tri + (j + 1) % 3], p, fpv);
+    }
+    int dup = n != 6;
+    for (int a = 0; a < n && !dup; a++)
+      for (int b = a + 1; b < n; b++)
+        if (p[a] == p[b]) dup = 1;
+    if (dup) bad = path[i];
+  }
+  free(mids);
+  return bad;
+}
+
+/* Shortest path of open edges from triangle t through quads to another
+ * triangle of its domain, avoiding quads whose hexagon would not be
+ * simple.  The two triangles merge into the first and last quads of the
+ * path, a new node goes on every edge between two quads of the path, and
+ * each resulting hexagon is split into quads. */
+static aq_status split_path(aq_q_rm *r, int32_t t, int *found, int32_t *added) {
+  aq_mesh2d *m = r->m;
+  int32_t end = -1, nblocked = 0, blocked[16];
+  for (int attempt = 0; attempt < 16; attempt++) {
+    r->cur++;
+    int32_t head = 0, tail = 0;
+    end = -1;
+    for (int32_t b = 0; b < nblocked; b++) r->stamp[blocked[b]] = r->cur;
+    r->queue[tail++] = t;
+    r->stamp[t] = r->cur;
+    r->prev[t] = -1;
+    while (head < tail && end < 0) {
+      int32_t x = r->queue[head++];
+      int k = aq_q_nverts(m, x);
+      for (int j = 0; j < k && end < 0; j++) {
+        if (!rm_open(r, x, j)) continue;
+        int32_t n = r->nbr[4 * x + j];
+        if (r->stamp[n] == r->cur) continue;
+        if (aq_q_nverts(m, n) == 3 && x == t) continue; /* reached again through a quad */
+        r->stamp[n] = r->cur;
+        r->prev[n] = x;
+        if (aq_q_nverts(m, n) == 3) end = n;
+        else r->queue[tail++] = n;
+      }
+    }
+    if (end < 0) break;
+    int32_t bad = path_bad_elem(r, t, end);
+    if (bad < 0) break;
+    blocked[nblocked++] = bad;
+    end = -1;
+  }
+  *found = end >= 0;
+  if (end < 0) return AQ_OK;
+  int32_t np = 0;
+  for (int32_t y = end; y >= 0; y = r->prev[y]) r->queue[np++] = y;
+  int32_t *path = r->queue; /* path[0] = end triangle, path[np-1] = t */
+  int32_t dom = m->elem_domain[t];
+  aq_status s = rm_begin(r, path, np);
+  if (s != AQ_OK) return s;
+  int32_t (*mids)[4] = malloc((size_t)np * sizeof *mids);
+  if (!mids) return AQ_ERR_NOMEM;
+  for (int32_t i = 0; i < np; i++)
+    for (int j = 0; j < 4; j++) mids[i][j] = -1;
+  /* new nodes on the edges between consecutive quads */
+  for (int32_t i = 1; i + 2 < np && s == AQ_OK; i++) {
+    int32_t e0 = path[i], e1 = path[i + 1];
+    int j0 = edge_to(r, e0, e1), j1 = -1;
+    int32_t a = j0 < 0 ? -1 : m->conn[4 * e0 + j0], b = j0 < 0 ? -1 : m->conn[4 * e0 + (j0 + 1) % 4];
+    for (int k = 0; k < 4; k++) /* the same edge seen from e1 (two quads may share two edges) */
+      if (m->conn[4 * e1 + k] == b && m->conn[4 * e1 + (k + 1) % 4] == a) j1 = k;
+    if (j0 < 0 || j1 < 0) {
+      s = AQ_ERR_INTERNAL;
+      break;
+    }
+    double xy[2] = {0.5 * (m->xy[2 * a] + m->xy[2 * b]), 0.5 * (m->xy[2 * a + 1] + m->xy[2 * b + 1])};
+    int32_t v;
+    s = aq_q_add_node(m, xy, AQ_NODE_INTERIOR, -1, 0.0, 0.5 * (m->spacing[a] + m->spacing[b]), &v);
+    (*added)++;
+    mids[i][j0] = v;
+    mids[i + 1][j1] = v;
+  }
+  /* polygons: the first and last quads absorb their triangles */
+  for (int32_t i = 1; i + 1 < np && s == AQ_OK; i++) {
+    int32_t p[12], pa[8], pb[8], pc[12];
+    int fpv[12], fa[8], fb[8], fc[12];
+    int n = aq_q_elem_poly(m, path[i], mids[i], p, fpv);
+    for (int side = 0; side < 2 && s == AQ_OK; side++) {
+      int32_t tri = side == 0 ? path[0] : path[np - 1];
+      int32_t nb = side == 0 ? path[1] : path[np - 2];
+      if (nb != path[i]) continue;
+      int j = edge_to(r, tri, path[i]);
+      int32_t none[4] = {-1, -1, -1, -1};
+      int nt = aq_q_elem_poly(m, tri, none, pa, fa);
+      memcpy(pb, p, sizeof(int32_t) * (size_t)n);
+      memcpy(fb, fpv, sizeof(int) * (size_t)n);
+      (void)pc;
+      (void)fc;
+      n = aq_q_merge_poly(pa, fa, nt, pb, fb, n, m->conn[4 * tri + j], m->conn[4 * tri + (j + 1) % 3], p, fpv);
+      if (n == 0) s = AQ_ERR_INTERNAL;
+    }
+    if (s != AQ_OK) break;
+    if (n != 6) {
+      s = AQ_ERR_INTERNAL;
+      break;
+    }
+    s = aq_q_split_hex(m, r, dom, p, fpv, path[i], added);
+  }
+  if (s == AQ_OK) {
+    m->conn[4 * path[0]] = -2;
+    m->conn[4 * path[np - 1]] = -2;
+  }
+  free(mids);
+  return s == AQ_OK ? rm_end(r) : s;
+}
+
+aq_status aq_quad_remove_triangles(aq_mesh2d *m, const aq_boundary *bnd, int32_t *tpts,
+                                   aq_diag *d) {
+  aq_q_rm r;
+  memset(&r, 0, sizeof r);
+  r.m = m;
+  r.bnd = bnd;
+  aq_status s = aq_q_bnd_csr(bnd, &r.bstart, &r.blist);
+  if (s == AQ_OK) s = rm_refresh(&r);
+  for (int32_t dom = 0; dom < m->ndomains && s == AQ_OK; dom++) {
+    int32_t ntri = 0;
+    for (int32_t e = 0; e < m->nelems; e++) ntri += m->elem_domain[e] == dom && aq_q_nverts(m, e) == 3;
+    if (ntri == 0) continue;
+    if (ntri % 2) {
+      /* odd: one triangle must sit on an outer edge (moved there before);
+       * take the best template placement */
+      int32_t tt = -1;
+      int jj = -1, kk = -1;
+      double bq = -INFINITY;
+      if (m->nnodes + 1 > m->cap_nodes) s = aq_mesh2d_reserve(m, m->nnodes + 16, m->cap_elems);
+      if (s != AQ_OK) break;
+      for (int32_t e = 0; e < m->nelems; e++) {
+        if (m->elem_domain[e] != dom || aq_q_nverts(m, e) != 3) continue;
+        for (int j = 0; j < 3; j++) {
+          if (rm_outer(&r, e, j) == -1) continue;
+          int k;
+          double q = tmpl_eval(&r, e, j, &k);
+          if (tt < 0 || q > bq) {
+            bq = q;
+            tt = e;
+            jj = j;
+            kk = k;
+          }
+        }
+      }
+      if (tt < 0) {
+        s = aq_diag_set(d, AQ_ERR_QUAD, NULL, 0,
+                        "domain %d: an odd number of triangles remains and none "
+                        "can reach an outer boundary edge (all its edges are "
+                        "interfaces; parity control must make it even)", (int)dom);
+        break;
+      }
+      s = apply_template(&r, tt, jj, kk, &tpts[dom]);
+    }
+    for (int32_t e = 0; e < m->nelems && s == AQ_OK; e++) {
+      if (m->elem_domain[e] != dom || aq_q_nverts(m, e) != 3) continue;
+      int found = 0;
+      s = split_path(&r, e, &found, &tpts[dom]);
+      if (s != AQ_OK) break;
+      if (!found) {
+        s = aq_diag_set(d, AQ_ERR_QUAD, NULL, 0,
+                        "domain %d: a residual triangle is not connected to any "
+                        "other residual triangle of its domain", (int)dom);
+        break;
+      }
+    }
+  }
+  /* quads with a straight corner at a boundary node (a last-resort
+   * pairing made them): re-split with a neighbour */
+  for (int round = 0; round < 3 && s == AQ_OK; round++) {
+    int any = 0;
+    /* the quads that exist at the start of the round (a repair's new
+     * quads wait for the next round: the rounds are bounded) */
+    int32_t ne_round = m->nelems;
+    for (int32_t e = 0; e < ne_round && s == AQ_OK; e++) {
+      if (aq_q_nverts(m, e) != 4) continue;
+      int k = flat_corner(m, e);
+      if (k < 0) continue;
+      int done = 0;
+      int32_t dummy = 0;
+      s = repair_flat(&r, e, k, &done, tpts ? &tpts[m->elem_domain[e]] : &dummy);
+      if (done) any = 1;
+    }
+    if (!any) break;
+  }
+  aq_q_compact_elems(m); /* the removed elements' slots */
+  free(r.chg);
+  free(r.bstart);
+  free(r.blist);
+  free(r.nbr);
+  free(r.stamp);
+  free(r.prev);
+  free(r.queue);
+  free(r.estart);
+  free(r.elist);
+  free(r.lhead);
+  free(r.lnext);
+  free(r.lelem);
+  return s;
+}
