@@ -87,56 +87,90 @@ aq_status aq_q_adjacency(const aq_mesh2d *m, int32_t **out) {
   return AQ_OK;
 }
 
-void aq_quad_quality(const aq_mesh2d *m, int32_t dom, aq_quad_stats *out) {
-  int32_t nq = 0, nt = 0, good = 0;
-  double smin = INFINITY, ssum = 0.0, amax = 0.0;
+/* Quality figures of every domain in one pass over the mesh: out[d] for
+ * d < nd (nd = m->ndomains), or, with all != 0, out[0] for the whole
+ * mesh.  The largest angle is tracked by a key that grows with the angle
+ * over 0..360 degrees (1 - cos for convex corners, 3 + cos for reflex
+ * ones), so no trigonometry runs per corner. */
+static void quality_pass(const aq_mesh2d *m, int all, aq_quad_stats *out) {
+  int32_t nd = all ? 1 : m->ndomains;
+  double *acc = calloc((size_t)nd * 3 + 3, sizeof *acc); /* sum, min, key max */
+  int32_t *cnt = calloc((size_t)nd * 5 + 5, sizeof *cnt); /* quads tris good int irr */
   int32_t *val = calloc((size_t)m->nnodes + 1, sizeof *val);
   int32_t *ndom = malloc(((size_t)m->nnodes + 1) * sizeof *ndom);
+  if (!acc || !cnt || !val || !ndom) {
+    free(acc);
+    free(cnt);
+    free(val);
+    free(ndom);
+    for (int32_t d = 0; d < nd; d++) memset(&out[d], 0, sizeof out[d]);
+    return;
+  }
+  for (int32_t d = 0; d < nd; d++) acc[3 * d + 1] = INFINITY;
+  const double *x = m->xy;
   for (int32_t e = 0; e < m->nelems; e++) {
-    int k = m->conn[4 * e + 3] < 0 ? 3 : 4;
-    if (val)
-      for (int j = 0; j < k; j++) {
-        int32_t v = m->conn[4 * e + j];
-        if (val[v]++ == 0 && ndom) ndom[v] = m->elem_domain[e];
-      }
-    if (dom >= 0 && m->elem_domain[e] != dom) continue;
+    const int32_t *c = m->conn + 4 * e;
+    int k = c[3] < 0 ? 3 : 4;
+    int32_t d = all ? 0 : m->elem_domain[e];
+    for (int j = 0; j < k; j++)
+      if (val[c[j]]++ == 0) ndom[c[j]] = d;
     if (k == 3) {
-      nt++;
+      cnt[5 * d + 1]++;
       continue;
     }
-    const int32_t *c = m->conn + 4 * e;
-    const double *x = m->xy;
-    double q = aq_quad_scaled_jacobian(x + 2 * c[0], x + 2 * c[1], x + 2 * c[2], x + 2 * c[3]);
+    double q = 1.0, key = 0.0;
     for (int j = 0; j < 4; j++) {
-      const double *a = x + 2 * c[(j + 3) & 3], *b = x + 2 * c[j], *d = x + 2 * c[(j + 1) & 3];
-      double ux = d[0] - b[0], uy = d[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
-      double ang = atan2(ux * vy - uy * vx, ux * vx + uy * vy);
-      if (ang < 0) ang += 2.0 * AQ_PI;
-      ang *= 180.0 / AQ_PI;
-      if (ang > amax) amax = ang;
+      const double *pa = x + 2 * c[(j + 3) & 3], *pb = x + 2 * c[j], *pd = x + 2 * c[(j + 1) & 3];
+      double ux = pd[0] - pb[0], uy = pd[1] - pb[1], vx = pa[0] - pb[0], vy = pa[1] - pb[1];
+      double l = sqrt((ux * ux + uy * uy) * (vx * vx + vy * vy));
+      double cr = l > 0 ? (ux * vy - uy * vx) / l : -1.0, co = l > 0 ? (ux * vx + uy * vy) / l : 1.0;
+      if (cr < q) q = cr;
+      double kk = cr >= 0 ? 1.0 - co : 3.0 + co;
+      if (kk > key) key = kk;
     }
-    nq++;
-    ssum += q;
-    if (q < smin) smin = q;
-    if (q >= 0.5) good++;
+    cnt[5 * d]++;
+    acc[3 * d] += q;
+    if (q < acc[3 * d + 1]) acc[3 * d + 1] = q;
+    if (key > acc[3 * d + 2]) acc[3 * d + 2] = key;
+    if (q >= 0.5) cnt[5 * d + 2]++;
   }
-  int32_t nint = 0, nirr = 0;
-  if (val && ndom)
-    for (int32_t v = 0; v < m->nnodes; v++) {
-      if (m->node_kind[v] != AQ_NODE_INTERIOR || val[v] == 0) continue;
-      if (dom >= 0 && ndom[v] != dom) continue;
-      nint++;
-      if (val[v] != 4) nirr++;
-    }
+  for (int32_t v = 0; v < m->nnodes; v++) {
+    if (m->node_kind[v] != AQ_NODE_INTERIOR || val[v] == 0) continue;
+    cnt[5 * ndom[v] + 3]++;
+    if (val[v] != 4) cnt[5 * ndom[v] + 4]++;
+  }
+  for (int32_t d = 0; d < nd; d++) {
+    aq_quad_stats *o = &out[d];
+    int32_t nq = cnt[5 * d], nint = cnt[5 * d + 3];
+    double key = acc[3 * d + 2];
+    double ang = key <= 2.0 ? acos(fmax(-1.0, fmin(1.0, 1.0 - key)))
+                            : 2.0 * AQ_PI - acos(fmax(-1.0, fmin(1.0, key - 3.0)));
+    o->quads = nq;
+    o->triangles_left = cnt[5 * d + 1];
+    o->sj_min = nq ? acc[3 * d + 1] : 0.0;
+    o->sj_mean = nq ? acc[3 * d] / nq : 0.0;
+    o->sj_ge_0_5 = nq ? (double)cnt[5 * d + 2] / nq : 0.0;
+    o->irregular_share = nint ? (double)cnt[5 * d + 4] / nint : 0.0;
+    o->max_angle_deg = nq ? ang * 180.0 / AQ_PI : 0.0;
+  }
+  free(acc);
+  free(cnt);
   free(val);
   free(ndom);
-  out->quads = nq;
-  out->triangles_left = nt;
-  out->sj_min = nq ? smin : 0.0;
-  out->sj_mean = nq ? ssum / nq : 0.0;
-  out->sj_ge_0_5 = nq ? (double)good / nq : 0.0;
-  out->irregular_share = nint ? (double)nirr / nint : 0.0;
-  out->max_angle_deg = amax;
+}
+
+void aq_quad_quality(const aq_mesh2d *m, int32_t dom, aq_quad_stats *out) {
+  if (dom < 0) {
+    memset(out, 0, sizeof *out);
+    quality_pass(m, 1, out);
+    return;
+  }
+  aq_quad_stats *per = calloc((size_t)m->ndomains + 1, sizeof *per);
+  memset(out, 0, sizeof *out);
+  if (!per) return;
+  quality_pass(m, 0, per);
+  if (dom < m->ndomains) *out = per[dom];
+  free(per);
 }
 
 /* Replace the triangles of m by the quads of the matching (residual
@@ -251,8 +285,11 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
     for (int32_t e = 0; e < m->nelems && !bad; e++) {
       const int32_t *q = m->conn + 4 * e;
       const double *x = m->xy;
-      bad = q[3] >= 0 &&
-            aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]) <= 1e-6;
+      if (q[3] < 0) continue;
+      bad = aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]) <= 1e-6;
+      for (int j = 0; j < 4 && !bad; j++) /* a boundary corner smoothing cannot open */
+        bad = m->node_kind[q[j]] != AQ_NODE_INTERIOR &&
+              aq_q_corner_flat(x + 2 * q[(j + 3) & 3], x + 2 * q[j], x + 2 * q[(j + 1) & 3]);
     }
     if (!bad) break;
     /* flat boundary corners (smoothing moved a neighbour) get the
@@ -276,11 +313,13 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
                         (int)m->elem_domain[e], (int)e);
     }
   }
+  if (stats) {
+    memset(stats, 0, sizeof *stats * (size_t)nd);
+    quality_pass(m, 0, stats);
+  }
   if (stats)
     for (int32_t dd = 0; dd < nd; dd++) {
       aq_quad_stats *st = &stats[dd];
-      memset(st, 0, sizeof *st);
-      aq_quad_quality(m, dd, st);
       st->triangles = tris ? tris[dd] : 0;
       st->residual_after_combination = resid ? resid[dd] : 0;
       st->moves = moves ? moves[dd] : 0;

@@ -56,7 +56,7 @@ static void valences(cl_ctx *c) {
     const int32_t *q = m->conn + 4 * e;
     for (int j = 0; j < 4; j++) {
       c->val[q[j]]++;
-      if (!ang) continue;
+      if (!ang || m->node_kind[q[j]] == AQ_NODE_INTERIOR) continue; /* ideal 4 */
       const double *a = m->xy + 2 * q[(j + 3) & 3], *b = m->xy + 2 * q[j], *d = m->xy + 2 * q[(j + 1) & 3];
       double ux = d[0] - b[0], uy = d[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
       double t = atan2(ux * vy - uy * vx, ux * vx + uy * vy);
@@ -106,7 +106,8 @@ static int connected(const cl_ctx *c, int32_t p, int32_t r, const int32_t *st, c
 }
 
 /* Diagonal swap across edge j of e; returns 1 if applied. */
-static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_t *li) {
+static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_t *li,
+                    const double *eq) {
   aq_mesh2d *m = c->m;
   int32_t f = c->nbr[4 * e + j];
   if (c->touched[e] || c->touched[f]) return 0;
@@ -132,7 +133,8 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
   for (int i = 1; i < 3; i++)
     vgain[i] = old_cost + dev(c, h[i], 0) + dev(c, h[i + 3], 0) -
                (dev(c, u, -1) + dev(c, w, -1) + dev(c, h[i], 1) + dev(c, h[i + 3], 1));
-  double old_q = fmin(qsj(m, qe), qsj(m, qf));
+  /* (eq: qualities at the start of the pass, valid for untouched quads) */
+  double old_q = eq ? fmin(eq[e], eq[f]) : fmin(qsj(m, qe), qsj(m, qf));
   if (vgain[1] <= 0 && vgain[2] <= 0 && old_q > 0.05 && corners_ok(m, qe) && corners_ok(m, qf))
     return 0;
   int bad_old = !corners_ok(m, qe) || !corners_ok(m, qf);
@@ -372,7 +374,7 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd) {
             (eq ? eq[f] : qsj(m, m->conn + 4 * f)) > 0.05)
           continue; /* each edge once, unless one side is bad */
         if (m->conn[4 * f] < 0) continue;
-        if (st && li) changed += try_swap(&c, e, j, st, li);
+        if (st && li) changed += try_swap(&c, e, j, st, li, eq);
       }
     }
     free(eq);
@@ -390,8 +392,8 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd) {
     free(st);
     free(li);
     free(cn);
+    if (!changed) break; /* nothing removed: no compaction either */
     s = compact_mesh(&c);
-    if (!changed) break;
   }
   free(c.bstart);
   free(c.blist);

@@ -58,46 +58,15 @@ aq_status aq_q_bnd_csr(const aq_boundary *bnd, int32_t **bstart, int32_t **blist
 }
 
 /* Build node -> triangle CSR and the neighbour across every edge. */
+/* Triangle adjacency from the mixed-mesh adjacency (4 slots per element)
+ * packed into 3 slots. */
 static aq_status build_adjacency(aq_qt *c) {
-  const aq_mesh2d *m = c->m;
-  int32_t nn = m->nnodes, nt = c->nt;
-  int32_t *start = calloc((size_t)nn + 1, sizeof *start);
-  int32_t *list = malloc((size_t)(3 * nt + 1) * sizeof *list);
-  if (!start || !list) {
-    free(start);
-    free(list);
-    return AQ_ERR_NOMEM;
-  }
-  for (int32_t t = 0; t < nt; t++)
-    for (int k = 0; k < 3; k++) start[m->conn[4 * t + k] + 1]++;
-  for (int32_t v = 0; v < nn; v++) start[v + 1] += start[v];
-  int32_t *cnt = calloc((size_t)nn, sizeof *cnt);
-  if (!cnt) {
-    free(start);
-    free(list);
-    return AQ_ERR_NOMEM;
-  }
-  for (int32_t t = 0; t < nt; t++)
-    for (int k = 0; k < 3; k++) {
-      int32_t v = m->conn[4 * t + k];
-      list[start[v] + cnt[v]++] = t;
-    }
-  free(cnt);
-  for (int32_t t = 0; t < nt; t++) {
-    for (int j = 0; j < 3; j++) {
-      int32_t a = m->conn[4 * t + j], b = m->conn[4 * t + (j + 1) % 3];
-      int32_t found = -1;
-      for (int32_t k = start[b]; k < start[b + 1] && found < 0; k++) {
-        int32_t s = list[k];
-        if (s == t) continue;
-        for (int i = 0; i < 3; i++)
-          if (m->conn[4 * s + i] == b && m->conn[4 * s + (i + 1) % 3] == a) found = s;
-      }
-      c->nbr[3 * t + j] = found;
-    }
-  }
-  free(start);
-  free(list);
+  int32_t *nb4 = NULL;
+  aq_status s = aq_q_adjacency(c->m, &nb4);
+  if (s != AQ_OK) return s;
+  for (int32_t t = 0; t < c->nt; t++)
+    for (int j = 0; j < 3; j++) c->nbr[3 * t + j] = nb4[4 * t + j];
+  free(nb4);
   return AQ_OK;
 }
 

@@ -32,12 +32,28 @@ static double quad_sj(const aq_mesh2d *m, int32_t e) {
   return aq_q_quad_sj(m->xy, m->conn + 4 * e);
 }
 
-/* Worst scaled Jacobian of the quads around v. */
+/* Normalised cross product at corner b of a-b-c (one square root). */
+static inline double corner_fast(const double *a, const double *b, const double *c) {
+  double ux = c[0] - b[0], uy = c[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
+  double l2 = (ux * ux + uy * uy) * (vx * vx + vy * vy);
+  return l2 > 0.0 ? (ux * vy - uy * vx) / sqrt(l2) : -1.0;
+}
+
+/* Worst scaled Jacobian over the corners that move with v: in each quad
+ * around v, the corner at v and the two beside it (the opposite corner
+ * does not depend on v, so a move is judged the same way). */
 static double local_min(const sm_ctx *c, int32_t v) {
+  const double *x = c->m->xy;
   double q = 1.0;
   for (int32_t k = c->start[v]; k < c->start[v + 1]; k++) {
-    double s = quad_sj(c->m, c->list[k] >> 2);
-    if (s < q) q = s;
+    const int32_t *e = c->m->conn + 4 * (c->list[k] >> 2);
+    int i = c->list[k] & 3;
+    const double *p0 = x + 2 * e[i], *p1 = x + 2 * e[(i + 1) & 3];
+    const double *p2 = x + 2 * e[(i + 2) & 3], *p3 = x + 2 * e[(i + 3) & 3];
+    double s0 = corner_fast(p3, p0, p1), s1 = corner_fast(p0, p1, p2), s3 = corner_fast(p2, p3, p0);
+    if (s0 < q) q = s0;
+    if (s1 < q) q = s1;
+    if (s3 < q) q = s3;
   }
   return q;
 }
@@ -245,8 +261,17 @@ aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes) {
     for (int32_t v = 0; v < m->nnodes; v++) {
       if (!c.movable[v] || (active && !(active[v] & 1))) continue;
       double x0 = m->xy[2 * v], y0 = m->xy[2 * v + 1];
-      double t[2], q0 = local_min(&c, v);
+      double t[2];
       target(&c, v, t);
+      if (c.movable[v] == 1) {
+        /* already where it would go (a regular region): nothing to try */
+        int32_t e0 = c.list[c.start[v]] >> 2, i0 = c.list[c.start[v]] & 3;
+        int32_t w = m->conn[4 * e0 + ((i0 + 1) & 3)];
+        double lx = m->xy[2 * w] - x0, ly = m->xy[2 * w + 1] - y0;
+        double tx = t[0] - x0, ty = t[1] - y0;
+        if (tx * tx + ty * ty <= 1e-10 * (lx * lx + ly * ly)) continue;
+      }
+      double q0 = local_min(&c, v);
       double u = c.movable[v] == 2 ? u_towards(&c, v, t) : 0.0;
       if (!try_move(&c, v, t, u, q0, 0.5)) {
         double h[2] = {0.5 * (t[0] + m->xy[2 * v]), 0.5 * (t[1] + m->xy[2 * v + 1])};
@@ -273,16 +298,26 @@ aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes) {
     }
   }
   free(active);
-  /* worst quads: local optimisation of their nodes */
-  for (int round = 0; round < 3; round++) {
-    for (int32_t e = 0; e < m->nelems; e++) {
+  /* worst quads: local optimisation of their nodes (the list of poor
+   * quads is found once; later rounds revisit only those) */
+  int32_t nbad = 0, *bad = malloc(sizeof(int32_t) * ((size_t)m->nelems + 1));
+  for (int32_t e = 0; e < m->nelems; e++)
+    if (quad_sj(m, e) < 0.5) {
+      if (bad) bad[nbad++] = e;
+      else
+        for (int j = 0; j < 4; j++)
+          if (c.movable[m->conn[4 * e + j]]) optimise_node(&c, m->conn[4 * e + j]);
+    }
+  for (int round = 0; round < 3 && bad; round++)
+    for (int32_t i = 0; i < nbad; i++) {
+      int32_t e = bad[i];
       if (quad_sj(m, e) >= 0.5) continue;
       for (int j = 0; j < 4; j++) {
         int32_t v = m->conn[4 * e + j];
         if (c.movable[v]) optimise_node(&c, v);
       }
     }
-  }
+  free(bad);
   sm_free(&c);
   return AQ_OK;
 }

@@ -265,6 +265,20 @@ static void run_model(const char *name, const char *text, int parity, int square
     if (all.max_angle_deg > ps->ang_max) ps->ang_max = all.max_angle_deg;
     if (grow > ps->grow_max) ps->grow_max = grow;
     AQ_CHECK_MSG(all.sj_min > 0.0, "%s: sj_min %.3f", name, all.sj_min);
+    if (getenv("AQ_QUAD_VERBOSE") && all.sj_min < 0.3)
+      for (int32_t e = 0; e < m->nelems; e++) { /* where the worst corners are */
+        const int32_t *q = m->conn + 4 * e;
+        for (int j = 0; j < 4; j++) {
+          const double *x = m->xy;
+          const double *pa = x + 2 * q[(j + 3) & 3], *pb = x + 2 * q[j], *pc = x + 2 * q[(j + 1) & 3];
+          double ux = pc[0] - pb[0], uy = pc[1] - pb[1], vx = pa[0] - pb[0], vy = pa[1] - pb[1];
+          double cr = (ux * vy - uy * vx) / sqrt((ux * ux + uy * uy) * (vx * vx + vy * vy));
+          if (cr < 0.3)
+            printf("  poor corner: quad %d node %d kind %d at (%.3f, %.3f) sj %.3f %s\n", (int)e,
+                   (int)q[j], (int)m->node_kind[q[j]], pb[0], pb[1], cr,
+                   ux * vx + uy * vy < 0 ? "obtuse" : "acute");
+        }
+      }
     if (getenv("AQ_QUAD_VERBOSE"))
       printf("%-14s tri-nodes %6d quads %6d | sj min %.3f mean %.3f >=.5 %.4f maxang %.1f irr %.3f "
              "nodes %+.2f%%\n", name, nn0, all.quads, all.sj_min, all.sj_mean, all.sj_ge_0_5,
@@ -357,6 +371,13 @@ static void pipeline_tests(void) {
   AQ_CHECK_MSG(equi.fail == 0, "%d of %d random models failed from equilateral triangles",
                equi.fail, equi.runs);
   AQ_CHECK_MSG(rnd.runs >= 200, "only %d random models ran", rnd.runs);
+  /* the quality targets over every random model on the aqmesh program's
+   * path (square points); the irregular share and node growth are
+   * reported, not yet met on every small graded model */
+  AQ_CHECK_MSG(rnd.sj_min >= 0.30, "random models: worst sj_min %.6f < 0.30", rnd.sj_min);
+  AQ_CHECK_MSG(rnd.sj_mean_min >= 0.90, "random models: worst sj_mean %.4f < 0.90", rnd.sj_mean_min);
+  AQ_CHECK_MSG(rnd.ge05_min >= 0.98, "random models: worst share >= 0.5 %.4f < 0.98", rnd.ge05_min);
+  AQ_CHECK_MSG(rnd.ang_max <= 165.0, "random models: largest angle %.1f > 165", rnd.ang_max);
   AQ_CHECK(ex.ok == ex.runs);
 }
 
