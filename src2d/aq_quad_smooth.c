@@ -83,18 +83,13 @@ static aq_status sm_init(sm_ctx *c, aq_mesh2d *m, const aq_boundary *bnd) {
   free(cnt);
   for (int32_t v = 0; v < 2 * nn; v++) c->bn[v] = -1;
   /* boundary neighbours: edges used by one element or by two domains */
+  int32_t *nbr = NULL;
+  if (aq_q_adjacency(m, &nbr) != AQ_OK) return AQ_ERR_NOMEM;
   for (int32_t e = 0; e < ne; e++)
     for (int j = 0; j < 4; j++) {
       int32_t a = m->conn[4 * e + j], b = m->conn[4 * e + ((j + 1) & 3)];
-      int shared = 0, other = 0;
-      for (int32_t k = c->start[b]; k < c->start[b + 1]; k++) {
-        int32_t f = c->list[k] >> 2, i = c->list[k] & 3;
-        if (f != e && m->conn[4 * f + ((i + 1) & 3)] == a) {
-          shared = 1;
-          if (m->elem_domain[f] != m->elem_domain[e]) other = 1;
-        }
-      }
-      if (shared && !other) continue;
+      int32_t f = nbr[4 * e + j];
+      if (f >= 0 && m->elem_domain[f] == m->elem_domain[e]) continue;
       int32_t ends[2] = {a, b};
       for (int s = 0; s < 2; s++) {
         int32_t v = ends[s], w = ends[1 - s];
@@ -104,6 +99,7 @@ static aq_status sm_init(sm_ctx *c, aq_mesh2d *m, const aq_boundary *bnd) {
         else c->bn[2 * v] = -2; /* more than two: do not slide */
       }
     }
+  free(nbr);
   for (int32_t v = 0; v < nn; v++) {
     int k = m->node_kind[v];
     if (c->start[v + 1] == c->start[v]) continue;
