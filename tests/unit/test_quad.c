@@ -313,10 +313,12 @@ static void pipeline_tests(void) {
   /* 12 polar models (200 with AQ_QUAD_MANY), one graded model (large),
    * and 27 seeds of each of the seven small families: over 200 models */
   int npolar = getenv("AQ_QUAD_MANY") ? 200 : 12, nfam = 27;
+  /* AQ_QUAD_SEED=N: another range of seeds (wider sweeps by hand) */
+  uint64_t seed0 = getenv("AQ_QUAD_SEED") ? strtoull(getenv("AQ_QUAD_SEED"), NULL, 10) : 1000;
   for (int i = 0; i < npolar + 1 + 7 * nfam; i++) {
     char name[64], *t;
     int fam = i < npolar ? -1 : i == npolar ? 7 : (i - npolar - 1) / nfam;
-    uint64_t seed = 1000 + (uint64_t)(i < npolar ? i : i == npolar ? npolar + 5 : (i - npolar - 1) % nfam);
+    uint64_t seed = seed0 + (uint64_t)(i < npolar ? i : i == npolar ? npolar + 5 : (i - npolar - 1) % nfam);
     switch (fam) {
     case -1: t = aq_randmodel_polar(seed); break;
     case 0: t = aq_randmodel_grid(seed, 3, 2); break;
