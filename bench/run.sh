@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # bench/run.sh -- build aqmesh in Release and print the benchmark tables.
 #
-#   bash bench/run.sh [SPACING]      (AQ_BENCH_STAGES=0: pipeline table only)
+#   bash bench/run.sh [SPACING [SPACING2]]   (AQ_BENCH_STAGES=0: pipeline tables only)
 #
 # 1. the stage benchmarks (bench_tri, bench_quad, bench_extrude), each of
 #    which prints its own table;
@@ -10,7 +10,16 @@
 #    quads), and, when gmsh is installed, the same geometry through gmsh
 #    (Frontal-Delaunay 6 and Delaunay 5; recombination with Blossom (1) and
 #    Blossom full-quad (3)), with quality measured by bench_msh_quality the
-#    same way aqmesh measures its own.
+#    same way aqmesh measures its own;
+# 3. the same rows on a distorted 3 x 3 grid (grid_model.py --distort
+#    AQ_BENCH_SEED, default 1: general convex quadrilaterals, rotated 20
+#    degrees; SPACING2, default 3.5: about 200,000 triangles, so Blossom
+#    finishes).  Its sides are not multiples of the spacing, so without
+#    parity control some domains would have an odd number of boundary edges
+#    (gmsh, when it recombines, rounds every curve up to an even number of
+#    segments instead).
+# Both tables count the triangles left in the quad meshes (tris_left: from
+# report.json for aqmesh, the triangles in gmsh's recombined .msh).
 # gmsh runs longer than AQ_GMSH_TIMEOUT seconds (default 900) are stopped
 # (Blossom needs more than 20 minutes for a million triangles here).
 # Timings are wall-clock seconds on this machine; peak memory from
@@ -20,6 +29,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(dirname "$here")
 build=${AQ_BENCH_BUILD:-$root/build-bench}
 h=${1:-1.5}
+hd=${2:-3.5}                # spacing of the distorted grid (second table)
+seed=${AQ_BENCH_SEED:-1}    # its distortion
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
@@ -56,16 +67,15 @@ GEO
 fi
 
 python3 "$here/grid_model.py" 3 1000 "$h" "$work/grid"
+python3 "$here/grid_model.py" 3 1000 "$hd" "$work/distorted" --distort "$seed"
 timer() { if [ -x /usr/bin/time ]; then /usr/bin/time -f "%e %M" "$@" 2>"$work/time" >/dev/null || true; tail -1 "$work/time"; else local t0=$(date +%s.%N); "$@" >/dev/null 2>&1 || true; python3 -c "import sys; print('%.2f 0' % ($(date +%s.%N) - $t0))"; fi; }
 
-echo "== 2D pipeline on one geometry: 3x3 domains, 1000 x 1000, spacing $h"
-echo "   (2D s: aqmesh's own stage times from report.json (boundary + triangles [+ quads]);"
-echo "    gmsh: its wall time, which includes writing the .msh file)"
-fmt='%-30s %9s %9s %9s %7s %7s %8s %9s %8s %8s %8s\n'
-printf "$fmt" mesher triangles quads nodes sj_min sj_mean 'sj>=0.5' irregular '2D s' 'wall s' peak_MB
-aq_row() { # elements label
-  read -r secs kb < <(timer "$build/aqmesh" "$work/grid.aqm" -o "$work/aq_$1" --elements "$1" --quiet)
-  python3 - "$work/aq_$1/report.json" "$secs" "$kb" "$2" <<'PY'
+fmt='%-30s %9s %9s %9s %7s %7s %8s %9s %9s %8s %8s %8s\n'
+aq_row() { # model elements label
+  local model=$1; shift
+  local out=$work/aq_$(basename "$model")_$1
+  read -r secs kb < <(timer "$build/aqmesh" "$model.aqm" -o "$out" --elements "$1" --quiet)
+  python3 - "$out/report.json" "$secs" "$kb" "$2" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1])); d = r["domains"]; t = r["seconds"]
 m = r["mesh2d"]; q = m["quads"]
@@ -76,12 +86,13 @@ if q:
     qual = "%7.3f %7.3f %8.3f %9.3f" % (smin, w("sj_mean"), w("sj_ge_0_5"), w("irregular_share"))
 else:
     qual = "%7s %7s %8s %9s" % ("-", "-", "-", "-")
-print("%-30s %9d %9d %9d %s %8.2f %8.2f %8.0f" % (sys.argv[4], m["triangles"], q, m["nodes"], qual,
-      two_d, float(sys.argv[2]), int(sys.argv[3]) / 1024))
+left = "%d" % sum(x["triangles_left"] for x in d) if r["elements"] == "quad" else "-"
+print("%-30s %9d %9d %9d %s %9s %8.2f %8.2f %8.0f" % (sys.argv[4], m["triangles"], q, m["nodes"], qual,
+      left, two_d, float(sys.argv[2]), int(sys.argv[3]) / 1024))
 PY
 }
-gmsh_row() { # label geo args...   (a run longer than AQ_GMSH_TIMEOUT s is stopped)
-  local label=$1 geo=$2; shift 2
+gmsh_row() { # label tri|quad geo args...   (a run longer than AQ_GMSH_TIMEOUT s is stopped)
+  local label=$1 kind=$2 geo=$3; shift 3
   rm -f "$work/g.msh"
   read -r secs kb < <(timer timeout "${AQ_GMSH_TIMEOUT:-900}" gmsh -2 "$geo" -o "$work/g.msh" -format msh2 "$@")
   if [ ! -s "$work/g.msh" ]; then
@@ -90,21 +101,36 @@ gmsh_row() { # label geo args...   (a run longer than AQ_GMSH_TIMEOUT s is stopp
   fi
   read -r nt nq nn smin smean ge irr < <("$build/bench/bench_msh_quality" "$work/g.msh")
   if [ "$nq" = 0 ]; then smin=-; smean=-; ge=-; irr=-; fi
-  printf "$fmt" "$label" "$nt" "$nq" "$nn" "$smin" "$smean" "$ge" "$irr" "$secs" "$secs" "$((kb / 1024))"
+  local left=$nt
+  [ "$kind" = quad ] || left=-
+  printf "$fmt" "$label" "$nt" "$nq" "$nn" "$smin" "$smean" "$ge" "$irr" "$left" "$secs" "$secs" "$((kb / 1024))"
 }
-aq_row tri "aqmesh triangles"
 have_gmsh=0
 command -v gmsh >/dev/null && have_gmsh=1
-if [ $have_gmsh = 1 ]; then
-  gmsh_row "gmsh -2 Algorithm 6" "$work/grid.geo" -setnumber Mesh.Algorithm 6
-  gmsh_row "gmsh -2 Algorithm 5" "$work/grid.geo" -setnumber Mesh.Algorithm 5
-fi
-aq_row quad "aqmesh all-quad"
-if [ $have_gmsh = 1 ]; then
-  gmsh_row "gmsh alg 6 + Blossom" "$work/grid.geo" -setnumber Mesh.Algorithm 6 \
-    -setnumber Mesh.RecombineAll 1 -setnumber Mesh.RecombinationAlgorithm 1
-  gmsh_row "gmsh alg 6 + Blossom full-quad" "$work/grid.geo" -setnumber Mesh.Algorithm 6 \
-    -setnumber Mesh.RecombineAll 1 -setnumber Mesh.RecombinationAlgorithm 3
-else
-  echo "(gmsh not installed: apt-get install gmsh to compare)"
-fi
+table() { # model
+  printf "$fmt" mesher triangles quads nodes sj_min sj_mean 'sj>=0.5' irregular tris_left '2D s' 'wall s' peak_MB
+  aq_row "$1" tri "aqmesh triangles"
+  if [ $have_gmsh = 1 ]; then
+    gmsh_row "gmsh -2 Algorithm 6" tri "$1.geo" -setnumber Mesh.Algorithm 6
+    gmsh_row "gmsh -2 Algorithm 5" tri "$1.geo" -setnumber Mesh.Algorithm 5
+  fi
+  aq_row "$1" quad "aqmesh all-quad"
+  if [ $have_gmsh = 1 ]; then
+    gmsh_row "gmsh alg 6 + Blossom" quad "$1.geo" -setnumber Mesh.Algorithm 6 \
+      -setnumber Mesh.RecombineAll 1 -setnumber Mesh.RecombinationAlgorithm 1
+    gmsh_row "gmsh alg 6 + Blossom full-quad" quad "$1.geo" -setnumber Mesh.Algorithm 6 \
+      -setnumber Mesh.RecombineAll 1 -setnumber Mesh.RecombinationAlgorithm 3
+  else
+    echo "(gmsh not installed: apt-get install gmsh to compare)"
+  fi
+}
+
+echo "== 2D pipeline on one geometry: 3x3 domains, 1000 x 1000, spacing $h"
+echo "   (2D s: aqmesh's own stage times from report.json (boundary + triangles [+ quads]);"
+echo "    gmsh: its wall time, which includes writing the .msh file;"
+echo "    tris_left: triangles left in the all-quad / recombined meshes)"
+table "$work/grid"
+echo
+echo "== the same, distorted: 3x3 convex quadrilateral domains (grid points moved up to"
+echo "   22% of a cell, seed $seed, rotated 20 degrees), spacing $hd"
+table "$work/distorted"
