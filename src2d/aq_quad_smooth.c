@@ -7,9 +7,10 @@
  * move freely; LINE/CURVE boundary nodes move along their own segment
  * (their parameter u changes, the position comes from aq_boundary_eval),
  * kept between their boundary neighbours.  A move is kept only if the
- * worst scaled Jacobian of the incident quads does not drop (below 0.5).
- * Afterwards the nodes of the worst quads get a local pattern search
- * maximising that worst value.  FIXED nodes never move; no move ever
+ * worst scaled Jacobian of the incident quads does not drop below
+ * AQ_SMOOTH_FLOOR (or below its old value, if that was lower).
+ * Afterwards the nodes of every quad under AQ_SMOOTH_POOR get a local
+ * pattern search maximising that worst value.  FIXED nodes never move; no move ever
  * makes a quad non-convex.  A pass visits only the nodes near a node
  * that moved in the pass before, so regions that are already regular
  * (square points) cost one pass.
@@ -19,6 +20,13 @@
 #include <string.h>
 
 #include "aq_quad_internal.h"
+
+/* A smoothing move may lower a quad's worst corner down to this. */
+#define AQ_SMOOTH_FLOOR 0.65
+/* Quads below this get the pattern search on their nodes (0.5 left the
+ * worst quads of distorted domains at exactly 0.5; 0.8 lifts them to
+ * about 0.75 on the distorted benchmark model). */
+#define AQ_SMOOTH_POOR 0.8
 
 typedef struct sm_ctx {
   aq_mesh2d *m;
@@ -269,10 +277,10 @@ aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes) {
       }
       double q0 = local_min(&c, v);
       double u = c.movable[v] == 2 ? u_towards(&c, v, t) : 0.0;
-      if (!try_move(&c, v, t, u, q0, 0.5)) {
+      if (!try_move(&c, v, t, u, q0, AQ_SMOOTH_FLOOR)) {
         double h[2] = {0.5 * (t[0] + m->xy[2 * v]), 0.5 * (t[1] + m->xy[2 * v + 1])};
         double uh = 0.5 * (u + m->node_u[v]);
-        try_move(&c, v, h, uh, q0, 0.5);
+        try_move(&c, v, h, uh, q0, AQ_SMOOTH_FLOOR);
       }
       if (!active) continue;
       double dx = m->xy[2 * v] - x0, dy = m->xy[2 * v + 1] - y0;
@@ -298,7 +306,7 @@ aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes) {
    * quads is found once; later rounds revisit only those) */
   int32_t nbad = 0, *bad = malloc(sizeof(int32_t) * ((size_t)m->nelems + 1));
   for (int32_t e = 0; e < m->nelems; e++)
-    if (quad_sj(m, e) < 0.5) {
+    if (quad_sj(m, e) < AQ_SMOOTH_POOR) {
       if (bad) bad[nbad++] = e;
       else
         for (int j = 0; j < 4; j++)
@@ -307,7 +315,7 @@ aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes) {
   for (int round = 0; round < 3 && bad; round++)
     for (int32_t i = 0; i < nbad; i++) {
       int32_t e = bad[i];
-      if (quad_sj(m, e) >= 0.5) continue;
+      if (quad_sj(m, e) >= AQ_SMOOTH_POOR) continue;
       for (int j = 0; j < 4; j++) {
         int32_t v = m->conn[4 * e + j];
         if (c.movable[v]) optimise_node(&c, v);
