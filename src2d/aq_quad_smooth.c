@@ -161,12 +161,29 @@ static void u_range(const sm_ctx *c, int32_t v, double *lo, double *hi) {
   *hi = u1 - mg;
 }
 
+/* Shortest edge at v.  The scaled Jacobian does not see an edge that
+ * shrinks to nothing (it measures angles only), so moves are also kept
+ * from collapsing v onto a neighbour. */
+static double shortest_edge(const sm_ctx *c, int32_t v) {
+  const aq_mesh2d *m = c->m;
+  double best = INFINITY;
+  for (int32_t k = c->start[v]; k < c->start[v + 1]; k++) {
+    int32_t e = c->list[k] >> 2, i = c->list[k] & 3;
+    int32_t w = m->conn[4 * e + ((i + 1) & 3)];
+    double dx = m->xy[2 * w] - m->xy[2 * v], dy = m->xy[2 * w + 1] - m->xy[2 * v + 1];
+    double l2 = dx * dx + dy * dy;
+    if (l2 < best) best = l2;
+  }
+  return sqrt(best);
+}
+
 /* Try placing v at xy (interior) or at parameter u (segment node); keep
  * it if the local worst quality stays acceptable.  Returns 1 if kept. */
 static int try_move(sm_ctx *c, int32_t v, const double xy[2], double u, double old_q,
                     double floor_q) {
   aq_mesh2d *m = c->m;
   double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u[v];
+  double lmin0 = shortest_edge(c, v);
   if (c->movable[v] == 2) {
     double p[2];
     aq_boundary_eval(c->bnd, m->node_seg[v], u, p);
@@ -179,7 +196,9 @@ static int try_move(sm_ctx *c, int32_t v, const double xy[2], double u, double o
   }
   double q = local_min(c, v);
   double need = old_q < floor_q ? old_q : floor_q;
-  if (q >= need - 1e-12 && (q > 0.0 || q > old_q + 1e-12)) return 1;
+  double lmin = shortest_edge(c, v), lfloor = 0.2 * m->spacing[v];
+  int collapse = lmin < lfloor && lmin < lmin0;
+  if (!collapse && q >= need - 1e-12 && (q > 0.0 || q > old_q + 1e-12)) return 1;
   m->xy[2 * v] = ox;
   m->xy[2 * v + 1] = oy;
   m->node_u[v] = ou;

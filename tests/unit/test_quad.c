@@ -273,10 +273,14 @@ static void run_model(const char *name, const char *text, int parity, int square
           const double *pa = x + 2 * q[(j + 3) & 3], *pb = x + 2 * q[j], *pc = x + 2 * q[(j + 1) & 3];
           double ux = pc[0] - pb[0], uy = pc[1] - pb[1], vx = pa[0] - pb[0], vy = pa[1] - pb[1];
           double cr = (ux * vy - uy * vx) / sqrt((ux * ux + uy * uy) * (vx * vx + vy * vy));
-          if (cr < 0.3)
-            printf("  poor corner: quad %d node %d kind %d at (%.3f, %.3f) sj %.3f %s\n", (int)e,
-                   (int)q[j], (int)m->node_kind[q[j]], pb[0], pb[1], cr,
+          if (cr < 0.3) {
+            int val = 0;
+            for (int32_t f = 0; f < m->nelems; f++)
+              for (int l = 0; l < 4; l++) val += m->conn[4 * f + l] == q[j];
+            printf("  poor corner: quad %d node %d kind %d valence %d at (%.3f, %.3f) sj %.3f %s\n",
+                   (int)e, (int)q[j], (int)m->node_kind[q[j]], val, pb[0], pb[1], cr,
                    ux * vx + uy * vy < 0 ? "obtuse" : "acute");
+          }
         }
       }
     if (getenv("AQ_QUAD_VERBOSE"))
