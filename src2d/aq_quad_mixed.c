@@ -370,6 +370,30 @@ static aq_status repair_flat(aq_q_rm *r, int32_t e, int k, int *done, int32_t *a
   return s;
 }
 
+/* Polygon of path element path[i] (0 < i < np - 1) with its new nodes
+ * mids[i], merged with the end triangle(s) it touches; p and fpv hold 12.
+ * Returns the node count (0 if a merge fails). */
+static int path_poly(const aq_q_rm *r, const int32_t *path, int32_t np, int32_t (*mids)[4],
+                     int32_t i, int32_t *p, int *fpv) {
+  const aq_mesh2d *m = r->m;
+  int n = aq_q_elem_poly(m, path[i], mids[i], p, fpv);
+  for (int side = 0; side < 2 && n; side++) {
+    int32_t tri = side == 0 ? path[0] : path[np - 1];
+    int32_t nb = side == 0 ? path[1] : path[np - 2];
+    if (nb != path[i]) continue;
+    int j = edge_to(r, tri, path[i]);
+    int32_t none[4] = {-1, -1, -1, -1}, pa[8], pb[12];
+    int fa[8], fb[12];
+    int nt = aq_q_elem_poly(m, tri, none, pa, fa);
+    memcpy(pb, p, sizeof(int32_t) * (size_t)n);
+    memcpy(fb, fpv, sizeof(int) * (size_t)n);
+    n = j < 0 ? 0
+              : aq_q_merge_poly(pa, fa, nt, pb, fb, n, m->conn[4 * tri + j],
+                                m->conn[4 * tri + (j + 1) % 3], p, fpv);
+  }
+  return n;
+}
+
 /* Shortest path of open edges from triangle t through quads to another
  * triangle of its domain.  The two triangles merge into the first and
  * last quads of the path, a new node goes on every edge between two
@@ -397,20 +421,9 @@ static int32_t path_bad_elem(aq_q_rm *r, int32_t t, int32_t end) {
   }
   int32_t bad = -1;
   for (int32_t i = 1; i + 1 < np && bad < 0; i++) {
-    int32_t p[12], pa[8], pb[12];
-    int fpv[12], fa[8], fb[12];
-    int n = aq_q_elem_poly(m, path[i], mids[i], p, fpv);
-    for (int side = 0; side < 2 && n; side++) {
-      int32_t tri = side == 0 ? path[0] : path[np - 1];
-      int32_t nb = side == 0 ? path[1] : path[np - 2];
-      if (nb != path[i]) continue;
-      int j = edge_to(r, tri, path[i]);
-      int32_t none[4] = {-1, -1, -1, -1};
-      int nt = aq_q_elem_poly(m, tri, none, pa, fa);
-      memcpy(pb, p, sizeof(int32_t) * (size_t)n);
-      memcpy(fb, fpv, sizeof(int) * (size_t)n);
-      n = j < 0 ? 0 : aq_q_merge_poly(pa, fa, nt, pb, fb, n, m->conn[4 * tri + j], m->conn[4 * tri + (j + 1) % 3], p, fpv);
-    }
+    int32_t p[12];
+    int fpv[12];
+    int n = path_poly(r, path, np, mids, i, p, fpv);
     int dup = n != 6;
     for (int a = 0; a < n && !dup; a++)
       for (int b = a + 1; b < n; b++)
@@ -489,24 +502,9 @@ static aq_status split_path(aq_q_rm *r, int32_t t, int *found, int32_t *added) {
   }
   /* polygons: the first and last quads absorb their triangles */
   for (int32_t i = 1; i + 1 < np && s == AQ_OK; i++) {
-    int32_t p[12], pa[8], pb[8], pc[12];
-    int fpv[12], fa[8], fb[8], fc[12];
-    int n = aq_q_elem_poly(m, path[i], mids[i], p, fpv);
-    for (int side = 0; side < 2 && s == AQ_OK; side++) {
-      int32_t tri = side == 0 ? path[0] : path[np - 1];
-      int32_t nb = side == 0 ? path[1] : path[np - 2];
-      if (nb != path[i]) continue;
-      int j = edge_to(r, tri, path[i]);
-      int32_t none[4] = {-1, -1, -1, -1};
-      int nt = aq_q_elem_poly(m, tri, none, pa, fa);
-      memcpy(pb, p, sizeof(int32_t) * (size_t)n);
-      memcpy(fb, fpv, sizeof(int) * (size_t)n);
-      (void)pc;
-      (void)fc;
-      n = aq_q_merge_poly(pa, fa, nt, pb, fb, n, m->conn[4 * tri + j], m->conn[4 * tri + (j + 1) % 3], p, fpv);
-      if (n == 0) s = AQ_ERR_INTERNAL;
-    }
-    if (s != AQ_OK) break;
+    int32_t p[12];
+    int fpv[12];
+    int n = path_poly(r, path, np, mids, i, p, fpv);
     if (n != 6) {
       s = AQ_ERR_INTERNAL;
       break;

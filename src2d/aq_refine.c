@@ -129,22 +129,37 @@ static void circumcentre(const aq_cdt *c, int32_t t, double cc[2]) {
   cc[1] = a[1] + (bx * c2 - cx * b2) / dd;
 }
 
+/* Front edge e of triangle t (a constrained edge, or one shared with an
+ * accepted triangle): its nodes, length and inward (left) unit normal.
+ * 0 if e is not on the front or has no length. */
+static int front_edge(const aq_cdt *c, int32_t t, int e, int32_t *ia, int32_t *ib, double *len,
+                      double nrm[2]) {
+  int32_t n = c->tn[3 * t + e];
+  int front = ((c->tf[t] >> e) & 1) || (n >= 0 && (c->tf[n / 3] & AQ_TF_ACCEPT));
+  if (!front) return 0;
+  *ia = c->tv[3 * t + e];
+  *ib = c->tv[3 * t + aq_cdt_nextv(e)];
+  const double *a = c->xy + 2 * *ia, *b = c->xy + 2 * *ib;
+  double lx = b[0] - a[0], ly = b[1] - a[1];
+  *len = sqrt(lx * lx + ly * ly);
+  if (!(*len > 0)) return 0;
+  nrm[0] = -ly / *len;
+  nrm[1] = lx / *len;
+  return 1;
+}
+
 /* The new point for front triangle t; 0 if t has no front edge. */
 static int frontal_point(const aq_cdt *c, int32_t t, double x[2]) {
   double cc[2];
   circumcentre(c, t, cc);
-  const int32_t *v = c->tv + 3 * t;
   double best_q = -1e300, best[2] = {0, 0};
   int found = 0;
   for (int e = 0; e < 3; e++) {
-    int32_t n = c->tn[3 * t + e];
-    int front = ((c->tf[t] >> e) & 1) || (n >= 0 && (c->tf[n / 3] & AQ_TF_ACCEPT));
-    if (!front) continue;
-    int32_t ia = v[e], ib = v[aq_cdt_nextv(e)];
+    int32_t ia, ib;
+    double len, nrm[2];
+    if (!front_edge(c, t, e, &ia, &ib, &len, nrm)) continue;
     const double *a = c->xy + 2 * ia, *b = c->xy + 2 * ib;
-    double lx = b[0] - a[0], ly = b[1] - a[1];
-    double len = sqrt(lx * lx + ly * ly);
-    double nx = -ly / len, ny = lx / len; /* inward (left) normal */
+    double nx = nrm[0], ny = nrm[1];
     double mx = 0.5 * (a[0] + b[0]), my = 0.5 * (a[1] + b[1]);
     double q = (cc[0] - mx) * nx + (cc[1] - my) * ny;
     double hm = 0.5 * (c->h[ia] + c->h[ib]);
@@ -217,17 +232,13 @@ static int field_init(const aq_cdt *c, sq_field *F) {
 
 static int square_point(const aq_cdt *c, const sq_field *F, int32_t t, int which,
                         double x[2], double fx[2]) {
-  const int32_t *v = c->tv + 3 * t;
   for (int e = 0; e < 3; e++) {
-    int32_t n = c->tn[3 * t + e];
-    int front = ((c->tf[t] >> e) & 1) || (n >= 0 && (c->tf[n / 3] & AQ_TF_ACCEPT));
-    if (!front) continue;
-    int32_t ia = v[e], ib = v[aq_cdt_nextv(e)];
+    int32_t ia, ib;
+    double len, nrm[2];
+    if (!front_edge(c, t, e, &ia, &ib, &len, nrm)) continue;
     const double *a = c->xy + 2 * ia, *b = c->xy + 2 * ib;
     double ex = b[0] - a[0], ey = b[1] - a[1];
-    double len = sqrt(ex * ex + ey * ey);
-    if (!(len > 0)) continue;
-    double nx = -ey / len, ny = ex / len; /* inward (left) normal */
+    double nx = nrm[0], ny = nrm[1];
     double f0 = F->f[2 * ia] + F->f[2 * ib], f1 = F->f[2 * ia + 1] + F->f[2 * ib + 1];
     double fl = sqrt(f0 * f0 + f1 * f1);
     double th = fl > 1e-9 ? 0.25 * atan2(f1, f0) : atan2(ey, ex);
