@@ -224,10 +224,48 @@ static double u_towards(const sm_ctx *c, int32_t v, const double t[2]) {
   return u;
 }
 
-/* Local pattern search on v maximising the worst quality around it. */
+/* Local pattern search on v maximising the worst quality around it.  A
+ * free node at a folded quad first jumps to the best of a few global
+ * guesses (the smoothing target, the mean of its edge neighbours, the
+ * mean of its quads' far corners, the centre of its ring of nodes), so
+ * the search can start from an untangled place. */
 static void optimise_node(sm_ctx *c, int32_t v) {
   aq_mesh2d *m = c->m;
   double best = local_min(c, v);
+  if (c->movable[v] == 1 && best <= 0.0) {
+    double cand[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};
+    int nq = 0;
+    target(c, v, cand[0]);
+    for (int32_t k = c->start[v]; k < c->start[v + 1]; k++) {
+      int32_t e = c->list[k] >> 2, i = c->list[k] & 3;
+      for (int l = 1; l < 4; l++) {
+        const double *w = m->xy + 2 * m->conn[4 * e + ((i + l) & 3)];
+        for (int d = 0; d < 2; d++) {
+          cand[3][d] += w[d] / 3.0;
+          if (l == 2) cand[2][d] += w[d];
+          else cand[1][d] += 0.5 * w[d];
+        }
+      }
+      nq++;
+    }
+    if (nq > 0) {
+      double bx = m->xy[2 * v], by = m->xy[2 * v + 1];
+      for (int t = 0; t < 4; t++) {
+        if (t > 0)
+          for (int d = 0; d < 2; d++) cand[t][d] /= nq;
+        m->xy[2 * v] = cand[t][0];
+        m->xy[2 * v + 1] = cand[t][1];
+        double q = local_min(c, v);
+        if (q > best + 1e-9) {
+          best = q;
+          bx = cand[t][0];
+          by = cand[t][1];
+        }
+      }
+      m->xy[2 * v] = bx;
+      m->xy[2 * v + 1] = by;
+    }
+  }
   /* step: a fraction of the mean edge length around v */
   double len = 0;
   int n = 0;
