@@ -5,6 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "aq_boundary.h"
+
 #define FX_PI 3.14159265358979323846
 
 /* A side of a polygon between two corners (an undirected segment). */
@@ -16,36 +18,9 @@ typedef struct fx_seg {
 } fx_seg;
 
 void aq_fixture_free(aq_boundary *b) {
-  if (!b) return;
-  free(b->xy);
-  free(b->spacing);
-  free(b->kind);
-  free(b->seg);
-  free(b->u);
-  free(b->model_point);
-  free(b->edge);
-  free(b->edge_left);
-  free(b->edge_right);
-  free(b->edge_seg);
-  free(b->seg_curved);
-  free(b->seg_curve);
-  free(b->seg_p0);
-  free(b->seg_p1);
-  free(b->seg_left);
-  free(b->seg_right);
-  free(b->seg_node_start);
-  free(b->seg_nodes);
-  free(b->seg_parity_points);
-  free(b->domain_loop_start);
-  free(b->loop_start);
-  free(b->loop_nodes);
-  free(b->loop_kind);
-  free(b->loop_parity_points);
-  free(b->char_points);
-  free(b->well_xy);
-  free(b->well_spacing);
-  free(b->well_domain);
-  free(b);
+  /* every field is allocated the way aq_boundary_build allocates it (the
+   * geometry with no splines), so the library's destructor frees it */
+  aq_boundary_destroy(b);
 }
 
 static double spacing_at(aq_fixture_spacing_fn fn, void *ctx, double h, double x, double y) {

@@ -6,6 +6,8 @@
 
 #include <math.h>
 #include <stdlib.h>
+
+#include "aq_boundary.h"
 #include <string.h>
 
 aq_trifix_opts aq_trifix_opts_default(void) {
@@ -30,42 +32,9 @@ static uint32_t rnd_next(uint32_t *s) {
 static double rnd01(uint32_t *s) { return (rnd_next(s) & 0xffffff) / 16777216.0; }
 
 void aq_trifix_boundary_free(aq_boundary *b) {
-  if (!b) return;
-  aq_bgeom *g = b->geom;
-  if (g) {
-    free(g->pt_start);
-    free(g->pt_u);
-    free(g->pt_s);
-    free(g->pt_h);
-    free(g->pt_xy);
-    free(g->edge_u);
-    free(g);
-  }
-  free(b->xy);
-  free(b->spacing);
-  free(b->kind);
-  free(b->seg);
-  free(b->u);
-  free(b->model_point);
-  free(b->edge);
-  free(b->edge_left);
-  free(b->edge_right);
-  free(b->edge_seg);
-  free(b->seg_curved);
-  free(b->seg_curve);
-  free(b->seg_p0);
-  free(b->seg_p1);
-  free(b->seg_left);
-  free(b->seg_right);
-  free(b->seg_node_start);
-  free(b->seg_nodes);
-  free(b->seg_parity_points);
-  free(b->domain_loop_start);
-  free(b->loop_start);
-  free(b->loop_nodes);
-  free(b->loop_kind);
-  free(b->loop_parity_points);
-  free(b);
+  /* every field is allocated the way aq_boundary_build allocates it (the
+   * geometry with no splines), so the library's destructor frees it */
+  aq_boundary_destroy(b);
 }
 
 typedef struct fx_work {
