@@ -33,14 +33,15 @@ double aq_quad_scaled_jacobian(const double p0[2], const double p1[2],
   return q;
 }
 
-/* Half-edges grouped by their first node (CSR): for node v, the entries
- * start[v] .. start[v+1]-1 hold the end node and 4e+j of each edge j of
- * an element e that leaves v.  The twin of a->b is the entry b->a, found
- * in b's short list without touching the connectivity again. */
+/* Half-edges grouped by the smaller node of their edge (CSR): node v's
+ * entries hold, for each element edge j of e whose smaller end is v, the
+ * other end and 4e+j.  The two half-edges of an interior edge land in the
+ * same short list, so twins are matched there without touching other
+ * nodes' lists or the connectivity again. */
 aq_status aq_q_adjacency(const aq_mesh2d *m, int32_t **out) {
   int32_t nn = m->nnodes, ne = m->nelems;
   int32_t *start = calloc((size_t)nn + 2, sizeof *start);
-  int32_t *to = malloc((size_t)(4 * ne + 1) * sizeof *to);
+  uint32_t *to = malloc((size_t)(4 * ne + 1) * sizeof *to);
   int32_t *he = malloc((size_t)(4 * ne + 1) * sizeof *he);
   int32_t *nbr = malloc((size_t)(4 * ne + 1) * sizeof *nbr);
   if (!start || !to || !he || !nbr) {
@@ -54,7 +55,10 @@ aq_status aq_q_adjacency(const aq_mesh2d *m, int32_t **out) {
     const int32_t *q = m->conn + 4 * e;
     if (q[0] < 0) continue; /* dead slot */
     int k = q[3] < 0 ? 3 : 4;
-    for (int j = 0; j < k; j++) start[q[j] + 2]++;
+    for (int j = 0; j < k; j++) {
+      int32_t a = q[j], b = q[j + 1 < k ? j + 1 : 0];
+      start[(a < b ? a : b) + 2]++;
+    }
   }
   for (int32_t v = 0; v < nn; v++) start[v + 2] += start[v + 1];
   for (int32_t e = 0; e < ne; e++) {
@@ -63,18 +67,20 @@ aq_status aq_q_adjacency(const aq_mesh2d *m, int32_t **out) {
     if (q[0] < 0) continue;
     int k = q[3] < 0 ? 3 : 4;
     for (int j = 0; j < k; j++) {
-      int32_t i = start[q[j] + 1]++;
-      to[i] = q[j + 1 < k ? j + 1 : 0];
+      int32_t a = q[j], b = q[j + 1 < k ? j + 1 : 0];
+      int32_t i = start[(a < b ? a : b) + 1]++;
+      /* far node and direction (1: leaves the smaller node) */
+      to[i] = a < b ? 2u * (uint32_t)b + 1u : 2u * (uint32_t)a;
       he[i] = 4 * e + j;
     }
   }
-  /* start[v] .. start[v + 1] is now v's list */
+  /* start[v] .. start[v + 1] is now v's list; two entries with the same
+   * far node and opposite directions are an edge's two sides */
   for (int32_t v = 0; v < nn; v++)
     for (int32_t i = start[v]; i < start[v + 1]; i++) {
-      int32_t b = to[i];
-      if (b < v) continue; /* each pair once, from its smaller node */
-      for (int32_t k = start[b]; k < start[b + 1]; k++)
-        if (to[k] == v) {
+      if (nbr[he[i]] >= 0) continue;
+      for (int32_t k = i + 1; k < start[v + 1]; k++)
+        if (to[k] == (to[i] ^ 1u) && nbr[he[k]] < 0) {
           nbr[he[i]] = he[k] >> 2;
           nbr[he[k]] = he[i] >> 2;
           break;
