@@ -79,19 +79,6 @@ static void check_two_domains(const aq_model *m) {
   AQ_CHECK(m->loop_line[0] == 19 && m->domain_line[1] == 21);
 }
 
-static char *slurp(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *buf = malloc((size_t)n + 1);
-  if (buf && fread(buf, 1, (size_t)n, f) != (size_t)n) n = 0;
-  if (buf) buf[n] = '\0';
-  fclose(f);
-  return buf;
-}
-
 static void test_good_files(void) {
   aq_model *m = read_good("two_domains.aqm");
   if (m) {
@@ -103,7 +90,7 @@ static void test_good_files(void) {
   /* the same text with CRLF line ends and extra comments */
   char path[1024];
   snprintf(path, sizeof path, "%s/good/two_domains.aqm", AQ_TEST_DATA);
-  char *txt = slurp(path);
+  char *txt = aq_test_read_file(path);
   AQ_CHECK(txt != NULL);
   if (txt) {
     size_t n = strlen(txt);

@@ -184,19 +184,6 @@ typedef struct pipe_sum {
   double sj_min, sj_mean_min, ge05_min, irr_max, ang_max, grow_max, sum_mean;
 } pipe_sum;
 
-static char *read_text(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *t = malloc((size_t)n + 1);
-  if (t && fread(t, 1, (size_t)n, f) != (size_t)n) n = 0;
-  if (t) t[n] = 0;
-  fclose(f);
-  return t;
-}
-
 /* Run the whole 2D pipeline on a model text.  With parity control every
  * domain must convert; without it, a failure must be AQ_ERR_QUAD naming
  * a domain.  Invariants are asserted; quality figures are accumulated. */
@@ -308,7 +295,8 @@ static void pipeline_tests(void) {
   for (int i = 0; i < 2; i++) {
     char path[1024];
     snprintf(path, sizeof path, "%s/%s", AQ_EXAMPLES_DIR, examples[i]);
-    char *t = read_text(path);
+    char *t = aq_test_read_file(path);
+    AQ_CHECK_MSG(t != NULL, "cannot read %s", path);
     if (!t) continue;
     run_model(examples[i], t, 1, 1, &ex);
     free(t);

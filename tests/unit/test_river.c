@@ -64,19 +64,6 @@ static aq_status run_model_q(aq_model *md, run *r, int quads, aq_diag *d) {
 
 static aq_status run_model(aq_model *md, run *r, aq_diag *d) { return run_model_q(md, r, 1, d); }
 
-static char *read_text(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *s = malloc((size_t)n + 1);
-  if (s && fread(s, 1, (size_t)n, f) != (size_t)n) { free(s); s = NULL; }
-  if (s) s[n] = 0;
-  fclose(f);
-  return s;
-}
-
 /* Model text with one line replaced / options appended. */
 static char *patched(const char *text, const char *from, const char *to, const char *append) {
   size_t n = strlen(text) + (to ? strlen(to) : 0) + (append ? strlen(append) : 0) + 8;
@@ -111,7 +98,7 @@ static int32_t count_domains_at(const aq_mesh2d *m, int32_t v, int32_t ndom) {
 /* Structural scan: balanced brackets outside strings, and the sequence of
  * "node" values equals the network's overland nodes. */
 static void check_json(const char *path, const aq_river_net *net) {
-  char *s = read_text(path);
+  char *s = aq_test_read_file(path);
   AQ_CHECK_MSG(s != NULL, "%s not written", path);
   if (!s) return;
   int depth = 0, bad = 0, instr = 0;
@@ -201,7 +188,7 @@ static counts check_interface_net(const run *r, const char *what) {
 static void case_three_reaches(int split) {
   char path[1024];
   snprintf(path, sizeof path, "%s/three_reaches.aqm", AQ_EXAMPLES_DIR);
-  char *text = read_text(path);
+  char *text = aq_test_read_file(path);
   AQ_CHECK(text != NULL);
   if (!text) return;
   char *t2 = patched(text, NULL, NULL, split ? "option river-nodes split\n" : NULL);
@@ -375,7 +362,7 @@ static counts check_width_net(const run *r, const char *what) {
 static void case_width(int with_fill) {
   char path[1024];
   snprintf(path, sizeof path, "%s/three_reaches_width.aqm", AQ_EXAMPLES_DIR);
-  char *text = read_text(path);
+  char *text = aq_test_read_file(path);
   AQ_CHECK(text != NULL);
   if (!text) return;
   char *t2 = with_fill ? patched(text, NULL, NULL, NULL) : patched(text, "option fill-rivers yes", "option fill-rivers no", NULL);
@@ -488,7 +475,7 @@ static void case_polar_width(uint64_t seed, int fill, int *ok, int *tri_only, in
 static void case_width_stem(void) {
   char path[1024];
   snprintf(path, sizeof path, "%s/three_reaches_width.aqm", AQ_EXAMPLES_DIR);
-  char *text = read_text(path);
+  char *text = aq_test_read_file(path);
   AQ_CHECK(text != NULL);
   if (!text) return;
   char *t1 = patched(text, "river Main     width 60 9 10 11 1", "river Stem width 60 6 12 13 9 10 11 1", NULL);
@@ -544,7 +531,7 @@ static void expect_error(const char *text, aq_status want, int line, const char 
 static void case_errors(void) {
   char path[1024];
   snprintf(path, sizeof path, "%s/three_reaches_width.aqm", AQ_EXAMPLES_DIR);
-  char *text = read_text(path);
+  char *text = aq_test_read_file(path);
   AQ_CHECK(text != NULL);
   if (!text) return;
   int main_line = 0, ln = 1;

@@ -15,19 +15,6 @@ static int count(const char *hay, const char *needle) {
   return n;
 }
 
-static char *slurp(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *s = malloc((size_t)n + 1);
-  if (s && fread(s, 1, (size_t)n, f) != (size_t)n) { free(s); s = NULL; }
-  if (s) s[n] = '\0';
-  fclose(f);
-  return s;
-}
-
 /* Files in dir whose name starts with prefix. */
 static int files_with_prefix(const char *dir, const char *prefix) {
   DIR *dd = opendir(dir);
@@ -74,7 +61,7 @@ int main(void) {
   snprintf(path, sizeof path, "%s/mesh.svg", dir);
   aq_diag d;
   AQ_CHECK(aq_svg_write(path, m, &b, &d) == AQ_OK);
-  char *s = slurp(path);
+  char *s = aq_test_read_file(path);
   AQ_CHECK(s != NULL);
   if (s) {
     AQ_CHECK(strstr(s, "<svg") != NULL);
@@ -98,7 +85,7 @@ int main(void) {
 
   /* without a boundary: no boundary paths */
   AQ_CHECK(aq_svg_write(path, m, NULL, &d) == AQ_OK);
-  s = slurp(path);
+  s = aq_test_read_file(path);
   AQ_CHECK(s && !strstr(s, "interfaces") && count(s, "<path") == 3);
   free(s);
 

@@ -32,4 +32,8 @@ extern int aq_test_checks;
 /* Print a summary line and return the exit status for main(). */
 int aq_test_result(const char *name);
 
+/* Whole file as a NUL-terminated string (caller frees); NULL if it cannot
+ * be opened or read completely. */
+char *aq_test_read_file(const char *path);
+
 #endif
