@@ -285,32 +285,10 @@ static int try_collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const in
 
 /* Drop dead elements and dead nodes (renumbering the rest). */
 static aq_status compact_mesh(cl_ctx *c) {
-  aq_mesh2d *m = c->m;
-  aq_q_compact_elems(m);
-  int32_t *map = malloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
-  if (!map) return AQ_ERR_NOMEM;
-  int32_t nn = 0;
-  for (int32_t v = 0; v < m->nnodes; v++) {
-    if (c->dead[v] && v >= m->nbnodes) {
-      map[v] = -1;
-      continue;
-    }
-    map[v] = nn;
-    if (nn != v) {
-      m->xy[2 * nn] = m->xy[2 * v];
-      m->xy[2 * nn + 1] = m->xy[2 * v + 1];
-      m->spacing[nn] = m->spacing[v];
-      m->node_kind[nn] = m->node_kind[v];
-      m->node_seg[nn] = m->node_seg[v];
-      m->node_u[nn] = m->node_u[v];
-    }
-    nn++;
-  }
-  for (int32_t i = 0; i < 4 * m->nelems; i++) m->conn[i] = map[m->conn[i]];
-  m->nnodes = nn;
-  memset(c->dead, 0, (size_t)nn);
-  free(map);
-  return AQ_OK;
+  aq_q_compact_elems(c->m);
+  aq_status s = aq_q_drop_nodes(c->m, c->dead, c->m->nnodes);
+  memset(c->dead, 0, (size_t)c->m->nnodes);
+  return s;
 }
 
 aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd) {

@@ -116,6 +116,11 @@ aq_status aq_quad_ring_repair(aq_mesh2d *m, int32_t *tpts, int *nsplit);
  * the others; nodes are untouched. */
 void aq_q_compact_elems(aq_mesh2d *m);
 
+/* Drop the nodes v < n with gone[v] set (boundary nodes, v < nbnodes,
+ * always stay), renumbering the others and the connectivity; no element
+ * may still use a dropped node.  AQ_ERR_NOMEM. */
+aq_status aq_q_drop_nodes(aq_mesh2d *m, const uint8_t *gone, int32_t n);
+
 /* --- mixed-mesh state and hexagon plans (aq_quad_mixed.c, aq_quad_hex.c) */
 
 /* Corners of element e: 3 or 4, 0 for a dead slot (conn[4e] == -2). */

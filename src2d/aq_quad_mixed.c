@@ -167,6 +167,34 @@ static aq_status rm_end(aq_q_rm *r) {
   return AQ_OK;
 }
 
+/* Drop nodes marked gone (aq_quad_internal.h). */
+aq_status aq_q_drop_nodes(aq_mesh2d *m, const uint8_t *gone, int32_t n) {
+  int32_t *map = malloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
+  if (!map) return AQ_ERR_NOMEM;
+  int32_t nn = 0;
+  for (int32_t v = 0; v < m->nnodes; v++) {
+    if (v < n && gone[v] && v >= m->nbnodes) {
+      map[v] = -1;
+      continue;
+    }
+    map[v] = nn;
+    if (nn != v) {
+      m->xy[2 * nn] = m->xy[2 * v];
+      m->xy[2 * nn + 1] = m->xy[2 * v + 1];
+      m->spacing[nn] = m->spacing[v];
+      m->node_kind[nn] = m->node_kind[v];
+      m->node_seg[nn] = m->node_seg[v];
+      m->node_u[nn] = m->node_u[v];
+    }
+    nn++;
+  }
+  for (int32_t i = 0; i < 4 * m->nelems; i++)
+    if (m->conn[i] >= 0) m->conn[i] = map[m->conn[i]];
+  m->nnodes = nn;
+  free(map);
+  return AQ_OK;
+}
+
 /* Drop elements marked dead (conn[4e] == -2) (aq_quad_internal.h). */
 void aq_q_compact_elems(aq_mesh2d *m) {
   int32_t ne = 0;

@@ -185,33 +185,13 @@ static aq_status ring_doublets(aq_mesh2d *m, int32_t *tpts, int *nsplit, int32_t
   }
   if (!merged) return AQ_OK;
   /* drop merged-away elements and nodes */
-  int32_t ne2 = 0, nn_now = m->nnodes, ne_now = m->nelems; /* ring splits appended */
-  for (int32_t e = 0; e < ne_now; e++) {
-    if (m->conn[4 * e] == -2) continue;
-    memmove(m->conn + 4 * ne2, m->conn + 4 * e, 4 * sizeof *m->conn);
-    m->elem_domain[ne2++] = m->elem_domain[e];
-  }
-  m->nelems = ne2;
-  int32_t nn2 = 0, *map = malloc(((size_t)nn_now + 1) * sizeof *map);
-  if (!map) return AQ_ERR_NOMEM;
-  for (int32_t v = 0; v < nn_now; v++) {
-    if (v < nn && cnt[v] == -7 && v >= m->nbnodes) {
-      map[v] = -1;
-      continue;
-    }
-    map[v] = nn2;
-    m->xy[2 * nn2] = m->xy[2 * v];
-    m->xy[2 * nn2 + 1] = m->xy[2 * v + 1];
-    m->spacing[nn2] = m->spacing[v];
-    m->node_kind[nn2] = m->node_kind[v];
-    m->node_seg[nn2] = m->node_seg[v];
-    m->node_u[nn2] = m->node_u[v];
-    nn2++;
-  }
-  for (int32_t i = 0; i < 4 * m->nelems; i++) m->conn[i] = map[m->conn[i]];
-  m->nnodes = nn2;
-  free(map);
-  return AQ_OK;
+  aq_q_compact_elems(m);
+  uint8_t *gone = malloc((size_t)nn + 1);
+  if (!gone) return AQ_ERR_NOMEM;
+  for (int32_t v = 0; v < nn; v++) gone[v] = cnt[v] == -7;
+  aq_status s = aq_q_drop_nodes(m, gone, nn);
+  free(gone);
+  return s;
 }
 
 aq_status aq_quad_ring_repair(aq_mesh2d *m, int32_t *tpts, int *nsplit) {
