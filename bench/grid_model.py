@@ -23,15 +23,21 @@ import sys
 DISTORT = 0.22      # largest offset, as a share of a cell, in x and in y
 ROTATE_DEG = 20.0   # rotation of the whole grid about its centre
 
+USAGE = "usage: grid_model.py N SIZE SPACING OUT_BASENAME [--distort SEED]"
 args = sys.argv[1:]
 seed = None
-if "--distort" in args:
-    k = args.index("--distort")
-    seed = int(args[k + 1])
-    del args[k:k + 2]
-if len(args) != 4:
-    sys.exit("usage: grid_model.py N SIZE SPACING OUT_BASENAME [--distort SEED]")
-n, size, h, base = int(args[0]), float(args[1]), float(args[2]), args[3]
+try:
+    if "--distort" in args:
+        k = args.index("--distort")
+        seed = int(args[k + 1])
+        del args[k:k + 2]
+    if len(args) != 4:
+        raise ValueError
+    n, size, h, base = int(args[0]), float(args[1]), float(args[2]), args[3]
+except (ValueError, IndexError):
+    sys.exit(USAGE + "\n(N and SEED integers, SIZE and SPACING numbers)")
+if n < 1 or not size > 0 or not h > 0:
+    sys.exit(USAGE + "\n(N >= 1, SIZE and SPACING > 0)")
 pid = lambda i, j: 1 + j * (n + 1) + i
 
 xy = {}
