@@ -40,10 +40,10 @@ double aq_quad_scaled_jacobian(const double p0[2], const double p1[2],
  * nodes' lists or the connectivity again. */
 aq_status aq_q_adjacency(const aq_mesh2d *m, int32_t **out) {
   int32_t nn = m->nnodes, ne = m->nelems;
-  int32_t *start = calloc((size_t)nn + 2, sizeof *start);
-  uint32_t *to = malloc((size_t)(4 * ne + 1) * sizeof *to);
-  int32_t *he = malloc((size_t)(4 * ne + 1) * sizeof *he);
-  int32_t *nbr = malloc((size_t)(4 * ne + 1) * sizeof *nbr);
+  int32_t *start = aq_big_calloc((size_t)nn + 2, sizeof *start);
+  uint32_t *to = aq_big_alloc((size_t)(4 * ne + 1) * sizeof *to);
+  int32_t *he = aq_big_alloc((size_t)(4 * ne + 1) * sizeof *he);
+  int32_t *nbr = aq_big_alloc((size_t)(4 * ne + 1) * sizeof *nbr);
   if (!start || !to || !he || !nbr) {
     free(start);
     free(to);
@@ -102,8 +102,8 @@ static void quality_pass(const aq_mesh2d *m, int all, aq_quad_stats *out) {
   int32_t nd = all ? 1 : m->ndomains;
   double *acc = calloc((size_t)nd * 3 + 3, sizeof *acc); /* sum, min, key max */
   int32_t *cnt = calloc((size_t)nd * 5 + 5, sizeof *cnt); /* quads tris good int irr */
-  int32_t *val = calloc((size_t)m->nnodes + 1, sizeof *val);
-  int32_t *ndom = malloc(((size_t)m->nnodes + 1) * sizeof *ndom);
+  int32_t *val = aq_big_calloc((size_t)m->nnodes + 1, sizeof *val);
+  int32_t *ndom = aq_big_alloc(((size_t)m->nnodes + 1) * sizeof *ndom);
   if (!acc || !cnt || !val || !ndom) {
     free(acc);
     free(cnt);
@@ -183,8 +183,8 @@ void aq_quad_quality(const aq_mesh2d *m, int32_t dom, aq_quad_stats *out) {
  * triangles stay). */
 static aq_status build_quads(aq_mesh2d *m, const aq_qt *c) {
   int32_t nt = c->nt, ne = 0;
-  int32_t *conn = malloc((size_t)(4 * nt + 4) * sizeof *conn);
-  int32_t *dom = malloc((size_t)(nt + 1) * sizeof *dom);
+  int32_t *conn = aq_big_alloc((size_t)(4 * nt + 4) * sizeof *conn);
+  int32_t *dom = aq_big_alloc((size_t)(nt + 1) * sizeof *dom);
   if (!conn || !dom) {
     free(conn);
     free(dom);
@@ -243,6 +243,9 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   int32_t *moves = calloc((size_t)nd + 1, sizeof *moves);
   aq_qt c;
   memset(&c, 0, sizeof c);
+  /* adjacency and node lists shared by the clean-up and smoothing runs */
+  aq_q_topo topo;
+  memset(&topo, 0, sizeof topo);
   aq_status s = (!tris || !resid || !tpts || !moves) ? AQ_ERR_NOMEM : AQ_OK;
   if (s == AQ_OK) s = aq_mesh2d_reserve(m, m->nnodes + 16, m->nelems + 16);
   if (s == AQ_OK) s = aq_qt_init(&c, m, bnd);
@@ -280,10 +283,10 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   if (s == AQ_OK) s = aq_quad_remove_triangles(m, bnd, tpts, d);
   /* clean-up judges quads by their shape, so it runs again once the
    * nodes have been smoothed */
-  if (s == AQ_OK && o.cleanup) s = aq_quad_cleanup(m, bnd);
-  if (s == AQ_OK && o.cleanup && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, 3);
-  if (s == AQ_OK && o.cleanup) s = aq_quad_cleanup(m, bnd);
-  if (s == AQ_OK && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, o.smoothing_passes);
+  if (s == AQ_OK && o.cleanup) s = aq_quad_cleanup(m, bnd, &topo);
+  if (s == AQ_OK && o.cleanup && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, 3, &topo);
+  if (s == AQ_OK && o.cleanup) s = aq_quad_cleanup(m, bnd, &topo);
+  if (s == AQ_OK && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, o.smoothing_passes, &topo);
   /* a quad still not convex: one more round of clean-up (now on smoothed
    * positions) and smoothing */
   for (int round = 0; round < 4 && s == AQ_OK && o.cleanup; round++) {
@@ -301,10 +304,12 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
     /* flat boundary corners (smoothing moved a neighbour) get the
      * hexagon re-split of the mixed-mesh stage, then the ring split */
     s = aq_quad_remove_triangles(m, bnd, tpts, d);
-    if (s == AQ_OK) s = aq_quad_cleanup(m, bnd);
+    topo.valid = 0;
+    if (s == AQ_OK) s = aq_quad_cleanup(m, bnd, &topo);
     int nring = 0;
     if (s == AQ_OK && round > 0) s = aq_quad_ring_repair(m, tpts, &nring);
-    if (s == AQ_OK) s = aq_quad_smooth(m, bnd, o.smoothing_passes > 0 ? o.smoothing_passes : 4);
+    topo.valid = 0; /* (the ring split may have changed it) */
+    if (s == AQ_OK) s = aq_quad_smooth(m, bnd, o.smoothing_passes > 0 ? o.smoothing_passes : 4, &topo);
   }
   if (s == AQ_OK) {
     for (int32_t e = 0; e < m->nelems && s == AQ_OK; e++) {
@@ -331,6 +336,7 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
       st->moves = moves ? moves[dd] : 0;
       st->template_points = tpts ? tpts[dd] : 0;
     }
+  aq_q_topo_free(&topo);
   free(tris);
   free(resid);
   free(tpts);

@@ -13,7 +13,8 @@
  *     is not convex;
  *   - quad collapse: a quad whose two opposite corners are interior nodes
  *     of valence 3 is removed by merging those two nodes.
- * Every pass is O(n); the adjacency is rebuilt between passes.
+ * Every pass is O(n); the adjacency is rebuilt after a pass that changed
+ * something (and shared with the smoothing when nothing did).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -50,7 +51,7 @@ static int corners_ok(const aq_mesh2d *m, const int32_t *q) {
 /* Valences and ideal valences (boundary: from the angle sum). */
 static void valences(cl_ctx *c) {
   aq_mesh2d *m = c->m;
-  double *ang = calloc((size_t)m->nnodes + 1, sizeof *ang);
+  double *ang = aq_big_calloc((size_t)m->nnodes + 1, sizeof *ang);
   memset(c->val, 0, sizeof(int32_t) * (size_t)m->nnodes);
   for (int32_t e = 0; e < m->nelems; e++) {
     const int32_t *q = m->conn + 4 * e;
@@ -96,11 +97,11 @@ static int connected(const cl_ctx *c, int32_t p, int32_t r, const int32_t *st, c
   int32_t vs[2] = {p, r};
   for (int s = 0; s < 2; s++)
     for (int32_t i = st[vs[s]]; i < st[vs[s] + 1]; i++)
-      if (c->touched[li[i]]) return 1;
+      if (c->touched[li[i] >> 2]) return 1;
   for (int32_t i = st[p]; i < st[p + 1]; i++) {
-    const int32_t *q = m->conn + 4 * li[i];
-    for (int j = 0; j < 4; j++)
-      if (q[j] == p && (q[(j + 1) & 3] == r || q[(j + 3) & 3] == r)) return 1;
+    const int32_t *q = m->conn + 4 * (li[i] >> 2);
+    int j = li[i] & 3; /* q[j] == p */
+    if (q[(j + 1) & 3] == r || q[(j + 3) & 3] == r) return 1;
   }
   return 0;
 }
@@ -222,28 +223,26 @@ static int try_collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const in
   int32_t vs[2] = {v1, v2};
   for (int s = 0; s < 2; s++)
     for (int32_t i = st[vs[s]]; i < st[vs[s] + 1]; i++)
-      if (c->touched[li[i]]) return 0;
+      if (c->touched[li[i] >> 2]) return 0;
   /* the merged node must not get the same neighbour twice */
   int32_t nb1[16];
   int n1 = 0;
   for (int32_t i = st[v1]; i < st[v1 + 1]; i++) {
-    const int32_t *r = m->conn + 4 * li[i];
-    for (int j = 0; j < 4; j++)
-      if (r[j] == v1 && n1 < 14) {
-        nb1[n1++] = r[(j + 1) & 3];
-        nb1[n1++] = r[(j + 3) & 3];
-      }
+    const int32_t *r = m->conn + 4 * (li[i] >> 2);
+    int j = li[i] & 3; /* r[j] == v1 */
+    if (n1 < 14) {
+      nb1[n1++] = r[(j + 1) & 3];
+      nb1[n1++] = r[(j + 3) & 3];
+    }
   }
   for (int32_t i = st[v2]; i < st[v2 + 1]; i++) {
-    const int32_t *r = m->conn + 4 * li[i];
-    for (int j = 0; j < 4; j++) {
-      if (r[j] != v2) continue;
-      int32_t w[3] = {r[(j + 1) & 3], r[(j + 3) & 3], r[(j + 2) & 3]};
-      for (int t = 0; t < 3; t++) {
-        if (w[t] == a || w[t] == b) continue;
-        for (int l = 0; l < n1; l++)
-          if (nb1[l] == w[t]) return 0;
-      }
+    const int32_t *r = m->conn + 4 * (li[i] >> 2);
+    int j = li[i] & 3; /* r[j] == v2 */
+    int32_t w[3] = {r[(j + 1) & 3], r[(j + 3) & 3], r[(j + 2) & 3]};
+    for (int t = 0; t < 3; t++) {
+      if (w[t] == a || w[t] == b) continue;
+      for (int l = 0; l < n1; l++)
+        if (nb1[l] == w[t]) return 0;
     }
   }
   double ox = m->xy[2 * v1], oy = m->xy[2 * v1 + 1];
@@ -252,7 +251,7 @@ static int try_collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const in
   int ok = 1;
   for (int s = 0; s < 2 && ok; s++)
     for (int32_t i = st[vs[s]]; i < st[vs[s] + 1] && ok; i++) {
-      int32_t f = li[i];
+      int32_t f = li[i] >> 2;
       if (f == e) continue;
       int32_t nq[4];
       int has1 = 0, has2 = 0;
@@ -268,13 +267,9 @@ static int try_collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const in
     m->xy[2 * v1 + 1] = oy;
     return 0;
   }
-  for (int32_t i = st[v2]; i < st[v2 + 1]; i++) {
-    int32_t f = li[i];
-    for (int j = 0; j < 4; j++)
-      if (m->conn[4 * f + j] == v2) m->conn[4 * f + j] = v1;
-  }
+  for (int32_t i = st[v2]; i < st[v2 + 1]; i++) m->conn[li[i]] = v1; /* corner li[i] */
   for (int s = 0; s < 2; s++)
-    for (int32_t i = st[vs[s]]; i < st[vs[s] + 1]; i++) c->touched[li[i]] = 1;
+    for (int32_t i = st[vs[s]]; i < st[vs[s] + 1]; i++) c->touched[li[i] >> 2] = 1;
   q[0] = -2; /* e is dead */
   c->dead[v2] = 1;
   c->val[v1] = 4;
@@ -291,41 +286,26 @@ static aq_status compact_mesh(cl_ctx *c) {
   return s;
 }
 
-aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd) {
+aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t) {
   cl_ctx c;
   memset(&c, 0, sizeof c);
   c.m = m;
   c.bnd = bnd;
   aq_status s = aq_q_bnd_csr(bnd, &c.bstart, &c.blist);
-  c.val = malloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
-  c.ideal = malloc((size_t)m->nnodes + 1);
-  c.dead = calloc((size_t)m->nnodes + 1, 1);
-  c.touched = malloc((size_t)m->nelems + 1);
+  c.val = aq_big_alloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
+  c.ideal = aq_big_alloc((size_t)m->nnodes + 1);
+  c.dead = aq_big_calloc((size_t)m->nnodes + 1, 1);
+  c.touched = aq_big_alloc((size_t)m->nelems + 1);
   if (!c.val || !c.ideal || !c.dead || !c.touched) s = AQ_ERR_NOMEM;
   for (int pass = 0; pass < 8 && s == AQ_OK; pass++) {
-    free(c.nbr);
-    c.nbr = NULL;
-    s = aq_q_adjacency(m, &c.nbr);
+    /* adjacency and node -> corner lists at the start of the pass */
+    if (!t->valid) s = aq_q_topo_build(t, m);
     if (s != AQ_OK) break;
+    c.nbr = t->nbr;
+    const int32_t *st = t->start, *li = t->list;
     valences(&c);
     memset(c.touched, 0, (size_t)m->nelems);
     int changed = 0;
-    /* node -> element lists at the start of the pass */
-    int32_t *st = calloc((size_t)m->nnodes + 1, sizeof *st);
-    int32_t *li = malloc(sizeof(int32_t) * (4 * (size_t)m->nelems + 1));
-    int32_t *cn = calloc((size_t)m->nnodes + 1, sizeof *cn);
-    if (st && li && cn) {
-      for (int32_t e = 0; e < m->nelems; e++)
-        if (m->conn[4 * e] >= 0)
-          for (int j = 0; j < 4; j++) st[m->conn[4 * e + j] + 1]++;
-      for (int32_t v = 0; v < m->nnodes; v++) st[v + 1] += st[v];
-      for (int32_t e = 0; e < m->nelems; e++)
-        if (m->conn[4 * e] >= 0)
-          for (int j = 0; j < 4; j++) {
-            int32_t v = m->conn[4 * e + j];
-            li[st[v] + cn[v]++] = e;
-          }
-    }
 
     /* doublets first */
     for (int32_t e = 0; e < m->nelems; e++)
@@ -337,7 +317,7 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd) {
       }
     /* quality of each element untouched by the doublets (only those can
      * swap), so each is computed once per pass */
-    double *eq = malloc(sizeof(double) * ((size_t)m->nelems + 1));
+    double *eq = aq_big_alloc(sizeof(double) * ((size_t)m->nelems + 1));
     if (eq)
       for (int32_t e = 0; e < m->nelems; e++)
         eq[e] = (m->conn[4 * e] < 0 || c.touched[e]) ? -1.0 : qsj(m, m->conn + 4 * e);
@@ -352,30 +332,25 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd) {
             (eq ? eq[f] : qsj(m, m->conn + 4 * f)) > 0.05)
           continue; /* each edge once, unless one side is bad */
         if (m->conn[4 * f] < 0) continue;
-        if (st && li) changed += try_swap(&c, e, j, st, li, eq);
+        changed += try_swap(&c, e, j, st, li, eq);
       }
     }
     free(eq);
     /* quad collapses */
-    if (st && li && cn) {
-      for (int32_t e = 0; e < m->nelems; e++) {
-        if (m->conn[4 * e] < 0 || c.touched[e]) continue;
-        for (int k = 0; k < 2; k++)
-          if (try_collapse(&c, e, k, st, li)) {
-            changed++;
-            break;
-          }
-      }
+    for (int32_t e = 0; e < m->nelems; e++) {
+      if (m->conn[4 * e] < 0 || c.touched[e]) continue;
+      for (int k = 0; k < 2; k++)
+        if (try_collapse(&c, e, k, st, li)) {
+          changed++;
+          break;
+        }
     }
-    free(st);
-    free(li);
-    free(cn);
     if (!changed) break; /* nothing removed: no compaction either */
+    t->valid = 0;
     s = compact_mesh(&c);
   }
   free(c.bstart);
   free(c.blist);
-  free(c.nbr);
   free(c.val);
   free(c.ideal);
   free(c.dead);

@@ -32,9 +32,9 @@ aq_status aq_q_bnd_csr(const aq_boundary *bnd, int32_t **bstart, int32_t **blist
   *blist = NULL;
   if (!bnd || bnd->nedges <= 0) return AQ_OK;
   int32_t nb = bnd->nnodes;
-  int32_t *st = calloc((size_t)nb + 1, sizeof *st);
-  int32_t *li = malloc((size_t)(2 * bnd->nedges) * sizeof *li);
-  int32_t *cnt = calloc((size_t)nb + 1, sizeof *cnt);
+  int32_t *st = aq_big_calloc((size_t)nb + 1, sizeof *st);
+  int32_t *li = aq_big_alloc((size_t)(2 * bnd->nedges) * sizeof *li);
+  int32_t *cnt = aq_big_calloc((size_t)nb + 1, sizeof *cnt);
   if (!st || !li || !cnt) {
     free(st);
     free(li);
@@ -57,16 +57,45 @@ aq_status aq_q_bnd_csr(const aq_boundary *bnd, int32_t **bstart, int32_t **blist
   return AQ_OK;
 }
 
-/* Build node -> triangle CSR and the neighbour across every edge. */
-/* Triangle adjacency from the mixed-mesh adjacency (4 slots per element)
- * packed into 3 slots. */
+/* Triangle adjacency: node -> corner lists (CSR, entries 4t + corner),
+ * then the neighbour across edge a -> b of t is the triangle with a
+ * corner at b whose next node is a (each pair found once, from the side
+ * met first). */
 static aq_status build_adjacency(aq_qt *c) {
-  int32_t *nb4 = NULL;
-  aq_status s = aq_q_adjacency(c->m, &nb4);
-  if (s != AQ_OK) return s;
-  for (int32_t t = 0; t < c->nt; t++)
-    for (int j = 0; j < 3; j++) c->nbr[3 * t + j] = nb4[4 * t + j];
-  free(nb4);
+  const aq_mesh2d *m = c->m;
+  int32_t nn = m->nnodes, nt = c->nt;
+  const int32_t *conn = m->conn;
+  int32_t *st = aq_big_calloc((size_t)nn + 2, sizeof *st);
+  int32_t *li = aq_big_alloc(3 * ((size_t)nt + 1) * sizeof *li);
+  if (!st || !li) {
+    free(st);
+    free(li);
+    return AQ_ERR_NOMEM;
+  }
+  for (int32_t t = 0; t < nt; t++)
+    for (int j = 0; j < 3; j++) st[conn[4 * t + j] + 2]++;
+  for (int32_t v = 0; v < nn; v++) st[v + 2] += st[v + 1];
+  for (int32_t t = 0; t < nt; t++)
+    for (int j = 0; j < 3; j++) li[st[conn[4 * t + j] + 1]++] = 4 * t + j;
+  int32_t *nb = c->nbr;
+  for (int32_t i = 0; i < 3 * nt; i++) nb[i] = -1;
+  static const int next[3] = {1, 2, 0};
+  for (int32_t t = 0; t < nt; t++) {
+    const int32_t *q = conn + 4 * t;
+    for (int j = 0; j < 3; j++) {
+      if (nb[3 * t + j] >= 0) continue;
+      int32_t a = q[j], b = q[next[j]];
+      for (int32_t i = st[b]; i < st[b + 1]; i++) {
+        int32_t f = li[i] >> 2, k = li[i] & 3;
+        if (conn[4 * f + next[k]] != a || f == t) continue;
+        nb[3 * t + j] = f;
+        nb[3 * f + k] = t;
+        break;
+      }
+    }
+  }
+  free(st);
+  free(li);
   return AQ_OK;
 }
 
@@ -76,14 +105,14 @@ aq_status aq_qt_init(aq_qt *c, aq_mesh2d *m, const aq_boundary *bnd) {
   c->bnd = bnd;
   c->nt = m->nelems;
   size_t nt = (size_t)c->nt + 1;
-  c->nbr = malloc(3 * nt * sizeof *c->nbr);
-  c->open = malloc(3 * nt);
-  c->mate = malloc(nt * sizeof *c->mate);
-  c->stamp = calloc(nt, sizeof *c->stamp);
-  c->prev = malloc(nt * sizeof *c->prev);
-  c->via = malloc(nt * sizeof *c->via);
-  c->queue = malloc(nt * sizeof *c->queue);
-  c->pq = malloc(3 * nt * sizeof *c->pq);
+  c->nbr = aq_big_alloc(3 * nt * sizeof *c->nbr);
+  c->open = aq_big_alloc(3 * nt);
+  c->mate = aq_big_alloc(nt * sizeof *c->mate);
+  c->stamp = aq_big_calloc(nt, sizeof *c->stamp);
+  c->prev = aq_big_alloc(nt * sizeof *c->prev);
+  c->via = aq_big_alloc(nt * sizeof *c->via);
+  c->queue = aq_big_alloc(nt * sizeof *c->queue);
+  c->pq = aq_big_alloc(3 * nt * sizeof *c->pq);
   c->moves = calloc((size_t)m->ndomains + 1, sizeof *c->moves);
   if (!c->nbr || !c->open || !c->mate || !c->stamp || !c->prev || !c->via ||
       !c->queue || !c->pq || !c->moves)
@@ -190,7 +219,7 @@ static uint8_t front_mask(const aq_qt *c, int32_t t) {
 
 void aq_quad_front_combine(aq_qt *c) {
   int32_t nt = c->nt;
-  uint8_t *fmask = calloc((size_t)nt + 1, 1); /* front edges at layer start */
+  uint8_t *fmask = aq_big_calloc((size_t)nt + 1, 1); /* front edges at layer start */
   int32_t *list = c->queue, *next = c->prev;
   if (!fmask) return; /* residual movement pairs everything instead */
   int32_t nl = 0;

@@ -14,6 +14,7 @@
 #include <math.h>
 #include <stdint.h>
 
+#include "aq_alloc.h"
 #include "aq_boundary.h"
 #include "aq_quad.h"
 #include "aq_types.h"
@@ -100,11 +101,27 @@ aq_status aq_quad_remove_triangles(aq_mesh2d *m, const aq_boundary *bnd,
 double aq_q_node_u_on_seg(const aq_mesh2d *m, const aq_boundary *bnd,
                           int32_t v, int32_t s);
 
-/* Stage 4: topological clean-up of an all-quad mesh. */
-aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd);
+/* Topology of a mixed mesh shared by the clean-up and the smoothing
+ * (aq_quad_topo.c).  Zero-initialise; aq_q_topo_build fills it (reusing
+ * the arrays' capacity) and sets valid; whoever changes the connectivity
+ * or the node numbering sets valid = 0.  Owns its arrays. */
+typedef struct aq_q_topo {
+  int valid;      /* Out: 1 while it matches m->conn                      */
+  int32_t *start; /* Out: [nnodes + 1] offsets of each node's corners     */
+  int32_t *list;  /* Out: corners at a node, as 4 * element + corner      */
+  int32_t *nbr;   /* Out: [4 nelems] element across edge j, -1 none       */
+  size_t cap_start, cap_list, cap_nbr; /* internal                        */
+} aq_q_topo;
+aq_status aq_q_topo_build(aq_q_topo *t, const aq_mesh2d *m);
+void aq_q_topo_free(aq_q_topo *t);
 
-/* Stage 5: smoothing of an all-quad mesh (never inverts an element). */
-aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes);
+/* Stage 4: topological clean-up of an all-quad mesh.  t: built here if
+ * not valid; left valid if the last pass changed nothing. */
+aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t);
+
+/* Stage 5: smoothing of an all-quad mesh (never inverts an element).
+ * t: built here if not valid; the connectivity is not changed. */
+aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes, aq_q_topo *t);
 
 /* Ring split of every quad with a straight or reflex corner at a
  * non-interior node: the quad becomes four ring quads and an inner quad

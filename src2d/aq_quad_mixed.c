@@ -69,8 +69,8 @@ static aq_status rm_refresh(aq_q_rm *r) {
   r->nl = 0;
   r->lfail = 0;
   for (int32_t v = 0; v < r->lcapn; v++) r->lhead[v] = -1;
-  r->estart = calloc((size_t)m->nnodes + 2, sizeof *r->estart);
-  r->elist = malloc((4 * (size_t)m->nelems + 1) * sizeof *r->elist);
+  r->estart = aq_big_calloc((size_t)m->nnodes + 2, sizeof *r->estart);
+  r->elist = aq_big_alloc((4 * (size_t)m->nelems + 1) * sizeof *r->elist);
   if (!r->estart || !r->elist) return AQ_ERR_NOMEM;
   for (int32_t e = 0; e < m->nelems; e++)
     for (int j = 0; j < 4; j++)
@@ -138,7 +138,7 @@ static aq_status rm_end(aq_q_rm *r) {
   if (s != AQ_OK) return s;
   int32_t ne = 0;
   for (int32_t i = 0; i < r->nchg; i++) ne += aq_q_nverts(m, r->chg[i]);
-  int32_t (*key)[3] = malloc(((size_t)ne + 1) * sizeof *key);
+  int32_t (*key)[3] = aq_big_alloc(((size_t)ne + 1) * sizeof *key);
   if (!key) return AQ_ERR_NOMEM;
   int32_t nk = 0;
   for (int32_t i = 0; i < r->nchg; i++) {
@@ -169,7 +169,7 @@ static aq_status rm_end(aq_q_rm *r) {
 
 /* Drop nodes marked gone (aq_quad_internal.h). */
 aq_status aq_q_drop_nodes(aq_mesh2d *m, const uint8_t *gone, int32_t n) {
-  int32_t *map = malloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
+  int32_t *map = aq_big_alloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
   if (!map) return AQ_ERR_NOMEM;
   int32_t nn = 0;
   for (int32_t v = 0; v < m->nnodes; v++) {
@@ -434,7 +434,7 @@ static int32_t path_bad_elem(aq_q_rm *r, int32_t t, int32_t end) {
   int32_t path[4096], np = 0;
   for (int32_t y = end; y >= 0 && np < 4096; y = r->prev[y]) path[np++] = y;
   if (np >= 4096) return -1;
-  int32_t (*mids)[4] = malloc((size_t)np * sizeof *mids);
+  int32_t (*mids)[4] = aq_big_alloc((size_t)np * sizeof *mids);
   if (!mids) return -1;
   for (int32_t i = 0; i < np; i++)
     for (int j = 0; j < 4; j++) mids[i][j] = -1;
@@ -506,7 +506,7 @@ static aq_status split_path(aq_q_rm *r, int32_t t, int *found, int32_t *added) {
   int32_t dom = m->elem_domain[t];
   aq_status s = rm_begin(r, path, np);
   if (s != AQ_OK) return s;
-  int32_t (*mids)[4] = malloc((size_t)np * sizeof *mids);
+  int32_t (*mids)[4] = aq_big_alloc((size_t)np * sizeof *mids);
   if (!mids) return AQ_ERR_NOMEM;
   for (int32_t i = 0; i < np; i++)
     for (int j = 0; j < 4; j++) mids[i][j] = -1;
@@ -549,6 +549,24 @@ static aq_status split_path(aq_q_rm *r, int32_t t, int *found, int32_t *added) {
 
 aq_status aq_quad_remove_triangles(aq_mesh2d *m, const aq_boundary *bnd, int32_t *tpts,
                                    aq_diag *d) {
+  /* triangles per domain, and whether any quad has a flat boundary
+   * corner: with neither there is nothing to do (the usual case after
+   * the pairing), and the adjacency is not built */
+  int32_t *ntri = calloc((size_t)m->ndomains + 1, sizeof *ntri);
+  if (!ntri) return AQ_ERR_NOMEM;
+  int work = 0;
+  for (int32_t e = 0; e < m->nelems; e++) {
+    if (aq_q_nverts(m, e) == 3) {
+      ntri[m->elem_domain[e]]++;
+      work = 1;
+    } else if (!work && flat_corner(m, e) >= 0) {
+      work = 1;
+    }
+  }
+  if (!work) {
+    free(ntri);
+    return AQ_OK;
+  }
   aq_q_rm r;
   memset(&r, 0, sizeof r);
   r.m = m;
@@ -556,10 +574,8 @@ aq_status aq_quad_remove_triangles(aq_mesh2d *m, const aq_boundary *bnd, int32_t
   aq_status s = aq_q_bnd_csr(bnd, &r.bstart, &r.blist);
   if (s == AQ_OK) s = rm_refresh(&r);
   for (int32_t dom = 0; dom < m->ndomains && s == AQ_OK; dom++) {
-    int32_t ntri = 0;
-    for (int32_t e = 0; e < m->nelems; e++) ntri += m->elem_domain[e] == dom && aq_q_nverts(m, e) == 3;
-    if (ntri == 0) continue;
-    if (ntri % 2) {
+    if (ntri[dom] == 0) continue;
+    if (ntri[dom] % 2) {
       /* odd: one triangle must sit on an outer edge (moved there before);
        * take the best template placement */
       int32_t tt = -1;
@@ -622,6 +638,7 @@ aq_status aq_quad_remove_triangles(aq_mesh2d *m, const aq_boundary *bnd, int32_t
     if (!any) break;
   }
   aq_q_compact_elems(m); /* the removed elements' slots */
+  free(ntri);
   free(r.chg);
   free(r.bstart);
   free(r.blist);

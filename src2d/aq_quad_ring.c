@@ -186,7 +186,7 @@ static aq_status ring_doublets(aq_mesh2d *m, int32_t *tpts, int *nsplit, int32_t
   if (!merged) return AQ_OK;
   /* drop merged-away elements and nodes */
   aq_q_compact_elems(m);
-  uint8_t *gone = malloc((size_t)nn + 1);
+  uint8_t *gone = aq_big_alloc((size_t)nn + 1);
   if (!gone) return AQ_ERR_NOMEM;
   for (int32_t v = 0; v < nn; v++) gone[v] = cnt[v] == -7;
   aq_status s = aq_q_drop_nodes(m, gone, nn);
@@ -214,8 +214,8 @@ aq_status aq_quad_ring_repair(aq_mesh2d *m, int32_t *tpts, int *nsplit) {
     }
   }
   size_t nn = (size_t)m->nnodes + 1;
-  int32_t *cnt = malloc(nn * sizeof *cnt), *e1 = malloc(nn * sizeof *e1);
-  int32_t *e2 = malloc(nn * sizeof *e2);
+  int32_t *cnt = aq_big_alloc(nn * sizeof *cnt), *e1 = aq_big_alloc(nn * sizeof *e1);
+  int32_t *e2 = aq_big_alloc(nn * sizeof *e2);
   aq_status s = (cnt && e1 && e2) ? ring_doublets(m, tpts, nsplit, cnt, e1, e2) : AQ_ERR_NOMEM;
   free(cnt);
   free(e1);

@@ -32,7 +32,7 @@
 typedef struct sm_ctx {
   aq_mesh2d *m;
   const aq_boundary *bnd;
-  int32_t *start, *list;   /* node -> (element*4 + corner) */
+  const int32_t *start, *list; /* node -> (element*4 + corner), shared */
   int32_t *bn;             /* [2 nnodes] boundary neighbours on the same segment (-1) */
   uint8_t *movable;        /* 0 fixed, 1 interior, 2 on a segment */
 } sm_ctx;
@@ -67,33 +67,20 @@ static double local_min(const sm_ctx *c, int32_t v) {
   return q;
 }
 
-static aq_status sm_init(sm_ctx *c, aq_mesh2d *m, const aq_boundary *bnd) {
+static aq_status sm_init(sm_ctx *c, aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t) {
   memset(c, 0, sizeof *c);
   c->m = m;
   c->bnd = bnd;
   int32_t nn = m->nnodes, ne = m->nelems;
-  c->start = calloc((size_t)nn + 1, sizeof *c->start);
-  c->list = malloc((size_t)(4 * ne + 1) * sizeof *c->list);
-  c->bn = malloc((size_t)(2 * nn + 2) * sizeof *c->bn);
-  c->movable = calloc((size_t)nn + 1, 1);
-  int32_t *cnt = calloc((size_t)nn + 1, sizeof *cnt);
-  if (!c->start || !c->list || !c->bn || !c->movable || !cnt) {
-    free(cnt);
-    return AQ_ERR_NOMEM;
-  }
-  for (int32_t e = 0; e < ne; e++)
-    for (int j = 0; j < 4; j++) c->start[m->conn[4 * e + j] + 1]++;
-  for (int32_t v = 0; v < nn; v++) c->start[v + 1] += c->start[v];
-  for (int32_t e = 0; e < ne; e++)
-    for (int j = 0; j < 4; j++) {
-      int32_t v = m->conn[4 * e + j];
-      c->list[c->start[v] + cnt[v]++] = 4 * e + j;
-    }
-  free(cnt);
+  if (!t->valid && aq_q_topo_build(t, m) != AQ_OK) return AQ_ERR_NOMEM;
+  c->start = t->start;
+  c->list = t->list;
+  c->bn = aq_big_alloc((size_t)(2 * nn + 2) * sizeof *c->bn);
+  c->movable = aq_big_calloc((size_t)nn + 1, 1);
+  if (!c->bn || !c->movable) return AQ_ERR_NOMEM;
   for (int32_t v = 0; v < 2 * nn; v++) c->bn[v] = -1;
   /* boundary neighbours: edges used by one element or by two domains */
-  int32_t *nbr = NULL;
-  if (aq_q_adjacency(m, &nbr) != AQ_OK) return AQ_ERR_NOMEM;
+  const int32_t *nbr = t->nbr;
   for (int32_t e = 0; e < ne; e++)
     for (int j = 0; j < 4; j++) {
       int32_t a = m->conn[4 * e + j], b = m->conn[4 * e + ((j + 1) & 3)];
@@ -108,7 +95,6 @@ static aq_status sm_init(sm_ctx *c, aq_mesh2d *m, const aq_boundary *bnd) {
         else c->bn[2 * v] = -2; /* more than two: do not slide */
       }
     }
-  free(nbr);
   for (int32_t v = 0; v < nn; v++) {
     int k = m->node_kind[v];
     if (c->start[v + 1] == c->start[v]) continue;
@@ -120,9 +106,8 @@ static aq_status sm_init(sm_ctx *c, aq_mesh2d *m, const aq_boundary *bnd) {
   return AQ_OK;
 }
 
+/* (start and list belong to the shared topology) */
 static void sm_free(sm_ctx *c) {
-  free(c->start);
-  free(c->list);
   free(c->bn);
   free(c->movable);
 }
@@ -307,16 +292,16 @@ static void optimise_node(sm_ctx *c, int32_t v) {
   }
 }
 
-aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes) {
+aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes, aq_q_topo *topo) {
   sm_ctx c;
-  aq_status s = sm_init(&c, m, bnd);
+  aq_status s = sm_init(&c, m, bnd, topo);
   if (s != AQ_OK) {
     sm_free(&c);
     return s;
   }
   /* active[v] & 1: v is visited in this pass; & 2: in the next one (v or
    * a node of a quad around it moved by more than 1e-4 of an edge) */
-  uint8_t *active = malloc((size_t)m->nnodes + 1);
+  uint8_t *active = aq_big_alloc((size_t)m->nnodes + 1);
   if (active) memset(active, 1, (size_t)m->nnodes + 1);
   for (int p = 0; p < passes; p++) {
     int any = 0;
@@ -362,7 +347,7 @@ aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes) {
   free(active);
   /* worst quads: local optimisation of their nodes (the list of poor
    * quads is found once; later rounds revisit only those) */
-  int32_t nbad = 0, *bad = malloc(sizeof(int32_t) * ((size_t)m->nelems + 1));
+  int32_t nbad = 0, *bad = aq_big_alloc(sizeof(int32_t) * ((size_t)m->nelems + 1));
   for (int32_t e = 0; e < m->nelems; e++)
     if (quad_sj(m, e) < AQ_SMOOTH_POOR) {
       if (bad) bad[nbad++] = e;
