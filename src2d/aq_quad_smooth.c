@@ -300,7 +300,9 @@ aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes, aq_q_
     return s;
   }
   /* active[v] & 1: v is visited in this pass; & 2: in the next one (v or
-   * a node of a quad around it moved by more than 1e-4 of an edge) */
+   * a node of a quad around it moved by more than 1% of an edge: smaller
+   * moves do not change the quality figures, and chasing them kept tens
+   * of thousands of nodes busy on a regular grid) */
   uint8_t *active = aq_big_alloc((size_t)m->nnodes + 1);
   if (active) memset(active, 1, (size_t)m->nnodes + 1);
   for (int p = 0; p < passes; p++) {
@@ -332,7 +334,7 @@ aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes, aq_q_
       int32_t e0 = c.list[k0] >> 2, i0 = c.list[k0] & 3;
       int32_t w = m->conn[4 * e0 + ((i0 + 1) & 3)];
       double lx = m->xy[2 * w] - x0, ly = m->xy[2 * w + 1] - y0;
-      if (dx * dx + dy * dy <= 1e-8 * (lx * lx + ly * ly)) continue;
+      if (dx * dx + dy * dy <= 1e-4 * (lx * lx + ly * ly)) continue;
       any = 1;
       for (int32_t k = k0; k < c.start[v + 1]; k++) {
         const int32_t *q = m->conn + 4 * (c.list[k] >> 2);
