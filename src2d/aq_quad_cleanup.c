@@ -13,7 +13,9 @@
  *     is not convex;
  *   - quad collapse: a quad whose two opposite corners are interior nodes
  *     of valence 3 is removed by merging those two nodes.
- * Every pass is O(n); the adjacency is rebuilt after a pass that changed
+ * The first pass visits every quad, later ones only the quads around the
+ * nodes of quads the pass before changed; dead quads and nodes stay in
+ * place until the end.  The adjacency is rebuilt after a pass that changed
  * something (and shared with the smoothing when nothing did).
  */
 #include <math.h>
@@ -55,6 +57,7 @@ static void valences(cl_ctx *c) {
   memset(c->val, 0, sizeof(int32_t) * (size_t)m->nnodes);
   for (int32_t e = 0; e < m->nelems; e++) {
     const int32_t *q = m->conn + 4 * e;
+    if (q[0] < 0) continue; /* dead slot */
     for (int j = 0; j < 4; j++) {
       c->val[q[j]]++;
       if (!ang || m->node_kind[q[j]] == AQ_NODE_INTERIOR) continue; /* ideal 4 */
@@ -291,64 +294,89 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t) {
   memset(&c, 0, sizeof c);
   c.m = m;
   c.bnd = bnd;
+  int32_t ne = m->nelems;
   aq_status s = aq_q_bnd_csr(bnd, &c.bstart, &c.blist);
   c.val = aq_big_alloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
   c.ideal = aq_big_alloc((size_t)m->nnodes + 1);
   c.dead = aq_big_calloc((size_t)m->nnodes + 1, 1);
-  c.touched = aq_big_alloc((size_t)m->nelems + 1);
-  if (!c.val || !c.ideal || !c.dead || !c.touched) s = AQ_ERR_NOMEM;
+  c.touched = aq_big_alloc((size_t)ne + 1);
+  /* wl[e]: e is visited in this pass (all in the first; then the quads
+   * sharing a node with one changed in the pass before).  eq[e]: quality
+   * of e, kept up to date for the quads that change. */
+  uint8_t *wl = aq_big_alloc((size_t)ne + 1);
+  double *eq = aq_big_alloc(sizeof(double) * ((size_t)ne + 1));
+  if (!c.val || !c.ideal || !c.dead || !c.touched || !wl || !eq) s = AQ_ERR_NOMEM;
+  int any_change = 0;
+  if (s == AQ_OK) {
+    /* valences are kept up to date by the moves; ideal valences depend on
+     * angle sums, which the moves do not change */
+    valences(&c);
+    memset(wl, 1, (size_t)ne);
+    for (int32_t e = 0; e < ne; e++) eq[e] = m->conn[4 * e] < 0 ? -1.0 : qsj(m, m->conn + 4 * e);
+  }
   for (int pass = 0; pass < 8 && s == AQ_OK; pass++) {
-    /* adjacency and node -> corner lists at the start of the pass */
+    /* adjacency and node -> corner lists at the start of the pass (dead
+     * slots are left in place until the end) */
     if (!t->valid) s = aq_q_topo_build(t, m);
     if (s != AQ_OK) break;
     c.nbr = t->nbr;
     const int32_t *st = t->start, *li = t->list;
-    valences(&c);
-    memset(c.touched, 0, (size_t)m->nelems);
+    memset(c.touched, 0, (size_t)ne);
     int changed = 0;
-
     /* doublets first */
-    for (int32_t e = 0; e < m->nelems; e++)
+    for (int32_t e = 0; e < ne; e++) {
+      if (!wl[e]) continue;
       for (int k = 0; k < 4; k++) {
         int32_t v = m->conn[4 * e + k];
         if (v < 0 || m->node_kind[v] != AQ_NODE_INTERIOR || c.val[v] != 2 || c.dead[v]) continue;
         changed += try_doublet(&c, e, k);
         if (m->conn[4 * e] < 0) break;
       }
-    /* quality of each element untouched by the doublets (only those can
-     * swap), so each is computed once per pass */
-    double *eq = aq_big_alloc(sizeof(double) * ((size_t)m->nelems + 1));
-    if (eq)
-      for (int32_t e = 0; e < m->nelems; e++)
-        eq[e] = (m->conn[4 * e] < 0 || c.touched[e]) ? -1.0 : qsj(m, m->conn + 4 * e);
-    for (int32_t e = 0; e < m->nelems; e++) {
-      if (m->conn[4 * e] < 0) continue;
+    }
+    /* diagonal swaps; an edge between two visited quads is tried once,
+     * unless one side is bad */
+    for (int32_t e = 0; e < ne; e++) {
+      if (!wl[e] || m->conn[4 * e] < 0) continue;
       for (int j = 0; j < 4; j++) {
         if (c.touched[e]) break;
         if (!cl_open(&c, e, j)) continue;
         int32_t f = c.nbr[4 * e + j];
-        if (f < e && m->conn[4 * f] >= 0 && !c.touched[f] &&
-            (eq ? eq[e] : qsj(m, m->conn + 4 * e)) > 0.05 &&
-            (eq ? eq[f] : qsj(m, m->conn + 4 * f)) > 0.05)
-          continue; /* each edge once, unless one side is bad */
         if (m->conn[4 * f] < 0) continue;
+        if (f < e && wl[f] && !c.touched[f] && eq[e] > 0.05 && eq[f] > 0.05) continue;
         changed += try_swap(&c, e, j, st, li, eq);
       }
     }
-    free(eq);
     /* quad collapses */
-    for (int32_t e = 0; e < m->nelems; e++) {
-      if (m->conn[4 * e] < 0 || c.touched[e]) continue;
+    for (int32_t e = 0; e < ne; e++) {
+      if (!wl[e] || m->conn[4 * e] < 0 || c.touched[e]) continue;
       for (int k = 0; k < 2; k++)
         if (try_collapse(&c, e, k, st, li)) {
           changed++;
           break;
         }
     }
-    if (!changed) break; /* nothing removed: no compaction either */
+    if (!changed) break;
+    any_change = 1;
+    /* the next pass visits the quads around the nodes of changed ones */
+    s = aq_q_topo_build(t, m);
+    if (s != AQ_OK) break;
+    memset(wl, 0, (size_t)ne);
+    for (int32_t e = 0; e < ne; e++) {
+      if (!c.touched[e] || m->conn[4 * e] < 0) continue;
+      eq[e] = qsj(m, m->conn + 4 * e);
+      for (int j = 0; j < 4; j++) {
+        int32_t v = m->conn[4 * e + j];
+        for (int32_t i = t->start[v]; i < t->start[v + 1]; i++) wl[t->list[i] >> 2] = 1;
+      }
+    }
+  }
+  /* dead quads and nodes dropped once, at the end (renumbers) */
+  if (s == AQ_OK && any_change) {
     t->valid = 0;
     s = compact_mesh(&c);
   }
+  free(wl);
+  free(eq);
   free(c.bstart);
   free(c.blist);
   free(c.val);
