@@ -15,8 +15,8 @@
  *     of valence 3 is removed by merging those two nodes.
  * The first pass visits every quad, later ones only the quads around the
  * nodes of quads the pass before changed; dead quads and nodes stay in
- * place until the end.  The adjacency is rebuilt after a pass that changed
- * something (and shared with the smoothing when nothing did).
+ * place until the end.  The adjacency is patched after a pass that
+ * changed something (and shared with the smoothing when nothing did).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -95,13 +95,14 @@ static int dev(const cl_ctx *c, int32_t v, int dv) {
 /* 1 if p and r are joined by an edge, or if that cannot be told safely
  * (a quad around them changed in this pass).  st/li: node -> elements
  * at the start of the pass. */
-static int connected(const cl_ctx *c, int32_t p, int32_t r, const int32_t *st, const int32_t *li) {
+static int connected(const cl_ctx *c, int32_t p, int32_t r, const int32_t *st, const int32_t *en,
+                     const int32_t *li) {
   const aq_mesh2d *m = c->m;
   int32_t vs[2] = {p, r};
   for (int s = 0; s < 2; s++)
-    for (int32_t i = st[vs[s]]; i < st[vs[s] + 1]; i++)
+    for (int32_t i = st[vs[s]]; i < en[vs[s]]; i++)
       if (c->touched[li[i] >> 2]) return 1;
-  for (int32_t i = st[p]; i < st[p + 1]; i++) {
+  for (int32_t i = st[p]; i < en[p]; i++) {
     const int32_t *q = m->conn + 4 * (li[i] >> 2);
     int j = li[i] & 3; /* q[j] == p */
     if (q[(j + 1) & 3] == r || q[(j + 3) & 3] == r) return 1;
@@ -110,8 +111,8 @@ static int connected(const cl_ctx *c, int32_t p, int32_t r, const int32_t *st, c
 }
 
 /* Diagonal swap across edge j of e; returns 1 if applied. */
-static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_t *li,
-                    const double *eq) {
+static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_t *en,
+                    const int32_t *li, const double *eq) {
   aq_mesh2d *m = c->m;
   int32_t f = c->nbr[4 * e + j];
   if (c->touched[e] || c->touched[f]) return 0;
@@ -154,7 +155,7 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
     if (bad_old && nq > -0.5) nq = fmax(nq, 0.06); /* repair: smoothing fixes the rest */
     if (nq <= 0.05 && !(old_q <= 0.05 && nq > old_q + 0.05)) continue;
     int32_t p = h[i], r = h[i + 3];
-    if (connected(c, p, r, st, li)) continue;
+    if (connected(c, p, r, st, en, li)) continue;
     int cost_old = old_cost + dev(c, p, 0) + dev(c, r, 0);
     int cost_new = dev(c, u, -1) + dev(c, w, -1) + dev(c, p, 1) + dev(c, r, 1);
     double gain = (double)(cost_old - cost_new);
@@ -213,7 +214,8 @@ static int try_doublet(cl_ctx *c, int32_t e, int k) {
 /* Quad collapse: quad e whose corners k and k+2 are interior nodes of
  * valence 3; the two merge at their midpoint and e disappears.  Needs
  * the node -> element lists st/li.  Returns 1 if applied. */
-static int try_collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const int32_t *li) {
+static int try_collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const int32_t *en,
+                        const int32_t *li) {
   aq_mesh2d *m = c->m;
   int32_t *q = m->conn + 4 * e;
   int32_t v1 = q[k], v2 = q[k + 2], a = q[k + 1], b = q[(k + 3) & 3];
@@ -225,12 +227,12 @@ static int try_collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const in
   if (after >= before || c->val[a] <= 2 || c->val[b] <= 2) return 0;
   int32_t vs[2] = {v1, v2};
   for (int s = 0; s < 2; s++)
-    for (int32_t i = st[vs[s]]; i < st[vs[s] + 1]; i++)
+    for (int32_t i = st[vs[s]]; i < en[vs[s]]; i++)
       if (c->touched[li[i] >> 2]) return 0;
   /* the merged node must not get the same neighbour twice */
   int32_t nb1[16];
   int n1 = 0;
-  for (int32_t i = st[v1]; i < st[v1 + 1]; i++) {
+  for (int32_t i = st[v1]; i < en[v1]; i++) {
     const int32_t *r = m->conn + 4 * (li[i] >> 2);
     int j = li[i] & 3; /* r[j] == v1 */
     if (n1 < 14) {
@@ -238,7 +240,7 @@ static int try_collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const in
       nb1[n1++] = r[(j + 3) & 3];
     }
   }
-  for (int32_t i = st[v2]; i < st[v2 + 1]; i++) {
+  for (int32_t i = st[v2]; i < en[v2]; i++) {
     const int32_t *r = m->conn + 4 * (li[i] >> 2);
     int j = li[i] & 3; /* r[j] == v2 */
     int32_t w[3] = {r[(j + 1) & 3], r[(j + 3) & 3], r[(j + 2) & 3]};
@@ -253,7 +255,7 @@ static int try_collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const in
   m->xy[2 * v1 + 1] = 0.5 * (oy + m->xy[2 * v2 + 1]);
   int ok = 1;
   for (int s = 0; s < 2 && ok; s++)
-    for (int32_t i = st[vs[s]]; i < st[vs[s] + 1] && ok; i++) {
+    for (int32_t i = st[vs[s]]; i < en[vs[s]] && ok; i++) {
       int32_t f = li[i] >> 2;
       if (f == e) continue;
       int32_t nq[4];
@@ -270,9 +272,9 @@ static int try_collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const in
     m->xy[2 * v1 + 1] = oy;
     return 0;
   }
-  for (int32_t i = st[v2]; i < st[v2 + 1]; i++) m->conn[li[i]] = v1; /* corner li[i] */
+  for (int32_t i = st[v2]; i < en[v2]; i++) m->conn[li[i]] = v1; /* corner li[i] */
   for (int s = 0; s < 2; s++)
-    for (int32_t i = st[vs[s]]; i < st[vs[s] + 1]; i++) c->touched[li[i] >> 2] = 1;
+    for (int32_t i = st[vs[s]]; i < en[vs[s]]; i++) c->touched[li[i] >> 2] = 1;
   q[0] = -2; /* e is dead */
   c->dead[v2] = 1;
   c->val[v1] = 4;
@@ -305,7 +307,9 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t) {
    * of e, kept up to date for the quads that change. */
   uint8_t *wl = aq_big_alloc((size_t)ne + 1);
   double *eq = aq_big_alloc(sizeof(double) * ((size_t)ne + 1));
-  if (!c.val || !c.ideal || !c.dead || !c.touched || !wl || !eq) s = AQ_ERR_NOMEM;
+  /* connectivity at the start of the pass (to patch the topology) */
+  int32_t *old = aq_big_alloc(sizeof(int32_t) * (4 * (size_t)ne + 1));
+  if (!c.val || !c.ideal || !c.dead || !c.touched || !wl || !eq || !old) s = AQ_ERR_NOMEM;
   int any_change = 0;
   if (s == AQ_OK) {
     /* valences are kept up to date by the moves; ideal valences depend on
@@ -320,8 +324,9 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t) {
     if (!t->valid) s = aq_q_topo_build(t, m);
     if (s != AQ_OK) break;
     c.nbr = t->nbr;
-    const int32_t *st = t->start, *li = t->list;
+    const int32_t *st = t->start, *en = t->end, *li = t->list;
     memset(c.touched, 0, (size_t)ne);
+    memcpy(old, m->conn, sizeof(int32_t) * 4 * (size_t)ne);
     int changed = 0;
     /* doublets first */
     for (int32_t e = 0; e < ne; e++) {
@@ -343,14 +348,14 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t) {
         int32_t f = c.nbr[4 * e + j];
         if (m->conn[4 * f] < 0) continue;
         if (f < e && wl[f] && !c.touched[f] && eq[e] > 0.05 && eq[f] > 0.05) continue;
-        changed += try_swap(&c, e, j, st, li, eq);
+        changed += try_swap(&c, e, j, st, en, li, eq);
       }
     }
     /* quad collapses */
     for (int32_t e = 0; e < ne; e++) {
       if (!wl[e] || m->conn[4 * e] < 0 || c.touched[e]) continue;
       for (int k = 0; k < 2; k++)
-        if (try_collapse(&c, e, k, st, li)) {
+        if (try_collapse(&c, e, k, st, en, li)) {
           changed++;
           break;
         }
@@ -358,7 +363,7 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t) {
     if (!changed) break;
     any_change = 1;
     /* the next pass visits the quads around the nodes of changed ones */
-    s = aq_q_topo_build(t, m);
+    s = aq_q_topo_update(t, m, c.touched, old);
     if (s != AQ_OK) break;
     memset(wl, 0, (size_t)ne);
     for (int32_t e = 0; e < ne; e++) {
@@ -366,7 +371,7 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t) {
       eq[e] = qsj(m, m->conn + 4 * e);
       for (int j = 0; j < 4; j++) {
         int32_t v = m->conn[4 * e + j];
-        for (int32_t i = t->start[v]; i < t->start[v + 1]; i++) wl[t->list[i] >> 2] = 1;
+        for (int32_t i = t->start[v]; i < t->end[v]; i++) wl[t->list[i] >> 2] = 1;
       }
     }
   }
@@ -377,6 +382,7 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t) {
   }
   free(wl);
   free(eq);
+  free(old);
   free(c.bstart);
   free(c.blist);
   free(c.val);

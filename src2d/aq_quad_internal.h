@@ -107,12 +107,24 @@ double aq_q_node_u_on_seg(const aq_mesh2d *m, const aq_boundary *bnd,
  * or the node numbering sets valid = 0.  Owns its arrays. */
 typedef struct aq_q_topo {
   int valid;      /* Out: 1 while it matches m->conn                      */
-  int32_t *start; /* Out: [nnodes + 1] offsets of each node's corners     */
+  int32_t *start; /* Out: [nnodes + 1] node v's corners are list[start[v]] */
+  int32_t *end;   /*      .. list[end[v] - 1] (end[v] <= start[v + 1])    */
   int32_t *list;  /* Out: corners at a node, as 4 * element + corner      */
   int32_t *nbr;   /* Out: [4 nelems] element across edge j, -1 none       */
-  size_t cap_start, cap_list, cap_nbr; /* internal                        */
+  size_t cap_start, cap_end, cap_list, cap_nbr; /* internal               */
 } aq_q_topo;
 aq_status aq_q_topo_build(aq_q_topo *t, const aq_mesh2d *m);
+/* After the elements with changed[e] set got new connectivity (old_conn:
+ * the whole connectivity before, 4 per element; dead: conn[4e] < 0), with
+ * the same node and element numbering: patch t in time proportional to
+ * the change (a full rebuild when a node's list runs out of room). */
+aq_status aq_q_topo_update(aq_q_topo *t, const aq_mesh2d *m, const uint8_t *changed,
+                           const int32_t *old_conn);
+/* Validate t against m: every corner of every live element exactly once
+ * in its node's list and nothing else there; neighbours symmetric, across
+ * the same edge in opposite directions, -1 only on an edge no other
+ * element has.  AQ_OK or AQ_ERR_INTERNAL. */
+aq_status aq_q_topo_check(const aq_q_topo *t, const aq_mesh2d *m);
 void aq_q_topo_free(aq_q_topo *t);
 
 /* Stage 4: topological clean-up of an all-quad mesh.  t: built here if

@@ -32,7 +32,7 @@
 typedef struct sm_ctx {
   aq_mesh2d *m;
   const aq_boundary *bnd;
-  const int32_t *start, *list; /* node -> (element*4 + corner), shared */
+  const int32_t *start, *end, *list; /* node -> (element*4 + corner), shared */
   int32_t *bn;             /* [2 nnodes] boundary neighbours on the same segment (-1) */
   uint8_t *movable;        /* 0 fixed, 1 interior, 2 on a segment */
 } sm_ctx;
@@ -54,7 +54,7 @@ static inline double corner_fast(const double *a, const double *b, const double 
 static double local_min(const sm_ctx *c, int32_t v) {
   const double *x = c->m->xy;
   double q = 1.0;
-  for (int32_t k = c->start[v]; k < c->start[v + 1]; k++) {
+  for (int32_t k = c->start[v]; k < c->end[v]; k++) {
     const int32_t *e = c->m->conn + 4 * (c->list[k] >> 2);
     int i = c->list[k] & 3;
     const double *p0 = x + 2 * e[i], *p1 = x + 2 * e[(i + 1) & 3];
@@ -74,6 +74,7 @@ static aq_status sm_init(sm_ctx *c, aq_mesh2d *m, const aq_boundary *bnd, aq_q_t
   int32_t nn = m->nnodes, ne = m->nelems;
   if (!t->valid && aq_q_topo_build(t, m) != AQ_OK) return AQ_ERR_NOMEM;
   c->start = t->start;
+  c->end = t->end;
   c->list = t->list;
   c->bn = aq_big_alloc((size_t)(2 * nn + 2) * sizeof *c->bn);
   c->movable = aq_big_calloc((size_t)nn + 1, 1);
@@ -97,7 +98,7 @@ static aq_status sm_init(sm_ctx *c, aq_mesh2d *m, const aq_boundary *bnd, aq_q_t
     }
   for (int32_t v = 0; v < nn; v++) {
     int k = m->node_kind[v];
-    if (c->start[v + 1] == c->start[v]) continue;
+    if (c->end[v] == c->start[v]) continue;
     if (k == AQ_NODE_INTERIOR) c->movable[v] = 1;
     else if ((k == AQ_NODE_LINE || k == AQ_NODE_CURVE) && bnd && m->node_seg[v] >= 0 &&
              c->bn[2 * v] >= 0 && c->bn[2 * v + 1] >= 0)
@@ -118,7 +119,7 @@ static void target(const sm_ctx *c, int32_t v, double t[2]) {
   const double *x = m->xy;
   double lap[2] = {0, 0}, par[2] = {0, 0};
   int n = 0;
-  for (int32_t k = c->start[v]; k < c->start[v + 1]; k++) {
+  for (int32_t k = c->start[v]; k < c->end[v]; k++) {
     int32_t e = c->list[k] >> 2, i = c->list[k] & 3;
     const int32_t *q = m->conn + 4 * e;
     int32_t a = q[(i + 1) & 3], b = q[(i + 2) & 3], d = q[(i + 3) & 3];
@@ -152,7 +153,7 @@ static void u_range(const sm_ctx *c, int32_t v, double *lo, double *hi) {
 static double shortest_edge(const sm_ctx *c, int32_t v) {
   const aq_mesh2d *m = c->m;
   double best = INFINITY;
-  for (int32_t k = c->start[v]; k < c->start[v + 1]; k++) {
+  for (int32_t k = c->start[v]; k < c->end[v]; k++) {
     int32_t e = c->list[k] >> 2, i = c->list[k] & 3;
     int32_t w = m->conn[4 * e + ((i + 1) & 3)];
     double dx = m->xy[2 * w] - m->xy[2 * v], dy = m->xy[2 * w + 1] - m->xy[2 * v + 1];
@@ -221,7 +222,7 @@ static void optimise_node(sm_ctx *c, int32_t v) {
     double cand[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};
     int nq = 0;
     target(c, v, cand[0]);
-    for (int32_t k = c->start[v]; k < c->start[v + 1]; k++) {
+    for (int32_t k = c->start[v]; k < c->end[v]; k++) {
       int32_t e = c->list[k] >> 2, i = c->list[k] & 3;
       for (int l = 1; l < 4; l++) {
         const double *w = m->xy + 2 * m->conn[4 * e + ((i + l) & 3)];
@@ -254,7 +255,7 @@ static void optimise_node(sm_ctx *c, int32_t v) {
   /* step: a fraction of the mean edge length around v */
   double len = 0;
   int n = 0;
-  for (int32_t k = c->start[v]; k < c->start[v + 1]; k++) {
+  for (int32_t k = c->start[v]; k < c->end[v]; k++) {
     int32_t e = c->list[k] >> 2, i = c->list[k] & 3;
     int32_t a = m->conn[4 * e + ((i + 1) & 3)];
     len += hypot(m->xy[2 * a] - m->xy[2 * v], m->xy[2 * a + 1] - m->xy[2 * v + 1]);
@@ -300,9 +301,9 @@ aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes, aq_q_
     return s;
   }
   /* active[v] & 1: v is visited in this pass; & 2: in the next one (v or
-   * a node of a quad around it moved by more than 1% of an edge: smaller
-   * moves do not change the quality figures, and chasing them kept tens
-   * of thousands of nodes busy on a regular grid) */
+   * a node of a quad around it moved by more than 0.3% of an edge:
+   * chasing smaller moves kept tens of thousands of nodes busy on a
+   * regular grid; 1% already changed the worst quads of some models) */
   uint8_t *active = aq_big_alloc((size_t)m->nnodes + 1);
   if (active) memset(active, 1, (size_t)m->nnodes + 1);
   for (int p = 0; p < passes; p++) {
@@ -330,13 +331,13 @@ aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes, aq_q_
       if (!active) continue;
       double dx = m->xy[2 * v] - x0, dy = m->xy[2 * v + 1] - y0;
       int32_t k0 = c.start[v];
-      if (k0 == c.start[v + 1]) continue;
+      if (k0 == c.end[v]) continue;
       int32_t e0 = c.list[k0] >> 2, i0 = c.list[k0] & 3;
       int32_t w = m->conn[4 * e0 + ((i0 + 1) & 3)];
       double lx = m->xy[2 * w] - x0, ly = m->xy[2 * w + 1] - y0;
-      if (dx * dx + dy * dy <= 1e-4 * (lx * lx + ly * ly)) continue;
+      if (dx * dx + dy * dy <= 1e-5 * (lx * lx + ly * ly)) continue;
       any = 1;
-      for (int32_t k = k0; k < c.start[v + 1]; k++) {
+      for (int32_t k = k0; k < c.end[v]; k++) {
         const int32_t *q = m->conn + 4 * (c.list[k] >> 2);
         for (int j = 0; j < 4; j++) active[q[j]] |= 2;
       }

@@ -20,59 +20,167 @@ static int grow(void **p, size_t *cap, size_t n, size_t sz) {
   return *p != NULL;
 }
 
+/* Room left in each node's list for corners added by later updates. */
+#define AQ_TOPO_SLACK 2
+
+/* Neighbour of e across its edge j, found among the corners at the
+ * edge's far end b (the neighbour's corner at b is followed by a). */
+static void link_edge(aq_q_topo *t, const int32_t *conn, int32_t e, int j, int k) {
+  const int32_t *q = conn + 4 * e;
+  int32_t a = q[j], b = q[j + 1 < k ? j + 1 : 0];
+  t->nbr[4 * e + j] = -1;
+  for (int32_t i = t->start[b]; i < t->end[b]; i++) {
+    int32_t f = t->list[i] >> 2, c = t->list[i] & 3;
+    const int32_t *r = conn + 4 * f;
+    int kf = r[3] < 0 ? 3 : 4;
+    if (f == e || r[c + 1 < kf ? c + 1 : 0] != a) continue;
+    t->nbr[4 * e + j] = f;
+    t->nbr[4 * f + c] = e;
+    return;
+  }
+}
+
 aq_status aq_q_topo_build(aq_q_topo *t, const aq_mesh2d *m) {
   int32_t nn = m->nnodes, ne = m->nelems;
   t->valid = 0;
-  if (!grow((void **)&t->start, &t->cap_start, (size_t)nn + 2, sizeof *t->start) ||
-      !grow((void **)&t->list, &t->cap_list, 4 * (size_t)ne + 1, sizeof *t->list) ||
+  size_t nlist = 4 * (size_t)ne + (size_t)AQ_TOPO_SLACK * (size_t)nn + 1;
+  if (!grow((void **)&t->start, &t->cap_start, (size_t)nn + 1, sizeof *t->start) ||
+      !grow((void **)&t->end, &t->cap_end, (size_t)nn + 1, sizeof *t->end) ||
+      !grow((void **)&t->list, &t->cap_list, nlist, sizeof *t->list) ||
       !grow((void **)&t->nbr, &t->cap_nbr, 4 * (size_t)ne + 1, sizeof *t->nbr))
     return AQ_ERR_NOMEM;
-  int32_t *st = t->start, *li = t->list, *nb = t->nbr;
+  int32_t *st = t->start, *en = t->end, *li = t->list, *nb = t->nbr;
   const int32_t *conn = m->conn;
-  /* counts in st[v + 2], prefix sums into st[v + 1], then each entry
-   * placed at st[v + 1]++, which leaves st[v] as v's first entry */
-  memset(st, 0, ((size_t)nn + 2) * sizeof *st);
+  /* counts in en[v], then start[v] = sum of (count + slack) before v and
+   * each entry placed at en[v]++ */
+  memset(en, 0, (size_t)nn * sizeof *en);
   for (int32_t e = 0; e < ne; e++) {
     const int32_t *q = conn + 4 * e;
     if (q[0] < 0) continue; /* dead slot */
     int k = q[3] < 0 ? 3 : 4;
-    for (int j = 0; j < k; j++) st[q[j] + 2]++;
+    for (int j = 0; j < k; j++) en[q[j]]++;
   }
-  for (int32_t v = 0; v < nn; v++) st[v + 2] += st[v + 1];
+  int32_t off = 0;
+  for (int32_t v = 0; v < nn; v++) {
+    st[v] = off;
+    off += en[v] + AQ_TOPO_SLACK;
+    en[v] = st[v];
+  }
+  st[nn] = off;
   for (int32_t e = 0; e < ne; e++) {
     const int32_t *q = conn + 4 * e;
     nb[4 * e] = nb[4 * e + 1] = nb[4 * e + 2] = nb[4 * e + 3] = -1;
     if (q[0] < 0) continue;
     int k = q[3] < 0 ? 3 : 4;
-    for (int j = 0; j < k; j++) li[st[q[j] + 1]++] = 4 * e + j;
+    for (int j = 0; j < k; j++) li[en[q[j]]++] = 4 * e + j;
   }
-  /* the neighbour across edge a -> b of e holds b -> a: found among the
-   * corners at b, whose next node is a */
   for (int32_t e = 0; e < ne; e++) {
     const int32_t *q = conn + 4 * e;
     if (q[0] < 0) continue;
     int k = q[3] < 0 ? 3 : 4;
-    for (int j = 0; j < k; j++) {
-      if (nb[4 * e + j] >= 0) continue;
-      int32_t a = q[j], b = q[j + 1 < k ? j + 1 : 0];
-      for (int32_t i = st[b]; i < st[b + 1]; i++) {
-        int32_t f = li[i] >> 2, c = li[i] & 3;
-        const int32_t *r = conn + 4 * f;
-        int kf = r[3] < 0 ? 3 : 4;
-        if (f == e || r[c + 1 < kf ? c + 1 : 0] != a) continue;
-        nb[4 * e + j] = f;
-        nb[4 * f + c] = e;
-        break;
-      }
-    }
+    for (int j = 0; j < k; j++)
+      if (nb[4 * e + j] < 0) link_edge(t, conn, e, j, k);
   }
   t->valid = 1;
   return AQ_OK;
 }
 
+aq_status aq_q_topo_update(aq_q_topo *t, const aq_mesh2d *m, const uint8_t *changed,
+                           const int32_t *old_conn) {
+  if (!t->valid) return aq_q_topo_build(t, m);
+  int32_t ne = m->nelems;
+  const int32_t *conn = m->conn;
+  /* the changed elements' old corners leave their nodes' lists */
+  for (int32_t e = 0; e < ne; e++) {
+    if (!changed[e]) continue;
+    const int32_t *q = old_conn + 4 * e;
+    if (q[0] < 0) continue;
+    int k = q[3] < 0 ? 3 : 4;
+    for (int j = 0; j < k; j++) {
+      int32_t v = q[j];
+      for (int32_t i = t->start[v]; i < t->end[v]; i++)
+        if (t->list[i] == 4 * e + j) {
+          t->list[i] = t->list[--t->end[v]];
+          break;
+        }
+    }
+  }
+  /* their new corners join (a list out of room: rebuild) */
+  for (int32_t e = 0; e < ne; e++) {
+    if (!changed[e]) continue;
+    const int32_t *q = conn + 4 * e;
+    if (q[0] < 0) continue;
+    int k = q[3] < 0 ? 3 : 4;
+    for (int j = 0; j < k; j++) {
+      int32_t v = q[j];
+      if (t->end[v] >= t->start[v + 1]) return aq_q_topo_build(t, m);
+      t->list[t->end[v]++] = 4 * e + j;
+    }
+  }
+  /* their edges are linked again (which also fixes the neighbours' side;
+   * an edge of an unchanged element never loses its neighbour: the moves
+   * hand every outer edge of a removed element to a kept one) */
+  for (int32_t e = 0; e < ne; e++) {
+    if (!changed[e]) continue;
+    const int32_t *q = conn + 4 * e;
+    t->nbr[4 * e] = t->nbr[4 * e + 1] = t->nbr[4 * e + 2] = t->nbr[4 * e + 3] = -1;
+    if (q[0] < 0) continue;
+    int k = q[3] < 0 ? 3 : 4;
+    for (int j = 0; j < k; j++) link_edge(t, conn, e, j, k);
+  }
+  return AQ_OK;
+}
+
 void aq_q_topo_free(aq_q_topo *t) {
   free(t->start);
+  free(t->end);
   free(t->list);
   free(t->nbr);
   memset(t, 0, sizeof *t);
+}
+
+aq_status aq_q_topo_check(const aq_q_topo *t, const aq_mesh2d *m) {
+  if (!t->valid) return AQ_ERR_INTERNAL;
+  int32_t nn = m->nnodes, ne = m->nelems;
+  const int32_t *conn = m->conn;
+  /* every corner of a live element once in its node's list, nothing else */
+  int32_t listed = 0, corners = 0;
+  for (int32_t v = 0; v < nn; v++) {
+    if (t->end[v] < t->start[v] || t->end[v] > t->start[v + 1]) return AQ_ERR_INTERNAL;
+    for (int32_t i = t->start[v]; i < t->end[v]; i++) {
+      int32_t e = t->list[i] >> 2, j = t->list[i] & 3;
+      if (e < 0 || e >= ne || conn[4 * e] < 0 || conn[4 * e + j] != v) return AQ_ERR_INTERNAL;
+      for (int32_t k = i + 1; k < t->end[v]; k++)
+        if (t->list[k] == t->list[i]) return AQ_ERR_INTERNAL;
+      listed++;
+    }
+  }
+  for (int32_t e = 0; e < ne; e++)
+    if (conn[4 * e] >= 0) corners += conn[4 * e + 3] < 0 ? 3 : 4;
+  if (listed != corners) return AQ_ERR_INTERNAL;
+  /* neighbours: symmetric, across the same edge in opposite directions,
+   * and -1 only where no other element has that edge */
+  for (int32_t e = 0; e < ne; e++) {
+    const int32_t *q = conn + 4 * e;
+    if (q[0] < 0) continue;
+    int k = q[3] < 0 ? 3 : 4;
+    for (int j = 0; j < k; j++) {
+      int32_t a = q[j], b = q[j + 1 < k ? j + 1 : 0], f = t->nbr[4 * e + j];
+      int32_t found = -1;
+      for (int32_t i = t->start[b]; i < t->end[b]; i++) {
+        int32_t g = t->list[i] >> 2, c = t->list[i] & 3;
+        const int32_t *r = conn + 4 * g;
+        int kg = r[3] < 0 ? 3 : 4;
+        if (g != e && r[c + 1 < kg ? c + 1 : 0] == a) found = g;
+      }
+      if (f != found) return AQ_ERR_INTERNAL;
+      if (f >= 0) {
+        const int32_t *r = conn + 4 * f;
+        int kf = r[3] < 0 ? 3 : 4, back = 0;
+        for (int c = 0; c < kf; c++) back |= t->nbr[4 * f + c] == e && r[c] == b;
+        if (!back) return AQ_ERR_INTERNAL;
+      }
+    }
+  }
+  return AQ_OK;
 }
