@@ -4,7 +4,8 @@
 #   bash bench/run.sh [SPACING [SPACING2]]   (AQ_BENCH_STAGES=0: pipeline tables only)
 #
 # 1. the stage benchmarks (bench_tri, bench_quad, bench_extrude), each of
-#    which prints its own table;
+#    which prints its own table (bench_quad: its lattice and the two models
+#    below, best of 3 runs);
 # 2. the whole 2D pipeline of the aqmesh program on a 3 x 3 grid of domains
 #    (1000 x 1000, default spacing 1.5: about 1 million triangles, 500,000
 #    quads), and, when gmsh is installed, the same geometry through gmsh
@@ -39,11 +40,15 @@ cmake --build "$build" -j2 >/dev/null
 
 # AQ_BENCH_STAGES=0 skips the stage benchmarks (the 10-million-cell
 # extrusion needs about 1.1 GB of memory and a minute).
+python3 "$here/grid_model.py" 3 1000 "$h" "$work/grid"
+python3 "$here/grid_model.py" 3 1000 "$hd" "$work/distorted" --distort "$seed"
+
+# bench_quad also converts the two pipeline models (best of 3 runs each)
 for b in bench_tri bench_quad bench_extrude; do
   [ "${AQ_BENCH_STAGES:-1}" = 1 ] || break
   if [ -x "$build/bench/$b" ]; then
     echo "== $b"
-    "$build/bench/$b"
+    if [ $b = bench_quad ]; then "$build/bench/$b" "$work/grid.aqm" "$work/distorted.aqm"; else "$build/bench/$b"; fi
     echo
   fi
 done
@@ -66,8 +71,6 @@ GEO
   echo
 fi
 
-python3 "$here/grid_model.py" 3 1000 "$h" "$work/grid"
-python3 "$here/grid_model.py" 3 1000 "$hd" "$work/distorted" --distort "$seed"
 timer() { if [ -x /usr/bin/time ]; then /usr/bin/time -f "%e %M" "$@" 2>"$work/time" >/dev/null || true; tail -1 "$work/time"; else local t0=$(date +%s.%N); "$@" >/dev/null 2>&1 || true; python3 -c "import sys; print('%.2f 0' % ($(date +%s.%N) - $t0))"; fi; }
 
 fmt='%-30s %9s %9s %9s %7s %7s %8s %9s %9s %8s %8s %8s\n'
