@@ -9,7 +9,10 @@
  *   4. with a boundary: the edges used once are exactly the outer edges of
  *      bnd (directed with their left domain to the left), every interface
  *      edge of bnd has edge_left's domain on a->b and edge_right's on b->a,
- *      and two elements of different domains meet only on an interface edge;
+ *      and two elements of different domains meet only on an interface edge.
+ *      An outer edge may be split by boundary nodes added after the
+ *      boundary (numbered from nbnodes on, e.g. the quad stage's template
+ *      nodes): then its pieces are used once, in its direction;
  *   5. flags: AQ_CHECK_ALLQUAD, AQ_CHECK_PARITY (all-triangle domains only;
  *      a domain holding quads is skipped), AQ_CHECK_DELAUNAY.
  *
@@ -236,13 +239,84 @@ static int32_t find_directed(const aq_mesh2d *m, const edge_index *x, int32_t fi
   return -1;
 }
 
-static aq_status check_boundary(const aq_mesh2d *m, const aq_boundary *b, edge_index *x,
-                                aq_diag *d) {
+/* The entry of the edge a->b if it is used once, by an element of domain
+ * L, and not matched yet; else -1. */
+static int32_t once_directed(const aq_mesh2d *m, const edge_index *x, int32_t a, int32_t b,
+                             int32_t L) {
+  int32_t first, last;
+  edge_find(x, a, b, &first, &last);
+  if (last - first != 1 || x->matched[first]) return -1;
+  int32_t i = find_directed(m, x, first, last, a);
+  return i >= 0 && m->elem_domain[key_he(x->key[i]) / 4] == L ? i : -1;
+}
+
+/* A node added on boundary segment seg (-1: any) after the boundary. */
+static int added_bnd_node(const aq_mesh2d *m, int32_t v, int32_t seg) {
+  if (v < m->nbnodes || !m->node_kind || m->node_kind[v] == AQ_NODE_INTERIOR) return 0;
+  return seg < 0 || !m->node_seg || m->node_seg[v] < 0 || m->node_seg[v] == seg;
+}
+
+/* Outer edge k (p->q, left domain L) unused by the elements: *ok = 1 if
+ * it is split instead, p -> v1 -> ... -> q with added boundary nodes vi
+ * (added_bnd_node) and every piece used once in that direction by an
+ * element of L; the pieces are then marked matched.  *next: per added
+ * node v, the far end of its one once-used edge leaving v (-2: several),
+ * built on the first call (one pass over the edges).  AQ_ERR_NOMEM. */
+static aq_status split_outer_edge(const aq_mesh2d *m, const aq_boundary *b, edge_index *x,
+                                  int32_t k, int32_t **next, int *ok) {
+  int32_t p = b->edge[2 * k], q = b->edge[2 * k + 1], L = b->edge_left[k];
+  int32_t seg = b->edge_seg ? b->edge_seg[k] : -1, nb = m->nbnodes, na = m->nnodes - nb;
+  *ok = 0;
+  if (na <= 0) return AQ_OK;
+  if (!*next) {
+    *next = malloc((size_t)na * sizeof **next);
+    if (!*next) return AQ_ERR_NOMEM;
+    for (int32_t i = 0; i < na; i++) (*next)[i] = -1;
+    for (int32_t v = 0; v < m->nnodes; v++)
+      for (int32_t i = x->start[v], g = i; i < x->start[v + 1]; i = g) {
+        while (g < x->start[v + 1] && key_hi(x->key[g]) == key_hi(x->key[i])) g++;
+        if (g - i != 1) continue;
+        int32_t a, c;
+        edge_nodes(m, key_he(x->key[i]), &a, &c);
+        if (a >= nb) (*next)[a - nb] = (*next)[a - nb] == -1 ? c : -2;
+      }
+  }
+  /* the first piece p -> v1 lies in p's bucket (v1 >= nb > p) */
+  for (int32_t i = x->start[p]; i < x->start[p + 1]; i++) {
+    int32_t v = key_hi(x->key[i]), u = p, n = 0;
+    /* walk u -> v along the once-used edges while v is an added node */
+    while (n++ < na && added_bnd_node(m, v, seg) && once_directed(m, x, u, v, L) >= 0) {
+      if (once_directed(m, x, v, q, L) >= 0) {
+        for (int32_t a = p, c = key_hi(x->key[i]);; a = c, c = a == v ? q : (*next)[a - nb]) {
+          int32_t e = once_directed(m, x, a, c, L);
+          if (e < 0) return AQ_OK; /* (not reached: the walk has no repeats) */
+          x->matched[e] = 1;
+          if (c == q) break;
+        }
+        *ok = 1;
+        return AQ_OK;
+      }
+      u = v;
+      v = (*next)[v - nb];
+      if (v < 0) break;
+    }
+  }
+  return AQ_OK;
+}
+
+static aq_status check_boundary_edges(const aq_mesh2d *m, const aq_boundary *b, edge_index *x,
+                                     int32_t **next, aq_diag *d) {
   for (int32_t k = 0; k < b->nedges; k++) {
     int32_t p = b->edge[2 * k], q = b->edge[2 * k + 1];
     int32_t L = b->edge_left[k], R = b->edge_right[k], first, last;
     edge_find(x, p, q, &first, &last);
     int32_t want = R < 0 ? 1 : 2;
+    if (R < 0 && last == first) { /* perhaps split by added nodes */
+      int ok = 0;
+      if (split_outer_edge(m, b, x, k, next, &ok) != AQ_OK)
+        return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory in the mesh checker");
+      if (ok) continue;
+    }
     if (last - first != want)
       return aq_diag_set(d, AQ_ERR_INTERNAL, NULL, 0,
                          "%s boundary edge %d (%d->%d, left domain %d, right %d) is used by "
@@ -290,6 +364,14 @@ static aq_status check_boundary(const aq_mesh2d *m, const aq_boundary *b, edge_i
     }
   }
   return AQ_OK;
+}
+
+static aq_status check_boundary(const aq_mesh2d *m, const aq_boundary *b, edge_index *x,
+                                aq_diag *d) {
+  int32_t *next = NULL;
+  aq_status st = check_boundary_edges(m, b, x, &next, d);
+  free(next);
+  return st;
 }
 
 /* ---------------------------------------------------------------------------

@@ -3,8 +3,13 @@
  * An odd domain's last triangle gets the single-residual template on an
  * outer edge (a new boundary node); every other triangle is joined to
  * another one of its domain along a shortest path of quads, whose quads
- * are re-split with new nodes on the path's inner edges; quads with a
- * straight boundary corner are re-split with a neighbour.
+ * are re-split with new nodes on the path's inner edges.  That costs a
+ * node per quad, much when the two are far apart (a long thin strip), so
+ * such a pair is converted one by one instead when that is cheaper and
+ * good: each triangle by the template on an outer edge of its own, or by
+ * the far template (a short path of quads to an outer edge, re-split the
+ * same way, ending in a new node on that edge).  Quads with a straight
+ * boundary corner are re-split with a neighbour.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -262,9 +267,10 @@ static int tmpl_hex(const aq_q_rm *r, int32_t t, int j, int32_t mv, int k, int32
 }
 
 /* Quality of the template on triangle t, outer edge j; *kbest: the quad
- * neighbour to merge with (-1: none, lone triangle).  The trial node is
- * written just past the last node (capacity must allow it). */
-static double tmpl_eval(aq_q_rm *r, int32_t t, int j, int *kbest) {
+ * neighbour to merge with (-1: none, lone triangle); *cost (may be NULL):
+ * the nodes it adds.  The trial node is written just past the last node
+ * (capacity must allow it). */
+static double tmpl_eval(aq_q_rm *r, int32_t t, int j, int *kbest, int *cost) {
   aq_mesh2d *m = r->m;
   int32_t mv = m->nnodes;
   int32_t a = m->conn[4 * t + j], b = m->conn[4 * t + (j + 1) % 3];
@@ -280,6 +286,8 @@ static double tmpl_eval(aq_q_rm *r, int32_t t, int j, int *kbest) {
     if (q > best || *kbest < 0) {
       best = q;
       *kbest = k;
+      /* the edge node, and the plan's centre or two inner nodes */
+      if (cost) *cost = 1 + (db >= 0 ? 2 : ch < 0 && fa >= 0 ? 1 : 0);
     }
   }
   if (*kbest < 0) {
@@ -287,26 +295,112 @@ static double tmpl_eval(aq_q_rm *r, int32_t t, int j, int *kbest) {
     for (int k = 0; k < 3; k++)
       if (rm_outer(r, t, k) == -1) all_outer = 0;
     if (all_outer) best = 0.5;
+    if (cost) *cost = 4; /* three edge nodes and perhaps a centre */
   }
   return best;
 }
 
-/* New boundary node on outer edge j of t (bnd edge be, -2 without bnd),
- * at the middle of the edge's parameter interval. */
+/* The best template placement on triangle t: outer edge *jb, quad
+ * neighbour *kb, nodes added *cost; returns its quality (-INFINITY if
+ * t has no outer edge).  Needs one spare node slot. */
+static double tmpl_best(aq_q_rm *r, int32_t t, int *jb, int *kb, int *cost) {
+  double bq = -INFINITY;
+  *jb = -1;
+  for (int j = 0; j < 3; j++) {
+    if (rm_outer(r, t, j) == -1) continue;
+    int k, c = 0;
+    double q = tmpl_eval(r, t, j, &k, &c);
+    if (*jb < 0 || q > bq) {
+      bq = q;
+      *jb = j;
+      *kb = k;
+      *cost = c;
+    }
+  }
+  return bq;
+}
+
+/* 1 if node v lies inside segment s (not at one of its ends). */
+static int on_seg(const aq_mesh2d *m, int32_t v, int32_t s) {
+  return (m->node_kind[v] == AQ_NODE_LINE || m->node_kind[v] == AQ_NODE_CURVE) &&
+         m->node_seg[v] == s;
+}
+
+/* Parameter on curved segment s of node v, an end of s, found by Newton
+ * steps from uref, the parameter of its neighbour on s (a curve's
+ * parameter is the spline's, which aq_q_node_u_on_seg's conventions do
+ * not cover); aq_q_node_u_on_seg's answer if that does not converge. */
+static double end_u_near(const aq_mesh2d *m, const aq_boundary *bnd, int32_t v, int32_t s,
+                         double uref) {
+  const double *x = m->xy + 2 * v;
+  double u = uref, p[2], q[2], d0;
+  aq_boundary_eval(bnd, s, uref, p);
+  d0 = hypot(x[0] - p[0], x[1] - p[1]);
+  for (int it = 0; it < 40; it++) {
+    double h = 1e-7 * (1.0 + fabs(u));
+    aq_boundary_eval(bnd, s, u, p);
+    aq_boundary_eval(bnd, s, u + h, q);
+    double tx = (q[0] - p[0]) / h, ty = (q[1] - p[1]) / h, tt = tx * tx + ty * ty;
+    if (!(tt > 0.0)) break;
+    double du = ((x[0] - p[0]) * tx + (x[1] - p[1]) * ty) / tt;
+    u += du;
+    if (fabs(du) <= 1e-13 * (1.0 + fabs(u))) break;
+  }
+  aq_boundary_eval(bnd, s, u, p);
+  if (isfinite(u) && hypot(x[0] - p[0], x[1] - p[1]) <= 1e-6 * d0) return u;
+  return aq_q_node_u_on_seg(m, bnd, v, s);
+}
+
+/* Where a template puts its node on outer edge j of element t (bnd edge
+ * be, -2 without bnd): the middle of the edge's parameter interval on
+ * its segment (*seg, *u, *kind), or of the edge itself without one. */
+static void bnd_mid(const aq_q_rm *r, int32_t t, int j, int32_t be, double xy[2], int *kind,
+                    int32_t *seg, double *u) {
+  const aq_mesh2d *m = r->m;
+  const aq_boundary *bnd = r->bnd;
+  int32_t a = m->conn[4 * t + j], b = m->conn[4 * t + (j + 1) % aq_q_nverts(m, t)];
+  xy[0] = 0.5 * (m->xy[2 * a] + m->xy[2 * b]);
+  xy[1] = 0.5 * (m->xy[2 * a + 1] + m->xy[2 * b + 1]);
+  *kind = AQ_NODE_FIXED;
+  *seg = -1;
+  *u = 0.0;
+  if (be < 0 || !bnd->edge_seg || bnd->edge_seg[be] < 0) return;
+  int32_t s = bnd->edge_seg[be];
+  int curved = bnd->seg_curved && bnd->seg_curved[s];
+  double ua = aq_q_node_u_on_seg(m, bnd, a, s), ub = aq_q_node_u_on_seg(m, bnd, b, s);
+  if (curved && on_seg(m, b, s) && !on_seg(m, a, s)) ua = end_u_near(m, bnd, a, s, ub);
+  if (curved && on_seg(m, a, s) && !on_seg(m, b, s)) ub = end_u_near(m, bnd, b, s, ua);
+  *seg = s;
+  *u = 0.5 * (ua + ub);
+  aq_boundary_eval(bnd, s, *u, xy);
+  *kind = curved ? AQ_NODE_CURVE : AQ_NODE_LINE;
+}
+
+/* New boundary node on outer edge j of element t (bnd edge be, -2
+ * without bnd), placed by bnd_mid. */
 static aq_status add_bnd_mid(aq_q_rm *r, int32_t t, int j, int32_t be, int32_t *mv) {
   aq_mesh2d *m = r->m;
-  int32_t a = m->conn[4 * t + j], b = m->conn[4 * t + (j + 1) % 3];
-  double xy[2] = {0.5 * (m->xy[2 * a] + m->xy[2 * b]), 0.5 * (m->xy[2 * a + 1] + m->xy[2 * b + 1])};
-  int kind = AQ_NODE_FIXED;
-  int32_t seg = -1;
-  double u = 0.0;
-  if (be >= 0 && r->bnd->edge_seg && r->bnd->edge_seg[be] >= 0) {
-    seg = r->bnd->edge_seg[be];
-    u = 0.5 * (aq_q_node_u_on_seg(m, r->bnd, a, seg) + aq_q_node_u_on_seg(m, r->bnd, b, seg));
-    aq_boundary_eval(r->bnd, seg, u, xy);
-    kind = (r->bnd->seg_curved && r->bnd->seg_curved[seg]) ? AQ_NODE_CURVE : AQ_NODE_LINE;
-  }
+  int32_t a = m->conn[4 * t + j], b = m->conn[4 * t + (j + 1) % aq_q_nverts(m, t)];
+  double xy[2], u;
+  int kind;
+  int32_t seg;
+  bnd_mid(r, t, j, be, xy, &kind, &seg, &u);
   return aq_q_add_node(m, xy, kind, seg, u, 0.5 * (m->spacing[a] + m->spacing[b]), mv);
+}
+
+/* 1 if the template node of outer edge j of element t lies near the
+ * edge's middle (within a quarter of its length: a parameter mix-up
+ * would put it elsewhere on its segment). */
+static int bnd_mid_near(const aq_q_rm *r, int32_t t, int j) {
+  const aq_mesh2d *m = r->m;
+  int32_t a = m->conn[4 * t + j], b = m->conn[4 * t + (j + 1) % aq_q_nverts(m, t)];
+  double xy[2], u;
+  int kind;
+  int32_t seg;
+  bnd_mid(r, t, j, rm_outer(r, t, j), xy, &kind, &seg, &u);
+  double mx = 0.5 * (m->xy[2 * a] + m->xy[2 * b]), my = 0.5 * (m->xy[2 * a + 1] + m->xy[2 * b + 1]);
+  double len = hypot(m->xy[2 * b] - m->xy[2 * a], m->xy[2 * b + 1] - m->xy[2 * a + 1]);
+  return hypot(xy[0] - mx, xy[1] - my) <= 0.25 * len;
 }
 
 /* The single-residual template: triangle t with outer boundary edge j.
@@ -464,10 +558,10 @@ static int32_t path_bad_elem(aq_q_rm *r, int32_t t, int32_t end) {
 
 /* Shortest path of open edges from triangle t through quads to another
  * triangle of its domain, avoiding quads whose hexagon would not be
- * simple.  The two triangles merge into the first and last quads of the
- * path, a new node goes on every edge between two quads of the path, and
- * each resulting hexagon is split into quads. */
-static aq_status split_path(aq_q_rm *r, int32_t t, int *found, int32_t *added) {
+ * simple: returns the triangle it ends at (-1 if none), leaves the path
+ * in the r->prev chain from there back to t, and its element count in
+ * *np (both triangles included). */
+static int32_t path_find(aq_q_rm *r, int32_t t, int32_t *np) {
   aq_mesh2d *m = r->m;
   int32_t end = -1, nblocked = 0, blocked[16];
   for (int attempt = 0; attempt < 16; attempt++) {
@@ -498,9 +592,22 @@ static aq_status split_path(aq_q_rm *r, int32_t t, int *found, int32_t *added) {
     blocked[nblocked++] = bad;
     end = -1;
   }
+  *np = 0;
+  if (end >= 0)
+    for (int32_t y = end; y >= 0; y = r->prev[y]) (*np)++;
+  return end;
+}
+
+/* Triangle t and the other triangle path_find reaches are joined: the
+ * two merge into the first and last quads of the path, a new node goes
+ * on every edge between two quads of the path, and each resulting
+ * hexagon is split into quads.  *found = 0 if there is no such path. */
+static aq_status split_path(aq_q_rm *r, int32_t t, int *found, int32_t *added) {
+  aq_mesh2d *m = r->m;
+  int32_t np = 0, end = path_find(r, t, &np);
   *found = end >= 0;
   if (end < 0) return AQ_OK;
-  int32_t np = 0;
+  np = 0;
   for (int32_t y = end; y >= 0; y = r->prev[y]) r->queue[np++] = y;
   int32_t *path = r->queue; /* path[0] = end triangle, path[np-1] = t */
   int32_t dom = m->elem_domain[t];
@@ -547,6 +654,258 @@ static aq_status split_path(aq_q_rm *r, int32_t t, int *found, int32_t *added) {
   return s == AQ_OK ? rm_end(r) : s;
 }
 
+/* Template quality (the worst scaled Jacobian of its quads, before
+ * smoothing) below which a pair of leftovers keeps its split path. */
+#define TMPL_PAIR_QMIN 0.15
+/* Quads on the path of a far template at most. */
+#define FAR_MAX 12
+
+/* Edge of element f that is edge j of element e, or -1. */
+static int twin_edge(const aq_mesh2d *m, int32_t e, int j, int32_t f) {
+  int ke = aq_q_nverts(m, e), kf = aq_q_nverts(m, f);
+  int32_t a = m->conn[4 * e + j], b = m->conn[4 * e + (j + 1) % ke];
+  for (int k = 0; k < kf; k++)
+    if (m->conn[4 * f + k] == b && m->conn[4 * f + (k + 1) % kf] == a) return k;
+  return -1;
+}
+
+/* The far template: a triangle path[0] without a good outer edge of its
+ * own, a path of quads path[1..n-1] to one with outer edge jo, a new node
+ * on each edge between two quads of the path and one on the outer edge
+ * (ids[i], 1 <= i < n: on the edge path[i] -> path[i+1], ids[n-1] on
+ * jo).  The triangle merges into path[1]; every quad of the path becomes
+ * a hexagon.  Fills polys[i] / flats[i] (1 <= i < n); 0 if one is not a
+ * simple hexagon. */
+static int far_polys(const aq_q_rm *r, const int32_t *path, int n, int jo, const int32_t *ids,
+                     int32_t (*polys)[12], int (*flats)[12]) {
+  const aq_mesh2d *m = r->m;
+  for (int i = 1; i < n; i++) {
+    int32_t e = path[i], mids[4] = {-1, -1, -1, -1}, pq[12];
+    int fq[12], nq;
+    int j0 = i + 1 < n ? edge_to(r, e, path[i + 1]) : jo;
+    if (j0 < 0) return 0;
+    mids[j0] = ids[i];
+    if (i > 1) {
+      int jp = edge_to(r, path[i - 1], e), j1 = jp < 0 ? -1 : twin_edge(m, path[i - 1], jp, e);
+      if (j1 < 0 || j1 == j0) return 0;
+      mids[j1] = ids[i - 1];
+    }
+    nq = aq_q_elem_poly(m, e, mids, pq, fq);
+    if (i == 1) {
+      int32_t t = path[0], none[4] = {-1, -1, -1, -1}, pt[8];
+      int ft[8], jt = edge_to(r, t, e);
+      if (jt < 0) return 0;
+      int nt = aq_q_elem_poly(m, t, none, pt, ft);
+      nq = aq_q_merge_poly(pt, ft, nt, pq, fq, nq, m->conn[4 * t + jt], m->conn[4 * t + (jt + 1) % 3],
+                           polys[i], flats[i]);
+    } else {
+      memcpy(polys[i], pq, sizeof pq);
+      memcpy(flats[i], fq, sizeof fq);
+    }
+    if (nq != 6 || !aq_q_poly_simple(polys[i], 6)) return 0;
+  }
+  return 1;
+}
+
+/* Quality of the far template on path / jo (the worst over its hexagon
+ * plans), its node cost in *cost; trial nodes are written past the last
+ * node (capacity for n more needed).  -INFINITY if it cannot be made. */
+static double far_eval(aq_q_rm *r, const int32_t *path, int n, int jo, int *cost) {
+  aq_mesh2d *m = r->m;
+  int32_t ids[FAR_MAX + 2], polys[FAR_MAX + 2][12];
+  int flats[FAR_MAX + 2][12];
+  for (int i = 1; i < n; i++) {
+    int32_t e = path[i], v = ids[i] = m->nnodes + i - 1;
+    int j = i + 1 < n ? edge_to(r, e, path[i + 1]) : -1, kind;
+    int32_t seg;
+    double u;
+    if (i + 1 == n) {
+      bnd_mid(r, e, jo, rm_outer(r, e, jo), m->xy + 2 * v, &kind, &seg, &u);
+    } else if (j >= 0) {
+      int32_t a = m->conn[4 * e + j], b = m->conn[4 * e + (j + 1) % 4];
+      m->xy[2 * v] = 0.5 * (m->xy[2 * a] + m->xy[2 * b]);
+      m->xy[2 * v + 1] = 0.5 * (m->xy[2 * a + 1] + m->xy[2 * b + 1]);
+    }
+  }
+  if (!far_polys(r, path, n, jo, ids, polys, flats)) return -INFINITY;
+  double q = INFINITY;
+  *cost = n - 1;
+  for (int i = 1; i < n; i++) {
+    int ch, fa, db;
+    double v = aq_q_hex_plan(m, r, polys[i], flats[i], &ch, &fa, &db);
+    if (v < q) q = v;
+    *cost += db >= 0 ? 2 : ch < 0 && fa >= 0 ? 1 : 0;
+  }
+  return q;
+}
+
+/* How one leftover triangle t is converted without a partner: the
+ * template on its own outer edge j with quad neighbour k (n = 0), or the
+ * far template along path[0..n-1] to outer edge j of path[n-1]. */
+typedef struct lplan {
+  int32_t path[FAR_MAX + 2];
+  int n, j, k, cost;
+  double q;
+} lplan;
+
+/* The cheapest far template of t: a breadth-first search through quads,
+ * level by level, up to FAR_MAX quads; at the first level with a good
+ * one (quality TMPL_PAIR_QMIN or more, its node near its edge's middle)
+ * the best of that level.  0 if none. */
+static int far_best(aq_q_rm *r, int32_t t, lplan *pl) {
+  aq_mesh2d *m = r->m;
+  int found = 0;
+  r->cur++;
+  int32_t head = 0, tail = 0;
+  r->queue[tail++] = t;
+  r->stamp[t] = r->cur;
+  r->prev[t] = -1;
+  for (int level = 1; level <= FAR_MAX && head < tail && !found; level++) {
+    int32_t end = tail;
+    for (; head < end; head++) {
+      int32_t x = r->queue[head];
+      for (int j = 0; j < aq_q_nverts(m, x); j++) {
+        if (!rm_open(r, x, j)) continue;
+        int32_t y = r->nbr[4 * x + j];
+        if (r->stamp[y] == r->cur || aq_q_nverts(m, y) != 4) continue;
+        r->stamp[y] = r->cur;
+        r->prev[y] = x;
+        r->queue[tail++] = y;
+      }
+    }
+    /* the quads of this level with an outer edge */
+    for (int32_t i = end; i < tail; i++) {
+      int32_t y = r->queue[i], path[FAR_MAX + 2];
+      for (int jo = 0; jo < 4; jo++) {
+        if (rm_outer(r, y, jo) == -1 || !bnd_mid_near(r, y, jo)) continue;
+        int n = level + 1;
+        for (int32_t z = y, l = n - 1; z >= 0 && l >= 0; z = r->prev[z], l--) path[l] = z;
+        int c = 0;
+        double q = far_eval(r, path, n, jo, &c);
+        if (q < TMPL_PAIR_QMIN || (found && (c > pl->cost || (c == pl->cost && q <= pl->q))))
+          continue;
+        found = 1;
+        memcpy(pl->path, path, sizeof path);
+        pl->n = n;
+        pl->j = jo;
+        pl->k = -1;
+        pl->cost = c;
+        pl->q = q;
+      }
+    }
+  }
+  return found;
+}
+
+/* The plan for leftover t: its own template if good (quality
+ * TMPL_PAIR_QMIN or more, merged with a quad, its node near its edge's
+ * middle), else the far template.  0 if neither. */
+static int leftover_plan(aq_q_rm *r, int32_t t, lplan *pl) {
+  aq_mesh2d *m = r->m;
+  if (m->nnodes + FAR_MAX + 2 > m->cap_nodes &&
+      aq_mesh2d_reserve(m, m->nnodes + FAR_MAX + 64, m->cap_elems) != AQ_OK)
+    return 0;
+  int j, k = -1, c = 0;
+  double q = tmpl_best(r, t, &j, &k, &c);
+  if (j >= 0 && k >= 0 && q >= TMPL_PAIR_QMIN && bnd_mid_near(r, t, j)) {
+    pl->n = 0;
+    pl->path[0] = t;
+    pl->j = j;
+    pl->k = k;
+    pl->cost = c;
+    pl->q = q;
+    return 1;
+  }
+  return far_best(r, t, pl);
+}
+
+/* The elements a plan rewrites (at most FAR_MAX + 2). */
+static int plan_elems(const aq_q_rm *r, const lplan *pl, int32_t *el) {
+  if (pl->n == 0) {
+    el[0] = pl->path[0];
+    el[1] = r->nbr[4 * pl->path[0] + pl->k];
+    return 2;
+  }
+  memcpy(el, pl->path, sizeof(int32_t) * (size_t)pl->n);
+  return pl->n;
+}
+
+/* 1 if no node of an element plan a rewrites is a node of an element
+ * plan b rewrites: a's change then leaves b valid as it was. */
+static int plans_apart(const aq_q_rm *r, const lplan *a, const lplan *b) {
+  const aq_mesh2d *m = r->m;
+  int32_t ea[FAR_MAX + 2], eb[FAR_MAX + 2];
+  int na = plan_elems(r, a, ea), nb = plan_elems(r, b, eb);
+  for (int i = 0; i < na; i++)
+    for (int ii = 0; ii < aq_q_nverts(m, ea[i]); ii++)
+      for (int k = 0; k < nb; k++)
+        for (int kk = 0; kk < aq_q_nverts(m, eb[k]); kk++)
+          if (m->conn[4 * ea[i] + ii] == m->conn[4 * eb[k] + kk]) return 0;
+  return 1;
+}
+
+/* Make the far template of pl (see far_polys). */
+static aq_status apply_far(aq_q_rm *r, const lplan *pl, int32_t *added) {
+  aq_mesh2d *m = r->m;
+  const int32_t *path = pl->path;
+  int n = pl->n;
+  int32_t dom = m->elem_domain[path[0]], ids[FAR_MAX + 2], polys[FAR_MAX + 2][12];
+  int flats[FAR_MAX + 2][12];
+  aq_status s = rm_begin(r, path, n);
+  for (int i = 1; i < n && s == AQ_OK; i++) {
+    int32_t e = path[i];
+    if (i + 1 == n) {
+      s = add_bnd_mid(r, e, pl->j, rm_outer(r, e, pl->j), &ids[i]);
+    } else {
+      int j = edge_to(r, e, path[i + 1]);
+      if (j < 0) return AQ_ERR_INTERNAL;
+      int32_t a = m->conn[4 * e + j], b = m->conn[4 * e + (j + 1) % 4];
+      double xy[2] = {0.5 * (m->xy[2 * a] + m->xy[2 * b]), 0.5 * (m->xy[2 * a + 1] + m->xy[2 * b + 1])};
+      s = aq_q_add_node(m, xy, AQ_NODE_INTERIOR, -1, 0.0, 0.5 * (m->spacing[a] + m->spacing[b]), &ids[i]);
+    }
+    (*added)++;
+  }
+  if (s != AQ_OK) return s;
+  /* all polygons first: the splits rewrite the path's slots */
+  if (!far_polys(r, path, n, pl->j, ids, polys, flats)) return AQ_ERR_INTERNAL;
+  for (int i = 1; i < n && s == AQ_OK; i++) s = aq_q_split_hex(m, r, dom, polys[i], flats[i], path[i], added);
+  if (s != AQ_OK) return s;
+  m->conn[4 * path[0]] = -2;
+  return rm_end(r);
+}
+
+static aq_status apply_plan(aq_q_rm *r, const lplan *pl, int32_t *added) {
+  return pl->n == 0 ? apply_template(r, pl->path[0], pl->j, pl->k, added) : apply_far(r, pl, added);
+}
+
+/* Leftover triangles t and u of one domain, which a split path of np
+ * elements would join (one new node per inner edge of the path, np - 3,
+ * or more): if each can be converted alone (leftover_plan) with fewer
+ * nodes in all (half as many with a far template), and the two plans
+ * touch no common node, they are.  The second is judged again once the
+ * first is made (its first plan stays valid: the two are apart).
+ * *done = 1 if both were made. */
+static aq_status pair_by_templates(aq_q_rm *r, int32_t t, int32_t u, int32_t np,
+                                   int32_t *added, int *done) {
+  *done = 0;
+  if (np - 3 <= 2) return AQ_OK; /* two templates add at least two nodes */
+  lplan pa, pb, pc;
+  if (!leftover_plan(r, t, &pa) || !leftover_plan(r, u, &pb)) return AQ_OK;
+  /* a far template re-splits more quads: only for a clearly longer path */
+  if ((pa.n || pb.n ? 2 : 1) * (pa.cost + pb.cost) >= np - 3) return AQ_OK;
+  if (pb.q > pa.q) { /* the better one first */
+    pc = pa;
+    pa = pb;
+    pb = pc;
+  }
+  if (!plans_apart(r, &pa, &pb)) return AQ_OK;
+  aq_status s = apply_plan(r, &pa, added);
+  if (s != AQ_OK) return s;
+  if (leftover_plan(r, pb.path[0], &pc)) pb = pc;
+  *done = 1;
+  return apply_plan(r, &pb, added);
+}
+
 aq_status aq_quad_remove_triangles(aq_mesh2d *m, const aq_boundary *bnd, int32_t *tpts,
                                    aq_diag *d) {
   /* triangles per domain, and whether any quad has a flat boundary
@@ -588,7 +947,7 @@ aq_status aq_quad_remove_triangles(aq_mesh2d *m, const aq_boundary *bnd, int32_t
         for (int j = 0; j < 3; j++) {
           if (rm_outer(&r, e, j) == -1) continue;
           int k;
-          double q = tmpl_eval(&r, e, j, &k);
+          double q = tmpl_eval(&r, e, j, &k, NULL);
           if (tt < 0 || q > bq) {
             bq = q;
             tt = e;
@@ -608,7 +967,11 @@ aq_status aq_quad_remove_triangles(aq_mesh2d *m, const aq_boundary *bnd, int32_t
     }
     for (int32_t e = 0; e < m->nelems && s == AQ_OK; e++) {
       if (m->elem_domain[e] != dom || aq_q_nverts(m, e) != 3) continue;
-      int found = 0;
+      int found = 0, done = 0;
+      int32_t np = 0, u = path_find(&r, e, &np);
+      if (u >= 0) s = pair_by_templates(&r, e, u, np, &tpts[dom], &done);
+      if (s != AQ_OK) break;
+      if (done) continue;
       s = split_path(&r, e, &found, &tpts[dom]);
       if (s != AQ_OK) break;
       if (!found) {

@@ -14,7 +14,9 @@
  * cycles of the dual graph; residuals still blocked then flip the
  * diagonal of a neighbouring quad (the paper's diagonal exchange) and
  * search again, and as a last resort pairs with a straight boundary
- * corner are allowed (repaired later).
+ * corner are allowed (repaired later).  A residual left far from every
+ * other one of its domain moves next to an outer edge, where the
+ * mixed-mesh stage can convert it alone.
  *
  * The mixed mesh that follows (quads and the triangles left) is handled
  * in aq_quad_mixed.c, with the hexagon plans of aq_quad_hex.c.
@@ -177,6 +179,30 @@ static int32_t nearest_residual(aq_qt *c, int32_t r, int32_t limit) {
     }
   }
   return -1;
+}
+
+/* 1 if another residual of r's domain lies within `hops` steps of r
+ * across open edges. */
+static int residual_within(aq_qt *c, int32_t r, int hops) {
+  c->cur++;
+  int32_t head = 0, tail = 0;
+  c->queue[tail++] = r;
+  c->stamp[r] = c->cur;
+  for (int h = 0; h < hops && head < tail; h++) {
+    int32_t end = tail;
+    for (; head < end; head++) {
+      int32_t x = c->queue[head];
+      for (int j = 0; j < 3; j++) {
+        if (!c->open[3 * x + j]) continue;
+        int32_t n = c->nbr[3 * x + j];
+        if (c->stamp[n] == c->cur) continue;
+        if (c->mate[n] < 0) return 1;
+        c->stamp[n] = c->cur;
+        c->queue[tail++] = n;
+      }
+    }
+  }
+  return 0;
 }
 
 /* Pair residual x with an open unpaired neighbour if it has one. */
@@ -438,6 +464,20 @@ void aq_quad_residual_move(aq_qt *c) {
     c->moves[m->elem_domain[r]] += apply_path(c, y);
     pair(c, y, endn);
     cnt[m->elem_domain[r]] -= 2;
+  }
+  /* still unpaired, with other residuals in the domain: the mixed-mesh
+   * stage joins two by a path of quads (a node per quad), or, when they
+   * are far apart, converts each alone with a template on an outer edge.
+   * A residual far from all others moves next to an outer edge where the
+   * template works (if it can without poor pairs) */
+  for (int32_t r = 0; r < c->nt; r++) {
+    if (c->mate[r] >= 0 || cnt[m->elem_domain[r]] < 2 || residual_within(c, r, 16)) continue;
+    int32_t endn = -1;
+    int j = -1;
+    int32_t y = alt_bfs(c, r, 1, AQ_QUAD_QMIN, &endn, &j, 0);
+    if (y < 0 || y == r) continue;
+    c->mate[y] = -1;
+    c->moves[m->elem_domain[r]] += apply_path(c, y);
   }
   free(cnt);
 }

@@ -182,6 +182,7 @@ static void run_fixture(const char *name, const aq_trifix_opts *o, targets want)
 typedef struct pipe_sum {
   int runs, ok, quad_err, nq, fail;
   double sj_min, sj_mean_min, ge05_min, irr_max, ang_max, grow_max, sum_mean;
+  double last_grow; /* node growth of the last model run (0 if it did not convert) */
 } pipe_sum;
 
 /* Run the whole 2D pipeline on a model text.  With parity control every
@@ -209,6 +210,7 @@ static void run_model(const char *name, const char *text, int parity, int square
     return;
   }
   ps->runs++;
+  ps->last_grow = 0.0;
   int32_t nn0 = m->nnodes;
   aq_quad_stats *st = calloc((size_t)m->ndomains, sizeof *st);
   aq_diag_clear(&d);
@@ -251,6 +253,7 @@ static void run_model(const char *name, const char *text, int parity, int square
     if (all.irregular_share > ps->irr_max) ps->irr_max = all.irregular_share;
     if (all.max_angle_deg > ps->ang_max) ps->ang_max = all.max_angle_deg;
     if (grow > ps->grow_max) ps->grow_max = grow;
+    ps->last_grow = grow;
     AQ_CHECK_MSG(all.sj_min > 0.0, "%s: sj_min %.3f", name, all.sj_min);
     if (getenv("AQ_QUAD_VERBOSE") && all.sj_min < 0.3)
       for (int32_t e = 0; e < m->nelems; e++) { /* where the worst corners are */
@@ -307,6 +310,7 @@ static void pipeline_tests(void) {
   int npolar = getenv("AQ_QUAD_MANY") ? 200 : 12, nfam = 27;
   /* AQ_QUAD_SEED=N: another range of seeds (wider sweeps by hand) */
   uint64_t seed0 = getenv("AQ_QUAD_SEED") ? strtoull(getenv("AQ_QUAD_SEED"), NULL, 10) : 1000;
+  double strip_grow = 0.0; /* thin strips, square points: the worst node growth */
   for (int i = 0; i < npolar + 1 + 7 * nfam; i++) {
     char name[64], *t;
     int fam = i < npolar ? -1 : i == npolar ? 7 : (i - npolar - 1) / nfam;
@@ -332,7 +336,9 @@ static void pipeline_tests(void) {
     /* the CLI's path (square points); every third model also from a
      * near-equilateral triangle mesh, with and without parity control
      * (graded: large, once) */
+    rnd.last_grow = 0.0;
     run_model(name, t, 1, 1, &rnd);
+    if (fam == 3 && rnd.last_grow > strip_grow) strip_grow = rnd.last_grow;
     if (i % 3 == 0 && fam != 7) {
       run_model(name, t, 1, 0, &equi);
       run_model(name, t, 0, 0, &nopar);
@@ -360,6 +366,7 @@ static void pipeline_tests(void) {
   print_sum("random models", &rnd);
   print_sum("random, equilateral", &equi);
   print_sum("random, no parity", &nopar);
+  printf("%-22s node growth max %.2f%%\n", "random, thin strips", 100.0 * strip_grow);
   /* with parity control every model must convert */
   AQ_CHECK_MSG(rnd.fail == 0, "%d of %d random models failed", rnd.fail, rnd.runs);
   AQ_CHECK_MSG(equi.fail == 0, "%d of %d random models failed from equilateral triangles",
@@ -372,6 +379,10 @@ static void pipeline_tests(void) {
   AQ_CHECK_MSG(rnd.sj_mean_min >= 0.90, "random models: worst sj_mean %.4f < 0.90", rnd.sj_mean_min);
   AQ_CHECK_MSG(rnd.ge05_min >= 0.98, "random models: worst share >= 0.5 %.4f < 0.98", rnd.ge05_min);
   AQ_CHECK_MSG(rnd.ang_max <= 165.0, "random models: largest angle %.1f > 165", rnd.ang_max);
+  /* the node growth target (2%) is met on the thin strips, whose leftover
+   * triangles lie far apart (outer-edge templates instead of long split
+   * paths); not yet on every small multi-domain model */
+  AQ_CHECK_MSG(strip_grow <= 0.02, "thin strips: node growth %.2f%% > 2%%", 100.0 * strip_grow);
   AQ_CHECK(ex.ok == ex.runs);
 }
 
