@@ -103,6 +103,11 @@ void aq_boundary_destroy(aq_boundary *b);
  * segment runs from the u of its first node to the u of its last). */
 void aq_boundary_eval(const aq_boundary *b, int32_t seg, double u, double xy[2]);
 
+/* Parameter of segment `seg` at its end point: end 0 (seg_p0's node) or
+ * 1 (seg_p1's); 0 and 1 on a straight segment, the spline's parameter at
+ * the model point on a curved one. */
+double aq_boundary_seg_end_u(const aq_boundary *b, int32_t seg, int end);
+
 /* Required spacing on segment `seg` at parameter u (interpolated along
  * the segment between its end points' spacings). */
 double aq_boundary_spacing_at(const aq_boundary *b, int32_t seg, double u);

@@ -119,6 +119,12 @@ void aq_boundary_eval(const aq_boundary *b, int32_t seg, double u, double xy[2])
   xy[1] = g->pt_xy[2 * i + 1] + u * (g->pt_xy[2 * i + 3] - g->pt_xy[2 * i + 1]);
 }
 
+double aq_boundary_seg_end_u(const aq_boundary *b, int32_t seg, int end) {
+  if (!b->seg_curved[seg]) return end ? 1.0 : 0.0;
+  const aq_bgeom *g = b->geom;
+  return end ? g->pt_u[g->pt_start[seg + 1] - 1] : g->pt_u[g->pt_start[seg]];
+}
+
 double aq_boundary_spacing_at(const aq_boundary *b, int32_t seg, double u) {
   const aq_bgeom *g = b->geom;
   int32_t i = g->pt_start[seg];

@@ -219,9 +219,17 @@ double aq_q_node_u_on_seg(const aq_mesh2d *m, const aq_boundary *bnd, int32_t v,
   if ((m->node_kind[v] == AQ_NODE_LINE || m->node_kind[v] == AQ_NODE_CURVE) &&
       m->node_seg[v] == s)
     return m->node_u[v];
-  /* an end node of the segment: try the usual parameter conventions */
-  double cand[4] = {0.0, 1.0, 0.0, 0.0};
-  int nc = 2;
+  /* an end node of the segment: the parameter of that end (a segment
+   * whose two ends are one node, a closed curve, cannot tell which) */
+  if (bnd->seg_node_start && bnd->seg_nodes && bnd->seg_node_start[s + 1] > bnd->seg_node_start[s]) {
+    int32_t first = bnd->seg_nodes[bnd->seg_node_start[s]];
+    int32_t last = bnd->seg_nodes[bnd->seg_node_start[s + 1] - 1];
+    if (first != last && v == first) return aq_boundary_seg_end_u(bnd, s, 0);
+    if (first != last && v == last) return aq_boundary_seg_end_u(bnd, s, 1);
+  }
+  /* otherwise the nearest of the ends and the usual conventions */
+  double cand[5] = {aq_boundary_seg_end_u(bnd, s, 0), aq_boundary_seg_end_u(bnd, s, 1), 0.0, 1.0, 0.0};
+  int nc = 4;
   if (bnd->seg_node_start && bnd->seg_nodes) {
     double len = 0.0;
     for (int32_t k = bnd->seg_node_start[s]; k + 1 < bnd->seg_node_start[s + 1]; k++) {
