@@ -91,13 +91,17 @@ aq_status aq_q_adjacency(const aq_mesh2d *m, int32_t **nbr);
  * gets the single-residual template on an outer edge (one new boundary
  * node on the edge's segment, plus interior nodes if the hexagon needs
  * them); remaining pairs of triangles are joined along a shortest path of
- * quads, the path's quads re-split with new nodes on interior edges only.
+ * quads, the path's quads re-split with new nodes on interior edges only,
+ * unless both triangles of the pair can take an outer-edge template of
+ * their own (on one of their edges, or at the end of a short path of
+ * quads) for fewer new nodes than the path would add.
  * tpts[dom] counts the points added.  AQ_ERR_QUAD names the domain. */
 aq_status aq_quad_remove_triangles(aq_mesh2d *m, const aq_boundary *bnd,
                                    int32_t *tpts, aq_diag *d);
 
-/* Parameter interval ends of segment s at boundary node v (its u if it
- * lies inside s, else the end parameter found by evaluation). */
+/* Parameter of boundary node v on segment s: its u if it lies inside s;
+ * the end's parameter (aq_boundary_seg_end_u) if it is an end node of s;
+ * else the nearest of the ends and the usual conventions, by evaluation. */
 double aq_q_node_u_on_seg(const aq_mesh2d *m, const aq_boundary *bnd,
                           int32_t v, int32_t s);
 

@@ -104,7 +104,9 @@ struct aq_boundary;
  * element, positive orientation (exact predicate) of every triangle and
  * of every corner of every quad, each edge in at most two elements with
  * opposite directions (conformity, adjacency symmetry), edges used once
- * are exactly the boundary edges of `bnd` (when bnd is not NULL), and the
+ * are exactly the boundary edges of `bnd` (when bnd is not NULL; an outer
+ * edge may instead be split by boundary nodes added after the boundary,
+ * numbered from nbnodes on, its pieces used once in its direction), and the
  * two sides of every interface edge in the right domains.  Plus the
  * checks selected by `flags`.  AQ_OK or AQ_ERR_INTERNAL with d filled. */
 aq_status aq_mesh2d_check(const aq_mesh2d *m, const struct aq_boundary *bnd,

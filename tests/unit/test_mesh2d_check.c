@@ -131,6 +131,36 @@ static void test_two_triangles(void) {
   aq_mesh2d_destroy(m);
 }
 
+/* Outer edges split by boundary nodes added after the boundary (the quad
+ * stage's template nodes, numbered from nbnodes on): accepted when the
+ * pieces are used once in the edge's direction, rejected when the split
+ * node is interior or was part of the boundary. */
+static void test_split_outer_edge(void) {
+  const double xy[] = {0, 0, 1, 0, 1, 1, 0, 1, 0.5, 0, 0.5, 1};
+  const int32_t c[] = {0, 4, 5, 3, 4, 1, 2, 5};
+  aq_mesh2d *m = make_mesh(1, 6, xy, 2, c, NULL);
+  m->nbnodes = 4;
+  m->node_kind[4] = m->node_kind[5] = AQ_NODE_LINE;
+  bnd_fixture f;
+  square_bnd(&f);
+  AQ_CHECK(check(m, &f.b, AQ_CHECK_ALLQUAD, NULL) == 1);
+  AQ_CHECK(check(m, NULL, AQ_CHECK_ALLQUAD, NULL) == 1);
+  /* the split node is an interior node */
+  m->node_kind[4] = AQ_NODE_INTERIOR;
+  AQ_CHECK(check(m, &f.b, 0, "edge 0 (0->1, left domain 0, right -1) is used by 0") == 0);
+  m->node_kind[4] = AQ_NODE_LINE;
+  /* the split node counts as a node of the boundary itself */
+  m->nbnodes = 6;
+  AQ_CHECK(check(m, &f.b, 0, "6 boundary nodes") == 0);
+  m->nbnodes = 4;
+  /* one piece missing: the right quad gone */
+  m->nelems = 1;
+  AQ_CHECK(check(m, &f.b, 0, "edge 0 (0->1, left domain 0, right -1) is used by 0") == 0);
+  m->nelems = 2;
+  AQ_CHECK(check(m, &f.b, 0, NULL) == 1);
+  aq_mesh2d_destroy(m);
+}
+
 static void test_two_quads_two_domains(void) {
   const double xy[] = {0, 0, 1, 0, 2, 0, 2, 1, 1, 1, 0, 1};
   const int32_t c[] = {0, 1, 4, 5, 1, 2, 3, 4};
@@ -401,6 +431,7 @@ static void test_random_defects(void) {
 
 int main(void) {
   test_two_triangles();
+  test_split_outer_edge();
   test_two_quads_two_domains();
   test_conformity_defects();
   test_delaunay();
