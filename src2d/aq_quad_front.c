@@ -99,6 +99,13 @@ static aq_status build_adjacency(aq_qt *c) {
   return AQ_OK;
 }
 
+void aq_qt_mark_bnode(aq_qt *c, int32_t t) {
+  const int32_t *q = c->m->conn + 4 * t;
+  const int8_t *kind = c->m->node_kind;
+  c->bnode[t] = kind[q[0]] != AQ_NODE_INTERIOR || kind[q[1]] != AQ_NODE_INTERIOR ||
+                kind[q[2]] != AQ_NODE_INTERIOR;
+}
+
 aq_status aq_qt_init(aq_qt *c, aq_mesh2d *m, const aq_boundary *bnd) {
   memset(c, 0, sizeof *c);
   c->m = m;
@@ -107,6 +114,7 @@ aq_status aq_qt_init(aq_qt *c, aq_mesh2d *m, const aq_boundary *bnd) {
   size_t nt = (size_t)c->nt + 1;
   c->nbr = aq_big_alloc(3 * nt * sizeof *c->nbr);
   c->open = aq_big_alloc(3 * nt);
+  c->bnode = aq_big_alloc(nt);
   c->mate = aq_big_alloc(nt * sizeof *c->mate);
   c->stamp = aq_big_calloc(nt, sizeof *c->stamp);
   c->prev = aq_big_alloc(nt * sizeof *c->prev);
@@ -114,7 +122,7 @@ aq_status aq_qt_init(aq_qt *c, aq_mesh2d *m, const aq_boundary *bnd) {
   c->queue = aq_big_alloc(nt * sizeof *c->queue);
   c->pq = aq_big_alloc(3 * nt * sizeof *c->pq);
   c->moves = calloc((size_t)m->ndomains + 1, sizeof *c->moves);
-  if (!c->nbr || !c->open || !c->mate || !c->stamp || !c->prev || !c->via ||
+  if (!c->nbr || !c->open || !c->bnode || !c->mate || !c->stamp || !c->prev || !c->via ||
       !c->queue || !c->pq || !c->moves)
     return AQ_ERR_NOMEM;
   if (aq_q_bnd_csr(bnd, &c->bstart, &c->blist) != AQ_OK) return AQ_ERR_NOMEM;
@@ -123,6 +131,7 @@ aq_status aq_qt_init(aq_qt *c, aq_mesh2d *m, const aq_boundary *bnd) {
   for (size_t i = 0; i < 3 * nt; i++) c->pq[i] = NAN;
   for (int32_t t = 0; t < c->nt; t++) {
     c->mate[t] = -1;
+    aq_qt_mark_bnode(c, t);
     for (int j = 0; j < 3; j++) {
       int32_t n = c->nbr[3 * t + j];
       int ok = n >= 0 && m->elem_domain[n] == m->elem_domain[t];
@@ -139,6 +148,7 @@ aq_status aq_qt_init(aq_qt *c, aq_mesh2d *m, const aq_boundary *bnd) {
 void aq_qt_free(aq_qt *c) {
   free(c->nbr);
   free(c->open);
+  free(c->bnode);
   free(c->mate);
   free(c->stamp);
   free(c->prev);

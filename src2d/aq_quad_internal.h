@@ -34,6 +34,7 @@ typedef struct aq_qt {
   int32_t nt;              /* triangles = m->nelems                       */
   int32_t *nbr;            /* [3nt] triangle across edge j, -1 none       */
   uint8_t *open;           /* [3nt] 1: edge j may be removed by pairing   */
+  uint8_t *bnode;          /* [nt] 1: a corner is not an interior node    */
   int32_t *mate;           /* [nt] partner triangle, -1 residual          */
   int32_t *stamp;          /* [nt] visit marks (stamp == cur: visited)    */
   int32_t cur;
@@ -62,6 +63,9 @@ int32_t aq_q_bnd_edge(const aq_boundary *bnd, const int32_t *bstart,
  * a corner at a boundary node is nearly straight or reflex).  Cached in
  * c->pq; whoever changes a triangle calls aq_qt_forget. */
 double aq_qt_pair_quality(const aq_qt *c, int32_t t, int j);
+
+/* Set c->bnode[t] from t's corners (whoever changes t's nodes calls it). */
+void aq_qt_mark_bnode(aq_qt *c, int32_t t);
 
 /* Drop the cached pair qualities of triangle t and of its neighbours
  * towards t (t's nodes or neighbours changed). */

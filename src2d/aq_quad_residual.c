@@ -129,6 +129,7 @@ static int flip_pair(aq_qt *c, int32_t n) {
   for (int s = 0; s < 2; s++) {
     int32_t t = tri[s];
     for (int k = 0; k < 3; k++) m->conn[4 * t + k] = nodes[s][k];
+    aq_qt_mark_bnode(c, t);
     for (int k = 0; k < 2; k++) {
       int e = edges[s][k];
       c->nbr[3 * t + k] = onb[e];
@@ -149,15 +150,11 @@ static int flip_pair(aq_qt *c, int32_t n) {
 }
 
 /* 1 if pairing x across edge j would leave a nearly straight or reflex
- * corner at a boundary node (cheap: only such nodes are looked at). */
+ * corner at a boundary node (cheap: only triangles flagged in c->bnode
+ * are looked at). */
 static int pair_invalid(const aq_qt *c, int32_t x, int j) {
-  const int8_t *kind = c->m->node_kind;
   int32_t n = c->nbr[3 * x + j];
-  int any = 0;
-  for (int k = 0; k < 3; k++)
-    if (kind[c->m->conn[4 * x + k]] != AQ_NODE_INTERIOR || kind[c->m->conn[4 * n + k]] != AQ_NODE_INTERIOR)
-      any = 1;
-  return any && aq_qt_pair_quality(c, x, j) <= AQ_QUAD_INVALID;
+  return (c->bnode[x] || c->bnode[n]) && aq_qt_pair_quality(c, x, j) <= AQ_QUAD_INVALID;
 }
 
 /* Nearest other residual of t's domain, by a breadth-first search of the
