@@ -1,5 +1,5 @@
-/* aq_quad.c -- driver of the triangle-to-quad conversion, quality
- * figures and mixed-mesh adjacency.
+/* aq_quad.c -- driver of the triangle-to-quad conversion and quality
+ * figures.
  *
  * Order: advancing-front pairing -> residual movement (augmenting paths)
  * -> the single residual of an odd domain moved to an outer edge ->
@@ -31,66 +31,6 @@ double aq_quad_scaled_jacobian(const double p0[2], const double p1[2],
     if (c < q) q = c;
   }
   return q;
-}
-
-/* Half-edges grouped by the smaller node of their edge (CSR): node v's
- * entries hold, for each element edge j of e whose smaller end is v, the
- * other end and 4e+j.  The two half-edges of an interior edge land in the
- * same short list, so twins are matched there without touching other
- * nodes' lists or the connectivity again. */
-aq_status aq_q_adjacency(const aq_mesh2d *m, int32_t **out) {
-  int32_t nn = m->nnodes, ne = m->nelems;
-  int32_t *start = aq_big_calloc((size_t)nn + 2, sizeof *start);
-  uint32_t *to = aq_big_alloc((size_t)(4 * ne + 1) * sizeof *to);
-  int32_t *he = aq_big_alloc((size_t)(4 * ne + 1) * sizeof *he);
-  int32_t *nbr = aq_big_alloc((size_t)(4 * ne + 1) * sizeof *nbr);
-  if (!start || !to || !he || !nbr) {
-    free(start);
-    free(to);
-    free(he);
-    free(nbr);
-    return AQ_ERR_NOMEM;
-  }
-  for (int32_t e = 0; e < ne; e++) {
-    const int32_t *q = m->conn + 4 * e;
-    if (q[0] < 0) continue; /* dead slot */
-    int k = q[3] < 0 ? 3 : 4;
-    for (int j = 0; j < k; j++) {
-      int32_t a = q[j], b = q[j + 1 < k ? j + 1 : 0];
-      start[(a < b ? a : b) + 2]++;
-    }
-  }
-  for (int32_t v = 0; v < nn; v++) start[v + 2] += start[v + 1];
-  for (int32_t e = 0; e < ne; e++) {
-    const int32_t *q = m->conn + 4 * e;
-    nbr[4 * e] = nbr[4 * e + 1] = nbr[4 * e + 2] = nbr[4 * e + 3] = -1;
-    if (q[0] < 0) continue;
-    int k = q[3] < 0 ? 3 : 4;
-    for (int j = 0; j < k; j++) {
-      int32_t a = q[j], b = q[j + 1 < k ? j + 1 : 0];
-      int32_t i = start[(a < b ? a : b) + 1]++;
-      /* far node and direction (1: leaves the smaller node) */
-      to[i] = a < b ? 2u * (uint32_t)b + 1u : 2u * (uint32_t)a;
-      he[i] = 4 * e + j;
-    }
-  }
-  /* start[v] .. start[v + 1] is now v's list; two entries with the same
-   * far node and opposite directions are an edge's two sides */
-  for (int32_t v = 0; v < nn; v++)
-    for (int32_t i = start[v]; i < start[v + 1]; i++) {
-      if (nbr[he[i]] >= 0) continue;
-      for (int32_t k = i + 1; k < start[v + 1]; k++)
-        if (to[k] == (to[i] ^ 1u) && nbr[he[k]] < 0) {
-          nbr[he[i]] = he[k] >> 2;
-          nbr[he[k]] = he[i] >> 2;
-          break;
-        }
-    }
-  free(start);
-  free(to);
-  free(he);
-  *out = nbr;
-  return AQ_OK;
 }
 
 /* Quality figures of every domain in one pass over the mesh: out[d] for
@@ -295,10 +235,8 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
       const int32_t *q = m->conn + 4 * e;
       const double *x = m->xy;
       if (q[3] < 0) continue;
-      bad = aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]) <= 1e-6;
-      for (int j = 0; j < 4 && !bad; j++) /* a boundary corner smoothing cannot open */
-        bad = m->node_kind[q[j]] != AQ_NODE_INTERIOR &&
-              aq_q_corner_flat(x + 2 * q[(j + 3) & 3], x + 2 * q[j], x + 2 * q[(j + 1) & 3]);
+      bad = aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]) <= 1e-6 ||
+            aq_q_quad_flat_corner(m, q) >= 0; /* a boundary corner smoothing cannot open */
     }
     if (!bad) break;
     /* flat boundary corners (smoothing moved a neighbour) get the

@@ -42,12 +42,7 @@ static double qsj(const aq_mesh2d *m, const int32_t *q) {
 /* 0 if a corner of q at a node that cannot move freely is nearly
  * straight or reflex (smoothing could not repair it). */
 static int corners_ok(const aq_mesh2d *m, const int32_t *q) {
-  const double *x = m->xy;
-  for (int i = 0; i < 4; i++)
-    if (m->node_kind[q[i]] != AQ_NODE_INTERIOR &&
-        aq_q_corner_flat(x + 2 * q[(i + 3) & 3], x + 2 * q[i], x + 2 * q[(i + 1) & 3]))
-      return 0;
-  return 1;
+  return aq_q_quad_flat_corner(m, q) < 0;
 }
 
 /* Valences and ideal valences (boundary: from the angle sum). */

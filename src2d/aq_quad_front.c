@@ -57,45 +57,15 @@ aq_status aq_q_bnd_csr(const aq_boundary *bnd, int32_t **bstart, int32_t **blist
   return AQ_OK;
 }
 
-/* Triangle adjacency: node -> corner lists (CSR, entries 4t + corner),
- * then the neighbour across edge a -> b of t is the triangle with a
- * corner at b whose next node is a (each pair found once, from the side
- * met first). */
+/* Triangle adjacency: the shared topology's neighbours (aq_quad_topo.c),
+ * packed into 3 slots per triangle. */
 static aq_status build_adjacency(aq_qt *c) {
-  const aq_mesh2d *m = c->m;
-  int32_t nn = m->nnodes, nt = c->nt;
-  const int32_t *conn = m->conn;
-  int32_t *st = aq_big_calloc((size_t)nn + 2, sizeof *st);
-  int32_t *li = aq_big_alloc(3 * ((size_t)nt + 1) * sizeof *li);
-  if (!st || !li) {
-    free(st);
-    free(li);
-    return AQ_ERR_NOMEM;
-  }
-  for (int32_t t = 0; t < nt; t++)
-    for (int j = 0; j < 3; j++) st[conn[4 * t + j] + 2]++;
-  for (int32_t v = 0; v < nn; v++) st[v + 2] += st[v + 1];
-  for (int32_t t = 0; t < nt; t++)
-    for (int j = 0; j < 3; j++) li[st[conn[4 * t + j] + 1]++] = 4 * t + j;
-  int32_t *nb = c->nbr;
-  for (int32_t i = 0; i < 3 * nt; i++) nb[i] = -1;
-  static const int next[3] = {1, 2, 0};
-  for (int32_t t = 0; t < nt; t++) {
-    const int32_t *q = conn + 4 * t;
-    for (int j = 0; j < 3; j++) {
-      if (nb[3 * t + j] >= 0) continue;
-      int32_t a = q[j], b = q[next[j]];
-      for (int32_t i = st[b]; i < st[b + 1]; i++) {
-        int32_t f = li[i] >> 2, k = li[i] & 3;
-        if (conn[4 * f + next[k]] != a || f == t) continue;
-        nb[3 * t + j] = f;
-        nb[3 * f + k] = t;
-        break;
-      }
-    }
-  }
-  free(st);
-  free(li);
+  int32_t *nb4 = NULL;
+  aq_status s = aq_q_adjacency(c->m, &nb4);
+  if (s != AQ_OK) return s;
+  for (int32_t t = 0; t < c->nt; t++)
+    for (int j = 0; j < 3; j++) c->nbr[3 * t + j] = nb4[4 * t + j];
+  free(nb4);
   return AQ_OK;
 }
 
@@ -174,11 +144,7 @@ static double pair_quality_now(const aq_qt *c, int32_t t, int j) {
   /* a corner at a node that cannot move freely must not be (nearly)
    * straight or reflex: smoothing could never repair it */
   const int32_t q[4] = {a, dd, b, cc};
-  const int8_t *kind = c->m->node_kind;
-  for (int i = 0; i < 4; i++)
-    if (kind[q[i]] != AQ_NODE_INTERIOR &&
-        aq_q_corner_flat(x + 2 * q[(i + 3) & 3], x + 2 * q[i], x + 2 * q[(i + 1) & 3]))
-      return AQ_QUAD_INVALID;
+  if (aq_q_quad_flat_corner(c->m, q) >= 0) return AQ_QUAD_INVALID;
   return aq_quad_scaled_jacobian(x + 2 * a, x + 2 * dd, x + 2 * b, x + 2 * cc);
 }
 

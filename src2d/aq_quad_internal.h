@@ -86,8 +86,9 @@ int32_t aq_quad_residual_to_outer(aq_qt *c, int32_t r, int *edge);
 /* --- mixed-mesh stage -------------------------------------------------- */
 
 /* Element adjacency of a mixed mesh: nbr[4e+j] element across edge j
- * (edge j joins corner j and j+1 mod k), -1 none.  nbr allocated here
- * (caller frees).  AQ_ERR_NOMEM. */
+ * (edge j joins corner j and j+1 mod k), -1 none; the neighbours of an
+ * aq_q_topo (aq_quad_topo.c).  nbr allocated here (caller frees).
+ * AQ_ERR_NOMEM. */
 aq_status aq_q_adjacency(const aq_mesh2d *m, int32_t **nbr);
 
 /* Remove the triangles left in the mixed mesh (quads + triangles), and
@@ -124,8 +125,9 @@ typedef struct aq_q_topo {
 aq_status aq_q_topo_build(aq_q_topo *t, const aq_mesh2d *m);
 /* After the elements with changed[e] set got new connectivity (old_conn:
  * the whole connectivity before, 4 per element; dead: conn[4e] < 0), with
- * the same node and element numbering: patch t in time proportional to
- * the change (a full rebuild when a node's list runs out of room). */
+ * the same node and element numbering: patch t (the flags are scanned,
+ * only the changed elements' lists and neighbours are touched; a full
+ * rebuild when a node's list runs out of room). */
 aq_status aq_q_topo_update(aq_q_topo *t, const aq_mesh2d *m, const uint8_t *changed,
                            const int32_t *old_conn);
 /* Validate t against m: every corner of every live element exactly once
@@ -241,6 +243,17 @@ static inline int aq_q_corner_flat(const double *a, const double *b, const doubl
   if (lu <= 0.0 || lv <= 0.0) return 1;
   double cr = (ux * vy - uy * vx) / (lu * lv), dt = ux * vx + uy * vy;
   return cr <= 0.1 || (cr < AQ_QUAD_FLAT_SJ && dt < 0.0);
+}
+
+/* First corner of quad q (node ids) at a node that is not interior and
+ * must not be formed there (aq_q_corner_flat); -1 if none. */
+static inline int aq_q_quad_flat_corner(const aq_mesh2d *m, const int32_t *q) {
+  const double *x = m->xy;
+  for (int i = 0; i < 4; i++)
+    if (m->node_kind[q[i]] != AQ_NODE_INTERIOR &&
+        aq_q_corner_flat(x + 2 * q[(i + 3) & 3], x + 2 * q[i], x + 2 * q[(i + 1) & 3]))
+      return i;
+  return -1;
 }
 
 /* Scaled Jacobian of quad q (node ids into xy). */

@@ -448,13 +448,7 @@ static aq_status apply_template(aq_q_rm *r, int32_t t, int j, int k, int32_t *ad
 /* Corner index of quad e at a boundary node whose angle is nearly
  * straight or reflex (it cannot be repaired by smoothing), or -1. */
 static int flat_corner(const aq_mesh2d *m, int32_t e) {
-  const int32_t *q = m->conn + 4 * e;
-  const double *x = m->xy;
-  for (int i = 0; i < 4; i++)
-    if (m->node_kind[q[i]] != AQ_NODE_INTERIOR &&
-        aq_q_corner_flat(x + 2 * q[(i + 3) & 3], x + 2 * q[i], x + 2 * q[(i + 1) & 3]))
-      return i;
-  return -1;
+  return aq_q_quad_flat_corner(m, m->conn + 4 * e);
 }
 
 /* Repair quad e with a flat boundary corner k: merged with a quad

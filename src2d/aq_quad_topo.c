@@ -131,6 +131,18 @@ aq_status aq_q_topo_update(aq_q_topo *t, const aq_mesh2d *m, const uint8_t *chan
   return AQ_OK;
 }
 
+aq_status aq_q_adjacency(const aq_mesh2d *m, int32_t **nbr) {
+  aq_q_topo t;
+  memset(&t, 0, sizeof t);
+  aq_status s = aq_q_topo_build(&t, m);
+  if (s == AQ_OK) {
+    *nbr = t.nbr; /* the caller's now */
+    t.nbr = NULL;
+  }
+  aq_q_topo_free(&t);
+  return s;
+}
+
 void aq_q_topo_free(aq_q_topo *t) {
   free(t->start);
   free(t->end);
