@@ -104,11 +104,15 @@ aq_status aq_q_adjacency(const aq_mesh2d *m, int32_t **nbr);
 aq_status aq_quad_remove_triangles(aq_mesh2d *m, const aq_boundary *bnd,
                                    int32_t *tpts, aq_diag *d);
 
-/* Parameter of boundary node v on segment s: its u if it lies inside s;
- * the end's parameter (aq_boundary_seg_end_u) if it is an end node of s;
- * else the nearest of the ends and the usual conventions, by evaluation. */
+/* Parameter of boundary node v on segment s: its u if it lies inside s.
+ * Else, uref being the parameter of a node beside v on s (NAN if none):
+ * on a curved s, the parameter next to uref at which the curve passes
+ * through v (a closed spline passes through its seam at two); otherwise
+ * the end's parameter (aq_boundary_seg_end_u) if v is an end node of s
+ * (on a closed segment the end nearer uref), else that of the end
+ * nearer v. */
 double aq_q_node_u_on_seg(const aq_mesh2d *m, const aq_boundary *bnd,
-                          int32_t v, int32_t s);
+                          int32_t v, int32_t s, double uref);
 
 /* Topology of a mixed mesh shared by the clean-up and the smoothing
  * (aq_quad_topo.c).  Zero-initialise; aq_q_topo_build fills it (reusing

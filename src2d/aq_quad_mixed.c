@@ -214,41 +214,54 @@ void aq_q_compact_elems(aq_mesh2d *m) {
   m->nelems = ne;
 }
 
+/* Parameter near uref at which curved segment s passes through node v
+ * (Newton steps on the distance); NAN if they do not reach v. */
+static double u_through(const aq_boundary *bnd, int32_t s, const double *x, double uref) {
+  double u = uref, p[2], q[2];
+  aq_boundary_eval(bnd, s, uref, p);
+  double d0 = hypot(x[0] - p[0], x[1] - p[1]);
+  for (int it = 0; it < 40; it++) {
+    double h = 1e-7 * (1.0 + fabs(u));
+    aq_boundary_eval(bnd, s, u, p);
+    aq_boundary_eval(bnd, s, u + h, q);
+    double tx = (q[0] - p[0]) / h, ty = (q[1] - p[1]) / h, tt = tx * tx + ty * ty;
+    if (!(tt > 0.0)) break;
+    double du = ((x[0] - p[0]) * tx + (x[1] - p[1]) * ty) / tt;
+    u += du;
+    if (fabs(du) <= 1e-13 * (1.0 + fabs(u))) break;
+  }
+  aq_boundary_eval(bnd, s, u, p);
+  return isfinite(u) && hypot(x[0] - p[0], x[1] - p[1]) <= 1e-6 * d0 ? u : NAN;
+}
+
 double aq_q_node_u_on_seg(const aq_mesh2d *m, const aq_boundary *bnd, int32_t v,
-                          int32_t s) {
+                          int32_t s, double uref) {
   if ((m->node_kind[v] == AQ_NODE_LINE || m->node_kind[v] == AQ_NODE_CURVE) &&
       m->node_seg[v] == s)
     return m->node_u[v];
-  /* an end node of the segment: the parameter of that end (a segment
-   * whose two ends are one node, a closed curve, cannot tell which) */
+  const double *x = m->xy + 2 * v;
+  /* on a curve, the parameter next to uref's: a closed spline passes
+   * through its seam point at two parameters, and a segment's end may be
+   * either */
+  if (bnd->seg_curved[s] && isfinite(uref)) {
+    double u = u_through(bnd, s, x, uref);
+    if (isfinite(u)) return u;
+  }
+  double u0 = aq_boundary_seg_end_u(bnd, s, 0), u1 = aq_boundary_seg_end_u(bnd, s, 1);
+  /* an end node of the segment: the parameter of that end (both, on a
+   * closed segment: the one nearer uref) */
   if (bnd->seg_node_start && bnd->seg_nodes && bnd->seg_node_start[s + 1] > bnd->seg_node_start[s]) {
     int32_t first = bnd->seg_nodes[bnd->seg_node_start[s]];
     int32_t last = bnd->seg_nodes[bnd->seg_node_start[s + 1] - 1];
-    if (first != last && v == first) return aq_boundary_seg_end_u(bnd, s, 0);
-    if (first != last && v == last) return aq_boundary_seg_end_u(bnd, s, 1);
+    if (first == last && v == first) return fabs(u1 - uref) < fabs(u0 - uref) ? u1 : u0;
+    if (v == first) return u0;
+    if (v == last) return u1;
   }
-  /* otherwise the nearest of the ends and the usual conventions */
-  double cand[5] = {aq_boundary_seg_end_u(bnd, s, 0), aq_boundary_seg_end_u(bnd, s, 1), 0.0, 1.0, 0.0};
-  int nc = 4;
-  if (bnd->seg_node_start && bnd->seg_nodes) {
-    double len = 0.0;
-    for (int32_t k = bnd->seg_node_start[s]; k + 1 < bnd->seg_node_start[s + 1]; k++) {
-      int32_t a = bnd->seg_nodes[k], b = bnd->seg_nodes[k + 1];
-      len += hypot(bnd->xy[2 * b] - bnd->xy[2 * a], bnd->xy[2 * b + 1] - bnd->xy[2 * a + 1]);
-    }
-    cand[nc++] = len;
-  }
-  double best = cand[0], bd = INFINITY;
-  for (int i = 0; i < nc; i++) {
-    double p[2];
-    aq_boundary_eval(bnd, s, cand[i], p);
-    double dd = hypot(p[0] - m->xy[2 * v], p[1] - m->xy[2 * v + 1]);
-    if (dd < bd) {
-      bd = dd;
-      best = cand[i];
-    }
-  }
-  return best;
+  /* not a node of s: the end nearer to it */
+  double p0[2], p1[2];
+  aq_boundary_eval(bnd, s, u0, p0);
+  aq_boundary_eval(bnd, s, u1, p1);
+  return hypot(p1[0] - x[0], p1[1] - x[1]) < hypot(p0[0] - x[0], p0[1] - x[1]) ? u1 : u0;
 }
 
 /* Index j of the edge of element e whose neighbour is n. */
@@ -334,31 +347,6 @@ static int on_seg(const aq_mesh2d *m, int32_t v, int32_t s) {
          m->node_seg[v] == s;
 }
 
-/* Parameter on curved segment s of node v, an end of s, found by Newton
- * steps from uref, the parameter of its neighbour on s (a curve's
- * parameter is the spline's, which aq_q_node_u_on_seg's conventions do
- * not cover); aq_q_node_u_on_seg's answer if that does not converge. */
-static double end_u_near(const aq_mesh2d *m, const aq_boundary *bnd, int32_t v, int32_t s,
-                         double uref) {
-  const double *x = m->xy + 2 * v;
-  double u = uref, p[2], q[2], d0;
-  aq_boundary_eval(bnd, s, uref, p);
-  d0 = hypot(x[0] - p[0], x[1] - p[1]);
-  for (int it = 0; it < 40; it++) {
-    double h = 1e-7 * (1.0 + fabs(u));
-    aq_boundary_eval(bnd, s, u, p);
-    aq_boundary_eval(bnd, s, u + h, q);
-    double tx = (q[0] - p[0]) / h, ty = (q[1] - p[1]) / h, tt = tx * tx + ty * ty;
-    if (!(tt > 0.0)) break;
-    double du = ((x[0] - p[0]) * tx + (x[1] - p[1]) * ty) / tt;
-    u += du;
-    if (fabs(du) <= 1e-13 * (1.0 + fabs(u))) break;
-  }
-  aq_boundary_eval(bnd, s, u, p);
-  if (isfinite(u) && hypot(x[0] - p[0], x[1] - p[1]) <= 1e-6 * d0) return u;
-  return aq_q_node_u_on_seg(m, bnd, v, s);
-}
-
 /* Where a template puts its node on outer edge j of element t (bnd edge
  * be, -2 without bnd): the middle of the edge's parameter interval on
  * its segment (*seg, *u, *kind), or of the edge itself without one. */
@@ -375,9 +363,10 @@ static void bnd_mid(const aq_q_rm *r, int32_t t, int j, int32_t be, double xy[2]
   if (be < 0 || !bnd->edge_seg || bnd->edge_seg[be] < 0) return;
   int32_t s = bnd->edge_seg[be];
   int curved = bnd->seg_curved && bnd->seg_curved[s];
-  double ua = aq_q_node_u_on_seg(m, bnd, a, s), ub = aq_q_node_u_on_seg(m, bnd, b, s);
-  if (curved && on_seg(m, b, s) && !on_seg(m, a, s)) ua = end_u_near(m, bnd, a, s, ub);
-  if (curved && on_seg(m, a, s) && !on_seg(m, b, s)) ub = end_u_near(m, bnd, b, s, ua);
+  /* (each end's reference: the other end's parameter, when that is a
+   * node inside s) */
+  double ra = on_seg(m, b, s) ? m->node_u[b] : NAN, rb = on_seg(m, a, s) ? m->node_u[a] : NAN;
+  double ua = aq_q_node_u_on_seg(m, bnd, a, s, ra), ub = aq_q_node_u_on_seg(m, bnd, b, s, rb);
   *seg = s;
   *u = 0.5 * (ua + ub);
   aq_boundary_eval(bnd, s, *u, xy);

@@ -135,8 +135,9 @@ static void target(const sm_ctx *c, int32_t v, double t[2]) {
 /* Interval of u for a segment node (between its boundary neighbours). */
 static void u_range(const sm_ctx *c, int32_t v, double *lo, double *hi) {
   int32_t s = c->m->node_seg[v];
-  double u0 = aq_q_node_u_on_seg(c->m, c->bnd, c->bn[2 * v], s);
-  double u1 = aq_q_node_u_on_seg(c->m, c->bnd, c->bn[2 * v + 1], s);
+  double uv = c->m->node_u[v];
+  double u0 = aq_q_node_u_on_seg(c->m, c->bnd, c->bn[2 * v], s, uv);
+  double u1 = aq_q_node_u_on_seg(c->m, c->bnd, c->bn[2 * v + 1], s, uv);
   if (u0 > u1) {
     double t = u0;
     u0 = u1;
