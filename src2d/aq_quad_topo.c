@@ -1,5 +1,6 @@
 /* aq_quad_topo.c -- node-to-corner lists and element adjacency of a
- * mixed mesh, shared by the clean-up and the smoothing.
+ * mixed mesh: the pairing's triangle adjacency and the mixed-mesh
+ * stage's come from it, and the clean-up and the smoothing share one.
  *
  * The clean-up and the smoothing run one after the other several times;
  * on most meshes the later runs change nothing, so the topology built for
@@ -20,6 +21,11 @@ static int grow(void **p, size_t *cap, size_t n, size_t sz) {
   return *p != NULL;
 }
 
+/* Corners of element q (3 or 4; a dead slot is skipped by the callers). */
+static inline int nverts(const int32_t *q) {
+  return q[3] < 0 ? 3 : 4;
+}
+
 /* Room left in each node's list for corners added by later updates. */
 #define AQ_TOPO_SLACK 2
 
@@ -32,7 +38,7 @@ static void link_edge(aq_q_topo *t, const int32_t *conn, int32_t e, int j, int k
   for (int32_t i = t->start[b]; i < t->end[b]; i++) {
     int32_t f = t->list[i] >> 2, c = t->list[i] & 3;
     const int32_t *r = conn + 4 * f;
-    int kf = r[3] < 0 ? 3 : 4;
+    int kf = nverts(r);
     if (f == e || r[c + 1 < kf ? c + 1 : 0] != a) continue;
     t->nbr[4 * e + j] = f;
     t->nbr[4 * f + c] = e;
@@ -57,7 +63,7 @@ aq_status aq_q_topo_build(aq_q_topo *t, const aq_mesh2d *m) {
   for (int32_t e = 0; e < ne; e++) {
     const int32_t *q = conn + 4 * e;
     if (q[0] < 0) continue; /* dead slot */
-    int k = q[3] < 0 ? 3 : 4;
+    int k = nverts(q);
     for (int j = 0; j < k; j++) en[q[j]]++;
   }
   int32_t off = 0;
@@ -71,13 +77,13 @@ aq_status aq_q_topo_build(aq_q_topo *t, const aq_mesh2d *m) {
     const int32_t *q = conn + 4 * e;
     nb[4 * e] = nb[4 * e + 1] = nb[4 * e + 2] = nb[4 * e + 3] = -1;
     if (q[0] < 0) continue;
-    int k = q[3] < 0 ? 3 : 4;
+    int k = nverts(q);
     for (int j = 0; j < k; j++) li[en[q[j]]++] = 4 * e + j;
   }
   for (int32_t e = 0; e < ne; e++) {
     const int32_t *q = conn + 4 * e;
     if (q[0] < 0) continue;
-    int k = q[3] < 0 ? 3 : 4;
+    int k = nverts(q);
     for (int j = 0; j < k; j++)
       if (nb[4 * e + j] < 0) link_edge(t, conn, e, j, k);
   }
@@ -95,7 +101,7 @@ aq_status aq_q_topo_update(aq_q_topo *t, const aq_mesh2d *m, const uint8_t *chan
     if (!changed[e]) continue;
     const int32_t *q = old_conn + 4 * e;
     if (q[0] < 0) continue;
-    int k = q[3] < 0 ? 3 : 4;
+    int k = nverts(q);
     for (int j = 0; j < k; j++) {
       int32_t v = q[j];
       for (int32_t i = t->start[v]; i < t->end[v]; i++)
@@ -110,7 +116,7 @@ aq_status aq_q_topo_update(aq_q_topo *t, const aq_mesh2d *m, const uint8_t *chan
     if (!changed[e]) continue;
     const int32_t *q = conn + 4 * e;
     if (q[0] < 0) continue;
-    int k = q[3] < 0 ? 3 : 4;
+    int k = nverts(q);
     for (int j = 0; j < k; j++) {
       int32_t v = q[j];
       if (t->end[v] >= t->start[v + 1]) return aq_q_topo_build(t, m);
@@ -125,7 +131,7 @@ aq_status aq_q_topo_update(aq_q_topo *t, const aq_mesh2d *m, const uint8_t *chan
     const int32_t *q = conn + 4 * e;
     t->nbr[4 * e] = t->nbr[4 * e + 1] = t->nbr[4 * e + 2] = t->nbr[4 * e + 3] = -1;
     if (q[0] < 0) continue;
-    int k = q[3] < 0 ? 3 : 4;
+    int k = nverts(q);
     for (int j = 0; j < k; j++) link_edge(t, conn, e, j, k);
   }
   return AQ_OK;
@@ -175,20 +181,20 @@ aq_status aq_q_topo_check(const aq_q_topo *t, const aq_mesh2d *m) {
   for (int32_t e = 0; e < ne; e++) {
     const int32_t *q = conn + 4 * e;
     if (q[0] < 0) continue;
-    int k = q[3] < 0 ? 3 : 4;
+    int k = nverts(q);
     for (int j = 0; j < k; j++) {
       int32_t a = q[j], b = q[j + 1 < k ? j + 1 : 0], f = t->nbr[4 * e + j];
       int32_t found = -1;
       for (int32_t i = t->start[b]; i < t->end[b]; i++) {
         int32_t g = t->list[i] >> 2, c = t->list[i] & 3;
         const int32_t *r = conn + 4 * g;
-        int kg = r[3] < 0 ? 3 : 4;
+        int kg = nverts(r);
         if (g != e && r[c + 1 < kg ? c + 1 : 0] == a) found = g;
       }
       if (f != found) return AQ_ERR_INTERNAL;
       if (f >= 0) {
         const int32_t *r = conn + 4 * f;
-        int kf = r[3] < 0 ? 3 : 4, back = 0;
+        int kf = nverts(r), back = 0;
         for (int c = 0; c < kf; c++) back |= t->nbr[4 * f + c] == e && r[c] == b;
         if (!back) return AQ_ERR_INTERNAL;
       }
