@@ -8,7 +8,8 @@
  *
  * Each mesh is converted N times from a fresh triangle mesh; the line
  * gives the fastest run's CPU time (the machine may be busy) and the
- * quality figures, which are the same in every run. */
+ * quality figures, which are the same in every run.  Exit status 1 if
+ * an input could not be meshed or converted. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -80,7 +81,9 @@ static void unmake(input *in) {
   in->mod = NULL;
 }
 
-static void bench(const char *name, input *in, int repeat) {
+/* 1 if the conversion ran; 0 (after a message) if the input could not be
+ * meshed or converted. */
+static int bench(const char *name, input *in, int repeat) {
   double best = INFINITY, best_wall = INFINITY;
   int32_t nt = 0, nn0 = 0;
   aq_status s = AQ_OK;
@@ -89,9 +92,10 @@ static void bench(const char *name, input *in, int repeat) {
   aq_quad_stats all;
   for (int r = 0; r < repeat && s == AQ_OK; r++) {
     if (!make(in, &d)) {
-      printf("%-10s cannot mesh: %s\n", name, d.msg[0] ? d.msg : "cannot read the file");
+      if (d.line > 0) printf("%-10s cannot mesh: %s:%d: %s\n", name, d.file, d.line, d.msg);
+      else printf("%-10s cannot mesh: %s\n", name, d.msg[0] ? d.msg : "cannot read the file");
       unmake(in);
-      return;
+      return 0;
     }
     nt = in->m->nelems;
     nn0 = in->m->nnodes;
@@ -108,7 +112,7 @@ static void bench(const char *name, input *in, int repeat) {
   }
   if (s != AQ_OK) {
     printf("%-10s triangles %7d | %s: %s\n", name, nt, aq_strerror(s), d.msg);
-    return;
+    return 0;
   }
   printf("%-10s triangles %7d quads %7d  best of %d: wall %.3f s  cpu %.3f s  %.0f quads/s (cpu)\n",
          name, nt, all.quads, repeat, best_wall, best, all.quads / best);
@@ -116,6 +120,7 @@ static void bench(const char *name, input *in, int repeat) {
          "", all.sj_min, all.sj_mean, all.sj_ge_0_5, all.max_angle_deg, all.irregular_share,
          100.0 * ((double)in->m->nnodes / nn0 - 1.0));
   unmake(in);
+  return 1;
 }
 
 int main(int argc, char **argv) {
@@ -123,12 +128,12 @@ int main(int argc, char **argv) {
   int repeat = rep ? atoi(rep) : 3;
   if (repeat < 1) repeat = 1;
   input lattice = {NULL, NULL, NULL, NULL, NULL};
-  bench("lattice", &lattice, repeat);
+  int ok = bench("lattice", &lattice, repeat);
   for (int i = 1; i < argc; i++) {
     input in = {argv[i], NULL, NULL, NULL, NULL};
     const char *base = strrchr(argv[i], '/');
-    bench(base ? base + 1 : argv[i], &in, repeat);
+    ok &= bench(base ? base + 1 : argv[i], &in, repeat);
     free(in.text);
   }
-  return 0;
+  return ok ? 0 : 1;
 }
