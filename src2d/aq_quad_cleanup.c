@@ -292,6 +292,7 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t) {
   c.m = m;
   c.bnd = bnd;
   int32_t ne = m->nelems;
+  if (ne <= 0) return AQ_OK;
   aq_status s = aq_q_bnd_csr(bnd, &c.bstart, &c.blist);
   c.val = aq_big_alloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
   c.ideal = aq_big_alloc((size_t)m->nnodes + 1);
@@ -310,8 +311,21 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t) {
     /* valences are kept up to date by the moves; ideal valences depend on
      * angle sums, which the moves do not change */
     valences(&c);
-    memset(wl, 1, (size_t)ne);
-    for (int32_t e = 0; e < ne; e++) eq[e] = m->conn[4 * e] < 0 ? -1.0 : qsj(m, m->conn + 4 * e);
+    /* the first pass visits the quads where a move can apply: a node off
+     * its ideal valence (every move needs one), a poor quad or a flat
+     * corner (repairs) */
+    for (int32_t e = 0; e < ne; e++) {
+      const int32_t *q = m->conn + 4 * e;
+      wl[e] = 0;
+      if (q[0] < 0) {
+        eq[e] = -1.0;
+        continue;
+      }
+      eq[e] = qsj(m, q);
+      for (int j = 0; j < 4; j++)
+        if (c.val[q[j]] != c.ideal[q[j]]) wl[e] = 1;
+      if (eq[e] <= 0.05 || !corners_ok(m, q)) wl[e] = 1;
+    }
   }
   for (int pass = 0; pass < 8 && s == AQ_OK; pass++) {
     /* adjacency and node -> corner lists at the start of the pass (dead
@@ -320,6 +334,13 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t) {
     if (s != AQ_OK) break;
     c.nbr = t->nbr;
     const int32_t *st = t->start, *en = t->end, *li = t->list;
+    if (pass == 0) /* and their neighbours: each edge is tried from the
+                    * same side as when every quad is visited */
+      for (int32_t e = 0; e < ne; e++)
+        for (int j = 0; j < 4 && wl[e] == 1; j++) {
+          int32_t f = c.nbr[4 * e + j];
+          if (f >= 0 && !wl[f]) wl[f] = 2;
+        }
     memset(c.touched, 0, (size_t)ne);
     memcpy(old, m->conn, sizeof(int32_t) * 4 * (size_t)ne);
     int changed = 0;
