@@ -165,31 +165,42 @@ static double shortest_edge(const sm_ctx *c, int32_t v) {
 }
 
 /* Try placing v at xy (interior) or at parameter u (segment node); keep
- * it if the local worst quality stays acceptable.  Returns 1 if kept. */
-static int try_move(sm_ctx *c, int32_t v, const double xy[2], double u, double old_q,
+ * it if the local worst quality stays acceptable: at least floor_q, or
+ * at least the old worst quality *old_q when that was lower, and v does
+ * not come closer than 0.2 spacings to a neighbour it was farther from.
+ * *old_q may be NAN (not known yet): it is then computed only when the
+ * new place does not clear floor_q, and stored.  Returns 1 if kept. */
+static int try_move(sm_ctx *c, int32_t v, const double xy[2], double u, double *old_q,
                     double floor_q) {
   aq_mesh2d *m = c->m;
   double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u[v];
-  double lmin0 = shortest_edge(c, v);
+  double nx = xy[0], ny = xy[1];
   if (c->movable[v] == 2) {
     double p[2];
     aq_boundary_eval(c->bnd, m->node_seg[v], u, p);
-    m->xy[2 * v] = p[0];
-    m->xy[2 * v + 1] = p[1];
-    m->node_u[v] = u;
-  } else {
-    m->xy[2 * v] = xy[0];
-    m->xy[2 * v + 1] = xy[1];
+    nx = p[0];
+    ny = p[1];
   }
+  m->xy[2 * v] = nx;
+  m->xy[2 * v + 1] = ny;
+  m->node_u[v] = c->movable[v] == 2 ? u : ou;
   double q = local_min(c, v);
-  double need = old_q < floor_q ? old_q : floor_q;
   double lmin = shortest_edge(c, v), lfloor = 0.2 * m->spacing[v];
-  int collapse = lmin < lfloor && lmin < lmin0;
-  if (!collapse && q >= need - 1e-12 && (q > 0.0 || q > old_q + 1e-12)) return 1;
+  /* the common case: good enough whatever the old place was like */
+  if (q >= floor_q && q > 0.0 && lmin >= lfloor) return 1;
+  /* otherwise compare with the old place */
   m->xy[2 * v] = ox;
   m->xy[2 * v + 1] = oy;
   m->node_u[v] = ou;
-  return 0;
+  if (isnan(*old_q)) *old_q = local_min(c, v);
+  double lmin0 = shortest_edge(c, v);
+  double need = *old_q < floor_q ? *old_q : floor_q;
+  int collapse = lmin < lfloor && lmin < lmin0;
+  if (collapse || q < need - 1e-12 || !(q > 0.0 || q > *old_q + 1e-12)) return 0;
+  m->xy[2 * v] = nx;
+  m->xy[2 * v + 1] = ny;
+  m->node_u[v] = c->movable[v] == 2 ? u : ou;
+  return 1;
 }
 
 /* Parameter that moves segment node v closest to the point t. */
@@ -278,7 +289,8 @@ static void optimise_node(sm_ctx *c, int32_t v) {
         if (u < lo || u > hi) continue;
       }
       double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u[v];
-      if (try_move(c, v, xy, u, best, 1.0)) {
+      double qb = best;
+      if (try_move(c, v, xy, u, &qb, 1.0)) {
         double q = local_min(c, v);
         if (q > best + 1e-9) {
           best = q;
@@ -322,12 +334,12 @@ aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes, aq_q_
         double tx = t[0] - x0, ty = t[1] - y0;
         if (tx * tx + ty * ty <= 1e-10 * (lx * lx + ly * ly)) continue;
       }
-      double q0 = local_min(&c, v);
+      double q0 = NAN; /* worst quality at the old place, when needed */
       double u = c.movable[v] == 2 ? u_towards(&c, v, t) : 0.0;
-      if (!try_move(&c, v, t, u, q0, AQ_SMOOTH_FLOOR)) {
+      if (!try_move(&c, v, t, u, &q0, AQ_SMOOTH_FLOOR)) {
         double h[2] = {0.5 * (t[0] + m->xy[2 * v]), 0.5 * (t[1] + m->xy[2 * v + 1])};
         double uh = 0.5 * (u + m->node_u[v]);
-        try_move(&c, v, h, uh, q0, AQ_SMOOTH_FLOOR);
+        try_move(&c, v, h, uh, &q0, AQ_SMOOTH_FLOOR);
       }
       if (!active) continue;
       double dx = m->xy[2 * v] - x0, dy = m->xy[2 * v + 1] - y0;
