@@ -67,6 +67,35 @@ static double local_min(const sm_ctx *c, int32_t v) {
   return q;
 }
 
+/* local_min, but it may stop as soon as it finds a corner at or below
+ * thr (the value returned is then one at or below thr, not the
+ * minimum).  The search starts at the quad *first of v's list (the one
+ * that was worst last time, which is likely worst again) and leaves the
+ * worst one found there. */
+static double local_min_above(const sm_ctx *c, int32_t v, double thr, int32_t *first) {
+  const double *x = c->m->xy;
+  int32_t k0 = c->start[v], nk = c->end[v] - k0;
+  double q = 1.0;
+  for (int32_t r = 0; r < nk; r++) {
+    int32_t k = k0 + (*first + r) % nk;
+    const int32_t *e = c->m->conn + 4 * (c->list[k] >> 2);
+    int i = c->list[k] & 3;
+    const double *p0 = x + 2 * e[i], *p1 = x + 2 * e[(i + 1) & 3];
+    const double *p2 = x + 2 * e[(i + 2) & 3], *p3 = x + 2 * e[(i + 3) & 3];
+    double s = corner_fast(p3, p0, p1), s1 = corner_fast(p0, p1, p2), s3 = corner_fast(p2, p3, p0);
+    if (s1 < s) s = s1;
+    if (s3 < s) s = s3;
+    if (s < q) {
+      q = s;
+      if (q <= thr) {
+        *first = k - k0;
+        return q;
+      }
+    }
+  }
+  return q;
+}
+
 static aq_status sm_init(sm_ctx *c, aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t) {
   memset(c, 0, sizeof *c);
   c->m = m;
@@ -169,9 +198,10 @@ static double shortest_edge(const sm_ctx *c, int32_t v) {
  * at least the old worst quality *old_q when that was lower, and v does
  * not come closer than 0.2 spacings to a neighbour it was farther from.
  * *old_q may be NAN (not known yet): it is then computed only when the
- * new place does not clear floor_q, and stored.  Returns 1 if kept. */
+ * new place does not clear floor_q, and stored.  Returns 1 if kept, with
+ * the worst quality at the new place in *new_q (when not NULL). */
 static int try_move(sm_ctx *c, int32_t v, const double xy[2], double u, double *old_q,
-                    double floor_q) {
+                    double floor_q, double *new_q) {
   aq_mesh2d *m = c->m;
   double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u[v];
   double nx = xy[0], ny = xy[1];
@@ -186,6 +216,7 @@ static int try_move(sm_ctx *c, int32_t v, const double xy[2], double u, double *
   m->node_u[v] = c->movable[v] == 2 ? u : ou;
   double q = local_min(c, v);
   double lmin = shortest_edge(c, v), lfloor = 0.2 * m->spacing[v];
+  if (new_q) *new_q = q;
   /* the common case: good enough whatever the old place was like */
   if (q >= floor_q && q > 0.0 && lmin >= lfloor) return 1;
   /* otherwise compare with the old place */
@@ -200,6 +231,50 @@ static int try_move(sm_ctx *c, int32_t v, const double xy[2], double u, double *
   m->xy[2 * v] = nx;
   m->xy[2 * v + 1] = ny;
   m->node_u[v] = c->movable[v] == 2 ? u : ou;
+  return 1;
+}
+
+/* Pattern-search step: place v at xy (interior) or at parameter u
+ * (segment node) and keep it if its worst quality rises above best (by
+ * more than 1e-9; *q is then the new value) without v coming closer than
+ * 0.2 spacings to a neighbour it was farther from.  Returns 1 if kept.
+ * (try_move with floor 1 followed by the comparison, but a place that is
+ * no better is rejected at its first corner at or below best.) */
+static int try_better(sm_ctx *c, int32_t v, const double xy[2], double u, double best, double *q,
+                      int32_t *first) {
+  aq_mesh2d *m = c->m;
+  double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u[v];
+  double nx = xy[0], ny = xy[1];
+  if (c->movable[v] == 2) {
+    double p[2];
+    aq_boundary_eval(c->bnd, m->node_seg[v], u, p);
+    nx = p[0];
+    ny = p[1];
+  }
+  m->xy[2 * v] = nx;
+  m->xy[2 * v + 1] = ny;
+  m->node_u[v] = c->movable[v] == 2 ? u : ou;
+  double nq = local_min_above(c, v, best + 1e-9, first);
+  int keep = nq > best + 1e-9;
+  if (keep) {
+    double lmin = shortest_edge(c, v), lfloor = 0.2 * m->spacing[v];
+    if (lmin < lfloor) {
+      m->xy[2 * v] = ox;
+      m->xy[2 * v + 1] = oy;
+      keep = !(lmin < shortest_edge(c, v));
+      if (keep) {
+        m->xy[2 * v] = nx;
+        m->xy[2 * v + 1] = ny;
+      }
+    }
+  }
+  if (!keep) {
+    m->xy[2 * v] = ox;
+    m->xy[2 * v + 1] = oy;
+    m->node_u[v] = ou;
+    return 0;
+  }
+  *q = nq;
   return 1;
 }
 
@@ -274,12 +349,16 @@ static void optimise_node(sm_ctx *c, int32_t v) {
     n++;
   }
   if (!n) return;
-  double step = 0.2 * len / n;
+  double step = 0.2 * len / n, dir[8][2];
+  int32_t first = 0;
+  for (int d = 0; d < 8; d++) {
+    dir[d][0] = cos(d * 0.7853981633974483);
+    dir[d][1] = sin(d * 0.7853981633974483);
+  }
   for (int it = 0; it < 24 && step > 1e-4 * len / n; it++) {
     int improved = 0;
     for (int d = 0; d < 8; d++) {
-      double ang = d * 0.7853981633974483;
-      double xy[2] = {m->xy[2 * v] + step * cos(ang), m->xy[2 * v + 1] + step * sin(ang)};
+      double xy[2] = {m->xy[2 * v] + step * dir[d][0], m->xy[2 * v + 1] + step * dir[d][1]};
       double u = m->node_u[v];
       if (c->movable[v] == 2) {
         if (d >= 2) break;
@@ -288,18 +367,9 @@ static void optimise_node(sm_ctx *c, int32_t v) {
         u += (d == 0 ? 1 : -1) * step / (len / n) * 0.25 * (hi - lo);
         if (u < lo || u > hi) continue;
       }
-      double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u[v];
-      double qb = best;
-      if (try_move(c, v, xy, u, &qb, 1.0)) {
-        double q = local_min(c, v);
-        if (q > best + 1e-9) {
-          best = q;
-          improved = 1;
-          break;
-        }
-        m->xy[2 * v] = ox;
-        m->xy[2 * v + 1] = oy;
-        m->node_u[v] = ou;
+      if (try_better(c, v, xy, u, best, &best, &first)) {
+        improved = 1;
+        break;
       }
     }
     if (!improved) step *= 0.5;
@@ -336,10 +406,10 @@ aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes, aq_q_
       }
       double q0 = NAN; /* worst quality at the old place, when needed */
       double u = c.movable[v] == 2 ? u_towards(&c, v, t) : 0.0;
-      if (!try_move(&c, v, t, u, &q0, AQ_SMOOTH_FLOOR)) {
+      if (!try_move(&c, v, t, u, &q0, AQ_SMOOTH_FLOOR, NULL)) {
         double h[2] = {0.5 * (t[0] + m->xy[2 * v]), 0.5 * (t[1] + m->xy[2 * v + 1])};
         double uh = 0.5 * (u + m->node_u[v]);
-        try_move(&c, v, h, uh, &q0, AQ_SMOOTH_FLOOR);
+        try_move(&c, v, h, uh, &q0, AQ_SMOOTH_FLOOR, NULL);
       }
       if (!active) continue;
       double dx = m->xy[2 * v] - x0, dy = m->xy[2 * v + 1] - y0;
