@@ -5,7 +5,8 @@
  * -> the single residual of an odd domain moved to an outer edge ->
  * quads built from the pairs -> leftover triangles removed by templates
  * -> clean-up, a first smoothing, clean-up again (swaps and collapses are
- * judged on smoothed shapes) -> smoothing -> figures per domain.
+ * judged on smoothed shapes) -> smoothing -> a last clean-up and, around
+ * what it changed, a last smoothing -> figures per domain.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -222,11 +223,18 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   aq_qt_free(&c);
   if (s == AQ_OK) s = aq_quad_remove_triangles(m, bnd, tpts, d);
   /* clean-up judges quads by their shape, so it runs again once the
-   * nodes have been smoothed */
-  if (s == AQ_OK && o.cleanup) s = aq_quad_cleanup(m, bnd, &topo);
-  if (s == AQ_OK && o.cleanup && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, 3, &topo);
-  if (s == AQ_OK && o.cleanup) s = aq_quad_cleanup(m, bnd, &topo);
-  if (s == AQ_OK && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, o.smoothing_passes, &topo);
+   * nodes have been smoothed: swaps that smoothing made possible, down to
+   * quads of sj 0.05 that the next smoothing lifts (on the 203 random
+   * models of test_quad the rounds after smoothing cut the models with
+   * over 20% irregular interior nodes from 41 to 20) */
+  if (s == AQ_OK && o.cleanup) s = aq_quad_cleanup(m, bnd, &topo, 0.15, NULL);
+  if (s == AQ_OK && o.cleanup && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, 3, &topo, NULL);
+  if (s == AQ_OK && o.cleanup) s = aq_quad_cleanup(m, bnd, &topo, 0.05, NULL);
+  if (s == AQ_OK && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, o.smoothing_passes, &topo, NULL);
+  uint8_t *late = NULL; /* nodes the last clean-up changed around */
+  if (s == AQ_OK && o.cleanup) s = aq_quad_cleanup(m, bnd, &topo, 0.05, &late);
+  if (s == AQ_OK && late && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, 3, &topo, late);
+  free(late);
   /* a quad still not convex: one more round of clean-up (now on smoothed
    * positions) and smoothing */
   for (int round = 0; round < 4 && s == AQ_OK && o.cleanup; round++) {
@@ -243,11 +251,11 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
      * hexagon re-split of the mixed-mesh stage, then the ring split */
     s = aq_quad_remove_triangles(m, bnd, tpts, d);
     topo.valid = 0;
-    if (s == AQ_OK) s = aq_quad_cleanup(m, bnd, &topo);
+    if (s == AQ_OK) s = aq_quad_cleanup(m, bnd, &topo, 0.15, NULL);
     int nring = 0;
     if (s == AQ_OK && round > 0) s = aq_quad_ring_repair(m, tpts, &nring);
     topo.valid = 0; /* (the ring split may have changed it) */
-    if (s == AQ_OK) s = aq_quad_smooth(m, bnd, o.smoothing_passes > 0 ? o.smoothing_passes : 4, &topo);
+    if (s == AQ_OK) s = aq_quad_smooth(m, bnd, o.smoothing_passes > 0 ? o.smoothing_passes : 4, &topo, NULL);
   }
   if (s == AQ_OK) {
     for (int32_t e = 0; e < m->nelems && s == AQ_OK; e++) {

@@ -10,7 +10,11 @@
  *     replaced by another diagonal of their hexagon when that lowers the
  *     total deviation of node valences from their ideal (interior 4;
  *     boundary nodes round(angle / 90 degrees)), or repairs a quad that
- *     is not convex;
+ *     is not convex.  One quad too many at a boundary or interface node
+ *     counts half: it only narrows angles there (60 rather than 90
+ *     degrees on a straight boundary), and the irregular nodes that
+ *     matter are the interior ones, so a swap may move an interior
+ *     node's extra edge onto the boundary;
  *   - quad collapse: a quad whose two opposite corners are interior nodes
  *     of valence 3 is removed by merging those two nodes.
  * The first pass visits every quad, later ones only the quads around the
@@ -33,10 +37,29 @@ typedef struct cl_ctx {
   int8_t *ideal;     /* [nn] ideal valence */
   uint8_t *touched;  /* [ne] changed in this pass */
   uint8_t *dead;     /* [nn] node removed */
+  double new_sj;     /* a swap may not make a quad worse than this */
 } cl_ctx;
 
 static double qsj(const aq_mesh2d *m, const int32_t *q) {
   return aq_q_quad_sj(m->xy, q);
+}
+
+/* Quality of quad e from the cache eq (NAN: not measured yet). */
+static double eq_of(const aq_mesh2d *m, double *eq, int32_t e) {
+  if (isnan(eq[e])) eq[e] = qsj(m, m->conn + 4 * e);
+  return eq[e];
+}
+
+/* 1 if every corner of q has a scaled Jacobian above 0.06, told without
+ * square roots (0 may also mean "not sure": measure it then). */
+static int clearly_sound(const double *xy, const int32_t *q) {
+  for (int i = 0; i < 4; i++) {
+    const double *a = xy + 2 * q[(i + 3) & 3], *b = xy + 2 * q[i], *d = xy + 2 * q[(i + 1) & 3];
+    double ux = d[0] - b[0], uy = d[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
+    double cr = ux * vy - uy * vx;
+    if (!(cr > 0.0 && cr * cr > 0.0036 * (ux * ux + uy * uy) * (vx * vx + vy * vy))) return 0;
+  }
+  return 1;
 }
 
 /* 0 if a corner of q at a node that cannot move freely is nearly
@@ -82,9 +105,12 @@ static int cl_open(const cl_ctx *c, int32_t e, int j) {
   return aq_q_bnd_edge(c->bnd, c->bstart, c->blist, c->m->nbnodes, a, b) < 0;
 }
 
+/* Cost of v's valence (after a change by dv) in half units: 2 per quad
+ * off the ideal, 1 for a single extra quad at a non-interior node. */
 static int dev(const cl_ctx *c, int32_t v, int dv) {
   int d = c->val[v] + dv - c->ideal[v];
-  return d < 0 ? -d : d;
+  if (d == 1 && c->m->node_kind[v] != AQ_NODE_INTERIOR) return 1;
+  return 2 * (d < 0 ? -d : d);
 }
 
 /* 1 if p and r are joined by an edge, or if that cannot be told safely
@@ -107,7 +133,7 @@ static int connected(const cl_ctx *c, int32_t p, int32_t r, const int32_t *st, c
 
 /* Diagonal swap across edge j of e; returns 1 if applied. */
 static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_t *en,
-                    const int32_t *li, const double *eq) {
+                    const int32_t *li, double *eq) {
   aq_mesh2d *m = c->m;
   int32_t f = c->nbr[4 * e + j];
   if (c->touched[e] || c->touched[f]) return 0;
@@ -134,7 +160,7 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
     vgain[i] = old_cost + dev(c, h[i], 0) + dev(c, h[i + 3], 0) -
                (dev(c, u, -1) + dev(c, w, -1) + dev(c, h[i], 1) + dev(c, h[i + 3], 1));
   /* (eq: qualities at the start of the pass, valid for untouched quads) */
-  double old_q = eq ? fmin(eq[e], eq[f]) : fmin(qsj(m, qe), qsj(m, qf));
+  double old_q = fmin(eq_of(m, eq, e), eq_of(m, eq, f));
   if (vgain[1] <= 0 && vgain[2] <= 0 && old_q > 0.05 && corners_ok(m, qe) && corners_ok(m, qf))
     return 0;
   int bad_old = !corners_ok(m, qe) || !corners_ok(m, qf);
@@ -154,8 +180,8 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
     int cost_old = old_cost + dev(c, p, 0) + dev(c, r, 0);
     int cost_new = dev(c, u, -1) + dev(c, w, -1) + dev(c, p, 1) + dev(c, r, 1);
     double gain = (double)(cost_old - cost_new);
-    if (old_q <= 0.05 && nq > old_q + 0.05) gain += 10.0; /* repairs a bad quad */
-    else if (nq < 0.15) continue; /* do not create poor quads */
+    if (old_q <= 0.05 && nq > old_q + 0.05) gain += 20.0; /* repairs a bad quad */
+    else if (nq < c->new_sj) continue; /* do not create poor quads */
     if (gain > best_gain || (gain == best_gain && gain > 0 && nq > best_q)) {
       best_gain = gain;
       best = i;
@@ -286,12 +312,15 @@ static aq_status compact_mesh(cl_ctx *c) {
   return s;
 }
 
-aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t) {
+aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t, double new_sj,
+                          uint8_t **near) {
   cl_ctx c;
   memset(&c, 0, sizeof c);
   c.m = m;
   c.bnd = bnd;
+  c.new_sj = new_sj;
   int32_t ne = m->nelems;
+  if (near) *near = NULL;
   if (ne <= 0) return AQ_OK;
   aq_status s = aq_q_bnd_csr(bnd, &c.bstart, &c.blist);
   c.val = aq_big_alloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
@@ -307,6 +336,7 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t) {
   int32_t *old = aq_big_alloc(sizeof(int32_t) * (4 * (size_t)ne + 1));
   if (!c.val || !c.ideal || !c.dead || !c.touched || !wl || !eq || !old) s = AQ_ERR_NOMEM;
   int any_change = 0;
+  uint8_t *nf = NULL; /* nodes of changed quads (for *near) */
   if (s == AQ_OK) {
     /* valences are kept up to date by the moves; ideal valences depend on
      * angle sums, which the moves do not change */
@@ -321,10 +351,11 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t) {
         eq[e] = -1.0;
         continue;
       }
-      eq[e] = qsj(m, q);
+      eq[e] = NAN; /* measured when needed */
       for (int j = 0; j < 4; j++)
         if (c.val[q[j]] != c.ideal[q[j]]) wl[e] = 1;
-      if (eq[e] <= 0.05 || !corners_ok(m, q)) wl[e] = 1;
+      if (!wl[e] && !clearly_sound(m->xy, q) && eq_of(m, eq, e) <= 0.05) wl[e] = 1;
+      if (!corners_ok(m, q)) wl[e] = 1;
     }
   }
   for (int pass = 0; pass < 8 && s == AQ_OK; pass++) {
@@ -363,7 +394,8 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t) {
         if (!cl_open(&c, e, j)) continue;
         int32_t f = c.nbr[4 * e + j];
         if (m->conn[4 * f] < 0) continue;
-        if (f < e && wl[f] && !c.touched[f] && eq[e] > 0.05 && eq[f] > 0.05) continue;
+        if (f < e && wl[f] && !c.touched[f] && eq_of(m, eq, e) > 0.05 && eq_of(m, eq, f) > 0.05)
+          continue;
         changed += try_swap(&c, e, j, st, en, li, eq);
       }
     }
@@ -382,20 +414,29 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t) {
     s = aq_q_topo_update(t, m, c.touched, old);
     if (s != AQ_OK) break;
     memset(wl, 0, (size_t)ne);
-    for (int32_t e = 0; e < ne; e++) {
+    if (near && !nf && !(nf = aq_big_calloc((size_t)m->nnodes + 1, 1))) s = AQ_ERR_NOMEM;
+    for (int32_t e = 0; e < ne && s == AQ_OK; e++) {
       if (!c.touched[e] || m->conn[4 * e] < 0) continue;
       eq[e] = qsj(m, m->conn + 4 * e);
       for (int j = 0; j < 4; j++) {
         int32_t v = m->conn[4 * e + j];
+        if (nf) nf[v] = 1;
         for (int32_t i = t->start[v]; i < t->end[v]; i++) wl[t->list[i] >> 2] = 1;
       }
     }
   }
   /* dead quads and nodes dropped once, at the end (renumbers) */
   if (s == AQ_OK && any_change) {
+    if (nf) { /* renumbered the way compact_mesh renumbers the nodes */
+      int32_t k = 0;
+      for (int32_t v = 0; v < m->nnodes; v++)
+        if (!(c.dead[v] && v >= m->nbnodes)) nf[k++] = nf[v];
+    }
     t->valid = 0;
     s = compact_mesh(&c);
   }
+  if (s == AQ_OK && near) *near = nf;
+  else free(nf);
   free(wl);
   free(eq);
   free(old);

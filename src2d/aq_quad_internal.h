@@ -142,12 +142,23 @@ aq_status aq_q_topo_check(const aq_q_topo *t, const aq_mesh2d *m);
 void aq_q_topo_free(aq_q_topo *t);
 
 /* Stage 4: topological clean-up of an all-quad mesh.  t: built here if
- * not valid; left valid if the last pass changed nothing. */
-aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t);
+ * not valid; left valid if the last pass changed nothing.  new_sj: a
+ * swap (other than a repair) may not make a quad with a scaled Jacobian
+ * below this at the current node positions (0.15 before any smoothing;
+ * lower once smoothing follows and has already settled the mesh).
+ * near (if not NULL): Out, owned by the caller, NULL if no move was
+ * made, else a flag per node (numbering after the clean-up) set at the
+ * nodes of the quads the moves changed. */
+aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t, double new_sj,
+                          uint8_t **near);
 
 /* Stage 5: smoothing of an all-quad mesh (never inverts an element).
- * t: built here if not valid; the connectivity is not changed. */
-aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes, aq_q_topo *t);
+ * t: built here if not valid; the connectivity is not changed.  seed:
+ * NULL to smooth every node, else a flag per node: the first pass visits
+ * the flagged nodes only (later passes the nodes near those that moved),
+ * and the poor-quad search only quads with a flagged node. */
+aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes, aq_q_topo *t,
+                         const uint8_t *seed);
 
 /* Ring split of every quad with a straight or reflex corner at a
  * non-interior node: the quad becomes four ring quads and an inner quad

@@ -376,7 +376,8 @@ static void optimise_node(sm_ctx *c, int32_t v) {
   }
 }
 
-aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes, aq_q_topo *topo) {
+aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes, aq_q_topo *topo,
+                         const uint8_t *seed) {
   sm_ctx c;
   aq_status s = sm_init(&c, m, bnd, topo);
   if (s != AQ_OK) {
@@ -388,7 +389,23 @@ aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes, aq_q_
    * chasing smaller moves kept tens of thousands of nodes busy on a
    * regular grid; 1% already changed the worst quads of some models) */
   uint8_t *active = aq_big_alloc((size_t)m->nnodes + 1);
-  if (active) memset(active, 1, (size_t)m->nnodes + 1);
+  uint8_t *ring = NULL; /* seed and the nodes of the quads around seeds */
+  if (seed) {
+    ring = aq_big_calloc((size_t)m->nnodes + 1, 1);
+    if (!ring) {
+      free(active);
+      sm_free(&c);
+      return AQ_ERR_NOMEM;
+    }
+    for (int32_t v = 0; v < m->nnodes; v++)
+      if (seed[v])
+        for (int32_t k = c.start[v]; k < c.end[v]; k++) {
+          const int32_t *q = m->conn + 4 * (c.list[k] >> 2);
+          for (int j = 0; j < 4; j++) ring[q[j]] = 1;
+        }
+  }
+  if (active && ring) memcpy(active, ring, (size_t)m->nnodes);
+  else if (active) memset(active, 1, (size_t)m->nnodes + 1);
   for (int p = 0; p < passes; p++) {
     int any = 0;
     for (int32_t v = 0; v < m->nnodes; v++) {
@@ -434,13 +451,16 @@ aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes, aq_q_
   /* worst quads: local optimisation of their nodes (the list of poor
    * quads is found once; later rounds revisit only those) */
   int32_t nbad = 0, *bad = aq_big_alloc(sizeof(int32_t) * ((size_t)m->nelems + 1));
-  for (int32_t e = 0; e < m->nelems; e++)
+  for (int32_t e = 0; e < m->nelems; e++) {
+    const int32_t *q = m->conn + 4 * e;
+    if (ring && !(ring[q[0]] | ring[q[1]] | ring[q[2]] | ring[q[3]])) continue;
     if (quad_sj(m, e) < AQ_SMOOTH_POOR) {
       if (bad) bad[nbad++] = e;
       else
         for (int j = 0; j < 4; j++)
           if (c.movable[m->conn[4 * e + j]]) optimise_node(&c, m->conn[4 * e + j]);
     }
+  }
   for (int round = 0; round < 3 && bad; round++)
     for (int32_t i = 0; i < nbad; i++) {
       int32_t e = bad[i];
@@ -451,6 +471,7 @@ aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes, aq_q_
       }
     }
   free(bad);
+  free(ring);
   sm_free(&c);
   return AQ_OK;
 }

@@ -181,6 +181,7 @@ static void run_fixture(const char *name, const aq_trifix_opts *o, targets want)
 
 typedef struct pipe_sum {
   int runs, ok, quad_err, nq, fail;
+  int over_irr, over_grow; /* models above 20% irregular, above 2% node growth */
   double sj_min, sj_mean_min, ge05_min, irr_max, ang_max, grow_max, sum_mean;
   double last_grow; /* node growth of the last model run (0 if it did not convert) */
 } pipe_sum;
@@ -253,6 +254,8 @@ static void run_model(const char *name, const char *text, int parity, int square
     if (all.irregular_share > ps->irr_max) ps->irr_max = all.irregular_share;
     if (all.max_angle_deg > ps->ang_max) ps->ang_max = all.max_angle_deg;
     if (grow > ps->grow_max) ps->grow_max = grow;
+    ps->over_irr += all.irregular_share > 0.20;
+    ps->over_grow += grow > 0.02;
     ps->last_grow = grow;
     AQ_CHECK_MSG(all.sj_min > 0.0, "%s: sj_min %.3f", name, all.sj_min);
     if (getenv("AQ_QUAD_VERBOSE") && all.sj_min < 0.3)
@@ -286,10 +289,11 @@ static void run_model(const char *name, const char *text, int parity, int square
 
 static void print_sum(const char *what, const pipe_sum *ps) {
   printf("%-22s runs %3d ok %3d quad-err %2d | sj min %.3f, worst mean %.3f, all mean %.3f, "
-         "worst >=.5 %.4f, max angle %.1f, irr max %.3f, node growth max %.2f%%\n",
+         "worst >=.5 %.4f, max angle %.1f, irr max %.3f (%d over 0.20), node growth max %.2f%% "
+         "(%d over 2%%)\n",
          what, ps->runs, ps->ok, ps->quad_err, ps->sj_min, ps->sj_mean_min,
          ps->nq ? ps->sum_mean / ps->nq : 0.0, ps->ge05_min, ps->ang_max, ps->irr_max,
-         100.0 * ps->grow_max);
+         ps->over_irr, 100.0 * ps->grow_max, ps->over_grow);
 }
 
 static void pipeline_tests(void) {
