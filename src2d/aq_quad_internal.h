@@ -155,8 +155,9 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t, do
 /* Stage 5: smoothing of an all-quad mesh (never inverts an element).
  * t: built here if not valid; the connectivity is not changed.  seed:
  * NULL to smooth every node, else a flag per node: the first pass visits
- * the flagged nodes only (later passes the nodes near those that moved),
- * and the poor-quad search only quads with a flagged node. */
+ * the flagged nodes and the nodes of their quads (later passes the nodes
+ * near those that moved), and the poor-quad search only the quads with
+ * one of those nodes or a node that moved. */
 aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes, aq_q_topo *t,
                          const uint8_t *seed);
 

@@ -389,7 +389,8 @@ aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes, aq_q_
    * chasing smaller moves kept tens of thousands of nodes busy on a
    * regular grid; 1% already changed the worst quads of some models) */
   uint8_t *active = aq_big_alloc((size_t)m->nnodes + 1);
-  uint8_t *ring = NULL; /* seed and the nodes of the quads around seeds */
+  /* seed, the nodes of the quads around seeds, and every node that moves */
+  uint8_t *ring = NULL;
   if (seed) {
     ring = aq_big_calloc((size_t)m->nnodes + 1, 1);
     if (!ring) {
@@ -428,8 +429,9 @@ aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes, aq_q_
         double uh = 0.5 * (u + m->node_u[v]);
         try_move(&c, v, h, uh, &q0, AQ_SMOOTH_FLOOR, NULL);
       }
-      if (!active) continue;
       double dx = m->xy[2 * v] - x0, dy = m->xy[2 * v + 1] - y0;
+      if (ring && (dx != 0.0 || dy != 0.0)) ring[v] = 1; /* its quads may have got worse */
+      if (!active) continue;
       int32_t k0 = c.start[v];
       if (k0 == c.end[v]) continue;
       int32_t e0 = c.list[k0] >> 2, i0 = c.list[k0] & 3;
