@@ -68,33 +68,9 @@ static int corners_ok(const aq_mesh2d *m, const int32_t *q) {
   return aq_q_quad_flat_corner(m, q) < 0;
 }
 
-/* Valences and ideal valences (boundary: from the angle sum). */
+/* Valences and ideal valences (aq_q_valences). */
 static void valences(cl_ctx *c) {
-  aq_mesh2d *m = c->m;
-  double *ang = aq_big_calloc((size_t)m->nnodes + 1, sizeof *ang);
-  memset(c->val, 0, sizeof(int32_t) * (size_t)m->nnodes);
-  for (int32_t e = 0; e < m->nelems; e++) {
-    const int32_t *q = m->conn + 4 * e;
-    if (q[0] < 0) continue; /* dead slot */
-    for (int j = 0; j < 4; j++) {
-      c->val[q[j]]++;
-      if (!ang || m->node_kind[q[j]] == AQ_NODE_INTERIOR) continue; /* ideal 4 */
-      const double *a = m->xy + 2 * q[(j + 3) & 3], *b = m->xy + 2 * q[j], *d = m->xy + 2 * q[(j + 1) & 3];
-      double ux = d[0] - b[0], uy = d[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
-      double t = atan2(ux * vy - uy * vx, ux * vx + uy * vy);
-      if (t < 0) t += 6.283185307179586;
-      ang[q[j]] += t;
-    }
-  }
-  for (int32_t v = 0; v < m->nnodes; v++) {
-    if (m->node_kind[v] == AQ_NODE_INTERIOR || !ang) {
-      c->ideal[v] = 4;
-      continue;
-    }
-    int id = (int)floor(ang[v] / 1.5707963267948966 + 0.5);
-    c->ideal[v] = (int8_t)(id < 1 ? 1 : id > 6 ? 6 : id);
-  }
-  free(ang);
+  aq_q_valences(c->m, c->val, c->ideal);
 }
 
 /* Edge j of e may change (neighbour in the same domain, not a boundary edge). */
@@ -105,12 +81,8 @@ static int cl_open(const cl_ctx *c, int32_t e, int j) {
   return aq_q_bnd_edge(c->bnd, c->bstart, c->blist, c->m->nbnodes, a, b) < 0;
 }
 
-/* Cost of v's valence (after a change by dv) in half units: 2 per quad
- * off the ideal, 1 for a single extra quad at a non-interior node. */
 static int dev(const cl_ctx *c, int32_t v, int dv) {
-  int d = c->val[v] + dv - c->ideal[v];
-  if (d == 1 && c->m->node_kind[v] != AQ_NODE_INTERIOR) return 1;
-  return 2 * (d < 0 ? -d : d);
+  return aq_q_valence_cost(c->m, v, c->val[v] + dv, c->ideal[v]);
 }
 
 /* 1 if p and r are joined by an edge, or if that cannot be told safely

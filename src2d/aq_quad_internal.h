@@ -141,6 +141,23 @@ aq_status aq_q_topo_update(aq_q_topo *t, const aq_mesh2d *m, const uint8_t *chan
 aq_status aq_q_topo_check(const aq_q_topo *t, const aq_mesh2d *m);
 void aq_q_topo_free(aq_q_topo *t);
 
+/* Quads at each node (val, [nnodes]) and the ideal count (ideal:
+ * interior 4, other nodes the angle sum of their quads in units of 90
+ * degrees, rounded, 1..6).  Dead element slots (conn[4e] < 0) are
+ * skipped.  aq_quad_topo.c. */
+void aq_q_valences(const aq_mesh2d *m, int32_t *val, int8_t *ideal);
+
+/* Cost of node v having val quads where ideal is best, in half units: 2
+ * per quad off the ideal, but 1 for a single extra quad at a boundary or
+ * interface node (only interior nodes count as irregular, and the extra
+ * quad there only narrows angles: 60 rather than 90 degrees on a
+ * straight boundary). */
+static inline int aq_q_valence_cost(const aq_mesh2d *m, int32_t v, int32_t val, int ideal) {
+  int d = (int)(val - ideal);
+  if (d == 1 && m->node_kind[v] != AQ_NODE_INTERIOR) return 1;
+  return 2 * (d < 0 ? -d : d);
+}
+
 /* Stage 4: topological clean-up of an all-quad mesh.  t: built here if
  * not valid; left valid if the last pass changed nothing.  new_sj: a
  * swap (other than a repair) may not make a quad with a scaled Jacobian
@@ -151,6 +168,16 @@ void aq_q_topo_free(aq_q_topo *t);
  * nodes of the quads the moves changed. */
 aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t, double new_sj,
                           uint8_t **near);
+
+/* Node splits (aq_quad_split.c): at most budget interior nodes of five
+ * or more quads are split in two with a new quad between them, each where
+ * that lowers the valence cost by at least two irregular nodes.  t: built
+ * if not valid, invalid after a split.  near (if not NULL): *near is a
+ * node flag array (NULL or [old nnodes], owned by the caller), grown to
+ * the new node count with the nodes of the changed quads flagged.
+ * *nsplit: splits made.  AQ_ERR_NOMEM. */
+aq_status aq_quad_split_nodes(aq_mesh2d *m, aq_q_topo *t, int32_t budget, uint8_t **near,
+                              int32_t *nsplit);
 
 /* Stage 5: smoothing of an all-quad mesh (never inverts an element).
  * t: built here if not valid; the connectivity is not changed.  seed:
