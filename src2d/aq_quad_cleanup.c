@@ -133,14 +133,34 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
                (dev(c, u, -1) + dev(c, w, -1) + dev(c, h[i], 1) + dev(c, h[i + 3], 1));
   /* (eq: qualities at the start of the pass, valid for untouched quads) */
   double old_q = fmin(eq_of(m, eq, e), eq_of(m, eq, f));
-  if (vgain[1] <= 0 && vgain[2] <= 0 && old_q > 0.05 && corners_ok(m, qe) && corners_ok(m, qf))
+  /* a narrow wedge (under 72 degrees) at a node that cannot move, shared
+   * by e and f: removing the edge between them gives it one corner
+   * instead of two halves, whatever the valences say */
+  int wedge = 0;
+  if (old_q < 0.5) {
+    const int32_t xs[2] = {u, w}, pa[2] = {h[2], h[1]}, pb[2] = {h[4], h[5]};
+    for (int k = 0; k < 2; k++) {
+      if (m->node_kind[xs[k]] == AQ_NODE_INTERIOR) continue;
+      const double *x = m->xy + 2 * xs[k], *y = m->xy + 2 * (k ? u : w);
+      const double *a1 = m->xy + 2 * pa[k], *b1 = m->xy + 2 * pb[k];
+      double ang = 0.0;
+      const double *ends[2] = {a1, b1};
+      for (int l = 0; l < 2; l++) {
+        double ux = y[0] - x[0], uy = y[1] - x[1], vx = ends[l][0] - x[0], vy = ends[l][1] - x[1];
+        ang += fabs(atan2(ux * vy - uy * vx, ux * vx + uy * vy));
+      }
+      if (ang < 1.2566370614359172) wedge = 1;
+    }
+  }
+  if (!wedge && vgain[1] <= 0 && vgain[2] <= 0 && old_q > 0.05 && corners_ok(m, qe) &&
+      corners_ok(m, qf))
     return 0;
   int bad_old = !corners_ok(m, qe) || !corners_ok(m, qf);
   if (bad_old) old_q = fmin(old_q, 0.0);
   int best = -1;
   double best_gain = 0.0, best_q = 0.0;
   for (int i = 1; i < 3; i++) { /* chord (h[i], h[i+3]) */
-    if (vgain[i] <= 0 && old_q > 0.05) continue; /* could only be taken as a repair */
+    if (vgain[i] <= 0 && old_q > 0.05 && !wedge) continue; /* could only be a repair */
     int32_t q0[4] = {h[i], h[i + 1], h[i + 2], h[i + 3]};
     int32_t q1[4] = {h[i + 3], h[(i + 4) % 6], h[(i + 5) % 6], h[i]};
     double nq = fmin(qsj(m, q0), qsj(m, q1));
@@ -153,6 +173,7 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
     int cost_new = dev(c, u, -1) + dev(c, w, -1) + dev(c, p, 1) + dev(c, r, 1);
     double gain = (double)(cost_old - cost_new);
     if (old_q <= 0.05 && nq > old_q + 0.05) gain += 20.0; /* repairs a bad quad */
+    else if (wedge && nq >= 0.3 && nq > old_q + 0.1) gain += 20.0; /* joins a narrow wedge */
     else if (nq < c->new_sj) continue; /* do not create poor quads */
     if (gain > best_gain || (gain == best_gain && gain > 0 && nq > best_q)) {
       best_gain = gain;
