@@ -12,7 +12,8 @@
  * removes at least two irregular nodes' worth of valence cost (the
  * clean-up's half units, aq_q_valence_cost), within a node budget, and
  * only if every quad it changes is convex with sj above 0.05 (the
- * smoothing that follows lifts them).
+ * smoothing that follows lifts them) and keeps its corners at nodes that
+ * do not move freely at 0.3 or more.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -54,8 +55,23 @@ static int fan(const aq_mesh2d *m, const aq_q_topo *t, int32_t v, int32_t *fq, i
   return e == fq[0] ? n : 0;
 }
 
-static int sound(const double *xy, const int32_t *q) {
-  return aq_q_quad_sj(xy, q) > 0.05;
+/* sj above 0.05 (smoothing lifts it) and, at nodes that do not move
+ * freely, every corner at least 0.3 (smoothing cannot open those).
+ * kind: node kinds of q's corners. */
+static int sound(const double *xy, const int32_t *q, const int8_t *kind) {
+  if (aq_q_quad_sj(xy, q) <= 0.05) return 0;
+  for (int i = 0; i < 4; i++)
+    if (kind[i] != AQ_NODE_INTERIOR &&
+        aq_q_corner_sj(xy + 2 * q[(i + 3) & 3], xy + 2 * q[i], xy + 2 * q[(i + 1) & 3]) < 0.3)
+      return 0;
+  return 1;
+}
+
+static int sound_elem(const aq_mesh2d *m, int32_t e) {
+  const int32_t *q = m->conn + 4 * e;
+  int8_t kind[4];
+  for (int i = 0; i < 4; i++) kind[i] = m->node_kind[q[i]];
+  return sound(m->xy, q, kind);
 }
 
 /* Try the split of v at (a, b) = (nb[0 + r], nb[k + r]) at new positions;
@@ -79,16 +95,17 @@ static aq_status split_at(aq_mesh2d *m, int32_t v, const int32_t *fq, const int 
     m->xy[2 * v] = pv[0];
     m->xy[2 * v + 1] = pv[1];
     int ok = 1;
-    for (int i = 0; i < k && ok; i++) ok = sound(m->xy, m->conn + 4 * fq[(r + i) % n]);
+    for (int i = 0; i < k && ok; i++) ok = sound_elem(m, fq[(r + i) % n]);
     m->xy[2 * v] = pw[0];
     m->xy[2 * v + 1] = pw[1];
-    for (int i = k; i < n && ok; i++) ok = sound(m->xy, m->conn + 4 * fq[(r + i) % n]);
+    for (int i = k; i < n && ok; i++) ok = sound_elem(m, fq[(r + i) % n]);
     if (ok) {
       /* the new quad (a, v, b, v'): corners a, pv, b, pw */
       double tmp[8] = {m->xy[2 * a], m->xy[2 * a + 1], pv[0], pv[1],
                        m->xy[2 * b], m->xy[2 * b + 1], pw[0], pw[1]};
       int32_t ids[4] = {0, 1, 2, 3};
-      ok = aq_q_quad_sj(tmp, ids) > 0.05;
+      int8_t kind[4] = {m->node_kind[a], AQ_NODE_INTERIOR, m->node_kind[b], AQ_NODE_INTERIOR};
+      ok = sound(tmp, ids, kind);
     }
     m->xy[2 * v] = ox;
     m->xy[2 * v + 1] = oy;
