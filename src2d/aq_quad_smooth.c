@@ -193,6 +193,23 @@ static double shortest_edge(const sm_ctx *c, int32_t v) {
   return sqrt(best);
 }
 
+/* Put v at xy (interior node) or at parameter u of its segment (segment
+ * node); *nx, *ny: where it is now. */
+static void place(sm_ctx *c, int32_t v, const double xy[2], double u, double *nx, double *ny) {
+  aq_mesh2d *m = c->m;
+  *nx = xy[0];
+  *ny = xy[1];
+  if (c->movable[v] == 2) {
+    double p[2];
+    aq_boundary_eval(c->bnd, m->node_seg[v], u, p);
+    *nx = p[0];
+    *ny = p[1];
+    m->node_u[v] = u;
+  }
+  m->xy[2 * v] = *nx;
+  m->xy[2 * v + 1] = *ny;
+}
+
 /* Try placing v at xy (interior) or at parameter u (segment node); keep
  * it if the local worst quality stays acceptable: at least floor_q, or
  * at least the old worst quality *old_q when that was lower, and v does
@@ -203,17 +220,8 @@ static double shortest_edge(const sm_ctx *c, int32_t v) {
 static int try_move(sm_ctx *c, int32_t v, const double xy[2], double u, double *old_q,
                     double floor_q, double *new_q) {
   aq_mesh2d *m = c->m;
-  double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u[v];
-  double nx = xy[0], ny = xy[1];
-  if (c->movable[v] == 2) {
-    double p[2];
-    aq_boundary_eval(c->bnd, m->node_seg[v], u, p);
-    nx = p[0];
-    ny = p[1];
-  }
-  m->xy[2 * v] = nx;
-  m->xy[2 * v + 1] = ny;
-  m->node_u[v] = c->movable[v] == 2 ? u : ou;
+  double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u[v], nx, ny;
+  place(c, v, xy, u, &nx, &ny);
   double q = local_min(c, v);
   double lmin = shortest_edge(c, v), lfloor = 0.2 * m->spacing[v];
   if (new_q) *new_q = q;
@@ -228,9 +236,7 @@ static int try_move(sm_ctx *c, int32_t v, const double xy[2], double u, double *
   double need = *old_q < floor_q ? *old_q : floor_q;
   int collapse = lmin < lfloor && lmin < lmin0;
   if (collapse || q < need - 1e-12 || !(q > 0.0 || q > *old_q + 1e-12)) return 0;
-  m->xy[2 * v] = nx;
-  m->xy[2 * v + 1] = ny;
-  m->node_u[v] = c->movable[v] == 2 ? u : ou;
+  place(c, v, xy, u, &nx, &ny);
   return 1;
 }
 
@@ -243,17 +249,8 @@ static int try_move(sm_ctx *c, int32_t v, const double xy[2], double u, double *
 static int try_better(sm_ctx *c, int32_t v, const double xy[2], double u, double best, double *q,
                       int32_t *first) {
   aq_mesh2d *m = c->m;
-  double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u[v];
-  double nx = xy[0], ny = xy[1];
-  if (c->movable[v] == 2) {
-    double p[2];
-    aq_boundary_eval(c->bnd, m->node_seg[v], u, p);
-    nx = p[0];
-    ny = p[1];
-  }
-  m->xy[2 * v] = nx;
-  m->xy[2 * v + 1] = ny;
-  m->node_u[v] = c->movable[v] == 2 ? u : ou;
+  double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u[v], nx, ny;
+  place(c, v, xy, u, &nx, &ny);
   double nq = local_min_above(c, v, best + 1e-9, first);
   int keep = nq > best + 1e-9;
   if (keep) {
