@@ -48,21 +48,27 @@ static inline double corner_fast(const double *a, const double *b, const double 
   return l2 > 0.0 ? (ux * vy - uy * vx) / sqrt(l2) : -1.0;
 }
 
+/* Worst of the three corners of a quad that move with its corner node:
+ * corner entry li (4 * element + corner) of the node's list. */
+static inline double moving_corners(const sm_ctx *c, int32_t li) {
+  const double *x = c->m->xy;
+  const int32_t *e = c->m->conn + 4 * (li >> 2);
+  int i = li & 3;
+  const double *p0 = x + 2 * e[i], *p1 = x + 2 * e[(i + 1) & 3];
+  const double *p2 = x + 2 * e[(i + 2) & 3], *p3 = x + 2 * e[(i + 3) & 3];
+  double s = corner_fast(p3, p0, p1), s1 = corner_fast(p0, p1, p2), s3 = corner_fast(p2, p3, p0);
+  if (s1 < s) s = s1;
+  return s3 < s ? s3 : s;
+}
+
 /* Worst scaled Jacobian over the corners that move with v: in each quad
  * around v, the corner at v and the two beside it (the opposite corner
  * does not depend on v, so a move is judged the same way). */
 static double local_min(const sm_ctx *c, int32_t v) {
-  const double *x = c->m->xy;
   double q = 1.0;
   for (int32_t k = c->start[v]; k < c->end[v]; k++) {
-    const int32_t *e = c->m->conn + 4 * (c->list[k] >> 2);
-    int i = c->list[k] & 3;
-    const double *p0 = x + 2 * e[i], *p1 = x + 2 * e[(i + 1) & 3];
-    const double *p2 = x + 2 * e[(i + 2) & 3], *p3 = x + 2 * e[(i + 3) & 3];
-    double s0 = corner_fast(p3, p0, p1), s1 = corner_fast(p0, p1, p2), s3 = corner_fast(p2, p3, p0);
-    if (s0 < q) q = s0;
-    if (s1 < q) q = s1;
-    if (s3 < q) q = s3;
+    double s = moving_corners(c, c->list[k]);
+    if (s < q) q = s;
   }
   return q;
 }
@@ -73,18 +79,11 @@ static double local_min(const sm_ctx *c, int32_t v) {
  * that was worst last time, which is likely worst again) and leaves the
  * worst one found there. */
 static double local_min_above(const sm_ctx *c, int32_t v, double thr, int32_t *first) {
-  const double *x = c->m->xy;
   int32_t k0 = c->start[v], nk = c->end[v] - k0;
   double q = 1.0;
   for (int32_t r = 0; r < nk; r++) {
     int32_t k = k0 + (*first + r) % nk;
-    const int32_t *e = c->m->conn + 4 * (c->list[k] >> 2);
-    int i = c->list[k] & 3;
-    const double *p0 = x + 2 * e[i], *p1 = x + 2 * e[(i + 1) & 3];
-    const double *p2 = x + 2 * e[(i + 2) & 3], *p3 = x + 2 * e[(i + 3) & 3];
-    double s = corner_fast(p3, p0, p1), s1 = corner_fast(p0, p1, p2), s3 = corner_fast(p2, p3, p0);
-    if (s1 < s) s = s1;
-    if (s3 < s) s = s3;
+    double s = moving_corners(c, c->list[k]);
     if (s < q) {
       q = s;
       if (q <= thr) {
