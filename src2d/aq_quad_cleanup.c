@@ -297,10 +297,11 @@ static int try_collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const in
   return 1;
 }
 
-/* Drop dead elements and dead nodes (renumbering the rest). */
-static aq_status compact_mesh(cl_ctx *c) {
+/* Drop dead elements and dead nodes (renumbering the rest, and the node
+ * flags carry if not NULL). */
+static aq_status compact_mesh(cl_ctx *c, uint8_t *carry) {
   aq_q_compact_elems(c->m);
-  aq_status s = aq_q_drop_nodes(c->m, c->dead, c->m->nnodes);
+  aq_status s = aq_q_drop_nodes(c->m, c->dead, c->m->nnodes, carry);
   memset(c->dead, 0, (size_t)c->m->nnodes);
   return s;
 }
@@ -420,13 +421,8 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t, do
   }
   /* dead quads and nodes dropped once, at the end (renumbers) */
   if (s == AQ_OK && any_change) {
-    if (nf) { /* renumbered the way compact_mesh renumbers the nodes */
-      int32_t k = 0;
-      for (int32_t v = 0; v < m->nnodes; v++)
-        if (!(c.dead[v] && v >= m->nbnodes)) nf[k++] = nf[v];
-    }
     t->valid = 0;
-    s = compact_mesh(&c);
+    s = compact_mesh(&c, nf);
   }
   if (s == AQ_OK && near) *near = nf;
   else free(nf);

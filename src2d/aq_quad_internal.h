@@ -200,8 +200,9 @@ void aq_q_compact_elems(aq_mesh2d *m);
 
 /* Drop the nodes v < n with gone[v] set (boundary nodes, v < nbnodes,
  * always stay), renumbering the others and the connectivity; no element
- * may still use a dropped node.  AQ_ERR_NOMEM. */
-aq_status aq_q_drop_nodes(aq_mesh2d *m, const uint8_t *gone, int32_t n);
+ * may still use a dropped node.  carry: NULL, or a byte per node that is
+ * renumbered the same way.  AQ_ERR_NOMEM. */
+aq_status aq_q_drop_nodes(aq_mesh2d *m, const uint8_t *gone, int32_t n, uint8_t *carry);
 
 /* --- mixed-mesh state and hexagon plans (aq_quad_mixed.c, aq_quad_hex.c) */
 

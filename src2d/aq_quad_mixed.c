@@ -173,7 +173,7 @@ static aq_status rm_end(aq_q_rm *r) {
 }
 
 /* Drop nodes marked gone (aq_quad_internal.h). */
-aq_status aq_q_drop_nodes(aq_mesh2d *m, const uint8_t *gone, int32_t n) {
+aq_status aq_q_drop_nodes(aq_mesh2d *m, const uint8_t *gone, int32_t n, uint8_t *carry) {
   int32_t *map = aq_big_alloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
   if (!map) return AQ_ERR_NOMEM;
   int32_t nn = 0;
@@ -183,6 +183,7 @@ aq_status aq_q_drop_nodes(aq_mesh2d *m, const uint8_t *gone, int32_t n) {
       continue;
     }
     map[v] = nn;
+    if (carry) carry[nn] = carry[v];
     if (nn != v) {
       m->xy[2 * nn] = m->xy[2 * v];
       m->xy[2 * nn + 1] = m->xy[2 * v + 1];

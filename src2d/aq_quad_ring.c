@@ -189,7 +189,7 @@ static aq_status ring_doublets(aq_mesh2d *m, int32_t *tpts, int *nsplit, int32_t
   uint8_t *gone = aq_big_alloc((size_t)nn + 1);
   if (!gone) return AQ_ERR_NOMEM;
   for (int32_t v = 0; v < nn; v++) gone[v] = cnt[v] == -7;
-  aq_status s = aq_q_drop_nodes(m, gone, nn);
+  aq_status s = aq_q_drop_nodes(m, gone, nn, NULL);
   free(gone);
   return s;
 }
