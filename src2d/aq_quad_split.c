@@ -136,14 +136,10 @@ aq_status aq_quad_split_nodes(aq_mesh2d *m, aq_q_topo *t, int32_t budget, uint8_
   int32_t nn0 = m->nnodes;
   int32_t *val = aq_big_alloc(sizeof(int32_t) * ((size_t)nn0 + 1));
   int8_t *ideal = aq_big_alloc((size_t)nn0 + 1);
+  /* lock[v]: v is a node of a quad an earlier split changed */
   uint8_t *lock = aq_big_calloc((size_t)nn0 + 1, 1);
   aq_status s = (val && ideal && lock) ? AQ_OK : AQ_ERR_NOMEM;
   if (s == AQ_OK) aq_q_valences(m, val, ideal);
-  int32_t *chg = NULL, nchg = 0; /* nodes whose quads changed */
-  if (s == AQ_OK) {
-    chg = malloc(sizeof(int32_t) * (4 * (size_t)budget * (SPLIT_MAXV + 2) + 1));
-    if (!chg) s = AQ_ERR_NOMEM;
-  }
   for (int32_t v = 0; v < nn0 && s == AQ_OK && *nsplit < budget; v++) {
     if (m->node_kind[v] != AQ_NODE_INTERIOR || val[v] < 5 || lock[v]) continue;
     int32_t fq[SPLIT_MAXV], nb[SPLIT_MAXV];
@@ -183,28 +179,26 @@ aq_status aq_quad_split_nodes(aq_mesh2d *m, aq_q_topo *t, int32_t budget, uint8_
     val[nb[br]]++;
     val[nb[(br + bk) % n]]++;
     /* the quads around v and their nodes are not split again now (the
-     * topology no longer matches them); remember their nodes */
+     * topology no longer matches them) */
     for (int i = 0; i < n; i++)
       for (int j = 0; j < 4; j++) {
         int32_t u = m->conn[4 * fq[i] + j];
         if (u < nn0) lock[u] = 1;
-        chg[nchg++] = u;
       }
-    chg[nchg++] = m->nnodes - 1;
   }
   if (s == AQ_OK && *nsplit > 0) {
     t->valid = 0;
     if (near) {
+      /* changed: the locked nodes and every new one */
       uint8_t *nf = *near ? realloc(*near, (size_t)m->nnodes + 1) : calloc((size_t)m->nnodes + 1, 1);
       if (!nf) s = AQ_ERR_NOMEM;
       else {
-        if (*near) memset(nf + nn0, 0, (size_t)(m->nnodes - nn0) + 1);
-        for (int32_t i = 0; i < nchg; i++) nf[chg[i]] = 1;
+        for (int32_t v = 0; v < nn0; v++) nf[v] |= lock[v];
+        memset(nf + nn0, 1, (size_t)(m->nnodes - nn0));
         *near = nf;
       }
     }
   }
-  free(chg);
   free(val);
   free(ideal);
   free(lock);
