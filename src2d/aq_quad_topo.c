@@ -29,21 +29,29 @@ static inline int nverts(const int32_t *q) {
 /* Room left in each node's list for corners added by later updates. */
 #define AQ_TOPO_SLACK 2
 
-/* Neighbour of e across its edge j, found among the corners at the
- * edge's far end b (the neighbour's corner at b is followed by a). */
-static void link_edge(aq_q_topo *t, const int32_t *conn, int32_t e, int j, int k) {
+/* The element across edge j (of k) of e, found among the corners at the
+ * edge's far end b (the neighbour's corner at b is followed by a); -1 if
+ * none.  *corner: the neighbour's corner at b, its edge back to e. */
+static int32_t twin(const aq_q_topo *t, const int32_t *conn, int32_t e, int j, int k, int *corner) {
   const int32_t *q = conn + 4 * e;
   int32_t a = q[j], b = q[j + 1 < k ? j + 1 : 0];
-  t->nbr[4 * e + j] = -1;
   for (int32_t i = t->start[b]; i < t->end[b]; i++) {
     int32_t f = t->list[i] >> 2, c = t->list[i] & 3;
     const int32_t *r = conn + 4 * f;
     int kf = nverts(r);
     if (f == e || r[c + 1 < kf ? c + 1 : 0] != a) continue;
-    t->nbr[4 * e + j] = f;
-    t->nbr[4 * f + c] = e;
-    return;
+    *corner = c;
+    return f;
   }
+  return -1;
+}
+
+/* Link e's edge j (of k) with its twin, on both sides. */
+static void link_edge(aq_q_topo *t, const int32_t *conn, int32_t e, int j, int k) {
+  int c = 0;
+  int32_t f = twin(t, conn, e, j, k, &c);
+  t->nbr[4 * e + j] = f;
+  if (f >= 0) t->nbr[4 * f + c] = e;
 }
 
 aq_status aq_q_topo_build(aq_q_topo *t, const aq_mesh2d *m) {
@@ -183,21 +191,11 @@ aq_status aq_q_topo_check(const aq_q_topo *t, const aq_mesh2d *m) {
     if (q[0] < 0) continue;
     int k = nverts(q);
     for (int j = 0; j < k; j++) {
-      int32_t a = q[j], b = q[j + 1 < k ? j + 1 : 0], f = t->nbr[4 * e + j];
-      int32_t found = -1;
-      for (int32_t i = t->start[b]; i < t->end[b]; i++) {
-        int32_t g = t->list[i] >> 2, c = t->list[i] & 3;
-        const int32_t *r = conn + 4 * g;
-        int kg = nverts(r);
-        if (g != e && r[c + 1 < kg ? c + 1 : 0] == a) found = g;
-      }
-      if (f != found) return AQ_ERR_INTERNAL;
-      if (f >= 0) {
-        const int32_t *r = conn + 4 * f;
-        int kf = nverts(r), back = 0;
-        for (int c = 0; c < kf; c++) back |= t->nbr[4 * f + c] == e && r[c] == b;
-        if (!back) return AQ_ERR_INTERNAL;
-      }
+      int c = 0;
+      int32_t f = t->nbr[4 * e + j];
+      if (f != twin(t, conn, e, j, k, &c)) return AQ_ERR_INTERNAL;
+      /* and back across the same edge */
+      if (f >= 0 && t->nbr[4 * f + c] != e) return AQ_ERR_INTERNAL;
     }
   }
   return AQ_OK;
