@@ -12,7 +12,6 @@
 #include "aq_quad_internal.h"
 #include "aq_randmodel.h"
 #include "aq_test.h"
-#include "aq_tri.h"
 
 static long total_cost(const aq_mesh2d *m) {
   int32_t *val = malloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
@@ -36,11 +35,7 @@ static void run(const char *name, char *text) {
   aq_diag d;
   AQ_CHECK(text != NULL);
   if (!text) return;
-  aq_status s = aq_randmodel_parse(text, &mod, &d);
-  if (s == AQ_OK) s = aq_boundary_build(mod, NULL, &b, &d);
-  aq_tri_opts to = aq_tri_opts_default();
-  to.square_points = 1;
-  if (s == AQ_OK) s = aq_tri_mesh(b, &to, &m, &d);
+  aq_status s = aq_randmodel_square_mesh(text, &mod, &b, &m, &d);
   if (s == AQ_OK) s = aq_quad_convert(m, b, NULL, NULL, &d);
   AQ_CHECK_MSG(s == AQ_OK, "%s: %s", name, d.msg);
   if (s == AQ_OK) {

@@ -11,7 +11,6 @@
 #include "aq_quad_internal.h"
 #include "aq_randmodel.h"
 #include "aq_test.h"
-#include "aq_tri.h"
 
 static uint64_t rng_state = 88172645463325252ull;
 static uint32_t rnd(uint32_t n) {
@@ -100,11 +99,7 @@ static void run(const char *name, char *text) {
   aq_diag d;
   AQ_CHECK(text != NULL);
   if (!text) return;
-  aq_status s = aq_randmodel_parse(text, &mod, &d);
-  if (s == AQ_OK) s = aq_boundary_build(mod, NULL, &b, &d);
-  aq_tri_opts to = aq_tri_opts_default();
-  to.square_points = 1;
-  if (s == AQ_OK) s = aq_tri_mesh(b, &to, &m, &d);
+  aq_status s = aq_randmodel_square_mesh(text, &mod, &b, &m, &d);
   if (s == AQ_OK) {
     /* the triangle mesh itself (3 corners per element) */
     aq_q_topo t;

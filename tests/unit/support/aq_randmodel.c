@@ -4,6 +4,7 @@
  * times the shortest edge at its point, and prints the text.
  */
 #include "aq_randmodel.h"
+#include "aq_tri.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -429,6 +430,19 @@ char *aq_randmodel_graded(uint64_t seed) {
 
 aq_status aq_randmodel_parse(const char *text, aq_model **out, aq_diag *d) {
   return aq_model_parse(text, "<randmodel>", out, d);
+}
+
+aq_status aq_randmodel_square_mesh(const char *text, aq_model **mod, aq_boundary **b,
+                                   aq_mesh2d **m, aq_diag *d) {
+  *mod = NULL;
+  *b = NULL;
+  *m = NULL;
+  aq_status s = aq_randmodel_parse(text, mod, d);
+  if (s == AQ_OK) s = aq_boundary_build(*mod, NULL, b, d);
+  aq_tri_opts to = aq_tri_opts_default();
+  to.square_points = 1;
+  if (s == AQ_OK) s = aq_tri_mesh(*b, &to, m, d);
+  return s;
 }
 
 aq_status aq_randmodel_polar_model(uint64_t seed, aq_model **out, char **text, int *rejected,

@@ -23,7 +23,9 @@
 
 #include <stdint.h>
 
+#include "aq_boundary.h"
 #include "aq_model.h"
+#include "aq_types.h"
 #include "aq_status.h"
 
 char *aq_randmodel_polar(uint64_t seed);
@@ -43,5 +45,12 @@ aq_status aq_randmodel_polar_model(uint64_t seed, aq_model **out, char **text,
 
 /* Parse a generated text (name "<randmodel>"); convenience for tests. */
 aq_status aq_randmodel_parse(const char *text, aq_model **out, aq_diag *d);
+
+/* The aqmesh program's path up to triangles for a generated text: parse,
+ * build the boundary, mesh in square mode (the input of the quad stage).
+ * Out: *mod, *b, *m (each NULL until made; the caller destroys them, also
+ * after a failure).  The first failing stage's status, with d filled. */
+aq_status aq_randmodel_square_mesh(const char *text, aq_model **mod, aq_boundary **b,
+                                   aq_mesh2d **m, aq_diag *d);
 
 #endif /* AQ_RANDMODEL_H */
