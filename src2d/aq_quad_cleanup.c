@@ -225,24 +225,34 @@ static int try_doublet(cl_ctx *c, int32_t e, int k) {
   return 1;
 }
 
-/* Quad collapse: quad e whose corners k and k+2 are interior nodes of
- * valence 3; the two merge at their midpoint and e disappears.  Needs
- * the node -> element lists st/li.  Returns 1 if applied. */
-static int try_collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const int32_t *en,
-                        const int32_t *li) {
+/* Quad collapse of quad e across its corners k and k+2 (v1, v2, both
+ * interior): the two merge at their midpoint and e disappears.  The usual
+ * rule: both of valence 3 and the valence cost falls.  shed != 0: any two
+ * interior nodes, and the cost may also stay as it is (the clean-up is
+ * giving back nodes the templates added, see aq_quad_cleanup).  Needs the
+ * node -> element lists st/li.  Returns the worst scaled Jacobian of the
+ * quads around the merged node (-INFINITY: not allowed) and the fall of
+ * the valence cost in *gain; apply != 0 makes the collapse if the quads
+ * stay above 0.1. */
+static double collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const int32_t *en,
+                       const int32_t *li, int shed, int apply, int *gain) {
   aq_mesh2d *m = c->m;
   int32_t *q = m->conn + 4 * e;
   int32_t v1 = q[k], v2 = q[k + 2], a = q[k + 1], b = q[(k + 3) & 3];
-  if (m->node_kind[v1] != AQ_NODE_INTERIOR || m->node_kind[v2] != AQ_NODE_INTERIOR) return 0;
-  if (c->val[v1] != 3 || c->val[v2] != 3 || c->dead[v1] || c->dead[v2]) return 0;
-  /* valence deviation: v1 3 -> 4, v2 gone, a and b lose one quad */
+  if (m->node_kind[v1] != AQ_NODE_INTERIOR || m->node_kind[v2] != AQ_NODE_INTERIOR) return -INFINITY;
+  if (c->dead[v1] || c->dead[v2] || c->val[a] <= 2 || c->val[b] <= 2) return -INFINITY;
+  if (!shed && (c->val[v1] != 3 || c->val[v2] != 3)) return -INFINITY;
+  /* valence cost: v1 takes the quads of both but e, v2 goes, a and b
+   * lose one quad */
+  int merged = c->val[v1] + c->val[v2] - 2;
   int before = dev(c, v1, 0) + dev(c, v2, 0) + dev(c, a, 0) + dev(c, b, 0);
-  int after = dev(c, v1, 1) + dev(c, a, -1) + dev(c, b, -1);
-  if (after >= before || c->val[a] <= 2 || c->val[b] <= 2) return 0;
+  int after = dev(c, v1, merged - c->val[v1]) + dev(c, a, -1) + dev(c, b, -1);
+  *gain = before - after;
+  if (*gain < 0 || (*gain == 0 && !shed)) return -INFINITY;
   int32_t vs[2] = {v1, v2};
   for (int s = 0; s < 2; s++)
     for (int32_t i = st[vs[s]]; i < en[vs[s]]; i++)
-      if (c->touched[li[i] >> 2]) return 0;
+      if (c->touched[li[i] >> 2]) return -INFINITY;
   /* the merged node must not get the same neighbour twice */
   int32_t nb1[16];
   int n1 = 0;
@@ -261,15 +271,14 @@ static int try_collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const in
     for (int t = 0; t < 3; t++) {
       if (w[t] == a || w[t] == b) continue;
       for (int l = 0; l < n1; l++)
-        if (nb1[l] == w[t]) return 0;
+        if (nb1[l] == w[t]) return -INFINITY;
     }
   }
-  double ox = m->xy[2 * v1], oy = m->xy[2 * v1 + 1];
+  double ox = m->xy[2 * v1], oy = m->xy[2 * v1 + 1], worst = INFINITY;
   m->xy[2 * v1] = 0.5 * (ox + m->xy[2 * v2]);
   m->xy[2 * v1 + 1] = 0.5 * (oy + m->xy[2 * v2 + 1]);
-  int ok = 1;
-  for (int s = 0; s < 2 && ok; s++)
-    for (int32_t i = st[vs[s]]; i < en[vs[s]] && ok; i++) {
+  for (int s = 0; s < 2 && worst > -INFINITY; s++)
+    for (int32_t i = st[vs[s]]; i < en[vs[s]] && worst > -INFINITY; i++) {
       int32_t f = li[i] >> 2;
       if (f == e) continue;
       int32_t nq[4];
@@ -279,22 +288,23 @@ static int try_collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const in
         has1 |= m->conn[4 * f + j] == v1;
         has2 |= m->conn[4 * f + j] == v2;
       }
-      if ((has1 && has2) || qsj(m, nq) <= 0.1 || !corners_ok(m, nq)) ok = 0;
+      if ((has1 && has2) || !corners_ok(m, nq)) worst = -INFINITY;
+      else worst = fmin(worst, qsj(m, nq));
     }
-  if (!ok) {
+  if (!apply || worst <= 0.1) {
     m->xy[2 * v1] = ox;
     m->xy[2 * v1 + 1] = oy;
-    return 0;
+    return worst;
   }
   for (int32_t i = st[v2]; i < en[v2]; i++) m->conn[li[i]] = v1; /* corner li[i] */
   for (int s = 0; s < 2; s++)
     for (int32_t i = st[vs[s]]; i < en[vs[s]]; i++) c->touched[li[i] >> 2] = 1;
   q[0] = -2; /* e is dead */
   c->dead[v2] = 1;
-  c->val[v1] = 4;
+  c->val[v1] = merged;
   c->val[a]--;
   c->val[b]--;
-  return 1;
+  return worst;
 }
 
 /* Drop dead elements and dead nodes (renumbering the rest, and the node
@@ -306,8 +316,59 @@ static aq_status compact_mesh(cl_ctx *c, uint8_t *carry) {
   return s;
 }
 
+/* A collapse the shedding may make: fall of the valence cost, quality. */
+typedef struct shed_cand {
+  int gain;
+  double q;
+  int32_t e;
+  int k;
+} shed_cand;
+
+static int shed_cmp(const void *pa, const void *pb) {
+  const shed_cand *a = pa, *b = pb;
+  if (a->gain != b->gain) return a->gain > b->gain ? -1 : 1;
+  if (a->q != b->q) return a->q > b->q ? -1 : 1;
+  return a->e != b->e ? (a->e < b->e ? -1 : 1) : a->k - b->k;
+}
+
+/* Collapses (shed mode, see collapse) of the best candidates among the
+ * untouched quads, up to n of them; returns how many were made, or -1
+ * without memory. */
+static int32_t shed_nodes(cl_ctx *c, int32_t n, const int32_t *st, const int32_t *en,
+                          const int32_t *li) {
+  aq_mesh2d *m = c->m;
+  int32_t nc = 0, cap = 64, made = 0;
+  shed_cand *cd = malloc((size_t)cap * sizeof *cd);
+  if (!cd) return -1;
+  for (int32_t e = 0; e < m->nelems; e++) {
+    if (m->conn[4 * e] < 0 || c->touched[e]) continue;
+    for (int k = 0; k < 2; k++) {
+      int gain;
+      double q = collapse(c, e, k, st, en, li, 1, 0, &gain);
+      if (q < AQ_QUAD_SHED_SJ) continue;
+      if (nc == cap) {
+        shed_cand *g = realloc(cd, (size_t)(cap *= 2) * sizeof *cd);
+        if (!g) {
+          free(cd);
+          return -1;
+        }
+        cd = g;
+      }
+      cd[nc++] = (shed_cand){gain, q, e, k};
+    }
+  }
+  qsort(cd, (size_t)nc, sizeof *cd, shed_cmp);
+  for (int32_t i = 0; i < nc && made < n; i++) {
+    int gain;
+    if (m->conn[4 * cd[i].e] < 0) continue;
+    if (collapse(c, cd[i].e, cd[i].k, st, en, li, 1, 1, &gain) > 0.1) made++;
+  }
+  free(cd);
+  return made;
+}
+
 aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t, double new_sj,
-                          uint8_t **near) {
+                          uint8_t **near, int32_t max_nodes) {
   cl_ctx c;
   memset(&c, 0, sizeof c);
   c.m = m;
@@ -396,13 +457,25 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t, do
     /* quad collapses */
     for (int32_t e = 0; e < ne; e++) {
       if (!wl[e] || m->conn[4 * e] < 0 || c.touched[e]) continue;
-      for (int k = 0; k < 2; k++)
-        if (try_collapse(&c, e, k, st, en, li)) {
+      for (int k = 0; k < 2; k++) {
+        int gain;
+        if (collapse(&c, e, k, st, en, li, 0, 1, &gain) > 0.1) {
           changed++;
           break;
         }
+      }
     }
-    if (!changed) break;
+    /* nodes above max_nodes: collapses that keep the valence cost */
+    if (max_nodes > 0) {
+      int32_t live = 0;
+      for (int32_t v = 0; v < m->nnodes; v++) live += !c.dead[v];
+      if (live > max_nodes) {
+        int32_t made = shed_nodes(&c, live - max_nodes, st, en, li);
+        if (made < 0) s = AQ_ERR_NOMEM;
+        else changed += made;
+      }
+    }
+    if (!changed || s != AQ_OK) break;
     any_change = 1;
     /* the next pass visits the quads around the nodes of changed ones */
     s = aq_q_topo_update(t, m, c.touched, old);

@@ -165,9 +165,14 @@ static inline int aq_q_valence_cost(const aq_mesh2d *m, int32_t v, int32_t val, 
  * lower once smoothing follows and has already settled the mesh).
  * near (if not NULL): Out, owned by the caller, NULL if no move was
  * made, else a flag per node (numbering after the clean-up) set at the
- * nodes of the quads the moves changed. */
+ * nodes of the quads the moves changed.  max_nodes (0: no limit): while
+ * the mesh has more nodes, quads are also collapsed where that leaves
+ * the valence cost as it is and the quads around stay at sj
+ * AQ_QUAD_SHED_SJ or more, best first (a leftover triangle's template
+ * adds several nodes; this gives them back). */
+#define AQ_QUAD_SHED_SJ 0.3
 aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t, double new_sj,
-                          uint8_t **near);
+                          uint8_t **near, int32_t max_nodes);
 
 /* Node splits (aq_quad_split.c): at most budget interior nodes of five
  * or more quads are split in two with a new quad between them, each where

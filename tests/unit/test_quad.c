@@ -377,15 +377,17 @@ static void pipeline_tests(void) {
                equi.fail, equi.runs);
   AQ_CHECK_MSG(rnd.runs >= 200, "only %d random models ran", rnd.runs);
   /* the quality targets over every random model on the aqmesh program's
-   * path (square points); the irregular share and node growth are
-   * reported, not yet met on every small graded model */
+   * path (square points); the irregular share is reported, not yet met
+   * on every small graded model */
   AQ_CHECK_MSG(rnd.sj_min >= 0.30, "random models: worst sj_min %.6f < 0.30", rnd.sj_min);
   AQ_CHECK_MSG(rnd.sj_mean_min >= 0.90, "random models: worst sj_mean %.4f < 0.90", rnd.sj_mean_min);
   AQ_CHECK_MSG(rnd.ge05_min >= 0.98, "random models: worst share >= 0.5 %.4f < 0.98", rnd.ge05_min);
   AQ_CHECK_MSG(rnd.ang_max <= 165.0, "random models: largest angle %.1f > 165", rnd.ang_max);
-  /* the node growth target (2%) is met on the thin strips, whose leftover
-   * triangles lie far apart (outer-edge templates instead of long split
-   * paths); not yet on every small multi-domain model */
+  /* node growth: the clean-up gives back what the templates of leftover
+   * triangles add; on the thin strips their leftover triangles lie far
+   * apart (outer-edge templates instead of long split paths) */
+  AQ_CHECK_MSG(rnd.grow_max <= 0.02, "random models: node growth %.2f%% > 2%%", 100.0 * rnd.grow_max);
+  AQ_CHECK_MSG(ex.grow_max <= 0.02, "examples: node growth %.2f%% > 2%%", 100.0 * ex.grow_max);
   AQ_CHECK_MSG(strip_grow <= 0.02, "thin strips: node growth %.2f%% > 2%%", 100.0 * strip_grow);
   AQ_CHECK(ex.ok == ex.runs);
 }

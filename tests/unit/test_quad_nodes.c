@@ -1,9 +1,17 @@
-/* test_quad_split.c -- node splits (aq_quad_split.c) on the finished quad
- * meshes of random models, with a budget larger than the pipeline's:
- * every split adds one node and one quad, the mesh stays a conforming,
- * positively oriented all-quad mesh whose changed quads have sj above
- * 0.05, the valence cost falls by at least 4 half units per split, the
- * topology is rebuilt correctly, and the changed nodes are flagged. */
+/* test_quad_nodes.c -- the moves that add or remove nodes, on the
+ * finished quad meshes of random models, asked for more than the
+ * pipeline asks:
+ *   - node splits (aq_quad_split.c) with a larger budget: every split
+ *     adds one node and one quad, the valence cost falls by at least 4
+ *     half units per split, the new quads have sj above 0.05, and the
+ *     changed nodes are flagged;
+ *   - the clean-up's shedding (aq_quad_cleanup with max_nodes) told to
+ *     remove 5% of the nodes: nodes and quads fall by the same count, on
+ *     at least half the meshes down to max_nodes (the clean-up's own
+ *     collapses may go further), the valence cost does not rise, and
+ *     every quad keeps sj above 0.05.
+ * After each the mesh stays a conforming, positively oriented all-quad
+ * mesh and the topology is rebuilt correctly. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -26,7 +34,34 @@ static long total_cost(const aq_mesh2d *m) {
   return c;
 }
 
-static int32_t total_splits;
+static int32_t total_splits, total_shed, shed_runs, shed_reached;
+
+/* Shedding on m: the clean-up asked to keep at most 95% of the nodes. */
+static void shed(const char *name, aq_mesh2d *m, const aq_boundary *b) {
+  aq_q_topo t;
+  memset(&t, 0, sizeof t);
+  aq_diag d;
+  int32_t nn = m->nnodes, ne = m->nelems, max_nodes = nn - nn / 20;
+  long cost0 = total_cost(m);
+  aq_status s = aq_quad_cleanup(m, b, &t, 0.05, NULL, max_nodes);
+  AQ_CHECK_MSG(s == AQ_OK, "%s: shed: %s", name, aq_strerror(s));
+  int32_t gone = nn - m->nnodes;
+  AQ_CHECK_MSG(gone >= 0 && ne - m->nelems == gone, "%s: shedding to %d: nodes %d -> %d, quads %d -> %d",
+               name, max_nodes, nn, m->nnodes, ne, m->nelems);
+  shed_reached += m->nnodes <= max_nodes;
+  shed_runs++;
+  long cost1 = total_cost(m);
+  AQ_CHECK_MSG(cost1 <= cost0, "%s: shedding: valence cost %ld -> %ld", name, cost0, cost1);
+  aq_status cs = aq_mesh2d_check(m, b, AQ_CHECK_ALLQUAD, &d);
+  AQ_CHECK_MSG(cs == AQ_OK, "%s: check after shedding: %s", name, d.msg);
+  for (int32_t e = 0; e < m->nelems; e++)
+    AQ_CHECK_MSG(aq_q_quad_sj(m->xy, m->conn + 4 * e) > 0.05, "%s: quad %d poor after shedding",
+                 name, (int)e);
+  AQ_CHECK(aq_q_topo_build(&t, m) == AQ_OK);
+  AQ_CHECK_MSG(aq_q_topo_check(&t, m) == AQ_OK, "%s: topology after shedding", name);
+  total_shed += gone > 0 ? gone : 0;
+  aq_q_topo_free(&t);
+}
 
 static void run(const char *name, char *text) {
   aq_model *mod = NULL;
@@ -65,6 +100,7 @@ static void run(const char *name, char *text) {
     total_splits += nsplit > 0 ? nsplit : 0;
     free(near);
     aq_q_topo_free(&t);
+    shed(name, m, b);
   }
   aq_mesh2d_destroy(m);
   aq_boundary_destroy(b);
@@ -82,7 +118,12 @@ int main(void) {
     snprintf(name, sizeof name, "polar %d", (int)seed);
     run(name, aq_randmodel_polar(seed));
   }
-  /* the property above must have been exercised */
+  /* the properties above must have been exercised */
   AQ_CHECK_MSG(total_splits >= 20, "only %d splits made", (int)total_splits);
-  return aq_test_result("test_quad_split");
+  AQ_CHECK_MSG(total_shed >= 100, "only %d nodes shed", (int)total_shed);
+  printf("test_quad_nodes: %d splits; %d nodes shed, %d of %d meshes down to 95%%\n",
+         (int)total_splits, (int)total_shed, (int)shed_reached, (int)shed_runs);
+  AQ_CHECK_MSG(shed_reached * 2 >= shed_runs, "shedding reached 95%% of the nodes on %d of %d",
+               (int)shed_reached, (int)shed_runs);
+  return aq_test_result("test_quad_nodes");
 }
