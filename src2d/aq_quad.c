@@ -228,23 +228,30 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
    * quads of sj 0.05 that the next smoothing lifts (on the 203 random
    * models of test_quad the rounds after smoothing cut the models with
    * over 20% irregular interior nodes from 41 to 20) */
-  if (s == AQ_OK && o.cleanup) s = aq_quad_cleanup(m, bnd, &topo, 0.15, NULL, 0);
+  const aq_q_clean_opts first = {0.15, 0, 0};
+  if (s == AQ_OK && o.cleanup) s = aq_quad_cleanup(m, bnd, &topo, &first, NULL);
   if (s == AQ_OK && o.cleanup && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, 3, &topo, NULL);
   /* the clean-ups after a smoothing also give back the nodes above 2%
    * more than the triangle mesh has: a leftover triangle's template adds
    * several (on the 203 random models of test_quad the largest growth
    * fell from 5.75% to 1.95%) */
-  int32_t max_nodes = nn_tri + (int32_t)(0.02 * nn_tri);
-  if (s == AQ_OK && o.cleanup) s = aq_quad_cleanup(m, bnd, &topo, 0.05, NULL, max_nodes);
+  const aq_q_clean_opts later = {0.05, nn_tri + (int32_t)(0.02 * nn_tri), 0};
+  if (s == AQ_OK && o.cleanup) s = aq_quad_cleanup(m, bnd, &topo, &later, NULL);
   if (s == AQ_OK && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, o.smoothing_passes, &topo, NULL);
   uint8_t *late = NULL; /* nodes the last clean-up changed around */
-  if (s == AQ_OK && o.cleanup) s = aq_quad_cleanup(m, bnd, &topo, 0.05, &late, max_nodes);
+  if (s == AQ_OK && o.cleanup) s = aq_quad_cleanup(m, bnd, &topo, &later, &late);
   if (s == AQ_OK && o.cleanup) {
-    /* node splits, while the mesh has at most 1.5% more nodes than the
-     * triangle mesh (the target is 2%; on the 203 random models of
-     * test_quad they cut the models above 20% irregular from 20 to 7) */
-    int32_t budget = (int32_t)(0.015 * nn_tri) - (m->nnodes - nn_tri), nsplit = 0;
+    /* node splits, up to 3% more nodes than the triangle mesh; a last
+     * clean-up gives back those above 2%, by collapses that keep the
+     * valence cost where it can, else that add at most one irregular
+     * node (a split removes two or more).  On the 203 random models of
+     * test_quad the splits cut the models above 20% irregular from 20 to
+     * 7 within a 1.5% budget, and to 4 this way. */
+    int32_t budget = (int32_t)(0.03 * nn_tri) - (m->nnodes - nn_tri), nsplit = 0;
     s = aq_quad_split_nodes(m, &topo, budget, &late, &nsplit);
+    aq_q_clean_opts last = later;
+    last.shed_loss = 2;
+    if (s == AQ_OK && m->nnodes > last.max_nodes) s = aq_quad_cleanup(m, bnd, &topo, &last, &late);
   }
   if (s == AQ_OK && late && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, 3, &topo, late);
   free(late);
@@ -264,7 +271,7 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
      * hexagon re-split of the mixed-mesh stage, then the ring split */
     s = aq_quad_remove_triangles(m, bnd, tpts, d);
     topo.valid = 0;
-    if (s == AQ_OK) s = aq_quad_cleanup(m, bnd, &topo, 0.15, NULL, 0);
+    if (s == AQ_OK) s = aq_quad_cleanup(m, bnd, &topo, &first, NULL);
     int nring = 0;
     if (s == AQ_OK && round > 0) s = aq_quad_ring_repair(m, tpts, &nring);
     topo.valid = 0; /* (the ring split may have changed it) */

@@ -38,6 +38,7 @@ typedef struct cl_ctx {
   uint8_t *touched;  /* [ne] changed in this pass */
   uint8_t *dead;     /* [nn] node removed */
   double new_sj;     /* a swap may not make a quad worse than this */
+  int shed_loss;     /* valence cost a shedding collapse may add */
 } cl_ctx;
 
 static double qsj(const aq_mesh2d *m, const int32_t *q) {
@@ -228,8 +229,8 @@ static int try_doublet(cl_ctx *c, int32_t e, int k) {
 /* Quad collapse of quad e across its corners k and k+2 (v1, v2, both
  * interior): the two merge at their midpoint and e disappears.  The usual
  * rule: both of valence 3 and the valence cost falls.  shed != 0: any two
- * interior nodes, and the cost may also stay as it is (the clean-up is
- * giving back nodes the templates added, see aq_quad_cleanup).  Needs the
+ * interior nodes, and the cost may also stay as it is or rise by up to
+ * c->shed_loss (the clean-up is giving back nodes, see aq_q_clean_opts).  Needs the
  * node -> element lists st/li.  Returns the worst scaled Jacobian of the
  * quads around the merged node (-INFINITY: not allowed) and the fall of
  * the valence cost in *gain; apply != 0 makes the collapse if the quads
@@ -248,7 +249,7 @@ static double collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const int
   int before = dev(c, v1, 0) + dev(c, v2, 0) + dev(c, a, 0) + dev(c, b, 0);
   int after = dev(c, v1, merged - c->val[v1]) + dev(c, a, -1) + dev(c, b, -1);
   *gain = before - after;
-  if (*gain < 0 || (*gain == 0 && !shed)) return -INFINITY;
+  if (shed ? *gain < -c->shed_loss : *gain <= 0) return -INFINITY;
   int32_t vs[2] = {v1, v2};
   for (int s = 0; s < 2; s++)
     for (int32_t i = st[vs[s]]; i < en[vs[s]]; i++)
@@ -367,15 +368,16 @@ static int32_t shed_nodes(cl_ctx *c, int32_t n, const int32_t *st, const int32_t
   return made;
 }
 
-aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t, double new_sj,
-                          uint8_t **near, int32_t max_nodes) {
+aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t,
+                          const aq_q_clean_opts *o, uint8_t **near) {
   cl_ctx c;
   memset(&c, 0, sizeof c);
   c.m = m;
   c.bnd = bnd;
-  c.new_sj = new_sj;
+  c.new_sj = o->new_sj;
+  c.shed_loss = o->shed_loss;
+  int32_t max_nodes = o->max_nodes;
   int32_t ne = m->nelems;
-  if (near) *near = NULL;
   if (ne <= 0) return AQ_OK;
   aq_status s = aq_q_bnd_csr(bnd, &c.bstart, &c.blist);
   c.val = aq_big_alloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
@@ -391,7 +393,7 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t, do
   int32_t *old = aq_big_alloc(sizeof(int32_t) * (4 * (size_t)ne + 1));
   if (!c.val || !c.ideal || !c.dead || !c.touched || !wl || !eq || !old) s = AQ_ERR_NOMEM;
   int any_change = 0;
-  uint8_t *nf = NULL; /* nodes of changed quads (for *near) */
+  uint8_t *nf = near ? *near : NULL; /* nodes of changed quads (for *near) */
   if (s == AQ_OK) {
     /* valences are kept up to date by the moves; ideal valences depend on
      * angle sums, which the moves do not change */
@@ -497,8 +499,7 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t, do
     t->valid = 0;
     s = compact_mesh(&c, nf);
   }
-  if (s == AQ_OK && near) *near = nf;
-  else free(nf);
+  if (near) *near = nf; /* (on an error too: the caller owns it) */
   free(wl);
   free(eq);
   free(old);

@@ -159,20 +159,29 @@ static inline int aq_q_valence_cost(const aq_mesh2d *m, int32_t v, int32_t val, 
 }
 
 /* Stage 4: topological clean-up of an all-quad mesh.  t: built here if
- * not valid; left valid if the last pass changed nothing.  new_sj: a
- * swap (other than a repair) may not make a quad with a scaled Jacobian
- * below this at the current node positions (0.15 before any smoothing;
- * lower once smoothing follows and has already settled the mesh).
- * near (if not NULL): Out, owned by the caller, NULL if no move was
- * made, else a flag per node (numbering after the clean-up) set at the
- * nodes of the quads the moves changed.  max_nodes (0: no limit): while
- * the mesh has more nodes, quads are also collapsed where that leaves
- * the valence cost as it is and the quads around stay at sj
- * AQ_QUAD_SHED_SJ or more, best first (a leftover triangle's template
- * adds several nodes; this gives them back). */
+ * not valid; left valid if the last pass changed nothing.  o: see
+ * aq_q_clean_opts.  near (if not NULL): In/Out, owned by the caller, a
+ * flag per node or NULL; on return NULL if no move was made and none
+ * came in, else the flags that came in (renumbered with the nodes) plus
+ * the nodes of the quads the moves changed. */
+typedef struct aq_q_clean_opts {
+  /* In: a swap (other than a repair) may not make a quad with a scaled
+   * Jacobian below this at the current node positions (0.15 before any
+   * smoothing; lower once smoothing follows and has already settled the
+   * mesh) */
+  double new_sj;
+  /* In (0: no limit): while the mesh has more nodes, quads are also
+   * collapsed where the valence cost rises by at most shed_loss half
+   * units (aq_q_valence_cost) and the quads around stay at sj
+   * AQ_QUAD_SHED_SJ or more, smallest rise first, then best quality (a
+   * leftover triangle's template adds several nodes, a node split one:
+   * this gives them back) */
+  int32_t max_nodes;
+  int shed_loss;
+} aq_q_clean_opts;
 #define AQ_QUAD_SHED_SJ 0.3
-aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t, double new_sj,
-                          uint8_t **near, int32_t max_nodes);
+aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t,
+                          const aq_q_clean_opts *o, uint8_t **near);
 
 /* Node splits (aq_quad_split.c): at most budget interior nodes of five
  * or more quads are split in two with a new quad between them, each where

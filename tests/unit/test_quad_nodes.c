@@ -43,7 +43,8 @@ static void shed(const char *name, aq_mesh2d *m, const aq_boundary *b) {
   aq_diag d;
   int32_t nn = m->nnodes, ne = m->nelems, max_nodes = nn - nn / 20;
   long cost0 = total_cost(m);
-  aq_status s = aq_quad_cleanup(m, b, &t, 0.05, NULL, max_nodes);
+  const aq_q_clean_opts o = {0.05, max_nodes, 0};
+  aq_status s = aq_quad_cleanup(m, b, &t, &o, NULL);
   AQ_CHECK_MSG(s == AQ_OK, "%s: shed: %s", name, aq_strerror(s));
   int32_t gone = nn - m->nnodes;
   AQ_CHECK_MSG(gone >= 0 && ne - m->nelems == gone, "%s: shedding to %d: nodes %d -> %d, quads %d -> %d",
