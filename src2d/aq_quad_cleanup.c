@@ -14,7 +14,10 @@
  *     counts half: it only narrows angles there (60 rather than 90
  *     degrees on a straight boundary), and the irregular nodes that
  *     matter are the interior ones, so a swap may move an interior
- *     node's extra edge onto the boundary;
+ *     node's extra edge onto the boundary.  After a smoothing (new_sj
+ *     below 0.1) a swap that lowers the cost but leaves a poor quad where
+ *     the nodes are now is judged with the hexagon's interior nodes moved
+ *     to the mean of their neighbours, and made with those moves;
  *   - quad collapse: a quad whose two opposite corners are interior nodes
  *     of valence 3 is removed by merging those two nodes.
  * The first pass visits every quad, later ones only the quads around the
@@ -40,6 +43,10 @@ typedef struct cl_ctx {
   double new_sj;     /* a swap may not make a quad worse than this */
   int shed_loss;     /* valence cost a shedding collapse may add */
 } cl_ctx;
+
+/* A swap judged on relaxed positions (relaxed_q) needs its quads at
+ * least this good there. */
+#define AQ_QUAD_RELAXED_SJ 0.3
 
 static double qsj(const aq_mesh2d *m, const int32_t *q) {
   return aq_q_quad_sj(m->xy, q);
@@ -104,6 +111,86 @@ static int connected(const cl_ctx *c, int32_t p, int32_t r, const int32_t *st, c
   return 0;
 }
 
+/* Quality after the swap of e and f into q0 and q1 (hexagon h) once the
+ * interior nodes of the hexagon sit at the mean of their edge neighbours
+ * (three Jacobi sweeps): the worst sj over q0, q1 and every other quad at
+ * those nodes, -INFINITY if one of those quads changed in this pass or a
+ * corner at a fixed node goes flat.  apply: the new positions are kept
+ * and the quads around them marked touched. */
+static double relaxed_q(cl_ctx *c, int32_t e, int32_t f, const int32_t *h, const int32_t *q0,
+                        const int32_t *q1, const int32_t *st, const int32_t *en,
+                        const int32_t *li, int apply) {
+  aq_mesh2d *m = c->m;
+  int32_t mv[6];
+  int nm = 0;
+  for (int a = 0; a < 6; a++)
+    if (m->node_kind[h[a]] == AQ_NODE_INTERIOR) mv[nm++] = h[a];
+  if (!nm) return -INFINITY;
+  for (int a = 0; a < nm; a++)
+    for (int32_t i = st[mv[a]]; i < en[mv[a]]; i++) {
+      int32_t g = li[i] >> 2;
+      if (g != e && g != f && c->touched[g]) return -INFINITY;
+    }
+  double old[12], np[12];
+  for (int a = 0; a < nm; a++) {
+    old[2 * a] = m->xy[2 * mv[a]];
+    old[2 * a + 1] = m->xy[2 * mv[a] + 1];
+  }
+  const int32_t *nq[2] = {q0, q1};
+  for (int it = 0; it < 3; it++) {
+    for (int a = 0; a < nm; a++) {
+      double sx = 0.0, sy = 0.0;
+      int cnt = 0;
+      for (int32_t i = st[mv[a]]; i < en[mv[a]]; i++) {
+        int32_t g = li[i] >> 2;
+        if (g == e || g == f) continue;
+        const int32_t *q = m->conn + 4 * g;
+        int jj = li[i] & 3;
+        int32_t nb[2] = {q[(jj + 1) & 3], q[(jj + 3) & 3]};
+        for (int b = 0; b < 2; b++, cnt++) {
+          sx += m->xy[2 * nb[b]];
+          sy += m->xy[2 * nb[b] + 1];
+        }
+      }
+      for (int t = 0; t < 2; t++)
+        for (int k = 0; k < 4; k++)
+          if (nq[t][k] == mv[a]) {
+            int32_t nb[2] = {nq[t][(k + 1) & 3], nq[t][(k + 3) & 3]};
+            for (int b = 0; b < 2; b++, cnt++) {
+              sx += m->xy[2 * nb[b]];
+              sy += m->xy[2 * nb[b] + 1];
+            }
+          }
+      np[2 * a] = sx / cnt;
+      np[2 * a + 1] = sy / cnt;
+    }
+    for (int a = 0; a < nm; a++) {
+      m->xy[2 * mv[a]] = np[2 * a];
+      m->xy[2 * mv[a] + 1] = np[2 * a + 1];
+    }
+  }
+  double worst = fmin(qsj(m, q0), qsj(m, q1));
+  if (!corners_ok(m, q0) || !corners_ok(m, q1)) worst = -INFINITY;
+  for (int a = 0; a < nm && worst > -INFINITY; a++)
+    for (int32_t i = st[mv[a]]; i < en[mv[a]]; i++) {
+      int32_t g = li[i] >> 2;
+      if (g == e || g == f) continue;
+      const int32_t *q = m->conn + 4 * g;
+      if (!corners_ok(m, q)) worst = -INFINITY;
+      else worst = fmin(worst, qsj(m, q));
+    }
+  if (!apply) {
+    for (int a = 0; a < nm; a++) {
+      m->xy[2 * mv[a]] = old[2 * a];
+      m->xy[2 * mv[a] + 1] = old[2 * a + 1];
+    }
+  } else {
+    for (int a = 0; a < nm; a++)
+      for (int32_t i = st[mv[a]]; i < en[mv[a]]; i++) c->touched[li[i] >> 2] = 1;
+  }
+  return worst;
+}
+
 /* Diagonal swap across edge j of e; returns 1 if applied. */
 static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_t *en,
                     const int32_t *li, double *eq) {
@@ -160,6 +247,7 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
   if (bad_old) old_q = fmin(old_q, 0.0);
   int best = -1;
   double best_gain = 0.0, best_q = 0.0;
+  int best_relax = 0;
   for (int i = 1; i < 3; i++) { /* chord (h[i], h[i+3]) */
     if (vgain[i] <= 0 && old_q > 0.05 && !wedge) continue; /* could only be a repair */
     int32_t q0[4] = {h[i], h[i + 1], h[i + 2], h[i + 3]};
@@ -167,6 +255,17 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
     double nq = fmin(qsj(m, q0), qsj(m, q1));
     if (!corners_ok(m, q0) || !corners_ok(m, q1)) continue;
     if (bad_old && nq > -0.5) nq = fmax(nq, 0.06); /* repair: smoothing fixes the rest */
+    /* after a smoothing, a swap that lowers the valence cost but leaves
+     * a poor quad at the current positions is judged once the hexagon's
+     * interior nodes are relaxed (relaxed_q) */
+    int relax = 0;
+    if (vgain[i] > 0 && nq < c->new_sj && !bad_old && old_q > 0.05 && c->new_sj < 0.1) {
+      double rq = relaxed_q(c, e, f, h, q0, q1, st, en, li, 0);
+      if (rq >= AQ_QUAD_RELAXED_SJ) {
+        relax = 1;
+        nq = rq;
+      }
+    }
     if (nq <= 0.05 && !(old_q <= 0.05 && nq > old_q + 0.05)) continue;
     int32_t p = h[i], r = h[i + 3];
     if (connected(c, p, r, st, en, li)) continue;
@@ -180,12 +279,14 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
       best_gain = gain;
       best = i;
       best_q = nq;
+      best_relax = relax;
     }
   }
   if (best < 0 || best_gain <= 0) return 0;
   int i = best;
   int32_t q0[4] = {h[i], h[i + 1], h[i + 2], h[i + 3]};
   int32_t q1[4] = {h[i + 3], h[(i + 4) % 6], h[(i + 5) % 6], h[i]};
+  if (best_relax) relaxed_q(c, e, f, h, q0, q1, st, en, li, 1);
   c->val[u]--;
   c->val[w]--;
   c->val[h[i]]++;
