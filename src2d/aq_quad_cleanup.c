@@ -15,9 +15,11 @@
  *     degrees on a straight boundary), and the irregular nodes that
  *     matter are the interior ones, so a swap may move an interior
  *     node's extra edge onto the boundary.  After a smoothing (new_sj
- *     below 0.1) a swap that lowers the cost but leaves a poor quad where
- *     the nodes are now is judged with the hexagon's interior nodes moved
- *     to the mean of their neighbours, and made with those moves;
+ *     below 0.1) a swap may also keep the cost if it walks an extra quad
+ *     of an interior node towards the boundary (excess_pot), and a swap
+ *     that leaves a poor quad where the nodes are now is judged with the
+ *     hexagon's interior nodes moved to the mean of their neighbours, and
+ *     made with those moves;
  *   - quad collapse: a quad whose two opposite corners are interior nodes
  *     of valence 3 is removed by merging those two nodes.
  * The first pass visits every quad, later ones only the quads around the
@@ -40,6 +42,7 @@ typedef struct cl_ctx {
   int8_t *ideal;     /* [nn] ideal valence */
   uint8_t *touched;  /* [ne] changed in this pass */
   uint8_t *dead;     /* [nn] node removed */
+  int32_t *dist;     /* [nn] edges to the nearest boundary or interface node */
   double new_sj;     /* a swap may not make a quad worse than this */
   int shed_loss;     /* valence cost a shedding collapse may add */
 } cl_ctx;
@@ -91,6 +94,58 @@ static int cl_open(const cl_ctx *c, int32_t e, int j) {
 
 static int dev(const cl_ctx *c, int32_t v, int dv) {
   return aq_q_valence_cost(c->m, v, c->val[v] + dv, c->ideal[v]);
+}
+
+/* How far node v's extra quads are from where they cost half: an
+ * interior node of five or more quads counts its edge distance to the
+ * nearest boundary or interface node once per extra quad (0 for other
+ * nodes).  A swap that keeps the valence cost but lowers the sum of this
+ * over its four nodes walks an extra quad towards the boundary, where a
+ * swap that lowers the cost can take it.  Only nodes at most
+ * AQ_QUAD_WALK_MAX edges away walk: farther walks rarely arrive within
+ * the clean-up's passes, and on a large mesh they cost time and quality
+ * (on the distorted bench model, without the limit: 70% more time, worst
+ * sj 0.704 -> 0.678). */
+#define AQ_QUAD_WALK_MAX 4
+static int32_t excess_pot(const cl_ctx *c, int32_t v, int dv) {
+  int32_t x = c->val[v] + dv - 4;
+  if (x <= 0 || c->m->node_kind[v] != AQ_NODE_INTERIOR || c->dist[v] > AQ_QUAD_WALK_MAX) return 0;
+  return x * c->dist[v];
+}
+
+/* c->dist: a breadth-first search over the quad edges (topology t) from
+ * every boundary and interface node.  Computed once per clean-up, so the
+ * walks of excess_pot cannot cycle. */
+static aq_status boundary_distance(cl_ctx *c, const aq_q_topo *t) {
+  const aq_mesh2d *m = c->m;
+  int32_t nn = m->nnodes, *queue = aq_big_alloc(sizeof(int32_t) * ((size_t)nn + 1));
+  c->dist = aq_big_alloc(sizeof(int32_t) * ((size_t)nn + 1));
+  if (!queue || !c->dist) {
+    free(queue);
+    return AQ_ERR_NOMEM;
+  }
+  int32_t head = 0, tail = 0;
+  for (int32_t v = 0; v < nn; v++) {
+    c->dist[v] = m->node_kind[v] == AQ_NODE_INTERIOR ? INT32_MAX : 0;
+    if (!c->dist[v]) queue[tail++] = v;
+  }
+  while (head < tail) {
+    int32_t v = queue[head++];
+    for (int32_t i = t->start[v]; i < t->end[v]; i++) {
+      const int32_t *q = m->conn + 4 * (t->list[i] >> 2);
+      int j = t->list[i] & 3;
+      int32_t w[2] = {q[(j + 1) & 3], q[(j + 3) & 3]};
+      for (int k = 0; k < 2; k++)
+        if (c->dist[w[k]] == INT32_MAX) {
+          c->dist[w[k]] = c->dist[v] + 1;
+          queue[tail++] = w[k];
+        }
+    }
+  }
+  for (int32_t v = 0; v < nn; v++)
+    if (c->dist[v] == INT32_MAX) c->dist[v] = 0; /* (a node in no quad) */
+  free(queue);
+  return AQ_OK;
 }
 
 /* 1 if p and r are joined by an edge, or if that cannot be told safely
@@ -216,9 +271,16 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
       if (h[a] == h[b]) return 0;
   /* valence gains first (cheap): a swap of two sound quads needs one */
   int old_cost = dev(c, u, 0) + dev(c, w, 0), vgain[3] = {0, 0, 0};
-  for (int i = 1; i < 3; i++)
+  int32_t old_pot = excess_pot(c, u, 0) + excess_pot(c, w, 0);
+  int walk[3] = {0, 0, 0}; /* equal cost, an extra quad nearer the boundary */
+  for (int i = 1; i < 3; i++) {
     vgain[i] = old_cost + dev(c, h[i], 0) + dev(c, h[i + 3], 0) -
                (dev(c, u, -1) + dev(c, w, -1) + dev(c, h[i], 1) + dev(c, h[i + 3], 1));
+    if (vgain[i] == 0 && c->new_sj < 0.1)
+      walk[i] = old_pot + excess_pot(c, h[i], 0) + excess_pot(c, h[i + 3], 0) >
+                excess_pot(c, u, -1) + excess_pot(c, w, -1) + excess_pot(c, h[i], 1) +
+                    excess_pot(c, h[i + 3], 1);
+  }
   /* (eq: qualities at the start of the pass, valid for untouched quads) */
   double old_q = fmin(eq_of(m, eq, e), eq_of(m, eq, f));
   /* a narrow wedge (under 72 degrees) at a node that cannot move, shared
@@ -240,7 +302,7 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
       if (ang < 1.2566370614359172) wedge = 1;
     }
   }
-  if (!wedge && vgain[1] <= 0 && vgain[2] <= 0 && old_q > 0.05 && corners_ok(m, qe) &&
+  if (!wedge && vgain[1] <= 0 && vgain[2] <= 0 && !walk[1] && !walk[2] && old_q > 0.05 && corners_ok(m, qe) &&
       corners_ok(m, qf))
     return 0;
   int bad_old = !corners_ok(m, qe) || !corners_ok(m, qf);
@@ -249,17 +311,17 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
   double best_gain = 0.0, best_q = 0.0;
   int best_relax = 0;
   for (int i = 1; i < 3; i++) { /* chord (h[i], h[i+3]) */
-    if (vgain[i] <= 0 && old_q > 0.05 && !wedge) continue; /* could only be a repair */
+    if (vgain[i] <= 0 && !walk[i] && old_q > 0.05 && !wedge) continue; /* could only be a repair */
     int32_t q0[4] = {h[i], h[i + 1], h[i + 2], h[i + 3]};
     int32_t q1[4] = {h[i + 3], h[(i + 4) % 6], h[(i + 5) % 6], h[i]};
     double nq = fmin(qsj(m, q0), qsj(m, q1));
     if (!corners_ok(m, q0) || !corners_ok(m, q1)) continue;
     if (bad_old && nq > -0.5) nq = fmax(nq, 0.06); /* repair: smoothing fixes the rest */
-    /* after a smoothing, a swap that lowers the valence cost but leaves
-     * a poor quad at the current positions is judged once the hexagon's
-     * interior nodes are relaxed (relaxed_q) */
+    /* after a smoothing, a swap that lowers the valence cost (or walks)
+     * but leaves a poor quad at the current positions is judged once the
+     * hexagon's interior nodes are relaxed (relaxed_q) */
     int relax = 0;
-    if (vgain[i] > 0 && nq < c->new_sj && !bad_old && old_q > 0.05 && c->new_sj < 0.1) {
+    if ((vgain[i] > 0 || walk[i]) && nq < c->new_sj && !bad_old && old_q > 0.05 && c->new_sj < 0.1) {
       double rq = relaxed_q(c, e, f, h, q0, q1, st, en, li, 0);
       if (rq >= AQ_QUAD_RELAXED_SJ) {
         relax = 1;
@@ -272,6 +334,7 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
     int cost_old = old_cost + dev(c, p, 0) + dev(c, r, 0);
     int cost_new = dev(c, u, -1) + dev(c, w, -1) + dev(c, p, 1) + dev(c, r, 1);
     double gain = (double)(cost_old - cost_new);
+    if (walk[i]) gain += 0.25; /* below any change of cost */
     if (old_q <= 0.05 && nq > old_q + 0.05) gain += 20.0; /* repairs a bad quad */
     else if (wedge && nq >= 0.3 && nq > old_q + 0.1) gain += 20.0; /* joins a narrow wedge */
     else if (nq < c->new_sj) continue; /* do not create poor quads */
@@ -520,6 +583,7 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t,
     /* adjacency and node -> corner lists at the start of the pass (dead
      * slots are left in place until the end) */
     if (!t->valid) s = aq_q_topo_build(t, m);
+    if (s == AQ_OK && pass == 0) s = boundary_distance(&c, t);
     if (s != AQ_OK) break;
     c.nbr = t->nbr;
     const int32_t *st = t->start, *en = t->end, *li = t->list;
@@ -609,6 +673,7 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t,
   free(c.val);
   free(c.ideal);
   free(c.dead);
+  free(c.dist);
   free(c.touched);
   return s;
 }

@@ -377,12 +377,13 @@ static void pipeline_tests(void) {
                equi.fail, equi.runs);
   AQ_CHECK_MSG(rnd.runs >= 200, "only %d random models ran", rnd.runs);
   /* the quality targets over every random model on the aqmesh program's
-   * path (square points); the irregular share is reported, not yet met
-   * on every small graded model */
+   * path (square points) */
   AQ_CHECK_MSG(rnd.sj_min >= 0.30, "random models: worst sj_min %.6f < 0.30", rnd.sj_min);
   AQ_CHECK_MSG(rnd.sj_mean_min >= 0.90, "random models: worst sj_mean %.4f < 0.90", rnd.sj_mean_min);
   AQ_CHECK_MSG(rnd.ge05_min >= 0.98, "random models: worst share >= 0.5 %.4f < 0.98", rnd.ge05_min);
   AQ_CHECK_MSG(rnd.ang_max <= 165.0, "random models: largest angle %.1f > 165", rnd.ang_max);
+  AQ_CHECK_MSG(rnd.irr_max <= 0.20, "random models: irregular share %.3f > 0.20", rnd.irr_max);
+  AQ_CHECK_MSG(ex.irr_max <= 0.20, "examples: irregular share %.3f > 0.20", ex.irr_max);
   /* node growth: the clean-up gives back what the templates of leftover
    * triangles add; on the thin strips their leftover triangles lie far
    * apart (outer-edge templates instead of long split paths) */
