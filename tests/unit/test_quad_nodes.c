@@ -6,8 +6,9 @@
  *     half units per split, the new quads have sj above 0.05, and the
  *     changed nodes are flagged;
  *   - the clean-up's shedding (aq_quad_cleanup with max_nodes) told to
- *     remove 5% of the nodes: nodes and quads fall by the same count, on
- *     at least half the meshes down to max_nodes (the clean-up's own
+ *     remove 2% of the nodes (the pipeline's margin): nodes and quads fall
+ *     by the same count, on at least three meshes in four down to
+ *     max_nodes (the clean-up's own
  *     collapses may go further), the valence cost does not rise, and
  *     every quad keeps sj above 0.05.
  * After each the mesh stays a conforming, positively oriented all-quad
@@ -36,12 +37,12 @@ static long total_cost(const aq_mesh2d *m) {
 
 static int32_t total_splits, total_shed, shed_runs, shed_reached;
 
-/* Shedding on m: the clean-up asked to keep at most 95% of the nodes. */
+/* Shedding on m: the clean-up asked to keep at most 98% of the nodes. */
 static void shed(const char *name, aq_mesh2d *m, const aq_boundary *b) {
   aq_q_topo t;
   memset(&t, 0, sizeof t);
   aq_diag d;
-  int32_t nn = m->nnodes, ne = m->nelems, max_nodes = nn - nn / 20;
+  int32_t nn = m->nnodes, ne = m->nelems, max_nodes = nn - nn / 50;
   long cost0 = total_cost(m);
   const aq_q_clean_opts o = {0.05, max_nodes, 0};
   aq_status s = aq_quad_cleanup(m, b, &t, &o, NULL);
@@ -122,9 +123,9 @@ int main(void) {
   /* the properties above must have been exercised */
   AQ_CHECK_MSG(total_splits >= 20, "only %d splits made", (int)total_splits);
   AQ_CHECK_MSG(total_shed >= 100, "only %d nodes shed", (int)total_shed);
-  printf("test_quad_nodes: %d splits; %d nodes shed, %d of %d meshes down to 95%%\n",
+  printf("test_quad_nodes: %d splits; %d nodes shed, %d of %d meshes down to 98%%\n",
          (int)total_splits, (int)total_shed, (int)shed_reached, (int)shed_runs);
-  AQ_CHECK_MSG(shed_reached * 2 >= shed_runs, "shedding reached 95%% of the nodes on %d of %d",
+  AQ_CHECK_MSG(shed_reached * 4 >= shed_runs * 3, "shedding reached 98%% of the nodes on %d of %d",
                (int)shed_reached, (int)shed_runs);
   return aq_test_result("test_quad_nodes");
 }
