@@ -8,9 +8,8 @@
  *   - the clean-up's shedding (aq_quad_cleanup with max_nodes) told to
  *     remove 2% of the nodes (the pipeline's margin): nodes and quads fall
  *     by the same count, on at least three meshes in four down to
- *     max_nodes (the clean-up's own
- *     collapses may go further), the valence cost does not rise, and
- *     every quad keeps sj above 0.05.
+ *     max_nodes (the clean-up's own collapses may go further), the
+ *     valence cost does not rise, and every quad keeps sj above 0.05.
  * After each the mesh stays a conforming, positively oriented all-quad
  * mesh and the topology is rebuilt correctly. */
 #include <stdlib.h>
