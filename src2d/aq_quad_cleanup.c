@@ -273,10 +273,12 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
   int old_cost = dev(c, u, 0) + dev(c, w, 0), vgain[3] = {0, 0, 0};
   int32_t old_pot = excess_pot(c, u, 0) + excess_pot(c, w, 0);
   int walk[3] = {0, 0, 0}; /* equal cost, an extra quad nearer the boundary */
+  int at_point = 0;        /* a hexagon node is a model point */
+  for (int a = 0; a < 6; a++) at_point |= m->node_kind[h[a]] == AQ_NODE_FIXED;
   for (int i = 1; i < 3; i++) {
     vgain[i] = old_cost + dev(c, h[i], 0) + dev(c, h[i + 3], 0) -
                (dev(c, u, -1) + dev(c, w, -1) + dev(c, h[i], 1) + dev(c, h[i + 3], 1));
-    if (vgain[i] == 0 && c->new_sj < 0.1)
+    if (vgain[i] == 0 && c->new_sj < 0.1 && !at_point)
       walk[i] = old_pot + excess_pot(c, h[i], 0) + excess_pot(c, h[i + 3], 0) >
                 excess_pot(c, u, -1) + excess_pot(c, w, -1) + excess_pot(c, h[i], 1) +
                     excess_pot(c, h[i + 3], 1);
@@ -319,9 +321,12 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
     if (bad_old && nq > -0.5) nq = fmax(nq, 0.06); /* repair: smoothing fixes the rest */
     /* after a smoothing, a swap that lowers the valence cost (or walks)
      * but leaves a poor quad at the current positions is judged once the
-     * hexagon's interior nodes are relaxed (relaxed_q) */
+     * hexagon's interior nodes are relaxed (relaxed_q); neither near a
+     * model point (a corner or a junction of domains: narrow wedges
+     * there, such as a polar model's centre, have no room for the quads
+     * a walk brings or the relaxation squeezes) */
     int relax = 0;
-    if ((vgain[i] > 0 || walk[i]) && nq < c->new_sj && !bad_old && old_q > 0.05 && c->new_sj < 0.1) {
+    if ((vgain[i] > 0 || walk[i]) && nq < c->new_sj && !bad_old && !at_point && old_q > 0.05 && c->new_sj < 0.1) {
       double rq = relaxed_q(c, e, f, h, q0, q1, st, en, li, 0);
       if (rq >= AQ_QUAD_RELAXED_SJ) {
         relax = 1;
