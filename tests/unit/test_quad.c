@@ -298,8 +298,9 @@ static void print_sum(const char *what, const pipe_sum *ps) {
 
 static void pipeline_tests(void) {
   pipe_sum ex = {0}, rnd = {0}, equi = {0}, nopar = {0};
-  const char *examples[] = {"basin.aqm", "two_domains.aqm"};
-  for (int i = 0; i < 2; i++) {
+  /* (three_reaches_width needs the CLI's filling of wide reaches) */
+  const char *examples[] = {"basin.aqm", "two_domains.aqm", "three_reaches.aqm"};
+  for (int i = 0; i < 3; i++) {
     char path[1024];
     snprintf(path, sizeof path, "%s/%s", AQ_EXAMPLES_DIR, examples[i]);
     char *t = aq_test_read_file(path);
@@ -383,6 +384,9 @@ static void pipeline_tests(void) {
   AQ_CHECK_MSG(rnd.ge05_min >= 0.98, "random models: worst share >= 0.5 %.4f < 0.98", rnd.ge05_min);
   AQ_CHECK_MSG(rnd.ang_max <= 165.0, "random models: largest angle %.1f > 165", rnd.ang_max);
   AQ_CHECK_MSG(rnd.irr_max <= 0.20, "random models: irregular share %.3f > 0.20", rnd.irr_max);
+  AQ_CHECK_MSG(ex.sj_min >= 0.30 && ex.sj_mean_min >= 0.90 && ex.ge05_min >= 0.98 && ex.ang_max <= 165.0,
+               "examples: sj_min %.3f, worst mean %.3f, share >= 0.5 %.4f, largest angle %.1f",
+               ex.sj_min, ex.sj_mean_min, ex.ge05_min, ex.ang_max);
   AQ_CHECK_MSG(ex.irr_max <= 0.20, "examples: irregular share %.3f > 0.20", ex.irr_max);
   /* node growth: the clean-up gives back what the templates of leftover
    * triangles add; on the thin strips their leftover triangles lie far
