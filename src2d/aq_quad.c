@@ -1,7 +1,8 @@
 /* aq_quad.c -- driver of the triangle-to-quad conversion and quality
  * figures.
  *
- * Order: advancing-front pairing -> residual movement (augmenting paths)
+ * Order: narrow tips at model points opened (aq_quad_tip.c) ->
+ * advancing-front pairing -> residual movement (augmenting paths)
  * -> the single residual of an odd domain moved to an outer edge ->
  * quads built from the pairs -> leftover triangles removed by templates
  * -> clean-up, a first smoothing, clean-up again (swaps and collapses are
@@ -190,9 +191,12 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   memset(&topo, 0, sizeof topo);
   aq_status s = (!tris || !resid || !tpts || !moves) ? AQ_ERR_NOMEM : AQ_OK;
   if (s == AQ_OK) s = aq_mesh2d_reserve(m, m->nnodes + 16, m->nelems + 16);
+  /* (the triangle mesh's counts, before narrow tips are opened) */
+  for (int32_t e = 0; s == AQ_OK && e < m->nelems; e++) tris[m->elem_domain[e]]++;
+  int32_t ntips = 0;
+  if (s == AQ_OK) s = aq_quad_open_tips(m, bnd, tpts, &ntips);
   if (s == AQ_OK) s = aq_qt_init(&c, m, bnd);
   if (s == AQ_OK) {
-    for (int32_t e = 0; e < m->nelems; e++) tris[m->elem_domain[e]]++;
     aq_quad_front_combine(&c);
     for (int32_t t = 0; t < c.nt; t++)
       if (c.mate[t] < 0) resid[m->elem_domain[t]]++;

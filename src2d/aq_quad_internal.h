@@ -141,6 +141,15 @@ aq_status aq_q_topo_update(aq_q_topo *t, const aq_mesh2d *m, const uint8_t *chan
 aq_status aq_q_topo_check(const aq_q_topo *t, const aq_mesh2d *m);
 void aq_q_topo_free(aq_q_topo *t);
 
+/* Narrow tips (aq_quad_tip.c): where a domain's only triangle at a model
+ * point spans under 40 degrees and the triangle across from it has no
+ * interior node, an edge of that triangle is split at its middle, so the
+ * pairing can keep the whole tip angle in one quad.  *added: tips opened
+ * (one interior node and two triangles each), also counted per domain in
+ * tpts ([ndomains], may be NULL).  Needs bnd (nothing is done without). */
+aq_status aq_quad_open_tips(aq_mesh2d *m, const aq_boundary *bnd, int32_t *tpts,
+                            int32_t *added);
+
 /* Quads at each node (val, [nnodes]) and the ideal count (ideal:
  * interior 4, other nodes the angle sum of their quads in units of 90
  * degrees, rounded, 1..6).  Dead element slots (conn[4e] < 0) are

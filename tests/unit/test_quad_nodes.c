@@ -10,8 +10,13 @@
  *     by the same count, on at least three meshes in four down to
  *     max_nodes (the clean-up's own collapses may go further), the
  *     valence cost does not rise, and every quad keeps sj above 0.05.
- * After each the mesh stays a conforming, positively oriented all-quad
- * mesh and the topology is rebuilt correctly. */
+ *   - narrow tips (aq_quad_open_tips) on the triangle mesh first: each
+ *     opened tip adds one interior node and two triangles, and the mesh
+ *     stays a conforming, positively oriented triangle mesh with the
+ *     parity rule T = 2I + B - 2 + 2H and an even T in every domain.
+ * After the splits and the shedding the mesh stays a conforming,
+ * positively oriented all-quad mesh and the topology is rebuilt
+ * correctly. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -34,7 +39,21 @@ static long total_cost(const aq_mesh2d *m) {
   return c;
 }
 
-static int32_t total_splits, total_shed, shed_runs, shed_reached;
+static int32_t total_splits, total_shed, shed_runs, shed_reached, total_tips;
+
+/* Narrow tips opened on the triangle mesh m. */
+static void tips(const char *name, aq_mesh2d *m, const aq_boundary *b) {
+  aq_diag d;
+  int32_t nn = m->nnodes, ne = m->nelems, added = -1;
+  aq_status s = aq_quad_open_tips(m, b, NULL, &added);
+  AQ_CHECK_MSG(s == AQ_OK, "%s: tips: %s", name, aq_strerror(s));
+  AQ_CHECK_MSG(added >= 0 && m->nnodes == nn + added && m->nelems == ne + 2 * added,
+               "%s: %d tips, nodes %d -> %d, triangles %d -> %d", name, added, nn, m->nnodes, ne,
+               m->nelems);
+  aq_status cs = aq_mesh2d_check(m, b, AQ_CHECK_PARITY, &d);
+  AQ_CHECK_MSG(cs == AQ_OK, "%s: check after opening tips: %s", name, d.msg);
+  total_tips += added > 0 ? added : 0;
+}
 
 /* Shedding on m: the clean-up asked to keep at most 98% of the nodes. */
 static void shed(const char *name, aq_mesh2d *m, const aq_boundary *b) {
@@ -64,7 +83,9 @@ static void shed(const char *name, aq_mesh2d *m, const aq_boundary *b) {
   aq_q_topo_free(&t);
 }
 
-static void run(const char *name, char *text) {
+/* The moves on the mesh of model text (taken); convert == 0: the tips
+ * only, on the triangle mesh. */
+static void run(const char *name, char *text, int convert) {
   aq_model *mod = NULL;
   aq_boundary *b = NULL;
   aq_mesh2d *m = NULL;
@@ -72,9 +93,10 @@ static void run(const char *name, char *text) {
   AQ_CHECK(text != NULL);
   if (!text) return;
   aq_status s = aq_randmodel_square_mesh(text, &mod, &b, &m, &d);
-  if (s == AQ_OK) s = aq_quad_convert(m, b, NULL, NULL, &d);
+  if (s == AQ_OK) tips(name, m, b);
+  if (s == AQ_OK && convert) s = aq_quad_convert(m, b, NULL, NULL, &d);
   AQ_CHECK_MSG(s == AQ_OK, "%s: %s", name, d.msg);
-  if (s == AQ_OK) {
+  if (s == AQ_OK && convert) {
     aq_q_topo t;
     memset(&t, 0, sizeof t);
     int32_t nn = m->nnodes, ne = m->nelems, nsplit = -1;
@@ -113,17 +135,24 @@ int main(void) {
   char name[32];
   for (uint64_t seed = 1; seed <= 8; seed++) {
     snprintf(name, sizeof name, "grid 3x2 %d", (int)seed);
-    run(name, aq_randmodel_grid(seed, 3, 2));
+    run(name, aq_randmodel_grid(seed, 3, 2), 1);
     snprintf(name, sizeof name, "grid 4x4 %d", (int)seed);
-    run(name, aq_randmodel_grid(seed, 4, 4));
+    run(name, aq_randmodel_grid(seed, 4, 4), 1);
     snprintf(name, sizeof name, "polar %d", (int)seed);
-    run(name, aq_randmodel_polar(seed));
+    run(name, aq_randmodel_polar(seed), 1);
+  }
+  /* narrow tips are rare: also the polar models of test_quad's seeds,
+   * triangle meshes only */
+  for (uint64_t seed = 1000; seed < 1012; seed++) {
+    snprintf(name, sizeof name, "polar %d", (int)seed);
+    run(name, aq_randmodel_polar(seed), 0);
   }
   /* the properties above must have been exercised */
   AQ_CHECK_MSG(total_splits >= 20, "only %d splits made", (int)total_splits);
   AQ_CHECK_MSG(total_shed >= 100, "only %d nodes shed", (int)total_shed);
-  printf("test_quad_nodes: %d splits; %d nodes shed, %d of %d meshes down to 98%%\n",
-         (int)total_splits, (int)total_shed, (int)shed_reached, (int)shed_runs);
+  AQ_CHECK_MSG(total_tips >= 4, "only %d tips opened", (int)total_tips);
+  printf("test_quad_nodes: %d tips, %d splits; %d nodes shed, %d of %d meshes down to 98%%\n",
+         (int)total_tips, (int)total_splits, (int)total_shed, (int)shed_reached, (int)shed_runs);
   AQ_CHECK_MSG(shed_reached * 4 >= shed_runs * 3, "shedding reached 98%% of the nodes on %d of %d",
                (int)shed_reached, (int)shed_runs);
   return aq_test_result("test_quad_nodes");

@@ -1,0 +1,124 @@
+/* aq_quad_tip.c -- narrow tips of the triangle mesh, opened before the
+ * pairing.
+ *
+ * Where a domain meets a model point (a corner or a junction of domains)
+ * in a narrow wedge, its only triangle there, t0 = (c, a, b), has edges
+ * (c, a) and (b, c) on the boundary, so the pairing must join it to the
+ * triangle t1 across (a, b).  If the third node of t1 is a boundary node
+ * too (a thin wedge with no interior node near its tip), the quad of the
+ * two has a straight corner at a or b; no later re-split mends that
+ * without halving the wedge angle at c (two quads there), which leaves
+ * it with a scaled Jacobian of about sin(angle / 2).  So the edge of t1
+ * that crosses the wedge from x is split at its middle p first (with the
+ * triangle beyond it): t0 then pairs with (a, b, p) into the quad
+ * (c, a, p, b), which keeps the whole wedge angle at c, and p lies in
+ * four triangles, so it does not end as a node of two quads.  Each split
+ * adds one interior node and two triangles, which keeps every domain's
+ * triangle count even.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aq_quad_internal.h"
+
+/* Wedges up to this angle (radians, 40 degrees) are opened. */
+#define TIP_MAX_ANGLE 0.6981317007977318
+
+/* Triangle other than t of domain dom with nodes a and b, found in the
+ * node -> triangle lists (st, li); -1 if none. */
+static int32_t across(const aq_mesh2d *m, const int32_t *st, const int32_t *li, int32_t t,
+                      int32_t dom, int32_t a, int32_t b) {
+  for (int32_t i = st[a]; i < st[a + 1]; i++) {
+    int32_t u = li[i];
+    if (u == t || m->elem_domain[u] != dom) continue;
+    const int32_t *q = m->conn + 4 * u;
+    if (q[0] == b || q[1] == b || q[2] == b) return u;
+  }
+  return -1;
+}
+
+aq_status aq_quad_open_tips(aq_mesh2d *m, const aq_boundary *bnd, int32_t *tpts,
+                            int32_t *added) {
+  *added = 0;
+  if (!bnd || m->nelems <= 0) return AQ_OK;
+  int32_t ne = m->nelems, nn = m->nnodes, *bstart = NULL, *blist = NULL;
+  aq_status s = aq_q_bnd_csr(bnd, &bstart, &blist);
+  int32_t *st = calloc((size_t)nn + 2, sizeof *st);
+  int32_t *li = malloc(sizeof(int32_t) * (3 * (size_t)ne + 1));
+  uint8_t *split = calloc((size_t)ne + 1, 1); /* t1 already split */
+  if (s == AQ_OK && (!st || !li || !split)) s = AQ_ERR_NOMEM;
+  /* node -> triangle lists */
+  for (int32_t e = 0; s == AQ_OK && e < ne; e++)
+    for (int j = 0; j < 3; j++) st[m->conn[4 * e + j] + 1]++;
+  for (int32_t v = 0; s == AQ_OK && v < nn; v++) st[v + 1] += st[v];
+  int32_t *fill = s == AQ_OK ? malloc(sizeof(int32_t) * ((size_t)nn + 1)) : NULL;
+  if (s == AQ_OK && !fill) s = AQ_ERR_NOMEM;
+  if (s == AQ_OK) {
+    memcpy(fill, st, sizeof(int32_t) * (size_t)nn);
+    for (int32_t e = 0; e < ne; e++)
+      for (int j = 0; j < 3; j++) li[fill[m->conn[4 * e + j]]++] = e;
+  }
+  free(fill);
+  for (int32_t t = 0; s == AQ_OK && t < ne; t++) {
+    for (int j = 0; j < 3 && s == AQ_OK; j++) {
+      const int32_t *q = m->conn + 4 * t;
+      int32_t c = q[j], a = q[(j + 1) % 3], b = q[(j + 2) % 3];
+      if (m->node_kind[c] != AQ_NODE_FIXED) continue;
+      /* t is the domain's only triangle at c: both edges at c on the
+       * boundary */
+      if (aq_q_bnd_edge(bnd, bstart, blist, m->nbnodes, c, a) < 0 ||
+          aq_q_bnd_edge(bnd, bstart, blist, m->nbnodes, b, c) < 0 ||
+          aq_q_bnd_edge(bnd, bstart, blist, m->nbnodes, a, b) >= 0)
+        continue;
+      const double *pc = m->xy + 2 * c, *pa = m->xy + 2 * a, *pb = m->xy + 2 * b;
+      double ux = pa[0] - pc[0], uy = pa[1] - pc[1], vx = pb[0] - pc[0], vy = pb[1] - pc[1];
+      if (atan2(ux * vy - uy * vx, ux * vx + uy * vy) > TIP_MAX_ANGLE) continue;
+      int32_t dom = m->elem_domain[t], t1 = across(m, st, li, t, dom, a, b);
+      if (t1 < 0 || split[t1]) continue;
+      int32_t r[3];
+      memcpy(r, m->conn + 4 * t1, sizeof r);
+      int kx = r[0] != a && r[0] != b ? 0 : r[1] != a && r[1] != b ? 1 : 2;
+      if (m->node_kind[r[kx]] == AQ_NODE_INTERIOR) continue; /* the tip has its interior node */
+      /* the edge of t1 at x that crosses the wedge (the other lies on its
+       * side, or both cross it: the longer) */
+      int kk = -1;
+      double best = -1.0;
+      for (int side = 0; side < 2; side++) {
+        int k = side ? kx : (kx + 2) % 3; /* edge (r[k], r[k+1]) contains x */
+        int32_t u = r[k], w = r[(k + 1) % 3];
+        if (aq_q_bnd_edge(bnd, bstart, blist, m->nbnodes, u, w) >= 0) continue;
+        double l = hypot(m->xy[2 * w] - m->xy[2 * u], m->xy[2 * w + 1] - m->xy[2 * u + 1]);
+        if (l > best) {
+          best = l;
+          kk = k;
+        }
+      }
+      if (kk < 0) continue;
+      int32_t u = r[kk], w = r[(kk + 1) % 3], z = r[(kk + 2) % 3];
+      int32_t t2 = across(m, st, li, t1, dom, u, w);
+      if (t2 < 0 || split[t2] || t2 == t) continue;
+      int32_t y = -1;
+      for (int k = 0; k < 3; k++)
+        if (m->conn[4 * t2 + k] != u && m->conn[4 * t2 + k] != w) y = m->conn[4 * t2 + k];
+      /* the middle of (u, w) splits t1 = (u, w, z) and t2 = (w, u, y) */
+      double p[2] = {0.5 * (m->xy[2 * u] + m->xy[2 * w]), 0.5 * (m->xy[2 * u + 1] + m->xy[2 * w + 1])};
+      int32_t v;
+      s = aq_q_add_node(m, p, AQ_NODE_INTERIOR, -1, 0.0, 0.5 * (m->spacing[u] + m->spacing[w]), &v);
+      const int32_t nt[4][4] = {{u, v, z, -1}, {v, w, z, -1}, {w, v, y, -1}, {v, u, y, -1}};
+      const int32_t slot[4] = {t1, -1, t2, -1};
+      for (int k = 0; k < 4 && s == AQ_OK; k++) s = aq_q_add_elem(m, dom, nt[k], slot[k]);
+      if (s == AQ_OK) {
+        split[t1] = split[t2] = 1;
+        (*added)++;
+        if (tpts) tpts[dom]++;
+      }
+    }
+  }
+  free(bstart);
+  free(blist);
+  free(st);
+  free(li);
+  free(split);
+  return s;
+}
