@@ -261,6 +261,7 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   free(late);
   /* a quad still not convex: one more round of clean-up (now on smoothed
    * positions) and smoothing */
+  int rounds_run = 0;
   for (int round = 0; round < 4 && s == AQ_OK && o.cleanup; round++) {
     int bad = 0;
     for (int32_t e = 0; e < m->nelems && !bad; e++) {
@@ -271,6 +272,7 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
             aq_q_quad_flat_corner(m, q) >= 0; /* a boundary corner smoothing cannot open */
     }
     if (!bad) break;
+    rounds_run = 1;
     /* flat boundary corners (smoothing moved a neighbour) get the
      * hexagon re-split of the mixed-mesh stage, then the ring split */
     s = aq_quad_remove_triangles(m, bnd, tpts, d);
@@ -280,6 +282,17 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
     if (s == AQ_OK && round > 0) s = aq_quad_ring_repair(m, tpts, &nring);
     topo.valid = 0; /* (the ring split may have changed it) */
     if (s == AQ_OK) s = aq_quad_smooth(m, bnd, o.smoothing_passes > 0 ? o.smoothing_passes : 4, &topo, NULL);
+  }
+  /* the repairs and the smoothing after them can make swaps possible that
+   * the rounds' clean-up (on unsmoothed positions) refused: one more
+   * clean-up, then smoothing around what it changed (on test_quad's
+   * models with AQ_QUAD_SEED=5000 this took one of two models under 20%
+   * irregular) */
+  if (rounds_run && s == AQ_OK) {
+    uint8_t *fin = NULL;
+    s = aq_quad_cleanup(m, bnd, &topo, &later, &fin);
+    if (s == AQ_OK && fin && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, 3, &topo, fin);
+    free(fin);
   }
   if (s == AQ_OK) {
     for (int32_t e = 0; e < m->nelems && s == AQ_OK; e++) {
