@@ -115,7 +115,8 @@ static int32_t excess_pot(const cl_ctx *c, int32_t v, int dv) {
 
 /* c->dist: a breadth-first search over the quad edges (topology t) from
  * every boundary and interface node.  Computed once per clean-up, so the
- * walks of excess_pot cannot cycle. */
+ * walks of excess_pot cannot cycle, and only in those after a smoothing
+ * (new_sj below 0.1), the only ones that walk (NULL in the others). */
 static aq_status boundary_distance(cl_ctx *c, const aq_q_topo *t) {
   const aq_mesh2d *m = c->m;
   int32_t nn = m->nnodes, *queue = aq_big_alloc(sizeof(int32_t) * ((size_t)nn + 1));
@@ -271,14 +272,15 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
       if (h[a] == h[b]) return 0;
   /* valence gains first (cheap): a swap of two sound quads needs one */
   int old_cost = dev(c, u, 0) + dev(c, w, 0), vgain[3] = {0, 0, 0};
-  int32_t old_pot = excess_pot(c, u, 0) + excess_pot(c, w, 0);
   int walk[3] = {0, 0, 0}; /* equal cost, an extra quad nearer the boundary */
   int at_point = 0;        /* a hexagon node is a model point */
   for (int a = 0; a < 6; a++) at_point |= m->node_kind[h[a]] == AQ_NODE_FIXED;
+  int walks = c->dist != NULL && !at_point; /* (distances: after a smoothing) */
+  int32_t old_pot = walks ? excess_pot(c, u, 0) + excess_pot(c, w, 0) : 0;
   for (int i = 1; i < 3; i++) {
     vgain[i] = old_cost + dev(c, h[i], 0) + dev(c, h[i + 3], 0) -
                (dev(c, u, -1) + dev(c, w, -1) + dev(c, h[i], 1) + dev(c, h[i + 3], 1));
-    if (vgain[i] == 0 && c->new_sj < 0.1 && !at_point)
+    if (vgain[i] == 0 && walks)
       walk[i] = old_pot + excess_pot(c, h[i], 0) + excess_pot(c, h[i + 3], 0) >
                 excess_pot(c, u, -1) + excess_pot(c, w, -1) + excess_pot(c, h[i], 1) +
                     excess_pot(c, h[i + 3], 1);
@@ -588,7 +590,7 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t,
     /* adjacency and node -> corner lists at the start of the pass (dead
      * slots are left in place until the end) */
     if (!t->valid) s = aq_q_topo_build(t, m);
-    if (s == AQ_OK && pass == 0) s = boundary_distance(&c, t);
+    if (s == AQ_OK && pass == 0 && c.new_sj < 0.1) s = boundary_distance(&c, t); /* (walks) */
     if (s != AQ_OK) break;
     c.nbr = t->nbr;
     const int32_t *st = t->start, *en = t->end, *li = t->list;

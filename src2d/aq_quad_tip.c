@@ -38,16 +38,44 @@ static int32_t across(const aq_mesh2d *m, const int32_t *st, const int32_t *li, 
   return -1;
 }
 
+/* 1 if corner j of triangle t is a narrow tip: a model point whose two
+ * edges in t lie on the boundary, with an angle under TIP_MAX_ANGLE, and
+ * the edge across it inside the domain. */
+static int is_tip(const aq_mesh2d *m, const aq_boundary *bnd, const int32_t *bstart,
+                  const int32_t *blist, int32_t t, int j) {
+  const int32_t *q = m->conn + 4 * t;
+  int32_t c = q[j], a = q[(j + 1) % 3], b = q[(j + 2) % 3];
+  if (m->node_kind[c] != AQ_NODE_FIXED) return 0;
+  const double *pc = m->xy + 2 * c, *pa = m->xy + 2 * a, *pb = m->xy + 2 * b;
+  double ux = pa[0] - pc[0], uy = pa[1] - pc[1], vx = pb[0] - pc[0], vy = pb[1] - pc[1];
+  if (atan2(ux * vy - uy * vx, ux * vx + uy * vy) > TIP_MAX_ANGLE) return 0;
+  return aq_q_bnd_edge(bnd, bstart, blist, m->nbnodes, c, a) >= 0 &&
+         aq_q_bnd_edge(bnd, bstart, blist, m->nbnodes, b, c) >= 0 &&
+         aq_q_bnd_edge(bnd, bstart, blist, m->nbnodes, a, b) < 0;
+}
+
 aq_status aq_quad_open_tips(aq_mesh2d *m, const aq_boundary *bnd, int32_t *tpts,
                             int32_t *added) {
   *added = 0;
   if (!bnd || m->nelems <= 0) return AQ_OK;
   int32_t ne = m->nelems, nn = m->nnodes, *bstart = NULL, *blist = NULL;
   aq_status s = aq_q_bnd_csr(bnd, &bstart, &blist);
+  /* most meshes have no narrow tip: look before building anything */
+  int any = 0;
+  for (int32_t t = 0; s == AQ_OK && t < ne && !any; t++)
+    for (int j = 0; j < 3 && !any; j++) {
+      int32_t c = m->conn[4 * t + j]; /* (a tip is a boundary node: numbered first) */
+      if (c < m->nbnodes && m->node_kind[c] == AQ_NODE_FIXED) any = is_tip(m, bnd, bstart, blist, t, j);
+    }
+  if (s != AQ_OK || !any) {
+    free(bstart);
+    free(blist);
+    return s;
+  }
   int32_t *st = calloc((size_t)nn + 2, sizeof *st);
   int32_t *li = malloc(sizeof(int32_t) * (3 * (size_t)ne + 1));
   uint8_t *split = calloc((size_t)ne + 1, 1); /* t1 already split */
-  if (s == AQ_OK && (!st || !li || !split)) s = AQ_ERR_NOMEM;
+  if (!st || !li || !split) s = AQ_ERR_NOMEM;
   /* node -> triangle lists */
   for (int32_t e = 0; s == AQ_OK && e < ne; e++)
     for (int j = 0; j < 3; j++) st[m->conn[4 * e + j] + 1]++;
@@ -62,18 +90,11 @@ aq_status aq_quad_open_tips(aq_mesh2d *m, const aq_boundary *bnd, int32_t *tpts,
   free(fill);
   for (int32_t t = 0; s == AQ_OK && t < ne; t++) {
     for (int j = 0; j < 3 && s == AQ_OK; j++) {
-      const int32_t *q = m->conn + 4 * t;
-      int32_t c = q[j], a = q[(j + 1) % 3], b = q[(j + 2) % 3];
-      if (m->node_kind[c] != AQ_NODE_FIXED) continue;
-      /* t is the domain's only triangle at c: both edges at c on the
-       * boundary */
-      if (aq_q_bnd_edge(bnd, bstart, blist, m->nbnodes, c, a) < 0 ||
-          aq_q_bnd_edge(bnd, bstart, blist, m->nbnodes, b, c) < 0 ||
-          aq_q_bnd_edge(bnd, bstart, blist, m->nbnodes, a, b) >= 0)
+      int32_t c = m->conn[4 * t + j];
+      if (c >= m->nbnodes || m->node_kind[c] != AQ_NODE_FIXED || !is_tip(m, bnd, bstart, blist, t, j))
         continue;
-      const double *pc = m->xy + 2 * c, *pa = m->xy + 2 * a, *pb = m->xy + 2 * b;
-      double ux = pa[0] - pc[0], uy = pa[1] - pc[1], vx = pb[0] - pc[0], vy = pb[1] - pc[1];
-      if (atan2(ux * vy - uy * vx, ux * vx + uy * vy) > TIP_MAX_ANGLE) continue;
+      const int32_t *q = m->conn + 4 * t;
+      int32_t a = q[(j + 1) % 3], b = q[(j + 2) % 3];
       int32_t dom = m->elem_domain[t], t1 = across(m, st, li, t, dom, a, b);
       if (t1 < 0 || split[t1]) continue;
       int32_t r[3];
