@@ -214,16 +214,14 @@ static void place(sm_ctx *c, int32_t v, const double xy[2], double u, double *nx
  * at least the old worst quality *old_q when that was lower, and v does
  * not come closer than 0.2 spacings to a neighbour it was farther from.
  * *old_q may be NAN (not known yet): it is then computed only when the
- * new place does not clear floor_q, and stored.  Returns 1 if kept, with
- * the worst quality at the new place in *new_q (when not NULL). */
+ * new place does not clear floor_q, and stored.  Returns 1 if kept. */
 static int try_move(sm_ctx *c, int32_t v, const double xy[2], double u, double *old_q,
-                    double floor_q, double *new_q) {
+                    double floor_q) {
   aq_mesh2d *m = c->m;
   double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u[v], nx, ny;
   place(c, v, xy, u, &nx, &ny);
   double q = local_min(c, v);
   double lmin = shortest_edge(c, v), lfloor = 0.2 * m->spacing[v];
-  if (new_q) *new_q = q;
   /* the common case: good enough whatever the old place was like */
   if (q >= floor_q && q > 0.0 && lmin >= lfloor) return 1;
   /* otherwise compare with the old place */
@@ -420,10 +418,10 @@ aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes, aq_q_
       }
       double q0 = NAN; /* worst quality at the old place, when needed */
       double u = c.movable[v] == 2 ? u_towards(&c, v, t) : 0.0;
-      if (!try_move(&c, v, t, u, &q0, AQ_SMOOTH_FLOOR, NULL)) {
+      if (!try_move(&c, v, t, u, &q0, AQ_SMOOTH_FLOOR)) {
         double h[2] = {0.5 * (t[0] + m->xy[2 * v]), 0.5 * (t[1] + m->xy[2 * v + 1])};
         double uh = 0.5 * (u + m->node_u[v]);
-        try_move(&c, v, h, uh, &q0, AQ_SMOOTH_FLOOR, NULL);
+        try_move(&c, v, h, uh, &q0, AQ_SMOOTH_FLOOR);
       }
       double dx = m->xy[2 * v] - x0, dy = m->xy[2 * v + 1] - y0;
       if (ring && (dx != 0.0 || dy != 0.0)) ring[v] = 1; /* its quads may have got worse */
