@@ -25,19 +25,6 @@
 /* Wedges up to this angle (radians, 40 degrees) are opened. */
 #define TIP_MAX_ANGLE 0.6981317007977318
 
-/* Triangle other than t of domain dom with nodes a and b, found in the
- * node -> triangle lists (st, li); -1 if none. */
-static int32_t across(const aq_mesh2d *m, const int32_t *st, const int32_t *li, int32_t t,
-                      int32_t dom, int32_t a, int32_t b) {
-  for (int32_t i = st[a]; i < st[a + 1]; i++) {
-    int32_t u = li[i];
-    if (u == t || m->elem_domain[u] != dom) continue;
-    const int32_t *q = m->conn + 4 * u;
-    if (q[0] == b || q[1] == b || q[2] == b) return u;
-  }
-  return -1;
-}
-
 /* 1 if corner j of triangle t is a narrow tip: a model point whose two
  * edges in t lie on the boundary, with an angle under TIP_MAX_ANGLE, and
  * the edge across it inside the domain. */
@@ -58,7 +45,7 @@ aq_status aq_quad_open_tips(aq_mesh2d *m, const aq_boundary *bnd, int32_t *tpts,
                             int32_t *added) {
   *added = 0;
   if (!bnd || m->nelems <= 0) return AQ_OK;
-  int32_t ne = m->nelems, nn = m->nnodes, *bstart = NULL, *blist = NULL;
+  int32_t ne = m->nelems, *bstart = NULL, *blist = NULL;
   aq_status s = aq_q_bnd_csr(bnd, &bstart, &blist);
   /* most meshes have no narrow tip: look before building anything */
   int any = 0;
@@ -72,31 +59,20 @@ aq_status aq_quad_open_tips(aq_mesh2d *m, const aq_boundary *bnd, int32_t *tpts,
     free(blist);
     return s;
   }
-  int32_t *st = calloc((size_t)nn + 2, sizeof *st);
-  int32_t *li = malloc(sizeof(int32_t) * (3 * (size_t)ne + 1));
-  uint8_t *split = calloc((size_t)ne + 1, 1); /* t1 already split */
-  if (!st || !li || !split) s = AQ_ERR_NOMEM;
-  /* node -> triangle lists */
-  for (int32_t e = 0; s == AQ_OK && e < ne; e++)
-    for (int j = 0; j < 3; j++) st[m->conn[4 * e + j] + 1]++;
-  for (int32_t v = 0; s == AQ_OK && v < nn; v++) st[v + 1] += st[v];
-  int32_t *fill = s == AQ_OK ? malloc(sizeof(int32_t) * ((size_t)nn + 1)) : NULL;
-  if (s == AQ_OK && !fill) s = AQ_ERR_NOMEM;
-  if (s == AQ_OK) {
-    memcpy(fill, st, sizeof(int32_t) * (size_t)nn);
-    for (int32_t e = 0; e < ne; e++)
-      for (int j = 0; j < 3; j++) li[fill[m->conn[4 * e + j]]++] = e;
-  }
-  free(fill);
+  int32_t *nbr = NULL; /* nbr[4e+j]: element across edge (j, j+1) */
+  s = aq_q_adjacency(m, &nbr);
+  uint8_t *split = calloc((size_t)ne + 1, 1); /* changed by an earlier tip */
+  if (s == AQ_OK && !split) s = AQ_ERR_NOMEM;
   for (int32_t t = 0; s == AQ_OK && t < ne; t++) {
     for (int j = 0; j < 3 && s == AQ_OK; j++) {
       int32_t c = m->conn[4 * t + j];
-      if (c >= m->nbnodes || m->node_kind[c] != AQ_NODE_FIXED || !is_tip(m, bnd, bstart, blist, t, j))
+      if (split[t] || c >= m->nbnodes || m->node_kind[c] != AQ_NODE_FIXED ||
+          !is_tip(m, bnd, bstart, blist, t, j))
         continue;
       const int32_t *q = m->conn + 4 * t;
       int32_t a = q[(j + 1) % 3], b = q[(j + 2) % 3];
-      int32_t dom = m->elem_domain[t], t1 = across(m, st, li, t, dom, a, b);
-      if (t1 < 0 || split[t1]) continue;
+      int32_t dom = m->elem_domain[t], t1 = nbr[4 * t + (j + 1) % 3]; /* across (a, b) */
+      if (t1 < 0 || split[t1] || m->elem_domain[t1] != dom) continue;
       int32_t r[3];
       memcpy(r, m->conn + 4 * t1, sizeof r);
       int kx = r[0] != a && r[0] != b ? 0 : r[1] != a && r[1] != b ? 1 : 2;
@@ -117,8 +93,8 @@ aq_status aq_quad_open_tips(aq_mesh2d *m, const aq_boundary *bnd, int32_t *tpts,
       }
       if (kk < 0) continue;
       int32_t u = r[kk], w = r[(kk + 1) % 3], z = r[(kk + 2) % 3];
-      int32_t t2 = across(m, st, li, t1, dom, u, w);
-      if (t2 < 0 || split[t2] || t2 == t) continue;
+      int32_t t2 = nbr[4 * t1 + kk]; /* across (u, w) */
+      if (t2 < 0 || split[t2] || t2 == t || m->elem_domain[t2] != dom) continue;
       int32_t y = -1;
       for (int k = 0; k < 3; k++)
         if (m->conn[4 * t2 + k] != u && m->conn[4 * t2 + k] != w) y = m->conn[4 * t2 + k];
@@ -138,8 +114,7 @@ aq_status aq_quad_open_tips(aq_mesh2d *m, const aq_boundary *bnd, int32_t *tpts,
   }
   free(bstart);
   free(blist);
-  free(st);
-  free(li);
+  free(nbr);
   free(split);
   return s;
 }
