@@ -42,6 +42,7 @@ typedef struct cl_ctx {
   int8_t *ideal;     /* [nn] ideal valence */
   uint8_t *touched;  /* [ne] changed in this pass */
   uint8_t *dead;     /* [nn] node removed */
+  int32_t ndead;     /* nodes removed so far */
   int32_t *dist;     /* [nn] edges to the nearest boundary or interface node */
   double new_sj;     /* a swap may not make a quad worse than this */
   int shed_loss;     /* valence cost a shedding collapse may add */
@@ -392,6 +393,7 @@ static int try_doublet(cl_ctx *c, int32_t e, int k) {
   m->conn[4 * f] = -2; /* dead element */
   c->touched[e] = c->touched[f] = 1;
   c->dead[v] = 1;
+  c->ndead++;
   c->val[a]--;
   c->val[b]--;
   return 1;
@@ -473,6 +475,7 @@ static double collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const int
     for (int32_t i = st[vs[s]]; i < en[vs[s]]; i++) c->touched[li[i] >> 2] = 1;
   q[0] = -2; /* e is dead */
   c->dead[v2] = 1;
+  c->ndead++;
   c->val[v1] = merged;
   c->val[a]--;
   c->val[b]--;
@@ -485,6 +488,7 @@ static aq_status compact_mesh(cl_ctx *c, uint8_t *carry) {
   aq_q_compact_elems(c->m);
   aq_status s = aq_q_drop_nodes(c->m, c->dead, c->m->nnodes, carry);
   memset(c->dead, 0, (size_t)c->m->nnodes);
+  c->ndead = 0;
   return s;
 }
 
@@ -641,8 +645,7 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t,
     }
     /* nodes above max_nodes: collapses that keep the valence cost */
     if (max_nodes > 0) {
-      int32_t live = 0;
-      for (int32_t v = 0; v < m->nnodes; v++) live += !c.dead[v];
+      int32_t live = m->nnodes - c.ndead;
       if (live > max_nodes) {
         int32_t made = shed_nodes(&c, live - max_nodes, st, en, li);
         if (made < 0) s = AQ_ERR_NOMEM;
