@@ -296,6 +296,17 @@ static void print_sum(const char *what, const pipe_sum *ps) {
          ps->over_irr, 100.0 * ps->grow_max, ps->over_grow);
 }
 
+/* The project's quality targets, over every mesh of a set.  Node growth:
+ * the clean-up gives back what the templates of leftover triangles add. */
+static void check_targets(const char *what, const pipe_sum *ps) {
+  AQ_CHECK_MSG(ps->sj_min >= 0.30, "%s: worst sj_min %.6f < 0.30", what, ps->sj_min);
+  AQ_CHECK_MSG(ps->sj_mean_min >= 0.90, "%s: worst sj_mean %.4f < 0.90", what, ps->sj_mean_min);
+  AQ_CHECK_MSG(ps->ge05_min >= 0.98, "%s: worst share >= 0.5 %.4f < 0.98", what, ps->ge05_min);
+  AQ_CHECK_MSG(ps->ang_max <= 165.0, "%s: largest angle %.1f > 165", what, ps->ang_max);
+  AQ_CHECK_MSG(ps->irr_max <= 0.20, "%s: irregular share %.3f > 0.20", what, ps->irr_max);
+  AQ_CHECK_MSG(ps->grow_max <= 0.02, "%s: node growth %.2f%% > 2%%", what, 100.0 * ps->grow_max);
+}
+
 static void pipeline_tests(void) {
   pipe_sum ex = {0}, rnd = {0}, equi = {0}, nopar = {0};
   /* (three_reaches_width needs the CLI's filling of wide reaches) */
@@ -378,21 +389,11 @@ static void pipeline_tests(void) {
                equi.fail, equi.runs);
   AQ_CHECK_MSG(rnd.runs >= 200, "only %d random models ran", rnd.runs);
   /* the quality targets over every random model on the aqmesh program's
-   * path (square points) */
-  AQ_CHECK_MSG(rnd.sj_min >= 0.30, "random models: worst sj_min %.6f < 0.30", rnd.sj_min);
-  AQ_CHECK_MSG(rnd.sj_mean_min >= 0.90, "random models: worst sj_mean %.4f < 0.90", rnd.sj_mean_min);
-  AQ_CHECK_MSG(rnd.ge05_min >= 0.98, "random models: worst share >= 0.5 %.4f < 0.98", rnd.ge05_min);
-  AQ_CHECK_MSG(rnd.ang_max <= 165.0, "random models: largest angle %.1f > 165", rnd.ang_max);
-  AQ_CHECK_MSG(rnd.irr_max <= 0.20, "random models: irregular share %.3f > 0.20", rnd.irr_max);
-  AQ_CHECK_MSG(ex.sj_min >= 0.30 && ex.sj_mean_min >= 0.90 && ex.ge05_min >= 0.98 && ex.ang_max <= 165.0,
-               "examples: sj_min %.3f, worst mean %.3f, share >= 0.5 %.4f, largest angle %.1f",
-               ex.sj_min, ex.sj_mean_min, ex.ge05_min, ex.ang_max);
-  AQ_CHECK_MSG(ex.irr_max <= 0.20, "examples: irregular share %.3f > 0.20", ex.irr_max);
-  /* node growth: the clean-up gives back what the templates of leftover
-   * triangles add; on the thin strips their leftover triangles lie far
-   * apart (outer-edge templates instead of long split paths) */
-  AQ_CHECK_MSG(rnd.grow_max <= 0.02, "random models: node growth %.2f%% > 2%%", 100.0 * rnd.grow_max);
-  AQ_CHECK_MSG(ex.grow_max <= 0.02, "examples: node growth %.2f%% > 2%%", 100.0 * ex.grow_max);
+   * path (square points) and every example */
+  check_targets("random models", &rnd);
+  check_targets("examples", &ex);
+  /* on the thin strips the leftover triangles lie far apart (outer-edge
+   * templates instead of long split paths) */
   AQ_CHECK_MSG(strip_grow <= 0.02, "thin strips: node growth %.2f%% > 2%%", 100.0 * strip_grow);
   AQ_CHECK(ex.ok == ex.runs);
 }
