@@ -7,7 +7,8 @@
  * quads built from the pairs -> leftover triangles removed by templates
  * -> clean-up, a first smoothing, clean-up again (swaps and collapses are
  * judged on smoothed shapes) -> smoothing -> a last clean-up, node
- * splits, and a last smoothing around what they changed -> figures per
+ * splits, and a last smoothing around what they changed -> repair rounds
+ * while a quad is not convex, one more clean-up after them -> figures per
  * domain.
  */
 #include <math.h>
@@ -260,9 +261,15 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   if (s == AQ_OK && late && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, 3, &topo, late);
   free(late);
   /* a quad still not convex: one more round of clean-up (now on smoothed
-   * positions) and smoothing */
-  int rounds_run = 0;
-  for (int round = 0; round < 4 && s == AQ_OK && o.cleanup; round++) {
+   * positions) and smoothing.  Once the mesh passes, a last step, then
+   * smoothing around what it changed and the same check, so that a quad
+   * it leaves not convex gets its repair round too: a mesh that needed
+   * rounds gets one more clean-up (the repairs and the smoothing after
+   * them can make swaps possible that the rounds' clean-up, on unsmoothed
+   * positions, refused: on test_quad's models with AQ_QUAD_SEED=5000 this
+   * took one of two models under 20% irregular). */
+  int repairs = 0, fin_done = 0;
+  while (s == AQ_OK && o.cleanup) {
     int bad = 0;
     for (int32_t e = 0; e < m->nelems && !bad; e++) {
       const int32_t *q = m->conn + 4 * e;
@@ -271,28 +278,27 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
       bad = aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]) <= 1e-6 ||
             aq_q_quad_flat_corner(m, q) >= 0; /* a boundary corner smoothing cannot open */
     }
-    if (!bad) break;
-    rounds_run = 1;
+    if (!bad) {
+      if (fin_done) break;
+      fin_done = 1;
+      uint8_t *fin = NULL;
+      if (repairs > 0) s = aq_quad_cleanup(m, bnd, &topo, &later, &fin);
+      if (s == AQ_OK && fin && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, 3, &topo, fin);
+      free(fin);
+      if (repairs == 0) break;
+      continue;
+    }
+    if (repairs >= (fin_done ? 6 : 4)) break; /* (the check below names the domain) */
     /* flat boundary corners (smoothing moved a neighbour) get the
      * hexagon re-split of the mixed-mesh stage, then the ring split */
     s = aq_quad_remove_triangles(m, bnd, tpts, d);
     topo.valid = 0;
     if (s == AQ_OK) s = aq_quad_cleanup(m, bnd, &topo, &first, NULL);
     int nring = 0;
-    if (s == AQ_OK && round > 0) s = aq_quad_ring_repair(m, tpts, &nring);
+    if (s == AQ_OK && repairs > 0) s = aq_quad_ring_repair(m, tpts, &nring);
     topo.valid = 0; /* (the ring split may have changed it) */
     if (s == AQ_OK) s = aq_quad_smooth(m, bnd, o.smoothing_passes > 0 ? o.smoothing_passes : 4, &topo, NULL);
-  }
-  /* the repairs and the smoothing after them can make swaps possible that
-   * the rounds' clean-up (on unsmoothed positions) refused: one more
-   * clean-up, then smoothing around what it changed (on test_quad's
-   * models with AQ_QUAD_SEED=5000 this took one of two models under 20%
-   * irregular) */
-  if (rounds_run && s == AQ_OK) {
-    uint8_t *fin = NULL;
-    s = aq_quad_cleanup(m, bnd, &topo, &later, &fin);
-    if (s == AQ_OK && fin && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, 3, &topo, fin);
-    free(fin);
+    repairs++;
   }
   if (s == AQ_OK) {
     for (int32_t e = 0; e < m->nelems && s == AQ_OK; e++) {
