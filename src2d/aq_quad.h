@@ -16,6 +16,9 @@
 typedef struct aq_quad_opts {
   int smoothing_passes; /* In: default 8                                  */
   int cleanup;          /* In: 1 (default) topological clean-up           */
+  int swap_sequences;   /* In: longest sequence of diagonal swaps the
+                         * clean-up's last step tries, 0 (none) to 3
+                         * (default): fewer irregular nodes, more time  */
 } aq_quad_opts;
 
 aq_quad_opts aq_quad_opts_default(void);

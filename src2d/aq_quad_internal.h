@@ -202,6 +202,19 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t,
 aq_status aq_quad_split_nodes(aq_mesh2d *m, aq_q_topo *t, int32_t budget, uint8_t **near,
                               int32_t *nsplit);
 
+/* Swap sequences (aq_quad_swapseq.c): from each irregular interior node,
+ * the best sequence of up to max_len (at most AQ_QUAD_SEQ_MAX) diagonal
+ * swaps, each on a quad at a node whose valence the swap before changed,
+ * that lowers the valence cost, if the quads around stay at sj 0.4 or
+ * more, with a mean of 0.8 or more, once the interior nodes of the
+ * changed quads sit at the mean of their neighbours (those positions are
+ * kept).  Not next to a model point.  t: built if not valid, invalid
+ * after a change.  near: In/Out as in aq_quad_cleanup (numbering does
+ * not change).  *made: sequences made.  AQ_ERR_NOMEM. */
+#define AQ_QUAD_SEQ_MAX 3
+aq_status aq_quad_swap_sequences(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t,
+                                 int max_len, uint8_t **near, int32_t *made);
+
 /* Stage 5: smoothing of an all-quad mesh (never inverts an element).
  * t: built here if not valid; the connectivity is not changed.  seed:
  * NULL to smooth every node, else a flag per node: the first pass visits

@@ -221,6 +221,7 @@ static void run_model(const char *name, const char *text, int parity, int square
     ps->fail++;
   }
   if (s != AQ_OK) {
+    if (getenv("AQ_QUAD_VERBOSE")) printf("%-14s quad error: %s\n", name, d.msg);
     AQ_CHECK_MSG(s == AQ_ERR_QUAD && strstr(d.msg, "domain ") != NULL, "%s: %s", name, d.msg);
     ps->quad_err++;
   } else {

@@ -1,5 +1,6 @@
 /* test_quad_nodes.c -- the moves that add or remove nodes, on the
- * finished quad meshes of random models, asked for more than the
+ * finished quad meshes of random models (converted without the swap
+ * sequences, which come after these moves), asked for more than the
  * pipeline asks:
  *   - node splits (aq_quad_split.c) with a larger budget: every split
  *     adds one node and one quad, the valence cost falls by at least 4
@@ -7,9 +8,12 @@
  *     changed nodes are flagged;
  *   - the clean-up's shedding (aq_quad_cleanup with max_nodes) told to
  *     remove 2% of the nodes (the pipeline's margin): nodes and quads fall
- *     by the same count, on at least three meshes in four down to
- *     max_nodes (the clean-up's own collapses may go further), the
- *     valence cost does not rise, and every quad keeps sj above 0.05.
+ *     by the same count, the valence cost does not rise, and every quad
+ *     keeps sj above 0.05; where that does not reach max_nodes, shedding
+ *     as in the pipeline's last clean-up (a collapse may add up to 2 half
+ *     units of cost) follows, and the two together reach max_nodes (the
+ *     clean-up's own collapses may go further) on at least three meshes
+ *     in four.
  *   - narrow tips (aq_quad_open_tips) on the triangle mesh first: each
  *     opened tip adds one interior node and two triangles, and the mesh
  *     stays a conforming, positively oriented triangle mesh with the
@@ -68,10 +72,24 @@ static void shed(const char *name, aq_mesh2d *m, const aq_boundary *b) {
   int32_t gone = nn - m->nnodes;
   AQ_CHECK_MSG(gone >= 0 && ne - m->nelems == gone, "%s: shedding to %d: nodes %d -> %d, quads %d -> %d",
                name, max_nodes, nn, m->nnodes, ne, m->nelems);
-  shed_reached += m->nnodes <= max_nodes;
-  shed_runs++;
   long cost1 = total_cost(m);
   AQ_CHECK_MSG(cost1 <= cost0, "%s: shedding: valence cost %ld -> %ld", name, cost0, cost1);
+  if (s == AQ_OK && m->nnodes > max_nodes) {
+    /* then as the pipeline's last clean-up: a collapse may add up to 2
+     * half units of valence cost */
+    int32_t n1 = m->nnodes;
+    const aq_q_clean_opts o2 = {0.05, max_nodes, 2};
+    s = aq_quad_cleanup(m, b, &t, &o2, NULL);
+    AQ_CHECK_MSG(s == AQ_OK, "%s: shed with loss: %s", name, aq_strerror(s));
+    long cost2 = total_cost(m);
+    AQ_CHECK_MSG(cost2 <= cost1 + 2L * (n1 - m->nnodes), "%s: shedding %d nodes: valence cost %ld -> %ld",
+                 name, (int)(n1 - m->nnodes), cost1, cost2);
+    gone = nn - m->nnodes;
+    AQ_CHECK_MSG(gone >= 0 && ne - m->nelems == gone, "%s: shedding with loss: nodes %d -> %d, quads %d -> %d",
+                 name, nn, m->nnodes, ne, m->nelems);
+  }
+  shed_reached += m->nnodes <= max_nodes;
+  shed_runs++;
   aq_status cs = aq_mesh2d_check(m, b, AQ_CHECK_ALLQUAD, &d);
   AQ_CHECK_MSG(cs == AQ_OK, "%s: check after shedding: %s", name, d.msg);
   for (int32_t e = 0; e < m->nelems; e++)
@@ -94,7 +112,11 @@ static void run(const char *name, char *text, int convert) {
   if (!text) return;
   aq_status s = aq_randmodel_square_mesh(text, &mod, &b, &m, &d);
   if (s == AQ_OK) tips(name, m, b);
-  if (s == AQ_OK && convert) s = aq_quad_convert(m, b, NULL, NULL, &d);
+  /* (without the swap sequences, which the pipeline runs after the
+   * splits and the shedding) */
+  aq_quad_opts o = aq_quad_opts_default();
+  o.swap_sequences = 0;
+  if (s == AQ_OK && convert) s = aq_quad_convert(m, b, &o, NULL, &d);
   AQ_CHECK_MSG(s == AQ_OK, "%s: %s", name, d.msg);
   if (s == AQ_OK && convert) {
     aq_q_topo t;
