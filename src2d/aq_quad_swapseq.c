@@ -69,29 +69,24 @@ static int has_node(const int32_t *q, int32_t v) {
   return q[0] == v || q[1] == v || q[2] == v || q[3] == v;
 }
 
+/* Append quad g to out[0..n-1] if it has node v and is not there yet;
+ * the new count, -1 if that would pass cap. */
+static int add_quad_at(const aq_mesh2d *m, int32_t v, int32_t g, int32_t *out, int n, int cap) {
+  if (!has_node(m->conn + 4 * g, v)) return n;
+  for (int k = 0; k < n; k++)
+    if (out[k] == g) return n;
+  if (n == cap) return -1;
+  out[n] = g;
+  return n + 1;
+}
+
 /* Quads at node v now (its list at the start of the pass, checked, plus
  * the changed quads); -1 if more than cap. */
 static int quads_at(const sp_ctx *c, int32_t v, int32_t *out, int cap) {
-  const aq_mesh2d *m = c->m;
   int n = 0;
-  for (int32_t i = c->t->start[v]; i < c->t->end[v]; i++) {
-    int32_t g = c->t->list[i] >> 2;
-    if (!has_node(m->conn + 4 * g, v)) continue;
-    int seen = 0;
-    for (int k = 0; k < n; k++) seen |= out[k] == g;
-    if (seen) continue;
-    if (n == cap) return -1;
-    out[n++] = g;
-  }
-  for (int k = 0; k < c->nch; k++) {
-    int32_t g = c->ch[k];
-    if (!has_node(m->conn + 4 * g, v)) continue;
-    int seen = 0;
-    for (int l = 0; l < n; l++) seen |= out[l] == g;
-    if (seen) continue;
-    if (n == cap) return -1;
-    out[n++] = g;
-  }
+  for (int32_t i = c->t->start[v]; i < c->t->end[v] && n >= 0; i++)
+    n = add_quad_at(c->m, v, c->t->list[i] >> 2, out, n, cap);
+  for (int k = 0; k < c->nch && n >= 0; k++) n = add_quad_at(c->m, v, c->ch[k], out, n, cap);
   return n;
 }
 

@@ -27,21 +27,9 @@
 #include "aq_boundary.h"
 #include "aq_quad.h"
 #include "aq_quad_internal.h"
+#include "aq_quad_test.h"
 #include "aq_randmodel.h"
 #include "aq_test.h"
-
-static long total_cost(const aq_mesh2d *m) {
-  int32_t *val = malloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
-  int8_t *ideal = malloc((size_t)m->nnodes + 1);
-  long c = 0;
-  if (val && ideal) {
-    aq_q_valences(m, val, ideal);
-    for (int32_t v = 0; v < m->nnodes; v++) c += aq_q_valence_cost(m, v, val[v], ideal[v]);
-  }
-  free(val);
-  free(ideal);
-  return c;
-}
 
 static int32_t total_splits, total_shed, shed_runs, shed_reached, total_tips;
 
@@ -65,14 +53,14 @@ static void shed(const char *name, aq_mesh2d *m, const aq_boundary *b) {
   memset(&t, 0, sizeof t);
   aq_diag d;
   int32_t nn = m->nnodes, ne = m->nelems, max_nodes = nn - nn / 50;
-  long cost0 = total_cost(m);
+  long cost0 = aq_quad_test_valence_cost(m);
   const aq_q_clean_opts o = {0.05, max_nodes, 0};
   aq_status s = aq_quad_cleanup(m, b, &t, &o, NULL);
   AQ_CHECK_MSG(s == AQ_OK, "%s: shed: %s", name, aq_strerror(s));
   int32_t gone = nn - m->nnodes;
   AQ_CHECK_MSG(gone >= 0 && ne - m->nelems == gone, "%s: shedding to %d: nodes %d -> %d, quads %d -> %d",
                name, max_nodes, nn, m->nnodes, ne, m->nelems);
-  long cost1 = total_cost(m);
+  long cost1 = aq_quad_test_valence_cost(m);
   AQ_CHECK_MSG(cost1 <= cost0, "%s: shedding: valence cost %ld -> %ld", name, cost0, cost1);
   if (s == AQ_OK && m->nnodes > max_nodes) {
     /* then as the pipeline's last clean-up: a collapse may add up to 2
@@ -81,7 +69,7 @@ static void shed(const char *name, aq_mesh2d *m, const aq_boundary *b) {
     const aq_q_clean_opts o2 = {0.05, max_nodes, 2};
     s = aq_quad_cleanup(m, b, &t, &o2, NULL);
     AQ_CHECK_MSG(s == AQ_OK, "%s: shed with loss: %s", name, aq_strerror(s));
-    long cost2 = total_cost(m);
+    long cost2 = aq_quad_test_valence_cost(m);
     AQ_CHECK_MSG(cost2 <= cost1 + 2L * (n1 - m->nnodes), "%s: shedding %d nodes: valence cost %ld -> %ld",
                  name, (int)(n1 - m->nnodes), cost1, cost2);
     gone = nn - m->nnodes;
@@ -122,14 +110,14 @@ static void run(const char *name, char *text, int convert) {
     aq_q_topo t;
     memset(&t, 0, sizeof t);
     int32_t nn = m->nnodes, ne = m->nelems, nsplit = -1;
-    long cost0 = total_cost(m);
+    long cost0 = aq_quad_test_valence_cost(m);
     uint8_t *near = NULL;
     s = aq_quad_split_nodes(m, &t, m->nnodes / 10 + 1, &near, &nsplit);
     AQ_CHECK_MSG(s == AQ_OK, "%s: split: %s", name, aq_strerror(s));
     AQ_CHECK_MSG(m->nnodes == nn + nsplit && m->nelems == ne + nsplit,
                  "%s: %d splits, nodes %d -> %d, quads %d -> %d", name, nsplit, nn, m->nnodes, ne,
                  m->nelems);
-    long cost1 = total_cost(m);
+    long cost1 = aq_quad_test_valence_cost(m);
     AQ_CHECK_MSG(cost1 <= cost0 - 4L * nsplit, "%s: %d splits, valence cost %ld -> %ld", name,
                  nsplit, cost0, cost1);
     aq_status cs = aq_mesh2d_check(m, b, AQ_CHECK_ALLQUAD, &d);

@@ -18,21 +18,9 @@
 #include "aq_boundary.h"
 #include "aq_quad.h"
 #include "aq_quad_internal.h"
+#include "aq_quad_test.h"
 #include "aq_randmodel.h"
 #include "aq_test.h"
-
-static long total_cost(const aq_mesh2d *m) {
-  int32_t *val = malloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
-  int8_t *ideal = malloc((size_t)m->nnodes + 1);
-  long c = 0;
-  if (val && ideal) {
-    aq_q_valences(m, val, ideal);
-    for (int32_t v = 0; v < m->nnodes; v++) c += aq_q_valence_cost(m, v, val[v], ideal[v]);
-  }
-  free(val);
-  free(ideal);
-  return c;
-}
 
 static int32_t poor_quads(const aq_mesh2d *m) {
   int32_t n = 0;
@@ -58,13 +46,13 @@ static int32_t step(const char *name, aq_mesh2d *m, const aq_boundary *b, int ma
   }
   memcpy(xy0, m->xy, sizeof(double) * 2 * (size_t)nn);
   memcpy(conn0, m->conn, sizeof(int32_t) * 4 * (size_t)ne);
-  long cost0 = total_cost(m);
+  long cost0 = aq_quad_test_valence_cost(m);
   int32_t poor0 = poor_quads(m);
   uint8_t *near = NULL;
   aq_status s = aq_quad_swap_sequences(m, b, &t, max_len, &near, &made);
   AQ_CHECK_MSG(s == AQ_OK, "%s: %s", name, aq_strerror(s));
   AQ_CHECK_MSG(m->nnodes == nn && m->nelems == ne, "%s: counts changed", name);
-  long cost1 = total_cost(m);
+  long cost1 = aq_quad_test_valence_cost(m);
   AQ_CHECK_MSG(made >= 0 && cost1 <= cost0 - made, "%s: %d sequences, valence cost %ld -> %ld", name,
                (int)made, cost0, cost1);
   AQ_CHECK_MSG(poor_quads(m) <= poor0, "%s: quads under sj 0.4: %d -> %d", name, (int)poor0,
