@@ -208,9 +208,10 @@ aq_status aq_quad_split_nodes(aq_mesh2d *m, aq_q_topo *t, int32_t budget, uint8_
  * that lowers the valence cost, if the quads around stay at sj 0.4 or
  * more, with a mean of 0.8 or more, once the interior nodes of the
  * changed quads sit at the mean of their neighbours (those positions are
- * kept).  Not next to a model point.  t: built if not valid, invalid
- * after a change.  near: In/Out as in aq_quad_cleanup (numbering does
- * not change).  *made: sequences made.  AQ_ERR_NOMEM. */
+ * kept).  Not next to a model point.  t: built if not valid, patched
+ * after each pass that changed something.  near: In/Out as in
+ * aq_quad_cleanup (numbering does not change).  *made: sequences made.
+ * AQ_ERR_NOMEM. */
 #define AQ_QUAD_SEQ_MAX 3
 aq_status aq_quad_swap_sequences(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t,
                                  int max_len, uint8_t **near, int32_t *made);

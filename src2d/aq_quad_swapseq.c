@@ -60,6 +60,7 @@ typedef struct sp_ctx {
   int8_t *ideal;    /* [nn] */
   uint8_t *touched; /* [ne] changed, or next to a change, in this pass */
   uint8_t *again;   /* [nn] nodes of those quads: visited in the next pass */
+  uint8_t *changed; /* [ne] connectivity changed in this pass */
   int32_t ch[2 * AQ_QUAD_SEQ_MAX]; /* quads the tentative swaps changed */
   int nch;
   int max_len; /* swaps in a sequence, 1..AQ_QUAD_SEQ_MAX */
@@ -301,7 +302,7 @@ static double relaxed(sp_ctx *c, int apply, uint8_t *near) {
       c->touched[around[a][k]] = 1;
       for (int j = 0; j < 4; j++) near[q[j]] = c->again[q[j]] = 1;
     }
-  for (int k = 0; k < c->nch; k++) c->touched[c->ch[k]] = 1;
+  for (int k = 0; k < c->nch; k++) c->touched[c->ch[k]] = c->changed[c->ch[k]] = 1;
   return worst;
 }
 
@@ -441,9 +442,12 @@ aq_status aq_quad_swap_sequences(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo
   c.ideal = aq_big_alloc((size_t)nn + 1);
   c.touched = aq_big_alloc((size_t)ne + 1);
   c.again = aq_big_calloc((size_t)nn + 1, 1);
+  c.changed = aq_big_alloc((size_t)ne + 1);
+  /* connectivity at the start of the pass (to patch the topology) */
+  int32_t *old = aq_big_alloc(sizeof(int32_t) * (4 * (size_t)ne + 1));
   uint8_t *visit = aq_big_alloc((size_t)nn + 1);
   uint8_t *nf = *near;
-  if (s == AQ_OK && (!c.val || !c.ideal || !c.touched || !c.again || !visit)) s = AQ_ERR_NOMEM;
+  if (s == AQ_OK && (!c.val || !c.ideal || !c.touched || !c.again || !c.changed || !old || !visit)) s = AQ_ERR_NOMEM;
   int any = 0; /* an irregular interior node */
   if (s == AQ_OK) {
     aq_q_valences(m, c.val, c.ideal);
@@ -454,6 +458,8 @@ aq_status aq_quad_swap_sequences(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo
     if (!t->valid) s = aq_q_topo_build(t, m);
     if (s != AQ_OK) break;
     memset(c.touched, 0, (size_t)ne);
+    memset(c.changed, 0, (size_t)ne);
+    memcpy(old, m->conn, sizeof(int32_t) * 4 * (size_t)ne);
     /* the first pass visits every node, later ones those near a change */
     if (pass == 0) memset(visit, 1, (size_t)nn);
     else memcpy(visit, c.again, (size_t)nn);
@@ -465,7 +471,7 @@ aq_status aq_quad_swap_sequences(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo
     }
     if (!n) break;
     *made += n;
-    t->valid = 0; /* (the connectivity changed) */
+    s = aq_q_topo_update(t, m, c.changed, old);
   }
   if (*made == 0 && !*near) {
     free(nf);
@@ -478,6 +484,8 @@ aq_status aq_quad_swap_sequences(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo
   free(c.ideal);
   free(c.touched);
   free(c.again);
+  free(c.changed);
+  free(old);
   free(visit);
   return s;
 }
