@@ -42,9 +42,9 @@
  * test_quad's random models from 19.9% to 18.3%, sequences of up to
  * three swaps to 15.1%.
  * A sequence goes on only while its cost has risen by less than
- * AQ_QUAD_SEQ_RISE half units, and each swap must leave the rise below
- * that times the swaps still to come.  A swap changes four valences by
- * one, so 8 would lose nothing; with 4 the search costs a seventh as much
+ * AQ_QUAD_SEQ_RISE half units (a swap that leaves more is not made,
+ * unless it is the last).  A swap changes four valences by one, so 8
+ * would lose nothing; with 4 the search costs a seventh as much
  * on the distorted bench model (irregular 1.4% -> 1.5%), and test_quad's
  * random models end much as with 8 (mean irregular share 9.0% against
  * 8.7%). */
@@ -378,9 +378,9 @@ static void search(sp_ctx *c, sp_move *cur, int dsum, const int32_t *need, int n
         sp_swap sw;
         int d;
         /* worth making: a fall to at least the best's gain, or, with
-         * swaps to come, a rise they could still undo */
+         * swaps to come, a rise small enough to go on from */
         int rest = c->max_len - depth - 1;
-        int max_d = rest > 0 ? AQ_QUAD_SEQ_RISE * rest - dsum : 1 - best->gain - dsum;
+        int max_d = rest > 0 ? AQ_QUAD_SEQ_RISE - dsum : 1 - best->gain - dsum;
         if (!swap_do(c, g, j, i, max_d, &sw, &d)) continue;
         add_changed(c, &sw);
         cur->e[depth] = g;
