@@ -8,11 +8,10 @@
  * first raises the cost, the next ones, each on a quad at a node whose
  * valence the one before changed, bring it below where it started.  This
  * step searches such sequences (depth first, up to AQ_QUAD_SEQ_MAX swaps)
- * from every irregular interior node of the domains that need it, and
- * makes the best one found from each node (largest fall of the cost, then
- * best quality) if the quads stay sound once the interior nodes of the
- * changed quads are moved to the mean of their neighbours; those
- * positions are kept.  Nothing is done next to a model point (narrow
+ * from every irregular interior node, and makes the best one found from
+ * each node (largest fall of the cost, then best quality) if the quads
+ * stay sound once the interior nodes of the changed quads are moved to
+ * the mean of their neighbours; those positions are kept.  Nothing is done next to a model point (narrow
  * wedges there have no room, as for the clean-up's walks).  Node and
  * element numbering do not change.
  *
