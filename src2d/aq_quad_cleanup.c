@@ -260,17 +260,8 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
   for (int k = 0; k < 4; k++)
     if (qf[k] == w && qf[(k + 1) & 3] == u) jf = k;
   if (jf < 0) return 0;
-  /* hexagon: w, e's nodes after w up to u, then f's nodes after u up to w */
-  int32_t h[6];
-  h[0] = w;
-  h[1] = qe[(j + 2) & 3];
-  h[2] = qe[(j + 3) & 3];
-  h[3] = u;
-  h[4] = qf[(jf + 2) & 3];
-  h[5] = qf[(jf + 3) & 3];
-  for (int a = 0; a < 6; a++)
-    for (int b = a + 1; b < 6; b++)
-      if (h[a] == h[b]) return 0;
+  int32_t h[6]; /* h[0] = w, h[3] = u */
+  if (!aq_q_hexagon(qe, j, qf, jf, h)) return 0;
   /* valence gains first (cheap): a swap of two sound quads needs one */
   int old_cost = dev(c, u, 0) + dev(c, w, 0), vgain[3] = {0, 0, 0};
   int walk[3] = {0, 0, 0}; /* equal cost, an extra quad nearer the boundary */
@@ -317,8 +308,8 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
   int best_relax = 0;
   for (int i = 1; i < 3; i++) { /* chord (h[i], h[i+3]) */
     if (vgain[i] <= 0 && !walk[i] && old_q > 0.05 && !wedge) continue; /* could only be a repair */
-    int32_t q0[4] = {h[i], h[i + 1], h[i + 2], h[i + 3]};
-    int32_t q1[4] = {h[i + 3], h[(i + 4) % 6], h[(i + 5) % 6], h[i]};
+    int32_t q0[4], q1[4];
+    aq_q_hexagon_split(h, i, q0, q1);
     double nq = fmin(qsj(m, q0), qsj(m, q1));
     if (!corners_ok(m, q0) || !corners_ok(m, q1)) continue;
     if (bad_old && nq > -0.5) nq = fmax(nq, 0.06); /* repair: smoothing fixes the rest */
@@ -355,8 +346,8 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
   }
   if (best < 0 || best_gain <= 0) return 0;
   int i = best;
-  int32_t q0[4] = {h[i], h[i + 1], h[i + 2], h[i + 3]};
-  int32_t q1[4] = {h[i + 3], h[(i + 4) % 6], h[(i + 5) % 6], h[i]};
+  int32_t q0[4], q1[4];
+  aq_q_hexagon_split(h, i, q0, q1);
   if (best_relax) relaxed_q(c, e, f, h, q0, q1, st, en, li, 1);
   c->val[u]--;
   c->val[w]--;

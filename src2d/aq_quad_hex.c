@@ -290,8 +290,8 @@ static aq_status split_hex_plan(aq_mesh2d *m, const aq_q_rm *r, int32_t dom, con
   }
   (void)bq;
   if (best >= 0) {
-    int32_t q0[4] = {p[best], p[best + 1], p[best + 2], p[best + 3]};
-    int32_t q1[4] = {p[best + 3], p[(best + 4) % 6], p[(best + 5) % 6], p[best]};
+    int32_t q0[4], q1[4];
+    aq_q_hexagon_split(p, best, q0, q1);
     s = aq_q_add_elem(m, dom, q0, replace);
     if (s == AQ_OK) s = aq_q_add_elem(m, dom, q1, -1);
     return s;

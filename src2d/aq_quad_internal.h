@@ -202,6 +202,32 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t,
 aq_status aq_quad_split_nodes(aq_mesh2d *m, aq_q_topo *t, int32_t budget, uint8_t **near,
                               int32_t *nsplit);
 
+/* Diagonal swap of two quads: the hexagon of quad qe and quad qf that
+ * share qe's edge j = (u, w) as qf's edge jf = (w, u), counter-clockwise
+ * from w: h = (w, qe's two corners after w, u, qf's two corners after u).
+ * Returns 0 if a node repeats (the quads share more than that edge). */
+static inline int aq_q_hexagon(const int32_t *qe, int j, const int32_t *qf, int jf, int32_t h[6]) {
+  h[0] = qe[(j + 1) & 3];
+  h[1] = qe[(j + 2) & 3];
+  h[2] = qe[(j + 3) & 3];
+  h[3] = qe[j];
+  h[4] = qf[(jf + 2) & 3];
+  h[5] = qf[(jf + 3) & 3];
+  for (int a = 0; a < 6; a++)
+    for (int b = a + 1; b < 6; b++)
+      if (h[a] == h[b]) return 0;
+  return 1;
+}
+
+/* The two quads of hexagon h split by its chord (h[i], h[i + 3]), both
+ * counter-clockwise, i in 0..5. */
+static inline void aq_q_hexagon_split(const int32_t h[6], int i, int32_t q0[4], int32_t q1[4]) {
+  for (int k = 0; k < 4; k++) {
+    q0[k] = h[(i + k) % 6];
+    q1[k] = h[(i + 3 + k) % 6];
+  }
+}
+
 /* Swap sequences (aq_quad_swapseq.c): from each irregular interior node,
  * the best sequence of up to max_len (at most AQ_QUAD_SEQ_MAX) diagonal
  * swaps, each on a quad at a node whose valence the swap before changed,

@@ -163,10 +163,8 @@ static int swap_do(sp_ctx *c, int32_t e, int j, int i, int max_d, sp_swap *s, in
   }
   if (f < 0 || m->elem_domain[f] != m->elem_domain[e]) return 0;
   int32_t *qf = m->conn + 4 * f;
-  int32_t h[6] = {w, qe[(j + 2) & 3], qe[(j + 3) & 3], u, qf[(jf + 2) & 3], qf[(jf + 3) & 3]};
-  for (int a = 0; a < 6; a++)
-    for (int b = a + 1; b < 6; b++)
-      if (h[a] == h[b]) return 0;
+  int32_t h[6];
+  if (!aq_q_hexagon(qe, j, qf, jf, h)) return 0;
   int32_t p = h[i], r = h[i + 3];
   if (d3 + cost_dv(c, r, 1) >= max_d || joined(c, p, r)) return 0;
   int before = cost(c, u) + cost(c, w) + cost(c, p) + cost(c, r);
@@ -178,10 +176,7 @@ static int swap_do(sp_ctx *c, int32_t e, int j, int i, int max_d, sp_swap *s, in
   s->lose[1] = w;
   s->gain[0] = p;
   s->gain[1] = r;
-  const int32_t q0[4] = {h[i], h[i + 1], h[i + 2], h[i + 3]};
-  const int32_t q1[4] = {h[i + 3], h[(i + 4) % 6], h[(i + 5) % 6], h[i]};
-  memcpy(qe, q0, sizeof q0);
-  memcpy(qf, q1, sizeof q1);
+  aq_q_hexagon_split(h, i, qe, qf);
   c->val[u]--;
   c->val[w]--;
   c->val[p]++;

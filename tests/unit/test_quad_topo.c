@@ -48,15 +48,10 @@ static int swap(const aq_q_topo *t, aq_mesh2d *m, int32_t e, int j, int i, uint8
   for (int k = 0; k < 4; k++)
     if (qf[k] == w && qf[(k + 1) & 3] == u) jf = k;
   if (jf < 0) return 0;
-  int32_t h[6] = {w, qe[(j + 2) & 3], qe[(j + 3) & 3], u, qf[(jf + 2) & 3], qf[(jf + 3) & 3]};
-  for (int a = 0; a < 6; a++)
-    for (int b = a + 1; b < 6; b++)
-      if (h[a] == h[b]) return 0;
+  int32_t h[6];
+  if (!aq_q_hexagon(qe, j, qf, jf, h)) return 0;
   if (joined(t, m, h[i], h[i + 3], touched)) return 0; /* would repeat an edge */
-  int32_t q0[4] = {h[i], h[i + 1], h[i + 2], h[i + 3]};
-  int32_t q1[4] = {h[i + 3], h[(i + 4) % 6], h[(i + 5) % 6], h[i]};
-  memcpy(qe, q0, sizeof q0);
-  memcpy(qf, q1, sizeof q1);
+  aq_q_hexagon_split(h, i, qe, qf);
   touched[e] = touched[f] = 1;
   return 1;
 }
