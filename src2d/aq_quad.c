@@ -270,8 +270,8 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
    * positions, refused: on test_quad's models with AQ_QUAD_SEED=5000 this
    * took one of two models under 20% irregular), and every mesh gets the
    * swap sequences (aq_quad_swapseq.c: on test_quad's 203 random models
-   * the largest irregular share went from 19.9% to 16.0%, the mean from
-   * 12.2% to 9.0%). */
+   * the largest irregular share went from 19.9% to 16.3%, the mean from
+   * 12.2% to 9.1%). */
   int repairs = 0, fin_done = 0;
   while (s == AQ_OK && o.cleanup) {
     int bad = 0;
