@@ -135,9 +135,7 @@ static void run(const char *name, char *text, int convert) {
     aq_q_topo_free(&t);
     shed(name, m, b);
   }
-  aq_mesh2d_destroy(m);
-  aq_boundary_destroy(b);
-  aq_model_destroy(mod);
+  aq_randmodel_square_mesh_free(mod, b, m);
   free(text);
 }
 

@@ -109,9 +109,7 @@ static void run(const char *name, char *text) {
     if (getenv("AQ_TEST_VERBOSE")) printf("%s: %d nodes, %d sequences\n", name, (int)m->nnodes, (int)nl);
     made_longer += nl;
   }
-  aq_mesh2d_destroy(m);
-  aq_boundary_destroy(b);
-  aq_model_destroy(mod);
+  aq_randmodel_square_mesh_free(mod, b, m);
   free(text);
 }
 

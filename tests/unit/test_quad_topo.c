@@ -120,9 +120,7 @@ static void run(const char *name, char *text) {
     swap_rounds(name, m, &t);
     aq_q_topo_free(&t);
   }
-  aq_mesh2d_destroy(m);
-  aq_boundary_destroy(b);
-  aq_model_destroy(mod);
+  aq_randmodel_square_mesh_free(mod, b, m);
   free(text);
 }
 

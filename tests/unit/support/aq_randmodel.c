@@ -445,6 +445,12 @@ aq_status aq_randmodel_square_mesh(const char *text, aq_model **mod, aq_boundary
   return s;
 }
 
+void aq_randmodel_square_mesh_free(aq_model *mod, aq_boundary *b, aq_mesh2d *m) {
+  aq_mesh2d_destroy(m);
+  aq_boundary_destroy(b);
+  aq_model_destroy(mod);
+}
+
 aq_status aq_randmodel_polar_model(uint64_t seed, aq_model **out, char **text, int *rejected,
                                    aq_diag *d) {
   aq_status st = AQ_ERR_MODEL;

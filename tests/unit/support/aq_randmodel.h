@@ -49,8 +49,11 @@ aq_status aq_randmodel_parse(const char *text, aq_model **out, aq_diag *d);
 /* The aqmesh program's path up to triangles for a generated text: parse,
  * build the boundary, mesh in square mode (the input of the quad stage).
  * Out: *mod, *b, *m (each NULL until made; the caller destroys them, also
- * after a failure).  The first failing stage's status, with d filled. */
+ * after a failure, with aq_randmodel_square_mesh_free).  The first
+ * failing stage's status, with d filled. */
 aq_status aq_randmodel_square_mesh(const char *text, aq_model **mod, aq_boundary **b,
                                    aq_mesh2d **m, aq_diag *d);
+/* Destroys what aq_randmodel_square_mesh made (any of them may be NULL). */
+void aq_randmodel_square_mesh_free(aq_model *mod, aq_boundary *b, aq_mesh2d *m);
 
 #endif /* AQ_RANDMODEL_H */
