@@ -350,11 +350,21 @@ static int32_t edge_ix(const apt *a, int32_t q) {
  * Loops
  * ------------------------------------------------------------------------- */
 
-typedef struct ibuf { int32_t *v; int32_t n, cap; int oom; } ibuf;
+/* One flat buffer holds every loop made, one after the other; `open` is
+ * where the loop being built starts.  A point equal to the one before it
+ * is a repeat only within that loop: the last entry of the previous loop
+ * is another loop's point, however equal. */
+typedef struct ibuf { int32_t *v; int32_t n, cap, open; int oom; } ibuf;
+
+/* Start a new loop at the end of the buffer; returns its first slot. */
+static int32_t ib_open(ibuf *b) {
+  b->open = b->n;
+  return b->open;
+}
 
 static void ib_push(ibuf *b, int32_t x) {
   if (b->oom) return;
-  if (b->n > 0 && b->v[b->n - 1] == x) return;
+  if (b->n > b->open && b->v[b->n - 1] == x) return;
   if (b->n == b->cap) {
     int32_t c = b->cap * 2 + 32;
     int32_t *nv = realloc(b->v, (size_t)c * sizeof *nv);
@@ -600,7 +610,7 @@ aq_status aq_river_apply_width(const aq_model *in, aq_model **out, aq_river_map 
   loop_of_dom = malloc(((size_t)m->nloops + 1) * 2 * sizeof *loop_of_dom);
   if (!loop_of_dom) { s = nomem(&c); goto fail; }
   for (int32_t l = 0; l < m->nloops; l++) {
-    int32_t s0 = m->loop_start[l], n = m->loop_start[l + 1] - s0, from = lb.n, ldm = 0;
+    int32_t s0 = m->loop_start[l], n = m->loop_start[l + 1] - s0, from = ib_open(&lb), ldm = 0;
     while (ldm + 1 < m->ndomains && m->domain_loop_start[ldm + 1] <= l) ldm++;
     for (int32_t k = 0; k < n; k++) {
       int32_t J = m->loop_pts[s0 + k];
@@ -631,7 +641,7 @@ aq_status aq_river_apply_width(const aq_model *in, aq_model **out, aq_river_map 
   for (int32_t i = 0; i < c.npts; i++) {
     apt *a = &c.pts[i];
     if (!a->brk || a->w < 2) continue;
-    int32_t from = lb.n;
+    int32_t from = ib_open(&lb);
     push_all(&lb, a, 0);
     ib_close(&lb, from);
     int32_t npoly = lb.n - from;
@@ -680,7 +690,7 @@ aq_status aq_river_apply_width(const aq_model *in, aq_model **out, aq_river_map 
     for (int32_t ka = k0; ka + 1 < k1;) {
       int32_t kb = ka + 1;
       while (kb < k1 - 1 && !c.pts[c.aff[m->river_pts[kb]]].brk) kb++;
-      int32_t from = lb.n;
+      int32_t from = ib_open(&lb);
       /* start cap at ka: from the left bank to the right bank */
       const apt *a0 = &c.pts[c.aff[m->river_pts[ka]]];
       int32_t io = edge_ix(a0, m->river_pts[ka + 1]);
