@@ -26,6 +26,15 @@ static void write_domain(aq_json *j, const aq_run *r, int32_t dom) {
     aq_json_kv_int(j, "triangles", r->tris_per_domain[dom]);
     aq_json_kv_int(j, "nodes", r->tri_nodes_per_domain[dom]);
   }
+  if (r->coverage.model_area) {
+    aq_json_key(j, "area");
+    aq_json_begin_object(j);
+    aq_json_kv_double(j, "model", r->coverage.model_area[dom]);
+    aq_json_kv_double(j, "mesh", r->coverage.mesh_area[dom]);
+    aq_json_kv_double(j, "chord_error", r->coverage.chord_area[dom]);
+    aq_json_kv_double(j, "rel_error", r->coverage.rel_error[dom]);
+    aq_json_end_object(j);
+  }
   if (r->qstats) {
     const aq_quad_stats *q = &r->qstats[dom];
     aq_json_kv_int(j, "residual_after_combination", q->residual_after_combination);
@@ -77,6 +86,16 @@ aq_status aq_report_write(const aq_run *r, const char *path, aq_diag *d) {
   aq_json_begin_array(&j);
   for (int32_t dom = 0; dom < r->model->ndomains; dom++) write_domain(&j, r, dom);
   aq_json_end_array(&j);
+  if (r->coverage.model_area) {
+    aq_json_key(&j, "coverage");
+    aq_json_begin_object(&j);
+    aq_json_kv_string(&j, "checked_against", r->coverage_of_source ? "model file" : "model with river banks");
+    aq_json_kv_int(&j, "boundary_edges_on_model_loops", r->coverage.nbound_edges);
+    aq_json_kv_double(&j, "area_model", r->coverage.union_model);
+    aq_json_kv_double(&j, "area_mesh", r->coverage.union_mesh);
+    aq_json_kv_double(&j, "max_rel_error", r->coverage.max_rel_error);
+    aq_json_end_object(&j);
+  }
   if (r->mesh3d) {
     const aq_mesh3d *m3 = r->mesh3d;
     aq_json_key(&j, "mesh3d");
@@ -116,6 +135,7 @@ aq_status aq_report_write(const aq_run *r, const char *path, aq_diag *d) {
   aq_json_kv_double(&j, "boundary", r->t_boundary);
   aq_json_kv_double(&j, "triangles", r->t_tri);
   aq_json_kv_double(&j, "quads", r->t_quad);
+  aq_json_kv_double(&j, "coverage_check", r->t_coverage);
   aq_json_kv_double(&j, "layers_3d", r->t_3d);
   aq_json_kv_double(&j, "volume_check", r->t_volume);
   aq_json_kv_double(&j, "write", r->t_write);

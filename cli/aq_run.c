@@ -170,6 +170,24 @@ static aq_status run_rivers(aq_run *r, aq_diag *d) {
   return AQ_OK;
 }
 
+/* The final 2D mesh against the model (aq_coverage.h).  The reference is
+ * the model file itself unless a reach has a width: then the domains end
+ * at banks the file does not contain, and the reference is the model with
+ * the banks (itself parsed and validated like a model file). */
+static aq_status run_coverage(aq_run *r, aq_diag *d) {
+  double t0 = now();
+  int width = 0;
+  for (int32_t i = 0; i < r->source->nrivers; i++) width |= r->source->river_width[i] > 0;
+  r->coverage_of_source = !width;
+  aq_status s = aq_coverage_check(r->mesh, width ? r->model : r->source, &r->coverage, d);
+  r->t_coverage = now() - t0;
+  if (s) return s;
+  aq_run_progress(r, "coverage: every domain whole, %d boundary edges on the model's loops, area "
+                  "error at most %.1e relative (%.3f s)",
+                  (int)r->coverage.nbound_edges, r->coverage.max_rel_error, r->t_coverage);
+  return AQ_OK;
+}
+
 /* Layers -> 3D mesh -> (optional) TetGen volume check. */
 static aq_status run_3d(aq_run *r, aq_diag *d) {
   double t0 = now();
@@ -280,6 +298,8 @@ aq_status aq_run_all(aq_run *r, aq_diag *d) {
     aq_run_progress(r, "quads: %d quads, %d nodes, 0 triangles left, scaled Jacobian min %.3f mean %.3f (%.3f s)",
                     (int)r->mesh->nelems, (int)r->mesh->nnodes, all.sj_min, all.sj_mean, r->t_quad);
   }
+  s = run_coverage(r, d);
+  if (s) return s;
   if (r->source->nrivers > 0) {
     s = run_rivers(r, d);
     if (s) return s;
@@ -302,6 +322,7 @@ void aq_run_free(aq_run *r) {
   free(r->tris_per_domain);
   free(r->tri_nodes_per_domain);
   free(r->qstats);
+  aq_coverage_free(&r->coverage);
   aq_mesh3d_destroy(r->mesh3d);
   aq_volume_check_destroy(r->volume);
   memset(r, 0, sizeof *r);

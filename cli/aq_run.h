@@ -6,6 +6,7 @@
 #include <stdint.h>
 
 #include "aq_boundary.h"
+#include "aq_coverage.h"
 #include "aq_extrude.h"
 #include "aq_model.h"
 #include "aq_quad.h"
@@ -42,10 +43,13 @@ typedef struct aq_run {
   int32_t *tri_nodes_per_domain; /* [ndomains] nodes of the Delaunay mesh   */
   int32_t tri_nodes_total;    /* nodes of the triangle mesh                 */
   aq_quad_stats *qstats;      /* [ndomains] or NULL for --elements tri      */
+  aq_coverage coverage;       /* the final 2D mesh against the model        */
+  int coverage_of_source;     /* 1: checked against the model file itself;
+                                 0: against the model with river banks      */
   aq_mesh3d *mesh3d;          /* the 3D mesh, when the model has layers     */
   aq_volume_check *volume;    /* volume check figures, with --check-volume  */
   double volume_bound;        /* the relative bound the check was held to   */
-  double t_boundary, t_tri, t_quad, t_3d, t_volume, t_write;
+  double t_boundary, t_tri, t_quad, t_coverage, t_3d, t_volume, t_write;
 } aq_run;
 
 /* Print a progress line to stderr unless quiet. */
