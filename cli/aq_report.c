@@ -6,8 +6,8 @@
 #include "aq_run.h"
 
 static void write_domain(aq_json *j, const aq_run *r, int32_t dom) {
-  const aq_model *m = r->model;
-  const aq_boundary *b = r->bnd;
+  const aq_model *m = r->p2d.model;
+  const aq_boundary *b = r->p2d.bnd;
   aq_json_begin_object(j);
   aq_json_kv_string(j, "name", m->domain_name[dom]);
   aq_json_kv_int(j, "material", m->domain_material[dom]);
@@ -22,21 +22,21 @@ static void write_domain(aq_json *j, const aq_run *r, int32_t dom) {
     aq_json_end_object(j);
   }
   aq_json_end_array(j);
-  if (r->tris_per_domain) {
-    aq_json_kv_int(j, "triangles", r->tris_per_domain[dom]);
-    aq_json_kv_int(j, "nodes", r->tri_nodes_per_domain[dom]);
+  if (r->p2d.tris_per_domain) {
+    aq_json_kv_int(j, "triangles", r->p2d.tris_per_domain[dom]);
+    aq_json_kv_int(j, "nodes", r->p2d.tri_nodes_per_domain[dom]);
   }
-  if (r->coverage.model_area) {
+  if (r->p2d.coverage.model_area) {
     aq_json_key(j, "area");
     aq_json_begin_object(j);
-    aq_json_kv_double(j, "model", r->coverage.model_area[dom]);
-    aq_json_kv_double(j, "mesh", r->coverage.mesh_area[dom]);
-    aq_json_kv_double(j, "chord_error", r->coverage.chord_area[dom]);
-    aq_json_kv_double(j, "rel_error", r->coverage.rel_error[dom]);
+    aq_json_kv_double(j, "model", r->p2d.coverage.model_area[dom]);
+    aq_json_kv_double(j, "mesh", r->p2d.coverage.mesh_area[dom]);
+    aq_json_kv_double(j, "chord_error", r->p2d.coverage.chord_area[dom]);
+    aq_json_kv_double(j, "rel_error", r->p2d.coverage.rel_error[dom]);
     aq_json_end_object(j);
   }
-  if (r->qstats) {
-    const aq_quad_stats *q = &r->qstats[dom];
+  if (r->p2d.qstats) {
+    const aq_quad_stats *q = &r->p2d.qstats[dom];
     aq_json_kv_int(j, "residual_after_combination", q->residual_after_combination);
     aq_json_kv_int(j, "moves", q->moves);
     aq_json_kv_int(j, "template_points", q->template_points);
@@ -60,13 +60,13 @@ aq_status aq_report_write(const aq_run *r, const char *path, aq_diag *d) {
   aq_json_init(&j, fp);
   aq_json_begin_object(&j);
   aq_json_kv_string(&j, "model", r->source->path);
-  aq_json_kv_string(&j, "elements", r->qstats ? "quad" : "tri");
+  aq_json_kv_string(&j, "elements", r->p2d.qstats ? "quad" : "tri");
   aq_json_key(&j, "boundary");
   aq_json_begin_object(&j);
-  aq_spacing_stats st = aq_boundary_spacing_stats(r->bnd);
-  aq_json_kv_int(&j, "nodes", r->bnd->nnodes);
-  aq_json_kv_int(&j, "edges", r->bnd->nedges);
-  aq_json_kv_int(&j, "characteristic_points", r->bnd->nchar);
+  aq_spacing_stats st = aq_boundary_spacing_stats(r->p2d.bnd);
+  aq_json_kv_int(&j, "nodes", r->p2d.bnd->nnodes);
+  aq_json_kv_int(&j, "edges", r->p2d.bnd->nedges);
+  aq_json_kv_int(&j, "characteristic_points", r->p2d.bnd->nchar);
   aq_json_key(&j, "spacing_ratio");
   aq_json_begin_object(&j);
   aq_json_kv_double(&j, "mean", st.mean);
@@ -77,23 +77,23 @@ aq_status aq_report_write(const aq_run *r, const char *path, aq_diag *d) {
   aq_json_end_object(&j);
   aq_json_key(&j, "mesh2d");
   aq_json_begin_object(&j);
-  aq_json_kv_int(&j, "nodes", r->mesh->nnodes);
-  aq_json_kv_int(&j, "triangle_mesh_nodes", r->tri_nodes_total);
-  aq_json_kv_int(&j, "triangles", aq_mesh2d_count_tris(r->mesh, -1));
-  aq_json_kv_int(&j, "quads", aq_mesh2d_count_quads(r->mesh, -1));
+  aq_json_kv_int(&j, "nodes", r->p2d.mesh->nnodes);
+  aq_json_kv_int(&j, "triangle_mesh_nodes", r->p2d.tri_nodes_total);
+  aq_json_kv_int(&j, "triangles", aq_mesh2d_count_tris(r->p2d.mesh, -1));
+  aq_json_kv_int(&j, "quads", aq_mesh2d_count_quads(r->p2d.mesh, -1));
   aq_json_end_object(&j);
   aq_json_key(&j, "domains");
   aq_json_begin_array(&j);
-  for (int32_t dom = 0; dom < r->model->ndomains; dom++) write_domain(&j, r, dom);
+  for (int32_t dom = 0; dom < r->p2d.model->ndomains; dom++) write_domain(&j, r, dom);
   aq_json_end_array(&j);
-  if (r->coverage.model_area) {
+  if (r->p2d.coverage.model_area) {
     aq_json_key(&j, "coverage");
     aq_json_begin_object(&j);
-    aq_json_kv_string(&j, "checked_against", r->coverage_of_source ? "model file" : "model with river banks");
-    aq_json_kv_int(&j, "boundary_edges_on_model_loops", r->coverage.nbound_edges);
-    aq_json_kv_double(&j, "area_model", r->coverage.union_model);
-    aq_json_kv_double(&j, "area_mesh", r->coverage.union_mesh);
-    aq_json_kv_double(&j, "max_rel_error", r->coverage.max_rel_error);
+    aq_json_kv_string(&j, "checked_against", r->p2d.coverage_of_source ? "model file" : "model with river banks");
+    aq_json_kv_int(&j, "boundary_edges_on_model_loops", r->p2d.coverage.nbound_edges);
+    aq_json_kv_double(&j, "area_model", r->p2d.coverage.union_model);
+    aq_json_kv_double(&j, "area_mesh", r->p2d.coverage.union_mesh);
+    aq_json_kv_double(&j, "max_rel_error", r->p2d.coverage.max_rel_error);
     aq_json_end_object(&j);
   }
   if (r->mesh3d) {
@@ -132,10 +132,10 @@ aq_status aq_report_write(const aq_run *r, const char *path, aq_diag *d) {
   }
   aq_json_key(&j, "seconds");
   aq_json_begin_object(&j);
-  aq_json_kv_double(&j, "boundary", r->t_boundary);
-  aq_json_kv_double(&j, "triangles", r->t_tri);
-  aq_json_kv_double(&j, "quads", r->t_quad);
-  aq_json_kv_double(&j, "coverage_check", r->t_coverage);
+  aq_json_kv_double(&j, "boundary", r->p2d.t_boundary);
+  aq_json_kv_double(&j, "triangles", r->p2d.t_tri);
+  aq_json_kv_double(&j, "quads", r->p2d.t_quad);
+  aq_json_kv_double(&j, "coverage_check", r->p2d.t_coverage);
   aq_json_kv_double(&j, "layers_3d", r->t_3d);
   aq_json_kv_double(&j, "volume_check", r->t_volume);
   aq_json_kv_double(&j, "write", r->t_write);

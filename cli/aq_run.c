@@ -60,25 +60,6 @@ aq_status aq_file_commit(const char *path, char *tmp, void *fp, aq_diag *d) {
   return s;
 }
 
-/* Count, per domain, the distinct nodes its elements use. */
-static void nodes_per_domain(const aq_mesh2d *m, int32_t *out) {
-  int32_t *mark = malloc((size_t)m->nnodes * sizeof *mark);
-  for (int32_t dom = 0; dom < m->ndomains; dom++) out[dom] = 0;
-  if (!mark) return;
-  for (int32_t i = 0; i < m->nnodes; i++) mark[i] = -1;
-  /* elements of one domain are not contiguous: mark by (domain) per pass */
-  for (int32_t dom = 0; dom < m->ndomains; dom++) {
-    for (int32_t e = 0; e < m->nelems; e++) {
-      if (m->elem_domain[e] != dom) continue;
-      for (int k = 0; k < 4; k++) {
-        int32_t v = m->conn[4 * e + k];
-        if (v >= 0 && mark[v] != dom) { mark[v] = dom; out[dom]++; }
-      }
-    }
-  }
-  free(mark);
-}
-
 /* Create dir and any missing parents (like mkdir -p). */
 static aq_status make_dir(const char *dir, aq_diag *d) {
   size_t n = strlen(dir);
@@ -117,10 +98,10 @@ static aq_status write_outputs(aq_run *r, aq_diag *d) {
   char *psvg = join(r->opt.outdir, "mesh2d.svg");
   char *prep = join(r->opt.outdir, "report.json");
   if (!p2d || !psvg || !prep) { s = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory"); goto done; }
-  s = aq_mesh2d_write_vtu(p2d, r->mesh, r->model->domain_material, AQ_VTK_LZ4, d);
+  s = aq_mesh2d_write_vtu(p2d, r->p2d.mesh, r->p2d.model->domain_material, AQ_VTK_LZ4, d);
   if (s) goto done;
   aq_run_progress(r, "wrote %s", p2d);
-  s = aq_svg_write(psvg, r->mesh, r->bnd, d);
+  s = aq_svg_write(psvg, r->p2d.mesh, r->p2d.bnd, d);
   if (s) goto done;
   aq_run_progress(r, "wrote %s", psvg);
   if (r->river_net) {
@@ -153,13 +134,13 @@ done:
 /* River nodes (split when asked) and the 1D network with its mapping. */
 static aq_status run_rivers(aq_run *r, aq_diag *d) {
   aq_status s;
-  if (r->model->river_nodes == AQ_RIVER_SPLIT) {
-    s = aq_river_split_nodes(r->mesh, r->bnd, r->model, &r->river_origin, d);
+  if (r->p2d.model->river_nodes == AQ_RIVER_SPLIT) {
+    s = aq_river_split_nodes(r->p2d.mesh, r->p2d.bnd, r->p2d.model, &r->river_origin, d);
     if (s) return s;
-    s = aq_river_check_split(r->mesh, r->bnd, r->model, r->river_origin, d);
+    s = aq_river_check_split(r->p2d.mesh, r->p2d.bnd, r->p2d.model, r->river_origin, d);
     if (s) return s;
   }
-  s = aq_river_build_net(r->model, &r->rivers, r->bnd, r->mesh, r->river_origin, &r->river_net, d);
+  s = aq_river_build_net(r->p2d.model, &r->p2d.rivers, r->p2d.bnd, r->p2d.mesh, r->river_origin, &r->river_net, d);
   if (s) return s;
   int32_t nj = 0;
   for (int32_t i = 0; i < r->river_net->nnodes; i++) nj += r->river_net->junction[i];
@@ -170,38 +151,20 @@ static aq_status run_rivers(aq_run *r, aq_diag *d) {
   return AQ_OK;
 }
 
-/* The final 2D mesh against the model (aq_coverage.h).  The reference is
- * the model file itself unless a reach has a width: then the domains end
- * at banks the file does not contain, and the reference is the model with
- * the banks (itself parsed and validated like a model file). */
-static aq_status run_coverage(aq_run *r, aq_diag *d) {
-  double t0 = now();
-  int width = 0;
-  for (int32_t i = 0; i < r->source->nrivers; i++) width |= r->source->river_width[i] > 0;
-  r->coverage_of_source = !width;
-  aq_status s = aq_coverage_check(r->mesh, width ? r->model : r->source, &r->coverage, d);
-  r->t_coverage = now() - t0;
-  if (s) return s;
-  aq_run_progress(r, "coverage: every domain whole, %d boundary edges on the model's loops, area "
-                  "error at most %.1e relative (%.3f s)",
-                  (int)r->coverage.nbound_edges, r->coverage.max_rel_error, r->t_coverage);
-  return AQ_OK;
-}
-
 /* Layers -> 3D mesh -> (optional) TetGen volume check. */
 static aq_status run_3d(aq_run *r, aq_diag *d) {
   double t0 = now();
   aq_stack *st = NULL;
-  aq_status s = aq_stack_build(r->model, r->mesh, &st, d);
+  aq_status s = aq_stack_build(r->p2d.model, r->p2d.mesh, &st, d);
   if (s) return s;
-  s = aq_extrude(r->mesh, st, &r->mesh3d, d);
+  s = aq_extrude(r->p2d.mesh, st, &r->mesh3d, d);
   aq_stack_destroy(st);
   if (s) return s;
   /* The full 3D validator costs about as much as the extrusion itself
    * (8 s on 10 million cells): run it on ordinary meshes, and on big ones
    * only when asked (--check). */
   if (r->opt.full_check || r->mesh3d->ncells <= AQ_RUN_CHECK3D_CELLS) {
-    s = aq_mesh3d_check(r->mesh3d, r->mesh, d);
+    s = aq_mesh3d_check(r->mesh3d, r->p2d.mesh, d);
     if (s) return s;
   }
   r->t_3d = now() - t0;
@@ -219,7 +182,7 @@ static aq_status run_3d(aq_run *r, aq_diag *d) {
   /* Planar surfaces give planar faces, so both volumes agree to round-off;
    * raster surfaces give twisted quadrilateral faces that the two surface
    * descriptions treat slightly differently. */
-  r->volume_bound = aq_layers_any_raster(r->model) ? 1e-6 : 1e-9;
+  r->volume_bound = aq_layers_any_raster(r->p2d.model) ? 1e-6 : 1e-9;
   aq_run_progress(r, "volume: mesh %.9g, TetGen %.9g, relative difference %.2e (bound %.0e) (%.3f s)",
                   r->volume->total_mesh, r->volume->total_tetgen, r->volume->total_rel_error,
                   r->volume_bound, r->t_volume);
@@ -238,73 +201,43 @@ static aq_status run_3d(aq_run *r, aq_diag *d) {
 }
 
 aq_status aq_run_all(aq_run *r, aq_diag *d) {
-  aq_status s;
-  double t0 = now();
-  s = aq_model_read(r->opt.model_path, &r->source, d);
+  aq_status s = aq_model_read(r->opt.model_path, &r->source, d);
   if (s) return s;
-  s = aq_river_apply_width(r->source, &r->model, &r->rivers, d);
-  if (s) return s;
-  aq_model *m = r->model;
-  aq_run_progress(r, "model %s: %d points, %d domains, %d loops, %d layers", m->path,
-                  (int)m->npoints, (int)m->ndomains, (int)m->nloops, (int)m->nlayers);
-  int elements = r->opt.elements >= 0 ? r->opt.elements : (int)m->elements;
-
-  aq_boundary_opts bo = aq_boundary_opts_default();
-  bo.parity_control = r->opt.parity_control;
-  s = aq_boundary_build(m, &bo, &r->bnd, d);
-  if (s) return s;
-  r->t_boundary = now() - t0;
-  int32_t parity_pts = 0;
-  for (int32_t l = 0; l < r->bnd->nsegs; l++) parity_pts += r->bnd->seg_parity_points[l];
-  aq_run_progress(r, "boundary: %d nodes, %d edges, %d points added for parity (%.3f s)",
-                  (int)r->bnd->nnodes, (int)r->bnd->nedges, (int)parity_pts, r->t_boundary);
-
-  t0 = now();
-  aq_tri_opts to = aq_tri_opts_default();
-  if (m->smoothing >= 0) to.smoothing_passes = m->smoothing;
-  /* quad output: rows of right-angled triangles, which pair into squares */
-  int want = r->opt.elements >= 0 ? r->opt.elements : (int)m->elements;
-  to.square_points = want == AQ_ELEM_QUAD;
-  s = aq_tri_mesh(r->bnd, &to, &r->mesh, d);
-  if (s) return s;
-  r->t_tri = now() - t0;
-  s = aq_mesh2d_check(r->mesh, r->bnd, r->opt.parity_control ? AQ_CHECK_PARITY : 0, d);
-  if (s) return s;
-  int32_t nd = m->ndomains;
-  r->tris_per_domain = calloc((size_t)nd, sizeof(int32_t));
-  r->tri_nodes_per_domain = calloc((size_t)nd, sizeof(int32_t));
-  if (!r->tris_per_domain || !r->tri_nodes_per_domain)
-    return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory");
-  for (int32_t dom = 0; dom < nd; dom++)
-    r->tris_per_domain[dom] = aq_mesh2d_count_tris(r->mesh, dom);
-  nodes_per_domain(r->mesh, r->tri_nodes_per_domain);
-  r->tri_nodes_total = r->mesh->nnodes;
-  aq_run_progress(r, "triangles: %d triangles, %d nodes (%.3f s)", (int)r->mesh->nelems,
-                  (int)r->mesh->nnodes, r->t_tri);
-
-  if (elements == AQ_ELEM_QUAD) {
-    t0 = now();
-    r->qstats = calloc((size_t)nd, sizeof *r->qstats);
-    if (!r->qstats) return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory");
-    aq_quad_opts qo = aq_quad_opts_default();
-    if (m->smoothing >= 0) qo.smoothing_passes = m->smoothing;
-    s = aq_quad_convert(r->mesh, r->bnd, &qo, r->qstats, d);
-    if (s) return s;
-    r->t_quad = now() - t0;
-    s = aq_mesh2d_check(r->mesh, r->bnd, AQ_CHECK_ALLQUAD, d);
-    if (s) return s;
-    aq_quad_stats all;
-    aq_quad_quality(r->mesh, -1, &all);
-    aq_run_progress(r, "quads: %d quads, %d nodes, 0 triangles left, scaled Jacobian min %.3f mean %.3f (%.3f s)",
-                    (int)r->mesh->nelems, (int)r->mesh->nnodes, all.sj_min, all.sj_mean, r->t_quad);
+  const aq_model *src = r->source;
+  aq_run_progress(r, "model %s: %d points, %d domains, %d loops, %d layers", src->path,
+                  (int)src->npoints, (int)src->ndomains, (int)src->nloops, (int)src->nlayers);
+  aq_pipeline2d_opts po = aq_pipeline2d_opts_default();
+  po.elements = r->opt.elements;
+  po.parity_control = r->opt.parity_control;
+  aq_pipeline2d *p = &r->p2d;
+  s = aq_pipeline2d_run(src, &po, p, d);
+  if (p->bnd) {
+    int32_t parity_pts = 0;
+    for (int32_t l = 0; l < p->bnd->nsegs; l++) parity_pts += p->bnd->seg_parity_points[l];
+    aq_run_progress(r, "boundary: %d nodes, %d edges, %d points added for parity (%.3f s)",
+                    (int)p->bnd->nnodes, (int)p->bnd->nedges, (int)parity_pts, p->t_boundary);
   }
-  s = run_coverage(r, d);
+  if (p->tris_per_domain) {
+    int32_t ntri = 0;
+    for (int32_t dom = 0; dom < src->ndomains; dom++) ntri += p->tris_per_domain[dom];
+    aq_run_progress(r, "triangles: %d triangles, %d nodes (%.3f s)", (int)ntri,
+                    (int)p->tri_nodes_total, p->t_tri);
+  }
   if (s) return s;
-  if (r->source->nrivers > 0) {
+  if (p->qstats) {
+    aq_quad_stats all;
+    aq_quad_quality(p->mesh, -1, &all);
+    aq_run_progress(r, "quads: %d quads, %d nodes, 0 triangles left, scaled Jacobian min %.3f mean %.3f (%.3f s)",
+                    (int)p->mesh->nelems, (int)p->mesh->nnodes, all.sj_min, all.sj_mean, p->t_quad);
+  }
+  aq_run_progress(r, "coverage: every domain whole, %d boundary edges on the model's loops, area "
+                  "error at most %.1e relative (%.3f s)",
+                  (int)p->coverage.nbound_edges, p->coverage.max_rel_error, p->t_coverage);
+  if (src->nrivers > 0) {
     s = run_rivers(r, d);
     if (s) return s;
   }
-  if (m->nlayers > 0) {
+  if (p->model->nlayers > 0) {
     s = run_3d(r, d);
     if (s) return s;
   }
@@ -312,17 +245,10 @@ aq_status aq_run_all(aq_run *r, aq_diag *d) {
 }
 
 void aq_run_free(aq_run *r) {
-  aq_mesh2d_destroy(r->mesh);
-  aq_boundary_destroy(r->bnd);
-  aq_model_destroy(r->model);
+  aq_pipeline2d_free(&r->p2d);
   aq_model_destroy(r->source);
-  aq_river_map_free(&r->rivers);
   free(r->river_origin);
   aq_river_net_destroy(r->river_net);
-  free(r->tris_per_domain);
-  free(r->tri_nodes_per_domain);
-  free(r->qstats);
-  aq_coverage_free(&r->coverage);
   aq_mesh3d_destroy(r->mesh3d);
   aq_volume_check_destroy(r->volume);
   memset(r, 0, sizeof *r);

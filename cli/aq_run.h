@@ -6,9 +6,9 @@
 #include <stdint.h>
 
 #include "aq_boundary.h"
-#include "aq_coverage.h"
 #include "aq_extrude.h"
 #include "aq_model.h"
+#include "aq_pipeline2d.h"
 #include "aq_quad.h"
 #include "aq_river.h"
 #include "aq_types.h"
@@ -32,24 +32,14 @@ typedef struct aq_run_opts {
 typedef struct aq_run {
   aq_run_opts opt;
   aq_model *source;           /* the model file as read                    */
-  aq_model *model;            /* the model that is meshed: the source with
-                                 rivers of a width turned into banks        */
-  aq_river_map rivers;        /* what that transformation did               */
+  aq_pipeline2d p2d;          /* the 2D stages: model with river banks,
+                                 boundary, mesh, counts, coverage           */
   int32_t *river_origin;      /* after river-nodes split: node -> original  */
   aq_river_net *river_net;    /* the 1D rivers and their overland nodes     */
-  aq_boundary *bnd;
-  aq_mesh2d *mesh;
-  int32_t *tris_per_domain;   /* [ndomains] triangles of the Delaunay mesh  */
-  int32_t *tri_nodes_per_domain; /* [ndomains] nodes of the Delaunay mesh   */
-  int32_t tri_nodes_total;    /* nodes of the triangle mesh                 */
-  aq_quad_stats *qstats;      /* [ndomains] or NULL for --elements tri      */
-  aq_coverage coverage;       /* the final 2D mesh against the model        */
-  int coverage_of_source;     /* 1: checked against the model file itself;
-                                 0: against the model with river banks      */
   aq_mesh3d *mesh3d;          /* the 3D mesh, when the model has layers     */
   aq_volume_check *volume;    /* volume check figures, with --check-volume  */
   double volume_bound;        /* the relative bound the check was held to   */
-  double t_boundary, t_tri, t_quad, t_coverage, t_3d, t_volume, t_write;
+  double t_3d, t_volume, t_write;
 } aq_run;
 
 /* Print a progress line to stderr unless quiet. */

@@ -1,0 +1,119 @@
+/* aq_pipeline2d.c -- the 2D pipeline as one call (see aq_pipeline2d.h). */
+#include "aq_pipeline2d.h"
+
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "aq_tri.h"
+
+static double now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+aq_pipeline2d_opts aq_pipeline2d_opts_default(void) {
+  aq_pipeline2d_opts o = {-1, 1};
+  return o;
+}
+
+aq_status aq_mesh2d_nodes_per_domain(const aq_mesh2d *m, int32_t *out) {
+  /* elements grouped by domain (counting sort), so one mark array and
+   * one pass count every domain: a node on an interface counts in each */
+  int32_t nd = m->ndomains;
+  int32_t *start = calloc((size_t)nd + 1, sizeof *start);
+  int32_t *order = malloc(((size_t)m->nelems + 1) * sizeof *order);
+  int32_t *mark = malloc(((size_t)m->nnodes + 1) * sizeof *mark);
+  if (!start || !order || !mark) {
+    free(start); free(order); free(mark);
+    return AQ_ERR_NOMEM;
+  }
+  for (int32_t e = 0; e < m->nelems; e++) start[m->elem_domain[e] + 1]++;
+  for (int32_t i = 0; i < nd; i++) start[i + 1] += start[i];
+  for (int32_t e = 0; e < m->nelems; e++) order[start[m->elem_domain[e]]++] = e;
+  for (int32_t i = 0; i < m->nnodes; i++) mark[i] = -1;
+  for (int32_t i = 0; i < nd; i++) out[i] = 0;
+  for (int32_t k = 0; k < m->nelems; k++) {
+    int32_t e = order[k], dom = m->elem_domain[e];
+    for (int j = 0; j < 4; j++) {
+      int32_t v = m->conn[4 * e + j];
+      if (v >= 0 && mark[v] != dom) { mark[v] = dom; out[dom]++; }
+    }
+  }
+  free(start); free(order); free(mark);
+  return AQ_OK;
+}
+
+static aq_status nomem(aq_diag *d) { return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory"); }
+
+/* Triangles: boundary, Delaunay mesh, its check and its counts. */
+static aq_status triangles(aq_pipeline2d *p, const aq_pipeline2d_opts *o, aq_diag *d) {
+  double t0 = now();
+  aq_boundary_opts bo = aq_boundary_opts_default();
+  bo.parity_control = o->parity_control;
+  aq_status s = aq_boundary_build(p->model, &bo, &p->bnd, d);
+  if (s) return s;
+  p->t_boundary = now() - t0;
+  t0 = now();
+  aq_tri_opts to = aq_tri_opts_default();
+  if (p->model->smoothing >= 0) to.smoothing_passes = p->model->smoothing;
+  /* quad output: rows of right-angled triangles, which pair into squares */
+  to.square_points = p->elements == AQ_ELEM_QUAD;
+  s = aq_tri_mesh(p->bnd, &to, &p->mesh, d);
+  if (s) return s;
+  p->t_tri = now() - t0;
+  s = aq_mesh2d_check(p->mesh, p->bnd, o->parity_control ? AQ_CHECK_PARITY : 0, d);
+  if (s) return s;
+  int32_t nd = p->model->ndomains;
+  p->tris_per_domain = calloc((size_t)nd + 1, sizeof(int32_t));
+  p->tri_nodes_per_domain = calloc((size_t)nd + 1, sizeof(int32_t));
+  if (!p->tris_per_domain || !p->tri_nodes_per_domain) return nomem(d);
+  for (int32_t e = 0; e < p->mesh->nelems; e++) p->tris_per_domain[p->mesh->elem_domain[e]]++;
+  if (aq_mesh2d_nodes_per_domain(p->mesh, p->tri_nodes_per_domain)) return nomem(d);
+  p->tri_nodes_total = p->mesh->nnodes;
+  return AQ_OK;
+}
+
+aq_status aq_pipeline2d_run(const aq_model *source, const aq_pipeline2d_opts *opts,
+                            aq_pipeline2d *p, aq_diag *d) {
+  aq_pipeline2d_opts o = opts ? *opts : aq_pipeline2d_opts_default();
+  memset(p, 0, sizeof *p);
+  aq_status s = aq_river_apply_width(source, &p->model, &p->rivers, d);
+  if (s) return s;
+  p->elements = o.elements >= 0 ? o.elements : (int)p->model->elements;
+  s = triangles(p, &o, d);
+  if (s) return s;
+  if (p->elements == AQ_ELEM_QUAD) {
+    double t0 = now();
+    p->qstats = calloc((size_t)p->model->ndomains + 1, sizeof *p->qstats);
+    if (!p->qstats) return nomem(d);
+    aq_quad_opts qo = aq_quad_opts_default();
+    if (p->model->smoothing >= 0) qo.smoothing_passes = p->model->smoothing;
+    s = aq_quad_convert(p->mesh, p->bnd, &qo, p->qstats, d);
+    if (s) return s;
+    p->t_quad = now() - t0;
+    s = aq_mesh2d_check(p->mesh, p->bnd, AQ_CHECK_ALLQUAD, d);
+    if (s) return s;
+  }
+  double t0 = now();
+  int width = 0;
+  for (int32_t i = 0; i < source->nrivers; i++) width |= source->river_width[i] > 0;
+  p->coverage_of_source = !width;
+  s = aq_coverage_check(p->mesh, width ? p->model : source, &p->coverage, d);
+  p->t_coverage = now() - t0;
+  return s;
+}
+
+void aq_pipeline2d_free(aq_pipeline2d *p) {
+  if (!p) return;
+  aq_mesh2d_destroy(p->mesh);
+  aq_boundary_destroy(p->bnd);
+  aq_model_destroy(p->model);
+  aq_river_map_free(&p->rivers);
+  free(p->tris_per_domain);
+  free(p->tri_nodes_per_domain);
+  free(p->qstats);
+  aq_coverage_free(&p->coverage);
+  memset(p, 0, sizeof *p);
+}

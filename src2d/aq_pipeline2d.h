@@ -1,0 +1,68 @@
+/* aq_pipeline2d.h -- the 2D pipeline as one call: a model as read ->
+ * river banks -> boundary with parity -> triangles -> (quads) -> checks.
+ *
+ * This is the sequence the aqmesh program runs, in the library, so that
+ * tests and other programs mesh exactly as the program does:
+ *   1. aq_river_apply_width (a copy when no reach has a width);
+ *   2. aq_boundary_build (parity control unless switched off);
+ *   3. aq_tri_mesh (square mode when quads are wanted), aq_mesh2d_check
+ *      (with parity);
+ *   4. quads: aq_quad_convert, aq_mesh2d_check (all-quad);
+ *   5. aq_coverage_check of the final mesh against the model as read (the
+ *      model with the banks when a reach has a width: its domains end at
+ *      banks the source does not contain).
+ * Every stage's failure stops the run with its status and diagnostic.
+ * The river network (aq_river_build_net) and the 3D stages come after and
+ * take the result's model, boundary and mesh.
+ */
+#ifndef AQ_PIPELINE2D_H
+#define AQ_PIPELINE2D_H
+
+#include <stdint.h>
+
+#include "aq_boundary.h"
+#include "aq_coverage.h"
+#include "aq_model.h"
+#include "aq_quad.h"
+#include "aq_river.h"
+#include "aq_types.h"
+
+typedef struct aq_pipeline2d_opts {
+  int elements;       /* In: -1 (default) the model's `option elements`; else aq_elements */
+  int parity_control; /* In: 1 (default); 0 skips it (tests)                              */
+} aq_pipeline2d_opts;
+
+aq_pipeline2d_opts aq_pipeline2d_opts_default(void);
+
+/* Results, owned by the struct (aq_pipeline2d_free). */
+typedef struct aq_pipeline2d {
+  aq_model *model;            /* the model meshed: the source with width
+                                 reaches turned into banks                 */
+  aq_river_map rivers;        /* what that transformation did              */
+  aq_boundary *bnd;
+  aq_mesh2d *mesh;            /* the final 2D mesh                         */
+  int elements;               /* aq_elements that was built                */
+  int32_t *tris_per_domain;   /* [ndomains] triangles of the Delaunay mesh */
+  int32_t *tri_nodes_per_domain; /* [ndomains] its nodes per domain        */
+  int32_t tri_nodes_total;    /* nodes of the triangle mesh                */
+  aq_quad_stats *qstats;      /* [ndomains], NULL for triangles            */
+  aq_coverage coverage;       /* the final mesh against the model          */
+  int coverage_of_source;     /* 1: against the source itself; 0: against
+                                 the model with river banks               */
+  double t_boundary, t_tri, t_quad, t_coverage; /* seconds per stage      */
+} aq_pipeline2d;
+
+/* Run the 2D pipeline on `source` (a model as aq_model_read returns it;
+ * not modified, not kept).  opts may be NULL.  Out: *out filled; on
+ * failure it holds what was made so far: free it with aq_pipeline2d_free
+ * in every case. */
+aq_status aq_pipeline2d_run(const aq_model *source, const aq_pipeline2d_opts *opts,
+                            aq_pipeline2d *out, aq_diag *d);
+
+/* Free everything a run made; zeroes the struct.  NULL allowed. */
+void aq_pipeline2d_free(aq_pipeline2d *p);
+
+/* Distinct nodes per domain used by the elements of m.  Out: out[ndomains]. */
+aq_status aq_mesh2d_nodes_per_domain(const aq_mesh2d *m, int32_t *out);
+
+#endif /* AQ_PIPELINE2D_H */
