@@ -1,0 +1,206 @@
+/* test_coverage.c -- every domain meshed whole (issue 14).
+ *
+ *  1. regression models of the lost-loop-point defect, through the
+ *     program's own pipeline (aq_pipeline2d_run), in quad and tri mode,
+ *     held to their closed-form areas: the nested square, the rotated
+ *     thin strip, a triangle domain written after another loop, grids
+ *     whose loops are chained (each starts where the one before ended);
+ *  2. the coverage oracle is not fooled: a mesh with an element dropped,
+ *     a boundary node pushed off its edge, an element in the wrong domain,
+ *     or a model that differs from the mesh's, is refused;
+ *  3. curved domains: a closed spline through points of a circle has
+ *     nearly the circle's area, and the oracle's chord area is what the
+ *     polygonal mesh leaves out.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aq_coverage.h"
+#include "aq_meta.h"
+#include "aq_pipeline2d.h"
+#include "aq_randmodel.h"
+#include "aq_test.h"
+
+static const char *NEST =
+    "aqmesh 1\n"
+    "point 1 0 0 1\npoint 2 20 0 1\npoint 3 20 12 1\npoint 4 0 12 1\n"
+    "point 5 6 4 0.5\npoint 6 12 4 0.5\npoint 7 12 8 0.5\npoint 8 6 8 0.5\n"
+    "domain outer material 1\nloop 1 2 3 4\nloop 8 7 6 5\n"
+    "domain inner material 2\nloop 5 6 7 8\n";
+
+static const char *STRIP =
+    "aqmesh 1\n"
+    "point 1 0.000000 0.000000 0.3\npoint 2 11.547005 6.666667 1.2\n"
+    "point 3 23.094011 13.333333 2.1\npoint 4 34.641016 20.000000 3\n"
+    "point 5 -0.250000 0.433013 0.3\npoint 6 11.297005 7.099679 1.2\n"
+    "point 7 22.844011 13.766346 2.1\npoint 8 34.391016 20.433013 3\n"
+    "point 9 -4.000000 6.928203 0.3\npoint 10 7.547005 13.594870 1.2\n"
+    "point 11 19.094011 20.261537 2.1\npoint 12 30.641016 26.928203 3\n"
+    "domain thin material 1\nloop 1 2 3 4 8 7 6 5\n"
+    "domain wide material 2\nloop 5 6 7 8 12 11 10 9\n";
+
+/* a triangle domain whose loop starts where the square's loop ended */
+static const char *TRIANGLE =
+    "aqmesh 1\n"
+    "point 1 0 0 1\npoint 2 10 0 1\npoint 3 10 10 1\npoint 4 0 10 1\npoint 5 5 16 1\n"
+    "domain square material 1\nloop 1 2 3 4\n"
+    "domain roof material 2\nloop 4 3 5\n";
+
+static aq_status mesh_text(const char *name, const char *text, int elements, aq_model **src,
+                           aq_pipeline2d *p, aq_diag *d) {
+  memset(p, 0, sizeof *p);
+  aq_status s = aq_model_parse(text, name, src, d);
+  if (s) return s;
+  aq_pipeline2d_opts o = aq_pipeline2d_opts_default();
+  o.elements = elements;
+  return aq_pipeline2d_run(*src, &o, p, d);
+}
+
+/* Mesh `text` in both modes; every domain's mesh area against the
+ * closed form want[dom] (relative tol). */
+static void whole(const char *name, const char *text, const double *want, double tol) {
+  for (int el = 0; el < 2; el++) {
+    aq_model *src = NULL;
+    aq_pipeline2d p;
+    aq_diag d;
+    aq_diag_clear(&d);
+    aq_status s = mesh_text(name, text, el ? AQ_ELEM_TRI : AQ_ELEM_QUAD, &src, &p, &d);
+    AQ_CHECK_MSG(s == AQ_OK, "%s (%s): %s", name, el ? "tri" : "quad", d.msg);
+    for (int32_t dom = 0; s == AQ_OK && dom < src->ndomains; dom++) {
+      double a = p.coverage.mesh_area[dom] + p.coverage.chord_area[dom];
+      AQ_CHECK_MSG(fabs(a - want[dom]) <= tol * want[dom], "%s (%s) domain %s: area %.12g, want %.12g",
+                   name, el ? "tri" : "quad", src->domain_name[dom], a, want[dom]);
+    }
+    if (s == AQ_OK) printf("%-12s %s: %d elements, area error %.1e\n", name, el ? "tri " : "quad",
+                           (int)p.mesh->nelems, p.coverage.max_rel_error);
+    aq_pipeline2d_free(&p);
+    aq_model_destroy(src);
+  }
+}
+
+static void regression_models(void) {
+  const double nest[2] = {240.0 - 24.0, 24.0}, strip[2] = {20.0, 300.0}, tri[2] = {100.0, 30.0};
+  whole("nest", NEST, nest, 1e-12);
+  whole("strip", STRIP, strip, 1e-5); /* the file's coordinates have 6 decimals */
+  whole("triangle", TRIANGLE, tri, 1e-12);
+  char *chained = aq_meta_variant(NEST, AQ_META_CHAIN, 1, 0, 0);
+  AQ_CHECK(chained != NULL);
+  if (chained) whole("nest-chain", chained, nest, 1e-12);
+  free(chained);
+  for (int k = 0; k < 6; k++) { /* grids, loops chained: 100 m2 a square */
+    int nx = 2 + k % 3, ny = 2 + k / 3;
+    char *g = aq_randmodel_grid(100 + (uint64_t)k, nx, ny);
+    char *c = g ? aq_meta_variant(g, AQ_META_CHAIN, (uint64_t)k, 0, 0) : NULL;
+    AQ_CHECK(c != NULL);
+    double want[16];
+    for (int i = 0; i < 16; i++) want[i] = 100.0;
+    char name[32];
+    snprintf(name, sizeof name, "grid-%dx%d", nx, ny);
+    if (c) whole(name, c, want, 1e-12);
+    free(g);
+    free(c);
+  }
+}
+
+/* ---- the oracle refuses what is wrong ------------------------------------ */
+
+static void expect_refused(const char *what, const aq_mesh2d *m, const aq_model *md, const char *needle) {
+  aq_diag d;
+  aq_diag_clear(&d);
+  aq_status s = aq_coverage_check(m, md, NULL, &d);
+  AQ_CHECK_MSG(s == AQ_ERR_INTERNAL, "%s: accepted (status %d)", what, (int)s);
+  AQ_CHECK_MSG(strstr(d.msg, needle) != NULL, "%s: message '%s' lacks '%s'", what, d.msg, needle);
+  printf("refused (%s): %s\n", what, d.msg);
+}
+
+static void oracle_refuses(void) {
+  aq_model *src = NULL;
+  aq_pipeline2d p;
+  aq_diag d;
+  aq_diag_clear(&d);
+  aq_status s = mesh_text("nest", NEST, AQ_ELEM_TRI, &src, &p, &d);
+  AQ_CHECK_MSG(s == AQ_OK, "nest: %s", d.msg);
+  if (s) { aq_pipeline2d_free(&p); aq_model_destroy(src); return; }
+  aq_mesh2d *m = p.mesh;
+  AQ_CHECK(aq_coverage_check(m, src, NULL, &d) == AQ_OK);
+
+  m->nelems--; /* one triangle missing */
+  expect_refused("element dropped", m, src, "missing");
+  m->nelems++;
+
+  int32_t e = 0; /* one element in the other domain */
+  m->elem_domain[e] = 1 - m->elem_domain[e];
+  expect_refused("element in the wrong domain", m, src, "domain");
+  m->elem_domain[e] = 1 - m->elem_domain[e];
+
+  int32_t v = -1; /* a boundary node inside an edge, pushed off it */
+  for (int32_t i = 0; i < m->nnodes && v < 0; i++)
+    if (m->node_kind[i] == AQ_NODE_LINE && m->xy[2 * i + 1] == 0.0) v = i;
+  AQ_CHECK(v >= 0);
+  if (v >= 0) {
+    m->xy[2 * v + 1] = 0.01;
+    expect_refused("node off its edge", m, src, "does not follow");
+    m->xy[2 * v + 1] = 0.0;
+  }
+  AQ_CHECK(aq_coverage_check(m, src, NULL, &d) == AQ_OK);
+
+  /* the same mesh against another model: the hole made larger */
+  char *other = strdup(NEST);
+  char *at = other ? strstr(other, "point 6 12 4") : NULL;
+  if (at) memcpy(at, "point 6 13 4", 12);
+  aq_model *md2 = NULL;
+  AQ_CHECK(other && aq_model_parse(other, "other", &md2, &d) == AQ_OK);
+  if (md2) expect_refused("another model", m, md2, "point 6");
+  aq_model_destroy(md2);
+  free(other);
+  aq_pipeline2d_free(&p);
+  aq_model_destroy(src);
+}
+
+/* ---- curves ---------------------------------------------------------------- */
+
+static void circle(void) {
+  enum { N = 16 };
+  const double R = 10.0, PI = 3.14159265358979323846;
+  char text[4096];
+  int w = snprintf(text, sizeof text, "aqmesh 1\n");
+  for (int i = 0; i < N; i++)
+    w += snprintf(text + w, sizeof text - (size_t)w, "point %d %.17g %.17g 0.8\n", i + 1,
+                  R * cos(2 * PI * i / N), R * sin(2 * PI * i / N));
+  w += snprintf(text + w, sizeof text - (size_t)w, "curve");
+  for (int i = 0; i <= N; i++) w += snprintf(text + w, sizeof text - (size_t)w, " %d", i % N + 1);
+  w += snprintf(text + w, sizeof text - (size_t)w, "\ndomain disc material 1\nloop");
+  for (int i = 0; i < N; i++) w += snprintf(text + w, sizeof text - (size_t)w, " %d", i + 1);
+  snprintf(text + w, sizeof text - (size_t)w, "\n");
+  for (int el = 0; el < 2; el++) {
+    aq_model *src = NULL;
+    aq_pipeline2d p;
+    aq_diag d;
+    aq_diag_clear(&d);
+    aq_status s = mesh_text("circle", text, el ? AQ_ELEM_TRI : AQ_ELEM_QUAD, &src, &p, &d);
+    AQ_CHECK_MSG(s == AQ_OK, "circle: %s", d.msg);
+    if (s == AQ_OK) {
+      const aq_coverage *c = &p.coverage;
+      double model = c->model_area[0], disc = PI * R * R;
+      /* a periodic cubic through 16 points of a circle: within 1e-4 of it */
+      AQ_CHECK_MSG(fabs(model - disc) <= 1e-4 * disc, "spline area %.9g, circle %.9g", model, disc);
+      AQ_CHECK_MSG(fabs(model - aq_model_domain_area(src, 0)) <= 1e-12 * disc, "area functions differ");
+      /* the chords cut off a thin sliver: positive, under 1% of the disc */
+      AQ_CHECK_MSG(c->chord_area[0] > 0 && c->chord_area[0] < 0.01 * disc, "chord area %.6g",
+                   c->chord_area[0]);
+      AQ_CHECK_MSG(c->rel_error[0] <= 1e-12, "rel error %.3g", c->rel_error[0]);
+      printf("circle %s: spline area %.9f (circle %.9f), chord area %.3e, error %.1e\n",
+             el ? "tri " : "quad", model, disc, c->chord_area[0], c->rel_error[0]);
+    }
+    aq_pipeline2d_free(&p);
+    aq_model_destroy(src);
+  }
+}
+
+int main(void) {
+  regression_models();
+  oracle_refuses();
+  circle();
+  return aq_test_result("test_coverage");
+}
