@@ -1,10 +1,12 @@
 /* aq_pipeline2d.c -- the 2D pipeline as one call (see aq_pipeline2d.h). */
 #include "aq_pipeline2d.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
+#include "aq_domain_order.h"
 #include "aq_tri.h"
 
 static double now(void) {
@@ -75,6 +77,44 @@ static aq_status triangles(aq_pipeline2d *p, const aq_pipeline2d_opts *o, aq_dia
   return AQ_OK;
 }
 
+/* Triangles and quads of p->model (in whatever domain order it has). */
+static aq_status mesh_all(aq_pipeline2d *p, const aq_pipeline2d_opts *o, aq_diag *d) {
+  aq_status s = triangles(p, o, d);
+  if (s || p->elements != AQ_ELEM_QUAD) return s;
+  double t0 = now();
+  p->qstats = calloc((size_t)p->model->ndomains + 1, sizeof *p->qstats);
+  if (!p->qstats) return nomem(d);
+  aq_quad_opts qo = aq_quad_opts_default();
+  if (p->model->smoothing >= 0) qo.smoothing_passes = p->model->smoothing;
+  s = aq_quad_convert(p->mesh, p->bnd, &qo, p->qstats, d);
+  if (s) return s;
+  p->t_quad = now() - t0;
+  return aq_mesh2d_check(p->mesh, p->bnd, AQ_CHECK_ALLQUAD, d);
+}
+
+/* Every result renumbered by `order` (see aq_domain_order.h). */
+static aq_status permute_results(aq_pipeline2d *p, const int32_t *order) {
+  int32_t nd = p->model->ndomains;
+  aq_status s = aq_model_permute_domains(p->model, order);
+  if (!s && p->bnd) s = aq_boundary_permute_domains(p->bnd, order);
+  if (!s && p->mesh) s = aq_mesh2d_permute_domains(p->mesh, order);
+  if (!s && p->tris_per_domain) s = aq_domain_permute_values(p->tris_per_domain, sizeof(int32_t), nd, order);
+  if (!s && p->tri_nodes_per_domain)
+    s = aq_domain_permute_values(p->tri_nodes_per_domain, sizeof(int32_t), nd, order);
+  if (!s && p->qstats) s = aq_domain_permute_values(p->qstats, sizeof *p->qstats, nd, order);
+  return s;
+}
+
+/* A stage's message "domain K: ..." names a domain by its index in the
+ * canonical order: name it as the file does. */
+static void name_domain(aq_diag *d, const aq_model *m, const int32_t *order) {
+  int k, n = 0;
+  if (!d || sscanf(d->msg, "domain %d:%n", &k, &n) != 1 || n == 0 || k < 0 || k >= m->ndomains) return;
+  char rest[sizeof d->msg];
+  snprintf(rest, sizeof rest, "%s", d->msg + n);
+  snprintf(d->msg, sizeof d->msg, "domain '%.200s':%.800s", m->domain_name[order[k]], rest);
+}
+
 aq_status aq_pipeline2d_run(const aq_model *source, const aq_pipeline2d_opts *opts,
                             aq_pipeline2d *p, aq_diag *d) {
   aq_pipeline2d_opts o = opts ? *opts : aq_pipeline2d_opts_default();
@@ -82,20 +122,26 @@ aq_status aq_pipeline2d_run(const aq_model *source, const aq_pipeline2d_opts *op
   aq_status s = aq_river_apply_width(source, &p->model, &p->rivers, d);
   if (s) return s;
   p->elements = o.elements >= 0 ? o.elements : (int)p->model->elements;
-  s = triangles(p, &o, d);
-  if (s) return s;
-  if (p->elements == AQ_ELEM_QUAD) {
-    double t0 = now();
-    p->qstats = calloc((size_t)p->model->ndomains + 1, sizeof *p->qstats);
-    if (!p->qstats) return nomem(d);
-    aq_quad_opts qo = aq_quad_opts_default();
-    if (p->model->smoothing >= 0) qo.smoothing_passes = p->model->smoothing;
-    s = aq_quad_convert(p->mesh, p->bnd, &qo, p->qstats, d);
-    if (s) return s;
-    p->t_quad = now() - t0;
-    s = aq_mesh2d_check(p->mesh, p->bnd, AQ_CHECK_ALLQUAD, d);
-    if (s) return s;
+  /* mesh in the canonical domain order, then give everything back in the
+   * file's order */
+  int32_t nd = p->model->ndomains;
+  int32_t *order = malloc(((size_t)nd + 1) * sizeof *order), *back = malloc(((size_t)nd + 1) * sizeof *back);
+  s = order && back ? aq_domain_canonical_order(p->model, order) : AQ_ERR_NOMEM;
+  if (!s) s = aq_model_permute_domains(p->model, order);
+  if (s) {
+    free(order); free(back);
+    return nomem(d);
   }
+  aq_status sm = mesh_all(p, &o, d);
+  aq_domain_order_invert(order, nd, back);
+  s = permute_results(p, back);
+  if (sm) {
+    name_domain(d, p->model, back);
+    free(order); free(back);
+    return sm;
+  }
+  free(order); free(back);
+  if (s) return nomem(d);
   double t0 = now();
   int width = 0;
   for (int32_t i = 0; i < source->nrivers; i++) width |= source->river_width[i] > 0;

@@ -13,6 +13,7 @@
  *     polygonal mesh leaves out.
  */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -22,30 +23,14 @@
 #include "aq_randmodel.h"
 #include "aq_test.h"
 
-static const char *NEST =
-    "aqmesh 1\n"
-    "point 1 0 0 1\npoint 2 20 0 1\npoint 3 20 12 1\npoint 4 0 12 1\n"
-    "point 5 6 4 0.5\npoint 6 12 4 0.5\npoint 7 12 8 0.5\npoint 8 6 8 0.5\n"
-    "domain outer material 1\nloop 1 2 3 4\nloop 8 7 6 5\n"
-    "domain inner material 2\nloop 5 6 7 8\n";
-
-static const char *STRIP =
-    "aqmesh 1\n"
-    "point 1 0.000000 0.000000 0.3\npoint 2 11.547005 6.666667 1.2\n"
-    "point 3 23.094011 13.333333 2.1\npoint 4 34.641016 20.000000 3\n"
-    "point 5 -0.250000 0.433013 0.3\npoint 6 11.297005 7.099679 1.2\n"
-    "point 7 22.844011 13.766346 2.1\npoint 8 34.391016 20.433013 3\n"
-    "point 9 -4.000000 6.928203 0.3\npoint 10 7.547005 13.594870 1.2\n"
-    "point 11 19.094011 20.261537 2.1\npoint 12 30.641016 26.928203 3\n"
-    "domain thin material 1\nloop 1 2 3 4 8 7 6 5\n"
-    "domain wide material 2\nloop 5 6 7 8 12 11 10 9\n";
-
-/* a triangle domain whose loop starts where the square's loop ended */
-static const char *TRIANGLE =
-    "aqmesh 1\n"
-    "point 1 0 0 1\npoint 2 10 0 1\npoint 3 10 10 1\npoint 4 0 10 1\npoint 5 5 16 1\n"
-    "domain square material 1\nloop 1 2 3 4\n"
-    "domain roof material 2\nloop 4 3 5\n";
+/* The regression models, in tests/data/models/. */
+static char *model_text(const char *file) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/models/%s", AQ_TEST_DATA, file);
+  char *t = aq_test_read_file(path);
+  AQ_CHECK_MSG(t != NULL, "cannot read %s", path);
+  return t;
+}
 
 static aq_status mesh_text(const char *name, const char *text, int elements, aq_model **src,
                            aq_pipeline2d *p, aq_diag *d) {
@@ -81,10 +66,13 @@ static void whole(const char *name, const char *text, const double *want, double
 
 static void regression_models(void) {
   const double nest[2] = {240.0 - 24.0, 24.0}, strip[2] = {20.0, 300.0}, tri[2] = {100.0, 30.0};
-  whole("nest", NEST, nest, 1e-12);
-  whole("strip", STRIP, strip, 1e-5); /* the file's coordinates have 6 decimals */
-  whole("triangle", TRIANGLE, tri, 1e-12);
-  char *chained = aq_meta_variant(NEST, AQ_META_CHAIN, 1, 0, 0);
+  char *t_nest = model_text("nest.aqm"), *t_strip = model_text("thin_strip_rotated.aqm");
+  char *t_tri = model_text("triangle_after_square.aqm");
+  if (!t_nest || !t_strip || !t_tri) { free(t_nest); free(t_strip); free(t_tri); return; }
+  whole("nest", t_nest, nest, 1e-12);
+  whole("strip", t_strip, strip, 1e-5); /* the file's coordinates have 6 decimals */
+  whole("triangle", t_tri, tri, 1e-12);
+  char *chained = aq_meta_variant(t_nest, AQ_META_CHAIN, 1, 0, 0);
   AQ_CHECK(chained != NULL);
   if (chained) whole("nest-chain", chained, nest, 1e-12);
   free(chained);
@@ -101,6 +89,7 @@ static void regression_models(void) {
     free(g);
     free(c);
   }
+  free(t_nest); free(t_strip); free(t_tri);
 }
 
 /* ---- the oracle refuses what is wrong ------------------------------------ */
@@ -115,13 +104,15 @@ static void expect_refused(const char *what, const aq_mesh2d *m, const aq_model 
 }
 
 static void oracle_refuses(void) {
+  char *t_nest = model_text("nest.aqm");
+  if (!t_nest) return;
   aq_model *src = NULL;
   aq_pipeline2d p;
   aq_diag d;
   aq_diag_clear(&d);
-  aq_status s = mesh_text("nest", NEST, AQ_ELEM_TRI, &src, &p, &d);
+  aq_status s = mesh_text("nest", t_nest, AQ_ELEM_TRI, &src, &p, &d);
   AQ_CHECK_MSG(s == AQ_OK, "nest: %s", d.msg);
-  if (s) { aq_pipeline2d_free(&p); aq_model_destroy(src); return; }
+  if (s) { aq_pipeline2d_free(&p); aq_model_destroy(src); free(t_nest); return; }
   aq_mesh2d *m = p.mesh;
   AQ_CHECK(aq_coverage_check(m, src, NULL, &d) == AQ_OK);
 
@@ -146,7 +137,7 @@ static void oracle_refuses(void) {
   AQ_CHECK(aq_coverage_check(m, src, NULL, &d) == AQ_OK);
 
   /* the same mesh against another model: the hole made larger */
-  char *other = strdup(NEST);
+  char *other = strdup(t_nest);
   char *at = other ? strstr(other, "point 6 12 4") : NULL;
   if (at) memcpy(at, "point 6 13 4", 12);
   aq_model *md2 = NULL;
@@ -156,6 +147,7 @@ static void oracle_refuses(void) {
   free(other);
   aq_pipeline2d_free(&p);
   aq_model_destroy(src);
+  free(t_nest);
 }
 
 /* ---- curves ---------------------------------------------------------------- */
