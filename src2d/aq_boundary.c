@@ -23,6 +23,7 @@ const char *aq_loop_kind_name(aq_loop_kind k) {
 aq_boundary_opts aq_boundary_opts_default(void) {
   aq_boundary_opts o;
   o.parity_control = 1;
+  o.feature_size = 1;
   return o;
 }
 
@@ -145,6 +146,11 @@ aq_status aq_boundary_build(const aq_model *m, const aq_boundary_opts *opts,
     b->well_domain[w] = m->well_domain[w];
   }
 
+  if (o.feature_size) {
+    st = aq_feature_limit(m, &a, b->geom, b->well_spacing);
+    if (st != AQ_OK) goto fail;
+    b->spacing_grade = AQ_FS_GRADE;
+  }
   aq_discretise_counts(&a, b->geom, ne, ideal);
   if (o.parity_control) {
     st = aq_parity_control(m, &a, ideal, ne, b->seg_parity_points);

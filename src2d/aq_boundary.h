@@ -36,13 +36,18 @@ const char *aq_loop_kind_name(aq_loop_kind k); /* "special", "common1", ... */
 
 typedef struct aq_boundary_opts {
   int parity_control;  /* In: 1 (default) makes every domain even; 0 skips it (tests) */
+  int feature_size;    /* In: 1 (default) limits the spacing to the local feature
+                          size (aq_feature.c); 0 keeps the model's spacing */
 } aq_boundary_opts;
 
-/* Default options (parity control on). */
+/* Default options (parity control and the feature-size limit on). */
 aq_boundary_opts aq_boundary_opts_default(void);
 
 typedef struct aq_boundary {
   int32_t ndomains;
+  double spacing_grade; /* growth of the spacing per unit length it was graded
+                           to (feature-size limit), which the interior keeps
+                           too; 0: not graded                             */
 
   /* --- nodes ------------------------------------------------------------ */
   int32_t nnodes;
@@ -109,7 +114,8 @@ void aq_boundary_eval(const aq_boundary *b, int32_t seg, double u, double xy[2])
 double aq_boundary_seg_end_u(const aq_boundary *b, int32_t seg, int end);
 
 /* Required spacing on segment `seg` at parameter u (interpolated along
- * the segment between its end points' spacings). */
+ * the segment between its end points' spacings, then limited to the
+ * local feature size unless that was switched off). */
 double aq_boundary_spacing_at(const aq_boundary *b, int32_t seg, double u);
 
 /* Number of boundary edges of domain dom (all its loops). */

@@ -62,6 +62,14 @@ typedef struct aq_bgeom {
   double *pt_h;            /* required spacing                             */
   double *pt_xy;           /* [2*...] position                             */
   double *edge_u;          /* [2*nedges of the boundary] u at edge ends    */
+  /* the spacing limited to the local feature size (aq_feature.c); all
+   * NULL when the limit is off.  Piece i (from pt entry i to i+1) whose
+   * spacing the limit changed has the table lim_s/lim_h[lim_start[i] ..
+   * lim_start[i+1]) of (arc length from the piece start, spacing), linear
+   * in between; an empty range keeps the linear spacing of pt_h. */
+  int32_t *lim_start;      /* [pt_start[nsegs]+1]                          */
+  double *lim_s, *lim_h;
+  double *point_h;         /* [model npoints] limited spacing at each point */
 } aq_bgeom;
 
 void aq_bgeom_free(aq_bgeom *g);
@@ -89,6 +97,23 @@ aq_status aq_discretise_nodes(const aq_model *m, const aq_ganalysis *a,
 aq_status aq_parity_control(const aq_model *m, const aq_ganalysis *a,
                             const double *ideal, int32_t *ne,
                             int32_t *seg_added);
+
+/* Feature-size limit (aq_feature.c): the spacing is at most
+ * AQ_FS_FACTOR times the local feature size, at least AQ_FS_FLOOR times
+ * the model's, and grows by at most AQ_FS_GRADE per unit length. */
+#define AQ_FS_FACTOR 1.0
+#define AQ_FS_FLOOR 1e-3
+#define AQ_FS_GRADE 0.5
+
+/* Limit g's spacing to the local feature size (fills g->lim_start,
+ * lim_s, lim_h, point_h) and well_spacing[m->nwells] (In/Out, may be
+ * NULL) to the wells' distance to the boundary.  AQ_ERR_NOMEM. */
+aq_status aq_feature_limit(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g,
+                           double *well_spacing);
+/* 1 if piece i (pt entry i to i+1) has a limited spacing table. */
+int aq_bgeom_limited(const aq_bgeom *g, int32_t i);
+/* Limited spacing of piece i at arc length sl from its start. */
+double aq_bgeom_limited_h(const aq_bgeom *g, int32_t i, double sl);
 
 /* Check that no discretised edge of a curved segment crosses another
  * boundary edge.  AQ_ERR_GEOMETRY naming the curve's line. */

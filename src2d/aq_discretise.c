@@ -24,6 +24,7 @@ void aq_bgeom_free(aq_bgeom *g) {
   free(g->spline);
   free(g->pt_start); free(g->pt_u); free(g->pt_s); free(g->pt_h); free(g->pt_xy);
   free(g->edge_u);
+  free(g->lim_start); free(g->lim_s); free(g->lim_h); free(g->point_h);
   free(g);
 }
 
@@ -77,6 +78,12 @@ static double inv_integral(double L, double ha, double hb) {
 
 double aq_bgeom_piece_integral(const aq_bgeom *g, int32_t s, int32_t k) {
   int32_t i = g->pt_start[s] + k;
+  if (aq_bgeom_limited(g, i)) { /* piecewise linear: the sum over its pieces */
+    double I = 0.0;
+    for (int32_t j = g->lim_start[i]; j + 1 < g->lim_start[i + 1]; j++)
+      I += inv_integral(g->lim_s[j + 1] - g->lim_s[j], g->lim_h[j], g->lim_h[j + 1]);
+    return I;
+  }
   return inv_integral(g->pt_s[i + 1] - g->pt_s[i], g->pt_h[i], g->pt_h[i + 1]);
 }
 
@@ -130,22 +137,50 @@ double aq_boundary_spacing_at(const aq_boundary *b, int32_t seg, double u) {
   int32_t i = g->pt_start[seg];
   if (!b->seg_curved[seg]) {
     double t = u < 0.0 ? 0.0 : (u > 1.0 ? 1.0 : u);
+    if (aq_bgeom_limited(g, i)) return aq_bgeom_limited_h(g, i, t * (g->pt_s[i + 1] - g->pt_s[i]));
     return g->pt_h[i] + t * (g->pt_h[i + 1] - g->pt_h[i]);
   }
   i += find_piece(g, seg, u);
-  if (g->pt_h[i] == g->pt_h[i + 1]) return g->pt_h[i]; /* constant: no arc length needed */
+  int lim = aq_bgeom_limited(g, i);
+  if (!lim && g->pt_h[i] == g->pt_h[i + 1]) return g->pt_h[i]; /* constant: no arc length needed */
   const aq_bspline *sp = g->spline[b->seg_curve[seg]];
   double L = g->pt_s[i + 1] - g->pt_s[i];
   double lo = g->pt_u[i] < g->pt_u[i + 1] ? g->pt_u[i] : g->pt_u[i + 1];
   double hi = g->pt_u[i] < g->pt_u[i + 1] ? g->pt_u[i + 1] : g->pt_u[i];
   double uc = u < lo ? lo : (u > hi ? hi : u);
   double sl = fabs(aq_bspline_arclen(sp, g->pt_u[i], uc));
+  if (lim) return aq_bgeom_limited_h(g, i, sl);
   double t = L > 0.0 ? sl / L : 0.0;
   if (t > 1.0) t = 1.0;
   return g->pt_h[i] + t * (g->pt_h[i + 1] - g->pt_h[i]);
 }
 
 /* ---- node placement --------------------------------------------------------- */
+
+/* The same with the limited spacing table of piece i: equal steps of the
+ * integral over the table's linear pieces. */
+static void limited_positions(const aq_bgeom *g, int32_t i, int32_t n, double *sj) {
+  int32_t j0 = g->lim_start[i], j1 = g->lim_start[i + 1];
+  const double *s = g->lim_s, *h = g->lim_h;
+  double I = 0.0;
+  for (int32_t j = j0; j + 1 < j1; j++) I += inv_integral(s[j + 1] - s[j], h[j], h[j + 1]);
+  int32_t j = j0;
+  double F0 = 0.0; /* integral up to s[j] */
+  for (int32_t k = 1; k < n; k++) {
+    double F = I * (double)k / (double)n, Fj;
+    while (j + 2 < j1 && F0 + (Fj = inv_integral(s[j + 1] - s[j], h[j], h[j + 1])) < F) {
+      F0 += Fj;
+      j++;
+    }
+    double l = s[j + 1] - s[j], ha = h[j], hb = h[j + 1], r = F - F0;
+    double x;
+    if (fabs(hb - ha) <= 1e-12 * ha) x = r * 0.5 * (ha + hb);
+    else x = (ha * exp(r * (hb - ha) / l) - ha) * l / (hb - ha);
+    if (x > l) x = l;
+    if (x < 0.0) x = 0.0;
+    sj[k] = s[j] + x;
+  }
+}
 
 /* Arc length positions of the n-1 interior nodes of a piece of length L
  * with spacing from ha to hb (equal steps of the integral of 1/h). */
@@ -214,7 +249,7 @@ aq_status aq_discretise_nodes(const aq_model *m, const aq_ganalysis *a, const in
     if (v < 0) continue;
     b->xy[2 * v] = m->point_xy[2 * p];
     b->xy[2 * v + 1] = m->point_xy[2 * p + 1];
-    b->spacing[v] = m->point_spacing[p];
+    b->spacing[v] = g->point_h ? g->point_h[p] : m->point_spacing[p];
     b->kind[v] = AQ_NODE_FIXED;
     b->seg[v] = -1;
     b->u[v] = 0.0;
@@ -229,7 +264,9 @@ aq_status aq_discretise_nodes(const aq_model *m, const aq_ganalysis *a, const in
       int32_t i = g->pt_start[s] + (k - a->seg_start[s]);
       double uP = g->pt_u[i], uQ = g->pt_u[i + 1], hP = g->pt_h[i], hQ = g->pt_h[i + 1];
       double L = g->pt_s[i + 1] - g->pt_s[i];
-      piece_positions(L, hP, hQ, n, sj);
+      int lim = aq_bgeom_limited(g, i);
+      if (lim) limited_positions(g, i, n, sj);
+      else piece_positions(L, hP, hQ, n, sj);
       sj[0] = 0.0;
       sj[n] = L;
       uj[0] = uP;
@@ -258,7 +295,7 @@ aq_status aq_discretise_nodes(const aq_model *m, const aq_ganalysis *a, const in
             b->xy[2 * v] = g->pt_xy[2 * i] + t * (g->pt_xy[2 * i + 2] - g->pt_xy[2 * i]);
             b->xy[2 * v + 1] = g->pt_xy[2 * i + 1] + t * (g->pt_xy[2 * i + 3] - g->pt_xy[2 * i + 1]);
           }
-          b->spacing[v] = hP + (hQ - hP) * sj[j] / L;
+          b->spacing[v] = lim ? aq_bgeom_limited_h(g, i, sj[j]) : hP + (hQ - hP) * sj[j] / L;
           b->kind[v] = (int8_t)(sp ? AQ_NODE_CURVE : AQ_NODE_LINE);
           b->seg[v] = s;
           b->u[v] = uj[j];

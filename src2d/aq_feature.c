@@ -1,0 +1,493 @@
+/* aq_feature.c -- the spacing limited to the local feature size.
+ *
+ * A domain narrower than its spacing (a strip of width w with spacing
+ * h > w along it) would get boundary edges much longer than the strip is
+ * wide, and triangles across it with angles of a few degrees.  So the
+ * spacing along the boundary is limited to the local feature size (LFS):
+ * at a boundary point p on model edge E, the distance to the nearest
+ * boundary point q that is not adjacent to p.  Adjacent are
+ *   - the points of E and of the model edges sharing an end point with E
+ *     (so the two sides of a corner never limit each other, whatever its
+ *     angle: no refinement towards sharp input corners);
+ *   - points q that lie within AQ_FS_CONE of p's tangent line (a chain
+ *     of short collinear or gently turning model edges is one feature);
+ *   - for an outer edge (no domain on the right), points behind it: the
+ *     outside is not meshed.
+ * The spacing becomes h' = min(h, AQ_FS_FACTOR * lfs), never below
+ * AQ_FS_FLOOR * h, and is then graded: h'(p) <= h'(q) + AQ_FS_GRADE *
+ * (distance along the boundary), so neighbouring edges differ by at most
+ * a factor 1 + AQ_FS_GRADE.  The tri stage grades the interior the same
+ * way (aq_refine.c), which keeps the transition into a wide neighbour
+ * smooth.
+ *
+ * Cost: the boundary is cut into about one sub-edge per spacing (16 per
+ * curved model edge at least) and bucketed in a uniform grid anchored at
+ * their bounding box (cells about one sub-edge long, at most 4 per
+ * sub-edge).  Each model edge is walked in steps of half the limited
+ * spacing; a sample asks the grid for the nearest non-adjacent sub-edge
+ * within the radius where it could still limit the spacing (h / factor),
+ * which visits a few cells.  The grading is Dijkstra's algorithm over the
+ * samples (a binary heap): O(n log n) in the number of samples, which is
+ * about twice the number of boundary nodes.  Nothing depends on absolute
+ * sizes: every length is relative to the spacing or the model's box.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aq_boundary_internal.h"
+
+/* ---- grid of sub-edges ----------------------------------------------------- */
+
+typedef struct fs_sub {
+  double a[2], b[2]; /* ends, in the model edge's a->b direction */
+  int32_t e;         /* model edge (aq_ganalysis index) */
+} fs_sub;
+
+typedef struct fs_grid {
+  fs_sub *sub;
+  int32_t nsub, capsub;
+  double x0, y0, cs;   /* anchor (box low corner) and cell size */
+  int32_t nx, ny;
+  int32_t *cstart;     /* [nx*ny+1] */
+  int32_t *cl;         /* sub-edges per cell */
+  uint32_t *mark;      /* [nsub] query stamps */
+  uint32_t stamp;
+  const aq_ganalysis *a;
+  const int8_t *outer; /* [nedges] 1 if no domain on the right */
+} fs_grid;
+
+static int sub_push(fs_grid *G, const double a[2], const double b[2], int32_t e) {
+  if (G->nsub == G->capsub) {
+    int32_t cap = 2 * G->capsub + 64;
+    fs_sub *p = realloc(G->sub, sizeof *p * (size_t)cap);
+    if (!p) return 0;
+    G->sub = p;
+    G->capsub = cap;
+  }
+  fs_sub *s = &G->sub[G->nsub++];
+  s->a[0] = a[0]; s->a[1] = a[1]; s->b[0] = b[0]; s->b[1] = b[1];
+  s->e = e;
+  return 1;
+}
+
+static int32_t cell_ix(double v, double lo, double cs, int32_t n) {
+  double c = (v - lo) / cs;
+  if (!(c > 0.0)) return 0;
+  if (c >= (double)n) return n - 1;
+  return (int32_t)c;
+}
+
+/* Position and unit tangent at arc length sl of piece i (segment s). */
+static void piece_point(const aq_bgeom *g, const aq_bspline *sp, int32_t i, double u, double sl,
+                        double x[2], double t[2]) {
+  if (!sp) {
+    double L = g->pt_s[i + 1] - g->pt_s[i];
+    double dx = g->pt_xy[2 * i + 2] - g->pt_xy[2 * i], dy = g->pt_xy[2 * i + 3] - g->pt_xy[2 * i + 1];
+    double f = L > 0.0 ? sl / L : 0.0;
+    x[0] = g->pt_xy[2 * i] + f * dx;
+    x[1] = g->pt_xy[2 * i + 1] + f * dy;
+    double l = hypot(dx, dy);
+    t[0] = l > 0.0 ? dx / l : 1.0;
+    t[1] = l > 0.0 ? dy / l : 0.0;
+    return;
+  }
+  aq_bspline_eval(sp, u, x);
+  double d[2];
+  aq_bspline_deriv(sp, u, 1, d);
+  double l = hypot(d[0], d[1]);
+  t[0] = l > 0.0 ? d[0] / l : 1.0;
+  t[1] = l > 0.0 ? d[1] / l : 0.0;
+}
+
+/* Cut every model edge into sub-edges and bucket them. */
+static int grid_build(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g) {
+  for (int32_t s = 0; s < a->nsegs; s++) {
+    const aq_bspline *sp = a->seg_curve[s] >= 0 ? g->spline[a->seg_curve[s]] : NULL;
+    for (int32_t k = a->seg_start[s]; k < a->seg_start[s + 1]; k++) {
+      int32_t e = a->seg_edges[k], i = g->pt_start[s] + (k - a->seg_start[s]);
+      double I = aq_bgeom_piece_integral(g, s, k - a->seg_start[s]);
+      double nk = ceil(I);
+      if (sp && nk < 16.0) nk = 16.0;
+      if (nk < 1.0) nk = 1.0;
+      if (nk > 1e6) nk = 1e6;
+      int32_t n = (int32_t)nk;
+      int fwd = a->seg_efwd[k];
+      double prev[2], t[2];
+      /* parameter steps on a curve (chord error is what the crossing
+       * check also accepts); equal lengths on a straight edge */
+      double u0 = g->pt_u[i], u1 = g->pt_u[i + 1], L = g->pt_s[i + 1] - g->pt_s[i];
+      piece_point(g, sp, i, u0, 0.0, prev, t);
+      for (int32_t j = 1; j <= n; j++) {
+        double f = (double)j / (double)n, x[2];
+        piece_point(g, sp, i, u0 + f * (u1 - u0), f * L, x, t);
+        if (!(fwd ? sub_push(G, prev, x, e) : sub_push(G, x, prev, e))) return 0;
+        prev[0] = x[0];
+        prev[1] = x[1];
+      }
+    }
+  }
+  double X0 = INFINITY, X1 = -INFINITY, Y0 = INFINITY, Y1 = -INFINITY, ext = 0.0;
+  for (int32_t j = 0; j < G->nsub; j++) {
+    const fs_sub *s = &G->sub[j];
+    X0 = fmin(X0, fmin(s->a[0], s->b[0])); X1 = fmax(X1, fmax(s->a[0], s->b[0]));
+    Y0 = fmin(Y0, fmin(s->a[1], s->b[1])); Y1 = fmax(Y1, fmax(s->a[1], s->b[1]));
+    ext += hypot(s->b[0] - s->a[0], s->b[1] - s->a[1]);
+  }
+  double W = X1 - X0, H = Y1 - Y0, n = (double)G->nsub;
+  double cs = fmax(ext / n, sqrt(W * H / n));
+  if (!(cs > 0.0)) cs = fmax(W, H) > 0.0 ? fmax(W, H) / n : 1.0;
+  double fx = W / cs + 1.0, fy = H / cs + 1.0, cap = 4.0 * n + 16.0;
+  if (fx * fy > cap) { double r = sqrt(fx * fy / cap); fx /= r; fy /= r; cs *= r; }
+  G->nx = fx < 1.0 ? 1 : (int32_t)fx;
+  G->ny = fy < 1.0 ? 1 : (int32_t)fy;
+  G->x0 = X0;
+  G->y0 = Y0;
+  G->cs = cs;
+  size_t nc = (size_t)G->nx * (size_t)G->ny;
+  G->cstart = calloc(nc + 1, sizeof(int32_t));
+  G->mark = calloc((size_t)G->nsub + 1, sizeof(uint32_t));
+  if (!G->cstart || !G->mark) return 0;
+  for (int pass = 0; pass < 2; pass++) {
+    for (int32_t j = 0; j < G->nsub; j++) {
+      const fs_sub *s = &G->sub[j];
+      int32_t ix0 = cell_ix(fmin(s->a[0], s->b[0]), X0, cs, G->nx), ix1 = cell_ix(fmax(s->a[0], s->b[0]), X0, cs, G->nx);
+      int32_t iy0 = cell_ix(fmin(s->a[1], s->b[1]), Y0, cs, G->ny), iy1 = cell_ix(fmax(s->a[1], s->b[1]), Y0, cs, G->ny);
+      for (int32_t iy = iy0; iy <= iy1; iy++)
+        for (int32_t ix = ix0; ix <= ix1; ix++) {
+          size_t c = (size_t)iy * (size_t)G->nx + (size_t)ix;
+          if (pass == 0) G->cstart[c + 1]++;
+          else G->cl[G->cstart[c]++] = j;
+        }
+    }
+    if (pass == 0) {
+      for (size_t c = 0; c < nc; c++) G->cstart[c + 1] += G->cstart[c];
+      G->cl = malloc(sizeof(int32_t) * ((size_t)G->cstart[nc] + 1));
+      if (!G->cl) return 0;
+    } else { /* the fill moved every start to the next cell's: shift back */
+      for (size_t c = nc; c > 0; c--) G->cstart[c] = G->cstart[c - 1];
+      G->cstart[0] = 0;
+    }
+  }
+  return 1;
+}
+
+/* Cosine of the half-angle of the cone around p's tangent line whose
+ * points do not count (40 degrees). */
+#define AQ_FS_CONE 0.766044443118978
+
+/* Smallest |q - p| over q on segment [a, b] outside the double cone
+ * |d.t| > AQ_FS_CONE |d| around p's tangent t; INFINITY if none. */
+static double seg_dist_outside_cone(const double p[2], const double t[2], const double a[2],
+                                    const double b[2]) {
+  double ex = b[0] - a[0], ey = b[1] - a[1], l2 = ex * ex + ey * ey;
+  double best = INFINITY;
+  /* the unconstrained nearest point, then the ends, then the segment's
+   * crossings with the cone's two boundary lines: the distance is convex
+   * along the segment, so its minimum over the allowed part is one of
+   * these */
+  double cand[5];
+  int nc = 0;
+  double f = l2 > 0.0 ? ((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / l2 : 0.0;
+  cand[nc++] = f < 0.0 ? 0.0 : (f > 1.0 ? 1.0 : f);
+  cand[nc++] = 0.0;
+  cand[nc++] = 1.0;
+  const double sn = 0.642787609686539; /* sin 40 degrees */
+  for (int k = -1; k <= 1; k += 2) {
+    /* line through p along t rotated by +-40 degrees: cross(r, a + f e - p) = 0 */
+    double rx = AQ_FS_CONE * t[0] - k * sn * t[1], ry = k * sn * t[0] + AQ_FS_CONE * t[1];
+    double den = rx * ey - ry * ex;
+    if (fabs(den) <= 1e-14 * sqrt(l2)) continue;
+    double g = -(rx * (a[1] - p[1]) - ry * (a[0] - p[0])) / den;
+    if (g >= 0.0 && g <= 1.0) cand[nc++] = g;
+  }
+  for (int i = 0; i < nc; i++) {
+    double qx = a[0] + cand[i] * ex - p[0], qy = a[1] + cand[i] * ey - p[1];
+    double d = sqrt(qx * qx + qy * qy);
+    /* allowed (with a little slack so the crossings themselves count) */
+    if (fabs(qx * t[0] + qy * t[1]) <= (AQ_FS_CONE + 1e-9) * d && d < best) best = d;
+  }
+  return best;
+}
+
+/* Clip segment [a, b] to the half-plane (x - p).nrm >= 0; 0 if nothing is left. */
+static int clip_half(const double p[2], const double nrm[2], double a[2], double b[2]) {
+  double da = (a[0] - p[0]) * nrm[0] + (a[1] - p[1]) * nrm[1];
+  double db = (b[0] - p[0]) * nrm[0] + (b[1] - p[1]) * nrm[1];
+  if (da < 0.0 && db < 0.0) return 0;
+  if (da >= 0.0 && db >= 0.0) return 1;
+  double f = da / (da - db), x = a[0] + f * (b[0] - a[0]), y = a[1] + f * (b[1] - a[1]);
+  if (da < 0.0) { a[0] = x; a[1] = y; } else { b[0] = x; b[1] = y; }
+  return 1;
+}
+
+static int edges_adjacent(const aq_ganalysis *a, int32_t e, int32_t f) {
+  return e == f || a->ea[e] == a->ea[f] || a->ea[e] == a->eb[f] || a->eb[e] == a->ea[f] ||
+         a->eb[e] == a->eb[f];
+}
+
+/* Local feature size at p on model edge e (tangent t along e's a->b), or
+ * with e < 0 the plain distance to the boundary (wells); only distances
+ * below rmax are looked for (rmax returned if none). */
+static double grid_lfs(fs_grid *G, const double p[2], const double t[2], int32_t e, double rmax) {
+  if (++G->stamp == 0) { memset(G->mark, 0, sizeof(uint32_t) * (size_t)G->nsub); G->stamp = 1; }
+  int32_t ix0 = cell_ix(p[0] - rmax, G->x0, G->cs, G->nx), ix1 = cell_ix(p[0] + rmax, G->x0, G->cs, G->nx);
+  int32_t iy0 = cell_ix(p[1] - rmax, G->y0, G->cs, G->ny), iy1 = cell_ix(p[1] + rmax, G->y0, G->cs, G->ny);
+  double best = rmax;
+  double nrm[2] = {-t[1], t[0]}; /* inward: the domain is left of a->b */
+  int outer = e >= 0 && G->outer[e];
+  for (int32_t iy = iy0; iy <= iy1; iy++)
+    for (int32_t ix = ix0; ix <= ix1; ix++) {
+      size_t c = (size_t)iy * (size_t)G->nx + (size_t)ix;
+      for (int32_t k = G->cstart[c]; k < G->cstart[c + 1]; k++) {
+        int32_t j = G->cl[k];
+        if (G->mark[j] == G->stamp) continue;
+        G->mark[j] = G->stamp;
+        const fs_sub *s = &G->sub[j];
+        double a[2] = {s->a[0], s->a[1]}, b[2] = {s->b[0], s->b[1]}, d;
+        if (e < 0) {
+          double ex = b[0] - a[0], ey = b[1] - a[1], l2 = ex * ex + ey * ey;
+          double f = l2 > 0.0 ? ((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / l2 : 0.0;
+          f = f < 0.0 ? 0.0 : (f > 1.0 ? 1.0 : f);
+          d = hypot(a[0] + f * ex - p[0], a[1] + f * ey - p[1]);
+        } else {
+          if (edges_adjacent(G->a, e, s->e)) continue;
+          if (outer && !clip_half(p, nrm, a, b)) continue;
+          d = seg_dist_outside_cone(p, t, a, b);
+        }
+        if (d < best) best = d;
+      }
+    }
+  return best;
+}
+
+/* ---- samples and grading ----------------------------------------------------- */
+
+typedef struct fs_heap { int32_t *a; int32_t n; const double *key; } fs_heap;
+
+static void heap_up(fs_heap *H, int32_t i, int32_t *pos) {
+  int32_t v = H->a[i];
+  while (i > 0) {
+    int32_t p = (i - 1) / 2;
+    if (H->key[H->a[p]] <= H->key[v]) break;
+    H->a[i] = H->a[p];
+    pos[H->a[i]] = i;
+    i = p;
+  }
+  H->a[i] = v;
+  pos[v] = i;
+}
+
+static int32_t heap_pop(fs_heap *H, int32_t *pos) {
+  int32_t top = H->a[0], v = H->a[--H->n], i = 0;
+  pos[top] = -2;
+  if (H->n == 0) return top;
+  for (;;) {
+    int32_t c = 2 * i + 1;
+    if (c >= H->n) break;
+    if (c + 1 < H->n && H->key[H->a[c + 1]] < H->key[H->a[c]]) c++;
+    if (H->key[H->a[c]] >= H->key[v]) break;
+    H->a[i] = H->a[c];
+    pos[H->a[i]] = i;
+    i = c;
+  }
+  H->a[i] = v;
+  pos[v] = i;
+  return top;
+}
+
+/* Grade h over a graph of samples: consecutive samples of a piece are
+ * linked (length ds), and a piece's end samples are linked to their model
+ * point's node (length 0).  Dijkstra from the smallest values. */
+static int grade(int32_t nv, double *h, const int32_t *nb_start, const int32_t *nb,
+                 const double *nbl, double grade_per_len) {
+  int32_t *pos = malloc(sizeof(int32_t) * ((size_t)nv + 1));
+  fs_heap H = {malloc(sizeof(int32_t) * ((size_t)nv + 1)), 0, h};
+  if (!pos || !H.a) { free(pos); free(H.a); return 0; }
+  for (int32_t v = 0; v < nv; v++) { H.a[H.n] = v; heap_up(&H, H.n++, pos); }
+  while (H.n > 0) {
+    int32_t v = heap_pop(&H, pos);
+    for (int32_t k = nb_start[v]; k < nb_start[v + 1]; k++) {
+      int32_t w = nb[k];
+      double hv = h[v] + grade_per_len * nbl[k];
+      if (pos[w] >= 0 && hv < h[w]) { h[w] = hv; heap_up(&H, pos[w], pos); }
+    }
+  }
+  free(pos);
+  free(H.a);
+  return 1;
+}
+
+aq_status aq_feature_limit(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g,
+                           double *well_spacing) {
+  aq_status st = AQ_ERR_NOMEM;
+  fs_grid G;
+  memset(&G, 0, sizeof G);
+  G.a = a;
+  int32_t npt = g->pt_start[g->nsegs]; /* entries of the pt_* arrays */
+  int8_t *outer = malloc((size_t)a->nedges + 1);
+  /* samples: per piece (pt index i, the piece from point i to i+1) */
+  int32_t *ps_start = malloc(sizeof(int32_t) * ((size_t)npt + 1));
+  double *ss = NULL, *hs = NULL, *h0 = NULL, *nbl = NULL;
+  int32_t *nb_start = NULL, *nb = NULL;
+  int32_t ns = 0, cap = 0;
+  if (!outer || !ps_start) goto done;
+  for (int32_t e = 0; e < a->nedges; e++) outer[e] = a->eloop_r[e] < 0;
+  G.outer = outer;
+  if (!grid_build(&G, a, g)) goto done;
+
+  for (int32_t s = 0; s < a->nsegs; s++) {
+    const aq_bspline *sp = a->seg_curve[s] >= 0 ? g->spline[a->seg_curve[s]] : NULL;
+    for (int32_t k = a->seg_start[s]; k < a->seg_start[s + 1]; k++) {
+      int32_t e = a->seg_edges[k], i = g->pt_start[s] + (k - a->seg_start[s]);
+      double L = g->pt_s[i + 1] - g->pt_s[i], hP = g->pt_h[i], hQ = g->pt_h[i + 1];
+      double u = g->pt_u[i], sl = 0.0;
+      int up = g->pt_u[i + 1] >= g->pt_u[i];
+      /* tangent along the model edge's a->b: the piece runs it a->b when fwd */
+      double sgn = a->seg_efwd[k] ? 1.0 : -1.0;
+      ps_start[i] = ns;
+      for (;;) {
+        double x[2], t[2];
+        piece_point(g, sp, i, u, sl, x, t);
+        if (sp && !up) { t[0] = -t[0]; t[1] = -t[1]; } /* along the piece */
+        t[0] *= sgn;
+        t[1] *= sgn;
+        double hl = L > 0.0 ? hP + (hQ - hP) * sl / L : hP;
+        double lfs = grid_lfs(&G, x, t, e, hl / AQ_FS_FACTOR);
+        double hlim = fmax(fmin(hl, AQ_FS_FACTOR * lfs), AQ_FS_FLOOR * hl);
+        if (ns + 1 >= cap) {
+          int32_t nc = 2 * cap + 1024;
+          double *s2 = realloc(ss, sizeof(double) * (size_t)nc);
+          if (s2) ss = s2;
+          double *h2 = realloc(hs, sizeof(double) * (size_t)nc);
+          if (h2) hs = h2;
+          double *h3 = realloc(h0, sizeof(double) * (size_t)nc);
+          if (h3) h0 = h3;
+          if (!s2 || !h2 || !h3) goto done;
+          cap = nc;
+        }
+        ss[ns] = sl;
+        hs[ns] = hlim;
+        h0[ns] = hl;
+        ns++;
+        if (sl >= L) break;
+        double step = 0.5 * hlim;
+        if (sl + step > L - 0.25 * step) step = L - sl;
+        double u1 = sp ? aq_bspline_param_at_length(sp, u, step) : 0.0;
+        if (sp) {
+          /* the parameter must stay inside the piece */
+          if (up ? u1 > g->pt_u[i + 1] : u1 < g->pt_u[i + 1]) u1 = g->pt_u[i + 1];
+          u = u1;
+        }
+        sl = sl + step >= L ? L : sl + step;
+        if (sl >= L && sp) u = g->pt_u[i + 1];
+      }
+    }
+  }
+  /* graph: samples 0..ns-1 and model points ns..ns+npoints-1 */
+  int32_t nv = ns + m->npoints;
+  nb_start = calloc((size_t)nv + 2, sizeof(int32_t));
+  double *hv = realloc(hs, sizeof(double) * ((size_t)nv + 1));
+  if (!nb_start || !hv) goto done;
+  hs = hv;
+  for (int32_t p = 0; p < m->npoints; p++) hs[ns + p] = INFINITY;
+  /* two passes: count, then fill the links */
+  for (int pass = 0; pass < 2; pass++) {
+    for (int32_t s = 0; s < a->nsegs; s++)
+      for (int32_t i = g->pt_start[s]; i < g->pt_start[s + 1] - 1; i++) {
+        int32_t j0 = ps_start[i], j1 = (i + 1 < g->pt_start[s + 1] - 1) ? ps_start[i + 1] : -1;
+        /* the piece's samples end where the next piece's start (or at the
+         * segment's last sample) */
+        int32_t jend = j1 >= 0 ? j1 : (s + 1 < a->nsegs ? ps_start[g->pt_start[s + 1]] : ns);
+        int32_t P = a->seg_pts[i], Q = a->seg_pts[i + 1];
+        for (int32_t j = j0; j < jend; j++) {
+          int32_t w = j + 1 < jend ? j + 1 : -1;
+          if (w >= 0) {
+            if (pass == 0) { nb_start[j + 1]++; nb_start[w + 1]++; }
+            else {
+              nb[nb_start[j]] = w; nbl[nb_start[j]++] = ss[w] - ss[j];
+              nb[nb_start[w]] = j; nbl[nb_start[w]++] = ss[w] - ss[j];
+            }
+          }
+        }
+        int32_t ends[2] = {j0, jend - 1}, pts[2] = {ns + P, ns + Q};
+        for (int k = 0; k < 2; k++) {
+          if (pass == 0) { nb_start[ends[k] + 1]++; nb_start[pts[k] + 1]++; }
+          else {
+            nb[nb_start[ends[k]]] = pts[k]; nbl[nb_start[ends[k]]++] = 0.0;
+            nb[nb_start[pts[k]]] = ends[k]; nbl[nb_start[pts[k]]++] = 0.0;
+          }
+        }
+      }
+    if (pass == 0) {
+      for (int32_t v = 0; v < nv; v++) nb_start[v + 1] += nb_start[v];
+      nb = malloc(sizeof(int32_t) * ((size_t)nb_start[nv] + 1));
+      nbl = malloc(sizeof(double) * ((size_t)nb_start[nv] + 1));
+      if (!nb || !nbl) goto done;
+    } else {
+      for (int32_t v = nv; v > 0; v--) nb_start[v] = nb_start[v - 1];
+      nb_start[0] = 0;
+    }
+  }
+  if (!grade(nv, hs, nb_start, nb, nbl, AQ_FS_GRADE)) goto done;
+
+  /* keep the tables of the pieces the limit changed */
+  g->lim_start = malloc(sizeof(int32_t) * ((size_t)npt + 1));
+  g->point_h = malloc(sizeof(double) * ((size_t)m->npoints + 1));
+  g->lim_s = malloc(sizeof(double) * ((size_t)ns + 1));
+  g->lim_h = malloc(sizeof(double) * ((size_t)ns + 1));
+  if (!g->lim_start || !g->point_h || !g->lim_s || !g->lim_h) goto done;
+  for (int32_t p = 0; p < m->npoints; p++)
+    g->point_h[p] = isfinite(hs[ns + p]) ? fmin(hs[ns + p], m->point_spacing[p]) : m->point_spacing[p];
+  int32_t nl = 0;
+  for (int32_t s = 0; s < a->nsegs; s++) {
+    for (int32_t i = g->pt_start[s]; i < g->pt_start[s + 1]; i++) {
+      g->lim_start[i] = nl;
+      if (i == g->pt_start[s + 1] - 1) continue; /* no piece */
+      int32_t j0 = ps_start[i];
+      int32_t jend = (i + 1 < g->pt_start[s + 1] - 1) ? ps_start[i + 1]
+                                                     : (s + 1 < a->nsegs ? ps_start[g->pt_start[s + 1]] : ns);
+      int changed = 0;
+      for (int32_t j = j0; j < jend; j++) changed |= hs[j] < h0[j] * (1.0 - 1e-12);
+      if (!changed) continue;
+      for (int32_t j = j0; j < jend; j++) {
+        g->lim_s[nl] = ss[j];
+        g->lim_h[nl] = fmin(hs[j], h0[j]);
+        nl++;
+      }
+    }
+  }
+  g->lim_start[npt] = nl;
+  /* wells: limited by their distance to the boundary */
+  for (int32_t w = 0; w < m->nwells && well_spacing; w++) {
+    const double *x = m->point_xy + 2 * m->well_pt[w], t[2] = {1.0, 0.0};
+    double h = well_spacing[w];
+    double d = grid_lfs(&G, x, t, -1, h / AQ_FS_FACTOR);
+    well_spacing[w] = fmax(fmin(h, AQ_FS_FACTOR * d), AQ_FS_FLOOR * h);
+  }
+  st = AQ_OK;
+done:
+  free(G.sub); free(G.cstart); free(G.cl); free(G.mark);
+  free(outer); free(ps_start); free(ss); free(hs); free(h0);
+  free(nb_start); free(nb); free(nbl);
+  return st;
+}
+
+/* ---- evaluation ----------------------------------------------------------------- */
+
+int aq_bgeom_limited(const aq_bgeom *g, int32_t i) {
+  return g->lim_start && g->lim_start[i + 1] > g->lim_start[i];
+}
+
+double aq_bgeom_limited_h(const aq_bgeom *g, int32_t i, double sl) {
+  int32_t lo = g->lim_start[i], hi = g->lim_start[i + 1] - 1;
+  const double *s = g->lim_s, *h = g->lim_h;
+  if (sl <= s[lo]) return h[lo];
+  if (sl >= s[hi]) return h[hi];
+  while (hi - lo > 1) {
+    int32_t mid = lo + (hi - lo) / 2;
+    if (s[mid] <= sl) lo = mid; else hi = mid;
+  }
+  double f = s[hi] > s[lo] ? (sl - s[lo]) / (s[hi] - s[lo]) : 0.0;
+  return h[lo] + f * (h[hi] - h[lo]);
+}
