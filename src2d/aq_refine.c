@@ -10,7 +10,9 @@
  * destroyed by the insertion).  The front is served first come, first
  * served (Rebay takes the largest triangle first; FIFO order gave the same
  * quality here and keeps memory access local).  The spacing of a new
- * point is interpolated linearly in the triangle that contains it.  A
+ * point is interpolated linearly in the triangle that contains it, and
+ * with the feature-size limit on (c->grade > 0) no larger than each of
+ * its vertices' spacing plus the grade times the distance to it.  A
  * point that falls behind a boundary edge, or nearer than 0.4 spacing to
  * one, is refused and its triangle accepted as it is.
  *
@@ -306,7 +308,15 @@ static double interp_h(const aq_cdt *c, int32_t t, const double p[2]) {
     l1 /= s;
     l2 /= s;
   }
-  return (1 - l1 - l2) * c->h[v[0]] + l1 * c->h[v[1]] + l2 * c->h[v[2]];
+  double h = (1 - l1 - l2) * c->h[v[0]] + l1 * c->h[v[1]] + l2 * c->h[v[2]];
+  /* graded like the boundary: a small spacing next to a large one (a
+   * thin feature's limit beside a wide domain) spreads at the grade */
+  for (int k = 0; k < 3 && c->grade > 0.0; k++) {
+    const double *x = c->xy + 2 * v[k];
+    double hk = c->h[v[k]] + c->grade * hypot(p[0] - x[0], p[1] - x[1]);
+    if (hk < h) h = hk;
+  }
+  return h;
 }
 
 aq_status aq_refine_frontal(aq_cdt *c, int square, aq_diag *d) {

@@ -123,6 +123,7 @@ aq_status aq_tri_mesh_timed(const aq_boundary *b, const aq_tri_opts *opts,
   if (st != AQ_OK) goto done;
   c.nbnd = b->nnodes;
   c.nfixed = nfixed;
+  c.grade = b->spacing_grade;
 
   /* 1. boundary nodes, Hilbert order, plain Bowyer-Watson */
   for (int32_t i = 0; i < b->nnodes; i++) order[i] = i;

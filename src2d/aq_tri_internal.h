@@ -87,6 +87,9 @@ typedef struct aq_cdt {
   int32_t nbnd;      /* boundary nodes                                    */
   int32_t nfixed;    /* boundary nodes + wells (never move)               */
   int32_t frame;     /* index of the first of the 3 frame vertices        */
+  double grade;      /* > 0: the spacing of a new point grows by at most
+                        this per unit length from each vertex of its
+                        triangle (the boundary's spacing_grade); 0: off  */
 
   /* triangles (all arrays owned, capacity cap_t) */
   int32_t nt, cap_t; /* slots in use (live + free)                        */
