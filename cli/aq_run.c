@@ -233,6 +233,7 @@ aq_status aq_run_all(aq_run *r, aq_diag *d) {
 
   aq_boundary_opts bo = aq_boundary_opts_default();
   bo.parity_control = r->opt.parity_control;
+  bo.feature_size = r->opt.feature_size && m->feature_size;
   s = aq_boundary_build(m, &bo, &r->bnd, d);
   if (s) return s;
   r->t_boundary = now() - t0;

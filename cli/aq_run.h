@@ -20,6 +20,7 @@ typedef struct aq_run_opts {
   aq_vtk_compress compress;/* 3D .vtu compression                           */
   int check_volume;        /* --check-volume                                 */
   int parity_control;      /* 1; --no-parity-control turns it off (testing)  */
+  int feature_size;        /* 1; --no-feature-size turns the limit off       */
   int quiet;               /* no progress lines                              */
   int full_check;          /* --check: validate big 3D meshes too            */
 } aq_run_opts;

@@ -1,7 +1,7 @@
 /* main.c -- the aqmesh program: command line, messages, exit status.
  *
  *   aqmesh [MODEL.aqm] [-o DIR] [--elements quad|tri] [--compress lz4|zlib|none]
- *          [--check-volume] [--quiet]
+ *          [--check-volume] [--no-feature-size] [--quiet]
  *
  * Without MODEL the bundled example (examples/basin.aqm) is meshed. */
 #include <stdio.h>
@@ -30,6 +30,9 @@ static void usage(FILE *f) {
           "  --check-volume          compare the 3D mesh volume with TetGen's\n"
           "  --check                 validate the 3D mesh even when it is big (> 2M cells)\n"
           "  --no-parity-control     skip boundary parity control (for testing)\n"
+          "  --no-feature-size       keep the model's spacing in thin features (overrides\n"
+          "                          `option feature-size`; default: limited to the local\n"
+          "                          feature size)\n"
           "  -q, --quiet             no progress messages\n"
           "  -h, --help              this text\n"
           "  --version               print the version\n",
@@ -51,6 +54,7 @@ int main(int argc, char **argv) {
   o->elements = -1;
   o->compress = AQ_VTK_LZ4;
   o->parity_control = 1;
+  o->feature_size = 1;
 
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
@@ -61,6 +65,7 @@ int main(int argc, char **argv) {
     if (!strcmp(a, "--check-volume")) { o->check_volume = 1; continue; }
     if (!strcmp(a, "--check")) { o->full_check = 1; continue; }
     if (!strcmp(a, "--no-parity-control")) { o->parity_control = 0; continue; }
+    if (!strcmp(a, "--no-feature-size")) { o->feature_size = 0; continue; }
     if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
       if (!next) return bad_arg("%s needs a folder", a);
       o->outdir = next; i++; continue;

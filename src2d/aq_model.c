@@ -33,7 +33,7 @@ typedef struct parser {
   aq_hmap ids; /* user id -> point index */
   size_t cap_pts, cap_curves, cap_cpts, cap_domains, cap_loops, cap_lpts;
   size_t cap_rivers, cap_rpts, cap_wells, cap_surf, cap_layers;
-  int seen_elements, seen_minth, seen_smoothing, seen_rnodes, seen_fill;
+  int seen_elements, seen_minth, seen_smoothing, seen_rnodes, seen_fill, seen_fsize;
 } parser;
 
 #if defined(__GNUC__)
@@ -437,7 +437,13 @@ static aq_status st_option(parser *p) {
     else return err(p, AQ_ERR_SYNTAX, "bad value '%s' for option 'fill-rivers' (expected yes or no)", vb);
     return once(p, &p->seen_fill, kb);
   }
-  return err(p, AQ_ERR_SYNTAX, "unknown option '%s' (known: elements, min-thickness, smoothing, river-nodes, fill-rivers)", kb);
+  if (aq_tok_is(k, "feature-size")) {
+    if (aq_tok_is(v, "yes")) m->feature_size = 1;
+    else if (aq_tok_is(v, "no")) m->feature_size = 0;
+    else return err(p, AQ_ERR_SYNTAX, "bad value '%s' for option 'feature-size' (expected yes or no)", vb);
+    return once(p, &p->seen_fsize, kb);
+  }
+  return err(p, AQ_ERR_SYNTAX, "unknown option '%s' (known: elements, min-thickness, smoothing, river-nodes, fill-rivers, feature-size)", kb);
 }
 
 /* Run one statement (p->toks holds its tokens, at least one). */
@@ -583,6 +589,7 @@ aq_status aq_model_parse(const char *text, const char *name, aq_model **out, aq_
   p.b.m = p.m;
   p.b.file = file;
   p.m->smoothing = -1;
+  p.m->feature_size = 1;
   p.m->path = malloc(strlen(file) + 1);
   if (!p.m->path) goto done;
   strcpy(p.m->path, file);

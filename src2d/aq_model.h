@@ -93,6 +93,9 @@ typedef struct aq_model {
   int smoothing;            /* -1: implementation default            */
   aq_river_nodes river_nodes; /* default AQ_RIVER_SHARED             */
   int fill_rivers;          /* 0 unless `option fill-rivers yes`     */
+  int feature_size;         /* 1 unless `option feature-size no`: the
+                               spacing is limited to the local feature
+                               size (aq_feature.c)                    */
 } aq_model;
 
 /* Parse and validate the model file at `path`.  Out: *out owned by caller

@@ -197,6 +197,7 @@ aq_status aq_river_text_model_(const aq_river_text_in *ti, aq_model **out, aq_di
   if (m->smoothing >= 0) tb_line(&t, 0, -1, "option smoothing %d", m->smoothing);
   tb_line(&t, 0, -1, "option river-nodes %s", m->river_nodes == AQ_RIVER_SPLIT ? "split" : "shared");
   tb_line(&t, 0, -1, "option fill-rivers %s", m->fill_rivers ? "yes" : "no");
+  tb_line(&t, 0, -1, "option feature-size %s", m->feature_size ? "yes" : "no");
   if (t.oom) { s = AQ_ERR_NOMEM; goto done; }
 
   /* ---- parse back (full validation) --------------------------------------- */
