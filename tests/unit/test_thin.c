@@ -97,8 +97,27 @@ typedef struct figures {
   int ok;
   double tri_min_angle;
   double sj_min[2], sj_mean[2];
+  double quad_aspect; /* largest longest / shortest edge of a quad */
   int32_t tri_nodes, quad_nodes;
 } figures;
+
+/* Largest ratio of a quad's longest edge to its shortest. */
+static double max_aspect(const aq_mesh2d *m) {
+  double worst = 1.0;
+  for (int32_t e = 0; e < m->nelems; e++) {
+    const int32_t *q = m->conn + 4 * e;
+    if (q[3] < 0) continue;
+    double lo = INFINITY, hi = 0.0;
+    for (int i = 0; i < 4; i++) {
+      const double *x = m->xy + 2 * q[i], *y = m->xy + 2 * q[(i + 1) % 4];
+      double l = hypot(y[0] - x[0], y[1] - x[1]);
+      lo = fmin(lo, l);
+      hi = fmax(hi, l);
+    }
+    worst = fmax(worst, hi / lo);
+  }
+  return worst;
+}
 
 /* Mesh a model text in tri mode and in quad mode (the program's path). */
 static figures mesh_text(const char *name, const char *text) {
@@ -158,6 +177,7 @@ static figures mesh_text(const char *name, const char *text) {
           f.sj_mean[dm] = q.sj_mean;
         }
         f.quad_nodes = m->nnodes;
+        f.quad_aspect = max_aspect(m);
         f.ok = 1;
       }
       free(st);
@@ -197,10 +217,10 @@ int main(void) {
    * the issue's 0.5; the last is a tenth of the finest spacing */
   const double widths[] = {3.0, 1.5, 0.6, 0.5, 0.3, 0.03};
   const int nw = (int)(sizeof widths / sizeof widths[0]);
-  printf("%-22s %5s | %8s %7s %7s %7s %7s %6s %6s\n", "model", "limit", "tri min", "sj min",
-         "sj mean", "sj min", "sj mean", "nodes", "nodes");
-  printf("%-22s %5s | %8s %7s %7s %7s %7s %6s %6s\n", "", "", "angle", "thin", "thin", "other",
-         "other", "tri", "quad");
+  printf("%-22s %5s | %8s %7s %7s %7s %7s %7s %6s %6s\n", "model", "limit", "tri min", "sj min",
+         "sj mean", "sj min", "sj mean", "quad", "nodes", "nodes");
+  printf("%-22s %5s | %8s %7s %7s %7s %7s %7s %6s %6s\n", "", "", "angle", "thin", "thin", "other",
+         "other", "aspect", "tri", "quad");
   for (int layout = 0; layout < 2; layout++)
     for (int i = 0; i < nw; i++)
       for (int limit = 1; limit >= 0; limit--) {
@@ -211,9 +231,9 @@ int main(void) {
         if (!text) continue;
         figures f = mesh_text(name, text);
         free(text);
-        printf("%-22s %5s | %8.2f %7.3f %7.3f %7.3f %7.3f %6d %6d\n", name, limit ? "on" : "off",
-               f.tri_min_angle, f.sj_min[0], f.sj_mean[0], f.sj_min[1], f.sj_mean[1],
-               (int)f.tri_nodes, (int)f.quad_nodes);
+        printf("%-22s %5s | %8.2f %7.3f %7.3f %7.3f %7.3f %7.1f %6d %6d\n", name,
+               limit ? "on" : "off", f.tri_min_angle, f.sj_min[0], f.sj_mean[0], f.sj_min[1],
+               f.sj_mean[1], f.quad_aspect, (int)f.tri_nodes, (int)f.quad_nodes);
         if (!limit) continue; /* the "before": printed, not asserted */
         AQ_CHECK_MSG(f.ok, "%s: not meshed", name);
         AQ_CHECK_MSG(f.tri_min_angle >= MIN_ANGLE_DEG, "%s: min triangle angle %.2f < %.0f", name,
