@@ -23,3 +23,7 @@ set(_odd ${AQ_CLI_DATA}/models/odd_enclosed.aqm)
 add_test(NAME cli_odd_enclosed_parity
   COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/cli_out/odd' && '$<TARGET_FILE:aqmesh>' '${_odd}' -o '${CMAKE_CURRENT_BINARY_DIR}/cli_out/odd' --quiet && '${Python3_EXECUTABLE}' '${_aq_check}' '${CMAKE_CURRENT_BINARY_DIR}/cli_out/odd'")
 add_test(NAME cli_odd_enclosed_no_parity COMMAND sh -c "d='${CMAKE_CURRENT_BINARY_DIR}/cli_out/odd_np'; rm -rf \"$d\"; out=$('$<TARGET_FILE:aqmesh>' '${_odd}' -o \"$d\" --no-parity-control 2>&1); st=$?; echo \"$out\"; test $st -eq 1 && test ! -e \"$d\" && echo \"$out\" | grep -q 'odd_enclosed.aqm: error: domain 1: one residual triangle'")
+# The feature-size limit is on by default; --no-feature-size and
+# `option feature-size no` turn it off (fewer boundary nodes on a thin strip).
+set(_thin ${AQ_CLI_DATA}/models/thin_strip.aqm)
+add_test(NAME cli_feature_size COMMAND sh -c "d='${CMAKE_CURRENT_BINARY_DIR}/cli_out/thin'; rm -rf \"$d\"*; a=$('$<TARGET_FILE:aqmesh>' '${_thin}' -o \"$d\" 2>&1 | grep -o 'boundary: [0-9]*' | grep -o '[0-9][0-9]*'); b=$('$<TARGET_FILE:aqmesh>' '${_thin}' -o \"$d\"_off --no-feature-size 2>&1 | grep -o 'boundary: [0-9]*' | grep -o '[0-9][0-9]*'); (cat '${_thin}'; echo 'option feature-size no') > \"$d\".aqm; c=$('$<TARGET_FILE:aqmesh>' \"$d\".aqm -o \"$d\"_opt 2>&1 | grep -o 'boundary: [0-9]*' | grep -o '[0-9][0-9]*'); echo \"on: $a, flag: $b, option: $c\"; test -n \"$a\" && test -n \"$b\" && test \"$b\" = \"$c\" && test \"$a\" -gt \"$b\" && '${Python3_EXECUTABLE}' '${_aq_check}' \"$d\"")
