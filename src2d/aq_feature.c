@@ -14,9 +14,11 @@
  *   - for an outer edge (no domain on the right), points behind it: the
  *     outside is not meshed.
  * The spacing becomes h' = min(h, AQ_FS_FACTOR * lfs), never below
- * AQ_FS_FLOOR * h, and is then graded: h'(p) <= h'(q) + AQ_FS_GRADE *
- * (distance along the boundary), so neighbouring edges differ by at most
- * a factor 1 + AQ_FS_GRADE.  The tri stage grades the interior the same
+ * AQ_FS_FLOOR * h, and what it lowered is then graded: h'(p) <= h'(q) +
+ * AQ_FS_GRADE * (distance along the boundary) for every limited q, so
+ * the spacing grows out of a thin part by at most a factor 1 + AQ_FS_GRADE
+ * per spacing (the model's own spacing is not graded where no thin
+ * feature lowers it).  The tri stage grades the interior the same
  * way (aq_refine.c), which keeps the transition into a wide neighbour
  * smooth.
  *
@@ -367,7 +369,9 @@ aq_status aq_feature_limit(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g
           cap = nc;
         }
         ss[ns] = sl;
-        hs[ns] = hlim;
+        /* only what the feature size lowered is graded: the model's own
+         * spacing stays as given where no thin feature asks for less */
+        hs[ns] = hlim < hl * (1.0 - 1e-12) ? hlim : INFINITY;
         h0[ns] = hl;
         ns++;
         if (sl >= L) break;
@@ -438,7 +442,7 @@ aq_status aq_feature_limit(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g
   g->lim_h = malloc(sizeof(double) * ((size_t)ns + 1));
   if (!g->lim_start || !g->point_h || !g->lim_s || !g->lim_h) goto done;
   for (int32_t p = 0; p < m->npoints; p++)
-    g->point_h[p] = isfinite(hs[ns + p]) ? fmin(hs[ns + p], m->point_spacing[p]) : m->point_spacing[p];
+    g->point_h[p] = fmin(hs[ns + p], m->point_spacing[p]);
   int32_t nl = 0;
   for (int32_t s = 0; s < a->nsegs; s++) {
     for (int32_t i = g->pt_start[s]; i < g->pt_start[s + 1]; i++) {
