@@ -37,6 +37,7 @@ void aq_boundary_destroy(aq_boundary *b) {
   free(b->domain_loop_start); free(b->loop_start); free(b->loop_nodes);
   free(b->loop_kind); free(b->loop_parity_points); free(b->char_points);
   free(b->well_xy); free(b->well_spacing); free(b->well_domain);
+  free(b->spacing_model); free(b->well_spacing_model);
   free(b);
 }
 
@@ -147,6 +148,9 @@ aq_status aq_boundary_build(const aq_model *m, const aq_boundary_opts *opts,
   }
 
   if (o.feature_size) {
+    b->well_spacing_model = malloc(sizeof(double) * ((size_t)m->nwells + 1));
+    if (!b->well_spacing_model) { st = AQ_ERR_NOMEM; goto fail; }
+    memcpy(b->well_spacing_model, b->well_spacing, sizeof(double) * (size_t)m->nwells);
     st = aq_feature_limit(m, &a, b->geom, b->well_spacing);
     if (st != AQ_OK) goto fail;
     b->spacing_grade = AQ_FS_GRADE;

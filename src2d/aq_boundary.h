@@ -53,6 +53,9 @@ typedef struct aq_boundary {
   int32_t nnodes;
   double *xy;           /* [2*nnodes]                                      */
   double *spacing;      /* [nnodes] required spacing at the node          */
+  double *spacing_model;/* [nnodes] the model's spacing there, before the
+                           feature-size limit (what the interior is
+                           interpolated from); NULL: the limit is off     */
   int8_t *kind;         /* [nnodes] AQ_NODE_FIXED, AQ_NODE_LINE, AQ_NODE_CURVE */
   int32_t *seg;         /* [nnodes] segment of a LINE/CURVE node, else -1 */
   double *u;            /* [nnodes] parameter on that segment (see aq_boundary_eval) */
@@ -91,7 +94,8 @@ typedef struct aq_boundary {
   /* --- wells (interior nodes that must exist) ---------------------------- */
   int32_t nwells;
   double *well_xy;      /* [2*nwells]                                      */
-  double *well_spacing; /* [nwells]                                        */
+  double *well_spacing; /* [nwells] (limited to the distance to the boundary) */
+  double *well_spacing_model; /* [nwells] the model's; NULL: limit off     */
   int32_t *well_domain; /* [nwells]                                        */
 } aq_boundary;
 

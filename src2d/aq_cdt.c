@@ -54,7 +54,8 @@ aq_status aq_cdt_reserve_points(aq_cdt *c, int32_t n) {
   if (!grow((void **)&c->xy, 2 * m, sizeof(double)) ||
       !grow((void **)&c->h, m, sizeof(double)) ||
       !grow((void **)&c->vtri, m, sizeof(int32_t)) ||
-      !grow((void **)&c->scratch, m, sizeof(int32_t)))
+      !grow((void **)&c->scratch, m, sizeof(int32_t)) ||
+      (c->h0 && !grow((void **)&c->h0, m, sizeof(double))))
     return AQ_ERR_NOMEM;
   c->cap_p = (int32_t)want;
   return AQ_OK;
@@ -134,6 +135,7 @@ aq_status aq_cdt_init(aq_cdt *c, int32_t nfixed, const double *xy, const double 
 void aq_cdt_free(aq_cdt *c) {
   free(c->xy);
   free(c->h);
+  free(c->h0);
   free(c->vtri);
   free(c->scratch);
   free(c->tv);
@@ -155,6 +157,7 @@ int32_t aq_cdt_add_point(aq_cdt *c, double x, double y, double h) {
   c->xy[2 * i] = x;
   c->xy[2 * i + 1] = y;
   c->h[i] = h;
+  if (c->h0) c->h0[i] = h;
   c->vtri[i] = -1;
   return i;
 }

@@ -217,6 +217,7 @@ aq_status aq_discretise_nodes(const aq_model *m, const aq_ganalysis *a, const in
   b->nedges = (int32_t)nb;
   b->xy = malloc(sizeof(double) * 2 * (size_t)nn);
   b->spacing = malloc(sizeof(double) * (size_t)nn);
+  if (g->lim_start) b->spacing_model = malloc(sizeof(double) * (size_t)nn);
   b->kind = malloc((size_t)nn);
   b->seg = malloc(sizeof(int32_t) * (size_t)nn);
   b->u = malloc(sizeof(double) * (size_t)nn);
@@ -240,7 +241,8 @@ aq_status aq_discretise_nodes(const aq_model *m, const aq_ganalysis *a, const in
   b->loop_nodes = malloc(sizeof(int32_t) * ((size_t)nln + 1));
   if (!b->xy || !b->spacing || !b->kind || !b->seg || !b->u || !b->model_point || !b->edge ||
       !b->edge_left || !b->edge_right || !b->edge_seg || !g->edge_u || !b->seg_node_start ||
-      !b->seg_nodes || !en || !eu || !sj || !uj || !b->loop_start || !b->loop_nodes) {
+      !b->seg_nodes || !en || !eu || !sj || !uj || !b->loop_start || !b->loop_nodes ||
+      (g->lim_start && !b->spacing_model)) {
     free(en); free(eu); free(sj); free(uj);
     goto nomem;
   }
@@ -250,6 +252,7 @@ aq_status aq_discretise_nodes(const aq_model *m, const aq_ganalysis *a, const in
     b->xy[2 * v] = m->point_xy[2 * p];
     b->xy[2 * v + 1] = m->point_xy[2 * p + 1];
     b->spacing[v] = g->point_h ? g->point_h[p] : m->point_spacing[p];
+    if (b->spacing_model) b->spacing_model[v] = m->point_spacing[p];
     b->kind[v] = AQ_NODE_FIXED;
     b->seg[v] = -1;
     b->u[v] = 0.0;
@@ -296,6 +299,7 @@ aq_status aq_discretise_nodes(const aq_model *m, const aq_ganalysis *a, const in
             b->xy[2 * v + 1] = g->pt_xy[2 * i + 1] + t * (g->pt_xy[2 * i + 3] - g->pt_xy[2 * i + 1]);
           }
           b->spacing[v] = lim ? aq_bgeom_limited_h(g, i, sj[j]) : hP + (hQ - hP) * sj[j] / L;
+          if (b->spacing_model) b->spacing_model[v] = hP + (hQ - hP) * sj[j] / L;
           b->kind[v] = (int8_t)(sp ? AQ_NODE_CURVE : AQ_NODE_LINE);
           b->seg[v] = s;
           b->u[v] = uj[j];

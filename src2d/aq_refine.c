@@ -10,9 +10,9 @@
  * destroyed by the insertion).  The front is served first come, first
  * served (Rebay takes the largest triangle first; FIFO order gave the same
  * quality here and keeps memory access local).  The spacing of a new
- * point is interpolated linearly in the triangle that contains it, and
- * with the feature-size limit on (c->grade > 0) no larger than each of
- * its vertices' spacing plus the grade times the distance to it.  A
+ * point is interpolated linearly in the triangle that contains it (with
+ * the feature-size limit on: the model's spacing, limited by the
+ * limited nodes' spacing graded into the interior, aq_tri_grade.c).  A
  * point that falls behind a boundary edge, or nearer than 0.4 spacing to
  * one, is refused and its triangle accepted as it is.
  *
@@ -294,8 +294,12 @@ static int near_vertex(const aq_cdt *c, int32_t t, const double p[2], double lim
   return 0;
 }
 
-/* Spacing at p interpolated linearly in triangle t. */
-static double interp_h(const aq_cdt *c, int32_t t, const double p[2]) {
+/* Spacing at p interpolated linearly in triangle t; with the
+ * feature-size limit (c->h0 set) the model's spacing is interpolated
+ * (*h0 receives it) and limited by the graded spacing of the limited
+ * nodes (aq_tri_grade.c). */
+static double interp_h(const aq_cdt *c, const aq_hgrid *g, int32_t t, const double p[2],
+                       double *h0) {
   const int32_t *v = c->tv + 3 * t;
   const double *a = c->xy + 2 * v[0], *b = c->xy + 2 * v[1], *q = c->xy + 2 * v[2];
   double det = (b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0]);
@@ -308,21 +312,18 @@ static double interp_h(const aq_cdt *c, int32_t t, const double p[2]) {
     l1 /= s;
     l2 /= s;
   }
-  double h = (1 - l1 - l2) * c->h[v[0]] + l1 * c->h[v[1]] + l2 * c->h[v[2]];
-  /* graded like the boundary: a small spacing next to a large one (a
-   * thin feature's limit beside a wide domain) spreads at the grade */
-  for (int k = 0; k < 3 && c->grade > 0.0; k++) {
-    const double *x = c->xy + 2 * v[k];
-    double hk = c->h[v[k]] + c->grade * hypot(p[0] - x[0], p[1] - x[1]);
-    if (hk < h) h = hk;
-  }
-  return h;
+  const double *f = c->h0 ? c->h0 : c->h;
+  double h = (1 - l1 - l2) * f[v[0]] + l1 * f[v[1]] + l2 * f[v[2]];
+  *h0 = h;
+  return c->h0 ? aq_hgrid_limit(g, c, p, h) : h;
 }
 
 aq_status aq_refine_frontal(aq_cdt *c, int square, aq_diag *d) {
   front_queue hp = {NULL, 0, 0, 0};
   sq_field F = {NULL, 0};
-  aq_status st = AQ_OK;
+  aq_hgrid G;
+  aq_status st = aq_hgrid_build(&G, c);
+  if (st != AQ_OK) return st;
   /* estimate the final size and reserve once */
   double est = 0;
   for (int32_t t = 0; t < c->nt; t++) {
@@ -335,7 +336,7 @@ aq_status aq_refine_frontal(aq_cdt *c, int square, aq_diag *d) {
   if (est > 1.5e9) est = 1.5e9;
   if (aq_cdt_reserve_tris(c, c->nt + (int32_t)(1.15 * est) + 64) != AQ_OK ||
       aq_cdt_reserve_points(c, c->np + (int32_t)(0.6 * est) + 64) != AQ_OK)
-    return AQ_ERR_NOMEM;
+    goto nomem;
 
   for (int32_t t = 0; t < c->nt; t++) {
     c->tf[t] &= (uint8_t)~(AQ_TF_ACCEPT | AQ_TF_HEAP);
@@ -386,9 +387,10 @@ aq_status aq_refine_frontal(aq_cdt *c, int square, aq_diag *d) {
         continue;
       }
     }
-    double h = interp_h(c, tl, x);
+    double h0, h = interp_h(c, &G, tl, x, &h0);
     int32_t ip = aq_cdt_add_point(c, x[0], x[1], h);
     if (ip < 0) goto nomem;
+    if (c->h0) c->h0[ip] = h0;
     int r = aq_cdt_insert(c, ip, tl, 2, AQ_MIN_DIST_BOUNDARY * h);
     if (r < 0) goto nomem;
     if (r == AQ_INS_REJECT) {
@@ -426,10 +428,12 @@ aq_status aq_refine_frontal(aq_cdt *c, int square, aq_diag *d) {
 #endif
   free(hp.a);
   free(F.f);
+  aq_hgrid_free(&G);
   return st;
 nomem:
   free(hp.a);
   free(F.f);
+  aq_hgrid_free(&G);
   (void)d;
   return AQ_ERR_NOMEM;
 }

@@ -123,7 +123,19 @@ aq_status aq_tri_mesh_timed(const aq_boundary *b, const aq_tri_opts *opts,
   if (st != AQ_OK) goto done;
   c.nbnd = b->nnodes;
   c.nfixed = nfixed;
-  c.grade = b->spacing_grade;
+  if (b->spacing_grade > 0.0) {
+    /* the model's spacing beside the limited one: the interior is
+     * interpolated from it and limited by the grade (aq_refine.c) */
+    c.grade = b->spacing_grade;
+    c.h0 = malloc(sizeof(double) * (size_t)c.cap_p);
+    if (!c.h0) {
+      st = AQ_ERR_NOMEM;
+      goto done;
+    }
+    memcpy(c.h0, c.h, sizeof(double) * (size_t)c.np);
+    if (b->spacing_model) memcpy(c.h0, b->spacing_model, sizeof(double) * (size_t)b->nnodes);
+    for (int32_t w = 0; w < nw && b->well_spacing_model; w++) c.h0[b->nnodes + w] = b->well_spacing_model[w];
+  }
 
   /* 1. boundary nodes, Hilbert order, plain Bowyer-Watson */
   for (int32_t i = 0; i < b->nnodes; i++) order[i] = i;

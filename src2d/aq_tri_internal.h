@@ -90,6 +90,9 @@ typedef struct aq_cdt {
   double grade;      /* > 0: the spacing of a new point grows by at most
                         this per unit length from each vertex of its
                         triangle (the boundary's spacing_grade); 0: off  */
+  double *h0;        /* [cap_p] the model's spacing before the feature-size
+                        limit, interpolated for new points (owned); NULL
+                        when grade is 0                                   */
 
   /* triangles (all arrays owned, capacity cap_t) */
   int32_t nt, cap_t; /* slots in use (live + free)                        */
@@ -179,6 +182,23 @@ aq_status aq_cdt_mark_domains(aq_cdt *c, const struct aq_boundary *b, aq_diag *d
 /* Insert interior points (frontal Delaunay) until every domain triangle
  * has the size of the spacing field. */
 aq_status aq_refine_frontal(aq_cdt *c, int square, aq_diag *d);
+
+/* --- aq_tri_grade.c ---------------------------------------------------------- */
+/* Boundary nodes and wells whose spacing the feature-size limit lowered,
+ * bucketed for aq_hgrid_limit.  All arrays owned (aq_hgrid_free). */
+typedef struct aq_hgrid {
+  int32_t n;          /* limited nodes; 0: nothing to limit              */
+  double x0, y0, cs;  /* anchor (their box's low corner), cell size      */
+  int32_t nx, ny;
+  int32_t *cstart;    /* [nx*ny+1] into node                             */
+  int32_t *node;      /* [n] point indices of c                          */
+} aq_hgrid;
+/* Build the grid of c's limited fixed points (h < h0); empty when c has
+ * no h0.  AQ_ERR_NOMEM. */
+aq_status aq_hgrid_build(aq_hgrid *g, const aq_cdt *c);
+void aq_hgrid_free(aq_hgrid *g);
+/* min(h, min over limited nodes q of h(q) + c->grade * |p - q|). */
+double aq_hgrid_limit(const aq_hgrid *g, const aq_cdt *c, const double p[2], double h);
 
 /* --- aq_tri_smooth.c -------------------------------------------------------- */
 /* `passes` passes of Laplacian smoothing of interior points that never
