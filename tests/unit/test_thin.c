@@ -4,7 +4,8 @@
  * down to a tenth of it, spacing graded 0.3 -> 3 along the strip, the
  * whole model rotated by 30 degrees), in two layouts: a rectangle split
  * along its length into two strips, and one thin strip under a wide
- * domain (the issue's example).  On the program's path (boundary with
+ * domain (the issue's example); and a ring 1 down to 0.1 wide on closed
+ * curves around a disc (spacing 1 -> 2.8 around it).  On the program's path (boundary with
  * the feature-size limit on by default, triangles, quads):
  *   - `--elements tri` meshes: every triangle angle >= 20 degrees, except
  *     angles at input corners whose domain angle is under 40 degrees;
@@ -55,6 +56,33 @@ static char *strip_text(int layout, double w, int limit) {
                 "domain thin material 1\nloop 1 2 3 4 8 7 6 5\n"
                 "domain %s material 2\nloop 5 6 7 8 12 11 10 9\n",
                 layout == 0 ? "thin2" : "wide");
+  return t;
+}
+
+/* Model text of a ring of width w on closed curves (outer radius 10,
+ * 12 points on each circle, spacing 1 -> 2.83 around it) around a disc
+ * that fills its hole: the limit on curved edges. */
+static char *ring_text(double w, int limit) {
+  const double R = 10.0;
+  size_t cap = 8192;
+  char *t = malloc(cap);
+  if (!t) return NULL;
+  int n = snprintf(t, cap, "aqmesh 1\n%s", limit ? "" : "option feature-size no\n");
+  for (int c = 0; c < 2; c++)
+    for (int k = 0; k < 12; k++) {
+      double a = 2.0 * PI * k / 12.0 + PI / 6.0, r = c == 0 ? R : R - w;
+      n += snprintf(t + n, cap - (size_t)n, "point %d %.17g %.17g %.17g\n", 12 * c + k + 1,
+                    r * cos(a), r * sin(a), 1.0 + 2.0 * k / 12.0);
+    }
+  const char *kw[5] = {"curve", "curve", "domain ring material 1\nloop", "loop",
+                       "domain disc material 2\nloop"};
+  const int circle[5] = {0, 1, 0, 1, 1}, closed[5] = {1, 1, 0, 0, 0};
+  for (int i = 0; i < 5; i++) {
+    n += snprintf(t + n, cap - (size_t)n, "%s", kw[i]);
+    for (int k = 0; k < 12 + closed[i]; k++)
+      n += snprintf(t + n, cap - (size_t)n, " %d", 12 * circle[i] + k % 12 + 1);
+    n += snprintf(t + n, cap - (size_t)n, "\n");
+  }
   return t;
 }
 
@@ -120,7 +148,7 @@ static double max_aspect(const aq_mesh2d *m) {
 }
 
 /* Mesh a model text in tri mode and in quad mode (the program's path). */
-static figures mesh_text(const char *name, const char *text) {
+static figures mesh_text(const char *name, const char *text, int limit) {
   figures f;
   memset(&f, 0, sizeof f);
   aq_diag d;
@@ -160,7 +188,7 @@ static figures mesh_text(const char *name, const char *text) {
     aq_tri_opts to = aq_tri_opts_default();
     to.square_points = square;
     s = aq_tri_mesh(b, &to, &m, &d);
-    AQ_CHECK_MSG(s == AQ_OK, "%s: triangles: %s", name, d.msg);
+    AQ_CHECK_MSG(s == AQ_OK || !limit, "%s: triangles: %s", name, d.msg);
     if (s != AQ_OK) break;
     if (!square) {
       f.tri_min_angle = min_angle(m, b);
@@ -168,7 +196,8 @@ static figures mesh_text(const char *name, const char *text) {
     } else {
       aq_quad_stats *st = calloc((size_t)m->ndomains, sizeof *st);
       s = aq_quad_convert(m, b, NULL, st, &d);
-      AQ_CHECK_MSG(s == AQ_OK, "%s: quads: %s", name, d.msg);
+      AQ_CHECK_MSG(s == AQ_OK || !limit, "%s: quads: %s", name, d.msg);
+      if (s != AQ_OK && !limit) printf("%s without the limit: %s\n", name, d.msg);
       if (s == AQ_OK) {
         for (int32_t dm = 0; dm < 2 && dm < m->ndomains; dm++) {
           aq_quad_stats q;
@@ -221,15 +250,18 @@ int main(void) {
          "sj mean", "sj min", "sj mean", "quad", "nodes", "nodes");
   printf("%-22s %5s | %8s %7s %7s %7s %7s %7s %6s %6s\n", "", "", "angle", "thin", "thin", "other",
          "other", "aspect", "tri", "quad");
-  for (int layout = 0; layout < 2; layout++)
-    for (int i = 0; i < nw; i++)
+  const double ring_widths[] = {1.0, 0.3, 0.1};
+  for (int layout = 0; layout < 3; layout++)
+    for (int i = 0; i < (layout < 2 ? nw : 3); i++)
       for (int limit = 1; limit >= 0; limit--) {
         char name[64];
-        snprintf(name, sizeof name, "%s w=%g", layout == 0 ? "split" : "thin+wide", widths[i]);
-        char *text = strip_text(layout, widths[i], limit);
+        static const char *lname[3] = {"split", "thin+wide", "ring"};
+        double w = layout < 2 ? widths[i] : ring_widths[i];
+        snprintf(name, sizeof name, "%s w=%g", lname[layout], w);
+        char *text = layout < 2 ? strip_text(layout, w, limit) : ring_text(w, limit);
         AQ_CHECK(text != NULL);
         if (!text) continue;
-        figures f = mesh_text(name, text);
+        figures f = mesh_text(name, text, limit);
         free(text);
         printf("%-22s %5s | %8.2f %7.3f %7.3f %7.3f %7.3f %7.1f %6d %6d\n", name,
                limit ? "on" : "off", f.tri_min_angle, f.sj_min[0], f.sj_mean[0], f.sj_min[1],
