@@ -18,9 +18,9 @@
  * AQ_FS_GRADE * (distance along the boundary) for every limited q, so
  * the spacing grows out of a thin part by at most a factor 1 + AQ_FS_GRADE
  * per spacing (the model's own spacing is not graded where no thin
- * feature lowers it).  The tri stage grades the interior the same
- * way (aq_refine.c), which keeps the transition into a wide neighbour
- * smooth.
+ * feature lowers it).  The tri stage spreads the limited spacing into
+ * the interior at the same grade (aq_tri_grade.c), which keeps the
+ * transition into a wide neighbour smooth.
  *
  * Cost: the boundary is cut into about one sub-edge per spacing (16 per
  * curved model edge at least) and bucketed in a uniform grid anchored at

@@ -88,8 +88,9 @@ typedef struct aq_cdt {
   int32_t nfixed;    /* boundary nodes + wells (never move)               */
   int32_t frame;     /* index of the first of the 3 frame vertices        */
   double grade;      /* > 0: the spacing of a new point grows by at most
-                        this per unit length from each vertex of its
-                        triangle (the boundary's spacing_grade); 0: off  */
+                        this per unit length from each node the feature
+                        size limited (the boundary's spacing_grade,
+                        aq_tri_grade.c); 0: off                          */
   double *h0;        /* [cap_p] the model's spacing before the feature-size
                         limit, interpolated for new points (owned); NULL
                         when grade is 0                                   */
