@@ -209,6 +209,7 @@ aq_status aq_run_all(aq_run *r, aq_diag *d) {
   aq_pipeline2d_opts po = aq_pipeline2d_opts_default();
   po.elements = r->opt.elements;
   po.parity_control = r->opt.parity_control;
+  po.feature_size = r->opt.feature_size;
   aq_pipeline2d *p = &r->p2d;
   s = aq_pipeline2d_run(src, &po, p, d);
   if (p->bnd) {

@@ -36,18 +36,26 @@ const char *aq_loop_kind_name(aq_loop_kind k); /* "special", "common1", ... */
 
 typedef struct aq_boundary_opts {
   int parity_control;  /* In: 1 (default) makes every domain even; 0 skips it (tests) */
+  int feature_size;    /* In: 1 (default) limits the spacing to the local feature
+                          size (aq_feature.c); 0 keeps the model's spacing */
 } aq_boundary_opts;
 
-/* Default options (parity control on). */
+/* Default options (parity control and the feature-size limit on). */
 aq_boundary_opts aq_boundary_opts_default(void);
 
 typedef struct aq_boundary {
   int32_t ndomains;
+  double spacing_grade; /* growth of the spacing per unit length it was graded
+                           to (feature-size limit), which the interior keeps
+                           too; 0: not graded                             */
 
   /* --- nodes ------------------------------------------------------------ */
   int32_t nnodes;
   double *xy;           /* [2*nnodes]                                      */
   double *spacing;      /* [nnodes] required spacing at the node          */
+  double *spacing_model;/* [nnodes] the model's spacing there, before the
+                           feature-size limit (what the interior is
+                           interpolated from); NULL: the limit is off     */
   int8_t *kind;         /* [nnodes] AQ_NODE_FIXED, AQ_NODE_LINE, AQ_NODE_CURVE */
   int32_t *seg;         /* [nnodes] segment of a LINE/CURVE node, else -1 */
   double *u;            /* [nnodes] parameter on that segment (see aq_boundary_eval) */
@@ -86,7 +94,8 @@ typedef struct aq_boundary {
   /* --- wells (interior nodes that must exist) ---------------------------- */
   int32_t nwells;
   double *well_xy;      /* [2*nwells]                                      */
-  double *well_spacing; /* [nwells]                                        */
+  double *well_spacing; /* [nwells] (limited to the distance to the boundary) */
+  double *well_spacing_model; /* [nwells] the model's; NULL: limit off     */
   int32_t *well_domain; /* [nwells]                                        */
 } aq_boundary;
 
@@ -109,7 +118,8 @@ void aq_boundary_eval(const aq_boundary *b, int32_t seg, double u, double xy[2])
 double aq_boundary_seg_end_u(const aq_boundary *b, int32_t seg, int end);
 
 /* Required spacing on segment `seg` at parameter u (interpolated along
- * the segment between its end points' spacings). */
+ * the segment between its end points' spacings, then limited to the
+ * local feature size unless that was switched off). */
 double aq_boundary_spacing_at(const aq_boundary *b, int32_t seg, double u);
 
 /* Number of boundary edges of domain dom (all its loops). */

@@ -16,7 +16,7 @@ static double now(void) {
 }
 
 aq_pipeline2d_opts aq_pipeline2d_opts_default(void) {
-  aq_pipeline2d_opts o = {-1, 1};
+  aq_pipeline2d_opts o = {-1, 1, 1};
   return o;
 }
 
@@ -54,6 +54,7 @@ static aq_status triangles(aq_pipeline2d *p, const aq_pipeline2d_opts *o, aq_dia
   double t0 = now();
   aq_boundary_opts bo = aq_boundary_opts_default();
   bo.parity_control = o->parity_control;
+  bo.feature_size = o->feature_size && p->model->feature_size;
   aq_status s = aq_boundary_build(p->model, &bo, &p->bnd, d);
   if (s) return s;
   p->t_boundary = now() - t0;

@@ -30,6 +30,8 @@
 typedef struct aq_pipeline2d_opts {
   int elements;       /* In: -1 (default) the model's `option elements`; else aq_elements */
   int parity_control; /* In: 1 (default); 0 skips it (tests)                              */
+  int feature_size;   /* In: 1 (default) limits the spacing to the local feature size
+                       * unless the model says `option feature-size no`; 0 never     */
 } aq_pipeline2d_opts;
 
 aq_pipeline2d_opts aq_pipeline2d_opts_default(void);
