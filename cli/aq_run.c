@@ -229,11 +229,16 @@ aq_status aq_run_all(aq_run *r, aq_diag *d) {
   aq_model *m = r->model;
   aq_run_progress(r, "model %s: %d points, %d domains, %d loops, %d layers", m->path,
                   (int)m->npoints, (int)m->ndomains, (int)m->nloops, (int)m->nlayers);
+  /* The 2D stages see the model in its own frame, so that the mesh does
+   * not depend on where the model sits or on its unit of length. */
+  s = aq_frame_begin(m, &r->frame, d);
+  if (s) return s;
+  const aq_model *fm = &r->frame.view;
   int elements = r->opt.elements >= 0 ? r->opt.elements : (int)m->elements;
 
   aq_boundary_opts bo = aq_boundary_opts_default();
   bo.parity_control = r->opt.parity_control;
-  s = aq_boundary_build(m, &bo, &r->bnd, d);
+  s = aq_boundary_build(fm, &bo, &r->bnd, d);
   if (s) return s;
   r->t_boundary = now() - t0;
   int32_t parity_pts = 0;
@@ -280,6 +285,11 @@ aq_status aq_run_all(aq_run *r, aq_diag *d) {
     aq_run_progress(r, "quads: %d quads, %d nodes, 0 triangles left, scaled Jacobian min %.3f mean %.3f (%.3f s)",
                     (int)r->mesh->nelems, (int)r->mesh->nnodes, all.sj_min, all.sj_mean, r->t_quad);
   }
+  /* back to world coordinates, and the whole check again there */
+  aq_frame_restore(&r->frame, m, r->bnd, r->mesh);
+  int flags = elements == AQ_ELEM_QUAD ? AQ_CHECK_ALLQUAD : (r->opt.parity_control ? AQ_CHECK_PARITY : 0);
+  s = aq_mesh2d_check(r->mesh, r->bnd, flags, d);
+  if (s) return s;
   if (r->source->nrivers > 0) {
     s = run_rivers(r, d);
     if (s) return s;
@@ -294,6 +304,7 @@ aq_status aq_run_all(aq_run *r, aq_diag *d) {
 void aq_run_free(aq_run *r) {
   aq_mesh2d_destroy(r->mesh);
   aq_boundary_destroy(r->bnd);
+  aq_frame_free(&r->frame);
   aq_model_destroy(r->model);
   aq_model_destroy(r->source);
   aq_river_map_free(&r->rivers);

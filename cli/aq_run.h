@@ -7,6 +7,7 @@
 
 #include "aq_boundary.h"
 #include "aq_extrude.h"
+#include "aq_frame.h"
 #include "aq_model.h"
 #include "aq_quad.h"
 #include "aq_river.h"
@@ -34,6 +35,8 @@ typedef struct aq_run {
   aq_model *model;            /* the model that is meshed: the source with
                                  rivers of a width turned into banks        */
   aq_river_map rivers;        /* what that transformation did               */
+  aq_frame frame;             /* model's own frame: the 2D stages run on
+                                 frame.view, then map back (aq_frame.h)     */
   int32_t *river_origin;      /* after river-nodes split: node -> original  */
   aq_river_net *river_net;    /* the 1D rivers and their overland nodes     */
   aq_boundary *bnd;

@@ -61,6 +61,7 @@ typedef struct aq_bgeom {
   double *pt_s;            /* arc length from the segment start            */
   double *pt_h;            /* required spacing                             */
   double *pt_xy;           /* [2*...] position                             */
+  int32_t *pt_point;       /* model point index of each                    */
   double *edge_u;          /* [2*nedges of the boundary] u at edge ends    */
 } aq_bgeom;
 

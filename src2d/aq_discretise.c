@@ -22,7 +22,7 @@ void aq_bgeom_free(aq_bgeom *g) {
   if (!g) return;
   for (int32_t c = 0; c < g->ncurves; c++) aq_bspline_destroy(g->spline[c]);
   free(g->spline);
-  free(g->pt_start); free(g->pt_u); free(g->pt_s); free(g->pt_h); free(g->pt_xy);
+  free(g->pt_start); free(g->pt_u); free(g->pt_s); free(g->pt_h); free(g->pt_xy); free(g->pt_point);
   free(g->edge_u);
   free(g);
 }
@@ -38,7 +38,8 @@ aq_status aq_bgeom_build(const aq_model *m, const aq_ganalysis *a, aq_bspline **
   g->pt_s = malloc(sizeof(double) * npt);
   g->pt_h = malloc(sizeof(double) * npt);
   g->pt_xy = malloc(sizeof(double) * 2 * npt);
-  if (!g->pt_start || !g->pt_u || !g->pt_s || !g->pt_h || !g->pt_xy) {
+  g->pt_point = malloc(sizeof(int32_t) * npt);
+  if (!g->pt_start || !g->pt_u || !g->pt_s || !g->pt_h || !g->pt_xy || !g->pt_point) {
     aq_bgeom_free(g);
     return AQ_ERR_NOMEM;
   }
@@ -49,6 +50,7 @@ aq_status aq_bgeom_build(const aq_model *m, const aq_ganalysis *a, aq_bspline **
     for (int32_t i = i0; i <= i1; i++) {
       int32_t p = a->seg_pts[i];
       g->pt_u[i] = a->seg_pu[i];
+      g->pt_point[i] = p;
       g->pt_h[i] = m->point_spacing[p];
       g->pt_xy[2 * i] = m->point_xy[2 * p];
       g->pt_xy[2 * i + 1] = m->point_xy[2 * p + 1];
