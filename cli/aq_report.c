@@ -52,6 +52,7 @@ aq_status aq_report_write(const aq_run *r, const char *path, aq_diag *d) {
   aq_json_begin_object(&j);
   aq_json_kv_string(&j, "model", r->source->path);
   aq_json_kv_string(&j, "elements", r->qstats ? "quad" : "tri");
+  aq_json_kv_string(&j, "frame", aq_frame_kind_name(r->frame.kind));
   aq_json_key(&j, "boundary");
   aq_json_begin_object(&j);
   aq_spacing_stats st = aq_boundary_spacing_stats(r->bnd);

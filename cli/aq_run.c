@@ -231,7 +231,7 @@ aq_status aq_run_all(aq_run *r, aq_diag *d) {
                   (int)m->npoints, (int)m->ndomains, (int)m->nloops, (int)m->nlayers);
   /* The 2D stages see the model in its own frame, so that the mesh does
    * not depend on where the model sits or on its unit of length. */
-  s = aq_frame_begin(m, &r->frame, d);
+  s = aq_frame_begin(m, !r->opt.world_frame, &r->frame, d);
   if (s) return s;
   const aq_model *fm = &r->frame.view;
   int elements = r->opt.elements >= 0 ? r->opt.elements : (int)m->elements;

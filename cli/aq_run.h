@@ -23,6 +23,7 @@ typedef struct aq_run_opts {
   int parity_control;      /* 1; --no-parity-control turns it off (testing)  */
   int quiet;               /* no progress lines                              */
   int full_check;          /* --check: validate big 3D meshes too            */
+  int world_frame;         /* --no-frame: 2D stages in world coordinates     */
 } aq_run_opts;
 
 /* 3D meshes up to this many cells are always validated. */

@@ -30,6 +30,8 @@ static void usage(FILE *f) {
           "  --check-volume          compare the 3D mesh volume with TetGen's\n"
           "  --check                 validate the 3D mesh even when it is big (> 2M cells)\n"
           "  --no-parity-control     skip boundary parity control (for testing)\n"
+          "  --no-frame              mesh in world coordinates, not the model's own\n"
+          "                          frame (the mesh then depends on position; testing)\n"
           "  -q, --quiet             no progress messages\n"
           "  -h, --help              this text\n"
           "  --version               print the version\n",
@@ -61,6 +63,7 @@ int main(int argc, char **argv) {
     if (!strcmp(a, "--check-volume")) { o->check_volume = 1; continue; }
     if (!strcmp(a, "--check")) { o->full_check = 1; continue; }
     if (!strcmp(a, "--no-parity-control")) { o->parity_control = 0; continue; }
+    if (!strcmp(a, "--no-frame")) { o->world_frame = 1; continue; }
     if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
       if (!next) return bad_arg("%s needs a folder", a);
       o->outdir = next; i++; continue;

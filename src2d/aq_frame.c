@@ -47,7 +47,16 @@ static int view_ok(const aq_model *m, aq_frame *f) {
          !memcmp(f->view.well_domain, m->well_domain, sizeof(int32_t) * (size_t)m->nwells);
 }
 
-aq_status aq_frame_begin(const aq_model *m, aq_frame *f, aq_diag *d) {
+const char *aq_frame_kind_name(aq_frame_kind k) {
+  switch (k) {
+    case AQ_FRAME_SNAPPED: return "snapped";
+    case AQ_FRAME_SCALED: return "scaled";
+    case AQ_FRAME_WORLD: return "world";
+  }
+  return "unknown";
+}
+
+aq_status aq_frame_begin(const aq_model *m, int normalise, aq_frame *f, aq_diag *d) {
   memset(f, 0, sizeof *f);
   f->view = *m;
   f->view.point_xy = malloc(sizeof(double) * 2 * ((size_t)m->npoints + 1));
@@ -69,7 +78,7 @@ aq_status aq_frame_begin(const aq_model *m, aq_frame *f, aq_diag *d) {
   f->x0 = 0.0;
   f->y0 = 0.0;
   f->scale = 1.0;
-  if (isfinite(ext) && ext > 0.0) {
+  if (normalise && isfinite(ext) && ext > 0.0) {
     f->x0 = lo[0];
     f->y0 = lo[1];
     f->scale = ext;

@@ -58,9 +58,13 @@ typedef struct aq_frame {
   aq_model view;
 } aq_frame;
 
-/* Set up the frame of a valid world model `m`.  Out: *f (aq_frame_free).
- * AQ_ERR_NOMEM only. */
-aq_status aq_frame_begin(const aq_model *m, aq_frame *f, aq_diag *d);
+/* Set up the frame of a valid world model `m`; normalise 0 asks for the
+ * world frame (the mesh then depends on position and unit: for tests that
+ * show it).  Out: *f (aq_frame_free).  AQ_ERR_NOMEM only. */
+aq_status aq_frame_begin(const aq_model *m, int normalise, aq_frame *f, aq_diag *d);
+
+/* "snapped", "scaled" or "world". */
+const char *aq_frame_kind_name(aq_frame_kind k);
 
 /* Map the boundary b and the mesh (both built from f->view; mesh may be
  * NULL) back to world coordinates in place: positions, spacings and the

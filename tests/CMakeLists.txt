@@ -28,3 +28,8 @@ file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cmake)
 foreach(f ${cli_tests})
   include(${f})
 endforeach()
+
+# Tools for the CLI tests (not tests themselves).
+add_executable(aq_randmodel_dump ${CMAKE_CURRENT_SOURCE_DIR}/tools/aq_randmodel_dump.c)
+target_compile_options(aq_randmodel_dump PRIVATE ${AQ_WARN})
+target_link_libraries(aq_randmodel_dump PRIVATE aq_testsupport)

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Position and scale invariance of the 2D mesh.
 
-Usage: invariance.py AQMESH OUTDIR [--tol REL] [--abs N] MODEL.aqm...
+Usage: invariance.py AQMESH OUTDIR [--tol REL] [--abs N] [--arg ARG]... MODEL.aqm...
 
 For every model, writes transformed copies (translated by (1e6, -5e6) and
 by (-3e5, 2.7e6); coordinates, spacings and river widths scaled by 1e-3 and
@@ -11,7 +11,8 @@ Layer, surface and min-thickness statements are dropped (this is a 2D
 study).  A count differs too much when it is more than max(ABS, REL * n)
 away from the original's (defaults: 1 element, 0.5%).  Prints one line per
 model and variant with the worst difference; exits 1 if any variant
-differs too much or fails to mesh, 0 otherwise.
+differs too much or fails to mesh, 0 otherwise.  Every --arg is passed
+on to aqmesh (e.g. --arg=--no-frame shows what the frame is for).
 """
 import json
 import os
@@ -53,8 +54,11 @@ def strip_3d(text):
     return transform(text, 1.0, 0.0, 0.0)
 
 
+EXTRA = []
+
+
 def run(aqmesh, path, outdir, mode):
-    cmd = [aqmesh, path, "-o", outdir, "-q"]
+    cmd = [aqmesh, path, "-o", outdir, "-q"] + EXTRA
     if mode == "tri":
         cmd += ["--elements", "tri"]
     p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -62,6 +66,10 @@ def run(aqmesh, path, outdir, mode):
         return None, p.stderr.strip()
     with open(os.path.join(outdir, "report.json")) as f:
         rep = json.load(f)
+    # the test models are ordinary: their snapped frame must be valid
+    want = "world" if "--no-frame" in EXTRA else "snapped"
+    if rep.get("frame") != want:
+        return None, "meshed in the %s frame, not %s" % (rep.get("frame"), want)
     counts = []
     for d in rep["domains"]:
         keys = ("triangles", "nodes") if mode == "tri" else ("quads", "nodes")
@@ -80,6 +88,9 @@ def main(argv):
         i = args.index("--abs")
         absn = int(args[i + 1])
         del args[i:i + 2]
+    for a in [a for a in args if a.startswith("--arg=")]:
+        EXTRA.append(a[len("--arg="):])
+        args.remove(a)
     aqmesh, outdir, models = args[0], args[1], args[2:]
     os.makedirs(outdir, exist_ok=True)
     bad = 0
