@@ -216,20 +216,25 @@ void aq_q_compact_elems(aq_mesh2d *m) {
 }
 
 /* Parameter near uref at which curved segment s passes through node v
- * (Newton steps on the distance); NAN if they do not reach v. */
+ * (Newton steps on the distance); NAN if they do not reach v.  The
+ * parameter is a chord length in model units, so the difference step and
+ * the stopping test scale with the segment's parameter span (an absolute
+ * 1 would be a different step for every unit of length). */
 static double u_through(const aq_boundary *bnd, int32_t s, const double *x, double uref) {
   double u = uref, p[2], q[2];
+  double span = fabs(aq_boundary_seg_end_u(bnd, s, 1) - aq_boundary_seg_end_u(bnd, s, 0));
+  if (!(span > 0.0)) span = fabs(uref) > 0.0 ? fabs(uref) : 1.0; /* a seam-to-seam segment */
   aq_boundary_eval(bnd, s, uref, p);
   double d0 = hypot(x[0] - p[0], x[1] - p[1]);
   for (int it = 0; it < 40; it++) {
-    double h = 1e-7 * (1.0 + fabs(u));
+    double h = 1e-7 * (span + fabs(u));
     aq_boundary_eval(bnd, s, u, p);
     aq_boundary_eval(bnd, s, u + h, q);
     double tx = (q[0] - p[0]) / h, ty = (q[1] - p[1]) / h, tt = tx * tx + ty * ty;
     if (!(tt > 0.0)) break;
     double du = ((x[0] - p[0]) * tx + (x[1] - p[1]) * ty) / tt;
     u += du;
-    if (fabs(du) <= 1e-13 * (1.0 + fabs(u))) break;
+    if (fabs(du) <= 1e-13 * (span + fabs(u))) break;
   }
   aq_boundary_eval(bnd, s, u, p);
   return isfinite(u) && hypot(x[0] - p[0], x[1] - p[1]) <= 1e-6 * d0 ? u : NAN;
