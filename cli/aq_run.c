@@ -240,6 +240,7 @@ aq_status aq_run_all(aq_run *r, aq_diag *d) {
   bo.parity_control = r->opt.parity_control;
   s = aq_boundary_build(fm, &bo, &r->bnd, d);
   if (s) return s;
+  aq_frame_tag(&r->frame, r->bnd);
   r->t_boundary = now() - t0;
   int32_t parity_pts = 0;
   for (int32_t l = 0; l < r->bnd->nsegs; l++) parity_pts += r->bnd->seg_parity_points[l];

@@ -87,6 +87,7 @@ aq_status aq_boundary_build(const aq_model *m, const aq_boundary_opts *opts,
   if (st != AQ_OK) goto fail_sp;
   b = calloc(1, sizeof *b);
   if (!b) { st = AQ_ERR_NOMEM; goto fail_sp; }
+  b->frame_scale = 1.0; /* aq_frame_tag says otherwise */
   st = aq_bgeom_build(m, &a, splines, (aq_bgeom **)&b->geom);
   if (st != AQ_OK) goto fail_sp;
   splines = NULL; /* owned by b->geom now */

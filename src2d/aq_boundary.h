@@ -88,6 +88,10 @@ typedef struct aq_boundary {
   double *well_xy;      /* [2*nwells]                                      */
   double *well_spacing; /* [nwells]                                        */
   int32_t *well_domain; /* [nwells]                                        */
+  /* --- frame (src2d/aq_frame.h): world = origin + scale * xy ------------ */
+  double frame_origin[2]; /* (0, 0) and                                    */
+  double frame_scale;     /* 1 when built from world coordinates; only for
+                             messages that name a position                 */
 } aq_boundary;
 
 /* Build the discretised, parity-controlled boundary of a valid model.

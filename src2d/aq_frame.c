@@ -101,9 +101,17 @@ static void to_world(const aq_frame *f, const double *u, double *x) {
   x[1] = f->y0 + f->scale * u[1];
 }
 
+void aq_frame_tag(const aq_frame *f, aq_boundary *b) {
+  b->frame_origin[0] = f->x0;
+  b->frame_origin[1] = f->y0;
+  b->frame_scale = f->scale;
+}
+
 void aq_frame_restore(const aq_frame *f, const aq_model *m, aq_boundary *b, aq_mesh2d *mesh) {
   if (f->kind == AQ_FRAME_WORLD) return;
   double L = f->scale;
+  b->frame_origin[0] = b->frame_origin[1] = 0.0;
+  b->frame_scale = 1.0;
   /* 1. segment geometry: splines are affine invariant, so mapping the
    * control points maps the curve and keeps its parameters; model points
    * and their spacings come from the world model itself */

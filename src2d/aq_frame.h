@@ -66,6 +66,10 @@ aq_status aq_frame_begin(const aq_model *m, int normalise, aq_frame *f, aq_diag 
 /* "snapped", "scaled" or "world". */
 const char *aq_frame_kind_name(aq_frame_kind k);
 
+/* Record f in b (frame_origin, frame_scale) so that messages of the later
+ * stages can name world positions; b was built from f->view. */
+void aq_frame_tag(const aq_frame *f, aq_boundary *b);
+
 /* Map the boundary b and the mesh (both built from f->view; mesh may be
  * NULL) back to world coordinates in place: positions, spacings and the
  * boundary's segment geometry (so aq_boundary_eval gives world positions).

@@ -135,9 +135,12 @@ aq_status aq_tri_mesh_timed(const aq_boundary *b, const aq_tri_opts *opts,
       goto done;
     }
     if (r == AQ_INS_REJECT) {
+      /* in world coordinates (a hand-filled boundary may leave scale 0) */
+      double sc = b->frame_scale > 0.0 ? b->frame_scale : 1.0;
       st = aq_diag_set(d, AQ_ERR_MESH, NULL, 0,
                        "boundary node %d (%.17g, %.17g) duplicates another node",
-                       (int)order[i], b->xy[2 * order[i]], b->xy[2 * order[i] + 1]);
+                       (int)order[i], b->frame_origin[0] + sc * b->xy[2 * order[i]],
+                       b->frame_origin[1] + sc * b->xy[2 * order[i] + 1]);
       goto done;
     }
   }
