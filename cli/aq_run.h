@@ -24,6 +24,7 @@ typedef struct aq_run_opts {
   int feature_size;        /* 1; --no-feature-size turns the limit off       */
   int quiet;               /* no progress lines                              */
   int full_check;          /* --check: validate big 3D meshes too            */
+  int world_frame;         /* --no-frame: 2D stages in world coordinates     */
 } aq_run_opts;
 
 /* 3D meshes up to this many cells are always validated. */

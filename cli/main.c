@@ -33,6 +33,8 @@ static void usage(FILE *f) {
           "  --no-feature-size       keep the model's spacing in thin features (overrides\n"
           "                          `option feature-size`; default: limited to the local\n"
           "                          feature size)\n"
+          "  --no-frame              mesh in world coordinates, not the model's own\n"
+          "                          frame (the mesh then depends on position; testing)\n"
           "  -q, --quiet             no progress messages\n"
           "  -h, --help              this text\n"
           "  --version               print the version\n",
@@ -66,6 +68,7 @@ int main(int argc, char **argv) {
     if (!strcmp(a, "--check")) { o->full_check = 1; continue; }
     if (!strcmp(a, "--no-parity-control")) { o->parity_control = 0; continue; }
     if (!strcmp(a, "--no-feature-size")) { o->feature_size = 0; continue; }
+    if (!strcmp(a, "--no-frame")) { o->world_frame = 1; continue; }
     if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
       if (!next) return bad_arg("%s needs a folder", a);
       o->outdir = next; i++; continue;

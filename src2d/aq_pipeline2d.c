@@ -16,7 +16,7 @@ static double now(void) {
 }
 
 aq_pipeline2d_opts aq_pipeline2d_opts_default(void) {
-  aq_pipeline2d_opts o = {-1, 1, 1};
+  aq_pipeline2d_opts o = {-1, 1, 1, 0};
   return o;
 }
 
@@ -55,8 +55,9 @@ static aq_status triangles(aq_pipeline2d *p, const aq_pipeline2d_opts *o, aq_dia
   aq_boundary_opts bo = aq_boundary_opts_default();
   bo.parity_control = o->parity_control;
   bo.feature_size = o->feature_size && p->model->feature_size;
-  aq_status s = aq_boundary_build(p->model, &bo, &p->bnd, d);
+  aq_status s = aq_boundary_build(&p->frame.view, &bo, &p->bnd, d);
   if (s) return s;
+  aq_frame_tag(&p->frame, p->bnd);
   p->t_boundary = now() - t0;
   t0 = now();
   aq_tri_opts to = aq_tri_opts_default();
@@ -129,11 +130,13 @@ aq_status aq_pipeline2d_run(const aq_model *source, const aq_pipeline2d_opts *op
   int32_t *order = malloc(((size_t)nd + 1) * sizeof *order), *back = malloc(((size_t)nd + 1) * sizeof *back);
   s = order && back ? aq_domain_canonical_order(p->model, order) : AQ_ERR_NOMEM;
   if (!s) s = aq_model_permute_domains(p->model, order);
+  if (!s) s = aq_frame_begin(p->model, !o.world_frame, &p->frame, d);
   if (s) {
     free(order); free(back);
     return nomem(d);
   }
   aq_status sm = mesh_all(p, &o, d);
+  if (p->bnd) aq_frame_restore(&p->frame, p->model, p->bnd, p->mesh);
   aq_domain_order_invert(order, nd, back);
   s = permute_results(p, back);
   if (sm) {
@@ -143,6 +146,10 @@ aq_status aq_pipeline2d_run(const aq_model *source, const aq_pipeline2d_opts *op
   }
   free(order); free(back);
   if (s) return nomem(d);
+  /* the whole check again on what the later stages get */
+  int flags = p->elements == AQ_ELEM_QUAD ? AQ_CHECK_ALLQUAD : (o.parity_control ? AQ_CHECK_PARITY : 0);
+  s = aq_mesh2d_check(p->mesh, p->bnd, flags, d);
+  if (s) return s;
   double t0 = now();
   int width = 0;
   for (int32_t i = 0; i < source->nrivers; i++) width |= source->river_width[i] > 0;
@@ -156,6 +163,7 @@ void aq_pipeline2d_free(aq_pipeline2d *p) {
   if (!p) return;
   aq_mesh2d_destroy(p->mesh);
   aq_boundary_destroy(p->bnd);
+  aq_frame_free(&p->frame);
   aq_model_destroy(p->model);
   aq_river_map_free(&p->rivers);
   free(p->tris_per_domain);

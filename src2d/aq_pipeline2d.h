@@ -4,10 +4,14 @@
  * This is the sequence the aqmesh program runs, in the library, so that
  * tests and other programs mesh exactly as the program does:
  *   1. aq_river_apply_width (a copy when no reach has a width);
- *   2. aq_boundary_build (parity control unless switched off);
+ *   2. in the model's own frame (aq_frame.h) and in a canonical domain
+ *      order (aq_domain_order.h): aq_boundary_build (parity control and
+ *      the feature-size limit unless switched off);
  *   3. aq_tri_mesh (square mode when quads are wanted), aq_mesh2d_check
  *      (with parity);
- *   4. quads: aq_quad_convert, aq_mesh2d_check (all-quad);
+ *   4. quads: aq_quad_convert, aq_mesh2d_check (all-quad); then back to
+ *      world coordinates and the file's domain order, and aq_mesh2d_check
+ *      again there;
  *   5. aq_coverage_check of the final mesh against the model as read (the
  *      model with the banks when a reach has a width: its domains end at
  *      banks the source does not contain).
@@ -22,6 +26,7 @@
 
 #include "aq_boundary.h"
 #include "aq_coverage.h"
+#include "aq_frame.h"
 #include "aq_model.h"
 #include "aq_quad.h"
 #include "aq_river.h"
@@ -32,6 +37,9 @@ typedef struct aq_pipeline2d_opts {
   int parity_control; /* In: 1 (default); 0 skips it (tests)                              */
   int feature_size;   /* In: 1 (default) limits the spacing to the local feature size
                        * unless the model says `option feature-size no`; 0 never     */
+  int world_frame;    /* In: 0 (default) meshes in the model's own frame (aq_frame.h);
+                       * 1 in world coordinates (then the mesh depends on position:
+                       * for the tests that show why the frame exists)               */
 } aq_pipeline2d_opts;
 
 aq_pipeline2d_opts aq_pipeline2d_opts_default(void);
@@ -41,6 +49,7 @@ typedef struct aq_pipeline2d {
   aq_model *model;            /* the model meshed: the source with width
                                  reaches turned into banks                 */
   aq_river_map rivers;        /* what that transformation did              */
+  aq_frame frame;             /* the frame the 2D stages ran in            */
   aq_boundary *bnd;
   aq_mesh2d *mesh;            /* the final 2D mesh                         */
   int elements;               /* aq_elements that was built                */
