@@ -68,6 +68,21 @@ aq_status aq_domain_canonical_order(const aq_model *m, int32_t *order) {
   return AQ_OK;
 }
 
+void aq_model_canonical_loop_starts(aq_model *m) {
+  for (int32_t l = 0; l < m->nloops; l++) {
+    int32_t *v = m->loop_pts + m->loop_start[l], n = m->loop_start[l + 1] - m->loop_start[l], k0 = 0;
+    for (int32_t k = 1; k < n; k++) {
+      const double *a = m->point_xy + 2 * v[k], *b = m->point_xy + 2 * v[k0];
+      if (cmp_pkey(&(pkey){a[0], a[1]}, &(pkey){b[0], b[1]}) < 0) k0 = k;
+    }
+    /* rotate left by k0: three reversals */
+    for (int pass = 0; pass < 3 && k0 > 0; pass++) {
+      int32_t lo = pass == 0 ? 0 : pass == 1 ? k0 : 0, hi = pass == 0 ? k0 - 1 : pass == 1 ? n - 1 : n - 1;
+      for (; lo < hi; lo++, hi--) { int32_t t = v[lo]; v[lo] = v[hi]; v[hi] = t; }
+    }
+  }
+}
+
 void aq_domain_order_invert(const int32_t *order, int32_t n, int32_t *inv) {
   for (int32_t k = 0; k < n; k++) inv[order[k]] = k;
 }

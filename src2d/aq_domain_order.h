@@ -30,6 +30,12 @@
 #include "aq_model.h"
 #include "aq_types.h"
 
+/* Rotate every loop of m to start at its lexicographically smallest
+ * point (x, y): where a loop starts in the file must not matter either
+ * (the boundary nodes are numbered along the loops, and the quad stage
+ * visits them in that order). */
+void aq_model_canonical_loop_starts(aq_model *m);
+
 /* Out: order[m->ndomains], the canonical order.  AQ_OK or AQ_ERR_NOMEM. */
 aq_status aq_domain_canonical_order(const aq_model *m, int32_t *order);
 

@@ -124,10 +124,11 @@ aq_status aq_pipeline2d_run(const aq_model *source, const aq_pipeline2d_opts *op
   aq_status s = aq_river_apply_width(source, &p->model, &p->rivers, d);
   if (s) return s;
   p->elements = o.elements >= 0 ? o.elements : (int)p->model->elements;
-  /* mesh in the canonical domain order, then give everything back in the
-   * file's order */
+  /* mesh with canonical loop starts and in the canonical domain order,
+   * then give everything back in the file's domain order */
   int32_t nd = p->model->ndomains;
   int32_t *order = malloc(((size_t)nd + 1) * sizeof *order), *back = malloc(((size_t)nd + 1) * sizeof *back);
+  aq_model_canonical_loop_starts(p->model);
   s = order && back ? aq_domain_canonical_order(p->model, order) : AQ_ERR_NOMEM;
   if (!s) s = aq_model_permute_domains(p->model, order);
   if (!s) s = aq_frame_begin(p->model, !o.world_frame, &p->frame, d);
