@@ -9,6 +9,7 @@
 #include "aq_quad.h"
 #include "aq_randmodel.h"
 #include "aq_tri.h"
+#include "aq_quad_test.h"
 #include "aq_test.h"
 #include "aq_trimesh_fixture.h"
 
@@ -297,15 +298,10 @@ static void print_sum(const char *what, const pipe_sum *ps) {
          ps->over_irr, 100.0 * ps->grow_max, ps->over_grow);
 }
 
-/* The project's quality targets, over every mesh of a set.  Node growth:
- * the clean-up gives back what the templates of leftover triangles add. */
+/* The project's quality targets, over every mesh of a set. */
 static void check_targets(const char *what, const pipe_sum *ps) {
-  AQ_CHECK_MSG(ps->sj_min >= 0.30, "%s: worst sj_min %.6f < 0.30", what, ps->sj_min);
-  AQ_CHECK_MSG(ps->sj_mean_min >= 0.90, "%s: worst sj_mean %.4f < 0.90", what, ps->sj_mean_min);
-  AQ_CHECK_MSG(ps->ge05_min >= 0.98, "%s: worst share >= 0.5 %.4f < 0.98", what, ps->ge05_min);
-  AQ_CHECK_MSG(ps->ang_max <= 165.0, "%s: largest angle %.1f > 165", what, ps->ang_max);
-  AQ_CHECK_MSG(ps->irr_max <= 0.20, "%s: irregular share %.3f > 0.20", what, ps->irr_max);
-  AQ_CHECK_MSG(ps->grow_max <= 0.02, "%s: node growth %.2f%% > 2%%", what, 100.0 * ps->grow_max);
+  const aq_quad_worst w = {ps->sj_min, ps->sj_mean_min, ps->ge05_min, ps->ang_max, ps->irr_max, ps->grow_max};
+  aq_quad_test_targets(what, &w);
 }
 
 static void pipeline_tests(void) {

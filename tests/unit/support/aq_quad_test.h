@@ -8,4 +8,20 @@
  * (aq_q_valence_cost, half units); -1 if out of memory. */
 long aq_quad_test_valence_cost(const aq_mesh2d *m);
 
+/* The worst quality figures over a set of quad meshes. */
+typedef struct aq_quad_worst {
+  double sj_min;   /* smallest scaled Jacobian                    */
+  double sj_mean;  /* smallest per-mesh mean                      */
+  double ge05;     /* smallest share of quads with sj >= 0.5       */
+  double angle;    /* largest interior angle, degrees             */
+  double irr;      /* largest share of irregular interior nodes    */
+  double grow;     /* largest node growth over the triangle mesh   */
+} aq_quad_worst;
+
+/* Assert the project's quality targets on a set (AQ_CHECK_MSG, named
+ * `what`): sj min >= 0.30, worst mean >= 0.90, share >= 0.98, angles
+ * <= 165, irregular <= 20%, node growth <= 2% (the clean-up gives back
+ * what the templates of leftover triangles add). */
+void aq_quad_test_targets(const char *what, const aq_quad_worst *w);
+
 #endif /* AQ_QUAD_TEST_H */
