@@ -17,7 +17,16 @@ foreach(src ${unit_tests})
     AQ_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     AQ_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
   target_link_libraries(${name} PRIVATE aq_testsupport)
-  add_test(NAME ${name} COMMAND ${name})
+  if(name STREQUAL "test_metamorphic")
+    # the long sweep: four shards, so that ctest -j2 keeps both cores busy
+    foreach(shard 0 1 2 3)
+      add_test(NAME ${name}_${shard} COMMAND ${name} ${shard} 4)
+      set_tests_properties(${name}_${shard} PROPERTIES LABELS long)
+    endforeach()
+  else()
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES LABELS quick)
+  endif()
 endforeach()
 
 # CLI tests: each tests/cli/*.cmake registers its own add_test() calls,

@@ -13,6 +13,8 @@
  * the quality targets of test_quad.
  *
  * AQ_META_MANY=N: N polar models instead of 40 (wider sweeps by hand).
+ * Arguments SHARD NSHARDS: run only the models i with i % NSHARDS ==
+ * SHARD (ctest runs the sweep as four shards, so both cores work on it).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -20,6 +22,7 @@
 
 #include "aq_meta.h"
 #include "aq_pipeline2d.h"
+#include "aq_quad_test.h"
 #include "aq_randmodel.h"
 #include "aq_test.h"
 
@@ -156,12 +159,8 @@ static void sweep(const char *name, const char *text, uint64_t seed, worst *wq, 
 }
 
 static void targets(const char *what, const worst *w) {
-  AQ_CHECK_MSG(w->sj_min >= 0.30, "%s: worst sj_min %.4f < 0.30", what, w->sj_min);
-  AQ_CHECK_MSG(w->sj_mean >= 0.90, "%s: worst sj_mean %.4f < 0.90", what, w->sj_mean);
-  AQ_CHECK_MSG(w->ge05 >= 0.98, "%s: worst share >= 0.5 %.4f < 0.98", what, w->ge05);
-  AQ_CHECK_MSG(w->ang <= 165.0, "%s: largest angle %.1f > 165", what, w->ang);
-  AQ_CHECK_MSG(w->irr <= 0.20, "%s: irregular share %.3f > 0.20", what, w->irr);
-  AQ_CHECK_MSG(w->grow <= 0.02, "%s: node growth %.2f%% > 2%%", what, 100.0 * w->grow);
+  const aq_quad_worst q = {w->sj_min, w->sj_mean, w->ge05, w->ang, w->irr, w->grow};
+  aq_quad_test_targets(what, &q);
 }
 
 /* the examples, and the regression models of the lost-loop-point defect */
@@ -173,12 +172,16 @@ static const char *FILES[] = {AQ_EXAMPLES_DIR "/basin.aqm", AQ_EXAMPLES_DIR "/tw
                               AQ_TEST_DATA "/models/triangle_after_square.aqm"};
 enum { NFILES = sizeof FILES / sizeof FILES[0] };
 
-int main(void) {
+int main(int argc, char **argv) {
+  int shard = argc > 2 ? atoi(argv[1]) : 0, nshards = argc > 2 ? atoi(argv[2]) : 1;
+  if (nshards < 1 || shard < 0 || shard >= nshards) shard = 0, nshards = 1;
   worst wq[NVAR], wt[NVAR];
   memset(wq, 0, sizeof wq);
   memset(wt, 0, sizeof wt);
   int nmodels = 0, npolar = getenv("AQ_META_MANY") ? atoi(getenv("AQ_META_MANY")) : 40, nfam = 27;
+  int idx = 0; /* model index over files and generated models, for the shards */
   for (int i = 0; i < NFILES; i++) {
+    if (idx++ % nshards != shard) continue;
     char *t = aq_test_read_file(FILES[i]);
     AQ_CHECK_MSG(t != NULL, "cannot read %s", FILES[i]);
     const char *base = strrchr(FILES[i], '/');
@@ -186,6 +189,7 @@ int main(void) {
     free(t);
   }
   for (int i = 0; i < npolar + 6 * nfam; i++) {
+    if (idx++ % nshards != shard) continue;
     uint64_t seed = 5000 + (uint64_t)i;
     int fam = i < npolar ? -1 : (i - npolar) / nfam;
     char *t = NULL, name[64];
@@ -208,7 +212,8 @@ int main(void) {
     aq_model_destroy(chk);
     free(t);
   }
-  printf("%d models, %d variants each, quad and tri\n", nmodels, NVAR);
+  printf("%d models (shard %d of %d of %d), %d variants each, quad and tri\n", nmodels, shard + 1,
+         nshards, idx, NVAR);
   printf("%-10s %5s %5s %9s %6s %9s | quad: sj min  mean  >=.5   angle  irr    growth\n",
          "variant", "runs", "fail", "count%", "count", "coverage");
   for (int k = 0; k < NVAR; k++) {
@@ -219,6 +224,6 @@ int main(void) {
            fmax(q->cover, t->cover), q->sj_min, q->sj_mean, q->ge05, q->ang, q->irr, 100.0 * q->grow);
     targets(VARIANTS[k].name, q);
   }
-  AQ_CHECK_MSG(nmodels >= 200, "only %d models", nmodels);
+  AQ_CHECK_MSG(idx >= 200 && nmodels * nshards >= idx - nshards, "only %d of %d models", nmodels, idx);
   return aq_test_result("test_metamorphic");
 }
