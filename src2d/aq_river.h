@@ -182,6 +182,56 @@ aq_status aq_river_build_net(const aq_model *tm, const aq_river_map *map,
 
 void aq_river_net_destroy(aq_river_net *net);
 
+/* The river oracle (aq_river_check.c): does the network map every river
+ * node to overland nodes at its position, on both banks, of the MODEL FILE
+ * as read?  It reads only the net, the mesh's coordinates, elements and
+ * domains, and the source model's points, loops, curves and rivers (never
+ * the width map or the boundary that built the net).  Per source reach r
+ * (the net's reaches are the source's, in order):
+ *   all      the 1D nodes run along the source polyline in order: the first
+ *            and last are exactly its first and last points, every point
+ *            of the reach is a 1D node (bit for bit), and every other node
+ *            lies on the edge between the model points around it (a
+ *            curved width-0 edge: on its B-spline), moving forward;
+ *            every entry is a mesh node used by an element of its domain,
+ *            a domain of the source; at a model point the entries' domains
+ *            are exactly the source domains whose loops pass through it.
+ *   width 0  every entry sits exactly at its 1D node; each 1D edge has
+ *            both domains of its source edge (the loop running p->q and
+ *            the one running q->p) among the entries of both its nodes;
+ *            shared: one mesh node per 1D node; split: the two banks of an
+ *            inner 1D node are different mesh nodes.  A reach ending at a
+ *            point of a reach with a width ends at the bank corner on its
+ *            end edge instead of the point itself.
+ *   width W  an entry of a node that is neither a reach end nor a
+ *            junction (source rule of the file comment) lies at W/2 from
+ *            the line of the centreline edge its 1D node lies on (either
+ *            edge at a centreline point), between the mitre lines at that
+ *            edge's inner ends, and on that side's domain; every such node
+ *            has an entry on each side (sign of the cross product).
+ * Tolerances are relative: AQ_COVERAGE_ON_EDGE times the model's bounding
+ * box diagonal for positions on the polyline, AQ_RIVER_CHECK_BANK times W
+ * for the bank offset, each plus a few ulps of the largest coordinate.
+ * Cost: linear in the net and the mesh. */
+#define AQ_RIVER_CHECK_BANK 1e-9
+
+/* Figures of one oracle run (Out; all distances relative). */
+typedef struct aq_river_check {
+  int32_t nnodes;       /* 1D nodes checked                                   */
+  int32_t nentries;     /* overland entries checked                           */
+  int32_t nbank;        /* entries checked at W/2 from the centreline         */
+  double max_on_river;  /* worst distance of a 1D node from its source edge
+                         * (straight edges), over the model's diagonal         */
+  double max_bank;      /* worst |distance - W/2| / W over the nbank entries  */
+} aq_river_check;
+
+/* Check net (built on mesh m) against the model file as read, `source`.
+ * out may be NULL; filled as far as it got also on failure.  AQ_OK, or
+ * AQ_ERR_INTERNAL with d naming the river (file and line of its
+ * statement), the 1D node and what is wrong; AQ_ERR_NOMEM. */
+aq_status aq_river_net_check_model(const aq_river_net *net, const aq_mesh2d *m,
+                                   const aq_model *source, aq_river_check *out, aq_diag *d);
+
 /* Write rivers.json (format in aq_river_json.c) atomically: PATH.tmp-PID,
  * then rename.  AQ_ERR_IO with d filled on failure (no file left behind). */
 aq_status aq_river_write_json(const char *path, const aq_river_net *net, aq_diag *d);
