@@ -142,6 +142,15 @@ static aq_status run_rivers(aq_run *r, aq_diag *d) {
   }
   s = aq_river_build_net(r->p2d.model, &r->p2d.rivers, r->p2d.bnd, r->p2d.mesh, r->river_origin, &r->river_net, d);
   if (s) return s;
+  /* The river oracle: the mapping against the model file as read, not
+   * against the banks and boundary it was built from (linear in the net). */
+  double t0 = now();
+  aq_river_check rc;
+  s = aq_river_net_check_model(r->river_net, r->p2d.mesh, r->source, &rc, d);
+  if (s) return s;
+  aq_run_progress(r, "river check: %d river nodes and %d overland links against the model, on the "
+                  "river within %.1e of the model's size, banks at W/2 within %.1e of W (%.3f s)",
+                  (int)rc.nnodes, (int)rc.nentries, rc.max_on_river, rc.max_bank, now() - t0);
   int32_t nj = 0;
   for (int32_t i = 0; i < r->river_net->nnodes; i++) nj += r->river_net->junction[i];
   aq_run_progress(r, "rivers: %d reaches, %d river nodes (%d at junctions), %d overland links, nodes %s",
