@@ -221,7 +221,8 @@ typedef struct aq_river_check {
   int32_t nentries;     /* overland entries checked                           */
   int32_t nbank;        /* entries checked at W/2 from the centreline         */
   double max_on_river;  /* worst distance of a 1D node from its source edge
-                         * (straight edges), over the model's diagonal         */
+                         * (segment, or B-spline at the projection), over the
+                         * model's bounding-box diagonal                      */
   double max_bank;      /* worst |distance - W/2| / W over the nbank entries  */
 } aq_river_check;
 

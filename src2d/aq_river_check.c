@@ -199,7 +199,13 @@ static int on_edge(ctx *c, int32_t r, int32_t e, const double *x, double *t) {
   double L = hypot(b[0] - a[0], b[1] - a[1]);
   if (md->river_width[r] == 0) {
     cv_edge ce = cv_model_edge(&c->s->g, p, q);
-    if (ce.spl) return cv_edge_locate(&c->s->g, &ce, x, t);
+    if (ce.spl) {
+      if (!cv_edge_locate(&c->s->g, &ce, x, t)) return 0;
+      double y[2];
+      aq_bspline_eval(ce.spl, cv_edge_param(&ce, *t), y);
+      c->out->max_on_river = fmax(c->out->max_on_river, hypot(x[0] - y[0], x[1] - y[1]) / c->s->g.diag);
+      return 1;
+    }
   }
   double dist = seg_locate(a, b, x, t);
   if (!(dist <= c->s->g.tol_on && *t >= -c->s->g.tol_on / L && *t <= 1 + c->s->g.tol_on / L))
@@ -462,6 +468,25 @@ static aq_status check_width(ctx *c, int32_t r, const int32_t *edge, const int32
   return AQ_OK;
 }
 
+/* The junction flags against the source's rule: a node at a model point
+ * (a reach end always stands for its point) is a junction as the point
+ * is; a node between points is none. */
+static aq_status check_junctions(ctx *c, int32_t r, const int32_t *pt) {
+  const aq_model *md = c->s->md;
+  const aq_river_net *net = c->net;
+  int32_t k0 = md->river_start[r], n = md->river_start[r + 1] - k0;
+  int32_t i0 = net->node_start[r], nn = net->node_start[r + 1] - i0;
+  for (int32_t i = 0; i < nn; i++) {
+    int32_t p = i == 0 ? md->river_pts[k0] : i == nn - 1 ? md->river_pts[k0 + n - 1] : pt[i];
+    int want = p >= 0 && src_junction(c->s, p);
+    if ((net->junction[i0 + i] != 0) != want)
+      return FAIL("river '%s': 1D node %d of %d is%s marked a junction, the model says it is%s",
+                  md->river_name[r], (int)i, (int)nn, net->junction[i0 + i] ? "" : " not",
+                  want ? "" : " not");
+  }
+  return AQ_OK;
+}
+
 #undef FAIL
 
 /* ---------------------------------------------------------------------------
@@ -512,6 +537,7 @@ aq_status aq_river_net_check_model(const aq_river_net *net, const aq_mesh2d *m,
   for (int32_t r = 0; r < md->nrivers && !st; r++) {
     st = walk(&c, r, edge, pt);
     if (!st) st = md->river_width[r] > 0 ? check_width(&c, r, edge, pt) : check_zero(&c, r, edge, pt);
+    if (!st) st = check_junctions(&c, r, pt);
     out->nnodes += net->node_start[r + 1] - net->node_start[r];
   }
 done:
