@@ -195,7 +195,9 @@ void aq_river_net_destroy(aq_river_net *net);
  *            curved width-0 edge: on its B-spline), moving forward;
  *            every entry is a mesh node used by an element of its domain,
  *            a domain of the source; at a model point the entries' domains
- *            are exactly the source domains whose loops pass through it.
+ *            are exactly the source domains whose loops pass through it;
+ *            the junction flags follow the junction rule above applied to
+ *            the source (a reach end stands for its point).
  *   width 0  every entry sits exactly at its 1D node; each 1D edge has
  *            both domains of its source edge (the loop running p->q and
  *            the one running q->p) among the entries of both its nodes;
