@@ -206,15 +206,25 @@ void aq_river_net_destroy(aq_river_net *net);
  *            point of a reach with a width ends at the bank corner on its
  *            end edge instead of the point itself.
  *   width W  an entry of a node that is neither a reach end nor a
- *            junction (source rule of the file comment) lies at W/2 from
- *            the line of the centreline edge its 1D node lies on (either
- *            edge at a centreline point), between the mitre lines at that
- *            edge's inner ends, and on that side's domain; every such node
+ *            junction (source rule of the file comment) lies on the bank
+ *            of the centreline edge its 1D node lies on (either edge at a
+ *            centreline point): at W/2 from the edge's line, between the
+ *            bank's corners recomputed from the source (the bank line
+ *            meets the next edge around the point on that side, offset by
+ *            that edge's own half width: a mitre at a bend, the outline
+ *            at a mouth, the next bank at a junction), in that side's
+ *            domain, and the bank node nearest to the 1D node's place
+ *            (fraction along the edge against fraction along the bank:
+ *            no neighbour on the same bank is nearer); every such node
  *            has an entry on each side (sign of the cross product).
  * Tolerances are relative: AQ_COVERAGE_ON_EDGE times the model's bounding
  * box diagonal for positions on the polyline, AQ_RIVER_CHECK_BANK times W
- * for the bank offset, each plus a few ulps of the largest coordinate.
- * Cost: linear in the net and the mesh. */
+ * for the bank offset, each plus a few ulps of the largest coordinate
+ * (plus W/2 (1 - cos turn), at most 5e-7 W/2, at a turn of less than 1e-3
+ * rad, where the mitre is ill-conditioned and the banks use foot points).
+ * Cost: linear in the net and the mesh, plus one pass over a domain's
+ * loops and over the rivers' points per bank corner at a reach end or
+ * junction. */
 #define AQ_RIVER_CHECK_BANK 1e-9
 
 /* Figures of one oracle run (Out; all distances relative). */

@@ -218,8 +218,9 @@ static int on_edge(ctx *c, int32_t r, int32_t e, const double *x, double *t) {
 
 /* Walk the 1D nodes of reach r along the source polyline.  Out: edge[i]
  * the source edge the river edge (i-1, i) lies on (edge[0] = 0), pt[i] the
- * source point node i stands on or -1. */
-static aq_status walk(ctx *c, int32_t r, int32_t *edge, int32_t *pt) {
+ * source point node i stands on or -1, par[i] its place along its edge
+ * (0 at a point). */
+static aq_status walk(ctx *c, int32_t r, int32_t *edge, int32_t *pt, double *par) {
   const aq_model *md = c->s->md;
   const aq_river_net *net = c->net;
   int32_t k0 = md->river_start[r], n = md->river_start[r + 1] - k0;
@@ -234,9 +235,10 @@ static aq_status walk(ctx *c, int32_t r, int32_t *edge, int32_t *pt) {
     const double *x = net->xy + 2 * (i0 + i);
     pt[i] = -1;
     edge[i] = j;
+    par[i] = 0;
     if (i == 0) {
       if (same_xy(x, md->point_xy + 2 * md->river_pts[k0])) { pt[0] = md->river_pts[k0]; continue; }
-      if (soft0 && on_edge(c, r, 0, x, &tprev) && tprev < 1) continue;
+      if (soft0 && on_edge(c, r, 0, x, &tprev) && tprev < 1) { par[0] = tprev; continue; }
       return FAIL("river '%s': the first 1D node (%.10g, %.10g) is not at the reach's first point %d",
                   md->river_name[r], x[0], x[1], (int)md->point_id[md->river_pts[k0]]);
     }
@@ -248,7 +250,7 @@ static aq_status walk(ctx *c, int32_t r, int32_t *edge, int32_t *pt) {
     }
     double t = 0;
     if (j + 1 < n && on_edge(c, r, j, x, &t) && t > tprev && t < 1) {
-      tprev = t;
+      tprev = par[i] = t;
       continue;
     }
     if (j + 1 >= n)
@@ -364,37 +366,6 @@ static aq_status check_zero(ctx *c, int32_t r, const int32_t *edge, const int32_
   return AQ_OK;
 }
 
-/* Width reach: is x within the zone of centreline edge e (between the
- * mitre lines at its inner, non-junction ends)?  Then *dist its distance
- * from the edge's line and *side its side (+1 left, -1 right). */
-static int zone(const ctx *c, int32_t r, int32_t e, const double *x, double *dist, int *side) {
-  const aq_model *md = c->s->md;
-  int32_t k0 = md->river_start[r], n = md->river_start[r + 1] - k0;
-  const double *a = md->point_xy + 2 * md->river_pts[k0 + e];
-  const double *b = md->point_xy + 2 * md->river_pts[k0 + e + 1];
-  double L = hypot(b[0] - a[0], b[1] - a[1]);
-  double u[2] = {(b[0] - a[0]) / L, (b[1] - a[1]) / L};
-  double cr = u[0] * (x[1] - a[1]) - u[1] * (x[0] - a[0]);
-  *dist = fabs(cr);
-  *side = cr > 0 ? 1 : -1;
-  double tol = 2 * c->s->g.tol_on;
-  for (int end = 0; end < 2; end++) {
-    int32_t v = e + end; /* index of the end point in the reach */
-    if (v == 0 || v == n - 1 || src_junction(c->s, md->river_pts[k0 + v])) continue;
-    const double *o = md->point_xy + 2 * md->river_pts[k0 + v + (end ? 1 : -1)];
-    const double *pv = end ? b : a;
-    double lo = hypot(o[0] - pv[0], o[1] - pv[1]);
-    /* the other edge's direction, both pointing forward along the reach */
-    double w[2] = {end ? (o[0] - pv[0]) / lo : (pv[0] - o[0]) / lo,
-                   end ? (o[1] - pv[1]) / lo : (pv[1] - o[1]) / lo};
-    double bis[2] = {u[0] + w[0], u[1] + w[1]};
-    double f = (x[0] - pv[0]) * bis[0] + (x[1] - pv[1]) * bis[1];
-    if (end == 0 && f < -tol * hypot(bis[0], bis[1])) return 0;
-    if (end == 1 && f > tol * hypot(bis[0], bis[1])) return 0;
-  }
-  return 1;
-}
-
 /* Straight-through slack at inner point v of reach r (STRAIGHT_SIN). */
 static double straight_slack(const ctx *c, int32_t r, int32_t v, double h) {
   const aq_model *md = c->s->md;
@@ -409,53 +380,203 @@ static double straight_slack(const ctx *c, int32_t r, int32_t v, double h) {
   return fabs(sn) < STRAIGHT_SIN && cs > 0 ? h * (1 - cs) : 0;
 }
 
-static aq_status check_width(ctx *c, int32_t r, const int32_t *edge, const int32_t *pt) {
+/* Half width of the reach with a width along source edge p-q, 0 if none. */
+static double edge_half_width(const aq_model *md, int32_t p, int32_t q) {
+  for (int32_t r = 0; r < md->nrivers; r++) {
+    if (!(md->river_width[r] > 0)) continue;
+    for (int32_t k = md->river_start[r]; k + 1 < md->river_start[r + 1]; k++)
+      if ((md->river_pts[k] == p && md->river_pts[k + 1] == q) ||
+          (md->river_pts[k] == q && md->river_pts[k + 1] == p))
+        return 0.5 * md->river_width[r];
+  }
+  return 0;
+}
+
+/* Where line a + s u meets line b + t w: 1 and x, or 0 when parallel. */
+static int meet(const double *a, const double *u, const double *b, const double *w, double *x) {
+  double cr = u[0] * w[1] - u[1] * w[0];
+  if (fabs(cr) < STRAIGHT_SIN) return 0;
+  double s = ((b[0] - a[0]) * w[1] - (b[1] - a[1]) * w[0]) / cr;
+  x[0] = a[0] + s * u[0];
+  x[1] = a[1] + s * u[1];
+  return 1;
+}
+
+/* The bank corner of piece e of width reach r at its end `end` (0: point
+ * e, 1: point e+1) on side sd (+1 left, -1 right of the reach), from the
+ * source alone, as the file comment of aq_river_width.c defines it: where
+ * the bank line (the piece offset by h) meets the next edge around the
+ * point on that side offset by its own half width (0 for an interface or
+ * outline edge, h' for an edge of a reach with width W' = 2h'); at an
+ * inner centreline point that edge is the next piece (a mitre), and a
+ * nearly straight turn gives the foot point.  Out: x; returns 0 when the
+ * side's domain has no such edge (x is then the foot point). */
+static int bank_corner(const ctx *c, int32_t r, int32_t e, int end, int sd, double *x) {
+  const aq_model *md = c->s->md;
+  int32_t k0 = md->river_start[r], n = md->river_start[r + 1] - k0;
+  double h = 0.5 * md->river_width[r];
+  int32_t v = e + end, P = md->river_pts[k0 + v], Q = md->river_pts[k0 + e + 1 - end];
+  const double *pp = md->point_xy + 2 * P, *pa = md->point_xy + 2 * md->river_pts[k0 + e];
+  const double *pb = md->point_xy + 2 * md->river_pts[k0 + e + 1];
+  double L = hypot(pb[0] - pa[0], pb[1] - pa[1]);
+  double u[2] = {(pb[0] - pa[0]) / L, (pb[1] - pa[1]) / L};
+  double o1[2] = {pp[0] - sd * h * u[1], pp[1] + sd * h * u[0]};
+  x[0] = o1[0];
+  x[1] = o1[1];
+  int32_t O = -1;
+  double ho = 0, no[2] = {0, 0};
+  if (v > 0 && v < n - 1 && !src_junction(c->s, P)) {
+    O = md->river_pts[k0 + (end ? v + 1 : v - 1)];
+    ho = h;
+    const double *po = md->point_xy + 2 * O;
+    double lo = hypot(po[0] - pp[0], po[1] - pp[1]);
+    double w[2] = {end ? (po[0] - pp[0]) / lo : (pp[0] - po[0]) / lo,
+                   end ? (po[1] - pp[1]) / lo : (pp[1] - po[1]) / lo}; /* forward */
+    no[0] = -sd * w[1];
+    no[1] = sd * w[0];
+  } else {
+    /* the domain on that side, and its loop edge at P other than P-Q */
+    int32_t pa_i = md->river_pts[k0 + e], pb_i = md->river_pts[k0 + e + 1];
+    int32_t D = sd > 0 ? src_left(c->s, pa_i, pb_i) : src_left(c->s, pb_i, pa_i);
+    if (D < 0) return 0;
+    int into = 0; /* 1: the loop runs O -> P, else P -> O */
+    for (int32_t l = md->domain_loop_start[D]; l < md->domain_loop_start[D + 1] && O < 0; l++) {
+      int32_t s0 = md->loop_start[l], len = md->loop_start[l + 1] - s0;
+      for (int32_t k = 0; k < len && O < 0; k++) {
+        if (md->loop_pts[s0 + k] != P) continue;
+        int32_t prev = md->loop_pts[s0 + (k + len - 1) % len], next = md->loop_pts[s0 + (k + 1) % len];
+        if (next == Q) { O = prev; into = 1; }
+        else if (prev == Q) { O = next; into = 0; }
+      }
+    }
+    if (O < 0) return 0;
+    ho = edge_half_width(md, P, O);
+    const double *po = md->point_xy + 2 * O;
+    double lo = hypot(po[0] - pp[0], po[1] - pp[1]);
+    double w[2] = {(po[0] - pp[0]) / lo, (po[1] - pp[1]) / lo}; /* P -> O */
+    double sg = into ? -1 : 1; /* D is left of P->O when the loop runs P->O */
+    no[0] = -sg * w[1];
+    no[1] = sg * w[0];
+  }
+  const double *po = md->point_xy + 2 * O;
+  double o2[2] = {pp[0] + ho * no[0], pp[1] + ho * no[1]};
+  double w2[2] = {po[0] - pp[0], po[1] - pp[1]};
+  double lw = hypot(w2[0], w2[1]);
+  w2[0] /= lw;
+  w2[1] /= lw;
+  double y[2];
+  if (!meet(o1, u, o2, w2, y)) return 1; /* straight through: the foot point */
+  x[0] = y[0];
+  x[1] = y[1];
+  return 1;
+}
+
+/* One centreline piece's banks: corners a (at point e) and b, per side
+ * (0 right, 1 left); ok[side] 0 when a corner could not be placed. */
+typedef struct piece_banks { double a[2][2], b[2][2]; int ok[2]; } piece_banks;
+
+static void piece_banks_make(const ctx *c, int32_t r, int32_t e, piece_banks *pb) {
+  for (int s = 0; s < 2; s++) {
+    int sd = s ? 1 : -1;
+    pb->ok[s] = bank_corner(c, r, e, 0, sd, pb->a[s]) & bank_corner(c, r, e, 1, sd, pb->b[s]);
+  }
+}
+
+/* x on the bank of piece e: distance from the piece's line (*dist), side
+ * (+1 left, -1 right) and fraction along the bank from corner a to b. */
+static void on_bank(const ctx *c, int32_t r, int32_t e, const piece_banks *pb, const double *x,
+                    double *dist, int *side, double *F) {
+  const aq_model *md = c->s->md;
+  int32_t k0 = md->river_start[r];
+  const double *a = md->point_xy + 2 * md->river_pts[k0 + e];
+  const double *b = md->point_xy + 2 * md->river_pts[k0 + e + 1];
+  double L = hypot(b[0] - a[0], b[1] - a[1]);
+  double cr = ((b[0] - a[0]) * (x[1] - a[1]) - (b[1] - a[1]) * (x[0] - a[0])) / L;
+  *dist = fabs(cr);
+  *side = cr > 0 ? 1 : -1;
+  int s = *side > 0;
+  const double *A = pb->a[s], *B = pb->b[s];
+  double bx = B[0] - A[0], by = B[1] - A[1], l2 = bx * bx + by * by;
+  *F = pb->ok[s] && l2 > 0 ? ((x[0] - A[0]) * bx + (x[1] - A[1]) * by) / l2 : 0.5;
+}
+
+static aq_status check_width(ctx *c, int32_t r, const int32_t *edge, const int32_t *pt,
+                             const double *par) {
   const aq_model *md = c->s->md;
   const aq_river_net *net = c->net;
-  int32_t k0 = md->river_start[r], n = md->river_start[r + 1] - k0;
+  const aq_mesh2d *m = c->m;
+  int32_t k0 = md->river_start[r];
   int32_t i0 = net->node_start[r], nn = net->node_start[r + 1] - i0;
   double W = md->river_width[r], h = 0.5 * W;
   double tol0 = AQ_RIVER_CHECK_BANK * W + 64.0 * DBL_EPSILON * c->s->rmax;
   int32_t j = 0; /* model point index of the last point passed */
+  piece_banks pbs[2];
+  int32_t pbe[2] = {-1, -1};
   for (int32_t i = 0; i < nn; i++) {
     int32_t g = i0 + i;
     aq_status st = entries_basic(c, r, i, pt[i]);
     if (st) return st;
     if (pt[i] >= 0 && i > 0) j++;
     if (i == 0 || i == nn - 1 || (pt[i] >= 0 && src_junction(c->s, pt[i]))) continue;
-    /* candidate edges: the one the node is on, or both at a point */
+    /* candidate pieces: the one the node is on, or both at a point; the
+     * node's fraction f along each */
     int32_t cand[2], nc = 0;
-    if (pt[i] >= 0) { cand[nc++] = j - 1; cand[nc++] = j; }
-    else cand[nc++] = edge[i];
+    double fr[2];
+    if (pt[i] >= 0) { cand[0] = j - 1; fr[0] = 1; cand[1] = j; fr[1] = 0; nc = 2; }
+    else { cand[0] = edge[i]; fr[0] = par[i]; nc = 1; }
+    for (int q = 0; q < nc; q++)
+      if (pbe[q] != cand[q]) { piece_banks_make(c, r, cand[q], &pbs[q]); pbe[q] = cand[q]; }
     int has[2] = {0, 0};
     for (int32_t t = net->ov_start[g]; t < net->ov_start[g + 1]; t++) {
-      const double *x = c->m->xy + 2 * net->ov_node[t];
-      int ok = 0, side = 0;
-      double best = INFINITY;
-      for (int32_t q = 0; q < nc && !ok; q++) {
+      int32_t v = net->ov_node[t], dom = net->ov_domain[t];
+      const double *x = m->xy + 2 * v;
+      int ok = 0, side = 0, why = 0; /* why: 1 off W/2, 2 beyond the corners */
+      for (int q = 0; q < nc && !ok; q++) {
         int32_t e = cand[q];
-        double dist;
-        if (!zone(c, r, e, x, &dist, &side)) continue;
+        double dist, F;
+        on_bank(c, r, e, &pbs[q], x, &dist, &side, &F);
         double tol = tol0 + fmax(straight_slack(c, r, e, h), straight_slack(c, r, e + 1, h));
         double err = fabs(dist - h);
-        best = fmin(best, err);
-        if (err > tol) continue;
+        if (err > tol) { why = why ? why : 1; continue; }
+        double lb = hypot(pbs[q].b[side > 0][0] - pbs[q].a[side > 0][0],
+                          pbs[q].b[side > 0][1] - pbs[q].a[side > 0][1]);
+        double tolF = lb > 0 ? tol / lb : 0;
+        if (F < -tolF || F > 1 + tolF) { why = 2; continue; }
         int32_t p0 = md->river_pts[k0 + e], p1 = md->river_pts[k0 + e + 1];
         int32_t want = side > 0 ? src_left(c->s, p0, p1) : src_left(c->s, p1, p0);
-        if (want >= 0 && net->ov_domain[t] != want)
+        if (want >= 0 && dom != want)
           return FAIL("river '%s': 1D node %d of %d: the entry (node %d) on the %s bank of edge %d-%d "
                       "is in domain '%s', the model has '%s' there", md->river_name[r], (int)i,
-                      (int)nn, (int)net->ov_node[t], side > 0 ? "left" : "right",
-                      (int)md->point_id[p0], (int)md->point_id[p1],
-                      md->domain_name[net->ov_domain[t]], md->domain_name[want]);
+                      (int)nn, (int)v, side > 0 ? "left" : "right", (int)md->point_id[p0],
+                      (int)md->point_id[p1], md->domain_name[dom], md->domain_name[want]);
+        /* the bank node nearest to the 1D node's place along the bank: no
+         * neighbour on the same bank is nearer in fraction */
+        double dv = fabs(F - fr[q]);
+        for (int32_t k = c->ne.start[v]; k < c->ne.start[v + 1]; k++) {
+          int32_t el = c->ne.list[k];
+          if (m->elem_domain[el] != dom) continue;
+          for (int jj = 0; jj < 4; jj++) {
+            int32_t u = m->conn[4 * el + jj];
+            if (u < 0 || u == v) continue;
+            double du, Fu;
+            int su;
+            on_bank(c, r, e, &pbs[q], m->xy + 2 * u, &du, &su, &Fu);
+            if (su != side || fabs(du - h) > tol || Fu < -tolF || Fu > 1 + tolF) continue;
+            if (fabs(Fu - fr[q]) < dv - AQ_RIVER_CHECK_BANK)
+              return FAIL("river '%s': 1D node %d of %d (%.10g, %.10g), at %.6f along edge %d-%d, maps "
+                          "to bank node %d at %.6f along its bank, but bank node %d at %.6f is nearer",
+                          md->river_name[r], (int)i, (int)nn, net->xy[2 * g], net->xy[2 * g + 1],
+                          fr[q], (int)md->point_id[p0], (int)md->point_id[p1], (int)v, F, (int)u, Fu);
+          }
+        }
         ok = 1;
         c->out->max_bank = fmax(c->out->max_bank, err / W);
       }
       if (!ok)
         return FAIL("river '%s': 1D node %d of %d (%.10g, %.10g): the entry (node %d at %.10g, %.10g) "
                     "is not on a bank: %s", md->river_name[r], (int)i, (int)nn, net->xy[2 * g],
-                    net->xy[2 * g + 1], (int)net->ov_node[t], x[0], x[1],
-                    isinf(best) ? "outside the centreline edge's reach" : "not at W/2 from the centreline");
+                    net->xy[2 * g + 1], (int)v, x[0], x[1],
+                    why == 2 ? "beyond the bank's corners" : "not at W/2 from the centreline");
       c->out->nbank++;
       has[side > 0] = 1;
     }
@@ -464,7 +585,6 @@ static aq_status check_width(ctx *c, int32_t r, const int32_t *edge, const int32
                   md->river_name[r], (int)i, (int)nn, net->xy[2 * g], net->xy[2 * g + 1],
                   has[1] ? "right" : "left");
   }
-  (void)n;
   return AQ_OK;
 }
 
@@ -522,26 +642,28 @@ aq_status aq_river_net_check_model(const aq_river_net *net, const aq_mesh2d *m,
   ctx c = {net, m, NULL, {NULL, NULL}, out, d};
   src_info s;
   int32_t *edge = NULL, *pt = NULL;
+  double *par = NULL;
   aq_status st = AQ_OK;
   int32_t maxn = 0;
   for (int32_t r = 0; r < md->nrivers; r++)
     if (net->node_start[r + 1] - net->node_start[r] > maxn) maxn = net->node_start[r + 1] - net->node_start[r];
   edge = malloc(((size_t)maxn + 1) * sizeof *edge);
   pt = malloc(((size_t)maxn + 1) * sizeof *pt);
+  par = malloc(((size_t)maxn + 1) * sizeof *par);
   int sok = src_init(&s, md);
   c.s = &s;
-  if (!edge || !pt || !sok || !node_elems_build(m, &c.ne)) {
+  if (!edge || !pt || !par || !sok || !node_elems_build(m, &c.ne)) {
     st = aq_diag_set(d, AQ_ERR_NOMEM, md->path, 0, "out of memory checking the river network");
     goto done;
   }
   for (int32_t r = 0; r < md->nrivers && !st; r++) {
-    st = walk(&c, r, edge, pt);
-    if (!st) st = md->river_width[r] > 0 ? check_width(&c, r, edge, pt) : check_zero(&c, r, edge, pt);
+    st = walk(&c, r, edge, pt, par);
+    if (!st) st = md->river_width[r] > 0 ? check_width(&c, r, edge, pt, par) : check_zero(&c, r, edge, pt);
     if (!st) st = check_junctions(&c, r, pt);
     out->nnodes += net->node_start[r + 1] - net->node_start[r];
   }
 done:
   src_free(&s);
-  free(c.ne.start); free(c.ne.list); free(edge); free(pt);
+  free(c.ne.start); free(c.ne.list); free(edge); free(pt); free(par);
   return st;
 }
