@@ -47,7 +47,8 @@ static void run_free(run *r) {
   memset(r, 0, sizeof *r);
 }
 
-/* The CLI's sequence: width transformation, 2D mesh, split, network. */
+/* The CLI's sequence: width transformation, 2D mesh, split, network,
+ * river oracle. */
 static aq_status run_model_q(aq_model *md, run *r, int quads, aq_diag *d) {
   memset(r, 0, sizeof *r);
   r->md = md;
@@ -59,6 +60,8 @@ static aq_status run_model_q(aq_model *md, run *r, int quads, aq_diag *d) {
   if (!s && quads) s = aq_quad_convert(r->m, r->b, NULL, NULL, d);
   if (!s && r->tm->river_nodes == AQ_RIVER_SPLIT) s = aq_river_split_nodes(r->m, r->b, r->tm, &r->origin, d);
   if (!s) s = aq_river_build_net(r->tm, &r->map, r->b, r->m, r->origin, &r->net, d);
+  /* the river oracle, against the model as read, on every case */
+  if (!s) s = aq_river_net_check_model(r->net, r->m, r->md, NULL, d);
   return s;
 }
 
