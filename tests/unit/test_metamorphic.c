@@ -12,7 +12,8 @@
  * one that moves or scales it.  Quad meshes of every variant are held to
  * the quality targets of test_quad.
  *
- * AQ_META_MANY=N: N polar models instead of 40 (wider sweeps by hand).
+ * AQ_META_MANY=N: N polar models instead of 12 (the largest family; wider
+ * sweeps by hand).
  * Arguments SHARD NSHARDS: run only the models i with i % NSHARDS ==
  * SHARD (ctest runs the sweep as four shards, so both cores work on it).
  */
@@ -178,7 +179,7 @@ int main(int argc, char **argv) {
   worst wq[NVAR], wt[NVAR];
   memset(wq, 0, sizeof wq);
   memset(wt, 0, sizeof wt);
-  int nmodels = 0, npolar = getenv("AQ_META_MANY") ? atoi(getenv("AQ_META_MANY")) : 40, nfam = 27;
+  int nmodels = 0, npolar = getenv("AQ_META_MANY") ? atoi(getenv("AQ_META_MANY")) : 12, nfam = 32;
   int idx = 0; /* model index over files and generated models, for the shards */
   for (int i = 0; i < NFILES; i++) {
     if (idx++ % nshards != shard) continue;
