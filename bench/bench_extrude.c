@@ -5,6 +5,8 @@
  * Prints the extrusion time, the write time with LZ4, zlib and no
  * compression, file sizes, peak memory (getrusage ru_maxrss) and bytes per
  * cell.  Targets: extrusion + LZ4 write <= 5 s, peak <= 150 bytes/cell.
+ * Then times the validators the CLI runs: aq_mesh3d_check and the volume
+ * oracle aq_mesh3d_check_layers.
  *
  * Usage: bench_extrude [output folder (default /tmp)] [nx ny nsub-per-layer]
  */
@@ -16,6 +18,7 @@
 #include <time.h>
 
 #include "aq_extrude.h"
+#include "aq_layer_volume.h"
 #include "aq_vtk.h"
 
 static double now(void) {
@@ -137,6 +140,17 @@ int main(int argc, char **argv) {
   getrusage(RUSAGE_SELF, &ru);
   printf("  aq_mesh3d_check    %8.3f s  cpu %7.3f s  %s, peak now %.1f MB\n", now() - a,
          cpu() - ca, s == AQ_OK ? "ok" : d.msg, ru.ru_maxrss * 1024.0 / 1e6);
+  /* the volume oracle the CLI runs on every 3D mesh */
+  if (s == AQ_OK) {
+    aq_layer_volume lv;
+    a = now(), ca = cpu();
+    s = aq_mesh3d_check_layers(m3, g, &m, &lv, &d);
+    getrusage(RUSAGE_SELF, &ru);
+    printf("  volume oracle      %8.3f s  cpu %7.3f s  %s (max rel error %.1e), peak now %.1f MB\n",
+           now() - a, cpu() - ca, s == AQ_OK ? "ok" : d.msg, lv.max_rel_error,
+           ru.ru_maxrss * 1024.0 / 1e6);
+    aq_layer_volume_free(&lv);
+  }
   aq_mesh3d_destroy(m3);
   aq_mesh2d_destroy(g);
   return s == AQ_OK ? 0 : 1;

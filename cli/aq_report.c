@@ -108,6 +108,31 @@ aq_status aq_report_write(const aq_run *r, const char *path, aq_diag *d) {
     aq_json_kv_int(&j, "pyramids", aq_mesh3d_count_type(m3, AQ_VTK_PYRAMID));
     aq_json_kv_int(&j, "tetrahedra", aq_mesh3d_count_type(m3, AQ_VTK_TETRA));
     aq_json_kv_int(&j, "split_columns", m3->nsplit_columns);
+    if (r->layers.expected) {
+      const aq_layer_volume *v = &r->layers;
+      const aq_model *md = r->p2d.model;
+      aq_json_key(&j, "volume_oracle");
+      aq_json_begin_object(&j);
+      aq_json_kv_double(&j, "expected", v->total_expected);
+      aq_json_kv_double(&j, "mesh", v->total_mesh);
+      aq_json_kv_double(&j, "rel_error", v->total_rel_error);
+      aq_json_kv_double(&j, "max_rel_error", v->max_rel_error);
+      aq_json_key(&j, "layers");
+      aq_json_begin_array(&j);
+      for (int32_t l = 0; l < v->nlayers; l++) {
+        aq_json_begin_object(&j);
+        aq_json_kv_string(&j, "name", md->layer_name[l]);
+        aq_json_kv_int(&j, "material", md->layer_material[l]);
+        aq_json_kv_double(&j, "expected", v->expected[l]);
+        aq_json_kv_double(&j, "mesh", v->mesh[l]);
+        aq_json_kv_double(&j, "rel_error", v->rel_error[l]);
+        aq_json_kv_double(&j, "bound_rel", v->expected[l] != 0 ? v->bound[l] / v->expected[l] : 0);
+        aq_json_kv_int(&j, "cells", v->mesh_cells[l]);
+        aq_json_end_object(&j);
+      }
+      aq_json_end_array(&j);
+      aq_json_end_object(&j);
+    }
     aq_json_end_object(&j);
   }
   if (r->volume) {
@@ -138,6 +163,7 @@ aq_status aq_report_write(const aq_run *r, const char *path, aq_diag *d) {
   aq_json_kv_double(&j, "quads", r->p2d.t_quad);
   aq_json_kv_double(&j, "coverage_check", r->p2d.t_coverage);
   aq_json_kv_double(&j, "layers_3d", r->t_3d);
+  aq_json_kv_double(&j, "layer_volume_check", r->t_layer_check);
   aq_json_kv_double(&j, "volume_check", r->t_volume);
   aq_json_kv_double(&j, "write", r->t_write);
   aq_json_end_object(&j);

@@ -168,11 +168,20 @@ static aq_status run_3d(aq_run *r, aq_diag *d) {
     if (s) return s;
   }
   r->t_3d = now() - t0;
+  /* The volume oracle runs on every 3D mesh, big or not: it is linear
+   * and reads the model's surfaces, not the stack the mesh came from. */
+  t0 = now();
+  s = aq_mesh3d_check_layers(r->mesh3d, r->p2d.mesh, r->p2d.model, &r->layers, d);
+  if (s) return s;
+  r->t_layer_check = now() - t0;
   aq_run_progress(r, "3D: %d cells (%d hexahedra, %d wedges, %d pyramids, %d tetrahedra), %d nodes (%.3f s)",
                   (int)r->mesh3d->ncells, (int)aq_mesh3d_count_type(r->mesh3d, AQ_VTK_HEXAHEDRON),
                   (int)aq_mesh3d_count_type(r->mesh3d, AQ_VTK_WEDGE),
                   (int)aq_mesh3d_count_type(r->mesh3d, AQ_VTK_PYRAMID),
                   (int)aq_mesh3d_count_type(r->mesh3d, AQ_VTK_TETRA), (int)r->mesh3d->nnodes, r->t_3d);
+  aq_run_progress(r, "layers: every layer's volume equals the integral of its thickness from the "
+                  "model's surfaces, error at most %.1e relative (%.3f s)",
+                  r->layers.max_rel_error, r->t_layer_check);
   if (!r->opt.check_volume) return AQ_OK;
   t0 = now();
   aq_run_progress(r, "volume check: tetrahedralising each material region with TetGen ...");
@@ -252,6 +261,7 @@ void aq_run_free(aq_run *r) {
   free(r->river_origin);
   aq_river_net_destroy(r->river_net);
   aq_mesh3d_destroy(r->mesh3d);
+  aq_layer_volume_free(&r->layers);
   aq_volume_check_destroy(r->volume);
   memset(r, 0, sizeof *r);
 }

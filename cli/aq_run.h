@@ -7,6 +7,7 @@
 
 #include "aq_boundary.h"
 #include "aq_extrude.h"
+#include "aq_layer_volume.h"
 #include "aq_model.h"
 #include "aq_pipeline2d.h"
 #include "aq_quad.h"
@@ -39,9 +40,10 @@ typedef struct aq_run {
   int32_t *river_origin;      /* after river-nodes split: node -> original  */
   aq_river_net *river_net;    /* the 1D rivers and their overland nodes     */
   aq_mesh3d *mesh3d;          /* the 3D mesh, when the model has layers     */
+  aq_layer_volume layers;     /* the volume oracle's figures (3D only)      */
   aq_volume_check *volume;    /* volume check figures, with --check-volume  */
   double volume_bound;        /* the relative bound the check was held to   */
-  double t_3d, t_volume, t_write;
+  double t_3d, t_layer_check, t_volume, t_write;
 } aq_run;
 
 /* Print a progress line to stderr unless quiet. */

@@ -6,7 +6,9 @@
 report.json: every domain has an even boundary edge count, every loop an
 even edge count, the kinds are known, and (quad) zero triangles left with
 quad counts that add up; mesh2d.vtu and mesh2d.svg exist and are not
-empty; with --layers, mesh3d.vtu exists.  Exit 1 with a message on the
+empty; with --layers, mesh3d.vtu exists; with a mesh3d block, the volume
+oracle's figures are there, every layer within its bound and the layers'
+cells adding up to the mesh's.  Exit 1 with a message on the
 first broken invariant."""
 import json, os, sys
 
@@ -54,6 +56,18 @@ if elements == "quad":
 else:
     if r["mesh2d"]["quads"] != 0:
         fail("quads in a triangle mesh")
+if "mesh3d" in r:
+    m3 = r["mesh3d"]
+    vo = m3.get("volume_oracle")
+    if not vo or not vo["layers"]:
+        fail("mesh3d without the volume oracle's figures")
+    for l in vo["layers"]:
+        if not (l["mesh"] >= 0 and l["expected"] >= 0 and l["rel_error"] <= l["bound_rel"] <= 2e-9):
+            fail("layer %s: volume %s against %s (rel %s, bound %s)" % (l["name"], l["mesh"], l["expected"], l["rel_error"], l["bound_rel"]))
+    if sum(l["cells"] for l in vo["layers"]) != m3["cells"]:
+        fail("the layers' cells do not add up to the mesh's")
+    if abs(sum(l["mesh"] for l in vo["layers"]) - vo["mesh"]) > 1e-9 * vo["mesh"]:
+        fail("the layers' volumes do not add up to the total")
 if "--rivers" in sys.argv:
     rv = json.load(open(os.path.join(out, "rivers.json")))
     split = rv["river_nodes"] == "split"
