@@ -9,6 +9,7 @@
 
 #include "aq_extrude.h"
 #include "aq_layer_fixture.h"
+#include "aq_layer_volume.h"
 #include "aq_test.h"
 #include "aq_vtk.h"
 
@@ -72,11 +73,22 @@ static aq_mesh2d *grid(int nx, int ny, double w, double h, double jitter, int tr
 
 /* ---- shared checks -------------------------------------------------------- */
 
-/* Validate m3 and return its total volume (every cell volume must be > 0). */
-static double check_all(const aq_mesh3d *m3, const aq_mesh2d *m2) {
+static double oracle_worst = 0.0; /* worst relative error of the volume oracle */
+static int64_t oracle_split = 0;   /* split columns it saw                      */
+
+/* Validate m3 (aq_mesh3d_check and the volume oracle) and return its total volume (every cell volume must be > 0). */
+static double check_all(const aq_mesh3d *m3, const aq_mesh2d *m2, const aq_model *md) {
   aq_diag d;
   aq_status s = aq_mesh3d_check(m3, m2, &d);
   AQ_CHECK_MSG(s == AQ_OK, "%s", d.msg);
+  /* and the volume oracle (extrude/aq_layer_volume.h) against the model */
+  aq_layer_volume lv;
+  s = aq_mesh3d_check_layers(m3, m2, md, &lv, &d);
+  AQ_CHECK_MSG(s == AQ_OK, "volume oracle: %s", d.msg);
+  if (lv.max_rel_error > oracle_worst) oracle_worst = lv.max_rel_error;
+  oracle_split += lv.nsplit_columns;
+  AQ_CHECK(s != AQ_OK || lv.nsplit_columns == m3->nsplit_columns);
+  aq_layer_volume_free(&lv);
   double total = 0, vmin = INFINITY, jmin = INFINITY;
   for (int32_t c = 0; c < m3->ncells; c++) {
     const int32_t *v = m3->conn + m3->offsets[c];
@@ -154,7 +166,7 @@ static void test_hex_stack(void) {
       AQ_CHECK(m3->sublayer[cc] == sub_of[s] && m3->domain[cc] == g->elem_domain[e]);
     }
   double area = 600.0 * 400.0;
-  double total = check_all(m3, g);
+  double total = check_all(m3, g, &F.m);
   AQ_CHECK_MSG(rel(total, area * 12) < 1e-9, "total %.17g", total);
   AQ_CHECK(rel(material_volume(m3, 5), area * 6) < 1e-9);
   AQ_CHECK(rel(material_volume(m3, 6), area * 6) < 1e-9);
@@ -184,7 +196,7 @@ static void test_mixed_planes(void) {
   AQ_CHECK(aq_mesh3d_count_type(m3, AQ_VTK_WEDGE) == 6 * nt);
   AQ_CHECK(aq_mesh3d_count_type(m3, AQ_VTK_HEXAHEDRON) == 6 * nq);
   AQ_CHECK(m3->nnodes == 7 * g->nnodes);
-  double total = check_all(m3, g);
+  double total = check_all(m3, g, &F.m);
   /* integral of (top - base) over the rectangle, centroid (X0+W/2, Y0+H/2) */
   double cx = W / 2, cy = H / 2, area = W * H;
   double want = area * (25 + 0.08 * cx - 0.08 * cy);
@@ -219,7 +231,7 @@ static void test_pinch_out(void) {
     AQ_CHECK(aq_mesh3d_count_type(m3, AQ_VTK_WEDGE) > 0);
     AQ_CHECK(aq_mesh3d_count_type(m3, AQ_VTK_PYRAMID) + aq_mesh3d_count_type(m3, AQ_VTK_TETRA) > 0);
     if (variant != 1) AQ_CHECK(m3->nsplit_columns > 0);
-    double total = check_all(m3, g);
+    double total = check_all(m3, g, &F.m);
     AQ_CHECK_MSG(rel(total, 96.0 * 10) < 1e-9, "variant %d total %.17g", variant, total);
     /* layer B has volume only where it did not pinch; A and C keep the rest */
     double vb = material_volume(m3, 2), va = material_volume(m3, 1), vc = material_volume(m3, 3);
@@ -262,7 +274,7 @@ static void test_pinch_random(void) {
     aq_mesh2d *g = grid(8, 6, 16.0, 12.0, 0.5, trial % 2 ? 3 : 0);
     aq_mesh3d *m3 = build(&F, g, NULL);
     if (!m3) { aq_mesh2d_destroy(g); continue; }
-    double total = check_all(m3, g);
+    double total = check_all(m3, g, &F.m);
     double want = 16.0 * 12.0 * (13 + 0.07 * 8 - 0.07 * 6);
     AQ_CHECK_MSG(rel(total, want) < 1e-9, "trial %d: %.17g vs %.17g", trial, total, want);
     for (int t = 10; t <= 14; t++) seen[t] += aq_mesh3d_count_type(m3, t) > 0;
@@ -443,7 +455,7 @@ static void test_zero_thickness(void) {
   aq_mesh3d *m3 = build(&F, g, &st);
   if (!m3) { aq_mesh2d_destroy(g); return; }
   AQ_CHECK(st->has_coincident && m3->nsplit_columns == 0);
-  double total = check_all(m3, g);
+  double total = check_all(m3, g, &F.m);
   AQ_CHECK_MSG(rel(total, 24.0 * 10) < 1e-9, "%.17g", total);
   AQ_CHECK(material_volume(m3, 4) == 0.0);
   for (int32_t cc = 0; cc < m3->ncells; cc++) AQ_CHECK(m3->material[cc] != 4);
@@ -495,7 +507,7 @@ static void test_raster_extrusion(void) {
     if (st) AQ_CHECK(aq_extrude(g, st, &m3, &d) == AQ_OK);
     if (m3) {
       AQ_CHECK(st->any_raster && st->npinched > 0);
-      double total = check_all(m3, g);
+      double total = check_all(m3, g, &F.m);
       AQ_CHECK(total > 0);
       aq_volume_check *vc = NULL;
       s = aq_volume_check_run(m3, &vc, &d);
@@ -544,5 +556,7 @@ int main(void) {
   test_crossing();
   test_zero_thickness();
   test_raster_extrusion();
+  printf("test_extrude: volume oracle worst relative error %.2e, %lld split columns seen\n",
+         oracle_worst, (long long)oracle_split);
   return aq_test_result("test_extrude");
 }
