@@ -95,7 +95,9 @@ int32_t aq_mesh3d_count_type(const aq_mesh3d *m, int type);
  * two cells, with the same nodes in opposite order, and every unshared
  * face lies on the top, the bottom or a lateral boundary face of the
  * model).  AQ_OK or AQ_ERR_INTERNAL with d naming the first bad cell.
- * m2: the 2D mesh it was extruded from (for the lateral boundary). */
+ * m2: the 2D mesh it was extruded from (for the lateral boundary).
+ * It does not compare the mesh with the model's layers: the volume
+ * oracle aq_mesh3d_check_layers (aq_layer_volume.h) does. */
 aq_status aq_mesh3d_check(const aq_mesh3d *m, const aq_mesh2d *m2, aq_diag *d);
 
 /* --- cell geometry (aq_volume.c) ---------------------------------------- */
