@@ -333,28 +333,40 @@ static void expect_element(work *W, const aq_mesh2d *m2, const aq_model *md, int
   }
 }
 
-/* Find the element whose column holds a cell over the distinct 2D nodes
- * v[0..nv) (nv 3 or 4); -1 if none.  A 3-node footprint inside a quad
- * must be a half of the split the rule chose. */
-static int32_t find_column(const work *W, const aq_mesh2d *m2, const int32_t *v, int nv) {
-  for (int32_t t = W->n2e_start[v[0]]; t < W->n2e_start[v[0] + 1]; t++) {
-    int32_t e = W->n2e[t];
-    const int32_t *q = m2->conn + 4 * (size_t)e;
-    int env = q[3] < 0 ? 3 : 4, found = 0;
-    unsigned present = 0;
-    for (int a = 0; a < nv; a++)
-      for (int k = 0; k < env; k++)
-        if (q[k] == v[a]) {
-          present |= 1u << k;
-          found++;
-        }
-    if (found != nv) continue;
-    if (nv == env) return e;
-    if (env == 4 && nv == 3 && W->split[e]) {
-      int a0 = W->split[e] == 1 ? 0 : 1;
-      if ((present >> a0 & 1) && (present >> (a0 + 2) & 1)) return e;
-    }
+/* 1 if the column (or, for a split quad, a half column) of element e
+ * stands on exactly the distinct 2D nodes v[0..nv) (nv 3 or 4): all of
+ * e's nodes, or the three of one half of the split the rule chose. */
+static int column_fits(const work *W, const aq_mesh2d *m2, int32_t e, const int32_t *v, int nv) {
+  const int32_t *q = m2->conn + 4 * (size_t)e;
+  int env = q[3] < 0 ? 3 : 4, found = 0;
+  unsigned present = 0;
+  for (int a = 0; a < nv; a++)
+    for (int k = 0; k < env; k++)
+      if (q[k] == v[a]) {
+        present |= 1u << k;
+        found++;
+      }
+  if (found != nv) return 0;
+  if (nv == env) return 1;
+  if (env == 4 && nv == 3 && W->split[e]) {
+    int a0 = W->split[e] == 1 ? 0 : 1;
+    return (present >> a0 & 1) && (present >> (a0 + 2) & 1);
   }
+  return 0;
+}
+
+/* The element whose column holds a cell over the distinct 2D nodes
+ * v[0..nv); -1 if none.  In a valid 2D mesh at most one element fits, so
+ * trying first the element after the previous cell's (and that one
+ * itself, for the second half of a split column) changes nothing but the
+ * speed: cells listed column by column then read the 2D mesh in order. */
+static int32_t find_column(const work *W, const aq_mesh2d *m2, const int32_t *v, int nv,
+                           int32_t hint) {
+  if (hint >= 0 && hint < m2->nelems && column_fits(W, m2, hint, v, nv)) return hint;
+  if (hint + 1 >= 0 && hint + 1 < m2->nelems && column_fits(W, m2, hint + 1, v, nv))
+    return hint + 1;
+  for (int32_t t = W->n2e_start[v[0]]; t < W->n2e_start[v[0] + 1]; t++)
+    if (column_fits(W, m2, W->n2e[t], v, nv)) return W->n2e[t];
   return -1;
 }
 
@@ -473,8 +485,21 @@ aq_status aq_mesh3d_check_layers(const aq_mesh3d *m3, const aq_mesh2d *m2,
   for (int32_t i = nn; i > 0; i--) W.n2e_start[i] = W.n2e_start[i - 1];
   W.n2e_start[0] = 0;
 
-  /* 3. the cells: each in one column, volumes per layer */
+  /* 3. the nodes: each vertically over its 2D node (one sequential pass,
+   * so the cells below need not look at 2D coordinates again) */
+  for (int32_t n = 0; n < m3->nnodes; n++) {
+    int32_t i = m3->node2d[n];
+    if (i < 0 || i >= nn || m3->xyz[3 * (size_t)n] != m2->xy[2 * (size_t)i] ||
+        m3->xyz[3 * (size_t)n + 1] != m2->xy[2 * (size_t)i + 1]) {
+      st = aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), 0,
+                       "volume check: 3D node %d does not lie over its 2D node %d", (int)n,
+                       (int)i);
+      goto done;
+    }
+  }
+  /* 4. the cells: each in one column, volumes per layer */
   ksum tot_mesh = {0, 0};
+  int32_t hint = -1;
   for (int32_t c = 0; c < m3->ncells; c++) {
     int type = m3->types[c], nv3 = aq_cell_nnodes(type);
     int32_t l = m3->layer[c];
@@ -499,20 +524,19 @@ aq_status aq_mesh3d_check_layers(const aq_mesh3d *m3, const aq_mesh2d *m2,
     int nd = 0;
     for (int k = 0; k < nv3; k++) {
       int32_t n = cn[k];
-      int32_t i = n >= 0 && n < m3->nnodes ? m3->node2d[n] : -1;
-      if (i < 0 || i >= nn || m3->xyz[3 * (size_t)n] != m2->xy[2 * (size_t)i] ||
-          m3->xyz[3 * (size_t)n + 1] != m2->xy[2 * (size_t)i + 1]) {
+      if (n < 0 || n >= m3->nnodes) {
         st = aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), md->layer_line[l],
-                         "volume check: cell %d of layer '%s': node %d does not lie over "
-                         "a 2D node",
+                         "volume check: cell %d of layer '%s' has a bad node index %d",
                          (int)c, md->layer_name[l], (int)n);
         goto done;
       }
+      int32_t i = m3->node2d[n];
       int seen = 0;
       for (int a = 0; a < nd; a++) seen |= v[a] == i;
       if (!seen) v[nd++] = i;
     }
-    int32_t e = nd == 3 || nd == 4 ? find_column(&W, m2, v, nd) : -1;
+    int32_t e = nd == 3 || nd == 4 ? find_column(&W, m2, v, nd, hint) : -1;
+    hint = e;
     if (e < 0 || m2->elem_domain[e] != m3->domain[c]) {
       st = aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), md->layer_line[l],
                        "volume check: cell %d of layer '%s' (domain %d) stands on %d 2D "
@@ -530,7 +554,7 @@ aq_status aq_mesh3d_check_layers(const aq_mesh3d *m3, const aq_mesh2d *m2,
                                   : tri_area(m2, v[0], v[1], v[2]));
   }
 
-  /* 4. compare: volumes per layer, cells and footprints per sublayer,
+  /* 5. compare: volumes per layer, cells and footprints per sublayer,
    * the total */
   const double eps = DBL_EPSILON;
   for (int32_t l = 0; l < nl; l++) {
