@@ -52,7 +52,9 @@
  *
  * Cost: linear in the 3D mesh: one pass over the 2D nodes x layers, one
  * over the 2D elements x sublayers, one over the cells (a cell volume
- * each, as aq_mesh3d_volumes), plus reading each raster surface once.
+ * each, as aq_mesh3d_volumes), plus reading each raster surface once:
+ * 7.1-7.7 s of CPU on 10 million hexahedra (bench_extrude), three
+ * quarters of it in aq_cell_volume.
  */
 #ifndef AQ_LAYER_VOLUME_H
 #define AQ_LAYER_VOLUME_H
