@@ -71,14 +71,14 @@ static aq_status eval_chain(const aq_model *md, const aq_mesh2d *m2, double *S, 
       aq_status st = path ? aq_raster_open(path, &r, &rd) : AQ_ERR_MODEL;
       if (st != AQ_OK)
         return aq_diag_set(d, st, mpath(md), md->surface_line[s],
-                           "volume check: surface '%s': cannot read its raster: %s",
+                           "layer volume check: surface '%s': cannot read its raster: %s",
                            md->surface_name[s], rd.msg[0] ? rd.msg : aq_strerror(st));
       for (int32_t i = 0; i < nn; i++) {
         double x = m2->xy[2 * (size_t)i], y = m2->xy[2 * (size_t)i + 1];
         if (aq_raster_sample(r, x, y, &S[(size_t)i * w + (size_t)j]) != AQ_RASTER_INSIDE) {
           aq_raster_close(r);
           return aq_diag_set(d, AQ_ERR_LAYERS, mpath(md), md->surface_line[s],
-                             "volume check: surface '%s': its raster has no value at "
+                             "layer volume check: surface '%s': its raster has no value at "
                              "(x, y) = (%.9g, %.9g)",
                              md->surface_name[s], x, y);
         }
@@ -86,7 +86,7 @@ static aq_status eval_chain(const aq_model *md, const aq_mesh2d *m2, double *S, 
       aq_raster_close(r);
     } else {
       return aq_diag_set(d, AQ_ERR_ARG, mpath(md), md->surface_line[s],
-                         "volume check: surface '%s' has an unknown kind", md->surface_name[s]);
+                         "layer volume check: surface '%s' has an unknown kind", md->surface_name[s]);
     }
   }
   return AQ_OK;
@@ -375,7 +375,7 @@ aq_status aq_mesh3d_check_layers(const aq_mesh3d *m3, const aq_mesh2d *m2,
   if (out) memset(out, 0, sizeof *out);
   if (!m3 || !m2 || !md || md->nlayers < 1 || m3->nnodes2d != m2->nnodes)
     return aq_diag_set(d, AQ_ERR_ARG, NULL, 0,
-                       "volume check: no mesh or model, no layers, or a 3D mesh not "
+                       "layer volume check: no mesh or model, no layers, or a 3D mesh not "
                        "extruded from this 2D mesh");
   int32_t nl = md->nlayers, nn = m2->nnodes, ne = m2->nelems;
   int64_t nsub64 = 0;
@@ -384,13 +384,13 @@ aq_status aq_mesh3d_check_layers(const aq_mesh3d *m3, const aq_mesh2d *m2,
     if (a < 0 || a >= md->nsurfaces || b < 0 || b >= md->nsurfaces ||
         md->layer_sublayers[l] < 1)
       return aq_diag_set(d, AQ_ERR_ARG, mpath(md), md->layer_line[l],
-                         "volume check: layer '%s' has a bad surface or sublayer count",
+                         "layer volume check: layer '%s' has a bad surface or sublayer count",
                          md->layer_name[l]);
     nsub64 += md->layer_sublayers[l];
   }
   if (nsub64 + 1 != m3->nlevels)
     return aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), 0,
-                       "volume check: the 3D mesh has %d levels, the model's layers %lld",
+                       "layer volume check: the 3D mesh has %d levels, the model's layers %lld",
                        (int)m3->nlevels, (long long)(nsub64 + 1));
   int32_t nsub = (int32_t)nsub64;
   aq_layer_volume R = {0}, *V = out ? out : &R;
@@ -447,7 +447,7 @@ aq_status aq_mesh3d_check_layers(const aq_mesh3d *m3, const aq_mesh2d *m2,
     int32_t bad = pinch_rule(s, nl, T, W.thin);
     if (bad) {
       st = aq_diag_set(d, AQ_ERR_LAYERS, mpath(md), md->layer_line[bad - 1],
-                       "volume check: at (x, y) = (%.9g, %.9g) the bottom of %s '%s' lies "
+                       "layer volume check: at (x, y) = (%.9g, %.9g) the bottom of %s '%s' lies "
                        "above its top",
                        m2->xy[2 * (size_t)i], m2->xy[2 * (size_t)i + 1],
                        T < 0.0 ? "layer" : "the model, in its last layer",
@@ -464,7 +464,7 @@ aq_status aq_mesh3d_check_layers(const aq_mesh3d *m3, const aq_mesh2d *m2,
     for (int k = 0; k < 4; k++)
       if ((k < 3 || q[3] >= 0) && (q[k] < 0 || q[k] >= nn)) {
         st = aq_diag_set(d, AQ_ERR_ARG, NULL, 0,
-                         "volume check: 2D element %d has a bad node index", (int)e);
+                         "layer volume check: 2D element %d has a bad node index", (int)e);
         goto done;
       }
     area2d += q[3] < 0 ? tri_area(m2, q[0], q[1], q[2]) : quad_area(m2, q);
@@ -492,7 +492,7 @@ aq_status aq_mesh3d_check_layers(const aq_mesh3d *m3, const aq_mesh2d *m2,
     if (i < 0 || i >= nn || m3->xyz[3 * (size_t)n] != m2->xy[2 * (size_t)i] ||
         m3->xyz[3 * (size_t)n + 1] != m2->xy[2 * (size_t)i + 1]) {
       st = aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), 0,
-                       "volume check: 3D node %d does not lie over its 2D node %d", (int)n,
+                       "layer volume check: 3D node %d does not lie over its 2D node %d", (int)n,
                        (int)i);
       goto done;
     }
@@ -507,7 +507,7 @@ aq_status aq_mesh3d_check_layers(const aq_mesh3d *m3, const aq_mesh2d *m2,
     if (nv3 == 0 || m3->offsets[c + 1] - m3->offsets[c] != nv3 || l < 0 || l >= nl ||
         m3->sublayer[c] < 0 || m3->sublayer[c] >= md->layer_sublayers[l]) {
       st = aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), 0,
-                       "volume check: cell %d has type %d, layer %d, sublayer %d: not a "
+                       "layer volume check: cell %d has type %d, layer %d, sublayer %d: not a "
                        "cell of the model's layers",
                        (int)c, type, (int)l, (int)m3->sublayer[c]);
       goto done;
@@ -515,7 +515,7 @@ aq_status aq_mesh3d_check_layers(const aq_mesh3d *m3, const aq_mesh2d *m2,
     int32_t g = W.lay_sub0[l] + m3->sublayer[c];
     if (m3->material[c] != md->layer_material[l]) {
       st = aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), md->layer_line[l],
-                       "volume check: cell %d of layer '%s' has material %d, the layer %d",
+                       "layer volume check: cell %d of layer '%s' has material %d, the layer %d",
                        (int)c, md->layer_name[l], (int)m3->material[c],
                        (int)md->layer_material[l]);
       goto done;
@@ -526,7 +526,7 @@ aq_status aq_mesh3d_check_layers(const aq_mesh3d *m3, const aq_mesh2d *m2,
       int32_t n = cn[k];
       if (n < 0 || n >= m3->nnodes) {
         st = aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), md->layer_line[l],
-                         "volume check: cell %d of layer '%s' has a bad node index %d",
+                         "layer volume check: cell %d of layer '%s' has a bad node index %d",
                          (int)c, md->layer_name[l], (int)n);
         goto done;
       }
@@ -539,7 +539,7 @@ aq_status aq_mesh3d_check_layers(const aq_mesh3d *m3, const aq_mesh2d *m2,
     hint = e;
     if (e < 0 || m2->elem_domain[e] != m3->domain[c]) {
       st = aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), md->layer_line[l],
-                       "volume check: cell %d of layer '%s' (domain %d) stands on %d 2D "
+                       "layer volume check: cell %d of layer '%s' (domain %d) stands on %d 2D "
                        "nodes that are %s",
                        (int)c, md->layer_name[l], (int)m3->domain[c], nd,
                        e < 0 ? "no 2D element's column (or half column)"
@@ -582,7 +582,7 @@ aq_status aq_mesh3d_check_layers(const aq_mesh3d *m3, const aq_mesh2d *m2,
   for (int32_t l = 0; l < nl; l++)
     if (!(fabs(V->mesh[l] - V->expected[l]) <= V->bound[l])) {
       st = aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), md->layer_line[l],
-                       "volume check: layer '%s': its cells hold a volume of %.12g, the "
+                       "layer volume check: layer '%s': its cells hold a volume of %.12g, the "
                        "model's surfaces give %.12g (relative difference %.3e, bound %.3e)",
                        md->layer_name[l], V->mesh[l], V->expected[l], V->rel_error[l],
                        V->bound[l] / fmax(fabs(V->expected[l]), DBL_MIN));
@@ -594,7 +594,7 @@ aq_status aq_mesh3d_check_layers(const aq_mesh3d *m3, const aq_mesh2d *m2,
     double ae = kval(&W.area_exp[g]), am = kval(&W.area_mesh[g]);
     if (W.cells_exp[g] != W.cells_mesh[g] || !(fabs(ae - am) <= abnd)) {
       st = aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), md->layer_line[l],
-                       "volume check: layer '%s', sublayer %d: %lld cells over %.12g of the "
+                       "layer volume check: layer '%s', sublayer %d: %lld cells over %.12g of the "
                        "2D mesh, the columns with thickness there need %lld cells over %.12g",
                        md->layer_name[l], (int)(g - W.lay_sub0[l]), (long long)W.cells_mesh[g],
                        am, (long long)W.cells_exp[g], ae);
@@ -604,7 +604,7 @@ aq_status aq_mesh3d_check_layers(const aq_mesh3d *m3, const aq_mesh2d *m2,
   double tb = AQ_LAYER_VOLUME_REL * fabs(V->total_expected) + 64.0 * eps * tot_bnd;
   if (!(fabs(V->total_mesh - V->total_expected) <= tb))
     st = aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), 0,
-                     "volume check: the cells hold a volume of %.12g, the model's top and "
+                     "layer volume check: the cells hold a volume of %.12g, the model's top and "
                      "bottom surfaces enclose %.12g (relative difference %.3e)",
                      V->total_mesh, V->total_expected, V->total_rel_error);
 done:
