@@ -89,10 +89,10 @@ void aq_domain_order_invert(const int32_t *order, int32_t n, int32_t *inv) {
 
 /* Loops regrouped in the new domain order: CSR loop_start/loop_nodes (or
  * loop_pts) with per-loop arrays moved along.  dls: domain_loop_start.
- * Per-loop payloads: up to three int32 arrays and one int8 array. */
+ * Per-loop payloads: one int32 and one int8 array (either may be NULL). */
 typedef struct loops_view {
   int32_t *dls, *start, *items;
-  int32_t *per32[3];
+  int32_t *per32;
   int8_t *per8;
 } loops_view;
 
@@ -112,7 +112,7 @@ static aq_status permute_loops(loops_view v, int32_t nd, const int32_t *order) {
     for (int32_t l = v.dls[dom]; l < v.dls[dom + 1]; l++, l2++) {
       st[l2] = w;
       for (int32_t i = v.start[l]; i < v.start[l + 1]; i++) it[w++] = v.items[i];
-      for (int a = 0; a < 3; a++) if (v.per32[a]) p32[3 * l2 + a] = v.per32[a][l];
+      if (v.per32) p32[l2] = v.per32[l];
       if (v.per8) p8[l2] = v.per8[l];
     }
   }
@@ -122,7 +122,7 @@ static aq_status permute_loops(loops_view v, int32_t nd, const int32_t *order) {
   memcpy(v.start, st, ((size_t)nl + 1) * sizeof *st);
   memcpy(v.items, it, (size_t)nit * sizeof *it);
   for (int32_t l = 0; l < nl; l++) {
-    for (int a = 0; a < 3; a++) if (v.per32[a]) v.per32[a][l] = p32[3 * l + a];
+    if (v.per32) v.per32[l] = p32[l];
     if (v.per8) v.per8[l] = p8[l];
   }
   free(dls); free(st); free(it); free(p32); free(p8);
@@ -150,7 +150,7 @@ aq_status aq_model_permute_domains(aq_model *m, const int32_t *order) {
   int32_t *newi = malloc(((size_t)nd + 1) * sizeof *newi);
   if (!newi) return AQ_ERR_NOMEM;
   aq_domain_order_invert(order, nd, newi);
-  loops_view v = {m->domain_loop_start, m->loop_start, m->loop_pts, {m->loop_line, NULL, NULL}, NULL};
+  loops_view v = {m->domain_loop_start, m->loop_start, m->loop_pts, m->loop_line, NULL};
   aq_status s = permute_loops(v, nd, order);
   if (!s) s = aq_domain_permute_values(m->domain_name, sizeof *m->domain_name, nd, order);
   if (!s) s = aq_domain_permute_values(m->domain_material, sizeof *m->domain_material, nd, order);
@@ -166,7 +166,7 @@ aq_status aq_boundary_permute_domains(aq_boundary *b, const int32_t *order) {
   if (!newi) return AQ_ERR_NOMEM;
   aq_domain_order_invert(order, nd, newi);
   loops_view v = {b->domain_loop_start, b->loop_start, b->loop_nodes,
-                  {b->loop_parity_points, NULL, NULL}, b->loop_kind};
+                  b->loop_parity_points, b->loop_kind};
   aq_status s = permute_loops(v, nd, order);
   if (!s) {
     renumber(b->edge_left, b->nedges, newi);

@@ -194,15 +194,7 @@ int main(int argc, char **argv) {
     uint64_t seed = 5000 + (uint64_t)i;
     int fam = i < npolar ? -1 : (i - npolar) / nfam;
     char *t = NULL, name[64];
-    switch (fam) {
-    case -1: t = aq_randmodel_polar(seed); break;
-    case 0: t = aq_randmodel_grid(seed, 3, 2); break;
-    case 1: t = aq_randmodel_touching(seed); break;
-    case 2: t = aq_randmodel_holes(seed, 3); break;
-    case 3: t = aq_randmodel_strip(seed); break;
-    case 4: t = aq_randmodel_grid(seed, 4, 4); break;
-    default: t = aq_randmodel_holes(seed, 1); break;
-    }
+    t = aq_randmodel_family(fam, seed); /* (families -1 to 5: all but the big grid and graded) */
     snprintf(name, sizeof name, "family%d-seed%d", fam, (int)seed);
     AQ_CHECK(t != NULL);
     if (!t) continue;

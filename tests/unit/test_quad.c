@@ -328,17 +328,7 @@ static void pipeline_tests(void) {
     char name[64], *t;
     int fam = i < npolar ? -1 : i == npolar ? 7 : (i - npolar - 1) / nfam;
     uint64_t seed = seed0 + (uint64_t)(i < npolar ? i : i == npolar ? npolar + 5 : (i - npolar - 1) % nfam);
-    switch (fam) {
-    case -1: t = aq_randmodel_polar(seed); break;
-    case 0: t = aq_randmodel_grid(seed, 3, 2); break;
-    case 1: t = aq_randmodel_touching(seed); break;
-    case 2: t = aq_randmodel_holes(seed, 3); break;
-    case 3: t = aq_randmodel_strip(seed); break;
-    case 4: t = aq_randmodel_grid(seed, 4, 4); break;
-    case 5: t = aq_randmodel_holes(seed, 1); break;
-    case 6: t = aq_randmodel_grid(seed, 6, 6); break;
-    default: t = aq_randmodel_graded(seed); break;
-    }
+    t = aq_randmodel_family(fam, seed);
     snprintf(name, sizeof name, "rand%d", i);
     if (!t) continue;
     /* AQ_QUAD_ONLY=randN: that model alone (debugging) */

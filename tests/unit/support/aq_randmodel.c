@@ -471,3 +471,18 @@ aq_status aq_randmodel_polar_model(uint64_t seed, aq_model **out, char **text, i
   if (rejected) *rejected = rej;
   return st;
 }
+
+char *aq_randmodel_family(int family, uint64_t seed) {
+  switch (family) {
+  case -1: return aq_randmodel_polar(seed);
+  case 0: return aq_randmodel_grid(seed, 3, 2);
+  case 1: return aq_randmodel_touching(seed);
+  case 2: return aq_randmodel_holes(seed, 3);
+  case 3: return aq_randmodel_strip(seed);
+  case 4: return aq_randmodel_grid(seed, 4, 4);
+  case 5: return aq_randmodel_holes(seed, 1);
+  case 6: return aq_randmodel_grid(seed, 6, 6);
+  case 7: return aq_randmodel_graded(seed);
+  default: return NULL;
+  }
+}

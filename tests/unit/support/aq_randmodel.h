@@ -35,6 +35,11 @@ char *aq_randmodel_holes(uint64_t seed, int nholes);
 char *aq_randmodel_strip(uint64_t seed);
 char *aq_randmodel_graded(uint64_t seed);
 
+/* The families by number, as the sweeps of the tests walk them: -1 polar,
+ * 0 grid 3x2, 1 touching, 2 holes(3), 3 strip, 4 grid 4x4, 5 holes(1),
+ * 6 grid 6x6, 7 graded (the large one).  NULL for another number. */
+char *aq_randmodel_family(int family, uint64_t seed);
+
 /* Polar model for `seed` parsed by aq_model_parse.  If the parser rejects
  * a generated text, the generator is retried with derived seeds (up to 20
  * times); *rejected (may be NULL) receives the number of rejected texts.
