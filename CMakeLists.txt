@@ -74,10 +74,28 @@ message(STATUS "aqmesh: VTK=${AQ_WITH_VTK_FOUND} TetGen=${AQ_WITH_TETGEN_FOUND} 
 # --- modules ------------------------------------------------------------------
 # The predicates must never be compiled with fast-math or FP contraction:
 # their error bounds assume every operation is rounded once.
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src2d/aq_predicates.c
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src2d/core/aq_predicates.c
   PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-fast-math;-fexcess-precision=standard")
 
-aq_module(aq_src2d src2d)
+# src2d/: one folder per stage, from the core up (each uses only those
+# before it): core (status, types, predicates, B-splines), model (the
+# reader), boundary (geometry analysis, discretisation, feature size,
+# parity), tri (Delaunay), quad (the all-quad conversion), river (banks,
+# split nodes, the 1D network), check (the mesh validator and the
+# coverage oracle), pipeline (the model's frame, the canonical domain
+# order, the 2D pipeline).
+set(AQ_SRC2D_STAGES core model boundary tri quad river check pipeline)
+set(src2d_srcs)
+set(src2d_dirs)
+foreach(stage ${AQ_SRC2D_STAGES})
+  file(GLOB stage_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src2d/${stage}/*.c)
+  list(APPEND src2d_srcs ${stage_srcs})
+  list(APPEND src2d_dirs ${CMAKE_CURRENT_SOURCE_DIR}/src2d/${stage})
+endforeach()
+add_library(aq_src2d STATIC ${src2d_srcs})
+target_include_directories(aq_src2d PUBLIC ${src2d_dirs})
+target_compile_options(aq_src2d PRIVATE ${AQ_WARN})
+target_compile_definitions(aq_src2d PRIVATE _POSIX_C_SOURCE=200809L)
 target_link_libraries(aq_src2d PUBLIC m)
 
 aq_module(aq_layers layers)

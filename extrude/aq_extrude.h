@@ -19,11 +19,11 @@
  * Cell node order is VTK's (checked against vtkCellValidator: every cell
  * is valid and has positive volume in VTK's own convention):
  *   VTK_HEXAHEDRON  bottom 0,1,2,3 = 2D nodes 0,1,2,3 (CCW from +z), top
- *                   4..7 above them (as in src2d/aq_types.h).
+ *                   4..7 above them (as in src2d/core/aq_types.h).
  *   VTK_WEDGE       bottom 0,1,2 = 2D nodes 0,2,1, top 3,4,5 above them.
  *                   NOTE: VTK wants the triangle 0,1,2 to face *away* from
  *                   3,4,5, i.e. clockwise from +z when 3,4,5 lie above; the
- *                   CCW bottom drawn in src2d/aq_types.h is an inverted
+ *                   CCW bottom drawn in src2d/core/aq_types.h is an inverted
  *                   wedge for VTK (negative volume), so the extrusion
  *                   reverses the triangle.
  *   VTK_PYRAMID     base 0,1,2,3 with its normal (right-hand rule) towards
@@ -65,7 +65,7 @@ typedef struct aq_mesh3d {
   int32_t *node2d;      /* [nnodes] 2D node under the node                  */
   int32_t *node_level;  /* [nnodes] level (topmost of a merged run)         */
   int32_t ncells;
-  uint8_t *types;       /* [ncells] VTK cell ids (src2d/aq_types.h)         */
+  uint8_t *types;       /* [ncells] VTK cell ids (src2d/core/aq_types.h)         */
   int32_t *offsets;     /* [ncells+1] offsets[0] = 0                        */
   int32_t *conn;        /* [offsets[ncells]] node indices, VTK order        */
   int32_t *material;    /* [ncells] "MaterialIDs": the layer's material     */

@@ -76,7 +76,7 @@ int aq_vtk_read_grid_find(const aq_vtk_read_grid *g, const char *name, int is_po
 
 struct aq_mesh2d;
 
-/* Write a 2D mesh (src2d/aq_types.h) as a .vtu: points at z = 0,
+/* Write a 2D mesh (src2d/core/aq_types.h) as a .vtu: points at z = 0,
  * VTK_TRIANGLE / VTK_QUAD cells, cell data "DomainIDs" (Int32, the
  * element's domain) and, when domain_material is not NULL, "MaterialIDs"
  * (Int32, domain_material[domain]).  In: m, domain_material[m->ndomains]

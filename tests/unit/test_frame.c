@@ -1,4 +1,4 @@
-/* test_frame.c -- the model's own frame (src2d/aq_frame.h).
+/* test_frame.c -- the model's own frame (src2d/pipeline/aq_frame.h).
  *
  * 1. Canonical bits: for random polar models and for each transform of
  *    issue 14 (translations by (1e6, -5e6) and (-3e5, 2.7e6), scales 1e-3

@@ -53,7 +53,7 @@ enum {
 
 /* What a 2D node is tied to.  Boundary nodes keep their geometry during
  * smoothing: fixed nodes never move; segment nodes move only along their
- * segment (aq_boundary_eval of src2d/aq_boundary.h). */
+ * segment (aq_boundary_eval of src2d/boundary/aq_boundary.h). */
 typedef enum aq_node_kind {
   AQ_NODE_FIXED = 0,    /* a model point (corner, characteristic point) or a well */
   AQ_NODE_LINE = 1,     /* inside a straight segment                    */

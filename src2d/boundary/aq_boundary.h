@@ -97,7 +97,7 @@ typedef struct aq_boundary {
   double *well_spacing; /* [nwells] (limited to the distance to the boundary) */
   double *well_spacing_model; /* [nwells] the model's; NULL: limit off     */
   int32_t *well_domain; /* [nwells]                                        */
-  /* --- frame (src2d/aq_frame.h): world = origin + scale * xy ------------ */
+  /* --- frame (src2d/pipeline/aq_frame.h): world = origin + scale * xy ------------ */
   double frame_origin[2]; /* (0, 0) and                                    */
   double frame_scale;     /* 1 when built from world coordinates; only for
                              messages that name a position                 */
