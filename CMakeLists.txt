@@ -80,11 +80,11 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src2d/core/aq_predicates
 # src2d/: one folder per stage, from the core up (each uses only those
 # before it): core (status, types, predicates, B-splines), model (the
 # reader), boundary (geometry analysis, discretisation, feature size,
-# parity), tri (Delaunay), quad (the all-quad conversion), river (banks,
-# split nodes, the 1D network), check (the mesh validator and the
-# coverage oracle), pipeline (the model's frame, the canonical domain
+# parity), tri (Delaunay), quad (the all-quad conversion), check (the mesh
+# validator and the coverage oracle), river (banks, split nodes, the 1D
+# network and its oracle), pipeline (the model's frame, the canonical domain
 # order, the 2D pipeline).
-set(AQ_SRC2D_STAGES core model boundary tri quad river check pipeline)
+set(AQ_SRC2D_STAGES core model boundary tri quad check river pipeline)
 set(src2d_srcs)
 set(src2d_dirs)
 foreach(stage ${AQ_SRC2D_STAGES})
