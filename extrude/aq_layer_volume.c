@@ -92,7 +92,7 @@ static aq_status eval_chain(const aq_model *md, const aq_mesh2d *m2, double *S, 
   return AQ_OK;
 }
 
-/* The README's min-thickness rule at one node (aq_layer_volume.h, item
+/* The min-thickness rule of docs/model-format.md at one node (aq_layer_volume.h, item
  * 1).  s[0..n]: chain surfaces top down (In/Out: the layer surfaces after
  * clipping and pinching).  T < 0: no min-thickness.  thin[n]: scratch.
  * Returns 0, or the 1-based layer whose bottom lies above its top when
@@ -136,7 +136,7 @@ static int32_t pinch_rule(double *s, int32_t n, double T, unsigned char *thin) {
 }
 
 /* Level j (0..ns) of a layer between elevations a (top) and b (bottom):
- * N equal sublayers, as the README defines them. */
+ * N equal sublayers, as docs/model-format.md defines them. */
 static double sub_level(double a, double b, int32_t j, int32_t ns) {
   if (j == 0) return a;
   if (j == ns) return b;

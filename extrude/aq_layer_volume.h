@@ -12,7 +12,7 @@
  *
  *   1. At every 2D node it evaluates the model's surfaces itself
  *      (constant: Z; plane: Z0 + DZDX x + DZDY y; raster: bilinear sample
- *      through layers/aq_raster.h), and applies the README's pinch-out
+ *      through layers/aq_raster.h), and applies the model format's (docs/model-format.md) pinch-out
  *      rule, restated here per node: with min-thickness T, the top and
  *      bottom surfaces stay, each intermediate surface (top down) is
  *      lowered to the one above it and raised to the bottom; a layer with

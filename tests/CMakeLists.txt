@@ -21,7 +21,7 @@ foreach(src ${unit_tests})
     # the long sweep: four shards, so that ctest -j2 keeps both cores busy
     foreach(shard 0 1 2 3)
       add_test(NAME ${name}_${shard} COMMAND ${name} ${shard} 4)
-      set_tests_properties(${name}_${shard} PROPERTIES LABELS long)
+      set_tests_properties(${name}_${shard} PROPERTIES LABELS sweep)
     endforeach()
   else()
     add_test(NAME ${name} COMMAND ${name})

@@ -1,4 +1,4 @@
-/* aq_model.h -- the parsed model file (.aqm, see README "Model file").
+/* aq_model.h -- the parsed model file (.aqm, see docs/model-format.md).
  *
  * aq_model_read() parses and validates a whole model file; on any error
  * it returns a status, fills the aq_diag with file, line and reason, and
