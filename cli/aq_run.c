@@ -12,6 +12,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "aq_river_json.h"
 #include "aq_svg.h"
 #include "aq_tri.h"
 

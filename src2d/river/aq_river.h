@@ -33,7 +33,7 @@
  *   if (tm->river_nodes == AQ_RIVER_SPLIT)
  *     aq_river_split_nodes(m, b, tm, &origin)   before the 3D stage
  *   aq_river_build_net(tm, &wmap, b, m, origin, &net)
- *   aq_river_write_json(out_dir/rivers.json, net)
+ *   aq_river_write_json(out_dir/rivers.json, net)   (io/aq_river_json.h)
  *   aq_river_net_destroy(net); aq_river_map_free(&wmap); free(origin)
  *
  * Every stage after aq_river_apply_width works on tm, not md (layers,
@@ -244,15 +244,5 @@ typedef struct aq_river_check {
  * statement), the 1D node and what is wrong; AQ_ERR_NOMEM. */
 aq_status aq_river_net_check_model(const aq_river_net *net, const aq_mesh2d *m,
                                    const aq_model *source, aq_river_check *out, aq_diag *d);
-
-/* Write rivers.json (format in aq_river_json.c) atomically: PATH.tmp-PID,
- * then rename.  AQ_ERR_IO with d filled on failure (no file left behind). */
-aq_status aq_river_write_json(const char *path, const aq_river_net *net, aq_diag *d);
-
-/* Convenience for the CLI: aq_river_build_net + aq_river_write_json to
- * `path` + aq_river_net_destroy (arguments as there). */
-aq_status aq_river_output(const char *path, const aq_model *tm, const aq_river_map *map,
-                          const aq_boundary *b, const aq_mesh2d *m, const int32_t *origin,
-                          aq_diag *d);
 
 #endif /* AQ_RIVER_H */

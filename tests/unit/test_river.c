@@ -17,6 +17,7 @@
 #include "aq_model.h"
 #include "aq_quad.h"
 #include "aq_randmodel.h"
+#include "aq_river_json.h"
 #include "aq_svg.h"
 #include "aq_river.h"
 #include "aq_test.h"
@@ -243,8 +244,6 @@ static void case_three_reaches(int split) {
     snprintf(out, sizeof out, "rivers_three_%s.json", split ? "split" : "shared");
     AQ_CHECK(aq_river_write_json(out, r.net, &d) == AQ_OK);
     check_json(out, r.net);
-    AQ_CHECK(aq_river_output("rivers_output.json", r.tm, &r.map, r.b, r.m, r.origin, &d) == AQ_OK);
-    check_json("rivers_output.json", r.net);
     if (!split) { /* a failed write leaves nothing behind */
       char tmp[300];
       AQ_CHECK(aq_river_write_json("no_such_dir/rivers.json", r.net, &d) == AQ_ERR_IO);

@@ -17,7 +17,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "aq_river.h"
+#include "aq_river_json.h"
 
 /* Write a JSON string (names are [A-Za-z0-9_.-], but escape anyway). */
 static void put_str(FILE *f, const char *s) {
@@ -74,14 +74,4 @@ aq_status aq_river_write_json(const char *path, const aq_river_net *net, aq_diag
     return aq_diag_set(d, AQ_ERR_IO, path, 0, "cannot write rivers file: %s", strerror(e));
   }
   return AQ_OK;
-}
-
-aq_status aq_river_output(const char *path, const aq_model *tm, const aq_river_map *map,
-                          const aq_boundary *b, const aq_mesh2d *m, const int32_t *origin,
-                          aq_diag *d) {
-  aq_river_net *net = NULL;
-  aq_status s = aq_river_build_net(tm, map, b, m, origin, &net, d);
-  if (!s) s = aq_river_write_json(path, net, d);
-  aq_river_net_destroy(net);
-  return s;
 }
