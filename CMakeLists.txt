@@ -38,7 +38,8 @@ function(aq_module name dir)
     endif()
   endforeach()
   add_library(${name} STATIC ${srcs})
-  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${dir})
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${dir}>
+    $<INSTALL_INTERFACE:include/aqmesh>)
   target_compile_options(${name} PRIVATE ${AQ_WARN})
   target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L)
 endfunction()
@@ -93,7 +94,10 @@ foreach(stage ${AQ_SRC2D_STAGES})
   list(APPEND src2d_dirs ${CMAKE_CURRENT_SOURCE_DIR}/src2d/${stage})
 endforeach()
 add_library(aq_src2d STATIC ${src2d_srcs})
-target_include_directories(aq_src2d PUBLIC ${src2d_dirs})
+foreach(dir ${src2d_dirs})
+  target_include_directories(aq_src2d PUBLIC $<BUILD_INTERFACE:${dir}>)
+endforeach()
+target_include_directories(aq_src2d PUBLIC $<INSTALL_INTERFACE:include/aqmesh>)
 target_compile_options(aq_src2d PRIVATE ${AQ_WARN})
 target_compile_definitions(aq_src2d PRIVATE _POSIX_C_SOURCE=200809L)
 target_link_libraries(aq_src2d PUBLIC m)
@@ -127,6 +131,16 @@ else()
 endif()
 target_link_libraries(aq_extrude PUBLIC aq_layers aq_io aq_src2d)
 
+# --- the public library ---------------------------------------------------------
+# aqmesh::aqmesh is everything a program needs: include/aqmesh.h and the
+# four module libraries behind it.
+add_library(aqmesh_lib INTERFACE)
+set_target_properties(aqmesh_lib PROPERTIES EXPORT_NAME aqmesh)
+add_library(aqmesh::aqmesh ALIAS aqmesh_lib)
+target_include_directories(aqmesh_lib INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include/aqmesh>)
+target_link_libraries(aqmesh_lib INTERFACE aq_extrude aq_layers aq_io aq_src2d)
+
 # --- the program --------------------------------------------------------------
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.c)
 add_executable(aqmesh ${cli_srcs})
@@ -134,6 +148,28 @@ target_compile_options(aqmesh PRIVATE ${AQ_WARN})
 target_compile_definitions(aqmesh PRIVATE _POSIX_C_SOURCE=200809L
   AQ_EXAMPLES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/examples")
 target_link_libraries(aqmesh PRIVATE aq_extrude aq_layers aq_io aq_src2d)
+
+# --- install: the program, the libraries, the public headers, a CMake package ---
+# (private headers, *_internal.h and *_priv.h, stay in the source tree)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS aqmesh RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS aqmesh_lib aq_extrude aq_layers aq_io aq_src2d EXPORT aqmeshTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+file(GLOB_RECURSE aq_public_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/*.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/src2d/*.h ${CMAKE_CURRENT_SOURCE_DIR}/layers/*.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/extrude/*.h ${CMAKE_CURRENT_SOURCE_DIR}/io/*.h)
+list(FILTER aq_public_headers EXCLUDE REGEX "_(internal|priv)\\.h$")
+install(FILES ${aq_public_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/aqmesh)
+install(EXPORT aqmeshTargets NAMESPACE aqmesh:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aqmesh)
+set(AQ_CONFIG_VTK ${AQ_WITH_VTK_FOUND})
+set(AQ_CONFIG_GDAL ${AQ_WITH_GDAL_FOUND})
+configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/aqmeshConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/aqmeshConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aqmesh)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/aqmeshConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/aqmeshConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/aqmeshConfigVersion.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aqmesh)
 
 # --- benchmarks (bench/run.sh prints the tables) -------------------------------
 add_subdirectory(bench)

@@ -1,0 +1,34 @@
+/* aqmesh.h -- the aqmesh library: everything a program needs to mesh a
+ * groundwater model as the aqmesh program does.
+ *
+ *   aq_model_read()        read and validate a model file    (aq_model.h)
+ *   aq_pipeline2d_run()    the 2D mesh: river banks, boundary with parity,
+ *                          triangles, quads, checks, coverage (aq_pipeline2d.h)
+ *   aq_river_split_nodes(), aq_river_build_net(),
+ *   aq_river_net_check_model()   rivers                       (aq_river.h)
+ *   aq_stack_build(), aq_extrude(), aq_mesh3d_check(),
+ *   aq_mesh3d_check_layers()     layers and the 3D mesh       (aq_layers.h,
+ *                                aq_extrude.h, aq_layer_volume.h)
+ *   aq_mesh2d_write_vtu(), aq_mesh3d_write_vtu(), aq_svg_write(),
+ *   aq_river_write_json()        outputs                      (aq_vtk.h,
+ *                                aq_svg.h, aq_river_json.h)
+ * Every function that can fail returns an aq_status and fills an aq_diag
+ * (file, line, message); the library never prints and never exits.
+ * CMake: find_package(aqmesh) and link aqmesh::aqmesh.
+ */
+#ifndef AQMESH_H
+#define AQMESH_H
+
+#include "aq_status.h"
+#include "aq_types.h"
+#include "aq_model.h"
+#include "aq_pipeline2d.h"
+#include "aq_river.h"
+#include "aq_layers.h"
+#include "aq_extrude.h"
+#include "aq_layer_volume.h"
+#include "aq_vtk.h"
+#include "aq_svg.h"
+#include "aq_river_json.h"
+
+#endif /* AQMESH_H */
