@@ -42,8 +42,9 @@ double aq_quad_scaled_jacobian(const double p0[2], const double p1[2],
  * d < nd (nd = m->ndomains), or, with all != 0, out[0] for the whole
  * mesh.  The largest angle is tracked by a key that grows with the angle
  * over 0..360 degrees (1 - cos for convex corners, 3 + cos for reflex
- * ones), so no trigonometry runs per corner. */
-static void quality_pass(const aq_mesh2d *m, int all, aq_quad_stats *out) {
+ * ones), so no trigonometry runs per corner.  AQ_ERR_NOMEM (out zeroed)
+ * without its work arrays. */
+static aq_status quality_pass(const aq_mesh2d *m, int all, aq_quad_stats *out) {
   int32_t nd = all ? 1 : m->ndomains;
   double *acc = calloc((size_t)nd * 3 + 3, sizeof *acc); /* sum, min, key max */
   int32_t *cnt = calloc((size_t)nd * 5 + 5, sizeof *cnt); /* quads tris good int irr */
@@ -55,7 +56,7 @@ static void quality_pass(const aq_mesh2d *m, int all, aq_quad_stats *out) {
     free(val);
     free(ndom);
     for (int32_t d = 0; d < nd; d++) memset(&out[d], 0, sizeof out[d]);
-    return;
+    return AQ_ERR_NOMEM;
   }
   for (int32_t d = 0; d < nd; d++) acc[3 * d + 1] = INFINITY;
   const double *x = m->xy;
@@ -108,20 +109,18 @@ static void quality_pass(const aq_mesh2d *m, int all, aq_quad_stats *out) {
   free(cnt);
   free(val);
   free(ndom);
+  return AQ_OK;
 }
 
-void aq_quad_quality(const aq_mesh2d *m, int32_t dom, aq_quad_stats *out) {
-  if (dom < 0) {
-    memset(out, 0, sizeof *out);
-    quality_pass(m, 1, out);
-    return;
-  }
-  aq_quad_stats *per = calloc((size_t)m->ndomains + 1, sizeof *per);
+aq_status aq_quad_quality(const aq_mesh2d *m, int32_t dom, aq_quad_stats *out) {
   memset(out, 0, sizeof *out);
-  if (!per) return;
-  quality_pass(m, 0, per);
+  if (dom < 0) return quality_pass(m, 1, out);
+  aq_quad_stats *per = calloc((size_t)m->ndomains + 1, sizeof *per);
+  if (!per) return AQ_ERR_NOMEM;
+  aq_status s = quality_pass(m, 0, per);
   if (dom < m->ndomains) *out = per[dom];
   free(per);
+  return s;
 }
 
 /* Replace the triangles of m by the quads of the matching (residual
@@ -322,7 +321,8 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   }
   if (stats) {
     memset(stats, 0, sizeof *stats * (size_t)nd);
-    quality_pass(m, 0, stats);
+    aq_status sq = quality_pass(m, 0, stats);
+    if (s == AQ_OK && sq != AQ_OK) s = aq_diag_set(d, sq, NULL, 0, "out of memory measuring the quads");
   }
   if (stats)
     for (int32_t dd = 0; dd < nd; dd++) {

@@ -48,7 +48,8 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
 double aq_quad_scaled_jacobian(const double p0[2], const double p1[2],
                                const double p2[2], const double p3[2]);
 
-/* Quality figures of domain dom (all domains if dom < 0) of a mesh. */
-void aq_quad_quality(const aq_mesh2d *m, int32_t dom, aq_quad_stats *out);
+/* Quality figures of domain dom (all domains if dom < 0) of a mesh.
+ * AQ_ERR_NOMEM (and *out zeroed) when its work arrays cannot be had. */
+aq_status aq_quad_quality(const aq_mesh2d *m, int32_t dom, aq_quad_stats *out);
 
 #endif /* AQ_QUAD_H */

@@ -418,16 +418,18 @@ static double collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const int
   for (int s = 0; s < 2; s++)
     for (int32_t i = st[vs[s]]; i < en[vs[s]]; i++)
       if (c->touched[li[i] >> 2]) return -INFINITY;
-  /* the merged node must not get the same neighbour twice */
-  int32_t nb1[16];
+  /* the merged node must not get the same neighbour twice; a node of
+   * more than COLLAPSE_MAX_QUADS quads is not merged (its list would not
+   * fit, and such a node is far from regular anyway) */
+  enum { COLLAPSE_MAX_QUADS = 8 };
+  if (en[v1] - st[v1] > COLLAPSE_MAX_QUADS) return -INFINITY;
+  int32_t nb1[2 * COLLAPSE_MAX_QUADS];
   int n1 = 0;
   for (int32_t i = st[v1]; i < en[v1]; i++) {
     const int32_t *r = m->conn + 4 * (li[i] >> 2);
     int j = li[i] & 3; /* r[j] == v1 */
-    if (n1 < 14) {
-      nb1[n1++] = r[(j + 1) & 3];
-      nb1[n1++] = r[(j + 3) & 3];
-    }
+    nb1[n1++] = r[(j + 1) & 3];
+    nb1[n1++] = r[(j + 3) & 3];
   }
   for (int32_t i = st[v2]; i < en[v2]; i++) {
     const int32_t *r = m->conn + 4 * (li[i] >> 2);

@@ -517,16 +517,23 @@ static int path_poly(const aq_q_rm *r, const int32_t *path, int32_t np, int32_t 
  * triangle of its domain.  The two triangles merge into the first and
  * last quads of the path, a new node goes on every edge between two
  * quads of the path, and each resulting hexagon is split into quads. */
-/* Would the path (r->prev chain from end back to t) give simple
- * hexagons?  Checked with placeholder ids for the new nodes; returns the
- * first element of the path that fails, or -1. */
-static int32_t path_bad_elem(aq_q_rm *r, int32_t t, int32_t end) {
+/* Would the path (r->prev chain from end back to its start) give simple
+ * hexagons?  Checked with placeholder ids for the new nodes.  Out: *bad,
+ * the first element of the path that fails, or -1.  AQ_ERR_NOMEM. */
+static aq_status path_bad_elem(aq_q_rm *r, int32_t end, int32_t *bad_out) {
   aq_mesh2d *m = r->m;
-  int32_t path[4096], np = 0;
-  for (int32_t y = end; y >= 0 && np < 4096; y = r->prev[y]) path[np++] = y;
-  if (np >= 4096) return -1;
+  int32_t np = 0;
+  *bad_out = -1;
+  for (int32_t y = end; y >= 0; y = r->prev[y]) np++;
+  int32_t *path = aq_big_alloc((size_t)np * sizeof *path);
   int32_t (*mids)[4] = aq_big_alloc((size_t)np * sizeof *mids);
-  if (!mids) return -1;
+  if (!path || !mids) {
+    free(path);
+    free(mids);
+    return AQ_ERR_NOMEM;
+  }
+  np = 0;
+  for (int32_t y = end; y >= 0; y = r->prev[y]) path[np++] = y;
   for (int32_t i = 0; i < np; i++)
     for (int j = 0; j < 4; j++) mids[i][j] = -1;
   for (int32_t i = 1; i + 2 < np; i++) {
@@ -549,18 +556,21 @@ static int32_t path_bad_elem(aq_q_rm *r, int32_t t, int32_t end) {
         if (p[a] == p[b]) dup = 1;
     if (dup) bad = path[i];
   }
+  free(path);
   free(mids);
-  return bad;
+  *bad_out = bad;
+  return AQ_OK;
 }
 
 /* Shortest path of open edges from triangle t through quads to another
  * triangle of its domain, avoiding quads whose hexagon would not be
- * simple: returns the triangle it ends at (-1 if none), leaves the path
- * in the r->prev chain from there back to t, and its element count in
- * *np (both triangles included). */
-static int32_t path_find(aq_q_rm *r, int32_t t, int32_t *np) {
+ * simple.  Out: *end_out, the triangle it ends at (-1 if none), the path
+ * left in the r->prev chain from there back to t, and its element count
+ * in *np (both triangles included).  AQ_ERR_NOMEM. */
+static aq_status path_find(aq_q_rm *r, int32_t t, int32_t *end_out, int32_t *np) {
   aq_mesh2d *m = r->m;
   int32_t end = -1, nblocked = 0, blocked[16];
+  aq_status s = AQ_OK;
   for (int attempt = 0; attempt < 16; attempt++) {
     r->cur++;
     int32_t head = 0, tail = 0;
@@ -584,15 +594,17 @@ static int32_t path_find(aq_q_rm *r, int32_t t, int32_t *np) {
       }
     }
     if (end < 0) break;
-    int32_t bad = path_bad_elem(r, t, end);
-    if (bad < 0) break;
+    int32_t bad;
+    if ((s = path_bad_elem(r, end, &bad)) != AQ_OK) end = -1;
+    if (s != AQ_OK || bad < 0) break;
     blocked[nblocked++] = bad;
     end = -1;
   }
   *np = 0;
   if (end >= 0)
     for (int32_t y = end; y >= 0; y = r->prev[y]) (*np)++;
-  return end;
+  *end_out = end;
+  return s;
 }
 
 /* Triangle t and the other triangle path_find reaches are joined: the
@@ -601,14 +613,15 @@ static int32_t path_find(aq_q_rm *r, int32_t t, int32_t *np) {
  * hexagon is split into quads.  *found = 0 if there is no such path. */
 static aq_status split_path(aq_q_rm *r, int32_t t, int *found, int32_t *added) {
   aq_mesh2d *m = r->m;
-  int32_t np = 0, end = path_find(r, t, &np);
+  int32_t np = 0, end = -1;
+  aq_status s = path_find(r, t, &end, &np);
   *found = end >= 0;
-  if (end < 0) return AQ_OK;
+  if (s != AQ_OK || end < 0) return s;
   np = 0;
   for (int32_t y = end; y >= 0; y = r->prev[y]) r->queue[np++] = y;
   int32_t *path = r->queue; /* path[0] = end triangle, path[np-1] = t */
   int32_t dom = m->elem_domain[t];
-  aq_status s = rm_begin(r, path, np);
+  s = rm_begin(r, path, np);
   if (s != AQ_OK) return s;
   int32_t (*mids)[4] = aq_big_alloc((size_t)np * sizeof *mids);
   if (!mids) return AQ_ERR_NOMEM;
@@ -965,8 +978,9 @@ aq_status aq_quad_remove_triangles(aq_mesh2d *m, const aq_boundary *bnd, int32_t
     for (int32_t e = 0; e < m->nelems && s == AQ_OK; e++) {
       if (m->elem_domain[e] != dom || aq_q_nverts(m, e) != 3) continue;
       int found = 0, done = 0;
-      int32_t np = 0, u = path_find(&r, e, &np);
-      if (u >= 0) s = pair_by_templates(&r, e, u, np, &tpts[dom], &done);
+      int32_t np = 0, u = -1;
+      s = path_find(&r, e, &u, &np);
+      if (s == AQ_OK && u >= 0) s = pair_by_templates(&r, e, u, np, &tpts[dom], &done);
       if (s != AQ_OK) break;
       if (done) continue;
       s = split_path(&r, e, &found, &tpts[dom]);
