@@ -98,7 +98,9 @@ foreach(dir ${src2d_dirs})
   target_include_directories(aq_src2d PUBLIC $<BUILD_INTERFACE:${dir}>)
 endforeach()
 target_include_directories(aq_src2d PUBLIC $<INSTALL_INTERFACE:include/aqmesh>)
-target_compile_options(aq_src2d PRIVATE ${AQ_WARN})
+# The predicates' inline filters (aq_predicates.h) are used throughout the
+# 2D stages: no FP contraction anywhere in them, whatever the compiler.
+target_compile_options(aq_src2d PRIVATE ${AQ_WARN} -ffp-contract=off -fno-fast-math)
 target_compile_definitions(aq_src2d PRIVATE _POSIX_C_SOURCE=200809L)
 target_link_libraries(aq_src2d PUBLIC m)
 

@@ -200,7 +200,7 @@ int32_t aq_cdt_locate(aq_cdt *c, const double p[2], int32_t start, int block) {
       int e = (r + k) % 3;
       if (3 * t + e == from) continue;
       const double *a = xy + 2 * v[e], *b = xy + 2 * v[aq_cdt_nextv(e)];
-      if (aq_tri_orient(a, b, p) < 0) {
+      if (aq_orient2d_inline(a, b, p) < 0) {
         if (block && (c->tf[t] & (1 << e))) return -1;
         int32_t n = c->tn[3 * t + e];
         if (n < 0) return -1;
@@ -252,7 +252,7 @@ int aq_cdt_insert(aq_cdt *c, int32_t ip, int32_t start, int block, double min_di
       int32_t u = n / 3;
       if (tf[u] & AQ_TF_CAV) continue;
       const int32_t *w = tv + 3 * u;
-      if (aq_tri_incircle(xy + 2 * w[0], xy + 2 * w[1], xy + 2 * w[2], p) > 0) {
+      if (aq_incircle_inline(xy + 2 * w[0], xy + 2 * w[1], xy + 2 * w[2], p) > 0) {
         if (!buf_room(&c->cav, &c->cap_cav, c->ncav, 1) ||
             !buf_room(&c->stk, &c->cap_stk, c->nstk, 1)) {
           reject(c);
@@ -287,7 +287,7 @@ int aq_cdt_insert(aq_cdt *c, int32_t ip, int32_t start, int block, double min_di
       ce->outer = n;
       ce->cons = (tf[t] >> e) & 1;
       const double *a = xy + 2 * ce->a, *b = xy + 2 * ce->b;
-      double o = aq_tri_orient(a, b, p);
+      double o = aq_orient2d_inline(a, b, p);
       if (!(o > 0)) return reject(c);
       if (ce->cons && min_dist > 0) {
         double lx = b[0] - a[0], ly = b[1] - a[1];
@@ -410,7 +410,7 @@ static int lawson_edge(aq_cdt *c, int32_t h, int domains_only) {
   const int32_t *v = c->tv + 3 * t;
   int32_t d = c->tv[3 * u + aq_cdt_prevv(n % 3)];
   const double *xy = c->xy;
-  if (aq_tri_incircle(xy + 2 * v[0], xy + 2 * v[1], xy + 2 * v[2], xy + 2 * d) <= 0) return 0;
+  if (aq_incircle_inline(xy + 2 * v[0], xy + 2 * v[1], xy + 2 * v[2], xy + 2 * d) <= 0) return 0;
   aq_cdt_flip(c, t, e);
   if (buf_room(&c->stk, &c->cap_stk, c->nstk, 4)) {
     c->stk[c->nstk++] = 3 * t;

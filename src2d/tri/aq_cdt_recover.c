@@ -42,8 +42,8 @@ static aq_status collect_crossings(aq_cdt *c, int32_t a, int32_t b, int32_t **q,
   int32_t guard = c->nt + 3, cross_h = -1;
   do {
     int32_t v1 = c->tv[3 * t + aq_cdt_nextv(i)], v2 = c->tv[3 * t + aq_cdt_prevv(i)];
-    double o1 = aq_tri_orient(pa, pb, xy + 2 * v1);
-    double o2 = aq_tri_orient(pa, pb, xy + 2 * v2);
+    double o1 = aq_orient2d_inline(pa, pb, xy + 2 * v1);
+    double o2 = aq_orient2d_inline(pa, pb, xy + 2 * v2);
     if (o1 == 0) {
       const double *p1 = xy + 2 * v1;
       if ((p1[0] - pa[0]) * (pb[0] - pa[0]) + (p1[1] - pa[1]) * (pb[1] - pa[1]) > 0)
@@ -70,7 +70,7 @@ static aq_status collect_crossings(aq_cdt *c, int32_t a, int32_t b, int32_t **q,
     int32_t s = n / 3, j = n % 3; /* s = (v, u, w) from edge j */
     int32_t w = c->tv[3 * s + aq_cdt_prevv(j)];
     if (w == b) return AQ_OK;
-    double o = aq_tri_orient(pa, pb, xy + 2 * w);
+    double o = aq_orient2d_inline(pa, pb, xy + 2 * w);
     if (o == 0) return AQ_ERR_MESH; /* w on the segment */
     cross_h = o > 0 ? 3 * s + aq_cdt_nextv(j)  /* u->w */
                     : 3 * s + aq_cdt_prevv(j); /* w->v */
@@ -100,14 +100,14 @@ static aq_status recover_one(aq_cdt *c, int32_t a, int32_t b, int32_t **q, int32
     int32_t w1 = c->tv[3 * t + aq_cdt_prevv(e)];
     int32_t w2 = c->tv[3 * (n / 3) + aq_cdt_prevv(n % 3)];
     /* strictly convex quad: w1-w2 separates u and v */
-    double ou = aq_tri_orient(xy + 2 * w1, xy + 2 * w2, xy + 2 * u);
-    double ov = aq_tri_orient(xy + 2 * w1, xy + 2 * w2, xy + 2 * v);
+    double ou = aq_orient2d_inline(xy + 2 * w1, xy + 2 * w2, xy + 2 * u);
+    double ov = aq_orient2d_inline(xy + 2 * w1, xy + 2 * w2, xy + 2 * v);
     if (!((ou > 0 && ov < 0) || (ou < 0 && ov > 0))) {
       if (!push_pair(q, cap, &nq, u, v)) return AQ_ERR_NOMEM;
     } else {
       aq_cdt_flip(c, t, e);
       if (!(w1 == a || w1 == b || w2 == a || w2 == b)) {
-        double o1 = aq_tri_orient(pa, pb, xy + 2 * w1), o2 = aq_tri_orient(pa, pb, xy + 2 * w2);
+        double o1 = aq_orient2d_inline(pa, pb, xy + 2 * w1), o2 = aq_orient2d_inline(pa, pb, xy + 2 * w2);
         if ((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0))
           if (!push_pair(q, cap, &nq, w1, w2)) return AQ_ERR_NOMEM;
       }

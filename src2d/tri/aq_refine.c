@@ -329,7 +329,7 @@ aq_status aq_refine_frontal(aq_cdt *c, int square, aq_diag *d) {
   for (int32_t t = 0; t < c->nt; t++) {
     if (c->tdom[t] < 0 || (c->tf[t] & AQ_TF_DEAD)) continue;
     const int32_t *v = c->tv + 3 * t;
-    double ar = 0.5 * aq_tri_orient(c->xy + 2 * v[0], c->xy + 2 * v[1], c->xy + 2 * v[2]);
+    double ar = 0.5 * aq_orient2d_inline(c->xy + 2 * v[0], c->xy + 2 * v[1], c->xy + 2 * v[2]);
     double h = (c->h[v[0]] + c->h[v[1]] + c->h[v[2]]) / 3.0;
     est += ar / (0.4330127 * h * h);
   }

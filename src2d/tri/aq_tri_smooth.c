@@ -74,7 +74,7 @@ aq_status aq_tri_smooth(aq_cdt *c, int passes) {
         moved(xy, disp, first, v[0], p0);
         moved(xy, disp, first, v[1], p1);
         moved(xy, disp, first, v[2], p2);
-        if (aq_tri_orient(p0, p1, p2) > 0) continue;
+        if (aq_orient2d_inline(p0, p1, p2) > 0) continue;
         for (int i = 0; i < 3; i++) {
           int32_t p = v[i] - first;
           if (p < 0 || (disp[2 * p] == 0 && disp[2 * p + 1] == 0)) continue;
