@@ -97,8 +97,8 @@ aq_status aq_report_write(const aq_run *r, const char *path, aq_diag *d) {
     aq_json_kv_double(&j, "max_rel_error", r->p2d.coverage.max_rel_error);
     aq_json_end_object(&j);
   }
-  if (r->mesh3d) {
-    const aq_mesh3d *m3 = r->mesh3d;
+  if (r->p3d.mesh) {
+    const aq_mesh3d *m3 = r->p3d.mesh;
     aq_json_key(&j, "mesh3d");
     aq_json_begin_object(&j);
     aq_json_kv_int(&j, "nodes", m3->nnodes);
@@ -108,8 +108,8 @@ aq_status aq_report_write(const aq_run *r, const char *path, aq_diag *d) {
     aq_json_kv_int(&j, "pyramids", aq_mesh3d_count_type(m3, AQ_VTK_PYRAMID));
     aq_json_kv_int(&j, "tetrahedra", aq_mesh3d_count_type(m3, AQ_VTK_TETRA));
     aq_json_kv_int(&j, "split_columns", m3->nsplit_columns);
-    if (r->layers.expected) {
-      const aq_layer_volume *v = &r->layers;
+    if (r->p3d.layers.expected) {
+      const aq_layer_volume *v = &r->p3d.layers;
       const aq_model *md = r->p2d.model;
       aq_json_key(&j, "volume_oracle");
       aq_json_begin_object(&j);
@@ -162,8 +162,8 @@ aq_status aq_report_write(const aq_run *r, const char *path, aq_diag *d) {
   aq_json_kv_double(&j, "triangles", r->p2d.t_tri);
   aq_json_kv_double(&j, "quads", r->p2d.t_quad);
   aq_json_kv_double(&j, "coverage_check", r->p2d.t_coverage);
-  aq_json_kv_double(&j, "layers_3d", r->t_3d);
-  aq_json_kv_double(&j, "layer_volume_check", r->t_layer_check);
+  aq_json_kv_double(&j, "layers_3d", r->p3d.t_3d);
+  aq_json_kv_double(&j, "layer_volume_check", r->p3d.t_layer_check);
   aq_json_kv_double(&j, "volume_check", r->t_volume);
   aq_json_kv_double(&j, "write", r->t_write);
   aq_json_end_object(&j);

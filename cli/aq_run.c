@@ -105,18 +105,18 @@ static aq_status write_outputs(aq_run *r, aq_diag *d) {
   s = aq_svg_write(psvg, r->p2d.mesh, r->p2d.bnd, d);
   if (s) goto done;
   aq_run_progress(r, "wrote %s", psvg);
-  if (r->river_net) {
+  if (r->rivers.net) {
     char *priv = join(r->opt.outdir, "rivers.json");
     if (!priv) { s = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory"); goto done; }
-    s = aq_river_write_json(priv, r->river_net, d);
+    s = aq_river_write_json(priv, r->rivers.net, d);
     if (!s) aq_run_progress(r, "wrote %s", priv);
     free(priv);
     if (s) goto done;
   }
-  if (r->mesh3d) {
+  if (r->p3d.mesh) {
     char *p3d = join(r->opt.outdir, "mesh3d.vtu");
     if (!p3d) { s = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory"); goto done; }
-    s = aq_mesh3d_write_vtu(p3d, r->mesh3d, r->opt.compress, d);
+    s = aq_mesh3d_write_vtu(p3d, r->p3d.mesh, r->opt.compress, d);
     if (!s) aq_run_progress(r, "wrote %s", p3d);
     free(p3d);
     if (s) goto done;
@@ -132,91 +132,47 @@ done:
   return s;
 }
 
-/* River nodes (split when asked) and the 1D network with its mapping. */
+/* Rivers (aq_pipeline2d_rivers), with progress lines. */
 static aq_status run_rivers(aq_run *r, aq_diag *d) {
-  aq_status s;
-  if (r->p2d.model->river_nodes == AQ_RIVER_SPLIT) {
-    s = aq_river_split_nodes(r->p2d.mesh, r->p2d.bnd, r->p2d.model, &r->river_origin, d);
-    if (s) return s;
-    s = aq_river_check_split(r->p2d.mesh, r->p2d.bnd, r->p2d.model, r->river_origin, d);
-    if (s) return s;
-  }
-  s = aq_river_build_net(r->p2d.model, &r->p2d.rivers, r->p2d.bnd, r->p2d.mesh, r->river_origin, &r->river_net, d);
+  aq_status s = aq_pipeline2d_rivers(r->source, &r->p2d, &r->rivers, d);
   if (s) return s;
-  /* The river oracle: the mapping against the model file as read, not
-   * against the banks and boundary it was built from (linear in the net). */
-  double t0 = now();
-  aq_river_check rc;
-  s = aq_river_net_check_model(r->river_net, r->p2d.mesh, r->source, &rc, d);
-  if (s) return s;
+  const aq_river_check *rc = &r->rivers.check;
+  const aq_river_net *net = r->rivers.net;
   aq_run_progress(r, "river check: %d river nodes and %d overland links against the model, on the "
                   "river within %.1e of the model's size, banks at W/2 within %.1e of W (%.3f s)",
-                  (int)rc.nnodes, (int)rc.nentries, rc.max_on_river, rc.max_bank, now() - t0);
+                  (int)rc->nnodes, (int)rc->nentries, rc->max_on_river, rc->max_bank,
+                  r->rivers.t_check);
   int32_t nj = 0;
-  for (int32_t i = 0; i < r->river_net->nnodes; i++) nj += r->river_net->junction[i];
+  for (int32_t i = 0; i < net->nnodes; i++) nj += net->junction[i];
   aq_run_progress(r, "rivers: %d reaches, %d river nodes (%d at junctions), %d overland links, nodes %s",
-                  (int)r->river_net->nreaches, (int)r->river_net->nnodes, (int)nj,
-                  (int)r->river_net->ov_start[r->river_net->nnodes],
-                  r->river_net->split ? "split" : "shared");
+                  (int)net->nreaches, (int)net->nnodes, (int)nj, (int)net->ov_start[net->nnodes],
+                  net->split ? "split" : "shared");
   return AQ_OK;
 }
 
-/* Layers -> 3D mesh -> (optional) TetGen volume check. */
+/* Layers -> 3D mesh -> checks (aq_pipeline3d.h), with progress lines. */
 static aq_status run_3d(aq_run *r, aq_diag *d) {
-  double t0 = now();
-  aq_stack *st = NULL;
-  aq_status s = aq_stack_build(r->p2d.model, r->p2d.mesh, &st, d);
+  aq_pipeline3d_opts o = {r->opt.full_check};
+  aq_status s = aq_pipeline3d_run(&r->p2d, &o, &r->p3d, d);
   if (s) return s;
-  s = aq_extrude(r->p2d.mesh, st, &r->mesh3d, d);
-  aq_stack_destroy(st);
-  if (s) return s;
-  /* The full 3D validator costs about as much as the extrusion itself
-   * (8 s on 10 million cells): run it on ordinary meshes, and on big ones
-   * only when asked (--check). */
-  if (r->opt.full_check || r->mesh3d->ncells <= AQ_RUN_CHECK3D_CELLS) {
-    s = aq_mesh3d_check(r->mesh3d, r->p2d.mesh, d);
-    if (s) return s;
-  }
-  r->t_3d = now() - t0;
-  /* The volume oracle runs on every 3D mesh, big or not: it is linear
-   * and reads the model's surfaces, not the stack the mesh came from. */
-  t0 = now();
-  s = aq_mesh3d_check_layers(r->mesh3d, r->p2d.mesh, r->p2d.model, &r->layers, d);
-  if (s) return s;
-  r->t_layer_check = now() - t0;
+  const aq_mesh3d *m3 = r->p3d.mesh;
   aq_run_progress(r, "3D: %d cells (%d hexahedra, %d wedges, %d pyramids, %d tetrahedra), %d nodes (%.3f s)",
-                  (int)r->mesh3d->ncells, (int)aq_mesh3d_count_type(r->mesh3d, AQ_VTK_HEXAHEDRON),
-                  (int)aq_mesh3d_count_type(r->mesh3d, AQ_VTK_WEDGE),
-                  (int)aq_mesh3d_count_type(r->mesh3d, AQ_VTK_PYRAMID),
-                  (int)aq_mesh3d_count_type(r->mesh3d, AQ_VTK_TETRA), (int)r->mesh3d->nnodes, r->t_3d);
+                  (int)m3->ncells, (int)aq_mesh3d_count_type(m3, AQ_VTK_HEXAHEDRON),
+                  (int)aq_mesh3d_count_type(m3, AQ_VTK_WEDGE), (int)aq_mesh3d_count_type(m3, AQ_VTK_PYRAMID),
+                  (int)aq_mesh3d_count_type(m3, AQ_VTK_TETRA), (int)m3->nnodes, r->p3d.t_3d);
   aq_run_progress(r, "layers: every layer's volume equals the integral of its thickness from the "
                   "model's surfaces, error at most %.1e relative (%.3f s)",
-                  r->layers.max_rel_error, r->t_layer_check);
+                  r->p3d.layers.max_rel_error, r->p3d.t_layer_check);
   if (!r->opt.check_volume) return AQ_OK;
-  t0 = now();
+  double t0 = now();
   aq_run_progress(r, "volume check: tetrahedralising each material region with TetGen ...");
-  s = aq_volume_check_run(r->mesh3d, &r->volume, d);
-  if (s) return s;
+  s = aq_pipeline3d_check_volume(&r->p3d, r->p2d.model, &r->volume, &r->volume_bound, d);
   r->t_volume = now() - t0;
-  /* Planar surfaces give planar faces, so both volumes agree to round-off;
-   * raster surfaces give twisted quadrilateral faces that the two surface
-   * descriptions treat slightly differently. */
-  r->volume_bound = aq_layers_any_raster(r->p2d.model) ? 1e-6 : 1e-9;
-  aq_run_progress(r, "volume: mesh %.9g, TetGen %.9g, relative difference %.2e (bound %.0e) (%.3f s)",
-                  r->volume->total_mesh, r->volume->total_tetgen, r->volume->total_rel_error,
-                  r->volume_bound, r->t_volume);
-  for (int32_t i = 0; i < r->volume->nmaterials; i++)
-    if (!(r->volume->rel_error[i] <= r->volume_bound))
-      return aq_diag_set(d, AQ_ERR_VOLUME, r->source->path, 0,
-                         "volume check failed for material %d: mesh %.12g, TetGen %.12g, "
-                         "relative difference %.3e above %.0e",
-                         (int)r->volume->material[i], r->volume->mesh_volume[i],
-                         r->volume->tetgen_volume[i], r->volume->rel_error[i], r->volume_bound);
-  if (!(r->volume->total_rel_error <= r->volume_bound))
-    return aq_diag_set(d, AQ_ERR_VOLUME, r->source->path, 0,
-                       "volume check failed: relative difference %.3e above %.0e",
-                       r->volume->total_rel_error, r->volume_bound);
-  return AQ_OK;
+  if (r->volume)
+    aq_run_progress(r, "volume: mesh %.9g, TetGen %.9g, relative difference %.2e (bound %.0e) (%.3f s)",
+                    r->volume->total_mesh, r->volume->total_tetgen, r->volume->total_rel_error,
+                    r->volume_bound, r->t_volume);
+  return s;
 }
 
 aq_status aq_run_all(aq_run *r, aq_diag *d) {
@@ -268,10 +224,8 @@ aq_status aq_run_all(aq_run *r, aq_diag *d) {
 void aq_run_free(aq_run *r) {
   aq_pipeline2d_free(&r->p2d);
   aq_model_destroy(r->source);
-  free(r->river_origin);
-  aq_river_net_destroy(r->river_net);
-  aq_mesh3d_destroy(r->mesh3d);
-  aq_layer_volume_free(&r->layers);
+  aq_rivers_free(&r->rivers);
+  aq_pipeline3d_free(&r->p3d);
   aq_volume_check_destroy(r->volume);
   memset(r, 0, sizeof *r);
 }

@@ -7,9 +7,9 @@
 
 #include "aq_boundary.h"
 #include "aq_extrude.h"
-#include "aq_layer_volume.h"
 #include "aq_model.h"
 #include "aq_pipeline2d.h"
+#include "aq_pipeline3d.h"
 #include "aq_quad.h"
 #include "aq_river.h"
 #include "aq_types.h"
@@ -28,8 +28,6 @@ typedef struct aq_run_opts {
   int world_frame;         /* --no-frame: 2D stages in world coordinates     */
 } aq_run_opts;
 
-/* 3D meshes up to this many cells are always validated. */
-#define AQ_RUN_CHECK3D_CELLS 2000000
 
 /* Results of each stage, owned by the run (aq_run_free). */
 typedef struct aq_run {
@@ -37,13 +35,11 @@ typedef struct aq_run {
   aq_model *source;           /* the model file as read                    */
   aq_pipeline2d p2d;          /* the 2D stages: model with river banks,
                                  boundary, mesh, counts, coverage           */
-  int32_t *river_origin;      /* after river-nodes split: node -> original  */
-  aq_river_net *river_net;    /* the 1D rivers and their overland nodes     */
-  aq_mesh3d *mesh3d;          /* the 3D mesh, when the model has layers     */
-  aq_layer_volume layers;     /* the volume oracle's figures (3D only)      */
+  aq_rivers rivers;           /* split nodes, the 1D network, its check      */
+  aq_pipeline3d p3d;          /* the 3D mesh and its checks, with layers     */
   aq_volume_check *volume;    /* volume check figures, with --check-volume  */
   double volume_bound;        /* the relative bound the check was held to   */
-  double t_3d, t_layer_check, t_volume, t_write;
+  double t_volume, t_write;
 } aq_run;
 
 /* Print a progress line to stderr unless quiet. */

@@ -4,11 +4,10 @@
  *   aq_model_read()        read and validate a model file    (aq_model.h)
  *   aq_pipeline2d_run()    the 2D mesh: river banks, boundary with parity,
  *                          triangles, quads, checks, coverage (aq_pipeline2d.h)
- *   aq_river_split_nodes(), aq_river_build_net(),
- *   aq_river_net_check_model()   rivers                       (aq_river.h)
- *   aq_stack_build(), aq_extrude(), aq_mesh3d_check(),
- *   aq_mesh3d_check_layers()     layers and the 3D mesh       (aq_layers.h,
- *                                aq_extrude.h, aq_layer_volume.h)
+ *   aq_pipeline2d_rivers() split river nodes, the 1D network and its
+ *                          check                              (aq_pipeline2d.h)
+ *   aq_pipeline3d_run()    layers, the 3D mesh and its checks;
+ *   aq_pipeline3d_check_volume()  the TetGen comparison      (aq_pipeline3d.h)
  *   aq_mesh2d_write_vtu(), aq_mesh3d_write_vtu(), aq_svg_write(),
  *   aq_river_write_json()        outputs                      (aq_vtk.h,
  *                                aq_svg.h, aq_river_json.h)
@@ -27,6 +26,7 @@
 #include "aq_layers.h"
 #include "aq_extrude.h"
 #include "aq_layer_volume.h"
+#include "aq_pipeline3d.h"
 #include "aq_vtk.h"
 #include "aq_svg.h"
 #include "aq_river_json.h"

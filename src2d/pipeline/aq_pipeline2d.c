@@ -173,3 +173,30 @@ void aq_pipeline2d_free(aq_pipeline2d *p) {
   aq_coverage_free(&p->coverage);
   memset(p, 0, sizeof *p);
 }
+
+aq_status aq_pipeline2d_rivers(const aq_model *source, aq_pipeline2d *p, aq_rivers *r,
+                               aq_diag *d) {
+  memset(r, 0, sizeof *r);
+  aq_status s;
+  if (p->model->river_nodes == AQ_RIVER_SPLIT) {
+    s = aq_river_split_nodes(p->mesh, p->bnd, p->model, &r->origin, d);
+    if (s) return s;
+    s = aq_river_check_split(p->mesh, p->bnd, p->model, r->origin, d);
+    if (s) return s;
+  }
+  s = aq_river_build_net(p->model, &p->rivers, p->bnd, p->mesh, r->origin, &r->net, d);
+  if (s) return s;
+  /* the oracle: the mapping against the model file as read, not against
+   * the banks and boundary it was built from (linear in the net) */
+  double t0 = now();
+  s = aq_river_net_check_model(r->net, p->mesh, source, &r->check, d);
+  r->t_check = now() - t0;
+  return s;
+}
+
+void aq_rivers_free(aq_rivers *r) {
+  if (!r) return;
+  free(r->origin);
+  aq_river_net_destroy(r->net);
+  memset(r, 0, sizeof *r);
+}

@@ -73,6 +73,24 @@ aq_status aq_pipeline2d_run(const aq_model *source, const aq_pipeline2d_opts *op
 /* Free everything a run made; zeroes the struct.  NULL allowed. */
 void aq_pipeline2d_free(aq_pipeline2d *p);
 
+/* Rivers, after aq_pipeline2d_run on a model with rivers: with `option
+ * river-nodes split` every bank gets its own copy of each river node
+ * (aq_river_split_nodes, then aq_river_check_split), then the 1D network
+ * (aq_river_build_net) and the river oracle against the source model
+ * (aq_river_net_check_model).  Owned by the struct (aq_rivers_free). */
+typedef struct aq_rivers {
+  int32_t *origin;     /* after a split: node -> the node it copies; NULL   */
+  aq_river_net *net;   /* the 1D network and its overland mapping          */
+  aq_river_check check;/* the oracle's figures                              */
+  double t_check;      /* seconds the oracle took                           */
+} aq_rivers;
+
+/* p: the 2D results (its mesh gains the split copies).  Out: *out filled
+ * (free it with aq_rivers_free in every case). */
+aq_status aq_pipeline2d_rivers(const aq_model *source, aq_pipeline2d *p, aq_rivers *out,
+                               aq_diag *d);
+void aq_rivers_free(aq_rivers *r);
+
 /* Distinct nodes per domain used by the elements of m.  Out: out[ndomains]. */
 aq_status aq_mesh2d_nodes_per_domain(const aq_mesh2d *m, int32_t *out);
 
