@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "aq_atomic.h"
 #include "aq_json.h"
 #include "aq_run.h"
 
@@ -52,12 +53,11 @@ static void write_domain(aq_json *j, const aq_run *r, int32_t dom) {
 }
 
 aq_status aq_report_write(const aq_run *r, const char *path, aq_diag *d) {
-  char *tmp;
-  void *fp;
-  aq_status s = aq_file_begin(path, &tmp, &fp, d);
+  aq_atomic a;
+  aq_status s = aq_atomic_open(&a, path, d);
   if (s) return s;
   aq_json j;
-  aq_json_init(&j, fp);
+  aq_json_init(&j, a.f);
   aq_json_begin_object(&j);
   aq_json_kv_string(&j, "model", r->source->path);
   aq_json_kv_string(&j, "elements", r->p2d.qstats ? "quad" : "tri");
@@ -168,5 +168,5 @@ aq_status aq_report_write(const aq_run *r, const char *path, aq_diag *d) {
   aq_json_kv_double(&j, "write", r->t_write);
   aq_json_end_object(&j);
   aq_json_end_object(&j);
-  return aq_file_commit(path, tmp, fp, d);
+  return aq_atomic_commit(&a, d);
 }

@@ -32,35 +32,6 @@ void aq_run_progress(const aq_run *r, const char *fmt, ...) {
   va_end(ap);
 }
 
-aq_status aq_file_begin(const char *path, char **tmp, void **fp, aq_diag *d) {
-  size_t n = strlen(path) + 32;
-  char *t = malloc(n);
-  if (!t) return aq_diag_set(d, AQ_ERR_NOMEM, path, 0, "out of memory");
-  snprintf(t, n, "%s.tmp-%ld", path, (long)getpid());
-  FILE *f = fopen(t, "wb");
-  if (!f) {
-    aq_status s = aq_diag_set(d, AQ_ERR_IO, path, 0, "cannot write: %s", strerror(errno));
-    free(t);
-    return s;
-  }
-  *tmp = t;
-  *fp = f;
-  return AQ_OK;
-}
-
-aq_status aq_file_commit(const char *path, char *tmp, void *fp, aq_diag *d) {
-  FILE *f = fp;
-  int bad = ferror(f);
-  if (fclose(f) != 0) bad = 1;
-  aq_status s = AQ_OK;
-  if (bad || rename(tmp, path) != 0) {
-    s = aq_diag_set(d, AQ_ERR_IO, path, 0, "cannot write: %s", strerror(errno));
-    remove(tmp);
-  }
-  free(tmp);
-  return s;
-}
-
 /* Create dir and any missing parents (like mkdir -p). */
 static aq_status make_dir(const char *dir, aq_diag *d) {
   size_t n = strlen(dir);

@@ -57,10 +57,5 @@ void aq_run_free(aq_run *r);
 /* Write DIR/report.json (atomically). */
 aq_status aq_report_write(const aq_run *r, const char *path, aq_diag *d);
 
-/* Open PATH.tmp-PID for writing; on success *tmp holds its name (caller
- * frees).  aq_file_commit() closes and renames it over path; on any error
- * it removes the temporary file. */
-aq_status aq_file_begin(const char *path, char **tmp, void **fp, aq_diag *d);
-aq_status aq_file_commit(const char *path, char *tmp, void *fp, aq_diag *d);
 
 #endif

@@ -9,8 +9,7 @@
  *
  * "node" is the 0-based node id in mesh2d.vtu (and the 2D footprint of the
  * 3D mesh); "elements" index that reach's own "nodes" list.  The file is
- * written to PATH.tmp-PID and renamed over PATH, so a reader never sees a
- * half-written file and a failure leaves nothing behind.
+ * written whole or not at all (aq_atomic.h).
  */
 #include <errno.h>
 #include <stdio.h>
@@ -18,6 +17,8 @@
 #include <unistd.h>
 
 #include "aq_river_json.h"
+
+#include "aq_atomic.h"
 
 /* Write a JSON string (names are [A-Za-z0-9_.-], but escape anyway). */
 static void put_str(FILE *f, const char *s) {
@@ -60,18 +61,9 @@ static void write_net(FILE *f, const aq_river_net *n) {
 
 aq_status aq_river_write_json(const char *path, const aq_river_net *net, aq_diag *d) {
   if (!path || !net) return aq_diag_set(d, AQ_ERR_ARG, path, 0, "aq_river_write_json: bad argument");
-  char tmp[4096];
-  int len = snprintf(tmp, sizeof tmp, "%s.tmp-%ld", path, (long)getpid());
-  if (len < 0 || (size_t)len >= sizeof tmp) return aq_diag_set(d, AQ_ERR_IO, path, 0, "path too long");
-  FILE *f = fopen(tmp, "w");
-  if (!f) return aq_diag_set(d, AQ_ERR_IO, path, 0, "cannot write rivers file: %s", strerror(errno));
-  write_net(f, net);
-  int bad = ferror(f);
-  if (fclose(f) != 0) bad = 1;
-  if (bad || rename(tmp, path) != 0) {
-    int e = errno;
-    remove(tmp);
-    return aq_diag_set(d, AQ_ERR_IO, path, 0, "cannot write rivers file: %s", strerror(e));
-  }
-  return AQ_OK;
+  aq_atomic a;
+  aq_status s = aq_atomic_open(&a, path, d);
+  if (s != AQ_OK) return s;
+  write_net(a.f, net);
+  return aq_atomic_commit(&a, d);
 }

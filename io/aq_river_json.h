@@ -6,8 +6,8 @@
 #include "aq_river.h"
 #include "aq_status.h"
 
-/* Write rivers.json atomically: PATH.tmp-PID, then rename.  AQ_ERR_IO
- * with d filled on failure (no file left behind). */
+/* Write rivers.json whole or not at all (aq_atomic.h).  AQ_ERR_IO with
+ * d filled on failure (no file left behind). */
 aq_status aq_river_write_json(const char *path, const aq_river_net *net, aq_diag *d);
 
 #endif /* AQ_RIVER_JSON_H */

@@ -5,6 +5,8 @@
  * number of decimals is chosen so one step is about 1/20 of a pixel. */
 #include "aq_svg.h"
 
+#include "aq_atomic.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
@@ -296,47 +298,12 @@ aq_status aq_svg_write(const char *path, const aq_mesh2d *m, const aq_boundary *
   aq_status st = validate(m, bnd, d);
   if (st != AQ_OK) return st;
 
-  size_t len = strlen(path);
-  char *tmp = malloc(len + 16);
-  if (!tmp) return aq_diag_set(d, AQ_ERR_NOMEM, path, 0, "out of memory");
-  memcpy(tmp, path, len);
-  memcpy(tmp + len, ".tmp-XXXXXX", 12);
-  int fd = mkstemp(tmp);
-  if (fd < 0) {
-    int err = errno;
-    free(tmp);
-    return aq_diag_set(d, AQ_ERR_IO, path, 0, "cannot create the file: %s", strerror(err));
-  }
-  (void)fchmod(fd, 0644);
-  FILE *f = fdopen(fd, "w");
-  if (!f) {
-    int err = errno;
-    close(fd);
-    unlink(tmp);
-    free(tmp);
-    return aq_diag_set(d, AQ_ERR_IO, path, 0, "cannot open the file: %s", strerror(err));
-  }
-  int ok = write_svg(f, m, bnd);
-  int werr = ferror(f);
-  int err = errno;
-  if (fclose(f) != 0 && !werr) { werr = 1; err = errno; }
-  if (!ok) {
-    unlink(tmp);
-    free(tmp);
+  aq_atomic a;
+  st = aq_atomic_open(&a, path, d);
+  if (st != AQ_OK) return st;
+  if (!write_svg(a.f, m, bnd)) {
+    aq_atomic_abort(&a);
     return aq_diag_set(d, AQ_ERR_NOMEM, path, 0, "out of memory while writing the picture");
   }
-  if (werr) {
-    unlink(tmp);
-    free(tmp);
-    return aq_diag_set(d, AQ_ERR_IO, path, 0, "write failed: %s", strerror(err));
-  }
-  if (rename(tmp, path) != 0) {
-    err = errno;
-    unlink(tmp);
-    free(tmp);
-    return aq_diag_set(d, AQ_ERR_IO, path, 0, "cannot rename the temporary file: %s",
-                       strerror(err));
-  }
-  free(tmp);
-  return AQ_OK;
+  return aq_atomic_commit(&a, d);
 }

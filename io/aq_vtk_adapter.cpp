@@ -39,6 +39,7 @@
 #include <vtkZLibDataCompressor.h>
 
 extern "C" {
+#include "aq_atomic.h"
 #include "aq_vtk.h"
 }
 
@@ -308,32 +309,26 @@ extern "C" aq_status aq_vtk_write(const char *path, const aq_vtk_grid *g,
   aq_status s = check_grid(path, g, d);
   if (s != AQ_OK) return s;
 
-  std::string tmp;
+  /* the temporary file first, as every writer makes it (aq_atomic.h):
+   * a clear AQ_ERR_IO when the folder is missing or not writable; VTK
+   * then writes to it by name */
+  aq_atomic a;
+  s = aq_atomic_open(&a, path, d);
+  if (s != AQ_OK) return s;
+  std::fclose(a.f);
+  a.f = nullptr;
   try {
-    tmp = std::string(path) + ".tmp-" + std::to_string((long)getpid());
-  } catch (...) {
-    return aq_diag_set(d, AQ_ERR_NOMEM, path, 0, "out of memory");
-  }
-  /* Open the temporary file ourselves first: a clear AQ_ERR_IO when the
-   * folder does not exist or is not writable. */
-  FILE *f = std::fopen(tmp.c_str(), "wb");
-  if (!f)
-    return aq_diag_set(d, AQ_ERR_IO, path, 0, "cannot create %s: %s", tmp.c_str(),
-                       std::strerror(errno));
-  std::fclose(f);
-
-  try {
-    s = write_grid(path, tmp, g, compress, d);
+    s = write_grid(path, std::string(a.tmp), g, compress, d);
   } catch (const std::bad_alloc &) {
     s = aq_diag_set(d, AQ_ERR_NOMEM, path, 0, "out of memory while writing");
   } catch (...) {
     s = aq_diag_set(d, AQ_ERR_EXTERNAL, path, 0, "VTK threw an exception while writing");
   }
-  if (s == AQ_OK && std::rename(tmp.c_str(), path) != 0)
-    s = aq_diag_set(d, AQ_ERR_IO, path, 0, "cannot rename %s: %s", tmp.c_str(),
-                    std::strerror(errno));
-  if (s != AQ_OK) std::remove(tmp.c_str());
-  return s;
+  if (s != AQ_OK) {
+    aq_atomic_abort(&a);
+    return s;
+  }
+  return aq_atomic_commit(&a, d);
 }
 
 extern "C" aq_status aq_vtk_read(const char *path, aq_vtk_read_grid **out, aq_diag *d) {

@@ -6,6 +6,7 @@
  * examples and on generated polar models (aq_randmodel: a river along a
  * radial interface), then checks the mapping against the mesh.
  */
+#include <glob.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -250,10 +251,12 @@ static void case_three_reaches(int split) {
       remove("rivers_target_dir");
       mkdir_p("rivers_target_dir");
       AQ_CHECK(aq_river_write_json("rivers_target_dir", r.net, &d) == AQ_ERR_IO);
-      snprintf(tmp, sizeof tmp, "rivers_target_dir.tmp-%ld", (long)getpid());
-      FILE *f = fopen(tmp, "r");
-      AQ_CHECK_MSG(f == NULL, "temporary file %s left behind", tmp);
-      if (f) fclose(f);
+      /* (the temporary name is unique, aq_atomic.h: look for any) */
+      glob_t g;
+      int left = glob("rivers_target_dir.tmp-*", 0, NULL, &g) == 0 ? (int)g.gl_pathc : 0;
+      if (left) snprintf(tmp, sizeof tmp, "%s", g.gl_pathv[0]);
+      globfree(&g);
+      AQ_CHECK_MSG(left == 0, "temporary file %s left behind", tmp);
       rmdir("rivers_target_dir");
     }
     printf("three_reaches %s: %d river nodes (%d junction), %d overland entries, %d mesh nodes, %d quads\n",
