@@ -4,9 +4,9 @@
 
 #include "aq_atomic.h"
 #include "aq_json.h"
-#include "aq_run.h"
+#include "aq_report.h"
 
-static void write_domain(aq_json *j, const aq_run *r, int32_t dom) {
+static void write_domain(aq_json *j, const aq_results *r, int32_t dom) {
   const aq_model *m = r->p2d.model;
   const aq_boundary *b = r->p2d.bnd;
   aq_json_begin_object(j);
@@ -52,7 +52,7 @@ static void write_domain(aq_json *j, const aq_run *r, int32_t dom) {
   aq_json_end_object(j);
 }
 
-aq_status aq_report_write(const aq_run *r, const char *path, aq_diag *d) {
+aq_status aq_report_write(const aq_results *r, const char *path, aq_diag *d) {
   aq_atomic a;
   aq_status s = aq_atomic_open(&a, path, d);
   if (s) return s;

@@ -70,30 +70,30 @@ static aq_status write_outputs(aq_run *r, aq_diag *d) {
   char *psvg = join(r->opt.outdir, "mesh2d.svg");
   char *prep = join(r->opt.outdir, "report.json");
   if (!p2d || !psvg || !prep) { s = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory"); goto done; }
-  s = aq_mesh2d_write_vtu(p2d, r->p2d.mesh, r->p2d.model->domain_material, AQ_VTK_LZ4, d);
+  s = aq_mesh2d_write_vtu(p2d, r->res.p2d.mesh, r->res.p2d.model->domain_material, AQ_VTK_LZ4, d);
   if (s) goto done;
   aq_run_progress(r, "wrote %s", p2d);
-  s = aq_svg_write(psvg, r->p2d.mesh, r->p2d.bnd, d);
+  s = aq_svg_write(psvg, r->res.p2d.mesh, r->res.p2d.bnd, d);
   if (s) goto done;
   aq_run_progress(r, "wrote %s", psvg);
-  if (r->rivers.net) {
+  if (r->res.rivers.net) {
     char *priv = join(r->opt.outdir, "rivers.json");
     if (!priv) { s = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory"); goto done; }
-    s = aq_river_write_json(priv, r->rivers.net, d);
+    s = aq_river_write_json(priv, r->res.rivers.net, d);
     if (!s) aq_run_progress(r, "wrote %s", priv);
     free(priv);
     if (s) goto done;
   }
-  if (r->p3d.mesh) {
+  if (r->res.p3d.mesh) {
     char *p3d = join(r->opt.outdir, "mesh3d.vtu");
     if (!p3d) { s = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory"); goto done; }
-    s = aq_mesh3d_write_vtu(p3d, r->p3d.mesh, r->opt.compress, d);
+    s = aq_mesh3d_write_vtu(p3d, r->res.p3d.mesh, r->opt.compress, d);
     if (!s) aq_run_progress(r, "wrote %s", p3d);
     free(p3d);
     if (s) goto done;
   }
-  r->t_write = now() - t0;
-  s = aq_report_write(r, prep, d);
+  r->res.t_write = now() - t0;
+  s = aq_report_write(&r->res, prep, d);
   if (s) goto done;
   aq_run_progress(r, "wrote %s", prep);
 done:
@@ -105,14 +105,14 @@ done:
 
 /* Rivers (aq_pipeline2d_rivers), with progress lines. */
 static aq_status run_rivers(aq_run *r, aq_diag *d) {
-  aq_status s = aq_pipeline2d_rivers(r->source, &r->p2d, &r->rivers, d);
+  aq_status s = aq_pipeline2d_rivers(r->res.source, &r->res.p2d, &r->res.rivers, d);
   if (s) return s;
-  const aq_river_check *rc = &r->rivers.check;
-  const aq_river_net *net = r->rivers.net;
+  const aq_river_check *rc = &r->res.rivers.check;
+  const aq_river_net *net = r->res.rivers.net;
   aq_run_progress(r, "river check: %d river nodes and %d overland links against the model, on the "
                   "river within %.1e of the model's size, banks at W/2 within %.1e of W (%.3f s)",
                   (int)rc->nnodes, (int)rc->nentries, rc->max_on_river, rc->max_bank,
-                  r->rivers.t_check);
+                  r->res.rivers.t_check);
   int32_t nj = 0;
   for (int32_t i = 0; i < net->nnodes; i++) nj += net->junction[i];
   aq_run_progress(r, "rivers: %d reaches, %d river nodes (%d at junctions), %d overland links, nodes %s",
@@ -124,32 +124,32 @@ static aq_status run_rivers(aq_run *r, aq_diag *d) {
 /* Layers -> 3D mesh -> checks (aq_pipeline3d.h), with progress lines. */
 static aq_status run_3d(aq_run *r, aq_diag *d) {
   aq_pipeline3d_opts o = {r->opt.full_check};
-  aq_status s = aq_pipeline3d_run(&r->p2d, &o, &r->p3d, d);
+  aq_status s = aq_pipeline3d_run(&r->res.p2d, &o, &r->res.p3d, d);
   if (s) return s;
-  const aq_mesh3d *m3 = r->p3d.mesh;
+  const aq_mesh3d *m3 = r->res.p3d.mesh;
   aq_run_progress(r, "3D: %d cells (%d hexahedra, %d wedges, %d pyramids, %d tetrahedra), %d nodes (%.3f s)",
                   (int)m3->ncells, (int)aq_mesh3d_count_type(m3, AQ_VTK_HEXAHEDRON),
                   (int)aq_mesh3d_count_type(m3, AQ_VTK_WEDGE), (int)aq_mesh3d_count_type(m3, AQ_VTK_PYRAMID),
-                  (int)aq_mesh3d_count_type(m3, AQ_VTK_TETRA), (int)m3->nnodes, r->p3d.t_3d);
+                  (int)aq_mesh3d_count_type(m3, AQ_VTK_TETRA), (int)m3->nnodes, r->res.p3d.t_3d);
   aq_run_progress(r, "layers: every layer's volume equals the integral of its thickness from the "
                   "model's surfaces, error at most %.1e relative (%.3f s)",
-                  r->p3d.layers.max_rel_error, r->p3d.t_layer_check);
+                  r->res.p3d.layers.max_rel_error, r->res.p3d.t_layer_check);
   if (!r->opt.check_volume) return AQ_OK;
   double t0 = now();
   aq_run_progress(r, "volume check: tetrahedralising each material region with TetGen ...");
-  s = aq_pipeline3d_check_volume(&r->p3d, r->p2d.model, &r->volume, &r->volume_bound, d);
-  r->t_volume = now() - t0;
-  if (r->volume)
+  s = aq_pipeline3d_check_volume(&r->res.p3d, r->res.p2d.model, &r->res.volume, &r->res.volume_bound, d);
+  r->res.t_volume = now() - t0;
+  if (r->res.volume)
     aq_run_progress(r, "volume: mesh %.9g, TetGen %.9g, relative difference %.2e (bound %.0e) (%.3f s)",
-                    r->volume->total_mesh, r->volume->total_tetgen, r->volume->total_rel_error,
-                    r->volume_bound, r->t_volume);
+                    r->res.volume->total_mesh, r->res.volume->total_tetgen, r->res.volume->total_rel_error,
+                    r->res.volume_bound, r->res.t_volume);
   return s;
 }
 
 aq_status aq_run_all(aq_run *r, aq_diag *d) {
-  aq_status s = aq_model_read(r->opt.model_path, &r->source, d);
+  aq_status s = aq_model_read(r->opt.model_path, &r->res.source, d);
   if (s) return s;
-  const aq_model *src = r->source;
+  const aq_model *src = r->res.source;
   aq_run_progress(r, "model %s: %d points, %d domains, %d loops, %d layers", src->path,
                   (int)src->npoints, (int)src->ndomains, (int)src->nloops, (int)src->nlayers);
   aq_pipeline2d_opts po = aq_pipeline2d_opts_default();
@@ -157,7 +157,7 @@ aq_status aq_run_all(aq_run *r, aq_diag *d) {
   po.parity_control = r->opt.parity_control;
   po.feature_size = r->opt.feature_size;
   po.world_frame = r->opt.world_frame;
-  aq_pipeline2d *p = &r->p2d;
+  aq_pipeline2d *p = &r->res.p2d;
   s = aq_pipeline2d_run(src, &po, p, d);
   if (p->bnd) {
     int32_t parity_pts = 0;
@@ -193,10 +193,10 @@ aq_status aq_run_all(aq_run *r, aq_diag *d) {
 }
 
 void aq_run_free(aq_run *r) {
-  aq_pipeline2d_free(&r->p2d);
-  aq_model_destroy(r->source);
-  aq_rivers_free(&r->rivers);
-  aq_pipeline3d_free(&r->p3d);
-  aq_volume_check_destroy(r->volume);
+  aq_pipeline2d_free(&r->res.p2d);
+  aq_model_destroy(r->res.source);
+  aq_rivers_free(&r->res.rivers);
+  aq_pipeline3d_free(&r->res.p3d);
+  aq_volume_check_destroy(r->res.volume);
   memset(r, 0, sizeof *r);
 }

@@ -10,6 +10,7 @@
 #include "aq_model.h"
 #include "aq_pipeline2d.h"
 #include "aq_pipeline3d.h"
+#include "aq_report.h"
 #include "aq_quad.h"
 #include "aq_river.h"
 #include "aq_types.h"
@@ -29,17 +30,11 @@ typedef struct aq_run_opts {
 } aq_run_opts;
 
 
-/* Results of each stage, owned by the run (aq_run_free). */
+/* One run: the options and the results of each stage (aq_report.h),
+ * owned by the run (aq_run_free). */
 typedef struct aq_run {
   aq_run_opts opt;
-  aq_model *source;           /* the model file as read                    */
-  aq_pipeline2d p2d;          /* the 2D stages: model with river banks,
-                                 boundary, mesh, counts, coverage           */
-  aq_rivers rivers;           /* split nodes, the 1D network, its check      */
-  aq_pipeline3d p3d;          /* the 3D mesh and its checks, with layers     */
-  aq_volume_check *volume;    /* volume check figures, with --check-volume  */
-  double volume_bound;        /* the relative bound the check was held to   */
-  double t_volume, t_write;
+  aq_results res;
 } aq_run;
 
 /* Print a progress line to stderr unless quiet. */
@@ -53,9 +48,6 @@ void aq_run_progress(const aq_run *r, const char *fmt, ...)
  * message is in d and no output file is left half-written. */
 aq_status aq_run_all(aq_run *r, aq_diag *d);
 void aq_run_free(aq_run *r);
-
-/* Write DIR/report.json (atomically). */
-aq_status aq_report_write(const aq_run *r, const char *path, aq_diag *d);
 
 
 #endif

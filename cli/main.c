@@ -99,8 +99,8 @@ int main(int argc, char **argv) {
     char buf[2048];
     if (d.status == AQ_OK) d.status = s;
     /* meshing errors carry no file of their own: name the model */
-    if (!d.file[0] && run.source && run.source->path)
-      snprintf(d.file, sizeof d.file, "%s", run.source->path);
+    if (!d.file[0] && run.res.source && run.res.source->path)
+      snprintf(d.file, sizeof d.file, "%s", run.res.source->path);
     aq_diag_format(&d, buf, sizeof buf);
     fprintf(stderr, "%s\n", buf);
     aq_run_free(&run);

@@ -100,7 +100,7 @@ int32_t aq_mesh3d_count_type(const aq_mesh3d *m, int type);
  * oracle aq_mesh3d_check_layers (aq_layer_volume.h) does. */
 aq_status aq_mesh3d_check(const aq_mesh3d *m, const aq_mesh2d *m2, aq_diag *d);
 
-/* --- cell geometry (aq_volume.c) ---------------------------------------- */
+/* --- cell topology (aq_cell.c) and geometry (aq_volume.c) ---------------- */
 
 /* Number of nodes of a supported 3D VTK type, 0 otherwise. */
 int aq_cell_nnodes(int type);

@@ -1,4 +1,4 @@
-/* aq_volume.c -- cell geometry (faces, exact volumes, corner Jacobians)
+/* aq_volume.c -- cell geometry (exact volumes, corner Jacobians)
  * and the TetGen comparison of material-region volumes (aq_extrude.h). */
 #include <math.h>
 #include <stdlib.h>
@@ -9,16 +9,8 @@
 #include "aq_tetgen.h"
 
 /* ------------------------------------------------------------------------ */
-/* Local tables (VTK node order, faces with outward right-hand normals)      */
+/* Local tables (VTK node order; the faces are in aq_cell.c)                 */
 /* ------------------------------------------------------------------------ */
-
-static const int hex_faces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
-                                    {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
-static const int wedge_faces[5][4] = {
-    {0, 1, 2, -1}, {3, 5, 4, -1}, {0, 3, 4, 1}, {1, 4, 5, 2}, {2, 5, 3, 0}};
-static const int pyr_faces[5][4] = {
-    {0, 3, 2, 1}, {0, 1, 4, -1}, {1, 2, 4, -1}, {2, 3, 4, -1}, {3, 0, 4, -1}};
-static const int tet_faces[4][4] = {{0, 2, 1, -1}, {0, 1, 3, -1}, {1, 2, 3, -1}, {0, 3, 2, -1}};
 
 /* Corner c and its three neighbours a, b, e with (a-c) x (b-c) . (e-c) > 0. */
 static const int hex_corners[8][4] = {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
@@ -27,40 +19,6 @@ static const int wedge_corners[6][4] = {{0, 2, 1, 3}, {1, 0, 2, 4}, {2, 1, 0, 5}
                                         {3, 4, 5, 0}, {4, 5, 3, 1}, {5, 3, 4, 2}};
 static const int pyr_corners[4][4] = {{0, 1, 3, 4}, {1, 2, 0, 4}, {2, 3, 1, 4}, {3, 0, 2, 4}};
 static const int tet_corners[1][4] = {{0, 1, 2, 3}};
-
-int aq_cell_nnodes(int type) {
-  switch (type) {
-  case AQ_VTK_HEXAHEDRON: return 8;
-  case AQ_VTK_WEDGE: return 6;
-  case AQ_VTK_PYRAMID: return 5;
-  case AQ_VTK_TETRA: return 4;
-  default: return 0;
-  }
-}
-
-int aq_cell_nfaces(int type) {
-  switch (type) {
-  case AQ_VTK_HEXAHEDRON: return 6;
-  case AQ_VTK_WEDGE: return 5;
-  case AQ_VTK_PYRAMID: return 5;
-  case AQ_VTK_TETRA: return 4;
-  default: return 0;
-  }
-}
-
-int aq_cell_face(int type, int f, int out[4]) {
-  const int *row;
-  switch (type) {
-  case AQ_VTK_HEXAHEDRON: row = hex_faces[f]; break;
-  case AQ_VTK_WEDGE: row = wedge_faces[f]; break;
-  case AQ_VTK_PYRAMID: row = pyr_faces[f]; break;
-  case AQ_VTK_TETRA: row = tet_faces[f]; break;
-  default: return 0;
-  }
-  int n = row[3] < 0 ? 3 : 4;
-  for (int j = 0; j < n; j++) out[j] = row[j];
-  return n;
-}
 
 /* ------------------------------------------------------------------------ */
 /* Volume and Jacobians                                                      */

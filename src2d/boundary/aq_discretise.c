@@ -78,6 +78,26 @@ static double inv_integral(double L, double ha, double hb) {
   return L * log(hb / ha) / (hb - ha);
 }
 
+/* The limited-spacing table of piece i (aq_feature.c fills it): does the
+ * piece have one, and its spacing at arc length sl from the piece start
+ * (linear between the entries). */
+int aq_bgeom_limited(const aq_bgeom *g, int32_t i) {
+  return g->lim_start && g->lim_start[i + 1] > g->lim_start[i];
+}
+
+double aq_bgeom_limited_h(const aq_bgeom *g, int32_t i, double sl) {
+  int32_t lo = g->lim_start[i], hi = g->lim_start[i + 1] - 1;
+  const double *s = g->lim_s, *h = g->lim_h;
+  if (sl <= s[lo]) return h[lo];
+  if (sl >= s[hi]) return h[hi];
+  while (hi - lo > 1) {
+    int32_t mid = lo + (hi - lo) / 2;
+    if (s[mid] <= sl) lo = mid; else hi = mid;
+  }
+  double f = s[hi] > s[lo] ? (sl - s[lo]) / (s[hi] - s[lo]) : 0.0;
+  return h[lo] + f * (h[hi] - h[lo]);
+}
+
 double aq_bgeom_piece_integral(const aq_bgeom *g, int32_t s, int32_t k) {
   int32_t i = g->pt_start[s] + k;
   if (aq_bgeom_limited(g, i)) { /* piecewise linear: the sum over its pieces */

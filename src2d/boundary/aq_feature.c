@@ -476,22 +476,3 @@ done:
   free(nb_start); free(nb); free(nbl);
   return st;
 }
-
-/* ---- evaluation ----------------------------------------------------------------- */
-
-int aq_bgeom_limited(const aq_bgeom *g, int32_t i) {
-  return g->lim_start && g->lim_start[i + 1] > g->lim_start[i];
-}
-
-double aq_bgeom_limited_h(const aq_bgeom *g, int32_t i, double sl) {
-  int32_t lo = g->lim_start[i], hi = g->lim_start[i + 1] - 1;
-  const double *s = g->lim_s, *h = g->lim_h;
-  if (sl <= s[lo]) return h[lo];
-  if (sl >= s[hi]) return h[hi];
-  while (hi - lo > 1) {
-    int32_t mid = lo + (hi - lo) / 2;
-    if (s[mid] <= sl) lo = mid; else hi = mid;
-  }
-  double f = s[hi] > s[lo] ? (sl - s[lo]) / (s[hi] - s[lo]) : 0.0;
-  return h[lo] + f * (h[hi] - h[lo]);
-}
