@@ -39,10 +39,8 @@
  * Error-free transformations
  * ------------------------------------------------------------------------- */
 
-#define AQ_U (0x1p-53)                   /* unit roundoff                  */
+#define AQ_U AQ_PRED_U                    /* unit roundoff (aq_predicates.h) */
 #define AQ_SPLITTER (134217729.0)        /* 2^27 + 1, Dekker's split       */
-#define AQ_ORIENT_BOUND ((4.0 + 64.0 * AQ_U) * AQ_U)
-#define AQ_INCIRCLE_BOUND ((12.0 + 256.0 * AQ_U) * AQ_U)
 
 /* x + y == a + b exactly, x = fl(a + b). */
 static inline void two_sum(double a, double b, double *x, double *y) {
@@ -371,29 +369,15 @@ static AQ_COLD double incircle_slow(const double a[2], const double b[2],
 }
 
 double aq_orient2d(const double a[2], const double b[2], const double c[2]) {
-  double l = (a[0] - c[0]) * (b[1] - c[1]);
-  double r = (a[1] - c[1]) * (b[0] - c[0]);
-  double det = l - r;
-  double sum = fabs(l) + fabs(r);
-  if (fabs(det) > AQ_ORIENT_BOUND * sum) return det;
+  double det, sum;
+  if (aq_orient2d_filter(a, b, c, &det, &sum)) return det;
   return orient2d_slow(a, b, c, sum);
 }
 
 double aq_incircle(const double a[2], const double b[2], const double c[2],
                    const double d[2]) {
-  double adx = a[0] - d[0], ady = a[1] - d[1];
-  double bdx = b[0] - d[0], bdy = b[1] - d[1];
-  double cdx = c[0] - d[0], cdy = c[1] - d[1];
-  double bc1 = bdx * cdy, bc2 = cdx * bdy;
-  double ca1 = cdx * ady, ca2 = adx * cdy;
-  double ab1 = adx * bdy, ab2 = bdx * ady;
-  double la = adx * adx + ady * ady;
-  double lb = bdx * bdx + bdy * bdy;
-  double lc = cdx * cdx + cdy * cdy;
-  double det = la * (bc1 - bc2) + lb * (ca1 - ca2) + lc * (ab1 - ab2);
-  double perm = la * (fabs(bc1) + fabs(bc2)) + lb * (fabs(ca1) + fabs(ca2)) +
-                lc * (fabs(ab1) + fabs(ab2));
-  if (fabs(det) > AQ_INCIRCLE_BOUND * perm) return det;
+  double det, perm;
+  if (aq_incircle_filter(a, b, c, d, &det, &perm)) return det;
   return incircle_slow(a, b, c, d, perm);
 }
 

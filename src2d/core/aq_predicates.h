@@ -23,40 +23,53 @@ int aq_orient2d_exact_sign(const double a[2], const double b[2], const double c[
 int aq_incircle_exact_sign(const double a[2], const double b[2], const double c[2],
                            const double d[2]);
 
-/* Inline floating-point filters in front of the exact predicates: the
- * determinant is returned when its magnitude exceeds a bound on its
- * rounding error (Shewchuk's first-stage bounds, slightly enlarged);
- * otherwise aq_orient2d / aq_incircle decide.  The sign is always exact,
- * provided the including file is compiled without FP contraction, as the
- * bounds require: the build compiles all of src2d so (CMakeLists.txt).
- * For the hot loops of the triangle stage, which cannot afford a call per
- * test. */
-static inline double aq_orient2d_inline(const double *a, const double *b, const double *c) {
+/* The floating-point filters in front of the exact predicates, written
+ * once: the determinant is decided when its magnitude exceeds a bound on
+ * its rounding error (Shewchuk's first-stage bounds), *det and *sum are
+ * what the exact stage goes on from.  Valid only in files compiled
+ * without FP contraction: the build compiles all of src2d so
+ * (CMakeLists.txt). */
+#define AQ_PRED_U (0x1p-53) /* unit roundoff */
+#define AQ_ORIENT_BOUND ((4.0 + 64.0 * AQ_PRED_U) * AQ_PRED_U)
+#define AQ_INCIRCLE_BOUND ((12.0 + 256.0 * AQ_PRED_U) * AQ_PRED_U)
+
+static inline int aq_orient2d_filter(const double *a, const double *b, const double *c,
+                                     double *det, double *sum) {
   double l = (a[0] - c[0]) * (b[1] - c[1]);
   double r = (a[1] - c[1]) * (b[0] - c[0]);
-  double det = l - r;
-  double bound = 4.5e-16 * (fabs(l) + fabs(r));
-  if (det > bound || -det > bound) return det;
-  return aq_orient2d(a, b, c);
+  *det = l - r;
+  *sum = fabs(l) + fabs(r);
+  return fabs(*det) > AQ_ORIENT_BOUND * *sum;
 }
 
-static inline double aq_incircle_inline(const double *a, const double *b, const double *c,
-                                     const double *d) {
+static inline int aq_incircle_filter(const double *a, const double *b, const double *c,
+                                     const double *d, double *det, double *perm) {
   double adx = a[0] - d[0], ady = a[1] - d[1];
   double bdx = b[0] - d[0], bdy = b[1] - d[1];
   double cdx = c[0] - d[0], cdy = c[1] - d[1];
-  double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
-  double cdxady = cdx * ady, adxcdy = adx * cdy;
-  double adxbdy = adx * bdy, bdxady = bdx * ady;
-  double alift = adx * adx + ady * ady;
-  double blift = bdx * bdx + bdy * bdy;
-  double clift = cdx * cdx + cdy * cdy;
-  double det = alift * (bdxcdy - cdxbdy) + blift * (cdxady - adxcdy) + clift * (adxbdy - bdxady);
-  double perm = (fabs(bdxcdy) + fabs(cdxbdy)) * alift + (fabs(cdxady) + fabs(adxcdy)) * blift +
-                (fabs(adxbdy) + fabs(bdxady)) * clift;
-  double bound = 1.4e-15 * perm;
-  if (det > bound || -det > bound) return det;
-  return aq_incircle(a, b, c, d);
+  double bc1 = bdx * cdy, bc2 = cdx * bdy;
+  double ca1 = cdx * ady, ca2 = adx * cdy;
+  double ab1 = adx * bdy, ab2 = bdx * ady;
+  double la = adx * adx + ady * ady;
+  double lb = bdx * bdx + bdy * bdy;
+  double lc = cdx * cdx + cdy * cdy;
+  *det = la * (bc1 - bc2) + lb * (ca1 - ca2) + lc * (ab1 - ab2);
+  *perm = la * (fabs(bc1) + fabs(bc2)) + lb * (fabs(ca1) + fabs(ca2)) +
+          lc * (fabs(ab1) + fabs(ab2));
+  return fabs(*det) > AQ_INCIRCLE_BOUND * *perm;
+}
+
+/* The predicates with their filter inlined, for the hot loops of the
+ * triangle stage, which cannot afford a call per test. */
+static inline double aq_orient2d_inline(const double *a, const double *b, const double *c) {
+  double det, sum;
+  return aq_orient2d_filter(a, b, c, &det, &sum) ? det : aq_orient2d(a, b, c);
+}
+
+static inline double aq_incircle_inline(const double *a, const double *b, const double *c,
+                                        const double *d) {
+  double det, perm;
+  return aq_incircle_filter(a, b, c, d, &det, &perm) ? det : aq_incircle(a, b, c, d);
 }
 
 #endif /* AQ_PREDICATES_H */
