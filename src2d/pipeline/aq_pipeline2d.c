@@ -67,8 +67,12 @@ static aq_status triangles(aq_pipeline2d *p, const aq_pipeline2d_opts *o, aq_dia
   s = aq_tri_mesh(p->bnd, &to, &p->mesh, d);
   if (s) return s;
   p->t_tri = now() - t0;
-  s = aq_mesh2d_check(p->mesh, p->bnd, o->parity_control ? AQ_CHECK_PARITY : 0, d);
-  if (s) return s;
+  /* the quad stage's input is checked here; the final mesh (triangles
+   * or quads) once, back in world coordinates (aq_pipeline2d_run) */
+  if (p->elements == AQ_ELEM_QUAD) {
+    s = aq_mesh2d_check(p->mesh, p->bnd, o->parity_control ? AQ_CHECK_PARITY : 0, d);
+    if (s) return s;
+  }
   int32_t nd = p->model->ndomains;
   p->tris_per_domain = calloc((size_t)nd + 1, sizeof(int32_t));
   p->tri_nodes_per_domain = calloc((size_t)nd + 1, sizeof(int32_t));
@@ -91,7 +95,7 @@ static aq_status mesh_all(aq_pipeline2d *p, const aq_pipeline2d_opts *o, aq_diag
   s = aq_quad_convert(p->mesh, p->bnd, &qo, p->qstats, d);
   if (s) return s;
   p->t_quad = now() - t0;
-  return aq_mesh2d_check(p->mesh, p->bnd, AQ_CHECK_ALLQUAD, d);
+  return AQ_OK;
 }
 
 /* Every result renumbered by `order` (see aq_domain_order.h). */
@@ -147,7 +151,8 @@ aq_status aq_pipeline2d_run(const aq_model *source, const aq_pipeline2d_opts *op
   }
   free(order); free(back);
   if (s) return nomem(d);
-  /* the whole check again on what the later stages get */
+  /* the final mesh's check, on what the later stages get: conformity,
+   * orientation, the boundary, and all-quad or parity */
   int flags = p->elements == AQ_ELEM_QUAD ? AQ_CHECK_ALLQUAD : (o.parity_control ? AQ_CHECK_PARITY : 0);
   s = aq_mesh2d_check(p->mesh, p->bnd, flags, d);
   if (s) return s;

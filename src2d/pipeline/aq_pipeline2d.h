@@ -7,11 +7,11 @@
  *   2. in the model's own frame (aq_frame.h) and in a canonical domain
  *      order (aq_domain_order.h): aq_boundary_build (parity control and
  *      the feature-size limit unless switched off);
- *   3. aq_tri_mesh (square mode when quads are wanted), aq_mesh2d_check
- *      (with parity);
- *   4. quads: aq_quad_convert, aq_mesh2d_check (all-quad); then back to
- *      world coordinates and the file's domain order, and aq_mesh2d_check
- *      again there;
+ *   3. aq_tri_mesh (square mode when quads are wanted);
+ *   4. quads: aq_mesh2d_check of the triangles (with parity), then
+ *      aq_quad_convert; then back to world coordinates and the file's
+ *      domain order, and aq_mesh2d_check of the final mesh there (all-quad,
+ *      or parity for triangles);
  *   5. aq_coverage_check of the final mesh against the model as read (the
  *      model with the banks when a reach has a width: its domains end at
  *      banks the source does not contain).
