@@ -4,8 +4,17 @@
  * TetGen tetrahedralises it ("p": respect the PLC, "Y": add no Steiner
  * point on the surface, so the surface it fills is exactly ours, "z":
  * 0-based, "O0": no mesh optimisation, which a volume does not need, "Q":
- * quiet), and the volumes of the output tetrahedra are summed here from
- * TetGen's points.  Only when that fails, and the surface is small, a
+ * quiet, "T1e-16": see below), and the volumes of the output tetrahedra
+ * are summed here from TetGen's points.
+ *
+ * "T" is TetGen's tolerance of its coplanarity test (default 1e-8): four
+ * points count as coplanar when their orientation determinant is below
+ * T times the cube of their mean distance.  Thin layers fail that test
+ * honestly: the top and bottom faces of a layer 1e-6 thick under elements
+ * 100 m wide give 1e-8, and TetGen then takes two parallel facets for
+ * intersecting ("the surface intersects itself").  TetGen's predicates
+ * are exact (Shewchuk's), so 1e-16, the round-off of the determinant,
+ * keeps the test for points that are coplanar in fact.  Only when that fails, and the surface is small, a
  * second run looks for self-intersections ("d") to explain the failure:
  * that test is far slower than the meshing (8 s against 0.9 s for 19,200
  * triangles, and it grows faster than linearly).
@@ -161,7 +170,7 @@ child_result child_run(int detect, int32_t npoints, const double *xyz, int32_t n
   try {
     tetgenio in, out;
     fill_plc(in, npoints, xyz, ntris, tris);
-    char sw_detect[] = "dzQ", sw_mesh[] = "pYzQO0";
+    char sw_detect[] = "dzQ", sw_mesh[] = "pYzQO0T1e-16";
     tetrahedralize(detect ? sw_detect : sw_mesh, &in, &out);
     if (detect) {
       r.nself = out.numberoftrifaces;
