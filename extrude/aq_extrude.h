@@ -142,18 +142,27 @@ typedef struct aq_volume_check {
   double total_mesh, total_tetgen, total_rel_error;
   int64_t nonplanar_faces; /* twisted boundary quads (not planar to 1e-12
                               relative), given to TetGen as 4-triangle fans */
+  int32_t *pieces;         /* [nmaterials] closed manifold pieces TetGen measured */
+  int32_t nwelded;         /* nodes welded onto another at the same position   */
+  int32_t nonmanifold_edges; /* region edges with more than two triangles     */
 } aq_volume_check;
 
 /* Build the closed boundary surface of every material region (faces whose
- * neighbour has another material or none; planar quads as 2 triangles,
- * twisted quads as 4 triangles around their vertex average, which bound
- * exactly the same volume as the bilinear face), have TetGen
- * (extrude/aq_tetgen.h) measure each, and compare with the sum of cell
- * volumes.  surface_volume[] is the volume inside the surface handed to
- * TetGen, so any difference beyond round-off is TetGen's.  The caller
+ * neighbour has another material or none, over nodes welded by position;
+ * planar quads as 2 triangles, twisted quads as 4 triangles around their
+ * vertex average, which bound exactly the same volume as the bilinear
+ * face), split it into closed manifold pieces where the region touches
+ * itself (pinch-outs), have TetGen (extrude/aq_tetgen.h) measure each
+ * piece (a cavity's volume counted negative), and compare with the sum of
+ * cell volumes (extrude/aq_region_surface.h tells how and why).  The check
+ * stays independent of the mesh's volumes: TetGen sees only the region's
+ * boundary triangles, by position, and fills them with its own
+ * tetrahedra.  surface_volume[] is the volume inside the surface handed
+ * to TetGen, so any difference beyond round-off is TetGen's.  The caller
  * judges the errors (aq_layers_any_raster() tells planar from raster
  * models).  Out: *out owned by the caller.  Errors: AQ_ERR_NOMEM,
- * AQ_ERR_UNAVAILABLE (no TetGen), AQ_ERR_EXTERNAL (TetGen failed). */
+ * AQ_ERR_UNAVAILABLE (no TetGen), AQ_ERR_EXTERNAL (TetGen failed, or a
+ * region boundary that bounds no solid). */
 aq_status aq_volume_check_run(const aq_mesh3d *m, aq_volume_check **out, aq_diag *d);
 void aq_volume_check_destroy(aq_volume_check *v);
 

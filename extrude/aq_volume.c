@@ -1,11 +1,13 @@
 /* aq_volume.c -- cell geometry (exact volumes, corner Jacobians)
- * and the TetGen comparison of material-region volumes (aq_extrude.h). */
+ * and the TetGen comparison of material-region volumes (aq_extrude.h):
+ * each region's closed pieces (aq_region_surface.h) measured by TetGen
+ * (aq_tetgen.h) against the sum of the exact volumes of its cells. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "aq_extrude.h"
-#include "aq_faces.h"
+#include "aq_region_surface.h"
 #include "aq_tetgen.h"
 
 /* ------------------------------------------------------------------------ */
@@ -119,6 +121,7 @@ void aq_volume_check_destroy(aq_volume_check *v) {
   free(v->surface_volume);
   free(v->boundary_tris);
   free(v->rel_error);
+  free(v->pieces);
   free(v);
 }
 
@@ -127,141 +130,38 @@ static int cmp_i32(const void *a, const void *b) {
   return (x > y) - (x < y);
 }
 
-/* 1 if quad a, b, c, e is not planar to 1e-12 relative to its size. */
-static int nonplanar(const double *a, const double *b, const double *c, const double *e) {
-  double u[3], v[3], w[3], s = 0.0;
-  for (int k = 0; k < 3; k++) {
-    u[k] = b[k] - a[k];
-    v[k] = c[k] - a[k];
-    w[k] = e[k] - a[k];
-    s = fmax(s, fmax(fabs(u[k]), fmax(fabs(v[k]), fabs(w[k]))));
+/* TetGen's volume of region r, piece by piece (aq_region_surface.h). */
+static aq_status measure_region(const aq_region_faces *F, aq_volume_check *v, int32_t r,
+                                aq_region_pieces *P, aq_diag *d) {
+  aq_status st = aq_region_pieces_build(F, v->material[r], P, d);
+  if (st != AQ_OK) return st;
+  v->nonplanar_faces += P->nonplanar;
+  v->nonmanifold_edges += P->nonmanifold_edges;
+  v->pieces[r] = P->npieces;
+  v->surface_volume[r] = P->signed_volume;
+  v->boundary_tris[r] = P->tri_start[P->npieces];
+  for (int32_t k = 0; k < P->npieces; k++) {
+    double vol = 0;
+    int64_t nt = 0;
+    int32_t p0 = P->pt_start[k], t0 = P->tri_start[k];
+    st = aq_tetgen_volume(P->pt_start[k + 1] - p0, P->xyz + 3 * (size_t)p0,
+                          P->tri_start[k + 1] - t0, P->tri + 3 * (size_t)t0, &vol, &nt, d);
+    if (st != AQ_OK) return st;
+    v->tetgen_volume[r] += P->sign[k] * vol; /* a cavity's volume counts against */
+    v->tetgen_ntets[r] += nt;
   }
-  return fabs(triple(u, v, w)) > 1e-12 * s * s * s;
-}
-
-/* A growable surface: points and triangles of one region. */
-typedef struct surf {
-  double *xyz;
-  int32_t *tri;
-  int32_t np, nt, cap_p, cap_t;
-} surf;
-
-static int surf_point(surf *S, const double *x) {
-  if (S->np == S->cap_p) {
-    int32_t cap = S->cap_p ? 2 * S->cap_p : 1024;
-    double *q = realloc(S->xyz, sizeof(double) * 3 * (size_t)cap);
-    if (!q) return -1;
-    S->xyz = q;
-    S->cap_p = cap;
-  }
-  memcpy(S->xyz + 3 * (size_t)S->np, x, 3 * sizeof(double));
-  return S->np++;
-}
-
-static int surf_tri(surf *S, int32_t a, int32_t b, int32_t c) {
-  if (S->nt == S->cap_t) {
-    int32_t cap = S->cap_t ? 2 * S->cap_t : 1024;
-    int32_t *q = realloc(S->tri, sizeof(int32_t) * 3 * (size_t)cap);
-    if (!q) return 0;
-    S->tri = q;
-    S->cap_t = cap;
-  }
-  S->tri[3 * (size_t)S->nt] = a;
-  S->tri[3 * (size_t)S->nt + 1] = b;
-  S->tri[3 * (size_t)S->nt + 2] = c;
-  S->nt++;
-  return 1;
-}
-
-/* Growable list of face slots on region boundaries (both sides). */
-typedef struct bfaces {
-  const aq_mesh3d *m;
-  int64_t *slot;
-  int64_t n, cap;
-  int nomem;
-} bfaces;
-
-static int bf_push(bfaces *B, int64_t s) {
-  if (B->n == B->cap) {
-    int64_t cap = B->cap ? 2 * B->cap : 4096;
-    int64_t *q = realloc(B->slot, sizeof(int64_t) * (size_t)cap);
-    if (!q) return 0;
-    B->slot = q;
-    B->cap = cap;
-  }
-  B->slot[B->n++] = s;
-  return 1;
-}
-
-/* Face visitor: keep faces with no neighbour or a neighbour of another
- * material (one entry per side). */
-static int collect_boundary(void *ctx, int64_t s, int64_t other) {
-  bfaces *B = ctx;
-  const int32_t *mat = B->m->material;
-  if (other >= 0 && mat[s / 6] == mat[other / 6]) return 0;
-  if (!bf_push(B, s) || (other >= 0 && !bf_push(B, other))) {
-    B->nomem = 1;
-    return 1;
-  }
-  return 0;
-}
-
-/* Boundary surface of the region of material `mat` from the boundary
- * face list (quads as 4 triangles around their centre).  local[] maps mesh
- * nodes to surface points (-1 = none; reset on return). */
-static aq_status region_surface(const aq_mesh3d *m, const bfaces *B, int32_t mat,
-                                int32_t *local, surf *S, int64_t *nonplanar_count) {
-  S->np = S->nt = 0;
-  aq_status st = AQ_OK;
-  for (int64_t k = 0; k < B->n && st == AQ_OK; k++) {
-    int64_t slot = B->slot[k];
-    if (m->material[slot / 6] != mat) continue;
-    int32_t v[4], q[4];
-    int n = aq_faces_nodes(m, slot, v);
-    for (int j = 0; j < n; j++) {
-      if (local[v[j]] < 0) local[v[j]] = surf_point(S, m->xyz + 3 * (size_t)v[j]);
-      q[j] = local[v[j]];
-      if (q[j] < 0) { st = AQ_ERR_NOMEM; break; }
-    }
-    if (st != AQ_OK) break;
-    if (n == 3) {
-      if (!surf_tri(S, q[0], q[1], q[2])) st = AQ_ERR_NOMEM;
-      continue;
-    }
-    const double *a = m->xyz + 3 * (size_t)v[0], *b = m->xyz + 3 * (size_t)v[1];
-    const double *cc = m->xyz + 3 * (size_t)v[2], *e = m->xyz + 3 * (size_t)v[3];
-    if (!nonplanar(a, b, cc, e)) { /* planar: two triangles are exact */
-      if (!surf_tri(S, q[0], q[1], q[2]) || !surf_tri(S, q[0], q[2], q[3])) st = AQ_ERR_NOMEM;
-      continue;
-    }
-    (*nonplanar_count)++;
-    /* The fan around the vertex average bounds exactly the volume of the
-     * bilinear face: with the origin at a, A = b-a, B = e-a, C = a-b+c-e,
-     * both fluxes of x equal -det(A, B, C)/4. */
-    double mid[3];
-    for (int c = 0; c < 3; c++) mid[c] = 0.25 * (a[c] + b[c] + cc[c] + e[c]);
-    int32_t ic = surf_point(S, mid);
-    if (ic < 0) { st = AQ_ERR_NOMEM; break; }
-    for (int j = 0; j < 4 && st == AQ_OK; j++)
-      if (!surf_tri(S, q[j], q[(j + 1) & 3], ic)) st = AQ_ERR_NOMEM;
-  }
-  for (int64_t k = 0; k < B->n; k++) { /* reset the map */
-    int64_t slot = B->slot[k];
-    if (m->material[slot / 6] != mat) continue;
-    int32_t v[4];
-    int n = aq_faces_nodes(m, slot, v);
-    for (int j = 0; j < n; j++) local[v[j]] = -1;
-  }
-  return st;
+  return AQ_OK;
 }
 
 aq_status aq_volume_check_run(const aq_mesh3d *m, aq_volume_check **out, aq_diag *d) {
   if (!out || !m) return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "aq_volume_check_run: NULL");
   *out = NULL;
   aq_status st = AQ_OK;
-  bfaces B = {m, NULL, 0, 0, 0};
-  int32_t *local = NULL, *mats = NULL;
-  surf S = {0};
+  aq_region_faces F;
+  aq_region_pieces P;
+  int32_t *mats = NULL;
+  memset(&F, 0, sizeof F);
+  memset(&P, 0, sizeof P);
   aq_volume_check *v = calloc(1, sizeof *v);
   if (!v) return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (volume check)");
 
@@ -282,7 +182,8 @@ aq_status aq_volume_check_run(const aq_mesh3d *m, aq_volume_check **out, aq_diag
   v->surface_volume = calloc(nmz, sizeof(double));
   v->boundary_tris = calloc(nmz, sizeof(int32_t));
   v->rel_error = calloc(nmz, sizeof(double));
-  if (!v->material || !v->mesh_volume || !v->tetgen_volume || !v->tetgen_ntets ||
+  v->pieces = calloc(nmz, sizeof(int32_t));
+  if (!v->pieces || !v->material || !v->mesh_volume || !v->tetgen_volume || !v->tetgen_ntets ||
       !v->surface_volume || !v->boundary_tris || !v->rel_error)
     goto nomem;
   memcpy(v->material, mats, sizeof(int32_t) * (size_t)nm);
@@ -295,29 +196,11 @@ aq_status aq_volume_check_run(const aq_mesh3d *m, aq_volume_check **out, aq_diag
     v->total_mesh += cv;
   }
 
-  st = aq_faces_scan(m, collect_boundary, &B, d);
-  if (B.nomem) goto nomem;
+  st = aq_region_faces_build(m, &F, d);
   if (st != AQ_OK) goto fail;
-  local = malloc(sizeof(int32_t) * (size_t)(m->nnodes > 0 ? m->nnodes : 1));
-  if (!local) goto nomem;
-  for (int32_t i = 0; i < m->nnodes; i++) local[i] = -1;
+  v->nwelded = F.nwelded;
   for (int32_t r = 0; r < nm; r++) {
-    st = region_surface(m, &B, v->material[r], local, &S, &v->nonplanar_faces);
-    if (st == AQ_ERR_NOMEM) goto nomem;
-    v->boundary_tris[r] = S.nt;
-    for (int32_t t = 0; t < S.nt; t++) {
-      const int32_t *q = S.tri + 3 * (size_t)t;
-      const double *o = S.xyz; /* relative to the first point */
-      double p0[3], p1[3], p2[3];
-      for (int k = 0; k < 3; k++) {
-        p0[k] = S.xyz[3 * (size_t)q[0] + k] - o[k];
-        p1[k] = S.xyz[3 * (size_t)q[1] + k] - o[k];
-        p2[k] = S.xyz[3 * (size_t)q[2] + k] - o[k];
-      }
-      v->surface_volume[r] += triple(p0, p1, p2) / 6.0;
-    }
-    st = aq_tetgen_volume(S.np, S.xyz, S.nt, S.tri, &v->tetgen_volume[r],
-                          &v->tetgen_ntets[r], d);
+    st = measure_region(&F, v, r, &P, d);
     if (st != AQ_OK) goto fail;
     v->total_tetgen += v->tetgen_volume[r];
     double mv = v->mesh_volume[r];
@@ -327,21 +210,17 @@ aq_status aq_volume_check_run(const aq_mesh3d *m, aq_volume_check **out, aq_diag
   v->total_rel_error = v->total_mesh != 0.0
                            ? fabs(v->total_mesh - v->total_tetgen) / fabs(v->total_mesh)
                            : fabs(v->total_tetgen);
-  free(B.slot);
-  free(local);
+  aq_region_faces_free(&F);
+  aq_region_pieces_free(&P);
   free(mats);
-  free(S.xyz);
-  free(S.tri);
   *out = v;
   return AQ_OK;
 nomem:
   st = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (volume check)");
 fail:
-  free(B.slot);
-  free(local);
+  aq_region_faces_free(&F);
+  aq_region_pieces_free(&P);
   free(mats);
-  free(S.xyz);
-  free(S.tri);
   aq_volume_check_destroy(v);
   return st;
 }
