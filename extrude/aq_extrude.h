@@ -145,6 +145,8 @@ typedef struct aq_volume_check {
   int32_t *pieces;         /* [nmaterials] closed manifold pieces TetGen measured */
   int32_t nwelded;         /* nodes welded onto another at the same position   */
   int32_t nonmanifold_edges; /* region edges with more than two triangles     */
+  int32_t ncavities;       /* pieces that bound a cavity (inward, counted
+                              negative)                                       */
 } aq_volume_check;
 
 /* Build the closed boundary surface of every material region (faces whose

@@ -27,7 +27,18 @@
  *      that touch along an edge or at a vertex are measured separately.
  * Each piece's orientation (outward, or inward for a cavity enclosed by
  * the region) is the sign of the volume it bounds; TetGen's (unsigned)
- * volume of the piece is counted with that sign.
+ * volume of the piece is counted with that sign.  Before TetGen sees a
+ * piece, aq_volume.c stretches it in z by the power of two that makes it
+ * about as tall as it is wide (exact in floating point, and so is
+ * dividing the volume back), so that thin layers are not degenerate for
+ * TetGen's coplanarity tests.
+ *
+ * Why this stays an independent measurement: nothing here uses the
+ * cells' volumes or the layer stack; TetGen receives only triangles by
+ * position and fills them with its own tetrahedra, whose volumes the
+ * adapter sums.  Welding and cancelling only remove what has no volume
+ * (coincident walls), and the split into pieces only tells TetGen where
+ * one solid ends and the next begins.
  */
 #ifndef AQ_REGION_SURFACE_H
 #define AQ_REGION_SURFACE_H

@@ -4,17 +4,24 @@
  * TetGen tetrahedralises it ("p": respect the PLC, "Y": add no Steiner
  * point on the surface, so the surface it fills is exactly ours, "z":
  * 0-based, "O0": no mesh optimisation, which a volume does not need, "Q":
- * quiet, "T1e-16": see below), and the volumes of the output tetrahedra
- * are summed here from TetGen's points.
+ * quiet, "T": see below), and the volumes of the output tetrahedra are
+ * summed here from TetGen's points.
  *
  * "T" is TetGen's tolerance of its coplanarity test (default 1e-8): four
  * points count as coplanar when their orientation determinant is below
  * T times the cube of their mean distance.  Thin layers fail that test
  * honestly: the top and bottom faces of a layer 1e-6 thick under elements
  * 100 m wide give 1e-8, and TetGen then takes two parallel facets for
- * intersecting ("the surface intersects itself").  TetGen's predicates
- * are exact (Shewchuk's), so 1e-16, the round-off of the determinant,
- * keeps the test for points that are coplanar in fact.  Only when that fails, and the surface is small, a
+ * intersecting ("the surface intersects itself"), or, coarser still,
+ * merges them and returns a wrong volume.  TetGen's predicates are exact
+ * (Shewchuk's), so a small T only keeps the test for points that are
+ * coplanar in fact; but TetGen's facet recovery does not always finish
+ * with a tiny T (it keeps adding interior points).  So each attempt runs
+ * under a CPU-time limit, and the tolerances are tried from fine to
+ * coarse: 1e-14, then 1e-12, then 1e-10 (the caller stretches flat
+ * pieces in z first, aq_volume.c, which makes most surfaces easy).
+ *
+ * Only when every attempt fails, and the surface is small, a
  * second run looks for self-intersections ("d") to explain the failure:
  * that test is far slower than the meshing (8 s against 0.9 s for 19,200
  * triangles, and it grows faster than linearly).
@@ -26,6 +33,7 @@
  * own printing goes to /dev/null, and the parent gets a status.
  */
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -34,6 +42,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <new>
 #include <utility>
@@ -161,7 +170,12 @@ void sum_volumes(const tetgenio &out, child_result &r) {
   r.status = AQ_OK;
 }
 
-/* The child's work: detect self-intersections (detect = 1) or mesh. */
+/* Coplanarity tolerances, tried in this order (see the top). */
+const char *const tolerances[] = {"1e-14", "1e-12", "1e-10"};
+const int ntolerances = 3;
+
+/* The child's work: detect self-intersections (detect = 1) or mesh with
+ * tolerances[-detect] (detect <= 0). */
 child_result child_run(int detect, int32_t npoints, const double *xyz, int32_t ntris,
                        const int32_t *tris) {
   child_result r;
@@ -170,8 +184,9 @@ child_result child_run(int detect, int32_t npoints, const double *xyz, int32_t n
   try {
     tetgenio in, out;
     fill_plc(in, npoints, xyz, ntris, tris);
-    char sw_detect[] = "dzQ", sw_mesh[] = "pYzQO0T1e-16";
-    tetrahedralize(detect ? sw_detect : sw_mesh, &in, &out);
+    char sw_detect[] = "dzQ", sw_mesh[32];
+    std::snprintf(sw_mesh, sizeof sw_mesh, "pYzQO0T%s", tolerances[detect > 0 ? 0 : -detect]);
+    tetrahedralize(detect > 0 ? sw_detect : sw_mesh, &in, &out);
     if (detect) {
       r.nself = out.numberoftrifaces;
       r.status = AQ_OK;
@@ -205,6 +220,11 @@ int run_child(int detect, int32_t npoints, const double *xyz, int32_t ntris,
   }
   if (pid == 0) { /* child: never returns */
     close(fds[0]);
+    /* CPU seconds: about 20 times TetGen's usual pace (50 us a triangle)
+     * and at least 10; past it SIGXCPU ends the attempt */
+    struct rlimit rl;
+    rl.rlim_cur = rl.rlim_max = (rlim_t)(10 + ntris / 1000);
+    setrlimit(RLIMIT_CPU, &rl);
     int nul = open("/dev/null", O_WRONLY);
     if (nul >= 0) {
       dup2(nul, STDOUT_FILENO);
@@ -241,19 +261,23 @@ int run_child(int detect, int32_t npoints, const double *xyz, int32_t ntris,
  * the meshing fails (a few seconds at most). */
 const int32_t detect_max_tris = 20000;
 
-/* Mesh in a child; on failure explain it as well as we can. */
+/* Mesh in a child, finest tolerance first; when all fail, explain it as
+ * well as we can. */
 aq_status run_isolated(int32_t npoints, const double *xyz, int32_t ntris, const int32_t *tris,
                        double *volume, int64_t *ntets, aq_diag *d) {
   child_result r;
-  int wst;
-  int got = run_child(0, npoints, xyz, ntris, tris, &r, &wst);
-  if (got < 0)
-    return aq_diag_set(d, AQ_ERR_EXTERNAL, NULL, 0, "cannot start TetGen: %s",
-                       std::strerror(errno));
-  if (got == 1 && r.status == AQ_OK) {
-    *volume = r.volume;
-    if (ntets) *ntets = r.ntets;
-    return AQ_OK;
+  int wst = 0, got = 0;
+  for (int k = 0; k < ntolerances; k++) {
+    got = run_child(-k, npoints, xyz, ntris, tris, &r, &wst);
+    if (got < 0)
+      return aq_diag_set(d, AQ_ERR_EXTERNAL, NULL, 0, "cannot start TetGen: %s",
+                         std::strerror(errno));
+    if (got == 1 && r.status == AQ_OK) {
+      *volume = r.volume;
+      if (ntets) *ntets = r.ntets;
+      return AQ_OK;
+    }
+    if (got == 1 && r.status == AQ_ERR_NOMEM) break;
   }
   if (got == 1 && r.status == AQ_ERR_NOMEM)
     return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "TetGen ran out of memory");

@@ -130,6 +130,23 @@ static int cmp_i32(const void *a, const void *b) {
   return (x > y) - (x < y);
 }
 
+/* The power of two that stretches z of points xyz[3*n] to about their
+ * horizontal extent (1 if they are not flatter than that): scaling z by a
+ * power of two is exact, and so is dividing the volume back. */
+static double flat_scale(const double *xyz, int32_t n) {
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (int32_t i = 0; i < n; i++)
+    for (int k = 0; k < 3; k++) {
+      lo[k] = fmin(lo[k], xyz[3 * (size_t)i + k]);
+      hi[k] = fmax(hi[k], xyz[3 * (size_t)i + k]);
+    }
+  double h = fmax(hi[0] - lo[0], hi[1] - lo[1]), dz = hi[2] - lo[2];
+  if (!(dz > 0) || !(h > 2 * dz)) return 1.0;
+  int e;
+  frexp(h / dz, &e);
+  return ldexp(1.0, e - 1);
+}
+
 /* TetGen's volume of region r, piece by piece (aq_region_surface.h). */
 static aq_status measure_region(const aq_region_faces *F, aq_volume_check *v, int32_t r,
                                 aq_region_pieces *P, aq_diag *d) {
@@ -143,11 +160,15 @@ static aq_status measure_region(const aq_region_faces *F, aq_volume_check *v, in
   for (int32_t k = 0; k < P->npieces; k++) {
     double vol = 0;
     int64_t nt = 0;
-    int32_t p0 = P->pt_start[k], t0 = P->tri_start[k];
-    st = aq_tetgen_volume(P->pt_start[k + 1] - p0, P->xyz + 3 * (size_t)p0,
-                          P->tri_start[k + 1] - t0, P->tri + 3 * (size_t)t0, &vol, &nt, d);
+    int32_t p0 = P->pt_start[k], t0 = P->tri_start[k], np = P->pt_start[k + 1] - p0;
+    double scale = flat_scale(P->xyz + 3 * (size_t)p0, np);
+    for (int32_t i = p0; i < p0 + np; i++) P->xyz[3 * (size_t)i + 2] *= scale;
+    st = aq_tetgen_volume(np, P->xyz + 3 * (size_t)p0, P->tri_start[k + 1] - t0,
+                          P->tri + 3 * (size_t)t0, &vol, &nt, d);
     if (st != AQ_OK) return st;
+    vol /= scale;
     v->tetgen_volume[r] += P->sign[k] * vol; /* a cavity's volume counts against */
+    v->ncavities += P->sign[k] < 0;
     v->tetgen_ntets[r] += nt;
   }
   return AQ_OK;
