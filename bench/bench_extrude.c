@@ -88,6 +88,8 @@ int main(int argc, char **argv) {
   m.layer_bottom = bot;
   m.layer_sublayers = sub;
   m.layer_material = mat;
+  uint8_t matdom[3] = {0, 0, 0};
+  m.layer_material_domain = matdom;
   m.layer_line = lline;
 
   aq_diag d;

@@ -122,7 +122,8 @@ aq_status aq_report_write(const aq_results *r, const char *path, aq_diag *d) {
       for (int32_t l = 0; l < v->nlayers; l++) {
         aq_json_begin_object(&j);
         aq_json_kv_string(&j, "name", md->layer_name[l]);
-        aq_json_kv_int(&j, "material", md->layer_material[l]);
+        if (md->layer_material_domain[l]) aq_json_kv_string(&j, "material", "domain");
+        else aq_json_kv_int(&j, "material", md->layer_material[l]);
         aq_json_kv_double(&j, "expected", v->expected[l]);
         aq_json_kv_double(&j, "mesh", v->mesh[l]);
         aq_json_kv_double(&j, "rel_error", v->rel_error[l]);

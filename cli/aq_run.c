@@ -79,7 +79,8 @@ static aq_status write_outputs(aq_run *r, aq_diag *d) {
   if (r->res.rivers.net) {
     char *priv = join(r->opt.outdir, "rivers.json");
     if (!priv) { s = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory"); goto done; }
-    s = aq_river_write_json(priv, r->res.rivers.net, d);
+    s = aq_river_write_json(priv, r->res.rivers.net, r->res.p3d.mesh != NULL,
+                            r->res.rivers.origin, d);
     if (!s) aq_run_progress(r, "wrote %s", priv);
     free(priv);
     if (s) goto done;
@@ -124,7 +125,7 @@ static aq_status run_rivers(aq_run *r, aq_diag *d) {
 /* Layers -> 3D mesh -> checks (aq_pipeline3d.h), with progress lines. */
 static aq_status run_3d(aq_run *r, aq_diag *d) {
   aq_pipeline3d_opts o = {r->opt.full_check};
-  aq_status s = aq_pipeline3d_run(&r->res.p2d, &o, &r->res.p3d, d);
+  aq_status s = aq_pipeline3d_run(&r->res.p2d, &r->res.rivers, &o, &r->res.p3d, d);
   if (s) return s;
   const aq_mesh3d *m3 = r->res.p3d.mesh;
   aq_run_progress(r, "3D: %d cells (%d hexahedra, %d wedges, %d pyramids, %d tetrahedra), %d nodes (%.3f s)",

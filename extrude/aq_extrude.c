@@ -40,6 +40,8 @@ typedef struct emitter {
   int64_t ndropped;
   aq_mesh3d *m;       /* filled when !counting                     */
   int32_t mat, lay, sub, dom; /* cell data of the current slot     */
+  int mat_domain;     /* 1: material from domain_material[dom]     */
+  const int32_t *domain_material; /* the stack's                   */
 } emitter;
 
 static void put(emitter *E, uint8_t type, const int32_t *v, int n) {
@@ -49,7 +51,7 @@ static void put(emitter *E, uint8_t type, const int32_t *v, int n) {
     m->types[c] = type;
     memcpy(m->conn + E->nconn, v, sizeof(int32_t) * (size_t)n);
     m->offsets[c + 1] = (int32_t)(E->nconn + n);
-    m->material[c] = E->mat;
+    m->material[c] = E->mat_domain ? E->domain_material[E->dom] : E->mat;
     m->layer[c] = E->lay;
     m->sublayer[c] = E->sub;
     m->domain[c] = E->dom;
@@ -142,6 +144,8 @@ static void emit_all(emitter *E, const ctx *X) {
   const aq_stack *st = X->st;
   for (int32_t s = 0; s + 1 < st->nlevels; s++) {
     E->mat = st->sub_material[s];
+    E->mat_domain = st->sub_material_domain[s];
+    E->domain_material = st->domain_material;
     E->lay = st->sub_layer[s];
     E->sub = st->sub_index[s];
     for (int32_t e = 0; e < m2->nelems; e++) {
@@ -178,7 +182,7 @@ static void emit_plain(emitter *E, const ctx *X) {
   int64_t c = 0, k = 0;
   for (int32_t s = 0; s + 1 < st->nlevels; s++) {
     int32_t top = s * n2, bot = (s + 1) * n2;
-    int32_t mat = st->sub_material[s], lay = st->sub_layer[s], sub = st->sub_index[s];
+    int32_t lay = st->sub_layer[s], sub = st->sub_index[s];
     for (int32_t e = 0; e < ne; e++, c++) {
       const int32_t *q = m2->conn + 4 * (size_t)e;
       if (q[3] >= 0) {
@@ -195,7 +199,7 @@ static void emit_plain(emitter *E, const ctx *X) {
         m->types[c] = AQ_VTK_WEDGE;
       }
       off[c + 1] = (int32_t)k;
-      m->material[c] = mat;
+      m->material[c] = aq_stack_material(st, s, m2->elem_domain[e]);
       m->layer[c] = lay;
       m->sublayer[c] = sub;
       m->domain[c] = m2->elem_domain[e];
@@ -291,7 +295,7 @@ aq_status aq_extrude(const aq_mesh2d *m2, const aq_stack *st, aq_mesh3d **out,
   }
   if (split) choose_splits(&X, split, &m->nsplit_columns);
 
-  emitter E = {1, 0, 0, 0, m, 0, 0, 0, 0};
+  emitter E = {1, 0, 0, 0, m, 0, 0, 0, 0, 0, NULL};
   if (map) {
     emit_all(&E, &X);
   } else { /* no collapse anywhere: one hexahedron or wedge per slot */
@@ -344,7 +348,7 @@ aq_status aq_extrude(const aq_mesh2d *m2, const aq_stack *st, aq_mesh3d **out,
       !m->domain)
     goto nomem;
   m->offsets[0] = 0;
-  emitter F = {0, 0, 0, 0, m, 0, 0, 0, 0};
+  emitter F = {0, 0, 0, 0, m, 0, 0, 0, 0, 0, NULL};
   if (map) emit_all(&F, &X); else emit_plain(&F, &X);
   m->ncells = (int32_t)F.nc;
   m->ndropped = (int32_t)F.ndropped;

@@ -505,19 +505,20 @@ aq_status aq_mesh3d_check_layers(const aq_mesh3d *m3, const aq_mesh2d *m2,
     int32_t l = m3->layer[c];
     const int32_t *cn = m3->conn + m3->offsets[c];
     if (nv3 == 0 || m3->offsets[c + 1] - m3->offsets[c] != nv3 || l < 0 || l >= nl ||
-        m3->sublayer[c] < 0 || m3->sublayer[c] >= md->layer_sublayers[l]) {
+        m3->sublayer[c] < 0 || m3->sublayer[c] >= md->layer_sublayers[l] ||
+        m3->domain[c] < 0 || m3->domain[c] >= md->ndomains) {
       st = aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), 0,
-                       "layer volume check: cell %d has type %d, layer %d, sublayer %d: not a "
-                       "cell of the model's layers",
-                       (int)c, type, (int)l, (int)m3->sublayer[c]);
+                       "layer volume check: cell %d has type %d, layer %d, sublayer %d, "
+                       "domain %d: not a cell of the model's layers",
+                       (int)c, type, (int)l, (int)m3->sublayer[c], (int)m3->domain[c]);
       goto done;
     }
     int32_t g = W.lay_sub0[l] + m3->sublayer[c];
-    if (m3->material[c] != md->layer_material[l]) {
+    int32_t want = aq_model_cell_material(md, l, m3->domain[c]);
+    if (m3->material[c] != want) {
       st = aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), md->layer_line[l],
-                       "layer volume check: cell %d of layer '%s' has material %d, the layer %d",
-                       (int)c, md->layer_name[l], (int)m3->material[c],
-                       (int)md->layer_material[l]);
+                       "layer volume check: cell %d of layer '%s' has material %d, the model %d",
+                       (int)c, md->layer_name[l], (int)m3->material[c], (int)want);
       goto done;
     }
     int32_t v[8];

@@ -4,11 +4,15 @@
  *   {"river_nodes": "shared" | "split",
  *    "reaches": [{"name": "...", "width": W,
  *                 "nodes": [{"x": X, "y": Y, "junction": true|false,
- *                            "overland": [{"node": N, "domain": "NAME"}, ...]}, ...],
+ *                            "overland": [{"node": N, "domain": "NAME"}, ...],
+ *                            "mesh3d_node": T}, ...],
  *                 "elements": [[i, j], ...]}, ...]}
  *
  * "node" is the 0-based node id in mesh2d.vtu (and the 2D footprint of the
- * 3D mesh); "elements" index that reach's own "nodes" list.  The file is
+ * 3D mesh); "mesh3d_node" (only with a 3D mesh) the node of mesh3d.vtu's
+ * top surface at the river node: one per 2D position, since the aquifer
+ * is continuous under a split river; "elements" index that reach's own
+ * "nodes" list.  The file is
  * written whole or not at all (aq_atomic.h).
  */
 #include <errno.h>
@@ -32,7 +36,7 @@ static void put_str(FILE *f, const char *s) {
   fputc('"', f);
 }
 
-static void write_net(FILE *f, const aq_river_net *n) {
+static void write_net(FILE *f, const aq_river_net *n, int with_3d, const int32_t *origin) {
   fprintf(f, "{\n  \"river_nodes\": \"%s\",\n  \"reaches\": [", n->split ? "split" : "shared");
   for (int32_t r = 0; r < n->nreaches; r++) {
     fprintf(f, "%s\n    {\"name\": ", r ? "," : "");
@@ -48,7 +52,12 @@ static void write_net(FILE *f, const aq_river_net *n) {
         put_str(f, dm >= 0 && dm < n->ndomains ? n->domain_name[dm] : "");
         fputc('}', f);
       }
-      fputs("]}", f);
+      fputc(']', f);
+      if (with_3d && n->ov_start[i] < n->ov_start[i + 1]) {
+        int32_t v = n->ov_node[n->ov_start[i]];
+        fprintf(f, ", \"mesh3d_node\": %d", (int)(origin ? origin[v] : v));
+      }
+      fputc('}', f);
     }
     fputs("],\n     \"elements\": [", f);
     for (int32_t e = n->elem_start[r]; e < n->elem_start[r + 1]; e++)
@@ -59,11 +68,12 @@ static void write_net(FILE *f, const aq_river_net *n) {
   fputs("\n  ]\n}\n", f);
 }
 
-aq_status aq_river_write_json(const char *path, const aq_river_net *net, aq_diag *d) {
+aq_status aq_river_write_json(const char *path, const aq_river_net *net, int with_3d,
+                              const int32_t *origin, aq_diag *d) {
   if (!path || !net) return aq_diag_set(d, AQ_ERR_ARG, path, 0, "aq_river_write_json: bad argument");
   aq_atomic a;
   aq_status s = aq_atomic_open(&a, path, d);
   if (s != AQ_OK) return s;
-  write_net(a.f, net);
+  write_net(a.f, net, with_3d, origin);
   return aq_atomic_commit(&a, d);
 }

@@ -90,6 +90,8 @@ void aq_stack_destroy(aq_stack *st) {
   free(st->sub_layer);
   free(st->sub_index);
   free(st->sub_material);
+  free(st->sub_material_domain);
+  free(st->domain_material);
   free(st->z);
   free(st);
 }
@@ -192,10 +194,14 @@ aq_status aq_stack_build(const aq_model *m, const aq_mesh2d *mesh, aq_stack **ou
   k->sub_layer = malloc(sizeof(int32_t) * (size_t)nsub);
   k->sub_index = malloc(sizeof(int32_t) * (size_t)nsub);
   k->sub_material = malloc(sizeof(int32_t) * (size_t)nsub);
+  k->sub_material_domain = malloc((size_t)nsub);
+  k->ndomains = m->ndomains;
+  k->domain_material = malloc(sizeof(int32_t) * (size_t)(m->ndomains + 1));
   k->z = aq_big_alloc(sizeof(double) * (size_t)k->nlevels * (size_t)(nn > 0 ? nn : 1));
   s = malloc(sizeof(double) * (size_t)(nl + 1));
   thin = malloc((size_t)nl);
   if (!k->layer_level || !k->sub_layer || !k->sub_index || !k->sub_material || !k->z ||
+      !k->sub_material_domain || !k->domain_material ||
       !s || !thin) {
     st = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (layer stack)");
     goto fail;
@@ -206,8 +212,11 @@ aq_status aq_stack_build(const aq_model *m, const aq_mesh2d *mesh, aq_stack **ou
       k->sub_layer[lev] = l;
       k->sub_index[lev] = j;
       k->sub_material[lev] = m->layer_material[l];
+      k->sub_material_domain[lev] = m->layer_material_domain[l];
     }
   }
+  if (m->ndomains > 0)
+    memcpy(k->domain_material, m->domain_material, sizeof(int32_t) * (size_t)m->ndomains);
   k->layer_level[nl] = nsub;
   k->any_raster = aq_layers_any_raster(m);
 

@@ -51,6 +51,10 @@ typedef struct aq_stack {
   int32_t *sub_layer;    /* [nlevels-1] layer (0-based) of each sublayer      */
   int32_t *sub_index;    /* [nlevels-1] index of the sublayer in its layer    */
   int32_t *sub_material; /* [nlevels-1] material of the sublayer's layer      */
+  uint8_t *sub_material_domain; /* [nlevels-1] 1: the layer says `material
+                            domain`: its cells take domain_material[domain] */
+  int32_t ndomains;      /* the model's domains                               */
+  int32_t *domain_material; /* [ndomains] copy of the model's                 */
   double *z;             /* [nlevels*nnodes] level-major elevations           */
   int64_t npinched;      /* (layer, node) pairs that pinched out              */
   int has_coincident;    /* 1 if two consecutive levels coincide at a node    */
@@ -73,6 +77,11 @@ aq_status aq_surface_eval(const aq_model *m, int32_t s, const aq_mesh2d *mesh,
  * AQ_ERR_NOMEM, and raster reader errors. */
 aq_status aq_stack_build(const aq_model *m, const aq_mesh2d *mesh,
                          aq_stack **out, aq_diag *d);
+
+/* Material of a cell of sublayer s over 2D domain dom. */
+static inline int32_t aq_stack_material(const aq_stack *st, int32_t s, int32_t dom) {
+  return st->sub_material_domain[s] ? st->domain_material[dom] : st->sub_material[s];
+}
 
 /* Free a stack and everything it owns.  NULL is allowed. */
 void aq_stack_destroy(aq_stack *st);

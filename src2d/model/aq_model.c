@@ -347,7 +347,7 @@ static aq_status st_surface(parser *p) {
 static aq_status st_layer(parser *p) {
   aq_model *m = p->m;
   char buf[64];
-  aq_status s = nargs(p, 8, "layer NAME TOP BOTTOM sublayers N material M");
+  aq_status s = nargs(p, 8, "layer NAME TOP BOTTOM sublayers N material M|domain");
   if (s) return s;
   if (!aq_tok_is(&p->toks[4], "sublayers"))
     return err(p, AQ_ERR_SYNTAX, "expected 'sublayers' in layer statement, got '%s'",
@@ -363,6 +363,7 @@ static aq_status st_layer(parser *p) {
     RS(m->layer_bottom, (p->cap_layers));
     RS(m->layer_sublayers, (p->cap_layers));
     RS(m->layer_material, (p->cap_layers));
+    RS(m->layer_material_domain, (p->cap_layers));
     RS(m->layer_line, (p->cap_layers));
     RS(p->b.layer_top_name, (p->cap_layers));
     RS(p->b.layer_bottom_name, (p->cap_layers));
@@ -375,9 +376,13 @@ static aq_status st_layer(parser *p) {
   if ((s = get_name(p, 1, "layer name", &m->layer_name[n - 1])) ||
       (s = get_name(p, 2, "TOP surface name", &p->b.layer_top_name[n - 1])) ||
       (s = get_name(p, 3, "BOTTOM surface name", &p->b.layer_bottom_name[n - 1])) ||
-      (s = get_int(p, 5, "sublayers", &m->layer_sublayers[n - 1])) ||
-      (s = get_int(p, 7, "material", &m->layer_material[n - 1])))
+      (s = get_int(p, 5, "sublayers", &m->layer_sublayers[n - 1])))
     return s;
+  m->layer_material_domain[n - 1] = aq_tok_is(&p->toks[7], "domain");
+  m->layer_material[n - 1] = -1;
+  if (!m->layer_material_domain[n - 1] && !aq_tok_int(&p->toks[7], &m->layer_material[n - 1]))
+    return err(p, AQ_ERR_SYNTAX, "layer '%s': material must be an integer or 'domain', got '%s'",
+               m->layer_name[n - 1], aq_tok_show(&p->toks[7], buf, sizeof buf));
   if (m->layer_sublayers[n - 1] < 1)
     return aq_diag_set(p->d, AQ_ERR_MODEL, p->file, p->line,
                        "layer '%s': sublayers must be >= 1 (got %d)", m->layer_name[n - 1],
@@ -559,6 +564,7 @@ void aq_model_destroy(aq_model *m) {
   free(m->layer_bottom);
   free(m->layer_sublayers);
   free(m->layer_material);
+  free(m->layer_material_domain);
   free(m->layer_line);
   free(m);
 }
@@ -641,6 +647,10 @@ aq_status aq_model_read(const char *path, aq_model **out, aq_diag *d) {
   }
   free(buf);
   return s;
+}
+
+int32_t aq_model_cell_material(const aq_model *m, int32_t l, int32_t dom) {
+  return m->layer_material_domain[l] ? m->domain_material[dom] : m->layer_material[l];
 }
 
 int32_t aq_model_find_point(const aq_model *m, int32_t id) {

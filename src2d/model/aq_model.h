@@ -83,7 +83,10 @@ typedef struct aq_model {
   int32_t *layer_top;       /* [nlayers] surface index               */
   int32_t *layer_bottom;    /* [nlayers] surface index               */
   int32_t *layer_sublayers; /* [nlayers] >= 1                        */
-  int32_t *layer_material;
+  int32_t *layer_material;  /* [nlayers] material id of the layer's cells, unless
+                               layer_material_domain[l] */
+  uint8_t *layer_material_domain; /* [nlayers] 1: `material domain`, each cell
+                               takes its 2D domain's material (aq_model_cell_material) */
   int32_t *layer_line;
 
   /* options (defaults when absent) */
@@ -113,6 +116,10 @@ void aq_model_destroy(aq_model *m);
 
 /* Index of the point with user id `id`, or -1. */
 int32_t aq_model_find_point(const aq_model *m, int32_t id);
+
+/* Material of the 3D cells of layer l over 2D domain dom: the layer's
+ * material, or the domain's under `material domain`. */
+int32_t aq_model_cell_material(const aq_model *m, int32_t l, int32_t dom);
 
 /* Re-run the structural checks of a model (orientation, references,
  * CSR bounds).  AQ_OK or AQ_ERR_INTERNAL with a message. */

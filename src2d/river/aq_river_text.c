@@ -188,10 +188,14 @@ aq_status aq_river_text_model_(const aq_river_text_in *ti, aq_model **out, aq_di
     else
       tb_line(&t, m->surface_line[i], -1, "surface %s raster %s", m->surface_name[i], m->surface_path[i]);
   }
-  for (int32_t l = 0; l < m->nlayers; l++)
-    tb_line(&t, m->layer_line[l], -1, "layer %s %s %s sublayers %d material %d", m->layer_name[l],
+  for (int32_t l = 0; l < m->nlayers; l++) {
+    char mat[16];
+    if (m->layer_material_domain[l]) snprintf(mat, sizeof mat, "domain");
+    else snprintf(mat, sizeof mat, "%d", (int)m->layer_material[l]);
+    tb_line(&t, m->layer_line[l], -1, "layer %s %s %s sublayers %d material %s", m->layer_name[l],
             m->surface_name[m->layer_top[l]], m->surface_name[m->layer_bottom[l]],
-            (int)m->layer_sublayers[l], (int)m->layer_material[l]);
+            (int)m->layer_sublayers[l], mat);
+  }
   tb_line(&t, 0, -1, "option elements %s", m->elements == AQ_ELEM_TRI ? "tri" : "quad");
   if (m->has_min_thickness) tb_line(&t, 0, -1, "option min-thickness %.17g", m->min_thickness);
   if (m->smoothing >= 0) tb_line(&t, 0, -1, "option smoothing %d", m->smoothing);

@@ -243,14 +243,14 @@ static void case_three_reaches(int split) {
     if (getenv("AQ_RIVER_SVG")) aq_svg_write(split ? "three_split.svg" : "three.svg", r.m, r.b, &d);
     char out[256];
     snprintf(out, sizeof out, "rivers_three_%s.json", split ? "split" : "shared");
-    AQ_CHECK(aq_river_write_json(out, r.net, &d) == AQ_OK);
+    AQ_CHECK(aq_river_write_json(out, r.net, 0, NULL, &d) == AQ_OK);
     check_json(out, r.net);
     if (!split) { /* a failed write leaves nothing behind */
       char tmp[300];
-      AQ_CHECK(aq_river_write_json("no_such_dir/rivers.json", r.net, &d) == AQ_ERR_IO);
+      AQ_CHECK(aq_river_write_json("no_such_dir/rivers.json", r.net, 0, NULL, &d) == AQ_ERR_IO);
       remove("rivers_target_dir");
       mkdir_p("rivers_target_dir");
-      AQ_CHECK(aq_river_write_json("rivers_target_dir", r.net, &d) == AQ_ERR_IO);
+      AQ_CHECK(aq_river_write_json("rivers_target_dir", r.net, 0, NULL, &d) == AQ_ERR_IO);
       /* (the temporary name is unique, aq_atomic.h: look for any) */
       glob_t g;
       int left = glob("rivers_target_dir.tmp-*", 0, NULL, &g) == 0 ? (int)g.gl_pathc : 0;
@@ -415,7 +415,7 @@ static void case_width(int with_fill) {
   const aq_river_net *n = r.net;
   AQ_CHECK(nj == 3);
   if (getenv("AQ_RIVER_SVG")) aq_svg_write(with_fill ? "width_fill.svg" : "width.svg", r.m, r.b, &d);
-  AQ_CHECK(aq_river_write_json(with_fill ? "rivers_width_fill.json" : "rivers_width.json", n, &d) == AQ_OK);
+  AQ_CHECK(aq_river_write_json(with_fill ? "rivers_width_fill.json" : "rivers_width.json", n, 0, NULL, &d) == AQ_OK);
   check_json(with_fill ? "rivers_width_fill.json" : "rivers_width.json", n);
   printf("three_reaches_width fill=%d: %d river nodes (%d junction), %d overland entries (%d at junctions), "
          "%d domains, %d mesh nodes, %d elements (%d quads in strips/junction)\n",

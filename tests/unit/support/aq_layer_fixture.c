@@ -16,6 +16,9 @@ void aq_lfx_init(aq_lfx *F) {
   F->m.layer_bottom = F->bot;
   F->m.layer_sublayers = F->nsub;
   F->m.layer_material = F->mat;
+  F->m.layer_material_domain = F->matdom;
+  F->m.ndomains = AQ_LFX_MAX;
+  F->m.domain_material = F->dmat;
   F->m.layer_line = F->lline;
 }
 

@@ -15,6 +15,8 @@ typedef struct aq_lfx {
   double param[3 * AQ_LFX_MAX];
   int32_t sline[AQ_LFX_MAX], top[AQ_LFX_MAX], bot[AQ_LFX_MAX], nsub[AQ_LFX_MAX],
       mat[AQ_LFX_MAX], lline[AQ_LFX_MAX];
+  uint8_t matdom[AQ_LFX_MAX];
+  int32_t dmat[AQ_LFX_MAX]; /* domains 0..AQ_LFX_MAX-1 (the hand meshes' ids), material 0 */
 } aq_lfx;
 
 /* Empty stack of model "hand.aqm". */
