@@ -111,7 +111,19 @@ if(AQ_WITH_GDAL_FOUND)
   target_link_libraries(aq_layers PRIVATE GDAL::GDAL)
 endif()
 
-# io/: VTK XML adapter (C++ inside, C interface outside).
+if(AQ_WITH_TETGEN_FOUND)
+  aq_module(aq_extrude extrude ${CMAKE_CURRENT_SOURCE_DIR}/extrude/aq_tetgen_adapter.cpp)
+  target_compile_definitions(aq_extrude PRIVATE AQ_HAVE_TETGEN=1)
+  target_include_directories(aq_extrude PRIVATE ${TETGEN_INCLUDE_DIR})
+  target_link_libraries(aq_extrude PRIVATE ${TETGEN_LIBRARY})
+else()
+  aq_module(aq_extrude extrude)
+endif()
+target_link_libraries(aq_extrude PUBLIC aq_layers aq_src2d)
+
+# io/: every file aqmesh writes or reads (.vtu 2D and 3D, SVG, JSON, atomic
+# files), above the meshes it writes: it uses extrude/ and layers/, which
+# use no io/ header.  The VTK adapter is C++ inside, C outside.
 if(AQ_WITH_VTK_FOUND)
   aq_module(aq_io io ${CMAKE_CURRENT_SOURCE_DIR}/io/aq_vtk_adapter.cpp)
   target_compile_definitions(aq_io PRIVATE AQ_HAVE_VTK=1)
@@ -121,17 +133,7 @@ if(AQ_WITH_VTK_FOUND)
 else()
   aq_module(aq_io io)
 endif()
-target_link_libraries(aq_io PUBLIC aq_src2d)
-
-if(AQ_WITH_TETGEN_FOUND)
-  aq_module(aq_extrude extrude ${CMAKE_CURRENT_SOURCE_DIR}/extrude/aq_tetgen_adapter.cpp)
-  target_compile_definitions(aq_extrude PRIVATE AQ_HAVE_TETGEN=1)
-  target_include_directories(aq_extrude PRIVATE ${TETGEN_INCLUDE_DIR})
-  target_link_libraries(aq_extrude PRIVATE ${TETGEN_LIBRARY})
-else()
-  aq_module(aq_extrude extrude)
-endif()
-target_link_libraries(aq_extrude PUBLIC aq_layers aq_io aq_src2d)
+target_link_libraries(aq_io PUBLIC aq_extrude aq_layers aq_src2d)
 
 # --- the public library ---------------------------------------------------------
 # aqmesh::aqmesh is everything a program needs: include/aqmesh.h and the
@@ -141,7 +143,7 @@ set_target_properties(aqmesh_lib PROPERTIES EXPORT_NAME aqmesh)
 add_library(aqmesh::aqmesh ALIAS aqmesh_lib)
 target_include_directories(aqmesh_lib INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include/aqmesh>)
-target_link_libraries(aqmesh_lib INTERFACE aq_extrude aq_layers aq_io aq_src2d)
+target_link_libraries(aqmesh_lib INTERFACE aq_io aq_extrude aq_layers aq_src2d)
 
 # --- the program --------------------------------------------------------------
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.c)
@@ -149,14 +151,14 @@ add_executable(aqmesh ${cli_srcs})
 target_compile_options(aqmesh PRIVATE ${AQ_WARN})
 target_compile_definitions(aqmesh PRIVATE _POSIX_C_SOURCE=200809L
   AQ_EXAMPLES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/examples")
-target_link_libraries(aqmesh PRIVATE aq_extrude aq_layers aq_io aq_src2d)
+target_link_libraries(aqmesh PRIVATE aq_io aq_extrude aq_layers aq_src2d)
 
 # --- install: the program, the libraries, the public headers, a CMake package ---
 # (private headers, *_internal.h and *_priv.h, stay in the source tree)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS aqmesh RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS aqmesh_lib aq_extrude aq_layers aq_io aq_src2d EXPORT aqmeshTargets
+install(TARGETS aqmesh_lib aq_io aq_extrude aq_layers aq_src2d EXPORT aqmeshTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 file(GLOB_RECURSE aq_public_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/*.h
   ${CMAKE_CURRENT_SOURCE_DIR}/src2d/*.h ${CMAKE_CURRENT_SOURCE_DIR}/layers/*.h

@@ -52,7 +52,6 @@
 #include "aq_layers.h"
 #include "aq_status.h"
 #include "aq_types.h"
-#include "aq_vtk.h"
 
 /* A 3D mesh, flat struct-of-arrays; everything owned by the mesh
  * (aq_mesh3d_destroy).  Sizes stay below 2^31 (int32 VTK connectivity). */
@@ -156,14 +155,5 @@ typedef struct aq_volume_check {
  * AQ_ERR_UNAVAILABLE (no TetGen), AQ_ERR_EXTERNAL (TetGen failed). */
 aq_status aq_volume_check_run(const aq_mesh3d *m, aq_volume_check **out, aq_diag *d);
 void aq_volume_check_destroy(aq_volume_check *v);
-
-/* --- writing (aq_mesh3d_vtu.c) ------------------------------------------- */
-
-/* Write m as a .vtu through io/aq_vtk.h (binary appended, compression c)
- * without copying its arrays: cell data MaterialIDs, LayerIDs,
- * SublayerIDs, DomainIDs (Int32), point data Elevation (Float64).
- * Errors as aq_vtk_write. */
-aq_status aq_mesh3d_write_vtu(const char *path, const aq_mesh3d *m,
-                               aq_vtk_compress c, aq_diag *d);
 
 #endif /* AQ_EXTRUDE_H */

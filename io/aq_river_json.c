@@ -19,24 +19,13 @@
 #include "aq_river_json.h"
 
 #include "aq_atomic.h"
-
-/* Write a JSON string (names are [A-Za-z0-9_.-], but escape anyway). */
-static void put_str(FILE *f, const char *s) {
-  fputc('"', f);
-  for (; s && *s; s++) {
-    unsigned char c = (unsigned char)*s;
-    if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
-    else if (c < 0x20) fprintf(f, "\\u%04x", c);
-    else fputc(c, f);
-  }
-  fputc('"', f);
-}
+#include "aq_json.h"
 
 static void write_net(FILE *f, const aq_river_net *n) {
   fprintf(f, "{\n  \"river_nodes\": \"%s\",\n  \"reaches\": [", n->split ? "split" : "shared");
   for (int32_t r = 0; r < n->nreaches; r++) {
     fprintf(f, "%s\n    {\"name\": ", r ? "," : "");
-    put_str(f, n->name[r]);
+    aq_json_put_string(f, n->name[r]);
     fprintf(f, ", \"width\": %.17g,\n     \"nodes\": [", n->width[r]);
     for (int32_t i = n->node_start[r]; i < n->node_start[r + 1]; i++) {
       fprintf(f, "%s\n      {\"x\": %.17g, \"y\": %.17g, \"junction\": %s, \"overland\": [",
@@ -45,7 +34,7 @@ static void write_net(FILE *f, const aq_river_net *n) {
       for (int32_t t = n->ov_start[i]; t < n->ov_start[i + 1]; t++) {
         fprintf(f, "%s{\"node\": %d, \"domain\": ", t > n->ov_start[i] ? ", " : "", (int)n->ov_node[t]);
         int32_t dm = n->ov_domain[t];
-        put_str(f, dm >= 0 && dm < n->ndomains ? n->domain_name[dm] : "");
+        aq_json_put_string(f, dm >= 0 && dm < n->ndomains ? n->domain_name[dm] : "");
         fputc('}', f);
       }
       fputs("]}", f);

@@ -85,4 +85,13 @@ aq_status aq_mesh2d_write_vtu(const char *path, const struct aq_mesh2d *m,
                               const int32_t *domain_material, aq_vtk_compress c,
                               aq_diag *d);
 
+struct aq_mesh3d;
+
+/* Write a 3D mesh (extrude/aq_extrude.h) as a .vtu without copying its
+ * arrays: cell data MaterialIDs, LayerIDs, SublayerIDs, DomainIDs (Int32),
+ * point data Elevation (Float64).  In: m (not owned).  Errors as
+ * aq_vtk_write, AQ_ERR_ARG for a NULL argument. */
+aq_status aq_mesh3d_write_vtu(const char *path, const struct aq_mesh3d *m,
+                              aq_vtk_compress c, aq_diag *d);
+
 #endif /* AQ_VTK_H */

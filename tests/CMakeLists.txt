@@ -6,7 +6,7 @@ set_target_properties(aq_testsupport PROPERTIES LINKER_LANGUAGE C)
 target_include_directories(aq_testsupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/unit/support)
 target_compile_options(aq_testsupport PRIVATE ${AQ_WARN})
 target_compile_definitions(aq_testsupport PRIVATE _POSIX_C_SOURCE=200809L)
-target_link_libraries(aq_testsupport PUBLIC aq_extrude aq_layers aq_io aq_src2d)
+target_link_libraries(aq_testsupport PUBLIC aq_io aq_extrude aq_layers aq_src2d)
 
 file(GLOB unit_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.c)
 foreach(src ${unit_tests})
@@ -42,3 +42,11 @@ endforeach()
 add_executable(aq_randmodel_dump ${CMAKE_CURRENT_SOURCE_DIR}/tools/aq_randmodel_dump.c)
 target_compile_options(aq_randmodel_dump PRIVATE ${AQ_WARN})
 target_link_libraries(aq_randmodel_dump PRIVATE aq_testsupport)
+
+# The libraries above src2d/ depend one way (cli -> io -> extrude -> layers
+# -> src2d) and have no file cycles: tests/tools/layering.py reads the
+# #include lines and function calls (run it with --edges for the graph).
+find_package(Python3 COMPONENTS Interpreter)
+add_test(NAME layering COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/layering.py
+  ${PROJECT_SOURCE_DIR})
+set_tests_properties(layering PROPERTIES LABELS quick)

@@ -1,9 +1,9 @@
-/* aq_mesh3d_vtu.c -- a 3D mesh as a .vtu through io/aq_vtk.h (no copies:
+/* aq_mesh3d_vtu.c -- a 3D mesh as a .vtu through aq_vtk_write (no copies:
  * the grid points at the mesh's own arrays). */
 #include "aq_extrude.h"
 #include "aq_vtk.h"
 
-aq_status aq_mesh3d_write_vtu(const char *path, const aq_mesh3d *m, aq_vtk_compress c,
+aq_status aq_mesh3d_write_vtu(const char *path, const struct aq_mesh3d *m, aq_vtk_compress c,
                               aq_diag *d) {
   if (!path || !m)
     return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "aq_mesh3d_write_vtu: NULL argument");

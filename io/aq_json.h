@@ -1,6 +1,8 @@
-/* aq_json.h -- a minimal streaming JSON writer for report.json (CLI only).
- * Keys and values are written in order; the writer inserts commas and
- * indentation.  Strings are escaped.  Non-finite numbers become null. */
+/* aq_json.h -- a minimal streaming JSON writer (report.json is written
+ * with it).  Keys and values are written in order; the writer inserts
+ * commas and indentation, one item a line.  Strings are escaped.
+ * Non-finite numbers become null.  The writer only formats: the caller
+ * owns the FILE (aq_atomic.h checks that every write reached the disk). */
 #ifndef AQ_JSON_H
 #define AQ_JSON_H
 
@@ -14,6 +16,10 @@ typedef struct aq_json {
 } aq_json;
 
 void aq_json_init(aq_json *j, FILE *f);
+
+/* s as a JSON string literal (quoted and escaped; NULL as ""), for writers
+ * that lay out their JSON themselves (rivers.json). */
+void aq_json_put_string(FILE *f, const char *s);
 void aq_json_key(aq_json *j, const char *key);      /* "key": (inside an object) */
 void aq_json_begin_object(aq_json *j);
 void aq_json_end_object(aq_json *j);
