@@ -52,6 +52,123 @@ static void write_domain(aq_json *j, const aq_results *r, int32_t dom) {
   aq_json_end_object(j);
 }
 
+static void write_boundary(aq_json *j, const aq_results *r) {
+  const aq_boundary *b = r->p2d.bnd;
+  aq_json_key(j, "boundary");
+  aq_json_begin_object(j);
+  aq_spacing_stats st = aq_boundary_spacing_stats(b);
+  aq_json_kv_int(j, "nodes", b->nnodes);
+  aq_json_kv_int(j, "edges", b->nedges);
+  aq_json_kv_int(j, "characteristic_points", b->nchar);
+  aq_json_key(j, "spacing_ratio");
+  aq_json_begin_object(j);
+  aq_json_kv_double(j, "mean", st.mean);
+  aq_json_kv_double(j, "min", st.min);
+  aq_json_kv_double(j, "max", st.max);
+  aq_json_kv_int(j, "edges", st.nedges);
+  aq_json_end_object(j);
+  aq_json_end_object(j);
+}
+
+static void write_mesh2d(aq_json *j, const aq_results *r) {
+  aq_json_key(j, "mesh2d");
+  aq_json_begin_object(j);
+  aq_json_kv_int(j, "nodes", r->p2d.mesh->nnodes);
+  aq_json_kv_int(j, "triangle_mesh_nodes", r->p2d.tri_nodes_total);
+  aq_json_kv_int(j, "triangles", aq_mesh2d_count_tris(r->p2d.mesh, -1));
+  aq_json_kv_int(j, "quads", aq_mesh2d_count_quads(r->p2d.mesh, -1));
+  aq_json_end_object(j);
+}
+
+static void write_coverage(aq_json *j, const aq_results *r) {
+  const aq_coverage *c = &r->p2d.coverage;
+  aq_json_key(j, "coverage");
+  aq_json_begin_object(j);
+  aq_json_kv_string(j, "checked_against",
+                    r->p2d.coverage_of_source ? "model file" : "model with river banks");
+  aq_json_kv_int(j, "boundary_edges_on_model_loops", c->nbound_edges);
+  aq_json_kv_double(j, "area_model", c->union_model);
+  aq_json_kv_double(j, "area_mesh", c->union_mesh);
+  aq_json_kv_double(j, "max_rel_error", c->max_rel_error);
+  aq_json_end_object(j);
+}
+
+/* The volume oracle's figures (aq_layer_volume.h), per layer. */
+static void write_volume_oracle(aq_json *j, const aq_layer_volume *v, const aq_model *md) {
+  aq_json_key(j, "volume_oracle");
+  aq_json_begin_object(j);
+  aq_json_kv_double(j, "expected", v->total_expected);
+  aq_json_kv_double(j, "mesh", v->total_mesh);
+  aq_json_kv_double(j, "rel_error", v->total_rel_error);
+  aq_json_kv_double(j, "max_rel_error", v->max_rel_error);
+  aq_json_key(j, "layers");
+  aq_json_begin_array(j);
+  for (int32_t l = 0; l < v->nlayers; l++) {
+    aq_json_begin_object(j);
+    aq_json_kv_string(j, "name", md->layer_name[l]);
+    aq_json_kv_int(j, "material", md->layer_material[l]);
+    aq_json_kv_double(j, "expected", v->expected[l]);
+    aq_json_kv_double(j, "mesh", v->mesh[l]);
+    aq_json_kv_double(j, "rel_error", v->rel_error[l]);
+    aq_json_kv_double(j, "bound_rel", v->expected[l] != 0 ? v->bound[l] / v->expected[l] : 0);
+    aq_json_kv_int(j, "cells", v->mesh_cells[l]);
+    aq_json_end_object(j);
+  }
+  aq_json_end_array(j);
+  aq_json_end_object(j);
+}
+
+static void write_mesh3d(aq_json *j, const aq_results *r) {
+  const aq_mesh3d *m3 = r->p3d.mesh;
+  aq_json_key(j, "mesh3d");
+  aq_json_begin_object(j);
+  aq_json_kv_int(j, "nodes", m3->nnodes);
+  aq_json_kv_int(j, "cells", m3->ncells);
+  aq_json_kv_int(j, "hexahedra", aq_mesh3d_count_type(m3, AQ_VTK_HEXAHEDRON));
+  aq_json_kv_int(j, "wedges", aq_mesh3d_count_type(m3, AQ_VTK_WEDGE));
+  aq_json_kv_int(j, "pyramids", aq_mesh3d_count_type(m3, AQ_VTK_PYRAMID));
+  aq_json_kv_int(j, "tetrahedra", aq_mesh3d_count_type(m3, AQ_VTK_TETRA));
+  aq_json_kv_int(j, "split_columns", m3->nsplit_columns);
+  if (r->p3d.layers.expected) write_volume_oracle(j, &r->p3d.layers, r->p2d.model);
+  aq_json_end_object(j);
+}
+
+/* The TetGen comparison (--check-volume), per material. */
+static void write_volume(aq_json *j, const aq_volume_check *v, double bound) {
+  aq_json_key(j, "volume");
+  aq_json_begin_object(j);
+  aq_json_kv_double(j, "mesh", v->total_mesh);
+  aq_json_kv_double(j, "tetgen", v->total_tetgen);
+  aq_json_kv_double(j, "rel_error", v->total_rel_error);
+  aq_json_kv_double(j, "bound", bound);
+  aq_json_key(j, "materials");
+  aq_json_begin_array(j);
+  for (int32_t i = 0; i < v->nmaterials; i++) {
+    aq_json_begin_object(j);
+    aq_json_kv_int(j, "material", v->material[i]);
+    aq_json_kv_double(j, "mesh", v->mesh_volume[i]);
+    aq_json_kv_double(j, "tetgen", v->tetgen_volume[i]);
+    aq_json_kv_double(j, "rel_error", v->rel_error[i]);
+    aq_json_end_object(j);
+  }
+  aq_json_end_array(j);
+  aq_json_end_object(j);
+}
+
+static void write_seconds(aq_json *j, const aq_results *r) {
+  aq_json_key(j, "seconds");
+  aq_json_begin_object(j);
+  aq_json_kv_double(j, "boundary", r->p2d.t_boundary);
+  aq_json_kv_double(j, "triangles", r->p2d.t_tri);
+  aq_json_kv_double(j, "quads", r->p2d.t_quad);
+  aq_json_kv_double(j, "coverage_check", r->p2d.t_coverage);
+  aq_json_kv_double(j, "layers_3d", r->p3d.t_3d);
+  aq_json_kv_double(j, "layer_volume_check", r->p3d.t_layer_check);
+  aq_json_kv_double(j, "volume_check", r->t_volume);
+  aq_json_kv_double(j, "write", r->t_write);
+  aq_json_end_object(j);
+}
+
 aq_status aq_report_write(const aq_results *r, const char *path, aq_diag *d) {
   aq_atomic a;
   aq_status s = aq_atomic_open(&a, path, d);
@@ -62,111 +179,21 @@ aq_status aq_report_write(const aq_results *r, const char *path, aq_diag *d) {
   aq_json_kv_string(&j, "model", r->source->path);
   aq_json_kv_string(&j, "elements", r->p2d.qstats ? "quad" : "tri");
   aq_json_kv_string(&j, "frame", aq_frame_kind_name(r->p2d.frame.kind));
-  aq_json_key(&j, "boundary");
-  aq_json_begin_object(&j);
-  aq_spacing_stats st = aq_boundary_spacing_stats(r->p2d.bnd);
-  aq_json_kv_int(&j, "nodes", r->p2d.bnd->nnodes);
-  aq_json_kv_int(&j, "edges", r->p2d.bnd->nedges);
-  aq_json_kv_int(&j, "characteristic_points", r->p2d.bnd->nchar);
-  aq_json_key(&j, "spacing_ratio");
-  aq_json_begin_object(&j);
-  aq_json_kv_double(&j, "mean", st.mean);
-  aq_json_kv_double(&j, "min", st.min);
-  aq_json_kv_double(&j, "max", st.max);
-  aq_json_kv_int(&j, "edges", st.nedges);
-  aq_json_end_object(&j);
-  aq_json_end_object(&j);
-  aq_json_key(&j, "mesh2d");
-  aq_json_begin_object(&j);
-  aq_json_kv_int(&j, "nodes", r->p2d.mesh->nnodes);
-  aq_json_kv_int(&j, "triangle_mesh_nodes", r->p2d.tri_nodes_total);
-  aq_json_kv_int(&j, "triangles", aq_mesh2d_count_tris(r->p2d.mesh, -1));
-  aq_json_kv_int(&j, "quads", aq_mesh2d_count_quads(r->p2d.mesh, -1));
-  aq_json_end_object(&j);
+  write_boundary(&j, r);
+  write_mesh2d(&j, r);
   aq_json_key(&j, "domains");
   aq_json_begin_array(&j);
   for (int32_t dom = 0; dom < r->p2d.model->ndomains; dom++) write_domain(&j, r, dom);
   aq_json_end_array(&j);
-  if (r->p2d.coverage.model_area) {
-    aq_json_key(&j, "coverage");
-    aq_json_begin_object(&j);
-    aq_json_kv_string(&j, "checked_against", r->p2d.coverage_of_source ? "model file" : "model with river banks");
-    aq_json_kv_int(&j, "boundary_edges_on_model_loops", r->p2d.coverage.nbound_edges);
-    aq_json_kv_double(&j, "area_model", r->p2d.coverage.union_model);
-    aq_json_kv_double(&j, "area_mesh", r->p2d.coverage.union_mesh);
-    aq_json_kv_double(&j, "max_rel_error", r->p2d.coverage.max_rel_error);
-    aq_json_end_object(&j);
-  }
-  if (r->p3d.mesh) {
-    const aq_mesh3d *m3 = r->p3d.mesh;
-    aq_json_key(&j, "mesh3d");
-    aq_json_begin_object(&j);
-    aq_json_kv_int(&j, "nodes", m3->nnodes);
-    aq_json_kv_int(&j, "cells", m3->ncells);
-    aq_json_kv_int(&j, "hexahedra", aq_mesh3d_count_type(m3, AQ_VTK_HEXAHEDRON));
-    aq_json_kv_int(&j, "wedges", aq_mesh3d_count_type(m3, AQ_VTK_WEDGE));
-    aq_json_kv_int(&j, "pyramids", aq_mesh3d_count_type(m3, AQ_VTK_PYRAMID));
-    aq_json_kv_int(&j, "tetrahedra", aq_mesh3d_count_type(m3, AQ_VTK_TETRA));
-    aq_json_kv_int(&j, "split_columns", m3->nsplit_columns);
-    if (r->p3d.layers.expected) {
-      const aq_layer_volume *v = &r->p3d.layers;
-      const aq_model *md = r->p2d.model;
-      aq_json_key(&j, "volume_oracle");
-      aq_json_begin_object(&j);
-      aq_json_kv_double(&j, "expected", v->total_expected);
-      aq_json_kv_double(&j, "mesh", v->total_mesh);
-      aq_json_kv_double(&j, "rel_error", v->total_rel_error);
-      aq_json_kv_double(&j, "max_rel_error", v->max_rel_error);
-      aq_json_key(&j, "layers");
-      aq_json_begin_array(&j);
-      for (int32_t l = 0; l < v->nlayers; l++) {
-        aq_json_begin_object(&j);
-        aq_json_kv_string(&j, "name", md->layer_name[l]);
-        aq_json_kv_int(&j, "material", md->layer_material[l]);
-        aq_json_kv_double(&j, "expected", v->expected[l]);
-        aq_json_kv_double(&j, "mesh", v->mesh[l]);
-        aq_json_kv_double(&j, "rel_error", v->rel_error[l]);
-        aq_json_kv_double(&j, "bound_rel", v->expected[l] != 0 ? v->bound[l] / v->expected[l] : 0);
-        aq_json_kv_int(&j, "cells", v->mesh_cells[l]);
-        aq_json_end_object(&j);
-      }
-      aq_json_end_array(&j);
-      aq_json_end_object(&j);
-    }
-    aq_json_end_object(&j);
-  }
-  if (r->volume) {
-    const aq_volume_check *v = r->volume;
-    aq_json_key(&j, "volume");
-    aq_json_begin_object(&j);
-    aq_json_kv_double(&j, "mesh", v->total_mesh);
-    aq_json_kv_double(&j, "tetgen", v->total_tetgen);
-    aq_json_kv_double(&j, "rel_error", v->total_rel_error);
-    aq_json_kv_double(&j, "bound", r->volume_bound);
-    aq_json_key(&j, "materials");
-    aq_json_begin_array(&j);
-    for (int32_t i = 0; i < v->nmaterials; i++) {
-      aq_json_begin_object(&j);
-      aq_json_kv_int(&j, "material", v->material[i]);
-      aq_json_kv_double(&j, "mesh", v->mesh_volume[i]);
-      aq_json_kv_double(&j, "tetgen", v->tetgen_volume[i]);
-      aq_json_kv_double(&j, "rel_error", v->rel_error[i]);
-      aq_json_end_object(&j);
-    }
-    aq_json_end_array(&j);
-    aq_json_end_object(&j);
-  }
-  aq_json_key(&j, "seconds");
-  aq_json_begin_object(&j);
-  aq_json_kv_double(&j, "boundary", r->p2d.t_boundary);
-  aq_json_kv_double(&j, "triangles", r->p2d.t_tri);
-  aq_json_kv_double(&j, "quads", r->p2d.t_quad);
-  aq_json_kv_double(&j, "coverage_check", r->p2d.t_coverage);
-  aq_json_kv_double(&j, "layers_3d", r->p3d.t_3d);
-  aq_json_kv_double(&j, "layer_volume_check", r->p3d.t_layer_check);
-  aq_json_kv_double(&j, "volume_check", r->t_volume);
-  aq_json_kv_double(&j, "write", r->t_write);
+  if (r->p2d.coverage.model_area) write_coverage(&j, r);
+  if (r->p3d.mesh) write_mesh3d(&j, r);
+  if (r->volume) write_volume(&j, r->volume, r->volume_bound);
+  write_seconds(&j, r);
   aq_json_end_object(&j);
-  aq_json_end_object(&j);
+  s = aq_json_status(&j, path, d);
+  if (s) {
+    aq_atomic_abort(&a);
+    return s;
+  }
   return aq_atomic_commit(&a, d);
 }

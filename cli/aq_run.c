@@ -55,21 +55,24 @@ static aq_status make_dir(const char *dir, aq_diag *d) {
   return aq_diag_set(d, AQ_ERR_IO, dir, 0, "output path exists and is not a folder");
 }
 
-static char *join(const char *dir, const char *name) {
+/* *out = "dir/name" (caller frees).  AQ_ERR_NOMEM. */
+static aq_status join(const char *dir, const char *name, char **out, aq_diag *d) {
   size_t n = strlen(dir) + strlen(name) + 2;
-  char *p = malloc(n);
-  if (p) snprintf(p, n, "%s/%s", dir, name);
-  return p;
+  *out = malloc(n);
+  if (!*out) return aq_diag_set(d, AQ_ERR_NOMEM, dir, 0, "out of memory");
+  snprintf(*out, n, "%s/%s", dir, name);
+  return AQ_OK;
 }
 
 static aq_status write_outputs(aq_run *r, aq_diag *d) {
   double t0 = now();
   aq_status s = make_dir(r->opt.outdir, d);
   if (s) return s;
-  char *p2d = join(r->opt.outdir, "mesh2d.vtu");
-  char *psvg = join(r->opt.outdir, "mesh2d.svg");
-  char *prep = join(r->opt.outdir, "report.json");
-  if (!p2d || !psvg || !prep) { s = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory"); goto done; }
+  char *p2d = NULL, *psvg = NULL, *prep = NULL;
+  s = join(r->opt.outdir, "mesh2d.vtu", &p2d, d);
+  if (!s) s = join(r->opt.outdir, "mesh2d.svg", &psvg, d);
+  if (!s) s = join(r->opt.outdir, "report.json", &prep, d);
+  if (s) goto done;
   s = aq_mesh2d_write_vtu(p2d, r->res.p2d.mesh, r->res.p2d.model->domain_material, AQ_VTK_LZ4, d);
   if (s) goto done;
   aq_run_progress(r, "wrote %s", p2d);
@@ -77,17 +80,17 @@ static aq_status write_outputs(aq_run *r, aq_diag *d) {
   if (s) goto done;
   aq_run_progress(r, "wrote %s", psvg);
   if (r->res.rivers.net) {
-    char *priv = join(r->opt.outdir, "rivers.json");
-    if (!priv) { s = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory"); goto done; }
-    s = aq_river_write_json(priv, r->res.rivers.net, d);
+    char *priv = NULL;
+    s = join(r->opt.outdir, "rivers.json", &priv, d);
+    if (!s) s = aq_river_write_json(priv, r->res.rivers.net, d);
     if (!s) aq_run_progress(r, "wrote %s", priv);
     free(priv);
     if (s) goto done;
   }
   if (r->res.p3d.mesh) {
-    char *p3d = join(r->opt.outdir, "mesh3d.vtu");
-    if (!p3d) { s = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory"); goto done; }
-    s = aq_mesh3d_write_vtu(p3d, r->res.p3d.mesh, r->opt.compress, d);
+    char *p3d = NULL;
+    s = join(r->opt.outdir, "mesh3d.vtu", &p3d, d);
+    if (!s) s = aq_mesh3d_write_vtu(p3d, r->res.p3d.mesh, r->opt.compress, d);
     if (!s) aq_run_progress(r, "wrote %s", p3d);
     free(p3d);
     if (s) goto done;

@@ -205,12 +205,12 @@ static void emit_plain(emitter *E, const ctx *X) {
   E->nconn = k;
 }
 
-/* Merge map of coincident levels (see aq_extrude.h); *nnodes gets the
- * number of distinct 3D nodes.  NULL on OOM. */
-static int32_t *build_map(const aq_stack *st, int64_t *nnodes) {
+/* Merge map of coincident levels (see aq_extrude.h).  Out: *out (caller
+ * frees), *nnodes the number of distinct 3D nodes.  AQ_ERR_NOMEM. */
+static aq_status build_map(const aq_stack *st, int32_t **out, int64_t *nnodes, aq_diag *d) {
   size_t n2 = (size_t)st->nnodes, L = (size_t)st->nlevels;
-  int32_t *map = aq_big_alloc(sizeof(int32_t) * L * n2);
-  if (!map) return NULL;
+  int32_t *map = *out = aq_big_alloc(sizeof(int32_t) * L * n2);
+  if (!map) return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (3D mesh)");
   int64_t next = 0;
   for (size_t k = 0; k < L; k++) {
     const double *z = st->z + k * n2;
@@ -224,7 +224,7 @@ static int32_t *build_map(const aq_stack *st, int64_t *nnodes) {
     }
   }
   *nnodes = next;
-  return map;
+  return AQ_OK;
 }
 
 /* Decide which quad columns split and along which diagonal. */
@@ -254,10 +254,8 @@ static void choose_splits(const ctx *X, uint8_t *split, int32_t *nsplit) {
   }
 }
 
-aq_status aq_extrude(const aq_mesh2d *m2, const aq_stack *st, aq_mesh3d **out,
-                     aq_diag *d) {
-  if (!out) return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "aq_extrude: out is NULL");
-  *out = NULL;
+/* The stack over this 2D mesh, every element's node indices in range. */
+static aq_status check_input(const aq_mesh2d *m2, const aq_stack *st, aq_diag *d) {
   if (!m2 || !st || st->nnodes != m2->nnodes || st->nlevels < 2)
     return aq_diag_set(d, AQ_ERR_ARG, NULL, 0,
                        "aq_extrude: the stack was not built over this 2D mesh");
@@ -267,7 +265,87 @@ aq_status aq_extrude(const aq_mesh2d *m2, const aq_stack *st, aq_mesh3d **out,
       return aq_diag_set(d, AQ_ERR_ARG, NULL, 0,
                          "aq_extrude: element %d has a bad node index %d", (int)(k / 4), (int)v);
   }
-  aq_status status = AQ_OK;
+  return AQ_OK;
+}
+
+/* Cells and connectivity entries the mesh will have: a counting pass over
+ * the columns with pinch-out, a formula without.  AQ_ERR_ARG when they
+ * exceed int32 connectivity. */
+static aq_status count_cells(const ctx *X, emitter *E, aq_diag *d) {
+  const aq_mesh2d *m2 = X->m2;
+  if (X->map) {
+    emit_all(E, X);
+  } else { /* no collapse anywhere: one hexahedron or wedge per slot */
+    int64_t nt = 0, ns = X->st->nlevels - 1;
+    for (int32_t e = 0; e < m2->nelems; e++) nt += m2->conn[4 * (size_t)e + 3] < 0;
+    E->nc = ns * m2->nelems;
+    E->nconn = ns * (8 * (m2->nelems - nt) + 6 * nt);
+  }
+  if (E->nc > INT32_MAX - 1 || E->nconn > INT32_MAX)
+    return aq_diag_set(d, AQ_ERR_ARG, NULL, 0,
+                       "3D mesh too large: %lld cells, %lld connectivity entries",
+                       (long long)E->nc, (long long)E->nconn);
+  return AQ_OK;
+}
+
+/* The nn nodes of m: level-major, 2D node inner, merged nodes skipped
+ * (aq_extrude.h).  AQ_ERR_NOMEM. */
+static aq_status fill_nodes(const ctx *X, aq_mesh3d *m, int64_t nn, aq_diag *d) {
+  const aq_mesh2d *m2 = X->m2;
+  const aq_stack *st = X->st;
+  m->nnodes = (int32_t)nn;
+  size_t nnz = nn > 0 ? (size_t)nn : 1;
+  m->xyz = aq_big_alloc(sizeof(double) * 3 * nnz);
+  m->elevation = aq_big_alloc(sizeof(double) * nnz);
+  m->node2d = aq_big_alloc(sizeof(int32_t) * nnz);
+  m->node_level = aq_big_alloc(sizeof(int32_t) * nnz);
+  if (!m->xyz || !m->elevation || !m->node2d || !m->node_level)
+    return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (3D mesh)");
+  size_t n2 = (size_t)m2->nnodes, next = 0;
+  for (size_t k = 0; k < (size_t)st->nlevels; k++)
+    for (size_t i = 0; i < n2; i++) {
+      if (X->map && (size_t)X->map[k * n2 + i] != next) continue; /* merged */
+      double z = st->z[k * n2 + i];
+      m->xyz[3 * next] = m2->xy[2 * i];
+      m->xyz[3 * next + 1] = m2->xy[2 * i + 1];
+      m->xyz[3 * next + 2] = z;
+      m->elevation[next] = z;
+      m->node2d[next] = (int32_t)i;
+      m->node_level[next] = (int32_t)k;
+      next++;
+    }
+  return AQ_OK;
+}
+
+/* The cells of m, counted by count_cells (ncells cells, nconn entries).
+ * AQ_ERR_NOMEM. */
+static aq_status fill_cells(const ctx *X, aq_mesh3d *m, int64_t ncells, int64_t nconn,
+                            aq_diag *d) {
+  size_t nc = ncells > 0 ? (size_t)ncells : 1;
+  m->types = aq_big_alloc(nc);
+  m->offsets = aq_big_alloc(sizeof(int32_t) * (nc + 1));
+  m->conn = aq_big_alloc(sizeof(int32_t) * (nconn > 0 ? (size_t)nconn : 1));
+  m->material = aq_big_alloc(sizeof(int32_t) * nc);
+  m->layer = aq_big_alloc(sizeof(int32_t) * nc);
+  m->sublayer = aq_big_alloc(sizeof(int32_t) * nc);
+  m->domain = aq_big_alloc(sizeof(int32_t) * nc);
+  if (!m->types || !m->offsets || !m->conn || !m->material || !m->layer || !m->sublayer ||
+      !m->domain)
+    return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (3D mesh)");
+  m->offsets[0] = 0;
+  emitter F = {0, 0, 0, 0, m, 0, 0, 0, 0};
+  if (X->map) emit_all(&F, X); else emit_plain(&F, X);
+  m->ncells = (int32_t)F.nc;
+  m->ndropped = (int32_t)F.ndropped;
+  return AQ_OK;
+}
+
+aq_status aq_extrude(const aq_mesh2d *m2, const aq_stack *st, aq_mesh3d **out,
+                     aq_diag *d) {
+  if (!out) return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "aq_extrude: out is NULL");
+  *out = NULL;
+  aq_status status = check_input(m2, st, d);
+  if (status != AQ_OK) return status;
   ctx X = {m2, st, NULL, NULL};
   int32_t *map = NULL;
   uint8_t *split = NULL;
@@ -278,85 +356,32 @@ aq_status aq_extrude(const aq_mesh2d *m2, const aq_stack *st, aq_mesh3d **out,
 
   int64_t nn = (int64_t)st->nlevels * m2->nnodes;
   if (st->has_coincident) {
-    map = build_map(st, &nn);
+    status = build_map(st, &map, &nn, d);
+    if (status != AQ_OK) goto done;
     split = malloc(m2->nelems > 0 ? (size_t)m2->nelems : 1);
-    if (!map || !split) goto nomem;
+    if (!split) {
+      status = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (3D mesh)");
+      goto done;
+    }
     X.map = map;
     X.split = split;
   }
   if (nn > INT32_MAX) {
     status = aq_diag_set(d, AQ_ERR_ARG, NULL, 0,
                          "3D mesh too large: %lld nodes (limit 2^31-1)", (long long)nn);
-    goto fail;
+    goto done;
   }
   if (split) choose_splits(&X, split, &m->nsplit_columns);
-
   emitter E = {1, 0, 0, 0, m, 0, 0, 0, 0};
-  if (map) {
-    emit_all(&E, &X);
-  } else { /* no collapse anywhere: one hexahedron or wedge per slot */
-    int64_t nt = 0, ns = st->nlevels - 1;
-    for (int32_t e = 0; e < m2->nelems; e++) nt += m2->conn[4 * (size_t)e + 3] < 0;
-    E.nc = ns * m2->nelems;
-    E.nconn = ns * (8 * (m2->nelems - nt) + 6 * nt);
-  }
-  if (E.nc > INT32_MAX - 1 || E.nconn > INT32_MAX) {
-    status = aq_diag_set(d, AQ_ERR_ARG, NULL, 0,
-                         "3D mesh too large: %lld cells, %lld connectivity entries",
-                         (long long)E.nc, (long long)E.nconn);
-    goto fail;
-  }
-
-  /* nodes */
-  m->nnodes = (int32_t)nn;
-  size_t nnz = nn > 0 ? (size_t)nn : 1;
-  m->xyz = aq_big_alloc(sizeof(double) * 3 * nnz);
-  m->elevation = aq_big_alloc(sizeof(double) * nnz);
-  m->node2d = aq_big_alloc(sizeof(int32_t) * nnz);
-  m->node_level = aq_big_alloc(sizeof(int32_t) * nnz);
-  if (!m->xyz || !m->elevation || !m->node2d || !m->node_level) goto nomem;
-  {
-    size_t n2 = (size_t)m2->nnodes, next = 0;
-    for (size_t k = 0; k < (size_t)st->nlevels; k++)
-      for (size_t i = 0; i < n2; i++) {
-        if (map && (size_t)map[k * n2 + i] != next) continue; /* merged */
-        double z = st->z[k * n2 + i];
-        m->xyz[3 * next] = m2->xy[2 * i];
-        m->xyz[3 * next + 1] = m2->xy[2 * i + 1];
-        m->xyz[3 * next + 2] = z;
-        m->elevation[next] = z;
-        m->node2d[next] = (int32_t)i;
-        m->node_level[next] = (int32_t)k;
-        next++;
-      }
-  }
-
-  /* cells */
-  size_t nc = E.nc > 0 ? (size_t)E.nc : 1;
-  m->types = aq_big_alloc(nc);
-  m->offsets = aq_big_alloc(sizeof(int32_t) * (nc + 1));
-  m->conn = aq_big_alloc(sizeof(int32_t) * (E.nconn > 0 ? (size_t)E.nconn : 1));
-  m->material = aq_big_alloc(sizeof(int32_t) * nc);
-  m->layer = aq_big_alloc(sizeof(int32_t) * nc);
-  m->sublayer = aq_big_alloc(sizeof(int32_t) * nc);
-  m->domain = aq_big_alloc(sizeof(int32_t) * nc);
-  if (!m->types || !m->offsets || !m->conn || !m->material || !m->layer || !m->sublayer ||
-      !m->domain)
-    goto nomem;
-  m->offsets[0] = 0;
-  emitter F = {0, 0, 0, 0, m, 0, 0, 0, 0};
-  if (map) emit_all(&F, &X); else emit_plain(&F, &X);
-  m->ncells = (int32_t)F.nc;
-  m->ndropped = (int32_t)F.ndropped;
+  status = count_cells(&X, &E, d);
+  if (status == AQ_OK) status = fill_nodes(&X, m, nn, d);
+  if (status == AQ_OK) status = fill_cells(&X, m, E.nc, E.nconn, d);
+done:
   free(map);
   free(split);
-  *out = m;
-  return AQ_OK;
-nomem:
-  status = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (3D mesh)");
-fail:
-  free(map);
-  free(split);
-  aq_mesh3d_destroy(m);
+  if (status == AQ_OK)
+    *out = m;
+  else
+    aq_mesh3d_destroy(m);
   return status;
 }

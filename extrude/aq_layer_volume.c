@@ -209,6 +209,11 @@ typedef struct work {
   ksum *vol_exp, *vol_mesh;        /* [nl]                              */
   double *vol_bnd;                 /* [nl] rounding term of the bound   */
   unsigned char *thin;             /* [nl]                              */
+  int32_t nl, nn, ne, nsub;        /* layers, 2D nodes and elements, sublayers */
+  ksum tot_exp, tot_mesh;          /* expected and found volume, all layers */
+  double tot_bnd, area_bnd;        /* rounding terms of the total's and the
+                                      footprints' bounds                 */
+  double area2d;                   /* area of the 2D mesh               */
 } work;
 
 static void work_free(work *W) {
@@ -370,16 +375,16 @@ static int32_t find_column(const work *W, const aq_mesh2d *m2, const int32_t *v,
   return -1;
 }
 
-aq_status aq_mesh3d_check_layers(const aq_mesh3d *m3, const aq_mesh2d *m2,
-                                 const aq_model *md, aq_layer_volume *out, aq_diag *d) {
-  if (out) memset(out, 0, sizeof *out);
+/* The arguments, and the 3D mesh's levels against the model's sublayers.
+ * Out: *nsub, the number of sublayers of all layers. */
+static aq_status check_arguments(const aq_mesh3d *m3, const aq_mesh2d *m2, const aq_model *md,
+                                 int32_t *nsub, aq_diag *d) {
   if (!m3 || !m2 || !md || md->nlayers < 1 || m3->nnodes2d != m2->nnodes)
     return aq_diag_set(d, AQ_ERR_ARG, NULL, 0,
                        "layer volume check: no mesh or model, no layers, or a 3D mesh not "
                        "extruded from this 2D mesh");
-  int32_t nl = md->nlayers, nn = m2->nnodes, ne = m2->nelems;
   int64_t nsub64 = 0;
-  for (int32_t l = 0; l < nl; l++) {
+  for (int32_t l = 0; l < md->nlayers; l++) {
     int32_t a = md->layer_top[l], b = md->layer_bottom[l];
     if (a < 0 || a >= md->nsurfaces || b < 0 || b >= md->nsurfaces ||
         md->layer_sublayers[l] < 1)
@@ -392,29 +397,33 @@ aq_status aq_mesh3d_check_layers(const aq_mesh3d *m3, const aq_mesh2d *m2,
     return aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), 0,
                        "layer volume check: the 3D mesh has %d levels, the model's layers %lld",
                        (int)m3->nlevels, (long long)(nsub64 + 1));
-  int32_t nsub = (int32_t)nsub64;
-  aq_layer_volume R = {0}, *V = out ? out : &R;
-  work W;
-  memset(&W, 0, sizeof W);
-  aq_status st = AQ_OK;
-  size_t wn = (size_t)nl + 1, nnz = nn > 0 ? (size_t)nn : 1;
-  W.S = aq_big_alloc(sizeof(double) * wn * nnz);
-  W.top = aq_big_alloc(sizeof(double) * nnz);
-  W.bot = aq_big_alloc(sizeof(double) * nnz);
-  W.lay_sub0 = malloc(sizeof(int32_t) * wn);
-  W.sub_lay = malloc(sizeof(int32_t) * (size_t)nsub);
-  W.split = aq_big_alloc(ne > 0 ? (size_t)ne : 1);
-  W.mask = malloc((size_t)nsub);
-  W.n2e_start = aq_big_alloc(sizeof(int32_t) * (nnz + 1));
-  W.n2e = aq_big_alloc(sizeof(int32_t) * 4 * (ne > 0 ? (size_t)ne : 1));
-  W.cells_exp = calloc((size_t)nsub, sizeof(int64_t));
-  W.cells_mesh = calloc((size_t)nsub, sizeof(int64_t));
-  W.area_exp = calloc((size_t)nsub, sizeof(ksum));
-  W.area_mesh = calloc((size_t)nsub, sizeof(ksum));
-  W.vol_exp = calloc((size_t)nl, sizeof(ksum));
-  W.vol_mesh = calloc((size_t)nl, sizeof(ksum));
-  W.vol_bnd = calloc((size_t)nl, sizeof(double));
-  W.thin = malloc((size_t)nl);
+  *nsub = (int32_t)nsub64;
+  return AQ_OK;
+}
+
+/* The work arrays and the report's, with the layer <-> sublayer tables.
+ * AQ_ERR_NOMEM (the caller frees what was allocated). */
+static aq_status work_alloc(work *W, aq_layer_volume *V, const aq_model *md, aq_diag *d) {
+  int32_t nl = W->nl, nsub = W->nsub;
+  size_t wn = (size_t)nl + 1, nnz = W->nn > 0 ? (size_t)W->nn : 1;
+  size_t nez = W->ne > 0 ? (size_t)W->ne : 1;
+  W->S = aq_big_alloc(sizeof(double) * wn * nnz);
+  W->top = aq_big_alloc(sizeof(double) * nnz);
+  W->bot = aq_big_alloc(sizeof(double) * nnz);
+  W->lay_sub0 = malloc(sizeof(int32_t) * wn);
+  W->sub_lay = malloc(sizeof(int32_t) * (size_t)nsub);
+  W->split = aq_big_alloc(nez);
+  W->mask = malloc((size_t)nsub);
+  W->n2e_start = aq_big_alloc(sizeof(int32_t) * (nnz + 1));
+  W->n2e = aq_big_alloc(sizeof(int32_t) * 4 * nez);
+  W->cells_exp = calloc((size_t)nsub, sizeof(int64_t));
+  W->cells_mesh = calloc((size_t)nsub, sizeof(int64_t));
+  W->area_exp = calloc((size_t)nsub, sizeof(ksum));
+  W->area_mesh = calloc((size_t)nsub, sizeof(ksum));
+  W->vol_exp = calloc((size_t)nl, sizeof(ksum));
+  W->vol_mesh = calloc((size_t)nl, sizeof(ksum));
+  W->vol_bnd = calloc((size_t)nl, sizeof(double));
+  W->thin = malloc((size_t)nl);
   V->nlayers = nl;
   V->expected = calloc((size_t)nl, sizeof(double));
   V->mesh = calloc((size_t)nl, sizeof(double));
@@ -422,192 +431,256 @@ aq_status aq_mesh3d_check_layers(const aq_mesh3d *m3, const aq_mesh2d *m2,
   V->rel_error = calloc((size_t)nl, sizeof(double));
   V->expected_cells = calloc((size_t)nl, sizeof(int32_t));
   V->mesh_cells = calloc((size_t)nl, sizeof(int32_t));
-  if (!W.S || !W.top || !W.bot || !W.lay_sub0 || !W.sub_lay || !W.split || !W.mask ||
-      !W.n2e_start || !W.n2e || !W.cells_exp || !W.cells_mesh || !W.area_exp ||
-      !W.area_mesh || !W.vol_exp || !W.vol_mesh || !W.vol_bnd || !W.thin || !V->expected ||
-      !V->mesh || !V->bound || !V->rel_error || !V->expected_cells || !V->mesh_cells) {
-    st = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (volume check)");
-    goto done;
-  }
+  if (!W->S || !W->top || !W->bot || !W->lay_sub0 || !W->sub_lay || !W->split || !W->mask ||
+      !W->n2e_start || !W->n2e || !W->cells_exp || !W->cells_mesh || !W->area_exp ||
+      !W->area_mesh || !W->vol_exp || !W->vol_mesh || !W->vol_bnd || !W->thin ||
+      !V->expected || !V->mesh || !V->bound || !V->rel_error || !V->expected_cells ||
+      !V->mesh_cells)
+    return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (volume check)");
   for (int32_t l = 0, g = 0; l < nl; l++) {
-    W.lay_sub0[l] = g;
-    for (int32_t j = 0; j < md->layer_sublayers[l]; j++) W.sub_lay[g++] = l;
+    W->lay_sub0[l] = g;
+    for (int32_t j = 0; j < md->layer_sublayers[l]; j++) W->sub_lay[g++] = l;
   }
-  W.lay_sub0[nl] = nsub;
+  W->lay_sub0[nl] = nsub;
+  return AQ_OK;
+}
 
-  /* 1. the model's surfaces at every node, and the pinch-out rule */
-  st = eval_chain(md, m2, W.S, d);
-  if (st != AQ_OK) goto done;
+/* Step 1: the model's surfaces at every node, and the pinch-out rule.
+ * AQ_ERR_LAYERS where a layer's bottom lies above its top. */
+static aq_status surfaces_at_nodes(work *W, const aq_mesh2d *m2, const aq_model *md,
+                                   aq_diag *d) {
+  aq_status st = eval_chain(md, m2, W->S, d);
+  if (st != AQ_OK) return st;
+  int32_t nl = W->nl;
+  size_t wn = (size_t)nl + 1;
   double T = md->has_min_thickness ? md->min_thickness : -1.0;
   if (md->has_min_thickness && !(T >= 0.0)) T = 0.0;
-  for (int32_t i = 0; i < nn; i++) {
-    double *s = W.S + (size_t)i * wn;
-    W.top[i] = s[0];
-    W.bot[i] = s[nl];
-    int32_t bad = pinch_rule(s, nl, T, W.thin);
-    if (bad) {
-      st = aq_diag_set(d, AQ_ERR_LAYERS, mpath(md), md->layer_line[bad - 1],
-                       "layer volume check: at (x, y) = (%.9g, %.9g) the bottom of %s '%s' lies "
-                       "above its top",
-                       m2->xy[2 * (size_t)i], m2->xy[2 * (size_t)i + 1],
-                       T < 0.0 ? "layer" : "the model, in its last layer",
-                       md->layer_name[bad - 1]);
-      goto done;
-    }
+  for (int32_t i = 0; i < W->nn; i++) {
+    double *s = W->S + (size_t)i * wn;
+    W->top[i] = s[0];
+    W->bot[i] = s[nl];
+    int32_t bad = pinch_rule(s, nl, T, W->thin);
+    if (bad)
+      return aq_diag_set(d, AQ_ERR_LAYERS, mpath(md), md->layer_line[bad - 1],
+                         "layer volume check: at (x, y) = (%.9g, %.9g) the bottom of %s '%s' "
+                         "lies above its top",
+                         m2->xy[2 * (size_t)i], m2->xy[2 * (size_t)i + 1],
+                         T < 0.0 ? "layer" : "the model, in its last layer",
+                         md->layer_name[bad - 1]);
   }
+  return AQ_OK;
+}
 
-  /* 2. expected volumes, cells and footprints, element by element */
-  ksum tot_exp = {0, 0};
-  double tot_bnd = 0.0, area_bnd = 0.0, area2d = 0.0;
-  for (int32_t e = 0; e < ne; e++) {
+/* Step 2: expected volumes, cells and footprints, element by element.
+ * AQ_ERR_ARG for a bad node index in the 2D mesh. */
+static aq_status expect_columns(work *W, aq_layer_volume *V, const aq_mesh2d *m2,
+                                const aq_model *md, aq_diag *d) {
+  for (int32_t e = 0; e < W->ne; e++) {
     const int32_t *q = m2->conn + 4 * (size_t)e;
     for (int k = 0; k < 4; k++)
-      if ((k < 3 || q[3] >= 0) && (q[k] < 0 || q[k] >= nn)) {
-        st = aq_diag_set(d, AQ_ERR_ARG, NULL, 0,
-                         "layer volume check: 2D element %d has a bad node index", (int)e);
-        goto done;
-      }
-    area2d += q[3] < 0 ? tri_area(m2, q[0], q[1], q[2]) : quad_area(m2, q);
-    expect_element(&W, m2, md, e, &tot_exp, &tot_bnd, &area_bnd);
-    V->nsplit_columns += W.split[e] != 0;
+      if ((k < 3 || q[3] >= 0) && (q[k] < 0 || q[k] >= W->nn))
+        return aq_diag_set(d, AQ_ERR_ARG, NULL, 0,
+                           "layer volume check: 2D element %d has a bad node index", (int)e);
+    W->area2d += q[3] < 0 ? tri_area(m2, q[0], q[1], q[2]) : quad_area(m2, q);
+    expect_element(W, m2, md, e, &W->tot_exp, &W->tot_bnd, &W->area_bnd);
+    V->nsplit_columns += W->split[e] != 0;
   }
-  /* node -> elements */
-  memset(W.n2e_start, 0, sizeof(int32_t) * (nnz + 1));
+  return AQ_OK;
+}
+
+/* 2D node -> the elements around it (CSR in n2e_start, n2e), for
+ * find_column. */
+static void node_elements(work *W, const aq_mesh2d *m2) {
+  int32_t nn = W->nn, ne = W->ne;
+  memset(W->n2e_start, 0, sizeof(int32_t) * ((nn > 0 ? (size_t)nn : 1) + 1));
   for (int32_t e = 0; e < ne; e++)
     for (int k = 0; k < 4; k++)
-      if (m2->conn[4 * (size_t)e + k] >= 0) W.n2e_start[m2->conn[4 * (size_t)e + k] + 1]++;
-  for (int32_t i = 0; i < nn; i++) W.n2e_start[i + 1] += W.n2e_start[i];
+      if (m2->conn[4 * (size_t)e + k] >= 0) W->n2e_start[m2->conn[4 * (size_t)e + k] + 1]++;
+  for (int32_t i = 0; i < nn; i++) W->n2e_start[i + 1] += W->n2e_start[i];
   for (int32_t e = 0; e < ne; e++)
     for (int k = 0; k < 4; k++) {
       int32_t v = m2->conn[4 * (size_t)e + k];
-      if (v >= 0) W.n2e[W.n2e_start[v]++] = e;
+      if (v >= 0) W->n2e[W->n2e_start[v]++] = e;
     }
-  for (int32_t i = nn; i > 0; i--) W.n2e_start[i] = W.n2e_start[i - 1];
-  W.n2e_start[0] = 0;
+  for (int32_t i = nn; i > 0; i--) W->n2e_start[i] = W->n2e_start[i - 1];
+  W->n2e_start[0] = 0;
+}
 
-  /* 3. the nodes: each vertically over its 2D node (one sequential pass,
-   * so the cells below need not look at 2D coordinates again) */
+/* Step 3: every 3D node vertically over its 2D node (one sequential pass,
+ * so the cells need not look at 2D coordinates again). */
+static aq_status check_nodes(const work *W, const aq_mesh3d *m3, const aq_mesh2d *m2,
+                             const aq_model *md, aq_diag *d) {
   for (int32_t n = 0; n < m3->nnodes; n++) {
     int32_t i = m3->node2d[n];
-    if (i < 0 || i >= nn || m3->xyz[3 * (size_t)n] != m2->xy[2 * (size_t)i] ||
-        m3->xyz[3 * (size_t)n + 1] != m2->xy[2 * (size_t)i + 1]) {
-      st = aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), 0,
-                       "layer volume check: 3D node %d does not lie over its 2D node %d", (int)n,
-                       (int)i);
-      goto done;
-    }
+    if (i < 0 || i >= W->nn || m3->xyz[3 * (size_t)n] != m2->xy[2 * (size_t)i] ||
+        m3->xyz[3 * (size_t)n + 1] != m2->xy[2 * (size_t)i + 1])
+      return aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), 0,
+                         "layer volume check: 3D node %d does not lie over its 2D node %d",
+                         (int)n, (int)i);
   }
-  /* 4. the cells: each in one column, volumes per layer */
-  ksum tot_mesh = {0, 0};
-  int32_t hint = -1;
-  for (int32_t c = 0; c < m3->ncells; c++) {
-    int type = m3->types[c], nv3 = aq_cell_nnodes(type);
-    int32_t l = m3->layer[c];
-    const int32_t *cn = m3->conn + m3->offsets[c];
-    if (nv3 == 0 || m3->offsets[c + 1] - m3->offsets[c] != nv3 || l < 0 || l >= nl ||
-        m3->sublayer[c] < 0 || m3->sublayer[c] >= md->layer_sublayers[l]) {
-      st = aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), 0,
+  return AQ_OK;
+}
+
+/* Cell c's type, layer, sublayer and material against the model's layers. */
+static aq_status check_cell_layer(const aq_mesh3d *m3, const aq_model *md, int32_t c,
+                                  aq_diag *d) {
+  int type = m3->types[c], nv3 = aq_cell_nnodes(type);
+  int32_t l = m3->layer[c];
+  if (nv3 == 0 || m3->offsets[c + 1] - m3->offsets[c] != nv3 || l < 0 || l >= md->nlayers ||
+      m3->sublayer[c] < 0 || m3->sublayer[c] >= md->layer_sublayers[l])
+    return aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), 0,
                        "layer volume check: cell %d has type %d, layer %d, sublayer %d: not a "
                        "cell of the model's layers",
                        (int)c, type, (int)l, (int)m3->sublayer[c]);
-      goto done;
-    }
-    int32_t g = W.lay_sub0[l] + m3->sublayer[c];
-    if (m3->material[c] != md->layer_material[l]) {
-      st = aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), md->layer_line[l],
+  if (m3->material[c] != md->layer_material[l])
+    return aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), md->layer_line[l],
                        "layer volume check: cell %d of layer '%s' has material %d, the layer %d",
                        (int)c, md->layer_name[l], (int)m3->material[c],
                        (int)md->layer_material[l]);
-      goto done;
-    }
-    int32_t v[8];
-    int nd = 0;
-    for (int k = 0; k < nv3; k++) {
-      int32_t n = cn[k];
-      if (n < 0 || n >= m3->nnodes) {
-        st = aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), md->layer_line[l],
+  return AQ_OK;
+}
+
+/* The distinct 2D nodes under cell c, in the cell's order.  Out: v[0..*nd)
+ * (v has room for 8).  AQ_ERR_INTERNAL for a bad node index. */
+static aq_status cell_footprint(const aq_mesh3d *m3, const aq_model *md, int32_t c,
+                                int32_t v[8], int *nd, aq_diag *d) {
+  int32_t l = m3->layer[c];
+  const int32_t *cn = m3->conn + m3->offsets[c];
+  int nv3 = aq_cell_nnodes(m3->types[c]);
+  *nd = 0;
+  for (int k = 0; k < nv3; k++) {
+    int32_t n = cn[k];
+    if (n < 0 || n >= m3->nnodes)
+      return aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), md->layer_line[l],
                          "layer volume check: cell %d of layer '%s' has a bad node index %d",
                          (int)c, md->layer_name[l], (int)n);
-        goto done;
-      }
-      int32_t i = m3->node2d[n];
-      int seen = 0;
-      for (int a = 0; a < nd; a++) seen |= v[a] == i;
-      if (!seen) v[nd++] = i;
-    }
-    int32_t e = nd == 3 || nd == 4 ? find_column(&W, m2, v, nd, hint) : -1;
-    hint = e;
-    if (e < 0 || m2->elem_domain[e] != m3->domain[c]) {
-      st = aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), md->layer_line[l],
-                       "layer volume check: cell %d of layer '%s' (domain %d) stands on %d 2D "
-                       "nodes that are %s",
-                       (int)c, md->layer_name[l], (int)m3->domain[c], nd,
-                       e < 0 ? "no 2D element's column (or half column)"
-                             : "an element of another domain");
-      goto done;
-    }
-    double vol = aq_cell_volume(type, cn, m3->xyz);
-    kadd(&W.vol_mesh[l], vol);
-    kadd(&tot_mesh, vol);
-    W.cells_mesh[g]++;
-    kadd(&W.area_mesh[g], nd == 4 ? quad_area(m2, m2->conn + 4 * (size_t)e)
-                                  : tri_area(m2, v[0], v[1], v[2]));
+    int32_t i = m3->node2d[n];
+    int seen = 0;
+    for (int a = 0; a < *nd; a++) seen |= v[a] == i;
+    if (!seen) v[(*nd)++] = i;
   }
+  return AQ_OK;
+}
 
-  /* 5. compare: volumes per layer, cells and footprints per sublayer,
-   * the total */
-  const double eps = DBL_EPSILON;
-  for (int32_t l = 0; l < nl; l++) {
-    double ex = kval(&W.vol_exp[l]), me = kval(&W.vol_mesh[l]), diff = fabs(me - ex);
+/* Step 4: every cell in one column of its domain, its volume added to its
+ * layer, its footprint to its sublayer. */
+static aq_status measure_cells(work *W, const aq_mesh3d *m3, const aq_mesh2d *m2,
+                               const aq_model *md, aq_diag *d) {
+  int32_t hint = -1;
+  for (int32_t c = 0; c < m3->ncells; c++) {
+    aq_status st = check_cell_layer(m3, md, c, d);
+    if (st != AQ_OK) return st;
+    int32_t l = m3->layer[c], g = W->lay_sub0[l] + m3->sublayer[c];
+    int32_t v[8];
+    int nd = 0;
+    st = cell_footprint(m3, md, c, v, &nd, d);
+    if (st != AQ_OK) return st;
+    int32_t e = nd == 3 || nd == 4 ? find_column(W, m2, v, nd, hint) : -1;
+    hint = e;
+    if (e < 0 || m2->elem_domain[e] != m3->domain[c])
+      return aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), md->layer_line[l],
+                         "layer volume check: cell %d of layer '%s' (domain %d) stands on %d "
+                         "2D nodes that are %s",
+                         (int)c, md->layer_name[l], (int)m3->domain[c], nd,
+                         e < 0 ? "no 2D element's column (or half column)"
+                               : "an element of another domain");
+    double vol = aq_cell_volume(m3->types[c], m3->conn + m3->offsets[c], m3->xyz);
+    kadd(&W->vol_mesh[l], vol);
+    kadd(&W->tot_mesh, vol);
+    W->cells_mesh[g]++;
+    kadd(&W->area_mesh[g], nd == 4 ? quad_area(m2, m2->conn + 4 * (size_t)e)
+                                   : tri_area(m2, v[0], v[1], v[2]));
+  }
+  return AQ_OK;
+}
+
+/* |mesh - expected| / expected; 0 when both are 0, +inf when only
+ * expected is. */
+static double relative_error(double mesh, double expected) {
+  double diff = fabs(mesh - expected);
+  return expected != 0.0 ? diff / fabs(expected) : diff == 0.0 ? 0.0 : INFINITY;
+}
+
+/* Step 5a: the report's figures from the sums. */
+static void fill_report(const work *W, aq_layer_volume *V) {
+  for (int32_t l = 0; l < W->nl; l++) {
+    double ex = kval(&W->vol_exp[l]), me = kval(&W->vol_mesh[l]);
     V->expected[l] = ex;
     V->mesh[l] = me;
-    V->bound[l] = AQ_LAYER_VOLUME_REL * fabs(ex) + 64.0 * eps * W.vol_bnd[l];
-    V->rel_error[l] = ex != 0.0 ? diff / fabs(ex) : diff == 0.0 ? 0.0 : INFINITY;
+    V->bound[l] = AQ_LAYER_VOLUME_REL * fabs(ex) + 64.0 * DBL_EPSILON * W->vol_bnd[l];
+    V->rel_error[l] = relative_error(me, ex);
     if (V->rel_error[l] > V->max_rel_error) V->max_rel_error = V->rel_error[l];
     int64_t ce = 0, cm = 0;
-    for (int32_t g = W.lay_sub0[l]; g < W.lay_sub0[l + 1]; g++)
-      ce += W.cells_exp[g], cm += W.cells_mesh[g];
+    for (int32_t g = W->lay_sub0[l]; g < W->lay_sub0[l + 1]; g++)
+      ce += W->cells_exp[g], cm += W->cells_mesh[g];
     V->expected_cells[l] = ce > INT32_MAX ? INT32_MAX : (int32_t)ce;
     V->mesh_cells[l] = cm > INT32_MAX ? INT32_MAX : (int32_t)cm;
   }
-  V->total_expected = kval(&tot_exp);
-  V->total_mesh = kval(&tot_mesh);
-  {
-    double diff = fabs(V->total_mesh - V->total_expected);
-    V->total_rel_error = V->total_expected != 0.0 ? diff / fabs(V->total_expected)
-                         : diff == 0.0            ? 0.0
-                                                  : INFINITY;
-    if (V->total_rel_error > V->max_rel_error) V->max_rel_error = V->total_rel_error;
+  V->total_expected = kval(&W->tot_exp);
+  V->total_mesh = kval(&W->tot_mesh);
+  V->total_rel_error = relative_error(V->total_mesh, V->total_expected);
+  if (V->total_rel_error > V->max_rel_error) V->max_rel_error = V->total_rel_error;
+}
+
+/* Step 5b: each layer's volume, each sublayer's cells and footprint, the
+ * total volume, each within its bound.  AQ_ERR_INTERNAL naming the first
+ * that is not. */
+static aq_status compare(const work *W, const aq_layer_volume *V, const aq_model *md,
+                         aq_diag *d) {
+  const double eps = DBL_EPSILON;
+  for (int32_t l = 0; l < W->nl; l++)
+    if (!(fabs(V->mesh[l] - V->expected[l]) <= V->bound[l]))
+      return aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), md->layer_line[l],
+                         "layer volume check: layer '%s': its cells hold a volume of %.12g, the "
+                         "model's surfaces give %.12g (relative difference %.3e, bound %.3e)",
+                         md->layer_name[l], V->mesh[l], V->expected[l], V->rel_error[l],
+                         V->bound[l] / fmax(fabs(V->expected[l]), DBL_MIN));
+  double abnd = 1e-12 * W->area2d + 16.0 * eps * W->area_bnd;
+  for (int32_t g = 0; g < W->nsub; g++) {
+    int32_t l = W->sub_lay[g];
+    double ae = kval(&W->area_exp[g]), am = kval(&W->area_mesh[g]);
+    if (W->cells_exp[g] != W->cells_mesh[g] || !(fabs(ae - am) <= abnd))
+      return aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), md->layer_line[l],
+                         "layer volume check: layer '%s', sublayer %d: %lld cells over %.12g of "
+                         "the 2D mesh, the columns with thickness there need %lld cells over "
+                         "%.12g",
+                         md->layer_name[l], (int)(g - W->lay_sub0[l]),
+                         (long long)W->cells_mesh[g], am, (long long)W->cells_exp[g], ae);
   }
-  for (int32_t l = 0; l < nl; l++)
-    if (!(fabs(V->mesh[l] - V->expected[l]) <= V->bound[l])) {
-      st = aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), md->layer_line[l],
-                       "layer volume check: layer '%s': its cells hold a volume of %.12g, the "
-                       "model's surfaces give %.12g (relative difference %.3e, bound %.3e)",
-                       md->layer_name[l], V->mesh[l], V->expected[l], V->rel_error[l],
-                       V->bound[l] / fmax(fabs(V->expected[l]), DBL_MIN));
-      goto done;
-    }
-  double abnd = 1e-12 * area2d + 16.0 * eps * area_bnd;
-  for (int32_t g = 0; g < nsub; g++) {
-    int32_t l = W.sub_lay[g];
-    double ae = kval(&W.area_exp[g]), am = kval(&W.area_mesh[g]);
-    if (W.cells_exp[g] != W.cells_mesh[g] || !(fabs(ae - am) <= abnd)) {
-      st = aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), md->layer_line[l],
-                       "layer volume check: layer '%s', sublayer %d: %lld cells over %.12g of the "
-                       "2D mesh, the columns with thickness there need %lld cells over %.12g",
-                       md->layer_name[l], (int)(g - W.lay_sub0[l]), (long long)W.cells_mesh[g],
-                       am, (long long)W.cells_exp[g], ae);
-      goto done;
-    }
-  }
-  double tb = AQ_LAYER_VOLUME_REL * fabs(V->total_expected) + 64.0 * eps * tot_bnd;
+  double tb = AQ_LAYER_VOLUME_REL * fabs(V->total_expected) + 64.0 * eps * W->tot_bnd;
   if (!(fabs(V->total_mesh - V->total_expected) <= tb))
-    st = aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), 0,
-                     "layer volume check: the cells hold a volume of %.12g, the model's top and "
-                     "bottom surfaces enclose %.12g (relative difference %.3e)",
-                     V->total_mesh, V->total_expected, V->total_rel_error);
-done:
+    return aq_diag_set(d, AQ_ERR_INTERNAL, mpath(md), 0,
+                       "layer volume check: the cells hold a volume of %.12g, the model's top "
+                       "and bottom surfaces enclose %.12g (relative difference %.3e)",
+                       V->total_mesh, V->total_expected, V->total_rel_error);
+  return AQ_OK;
+}
+
+aq_status aq_mesh3d_check_layers(const aq_mesh3d *m3, const aq_mesh2d *m2,
+                                 const aq_model *md, aq_layer_volume *out, aq_diag *d) {
+  if (out) memset(out, 0, sizeof *out);
+  int32_t nsub = 0;
+  aq_status st = check_arguments(m3, m2, md, &nsub, d);
+  if (st != AQ_OK) return st;
+  aq_layer_volume R = {0}, *V = out ? out : &R;
+  work W;
+  memset(&W, 0, sizeof W);
+  W.nl = md->nlayers;
+  W.nn = m2->nnodes;
+  W.ne = m2->nelems;
+  W.nsub = nsub;
+  st = work_alloc(&W, V, md, d);
+  if (st == AQ_OK) st = surfaces_at_nodes(&W, m2, md, d);
+  if (st == AQ_OK) st = expect_columns(&W, V, m2, md, d);
+  if (st == AQ_OK) {
+    node_elements(&W, m2);
+    st = check_nodes(&W, m3, m2, md, d);
+  }
+  if (st == AQ_OK) st = measure_cells(&W, m3, m2, md, d);
+  if (st == AQ_OK) {
+    fill_report(&W, V);
+    st = compare(&W, V, md, d);
+  }
   work_free(&W);
   if (!out) aq_layer_volume_free(&R);
   return st;

@@ -146,23 +146,26 @@ typedef struct surf {
   int32_t np, nt, cap_p, cap_t;
 } surf;
 
-static int surf_point(surf *S, const double *x) {
+/* Append point x; *index gets its number.  AQ_ERR_NOMEM. */
+static aq_status surf_point(surf *S, const double *x, int32_t *index) {
   if (S->np == S->cap_p) {
     int32_t cap = S->cap_p ? 2 * S->cap_p : 1024;
     double *q = realloc(S->xyz, sizeof(double) * 3 * (size_t)cap);
-    if (!q) return -1;
+    if (!q) return AQ_ERR_NOMEM;
     S->xyz = q;
     S->cap_p = cap;
   }
   memcpy(S->xyz + 3 * (size_t)S->np, x, 3 * sizeof(double));
-  return S->np++;
+  *index = S->np++;
+  return AQ_OK;
 }
 
-static int surf_tri(surf *S, int32_t a, int32_t b, int32_t c) {
+/* Append triangle (a, b, c).  AQ_ERR_NOMEM. */
+static aq_status surf_tri(surf *S, int32_t a, int32_t b, int32_t c) {
   if (S->nt == S->cap_t) {
     int32_t cap = S->cap_t ? 2 * S->cap_t : 1024;
     int32_t *q = realloc(S->tri, sizeof(int32_t) * 3 * (size_t)cap);
-    if (!q) return 0;
+    if (!q) return AQ_ERR_NOMEM;
     S->tri = q;
     S->cap_t = cap;
   }
@@ -170,7 +173,7 @@ static int surf_tri(surf *S, int32_t a, int32_t b, int32_t c) {
   S->tri[3 * (size_t)S->nt + 1] = b;
   S->tri[3 * (size_t)S->nt + 2] = c;
   S->nt++;
-  return 1;
+  return AQ_OK;
 }
 
 /* Growable list of face slots on region boundaries (both sides). */
@@ -181,16 +184,17 @@ typedef struct bfaces {
   int nomem;
 } bfaces;
 
-static int bf_push(bfaces *B, int64_t s) {
+/* Append slot s.  AQ_ERR_NOMEM. */
+static aq_status bf_push(bfaces *B, int64_t s) {
   if (B->n == B->cap) {
     int64_t cap = B->cap ? 2 * B->cap : 4096;
     int64_t *q = realloc(B->slot, sizeof(int64_t) * (size_t)cap);
-    if (!q) return 0;
+    if (!q) return AQ_ERR_NOMEM;
     B->slot = q;
     B->cap = cap;
   }
   B->slot[B->n++] = s;
-  return 1;
+  return AQ_OK;
 }
 
 /* Face visitor: keep faces with no neighbour or a neighbour of another
@@ -199,7 +203,7 @@ static int collect_boundary(void *ctx, int64_t s, int64_t other) {
   bfaces *B = ctx;
   const int32_t *mat = B->m->material;
   if (other >= 0 && mat[s / 6] == mat[other / 6]) return 0;
-  if (!bf_push(B, s) || (other >= 0 && !bf_push(B, other))) {
+  if (bf_push(B, s) != AQ_OK || (other >= 0 && bf_push(B, other) != AQ_OK)) {
     B->nomem = 1;
     return 1;
   }
@@ -219,19 +223,20 @@ static aq_status region_surface(const aq_mesh3d *m, const bfaces *B, int32_t mat
     int32_t v[4], q[4];
     int n = aq_faces_nodes(m, slot, v);
     for (int j = 0; j < n; j++) {
-      if (local[v[j]] < 0) local[v[j]] = surf_point(S, m->xyz + 3 * (size_t)v[j]);
+      if (local[v[j]] < 0) st = surf_point(S, m->xyz + 3 * (size_t)v[j], &local[v[j]]);
+      if (st != AQ_OK) break;
       q[j] = local[v[j]];
-      if (q[j] < 0) { st = AQ_ERR_NOMEM; break; }
     }
     if (st != AQ_OK) break;
     if (n == 3) {
-      if (!surf_tri(S, q[0], q[1], q[2])) st = AQ_ERR_NOMEM;
+      st = surf_tri(S, q[0], q[1], q[2]);
       continue;
     }
     const double *a = m->xyz + 3 * (size_t)v[0], *b = m->xyz + 3 * (size_t)v[1];
     const double *cc = m->xyz + 3 * (size_t)v[2], *e = m->xyz + 3 * (size_t)v[3];
     if (!nonplanar(a, b, cc, e)) { /* planar: two triangles are exact */
-      if (!surf_tri(S, q[0], q[1], q[2]) || !surf_tri(S, q[0], q[2], q[3])) st = AQ_ERR_NOMEM;
+      st = surf_tri(S, q[0], q[1], q[2]);
+      if (st == AQ_OK) st = surf_tri(S, q[0], q[2], q[3]);
       continue;
     }
     (*nonplanar_count)++;
@@ -240,10 +245,9 @@ static aq_status region_surface(const aq_mesh3d *m, const bfaces *B, int32_t mat
      * both fluxes of x equal -det(A, B, C)/4. */
     double mid[3];
     for (int c = 0; c < 3; c++) mid[c] = 0.25 * (a[c] + b[c] + cc[c] + e[c]);
-    int32_t ic = surf_point(S, mid);
-    if (ic < 0) { st = AQ_ERR_NOMEM; break; }
-    for (int j = 0; j < 4 && st == AQ_OK; j++)
-      if (!surf_tri(S, q[j], q[(j + 1) & 3], ic)) st = AQ_ERR_NOMEM;
+    int32_t ic = -1;
+    st = surf_point(S, mid, &ic);
+    for (int j = 0; j < 4 && st == AQ_OK; j++) st = surf_tri(S, q[j], q[(j + 1) & 3], ic);
   }
   for (int64_t k = 0; k < B->n; k++) { /* reset the map */
     int64_t slot = B->slot[k];

@@ -8,6 +8,15 @@ void aq_json_init(aq_json *j, FILE *f) {
   j->f = f;
   j->depth = 0;
   j->first[0] = 1;
+  j->misuse = 0;
+}
+
+aq_status aq_json_status(const aq_json *j, const char *path, aq_diag *d) {
+  if (j->misuse || j->depth != 0)
+    return aq_diag_set(d, AQ_ERR_INTERNAL, path, 0,
+                       "JSON writer: containers nested deeper than %d or not closed in order",
+                       AQ_JSON_MAX_DEPTH);
+  return AQ_OK;
 }
 
 static void indent(aq_json *j) {
@@ -52,13 +61,15 @@ void aq_json_key(aq_json *j, const char *key) {
 static void open_container(aq_json *j, char c) {
   before_item(j);
   fputc(c, j->f);
-  if (j->depth < 63) j->depth++;
+  if (j->depth < AQ_JSON_MAX_DEPTH) j->depth++;
+  else j->misuse = 1;
   j->first[j->depth] = 1;
 }
 
 static void close_container(aq_json *j, char c) {
   int empty = j->first[j->depth] == 1;
   if (j->depth > 0) j->depth--;
+  else j->misuse = 1;
   if (!empty) indent(j);
   fputc(c, j->f);
   if (j->depth == 0) fputc('\n', j->f);

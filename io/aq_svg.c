@@ -56,13 +56,22 @@ static void out_fmt(svg_out *o, const char *fmt, ...)
 #endif
     ;
 
+/* Short items go through buf; one longer than tmp is printed straight to
+ * the file after a flush, so nothing is ever cut off. */
 static void out_fmt(svg_out *o, const char *fmt, ...) {
   char tmp[512];
-  va_list ap;
+  va_list ap, again;
   va_start(ap, fmt);
-  vsnprintf(tmp, sizeof tmp, fmt, ap);
+  va_copy(again, ap);
+  int n = vsnprintf(tmp, sizeof tmp, fmt, ap);
   va_end(ap);
-  out_str(o, tmp);
+  if (n >= 0 && (size_t)n < sizeof tmp) {
+    out_str(o, tmp);
+  } else {
+    out_flush(o);
+    vfprintf(o->f, fmt, again);
+  }
+  va_end(again);
 }
 
 /* Append q / 10^dec (trailing zero decimals trimmed), then `sep`. */
@@ -194,8 +203,9 @@ static void draw_legend(svg_out *o, const aq_mesh2d *m, const int32_t *ntri,
   out_str(o, "</g>\n");
 }
 
-/* Write the whole document to f.  Returns 0 on allocation failure. */
-static int write_svg(FILE *f, const aq_mesh2d *m, const aq_boundary *b) {
+/* Write the whole document to f.  AQ_ERR_NOMEM with d naming path. */
+static aq_status write_svg(FILE *f, const aq_mesh2d *m, const aq_boundary *b, const char *path,
+                           aq_diag *d) {
   /* bounding box of all nodes (and boundary nodes) */
   double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
   for (int32_t v = 0; v < m->nnodes; v++) {
@@ -282,7 +292,7 @@ static int write_svg(FILE *f, const aq_mesh2d *m, const aq_boundary *b) {
   free(order);
   free(ntri);
   free(nquad);
-  return ok;
+  return ok ? AQ_OK : aq_diag_set(d, AQ_ERR_NOMEM, path, 0, "out of memory while writing the picture");
 }
 
 /* ---------------------------------------------------------------------------
@@ -301,9 +311,10 @@ aq_status aq_svg_write(const char *path, const aq_mesh2d *m, const aq_boundary *
   aq_atomic a;
   st = aq_atomic_open(&a, path, d);
   if (st != AQ_OK) return st;
-  if (!write_svg(a.f, m, bnd)) {
+  st = write_svg(a.f, m, bnd, path, d);
+  if (st != AQ_OK) {
     aq_atomic_abort(&a);
-    return aq_diag_set(d, AQ_ERR_NOMEM, path, 0, "out of memory while writing the picture");
+    return st;
   }
   return aq_atomic_commit(&a, d);
 }
