@@ -50,3 +50,14 @@ find_package(Python3 COMPONENTS Interpreter)
 add_test(NAME layering COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/layering.py
   ${PROJECT_SOURCE_DIR})
 set_tests_properties(layering PROPERTIES LABELS quick)
+
+# Every test without a label is "quick"; "sweep" marks the wide random
+# sweeps.  A test's switches are command-line arguments (test_river --svg
+# DIR, test_metamorphic --polar N).
+get_property(aq_all_tests DIRECTORY PROPERTY TESTS)
+foreach(t ${aq_all_tests})
+  get_test_property(${t} LABELS aq_labels)
+  if(NOT aq_labels)
+    set_tests_properties(${t} PROPERTIES LABELS quick)
+  endif()
+endforeach()

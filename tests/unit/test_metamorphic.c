@@ -12,10 +12,12 @@
  * one that moves or scales it.  Quad meshes of every variant are held to
  * the quality targets of test_quad.
  *
- * AQ_META_MANY=N: N polar models instead of 12 (the largest family; wider
- * sweeps by hand).
- * Arguments SHARD NSHARDS: run only the models i with i % NSHARDS ==
- * SHARD (ctest runs the sweep as four shards, so both cores work on it).
+ * test_metamorphic [--polar N] [SHARD NSHARDS]
+ *   --polar N       N polar models instead of 12 (the largest family; for
+ *                   wider sweeps by hand)
+ *   SHARD NSHARDS   only the models i with i % NSHARDS == SHARD (ctest
+ *                   runs the sweep as four shards, label "sweep", so both
+ *                   cores work on it)
  */
 #include <math.h>
 #include <stdlib.h>
@@ -174,12 +176,17 @@ static const char *FILES[] = {AQ_EXAMPLES_DIR "/basin.aqm", AQ_EXAMPLES_DIR "/tw
 enum { NFILES = sizeof FILES / sizeof FILES[0] };
 
 int main(int argc, char **argv) {
-  int shard = argc > 2 ? atoi(argv[1]) : 0, nshards = argc > 2 ? atoi(argv[2]) : 1;
-  if (nshards < 1 || shard < 0 || shard >= nshards) shard = 0, nshards = 1;
+  int npolar = 12, shard = 0, nshards = 1, npos = 0;
+  for (int i = 1; i < argc; i++) {
+    if (!strcmp(argv[i], "--polar") && i + 1 < argc) npolar = atoi(argv[++i]);
+    else if (npos == 0) shard = atoi(argv[i]), npos++;
+    else if (npos == 1) nshards = atoi(argv[i]), npos++;
+  }
+  if (npos != 2 || nshards < 1 || shard < 0 || shard >= nshards) shard = 0, nshards = 1;
   worst wq[NVAR], wt[NVAR];
   memset(wq, 0, sizeof wq);
   memset(wt, 0, sizeof wt);
-  int nmodels = 0, npolar = getenv("AQ_META_MANY") ? atoi(getenv("AQ_META_MANY")) : 12, nfam = 32;
+  int nmodels = 0, nfam = 32;
   int idx = 0; /* model index over files and generated models, for the shards */
   for (int i = 0; i < NFILES; i++) {
     if (idx++ % nshards != shard) continue;

@@ -2,9 +2,9 @@
  * split overland nodes, rivers with a width (banks, junction polygons,
  * filled strips), rivers.json, and the errors of width rivers.
  *
- * Each case runs the real 2D pipeline (boundary, triangles, quads) on the
- * examples and on generated polar models (aq_randmodel: a river along a
- * radial interface), then checks the mapping against the mesh.
+ * Each example and generated polar model (aq_randmodel: a river along a
+ * radial interface) runs the real 2D pipeline once (boundary, triangles,
+ * quads); one function per property then checks it against the mesh.
  */
 #include <glob.h>
 #include <math.h>
@@ -190,12 +190,26 @@ static counts check_interface_net(const run *r, const char *what) {
   return c;
 }
 
-static void case_three_reaches(int split) {
+/* --svg DIR: pictures of the example meshes, to look at (not checked). */
+static const char *svg_dir;
+
+static void picture(const run *r, const char *name) {
+  if (!svg_dir) return;
+  char path[1024];
+  aq_diag d;
+  snprintf(path, sizeof path, "%s/%s", svg_dir, name);
+  if (aq_svg_write(path, r->m, r->b, &d) != AQ_OK) printf("  picture %s: %s\n", path, d.msg);
+}
+
+/* The three_reaches example through the pipeline, river nodes shared or
+ * split.  1 when it ran (a failure is a failed check). */
+static int three_reaches(int split, run *r) {
+  memset(r, 0, sizeof *r);
   char path[1024];
   snprintf(path, sizeof path, "%s/three_reaches.aqm", AQ_EXAMPLES_DIR);
   char *text = aq_test_read_file(path);
   AQ_CHECK(text != NULL);
-  if (!text) return;
+  if (!text) return 0;
   char *t2 = patched(text, NULL, NULL, split ? "option river-nodes split\n" : NULL);
   aq_model *md = NULL;
   aq_diag d;
@@ -203,70 +217,90 @@ static void case_three_reaches(int split) {
   AQ_CHECK_MSG(s == AQ_OK, "parse: %s", d.msg);
   free(t2);
   free(text);
-  if (s) return;
-  run r;
-  s = run_model(md, &r, &d);
+  if (s) return 0;
+  s = run_model(md, r, &d);
   AQ_CHECK_MSG(s == AQ_OK, "pipeline: %s:%d: %s", d.file, d.line, d.msg);
-  if (!s) {
-    AQ_CHECK(aq_mesh2d_count_tris(r.m, -1) == 0);
-    if (split) {
-      s = aq_river_check_split(r.m, r.b, r.tm, r.origin, &d);
-      AQ_CHECK_MSG(s == AQ_OK, "split check: %s", d.msg);
-      AQ_CHECK(aq_mesh2d_check(r.m, NULL, AQ_CHECK_ALLQUAD, &d) == AQ_OK);
-      /* the 3D mesh extrudes the split nodes: the banks stay apart in 3D */
-      aq_stack *st = NULL;
-      aq_mesh3d *m3 = NULL;
-      s = aq_stack_build(r.tm, r.m, &st, &d);
-      if (!s) s = aq_extrude(r.m, st, &m3, &d);
-      AQ_CHECK_MSG(s == AQ_OK, "3D: %s", d.msg);
-      if (!s) {
-        AQ_CHECK_MSG(aq_mesh3d_check(m3, r.m, &d) == AQ_OK, "3D check: %s", d.msg);
-        AQ_CHECK(m3->nnodes2d == r.m->nnodes && m3->nnodes == r.m->nnodes * m3->nlevels);
-        AQ_CHECK(aq_mesh3d_count_type(m3, AQ_VTK_HEXAHEDRON) == m3->ncells);
-        printf("three_reaches split 3D: %d nodes, %d hexahedra\n", (int)m3->nnodes, (int)m3->ncells);
-      }
-      aq_mesh3d_destroy(m3);
-      aq_stack_destroy(st);
-    } else {
-      AQ_CHECK_MSG(aq_mesh2d_check(r.m, r.b, AQ_CHECK_ALLQUAD, &d) == AQ_OK, "%s", d.msg);
-      /* the split checker must refuse a mesh whose banks still share nodes */
-      int32_t *id = malloc((size_t)r.m->nnodes * sizeof *id);
-      for (int32_t v = 0; id && v < r.m->nnodes; v++) id[v] = v;
-      AQ_CHECK(id && aq_river_check_split(r.m, r.b, r.tm, id, &d) == AQ_ERR_INTERNAL);
-      free(id);
-    }
-    counts c = check_interface_net(&r, split ? "three_reaches split" : "three_reaches shared");
-    AQ_CHECK(r.net->nreaches == 3);
-    /* the junction (point 9) is in all three reaches, with 3 domains */
-    AQ_CHECK_MSG(c.junctions == 3, "junction nodes %d", (int)c.junctions);
-    AQ_CHECK(c.ov_junction == 9);
-    if (getenv("AQ_RIVER_SVG")) aq_svg_write(split ? "three_split.svg" : "three.svg", r.m, r.b, &d);
-    char out[256];
-    snprintf(out, sizeof out, "rivers_three_%s.json", split ? "split" : "shared");
-    AQ_CHECK(aq_river_write_json(out, r.net, &d) == AQ_OK);
-    check_json(out, r.net);
-    if (!split) { /* a failed write leaves nothing behind */
-      char tmp[300];
-      AQ_CHECK(aq_river_write_json("no_such_dir/rivers.json", r.net, &d) == AQ_ERR_IO);
-      remove("rivers_target_dir");
-      mkdir_p("rivers_target_dir");
-      AQ_CHECK(aq_river_write_json("rivers_target_dir", r.net, &d) == AQ_ERR_IO);
-      /* (the temporary name is unique, aq_atomic.h: look for any) */
-      glob_t g;
-      int left = glob("rivers_target_dir.tmp-*", 0, NULL, &g) == 0 ? (int)g.gl_pathc : 0;
-      if (left) snprintf(tmp, sizeof tmp, "%s", g.gl_pathv[0]);
-      globfree(&g);
-      AQ_CHECK_MSG(left == 0, "temporary file %s left behind", tmp);
-      rmdir("rivers_target_dir");
-    }
-    printf("three_reaches %s: %d river nodes (%d junction), %d overland entries, %d mesh nodes, %d quads\n",
-           split ? "split" : "shared", (int)c.nodes, (int)c.junctions, (int)c.ov, (int)r.m->nnodes,
-           (int)r.m->nelems);
-  }
-  run_free(&r);
+  return s == AQ_OK;
 }
 
-static void case_polar(uint64_t seed, int split) {
+static void shared_river_nodes_give_a_valid_all_quad_mesh(const run *r) {
+  aq_diag d;
+  AQ_CHECK(aq_mesh2d_count_tris(r->m, -1) == 0);
+  AQ_CHECK_MSG(aq_mesh2d_check(r->m, r->b, AQ_CHECK_ALLQUAD, &d) == AQ_OK, "%s", d.msg);
+}
+
+static void split_check_refuses_banks_that_still_share_nodes(const run *r) {
+  aq_diag d;
+  int32_t *id = malloc((size_t)r->m->nnodes * sizeof *id);
+  for (int32_t v = 0; id && v < r->m->nnodes; v++) id[v] = v;
+  AQ_CHECK(id && aq_river_check_split(r->m, r->b, r->tm, id, &d) == AQ_ERR_INTERNAL);
+  free(id);
+}
+
+static void split_river_nodes_give_a_valid_all_quad_mesh(const run *r) {
+  aq_diag d;
+  AQ_CHECK(aq_mesh2d_count_tris(r->m, -1) == 0);
+  aq_status s = aq_river_check_split(r->m, r->b, r->tm, r->origin, &d);
+  AQ_CHECK_MSG(s == AQ_OK, "split check: %s", d.msg);
+  AQ_CHECK(aq_mesh2d_check(r->m, NULL, AQ_CHECK_ALLQUAD, &d) == AQ_OK);
+}
+
+/* The 3D mesh extrudes the split nodes: the banks stay apart in 3D. */
+static void split_river_nodes_stay_apart_in_3d(const run *r) {
+  aq_diag d;
+  aq_stack *st = NULL;
+  aq_mesh3d *m3 = NULL;
+  aq_status s = aq_stack_build(r->tm, r->m, &st, &d);
+  if (!s) s = aq_extrude(r->m, st, &m3, &d);
+  AQ_CHECK_MSG(s == AQ_OK, "3D: %s", d.msg);
+  if (!s) {
+    AQ_CHECK_MSG(aq_mesh3d_check(m3, r->m, &d) == AQ_OK, "3D check: %s", d.msg);
+    AQ_CHECK(m3->nnodes2d == r->m->nnodes && m3->nnodes == r->m->nnodes * m3->nlevels);
+    AQ_CHECK(aq_mesh3d_count_type(m3, AQ_VTK_HEXAHEDRON) == m3->ncells);
+    printf("three_reaches split 3D: %d nodes, %d hexahedra\n", (int)m3->nnodes, (int)m3->ncells);
+  }
+  aq_mesh3d_destroy(m3);
+  aq_stack_destroy(st);
+}
+
+/* Three reaches, and the junction (point 9) in all three of them, with 3
+ * domains around it. */
+static void three_reaches_meet_at_one_junction(const run *r) {
+  int split = r->tm->river_nodes == AQ_RIVER_SPLIT;
+  counts c = check_interface_net(r, split ? "three_reaches split" : "three_reaches shared");
+  AQ_CHECK(r->net->nreaches == 3);
+  AQ_CHECK_MSG(c.junctions == 3, "junction nodes %d", (int)c.junctions);
+  AQ_CHECK(c.ov_junction == 9);
+  printf("three_reaches %s: %d river nodes (%d junction), %d overland entries, %d mesh nodes, %d quads\n",
+         split ? "split" : "shared", (int)c.nodes, (int)c.junctions, (int)c.ov, (int)r->m->nnodes,
+         (int)r->m->nelems);
+}
+
+static void rivers_json_lists_the_network(const run *r, const char *path) {
+  aq_diag d;
+  AQ_CHECK(aq_river_write_json(path, r->net, &d) == AQ_OK);
+  check_json(path, r->net);
+}
+
+static void a_failed_rivers_json_write_leaves_nothing_behind(const run *r) {
+  aq_diag d;
+  char tmp[300];
+  AQ_CHECK(aq_river_write_json("no_such_dir/rivers.json", r->net, &d) == AQ_ERR_IO);
+  remove("rivers_target_dir");
+  mkdir_p("rivers_target_dir");
+  AQ_CHECK(aq_river_write_json("rivers_target_dir", r->net, &d) == AQ_ERR_IO);
+  /* (the temporary name is unique, aq_atomic.h: look for any) */
+  glob_t g;
+  int left = glob("rivers_target_dir.tmp-*", 0, NULL, &g) == 0 ? (int)g.gl_pathc : 0;
+  if (left) snprintf(tmp, sizeof tmp, "%s", g.gl_pathv[0]);
+  globfree(&g);
+  AQ_CHECK_MSG(left == 0, "temporary file %s left behind", tmp);
+  rmdir("rivers_target_dir");
+}
+
+/* A generated polar model's river (shared or split nodes) maps onto its
+ * mesh; models the 2D stages cannot mesh are not this test's business. */
+static void polar_rivers_map_onto_the_mesh(uint64_t seed, int split) {
   aq_model *md = NULL;
   char *text = NULL;
   aq_diag d;
@@ -364,70 +398,82 @@ static counts check_width_net(const run *r, const char *what) {
   return c;
 }
 
-static void case_width(int with_fill) {
+/* The three_reaches_width example through the pipeline, strips filled or
+ * not.  The unfilled variant is meshed on triangles when the quad stage
+ * cannot convert it (*quads then 0).  1 when it ran. */
+static int three_reaches_width(int with_fill, run *r, int *quads) {
+  memset(r, 0, sizeof *r);
+  *quads = 1;
   char path[1024];
   snprintf(path, sizeof path, "%s/three_reaches_width.aqm", AQ_EXAMPLES_DIR);
   char *text = aq_test_read_file(path);
   AQ_CHECK(text != NULL);
-  if (!text) return;
+  if (!text) return 0;
   char *t2 = with_fill ? patched(text, NULL, NULL, NULL) : patched(text, "option fill-rivers yes", "option fill-rivers no", NULL);
   aq_model *md = NULL;
   aq_diag d;
   aq_status s = aq_model_parse(t2, path, &md, &d);
   AQ_CHECK_MSG(s == AQ_OK, "parse: %s", d.msg);
   free(text);
-  if (s) { free(t2); return; }
+  if (s) { free(t2); return 0; }
   AQ_CHECK(md->fill_rivers == with_fill);
-  run r;
-  s = run_model(md, &r, &d);
-  int quads = 1;
+  s = run_model(md, r, &d);
   if (s == AQ_ERR_QUAD && !with_fill) {
-    /* the example itself (filled) must be all-quad; the unfilled variant
-     * is checked on triangles when the quad stage cannot convert it */
     printf("  three_reaches_width fill=0: quad stage: %s; checking on triangles\n", d.msg);
     aq_model *again = NULL;
     AQ_CHECK(aq_model_parse(t2, path, &again, &d) == AQ_OK);
-    run_free(&r);
-    quads = 0;
-    s = again ? run_model_q(again, &r, 0, &d) : AQ_ERR_INTERNAL;
+    run_free(r);
+    *quads = 0;
+    s = again ? run_model_q(again, r, 0, &d) : AQ_ERR_INTERNAL;
   }
   free(t2);
-  AQ_CHECK_MSG(quads, "three_reaches_width fill=%d: not converted to all-quad", with_fill);
   AQ_CHECK_MSG(s == AQ_OK, "width pipeline: %s:%d: %s", d.file, d.line, d.msg);
-  if (s) { run_free(&r); return; }
-  AQ_CHECK_MSG(aq_mesh2d_check(r.m, r.b, quads ? AQ_CHECK_ALLQUAD : 0, &d) == AQ_OK, "%s", d.msg);
-  if (quads) AQ_CHECK(aq_mesh2d_count_tris(r.m, -1) == 0);
-  int32_t nd0 = r.map.ndomains_in;
+  return s == AQ_OK;
+}
+
+/* The example itself (filled) and its unfilled variant are all-quad. */
+static void width_rivers_give_a_valid_all_quad_mesh(const run *r, int quads, int with_fill) {
+  aq_diag d;
+  AQ_CHECK_MSG(quads, "three_reaches_width fill=%d: not converted to all-quad", with_fill);
+  AQ_CHECK_MSG(aq_mesh2d_check(r->m, r->b, quads ? AQ_CHECK_ALLQUAD : 0, &d) == AQ_OK, "%s", d.msg);
+  if (quads) AQ_CHECK(aq_mesh2d_count_tris(r->m, -1) == 0);
+}
+
+/* Filled: three strips and the junction polygon become domains of their
+ * own, meshed in quads, with the river material; unfilled: holes. */
+static void filled_strips_are_domains_of_their_own(const run *r, int quads, int with_fill) {
+  int32_t nd0 = r->map.ndomains_in;
   AQ_CHECK(nd0 == 3);
-  AQ_CHECK(r.tm->ndomains == (with_fill ? 3 + 3 + 1 : 3));
-  AQ_CHECK(r.map.njunctions == 1);
+  AQ_CHECK(r->tm->ndomains == (with_fill ? 3 + 3 + 1 : 3));
+  AQ_CHECK(r->map.njunctions == 1);
   int32_t strip_quads = 0;
-  for (int32_t dm = nd0; dm < r.tm->ndomains; dm++) {
-    if (quads) AQ_CHECK_MSG(aq_mesh2d_count_tris(r.m, dm) == 0, "strip %s has triangles", r.tm->domain_name[dm]);
-    AQ_CHECK(aq_mesh2d_count_quads(r.m, dm) + aq_mesh2d_count_tris(r.m, dm) > 0);
-    strip_quads += aq_mesh2d_count_quads(r.m, dm);
-    printf("  domain %s (material %d): %d quads, %d triangles\n", r.tm->domain_name[dm],
-           (int)r.tm->domain_material[dm], (int)aq_mesh2d_count_quads(r.m, dm), (int)aq_mesh2d_count_tris(r.m, dm));
-    AQ_CHECK(r.tm->domain_material[dm] >= AQ_RIVER_STRIP_MATERIAL);
+  for (int32_t dm = nd0; dm < r->tm->ndomains; dm++) {
+    if (quads) AQ_CHECK_MSG(aq_mesh2d_count_tris(r->m, dm) == 0, "strip %s has triangles", r->tm->domain_name[dm]);
+    AQ_CHECK(aq_mesh2d_count_quads(r->m, dm) + aq_mesh2d_count_tris(r->m, dm) > 0);
+    strip_quads += aq_mesh2d_count_quads(r->m, dm);
+    printf("  domain %s (material %d): %d quads, %d triangles\n", r->tm->domain_name[dm],
+           (int)r->tm->domain_material[dm], (int)aq_mesh2d_count_quads(r->m, dm), (int)aq_mesh2d_count_tris(r->m, dm));
+    AQ_CHECK(r->tm->domain_material[dm] >= AQ_RIVER_STRIP_MATERIAL);
   }
-  counts c = check_width_net(&r, "three_reaches_width");
-  int32_t nodes = c.nodes, ov = c.ov, nj = c.junctions, ovj = c.ov_junction;
-  const aq_river_net *n = r.net;
-  AQ_CHECK(nj == 3);
-  if (getenv("AQ_RIVER_SVG")) aq_svg_write(with_fill ? "width_fill.svg" : "width.svg", r.m, r.b, &d);
-  AQ_CHECK(aq_river_write_json(with_fill ? "rivers_width_fill.json" : "rivers_width.json", n, &d) == AQ_OK);
-  check_json(with_fill ? "rivers_width_fill.json" : "rivers_width.json", n);
-  printf("three_reaches_width fill=%d: %d river nodes (%d junction), %d overland entries (%d at junctions), "
-         "%d domains, %d mesh nodes, %d elements (%d quads in strips/junction)\n",
-         with_fill, (int)nodes, (int)nj, (int)ov, (int)ovj, (int)r.tm->ndomains, (int)r.m->nnodes,
-         (int)r.m->nelems, (int)strip_quads);
-  run_free(&r);
+  printf("three_reaches_width fill=%d: %d domains, %d mesh nodes, %d elements (%d quads in "
+         "strips/junction)\n",
+         with_fill, (int)r->tm->ndomains, (int)r->m->nnodes, (int)r->m->nelems, (int)strip_quads);
+}
+
+/* Banks at W/2 on each side of every river node, three junction nodes. */
+static void width_river_banks_lie_at_half_the_width(const run *r, int with_fill) {
+  counts c = check_width_net(r, "three_reaches_width");
+  AQ_CHECK(c.junctions == 3);
+  printf("three_reaches_width fill=%d: %d river nodes (%d junction), %d overland entries (%d at "
+         "junctions)\n",
+         with_fill, (int)c.nodes, (int)c.junctions, (int)c.ov, (int)c.ov_junction);
 }
 
 /* A polar model's river given a width (0.6 x its smallest spacing), filled
  * or not: either the banks fit and everything is checked, or the model is
  * refused naming the river's line. */
-static void case_polar_width(uint64_t seed, int fill, int *ok, int *tri_only, int *refused) {
+static void polar_width_rivers_fit_or_are_refused_at_their_line(uint64_t seed, int fill, int *ok,
+                                                                int *tri_only, int *refused) {
   aq_model *md = NULL;
   aq_diag d;
   if (aq_randmodel_polar_model(seed, &md, NULL, NULL, &d) != AQ_OK) return;
@@ -477,7 +523,7 @@ static void case_polar_width(uint64_t seed, int fill, int *ok, int *tri_only, in
 
 /* One reach (Stem) runs through the junction, the other ends there: the
  * stem's strip is cut in two at the junction polygon. */
-static void case_width_stem(void) {
+static void a_reach_through_the_junction_gets_two_strips(void) {
   char path[1024];
   snprintf(path, sizeof path, "%s/three_reaches_width.aqm", AQ_EXAMPLES_DIR);
   char *text = aq_test_read_file(path);
@@ -533,7 +579,10 @@ static void expect_error(const char *text, aq_status want, int line, const char 
   aq_model_destroy(md);
 }
 
-static void case_errors(void) {
+/* Width rivers that do not fit are refused at the river's line: banks
+ * crossing the outline or other edges, W <= 0, mixed widths at a junction,
+ * a width river off the interfaces. */
+static void width_errors_name_the_rivers_line(void) {
   char path[1024];
   snprintf(path, sizeof path, "%s/three_reaches_width.aqm", AQ_EXAMPLES_DIR);
   char *text = aq_test_read_file(path);
@@ -588,20 +637,56 @@ static void case_errors(void) {
   free(text);
 }
 
-int main(void) {
-  case_three_reaches(0);
-  case_three_reaches(1);
-  case_width(1);
-  case_width(0);
-  case_errors();
-  case_width_stem();
-  for (uint64_t seed = 1; seed <= 12; seed++) case_polar(seed, (int)(seed & 1));
+/* The width models of the polar family, filled and not: every one that
+ * fits is all-quad and checked, the others refused at the river's line. */
+static void every_polar_width_model_is_all_quad_or_refused(void) {
   int ok = 0, tri_only = 0, refused = 0;
-  for (uint64_t seed = 1; seed <= 16; seed++) case_polar_width(seed, (int)(seed & 1), &ok, &tri_only, &refused);
+  for (uint64_t seed = 1; seed <= 16; seed++)
+    polar_width_rivers_fit_or_are_refused_at_their_line(seed, (int)(seed & 1), &ok, &tri_only, &refused);
   printf("polar width models: %d all-quad and checked, %d checked on triangles (quad stage failed), "
          "%d refused with the river's line\n", ok, tri_only, refused);
   /* rivers must keep the full conversion: every width model all-quad */
   AQ_CHECK_MSG(tri_only == 0, "%d width models were not converted to all-quad", tri_only);
   AQ_CHECK(ok >= 3);
+}
+
+/* test_river [--svg DIR]: with --svg, pictures of the example meshes go
+ * to DIR. */
+int main(int argc, char **argv) {
+  for (int i = 1; i + 1 < argc; i++)
+    if (!strcmp(argv[i], "--svg")) svg_dir = argv[i + 1];
+  run r;
+  if (three_reaches(0, &r)) {
+    shared_river_nodes_give_a_valid_all_quad_mesh(&r);
+    split_check_refuses_banks_that_still_share_nodes(&r);
+    three_reaches_meet_at_one_junction(&r);
+    picture(&r, "three.svg");
+    rivers_json_lists_the_network(&r, "rivers_three_shared.json");
+    a_failed_rivers_json_write_leaves_nothing_behind(&r);
+  }
+  run_free(&r);
+  if (three_reaches(1, &r)) {
+    split_river_nodes_give_a_valid_all_quad_mesh(&r);
+    split_river_nodes_stay_apart_in_3d(&r);
+    three_reaches_meet_at_one_junction(&r);
+    picture(&r, "three_split.svg");
+    rivers_json_lists_the_network(&r, "rivers_three_split.json");
+  }
+  run_free(&r);
+  for (int fill = 1; fill >= 0; fill--) {
+    int quads = 1;
+    if (three_reaches_width(fill, &r, &quads)) {
+      width_rivers_give_a_valid_all_quad_mesh(&r, quads, fill);
+      filled_strips_are_domains_of_their_own(&r, quads, fill);
+      width_river_banks_lie_at_half_the_width(&r, fill);
+      picture(&r, fill ? "width_fill.svg" : "width.svg");
+      rivers_json_lists_the_network(&r, fill ? "rivers_width_fill.json" : "rivers_width.json");
+    }
+    run_free(&r);
+  }
+  width_errors_name_the_rivers_line();
+  a_reach_through_the_junction_gets_two_strips();
+  for (uint64_t seed = 1; seed <= 12; seed++) polar_rivers_map_onto_the_mesh(seed, (int)(seed & 1));
+  every_polar_width_model_is_all_quad_or_refused();
   return aq_test_result("test_river");
 }
