@@ -118,7 +118,7 @@ int main(int argc, char **argv) {
     char path[512];
     snprintf(path, sizeof path, "%s/bench_extrude_%s.vtu", dir, names[k]);
     double a = now(), ca = cpu();
-    s = aq_mesh3d_write_vtu(path, m3, modes[k], &d);
+    s = aq_mesh3d_write_vtu(path, m3, NULL, NULL, modes[k], &d);
     tw[k] = now() - a;
     cw[k] = cpu() - ca;
     if (s != AQ_OK) {

@@ -5,6 +5,7 @@
 #include "aq_atomic.h"
 #include "aq_json.h"
 #include "aq_report.h"
+#include "aq_vtk.h"
 
 static void write_domain(aq_json *j, const aq_results *r, int32_t dom) {
   const aq_model *m = r->p2d.model;
@@ -50,6 +51,99 @@ static void write_domain(aq_json *j, const aq_results *r, int32_t dom) {
     aq_json_kv_double(j, "max_angle_deg", q->max_angle_deg);
   }
   aq_json_end_object(j);
+}
+
+/* "materials": material id -> the domains and layers that give it. */
+static void write_material_names(aq_json *j, const aq_model *m) {
+  aq_json_key(j, "materials");
+  aq_json_begin_object(j);
+  for (int pass = 0; pass < 2; pass++) {
+    int32_t n = pass ? m->nlayers : m->ndomains;
+    for (int32_t i = 0; i < n; i++) {
+      if (pass && m->layer_material_domain[i]) continue;
+      int32_t id = pass ? m->layer_material[i] : m->domain_material[i];
+      int seen = 0; /* listed already, under an earlier domain or layer */
+      for (int32_t q = 0; q < 2 && !seen; q++)
+        for (int32_t k = 0; k < (q ? m->nlayers : m->ndomains) && !seen; k++) {
+          if (q > pass || (q == pass && k >= i)) break;
+          if (q && m->layer_material_domain[k]) continue;
+          seen = (q ? m->layer_material[k] : m->domain_material[k]) == id;
+        }
+      if (seen) continue;
+      char key[16];
+      snprintf(key, sizeof key, "%d", (int)id);
+      aq_json_key(j, key);
+      aq_json_begin_array(j);
+      for (int32_t k = 0; k < m->ndomains; k++)
+        if (m->domain_material[k] == id) {
+          char nm[300];
+          snprintf(nm, sizeof nm, "domain %s", m->domain_name[k]);
+          aq_json_string(j, nm);
+        }
+      for (int32_t k = 0; k < m->nlayers; k++)
+        if (!m->layer_material_domain[k] && m->layer_material[k] == id) {
+          char nm[300];
+          snprintf(nm, sizeof nm, "layer %s", m->layer_name[k]);
+          aq_json_string(j, nm);
+        }
+      aq_json_end_array(j);
+    }
+  }
+  aq_json_end_object(j);
+}
+
+/* "names": every id of the output files (MaterialIDs, DomainIDs,
+ * LayerIDs, ReachIDs, WellIDs) with its name in the model file. */
+static void write_names(aq_json *j, const aq_results *r) {
+  const aq_model *m = r->p2d.model;
+  aq_json_key(j, "names");
+  aq_json_begin_object(j);
+  write_material_names(j, m);
+  aq_json_key(j, "domains");
+  aq_json_begin_array(j);
+  for (int32_t i = 0; i < m->ndomains; i++) aq_json_string(j, m->domain_name[i]);
+  aq_json_end_array(j);
+  aq_json_key(j, "layers");
+  aq_json_begin_array(j);
+  for (int32_t i = 0; i < m->nlayers; i++) aq_json_string(j, m->layer_name[i]);
+  aq_json_end_array(j);
+  aq_json_key(j, "reaches");
+  aq_json_begin_array(j);
+  const aq_river_net *n = r->rivers.net;
+  for (int32_t i = 0; n && i < n->nreaches; i++) aq_json_string(j, n->name[i]);
+  aq_json_end_array(j);
+  aq_json_key(j, "wells");
+  aq_json_begin_array(j);
+  for (int32_t w = 0; w < m->nwells; w++) {
+    aq_json_begin_object(j);
+    aq_json_kv_int(j, "point", m->point_id[m->well_pt[w]]);
+    aq_json_kv_double(j, "x", m->point_xy[2 * (size_t)m->well_pt[w]]);
+    aq_json_kv_double(j, "y", m->point_xy[2 * (size_t)m->well_pt[w] + 1]);
+    aq_json_end_object(j);
+  }
+  aq_json_end_array(j);
+  aq_json_end_object(j);
+}
+
+/* "boundary_sets": the boundary meshes written beside mesh3d.vtu. */
+static void write_bsets(aq_json *j, const aq_results *r) {
+  const aq_bsets *b = &r->p3d.bsets;
+  aq_json_key(j, "boundary_sets");
+  aq_json_begin_array(j);
+  for (int32_t i = 0; i < b->nsets; i++) {
+    const aq_bset *t = &b->set[i];
+    char *name = aq_bset_file_name(t, r->p2d.model->domain_name);
+    aq_json_begin_object(j);
+    aq_json_kv_string(j, "file", name ? name : "");
+    aq_json_kv_string(j, "kind", t->kind == AQ_BSET_TOP ? "top" : t->kind == AQ_BSET_BOTTOM ? "bottom" : "lateral");
+    if (t->kind == AQ_BSET_LATERAL) aq_json_kv_string(j, "domain", r->p2d.model->domain_name[t->domain]);
+    aq_json_kv_int(j, "faces", t->nfaces);
+    aq_json_kv_int(j, "nodes", t->nnodes);
+    aq_json_kv_double(j, "area", t->area);
+    aq_json_end_object(j);
+    free(name);
+  }
+  aq_json_end_array(j);
 }
 
 aq_status aq_report_write(const aq_results *r, const char *path, aq_diag *d) {
@@ -157,6 +251,8 @@ aq_status aq_report_write(const aq_results *r, const char *path, aq_diag *d) {
     aq_json_end_array(&j);
     aq_json_end_object(&j);
   }
+  write_names(&j, r);
+  if (r->p3d.mesh) write_bsets(&j, r);
   aq_json_key(&j, "seconds");
   aq_json_begin_object(&j);
   aq_json_kv_double(&j, "boundary", r->p2d.t_boundary);
@@ -165,6 +261,7 @@ aq_status aq_report_write(const aq_results *r, const char *path, aq_diag *d) {
   aq_json_kv_double(&j, "coverage_check", r->p2d.t_coverage);
   aq_json_kv_double(&j, "layers_3d", r->p3d.t_3d);
   aq_json_kv_double(&j, "layer_volume_check", r->p3d.t_layer_check);
+  aq_json_kv_double(&j, "boundary_sets", r->p3d.t_bsets);
   aq_json_kv_double(&j, "volume_check", r->t_volume);
   aq_json_kv_double(&j, "write", r->t_write);
   aq_json_end_object(&j);

@@ -62,6 +62,23 @@ static char *join(const char *dir, const char *name) {
   return p;
 }
 
+/* The boundary sets beside mesh3d.vtu, one OpenGeoSys boundary mesh each. */
+static aq_status write_bsets(aq_run *r, aq_diag *d) {
+  const aq_bsets *b = &r->res.p3d.bsets;
+  aq_status s = AQ_OK;
+  for (int32_t i = 0; i < b->nsets && !s; i++) {
+    char *name = aq_bset_file_name(&b->set[i], r->res.p2d.model->domain_name);
+    char *path = name ? join(r->opt.outdir, name) : NULL;
+    if (!path) s = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory");
+    else s = aq_bset_write_vtu(path, r->res.p3d.mesh, &b->set[i], r->opt.compress, d);
+    free(name);
+    free(path);
+  }
+  if (!s) aq_run_progress(r, "wrote %d boundary meshes (mesh3d_top.vtu, mesh3d_bottom.vtu, "
+                          "mesh3d_lateral_*.vtu): %lld faces", (int)b->nsets, (long long)b->nfaces);
+  return s;
+}
+
 static aq_status write_outputs(aq_run *r, aq_diag *d) {
   double t0 = now();
   aq_status s = make_dir(r->opt.outdir, d);
@@ -70,7 +87,7 @@ static aq_status write_outputs(aq_run *r, aq_diag *d) {
   char *psvg = join(r->opt.outdir, "mesh2d.svg");
   char *prep = join(r->opt.outdir, "report.json");
   if (!p2d || !psvg || !prep) { s = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory"); goto done; }
-  s = aq_mesh2d_write_vtu(p2d, r->res.p2d.mesh, r->res.p2d.model->domain_material, AQ_VTK_LZ4, d);
+  s = aq_mesh2d_write_vtu(p2d, r->res.p2d.mesh, r->res.p2d.model->domain_material, r->opt.compress, d);
   if (s) goto done;
   aq_run_progress(r, "wrote %s", p2d);
   s = aq_svg_write(psvg, r->res.p2d.mesh, r->res.p2d.bnd, d);
@@ -88,9 +105,11 @@ static aq_status write_outputs(aq_run *r, aq_diag *d) {
   if (r->res.p3d.mesh) {
     char *p3d = join(r->opt.outdir, "mesh3d.vtu");
     if (!p3d) { s = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory"); goto done; }
-    s = aq_mesh3d_write_vtu(p3d, r->res.p3d.mesh, r->opt.compress, d);
+    s = aq_mesh3d_write_vtu(p3d, r->res.p3d.mesh, r->res.p3d.reach_id, r->res.p3d.well_id,
+                            r->opt.compress, d);
     if (!s) aq_run_progress(r, "wrote %s", p3d);
     free(p3d);
+    if (!s) s = write_bsets(r, d);
     if (s) goto done;
   }
   r->res.t_write = now() - t0;

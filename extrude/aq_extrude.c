@@ -42,9 +42,12 @@ typedef struct emitter {
   int32_t mat, lay, sub, dom; /* cell data of the current slot     */
   int mat_domain;     /* 1: material from domain_material[dom]     */
   const int32_t *domain_material; /* the stack's                   */
+  uint8_t only_type;  /* 0: every cell; else only cells of this type */
+  int count_dropped;  /* 1: this pass counts the dropped slots     */
 } emitter;
 
 static void put(emitter *E, uint8_t type, const int32_t *v, int n) {
+  if (E->only_type && type != E->only_type) return;
   if (!E->counting) {
     aq_mesh3d *m = E->m;
     int32_t c = (int32_t)E->nc;
@@ -84,7 +87,7 @@ static void emit_tri(emitter *E, const int32_t b[3], const int32_t t[3]) {
     return;
   }
   default:
-    E->ndropped++;
+    E->ndropped += E->count_dropped;
     return;
   }
 }
@@ -110,7 +113,7 @@ static void emit_quad(emitter *E, const int32_t b[4], const int32_t t[4]) {
     return;
   }
   if (mask == 15) {
-    E->ndropped++;
+    E->ndropped += E->count_dropped;
     return;
   }
   /* edges j and j+1 collapsed: wedge on its side; its triangles are the
@@ -138,38 +141,53 @@ static inline int32_t node_at(const ctx *X, int32_t k, int32_t i) {
   return X->map ? X->map[id] : (int32_t)id;
 }
 
-/* Emit every cell, sublayer by sublayer, element by element. */
-static void emit_all(emitter *E, const ctx *X) {
+/* Emit the cells of type E->only_type of sublayer s, element by element. */
+static void emit_sublayer(emitter *E, const ctx *X, int32_t s) {
   const aq_mesh2d *m2 = X->m2;
   const aq_stack *st = X->st;
-  for (int32_t s = 0; s + 1 < st->nlevels; s++) {
-    E->mat = st->sub_material[s];
-    E->mat_domain = st->sub_material_domain[s];
-    E->domain_material = st->domain_material;
-    E->lay = st->sub_layer[s];
-    E->sub = st->sub_index[s];
-    for (int32_t e = 0; e < m2->nelems; e++) {
-      const int32_t *q = m2->conn + 4 * (size_t)e;
-      int nv = q[3] < 0 ? 3 : 4;
-      int32_t b[4], t[4];
-      for (int j = 0; j < nv; j++) {
-        b[j] = node_at(X, s + 1, q[j]);
-        t[j] = node_at(X, s, q[j]);
-      }
-      E->dom = m2->elem_domain[e];
-      if (nv == 3) {
-        emit_tri(E, b, t);
-      } else if (!X->split || !X->split[e]) {
-        emit_quad(E, b, t);
-      } else {
-        int a0 = X->split[e] == 1 ? 0 : 1, a1 = a0 + 1, a2 = a0 + 2, a3 = (a0 + 3) & 3;
-        int32_t tb[3] = {b[a0], b[a1], b[a2]}, tt[3] = {t[a0], t[a1], t[a2]};
-        emit_tri(E, tb, tt);
-        int32_t ub[3] = {b[a0], b[a2], b[a3]}, ut[3] = {t[a0], t[a2], t[a3]};
-        emit_tri(E, ub, ut);
-      }
+  E->mat = st->sub_material[s];
+  E->mat_domain = st->sub_material_domain[s];
+  E->domain_material = st->domain_material;
+  E->lay = st->sub_layer[s];
+  E->sub = st->sub_index[s];
+  for (int32_t e = 0; e < m2->nelems; e++) {
+    const int32_t *q = m2->conn + 4 * (size_t)e;
+    int nv = q[3] < 0 ? 3 : 4;
+    int32_t b[4], t[4];
+    for (int j = 0; j < nv; j++) {
+      b[j] = node_at(X, s + 1, q[j]);
+      t[j] = node_at(X, s, q[j]);
+    }
+    E->dom = m2->elem_domain[e];
+    if (nv == 3) {
+      emit_tri(E, b, t);
+    } else if (!X->split || !X->split[e]) {
+      emit_quad(E, b, t);
+    } else {
+      int a0 = X->split[e] == 1 ? 0 : 1, a1 = a0 + 1, a2 = a0 + 2, a3 = (a0 + 3) & 3;
+      int32_t tb[3] = {b[a0], b[a1], b[a2]}, tt[3] = {t[a0], t[a1], t[a2]};
+      emit_tri(E, tb, tt);
+      int32_t ub[3] = {b[a0], b[a2], b[a3]}, ut[3] = {t[a0], t[a2], t[a3]};
+      emit_tri(E, ub, ut);
     }
   }
+}
+
+/* Emit every cell: layer by layer from the top, and inside a layer one
+ * cell type after the other (hexahedra, wedges, pyramids, tetrahedra),
+ * each sublayer by sublayer and element by element: readers that keep one
+ * block per cell type (meshio) then get a few blocks, not one per change
+ * of type. */
+static void emit_all(emitter *E, const ctx *X) {
+  static const uint8_t order[4] = {AQ_VTK_HEXAHEDRON, AQ_VTK_WEDGE, AQ_VTK_PYRAMID, AQ_VTK_TETRA};
+  const aq_stack *st = X->st;
+  for (int32_t l = 0; l < st->nlayers; l++)
+    for (int k = 0; k < 4; k++) {
+      E->only_type = order[k];
+      E->count_dropped = k == 0;
+      for (int32_t s = st->layer_level[l]; s < st->layer_level[l + 1]; s++) emit_sublayer(E, X, s);
+    }
+  E->only_type = 0;
 }
 
 /* emit_all without collapses (no merge map): straight loops. */
@@ -295,7 +313,7 @@ aq_status aq_extrude(const aq_mesh2d *m2, const aq_stack *st, aq_mesh3d **out,
   }
   if (split) choose_splits(&X, split, &m->nsplit_columns);
 
-  emitter E = {1, 0, 0, 0, m, 0, 0, 0, 0, 0, NULL};
+  emitter E = {1, 0, 0, 0, m, 0, 0, 0, 0, 0, NULL, 0, 1};
   if (map) {
     emit_all(&E, &X);
   } else { /* no collapse anywhere: one hexahedron or wedge per slot */
@@ -348,7 +366,7 @@ aq_status aq_extrude(const aq_mesh2d *m2, const aq_stack *st, aq_mesh3d **out,
       !m->domain)
     goto nomem;
   m->offsets[0] = 0;
-  emitter F = {0, 0, 0, 0, m, 0, 0, 0, 0, 0, NULL};
+  emitter F = {0, 0, 0, 0, m, 0, 0, 0, 0, 0, NULL, 0, 1};
   if (map) emit_all(&F, &X); else emit_plain(&F, &X);
   m->ncells = (int32_t)F.nc;
   m->ndropped = (int32_t)F.ndropped;

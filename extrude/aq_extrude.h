@@ -29,8 +29,10 @@
  *   VTK_PYRAMID     base 0,1,2,3 with its normal (right-hand rule) towards
  *                   the apex 4.
  *   VTK_TETRA       0,1,2 with its normal towards 3.
- * Cells are listed sublayer by sublayer from the top, each sublayer in the
- * 2D element order.
+ * Cells are listed layer by layer from the top.  Without pinch-out, each
+ * layer sublayer by sublayer, each sublayer in the 2D element order; with
+ * pinch-out, a layer's cells are grouped by type (hexahedra, wedges,
+ * pyramids, tetrahedra), each group in that same order.
  *
  * Pinch-out.  Vertical edge j of a cell collapses where its bottom and top
  * nodes merged.  Triangle columns: 0 collapsed edges -> wedge, 1 ->
@@ -108,6 +110,11 @@ int aq_cell_nfaces(int type);
 /* Face f of a cell type: local node indices in out[0..n), ordered so that
  * the right-hand normal points out of the cell; returns n (3 or 4). */
 int aq_cell_face(int type, int f, int out[4]);
+/* Number of faces and face f in OpenGeoSys's numbering (its MeshLib face
+ * tables, whose prism nodes 0-2 are VTK's wedge nodes 3-5): local VTK node
+ * indices in out[0..n), normal out of the cell; returns n (0: bad type or
+ * face).  The bulk_face_ids of OpenGeoSys boundary meshes count this way. */
+int aq_cell_face_ogs(int type, int f, int out[4]);
 
 /* Exact volume of one cell whose faces are planar triangles or bilinear
  * quadrilaterals (divergence theorem, 2x2 Gauss per quadrilateral face).

@@ -2,6 +2,7 @@
  * aq_pipeline3d.h). */
 #include "aq_pipeline3d.h"
 
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
@@ -40,6 +41,76 @@ static aq_status merge_split_nodes(const aq_mesh2d *m, const int32_t *origin, aq
   return AQ_OK;
 }
 
+/* Point data of the 3D nodes: the value of their 2D base node. */
+static void columns_from_2d(const aq_mesh3d *m, const int32_t *v2d, int32_t *out) {
+  for (int32_t i = 0; i < m->nnodes; i++) out[i] = v2d[m->node2d[i]];
+}
+
+/* reach_id of the 3D nodes: per base node the lowest reach through it. */
+static aq_status mark_reaches(const aq_mesh3d *m, const aq_mesh2d *base, const aq_rivers *rv,
+                              int32_t **out, aq_diag *d) {
+  int32_t *r2 = malloc(sizeof(int32_t) * ((size_t)base->nnodes + 1));
+  *out = malloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
+  if (!r2 || !*out) {
+    free(r2);
+    return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (river columns)");
+  }
+  for (int32_t i = 0; i < base->nnodes; i++) r2[i] = -1;
+  const aq_river_net *n = rv->net;
+  for (int32_t r = n->nreaches - 1; r >= 0; r--)
+    for (int32_t k = n->node_start[r]; k < n->node_start[r + 1]; k++)
+      for (int32_t t = n->ov_start[k]; t < n->ov_start[k + 1]; t++)
+        r2[aq_pipeline3d_top_node(rv, n->ov_node[t])] = r;
+  columns_from_2d(m, r2, *out);
+  free(r2);
+  return AQ_OK;
+}
+
+/* A well's position, sorted by x then y for the node lookup. */
+typedef struct well_at { double x, y; int32_t w; } well_at;
+static int well_at_cmp(const void *a, const void *b) {
+  const well_at *p = a, *q = b;
+  if (p->x != q->x) return p->x < q->x ? -1 : 1;
+  return p->y < q->y ? -1 : p->y > q->y;
+}
+
+/* well_id of the 3D nodes: wells are base nodes at exactly the model
+ * point's position (the coverage oracle holds the 2D mesh to that). */
+static aq_status mark_wells(const aq_mesh3d *m, const aq_mesh2d *base, const aq_model *md,
+                            int32_t **out, aq_diag *d) {
+  int32_t *w2 = malloc(sizeof(int32_t) * ((size_t)base->nnodes + 1));
+  well_at *at = malloc(sizeof *at * (size_t)md->nwells);
+  *out = malloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
+  aq_status s = AQ_OK;
+  if (!w2 || !at || !*out) {
+    s = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (well columns)");
+    goto done;
+  }
+  for (int32_t w = 0; w < md->nwells; w++) {
+    const double *p = md->point_xy + 2 * (size_t)md->well_pt[w];
+    at[w] = (well_at){p[0], p[1], -1};
+    at[w].w = w;
+  }
+  qsort(at, (size_t)md->nwells, sizeof *at, well_at_cmp);
+  int32_t found = 0;
+  for (int32_t i = 0; i < base->nnodes; i++) {
+    well_at key = {base->xy[2 * (size_t)i], base->xy[2 * (size_t)i + 1], -1};
+    const well_at *hit = bsearch(&key, at, (size_t)md->nwells, sizeof *at, well_at_cmp);
+    w2[i] = hit ? hit->w : -1;
+    found += hit != NULL;
+  }
+  if (found != md->nwells)
+    s = aq_diag_set(d, AQ_ERR_INTERNAL, md->path, 0,
+                    "%d of the %d wells are not nodes of the mesh", (int)(md->nwells - found),
+                    (int)md->nwells);
+  else
+    columns_from_2d(m, w2, *out);
+done:
+  free(w2);
+  free(at);
+  return s;
+}
+
 aq_status aq_pipeline3d_run(const aq_pipeline2d *p, const aq_rivers *rv,
                             const aq_pipeline3d_opts *opts, aq_pipeline3d *out, aq_diag *d) {
   memset(out, 0, sizeof *out);
@@ -69,6 +140,12 @@ aq_status aq_pipeline3d_run(const aq_pipeline2d *p, const aq_rivers *rv,
   t0 = now();
   s = aq_mesh3d_check_layers(out->mesh, base, p->model, &out->layers, d);
   out->t_layer_check = now() - t0;
+  if (s) return s;
+  t0 = now();
+  s = aq_bsets_build(out->mesh, base, &out->bsets, d);
+  if (!s && rv && rv->net) s = mark_reaches(out->mesh, base, rv, &out->reach_id, d);
+  if (!s && p->model->nwells > 0) s = mark_wells(out->mesh, base, p->model, &out->well_id, d);
+  out->t_bsets = now() - t0;
   return s;
 }
 
@@ -96,6 +173,9 @@ void aq_pipeline3d_free(aq_pipeline3d *p) {
   if (!p) return;
   aq_mesh3d_destroy(p->mesh);
   aq_mesh2d_destroy(p->aquifer2d);
+  aq_bsets_free(&p->bsets);
+  free(p->reach_id);
+  free(p->well_id);
   aq_layer_volume_free(&p->layers);
   memset(p, 0, sizeof *p);
 }

@@ -9,12 +9,14 @@
  *      AQ_PIPELINE3D_CHECK_CELLS cells, on bigger ones when asked;
  *   3. aq_mesh3d_check_layers, the volume oracle against the model's
  *      surfaces, on every mesh;
- *   4. on request, aq_pipeline3d_check_volume: the TetGen comparison,
+ *   4. the boundary sets (aq_bsets.h) and the river and well columns;
+ *   5. on request, aq_pipeline3d_check_volume: the TetGen comparison,
  *      held to its bound.
  */
 #ifndef AQ_PIPELINE3D_H
 #define AQ_PIPELINE3D_H
 
+#include "aq_bsets.h"
 #include "aq_extrude.h"
 #include "aq_layer_volume.h"
 #include "aq_pipeline2d.h"
@@ -36,7 +38,16 @@ typedef struct aq_pipeline3d {
                                merged; NULL when nothing was split          */
   int structure_checked;    /* aq_mesh3d_check ran                          */
   aq_layer_volume layers;   /* the volume oracle's figures                  */
-  double t_3d, t_layer_check; /* seconds: stack, extrusion and structure check; oracle */
+  aq_bsets bsets;           /* top, bottom and lateral boundary sets        */
+  int32_t *reach_id;        /* [mesh->nnodes] the river reach (index into
+                               the rivers' network) at the node's column, the
+                               lowest at a junction; -1 elsewhere; NULL when
+                               the model has no rivers                      */
+  int32_t *well_id;         /* [mesh->nnodes] the well (model order) whose
+                               column the node is in, -1 elsewhere; NULL when
+                               the model has no wells                       */
+  double t_3d, t_layer_check, t_bsets; /* seconds: stack, extrusion and structure
+                               check; oracle; boundary sets and columns */
 } aq_pipeline3d;
 
 /* Build and check the 3D mesh of p (a successful aq_pipeline2d_run of a

@@ -15,7 +15,11 @@
 
 #include "aq_status.h"
 
-typedef enum aq_vtk_type { AQ_VTK_INT32 = 0, AQ_VTK_FLOAT64 = 1 } aq_vtk_type;
+typedef enum aq_vtk_type {
+  AQ_VTK_INT32 = 0,
+  AQ_VTK_FLOAT64 = 1,
+  AQ_VTK_UINT64 = 2 /* OpenGeoSys's bulk_*_ids (its std::size_t properties) */
+} aq_vtk_type;
 typedef enum aq_vtk_compress {
   AQ_VTK_LZ4 = 0,  /* default: fast; ParaView and VTK >= 8 read it */
   AQ_VTK_ZLIB = 1, /* slower; readable by meshio and older tools   */
@@ -28,7 +32,7 @@ typedef struct aq_vtk_array {
   const char *name;
   aq_vtk_type type;
   int ncomp;          /* components per tuple (1 for scalars)     */
-  const void *data;   /* [ntuples*ncomp] int32_t or double         */
+  const void *data;   /* [ntuples*ncomp] int32_t, double or uint64_t */
 } aq_vtk_array;
 
 /* An unstructured grid as flat arrays.  Not owned (caller's memory).
@@ -89,9 +93,25 @@ struct aq_mesh3d;
 
 /* Write a 3D mesh (extrude/aq_extrude.h) as a .vtu without copying its
  * arrays: cell data MaterialIDs, LayerIDs, SublayerIDs, DomainIDs (Int32),
- * point data Elevation (Float64).  In: m (not owned).  Errors as
- * aq_vtk_write, AQ_ERR_ARG for a NULL argument. */
-aq_status aq_mesh3d_write_vtu(const char *path, const struct aq_mesh3d *m,
-                              aq_vtk_compress c, aq_diag *d);
+ * point data Elevation (Float64), ReachIDs and WellIDs (Int32: the river
+ * reach or the well whose column the node is in, -1 elsewhere; NULL gives
+ * -1 everywhere).  In: m, reach_id[m->nnodes], well_id[m->nnodes] (not
+ * owned).  Errors as aq_vtk_write, AQ_ERR_ARG for a NULL argument. */
+aq_status aq_mesh3d_write_vtu(const char *path, const struct aq_mesh3d *m, const int32_t *reach_id,
+                              const int32_t *well_id, aq_vtk_compress c, aq_diag *d);
+
+struct aq_bset;
+
+/* Write one boundary set of m (extrude/aq_bsets.h) as an OpenGeoSys
+ * boundary mesh: its nodes and faces (VTK_TRIANGLE, VTK_QUAD), point data
+ * bulk_node_ids, cell data bulk_element_ids and bulk_face_ids (UInt64, as
+ * OpenGeoSys's own tools write them).  Errors as aq_vtk_write, AQ_ERR_NOMEM. */
+/* File name (no folder) of boundary set t: mesh3d_top.vtu,
+ * mesh3d_bottom.vtu, mesh3d_lateral_DOMAIN.vtu (domain names are
+ * [A-Za-z0-9_.-]).  domain_name: the model's.  Caller frees; NULL on OOM. */
+char *aq_bset_file_name(const struct aq_bset *t, char *const *domain_name);
+
+aq_status aq_bset_write_vtu(const char *path, const struct aq_mesh3d *m, const struct aq_bset *t,
+                            aq_vtk_compress c, aq_diag *d);
 
 #endif /* AQ_VTK_H */

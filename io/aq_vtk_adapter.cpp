@@ -32,6 +32,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkType.h>
 #include <vtkTypeInt32Array.h>
+#include <vtkTypeUInt64Array.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridReader.h>
@@ -95,6 +96,9 @@ void add_arrays(vtkDataSetAttributes *attr, int n, const aq_vtk_array *arr, vtkI
     if (a.type == AQ_VTK_INT32)
       attr->AddArray(wrap<vtkTypeInt32Array>(static_cast<const int32_t *>(a.data), ntuples,
                                              a.ncomp, a.name));
+    else if (a.type == AQ_VTK_UINT64)
+      attr->AddArray(wrap<vtkTypeUInt64Array>(static_cast<const vtkTypeUInt64 *>(a.data), ntuples,
+                                              a.ncomp, a.name));
     else
       attr->AddArray(wrap<vtkDoubleArray>(static_cast<const double *>(a.data), ntuples,
                                           a.ncomp, a.name));
@@ -107,7 +111,8 @@ aq_status check_arrays(const char *path, int n, const aq_vtk_array *arr, int64_t
   if (n > 0 && !arr) return aq_diag_set(d, AQ_ERR_ARG, path, 0, "%s arrays missing", what);
   for (int i = 0; i < n; i++) {
     if (!arr[i].name || !arr[i].name[0] || arr[i].ncomp < 1 ||
-        (arr[i].type != AQ_VTK_INT32 && arr[i].type != AQ_VTK_FLOAT64) ||
+        (arr[i].type != AQ_VTK_INT32 && arr[i].type != AQ_VTK_FLOAT64 &&
+         arr[i].type != AQ_VTK_UINT64) ||
         (ntuples > 0 && !arr[i].data))
       return aq_diag_set(d, AQ_ERR_ARG, path, 0, "%s array %d is invalid", what, i);
   }

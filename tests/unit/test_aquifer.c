@@ -10,6 +10,12 @@
  *   - material_domain_gives_each_zone_its_material: `material domain`
  *     gives each cell its 2D domain's material, and per-material volumes
  *     equal the closed forms (domain area times layer thickness);
+ *   - boundary_sets_are_the_closed_surface: on tests/data/models/
+ *     zones_pinch.aqm (a plane top, a pinch-out) the top set's area is the
+ *     plane's over the domains, the bottom's the domains' area, each
+ *     lateral set's the integral of the thickness along its outline edges
+ *     (closed forms), every outer face is in one set, and every bulk id
+ *     names a face of its cell whose nodes are the set's;
  *   - a layer's material that is neither an integer nor `domain` is
  *     refused with the line and the reason. */
 #include <math.h>
@@ -221,6 +227,47 @@ static void material_domain_gives_each_zone_its_material(void) {
   built_free(&b);
 }
 
+static void boundary_sets_are_the_closed_surface(void) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/models/zones_pinch.aqm", AQ_TEST_DATA);
+  char *t = aq_test_read_file(path);
+  built b;
+  AQ_CHECK(t != NULL);
+  if (t && build(path, t, &b)) {
+    const aq_bsets *bs = &b.p3.bsets;
+    const aq_mesh3d *m = b.p3.mesh;
+    /* ground z = 20 + 0.01 x + 0.002 y over [0,1000] x [0,500], base z = 0;
+     * west is x in [0,600], east x in [600,1000] */
+    double top = 500000.0 * sqrt(1.0 + 0.01 * 0.01 + 0.002 * 0.002), bottom = 500000.0;
+    double west = 600 * 20 + 0.005 * 600 * 600                 /* y = 0    */
+                  + 600 * 21 + 0.005 * 600 * 600               /* y = 500  */
+                  + 500 * 20 + 0.001 * 500 * 500;              /* x = 0    */
+    double east = 400 * 26 + 0.005 * 400 * 400                 /* y = 0, x from 600 */
+                  + 400 * 27 + 0.005 * 400 * 400               /* y = 500  */
+                  + 500 * 30 + 0.001 * 500 * 500;              /* x = 1000 */
+    double want[4] = {top, bottom, west, east};
+    AQ_CHECK(bs->nsets == 4);
+    for (int32_t i = 0; i < bs->nsets && i < 4; i++) {
+      const aq_bset *s = &bs->set[i];
+      printf("boundary set %d (kind %d, domain %d): %d faces, area %.12g, closed form %.12g\n",
+             (int)i, (int)s->kind, (int)s->domain, (int)s->nfaces, s->area, want[i]);
+      AQ_CHECK(fabs(s->area - want[i]) <= 1e-12 * want[i]);
+      int bad = 0;
+      for (int32_t k = 0; k < s->nfaces; k++) {
+        int32_t c = s->bulk_elem[k];
+        int loc[4], n = aq_cell_face_ogs(m->types[c], s->bulk_face[k], loc);
+        bad += n != s->offsets[k + 1] - s->offsets[k];
+        for (int j = 0; j < n && !bad; j++)
+          bad += m->conn[m->offsets[c] + loc[j]] != s->bulk_node[s->conn[s->offsets[k] + j]];
+      }
+      AQ_CHECK(bad == 0);
+    }
+    AQ_CHECK(bs->nfaces == count_boundary_faces(m));
+  }
+  built_free(&b);
+  free(t);
+}
+
 static void a_bad_layer_material_is_refused(void) {
   char *t = malloc(strlen(ZONES) + 1);
   strcpy(t, ZONES);
@@ -240,6 +287,7 @@ int main(void) {
   split_river_leaves_the_aquifer_continuous();
   river_nodes_have_a_top_node_under_them();
   material_domain_gives_each_zone_its_material();
+  boundary_sets_are_the_closed_surface();
   a_bad_layer_material_is_refused();
   return aq_test_result("test_aquifer");
 }

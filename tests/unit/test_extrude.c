@@ -395,7 +395,7 @@ static void test_vtu_roundtrip(void) {
     char path[256];
     snprintf(path, sizeof path, "%s/m%d.vtu", dir, k);
     aq_diag d;
-    aq_status s = aq_mesh3d_write_vtu(path, m3, modes[k], &d);
+    aq_status s = aq_mesh3d_write_vtu(path, m3, NULL, NULL, modes[k], &d);
     if (s == AQ_ERR_UNAVAILABLE) {
       fprintf(stderr, "test_extrude: .vtu checks skipped (built without VTK)\n");
       break;
