@@ -64,6 +64,23 @@ static aq_status join(const char *dir, const char *name, char **out, aq_diag *d)
   return AQ_OK;
 }
 
+/* The boundary sets beside mesh3d.vtu, one OpenGeoSys boundary mesh each. */
+static aq_status write_bsets(aq_run *r, aq_diag *d) {
+  const aq_bsets *b = &r->res.p3d.bsets;
+  aq_status s = AQ_OK;
+  for (int32_t i = 0; i < b->nsets && !s; i++) {
+    char *name = aq_bset_file_name(&b->set[i], r->res.p2d.model->domain_name), *path = NULL;
+    s = name ? join(r->opt.outdir, name, &path, d)
+             : aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory");
+    if (!s) s = aq_bset_write_vtu(path, r->res.p3d.mesh, &b->set[i], r->opt.compress, d);
+    free(name);
+    free(path);
+  }
+  if (!s) aq_run_progress(r, "wrote %d boundary meshes (mesh3d_top.vtu, mesh3d_bottom.vtu, "
+                          "mesh3d_lateral_*.vtu): %lld faces", (int)b->nsets, (long long)b->nfaces);
+  return s;
+}
+
 static aq_status write_outputs(aq_run *r, aq_diag *d) {
   double t0 = now();
   aq_status s = make_dir(r->opt.outdir, d);
@@ -73,7 +90,7 @@ static aq_status write_outputs(aq_run *r, aq_diag *d) {
   if (!s) s = join(r->opt.outdir, "mesh2d.svg", &psvg, d);
   if (!s) s = join(r->opt.outdir, "report.json", &prep, d);
   if (s) goto done;
-  s = aq_mesh2d_write_vtu(p2d, r->res.p2d.mesh, r->res.p2d.model->domain_material, AQ_VTK_LZ4, d);
+  s = aq_mesh2d_write_vtu(p2d, r->res.p2d.mesh, r->res.p2d.model->domain_material, r->opt.compress, d);
   if (s) goto done;
   aq_run_progress(r, "wrote %s", p2d);
   s = aq_svg_write(psvg, r->res.p2d.mesh, r->res.p2d.bnd, d);
@@ -91,9 +108,11 @@ static aq_status write_outputs(aq_run *r, aq_diag *d) {
   if (r->res.p3d.mesh) {
     char *p3d = NULL;
     s = join(r->opt.outdir, "mesh3d.vtu", &p3d, d);
-    if (!s) s = aq_mesh3d_write_vtu(p3d, r->res.p3d.mesh, r->opt.compress, d);
+    if (!s) s = aq_mesh3d_write_vtu(p3d, r->res.p3d.mesh, r->res.p3d.reach_id, r->res.p3d.well_id,
+                                    r->opt.compress, d);
     if (!s) aq_run_progress(r, "wrote %s", p3d);
     free(p3d);
+    if (!s) s = write_bsets(r, d);
     if (s) goto done;
   }
   r->res.t_write = now() - t0;
