@@ -69,6 +69,12 @@ typedef struct apt {  /* a point touching a width edge */
   int32_t first_new;  /* first point-table entry made for this point   */
 } apt;
 
+/* One flat buffer holds every loop made, one after the other; `open` is
+ * where the loop being built starts.  A point equal to the one before it
+ * is a repeat only within that loop: the last entry of the previous loop
+ * is another loop's point, however equal. */
+typedef struct ibuf { int32_t *v; int32_t n, cap, open; int oom; } ibuf;
+
 typedef struct wctx {
   const aq_model *in;
   aq_diag *d;
@@ -86,6 +92,13 @@ typedef struct wctx {
   int32_t *ereach;    /* reach of each                                 */
   int32_t nekeys;
   int32_t next_id;
+  aq_river_map *mp;   /* Out: the map being filled (not owned)          */
+  ibuf lb;            /* every loop of the new model, one after another */
+  int32_t *loop_of_dom; /* [2*nloops] range in lb of each original loop */
+  newdom *nds;        /* new strip and junction domains                */
+  char **ndnames;     /* [nnd] their names (owned by nds)              */
+  int32_t nnd;
+  int32_t ncor, ncor_cap; /* corners in the map so far, room            */
 } wctx;
 
 static uint64_t key2(int32_t a, int32_t b) {
@@ -350,12 +363,6 @@ static int32_t edge_ix(const apt *a, int32_t q) {
  * Loops
  * ------------------------------------------------------------------------- */
 
-/* One flat buffer holds every loop made, one after the other; `open` is
- * where the loop being built starts.  A point equal to the one before it
- * is a repeat only within that loop: the last entry of the previous loop
- * is another loop's point, however equal. */
-typedef struct ibuf { int32_t *v; int32_t n, cap, open; int oom; } ibuf;
-
 /* Start a new loop at the end of the buffer; returns its first slot. */
 static int32_t ib_open(ibuf *b) {
   b->open = b->n;
@@ -397,7 +404,7 @@ static void push_range(ibuf *b, const apt *a, int32_t i0, int32_t i1) {
 static const sector *sec_at(const apt *a, int32_t i) { return &a->sec[((i % a->k) + a->k) % a->k]; }
 
 /* ---------------------------------------------------------------------------
- * Entry point
+ * Names of the new domains
  * ------------------------------------------------------------------------- */
 
 static int name_taken(const aq_model *m, char **extra, int32_t nextra, const char *s) {
@@ -408,13 +415,35 @@ static int name_taken(const aq_model *m, char **extra, int32_t nextra, const cha
   return 0;
 }
 
-static char *unique_name(const aq_model *m, char **extra, int32_t nextra, const char *base) {
-  char buf[600];
-  snprintf(buf, sizeof buf, "%s", base);
-  for (int k = 2; name_taken(m, extra, nextra, buf); k++) snprintf(buf, sizeof buf, "%s_%d", base, k);
-  return strdup(buf);
+/* printf into a fresh string of the right size (names have no length
+ * limit); NULL when out of memory. */
+static char *str_printf(const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  int n = vsnprintf(NULL, 0, fmt, ap);
+  va_end(ap);
+  if (n < 0) return NULL;
+  char *buf = malloc((size_t)n + 1);
+  if (!buf) return NULL;
+  va_start(ap, fmt);
+  vsnprintf(buf, (size_t)n + 1, fmt, ap);
+  va_end(ap);
+  return buf;
 }
 
+/* base, or base_2, base_3, ... when taken; NULL when out of memory. */
+static char *unique_name(const aq_model *m, char **extra, int32_t nextra, const char *base) {
+  char *name = str_printf("%s", base);
+  for (int k = 2; name && name_taken(m, extra, nextra, name); k++) {
+    free(name);
+    name = str_printf("%s_%d", base, k);
+  }
+  return name;
+}
+
+/* ---------------------------------------------------------------------------
+ * Context
+ * ------------------------------------------------------------------------- */
 
 static void free_ctx(wctx *c) {
   for (int32_t i = 0; i < c->npts; i++) {
@@ -422,6 +451,9 @@ static void free_ctx(wctx *c) {
   }
   free(c->pts); free(c->txy); free(c->tsp); free(c->tline); free(c->towner); free(c->tid);
   free(c->tused); free(c->aff); free(c->ekeys); free(c->ereach);
+  if (c->nds)
+    for (int32_t i = 0; i < c->nnd; i++) free(c->nds[i].name);
+  free(c->nds); free(c->ndnames); free(c->loop_of_dom); free(c->lb.v);
 }
 
 static aq_status map_alloc(aq_river_map *mp, const aq_model *in) {
@@ -461,7 +493,12 @@ static aq_status map_alloc(aq_river_map *mp, const aq_model *in) {
     mp->cl_xy[2 * k] = in->point_xy[2 * p];
     mp->cl_xy[2 * k + 1] = in->point_xy[2 * p + 1];
   }
-  /* junctions: >= 2 reaches or >= 3 domains at the point */
+  return AQ_OK;
+}
+
+/* Centreline junctions: >= 2 reaches or >= 3 domains at the point. */
+static aq_status map_junctions(aq_river_map *mp, const aq_model *in) {
+  int32_t nr = in->nrivers, ns = in->river_start[nr], np = in->npoints;
   int32_t *nreach = calloc((size_t)np + 1, sizeof *nreach), *ndom = calloc((size_t)np + 1, sizeof *ndom);
   int32_t *lastr = malloc(((size_t)np + 1) * sizeof *lastr), *lastd = malloc(((size_t)np + 1) * sizeof *lastd);
   if (!nreach || !ndom || !lastr || !lastd) {
@@ -497,6 +534,469 @@ static aq_status m_check_widths(const aq_model *in, aq_diag *d) {
   return AQ_OK;
 }
 
+/* The point table, the original points first, and room for the width edges. */
+static aq_status init_point_table(wctx *c) {
+  const aq_model *m = c->in;
+  int32_t np = m->npoints, nr = m->nrivers;
+  c->cap_tab = np + 16;
+  c->np_tab = np;
+  c->txy = malloc(2 * (size_t)c->cap_tab * sizeof *c->txy);
+  c->tsp = malloc((size_t)c->cap_tab * sizeof *c->tsp);
+  c->tline = malloc((size_t)c->cap_tab * sizeof *c->tline);
+  c->towner = malloc((size_t)c->cap_tab * sizeof *c->towner);
+  c->tid = malloc((size_t)c->cap_tab * sizeof *c->tid);
+  c->tused = calloc((size_t)c->cap_tab, 1);
+  c->aff = malloc(((size_t)np + 1) * sizeof *c->aff);
+  int32_t nwe = 0;
+  for (int32_t r = 0; r < nr; r++)
+    if (m->river_width[r] > 0) nwe += m->river_start[r + 1] - m->river_start[r] - 1;
+  c->ekeys = malloc(((size_t)nwe + 1) * sizeof *c->ekeys);
+  c->ereach = malloc(((size_t)nwe + 1) * sizeof *c->ereach);
+  if (!c->txy || !c->tsp || !c->tline || !c->towner || !c->tid || !c->tused || !c->aff || !c->ekeys || !c->ereach)
+    return nomem(c);
+  c->next_id = 1;
+  for (int32_t p = 0; p < np; p++) {
+    c->txy[2 * p] = m->point_xy[2 * p];
+    c->txy[2 * p + 1] = m->point_xy[2 * p + 1];
+    c->tsp[p] = m->point_spacing[p];
+    c->tline[p] = m->point_line[p];
+    c->towner[p] = -1;
+    c->tid[p] = m->point_id[p];
+    c->aff[p] = -1;
+    if (m->point_id[p] >= c->next_id) c->next_id = m->point_id[p] + 1;
+  }
+  return AQ_OK;
+}
+
+/* ---------------------------------------------------------------------------
+ * Width edges
+ * ------------------------------------------------------------------------- */
+
+/* A reach with a width must have two ends. */
+static aq_status check_open_reaches(wctx *c) {
+  const aq_model *m = c->in;
+  for (int32_t r = 0; r < m->nrivers; r++) {
+    if (!(m->river_width[r] > 0)) continue;
+    int32_t k0 = m->river_start[r], k1 = m->river_start[r + 1];
+    if (m->river_pts[k0] == m->river_pts[k1 - 1])
+      return aq_diag_set(c->d, AQ_ERR_MODEL, m->path, m->river_line[r],
+                         "river '%s' with a width is closed (first point = last); a reach with a width must have two ends",
+                         m->river_name[r]);
+  }
+  return AQ_OK;
+}
+
+/* Shell sort of n (key, reach) pairs by key. */
+static void sort_edge_keys(uint64_t *key, int32_t *reach, int32_t n) {
+  for (int32_t gap = n / 2; gap > 0; gap /= 2)
+    for (int32_t i = gap; i < n; i++) {
+      uint64_t kk = key[i];
+      int32_t rr = reach[i], j = i;
+      while (j >= gap && key[j - gap] > kk) {
+        key[j] = key[j - gap];
+        reach[j] = reach[j - gap];
+        j -= gap;
+      }
+      key[j] = kk;
+      reach[j] = rr;
+    }
+}
+
+/* The sorted width-edge table; an edge in two width reaches is an error. */
+static aq_status collect_width_edges(wctx *c) {
+  const aq_model *m = c->in;
+  int32_t idx = 0;
+  for (int32_t r = 0; r < m->nrivers; r++) {
+    if (!(m->river_width[r] > 0)) continue;
+    for (int32_t k = m->river_start[r]; k + 1 < m->river_start[r + 1]; k++) {
+      c->ekeys[idx] = key2(m->river_pts[k], m->river_pts[k + 1]);
+      c->ereach[idx] = r;
+      idx++;
+    }
+  }
+  sort_edge_keys(c->ekeys, c->ereach, idx);
+  c->nekeys = idx;
+  for (int32_t i = 1; i < idx; i++)
+    if (c->ekeys[i] == c->ekeys[i - 1]) {
+      int32_t r = c->ereach[i] > c->ereach[i - 1] ? c->ereach[i] : c->ereach[i - 1];
+      return aq_diag_set(c->d, AQ_ERR_MODEL, m->path, m->river_line[r],
+                         "river '%s': edge %d-%d is already part of river '%s'", m->river_name[r],
+                         (int)m->point_id[(int32_t)(c->ekeys[i] & 0xffffffffu)],
+                         (int)m->point_id[(int32_t)(c->ekeys[i] >> 32)],
+                         m->river_name[c->ereach[i] == r ? c->ereach[i - 1] : c->ereach[i]]);
+    }
+  return AQ_OK;
+}
+
+/* Strips break at the ends of reaches with a width and at junctions. */
+static void mark_breaks(wctx *c) {
+  const aq_model *m = c->in;
+  for (int32_t r = 0; r < m->nrivers; r++) {
+    if (!(m->river_width[r] > 0)) continue;
+    int32_t k0 = m->river_start[r], k1 = m->river_start[r + 1];
+    for (int32_t k = k0; k < k1; k++) {
+      apt *a = &c->pts[c->aff[m->river_pts[k]]];
+      if (k == k0 || k == k1 - 1 || a->w >= 3) a->brk = 1;
+    }
+  }
+}
+
+/* ---------------------------------------------------------------------------
+ * The loops of the new model
+ * ------------------------------------------------------------------------- */
+
+/* Each original loop with every point replaced by its own sector's corner. */
+static aq_status build_domain_loops(wctx *c) {
+  const aq_model *m = c->in;
+  ibuf *lb = &c->lb;
+  c->loop_of_dom = malloc(((size_t)m->nloops + 1) * 2 * sizeof *c->loop_of_dom);
+  if (!c->loop_of_dom) return nomem(c);
+  for (int32_t l = 0; l < m->nloops; l++) {
+    int32_t s0 = m->loop_start[l], n = m->loop_start[l + 1] - s0, from = ib_open(lb), ldm = 0;
+    while (ldm + 1 < m->ndomains && m->domain_loop_start[ldm + 1] <= l) ldm++;
+    for (int32_t k = 0; k < n; k++) {
+      int32_t J = m->loop_pts[s0 + k];
+      if (c->aff[J] < 0) { ib_push(lb, J); continue; }
+      apt *a = &c->pts[c->aff[J]];
+      int32_t A = m->loop_pts[s0 + (k + n - 1) % n], B = m->loop_pts[s0 + (k + 1) % n];
+      int32_t ib = edge_ix(a, B);
+      if (ib < 0 || a->nbr[(ib + 1) % a->k] != A)
+        return aq_diag_set(c->d, AQ_ERR_INTERNAL, m->path, m->loop_line[l], "river width: sector not found");
+      push_sector(lb, &a->sec[ib], 1);
+    }
+    if (lb->oom) return nomem(c);
+    ib_close(lb, from);
+    c->loop_of_dom[2 * l] = from;
+    c->loop_of_dom[2 * l + 1] = lb->n;
+    if (lb->n - from < 3)
+      return aq_diag_set(c->d, AQ_ERR_GEOMETRY, m->path, m->loop_line[l],
+                         "the river banks leave this loop of domain '%s' with fewer than 3 points",
+                         m->domain_name[ldm]);
+  }
+  return AQ_OK;
+}
+
+/* Record the loop lb[from..] as new domain number c->nnd. */
+static aq_status add_new_domain(wctx *c, char *base, int32_t material, int32_t owner, int32_t from) {
+  if (!base) return nomem(c);
+  newdom *nd = &c->nds[c->nnd];
+  nd->name = unique_name(c->in, c->ndnames, c->nnd, base);
+  free(base);
+  if (!nd->name) return nomem(c);
+  c->ndnames[c->nnd] = nd->name;
+  nd->material = material;
+  nd->line = c->in->river_line[owner];
+  nd->owner = owner;
+  nd->lstart = from;
+  nd->lend = c->lb.n;
+  c->nnd++;
+  return AQ_OK;
+}
+
+/* Twice the signed area of the loop lb[from..]. */
+static double loop_area2(const wctx *c, int32_t from) {
+  const ibuf *lb = &c->lb;
+  double area2 = 0;
+  for (int32_t z = from; z < lb->n; z++) {
+    int32_t p0 = lb->v[z], p1 = lb->v[z + 1 < lb->n ? z + 1 : from];
+    area2 += c->txy[2 * p0] * c->txy[2 * p1 + 1] - c->txy[2 * p1] * c->txy[2 * p0 + 1];
+  }
+  return area2;
+}
+
+/* The junction polygon at a (its corners in CCW order) when it has at
+ * least three points; a junction domain too with fill-rivers. */
+static aq_status build_junction(wctx *c, const apt *a) {
+  const aq_model *m = c->in;
+  aq_river_map *mp = c->mp;
+  ibuf *lb = &c->lb;
+  int32_t from = ib_open(lb);
+  push_all(lb, a, 0);
+  if (lb->oom) return nomem(c);
+  ib_close(lb, from);
+  int32_t npoly = lb->n - from, owner = -1;
+  for (int32_t q = 0; q < a->k && owner < 0; q++) owner = a->reach[q];
+  if (npoly >= 3 && !(loop_area2(c, from) > 0))
+    return aq_diag_set(c->d, AQ_ERR_GEOMETRY, m->path, m->river_line[owner],
+                       "river '%s': no room for a junction polygon at point %d (the banks of "
+                       "the reaches meeting there overlap: use smaller widths, and a width on "
+                       "every reach meeting there)",
+                       m->river_name[owner], (int)m->point_id[a->p]);
+  if (npoly >= 3) {
+    int32_t jx = mp->njunctions++;
+    mp->junction_point[jx] = a->p;
+    mp->junction_domain[jx] = -1;
+    if (m->fill_rivers) {
+      mp->junction_domain[jx] = m->ndomains + c->nnd;
+      return add_new_domain(c, str_printf("junction_%d", (int)m->point_id[a->p]),
+                            AQ_RIVER_JUNCTION_MATERIAL + jx, owner, from);
+    }
+  }
+  lb->n = from; /* not kept */
+  return AQ_OK;
+}
+
+static aq_status build_junctions(wctx *c) {
+  const aq_model *m = c->in;
+  size_t cap = (size_t)m->river_start[m->nrivers] + (size_t)c->npts + 1;
+  c->nds = calloc(cap, sizeof *c->nds);
+  c->ndnames = calloc(cap, sizeof *c->ndnames);
+  c->mp->junction_domain = malloc(((size_t)c->npts + 1) * sizeof(int32_t));
+  c->mp->junction_point = malloc(((size_t)c->npts + 1) * sizeof(int32_t));
+  if (!c->nds || !c->ndnames || !c->mp->junction_domain || !c->mp->junction_point) return nomem(c);
+  aq_status s = AQ_OK;
+  for (int32_t i = 0; i < c->npts && !s; i++)
+    if (c->pts[i].brk && c->pts[i].w >= 2) s = build_junction(c, &c->pts[i]);
+  return s;
+}
+
+static const apt *apt_of(const wctx *c, int32_t p) { return &c->pts[c->aff[p]]; }
+
+/* Cap of a strip at a, i its edge along the strip: across a junction from
+ * one bank to the other, else round the river's end. */
+static void push_cap(ibuf *lb, const apt *a, int32_t i) {
+  if (a->w >= 2) {
+    ib_push(lb, sec_at(a, i)->pt[0]);
+    const sector *sb = sec_at(a, i - 1);
+    ib_push(lb, sb->pt[sb->np - 1]);
+  } else {
+    push_all(lb, a, i);
+  }
+}
+
+/* The outline of reach r's strip from centreline entry ka to kb: start
+ * cap, right bank forward, end cap, left bank backward. */
+static void push_strip(wctx *c, int32_t ka, int32_t kb) {
+  const int32_t *rp = c->in->river_pts;
+  ibuf *lb = &c->lb;
+  const apt *a0 = apt_of(c, rp[ka]);
+  push_cap(lb, a0, edge_ix(a0, rp[ka + 1]));
+  for (int32_t k = ka + 1; k < kb; k++) {
+    const apt *a = apt_of(c, rp[k]);
+    push_range(lb, a, edge_ix(a, rp[k - 1]), edge_ix(a, rp[k + 1]));
+  }
+  const apt *a1 = apt_of(c, rp[kb]);
+  push_cap(lb, a1, edge_ix(a1, rp[kb - 1]));
+  for (int32_t k = kb - 1; k > ka; k--) {
+    const apt *a = apt_of(c, rp[k]);
+    push_range(lb, a, edge_ix(a, rp[k + 1]), edge_ix(a, rp[k - 1]));
+  }
+}
+
+/* One strip domain per run of reach r between break points. */
+static aq_status build_strips_of(wctx *c, int32_t r) {
+  const aq_model *m = c->in;
+  int32_t k0 = m->river_start[r], k1 = m->river_start[r + 1], piece = 0;
+  for (int32_t ka = k0; ka + 1 < k1; piece++) {
+    int32_t kb = ka + 1;
+    while (kb < k1 - 1 && !apt_of(c, m->river_pts[kb])->brk) kb++;
+    int32_t from = ib_open(&c->lb);
+    push_strip(c, ka, kb);
+    if (c->lb.oom) return nomem(c);
+    ib_close(&c->lb, from);
+    char *base = piece == 0 && kb == k1 - 1 ? str_printf("river_%s", m->river_name[r])
+                                            : str_printf("river_%s_%d", m->river_name[r], (int)piece + 1);
+    if (piece == 0) c->mp->strip_domain[r] = m->ndomains + c->nnd;
+    aq_status s = add_new_domain(c, base, AQ_RIVER_STRIP_MATERIAL + r, r, from);
+    if (s) return s;
+    ka = kb;
+  }
+  return AQ_OK;
+}
+
+static aq_status build_strips(wctx *c) {
+  aq_status s = AQ_OK;
+  for (int32_t r = 0; r < c->in->nrivers && c->in->fill_rivers && !s; r++)
+    if (c->in->river_width[r] > 0) s = build_strips_of(c, r);
+  return s;
+}
+
+/* ---------------------------------------------------------------------------
+ * The map: banks and corners per centreline point
+ * ------------------------------------------------------------------------- */
+
+/* The sector's corner point nearest to J (the first of equals). */
+static int32_t nearest_corner(const wctx *c, const sector *sc, const double *J) {
+  int32_t best = sc->pt[0];
+  for (int32_t z = 1; z < sc->np; z++) {
+    int32_t pz = sc->pt[z];
+    if (hypot(c->txy[2 * pz] - J[0], c->txy[2 * pz + 1] - J[1]) <
+        hypot(c->txy[2 * best] - J[0], c->txy[2 * best + 1] - J[1]))
+      best = pz;
+  }
+  return best;
+}
+
+/* Append (table point, domain) to the map's corner list. */
+static aq_status push_corner(wctx *c, int32_t pt, int32_t dom) {
+  aq_river_map *mp = c->mp;
+  if (c->ncor == c->ncor_cap) {
+    int32_t cap = c->ncor_cap ? 2 * c->ncor_cap : 16;
+    int32_t *x1 = realloc(mp->corner_pt, (size_t)cap * sizeof *x1);
+    if (x1) mp->corner_pt = x1;
+    int32_t *x2 = x1 ? realloc(mp->corner_dom, (size_t)cap * sizeof *x2) : NULL;
+    if (x2) mp->corner_dom = x2;
+    if (!x2) return nomem(c);
+    c->ncor_cap = cap;
+  }
+  mp->corner_pt[c->ncor] = pt; /* table index, renumbered at the end */
+  mp->corner_dom[c->ncor++] = dom;
+  return AQ_OK;
+}
+
+/* Banks of reach r's centreline edge k (from a to b): their ends, their
+ * domains; both must run the same way as the centreline edge. */
+static aq_status map_bank_pair(wctx *c, int32_t r, int32_t k, const apt *a, const apt *b) {
+  const aq_model *m = c->in;
+  aq_river_map *mp = c->mp;
+  int32_t io = edge_ix(a, m->river_pts[k + 1]), ii = edge_ix(b, m->river_pts[k]);
+  const sector *la = sec_at(a, io), *ra = sec_at(a, io - 1);
+  const sector *lbs = sec_at(b, ii - 1), *rb = sec_at(b, ii);
+  mp->left_a[k] = la->pt[0];
+  mp->right_a[k] = ra->pt[ra->np - 1];
+  mp->left_b[k] = lbs->pt[lbs->np - 1];
+  mp->right_b[k] = rb->pt[0];
+  mp->left_dom[k] = la->dom;
+  mp->right_dom[k] = ra->dom;
+  const double *P0 = m->point_xy + 2 * a->p, *P1 = m->point_xy + 2 * b->p;
+  double ux = P1[0] - P0[0], uy = P1[1] - P0[1];
+  double dl = (c->txy[2 * mp->left_b[k]] - c->txy[2 * mp->left_a[k]]) * ux +
+              (c->txy[2 * mp->left_b[k] + 1] - c->txy[2 * mp->left_a[k] + 1]) * uy;
+  double dr = (c->txy[2 * mp->right_b[k]] - c->txy[2 * mp->right_a[k]]) * ux +
+              (c->txy[2 * mp->right_b[k] + 1] - c->txy[2 * mp->right_a[k] + 1]) * uy;
+  if (!(dl > 0) || !(dr > 0))
+    return aq_diag_set(c->d, AQ_ERR_GEOMETRY, m->path, m->river_line[r],
+                       "river '%s': width %g is too large for its edge %d-%d (a bank would "
+                       "run backwards between the corners at its ends)", m->river_name[r],
+                       m->river_width[r], (int)m->point_id[a->p], (int)m->point_id[b->p]);
+  if (la->dom < 0 || ra->dom < 0)
+    return aq_diag_set(c->d, AQ_ERR_MODEL, m->path, m->river_line[r],
+                       "river '%s': edge %d-%d is not between two domains", m->river_name[r],
+                       (int)m->point_id[a->p], (int)m->point_id[b->p]);
+  return AQ_OK;
+}
+
+/* Corners (one per domain around the point) and banks of reach r. */
+static aq_status map_reach(wctx *c, int32_t r) {
+  const aq_model *m = c->in;
+  int32_t k0 = m->river_start[r], k1 = m->river_start[r + 1];
+  for (int32_t k = k0; k < k1; k++) {
+    c->mp->corner_start[k] = c->ncor;
+    if (!(m->river_width[r] > 0)) continue;
+    const apt *a = apt_of(c, m->river_pts[k]);
+    const double *J = m->point_xy + 2 * a->p;
+    for (int32_t q = 0; q < a->k; q++) {
+      const sector *sc = &a->sec[q];
+      if (sc->dom < 0) continue;
+      aq_status s = push_corner(c, nearest_corner(c, sc, J), sc->dom);
+      if (s) return s;
+    }
+    if (k + 1 < k1) {
+      aq_status s = map_bank_pair(c, r, k, a, apt_of(c, m->river_pts[k + 1]));
+      if (s) return s;
+    }
+  }
+  return AQ_OK;
+}
+
+static aq_status map_banks_and_corners(wctx *c) {
+  const aq_model *m = c->in;
+  c->mp->corner_pt = malloc(16 * sizeof(int32_t));
+  c->mp->corner_dom = malloc(16 * sizeof(int32_t));
+  if (!c->mp->corner_pt || !c->mp->corner_dom) return nomem(c);
+  c->ncor_cap = 16;
+  for (int32_t r = 0; r < m->nrivers; r++) {
+    aq_status s = map_reach(c, r);
+    if (s) return s;
+  }
+  c->mp->corner_start[m->river_start[m->nrivers]] = c->ncor;
+  return AQ_OK;
+}
+
+/* Width-0 reaches stay; one ending where reaches with a width meet starts
+ * at the common corner of the two domains on its first edge. */
+static aq_status keep_zero_reaches(wctx *c) {
+  const aq_model *m = c->in;
+  aq_river_map *mp = c->mp;
+  int32_t nkept = 0;
+  for (int32_t r = 0; r < m->nrivers; r++) {
+    mp->reach_new[r] = -1;
+    if (m->river_width[r] > 0) continue;
+    mp->reach_new[r] = nkept++;
+    int32_t k0 = m->river_start[r], n = m->river_start[r + 1] - k0;
+    for (int32_t k = 0; k < n; k++) {
+      int32_t p = m->river_pts[k0 + k], tp = p;
+      if (c->aff[p] >= 0) {
+        const apt *a = apt_of(c, p);
+        int32_t ie = edge_ix(a, k == 0 ? m->river_pts[k0 + 1] : m->river_pts[k0 + k - 1]);
+        if ((k > 0 && k < n - 1) || ie < 0)
+          return aq_diag_set(c->d, AQ_ERR_MODEL, m->path, m->river_line[r],
+                             "river '%s' (width 0) passes through point %d where reaches with a width meet; "
+                             "split it there into two reaches", m->river_name[r], (int)m->point_id[p]);
+        tp = a->sec[ie].pt[0];
+      }
+      mp->cl_new[k0 + k] = tp;
+    }
+  }
+  return AQ_OK;
+}
+
+/* Points of the table the new model refers to. */
+static void mark_used(wctx *c) {
+  const aq_model *m = c->in;
+  for (int32_t i = 0; i < c->lb.n; i++) c->tused[c->lb.v[i]] = 1;
+  for (int32_t w = 0; w < m->nwells; w++) c->tused[m->well_pt[w]] = 1;
+  for (int32_t k = 0; k < m->river_start[m->nrivers]; k++)
+    if (c->mp->cl_new[k] >= 0) c->tused[c->mp->cl_new[k]] = 1;
+}
+
+/* The new model as text, parsed back (validation), with original lines. */
+static aq_status write_model(wctx *c, aq_model **tm) {
+  const aq_model *m = c->in;
+  uint8_t *touched = malloc((size_t)m->npoints + 1);
+  if (!touched) return nomem(c);
+  for (int32_t p = 0; p < m->npoints; p++) touched[p] = c->aff[p] >= 0;
+  aq_river_text_in ti;
+  ti.m = m;
+  ti.npt = c->np_tab;
+  ti.xy = c->txy;
+  ti.sp = c->tsp;
+  ti.line = c->tline;
+  ti.owner = c->towner;
+  ti.id = c->tid;
+  ti.used = c->tused;
+  ti.touched = touched;
+  ti.loop_pts = c->lb.v;
+  ti.loop_range = c->loop_of_dom;
+  ti.nnew = c->nnd;
+  ti.nd = c->nds;
+  ti.cl_new = c->mp->cl_new;
+  aq_status s = aq_river_text_model_(&ti, tm, c->d);
+  free(touched);
+  if (s) *tm = NULL;
+  return s;
+}
+
+/* The map's point-table indices become point indices of the new model. */
+static void renumber_map(const wctx *c, const aq_model *tm) {
+  const aq_model *m = c->in;
+  aq_river_map *mp = c->mp;
+  for (int32_t p = 0; p < m->npoints; p++) mp->point_new[p] = c->tused[p] ? aq_model_find_point(tm, c->tid[p]) : -1;
+  int32_t ns = m->river_start[m->nrivers];
+  int32_t *arr[] = {mp->left_a, mp->left_b, mp->right_a, mp->right_b};
+  for (int q = 0; q < 4; q++)
+    for (int32_t k = 0; k < ns; k++)
+      if (arr[q][k] >= 0) arr[q][k] = aq_model_find_point(tm, c->tid[arr[q][k]]);
+  for (int32_t z = 0; z < mp->corner_start[ns]; z++)
+    mp->corner_pt[z] = aq_model_find_point(tm, c->tid[mp->corner_pt[z]]);
+  for (int32_t k = 0; k < ns; k++)
+    if (mp->cl_new[k] >= 0) mp->cl_new[k] = aq_model_find_point(tm, c->tid[mp->cl_new[k]]);
+}
+
+/* ---------------------------------------------------------------------------
+ * Entry point
+ * ------------------------------------------------------------------------- */
+
 aq_status aq_river_apply_width(const aq_model *in, aq_model **out, aq_river_map *mp, aq_diag *d) {
   if (out) *out = NULL;
   if (!in || !out || !mp) return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "aq_river_apply_width: bad argument");
@@ -505,397 +1005,35 @@ aq_status aq_river_apply_width(const aq_model *in, aq_model **out, aq_river_map 
   memset(&c, 0, sizeof c);
   c.in = in;
   c.d = d;
-  ibuf lb;
-  memset(&lb, 0, sizeof lb);
-  newdom *nds = NULL;
-  int32_t nnd = 0;
-  char **ndnames = NULL;
-  int32_t *loop_of_dom = NULL; /* [nloops+1] loop ranges in lb for original loops */
+  c.mp = mp;
   aq_model *tm = NULL;
   aq_status s = map_alloc(mp, in);
-  if (s) { s = nomem(&c); goto fail; }
-  if (m_check_widths(in, d)) { s = d ? d->status : AQ_ERR_MODEL; goto fail; }
-  const aq_model *m = in;
-  int32_t np = m->npoints, nr = m->nrivers;
-  /* point table: the originals first */
-  c.cap_tab = np + 16;
-  c.np_tab = np;
-  c.txy = malloc(2 * (size_t)c.cap_tab * sizeof *c.txy);
-  c.tsp = malloc((size_t)c.cap_tab * sizeof *c.tsp);
-  c.tline = malloc((size_t)c.cap_tab * sizeof *c.tline);
-  c.towner = malloc((size_t)c.cap_tab * sizeof *c.towner);
-  c.tid = malloc((size_t)c.cap_tab * sizeof *c.tid);
-  c.tused = calloc((size_t)c.cap_tab, 1);
-  c.aff = malloc(((size_t)np + 1) * sizeof *c.aff);
-  int32_t nwe = 0;
-  for (int32_t r = 0; r < nr; r++)
-    if (m->river_width[r] > 0) nwe += m->river_start[r + 1] - m->river_start[r] - 1;
-  c.ekeys = malloc(((size_t)nwe + 1) * sizeof *c.ekeys);
-  c.ereach = malloc(((size_t)nwe + 1) * sizeof *c.ereach);
-  if (!c.txy || !c.tsp || !c.tline || !c.towner || !c.tid || !c.tused || !c.aff || !c.ekeys || !c.ereach) {
-    s = nomem(&c);
-    goto fail;
+  if (!s) s = map_junctions(mp, in);
+  if (s) s = nomem(&c);
+  else if (m_check_widths(in, d)) s = d ? d->status : AQ_ERR_MODEL;
+  if (!s) s = init_point_table(&c);
+  if (!s) s = check_open_reaches(&c);
+  if (!s) s = collect_width_edges(&c);
+  if (!s) s = build_points(&c);
+  if (!s) {
+    mark_breaks(&c);
+    s = build_domain_loops(&c);
   }
-  c.next_id = 1;
-  for (int32_t p = 0; p < np; p++) {
-    c.txy[2 * p] = m->point_xy[2 * p];
-    c.txy[2 * p + 1] = m->point_xy[2 * p + 1];
-    c.tsp[p] = m->point_spacing[p];
-    c.tline[p] = m->point_line[p];
-    c.towner[p] = -1;
-    c.tid[p] = m->point_id[p];
-    c.aff[p] = -1;
-    if (m->point_id[p] >= c.next_id) c.next_id = m->point_id[p] + 1;
+  if (!s) s = build_junctions(&c);
+  if (!s) s = build_strips(&c);
+  if (!s) s = map_banks_and_corners(&c);
+  if (!s) s = keep_zero_reaches(&c);
+  if (!s) {
+    mark_used(&c);
+    s = write_model(&c, &tm);
   }
-  /* width edges; an edge in two width reaches is an error */
-  {
-    for (int32_t r = 0; r < nr; r++) {
-      if (!(m->river_width[r] > 0)) continue;
-      int32_t k0 = m->river_start[r], k1 = m->river_start[r + 1];
-      if (m->river_pts[k0] == m->river_pts[k1 - 1]) {
-        s = aq_diag_set(d, AQ_ERR_MODEL, m->path, m->river_line[r],
-                        "river '%s' with a width is closed (first point = last); a reach with a width must have two ends",
-                        m->river_name[r]);
-        goto fail;
-      }
-    }
-    /* sort keys with their reach: encode reach in a parallel sort */
-    int32_t idx = 0;
-    for (int32_t r = 0; r < nr; r++) {
-      if (!(m->river_width[r] > 0)) continue;
-      for (int32_t k = m->river_start[r]; k + 1 < m->river_start[r + 1]; k++) {
-        c.ekeys[idx] = key2(m->river_pts[k], m->river_pts[k + 1]);
-        c.ereach[idx] = r;
-        idx++;
-      }
-    }
-    /* shell sort of the (key, reach) pairs */
-    for (int32_t gap = idx / 2; gap > 0; gap /= 2)
-      for (int32_t i = gap; i < idx; i++) {
-        uint64_t kk = c.ekeys[i];
-        int32_t rr = c.ereach[i], j = i;
-        while (j >= gap && c.ekeys[j - gap] > kk) {
-          c.ekeys[j] = c.ekeys[j - gap];
-          c.ereach[j] = c.ereach[j - gap];
-          j -= gap;
-        }
-        c.ekeys[j] = kk;
-        c.ereach[j] = rr;
-      }
-    c.nekeys = idx;
-    for (int32_t i = 1; i < idx; i++)
-      if (c.ekeys[i] == c.ekeys[i - 1]) {
-        int32_t r = c.ereach[i] > c.ereach[i - 1] ? c.ereach[i] : c.ereach[i - 1];
-        s = aq_diag_set(d, AQ_ERR_MODEL, m->path, m->river_line[r],
-                        "river '%s': edge %d-%d is already part of river '%s'", m->river_name[r],
-                        (int)m->point_id[(int32_t)(c.ekeys[i] & 0xffffffffu)],
-                        (int)m->point_id[(int32_t)(c.ekeys[i] >> 32)],
-                        m->river_name[c.ereach[i] == r ? c.ereach[i - 1] : c.ereach[i]]);
-        goto fail;
-      }
-  }
-  if ((s = build_points(&c))) goto fail;
-
-  /* break points of the strips and junction polygons */
-  for (int32_t r = 0; r < nr; r++) {
-    if (!(m->river_width[r] > 0)) continue;
-    int32_t k0 = m->river_start[r], k1 = m->river_start[r + 1];
-    for (int32_t k = k0; k < k1; k++) {
-      apt *a = &c.pts[c.aff[m->river_pts[k]]];
-      if (k == k0 || k == k1 - 1 || a->w >= 3) a->brk = 1;
-    }
-  }
-
-  /* ---- new domain loops (original domains) --------------------------- */
-  loop_of_dom = malloc(((size_t)m->nloops + 1) * 2 * sizeof *loop_of_dom);
-  if (!loop_of_dom) { s = nomem(&c); goto fail; }
-  for (int32_t l = 0; l < m->nloops; l++) {
-    int32_t s0 = m->loop_start[l], n = m->loop_start[l + 1] - s0, from = ib_open(&lb), ldm = 0;
-    while (ldm + 1 < m->ndomains && m->domain_loop_start[ldm + 1] <= l) ldm++;
-    for (int32_t k = 0; k < n; k++) {
-      int32_t J = m->loop_pts[s0 + k];
-      if (c.aff[J] < 0) { ib_push(&lb, J); continue; }
-      apt *a = &c.pts[c.aff[J]];
-      int32_t A = m->loop_pts[s0 + (k + n - 1) % n], B = m->loop_pts[s0 + (k + 1) % n];
-      int32_t ib = edge_ix(a, B);
-      if (ib < 0 || a->nbr[(ib + 1) % a->k] != A) { s = aq_diag_set(d, AQ_ERR_INTERNAL, m->path, m->loop_line[l], "river width: sector not found"); goto fail; }
-      push_sector(&lb, &a->sec[ib], 1);
-    }
-    ib_close(&lb, from);
-    loop_of_dom[2 * l] = from;
-    loop_of_dom[2 * l + 1] = lb.n;
-    if (lb.n - from < 3) {
-      s = aq_diag_set(d, AQ_ERR_GEOMETRY, m->path, m->loop_line[l],
-                      "the river banks leave this loop of domain '%s' with fewer than 3 points",
-                      m->domain_name[ldm]);
-      goto fail;
-    }
-  }
-
-  /* ---- strips and junctions ------------------------------------------ */
-  nds = calloc((size_t)m->river_start[nr] + (size_t)c.npts + 1, sizeof *nds);
-  ndnames = calloc((size_t)m->river_start[nr] + (size_t)c.npts + 1, sizeof *ndnames);
-  mp->junction_domain = malloc(((size_t)c.npts + 1) * sizeof(int32_t));
-  mp->junction_point = malloc(((size_t)c.npts + 1) * sizeof(int32_t));
-  if (!nds || !ndnames || !mp->junction_domain || !mp->junction_point) { s = nomem(&c); goto fail; }
-  for (int32_t i = 0; i < c.npts; i++) {
-    apt *a = &c.pts[i];
-    if (!a->brk || a->w < 2) continue;
-    int32_t from = ib_open(&lb);
-    push_all(&lb, a, 0);
-    ib_close(&lb, from);
-    int32_t npoly = lb.n - from;
-    int32_t owner = -1;
-    for (int32_t q = 0; q < a->k && owner < 0; q++) owner = a->reach[q];
-    double area2 = 0;
-    for (int32_t z = from; z < lb.n; z++) {
-      int32_t p0 = lb.v[z], p1 = lb.v[z + 1 < lb.n ? z + 1 : from];
-      area2 += c.txy[2 * p0] * c.txy[2 * p1 + 1] - c.txy[2 * p1] * c.txy[2 * p0 + 1];
-    }
-    if (npoly >= 3 && !(area2 > 0)) {
-      s = aq_diag_set(d, AQ_ERR_GEOMETRY, m->path, m->river_line[owner],
-                      "river '%s': no room for a junction polygon at point %d (the banks of "
-                      "the reaches meeting there overlap: use smaller widths, and a width on "
-                      "every reach meeting there)",
-                      m->river_name[owner], (int)m->point_id[a->p]);
-      goto fail;
-    }
-    if (npoly >= 3) {
-      int32_t jx = mp->njunctions++;
-      mp->junction_point[jx] = a->p;
-      mp->junction_domain[jx] = -1;
-      if (m->fill_rivers) {
-        char base[64];
-        snprintf(base, sizeof base, "junction_%d", (int)m->point_id[a->p]);
-        newdom *nd = &nds[nnd];
-        nd->name = unique_name(m, ndnames, nnd, base);
-        if (!nd->name) { s = nomem(&c); goto fail; }
-        ndnames[nnd] = nd->name;
-        nd->material = AQ_RIVER_JUNCTION_MATERIAL + jx;
-        nd->line = m->river_line[owner];
-        nd->owner = owner;
-        nd->lstart = from;
-        nd->lend = lb.n;
-        mp->junction_domain[jx] = m->ndomains + nnd;
-        nnd++;
-        continue;
-      }
-    }
-    lb.n = from; /* not kept */
-  }
-  for (int32_t r = 0; r < nr && m->fill_rivers; r++) {
-    if (!(m->river_width[r] > 0)) continue;
-    int32_t k0 = m->river_start[r], k1 = m->river_start[r + 1];
-    int32_t piece = 0;
-    for (int32_t ka = k0; ka + 1 < k1;) {
-      int32_t kb = ka + 1;
-      while (kb < k1 - 1 && !c.pts[c.aff[m->river_pts[kb]]].brk) kb++;
-      int32_t from = ib_open(&lb);
-      /* start cap at ka: from the left bank to the right bank */
-      const apt *a0 = &c.pts[c.aff[m->river_pts[ka]]];
-      int32_t io = edge_ix(a0, m->river_pts[ka + 1]);
-      if (a0->w >= 2) {
-        ib_push(&lb, sec_at(a0, io)->pt[0]);
-        const sector *sb = sec_at(a0, io - 1);
-        ib_push(&lb, sb->pt[sb->np - 1]);
-      } else {
-        push_all(&lb, a0, io);
-      }
-      /* right bank forward */
-      for (int32_t k = ka + 1; k < kb; k++) {
-        const apt *a = &c.pts[c.aff[m->river_pts[k]]];
-        push_range(&lb, a, edge_ix(a, m->river_pts[k - 1]), edge_ix(a, m->river_pts[k + 1]));
-      }
-      /* end cap at kb */
-      const apt *a1 = &c.pts[c.aff[m->river_pts[kb]]];
-      int32_t ii = edge_ix(a1, m->river_pts[kb - 1]);
-      if (a1->w >= 2) {
-        ib_push(&lb, sec_at(a1, ii)->pt[0]);
-        const sector *sb = sec_at(a1, ii - 1);
-        ib_push(&lb, sb->pt[sb->np - 1]);
-      } else {
-        push_all(&lb, a1, ii);
-      }
-      /* left bank backward */
-      for (int32_t k = kb - 1; k > ka; k--) {
-        const apt *a = &c.pts[c.aff[m->river_pts[k]]];
-        push_range(&lb, a, edge_ix(a, m->river_pts[k + 1]), edge_ix(a, m->river_pts[k - 1]));
-      }
-      ib_close(&lb, from);
-      char base[600];
-      if (piece == 0 && kb == k1 - 1) snprintf(base, sizeof base, "river_%s", m->river_name[r]);
-      else snprintf(base, sizeof base, "river_%s_%d", m->river_name[r], (int)piece + 1);
-      newdom *nd = &nds[nnd];
-      nd->name = unique_name(m, ndnames, nnd, base);
-      if (!nd->name) { s = nomem(&c); goto fail; }
-      ndnames[nnd] = nd->name;
-      nd->material = AQ_RIVER_STRIP_MATERIAL + r;
-      nd->line = m->river_line[r];
-      nd->owner = r;
-      nd->lstart = from;
-      nd->lend = lb.n;
-      if (piece == 0) mp->strip_domain[r] = m->ndomains + nnd;
-      nnd++;
-      piece++;
-      ka = kb;
-    }
-  }
-  if (lb.oom) { s = nomem(&c); goto fail; }
-
-  /* ---- map: banks and corners per centreline point --------------------- */
-  {
-    int32_t ns = m->river_start[nr], ncap = 16, ncor = 0;
-    mp->corner_pt = malloc((size_t)ncap * sizeof(int32_t));
-    mp->corner_dom = malloc((size_t)ncap * sizeof(int32_t));
-    if (!mp->corner_pt || !mp->corner_dom) { s = nomem(&c); goto fail; }
-    for (int32_t r = 0; r < nr; r++) {
-      int32_t k0 = m->river_start[r], k1 = m->river_start[r + 1];
-      for (int32_t k = k0; k < k1; k++) {
-        mp->corner_start[k] = ncor;
-        if (!(m->river_width[r] > 0)) continue;
-        const apt *a = &c.pts[c.aff[m->river_pts[k]]];
-        const double *J = m->point_xy + 2 * a->p;
-        for (int32_t q = 0; q < a->k; q++) {
-          const sector *sc = &a->sec[q];
-          if (sc->dom < 0) continue;
-          int32_t best = sc->pt[0];
-          for (int32_t z = 1; z < sc->np; z++) {
-            int32_t pz = sc->pt[z];
-            if (hypot(c.txy[2 * pz] - J[0], c.txy[2 * pz + 1] - J[1]) <
-                hypot(c.txy[2 * best] - J[0], c.txy[2 * best + 1] - J[1]))
-              best = pz;
-          }
-          if (ncor == ncap) {
-            ncap *= 2;
-            int32_t *x1 = realloc(mp->corner_pt, (size_t)ncap * sizeof *x1);
-            if (x1) mp->corner_pt = x1;
-            int32_t *x2 = x1 ? realloc(mp->corner_dom, (size_t)ncap * sizeof *x2) : NULL;
-            if (x2) mp->corner_dom = x2;
-            if (!x2) { s = nomem(&c); goto fail; }
-          }
-          mp->corner_pt[ncor] = best; /* table index, renumbered below */
-          mp->corner_dom[ncor++] = sc->dom;
-        }
-        if (k + 1 < k1) {
-          const apt *b2 = &c.pts[c.aff[m->river_pts[k + 1]]];
-          int32_t io = edge_ix(a, m->river_pts[k + 1]), ii = edge_ix(b2, m->river_pts[k]);
-          const sector *la = sec_at(a, io), *ra = sec_at(a, io - 1);
-          const sector *lbs = sec_at(b2, ii - 1), *rb = sec_at(b2, ii);
-          mp->left_a[k] = la->pt[0];
-          mp->right_a[k] = ra->pt[ra->np - 1];
-          mp->left_b[k] = lbs->pt[lbs->np - 1];
-          mp->right_b[k] = rb->pt[0];
-          mp->left_dom[k] = la->dom;
-          mp->right_dom[k] = ra->dom;
-          /* both banks must run the same way as the centreline piece */
-          const double *P0 = m->point_xy + 2 * a->p, *P1 = m->point_xy + 2 * b2->p;
-          double ux = P1[0] - P0[0], uy = P1[1] - P0[1];
-          double dl = (c.txy[2 * mp->left_b[k]] - c.txy[2 * mp->left_a[k]]) * ux +
-                      (c.txy[2 * mp->left_b[k] + 1] - c.txy[2 * mp->left_a[k] + 1]) * uy;
-          double dr = (c.txy[2 * mp->right_b[k]] - c.txy[2 * mp->right_a[k]]) * ux +
-                      (c.txy[2 * mp->right_b[k] + 1] - c.txy[2 * mp->right_a[k] + 1]) * uy;
-          if (!(dl > 0) || !(dr > 0)) {
-            s = aq_diag_set(d, AQ_ERR_GEOMETRY, m->path, m->river_line[r],
-                            "river '%s': width %g is too large for its edge %d-%d (a bank would "
-                            "run backwards between the corners at its ends)", m->river_name[r],
-                            m->river_width[r], (int)m->point_id[a->p], (int)m->point_id[b2->p]);
-            goto fail;
-          }
-          if (la->dom < 0 || ra->dom < 0) {
-            s = aq_diag_set(d, AQ_ERR_MODEL, m->path, m->river_line[r],
-                            "river '%s': edge %d-%d is not between two domains", m->river_name[r],
-                            (int)m->point_id[a->p], (int)m->point_id[b2->p]);
-            goto fail;
-          }
-        }
-      }
-    }
-    mp->corner_start[ns] = ncor;
-  }
-
-  /* ---- width-0 reaches kept in the new model ----------------------------- */
-  {
-    int32_t nkept = 0;
-    for (int32_t r = 0; r < nr; r++) {
-      mp->reach_new[r] = -1;
-      if (m->river_width[r] > 0) continue;
-      mp->reach_new[r] = nkept++;
-      int32_t k0 = m->river_start[r], n = m->river_start[r + 1] - k0;
-      for (int32_t k = 0; k < n; k++) {
-        /* a width-0 reach ending where reaches with a width meet starts at
-         * the common corner of the two domains on its first edge */
-        int32_t p = m->river_pts[k0 + k], tp = p;
-        if (c.aff[p] >= 0) {
-          const apt *a = &c.pts[c.aff[p]];
-          int32_t q = k == 0 ? m->river_pts[k0 + 1] : m->river_pts[k0 + k - 1];
-          int32_t ie = edge_ix(a, q);
-          if ((k > 0 && k < n - 1) || ie < 0) {
-            s = aq_diag_set(d, AQ_ERR_MODEL, m->path, m->river_line[r],
-                            "river '%s' (width 0) passes through point %d where reaches with a width meet; "
-                            "split it there into two reaches", m->river_name[r], (int)m->point_id[p]);
-            goto fail;
-          }
-          tp = a->sec[ie].pt[0];
-        }
-        mp->cl_new[k0 + k] = tp;
-      }
-    }
-  }
-
-  /* ---- used points ------------------------------------------------------ */
-  for (int32_t i = 0; i < lb.n; i++) c.tused[lb.v[i]] = 1;
-  for (int32_t w = 0; w < m->nwells; w++) c.tused[m->well_pt[w]] = 1;
-  for (int32_t k = 0; k < m->river_start[nr]; k++)
-    if (mp->cl_new[k] >= 0) c.tused[mp->cl_new[k]] = 1;
-
-  /* ---- model text, parsed back (validation), original lines ------------ */
-  {
-    uint8_t *touched = malloc((size_t)np + 1);
-    if (!touched) { s = nomem(&c); goto fail; }
-    for (int32_t p = 0; p < np; p++) touched[p] = c.aff[p] >= 0;
-    aq_river_text_in ti;
-    ti.m = m;
-    ti.npt = c.np_tab;
-    ti.xy = c.txy;
-    ti.sp = c.tsp;
-    ti.line = c.tline;
-    ti.owner = c.towner;
-    ti.id = c.tid;
-    ti.used = c.tused;
-    ti.touched = touched;
-    ti.loop_pts = lb.v;
-    ti.loop_range = loop_of_dom;
-    ti.nnew = nnd;
-    ti.nd = nds;
-    ti.cl_new = mp->cl_new;
-    s = aq_river_text_model_(&ti, &tm, d);
-    free(touched);
-    if (s) { tm = NULL; goto fail; }
-  }
-  /* point indices of the map in the new model */
-  for (int32_t p = 0; p < np; p++) mp->point_new[p] = c.tused[p] ? aq_model_find_point(tm, c.tid[p]) : -1;
-  {
-    int32_t ns = m->river_start[nr];
-    int32_t *arr[] = {mp->left_a, mp->left_b, mp->right_a, mp->right_b};
-    for (int q = 0; q < 4; q++)
-      for (int32_t k = 0; k < ns; k++)
-        if (arr[q][k] >= 0) arr[q][k] = aq_model_find_point(tm, c.tid[arr[q][k]]);
-    for (int32_t z = 0; z < mp->corner_start[ns]; z++)
-      mp->corner_pt[z] = aq_model_find_point(tm, c.tid[mp->corner_pt[z]]);
-    for (int32_t k = 0; k < ns; k++)
-      if (mp->cl_new[k] >= 0) mp->cl_new[k] = aq_model_find_point(tm, c.tid[mp->cl_new[k]]);
-  }
-  for (int32_t i = 0; i < nnd; i++) free(nds[i].name);
-  free(nds); free(ndnames); free(loop_of_dom); free(lb.v);
+  if (!s) renumber_map(&c, tm);
   free_ctx(&c);
+  if (s) {
+    aq_model_destroy(tm);
+    aq_river_map_free(mp);
+    return s;
+  }
   *out = tm;
   return AQ_OK;
-fail:
-  if (nds)
-    for (int32_t i = 0; i < nnd; i++) free(nds[i].name);
-  free(nds); free(ndnames); free(loop_of_dom); free(lb.v);
-  free_ctx(&c);
-  aq_model_destroy(tm);
-  aq_river_map_free(mp);
-  return s ? s : AQ_ERR_INTERNAL;
 }
