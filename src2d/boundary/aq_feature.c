@@ -320,148 +320,183 @@ static int grade(int32_t nv, double *h, const int32_t *nb_start, const int32_t *
   return 1;
 }
 
+/* Samples along the boundary pieces and the graph that grades them. */
+typedef struct fs_samples {
+  int32_t *ps_start;   /* [npt] first sample of each piece            */
+  double *ss, *hs, *h0;/* [ns] arc length in the piece, limited spacing (INFINITY: not lowered), model spacing */
+  int32_t ns, cap;
+  int32_t *nb_start, *nb; /* graph: samples, then model points        */
+  double *nbl;         /* link lengths                                */
+} fs_samples;
+
+static int push_sample(fs_samples *S, double sl, double hs, double h0) {
+  if (S->ns + 1 >= S->cap) {
+    int32_t nc = 2 * S->cap + 1024;
+    double *s2 = realloc(S->ss, sizeof(double) * (size_t)nc);
+    if (s2) S->ss = s2;
+    double *h2 = realloc(S->hs, sizeof(double) * (size_t)nc);
+    if (h2) S->hs = h2;
+    double *h3 = realloc(S->h0, sizeof(double) * (size_t)nc);
+    if (h3) S->h0 = h3;
+    if (!s2 || !h2 || !h3) return 0;
+    S->cap = nc;
+  }
+  S->ss[S->ns] = sl;
+  S->hs[S->ns] = hs;
+  S->h0[S->ns] = h0;
+  S->ns++;
+  return 1;
+}
+
+/* Walk piece i (edge k of segment s) in steps of half the limited spacing. */
+static int sample_piece(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, const aq_bspline *sp,
+                        int32_t k, int32_t i, fs_samples *S) {
+  int32_t e = a->seg_edges[k];
+  double L = g->pt_s[i + 1] - g->pt_s[i], hP = g->pt_h[i], hQ = g->pt_h[i + 1];
+  double u = g->pt_u[i], sl = 0.0;
+  int up = g->pt_u[i + 1] >= g->pt_u[i];
+  /* tangent along the model edge's a->b: the piece runs it a->b when fwd */
+  double sgn = a->seg_efwd[k] ? 1.0 : -1.0;
+  S->ps_start[i] = S->ns;
+  for (;;) {
+    double x[2], t[2];
+    piece_point(g, sp, i, u, sl, x, t);
+    if (sp && !up) { t[0] = -t[0]; t[1] = -t[1]; } /* along the piece */
+    t[0] *= sgn;
+    t[1] *= sgn;
+    double hl = L > 0.0 ? hP + (hQ - hP) * sl / L : hP;
+    double lfs = grid_lfs(G, x, t, e, hl / AQ_FS_FACTOR);
+    double hlim = fmax(fmin(hl, AQ_FS_FACTOR * lfs), AQ_FS_FLOOR * hl);
+    /* only what the feature size lowered is graded: the model's own
+     * spacing stays as given where no thin feature asks for less */
+    if (!push_sample(S, sl, hlim < hl * (1.0 - AQ_FS_CHANGED) ? hlim : INFINITY, hl)) return 0;
+    if (sl >= L) break;
+    double step = 0.5 * hlim;
+    if (sl + step > L - 0.25 * step) step = L - sl;
+    double u1 = sp ? aq_bspline_param_at_length(sp, u, step) : 0.0;
+    if (sp) {
+      /* the parameter must stay inside the piece */
+      if (up ? u1 > g->pt_u[i + 1] : u1 < g->pt_u[i + 1]) u1 = g->pt_u[i + 1];
+      u = u1;
+    }
+    sl = sl + step >= L ? L : sl + step;
+    if (sl >= L && sp) u = g->pt_u[i + 1];
+  }
+  return 1;
+}
+
+static int sample_all(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, fs_samples *S) {
+  for (int32_t s = 0; s < a->nsegs; s++) {
+    const aq_bspline *sp = a->seg_curve[s] >= 0 ? g->spline[a->seg_curve[s]] : NULL;
+    for (int32_t k = a->seg_start[s]; k < a->seg_start[s + 1]; k++)
+      if (!sample_piece(G, a, g, sp, k, g->pt_start[s] + (k - a->seg_start[s]), S)) return 0;
+  }
+  return 1;
+}
+
+/* End (exclusive) of piece i's samples, in segment s: where the next
+ * piece's start, or at the segment's last sample. */
+static int32_t piece_end(const aq_ganalysis *a, const aq_bgeom *g, const fs_samples *S, int32_t s, int32_t i) {
+  if (i + 1 < g->pt_start[s + 1] - 1) return S->ps_start[i + 1];
+  return s + 1 < a->nsegs ? S->ps_start[g->pt_start[s + 1]] : S->ns;
+}
+
+/* Link v -> w of length l: counted in pass 0, filled in pass 1. */
+static void link(fs_samples *S, int pass, int32_t v, int32_t w, double l) {
+  if (pass == 0) {
+    S->nb_start[v + 1]++;
+  } else {
+    S->nb[S->nb_start[v]] = w;
+    S->nbl[S->nb_start[v]++] = l;
+  }
+}
+
+/* Consecutive samples of a piece are linked (their distance), and a
+ * piece's end samples to their model point's node (length 0). */
+static void link_pass(const aq_ganalysis *a, const aq_bgeom *g, fs_samples *S, int pass) {
+  int32_t ns = S->ns;
+  for (int32_t s = 0; s < a->nsegs; s++)
+    for (int32_t i = g->pt_start[s]; i < g->pt_start[s + 1] - 1; i++) {
+      int32_t j0 = S->ps_start[i], jend = piece_end(a, g, S, s, i);
+      for (int32_t j = j0; j + 1 < jend; j++) {
+        link(S, pass, j, j + 1, S->ss[j + 1] - S->ss[j]);
+        link(S, pass, j + 1, j, S->ss[j + 1] - S->ss[j]);
+      }
+      int32_t ends[2] = {j0, jend - 1}, pts[2] = {ns + a->seg_pts[i], ns + a->seg_pts[i + 1]};
+      for (int k = 0; k < 2; k++) {
+        link(S, pass, ends[k], pts[k], 0.0);
+        link(S, pass, pts[k], ends[k], 0.0);
+      }
+    }
+}
+
+/* The graph: samples 0..ns-1 and model points ns..ns+npoints-1. */
+static int build_graph(const aq_model *m, const aq_ganalysis *a, const aq_bgeom *g, fs_samples *S) {
+  int32_t nv = S->ns + m->npoints;
+  S->nb_start = calloc((size_t)nv + 2, sizeof(int32_t));
+  double *hv = realloc(S->hs, sizeof(double) * ((size_t)nv + 1));
+  if (hv) S->hs = hv;
+  if (!S->nb_start || !hv) return 0;
+  for (int32_t p = 0; p < m->npoints; p++) S->hs[S->ns + p] = INFINITY;
+  link_pass(a, g, S, 0);
+  for (int32_t v = 0; v < nv; v++) S->nb_start[v + 1] += S->nb_start[v];
+  S->nb = malloc(sizeof(int32_t) * ((size_t)S->nb_start[nv] + 1));
+  S->nbl = malloc(sizeof(double) * ((size_t)S->nb_start[nv] + 1));
+  if (!S->nb || !S->nbl) return 0;
+  link_pass(a, g, S, 1);
+  for (int32_t v = nv; v > 0; v--) S->nb_start[v] = S->nb_start[v - 1];
+  S->nb_start[0] = 0;
+  return 1;
+}
+
+/* Keep the tables of the pieces the limit changed, and the model points'
+ * limited spacing. */
+static int keep_limited(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g, const fs_samples *S) {
+  int32_t npt = g->pt_start[g->nsegs], ns = S->ns;
+  g->lim_start = malloc(sizeof(int32_t) * ((size_t)npt + 1));
+  g->point_h = malloc(sizeof(double) * ((size_t)m->npoints + 1));
+  g->lim_s = malloc(sizeof(double) * ((size_t)ns + 1));
+  g->lim_h = malloc(sizeof(double) * ((size_t)ns + 1));
+  if (!g->lim_start || !g->point_h || !g->lim_s || !g->lim_h) return 0;
+  for (int32_t p = 0; p < m->npoints; p++)
+    g->point_h[p] = fmin(S->hs[ns + p], m->point_spacing[p]);
+  int32_t nl = 0;
+  for (int32_t s = 0; s < a->nsegs; s++) {
+    for (int32_t i = g->pt_start[s]; i < g->pt_start[s + 1]; i++) {
+      g->lim_start[i] = nl;
+      if (i == g->pt_start[s + 1] - 1) continue; /* no piece */
+      int32_t j0 = S->ps_start[i], jend = piece_end(a, g, S, s, i);
+      int changed = 0;
+      for (int32_t j = j0; j < jend; j++) changed |= S->hs[j] < S->h0[j] * (1.0 - AQ_FS_CHANGED);
+      if (!changed) continue;
+      for (int32_t j = j0; j < jend; j++) {
+        g->lim_s[nl] = S->ss[j];
+        g->lim_h[nl] = fmin(S->hs[j], S->h0[j]);
+        nl++;
+      }
+    }
+  }
+  g->lim_start[npt] = nl;
+  return 1;
+}
+
 aq_status aq_feature_limit(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g,
                            double *well_spacing) {
   aq_status st = AQ_ERR_NOMEM;
   fs_grid G;
   memset(&G, 0, sizeof G);
   G.a = a;
+  fs_samples S;
+  memset(&S, 0, sizeof S);
   int32_t npt = g->pt_start[g->nsegs]; /* entries of the pt_* arrays */
   int8_t *outer = malloc((size_t)a->nedges + 1);
-  /* samples: per piece (pt index i, the piece from point i to i+1) */
-  int32_t *ps_start = malloc(sizeof(int32_t) * ((size_t)npt + 1));
-  double *ss = NULL, *hs = NULL, *h0 = NULL, *nbl = NULL;
-  int32_t *nb_start = NULL, *nb = NULL;
-  int32_t ns = 0, cap = 0;
-  if (!outer || !ps_start) goto done;
+  S.ps_start = malloc(sizeof(int32_t) * ((size_t)npt + 1));
+  if (!outer || !S.ps_start) goto done;
   for (int32_t e = 0; e < a->nedges; e++) outer[e] = a->eloop_r[e] < 0;
   G.outer = outer;
-  if (!grid_build(&G, a, g)) goto done;
-
-  for (int32_t s = 0; s < a->nsegs; s++) {
-    const aq_bspline *sp = a->seg_curve[s] >= 0 ? g->spline[a->seg_curve[s]] : NULL;
-    for (int32_t k = a->seg_start[s]; k < a->seg_start[s + 1]; k++) {
-      int32_t e = a->seg_edges[k], i = g->pt_start[s] + (k - a->seg_start[s]);
-      double L = g->pt_s[i + 1] - g->pt_s[i], hP = g->pt_h[i], hQ = g->pt_h[i + 1];
-      double u = g->pt_u[i], sl = 0.0;
-      int up = g->pt_u[i + 1] >= g->pt_u[i];
-      /* tangent along the model edge's a->b: the piece runs it a->b when fwd */
-      double sgn = a->seg_efwd[k] ? 1.0 : -1.0;
-      ps_start[i] = ns;
-      for (;;) {
-        double x[2], t[2];
-        piece_point(g, sp, i, u, sl, x, t);
-        if (sp && !up) { t[0] = -t[0]; t[1] = -t[1]; } /* along the piece */
-        t[0] *= sgn;
-        t[1] *= sgn;
-        double hl = L > 0.0 ? hP + (hQ - hP) * sl / L : hP;
-        double lfs = grid_lfs(&G, x, t, e, hl / AQ_FS_FACTOR);
-        double hlim = fmax(fmin(hl, AQ_FS_FACTOR * lfs), AQ_FS_FLOOR * hl);
-        if (ns + 1 >= cap) {
-          int32_t nc = 2 * cap + 1024;
-          double *s2 = realloc(ss, sizeof(double) * (size_t)nc);
-          if (s2) ss = s2;
-          double *h2 = realloc(hs, sizeof(double) * (size_t)nc);
-          if (h2) hs = h2;
-          double *h3 = realloc(h0, sizeof(double) * (size_t)nc);
-          if (h3) h0 = h3;
-          if (!s2 || !h2 || !h3) goto done;
-          cap = nc;
-        }
-        ss[ns] = sl;
-        /* only what the feature size lowered is graded: the model's own
-         * spacing stays as given where no thin feature asks for less */
-        hs[ns] = hlim < hl * (1.0 - 1e-12) ? hlim : INFINITY;
-        h0[ns] = hl;
-        ns++;
-        if (sl >= L) break;
-        double step = 0.5 * hlim;
-        if (sl + step > L - 0.25 * step) step = L - sl;
-        double u1 = sp ? aq_bspline_param_at_length(sp, u, step) : 0.0;
-        if (sp) {
-          /* the parameter must stay inside the piece */
-          if (up ? u1 > g->pt_u[i + 1] : u1 < g->pt_u[i + 1]) u1 = g->pt_u[i + 1];
-          u = u1;
-        }
-        sl = sl + step >= L ? L : sl + step;
-        if (sl >= L && sp) u = g->pt_u[i + 1];
-      }
-    }
-  }
-  /* graph: samples 0..ns-1 and model points ns..ns+npoints-1 */
-  int32_t nv = ns + m->npoints;
-  nb_start = calloc((size_t)nv + 2, sizeof(int32_t));
-  double *hv = realloc(hs, sizeof(double) * ((size_t)nv + 1));
-  if (!nb_start || !hv) goto done;
-  hs = hv;
-  for (int32_t p = 0; p < m->npoints; p++) hs[ns + p] = INFINITY;
-  /* two passes: count, then fill the links */
-  for (int pass = 0; pass < 2; pass++) {
-    for (int32_t s = 0; s < a->nsegs; s++)
-      for (int32_t i = g->pt_start[s]; i < g->pt_start[s + 1] - 1; i++) {
-        int32_t j0 = ps_start[i], j1 = (i + 1 < g->pt_start[s + 1] - 1) ? ps_start[i + 1] : -1;
-        /* the piece's samples end where the next piece's start (or at the
-         * segment's last sample) */
-        int32_t jend = j1 >= 0 ? j1 : (s + 1 < a->nsegs ? ps_start[g->pt_start[s + 1]] : ns);
-        int32_t P = a->seg_pts[i], Q = a->seg_pts[i + 1];
-        for (int32_t j = j0; j < jend; j++) {
-          int32_t w = j + 1 < jend ? j + 1 : -1;
-          if (w >= 0) {
-            if (pass == 0) { nb_start[j + 1]++; nb_start[w + 1]++; }
-            else {
-              nb[nb_start[j]] = w; nbl[nb_start[j]++] = ss[w] - ss[j];
-              nb[nb_start[w]] = j; nbl[nb_start[w]++] = ss[w] - ss[j];
-            }
-          }
-        }
-        int32_t ends[2] = {j0, jend - 1}, pts[2] = {ns + P, ns + Q};
-        for (int k = 0; k < 2; k++) {
-          if (pass == 0) { nb_start[ends[k] + 1]++; nb_start[pts[k] + 1]++; }
-          else {
-            nb[nb_start[ends[k]]] = pts[k]; nbl[nb_start[ends[k]]++] = 0.0;
-            nb[nb_start[pts[k]]] = ends[k]; nbl[nb_start[pts[k]]++] = 0.0;
-          }
-        }
-      }
-    if (pass == 0) {
-      for (int32_t v = 0; v < nv; v++) nb_start[v + 1] += nb_start[v];
-      nb = malloc(sizeof(int32_t) * ((size_t)nb_start[nv] + 1));
-      nbl = malloc(sizeof(double) * ((size_t)nb_start[nv] + 1));
-      if (!nb || !nbl) goto done;
-    } else {
-      for (int32_t v = nv; v > 0; v--) nb_start[v] = nb_start[v - 1];
-      nb_start[0] = 0;
-    }
-  }
-  if (!grade(nv, hs, nb_start, nb, nbl, AQ_FS_GRADE)) goto done;
-
-  /* keep the tables of the pieces the limit changed */
-  g->lim_start = malloc(sizeof(int32_t) * ((size_t)npt + 1));
-  g->point_h = malloc(sizeof(double) * ((size_t)m->npoints + 1));
-  g->lim_s = malloc(sizeof(double) * ((size_t)ns + 1));
-  g->lim_h = malloc(sizeof(double) * ((size_t)ns + 1));
-  if (!g->lim_start || !g->point_h || !g->lim_s || !g->lim_h) goto done;
-  for (int32_t p = 0; p < m->npoints; p++)
-    g->point_h[p] = fmin(hs[ns + p], m->point_spacing[p]);
-  int32_t nl = 0;
-  for (int32_t s = 0; s < a->nsegs; s++) {
-    for (int32_t i = g->pt_start[s]; i < g->pt_start[s + 1]; i++) {
-      g->lim_start[i] = nl;
-      if (i == g->pt_start[s + 1] - 1) continue; /* no piece */
-      int32_t j0 = ps_start[i];
-      int32_t jend = (i + 1 < g->pt_start[s + 1] - 1) ? ps_start[i + 1]
-                                                     : (s + 1 < a->nsegs ? ps_start[g->pt_start[s + 1]] : ns);
-      int changed = 0;
-      for (int32_t j = j0; j < jend; j++) changed |= hs[j] < h0[j] * (1.0 - 1e-12);
-      if (!changed) continue;
-      for (int32_t j = j0; j < jend; j++) {
-        g->lim_s[nl] = ss[j];
-        g->lim_h[nl] = fmin(hs[j], h0[j]);
-        nl++;
-      }
-    }
-  }
-  g->lim_start[npt] = nl;
+  if (!grid_build(&G, a, g) || !sample_all(&G, a, g, &S) || !build_graph(m, a, g, &S) ||
+      !grade(S.ns + m->npoints, S.hs, S.nb_start, S.nb, S.nbl, AQ_FS_GRADE) || !keep_limited(m, a, g, &S))
+    goto done;
   /* wells: limited by their distance to the boundary */
   for (int32_t w = 0; w < m->nwells && well_spacing; w++) {
     const double *x = m->point_xy + 2 * m->well_pt[w], t[2] = {1.0, 0.0};
@@ -472,7 +507,7 @@ aq_status aq_feature_limit(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g
   st = AQ_OK;
 done:
   free(G.sub); free(G.cstart); free(G.cl); free(G.mark);
-  free(outer); free(ps_start); free(ss); free(hs); free(h0);
-  free(nb_start); free(nb); free(nbl);
+  free(outer); free(S.ps_start); free(S.ss); free(S.hs); free(S.h0);
+  free(S.nb_start); free(S.nb); free(S.nbl);
   return st;
 }

@@ -106,15 +106,28 @@ static int same_pair(const aq_ganalysis *g, int32_t e, int32_t f) {
          (g->eloop_l[e] == g->eloop_r[f] && g->eloop_r[e] == g->eloop_l[f]);
 }
 
-aq_status aq_ganalysis_build(const aq_model *m, aq_bspline *const *splines,
-                             aq_ganalysis *g, aq_diag *d) {
-  memset(g, 0, sizeof *g);
-  int32_t np = m->npoints, nl = m->nloops, ns = m->loop_start[nl];
-  side_key *ks = malloc(sizeof *ks * (size_t)(ns + 1));
-  int32_t *side_loop = malloc(sizeof(int32_t) * (size_t)(ns + 1));
-  int32_t *side_edge = malloc(sizeof(int32_t) * (size_t)(ns + 1));
-  int32_t *cedge = NULL;
-  size_t ne_max = (size_t)ns + 1;
+/* Loop sides sorted by edge; side_edge is the edge of each side. */
+typedef struct gwork {
+  int32_t np, ns;      /* points, loop sides                          */
+  side_key *ks;        /* [ns] sides sorted by edge key               */
+  int32_t *side_loop;  /* [ns] loop of each side                      */
+  int32_t *side_edge;  /* [ns] group tag, then the unique edge        */
+} gwork;
+
+static void gwork_free(gwork *w) {
+  free(w->ks); free(w->side_loop); free(w->side_edge);
+}
+
+static aq_status nomem(aq_ganalysis *g, aq_diag *d) {
+  aq_ganalysis_free(g);
+  return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory in geometry analysis");
+}
+
+static int alloc_edges(aq_ganalysis *g, gwork *w, const aq_model *m) {
+  size_t ne_max = (size_t)w->ns + 1;
+  w->ks = malloc(sizeof *w->ks * ne_max);
+  w->side_loop = malloc(sizeof(int32_t) * ne_max);
+  w->side_edge = malloc(sizeof(int32_t) * ne_max);
   g->ea = malloc(sizeof(int32_t) * ne_max);
   g->eb = malloc(sizeof(int32_t) * ne_max);
   g->eloop_l = malloc(sizeof(int32_t) * ne_max);
@@ -123,81 +136,77 @@ aq_status aq_ganalysis_build(const aq_model *m, aq_bspline *const *splines,
   g->eseg = malloc(sizeof(int32_t) * ne_max);
   g->loop_edge = malloc(sizeof(int32_t) * ne_max);
   g->loop_fwd = malloc(ne_max);
-  g->pdeg = calloc((size_t)np + 1, sizeof(int32_t));
-  g->chars = malloc(sizeof(int32_t) * ((size_t)np + 1));
-  g->loop_kind = malloc((size_t)nl + 1);
-  if (!ks || !side_loop || !side_edge || !g->ea || !g->eb || !g->eloop_l || !g->eloop_r ||
-      !g->ecurve || !g->eseg || !g->loop_edge || !g->loop_fwd || !g->pdeg || !g->chars ||
-      !g->loop_kind)
-    goto nomem;
+  g->pdeg = calloc((size_t)w->np + 1, sizeof(int32_t));
+  g->chars = malloc(sizeof(int32_t) * ((size_t)w->np + 1));
+  g->loop_kind = malloc((size_t)m->nloops + 1);
+  return w->ks && w->side_loop && w->side_edge && g->ea && g->eb && g->eloop_l && g->eloop_r &&
+         g->ecurve && g->eseg && g->loop_edge && g->loop_fwd && g->pdeg && g->chars && g->loop_kind;
+}
 
-  /* --- unique edges ----------------------------------------------------- */
-  for (int32_t l = 0; l < nl; l++) {
+/* Sides sorted by edge; the sides of one edge get one group tag -2 - i. */
+static aq_status group_sides(const aq_model *m, gwork *w, aq_diag *d) {
+  for (int32_t l = 0; l < m->nloops; l++) {
     int32_t s0 = m->loop_start[l], s1 = m->loop_start[l + 1];
     for (int32_t i = s0; i < s1; i++) {
       int32_t a = m->loop_pts[i], b = m->loop_pts[i + 1 < s1 ? i + 1 : s0];
-      ks[i].key = ekey(a, b, np);
-      ks[i].side = i;
-      side_loop[i] = l;
-      side_edge[i] = -1;
+      w->ks[i].key = ekey(a, b, w->np);
+      w->ks[i].side = i;
+      w->side_loop[i] = l;
+      w->side_edge[i] = -1;
     }
   }
-  qsort(ks, (size_t)ns, sizeof *ks, cmp_side);
-  for (int32_t i = 0; i < ns;) { /* each group: first side makes the edge */
+  qsort(w->ks, (size_t)w->ns, sizeof *w->ks, cmp_side);
+  for (int32_t i = 0; i < w->ns;) { /* each group: first side makes the edge */
     int32_t j = i;
-    while (j < ns && ks[j].key == ks[i].key) j++;
-    if (j - i > 2) {
-      int line = m->loop_line[side_loop[ks[i].side]];
-      aq_ganalysis_free(g);
-      free(ks); free(side_loop); free(side_edge);
-      return aq_diag_set(d, AQ_ERR_INTERNAL, m->path, line,
+    while (j < w->ns && w->ks[j].key == w->ks[i].key) j++;
+    if (j - i > 2)
+      return aq_diag_set(d, AQ_ERR_INTERNAL, m->path, m->loop_line[w->side_loop[w->ks[i].side]],
                          "an edge is used by more than two loops");
-    }
-    for (int32_t k = i; k < j; k++) side_edge[ks[k].side] = -2 - i; /* group tag */
+    for (int32_t k = i; k < j; k++) w->side_edge[w->ks[k].side] = -2 - i; /* group tag */
     i = j;
   }
-  {
-    int32_t *grp = malloc(sizeof(int32_t) * ne_max);
-    if (!grp) goto nomem;
-    for (int32_t i = 0; i < ns; i++) grp[i] = -1;
-    for (int32_t l = 0; l < nl; l++) {
-      int32_t s0 = m->loop_start[l], s1 = m->loop_start[l + 1];
-      for (int32_t i = s0; i < s1; i++) {
-        int32_t a = m->loop_pts[i], b = m->loop_pts[i + 1 < s1 ? i + 1 : s0];
-        int32_t gi = -2 - side_edge[i];
-        if (grp[gi] < 0) {
-          int32_t e = g->nedges++;
-          grp[gi] = e;
-          g->ea[e] = a; g->eb[e] = b;
-          g->eloop_l[e] = l; g->eloop_r[e] = -1;
-          g->ecurve[e] = -1; g->eseg[e] = -1;
-        } else {
-          int32_t e = grp[gi];
-          if (g->eloop_r[e] >= 0 || g->ea[e] != b) {
-            free(grp);
-            aq_ganalysis_free(g);
-            free(ks); free(side_loop); free(side_edge);
-            return aq_diag_set(d, AQ_ERR_INTERNAL, m->path, m->loop_line[l],
-                               "an interface edge is not used in opposite directions");
-          }
-          g->eloop_r[e] = l;
-        }
+  return AQ_OK;
+}
+
+/* One edge per group, in loop order; its second side must run the other way. */
+static aq_status make_edges(const aq_model *m, aq_ganalysis *g, gwork *w, int32_t *grp, aq_diag *d) {
+  for (int32_t i = 0; i < w->ns; i++) grp[i] = -1;
+  for (int32_t l = 0; l < m->nloops; l++) {
+    int32_t s0 = m->loop_start[l], s1 = m->loop_start[l + 1];
+    for (int32_t i = s0; i < s1; i++) {
+      int32_t a = m->loop_pts[i], b = m->loop_pts[i + 1 < s1 ? i + 1 : s0];
+      int32_t gi = -2 - w->side_edge[i];
+      if (grp[gi] < 0) {
+        int32_t e = g->nedges++;
+        grp[gi] = e;
+        g->ea[e] = a; g->eb[e] = b;
+        g->eloop_l[e] = l; g->eloop_r[e] = -1;
+        g->ecurve[e] = -1; g->eseg[e] = -1;
+      } else {
+        int32_t e = grp[gi];
+        if (g->eloop_r[e] >= 0 || g->ea[e] != b)
+          return aq_diag_set(d, AQ_ERR_INTERNAL, m->path, m->loop_line[l],
+                             "an interface edge is not used in opposite directions");
+        g->eloop_r[e] = l;
       }
     }
-    for (int32_t i = 0; i < ns; i++) {
-      side_edge[i] = grp[-2 - side_edge[i]];
-      g->loop_edge[i] = side_edge[i];
-      g->loop_fwd[i] = (int8_t)(g->ea[side_edge[i]] == m->loop_pts[i]);
-    }
-    free(grp);
   }
+  for (int32_t i = 0; i < w->ns; i++) {
+    w->side_edge[i] = grp[-2 - w->side_edge[i]];
+    g->loop_edge[i] = w->side_edge[i];
+    g->loop_fwd[i] = (int8_t)(g->ea[w->side_edge[i]] == m->loop_pts[i]);
+  }
+  return AQ_OK;
+}
 
-  /* --- characteristic points ----------------------------------------------- */
+/* Points of degree >= 3. */
+static void find_chars(aq_ganalysis *g, int32_t np) {
   for (int32_t e = 0; e < g->nedges; e++) { g->pdeg[g->ea[e]]++; g->pdeg[g->eb[e]]++; }
   for (int32_t p = 0; p < np; p++)
     if (g->pdeg[p] >= 3) g->chars[g->nchar++] = p;
+}
 
-  /* --- segments -------------------------------------------------------------- */
+static int alloc_segments(aq_ganalysis *g) {
   size_t nE = (size_t)g->nedges;
   g->seg_curve = malloc(sizeof(int32_t) * (nE + 1));
   g->seg_loop_l = malloc(sizeof(int32_t) * (nE + 1));
@@ -207,78 +216,117 @@ aq_status aq_ganalysis_build(const aq_model *m, aq_bspline *const *splines,
   g->seg_efwd = malloc(nE + 1);
   g->seg_pts = malloc(sizeof(int32_t) * (2 * nE + 1));
   g->seg_pu = malloc(sizeof(double) * (2 * nE + 1));
+  return g->seg_curve && g->seg_loop_l && g->seg_loop_r && g->seg_start && g->seg_edges &&
+         g->seg_efwd && g->seg_pts && g->seg_pu;
+}
+
+/* A curve's segment ends before its edge k (at point cp[k]): no edge on
+ * either side, a characteristic point, or another pair of loops. */
+static int split_before(const aq_ganalysis *g, const int32_t *cedge, const int32_t *cp, int32_t mm, int32_t k) {
+  int32_t prev = cedge[(k + mm - 1) % mm];
+  return cedge[k] < 0 || prev < 0 || g->pdeg[cp[k]] >= 3 || !same_pair(g, cedge[k], prev);
+}
+
+/* Segments of curve c; cedge has room for its edges. */
+static void curve_segments(const aq_model *m, const aq_bspline *sp, aq_ganalysis *g, const gwork *w,
+                           int32_t *cedge, int32_t c) {
+  const int32_t *cp = m->curve_pts + m->curve_start[c];
+  int32_t mm = m->curve_start[c + 1] - m->curve_start[c] - 1; /* edges */
+  if (mm < 1) return;
+  int closed = cp[0] == cp[mm];
+  double T = sp->umax - sp->umin;
+  for (int32_t k = 0; k < mm; k++) {
+    int32_t e = find_edge(w->ks, w->ns, w->side_edge, cp[k], cp[k + 1], w->np);
+    if (e >= 0 && g->ecurve[e] < 0) g->ecurve[e] = c; else e = -1;
+    cedge[k] = e;
+  }
+  int32_t k0 = 0; /* a closed curve starts at its first split */
+  if (closed) {
+    k0 = -1;
+    for (int32_t k = 0; k < mm && k0 < 0; k++)
+      if (split_before(g, cedge, cp, mm, k)) k0 = k;
+    if (k0 < 0) k0 = 0;
+  }
+  int32_t s = -1;
+  for (int32_t j = k0; j < k0 + mm; j++) {
+    int32_t k = j % mm;
+    int32_t e = cedge[k];
+    if (e < 0) { if (s >= 0) seg_close(g, s); s = -1; continue; }
+    int split = (j == k0) || (!closed && k == 0) || split_before(g, cedge, cp, mm, k);
+    if (split && s >= 0) { seg_close(g, s); s = -1; }
+    if (s < 0) s = seg_open(g, c);
+    double pu, qu;
+    if (closed) {
+      pu = sp->t[k] + (double)(j / mm) * T;
+      qu = sp->t[k + 1] + (double)(j / mm) * T;
+    } else {
+      pu = sp->t[k];
+      qu = sp->t[k + 1];
+    }
+    seg_push(g, s, e, cp[k], pu, cp[k + 1], qu);
+  }
+  if (s >= 0) seg_close(g, s);
+}
+
+static void loop_kinds(const aq_model *m, aq_ganalysis *g, const gwork *w) {
+  for (int32_t l = 0; l < m->nloops; l++) {
+    int32_t s0 = m->loop_start[l], s1 = m->loop_start[l + 1], nover = 0, nch = 0;
+    for (int32_t i = s0; i < s1; i++) {
+      if (g->eloop_r[w->side_edge[i]] >= 0) nover++;
+      if (g->pdeg[m->loop_pts[i]] >= 3) nch++;
+    }
+    if (nover == s1 - s0) g->loop_kind[l] = (int8_t)(nch > 0 ? AQ_LOOP_SPECIAL : AQ_LOOP_COMMON2);
+    else g->loop_kind[l] = (int8_t)(nover == 0 ? AQ_LOOP_COMMON1 : AQ_LOOP_COMMON3);
+  }
+}
+
+/* Unique edges, characteristic points and loop kinds. */
+static aq_status build_edges(const aq_model *m, aq_ganalysis *g, gwork *w, aq_diag *d) {
+  if (!alloc_edges(g, w, m)) return nomem(g, d);
+  aq_status s = group_sides(m, w, d);
+  if (s) return s;
+  int32_t *grp = malloc(sizeof(int32_t) * ((size_t)w->ns + 1));
+  if (!grp) return nomem(g, d);
+  s = make_edges(m, g, w, grp, d);
+  free(grp);
+  if (s) return s;
+  find_chars(g, w->np);
+  return AQ_OK;
+}
+
+/* Curve segments, then one segment per straight edge. */
+static aq_status build_segments(const aq_model *m, aq_bspline *const *splines, aq_ganalysis *g,
+                                const gwork *w, aq_diag *d) {
   int32_t maxc = 0;
   for (int32_t c = 0; c < m->ncurves; c++)
     if (m->curve_start[c + 1] - m->curve_start[c] > maxc) maxc = m->curve_start[c + 1] - m->curve_start[c];
-  cedge = malloc(sizeof(int32_t) * ((size_t)maxc + 1));
-  if (!g->seg_curve || !g->seg_loop_l || !g->seg_loop_r || !g->seg_start || !g->seg_edges ||
-      !g->seg_efwd || !g->seg_pts || !g->seg_pu || !cedge)
-    goto nomem;
-  for (int32_t c = 0; c < m->ncurves; c++) {
-    const int32_t *cp = m->curve_pts + m->curve_start[c];
-    int32_t mm = m->curve_start[c + 1] - m->curve_start[c] - 1; /* edges */
-    if (mm < 1) continue;
-    int closed = cp[0] == cp[mm];
-    const aq_bspline *sp = splines[c];
-    double T = sp->umax - sp->umin;
-    for (int32_t k = 0; k < mm; k++) {
-      int32_t e = find_edge(ks, ns, side_edge, cp[k], cp[k + 1], np);
-      if (e >= 0 && g->ecurve[e] < 0) g->ecurve[e] = c; else e = -1;
-      cedge[k] = e;
-    }
-    /* split before edge k (at point cp[k]) */
-#define SPLIT(k)                                                                  \
-  (cedge[(k)] < 0 || cedge[((k) + mm - 1) % mm] < 0 || g->pdeg[cp[(k)]] >= 3 ||   \
-   !same_pair(g, cedge[(k)], cedge[((k) + mm - 1) % mm]))
-    int32_t k0 = 0;
-    if (closed) {
-      k0 = -1;
-      for (int32_t k = 0; k < mm && k0 < 0; k++)
-        if (SPLIT(k)) k0 = k;
-      if (k0 < 0) k0 = 0;
-    }
-    int32_t s = -1;
-    for (int32_t j = k0; j < k0 + mm; j++) {
-      int32_t k = j % mm;
-      int32_t e = cedge[k];
-      if (e < 0) { if (s >= 0) seg_close(g, s); s = -1; continue; }
-      int split = (j == k0) || (!closed && k == 0) || SPLIT(k);
-      if (split && s >= 0) { seg_close(g, s); s = -1; }
-      if (s < 0) s = seg_open(g, c);
-      double pu, qu;
-      if (closed) {
-        pu = sp->t[k] + (double)(j / mm) * T;
-        qu = sp->t[k + 1] + (double)(j / mm) * T;
-      } else {
-        pu = sp->t[k];
-        qu = sp->t[k + 1];
-      }
-      seg_push(g, s, e, cp[k], pu, cp[k + 1], qu);
-    }
-#undef SPLIT
-    if (s >= 0) seg_close(g, s);
+  int32_t *cedge = malloc(sizeof(int32_t) * ((size_t)maxc + 1));
+  if (!alloc_segments(g) || !cedge) {
+    free(cedge);
+    return nomem(g, d);
   }
+  for (int32_t c = 0; c < m->ncurves; c++) curve_segments(m, splines[c], g, w, cedge, c);
+  free(cedge);
   for (int32_t e = 0; e < g->nedges; e++) {
     if (g->ecurve[e] >= 0) continue;
     int32_t s = seg_open(g, -1);
     seg_push(g, s, e, g->ea[e], 0.0, g->eb[e], 1.0);
     seg_close(g, s);
   }
-
-  /* --- loop kinds -------------------------------------------------------------- */
-  for (int32_t l = 0; l < nl; l++) {
-    int32_t s0 = m->loop_start[l], s1 = m->loop_start[l + 1], nover = 0, nch = 0;
-    for (int32_t i = s0; i < s1; i++) {
-      if (g->eloop_r[side_edge[i]] >= 0) nover++;
-      if (g->pdeg[m->loop_pts[i]] >= 3) nch++;
-    }
-    if (nover == s1 - s0) g->loop_kind[l] = (int8_t)(nch > 0 ? AQ_LOOP_SPECIAL : AQ_LOOP_COMMON2);
-    else g->loop_kind[l] = (int8_t)(nover == 0 ? AQ_LOOP_COMMON1 : AQ_LOOP_COMMON3);
-  }
-  free(ks); free(side_loop); free(side_edge); free(cedge);
   return AQ_OK;
-nomem:
-  free(ks); free(side_loop); free(side_edge); free(cedge);
-  aq_ganalysis_free(g);
-  return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory in geometry analysis");
+}
+
+aq_status aq_ganalysis_build(const aq_model *m, aq_bspline *const *splines,
+                             aq_ganalysis *g, aq_diag *d) {
+  memset(g, 0, sizeof *g);
+  gwork w;
+  memset(&w, 0, sizeof w);
+  w.np = m->npoints;
+  w.ns = m->loop_start[m->nloops];
+  aq_status s = build_edges(m, g, &w, d);
+  if (!s) s = build_segments(m, splines, g, &w, d);
+  if (!s) loop_kinds(m, g, &w);
+  gwork_free(&w);
+  if (s) aq_ganalysis_free(g);
+  return s;
 }
