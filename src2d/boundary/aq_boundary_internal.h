@@ -106,6 +106,7 @@ aq_status aq_parity_control(const aq_model *m, const aq_ganalysis *a,
 #define AQ_FS_FLOOR 1e-3
 #define AQ_FS_GRADE 0.5
 #define AQ_FS_CHANGED 1e-12
+#define AQ_BOUNDARY_CHECK_ON_SEG 1e-6
 
 /* Limit g's spacing to the local feature size (fills g->lim_start,
  * lim_s, lim_h, point_h) and well_spacing[m->nwells] (In/Out, may be

@@ -215,61 +215,85 @@ static void piece_positions(double L, double ha, double hb, int32_t n, double *s
   }
 }
 
-aq_status aq_discretise_nodes(const aq_model *m, const aq_ganalysis *a, const int32_t *ne,
-                              aq_boundary *b) {
-  aq_bgeom *g = b->geom;
+/* Working tables of aq_discretise_nodes. */
+typedef struct dwork {
+  int32_t *pnode;      /* [npoints] node of a model point on the boundary, -1 */
+  int32_t *en_start;   /* [nedges+1] first slot of a model edge in en/eu  */
+  int32_t *loop_dom;   /* [nloops] domain of each loop                    */
+  int32_t *en;         /* nodes of each model edge, a to b                */
+  double *eu;          /* their parameters                                */
+  double *sj, *uj;     /* [maxn+1] arc lengths, parameters along a piece  */
+  int32_t nfix;        /* nodes at model points                           */
+} dwork;
+
+static void dwork_free(dwork *w) {
+  free(w->pnode); free(w->en_start); free(w->loop_dom);
+  free(w->en); free(w->eu); free(w->sj); free(w->uj);
+}
+
+/* Node numbers of the model points, slots per model edge, the counts. */
+static int number_nodes(const aq_model *m, const aq_ganalysis *a, const int32_t *ne, dwork *w,
+                        aq_boundary *b) {
   int32_t np = m->npoints, nE = a->nedges;
-  int32_t *pnode = malloc(sizeof(int32_t) * ((size_t)np + 1));
-  int32_t *en_start = malloc(sizeof(int32_t) * ((size_t)nE + 1));
-  int32_t *loop_dom = malloc(sizeof(int32_t) * ((size_t)m->nloops + 1));
-  if (!pnode || !en_start || !loop_dom) goto nomem;
+  w->pnode = malloc(sizeof(int32_t) * ((size_t)np + 1));
+  w->en_start = malloc(sizeof(int32_t) * ((size_t)nE + 1));
+  w->loop_dom = malloc(sizeof(int32_t) * ((size_t)m->nloops + 1));
+  if (!w->pnode || !w->en_start || !w->loop_dom) return 0;
   for (int32_t dm = 0; dm < m->ndomains; dm++)
-    for (int32_t l = m->domain_loop_start[dm]; l < m->domain_loop_start[dm + 1]; l++) loop_dom[l] = dm;
-  int32_t nfix = 0;
-  for (int32_t p = 0; p < np; p++) pnode[p] = a->pdeg[p] > 0 ? nfix++ : -1;
-  int64_t nn = nfix, nb = 0;
-  en_start[0] = 0;
+    for (int32_t l = m->domain_loop_start[dm]; l < m->domain_loop_start[dm + 1]; l++) w->loop_dom[l] = dm;
+  for (int32_t p = 0; p < np; p++) w->pnode[p] = a->pdeg[p] > 0 ? w->nfix++ : -1;
+  int64_t nn = w->nfix, nb = 0;
+  w->en_start[0] = 0;
   for (int32_t e = 0; e < nE; e++) {
     nn += ne[e] - 1;
     nb += ne[e];
-    en_start[e + 1] = en_start[e] + ne[e] + 1;
+    w->en_start[e + 1] = w->en_start[e] + ne[e] + 1;
   }
-  if (nn > INT32_MAX / 4 || nb > INT32_MAX / 4) goto nomem;
+  if (nn > INT32_MAX / 4 || nb > INT32_MAX / 4) return 0;
   b->nnodes = (int32_t)nn;
   b->nedges = (int32_t)nb;
-  b->xy = malloc(sizeof(double) * 2 * (size_t)nn);
-  b->spacing = malloc(sizeof(double) * (size_t)nn);
-  if (g->lim_start) b->spacing_model = malloc(sizeof(double) * (size_t)nn);
-  b->kind = malloc((size_t)nn);
-  b->seg = malloc(sizeof(int32_t) * (size_t)nn);
-  b->u = malloc(sizeof(double) * (size_t)nn);
-  b->model_point = malloc(sizeof(int32_t) * (size_t)nn);
-  b->edge = malloc(sizeof(int32_t) * 2 * (size_t)nb);
-  b->edge_left = malloc(sizeof(int32_t) * (size_t)nb);
-  b->edge_right = malloc(sizeof(int32_t) * (size_t)nb);
-  b->edge_seg = malloc(sizeof(int32_t) * (size_t)nb);
-  g->edge_u = malloc(sizeof(double) * 2 * (size_t)nb);
+  return 1;
+}
+
+static int alloc_nodes(const aq_model *m, const aq_ganalysis *a, const int32_t *ne, dwork *w, aq_boundary *b) {
+  aq_bgeom *g = b->geom;
+  size_t nn = (size_t)b->nnodes, nb = (size_t)b->nedges;
+  int32_t nE = a->nedges;
+  b->xy = malloc(sizeof(double) * 2 * nn);
+  b->spacing = malloc(sizeof(double) * nn);
+  if (g->lim_start) b->spacing_model = malloc(sizeof(double) * nn);
+  b->kind = malloc(nn);
+  b->seg = malloc(sizeof(int32_t) * nn);
+  b->u = malloc(sizeof(double) * nn);
+  b->model_point = malloc(sizeof(int32_t) * nn);
+  b->edge = malloc(sizeof(int32_t) * 2 * nb);
+  b->edge_left = malloc(sizeof(int32_t) * nb);
+  b->edge_right = malloc(sizeof(int32_t) * nb);
+  b->edge_seg = malloc(sizeof(int32_t) * nb);
+  g->edge_u = malloc(sizeof(double) * 2 * nb);
   b->seg_node_start = malloc(sizeof(int32_t) * ((size_t)a->nsegs + 1));
-  b->seg_nodes = malloc(sizeof(int32_t) * ((size_t)nb + (size_t)a->nsegs));
-  int32_t *en = malloc(sizeof(int32_t) * (size_t)en_start[nE] + 1);
-  double *eu = malloc(sizeof(double) * (size_t)en_start[nE] + 1);
+  b->seg_nodes = malloc(sizeof(int32_t) * (nb + (size_t)a->nsegs));
+  w->en = malloc(sizeof(int32_t) * (size_t)w->en_start[nE] + 1);
+  w->eu = malloc(sizeof(double) * (size_t)w->en_start[nE] + 1);
   int32_t maxn = 1;
   for (int32_t e = 0; e < nE; e++) if (ne[e] > maxn) maxn = ne[e];
-  double *sj = malloc(sizeof(double) * ((size_t)maxn + 1));
-  double *uj = malloc(sizeof(double) * ((size_t)maxn + 1));
+  w->sj = malloc(sizeof(double) * ((size_t)maxn + 1));
+  w->uj = malloc(sizeof(double) * ((size_t)maxn + 1));
   b->loop_start = malloc(sizeof(int32_t) * ((size_t)m->nloops + 1));
   int64_t nln = 0;
   for (int32_t i = 0; i < m->loop_start[m->nloops]; i++) nln += ne[a->loop_edge[i]];
   b->loop_nodes = malloc(sizeof(int32_t) * ((size_t)nln + 1));
-  if (!b->xy || !b->spacing || !b->kind || !b->seg || !b->u || !b->model_point || !b->edge ||
-      !b->edge_left || !b->edge_right || !b->edge_seg || !g->edge_u || !b->seg_node_start ||
-      !b->seg_nodes || !en || !eu || !sj || !uj || !b->loop_start || !b->loop_nodes ||
-      (g->lim_start && !b->spacing_model)) {
-    free(en); free(eu); free(sj); free(uj);
-    goto nomem;
-  }
-  for (int32_t p = 0; p < np; p++) {
-    int32_t v = pnode[p];
+  return b->xy && b->spacing && b->kind && b->seg && b->u && b->model_point && b->edge &&
+         b->edge_left && b->edge_right && b->edge_seg && g->edge_u && b->seg_node_start &&
+         b->seg_nodes && w->en && w->eu && w->sj && w->uj && b->loop_start && b->loop_nodes &&
+         (!g->lim_start || b->spacing_model);
+}
+
+/* The nodes at model points come first. */
+static void fixed_nodes(const aq_model *m, const dwork *w, aq_boundary *b) {
+  const aq_bgeom *g = b->geom;
+  for (int32_t p = 0; p < m->npoints; p++) {
+    int32_t v = w->pnode[p];
     if (v < 0) continue;
     b->xy[2 * v] = m->point_xy[2 * p];
     b->xy[2 * v + 1] = m->point_xy[2 * p + 1];
@@ -280,92 +304,121 @@ aq_status aq_discretise_nodes(const aq_model *m, const aq_ganalysis *a, const in
     b->u[v] = 0.0;
     b->model_point[v] = p;
   }
-  int32_t next = nfix, sn = 0;
+}
+
+/* Arc lengths sj and parameters uj of the n+1 nodes of piece i. */
+static void piece_params(const aq_bgeom *g, const aq_bspline *sp, int32_t i, int32_t n, double *sj, double *uj) {
+  double uP = g->pt_u[i], uQ = g->pt_u[i + 1];
+  double L = g->pt_s[i + 1] - g->pt_s[i];
+  if (aq_bgeom_limited(g, i)) limited_positions(g, i, n, sj);
+  else piece_positions(L, g->pt_h[i], g->pt_h[i + 1], n, sj);
+  sj[0] = 0.0;
+  sj[n] = L;
+  uj[0] = uP;
+  uj[n] = uQ;
+  if (!sp) {
+    for (int32_t j = 1; j < n; j++) uj[j] = uP + (uQ - uP) * sj[j] / L;
+  } else if (uQ >= uP) {
+    for (int32_t j = 1; j < n; j++)
+      uj[j] = aq_bspline_param_at_length(sp, uj[j - 1], sj[j] - sj[j - 1]);
+  } else {
+    for (int32_t j = n - 1; j >= 1; j--)
+      uj[j] = aq_bspline_param_at_length(sp, uj[j + 1], sj[j + 1] - sj[j]);
+  }
+}
+
+/* Interior node v of piece i at arc length sl, parameter u. */
+static void interior_node(aq_boundary *b, const aq_bspline *sp, int32_t s, int32_t i, int32_t v, double sl,
+                          double u) {
+  const aq_bgeom *g = b->geom;
+  double hP = g->pt_h[i], hQ = g->pt_h[i + 1], L = g->pt_s[i + 1] - g->pt_s[i];
+  if (sp) aq_bspline_eval(sp, u, b->xy + 2 * v);
+  else {
+    double t = sl / L;
+    b->xy[2 * v] = g->pt_xy[2 * i] + t * (g->pt_xy[2 * i + 2] - g->pt_xy[2 * i]);
+    b->xy[2 * v + 1] = g->pt_xy[2 * i + 1] + t * (g->pt_xy[2 * i + 3] - g->pt_xy[2 * i + 1]);
+  }
+  b->spacing[v] = aq_bgeom_limited(g, i) ? aq_bgeom_limited_h(g, i, sl) : hP + (hQ - hP) * sl / L;
+  if (b->spacing_model) b->spacing_model[v] = hP + (hQ - hP) * sl / L;
+  b->kind[v] = (int8_t)(sp ? AQ_NODE_CURVE : AQ_NODE_LINE);
+  b->seg[v] = s;
+  b->u[v] = u;
+  b->model_point[v] = -1;
+}
+
+/* Nodes of every segment, in segment order: P, interior..., (Q is the next
+ * piece's P); also stored per model edge, a to b. */
+static void segment_nodes(const aq_ganalysis *a, const int32_t *ne, dwork *w, aq_boundary *b) {
+  const aq_bgeom *g = b->geom;
+  int32_t next = w->nfix, sn = 0;
   for (int32_t s = 0; s < a->nsegs; s++) {
     const aq_bspline *sp = a->seg_curve[s] >= 0 ? g->spline[a->seg_curve[s]] : NULL;
     b->seg_node_start[s] = sn;
     for (int32_t k = a->seg_start[s]; k < a->seg_start[s + 1]; k++) {
       int32_t e = a->seg_edges[k], n = ne[e];
       int32_t i = g->pt_start[s] + (k - a->seg_start[s]);
-      double uP = g->pt_u[i], uQ = g->pt_u[i + 1], hP = g->pt_h[i], hQ = g->pt_h[i + 1];
-      double L = g->pt_s[i + 1] - g->pt_s[i];
-      int lim = aq_bgeom_limited(g, i);
-      if (lim) limited_positions(g, i, n, sj);
-      else piece_positions(L, hP, hQ, n, sj);
-      sj[0] = 0.0;
-      sj[n] = L;
-      uj[0] = uP;
-      uj[n] = uQ;
-      if (!sp) {
-        for (int32_t j = 1; j < n; j++) uj[j] = uP + (uQ - uP) * sj[j] / L;
-      } else if (uQ >= uP) {
-        for (int32_t j = 1; j < n; j++)
-          uj[j] = aq_bspline_param_at_length(sp, uj[j - 1], sj[j] - sj[j - 1]);
-      } else {
-        for (int32_t j = n - 1; j >= 1; j--)
-          uj[j] = aq_bspline_param_at_length(sp, uj[j + 1], sj[j + 1] - sj[j]);
-      }
-      /* nodes in segment order: P, interior..., (Q is the next piece's P) */
-      int32_t base = en_start[e];
+      piece_params(g, sp, i, n, w->sj, w->uj);
+      int32_t base = w->en_start[e];
       int fwd = a->seg_efwd[k];
       for (int32_t j = 0; j <= n; j++) {
         int32_t v;
-        if (j == 0) v = pnode[a->seg_pts[i]];
-        else if (j == n) v = pnode[a->seg_pts[i + 1]];
-        else {
-          v = next++;
-          if (sp) aq_bspline_eval(sp, uj[j], b->xy + 2 * v);
-          else {
-            double t = sj[j] / L;
-            b->xy[2 * v] = g->pt_xy[2 * i] + t * (g->pt_xy[2 * i + 2] - g->pt_xy[2 * i]);
-            b->xy[2 * v + 1] = g->pt_xy[2 * i + 1] + t * (g->pt_xy[2 * i + 3] - g->pt_xy[2 * i + 1]);
-          }
-          b->spacing[v] = lim ? aq_bgeom_limited_h(g, i, sj[j]) : hP + (hQ - hP) * sj[j] / L;
-          if (b->spacing_model) b->spacing_model[v] = hP + (hQ - hP) * sj[j] / L;
-          b->kind[v] = (int8_t)(sp ? AQ_NODE_CURVE : AQ_NODE_LINE);
-          b->seg[v] = s;
-          b->u[v] = uj[j];
-          b->model_point[v] = -1;
-        }
+        if (j == 0) v = w->pnode[a->seg_pts[i]];
+        else if (j == n) v = w->pnode[a->seg_pts[i + 1]];
+        else interior_node(b, sp, s, i, v = next++, w->sj[j], w->uj[j]);
         if (j < n || k == a->seg_start[s + 1] - 1) b->seg_nodes[sn++] = v;
         int32_t slot = base + (fwd ? j : n - j);
-        en[slot] = v;
-        eu[slot] = uj[j];
+        w->en[slot] = v;
+        w->eu[slot] = w->uj[j];
       }
     }
   }
   b->seg_node_start[a->nsegs] = sn;
-  /* boundary edges, model edge by model edge */
+}
+
+/* Boundary edges, model edge by model edge, then the loops' nodes. */
+static void edges_and_loops(const aq_model *m, const aq_ganalysis *a, const int32_t *ne, const dwork *w,
+                            aq_boundary *b) {
+  aq_bgeom *g = b->geom;
   int32_t be = 0;
-  for (int32_t e = 0; e < nE; e++) {
-    int32_t l = loop_dom[a->eloop_l[e]], r = a->eloop_r[e] >= 0 ? loop_dom[a->eloop_r[e]] : -1;
+  for (int32_t e = 0; e < a->nedges; e++) {
+    int32_t l = w->loop_dom[a->eloop_l[e]], r = a->eloop_r[e] >= 0 ? w->loop_dom[a->eloop_r[e]] : -1;
+    const int32_t *en = w->en + w->en_start[e];
+    const double *eu = w->eu + w->en_start[e];
     for (int32_t j = 0; j < ne[e]; j++, be++) {
-      b->edge[2 * be] = en[en_start[e] + j];
-      b->edge[2 * be + 1] = en[en_start[e] + j + 1];
-      g->edge_u[2 * be] = eu[en_start[e] + j];
-      g->edge_u[2 * be + 1] = eu[en_start[e] + j + 1];
+      b->edge[2 * be] = en[j];
+      b->edge[2 * be + 1] = en[j + 1];
+      g->edge_u[2 * be] = eu[j];
+      g->edge_u[2 * be + 1] = eu[j + 1];
       b->edge_left[be] = l;
       b->edge_right[be] = r;
       b->edge_seg[be] = a->eseg[e];
     }
   }
-  /* loops */
   int32_t ln = 0;
   for (int32_t l = 0; l < m->nloops; l++) {
     b->loop_start[l] = ln;
     for (int32_t i = m->loop_start[l]; i < m->loop_start[l + 1]; i++) {
       int32_t e = a->loop_edge[i], n = ne[e];
-      for (int32_t j = 0; j < n; j++)
-        b->loop_nodes[ln++] = a->loop_fwd[i] ? en[en_start[e] + j] : en[en_start[e] + n - j];
+      const int32_t *en = w->en + w->en_start[e];
+      for (int32_t j = 0; j < n; j++) b->loop_nodes[ln++] = a->loop_fwd[i] ? en[j] : en[n - j];
     }
   }
   b->loop_start[m->nloops] = ln;
-  free(en); free(eu); free(sj); free(uj);
-  free(pnode); free(en_start); free(loop_dom);
+}
+
+aq_status aq_discretise_nodes(const aq_model *m, const aq_ganalysis *a, const int32_t *ne,
+                              aq_boundary *b) {
+  dwork w;
+  memset(&w, 0, sizeof w);
+  if (!number_nodes(m, a, ne, &w, b) || !alloc_nodes(m, a, ne, &w, b)) {
+    dwork_free(&w);
+    return AQ_ERR_NOMEM;
+  }
+  fixed_nodes(m, &w, b);
+  segment_nodes(a, ne, &w, b);
+  edges_and_loops(m, a, ne, &w, b);
+  dwork_free(&w);
   return AQ_OK;
-nomem:
-  free(pnode); free(en_start); free(loop_dom);
-  return AQ_ERR_NOMEM;
 }
 
 /* ---- crossing check ------------------------------------------------------------ */
