@@ -225,17 +225,13 @@ static int reject(aq_cdt *c) {
   return AQ_INS_REJECT;
 }
 
-int aq_cdt_insert(aq_cdt *c, int32_t ip, int32_t start, int block, double min_dist) {
-  const double *p = c->xy + 2 * ip;
-  int32_t t0 = block == 2 ? start : aq_cdt_locate(c, p, start, block);
-  if (t0 < 0) return AQ_INS_REJECT;
+/* Grow the cavity from t0 through edges whose far triangle's
+ * circumcircle strictly contains p.  0, or -AQ_ERR_NOMEM. */
+static inline int grow_cavity(aq_cdt *c, int32_t t0, const double *p) {
   const int cons = c->constrained;
-  int32_t *tv = c->tv, *tn = c->tn;
+  const int32_t *tv = c->tv, *tn = c->tn;
   uint8_t *tf = c->tf;
   const double *xy = c->xy;
-
-  /* grow the cavity from t0 through edges whose far triangle's
-   * circumcircle strictly contains p */
   c->ncav = 0;
   c->nstk = 0;
   if (!buf_room(&c->cav, &c->cap_cav, 0, 16) || !buf_room(&c->stk, &c->cap_stk, 0, 16))
@@ -264,8 +260,17 @@ int aq_cdt_insert(aq_cdt *c, int32_t ip, int32_t start, int block, double min_di
       }
     }
   }
+  return 0;
+}
 
-  /* boundary of the cavity; every edge must see p strictly on its left */
+/* The cavity's boundary edges into c->ce; every edge must see p strictly
+ * on its left (a constrained one at least min_dist away) and the cavity
+ * must be a disc.  AQ_INS_OK, AQ_INS_REJECT or -AQ_ERR_NOMEM. */
+static inline int cavity_boundary(aq_cdt *c, const double *p, double min_dist) {
+  const int cons = c->constrained;
+  const int32_t *tv = c->tv, *tn = c->tn;
+  const uint8_t *tf = c->tf;
+  const double *xy = c->xy;
   c->nce = 0;
   if (c->cap_ce < c->ncav + 2) {
     int32_t want = 2 * (c->ncav + 2) + 32;
@@ -297,13 +302,16 @@ int aq_cdt_insert(aq_cdt *c, int32_t ip, int32_t start, int block, double min_di
     }
   }
   if (c->nce != c->ncav + 2) return reject(c);
+  return AQ_INS_OK;
+}
 
-  /* retriangulate as a star from p: new triangle k = (a_k, b_k, p) */
+/* Slots for the star's triangles: the cavity's, then new ones.  0, or
+ * -AQ_ERR_NOMEM with the cavity unmarked. */
+static inline int star_slots(aq_cdt *c) {
   if (!buf_room(&c->newt, &c->cap_new, 0, c->nce)) {
     reject(c);
     return -AQ_ERR_NOMEM;
   }
-  int32_t dom = c->tdom[t0];
   for (int32_t i = 0; i < c->ncav; i++) c->newt[i] = c->cav[i];
   for (int32_t i = c->ncav; i < c->nce; i++) {
     int32_t s = new_slot(c);
@@ -317,10 +325,13 @@ int aq_cdt_insert(aq_cdt *c, int32_t ip, int32_t start, int block, double min_di
     }
     c->newt[i] = s;
   }
-  /* arrays may have moved */
-  tv = c->tv;
-  tn = c->tn;
-  tf = c->tf;
+  return 0;
+}
+
+/* Retriangulate the cavity as a star from ip: new triangle k = (a_k, b_k, ip). */
+static inline void star_fill(aq_cdt *c, int32_t ip, int32_t dom) {
+  int32_t *tv = c->tv, *tn = c->tn; /* after star_slots: arrays may have moved */
+  uint8_t *tf = c->tf;
   c->nnew = c->nce;
   c->nlive += c->nce - c->ncav;
   for (int32_t k = 0; k < c->nce; k++) {
@@ -346,6 +357,18 @@ int aq_cdt_insert(aq_cdt *c, int32_t ip, int32_t start, int block, double min_di
   }
   c->vtri[ip] = c->newt[0];
   c->last = c->newt[0];
+}
+
+int aq_cdt_insert(aq_cdt *c, int32_t ip, int32_t start, int block, double min_dist) {
+  const double *p = c->xy + 2 * ip;
+  int32_t t0 = block == 2 ? start : aq_cdt_locate(c, p, start, block);
+  if (t0 < 0) return AQ_INS_REJECT;
+  int r = grow_cavity(c, t0, p);
+  if (r == 0) r = cavity_boundary(c, p, min_dist);
+  if (r != AQ_INS_OK) return r;
+  int32_t dom = c->tdom[t0];
+  if ((r = star_slots(c)) != 0) return r;
+  star_fill(c, ip, dom);
   return AQ_INS_OK;
 }
 

@@ -92,130 +92,126 @@ static aq_status make_output(aq_cdt *c, const aq_boundary *b, aq_mesh2d **out) {
   return AQ_OK;
 }
 
-aq_status aq_tri_mesh_timed(const aq_boundary *b, const aq_tri_opts *opts,
-                            aq_mesh2d **out, aq_diag *d, double times[5]) {
-  aq_tri_opts o = opts ? *opts : aq_tri_opts_default();
-  double tm[5] = {0, 0, 0, 0, 0}, t0 = now_s(), t1;
-  if (!b || !out) return AQ_ERR_ARG;
-  *out = NULL;
-  if (b->nnodes < 3 || b->nedges < 3)
-    return aq_diag_set(d, AQ_ERR_MESH, NULL, 0, "boundary has fewer than 3 nodes or edges");
-  int32_t nw = b->nwells > 0 ? b->nwells : 0;
+/* Seconds since *t0; *t0 becomes now. */
+static double lap(double *t0) {
+  double t1 = now_s(), dt = t1 - *t0;
+  *t0 = t1;
+  return dt;
+}
+
+/* The triangulation's points: boundary nodes, then wells; with a grade,
+ * the model's spacing beside the limited one (the interior is interpolated
+ * from it and limited by the grade, aq_refine.c). */
+static aq_status init_cdt(aq_cdt *c, const aq_boundary *b, int32_t nw) {
   int32_t nfixed = b->nnodes + nw;
   double *xy = malloc(sizeof(double) * 2 * (size_t)nfixed);
   double *hh = malloc(sizeof(double) * (size_t)nfixed);
-  int32_t *order = malloc(sizeof(int32_t) * (size_t)b->nnodes);
-  aq_cdt c;
-  memset(&c, 0, sizeof c);
-  aq_status st = AQ_OK;
-  if (!xy || !hh || !order) {
-    st = AQ_ERR_NOMEM;
-    goto done;
-  }
-  memcpy(xy, b->xy, sizeof(double) * 2 * (size_t)b->nnodes);
-  memcpy(hh, b->spacing, sizeof(double) * (size_t)b->nnodes);
-  for (int32_t w = 0; w < nw; w++) {
-    xy[2 * (b->nnodes + w)] = b->well_xy[2 * w];
-    xy[2 * (b->nnodes + w) + 1] = b->well_xy[2 * w + 1];
-    hh[b->nnodes + w] = b->well_spacing ? b->well_spacing[w] : b->spacing[0];
-  }
-  st = aq_cdt_init(&c, nfixed, xy, hh, nfixed + 16, 2 * nfixed + 16);
-  if (st != AQ_OK) goto done;
-  c.nbnd = b->nnodes;
-  c.nfixed = nfixed;
-  if (b->spacing_grade > 0.0) {
-    /* the model's spacing beside the limited one: the interior is
-     * interpolated from it and limited by the grade (aq_refine.c) */
-    c.grade = b->spacing_grade;
-    c.h0 = malloc(sizeof(double) * (size_t)c.cap_p);
-    if (!c.h0) {
-      st = AQ_ERR_NOMEM;
-      goto done;
+  aq_status st = xy && hh ? AQ_OK : AQ_ERR_NOMEM;
+  if (!st) {
+    memcpy(xy, b->xy, sizeof(double) * 2 * (size_t)b->nnodes);
+    memcpy(hh, b->spacing, sizeof(double) * (size_t)b->nnodes);
+    for (int32_t w = 0; w < nw; w++) {
+      xy[2 * (b->nnodes + w)] = b->well_xy[2 * w];
+      xy[2 * (b->nnodes + w) + 1] = b->well_xy[2 * w + 1];
+      hh[b->nnodes + w] = b->well_spacing ? b->well_spacing[w] : b->spacing[0];
     }
-    memcpy(c.h0, c.h, sizeof(double) * (size_t)c.np);
-    if (b->spacing_model) memcpy(c.h0, b->spacing_model, sizeof(double) * (size_t)b->nnodes);
-    for (int32_t w = 0; w < nw && b->well_spacing_model; w++) c.h0[b->nnodes + w] = b->well_spacing_model[w];
+    st = aq_cdt_init(c, nfixed, xy, hh, nfixed + 16, 2 * nfixed + 16);
   }
+  free(xy);
+  free(hh);
+  if (st != AQ_OK) return st;
+  c->nbnd = b->nnodes;
+  c->nfixed = nfixed;
+  if (b->spacing_grade > 0.0) {
+    c->grade = b->spacing_grade;
+    c->h0 = malloc(sizeof(double) * (size_t)c->cap_p);
+    if (!c->h0) return AQ_ERR_NOMEM;
+    memcpy(c->h0, c->h, sizeof(double) * (size_t)c->np);
+    if (b->spacing_model) memcpy(c->h0, b->spacing_model, sizeof(double) * (size_t)b->nnodes);
+    for (int32_t w = 0; w < nw && b->well_spacing_model; w++) c->h0[b->nnodes + w] = b->well_spacing_model[w];
+  }
+  return AQ_OK;
+}
 
-  /* 1. boundary nodes, Hilbert order, plain Bowyer-Watson */
+/* Boundary nodes in Hilbert order, plain Bowyer-Watson. */
+static aq_status insert_boundary_nodes(aq_cdt *c, const aq_boundary *b, aq_diag *d) {
+  int32_t *order = malloc(sizeof(int32_t) * (size_t)b->nnodes);
+  if (!order) return AQ_ERR_NOMEM;
   for (int32_t i = 0; i < b->nnodes; i++) order[i] = i;
-  st = aq_cdt_hilbert_sort(&c, order, b->nnodes);
-  if (st != AQ_OK) goto done;
-  for (int32_t i = 0; i < b->nnodes; i++) {
-    int r = aq_cdt_insert(&c, order[i], -1, 0, 0.0);
+  aq_status st = aq_cdt_hilbert_sort(c, order, b->nnodes);
+  for (int32_t i = 0; i < b->nnodes && st == AQ_OK; i++) {
+    int r = aq_cdt_insert(c, order[i], -1, 0, 0.0);
     if (r < 0) {
       st = (aq_status)-r;
-      goto done;
-    }
-    if (r == AQ_INS_REJECT) {
+    } else if (r == AQ_INS_REJECT) {
       /* in world coordinates (a hand-filled boundary may leave scale 0) */
       double sc = b->frame_scale > 0.0 ? b->frame_scale : 1.0;
       st = aq_diag_set(d, AQ_ERR_MESH, NULL, 0,
                        "boundary node %d (%.17g, %.17g) duplicates another node",
                        (int)order[i], b->frame_origin[0] + sc * b->xy[2 * order[i]],
                        b->frame_origin[1] + sc * b->xy[2 * order[i] + 1]);
-      goto done;
     }
   }
-  t1 = now_s();
-  tm[0] = t1 - t0;
-  t0 = t1;
+  free(order);
+  return st;
+}
 
-  /* 2. boundary edges, constrained Delaunay, wells, domains */
-  st = aq_cdt_recover(&c, b, d);
-  if (st != AQ_OK) goto done;
-  aq_cdt_lawson(&c, 0);
+/* Boundary edges, constrained Delaunay, wells, domains; each well inside
+ * its own domain. */
+static aq_status recover_boundary(aq_cdt *c, const aq_boundary *b, int32_t nw, aq_diag *d) {
+  aq_status st = aq_cdt_recover(c, b, d);
+  if (st != AQ_OK) return st;
+  aq_cdt_lawson(c, 0);
   for (int32_t w = 0; w < nw; w++) {
-    int r = aq_cdt_insert(&c, b->nnodes + w, -1, 0, 0.0);
-    if (r < 0) {
-      st = (aq_status)-r;
-      goto done;
-    }
-    if (r == AQ_INS_REJECT) {
-      st = aq_diag_set(d, AQ_ERR_MESH, NULL, 0,
-                       "well %d lies on a boundary edge or on another node", (int)w);
-      goto done;
-    }
+    int r = aq_cdt_insert(c, b->nnodes + w, -1, 0, 0.0);
+    if (r < 0) return (aq_status)-r;
+    if (r == AQ_INS_REJECT)
+      return aq_diag_set(d, AQ_ERR_MESH, NULL, 0, "well %d lies on a boundary edge or on another node", (int)w);
   }
-  st = aq_cdt_mark_domains(&c, b, d);
-  if (st != AQ_OK) goto done;
+  st = aq_cdt_mark_domains(c, b, d);
+  if (st != AQ_OK) return st;
   for (int32_t w = 0; w < nw; w++) {
-    int32_t t = c.vtri[b->nnodes + w];
-    if (t < 0 || c.tdom[t] < 0 || (b->well_domain && c.tdom[t] != b->well_domain[w])) {
-      st = aq_diag_set(d, AQ_ERR_MESH, NULL, 0, "well %d is not inside its domain", (int)w);
-      goto done;
-    }
+    int32_t t = c->vtri[b->nnodes + w];
+    if (t < 0 || c->tdom[t] < 0 || (b->well_domain && c->tdom[t] != b->well_domain[w]))
+      return aq_diag_set(d, AQ_ERR_MESH, NULL, 0, "well %d is not inside its domain", (int)w);
   }
-  t1 = now_s();
-  tm[1] = t1 - t0;
-  t0 = t1;
+  return AQ_OK;
+}
 
-  /* 3. interior points */
-  if (o.interior_points) {
-    st = aq_refine_frontal(&c, o.square_points, d);
-    if (st != AQ_OK) goto done;
+aq_status aq_tri_mesh_timed(const aq_boundary *b, const aq_tri_opts *opts,
+                            aq_mesh2d **out, aq_diag *d, double times[5]) {
+  aq_tri_opts o = opts ? *opts : aq_tri_opts_default();
+  double tm[5] = {0, 0, 0, 0, 0}, t0 = now_s();
+  if (!b || !out) return AQ_ERR_ARG;
+  *out = NULL;
+  if (b->nnodes < 3 || b->nedges < 3)
+    return aq_diag_set(d, AQ_ERR_MESH, NULL, 0, "boundary has fewer than 3 nodes or edges");
+  int32_t nw = b->nwells > 0 ? b->nwells : 0;
+  aq_cdt c;
+  memset(&c, 0, sizeof c);
+  aq_status st = init_cdt(&c, b, nw);
+  if (st == AQ_OK) st = insert_boundary_nodes(&c, b, d);
+  if (st == AQ_OK) {
+    tm[0] = lap(&t0);
+    st = recover_boundary(&c, b, nw, d);
   }
-  t1 = now_s();
-  tm[2] = t1 - t0;
-  t0 = t1;
-
-  /* 4. smoothing */
-  /* square mode: smoothing towards equilateral shapes would spoil the
-   * right angles (the quad stage smooths instead) */
-  st = aq_tri_smooth(&c, o.interior_points && !o.square_points ? o.smoothing_passes : 0);
-  if (st != AQ_OK) goto done;
-  t1 = now_s();
-  tm[3] = t1 - t0;
-  t0 = t1;
-
-  st = make_output(&c, b, out);
-  tm[4] = now_s() - t0;
-done:
+  if (st == AQ_OK) {
+    tm[1] = lap(&t0);
+    if (o.interior_points) st = aq_refine_frontal(&c, o.square_points, d);
+  }
+  if (st == AQ_OK) {
+    tm[2] = lap(&t0);
+    /* square mode: smoothing towards equilateral shapes would spoil the
+     * right angles (the quad stage smooths instead) */
+    st = aq_tri_smooth(&c, o.interior_points && !o.square_points ? o.smoothing_passes : 0);
+  }
+  if (st == AQ_OK) {
+    tm[3] = lap(&t0);
+    st = make_output(&c, b, out);
+    tm[4] = lap(&t0);
+  }
   if (st == AQ_ERR_NOMEM) aq_diag_set(d, st, NULL, 0, "out of memory in the triangle mesher");
   aq_cdt_free(&c);
-  free(xy);
-  free(hh);
-  free(order);
   if (times) memcpy(times, tm, sizeof tm);
   return st;
 }
