@@ -170,21 +170,12 @@ static int32_t pinch_node(double *s, int32_t n, double T, unsigned char *thin) {
   return count;
 }
 
-aq_status aq_stack_build(const aq_model *m, const aq_mesh2d *mesh, aq_stack **out,
-                         aq_diag *d) {
-  if (!out) return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "aq_stack_build: out is NULL");
-  *out = NULL;
-  if (!m || !mesh || mesh->nnodes < 0)
-    return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "aq_stack_build: bad argument");
-  aq_status st = check_layer_list(m, d);
-  if (st != AQ_OK) return st;
-
-  int32_t nl = m->nlayers, nn = mesh->nnodes, nsub = 0;
+/* The stack's arrays and its level numbering (each layer's sublayers). */
+static aq_stack *alloc_stack(const aq_model *m, int32_t nn) {
+  int32_t nl = m->nlayers, nsub = 0;
   for (int32_t l = 0; l < nl; l++) nsub += m->layer_sublayers[l];
   aq_stack *k = calloc(1, sizeof *k);
-  double *s = NULL;
-  unsigned char *thin = NULL;
-  if (!k) return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (layer stack)");
+  if (!k) return NULL;
   k->nnodes = nn;
   k->nlayers = nl;
   k->nlevels = nsub + 1;
@@ -193,12 +184,9 @@ aq_status aq_stack_build(const aq_model *m, const aq_mesh2d *mesh, aq_stack **ou
   k->sub_index = malloc(sizeof(int32_t) * (size_t)nsub);
   k->sub_material = malloc(sizeof(int32_t) * (size_t)nsub);
   k->z = aq_big_alloc(sizeof(double) * (size_t)k->nlevels * (size_t)(nn > 0 ? nn : 1));
-  s = malloc(sizeof(double) * (size_t)(nl + 1));
-  thin = malloc((size_t)nl);
-  if (!k->layer_level || !k->sub_layer || !k->sub_index || !k->sub_material || !k->z ||
-      !s || !thin) {
-    st = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (layer stack)");
-    goto fail;
+  if (!k->layer_level || !k->sub_layer || !k->sub_index || !k->sub_material || !k->z) {
+    aq_stack_destroy(k);
+    return NULL;
   }
   for (int32_t l = 0, lev = 0; l < nl; l++) {
     k->layer_level[l] = lev;
@@ -210,56 +198,53 @@ aq_status aq_stack_build(const aq_model *m, const aq_mesh2d *mesh, aq_stack **ou
   }
   k->layer_level[nl] = nsub;
   k->any_raster = aq_layers_any_raster(m);
+  return k;
+}
 
-  /* Evaluate each layer surface into its level's row (level rows of
-   * distinct layers are distinct, so every surface is evaluated once). */
+/* Surface j of the stack: layer j's top, the last layer's bottom for j = nl. */
+static int32_t stack_surface(const aq_model *m, int32_t j) {
+  return j < m->nlayers ? m->layer_top[j] : m->layer_bottom[m->nlayers - 1];
+}
+
+/* Node i's surface elevations s[0..nl]: finite, not crossing (without
+ * min-thickness T < 0) or bottom not above top (with it); then pinched. */
+static aq_status node_column(const aq_model *m, const aq_mesh2d *mesh, aq_stack *k, int32_t i, double T,
+                             double *s, unsigned char *thin, aq_diag *d) {
+  int32_t nl = m->nlayers, nn = k->nnodes;
   for (int32_t j = 0; j <= nl; j++) {
-    int32_t surf = j < nl ? m->layer_top[j] : m->layer_bottom[nl - 1];
-    st = aq_surface_eval(m, surf, mesh, k->z + (size_t)k->layer_level[j] * (size_t)nn, d);
-    if (st != AQ_OK) goto fail;
-  }
-
-  /* Per node: check crossings, clip, pinch, fill the sublayer levels. */
-  double T = m->has_min_thickness ? m->min_thickness : -1.0;
-  if (T >= 0.0 && !(T < INFINITY)) T = INFINITY;
-  for (int32_t i = 0; i < nn; i++) {
-    for (int32_t j = 0; j <= nl; j++) {
-      s[j] = k->z[(size_t)k->layer_level[j] * (size_t)nn + (size_t)i];
-      if (!isfinite(s[j])) {
-        int32_t surf = j < nl ? m->layer_top[j] : m->layer_bottom[nl - 1];
-        st = aq_diag_set(d, AQ_ERR_LAYERS, model_path(m), m->surface_line[surf],
+    s[j] = k->z[(size_t)k->layer_level[j] * (size_t)nn + (size_t)i];
+    if (!isfinite(s[j])) {
+      int32_t surf = stack_surface(m, j);
+      return aq_diag_set(d, AQ_ERR_LAYERS, model_path(m), m->surface_line[surf],
                          "surface '%s': elevation is not finite at (x, y) = (%.9g, %.9g)",
-                         m->surface_name[surf], mesh->xy[2 * (size_t)i],
-                         mesh->xy[2 * (size_t)i + 1]);
-        goto fail;
-      }
+                         m->surface_name[surf], mesh->xy[2 * (size_t)i], mesh->xy[2 * (size_t)i + 1]);
     }
-    if (T < 0.0) {
-      for (int32_t l = 0; l < nl; l++)
-        if (s[l + 1] > s[l]) {
-          st = crossing_error(m, mesh, l, m->layer_top[l], m->layer_bottom[l], i, s[l],
-                              s[l + 1], d);
-          goto fail;
-        }
-    } else if (s[nl] > s[0]) {
-      st = aq_diag_set(d, AQ_ERR_LAYERS, model_path(m), m->layer_line[nl - 1],
+  }
+  if (T < 0.0) {
+    for (int32_t l = 0; l < nl; l++)
+      if (s[l + 1] > s[l])
+        return crossing_error(m, mesh, l, m->layer_top[l], m->layer_bottom[l], i, s[l], s[l + 1], d);
+  } else if (s[nl] > s[0]) {
+    return aq_diag_set(d, AQ_ERR_LAYERS, model_path(m), m->layer_line[nl - 1],
                        "the model's bottom surface '%s' (z = %.9g) lies above its top "
                        "surface '%s' (z = %.9g) at (x, y) = (%.9g, %.9g); min-thickness "
                        "never moves these two",
                        m->surface_name[m->layer_bottom[nl - 1]], s[nl],
                        m->surface_name[m->layer_top[0]], s[0], mesh->xy[2 * (size_t)i],
                        mesh->xy[2 * (size_t)i + 1]);
-      goto fail;
-    }
-    int32_t np = pinch_node(s, nl, T, thin);
-    k->npinched += np;
-    for (int32_t j = 0; j <= nl; j++) {
-      k->z[(size_t)k->layer_level[j] * (size_t)nn + (size_t)i] = s[j];
-      if (j < nl && s[j] == s[j + 1]) k->has_coincident = 1;
-    }
   }
-  /* sublayer levels, row by row (linear between the layer's surfaces) */
-  for (int32_t l = 0; l < nl; l++) {
+  k->npinched += pinch_node(s, nl, T, thin);
+  for (int32_t j = 0; j <= nl; j++) {
+    k->z[(size_t)k->layer_level[j] * (size_t)nn + (size_t)i] = s[j];
+    if (j < nl && s[j] == s[j + 1]) k->has_coincident = 1;
+  }
+  return AQ_OK;
+}
+
+/* Sublayer levels, row by row (linear between the layer's surfaces). */
+static void fill_sublayers(aq_stack *k) {
+  int32_t nn = k->nnodes;
+  for (int32_t l = 0; l < k->nlayers; l++) {
     int32_t l0 = k->layer_level[l], ns = k->layer_level[l + 1] - l0;
     const double *za = k->z + (size_t)l0 * (size_t)nn, *zb = za + (size_t)ns * (size_t)nn;
     for (int32_t j = 1; j < ns; j++) {
@@ -271,22 +256,57 @@ aq_status aq_stack_build(const aq_model *m, const aq_mesh2d *mesh, aq_stack **ou
       }
     }
   }
-  if (!k->has_coincident) { /* sublayer rounding may still make levels meet */
-    for (int32_t lev = 0; lev < nsub && !k->has_coincident; lev++) {
-      const double *za = k->z + (size_t)lev * (size_t)nn, *zb = za + nn;
-      for (int32_t i = 0; i < nn; i++)
-        if (za[i] == zb[i]) { k->has_coincident = 1; break; }
-    }
+  /* sublayer rounding may still make levels meet */
+  for (int32_t lev = 0; lev + 1 < k->nlevels && !k->has_coincident; lev++) {
+    const double *za = k->z + (size_t)lev * (size_t)nn, *zb = za + nn;
+    for (int32_t i = 0; i < nn; i++)
+      if (za[i] == zb[i]) { k->has_coincident = 1; break; }
   }
+}
+
+/* Each layer surface into its level's row (level rows of distinct layers
+ * are distinct, so every surface is evaluated once), then node by node:
+ * check crossings, clip, pinch; then the sublayer levels. */
+static aq_status fill_stack(const aq_model *m, const aq_mesh2d *mesh, aq_stack *k, aq_diag *d) {
+  int32_t nl = m->nlayers, nn = k->nnodes;
+  for (int32_t j = 0; j <= nl; j++) {
+    aq_status st = aq_surface_eval(m, stack_surface(m, j), mesh, k->z + (size_t)k->layer_level[j] * (size_t)nn, d);
+    if (st != AQ_OK) return st;
+  }
+  double *s = malloc(sizeof(double) * (size_t)(nl + 1));
+  unsigned char *thin = malloc((size_t)nl);
+  if (!s || !thin) {
+    free(s);
+    free(thin);
+    return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (layer stack)");
+  }
+  double T = m->has_min_thickness ? m->min_thickness : -1.0;
+  if (T >= 0.0 && !(T < INFINITY)) T = INFINITY;
+  aq_status st = AQ_OK;
+  for (int32_t i = 0; i < nn && st == AQ_OK; i++) st = node_column(m, mesh, k, i, T, s, thin, d);
   free(s);
   free(thin);
+  if (st == AQ_OK) fill_sublayers(k);
+  return st;
+}
+
+aq_status aq_stack_build(const aq_model *m, const aq_mesh2d *mesh, aq_stack **out,
+                         aq_diag *d) {
+  if (!out) return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "aq_stack_build: out is NULL");
+  *out = NULL;
+  if (!m || !mesh || mesh->nnodes < 0)
+    return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "aq_stack_build: bad argument");
+  aq_status st = check_layer_list(m, d);
+  if (st != AQ_OK) return st;
+  aq_stack *k = alloc_stack(m, mesh->nnodes);
+  if (!k) return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (layer stack)");
+  st = fill_stack(m, mesh, k, d);
+  if (st != AQ_OK) {
+    aq_stack_destroy(k);
+    return st;
+  }
   *out = k;
   return AQ_OK;
-fail:
-  free(s);
-  free(thin);
-  aq_stack_destroy(k);
-  return st;
 }
 
 aq_status aq_stack_check(const aq_stack *st, aq_diag *d) {

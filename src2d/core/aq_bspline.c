@@ -195,42 +195,34 @@ void aq_bspline_destroy(aq_bspline *s) {
   free(s);
 }
 
-aq_status aq_bspline_create(const double *xy, int32_t n, int closed, aq_bspline **out) {
-  *out = NULL;
-  if (!xy) return AQ_ERR_ARG;
-  closed = closed ? 1 : 0;
-  if (closed && n >= 2 && xy[0] == xy[2 * (n - 1)] && xy[1] == xy[2 * (n - 1) + 1]) n--;
-  if (n < (closed ? 3 : 2)) return AQ_ERR_ARG;
-  aq_bspline *s = calloc(1, sizeof *s);
-  if (!s) return AQ_ERR_NOMEM;
-  s->closed = closed;
-  s->ndata = n;
-  s->ncp = closed ? n + 3 : n + 2;
-  s->nknots = s->ncp + 4;
-  s->t = malloc(sizeof(double) * (size_t)(n + 1));
-  s->cp = malloc(sizeof(double) * 2 * (size_t)s->ncp);
-  s->knots = malloc(sizeof(double) * (size_t)s->nknots);
-  int32_t nu = closed ? n : s->ncp; /* unknowns */
-  int nrhs = closed ? 4 : 2;         /* closed: x, y and the two Woodbury columns */
-  double *w = malloc(sizeof(double) * (size_t)nu * (size_t)(4 + nrhs));
-  aq_status st = AQ_ERR_NOMEM;
-  if (!s->t || !s->cp || !s->knots || !w) goto fail;
-  double *dl = w, *dg = w + nu, *du = w + 2 * (size_t)nu, *du2 = w + 3 * (size_t)nu;
-  double *b = w + 4 * (size_t)nu;
-  memset(w, 0, sizeof(double) * (size_t)nu * (size_t)(4 + nrhs));
-  st = AQ_ERR_ARG;
-  /* chord-length parameters */
+/* The interpolation system: tridiagonal (dl, dg, du; du2 scratch), the
+ * corners of a closed curve's cyclic matrix, right-hand sides b[nu][nrhs]. */
+typedef struct bsys {
+  double *dl, *dg, *du, *du2, *b;
+  double corner[2];
+  int32_t nu;
+  int nrhs;
+} bsys;
+
+/* Chord-length parameters t[0..n] (t[n]: closed only); 0 when two
+ * consecutive points coincide. */
+static int chord_params(aq_bspline *s, const double *xy, int32_t n) {
   s->t[0] = 0.0;
   for (int32_t i = 1; i <= n; i++) {
-    if (i == n && !closed) break;
+    if (i == n && !s->closed) break;
     int32_t j = i % n;
     double dx = xy[2 * j] - xy[2 * (i - 1)], dy = xy[2 * j + 1] - xy[2 * (i - 1) + 1];
     double d = sqrt(dx * dx + dy * dy);
-    if (!(d > 0.0)) goto fail;
+    if (!(d > 0.0)) return 0;
     s->t[i] = s->t[i - 1] + d;
   }
+  return 1;
+}
+
+/* Knots: periodic (closed) or clamped with the interior parameters (open). */
+static void make_knots(aq_bspline *s, int32_t n) {
   double *U = s->knots;
-  if (closed) {
+  if (s->closed) {
     double T = s->t[n];
     for (int32_t k = 0; k < s->nknots; k++) {
       int32_t j = k - 3;
@@ -250,9 +242,14 @@ aq_status aq_bspline_create(const double *xy, int32_t n, int closed, aq_bspline 
     s->umin = s->t[0];
     s->umax = s->t[n - 1];
   }
-  /* interpolation rows (open: row j+1 for interior points; closed: the
-   * unknown of control point c is column (c - 1) mod n) */
-  double corner[2] = {0.0, 0.0};
+}
+
+/* Interpolation rows (open: row j+1 for interior points; closed: the
+ * unknown of control point c is column (c - 1) mod n), then the natural
+ * ends C'' = 0 (open) or the Woodbury columns e0, e_{n-1} (closed). */
+static aq_status fill_rows(const aq_bspline *s, const double *xy, int32_t n, bsys *y) {
+  const double *U = s->knots;
+  int closed = s->closed, nrhs = y->nrhs;
   for (int32_t i = 0; i < n; i++) {
     double u = s->t[i];
     int32_t k = find_span(s, u);
@@ -260,54 +257,99 @@ aq_status aq_bspline_create(const double *xy, int32_t n, int closed, aq_bspline 
     for (int32_t c = k - 3; c <= k; c++) {
       double v = cdb(U, c, 3, u, 0, k, 0.0);
       int32_t col = closed ? (c % n + n - 1) % n : c;
-      if (!put(dl, dg, du, closed ? corner : NULL, nu, row, col, v)) { st = AQ_ERR_INTERNAL; goto fail; }
+      if (!put(y->dl, y->dg, y->du, closed ? y->corner : NULL, y->nu, row, col, v)) return AQ_ERR_INTERNAL;
     }
-    b[nrhs * row] = xy[2 * i];
-    b[nrhs * row + 1] = xy[2 * i + 1];
+    y->b[nrhs * row] = xy[2 * i];
+    y->b[nrhs * row + 1] = xy[2 * i + 1];
   }
-  if (!closed) { /* natural ends: C'' = 0 */
-    for (int e = 0; e < 2; e++) {
-      double u = e ? s->umax : s->umin;
-      int32_t k = find_span(s, u), row = e ? n : 1;
-      for (int32_t c = k - 3; c <= k; c++)
-        if (!put(dl, dg, du, NULL, nu, row, c, cdb(U, c, 3, u, 2, k, 0.0))) {
-          st = AQ_ERR_INTERNAL;
-          goto fail;
-        }
-    }
-  } else {
-    /* A = T + e0 c0 e_{n-1}^T + e_{n-1} c1 e0^T: solve T [x y z0 z1] =
-     * [bx by e0 e_{n-1}], then x -= Z (I + V^T Z)^-1 V^T x with
-     * V^T x = (c0 x[n-1], c1 x[0]). */
-    b[2] = 1.0;
-    b[nrhs * (n - 1) + 3] = 1.0;
-  }
-  if (!solve_tri(dl, dg, du, du2, b, nu, nrhs)) goto fail;
   if (closed) {
-    const double *z0 = b + nrhs * (size_t)(n - 1), *zf = b; /* rows n-1 and 0 */
-    double m00 = 1.0 + corner[0] * z0[2], m01 = corner[0] * z0[3];
-    double m10 = corner[1] * zf[2], m11 = 1.0 + corner[1] * zf[3];
-    double det = m00 * m11 - m01 * m10;
-    if (!(fabs(det) > 1e-14 * (fabs(m00 * m11) + fabs(m01 * m10)))) goto fail;
-    for (int j = 0; j < 2; j++) {
-      double r0 = corner[0] * z0[j], r1 = corner[1] * zf[j];
-      double y0 = (m11 * r0 - m01 * r1) / det, y1 = (m00 * r1 - m10 * r0) / det;
-      for (int32_t i = 0; i < n; i++)
-        b[nrhs * i + j] -= b[nrhs * i + 2] * y0 + b[nrhs * i + 3] * y1;
+    y->b[2] = 1.0;
+    y->b[nrhs * (n - 1) + 3] = 1.0;
+    return AQ_OK;
+  }
+  for (int e = 0; e < 2; e++) {
+    double u = e ? s->umax : s->umin;
+    int32_t k = find_span(s, u), row = e ? n : 1;
+    for (int32_t c = k - 3; c <= k; c++)
+      if (!put(y->dl, y->dg, y->du, NULL, y->nu, row, c, cdb(U, c, 3, u, 2, k, 0.0))) return AQ_ERR_INTERNAL;
+  }
+  return AQ_OK;
+}
+
+/* A = T + e0 c0 e_{n-1}^T + e_{n-1} c1 e0^T: with T [x y z0 z1] =
+ * [bx by e0 e_{n-1}] solved, x -= Z (I + V^T Z)^-1 V^T x with
+ * V^T x = (c0 x[n-1], c1 x[0]).  0 when I + V^T Z is singular. */
+static int woodbury(bsys *y, int32_t n) {
+  int nrhs = y->nrhs;
+  double *b = y->b;
+  const double *z0 = b + nrhs * (size_t)(n - 1), *zf = b; /* rows n-1 and 0 */
+  double m00 = 1.0 + y->corner[0] * z0[2], m01 = y->corner[0] * z0[3];
+  double m10 = y->corner[1] * zf[2], m11 = 1.0 + y->corner[1] * zf[3];
+  double det = m00 * m11 - m01 * m10;
+  if (!(fabs(det) > 1e-14 * (fabs(m00 * m11) + fabs(m01 * m10)))) return 0;
+  for (int j = 0; j < 2; j++) {
+    double r0 = y->corner[0] * z0[j], r1 = y->corner[1] * zf[j];
+    double y0 = (m11 * r0 - m01 * r1) / det, y1 = (m00 * r1 - m10 * r0) / det;
+    for (int32_t i = 0; i < n; i++)
+      b[nrhs * i + j] -= b[nrhs * i + 2] * y0 + b[nrhs * i + 3] * y1;
+  }
+  return 1;
+}
+
+/* Control points of s from its parameters and knots. */
+static aq_status solve_control_points(aq_bspline *s, const double *xy, int32_t n) {
+  bsys y;
+  y.nu = s->closed ? n : s->ncp;  /* unknowns */
+  y.nrhs = s->closed ? 4 : 2;     /* closed: x, y and the two Woodbury columns */
+  y.corner[0] = y.corner[1] = 0.0;
+  size_t nw = (size_t)y.nu * (size_t)(4 + y.nrhs);
+  double *w = calloc(nw, sizeof(double));
+  if (!w) return AQ_ERR_NOMEM;
+  y.dl = w;
+  y.dg = w + y.nu;
+  y.du = w + 2 * (size_t)y.nu;
+  y.du2 = w + 3 * (size_t)y.nu;
+  y.b = w + 4 * (size_t)y.nu;
+  aq_status st = fill_rows(s, xy, n, &y);
+  if (st == AQ_OK && (!solve_tri(y.dl, y.dg, y.du, y.du2, y.b, y.nu, y.nrhs) || (s->closed && !woodbury(&y, n))))
+    st = AQ_ERR_ARG;
+  if (st == AQ_OK)
+    for (int32_t c = 0; c < s->ncp; c++) {
+      int32_t j = s->closed ? (c % n + n - 1) % n : c;
+      s->cp[2 * c] = y.b[y.nrhs * j];
+      s->cp[2 * c + 1] = y.b[y.nrhs * j + 1];
     }
-  }
-  for (int32_t c = 0; c < s->ncp; c++) {
-    int32_t j = closed ? (c % n + n - 1) % n : c;
-    s->cp[2 * c] = b[nrhs * j];
-    s->cp[2 * c + 1] = b[nrhs * j + 1];
-  }
   free(w);
+  return st;
+}
+
+aq_status aq_bspline_create(const double *xy, int32_t n, int closed, aq_bspline **out) {
+  *out = NULL;
+  if (!xy) return AQ_ERR_ARG;
+  closed = closed ? 1 : 0;
+  if (closed && n >= 2 && xy[0] == xy[2 * (n - 1)] && xy[1] == xy[2 * (n - 1) + 1]) n--;
+  if (n < (closed ? 3 : 2)) return AQ_ERR_ARG;
+  aq_bspline *s = calloc(1, sizeof *s);
+  if (!s) return AQ_ERR_NOMEM;
+  s->closed = closed;
+  s->ndata = n;
+  s->ncp = closed ? n + 3 : n + 2;
+  s->nknots = s->ncp + 4;
+  s->t = malloc(sizeof(double) * (size_t)(n + 1));
+  s->cp = malloc(sizeof(double) * 2 * (size_t)s->ncp);
+  s->knots = malloc(sizeof(double) * (size_t)s->nknots);
+  aq_status st = AQ_ERR_NOMEM;
+  if (s->t && s->cp && s->knots) st = chord_params(s, xy, n) ? AQ_OK : AQ_ERR_ARG;
+  if (st == AQ_OK) {
+    make_knots(s, n);
+    st = solve_control_points(s, xy, n);
+  }
+  if (st != AQ_OK) {
+    aq_bspline_destroy(s);
+    return st;
+  }
   *out = s;
   return AQ_OK;
-fail:
-  free(w);
-  aq_bspline_destroy(s);
-  return st;
 }
 
 /* ---- arc length ---------------------------------------------------------- */

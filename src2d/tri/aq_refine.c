@@ -36,6 +36,12 @@
 /* A new point nearer than this fraction of its spacing to a boundary
  * edge is refused. */
 #define AQ_MIN_DIST_BOUNDARY 0.40
+#define AQ_REFINE_EQUI_AREA 0.4330127
+#define AQ_REFINE_MAX_EST 1.5e9
+#define AQ_REFINE_TRIS_PER_POINT 1.15
+#define AQ_REFINE_POINTS_PER_EST 0.6
+#define AQ_REFINE_MAX_POINTS_PER_EST 4.0
+#define AQ_SQUARE_NEAR_VERTEX 0.55
 
 /* The front: a FIFO ring of (triangle, stamp).  Points are created next
  * to the triangle that asked for them, so serving the front in order of
@@ -318,6 +324,71 @@ static double interp_h(const aq_cdt *c, const aq_hgrid *g, int32_t t, const doub
   return c->h0 ? aq_hgrid_limit(g, c, p, h) : h;
 }
 
+/* Points the refinement will add, about: each domain triangle's area over
+ * that of an equilateral triangle of its mean spacing. */
+static double estimate_points(const aq_cdt *c) {
+  double est = 0;
+  for (int32_t t = 0; t < c->nt; t++) {
+    if (c->tdom[t] < 0 || (c->tf[t] & AQ_TF_DEAD)) continue;
+    const int32_t *v = c->tv + 3 * t;
+    double ar = 0.5 * aq_orient2d_inline(c->xy + 2 * v[0], c->xy + 2 * v[1], c->xy + 2 * v[2]);
+    double h = (c->h[v[0]] + c->h[v[1]] + c->h[v[2]]) / 3.0;
+    est += ar / (AQ_REFINE_EQUI_AREA * h * h);
+  }
+  return est > AQ_REFINE_MAX_EST ? AQ_REFINE_MAX_EST : est;
+}
+
+/* Flag the good triangles and queue the rest; 0 when out of memory. */
+static int init_front(aq_cdt *c, front_queue *hp) {
+  for (int32_t t = 0; t < c->nt; t++) {
+    c->tf[t] &= (uint8_t)~(AQ_TF_ACCEPT | AQ_TF_HEAP);
+    if (c->tdom[t] < 0 || (c->tf[t] & AQ_TF_DEAD)) continue;
+    if (tri_rho2(c, t) < AQ_RHO_ACCEPT * AQ_RHO_ACCEPT) c->tf[t] |= AQ_TF_ACCEPT;
+  }
+  for (int32_t t = 0; t < c->nt; t++)
+    if (!consider(c, hp, t)) return 0;
+  return 1;
+}
+
+/* The new point x for front triangle t and the triangle containing it, or
+ * -1 (t is accepted as it is).  Square placement tries the start, then the
+ * end of the front edge; then the equilateral point.  room: more points
+ * may be added. */
+static inline int32_t place_point(aq_cdt *c, sq_field *F, int square, int32_t t, int room, double x[2],
+                                  double fx[2]) {
+  int32_t tl = -1;
+  for (int which = 0; square && which < 2 && tl < 0 && room; which++) {
+    if (!square_point(c, F, t, which, x, fx)) continue;
+    tl = aq_cdt_locate(c, x, t, 1);
+    if (tl >= 0 && (c->tdom[tl] != c->tdom[t] ||
+                    near_vertex(c, tl, x, AQ_SQUARE_NEAR_VERTEX * c->h[c->tv[3 * t]])))
+      tl = -1;
+  }
+  if (tl >= 0) return tl;
+  if (!room || !frontal_point(c, t, x)) return -1;
+  tl = aq_cdt_locate(c, x, t, 1);
+  return tl < 0 || c->tdom[tl] != c->tdom[t] ? -1 : tl;
+}
+
+/* The triangles the last insertion made: good ones flagged, the others
+ * queued, and so is an accepted one's outer neighbour.  0 when out of memory. */
+static inline int queue_new(aq_cdt *c, front_queue *hp) {
+  for (int32_t k = 0; k < c->nnew; k++) {
+    int32_t s = c->newt[k];
+    if (tri_rho2(c, s) < AQ_RHO_ACCEPT * AQ_RHO_ACCEPT) c->tf[s] |= AQ_TF_ACCEPT;
+  }
+  for (int32_t k = 0; k < c->nnew; k++) {
+    int32_t s = c->newt[k];
+    if (c->tf[s] & AQ_TF_ACCEPT) {
+      int32_t n = c->tn[3 * s];
+      if (n >= 0 && !consider(c, hp, n / 3)) return 0;
+    } else if (!consider(c, hp, s)) {
+      return 0;
+    }
+  }
+  return 1;
+}
+
 aq_status aq_refine_frontal(aq_cdt *c, int square, aq_diag *d) {
   front_queue hp = {NULL, 0, 0, 0};
   sq_field F = {NULL, 0};
@@ -325,28 +396,13 @@ aq_status aq_refine_frontal(aq_cdt *c, int square, aq_diag *d) {
   aq_status st = aq_hgrid_build(&G, c);
   if (st != AQ_OK) return st;
   /* estimate the final size and reserve once */
-  double est = 0;
-  for (int32_t t = 0; t < c->nt; t++) {
-    if (c->tdom[t] < 0 || (c->tf[t] & AQ_TF_DEAD)) continue;
-    const int32_t *v = c->tv + 3 * t;
-    double ar = 0.5 * aq_orient2d_inline(c->xy + 2 * v[0], c->xy + 2 * v[1], c->xy + 2 * v[2]);
-    double h = (c->h[v[0]] + c->h[v[1]] + c->h[v[2]]) / 3.0;
-    est += ar / (0.4330127 * h * h);
-  }
-  if (est > 1.5e9) est = 1.5e9;
-  if (aq_cdt_reserve_tris(c, c->nt + (int32_t)(1.15 * est) + 64) != AQ_OK ||
-      aq_cdt_reserve_points(c, c->np + (int32_t)(0.6 * est) + 64) != AQ_OK)
+  double est = estimate_points(c);
+  if (aq_cdt_reserve_tris(c, c->nt + (int32_t)(AQ_REFINE_TRIS_PER_POINT * est) + 64) != AQ_OK ||
+      aq_cdt_reserve_points(c, c->np + (int32_t)(AQ_REFINE_POINTS_PER_EST * est) + 64) != AQ_OK ||
+      !init_front(c, &hp))
     goto nomem;
 
-  for (int32_t t = 0; t < c->nt; t++) {
-    c->tf[t] &= (uint8_t)~(AQ_TF_ACCEPT | AQ_TF_HEAP);
-    if (c->tdom[t] < 0 || (c->tf[t] & AQ_TF_DEAD)) continue;
-    if (tri_rho2(c, t) < AQ_RHO_ACCEPT * AQ_RHO_ACCEPT) c->tf[t] |= AQ_TF_ACCEPT;
-  }
-  for (int32_t t = 0; t < c->nt; t++)
-    if (!consider(c, &hp, t)) goto nomem;
-
-  int64_t max_points = (int64_t)(4.0 * est) + 10000;
+  int64_t max_points = (int64_t)(AQ_REFINE_MAX_POINTS_PER_EST * est) + 10000;
   int64_t added = 0;
 #ifdef AQ_TRI_STATS
   int64_t npop = 0, nstale = 0, nrej = 0, ncavsum = 0;
@@ -364,28 +420,11 @@ aq_status aq_refine_frontal(aq_cdt *c, int square, aq_diag *d) {
       continue;
     }
     c->tf[t] &= (uint8_t)~AQ_TF_HEAP;
-    double x[2];
-    int32_t tl = -1;
-    /* square placement: start, then end of the front edge; then the
-     * equilateral point */
-    double fx[2] = {1.0, 0.0};
-    for (int which = 0; square && which < 2 && tl < 0 && added < max_points; which++) {
-      if (!square_point(c, &F, t, which, x, fx)) continue;
-      tl = aq_cdt_locate(c, x, t, 1);
-      if (tl >= 0 && (c->tdom[tl] != c->tdom[t] ||
-                      near_vertex(c, tl, x, 0.55 * c->h[c->tv[3 * t]])))
-        tl = -1;
-    }
+    double x[2], fx[2] = {1.0, 0.0};
+    int32_t tl = place_point(c, &F, square, t, added < max_points, x, fx);
     if (tl < 0) {
-      if (added >= max_points || !frontal_point(c, t, x)) {
-        if (!accept_tri(c, &hp, t)) goto nomem;
-        continue;
-      }
-      tl = aq_cdt_locate(c, x, t, 1);
-      if (tl < 0 || c->tdom[tl] != c->tdom[t]) {
-        if (!accept_tri(c, &hp, t)) goto nomem;
-        continue;
-      }
+      if (!accept_tri(c, &hp, t)) goto nomem;
+      continue;
     }
     double h0, h = interp_h(c, &G, tl, x, &h0);
     int32_t ip = aq_cdt_add_point(c, x[0], x[1], h);
@@ -406,19 +445,7 @@ aq_status aq_refine_frontal(aq_cdt *c, int square, aq_diag *d) {
       F.f[2 * ip + 1] = fx[1];
     }
     STAT(ncavsum += c->ncav);
-    for (int32_t k = 0; k < c->nnew; k++) {
-      int32_t s = c->newt[k];
-      if (tri_rho2(c, s) < AQ_RHO_ACCEPT * AQ_RHO_ACCEPT) c->tf[s] |= AQ_TF_ACCEPT;
-    }
-    for (int32_t k = 0; k < c->nnew; k++) {
-      int32_t s = c->newt[k];
-      if (c->tf[s] & AQ_TF_ACCEPT) {
-        int32_t n = c->tn[3 * s];
-        if (n >= 0 && !consider(c, &hp, n / 3)) goto nomem;
-      } else if (!consider(c, &hp, s)) {
-        goto nomem;
-      }
-    }
+    if (!queue_new(c, &hp)) goto nomem;
     /* a square point may leave t standing: t asks again */
     if (!(c->tf[t] & AQ_TF_DEAD) && c->tstamp[t] == it.stamp && !consider(c, &hp, t)) goto nomem;
   }
@@ -426,6 +453,7 @@ aq_status aq_refine_frontal(aq_cdt *c, int square, aq_diag *d) {
   fprintf(stderr, "refine: pops %lld stale %lld added %lld rejected %lld cavity tris %lld\n",
           (long long)npop, (long long)nstale, (long long)added, (long long)nrej, (long long)ncavsum);
 #endif
+#undef STAT
   free(hp.a);
   free(F.f);
   aq_hgrid_free(&G);
