@@ -82,106 +82,154 @@ static void heap_down(hentry *h, int32_t n, int32_t i) {
   }
 }
 
-aq_status aq_parity_control(const aq_model *m, const aq_ganalysis *a, const double *ideal,
-                            int32_t *ne, int32_t *seg_added) {
-  int32_t nl = m->nloops, nv = nl + 1, ns = a->nsegs, out = nl;
-  aq_status st = AQ_ERR_NOMEM;
-  int32_t *adj_start = calloc((size_t)nv + 1, sizeof(int32_t));
-  int32_t *adj = malloc(sizeof(int32_t) * (2 * (size_t)ns + 1));
-  double *cost = malloc(sizeof(double) * ((size_t)ns + 1));
-  int32_t *bedge = malloc(sizeof(int32_t) * ((size_t)ns + 1));
-  double *key = malloc(sizeof(double) * (size_t)nv);
-  int32_t *par = malloc(sizeof(int32_t) * (size_t)nv);
-  int32_t *order = malloc(sizeof(int32_t) * (size_t)nv);
-  int8_t *intree = calloc((size_t)nv, 1);
-  int8_t *odd = calloc((size_t)nv, 1);
-  int8_t *root = calloc((size_t)nv, 1);
-  hentry *heap = malloc(sizeof(hentry) * (2 * (size_t)ns + 1)); /* one push per segment side */
-  if (!adj_start || !adj || !cost || !bedge || !key || !par || !order || !intree || !odd ||
-      !root || !heap)
-    goto done;
-  memset(seg_added, 0, sizeof(int32_t) * (size_t)ns);
-  for (int32_t s = 0; s < ns; s++) {
-    int32_t l = a->seg_loop_l[s], r = a->seg_loop_r[s] >= 0 ? a->seg_loop_r[s] : out;
-    adj_start[l + 1]++;
-    adj_start[r + 1]++;
-    bedge[s] = best_edge(a, ideal, ne, s, &cost[s]);
-    if (r == out) cost[s] *= 0.5;
+/* The loop graph: vertices are the loops and OUTSIDE (index nl), edges
+ * the segments; the spanning forest over it. */
+typedef struct pgraph {
+  int32_t nv, ns, out;
+  int32_t *adj_start, *adj; /* segments at each vertex                  */
+  double *cost;             /* [ns] cost of a parity point on a segment */
+  int32_t *bedge;           /* [ns] model edge that would take it        */
+  double *key;              /* Prim's keys                               */
+  int32_t *par, *order;     /* tree segment to the parent; visit order   */
+  int8_t *intree, *odd, *root;
+  hentry *heap;
+  int32_t norder;
+} pgraph;
+
+static void pgraph_free(pgraph *g) {
+  free(g->adj_start); free(g->adj); free(g->cost); free(g->bedge); free(g->key); free(g->par);
+  free(g->order); free(g->intree); free(g->odd); free(g->root); free(g->heap);
+}
+
+/* The vertex across segment s from v. */
+static int32_t other_side(const aq_ganalysis *a, const pgraph *g, int32_t s, int32_t v) {
+  int32_t l = a->seg_loop_l[s], r = a->seg_loop_r[s] >= 0 ? a->seg_loop_r[s] : g->out;
+  return l == v ? r : l;
+}
+
+static int pgraph_alloc(pgraph *g, int32_t nl, int32_t ns) {
+  size_t nv = (size_t)nl + 1;
+  g->nv = nl + 1;
+  g->ns = ns;
+  g->out = nl;
+  g->adj_start = calloc(nv + 1, sizeof(int32_t));
+  g->adj = malloc(sizeof(int32_t) * (2 * (size_t)ns + 1));
+  g->cost = malloc(sizeof(double) * ((size_t)ns + 1));
+  g->bedge = malloc(sizeof(int32_t) * ((size_t)ns + 1));
+  g->key = malloc(sizeof(double) * nv);
+  g->par = malloc(sizeof(int32_t) * nv);
+  g->order = malloc(sizeof(int32_t) * nv);
+  g->intree = calloc(nv, 1);
+  g->odd = calloc(nv, 1);
+  g->root = calloc(nv, 1);
+  g->heap = malloc(sizeof(hentry) * (2 * (size_t)ns + 1)); /* one push per segment side */
+  return g->adj_start && g->adj && g->cost && g->bedge && g->key && g->par && g->order && g->intree &&
+         g->odd && g->root && g->heap;
+}
+
+/* Adjacency, each segment's cheapest edge (half the cost on the outline),
+ * and the loops' parities from the current counts. */
+static int pgraph_fill(pgraph *g, const aq_model *m, const aq_ganalysis *a, const double *ideal,
+                       const int32_t *ne) {
+  for (int32_t s = 0; s < g->ns; s++) {
+    int32_t l = a->seg_loop_l[s], r = a->seg_loop_r[s] >= 0 ? a->seg_loop_r[s] : g->out;
+    g->adj_start[l + 1]++;
+    g->adj_start[r + 1]++;
+    g->bedge[s] = best_edge(a, ideal, ne, s, &g->cost[s]);
+    if (r == g->out) g->cost[s] *= 0.5;
   }
-  for (int32_t v = 0; v < nv; v++) adj_start[v + 1] += adj_start[v];
-  {
-    int32_t *fill = malloc(sizeof(int32_t) * (size_t)nv);
-    if (!fill) goto done;
-    memcpy(fill, adj_start, sizeof(int32_t) * (size_t)nv);
-    for (int32_t s = 0; s < ns; s++) {
-      int32_t l = a->seg_loop_l[s], r = a->seg_loop_r[s] >= 0 ? a->seg_loop_r[s] : out;
-      adj[fill[l]++] = s;
-      adj[fill[r]++] = s;
-    }
-    free(fill);
+  for (int32_t v = 0; v < g->nv; v++) g->adj_start[v + 1] += g->adj_start[v];
+  int32_t *fill = malloc(sizeof(int32_t) * (size_t)g->nv);
+  if (!fill) return 0;
+  memcpy(fill, g->adj_start, sizeof(int32_t) * (size_t)g->nv);
+  for (int32_t s = 0; s < g->ns; s++) {
+    int32_t l = a->seg_loop_l[s], r = a->seg_loop_r[s] >= 0 ? a->seg_loop_r[s] : g->out;
+    g->adj[fill[l]++] = s;
+    g->adj[fill[r]++] = s;
   }
-  /* loop parities from the current counts */
-  for (int32_t l = 0; l < nl; l++) {
+  free(fill);
+  for (int32_t l = 0; l < m->nloops; l++) {
     int64_t c = 0;
     for (int32_t i = m->loop_start[l]; i < m->loop_start[l + 1]; i++) c += ne[a->loop_edge[i]];
-    odd[l] = (int8_t)(c & 1);
+    g->odd[l] = (int8_t)(c & 1);
   }
-  /* Prim's minimum spanning forest, OUTSIDE first, O(E log E): a binary
-   * heap of (key, vertex) entries with lazy deletion picks the vertex of
-   * least key, ties to the lowest index (as a linear scan would). */
-  for (int32_t v = 0; v < nv; v++) { key[v] = INFINITY; par[v] = -1; }
-  int32_t norder = 0, hn = 0, scan = 0;
-  for (;;) {
-    int32_t v = -1;
-    while (hn > 0 && v < 0) {
-      hentry top = heap[0];
-      heap[0] = heap[--hn];
-      heap_down(heap, hn, 0);
-      if (!intree[top.v] && top.key == key[top.v]) v = top.v;
-    }
-    if (v < 0) { /* start a new component: OUTSIDE, else the first loop left */
-      if (!intree[out]) v = out;
-      else {
-        while (scan < nv && intree[scan]) scan++;
-        if (scan < nv) v = scan;
-      }
-      if (v < 0) break;
-      root[v] = 1;
-    }
-    intree[v] = 1;
-    order[norder++] = v;
-    for (int32_t k = adj_start[v]; k < adj_start[v + 1]; k++) {
-      int32_t s = adj[k];
-      int32_t l = a->seg_loop_l[s], r = a->seg_loop_r[s] >= 0 ? a->seg_loop_r[s] : out;
-      int32_t w = l == v ? r : l;
-      if (!intree[w] && cost[s] < key[w]) {
-        key[w] = cost[s];
-        par[w] = s;
-        heap[hn].key = cost[s];
-        heap[hn].v = w;
-        heap_up(heap, hn++);
+  return 1;
+}
+
+/* The next vertex for the tree: least key from the heap (stale entries
+ * dropped), else the root of a new component: OUTSIDE, else the first
+ * loop left; -1 when all are in. */
+static int32_t next_vertex(pgraph *g, int32_t *hn, int32_t *scan) {
+  while (*hn > 0) {
+    hentry top = g->heap[0];
+    g->heap[0] = g->heap[--*hn];
+    heap_down(g->heap, *hn, 0);
+    if (!g->intree[top.v] && top.key == g->key[top.v]) return top.v;
+  }
+  int32_t v = -1;
+  if (!g->intree[g->out]) v = g->out;
+  else {
+    while (*scan < g->nv && g->intree[*scan]) (*scan)++;
+    if (*scan < g->nv) v = *scan;
+  }
+  if (v >= 0) g->root[v] = 1;
+  return v;
+}
+
+/* Prim's minimum spanning forest, OUTSIDE first, O(E log E): a binary
+ * heap of (key, vertex) entries with lazy deletion picks the vertex of
+ * least key, ties to the lowest index (as a linear scan would). */
+static void spanning_forest(pgraph *g, const aq_ganalysis *a) {
+  for (int32_t v = 0; v < g->nv; v++) { g->key[v] = INFINITY; g->par[v] = -1; }
+  int32_t hn = 0, scan = 0;
+  g->norder = 0;
+  for (int32_t v; (v = next_vertex(g, &hn, &scan)) >= 0;) {
+    g->intree[v] = 1;
+    g->order[g->norder++] = v;
+    for (int32_t k = g->adj_start[v]; k < g->adj_start[v + 1]; k++) {
+      int32_t s = g->adj[k], w = other_side(a, g, s, v);
+      if (!g->intree[w] && g->cost[s] < g->key[w]) {
+        g->key[w] = g->cost[s];
+        g->par[w] = s;
+        g->heap[hn].key = g->cost[s];
+        g->heap[hn].v = w;
+        heap_up(g->heap, hn++);
       }
     }
   }
-  /* leaves first: an odd vertex flips the segment to its parent */
-  for (int32_t i = norder - 1; i >= 0; i--) {
-    int32_t v = order[i];
-    if (root[v]) {
-      if (v != out && odd[v]) { st = AQ_ERR_INTERNAL; goto done; }
+}
+
+/* Leaves first: an odd vertex flips the segment to its parent.  A root
+ * other than OUTSIDE left odd is an internal error. */
+static aq_status flip_to_parents(pgraph *g, const aq_ganalysis *a, int32_t *ne, int32_t *seg_added) {
+  for (int32_t i = g->norder - 1; i >= 0; i--) {
+    int32_t v = g->order[i];
+    if (g->root[v]) {
+      if (v != g->out && g->odd[v]) return AQ_ERR_INTERNAL;
       continue;
     }
-    if (!odd[v]) continue;
-    int32_t s = par[v];
-    int32_t l = a->seg_loop_l[s], r = a->seg_loop_r[s] >= 0 ? a->seg_loop_r[s] : out;
-    int32_t w = l == v ? r : l;
+    if (!g->odd[v]) continue;
+    int32_t s = g->par[v], w = other_side(a, g, s, v);
     seg_added[s] = 1;
-    ne[bedge[s]] += 1;
-    odd[v] = 0;
-    odd[w] ^= 1;
+    ne[g->bedge[s]] += 1;
+    g->odd[v] = 0;
+    g->odd[w] ^= 1;
   }
-  st = AQ_OK;
-done:
-  free(adj_start); free(adj); free(cost); free(bedge); free(key); free(par);
-  free(order); free(intree); free(odd); free(root); free(heap);
+  return AQ_OK;
+}
+
+aq_status aq_parity_control(const aq_model *m, const aq_ganalysis *a, const double *ideal,
+                            int32_t *ne, int32_t *seg_added) {
+  pgraph g;
+  memset(&g, 0, sizeof g);
+  aq_status st = AQ_ERR_NOMEM;
+  if (pgraph_alloc(&g, m->nloops, a->nsegs)) {
+    memset(seg_added, 0, sizeof(int32_t) * (size_t)a->nsegs);
+    if (pgraph_fill(&g, m, a, ideal, ne)) {
+      spanning_forest(&g, a);
+      st = flip_to_parents(&g, a, ne, seg_added);
+    }
+  }
+  pgraph_free(&g);
   return st;
 }
