@@ -9,6 +9,7 @@
 #include <stdint.h>
 
 #include "aq_boundary.h"
+#include "aq_boundary_tuning.h"
 #include "aq_bspline.h"
 #include "aq_model.h"
 
@@ -99,14 +100,6 @@ aq_status aq_parity_control(const aq_model *m, const aq_ganalysis *a,
                             const double *ideal, int32_t *ne,
                             int32_t *seg_added);
 
-/* Feature-size limit (aq_feature.c): the spacing is at most
- * AQ_FS_FACTOR times the local feature size, at least AQ_FS_FLOOR times
- * the model's, and grows by at most AQ_FS_GRADE per unit length. */
-#define AQ_FS_FACTOR 1.0
-#define AQ_FS_FLOOR 1e-3
-#define AQ_FS_GRADE 0.5
-#define AQ_FS_CHANGED 1e-12
-#define AQ_BOUNDARY_CHECK_ON_SEG 1e-6
 
 /* Limit g's spacing to the local feature size (fills g->lim_start,
  * lim_s, lim_h, point_h) and well_spacing[m->nwells] (In/Out, may be

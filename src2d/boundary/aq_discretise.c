@@ -74,7 +74,7 @@ aq_status aq_bgeom_build(const aq_model *m, const aq_ganalysis *a, aq_bspline **
 
 /* Integral of 1/h over length L with h linear from ha to hb. */
 static double inv_integral(double L, double ha, double hb) {
-  if (fabs(hb - ha) <= 1e-12 * ha) return L / (0.5 * (ha + hb));
+  if (fabs(hb - ha) <= AQ_SPACING_CONSTANT_REL * ha) return L / (0.5 * (ha + hb));
   return L * log(hb / ha) / (hb - ha);
 }
 
@@ -196,7 +196,7 @@ static void limited_positions(const aq_bgeom *g, int32_t i, int32_t n, double *s
     }
     double l = s[j + 1] - s[j], ha = h[j], hb = h[j + 1], r = F - F0;
     double x;
-    if (fabs(hb - ha) <= 1e-12 * ha) x = r * 0.5 * (ha + hb);
+    if (fabs(hb - ha) <= AQ_SPACING_CONSTANT_REL * ha) x = r * 0.5 * (ha + hb);
     else x = (ha * exp(r * (hb - ha) / l) - ha) * l / (hb - ha);
     if (x > l) x = l;
     if (x < 0.0) x = 0.0;
@@ -210,7 +210,7 @@ static void piece_positions(double L, double ha, double hb, int32_t n, double *s
   double I = inv_integral(L, ha, hb);
   for (int32_t j = 1; j < n; j++) {
     double F = I * (double)j / (double)n;
-    if (fabs(hb - ha) <= 1e-12 * ha) sj[j] = L * (double)j / (double)n;
+    if (fabs(hb - ha) <= AQ_SPACING_CONSTANT_REL * ha) sj[j] = L * (double)j / (double)n;
     else sj[j] = (ha * exp(F * (hb - ha) / L) - ha) * L / (hb - ha);
   }
 }

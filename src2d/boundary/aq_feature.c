@@ -174,10 +174,6 @@ static int grid_build(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g) {
   return 1;
 }
 
-/* Cosine of the half-angle of the cone around p's tangent line whose
- * points do not count (40 degrees). */
-#define AQ_FS_CONE 0.766044443118978
-
 /* Smallest |q - p| over q on segment [a, b] outside the double cone
  * |d.t| > AQ_FS_CONE |d| around p's tangent t; INFINITY if none. */
 static double seg_dist_outside_cone(const double p[2], const double t[2], const double a[2],
@@ -194,7 +190,7 @@ static double seg_dist_outside_cone(const double p[2], const double t[2], const 
   cand[nc++] = f < 0.0 ? 0.0 : (f > 1.0 ? 1.0 : f);
   cand[nc++] = 0.0;
   cand[nc++] = 1.0;
-  const double sn = 0.642787609686539; /* sin 40 degrees */
+  const double sn = AQ_FS_CONE_SIN;
   for (int k = -1; k <= 1; k += 2) {
     /* line through p along t rotated by +-40 degrees: cross(r, a + f e - p) = 0 */
     double rx = AQ_FS_CONE * t[0] - k * sn * t[1], ry = k * sn * t[0] + AQ_FS_CONE * t[1];
@@ -207,7 +203,7 @@ static double seg_dist_outside_cone(const double p[2], const double t[2], const 
     double qx = a[0] + cand[i] * ex - p[0], qy = a[1] + cand[i] * ey - p[1];
     double d = sqrt(qx * qx + qy * qy);
     /* allowed (with a little slack so the crossings themselves count) */
-    if (fabs(qx * t[0] + qy * t[1]) <= (AQ_FS_CONE + 1e-9) * d && d < best) best = d;
+    if (fabs(qx * t[0] + qy * t[1]) <= (AQ_FS_CONE + AQ_FS_CONE_SLACK) * d && d < best) best = d;
   }
   return best;
 }

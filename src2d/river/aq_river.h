@@ -59,6 +59,7 @@
 
 #include "aq_boundary.h"
 #include "aq_model.h"
+#include "aq_river_tuning.h"
 #include "aq_status.h"
 #include "aq_types.h"
 
@@ -225,7 +226,6 @@ void aq_river_net_destroy(aq_river_net *net);
  * Cost: linear in the net and the mesh, plus one pass over a domain's
  * loops and over the rivers' points per bank corner at a reach end or
  * junction. */
-#define AQ_RIVER_CHECK_BANK 1e-9
 
 /* Figures of one oracle run (Out; all distances relative). */
 typedef struct aq_river_check {

@@ -17,11 +17,6 @@
 #include "aq_coverage_internal.h"
 #include "aq_river.h"
 
-/* Turns below this sine are "straight through" for the banks: the mitre of
- * two nearly parallel offset lines is ill-conditioned, so there the bank
- * may join them anywhere between their feet, up to h (1 - cos turn) off
- * either line (5e-7 h at most). */
-#define STRAIGHT_SIN 1e-3
 
 /* ---------------------------------------------------------------------------
  * What the source model says
@@ -366,7 +361,7 @@ static aq_status check_zero(ctx *c, int32_t r, const int32_t *edge, const int32_
   return AQ_OK;
 }
 
-/* Straight-through slack at inner point v of reach r (STRAIGHT_SIN). */
+/* Straight-through slack at inner point v of reach r (AQ_RIVER_STRAIGHT_SIN). */
 static double straight_slack(const ctx *c, int32_t r, int32_t v, double h) {
   const aq_model *md = c->s->md;
   int32_t k0 = md->river_start[r], n = md->river_start[r + 1] - k0;
@@ -377,7 +372,7 @@ static double straight_slack(const ctx *c, int32_t r, int32_t v, double h) {
   double ux = p[0] - a[0], uy = p[1] - a[1], wx = b[0] - p[0], wy = b[1] - p[1];
   double lu = hypot(ux, uy), lw = hypot(wx, wy);
   double sn = (ux * wy - uy * wx) / (lu * lw), cs = (ux * wx + uy * wy) / (lu * lw);
-  return fabs(sn) < STRAIGHT_SIN && cs > 0 ? h * (1 - cs) : 0;
+  return fabs(sn) < AQ_RIVER_STRAIGHT_SIN && cs > 0 ? h * (1 - cs) : 0;
 }
 
 /* Half width of the reach with a width along source edge p-q, 0 if none. */
@@ -395,7 +390,7 @@ static double edge_half_width(const aq_model *md, int32_t p, int32_t q) {
 /* Where line a + s u meets line b + t w: 1 and x, or 0 when parallel. */
 static int meet(const double *a, const double *u, const double *b, const double *w, double *x) {
   double cr = u[0] * w[1] - u[1] * w[0];
-  if (fabs(cr) < STRAIGHT_SIN) return 0;
+  if (fabs(cr) < AQ_RIVER_STRAIGHT_SIN) return 0;
   double s = ((b[0] - a[0]) * w[1] - (b[1] - a[1]) * w[0]) / cr;
   x[0] = a[0] + s * u[0];
   x[1] = a[1] + s * u[1];

@@ -188,16 +188,16 @@ static aq_status sector_corner(wctx *c, apt *a, int32_t i) {
   double cr = ui[0] * uj[1] - ui[1] * uj[0], dt = ui[0] * uj[0] + ui[1] * uj[1];
   double X[2][2];
   int nx = 0;
-  if (fabs(cr) < 1e-3 && dt < 0) { /* straight through: the two foot points */
+  if (fabs(cr) < AQ_RIVER_STRAIGHT_SIN && dt < 0) { /* straight through: the two foot points */
     X[0][0] = J[0] + hi * ni[0]; X[0][1] = J[1] + hi * ni[1];
     X[1][0] = J[0] + hj * nj[0]; X[1][1] = J[1] + hj * nj[1];
     nx = 2;
-    if (fabs(hi - hj) <= 1e-12 * (hi + hj)) {
+    if (fabs(hi - hj) <= AQ_RIVER_EQUAL_HALF_WIDTH * (hi + hj)) {
       X[0][0] = 0.5 * (X[0][0] + X[1][0]);
       X[0][1] = 0.5 * (X[0][1] + X[1][1]);
       nx = 1;
     }
-  } else if (fabs(cr) < 1e-9) {
+  } else if (fabs(cr) < AQ_RIVER_OVERLAP_SIN) {
     return aq_diag_set(c->d, AQ_ERR_GEOMETRY, m->path, m->river_line[owner],
                        "river '%s': edges at point %d overlap", rname(c, owner), (int)m->point_id[a->p]);
   } else {

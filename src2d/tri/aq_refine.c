@@ -30,18 +30,8 @@
 
 #include "aq_predicates.h"
 #include "aq_tri_internal.h"
+#include "aq_tri_tuning.h"
 
-/* A triangle is accepted when R * sqrt(3) / h < AQ_RHO_ACCEPT. */
-#define AQ_RHO_ACCEPT 1.40
-/* A new point nearer than this fraction of its spacing to a boundary
- * edge is refused. */
-#define AQ_MIN_DIST_BOUNDARY 0.40
-#define AQ_REFINE_EQUI_AREA 0.4330127
-#define AQ_REFINE_MAX_EST 1.5e9
-#define AQ_REFINE_TRIS_PER_POINT 1.15
-#define AQ_REFINE_POINTS_PER_EST 0.6
-#define AQ_REFINE_MAX_POINTS_PER_EST 4.0
-#define AQ_SQUARE_NEAR_VERTEX 0.55
 
 /* The front: a FIFO ring of (triangle, stamp).  Points are created next
  * to the triangle that asked for them, so serving the front in order of
@@ -260,7 +250,7 @@ static int square_point(const aq_cdt *c, const sq_field *F, int32_t t, int which
       if (ax[i][0] * nx + ax[i][1] * ny > ax[k][0] * nx + ax[k][1] * ny) k = i;
     double dn = ax[k][0] * nx + ax[k][1] * ny; /* cos of the angle to the normal */
     double hm = 0.5 * (c->h[ia] + c->h[ib]);
-    if (dn > 0.92388) { /* within 22.5 degrees: the edge runs along an axis */
+    if (dn > AQ_SQUARE_AXIS_COS) { /* within 22.5 degrees: the edge runs along an axis */
       const double *o = which == 0 ? a : b;
       x[0] = o[0] + hm * ax[k][0];
       x[1] = o[1] + hm * ax[k][1];

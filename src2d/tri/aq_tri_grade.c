@@ -25,6 +25,7 @@
 #include <stdlib.h>
 
 #include "aq_tri_internal.h"
+#include "aq_tri_tuning.h"
 
 static int32_t gcell(double v, double lo, double cs, int32_t n) {
   double c = (v - lo) / cs;
@@ -49,7 +50,7 @@ aq_status aq_hgrid_build(aq_hgrid *g, const aq_cdt *c) {
   double X0 = INFINITY, X1 = -INFINITY, Y0 = INFINITY, Y1 = -INFINITY;
   int32_t n = 0;
   for (int32_t v = 0; v < c->nfixed; v++) {
-    if (!(c->h[v] < c->h0[v] * (1.0 - 1e-9))) continue;
+    if (!(c->h[v] < c->h0[v] * (1.0 - AQ_GRADE_LOWERED))) continue;
     n++;
     X0 = fmin(X0, c->xy[2 * v]); X1 = fmax(X1, c->xy[2 * v]);
     Y0 = fmin(Y0, c->xy[2 * v + 1]); Y1 = fmax(Y1, c->xy[2 * v + 1]);
@@ -73,7 +74,7 @@ aq_status aq_hgrid_build(aq_hgrid *g, const aq_cdt *c) {
   if (!g->cstart || !g->node) { aq_hgrid_free(g); return AQ_ERR_NOMEM; }
   for (int pass = 0; pass < 2; pass++) {
     for (int32_t v = 0; v < c->nfixed; v++) {
-      if (!(c->h[v] < c->h0[v] * (1.0 - 1e-9))) continue;
+      if (!(c->h[v] < c->h0[v] * (1.0 - AQ_GRADE_LOWERED))) continue;
       size_t k = (size_t)gcell(c->xy[2 * v + 1], Y0, cs, g->ny) * (size_t)g->nx +
                  (size_t)gcell(c->xy[2 * v], X0, cs, g->nx);
       if (pass == 0) g->cstart[k + 1]++;

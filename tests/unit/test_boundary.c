@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "aq_boundary.h"
+#include "aq_boundary_tuning.h"
 #include "aq_model.h"
 #include "aq_randmodel.h"
 #include "aq_bnd_test.h"
@@ -417,7 +418,15 @@ static void test_big_grid(void) {
   aq_boundary_destroy(b);
 }
 
+/* The tuning header gives the cone as a cosine literal beside its angle in
+ * degrees: the literal must be exactly the double of that cosine. */
+static void test_tuning_degrees(void) {
+  const double pi = 3.14159265358979323846;
+  AQ_CHECK(cos(AQ_FS_CONE_DEG * pi / 180.0) == AQ_FS_CONE);
+}
+
 int main(void) {
+  test_tuning_degrees();
   test_spec();
   test_long_curve();
   test_big_grid();

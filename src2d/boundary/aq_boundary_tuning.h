@@ -1,0 +1,38 @@
+/* aq_boundary_tuning.h -- every tuning constant of the boundary stage,
+ * once, with the reason for its value (docs/tuning.md lists them).
+ * Angles in degrees where the value is an exact function of one
+ * (tests/unit/test_boundary.c checks the double). */
+#ifndef AQ_BOUNDARY_TUNING_H
+#define AQ_BOUNDARY_TUNING_H
+
+/* Feature-size limit (aq_feature.c): the spacing is at most AQ_FS_FACTOR
+ * times the local feature size: one boundary edge across a thin strip. */
+#define AQ_FS_FACTOR 1.0
+/* ... and at least AQ_FS_FLOOR times the model's: a near-touching pair of
+ * edges must not explode the node count. */
+#define AQ_FS_FLOOR 1e-3
+/* ... and grows by at most AQ_FS_GRADE per unit length: out of a thin part
+ * by a factor 1.5 per spacing, smooth for the triangles. */
+#define AQ_FS_GRADE 0.5
+/* Relative margin below which a spacing counts as unchanged by the limit
+ * (rounding of equal values must not make a limited table). */
+#define AQ_FS_CHANGED 1e-12
+/* Half-angle of the cone around a point's tangent line whose points do not
+ * limit its spacing: a chain of gently turning edges is one feature. */
+#define AQ_FS_CONE_DEG 40.0
+/* Its cosine, cos(AQ_FS_CONE_DEG * pi / 180) as a double. */
+#define AQ_FS_CONE 0.766044443118978
+/* Its sine, sin 40 degrees to 15 digits: not the exact double (that is
+ * ...5393), kept as the meshes were made with it. */
+#define AQ_FS_CONE_SIN 0.642787609686539
+/* A point on the cone's edge, within this cosine, counts as outside it
+ * (the cone's edge points are computed with rounding). */
+#define AQ_FS_CONE_SLACK 1e-9
+/* Discretisation: a piece whose end spacings differ by less than this
+ * relative amount has constant spacing (the log formula would cancel). */
+#define AQ_SPACING_CONSTANT_REL 1e-12
+/* Validator: a node may lie this fraction of its spacing off the point its
+ * segment parameter gives (arc-length inversion is iterative). */
+#define AQ_BOUNDARY_CHECK_ON_SEG 1e-6
+
+#endif
