@@ -26,7 +26,7 @@ static void usage(FILE *f) {
           "options:\n"
           "  -o, --output DIR        output folder (created if missing)\n"
           "  --elements quad|tri     final 2D elements (overrides `option elements`)\n"
-          "  --compress lz4|zlib|none  compression of mesh3d.vtu (default lz4)\n"
+          "  --compress lz4|zlib|none  compression of every .vtu (default lz4; zlib for meshio)\n"
           "  --check-volume          compare the 3D mesh volume with TetGen's\n"
           "  --check                 validate the 3D mesh even when it is big (> 2M cells)\n"
           "  --no-parity-control     skip boundary parity control (for testing)\n"
