@@ -5,6 +5,7 @@
 #include "aq_atomic.h"
 #include "aq_json.h"
 #include "aq_report.h"
+#include "aq_vtk.h"
 
 static void write_domain(aq_json *j, const aq_results *r, int32_t dom) {
   const aq_model *m = r->p2d.model;
@@ -52,6 +53,218 @@ static void write_domain(aq_json *j, const aq_results *r, int32_t dom) {
   aq_json_end_object(j);
 }
 
+static void write_boundary(aq_json *j, const aq_results *r) {
+  const aq_boundary *b = r->p2d.bnd;
+  aq_json_key(j, "boundary");
+  aq_json_begin_object(j);
+  aq_spacing_stats st = aq_boundary_spacing_stats(b);
+  aq_json_kv_int(j, "nodes", b->nnodes);
+  aq_json_kv_int(j, "edges", b->nedges);
+  aq_json_kv_int(j, "characteristic_points", b->nchar);
+  aq_json_key(j, "spacing_ratio");
+  aq_json_begin_object(j);
+  aq_json_kv_double(j, "mean", st.mean);
+  aq_json_kv_double(j, "min", st.min);
+  aq_json_kv_double(j, "max", st.max);
+  aq_json_kv_int(j, "edges", st.nedges);
+  aq_json_end_object(j);
+  aq_json_end_object(j);
+}
+
+static void write_mesh2d(aq_json *j, const aq_results *r) {
+  aq_json_key(j, "mesh2d");
+  aq_json_begin_object(j);
+  aq_json_kv_int(j, "nodes", r->p2d.mesh->nnodes);
+  aq_json_kv_int(j, "triangle_mesh_nodes", r->p2d.tri_nodes_total);
+  aq_json_kv_int(j, "triangles", aq_mesh2d_count_tris(r->p2d.mesh, -1));
+  aq_json_kv_int(j, "quads", aq_mesh2d_count_quads(r->p2d.mesh, -1));
+  aq_json_end_object(j);
+}
+
+static void write_coverage(aq_json *j, const aq_results *r) {
+  const aq_coverage *c = &r->p2d.coverage;
+  aq_json_key(j, "coverage");
+  aq_json_begin_object(j);
+  aq_json_kv_string(j, "checked_against",
+                    r->p2d.coverage_of_source ? "model file" : "model with river banks");
+  aq_json_kv_int(j, "boundary_edges_on_model_loops", c->nbound_edges);
+  aq_json_kv_double(j, "area_model", c->union_model);
+  aq_json_kv_double(j, "area_mesh", c->union_mesh);
+  aq_json_kv_double(j, "max_rel_error", c->max_rel_error);
+  aq_json_end_object(j);
+}
+
+/* The volume oracle's figures (aq_layer_volume.h), per layer. */
+static void write_volume_oracle(aq_json *j, const aq_layer_volume *v, const aq_model *md) {
+  aq_json_key(j, "volume_oracle");
+  aq_json_begin_object(j);
+  aq_json_kv_double(j, "expected", v->total_expected);
+  aq_json_kv_double(j, "mesh", v->total_mesh);
+  aq_json_kv_double(j, "rel_error", v->total_rel_error);
+  aq_json_kv_double(j, "max_rel_error", v->max_rel_error);
+  aq_json_key(j, "layers");
+  aq_json_begin_array(j);
+  for (int32_t l = 0; l < v->nlayers; l++) {
+    aq_json_begin_object(j);
+    aq_json_kv_string(j, "name", md->layer_name[l]);
+    if (md->layer_material_domain[l]) aq_json_kv_string(j, "material", "domain");
+    else aq_json_kv_int(j, "material", md->layer_material[l]);
+    aq_json_kv_double(j, "expected", v->expected[l]);
+    aq_json_kv_double(j, "mesh", v->mesh[l]);
+    aq_json_kv_double(j, "rel_error", v->rel_error[l]);
+    aq_json_kv_double(j, "bound_rel", v->expected[l] != 0 ? v->bound[l] / v->expected[l] : 0);
+    aq_json_kv_int(j, "cells", v->mesh_cells[l]);
+    aq_json_end_object(j);
+  }
+  aq_json_end_array(j);
+  aq_json_end_object(j);
+}
+
+static void write_mesh3d(aq_json *j, const aq_results *r) {
+  const aq_mesh3d *m3 = r->p3d.mesh;
+  aq_json_key(j, "mesh3d");
+  aq_json_begin_object(j);
+  aq_json_kv_int(j, "nodes", m3->nnodes);
+  aq_json_kv_int(j, "cells", m3->ncells);
+  aq_json_kv_int(j, "hexahedra", aq_mesh3d_count_type(m3, AQ_VTK_HEXAHEDRON));
+  aq_json_kv_int(j, "wedges", aq_mesh3d_count_type(m3, AQ_VTK_WEDGE));
+  aq_json_kv_int(j, "pyramids", aq_mesh3d_count_type(m3, AQ_VTK_PYRAMID));
+  aq_json_kv_int(j, "tetrahedra", aq_mesh3d_count_type(m3, AQ_VTK_TETRA));
+  aq_json_kv_int(j, "split_columns", m3->nsplit_columns);
+  if (r->p3d.layers.expected) write_volume_oracle(j, &r->p3d.layers, r->p2d.model);
+  aq_json_end_object(j);
+}
+
+/* The TetGen comparison (--check-volume), per material. */
+static void write_volume(aq_json *j, const aq_volume_check *v, double bound) {
+  aq_json_key(j, "volume");
+  aq_json_begin_object(j);
+  aq_json_kv_double(j, "mesh", v->total_mesh);
+  aq_json_kv_double(j, "tetgen", v->total_tetgen);
+  aq_json_kv_double(j, "rel_error", v->total_rel_error);
+  aq_json_kv_double(j, "bound", bound);
+  aq_json_key(j, "materials");
+  aq_json_begin_array(j);
+  for (int32_t i = 0; i < v->nmaterials; i++) {
+    aq_json_begin_object(j);
+    aq_json_kv_int(j, "material", v->material[i]);
+    aq_json_kv_double(j, "mesh", v->mesh_volume[i]);
+    aq_json_kv_double(j, "tetgen", v->tetgen_volume[i]);
+    aq_json_kv_double(j, "rel_error", v->rel_error[i]);
+    aq_json_end_object(j);
+  }
+  aq_json_end_array(j);
+  aq_json_end_object(j);
+}
+
+static void write_seconds(aq_json *j, const aq_results *r) {
+  aq_json_key(j, "seconds");
+  aq_json_begin_object(j);
+  aq_json_kv_double(j, "boundary", r->p2d.t_boundary);
+  aq_json_kv_double(j, "triangles", r->p2d.t_tri);
+  aq_json_kv_double(j, "quads", r->p2d.t_quad);
+  aq_json_kv_double(j, "coverage_check", r->p2d.t_coverage);
+  aq_json_kv_double(j, "layers_3d", r->p3d.t_3d);
+  aq_json_kv_double(j, "layer_volume_check", r->p3d.t_layer_check);
+  aq_json_kv_double(j, "boundary_sets", r->p3d.t_bsets);
+  aq_json_kv_double(j, "volume_check", r->t_volume);
+  aq_json_kv_double(j, "write", r->t_write);
+  aq_json_end_object(j);
+}
+
+/* "materials": material id -> the domains and layers that give it. */
+static void write_material_names(aq_json *j, const aq_model *m) {
+  aq_json_key(j, "materials");
+  aq_json_begin_object(j);
+  for (int pass = 0; pass < 2; pass++) {
+    int32_t n = pass ? m->nlayers : m->ndomains;
+    for (int32_t i = 0; i < n; i++) {
+      if (pass && m->layer_material_domain[i]) continue;
+      int32_t id = pass ? m->layer_material[i] : m->domain_material[i];
+      int seen = 0; /* listed already, under an earlier domain or layer */
+      for (int32_t q = 0; q < 2 && !seen; q++)
+        for (int32_t k = 0; k < (q ? m->nlayers : m->ndomains) && !seen; k++) {
+          if (q > pass || (q == pass && k >= i)) break;
+          if (q && m->layer_material_domain[k]) continue;
+          seen = (q ? m->layer_material[k] : m->domain_material[k]) == id;
+        }
+      if (seen) continue;
+      char key[16];
+      snprintf(key, sizeof key, "%d", (int)id);
+      aq_json_key(j, key);
+      aq_json_begin_array(j);
+      for (int32_t k = 0; k < m->ndomains; k++)
+        if (m->domain_material[k] == id) {
+          char nm[300];
+          snprintf(nm, sizeof nm, "domain %s", m->domain_name[k]);
+          aq_json_string(j, nm);
+        }
+      for (int32_t k = 0; k < m->nlayers; k++)
+        if (!m->layer_material_domain[k] && m->layer_material[k] == id) {
+          char nm[300];
+          snprintf(nm, sizeof nm, "layer %s", m->layer_name[k]);
+          aq_json_string(j, nm);
+        }
+      aq_json_end_array(j);
+    }
+  }
+  aq_json_end_object(j);
+}
+
+/* "names": every id of the output files (MaterialIDs, DomainIDs,
+ * LayerIDs, ReachIDs, WellIDs) with its name in the model file. */
+static void write_names(aq_json *j, const aq_results *r) {
+  const aq_model *m = r->p2d.model;
+  aq_json_key(j, "names");
+  aq_json_begin_object(j);
+  write_material_names(j, m);
+  aq_json_key(j, "domains");
+  aq_json_begin_array(j);
+  for (int32_t i = 0; i < m->ndomains; i++) aq_json_string(j, m->domain_name[i]);
+  aq_json_end_array(j);
+  aq_json_key(j, "layers");
+  aq_json_begin_array(j);
+  for (int32_t i = 0; i < m->nlayers; i++) aq_json_string(j, m->layer_name[i]);
+  aq_json_end_array(j);
+  aq_json_key(j, "reaches");
+  aq_json_begin_array(j);
+  const aq_river_net *n = r->rivers.net;
+  for (int32_t i = 0; n && i < n->nreaches; i++) aq_json_string(j, n->name[i]);
+  aq_json_end_array(j);
+  aq_json_key(j, "wells");
+  aq_json_begin_array(j);
+  for (int32_t w = 0; w < m->nwells; w++) {
+    aq_json_begin_object(j);
+    aq_json_kv_int(j, "point", m->point_id[m->well_pt[w]]);
+    aq_json_kv_double(j, "x", m->point_xy[2 * (size_t)m->well_pt[w]]);
+    aq_json_kv_double(j, "y", m->point_xy[2 * (size_t)m->well_pt[w] + 1]);
+    aq_json_end_object(j);
+  }
+  aq_json_end_array(j);
+  aq_json_end_object(j);
+}
+
+/* "boundary_sets": the boundary meshes written beside mesh3d.vtu. */
+static void write_bsets(aq_json *j, const aq_results *r) {
+  const aq_bsets *b = &r->p3d.bsets;
+  aq_json_key(j, "boundary_sets");
+  aq_json_begin_array(j);
+  for (int32_t i = 0; i < b->nsets; i++) {
+    const aq_bset *t = &b->set[i];
+    char *name = aq_bset_file_name(t, r->p2d.model->domain_name);
+    aq_json_begin_object(j);
+    aq_json_kv_string(j, "file", name ? name : "");
+    aq_json_kv_string(j, "kind", t->kind == AQ_BSET_TOP ? "top" : t->kind == AQ_BSET_BOTTOM ? "bottom" : "lateral");
+    if (t->kind == AQ_BSET_LATERAL) aq_json_kv_string(j, "domain", r->p2d.model->domain_name[t->domain]);
+    aq_json_kv_int(j, "faces", t->nfaces);
+    aq_json_kv_int(j, "nodes", t->nnodes);
+    aq_json_kv_double(j, "area", t->area);
+    aq_json_end_object(j);
+    free(name);
+  }
+  aq_json_end_array(j);
+}
+
 aq_status aq_report_write(const aq_results *r, const char *path, aq_diag *d) {
   aq_atomic a;
   aq_status s = aq_atomic_open(&a, path, d);
@@ -62,111 +275,23 @@ aq_status aq_report_write(const aq_results *r, const char *path, aq_diag *d) {
   aq_json_kv_string(&j, "model", r->source->path);
   aq_json_kv_string(&j, "elements", r->p2d.qstats ? "quad" : "tri");
   aq_json_kv_string(&j, "frame", aq_frame_kind_name(r->p2d.frame.kind));
-  aq_json_key(&j, "boundary");
-  aq_json_begin_object(&j);
-  aq_spacing_stats st = aq_boundary_spacing_stats(r->p2d.bnd);
-  aq_json_kv_int(&j, "nodes", r->p2d.bnd->nnodes);
-  aq_json_kv_int(&j, "edges", r->p2d.bnd->nedges);
-  aq_json_kv_int(&j, "characteristic_points", r->p2d.bnd->nchar);
-  aq_json_key(&j, "spacing_ratio");
-  aq_json_begin_object(&j);
-  aq_json_kv_double(&j, "mean", st.mean);
-  aq_json_kv_double(&j, "min", st.min);
-  aq_json_kv_double(&j, "max", st.max);
-  aq_json_kv_int(&j, "edges", st.nedges);
-  aq_json_end_object(&j);
-  aq_json_end_object(&j);
-  aq_json_key(&j, "mesh2d");
-  aq_json_begin_object(&j);
-  aq_json_kv_int(&j, "nodes", r->p2d.mesh->nnodes);
-  aq_json_kv_int(&j, "triangle_mesh_nodes", r->p2d.tri_nodes_total);
-  aq_json_kv_int(&j, "triangles", aq_mesh2d_count_tris(r->p2d.mesh, -1));
-  aq_json_kv_int(&j, "quads", aq_mesh2d_count_quads(r->p2d.mesh, -1));
-  aq_json_end_object(&j);
+  write_boundary(&j, r);
+  write_mesh2d(&j, r);
   aq_json_key(&j, "domains");
   aq_json_begin_array(&j);
   for (int32_t dom = 0; dom < r->p2d.model->ndomains; dom++) write_domain(&j, r, dom);
   aq_json_end_array(&j);
-  if (r->p2d.coverage.model_area) {
-    aq_json_key(&j, "coverage");
-    aq_json_begin_object(&j);
-    aq_json_kv_string(&j, "checked_against", r->p2d.coverage_of_source ? "model file" : "model with river banks");
-    aq_json_kv_int(&j, "boundary_edges_on_model_loops", r->p2d.coverage.nbound_edges);
-    aq_json_kv_double(&j, "area_model", r->p2d.coverage.union_model);
-    aq_json_kv_double(&j, "area_mesh", r->p2d.coverage.union_mesh);
-    aq_json_kv_double(&j, "max_rel_error", r->p2d.coverage.max_rel_error);
-    aq_json_end_object(&j);
-  }
-  if (r->p3d.mesh) {
-    const aq_mesh3d *m3 = r->p3d.mesh;
-    aq_json_key(&j, "mesh3d");
-    aq_json_begin_object(&j);
-    aq_json_kv_int(&j, "nodes", m3->nnodes);
-    aq_json_kv_int(&j, "cells", m3->ncells);
-    aq_json_kv_int(&j, "hexahedra", aq_mesh3d_count_type(m3, AQ_VTK_HEXAHEDRON));
-    aq_json_kv_int(&j, "wedges", aq_mesh3d_count_type(m3, AQ_VTK_WEDGE));
-    aq_json_kv_int(&j, "pyramids", aq_mesh3d_count_type(m3, AQ_VTK_PYRAMID));
-    aq_json_kv_int(&j, "tetrahedra", aq_mesh3d_count_type(m3, AQ_VTK_TETRA));
-    aq_json_kv_int(&j, "split_columns", m3->nsplit_columns);
-    if (r->p3d.layers.expected) {
-      const aq_layer_volume *v = &r->p3d.layers;
-      const aq_model *md = r->p2d.model;
-      aq_json_key(&j, "volume_oracle");
-      aq_json_begin_object(&j);
-      aq_json_kv_double(&j, "expected", v->total_expected);
-      aq_json_kv_double(&j, "mesh", v->total_mesh);
-      aq_json_kv_double(&j, "rel_error", v->total_rel_error);
-      aq_json_kv_double(&j, "max_rel_error", v->max_rel_error);
-      aq_json_key(&j, "layers");
-      aq_json_begin_array(&j);
-      for (int32_t l = 0; l < v->nlayers; l++) {
-        aq_json_begin_object(&j);
-        aq_json_kv_string(&j, "name", md->layer_name[l]);
-        aq_json_kv_int(&j, "material", md->layer_material[l]);
-        aq_json_kv_double(&j, "expected", v->expected[l]);
-        aq_json_kv_double(&j, "mesh", v->mesh[l]);
-        aq_json_kv_double(&j, "rel_error", v->rel_error[l]);
-        aq_json_kv_double(&j, "bound_rel", v->expected[l] != 0 ? v->bound[l] / v->expected[l] : 0);
-        aq_json_kv_int(&j, "cells", v->mesh_cells[l]);
-        aq_json_end_object(&j);
-      }
-      aq_json_end_array(&j);
-      aq_json_end_object(&j);
-    }
-    aq_json_end_object(&j);
-  }
-  if (r->volume) {
-    const aq_volume_check *v = r->volume;
-    aq_json_key(&j, "volume");
-    aq_json_begin_object(&j);
-    aq_json_kv_double(&j, "mesh", v->total_mesh);
-    aq_json_kv_double(&j, "tetgen", v->total_tetgen);
-    aq_json_kv_double(&j, "rel_error", v->total_rel_error);
-    aq_json_kv_double(&j, "bound", r->volume_bound);
-    aq_json_key(&j, "materials");
-    aq_json_begin_array(&j);
-    for (int32_t i = 0; i < v->nmaterials; i++) {
-      aq_json_begin_object(&j);
-      aq_json_kv_int(&j, "material", v->material[i]);
-      aq_json_kv_double(&j, "mesh", v->mesh_volume[i]);
-      aq_json_kv_double(&j, "tetgen", v->tetgen_volume[i]);
-      aq_json_kv_double(&j, "rel_error", v->rel_error[i]);
-      aq_json_end_object(&j);
-    }
-    aq_json_end_array(&j);
-    aq_json_end_object(&j);
-  }
-  aq_json_key(&j, "seconds");
-  aq_json_begin_object(&j);
-  aq_json_kv_double(&j, "boundary", r->p2d.t_boundary);
-  aq_json_kv_double(&j, "triangles", r->p2d.t_tri);
-  aq_json_kv_double(&j, "quads", r->p2d.t_quad);
-  aq_json_kv_double(&j, "coverage_check", r->p2d.t_coverage);
-  aq_json_kv_double(&j, "layers_3d", r->p3d.t_3d);
-  aq_json_kv_double(&j, "layer_volume_check", r->p3d.t_layer_check);
-  aq_json_kv_double(&j, "volume_check", r->t_volume);
-  aq_json_kv_double(&j, "write", r->t_write);
+  if (r->p2d.coverage.model_area) write_coverage(&j, r);
+  if (r->p3d.mesh) write_mesh3d(&j, r);
+  if (r->volume) write_volume(&j, r->volume, r->volume_bound);
+  write_names(&j, r);
+  if (r->p3d.mesh) write_bsets(&j, r);
+  write_seconds(&j, r);
   aq_json_end_object(&j);
-  aq_json_end_object(&j);
+  s = aq_json_status(&j, path, d);
+  if (s) {
+    aq_atomic_abort(&a);
+    return s;
+  }
   return aq_atomic_commit(&a, d);
 }

@@ -17,16 +17,16 @@ static aq_status nomem(aq_diag *d) {
   return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (volume check)");
 }
 
-/* Grow *p (elements of size sz) to hold n; 0 on failure. */
-static int grow(void **p, int64_t *cap, int64_t n, size_t sz) {
-  if (n <= *cap) return 1;
+/* Grow *p (elements of size sz) to hold n.  AQ_ERR_NOMEM. */
+static aq_status grow(void **p, int64_t *cap, int64_t n, size_t sz) {
+  if (n <= *cap) return AQ_OK;
   int64_t c = *cap ? *cap : 1024;
   while (c < n) c *= 2;
   void *q = realloc(*p, (size_t)c * sz);
-  if (!q) return 0;
+  if (!q) return AQ_ERR_NOMEM;
   *p = q;
   *cap = c;
-  return 1;
+  return AQ_OK;
 }
 
 /* ------------------------------------------------------------------------ */
@@ -77,7 +77,7 @@ static int collect_boundary(void *ctx, int64_t s, int64_t other) {
   aq_region_faces *f = c->f;
   const int32_t *mat = f->m->material;
   if (other >= 0 && mat[s / 6] == mat[other / 6]) return 0;
-  if (!grow((void **)&f->slot, &c->cap, f->n + 2, sizeof(int64_t))) {
+  if (grow((void **)&f->slot, &c->cap, f->n + 2, sizeof(int64_t)) != AQ_OK) {
     c->nomem = 1;
     return 1;
   }
@@ -188,17 +188,22 @@ typedef struct soup {
   int64_t np, nt, cap_p, cap_t;
 } soup;
 
-static int32_t soup_point(soup *S, const double *x) {
-  if (!grow((void **)&S->xyz, &S->cap_p, S->np + 1, 3 * sizeof(double))) return -1;
+/* Append point x; *index gets its number.  AQ_ERR_NOMEM. */
+static aq_status soup_point(soup *S, const double *x, int32_t *index) {
+  if (grow((void **)&S->xyz, &S->cap_p, S->np + 1, 3 * sizeof(double)) != AQ_OK)
+    return AQ_ERR_NOMEM;
   memcpy(S->xyz + 3 * S->np, x, 3 * sizeof(double));
-  return (int32_t)S->np++;
+  *index = (int32_t)S->np++;
+  return AQ_OK;
 }
 
-static int soup_tri(soup *S, int32_t a, int32_t b, int32_t c) {
-  if (!grow((void **)&S->tri, &S->cap_t, S->nt + 1, 3 * sizeof(int32_t))) return 0;
+/* Append triangle (a, b, c).  AQ_ERR_NOMEM. */
+static aq_status soup_tri(soup *S, int32_t a, int32_t b, int32_t c) {
+  if (grow((void **)&S->tri, &S->cap_t, S->nt + 1, 3 * sizeof(int32_t)) != AQ_OK)
+    return AQ_ERR_NOMEM;
   int32_t *t = S->tri + 3 * S->nt++;
   t[0] = a, t[1] = b, t[2] = c;
-  return 1;
+  return AQ_OK;
 }
 
 /* 1 if quad a, b, c, e is not planar to 1e-12 relative to its size. */
@@ -213,30 +218,34 @@ static int nonplanar(const double *a, const double *b, const double *c, const do
   return fabs(triple(u, v, w)) > 1e-12 * s * s * s;
 }
 
-/* One live face as triangles; local[] maps welded nodes to soup points. */
-static int face_tris(const aq_mesh3d *m, const rface *f, int32_t *local, soup *S,
+/* One live face as triangles; local[] maps welded nodes to soup points.
+ * AQ_ERR_NOMEM. */
+static aq_status face_tris(const aq_mesh3d *m, const rface *f, int32_t *local, soup *S,
                      int64_t *nonplanar_count) {
   int32_t q[4];
-  for (int j = 0; j < f->n; j++) {
-    if (local[f->v[j]] < 0) local[f->v[j]] = soup_point(S, m->xyz + 3 * (size_t)f->v[j]);
-    if ((q[j] = local[f->v[j]]) < 0) return 0;
+  aq_status st = AQ_OK;
+  for (int j = 0; j < f->n && st == AQ_OK; j++) {
+    if (local[f->v[j]] < 0) st = soup_point(S, m->xyz + 3 * (size_t)f->v[j], &local[f->v[j]]);
+    q[j] = local[f->v[j]];
   }
+  if (st != AQ_OK) return st;
   if (f->n == 3) return soup_tri(S, q[0], q[1], q[2]);
   const double *a = m->xyz + 3 * (size_t)f->v[0], *b = m->xyz + 3 * (size_t)f->v[1];
   const double *c = m->xyz + 3 * (size_t)f->v[2], *e = m->xyz + 3 * (size_t)f->v[3];
-  if (!nonplanar(a, b, c, e)) /* planar: two triangles are exact */
-    return soup_tri(S, q[0], q[1], q[2]) && soup_tri(S, q[0], q[2], q[3]);
+  if (!nonplanar(a, b, c, e)) { /* planar: two triangles are exact */
+    st = soup_tri(S, q[0], q[1], q[2]);
+    return st == AQ_OK ? soup_tri(S, q[0], q[2], q[3]) : st;
+  }
   (*nonplanar_count)++;
   /* The fan around the vertex average bounds exactly the volume of the
    * bilinear face: with the origin at a, A = b-a, B = e-a, C = a-b+c-e,
    * both fluxes of x equal -det(A, B, C)/4. */
   double mid[3];
   for (int k = 0; k < 3; k++) mid[k] = 0.25 * (a[k] + b[k] + c[k] + e[k]);
-  int32_t ic = soup_point(S, mid);
-  if (ic < 0) return 0;
-  for (int j = 0; j < 4; j++)
-    if (!soup_tri(S, q[j], q[(j + 1) & 3], ic)) return 0;
-  return 1;
+  int32_t ic = -1;
+  st = soup_point(S, mid, &ic);
+  for (int j = 0; j < 4 && st == AQ_OK; j++) st = soup_tri(S, q[j], q[(j + 1) & 3], ic);
+  return st;
 }
 
 /* ------------------------------------------------------------------------ */
@@ -426,7 +435,7 @@ aq_status aq_region_pieces_build(const aq_region_faces *f, int32_t mat, aq_regio
   if (!local) goto oom;
   for (int32_t i = 0; i < m->nnodes; i++) local[i] = -1;
   for (int64_t i = 0; i < nf; i++)
-    if (rf[i].alive && !face_tris(m, &rf[i], local, &S, &p->nonplanar)) goto oom;
+    if (rf[i].alive && face_tris(m, &rf[i], local, &S, &p->nonplanar) != AQ_OK) goto oom;
   if (S.nt >= INT32_MAX / 3 || S.np >= INT32_MAX / 3) {
     st = aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "region surface too large for the volume check");
     goto done;

@@ -8,6 +8,15 @@ void aq_json_init(aq_json *j, FILE *f) {
   j->f = f;
   j->depth = 0;
   j->first[0] = 1;
+  j->misuse = 0;
+}
+
+aq_status aq_json_status(const aq_json *j, const char *path, aq_diag *d) {
+  if (j->misuse || j->depth != 0)
+    return aq_diag_set(d, AQ_ERR_INTERNAL, path, 0,
+                       "JSON writer: containers nested deeper than %d or not closed in order",
+                       AQ_JSON_MAX_DEPTH);
+  return AQ_OK;
 }
 
 static void indent(aq_json *j) {
@@ -25,7 +34,7 @@ static void before_item(aq_json *j) {
   indent(j);
 }
 
-static void put_string(FILE *f, const char *s) {
+void aq_json_put_string(FILE *f, const char *s) {
   fputc('"', f);
   for (const unsigned char *p = (const unsigned char *)(s ? s : ""); *p; p++) {
     switch (*p) {
@@ -44,34 +53,36 @@ static void put_string(FILE *f, const char *s) {
 
 void aq_json_key(aq_json *j, const char *key) {
   before_item(j);
-  put_string(j->f, key);
+  aq_json_put_string(j->f, key);
   fputs(": ", j->f);
   j->first[j->depth] = -1;
 }
 
-static void open(aq_json *j, char c) {
+static void open_container(aq_json *j, char c) {
   before_item(j);
   fputc(c, j->f);
-  if (j->depth < 63) j->depth++;
+  if (j->depth < AQ_JSON_MAX_DEPTH) j->depth++;
+  else j->misuse = 1;
   j->first[j->depth] = 1;
 }
 
-static void close(aq_json *j, char c) {
+static void close_container(aq_json *j, char c) {
   int empty = j->first[j->depth] == 1;
   if (j->depth > 0) j->depth--;
+  else j->misuse = 1;
   if (!empty) indent(j);
   fputc(c, j->f);
   if (j->depth == 0) fputc('\n', j->f);
 }
 
-void aq_json_begin_object(aq_json *j) { open(j, '{'); }
-void aq_json_end_object(aq_json *j) { close(j, '}'); }
-void aq_json_begin_array(aq_json *j) { open(j, '['); }
-void aq_json_end_array(aq_json *j) { close(j, ']'); }
+void aq_json_begin_object(aq_json *j) { open_container(j, '{'); }
+void aq_json_end_object(aq_json *j) { close_container(j, '}'); }
+void aq_json_begin_array(aq_json *j) { open_container(j, '['); }
+void aq_json_end_array(aq_json *j) { close_container(j, ']'); }
 
 void aq_json_string(aq_json *j, const char *s) {
   before_item(j);
-  put_string(j->f, s);
+  aq_json_put_string(j->f, s);
 }
 
 void aq_json_int(aq_json *j, int64_t v) {
