@@ -4,7 +4,16 @@
  * Every double used here is converted to an exact integer multiple of a
  * common power of two (mantissa << shift), and the determinants are
  * computed in fixed-width two's complement integers of 1024 bits, which is
- * enough for the coordinate spans generated below (checked). */
+ * enough for the coordinate spans generated below (checked).
+ *
+ * Properties: orient is positive for counterclockwise and negative for
+ * clockwise; incircle positive inside and negative outside; collinear and
+ * cocircular points give exactly zero; one ulp off the line the sign
+ * follows the exact answer; every sign is right on the near-diagonal grid;
+ * at UTM offsets one ulp decides inside or outside the circle; UTM
+ * coordinates and a million random, mostly degenerate configurations agree
+ * with the reference; the reference catches a naive evaluation and had
+ * room for every case. */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -259,11 +268,15 @@ static void check_incircle(const double a[2], const double b[2], const double c[
 /* ---------------------------------------------------------------------------
  * Hand-made cases
  * ------------------------------------------------------------------------- */
-static void test_basic(void) {
-  double a[2] = {0, 0}, b[2] = {1, 0}, c[2] = {0, 1}, d[2] = {0.25, 0.25};
+static void orient_is_positive_for_counterclockwise_and_negative_for_clockwise(void) {
+  double a[2] = {0, 0}, b[2] = {1, 0}, c[2] = {0, 1};
   AQ_CHECK(aq_orient2d(a, b, c) > 0);
   AQ_CHECK(aq_orient2d(a, c, b) < 0);
   AQ_CHECK(aq_orient2d_exact_sign(a, b, c) == 1);
+}
+
+static void incircle_is_positive_inside_and_negative_outside(void) {
+  double a[2] = {0, 0}, b[2] = {1, 0}, c[2] = {0, 1}, d[2] = {0.25, 0.25};
   AQ_CHECK(aq_incircle(a, b, c, d) > 0);
   AQ_CHECK(aq_incircle(a, c, b, d) < 0);
   double far[2] = {5, 5};
@@ -271,14 +284,23 @@ static void test_basic(void) {
   AQ_CHECK(aq_incircle_exact_sign(a, b, c, far) == -1);
 }
 
-static void test_collinear(void) {
-  /* Exactly collinear, including through non-representable-looking values. */
+/* Exactly collinear, including through non-representable-looking values
+ * and points a few ulps apart along x = y near 0.5. */
+static void collinear_points_give_exactly_zero(void) {
   double a[2] = {0.1, 0.1}, b[2] = {0.2, 0.2}, c[2] = {0.3, 0.3};
   AQ_CHECK(aq_orient2d(a, b, c) == 0);
   AQ_CHECK(aq_orient2d_exact_sign(a, b, c) == 0);
   double p[2] = {1, 2}, q[2] = {3, 6}, r[2] = {-7, -14};
   AQ_CHECK(aq_orient2d(p, q, r) == 0);
-  /* Nudge r by one ulp in y: the sign must follow. */
+  double x0 = 0.5;
+  double x1 = nextafter(x0, 1), x2 = nextafter(x1, 1), x3 = nextafter(x2, 1);
+  double u[2] = {x0, x0}, v[2] = {x1, x1}, w[2] = {x3, x3};
+  AQ_CHECK(aq_orient2d(u, v, w) == 0);
+}
+
+/* A point nudged one ulp off a line: the sign follows the exact answer. */
+static void one_ulp_off_the_line_the_sign_follows_the_exact_answer(void) {
+  double p[2] = {1, 2}, q[2] = {3, 6};
   double r_up[2] = {-7, nextafter(-14.0, 0.0)};   /* above the line */
   double r_dn[2] = {-7, nextafter(-14.0, -INFINITY)};
   AQ_CHECK(sgn(aq_orient2d(p, q, r_up)) == -sgn(aq_orient2d(p, r_up, q)));
@@ -286,16 +308,16 @@ static void test_collinear(void) {
   AQ_CHECK(sgn(aq_orient2d(p, q, r_dn)) == ref_orient(p, q, r_dn));
   AQ_CHECK(sgn(aq_orient2d(p, q, r_up)) == -sgn(aq_orient2d(p, q, r_dn)));
   AQ_CHECK(aq_orient2d(p, q, r_up) != 0);
-  /* Points a few ulps apart along x = y near 0.5. */
   double x0 = 0.5;
   double x1 = nextafter(x0, 1), x2 = nextafter(x1, 1), x3 = nextafter(x2, 1);
-  double u[2] = {x0, x0}, v[2] = {x1, x1}, w[2] = {x3, x3};
-  AQ_CHECK(aq_orient2d(u, v, w) == 0);
-  double w2[2] = {x3, x2};
+  double u[2] = {x0, x0}, v[2] = {x1, x1}, w2[2] = {x3, x2};
   AQ_CHECK(sgn(aq_orient2d(u, v, w2)) == ref_orient(u, v, w2));
   AQ_CHECK(aq_orient2d(u, v, w2) < 0); /* below the diagonal: clockwise */
-  /* The classic failure of naive evaluation: a grid of points near
-   * (0.5, 0.5) tested against the line through (12,12) and (24,24). */
+}
+
+/* The classic failure of naive evaluation: a grid of points near
+ * (0.5, 0.5) tested against the line through (12,12) and (24,24). */
+static void every_sign_is_right_on_the_near_diagonal_grid(void) {
   double l0[2] = {12, 12}, l1[2] = {24, 24};
   int bad = 0;
   for (int i = 0; i < 64; i++)
@@ -308,18 +330,22 @@ static void test_collinear(void) {
   AQ_CHECK_MSG(bad == 0, "%d wrong signs on the near-diagonal grid", bad);
 }
 
-static void test_cocircular(void) {
-  /* A rectangle's corners are cocircular. */
+/* A rectangle's corners; integer points on x^2 + y^2 = 25. */
+static void cocircular_points_give_exactly_zero(void) {
   double r0[2] = {0, 0}, r1[2] = {3, 0}, r2[2] = {3, 2}, r3[2] = {0, 2};
   AQ_CHECK(aq_incircle(r0, r1, r2, r3) == 0);
   AQ_CHECK(aq_incircle_exact_sign(r0, r1, r2, r3) == 0);
-  /* Integer points on x^2 + y^2 = 25. */
   double c[][2] = {{5, 0}, {3, 4}, {0, 5}, {-4, 3}, {-5, 0}, {-3, -4}, {4, -3}};
   for (int i = 0; i + 3 < 7; i++) {
     AQ_CHECK(aq_incircle(c[i], c[i + 1], c[i + 2], c[i + 3]) == 0);
     AQ_CHECK(aq_incircle_exact_sign(c[i], c[i + 1], c[i + 2], c[i + 3]) == 0);
   }
-  /* Same circle shifted to UTM-like coordinates and scaled by 2^-10. */
+}
+
+/* The circle of radius 5 shifted to UTM-like coordinates and scaled by
+ * 2^-10: zero, and one ulp decides the side. */
+static void at_utm_offsets_one_ulp_decides_inside_or_outside_the_circle(void) {
+  double c[4][2] = {{5, 0}, {3, 4}, {0, 5}, {-4, 3}};
   double s[4][2];
   for (int i = 0; i < 4; i++) {
     s[i][0] = 500000.0 + ldexp(c[i][0], -10);
@@ -333,8 +359,8 @@ static void test_cocircular(void) {
   AQ_CHECK(aq_incircle(s[0], s[1], s[2], s[3]) < 0);
 }
 
-static void test_large_offsets(void) {
-  /* UTM-like coordinates: 1e6 + multiples of 1e-3 (not exact doubles). */
+/* UTM-like coordinates: 1e6 + multiples of 1e-3 (not exact doubles). */
+static void utm_coordinates_agree_with_the_exact_reference(void) {
   int bad = 0, cases = 0;
   for (int k = 0; k < 20000; k++) {
     double p[4][2];
@@ -358,101 +384,9 @@ static void test_large_offsets(void) {
   AQ_CHECK_MSG(bad == 0, "%d of %d large-offset cases wrong", bad, cases);
 }
 
-/* Lattice points on the circle x^2 + y^2 = 5525 (many of them). */
-static int circle_points(int out[][2]) {
-  int n = 0;
-  for (int x = -75; x <= 75; x++)
-    for (int y = -75; y <= 75; y++)
-      if (x * x + y * y == 5525) { out[n][0] = x; out[n][1] = y; n++; }
-  return n;
-}
-
-static void test_random(void) {
-  int pts[256][2];
-  int npts = circle_points(pts);
-  AQ_CHECK(npts >= 24);
-  const int N = 1000000;
-  int before_o = orient_mismatch, before_i = incircle_mismatch;
-  long zo = orient_zero, zi = incircle_zero;
-  for (int k = 0; k < N; k++) {
-    double p[4][2];
-    int mode = k % 6;
-    if (mode == 0) {
-      /* general position, wildly different scales per coordinate */
-      for (int i = 0; i < 4; i++) {
-        p[i][0] = rnd_exact(-30, 30);
-        p[i][1] = rnd_exact(-30, 30);
-      }
-    } else if (mode == 1) {
-      /* exactly collinear a, b, c (integer lattice), maybe 1 ulp off */
-      int sc = rnd_range(-20, 20);
-      int64_t ax = rnd_int(20), ay = rnd_int(20), dx = rnd_int(8), dy = rnd_int(8);
-      int64_t s = rnd_int(10), t = rnd_int(10);
-      p[0][0] = ldexp((double)ax, sc); p[0][1] = ldexp((double)ay, sc);
-      p[1][0] = ldexp((double)(ax + s * dx), sc); p[1][1] = ldexp((double)(ay + s * dy), sc);
-      p[2][0] = ldexp((double)(ax + t * dx), sc); p[2][1] = ldexp((double)(ay + t * dy), sc);
-      p[3][0] = rnd_exact(sc - 5, sc + 5); p[3][1] = rnd_exact(sc - 5, sc + 5);
-      if (rnd() & 1) perturb(p, 3);
-    } else if (mode == 2) {
-      /* cocircular lattice points on a shifted, scaled circle, maybe 1 ulp off */
-      int sc = rnd_range(-20, 10);
-      double cx = (double)rnd_int(24), cy = (double)rnd_int(24);
-      int off = rnd_range(0, 30);
-      for (int i = 0; i < 4; i++) {
-        int j = (int)(rnd() % (uint64_t)npts);
-        p[i][0] = ldexp(cx, off) + ldexp((double)pts[j][0], sc);
-        p[i][1] = ldexp(cy, off) + ldexp((double)pts[j][1], sc);
-      }
-      if (rnd() & 1) perturb(p, 4);
-    } else if (mode == 3) {
-      /* rectangle corners (cocircular) rotated by the 3-4-5 triangle */
-      int64_t ox = rnd_int(22), oy = rnd_int(22), al = rnd_int(10), be = rnd_int(10);
-      int sc = rnd_range(-25, 5);
-      int64_t q[4][2] = {{ox, oy}, {ox + 3 * al, oy + 4 * al},
-                         {ox + 3 * al - 4 * be, oy + 4 * al + 3 * be}, {ox - 4 * be, oy + 3 * be}};
-      for (int i = 0; i < 4; i++) {
-        p[i][0] = ldexp((double)q[i][0], sc);
-        p[i][1] = ldexp((double)q[i][1], sc);
-      }
-      for (int r = rnd_range(0, 2); r > 0; r--) perturb(p, 4);
-    } else if (mode == 5) {
-      /* collinear on y = s x (s a power of two, so exact) with coordinates
-       * of very different magnitudes: inexact differences; maybe 1 ulp off */
-      static const double slope[] = {1, -1, 2, 0.5, -4, 0.25};
-      double sl = slope[rnd() % 6];
-      for (int i = 0; i < 4; i++) {
-        p[i][0] = rnd_exact(-30, 15);
-        p[i][1] = sl * p[i][0];
-      }
-      if (rnd() & 1) perturb(p, 3);
-    } else {
-      /* tiny triangle far from the origin: inexact differences */
-      double bx = rnd_exact(10, 30), by = rnd_exact(10, 30);
-      for (int i = 0; i < 4; i++) {
-        p[i][0] = bx + rnd_exact(-40, -20);
-        p[i][1] = by + rnd_exact(-40, -20);
-      }
-      if (rnd() & 1) { p[3][0] = p[0][0]; p[3][1] = p[1][1]; }
-    }
-    check_orient(p[0], p[1], p[2]);
-    check_incircle(p[0], p[1], p[2], p[3]);
-  }
-  AQ_CHECK_MSG(orient_mismatch == before_o, "%d orient mismatches", orient_mismatch - before_o);
-  AQ_CHECK_MSG(incircle_mismatch == before_i, "%d incircle mismatches",
-               incircle_mismatch - before_i);
-  /* The generator must really produce degenerate input (the hard part). */
-  printf("random: %ld exactly collinear, %ld exactly cocircular of %d\n", orient_zero - zo,
-         incircle_zero - zi, N);
-  AQ_CHECK(orient_zero - zo > N / 20);
-  AQ_CHECK(incircle_zero - zi > N / 20);
-  AQ_CHECK_MSG(ref_skipped == 0, "%ld cases too wide for the reference", ref_skipped);
-  /* The reference must have had headroom: 16 limbs = 1024 bits. */
-  AQ_CHECK_MSG(max_bits_seen < 64 * BN - 8, "reference used %d bits", max_bits_seen);
-}
-
 /* The reference itself must be able to tell a wrong answer: a plain
  * double evaluation disagrees with it on some near-degenerate input. */
-static void test_reference_discriminates(void) {
+static void the_reference_catches_a_naive_evaluation(void) {
   int naive_wrong = 0;
   for (int i = 0; i < 256 && !naive_wrong; i++)
     for (int j = 0; j < 256 && !naive_wrong; j++) {
@@ -464,13 +398,155 @@ static void test_reference_discriminates(void) {
   AQ_CHECK(naive_wrong);
 }
 
+/* ---------------------------------------------------------------------------
+ * The random sweep: a million configurations, most of them degenerate
+ * ------------------------------------------------------------------------- */
+
+/* Lattice points on the circle x^2 + y^2 = 5525 (many of them). */
+static int circle_points(int out[][2]) {
+  int n = 0;
+  for (int x = -75; x <= 75; x++)
+    for (int y = -75; y <= 75; y++)
+      if (x * x + y * y == 5525) { out[n][0] = x; out[n][1] = y; n++; }
+  return n;
+}
+
+/* General position, wildly different scales per coordinate. */
+static void random_general(double p[4][2]) {
+  for (int i = 0; i < 4; i++) {
+    p[i][0] = rnd_exact(-30, 30);
+    p[i][1] = rnd_exact(-30, 30);
+  }
+}
+
+/* Exactly collinear a, b, c (integer lattice), maybe 1 ulp off. */
+static void random_collinear_lattice(double p[4][2]) {
+  int sc = rnd_range(-20, 20);
+  int64_t ax = rnd_int(20), ay = rnd_int(20), dx = rnd_int(8), dy = rnd_int(8);
+  int64_t s = rnd_int(10), t = rnd_int(10);
+  p[0][0] = ldexp((double)ax, sc); p[0][1] = ldexp((double)ay, sc);
+  p[1][0] = ldexp((double)(ax + s * dx), sc); p[1][1] = ldexp((double)(ay + s * dy), sc);
+  p[2][0] = ldexp((double)(ax + t * dx), sc); p[2][1] = ldexp((double)(ay + t * dy), sc);
+  p[3][0] = rnd_exact(sc - 5, sc + 5); p[3][1] = rnd_exact(sc - 5, sc + 5);
+  if (rnd() & 1) perturb(p, 3);
+}
+
+/* Cocircular lattice points on a shifted, scaled circle, maybe 1 ulp off. */
+static void random_cocircular_lattice(double p[4][2], int (*pts)[2], int npts) {
+  int sc = rnd_range(-20, 10);
+  double cx = (double)rnd_int(24), cy = (double)rnd_int(24);
+  int off = rnd_range(0, 30);
+  for (int i = 0; i < 4; i++) {
+    int j = (int)(rnd() % (uint64_t)npts);
+    p[i][0] = ldexp(cx, off) + ldexp((double)pts[j][0], sc);
+    p[i][1] = ldexp(cy, off) + ldexp((double)pts[j][1], sc);
+  }
+  if (rnd() & 1) perturb(p, 4);
+}
+
+/* Rectangle corners (cocircular) rotated by the 3-4-5 triangle. */
+static void random_rotated_rectangle(double p[4][2]) {
+  int64_t ox = rnd_int(22), oy = rnd_int(22), al = rnd_int(10), be = rnd_int(10);
+  int sc = rnd_range(-25, 5);
+  int64_t q[4][2] = {{ox, oy}, {ox + 3 * al, oy + 4 * al},
+                     {ox + 3 * al - 4 * be, oy + 4 * al + 3 * be}, {ox - 4 * be, oy + 3 * be}};
+  for (int i = 0; i < 4; i++) {
+    p[i][0] = ldexp((double)q[i][0], sc);
+    p[i][1] = ldexp((double)q[i][1], sc);
+  }
+  for (int r = rnd_range(0, 2); r > 0; r--) perturb(p, 4);
+}
+
+/* Tiny triangle far from the origin: inexact differences. */
+static void random_tiny_far_triangle(double p[4][2]) {
+  double bx = rnd_exact(10, 30), by = rnd_exact(10, 30);
+  for (int i = 0; i < 4; i++) {
+    p[i][0] = bx + rnd_exact(-40, -20);
+    p[i][1] = by + rnd_exact(-40, -20);
+  }
+  if (rnd() & 1) { p[3][0] = p[0][0]; p[3][1] = p[1][1]; }
+}
+
+/* Collinear on y = s x (s a power of two, so exact) with coordinates of
+ * very different magnitudes: inexact differences; maybe 1 ulp off. */
+static void random_collinear_power_of_two_slope(double p[4][2]) {
+  static const double slope[] = {1, -1, 2, 0.5, -4, 0.25};
+  double sl = slope[rnd() % 6];
+  for (int i = 0; i < 4; i++) {
+    p[i][0] = rnd_exact(-30, 15);
+    p[i][1] = sl * p[i][0];
+  }
+  if (rnd() & 1) perturb(p, 3);
+}
+
+enum { N_RANDOM = 1000000 };
+
+typedef struct sweep {
+  int orient_mismatches, incircle_mismatches;
+  long collinear, cocircular; /* exactly degenerate configurations */
+} sweep;
+
+/* The six kinds of configuration in turn, each checked by check_orient and
+ * check_incircle. */
+static sweep random_sweep(void) {
+  int pts[256][2];
+  int npts = circle_points(pts);
+  AQ_CHECK(npts >= 24);
+  int before_o = orient_mismatch, before_i = incircle_mismatch;
+  long zo = orient_zero, zi = incircle_zero;
+  for (int k = 0; k < N_RANDOM; k++) {
+    double p[4][2];
+    switch (k % 6) {
+    case 0: random_general(p); break;
+    case 1: random_collinear_lattice(p); break;
+    case 2: random_cocircular_lattice(p, pts, npts); break;
+    case 3: random_rotated_rectangle(p); break;
+    case 5: random_collinear_power_of_two_slope(p); break;
+    default: random_tiny_far_triangle(p); break;
+    }
+    check_orient(p[0], p[1], p[2]);
+    check_incircle(p[0], p[1], p[2], p[3]);
+  }
+  sweep s = {orient_mismatch - before_o, incircle_mismatch - before_i, orient_zero - zo, incircle_zero - zi};
+  printf("random: %ld exactly collinear, %ld exactly cocircular of %d\n", s.collinear, s.cocircular,
+         N_RANDOM);
+  return s;
+}
+
+/* Fast, exact and reference signs agree, and swapping or rotating the
+ * points changes the sign as it must. */
+static void random_configurations_agree_with_the_reference(const sweep *s) {
+  AQ_CHECK_MSG(s->orient_mismatches == 0, "%d orient mismatches", s->orient_mismatches);
+  AQ_CHECK_MSG(s->incircle_mismatches == 0, "%d incircle mismatches", s->incircle_mismatches);
+}
+
+/* The generator must really produce degenerate input (the hard part). */
+static void the_random_configurations_are_often_exactly_degenerate(const sweep *s) {
+  AQ_CHECK(s->collinear > N_RANDOM / 20);
+  AQ_CHECK(s->cocircular > N_RANDOM / 20);
+}
+
+/* No case was too wide for it, and 16 limbs = 1024 bits had headroom. */
+static void the_reference_had_room_for_every_case(void) {
+  AQ_CHECK_MSG(ref_skipped == 0, "%ld cases too wide for the reference", ref_skipped);
+  AQ_CHECK_MSG(max_bits_seen < 64 * BN - 8, "reference used %d bits", max_bits_seen);
+}
+
+/* The order matters: the cases draw from one random sequence. */
 int main(void) {
-  test_basic();
-  test_collinear();
-  test_cocircular();
-  test_large_offsets();
-  test_reference_discriminates();
-  test_random();
+  orient_is_positive_for_counterclockwise_and_negative_for_clockwise();
+  incircle_is_positive_inside_and_negative_outside();
+  collinear_points_give_exactly_zero();
+  one_ulp_off_the_line_the_sign_follows_the_exact_answer();
+  every_sign_is_right_on_the_near_diagonal_grid();
+  cocircular_points_give_exactly_zero();
+  at_utm_offsets_one_ulp_decides_inside_or_outside_the_circle();
+  utm_coordinates_agree_with_the_exact_reference();
+  the_reference_catches_a_naive_evaluation();
+  sweep s = random_sweep();
+  random_configurations_agree_with_the_reference(&s);
+  the_random_configurations_are_often_exactly_degenerate(&s);
+  the_reference_had_room_for_every_case();
   printf("largest reference determinant: %d bits\n", max_bits_seen);
   return aq_test_result("test_predicates");
 }
