@@ -6,6 +6,17 @@
  *   # expect-status: AQ_ERR_GEOMETRY
  *   # expect-line: 7
  *   # expect: crosses
+ *
+ * One function per property: two_domains.aqm has its points, curve,
+ * domains and loops; outer loops are counterclockwise and holes clockwise;
+ * surfaces and layers are read with their values; options not given take
+ * their defaults; points are found by their id; every item remembers its
+ * line; CRLF line ends and trailing comments read the same; the model check
+ * notices a reversed loop and a bad index; the other good files give their
+ * loops, options, wells and rivers; a raster path is resolved against the
+ * model file's folder; a missing file is an I/O error; every bad file is
+ * refused as its header expects; generated models are accepted with the
+ * right orientations; a large model parses, and a crossing in it is found.
  */
 #include <dirent.h>
 #include <math.h>
@@ -46,7 +57,9 @@ static aq_model *read_good(const char *name) {
   return m;
 }
 
-static void check_two_domains(const aq_model *m) {
+/* ---- two_domains.aqm: domain A (curved outline, a hole) around B ---------- */
+
+static void two_domains_has_its_points_curve_domains_and_loops(const aq_model *m) {
   AQ_CHECK(m->npoints == 12);
   AQ_CHECK(m->ncurves == 1 && m->curve_start[1] == 9);
   AQ_CHECK(m->curve_pts[0] == m->curve_pts[8]); /* closed curve */
@@ -54,13 +67,20 @@ static void check_two_domains(const aq_model *m) {
   AQ_CHECK(strcmp(m->domain_name[0], "A") == 0 && strcmp(m->domain_name[1], "B") == 0);
   AQ_CHECK(m->domain_material[0] == 1 && m->domain_material[1] == 2);
   AQ_CHECK(m->domain_loop_start[1] == 2 && m->domain_loop_start[2] == 3);
+}
+
+/* Outer loops counter-clockwise, the hole clockwise; the hole was given
+ * clockwise (9 12 11 10) and is kept as written. */
+static void outer_loops_are_counterclockwise_and_holes_clockwise(const aq_model *m) {
   AQ_CHECK(loop_area2(m, 0) > 0); /* outer CCW */
   AQ_CHECK(loop_area2(m, 1) < 0); /* hole CW    */
   AQ_CHECK(loop_area2(m, 2) > 0); /* B's outer  */
   AQ_CHECK(fabs(loop_area2(m, 1) + loop_area2(m, 2)) < 1e-12); /* hole == B, reversed */
-  /* the hole was given clockwise (9 12 11 10): it is kept as written */
   int32_t h = m->loop_start[1];
   AQ_CHECK(m->point_id[m->loop_pts[h]] == 9 && m->point_id[m->loop_pts[h + 1]] == 12);
+}
+
+static void surfaces_and_layers_are_read_with_their_values(const aq_model *m) {
   AQ_CHECK(m->nsurfaces == 3 && m->surface_kind[0] == AQ_SURF_PLANE);
   AQ_CHECK(m->surface_param[0] == 20 && m->surface_param[1] == 0.1 && m->surface_param[2] == 0);
   AQ_CHECK(m->surface_kind[2] == AQ_SURF_CONSTANT && m->surface_param[6] == -10);
@@ -70,70 +90,96 @@ static void check_two_domains(const aq_model *m) {
   AQ_CHECK(m->layer_top[1] == 1 && m->layer_bottom[1] == 2);
   AQ_CHECK(m->layer_sublayers[0] == 3 && m->layer_sublayers[1] == 2);
   AQ_CHECK(m->layer_material[0] == 1 && m->layer_material[1] == 2);
+}
+
+static void options_not_given_take_their_defaults(const aq_model *m) {
   AQ_CHECK(m->elements == AQ_ELEM_QUAD && !m->has_min_thickness && m->smoothing == -1);
   AQ_CHECK(m->river_nodes == AQ_RIVER_SHARED && !m->fill_rivers);
   AQ_CHECK(m->nrivers == 0 && m->nwells == 0);
+}
+
+static void points_are_found_by_their_id_with_their_spacing(const aq_model *m) {
   AQ_CHECK(aq_model_find_point(m, 12) >= 0 && m->point_id[aq_model_find_point(m, 12)] == 12);
   AQ_CHECK(aq_model_find_point(m, 13) == -1);
   AQ_CHECK(m->point_spacing[aq_model_find_point(m, 3)] == 0.45);
+}
+
+static void every_item_remembers_its_line(const aq_model *m) {
   AQ_CHECK(m->loop_line[0] == 19 && m->domain_line[1] == 21);
 }
 
-static void test_good_files(void) {
+static void check_two_domains(const aq_model *m) {
+  two_domains_has_its_points_curve_domains_and_loops(m);
+  outer_loops_are_counterclockwise_and_holes_clockwise(m);
+  surfaces_and_layers_are_read_with_their_values(m);
+  options_not_given_take_their_defaults(m);
+  points_are_found_by_their_id_with_their_spacing(m);
+  every_item_remembers_its_line(m);
+}
+
+static void two_domains_aqm_reads_into_the_right_model(void) {
   aq_model *m = read_good("two_domains.aqm");
   if (m) {
     check_two_domains(m);
     AQ_CHECK(strstr(m->path, "two_domains.aqm") != NULL);
   }
   aq_model_destroy(m);
+}
 
-  /* the same text with CRLF line ends and extra comments */
+/* The same text with CRLF line ends and a comment at the end of every
+ * line; a string's path is "<string>". */
+static void crlf_line_ends_and_trailing_comments_read_the_same(void) {
   char path[1024];
   snprintf(path, sizeof path, "%s/good/two_domains.aqm", AQ_TEST_DATA);
   char *txt = aq_test_read_file(path);
   AQ_CHECK(txt != NULL);
-  if (txt) {
-    size_t n = strlen(txt);
-    char *crlf = malloc(3 * n + 64), *o = crlf;
-    for (size_t i = 0; i < n; i++) {
-      if (txt[i] == '\n') {
-        memcpy(o, "   # trailing comment\r\n", 23);
-        o += 23;
-      } else {
-        *o++ = txt[i];
-      }
+  if (!txt) return;
+  size_t n = strlen(txt);
+  char *crlf = malloc(3 * n + 64), *o = crlf;
+  for (size_t i = 0; i < n; i++) {
+    if (txt[i] == '\n') {
+      memcpy(o, "   # trailing comment\r\n", 23);
+      o += 23;
+    } else {
+      *o++ = txt[i];
     }
-    *o = '\0';
-    aq_diag d;
-    m = NULL;
-    aq_status s = aq_model_parse(crlf, NULL, &m, &d);
-    AQ_CHECK_MSG(s == AQ_OK, "CRLF: %d: %s", d.line, d.msg);
-    if (m) {
-      check_two_domains(m);
-      AQ_CHECK(strcmp(m->path, "<string>") == 0);
-    }
-    aq_model_destroy(m);
-    free(crlf);
-    free(txt);
   }
-
-  /* aq_model_check notices a broken invariant: a reversed loop, a bad index */
-  m = read_good("two_domains.aqm");
+  *o = '\0';
+  aq_diag d;
+  aq_model *m = NULL;
+  aq_status s = aq_model_parse(crlf, NULL, &m, &d);
+  AQ_CHECK_MSG(s == AQ_OK, "CRLF: %d: %s", d.line, d.msg);
   if (m) {
-    aq_diag d;
-    int32_t s0 = m->loop_start[2], t0 = m->loop_pts[s0 + 1];
-    m->loop_pts[s0 + 1] = m->loop_pts[s0 + 3];
-    m->loop_pts[s0 + 3] = t0;
-    AQ_CHECK(aq_model_check(m, &d) == AQ_ERR_INTERNAL);
-    m->loop_pts[s0 + 3] = m->loop_pts[s0 + 1];
-    m->loop_pts[s0 + 1] = t0;
-    AQ_CHECK(aq_model_check(m, &d) == AQ_OK);
-    m->layer_bottom[0] = 7;
-    AQ_CHECK(aq_model_check(m, &d) == AQ_ERR_INTERNAL);
+    check_two_domains(m);
+    AQ_CHECK(strcmp(m->path, "<string>") == 0);
   }
   aq_model_destroy(m);
+  free(crlf);
+  free(txt);
+}
 
-  m = read_good("grid_2x2.aqm");
+/* Reversed and back: refused, then accepted again. */
+static void model_check_notices_a_reversed_loop(aq_model *m) {
+  aq_diag d;
+  int32_t s0 = m->loop_start[2], t0 = m->loop_pts[s0 + 1];
+  m->loop_pts[s0 + 1] = m->loop_pts[s0 + 3];
+  m->loop_pts[s0 + 3] = t0;
+  AQ_CHECK(aq_model_check(m, &d) == AQ_ERR_INTERNAL);
+  m->loop_pts[s0 + 3] = m->loop_pts[s0 + 1];
+  m->loop_pts[s0 + 1] = t0;
+  AQ_CHECK(aq_model_check(m, &d) == AQ_OK);
+}
+
+static void model_check_notices_a_bad_index(aq_model *m) {
+  aq_diag d;
+  m->layer_bottom[0] = 7;
+  AQ_CHECK(aq_model_check(m, &d) == AQ_ERR_INTERNAL);
+}
+
+/* ---- the other good files ---------------------------------------------------- */
+
+static void grid_2x2_aqm_gives_four_ccw_squares_and_its_options(void) {
+  aq_model *m = read_good("grid_2x2.aqm");
   if (m) {
     AQ_CHECK(m->ndomains == 4 && m->nloops == 4);
     for (int32_t l = 0; l < 4; l++) AQ_CHECK(fabs(loop_area2(m, l) - 2.0) < 1e-12);
@@ -141,8 +187,10 @@ static void test_good_files(void) {
     AQ_CHECK(m->domain_material[3] == 4);
   }
   aq_model_destroy(m);
+}
 
-  m = read_good("two_holes.aqm");
+static void two_holes_aqm_gives_two_cw_holes_and_min_thickness(void) {
+  aq_model *m = read_good("two_holes.aqm");
   if (m) {
     AQ_CHECK(m->ndomains == 1 && m->nloops == 3);
     AQ_CHECK(loop_area2(m, 0) > 0 && loop_area2(m, 1) < 0 && loop_area2(m, 2) < 0);
@@ -150,8 +198,10 @@ static void test_good_files(void) {
     AQ_CHECK(m->has_min_thickness && m->min_thickness == 0.5);
   }
   aq_model_destroy(m);
+}
 
-  m = read_good("wells.aqm");
+static void wells_are_placed_in_the_domain_around_them(void) {
+  aq_model *m = read_good("wells.aqm");
   if (m) {
     AQ_CHECK(m->nwells == 2);
     AQ_CHECK(m->point_id[m->well_pt[0]] == 200 && m->well_domain[0] == 1);
@@ -159,8 +209,10 @@ static void test_good_files(void) {
     AQ_CHECK(m->well_line[0] == 14);
   }
   aq_model_destroy(m);
+}
 
-  m = read_good("river_interface.aqm");
+static void rivers_are_read_with_name_width_points_and_options(void) {
+  aq_model *m = read_good("river_interface.aqm");
   if (m) {
     AQ_CHECK(m->nrivers == 2);
     AQ_CHECK(strcmp(m->river_name[0], "main") == 0 && m->river_width[0] == 2.5);
@@ -173,8 +225,7 @@ static void test_good_files(void) {
   aq_model_destroy(m);
 }
 
-/* A raster path is resolved against the model file's folder. */
-static void test_raster_path(void) {
+static void a_raster_path_is_resolved_against_the_model_files_folder(void) {
   const char *txt = "aqmesh 1\npoint 1 0 0 1\npoint 2 1 0 1\npoint 3 0 1 1\n"
                     "domain D material 1\nloop 1 2 3\nsurface dem raster two_holes.aqm\n";
   char name[1024];
@@ -190,10 +241,16 @@ static void test_raster_path(void) {
     AQ_CHECK(m->surface_path[0] && strcmp(m->surface_path[0], want) == 0);
   }
   aq_model_destroy(m);
-  m = (aq_model *)&d; /* must be reset to NULL on failure */
-  s = aq_model_read(AQ_TEST_DATA "/good/no_such_file.aqm", &m, &d);
+}
+
+static void a_missing_file_is_an_io_error_naming_it_and_leaves_no_model(void) {
+  aq_diag d;
+  aq_model *m = (aq_model *)&d; /* must be reset to NULL on failure */
+  aq_status s = aq_model_read(AQ_TEST_DATA "/good/no_such_file.aqm", &m, &d);
   AQ_CHECK(s == AQ_ERR_IO && m == NULL && strstr(d.file, "no_such_file") != NULL);
 }
+
+/* ---- bad files ------------------------------------------------------------------ */
 
 static int status_of(const char *name) {
   for (int s = 0; s < AQ_STATUS_COUNT; s++) {
@@ -233,16 +290,15 @@ static int by_str(const void *a, const void *b) {
   return strcmp(*(char *const *)a, *(char *const *)b);
 }
 
-static void test_bad_files(void) {
-  char dir[1024];
-  snprintf(dir, sizeof dir, "%s/bad", AQ_TEST_DATA);
+/* The .aqm files in dir, sorted by name (the caller frees each); -1 when
+ * dir cannot be opened. */
+static int list_aqm_files(const char *dir, char **names, int max) {
   DIR *dd = opendir(dir);
   AQ_CHECK(dd != NULL);
-  if (!dd) return;
-  char *names[512];
+  if (!dd) return -1;
   int n = 0;
   struct dirent *de;
-  while ((de = readdir(dd)) && n < 512) {
+  while ((de = readdir(dd)) && n < max) {
     size_t len = strlen(de->d_name);
     if (len > 4 && strcmp(de->d_name + len - 4, ".aqm") == 0) {
       names[n] = malloc(len + 1);
@@ -251,93 +307,51 @@ static void test_bad_files(void) {
   }
   closedir(dd);
   qsort(names, (size_t)n, sizeof names[0], by_str);
+  return n;
+}
+
+/* aq_model_read refuses path with the status, line and message its header
+ * expects, names the file, and leaves *out NULL. */
+static void a_bad_file_is_refused_as_its_header_expects(const char *path, const char *name) {
+  char sub[512];
+  int want_status = -1, want_line = -1;
+  AQ_CHECK_MSG(read_expect(path, &want_status, &want_line, sub, sizeof sub),
+               "%s: missing expect header", name);
+  aq_model *m = (aq_model *)path; /* any non-NULL value: must come back NULL */
+  aq_diag d;
+  aq_status s = aq_model_read(path, &m, &d);
+  AQ_CHECK_MSG((int)s == want_status, "%s: status %s, expected status %d (%s:%d: %s)",
+               name, aq_strerror(s), want_status, d.file, d.line, d.msg);
+  AQ_CHECK_MSG(d.status == s, "%s: diag status", name);
+  AQ_CHECK_MSG(d.line == want_line, "%s: line %d, expected %d (%s)", name, d.line,
+               want_line, d.msg);
+  AQ_CHECK_MSG(strstr(d.msg, sub) != NULL, "%s: message '%s' lacks '%s'", name, d.msg,
+               sub);
+  AQ_CHECK_MSG(strcmp(d.file, path) == 0, "%s: diag file '%s'", name, d.file);
+  AQ_CHECK_MSG(m == NULL, "%s: *out not NULL", name);
+}
+
+/* At least 25 of them, each refused as its header expects. */
+static void every_bad_file_is_refused_with_its_status_line_and_message(void) {
+  char dir[1024];
+  snprintf(dir, sizeof dir, "%s/bad", AQ_TEST_DATA);
+  char *names[512];
+  int n = list_aqm_files(dir, names, 512);
+  if (n < 0) return;
   AQ_CHECK_MSG(n >= 25, "only %d bad inputs", n);
   for (int i = 0; i < n; i++) {
-    char path[1200], sub[512];
-    int want_status = -1, want_line = -1;
+    char path[1200];
     snprintf(path, sizeof path, "%s/%s", dir, names[i]);
-    AQ_CHECK_MSG(read_expect(path, &want_status, &want_line, sub, sizeof sub),
-                 "%s: missing expect header", names[i]);
-    aq_model *m = (aq_model *)path; /* any non-NULL value: must come back NULL */
-    aq_diag d;
-    aq_status s = aq_model_read(path, &m, &d);
-    AQ_CHECK_MSG((int)s == want_status, "%s: status %s, expected status %d (%s:%d: %s)",
-                 names[i], aq_strerror(s), want_status, d.file, d.line, d.msg);
-    AQ_CHECK_MSG(d.status == s, "%s: diag status", names[i]);
-    AQ_CHECK_MSG(d.line == want_line, "%s: line %d, expected %d (%s)", names[i], d.line,
-                 want_line, d.msg);
-    AQ_CHECK_MSG(strstr(d.msg, sub) != NULL, "%s: message '%s' lacks '%s'", names[i], d.msg,
-                 sub);
-    AQ_CHECK_MSG(strcmp(d.file, path) == 0, "%s: diag file '%s'", names[i], d.file);
-    AQ_CHECK_MSG(m == NULL, "%s: *out not NULL", names[i]);
+    a_bad_file_is_refused_as_its_header_expects(path, names[i]);
     free(names[i]);
   }
 }
 
-/* Append " first..last" (consecutive ids) to t. */
-static size_t put_ids(char *t, size_t len, size_t cap, int first, int last) {
-  for (int i = first; i <= last; i++) len += (size_t)snprintf(t + len, cap - len, " %d", i);
-  return len;
-}
-
-/* Two concentric discretised circles: an outer domain with a hole and the
- * domain filling it, about npts points and edges (a scaling check; the time
- * is printed, not asserted). */
-static void test_large(int npts) {
-  int half = npts / 2;
-  size_t cap = (size_t)npts * 64 + 1024, len = 0;
-  char *t = malloc(cap);
-  AQ_CHECK(t != NULL);
-  if (!t) return;
-  len += (size_t)snprintf(t + len, cap - len, "aqmesh 1\n");
-  for (int r = 0; r < 2; r++)
-    for (int i = 0; i < half; i++) {
-      double a = 2 * 3.14159265358979323846 * i / half, rad = r ? 50.0 : 100.0;
-      len += (size_t)snprintf(t + len, cap - len, "point %d %.17g %.17g 0.1\n", r * half + i + 1,
-                              rad * cos(a), rad * sin(a));
-    }
-  len += (size_t)snprintf(t + len, cap - len, "domain outer material 1\nloop");
-  len = put_ids(t, len, cap, 1, half);
-  len += (size_t)snprintf(t + len, cap - len, "\nloop");
-  len = put_ids(t, len, cap, half + 1, 2 * half);
-  len += (size_t)snprintf(t + len, cap - len, "\ndomain inner material 2\nloop");
-  len = put_ids(t, len, cap, half + 1, 2 * half);
-  len += (size_t)snprintf(t + len, cap - len, "\npoint %d 0 0 0.1\nwell %d\n", 2 * half + 1,
-                          2 * half + 1);
-  clock_t c0 = clock();
-  aq_model *m = NULL;
-  aq_diag d;
-  aq_status s = aq_model_parse(t, "large", &m, &d);
-  double sec = (double)(clock() - c0) / CLOCKS_PER_SEC;
-  AQ_CHECK_MSG(s == AQ_OK, "large: %d: %s", d.line, d.msg);
-  if (m) {
-    AQ_CHECK(m->npoints == 2 * half + 1 && m->nloops == 3);
-    AQ_CHECK(loop_area2(m, 0) > 0 && loop_area2(m, 1) < 0 && loop_area2(m, 2) > 0);
-    AQ_CHECK(m->nwells == 1 && m->well_domain[0] == 1);
-  }
-  printf("large model: %d points, parse+validate %.3f s (informative)\n", 2 * half + 1, sec);
-  aq_model_destroy(m);
-
-  /* the same with the inner circle's first point moved outside the outer one */
-  char key[64];
-  snprintf(key, sizeof key, "\npoint %d ", half + 1);
-  char *p = strstr(t, key);
-  AQ_CHECK(p != NULL);
-  if (p) {
-    /* "50..." -> "250...": the point is now far outside the outer circle */
-    memmove(p + strlen(key) + 1, p + strlen(key), strlen(p + strlen(key)) + 1);
-    p[strlen(key)] = '2';
-    m = NULL;
-    s = aq_model_parse(t, "large", &m, &d);
-    AQ_CHECK_MSG(s == AQ_ERR_GEOMETRY && m == NULL, "large/crossing: %s", d.msg);
-    AQ_CHECK_MSG(strstr(d.msg, "cross") != NULL, "large/crossing: %s", d.msg);
-  }
-  free(t);
-}
+/* ---- generated and large models ------------------------------------------------ */
 
 /* Generated valid models (tests/unit/support/aq_randmodel.h) are accepted,
  * and come out with every outer loop CCW and every hole CW. */
-static void test_generated(void) {
+static void generated_models_are_accepted_with_ccw_outer_loops_and_cw_holes(void) {
   for (uint64_t seed = 1; seed <= 60; seed++) {
     char *txt[6] = {aq_randmodel_polar(seed), aq_randmodel_grid(seed, 1 + (int)(seed % 5), 2),
                     aq_randmodel_touching(seed), aq_randmodel_holes(seed, 1 + (int)(seed % 4)),
@@ -363,11 +377,94 @@ static void test_generated(void) {
   }
 }
 
+/* Append " first..last" (consecutive ids) to t. */
+static size_t put_ids(char *t, size_t len, size_t cap, int first, int last) {
+  for (int i = first; i <= last; i++) len += (size_t)snprintf(t + len, cap - len, " %d", i);
+  return len;
+}
+
+/* Two concentric discretised circles of half points each: an outer domain
+ * with a hole and the domain filling it, and a well at the centre.  Caller
+ * frees; NULL when out of memory. */
+static char *concentric_circles_text(int half) {
+  size_t cap = (size_t)(2 * half) * 64 + 1024, len = 0;
+  char *t = malloc(cap);
+  if (!t) return NULL;
+  len += (size_t)snprintf(t + len, cap - len, "aqmesh 1\n");
+  for (int r = 0; r < 2; r++)
+    for (int i = 0; i < half; i++) {
+      double a = 2 * 3.14159265358979323846 * i / half, rad = r ? 50.0 : 100.0;
+      len += (size_t)snprintf(t + len, cap - len, "point %d %.17g %.17g 0.1\n", r * half + i + 1,
+                              rad * cos(a), rad * sin(a));
+    }
+  len += (size_t)snprintf(t + len, cap - len, "domain outer material 1\nloop");
+  len = put_ids(t, len, cap, 1, half);
+  len += (size_t)snprintf(t + len, cap - len, "\nloop");
+  len = put_ids(t, len, cap, half + 1, 2 * half);
+  len += (size_t)snprintf(t + len, cap - len, "\ndomain inner material 2\nloop");
+  len = put_ids(t, len, cap, half + 1, 2 * half);
+  snprintf(t + len, cap - len, "\npoint %d 0 0 0.1\nwell %d\n", 2 * half + 1, 2 * half + 1);
+  return t;
+}
+
+/* A scaling check: the time is printed, not asserted. */
+static void a_large_model_parses_with_its_loops_and_well(const char *t, int half) {
+  clock_t c0 = clock();
+  aq_model *m = NULL;
+  aq_diag d;
+  aq_status s = aq_model_parse(t, "large", &m, &d);
+  double sec = (double)(clock() - c0) / CLOCKS_PER_SEC;
+  AQ_CHECK_MSG(s == AQ_OK, "large: %d: %s", d.line, d.msg);
+  if (m) {
+    AQ_CHECK(m->npoints == 2 * half + 1 && m->nloops == 3);
+    AQ_CHECK(loop_area2(m, 0) > 0 && loop_area2(m, 1) < 0 && loop_area2(m, 2) > 0);
+    AQ_CHECK(m->nwells == 1 && m->well_domain[0] == 1);
+  }
+  printf("large model: %d points, parse+validate %.3f s (informative)\n", 2 * half + 1, sec);
+  aq_model_destroy(m);
+}
+
+/* The inner circle's first point moved outside the outer one ("50..." ->
+ * "250..."): its edges cross the outer circle. */
+static void a_crossing_in_a_large_model_is_found(char *t, int half) {
+  char key[64];
+  snprintf(key, sizeof key, "\npoint %d ", half + 1);
+  char *p = strstr(t, key);
+  AQ_CHECK(p != NULL);
+  if (!p) return;
+  memmove(p + strlen(key) + 1, p + strlen(key), strlen(p + strlen(key)) + 1);
+  p[strlen(key)] = '2';
+  aq_model *m = NULL;
+  aq_diag d;
+  aq_status s = aq_model_parse(t, "large", &m, &d);
+  AQ_CHECK_MSG(s == AQ_ERR_GEOMETRY && m == NULL, "large/crossing: %s", d.msg);
+  AQ_CHECK_MSG(strstr(d.msg, "cross") != NULL, "large/crossing: %s", d.msg);
+}
+
 int main(void) {
-  test_good_files();
-  test_raster_path();
-  test_bad_files();
-  test_generated();
-  test_large(100000);
+  two_domains_aqm_reads_into_the_right_model();
+  crlf_line_ends_and_trailing_comments_read_the_same();
+  aq_model *m = read_good("two_domains.aqm");
+  if (m) {
+    model_check_notices_a_reversed_loop(m);
+    model_check_notices_a_bad_index(m);
+  }
+  aq_model_destroy(m);
+  grid_2x2_aqm_gives_four_ccw_squares_and_its_options();
+  two_holes_aqm_gives_two_cw_holes_and_min_thickness();
+  wells_are_placed_in_the_domain_around_them();
+  rivers_are_read_with_name_width_points_and_options();
+  a_raster_path_is_resolved_against_the_model_files_folder();
+  a_missing_file_is_an_io_error_naming_it_and_leaves_no_model();
+  every_bad_file_is_refused_with_its_status_line_and_message();
+  generated_models_are_accepted_with_ccw_outer_loops_and_cw_holes();
+  int half = 100000 / 2;
+  char *large = concentric_circles_text(half);
+  AQ_CHECK(large != NULL);
+  if (large) {
+    a_large_model_parses_with_its_loops_and_well(large, half);
+    a_crossing_in_a_large_model_is_found(large, half);
+  }
+  free(large);
   return aq_test_result("test_model_parse");
 }
