@@ -1,15 +1,19 @@
 /* aq_quad.c -- driver of the triangle-to-quad conversion and quality
  * figures.
  *
- * Order: narrow tips at model points opened (aq_quad_tip.c) ->
- * advancing-front pairing -> residual movement (augmenting paths)
- * -> the single residual of an odd domain moved to an outer edge ->
- * quads built from the pairs -> leftover triangles removed by templates
- * -> clean-up, a first smoothing, clean-up again (swaps and collapses are
- * judged on smoothed shapes) -> smoothing -> a last clean-up, node
- * splits, and a last smoothing around what they changed -> repair rounds
- * while a quad is not convex -> swap sequences, smoothing around them ->
- * figures per domain.
+ * The schedule, as named phases (thresholds: aq_quad_tuning.h):
+ *   1 phase_pair: narrow tips at model points opened (aq_quad_tip.c) ->
+ *     advancing-front pairing -> residual movement (augmenting paths) ->
+ *     the single residual of an odd domain moved to an outer edge ->
+ *     quads built from the pairs;
+ *   2 leftover triangles removed by templates (aq_quad_mixed.c);
+ *   3 phase_settle: clean-up, a first smoothing, clean-up again (swaps
+ *     and collapses are judged on smoothed shapes), smoothing;
+ *   4 phase_late: a last clean-up, node splits, collapses back to the
+ *     node budget, and a smoothing around what they changed;
+ *   5 phase_repair_finish: repair rounds while a quad is not convex,
+ *     then the final step (swap sequences, smoothing around them);
+ *   6 phase_check, and the figures per domain.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -17,11 +21,9 @@
 
 #include "aq_quad_internal.h"
 
-#define AQ_PI 3.14159265358979323846
-
 aq_quad_opts aq_quad_opts_default(void) {
   aq_quad_opts o;
-  o.smoothing_passes = 8;
+  o.smoothing_passes = AQ_QUAD_SMOOTH_PASSES;
   o.cleanup = 1;
   o.swap_sequences = AQ_QUAD_SEQ_MAX;
   return o;
@@ -84,7 +86,7 @@ static aq_status quality_pass(const aq_mesh2d *m, int all, aq_quad_stats *out) {
     acc[3 * d] += q;
     if (q < acc[3 * d + 1]) acc[3 * d + 1] = q;
     if (key > acc[3 * d + 2]) acc[3 * d + 2] = key;
-    if (q >= 0.5) cnt[5 * d + 2]++;
+    if (q >= AQ_QUAD_GOOD_SJ) cnt[5 * d + 2]++;
   }
   for (int32_t v = 0; v < m->nnodes; v++) {
     if (m->node_kind[v] != AQ_NODE_INTERIOR || val[v] == 0) continue;
@@ -96,14 +98,14 @@ static aq_status quality_pass(const aq_mesh2d *m, int all, aq_quad_stats *out) {
     int32_t nq = cnt[5 * d], nint = cnt[5 * d + 3];
     double key = acc[3 * d + 2];
     double ang = key <= 2.0 ? acos(fmax(-1.0, fmin(1.0, 1.0 - key)))
-                            : 2.0 * AQ_PI - acos(fmax(-1.0, fmin(1.0, key - 3.0)));
+                            : 2.0 * AQ_QUAD_PI - acos(fmax(-1.0, fmin(1.0, key - 3.0)));
     o->quads = nq;
     o->triangles_left = cnt[5 * d + 1];
     o->sj_min = nq ? acc[3 * d + 1] : 0.0;
     o->sj_mean = nq ? acc[3 * d] / nq : 0.0;
     o->sj_ge_0_5 = nq ? (double)cnt[5 * d + 2] / nq : 0.0;
     o->irregular_share = nint ? (double)cnt[5 * d + 4] / nint : 0.0;
-    o->max_angle_deg = nq ? ang * 180.0 / AQ_PI : 0.0;
+    o->max_angle_deg = nq ? ang * 180.0 / AQ_QUAD_PI : 0.0;
   }
   free(acc);
   free(cnt);
@@ -170,172 +172,256 @@ static aq_status build_quads(aq_mesh2d *m, const aq_qt *c) {
   return AQ_OK;
 }
 
+/* One conversion's state, shared by the phases of the schedule. */
+typedef struct quad_run {
+  aq_mesh2d *m;
+  const aq_boundary *bnd;
+  aq_quad_opts o;
+  aq_diag *d;
+  int32_t nn_tri;         /* nodes of the triangle mesh                  */
+  int32_t *tris, *resid;  /* [nd] triangles; residuals after the front   */
+  int32_t *tpts, *moves;  /* [nd] template points; residual moves        */
+  aq_q_topo topo;         /* shared by the clean-up and smoothing runs   */
+  aq_q_clean_opts first;  /* clean-up on unsmoothed positions            */
+  aq_q_clean_opts later;  /* clean-ups after a smoothing                 */
+} quad_run;
+
+/* Phase 1, pairing: narrow tips opened, advancing front, residual
+ * movement, the single residual of an odd domain moved next to an outer
+ * edge, quads built from the pairs (residual triangles stay). */
+static aq_status phase_pair(quad_run *r) {
+  aq_mesh2d *m = r->m;
+  int32_t nd = m->ndomains;
+  aq_status s = aq_mesh2d_reserve(m, m->nnodes + 16, m->nelems + 16);
+  /* (the triangle mesh's counts, before narrow tips are opened) */
+  for (int32_t e = 0; s == AQ_OK && e < m->nelems; e++) r->tris[m->elem_domain[e]]++;
+  int32_t ntips = 0;
+  if (s == AQ_OK) s = aq_quad_open_tips(m, r->bnd, r->tpts, &ntips);
+  aq_qt c;
+  memset(&c, 0, sizeof c);
+  if (s == AQ_OK) s = aq_qt_init(&c, m, r->bnd);
+  if (s != AQ_OK) {
+    aq_qt_free(&c);
+    return s;
+  }
+  aq_quad_front_combine(&c);
+  for (int32_t t = 0; t < c.nt; t++)
+    if (c.mate[t] < 0) r->resid[m->elem_domain[t]]++;
+  aq_quad_residual_move(&c);
+  /* an odd domain: its last residual goes next to an outer edge */
+  int32_t *left = calloc((size_t)nd + 1, sizeof *left);
+  int32_t *last = malloc(((size_t)nd + 1) * sizeof *last);
+  if (!left || !last) s = AQ_ERR_NOMEM;
+  for (int32_t t = 0; s == AQ_OK && t < c.nt; t++)
+    if (c.mate[t] < 0) {
+      left[m->elem_domain[t]]++;
+      last[m->elem_domain[t]] = t;
+    }
+  for (int32_t dd = 0; s == AQ_OK && dd < nd; dd++) {
+    if (left[dd] % 2 == 0) continue;
+    int j;
+    if (aq_quad_residual_to_outer(&c, last[dd], &j) < 0)
+      s = aq_diag_set(r->d, AQ_ERR_QUAD, NULL, 0,
+                      "domain %d: one residual triangle is left and the domain "
+                      "has no outer (non-interface) boundary edge to convert it "
+                      "on; parity control must give it an even triangle count",
+                      (int)dd);
+  }
+  free(left);
+  free(last);
+  for (int32_t dd = 0; dd < nd; dd++) r->moves[dd] = c.moves[dd];
+  if (s == AQ_OK) s = build_quads(m, &c);
+  aq_qt_free(&c);
+  return s;
+}
+
+/* Phase 3, settling: clean-up, a first smoothing, clean-up again (swaps
+ * and collapses are judged on smoothed shapes, and nodes above the
+ * growth bound are given back), smoothing. */
+static aq_status phase_settle(quad_run *r) {
+  aq_status s = AQ_OK;
+  const aq_quad_opts *o = &r->o;
+  if (o->cleanup) s = aq_quad_cleanup(r->m, r->bnd, &r->topo, &r->first, NULL);
+  if (s == AQ_OK && o->cleanup && o->smoothing_passes > 0)
+    s = aq_quad_smooth(r->m, r->bnd, AQ_QUAD_SCHED_LOCAL_PASSES, &r->topo, NULL);
+  if (s == AQ_OK && o->cleanup) s = aq_quad_cleanup(r->m, r->bnd, &r->topo, &r->later, NULL);
+  if (s == AQ_OK && o->smoothing_passes > 0)
+    s = aq_quad_smooth(r->m, r->bnd, o->smoothing_passes, &r->topo, NULL);
+  return s;
+}
+
+/* Phase 4, late clean-up: a last clean-up, node splits within the split
+ * budget, collapses that give back the nodes above the growth bound,
+ * and a smoothing around what these changed. */
+static aq_status phase_late(quad_run *r) {
+  aq_mesh2d *m = r->m;
+  const aq_quad_opts *o = &r->o;
+  aq_status s = AQ_OK;
+  uint8_t *late = NULL; /* nodes the last clean-up changed around */
+  if (o->cleanup) s = aq_quad_cleanup(m, r->bnd, &r->topo, &r->later, &late);
+  if (s == AQ_OK && o->cleanup) {
+    int32_t budget = (int32_t)(AQ_QUAD_SCHED_SPLIT_GROWTH * r->nn_tri) - (m->nnodes - r->nn_tri);
+    int32_t nsplit = 0;
+    s = aq_quad_split_nodes(m, &r->topo, budget, &late, &nsplit);
+    aq_q_clean_opts last = r->later;
+    last.shed_loss = AQ_QUAD_SCHED_SHED_LOSS;
+    if (s == AQ_OK && m->nnodes > last.max_nodes) s = aq_quad_cleanup(m, r->bnd, &r->topo, &last, &late);
+  }
+  if (s == AQ_OK && late && o->smoothing_passes > 0)
+    s = aq_quad_smooth(m, r->bnd, AQ_QUAD_SCHED_LOCAL_PASSES, &r->topo, late);
+  free(late);
+  return s;
+}
+
+/* 1 if a quad is not convex or has a boundary corner smoothing cannot
+ * open. */
+static int needs_repair(const aq_mesh2d *m) {
+  const double *x = m->xy;
+  for (int32_t e = 0; e < m->nelems; e++) {
+    const int32_t *q = m->conn + 4 * e;
+    if (q[3] < 0) continue;
+    if (aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]) <=
+            AQ_QUAD_CONVEX_SJ ||
+        aq_q_quad_flat_corner(m, q) >= 0)
+      return 1;
+  }
+  return 0;
+}
+
+/* The final step: after repair rounds one more clean-up (the repairs
+ * and the smoothing after them can make swaps possible that the rounds'
+ * clean-up, on unsmoothed positions, refused: on test_quad's models of
+ * seeds from 5000 this took one of two models under 20% irregular), then
+ * the swap sequences (aq_quad_swapseq.c: on test_quad's 203 random
+ * models the largest irregular share went from 19.9% to 16.3%, the mean
+ * from 12.2% to 9.1%), and a smoothing around what they changed.
+ * *nseq: sequences made. */
+static aq_status final_step(quad_run *r, int repairs, int32_t *nseq) {
+  const aq_quad_opts *o = &r->o;
+  aq_status s = AQ_OK;
+  uint8_t *fin = NULL;
+  *nseq = 0;
+  if (repairs > 0) s = aq_quad_cleanup(r->m, r->bnd, &r->topo, &r->later, &fin);
+  if (s == AQ_OK && o->swap_sequences > 0)
+    s = aq_quad_swap_sequences(r->m, r->bnd, &r->topo, o->swap_sequences, &fin, nseq);
+  if (s == AQ_OK && fin && o->smoothing_passes > 0)
+    s = aq_quad_smooth(r->m, r->bnd, AQ_QUAD_SCHED_LOCAL_PASSES, &r->topo, fin);
+  free(fin);
+  return s;
+}
+
+/* One repair round: flat boundary corners (smoothing moved a neighbour)
+ * get the hexagon re-split of the mixed-mesh stage, then (from the
+ * second round) the ring split; a clean-up and a smoothing follow. */
+static aq_status repair_round(quad_run *r, int round) {
+  aq_mesh2d *m = r->m;
+  aq_status s = aq_quad_remove_triangles(m, r->bnd, r->tpts, r->d);
+  r->topo.valid = 0;
+  if (s == AQ_OK) s = aq_quad_cleanup(m, r->bnd, &r->topo, &r->first, NULL);
+  int nring = 0;
+  if (s == AQ_OK && round > 0) s = aq_quad_ring_repair(m, r->tpts, &nring);
+  r->topo.valid = 0; /* (the ring split may have changed it) */
+  int passes = r->o.smoothing_passes > 0 ? r->o.smoothing_passes : AQ_QUAD_SCHED_REPAIR_PASSES;
+  if (s == AQ_OK) s = aq_quad_smooth(m, r->bnd, passes, &r->topo, NULL);
+  return s;
+}
+
+/* Phase 5, repairs and the final step: while a quad is not convex, a
+ * repair round (up to AQ_QUAD_SCHED_REPAIRS); once the mesh passes, the
+ * final step, then the same check, so that a quad it leaves not convex
+ * gets its repair rounds too (up to AQ_QUAD_SCHED_REPAIRS_FINAL in all).
+ * What is still not convex then is named by phase_check. */
+static aq_status phase_repair_finish(quad_run *r) {
+  aq_status s = AQ_OK;
+  int repairs = 0, fin_done = 0;
+  while (s == AQ_OK && r->o.cleanup) {
+    if (!needs_repair(r->m)) {
+      if (fin_done) break;
+      fin_done = 1;
+      int32_t nseq = 0;
+      s = final_step(r, repairs, &nseq);
+      if (repairs == 0 && nseq == 0) break;
+      continue;
+    }
+    if (repairs >= (fin_done ? AQ_QUAD_SCHED_REPAIRS_FINAL : AQ_QUAD_SCHED_REPAIRS)) break;
+    s = repair_round(r, repairs);
+    repairs++;
+  }
+  return s;
+}
+
+/* Phase 6: every element a convex quad, else AQ_ERR_QUAD naming the
+ * domain. */
+static aq_status phase_check(const aq_mesh2d *m, aq_diag *d) {
+  const double *x = m->xy;
+  for (int32_t e = 0; e < m->nelems; e++) {
+    const int32_t *q = m->conn + 4 * e;
+    if (q[3] < 0)
+      return aq_diag_set(d, AQ_ERR_QUAD, NULL, 0, "domain %d: a triangle is left",
+                         (int)m->elem_domain[e]);
+    if (aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]) <=
+        AQ_QUAD_CONVEX_SJ)
+      return aq_diag_set(d, AQ_ERR_QUAD, NULL, 0,
+                         "domain %d: quad %d is not convex after smoothing",
+                         (int)m->elem_domain[e], (int)e);
+  }
+  return AQ_OK;
+}
+
+/* Figures per domain (stats: [nd]); the quality pass's failure becomes
+ * s's if s is still AQ_OK. */
+static aq_status fill_stats(const quad_run *r, aq_quad_stats *stats, aq_status s) {
+  int32_t nd = r->m->ndomains;
+  memset(stats, 0, sizeof *stats * (size_t)nd);
+  aq_status sq = quality_pass(r->m, 0, stats);
+  if (s == AQ_OK && sq != AQ_OK) s = aq_diag_set(r->d, sq, NULL, 0, "out of memory measuring the quads");
+  for (int32_t dd = 0; dd < nd; dd++) {
+    aq_quad_stats *st = &stats[dd];
+    st->triangles = r->tris ? r->tris[dd] : 0;
+    st->residual_after_combination = r->resid ? r->resid[dd] : 0;
+    st->moves = r->moves ? r->moves[dd] : 0;
+    st->template_points = r->tpts ? r->tpts[dd] : 0;
+  }
+  return s;
+}
+
 aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
                           const aq_quad_opts *opts, aq_quad_stats *stats,
                           aq_diag *d) {
-  aq_quad_opts o = opts ? *opts : aq_quad_opts_default();
   if (!m) return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "no mesh given");
   for (int32_t e = 0; e < m->nelems; e++)
     if (m->conn[4 * e + 3] >= 0)
       return aq_diag_set(d, AQ_ERR_ARG, NULL, 0,
                          "element %d is not a triangle: aq_quad_convert needs a "
                          "triangle mesh", (int)e);
-  int32_t nd = m->ndomains, nn_tri = m->nnodes;
-  int32_t *tris = calloc((size_t)nd + 1, sizeof *tris);
-  int32_t *resid = calloc((size_t)nd + 1, sizeof *resid);
-  int32_t *tpts = calloc((size_t)nd + 1, sizeof *tpts);
-  int32_t *moves = calloc((size_t)nd + 1, sizeof *moves);
-  aq_qt c;
-  memset(&c, 0, sizeof c);
-  /* adjacency and node lists shared by the clean-up and smoothing runs */
-  aq_q_topo topo;
-  memset(&topo, 0, sizeof topo);
-  aq_status s = (!tris || !resid || !tpts || !moves) ? AQ_ERR_NOMEM : AQ_OK;
-  if (s == AQ_OK) s = aq_mesh2d_reserve(m, m->nnodes + 16, m->nelems + 16);
-  /* (the triangle mesh's counts, before narrow tips are opened) */
-  for (int32_t e = 0; s == AQ_OK && e < m->nelems; e++) tris[m->elem_domain[e]]++;
-  int32_t ntips = 0;
-  if (s == AQ_OK) s = aq_quad_open_tips(m, bnd, tpts, &ntips);
-  if (s == AQ_OK) s = aq_qt_init(&c, m, bnd);
-  if (s == AQ_OK) {
-    aq_quad_front_combine(&c);
-    for (int32_t t = 0; t < c.nt; t++)
-      if (c.mate[t] < 0) resid[m->elem_domain[t]]++;
-    aq_quad_residual_move(&c);
-    /* an odd domain: its last residual goes next to an outer edge */
-    int32_t *left = calloc((size_t)nd + 1, sizeof *left);
-    int32_t *last = malloc(((size_t)nd + 1) * sizeof *last);
-    if (!left || !last) s = AQ_ERR_NOMEM;
-    for (int32_t t = 0; s == AQ_OK && t < c.nt; t++)
-      if (c.mate[t] < 0) {
-        left[m->elem_domain[t]]++;
-        last[m->elem_domain[t]] = t;
-      }
-    for (int32_t dd = 0; s == AQ_OK && dd < nd; dd++) {
-      if (left[dd] % 2 == 0) continue;
-      int j;
-      if (aq_quad_residual_to_outer(&c, last[dd], &j) < 0)
-        s = aq_diag_set(d, AQ_ERR_QUAD, NULL, 0,
-                        "domain %d: one residual triangle is left and the domain "
-                        "has no outer (non-interface) boundary edge to convert it "
-                        "on; parity control must give it an even triangle count",
-                        (int)dd);
-    }
-    free(left);
-    free(last);
-    for (int32_t dd = 0; dd < nd; dd++) moves[dd] = c.moves[dd];
-    if (s == AQ_OK) s = build_quads(m, &c);
-  }
-  aq_qt_free(&c);
-  if (s == AQ_OK) s = aq_quad_remove_triangles(m, bnd, tpts, d);
-  /* clean-up judges quads by their shape, so it runs again once the
-   * nodes have been smoothed: swaps that smoothing made possible, down to
-   * quads of sj 0.05 that the next smoothing lifts (on the 203 random
-   * models of test_quad the rounds after smoothing cut the models with
-   * over 20% irregular interior nodes from 41 to 20) */
-  const aq_q_clean_opts first = {0.15, 0, 0};
-  if (s == AQ_OK && o.cleanup) s = aq_quad_cleanup(m, bnd, &topo, &first, NULL);
-  if (s == AQ_OK && o.cleanup && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, 3, &topo, NULL);
-  /* the clean-ups after a smoothing also give back the nodes above 2%
-   * more than the triangle mesh has: a leftover triangle's template adds
-   * several (on the 203 random models of test_quad the largest growth
-   * fell from 5.75% to 1.95%) */
-  const aq_q_clean_opts later = {0.05, nn_tri + (int32_t)(0.02 * nn_tri), 0};
-  if (s == AQ_OK && o.cleanup) s = aq_quad_cleanup(m, bnd, &topo, &later, NULL);
-  if (s == AQ_OK && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, o.smoothing_passes, &topo, NULL);
-  uint8_t *late = NULL; /* nodes the last clean-up changed around */
-  if (s == AQ_OK && o.cleanup) s = aq_quad_cleanup(m, bnd, &topo, &later, &late);
-  if (s == AQ_OK && o.cleanup) {
-    /* node splits, up to 3% more nodes than the triangle mesh; a last
-     * clean-up gives back those above 2%, by collapses that keep the
-     * valence cost where it can, else that add at most one irregular
-     * node (a split removes two or more).  On the 203 random models of
-     * test_quad the splits cut the models above 20% irregular from 20 to
-     * 7 within a 1.5% budget, and to 4 this way. */
-    int32_t budget = (int32_t)(0.03 * nn_tri) - (m->nnodes - nn_tri), nsplit = 0;
-    s = aq_quad_split_nodes(m, &topo, budget, &late, &nsplit);
-    aq_q_clean_opts last = later;
-    last.shed_loss = 2;
-    if (s == AQ_OK && m->nnodes > last.max_nodes) s = aq_quad_cleanup(m, bnd, &topo, &last, &late);
-  }
-  if (s == AQ_OK && late && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, 3, &topo, late);
-  free(late);
-  /* a quad still not convex: one more round of clean-up (now on smoothed
-   * positions) and smoothing.  Once the mesh passes, a last step, then
-   * smoothing around what it changed and the same check, so that a quad
-   * it leaves not convex gets its repair round too: a mesh that needed
-   * rounds gets one more clean-up (the repairs and the smoothing after
-   * them can make swaps possible that the rounds' clean-up, on unsmoothed
-   * positions, refused: on test_quad's models with AQ_QUAD_SEED=5000 this
-   * took one of two models under 20% irregular), and every mesh gets the
-   * swap sequences (aq_quad_swapseq.c: on test_quad's 203 random models
-   * the largest irregular share went from 19.9% to 16.3%, the mean from
-   * 12.2% to 9.1%). */
-  int repairs = 0, fin_done = 0;
-  while (s == AQ_OK && o.cleanup) {
-    int bad = 0;
-    for (int32_t e = 0; e < m->nelems && !bad; e++) {
-      const int32_t *q = m->conn + 4 * e;
-      const double *x = m->xy;
-      if (q[3] < 0) continue;
-      bad = aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]) <= 1e-6 ||
-            aq_q_quad_flat_corner(m, q) >= 0; /* a boundary corner smoothing cannot open */
-    }
-    if (!bad) {
-      if (fin_done) break;
-      fin_done = 1;
-      uint8_t *fin = NULL;
-      if (repairs > 0) s = aq_quad_cleanup(m, bnd, &topo, &later, &fin);
-      int32_t nseq = 0;
-      if (s == AQ_OK && o.swap_sequences > 0)
-        s = aq_quad_swap_sequences(m, bnd, &topo, o.swap_sequences, &fin, &nseq);
-      if (s == AQ_OK && fin && o.smoothing_passes > 0) s = aq_quad_smooth(m, bnd, 3, &topo, fin);
-      free(fin);
-      if (repairs == 0 && nseq == 0) break;
-      continue;
-    }
-    if (repairs >= (fin_done ? 6 : 4)) break; /* (the check below names the domain) */
-    /* flat boundary corners (smoothing moved a neighbour) get the
-     * hexagon re-split of the mixed-mesh stage, then the ring split */
-    s = aq_quad_remove_triangles(m, bnd, tpts, d);
-    topo.valid = 0;
-    if (s == AQ_OK) s = aq_quad_cleanup(m, bnd, &topo, &first, NULL);
-    int nring = 0;
-    if (s == AQ_OK && repairs > 0) s = aq_quad_ring_repair(m, tpts, &nring);
-    topo.valid = 0; /* (the ring split may have changed it) */
-    if (s == AQ_OK) s = aq_quad_smooth(m, bnd, o.smoothing_passes > 0 ? o.smoothing_passes : 4, &topo, NULL);
-    repairs++;
-  }
-  if (s == AQ_OK) {
-    for (int32_t e = 0; e < m->nelems && s == AQ_OK; e++) {
-      const int32_t *q = m->conn + 4 * e;
-      const double *x = m->xy;
-      if (q[3] < 0)
-        s = aq_diag_set(d, AQ_ERR_QUAD, NULL, 0, "domain %d: a triangle is left",
-                        (int)m->elem_domain[e]);
-      else if (aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]) <= 1e-6)
-        s = aq_diag_set(d, AQ_ERR_QUAD, NULL, 0,
-                        "domain %d: quad %d is not convex after smoothing",
-                        (int)m->elem_domain[e], (int)e);
-    }
-  }
-  if (stats) {
-    memset(stats, 0, sizeof *stats * (size_t)nd);
-    aq_status sq = quality_pass(m, 0, stats);
-    if (s == AQ_OK && sq != AQ_OK) s = aq_diag_set(d, sq, NULL, 0, "out of memory measuring the quads");
-  }
-  if (stats)
-    for (int32_t dd = 0; dd < nd; dd++) {
-      aq_quad_stats *st = &stats[dd];
-      st->triangles = tris ? tris[dd] : 0;
-      st->residual_after_combination = resid ? resid[dd] : 0;
-      st->moves = moves ? moves[dd] : 0;
-      st->template_points = tpts ? tpts[dd] : 0;
-    }
-  aq_q_topo_free(&topo);
-  free(tris);
-  free(resid);
-  free(tpts);
-  free(moves);
+  quad_run r;
+  memset(&r, 0, sizeof r);
+  r.m = m;
+  r.bnd = bnd;
+  r.o = opts ? *opts : aq_quad_opts_default();
+  r.d = d;
+  r.nn_tri = m->nnodes;
+  int32_t nd = m->ndomains;
+  r.first = (aq_q_clean_opts){AQ_QUAD_SCHED_FIRST_SJ, 0, 0};
+  r.later = (aq_q_clean_opts){AQ_QUAD_SCHED_LATER_SJ,
+                              r.nn_tri + (int32_t)(AQ_QUAD_SCHED_NODE_GROWTH * r.nn_tri), 0};
+  r.tris = calloc((size_t)nd + 1, sizeof *r.tris);
+  r.resid = calloc((size_t)nd + 1, sizeof *r.resid);
+  r.tpts = calloc((size_t)nd + 1, sizeof *r.tpts);
+  r.moves = calloc((size_t)nd + 1, sizeof *r.moves);
+  aq_status s = (!r.tris || !r.resid || !r.tpts || !r.moves) ? AQ_ERR_NOMEM : AQ_OK;
+  if (s == AQ_OK) s = phase_pair(&r);
+  /* phase 2: the leftover triangles removed by templates */
+  if (s == AQ_OK) s = aq_quad_remove_triangles(m, bnd, r.tpts, d);
+  if (s == AQ_OK) s = phase_settle(&r);
+  if (s == AQ_OK) s = phase_late(&r);
+  if (s == AQ_OK) s = phase_repair_finish(&r);
+  if (s == AQ_OK) s = phase_check(m, d);
+  if (stats) s = fill_stats(&r, stats, s);
+  aq_q_topo_free(&r.topo);
+  free(r.tris);
+  free(r.resid);
+  free(r.tpts);
+  free(r.moves);
   return s;
 }

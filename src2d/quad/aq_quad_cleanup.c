@@ -15,7 +15,7 @@
  *     degrees on a straight boundary), and the irregular nodes that
  *     matter are the interior ones, so a swap may move an interior
  *     node's extra edge onto the boundary.  After a smoothing (new_sj
- *     below 0.1) a swap may also keep the cost if it walks an extra quad
+ *     below AQ_QUAD_AFTER_SMOOTH_SJ) a swap may also keep the cost if it walks an extra quad
  *     of an interior node towards the boundary (excess_pot), and a swap
  *     that leaves a poor quad where the nodes are now is judged with the
  *     hexagon's interior nodes moved to the mean of their neighbours, and
@@ -48,10 +48,6 @@ typedef struct cl_ctx {
   int shed_loss;     /* valence cost a shedding collapse may add */
 } cl_ctx;
 
-/* A swap judged on relaxed positions (relaxed_q) needs its quads at
- * least this good there. */
-#define AQ_QUAD_RELAXED_SJ 0.3
-
 static double qsj(const aq_mesh2d *m, const int32_t *q) {
   return aq_q_quad_sj(m->xy, q);
 }
@@ -62,14 +58,14 @@ static double eq_of(const aq_mesh2d *m, double *eq, int32_t e) {
   return eq[e];
 }
 
-/* 1 if every corner of q has a scaled Jacobian above 0.06, told without
+/* 1 if every corner of q has a scaled Jacobian above AQ_QUAD_REPAIR_SJ, told without
  * square roots (0 may also mean "not sure": measure it then). */
 static int clearly_sound(const double *xy, const int32_t *q) {
   for (int i = 0; i < 4; i++) {
     const double *a = xy + 2 * q[(i + 3) & 3], *b = xy + 2 * q[i], *d = xy + 2 * q[(i + 1) & 3];
     double ux = d[0] - b[0], uy = d[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
     double cr = ux * vy - uy * vx;
-    if (!(cr > 0.0 && cr * cr > 0.0036 * (ux * ux + uy * uy) * (vx * vx + vy * vy))) return 0;
+    if (!(cr > 0.0 && cr * cr > AQ_QUAD_SOUND_SJ2 * (ux * ux + uy * uy) * (vx * vx + vy * vy))) return 0;
   }
   return 1;
 }
@@ -103,11 +99,7 @@ static int dev(const cl_ctx *c, int32_t v, int dv) {
  * nodes).  A swap that keeps the valence cost but lowers the sum of this
  * over its four nodes walks an extra quad towards the boundary, where a
  * swap that lowers the cost can take it.  Only nodes at most
- * AQ_QUAD_WALK_MAX edges away walk: farther walks rarely arrive within
- * the clean-up's passes, and on a large mesh they cost time and quality
- * (on the distorted bench model, without the limit: 70% more time, worst
- * sj 0.704 -> 0.678). */
-#define AQ_QUAD_WALK_MAX 4
+ * AQ_QUAD_WALK_MAX edges away walk (aq_quad_tuning.h). */
 static int32_t excess_pot(const cl_ctx *c, int32_t v, int dv) {
   int32_t x = c->val[v] + dv - 4;
   if (x <= 0 || c->m->node_kind[v] != AQ_NODE_INTERIOR || c->dist[v] > AQ_QUAD_WALK_MAX) return 0;
@@ -117,7 +109,7 @@ static int32_t excess_pot(const cl_ctx *c, int32_t v, int dv) {
 /* c->dist: a breadth-first search over the quad edges (topology t) from
  * every boundary and interface node.  Computed once per clean-up, so the
  * walks of excess_pot cannot cycle, and only in those after a smoothing
- * (new_sj below 0.1), the only ones that walk (NULL in the others). */
+ * (new_sj below AQ_QUAD_AFTER_SMOOTH_SJ), the only ones that walk (NULL in the others). */
 static aq_status boundary_distance(cl_ctx *c, const aq_q_topo *t) {
   const aq_mesh2d *m = c->m;
   int32_t nn = m->nnodes, *queue = aq_big_alloc(sizeof(int32_t) * ((size_t)nn + 1));
@@ -194,7 +186,7 @@ static double relaxed_q(cl_ctx *c, int32_t e, int32_t f, const int32_t *h, const
     old[2 * a + 1] = m->xy[2 * mv[a] + 1];
   }
   const int32_t *nq[2] = {q0, q1};
-  for (int it = 0; it < 3; it++) {
+  for (int it = 0; it < AQ_QUAD_RELAXED_SWEEPS; it++) {
     for (int a = 0; a < nm; a++) {
       double sx = 0.0, sy = 0.0;
       int cnt = 0;
@@ -279,11 +271,11 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
   }
   /* (eq: qualities at the start of the pass, valid for untouched quads) */
   double old_q = fmin(eq_of(m, eq, e), eq_of(m, eq, f));
-  /* a narrow wedge (under 72 degrees) at a node that cannot move, shared
+  /* a narrow wedge (under AQ_QUAD_WEDGE_ANGLE) at a node that cannot move, shared
    * by e and f: removing the edge between them gives it one corner
    * instead of two halves, whatever the valences say */
   int wedge = 0;
-  if (old_q < 0.5) {
+  if (old_q < AQ_QUAD_WEDGE_OLD_Q) {
     const int32_t xs[2] = {u, w}, pa[2] = {h[2], h[1]}, pb[2] = {h[4], h[5]};
     for (int k = 0; k < 2; k++) {
       if (m->node_kind[xs[k]] == AQ_NODE_INTERIOR) continue;
@@ -295,10 +287,10 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
         double ux = y[0] - x[0], uy = y[1] - x[1], vx = ends[l][0] - x[0], vy = ends[l][1] - x[1];
         ang += fabs(atan2(ux * vy - uy * vx, ux * vx + uy * vy));
       }
-      if (ang < 1.2566370614359172) wedge = 1;
+      if (ang < AQ_QUAD_WEDGE_ANGLE) wedge = 1;
     }
   }
-  if (!wedge && vgain[1] <= 0 && vgain[2] <= 0 && !walk[1] && !walk[2] && old_q > 0.05 && corners_ok(m, qe) &&
+  if (!wedge && vgain[1] <= 0 && vgain[2] <= 0 && !walk[1] && !walk[2] && old_q > AQ_QUAD_POOR_SJ && corners_ok(m, qe) &&
       corners_ok(m, qf))
     return 0;
   int bad_old = !corners_ok(m, qe) || !corners_ok(m, qf);
@@ -307,12 +299,12 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
   double best_gain = 0.0, best_q = 0.0;
   int best_relax = 0;
   for (int i = 1; i < 3; i++) { /* chord (h[i], h[i+3]) */
-    if (vgain[i] <= 0 && !walk[i] && old_q > 0.05 && !wedge) continue; /* could only be a repair */
+    if (vgain[i] <= 0 && !walk[i] && old_q > AQ_QUAD_POOR_SJ && !wedge) continue; /* could only be a repair */
     int32_t q0[4], q1[4];
     aq_q_hexagon_split(h, i, q0, q1);
     double nq = fmin(qsj(m, q0), qsj(m, q1));
     if (!corners_ok(m, q0) || !corners_ok(m, q1)) continue;
-    if (bad_old && nq > -0.5) nq = fmax(nq, 0.06); /* repair: smoothing fixes the rest */
+    if (bad_old && nq > AQ_QUAD_REPAIR_FROM_SJ) nq = fmax(nq, AQ_QUAD_REPAIR_SJ); /* repair: smoothing fixes the rest */
     /* after a smoothing, a swap that lowers the valence cost (or walks)
      * but leaves a poor quad at the current positions is judged once the
      * hexagon's interior nodes are relaxed (relaxed_q); neither near a
@@ -320,22 +312,22 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
      * there, such as a polar model's centre, have no room for the quads
      * a walk brings or the relaxation squeezes) */
     int relax = 0;
-    if ((vgain[i] > 0 || walk[i]) && nq < c->new_sj && !bad_old && !at_point && old_q > 0.05 && c->new_sj < 0.1) {
+    if ((vgain[i] > 0 || walk[i]) && nq < c->new_sj && !bad_old && !at_point && old_q > AQ_QUAD_POOR_SJ && c->new_sj < AQ_QUAD_AFTER_SMOOTH_SJ) {
       double rq = relaxed_q(c, e, f, h, q0, q1, st, en, li, 0);
       if (rq >= AQ_QUAD_RELAXED_SJ) {
         relax = 1;
         nq = rq;
       }
     }
-    if (nq <= 0.05 && !(old_q <= 0.05 && nq > old_q + 0.05)) continue;
+    if (nq <= AQ_QUAD_POOR_SJ && !(old_q <= AQ_QUAD_POOR_SJ && nq > old_q + AQ_QUAD_REPAIR_GAIN)) continue;
     int32_t p = h[i], r = h[i + 3];
     if (connected(c, p, r, st, en, li)) continue;
     int cost_old = old_cost + dev(c, p, 0) + dev(c, r, 0);
     int cost_new = dev(c, u, -1) + dev(c, w, -1) + dev(c, p, 1) + dev(c, r, 1);
     double gain = (double)(cost_old - cost_new);
-    if (walk[i]) gain += 0.25; /* below any change of cost */
-    if (old_q <= 0.05 && nq > old_q + 0.05) gain += 20.0; /* repairs a bad quad */
-    else if (wedge && nq >= 0.3 && nq > old_q + 0.1) gain += 20.0; /* joins a narrow wedge */
+    if (walk[i]) gain += AQ_QUAD_WALK_GAIN;
+    if (old_q <= AQ_QUAD_POOR_SJ && nq > old_q + AQ_QUAD_REPAIR_GAIN) gain += AQ_QUAD_FORCED_GAIN; /* repairs a bad quad */
+    else if (wedge && nq >= AQ_QUAD_WEDGE_NEW_Q && nq > old_q + AQ_QUAD_WEDGE_IMPROVE) gain += AQ_QUAD_FORCED_GAIN; /* joins a narrow wedge */
     else if (nq < c->new_sj) continue; /* do not create poor quads */
     if (gain > best_gain || (gain == best_gain && gain > 0 && nq > best_q)) {
       best_gain = gain;
@@ -398,7 +390,7 @@ static int try_doublet(cl_ctx *c, int32_t e, int k) {
  * node -> element lists st/li.  Returns the worst scaled Jacobian of the
  * quads around the merged node (-INFINITY: not allowed) and the fall of
  * the valence cost in *gain; apply != 0 makes the collapse if the quads
- * stay above 0.1. */
+ * stay above AQ_QUAD_COLLAPSE_SJ. */
 static double collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const int32_t *en,
                        const int32_t *li, int shed, int apply, int *gain) {
   aq_mesh2d *m = c->m;
@@ -419,11 +411,10 @@ static double collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const int
     for (int32_t i = st[vs[s]]; i < en[vs[s]]; i++)
       if (c->touched[li[i] >> 2]) return -INFINITY;
   /* the merged node must not get the same neighbour twice; a node of
-   * more than COLLAPSE_MAX_QUADS quads is not merged (its list would not
+   * more than AQ_QUAD_COLLAPSE_MAX_QUADS quads is not merged (its list would not
    * fit, and such a node is far from regular anyway) */
-  enum { COLLAPSE_MAX_QUADS = 8 };
-  if (en[v1] - st[v1] > COLLAPSE_MAX_QUADS) return -INFINITY;
-  int32_t nb1[2 * COLLAPSE_MAX_QUADS];
+  if (en[v1] - st[v1] > AQ_QUAD_COLLAPSE_MAX_QUADS) return -INFINITY;
+  int32_t nb1[2 * AQ_QUAD_COLLAPSE_MAX_QUADS];
   int n1 = 0;
   for (int32_t i = st[v1]; i < en[v1]; i++) {
     const int32_t *r = m->conn + 4 * (li[i] >> 2);
@@ -458,7 +449,7 @@ static double collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const int
       if ((has1 && has2) || !corners_ok(m, nq)) worst = -INFINITY;
       else worst = fmin(worst, qsj(m, nq));
     }
-  if (!apply || worst <= 0.1) {
+  if (!apply || worst <= AQ_QUAD_COLLAPSE_SJ) {
     m->xy[2 * v1] = ox;
     m->xy[2 * v1 + 1] = oy;
     return worst;
@@ -530,7 +521,7 @@ static int32_t shed_nodes(cl_ctx *c, int32_t n, const int32_t *st, const int32_t
   for (int32_t i = 0; i < nc && made < n; i++) {
     int gain;
     if (m->conn[4 * cd[i].e] < 0) continue;
-    if (collapse(c, cd[i].e, cd[i].k, st, en, li, 1, 1, &gain) > 0.1) made++;
+    if (collapse(c, cd[i].e, cd[i].k, st, en, li, 1, 1, &gain) > AQ_QUAD_COLLAPSE_SJ) made++;
   }
   free(cd);
   return made;
@@ -579,15 +570,15 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t,
       eq[e] = NAN; /* measured when needed */
       for (int j = 0; j < 4; j++)
         if (c.val[q[j]] != c.ideal[q[j]]) wl[e] = 1;
-      if (!wl[e] && !clearly_sound(m->xy, q) && eq_of(m, eq, e) <= 0.05) wl[e] = 1;
+      if (!wl[e] && !clearly_sound(m->xy, q) && eq_of(m, eq, e) <= AQ_QUAD_POOR_SJ) wl[e] = 1;
       if (!corners_ok(m, q)) wl[e] = 1;
     }
   }
-  for (int pass = 0; pass < 8 && s == AQ_OK; pass++) {
+  for (int pass = 0; pass < AQ_QUAD_CLEAN_PASSES && s == AQ_OK; pass++) {
     /* adjacency and node -> corner lists at the start of the pass (dead
      * slots are left in place until the end) */
     if (!t->valid) s = aq_q_topo_build(t, m);
-    if (s == AQ_OK && pass == 0 && c.new_sj < 0.1) s = boundary_distance(&c, t); /* (walks) */
+    if (s == AQ_OK && pass == 0 && c.new_sj < AQ_QUAD_AFTER_SMOOTH_SJ) s = boundary_distance(&c, t); /* (walks) */
     if (s != AQ_OK) break;
     c.nbr = t->nbr;
     const int32_t *st = t->start, *en = t->end, *li = t->list;
@@ -620,7 +611,7 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t,
         if (!cl_open(&c, e, j)) continue;
         int32_t f = c.nbr[4 * e + j];
         if (m->conn[4 * f] < 0) continue;
-        if (f < e && wl[f] && !c.touched[f] && eq_of(m, eq, e) > 0.05 && eq_of(m, eq, f) > 0.05)
+        if (f < e && wl[f] && !c.touched[f] && eq_of(m, eq, e) > AQ_QUAD_POOR_SJ && eq_of(m, eq, f) > AQ_QUAD_POOR_SJ)
           continue;
         changed += try_swap(&c, e, j, st, en, li, eq);
       }
@@ -630,7 +621,7 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t,
       if (!wl[e] || m->conn[4 * e] < 0 || c.touched[e]) continue;
       for (int k = 0; k < 2; k++) {
         int gain;
-        if (collapse(&c, e, k, st, en, li, 0, 1, &gain) > 0.1) {
+        if (collapse(&c, e, k, st, en, li, 0, 1, &gain) > AQ_QUAD_COLLAPSE_SJ) {
           changed++;
           break;
         }

@@ -147,8 +147,8 @@ double aq_q_hex_plan(const aq_mesh2d *m, const aq_q_rm *r, const int32_t *p,
     const double *a = x + 2 * p[(k + 5) % 6], *b = x + 2 * p[k], *c = x + 2 * p[(k + 1) % 6];
     double ux = c[0] - b[0], uy = c[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
     double ang = atan2(ux * vy - uy * vx, ux * vx + uy * vy); /* interior angle */
-    if (ang < 0) ang += 6.283185307179586;
-    flat[k] = flat_in[k] || ang > 2.96; /* about 170 degrees */
+    if (ang < 0) ang += AQ_QUAD_DEG(360.0);
+    flat[k] = flat_in[k] || ang > AQ_QUAD_HEX_STRAIGHT;
   }
   double bq = -INFINITY;
   *chord = -1;
@@ -184,8 +184,8 @@ double aq_q_hex_plan(const aq_mesh2d *m, const aq_q_rm *r, const int32_t *p,
       if (v < q) q = v;
     }
     /* a fan adds a node: prefer a chord unless it is much worse */
-    if (q - 0.1 > bq) {
-      bq = q - 0.1;
+    if (q - AQ_QUAD_HEX_FAN_COST > bq) {
+      bq = q - AQ_QUAD_HEX_FAN_COST;
       *chord = -1;
       *fan = st;
     }
@@ -208,8 +208,8 @@ double aq_q_hex_plan(const aq_mesh2d *m, const aq_q_rm *r, const int32_t *p,
     if (v < q) q = v;
     v = aq_quad_scaled_jacobian(g1, g2, P[3], P[4]);
     if (v < q) q = v;
-    if (q - 0.2 > bq) {
-      bq = q - 0.2;
+    if (q - AQ_QUAD_HEX_DBL_COST > bq) {
+      bq = q - AQ_QUAD_HEX_DBL_COST;
       *chord = -1;
       *fan = -1;
       *dbl = i;

@@ -17,11 +17,9 @@
 #include "aq_alloc.h"
 #include "aq_boundary.h"
 #include "aq_quad.h"
+#include "aq_quad_tuning.h"
 #include "aq_types.h"
 
-/* Pairs whose quad has a scaled Jacobian at or below this are not formed
- * unless nothing else works (stage 2 fallback). */
-#define AQ_QUAD_QMIN 0.15
 /* Pair quality of a quad that must never be formed (a boundary corner
  * that is straight or reflex). */
 #define AQ_QUAD_INVALID (-5.0)
@@ -188,7 +186,6 @@ typedef struct aq_q_clean_opts {
   int32_t max_nodes;
   int shed_loss;
 } aq_q_clean_opts;
-#define AQ_QUAD_SHED_SJ 0.3
 aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t,
                           const aq_q_clean_opts *o, uint8_t **near);
 
@@ -238,7 +235,6 @@ static inline void aq_q_hexagon_split(const int32_t h[6], int i, int32_t q0[4], 
  * after each pass that changed something.  near: In/Out as in
  * aq_quad_cleanup (numbering does not change).  *made: sequences made.
  * AQ_ERR_NOMEM. */
-#define AQ_QUAD_SEQ_MAX 3
 aq_status aq_quad_swap_sequences(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t,
                                  int max_len, uint8_t **near, int32_t *made);
 
@@ -335,21 +331,15 @@ static inline double aq_q_corner_sj(const double *a, const double *b, const doub
   return (ux * vy - uy * vx) / (lu * lv);
 }
 
-/* Scaled Jacobian at or below which an obtuse corner at a node that
- * cannot move freely (boundary, interface) is refused: about 162.5
- * degrees.  Smoothing cannot open such a corner, and the node wants one
- * more quad. */
-#define AQ_QUAD_FLAT_SJ 0.30
-
 /* 1 if corner b of a-b-c must not be formed at a boundary node: reflex,
  * nearly straight (obtuse with sj below AQ_QUAD_FLAT_SJ), or a sliver
- * (sj at most 0.1). */
+ * (sj at most AQ_QUAD_SLIVER_SJ). */
 static inline int aq_q_corner_flat(const double *a, const double *b, const double *c) {
   double ux = c[0] - b[0], uy = c[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
   double lu = sqrt(ux * ux + uy * uy), lv = sqrt(vx * vx + vy * vy);
   if (lu <= 0.0 || lv <= 0.0) return 1;
   double cr = (ux * vy - uy * vx) / (lu * lv), dt = ux * vx + uy * vy;
-  return cr <= 0.1 || (cr < AQ_QUAD_FLAT_SJ && dt < 0.0);
+  return cr <= AQ_QUAD_SLIVER_SJ || (cr < AQ_QUAD_FLAT_SJ && dt < 0.0);
 }
 
 /* First corner of quad q (node ids) at a node that is not interior and

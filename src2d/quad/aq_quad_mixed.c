@@ -403,7 +403,7 @@ static int bnd_mid_near(const aq_q_rm *r, int32_t t, int j) {
   bnd_mid(r, t, j, rm_outer(r, t, j), xy, &kind, &seg, &u);
   double mx = 0.5 * (m->xy[2 * a] + m->xy[2 * b]), my = 0.5 * (m->xy[2 * a + 1] + m->xy[2 * b + 1]);
   double len = hypot(m->xy[2 * b] - m->xy[2 * a], m->xy[2 * b + 1] - m->xy[2 * a + 1]);
-  return hypot(xy[0] - mx, xy[1] - my) <= 0.25 * len;
+  return hypot(xy[0] - mx, xy[1] - my) <= AQ_QUAD_MID_NEAR * len;
 }
 
 /* The single-residual template: triangle t with outer boundary edge j.
@@ -664,12 +664,6 @@ static aq_status split_path(aq_q_rm *r, int32_t t, int *found, int32_t *added) {
   return s == AQ_OK ? rm_end(r) : s;
 }
 
-/* Template quality (the worst scaled Jacobian of its quads, before
- * smoothing) below which a pair of leftovers keeps its split path. */
-#define TMPL_PAIR_QMIN 0.15
-/* Quads on the path of a far template at most. */
-#define FAR_MAX 12
-
 /* Edge of element f that is edge j of element e, or -1. */
 static int twin_edge(const aq_mesh2d *m, int32_t e, int j, int32_t f) {
   int ke = aq_q_nverts(m, e), kf = aq_q_nverts(m, f);
@@ -722,8 +716,8 @@ static int far_polys(const aq_q_rm *r, const int32_t *path, int n, int jo, const
  * node (capacity for n more needed).  -INFINITY if it cannot be made. */
 static double far_eval(aq_q_rm *r, const int32_t *path, int n, int jo, int *cost) {
   aq_mesh2d *m = r->m;
-  int32_t ids[FAR_MAX + 2], polys[FAR_MAX + 2][12];
-  int flats[FAR_MAX + 2][12];
+  int32_t ids[AQ_QUAD_FAR_MAX + 2], polys[AQ_QUAD_FAR_MAX + 2][12];
+  int flats[AQ_QUAD_FAR_MAX + 2][12];
   for (int i = 1; i < n; i++) {
     int32_t e = path[i], v = ids[i] = m->nnodes + i - 1;
     int j = i + 1 < n ? edge_to(r, e, path[i + 1]) : -1, kind;
@@ -753,14 +747,14 @@ static double far_eval(aq_q_rm *r, const int32_t *path, int n, int jo, int *cost
  * template on its own outer edge j with quad neighbour k (n = 0), or the
  * far template along path[0..n-1] to outer edge j of path[n-1]. */
 typedef struct lplan {
-  int32_t path[FAR_MAX + 2];
+  int32_t path[AQ_QUAD_FAR_MAX + 2];
   int n, j, k, cost;
   double q;
 } lplan;
 
 /* The cheapest far template of t: a breadth-first search through quads,
- * level by level, up to FAR_MAX quads; at the first level with a good
- * one (quality TMPL_PAIR_QMIN or more, its node near its edge's middle)
+ * level by level, up to AQ_QUAD_FAR_MAX quads; at the first level with a good
+ * one (quality AQ_QUAD_TMPL_PAIR_QMIN or more, its node near its edge's middle)
  * the best of that level.  0 if none. */
 static int far_best(aq_q_rm *r, int32_t t, lplan *pl) {
   aq_mesh2d *m = r->m;
@@ -770,7 +764,7 @@ static int far_best(aq_q_rm *r, int32_t t, lplan *pl) {
   r->queue[tail++] = t;
   r->stamp[t] = r->cur;
   r->prev[t] = -1;
-  for (int level = 1; level <= FAR_MAX && head < tail && !found; level++) {
+  for (int level = 1; level <= AQ_QUAD_FAR_MAX && head < tail && !found; level++) {
     int32_t end = tail;
     for (; head < end; head++) {
       int32_t x = r->queue[head];
@@ -785,14 +779,14 @@ static int far_best(aq_q_rm *r, int32_t t, lplan *pl) {
     }
     /* the quads of this level with an outer edge */
     for (int32_t i = end; i < tail; i++) {
-      int32_t y = r->queue[i], path[FAR_MAX + 2];
+      int32_t y = r->queue[i], path[AQ_QUAD_FAR_MAX + 2];
       for (int jo = 0; jo < 4; jo++) {
         if (rm_outer(r, y, jo) == -1 || !bnd_mid_near(r, y, jo)) continue;
         int n = level + 1;
         for (int32_t z = y, l = n - 1; z >= 0 && l >= 0; z = r->prev[z], l--) path[l] = z;
         int c = 0;
         double q = far_eval(r, path, n, jo, &c);
-        if (q < TMPL_PAIR_QMIN || (found && (c > pl->cost || (c == pl->cost && q <= pl->q))))
+        if (q < AQ_QUAD_TMPL_PAIR_QMIN || (found && (c > pl->cost || (c == pl->cost && q <= pl->q))))
           continue;
         found = 1;
         memcpy(pl->path, path, sizeof path);
@@ -808,16 +802,16 @@ static int far_best(aq_q_rm *r, int32_t t, lplan *pl) {
 }
 
 /* The plan for leftover t: its own template if good (quality
- * TMPL_PAIR_QMIN or more, merged with a quad, its node near its edge's
+ * AQ_QUAD_TMPL_PAIR_QMIN or more, merged with a quad, its node near its edge's
  * middle), else the far template.  0 if neither. */
 static int leftover_plan(aq_q_rm *r, int32_t t, lplan *pl) {
   aq_mesh2d *m = r->m;
-  if (m->nnodes + FAR_MAX + 2 > m->cap_nodes &&
-      aq_mesh2d_reserve(m, m->nnodes + FAR_MAX + 64, m->cap_elems) != AQ_OK)
+  if (m->nnodes + AQ_QUAD_FAR_MAX + 2 > m->cap_nodes &&
+      aq_mesh2d_reserve(m, m->nnodes + AQ_QUAD_FAR_MAX + 64, m->cap_elems) != AQ_OK)
     return 0;
   int j, k = -1, c = 0;
   double q = tmpl_best(r, t, &j, &k, &c);
-  if (j >= 0 && k >= 0 && q >= TMPL_PAIR_QMIN && bnd_mid_near(r, t, j)) {
+  if (j >= 0 && k >= 0 && q >= AQ_QUAD_TMPL_PAIR_QMIN && bnd_mid_near(r, t, j)) {
     pl->n = 0;
     pl->path[0] = t;
     pl->j = j;
@@ -829,7 +823,7 @@ static int leftover_plan(aq_q_rm *r, int32_t t, lplan *pl) {
   return far_best(r, t, pl);
 }
 
-/* The elements a plan rewrites (at most FAR_MAX + 2). */
+/* The elements a plan rewrites (at most AQ_QUAD_FAR_MAX + 2). */
 static int plan_elems(const aq_q_rm *r, const lplan *pl, int32_t *el) {
   if (pl->n == 0) {
     el[0] = pl->path[0];
@@ -844,7 +838,7 @@ static int plan_elems(const aq_q_rm *r, const lplan *pl, int32_t *el) {
  * plan b rewrites: a's change then leaves b valid as it was. */
 static int plans_apart(const aq_q_rm *r, const lplan *a, const lplan *b) {
   const aq_mesh2d *m = r->m;
-  int32_t ea[FAR_MAX + 2], eb[FAR_MAX + 2];
+  int32_t ea[AQ_QUAD_FAR_MAX + 2], eb[AQ_QUAD_FAR_MAX + 2];
   int na = plan_elems(r, a, ea), nb = plan_elems(r, b, eb);
   for (int i = 0; i < na; i++)
     for (int ii = 0; ii < aq_q_nverts(m, ea[i]); ii++)
@@ -859,8 +853,8 @@ static aq_status apply_far(aq_q_rm *r, const lplan *pl, int32_t *added) {
   aq_mesh2d *m = r->m;
   const int32_t *path = pl->path;
   int n = pl->n;
-  int32_t dom = m->elem_domain[path[0]], ids[FAR_MAX + 2], polys[FAR_MAX + 2][12];
-  int flats[FAR_MAX + 2][12];
+  int32_t dom = m->elem_domain[path[0]], ids[AQ_QUAD_FAR_MAX + 2], polys[AQ_QUAD_FAR_MAX + 2][12];
+  int flats[AQ_QUAD_FAR_MAX + 2][12];
   aq_status s = rm_begin(r, path, n);
   for (int i = 1; i < n && s == AQ_OK; i++) {
     int32_t e = path[i];

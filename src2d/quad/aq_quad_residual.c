@@ -104,7 +104,7 @@ static int flip_pair(aq_qt *c, int32_t n) {
   pair_quad(c, n, q);
   const double *x = m->xy;
   for (int i = 0; i < 4; i++)
-    if (aq_q_corner_sj(x + 2 * q[(i + 3) & 3], x + 2 * q[i], x + 2 * q[(i + 1) & 3]) <= 0.05)
+    if (aq_q_corner_sj(x + 2 * q[(i + 3) & 3], x + 2 * q[i], x + 2 * q[(i + 1) & 3]) <= AQ_QUAD_FLIP_CORNER_SJ)
       return 0;
   /* outside neighbour and open flag of each quad edge q[i] -> q[i+1] */
   int32_t onb[4];
@@ -286,7 +286,7 @@ static int32_t alt_bfs(aq_qt *c, int32_t r, int goal, double qmin, int32_t *endn
                        int *outer_j, int rot) {
   /* a search with the quality floor stops early: the fallback without
    * it follows */
-  int32_t limit = qmin > -1.5 ? 3000 : c->nt + 1;
+  int32_t limit = qmin > -1.5 ? AQ_QUAD_BFS_LIMIT : c->nt + 1;
   c->cur++;
   int32_t head = 0, tail = 0;
   c->queue[tail++] = r;
@@ -307,7 +307,7 @@ static int32_t alt_bfs(aq_qt *c, int32_t r, int goal, double qmin, int32_t *endn
             outer = e >= 0 && c->bnd->edge_right[e] < 0;
           }
         }
-        if (outer && (goal == 2 || template_quality(c, x, j) > 0.2)) {
+        if (outer && (goal == 2 || template_quality(c, x, j) > AQ_QUAD_OUTER_TMPL_Q)) {
           *outer_j = j;
           return x;
         }

@@ -21,14 +21,6 @@
 
 #include "aq_quad_internal.h"
 
-/* A smoothing move may lower a quad's worst corner down to this. */
-#define AQ_SMOOTH_FLOOR 0.6
-/* Quads below this get the pattern search on their nodes (0.5 left the
- * worst quads of distorted domains at exactly 0.5; 0.8 lifts them to
- * 0.75 on the distorted benchmark model).  Both values were chosen on
- * that model and the random sweeps of test_quad. */
-#define AQ_SMOOTH_POOR 0.8
-
 typedef struct sm_ctx {
   aq_mesh2d *m;
   const aq_boundary *bnd;
@@ -346,8 +338,8 @@ static void optimise_node(sm_ctx *c, int32_t v) {
   double step = 0.2 * len / n, dir[8][2];
   int32_t first = 0;
   for (int d = 0; d < 8; d++) {
-    dir[d][0] = cos(d * 0.7853981633974483);
-    dir[d][1] = sin(d * 0.7853981633974483);
+    dir[d][0] = cos(d * AQ_QUAD_DEG(45.0));
+    dir[d][1] = sin(d * AQ_QUAD_DEG(45.0));
   }
   for (int it = 0; it < 24 && step > 1e-4 * len / n; it++) {
     int improved = 0;

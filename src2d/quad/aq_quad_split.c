@@ -21,15 +21,13 @@
 
 #include "aq_quad_internal.h"
 
-#define SPLIT_MAXV 8
-
 /* Counter-clockwise fan of interior node v: quads fq[i] = (v, nb[i], far,
  * nb[i+1]) for i < n.  Returns n, or 0 if the fan is not a closed cycle of
- * at most SPLIT_MAXV quads. */
+ * at most AQ_QUAD_SPLIT_MAXV quads. */
 static int fan(const aq_mesh2d *m, const aq_q_topo *t, int32_t v, int32_t *fq, int *fc,
                int32_t *nb) {
   int n = t->end[v] - t->start[v];
-  if (n < 3 || n > SPLIT_MAXV) return 0;
+  if (n < 3 || n > AQ_QUAD_SPLIT_MAXV) return 0;
   int32_t e = t->list[t->start[v]] >> 2;
   int c = t->list[t->start[v]] & 3;
   for (int i = 0; i < n; i++) {
@@ -59,10 +57,10 @@ static int fan(const aq_mesh2d *m, const aq_q_topo *t, int32_t v, int32_t *fq, i
  * freely, every corner at least 0.3 (smoothing cannot open those).
  * kind: node kinds of q's corners. */
 static int sound(const double *xy, const int32_t *q, const int8_t *kind) {
-  if (aq_q_quad_sj(xy, q) <= 0.05) return 0;
+  if (aq_q_quad_sj(xy, q) <= AQ_QUAD_SPLIT_MIN_SJ) return 0;
   for (int i = 0; i < 4; i++)
     if (kind[i] != AQ_NODE_INTERIOR &&
-        aq_q_corner_sj(xy + 2 * q[(i + 3) & 3], xy + 2 * q[i], xy + 2 * q[(i + 1) & 3]) < 0.3)
+        aq_q_corner_sj(xy + 2 * q[(i + 3) & 3], xy + 2 * q[i], xy + 2 * q[(i + 1) & 3]) < AQ_QUAD_SPLIT_CORNER_SJ)
       return 0;
   return 1;
 }
@@ -142,8 +140,8 @@ aq_status aq_quad_split_nodes(aq_mesh2d *m, aq_q_topo *t, int32_t budget, uint8_
   if (s == AQ_OK) aq_q_valences(m, val, ideal);
   for (int32_t v = 0; v < nn0 && s == AQ_OK && *nsplit < budget; v++) {
     if (m->node_kind[v] != AQ_NODE_INTERIOR || val[v] < 5 || lock[v]) continue;
-    int32_t fq[SPLIT_MAXV], nb[SPLIT_MAXV];
-    int fc[SPLIT_MAXV];
+    int32_t fq[AQ_QUAD_SPLIT_MAXV], nb[AQ_QUAD_SPLIT_MAXV];
+    int fc[AQ_QUAD_SPLIT_MAXV];
     int n = fan(m, t, v, fq, fc, nb);
     if (n < 5) continue;
     int busy = 0; /* a quad changed by an earlier split (new nodes lie past nn0) */

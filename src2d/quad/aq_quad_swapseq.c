@@ -27,27 +27,7 @@
 
 #include "aq_quad_internal.h"
 
-/* The quads around the moved nodes must be at least AQ_QUAD_SEQ_SJ once
- * relaxed, and their mean at least AQ_QUAD_SEQ_MEAN: with 0.3 and no
- * bound on the mean, the worst sj mean of test_quad's random models fell
- * under 0.90 (0.8995); with 0.4 and 0.8 it stays above 0.91. */
-#define AQ_QUAD_SEQ_SJ 0.4
-#define AQ_QUAD_SEQ_MEAN 0.8
-/* Jacobi sweeps that relax the interior nodes of the changed quads */
-#define AQ_QUAD_SEQ_SWEEPS 5
-#define AQ_QUAD_SEQ_MAXQ 24 /* quads at a node that the search handles */
-/* AQ_QUAD_SEQ_MAX (aq_quad_internal.h) is 3: searching first only the
- * domains over 15% irregular, pairs took the largest irregular share of
- * test_quad's random models from 19.9% to 18.3%, sequences of up to
- * three swaps to 15.1%.
- * A sequence goes on only while its cost has risen by less than
- * AQ_QUAD_SEQ_RISE half units (a swap that leaves more is not made,
- * unless it is the last).  A swap changes four valences by one, so 8
- * would lose nothing; with 4 the search costs a seventh as much
- * on the distorted bench model (irregular 1.4% -> 1.5%), and test_quad's
- * random models end much as with 8 (mean irregular share 9.0% against
- * 8.7%). */
-#define AQ_QUAD_SEQ_RISE 4
+/* (thresholds: aq_quad_tuning.h) */
 #define AQ_QUAD_SEQ_NODES (8 * AQ_QUAD_SEQ_MAX) /* nodes of the changed quads */
 
 typedef struct sp_ctx {
@@ -448,7 +428,7 @@ aq_status aq_quad_swap_sequences(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo
     for (int32_t v = 0; v < nn && !any; v++) any = m->node_kind[v] == AQ_NODE_INTERIOR && c.val[v] != 4;
     if (any && !nf && !(nf = aq_big_calloc((size_t)nn + 1, 1))) s = AQ_ERR_NOMEM;
   }
-  for (int pass = 0; pass < 6 && s == AQ_OK && any; pass++) {
+  for (int pass = 0; pass < AQ_QUAD_SEQ_PASSES && s == AQ_OK && any; pass++) {
     if (!t->valid) s = aq_q_topo_build(t, m);
     if (s != AQ_OK) break;
     memset(c.touched, 0, (size_t)ne);

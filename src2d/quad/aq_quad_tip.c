@@ -22,11 +22,8 @@
 
 #include "aq_quad_internal.h"
 
-/* Wedges up to this angle (radians, 40 degrees) are opened. */
-#define TIP_MAX_ANGLE 0.6981317007977318
-
 /* 1 if corner j of triangle t is a narrow tip: a model point whose two
- * edges in t lie on the boundary, with an angle under TIP_MAX_ANGLE, and
+ * edges in t lie on the boundary, with an angle under AQ_QUAD_TIP_MAX_ANGLE, and
  * the edge across it inside the domain. */
 static int is_tip(const aq_mesh2d *m, const aq_boundary *bnd, const int32_t *bstart,
                   const int32_t *blist, int32_t t, int j) {
@@ -35,7 +32,7 @@ static int is_tip(const aq_mesh2d *m, const aq_boundary *bnd, const int32_t *bst
   if (m->node_kind[c] != AQ_NODE_FIXED) return 0;
   const double *pc = m->xy + 2 * c, *pa = m->xy + 2 * a, *pb = m->xy + 2 * b;
   double ux = pa[0] - pc[0], uy = pa[1] - pc[1], vx = pb[0] - pc[0], vy = pb[1] - pc[1];
-  if (atan2(ux * vy - uy * vx, ux * vx + uy * vy) > TIP_MAX_ANGLE) return 0;
+  if (atan2(ux * vy - uy * vx, ux * vx + uy * vy) > AQ_QUAD_TIP_MAX_ANGLE) return 0;
   return aq_q_bnd_edge(bnd, bstart, blist, m->nbnodes, c, a) >= 0 &&
          aq_q_bnd_edge(bnd, bstart, blist, m->nbnodes, b, c) >= 0 &&
          aq_q_bnd_edge(bnd, bstart, blist, m->nbnodes, a, b) < 0;

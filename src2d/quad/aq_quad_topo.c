@@ -214,7 +214,7 @@ void aq_q_valences(const aq_mesh2d *m, int32_t *val, int8_t *ideal) {
       const double *a = m->xy + 2 * q[(j + 3) & 3], *b = m->xy + 2 * q[j], *d = m->xy + 2 * q[(j + 1) & 3];
       double ux = d[0] - b[0], uy = d[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
       double t = atan2(ux * vy - uy * vx, ux * vx + uy * vy);
-      if (t < 0) t += 6.283185307179586;
+      if (t < 0) t += AQ_QUAD_DEG(360.0);
       ang[q[j]] += t;
     }
   }
@@ -223,7 +223,7 @@ void aq_q_valences(const aq_mesh2d *m, int32_t *val, int8_t *ideal) {
       ideal[v] = 4;
       continue;
     }
-    int id = (int)floor(ang[v] / 1.5707963267948966 + 0.5);
+    int id = (int)floor(ang[v] / AQ_QUAD_DEG(90.0) + 0.5);
     ideal[v] = (int8_t)(id < 1 ? 1 : id > 6 ? 6 : id);
   }
   free(ang);

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "aq_quad.h"
+#include "aq_quad_tuning.h"
 #include "aq_randmodel.h"
 #include "aq_tri.h"
 #include "aq_quad_test.h"
@@ -171,7 +172,7 @@ static void run_fixture(const char *name, const aq_trifix_opts *o, targets want)
                all.irregular_share, want.irr);
   AQ_CHECK_MSG(all.max_angle_deg <= want.max_angle, "%s: max angle %.1f > %.1f", name,
                all.max_angle_deg, want.max_angle);
-  AQ_CHECK_MSG(grow <= 0.02, "%s: node growth %.3f", name, grow);
+  AQ_CHECK_MSG(grow <= AQ_QUAD_TARGET_NODE_GROWTH, "%s: node growth %.3f", name, grow);
   free(st);
   free(xy0);
   aq_mesh2d_destroy(m);
@@ -256,8 +257,8 @@ static void run_model(const char *name, const char *text, int parity, int square
     if (all.irregular_share > ps->irr_max) ps->irr_max = all.irregular_share;
     if (all.max_angle_deg > ps->ang_max) ps->ang_max = all.max_angle_deg;
     if (grow > ps->grow_max) ps->grow_max = grow;
-    ps->over_irr += all.irregular_share > 0.20;
-    ps->over_grow += grow > 0.02;
+    ps->over_irr += all.irregular_share > AQ_QUAD_TARGET_IRREGULAR;
+    ps->over_grow += grow > AQ_QUAD_TARGET_NODE_GROWTH;
     ps->last_grow = grow;
     AQ_CHECK_MSG(all.sj_min > 0.0, "%s: sj_min %.3f", name, all.sj_min);
     if (getenv("AQ_QUAD_VERBOSE") && all.sj_min < 0.3)
@@ -381,15 +382,17 @@ static void pipeline_tests(void) {
   check_targets("examples", &ex);
   /* on the thin strips the leftover triangles lie far apart (outer-edge
    * templates instead of long split paths) */
-  AQ_CHECK_MSG(strip_grow <= 0.02, "thin strips: node growth %.2f%% > 2%%", 100.0 * strip_grow);
+  AQ_CHECK_MSG(strip_grow <= AQ_QUAD_TARGET_NODE_GROWTH, "thin strips: node growth %.2f%% > 2%%", 100.0 * strip_grow);
   AQ_CHECK(ex.ok == ex.runs);
 }
 
 int main(void) {
-  /* the project's quality targets, met on every fixture */
-  targets loose = {0.30, 0.90, 0.98, 0.20, 165.0};
+  /* the project's quality targets (aq_quad_tuning.h), met on every fixture */
+  targets loose = {AQ_QUAD_TARGET_SJ_MIN, AQ_QUAD_TARGET_SJ_MEAN, AQ_QUAD_TARGET_GOOD_SHARE,
+                   AQ_QUAD_TARGET_IRREGULAR, AQ_QUAD_TARGET_MAX_ANGLE};
   /* a one-row strip has only the two interior nodes the template adds */
-  targets strip = {0.30, 0.90, 0.98, 1.00, 165.0};
+  targets strip = loose;
+  strip.irr = 1.0;
   aq_trifix_opts o;
 
   o = aq_trifix_opts_default();

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 
 #include "aq_quad_internal.h"
+#include "aq_quad_tuning.h"
 #include "aq_test.h"
 
 long aq_quad_test_valence_cost(const aq_mesh2d *m) {
@@ -20,11 +21,18 @@ long aq_quad_test_valence_cost(const aq_mesh2d *m) {
   return c;
 }
 
+/* The targets are those of aq_quad_tuning.h (AQ_QUAD_TARGET_*). */
 void aq_quad_test_targets(const char *what, const aq_quad_worst *w) {
-  AQ_CHECK_MSG(w->sj_min >= 0.30, "%s: worst sj_min %.6f < 0.30", what, w->sj_min);
-  AQ_CHECK_MSG(w->sj_mean >= 0.90, "%s: worst sj_mean %.4f < 0.90", what, w->sj_mean);
-  AQ_CHECK_MSG(w->ge05 >= 0.98, "%s: worst share >= 0.5 %.4f < 0.98", what, w->ge05);
-  AQ_CHECK_MSG(w->angle <= 165.0, "%s: largest angle %.1f > 165", what, w->angle);
-  AQ_CHECK_MSG(w->irr <= 0.20, "%s: irregular share %.3f > 0.20", what, w->irr);
-  AQ_CHECK_MSG(w->grow <= 0.02, "%s: node growth %.2f%% > 2%%", what, 100.0 * w->grow);
+  AQ_CHECK_MSG(w->sj_min >= AQ_QUAD_TARGET_SJ_MIN, "%s: worst sj_min %.6f < %.2f", what, w->sj_min,
+               AQ_QUAD_TARGET_SJ_MIN);
+  AQ_CHECK_MSG(w->sj_mean >= AQ_QUAD_TARGET_SJ_MEAN, "%s: worst sj_mean %.4f < %.2f", what, w->sj_mean,
+               AQ_QUAD_TARGET_SJ_MEAN);
+  AQ_CHECK_MSG(w->ge05 >= AQ_QUAD_TARGET_GOOD_SHARE, "%s: worst share >= %.1f %.4f < %.2f", what,
+               AQ_QUAD_GOOD_SJ, w->ge05, AQ_QUAD_TARGET_GOOD_SHARE);
+  AQ_CHECK_MSG(w->angle <= AQ_QUAD_TARGET_MAX_ANGLE, "%s: largest angle %.1f > %.1f", what, w->angle,
+               AQ_QUAD_TARGET_MAX_ANGLE);
+  AQ_CHECK_MSG(w->irr <= AQ_QUAD_TARGET_IRREGULAR, "%s: irregular share %.3f > %.2f", what, w->irr,
+               AQ_QUAD_TARGET_IRREGULAR);
+  AQ_CHECK_MSG(w->grow <= AQ_QUAD_TARGET_NODE_GROWTH, "%s: node growth %.2f%% > %.0f%%", what,
+               100.0 * w->grow, 100.0 * AQ_QUAD_TARGET_NODE_GROWTH);
 }

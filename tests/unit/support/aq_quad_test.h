@@ -19,9 +19,9 @@ typedef struct aq_quad_worst {
 } aq_quad_worst;
 
 /* Assert the project's quality targets on a set (AQ_CHECK_MSG, named
- * `what`): sj min >= 0.30, worst mean >= 0.90, share >= 0.98, angles
- * <= 165, irregular <= 20%, node growth <= 2% (the clean-up gives back
- * what the templates of leftover triangles add). */
+ * `what`): AQ_QUAD_TARGET_* of aq_quad_tuning.h (sj min, worst mean,
+ * share of good quads, largest angle, irregular share, node growth: the
+ * clean-up gives back what the templates of leftover triangles add). */
 void aq_quad_test_targets(const char *what, const aq_quad_worst *w);
 
 #endif /* AQ_QUAD_TEST_H */

@@ -1,0 +1,219 @@
+/* aq_quad_tuning.h -- every tuning constant of the quad stage, once, with
+ * the reason for its value.
+ *
+ * Angles are written in degrees (AQ_QUAD_DEG converts; each converted
+ * value is bit-identical to the radian literal the code used before).
+ * Several thresholds share a value (0.30, 0.15, 0.05) but not a meaning:
+ * each has its own name, so that changing one does not change the
+ * others.  The quality targets at the end are what the tests assert and
+ * what README.md and docs/tests.md quote.
+ */
+#ifndef AQ_QUAD_TUNING_H
+#define AQ_QUAD_TUNING_H
+
+#define AQ_QUAD_PI 3.14159265358979323846
+/* Degrees to radians: (d) * (pi / 180) rounds to the same double as the
+ * radian literals it replaces (72, 40, 45, 90, 360 degrees checked). */
+#define AQ_QUAD_DEG(d) ((d) * (AQ_QUAD_PI / 180.0))
+
+/* --- quads and corners ------------------------------------------------ */
+
+/* A quad at or below this scaled Jacobian counts as not convex (the
+ * driver's repair rounds and final check). */
+#define AQ_QUAD_CONVEX_SJ 1e-6
+/* Scaled Jacobian at or below which an obtuse corner at a node that
+ * cannot move freely (boundary, interface) is refused: about 162.5
+ * degrees.  Smoothing cannot open such a corner, and the node wants one
+ * more quad. */
+#define AQ_QUAD_FLAT_SJ 0.30
+/* A corner at such a node at or below this sj is a sliver (refused
+ * too, acute or not). */
+#define AQ_QUAD_SLIVER_SJ 0.1
+/* A quad at or below this is "poor": the clean-up repairs it first and
+ * visits it in its first pass; a swap may not make one (unless it
+ * repairs a worse quad by at least AQ_QUAD_REPAIR_GAIN). */
+#define AQ_QUAD_POOR_SJ 0.05
+/* A swap that repairs a poor quad must lift it by more than this. */
+#define AQ_QUAD_REPAIR_GAIN 0.05
+/* A swap repairing a quad with a flat boundary corner is credited at
+ * least this much (smoothing fixes the rest); also the corner bound of
+ * the clean-up's square-root-free soundness test (0.06^2 = 0.0036). */
+#define AQ_QUAD_REPAIR_SJ 0.06
+/* ... but only if the new quad is not worse than this (badly inverted). */
+#define AQ_QUAD_REPAIR_FROM_SJ (-0.5)
+#define AQ_QUAD_SOUND_SJ2 0.0036
+
+/* --- pairing (aq_quad_front.c, aq_quad_residual.c) --------------------- */
+
+/* Pairs whose quad has a scaled Jacobian at or below this are not formed
+ * unless nothing else works (stage 2 fallback). */
+#define AQ_QUAD_QMIN 0.15
+/* A flip that would leave a corner at or below this sj is not made. */
+#define AQ_QUAD_FLIP_CORNER_SJ 0.05
+/* An outer edge takes the single-residual template only if its hexagon
+ * plan is better than this (else the residual moves on). */
+#define AQ_QUAD_OUTER_TMPL_Q 0.2
+/* Positions the quality-bounded residual searches visit at most (the
+ * fallback searches are unbounded). */
+#define AQ_QUAD_BFS_LIMIT 3000
+
+/* --- narrow tips (aq_quad_tip.c) -------------------------------------- */
+
+/* Wedges at model points up to this angle are opened before pairing: a
+ * wedge halved between two quads keeps only sin(angle / 2). */
+#define AQ_QUAD_TIP_MAX_ANGLE AQ_QUAD_DEG(40.0)
+
+/* --- mixed mesh (aq_quad_mixed.c, aq_quad_hex.c) ----------------------- */
+
+/* Template quality (the worst scaled Jacobian of its quads, before
+ * smoothing) below which a pair of leftovers keeps its split path. */
+#define AQ_QUAD_TMPL_PAIR_QMIN 0.15
+/* Quads on the path of a far template at most. */
+#define AQ_QUAD_FAR_MAX 12
+/* A new boundary node must lie within this share of its edge's length
+ * from the edge's middle (a parameter mix-up would put it elsewhere). */
+#define AQ_QUAD_MID_NEAR 0.25
+/* A hexagon polygon angle above this (2.96 radians, about 169.6
+ * degrees: kept in radians, the value the plans were tuned with) must
+ * end a chord or a spoke. */
+#define AQ_QUAD_HEX_STRAIGHT 2.96
+/* Handicaps of the hexagon plans that add nodes: a centre fan (one
+ * node) and the double template (two), against a plain chord. */
+#define AQ_QUAD_HEX_FAN_COST 0.1
+#define AQ_QUAD_HEX_DBL_COST 0.2
+
+/* --- clean-up (aq_quad_cleanup.c) ------------------------------------- */
+
+/* Passes of doublets, swaps and collapses at most. */
+#define AQ_QUAD_CLEAN_PASSES 8
+/* A clean-up with new_sj below this runs after a smoothing: its swaps
+ * may walk extra quads and be judged on relaxed positions. */
+#define AQ_QUAD_AFTER_SMOOTH_SJ 0.1
+/* A swap judged on relaxed positions (relaxed_q) needs its quads at
+ * least this good there. */
+#define AQ_QUAD_RELAXED_SJ 0.3
+/* Jacobi sweeps of the clean-up's relaxed positions. */
+#define AQ_QUAD_RELAXED_SWEEPS 3
+/* Only nodes at most this many edges from the boundary walk their extra
+ * quads: farther walks rarely arrive within the clean-up's passes, and
+ * on a large mesh they cost time and quality (on the distorted bench
+ * model, without the limit: 70% more time, worst sj 0.704 -> 0.678). */
+#define AQ_QUAD_WALK_MAX 4
+/* A walk's gain: below any change of the valence cost. */
+#define AQ_QUAD_WALK_GAIN 0.25
+/* Narrow wedge: under this angle at a node that cannot move, shared by
+ * two quads of which the worse is under AQ_QUAD_WEDGE_OLD_Q, the edge
+ * between them goes whatever the valences say, if the joined quads
+ * reach AQ_QUAD_WEDGE_NEW_Q and gain AQ_QUAD_WEDGE_IMPROVE. */
+#define AQ_QUAD_WEDGE_ANGLE AQ_QUAD_DEG(72.0)
+#define AQ_QUAD_WEDGE_OLD_Q 0.5
+#define AQ_QUAD_WEDGE_NEW_Q 0.3
+#define AQ_QUAD_WEDGE_IMPROVE 0.1
+/* Gain credited to a repair or a wedge join: above any valence gain. */
+#define AQ_QUAD_FORCED_GAIN 20.0
+/* A collapse is made only if the quads around the merged node stay
+ * above this. */
+#define AQ_QUAD_COLLAPSE_SJ 0.1
+/* Quads at a node that a collapse handles (its neighbour list must fit;
+ * such a node is far from regular anyway). */
+#define AQ_QUAD_COLLAPSE_MAX_QUADS 8
+/* While the mesh has more nodes than allowed, quads are collapsed only
+ * where the quads around stay at this sj or more. */
+#define AQ_QUAD_SHED_SJ 0.3
+
+/* --- node splits (aq_quad_split.c) ------------------------------------ */
+
+/* Quads at a node that a split handles. */
+#define AQ_QUAD_SPLIT_MAXV 8
+/* The quads a split makes must stay above this, with no corner at a
+ * boundary node under AQ_QUAD_SPLIT_CORNER_SJ. */
+#define AQ_QUAD_SPLIT_MIN_SJ 0.05
+#define AQ_QUAD_SPLIT_CORNER_SJ 0.3
+
+/* --- swap sequences (aq_quad_swapseq.c) ------------------------------- */
+
+/* Longest sequence (AQ_QUAD_SEQ_MAX 3): searching first only the domains
+ * over 15% irregular, pairs took the largest irregular share of
+ * test_quad's random models from 19.9% to 18.3%, sequences of up to
+ * three swaps to 15.1%. */
+#define AQ_QUAD_SEQ_MAX 3
+/* The quads around the moved nodes must be at least AQ_QUAD_SEQ_SJ once
+ * relaxed, and their mean at least AQ_QUAD_SEQ_MEAN: with 0.3 and no
+ * bound on the mean, the worst sj mean of test_quad's random models fell
+ * under 0.90 (0.8995); with 0.4 and 0.8 it stays above 0.91. */
+#define AQ_QUAD_SEQ_SJ 0.4
+#define AQ_QUAD_SEQ_MEAN 0.8
+/* Jacobi sweeps that relax the interior nodes of the changed quads */
+#define AQ_QUAD_SEQ_SWEEPS 5
+/* Quads at a node that the search handles (a node with more is left). */
+#define AQ_QUAD_SEQ_MAXQ 24
+/* A sequence goes on only while its cost has risen by less than this
+ * (half units; a swap that leaves more is not made, unless it is the
+ * last).  A swap changes four valences by one, so 8 would lose nothing;
+ * with 4 the search costs a seventh as much on the distorted bench model
+ * (irregular 1.4% -> 1.5%), and test_quad's random models end much as
+ * with 8 (mean irregular share 9.0% against 8.7%). */
+#define AQ_QUAD_SEQ_RISE 4
+/* Passes over the irregular nodes at most. */
+#define AQ_QUAD_SEQ_PASSES 6
+
+/* --- smoothing (aq_quad_smooth.c) ------------------------------------- */
+
+/* A smoothing move may lower a quad's worst corner down to this. */
+#define AQ_SMOOTH_FLOOR 0.6
+/* Quads below this get the pattern search on their nodes (0.5 left the
+ * worst quads of distorted domains at exactly 0.5; 0.8 lifts them to
+ * 0.75 on the distorted benchmark model).  Both values were chosen on
+ * that model and the random sweeps of test_quad. */
+#define AQ_SMOOTH_POOR 0.8
+
+/* --- the driver's schedule (aq_quad.c) -------------------------------- */
+
+/* First clean-up, on unsmoothed positions: a swap may not make a quad
+ * under this. */
+#define AQ_QUAD_SCHED_FIRST_SJ 0.15
+/* Clean-ups after a smoothing: down to quads of sj 0.05 that the next
+ * smoothing lifts (on the 203 random models of test_quad the rounds
+ * after smoothing cut the models with over 20% irregular interior nodes
+ * from 41 to 20). */
+#define AQ_QUAD_SCHED_LATER_SJ 0.05
+/* Those clean-ups also give back the nodes above this share more than
+ * the triangle mesh has: a leftover triangle's template adds several (on
+ * the 203 random models the largest growth fell from 5.75% to 1.95%). */
+#define AQ_QUAD_SCHED_NODE_GROWTH 0.02
+/* Node splits, up to this share more nodes than the triangle mesh; the
+ * last clean-up gives back those above AQ_QUAD_SCHED_NODE_GROWTH, by
+ * collapses that may add up to AQ_QUAD_SCHED_SHED_LOSS half units of
+ * valence cost (one irregular node; a split removes two or more).  On
+ * the 203 random models the splits cut the models above 20% irregular
+ * from 20 to 7 within a 1.5% budget, and to 4 this way. */
+#define AQ_QUAD_SCHED_SPLIT_GROWTH 0.03
+#define AQ_QUAD_SCHED_SHED_LOSS 2
+/* Smoothing passes around what a late step changed, and of the first
+ * smoothing between the clean-ups. */
+#define AQ_QUAD_SCHED_LOCAL_PASSES 3
+/* Smoothing passes of a repair round when smoothing is off otherwise
+ * (a repair round must smooth). */
+#define AQ_QUAD_SCHED_REPAIR_PASSES 4
+/* Repair rounds at most, before and after the last step (swap
+ * sequences): enough for every model of the test sweeps. */
+#define AQ_QUAD_SCHED_REPAIRS 4
+#define AQ_QUAD_SCHED_REPAIRS_FINAL 6
+/* Default smoothing passes (aq_quad_opts_default). */
+#define AQ_QUAD_SMOOTH_PASSES 8
+
+/* --- quality targets (asserted by the tests, quoted by the docs) ------- */
+
+/* Over every mesh of a test set: worst scaled Jacobian, worst per-mesh
+ * mean, smallest share of quads with sj >= AQ_QUAD_GOOD_SJ, largest
+ * interior angle (degrees), largest share of irregular interior nodes,
+ * largest node growth over the triangle mesh. */
+#define AQ_QUAD_GOOD_SJ 0.5
+#define AQ_QUAD_TARGET_SJ_MIN 0.30
+#define AQ_QUAD_TARGET_SJ_MEAN 0.90
+#define AQ_QUAD_TARGET_GOOD_SHARE 0.98
+#define AQ_QUAD_TARGET_MAX_ANGLE 165.0
+#define AQ_QUAD_TARGET_IRREGULAR 0.20
+#define AQ_QUAD_TARGET_NODE_GROWTH 0.02
+
+#endif /* AQ_QUAD_TUNING_H */
