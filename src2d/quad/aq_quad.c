@@ -19,7 +19,18 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_quad_internal.h"
+#include "aq_quad.h"
+
+#include "aq_quad_cleanup.h"
+#include "aq_quad_ctx.h"
+#include "aq_quad_front.h"
+#include "aq_quad_mixed.h"
+#include "aq_quad_residual.h"
+#include "aq_quad_ring.h"
+#include "aq_quad_smooth.h"
+#include "aq_quad_split.h"
+#include "aq_quad_swapseq.h"
+#include "aq_quad_tip.h"
 
 aq_quad_opts aq_quad_opts_default(void) {
   aq_quad_opts o;
@@ -27,17 +38,6 @@ aq_quad_opts aq_quad_opts_default(void) {
   o.cleanup = 1;
   o.swap_sequences = AQ_QUAD_SEQ_MAX;
   return o;
-}
-
-double aq_quad_scaled_jacobian(const double p0[2], const double p1[2],
-                               const double p2[2], const double p3[2]) {
-  const double *p[4] = {p0, p1, p2, p3};
-  double q = 1.0;
-  for (int i = 0; i < 4; i++) {
-    double c = aq_q_corner_sj(p[(i + 3) & 3], p[i], p[(i + 1) & 3]);
-    if (c < q) q = c;
-  }
-  return q;
 }
 
 /* Quality figures of every domain in one pass over the mesh: out[d] for
@@ -175,13 +175,12 @@ static aq_status build_quads(aq_mesh2d *m, const aq_qt *c) {
 /* One conversion's state, shared by the phases of the schedule. */
 typedef struct quad_run {
   aq_mesh2d *m;
-  const aq_boundary *bnd;
   aq_quad_opts o;
   aq_diag *d;
   int32_t nn_tri;         /* nodes of the triangle mesh                  */
   int32_t *tris, *resid;  /* [nd] triangles; residuals after the front   */
   int32_t *tpts, *moves;  /* [nd] template points; residual moves        */
-  aq_q_topo topo;         /* shared by the clean-up and smoothing runs   */
+  aq_q_ctx q;             /* the steps' shared context                   */
   aq_q_clean_opts first;  /* clean-up on unsmoothed positions            */
   aq_q_clean_opts later;  /* clean-ups after a smoothing                 */
 } quad_run;
@@ -196,22 +195,22 @@ static aq_status phase_pair(quad_run *r) {
   /* (the triangle mesh's counts, before narrow tips are opened) */
   for (int32_t e = 0; s == AQ_OK && e < m->nelems; e++) r->tris[m->elem_domain[e]]++;
   int32_t ntips = 0;
-  if (s == AQ_OK) s = aq_quad_open_tips(m, r->bnd, r->tpts, &ntips);
+  if (s == AQ_OK) s = aq_quad_open_tips(&r->q, &ntips);
   aq_qt c;
   memset(&c, 0, sizeof c);
-  if (s == AQ_OK) s = aq_qt_init(&c, m, r->bnd);
+  if (s == AQ_OK) s = aq_qt_init(&c, &r->q);
   if (s != AQ_OK) {
     aq_qt_free(&c);
     return s;
   }
-  aq_quad_front_combine(&c);
-  for (int32_t t = 0; t < c.nt; t++)
+  s = aq_quad_front_combine(&c);
+  for (int32_t t = 0; s == AQ_OK && t < c.nt; t++)
     if (c.mate[t] < 0) r->resid[m->elem_domain[t]]++;
-  aq_quad_residual_move(&c);
+  if (s == AQ_OK) s = aq_quad_residual_move(&c);
   /* an odd domain: its last residual goes next to an outer edge */
   int32_t *left = calloc((size_t)nd + 1, sizeof *left);
   int32_t *last = malloc(((size_t)nd + 1) * sizeof *last);
-  if (!left || !last) s = AQ_ERR_NOMEM;
+  if (s == AQ_OK && (!left || !last)) s = AQ_ERR_NOMEM;
   for (int32_t t = 0; s == AQ_OK && t < c.nt; t++)
     if (c.mate[t] < 0) {
       left[m->elem_domain[t]]++;
@@ -241,12 +240,12 @@ static aq_status phase_pair(quad_run *r) {
 static aq_status phase_settle(quad_run *r) {
   aq_status s = AQ_OK;
   const aq_quad_opts *o = &r->o;
-  if (o->cleanup) s = aq_quad_cleanup(r->m, r->bnd, &r->topo, &r->first, NULL);
+  if (o->cleanup) s = aq_quad_cleanup(&r->q, &r->first, NULL);
   if (s == AQ_OK && o->cleanup && o->smoothing_passes > 0)
-    s = aq_quad_smooth(r->m, r->bnd, AQ_QUAD_SCHED_LOCAL_PASSES, &r->topo, NULL);
-  if (s == AQ_OK && o->cleanup) s = aq_quad_cleanup(r->m, r->bnd, &r->topo, &r->later, NULL);
+    s = aq_quad_smooth(&r->q, AQ_QUAD_SCHED_LOCAL_PASSES, NULL);
+  if (s == AQ_OK && o->cleanup) s = aq_quad_cleanup(&r->q, &r->later, NULL);
   if (s == AQ_OK && o->smoothing_passes > 0)
-    s = aq_quad_smooth(r->m, r->bnd, o->smoothing_passes, &r->topo, NULL);
+    s = aq_quad_smooth(&r->q, o->smoothing_passes, NULL);
   return s;
 }
 
@@ -258,17 +257,17 @@ static aq_status phase_late(quad_run *r) {
   const aq_quad_opts *o = &r->o;
   aq_status s = AQ_OK;
   uint8_t *late = NULL; /* nodes the last clean-up changed around */
-  if (o->cleanup) s = aq_quad_cleanup(m, r->bnd, &r->topo, &r->later, &late);
+  if (o->cleanup) s = aq_quad_cleanup(&r->q, &r->later, &late);
   if (s == AQ_OK && o->cleanup) {
     int32_t budget = (int32_t)(AQ_QUAD_SCHED_SPLIT_GROWTH * r->nn_tri) - (m->nnodes - r->nn_tri);
     int32_t nsplit = 0;
-    s = aq_quad_split_nodes(m, &r->topo, budget, &late, &nsplit);
+    s = aq_quad_split_nodes(&r->q, budget, &late, &nsplit);
     aq_q_clean_opts last = r->later;
     last.shed_loss = AQ_QUAD_SCHED_SHED_LOSS;
-    if (s == AQ_OK && m->nnodes > last.max_nodes) s = aq_quad_cleanup(m, r->bnd, &r->topo, &last, &late);
+    if (s == AQ_OK && m->nnodes > last.max_nodes) s = aq_quad_cleanup(&r->q, &last, &late);
   }
   if (s == AQ_OK && late && o->smoothing_passes > 0)
-    s = aq_quad_smooth(m, r->bnd, AQ_QUAD_SCHED_LOCAL_PASSES, &r->topo, late);
+    s = aq_quad_smooth(&r->q, AQ_QUAD_SCHED_LOCAL_PASSES, late);
   free(late);
   return s;
 }
@@ -301,11 +300,11 @@ static aq_status final_step(quad_run *r, int repairs, int32_t *nseq) {
   aq_status s = AQ_OK;
   uint8_t *fin = NULL;
   *nseq = 0;
-  if (repairs > 0) s = aq_quad_cleanup(r->m, r->bnd, &r->topo, &r->later, &fin);
+  if (repairs > 0) s = aq_quad_cleanup(&r->q, &r->later, &fin);
   if (s == AQ_OK && o->swap_sequences > 0)
-    s = aq_quad_swap_sequences(r->m, r->bnd, &r->topo, o->swap_sequences, &fin, nseq);
+    s = aq_quad_swap_sequences(&r->q, o->swap_sequences, &fin, nseq);
   if (s == AQ_OK && fin && o->smoothing_passes > 0)
-    s = aq_quad_smooth(r->m, r->bnd, AQ_QUAD_SCHED_LOCAL_PASSES, &r->topo, fin);
+    s = aq_quad_smooth(&r->q, AQ_QUAD_SCHED_LOCAL_PASSES, fin);
   free(fin);
   return s;
 }
@@ -314,15 +313,14 @@ static aq_status final_step(quad_run *r, int repairs, int32_t *nseq) {
  * get the hexagon re-split of the mixed-mesh stage, then (from the
  * second round) the ring split; a clean-up and a smoothing follow. */
 static aq_status repair_round(quad_run *r, int round) {
-  aq_mesh2d *m = r->m;
-  aq_status s = aq_quad_remove_triangles(m, r->bnd, r->tpts, r->d);
-  r->topo.valid = 0;
-  if (s == AQ_OK) s = aq_quad_cleanup(m, r->bnd, &r->topo, &r->first, NULL);
+  aq_status s = aq_quad_remove_triangles(&r->q, r->d);
+  r->q.topo.valid = 0;
+  if (s == AQ_OK) s = aq_quad_cleanup(&r->q, &r->first, NULL);
   int nring = 0;
-  if (s == AQ_OK && round > 0) s = aq_quad_ring_repair(m, r->tpts, &nring);
-  r->topo.valid = 0; /* (the ring split may have changed it) */
+  if (s == AQ_OK && round > 0) s = aq_quad_ring_repair(&r->q, &nring);
+  r->q.topo.valid = 0; /* (the ring split may have changed it) */
   int passes = r->o.smoothing_passes > 0 ? r->o.smoothing_passes : AQ_QUAD_SCHED_REPAIR_PASSES;
-  if (s == AQ_OK) s = aq_quad_smooth(m, r->bnd, passes, &r->topo, NULL);
+  if (s == AQ_OK) s = aq_quad_smooth(&r->q, passes, NULL);
   return s;
 }
 
@@ -397,7 +395,6 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   quad_run r;
   memset(&r, 0, sizeof r);
   r.m = m;
-  r.bnd = bnd;
   r.o = opts ? *opts : aq_quad_opts_default();
   r.d = d;
   r.nn_tri = m->nnodes;
@@ -410,15 +407,16 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   r.tpts = calloc((size_t)nd + 1, sizeof *r.tpts);
   r.moves = calloc((size_t)nd + 1, sizeof *r.moves);
   aq_status s = (!r.tris || !r.resid || !r.tpts || !r.moves) ? AQ_ERR_NOMEM : AQ_OK;
+  if (s == AQ_OK) s = aq_q_ctx_init(&r.q, m, bnd, r.tpts);
   if (s == AQ_OK) s = phase_pair(&r);
   /* phase 2: the leftover triangles removed by templates */
-  if (s == AQ_OK) s = aq_quad_remove_triangles(m, bnd, r.tpts, d);
+  if (s == AQ_OK) s = aq_quad_remove_triangles(&r.q, d);
   if (s == AQ_OK) s = phase_settle(&r);
   if (s == AQ_OK) s = phase_late(&r);
   if (s == AQ_OK) s = phase_repair_finish(&r);
   if (s == AQ_OK) s = phase_check(m, d);
   if (stats) s = fill_stats(&r, stats, s);
-  aq_q_topo_free(&r.topo);
+  aq_q_ctx_free(&r.q);
   free(r.tris);
   free(r.resid);
   free(r.tpts);

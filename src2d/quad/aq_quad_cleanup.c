@@ -31,12 +31,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_quad_internal.h"
+#include "aq_quad_cleanup.h"
 
+/* State of one clean-up.  m, bnd and bix are the context's; the arrays
+ * are owned (cl_free). */
 typedef struct cl_ctx {
   aq_mesh2d *m;
   const aq_boundary *bnd;
-  int32_t *bstart, *blist;
+  const aq_q_bnd_index *bix;
   int32_t *nbr;      /* [4 ne] */
   int32_t *val;      /* [nn] quads at the node */
   int8_t *ideal;     /* [nn] ideal valence */
@@ -46,6 +48,10 @@ typedef struct cl_ctx {
   int32_t *dist;     /* [nn] edges to the nearest boundary or interface node */
   double new_sj;     /* a swap may not make a quad worse than this */
   int shed_loss;     /* valence cost a shedding collapse may add */
+  int32_t ne;        /* element slots (fixed during the clean-up) */
+  uint8_t *wl;       /* [ne] visited in this pass (see cl_first_worklist) */
+  double *eq;        /* [ne] quality, kept up to date for changed quads */
+  int32_t *old;      /* [4 ne] connectivity at the start of the pass */
 } cl_ctx;
 
 static double qsj(const aq_mesh2d *m, const int32_t *q) {
@@ -76,17 +82,12 @@ static int corners_ok(const aq_mesh2d *m, const int32_t *q) {
   return aq_q_quad_flat_corner(m, q) < 0;
 }
 
-/* Valences and ideal valences (aq_q_valences). */
-static void valences(cl_ctx *c) {
-  aq_q_valences(c->m, c->val, c->ideal);
-}
-
 /* Edge j of e may change (neighbour in the same domain, not a boundary edge). */
 static int cl_open(const cl_ctx *c, int32_t e, int j) {
   int32_t f = c->nbr[4 * e + j];
   if (f < 0 || c->m->elem_domain[f] != c->m->elem_domain[e]) return 0;
   int32_t a = c->m->conn[4 * e + j], b = c->m->conn[4 * e + ((j + 1) & 3)];
-  return aq_q_bnd_edge(c->bnd, c->bstart, c->blist, c->m->nbnodes, a, b) < 0;
+  return aq_q_bnd_edge(c->bix, c->m->nbnodes, a, b) < 0;
 }
 
 static int dev(const cl_ctx *c, int32_t v, int dv) {
@@ -527,131 +528,173 @@ static int32_t shed_nodes(cl_ctx *c, int32_t n, const int32_t *st, const int32_t
   return made;
 }
 
-aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t,
-                          const aq_q_clean_opts *o, uint8_t **near) {
+static void cl_free(cl_ctx *c) {
+  free(c->wl);
+  free(c->eq);
+  free(c->old);
+  free(c->val);
+  free(c->ideal);
+  free(c->dead);
+  free(c->dist);
+  free(c->touched);
+}
+
+static aq_status cl_alloc(cl_ctx *c) {
+  size_t nn = (size_t)c->m->nnodes + 1, ne = (size_t)c->ne + 1;
+  c->val = aq_big_alloc(sizeof(int32_t) * nn);
+  c->ideal = aq_big_alloc(nn);
+  c->dead = aq_big_calloc(nn, 1);
+  c->touched = aq_big_alloc(ne);
+  c->wl = aq_big_alloc(ne);
+  c->eq = aq_big_alloc(sizeof(double) * ne);
+  c->old = aq_big_alloc(sizeof(int32_t) * (4 * (size_t)c->ne + 1));
+  if (!c->val || !c->ideal || !c->dead || !c->touched || !c->wl || !c->eq || !c->old)
+    return AQ_ERR_NOMEM;
+  return AQ_OK;
+}
+
+/* Valences (kept up to date by the moves; ideal valences depend on angle
+ * sums, which the moves do not change) and the first pass's quads: those
+ * where a move can apply, a node off its ideal valence (every move needs
+ * one), a poor quad or a flat corner (repairs).  eq: NAN (measured when
+ * needed), -1 for a dead slot. */
+static aq_status cl_first_worklist(cl_ctx *c) {
+  aq_mesh2d *m = c->m;
+  aq_status s = aq_q_valences(m, c->val, c->ideal);
+  if (s != AQ_OK) return s;
+  for (int32_t e = 0; e < c->ne; e++) {
+    const int32_t *q = m->conn + 4 * e;
+    c->wl[e] = 0;
+    if (q[0] < 0) {
+      c->eq[e] = -1.0;
+      continue;
+    }
+    c->eq[e] = NAN;
+    for (int j = 0; j < 4; j++)
+      if (c->val[q[j]] != c->ideal[q[j]]) c->wl[e] = 1;
+    if (!c->wl[e] && !clearly_sound(m->xy, q) && eq_of(m, c->eq, e) <= AQ_QUAD_POOR_SJ) c->wl[e] = 1;
+    if (!corners_ok(m, q)) c->wl[e] = 1;
+  }
+  return AQ_OK;
+}
+
+/* The first pass also visits the neighbours of its quads: each edge is
+ * tried from the same side as when every quad is visited. */
+static void cl_add_neighbours(cl_ctx *c) {
+  for (int32_t e = 0; e < c->ne; e++)
+    for (int j = 0; j < 4 && c->wl[e] == 1; j++) {
+      int32_t f = c->nbr[4 * e + j];
+      if (f >= 0 && !c->wl[f]) c->wl[f] = 2;
+    }
+}
+
+/* The moves of one pass over the visited quads (topology t as at the
+ * start of the pass): doublets first, then diagonal swaps (an edge
+ * between two visited quads is tried once, unless one side is bad),
+ * quad collapses, and with max_nodes > 0 the shedding collapses while
+ * the mesh has more live nodes.  Returns the moves made (*s: AQ_ERR_NOMEM
+ * from the shedding). */
+static int32_t cl_moves(cl_ctx *c, const aq_q_topo *t, int32_t max_nodes, aq_status *s) {
+  aq_mesh2d *m = c->m;
+  const int32_t *st = t->start, *en = t->end, *li = t->list;
+  const uint8_t *wl = c->wl;
+  int32_t changed = 0, ne = c->ne;
+  for (int32_t e = 0; e < ne; e++) {
+    if (!wl[e]) continue;
+    for (int k = 0; k < 4; k++) {
+      int32_t v = m->conn[4 * e + k];
+      if (v < 0 || m->node_kind[v] != AQ_NODE_INTERIOR || c->val[v] != 2 || c->dead[v]) continue;
+      changed += try_doublet(c, e, k);
+      if (m->conn[4 * e] < 0) break;
+    }
+  }
+  for (int32_t e = 0; e < ne; e++) {
+    if (!wl[e] || m->conn[4 * e] < 0) continue;
+    for (int j = 0; j < 4; j++) {
+      if (c->touched[e]) break;
+      if (!cl_open(c, e, j)) continue;
+      int32_t f = c->nbr[4 * e + j];
+      if (m->conn[4 * f] < 0) continue;
+      if (f < e && wl[f] && !c->touched[f] && eq_of(m, c->eq, e) > AQ_QUAD_POOR_SJ &&
+          eq_of(m, c->eq, f) > AQ_QUAD_POOR_SJ)
+        continue;
+      changed += try_swap(c, e, j, st, en, li, c->eq);
+    }
+  }
+  for (int32_t e = 0; e < ne; e++) {
+    if (!wl[e] || m->conn[4 * e] < 0 || c->touched[e]) continue;
+    for (int k = 0; k < 2; k++) {
+      int gain;
+      if (collapse(c, e, k, st, en, li, 0, 1, &gain) > AQ_QUAD_COLLAPSE_SJ) {
+        changed++;
+        break;
+      }
+    }
+  }
+  if (max_nodes > 0) {
+    int32_t live = m->nnodes - c->ndead;
+    if (live > max_nodes) {
+      int32_t made = shed_nodes(c, live - max_nodes, st, en, li);
+      if (made < 0) *s = AQ_ERR_NOMEM;
+      else changed += made;
+    }
+  }
+  return changed;
+}
+
+/* After a pass that changed something: t patched, and the next pass
+ * visits the quads around the nodes of changed ones; their nodes are
+ * flagged in *nf (allocated here if want_near and still NULL). */
+static aq_status cl_next_worklist(cl_ctx *c, aq_q_topo *t, int want_near, uint8_t **nf) {
+  aq_mesh2d *m = c->m;
+  aq_status s = aq_q_topo_update(t, m, c->touched, c->old);
+  if (s != AQ_OK) return s;
+  memset(c->wl, 0, (size_t)c->ne);
+  if (want_near && !*nf && !(*nf = aq_big_calloc((size_t)m->nnodes + 1, 1))) return AQ_ERR_NOMEM;
+  for (int32_t e = 0; e < c->ne; e++) {
+    if (!c->touched[e] || m->conn[4 * e] < 0) continue;
+    c->eq[e] = qsj(m, m->conn + 4 * e);
+    for (int j = 0; j < 4; j++) {
+      int32_t v = m->conn[4 * e + j];
+      if (*nf) (*nf)[v] = 1;
+      for (int32_t i = t->start[v]; i < t->end[v]; i++) c->wl[t->list[i] >> 2] = 1;
+    }
+  }
+  return AQ_OK;
+}
+
+aq_status aq_quad_cleanup(aq_q_ctx *ctx, const aq_q_clean_opts *o, uint8_t **near) {
+  aq_mesh2d *m = ctx->m;
+  aq_q_topo *t = &ctx->topo;
   cl_ctx c;
   memset(&c, 0, sizeof c);
   c.m = m;
-  c.bnd = bnd;
+  c.bnd = ctx->bnd;
+  c.bix = &ctx->bix;
   c.new_sj = o->new_sj;
   c.shed_loss = o->shed_loss;
-  int32_t max_nodes = o->max_nodes;
   int32_t ne = m->nelems;
   if (ne <= 0) return AQ_OK;
-  aq_status s = aq_q_bnd_csr(bnd, &c.bstart, &c.blist);
-  c.val = aq_big_alloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
-  c.ideal = aq_big_alloc((size_t)m->nnodes + 1);
-  c.dead = aq_big_calloc((size_t)m->nnodes + 1, 1);
-  c.touched = aq_big_alloc((size_t)ne + 1);
-  /* wl[e]: e is visited in this pass (all in the first; then the quads
-   * sharing a node with one changed in the pass before).  eq[e]: quality
-   * of e, kept up to date for the quads that change. */
-  uint8_t *wl = aq_big_alloc((size_t)ne + 1);
-  double *eq = aq_big_alloc(sizeof(double) * ((size_t)ne + 1));
-  /* connectivity at the start of the pass (to patch the topology) */
-  int32_t *old = aq_big_alloc(sizeof(int32_t) * (4 * (size_t)ne + 1));
-  if (!c.val || !c.ideal || !c.dead || !c.touched || !wl || !eq || !old) s = AQ_ERR_NOMEM;
+  c.ne = ne;
+  aq_status s = cl_alloc(&c);
   int any_change = 0;
   uint8_t *nf = near ? *near : NULL; /* nodes of changed quads (for *near) */
-  if (s == AQ_OK) {
-    /* valences are kept up to date by the moves; ideal valences depend on
-     * angle sums, which the moves do not change */
-    valences(&c);
-    /* the first pass visits the quads where a move can apply: a node off
-     * its ideal valence (every move needs one), a poor quad or a flat
-     * corner (repairs) */
-    for (int32_t e = 0; e < ne; e++) {
-      const int32_t *q = m->conn + 4 * e;
-      wl[e] = 0;
-      if (q[0] < 0) {
-        eq[e] = -1.0;
-        continue;
-      }
-      eq[e] = NAN; /* measured when needed */
-      for (int j = 0; j < 4; j++)
-        if (c.val[q[j]] != c.ideal[q[j]]) wl[e] = 1;
-      if (!wl[e] && !clearly_sound(m->xy, q) && eq_of(m, eq, e) <= AQ_QUAD_POOR_SJ) wl[e] = 1;
-      if (!corners_ok(m, q)) wl[e] = 1;
-    }
-  }
+  if (s == AQ_OK) s = cl_first_worklist(&c);
   for (int pass = 0; pass < AQ_QUAD_CLEAN_PASSES && s == AQ_OK; pass++) {
     /* adjacency and node -> corner lists at the start of the pass (dead
      * slots are left in place until the end) */
     if (!t->valid) s = aq_q_topo_build(t, m);
-    if (s == AQ_OK && pass == 0 && c.new_sj < AQ_QUAD_AFTER_SMOOTH_SJ) s = boundary_distance(&c, t); /* (walks) */
+    if (s == AQ_OK && pass == 0 && c.new_sj < AQ_QUAD_AFTER_SMOOTH_SJ)
+      s = boundary_distance(&c, t); /* (walks) */
     if (s != AQ_OK) break;
     c.nbr = t->nbr;
-    const int32_t *st = t->start, *en = t->end, *li = t->list;
-    if (pass == 0) /* and their neighbours: each edge is tried from the
-                    * same side as when every quad is visited */
-      for (int32_t e = 0; e < ne; e++)
-        for (int j = 0; j < 4 && wl[e] == 1; j++) {
-          int32_t f = c.nbr[4 * e + j];
-          if (f >= 0 && !wl[f]) wl[f] = 2;
-        }
+    if (pass == 0) cl_add_neighbours(&c);
     memset(c.touched, 0, (size_t)ne);
-    memcpy(old, m->conn, sizeof(int32_t) * 4 * (size_t)ne);
-    int changed = 0;
-    /* doublets first */
-    for (int32_t e = 0; e < ne; e++) {
-      if (!wl[e]) continue;
-      for (int k = 0; k < 4; k++) {
-        int32_t v = m->conn[4 * e + k];
-        if (v < 0 || m->node_kind[v] != AQ_NODE_INTERIOR || c.val[v] != 2 || c.dead[v]) continue;
-        changed += try_doublet(&c, e, k);
-        if (m->conn[4 * e] < 0) break;
-      }
-    }
-    /* diagonal swaps; an edge between two visited quads is tried once,
-     * unless one side is bad */
-    for (int32_t e = 0; e < ne; e++) {
-      if (!wl[e] || m->conn[4 * e] < 0) continue;
-      for (int j = 0; j < 4; j++) {
-        if (c.touched[e]) break;
-        if (!cl_open(&c, e, j)) continue;
-        int32_t f = c.nbr[4 * e + j];
-        if (m->conn[4 * f] < 0) continue;
-        if (f < e && wl[f] && !c.touched[f] && eq_of(m, eq, e) > AQ_QUAD_POOR_SJ && eq_of(m, eq, f) > AQ_QUAD_POOR_SJ)
-          continue;
-        changed += try_swap(&c, e, j, st, en, li, eq);
-      }
-    }
-    /* quad collapses */
-    for (int32_t e = 0; e < ne; e++) {
-      if (!wl[e] || m->conn[4 * e] < 0 || c.touched[e]) continue;
-      for (int k = 0; k < 2; k++) {
-        int gain;
-        if (collapse(&c, e, k, st, en, li, 0, 1, &gain) > AQ_QUAD_COLLAPSE_SJ) {
-          changed++;
-          break;
-        }
-      }
-    }
-    /* nodes above max_nodes: collapses that keep the valence cost */
-    if (max_nodes > 0) {
-      int32_t live = m->nnodes - c.ndead;
-      if (live > max_nodes) {
-        int32_t made = shed_nodes(&c, live - max_nodes, st, en, li);
-        if (made < 0) s = AQ_ERR_NOMEM;
-        else changed += made;
-      }
-    }
+    memcpy(c.old, m->conn, sizeof(int32_t) * 4 * (size_t)ne);
+    int32_t changed = cl_moves(&c, t, o->max_nodes, &s);
     if (!changed || s != AQ_OK) break;
     any_change = 1;
-    /* the next pass visits the quads around the nodes of changed ones */
-    s = aq_q_topo_update(t, m, c.touched, old);
-    if (s != AQ_OK) break;
-    memset(wl, 0, (size_t)ne);
-    if (near && !nf && !(nf = aq_big_calloc((size_t)m->nnodes + 1, 1))) s = AQ_ERR_NOMEM;
-    for (int32_t e = 0; e < ne && s == AQ_OK; e++) {
-      if (!c.touched[e] || m->conn[4 * e] < 0) continue;
-      eq[e] = qsj(m, m->conn + 4 * e);
-      for (int j = 0; j < 4; j++) {
-        int32_t v = m->conn[4 * e + j];
-        if (nf) nf[v] = 1;
-        for (int32_t i = t->start[v]; i < t->end[v]; i++) wl[t->list[i] >> 2] = 1;
-      }
-    }
+    s = cl_next_worklist(&c, t, near != NULL, &nf);
   }
   /* dead quads and nodes dropped once, at the end (renumbers) */
   if (s == AQ_OK && any_change) {
@@ -659,15 +702,6 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t,
     s = compact_mesh(&c, nf);
   }
   if (near) *near = nf; /* (on an error too: the caller owns it) */
-  free(wl);
-  free(eq);
-  free(old);
-  free(c.bstart);
-  free(c.blist);
-  free(c.val);
-  free(c.ideal);
-  free(c.dead);
-  free(c.dist);
-  free(c.touched);
+  cl_free(&c);
   return s;
 }

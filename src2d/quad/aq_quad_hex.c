@@ -1,92 +1,14 @@
-/* aq_quad_hex.c -- hexagons of the mixed-mesh stage: polygons of
- * elements with inserted nodes, the choice of a plan to split a hexagon
- * into quads (a chord, a fan around a new centre node, or two new nodes),
- * and the creation of the nodes and elements of a plan.
+/* aq_quad_hex.c -- hexagon plans (aq_quad_hex.h): the choice of a plan
+ * to split a hexagon into quads (a chord, a fan around a new centre
+ * node, or two new nodes), the creation of the nodes and elements of a
+ * plan, and the node -> element index that tells whether a chord's ends
+ * are already joined.
  */
+#include "aq_quad_hex.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-#include "aq_quad_internal.h"
-
-aq_status aq_q_add_node(aq_mesh2d *m, const double xy[2], int kind, int32_t seg,
-                          double u, double spacing, int32_t *out) {
-  if (m->nnodes + 1 > m->cap_nodes) {
-    aq_status s = aq_mesh2d_reserve(m, m->cap_nodes * 2 + 16, m->cap_elems);
-    if (s != AQ_OK) return s;
-  }
-  int32_t v = m->nnodes++;
-  m->xy[2 * v] = xy[0];
-  m->xy[2 * v + 1] = xy[1];
-  m->node_kind[v] = (int8_t)kind;
-  m->node_seg[v] = seg;
-  m->node_u[v] = u;
-  m->spacing[v] = spacing;
-  *out = v;
-  return AQ_OK;
-}
-
-aq_status aq_q_add_elem(aq_mesh2d *m, int32_t dom, const int32_t q[4], int32_t replace) {
-  int32_t e = replace;
-  if (e < 0) {
-    if (m->nelems + 1 > m->cap_elems) {
-      aq_status s = aq_mesh2d_reserve(m, m->cap_nodes, m->cap_elems * 2 + 16);
-      if (s != AQ_OK) return s;
-    }
-    e = m->nelems++;
-  }
-  memcpy(m->conn + 4 * e, q, 4 * sizeof *q);
-  m->elem_domain[e] = dom;
-  return AQ_OK;
-}
-
-/* Polygon of element e with new nodes mid[j] (-1: none) inserted on its
- * edges; flat[i] = 1 for an inserted node.  Returns the node count. */
-
-int aq_q_elem_poly(const aq_mesh2d *m, int32_t e, const int32_t mid[4], int32_t *poly,
-                     int *flat) {
-  int k = aq_q_nverts(m, e), np = 0;
-  for (int j = 0; j < k; j++) {
-    poly[np] = m->conn[4 * e + j];
-    flat[np++] = 0;
-    if (mid[j] >= 0) {
-      poly[np] = mid[j];
-      flat[np++] = 1;
-    }
-  }
-  return np;
-}
-
-/* 1 if the n nodes of polygon p are all different. */
-int aq_q_poly_simple(const int32_t *p, int n) {
-  for (int a = 0; a < n; a++)
-    for (int b = a + 1; b < n; b++)
-      if (p[a] == p[b]) return 0;
-  return 1;
-}
-
-/* Union of two CCW polygons that share the edge a-b (a->b in P, b->a in
- * Q).  Returns the node count of out, 0 if the edge is not found. */
-int aq_q_merge_poly(const int32_t *p, const int *fp, int np, const int32_t *q,
-                      const int *fq, int nq, int32_t a, int32_t b, int32_t *out, int *fout) {
-  int ia = -1, ib = -1, n = 0;
-  for (int i = 0; i < np; i++)
-    if (p[i] == a && p[(i + 1) % np] == b) ia = i;
-  for (int i = 0; i < nq; i++)
-    if (q[i] == b && q[(i + 1) % nq] == a) ib = i;
-  if (ia < 0 || ib < 0) return 0;
-  for (int i = 0; i < np; i++) { /* b ... a around P */
-    int t = (ia + 1 + i) % np;
-    out[n] = p[t];
-    fout[n++] = fp[t];
-  }
-  for (int i = 2; i < nq; i++) { /* after a, before b around Q */
-    int t = (ib + i) % nq;
-    out[n] = q[t];
-    fout[n++] = fq[t];
-  }
-  return n;
-}
 
 static double poly_quad_sj(const aq_mesh2d *m, int32_t a, int32_t b, int32_t c, int32_t d) {
   const double *x = m->xy;
@@ -106,7 +28,7 @@ static int elem_has_edge(const aq_mesh2d *m, int32_t e, int32_t a, int32_t b) {
   return 0;
 }
 
-int aq_q_nodes_joined(const aq_mesh2d *m, const aq_q_rm *r, int32_t a, int32_t b) {
+int aq_q_nodes_joined(const aq_mesh2d *m, const aq_q_elem_index *r, int32_t a, int32_t b) {
   if (!r || !r->estart || r->lfail) {
     for (int32_t e = 0; e < m->nelems; e++)
       if (elem_has_edge(m, e, a, b)) return 1;
@@ -139,7 +61,7 @@ static void dbl_nodes(const double *x, const int32_t *p, int i, double g1[2], do
  * flat, or whose polygon angle is nearly straight, must end the chord or
  * a spoke.  Returns the worst scaled Jacobian of the result (-INFINITY
  * if no plan exists). */
-double aq_q_hex_plan(const aq_mesh2d *m, const aq_q_rm *r, const int32_t *p,
+double aq_q_hex_plan(const aq_mesh2d *m, const aq_q_elem_index *r, const int32_t *p,
                        const int *flat_in, int *chord, int *fan, int *dbl) {
   const double *x = m->xy;
   int flat[6];
@@ -218,11 +140,40 @@ double aq_q_hex_plan(const aq_mesh2d *m, const aq_q_rm *r, const int32_t *p,
   return bq;
 }
 
-/* Element e (an old slot) is rewritten: the edge index must look at it
- * (on allocation failure the index is dropped: full scans). */
-void aq_q_index_elem(aq_q_rm *r, int32_t e) {
+aq_status aq_q_elem_index_build(aq_q_elem_index *r, const aq_mesh2d *m) {
+  free(r->estart);
+  free(r->elist);
+  r->nn0 = m->nnodes;
+  r->ne0 = m->nelems;
+  r->nl = 0;
+  r->lfail = 0;
+  for (int32_t v = 0; v < r->lcapn; v++) r->lhead[v] = -1;
+  r->estart = aq_big_calloc((size_t)m->nnodes + 2, sizeof *r->estart);
+  r->elist = aq_big_alloc((4 * (size_t)m->nelems + 1) * sizeof *r->elist);
+  if (!r->estart || !r->elist) return AQ_ERR_NOMEM;
+  for (int32_t e = 0; e < m->nelems; e++)
+    for (int j = 0; j < 4; j++)
+      if (m->conn[4 * e + j] >= 0) r->estart[m->conn[4 * e + j] + 2]++;
+  for (int32_t v = 0; v < m->nnodes; v++) r->estart[v + 2] += r->estart[v + 1];
+  for (int32_t e = 0; e < m->nelems; e++)
+    for (int j = 0; j < 4; j++)
+      if (m->conn[4 * e + j] >= 0) r->elist[r->estart[m->conn[4 * e + j] + 1]++] = e;
+  return AQ_OK;
+}
+
+void aq_q_elem_index_free(aq_q_elem_index *r) {
+  free(r->estart);
+  free(r->elist);
+  free(r->lhead);
+  free(r->lnext);
+  free(r->lelem);
+  memset(r, 0, sizeof *r);
+}
+
+/* (On allocation failure the index is dropped: full scans, the same
+ * answers.) */
+void aq_q_elem_index_add(aq_q_elem_index *r, const aq_mesh2d *m, int32_t e) {
   if (!r || r->lfail || e < 0) return;
-  const aq_mesh2d *m = r->m;
   int k = aq_q_nverts(m, e);
   if (m->nnodes > r->lcapn) {
     int32_t cap = 2 * m->nnodes + 64;
@@ -257,7 +208,7 @@ void aq_q_index_elem(aq_q_rm *r, int32_t e) {
 
 /* The quads of hexagon p by its plan (aq_q_hex_plan); the first goes to
  * slot `replace`. */
-static aq_status split_hex_plan(aq_mesh2d *m, const aq_q_rm *r, int32_t dom, const int32_t *p,
+static aq_status split_hex_plan(aq_mesh2d *m, const aq_q_elem_index *r, int32_t dom, const int32_t *p,
                                 const int *flat, int32_t replace, int32_t *added) {
   int best, fan, dbl;
   aq_status s;
@@ -314,14 +265,14 @@ static aq_status split_hex_plan(aq_mesh2d *m, const aq_q_rm *r, int32_t dom, con
   return AQ_OK;
 }
 
-aq_status aq_q_split_hex(aq_mesh2d *m, aq_q_rm *r, int32_t dom, const int32_t *p,
+aq_status aq_q_split_hex(aq_mesh2d *m, aq_q_elem_index *r, int32_t dom, const int32_t *p,
                          const int *flat, int32_t replace, int32_t *added) {
   int32_t ne0 = m->nelems;
   aq_status s = split_hex_plan(m, r, dom, p, flat, replace, added);
   /* index what was written, for aq_q_nodes_joined */
   if (s == AQ_OK && r) {
-    aq_q_index_elem(r, replace);
-    for (int32_t e = ne0; e < m->nelems; e++) aq_q_index_elem(r, e);
+    aq_q_elem_index_add(r, m, replace);
+    for (int32_t e = ne0; e < m->nelems; e++) aq_q_elem_index_add(r, m, e);
   }
   return s;
 }

@@ -15,7 +15,26 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_quad_internal.h"
+#include "aq_quad_mixed.h"
+
+#include "aq_quad_hex.h"
+
+/* State of the mixed-mesh stage.  All arrays owned (freed at the end of
+ * aq_quad_remove_triangles).  Elements are never renumbered during the
+ * stage: removed ones become dead slots, new ones are appended, and nbr
+ * is updated locally after each change. */
+typedef struct aq_q_rm {
+  aq_mesh2d *m;                 /* = ctx->m                               */
+  const aq_boundary *bnd;       /* = ctx->bnd                             */
+  const aq_q_bnd_index *bix;    /* = &ctx->bix                            */
+  int32_t *nbr;                 /* [4 cap] element across edge j, -1 none  */
+  int32_t *stamp, *prev, *queue; /* [cap] search work arrays            */
+  int32_t cur, cap;
+  aq_q_elem_index ix;           /* node -> elements (aq_q_nodes_joined)   */
+  /* the change being made: old elements (rewritten or removed), their
+   * neighbours, and the element count before it */
+  int32_t *chg, nchg, capchg, nold, ne_before;
+} aq_q_rm;
 
 /* Edge j of element e may be crossed (same domain, not a boundary edge). */
 static int rm_open(const aq_q_rm *r, int32_t e, int j) {
@@ -23,7 +42,7 @@ static int rm_open(const aq_q_rm *r, int32_t e, int j) {
   if (n < 0 || r->m->elem_domain[n] != r->m->elem_domain[e]) return 0;
   int k = aq_q_nverts(r->m, e);
   int32_t a = r->m->conn[4 * e + j], b = r->m->conn[4 * e + (j + 1) % k];
-  return aq_q_bnd_edge(r->bnd, r->bstart, r->blist, r->m->nbnodes, a, b) < 0;
+  return aq_q_bnd_edge(r->bix, r->m->nbnodes, a, b) < 0;
 }
 
 /* Outer edge: no neighbour and (with a boundary) an edge with no domain on
@@ -32,7 +51,7 @@ static int32_t rm_outer(const aq_q_rm *r, int32_t e, int j) {
   if (r->nbr[4 * e + j] >= 0) return -1;
   if (!r->bnd) return -2;
   int k = aq_q_nverts(r->m, e);
-  int32_t be = aq_q_bnd_edge(r->bnd, r->bstart, r->blist, r->m->nbnodes,
+  int32_t be = aq_q_bnd_edge(r->bix, r->m->nbnodes,
                              r->m->conn[4 * e + j], r->m->conn[4 * e + (j + 1) % k]);
   return (be >= 0 && r->bnd->edge_right[be] < 0) ? be : -1;
 }
@@ -66,24 +85,8 @@ static aq_status rm_refresh(aq_q_rm *r) {
   r->nbr = NULL;
   aq_status s = aq_q_adjacency(r->m, &r->nbr);
   if (s != AQ_OK) return s;
-  const aq_mesh2d *m = r->m;
-  free(r->estart);
-  free(r->elist);
-  r->nn0 = m->nnodes;
-  r->ne0 = m->nelems;
-  r->nl = 0;
-  r->lfail = 0;
-  for (int32_t v = 0; v < r->lcapn; v++) r->lhead[v] = -1;
-  r->estart = aq_big_calloc((size_t)m->nnodes + 2, sizeof *r->estart);
-  r->elist = aq_big_alloc((4 * (size_t)m->nelems + 1) * sizeof *r->elist);
-  if (!r->estart || !r->elist) return AQ_ERR_NOMEM;
-  for (int32_t e = 0; e < m->nelems; e++)
-    for (int j = 0; j < 4; j++)
-      if (m->conn[4 * e + j] >= 0) r->estart[m->conn[4 * e + j] + 2]++;
-  for (int32_t v = 0; v < m->nnodes; v++) r->estart[v + 2] += r->estart[v + 1];
-  for (int32_t e = 0; e < m->nelems; e++)
-    for (int j = 0; j < 4; j++)
-      if (m->conn[4 * e + j] >= 0) r->elist[r->estart[m->conn[4 * e + j] + 1]++] = e;
+  s = aq_q_elem_index_build(&r->ix, r->m);
+  if (s != AQ_OK) return s;
   r->cap = 0; /* nbr is exactly 4 nelems long now */
   return rm_grow(r);
 }
@@ -172,104 +175,6 @@ static aq_status rm_end(aq_q_rm *r) {
   return AQ_OK;
 }
 
-/* Drop nodes marked gone (aq_quad_internal.h). */
-aq_status aq_q_drop_nodes(aq_mesh2d *m, const uint8_t *gone, int32_t n, uint8_t *carry) {
-  int32_t *map = aq_big_alloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
-  if (!map) return AQ_ERR_NOMEM;
-  int32_t nn = 0;
-  for (int32_t v = 0; v < m->nnodes; v++) {
-    if (v < n && gone[v] && v >= m->nbnodes) {
-      map[v] = -1;
-      continue;
-    }
-    map[v] = nn;
-    if (carry) carry[nn] = carry[v];
-    if (nn != v) {
-      m->xy[2 * nn] = m->xy[2 * v];
-      m->xy[2 * nn + 1] = m->xy[2 * v + 1];
-      m->spacing[nn] = m->spacing[v];
-      m->node_kind[nn] = m->node_kind[v];
-      m->node_seg[nn] = m->node_seg[v];
-      m->node_u[nn] = m->node_u[v];
-    }
-    nn++;
-  }
-  for (int32_t i = 0; i < 4 * m->nelems; i++)
-    if (m->conn[i] >= 0) m->conn[i] = map[m->conn[i]];
-  m->nnodes = nn;
-  free(map);
-  return AQ_OK;
-}
-
-/* Drop elements marked dead (conn[4e] == -2) (aq_quad_internal.h). */
-void aq_q_compact_elems(aq_mesh2d *m) {
-  int32_t ne = 0;
-  for (int32_t e = 0; e < m->nelems; e++) {
-    if (m->conn[4 * e] == -2) continue;
-    if (ne != e) {
-      memcpy(m->conn + 4 * ne, m->conn + 4 * e, 4 * sizeof *m->conn);
-      m->elem_domain[ne] = m->elem_domain[e];
-    }
-    ne++;
-  }
-  m->nelems = ne;
-}
-
-/* Parameter near uref at which curved segment s passes through node v
- * (Newton steps on the distance); NAN if they do not reach v.  The
- * parameter is a chord length in model units, so the difference step and
- * the stopping test scale with the segment's parameter span (an absolute
- * 1 would be a different step for every unit of length). */
-static double u_through(const aq_boundary *bnd, int32_t s, const double *x, double uref) {
-  double u = uref, p[2], q[2];
-  double span = fabs(aq_boundary_seg_end_u(bnd, s, 1) - aq_boundary_seg_end_u(bnd, s, 0));
-  if (!(span > 0.0)) span = fabs(uref) > 0.0 ? fabs(uref) : 1.0; /* a seam-to-seam segment */
-  aq_boundary_eval(bnd, s, uref, p);
-  double d0 = hypot(x[0] - p[0], x[1] - p[1]);
-  for (int it = 0; it < 40; it++) {
-    double h = 1e-7 * (span + fabs(u));
-    aq_boundary_eval(bnd, s, u, p);
-    aq_boundary_eval(bnd, s, u + h, q);
-    double tx = (q[0] - p[0]) / h, ty = (q[1] - p[1]) / h, tt = tx * tx + ty * ty;
-    if (!(tt > 0.0)) break;
-    double du = ((x[0] - p[0]) * tx + (x[1] - p[1]) * ty) / tt;
-    u += du;
-    if (fabs(du) <= 1e-13 * (span + fabs(u))) break;
-  }
-  aq_boundary_eval(bnd, s, u, p);
-  return isfinite(u) && hypot(x[0] - p[0], x[1] - p[1]) <= 1e-6 * d0 ? u : NAN;
-}
-
-double aq_q_node_u_on_seg(const aq_mesh2d *m, const aq_boundary *bnd, int32_t v,
-                          int32_t s, double uref) {
-  if ((m->node_kind[v] == AQ_NODE_LINE || m->node_kind[v] == AQ_NODE_CURVE) &&
-      m->node_seg[v] == s)
-    return m->node_u[v];
-  const double *x = m->xy + 2 * v;
-  /* on a curve, the parameter next to uref's: a closed spline passes
-   * through its seam point at two parameters, and a segment's end may be
-   * either */
-  if (bnd->seg_curved[s] && isfinite(uref)) {
-    double u = u_through(bnd, s, x, uref);
-    if (isfinite(u)) return u;
-  }
-  double u0 = aq_boundary_seg_end_u(bnd, s, 0), u1 = aq_boundary_seg_end_u(bnd, s, 1);
-  /* an end node of the segment: the parameter of that end (both, on a
-   * closed segment: the one nearer uref) */
-  if (bnd->seg_node_start && bnd->seg_nodes && bnd->seg_node_start[s + 1] > bnd->seg_node_start[s]) {
-    int32_t first = bnd->seg_nodes[bnd->seg_node_start[s]];
-    int32_t last = bnd->seg_nodes[bnd->seg_node_start[s + 1] - 1];
-    if (first == last && v == first) return fabs(u1 - uref) < fabs(u0 - uref) ? u1 : u0;
-    if (v == first) return u0;
-    if (v == last) return u1;
-  }
-  /* not a node of s: the end nearer to it */
-  double p0[2], p1[2];
-  aq_boundary_eval(bnd, s, u0, p0);
-  aq_boundary_eval(bnd, s, u1, p1);
-  return hypot(p1[0] - x[0], p1[1] - x[1]) < hypot(p0[0] - x[0], p0[1] - x[1]) ? u1 : u0;
-}
-
 /* Index j of the edge of element e whose neighbour is n. */
 static int edge_to(const aq_q_rm *r, int32_t e, int32_t n) {
   for (int j = 0; j < aq_q_nverts(r->m, e); j++)
@@ -309,7 +214,7 @@ static double tmpl_eval(aq_q_rm *r, int32_t t, int j, int *kbest, int *cost) {
     int32_t p[8];
     int fp[8], ch, fa, db;
     if (tmpl_hex(r, t, j, mv, k, p, fp) != 6) continue;
-    double q = aq_q_hex_plan(m, r, p, fp, &ch, &fa, &db);
+    double q = aq_q_hex_plan(m, &r->ix, p, fp, &ch, &fa, &db);
     if (q > best || *kbest < 0) {
       best = q;
       *kbest = k;
@@ -426,7 +331,7 @@ static aq_status apply_template(aq_q_rm *r, int32_t t, int j, int k, int32_t *ad
       (*added)++;
     }
     aq_q_elem_poly(m, t, mids, pt, ft);
-    s = aq_q_split_hex(m, r, dom, pt, ft, t, added);
+    s = aq_q_split_hex(m, &r->ix, dom, pt, ft, t, added);
     return s == AQ_OK ? rm_end(r) : s;
   }
   int32_t mv, p[8];
@@ -435,7 +340,7 @@ static aq_status apply_template(aq_q_rm *r, int32_t t, int j, int k, int32_t *ad
   if (s != AQ_OK) return s;
   (*added)++;
   if (tmpl_hex(r, t, j, mv, k, p, fp) != 6) return AQ_ERR_INTERNAL;
-  s = aq_q_split_hex(m, r, dom, p, fp, r->nbr[4 * t + k], added);
+  s = aq_q_split_hex(m, &r->ix, dom, p, fp, r->nbr[4 * t + k], added);
   m->conn[4 * t] = -2;
   return s == AQ_OK ? rm_end(r) : s;
 }
@@ -471,7 +376,7 @@ static aq_status repair_flat(aq_q_rm *r, int32_t e, int k, int *done, int32_t *a
     if (aq_q_merge_poly(pe, fe, 4, pf, ff, 4, pe[j], pe[(j + 1) & 3], p, fp) != 6 || !aq_q_poly_simple(p, 6))
       continue;
     int ch, fa, db;
-    double q = aq_q_hex_plan(m, r, p, fp, &ch, &fa, &db);
+    double q = aq_q_hex_plan(m, &r->ix, p, fp, &ch, &fa, &db);
     if (q > best) {
       best = q;
       bj = j;
@@ -482,7 +387,7 @@ static aq_status repair_flat(aq_q_rm *r, int32_t e, int k, int *done, int32_t *a
   if (bj < 0 || best == -INFINITY) return AQ_OK;
   int32_t f = r->nbr[4 * e + bj], olds[2] = {e, f};
   aq_status s = rm_begin(r, olds, 2);
-  if (s == AQ_OK) s = aq_q_split_hex(m, r, m->elem_domain[e], bp, bf, f, added);
+  if (s == AQ_OK) s = aq_q_split_hex(m, &r->ix, m->elem_domain[e], bp, bf, f, added);
   m->conn[4 * e] = -2;
   if (s == AQ_OK) s = rm_end(r);
   *done = 1;
@@ -654,7 +559,7 @@ static aq_status split_path(aq_q_rm *r, int32_t t, int *found, int32_t *added) {
       s = AQ_ERR_INTERNAL;
       break;
     }
-    s = aq_q_split_hex(m, r, dom, p, fpv, path[i], added);
+    s = aq_q_split_hex(m, &r->ix, dom, p, fpv, path[i], added);
   }
   if (s == AQ_OK) {
     m->conn[4 * path[0]] = -2;
@@ -736,7 +641,7 @@ static double far_eval(aq_q_rm *r, const int32_t *path, int n, int jo, int *cost
   *cost = n - 1;
   for (int i = 1; i < n; i++) {
     int ch, fa, db;
-    double v = aq_q_hex_plan(m, r, polys[i], flats[i], &ch, &fa, &db);
+    double v = aq_q_hex_plan(m, &r->ix, polys[i], flats[i], &ch, &fa, &db);
     if (v < q) q = v;
     *cost += db >= 0 ? 2 : ch < 0 && fa >= 0 ? 1 : 0;
   }
@@ -872,7 +777,7 @@ static aq_status apply_far(aq_q_rm *r, const lplan *pl, int32_t *added) {
   if (s != AQ_OK) return s;
   /* all polygons first: the splits rewrite the path's slots */
   if (!far_polys(r, path, n, pl->j, ids, polys, flats)) return AQ_ERR_INTERNAL;
-  for (int i = 1; i < n && s == AQ_OK; i++) s = aq_q_split_hex(m, r, dom, polys[i], flats[i], path[i], added);
+  for (int i = 1; i < n && s == AQ_OK; i++) s = aq_q_split_hex(m, &r->ix, dom, polys[i], flats[i], path[i], added);
   if (s != AQ_OK) return s;
   m->conn[4 * path[0]] = -2;
   return rm_end(r);
@@ -910,8 +815,99 @@ static aq_status pair_by_templates(aq_q_rm *r, int32_t t, int32_t u, int32_t np,
   return apply_plan(r, &pb, added);
 }
 
-aq_status aq_quad_remove_triangles(aq_mesh2d *m, const aq_boundary *bnd, int32_t *tpts,
-                                   aq_diag *d) {
+/* The odd domain dom's last triangle (moved next to an outer edge by the
+ * pairing) gets the best template placement.  AQ_ERR_QUAD if none of its
+ * triangles has an outer edge. */
+static aq_status convert_odd_residual(aq_q_rm *r, int32_t dom, int32_t *tpts, aq_diag *d) {
+  aq_mesh2d *m = r->m;
+  int32_t tt = -1;
+  int jj = -1, kk = -1;
+  double bq = -INFINITY;
+  aq_status s = AQ_OK;
+  if (m->nnodes + 1 > m->cap_nodes) s = aq_mesh2d_reserve(m, m->nnodes + 16, m->cap_elems);
+  if (s != AQ_OK) return s;
+  for (int32_t e = 0; e < m->nelems; e++) {
+    if (m->elem_domain[e] != dom || aq_q_nverts(m, e) != 3) continue;
+    for (int j = 0; j < 3; j++) {
+      if (rm_outer(r, e, j) == -1) continue;
+      int k;
+      double q = tmpl_eval(r, e, j, &k, NULL);
+      if (tt < 0 || q > bq) {
+        bq = q;
+        tt = e;
+        jj = j;
+        kk = k;
+      }
+    }
+  }
+  if (tt < 0)
+    return aq_diag_set(d, AQ_ERR_QUAD, NULL, 0,
+                       "domain %d: an odd number of triangles remains and none "
+                       "can reach an outer boundary edge (all its edges are "
+                       "interfaces; parity control must make it even)", (int)dom);
+  return apply_template(r, tt, jj, kk, tpts);
+}
+
+/* The other triangles of domain dom, in pairs: by templates of their
+ * own where that is cheaper and good, else along a split path.
+ * AQ_ERR_QUAD if a triangle has no partner. */
+static aq_status convert_pairs(aq_q_rm *r, int32_t dom, int32_t *tpts, aq_diag *d) {
+  aq_mesh2d *m = r->m;
+  aq_status s = AQ_OK;
+  for (int32_t e = 0; e < m->nelems && s == AQ_OK; e++) {
+    if (m->elem_domain[e] != dom || aq_q_nverts(m, e) != 3) continue;
+    int found = 0, done = 0;
+    int32_t np = 0, u = -1;
+    s = path_find(r, e, &u, &np);
+    if (s == AQ_OK && u >= 0) s = pair_by_templates(r, e, u, np, tpts, &done);
+    if (s != AQ_OK) break;
+    if (done) continue;
+    s = split_path(r, e, &found, tpts);
+    if (s != AQ_OK) break;
+    if (!found)
+      return aq_diag_set(d, AQ_ERR_QUAD, NULL, 0,
+                         "domain %d: a residual triangle is not connected to any "
+                         "other residual triangle of its domain", (int)dom);
+  }
+  return s;
+}
+
+/* Quads with a straight corner at a boundary node (a last-resort
+ * pairing made them): re-split with a neighbour, in up to
+ * AQ_QUAD_FLAT_REPAIR_ROUNDS rounds (each over the quads that exist at
+ * its start: a repair's new quads wait for the next round). */
+static aq_status repair_flat_corners(aq_q_rm *r, int32_t *tpts) {
+  aq_mesh2d *m = r->m;
+  aq_status s = AQ_OK;
+  for (int round = 0; round < AQ_QUAD_FLAT_REPAIR_ROUNDS && s == AQ_OK; round++) {
+    int any = 0;
+    int32_t ne_round = m->nelems;
+    for (int32_t e = 0; e < ne_round && s == AQ_OK; e++) {
+      if (aq_q_nverts(m, e) != 4) continue;
+      int k = flat_corner(m, e);
+      if (k < 0) continue;
+      int done = 0;
+      int32_t dummy = 0;
+      s = repair_flat(r, e, k, &done, tpts ? &tpts[m->elem_domain[e]] : &dummy);
+      if (done) any = 1;
+    }
+    if (!any) break;
+  }
+  return s;
+}
+
+static void rm_free(aq_q_rm *r) {
+  free(r->chg);
+  free(r->nbr);
+  free(r->stamp);
+  free(r->prev);
+  free(r->queue);
+  aq_q_elem_index_free(&r->ix);
+}
+
+aq_status aq_quad_remove_triangles(aq_q_ctx *ctx, aq_diag *d) {
+  aq_mesh2d *m = ctx->m;
+  int32_t *tpts = ctx->tpts;
   /* triangles per domain, and whether any quad has a flat boundary
    * corner: with neither there is nothing to do (the usual case after
    * the pairing), and the adjacency is not built */
@@ -933,91 +929,17 @@ aq_status aq_quad_remove_triangles(aq_mesh2d *m, const aq_boundary *bnd, int32_t
   aq_q_rm r;
   memset(&r, 0, sizeof r);
   r.m = m;
-  r.bnd = bnd;
-  aq_status s = aq_q_bnd_csr(bnd, &r.bstart, &r.blist);
-  if (s == AQ_OK) s = rm_refresh(&r);
+  r.bnd = ctx->bnd;
+  r.bix = &ctx->bix;
+  aq_status s = rm_refresh(&r);
   for (int32_t dom = 0; dom < m->ndomains && s == AQ_OK; dom++) {
     if (ntri[dom] == 0) continue;
-    if (ntri[dom] % 2) {
-      /* odd: one triangle must sit on an outer edge (moved there before);
-       * take the best template placement */
-      int32_t tt = -1;
-      int jj = -1, kk = -1;
-      double bq = -INFINITY;
-      if (m->nnodes + 1 > m->cap_nodes) s = aq_mesh2d_reserve(m, m->nnodes + 16, m->cap_elems);
-      if (s != AQ_OK) break;
-      for (int32_t e = 0; e < m->nelems; e++) {
-        if (m->elem_domain[e] != dom || aq_q_nverts(m, e) != 3) continue;
-        for (int j = 0; j < 3; j++) {
-          if (rm_outer(&r, e, j) == -1) continue;
-          int k;
-          double q = tmpl_eval(&r, e, j, &k, NULL);
-          if (tt < 0 || q > bq) {
-            bq = q;
-            tt = e;
-            jj = j;
-            kk = k;
-          }
-        }
-      }
-      if (tt < 0) {
-        s = aq_diag_set(d, AQ_ERR_QUAD, NULL, 0,
-                        "domain %d: an odd number of triangles remains and none "
-                        "can reach an outer boundary edge (all its edges are "
-                        "interfaces; parity control must make it even)", (int)dom);
-        break;
-      }
-      s = apply_template(&r, tt, jj, kk, &tpts[dom]);
-    }
-    for (int32_t e = 0; e < m->nelems && s == AQ_OK; e++) {
-      if (m->elem_domain[e] != dom || aq_q_nverts(m, e) != 3) continue;
-      int found = 0, done = 0;
-      int32_t np = 0, u = -1;
-      s = path_find(&r, e, &u, &np);
-      if (s == AQ_OK && u >= 0) s = pair_by_templates(&r, e, u, np, &tpts[dom], &done);
-      if (s != AQ_OK) break;
-      if (done) continue;
-      s = split_path(&r, e, &found, &tpts[dom]);
-      if (s != AQ_OK) break;
-      if (!found) {
-        s = aq_diag_set(d, AQ_ERR_QUAD, NULL, 0,
-                        "domain %d: a residual triangle is not connected to any "
-                        "other residual triangle of its domain", (int)dom);
-        break;
-      }
-    }
+    if (ntri[dom] % 2) s = convert_odd_residual(&r, dom, &tpts[dom], d);
+    if (s == AQ_OK) s = convert_pairs(&r, dom, &tpts[dom], d);
   }
-  /* quads with a straight corner at a boundary node (a last-resort
-   * pairing made them): re-split with a neighbour */
-  for (int round = 0; round < 3 && s == AQ_OK; round++) {
-    int any = 0;
-    /* the quads that exist at the start of the round (a repair's new
-     * quads wait for the next round: the rounds are bounded) */
-    int32_t ne_round = m->nelems;
-    for (int32_t e = 0; e < ne_round && s == AQ_OK; e++) {
-      if (aq_q_nverts(m, e) != 4) continue;
-      int k = flat_corner(m, e);
-      if (k < 0) continue;
-      int done = 0;
-      int32_t dummy = 0;
-      s = repair_flat(&r, e, k, &done, tpts ? &tpts[m->elem_domain[e]] : &dummy);
-      if (done) any = 1;
-    }
-    if (!any) break;
-  }
+  if (s == AQ_OK) s = repair_flat_corners(&r, tpts);
   aq_q_compact_elems(m); /* the removed elements' slots */
   free(ntri);
-  free(r.chg);
-  free(r.bstart);
-  free(r.blist);
-  free(r.nbr);
-  free(r.stamp);
-  free(r.prev);
-  free(r.queue);
-  free(r.estart);
-  free(r.elist);
-  free(r.lhead);
-  free(r.lnext);
-  free(r.lelem);
+  rm_free(&r);
   return s;
 }

@@ -25,7 +25,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_quad_internal.h"
+#include "aq_quad_residual.h"
+
+#include "aq_quad_hex.h"
 
 
 static void centroid(const aq_qt *c, int32_t t, double p[2]) {
@@ -302,7 +304,7 @@ static int32_t alt_bfs(aq_qt *c, int32_t r, int goal, double qmin, int32_t *endn
         if (n < 0) {
           if (!c->bnd) outer = 1;
           else {
-            int32_t e = aq_q_bnd_edge(c->bnd, c->bstart, c->blist, m->nbnodes,
+            int32_t e = aq_q_bnd_edge(c->bix, m->nbnodes,
                                       m->conn[4 * x + j], m->conn[4 * x + (j + 1) % 3]);
             outer = e >= 0 && c->bnd->edge_right[e] < 0;
           }
@@ -352,14 +354,20 @@ static int32_t apply_path(aq_qt *c, int32_t x) {
   return steps;
 }
 
-void aq_quad_residual_move(aq_qt *c) {
+/* Residual r of domain dom paired after a BFS found the alternating path
+ * to y (y's new partner endn): the path re-paired, moves counted. */
+static void pair_along(aq_qt *c, int32_t *cnt, int32_t dom, int32_t y, int32_t endn) {
+  c->mate[y] = -1; /* y is re-paired below */
+  c->moves[dom] += apply_path(c, y);
+  pair(c, y, endn);
+  cnt[dom] -= 2;
+}
+
+/* Round 1: each residual with others in its domain combines where it
+ * is, walks towards the nearest one, or is paired by a systematic search
+ * from where the walk stopped (first with the quality floor). */
+static void pair_nearby(aq_qt *c, int32_t *cnt) {
   aq_mesh2d *m = c->m;
-  /* residuals per domain: a domain's last residual is not searched for a
-   * partner (it goes to an outer edge) */
-  int32_t *cnt = calloc((size_t)m->ndomains + 1, sizeof *cnt);
-  if (!cnt) return;
-  for (int32_t t = 0; t < c->nt; t++)
-    if (c->mate[t] < 0) cnt[m->elem_domain[t]]++;
   for (int32_t r = 0; r < c->nt; r++) {
     if (c->mate[r] >= 0) continue;
     int32_t dom = m->elem_domain[r];
@@ -369,31 +377,32 @@ void aq_quad_residual_move(aq_qt *c) {
       cnt[dom] -= 2;
       continue;
     }
-    int32_t target = nearest_residual(c, r, 4096);
+    int32_t target = nearest_residual(c, r, AQ_QUAD_NEAREST_LIMIT);
     int32_t x = r;
-    if (target >= 0 && greedy_walk(c, &x, target, 256, mv)) {
+    if (target >= 0 && greedy_walk(c, &x, target, AQ_QUAD_WALK_STEPS, mv)) {
       cnt[dom] -= 2;
       continue;
     }
-    /* systematic search from where the walk stopped */
     for (int pass = 0; pass < 2; pass++) {
       int32_t endn = -1;
       int dummy;
-      int32_t y = alt_bfs(c, x, 0, pass == 0 ? AQ_QUAD_QMIN : -2.0, &endn, &dummy, 0);
+      int32_t y = alt_bfs(c, x, 0, pass == 0 ? AQ_QUAD_QMIN : AQ_QUAD_QMIN_VALID, &endn, &dummy, 0);
       if (y < 0) continue;
-      c->mate[y] = -1; /* y is re-paired below */
-      *mv += apply_path(c, y);
-      pair(c, y, endn);
-      cnt[dom] -= 2;
+      pair_along(c, cnt, dom, y, endn);
       break;
     }
   }
-  /* still unpaired: change the graph by flipping the diagonal of a
-   * neighbouring quad (the paper's diagonal exchange), then search again */
+}
+
+/* Round 2: still unpaired: change the graph by flipping the diagonal of
+ * a neighbouring quad (the paper's diagonal exchange), then search
+ * again, up to AQ_QUAD_FLIP_ATTEMPTS times per residual. */
+static void pair_by_flips(aq_qt *c, int32_t *cnt) {
+  aq_mesh2d *m = c->m;
   for (int32_t r = 0; r < c->nt; r++) {
     if (c->mate[r] >= 0 || cnt[m->elem_domain[r]] < 2) continue;
-    int32_t x = r;
-    for (int attempt = 0; attempt < 40 && x >= 0 && c->mate[x] < 0; attempt++) {
+    int32_t x = r, dom = m->elem_domain[r];
+    for (int attempt = 0; attempt < AQ_QUAD_FLIP_ATTEMPTS && x >= 0 && c->mate[x] < 0; attempt++) {
       int j = (attempt + (int)(x % 3)) % 3;
       if (!c->open[3 * x + j]) continue;
       int32_t n = c->nbr[3 * x + j];
@@ -407,27 +416,28 @@ void aq_quad_residual_move(aq_qt *c) {
       c->mate[t1] = x;
       c->mate[x] = t1;
       c->mate[t2] = -1;
-      c->moves[m->elem_domain[r]]++;
+      c->moves[dom]++;
       x = t2;
       if (combine_here(c, x)) {
-        cnt[m->elem_domain[r]] -= 2;
+        cnt[dom] -= 2;
         break;
       }
       int32_t endn = -1;
       int dummy;
-      int32_t y = alt_bfs(c, x, 0, -2.0, &endn, &dummy, attempt);
+      int32_t y = alt_bfs(c, x, 0, AQ_QUAD_QMIN_VALID, &endn, &dummy, attempt);
       if (y < 0) continue;
-      c->mate[y] = -1;
-      c->moves[m->elem_domain[r]] += apply_path(c, y);
-      pair(c, y, endn);
-      cnt[m->elem_domain[r]] -= 2;
+      pair_along(c, cnt, dom, y, endn);
       break;
     }
   }
-  /* residuals whose search failed (alternating paths through odd cycles
-   * are missed by a plain BFS): retry from the others' new positions with
-   * other neighbour orders */
-  for (int round = 1; round < 6; round++) {
+}
+
+/* Round 3: residuals whose search failed (alternating paths through odd
+ * cycles are missed by a plain BFS): retry from the others' new
+ * positions with other neighbour orders, up to AQ_QUAD_RETRY_ROUNDS. */
+static void pair_retry(aq_qt *c, int32_t *cnt) {
+  aq_mesh2d *m = c->m;
+  for (int round = 1; round < AQ_QUAD_RETRY_ROUNDS; round++) {
     int left = 0, fixed = 0;
     for (int32_t r = 0; r < c->nt; r++) {
       if (c->mate[r] >= 0 || cnt[m->elem_domain[r]] < 2) continue;
@@ -439,36 +449,40 @@ void aq_quad_residual_move(aq_qt *c) {
       }
       int32_t endn = -1;
       int dummy;
-      int32_t y = alt_bfs(c, r, 0, round % 2 ? -2.0 : AQ_QUAD_QMIN, &endn, &dummy, round);
+      int32_t y = alt_bfs(c, r, 0, round % 2 ? AQ_QUAD_QMIN_VALID : AQ_QUAD_QMIN, &endn, &dummy, round);
       if (y < 0) continue;
-      c->mate[y] = -1;
-      c->moves[m->elem_domain[r]] += apply_path(c, y);
-      pair(c, y, endn);
-      cnt[m->elem_domain[r]] -= 2;
+      pair_along(c, cnt, m->elem_domain[r], y, endn);
       fixed++;
     }
     if (fixed == 0 || left == fixed) break;
   }
-  /* last resort: allow quads with a straight corner at a boundary node
-   * (the clean-up's diagonal swaps repair them) */
+}
+
+/* Round 4, last resort: allow quads with a straight corner at a boundary
+ * node (the clean-up's diagonal swaps repair them). */
+static void pair_any(aq_qt *c, int32_t *cnt) {
+  aq_mesh2d *m = c->m;
   for (int32_t r = 0; r < c->nt; r++) {
     if (c->mate[r] >= 0 || cnt[m->elem_domain[r]] < 2) continue;
     int32_t endn = -1;
     int dummy;
-    int32_t y = alt_bfs(c, r, 0, -10.0, &endn, &dummy, 0);
+    int32_t y = alt_bfs(c, r, 0, AQ_QUAD_QMIN_ANY, &endn, &dummy, 0);
     if (y < 0) continue;
-    c->mate[y] = -1;
-    c->moves[m->elem_domain[r]] += apply_path(c, y);
-    pair(c, y, endn);
-    cnt[m->elem_domain[r]] -= 2;
+    pair_along(c, cnt, m->elem_domain[r], y, endn);
   }
-  /* still unpaired, with other residuals in the domain: the mixed-mesh
-   * stage joins two by a path of quads (a node per quad), or, when they
-   * are far apart, converts each alone with a template on an outer edge.
-   * A residual far from all others moves next to an outer edge where the
-   * template works (if it can without poor pairs) */
+}
+
+/* Round 5: still unpaired, with other residuals in the domain: the
+ * mixed-mesh stage joins two by a path of quads (a node per quad), or,
+ * when they are far apart, converts each alone with a template on an
+ * outer edge.  A residual with no other within AQ_QUAD_FAR_HOPS moves
+ * next to an outer edge where the template works (if it can without poor
+ * pairs). */
+static void move_far_to_outer(aq_qt *c, const int32_t *cnt) {
+  aq_mesh2d *m = c->m;
   for (int32_t r = 0; r < c->nt; r++) {
-    if (c->mate[r] >= 0 || cnt[m->elem_domain[r]] < 2 || residual_within(c, r, 16)) continue;
+    if (c->mate[r] >= 0 || cnt[m->elem_domain[r]] < 2 || residual_within(c, r, AQ_QUAD_FAR_HOPS))
+      continue;
     int32_t endn = -1;
     int j = -1;
     int32_t y = alt_bfs(c, r, 1, AQ_QUAD_QMIN, &endn, &j, 0);
@@ -476,14 +490,30 @@ void aq_quad_residual_move(aq_qt *c) {
     c->mate[y] = -1;
     c->moves[m->elem_domain[r]] += apply_path(c, y);
   }
+}
+
+aq_status aq_quad_residual_move(aq_qt *c) {
+  aq_mesh2d *m = c->m;
+  /* residuals per domain: a domain's last residual is not searched for a
+   * partner (it goes to an outer edge) */
+  int32_t *cnt = calloc((size_t)m->ndomains + 1, sizeof *cnt);
+  if (!cnt) return AQ_ERR_NOMEM;
+  for (int32_t t = 0; t < c->nt; t++)
+    if (c->mate[t] < 0) cnt[m->elem_domain[t]]++;
+  pair_nearby(c, cnt);
+  pair_by_flips(c, cnt);
+  pair_retry(c, cnt);
+  pair_any(c, cnt);
+  move_far_to_outer(c, cnt);
   free(cnt);
+  return AQ_OK;
 }
 
 int32_t aq_quad_residual_to_outer(aq_qt *c, int32_t r, int *edge) {
   for (int pass = 0; pass < 3; pass++) {
     int32_t endn;
     int j = -1;
-    int32_t y = alt_bfs(c, r, pass == 2 ? 2 : 1, pass == 0 ? AQ_QUAD_QMIN : -2.0, &endn, &j, 0);
+    int32_t y = alt_bfs(c, r, pass == 2 ? 2 : 1, pass == 0 ? AQ_QUAD_QMIN : AQ_QUAD_QMIN_VALID, &endn, &j, 0);
     if (y < 0) continue;
     c->mate[y] = -1;
     c->moves[c->m->elem_domain[r]] += apply_path(c, y);

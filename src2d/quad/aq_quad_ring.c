@@ -14,7 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_quad_internal.h"
+#include "aq_quad_ring.h"
 
 /* Cross and dot product of the unit edge vectors at corner b of a-b-c. */
 static void corner_cd(const double *a, const double *b, const double *c, double *cr,
@@ -194,7 +194,9 @@ static aq_status ring_doublets(aq_mesh2d *m, int32_t *tpts, int *nsplit, int32_t
   return s;
 }
 
-aq_status aq_quad_ring_repair(aq_mesh2d *m, int32_t *tpts, int *nsplit) {
+aq_status aq_quad_ring_repair(aq_q_ctx *ctx, int *nsplit) {
+  aq_mesh2d *m = ctx->m;
+  int32_t *tpts = ctx->tpts;
   *nsplit = 0;
   int32_t ne = m->nelems;
   for (int32_t e = 0; e < ne; e++) {

@@ -19,7 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_quad_internal.h"
+#include "aq_quad_smooth.h"
 
 typedef struct sm_ctx {
   aq_mesh2d *m;
@@ -87,7 +87,10 @@ static double local_min_above(const sm_ctx *c, int32_t v, double thr, int32_t *f
   return q;
 }
 
-static aq_status sm_init(sm_ctx *c, aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t) {
+static aq_status sm_init(sm_ctx *c, aq_q_ctx *ctx) {
+  aq_mesh2d *m = ctx->m;
+  const aq_boundary *bnd = ctx->bnd;
+  aq_q_topo *t = &ctx->topo;
   memset(c, 0, sizeof *c);
   c->m = m;
   c->bnd = bnd;
@@ -362,104 +365,118 @@ static void optimise_node(sm_ctx *c, int32_t v) {
   }
 }
 
-aq_status aq_quad_smooth(aq_mesh2d *m, const aq_boundary *bnd, int passes, aq_q_topo *topo,
-                         const uint8_t *seed) {
-  sm_ctx c;
-  aq_status s = sm_init(&c, m, bnd, topo);
-  if (s != AQ_OK) {
-    sm_free(&c);
-    return s;
-  }
-  /* active[v] & 1: v is visited in this pass; & 2: in the next one (v or
-   * a node of a quad around it moved by more than 0.3% of an edge:
-   * chasing smaller moves kept tens of thousands of nodes busy on a
-   * regular grid; 1% already changed the worst quads of some models) */
-  uint8_t *active = aq_big_alloc((size_t)m->nnodes + 1);
-  /* seed, the nodes of the quads around seeds, and every node that moves */
-  uint8_t *ring = NULL;
-  if (seed) {
-    ring = aq_big_calloc((size_t)m->nnodes + 1, 1);
-    if (!ring) {
-      free(active);
-      sm_free(&c);
-      return AQ_ERR_NOMEM;
-    }
-    for (int32_t v = 0; v < m->nnodes; v++)
-      if (seed[v])
-        for (int32_t k = c.start[v]; k < c.end[v]; k++) {
-          const int32_t *q = m->conn + 4 * (c.list[k] >> 2);
-          for (int j = 0; j < 4; j++) ring[q[j]] = 1;
-        }
-  }
-  if (active && ring) memcpy(active, ring, (size_t)m->nnodes);
-  else if (active) memset(active, 1, (size_t)m->nnodes + 1);
-  for (int p = 0; p < passes; p++) {
-    int any = 0;
-    for (int32_t v = 0; v < m->nnodes; v++) {
-      if (!c.movable[v] || (active && !(active[v] & 1))) continue;
-      double x0 = m->xy[2 * v], y0 = m->xy[2 * v + 1];
-      double t[2];
-      target(&c, v, t);
-      if (c.movable[v] == 1) {
-        /* already where it would go (a regular region): nothing to try */
-        int32_t e0 = c.list[c.start[v]] >> 2, i0 = c.list[c.start[v]] & 3;
-        int32_t w = m->conn[4 * e0 + ((i0 + 1) & 3)];
-        double lx = m->xy[2 * w] - x0, ly = m->xy[2 * w + 1] - y0;
-        double tx = t[0] - x0, ty = t[1] - y0;
-        if (tx * tx + ty * ty <= 1e-10 * (lx * lx + ly * ly)) continue;
+/* Nodes the first pass visits with a seed: the seeds and the nodes of
+ * the quads around them (ring; it later also gets every node that
+ * moves). */
+static void seed_ring(const sm_ctx *c, const uint8_t *seed, uint8_t *ring) {
+  const aq_mesh2d *m = c->m;
+  for (int32_t v = 0; v < m->nnodes; v++)
+    if (seed[v])
+      for (int32_t k = c->start[v]; k < c->end[v]; k++) {
+        const int32_t *q = m->conn + 4 * (c->list[k] >> 2);
+        for (int j = 0; j < 4; j++) ring[q[j]] = 1;
       }
-      double q0 = NAN; /* worst quality at the old place, when needed */
-      double u = c.movable[v] == 2 ? u_towards(&c, v, t) : 0.0;
-      if (!try_move(&c, v, t, u, &q0, AQ_SMOOTH_FLOOR)) {
-        double h[2] = {0.5 * (t[0] + m->xy[2 * v]), 0.5 * (t[1] + m->xy[2 * v + 1])};
-        double uh = 0.5 * (u + m->node_u[v]);
-        try_move(&c, v, h, uh, &q0, AQ_SMOOTH_FLOOR);
-      }
-      double dx = m->xy[2 * v] - x0, dy = m->xy[2 * v + 1] - y0;
-      if (ring && (dx != 0.0 || dy != 0.0)) ring[v] = 1; /* its quads may have got worse */
-      if (!active) continue;
-      int32_t k0 = c.start[v];
-      if (k0 == c.end[v]) continue;
-      int32_t e0 = c.list[k0] >> 2, i0 = c.list[k0] & 3;
-      int32_t w = m->conn[4 * e0 + ((i0 + 1) & 3)];
-      double lx = m->xy[2 * w] - x0, ly = m->xy[2 * w + 1] - y0;
-      if (dx * dx + dy * dy <= 1e-5 * (lx * lx + ly * ly)) continue;
-      any = 1;
-      for (int32_t k = k0; k < c.end[v]; k++) {
-        const int32_t *q = m->conn + 4 * (c.list[k] >> 2);
-        for (int j = 0; j < 4; j++) active[q[j]] |= 2;
-      }
-    }
-    if (active) {
-      for (int32_t v = 0; v < m->nnodes; v++) active[v] >>= 1;
-      if (!any) break;
-    }
+}
+
+/* One smoothing move of node v (to its target, else halfway); ring (if
+ * not NULL) gets v if it moved.  Returns 1 if it moved far enough that
+ * its neighbours are visited again (then flagged in active with 2). */
+static int smooth_node(sm_ctx *c, int32_t v, uint8_t *active, uint8_t *ring) {
+  aq_mesh2d *m = c->m;
+  double x0 = m->xy[2 * v], y0 = m->xy[2 * v + 1];
+  double t[2];
+  target(c, v, t);
+  if (c->movable[v] == 1) {
+    /* already where it would go (a regular region): nothing to try */
+    int32_t e0 = c->list[c->start[v]] >> 2, i0 = c->list[c->start[v]] & 3;
+    int32_t w = m->conn[4 * e0 + ((i0 + 1) & 3)];
+    double lx = m->xy[2 * w] - x0, ly = m->xy[2 * w + 1] - y0;
+    double tx = t[0] - x0, ty = t[1] - y0;
+    if (tx * tx + ty * ty <= 1e-10 * (lx * lx + ly * ly)) return 0;
   }
-  free(active);
-  /* worst quads: local optimisation of their nodes (the list of poor
-   * quads is found once; later rounds revisit only those) */
+  double q0 = NAN; /* worst quality at the old place, when needed */
+  double u = c->movable[v] == 2 ? u_towards(c, v, t) : 0.0;
+  if (!try_move(c, v, t, u, &q0, AQ_SMOOTH_FLOOR)) {
+    double h[2] = {0.5 * (t[0] + m->xy[2 * v]), 0.5 * (t[1] + m->xy[2 * v + 1])};
+    double uh = 0.5 * (u + m->node_u[v]);
+    try_move(c, v, h, uh, &q0, AQ_SMOOTH_FLOOR);
+  }
+  double dx = m->xy[2 * v] - x0, dy = m->xy[2 * v + 1] - y0;
+  if (ring && (dx != 0.0 || dy != 0.0)) ring[v] = 1; /* its quads may have got worse */
+  int32_t k0 = c->start[v];
+  if (k0 == c->end[v]) return 0;
+  int32_t e0 = c->list[k0] >> 2, i0 = c->list[k0] & 3;
+  int32_t w = m->conn[4 * e0 + ((i0 + 1) & 3)];
+  double lx = m->xy[2 * w] - x0, ly = m->xy[2 * w + 1] - y0;
+  if (dx * dx + dy * dy <= 1e-5 * (lx * lx + ly * ly)) return 0;
+  for (int32_t k = k0; k < c->end[v]; k++) {
+    const int32_t *q = m->conn + 4 * (c->list[k] >> 2);
+    for (int j = 0; j < 4; j++) active[q[j]] |= 2;
+  }
+  return 1;
+}
+
+/* The worst quads (the ring's only, if ring is not NULL): local
+ * optimisation of their nodes, in rounds over the list of poor quads
+ * found once.  AQ_ERR_NOMEM. */
+static aq_status optimise_poor(sm_ctx *c, const uint8_t *ring) {
+  aq_mesh2d *m = c->m;
   int32_t nbad = 0, *bad = aq_big_alloc(sizeof(int32_t) * ((size_t)m->nelems + 1));
+  if (!bad) return AQ_ERR_NOMEM;
   for (int32_t e = 0; e < m->nelems; e++) {
     const int32_t *q = m->conn + 4 * e;
     if (ring && !(ring[q[0]] | ring[q[1]] | ring[q[2]] | ring[q[3]])) continue;
-    if (quad_sj(m, e) < AQ_SMOOTH_POOR) {
-      if (bad) bad[nbad++] = e;
-      else
-        for (int j = 0; j < 4; j++)
-          if (c.movable[m->conn[4 * e + j]]) optimise_node(&c, m->conn[4 * e + j]);
-    }
+    if (quad_sj(m, e) < AQ_SMOOTH_POOR) bad[nbad++] = e;
   }
-  for (int round = 0; round < 3 && bad; round++)
+  for (int round = 0; round < AQ_SMOOTH_POOR_ROUNDS; round++)
     for (int32_t i = 0; i < nbad; i++) {
       int32_t e = bad[i];
       if (quad_sj(m, e) >= AQ_SMOOTH_POOR) continue;
       for (int j = 0; j < 4; j++) {
         int32_t v = m->conn[4 * e + j];
-        if (c.movable[v]) optimise_node(&c, v);
+        if (c->movable[v]) optimise_node(c, v);
       }
     }
   free(bad);
+  return AQ_OK;
+}
+
+aq_status aq_quad_smooth(aq_q_ctx *ctx, int passes, const uint8_t *seed) {
+  aq_mesh2d *m = ctx->m;
+  sm_ctx c;
+  aq_status s = sm_init(&c, ctx);
+  /* active[v] & 1: v is visited in this pass; & 2: in the next one (v or
+   * a node of a quad around it moved by more than 0.3% of an edge:
+   * chasing smaller moves kept tens of thousands of nodes busy on a
+   * regular grid; 1% already changed the worst quads of some models) */
+  uint8_t *active = s == AQ_OK ? aq_big_alloc((size_t)m->nnodes + 1) : NULL;
+  /* seed, the nodes of the quads around seeds, and every node that moves */
+  uint8_t *ring = s == AQ_OK && seed ? aq_big_calloc((size_t)m->nnodes + 1, 1) : NULL;
+  if (s == AQ_OK && (!active || (seed && !ring))) s = AQ_ERR_NOMEM;
+  if (s != AQ_OK) {
+    free(active);
+    free(ring);
+    sm_free(&c);
+    return s;
+  }
+  if (ring) {
+    seed_ring(&c, seed, ring);
+    memcpy(active, ring, (size_t)m->nnodes);
+  } else {
+    memset(active, 1, (size_t)m->nnodes + 1);
+  }
+  for (int p = 0; p < passes; p++) {
+    int any = 0;
+    for (int32_t v = 0; v < m->nnodes; v++) {
+      if (!c.movable[v] || !(active[v] & 1)) continue;
+      any |= smooth_node(&c, v, active, ring);
+    }
+    for (int32_t v = 0; v < m->nnodes; v++) active[v] >>= 1;
+    if (!any) break;
+  }
+  free(active);
+  s = optimise_poor(&c, ring);
   free(ring);
   sm_free(&c);
-  return AQ_OK;
+  return s;
 }

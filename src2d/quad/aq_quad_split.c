@@ -19,7 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_quad_internal.h"
+#include "aq_quad_split.h"
 
 /* Counter-clockwise fan of interior node v: quads fq[i] = (v, nb[i], far,
  * nb[i+1]) for i < n.  Returns n, or 0 if the fan is not a closed cycle of
@@ -123,8 +123,10 @@ static aq_status split_at(aq_mesh2d *m, int32_t v, const int32_t *fq, const int 
   return AQ_OK;
 }
 
-aq_status aq_quad_split_nodes(aq_mesh2d *m, aq_q_topo *t, int32_t budget, uint8_t **near,
+aq_status aq_quad_split_nodes(aq_q_ctx *ctx, int32_t budget, uint8_t **near,
                               int32_t *nsplit) {
+  aq_mesh2d *m = ctx->m;
+  aq_q_topo *t = &ctx->topo;
   *nsplit = 0;
   if (budget <= 0 || m->nelems <= 0) return AQ_OK;
   if (!t->valid) {
@@ -137,7 +139,7 @@ aq_status aq_quad_split_nodes(aq_mesh2d *m, aq_q_topo *t, int32_t budget, uint8_
   /* lock[v]: v is a node of a quad an earlier split changed */
   uint8_t *lock = aq_big_calloc((size_t)nn0 + 1, 1);
   aq_status s = (val && ideal && lock) ? AQ_OK : AQ_ERR_NOMEM;
-  if (s == AQ_OK) aq_q_valences(m, val, ideal);
+  if (s == AQ_OK) s = aq_q_valences(m, val, ideal);
   for (int32_t v = 0; v < nn0 && s == AQ_OK && *nsplit < budget; v++) {
     if (m->node_kind[v] != AQ_NODE_INTERIOR || val[v] < 5 || lock[v]) continue;
     int32_t fq[AQ_QUAD_SPLIT_MAXV], nb[AQ_QUAD_SPLIT_MAXV];

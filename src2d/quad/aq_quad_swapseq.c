@@ -25,7 +25,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_quad_internal.h"
+#include "aq_quad_swapseq.h"
 
 /* (thresholds: aq_quad_tuning.h) */
 #define AQ_QUAD_SEQ_NODES (8 * AQ_QUAD_SEQ_MAX) /* nodes of the changed quads */
@@ -33,7 +33,7 @@
 typedef struct sp_ctx {
   aq_mesh2d *m;
   const aq_boundary *bnd;
-  int32_t *bstart, *blist;
+  const aq_q_bnd_index *bix;
   const aq_q_topo *t;
   int32_t *val;     /* [nn] quads at the node, kept up to date */
   int8_t *ideal;    /* [nn] */
@@ -116,7 +116,7 @@ static int swap_do(sp_ctx *c, int32_t e, int j, int i, int max_d, sp_swap *s, in
   /* the other end of the chord gains one edge too: at best 2 half units */
   int d3 = cost_dv(c, u, -1) + cost_dv(c, w, -1) + cost_dv(c, pe, 1);
   if (d3 - 2 >= max_d) return 0;
-  if (aq_q_bnd_edge(c->bnd, c->bstart, c->blist, m->nbnodes, u, w) >= 0) return 0;
+  if (aq_q_bnd_edge(c->bix, m->nbnodes, u, w) >= 0) return 0;
   int32_t f = -1;
   int jf = -1;
   int32_t fa = c->t->nbr[4 * e + j];
@@ -400,18 +400,20 @@ static int improve_at(sp_ctx *c, int32_t v, uint8_t *near) {
   return 1;
 }
 
-aq_status aq_quad_swap_sequences(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t,
-                                 int max_len, uint8_t **near, int32_t *made) {
+aq_status aq_quad_swap_sequences(aq_q_ctx *ctx, int max_len, uint8_t **near, int32_t *made) {
+  aq_mesh2d *m = ctx->m;
+  aq_q_topo *t = &ctx->topo;
   *made = 0;
   int32_t nn = m->nnodes, ne = m->nelems;
   if (ne <= 0 || nn <= 0) return AQ_OK;
   sp_ctx c;
   memset(&c, 0, sizeof c);
   c.m = m;
-  c.bnd = bnd;
+  c.bnd = ctx->bnd;
+  c.bix = &ctx->bix;
   c.t = t;
   c.max_len = max_len < 1 ? 1 : max_len > AQ_QUAD_SEQ_MAX ? AQ_QUAD_SEQ_MAX : max_len;
-  aq_status s = aq_q_bnd_csr(bnd, &c.bstart, &c.blist);
+  aq_status s = AQ_OK;
   c.val = aq_big_alloc(sizeof(int32_t) * ((size_t)nn + 1));
   c.ideal = aq_big_alloc((size_t)nn + 1);
   c.touched = aq_big_alloc((size_t)ne + 1);
@@ -423,8 +425,8 @@ aq_status aq_quad_swap_sequences(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo
   uint8_t *nf = *near;
   if (s == AQ_OK && (!c.val || !c.ideal || !c.touched || !c.again || !c.changed || !old || !visit)) s = AQ_ERR_NOMEM;
   int any = 0; /* an irregular interior node */
+  if (s == AQ_OK) s = aq_q_valences(m, c.val, c.ideal);
   if (s == AQ_OK) {
-    aq_q_valences(m, c.val, c.ideal);
     for (int32_t v = 0; v < nn && !any; v++) any = m->node_kind[v] == AQ_NODE_INTERIOR && c.val[v] != 4;
     if (any && !nf && !(nf = aq_big_calloc((size_t)nn + 1, 1))) s = AQ_ERR_NOMEM;
   }
@@ -452,8 +454,6 @@ aq_status aq_quad_swap_sequences(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo
     nf = NULL;
   }
   *near = nf;
-  free(c.bstart);
-  free(c.blist);
   free(c.val);
   free(c.ideal);
   free(c.touched);

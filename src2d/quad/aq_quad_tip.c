@@ -20,42 +20,39 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_quad_internal.h"
+#include "aq_quad_tip.h"
 
 /* 1 if corner j of triangle t is a narrow tip: a model point whose two
  * edges in t lie on the boundary, with an angle under AQ_QUAD_TIP_MAX_ANGLE, and
  * the edge across it inside the domain. */
-static int is_tip(const aq_mesh2d *m, const aq_boundary *bnd, const int32_t *bstart,
-                  const int32_t *blist, int32_t t, int j) {
+static int is_tip(const aq_mesh2d *m, const aq_q_bnd_index *bix, int32_t t, int j) {
   const int32_t *q = m->conn + 4 * t;
   int32_t c = q[j], a = q[(j + 1) % 3], b = q[(j + 2) % 3];
   if (m->node_kind[c] != AQ_NODE_FIXED) return 0;
   const double *pc = m->xy + 2 * c, *pa = m->xy + 2 * a, *pb = m->xy + 2 * b;
   double ux = pa[0] - pc[0], uy = pa[1] - pc[1], vx = pb[0] - pc[0], vy = pb[1] - pc[1];
   if (atan2(ux * vy - uy * vx, ux * vx + uy * vy) > AQ_QUAD_TIP_MAX_ANGLE) return 0;
-  return aq_q_bnd_edge(bnd, bstart, blist, m->nbnodes, c, a) >= 0 &&
-         aq_q_bnd_edge(bnd, bstart, blist, m->nbnodes, b, c) >= 0 &&
-         aq_q_bnd_edge(bnd, bstart, blist, m->nbnodes, a, b) < 0;
+  return aq_q_bnd_edge(bix, m->nbnodes, c, a) >= 0 &&
+         aq_q_bnd_edge(bix, m->nbnodes, b, c) >= 0 &&
+         aq_q_bnd_edge(bix, m->nbnodes, a, b) < 0;
 }
 
-aq_status aq_quad_open_tips(aq_mesh2d *m, const aq_boundary *bnd, int32_t *tpts,
-                            int32_t *added) {
+aq_status aq_quad_open_tips(aq_q_ctx *ctx, int32_t *added) {
+  aq_mesh2d *m = ctx->m;
+  const aq_q_bnd_index *bix = &ctx->bix;
+  int32_t *tpts = ctx->tpts;
   *added = 0;
-  if (!bnd || m->nelems <= 0) return AQ_OK;
-  int32_t ne = m->nelems, *bstart = NULL, *blist = NULL;
-  aq_status s = aq_q_bnd_csr(bnd, &bstart, &blist);
+  if (!ctx->bnd || m->nelems <= 0) return AQ_OK;
+  int32_t ne = m->nelems;
+  aq_status s = AQ_OK;
   /* most meshes have no narrow tip: look before building anything */
   int any = 0;
   for (int32_t t = 0; s == AQ_OK && t < ne && !any; t++)
     for (int j = 0; j < 3 && !any; j++) {
       int32_t c = m->conn[4 * t + j]; /* (a tip is a boundary node: numbered first) */
-      if (c < m->nbnodes && m->node_kind[c] == AQ_NODE_FIXED) any = is_tip(m, bnd, bstart, blist, t, j);
+      if (c < m->nbnodes && m->node_kind[c] == AQ_NODE_FIXED) any = is_tip(m, bix, t, j);
     }
-  if (s != AQ_OK || !any) {
-    free(bstart);
-    free(blist);
-    return s;
-  }
+  if (!any) return AQ_OK;
   int32_t *nbr = NULL; /* nbr[4e+j]: element across edge (j, j+1) */
   s = aq_q_adjacency(m, &nbr);
   uint8_t *split = calloc((size_t)ne + 1, 1); /* changed by an earlier tip */
@@ -64,7 +61,7 @@ aq_status aq_quad_open_tips(aq_mesh2d *m, const aq_boundary *bnd, int32_t *tpts,
     for (int j = 0; j < 3 && s == AQ_OK; j++) {
       int32_t c = m->conn[4 * t + j];
       if (split[t] || c >= m->nbnodes || m->node_kind[c] != AQ_NODE_FIXED ||
-          !is_tip(m, bnd, bstart, blist, t, j))
+          !is_tip(m, bix, t, j))
         continue;
       const int32_t *q = m->conn + 4 * t;
       int32_t a = q[(j + 1) % 3], b = q[(j + 2) % 3];
@@ -81,7 +78,7 @@ aq_status aq_quad_open_tips(aq_mesh2d *m, const aq_boundary *bnd, int32_t *tpts,
       for (int side = 0; side < 2; side++) {
         int k = side ? kx : (kx + 2) % 3; /* edge (r[k], r[k+1]) contains x */
         int32_t u = r[k], w = r[(k + 1) % 3];
-        if (aq_q_bnd_edge(bnd, bstart, blist, m->nbnodes, u, w) >= 0) continue;
+        if (aq_q_bnd_edge(bix, m->nbnodes, u, w) >= 0) continue;
         double l = hypot(m->xy[2 * w] - m->xy[2 * u], m->xy[2 * w + 1] - m->xy[2 * u + 1]);
         if (l > best) {
           best = l;
@@ -109,8 +106,6 @@ aq_status aq_quad_open_tips(aq_mesh2d *m, const aq_boundary *bnd, int32_t *tpts,
       }
     }
   }
-  free(bstart);
-  free(blist);
   free(nbr);
   free(split);
   return s;

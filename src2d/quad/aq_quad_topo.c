@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_quad_internal.h"
+#include "aq_quad_topo.h"
 
 /* Grow *p to hold n entries of size sz (contents not kept). */
 static int grow(void **p, size_t *cap, size_t n, size_t sz) {
@@ -199,32 +199,4 @@ aq_status aq_q_topo_check(const aq_q_topo *t, const aq_mesh2d *m) {
     }
   }
   return AQ_OK;
-}
-
-/* (aq_quad_internal.h) */
-void aq_q_valences(const aq_mesh2d *m, int32_t *val, int8_t *ideal) {
-  double *ang = aq_big_calloc((size_t)m->nnodes + 1, sizeof *ang);
-  memset(val, 0, sizeof(int32_t) * (size_t)m->nnodes);
-  for (int32_t e = 0; e < m->nelems; e++) {
-    const int32_t *q = m->conn + 4 * e;
-    if (q[0] < 0) continue; /* dead slot */
-    for (int j = 0; j < 4; j++) {
-      val[q[j]]++;
-      if (!ang || m->node_kind[q[j]] == AQ_NODE_INTERIOR) continue; /* ideal 4 */
-      const double *a = m->xy + 2 * q[(j + 3) & 3], *b = m->xy + 2 * q[j], *d = m->xy + 2 * q[(j + 1) & 3];
-      double ux = d[0] - b[0], uy = d[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
-      double t = atan2(ux * vy - uy * vx, ux * vx + uy * vy);
-      if (t < 0) t += AQ_QUAD_DEG(360.0);
-      ang[q[j]] += t;
-    }
-  }
-  for (int32_t v = 0; v < m->nnodes; v++) {
-    if (m->node_kind[v] == AQ_NODE_INTERIOR || !ang) {
-      ideal[v] = 4;
-      continue;
-    }
-    int id = (int)floor(ang[v] / AQ_QUAD_DEG(90.0) + 0.5);
-    ideal[v] = (int8_t)(id < 1 ? 1 : id > 6 ? 6 : id);
-  }
-  free(ang);
 }

@@ -57,6 +57,19 @@
  * fallback searches are unbounded). */
 #define AQ_QUAD_BFS_LIMIT 3000
 
+/* Residual movement: the nearest other residual is looked for among
+ * this many triangles, the greedy walk towards it takes at most
+ * AQ_QUAD_WALK_STEPS steps, a residual gets up to AQ_QUAD_FLIP_ATTEMPTS
+ * diagonal flips, the searches with other neighbour orders run up to
+ * AQ_QUAD_RETRY_ROUNDS - 1 rounds, and a residual with no other within
+ * AQ_QUAD_FAR_HOPS triangles is moved next to an outer edge (the
+ * mixed-mesh stage converts it alone). */
+#define AQ_QUAD_NEAREST_LIMIT 4096
+#define AQ_QUAD_WALK_STEPS 256
+#define AQ_QUAD_FLIP_ATTEMPTS 40
+#define AQ_QUAD_RETRY_ROUNDS 6
+#define AQ_QUAD_FAR_HOPS 16
+
 /* --- narrow tips (aq_quad_tip.c) -------------------------------------- */
 
 /* Wedges at model points up to this angle are opened before pairing: a
@@ -81,6 +94,10 @@
  * node) and the double template (two), against a plain chord. */
 #define AQ_QUAD_HEX_FAN_COST 0.1
 #define AQ_QUAD_HEX_DBL_COST 0.2
+
+/* Rounds of re-splits of quads with a flat boundary corner (each over
+ * the quads that exist at its start, so the rounds are bounded). */
+#define AQ_QUAD_FLAT_REPAIR_ROUNDS 3
 
 /* --- clean-up (aq_quad_cleanup.c) ------------------------------------- */
 
@@ -166,6 +183,8 @@
  * 0.75 on the distorted benchmark model).  Both values were chosen on
  * that model and the random sweeps of test_quad. */
 #define AQ_SMOOTH_POOR 0.8
+/* Rounds of the pattern search over the poor quads. */
+#define AQ_SMOOTH_POOR_ROUNDS 3
 
 /* --- the driver's schedule (aq_quad.c) -------------------------------- */
 

@@ -26,7 +26,9 @@
 
 #include "aq_boundary.h"
 #include "aq_quad.h"
-#include "aq_quad_internal.h"
+#include "aq_quad_cleanup.h"
+#include "aq_quad_split.h"
+#include "aq_quad_tip.h"
 #include "aq_quad_test.h"
 #include "aq_randmodel.h"
 #include "aq_test.h"
@@ -37,7 +39,10 @@ static int32_t total_splits, total_shed, shed_runs, shed_reached, total_tips;
 static void tips(const char *name, aq_mesh2d *m, const aq_boundary *b) {
   aq_diag d;
   int32_t nn = m->nnodes, ne = m->nelems, added = -1;
-  aq_status s = aq_quad_open_tips(m, b, NULL, &added);
+  aq_q_ctx q;
+  aq_status s = aq_q_ctx_init(&q, m, b, NULL);
+  if (s == AQ_OK) s = aq_quad_open_tips(&q, &added);
+  aq_q_ctx_free(&q);
   AQ_CHECK_MSG(s == AQ_OK, "%s: tips: %s", name, aq_strerror(s));
   AQ_CHECK_MSG(added >= 0 && m->nnodes == nn + added && m->nelems == ne + 2 * added,
                "%s: %d tips, nodes %d -> %d, triangles %d -> %d", name, added, nn, m->nnodes, ne,
@@ -49,13 +54,14 @@ static void tips(const char *name, aq_mesh2d *m, const aq_boundary *b) {
 
 /* Shedding on m: the clean-up asked to keep at most 98% of the nodes. */
 static void shed(const char *name, aq_mesh2d *m, const aq_boundary *b) {
-  aq_q_topo t;
-  memset(&t, 0, sizeof t);
+  aq_q_ctx q;
+  AQ_CHECK(aq_q_ctx_init(&q, m, b, NULL) == AQ_OK);
+  aq_q_topo *t = &q.topo;
   aq_diag d;
   int32_t nn = m->nnodes, ne = m->nelems, max_nodes = nn - nn / 50;
   long cost0 = aq_quad_test_valence_cost(m);
   const aq_q_clean_opts o = {0.05, max_nodes, 0};
-  aq_status s = aq_quad_cleanup(m, b, &t, &o, NULL);
+  aq_status s = aq_quad_cleanup(&q, &o, NULL);
   AQ_CHECK_MSG(s == AQ_OK, "%s: shed: %s", name, aq_strerror(s));
   int32_t gone = nn - m->nnodes;
   AQ_CHECK_MSG(gone >= 0 && ne - m->nelems == gone, "%s: shedding to %d: nodes %d -> %d, quads %d -> %d",
@@ -67,7 +73,7 @@ static void shed(const char *name, aq_mesh2d *m, const aq_boundary *b) {
      * half units of valence cost */
     int32_t n1 = m->nnodes;
     const aq_q_clean_opts o2 = {0.05, max_nodes, 2};
-    s = aq_quad_cleanup(m, b, &t, &o2, NULL);
+    s = aq_quad_cleanup(&q, &o2, NULL);
     AQ_CHECK_MSG(s == AQ_OK, "%s: shed with loss: %s", name, aq_strerror(s));
     long cost2 = aq_quad_test_valence_cost(m);
     AQ_CHECK_MSG(cost2 <= cost1 + 2L * (n1 - m->nnodes), "%s: shedding %d nodes: valence cost %ld -> %ld",
@@ -83,10 +89,10 @@ static void shed(const char *name, aq_mesh2d *m, const aq_boundary *b) {
   for (int32_t e = 0; e < m->nelems; e++)
     AQ_CHECK_MSG(aq_q_quad_sj(m->xy, m->conn + 4 * e) > 0.05, "%s: quad %d poor after shedding",
                  name, (int)e);
-  AQ_CHECK(aq_q_topo_build(&t, m) == AQ_OK);
-  AQ_CHECK_MSG(aq_q_topo_check(&t, m) == AQ_OK, "%s: topology after shedding", name);
+  AQ_CHECK(aq_q_topo_build(t, m) == AQ_OK);
+  AQ_CHECK_MSG(aq_q_topo_check(t, m) == AQ_OK, "%s: topology after shedding", name);
   total_shed += gone > 0 ? gone : 0;
-  aq_q_topo_free(&t);
+  aq_q_ctx_free(&q);
 }
 
 /* The moves on the mesh of model text (taken); convert == 0: the tips
@@ -107,12 +113,13 @@ static void run(const char *name, char *text, int convert) {
   if (s == AQ_OK && convert) s = aq_quad_convert(m, b, &o, NULL, &d);
   AQ_CHECK_MSG(s == AQ_OK, "%s: %s", name, d.msg);
   if (s == AQ_OK && convert) {
-    aq_q_topo t;
-    memset(&t, 0, sizeof t);
+    aq_q_ctx q;
+    AQ_CHECK(aq_q_ctx_init(&q, m, b, NULL) == AQ_OK);
+    aq_q_topo *t = &q.topo;
     int32_t nn = m->nnodes, ne = m->nelems, nsplit = -1;
     long cost0 = aq_quad_test_valence_cost(m);
     uint8_t *near = NULL;
-    s = aq_quad_split_nodes(m, &t, m->nnodes / 10 + 1, &near, &nsplit);
+    s = aq_quad_split_nodes(&q, m->nnodes / 10 + 1, &near, &nsplit);
     AQ_CHECK_MSG(s == AQ_OK, "%s: split: %s", name, aq_strerror(s));
     AQ_CHECK_MSG(m->nnodes == nn + nsplit && m->nelems == ne + nsplit,
                  "%s: %d splits, nodes %d -> %d, quads %d -> %d", name, nsplit, nn, m->nnodes, ne,
@@ -128,11 +135,11 @@ static void run(const char *name, char *text, int convert) {
     AQ_CHECK_MSG(nsplit == 0 || near != NULL, "%s: no change flags", name);
     for (int32_t v = nn; v < m->nnodes && near; v++)
       AQ_CHECK_MSG(near[v] == 1, "%s: new node %d not flagged", name, (int)v);
-    AQ_CHECK(aq_q_topo_build(&t, m) == AQ_OK);
-    AQ_CHECK_MSG(aq_q_topo_check(&t, m) == AQ_OK, "%s: topology after splits", name);
+    AQ_CHECK(aq_q_topo_build(t, m) == AQ_OK);
+    AQ_CHECK_MSG(aq_q_topo_check(t, m) == AQ_OK, "%s: topology after splits", name);
     total_splits += nsplit > 0 ? nsplit : 0;
     free(near);
-    aq_q_topo_free(&t);
+    aq_q_ctx_free(&q);
     shed(name, m, b);
   }
   aq_randmodel_square_mesh_free(mod, b, m);

@@ -17,7 +17,7 @@
 
 #include "aq_boundary.h"
 #include "aq_quad.h"
-#include "aq_quad_internal.h"
+#include "aq_quad_swapseq.h"
 #include "aq_quad_test.h"
 #include "aq_randmodel.h"
 #include "aq_test.h"
@@ -33,13 +33,14 @@ static int32_t made_single, made_longer;
 /* One call of the step, with every property above checked; returns the
  * sequences made. */
 static int32_t step(const char *name, aq_mesh2d *m, const aq_boundary *b, int max_len) {
-  aq_q_topo t;
-  memset(&t, 0, sizeof t);
+  aq_q_ctx q;
   int32_t nn = m->nnodes, ne = m->nelems, made = -1;
   double *xy0 = malloc(sizeof(double) * 2 * (size_t)nn);
   int32_t *conn0 = malloc(sizeof(int32_t) * 4 * (size_t)ne);
-  AQ_CHECK(xy0 && conn0);
-  if (!xy0 || !conn0) {
+  aq_status s = aq_q_ctx_init(&q, m, b, NULL);
+  AQ_CHECK(xy0 && conn0 && s == AQ_OK);
+  if (!xy0 || !conn0 || s != AQ_OK) {
+    aq_q_ctx_free(&q);
     free(xy0);
     free(conn0);
     return 0;
@@ -49,7 +50,7 @@ static int32_t step(const char *name, aq_mesh2d *m, const aq_boundary *b, int ma
   long cost0 = aq_quad_test_valence_cost(m);
   int32_t poor0 = poor_quads(m);
   uint8_t *near = NULL;
-  aq_status s = aq_quad_swap_sequences(m, b, &t, max_len, &near, &made);
+  s = aq_quad_swap_sequences(&q, max_len, &near, &made);
   AQ_CHECK_MSG(s == AQ_OK, "%s: %s", name, aq_strerror(s));
   AQ_CHECK_MSG(m->nnodes == nn && m->nelems == ne, "%s: counts changed", name);
   long cost1 = aq_quad_test_valence_cost(m);
@@ -77,9 +78,9 @@ static int32_t step(const char *name, aq_mesh2d *m, const aq_boundary *b, int ma
                    (int)e);
     }
   }
-  AQ_CHECK(aq_q_topo_build(&t, m) == AQ_OK);
-  AQ_CHECK_MSG(aq_q_topo_check(&t, m) == AQ_OK, "%s: topology after sequences", name);
-  aq_q_topo_free(&t);
+  AQ_CHECK(aq_q_topo_build(&q.topo, m) == AQ_OK);
+  AQ_CHECK_MSG(aq_q_topo_check(&q.topo, m) == AQ_OK, "%s: topology after sequences", name);
+  aq_q_ctx_free(&q);
   free(near);
   free(xy0);
   free(conn0);

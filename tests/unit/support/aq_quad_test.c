@@ -3,7 +3,7 @@
 
 #include <stdlib.h>
 
-#include "aq_quad_internal.h"
+#include "aq_quad_mesh.h"
 #include "aq_quad_tuning.h"
 #include "aq_test.h"
 
@@ -11,8 +11,7 @@ long aq_quad_test_valence_cost(const aq_mesh2d *m) {
   int32_t *val = malloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
   int8_t *ideal = malloc((size_t)m->nnodes + 1);
   long c = -1;
-  if (val && ideal) {
-    aq_q_valences(m, val, ideal);
+  if (val && ideal && aq_q_valences(m, val, ideal) == AQ_OK) {
     c = 0;
     for (int32_t v = 0; v < m->nnodes; v++) c += aq_q_valence_cost(m, v, val[v], ideal[v]);
   }

@@ -1,0 +1,40 @@
+/* aq_quad_ctx.h -- the state every step of the quad stage shares
+ * (aq_quad*.c only).
+ *
+ * One context per conversion, built by the driver before the first step:
+ * the mesh, its boundary, the boundary-edge index (built once: it depends
+ * only on the boundary, see aq_q_bnd_index), the mixed-mesh topology
+ * (built when first needed, patched by the steps that change the
+ * connectivity in place, invalidated by those that renumber) and the
+ * per-domain count of points the templates and repairs add.  Steps keep
+ * their own work arrays in private structures and depend only on this
+ * context and the primitives (aq_quad_mesh.h, aq_quad_topo.h,
+ * aq_quad_hex.h), never on another step.
+ */
+#ifndef AQ_QUAD_CTX_H
+#define AQ_QUAD_CTX_H
+
+#include "aq_quad_mesh.h"
+#include "aq_quad_topo.h"
+
+typedef struct aq_q_ctx {
+  aq_mesh2d *m;           /* In/Out: the mesh being converted (borrowed) */
+  const aq_boundary *bnd; /* In: the boundary m was built from, may be NULL
+                           * (borrowed)                                   */
+  aq_q_bnd_index bix;     /* owned: boundary node -> boundary edges       */
+  aq_q_topo topo;         /* owned: see aq_q_topo                          */
+  int32_t *tpts;          /* In/Out: [ndomains] points added, or NULL
+                           * (borrowed)                                   */
+} aq_q_ctx;
+
+/* Zero c, borrow m, bnd and tpts, build the boundary-edge index.
+ * AQ_ERR_NOMEM (c can then still be freed). */
+aq_status aq_q_ctx_init(aq_q_ctx *c, aq_mesh2d *m, const aq_boundary *bnd, int32_t *tpts);
+void aq_q_ctx_free(aq_q_ctx *c);
+
+/* Boundary edge joining mesh nodes a, b, or -1. */
+static inline int32_t aq_q_ctx_bnd_edge(const aq_q_ctx *c, int32_t a, int32_t b) {
+  return aq_q_bnd_edge(&c->bix, c->m->nbnodes, a, b);
+}
+
+#endif /* AQ_QUAD_CTX_H */

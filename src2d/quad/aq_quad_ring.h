@@ -1,0 +1,15 @@
+/* aq_quad_ring.h -- the ring split, a repair step of the quad stage
+ * (aq_quad*.c only). */
+#ifndef AQ_QUAD_RING_H
+#define AQ_QUAD_RING_H
+
+#include "aq_quad_ctx.h"
+
+/* Ring split of every quad of ctx->m with a straight or reflex corner at
+ * a non-interior node: the quad becomes four ring quads and an inner
+ * quad (four new interior nodes, counted in ctx->tpts[dom] if tpts is not
+ * NULL; *nsplit quads split).  Conforming: no edge changes.  Nodes may be
+ * renumbered: the caller invalidates ctx->topo.  AQ_ERR_NOMEM. */
+aq_status aq_quad_ring_repair(aq_q_ctx *ctx, int *nsplit);
+
+#endif /* AQ_QUAD_RING_H */

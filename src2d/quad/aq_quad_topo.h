@@ -1,0 +1,44 @@
+/* aq_quad_topo.h -- topology of a mixed mesh (quads and triangles):
+ * node -> corner lists and element adjacency, built once and patched
+ * after local changes (aq_quad*.c only). */
+#ifndef AQ_QUAD_TOPO_H
+#define AQ_QUAD_TOPO_H
+
+#include <stdint.h>
+
+#include "aq_quad_mesh.h"
+
+/* Element adjacency of a mixed mesh: nbr[4e+j] element across edge j
+ * (edge j joins corner j and j+1 mod k), -1 none; the neighbours of an
+ * aq_q_topo.  nbr allocated here (caller frees).  AQ_ERR_NOMEM. */
+aq_status aq_q_adjacency(const aq_mesh2d *m, int32_t **nbr);
+
+/* Topology shared by the clean-up, the node splits, the swap sequences
+ * and the smoothing.  Zero-initialise; aq_q_topo_build fills it (reusing
+ * the arrays' capacity) and sets valid; whoever changes the connectivity
+ * or the node numbering sets valid = 0 or patches it
+ * (aq_q_topo_update).  Owns its arrays. */
+typedef struct aq_q_topo {
+  int valid;      /* Out: 1 while it matches m->conn                      */
+  int32_t *start; /* Out: [nnodes + 1] node v's corners are list[start[v]] */
+  int32_t *end;   /*      .. list[end[v] - 1] (end[v] <= start[v + 1])    */
+  int32_t *list;  /* Out: corners at a node, as 4 * element + corner      */
+  int32_t *nbr;   /* Out: [4 nelems] element across edge j, -1 none       */
+  size_t cap_start, cap_end, cap_list, cap_nbr; /* internal               */
+} aq_q_topo;
+aq_status aq_q_topo_build(aq_q_topo *t, const aq_mesh2d *m);
+/* After the elements with changed[e] set got new connectivity (old_conn:
+ * the whole connectivity before, 4 per element; dead: conn[4e] < 0), with
+ * the same node and element numbering: patch t (the flags are scanned,
+ * only the changed elements' lists and neighbours are touched; a full
+ * rebuild when a node's list runs out of room). */
+aq_status aq_q_topo_update(aq_q_topo *t, const aq_mesh2d *m, const uint8_t *changed,
+                           const int32_t *old_conn);
+/* Validate t against m: every corner of every live element exactly once
+ * in its node's list and nothing else there; neighbours symmetric, across
+ * the same edge in opposite directions, -1 only on an edge no other
+ * element has.  AQ_OK or AQ_ERR_INTERNAL. */
+aq_status aq_q_topo_check(const aq_q_topo *t, const aq_mesh2d *m);
+void aq_q_topo_free(aq_q_topo *t);
+
+#endif /* AQ_QUAD_TOPO_H */
