@@ -196,6 +196,9 @@ static aq_status phase_pair(quad_run *r) {
   for (int32_t e = 0; s == AQ_OK && e < m->nelems; e++) r->tris[m->elem_domain[e]]++;
   int32_t ntips = 0;
   if (s == AQ_OK) s = aq_quad_open_tips(&r->q, &ntips);
+  /* room for the trial node the residual movement's template checks
+   * write past the last node */
+  if (s == AQ_OK && m->nnodes + 1 > m->cap_nodes) s = aq_mesh2d_reserve(m, m->nnodes + 16, m->cap_elems);
   aq_qt c;
   memset(&c, 0, sizeof c);
   if (s == AQ_OK) s = aq_qt_init(&c, &r->q);

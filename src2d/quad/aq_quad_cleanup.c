@@ -166,7 +166,15 @@ static int connected(const cl_ctx *c, int32_t p, int32_t r, const int32_t *st, c
  * (three Jacobi sweeps): the worst sj over q0, q1 and every other quad at
  * those nodes, -INFINITY if one of those quads changed in this pass or a
  * corner at a fixed node goes flat.  apply: the new positions are kept
- * and the quads around them marked touched. */
+ * and the quads around them marked touched.
+ * (The swap sequences have a kernel of their own, relaxed() in
+ * aq_quad_swapseq.c, on purpose: there the swaps are already written into
+ * the connectivity and the quads at a node come from the pass's lists
+ * plus the changed quads, capped at AQ_QUAD_SEQ_MAXQ; here the two new
+ * quads are not written yet, so a node's neighbours are its list minus
+ * e and f plus q0/q1, with no cap.  The sweeps (3 against 5) and the
+ * verdicts (worst sj against worst and mean) differ too, and each set of
+ * values was tuned on its own: one kernel would change meshes.) */
 static double relaxed_q(cl_ctx *c, int32_t e, int32_t f, const int32_t *h, const int32_t *q0,
                         const int32_t *q1, const int32_t *st, const int32_t *en,
                         const int32_t *li, int apply) {

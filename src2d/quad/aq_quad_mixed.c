@@ -706,14 +706,20 @@ static int far_best(aq_q_rm *r, int32_t t, lplan *pl) {
   return found;
 }
 
-/* The plan for leftover t: its own template if good (quality
+/* Room for the trial nodes the template evaluations write past the last
+ * node (a far template's path adds up to AQ_QUAD_FAR_MAX + 2).
+ * AQ_ERR_NOMEM. */
+static aq_status reserve_trial_nodes(aq_mesh2d *m) {
+  if (m->nnodes + AQ_QUAD_FAR_MAX + 2 > m->cap_nodes)
+    return aq_mesh2d_reserve(m, m->nnodes + AQ_QUAD_FAR_MAX + 64, m->cap_elems);
+  return AQ_OK;
+}
+
+/* The plan for leftover t (the trial nodes' room reserved,
+ * reserve_trial_nodes): its own template if good (quality
  * AQ_QUAD_TMPL_PAIR_QMIN or more, merged with a quad, its node near its edge's
  * middle), else the far template.  0 if neither. */
 static int leftover_plan(aq_q_rm *r, int32_t t, lplan *pl) {
-  aq_mesh2d *m = r->m;
-  if (m->nnodes + AQ_QUAD_FAR_MAX + 2 > m->cap_nodes &&
-      aq_mesh2d_reserve(m, m->nnodes + AQ_QUAD_FAR_MAX + 64, m->cap_elems) != AQ_OK)
-    return 0;
   int j, k = -1, c = 0;
   double q = tmpl_best(r, t, &j, &k, &c);
   if (j >= 0 && k >= 0 && q >= AQ_QUAD_TMPL_PAIR_QMIN && bnd_mid_near(r, t, j)) {
@@ -793,12 +799,14 @@ static aq_status apply_plan(aq_q_rm *r, const lplan *pl, int32_t *added) {
  * nodes in all (half as many with a far template), and the two plans
  * touch no common node, they are.  The second is judged again once the
  * first is made (its first plan stays valid: the two are apart).
- * *done = 1 if both were made. */
+ * *done = 1 if both were made.  AQ_ERR_NOMEM. */
 static aq_status pair_by_templates(aq_q_rm *r, int32_t t, int32_t u, int32_t np,
                                    int32_t *added, int *done) {
   *done = 0;
   if (np - 3 <= 2) return AQ_OK; /* two templates add at least two nodes */
   lplan pa, pb, pc;
+  aq_status s = reserve_trial_nodes(r->m);
+  if (s != AQ_OK) return s;
   if (!leftover_plan(r, t, &pa) || !leftover_plan(r, u, &pb)) return AQ_OK;
   /* a far template re-splits more quads: only for a clearly longer path */
   if ((pa.n || pb.n ? 2 : 1) * (pa.cost + pb.cost) >= np - 3) return AQ_OK;
@@ -808,7 +816,8 @@ static aq_status pair_by_templates(aq_q_rm *r, int32_t t, int32_t u, int32_t np,
     pb = pc;
   }
   if (!plans_apart(r, &pa, &pb)) return AQ_OK;
-  aq_status s = apply_plan(r, &pa, added);
+  s = apply_plan(r, &pa, added);
+  if (s == AQ_OK) s = reserve_trial_nodes(r->m);
   if (s != AQ_OK) return s;
   if (leftover_plan(r, pb.path[0], &pc)) pb = pc;
   *done = 1;

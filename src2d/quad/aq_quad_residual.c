@@ -63,11 +63,13 @@ static void pair_quad(const aq_qt *c, int32_t t, int32_t q[4]) {
 
 /* Quality of the single-residual template for residual x on its outer
  * edge j (best over its paired neighbours; -INFINITY if none works).
- * The trial node is written past the last node (capacity reserved). */
+ * The trial node is written past the last node: the driver reserves
+ * room for it before the pairing (if it did not, the template is
+ * accepted untried rather than written past the arrays). */
 static double template_quality(const aq_qt *c, int32_t x, int j) {
   aq_mesh2d *m = c->m;
   int32_t mv = m->nnodes;
-  if (mv >= m->cap_nodes) return 1.0; /* cannot try: accept */
+  if (mv >= m->cap_nodes) return 1.0;
   int32_t a = m->conn[4 * x + j], b = m->conn[4 * x + (j + 1) % 3];
   m->xy[2 * mv] = 0.5 * (m->xy[2 * a] + m->xy[2 * b]);
   m->xy[2 * mv + 1] = 0.5 * (m->xy[2 * a + 1] + m->xy[2 * b + 1]);

@@ -179,7 +179,8 @@ static void swap_undo(sp_ctx *c, const sp_swap *s) {
  * at those nodes and the changed quads, -INFINITY if one of them was
  * touched in this pass, a corner at a node that cannot move goes flat,
  * or a changed quad has a model point.  apply: the positions are kept
- * and the quads around marked touched (and their nodes in near). */
+ * and the quads around marked touched (and their nodes in near).
+ * (Not the clean-up's relaxed_q: see there why the two stay apart.) */
 static double relaxed(sp_ctx *c, int apply, uint8_t *near) {
   aq_mesh2d *m = c->m;
   int32_t mv[AQ_QUAD_SEQ_NODES];
