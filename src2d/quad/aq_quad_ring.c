@@ -166,7 +166,7 @@ static aq_status ring_doublets(aq_mesh2d *m, int32_t *tpts, int *nsplit, int32_t
                                               m->xy + 2 * q[3]),
                       aq_quad_scaled_jacobian(m->xy + 2 * r[0], m->xy + 2 * r[1], m->xy + 2 * r[2],
                                               m->xy + 2 * r[3]));
-    double need = fmax(old, -0.9);
+    double need = fmax(old, AQ_QUAD_RING_DOUBLET_NEED);
     int done = 0;
     aq_status s = ring_split(m, p, e, f, v, need, &done);
     if (s != AQ_OK) return s;
@@ -208,7 +208,7 @@ aq_status aq_quad_ring_repair(aq_q_ctx *ctx, int *nsplit) {
     if (!bad) continue;
     int32_t dom = m->elem_domain[e];
     int done = 0;
-    aq_status s = ring_split(m, q, e, -1, -1, 0.02, &done);
+    aq_status s = ring_split(m, q, e, -1, -1, AQ_QUAD_RING_NEED, &done);
     if (s != AQ_OK) return s;
     if (done) {
       (*nsplit)++;

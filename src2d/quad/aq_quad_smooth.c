@@ -166,7 +166,7 @@ static void u_range(const sm_ctx *c, int32_t v, double *lo, double *hi) {
     u0 = u1;
     u1 = t;
   }
-  double mg = 0.15 * (u1 - u0);
+  double mg = AQ_SMOOTH_SEG_MARGIN * (u1 - u0);
   *lo = u0 + mg;
   *hi = u1 - mg;
 }
@@ -216,7 +216,7 @@ static int try_move(sm_ctx *c, int32_t v, const double xy[2], double u, double *
   double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u[v], nx, ny;
   place(c, v, xy, u, &nx, &ny);
   double q = local_min(c, v);
-  double lmin = shortest_edge(c, v), lfloor = 0.2 * m->spacing[v];
+  double lmin = shortest_edge(c, v), lfloor = AQ_SMOOTH_EDGE_FLOOR * m->spacing[v];
   /* the common case: good enough whatever the old place was like */
   if (q >= floor_q && q > 0.0 && lmin >= lfloor) return 1;
   /* otherwise compare with the old place */
@@ -246,7 +246,7 @@ static int try_better(sm_ctx *c, int32_t v, const double xy[2], double u, double
   double nq = local_min_above(c, v, best + 1e-9, first);
   int keep = nq > best + 1e-9;
   if (keep) {
-    double lmin = shortest_edge(c, v), lfloor = 0.2 * m->spacing[v];
+    double lmin = shortest_edge(c, v), lfloor = AQ_SMOOTH_EDGE_FLOOR * m->spacing[v];
     if (lmin < lfloor) {
       m->xy[2 * v] = ox;
       m->xy[2 * v + 1] = oy;

@@ -99,6 +99,14 @@
  * the quads that exist at its start, so the rounds are bounded). */
 #define AQ_QUAD_FLAT_REPAIR_ROUNDS 3
 
+/* --- ring split (aq_quad_ring.c) ------------------------------------- */
+
+/* The ring quads of a split must be better than this (a flat corner's
+ * quad), or than the worse of a doublet's two quads and this (a doublet
+ * is never valid: any improvement is taken). */
+#define AQ_QUAD_RING_NEED 0.02
+#define AQ_QUAD_RING_DOUBLET_NEED (-0.9)
+
 /* --- clean-up (aq_quad_cleanup.c) ------------------------------------- */
 
 /* Passes of doublets, swaps and collapses at most. */
@@ -183,6 +191,13 @@
  * 0.75 on the distorted benchmark model).  Both values were chosen on
  * that model and the random sweeps of test_quad. */
 #define AQ_SMOOTH_POOR 0.8
+/* A boundary node slides at most to this share of the parameter span
+ * from either neighbour on its segment. */
+#define AQ_SMOOTH_SEG_MARGIN 0.15
+/* No move may shorten a node's shortest edge below this share of its
+ * spacing (the scaled Jacobian does not see an edge shrink to nothing),
+ * unless the edge was shorter before. */
+#define AQ_SMOOTH_EDGE_FLOOR 0.2
 /* Rounds of the pattern search over the poor quads. */
 #define AQ_SMOOTH_POOR_ROUNDS 3
 
