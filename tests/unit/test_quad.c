@@ -5,9 +5,11 @@
  * over what the conversions recorded.  The quality targets are those of
  * aq_quad_tuning.h.
  *
- * Usage: test_quad [--sweep] [--seed N] [--only NAME] [--verbose]
+ * Usage: test_quad [--sweep] [--shard K N] [--seed N] [--only NAME] [--verbose]
  *   --sweep    the wide sweep: 200 polar models instead of 12 (ctest label
- *              sweep; the default run is label quick)
+ *              sweep, in four shards; the default run is label quick)
+ *   --shard K N  only the random models i with i % N == K (the fixtures,
+ *              the examples and the benchmark model in shard 0)
  *   --seed N   another range of random seeds (wider sweeps by hand)
  *   --only N   only random model N (e.g. rand17), for debugging
  *   --verbose  per-model figures and the worst corners */
@@ -136,6 +138,7 @@ typedef struct run_opts {
   uint64_t seed0; /* first seed of each family (--seed)                 */
   const char *only; /* --only: that random model alone                  */
   int verbose;
+  int shard, nshards; /* --shard K N                                     */
 } run_opts;
 
 static int parse_args(int argc, char **argv, run_opts *ro) {
@@ -143,13 +146,21 @@ static int parse_args(int argc, char **argv, run_opts *ro) {
   ro->seed0 = 1000;
   ro->only = NULL;
   ro->verbose = 0;
+  ro->shard = 0;
+  ro->nshards = 1;
   for (int i = 1; i < argc; i++) {
     if (strcmp(argv[i], "--sweep") == 0) ro->npolar = 200;
     else if (strcmp(argv[i], "--verbose") == 0) ro->verbose = 1;
     else if (strcmp(argv[i], "--seed") == 0 && i + 1 < argc) ro->seed0 = strtoull(argv[++i], NULL, 10);
     else if (strcmp(argv[i], "--only") == 0 && i + 1 < argc) ro->only = argv[++i];
+    else if (strcmp(argv[i], "--shard") == 0 && i + 2 < argc) {
+      ro->shard = atoi(argv[++i]);
+      ro->nshards = atoi(argv[++i]);
+      if (ro->nshards < 1 || ro->shard < 0 || ro->shard >= ro->nshards) return 0;
+    }
     else {
-      fprintf(stderr, "usage: %s [--sweep] [--seed N] [--only NAME] [--verbose]\n", argv[0]);
+      fprintf(stderr, "usage: %s [--sweep] [--shard K N] [--seed N] [--only NAME] [--verbose]\n",
+              argv[0]);
       return 0;
     }
   }
@@ -512,7 +523,8 @@ static void run_pipeline(const run_opts *ro, pipe_sets *ps) {
   memset(ps, 0, sizeof *ps);
   /* (three_reaches_width needs the CLI's filling of wide reaches) */
   const char *examples[] = {"basin.aqm", "two_domains.aqm", "three_reaches.aqm"};
-  for (int i = 0; i < 3 && !ro->only; i++) {
+  int first = !ro->only && ro->shard == 0; /* (shard 0 runs the fixed models) */
+  for (int i = 0; i < 3 && first; i++) {
     char path[1024];
     snprintf(path, sizeof path, "%s/%s", AQ_EXAMPLES_DIR, examples[i]);
     char *t = aq_test_read_file(path);
@@ -527,7 +539,7 @@ static void run_pipeline(const run_opts *ro, pipe_sets *ps) {
   for (int i = 0; i < npolar + 1 + 7 * nfam; i++) {
     char name[64];
     snprintf(name, sizeof name, "rand%d", i);
-    if (ro->only && strcmp(ro->only, name) != 0) continue;
+    if ((ro->only && strcmp(ro->only, name) != 0) || i % ro->nshards != ro->shard) continue;
     int fam = i < npolar ? -1 : i == npolar ? 7 : (i - npolar - 1) / nfam;
     uint64_t seed = ro->seed0 + (uint64_t)(i < npolar ? i : i == npolar ? npolar + 5 : (i - npolar - 1) % nfam);
     char *t = aq_randmodel_family(fam, seed);
@@ -544,7 +556,7 @@ static void run_pipeline(const run_opts *ro, pipe_sets *ps) {
     }
     free(t);
   }
-  if (!ro->only) {
+  if (first) {
     char text[4096];
     bench_grid_text(text, sizeof text);
     run_model("bench-grid", text, 1, 1, ro, &ps->rnd);
@@ -570,7 +582,8 @@ static void test_models_with_parity_control_all_convert(const pipe_sets *ps) {
 }
 
 static void test_over_200_random_models_run(const pipe_sets *ps, const run_opts *ro) {
-  if (!ro->only) AQ_CHECK_MSG(ps->rnd.runs >= 200, "only %d random models ran", ps->rnd.runs);
+  if (!ro->only)
+    AQ_CHECK_MSG(ps->rnd.runs >= 200 / ro->nshards, "only %d random models ran", ps->rnd.runs);
 }
 
 /* Without parity control a domain may be odd: then the error is
@@ -606,7 +619,7 @@ static void test_random_models_meet_quality_targets(const pipe_sets *ps) {
 }
 
 static void test_examples_meet_quality_targets(const pipe_sets *ps, const run_opts *ro) {
-  if (!ro->only) check_targets("examples", &ps->ex);
+  if (!ro->only && ro->shard == 0) check_targets("examples", &ps->ex);
 }
 
 /* On the thin strips the leftover triangles lie far apart: outer-edge
@@ -619,7 +632,7 @@ static void test_thin_strips_keep_node_growth_bounded(const pipe_sets *ps) {
 int main(int argc, char **argv) {
   run_opts ro;
   if (!parse_args(argc, argv, &ro)) return 2;
-  if (!ro.only) {
+  if (!ro.only && ro.shard == 0) {
     fixture fx[NFIX];
     fixture_opts(fx);
     for (int i = 0; i < NFIX; i++) convert_fixture(&fx[i]);
