@@ -21,16 +21,16 @@
 
 #include "aq_quad.h"
 
-#include "aq_quad_cleanup.h"
-#include "aq_quad_ctx.h"
-#include "aq_quad_front.h"
-#include "aq_quad_mixed.h"
-#include "aq_quad_residual.h"
-#include "aq_quad_ring.h"
-#include "aq_quad_smooth.h"
-#include "aq_quad_split.h"
-#include "aq_quad_swapseq.h"
-#include "aq_quad_tip.h"
+#include "aq_quad_cleanup_internal.h"
+#include "aq_quad_ctx_internal.h"
+#include "aq_quad_front_internal.h"
+#include "aq_quad_mixed_internal.h"
+#include "aq_quad_residual_internal.h"
+#include "aq_quad_ring_internal.h"
+#include "aq_quad_smooth_internal.h"
+#include "aq_quad_split_internal.h"
+#include "aq_quad_swapseq_internal.h"
+#include "aq_quad_tip_internal.h"
 
 aq_quad_opts aq_quad_opts_default(void) {
   aq_quad_opts o;

@@ -31,7 +31,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_quad_cleanup.h"
+#include "aq_quad_cleanup_internal.h"
 
 /* State of one clean-up.  m, bnd and bix are the context's; the arrays
  * are owned (cl_free). */

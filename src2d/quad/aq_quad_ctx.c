@@ -1,5 +1,5 @@
-/* aq_quad_ctx.c -- the quad stage's shared context (aq_quad_ctx.h). */
-#include "aq_quad_ctx.h"
+/* aq_quad_ctx.c -- the quad stage's shared context (aq_quad_ctx_internal.h). */
+#include "aq_quad_ctx_internal.h"
 
 #include <string.h>
 

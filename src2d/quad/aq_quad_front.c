@@ -14,7 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_quad_front.h"
+#include "aq_quad_front_internal.h"
 
 /* 1 if edge j of unpaired triangle t lies on the front (the boundary of
  * the unpaired region, or a constrained edge). */

@@ -1,10 +1,10 @@
-/* aq_quad_hex.c -- hexagon plans (aq_quad_hex.h): the choice of a plan
+/* aq_quad_hex.c -- hexagon plans (aq_quad_hex_internal.h): the choice of a plan
  * to split a hexagon into quads (a chord, a fan around a new centre
  * node, or two new nodes), the creation of the nodes and elements of a
  * plan, and the node -> element index that tells whether a chord's ends
  * are already joined.
  */
-#include "aq_quad_hex.h"
+#include "aq_quad_hex_internal.h"
 
 #include <math.h>
 #include <stdlib.h>

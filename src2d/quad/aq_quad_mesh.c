@@ -1,5 +1,5 @@
-/* aq_quad_mesh.c -- mesh primitives of the quad stage (aq_quad_mesh.h). */
-#include "aq_quad_mesh.h"
+/* aq_quad_mesh.c -- mesh primitives of the quad stage (aq_quad_mesh_internal.h). */
+#include "aq_quad_mesh_internal.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -129,7 +129,7 @@ int aq_q_merge_poly(const int32_t *p, const int *fp, int np, const int32_t *q,
   return n;
 }
 
-/* Drop nodes marked gone (aq_quad_mesh.h). */
+/* Drop nodes marked gone (aq_quad_mesh_internal.h). */
 aq_status aq_q_drop_nodes(aq_mesh2d *m, const uint8_t *gone, int32_t n, uint8_t *carry) {
   int32_t *map = aq_big_alloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
   if (!map) return AQ_ERR_NOMEM;
@@ -158,7 +158,7 @@ aq_status aq_q_drop_nodes(aq_mesh2d *m, const uint8_t *gone, int32_t n, uint8_t 
   return AQ_OK;
 }
 
-/* Drop elements marked dead (conn[4e] == -2) (aq_quad_mesh.h). */
+/* Drop elements marked dead (conn[4e] == -2) (aq_quad_mesh_internal.h). */
 void aq_q_compact_elems(aq_mesh2d *m) {
   int32_t ne = 0;
   for (int32_t e = 0; e < m->nelems; e++) {
@@ -238,7 +238,7 @@ double aq_quad_scaled_jacobian(const double p0[2], const double p1[2],
   return q;
 }
 
-/* Valences and ideal valences (aq_quad_mesh.h). */
+/* Valences and ideal valences (aq_quad_mesh_internal.h). */
 aq_status aq_q_valences(const aq_mesh2d *m, int32_t *val, int8_t *ideal) {
   double *ang = aq_big_calloc((size_t)m->nnodes + 1, sizeof *ang);
   if (!ang) return AQ_ERR_NOMEM;

@@ -15,9 +15,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_quad_mixed.h"
+#include "aq_quad_mixed_internal.h"
 
-#include "aq_quad_hex.h"
+#include "aq_quad_hex_internal.h"
 
 /* State of the mixed-mesh stage.  All arrays owned (freed at the end of
  * aq_quad_remove_triangles).  Elements are never renumbered during the

@@ -1,5 +1,5 @@
-/* aq_quad_pairs.c -- the triangle-pairing state (aq_quad_pairs.h). */
-#include "aq_quad_pairs.h"
+/* aq_quad_pairs.c -- the triangle-pairing state (aq_quad_pairs_internal.h). */
+#include "aq_quad_pairs_internal.h"
 
 #include <math.h>
 #include <stdlib.h>

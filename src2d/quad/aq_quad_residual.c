@@ -25,9 +25,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_quad_residual.h"
+#include "aq_quad_residual_internal.h"
 
-#include "aq_quad_hex.h"
+#include "aq_quad_hex_internal.h"
 
 
 static void centroid(const aq_qt *c, int32_t t, double p[2]) {

@@ -14,7 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_quad_ring.h"
+#include "aq_quad_ring_internal.h"
 
 /* Cross and dot product of the unit edge vectors at corner b of a-b-c. */
 static void corner_cd(const double *a, const double *b, const double *c, double *cr,

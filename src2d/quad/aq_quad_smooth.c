@@ -19,7 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_quad_smooth.h"
+#include "aq_quad_smooth_internal.h"
 
 typedef struct sm_ctx {
   aq_mesh2d *m;

@@ -19,7 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_quad_split.h"
+#include "aq_quad_split_internal.h"
 
 /* Counter-clockwise fan of interior node v: quads fq[i] = (v, nb[i], far,
  * nb[i+1]) for i < n.  Returns n, or 0 if the fan is not a closed cycle of

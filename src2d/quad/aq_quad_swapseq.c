@@ -25,7 +25,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_quad_swapseq.h"
+#include "aq_quad_swapseq_internal.h"
 
 /* (thresholds: aq_quad_tuning.h) */
 #define AQ_QUAD_SEQ_NODES (8 * AQ_QUAD_SEQ_MAX) /* nodes of the changed quads */

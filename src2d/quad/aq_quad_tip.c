@@ -20,7 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_quad_tip.h"
+#include "aq_quad_tip_internal.h"
 
 /* 1 if corner j of triangle t is a narrow tip: a model point whose two
  * edges in t lie on the boundary, with an angle under AQ_QUAD_TIP_MAX_ANGLE, and

@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_quad_topo.h"
+#include "aq_quad_topo_internal.h"
 
 /* Grow *p to hold n entries of size sz (contents not kept). */
 static int grow(void **p, size_t *cap, size_t n, size_t sz) {

@@ -26,9 +26,9 @@
 
 #include "aq_boundary.h"
 #include "aq_quad.h"
-#include "aq_quad_cleanup.h"
-#include "aq_quad_split.h"
-#include "aq_quad_tip.h"
+#include "aq_quad_cleanup_internal.h"
+#include "aq_quad_split_internal.h"
+#include "aq_quad_tip_internal.h"
 #include "aq_quad_test.h"
 #include "aq_randmodel.h"
 #include "aq_test.h"

@@ -17,7 +17,7 @@
 
 #include "aq_boundary.h"
 #include "aq_quad.h"
-#include "aq_quad_swapseq.h"
+#include "aq_quad_swapseq_internal.h"
 #include "aq_quad_test.h"
 #include "aq_randmodel.h"
 #include "aq_test.h"

@@ -8,7 +8,7 @@
 
 #include "aq_boundary.h"
 #include "aq_quad.h"
-#include "aq_quad_topo.h"
+#include "aq_quad_topo_internal.h"
 #include "aq_randmodel.h"
 #include "aq_test.h"
 

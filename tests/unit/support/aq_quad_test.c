@@ -3,7 +3,7 @@
 
 #include <stdlib.h>
 
-#include "aq_quad_mesh.h"
+#include "aq_quad_mesh_internal.h"
 #include "aq_quad_tuning.h"
 #include "aq_test.h"
 

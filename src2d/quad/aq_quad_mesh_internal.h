@@ -1,4 +1,4 @@
-/* aq_quad_mesh.h -- mesh primitives of the quad stage (aq_quad*.c only;
+/* aq_quad_mesh_internal.h -- mesh primitives of the quad stage (aq_quad*.c only;
  * not part of the public contract): element corners, new nodes and
  * elements, dropping dead elements and nodes, the boundary-edge index,
  * polygons of elements, a boundary node's parameter on a segment, and
@@ -8,8 +8,8 @@
  * Elements are stored 4 per slot in m->conn: a triangle has conn[4e+3]
  * < 0, a dead slot conn[4e] == -2.
  */
-#ifndef AQ_QUAD_MESH_H
-#define AQ_QUAD_MESH_H
+#ifndef AQ_QUAD_MESH_INTERNAL_H
+#define AQ_QUAD_MESH_INTERNAL_H
 
 #include <math.h>
 #include <stdint.h>
@@ -164,4 +164,4 @@ static inline void aq_q_hexagon_split(const int32_t h[6], int i, int32_t q0[4], 
   }
 }
 
-#endif /* AQ_QUAD_MESH_H */
+#endif /* AQ_QUAD_MESH_INTERNAL_H */

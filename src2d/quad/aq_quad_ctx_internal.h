@@ -1,4 +1,4 @@
-/* aq_quad_ctx.h -- the state every step of the quad stage shares
+/* aq_quad_ctx_internal.h -- the state every step of the quad stage shares
  * (aq_quad*.c only).
  *
  * One context per conversion, built by the driver before the first step:
@@ -8,14 +8,14 @@
  * connectivity in place, invalidated by those that renumber) and the
  * per-domain count of points the templates and repairs add.  Steps keep
  * their own work arrays in private structures and depend only on this
- * context and the primitives (aq_quad_mesh.h, aq_quad_topo.h,
- * aq_quad_hex.h), never on another step.
+ * context and the primitives (aq_quad_mesh_internal.h, aq_quad_topo_internal.h,
+ * aq_quad_hex_internal.h), never on another step.
  */
-#ifndef AQ_QUAD_CTX_H
-#define AQ_QUAD_CTX_H
+#ifndef AQ_QUAD_CTX_INTERNAL_H
+#define AQ_QUAD_CTX_INTERNAL_H
 
-#include "aq_quad_mesh.h"
-#include "aq_quad_topo.h"
+#include "aq_quad_mesh_internal.h"
+#include "aq_quad_topo_internal.h"
 
 typedef struct aq_q_ctx {
   aq_mesh2d *m;           /* In/Out: the mesh being converted (borrowed) */
@@ -37,4 +37,4 @@ static inline int32_t aq_q_ctx_bnd_edge(const aq_q_ctx *c, int32_t a, int32_t b)
   return aq_q_bnd_edge(&c->bix, c->m->nbnodes, a, b);
 }
 
-#endif /* AQ_QUAD_CTX_H */
+#endif /* AQ_QUAD_CTX_INTERNAL_H */

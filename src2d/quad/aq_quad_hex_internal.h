@@ -1,4 +1,4 @@
-/* aq_quad_hex.h -- hexagon plans shared by the residual movement (which
+/* aq_quad_hex_internal.h -- hexagon plans shared by the residual movement (which
  * judges outer-edge templates) and the mixed-mesh stage (which makes
  * them), aq_quad*.c only.
  *
@@ -8,12 +8,12 @@
  * scaled Jacobian.  A chord whose ends are already joined by an edge is
  * refused: the element index answers that without a scan of the mesh.
  */
-#ifndef AQ_QUAD_HEX_H
-#define AQ_QUAD_HEX_H
+#ifndef AQ_QUAD_HEX_INTERNAL_H
+#define AQ_QUAD_HEX_INTERNAL_H
 
 #include <stdint.h>
 
-#include "aq_quad_mesh.h"
+#include "aq_quad_mesh_internal.h"
 
 /* Node -> elements when built (nn0 nodes, ne0 elements), plus linked
  * lists node -> elements written since (lhead[v] first entry, lnext,
@@ -47,4 +47,4 @@ double aq_q_hex_plan(const aq_mesh2d *m, const aq_q_elem_index *ix, const int32_
 aq_status aq_q_split_hex(aq_mesh2d *m, aq_q_elem_index *ix, int32_t dom, const int32_t *p,
                          const int *flat, int32_t replace, int32_t *added);
 
-#endif /* AQ_QUAD_HEX_H */
+#endif /* AQ_QUAD_HEX_INTERNAL_H */

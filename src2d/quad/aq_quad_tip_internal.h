@@ -1,9 +1,9 @@
-/* aq_quad_tip.h -- step 0 of the quad stage: narrow tips of the triangle
+/* aq_quad_tip_internal.h -- step 0 of the quad stage: narrow tips of the triangle
  * mesh opened before the pairing (aq_quad*.c only). */
-#ifndef AQ_QUAD_TIP_H
-#define AQ_QUAD_TIP_H
+#ifndef AQ_QUAD_TIP_INTERNAL_H
+#define AQ_QUAD_TIP_INTERNAL_H
 
-#include "aq_quad_ctx.h"
+#include "aq_quad_ctx_internal.h"
 
 /* Where a domain's only triangle at a model point spans under
  * AQ_QUAD_TIP_MAX_ANGLE and the triangle across from it has no interior
@@ -14,4 +14,4 @@
  * AQ_ERR_NOMEM. */
 aq_status aq_quad_open_tips(aq_q_ctx *ctx, int32_t *added);
 
-#endif /* AQ_QUAD_TIP_H */
+#endif /* AQ_QUAD_TIP_INTERNAL_H */

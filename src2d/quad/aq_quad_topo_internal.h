@@ -1,12 +1,12 @@
-/* aq_quad_topo.h -- topology of a mixed mesh (quads and triangles):
+/* aq_quad_topo_internal.h -- topology of a mixed mesh (quads and triangles):
  * node -> corner lists and element adjacency, built once and patched
  * after local changes (aq_quad*.c only). */
-#ifndef AQ_QUAD_TOPO_H
-#define AQ_QUAD_TOPO_H
+#ifndef AQ_QUAD_TOPO_INTERNAL_H
+#define AQ_QUAD_TOPO_INTERNAL_H
 
 #include <stdint.h>
 
-#include "aq_quad_mesh.h"
+#include "aq_quad_mesh_internal.h"
 
 /* Element adjacency of a mixed mesh: nbr[4e+j] element across edge j
  * (edge j joins corner j and j+1 mod k), -1 none; the neighbours of an
@@ -41,4 +41,4 @@ aq_status aq_q_topo_update(aq_q_topo *t, const aq_mesh2d *m, const uint8_t *chan
 aq_status aq_q_topo_check(const aq_q_topo *t, const aq_mesh2d *m);
 void aq_q_topo_free(aq_q_topo *t);
 
-#endif /* AQ_QUAD_TOPO_H */
+#endif /* AQ_QUAD_TOPO_INTERNAL_H */

@@ -1,16 +1,16 @@
-/* aq_quad_pairs.h -- the triangle-pairing state shared by the
+/* aq_quad_pairs_internal.h -- the triangle-pairing state shared by the
  * advancing front (aq_quad_front.c) and the residual movement
  * (aq_quad_residual.c), aq_quad*.c only.
  *
  * Both work on the triangle mesh and a matching: mate[t] is the triangle
  * t is paired with (the two form one quad), -1 for a residual triangle.
  */
-#ifndef AQ_QUAD_PAIRS_H
-#define AQ_QUAD_PAIRS_H
+#ifndef AQ_QUAD_PAIRS_INTERNAL_H
+#define AQ_QUAD_PAIRS_INTERNAL_H
 
 #include <stdint.h>
 
-#include "aq_quad_ctx.h"
+#include "aq_quad_ctx_internal.h"
 
 /* Pair quality of a quad that must never be formed (a boundary corner
  * that is straight or reflex). */
@@ -60,4 +60,4 @@ void aq_qt_mark_bnode(aq_qt *c, int32_t t);
  * towards t (t's nodes or neighbours changed). */
 void aq_qt_forget(aq_qt *c, int32_t t);
 
-#endif /* AQ_QUAD_PAIRS_H */
+#endif /* AQ_QUAD_PAIRS_INTERNAL_H */

@@ -1,9 +1,9 @@
-/* aq_quad_swapseq.h -- the final step of the quad stage: sequences of
+/* aq_quad_swapseq_internal.h -- the final step of the quad stage: sequences of
  * diagonal swaps (aq_quad*.c only). */
-#ifndef AQ_QUAD_SWAPSEQ_H
-#define AQ_QUAD_SWAPSEQ_H
+#ifndef AQ_QUAD_SWAPSEQ_INTERNAL_H
+#define AQ_QUAD_SWAPSEQ_INTERNAL_H
 
-#include "aq_quad_ctx.h"
+#include "aq_quad_ctx_internal.h"
 
 /* From each irregular interior node, the best sequence of up to max_len
  * (at most AQ_QUAD_SEQ_MAX) diagonal swaps, each on a quad at a node
@@ -16,4 +16,4 @@
  * (numbering does not change).  *made: sequences made.  AQ_ERR_NOMEM. */
 aq_status aq_quad_swap_sequences(aq_q_ctx *ctx, int max_len, uint8_t **near, int32_t *made);
 
-#endif /* AQ_QUAD_SWAPSEQ_H */
+#endif /* AQ_QUAD_SWAPSEQ_INTERNAL_H */

@@ -1,9 +1,9 @@
-/* aq_quad_ring.h -- the ring split, a repair step of the quad stage
+/* aq_quad_ring_internal.h -- the ring split, a repair step of the quad stage
  * (aq_quad*.c only). */
-#ifndef AQ_QUAD_RING_H
-#define AQ_QUAD_RING_H
+#ifndef AQ_QUAD_RING_INTERNAL_H
+#define AQ_QUAD_RING_INTERNAL_H
 
-#include "aq_quad_ctx.h"
+#include "aq_quad_ctx_internal.h"
 
 /* Ring split of every quad of ctx->m with a straight or reflex corner at
  * a non-interior node: the quad becomes four ring quads and an inner
@@ -12,4 +12,4 @@
  * renumbered: the caller invalidates ctx->topo.  AQ_ERR_NOMEM. */
 aq_status aq_quad_ring_repair(aq_q_ctx *ctx, int *nsplit);
 
-#endif /* AQ_QUAD_RING_H */
+#endif /* AQ_QUAD_RING_INTERNAL_H */

@@ -1,9 +1,9 @@
-/* aq_quad_mixed.h -- step 2 of the quad stage: the triangles left in the
+/* aq_quad_mixed_internal.h -- step 2 of the quad stage: the triangles left in the
  * mixed mesh (quads + triangles) removed (aq_quad*.c only). */
-#ifndef AQ_QUAD_MIXED_H
-#define AQ_QUAD_MIXED_H
+#ifndef AQ_QUAD_MIXED_INTERNAL_H
+#define AQ_QUAD_MIXED_INTERNAL_H
 
-#include "aq_quad_ctx.h"
+#include "aq_quad_ctx_internal.h"
 
 /* Remove the triangles left in the mixed mesh ctx->m, and repair quads
  * with a straight corner at a boundary node.  An odd domain gets the
@@ -20,4 +20,4 @@
  * domain; AQ_ERR_NOMEM. */
 aq_status aq_quad_remove_triangles(aq_q_ctx *ctx, aq_diag *d);
 
-#endif /* AQ_QUAD_MIXED_H */
+#endif /* AQ_QUAD_MIXED_INTERNAL_H */

@@ -1,9 +1,9 @@
-/* aq_quad_cleanup.h -- step 3 of the quad stage: topological clean-up of
+/* aq_quad_cleanup_internal.h -- step 3 of the quad stage: topological clean-up of
  * an all-quad mesh (aq_quad*.c only). */
-#ifndef AQ_QUAD_CLEANUP_H
-#define AQ_QUAD_CLEANUP_H
+#ifndef AQ_QUAD_CLEANUP_INTERNAL_H
+#define AQ_QUAD_CLEANUP_INTERNAL_H
 
-#include "aq_quad_ctx.h"
+#include "aq_quad_ctx_internal.h"
 
 typedef struct aq_q_clean_opts {
   /* In: a swap (other than a repair) may not make a quad with a scaled
@@ -30,4 +30,4 @@ typedef struct aq_q_clean_opts {
  * changed.  AQ_ERR_NOMEM. */
 aq_status aq_quad_cleanup(aq_q_ctx *ctx, const aq_q_clean_opts *o, uint8_t **near);
 
-#endif /* AQ_QUAD_CLEANUP_H */
+#endif /* AQ_QUAD_CLEANUP_INTERNAL_H */
