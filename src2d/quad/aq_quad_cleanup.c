@@ -15,7 +15,7 @@
  *     degrees on a straight boundary), and the irregular nodes that
  *     matter are the interior ones, so a swap may move an interior
  *     node's extra edge onto the boundary.  After a smoothing (new_sj
- *     below 0.1) a swap may also keep the cost if it walks an extra quad
+ *     below AQ_QUAD_AFTER_SMOOTH_SJ) a swap may also keep the cost if it walks an extra quad
  *     of an interior node towards the boundary (excess_pot), and a swap
  *     that leaves a poor quad where the nodes are now is judged with the
  *     hexagon's interior nodes moved to the mean of their neighbours, and
@@ -31,12 +31,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_quad_internal.h"
+#include "aq_quad_cleanup_internal.h"
 
+/* State of one clean-up.  m, bnd and bix are the context's; the arrays
+ * are owned (cl_free). */
 typedef struct cl_ctx {
   aq_mesh2d *m;
   const aq_boundary *bnd;
-  int32_t *bstart, *blist;
+  const aq_q_bnd_index *bix;
   int32_t *nbr;      /* [4 ne] */
   int32_t *val;      /* [nn] quads at the node */
   int8_t *ideal;     /* [nn] ideal valence */
@@ -46,11 +48,11 @@ typedef struct cl_ctx {
   int32_t *dist;     /* [nn] edges to the nearest boundary or interface node */
   double new_sj;     /* a swap may not make a quad worse than this */
   int shed_loss;     /* valence cost a shedding collapse may add */
+  int32_t ne;        /* element slots (fixed during the clean-up) */
+  uint8_t *wl;       /* [ne] visited in this pass (see cl_first_worklist) */
+  double *eq;        /* [ne] quality, kept up to date for changed quads */
+  int32_t *old;      /* [4 ne] connectivity at the start of the pass */
 } cl_ctx;
-
-/* A swap judged on relaxed positions (relaxed_q) needs its quads at
- * least this good there. */
-#define AQ_QUAD_RELAXED_SJ 0.3
 
 static double qsj(const aq_mesh2d *m, const int32_t *q) {
   return aq_q_quad_sj(m->xy, q);
@@ -62,14 +64,14 @@ static double eq_of(const aq_mesh2d *m, double *eq, int32_t e) {
   return eq[e];
 }
 
-/* 1 if every corner of q has a scaled Jacobian above 0.06, told without
+/* 1 if every corner of q has a scaled Jacobian above AQ_QUAD_REPAIR_SJ, told without
  * square roots (0 may also mean "not sure": measure it then). */
 static int clearly_sound(const double *xy, const int32_t *q) {
   for (int i = 0; i < 4; i++) {
     const double *a = xy + 2 * q[(i + 3) & 3], *b = xy + 2 * q[i], *d = xy + 2 * q[(i + 1) & 3];
     double ux = d[0] - b[0], uy = d[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
     double cr = ux * vy - uy * vx;
-    if (!(cr > 0.0 && cr * cr > 0.0036 * (ux * ux + uy * uy) * (vx * vx + vy * vy))) return 0;
+    if (!(cr > 0.0 && cr * cr > AQ_QUAD_SOUND_SJ2 * (ux * ux + uy * uy) * (vx * vx + vy * vy))) return 0;
   }
   return 1;
 }
@@ -80,17 +82,12 @@ static int corners_ok(const aq_mesh2d *m, const int32_t *q) {
   return aq_q_quad_flat_corner(m, q) < 0;
 }
 
-/* Valences and ideal valences (aq_q_valences). */
-static void valences(cl_ctx *c) {
-  aq_q_valences(c->m, c->val, c->ideal);
-}
-
 /* Edge j of e may change (neighbour in the same domain, not a boundary edge). */
 static int cl_open(const cl_ctx *c, int32_t e, int j) {
   int32_t f = c->nbr[4 * e + j];
   if (f < 0 || c->m->elem_domain[f] != c->m->elem_domain[e]) return 0;
   int32_t a = c->m->conn[4 * e + j], b = c->m->conn[4 * e + ((j + 1) & 3)];
-  return aq_q_bnd_edge(c->bnd, c->bstart, c->blist, c->m->nbnodes, a, b) < 0;
+  return aq_q_bnd_edge(c->bix, c->m->nbnodes, a, b) < 0;
 }
 
 static int dev(const cl_ctx *c, int32_t v, int dv) {
@@ -103,11 +100,7 @@ static int dev(const cl_ctx *c, int32_t v, int dv) {
  * nodes).  A swap that keeps the valence cost but lowers the sum of this
  * over its four nodes walks an extra quad towards the boundary, where a
  * swap that lowers the cost can take it.  Only nodes at most
- * AQ_QUAD_WALK_MAX edges away walk: farther walks rarely arrive within
- * the clean-up's passes, and on a large mesh they cost time and quality
- * (on the distorted bench model, without the limit: 70% more time, worst
- * sj 0.704 -> 0.678). */
-#define AQ_QUAD_WALK_MAX 4
+ * AQ_QUAD_WALK_MAX edges away walk (aq_quad_tuning.h). */
 static int32_t excess_pot(const cl_ctx *c, int32_t v, int dv) {
   int32_t x = c->val[v] + dv - 4;
   if (x <= 0 || c->m->node_kind[v] != AQ_NODE_INTERIOR || c->dist[v] > AQ_QUAD_WALK_MAX) return 0;
@@ -117,7 +110,7 @@ static int32_t excess_pot(const cl_ctx *c, int32_t v, int dv) {
 /* c->dist: a breadth-first search over the quad edges (topology t) from
  * every boundary and interface node.  Computed once per clean-up, so the
  * walks of excess_pot cannot cycle, and only in those after a smoothing
- * (new_sj below 0.1), the only ones that walk (NULL in the others). */
+ * (new_sj below AQ_QUAD_AFTER_SMOOTH_SJ), the only ones that walk (NULL in the others). */
 static aq_status boundary_distance(cl_ctx *c, const aq_q_topo *t) {
   const aq_mesh2d *m = c->m;
   int32_t nn = m->nnodes, *queue = aq_big_alloc(sizeof(int32_t) * ((size_t)nn + 1));
@@ -173,7 +166,15 @@ static int connected(const cl_ctx *c, int32_t p, int32_t r, const int32_t *st, c
  * (three Jacobi sweeps): the worst sj over q0, q1 and every other quad at
  * those nodes, -INFINITY if one of those quads changed in this pass or a
  * corner at a fixed node goes flat.  apply: the new positions are kept
- * and the quads around them marked touched. */
+ * and the quads around them marked touched.
+ * (The swap sequences have a kernel of their own, relaxed() in
+ * aq_quad_swapseq.c, on purpose: there the swaps are already written into
+ * the connectivity and the quads at a node come from the pass's lists
+ * plus the changed quads, capped at AQ_QUAD_SEQ_MAXQ; here the two new
+ * quads are not written yet, so a node's neighbours are its list minus
+ * e and f plus q0/q1, with no cap.  The sweeps (3 against 5) and the
+ * verdicts (worst sj against worst and mean) differ too, and each set of
+ * values was tuned on its own: one kernel would change meshes.) */
 static double relaxed_q(cl_ctx *c, int32_t e, int32_t f, const int32_t *h, const int32_t *q0,
                         const int32_t *q1, const int32_t *st, const int32_t *en,
                         const int32_t *li, int apply) {
@@ -194,7 +195,7 @@ static double relaxed_q(cl_ctx *c, int32_t e, int32_t f, const int32_t *h, const
     old[2 * a + 1] = m->xy[2 * mv[a] + 1];
   }
   const int32_t *nq[2] = {q0, q1};
-  for (int it = 0; it < 3; it++) {
+  for (int it = 0; it < AQ_QUAD_RELAXED_SWEEPS; it++) {
     for (int a = 0; a < nm; a++) {
       double sx = 0.0, sy = 0.0;
       int cnt = 0;
@@ -279,11 +280,11 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
   }
   /* (eq: qualities at the start of the pass, valid for untouched quads) */
   double old_q = fmin(eq_of(m, eq, e), eq_of(m, eq, f));
-  /* a narrow wedge (under 72 degrees) at a node that cannot move, shared
+  /* a narrow wedge (under AQ_QUAD_WEDGE_ANGLE) at a node that cannot move, shared
    * by e and f: removing the edge between them gives it one corner
    * instead of two halves, whatever the valences say */
   int wedge = 0;
-  if (old_q < 0.5) {
+  if (old_q < AQ_QUAD_WEDGE_OLD_Q) {
     const int32_t xs[2] = {u, w}, pa[2] = {h[2], h[1]}, pb[2] = {h[4], h[5]};
     for (int k = 0; k < 2; k++) {
       if (m->node_kind[xs[k]] == AQ_NODE_INTERIOR) continue;
@@ -295,10 +296,10 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
         double ux = y[0] - x[0], uy = y[1] - x[1], vx = ends[l][0] - x[0], vy = ends[l][1] - x[1];
         ang += fabs(atan2(ux * vy - uy * vx, ux * vx + uy * vy));
       }
-      if (ang < 1.2566370614359172) wedge = 1;
+      if (ang < AQ_QUAD_WEDGE_ANGLE) wedge = 1;
     }
   }
-  if (!wedge && vgain[1] <= 0 && vgain[2] <= 0 && !walk[1] && !walk[2] && old_q > 0.05 && corners_ok(m, qe) &&
+  if (!wedge && vgain[1] <= 0 && vgain[2] <= 0 && !walk[1] && !walk[2] && old_q > AQ_QUAD_POOR_SJ && corners_ok(m, qe) &&
       corners_ok(m, qf))
     return 0;
   int bad_old = !corners_ok(m, qe) || !corners_ok(m, qf);
@@ -307,12 +308,12 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
   double best_gain = 0.0, best_q = 0.0;
   int best_relax = 0;
   for (int i = 1; i < 3; i++) { /* chord (h[i], h[i+3]) */
-    if (vgain[i] <= 0 && !walk[i] && old_q > 0.05 && !wedge) continue; /* could only be a repair */
+    if (vgain[i] <= 0 && !walk[i] && old_q > AQ_QUAD_POOR_SJ && !wedge) continue; /* could only be a repair */
     int32_t q0[4], q1[4];
     aq_q_hexagon_split(h, i, q0, q1);
     double nq = fmin(qsj(m, q0), qsj(m, q1));
     if (!corners_ok(m, q0) || !corners_ok(m, q1)) continue;
-    if (bad_old && nq > -0.5) nq = fmax(nq, 0.06); /* repair: smoothing fixes the rest */
+    if (bad_old && nq > AQ_QUAD_REPAIR_FROM_SJ) nq = fmax(nq, AQ_QUAD_REPAIR_SJ); /* repair: smoothing fixes the rest */
     /* after a smoothing, a swap that lowers the valence cost (or walks)
      * but leaves a poor quad at the current positions is judged once the
      * hexagon's interior nodes are relaxed (relaxed_q); neither near a
@@ -320,22 +321,22 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
      * there, such as a polar model's centre, have no room for the quads
      * a walk brings or the relaxation squeezes) */
     int relax = 0;
-    if ((vgain[i] > 0 || walk[i]) && nq < c->new_sj && !bad_old && !at_point && old_q > 0.05 && c->new_sj < 0.1) {
+    if ((vgain[i] > 0 || walk[i]) && nq < c->new_sj && !bad_old && !at_point && old_q > AQ_QUAD_POOR_SJ && c->new_sj < AQ_QUAD_AFTER_SMOOTH_SJ) {
       double rq = relaxed_q(c, e, f, h, q0, q1, st, en, li, 0);
       if (rq >= AQ_QUAD_RELAXED_SJ) {
         relax = 1;
         nq = rq;
       }
     }
-    if (nq <= 0.05 && !(old_q <= 0.05 && nq > old_q + 0.05)) continue;
+    if (nq <= AQ_QUAD_POOR_SJ && !(old_q <= AQ_QUAD_POOR_SJ && nq > old_q + AQ_QUAD_REPAIR_GAIN)) continue;
     int32_t p = h[i], r = h[i + 3];
     if (connected(c, p, r, st, en, li)) continue;
     int cost_old = old_cost + dev(c, p, 0) + dev(c, r, 0);
     int cost_new = dev(c, u, -1) + dev(c, w, -1) + dev(c, p, 1) + dev(c, r, 1);
     double gain = (double)(cost_old - cost_new);
-    if (walk[i]) gain += 0.25; /* below any change of cost */
-    if (old_q <= 0.05 && nq > old_q + 0.05) gain += 20.0; /* repairs a bad quad */
-    else if (wedge && nq >= 0.3 && nq > old_q + 0.1) gain += 20.0; /* joins a narrow wedge */
+    if (walk[i]) gain += AQ_QUAD_WALK_GAIN;
+    if (old_q <= AQ_QUAD_POOR_SJ && nq > old_q + AQ_QUAD_REPAIR_GAIN) gain += AQ_QUAD_FORCED_GAIN; /* repairs a bad quad */
+    else if (wedge && nq >= AQ_QUAD_WEDGE_NEW_Q && nq > old_q + AQ_QUAD_WEDGE_IMPROVE) gain += AQ_QUAD_FORCED_GAIN; /* joins a narrow wedge */
     else if (nq < c->new_sj) continue; /* do not create poor quads */
     if (gain > best_gain || (gain == best_gain && gain > 0 && nq > best_q)) {
       best_gain = gain;
@@ -398,7 +399,7 @@ static int try_doublet(cl_ctx *c, int32_t e, int k) {
  * node -> element lists st/li.  Returns the worst scaled Jacobian of the
  * quads around the merged node (-INFINITY: not allowed) and the fall of
  * the valence cost in *gain; apply != 0 makes the collapse if the quads
- * stay above 0.1. */
+ * stay above AQ_QUAD_COLLAPSE_SJ. */
 static double collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const int32_t *en,
                        const int32_t *li, int shed, int apply, int *gain) {
   aq_mesh2d *m = c->m;
@@ -419,11 +420,10 @@ static double collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const int
     for (int32_t i = st[vs[s]]; i < en[vs[s]]; i++)
       if (c->touched[li[i] >> 2]) return -INFINITY;
   /* the merged node must not get the same neighbour twice; a node of
-   * more than COLLAPSE_MAX_QUADS quads is not merged (its list would not
+   * more than AQ_QUAD_COLLAPSE_MAX_QUADS quads is not merged (its list would not
    * fit, and such a node is far from regular anyway) */
-  enum { COLLAPSE_MAX_QUADS = 8 };
-  if (en[v1] - st[v1] > COLLAPSE_MAX_QUADS) return -INFINITY;
-  int32_t nb1[2 * COLLAPSE_MAX_QUADS];
+  if (en[v1] - st[v1] > AQ_QUAD_COLLAPSE_MAX_QUADS) return -INFINITY;
+  int32_t nb1[2 * AQ_QUAD_COLLAPSE_MAX_QUADS];
   int n1 = 0;
   for (int32_t i = st[v1]; i < en[v1]; i++) {
     const int32_t *r = m->conn + 4 * (li[i] >> 2);
@@ -458,7 +458,7 @@ static double collapse(cl_ctx *c, int32_t e, int k, const int32_t *st, const int
       if ((has1 && has2) || !corners_ok(m, nq)) worst = -INFINITY;
       else worst = fmin(worst, qsj(m, nq));
     }
-  if (!apply || worst <= 0.1) {
+  if (!apply || worst <= AQ_QUAD_COLLAPSE_SJ) {
     m->xy[2 * v1] = ox;
     m->xy[2 * v1 + 1] = oy;
     return worst;
@@ -530,137 +530,179 @@ static int32_t shed_nodes(cl_ctx *c, int32_t n, const int32_t *st, const int32_t
   for (int32_t i = 0; i < nc && made < n; i++) {
     int gain;
     if (m->conn[4 * cd[i].e] < 0) continue;
-    if (collapse(c, cd[i].e, cd[i].k, st, en, li, 1, 1, &gain) > 0.1) made++;
+    if (collapse(c, cd[i].e, cd[i].k, st, en, li, 1, 1, &gain) > AQ_QUAD_COLLAPSE_SJ) made++;
   }
   free(cd);
   return made;
 }
 
-aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t,
-                          const aq_q_clean_opts *o, uint8_t **near) {
+static void cl_free(cl_ctx *c) {
+  free(c->wl);
+  free(c->eq);
+  free(c->old);
+  free(c->val);
+  free(c->ideal);
+  free(c->dead);
+  free(c->dist);
+  free(c->touched);
+}
+
+static aq_status cl_alloc(cl_ctx *c) {
+  size_t nn = (size_t)c->m->nnodes + 1, ne = (size_t)c->ne + 1;
+  c->val = aq_big_alloc(sizeof(int32_t) * nn);
+  c->ideal = aq_big_alloc(nn);
+  c->dead = aq_big_calloc(nn, 1);
+  c->touched = aq_big_alloc(ne);
+  c->wl = aq_big_alloc(ne);
+  c->eq = aq_big_alloc(sizeof(double) * ne);
+  c->old = aq_big_alloc(sizeof(int32_t) * (4 * (size_t)c->ne + 1));
+  if (!c->val || !c->ideal || !c->dead || !c->touched || !c->wl || !c->eq || !c->old)
+    return AQ_ERR_NOMEM;
+  return AQ_OK;
+}
+
+/* Valences (kept up to date by the moves; ideal valences depend on angle
+ * sums, which the moves do not change) and the first pass's quads: those
+ * where a move can apply, a node off its ideal valence (every move needs
+ * one), a poor quad or a flat corner (repairs).  eq: NAN (measured when
+ * needed), -1 for a dead slot. */
+static aq_status cl_first_worklist(cl_ctx *c) {
+  aq_mesh2d *m = c->m;
+  aq_status s = aq_q_valences(m, c->val, c->ideal);
+  if (s != AQ_OK) return s;
+  for (int32_t e = 0; e < c->ne; e++) {
+    const int32_t *q = m->conn + 4 * e;
+    c->wl[e] = 0;
+    if (q[0] < 0) {
+      c->eq[e] = -1.0;
+      continue;
+    }
+    c->eq[e] = NAN;
+    for (int j = 0; j < 4; j++)
+      if (c->val[q[j]] != c->ideal[q[j]]) c->wl[e] = 1;
+    if (!c->wl[e] && !clearly_sound(m->xy, q) && eq_of(m, c->eq, e) <= AQ_QUAD_POOR_SJ) c->wl[e] = 1;
+    if (!corners_ok(m, q)) c->wl[e] = 1;
+  }
+  return AQ_OK;
+}
+
+/* The first pass also visits the neighbours of its quads: each edge is
+ * tried from the same side as when every quad is visited. */
+static void cl_add_neighbours(cl_ctx *c) {
+  for (int32_t e = 0; e < c->ne; e++)
+    for (int j = 0; j < 4 && c->wl[e] == 1; j++) {
+      int32_t f = c->nbr[4 * e + j];
+      if (f >= 0 && !c->wl[f]) c->wl[f] = 2;
+    }
+}
+
+/* The moves of one pass over the visited quads (topology t as at the
+ * start of the pass): doublets first, then diagonal swaps (an edge
+ * between two visited quads is tried once, unless one side is bad),
+ * quad collapses, and with max_nodes > 0 the shedding collapses while
+ * the mesh has more live nodes.  Returns the moves made (*s: AQ_ERR_NOMEM
+ * from the shedding). */
+static int32_t cl_moves(cl_ctx *c, const aq_q_topo *t, int32_t max_nodes, aq_status *s) {
+  aq_mesh2d *m = c->m;
+  const int32_t *st = t->start, *en = t->end, *li = t->list;
+  const uint8_t *wl = c->wl;
+  int32_t changed = 0, ne = c->ne;
+  for (int32_t e = 0; e < ne; e++) {
+    if (!wl[e]) continue;
+    for (int k = 0; k < 4; k++) {
+      int32_t v = m->conn[4 * e + k];
+      if (v < 0 || m->node_kind[v] != AQ_NODE_INTERIOR || c->val[v] != 2 || c->dead[v]) continue;
+      changed += try_doublet(c, e, k);
+      if (m->conn[4 * e] < 0) break;
+    }
+  }
+  for (int32_t e = 0; e < ne; e++) {
+    if (!wl[e] || m->conn[4 * e] < 0) continue;
+    for (int j = 0; j < 4; j++) {
+      if (c->touched[e]) break;
+      if (!cl_open(c, e, j)) continue;
+      int32_t f = c->nbr[4 * e + j];
+      if (m->conn[4 * f] < 0) continue;
+      if (f < e && wl[f] && !c->touched[f] && eq_of(m, c->eq, e) > AQ_QUAD_POOR_SJ &&
+          eq_of(m, c->eq, f) > AQ_QUAD_POOR_SJ)
+        continue;
+      changed += try_swap(c, e, j, st, en, li, c->eq);
+    }
+  }
+  for (int32_t e = 0; e < ne; e++) {
+    if (!wl[e] || m->conn[4 * e] < 0 || c->touched[e]) continue;
+    for (int k = 0; k < 2; k++) {
+      int gain;
+      if (collapse(c, e, k, st, en, li, 0, 1, &gain) > AQ_QUAD_COLLAPSE_SJ) {
+        changed++;
+        break;
+      }
+    }
+  }
+  if (max_nodes > 0) {
+    int32_t live = m->nnodes - c->ndead;
+    if (live > max_nodes) {
+      int32_t made = shed_nodes(c, live - max_nodes, st, en, li);
+      if (made < 0) *s = AQ_ERR_NOMEM;
+      else changed += made;
+    }
+  }
+  return changed;
+}
+
+/* After a pass that changed something: t patched, and the next pass
+ * visits the quads around the nodes of changed ones; their nodes are
+ * flagged in *nf (allocated here if want_near and still NULL). */
+static aq_status cl_next_worklist(cl_ctx *c, aq_q_topo *t, int want_near, uint8_t **nf) {
+  aq_mesh2d *m = c->m;
+  aq_status s = aq_q_topo_update(t, m, c->touched, c->old);
+  if (s != AQ_OK) return s;
+  memset(c->wl, 0, (size_t)c->ne);
+  if (want_near && !*nf && !(*nf = aq_big_calloc((size_t)m->nnodes + 1, 1))) return AQ_ERR_NOMEM;
+  for (int32_t e = 0; e < c->ne; e++) {
+    if (!c->touched[e] || m->conn[4 * e] < 0) continue;
+    c->eq[e] = qsj(m, m->conn + 4 * e);
+    for (int j = 0; j < 4; j++) {
+      int32_t v = m->conn[4 * e + j];
+      if (*nf) (*nf)[v] = 1;
+      for (int32_t i = t->start[v]; i < t->end[v]; i++) c->wl[t->list[i] >> 2] = 1;
+    }
+  }
+  return AQ_OK;
+}
+
+aq_status aq_quad_cleanup(aq_q_ctx *ctx, const aq_q_clean_opts *o, uint8_t **near) {
+  aq_mesh2d *m = ctx->m;
+  aq_q_topo *t = &ctx->topo;
   cl_ctx c;
   memset(&c, 0, sizeof c);
   c.m = m;
-  c.bnd = bnd;
+  c.bnd = ctx->bnd;
+  c.bix = &ctx->bix;
   c.new_sj = o->new_sj;
   c.shed_loss = o->shed_loss;
-  int32_t max_nodes = o->max_nodes;
   int32_t ne = m->nelems;
   if (ne <= 0) return AQ_OK;
-  aq_status s = aq_q_bnd_csr(bnd, &c.bstart, &c.blist);
-  c.val = aq_big_alloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
-  c.ideal = aq_big_alloc((size_t)m->nnodes + 1);
-  c.dead = aq_big_calloc((size_t)m->nnodes + 1, 1);
-  c.touched = aq_big_alloc((size_t)ne + 1);
-  /* wl[e]: e is visited in this pass (all in the first; then the quads
-   * sharing a node with one changed in the pass before).  eq[e]: quality
-   * of e, kept up to date for the quads that change. */
-  uint8_t *wl = aq_big_alloc((size_t)ne + 1);
-  double *eq = aq_big_alloc(sizeof(double) * ((size_t)ne + 1));
-  /* connectivity at the start of the pass (to patch the topology) */
-  int32_t *old = aq_big_alloc(sizeof(int32_t) * (4 * (size_t)ne + 1));
-  if (!c.val || !c.ideal || !c.dead || !c.touched || !wl || !eq || !old) s = AQ_ERR_NOMEM;
+  c.ne = ne;
+  aq_status s = cl_alloc(&c);
   int any_change = 0;
   uint8_t *nf = near ? *near : NULL; /* nodes of changed quads (for *near) */
-  if (s == AQ_OK) {
-    /* valences are kept up to date by the moves; ideal valences depend on
-     * angle sums, which the moves do not change */
-    valences(&c);
-    /* the first pass visits the quads where a move can apply: a node off
-     * its ideal valence (every move needs one), a poor quad or a flat
-     * corner (repairs) */
-    for (int32_t e = 0; e < ne; e++) {
-      const int32_t *q = m->conn + 4 * e;
-      wl[e] = 0;
-      if (q[0] < 0) {
-        eq[e] = -1.0;
-        continue;
-      }
-      eq[e] = NAN; /* measured when needed */
-      for (int j = 0; j < 4; j++)
-        if (c.val[q[j]] != c.ideal[q[j]]) wl[e] = 1;
-      if (!wl[e] && !clearly_sound(m->xy, q) && eq_of(m, eq, e) <= 0.05) wl[e] = 1;
-      if (!corners_ok(m, q)) wl[e] = 1;
-    }
-  }
-  for (int pass = 0; pass < 8 && s == AQ_OK; pass++) {
+  if (s == AQ_OK) s = cl_first_worklist(&c);
+  for (int pass = 0; pass < AQ_QUAD_CLEAN_PASSES && s == AQ_OK; pass++) {
     /* adjacency and node -> corner lists at the start of the pass (dead
      * slots are left in place until the end) */
     if (!t->valid) s = aq_q_topo_build(t, m);
-    if (s == AQ_OK && pass == 0 && c.new_sj < 0.1) s = boundary_distance(&c, t); /* (walks) */
+    if (s == AQ_OK && pass == 0 && c.new_sj < AQ_QUAD_AFTER_SMOOTH_SJ)
+      s = boundary_distance(&c, t); /* (walks) */
     if (s != AQ_OK) break;
     c.nbr = t->nbr;
-    const int32_t *st = t->start, *en = t->end, *li = t->list;
-    if (pass == 0) /* and their neighbours: each edge is tried from the
-                    * same side as when every quad is visited */
-      for (int32_t e = 0; e < ne; e++)
-        for (int j = 0; j < 4 && wl[e] == 1; j++) {
-          int32_t f = c.nbr[4 * e + j];
-          if (f >= 0 && !wl[f]) wl[f] = 2;
-        }
+    if (pass == 0) cl_add_neighbours(&c);
     memset(c.touched, 0, (size_t)ne);
-    memcpy(old, m->conn, sizeof(int32_t) * 4 * (size_t)ne);
-    int changed = 0;
-    /* doublets first */
-    for (int32_t e = 0; e < ne; e++) {
-      if (!wl[e]) continue;
-      for (int k = 0; k < 4; k++) {
-        int32_t v = m->conn[4 * e + k];
-        if (v < 0 || m->node_kind[v] != AQ_NODE_INTERIOR || c.val[v] != 2 || c.dead[v]) continue;
-        changed += try_doublet(&c, e, k);
-        if (m->conn[4 * e] < 0) break;
-      }
-    }
-    /* diagonal swaps; an edge between two visited quads is tried once,
-     * unless one side is bad */
-    for (int32_t e = 0; e < ne; e++) {
-      if (!wl[e] || m->conn[4 * e] < 0) continue;
-      for (int j = 0; j < 4; j++) {
-        if (c.touched[e]) break;
-        if (!cl_open(&c, e, j)) continue;
-        int32_t f = c.nbr[4 * e + j];
-        if (m->conn[4 * f] < 0) continue;
-        if (f < e && wl[f] && !c.touched[f] && eq_of(m, eq, e) > 0.05 && eq_of(m, eq, f) > 0.05)
-          continue;
-        changed += try_swap(&c, e, j, st, en, li, eq);
-      }
-    }
-    /* quad collapses */
-    for (int32_t e = 0; e < ne; e++) {
-      if (!wl[e] || m->conn[4 * e] < 0 || c.touched[e]) continue;
-      for (int k = 0; k < 2; k++) {
-        int gain;
-        if (collapse(&c, e, k, st, en, li, 0, 1, &gain) > 0.1) {
-          changed++;
-          break;
-        }
-      }
-    }
-    /* nodes above max_nodes: collapses that keep the valence cost */
-    if (max_nodes > 0) {
-      int32_t live = m->nnodes - c.ndead;
-      if (live > max_nodes) {
-        int32_t made = shed_nodes(&c, live - max_nodes, st, en, li);
-        if (made < 0) s = AQ_ERR_NOMEM;
-        else changed += made;
-      }
-    }
+    memcpy(c.old, m->conn, sizeof(int32_t) * 4 * (size_t)ne);
+    int32_t changed = cl_moves(&c, t, o->max_nodes, &s);
     if (!changed || s != AQ_OK) break;
     any_change = 1;
-    /* the next pass visits the quads around the nodes of changed ones */
-    s = aq_q_topo_update(t, m, c.touched, old);
-    if (s != AQ_OK) break;
-    memset(wl, 0, (size_t)ne);
-    if (near && !nf && !(nf = aq_big_calloc((size_t)m->nnodes + 1, 1))) s = AQ_ERR_NOMEM;
-    for (int32_t e = 0; e < ne && s == AQ_OK; e++) {
-      if (!c.touched[e] || m->conn[4 * e] < 0) continue;
-      eq[e] = qsj(m, m->conn + 4 * e);
-      for (int j = 0; j < 4; j++) {
-        int32_t v = m->conn[4 * e + j];
-        if (nf) nf[v] = 1;
-        for (int32_t i = t->start[v]; i < t->end[v]; i++) wl[t->list[i] >> 2] = 1;
-      }
-    }
+    s = cl_next_worklist(&c, t, near != NULL, &nf);
   }
   /* dead quads and nodes dropped once, at the end (renumbers) */
   if (s == AQ_OK && any_change) {
@@ -668,15 +710,6 @@ aq_status aq_quad_cleanup(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t,
     s = compact_mesh(&c, nf);
   }
   if (near) *near = nf; /* (on an error too: the caller owns it) */
-  free(wl);
-  free(eq);
-  free(old);
-  free(c.bstart);
-  free(c.blist);
-  free(c.val);
-  free(c.ideal);
-  free(c.dead);
-  free(c.dist);
-  free(c.touched);
+  cl_free(&c);
   return s;
 }

@@ -25,35 +25,15 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_quad_internal.h"
+#include "aq_quad_swapseq_internal.h"
 
-/* The quads around the moved nodes must be at least AQ_QUAD_SEQ_SJ once
- * relaxed, and their mean at least AQ_QUAD_SEQ_MEAN: with 0.3 and no
- * bound on the mean, the worst sj mean of test_quad's random models fell
- * under 0.90 (0.8995); with 0.4 and 0.8 it stays above 0.91. */
-#define AQ_QUAD_SEQ_SJ 0.4
-#define AQ_QUAD_SEQ_MEAN 0.8
-/* Jacobi sweeps that relax the interior nodes of the changed quads */
-#define AQ_QUAD_SEQ_SWEEPS 5
-#define AQ_QUAD_SEQ_MAXQ 24 /* quads at a node that the search handles */
-/* AQ_QUAD_SEQ_MAX (aq_quad_internal.h) is 3: searching first only the
- * domains over 15% irregular, pairs took the largest irregular share of
- * test_quad's random models from 19.9% to 18.3%, sequences of up to
- * three swaps to 15.1%.
- * A sequence goes on only while its cost has risen by less than
- * AQ_QUAD_SEQ_RISE half units (a swap that leaves more is not made,
- * unless it is the last).  A swap changes four valences by one, so 8
- * would lose nothing; with 4 the search costs a seventh as much
- * on the distorted bench model (irregular 1.4% -> 1.5%), and test_quad's
- * random models end much as with 8 (mean irregular share 9.0% against
- * 8.7%). */
-#define AQ_QUAD_SEQ_RISE 4
+/* (thresholds: aq_quad_tuning.h) */
 #define AQ_QUAD_SEQ_NODES (8 * AQ_QUAD_SEQ_MAX) /* nodes of the changed quads */
 
 typedef struct sp_ctx {
   aq_mesh2d *m;
   const aq_boundary *bnd;
-  int32_t *bstart, *blist;
+  const aq_q_bnd_index *bix;
   const aq_q_topo *t;
   int32_t *val;     /* [nn] quads at the node, kept up to date */
   int8_t *ideal;    /* [nn] */
@@ -136,7 +116,7 @@ static int swap_do(sp_ctx *c, int32_t e, int j, int i, int max_d, sp_swap *s, in
   /* the other end of the chord gains one edge too: at best 2 half units */
   int d3 = cost_dv(c, u, -1) + cost_dv(c, w, -1) + cost_dv(c, pe, 1);
   if (d3 - 2 >= max_d) return 0;
-  if (aq_q_bnd_edge(c->bnd, c->bstart, c->blist, m->nbnodes, u, w) >= 0) return 0;
+  if (aq_q_bnd_edge(c->bix, m->nbnodes, u, w) >= 0) return 0;
   int32_t f = -1;
   int jf = -1;
   int32_t fa = c->t->nbr[4 * e + j];
@@ -199,7 +179,8 @@ static void swap_undo(sp_ctx *c, const sp_swap *s) {
  * at those nodes and the changed quads, -INFINITY if one of them was
  * touched in this pass, a corner at a node that cannot move goes flat,
  * or a changed quad has a model point.  apply: the positions are kept
- * and the quads around marked touched (and their nodes in near). */
+ * and the quads around marked touched (and their nodes in near).
+ * (Not the clean-up's relaxed_q: see there why the two stay apart.) */
 static double relaxed(sp_ctx *c, int apply, uint8_t *near) {
   aq_mesh2d *m = c->m;
   int32_t mv[AQ_QUAD_SEQ_NODES];
@@ -420,18 +401,20 @@ static int improve_at(sp_ctx *c, int32_t v, uint8_t *near) {
   return 1;
 }
 
-aq_status aq_quad_swap_sequences(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo *t,
-                                 int max_len, uint8_t **near, int32_t *made) {
+aq_status aq_quad_swap_sequences(aq_q_ctx *ctx, int max_len, uint8_t **near, int32_t *made) {
+  aq_mesh2d *m = ctx->m;
+  aq_q_topo *t = &ctx->topo;
   *made = 0;
   int32_t nn = m->nnodes, ne = m->nelems;
   if (ne <= 0 || nn <= 0) return AQ_OK;
   sp_ctx c;
   memset(&c, 0, sizeof c);
   c.m = m;
-  c.bnd = bnd;
+  c.bnd = ctx->bnd;
+  c.bix = &ctx->bix;
   c.t = t;
   c.max_len = max_len < 1 ? 1 : max_len > AQ_QUAD_SEQ_MAX ? AQ_QUAD_SEQ_MAX : max_len;
-  aq_status s = aq_q_bnd_csr(bnd, &c.bstart, &c.blist);
+  aq_status s = AQ_OK;
   c.val = aq_big_alloc(sizeof(int32_t) * ((size_t)nn + 1));
   c.ideal = aq_big_alloc((size_t)nn + 1);
   c.touched = aq_big_alloc((size_t)ne + 1);
@@ -443,12 +426,12 @@ aq_status aq_quad_swap_sequences(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo
   uint8_t *nf = *near;
   if (s == AQ_OK && (!c.val || !c.ideal || !c.touched || !c.again || !c.changed || !old || !visit)) s = AQ_ERR_NOMEM;
   int any = 0; /* an irregular interior node */
+  if (s == AQ_OK) s = aq_q_valences(m, c.val, c.ideal);
   if (s == AQ_OK) {
-    aq_q_valences(m, c.val, c.ideal);
     for (int32_t v = 0; v < nn && !any; v++) any = m->node_kind[v] == AQ_NODE_INTERIOR && c.val[v] != 4;
     if (any && !nf && !(nf = aq_big_calloc((size_t)nn + 1, 1))) s = AQ_ERR_NOMEM;
   }
-  for (int pass = 0; pass < 6 && s == AQ_OK && any; pass++) {
+  for (int pass = 0; pass < AQ_QUAD_SEQ_PASSES && s == AQ_OK && any; pass++) {
     if (!t->valid) s = aq_q_topo_build(t, m);
     if (s != AQ_OK) break;
     memset(c.touched, 0, (size_t)ne);
@@ -472,8 +455,6 @@ aq_status aq_quad_swap_sequences(aq_mesh2d *m, const aq_boundary *bnd, aq_q_topo
     nf = NULL;
   }
   *near = nf;
-  free(c.bstart);
-  free(c.blist);
   free(c.val);
   free(c.ideal);
   free(c.touched);
