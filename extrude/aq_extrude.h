@@ -162,7 +162,7 @@ typedef struct aq_volume_check {
  * face), split it into closed manifold pieces where the region touches
  * itself (pinch-outs), have TetGen (extrude/aq_tetgen.h) measure each
  * piece (a cavity's volume counted negative), and compare with the sum of
- * cell volumes (extrude/aq_region_surface.h tells how and why).  The check
+ * cell volumes (extrude/aq_region_surface_internal.h tells how and why).  The check
  * stays independent of the mesh's volumes: TetGen sees only the region's
  * boundary triangles, by position, and fills them with its own
  * tetrahedra.  surface_volume[] is the volume inside the surface handed

@@ -2,7 +2,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_faces.h"
+#include "aq_faces_internal.h"
 
 int aq_faces_nodes(const aq_mesh3d *m, int64_t slot, int32_t out[4]) {
   int32_t c = (int32_t)(slot / 6);

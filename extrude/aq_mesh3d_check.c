@@ -3,7 +3,7 @@
 #include <string.h>
 
 #include "aq_extrude.h"
-#include "aq_faces.h"
+#include "aq_faces_internal.h"
 
 static int cmp_edge(const void *a, const void *b) {
   const int32_t *x = a, *y = b;

@@ -1,12 +1,12 @@
 /* aq_region_surface.c -- region boundary surfaces as closed manifold
- * pieces for the TetGen volume check (see aq_region_surface.h). */
-#include "aq_region_surface.h"
+ * pieces for the TetGen volume check (see aq_region_surface_internal.h). */
+#include "aq_region_surface_internal.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "aq_faces.h"
+#include "aq_faces_internal.h"
 
 static double triple(const double a[3], const double b[3], const double c[3]) {
   return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +

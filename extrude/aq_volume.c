@@ -1,13 +1,13 @@
 /* aq_volume.c -- cell geometry (exact volumes, corner Jacobians)
  * and the TetGen comparison of material-region volumes (aq_extrude.h):
- * each region's closed pieces (aq_region_surface.h) measured by TetGen
+ * each region's closed pieces (aq_region_surface_internal.h) measured by TetGen
  * (aq_tetgen.h) against the sum of the exact volumes of its cells. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "aq_extrude.h"
-#include "aq_region_surface.h"
+#include "aq_region_surface_internal.h"
 #include "aq_tetgen.h"
 
 /* ------------------------------------------------------------------------ */
@@ -147,7 +147,7 @@ static double flat_scale(const double *xyz, int32_t n) {
   return ldexp(1.0, e - 1);
 }
 
-/* TetGen's volume of region r, piece by piece (aq_region_surface.h). */
+/* TetGen's volume of region r, piece by piece (aq_region_surface_internal.h). */
 static aq_status measure_region(const aq_region_faces *F, aq_volume_check *v, int32_t r,
                                 aq_region_pieces *P, aq_diag *d) {
   aq_status st = aq_region_pieces_build(F, v->material[r], P, d);

@@ -1,4 +1,4 @@
-/* aq_faces.h -- internal to extrude/: which cell lies across each face of
+/* aq_faces_internal.h -- internal to extrude/: which cell lies across each face of
  * a 3D mesh (used by the checker and the region boundaries).
  *
  * Faces are bucketed by their smallest node index (CSR over the nodes,

@@ -1,4 +1,4 @@
-/* aq_region_surface.h -- internal to extrude/: the boundary surface of one
+/* aq_region_surface_internal.h -- internal to extrude/: the boundary surface of one
  * material region of a 3D mesh as closed manifold pieces, the input of the
  * TetGen volume check (aq_volume.c).
  *
