@@ -33,7 +33,7 @@ typedef struct parser {
   aq_hmap ids; /* user id -> point index */
   size_t cap_pts, cap_curves, cap_cpts, cap_domains, cap_loops, cap_lpts;
   size_t cap_rivers, cap_rpts, cap_wells, cap_surf, cap_layers;
-  int seen_elements, seen_minth, seen_smoothing, seen_rnodes, seen_fill, seen_fsize;
+  int seen_elements, seen_minth, seen_smoothing, seen_rnodes, seen_fill, seen_fsize, seen_units;
 } parser;
 
 #if defined(__GNUC__)
@@ -448,7 +448,11 @@ static aq_status st_option(parser *p) {
     else return err(p, AQ_ERR_SYNTAX, "bad value '%s' for option 'feature-size' (expected yes or no)", vb);
     return once(p, &p->seen_fsize, kb);
   }
-  return err(p, AQ_ERR_SYNTAX, "unknown option '%s' (known: elements, min-thickness, smoothing, river-nodes, fill-rivers, feature-size)", kb);
+  if (aq_tok_is(k, "units")) {
+    if ((s = aq_model_opt_units_(m, v, p->file, p->line, p->d))) return s;
+    return once(p, &p->seen_units, kb);
+  }
+  return err(p, AQ_ERR_SYNTAX, "unknown option '%s' (known: elements, min-thickness, smoothing, river-nodes, fill-rivers, feature-size, units)", kb);
 }
 
 /* Run one statement (p->toks holds its tokens, at least one). */
@@ -479,6 +483,10 @@ static aq_status statement(parser *p) {
   if (aq_tok_is(kw, "surface")) return st_surface(p);
   if (aq_tok_is(kw, "layer")) return st_layer(p);
   if (aq_tok_is(kw, "option")) return st_option(p);
+  if (aq_tok_is(kw, "boundary"))
+    return aq_model_st_boundary_(p->m, p->toks, p->ntoks, p->file, p->line, p->d);
+  if (aq_tok_is(kw, "material"))
+    return aq_model_st_material_(p->m, p->toks, p->ntoks, p->file, p->line, p->d);
   return err(p, AQ_ERR_SYNTAX, "unknown statement '%s'", aq_tok_show(kw, buf, sizeof buf));
 }
 
@@ -566,13 +574,15 @@ void aq_model_destroy(aq_model *m) {
   free(m->layer_material);
   free(m->layer_material_domain);
   free(m->layer_line);
+  aq_model_free_hydro_(m);
   free(m);
 }
 
 /* Give every empty CSR start array its single 0 so users can index [0]. */
 static aq_status finish_csr(aq_model *m) {
-  int32_t **starts[4] = {&m->curve_start, &m->domain_loop_start, &m->loop_start, &m->river_start};
-  for (int i = 0; i < 4; i++)
+  int32_t **starts[5] = {&m->curve_start, &m->domain_loop_start, &m->loop_start, &m->river_start,
+                         &m->boundary_start};
+  for (int i = 0; i < 5; i++)
     if (!*starts[i]) {
       *starts[i] = calloc(1, sizeof(int32_t));
       if (!*starts[i]) return AQ_ERR_NOMEM;

@@ -89,6 +89,22 @@ typedef struct aq_model {
                                takes its 2D domain's material (aq_model_cell_material) */
   int32_t *layer_line;
 
+  /* fixed-head boundaries: chains of outline edges (edges of one domain
+   * only) between model points, for simulators (MODFLOW 6 CHD) */
+  int32_t nboundaries;
+  char **boundary_name;     /* [nboundaries] owned strings           */
+  double *boundary_head;    /* [nboundaries] head H                  */
+  int32_t *boundary_start;  /* [nboundaries+1] into boundary_pts     */
+  int32_t *boundary_pts;    /* point indices                         */
+  int32_t *boundary_line;   /* [nboundaries]                         */
+
+  /* material properties (`material M k K [k33 K33]`) */
+  int32_t nmatprops;
+  int32_t *matprop_id;      /* [nmatprops] material id M             */
+  double *matprop_k;        /* [nmatprops] hydraulic conductivity > 0 */
+  double *matprop_k33;      /* [nmatprops] vertical one; k when absent */
+  int32_t *matprop_line;    /* [nmatprops]                           */
+
   /* options (defaults when absent) */
   aq_elements elements;     /* default AQ_ELEM_QUAD                  */
   int has_min_thickness;    /* 0 unless `option min-thickness` given */
@@ -99,6 +115,8 @@ typedef struct aq_model {
   int feature_size;         /* 1 unless `option feature-size no`: the
                                spacing is limited to the local feature
                                size (aq_feature.c)                    */
+  char *units;              /* `option units`: "metres", "feet" or
+                               "centimetres"; NULL: metres            */
 } aq_model;
 
 /* Parse and validate the model file at `path`.  Out: *out owned by caller
@@ -120,6 +138,9 @@ int32_t aq_model_find_point(const aq_model *m, int32_t id);
 /* Material of the 3D cells of layer l over 2D domain dom: the layer's
  * material, or the domain's under `material domain`. */
 int32_t aq_model_cell_material(const aq_model *m, int32_t l, int32_t dom);
+
+/* Index of material id `id` in the matprop arrays, or -1. */
+int32_t aq_model_find_matprop(const aq_model *m, int32_t id);
 
 /* Re-run the structural checks of a model (orientation, references,
  * CSR bounds).  AQ_OK or AQ_ERR_INTERNAL with a message. */

@@ -35,6 +35,26 @@ aq_status aq_model_validate_(aq_model_build *b, aq_diag *d);
  * well_domain).  AQ_OK, AQ_ERR_GEOMETRY or AQ_ERR_NOMEM with d filled. */
 aq_status aq_model_geom_check_(aq_model *m, const char *file, aq_diag *d);
 
+/* --- boundary, material and units statements (aq_model_hydro.c) -------- */
+struct aq_tok;
+/* `boundary NAME head H ID1 ... IDn` (tokens t[0..n), t[0] the keyword):
+ * appended to m with user ids.  AQ_ERR_SYNTAX or AQ_ERR_NOMEM. */
+aq_status aq_model_st_boundary_(aq_model *m, const struct aq_tok *t, size_t n, const char *file,
+                                int line, aq_diag *d);
+/* `material M k K [k33 K33]`: appended to m.  AQ_ERR_SYNTAX, AQ_ERR_MODEL
+ * (k or k33 <= 0, M given twice) or AQ_ERR_NOMEM. */
+aq_status aq_model_st_material_(aq_model *m, const struct aq_tok *t, size_t n, const char *file,
+                                int line, aq_diag *d);
+/* The value of `option units` into m->units.  AQ_ERR_SYNTAX or AQ_ERR_NOMEM. */
+aq_status aq_model_opt_units_(aq_model *m, const struct aq_tok *v, const char *file, int line,
+                              aq_diag *d);
+/* Resolve the boundary chains' user ids (the loops' must be resolved) and
+ * check them: unique names, known points, every edge on the outline (one
+ * domain only), no edge in two chains.  AQ_ERR_MODEL or AQ_ERR_NOMEM. */
+aq_status aq_model_check_hydro_(aq_model *m, const char *file, aq_diag *d);
+/* Free what the statements above allocated (the model itself is the caller's). */
+void aq_model_free_hydro_(aq_model *m);
+
 /* --- small open-addressing hash map from a 64-bit key to an int32 ------- */
 typedef struct aq_hmap {
   uint64_t *keys; /* owned; slot empty when vals[i] < 0 */

@@ -272,7 +272,7 @@ aq_status aq_model_validate_(aq_model_build *b, aq_diag *d) {
       (s = dup_names(&v, m->layer_name, m->layer_line, m->nlayers, "layer")) ||
       (s = dup_names(&v, m->river_name, m->river_line, m->nrivers, "river")) ||
       (s = resolve_all(&v)) || (s = check_loops(&v)) || (s = check_edges(&v)) ||
-      (s = check_surfaces_layers(&v, b)))
+      (s = aq_model_check_hydro_(m, b->file, d)) || (s = check_surfaces_layers(&v, b)))
     return s;
   if ((s = aq_model_geom_check_(m, b->file, d))) return s;
   return aq_model_check(m, d);
@@ -318,6 +318,11 @@ aq_status aq_model_check(const aq_model *m, aq_diag *d) {
     return bad(d, m, "river lists");
   for (int32_t r = 0; r < m->nrivers; r++)
     if (m->river_width[r] < 0) return bad(d, m, "river width");
+  if (!csr_ok(m->boundary_start, m->nboundaries, 2) ||
+      !idx_ok(m->boundary_pts, m->boundary_start[m->nboundaries], m->npoints))
+    return bad(d, m, "boundary lists");
+  for (int32_t i = 0; i < m->nmatprops; i++)
+    if (!(m->matprop_k[i] > 0) || !(m->matprop_k33[i] > 0)) return bad(d, m, "material conductivity");
   if (!idx_ok(m->well_pt, m->nwells, m->npoints) || !idx_ok(m->well_domain, m->nwells, m->ndomains))
     return bad(d, m, "wells");
   if (!idx_ok(m->layer_top, m->nlayers, m->nsurfaces) ||

@@ -193,6 +193,25 @@ static void write_rest(tbuf *t, const aq_river_text_in *ti) {
   tb_line(t, 0, -1, "option river-nodes %s", m->river_nodes == AQ_RIVER_SPLIT ? "split" : "shared");
   tb_line(t, 0, -1, "option fill-rivers %s", m->fill_rivers ? "yes" : "no");
   tb_line(t, 0, -1, "option feature-size %s", m->feature_size ? "yes" : "no");
+  if (m->units) tb_line(t, 0, -1, "option units %s", m->units);
+}
+
+/* Fixed-head chains (original points: a chain through a point that a
+ * width reach replaced is refused at its line) and conductivities. */
+static void write_hydro(tbuf *t, const aq_river_text_in *ti) {
+  const aq_model *m = ti->m;
+  for (int32_t b = 0; b < m->nboundaries; b++) {
+    int32_t k0 = m->boundary_start[b], n = m->boundary_start[b + 1] - k0;
+    size_t cap = 48 + strlen(m->boundary_name[b]);
+    char *head = malloc(cap);
+    if (!head) { t->oom = 1; return; }
+    snprintf(head, cap, "boundary %s head %.17g", m->boundary_name[b], m->boundary_head[b]);
+    tb_ids(t, m->boundary_line[b], -1, head, m->boundary_pts + k0, n, m->point_id);
+    free(head);
+  }
+  for (int32_t i = 0; i < m->nmatprops; i++)
+    tb_line(t, m->matprop_line[i], -1, "material %d k %.17g k33 %.17g", (int)m->matprop_id[i],
+            m->matprop_k[i], m->matprop_k33[i]);
 }
 
 /* An error in the generated text, told at the original line; blamed on a
@@ -220,10 +239,12 @@ static aq_status report_parse_error(const aq_river_text_in *ti, const tbuf *t, a
 /* The parsed model's lines become original lines; surface paths as given. */
 static aq_status restore_origin(aq_model *tm, const aq_model *m, const tbuf *t) {
   int32_t *arrs[] = {tm->point_line, tm->curve_line, tm->domain_line, tm->loop_line,
-                     tm->river_line, tm->well_line, tm->surface_line, tm->layer_line};
+                     tm->river_line, tm->well_line, tm->surface_line, tm->layer_line,
+                     tm->boundary_line, tm->matprop_line};
   int32_t cnt[] = {tm->npoints, tm->ncurves, tm->ndomains, tm->nloops,
-                   tm->nrivers, tm->nwells, tm->nsurfaces, tm->nlayers};
-  for (int q = 0; q < 8; q++)
+                   tm->nrivers, tm->nwells, tm->nsurfaces, tm->nlayers,
+                   tm->nboundaries, tm->nmatprops};
+  for (int q = 0; q < 10; q++)
     for (int32_t i = 0; i < cnt[q]; i++)
       if (arrs[q][i] >= 1 && arrs[q][i] <= t->nlines) arrs[q][i] = t->line[arrs[q][i]];
   for (int32_t i = 0; i < tm->nsurfaces && i < m->nsurfaces; i++)
@@ -248,6 +269,7 @@ aq_status aq_river_text_model_(const aq_river_text_in *ti, aq_model **out, aq_di
   write_curves(&t, ti);
   write_domains(&t, ti);
   write_rest(&t, ti);
+  write_hydro(&t, ti);
   if (t.oom) {
     s = AQ_ERR_NOMEM;
   } else {
