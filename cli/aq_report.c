@@ -265,6 +265,66 @@ static void write_bsets(aq_json *j, const aq_results *r) {
   aq_json_end_array(j);
 }
 
+/* "mf6" (--mf6): the DISV dimensions, pass-through cells, fixed heads,
+ * missing conductivities and the cells around each well. */
+static void write_mf6(aq_json *j, const aq_results *r) {
+  const aq_mf6 *g = &r->mf6;
+  const aq_model *m = r->p2d.model;
+  aq_json_key(j, "mf6");
+  aq_json_begin_object(j);
+  aq_json_kv_string(j, "folder", "mf6");
+  aq_json_kv_int(j, "nlay", g->nlay);
+  aq_json_kv_int(j, "ncpl", g->ncpl);
+  aq_json_kv_int(j, "nvert", g->nvert);
+  aq_json_kv_string(j, "length_units", aq_mf6_length_units(m));
+  aq_json_kv_int(j, "idomain_pass_through", g->npass);
+  aq_json_kv_int(j, "chd_cells", g->nchd);
+  aq_json_kv_int(j, "cells_on_two_boundaries", g->nchd_shared);
+  aq_json_key(j, "boundaries");
+  aq_json_begin_array(j);
+  for (int32_t b = 0; b < m->nboundaries; b++) {
+    aq_json_begin_object(j);
+    aq_json_kv_string(j, "name", m->boundary_name[b]);
+    aq_json_kv_double(j, "head", m->boundary_head[b]);
+    aq_json_kv_int(j, "cells2d", g->boundary_cells2d[b]);
+    aq_json_end_object(j);
+  }
+  aq_json_end_array(j);
+  aq_json_key(j, "warnings");
+  aq_json_begin_array(j);
+  if (!g->nchd)
+    aq_json_string(j, "no boundary statement (or no active cell on one): no fixed head, the "
+                      "start heads are one level and nothing flows");
+  for (int32_t i = 0; i < g->nmissing_k; i++) {
+    char msg[128];
+    snprintf(msg, sizeof msg, "material %d has no 'material %d k K' statement: K = K33 = 1.0",
+             (int)g->missing_k[i], (int)g->missing_k[i]);
+    aq_json_string(j, msg);
+  }
+  aq_json_end_array(j);
+  aq_json_key(j, "wells");
+  aq_json_begin_array(j);
+  for (int32_t w = 0; w < g->nwells; w++) {
+    aq_json_begin_object(j);
+    aq_json_kv_int(j, "point", m->point_id[m->well_pt[w]]);
+    aq_json_kv_int(j, "vertex", g->well_node[w] + 1);
+    aq_json_key(j, "cells"); /* [layer, icell2d], 1-based: the WEL cellids */
+    aq_json_begin_array(j);
+    for (int32_t k = 0; k < g->nlay; k++)
+      for (int32_t i = g->well_start[w]; i < g->well_start[w + 1]; i++) {
+        if (g->idomain[k * g->ncpl + g->well_cells[i]] < 1) continue;
+        aq_json_begin_array(j);
+        aq_json_int(j, k + 1);
+        aq_json_int(j, g->well_cells[i] + 1);
+        aq_json_end_array(j);
+      }
+    aq_json_end_array(j);
+    aq_json_end_object(j);
+  }
+  aq_json_end_array(j);
+  aq_json_end_object(j);
+}
+
 aq_status aq_report_write(const aq_results *r, const char *path, aq_diag *d) {
   aq_atomic a;
   aq_status s = aq_atomic_open(&a, path, d);
@@ -286,6 +346,7 @@ aq_status aq_report_write(const aq_results *r, const char *path, aq_diag *d) {
   if (r->volume) write_volume(&j, r->volume, r->volume_bound);
   write_names(&j, r);
   if (r->p3d.mesh) write_bsets(&j, r);
+  if (r->mf6.nlay) write_mf6(&j, r);
   write_seconds(&j, r);
   aq_json_end_object(&j);
   s = aq_json_status(&j, path, d);

@@ -3,6 +3,7 @@
 #define AQ_REPORT_H
 
 #include "aq_extrude.h"
+#include "aq_mf6.h"
 #include "aq_model.h"
 #include "aq_pipeline2d.h"
 #include "aq_pipeline3d.h"
@@ -15,6 +16,7 @@ typedef struct aq_results {
   aq_rivers rivers;           /* split nodes, the 1D network, its check      */
   aq_pipeline3d p3d;          /* the 3D mesh and its checks, with layers     */
   aq_volume_check *volume;    /* volume check figures, with --check-volume  */
+  aq_mf6 mf6;                 /* --mf6: the MODFLOW 6 grid (nlay 0 without) */
   double volume_bound;        /* the relative bound the check was held to   */
   double t_volume, t_write;
 } aq_results;

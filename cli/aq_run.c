@@ -113,6 +113,11 @@ static aq_status write_outputs(aq_run *r, aq_diag *d) {
     if (!s) aq_run_progress(r, "wrote %s", p3d);
     free(p3d);
     if (!s) s = write_bsets(r, d);
+    if (!s && r->opt.mf6) {
+      aq_mf6_opts mo = {r->opt.mf6_xt3d};
+      s = aq_mf6_write(r->opt.outdir, &r->res.mf6, r->res.p2d.model, &mo, d);
+      if (!s) aq_run_progress(r, "wrote %s/mf6/ (run it there with mf6)", r->opt.outdir);
+    }
     if (s) goto done;
   }
   r->res.t_write = now() - t0;
@@ -171,6 +176,7 @@ static aq_status run_3d(aq_run *r, aq_diag *d) {
 
 aq_status aq_run_all(aq_run *r, aq_diag *d) {
   aq_status s = aq_model_read(r->opt.model_path, &r->res.source, d);
+  if (!s && r->opt.mf6) s = aq_mf6_check_model(r->res.source, d);
   if (s) return s;
   const aq_model *src = r->res.source;
   aq_run_progress(r, "model %s: %d points, %d domains, %d loops, %d layers", src->path,
@@ -210,6 +216,8 @@ aq_status aq_run_all(aq_run *r, aq_diag *d) {
   }
   if (p->model->nlayers > 0) {
     s = run_3d(r, d);
+    if (!s && r->opt.mf6)
+      s = aq_mf6_build(p->model, r->res.p3d.mesh, r->res.p3d.base, &r->res.mf6, d);
     if (s) return s;
   }
   return write_outputs(r, d);
@@ -221,5 +229,6 @@ void aq_run_free(aq_run *r) {
   aq_rivers_free(&r->res.rivers);
   aq_pipeline3d_free(&r->res.p3d);
   aq_volume_check_destroy(r->res.volume);
+  aq_mf6_free(&r->res.mf6);
   memset(r, 0, sizeof *r);
 }

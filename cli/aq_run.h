@@ -27,6 +27,8 @@ typedef struct aq_run_opts {
   int quiet;               /* no progress lines                              */
   int full_check;          /* --check: validate big 3D meshes too            */
   int world_frame;         /* --no-frame: 2D stages in world coordinates     */
+  int mf6;                 /* --mf6: write DIR/mf6/, a MODFLOW 6 simulation  */
+  int mf6_xt3d;            /* 1; --mf6-no-xt3d leaves NPF's XT3D out         */
 } aq_run_opts;
 
 

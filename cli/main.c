@@ -1,7 +1,7 @@
 /* main.c -- the aqmesh program: command line, messages, exit status.
  *
  *   aqmesh [MODEL.aqm] [-o DIR] [--elements quad|tri] [--compress lz4|zlib|none]
- *          [--check-volume] [--no-feature-size] [--quiet]
+ *          [--check-volume] [--no-feature-size] [--mf6] [--quiet]
  *
  * Without MODEL the bundled example (examples/basin.aqm) is meshed. */
 #include <stdio.h>
@@ -35,6 +35,9 @@ static void usage(FILE *f) {
           "                          feature size)\n"
           "  --no-frame              mesh in world coordinates, not the model's own\n"
           "                          frame (the mesh then depends on position; testing)\n"
+          "  --mf6                   also write DIR/mf6/, a steady-state MODFLOW 6\n"
+          "                          simulation of the layered mesh (run mf6 there)\n"
+          "  --mf6-no-xt3d           the same without NPF's XT3D option\n"
           "  -q, --quiet             no progress messages\n"
           "  -h, --help              this text\n"
           "  --version               print the version\n",
@@ -57,6 +60,7 @@ int main(int argc, char **argv) {
   o->compress = AQ_VTK_LZ4;
   o->parity_control = 1;
   o->feature_size = 1;
+  o->mf6_xt3d = 1;
 
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
@@ -69,6 +73,8 @@ int main(int argc, char **argv) {
     if (!strcmp(a, "--no-parity-control")) { o->parity_control = 0; continue; }
     if (!strcmp(a, "--no-feature-size")) { o->feature_size = 0; continue; }
     if (!strcmp(a, "--no-frame")) { o->world_frame = 1; continue; }
+    if (!strcmp(a, "--mf6")) { o->mf6 = 1; continue; }
+    if (!strcmp(a, "--mf6-no-xt3d")) { o->mf6 = 1; o->mf6_xt3d = 0; continue; }
     if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
       if (!next) return bad_arg("%s needs a folder", a);
       o->outdir = next; i++; continue;
