@@ -189,7 +189,11 @@ int main(void) {
   }
   built_free(&b);
   /* the basin with split river nodes: the grid stands on the merged mesh */
-  if (build(AQ_EXAMPLES_DIR "/basin.aqm", "option river-nodes split\n", &b)) {
+  char *extra = aq_test_read_file(AQ_TEST_DATA "/mf6/basin.aqm-extra"), both[4096];
+  AQ_CHECK(extra != NULL);
+  snprintf(both, sizeof both, "%s\noption river-nodes split\n", extra ? extra : "");
+  free(extra);
+  if (build(AQ_EXAMPLES_DIR "/basin.aqm", both, &b)) {
     check_cells(&b);
     check_layers(&b);
     check_k(&b);
