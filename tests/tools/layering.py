@@ -11,7 +11,7 @@ A file depends on another when it #includes it or calls a function
 defined in it.  The check fails (exit 1) when
   - a file includes a header of a higher layer, or calls a function
     defined in a higher layer;
-  - two files of cli/, io/, extrude/ or layers/ depend on each other,
+  - two files of src2d/, cli/, io/, extrude/ or layers/ depend on each other,
     directly or through others (a file cycle: a .c file depends on the
     headers it includes and on the .c files whose functions it calls).
 With --edges the file-level edges are printed as well.
@@ -21,7 +21,7 @@ import re
 import sys
 
 RANK = {"src2d": 0, "layers": 1, "extrude": 2, "io": 3, "cli": 4, "include": 5}
-CHECKED = ("layers", "extrude", "io", "cli")
+CHECKED = ("src2d", "layers", "extrude", "io", "cli")
 
 
 def strip(text):
