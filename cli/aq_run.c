@@ -12,6 +12,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "aq_msh.h"
 #include "aq_river_json.h"
 #include "aq_svg.h"
 #include "aq_tri.h"
@@ -81,6 +82,24 @@ static aq_status write_bsets(aq_run *r, aq_diag *d) {
   return s;
 }
 
+/* --msh: mesh2d.msh and, with layers, mesh3d.msh (io/aq_msh.h). */
+static aq_status write_msh(aq_run *r, aq_diag *d) {
+  const aq_results *res = &r->res;
+  char *path = NULL;
+  int binary = r->opt.msh == 1;
+  aq_status s = join(r->opt.outdir, "mesh2d.msh", &path, d);
+  if (!s) s = aq_msh_write2d(path, res->p2d.mesh, res->rivers.net, res->p2d.model, binary, d);
+  if (!s) aq_run_progress(r, "wrote %s", path);
+  free(path);
+  path = NULL;
+  if (s || !res->p3d.mesh) return s;
+  s = join(r->opt.outdir, "mesh3d.msh", &path, d);
+  if (!s) s = aq_msh_write3d(path, res->p3d.mesh, &res->p3d.bsets, res->p2d.model, binary, d);
+  if (!s) aq_run_progress(r, "wrote %s", path);
+  free(path);
+  return s;
+}
+
 static aq_status write_outputs(aq_run *r, aq_diag *d) {
   double t0 = now();
   aq_status s = make_dir(r->opt.outdir, d);
@@ -115,6 +134,7 @@ static aq_status write_outputs(aq_run *r, aq_diag *d) {
     if (!s) s = write_bsets(r, d);
     if (s) goto done;
   }
+  if (r->opt.msh && (s = write_msh(r, d))) goto done;
   r->res.t_write = now() - t0;
   s = aq_report_write(&r->res, prep, d);
   if (s) goto done;

@@ -27,6 +27,7 @@ typedef struct aq_run_opts {
   int quiet;               /* no progress lines                              */
   int full_check;          /* --check: validate big 3D meshes too            */
   int world_frame;         /* --no-frame: 2D stages in world coordinates     */
+  int msh;                 /* --msh: 1 binary, --msh-ascii: 2; 0 none       */
 } aq_run_opts;
 
 

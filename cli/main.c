@@ -1,7 +1,7 @@
 /* main.c -- the aqmesh program: command line, messages, exit status.
  *
  *   aqmesh [MODEL.aqm] [-o DIR] [--elements quad|tri] [--compress lz4|zlib|none]
- *          [--check-volume] [--no-feature-size] [--quiet]
+ *          [--check-volume] [--no-feature-size] [--msh | --msh-ascii] [--quiet]
  *
  * Without MODEL the bundled example (examples/basin.aqm) is meshed. */
 #include <stdio.h>
@@ -27,6 +27,9 @@ static void usage(FILE *f) {
           "  -o, --output DIR        output folder (created if missing)\n"
           "  --elements quad|tri     final 2D elements (overrides `option elements`)\n"
           "  --compress lz4|zlib|none  compression of mesh3d.vtu (default lz4)\n"
+          "  --msh                   also write DIR/mesh2d.msh and DIR/mesh3d.msh (gmsh 4.1,\n"
+          "                          binary) with physical groups\n"
+          "  --msh-ascii             the same as ASCII files\n"
           "  --check-volume          compare the 3D mesh volume with TetGen's\n"
           "  --check                 validate the 3D mesh even when it is big (> 2M cells)\n"
           "  --no-parity-control     skip boundary parity control (for testing)\n"
@@ -65,6 +68,8 @@ int main(int argc, char **argv) {
     if (!strcmp(a, "--version")) { printf("aqmesh 0.1.0\n"); return 0; }
     if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) { o->quiet = 1; continue; }
     if (!strcmp(a, "--check-volume")) { o->check_volume = 1; continue; }
+    if (!strcmp(a, "--msh")) { o->msh = 1; continue; }
+    if (!strcmp(a, "--msh-ascii")) { o->msh = 2; continue; }
     if (!strcmp(a, "--check")) { o->full_check = 1; continue; }
     if (!strcmp(a, "--no-parity-control")) { o->parity_control = 0; continue; }
     if (!strcmp(a, "--no-feature-size")) { o->feature_size = 0; continue; }

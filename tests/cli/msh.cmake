@@ -1,0 +1,46 @@
+# CLI tests of --msh / --msh-ascii (tests/cli/msh.py): gmsh's Python API
+# reads mesh2d.msh and mesh3d.msh back and they are held to the .vtu files,
+# rivers.json and report.json of the same run (read with VTK), with gmsh's
+# own Jacobians.  On the basin (binary, quads; ASCII, wedges; split river
+# nodes), a model that pinches out (hexahedra, wedges, pyramids,
+# tetrahedra), three reaches with a width, and a model without layers.
+# The Python is $AQ_GMSH_PYTHON, the configured Python3 or /usr/bin/python3
+# (Debian's, where python3-gmsh installs); without gmsh and VTK the tests
+# are skipped and say why (CI installs both: .ci/test.sh).
+find_package(Python3 COMPONENTS Interpreter)
+set(_aq_gmshpy "")
+foreach(_py $ENV{AQ_GMSH_PYTHON} ${Python3_EXECUTABLE} /usr/bin/python3)
+  if(NOT _aq_gmshpy AND EXISTS "${_py}")
+    execute_process(COMMAND ${_py} -c "import gmsh, vtk" RESULT_VARIABLE _rc OUTPUT_QUIET ERROR_QUIET)
+    if(_rc EQUAL 0)
+      set(_aq_gmshpy ${_py})
+    endif()
+  endif()
+endforeach()
+set(_msh ${CMAKE_CURRENT_LIST_DIR}/msh.py)
+set(_mout ${CMAKE_CURRENT_BINARY_DIR}/cli_out/msh)
+function(aq_msh_test name model args)
+  if(_aq_gmshpy)
+    set(cmd "rm -rf '${_mout}/${name}' && mkdir -p '${_mout}' && cp '${model}' '${_mout}/${name}.aqm' && ${ARGN} '$<TARGET_FILE:aqmesh>' '${_mout}/${name}.aqm' -o '${_mout}/${name}' --quiet ${args} && '${_aq_gmshpy}' '${_msh}' '${_mout}/${name}'")
+  else()
+    set(cmd "echo 'SKIPPED: no Python with gmsh and VTK (Debian: python3-gmsh python3-vtk9; or set AQ_GMSH_PYTHON and reconfigure)'; exit 77")
+  endif()
+  add_test(NAME cli_msh_${name} COMMAND sh -c "${cmd}")
+  set_tests_properties(cli_msh_${name} PROPERTIES LABELS quick SKIP_RETURN_CODE 77)
+endfunction()
+aq_msh_test(basin ${AQ_EXAMPLES}/basin.aqm "--msh")
+aq_msh_test(basin_tri_ascii ${AQ_EXAMPLES}/basin.aqm "--msh-ascii --elements tri")
+aq_msh_test(basin_split ${AQ_EXAMPLES}/basin.aqm "--msh" "echo 'option river-nodes split' >> '${_mout}/basin_split.aqm' &&")
+aq_msh_test(zones_pinch ${AQ_CLI_DATA}/models/zones_pinch.aqm "--msh")
+aq_msh_test(zones_pinch_tri ${AQ_CLI_DATA}/models/zones_pinch.aqm "--msh-ascii --elements tri")
+aq_msh_test(three_reaches_width ${AQ_EXAMPLES}/three_reaches_width.aqm "--msh")
+aq_msh_test(two_holes_2d ${AQ_CLI_DATA}/good/two_holes.aqm "--msh")
+# ASCII and binary files of one run read back the same: gmsh writes both
+# out again as ASCII, byte for byte equal
+if(_aq_gmshpy)
+  add_test(NAME cli_msh_ascii_equals_binary
+    COMMAND sh -c "rm -rf '${_mout}/ab' && '$<TARGET_FILE:aqmesh>' '${AQ_EXAMPLES}/basin.aqm' -o '${_mout}/ab/b' --quiet --msh && '$<TARGET_FILE:aqmesh>' '${AQ_EXAMPLES}/basin.aqm' -o '${_mout}/ab/a' --quiet --msh-ascii && '${_aq_gmshpy}' '${_msh}' --same '${_mout}/ab/a' '${_mout}/ab/b'")
+  set_tests_properties(cli_msh_ascii_equals_binary PROPERTIES LABELS quick)
+else()
+  message(STATUS "gmsh tests (cli_msh_*) will be skipped: no Python with gmsh and VTK")
+endif()
