@@ -8,7 +8,7 @@ set -euo pipefail
 
 cd "$(dirname "$0")/.."
 build="${AQ_BUILD_DIR:-build}"
-packages=(cmake g++ make libvtk9-dev libtet1.5-dev libgdal-dev python3 python3-vtk9)
+packages=(cmake g++ make libvtk9-dev libtet1.5-dev libgdal-dev python3 python3-vtk9 gmsh python3-gmsh)
 
 echo "== aqmesh: checking Debian packages"
 missing=()
