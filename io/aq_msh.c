@@ -307,9 +307,8 @@ static aq_status river_lines(const aq_river_net *n, scratch *s, int32_t *start, 
 /* Entities, blocks and node classification of the 2D file; the first
  * 4*ndomains+1 slots of s->start group the elements, the next nreaches+1
  * the lines. */
-static aq_status blocks2(const aq_mesh2d *m, const aq_river_net *net, const aq_model *md, scratch *s,
-                         aq_diag *d) {
-  int32_t nd = m->ndomains, nr = net ? net->nreaches : 0, nb = 0;
+static aq_status blocks2(const aq_mesh2d *m, const aq_model *md, scratch *s, aq_diag *d) {
+  int32_t nd = m->ndomains;
   for (int32_t e = 0; e < m->nelems; e++) {
     if (m->elem_domain[e] < 0 || m->elem_domain[e] >= nd)
       return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "msh: element %d in domain %d of %d", (int)e,
@@ -320,29 +319,58 @@ static aq_status blocks2(const aq_mesh2d *m, const aq_river_net *net, const aq_m
   for (int32_t k = 0; k < nd * 2; k++) {
     aq_msh_block bl = {k / 2, k % 2 ? AQ_MSH_QUAD : AQ_MSH_TRIANGLE, 0, s->start[k + 1] - s->start[k],
                        s->perm + s->start[k]};
-    s->blk[nb++] = bl;
+    s->blk[k] = bl;
   }
-  for (int32_t dom = 0; dom < nd; dom++) {
-    s->ent[dom] = (aq_msh_entity){2, dom + 1, md->domain_name[dom], {0}};
-  }
+  for (int32_t dom = 0; dom < nd; dom++) s->ent[dom] = (aq_msh_entity){2, dom + 1, md->domain_name[dom], {0}};
   for (int32_t i = 0; i < m->nnodes; i++) s->node_entity[i] = -1;
   for (int32_t e = 0; e < m->nelems; e++)
     for (int k = 0; k < 4 && m->conn[4 * (size_t)e + k] >= 0; k++)
       if (s->node_entity[m->conn[4 * (size_t)e + k]] < 0) s->node_entity[m->conn[4 * (size_t)e + k]] = m->elem_domain[e];
   for (int32_t i = 0; i < m->nnodes; i++)
     if (s->node_entity[i] < 0) s->node_entity[i] = 0;
-  if (!nr) return AQ_OK;
-  int32_t *ls = s->start + 4 * nd + 1;
-  aq_status st = river_lines(net, s, ls, d);
+  return AQ_OK;
+}
+
+/* s->lines = the river lines then the boundary lines (chain lines
+ * appended); ls[nr + nb + 1] their starts. */
+static aq_status all_lines(const aq_mesh2d *m, const aq_river_net *net, const aq_model *md, scratch *s,
+                           int32_t *ls, aq_diag *d) {
+  int32_t nr = net ? net->nreaches : 0, nb = md->nboundaries, *chain = NULL;
+  ls[0] = 0;
+  aq_status st = nr ? river_lines(net, s, ls, d) : AQ_OK;
+  int32_t nriv = ls[nr]; /* the chains' starts overwrite it with their 0 */
+  if (!st && nb) st = aq_msh_chain_lines_(md, m, &chain, ls + nr, d);
   if (st) return st;
-  s->items = malloc(sizeof(int32_t) * ((size_t)ls[nr] + 1));
-  if (!s->items) return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (msh river lines)");
-  for (int32_t k = 0; k < ls[nr]; k++) s->items[k] = k;
-  for (int32_t r = 0; r < nr; r++) {
-    s->ent[nd + r] = (aq_msh_entity){1, r + 1, keep_name(s, join3("reach_", net->name[r], "")), {0}};
-    if (!s->ent[nd + r].name) return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (msh names)");
-    aq_msh_block bl = {nd + r, AQ_MSH_LINE, 1, ls[r + 1] - ls[r], s->items + ls[r]};
-    s->blk[nb++] = bl;
+  for (int32_t k = 0; k <= nb && nb; k++) ls[nr + k] += nriv;
+  int32_t nall = ls[nr + nb];
+  int32_t *all = realloc(s->lines, sizeof(int32_t) * (2 * (size_t)nall + 2));
+  if (!all) st = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (msh lines)");
+  else {
+    s->lines = all;
+    if (nall > nriv) memcpy(all + 2 * (size_t)nriv, chain, sizeof(int32_t) * 2 * (size_t)(nall - nriv));
+  }
+  free(chain);
+  return st;
+}
+
+/* The curve entities and line blocks: one per reach ("reach_NAME"), then
+ * one per boundary chain ("boundary_NAME"), tags 1, 2, ... in that order. */
+static aq_status curves2(const aq_mesh2d *m, const aq_river_net *net, const aq_model *md, scratch *s,
+                         aq_diag *d) {
+  int32_t nd = m->ndomains, nr = net ? net->nreaches : 0, nb = md->nboundaries;
+  if (!nr && !nb) return AQ_OK;
+  int32_t *ls = s->start + 4 * nd + 1;
+  aq_status st = all_lines(m, net, md, s, ls, d);
+  if (st) return st;
+  s->items = malloc(sizeof(int32_t) * ((size_t)ls[nr + nb] + 1));
+  if (!s->items) return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (msh lines)");
+  for (int32_t k = 0; k < ls[nr + nb]; k++) s->items[k] = k;
+  for (int32_t r = 0; r < nr + nb; r++) {
+    const char *name = keep_name(s, r < nr ? join3("reach_", net->name[r], "")
+                                           : join3("boundary_", md->boundary_name[r - nr], ""));
+    if (!name) return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (msh names)");
+    s->ent[nd + r] = (aq_msh_entity){1, r + 1, name, {0}};
+    s->blk[2 * nd + r] = (aq_msh_block){nd + r, AQ_MSH_LINE, 1, ls[r + 1] - ls[r], s->items + ls[r]};
   }
   return AQ_OK;
 }
@@ -351,22 +379,23 @@ aq_status aq_msh_write2d(const char *path, const aq_mesh2d *m, const aq_river_ne
                          const aq_model *md, int binary, aq_diag *d) {
   if (!path || !m || !md || md->ndomains != m->ndomains)
     return aq_diag_set(d, AQ_ERR_ARG, path, 0, "aq_msh_write2d: bad argument");
-  int32_t nd = m->ndomains, nr = net ? net->nreaches : 0;
+  int32_t nd = m->ndomains, nc = (net ? net->nreaches : 0) + md->nboundaries; /* curves */
   scratch s = {0};
   aq_status st = AQ_OK;
   s.key = malloc(sizeof(int32_t) * ((size_t)m->nelems + 1));
   s.perm = malloc(sizeof(int32_t) * ((size_t)m->nelems + 1));
-  s.start = malloc(sizeof(int32_t) * (4 * (size_t)nd + 1 + (size_t)nr + 1));
+  s.start = malloc(sizeof(int32_t) * (4 * (size_t)nd + 1 + (size_t)nc + 1));
   s.node_entity = malloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
-  s.ent = calloc((size_t)(nd + nr), sizeof *s.ent);
-  s.blk = calloc((size_t)(2 * nd + nr), sizeof *s.blk);
-  s.names = calloc((size_t)nr + 1, sizeof *s.names);
+  s.ent = calloc((size_t)(nd + nc), sizeof *s.ent);
+  s.blk = calloc((size_t)(2 * nd + nc), sizeof *s.blk);
+  s.names = calloc((size_t)nc + 1, sizeof *s.names);
   if (!s.key || !s.perm || !s.start || !s.node_entity || !s.ent || !s.blk || !s.names)
     st = aq_diag_set(d, AQ_ERR_NOMEM, path, 0, "out of memory (%s)", path);
-  if (!st) st = blocks2(m, net, md, &s, d);
+  if (!st) st = blocks2(m, md, &s, d);
+  if (!st) st = curves2(m, net, md, &s, d);
   if (!st) {
     ctx2 c = {m, s.lines};
-    aq_msh_doc doc = {nd + nr, s.ent, m->nnodes, m->xy, 2, s.node_entity, 2 * nd + nr, s.blk, elem2, &c};
+    aq_msh_doc doc = {nd + nc, s.ent, m->nnodes, m->xy, 2, s.node_entity, 2 * nd + nc, s.blk, elem2, &c};
     st = aq_msh_doc_write(path, &doc, binary, d);
   }
   scratch_free(&s);

@@ -25,6 +25,9 @@
  *                      edges with shared nodes, each bank's edges with
  *                      split nodes, and for a reach with a width the bank
  *                      nodes the 1D nodes exchange with
+ *                      then one per `boundary` chain of the model, tags
+ *                      following on, named "boundary_NAME": the outline
+ *                      edges of the mesh along the chain (aq_msh_chain.c)
  *
  * Cell node order.  gmsh numbers the nodes of each type as drawn in its
  * manual ("Node ordering"; gmsh's getElementProperties gives the reference
@@ -61,7 +64,8 @@ aq_status aq_msh_write3d(const char *path, const aq_mesh3d *m, const aq_bsets *b
                          const aq_model *md, int binary, aq_diag *d);
 
 /* Write the 2D mesh m (the run's mesh, as mesh2d.vtu) with the rivers'
- * network net (NULL: none).  md: the model that was meshed (domain names).
+ * network net (NULL: none).  md: the model that was meshed (domain names,
+ * boundary chains).
  * Errors as aq_msh_write3d. */
 aq_status aq_msh_write2d(const char *path, const aq_mesh2d *m, const aq_river_net *net,
                          const aq_model *md, int binary, aq_diag *d);

@@ -239,6 +239,63 @@ def check_rivers(path, g, base_tag):
                     fail(f"{path}: line {nodes} of '{name}' is not an edge of the 2D mesh")
         print(f"mesh2d.msh: physical curve {t} \"{name}\": {counts(els)} "
               f"({len(r['elements'])} 1D elements, width {r['width']:g})")
+    return tag, len(rj["reaches"])
+
+
+def model_boundaries(path):
+    """[(name, [(x, y) of each chain point])] of a model file."""
+    pts, chains = {}, []
+    for line in open(path):
+        w = line.split("#")[0].split()
+        if w and w[0] == "point":
+            pts[w[1]] = (float(w[2]), float(w[3]))
+        if w and w[0] == "boundary":
+            chains.append((w[1], w[4:]))
+    return [(name, [pts[i] for i in ids]) for name, ids in chains]
+
+
+def check_chain(path, name, lines, chain, xy, outline):
+    """lines: one path along the outline through the chain's points in order."""
+    nbr = {}
+    for _, (a, b) in lines:
+        if frozenset((a, b)) not in outline:
+            fail(f"{path}: line {a}-{b} of '{name}' is not an outline edge of the 2D mesh")
+        pa, pb = xy[a], xy[b]
+        nbr.setdefault(pa, []).append(pb)
+        nbr.setdefault(pb, []).append(pa)
+    at, prev, seen, order = chain[0], None, 0, [chain[0]]
+    while True:
+        nxt = [q for q in nbr.get(at, []) if q != prev]
+        if len(nxt) != 1:
+            break
+        prev, at = at, nxt[0]
+        seen += 1
+        if at in chain:
+            order.append(at)
+    if seen != len(lines) or order != chain:
+        fail(f"{path}: '{name}' is not one path through its points in order ({seen} of {len(lines)} "
+             f"lines walked from the first point, points met {order}, chain {chain})")
+
+
+def check_boundaries(path, g, curves, tag, rep):
+    chains = model_boundaries(rep["model"])
+    if [n for _, n in curves] != ["boundary_" + n for n, _ in chains]:
+        fail(f"{path}: physical curves {curves} after the reaches, boundaries {[n for n, _ in chains]}")
+    xy = {k + 1: tuple(g.GetPoint(k)[:2]) for k in range(g.GetNumberOfPoints())}
+    use = {}
+    for _, vn in vtu_cells(g):
+        for k in range(len(vn)):
+            e = frozenset((vn[k] + 1, vn[(k + 1) % len(vn)] + 1))
+            use[e] = use.get(e, 0) + 1
+    outline = {e for e, n in use.items() if n == 1}
+    for (t, name), (_, chain) in zip(curves, chains):
+        els = group_elements(1, t)
+        lines = sorted(els.get(1, []))
+        if not lines or lines[0][0] != tag:
+            fail(f"{path}: physical curve '{name}' is empty or its tags do not follow on")
+        tag += len(lines)
+        check_chain(path, name, lines, chain, xy, outline)
+        print(f"mesh2d.msh: physical curve {t} \"{name}\": {counts(els)} along {len(chain)} model points")
 
 
 def check2d(out, rep):
@@ -255,10 +312,10 @@ def check2d(out, rep):
     for t, name in surfs:
         print(f"mesh2d.msh: physical surface {t} \"{name}\": {counts(els2[t])}")
     check_cells(path, els2, g, dom, {t: t - 1 for t, _ in surfs})
+    tag, nreach = g.GetNumberOfCells() + 1, 0
     if os.path.exists(os.path.join(out, "rivers.json")):
-        check_rivers(path, g, g.GetNumberOfCells() + 1)
-    elif groups(1):
-        fail(f"{path}: physical curves without rivers.json")
+        tag, nreach = check_rivers(path, g, tag)
+    check_boundaries(path, g, groups(1)[nreach:], tag, rep)
     check_jacobians(path, 2)
     check_ccw(path)
     print(f"mesh2d.msh: {nn} nodes, {g.GetNumberOfCells()} elements")
