@@ -74,6 +74,37 @@ static void bset_add(aq_bset *t, const aq_mesh3d *m, int32_t c, int g, const int
   t->area += aq_face_area(m->xyz, v, n);
 }
 
+/* Reorder t's faces: quads first, then triangles, each in their order
+ * (readers that keep one block per cell type get two).  AQ_ERR_NOMEM. */
+static aq_status group_by_type(aq_bset *t) {
+  int32_t nf = t->nfaces, nq = 0;
+  for (int32_t k = 0; k < nf; k++) nq += t->types[k] == AQ_VTK_QUAD;
+  if (nq == 0 || nq == nf) return AQ_OK;
+  int32_t *conn = malloc(sizeof(int32_t) * ((size_t)t->offsets[nf] + 1));
+  int32_t *off = malloc(sizeof(int32_t) * ((size_t)nf + 1)), *elem = malloc(sizeof(int32_t) * ((size_t)nf + 1));
+  uint8_t *face = malloc((size_t)nf + 1);
+  if (!conn || !off || !elem || !face) {
+    free(conn); free(off); free(elem); free(face);
+    return AQ_ERR_NOMEM;
+  }
+  int32_t j = 0;
+  off[0] = 0;
+  for (int pass = 0; pass < 2; pass++)
+    for (int32_t k = 0; k < nf; k++) {
+      if ((t->types[k] == AQ_VTK_QUAD) != (pass == 0)) continue;
+      int32_t n = t->offsets[k + 1] - t->offsets[k];
+      memcpy(conn + off[j], t->conn + t->offsets[k], sizeof(int32_t) * (size_t)n);
+      off[j + 1] = off[j] + n;
+      elem[j] = t->bulk_elem[k];
+      face[j] = t->bulk_face[k];
+      j++;
+    }
+  for (int32_t k = 0; k < nf; k++) t->types[k] = k < nq ? AQ_VTK_QUAD : AQ_VTK_TRIANGLE;
+  free(t->conn); free(t->offsets); free(t->bulk_elem); free(t->bulk_face);
+  t->conn = conn; t->offsets = off; t->bulk_elem = elem; t->bulk_face = face;
+  return AQ_OK;
+}
+
 /* Number t's nodes in the order its faces first use them.  local[]: -1
  * for every 3D node on entry and on return. */
 static void number_nodes(aq_bset *t, int32_t *local) {
@@ -248,7 +279,12 @@ aq_status aq_bsets_build(const aq_mesh3d *m, const aq_mesh2d *base, aq_bsets *ou
   }
   visit_faces(&X, 1, count, slot_set, out);
   for (int32_t v = 0; v < m->nnodes; v++) local[v] = -1;
-  for (int32_t i = 0; i < out->nsets; i++) number_nodes(&out->set[i], local);
+  for (int32_t i = 0; i < out->nsets && !s; i++) {
+    if (group_by_type(&out->set[i]))
+      s = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (boundary sets)");
+    else
+      number_nodes(&out->set[i], local);
+  }
 done:
   free(X.edge);
   free(X.bottom);

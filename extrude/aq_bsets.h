@@ -18,7 +18,8 @@
  * each with the 3D node it is (bulk_node), and its faces (VTK_TRIANGLE or
  * VTK_QUAD, nodes in the order of OpenGeoSys's face tables, normal out of
  * the 3D mesh), each with its 3D cell (bulk_elem) and that cell's local
- * face in OpenGeoSys's numbering (bulk_face, aq_cell_face_ogs).
+ * face in OpenGeoSys's numbering (bulk_face, aq_cell_face_ogs).  Within a
+ * set the quadrilaterals come first, then the triangles.
  */
 #ifndef AQ_BSETS_H
 #define AQ_BSETS_H
