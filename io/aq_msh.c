@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "aq_chain.h"
 #include "aq_msh_internal.h"
 
 /* VTK -> gmsh, per cell type: gmsh node k is VTK node order[k] (aq_msh.h). */
@@ -335,11 +336,12 @@ static aq_status blocks2(const aq_mesh2d *m, const aq_model *md, scratch *s, aq_
  * appended); ls[nr + nb + 1] their starts. */
 static aq_status all_lines(const aq_mesh2d *m, const aq_river_net *net, const aq_model *md, scratch *s,
                            int32_t *ls, aq_diag *d) {
-  int32_t nr = net ? net->nreaches : 0, nb = md->nboundaries, *chain = NULL;
+  int32_t nr = net ? net->nreaches : 0, nb = md->nboundaries, *chain = NULL, *chain_elem = NULL;
   ls[0] = 0;
   aq_status st = nr ? river_lines(net, s, ls, d) : AQ_OK;
   int32_t nriv = ls[nr]; /* the chains' starts overwrite it with their 0 */
-  if (!st && nb) st = aq_msh_chain_lines_(md, m, &chain, ls + nr, d);
+  if (!st && nb) st = aq_chain_edges(md, m, &chain, &chain_elem, ls + nr, d);
+  free(chain_elem);
   if (st) return st;
   for (int32_t k = 0; k <= nb && nb; k++) ls[nr + k] += nriv;
   int32_t nall = ls[nr + nb];

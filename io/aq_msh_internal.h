@@ -74,15 +74,4 @@ typedef struct aq_msh_doc {
  * or an entity index out of range). */
 aq_status aq_msh_doc_write(const char *path, aq_msh_doc *doc, int binary, aq_diag *d);
 
-struct aq_model;
-struct aq_mesh2d;
-
-/* The outline edges of m along each `boundary` chain of md (the model
- * that was meshed; aq_msh_chain.c): *lines (caller frees) node pairs in
- * element direction, chain bi's from start[bi] to start[bi+1] (start:
- * caller's, [md->nboundaries+1]).  A chain edge whose points are not mesh
- * nodes gives no line.  AQ_ERR_NOMEM. */
-aq_status aq_msh_chain_lines_(const struct aq_model *md, const struct aq_mesh2d *m, int32_t **lines,
-                              int32_t *start, aq_diag *d);
-
 #endif /* AQ_MSH_INTERNAL_H */
