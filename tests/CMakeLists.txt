@@ -37,6 +37,23 @@ foreach(src ${unit_tests})
   endif()
 endforeach()
 
+# aq_python_with(OUT "import a, b" ENVVAR): the first Python that runs the
+# import: $ENV{ENVVAR}, the configured Python3, then Debian's /usr/bin/python3
+# (where python3-vtk9 and python3-gmsh install); OUT is empty when none does.
+find_package(Python3 COMPONENTS Interpreter)
+function(aq_python_with out imports envvar)
+  set(found "")
+  foreach(py $ENV{${envvar}} ${Python3_EXECUTABLE} /usr/bin/python3)
+    if(NOT found AND EXISTS "${py}")
+      execute_process(COMMAND ${py} -c "${imports}" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+      if(rc EQUAL 0)
+        set(found ${py})
+      endif()
+    endif()
+  endforeach()
+  set(${out} "${found}" PARENT_SCOPE)
+endfunction()
+
 # CLI tests: each tests/cli/*.cmake registers its own add_test() calls,
 # with $<TARGET_FILE:aqmesh> as the program.
 set(AQ_CLI_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)

@@ -4,16 +4,7 @@
 # materials are named in report.json.  On the basin example (rivers, a
 # well), its split-river twin in tri mode, and a model whose top layer
 # pinches out and takes its zones' materials (quad and tri).
-find_package(Python3 COMPONENTS Interpreter)
-set(_aq_vtkpy "")
-foreach(_py ${Python3_EXECUTABLE} /usr/bin/python3)
-  if(NOT _aq_vtkpy AND EXISTS "${_py}")
-    execute_process(COMMAND ${_py} -c "import vtk" RESULT_VARIABLE _rc OUTPUT_QUIET ERROR_QUIET)
-    if(_rc EQUAL 0)
-      set(_aq_vtkpy ${_py})
-    endif()
-  endif()
-endforeach()
+aq_python_with(_aq_vtkpy "import vtk" AQ_VTK_PYTHON)
 set(_bs ${CMAKE_CURRENT_LIST_DIR}/boundary_sets.py)
 set(_bout ${CMAKE_CURRENT_BINARY_DIR}/cli_out/bsets)
 if(NOT _aq_vtkpy)

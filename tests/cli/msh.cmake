@@ -7,16 +7,7 @@
 # The Python is $AQ_GMSH_PYTHON, the configured Python3 or /usr/bin/python3
 # (Debian's, where python3-gmsh installs); without gmsh and VTK the tests
 # are skipped and say why (CI installs both: .ci/test.sh).
-find_package(Python3 COMPONENTS Interpreter)
-set(_aq_gmshpy "")
-foreach(_py $ENV{AQ_GMSH_PYTHON} ${Python3_EXECUTABLE} /usr/bin/python3)
-  if(NOT _aq_gmshpy AND EXISTS "${_py}")
-    execute_process(COMMAND ${_py} -c "import gmsh, vtk" RESULT_VARIABLE _rc OUTPUT_QUIET ERROR_QUIET)
-    if(_rc EQUAL 0)
-      set(_aq_gmshpy ${_py})
-    endif()
-  endif()
-endforeach()
+aq_python_with(_aq_gmshpy "import gmsh, vtk" AQ_GMSH_PYTHON)
 set(_msh ${CMAKE_CURRENT_LIST_DIR}/msh.py)
 set(_mshout ${CMAKE_CURRENT_BINARY_DIR}/cli_out/msh)
 # An example is meshed with its `boundary` chains of tests/data/mf6/ (the
