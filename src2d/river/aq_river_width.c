@@ -91,7 +91,10 @@ typedef struct wctx {
   uint64_t *ekeys;    /* sorted width-edge keys                        */
   int32_t *ereach;    /* reach of each                                 */
   int32_t nekeys;
-  int32_t next_id;
+  int64_t next_id;    /* next generated id while ids above the file's fit */
+  int32_t *free_ids;  /* else: the file's ids sorted, to hand out the gaps */
+  int32_t nfree_ids, free_k;
+  int64_t free_cand;  /* next candidate id in the gaps                     */
   aq_river_map *mp;   /* Out: the map being filled (not owned)          */
   ibuf lb;            /* every loop of the new model, one after another */
   int32_t *loop_of_dom; /* [2*nloops] range in lb of each original loop */
@@ -127,6 +130,33 @@ static aq_status nomem(wctx *c) {
   return aq_diag_set(c->d, AQ_ERR_NOMEM, c->in->path, 0, "out of memory applying river widths");
 }
 
+static int cmp_i32(const void *a, const void *b) {
+  int32_t x = *(const int32_t *)a, y = *(const int32_t *)b;
+  return (x > y) - (x < y);
+}
+
+/* An id for a generated point that no point of the file has: the ones after
+ * the file's largest id while they fit in an int32, else the gaps between
+ * the file's ids from 1 up (a file may use id 2147483647).  -1 when out of
+ * memory or of ids. */
+static int32_t generated_id(wctx *c) {
+  if (c->next_id <= INT32_MAX) return (int32_t)c->next_id++;
+  if (!c->free_ids) {
+    int32_t n = c->in->npoints;
+    c->free_ids = malloc(((size_t)n + 1) * sizeof *c->free_ids);
+    if (!c->free_ids) return -1;
+    memcpy(c->free_ids, c->in->point_id, (size_t)n * sizeof *c->free_ids);
+    qsort(c->free_ids, (size_t)n, sizeof *c->free_ids, cmp_i32);
+    c->nfree_ids = n;
+    c->free_cand = 1;
+  }
+  while (c->free_k < c->nfree_ids && c->free_ids[c->free_k] <= c->free_cand) {
+    if (c->free_ids[c->free_k] == c->free_cand) c->free_cand++;
+    c->free_k++;
+  }
+  return c->free_cand <= INT32_MAX ? (int32_t)c->free_cand++ : -1;
+}
+
 /* New point in the table (or the existing one at exactly these coordinates
  * made for the same point J: J's points are made one after the other). */
 static int32_t add_point(wctx *c, apt *a, double x, double y, int32_t owner) {
@@ -155,7 +185,8 @@ static int32_t add_point(wctx *c, apt *a, double x, double y, int32_t owner) {
   c->tsp[i] = c->in->point_spacing[a->p];
   c->tline[i] = owner >= 0 ? c->in->river_line[owner] : c->in->point_line[a->p];
   c->towner[i] = owner;
-  c->tid[i] = c->next_id++;
+  c->tid[i] = generated_id(c);
+  if (c->tid[i] < 0) return -1;
   c->tused[i] = 0;
   return i;
 }
@@ -449,7 +480,7 @@ static void free_ctx(wctx *c) {
   for (int32_t i = 0; i < c->npts; i++) {
     free(c->pts[i].nbr); free(c->pts[i].h); free(c->pts[i].reach); free(c->pts[i].sec);
   }
-  free(c->pts); free(c->txy); free(c->tsp); free(c->tline); free(c->towner); free(c->tid);
+  free(c->pts); free(c->txy); free(c->tsp); free(c->tline); free(c->towner); free(c->tid); free(c->free_ids);
   free(c->tused); free(c->aff); free(c->ekeys); free(c->ereach);
   if (c->nds)
     for (int32_t i = 0; i < c->nnd; i++) free(c->nds[i].name);
@@ -563,7 +594,7 @@ static aq_status init_point_table(wctx *c) {
     c->towner[p] = -1;
     c->tid[p] = m->point_id[p];
     c->aff[p] = -1;
-    if (m->point_id[p] >= c->next_id) c->next_id = m->point_id[p] + 1;
+    if (m->point_id[p] >= c->next_id) c->next_id = (int64_t)m->point_id[p] + 1;
   }
   return AQ_OK;
 }
@@ -977,20 +1008,53 @@ static aq_status write_model(wctx *c, aq_model **tm) {
   return s;
 }
 
-/* The map's point-table indices become point indices of the new model. */
-static void renumber_map(const wctx *c, const aq_model *tm) {
+typedef struct id_index {
+  int32_t id, index;
+} id_index;
+
+static int by_id(const void *a, const void *b) {
+  int32_t x = ((const id_index *)a)->id, y = ((const id_index *)b)->id;
+  return (x > y) - (x < y);
+}
+
+/* Index in tm of the point with this id (-1 if none), by binary search in
+ * the sorted (id, index) pairs. */
+static int32_t find_id(const id_index *pairs, int32_t n, int32_t id) {
+  int32_t lo = 0, hi = n;
+  while (lo < hi) {
+    int32_t mid = lo + (hi - lo) / 2;
+    if (pairs[mid].id < id) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo < n && pairs[lo].id == id ? pairs[lo].index : -1;
+}
+
+/* The map's point-table indices become point indices of the new model.
+ * The model keeps no index by id, so one sorted copy of its ids serves
+ * every look-up: O(n log n), where a search per point was quadratic. */
+static aq_status renumber_map(const wctx *c, const aq_model *tm) {
   const aq_model *m = c->in;
   aq_river_map *mp = c->mp;
-  for (int32_t p = 0; p < m->npoints; p++) mp->point_new[p] = c->tused[p] ? aq_model_find_point(tm, c->tid[p]) : -1;
+  int32_t n = tm->npoints;
+  id_index *pairs = malloc(((size_t)n + 1) * sizeof *pairs);
+  if (!pairs) return AQ_ERR_NOMEM;
+  for (int32_t i = 0; i < n; i++) {
+    pairs[i].id = tm->point_id[i];
+    pairs[i].index = i;
+  }
+  qsort(pairs, (size_t)n, sizeof *pairs, by_id);
+  for (int32_t p = 0; p < m->npoints; p++) mp->point_new[p] = c->tused[p] ? find_id(pairs, n, c->tid[p]) : -1;
   int32_t ns = m->river_start[m->nrivers];
   int32_t *arr[] = {mp->left_a, mp->left_b, mp->right_a, mp->right_b};
   for (int q = 0; q < 4; q++)
     for (int32_t k = 0; k < ns; k++)
-      if (arr[q][k] >= 0) arr[q][k] = aq_model_find_point(tm, c->tid[arr[q][k]]);
+      if (arr[q][k] >= 0) arr[q][k] = find_id(pairs, n, c->tid[arr[q][k]]);
   for (int32_t z = 0; z < mp->corner_start[ns]; z++)
-    mp->corner_pt[z] = aq_model_find_point(tm, c->tid[mp->corner_pt[z]]);
+    mp->corner_pt[z] = find_id(pairs, n, c->tid[mp->corner_pt[z]]);
   for (int32_t k = 0; k < ns; k++)
-    if (mp->cl_new[k] >= 0) mp->cl_new[k] = aq_model_find_point(tm, c->tid[mp->cl_new[k]]);
+    if (mp->cl_new[k] >= 0) mp->cl_new[k] = find_id(pairs, n, c->tid[mp->cl_new[k]]);
+  free(pairs);
+  return AQ_OK;
 }
 
 /* ---------------------------------------------------------------------------
@@ -1027,7 +1091,7 @@ aq_status aq_river_apply_width(const aq_model *in, aq_model **out, aq_river_map 
     mark_used(&c);
     s = write_model(&c, &tm);
   }
-  if (!s) renumber_map(&c, tm);
+  if (!s && renumber_map(&c, tm)) s = nomem(&c);
   free_ctx(&c);
   if (s) {
     aq_model_destroy(tm);

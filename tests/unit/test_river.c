@@ -560,6 +560,44 @@ static void a_reach_through_the_junction_gets_two_strips(void) {
   free(text);
 }
 
+/* A file may use the largest id, 2147483647: the bank points the width step
+ * makes get ids no point of the file has (counting on past the largest id
+ * overflowed an int32 and gave the generated text a negative id). */
+static void bank_points_get_fresh_ids_after_the_largest_id(void) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/three_reaches_width.aqm", AQ_EXAMPLES_DIR);
+  char *text = aq_test_read_file(path);
+  AQ_CHECK(text != NULL);
+  if (!text) return;
+  char *t1 = patched(text, "point 15  450.0   350.0 30.0", "point 2147483647  450.0   350.0 30.0", NULL);
+  char *t2 = patched(t1, "river EastFork width 50 4 14 15 9", "river EastFork width 50 4 14 2147483647 9", NULL);
+  char *t3 = patched(t2, "loop 4 5 6 12 13 9 15 14", "loop 4 5 6 12 13 9 2147483647 14", NULL);
+  char *t4 = patched(t3, "loop 1 2 3 4 14 15 9 10 11", "loop 1 2 3 4 14 2147483647 9 10 11", NULL);
+  aq_model *md = NULL, *tm = NULL;
+  aq_diag d;
+  aq_river_map map;
+  aq_status s = aq_model_parse(t4, path, &md, &d);
+  AQ_CHECK_MSG(s == AQ_OK, "largest id: %s:%d: %s", d.file, d.line, d.msg);
+  if (!s) s = aq_river_apply_width(md, &tm, &map, &d);
+  AQ_CHECK_MSG(s == AQ_OK, "largest id: width step: %s:%d: %s", d.file, d.line, d.msg);
+  if (!s) {
+    AQ_CHECK(tm->npoints > md->npoints);
+    int ok = 1;
+    for (int32_t i = 0; i < tm->npoints; i++) {
+      if (tm->point_id[i] <= 0) ok = 0;
+      for (int32_t j = 0; j < i && ok; j++)
+        if (tm->point_id[j] == tm->point_id[i]) ok = 0;
+    }
+    AQ_CHECK_MSG(ok, "largest id: generated ids positive and unique");
+    int32_t p5 = map.point_new[aq_model_find_point(md, 5)];
+    AQ_CHECK(p5 >= 0 && tm->point_id[p5] == 5);
+    aq_river_map_free(&map);
+  }
+  aq_model_destroy(tm);
+  aq_model_destroy(md);
+  free(t4); free(t3); free(t2); free(t1); free(text);
+}
+
 /* --------------------------------------------------------------- errors */
 
 static void expect_error(const char *text, aq_status want, int line, const char *what) {
@@ -685,6 +723,7 @@ int main(int argc, char **argv) {
     run_free(&r);
   }
   width_errors_name_the_rivers_line();
+  bank_points_get_fresh_ids_after_the_largest_id();
   a_reach_through_the_junction_gets_two_strips();
   for (uint64_t seed = 1; seed <= 12; seed++) polar_rivers_map_onto_the_mesh(seed, (int)(seed & 1));
   every_polar_width_model_is_all_quad_or_refused();
