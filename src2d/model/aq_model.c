@@ -638,8 +638,12 @@ aq_status aq_model_read(const char *path, aq_model **out, aq_diag *d) {
   aq_status s = AQ_OK;
   while (buf) {
     if (n + 1 >= cap) {
-      char *nb = realloc(buf, cap * 2);
-      if (!nb) break;
+      char *nb = cap <= SIZE_MAX / 2 ? realloc(buf, cap * 2) : NULL;
+      if (!nb) { /* out of memory is an error, never a shorter model */
+        free(buf);
+        buf = NULL;
+        break;
+      }
       buf = nb;
       cap *= 2;
     }
