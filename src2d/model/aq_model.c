@@ -493,6 +493,9 @@ static aq_status statement(parser *p) {
 /* Split text into lines and statements. */
 static aq_status parse_all(parser *p, const char *text) {
   const char *c = text;
+  /* editors on Windows may start a UTF-8 file with a byte-order mark:
+   * it is no part of the first statement */
+  if (strncmp(c, "\xEF\xBB\xBF", 3) == 0) c += 3;
   p->line = 0;
   while (*c) {
     p->line++;
@@ -636,6 +639,7 @@ aq_status aq_model_read(const char *path, aq_model **out, aq_diag *d) {
   size_t cap = 1 << 16, n = 0;
   char *buf = malloc(cap);
   aq_status s = AQ_OK;
+  int read_errno = 0;
   while (buf) {
     if (n + 1 >= cap) {
       char *nb = cap <= SIZE_MAX / 2 ? realloc(buf, cap * 2) : NULL;
@@ -647,12 +651,16 @@ aq_status aq_model_read(const char *path, aq_model **out, aq_diag *d) {
       buf = nb;
       cap *= 2;
     }
+    errno = 0;
     size_t got = fread(buf + n, 1, cap - 1 - n, f);
+    read_errno = errno;
     n += got;
     if (got == 0) break;
   }
   if (!buf) s = aq_diag_set(d, AQ_ERR_NOMEM, path, 0, "out of memory reading the model file");
-  else if (ferror(f)) s = aq_diag_set(d, AQ_ERR_IO, path, 0, "error reading the model file");
+  else if (ferror(f) && read_errno == EISDIR)
+    s = aq_diag_set(d, AQ_ERR_IO, path, 0, "the model path is a folder, not a model file");
+  else if (ferror(f)) s = aq_diag_set(d, AQ_ERR_IO, path, 0, "error reading the model file: %s", strerror(read_errno));
   else if (memchr(buf, '\0', n)) s = aq_diag_set(d, AQ_ERR_SYNTAX, path, 0, "the model file contains a NUL byte (not a text file)");
   fclose(f);
   if (s == AQ_OK) {

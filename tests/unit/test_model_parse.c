@@ -250,6 +250,28 @@ static void a_missing_file_is_an_io_error_naming_it_and_leaves_no_model(void) {
   AQ_CHECK(s == AQ_ERR_IO && m == NULL && strstr(d.file, "no_such_file") != NULL);
 }
 
+/* A folder given as the model path is named as such (it used to be "error
+ * reading the model file"). */
+static void a_folder_as_model_path_is_refused_as_a_folder(void) {
+  aq_diag d;
+  aq_model *m = (aq_model *)&d;
+  aq_status s = aq_model_read(AQ_TEST_DATA "/good", &m, &d);
+  AQ_CHECK_MSG(s == AQ_ERR_IO && m == NULL && strstr(d.msg, "is a folder") != NULL, "folder: %s", d.msg);
+}
+
+/* A UTF-8 byte-order mark before 'aqmesh 1' is skipped (it was read as part
+ * of the first word: "got '\ufeffaqmesh'"), and line numbers are unchanged. */
+static void a_utf8_byte_order_mark_is_skipped(void) {
+  const char *txt = "\xEF\xBB\xBF" "aqmesh 1\npoint 1 0 0 1\npoint 2 1 0 1\npoint 3 0 1 1\n"
+                    "domain D material 1\nloop 1 2 3\n";
+  aq_model *m = NULL;
+  aq_diag d;
+  aq_status s = aq_model_parse(txt, "bom.aqm", &m, &d);
+  AQ_CHECK_MSG(s == AQ_OK, "bom: %s:%d: %s", d.file, d.line, d.msg);
+  if (m) AQ_CHECK(m->npoints == 3 && m->point_line[0] == 2);
+  aq_model_destroy(m);
+}
+
 /* ---- bad files ------------------------------------------------------------------ */
 
 static int status_of(const char *name) {
@@ -456,6 +478,8 @@ int main(void) {
   rivers_are_read_with_name_width_points_and_options();
   a_raster_path_is_resolved_against_the_model_files_folder();
   a_missing_file_is_an_io_error_naming_it_and_leaves_no_model();
+  a_folder_as_model_path_is_refused_as_a_folder();
+  a_utf8_byte_order_mark_is_skipped();
   every_bad_file_is_refused_with_its_status_line_and_message();
   generated_models_are_accepted_with_ccw_outer_loops_and_cw_holes();
   int half = 100000 / 2;
