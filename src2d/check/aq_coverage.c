@@ -100,6 +100,12 @@ static int find_points(cv_mesh *c, const aq_model *md, int32_t *dup) {
       memcpy(&bx, &xx, 8);
       memcpy(&by, &yy, 8);
       uint64_t h = (bx * 0x9E3779B97F4A7C15ull) ^ (by * 0xC2B2AE3D27D4EB4Full);
+      /* whole-numbered coordinates have dozens of zero low mantissa bits,
+       * so the products above do too: mix the high bits down, or every
+       * point lands in one run of slots and the look-up is quadratic) */
+      h ^= h >> 32;
+      h *= 0xff51afd7ed558ccdULL;
+      h ^= h >> 29;
       for (size_t s = (h >> 17) & (cap - 1);; s = (s + 1) & (cap - 1)) {
         int32_t p = tab[s];
         if (p < 0) {
