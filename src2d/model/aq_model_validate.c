@@ -145,6 +145,8 @@ static aq_status check_loops(vctx *v) {
   return s;
 }
 
+static aq_status check_width_edges(vctx *v, const aq_edges *e);
+
 /* Edges: at most two domains, once per domain; curves and rivers on edges. */
 static aq_status check_edges(vctx *v) {
   aq_model *m = v->m;
@@ -207,7 +209,40 @@ static aq_status check_edges(vctx *v) {
                         (int)id[p], (int)id[q], m->river_name[r],
                         ed < 0 ? "it is no loop edge" : "it is on one domain only");
     }
+  if (!s) s = check_width_edges(v, &e);
   aq_edges_free(&e);
+  return s;
+}
+
+/* A river with a width replaces its centreline edges by its banks, so no
+ * other river can follow them: such a river would lie inside the strip,
+ * on an edge the mesh no longer has. */
+static aq_status check_width_edges(vctx *v, const aq_edges *e) {
+  aq_model *m = v->m;
+  int any = 0;
+  for (int32_t r = 0; r < m->nrivers; r++) any |= m->river_width[r] > 0;
+  if (!any) return AQ_OK;
+  int32_t *widened = malloc(((size_t)e->n + 1) * sizeof *widened);
+  if (!widened) return AQ_ERR_NOMEM;
+  for (int32_t i = 0; i < e->n; i++) widened[i] = -1;
+  aq_status s = AQ_OK;
+  for (int pass = 0; pass < 2 && !s; pass++) /* the width rivers' edges first */
+    for (int32_t r = 0; r < m->nrivers && !s; r++) {
+      if ((m->river_width[r] > 0) != (pass == 0)) continue;
+      for (int32_t k = m->river_start[r]; k + 1 < m->river_start[r + 1] && !s; k++) {
+        int32_t p = m->river_pts[k], q = m->river_pts[k + 1];
+        int32_t ed = aq_hmap_get(&e->map, aq_edge_key(p, q)), w = ed < 0 ? -1 : widened[ed];
+        if (w >= 0 && w != r)
+          s = aq_diag_set(v->d, AQ_ERR_MODEL, v->file, m->river_line[r],
+                          "edge %d-%d of river '%s' is also in river '%s' (line %d), whose width "
+                          "replaces it by the river's banks; a river cannot follow a river with a width",
+                          (int)m->point_id[p], (int)m->point_id[q], m->river_name[r], m->river_name[w],
+                          (int)m->river_line[w]);
+        else if (pass == 0 && ed >= 0)
+          widened[ed] = r;
+      }
+    }
+  free(widened);
   return s;
 }
 

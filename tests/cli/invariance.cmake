@@ -2,8 +2,8 @@
 # translating it by (1e6, -5e6) and (-3e5, 2.7e6) and after scaling it by
 # 1e-3 and 1e3 gives per-domain counts within 0.5% (or 1 element) of the
 # original's, in quad and tri mode (tests/cli/invariance.py; today they are
-# identical).  Models: the examples, tests/data/good (but river_interface,
-# which the CLI refuses) and generated ones (tests/tools/aq_randmodel_dump).
+# identical).  Models: the examples, some of tests/data/good
+# and generated ones (tests/tools/aq_randmodel_dump).
 find_package(Python3 COMPONENTS Interpreter)
 set(_aq_inv ${CMAKE_CURRENT_LIST_DIR}/invariance.py)
 set(_aq_inv_out ${CMAKE_CURRENT_BINARY_DIR}/cli_out/invariance)

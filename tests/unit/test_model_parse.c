@@ -214,10 +214,9 @@ static void wells_are_placed_in_the_domain_around_them(void) {
 static void rivers_are_read_with_name_width_points_and_options(void) {
   aq_model *m = read_good("river_interface.aqm");
   if (m) {
-    AQ_CHECK(m->nrivers == 2);
+    AQ_CHECK(m->nrivers == 1);
     AQ_CHECK(strcmp(m->river_name[0], "main") == 0 && m->river_width[0] == 2.5);
-    AQ_CHECK(m->river_width[1] == 0);
-    AQ_CHECK(m->river_start[1] == 3 && m->river_start[2] == 5);
+    AQ_CHECK(m->river_start[1] == 3);
     AQ_CHECK(m->point_id[m->river_pts[1]] == 7);
     AQ_CHECK(m->river_nodes == AQ_RIVER_SPLIT && m->fill_rivers == 1);
     AQ_CHECK(m->nlayers == 1 && m->layer_sublayers[0] == 2);
