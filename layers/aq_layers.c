@@ -273,6 +273,38 @@ static void fill_sublayers(aq_stack *k) {
   }
 }
 
+/* A layer whose top and bottom surfaces coincide at every node has no cell:
+ * without min-thickness that is a mistake in the model (the 3D mesh would
+ * lose the layer, or be empty, without a word); with it, pinching out
+ * everywhere is what the option asks for, unless the model's top and
+ * bottom coincide and nothing is left at all.  Reads the surface rows of
+ * k, before any clipping. */
+static aq_status check_empty_layers(const aq_model *m, const aq_stack *k, double T, aq_diag *d) {
+  int32_t nl = m->nlayers;
+  size_t nn = (size_t)k->nnodes;
+  if (nn == 0) return AQ_OK;
+  for (int32_t l = 0; l < nl; l++) {
+    int32_t a = T < 0.0 ? l : 0, b = T < 0.0 ? l + 1 : nl;
+    if (T >= 0.0 && l > 0) break;
+    const double *za = k->z + (size_t)k->layer_level[a] * nn, *zb = k->z + (size_t)k->layer_level[b] * nn;
+    size_t i = 0;
+    while (i < nn && za[i] == zb[i]) i++;
+    if (i < nn) continue;
+    if (T < 0.0)
+      return aq_diag_set(d, AQ_ERR_LAYERS, model_path(m), m->layer_line[l],
+                         "layer '%s' has zero thickness everywhere: its surfaces '%s' and '%s' "
+                         "coincide at every node of the mesh; remove the layer, or set "
+                         "`option min-thickness` to let it pinch out",
+                         m->layer_name[l], m->surface_name[m->layer_top[l]],
+                         m->surface_name[m->layer_bottom[l]]);
+    return aq_diag_set(d, AQ_ERR_LAYERS, model_path(m), m->layer_line[0],
+                       "the model's top surface '%s' and bottom surface '%s' coincide at every "
+                       "node: every layer pinches out and the 3D mesh would be empty",
+                       m->surface_name[m->layer_top[0]], m->surface_name[m->layer_bottom[nl - 1]]);
+  }
+  return AQ_OK;
+}
+
 /* Each layer surface into its level's row (level rows of distinct layers
  * are distinct, so every surface is evaluated once), then node by node:
  * check crossings, clip, pinch; then the sublayer levels. */
@@ -291,7 +323,7 @@ static aq_status fill_stack(const aq_model *m, const aq_mesh2d *mesh, aq_stack *
   }
   double T = m->has_min_thickness ? m->min_thickness : -1.0;
   if (T >= 0.0 && !(T < INFINITY)) T = INFINITY;
-  aq_status st = AQ_OK;
+  aq_status st = check_empty_layers(m, k, T, d);
   for (int32_t i = 0; i < nn && st == AQ_OK; i++) st = node_column(m, mesh, k, i, T, s, thin, d);
   free(s);
   free(thin);

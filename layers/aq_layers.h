@@ -26,7 +26,10 @@
  * never become thinner.  If every layer at a node would pinch out while the
  * model's top lies above its bottom, the thickest layer there is kept.
  * Without min-thickness, a layer of exactly zero thickness at a node is
- * accepted and treated like a pinch-out (its levels coincide there).
+ * accepted and treated like a pinch-out (its levels coincide there), but a
+ * layer of zero thickness at every node is refused at its line; with it, a
+ * model whose top and bottom coincide at every node is refused (its 3D
+ * mesh would be empty).
  *
  * Two consecutive levels with exactly equal elevation at a node coincide;
  * the extrusion (extrude/aq_extrude.h) merges their 3D nodes.

@@ -270,6 +270,51 @@ static void zero_thickness_without_min_thickness_gives_coincident_levels(void) {
   aq_mesh2d_destroy(h);
 }
 
+/* Layer "mid" lies between two surfaces at z = 2 everywhere: without
+ * min-thickness it is refused at its line (it gave exit 0 and a 3D mesh
+ * without the layer, or an empty one, with no word); with min-thickness it
+ * pinches out, but a model whose top and bottom coincide is refused. */
+static void a_layer_of_zero_thickness_everywhere_is_refused_at_its_line(void) {
+  for (int with_t = 0; with_t < 2; with_t++) {
+    aq_lfx F;
+    aq_lfx_init(&F);
+    int a = aq_lfx_surface(&F, "a", AQ_SURF_CONSTANT, 3, 0, 0);
+    int b = aq_lfx_surface(&F, "b", AQ_SURF_CONSTANT, 2, 0, 0);
+    int c = aq_lfx_surface(&F, "c", AQ_SURF_PLANE, 2, 0, 0);
+    int e = aq_lfx_surface(&F, "e", AQ_SURF_CONSTANT, 0, 0, 0);
+    aq_lfx_layer(&F, "top", a, b, 1, 1);
+    aq_lfx_layer(&F, "mid", b, c, 1, 1);
+    aq_lfx_layer(&F, "low", c, e, 1, 1);
+    F.m.has_min_thickness = with_t;
+    F.m.min_thickness = 0.5;
+    aq_mesh2d *g = grid(3, 2, 3, 2);
+    aq_stack *st = NULL;
+    aq_diag d;
+    aq_status s = aq_stack_build(&F.m, g, &st, &d);
+    if (with_t) {
+      AQ_CHECK_MSG(s == AQ_OK, "with min-thickness: %s", d.msg);
+    } else {
+      AQ_CHECK_MSG(s == AQ_ERR_LAYERS && d.line == F.m.layer_line[1] && strstr(d.msg, "'mid' has zero thickness everywhere"),
+                   "zero layer: %d line %d: %s", (int)s, d.line, d.msg);
+      AQ_CHECK(st == NULL);
+    }
+    aq_stack_destroy(st);
+    /* a one-layer model of zero thickness: empty with or without T */
+    aq_lfx G;
+    aq_lfx_init(&G);
+    int p = aq_lfx_surface(&G, "p", AQ_SURF_CONSTANT, 1, 0, 0);
+    int q = aq_lfx_surface(&G, "q", AQ_SURF_CONSTANT, 1, 0, 0);
+    aq_lfx_layer(&G, "only", p, q, 2, 1);
+    G.m.has_min_thickness = with_t;
+    G.m.min_thickness = 0.5;
+    st = NULL;
+    s = aq_stack_build(&G.m, g, &st, &d);
+    AQ_CHECK_MSG(s == AQ_ERR_LAYERS && d.line == G.m.layer_line[0], "empty model (T %d): %d: %s", with_t, (int)s, d.msg);
+    AQ_CHECK(st == NULL);
+    aq_mesh2d_destroy(g);
+  }
+}
+
 /* ---- layer lists ------------------------------------------------------------- */
 
 static void a_model_without_layers_is_refused(const aq_lfx *F, const aq_mesh2d *g) {
@@ -451,6 +496,7 @@ int main(void) {
     every_layer_is_pinched_out_or_at_least_t_thick(&k);
     levels_never_rise_within_a_layer(&k);
     zero_thickness_without_min_thickness_gives_coincident_levels();
+  a_layer_of_zero_thickness_everywhere_is_refused_at_its_line();
   }
   stk_free(&k);
 
