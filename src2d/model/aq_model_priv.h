@@ -28,6 +28,10 @@ typedef struct aq_model_build {
  * the loops.  AQ_OK, or an error status with d filled. */
 aq_status aq_model_validate_(aq_model_build *b, aq_diag *d);
 
+/* Refuse spacings too small to mesh: below AQ_SPACING_MIN_REL of the
+ * model's size, or needing more than AQ_MAX_TRIANGLES (aq_model_size.c). */
+aq_status aq_model_check_spacings_(const aq_model *m, const char *file, aq_diag *d);
+
 /* Geometric checks on a model whose references are resolved and whose
  * topology is checked: crossings, T-junctions, orientation (loops are
  * reversed so that their domain lies on the left), holes inside their

@@ -310,6 +310,7 @@ aq_status aq_model_validate_(aq_model_build *b, aq_diag *d) {
       (s = aq_model_check_hydro_(m, b->file, d)) || (s = check_surfaces_layers(&v, b)))
     return s;
   if ((s = aq_model_geom_check_(m, b->file, d))) return s;
+  if ((s = aq_model_check_spacings_(m, b->file, d))) return s;
   return aq_model_check(m, d);
 }
 
