@@ -112,13 +112,17 @@ static aq_status permute_results(aq_pipeline2d *p, const int32_t *order) {
 }
 
 /* A stage's message "domain K: ..." names a domain by its index in the
- * canonical order: name it as the file does. */
+ * canonical order: name it as the file does, at its statement's line. */
 static void name_domain(aq_diag *d, const aq_model *m, const int32_t *order) {
   int k, n = 0;
   if (!d || sscanf(d->msg, "domain %d:%n", &k, &n) != 1 || n == 0 || k < 0 || k >= m->ndomains) return;
   char rest[sizeof d->msg];
   snprintf(rest, sizeof rest, "%s", d->msg + n);
   snprintf(d->msg, sizeof d->msg, "domain '%.200s':%.800s", m->domain_name[order[k]], rest);
+  if (d->line == 0 && m->path) { /* the stages know no file: point at the domain's statement */
+    snprintf(d->file, sizeof d->file, "%s", m->path);
+    d->line = m->domain_line[order[k]];
+  }
 }
 
 aq_status aq_pipeline2d_run(const aq_model *source, const aq_pipeline2d_opts *opts,

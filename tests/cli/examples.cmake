@@ -22,7 +22,7 @@ add_test(NAME cli_missing_model COMMAND sh -c "d='${CMAKE_CURRENT_BINARY_DIR}/cl
 set(_odd ${AQ_CLI_DATA}/models/odd_enclosed.aqm)
 add_test(NAME cli_odd_enclosed_parity
   COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/cli_out/odd' && '$<TARGET_FILE:aqmesh>' '${_odd}' -o '${CMAKE_CURRENT_BINARY_DIR}/cli_out/odd' --quiet && '${Python3_EXECUTABLE}' '${_aq_check}' '${CMAKE_CURRENT_BINARY_DIR}/cli_out/odd'")
-add_test(NAME cli_odd_enclosed_no_parity COMMAND sh -c "d='${CMAKE_CURRENT_BINARY_DIR}/cli_out/odd_np'; rm -rf \"$d\"; out=$('$<TARGET_FILE:aqmesh>' '${_odd}' -o \"$d\" --no-parity-control 2>&1); st=$?; echo \"$out\"; test $st -eq 1 && test ! -e \"$d\" && echo \"$out\" | grep -q \"odd_enclosed.aqm: error: domain 'B': one residual triangle\"")
+add_test(NAME cli_odd_enclosed_no_parity COMMAND sh -c "d='${CMAKE_CURRENT_BINARY_DIR}/cli_out/odd_np'; rm -rf \"$d\"; out=$('$<TARGET_FILE:aqmesh>' '${_odd}' -o \"$d\" --no-parity-control 2>&1); st=$?; echo \"$out\"; test $st -eq 1 && test ! -e \"$d\" && echo \"$out\" | grep -q \"odd_enclosed.aqm:14: error: domain 'B': one residual triangle\"")
 # The feature-size limit is on by default; --no-feature-size and
 # `option feature-size no` turn it off (fewer boundary nodes on a thin strip).
 set(_thin ${AQ_CLI_DATA}/models/thin_strip.aqm)
