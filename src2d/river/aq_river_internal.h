@@ -27,6 +27,7 @@ typedef struct aq_river_text_in {
   const double *xy, *sp;    /* [2*npt], [npt] position, spacing            */
   const int32_t *line;      /* [npt] original line of each point           */
   const int32_t *owner;     /* [npt] river a new point comes from, or -1   */
+  const int32_t *src;       /* [npt] model point a new point is made for, -1 */
   const int32_t *id;        /* [npt] id in the generated text              */
   const uint8_t *used;      /* [npt] 1: written                            */
   const uint8_t *touched;   /* [m->npoints] 1: touches a width edge        */

@@ -214,6 +214,47 @@ static void write_hydro(tbuf *t, const aq_river_text_in *ti) {
             m->matprop_k[i], m->matprop_k33[i]);
 }
 
+/* Write the point of generated id v into out (at most cap bytes): the
+ * file's own id, or for a point the width step made, which river's bank
+ * and which model point it was made for (its id is in no file). */
+static size_t name_point(char *out, size_t cap, const aq_river_text_in *ti, long v) {
+  const aq_model *m = ti->m;
+  for (int32_t i = m->npoints; i < ti->npt; i++)
+    if (ti->id[i] == v && ti->src[i] >= 0)
+      return ti->owner[i] >= 0
+                 ? (size_t)snprintf(out, cap, "[a bank point of river '%s' at point %d]",
+                                    m->river_name[ti->owner[i]], (int)m->point_id[ti->src[i]])
+                 : (size_t)snprintf(out, cap, "[a junction corner at point %d]",
+                                    (int)m->point_id[ti->src[i]]);
+  return (size_t)snprintf(out, cap, "%ld", v);
+}
+
+/* Rewrite the point ids after "point " and "edge " (and "edge A-B") in a
+ * message about the generated text with name_point(). */
+static void remap_ids(char *msg, size_t cap, const aq_river_text_in *ti) {
+  char out[1024];
+  size_t o = 0;
+  for (const char *p = msg; *p && o + 160 < sizeof out;) {
+    int kw = strncmp(p, "point ", 6) == 0 ? 6 : strncmp(p, "edge ", 5) == 0 ? 5 : 0;
+    if (kw && isdigit((unsigned char)p[kw]) && (p == msg || !isalnum((unsigned char)p[-1]))) {
+      memcpy(out + o, p, (size_t)kw);
+      o += (size_t)kw;
+      p += kw;
+      for (int k = 0; k < 2; k++) {
+        long v = strtol(p, (char **)&p, 10);
+        o += name_point(out + o, sizeof out - o, ti, v);
+        if (o >= sizeof out) o = sizeof out - 1;
+        if (kw != 5 || *p != '-' || !isdigit((unsigned char)p[1])) break;
+        out[o++] = *p++;
+      }
+    } else {
+      out[o++] = *p++;
+    }
+  }
+  out[o] = 0;
+  snprintf(msg, cap, "%s", out);
+}
+
 /* An error in the generated text, told at the original line; blamed on a
  * river when the line or a new point it names comes from one. */
 static aq_status report_parse_error(const aq_river_text_in *ti, const tbuf *t, aq_status s, aq_diag *pd,
@@ -229,6 +270,7 @@ static aq_status report_parse_error(const aq_river_text_in *ti, const tbuf *t, a
       if (ti->id[i] == v && ti->owner[i] >= 0) { owner = ti->owner[i]; break; }
   }
   remap_lines(pd->msg, sizeof pd->msg, t);
+  remap_ids(pd->msg, sizeof pd->msg, ti);
   if (owner >= 0)
     return aq_diag_set(d, s == AQ_ERR_NOMEM ? s : AQ_ERR_GEOMETRY, m->path, m->river_line[owner],
                        "the banks of river '%s' (width %g) do not fit: %s", m->river_name[owner],

@@ -83,6 +83,7 @@ typedef struct wctx {
   double *tsp;        /* spacing                                      */
   int32_t *tline;     /* original line for the point statement          */
   int32_t *towner;    /* river a new point belongs to, -1              */
+  int32_t *tsrc;      /* model point a new point is made for, -1       */
   int32_t *tid;       /* id in the generated text                     */
   uint8_t *tused;     /* referenced by the new model                   */
   int32_t *aff;       /* [npoints] index into pts or -1                */
@@ -172,7 +173,9 @@ static int32_t add_point(wctx *c, apt *a, double x, double y, int32_t owner) {
     if (ln) c->tline = ln;
     int32_t *ow = ln ? realloc(c->towner, (size_t)cap * sizeof *ow) : NULL;
     if (ow) c->towner = ow;
-    int32_t *id = ow ? realloc(c->tid, (size_t)cap * sizeof *id) : NULL;
+    int32_t *sr = ow ? realloc(c->tsrc, (size_t)cap * sizeof *sr) : NULL;
+    if (sr) c->tsrc = sr;
+    int32_t *id = sr ? realloc(c->tid, (size_t)cap * sizeof *id) : NULL;
     if (id) c->tid = id;
     uint8_t *us = id ? realloc(c->tused, (size_t)cap) : NULL;
     if (us) c->tused = us;
@@ -185,6 +188,7 @@ static int32_t add_point(wctx *c, apt *a, double x, double y, int32_t owner) {
   c->tsp[i] = c->in->point_spacing[a->p];
   c->tline[i] = owner >= 0 ? c->in->river_line[owner] : c->in->point_line[a->p];
   c->towner[i] = owner;
+  c->tsrc[i] = a->p;
   c->tid[i] = generated_id(c);
   if (c->tid[i] < 0) return -1;
   c->tused[i] = 0;
@@ -480,7 +484,7 @@ static void free_ctx(wctx *c) {
   for (int32_t i = 0; i < c->npts; i++) {
     free(c->pts[i].nbr); free(c->pts[i].h); free(c->pts[i].reach); free(c->pts[i].sec);
   }
-  free(c->pts); free(c->txy); free(c->tsp); free(c->tline); free(c->towner); free(c->tid); free(c->free_ids);
+  free(c->pts); free(c->txy); free(c->tsp); free(c->tline); free(c->towner); free(c->tsrc); free(c->tid); free(c->free_ids);
   free(c->tused); free(c->aff); free(c->ekeys); free(c->ereach);
   if (c->nds)
     for (int32_t i = 0; i < c->nnd; i++) free(c->nds[i].name);
@@ -575,6 +579,7 @@ static aq_status init_point_table(wctx *c) {
   c->tsp = malloc((size_t)c->cap_tab * sizeof *c->tsp);
   c->tline = malloc((size_t)c->cap_tab * sizeof *c->tline);
   c->towner = malloc((size_t)c->cap_tab * sizeof *c->towner);
+  c->tsrc = malloc((size_t)c->cap_tab * sizeof *c->tsrc);
   c->tid = malloc((size_t)c->cap_tab * sizeof *c->tid);
   c->tused = calloc((size_t)c->cap_tab, 1);
   c->aff = malloc(((size_t)np + 1) * sizeof *c->aff);
@@ -583,7 +588,7 @@ static aq_status init_point_table(wctx *c) {
     if (m->river_width[r] > 0) nwe += m->river_start[r + 1] - m->river_start[r] - 1;
   c->ekeys = malloc(((size_t)nwe + 1) * sizeof *c->ekeys);
   c->ereach = malloc(((size_t)nwe + 1) * sizeof *c->ereach);
-  if (!c->txy || !c->tsp || !c->tline || !c->towner || !c->tid || !c->tused || !c->aff || !c->ekeys || !c->ereach)
+  if (!c->txy || !c->tsp || !c->tline || !c->towner || !c->tsrc || !c->tid || !c->tused || !c->aff || !c->ekeys || !c->ereach)
     return nomem(c);
   c->next_id = 1;
   for (int32_t p = 0; p < np; p++) {
@@ -592,6 +597,7 @@ static aq_status init_point_table(wctx *c) {
     c->tsp[p] = m->point_spacing[p];
     c->tline[p] = m->point_line[p];
     c->towner[p] = -1;
+    c->tsrc[p] = -1;
     c->tid[p] = m->point_id[p];
     c->aff[p] = -1;
     if (m->point_id[p] >= c->next_id) c->next_id = (int64_t)m->point_id[p] + 1;
@@ -994,6 +1000,7 @@ static aq_status write_model(wctx *c, aq_model **tm) {
   ti.sp = c->tsp;
   ti.line = c->tline;
   ti.owner = c->towner;
+  ti.src = c->tsrc;
   ti.id = c->tid;
   ti.used = c->tused;
   ti.touched = touched;

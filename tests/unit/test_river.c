@@ -617,6 +617,24 @@ static void expect_error(const char *text, aq_status want, int line, const char 
   aq_model_destroy(md);
 }
 
+/* An error the width step finds in the model it makes names the bank
+ * points by their river and the model point they were made for, never by
+ * the ids it gave them (which are in no file: "edge 25-27"). */
+static void bank_errors_name_the_models_points(const char *text) {
+  aq_model *md = NULL, *tm = NULL;
+  aq_diag d;
+  aq_river_map map;
+  AQ_CHECK(aq_model_parse(text, "err.aqm", &md, &d) == AQ_OK);
+  if (!md) return;
+  aq_status s = aq_river_apply_width(md, &tm, &map, &d);
+  AQ_CHECK(s == AQ_ERR_GEOMETRY && tm == NULL);
+  AQ_CHECK_MSG(strstr(d.msg, "edge [a bank point of river 'Main' at point 10]-[a bank point of river 'Main' at point 11]"),
+               "bank names: %s", d.msg);
+  if (s == AQ_OK) aq_river_map_free(&map);
+  aq_model_destroy(tm);
+  aq_model_destroy(md);
+}
+
 /* Width rivers that do not fit are refused at the river's line: banks
  * crossing the outline or other edges, W <= 0, mixed widths at a junction,
  * a width river off the interfaces. */
@@ -660,6 +678,7 @@ static void width_errors_name_the_rivers_line(void) {
    * transformed model finds the crossing, reported at the river's line */
   t = patched(text, "point 10  100.0  -800.0", "point 10 1510.0 -1340.0", NULL);
   expect_error(t, AQ_ERR_GEOMETRY, main_line, "bank crosses the outline");
+  bank_errors_name_the_models_points(t);
   free(t);
   /* W <= 0 */
   t = patched(text, "river Main     width 60", "river Main     width -5", NULL);
