@@ -20,7 +20,10 @@ set(_aq_bad_cli
   14_t_junction
   21_well_outside
   25_layers_not_chained
-  29_raster_missing)
+  29_raster_missing
+  58_river_on_width_river
+  59_spacing_below_resolution
+  61_spacing_too_many_triangles)
 foreach(_name ${_aq_bad_cli})
   set(_model ${AQ_CLI_DATA}/bad/${_name}.aqm)
   file(STRINGS ${_model} _hdr REGEX "^# expect-line: [0-9]+")

@@ -18,8 +18,8 @@
  *     twisted faces of a pinch-out;
  *   - a .vtu reads back identically in every compression;
  *   - crossing surfaces without min-thickness are refused;
- *   - a layer of zero thickness everywhere vanishes, one thinning to zero
- *     on the boundary gives wedges there;
+ *   - a layer of zero thickness everywhere vanishes (with min-thickness),
+ *     one thinning to zero on the boundary gives wedges there;
  *   - a raster top surface extrudes to exact volumes.
  */
 #include <math.h>
@@ -533,10 +533,11 @@ static void crossing_surfaces_without_min_thickness_are_refused(void) {
   aq_mesh2d_destroy(g);
 }
 
-/* ---- zero thickness without min-thickness ---------------------------------- */
+/* ---- zero thickness ---------------------------------------------------------- */
 
 /* Layer Z has zero thickness everywhere; B's thickness 0.5 x reaches zero
- * on the boundary line x = 0. */
+ * on the boundary line x = 0.  Z needs min-thickness (0: nothing else
+ * pinches): without it, aq_stack_build refuses such a layer (test_layers). */
 static int zero_thickness(ext *x) {
   aq_lfx_init(&x->F);
   int a = fx_plane(&x->F, "top", 10, 0, 0), b = fx_plane(&x->F, "s1", 3, 0.5, 0);
@@ -546,6 +547,8 @@ static int zero_thickness(ext *x) {
   aq_lfx_layer(&x->F, "B", b, c, 2, 2);
   aq_lfx_layer(&x->F, "Z", c, c2, 3, 4);
   aq_lfx_layer(&x->F, "C", c2, e, 1, 3);
+  x->F.m.has_min_thickness = 1;
+  x->F.m.min_thickness = 0;
   x->g = grid(6, 4, 6.0, 4.0, 0.3, 0);
   return ext_build(x);
 }
