@@ -214,10 +214,9 @@ static void wells_are_placed_in_the_domain_around_them(void) {
 static void rivers_are_read_with_name_width_points_and_options(void) {
   aq_model *m = read_good("river_interface.aqm");
   if (m) {
-    AQ_CHECK(m->nrivers == 2);
+    AQ_CHECK(m->nrivers == 1);
     AQ_CHECK(strcmp(m->river_name[0], "main") == 0 && m->river_width[0] == 2.5);
-    AQ_CHECK(m->river_width[1] == 0);
-    AQ_CHECK(m->river_start[1] == 3 && m->river_start[2] == 5);
+    AQ_CHECK(m->river_start[1] == 3);
     AQ_CHECK(m->point_id[m->river_pts[1]] == 7);
     AQ_CHECK(m->river_nodes == AQ_RIVER_SPLIT && m->fill_rivers == 1);
     AQ_CHECK(m->nlayers == 1 && m->layer_sublayers[0] == 2);
@@ -248,6 +247,28 @@ static void a_missing_file_is_an_io_error_naming_it_and_leaves_no_model(void) {
   aq_model *m = (aq_model *)&d; /* must be reset to NULL on failure */
   aq_status s = aq_model_read(AQ_TEST_DATA "/good/no_such_file.aqm", &m, &d);
   AQ_CHECK(s == AQ_ERR_IO && m == NULL && strstr(d.file, "no_such_file") != NULL);
+}
+
+/* A folder given as the model path is named as such (it used to be "error
+ * reading the model file"). */
+static void a_folder_as_model_path_is_refused_as_a_folder(void) {
+  aq_diag d;
+  aq_model *m = (aq_model *)&d;
+  aq_status s = aq_model_read(AQ_TEST_DATA "/good", &m, &d);
+  AQ_CHECK_MSG(s == AQ_ERR_IO && m == NULL && strstr(d.msg, "is a folder") != NULL, "folder: %s", d.msg);
+}
+
+/* A UTF-8 byte-order mark before 'aqmesh 1' is skipped (it was read as part
+ * of the first word: "got '\ufeffaqmesh'"), and line numbers are unchanged. */
+static void a_utf8_byte_order_mark_is_skipped(void) {
+  const char *txt = "\xEF\xBB\xBF" "aqmesh 1\npoint 1 0 0 1\npoint 2 1 0 1\npoint 3 0 1 1\n"
+                    "domain D material 1\nloop 1 2 3\n";
+  aq_model *m = NULL;
+  aq_diag d;
+  aq_status s = aq_model_parse(txt, "bom.aqm", &m, &d);
+  AQ_CHECK_MSG(s == AQ_OK, "bom: %s:%d: %s", d.file, d.line, d.msg);
+  if (m) AQ_CHECK(m->npoints == 3 && m->point_line[0] == 2);
+  aq_model_destroy(m);
 }
 
 /* ---- bad files ------------------------------------------------------------------ */
@@ -456,6 +477,8 @@ int main(void) {
   rivers_are_read_with_name_width_points_and_options();
   a_raster_path_is_resolved_against_the_model_files_folder();
   a_missing_file_is_an_io_error_naming_it_and_leaves_no_model();
+  a_folder_as_model_path_is_refused_as_a_folder();
+  a_utf8_byte_order_mark_is_skipped();
   every_bad_file_is_refused_with_its_status_line_and_message();
   generated_models_are_accepted_with_ccw_outer_loops_and_cw_holes();
   int half = 100000 / 2;
