@@ -1,6 +1,7 @@
 /* aq_run.c -- the aqmesh pipeline: model -> boundary -> triangles ->
  * quads -> (layers -> 3D) -> files.  Every stage runs before any file is
- * written, so a failing run leaves the output folder as it was. */
+ * written, and the files go into a staging folder that replaces the output
+ * folder whole (aq_outdir.h), so a failing run leaves it as it was. */
 #include "aq_run.h"
 
 #include <errno.h>
@@ -13,6 +14,7 @@
 #include <unistd.h>
 
 #include "aq_msh.h"
+#include "aq_outdir.h"
 #include "aq_river_json.h"
 #include "aq_svg.h"
 #include "aq_tri.h"
@@ -33,29 +35,6 @@ void aq_run_progress(const aq_run *r, const char *fmt, ...) {
   va_end(ap);
 }
 
-/* Create dir and any missing parents (like mkdir -p). */
-static aq_status make_dir(const char *dir, aq_diag *d) {
-  size_t n = strlen(dir);
-  char *p = malloc(n + 1);
-  if (!p) return aq_diag_set(d, AQ_ERR_NOMEM, dir, 0, "out of memory");
-  memcpy(p, dir, n + 1);
-  for (size_t i = 1; i <= n; i++) {
-    if (p[i] != '/' && p[i] != '\0') continue;
-    char c = p[i];
-    p[i] = '\0';
-    if (mkdir(p, 0777) != 0 && errno != EEXIST) {
-      aq_status s = aq_diag_set(d, AQ_ERR_IO, p, 0, "cannot create output folder: %s", strerror(errno));
-      free(p);
-      return s;
-    }
-    p[i] = c;
-  }
-  free(p);
-  struct stat st;
-  if (stat(dir, &st) == 0 && S_ISDIR(st.st_mode)) return AQ_OK;
-  return aq_diag_set(d, AQ_ERR_IO, dir, 0, "output path exists and is not a folder");
-}
-
 /* *out = "dir/name" (caller frees).  AQ_ERR_NOMEM. */
 static aq_status join(const char *dir, const char *name, char **out, aq_diag *d) {
   size_t n = strlen(dir) + strlen(name) + 2;
@@ -66,12 +45,12 @@ static aq_status join(const char *dir, const char *name, char **out, aq_diag *d)
 }
 
 /* The boundary sets beside mesh3d.vtu, one OpenGeoSys boundary mesh each. */
-static aq_status write_bsets(aq_run *r, aq_diag *d) {
+static aq_status write_bsets(aq_run *r, const char *dir, aq_diag *d) {
   const aq_bsets *b = &r->res.p3d.bsets;
   aq_status s = AQ_OK;
   for (int32_t i = 0; i < b->nsets && !s; i++) {
     char *name = aq_bset_file_name(&b->set[i], r->res.p2d.model->domain_name), *path = NULL;
-    s = name ? join(r->opt.outdir, name, &path, d)
+    s = name ? join(dir, name, &path, d)
              : aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory");
     if (!s) s = aq_bset_write_vtu(path, r->res.p3d.mesh, &b->set[i], r->opt.compress, d);
     free(name);
@@ -83,72 +62,88 @@ static aq_status write_bsets(aq_run *r, aq_diag *d) {
 }
 
 /* --msh: mesh2d.msh and, with layers, mesh3d.msh (io/aq_msh.h). */
-static aq_status write_msh(aq_run *r, aq_diag *d) {
+static aq_status write_msh(aq_run *r, const char *dir, aq_diag *d) {
   const aq_results *res = &r->res;
   char *path = NULL;
   int binary = r->opt.msh == 1;
-  aq_status s = join(r->opt.outdir, "mesh2d.msh", &path, d);
+  aq_status s = join(dir, "mesh2d.msh", &path, d);
   if (!s) s = aq_msh_write2d(path, res->p2d.mesh, res->rivers.net, res->p2d.model, binary, d);
-  if (!s) aq_run_progress(r, "wrote %s", path);
+  if (!s) aq_run_progress(r, "wrote %s/mesh2d.msh", r->opt.outdir);
   free(path);
   path = NULL;
   if (s || !res->p3d.mesh) return s;
-  s = join(r->opt.outdir, "mesh3d.msh", &path, d);
+  s = join(dir, "mesh3d.msh", &path, d);
   if (!s) s = aq_msh_write3d(path, res->p3d.mesh, &res->p3d.bsets, res->p2d.model, binary, d);
-  if (!s) aq_run_progress(r, "wrote %s", path);
+  if (!s) aq_run_progress(r, "wrote %s/mesh3d.msh", r->opt.outdir);
   free(path);
   return s;
 }
 
+/* A writer's error names its file in the staging folder: name the file
+ * the run was making (OUTDIR/NAME) instead. */
+static void name_final_file(const aq_run *r, const aq_outdir *o, aq_diag *d) {
+  size_t n = o->stage ? strlen(o->stage) : 0;
+  if (!n || strncmp(d->file, o->stage, n) || (d->file[n] != '/' && d->file[n] != '\0')) return;
+  char buf[sizeof d->file];
+  snprintf(buf, sizeof buf, "%s%s", r->opt.outdir, d->file + n);
+  memcpy(d->file, buf, sizeof buf);
+}
+
+/* The 3D files: mesh3d.vtu, the boundary sets and, with --mf6, mf6/. */
+static aq_status write_3d(aq_run *r, const char *dir, aq_diag *d) {
+  char *p3d = NULL;
+  aq_status s = join(dir, "mesh3d.vtu", &p3d, d);
+  if (!s) s = aq_mesh3d_write_vtu(p3d, r->res.p3d.mesh, r->res.p3d.reach_id, r->res.p3d.well_id,
+                                  r->opt.compress, d);
+  if (!s) aq_run_progress(r, "wrote %s/mesh3d.vtu", r->opt.outdir);
+  free(p3d);
+  if (!s) s = write_bsets(r, dir, d);
+  if (!s && r->opt.mf6) {
+    aq_mf6_opts mo = {r->opt.mf6_xt3d};
+    s = aq_mf6_write(dir, &r->res.mf6, r->res.p2d.model, &mo, d);
+    if (!s) aq_run_progress(r, "wrote %s/mf6/ (run it there with mf6)", r->opt.outdir);
+  }
+  return s;
+}
+
+/* Every file of the run into the staging folder (aq_outdir.h), then the
+ * folder into place: the outputs appear together or not at all. */
 static aq_status write_outputs(aq_run *r, aq_diag *d) {
   double t0 = now();
-  aq_status s = make_dir(r->opt.outdir, d);
+  aq_outdir o;
+  aq_status s = aq_outdir_begin(&o, r->opt.outdir, d);
   if (s) return s;
+  const char *dir = o.stage;
   char *p2d = NULL, *psvg = NULL, *prep = NULL;
-  s = join(r->opt.outdir, "mesh2d.vtu", &p2d, d);
-  if (!s) s = join(r->opt.outdir, "mesh2d.svg", &psvg, d);
-  if (!s) s = join(r->opt.outdir, "report.json", &prep, d);
-  if (s) goto done;
-  s = aq_mesh2d_write_vtu(p2d, r->res.p2d.mesh, r->res.p2d.model->domain_material, r->opt.compress, d);
-  if (s) goto done;
-  aq_run_progress(r, "wrote %s", p2d);
-  s = aq_svg_write(psvg, r->res.p2d.mesh, r->res.p2d.bnd, d);
-  if (s) goto done;
-  aq_run_progress(r, "wrote %s", psvg);
-  if (r->res.rivers.net) {
+  s = join(dir, "mesh2d.vtu", &p2d, d);
+  if (!s) s = join(dir, "mesh2d.svg", &psvg, d);
+  if (!s) s = join(dir, "report.json", &prep, d);
+  if (!s) s = aq_mesh2d_write_vtu(p2d, r->res.p2d.mesh, r->res.p2d.model->domain_material, r->opt.compress, d);
+  if (!s) aq_run_progress(r, "wrote %s/mesh2d.vtu", r->opt.outdir);
+  if (!s) s = aq_svg_write(psvg, r->res.p2d.mesh, r->res.p2d.bnd, d);
+  if (!s) aq_run_progress(r, "wrote %s/mesh2d.svg", r->opt.outdir);
+  if (!s && r->res.rivers.net) {
     char *priv = NULL;
-    s = join(r->opt.outdir, "rivers.json", &priv, d);
+    s = join(dir, "rivers.json", &priv, d);
     if (!s) s = aq_river_write_json(priv, r->res.rivers.net, r->res.p3d.mesh != NULL,
                                     r->res.rivers.origin, d);
-    if (!s) aq_run_progress(r, "wrote %s", priv);
+    if (!s) aq_run_progress(r, "wrote %s/rivers.json", r->opt.outdir);
     free(priv);
-    if (s) goto done;
   }
-  if (r->res.p3d.mesh) {
-    char *p3d = NULL;
-    s = join(r->opt.outdir, "mesh3d.vtu", &p3d, d);
-    if (!s) s = aq_mesh3d_write_vtu(p3d, r->res.p3d.mesh, r->res.p3d.reach_id, r->res.p3d.well_id,
-                                    r->opt.compress, d);
-    if (!s) aq_run_progress(r, "wrote %s", p3d);
-    free(p3d);
-    if (!s) s = write_bsets(r, d);
-    if (!s && r->opt.mf6) {
-      aq_mf6_opts mo = {r->opt.mf6_xt3d};
-      s = aq_mf6_write(r->opt.outdir, &r->res.mf6, r->res.p2d.model, &mo, d);
-      if (!s) aq_run_progress(r, "wrote %s/mf6/ (run it there with mf6)", r->opt.outdir);
-    }
-    if (s) goto done;
-  }
-  if (r->opt.msh && (s = write_msh(r, d))) goto done;
+  if (!s && r->res.p3d.mesh) s = write_3d(r, dir, d);
+  if (!s && r->opt.msh) s = write_msh(r, dir, d);
   r->res.t_write = now() - t0;
-  s = aq_report_write(&r->res, prep, d);
-  if (s) goto done;
-  aq_run_progress(r, "wrote %s", prep);
-done:
+  if (!s) s = aq_report_write(&r->res, prep, d);
+  if (!s) aq_run_progress(r, "wrote %s/report.json", r->opt.outdir);
+  if (s) name_final_file(r, &o, d);
   free(p2d);
   free(psvg);
   free(prep);
-  return s;
+  if (s) {
+    aq_outdir_free(&o);
+    return s;
+  }
+  return aq_outdir_commit(&o, d);
 }
 
 /* Rivers (aq_pipeline2d_rivers), with progress lines. */
@@ -195,7 +190,9 @@ static aq_status run_3d(aq_run *r, aq_diag *d) {
 }
 
 aq_status aq_run_all(aq_run *r, aq_diag *d) {
-  aq_status s = aq_model_read(r->opt.model_path, &r->res.source, d);
+  /* a folder the run may not replace is refused before the meshing */
+  aq_status s = aq_outdir_check(r->opt.outdir, d);
+  if (!s) s = aq_model_read(r->opt.model_path, &r->res.source, d);
   if (!s && r->opt.mf6) s = aq_mf6_check_model(r->res.source, d);
   if (s) return s;
   const aq_model *src = r->res.source;

@@ -203,15 +203,24 @@ aq_status write_grid(const char *path, const std::string &tmp, const aq_vtk_grid
   w->SetBlockSize(1 << 20);
   if (compress == AQ_VTK_ZLIB) w->SetCompressionLevel(1);
 
+  errno = 0;
   int ok = w->Write();
+  int err = errno; /* the failing write's reason, if it was the last call */
   unsigned long code = w->GetErrorCode();
   if (ok && code == vtkErrorCode::NoError && !obs->failed) return AQ_OK;
-  aq_status s = (code == vtkErrorCode::OutOfDiskSpaceError ||
-                 code == vtkErrorCode::CannotOpenFileError)
-                    ? AQ_ERR_IO
-                    : AQ_ERR_EXTERNAL;
-  std::string why = obs->failed ? one_line(obs->msg)
-                                : std::string(vtkErrorCode::GetStringFromErrorCode(code));
+  /* VTK reports a failed stream write as OutOfDiskSpaceError or as the
+   * system's errno: name the reason like every other writer (aq_atomic.c) */
+  if (code == vtkErrorCode::OutOfDiskSpaceError || code == ENOSPC || code == EDQUOT) {
+    if (code == ENOSPC || code == EDQUOT) err = (int)code;
+    int why = (err == ENOSPC || err == EDQUOT || err == EIO || err == EFBIG) ? err : ENOSPC;
+    return aq_diag_set(d, AQ_ERR_IO, path, 0, "cannot write: %s", std::strerror(why));
+  }
+  aq_status s = code == vtkErrorCode::CannotOpenFileError ? AQ_ERR_IO : AQ_ERR_EXTERNAL;
+  /* the executive's "returned failure for request: vtkInformation ..." is a
+   * dump of pipeline state, not a reason: the error code says more */
+  bool dump = obs->failed && obs->msg.find("returned failure for request") != std::string::npos;
+  std::string why = obs->failed && !dump ? one_line(obs->msg)
+                                         : std::string(vtkErrorCode::GetStringFromErrorCode(code));
   return aq_diag_set(d, s, path, 0, "VTK could not write the file: %s", why.c_str());
 }
 
