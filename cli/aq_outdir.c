@@ -27,6 +27,15 @@ static int is_aqmesh_name(const char *n) {
 }
 
 aq_status aq_outdir_check(const char *final, aq_diag *d) {
+  size_t n = strlen(final);
+  while (n > 1 && final[n - 1] == '/') n--;
+  const char *base = final + n;
+  while (base > final && base[-1] != '/') base--;
+  size_t nb = (size_t)(final + n - base);
+  if (n == 0 || (nb == 1 && base[0] == '.') || (nb == 2 && !strncmp(base, "..", 2)) ||
+      (n == 1 && final[0] == '/'))
+    return aq_diag_set(d, AQ_ERR_ARG, final, 0, "the output folder needs a name of its own "
+                       "(a run replaces the whole folder)");
   struct stat st;
   if (stat(final, &st) != 0) {
     if (errno == ENOENT) return AQ_OK;
@@ -81,6 +90,21 @@ static char *prefix(const char *final, const char *kind, pid_t pid) {
 /* Remove every entry final.KIND-PID-* of the given pid (0: of dead pids);
  * with put_back, the first one is renamed to final instead when final is
  * missing (the fallback swap was stopped between its renames). */
+/* Whether process pid is gone: no such process, or one that has exited and
+ * waits to be reaped (a zombie, on Linux). */
+static int process_gone(long pid) {
+  if (kill((pid_t)pid, 0) != 0 && errno == ESRCH) return 1;
+  char path[64], buf[256];
+  snprintf(path, sizeof path, "/proc/%ld/stat", pid);
+  FILE *f = fopen(path, "r");
+  if (!f) return 0;
+  size_t n = fread(buf, 1, sizeof buf - 1, f);
+  fclose(f);
+  buf[n] = '\0';
+  const char *paren = strrchr(buf, ')'); /* "PID (COMM) STATE ..." */
+  return paren && paren[1] == ' ' && (paren[2] == 'Z' || paren[2] == 'X');
+}
+
 static void remove_kind(const char *final, const char *kind, pid_t pid, int put_back) {
   char *dir = strdup(final);
   if (!dir) return;
@@ -99,7 +123,7 @@ static void remove_kind(const char *final, const char *kind, pid_t pid, int put_
     char *end;
     long p = strtol(n + nbase + 2 + nkind, &end, 10);
     if (*end != '-' || p <= 0) continue;
-    if (pid ? p != (long)pid : (kill((pid_t)p, 0) == 0 || errno != ESRCH)) continue;
+    if (pid ? p != (long)pid : !process_gone(p)) continue;
     size_t len = strlen(parent) + strlen(n) + 2;
     char *path = malloc(len);
     if (!path) break;
@@ -120,12 +144,6 @@ aq_status aq_outdir_begin(aq_outdir *o, const char *final, aq_diag *d) {
   memset(o, 0, sizeof *o);
   size_t n = strlen(final);
   while (n > 1 && final[n - 1] == '/') n--;
-  const char *base = final + n;
-  while (base > final && base[-1] != '/') base--;
-  if (n == 0 || (final + n - base == 1 && base[0] == '.') ||
-      (final + n - base == 2 && !strncmp(base, "..", 2)) || (n == 1 && final[0] == '/'))
-    return aq_diag_set(d, AQ_ERR_ARG, final, 0, "the output folder needs a name of its own "
-                       "(a run replaces the whole folder)");
   aq_status s = aq_outdir_check(final, d);
   if (s) return s;
   o->final = malloc(n + 1);

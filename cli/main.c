@@ -4,10 +4,18 @@
  *          [--check-volume] [--no-feature-size] [--msh | --msh-ascii] [--mf6] [--quiet]
  *
  * Without MODEL the bundled example (examples/basin.aqm) is meshed. */
+#include <errno.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
+#include <unistd.h>
 
+#include "aq_outdir.h"
 #include "aq_run.h"
 
 #ifndef AQ_EXAMPLES_DIR
@@ -52,6 +60,85 @@ static int bad_arg(const char *fmt, const char *arg) {
   fprintf(stderr, fmt, arg);
   fprintf(stderr, "\n(try 'aqmesh --help')\n");
   return 2;
+}
+
+/* Mesh and write; the exit status (0 done, 1 failed). */
+static int run_and_report(aq_run *run) {
+  aq_diag d;
+  aq_diag_clear(&d);
+  aq_status s = aq_run_all(run, &d);
+  if (s != AQ_OK) {
+    char buf[2048];
+    if (d.status == AQ_OK) d.status = s;
+    /* meshing errors carry no file of their own: name the model */
+    if (!d.file[0] && run->res.source && run->res.source->path)
+      snprintf(d.file, sizeof d.file, "%s", run->res.source->path);
+    aq_diag_format(&d, buf, sizeof buf);
+    fprintf(stderr, "%s\n", buf);
+    aq_run_free(run);
+    return 1;
+  }
+  aq_run_progress(run, "done: results in %s/", run->opt.outdir);
+  aq_run_free(run);
+  return 0;
+}
+
+/* SIGINT/SIGTERM: the run works in a child process and the program waits
+ * for it.  On a signal it stops the child and removes the child's staging
+ * folder (aq_outdir.h), so an interrupted run leaves the output folder as
+ * it was; the library itself keeps no state a handler could clean up. */
+static volatile sig_atomic_t got_signal;
+static void on_signal(int sig) { got_signal = sig; }
+
+static int run_supervised(aq_run *run) {
+  sigset_t stop, old;
+  sigemptyset(&stop);
+  sigaddset(&stop, SIGINT);
+  sigaddset(&stop, SIGTERM);
+  sigprocmask(SIG_BLOCK, &stop, &old); /* no signal lost between fork and handlers */
+  fflush(NULL);
+  pid_t parent = getpid(), child = fork();
+  if (child <= 0) { /* the child, or no child possible: run here */
+#ifdef __linux__
+    /* SIGKILL of the program stops the run too (its staging folder is
+     * removed by the next run into the same folder) */
+    if (child == 0 && (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent)) _exit(1);
+#endif
+    sigprocmask(SIG_SETMASK, &old, NULL);
+    int rc = run_and_report(run);
+    if (child == 0) {
+      fflush(NULL);
+      _exit(rc);
+    }
+    return rc;
+  }
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal; /* no SA_RESTART: the signal interrupts waitpid */
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  sigprocmask(SIG_SETMASK, &old, NULL);
+  int st = 0, killed = 0;
+  while (waitpid(child, &st, 0) < 0) {
+    if (errno != EINTR) return 1;
+    if (got_signal && !killed) {
+      kill(child, SIGKILL);
+      killed = 1;
+    }
+  }
+  if (WIFEXITED(st) && !killed) return WEXITSTATUS(st);
+  aq_outdir_remove_stale(run->opt.outdir, child);
+  if (!got_signal) { /* the run crashed: report it, leave no core of this process */
+    int sig = WIFSIGNALED(st) ? WTERMSIG(st) : 0;
+    fprintf(stderr, "aqmesh: the run died of signal %d (%s); %s holds no partial output\n", sig,
+            strsignal(sig), run->opt.outdir);
+    return 128 + sig;
+  }
+  fprintf(stderr, "aqmesh: stopped by signal %d (%s); %s holds no partial output\n",
+          (int)got_signal, strsignal(got_signal), run->opt.outdir);
+  signal(got_signal, SIG_DFL); /* die of the signal, so the caller sees why */
+  raise(got_signal);
+  return 128 + got_signal;
 }
 
 int main(int argc, char **argv) {
@@ -102,22 +189,5 @@ int main(int argc, char **argv) {
     o->model_path = a;
   }
   if (!o->model_path) o->model_path = AQ_DEFAULT_MODEL;
-
-  aq_diag d;
-  aq_diag_clear(&d);
-  aq_status s = aq_run_all(&run, &d);
-  if (s != AQ_OK) {
-    char buf[2048];
-    if (d.status == AQ_OK) d.status = s;
-    /* meshing errors carry no file of their own: name the model */
-    if (!d.file[0] && run.res.source && run.res.source->path)
-      snprintf(d.file, sizeof d.file, "%s", run.res.source->path);
-    aq_diag_format(&d, buf, sizeof buf);
-    fprintf(stderr, "%s\n", buf);
-    aq_run_free(&run);
-    return 1;
-  }
-  aq_run_progress(&run, "done: results in %s/", o->outdir);
-  aq_run_free(&run);
-  return 0;
+  return run_supervised(&run);
 }
