@@ -7,9 +7,13 @@ project(aqmesh VERSION 0.1.0 LANGUAGES C CXX)
 #   AQ_WITH_VTK    ON / OFF / AUTO: VTK XML writer and reader (io/)
 #   AQ_WITH_TETGEN ON / OFF / AUTO: TetGen volume check (extrude/)
 #   AQ_WITH_GDAL   ON / OFF / AUTO: raster surfaces through GDAL (layers/)
+#   AQ_SANITIZE    build everything with -fsanitize=address,undefined
+#   AQ_FUZZ        also the libFuzzer targets of fuzz/ (clang; implies AQ_SANITIZE)
 # With a dependency off, its C entry points stay and return AQ_ERR_UNAVAILABLE.
 # ---------------------------------------------------------------------------
 option(AQ_WERROR "Treat warnings as errors" OFF)
+option(AQ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(AQ_FUZZ "Build the libFuzzer targets of fuzz/ (needs clang)" OFF)
 set(AQ_WITH_VTK AUTO CACHE STRING "Use VTK (ON/OFF/AUTO)")
 set(AQ_WITH_TETGEN AUTO CACHE STRING "Use TetGen (ON/OFF/AUTO)")
 set(AQ_WITH_GDAL AUTO CACHE STRING "Use GDAL (ON/OFF/AUTO)")
@@ -28,6 +32,19 @@ if(AQ_WERROR)
   list(APPEND AQ_WARN -Werror)
 endif()
 set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG")
+# Sanitizers apply to every target; the fuzzers add libFuzzer's coverage
+# instrumentation (fuzzer-no-link) to the libraries they exercise.
+if(AQ_SANITIZE OR AQ_FUZZ)
+  set(_aq_san -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  if(AQ_FUZZ)
+    if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+      message(FATAL_ERROR "AQ_FUZZ needs clang: cmake -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+    endif()
+    list(APPEND _aq_san -fsanitize=fuzzer-no-link)
+  endif()
+  add_compile_options(${_aq_san})
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Helper: one library target per module, sources found in its folder.
 function(aq_module name dir)
@@ -75,8 +92,13 @@ message(STATUS "aqmesh: VTK=${AQ_WITH_VTK_FOUND} TetGen=${AQ_WITH_TETGEN_FOUND} 
 # --- modules ------------------------------------------------------------------
 # The predicates must never be compiled with fast-math or FP contraction:
 # their error bounds assume every operation is rounded once.
+# (clang has no -fexcess-precision; it never keeps excess precision on SSE)
+set(_aq_pred_opts -ffp-contract=off -fno-fast-math)
+if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+  list(APPEND _aq_pred_opts -fexcess-precision=standard)
+endif()
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src2d/core/aq_predicates.c
-  PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-fast-math;-fexcess-precision=standard")
+  PROPERTIES COMPILE_OPTIONS "${_aq_pred_opts}")
 
 # src2d/: one folder per stage, from the core up (each uses only those
 # before it): core (status, types, predicates, B-splines), model (the
@@ -177,6 +199,11 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/aqmeshConfig.cmake
 
 # --- benchmarks (bench/run.sh prints the tables) -------------------------------
 add_subdirectory(bench)
+
+# --- fuzzers (fuzz/README.md) ---------------------------------------------------
+if(AQ_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # --- tests ----------------------------------------------------------------------
 include(CTest)

@@ -10,14 +10,15 @@
 #             "No space left on device" with the file, nothing left behind
 set -u
 aq=$1 grid=$2 work=$3 case=$4
+examples=$(cd "$(dirname "$grid")/../examples" && pwd)
 fail() { echo "FAIL: $*"; exit 1; }
 rm -rf "$work" && mkdir -p "$work" || exit 1
 cd "$work" || exit 1
 
-# a model whose writing takes a few seconds: a 246k-quad grid, 8 sublayers
+# a model whose writing takes a second or more: 110k quads, 450k hexahedra
 big_model() {
-  python3 "$grid" 8 1000 2 big >/dev/null || fail "grid_model.py"
-  printf 'surface top constant 100\nsurface base constant 0\nlayer aq top base sublayers 8 material 10\n' >> big.aqm
+  python3 "$grid" 8 1000 3 big >/dev/null || fail "grid_model.py"
+  printf 'surface top constant 100\nsurface base constant 0\nlayer aq top base sublayers 4 material 10\n' >> big.aqm
 }
 # sums of every file under $1 but report.json (it holds timings)
 sums() { (cd "$1" && find . -type f ! -name report.json | sort | xargs md5sum); }
@@ -25,11 +26,12 @@ no_temporaries() {
   local left; left=$(find . -name '*.tmp-*' -o -name '*.old-*')
   [ -z "$left" ] || fail "temporaries left: $left"
 }
-# start a run into out, wait until it has written mesh2d.vtu, send signal $1
+# start a run into out, wait until it has written mesh2d.svg (it writes
+# mesh3d.vtu then), send signal $1
 stop_while_writing() {
   "$aq" big.aqm -o out >log 2>&1 &
   local pid=$! i=0
-  until grep -q 'wrote out/mesh2d.vtu' log; do
+  until grep -q 'wrote out/mesh2d.svg' log; do
     sleep 0.02; i=$((i + 1))
     [ $i -lt 3000 ] || fail "the run never wrote mesh2d.vtu: $(cat log)"
     kill -0 $pid 2>/dev/null || fail "the run ended before it was stopped: $(cat log)"
@@ -42,16 +44,19 @@ stop_while_writing() {
 case $case in
 term|int)
   big_model
-  "$aq" big.aqm -o out --elements tri -q || fail "first run"
-  "$aq" big.aqm -o new -q || fail "reference run"
-  sums out > old.sums; sums new > new.sums
-  cmp -s old.sums new.sums && fail "the two runs wrote the same files"
+  # the earlier run: another model, so the two sets differ in every file
+  "$aq" "$examples/two_domains.aqm" -o out -q || fail "first run"
+  sums out > old.sums
   sig=TERM; [ "$case" = int ] && sig=INT
   rc=$(stop_while_writing $sig)
   sums out > now.sums
   if cmp -s now.sums old.sums; then echo "old set, whole"
-  elif cmp -s now.sums new.sums; then echo "new set, whole"
-  else diff old.sums now.sums; fail "out holds a mix of two runs"; fi
+  else # the signal came after the swap: then it must be the new set, whole
+    "$aq" big.aqm -o new -q || fail "reference run"
+    sums new > new.sums
+    cmp -s now.sums new.sums || { diff old.sums now.sums; fail "out holds a mix of two runs"; }
+    echo "new set, whole"
+  fi
   python3 -c "import json,sys; json.load(open('out/report.json'))" || fail "report.json"
   no_temporaries
   [ "$rc" -ne 0 ] || fail "the stopped run exited 0: $(cat log)"
@@ -67,7 +72,7 @@ kill)
     st=$(sed 's/.*) \(.\).*/\1/' /proc/$child/stat 2>/dev/null) || break
     [ "$st" = Z ] && break; sleep 0.1
   done
-  "$aq" "$(dirname "$grid")/../examples/two_domains.aqm" -o out -q || fail "next run"
+  "$aq" "$examples/two_domains.aqm" -o out -q || fail "next run"
   no_temporaries
   [ -f out/report.json ] || fail "next run wrote no report.json" ;;
 dirfile)
