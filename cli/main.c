@@ -106,10 +106,7 @@ static int run_supervised(aq_run *run) {
 #endif
     sigprocmask(SIG_SETMASK, &old, NULL);
     int rc = run_and_report(run);
-    if (child == 0) {
-      fflush(NULL);
-      _exit(rc);
-    }
+    if (child == 0) exit(rc); /* exit, not _exit: LeakSanitizer checks the run at exit */
     return rc;
   }
   struct sigaction sa;

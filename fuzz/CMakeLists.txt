@@ -1,4 +1,6 @@
-# libFuzzer targets (fuzz/README.md): cmake -DAQ_FUZZ=ON with clang.
+# libFuzzer targets (fuzz/README.md).  With AQ_FUZZ=ON (clang) they are
+# built as fuzzers; tests/CMakeLists.txt builds them in every build with
+# replay_main.c instead, to run the corpus once as a quick test.
 foreach(_t fuzz_model fuzz_pipeline2d)
   add_executable(${_t} ${_t}.c)
   target_compile_options(${_t} PRIVATE ${AQ_WARN})

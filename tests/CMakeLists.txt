@@ -59,6 +59,18 @@ add_test(NAME layering COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR})
 set_tests_properties(layering PROPERTIES LABELS quick)
 
+# The fuzz targets (fuzz/) replayed once on their committed corpus, which
+# holds every reproducer the fuzzers found: a plain main instead of
+# libFuzzer, so every build runs them (the sanitizer build finds the bugs).
+if(NOT AQ_FUZZ)
+  foreach(_t model pipeline2d)
+    add_executable(replay_${_t} ${PROJECT_SOURCE_DIR}/fuzz/fuzz_${_t}.c ${PROJECT_SOURCE_DIR}/fuzz/replay_main.c)
+    target_compile_options(replay_${_t} PRIVATE ${AQ_WARN})
+    target_link_libraries(replay_${_t} PRIVATE aq_src2d)
+    add_test(NAME fuzz_replay_${_t} COMMAND replay_${_t} ${PROJECT_SOURCE_DIR}/fuzz/corpus/${_t})
+  endforeach()
+endif()
+
 # Every test without a label is "quick"; "sweep" marks the wide random
 # sweeps.  A test's switches are command-line arguments (test_river --svg
 # DIR, test_metamorphic --polar N).
