@@ -19,26 +19,35 @@ const char *aq_mf6_length_units(const aq_model *m) {
   return "METERS";
 }
 
-/* One file of the folder: opened in the temporary folder, checked at close. */
+/* One file of the folder: opened in the temporary folder, checked at close;
+ * messages name it as it will be, DIR/mf6/NAME. */
 typedef struct mf6_file {
   FILE *f;
   char path[4096];
+  char shown[4096];
 } mf6_file;
 
 static aq_status file_open(mf6_file *o, const char *tmpdir, const char *name, aq_diag *d) {
   int k = snprintf(o->path, sizeof o->path, "%s/%s", tmpdir, name);
   if (k < 0 || (size_t)k >= sizeof o->path)
     return aq_diag_set(d, AQ_ERR_IO, tmpdir, 0, "output path too long");
+  const char *tmp = strstr(o->path, "/mf6.tmp-");
+  int n = tmp ? (int)(tmp - o->path) : 0;
+  snprintf(o->shown, sizeof o->shown, tmp ? "%.*s/mf6/%s" : "%.*s%s", n, o->path, tmp ? name : o->path);
   o->f = fopen(o->path, "w");
-  if (!o->f) return aq_diag_set(d, AQ_ERR_IO, o->path, 0, "cannot create: %s", strerror(errno));
+  if (!o->f) return aq_diag_set(d, AQ_ERR_IO, o->shown, 0, "cannot create: %s", strerror(errno));
   return AQ_OK;
 }
 
 static aq_status file_close(mf6_file *o, aq_diag *d) {
-  int bad = ferror(o->f);
-  if (fclose(o->f) != 0) bad = 1;
+  int bad = ferror(o->f), err = errno;
+  if (fclose(o->f) != 0 && !bad) {
+    bad = 1;
+    err = errno;
+  }
   o->f = NULL;
-  return bad ? aq_diag_set(d, AQ_ERR_IO, o->path, 0, "write error") : AQ_OK;
+  return bad ? aq_diag_set(d, AQ_ERR_IO, o->shown, 0, "cannot write: %s", strerror(err ? err : EIO))
+             : AQ_OK;
 }
 
 /* A readarray block: n values of v (layer-major), `per` to an INTERNAL record. */

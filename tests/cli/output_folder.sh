@@ -92,9 +92,14 @@ foreign)
 full)
   [ "$(id -u)" = 0 ] || { echo "not root: no tmpfs, skipped"; exit 77; }
   mkdir disk
-  for size in 60k 300k; do # the first fills up in mesh2d.vtu (VTK), the second later
+  models=$(cd "$examples/../tests/data/models" && pwd)
+  # 60k fills up in mesh2d.vtu (VTK's writer), 300k in a JSON file, 40k
+  # with --mf6 --msh in a MODFLOW file or a .msh
+  for run in "60k $examples/basin.aqm" "300k $examples/basin.aqm" \
+             "40k $models/mf6_linear.aqm --mf6 --msh"; do
+    set -- $run; size=$1; shift
     mount -t tmpfs -o size=$size tmpfs disk 2>/dev/null || { echo "cannot mount tmpfs, skipped"; exit 77; }
-    "$aq" -o disk/out -q 2>log; rc=$?
+    "$aq" "$@" -o disk/out -q 2>log; rc=$?
     left=$(ls -A disk); umount disk
     [ $rc -eq 1 ] || fail "exit $rc on a full disk: $(cat log)"
     grep -q "^disk/out/[^ ]*: error: cannot write: No space left on device$" log || fail "message: $(cat log)"
