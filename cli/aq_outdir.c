@@ -26,6 +26,44 @@ static int is_aqmesh_name(const char *n) {
   return strstr(n, ".tmp-") != NULL || !strncmp(n, "mf6.old-", 8);
 }
 
+/* Visit the entries of folder final that aqmesh did not write.  Files and
+ * symbolic links are the user's and move into the new folder with the run
+ * (carried into stage by a hard link or a copy of the link, so a run
+ * stopped before the swap leaves them where they were); with stage NULL
+ * they are only checked.  A foreign folder is refused: it is no place for
+ * a run that replaces the folder whole. */
+static aq_status for_each_foreign(const char *final, const char *stage, aq_diag *d) {
+  DIR *dh = opendir(final);
+  if (!dh) return aq_diag_set(d, AQ_ERR_IO, final, 0, "cannot read the output folder: %s", strerror(errno));
+  struct dirent *de;
+  aq_status s = AQ_OK;
+  char from[4096], to[4096], target[4096];
+  while (!s && (de = readdir(dh))) {
+    const char *n = de->d_name;
+    if (!strcmp(n, ".") || !strcmp(n, "..") || is_aqmesh_name(n)) continue;
+    struct stat st;
+    int k = snprintf(from, sizeof from, "%s/%s", final, n);
+    if (k < 0 || (size_t)k >= sizeof from || lstat(from, &st) != 0) continue;
+    if (!S_ISREG(st.st_mode) && !S_ISLNK(st.st_mode)) {
+      s = aq_diag_set(d, AQ_ERR_ARG, final, 0,
+                      "the output folder holds the folder '%s', which aqmesh did not write; a run "
+                      "replaces the whole folder, so give a new one with -o", n);
+      break;
+    }
+    if (!stage) continue;
+    k = snprintf(to, sizeof to, "%s/%s", stage, n);
+    if (k < 0 || (size_t)k >= sizeof to) continue;
+    ssize_t len = S_ISLNK(st.st_mode) ? readlink(from, target, sizeof target - 1) : 0;
+    if (len >= 0) target[len] = '\0';
+    int r = S_ISLNK(st.st_mode) ? (len < 0 ? -1 : symlink(target, to)) : link(from, to);
+    if (r != 0)
+      s = aq_diag_set(d, AQ_ERR_IO, from, 0, "cannot keep this file in the new output folder: %s",
+                      strerror(errno));
+  }
+  closedir(dh);
+  return s;
+}
+
 aq_status aq_outdir_check(const char *final, aq_diag *d) {
   size_t n = strlen(final);
   while (n > 1 && final[n - 1] == '/') n--;
@@ -42,17 +80,7 @@ aq_status aq_outdir_check(const char *final, aq_diag *d) {
     return aq_diag_set(d, AQ_ERR_IO, final, 0, "cannot use the output folder: %s", strerror(errno));
   }
   if (!S_ISDIR(st.st_mode)) return aq_diag_set(d, AQ_ERR_IO, final, 0, "output path exists and is not a folder");
-  DIR *dh = opendir(final);
-  if (!dh) return aq_diag_set(d, AQ_ERR_IO, final, 0, "cannot read the output folder: %s", strerror(errno));
-  struct dirent *de;
-  aq_status s = AQ_OK;
-  while (!s && (de = readdir(dh)))
-    if (strcmp(de->d_name, ".") && strcmp(de->d_name, "..") && !is_aqmesh_name(de->d_name))
-      s = aq_diag_set(d, AQ_ERR_ARG, final, 0,
-                      "the output folder holds '%s', which aqmesh did not write; a run replaces "
-                      "the whole folder, so give a new or empty one with -o", de->d_name);
-  closedir(dh);
-  return s;
+  return for_each_foreign(final, NULL, d);
 }
 
 static int remove_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw) {
@@ -214,6 +242,11 @@ aq_status aq_outdir_commit(aq_outdir *o, aq_diag *d) {
       o->stage = NULL;
     }
   } else {
+    aq_status s = for_each_foreign(o->final, o->stage, d);
+    if (s) {
+      aq_outdir_free(o);
+      return s;
+    }
     r = renameat2(AT_FDCWD, o->stage, AT_FDCWD, o->final, RENAME_EXCHANGE);
     if (r != 0 && (errno == EINVAL || errno == ENOSYS)) {
       r = swap_by_two_renames(o);

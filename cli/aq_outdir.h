@@ -8,9 +8,10 @@
  * process is gone (killed with SIGKILL) are removed by the next run into
  * the same FINAL.
  *
- * Because FINAL is replaced as a whole, it must be absent, empty or hold
- * only what aqmesh writes; anything else is refused (so `-o ~` cannot
- * throw a home folder away). */
+ * FINAL is replaced as a whole: the files and symbolic links in it that
+ * aqmesh did not write (a user's notes, a script) are carried into the new
+ * folder by hard links just before the swap; a folder in it that aqmesh
+ * did not write is refused (so `-o ~` cannot throw a home folder away). */
 #ifndef AQ_OUTDIR_H
 #define AQ_OUTDIR_H
 
@@ -24,7 +25,8 @@ typedef struct aq_outdir {
 } aq_outdir;
 
 /* Check that final can be replaced by a run's outputs: absent, or a folder
- * holding only aqmesh's files.  AQ_ERR_IO / AQ_ERR_ARG naming the path. */
+ * holding no folder aqmesh did not write, and not "." or "..".
+ * AQ_ERR_IO / AQ_ERR_ARG naming the path. */
 aq_status aq_outdir_check(const char *final, aq_diag *d);
 
 /* aq_outdir_check, create final's parent folders, remove stale staging
@@ -32,7 +34,8 @@ aq_status aq_outdir_check(const char *final, aq_diag *d);
  * nothing (aq_outdir_free is still allowed). */
 aq_status aq_outdir_begin(aq_outdir *o, const char *final, aq_diag *d);
 
-/* Put the staging folder in place of final and remove the old contents.
+/* Carry final's foreign files into the staging folder, put it in place of
+ * final and remove the old contents.
  * On failure final is as it was and the staging folder is removed. */
 aq_status aq_outdir_commit(aq_outdir *o, aq_diag *d);
 

@@ -33,7 +33,7 @@ static void usage(FILE *f) {
           "\n"
           "options:\n"
           "  -o, --output DIR        output folder, replaced whole by the run's files\n"
-          "                          (created if missing; refused if it holds other files)\n"
+          "                          (created if missing; your own files in it are kept)\n"
           "  --elements quad|tri     final 2D elements (overrides `option elements`)\n"
           "  --compress lz4|zlib|none  compression of every .vtu (default lz4; zlib for meshio)\n"
           "  --msh                   also write DIR/mesh2d.msh and DIR/mesh3d.msh (gmsh 4.1,\n"

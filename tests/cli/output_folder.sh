@@ -5,7 +5,8 @@
 #             the earlier run's complete set or the new one, no temporaries
 #   kill      SIGKILL leaves a staging folder; the next run removes it
 #   dirfile   a folder where a file should go is replaced with the file
-#   foreign   a folder holding a file aqmesh did not write is refused, kept
+#   foreign   the user's files in the folder are kept, aqmesh's earlier ones
+#             go; a foreign folder in it, or "-o .", is refused
 #   full      a full disk (a small tmpfs, root only; else skipped, 77):
 #             "No space left on device" with the file, nothing left behind
 set -u
@@ -82,13 +83,18 @@ dirfile)
   no_temporaries ;;
 foreign)
   "$aq" -o out -q || fail "first run"
-  echo mine > out/notes.txt
-  "$aq" -o out -q 2>log && fail "a folder with notes.txt was replaced"
-  grep -q "notes.txt" log || fail "message: $(cat log)"
-  [ -f out/notes.txt ] && [ -f out/mesh2d.vtu ] || fail "folder changed"
-  rm out/notes.txt
+  echo mine > out/notes.txt; ln -s notes.txt out/link
+  "$aq" "$examples/two_domains.aqm" -o out -q || fail "run into a folder with the user's files"
+  [ "$(cat out/notes.txt)" = mine ] && [ -L out/link ] || fail "the user's files were not kept"
+  [ -f out/rivers.json ] && fail "rivers.json of the earlier run (with rivers) is still there"
+  mkdir out/results
+  "$aq" -o out -q 2>log && fail "a folder with a foreign folder was replaced"
+  grep -q "the folder 'results'" log || fail "message: $(cat log)"
+  [ -d out/results ] && [ -f out/notes.txt ] || fail "folder changed"
+  rmdir out/results
   (cd out && "$aq" -o . -q 2>../log2) && fail "-o . accepted"
-  grep -q "needs a name of its own" log2 || fail "message for '.': $(cat log2)" ;;
+  grep -q "needs a name of its own" log2 || fail "message for '.': $(cat log2)"
+  no_temporaries ;;
 full)
   [ "$(id -u)" = 0 ] || { echo "not root: no tmpfs, skipped"; exit 77; }
   mkdir disk
