@@ -17,5 +17,8 @@ echo "== aqmesh: running the quick tests under the sanitizers"
 export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 cd "$build"
-ctest --output-on-failure -j2 -L quick
+# (cli_install_consumer builds an outside program with the default compiler
+# and no sanitizer runtime against the installed, instrumented libraries:
+# it tests the package, which the normal build already does)
+ctest --output-on-failure -j2 -L quick -E '^cli_install_consumer$'
 echo "== aqmesh: quick tests clean under ASan+UBSan"
