@@ -236,7 +236,8 @@ static aq_status report_parse_error(const aq_river_text_in *ti, const tbuf *t, a
   return aq_diag_set(d, s, m->path, ol, "after applying river widths: %s", pd->msg);
 }
 
-/* The parsed model's lines become original lines; surface paths as given. */
+/* The parsed model's lines become original lines, its name the original
+ * file's; surface paths as given. */
 static aq_status restore_origin(aq_model *tm, const aq_model *m, const tbuf *t) {
   int32_t *arrs[] = {tm->point_line, tm->curve_line, tm->domain_line, tm->loop_line,
                      tm->river_line, tm->well_line, tm->surface_line, tm->layer_line,
@@ -254,6 +255,12 @@ static aq_status restore_origin(aq_model *tm, const aq_model *m, const tbuf *t) 
       free(tm->surface_path[i]);
       tm->surface_path[i] = p;
     }
+  if (m->path) {
+    char *p = strdup(m->path);
+    if (!p) return AQ_ERR_NOMEM;
+    free(tm->path);
+    tm->path = p;
+  }
   return AQ_OK;
 }
 
@@ -275,7 +282,10 @@ aq_status aq_river_text_model_(const aq_river_text_in *ti, aq_model **out, aq_di
   } else {
     aq_diag pd;
     aq_diag_clear(&pd);
-    s = aq_model_parse(t.s, m->path, &tm, &pd);
+    /* Parsed without a file name: the raster paths in the text are already
+     * resolved against the model's folder, and a name with a folder would
+     * resolve them a second time. report_parse_error() names the file. */
+    s = aq_model_parse(t.s, NULL, &tm, &pd);
     if (s) {
       s = report_parse_error(ti, &t, s, &pd, d);
       tm = NULL;
