@@ -3,7 +3,8 @@
  * hierarchy of edge boxes), loop orientation, holes inside their outer loop,
  * interface directions, domain areas, domain overlaps and wells (ray
  * casting through the same hierarchy).  Every sign decision uses the exact
- * orientation predicate; curved edges are checked as straight chords.
+ * orientation predicate; curved edges are checked as straight chords,
+ * except for wells, which are placed against the arcs (aq_model_arcs.c).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -308,6 +309,20 @@ static aq_status check_crossings(geom *g) {
 /* ---------------------------------------------------------------------- */
 /* ray casting: parity of every loop and domain around a point             */
 
+static void toggle_loops(geom *g, int32_t ed);
+
+/* Domain parities from the loop parities of the last query. */
+static void domain_parity(geom *g) {
+  for (int32_t k = 0; k < g->ndt; k++) g->dtouched[g->dtouch[k]] = 0, g->dpar[g->dtouch[k]] = 0;
+  g->ndt = 0;
+  for (int32_t k = 0; k < g->nlt; k++) {
+    int32_t l = g->ltouch[k], dm = g->e.loop_domain[l];
+    if (!g->lpar[l]) continue;
+    if (!g->dtouched[dm]) g->dtouched[dm] = 1, g->dtouch[g->ndt++] = dm;
+    g->dpar[dm] ^= 1;
+  }
+}
+
 /* Cast a ray from p towards +x; afterwards lpar/dpar hold the crossing
  * parities of the touched loops/domains and on_edge the edge p lies on
  * (-1 if none).  Edge `skip` is ignored. */
@@ -335,18 +350,18 @@ static void query(geom *g, const double *p, int32_t skip) {
       if (o == 0 && on_seg(a, b, p)) g->on_edge = ed;
       if ((a[1] > p[1]) == (b[1] > p[1])) continue;
       if ((b[1] > a[1]) ? o <= 0 : o >= 0) continue; /* p is not left of the edge */
-      for (int32_t w = g->e.use_start[ed]; w < g->e.use_start[ed + 1]; w++) {
-        int32_t l = g->e.use_loop[w];
-        if (!g->ltouched[l]) g->ltouched[l] = 1, g->ltouch[g->nlt++] = l;
-        g->lpar[l] ^= 1;
-      }
+      toggle_loops(g, ed);
     }
   }
-  for (int32_t k = 0; k < g->nlt; k++) {
-    int32_t l = g->ltouch[k], dm = g->e.loop_domain[l];
-    if (!g->lpar[l]) continue;
-    if (!g->dtouched[dm]) g->dtouched[dm] = 1, g->dtouch[g->ndt++] = dm;
-    g->dpar[dm] ^= 1;
+  domain_parity(g);
+}
+
+/* Toggle the parity of every loop using edge ed. */
+static void toggle_loops(geom *g, int32_t ed) {
+  for (int32_t w = g->e.use_start[ed]; w < g->e.use_start[ed + 1]; w++) {
+    int32_t l = g->e.use_loop[w];
+    if (!g->ltouched[l]) g->ltouched[l] = 1, g->ltouch[g->nlt++] = l;
+    g->lpar[l] ^= 1;
   }
 }
 
@@ -467,31 +482,56 @@ static aq_status check_overlaps(geom *g) {
   return AQ_OK;
 }
 
+/* The last query's parities with every curved edge counted as its arc,
+ * not its chord; on_edge becomes the edge whose arc or straight edge p
+ * lies on (a point on a chord only is not on the loop). */
+static void query_arcs(geom *g, const aq_arcs *a, const double *p) {
+  if (g->on_edge >= 0 && a->edge_arc[g->on_edge] >= 0) g->on_edge = -1;
+  for (int32_t ed = 0; ed < g->e.n && g->on_edge < 0; ed++) {
+    int f = a->edge_arc[ed] >= 0 ? aq_arcs_flip_(a, g->m, &g->e, ed, p) : 0;
+    if (f < 0) g->on_edge = ed;
+    else if (f) toggle_loops(g, ed);
+  }
+  domain_parity(g);
+}
+
+/* Well w strictly inside exactly one domain (arcs: the model's curves, or
+ * NULL without any); fills well_domain[w]. */
+static aq_status check_well(geom *g, const aq_arcs *arcs, int32_t w) {
+  aq_model *m = g->m;
+  const double *p = P(m, m->well_pt[w]);
+  int pid = (int)m->point_id[m->well_pt[w]];
+  query(g, p, -1);
+  if (arcs) query_arcs(g, arcs, p);
+  if (g->on_edge >= 0) {
+    int32_t l = g->e.use_loop[g->e.use_start[g->on_edge]];
+    return aq_diag_set(g->d, AQ_ERR_GEOMETRY, g->file, m->well_line[w],
+                       "well point %d lies on a loop (on edge %d-%d of the %s of domain '%s'); "
+                       "a well must be strictly inside a domain",
+                       pid, (int)m->point_id[g->e.a[g->on_edge]],
+                       (int)m->point_id[g->e.b[g->on_edge]], loop_kind(g, l), loop_dom(g, l));
+  }
+  int32_t found = -1, count = 0;
+  for (int32_t k = 0; k < g->ndt; k++)
+    if (g->dpar[g->dtouch[k]]) found = g->dtouch[k], count++;
+  if (count != 1)
+    return aq_diag_set(g->d, AQ_ERR_GEOMETRY, g->file, m->well_line[w],
+                       count ? "well point %d lies inside more than one domain"
+                             : "well point %d lies outside every domain",
+                       pid);
+  m->well_domain[w] = found;
+  return AQ_OK;
+}
+
 static aq_status check_wells(geom *g) {
   aq_model *m = g->m;
-  for (int32_t w = 0; w < m->nwells; w++) {
-    const double *p = P(m, m->well_pt[w]);
-    int pid = (int)m->point_id[m->well_pt[w]];
-    query(g, p, -1);
-    if (g->on_edge >= 0) {
-      int32_t l = g->e.use_loop[g->e.use_start[g->on_edge]];
-      return aq_diag_set(g->d, AQ_ERR_GEOMETRY, g->file, m->well_line[w],
-                         "well point %d lies on a loop (on edge %d-%d of the %s of domain '%s'); "
-                         "a well must be strictly inside a domain",
-                         pid, (int)m->point_id[g->e.a[g->on_edge]],
-                         (int)m->point_id[g->e.b[g->on_edge]], loop_kind(g, l), loop_dom(g, l));
-    }
-    int32_t found = -1, count = 0;
-    for (int32_t k = 0; k < g->ndt; k++)
-      if (g->dpar[g->dtouch[k]]) found = g->dtouch[k], count++;
-    if (count != 1)
-      return aq_diag_set(g->d, AQ_ERR_GEOMETRY, g->file, m->well_line[w],
-                         count ? "well point %d lies inside more than one domain"
-                               : "well point %d lies outside every domain",
-                         pid);
-    m->well_domain[w] = found;
-  }
-  return AQ_OK;
+  aq_arcs arcs;
+  memset(&arcs, 0, sizeof arcs);
+  int curved = m->nwells > 0 && m->ncurves > 0;
+  aq_status st = curved ? aq_arcs_build_(m, &g->e, &arcs) : AQ_OK;
+  for (int32_t w = 0; w < m->nwells && !st; w++) st = check_well(g, curved ? &arcs : NULL, w);
+  aq_arcs_free_(&arcs);
+  return st;
 }
 
 static void geom_free(geom *g) {

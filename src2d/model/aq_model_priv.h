@@ -116,6 +116,23 @@ aq_status aq_edges_build(const aq_model *m, aq_edges *e);
 /* Free an edge table (the struct itself is the caller's). */
 void aq_edges_free(aq_edges *e);
 
+/* --- curved loop edges as their arcs (aq_model_arcs.c) ----------------- */
+typedef struct aq_arcs {
+  int32_t n;         /* curved edges                                       */
+  int32_t *edge_arc; /* [e.n] owned: arc of each edge of the table, or -1  */
+  double *poly;      /* [8*n] owned: the span as a cubic in s on [0, 1]    */
+  double *box;       /* [4*n] owned: box of the span's control points      */
+} aq_arcs;
+
+/* The arcs of every curve edge of e (m's references resolved).  AQ_OK or
+ * AQ_ERR_NOMEM; free with aq_arcs_free_ (also after an error). */
+aq_status aq_arcs_build_(const aq_model *m, const aq_edges *e, aq_arcs *a);
+void aq_arcs_free_(aq_arcs *a);
+/* For edge ed and the ray from p towards +x: 1 if the arc and the chord
+ * cross it a different number of times modulo 2 (p lies between them),
+ * 0 if not or if ed is straight, -1 if p lies on the arc. */
+int aq_arcs_flip_(const aq_arcs *a, const aq_model *m, const aq_edges *e, int32_t ed, const double *p);
+
 /* Exact orientation of loop l: +1 counter-clockwise, -1 clockwise, 0 if
  * degenerate (all points collinear or coincident). */
 int aq_loop_orientation(const aq_model *m, int32_t l);

@@ -211,6 +211,31 @@ static void wells_are_placed_in_the_domain_around_them(void) {
   aq_model_destroy(m);
 }
 
+/* A well between a curved edge's chord and its arc is on the arc's side:
+ * in models/well_curve.aqm well 9 is north of the chord 1-5 and south of
+ * the curve; a well just outside a convex bulge's chord is inside it. */
+static void wells_are_placed_against_the_curves_not_their_chords(void) {
+  char path[1024];
+  aq_diag d;
+  aq_model *m = NULL;
+  snprintf(path, sizeof path, "%s/models/well_curve.aqm", AQ_TEST_DATA);
+  aq_status s = aq_model_read(path, &m, &d);
+  AQ_CHECK_MSG(s == AQ_OK && m, "well_curve.aqm: %d: %s", d.line, d.msg);
+  if (m) {
+    AQ_CHECK(m->nwells == 2);
+    AQ_CHECK_MSG(m->well_domain[0] == 1, "well 9 in domain %d, not 'south'", (int)m->well_domain[0]);
+    AQ_CHECK(m->well_domain[1] == 0);
+  }
+  aq_model_destroy(m);
+  const char *bulge = "aqmesh 1\npoint 1 0 0 5\npoint 2 100 0 5\npoint 3 100 100 5\n"
+                      "point 4 0 100 5\npoint 5 50 -20 5\npoint 9 25 -12 2\ncurve 1 5 2\n"
+                      "domain d material 1\nloop 1 5 2 3 4\nwell 9\n";
+  m = NULL;
+  s = aq_model_parse(bulge, "bulge", &m, &d);
+  AQ_CHECK_MSG(s == AQ_OK && m && m->well_domain[0] == 0, "bulge: %d: %s", d.line, d.msg);
+  aq_model_destroy(m);
+}
+
 static void rivers_are_read_with_name_width_points_and_options(void) {
   aq_model *m = read_good("river_interface.aqm");
   if (m) {
@@ -453,6 +478,7 @@ int main(void) {
   grid_2x2_aqm_gives_four_ccw_squares_and_its_options();
   two_holes_aqm_gives_two_cw_holes_and_min_thickness();
   wells_are_placed_in_the_domain_around_them();
+  wells_are_placed_against_the_curves_not_their_chords();
   rivers_are_read_with_name_width_points_and_options();
   a_raster_path_is_resolved_against_the_model_files_folder();
   a_missing_file_is_an_io_error_naming_it_and_leaves_no_model();

@@ -1,0 +1,12 @@
+# Valid models that once failed (issue 20): each meshes in quad and in tri
+# mode, and the report's invariants hold (tests/cli/check_report.py).
+#   well_curve: a well between a curved interface's chord and its arc
+set(_aq_regr_models well_curve)
+foreach(_m ${_aq_regr_models})
+  foreach(_e quad tri)
+    set(_o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/regr_${_m}_${_e})
+    add_test(NAME cli_regression_${_m}_${_e}
+      COMMAND sh -c "rm -rf '${_o}' && '$<TARGET_FILE:aqmesh>' '${AQ_CLI_DATA}/models/${_m}.aqm' -o '${_o}' --elements ${_e} --quiet && '${Python3_EXECUTABLE}' '${CMAKE_CURRENT_LIST_DIR}/check_report.py' '${_o}' --elements ${_e}")
+    set_tests_properties(cli_regression_${_m}_${_e} PROPERTIES LABELS quick)
+  endforeach()
+endforeach()
