@@ -1,8 +1,9 @@
 /* aq_parity.c -- parity control: every loop gets an even number of edges
  * (paper section 3.3).
  *
- * Why loops: a domain's triangle count T = 2I + B - 2 + 2H has the parity
- * of its boundary edge count B, and B is the sum over the domain's loops.
+ * Why loops: a domain's triangle count T = 2I + B - 2 + 2H - 2S (S loop
+ * points shared by two of its loops) has the parity of its boundary edge
+ * count B, and B is the sum over the domain's loops.
  * If every loop is even, every domain is even, whatever the domains share.
  *
  * The rule.  One more node on a segment adds one edge to each loop that

@@ -397,7 +397,11 @@ static int32_t loop_edges(const aq_boundary *b, int32_t l) {
   return n;
 }
 
-/* T_d = 2 I_d + B_d - 2 + 2 H_d and T_d even, for every all-triangle domain. */
+/* T_d = 2 I_d + B_d - 2 + 2 H_d - 2 S_d and T_d even, for every
+ * all-triangle domain: Euler's formula with H_d holes, I_d interior nodes
+ * and B_d boundary edges, where the B_d - S_d boundary nodes are fewer
+ * than the edges when loops touch at a vertex (S_d repeated visits: the
+ * boundary is then one closed walk through that vertex). */
 static aq_status check_parity(const aq_mesh2d *m, const aq_boundary *b, aq_diag *d) {
   int32_t nd = m->ndomains;
   int32_t *start = calloc((size_t)nd + 1, sizeof *start);
@@ -415,12 +419,14 @@ static aq_status check_parity(const aq_mesh2d *m, const aq_boundary *b, aq_diag 
   for (int32_t k = nd; k > 0; k--) start[k] = start[k - 1];
   start[0] = 0;
   for (int32_t dom = 0; dom < nd && st == AQ_OK; dom++) {
-    int32_t T = 0, Q = 0, I = 0, B = 0;
+    int32_t T = 0, Q = 0, I = 0, B = 0, V = 0;
     int32_t nl = b->domain_loop_start[dom + 1] - b->domain_loop_start[dom];
     for (int32_t l = b->domain_loop_start[dom]; l < b->domain_loop_start[dom + 1]; l++) {
       B += loop_edges(b, l);
-      for (int32_t i = b->loop_start[l]; i < b->loop_start[l + 1]; i++)
+      for (int32_t i = b->loop_start[l]; i < b->loop_start[l + 1]; i++) {
+        V += stamp[b->loop_nodes[i]] != 2 * dom;
         stamp[b->loop_nodes[i]] = 2 * dom;     /* on d's boundary */
+      }
     }
     for (int32_t i = start[dom]; i < start[dom + 1]; i++) {
       int32_t e = order[i];
@@ -435,12 +441,13 @@ static aq_status check_parity(const aq_mesh2d *m, const aq_boundary *b, aq_diag 
       }
     }
     if (Q > 0 || nl == 0) continue;            /* the relation is for triangle meshes */
-    int32_t H = nl - 1, want = 2 * I + B - 2 + 2 * H;
+    int32_t H = nl - 1, S = B - V, want = 2 * I + B - 2 + 2 * H - 2 * S;
     if (T != want)
       st = aq_diag_set(d, AQ_ERR_INTERNAL, NULL, 0,
-                       "domain %d has %d triangles, but 2I + B - 2 + 2H = %d "
-                       "(I = %d interior nodes, B = %d boundary edges, H = %d holes)",
-                       dom, T, want, I, B, H);
+                       "domain %d has %d triangles, but 2I + B - 2 + 2H - 2S = %d "
+                       "(I = %d interior nodes, B = %d boundary edges, H = %d holes, "
+                       "S = %d shared loop vertices)",
+                       dom, T, want, I, B, H, S);
     else if (T % 2 != 0)
       st = aq_diag_set(d, AQ_ERR_INTERNAL, NULL, 0,
                        "domain %d has an odd number of triangles (%d; B = %d boundary edges)",

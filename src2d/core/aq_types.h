@@ -95,7 +95,7 @@ int32_t aq_mesh2d_count_quads(const aq_mesh2d *m, int32_t domain);
 enum {
   AQ_CHECK_DELAUNAY = 1, /* triangles: constrained Delaunay away from constraints */
   AQ_CHECK_ALLQUAD = 2,  /* no triangle may be left                             */
-  AQ_CHECK_PARITY = 4    /* T = 2I + B - 2 + 2H per domain, T even              */
+  AQ_CHECK_PARITY = 4    /* T = 2I + B - 2 + 2H - 2S per domain, T even         */
 };
 
 struct aq_boundary;

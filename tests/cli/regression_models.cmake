@@ -1,7 +1,8 @@
 # Valid models that once failed (issue 20): each meshes in quad and in tri
 # mode, and the report's invariants hold (tests/cli/check_report.py).
 #   well_curve: a well between a curved interface's chord and its arc
-set(_aq_regr_models well_curve)
+#   hole_touches_outer, holes_touch: holes touching a loop at one vertex
+set(_aq_regr_models well_curve hole_touches_outer holes_touch)
 foreach(_m ${_aq_regr_models})
   foreach(_e quad tri)
     set(_o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/regr_${_m}_${_e})
