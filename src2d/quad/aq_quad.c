@@ -12,7 +12,10 @@
  *   4 phase_late: a last clean-up, node splits, collapses back to the
  *     node budget, and a smoothing around what they changed;
  *   5 phase_repair_finish: repair rounds while a quad is not convex,
- *     then the final step (swap sequences, smoothing around them);
+ *     then the final step (swap sequences, smoothing around them); a
+ *     quad still not convex then gets the untangling smoother
+ *     (aq_quad_untangle.c), after a ring split of every well left in
+ *     only two quads; neither runs on any other mesh;
  *   6 phase_check, and the figures per domain.
  */
 #include <math.h>
@@ -31,6 +34,7 @@
 #include "aq_quad_split_internal.h"
 #include "aq_quad_swapseq_internal.h"
 #include "aq_quad_tip_internal.h"
+#include "aq_quad_untangle_internal.h"
 
 aq_quad_opts aq_quad_opts_default(void) {
   aq_quad_opts o;
@@ -327,6 +331,18 @@ static aq_status repair_round(quad_run *r, int round) {
   return s;
 }
 
+/* 1 if a quad is not convex (what phase_check refuses). */
+static int any_not_convex(const aq_mesh2d *m) {
+  const double *x = m->xy;
+  for (int32_t e = 0; e < m->nelems; e++) {
+    const int32_t *q = m->conn + 4 * e;
+    if (q[3] >= 0 &&
+        aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]) <= AQ_QUAD_CONVEX_SJ)
+      return 1;
+  }
+  return 0;
+}
+
 /* Phase 5, repairs and the final step: while a quad is not convex, a
  * repair round (up to AQ_QUAD_SCHED_REPAIRS); once the mesh passes, the
  * final step, then the same check, so that a quad it leaves not convex
@@ -347,6 +363,13 @@ static aq_status phase_repair_finish(quad_run *r) {
     if (repairs >= (fin_done ? AQ_QUAD_SCHED_REPAIRS_FINAL : AQ_QUAD_SCHED_REPAIRS)) break;
     s = repair_round(r, repairs);
     repairs++;
+  }
+  int32_t nbad = 0;
+  int nwell = 0;
+  if (s == AQ_OK && any_not_convex(r->m)) {
+    s = aq_quad_ring_well_doublets(&r->q, &nwell);
+    r->q.topo.valid = 0;
+    if (s == AQ_OK) s = aq_quad_untangle(&r->q, &nbad);
   }
   return s;
 }

@@ -54,12 +54,13 @@ static double ring_quality(const double *x, const int32_t *p, double g[4][2]) {
 
 /* Ring split of the CCW quad p0..p3: the inner quad goes to slot e, the
  * first ring quad to slot f if f >= 0, node v (interior, unused once the
- * split is made) becomes the first inner node if v >= 0.  *done = 1 if
+ * split is made) becomes the first inner node if v >= 0, kept where it
+ * is if fix0 (a well).  *done = 1 if
  * made, which needs the worst scaled Jacobian of the five quads above
  * `need`.  The inner nodes start halfway to the centroid and are improved
  * by a pattern search on the worst of the five quads.  AQ_ERR_NOMEM. */
 static aq_status ring_split(aq_mesh2d *m, const int32_t p[4], int32_t e, int32_t f0,
-                            int32_t v0, double need, int *done) {
+                            int32_t v0, int fix0, double need, int *done) {
   *done = 0;
   const double *x = m->xy;
   double c[2] = {0.0, 0.0}, sp = 0.0, size = 0.0;
@@ -75,13 +76,14 @@ static aq_status ring_split(aq_mesh2d *m, const int32_t p[4], int32_t e, int32_t
     g[i][0] = c[0] + t * (x[2 * p[i]] - c[0]);
     g[i][1] = c[1] + t * (x[2 * p[i] + 1] - c[1]);
   }
+  if (fix0) memcpy(g[0], x + 2 * v0, sizeof g[0]);
   double q = ring_quality(x, p, g), h = 0.1 * size;
   static const double dir[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1},
                                    {0.7071, 0.7071}, {-0.7071, 0.7071},
                                    {0.7071, -0.7071}, {-0.7071, -0.7071}};
   for (int it = 0; it < 200 && h > 1e-4 * size; it++) {
     int better = 0;
-    for (int i = 0; i < 4; i++)
+    for (int i = fix0 ? 1 : 0; i < 4; i++)
       for (int k = 0; k < 8; k++) {
         double o0 = g[i][0], o1 = g[i][1];
         g[i][0] = o0 + h * dir[k][0];
@@ -105,13 +107,14 @@ static aq_status ring_split(aq_mesh2d *m, const int32_t p[4], int32_t e, int32_t
   int32_t gv[4];
   for (int i = 0; i < 4; i++) {
     int32_t v = (i == 0 && v0 >= 0) ? v0 : m->nnodes++;
+    gv[i] = v;
+    if (i == 0 && fix0) continue;
     m->xy[2 * v] = g[i][0];
     m->xy[2 * v + 1] = g[i][1];
     m->node_kind[v] = AQ_NODE_INTERIOR;
     m->node_seg[v] = -1;
     m->node_u[v] = 0.0;
     m->spacing[v] = sp;
-    gv[i] = v;
   }
   int32_t dom = m->elem_domain[e];
   for (int i = 0; i < 4; i++) {
@@ -131,7 +134,7 @@ static aq_status ring_split(aq_mesh2d *m, const int32_t p[4], int32_t e, int32_t
  * the merged quad has a straight boundary corner): the merged quad is
  * ring split (v reused as an inner node), or else merged anyway (v
  * removed, nodes renumbered).  cnt/e1/e2: scratch [nnodes]. */
-static aq_status ring_doublets(aq_mesh2d *m, int32_t *tpts, int *nsplit, int32_t *cnt,
+static aq_status ring_doublets(aq_mesh2d *m, int wells, int32_t *tpts, int *nsplit, int32_t *cnt,
                                int32_t *e1, int32_t *e2) {
   int32_t nn = m->nnodes, ne = m->nelems, merged = 0;
   for (int32_t v = 0; v < nn; v++) cnt[v] = 0;
@@ -144,7 +147,8 @@ static aq_status ring_doublets(aq_mesh2d *m, int32_t *tpts, int *nsplit, int32_t
       cnt[v]++;
     }
   for (int32_t v = 0; v < nn; v++) {
-    if (cnt[v] != 2 || m->node_kind[v] != AQ_NODE_INTERIOR) continue;
+    int well = v >= m->nbnodes && m->node_kind[v] == AQ_NODE_FIXED;
+    if (cnt[v] != 2 || (wells ? !well : m->node_kind[v] != AQ_NODE_INTERIOR)) continue;
     int32_t e = e1[v], f = e2[v];
     if (m->elem_domain[e] != m->elem_domain[f] || m->conn[4 * e + 3] < 0 || m->conn[4 * f + 3] < 0)
       continue;
@@ -168,11 +172,13 @@ static aq_status ring_doublets(aq_mesh2d *m, int32_t *tpts, int *nsplit, int32_t
                                               m->xy + 2 * r[3]));
     double need = fmax(old, AQ_QUAD_RING_DOUBLET_NEED);
     int done = 0;
-    aq_status s = ring_split(m, p, e, f, v, need, &done);
+    aq_status s = ring_split(m, p, e, f, v, wells, need, &done);
     if (s != AQ_OK) return s;
     if (done) {
       (*nsplit)++;
       if (tpts) tpts[m->elem_domain[e]] += 3;
+    } else if (wells) {
+      continue; /* a well stays: the untangling smoother gets the two quads */
     } else {
       /* no ring: plain merge (a doublet of a chain merges next; the
        * clean-up and smoothing repair the rest) */
@@ -208,7 +214,7 @@ aq_status aq_quad_ring_repair(aq_q_ctx *ctx, int *nsplit) {
     if (!bad) continue;
     int32_t dom = m->elem_domain[e];
     int done = 0;
-    aq_status s = ring_split(m, q, e, -1, -1, AQ_QUAD_RING_NEED, &done);
+    aq_status s = ring_split(m, q, e, -1, -1, 0, AQ_QUAD_RING_NEED, &done);
     if (s != AQ_OK) return s;
     if (done) {
       (*nsplit)++;
@@ -218,7 +224,20 @@ aq_status aq_quad_ring_repair(aq_q_ctx *ctx, int *nsplit) {
   size_t nn = (size_t)m->nnodes + 1;
   int32_t *cnt = aq_big_alloc(nn * sizeof *cnt), *e1 = aq_big_alloc(nn * sizeof *e1);
   int32_t *e2 = aq_big_alloc(nn * sizeof *e2);
-  aq_status s = (cnt && e1 && e2) ? ring_doublets(m, tpts, nsplit, cnt, e1, e2) : AQ_ERR_NOMEM;
+  aq_status s = (cnt && e1 && e2) ? ring_doublets(m, 0, tpts, nsplit, cnt, e1, e2) : AQ_ERR_NOMEM;
+  free(cnt);
+  free(e1);
+  free(e2);
+  return s;
+}
+
+aq_status aq_quad_ring_well_doublets(aq_q_ctx *ctx, int *nsplit) {
+  aq_mesh2d *m = ctx->m;
+  *nsplit = 0;
+  size_t nn = (size_t)m->nnodes + 1;
+  int32_t *cnt = aq_big_alloc(nn * sizeof *cnt), *e1 = aq_big_alloc(nn * sizeof *e1);
+  int32_t *e2 = aq_big_alloc(nn * sizeof *e2);
+  aq_status s = (cnt && e1 && e2) ? ring_doublets(m, 1, ctx->tpts, nsplit, cnt, e1, e2) : AQ_ERR_NOMEM;
   free(cnt);
   free(e1);
   free(e2);

@@ -12,4 +12,11 @@
  * renumbered: the caller invalidates ctx->topo.  AQ_ERR_NOMEM. */
 aq_status aq_quad_ring_repair(aq_q_ctx *ctx, int *nsplit);
 
+/* A well in only two quads (their corners at the well add up to 360
+ * degrees: one is never convex): the two quads' outline is ring split
+ * with the well, kept in place, as one inner node (three new interior
+ * nodes, counted in ctx->tpts).  *nsplit: wells so treated.  Nodes are
+ * not renumbered.  AQ_ERR_NOMEM. */
+aq_status aq_quad_ring_well_doublets(aq_q_ctx *ctx, int *nsplit);
+
 #endif /* AQ_QUAD_RING_INTERNAL_H */

@@ -246,6 +246,24 @@
 #define AQ_QUAD_TARGET_SJ_MIN 0.30
 #define AQ_QUAD_TARGET_SJ_MEAN 0.90
 #define AQ_QUAD_TARGET_GOOD_SHARE 0.98
+/* --- untangling smoother (aq_quad_untangle.c) -------------------------- */
+
+/* Sweeps over the nodes around quads still not convex after the repair
+ * rounds: each sweep moves every such node once; the well-by-a-corner
+ * and close-holes models untangle in a few, the bound only ends a
+ * hopeless case. */
+#define AQ_QUAD_UNTANGLE_SWEEPS 50
+/* First step of a node's pattern search, times its mean edge length: a
+ * folded quad is unfolded by moves of about that size. */
+#define AQ_QUAD_UNTANGLE_STEP 0.25
+/* The search ends when its step has shrunk by this factor (about 2^-20):
+ * far below any length the mesh resolves. */
+#define AQ_QUAD_UNTANGLE_STOP 1e-6
+/* Corners below this scaled Jacobian (about 17 degrees from straight or
+ * folded) are pushed up by the untangling objective: a folded corner is
+ * driven out with a margin, not to just above zero. */
+#define AQ_QUAD_UNTANGLE_TARGET 0.3
+
 #define AQ_QUAD_TARGET_MAX_ANGLE 165.0
 #define AQ_QUAD_TARGET_IRREGULAR 0.20
 #define AQ_QUAD_TARGET_NODE_GROWTH 0.02

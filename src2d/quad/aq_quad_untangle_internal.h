@@ -1,0 +1,17 @@
+/* aq_quad_untangle_internal.h -- the last repair of the quad stage
+ * (aq_quad*.c only): an untangling smoother for the quads that are still
+ * not convex after the repair rounds. */
+#ifndef AQ_QUAD_UNTANGLE_INTERNAL_H
+#define AQ_QUAD_UNTANGLE_INTERNAL_H
+
+#include "aq_quad_ctx_internal.h"
+
+/* Move the interior nodes of every quad that is not convex, and of the
+ * quads around them, each to the place that maximises the worst scaled
+ * Jacobian of its quads (a pattern search: a node may pass through
+ * positions where a quad is inverted, as long as its worst quad gets
+ * better).  Only positions change, and only when a quad is not convex.
+ * *nbad: quads still not convex afterwards.  AQ_ERR_NOMEM. */
+aq_status aq_quad_untangle(aq_q_ctx *ctx, int32_t *nbad);
+
+#endif /* AQ_QUAD_UNTANGLE_INTERNAL_H */
