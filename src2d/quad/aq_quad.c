@@ -343,12 +343,21 @@ static int any_not_convex(const aq_mesh2d *m) {
   return 0;
 }
 
-/* Phase 5, repairs and the final step: while a quad is not convex, a
- * repair round (up to AQ_QUAD_SCHED_REPAIRS); once the mesh passes, the
- * final step, then the same check, so that a quad it leaves not convex
- * gets its repair rounds too (up to AQ_QUAD_SCHED_REPAIRS_FINAL in all).
- * What is still not convex then is named by phase_check. */
-static aq_status phase_repair_finish(quad_run *r) {
+/* Folds the repair rounds left: the ring split of quads with a folded
+ * boundary corner and of doublets, wells in two quads ring split, then
+ * the untangling smoother. */
+static aq_status unfold(quad_run *r) {
+  int nwell = 0, nring = 0;
+  int32_t nbad = 0;
+  aq_status s = aq_quad_ring_repair(&r->q, &nring);
+  r->q.topo.valid = 0;
+  if (s == AQ_OK) s = aq_quad_ring_well_doublets(&r->q, &nwell);
+  if (s == AQ_OK) s = aq_quad_untangle(&r->q, &nbad);
+  return s;
+}
+
+/* The repair rounds and the final step (see phase_repair_finish). */
+static aq_status repair_rounds(quad_run *r) {
   aq_status s = AQ_OK;
   int repairs = 0, fin_done = 0;
   while (s == AQ_OK && r->o.cleanup) {
@@ -364,13 +373,37 @@ static aq_status phase_repair_finish(quad_run *r) {
     s = repair_round(r, repairs);
     repairs++;
   }
-  int32_t nbad = 0;
-  int nwell = 0;
-  if (s == AQ_OK && any_not_convex(r->m)) {
-    s = aq_quad_ring_well_doublets(&r->q, &nwell);
+  return s;
+}
+
+/* Phase 5, repairs and the final step: while a quad is not convex, a
+ * repair round (up to AQ_QUAD_SCHED_REPAIRS); once the mesh passes, the
+ * final step, then the same check, so that a quad it leaves not convex
+ * gets its repair rounds too (up to AQ_QUAD_SCHED_REPAIRS_FINAL in all).
+ * A quad still not convex after them: the repair rounds can fold more
+ * quads than they open, so the mesh goes back to where they began and
+ * is unfolded (unfold) and finished from there; what is still not
+ * convex is unfolded where it is, and then named by phase_check.  None
+ * of this runs on a mesh the rounds leave convex. */
+static aq_status phase_repair_finish(quad_run *r) {
+  aq_q_mesh_copy before;
+  memset(&before, 0, sizeof before);
+  aq_status s = r->o.cleanup && needs_repair(r->m) ? aq_q_mesh_save(&before, r->m) : AQ_OK;
+  int32_t *tp0 = NULL, nd = r->m->ndomains;
+  if (s == AQ_OK && before.m.xy && (tp0 = malloc(((size_t)nd + 1) * sizeof *tp0)))
+    memcpy(tp0, r->tpts, (size_t)nd * sizeof *tp0);
+  if (s == AQ_OK) s = repair_rounds(r);
+  if (s == AQ_OK && any_not_convex(r->m) && before.m.xy && tp0) {
+    s = aq_q_mesh_restore(&before, r->m);
+    memcpy(r->tpts, tp0, (size_t)nd * sizeof *tp0);
     r->q.topo.valid = 0;
-    if (s == AQ_OK) s = aq_quad_untangle(&r->q, &nbad);
+    if (s == AQ_OK) s = unfold(r);
+    int32_t nseq = 0;
+    if (s == AQ_OK && !any_not_convex(r->m)) s = final_step(r, 1, &nseq);
   }
+  if (s == AQ_OK && any_not_convex(r->m)) s = unfold(r);
+  aq_q_mesh_copy_free(&before);
+  free(tp0);
   return s;
 }
 

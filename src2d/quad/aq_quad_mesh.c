@@ -267,3 +267,58 @@ aq_status aq_q_valences(const aq_mesh2d *m, int32_t *val, int8_t *ideal) {
   free(ang);
   return AQ_OK;
 }
+
+void aq_q_mesh_copy_free(aq_q_mesh_copy *c) {
+  free(c->m.xy);
+  free(c->m.spacing);
+  free(c->m.node_kind);
+  free(c->m.node_seg);
+  free(c->m.node_u);
+  free(c->m.conn);
+  free(c->m.elem_domain);
+  memset(c, 0, sizeof *c);
+}
+
+/* Copy the nodes and elements of src into dst's arrays (room checked by
+ * the caller) and its counts. */
+static void copy_items(aq_mesh2d *dst, const aq_mesh2d *src) {
+  size_t nn = (size_t)src->nnodes, ne = (size_t)src->nelems;
+  memcpy(dst->xy, src->xy, 2 * nn * sizeof *dst->xy);
+  memcpy(dst->spacing, src->spacing, nn * sizeof *dst->spacing);
+  memcpy(dst->node_kind, src->node_kind, nn * sizeof *dst->node_kind);
+  memcpy(dst->node_seg, src->node_seg, nn * sizeof *dst->node_seg);
+  memcpy(dst->node_u, src->node_u, nn * sizeof *dst->node_u);
+  memcpy(dst->conn, src->conn, 4 * ne * sizeof *dst->conn);
+  memcpy(dst->elem_domain, src->elem_domain, ne * sizeof *dst->elem_domain);
+  dst->nnodes = src->nnodes;
+  dst->nelems = src->nelems;
+}
+
+aq_status aq_q_mesh_save(aq_q_mesh_copy *c, const aq_mesh2d *m) {
+  memset(c, 0, sizeof *c);
+  size_t nn = (size_t)m->nnodes + 1, ne = (size_t)m->nelems + 1;
+  c->m = *m;
+  c->m.xy = malloc(2 * nn * sizeof *c->m.xy);
+  c->m.spacing = malloc(nn * sizeof *c->m.spacing);
+  c->m.node_kind = malloc(nn * sizeof *c->m.node_kind);
+  c->m.node_seg = malloc(nn * sizeof *c->m.node_seg);
+  c->m.node_u = malloc(nn * sizeof *c->m.node_u);
+  c->m.conn = malloc(4 * ne * sizeof *c->m.conn);
+  c->m.elem_domain = malloc(ne * sizeof *c->m.elem_domain);
+  if (!c->m.xy || !c->m.spacing || !c->m.node_kind || !c->m.node_seg || !c->m.node_u ||
+      !c->m.conn || !c->m.elem_domain) {
+    aq_q_mesh_copy_free(c);
+    return AQ_ERR_NOMEM;
+  }
+  copy_items(&c->m, m);
+  return AQ_OK;
+}
+
+aq_status aq_q_mesh_restore(const aq_q_mesh_copy *c, aq_mesh2d *m) {
+  if (c->m.nnodes > m->cap_nodes || c->m.nelems > m->cap_elems) {
+    aq_status s = aq_mesh2d_reserve(m, c->m.nnodes, c->m.nelems);
+    if (s != AQ_OK) return s;
+  }
+  copy_items(m, &c->m);
+  return AQ_OK;
+}

@@ -164,4 +164,16 @@ static inline void aq_q_hexagon_split(const int32_t h[6], int i, int32_t q0[4], 
   }
 }
 
+/* A copy of a mesh's nodes and elements, to go back to (the driver's
+ * second try when its repair rounds end with a folded quad).  Owns its
+ * arrays; zero-initialise. */
+typedef struct aq_q_mesh_copy {
+  aq_mesh2d m; /* counts and arrays of the copy (capacities = counts) */
+} aq_q_mesh_copy;
+/* Copy m's nodes and elements into c.  AQ_ERR_NOMEM (c then empty). */
+aq_status aq_q_mesh_save(aq_q_mesh_copy *c, const aq_mesh2d *m);
+/* Put c's nodes and elements back into m.  AQ_ERR_NOMEM. */
+aq_status aq_q_mesh_restore(const aq_q_mesh_copy *c, aq_mesh2d *m);
+void aq_q_mesh_copy_free(aq_q_mesh_copy *c);
+
 #endif /* AQ_QUAD_MESH_INTERNAL_H */

@@ -164,6 +164,17 @@ static aq_status ring_doublets(aq_mesh2d *m, int wells, int32_t *tpts, int *nspl
     int32_t y = r[(kv + 2) & 3];
     if (y == x) continue;
     int32_t p[4] = {a, x, b, y};
+    if (wells) { /* the well becomes the inner node of the corner nearest to it */
+      int best = 0;
+      double bd = INFINITY;
+      for (int i = 0; i < 4; i++) {
+        double dd = hypot(m->xy[2 * p[i]] - m->xy[2 * v], m->xy[2 * p[i] + 1] - m->xy[2 * v + 1]);
+        if (dd < bd) bd = dd, best = i;
+      }
+      int32_t t[4];
+      for (int i = 0; i < 4; i++) t[i] = p[(best + i) & 3];
+      memcpy(p, t, sizeof t);
+    }
     /* the doublet itself is never valid: any improvement is taken (a
      * negative corner left at an interior node of p is for smoothing) */
     double old = fmin(aq_quad_scaled_jacobian(m->xy + 2 * q[0], m->xy + 2 * q[1], m->xy + 2 * q[2],

@@ -2,12 +2,12 @@
  *
  * The smoothers of the repair rounds move a node only to positions where
  * its quads stay valid, so a quad folded at a free node next to a fixed
- * one (a well near a corner, two close holes) can stay folded.  Here the
- * objective is the worst scaled Jacobian of the node's quads, negative
- * while one is folded: maximising it by a pattern search leaves the
- * folded set through the least bad side and ends where every quad of the
- * node is convex when such a place exists.  Nodes near a bad quad are
- * swept in turn until no quad is bad or nothing improves.
+ * one (a well near a corner, two close holes) can stay folded.  Here a
+ * pattern search per node may pass through folded positions: it takes a
+ * move that lowers the number of the node's quads not convex, or keeps
+ * it and lowers the squared shortfalls of their corners (node_score).
+ * Nodes near a bad quad are swept in turn until no quad is bad or
+ * nothing improves.
  */
 #include "aq_quad_untangle_internal.h"
 
@@ -70,8 +70,11 @@ static int move_node(untangle *u, int32_t v) {
   int32_t nl = 0;
   for (int32_t i = u->start[v]; i < u->start[v + 1]; i++) {
     const int32_t *q = m->conn + 4 * u->list[i];
-    for (int j = 0; j < 4; j++)
-      if (q[j] >= 0 && q[j] != v) len += hypot(m->xy[2 * q[j]] - p[0], m->xy[2 * q[j] + 1] - p[1]), nl++;
+    for (int j = 0; j < 4; j++) {
+      if (q[j] < 0 || q[j] == v) continue;
+      const double *w = m->xy + 2 * q[j];
+      len += hypot(w[0] - p[0], w[1] - p[1]), nl++;
+    }
   }
   if (nl == 0) return 0;
   static const double dir[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1},
@@ -86,6 +89,7 @@ static int move_node(untangle *u, int32_t v) {
       double ox = p[0], oy = p[1];
       p[0] = ox + h * dir[k][0];
       p[1] = oy + h * dir[k][1];
+
       double w = node_score(u, v, &nw);
       if (nw < nb || (nw == nb && w > best + 1e-12)) best = w, nb = nw, better = 1;
       else p[0] = ox, p[1] = oy;

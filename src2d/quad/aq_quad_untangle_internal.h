@@ -7,10 +7,11 @@
 #include "aq_quad_ctx_internal.h"
 
 /* Move the interior nodes of every quad that is not convex, and of the
- * quads around them, each to the place that maximises the worst scaled
- * Jacobian of its quads (a pattern search: a node may pass through
- * positions where a quad is inverted, as long as its worst quad gets
- * better).  Only positions change, and only when a quad is not convex.
+ * quads around them, each by a pattern search that first lowers the
+ * number of its quads not convex and then the squared shortfalls of
+ * their corners below AQ_QUAD_UNTANGLE_TARGET (a node may pass through
+ * positions where a quad is still folded, as long as that improves).
+ * Only positions change, and only when a quad is not convex.
  * *nbad: quads still not convex afterwards.  AQ_ERR_NOMEM. */
 aq_status aq_quad_untangle(aq_q_ctx *ctx, int32_t *nbad);
 

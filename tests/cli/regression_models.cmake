@@ -2,9 +2,11 @@
 # mode, and the report's invariants hold (tests/cli/check_report.py).
 #   well_curve: a well between a curved interface's chord and its arc
 #   hole_touches_outer, holes_touch: holes touching a loop at one vertex
-#   well_near_corner_*: a well next to a corner, quads folded after the repairs
+#   well_near_corner_*, wells_cluster_*: wells next to a corner, quads folded
+#     after the repair rounds
 set(_aq_regr_models well_curve hole_touches_outer holes_touch
-  well_near_corner_0p28_0p4 well_near_corner_0p4_2)
+  well_near_corner_0p28_0p4 well_near_corner_0p4_2 well_near_corner_0p4_0p1
+  wells_cluster_09 wells_cluster_12)
 foreach(_m ${_aq_regr_models})
   foreach(_e quad tri)
     set(_o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/regr_${_m}_${_e})
