@@ -383,8 +383,9 @@ static aq_status repair_rounds(quad_run *r) {
  * A quad still not convex after them: the repair rounds can fold more
  * quads than they open, so the mesh goes back to where they began and
  * is unfolded (unfold) and finished from there; what is still not
- * convex is unfolded where it is, and then named by phase_check.  None
- * of this runs on a mesh the rounds leave convex. */
+ * convex gets up to AQ_QUAD_UNFOLD_TRIES more unfoldings, each followed
+ * by repair rounds if it is not enough, and what is left then is named
+ * by phase_check.  None of this runs on a mesh the rounds leave convex. */
 static aq_status phase_repair_finish(quad_run *r) {
   aq_q_mesh_copy before;
   memset(&before, 0, sizeof before);
@@ -400,6 +401,10 @@ static aq_status phase_repair_finish(quad_run *r) {
     if (s == AQ_OK) s = unfold(r);
     int32_t nseq = 0;
     if (s == AQ_OK && !any_not_convex(r->m)) s = final_step(r, 1, &nseq);
+  }
+  for (int k = 0; s == AQ_OK && k < AQ_QUAD_UNFOLD_TRIES && any_not_convex(r->m); k++) {
+    s = unfold(r);
+    if (s == AQ_OK && any_not_convex(r->m)) s = repair_rounds(r);
   }
   if (s == AQ_OK && any_not_convex(r->m)) s = unfold(r);
   aq_q_mesh_copy_free(&before);

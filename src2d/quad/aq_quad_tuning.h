@@ -263,6 +263,10 @@
  * folded) are pushed up by the untangling objective: a folded corner is
  * driven out with a margin, not to just above zero. */
 #define AQ_QUAD_UNTANGLE_TARGET 0.3
+/* Unfold-then-repair tries after the second start (aq_quad.c): a well
+ * cluster by a corner (tests/data/models/wells_cluster_16.aqm) needed
+ * two; more did not open the cases still failing. */
+#define AQ_QUAD_UNFOLD_TRIES 3
 
 #define AQ_QUAD_TARGET_MAX_ANGLE 165.0
 #define AQ_QUAD_TARGET_IRREGULAR 0.20

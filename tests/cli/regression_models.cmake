@@ -6,7 +6,7 @@
 #     after the repair rounds
 set(_aq_regr_models well_curve hole_touches_outer holes_touch
   well_near_corner_0p28_0p4 well_near_corner_0p4_2 well_near_corner_0p4_0p1
-  wells_cluster_09 wells_cluster_12)
+  wells_cluster_09 wells_cluster_12 wells_cluster_16)
 foreach(_m ${_aq_regr_models})
   foreach(_e quad tri)
     set(_o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/regr_${_m}_${_e})
