@@ -12,7 +12,10 @@
  *   4 phase_late: a last clean-up, node splits, collapses back to the
  *     node budget, and a smoothing around what they changed;
  *   5 phase_repair_finish: repair rounds while a quad is not convex,
- *     then the final step (swap sequences, smoothing around them);
+ *     then the final step (swap sequences, smoothing around them); a
+ *     quad still not convex then gets the untangling smoother
+ *     (aq_quad_untangle.c), after a ring split of every well left in
+ *     only two quads; neither runs on any other mesh;
  *   6 phase_check, and the figures per domain.
  */
 #include <math.h>
@@ -31,6 +34,7 @@
 #include "aq_quad_split_internal.h"
 #include "aq_quad_swapseq_internal.h"
 #include "aq_quad_tip_internal.h"
+#include "aq_quad_untangle_internal.h"
 
 aq_quad_opts aq_quad_opts_default(void) {
   aq_quad_opts o;
@@ -327,12 +331,33 @@ static aq_status repair_round(quad_run *r, int round) {
   return s;
 }
 
-/* Phase 5, repairs and the final step: while a quad is not convex, a
- * repair round (up to AQ_QUAD_SCHED_REPAIRS); once the mesh passes, the
- * final step, then the same check, so that a quad it leaves not convex
- * gets its repair rounds too (up to AQ_QUAD_SCHED_REPAIRS_FINAL in all).
- * What is still not convex then is named by phase_check. */
-static aq_status phase_repair_finish(quad_run *r) {
+/* 1 if a quad is not convex (what phase_check refuses). */
+static int any_not_convex(const aq_mesh2d *m) {
+  const double *x = m->xy;
+  for (int32_t e = 0; e < m->nelems; e++) {
+    const int32_t *q = m->conn + 4 * e;
+    if (q[3] >= 0 &&
+        aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]) <= AQ_QUAD_CONVEX_SJ)
+      return 1;
+  }
+  return 0;
+}
+
+/* Folds the repair rounds left: the ring split of quads with a folded
+ * boundary corner and of doublets, wells in two quads ring split, then
+ * the untangling smoother. */
+static aq_status unfold(quad_run *r) {
+  int nwell = 0, nring = 0;
+  int32_t nbad = 0;
+  aq_status s = aq_quad_ring_repair(&r->q, &nring);
+  r->q.topo.valid = 0;
+  if (s == AQ_OK) s = aq_quad_ring_well_doublets(&r->q, &nwell);
+  if (s == AQ_OK) s = aq_quad_untangle(&r->q, &nbad);
+  return s;
+}
+
+/* The repair rounds and the final step (see phase_repair_finish). */
+static aq_status repair_rounds(quad_run *r) {
   aq_status s = AQ_OK;
   int repairs = 0, fin_done = 0;
   while (s == AQ_OK && r->o.cleanup) {
@@ -348,6 +373,42 @@ static aq_status phase_repair_finish(quad_run *r) {
     s = repair_round(r, repairs);
     repairs++;
   }
+  return s;
+}
+
+/* Phase 5, repairs and the final step: while a quad is not convex, a
+ * repair round (up to AQ_QUAD_SCHED_REPAIRS); once the mesh passes, the
+ * final step, then the same check, so that a quad it leaves not convex
+ * gets its repair rounds too (up to AQ_QUAD_SCHED_REPAIRS_FINAL in all).
+ * A quad still not convex after them: the repair rounds can fold more
+ * quads than they open, so the mesh goes back to where they began and
+ * is unfolded (unfold) and finished from there; what is still not
+ * convex gets up to AQ_QUAD_UNFOLD_TRIES more unfoldings, each followed
+ * by repair rounds if it is not enough, and what is left then is named
+ * by phase_check.  None of this runs on a mesh the rounds leave convex. */
+static aq_status phase_repair_finish(quad_run *r) {
+  aq_q_mesh_copy before;
+  memset(&before, 0, sizeof before);
+  aq_status s = r->o.cleanup && needs_repair(r->m) ? aq_q_mesh_save(&before, r->m) : AQ_OK;
+  int32_t *tp0 = NULL, nd = r->m->ndomains;
+  if (s == AQ_OK && before.m.xy && (tp0 = malloc(((size_t)nd + 1) * sizeof *tp0)))
+    memcpy(tp0, r->tpts, (size_t)nd * sizeof *tp0);
+  if (s == AQ_OK) s = repair_rounds(r);
+  if (s == AQ_OK && any_not_convex(r->m) && before.m.xy && tp0) {
+    s = aq_q_mesh_restore(&before, r->m);
+    memcpy(r->tpts, tp0, (size_t)nd * sizeof *tp0);
+    r->q.topo.valid = 0;
+    if (s == AQ_OK) s = unfold(r);
+    int32_t nseq = 0;
+    if (s == AQ_OK && !any_not_convex(r->m)) s = final_step(r, 1, &nseq);
+  }
+  for (int k = 0; s == AQ_OK && k < AQ_QUAD_UNFOLD_TRIES && any_not_convex(r->m); k++) {
+    s = unfold(r);
+    if (s == AQ_OK && any_not_convex(r->m)) s = repair_rounds(r);
+  }
+  if (s == AQ_OK && any_not_convex(r->m)) s = unfold(r);
+  aq_q_mesh_copy_free(&before);
+  free(tp0);
   return s;
 }
 
