@@ -10,18 +10,7 @@
 #include <stdio.h>
 #include <string.h>
 
-typedef struct rng { uint64_t s; } rng;
-
-static uint64_t rnext(rng *r) { /* splitmix64 */
-  uint64_t z = (r->s += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-static double runi(rng *r, double a, double b) {
-  return a + (b - a) * ((double)(rnext(r) >> 11) * (1.0 / 9007199254740992.0));
-}
-static int rint_(rng *r, int a, int b) { return a + (int)(rnext(r) % (uint64_t)(b - a + 1)); }
+#include "aq_test_rng.h"
 
 #define MAXS 6 /* surfaces: up to 5 layers */
 

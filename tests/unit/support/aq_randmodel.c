@@ -4,6 +4,7 @@
  * times the shortest edge at its point, and prints the text.
  */
 #include "aq_randmodel.h"
+#include "aq_test_rng.h"
 #include "aq_tri.h"
 
 #include <math.h>
@@ -15,23 +16,6 @@
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
-
-/* ---- random numbers (splitmix64) ------------------------------------------ */
-
-typedef struct rng { uint64_t s; } rng;
-
-static uint64_t rnext(rng *r) {
-  uint64_t z = (r->s += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-static double runi(rng *r, double a, double b) {
-  return a + (b - a) * ((double)(rnext(r) >> 11) * (1.0 / 9007199254740992.0));
-}
-static int rint_(rng *r, int a, int b) { /* a..b inclusive */
-  return a + (int)(rnext(r) % (uint64_t)(b - a + 1));
-}
 
 /* ---- model builder ----------------------------------------------------------- */
 
