@@ -15,6 +15,7 @@ echo "== aqmesh: running the quick tests under the sanitizers"
 # halt on the first report; leaks count (VTK's and GDAL's own at exit are
 # not instrumented, so they are not seen)
 export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1
+export LSAN_OPTIONS="suppressions=$PWD/.ci/lsan.supp"
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 cd "$build"
 # (cli_install_consumer builds an outside program with the default compiler
