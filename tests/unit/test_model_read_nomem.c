@@ -84,6 +84,7 @@ static void a_failed_realloc_while_reading_is_out_of_memory(void) {
 
 int main(void) {
 #ifdef AQ_ASAN
+  (void)a_failed_realloc_while_reading_is_out_of_memory; /* ASan reserves address space of its own */
   printf("test_model_read_nomem: skipped under AddressSanitizer\n");
   return 0;
 #else
