@@ -66,48 +66,44 @@ static aq_status mark_reaches(const aq_mesh3d *m, const aq_mesh2d *base, const a
   return AQ_OK;
 }
 
-/* A well's position, sorted by x then y for the node lookup. */
-typedef struct well_at { double x, y; int32_t w; } well_at;
-static int well_at_cmp(const void *a, const void *b) {
-  const well_at *p = a, *q = b;
-  if (p->x != q->x) return p->x < q->x ? -1 : 1;
-  return p->y < q->y ? -1 : p->y > q->y;
+/* The base node of every well (aq_mesh2d_nodes_at: wells are mesh nodes
+ * at exactly the model point's position, which the coverage oracle holds
+ * the 2D mesh to).  Out: node[nwells].  AQ_ERR_NOMEM, or AQ_ERR_INTERNAL
+ * naming the first well that is no node. */
+static aq_status well_nodes(const aq_mesh2d *base, const aq_model *md, int32_t *node, aq_diag *d) {
+  double *xy = malloc(sizeof(double) * 2 * ((size_t)md->nwells + 1));
+  aq_status s = xy ? AQ_OK : AQ_ERR_NOMEM;
+  for (int32_t w = 0; w < md->nwells && !s; w++) {
+    xy[2 * (size_t)w] = md->point_xy[2 * (size_t)md->well_pt[w]];
+    xy[2 * (size_t)w + 1] = md->point_xy[2 * (size_t)md->well_pt[w] + 1];
+  }
+  if (!s) s = aq_mesh2d_nodes_at(base, xy, md->nwells, node);
+  free(xy);
+  if (s) return aq_diag_set(d, s, NULL, 0, "out of memory (well nodes)");
+  for (int32_t w = 0; w < md->nwells; w++)
+    if (node[w] < 0)
+      return aq_diag_set(d, AQ_ERR_INTERNAL, md->path, md->well_line[w],
+                         "the well at point %d is not a node of the mesh",
+                         (int)md->point_id[md->well_pt[w]]);
+  return AQ_OK;
 }
 
-/* well_id of the 3D nodes: wells are base nodes at exactly the model
- * point's position (the coverage oracle holds the 2D mesh to that). */
+/* well_id of the 3D nodes: the well whose base node the column stands on. */
 static aq_status mark_wells(const aq_mesh3d *m, const aq_mesh2d *base, const aq_model *md,
                             int32_t **out, aq_diag *d) {
   int32_t *w2 = malloc(sizeof(int32_t) * ((size_t)base->nnodes + 1));
-  well_at *at = malloc(sizeof *at * (size_t)md->nwells);
+  int32_t *node = malloc(sizeof(int32_t) * ((size_t)md->nwells + 1));
   *out = malloc(sizeof(int32_t) * ((size_t)m->nnodes + 1));
   aq_status s = AQ_OK;
-  if (!w2 || !at || !*out) {
-    s = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (well columns)");
-    goto done;
-  }
-  for (int32_t w = 0; w < md->nwells; w++) {
-    const double *p = md->point_xy + 2 * (size_t)md->well_pt[w];
-    at[w] = (well_at){p[0], p[1], -1};
-    at[w].w = w;
-  }
-  qsort(at, (size_t)md->nwells, sizeof *at, well_at_cmp);
-  int32_t found = 0;
-  for (int32_t i = 0; i < base->nnodes; i++) {
-    well_at key = {base->xy[2 * (size_t)i], base->xy[2 * (size_t)i + 1], -1};
-    const well_at *hit = bsearch(&key, at, (size_t)md->nwells, sizeof *at, well_at_cmp);
-    w2[i] = hit ? hit->w : -1;
-    found += hit != NULL;
-  }
-  if (found != md->nwells)
-    s = aq_diag_set(d, AQ_ERR_INTERNAL, md->path, 0,
-                    "%d of the %d wells are not nodes of the mesh", (int)(md->nwells - found),
-                    (int)md->nwells);
-  else
+  if (!w2 || !node || !*out) s = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (well columns)");
+  if (!s) s = well_nodes(base, md, node, d);
+  if (!s) {
+    for (int32_t i = 0; i < base->nnodes; i++) w2[i] = -1;
+    for (int32_t w = 0; w < md->nwells; w++) w2[node[w]] = w;
     columns_from_2d(m, w2, *out);
-done:
+  }
   free(w2);
-  free(at);
+  free(node);
   return s;
 }
 

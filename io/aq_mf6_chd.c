@@ -7,12 +7,6 @@
 #include "aq_chain.h"
 #include "aq_mf6_priv.h"
 
-int32_t aq_mf6_find_node_(const aq_mesh2d *b, double x, double y) {
-  for (int32_t i = 0; i < b->nnodes; i++)
-    if (b->xy[2 * (size_t)i] == x && b->xy[2 * (size_t)i + 1] == y) return i;
-  return -1;
-}
-
 /* owner[e]: the first chain with an outline edge of element e, or -1;
  * an element another chain also reaches stays with the first, counted
  * in *shared. */

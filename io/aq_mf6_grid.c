@@ -145,26 +145,42 @@ static void elevations(const aq_mesh2d *b, const double *z, aq_mf6 *g) {
   }
 }
 
-/* The 2D cells around each well's node. */
+/* The 2D cells around each well's node (-1 and no cells where a well is
+ * no node), in element order: one pass over the elements. */
 static aq_status wells(const aq_model *m, const aq_mesh2d *b, aq_mf6 *g) {
   g->nwells = m->nwells;
   g->well_node = malloc(((size_t)m->nwells + 1) * sizeof *g->well_node);
-  g->well_start = calloc((size_t)m->nwells + 1, sizeof *g->well_start);
-  if (!g->well_node || !g->well_start) return AQ_ERR_NOMEM;
-  for (int32_t w = 0; w < m->nwells; w++) {
-    const double *p = m->point_xy + 2 * (size_t)m->well_pt[w];
-    g->well_node[w] = aq_mf6_find_node_(b, p[0], p[1]);
-    g->well_start[w + 1] = g->well_start[w];
-    for (int32_t e = 0; e < b->nelems && g->well_node[w] >= 0; e++)
-      for (int j = 0; j < 4; j++)
-        if (b->conn[4 * (size_t)e + j] == g->well_node[w]) {
-          int32_t *nc = realloc(g->well_cells, ((size_t)g->well_start[w + 1] + 1) * sizeof *nc);
-          if (!nc) return AQ_ERR_NOMEM;
-          g->well_cells = nc;
-          g->well_cells[g->well_start[w + 1]++] = e;
-        }
+  g->well_start = calloc((size_t)m->nwells + 2, sizeof *g->well_start);
+  double *xy = malloc(sizeof(double) * 2 * ((size_t)m->nwells + 1));
+  int32_t *well_of = malloc(((size_t)b->nnodes + 1) * sizeof *well_of);
+  aq_status s = g->well_node && g->well_start && xy && well_of ? AQ_OK : AQ_ERR_NOMEM;
+  for (int32_t w = 0; w < m->nwells && !s; w++) {
+    xy[2 * (size_t)w] = m->point_xy[2 * (size_t)m->well_pt[w]];
+    xy[2 * (size_t)w + 1] = m->point_xy[2 * (size_t)m->well_pt[w] + 1];
   }
-  return AQ_OK;
+  if (!s) s = aq_mesh2d_nodes_at(b, xy, m->nwells, g->well_node);
+  if (!s) {
+    for (int32_t i = 0; i < b->nnodes; i++) well_of[i] = -1;
+    for (int32_t w = 0; w < m->nwells; w++)
+      if (g->well_node[w] >= 0) well_of[g->well_node[w]] = w;
+    for (int pass = 0; pass < 2 && !s; pass++) { /* count, then fill (CSR) */
+      for (int32_t e = 0; e < b->nelems; e++)
+        for (int j = 0; j < 4; j++) {
+          int32_t v = b->conn[4 * (size_t)e + j], w = v >= 0 ? well_of[v] : -1;
+          if (w < 0) continue;
+          if (pass == 0) g->well_start[w + 2]++;
+          else g->well_cells[g->well_start[w + 1]++] = e;
+        }
+      if (pass == 0) {
+        for (int32_t w = 0; w < m->nwells; w++) g->well_start[w + 2] += g->well_start[w + 1];
+        g->well_cells = malloc(((size_t)g->well_start[m->nwells + 1] + 1) * sizeof *g->well_cells);
+        if (!g->well_cells) s = AQ_ERR_NOMEM;
+      }
+    }
+  }
+  free(xy);
+  free(well_of);
+  return s;
 }
 
 /* Model layer of every sublayer, top down.  Caller frees. */

@@ -6,10 +6,6 @@
 
 #include "aq_mf6.h"
 
-/* The node of 2D mesh b exactly at (x, y) (model points and wells are
- * placed exactly), or -1.  Linear in the nodes. */
-int32_t aq_mf6_find_node_(const aq_mesh2d *b, double x, double y);
-
 /* Fill g's chd_* and boundary_cells2d from m's boundary chains (g's
  * idomain must be set: only active cells get a head).  AQ_ERR_NOMEM. */
 aq_status aq_mf6_chd_cells_(const aq_model *m, const aq_mesh2d *b, aq_mf6 *g);

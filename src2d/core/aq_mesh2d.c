@@ -75,3 +75,31 @@ int32_t aq_mesh2d_count_tris(const aq_mesh2d *m, int32_t domain) {
 int32_t aq_mesh2d_count_quads(const aq_mesh2d *m, int32_t domain) {
   return count_kind(m, domain, 1);
 }
+
+/* A position to look up, sorted by x then y. */
+typedef struct pos_at { double x, y; int32_t k; } pos_at;
+static int pos_at_cmp(const void *a, const void *b) {
+  const pos_at *p = a, *q = b;
+  if (p->x != q->x) return p->x < q->x ? -1 : 1;
+  return p->y < q->y ? -1 : p->y > q->y;
+}
+
+aq_status aq_mesh2d_nodes_at(const aq_mesh2d *m, const double *xy, int32_t n, int32_t *node) {
+  pos_at *at = malloc(sizeof *at * ((size_t)n + 1));
+  if (!at) return AQ_ERR_NOMEM;
+  for (int32_t k = 0; k < n; k++) {
+    at[k] = (pos_at){xy[2 * (size_t)k], xy[2 * (size_t)k + 1], k};
+    node[k] = -1;
+  }
+  qsort(at, (size_t)n, sizeof *at, pos_at_cmp);
+  for (int32_t i = 0; i < m->nnodes; i++) {
+    pos_at key = {m->xy[2 * (size_t)i], m->xy[2 * (size_t)i + 1], -1};
+    const pos_at *hit = n > 0 ? bsearch(&key, at, (size_t)n, sizeof *at, pos_at_cmp) : NULL;
+    if (!hit) continue;
+    while (hit > at && !pos_at_cmp(hit - 1, &key)) hit--; /* every position equal to it */
+    for (; hit < at + n && !pos_at_cmp(hit, &key); hit++)
+      if (node[hit->k] < 0) node[hit->k] = i;
+  }
+  free(at);
+  return AQ_OK;
+}

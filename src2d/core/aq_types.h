@@ -91,6 +91,12 @@ void aq_mesh2d_destroy(aq_mesh2d *m);
 int32_t aq_mesh2d_count_tris(const aq_mesh2d *m, int32_t domain);
 int32_t aq_mesh2d_count_quads(const aq_mesh2d *m, int32_t domain);
 
+/* The node of m at exactly each of n positions xy[2n] (model points are
+ * mesh nodes at their own coordinates): node[k], -1 where there is none,
+ * the lowest index where there are several.  O((nnodes + n) log n).
+ * Out: node[n] (caller's memory).  AQ_ERR_NOMEM. */
+aq_status aq_mesh2d_nodes_at(const aq_mesh2d *m, const double *xy, int32_t n, int32_t *node);
+
 /* Flags for aq_mesh2d_check(). */
 enum {
   AQ_CHECK_DELAUNAY = 1, /* triangles: constrained Delaunay away from constraints */
