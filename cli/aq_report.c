@@ -120,6 +120,30 @@ static void write_volume_oracle(aq_json *j, const aq_layer_volume *v, const aq_m
   aq_json_end_object(j);
 }
 
+void aq_layer_dropped_message(const aq_model *m, int32_t l, char *buf, size_t n) {
+  snprintf(buf, n,
+           "%s:%d: layer '%s' has no cell: it is thinner than min-thickness %g at every node "
+           "and pinches out everywhere, so the 3D mesh has no layer '%s'",
+           m->path ? m->path : "", (int)m->layer_line[l], m->layer_name[l], m->min_thickness,
+           m->layer_name[l]);
+}
+
+/* "warnings": layers left without a cell (they pinch out at every node
+ * under min-thickness; without it such a layer is refused). */
+static void write_dropped_layers(aq_json *j, const aq_results *r) {
+  const aq_layer_volume *v = &r->p3d.layers;
+  const aq_model *m = r->p2d.model;
+  aq_json_key(j, "warnings");
+  aq_json_begin_array(j);
+  for (int32_t l = 0; v->mesh_cells && l < v->nlayers; l++) {
+    if (v->mesh_cells[l] != 0) continue;
+    char msg[600];
+    aq_layer_dropped_message(m, l, msg, sizeof msg);
+    aq_json_string(j, msg);
+  }
+  aq_json_end_array(j);
+}
+
 static void write_mesh3d(aq_json *j, const aq_results *r) {
   const aq_mesh3d *m3 = r->p3d.mesh;
   aq_json_key(j, "mesh3d");
@@ -132,6 +156,7 @@ static void write_mesh3d(aq_json *j, const aq_results *r) {
   aq_json_kv_int(j, "tetrahedra", aq_mesh3d_count_type(m3, AQ_VTK_TETRA));
   aq_json_kv_int(j, "split_columns", m3->nsplit_columns);
   if (r->p3d.layers.expected) write_volume_oracle(j, &r->p3d.layers, r->p2d.model);
+  write_dropped_layers(j, r);
   aq_json_end_object(j);
 }
 

@@ -24,4 +24,8 @@ typedef struct aq_results {
 /* Write report.json to path, whole or not at all. */
 aq_status aq_report_write(const aq_results *r, const char *path, aq_diag *d);
 
+/* The warning for layer l of m when it has no cell in the 3D mesh (it
+ * pinches out at every node under min-thickness): "file:line: layer ...". */
+void aq_layer_dropped_message(const aq_model *m, int32_t l, char *buf, size_t n);
+
 #endif /* AQ_REPORT_H */

@@ -177,6 +177,12 @@ static aq_status run_3d(aq_run *r, aq_diag *d) {
   aq_run_progress(r, "layers: every layer's volume equals the integral of its thickness from the "
                   "model's surfaces, error at most %.1e relative (%.3f s)",
                   r->res.p3d.layers.max_rel_error, r->res.p3d.t_layer_check);
+  for (int32_t l = 0; r->res.p3d.layers.mesh_cells && l < r->res.p3d.layers.nlayers; l++)
+    if (r->res.p3d.layers.mesh_cells[l] == 0) {
+      char msg[600];
+      aq_layer_dropped_message(r->res.p2d.model, l, msg, sizeof msg);
+      fprintf(stderr, "aqmesh: warning: %s\n", msg); /* also with --quiet */
+    }
   if (!r->opt.check_volume) return AQ_OK;
   double t0 = now();
   aq_run_progress(r, "volume check: tetrahedralising each material region with TetGen ...");

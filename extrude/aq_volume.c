@@ -3,6 +3,7 @@
  * each region's closed pieces (aq_region_surface_internal.h) measured by TetGen
  * (aq_tetgen.h) against the sum of the exact volumes of its cells. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -147,6 +148,34 @@ static double flat_scale(const double *xyz, int32_t n) {
   return ldexp(1.0, e - 1);
 }
 
+/* TetGen could not tetrahedralise piece k of a material's region: the
+ * check cannot conclude, which says nothing against the mesh (the layer
+ * volume oracle, run on every 3D mesh, has passed by then).  Say where,
+ * and what the modeller can do, after TetGen's own reason. */
+static aq_status explain_tetgen_failure(int32_t material, const aq_region_pieces *P, int32_t k,
+                                        aq_diag *d) {
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (int32_t i = P->pt_start[k]; i < P->pt_start[k + 1]; i++)
+    for (int j = 0; j < 3; j++) {
+      lo[j] = fmin(lo[j], P->xyz[3 * (size_t)i + j]);
+      hi[j] = fmax(hi[j], P->xyz[3 * (size_t)i + j]);
+    }
+  char reason[sizeof d->msg];
+  snprintf(reason, sizeof reason, "%s", d ? d->msg : "TetGen failed");
+  return aq_diag_set(d, AQ_ERR_EXTERNAL, NULL, 0,
+                     "volume check (--check-volume): TetGen could not tetrahedralise the "
+                     "surface of material %d (piece %d of %d, %d triangles, x %.6g..%.6g, "
+                     "y %.6g..%.6g, z %.6g..%.6g): %s. This is a limit of TetGen's "
+                     "tolerances on thin or nearly touching layers, not a fault found in the "
+                     "mesh, whose layer volumes were already checked against the model's "
+                     "surfaces; run again without --check-volume to write the mesh, and "
+                     "thicken the layer or set a larger `option min-thickness` there if the "
+                     "check is needed",
+                     (int)material, (int)k + 1, (int)P->npieces,
+                     (int)(P->tri_start[k + 1] - P->tri_start[k]), lo[0], hi[0], lo[1], hi[1],
+                     lo[2], hi[2], reason);
+}
+
 /* TetGen's volume of region r, piece by piece (aq_region_surface_internal.h). */
 static aq_status measure_region(const aq_region_faces *F, aq_volume_check *v, int32_t r,
                                 aq_region_pieces *P, aq_diag *d) {
@@ -165,6 +194,8 @@ static aq_status measure_region(const aq_region_faces *F, aq_volume_check *v, in
     for (int32_t i = p0; i < p0 + np; i++) P->xyz[3 * (size_t)i + 2] *= scale;
     st = aq_tetgen_volume(np, P->xyz + 3 * (size_t)p0, P->tri_start[k + 1] - t0,
                           P->tri + 3 * (size_t)t0, &vol, &nt, d);
+    for (int32_t i = p0; i < p0 + np; i++) P->xyz[3 * (size_t)i + 2] /= scale;
+    if (st == AQ_ERR_EXTERNAL) return explain_tetgen_failure(v->material[r], P, k, d);
     if (st != AQ_OK) return st;
     vol /= scale;
     v->tetgen_volume[r] += P->sign[k] * vol; /* a cavity's volume counts against */

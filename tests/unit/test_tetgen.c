@@ -4,7 +4,9 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "aq_extrude.h"
 #include "aq_tetgen.h"
+#include "aq_types.h"
 #include "aq_test.h"
 
 /* Unit cube [0,1]^3, 8 corners, 12 outward triangles. */
@@ -79,6 +81,35 @@ static void test_failures(void) {
                d.msg, vol);
 }
 
+/* A hexahedron whose node 6 lies below its bottom face: its own faces
+ * cross, so TetGen cannot tetrahedralise the material's surface.  The
+ * volume check must then say where, that the mesh is not the fault, and
+ * what to do (issue 20: never only "the surface intersects itself"). */
+static void a_failed_check_says_where_and_what_to_do(void) {
+  double xyz[24] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 0.6, 0.6, -1, 0, 1, 1};
+  int32_t conn[8] = {0, 1, 2, 3, 4, 5, 6, 7}, offsets[2] = {0, 8}, zero = 0, mat = 7;
+  int32_t node2d[8] = {0, 1, 2, 3, 0, 1, 2, 3}, level[8] = {1, 1, 1, 1, 0, 0, 0, 0};
+  uint8_t type = AQ_VTK_HEXAHEDRON;
+  aq_mesh3d m = {.nnodes2d = 4, .nlevels = 2, .nnodes = 8, .xyz = xyz, .elevation = NULL,
+                 .node2d = node2d, .node_level = level, .ncells = 1, .types = &type,
+                 .offsets = offsets, .conn = conn, .material = &mat, .layer = &zero,
+                 .sublayer = &zero, .domain = &zero};
+  aq_volume_check *vc = NULL;
+  aq_diag d;
+  aq_diag_clear(&d);
+  aq_status s = aq_volume_check_run(&m, &vc, &d);
+  if (s == AQ_OK) { /* TetGen took it: nothing to explain, but it must not agree */
+    AQ_CHECK_MSG(vc->rel_error[0] > 1e-6, "twisted cell: TetGen volume %g = mesh %g",
+                 vc->tetgen_volume[0], vc->mesh_volume[0]);
+    aq_volume_check_destroy(vc);
+    return;
+  }
+  AQ_CHECK_MSG(s == AQ_ERR_EXTERNAL, "status %d: %s", (int)s, d.msg);
+  AQ_CHECK_MSG(strstr(d.msg, "material 7") && strstr(d.msg, "without --check-volume") &&
+                   strstr(d.msg, "x 0..1"),
+               "%s", d.msg);
+}
+
 int main(void) {
   double vol;
   aq_status s = aq_tetgen_volume(8, cube_xyz, 12, cube_tris, &vol, NULL, NULL);
@@ -88,6 +119,7 @@ int main(void) {
     test_cube();
     test_prism();
     test_failures();
+    a_failed_check_says_where_and_what_to_do();
   }
   return aq_test_result("test_tetgen");
 }
