@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Check the invariants of an aqmesh output folder.
 
-  check_report.py DIR [--elements quad|tri] [--layers]
+  check_report.py DIR [--elements quad|tri] [--layers] [--spacing-min R]
 
 report.json: every domain has an even boundary edge count, every loop an
 even edge count, the kinds are known, and (quad) zero triangles left with
@@ -29,7 +29,11 @@ leftovers = [f for f in os.listdir(out) if ".tmp-" in f]
 if leftovers:
     fail("temporary files left: %s" % leftovers)
 sr = r["boundary"]["spacing_ratio"]
-if not (0.85 <= sr["mean"] <= 1.2 and sr["min"] >= 0.5 and sr["max"] <= 2.0):
+# --spacing-min R: the shortest boundary edge may be R of its spacing (at a
+# very sharp input corner the two sides' last edges before the tip meet
+# the feature-size grading; default 0.5)
+smin = float(sys.argv[sys.argv.index("--spacing-min") + 1]) if "--spacing-min" in sys.argv else 0.5
+if not (0.85 <= sr["mean"] <= 1.2 and sr["min"] >= smin and sr["max"] <= 2.0):
     fail("spacing ratio out of bounds: %s" % sr)
 quads = 0
 for d in r["domains"]:
