@@ -19,7 +19,11 @@
 #    parity control some domains would have an odd number of boundary edges
 #    (gmsh, when it recombines, rounds every curve up to an even number of
 #    segments instead).
-# Both tables count the triangles left in the quad meshes (tris_left: from
+# 4. the basin (basin_model.py, the input the speed targets are judged on) at
+#    about 200,000 and 1,000,000 quads (AQ_BENCH_BASIN), the same rows, plus
+#    aqmesh's stage times and throughputs (triangles/s, quads/s of the quad
+#    stage, elements/s of the whole 2D run).
+# The tables count the triangles left in the quad meshes (tris_left: from
 # report.json for aqmesh, the triangles in gmsh's recombined .msh).
 # gmsh runs longer than AQ_GMSH_TIMEOUT seconds (default 900) are stopped
 # (Blossom needs more than 20 minutes for a million triangles here).
@@ -137,3 +141,46 @@ echo
 echo "== the same, distorted: 3x3 convex quadrilateral domains (grid points moved up to"
 echo "   22% of a cell, seed $seed, rotated 20 degrees), spacing $hd"
 table "$work/distorted"
+
+# The basin (bench/basin_model.py): curved outline, four domains, three river
+# reaches meeting at two junctions, spacing graded 0.3 to 0.8, a well: the
+# input the speed targets are judged on (the lattices above pair perfectly).
+# AQ_BENCH_BASIN: the quad counts to generate (default "200000 1000000");
+# gmsh's Blossom (not full-quad) is left out above AQ_BENCH_BLOSSOM_MAX quads
+# (default 300000: it needs more than 15 minutes for a million triangles).
+stage_row() { # model elements: aqmesh's own stage times and throughputs
+  local out=$work/aq_$(basename "$1")_$2
+  python3 - "$out/report.json" "$2" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1])); t = r["seconds"]; m = r["mesh2d"]
+n = m["quads"] or m["triangles"]
+tri = sum(d["triangles"] for d in r["domains"])
+run = t["boundary"] + t["triangles"] + t["quads"] + t["coverage_check"] + t["write"]
+print("   aqmesh %-5s boundary %.3f s, triangles %.3f s (%.0f triangles/s), quads %.3f s (%s), "
+      "coverage %.3f s, write %.3f s; 2D run %.3f s = %.0f elements/s"
+      % (sys.argv[2], t["boundary"], t["triangles"], tri / t["triangles"], t["quads"],
+         "%.0f quads/s" % (m["quads"] / t["quads"]) if m["quads"] else "-",
+         t["coverage_check"], t["write"], run, n / run))
+PY
+}
+for nq in ${AQ_BENCH_BASIN:-200000 1000000}; do
+  b=$work/basin_$nq
+  python3 "$here/basin_model.py" "$nq" "$b"
+  echo
+  echo "== the basin, about $nq quads: 4 domains, 3 reaches, 2 junctions, graded spacing, a well"
+  echo "   (quads/s of the quad stage = quads / its seconds; gmsh: its wall time)"
+  printf "$fmt" mesher triangles quads nodes sj_min sj_mean 'sj>=0.5' irregular tris_left '2D s' 'wall s' peak_MB
+  aq_row "$b" tri "aqmesh triangles"
+  [ $have_gmsh = 1 ] && gmsh_row "gmsh -2 Algorithm 6" tri "$b.geo" -setnumber Mesh.Algorithm 6
+  aq_row "$b" quad "aqmesh all-quad"
+  if [ $have_gmsh = 1 ]; then
+    if [ "$nq" -le "${AQ_BENCH_BLOSSOM_MAX:-300000}" ]; then
+      gmsh_row "gmsh alg 6 + Blossom" quad "$b.geo" -setnumber Mesh.Algorithm 6 \
+        -setnumber Mesh.RecombineAll 1 -setnumber Mesh.RecombinationAlgorithm 1
+    fi
+    gmsh_row "gmsh alg 6 + Blossom full-quad" quad "$b.geo" -setnumber Mesh.Algorithm 6 \
+      -setnumber Mesh.RecombineAll 1 -setnumber Mesh.RecombinationAlgorithm 3
+  fi
+  stage_row "$b" tri
+  stage_row "$b" quad
+done
