@@ -173,7 +173,8 @@ add_executable(aqmesh ${cli_srcs})
 target_compile_options(aqmesh PRIVATE ${AQ_WARN})
 target_compile_definitions(aqmesh PRIVATE _POSIX_C_SOURCE=200809L
   AQ_EXAMPLES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/examples")
-target_link_libraries(aqmesh PRIVATE aq_io aq_extrude aq_layers aq_src2d)
+find_package(Threads REQUIRED)
+target_link_libraries(aqmesh PRIVATE aq_io aq_extrude aq_layers aq_src2d Threads::Threads)
 
 # --- install: the program, the libraries, the public headers, a CMake package ---
 # (private headers, *_internal.h and *_priv.h, stay in the source tree)

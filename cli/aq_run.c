@@ -25,14 +25,28 @@ static double now(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+static void print_line(aq_ticker *t, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  aq_ticker_vprint(t, fmt, ap);
+  va_end(ap);
+}
+
 void aq_run_progress(const aq_run *r, const char *fmt, ...) {
   if (r->opt.quiet) return;
   va_list ap;
   va_start(ap, fmt);
-  fputs("aqmesh: ", stderr);
-  vfprintf(stderr, fmt, ap);
-  fputc('\n', stderr);
+  aq_ticker_vprint(r->ticker, fmt, ap);
   va_end(ap);
+}
+
+void aq_run_warn(const aq_run *r, const char *fmt, ...) {
+  char buf[1024];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  print_line(r->ticker, "warning: %s", buf);
 }
 
 /* *out = "dir/name" (caller frees).  AQ_ERR_NOMEM. */
@@ -109,6 +123,7 @@ static aq_status write_3d(aq_run *r, const char *dir, aq_diag *d) {
 /* Every file of the run into the staging folder (aq_outdir.h), then the
  * folder into place: the outputs appear together or not at all. */
 static aq_status write_outputs(aq_run *r, aq_diag *d) {
+  aq_ticker_stage(r->ticker, "writing");
   double t0 = now();
   aq_outdir o;
   aq_status s = aq_outdir_begin(&o, r->opt.outdir, d);
@@ -148,6 +163,7 @@ static aq_status write_outputs(aq_run *r, aq_diag *d) {
 
 /* Rivers (aq_pipeline2d_rivers), with progress lines. */
 static aq_status run_rivers(aq_run *r, aq_diag *d) {
+  aq_ticker_stage(r->ticker, "rivers");
   aq_status s = aq_pipeline2d_rivers(r->res.source, &r->res.p2d, &r->res.rivers, d);
   if (s) return s;
   const aq_river_check *rc = &r->res.rivers.check;
@@ -167,6 +183,7 @@ static aq_status run_rivers(aq_run *r, aq_diag *d) {
 /* Layers -> 3D mesh -> checks (aq_pipeline3d.h), with progress lines. */
 static aq_status run_3d(aq_run *r, aq_diag *d) {
   aq_pipeline3d_opts o = {r->opt.full_check};
+  aq_ticker_stage(r->ticker, "3D mesh and its checks");
   aq_status s = aq_pipeline3d_run(&r->res.p2d, &r->res.rivers, &o, &r->res.p3d, d);
   if (s) return s;
   const aq_mesh3d *m3 = r->res.p3d.mesh;
@@ -181,11 +198,12 @@ static aq_status run_3d(aq_run *r, aq_diag *d) {
     if (r->res.p3d.layers.mesh_cells[l] == 0) {
       char msg[600];
       aq_layer_dropped_message(r->res.p2d.model, l, msg, sizeof msg);
-      fprintf(stderr, "aqmesh: warning: %s\n", msg); /* also with --quiet */
+      aq_run_warn(r, "%s", msg);
     }
   if (!r->opt.check_volume) return AQ_OK;
   double t0 = now();
   aq_run_progress(r, "volume check: tetrahedralising each material region with TetGen ...");
+  aq_ticker_stage(r->ticker, "volume check (TetGen)");
   s = aq_pipeline3d_check_volume(&r->res.p3d, r->res.p2d.model, &r->res.volume, &r->res.volume_bound, d);
   r->res.t_volume = now() - t0;
   if (r->res.volume)
@@ -197,6 +215,7 @@ static aq_status run_3d(aq_run *r, aq_diag *d) {
 
 aq_status aq_run_all(aq_run *r, aq_diag *d) {
   /* a folder the run may not replace is refused before the meshing */
+  r->ticker = aq_ticker_start(!r->opt.quiet);
   aq_status s = aq_outdir_check(r->opt.outdir, d);
   if (!s) s = aq_model_read(r->opt.model_path, &r->res.source, d);
   if (!s && r->opt.mf6) s = aq_mf6_check_model(r->res.source, d);
@@ -209,6 +228,8 @@ aq_status aq_run_all(aq_run *r, aq_diag *d) {
   po.parity_control = r->opt.parity_control;
   po.feature_size = r->opt.feature_size;
   po.world_frame = r->opt.world_frame;
+  po.stage = aq_ticker_stage;
+  po.stage_user = r->ticker;
   aq_pipeline2d *p = &r->res.p2d;
   s = aq_pipeline2d_run(src, &po, p, d);
   if (p->bnd) {
@@ -247,6 +268,7 @@ aq_status aq_run_all(aq_run *r, aq_diag *d) {
 }
 
 void aq_run_free(aq_run *r) {
+  aq_ticker_stop(r->ticker);
   aq_pipeline2d_free(&r->res.p2d);
   aq_model_destroy(r->res.source);
   aq_rivers_free(&r->res.rivers);

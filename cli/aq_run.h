@@ -13,6 +13,7 @@
 #include "aq_report.h"
 #include "aq_quad.h"
 #include "aq_river.h"
+#include "aq_ticker.h"
 #include "aq_types.h"
 #include "aq_vtk.h"
 
@@ -38,10 +39,18 @@ typedef struct aq_run_opts {
 typedef struct aq_run {
   aq_run_opts opt;
   aq_results res;
+  aq_ticker *ticker;       /* the live progress line (NULL: none)            */
 } aq_run;
 
 /* Print a progress line to stderr unless quiet. */
 void aq_run_progress(const aq_run *r, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* Print a warning line to stderr, also when quiet. */
+void aq_run_warn(const aq_run *r, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 2, 3)))
 #endif

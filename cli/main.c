@@ -50,7 +50,9 @@ static void usage(FILE *f) {
           "  --mf6                   also write DIR/mf6/, a steady-state MODFLOW 6\n"
           "                          simulation of the layered mesh (run mf6 there)\n"
           "  --mf6-no-xt3d           the same without NPF's XT3D option\n"
-          "  -q, --quiet             no progress messages\n"
+          "  -q, --quiet             no progress messages (warnings and errors still print;\n"
+          "                          without it, a stage running over a second shows a\n"
+          "                          live line with its time when stderr is a terminal)\n"
           "  -h, --help              this text\n"
           "  --version               print the version\n",
           AQ_DEFAULT_MODEL);

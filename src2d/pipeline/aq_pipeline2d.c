@@ -16,7 +16,7 @@ static double now(void) {
 }
 
 aq_pipeline2d_opts aq_pipeline2d_opts_default(void) {
-  aq_pipeline2d_opts o = {-1, 1, 1, 0};
+  aq_pipeline2d_opts o = {.elements = -1, .parity_control = 1, .feature_size = 1};
   return o;
 }
 
@@ -49,8 +49,13 @@ aq_status aq_mesh2d_nodes_per_domain(const aq_mesh2d *m, int32_t *out) {
 
 static aq_status nomem(aq_diag *d) { return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory"); }
 
+static void stage(const aq_pipeline2d_opts *o, const char *name) {
+  if (o->stage) o->stage(o->stage_user, name);
+}
+
 /* Triangles: boundary, Delaunay mesh, its check and its counts. */
 static aq_status triangles(aq_pipeline2d *p, const aq_pipeline2d_opts *o, aq_diag *d) {
+  stage(o, "boundary");
   double t0 = now();
   aq_boundary_opts bo = aq_boundary_opts_default();
   bo.parity_control = o->parity_control;
@@ -59,6 +64,7 @@ static aq_status triangles(aq_pipeline2d *p, const aq_pipeline2d_opts *o, aq_dia
   if (s) return s;
   aq_frame_tag(&p->frame, p->bnd);
   p->t_boundary = now() - t0;
+  stage(o, "triangles");
   t0 = now();
   aq_tri_opts to = aq_tri_opts_default();
   if (p->model->smoothing >= 0) to.smoothing_passes = p->model->smoothing;
@@ -87,6 +93,7 @@ static aq_status triangles(aq_pipeline2d *p, const aq_pipeline2d_opts *o, aq_dia
 static aq_status mesh_all(aq_pipeline2d *p, const aq_pipeline2d_opts *o, aq_diag *d) {
   aq_status s = triangles(p, o, d);
   if (s || p->elements != AQ_ELEM_QUAD) return s;
+  stage(o, "quads");
   double t0 = now();
   p->qstats = calloc((size_t)p->model->ndomains + 1, sizeof *p->qstats);
   if (!p->qstats) return nomem(d);
@@ -157,9 +164,11 @@ aq_status aq_pipeline2d_run(const aq_model *source, const aq_pipeline2d_opts *op
   if (s) return nomem(d);
   /* the final mesh's check, on what the later stages get: conformity,
    * orientation, the boundary, and all-quad or parity */
+  stage(&o, "check");
   int flags = p->elements == AQ_ELEM_QUAD ? AQ_CHECK_ALLQUAD : (o.parity_control ? AQ_CHECK_PARITY : 0);
   s = aq_mesh2d_check(p->mesh, p->bnd, flags, d);
   if (s) return s;
+  stage(&o, "coverage");
   double t0 = now();
   int width = 0;
   for (int32_t i = 0; i < source->nrivers; i++) width |= source->river_width[i] > 0;

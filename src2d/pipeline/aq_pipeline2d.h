@@ -40,6 +40,10 @@ typedef struct aq_pipeline2d_opts {
   int world_frame;    /* In: 0 (default) meshes in the model's own frame (aq_frame.h);
                        * 1 in world coordinates (then the mesh depends on position:
                        * for the tests that show why the frame exists)               */
+  void (*stage)(void *user, const char *name); /* In: NULL (default), or called, on
+                       * the calling thread, as each stage begins: "boundary",
+                       * "triangles", "quads", "check", "coverage" (for progress)   */
+  void *stage_user;   /* In: passed to stage, not owned                             */
 } aq_pipeline2d_opts;
 
 aq_pipeline2d_opts aq_pipeline2d_opts_default(void);
