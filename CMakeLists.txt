@@ -141,7 +141,8 @@ if(AQ_WITH_TETGEN_FOUND)
 else()
   aq_module(aq_extrude extrude)
 endif()
-target_link_libraries(aq_extrude PUBLIC aq_layers aq_src2d)
+find_package(Threads REQUIRED) # the parallel extrusion (aq_extrude_threads)
+target_link_libraries(aq_extrude PUBLIC aq_layers aq_src2d Threads::Threads)
 
 # io/: every file aqmesh writes or reads (.vtu 2D and 3D, SVG, JSON, atomic
 # files), above the meshes it writes: it uses extrude/ and layers/, which
@@ -173,7 +174,6 @@ add_executable(aqmesh ${cli_srcs})
 target_compile_options(aqmesh PRIVATE ${AQ_WARN})
 target_compile_definitions(aqmesh PRIVATE _POSIX_C_SOURCE=200809L
   AQ_EXAMPLES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/examples")
-find_package(Threads REQUIRED)
 target_link_libraries(aqmesh PRIVATE aq_io aq_extrude aq_layers aq_src2d Threads::Threads)
 
 # --- install: the program, the libraries, the public headers, a CMake package ---

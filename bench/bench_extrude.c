@@ -4,11 +4,12 @@
  * layers between tilted planes, 50 sublayers in all: 10 million hexahedra.
  * Prints the extrusion time, the write time with LZ4, zlib and no
  * compression, file sizes, peak memory (getrusage ru_maxrss) and bytes per
- * cell.  Targets: extrusion + LZ4 write <= 5 s, peak <= 150 bytes/cell.
+ * cell.  Targets (issue 19): extrusion + LZ4 write <= 3 s, peak <= 120
+ * bytes/cell, on all cores (argument 5: the extrusion's threads).
  * Then times the validators the CLI runs: aq_mesh3d_check and the volume
  * oracle aq_mesh3d_check_layers.
  *
- * Usage: bench_extrude [output folder (default /tmp)] [nx ny nsub-per-layer]
+ * Usage: bench_extrude [output folder (default /tmp)] [nx ny nsub-per-layer [threads]]
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,6 +17,7 @@
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "aq_extrude.h"
 #include "aq_layer_volume.h"
@@ -44,6 +46,9 @@ int main(int argc, char **argv) {
   const char *dir = argc > 1 ? argv[1] : "/tmp";
   int nx = argc > 2 ? atoi(argv[2]) : 500, ny = argc > 3 ? atoi(argv[3]) : 400;
   int nsub = argc > 4 ? atoi(argv[4]) : 0;
+  /* threads of the extrusion: argument 5, default all cores */
+  long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+  int nthreads = argc > 5 ? atoi(argv[5]) : (ncpu >= 1 ? (int)ncpu : 1);
   int sub[3] = {20, 20, 10};
   if (nsub > 0) sub[0] = sub[1] = sub[2] = nsub;
 
@@ -98,7 +103,7 @@ int main(int argc, char **argv) {
   double t0 = now(), c0 = cpu();
   aq_status s = aq_stack_build(&m, g, &st, &d);
   double t1 = now(), c1 = cpu();
-  if (s == AQ_OK) s = aq_extrude(g, st, &m3, &d);
+  if (s == AQ_OK) s = aq_extrude_threads(g, st, nthreads, &m3, &d);
   double t2 = now(), c2 = cpu();
   if (s != AQ_OK) {
     fprintf(stderr, "bench_extrude: %s: %s\n", aq_strerror(s), d.msg);

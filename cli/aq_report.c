@@ -372,6 +372,7 @@ aq_status aq_report_write(const aq_results *r, const char *path, aq_diag *d) {
   write_names(&j, r);
   if (r->p3d.mesh) write_bsets(&j, r);
   if (r->mf6.nlay) write_mf6(&j, r);
+  aq_json_kv_int(&j, "threads", r->threads);
   write_seconds(&j, r);
   aq_json_end_object(&j);
   s = aq_json_status(&j, path, d);

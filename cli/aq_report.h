@@ -19,6 +19,7 @@ typedef struct aq_results {
   aq_mf6 mf6;                 /* --mf6: the MODFLOW 6 grid (nlay 0 without) */
   double volume_bound;        /* the relative bound the check was held to   */
   double t_volume, t_write;
+  int threads;                /* worker threads the run used (--threads)     */
 } aq_results;
 
 /* Write report.json to path, whole or not at all. */

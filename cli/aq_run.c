@@ -182,7 +182,7 @@ static aq_status run_rivers(aq_run *r, aq_diag *d) {
 
 /* Layers -> 3D mesh -> checks (aq_pipeline3d.h), with progress lines. */
 static aq_status run_3d(aq_run *r, aq_diag *d) {
-  aq_pipeline3d_opts o = {r->opt.full_check};
+  aq_pipeline3d_opts o = {.full_check = r->opt.full_check, .threads = r->opt.threads};
   aq_ticker_stage(r->ticker, "3D mesh and its checks");
   aq_status s = aq_pipeline3d_run(&r->res.p2d, &r->res.rivers, &o, &r->res.p3d, d);
   if (s) return s;
@@ -216,6 +216,7 @@ static aq_status run_3d(aq_run *r, aq_diag *d) {
 aq_status aq_run_all(aq_run *r, aq_diag *d) {
   /* a folder the run may not replace is refused before the meshing */
   r->ticker = aq_ticker_start(!r->opt.quiet);
+  r->res.threads = r->opt.threads;
   aq_status s = aq_outdir_check(r->opt.outdir, d);
   if (!s) s = aq_model_read(r->opt.model_path, &r->res.source, d);
   if (!s && r->opt.mf6) s = aq_mf6_check_model(r->res.source, d);

@@ -50,6 +50,8 @@ static void usage(FILE *f) {
           "  --mf6                   also write DIR/mf6/, a steady-state MODFLOW 6\n"
           "                          simulation of the layered mesh (run mf6 there)\n"
           "  --mf6-no-xt3d           the same without NPF's XT3D option\n"
+          "  --threads N             worker threads (default: all cores); the results are\n"
+          "                          the same for every N\n"
           "  -q, --quiet             no progress messages (warnings and errors still print;\n"
           "                          without it, a stage running over a second shows a\n"
           "                          live line with its time when stderr is a terminal)\n"
@@ -151,6 +153,8 @@ int main(int argc, char **argv) {
   o->parity_control = 1;
   o->feature_size = 1;
   o->mf6_xt3d = 1;
+  long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+  o->threads = ncpu >= 1 && ncpu <= 256 ? (int)ncpu : 1;
 
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
@@ -175,6 +179,14 @@ int main(int argc, char **argv) {
       if (next && !strcmp(next, "quad")) o->elements = AQ_ELEM_QUAD;
       else if (next && !strcmp(next, "tri")) o->elements = AQ_ELEM_TRI;
       else return bad_arg("--elements takes quad or tri, not '%s'", next ? next : "");
+      i++; continue;
+    }
+    if (!strcmp(a, "--threads")) {
+      char *end = NULL;
+      long n = next ? strtol(next, &end, 10) : 0;
+      if (!next || *end || n < 1 || n > 256)
+        return bad_arg("--threads takes a number of threads from 1 to 256, not '%s'", next ? next : "");
+      o->threads = (int)n;
       i++; continue;
     }
     if (!strcmp(a, "--compress")) {

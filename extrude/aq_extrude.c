@@ -1,5 +1,6 @@
 /* aq_extrude.c -- 2D mesh x layer stack -> columns of 3D cells
  * (aq_extrude.h describes the numbering and the pinch-out cases). */
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -134,6 +135,7 @@ typedef struct ctx {
   const aq_stack *st;
   const int32_t *map;    /* [nlevels*nnodes2d] or NULL: identity   */
   const uint8_t *split;  /* [nelems] 0, 1 (0-2) or 2 (1-3); NULL: none */
+  int nthreads;          /* threads for the fill without a merge map  */
 } ctx;
 
 static inline int32_t node_at(const ctx *X, int32_t k, int32_t i) {
@@ -190,15 +192,16 @@ static void emit_all(emitter *E, const ctx *X) {
   E->only_type = 0;
 }
 
-/* emit_all without collapses (no merge map): straight loops. */
-static void emit_plain(emitter *E, const ctx *X) {
+/* emit_all without collapses (no merge map), sublayers s0 .. s1-1: every
+ * slot is one cell, so sublayer s starts at cell s * ne and connectivity
+ * entry s * per_sub, and ranges can be filled independently. */
+static void emit_plain_range(const ctx *X, aq_mesh3d *m, int32_t s0, int32_t s1, int64_t per_sub) {
   const aq_mesh2d *m2 = X->m2;
   const aq_stack *st = X->st;
-  aq_mesh3d *m = E->m;
   int32_t n2 = m2->nnodes, ne = m2->nelems;
   int32_t *conn = m->conn, *off = m->offsets;
-  int64_t c = 0, k = 0;
-  for (int32_t s = 0; s + 1 < st->nlevels; s++) {
+  int64_t c = (int64_t)s0 * ne, k = (int64_t)s0 * per_sub;
+  for (int32_t s = s0; s < s1; s++) {
     int32_t top = s * n2, bot = (s + 1) * n2;
     int32_t lay = st->sub_layer[s], sub = st->sub_index[s];
     for (int32_t e = 0; e < ne; e++, c++) {
@@ -223,8 +226,63 @@ static void emit_plain(emitter *E, const ctx *X) {
       m->domain[c] = m2->elem_domain[e];
     }
   }
-  E->nc = c;
-  E->nconn = k;
+}
+
+/* Nodes of levels k0 .. k1-1 without a merge map: node k * n2 + i. */
+static void nodes_plain_range(const ctx *X, aq_mesh3d *m, int32_t k0, int32_t k1) {
+  const aq_mesh2d *m2 = X->m2;
+  size_t n2 = (size_t)m2->nnodes;
+  for (size_t k = (size_t)k0; k < (size_t)k1; k++)
+    for (size_t i = 0; i < n2; i++) {
+      size_t n = k * n2 + i;
+      double z = X->st->z[n];
+      m->xyz[3 * n] = m2->xy[2 * i];
+      m->xyz[3 * n + 1] = m2->xy[2 * i + 1];
+      m->xyz[3 * n + 2] = z;
+      m->elevation[n] = z;
+      m->node2d[n] = (int32_t)i;
+      m->node_level[n] = (int32_t)k;
+    }
+}
+
+/* One share of the plain fill: levels [k0, k1) of nodes, sublayers
+ * [s0, s1) of cells.  Shares write disjoint slots, so the mesh is the
+ * same byte for byte whatever the number of threads. */
+typedef struct plain_share {
+  const ctx *X;
+  aq_mesh3d *m;
+  int32_t s0, s1;
+  int64_t per_sub;
+  int nodes; /* 1: fill nodes, 0: fill cells */
+} plain_share;
+
+static void *plain_share_run(void *arg) {
+  plain_share *w = arg;
+  if (w->nodes) nodes_plain_range(w->X, w->m, w->s0, w->s1);
+  else emit_plain_range(w->X, w->m, w->s0, w->s1, w->per_sub);
+  return NULL;
+}
+
+/* Run the plain fill of `count` levels or sublayers on up to nthreads
+ * threads (the calling one included); a thread that cannot start leaves
+ * its share to the calling thread. */
+static void plain_parallel(const ctx *X, aq_mesh3d *m, int32_t count, int64_t per_sub,
+                           int nodes, int nthreads) {
+  enum { MAX_THREADS = 64 };
+  int nt = nthreads < 1 ? 1 : (nthreads > MAX_THREADS ? MAX_THREADS : nthreads);
+  if (nt > count) nt = count > 0 ? count : 1;
+  plain_share w[MAX_THREADS];
+  pthread_t th[MAX_THREADS];
+  int started[MAX_THREADS] = {0};
+  for (int t = 0; t < nt; t++)
+    w[t] = (plain_share){X, m, (int32_t)((int64_t)count * t / nt),
+                         (int32_t)((int64_t)count * (t + 1) / nt), per_sub, nodes};
+  for (int t = 1; t < nt; t++) started[t] = pthread_create(&th[t], NULL, plain_share_run, &w[t]) == 0;
+  plain_share_run(&w[0]);
+  for (int t = 1; t < nt; t++) {
+    if (started[t]) pthread_join(th[t], NULL);
+    else plain_share_run(&w[t]);
+  }
 }
 
 /* Merge map of coincident levels (see aq_extrude.h).  Out: *out (caller
@@ -323,6 +381,10 @@ static aq_status fill_nodes(const ctx *X, aq_mesh3d *m, int64_t nn, aq_diag *d) 
   m->node_level = aq_big_alloc(sizeof(int32_t) * nnz);
   if (!m->xyz || !m->elevation || !m->node2d || !m->node_level)
     return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (3D mesh)");
+  if (!X->map) {
+    plain_parallel(X, m, st->nlevels, 0, 1, X->nthreads);
+    return AQ_OK;
+  }
   size_t n2 = (size_t)m2->nnodes, next = 0;
   for (size_t k = 0; k < (size_t)st->nlevels; k++)
     for (size_t i = 0; i < n2; i++) {
@@ -356,7 +418,15 @@ static aq_status fill_cells(const ctx *X, aq_mesh3d *m, int64_t ncells, int64_t 
     return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (3D mesh)");
   m->offsets[0] = 0;
   emitter F = {0, 0, 0, 0, m, 0, 0, 0, 0, 0, NULL, 0, 1};
-  if (X->map) emit_all(&F, X); else emit_plain(&F, X);
+  if (X->map) {
+    emit_all(&F, X);
+  } else {
+    const aq_mesh2d *m2 = X->m2;
+    int64_t nt = 0;
+    for (int32_t e = 0; e < m2->nelems; e++) nt += m2->conn[4 * (size_t)e + 3] < 0;
+    plain_parallel(X, m, X->st->nlevels - 1, 8 * (m2->nelems - nt) + 6 * nt, 0, X->nthreads);
+    F.nc = ncells;
+  }
   m->ncells = (int32_t)F.nc;
   m->ndropped = (int32_t)F.ndropped;
   return AQ_OK;
@@ -364,11 +434,16 @@ static aq_status fill_cells(const ctx *X, aq_mesh3d *m, int64_t ncells, int64_t 
 
 aq_status aq_extrude(const aq_mesh2d *m2, const aq_stack *st, aq_mesh3d **out,
                      aq_diag *d) {
+  return aq_extrude_threads(m2, st, 1, out, d);
+}
+
+aq_status aq_extrude_threads(const aq_mesh2d *m2, const aq_stack *st, int nthreads,
+                             aq_mesh3d **out, aq_diag *d) {
   if (!out) return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "aq_extrude: out is NULL");
   *out = NULL;
   aq_status status = check_input(m2, st, d);
   if (status != AQ_OK) return status;
-  ctx X = {m2, st, NULL, NULL};
+  ctx X = {m2, st, NULL, NULL, nthreads};
   int32_t *map = NULL;
   uint8_t *split = NULL;
   aq_mesh3d *m = calloc(1, sizeof *m);

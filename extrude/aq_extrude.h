@@ -84,6 +84,13 @@ typedef struct aq_mesh3d {
 aq_status aq_extrude(const aq_mesh2d *m2, const aq_stack *st, aq_mesh3d **out,
                      aq_diag *d);
 
+/* aq_extrude on up to nthreads threads (< 1: one).  Without pinch-out the
+ * nodes and cells are filled by level ranges in parallel; the mesh is the
+ * same, byte for byte, for every nthreads (with pinch-out the fill stays
+ * serial: the cells of a column depend on the columns before). */
+aq_status aq_extrude_threads(const aq_mesh2d *m2, const aq_stack *st, int nthreads,
+                             aq_mesh3d **out, aq_diag *d);
+
 /* Free a 3D mesh and everything it owns.  NULL is allowed. */
 void aq_mesh3d_destroy(aq_mesh3d *m);
 

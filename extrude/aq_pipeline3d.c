@@ -110,7 +110,7 @@ static aq_status mark_wells(const aq_mesh3d *m, const aq_mesh2d *base, const aq_
 aq_status aq_pipeline3d_run(const aq_pipeline2d *p, const aq_rivers *rv,
                             const aq_pipeline3d_opts *opts, aq_pipeline3d *out, aq_diag *d) {
   memset(out, 0, sizeof *out);
-  int full = opts ? opts->full_check : 0;
+  int full = opts ? opts->full_check : 0, nthreads = opts ? opts->threads : 1;
   double t0 = now();
   aq_status s = AQ_OK;
   out->base = p->mesh;
@@ -122,7 +122,7 @@ aq_status aq_pipeline3d_run(const aq_pipeline2d *p, const aq_rivers *rv,
   aq_stack *st = NULL;
   s = aq_stack_build(p->model, base, &st, d);
   if (s) return s;
-  s = aq_extrude(base, st, &out->mesh, d);
+  s = aq_extrude_threads(base, st, nthreads, &out->mesh, d);
   aq_stack_destroy(st);
   if (s) return s;
   if (full || out->mesh->ncells <= AQ_PIPELINE3D_CHECK_CELLS) {

@@ -27,6 +27,8 @@
 
 typedef struct aq_pipeline3d_opts {
   int full_check; /* In: 1 runs aq_mesh3d_check on meshes of any size (0 default) */
+  int threads;    /* In: threads for the extrusion (< 1: one); the mesh is the
+                   * same for every count (aq_extrude_threads)                  */
 } aq_pipeline3d_opts;
 
 /* Results, owned by the struct (aq_pipeline3d_free). */

@@ -261,6 +261,40 @@ static void triangles_give_wedges_and_quads_give_hexahedra(const ext *x) {
   AQ_CHECK(x->m3->nnodes == 7 * x->g->nnodes);
 }
 
+/* The parallel fill writes the same mesh, byte for byte, for any number
+ * of threads (1, 2, 3 and more threads than sublayers). */
+static int same_array(const void *a, const void *b, size_t n) { return n == 0 || memcmp(a, b, n) == 0; }
+
+static void any_thread_count_gives_the_same_mesh(const ext *x) {
+  aq_stack *st = NULL;
+  aq_diag d;
+  if (aq_stack_build(&x->F.m, x->g, &st, &d) != AQ_OK) { AQ_CHECK_MSG(0, "%s", d.msg); return; }
+  const aq_mesh3d *a = x->m3;
+  for (int nt = 1; nt <= 9; nt += 4) {
+    aq_mesh3d *b = NULL;
+    AQ_CHECK(aq_extrude_threads(x->g, st, nt, &b, &d) == AQ_OK);
+    if (!b) continue;
+    size_t nn = (size_t)a->nnodes, nc = (size_t)a->ncells;
+    AQ_CHECK_MSG(b->nnodes == a->nnodes && b->ncells == a->ncells, "threads %d", nt);
+    if (b->nnodes != a->nnodes || b->ncells != a->ncells) { aq_mesh3d_destroy(b); continue; }
+    size_t nconn = (size_t)a->offsets[nc];
+    AQ_CHECK_MSG(same_array(a->xyz, b->xyz, 3 * nn * sizeof(double)) &&
+                     same_array(a->elevation, b->elevation, nn * sizeof(double)) &&
+                     same_array(a->node2d, b->node2d, nn * sizeof(int32_t)) &&
+                     same_array(a->node_level, b->node_level, nn * sizeof(int32_t)) &&
+                     same_array(a->types, b->types, nc) &&
+                     same_array(a->offsets, b->offsets, (nc + 1) * sizeof(int32_t)) &&
+                     same_array(a->conn, b->conn, nconn * sizeof(int32_t)) &&
+                     same_array(a->material, b->material, nc * sizeof(int32_t)) &&
+                     same_array(a->layer, b->layer, nc * sizeof(int32_t)) &&
+                     same_array(a->sublayer, b->sublayer, nc * sizeof(int32_t)) &&
+                     same_array(a->domain, b->domain, nc * sizeof(int32_t)),
+                 "threads %d: the mesh differs from the one-thread mesh", nt);
+    aq_mesh3d_destroy(b);
+  }
+  aq_stack_destroy(st);
+}
+
 /* The integral of (top - base) over the rectangle, centroid (X0+W/2, Y0+H/2). */
 static void tilted_plane_volumes_are_the_integral_between_the_planes(const ext *x) {
   double total = check_all(x->m3, x->g, &x->F.m);
@@ -659,6 +693,7 @@ int main(void) {
   if (mixed_planes(&x)) {
     triangles_give_wedges_and_quads_give_hexahedra(&x);
     tilted_plane_volumes_are_the_integral_between_the_planes(&x);
+    any_thread_count_gives_the_same_mesh(&x);
   }
   ext_free(&x);
   for (int variant = 0; variant < 3; variant++) {
