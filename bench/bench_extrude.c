@@ -137,9 +137,9 @@ int main(int argc, char **argv) {
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
   double peak = ru.ru_maxrss * 1024.0;
-  printf("  extrusion + lz4    %8.3f s  cpu %7.3f s  (target <= 5 s)\n", t2 - t0 + tw[0],
+  printf("  extrusion + lz4    %8.3f s  cpu %7.3f s  (target <= 3 s)\n", t2 - t0 + tw[0],
          c2 - c0 + cw[0]);
-  printf("  peak memory        %8.1f MB  %.1f bytes/cell (target <= 150)\n", peak / 1e6,
+  printf("  peak memory        %8.1f MB  %.1f bytes/cell (target <= 120)\n", peak / 1e6,
          peak / m3->ncells);
   /* the checker the CLI runs after every extrusion (own peak reported) */
   double a = now(), ca = cpu();
