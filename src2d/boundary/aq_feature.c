@@ -369,7 +369,9 @@ static int sample_piece(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, co
     if (sl >= L) break;
     double step = 0.5 * hlim;
     if (sl + step > L - 0.25 * step) step = L - sl;
-    double u1 = sp ? aq_bspline_param_at_length(sp, u, step) : 0.0;
+    /* along the piece, which may run against the curve's parameter */
+    double u1 = !sp ? 0.0 : up ? aq_bspline_param_at_length(sp, u, step)
+                               : aq_bspline_param_before_length(sp, u, step);
     if (sp) {
       /* the parameter must stay inside the piece */
       if (up ? u1 > g->pt_u[i + 1] : u1 < g->pt_u[i + 1]) u1 = g->pt_u[i + 1];

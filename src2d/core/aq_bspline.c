@@ -456,3 +456,32 @@ double aq_bspline_param_at_length(const aq_bspline *s, double u0, double len) {
   }
   return u;
 }
+
+double aq_bspline_param_before_length(const aq_bspline *s, double u0, double len) {
+  if (len <= 0.0) return u0;
+  /* the mirror of aq_bspline_param_at_length: bracket [lo, hi] below u0 */
+  double sp0 = speed(s, u0);
+  double step = sp0 > 0.0 ? 1.5 * len / sp0 : 0.01 * (s->umax - s->umin);
+  double hi = u0, lo = u0 - step, cur_lo = aq_bspline_arclen(s, lo, u0);
+  while (cur_lo < len) {
+    if (!s->closed && lo <= s->umin) return s->umin;
+    double nl = lo - 2.0 * (u0 - lo);
+    if (!s->closed && nl < s->umin) nl = s->umin;
+    cur_lo += aq_bspline_arclen(s, nl, lo);
+    lo = nl;
+  }
+  double u = u0 - (u0 - lo) * len / cur_lo;
+  double cur = aq_bspline_arclen(s, u, u0);
+  double tol = 1e-12 * len;
+  for (int it = 0; it < 60; it++) {
+    double f = cur - len; /* > 0: u went too far back */
+    if (fabs(f) <= tol) break;
+    if (f > 0.0) lo = u; else hi = u;
+    double sp = speed(s, u);
+    double nu = sp > 0.0 ? u + f / sp : 0.5 * (lo + hi);
+    if (!(nu > lo && nu < hi)) nu = 0.5 * (lo + hi);
+    cur += aq_bspline_arclen(s, nu, u);
+    u = nu;
+  }
+  return u;
+}

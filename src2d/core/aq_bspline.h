@@ -61,6 +61,10 @@ double aq_bspline_arclen(const aq_bspline *s, double u0, double u1);
  * (Newton's method safeguarded by bisection). */
 double aq_bspline_param_at_length(const aq_bspline *s, double u0, double len);
 
+/* The parameter u <= u0 with arc length len from u to u0 (walking against
+ * the parameter); clamped at umin on an open curve. */
+double aq_bspline_param_before_length(const aq_bspline *s, double u0, double len);
+
 /* Cox-de Boor value of the basis function N_{i,p} (degree p, 0 <= p <= 3)
  * of the spline's knot vector at u (no wrapping), or its derivative of
  * order der (0..p).  Used by evaluation and by the tests. */

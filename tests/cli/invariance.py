@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
-"""Position and scale invariance of the 2D mesh.
+"""Position, scale and curve-direction invariance of the 2D mesh.
 
 Usage: invariance.py AQMESH OUTDIR [--tol REL] [--abs N] [--arg ARG]... MODEL.aqm...
 
 For every model, writes transformed copies (translated by (1e6, -5e6) and
 by (-3e5, 2.7e6); coordinates, spacings and river widths scaled by 1e-3 and
-by 1e3), meshes the original and every copy in quad and in tri mode, and
+by 1e3; every curve listed backwards), meshes the original and every copy in quad and in tri mode, and
 compares the per-domain counts (triangles, quads, nodes) from report.json.
 Layer, surface and min-thickness statements are dropped (this is a 2D
 study).  A count differs too much when it is more than max(ABS, REL * n)
@@ -24,11 +24,15 @@ VARIANTS = [
     ("shift_m3e5_2.7e6", 1.0, -3e5, 2.7e6),
     ("scale_1e-3", 1e-3, 0.0, 0.0),
     ("scale_1e3", 1e3, 0.0, 0.0),
+    ("curves_reversed", 1.0, 0.0, 0.0),   # every curve statement listed backwards
 ]
 
 
-def transform(text, s, dx, dy):
-    """The model text with x -> s x + dx, y -> s y + dy, lengths -> s len."""
+def transform(text, s, dx, dy, reverse_curves=False):
+    """The model text with x -> s x + dx, y -> s y + dy, lengths -> s len;
+    with reverse_curves, each `curve` lists its points backwards (the same
+    curve: an outline curve against its loop once took 100 times too many
+    boundary nodes)."""
     out = []
     for line in text.splitlines():
         body = line.split("#", 1)[0]
@@ -44,6 +48,8 @@ def transform(text, s, dx, dy):
         if kw == "point" and len(tok) == 5:
             x, y, h = float(tok[2]), float(tok[3]), float(tok[4])
             tok = [tok[0], tok[1], repr(s * x + dx), repr(s * y + dy), repr(s * h)]
+        elif kw == "curve" and reverse_curves:
+            tok = [tok[0]] + tok[1:][::-1]
         elif kw == "river" and len(tok) > 3 and tok[2] == "width":
             tok[3] = repr(s * float(tok[3]))
         out.append(" ".join(tok))
@@ -113,7 +119,7 @@ def main(argv):
             for name, s, dx, dy in VARIANTS:
                 vpath = os.path.join(outdir, "%s.%s.aqm" % (base, name))
                 with open(vpath, "w") as f:
-                    f.write(transform(text, s, dx, dy))
+                    f.write(transform(text, s, dx, dy, name == "curves_reversed"))
                 got, err = run(aqmesh, vpath, os.path.join(outdir, "%s.%s.%s" % (base, name, mode)), mode)
                 if got is None:
                     print("%s %s %s: FAILED: %s" % (base, mode, name, err))

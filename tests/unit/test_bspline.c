@@ -112,6 +112,11 @@ int main(void) {
     aq_bspline_deriv(o, o->umax, 1, a);
     aq_bspline_deriv(o, o->umin, 1, b);
     AQ_CHECK(hypot(a[0] - b[0], a[1] - b[1]) > 1e-3);
+    /* on the open curve, walking back stops at its start */
+    double Lo = aq_bspline_arclen(o, o->umin, o->umax), um = 0.5 * (o->umin + o->umax);
+    double wb = aq_bspline_param_before_length(o, um, 0.25 * Lo);
+    AQ_CHECK(fabs(aq_bspline_arclen(o, wb, um) - 0.25 * Lo) < 1e-9 * Lo);
+    AQ_CHECK(aq_bspline_param_before_length(o, um, 2 * Lo) == o->umin);
     aq_bspline_destroy(o);
     /* arc length: full period is longer than the chord polygon, and additive */
     double L = aq_bspline_arclen(s, s->umin, s->umax), poly = s->umax - s->umin;
@@ -123,6 +128,12 @@ int main(void) {
     AQ_CHECK(fabs(l3 - L - aq_bspline_arclen(s, s->umin, s->umin + 0.21 * poly)) < 1e-9 * L);
     double u = aq_bspline_param_at_length(s, u1, 0.5 * L);
     AQ_CHECK(fabs(aq_bspline_arclen(s, u1, u) - 0.5 * L) < 1e-9 * L);
+    /* walking back: across the seam too (a closed curve's parameter wraps) */
+    for (int k = 1; k <= 9; k++) {
+      double len = 0.1 * k * L, w = aq_bspline_param_before_length(s, u1, len);
+      AQ_CHECK_MSG(w < u1 && fabs(aq_bspline_arclen(s, w, u1) - len) < 1e-9 * L,
+                   "back %g from %g: %g", len, u1, w);
+    }
     aq_bspline_destroy(s);
   }
   /* circle: arc length close to 2 pi r with 24 points */
