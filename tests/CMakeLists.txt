@@ -23,8 +23,9 @@ foreach(src ${unit_tests})
       add_test(NAME ${name}_${shard} COMMAND ${name} ${shard} 4)
       set_tests_properties(${name}_${shard} PROPERTIES LABELS sweep)
     endforeach()
-  elseif(name STREQUAL "test_quad")
-    # the default run (12 polar models) is quick; --sweep is the wide one
+  elseif(name STREQUAL "test_quad" OR name STREQUAL "test_quad_wells")
+    # the default run (test_quad: 12 polar models; test_quad_wells: seven
+    # well positions, eight clusters) is quick; --sweep is the wide one
     add_test(NAME ${name} COMMAND ${name})
     set_tests_properties(${name} PROPERTIES LABELS quick)
     foreach(shard 0 1 2 3)

@@ -13,6 +13,11 @@
  *     of short collinear or gently turning model edges is one feature);
  *   - for an outer edge (no domain on the right), points behind it: the
  *     outside is not meshed.
+ * A well nearer than that counts as such a point too (issue 20: a well a
+ * tenth of the spacing from an edge left triangles of a few degrees
+ * between them, and the quads made of them folded), and a well's own
+ * spacing is limited by its distance to the boundary and to the nearest
+ * other well (a cluster of wells closer than the spacing).
  * The spacing becomes h' = min(h, AQ_FS_FACTOR * lfs), never below
  * AQ_FS_FLOOR * h, and what it lowered is then graded: h'(p) <= h'(q) +
  * AQ_FS_GRADE * (distance along the boundary) for every limited q, so
@@ -57,6 +62,12 @@ typedef struct fs_grid {
   uint32_t stamp;
   const aq_ganalysis *a;
   const int8_t *outer; /* [nedges] 1 if no domain on the right */
+  /* wells bucketed in the same cells (a well closer to the boundary
+   * than the spacing limits it there, as a near edge does) */
+  const double *wxy;   /* [2 nw] well positions (borrowed)       */
+  int32_t nw;
+  int32_t *wstart;     /* [nx*ny+1] */
+  int32_t *wl;         /* wells per cell */
 } fs_grid;
 
 static int sub_push(fs_grid *G, const double a[2], const double b[2], int32_t e) {
@@ -172,6 +183,53 @@ static int grid_build(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g) {
     }
   }
   return 1;
+}
+
+/* Bucket the model's wells in the cells of the sub-edge grid (wells
+ * outside its box go to the nearest cell: cell_ix clamps). */
+static int wells_build(fs_grid *G, const aq_model *m) {
+  size_t nc = (size_t)G->nx * (size_t)G->ny;
+  G->nw = m->nwells;
+  G->wxy = m->point_xy;
+  G->wstart = calloc(nc + 2, sizeof(int32_t));
+  G->wl = malloc(sizeof(int32_t) * ((size_t)m->nwells + 1));
+  if (!G->wstart || !G->wl) return 0;
+  for (int pass = 0; pass < 2; pass++) {
+    for (int32_t w = 0; w < m->nwells; w++) {
+      const double *x = m->point_xy + 2 * m->well_pt[w];
+      size_t c = (size_t)cell_ix(x[1], G->y0, G->cs, G->ny) * (size_t)G->nx +
+                 (size_t)cell_ix(x[0], G->x0, G->cs, G->nx);
+      if (pass == 0) G->wstart[c + 1]++;
+      else G->wl[G->wstart[c]++] = m->well_pt[w];
+    }
+    if (pass == 0) {
+      for (size_t c = 0; c < nc; c++) G->wstart[c + 1] += G->wstart[c];
+    } else {
+      for (size_t c = nc; c > 0; c--) G->wstart[c] = G->wstart[c - 1];
+      G->wstart[0] = 0;
+    }
+  }
+  return 1;
+}
+
+/* Distance from p to the nearest well other than model point `self`
+ * (-1: none excluded), looked for below rmax (rmax returned if none). */
+static double grid_well_dist(const fs_grid *G, const double p[2], int32_t self, double rmax) {
+  if (G->nw == 0) return rmax;
+  int32_t ix0 = cell_ix(p[0] - rmax, G->x0, G->cs, G->nx), ix1 = cell_ix(p[0] + rmax, G->x0, G->cs, G->nx);
+  int32_t iy0 = cell_ix(p[1] - rmax, G->y0, G->cs, G->ny), iy1 = cell_ix(p[1] + rmax, G->y0, G->cs, G->ny);
+  double best = rmax;
+  for (int32_t iy = iy0; iy <= iy1; iy++)
+    for (int32_t ix = ix0; ix <= ix1; ix++) {
+      size_t c = (size_t)iy * (size_t)G->nx + (size_t)ix;
+      for (int32_t k = G->wstart[c]; k < G->wstart[c + 1]; k++) {
+        int32_t q = G->wl[k];
+        double d = hypot(G->wxy[2 * q] - p[0], G->wxy[2 * q + 1] - p[1]);
+        /* (a well at the same place is the same node) */
+        if (q != self && d > 0.0 && d < best) best = d;
+      }
+    }
+  return best;
 }
 
 /* Smallest |q - p| over q on segment [a, b] outside the double cone
@@ -362,6 +420,7 @@ static int sample_piece(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, co
     t[1] *= sgn;
     double hl = L > 0.0 ? hP + (hQ - hP) * sl / L : hP;
     double lfs = grid_lfs(G, x, t, e, hl / AQ_FS_FACTOR);
+    lfs = grid_well_dist(G, x, -1, lfs);
     double hlim = fmax(fmin(hl, AQ_FS_FACTOR * lfs), AQ_FS_FLOOR * hl);
     /* only what the feature size lowered is graded: the model's own
      * spacing stays as given where no thin feature asks for less */
@@ -490,7 +549,7 @@ aq_status aq_feature_limit(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g
   if (!outer || !S.ps_start) goto done;
   for (int32_t e = 0; e < a->nedges; e++) outer[e] = a->eloop_r[e] < 0;
   G.outer = outer;
-  if (!grid_build(&G, a, g) || !sample_all(&G, a, g, &S) || !build_graph(m, a, g, &S) ||
+  if (!grid_build(&G, a, g) || !wells_build(&G, m) || !sample_all(&G, a, g, &S) || !build_graph(m, a, g, &S) ||
       !grade(S.ns + m->npoints, S.hs, S.nb_start, S.nb, S.nbl, AQ_FS_GRADE) || !keep_limited(m, a, g, &S))
     goto done;
   /* wells: limited by their distance to the boundary */
@@ -498,11 +557,12 @@ aq_status aq_feature_limit(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g
     const double *x = m->point_xy + 2 * m->well_pt[w], t[2] = {1.0, 0.0};
     double h = well_spacing[w];
     double d = grid_lfs(&G, x, t, -1, h / AQ_FS_FACTOR);
+    d = grid_well_dist(&G, x, m->well_pt[w], d);
     well_spacing[w] = fmax(fmin(h, AQ_FS_FACTOR * d), AQ_FS_FLOOR * h);
   }
   st = AQ_OK;
 done:
-  free(G.sub); free(G.cstart); free(G.cl); free(G.mark);
+  free(G.sub); free(G.cstart); free(G.cl); free(G.mark); free(G.wstart); free(G.wl);
   free(outer); free(S.ps_start); free(S.ss); free(S.hs); free(S.h0);
   free(S.nb_start); free(S.nb); free(S.nbl);
   return st;

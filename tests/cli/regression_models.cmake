@@ -3,9 +3,13 @@
 #   well_curve: a well between a curved interface's chord and its arc
 #   hole_touches_outer, holes_touch: holes touching a loop at one vertex
 #   well_near_corner_*, wells_cluster_*: wells next to a corner, quads folded
-#     after the repair rounds
+#     after the repair rounds (the last four positions: even after the
+#     untangling smoother, until the boundary's spacing was limited by
+#     the distance to a near well)
 set(_aq_regr_models well_curve hole_touches_outer holes_touch
   well_near_corner_0p28_0p4 well_near_corner_0p4_2 well_near_corner_0p4_0p1
+  well_near_corner_0p28_0p28 well_near_corner_0p5_0p1 well_near_corner_0p5_0p2
+  well_near_corner_0p5_0p28
   wells_cluster_09 wells_cluster_12 wells_cluster_16)
 foreach(_m ${_aq_regr_models})
   foreach(_e quad tri)

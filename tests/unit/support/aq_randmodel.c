@@ -368,6 +368,46 @@ char *aq_randmodel_holes(uint64_t seed, int nholes) {
   return mb_text(&b, title);
 }
 
+char *aq_randmodel_well_near_corner(double x, double y) {
+  mb b;
+  mb_init(&b);
+  int A = mb_domain(&b);
+  const double c[4][2] = {{0, 0}, {100, 0}, {100, 100}, {0, 100}};
+  for (int k = 0; k < 4; k++) mb_loop_pt(&b, mb_point(&b, c[k][0], c[k][1], 5.0));
+  mb_loop_end(&b, A);
+  ipush(&b.wells, mb_point(&b, x, y, 5.0));
+  char title[96];
+  snprintf(title, sizeof title, "square 100 x 100, spacing 5, a well at (%g, %g)", x, y);
+  return mb_text(&b, title);
+}
+
+char *aq_randmodel_well_cluster(uint64_t seed) {
+  rng r = {seed ^ 0x3c1057e5ULL};
+  mb b;
+  mb_init(&b);
+  int A = mb_domain(&b);
+  const double c[4][2] = {{0, 0}, {100, 0}, {100, 100}, {0, 100}};
+  for (int k = 0; k < 4; k++) mb_loop_pt(&b, mb_point(&b, c[k][0], c[k][1], 5.0));
+  mb_loop_end(&b, A);
+  /* a cluster within 8 of a point near a random corner; wells at least
+   * 0.05 apart and 0.05 inside the square */
+  const double *k = c[rint_(&r, 0, 3)];
+  double cx = fabs(k[0] - runi(&r, 0.0, 8.0)), cy = fabs(k[1] - runi(&r, 0.0, 8.0));
+  int n = rint_(&r, 3, 8), nw = 0;
+  double wx[8], wy[8];
+  const double hs[3] = {1.0, 2.0, 5.0};
+  for (int t = 0; t < 200 && nw < n; t++) {
+    double x = cx + runi(&r, -8.0, 8.0), y = cy + runi(&r, -8.0, 8.0);
+    int ok = x > 0.05 && x < 99.95 && y > 0.05 && y < 99.95;
+    for (int i = 0; ok && i < nw; i++) ok = hypot(x - wx[i], y - wy[i]) >= 0.05;
+    if (!ok) continue;
+    wx[nw] = x;
+    wy[nw++] = y;
+    ipush(&b.wells, mb_point(&b, x, y, hs[rint_(&r, 0, 2)]));
+  }
+  return mb_text(&b, "square 100 x 100, spacing 5, a cluster of wells near a corner");
+}
+
 char *aq_randmodel_strip(uint64_t seed) {
   rng r = {seed ^ 0x77ULL};
   mb b;

@@ -34,6 +34,14 @@ char *aq_randmodel_touching(uint64_t seed);
 char *aq_randmodel_holes(uint64_t seed, int nholes);
 char *aq_randmodel_strip(uint64_t seed);
 char *aq_randmodel_graded(uint64_t seed);
+/* well near corner: the square 100 x 100 of spacing 5 with one well (spacing 5)
+ *             at (x, y) (issue 20: wells a fraction of the spacing from
+ *             the corner at the origin folded quads).
+ * well cluster: that square with 3..8 wells (spacings 1, 2 or 5) within 8
+ *             of a point near a random corner, at least 0.05 apart and
+ *             0.05 inside. */
+char *aq_randmodel_well_near_corner(double x, double y);
+char *aq_randmodel_well_cluster(uint64_t seed);
 
 /* The families by number, as the sweeps of the tests walk them: -1 polar,
  * 0 grid 3x2, 1 touching, 2 holes(3), 3 strip, 4 grid 4x4, 5 holes(1),
