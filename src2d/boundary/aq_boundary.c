@@ -139,6 +139,36 @@ static aq_status limit_to_features(const aq_model *m, const aq_ganalysis *a, aq_
   return st;
 }
 
+/* Boundary nodes whose boundary edges are all much shorter than their
+ * spacing (model points closer together than the spacing: a 2,000-point
+ * circle at a sixteenth of it) take the longest of those edges as their
+ * spacing, which the tri stage grades into the interior (spacing_model
+ * keeps the model's): otherwise each such node is the corner of one
+ * triangle or quad reaching far inside, nearly straight (issue 20: sj
+ * 0.003, corners of 179.8 degrees at boundary nodes). */
+static aq_status limit_to_close_points(aq_boundary *b) {
+  int32_t nn = b->nnodes, nlim = 0;
+  double *lmax = calloc((size_t)nn + 1, sizeof *lmax);
+  if (!lmax) return AQ_ERR_NOMEM;
+  for (int32_t e = 0; e < b->nedges; e++) {
+    int32_t p = b->edge[2 * e], q = b->edge[2 * e + 1];
+    double l = hypot(b->xy[2 * q] - b->xy[2 * p], b->xy[2 * q + 1] - b->xy[2 * p + 1]);
+    lmax[p] = fmax(lmax[p], l);
+    lmax[q] = fmax(lmax[q], l);
+  }
+  for (int32_t v = 0; v < nn; v++) nlim += lmax[v] > 0.0 && lmax[v] < AQ_CLOSE_POINTS * b->spacing[v];
+  if (nlim > 0 && !b->spacing_model) {
+    b->spacing_model = malloc(sizeof(double) * ((size_t)nn + 1));
+    if (b->spacing_model) memcpy(b->spacing_model, b->spacing, sizeof(double) * (size_t)nn);
+  }
+  aq_status st = nlim > 0 && !b->spacing_model ? AQ_ERR_NOMEM : AQ_OK;
+  for (int32_t v = 0; st == AQ_OK && v < nn; v++)
+    if (lmax[v] > 0.0 && lmax[v] < AQ_CLOSE_POINTS * b->spacing[v]) b->spacing[v] = lmax[v];
+  if (nlim > 0 && b->spacing_grade <= 0.0) b->spacing_grade = AQ_FS_GRADE;
+  free(lmax);
+  return st;
+}
+
 /* Even edge counts per loop; the parity points counted per loop. */
 static aq_status control_parity(const aq_model *m, const aq_ganalysis *a, const double *ideal, int32_t *ne,
                                 aq_boundary *b, aq_diag *d) {
@@ -164,6 +194,7 @@ static aq_status fill_boundary(const aq_model *m, const aq_boundary_opts *o, con
     if (o->parity_control) st = control_parity(m, a, ideal, ne, b, d);
   }
   if (!st) st = aq_discretise_nodes(m, a, ne, b);
+  if (!st && o->feature_size) st = limit_to_close_points(b);
   if (!st) st = aq_discretise_check_crossings(m, b, d);
   free(ne);
   free(ideal);

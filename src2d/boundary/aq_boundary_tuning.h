@@ -14,6 +14,11 @@
 /* ... and grows by at most AQ_FS_GRADE per unit length: out of a thin part
  * by a factor 1.5 per spacing, smooth for the triangles. */
 #define AQ_FS_GRADE 0.5
+/* A boundary node whose edges are all shorter than this share of its
+ * spacing takes the longest as its spacing (aq_boundary.c,
+ * limit_to_close_points): model points four times closer than the
+ * spacing; the discretiser's own edges are never that much shorter. */
+#define AQ_CLOSE_POINTS 0.25
 /* Relative margin below which a spacing counts as unchanged by the limit
  * (rounding of equal values must not make a limited table). */
 #define AQ_FS_CHANGED 1e-12
