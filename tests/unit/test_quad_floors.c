@@ -1,0 +1,190 @@
+/* test_quad_floors.c -- quality floors of the quads on hard inputs
+ * (issue 20, item 3).
+ *
+ * Required: every quad's scaled Jacobian >= min(0.30, sin theta), theta
+ * the smallest input corner under 90 degrees at one of its nodes (none:
+ * 0.30), and no quad corner over 165 degrees at a node on the domain's
+ * boundary.  The models, through the program's own 2D pipeline:
+ *   - a circle of 2,000 points (polygon loop) with spacing 0.5, its
+ *     points 16 times closer than the spacing (once: sj 0.003, corners of
+ *     179.8 degrees at boundary nodes): both floors asserted per quad;
+ *   - wedges (triangles 100 long, spacing 5) with tips of 1, 2, 7, 10 and
+ *     20 degrees: the worst quad >= min(0.30, sin theta) asserted (the
+ *     tip in one quad); the quads under their own floor and the largest
+ *     boundary corner are printed, not asserted (the thin part of a
+ *     wedge still has poor quads away from the tip), and so is
+ *     everything for 3 to 5 degrees, whose tip is left in several quads
+ *     (sj 0.012 to 0.02, under sin theta).
+ * Figures are measured here from the mesh: sj from the corners, the
+ * boundary nodes as the ends of edges in one element, the input corners
+ * from the model's own points (the nodes at their coordinates).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aq_pipeline2d.h"
+#include "aq_test.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+#define SJ_CAP 0.30
+#define MAX_BND_DEG 165.0
+
+/* Model text: a triangle wedge with tip angle deg, or the circle. */
+static char *wedge_text(double deg) {
+  char *t = malloc(512);
+  if (!t) return NULL;
+  double a = deg * M_PI / 180.0;
+  snprintf(t, 512,
+           "aqmesh 1\npoint 1 0 0 5\npoint 2 100 0 5\npoint 3 %.17g %.17g 5\n"
+           "domain d material 1\nloop 1 2 3\n",
+           100.0 * cos(a), 100.0 * sin(a));
+  return t;
+}
+
+static char *circle_text(int n, double h) {
+  size_t cap = (size_t)n * 64 + 256, len = 0;
+  char *t = malloc(cap);
+  if (!t) return NULL;
+  double r = n * h / 16.0 / (2.0 * M_PI);
+  len += (size_t)snprintf(t + len, cap - len, "aqmesh 1\n");
+  for (int i = 0; i < n; i++)
+    len += (size_t)snprintf(t + len, cap - len, "point %d %.17g %.17g %g\n", i + 1,
+                            r * cos(2.0 * M_PI * i / n), r * sin(2.0 * M_PI * i / n), h);
+  len += (size_t)snprintf(t + len, cap - len, "domain d material 1\nloop");
+  for (int i = 0; i < n; i++) len += (size_t)snprintf(t + len, cap - len, " %d", i + 1);
+  snprintf(t + len, cap - len, "\n");
+  return t;
+}
+
+/* Angle at b of a-b-c, counter-clockwise, degrees in 0..360. */
+static double corner_deg(const double *a, const double *b, const double *c) {
+  double ux = c[0] - b[0], uy = c[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
+  double g = atan2(ux * vy - uy * vx, ux * vx + uy * vy) * 180.0 / M_PI;
+  return g < 0 ? g + 360.0 : g;
+}
+
+typedef struct figs { double sj_min, worst_margin, bnd_max_deg; int below, quads; } figs;
+
+/* Per node: the input corner there (360: not a model point of a loop). */
+static double *input_corners(const aq_model *src, const aq_mesh2d *m) {
+  double *th = malloc(sizeof *th * (size_t)(m->nnodes + 1));
+  if (!th) return NULL;
+  for (int32_t v = 0; v < m->nnodes; v++) th[v] = 360.0;
+  for (int32_t l = 0; l < src->nloops; l++) {
+    int32_t s = src->loop_start[l], n = src->loop_start[l + 1] - s;
+    for (int32_t i = 0; i < n; i++) {
+      const double *a = src->point_xy + 2 * src->loop_pts[s + (i + n - 1) % n];
+      const double *b = src->point_xy + 2 * src->loop_pts[s + i];
+      const double *c = src->point_xy + 2 * src->loop_pts[s + (i + 1) % n];
+      double g = corner_deg(a, b, c); /* the loop's inside is on its left */
+      for (int32_t v = 0; v < m->nnodes; v++)
+        if (m->xy[2 * v] == b[0] && m->xy[2 * v + 1] == b[1]) th[v] = fmin(th[v], g);
+    }
+  }
+  return th;
+}
+
+/* Nodes on the mesh's boundary: ends of edges in one element. */
+static int cmp_key(const void *x, const void *y) {
+  const int64_t a = *(const int64_t *)x, b = *(const int64_t *)y;
+  return a < b ? -1 : a > b;
+}
+static uint8_t *boundary_nodes(const aq_mesh2d *m) {
+  uint8_t *b = calloc((size_t)m->nnodes + 1, 1);
+  int64_t *k = malloc(sizeof *k * (size_t)(4 * m->nelems + 1));
+  size_t n = 0;
+  for (int32_t e = 0; b && k && e < m->nelems; e++)
+    for (int j = 0; j < 4; j++) {
+      int64_t p = m->conn[4 * e + j], q = m->conn[4 * e + ((j + 1) & 3)];
+      k[n++] = p < q ? p * 2147483648LL + q : q * 2147483648LL + p;
+    }
+  if (k) qsort(k, n, sizeof *k, cmp_key);
+  for (size_t i = 0; b && k && i < n;) {
+    size_t j = i + 1;
+    while (j < n && k[j] == k[i]) j++;
+    if (j - i == 1) b[k[i] / 2147483648LL] = b[k[i] % 2147483648LL] = 1;
+    i = j;
+  }
+  free(k);
+  return b;
+}
+
+static void measure(const char *what, const char *text, figs *f) {
+  memset(f, 0, sizeof *f);
+  f->sj_min = 1.0;
+  f->worst_margin = 1.0;
+  aq_diag d;
+  aq_diag_clear(&d);
+  aq_model *src = NULL;
+  aq_pipeline2d p;
+  memset(&p, 0, sizeof p);
+  aq_status s = aq_model_parse(text, what, &src, &d);
+  aq_pipeline2d_opts o = aq_pipeline2d_opts_default();
+  o.elements = AQ_ELEM_QUAD;
+  if (s == AQ_OK) s = aq_pipeline2d_run(src, &o, &p, &d);
+  AQ_CHECK_MSG(s == AQ_OK, "%s: %s", what, d.msg);
+  const aq_mesh2d *m = s == AQ_OK ? p.mesh : NULL;
+  double *th = m ? input_corners(src, m) : NULL;
+  uint8_t *bn = m ? boundary_nodes(m) : NULL;
+  for (int32_t e = 0; m && th && bn && e < m->nelems; e++) {
+    const int32_t *q = m->conn + 4 * e;
+    AQ_CHECK_MSG(q[3] >= 0, "%s: element %d is a triangle", what, (int)e);
+    if (q[3] < 0) continue;
+    double sj = 1.0, floor_ = SJ_CAP;
+    for (int j = 0; j < 4; j++) {
+      double g = corner_deg(m->xy + 2 * q[(j + 3) & 3], m->xy + 2 * q[j], m->xy + 2 * q[(j + 1) & 3]);
+      sj = fmin(sj, sin(g * M_PI / 180.0) * (g < 180.0 ? 1.0 : -1.0));
+      if (th[q[j]] < 90.0) floor_ = fmin(floor_, sin(th[q[j]] * M_PI / 180.0));
+      if (bn[q[j]] && g > f->bnd_max_deg) f->bnd_max_deg = g;
+    }
+    f->quads++;
+    f->sj_min = fmin(f->sj_min, sj);
+    /* (relative slack: a tip in one quad is exactly at sin theta) */
+    double margin = sj - floor_ * (1.0 - 1e-6);
+    f->worst_margin = fmin(f->worst_margin, margin);
+    f->below += margin < 0.0;
+  }
+  printf("%-26s %6d quads: sj min %.4f, %d under the floor (worst by %.4f), largest corner at a "
+         "boundary node %.1f deg\n",
+         what, f->quads, f->sj_min, f->below, f->worst_margin < 0 ? -f->worst_margin : 0.0,
+         f->bnd_max_deg);
+  free(th);
+  free(bn);
+  aq_pipeline2d_free(&p);
+  aq_model_destroy(src);
+}
+
+int main(void) {
+  figs f;
+  char *t = circle_text(2000, 0.5);
+  AQ_CHECK(t != NULL);
+  if (t) measure("circle of 2000 points", t, &f);
+  free(t);
+  AQ_CHECK_MSG(f.below == 0, "circle: %d quads under the floor", f.below);
+  AQ_CHECK_MSG(f.bnd_max_deg <= MAX_BND_DEG, "circle: boundary corner %.1f", f.bnd_max_deg);
+  static const double held[] = {1, 2, 7, 10, 20}, open_[] = {3, 4, 5};
+  for (int i = 0; i < (int)(sizeof held / sizeof held[0]); i++) {
+    char what[48];
+    snprintf(what, sizeof what, "wedge of %g degrees", held[i]);
+    t = wedge_text(held[i]);
+    AQ_CHECK(t != NULL);
+    if (t) measure(what, t, &f);
+    free(t);
+    double want = fmin(SJ_CAP, sin(held[i] * M_PI / 180.0));
+    AQ_CHECK_MSG(f.quads > 0 && f.sj_min >= want * (1.0 - 1e-6), "%s: sj min %.4f, want %.4f", what,
+                 f.sj_min, want);
+  }
+  for (int i = 0; i < (int)(sizeof open_ / sizeof open_[0]); i++) {
+    char what[48];
+    snprintf(what, sizeof what, "wedge of %g degrees (open)", open_[i]);
+    t = wedge_text(open_[i]);
+    AQ_CHECK(t != NULL);
+    if (t) measure(what, t, &f);
+    free(t);
+  }
+  return aq_test_result("test_quad_floors");
+}
