@@ -40,6 +40,24 @@ static int bad_bnd_corner(const aq_mesh2d *m, const int32_t *q, int i) {
   return cr <= 0.0 || (cr < AQ_QUAD_FLAT_SJ && dt < 0.0);
 }
 
+/* 1 if quad q is convex and has a corner under AQ_QUAD_TIP_MAX_ANGLE at
+ * a node that is not interior: the ring split would halve that corner
+ * (on wedges of 3 to 5 degrees, whose tip quad has a nearly straight
+ * corner beside the tip, repeated splits left the tip in four quads,
+ * sj 0.012 to 0.020 where the one quad keeps sin theta). */
+static int narrow_tip_quad(const aq_mesh2d *m, const int32_t *q) {
+  const double *x = m->xy;
+  if (aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]) <= AQ_QUAD_CONVEX_SJ)
+    return 0;
+  for (int i = 0; i < 4; i++) {
+    if (m->node_kind[q[i]] == AQ_NODE_INTERIOR) continue;
+    double cr, dt;
+    corner_cd(x + 2 * q[(i + 3) & 3], x + 2 * q[i], x + 2 * q[(i + 1) & 3], &cr, &dt);
+    if (cr > 0.0 && atan2(cr, dt) < AQ_QUAD_TIP_MAX_ANGLE) return 1;
+  }
+  return 0;
+}
+
 /* Worst scaled Jacobian of the five quads of the ring split of p with
  * inner nodes g. */
 static double ring_quality(const double *x, const int32_t *p, double g[4][2]) {
@@ -222,7 +240,7 @@ aq_status aq_quad_ring_repair(aq_q_ctx *ctx, int *nsplit) {
     if (q[3] < 0) continue;
     int bad = 0;
     for (int i = 0; i < 4 && !bad; i++) bad = bad_bnd_corner(m, q, i);
-    if (!bad) continue;
+    if (!bad || narrow_tip_quad(m, q)) continue;
     int32_t dom = m->elem_domain[e];
     int done = 0;
     aq_status s = ring_split(m, q, e, -1, -1, 0, AQ_QUAD_RING_NEED, &done);

@@ -6,7 +6,9 @@
 #include "aq_quad_ctx_internal.h"
 
 /* Ring split of every quad of ctx->m with a straight or reflex corner at
- * a non-interior node: the quad becomes four ring quads and an inner
+ * a non-interior node, except a convex one with a corner under
+ * AQ_QUAD_TIP_MAX_ANGLE at such a node (the split would halve that narrow
+ * corner): the quad becomes four ring quads and an inner
  * quad (four new interior nodes, counted in ctx->tpts[dom] if tpts is not
  * NULL; *nsplit quads split).  Conforming: no edge changes.  Nodes may be
  * renumbered: the caller invalidates ctx->topo.  AQ_ERR_NOMEM. */

@@ -8,13 +8,14 @@
  *   - a circle of 2,000 points (polygon loop) with spacing 0.5, its
  *     points 16 times closer than the spacing (once: sj 0.003, corners of
  *     179.8 degrees at boundary nodes): both floors asserted per quad;
- *   - wedges (triangles 100 long, spacing 5) with tips of 1, 2, 7, 10 and
- *     20 degrees: the worst quad >= min(0.30, sin theta) asserted (the
- *     tip in one quad); the quads under their own floor and the largest
- *     boundary corner are printed, not asserted (the thin part of a
- *     wedge still has poor quads away from the tip), and so is
- *     everything for 3 to 5 degrees, whose tip is left in several quads
- *     (sj 0.012 to 0.02, under sin theta).
+ *   - wedges (triangles 100 long, spacing 5) with tips of 1 to 5, 7, 10
+ *     and 20 degrees: the worst quad >= min(0.30, sin theta) asserted
+ *     (the tip in one quad; at 3 to 5 degrees the ring split once left it
+ *     in four, sj 0.012 to 0.020); the quads under their own floor and
+ *     the largest boundary corner are printed, not asserted: the thin
+ *     part of a wedge still has a few poor quads away from the tip, with
+ *     corners up to 178 degrees at boundary nodes (issue 20, item 3,
+ *     open there).
  * Figures are measured here from the mesh: sj from the corners, the
  * boundary nodes as the ends of edges in one element, the input corners
  * from the model's own points (the nodes at their coordinates).
@@ -166,7 +167,7 @@ int main(void) {
   free(t);
   AQ_CHECK_MSG(f.below == 0, "circle: %d quads under the floor", f.below);
   AQ_CHECK_MSG(f.bnd_max_deg <= MAX_BND_DEG, "circle: boundary corner %.1f", f.bnd_max_deg);
-  static const double held[] = {1, 2, 7, 10, 20}, open_[] = {3, 4, 5};
+  static const double held[] = {1, 2, 3, 4, 5, 7, 10, 20};
   for (int i = 0; i < (int)(sizeof held / sizeof held[0]); i++) {
     char what[48];
     snprintf(what, sizeof what, "wedge of %g degrees", held[i]);
@@ -177,14 +178,6 @@ int main(void) {
     double want = fmin(SJ_CAP, sin(held[i] * M_PI / 180.0));
     AQ_CHECK_MSG(f.quads > 0 && f.sj_min >= want * (1.0 - 1e-6), "%s: sj min %.4f, want %.4f", what,
                  f.sj_min, want);
-  }
-  for (int i = 0; i < (int)(sizeof open_ / sizeof open_[0]); i++) {
-    char what[48];
-    snprintf(what, sizeof what, "wedge of %g degrees (open)", open_[i]);
-    t = wedge_text(open_[i]);
-    AQ_CHECK(t != NULL);
-    if (t) measure(what, t, &f);
-    free(t);
   }
   return aq_test_result("test_quad_floors");
 }
