@@ -156,6 +156,12 @@ else()
   aq_module(aq_io io)
 endif()
 target_link_libraries(aq_io PUBLIC aq_extrude aq_layers aq_src2d)
+# GDAL in io/: the crs of the outputs (aq_crs.h) and the import of GIS
+# vector data (aq_import.h), through GDAL's plain C API
+if(AQ_WITH_GDAL_FOUND)
+  target_compile_definitions(aq_io PRIVATE AQ_HAVE_GDAL=1)
+  target_link_libraries(aq_io PRIVATE GDAL::GDAL)
+endif()
 
 # --- the public library ---------------------------------------------------------
 # aqmesh::aqmesh is everything a program needs: include/aqmesh.h and the

@@ -13,6 +13,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "aq_crs.h"
 #include "aq_msh.h"
 #include "aq_outdir.h"
 #include "aq_river_json.h"
@@ -93,8 +94,8 @@ static void name_final_file(const aq_run *r, const aq_outdir *o, aq_diag *d) {
 static aq_status write_3d(aq_run *r, const char *dir, aq_diag *d) {
   char *p3d = NULL;
   aq_status s = join(dir, "mesh3d.vtu", &p3d, d);
-  if (!s) s = aq_mesh3d_write_vtu(p3d, r->res.p3d.mesh, r->res.p3d.reach_id, r->res.p3d.well_id,
-                                  r->opt.compress, d);
+  if (!s) s = aq_mesh3d_write_vtu_crs(p3d, r->res.p3d.mesh, r->res.p3d.reach_id,
+                                      r->res.p3d.well_id, r->crs_wkt, r->opt.compress, d);
   if (!s) aq_run_progress(r, "wrote %s/mesh3d.vtu", r->opt.outdir);
   free(p3d);
   if (!s) s = write_bsets(r, dir, d);
@@ -104,6 +105,40 @@ static aq_status write_3d(aq_run *r, const char *dir, aq_diag *d) {
     if (!s) aq_run_progress(r, "wrote %s/mf6/ (run it there with mf6)", r->opt.outdir);
   }
   return s;
+}
+
+/* The model's crs beside the .vtu files: mesh2d.prj and, with layers,
+ * mesh3d.prj (GIS programs look for NAME.prj beside NAME.*). */
+static aq_status write_prj(aq_run *r, const char *dir, aq_diag *d) {
+  const char *names[2] = {"mesh2d.prj", "mesh3d.prj"};
+  aq_status s = AQ_OK;
+  for (int i = 0; i < (r->res.p3d.mesh ? 2 : 1) && !s; i++) {
+    char *path = NULL;
+    s = join(dir, names[i], &path, d);
+    if (!s) s = aq_crs_write_prj(path, r->res.source->crs, d);
+    if (!s) aq_run_progress(r, "wrote %s/%s", r->opt.outdir, names[i]);
+    free(path);
+  }
+  return s;
+}
+
+/* The model's crs (aq_crs.h): a geographic one (degrees) is refused, since
+ * the spacings and the mesh are in lengths; *wkt for the outputs. */
+static aq_status check_crs(aq_run *r, aq_diag *d) {
+  const aq_model *m = r->res.source;
+  if (!m->crs) return AQ_OK;
+  int geo = 0;
+  aq_status s = aq_crs_describe(m->crs, &r->crs_wkt, &geo, d);
+  if (s) {
+    snprintf(d->file, sizeof d->file, "%s", m->path);
+    return s;
+  }
+  if (geo)
+    return aq_diag_set(d, AQ_ERR_MODEL, m->path, 0,
+                       "the crs '%.120s' is geographic (degrees): aqmesh needs lengths; "
+                       "reproject the data to a projected crs (e.g. its UTM zone, with "
+                       "'aqmesh import --crs EPSG:326NN')", m->crs);
+  return AQ_OK;
 }
 
 /* Every file of the run into the staging folder (aq_outdir.h), then the
@@ -118,8 +153,10 @@ static aq_status write_outputs(aq_run *r, aq_diag *d) {
   s = join(dir, "mesh2d.vtu", &p2d, d);
   if (!s) s = join(dir, "mesh2d.svg", &psvg, d);
   if (!s) s = join(dir, "report.json", &prep, d);
-  if (!s) s = aq_mesh2d_write_vtu(p2d, r->res.p2d.mesh, r->res.p2d.model->domain_material, r->opt.compress, d);
+  if (!s) s = aq_mesh2d_write_vtu_crs(p2d, r->res.p2d.mesh, r->res.p2d.model->domain_material,
+                                      r->crs_wkt, r->opt.compress, d);
   if (!s) aq_run_progress(r, "wrote %s/mesh2d.vtu", r->opt.outdir);
+  if (!s && r->crs_wkt) s = write_prj(r, dir, d);
   if (!s) s = aq_svg_write(psvg, r->res.p2d.mesh, r->res.p2d.bnd, d);
   if (!s) aq_run_progress(r, "wrote %s/mesh2d.svg", r->opt.outdir);
   if (!s && r->res.rivers.net) {
@@ -194,6 +231,7 @@ aq_status aq_run_all(aq_run *r, aq_diag *d) {
   aq_status s = aq_outdir_check(r->opt.outdir, d);
   if (!s) s = aq_model_read(r->opt.model_path, &r->res.source, d);
   if (!s && r->opt.mf6) s = aq_mf6_check_model(r->res.source, d);
+  if (!s) s = check_crs(r, d);
   if (s) return s;
   const aq_model *src = r->res.source;
   aq_run_progress(r, "model %s: %d points, %d domains, %d loops, %d layers", src->path,
@@ -247,5 +285,6 @@ void aq_run_free(aq_run *r) {
   aq_pipeline3d_free(&r->res.p3d);
   aq_volume_check_destroy(r->res.volume);
   aq_mf6_free(&r->res.mf6);
+  free(r->crs_wkt);
   memset(r, 0, sizeof *r);
 }

@@ -38,6 +38,7 @@ typedef struct aq_run_opts {
 typedef struct aq_run {
   aq_run_opts opt;
   aq_results res;
+  char *crs_wkt; /* the model's crs as WKT (aq_crs.h), owned; NULL without crs */
 } aq_run;
 
 /* Print a progress line to stderr unless quiet. */

@@ -11,6 +11,12 @@
 aq_status aq_mesh2d_write_vtu(const char *path, const struct aq_mesh2d *m,
                               const int32_t *domain_material, aq_vtk_compress c,
                               aq_diag *d) {
+  return aq_mesh2d_write_vtu_crs(path, m, domain_material, NULL, c, d);
+}
+
+aq_status aq_mesh2d_write_vtu_crs(const char *path, const struct aq_mesh2d *m,
+                                  const int32_t *domain_material, const char *crs,
+                                  aq_vtk_compress c, aq_diag *d) {
   if (!path || !m || m->nnodes < 0 || m->nelems < 0)
     return aq_diag_set(d, AQ_ERR_ARG, path, 0, "no path or mesh");
   int32_t nn = m->nnodes, ne = m->nelems;
@@ -54,7 +60,7 @@ aq_status aq_mesh2d_write_vtu(const char *path, const struct aq_mesh2d *m,
       {"DomainIDs", AQ_VTK_INT32, 1, m->elem_domain},
       {"MaterialIDs", AQ_VTK_INT32, 1, mat},
   };
-  aq_vtk_grid g = {nn, xyz, ne, types, offsets, conn, mat ? 2 : 1, arrays, 0, NULL};
+  aq_vtk_grid g = {nn, xyz, ne, types, offsets, conn, mat ? 2 : 1, arrays, 0, NULL, crs};
   s = aq_vtk_write(path, &g, c, d);
 
 done:

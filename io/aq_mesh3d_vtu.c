@@ -7,6 +7,12 @@
 
 aq_status aq_mesh3d_write_vtu(const char *path, const struct aq_mesh3d *m, const int32_t *reach_id,
                               const int32_t *well_id, aq_vtk_compress c, aq_diag *d) {
+  return aq_mesh3d_write_vtu_crs(path, m, reach_id, well_id, NULL, c, d);
+}
+
+aq_status aq_mesh3d_write_vtu_crs(const char *path, const struct aq_mesh3d *m,
+                                  const int32_t *reach_id, const int32_t *well_id,
+                                  const char *crs, aq_vtk_compress c, aq_diag *d) {
   if (!path || !m)
     return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "aq_mesh3d_write_vtu: NULL argument");
   int32_t *none = NULL; /* -1 at every node: no river or no well */
@@ -35,6 +41,7 @@ aq_status aq_mesh3d_write_vtu(const char *path, const struct aq_mesh3d *m, const
   g.cell_arrays = cells;
   g.npoint_arrays = 3;
   g.point_arrays = points;
+  g.crs = crs;
   aq_status s = aq_vtk_write(path, &g, c, d);
   free(none);
   return s;

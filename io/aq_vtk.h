@@ -48,6 +48,8 @@ typedef struct aq_vtk_grid {
   const aq_vtk_array *cell_arrays;
   int npoint_arrays;
   const aq_vtk_array *point_arrays;
+  const char *crs;          /* NULL, or field data "CRS" (one string): the
+                               coordinate reference system (not owned) */
 } aq_vtk_grid;
 
 /* Write g to path as binary appended XML (.vtu) with the given
@@ -89,6 +91,11 @@ aq_status aq_mesh2d_write_vtu(const char *path, const struct aq_mesh2d *m,
                               const int32_t *domain_material, aq_vtk_compress c,
                               aq_diag *d);
 
+/* The same with field data "CRS" = crs when crs is not NULL (not owned). */
+aq_status aq_mesh2d_write_vtu_crs(const char *path, const struct aq_mesh2d *m,
+                                  const int32_t *domain_material, const char *crs,
+                                  aq_vtk_compress c, aq_diag *d);
+
 struct aq_mesh3d;
 
 /* Write a 3D mesh (extrude/aq_extrude.h) as a .vtu without copying its
@@ -99,6 +106,10 @@ struct aq_mesh3d;
  * owned).  Errors as aq_vtk_write, AQ_ERR_ARG for a NULL argument. */
 aq_status aq_mesh3d_write_vtu(const char *path, const struct aq_mesh3d *m, const int32_t *reach_id,
                               const int32_t *well_id, aq_vtk_compress c, aq_diag *d);
+/* The same with field data "CRS" = crs when crs is not NULL (not owned). */
+aq_status aq_mesh3d_write_vtu_crs(const char *path, const struct aq_mesh3d *m,
+                                  const int32_t *reach_id, const int32_t *well_id,
+                                  const char *crs, aq_vtk_compress c, aq_diag *d);
 
 struct aq_bset;
 

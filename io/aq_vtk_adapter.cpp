@@ -25,11 +25,13 @@
 #include <vtkDoubleArray.h>
 #include <vtkErrorCode.h>
 #include <vtkExecutive.h>
+#include <vtkFieldData.h>
 #include <vtkLZ4DataCompressor.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
 #include <vtkType.h>
 #include <vtkTypeInt32Array.h>
 #include <vtkTypeUInt64Array.h>
@@ -181,6 +183,12 @@ aq_status write_grid(const char *path, const std::string &tmp, const aq_vtk_grid
   ug->SetCells(types, cells);
   add_arrays(ug->GetCellData(), g->ncell_arrays, g->cell_arrays, nc);
   add_arrays(ug->GetPointData(), g->npoint_arrays, g->point_arrays, g->npoints);
+  if (g->crs) { /* the model's coordinate reference system, as one string */
+    vtkNew<vtkStringArray> crs;
+    crs->SetName("CRS");
+    crs->InsertNextValue(g->crs);
+    ug->GetFieldData()->AddArray(crs);
+  }
 
   vtkNew<vtkXMLUnstructuredGridWriter> w;
   observe(w, obs);

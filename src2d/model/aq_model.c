@@ -33,7 +33,7 @@ typedef struct parser {
   aq_hmap ids; /* user id -> point index */
   size_t cap_pts, cap_curves, cap_cpts, cap_domains, cap_loops, cap_lpts;
   size_t cap_rivers, cap_rpts, cap_wells, cap_surf, cap_layers;
-  int seen_elements, seen_minth, seen_smoothing, seen_rnodes, seen_fill, seen_fsize, seen_units;
+  int seen_elements, seen_minth, seen_smoothing, seen_rnodes, seen_fill, seen_fsize, seen_units, seen_crs;
 } parser;
 
 #if defined(__GNUC__)
@@ -485,6 +485,8 @@ static aq_status statement(parser *p) {
   if (aq_tok_is(kw, "option")) return st_option(p);
   if (aq_tok_is(kw, "boundary"))
     return aq_model_st_boundary_(p->m, p->toks, p->ntoks, p->file, p->line, p->d);
+  if (aq_tok_is(kw, "crs"))
+    return aq_model_st_crs_(p->m, p->toks, p->ntoks, p->file, p->line, &p->seen_crs, p->d);
   if (aq_tok_is(kw, "material"))
     return aq_model_st_material_(p->m, p->toks, p->ntoks, p->file, p->line, p->d);
   return err(p, AQ_ERR_SYNTAX, "unknown statement '%s'", aq_tok_show(kw, buf, sizeof buf));
@@ -543,6 +545,7 @@ static void free_names(char **v, int32_t n) {
 void aq_model_destroy(aq_model *m) {
   if (!m) return;
   free(m->path);
+  free(m->crs);
   free(m->point_id);
   free(m->point_xy);
   free(m->point_spacing);

@@ -30,6 +30,9 @@ typedef enum aq_surface_kind {
 
 typedef struct aq_model {
   char *path; /* file the model came from, as given ("<string>" if parsed from memory) */
+  char *crs;  /* `crs`: the coordinate reference system as written, an
+                 authority code ("EPSG:32633") or a WKT (without its outer
+                 quotes); owned; NULL when the model has no crs statement */
 
   /* points */
   int32_t npoints;

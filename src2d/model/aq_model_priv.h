@@ -56,6 +56,11 @@ aq_status aq_model_opt_units_(aq_model *m, const struct aq_tok *v, const char *f
  * check them: unique names, known points, every edge on the outline (one
  * domain only), no edge in two chains.  AQ_ERR_MODEL or AQ_ERR_NOMEM. */
 aq_status aq_model_check_hydro_(aq_model *m, const char *file, aq_diag *d);
+/* `crs EPSG:CODE` or `crs "WKT"` (aq_model_crs.c): m->crs, the text as
+ * written without the outer quotes.  *seen: line of an earlier crs (0:
+ * none), set on success.  AQ_ERR_SYNTAX, AQ_ERR_MODEL or AQ_ERR_NOMEM. */
+aq_status aq_model_st_crs_(aq_model *m, const struct aq_tok *t, size_t n, const char *file,
+                           int line, int *seen, aq_diag *d);
 /* Free what the statements above allocated (the model itself is the caller's). */
 void aq_model_free_hydro_(aq_model *m);
 
