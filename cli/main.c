@@ -2,6 +2,7 @@
  *
  *   aqmesh [MODEL.aqm] [-o DIR] [--elements quad|tri] [--compress lz4|zlib|none]
  *          [--check-volume] [--no-feature-size] [--msh | --msh-ascii] [--mf6] [--quiet]
+ *   aqmesh import ZONES -o MODEL.aqm [options]     (aq_import_cli.h)
  *
  * Without MODEL the bundled example (examples/basin.aqm) is meshed. */
 #include <errno.h>
@@ -15,6 +16,7 @@
 #endif
 #include <unistd.h>
 
+#include "aq_import_cli.h"
 #include "aq_outdir.h"
 #include "aq_run.h"
 
@@ -26,6 +28,8 @@
 static void usage(FILE *f) {
   fprintf(f,
           "usage: aqmesh [MODEL.aqm] [-o DIR] [options]\n"
+          "       aqmesh import ZONES -o MODEL.aqm [options]   (GIS data to a model;\n"
+          "                                  'aqmesh import --help')\n"
           "\n"
           "Meshes the model (default: the bundled example %s) and writes\n"
           "DIR/mesh2d.vtu, DIR/mesh2d.svg, DIR/report.json and, when the model has\n"
@@ -149,6 +153,7 @@ int main(int argc, char **argv) {
   o->parity_control = 1;
   o->feature_size = 1;
   o->mf6_xt3d = 1;
+  if (argc > 1 && !strcmp(argv[1], "import")) return aq_import_main(argc - 1, argv + 1);
 
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];

@@ -1,0 +1,53 @@
+/* aq_import_internal.h -- the state of one import shared by aq_import.c
+ * (reading, topology, rivers, wells, boundaries) and aq_import_write.c (the
+ * model text, read back and tightened); not installed. */
+#ifndef AQ_IMPORT_INTERNAL_H
+#define AQ_IMPORT_INTERNAL_H
+
+#include "aq_import.h"
+#include "aq_import_ogr.h"
+#include "aq_import_topo.h"
+
+/* Douglas-Peucker tolerance: this fraction of the smallest spacing along a
+ * border.  A tenth keeps the mesh within a tenth of an element of the
+ * data's border while dropping the vertices closer than the mesh wants. */
+#define AQ_IMPORT_DP_FRACTION 0.1
+/* Default snap tolerance: this fraction of the smallest zone spacing --
+ * digitising noise, far below anything the mesh resolves. */
+#define AQ_IMPORT_SNAP_FRACTION 1e-3
+/* A kept vertex where the border turns by more than this (degrees) ends a
+ * curve: a B-spline through it would round the corner off. */
+#define AQ_IMPORT_CORNER_DEG 30.0
+/* A border the model reader refuses once simplified (crossing or touching
+ * another) has its tolerance halved at most this many times; then it keeps
+ * every vertex and is written straight. */
+#define AQ_IMPORT_MAX_TIGHTEN 6
+
+/* A river or boundary found along the borders. */
+typedef struct aq_import_chainref {
+  char *name;     /* owned */
+  double value;   /* width (0: none) or head */
+  int32_t n;
+  int32_t *v;     /* [n] topology vertices, owned */
+} aq_import_chainref;
+
+typedef struct aq_import_state {
+  const aq_import_opts *o;
+  aq_import_data data;
+  aq_topo topo;
+  double default_spacing;
+  double *part_spacing;      /* [nparts] resolved                      */
+  char **part_name;          /* [nparts] unique domain names, owned     */
+  int32_t nriv, nbnd;
+  aq_import_chainref *riv, *bnd;
+  double *well_sp;           /* [nwells]                               */
+  double *chain_tol;         /* [nchains] <0: keep every vertex         */
+  int32_t *chain_tight;      /* [nchains] times tightened               */
+} aq_import_state;
+
+/* Simplify, write the model text, read it back with aq_model_parse and
+ * tighten where the reader refuses it; then write o->out.  Fills r's
+ * counts.  Statuses of aq_import_run. */
+aq_status aq_import_write_(aq_import_state *st, aq_import_result *r, aq_diag *d);
+
+#endif /* AQ_IMPORT_INTERNAL_H */

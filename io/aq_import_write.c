@@ -1,0 +1,309 @@
+/* aq_import_write.c -- the model text of an import (aq_import.h): the kept
+ * vertices of every border, curves between corners, domains, rivers,
+ * boundaries, wells, the --layers lines.  The text is read back with
+ * aq_model_parse before the file is written; a geometric refusal tightens
+ * the simplification of the borders it names and the text is made again. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aq_atomic.h"
+#include "aq_import_internal.h"
+#include "aq_import_simplify.h"
+#include "aq_model.h"
+
+enum { L_OTHER = 0, L_POINT, L_CURVE, L_LOOP };
+
+typedef struct text {
+  char *s;
+  size_t n, cap;
+  int line;               /* lines written                         */
+  int nl_cap;
+  uint8_t *kind;          /* [line] L_*                            */
+  int32_t *ref;           /* [line] vertex, chain or ring          */
+  int nomem;
+} text;
+
+#if defined(__GNUC__)
+__attribute__((format(printf, 4, 5)))
+#endif
+static void put(text *t, int kind, int32_t ref, const char *fmt, ...) {
+  if (t->nomem) return;
+  for (;;) {
+    va_list ap;
+    va_start(ap, fmt);
+    int k = vsnprintf(t->s + t->n, t->cap - t->n, fmt, ap);
+    va_end(ap);
+    if (k >= 0 && (size_t)k < t->cap - t->n) {
+      t->n += (size_t)k;
+      break;
+    }
+    size_t nc = 2 * t->cap + (size_t)(k > 0 ? k : 0) + 4096;
+    char *ns = realloc(t->s, nc);
+    if (!ns) {
+      t->nomem = 1;
+      return;
+    }
+    t->s = ns;
+    t->cap = nc;
+  }
+  if (t->n && t->s[t->n - 1] != '\n') return; /* a statement is written in pieces */
+  if (t->line + 1 >= t->nl_cap) {
+    t->nl_cap = 2 * t->nl_cap + 1024;
+    uint8_t *nk = realloc(t->kind, (size_t)t->nl_cap);
+    int32_t *nr = nk ? realloc(t->ref, (size_t)t->nl_cap * sizeof *nr) : NULL;
+    if (nk) t->kind = nk;
+    if (!nr) {
+      t->nomem = 1;
+      return;
+    }
+    t->ref = nr;
+  }
+  t->line++;
+  t->kind[t->line] = (uint8_t)kind;
+  t->ref[t->line] = ref;
+}
+
+/* ---- simplification ---------------------------------------------------- */
+
+static aq_status simplify_all(aq_import_state *st) {
+  aq_topo *t = &st->topo;
+  uint8_t *keep = malloc((size_t)t->chain_start[t->nchains] + 1);
+  if (!keep) return AQ_ERR_NOMEM;
+  for (int32_t v = 0; v < t->nv; v++)
+    t->vflag[v] = (uint8_t)((t->vflag[v] & AQ_TOPO_CHAR) | ((t->vflag[v] & AQ_TOPO_CHAR) ? AQ_TOPO_KEEP : 0));
+  aq_status s = AQ_OK;
+  for (int32_t c = 0; c < t->nchains && !s; c++) {
+    int32_t k0 = t->chain_start[c], n = t->chain_start[c + 1] - k0;
+    const int32_t *idx = &t->chain_v[k0];
+    if (st->chain_tol[c] < 0) memset(keep, 1, (size_t)n);
+    else s = aq_simplify_dp(t->vxy, idx, n, st->chain_tol[c], keep);
+    for (int32_t i = 0; i < n; i++)
+      if (keep[i]) t->vflag[idx[i]] |= AQ_TOPO_KEEP;
+  }
+  free(keep);
+  return s;
+}
+
+/* Two chains between the same two vertices, both straight once simplified,
+ * would be one edge twice: each keeps its middle vertex. */
+static int32_t kept_inside(const aq_topo *t, int32_t c) {
+  int32_t kept = 0;
+  for (int32_t i = t->chain_start[c] + 1; i < t->chain_start[c + 1] - 1; i++)
+    kept += (t->vflag[t->chain_v[i]] & AQ_TOPO_KEEP) != 0;
+  return kept;
+}
+
+static void split_twins(aq_import_state *st) {
+  aq_topo *t = &st->topo;
+  for (int32_t c = 0; c < t->nchains; c++) {
+    int32_t a = t->chain_start[c], b = t->chain_start[c + 1] - 1;
+    if (b - a < 2 || kept_inside(t, c)) continue;
+    for (int32_t e = 0; e < t->nchains; e++) {
+      if (e == c || kept_inside(t, e)) continue;
+      int32_t p = t->chain_v[t->chain_start[e]], q = t->chain_v[t->chain_start[e + 1] - 1];
+      int32_t u = t->chain_v[a], w = t->chain_v[b];
+      if ((p == u && q == w) || (p == w && q == u)) {
+        t->vflag[t->chain_v[(a + b) / 2]] |= AQ_TOPO_KEEP;
+        break;
+      }
+    }
+  }
+}
+
+/* ---- the text ------------------------------------------------------------ */
+
+static void put_ids(text *x, const int32_t *pid, const int32_t *v, int32_t n, const aq_topo *t) {
+  for (int32_t i = 0; i < n; i++)
+    if (t->vflag[v[i]] & AQ_TOPO_KEEP) put(x, L_OTHER, 0, " %d", (int)pid[v[i]]);
+}
+
+/* The curves of chain c: runs of kept vertices between corners. */
+static void put_curves(text *x, const aq_import_state *st, const int32_t *pid, int32_t c, int32_t *ncurves) {
+  const aq_topo *t = &st->topo;
+  if (st->o->keep_vertices || st->chain_tol[c] < 0) return;
+  int32_t n = 0, *k = malloc(((size_t)(t->chain_start[c + 1] - t->chain_start[c])) * sizeof *k);
+  if (!k) {
+    x->nomem = 1;
+    return;
+  }
+  for (int32_t i = t->chain_start[c]; i < t->chain_start[c + 1]; i++)
+    if (t->vflag[t->chain_v[i]] & AQ_TOPO_KEEP) k[n++] = t->chain_v[i];
+  /* a closed chain with no corner is one periodic curve, unless its start
+   * is a corner itself: then two curves meeting there and halfway */
+  int closed = k[0] == k[n - 1] && n >= 4;
+  int sharp0 = closed && aq_simplify_turn(&t->vxy[2 * k[n - 2]], &t->vxy[2 * k[0]],
+                                          &t->vxy[2 * k[1]]) > AQ_IMPORT_CORNER_DEG;
+  int32_t run0 = 0, nruns = 0;
+  for (int32_t i = 1; i < n; i++) {
+    int corner = i == n - 1 || aq_simplify_turn(&t->vxy[2 * k[i - 1]], &t->vxy[2 * k[i]],
+                                                 &t->vxy[2 * k[i + 1]]) > AQ_IMPORT_CORNER_DEG;
+    if (closed && sharp0 && nruns == 0 && i == n / 2) corner = 1;
+    if (!corner) continue;
+    nruns++;
+    if (i - run0 >= 2) {
+      put(x, L_CURVE, c, "curve");
+      for (int32_t j = run0; j <= i; j++) put(x, L_OTHER, 0, " %d", (int)pid[k[j]]);
+      put(x, L_CURVE, c, "\n");
+      (*ncurves)++;
+    }
+    run0 = i;
+  }
+  free(k);
+}
+
+static aq_status put_layers(text *x, const char *path, aq_diag *d) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return aq_diag_set(d, AQ_ERR_IO, path, 0, "cannot open the --layers file");
+  put(x, L_OTHER, 0, "# surfaces and layers from %s\n", path);
+  char line[4096];
+  while (fgets(line, sizeof line, f)) put(x, L_OTHER, 0, "%s%s", line, strchr(line, '\n') ? "" : "\n");
+  int bad = ferror(f);
+  fclose(f);
+  return bad ? aq_diag_set(d, AQ_ERR_IO, path, 0, "error reading the --layers file") : AQ_OK;
+}
+
+static aq_status make_text(aq_import_state *st, text *x, aq_import_result *r, aq_diag *d) {
+  const aq_topo *t = &st->topo;
+  const aq_import_data *g = &st->data;
+  int32_t *pid = calloc((size_t)t->nv + 1, sizeof *pid), np = 0;
+  if (!pid) return AQ_ERR_NOMEM;
+  put(x, L_OTHER, 0, "aqmesh 1\n");
+  put(x, L_OTHER, 0, "# written by aqmesh import from %s: %d zone features (%d polygon parts), "
+      "%d vertices\n", st->o->zones, (int)g->features, (int)g->nparts, (int)r->vertices_read);
+  if (g->crs) put(x, L_OTHER, 0, g->crs[0] == 'E' && !strchr(g->crs, '[') ? "crs %s\n" : "crs \"%s\"\n", g->crs);
+  for (int32_t v = 0; v < t->nv; v++)
+    if (t->vflag[v] & AQ_TOPO_KEEP) {
+      pid[v] = ++np;
+      put(x, L_POINT, v, "point %d %.17g %.17g %.6g\n", (int)np, t->vxy[2 * v], t->vxy[2 * v + 1], t->vsp[v]);
+    }
+  for (int32_t w = 0; w < g->nwells; w++)
+    put(x, L_OTHER, 0, "point %d %.17g %.17g %.6g\n", (int)(np + 1 + w), g->well_xy[2 * w],
+        g->well_xy[2 * w + 1], st->well_sp[w]);
+  r->points_written = np + g->nwells;
+  r->curves = 0;
+  for (int32_t c = 0; c < t->nchains; c++) put_curves(x, st, pid, c, &r->curves);
+  for (int32_t p = 0; p < t->nparts; p++) {
+    put(x, L_OTHER, 0, "domain %s material %d\n", st->part_name[p], (int)g->part_material[p]);
+    for (int32_t ring = t->part_ring_start[p]; ring < t->part_ring_start[p + 1]; ring++) {
+      put(x, L_LOOP, ring, "loop");
+      put_ids(x, pid, &t->ring_v[t->ring_start[ring]], t->ring_start[ring + 1] - t->ring_start[ring], t);
+      put(x, L_LOOP, ring, "\n");
+    }
+  }
+  for (int32_t i = 0; i < st->nriv; i++) {
+    const aq_import_chainref *c = &st->riv[i];
+    if (c->value > 0) put(x, L_OTHER, 0, "river %s width %.6g", c->name, c->value);
+    else put(x, L_OTHER, 0, "river %s", c->name);
+    put_ids(x, pid, c->v, c->n, t);
+    put(x, L_OTHER, 0, "\n");
+  }
+  for (int32_t i = 0; i < st->nbnd; i++) {
+    put(x, L_OTHER, 0, "boundary %s head %.10g", st->bnd[i].name, st->bnd[i].value);
+    put_ids(x, pid, st->bnd[i].v, st->bnd[i].n, t);
+    put(x, L_OTHER, 0, "\n");
+  }
+  for (int32_t w = 0; w < g->nwells; w++) put(x, L_OTHER, 0, "well %d\n", (int)(np + 1 + w));
+  free(pid);
+  aq_status s = st->o->layers_file ? put_layers(x, st->o->layers_file, d) : AQ_OK;
+  return s ? s : x->nomem ? AQ_ERR_NOMEM : AQ_OK;
+}
+
+/* ---- tightening where the reader refuses the geometry --------------------- */
+
+static int tighten_chain(aq_import_state *st, int32_t c) {
+  if (st->chain_tol[c] < 0) return 0;
+  if (++st->chain_tight[c] > AQ_IMPORT_MAX_TIGHTEN) st->chain_tol[c] = -1;
+  else st->chain_tol[c] *= 0.5;
+  return 1;
+}
+
+/* Tighten the chains the refused line names (a curve: its chain; a loop:
+ * the chains of its ring; a point: the chains near it; else all). */
+static int32_t tighten(aq_import_state *st, const text *x, int line) {
+  const aq_topo *t = &st->topo;
+  int kind = line > 0 && line <= x->line ? x->kind[line] : L_OTHER;
+  int32_t ref = line > 0 && line <= x->line ? x->ref[line] : -1, n = 0;
+  if (kind == L_CURVE) return tighten_chain(st, ref);
+  for (int32_t c = 0; c < t->nchains; c++) {
+    int hit = kind == L_OTHER;
+    for (int32_t i = t->chain_start[c]; i < t->chain_start[c + 1] && !hit; i++) {
+      int32_t v = t->chain_v[i];
+      if (kind == L_POINT)
+        hit = hypot(t->vxy[2 * v] - t->vxy[2 * ref], t->vxy[2 * v + 1] - t->vxy[2 * ref + 1]) <=
+              2 * t->vsp[ref];
+      else
+        for (int32_t k = t->ring_start[ref]; k < t->ring_start[ref + 1] && !hit; k++)
+          hit = t->ring_v[k] == v && !(t->vflag[v] & AQ_TOPO_CHAR);
+    }
+    if (hit) n += tighten_chain(st, c);
+  }
+  return n;
+}
+
+static aq_status init_tol(aq_import_state *st) {
+  const aq_topo *t = &st->topo;
+  st->chain_tol = malloc(((size_t)t->nchains + 1) * sizeof *st->chain_tol);
+  st->chain_tight = calloc((size_t)t->nchains + 1, sizeof *st->chain_tight);
+  if (!st->chain_tol || !st->chain_tight) return AQ_ERR_NOMEM;
+  for (int32_t c = 0; c < t->nchains; c++) {
+    double sp = INFINITY;
+    for (int32_t i = t->chain_start[c]; i < t->chain_start[c + 1]; i++)
+      sp = fmin(sp, t->vsp[t->chain_v[i]]);
+    st->chain_tol[c] = st->o->keep_vertices ? -1
+                       : st->o->simplify > 0 ? st->o->simplify : AQ_IMPORT_DP_FRACTION * sp;
+  }
+  return AQ_OK;
+}
+
+static aq_status write_file(const char *path, const text *x, aq_diag *d) {
+  aq_atomic a;
+  aq_status s = aq_atomic_open(&a, path, d);
+  if (s) return s;
+  fwrite(x->s, 1, x->n, a.f);
+  return aq_atomic_commit(&a, d);
+}
+
+aq_status aq_import_write_(aq_import_state *st, aq_import_result *r, aq_diag *d) {
+  aq_status s = init_tol(st);
+  for (int round = 0; !s; round++) {
+    text x = {0};
+    s = simplify_all(st);
+    if (!s) split_twins(st);
+    if (!s) s = make_text(st, &x, r, d);
+    aq_model *m = NULL;
+    aq_diag rd;
+    aq_diag_clear(&rd);
+    if (!s) s = aq_model_parse(x.s, st->o->out, &m, &rd);
+    if (!s) {
+      r->domains = m->ndomains;
+      r->rivers = m->nrivers;
+      r->wells = m->nwells;
+      r->boundaries = m->nboundaries;
+      aq_model_destroy(m);
+      s = write_file(st->o->out, &x, d);
+    } else if (s == AQ_ERR_GEOMETRY && round < 8 * AQ_IMPORT_MAX_TIGHTEN &&
+               tighten(st, &x, rd.line) > 0) {
+      r->tightened++;
+      s = AQ_OK;
+      free(x.s);
+      free(x.kind);
+      free(x.ref);
+      continue;
+    } else if (s != AQ_ERR_NOMEM && rd.status != AQ_OK) {
+      char l[200] = "";
+      const char *p = x.s;
+      for (int i = 1; i < rd.line && p; i++) p = (p = strchr(p, '\n')) ? p + 1 : NULL;
+      if (p) snprintf(l, sizeof l, "%.*s", (int)(strcspn(p, "\n") < 150 ? strcspn(p, "\n") : 150), p);
+      aq_diag_set(d, s, st->o->out, rd.line, "the model made from the GIS data is refused: %s "
+                  "(line %d: %s)", rd.msg, rd.line, l);
+    }
+    free(x.s);
+    free(x.kind);
+    free(x.ref);
+    break;
+  }
+  return s;
+}

@@ -1,0 +1,362 @@
+#!/usr/bin/env python3
+"""import_gis.py AQMESH OUTDIR [CASE ...]: `aqmesh import` on GIS fixtures
+made here with GDAL (osgeo.ogr, from WKT), each imported model meshed with
+the normal `aqmesh` run.
+
+Every accepted fixture is checked against its own data, not against the
+importer's intermediate results: the written .aqm is parsed here (points,
+loops, rivers, wells, boundaries), its shared borders must be interface
+edges (each used by exactly two domains), report.json must show zero
+triangles left in every domain, and the mesh boundary (mesh2d.vtu, read
+with VTK) must lie within the simplification tolerance of the original
+border.  Refused fixtures must name the feature id and a location.
+"""
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+from osgeo import ogr, osr
+
+AQ, OUT = sys.argv[1], sys.argv[2]
+ONLY = sys.argv[3:]
+os.makedirs(OUT, exist_ok=True)
+for _f in os.listdir(OUT):  # fixtures of an earlier run
+    if _f.endswith(".gpkg"):
+        os.remove(os.path.join(OUT, _f))
+ogr.UseExceptions()
+osr.UseExceptions()
+FAILED = []
+
+
+def layer_file(path, name, gtype, feats, epsg=32633, fields=()):
+    """A one-layer GeoPackage: feats = [(wkt, {field: value})]."""
+    drv = ogr.GetDriverByName("GPKG")
+    if os.path.exists(path):
+        ds = ogr.Open(path, 1)
+    else:
+        ds = drv.CreateDataSource(path)
+    srs = None
+    if epsg:
+        srs = osr.SpatialReference()
+        srs.ImportFromEPSG(epsg)
+        srs.SetAxisMappingStrategy(osr.OAMS_TRADITIONAL_GIS_ORDER)
+    lyr = ds.CreateLayer(name, srs, gtype)
+    for fname, ftype in fields:
+        lyr.CreateField(ogr.FieldDefn(fname, ftype))
+    for wkt, attrs in feats:
+        f = ogr.Feature(lyr.GetLayerDefn())
+        f.SetGeometry(ogr.CreateGeometryFromWkt(wkt))
+        for k, v in attrs.items():
+            f.SetField(k, v)
+        lyr.CreateFeature(f)
+    ds = None
+    return path
+
+
+def poly(*rings):
+    return "POLYGON(" + ",".join("(" + ",".join("%.10g %.10g" % p for p in r + [r[0]]) + ")"
+                                 for r in rings) + ")"
+
+
+def line(pts):
+    return "LINESTRING(" + ",".join("%.10g %.10g" % p for p in pts) + ")"
+
+
+def run(args):
+    t0 = time.time()
+    p = subprocess.run([AQ] + args, capture_output=True, text=True)
+    return p.returncode, p.stderr, time.time() - t0
+
+
+def parse_aqm(path):
+    m = {"points": {}, "domains": [], "rivers": [], "wells": [], "boundaries": [], "curves": [],
+         "crs": None}
+    for ln in open(path):
+        t = ln.split("#")[0].split()
+        if not t:
+            continue
+        if t[0] == "point":
+            m["points"][int(t[1])] = (float(t[2]), float(t[3]), float(t[4]))
+        elif t[0] == "domain":
+            m["domains"].append({"name": t[1], "material": int(t[3]), "loops": []})
+        elif t[0] == "loop":
+            m["domains"][-1]["loops"].append([int(x) for x in t[1:]])
+        elif t[0] == "river":
+            w = float(t[3]) if t[2] == "width" else 0
+            m["rivers"].append((t[1], w, [int(x) for x in t[(4 if w else 2):]]))
+        elif t[0] == "well":
+            m["wells"].append(int(t[1]))
+        elif t[0] == "boundary":
+            m["boundaries"].append((t[1], float(t[3]), [int(x) for x in t[4:]]))
+        elif t[0] == "curve":
+            m["curves"].append([int(x) for x in t[1:]])
+        elif t[0] == "crs":
+            m["crs"] = ln.split(None, 1)[1].strip()
+    return m
+
+
+def edge_uses(m):
+    uses = {}
+    for dom in m["domains"]:
+        for lp in dom["loops"]:
+            for a, b in zip(lp, lp[1:] + lp[:1]):
+                k = (min(a, b), max(a, b))
+                uses[k] = uses.get(k, 0) + 1
+    return uses
+
+
+def seg_dist(p, a, b):
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    l2 = dx * dx + dy * dy
+    s = 0 if l2 == 0 else max(0, min(1, ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2))
+    return math.hypot(p[0] - a[0] - s * dx, p[1] - a[1] - s * dy)
+
+
+def dist_polyline(p, pl):
+    return min(seg_dist(p, a, b) for a, b in zip(pl, pl[1:]))
+
+
+def mesh(model, name):
+    """Mesh with the normal run; return (report, mesh2d grid)."""
+    out = os.path.join(OUT, name + "_mesh")
+    rc, err, _ = run([model, "-o", out, "--quiet"])
+    check(rc == 0, name, "aqmesh on the imported model failed: " + err)
+    if rc:
+        return None, None
+    rep = json.load(open(os.path.join(out, "report.json")))
+    for d in rep["domains"]:
+        check(d["triangles_left"] == 0, name, "domain %s: %d triangles left" % (d["name"], d["triangles_left"]))
+    import vtk
+    r = vtk.vtkXMLUnstructuredGridReader()
+    r.SetFileName(os.path.join(out, "mesh2d.vtu"))
+    r.Update()
+    return rep, r.GetOutput()
+
+
+def mesh_edges_between(grid, doms):
+    """Edges of the 2D mesh whose two elements lie in domains doms[0] and doms[1]
+    (doms[1] None: outline edges of doms[0])."""
+    dom = grid.GetCellData().GetArray("DomainIDs")
+    owner = {}
+    for c in range(grid.GetNumberOfCells()):
+        cell = grid.GetCell(c)
+        ids = [cell.GetPointId(k) for k in range(cell.GetNumberOfPoints())]
+        for a, b in zip(ids, ids[1:] + ids[:1]):
+            owner.setdefault((min(a, b), max(a, b)), []).append(int(dom.GetValue(c)))
+    out = []
+    for (a, b), o in owner.items():
+        if (doms[1] is None and o == [doms[0]]) or sorted(o) == sorted(doms):
+            out.append((grid.GetPoint(a)[:2], grid.GetPoint(b)[:2]))
+    return out
+
+
+def check(ok, name, msg):
+    if not ok:
+        FAILED.append("%s: %s" % (name, msg))
+        print("FAIL %s: %s" % (name, msg))
+
+
+def imp(name, zones, extra=(), expect_ok=True, want=()):
+    model = os.path.join(OUT, name + ".aqm")
+    if os.path.exists(model):
+        os.remove(model)
+    rc, err, secs = run(["import", zones, "-o", model] + list(extra))
+    if expect_ok:
+        check(rc == 0, name, "import failed: " + err)
+    else:
+        check(rc == 1, name, "import should be refused, rc %d: %s" % (rc, err))
+        check(not os.path.exists(model), name, "a refused import wrote the model")
+        msg = err.split("error:", 1)[-1]  # not the file name
+        for w in want:
+            check(w in msg, name, "message lacks %r: %s" % (w, err))
+    return model, err, secs
+
+
+def square(x0, y0, x1, y1):
+    return [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
+
+
+def two_squares(name, dx=0.0, left_extra=((100, 25), (100, 50)), right_extra=((100, 30), (100, 70))):
+    """A = [0,100]^2 with its own vertices on x = 100, B = [100,200]x[0,100]
+    shifted by dx in x, with other vertices on its left side."""
+    a = [(0, 0), (100, 0)] + list(left_extra) + [(100, 100), (0, 100)]
+    b = [(100 + dx, 0), (200, 0), (200, 100), (100 + dx, 100)] + [(x + dx, y) for x, y in sorted(right_extra, key=lambda p: -p[1])]
+    path = os.path.join(OUT, name + ".gpkg")
+    if os.path.exists(path):
+        os.remove(path)
+    return layer_file(path, "zones", ogr.wkbPolygon,
+                      [(poly(a), {"mat": 1, "name": "A"}), (poly(b), {"mat": 2, "name": "B"})],
+                      fields=(("mat", ogr.OFTInteger), ("name", ogr.OFTString)))
+
+
+ZOPT = ["--material-field", "mat", "--name-field", "name", "--spacing", "10"]
+
+
+def case_shared_border():
+    z = two_squares("shared")
+    model, err, _ = imp("shared", z, ZOPT)
+    m = parse_aqm(model)
+    uses = edge_uses(m)
+    inter = [k for k, n in uses.items() if n == 2]
+    ys = sorted(m["points"][i][1] for k in inter for i in k)
+    check(len(m["domains"]) == 2 and m["domains"][1]["material"] == 2, "shared", "domains %r" % m["domains"])
+    check(inter and min(ys) == 0 and max(ys) == 100, "shared", "the shared border is not one interface chain: %r" % inter)
+    check(m["crs"] == "EPSG:32633", "shared", "crs %r" % m["crs"])
+    rep, grid = mesh(model, "shared")
+    if grid:
+        e = mesh_edges_between(grid, (0, 1))
+        worst = max(abs(p[0] - 100) for ab in e for p in ab)
+        check(e and worst < 1e-6, "shared", "interface of the mesh off x = 100 by %g" % worst)
+
+
+def case_gap_overlap():
+    for name, dx, ok, word in (("gap_small", 0.05, True, ""), ("gap_big", 2.0, False, "gap"),
+                               ("overlap_small", -0.05, True, ""), ("overlap_big", -2.0, False, "overlap")):
+        z = two_squares(name, dx)
+        model, err, _ = imp(name, z, ZOPT + ["--snap", "0.1"], ok, want=(word, "feature") if not ok else ())
+        if ok:
+            m = parse_aqm(model)
+            check(sum(1 for n in edge_uses(m).values() if n == 2) >= 1, name, "no interface after snapping")
+            mesh(model, name)
+        else:
+            check(any(c.isdigit() for c in err.split("near")[-1] + err.split(" at ")[-1]), name,
+                  "no location in: " + err)
+
+
+def case_hole_filled():
+    path = os.path.join(OUT, "hole.gpkg")
+    if os.path.exists(path):
+        os.remove(path)
+    outer = square(0, 0, 100, 100)
+    hole = list(reversed(square(40, 40, 60, 60)))
+    mp = "MULTIPOLYGON((" + poly(outer, hole)[8:-1] + "),(" + poly(square(150, 0, 200, 50))[8:-1] + "))"
+    layer_file(path, "zones", ogr.wkbUnknown,
+               [(mp, {"mat": 1}), (poly(square(40, 40, 60, 60)), {"mat": 2})],
+               fields=(("mat", ogr.OFTInteger),))
+    model, err, _ = imp("hole", path, ["--material-field", "mat", "--spacing", "5"])
+    m = parse_aqm(model)
+    mats = [d["material"] for d in m["domains"]]
+    check(mats == [1, 1, 2], "hole", "domains per part: materials %r" % mats)
+    check(len(m["domains"][0]["loops"]) == 2, "hole", "the hole is not a hole of the first part")
+    check(sum(1 for n in edge_uses(m).values() if n == 2) == 4, "hole", "the hole's four sides are not interfaces")
+    mesh(model, "hole")
+
+
+def case_long_border():
+    """5,000 vertices 1 m apart on a wavy border, spacing 100 m."""
+    n, L = 5000, 5000.0
+    border = [(L * i / n, 200 + 60 * math.sin(2 * math.pi * i / 2500.0) + 15 * math.sin(2 * math.pi * i / 700.0))
+              for i in range(n + 1)]
+    a = [(0, 0), (L, 0)] + list(reversed(border))
+    b = border + [(L, 600), (0, 600)]
+    path = os.path.join(OUT, "long.gpkg")
+    if os.path.exists(path):
+        os.remove(path)
+    layer_file(path, "zones", ogr.wkbPolygon, [(poly(a), {}), (poly(b), {})])
+    model, err, secs = imp("long", path, ["--spacing", "100"])
+    m = parse_aqm(model)
+    npts = len(m["points"])
+    check(npts < 200, "long", "%d points written for a 5000-vertex border" % npts)
+    check(secs < 1.0, "long", "import took %.2f s" % secs)
+    rep, grid = mesh(model, "long")
+    worst_node = worst_mid = 0.0
+    if grid:
+        e = mesh_edges_between(grid, (0, 1))
+        worst_node = max(dist_polyline(p, border) for ab in e for p in ab)
+        worst_mid = max(dist_polyline(((ab[0][0] + ab[1][0]) / 2, (ab[0][1] + ab[1][1]) / 2), border) for ab in e)
+        tol = 0.1 * 100
+        check(worst_node <= tol, "long", "a mesh node on the border is %.3f m off it (tolerance %g)" % (worst_node, tol))
+        q = rep["mesh2d"]
+        sj = min(d["sj_min"] for d in rep["domains"])
+        print("long border: features 2, vertices read %d, points written %d, curves %d, import %.3f s; "
+              "mesh %d quads, %d triangles left, worst scaled Jacobian %.3f; border: nodes within %.3f m, "
+              "edge midpoints within %.3f m" % (2 * n + 6, npts, len(m["curves"]), secs, q["quads"],
+                                                sum(d["triangles_left"] for d in rep["domains"]), sj,
+                                                worst_node, worst_mid))
+
+
+def case_rivers_wells_boundary():
+    z = two_squares("rwb")
+    r = layer_file(os.path.join(OUT, "rwb.gpkg"), "rivers", ogr.wkbLineString,
+                   [(line([(100, 0), (100.00004, 50), (100, 100)]), {"rname": "Main"})],
+                   fields=(("rname", ogr.OFTString),))
+    layer_file(r, "wells", ogr.wkbPoint, [("POINT(50 50)", {}), ("POINT(150 20)", {})])
+    layer_file(r, "bc", ogr.wkbLineString, [(line([(0, 0), (0, 100)]), {"head": 12.5})],
+               fields=(("head", ogr.OFTReal),))
+    model, err, _ = imp("rwb", z, ZOPT + ["--rivers", r, "--river-layer", "rivers", "--river-name-field", "rname",
+                                          "--wells", r, "--well-layer", "wells", "--boundaries", r,
+                                          "--boundary-layer", "bc"])
+    m = parse_aqm(model)
+    check(len(m["rivers"]) == 1 and m["rivers"][0][0] == "Main", "rwb", "rivers %r" % m["rivers"])
+    if m["rivers"]:
+        ys = [m["points"][i][1] for i in m["rivers"][0][2]]
+        xs = [m["points"][i][0] for i in m["rivers"][0][2]]
+        check(ys[0] == 0 and ys[-1] == 100 and max(abs(x - 100) for x in xs) < 1e-3, "rwb", "river points %r" % ys)
+    check(len(m["wells"]) == 2, "rwb", "wells %r" % m["wells"])
+    check(len(m["boundaries"]) == 1 and m["boundaries"][0][1] == 12.5, "rwb", "boundaries %r" % m["boundaries"])
+    if m["boundaries"]:
+        check(all(m["points"][i][0] == 0 for i in m["boundaries"][0][2]), "rwb", "boundary off x = 0")
+    mesh(model, "rwb")
+    # with a width
+    rw = layer_file(os.path.join(OUT, "rwidth.gpkg"), "rivers", ogr.wkbLineString,
+                    [(line([(100, 0), (100, 100)]), {"w": 4.0})], fields=(("w", ogr.OFTReal),))
+    model, err, _ = imp("rwidth", z, ZOPT + ["--rivers", rw, "--width-field", "w"])
+    m = parse_aqm(model)
+    check(len(m["rivers"]) == 1 and m["rivers"][0][1] == 4.0, "rwidth", "rivers %r" % m["rivers"])
+    mesh(model, "rwidth")
+    # across a zone: refused with its feature id
+    rx = layer_file(os.path.join(OUT, "rcross.gpkg"), "rivers", ogr.wkbLineString,
+                    [(line([(0, 50), (100, 50)]), {})])
+    imp("rcross", z, ZOPT + ["--rivers", rx], False, want=("river feature 1", "split the zone"))
+
+
+def case_crs():
+    z = two_squares("crs")
+    # the river along the border, given in WGS 84 (degrees): reprojected
+    src, dst = osr.SpatialReference(), osr.SpatialReference()
+    src.ImportFromEPSG(32633)
+    dst.ImportFromEPSG(4326)
+    for s in (src, dst):
+        s.SetAxisMappingStrategy(osr.OAMS_TRADITIONAL_GIS_ORDER)
+    ct = osr.CoordinateTransformation(src, dst)
+    # the zones sit at easting 0..200 (far off the zone's centre, still valid)
+    pts = [ct.TransformPoint(100.0, y)[:2] for y in (0.0, 50.0, 100.0)]
+    r = layer_file(os.path.join(OUT, "crs_riv.gpkg"), "rivers", ogr.wkbLineString,
+                   [("LINESTRING(" + ",".join("%.12f %.12f" % p for p in pts) + ")", {})], epsg=4326)
+    model, err, _ = imp("crs", z, ZOPT + ["--rivers", r, "--snap", "0.01"])
+    check("reprojected from EPSG:4326 to EPSG:32633" in err, "crs", "no reprojection message: " + err)
+    m = parse_aqm(model)
+    check(len(m["rivers"]) == 1, "crs", "the reprojected river is not on the border")
+    mesh(model, "crs")
+    # geographic zones: refused, or reprojected with --crs
+    g = layer_file(os.path.join(OUT, "geo.gpkg"), "zones", ogr.wkbPolygon,
+                   [(poly([(15.0, 48.0), (15.01, 48.0), (15.01, 48.01), (15.0, 48.01)]), {})], epsg=4326)
+    imp("geo", g, ["--spacing", "50"], False, want=("geographic", "--crs"))
+    model, err, _ = imp("geo_utm", g, ["--spacing", "50", "--crs", "EPSG:32633"])
+    m = parse_aqm(model)
+    xs = [p[0] for p in m["points"].values()]
+    check(m["crs"] == "EPSG:32633" and min(xs) > 400000, "geo_utm", "not reprojected: %r" % xs[:3])
+    rc, err2, _ = run([model, "-o", os.path.join(OUT, "geo_utm_mesh"), "--quiet"])
+    check(rc == 0 and os.path.exists(os.path.join(OUT, "geo_utm_mesh", "mesh2d.prj")), "geo_utm", "no mesh2d.prj: " + err2)
+    # a model whose crs is geographic is refused by the program itself
+    geo_model = os.path.join(OUT, "geo_model.aqm")
+    with open(geo_model, "w") as f:
+        f.write(open(model).read().replace("crs EPSG:32633", "crs EPSG:4326"))
+    rc, err3, _ = run([geo_model, "-o", os.path.join(OUT, "geo_model_mesh"), "--quiet"])
+    check(rc == 1 and "geographic" in err3, "geo_model", "a geographic crs was meshed: " + err3)
+
+
+CASES = {"shared": case_shared_border, "gap_overlap": case_gap_overlap, "hole": case_hole_filled,
+         "long": case_long_border, "rwb": case_rivers_wells_boundary, "crs": case_crs}
+for k, fn in CASES.items():
+    if not ONLY or k in ONLY:
+        try:
+            fn()
+        except Exception as e:  # a crash of the test itself is a failure too
+            FAILED.append("%s: %r" % (k, e))
+            print("FAIL %s: %r" % (k, e))
+print("%d failure(s)" % len(FAILED))
+sys.exit(1 if FAILED else 0)
