@@ -147,6 +147,63 @@ static aq_status gaps(const aq_topo *t, const aq_grid *g, aq_diag *d) {
   return AQ_OK;
 }
 
+/* Twice the signed area of ring r. */
+static double ring_area2(const aq_topo *t, int32_t r) {
+  double a = 0;
+  int32_t k0 = t->ring_start[r], k1 = t->ring_start[r + 1];
+  for (int32_t k = k0; k < k1; k++) {
+    const double *p = V(t, t->ring_v[k]), *q = V(t, t->ring_v[k + 1 < k1 ? k + 1 : k0]);
+    a += p[0] * q[1] - q[0] * p[1];
+  }
+  return a;
+}
+
+typedef struct dref {
+  int64_t key;
+  int32_t ring;
+  int dir; /* +1: lo -> hi with the zone on the left */
+} dref;
+
+static int cmp_dref(const void *a, const void *b) {
+  const dref *x = a, *y = b;
+  return x->key < y->key ? -1 : x->key > y->key;
+}
+
+/* With every outer ring counter-clockwise and every hole clockwise, the two
+ * zones of a shared edge run along it in opposite directions; the same
+ * direction means both lie on the same side of it: they overlap (even when
+ * no two edges cross, as when a zone reaches over a border it shares). */
+static aq_status orientation(const aq_topo *t, aq_diag *d) {
+  int32_t n = t->ring_start[t->nrings];
+  dref *e = malloc(((size_t)n + 1) * sizeof *e);
+  if (!e) return AQ_ERR_NOMEM;
+  for (int32_t r = 0; r < t->nrings; r++) {
+    int outer = r == t->part_ring_start[t->ring_part[r]];
+    int flip = outer ? ring_area2(t, r) < 0 : ring_area2(t, r) > 0;
+    int32_t k0 = t->ring_start[r], k1 = t->ring_start[r + 1];
+    for (int32_t k = k0; k < k1; k++) {
+      int32_t a = t->ring_v[k], b = t->ring_v[k + 1 < k1 ? k + 1 : k0];
+      e[k].key = (int64_t)(a < b ? a : b) * t->nv + (a < b ? b : a);
+      e[k].ring = r;
+      e[k].dir = ((a < b) != flip) ? 1 : -1;
+    }
+  }
+  qsort(e, (size_t)n, sizeof *e, cmp_dref);
+  aq_status s = AQ_OK;
+  for (int32_t i = 0; i + 1 < n && !s; i++) {
+    if (e[i].key != e[i + 1].key || e[i].dir != e[i + 1].dir) continue;
+    int32_t a = (int32_t)(e[i].key / t->nv), b = (int32_t)(e[i].key % t->nv);
+    s = aq_diag_set(d, AQ_ERR_GEOMETRY, NULL, 0,
+                    "zones overlap: features %lld and %lld lie on the same side of their common "
+                    "border at %.3f %.3f (an overlap wider than the snap tolerance %g; fix the data "
+                    "or raise --snap)", (long long)t->part_fid[t->ring_part[e[i].ring]],
+                    (long long)t->part_fid[t->ring_part[e[i + 1].ring]],
+                    0.5 * (V(t, a)[0] + V(t, b)[0]), 0.5 * (V(t, a)[1] + V(t, b)[1]), t->tol);
+  }
+  free(e);
+  return s;
+}
+
 aq_status aq_topo_check_(const aq_topo *t, aq_diag *d) {
   aq_grid g;
   aq_status s = aq_grid_init(&g, aq_grid_cell_size(t->vxy, t->nv, 4 * t->tol), t->ne);
@@ -155,6 +212,7 @@ aq_status aq_topo_check_(const aq_topo *t, aq_diag *d) {
     box(t, e, 0, b);
     s = aq_grid_add(&g, e, b[0], b[1], b[2], b[3]);
   }
+  if (!s) s = orientation(t, d);
   if (!s) s = crossings(t, &g, d);
   if (!s) s = gaps(t, &g, d);
   aq_grid_free(&g);

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "aq_atomic.h"
+#include "aq_boundary.h"
 #include "aq_import_internal.h"
 #include "aq_import_simplify.h"
 #include "aq_model.h"
@@ -277,6 +278,15 @@ aq_status aq_import_write_(aq_import_state *st, aq_import_result *r, aq_diag *d)
     aq_diag rd;
     aq_diag_clear(&rd);
     if (!s) s = aq_model_parse(x.s, st->o->out, &m, &rd);
+    if (!s) { /* the discretisation's own check: curves that bulge over another edge */
+      aq_boundary *b = NULL;
+      s = aq_boundary_build(m, NULL, &b, &rd);
+      aq_boundary_destroy(b);
+      if (s) {
+        aq_model_destroy(m);
+        m = NULL;
+      }
+    }
     if (!s) {
       r->domains = m->ndomains;
       r->rivers = m->nrivers;

@@ -349,7 +349,23 @@ def case_crs():
     check(rc == 1 and "geographic" in err3, "geo_model", "a geographic crs was meshed: " + err3)
 
 
-CASES = {"shared": case_shared_border, "gap_overlap": case_gap_overlap, "hole": case_hole_filled,
+def case_strip():
+    """A 3 m strip between two wavy borders at spacing 100 m: simplified at
+    10 m the two borders would cross; the import tightens them until the
+    model reader and the discretisation accept them."""
+    n = 2000
+    b1 = [(i * 1.0, 100 + 20 * math.sin(i / 50.0)) for i in range(n + 1)]
+    b2 = [(x, y + 3 + 2 * math.sin(x / 7.0)) for x, y in b1]
+    path = os.path.join(OUT, "strip.gpkg")
+    layer_file(path, "zones", ogr.wkbPolygon,
+               [(poly([(0, 0), (n, 0)] + list(reversed(b1))), {}), (poly(b1 + list(reversed(b2))), {}),
+                (poly(b2 + [(n, 300), (0, 300)]), {})])
+    model, err, secs = imp("strip", path, ["--spacing", "100"])
+    check(" 0 tightenings" not in err and "tightenings" in err, "strip", "no tightening reported: " + err)
+    mesh(model, "strip")
+
+
+CASES = {"strip": case_strip, "shared": case_shared_border, "gap_overlap": case_gap_overlap, "hole": case_hole_filled,
          "long": case_long_border, "rwb": case_rivers_wells_boundary, "crs": case_crs}
 for k, fn in CASES.items():
     if not ONLY or k in ONLY:
