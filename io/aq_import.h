@@ -7,7 +7,10 @@
  * between characteristic points is simplified (aq_import_simplify.h,
  * Douglas-Peucker at AQ_IMPORT_DP_FRACTION of the local spacing unless
  * --simplify or --keep-vertices) and written as `curve`s through the kept
- * vertices, split at corners sharper than AQ_IMPORT_CORNER_DEG.  River
+ * vertices, split at corners sharper than AQ_IMPORT_CORNER_DEG; a run
+ * whose spline strays farther than the tolerance from the data (sampled,
+ * AQ_IMPORT_CURVE_SAMPLES per span) is written straight instead (its
+ * chords are within the tolerance by construction).  River
  * lines along interfaces become `river` reaches (with `width W` from the
  * width field), well points `well`s, boundary lines on the outline
  * `boundary` chains.  Layers in another CRS than the zones are reprojected

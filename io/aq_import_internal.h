@@ -18,6 +18,9 @@
 /* A kept vertex where the border turns by more than this (degrees) ends a
  * curve: a B-spline through it would round the corner off. */
 #define AQ_IMPORT_CORNER_DEG 30.0
+/* A curve is sampled this many times per span to check that it stays within
+ * the tolerance of the data (else its run is written straight). */
+#define AQ_IMPORT_CURVE_SAMPLES 8
 /* A border the model reader refuses once simplified (crossing or touching
  * another) has its tolerance halved at most this many times; then it keeps
  * every vertex and is written straight. */

@@ -1,5 +1,6 @@
 /* aq_import_write.c -- the model text of an import (aq_import.h): the kept
- * vertices of every border, curves between corners, domains, rivers,
+ * vertices of every border, curves between corners (where they stay
+ * within the tolerance of the data), domains, rivers,
  * boundaries, wells, the --layers lines.  The text is read back with
  * aq_model_parse before the file is written; a geometric refusal tightens
  * the simplification of the borders it names and the text is made again. */
@@ -11,6 +12,8 @@
 
 #include "aq_atomic.h"
 #include "aq_boundary.h"
+#include "aq_bspline.h"
+#include "aq_import_grid.h"
 #include "aq_import_internal.h"
 #include "aq_import_simplify.h"
 #include "aq_model.h"
@@ -121,17 +124,95 @@ static void put_ids(text *x, const int32_t *pid, const int32_t *v, int32_t n, co
     if (t->vflag[v[i]] & AQ_TOPO_KEEP) put(x, L_OTHER, 0, " %d", (int)pid[v[i]]);
 }
 
+/* Twice the signed area of ring r. */
+static double ring_area2(const aq_topo *t, int32_t r) {
+  double a = 0;
+  int32_t k0 = t->ring_start[r], k1 = t->ring_start[r + 1];
+  for (int32_t k = k0; k < k1; k++) {
+    const double *p = &t->vxy[2 * t->ring_v[k]], *q = &t->vxy[2 * t->ring_v[k + 1 < k1 ? k + 1 : k0]];
+    a += p[0] * q[1] - q[0] * p[1];
+  }
+  return a;
+}
+
+/* 1 if chain c lies on the outline and runs against its domain's loop as
+ * the reader orients it (domain on the left).  Why it matters: the 2D
+ * boundary stage, as it is, grades such an outline curve far below its
+ * spacing (a curve `3 2 1` on a loop `1 2 3 ...` took 5,000 boundary nodes
+ * instead of 40), so outline curves are written along their loop. */
+static int against_loop(const aq_topo *t, int32_t c) {
+  int32_t a = t->chain_v[t->chain_start[c]], b = t->chain_v[t->chain_start[c] + 1], e = -1;
+  for (int32_t k = t->ve_start[a]; k < t->ve_start[a + 1]; k++) {
+    int32_t f = t->ve_e[k];
+    if (t->e_v[2 * f] == b || t->e_v[2 * f + 1] == b) e = f;
+  }
+  if (e < 0 || t->e_use[e] != 1) return 0;
+  int32_t r = t->e_ring[2 * e], k0 = t->ring_start[r], k1 = t->ring_start[r + 1];
+  int forward = 0;
+  for (int32_t k = k0; k < k1; k++)
+    if (t->ring_v[k] == a && t->ring_v[k + 1 < k1 ? k + 1 : k0] == b) forward = 1;
+  int outer = r == t->part_ring_start[t->ring_part[r]];
+  int ccw = ring_area2(t, r) > 0;
+  return forward != (outer == ccw); /* the loop runs the ring reversed when its sense is wrong */
+}
+
+/* Does the spline through the kept vertices k[a..b] stay within tol of the
+ * data (the chain's own vertices between them, at positions ki[])?  The
+ * chords do by Douglas-Peucker; a spline may swing wider between distant
+ * kept points, and then the run is written straight. */
+static int curve_fits(const aq_topo *t, const int32_t *k, const int32_t *ki, int32_t a, int32_t b,
+                      double tol, int *nomem) {
+  int32_t n = b - a + 1;
+  double *xy = malloc(2 * (size_t)n * sizeof *xy);
+  aq_bspline *sp = NULL;
+  if (!xy) return !(*nomem = 1);
+  for (int32_t j = 0; j < n; j++) {
+    xy[2 * j] = t->vxy[2 * k[a + j]];
+    xy[2 * j + 1] = t->vxy[2 * k[a + j] + 1];
+  }
+  int fits = aq_bspline_create(xy, n, 0, &sp) == AQ_OK;
+  for (int32_t j = 0; fits && j + 1 < n; j++) {
+    int32_t i0 = ki[a + j] < ki[a + j + 1] ? ki[a + j] : ki[a + j + 1];
+    int32_t i1 = ki[a + j] < ki[a + j + 1] ? ki[a + j + 1] : ki[a + j];
+    double u0 = aq_bspline_param(sp, j), u1 = aq_bspline_param(sp, j + 1);
+    for (int q = 1; q < AQ_IMPORT_CURVE_SAMPLES && fits; q++) {
+      double p[2], best = INFINITY;
+      aq_bspline_eval(sp, u0 + (u1 - u0) * q / AQ_IMPORT_CURVE_SAMPLES, p);
+      for (int32_t i = i0; i < i1; i++)
+        best = fmin(best, aq_grid_seg_dist(p, &t->vxy[2 * t->chain_v[i]], &t->vxy[2 * t->chain_v[i + 1]], NULL));
+      fits = best <= tol;
+    }
+  }
+  aq_bspline_destroy(sp);
+  free(xy);
+  return fits;
+}
+
 /* The curves of chain c: runs of kept vertices between corners. */
 static void put_curves(text *x, const aq_import_state *st, const int32_t *pid, int32_t c, int32_t *ncurves) {
   const aq_topo *t = &st->topo;
   if (st->o->keep_vertices || st->chain_tol[c] < 0) return;
-  int32_t n = 0, *k = malloc(((size_t)(t->chain_start[c + 1] - t->chain_start[c])) * sizeof *k);
-  if (!k) {
+  size_t len = (size_t)(t->chain_start[c + 1] - t->chain_start[c]);
+  int32_t n = 0, *k = malloc(len * sizeof *k), *ki = malloc(len * sizeof *ki);
+  if (!k || !ki) {
+    free(k);
+    free(ki);
     x->nomem = 1;
     return;
   }
   for (int32_t i = t->chain_start[c]; i < t->chain_start[c + 1]; i++)
-    if (t->vflag[t->chain_v[i]] & AQ_TOPO_KEEP) k[n++] = t->chain_v[i];
+    if (t->vflag[t->chain_v[i]] & AQ_TOPO_KEEP) {
+      ki[n] = i;
+      k[n++] = t->chain_v[i];
+    }
+  if (against_loop(t, c))
+    for (int32_t i = 0; i < n / 2; i++) {
+      int32_t tmp = k[i], tmpi = ki[i];
+      k[i] = k[n - 1 - i];
+      ki[i] = ki[n - 1 - i];
+      k[n - 1 - i] = tmp;
+      ki[n - 1 - i] = tmpi;
+    }
   /* a closed chain with no corner is one periodic curve, unless its start
    * is a corner itself: then two curves meeting there and halfway */
   int closed = k[0] == k[n - 1] && n >= 4;
@@ -144,15 +225,17 @@ static void put_curves(text *x, const aq_import_state *st, const int32_t *pid, i
     if (closed && sharp0 && nruns == 0 && i == n / 2) corner = 1;
     if (!corner) continue;
     nruns++;
-    if (i - run0 >= 2) {
+    int32_t a = run0, b = i;
+    if (b - a >= 2 && curve_fits(t, k, ki, a, b, st->chain_tol[c], &x->nomem)) {
       put(x, L_CURVE, c, "curve");
-      for (int32_t j = run0; j <= i; j++) put(x, L_OTHER, 0, " %d", (int)pid[k[j]]);
+      for (int32_t j = a; j <= b; j++) put(x, L_OTHER, 0, " %d", (int)pid[k[j]]);
       put(x, L_CURVE, c, "\n");
       (*ncurves)++;
     }
     run0 = i;
   }
   free(k);
+  free(ki);
 }
 
 static aq_status put_layers(text *x, const char *path, aq_diag *d) {
