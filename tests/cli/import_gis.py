@@ -159,8 +159,8 @@ def check(ok, name, msg):
         print("FAIL %s: %s" % (name, msg))
 
 
-def imp(name, zones, extra=(), expect_ok=True, want=()):
-    model = os.path.join(OUT, name + ".aqm")
+def imp(name, zones, extra=(), expect_ok=True, want=(), model=None):
+    model = model or os.path.join(OUT, name + ".aqm")
     if os.path.exists(model):
         os.remove(model)
     rc, err, secs = run(["import", zones, "-o", model] + list(extra))
@@ -365,7 +365,37 @@ def case_strip():
     mesh(model, "strip")
 
 
-CASES = {"strip": case_strip, "shared": case_shared_border, "gap_overlap": case_gap_overlap, "hole": case_hole_filled,
+def case_example():
+    """examples/gis: the script's GeoPackage, imported as examples/gis/import.sh
+    does, meshed; the mesh's borders within the largest tolerance (1/10 of
+    the 200 m spacing) of the data."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    ex = os.path.join(here, "..", "..", "examples", "gis")
+    d = os.path.join(OUT, "example")
+    subprocess.run([sys.executable, os.path.join(ex, "make_gis_example.py"), d], check=True, capture_output=True)
+    model, err, secs = imp("example", os.path.join(d, "basin.gpkg"),
+                           ["--layer", "zones", "--material-field", "mat", "--name-field", "name", "--spacing", "200",
+                            "--spacing-field", "spacing", "--rivers", os.path.join(d, "basin.gpkg"), "--river-layer",
+                            "rivers", "--river-name-field", "name", "--width-field", "width", "--wells",
+                            os.path.join(d, "basin.gpkg"), "--well-layer", "wells", "--well-spacing", "40",
+                            "--boundaries", os.path.join(d, "basin.gpkg"), "--boundary-layer", "heads",
+                            "--head-field", "head", "--layers", os.path.join(d, "layers.txt")],
+                           model=os.path.join(d, "basin_gis.aqm"))  # beside dem.tif, which layers.txt names
+    m = parse_aqm(model)
+    check(len(m["domains"]) == 5 and len(m["rivers"]) == 5 and len(m["wells"]) == 3 and len(m["boundaries"]) == 1,
+          "example", "domains %d rivers %d wells %d boundaries %d" % (len(m["domains"]), len(m["rivers"]),
+                                                                     len(m["wells"]), len(m["boundaries"])))
+    rep, grid = mesh(model, "example")
+    if rep:
+        check(rep.get("mesh3d") is not None, "example", "no 3D mesh")
+        p = subprocess.run([sys.executable, os.path.join(ex, "check_example.py"), os.path.join(d, "basin.gpkg"),
+                            os.path.join(OUT, "example_mesh"), "zones"], capture_output=True, text=True)
+        print("example: import %.3f s, %d points; %s" % (secs, len(m["points"]), p.stdout.strip()))
+        far = float(p.stdout.split("nodes within ")[1].split()[0]) if "nodes within" in p.stdout else 1e9
+        check(far <= 20.0, "example", "mesh border %.3f from the data (tolerance 20)" % far)
+
+
+CASES = {"example": case_example, "strip": case_strip, "shared": case_shared_border, "gap_overlap": case_gap_overlap, "hole": case_hole_filled,
          "long": case_long_border, "rwb": case_rivers_wells_boundary, "crs": case_crs}
 for k, fn in CASES.items():
     if not ONLY or k in ONLY:
