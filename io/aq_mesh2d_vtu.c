@@ -60,8 +60,8 @@ aq_status aq_mesh2d_write_vtu_crs(const char *path, const struct aq_mesh2d *m,
       {"DomainIDs", AQ_VTK_INT32, 1, m->elem_domain},
       {"MaterialIDs", AQ_VTK_INT32, 1, mat},
   };
-  aq_vtk_grid g = {nn, xyz, ne, types, offsets, conn, mat ? 2 : 1, arrays, 0, NULL, crs};
-  s = aq_vtk_write(path, &g, c, d);
+  aq_vtk_grid g = {nn, xyz, ne, types, offsets, conn, mat ? 2 : 1, arrays, 0, NULL};
+  s = aq_vtk_write_crs(path, &g, crs, c, d);
 
 done:
   free(xyz);

@@ -41,8 +41,7 @@ aq_status aq_mesh3d_write_vtu_crs(const char *path, const struct aq_mesh3d *m,
   g.cell_arrays = cells;
   g.npoint_arrays = 3;
   g.point_arrays = points;
-  g.crs = crs;
-  aq_status s = aq_vtk_write(path, &g, c, d);
+  aq_status s = aq_vtk_write_crs(path, &g, crs, c, d);
   free(none);
   return s;
 }

@@ -48,8 +48,6 @@ typedef struct aq_vtk_grid {
   const aq_vtk_array *cell_arrays;
   int npoint_arrays;
   const aq_vtk_array *point_arrays;
-  const char *crs;          /* NULL, or field data "CRS" (one string): the
-                               coordinate reference system (not owned) */
 } aq_vtk_grid;
 
 /* Write g to path as binary appended XML (.vtu) with the given
@@ -58,6 +56,11 @@ typedef struct aq_vtk_grid {
  * or node indices), AQ_ERR_UNAVAILABLE without VTK. */
 aq_status aq_vtk_write(const char *path, const aq_vtk_grid *g,
                        aq_vtk_compress compress, aq_diag *d);
+
+/* The same with field data "CRS" (one string: the coordinate reference
+ * system, aq_crs.h) when crs is not NULL (not owned). */
+aq_status aq_vtk_write_crs(const char *path, const aq_vtk_grid *g, const char *crs,
+                           aq_vtk_compress compress, aq_diag *d);
 
 /* A grid read back from a file: everything owned by it. */
 typedef struct aq_vtk_read_grid {

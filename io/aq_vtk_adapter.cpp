@@ -161,7 +161,7 @@ int64_t largest_array_bytes(const aq_vtk_grid *g) {
 
 /* Build the grid around the caller's memory and write it to tmp. */
 aq_status write_grid(const char *path, const std::string &tmp, const aq_vtk_grid *g,
-                     aq_vtk_compress compress, aq_diag *d) {
+                     const char *crs_text, aq_vtk_compress compress, aq_diag *d) {
   vtkNew<aq_vtk_observer> obs;
 
   vtkNew<vtkPoints> pts;
@@ -183,10 +183,10 @@ aq_status write_grid(const char *path, const std::string &tmp, const aq_vtk_grid
   ug->SetCells(types, cells);
   add_arrays(ug->GetCellData(), g->ncell_arrays, g->cell_arrays, nc);
   add_arrays(ug->GetPointData(), g->npoint_arrays, g->point_arrays, g->npoints);
-  if (g->crs) { /* the model's coordinate reference system, as one string */
+  if (crs_text) { /* the model's coordinate reference system, as one string */
     vtkNew<vtkStringArray> crs;
     crs->SetName("CRS");
-    crs->InsertNextValue(g->crs);
+    crs->InsertNextValue(crs_text);
     ug->GetFieldData()->AddArray(crs);
   }
 
@@ -327,6 +327,11 @@ aq_status read_grid(const char *path, aq_vtk_read_grid *g, aq_diag *d) {
  * =================================================================== */
 extern "C" aq_status aq_vtk_write(const char *path, const aq_vtk_grid *g,
                                   aq_vtk_compress compress, aq_diag *d) {
+  return aq_vtk_write_crs(path, g, nullptr, compress, d);
+}
+
+extern "C" aq_status aq_vtk_write_crs(const char *path, const aq_vtk_grid *g, const char *crs,
+                                      aq_vtk_compress compress, aq_diag *d) {
   if (!path || !path[0] || !g) return aq_diag_set(d, AQ_ERR_ARG, path, 0, "no path or grid");
   aq_status s = check_grid(path, g, d);
   if (s != AQ_OK) return s;
@@ -340,7 +345,7 @@ extern "C" aq_status aq_vtk_write(const char *path, const aq_vtk_grid *g,
   std::fclose(a.f);
   a.f = nullptr;
   try {
-    s = write_grid(path, std::string(a.tmp), g, compress, d);
+    s = write_grid(path, std::string(a.tmp), g, crs, compress, d);
   } catch (const std::bad_alloc &) {
     s = aq_diag_set(d, AQ_ERR_NOMEM, path, 0, "out of memory while writing");
   } catch (...) {

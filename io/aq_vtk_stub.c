@@ -43,6 +43,12 @@ aq_status aq_vtk_write(const char *path, const aq_vtk_grid *g, aq_vtk_compress c
   return aq_diag_set(d, AQ_ERR_UNAVAILABLE, path, 0, "aqmesh was built without VTK");
 }
 
+aq_status aq_vtk_write_crs(const char *path, const aq_vtk_grid *g, const char *crs,
+                           aq_vtk_compress compress, aq_diag *d) {
+  (void)crs;
+  return aq_vtk_write(path, g, compress, d);
+}
+
 aq_status aq_vtk_read(const char *path, aq_vtk_read_grid **out, aq_diag *d) {
   if (out) *out = NULL;
   return aq_diag_set(d, AQ_ERR_UNAVAILABLE, path, 0, "aqmesh was built without VTK");
