@@ -138,7 +138,21 @@ static aq_status check_crs(aq_run *r, aq_diag *d) {
                        "the crs '%.120s' is geographic (degrees): aqmesh needs lengths; "
                        "reproject the data to a projected crs (e.g. its UTM zone, with "
                        "'aqmesh import --crs EPSG:326NN')", m->crs);
-  return AQ_OK;
+  /* every raster surface must be in the model's crs (a raster without one
+   * is taken to be in it) */
+  int32_t nr = 0;
+  for (int32_t i = 0; i < m->nsurfaces && !s; i++)
+    if (m->surface_kind[i] == AQ_SURF_RASTER) {
+      nr++;
+      s = aq_crs_check_raster(m->surface_path[i], m->crs, d);
+      if (s) { /* the model's line that names the raster */
+        snprintf(d->file, sizeof d->file, "%s", m->path);
+        d->line = m->surface_line[i];
+      }
+    }
+  if (!s && nr)
+    aq_run_progress(r, "crs %s: the raster surfaces are in it too", m->crs);
+  return s;
 }
 
 /* Every file of the run into the staging folder (aq_outdir.h), then the

@@ -9,6 +9,7 @@
 #ifdef AQ_HAVE_GDAL
 #include <cpl_conv.h>
 #include <cpl_error.h>
+#include <gdal.h>
 #include <ogr_srs_api.h>
 
 /* A spatial reference from the model's text; NULL with d set. */
@@ -81,7 +82,38 @@ aq_status aq_crs_write_prj(const char *path, const char *crs, aq_diag *d) {
   return s;
 }
 
+aq_status aq_crs_check_raster(const char *path, const char *crs, aq_diag *d) {
+  GDALAllRegister();
+  CPLPushErrorHandler(CPLQuietErrorHandler);
+  GDALDatasetH ds = GDALOpen(path, GA_ReadOnly);
+  CPLPopErrorHandler();
+  if (!ds) return aq_diag_set(d, AQ_ERR_IO, path, 0, "GDAL cannot open the raster");
+  const char *wkt = GDALGetProjectionRef(ds);
+  aq_status s = AQ_OK;
+  if (wkt && wkt[0]) {
+    OGRSpatialReferenceH m = srs_of(crs, d), r = OSRNewSpatialReference(NULL);
+    if (!m) s = d ? d->status : AQ_ERR_MODEL;
+    else if (!r || OSRSetFromUserInput(r, wkt) != OGRERR_NONE)
+      s = aq_diag_set(d, AQ_ERR_MODEL, path, 0, "the raster's CRS is not readable");
+    else if (!OSRIsSame(m, r))
+      s = aq_diag_set(d, AQ_ERR_MODEL, path, 0,
+                      "the raster %.200s is in the CRS '%.100s', the model in '%.100s': reproject "
+                      "it (gdalwarp -t_srs %.100s IN OUT)", path, OSRGetName(r) ? OSRGetName(r) : "?",
+                      OSRGetName(m) ? OSRGetName(m) : crs, crs);
+    if (m) OSRDestroySpatialReference(m);
+    if (r) OSRDestroySpatialReference(r);
+  }
+  GDALClose(ds);
+  return s;
+}
+
 #else /* no GDAL */
+
+aq_status aq_crs_check_raster(const char *path, const char *crs, aq_diag *d) {
+  (void)crs;
+  return aq_diag_set(d, AQ_ERR_UNAVAILABLE, path, 0, "built without GDAL: cannot check a raster's crs");
+}
+
 
 aq_status aq_crs_describe(const char *crs, char **wkt, int *geographic, aq_diag *d) {
   (void)crs;

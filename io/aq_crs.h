@@ -18,4 +18,10 @@ aq_status aq_crs_describe(const char *crs, char **wkt, int *geographic, aq_diag 
  * beside a data file), atomically (aq_atomic.h).  AQ_ERR_MODEL, AQ_ERR_IO. */
 aq_status aq_crs_write_prj(const char *path, const char *crs, aq_diag *d);
 
+/* Is the raster at path in crs?  A raster without a CRS is taken to be in
+ * the model's.  AQ_OK; AQ_ERR_MODEL naming both CRS and how to reproject
+ * the raster (gdalwarp) when it has another; AQ_ERR_IO when GDAL cannot
+ * open it. */
+aq_status aq_crs_check_raster(const char *path, const char *crs, aq_diag *d);
+
 #endif /* AQ_CRS_H */

@@ -393,6 +393,25 @@ def case_example():
         print("example: import %.3f s, %d points; %s" % (secs, len(m["points"]), p.stdout.strip()))
         far = float(p.stdout.split("nodes within ")[1].split()[0]) if "nodes within" in p.stdout else 1e9
         check(far <= 20.0, "example", "mesh border %.3f from the data (tolerance 20)" % far)
+        # the crs in the outputs: field data CRS of both .vtu files, and mesh2d.prj
+        import vtk
+        for f in ("mesh2d.vtu", "mesh3d.vtu"):
+            r = vtk.vtkXMLUnstructuredGridReader()
+            r.SetFileName(os.path.join(OUT, "example_mesh", f))
+            r.Update()
+            a = r.GetOutput().GetFieldData().GetAbstractArray("CRS")
+            check(a is not None and "UTM zone 33N" in a.GetValue(0), "example", "%s: no CRS field data" % f)
+        prj = open(os.path.join(OUT, "example_mesh", "mesh2d.prj")).read()
+        check("UTM_Zone_33N" in prj, "example", "mesh2d.prj: " + prj[:80])
+    # a DEM in another CRS than the model's is refused by the program
+    from osgeo import gdal
+    gdal.UseExceptions()
+    gdal.Translate(os.path.join(d, "dem34.tif"), os.path.join(d, "dem.tif"), outputSRS="EPSG:32634")
+    other = os.path.join(d, "basin_dem34.aqm")
+    with open(other, "w") as f:
+        f.write(open(model).read().replace("raster dem.tif", "raster dem34.tif"))
+    rc, err, _ = run([other, "-o", os.path.join(OUT, "example_dem34"), "--quiet"])
+    check(rc == 1 and "gdalwarp" in err and ":" in err, "example", "a raster in another CRS was used: " + err)
 
 
 CASES = {"example": case_example, "strip": case_strip, "shared": case_shared_border, "gap_overlap": case_gap_overlap, "hole": case_hole_filled,
