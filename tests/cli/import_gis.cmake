@@ -8,10 +8,16 @@
 # Python with osgeo and vtk (Debian: python3-gdal python3-vtk9); skipped
 # without them, and without GDAL in the build.
 aq_python_with(_aq_gdalpy "from osgeo import ogr; import vtk" AQ_GDAL_PYTHON)
-if(_aq_gdalpy AND AQ_WITH_GDAL_FOUND)
-  set(cmd "'${_aq_gdalpy}' '${CMAKE_CURRENT_LIST_DIR}/import_gis.py' '$<TARGET_FILE:aqmesh>' '${CMAKE_CURRENT_BINARY_DIR}/cli_out/import_gis'")
-else()
-  set(cmd "echo 'SKIPPED: no GDAL in the build, or no Python with osgeo and vtk (Debian: python3-gdal python3-vtk9)'; exit 77")
-endif()
-add_test(NAME cli_import_gis COMMAND sh -c "${cmd}")
-set_tests_properties(cli_import_gis PROPERTIES LABELS quick SKIP_RETURN_CODE 77)
+# Two tests (the cases split so that each stays a few seconds): the
+# fixtures, and the examples/gis basin.
+foreach(part "fixtures;shared gap_overlap hole long strip rwb crs" "example;example")
+  list(GET part 0 name)
+  list(GET part 1 cases)
+  if(_aq_gdalpy AND AQ_WITH_GDAL_FOUND)
+    set(cmd "'${_aq_gdalpy}' '${CMAKE_CURRENT_LIST_DIR}/import_gis.py' '$<TARGET_FILE:aqmesh>' '${CMAKE_CURRENT_BINARY_DIR}/cli_out/import_gis_${name}' ${cases}")
+  else()
+    set(cmd "echo 'SKIPPED: no GDAL in the build, or no Python with osgeo and vtk (Debian: python3-gdal python3-vtk9)'; exit 77")
+  endif()
+  add_test(NAME cli_import_gis_${name} COMMAND sh -c "${cmd}")
+  set_tests_properties(cli_import_gis_${name} PROPERTIES LABELS quick SKIP_RETURN_CODE 77)
+endforeach()
