@@ -174,6 +174,8 @@ static aq_status lines(aq_import_state *st, aq_diag *d) {
   aq_status s = (!re || !be || !st->riv || !st->bnd) ? AQ_ERR_NOMEM : AQ_OK;
   st->nriv = g->rivers.n;
   st->nbnd = g->boundaries.n;
+  st->topo.corner_deg = AQ_IMPORT_CHAR_CORNER_DEG;
+  st->topo.corner_len = AQ_IMPORT_DP_FRACTION;
   if (!s) s = line_ends(st, &g->rivers, "river", st->o->rivers, re, d);
   if (!s) s = line_ends(st, &g->boundaries, "boundary", st->o->boundaries, be, d);
   if (!s) s = aq_topo_finish(&st->topo, d);

@@ -15,6 +15,11 @@
 /* Default snap tolerance: this fraction of the smallest zone spacing --
  * digitising noise, far below anything the mesh resolves. */
 #define AQ_IMPORT_SNAP_FRACTION 1e-3
+/* A vertex where the data turn by more than this (degrees) between two
+ * edges each at least the simplification tolerance long (AQ_IMPORT_DP_FRACTION
+ * of the spacing) is a characteristic point: a corner of the zone, kept, and
+ * an end of the borders' curves. */
+#define AQ_IMPORT_CHAR_CORNER_DEG 60.0
 /* A kept vertex where the border turns by more than this (degrees) ends a
  * curve: a B-spline through it would round the corner off. */
 #define AQ_IMPORT_CORNER_DEG 30.0

@@ -13,7 +13,9 @@
  *   aq_topo_add_point: a point on the borders (a river's or a boundary's
  *     end) as a vertex of every ring through it.
  *   aq_topo_finish: characteristic vertices (degree != 2 in the edge graph,
- *     or added points) and the chains between them.
+ *     added points, and corners: a turn sharper than corner_deg between two
+ *     edges each at least corner_len x the local spacing long) and the
+ *     chains between them.
  *   aq_topo_path: the vertices of the edges that follow a polyline.
  *
  * Everything is owned by the aq_topo (aq_topo_free).
@@ -40,6 +42,8 @@ enum { AQ_TOPO_CHAR = 1, AQ_TOPO_KEEP = 2, AQ_TOPO_BREAK = 4 };
 
 typedef struct aq_topo {
   double tol;                /* snap tolerance                              */
+  double corner_deg;         /* In, before aq_topo_finish: corners (0: none) */
+  double corner_len;         /* In: their edges' least length / spacing     */
   int32_t nparts, nrings;
   int64_t *part_fid;         /* [nparts]                                    */
   int32_t *ring_part;        /* [nrings]                                    */

@@ -137,6 +137,24 @@ static void walk(aq_topo *t, int32_t v, int32_t e, uint8_t *used, int32_t *n) {
   }
 }
 
+/* A corner of the data at the scale of the mesh: a turn sharper than
+ * t->corner_deg between two edges each at least t->corner_len x the
+ * spacing long (a digitising zigzag of short edges is no corner). */
+static int is_corner(const aq_topo *t, int32_t v) {
+  if (t->corner_deg <= 0 || t->ve_start[v + 1] - t->ve_start[v] != 2) return 0;
+  int32_t w[2];
+  for (int k = 0; k < 2; k++) {
+    int32_t e = t->ve_e[t->ve_start[v] + k];
+    w[k] = t->e_v[2 * e] == v ? t->e_v[2 * e + 1] : t->e_v[2 * e];
+  }
+  const double *a = &t->vxy[2 * w[0]], *b = &t->vxy[2 * v], *c = &t->vxy[2 * w[1]];
+  double ux = b[0] - a[0], uy = b[1] - a[1], vx = c[0] - b[0], vy = c[1] - b[1];
+  double lmin = t->corner_len * t->vsp[v];
+  if (hypot(ux, uy) < lmin || hypot(vx, vy) < lmin) return 0;
+  double turn = fabs(atan2(ux * vy - uy * vx, ux * vx + uy * vy)) * 57.29577951308232;
+  return turn > t->corner_deg;
+}
+
 aq_status aq_topo_finish(aq_topo *t, aq_diag *d) {
   aq_status s = adjacency(t);
   uint8_t *used = s ? NULL : calloc((size_t)t->ne + 1, 1);
@@ -149,7 +167,7 @@ aq_status aq_topo_finish(aq_topo *t, aq_diag *d) {
     return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (import chains)");
   }
   for (int32_t v = 0; v < t->nv; v++)
-    if (t->ve_start[v + 1] - t->ve_start[v] != 2) t->vflag[v] |= AQ_TOPO_CHAR;
+    if (t->ve_start[v + 1] - t->ve_start[v] != 2 || is_corner(t, v)) t->vflag[v] |= AQ_TOPO_CHAR;
   int32_t n = 0;
   t->nchains = 0;
   for (int pass = 0; pass < 2; pass++) /* pass 1: closed chains with no characteristic vertex */

@@ -52,9 +52,14 @@ static void test_shared_border(void) {
   /* x = 100 carries 0, 25, 30, 50, 70, 100: five interface edges */
   AQ_CHECK_MSG(inter == 5, "%d interface edges", (int)inter);
   AQ_CHECK_MSG(outline == 6, "%d outline edges", (int)outline);
+  t.corner_deg = 60; /* the squares' corners (90 degrees, edges of 100 >= 0.1 x 10) */
+  t.corner_len = 0.1;
   AQ_CHECK(aq_topo_finish(&t, &d) == AQ_OK);
-  /* characteristic: the two points where A, B and the outside meet; the
-   * border between them is one chain of 6 vertices */
+  int nchar = 0;
+  for (int32_t v = 0; v < t.nv; v++) nchar += (t.vflag[v] & AQ_TOPO_CHAR) != 0;
+  /* (0,0), (0,100), (200,0), (200,100) and the two where A, B and the outside meet */
+  AQ_CHECK_MSG(nchar == 6, "%d characteristic vertices", nchar);
+  /* the border between the two meeting points is one chain of 6 vertices */
   int found = 0;
   for (int32_t c = 0; c < t.nchains; c++)
     if (t.chain_start[c + 1] - t.chain_start[c] == 6) found++;
