@@ -129,11 +129,11 @@ int aq_import_main(int argc, char **argv) {
             "aqmesh import: %d zone features (%d parts, %d vertices), %d rivers, %d wells, %d "
             "boundaries read\n"
             "aqmesh import: wrote %s: %d points, %d curves, %d domains, %d rivers, %d wells, %d "
-            "boundaries (%d tightenings) in %.3f s\n",
+            "boundaries (%d vertices kept where borders would cross, %d tightenings) in %.3f s\n",
             (int)r.zone_features, (int)r.zone_parts, (int)r.vertices_read, (int)r.river_features,
             (int)r.well_features, (int)r.boundary_features, o.out, (int)r.points_written,
             (int)r.curves, (int)r.domains, (int)r.rivers, (int)r.wells, (int)r.boundaries,
-            (int)r.tightened, r.seconds);
+            (int)r.refined, (int)r.tightened, r.seconds);
   aq_import_result_free(&r);
   return 0;
 }

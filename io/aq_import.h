@@ -19,6 +19,9 @@
  * aq_model_parse before it is written, and where the model reader finds
  * simplified borders that cross or touch, their tolerance is halved
  * there (up to AQ_IMPORT_MAX_TIGHTEN times, then every vertex is kept).
+ * Before that, chords of simplified borders that cross or come within the
+ * snap tolerance of each other keep their farthest dropped vertex, only
+ * there, until none does.
  *
  * The library prints nothing: the log lines are returned in the result.
  */
@@ -63,6 +66,8 @@ typedef struct aq_import_result {
   int32_t vertices_read;      /* zone vertices in the data                 */
   int32_t points_written;     /* `point` statements written                */
   int32_t domains, curves, rivers, wells, boundaries;
+  int32_t refined;            /* vertices kept where simplified borders would
+                                 cross or touch (aq_import_clear.c)        */
   int32_t tightened;          /* borders whose tolerance was tightened     */
   double seconds;             /* wall time of the whole import            */
   int32_t nlog;

@@ -53,6 +53,11 @@ typedef struct aq_import_state {
   int32_t *chain_tight;      /* [nchains] times tightened               */
 } aq_import_state;
 
+/* Refine the kept vertices where simplified borders cross or come within
+ * the snap tolerance of each other (aq_import_clear.c).  Out: *refined,
+ * vertices kept for it.  AQ_ERR_NOMEM. */
+aq_status aq_import_clear_(aq_import_state *st, int32_t *refined);
+
 /* Simplify, write the model text, read it back with aq_model_parse and
  * tighten where the reader refuses it; then write o->out.  Fills r's
  * counts.  Statuses of aq_import_run. */

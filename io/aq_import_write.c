@@ -356,6 +356,9 @@ aq_status aq_import_write_(aq_import_state *st, aq_import_result *r, aq_diag *d)
     text x = {0};
     s = simplify_all(st);
     if (!s) split_twins(st);
+    int32_t refined = 0;
+    if (!s) s = aq_import_clear_(st, &refined);
+    r->refined = refined; /* of the round that was written */
     if (!s) s = make_text(st, &x, r, d);
     aq_model *m = NULL;
     aq_diag rd;

@@ -361,7 +361,11 @@ def case_strip():
                [(poly([(0, 0), (n, 0)] + list(reversed(b1))), {}), (poly(b1 + list(reversed(b2))), {}),
                 (poly(b2 + [(n, 300), (0, 300)]), {})])
     model, err, secs = imp("strip", path, ["--spacing", "100"])
-    check(" 0 tightenings" not in err and "tightenings" in err, "strip", "no tightening reported: " + err)
+    import re
+    kept = re.search(r"(\d+) vertices kept where borders would cross, (\d+) tightenings", err)
+    check(kept and int(kept.group(1)) + int(kept.group(2)) > 0, "strip", "no refinement reported: " + err)
+    npts = len(parse_aqm(model)["points"])
+    check(npts < 400, "strip", "%d points written for the strip (refined too far)" % npts)
     mesh(model, "strip")
 
 
