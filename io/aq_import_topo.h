@@ -8,7 +8,9 @@
  *     shared border has the same vertex list on both sides), count each
  *     edge's rings, and refuse what is no partition: an edge in three rings,
  *     edges of two zones that cross (an overlap), and outline edges of two
- *     zones closer than the local spacing but farther than tol (a gap).
+ *     zones closer than the local spacing but farther than tol (a gap), and
+ *     areas enclosed by zones that belong to none (a gap, unless the area is
+ *     one zone's own hole ring).
  *     Every refusal names a point (x y) and the feature ids.
  *   aq_topo_add_point: a point on the borders (a river's or a boundary's
  *     end) as a vertex of every ring through it.

@@ -204,6 +204,72 @@ static aq_status orientation(const aq_topo *t, aq_diag *d) {
   return s;
 }
 
+/* Walk the outline (edges of one ring each, run with their zone on the
+ * left) into cycles.  A clockwise cycle is a hole of the union of the
+ * zones: fine when it is one zone's own hole ring, a gap enclosed by zones
+ * otherwise (an area that belongs to none of them). */
+static aq_status enclosed(const aq_topo *t, aq_diag *d) {
+  int32_t n = t->ring_start[t->nrings];
+  int32_t *from = malloc(((size_t)n + 1) * sizeof *from), *to = malloc(((size_t)n + 1) * sizeof *to);
+  int32_t *ring = malloc(((size_t)n + 1) * sizeof *ring), *first = malloc(((size_t)t->nv + 1) * sizeof *first);
+  int32_t *nxt = malloc(((size_t)n + 1) * sizeof *nxt);
+  uint8_t *done = calloc((size_t)n + 1, 1);
+  aq_status s = from && to && ring && first && nxt && done ? AQ_OK : AQ_ERR_NOMEM;
+  int32_t m = 0;
+  for (int32_t v = 0; !s && v < t->nv; v++) first[v] = -1;
+  for (int32_t e = 0; !s && e < t->ne; e++) {
+    if (t->e_use[e] != 1) continue;
+    int32_t r = t->e_ring[2 * e], a = t->e_v[2 * e], b = t->e_v[2 * e + 1];
+    int32_t k0 = t->ring_start[r], k1 = t->ring_start[r + 1], fwd = 0;
+    for (int32_t k = k0; k < k1 && !fwd; k++)
+      fwd = t->ring_v[k] == a && t->ring_v[k + 1 < k1 ? k + 1 : k0] == b;
+    int outer = r == t->part_ring_start[t->ring_part[r]];
+    int flip = outer ? ring_area2(t, r) < 0 : ring_area2(t, r) > 0;
+    if (fwd == flip) { /* run b -> a: the zone on the left */
+      int32_t c = a;
+      a = b;
+      b = c;
+    }
+    from[m] = a;
+    to[m] = b;
+    ring[m] = r;
+    nxt[m] = first[a];
+    first[a] = m++;
+  }
+  for (int32_t e0 = 0; e0 < m && !s; e0++) {
+    if (done[e0]) continue;
+    double area = 0;
+    int32_t e = e0, r0 = ring[e0], one_ring = 1, other = -1;
+    for (int32_t steps = 0; e >= 0 && !done[e] && steps <= m; steps++) {
+      done[e] = 1;
+      const double *p = V(t, from[e]), *q = V(t, to[e]);
+      area += p[0] * q[1] - q[0] * p[1];
+      if (ring[e] != r0) {
+        one_ring = 0;
+        other = ring[e];
+      }
+      int32_t f = first[to[e]];
+      while (f >= 0 && done[f]) f = nxt[f];
+      e = f;
+    }
+    int hole_ring = r0 != t->part_ring_start[t->ring_part[r0]];
+    if (area < 0 && !(one_ring && hole_ring))
+      s = aq_diag_set(d, AQ_ERR_GEOMETRY, NULL, 0,
+                      "gap between zones: an area enclosed by features %lld and %lld (its border "
+                      "passes %.3f %.3f) belongs to no zone; add it as a zone, or as a hole of "
+                      "one zone", (long long)t->part_fid[t->ring_part[r0]],
+                      (long long)t->part_fid[t->ring_part[other >= 0 ? other : r0]],
+                      V(t, from[e0])[0], V(t, from[e0])[1]);
+  }
+  free(from);
+  free(to);
+  free(ring);
+  free(first);
+  free(nxt);
+  free(done);
+  return s;
+}
+
 aq_status aq_topo_check_(const aq_topo *t, aq_diag *d) {
   aq_grid g;
   aq_status s = aq_grid_init(&g, aq_grid_cell_size(t->vxy, t->nv, 4 * t->tol), t->ne);
@@ -215,6 +281,7 @@ aq_status aq_topo_check_(const aq_topo *t, aq_diag *d) {
   if (!s) s = orientation(t, d);
   if (!s) s = crossings(t, &g, d);
   if (!s) s = gaps(t, &g, d);
+  if (!s) s = enclosed(t, d);
   aq_grid_free(&g);
   return s;
 }

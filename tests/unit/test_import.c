@@ -85,6 +85,32 @@ static void test_overlap_gap(void) {
   aq_topo_free(&t);
 }
 
+/* Four zones framing the square [40,60]^2, which belongs to none: a gap
+ * enclosed by zones, refused; the same square as a hole of one zone with
+ * the frame made of that zone alone: accepted. */
+static void test_enclosed_gap(void) {
+  static const int64_t fid[4] = {1, 2, 3, 4};
+  static const double sp[4] = {10, 10, 10, 10};
+  static const int32_t prs[5] = {0, 1, 2, 3, 4};
+  static const int32_t rs[5] = {0, 4, 8, 12, 16};
+  const double xy[32] = {0, 0, 100, 0, 100, 40, 0, 40,        /* A below  */
+                         0, 60, 100, 60, 100, 100, 0, 100,    /* B above  */
+                         0, 40, 40, 40, 40, 60, 0, 60,        /* C left   */
+                         60, 40, 100, 40, 100, 60, 60, 60};   /* D right  */
+  aq_topo_input in = {4, fid, sp, prs, 4, rs, xy};
+  aq_topo t;
+  aq_diag d;
+  AQ_CHECK(aq_topo_build(&in, 1e-3, &t, &d) == AQ_ERR_GEOMETRY);
+  AQ_CHECK_MSG(strstr(d.msg, "enclosed") != NULL, "%s", d.msg);
+  aq_topo_free(&t);
+  static const int32_t prs1[2] = {0, 2};
+  static const int32_t rs1[3] = {0, 4, 8};
+  const double xy1[16] = {0, 0, 100, 0, 100, 100, 0, 100, 40, 40, 40, 60, 60, 60, 60, 40};
+  aq_topo_input in1 = {1, fid, sp, prs1, 2, rs1, xy1};
+  AQ_CHECK(aq_topo_build(&in1, 1e-3, &t, &d) == AQ_OK);
+  aq_topo_free(&t);
+}
+
 static void test_add_point_path(void) {
   aq_topo t;
   aq_diag d;
@@ -250,6 +276,7 @@ int main(void) {
   test_shared_border();
   test_overlap_gap();
   test_add_point_path();
+  test_enclosed_gap();
   test_dp();
   test_crs_statement();
   test_geojson_import();
