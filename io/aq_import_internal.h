@@ -51,6 +51,7 @@ typedef struct aq_import_state {
   double *well_sp;           /* [nwells]                               */
   double *chain_tol;         /* [nchains] <0: keep every vertex         */
   int32_t *chain_tight;      /* [nchains] times tightened               */
+  char *layers_text;         /* the --layers lines (rasters reprojected), owned */
 } aq_import_state;
 
 /* Refine the kept vertices where simplified borders cross or come within

@@ -15,6 +15,7 @@
 #include "aq_bspline.h"
 #include "aq_import_grid.h"
 #include "aq_import_internal.h"
+#include "aq_import_raster.h"
 #include "aq_import_simplify.h"
 #include "aq_model.h"
 
@@ -238,15 +239,30 @@ static void put_curves(text *x, const aq_import_state *st, const int32_t *pid, i
   free(ki);
 }
 
-static aq_status put_layers(text *x, const char *path, aq_diag *d) {
+/* The --layers file, read once, its raster surfaces in the model's CRS
+ * (aq_import_raster.h): st->layers_text. */
+static aq_status load_layers(aq_import_state *st, aq_diag *d) {
+  const char *path = st->o->layers_file;
   FILE *f = fopen(path, "rb");
   if (!f) return aq_diag_set(d, AQ_ERR_IO, path, 0, "cannot open the --layers file");
-  put(x, L_OTHER, 0, "# surfaces and layers from %s\n", path);
+  text x = {0};
+  put(&x, L_OTHER, 0, "# surfaces and layers from %s\n", path);
   char line[4096];
-  while (fgets(line, sizeof line, f)) put(x, L_OTHER, 0, "%s%s", line, strchr(line, '\n') ? "" : "\n");
-  int bad = ferror(f);
+  aq_status s = AQ_OK;
+  while (!s && fgets(line, sizeof line, f)) {
+    char *nl = NULL;
+    s = aq_import_raster_line(line, st->o->out, st->data.crs, &nl, &st->data.log, &st->data.nlog, d);
+    if (!s) put(&x, L_OTHER, 0, "%s%s", nl ? nl : line, strchr(nl ? nl : line, '\n') ? "" : "\n");
+    free(nl);
+  }
+  if (!s && ferror(f)) s = aq_diag_set(d, AQ_ERR_IO, path, 0, "error reading the --layers file");
   fclose(f);
-  return bad ? aq_diag_set(d, AQ_ERR_IO, path, 0, "error reading the --layers file") : AQ_OK;
+  free(x.kind);
+  free(x.ref);
+  if (!s && x.nomem) s = AQ_ERR_NOMEM;
+  if (s) free(x.s);
+  else st->layers_text = x.s;
+  return s;
 }
 
 static aq_status make_text(aq_import_state *st, text *x, aq_import_result *r, aq_diag *d) {
@@ -291,8 +307,8 @@ static aq_status make_text(aq_import_state *st, text *x, aq_import_result *r, aq
   }
   for (int32_t w = 0; w < g->nwells; w++) put(x, L_OTHER, 0, "well %d\n", (int)(np + 1 + w));
   free(pid);
-  aq_status s = st->o->layers_file ? put_layers(x, st->o->layers_file, d) : AQ_OK;
-  return s ? s : x->nomem ? AQ_ERR_NOMEM : AQ_OK;
+  if (st->layers_text) put(x, L_OTHER, 0, "%s", st->layers_text);
+  return x->nomem ? AQ_ERR_NOMEM : AQ_OK;
 }
 
 /* ---- tightening where the reader refuses the geometry --------------------- */
@@ -352,6 +368,7 @@ static aq_status write_file(const char *path, const text *x, aq_diag *d) {
 
 aq_status aq_import_write_(aq_import_state *st, aq_import_result *r, aq_diag *d) {
   aq_status s = init_tol(st);
+  if (!s && st->o->layers_file) s = load_layers(st, d);
   for (int round = 0; !s; round++) {
     text x = {0};
     s = simplify_all(st);

@@ -416,6 +416,16 @@ def case_example():
         f.write(open(model).read().replace("raster dem.tif", "raster dem34.tif"))
     rc, err, _ = run([other, "-o", os.path.join(OUT, "example_dem34"), "--quiet"])
     check(rc == 1 and "gdalwarp" in err and ":" in err, "example", "a raster in another CRS was used: " + err)
+    # ... and reprojected by the import: the DEM warped to EPSG:32634 comes back
+    gdal.Warp(os.path.join(d, "dem34w.tif"), os.path.join(d, "dem.tif"), dstSRS="EPSG:32634")
+    with open(os.path.join(d, "layers34.txt"), "w") as f:
+        f.write(open(os.path.join(d, "layers.txt")).read().replace("raster dem.tif", "raster dem34w.tif"))
+    m34 = os.path.join(d, "basin_dem34w.aqm")
+    _, err, _ = imp("example_dem34w", os.path.join(d, "basin.gpkg"),
+                    ["--layer", "zones", "--spacing", "200", "--layers", os.path.join(d, "layers34.txt")], model=m34)
+    check("reprojected to EPSG:32633" in err and "raster dem34w_EPSG_32633.tif" in open(m34).read(), "example",
+          "the DEM was not reprojected: " + err)
+    mesh(m34, "example_dem34w")
 
 
 CASES = {"example": case_example, "strip": case_strip, "shared": case_shared_border, "gap_overlap": case_gap_overlap, "hole": case_hole_filled,
