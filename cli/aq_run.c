@@ -53,7 +53,7 @@ static aq_status write_bsets(aq_run *r, const char *dir, aq_diag *d) {
     char *name = aq_bset_file_name(&b->set[i], r->res.p2d.model->domain_name), *path = NULL;
     s = name ? join(dir, name, &path, d)
              : aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory");
-    if (!s) s = aq_bset_write_vtu(path, r->res.p3d.mesh, &b->set[i], r->opt.compress, d);
+    if (!s) s = aq_bset_write_vtu_crs(path, r->res.p3d.mesh, &b->set[i], r->crs_wkt, r->opt.compress, d);
     free(name);
     free(path);
   }

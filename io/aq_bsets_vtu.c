@@ -8,6 +8,11 @@
 
 aq_status aq_bset_write_vtu(const char *path, const struct aq_mesh3d *m, const struct aq_bset *t,
                             aq_vtk_compress c, aq_diag *d) {
+  return aq_bset_write_vtu_crs(path, m, t, NULL, c, d);
+}
+
+aq_status aq_bset_write_vtu_crs(const char *path, const struct aq_mesh3d *m, const struct aq_bset *t,
+                                const char *crs, aq_vtk_compress c, aq_diag *d) {
   if (!path || !m || !t) return aq_diag_set(d, AQ_ERR_ARG, path, 0, "aq_bset_write_vtu: NULL argument");
   double *xyz = malloc(sizeof(double) * 3 * ((size_t)t->nnodes + 1));
   uint64_t *bn = malloc(sizeof(uint64_t) * ((size_t)t->nnodes + 1));
@@ -43,7 +48,7 @@ aq_status aq_bset_write_vtu(const char *path, const struct aq_mesh3d *m, const s
   g.cell_arrays = cells;
   g.npoint_arrays = 1;
   g.point_arrays = points;
-  s = aq_vtk_write(path, &g, c, d);
+  s = aq_vtk_write_crs(path, &g, crs, c, d);
 done:
   free(xyz);
   free(bn);

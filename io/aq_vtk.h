@@ -127,5 +127,8 @@ char *aq_bset_file_name(const struct aq_bset *t, char *const *domain_name);
 
 aq_status aq_bset_write_vtu(const char *path, const struct aq_mesh3d *m, const struct aq_bset *t,
                             aq_vtk_compress c, aq_diag *d);
+/* The same with field data "CRS" = crs when crs is not NULL (not owned). */
+aq_status aq_bset_write_vtu_crs(const char *path, const struct aq_mesh3d *m, const struct aq_bset *t,
+                                const char *crs, aq_vtk_compress c, aq_diag *d);
 
 #endif /* AQ_VTK_H */

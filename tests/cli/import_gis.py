@@ -399,7 +399,7 @@ def case_example():
         check(far <= 20.0, "example", "mesh border %.3f from the data (tolerance 20)" % far)
         # the crs in the outputs: field data CRS of both .vtu files, and mesh2d.prj
         import vtk
-        for f in ("mesh2d.vtu", "mesh3d.vtu"):
+        for f in ("mesh2d.vtu", "mesh3d.vtu", "mesh3d_top.vtu", "mesh3d_lateral_SouthEast.vtu"):
             r = vtk.vtkXMLUnstructuredGridReader()
             r.SetFileName(os.path.join(OUT, "example_mesh", f))
             r.Update()
