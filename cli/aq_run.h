@@ -41,6 +41,7 @@ typedef struct aq_run {
   aq_run_opts opt;
   aq_results res;
   aq_ticker *ticker;       /* the live progress line (NULL: none)            */
+  char *crs_wkt; /* the model's crs as WKT (aq_crs.h), owned; NULL without crs */
 } aq_run;
 
 /* Print a progress line to stderr unless quiet. */

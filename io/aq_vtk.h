@@ -57,6 +57,11 @@ typedef struct aq_vtk_grid {
 aq_status aq_vtk_write(const char *path, const aq_vtk_grid *g,
                        aq_vtk_compress compress, aq_diag *d);
 
+/* The same with field data "CRS" (one string: the coordinate reference
+ * system, aq_crs.h) when crs is not NULL (not owned). */
+aq_status aq_vtk_write_crs(const char *path, const aq_vtk_grid *g, const char *crs,
+                           aq_vtk_compress compress, aq_diag *d);
+
 /* A grid read back from a file: everything owned by it. */
 typedef struct aq_vtk_read_grid {
   int64_t npoints, ncells;
@@ -89,6 +94,11 @@ aq_status aq_mesh2d_write_vtu(const char *path, const struct aq_mesh2d *m,
                               const int32_t *domain_material, aq_vtk_compress c,
                               aq_diag *d);
 
+/* The same with field data "CRS" = crs when crs is not NULL (not owned). */
+aq_status aq_mesh2d_write_vtu_crs(const char *path, const struct aq_mesh2d *m,
+                                  const int32_t *domain_material, const char *crs,
+                                  aq_vtk_compress c, aq_diag *d);
+
 struct aq_mesh3d;
 
 /* Write a 3D mesh (extrude/aq_extrude.h) as a .vtu without copying its
@@ -99,6 +109,10 @@ struct aq_mesh3d;
  * owned).  Errors as aq_vtk_write, AQ_ERR_ARG for a NULL argument. */
 aq_status aq_mesh3d_write_vtu(const char *path, const struct aq_mesh3d *m, const int32_t *reach_id,
                               const int32_t *well_id, aq_vtk_compress c, aq_diag *d);
+/* The same with field data "CRS" = crs when crs is not NULL (not owned). */
+aq_status aq_mesh3d_write_vtu_crs(const char *path, const struct aq_mesh3d *m,
+                                  const int32_t *reach_id, const int32_t *well_id,
+                                  const char *crs, aq_vtk_compress c, aq_diag *d);
 
 struct aq_bset;
 
@@ -113,5 +127,8 @@ char *aq_bset_file_name(const struct aq_bset *t, char *const *domain_name);
 
 aq_status aq_bset_write_vtu(const char *path, const struct aq_mesh3d *m, const struct aq_bset *t,
                             aq_vtk_compress c, aq_diag *d);
+/* The same with field data "CRS" = crs when crs is not NULL (not owned). */
+aq_status aq_bset_write_vtu_crs(const char *path, const struct aq_mesh3d *m, const struct aq_bset *t,
+                                const char *crs, aq_vtk_compress c, aq_diag *d);
 
 #endif /* AQ_VTK_H */
