@@ -120,7 +120,10 @@ static aq_status write_outputs(aq_run *r, aq_diag *d) {
   if (!s) s = join(dir, "report.json", &prep, d);
   if (!s) s = aq_mesh2d_write_vtu(p2d, r->res.p2d.mesh, r->res.p2d.model->domain_material, r->opt.compress, d);
   if (!s) aq_run_progress(r, "wrote %s/mesh2d.vtu", r->opt.outdir);
-  if (!s) s = aq_svg_write(psvg, r->res.p2d.mesh, r->res.p2d.bnd, d);
+  /* the title is the model's file name (aq_svg.h); the CRS is not known
+   * here yet (NULL: the map says so) */
+  aq_svg_opts so = aq_svg_opts_default();
+  if (!s) s = aq_svg_write_map(psvg, r->res.p2d.mesh, r->res.p2d.bnd, r->res.p2d.model, &so, d);
   if (!s) aq_run_progress(r, "wrote %s/mesh2d.svg", r->opt.outdir);
   if (!s && r->res.rivers.net) {
     char *priv = NULL;

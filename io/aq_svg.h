@@ -1,11 +1,26 @@
-/* aq_svg.h -- a picture of a 2D mesh as an SVG file (for eyes, not tools).
+/* aq_svg.h -- a map of a 2D mesh as an SVG file, for a modeller's eyes.
  *
- * The picture is 1600 px on its longer side; the viewBox is in model
- * coordinates with +y up.  Each domain's elements are one filled <path>
- * (colour: domain index modulo a fixed palette), element edges are thin
- * dark lines (left out when elements are smaller than about a pixel), the
- * boundary edges of `bnd` are drawn on top (outer boundary medium,
- * interfaces thicker), and a legend lists each domain with its counts.
+ * The page scales to the window (a viewBox and no fixed size; its nominal
+ * size is about 1700 px wide).  On it: the title (the model's file name)
+ * with the counts and the CRS, the map in model coordinates with +y up and
+ * coordinate ticks, a north arrow, a scale bar of a round length in the
+ * model's units, and a legend with each domain's name, material and
+ * element count and the symbols of the map.  The map shows the elements
+ * (one filled <path> per domain, colour by domain index, thin edges unless
+ * elements are about a pixel small), the outline and the interfaces, and
+ * with a model its rivers (named), fixed-head `boundary` chains (named,
+ * with their head) and wells (with their point id).
+ *
+ * A mesh of more than opts.detail_max elements (default AQ_SVG_DETAIL_MAX)
+ * is drawn as its domains filled whole from the boundary's loops, with the
+ * outline and interfaces, and its elements only in a zoomed inset of about
+ * AQ_SVG_INSET_ELEMS elements (around the first well, else the model point
+ * of smallest spacing), marked on the map: the file stays small and quick
+ * to render however big the mesh is.  Without a boundary every element is
+ * drawn.
+ *
+ * Elements in the legend carry class "legend-domain" with the name in a
+ * <tspan class="name">, so tools can read it.
  *
  * Writing is atomic: the file is written as PATH.tmp-XXXXXX in the same
  * folder and renamed over `path` when complete; on failure nothing is left.
@@ -14,13 +29,43 @@
 #define AQ_SVG_H
 
 #include "aq_boundary.h"
+#include "aq_model.h"
 #include "aq_status.h"
 #include "aq_types.h"
 
-/* Write mesh m (In, not owned) to path; bnd (In, may be NULL) adds the
- * boundary and interface edges.  AQ_ERR_IO if the file cannot be written
- * (d names the path), AQ_ERR_ARG for an invalid mesh (bad node index or
- * domain); AQ_OK otherwise. */
+/* Elements drawn one by one up to this count.  Measured in headless
+ * Chromium on the basin example refined (docs/benchmarks.md, "pictures"):
+ * at 50,000 quads the detailed map is about 1.6 MB and renders in about
+ * 0.9 s, and elements are below 3 px on the map, too small to tell apart;
+ * at 177,000 it was 10.7 MB and 17 s. */
+#define AQ_SVG_DETAIL_MAX 50000
+/* Elements in the zoomed inset of a big mesh: a few thousand keep the
+ * inset readable (about 8 px per element on its 360 px) and the file
+ * small. */
+#define AQ_SVG_INSET_ELEMS 2000
+
+typedef struct aq_svg_opts {
+  const char *title;  /* In, not owned, may be NULL: the model's file name without its folder */
+  const char *crs;    /* In, not owned, may be NULL: the coordinate reference system's name
+                         (NULL: unknown, said so on the page) */
+  int32_t detail_max; /* elements drawn one by one up to this count; 0: AQ_SVG_DETAIL_MAX */
+} aq_svg_opts;
+
+/* Title and CRS unknown, AQ_SVG_DETAIL_MAX. */
+aq_svg_opts aq_svg_opts_default(void);
+
+/* Write the map of mesh m (In, not owned) to path.  bnd (In, may be NULL)
+ * adds the outline and interfaces (and is needed for the filled domains
+ * of a big mesh); md (In, may be NULL) is the model that was meshed (the
+ * pipeline's, in the mesh's domain order): domain names and materials,
+ * rivers, wells, fixed heads and the length unit; o (In, may be NULL:
+ * defaults).  AQ_ERR_IO if the file cannot be written (d names the path),
+ * AQ_ERR_ARG for an invalid mesh (bad node index or domain) or a model
+ * with another domain count, AQ_ERR_NOMEM; AQ_OK otherwise. */
+aq_status aq_svg_write_map(const char *path, const aq_mesh2d *m, const aq_boundary *bnd,
+                           const aq_model *md, const aq_svg_opts *o, aq_diag *d);
+
+/* aq_svg_write_map without a model and with the default options. */
 aq_status aq_svg_write(const char *path, const aq_mesh2d *m, const aq_boundary *bnd,
                        aq_diag *d);
 

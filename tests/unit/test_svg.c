@@ -73,8 +73,11 @@ int main(void) {
     AQ_CHECK(count(s, "id=\"outer\"") == 1);
     AQ_CHECK(strstr(s, "scale(1,-1)") != NULL);       /* +y up */
     AQ_CHECK(strstr(s, "d=\"m500000,6000000 ") != NULL); /* first point absolute */
-    AQ_CHECK(strstr(s, "domain 1: 0 triangles, 1 quads") != NULL);
-    AQ_CHECK(strstr(s, "domain 2: 1 triangles, 0 quads") != NULL);
+    AQ_CHECK(strstr(s, "domain 1</tspan><tspan> 1 quads") != NULL);
+    AQ_CHECK(strstr(s, "domain 2</tspan><tspan> 1 triangles") != NULL);
+    AQ_CHECK(count(s, "class=\"legend-domain\"") == 3);
+    AQ_CHECK(strstr(s, "viewBox=") != NULL && strstr(s, " width=\"1") == NULL); /* scales */
+    AQ_CHECK(strstr(s, "CRS: unknown") != NULL && strstr(s, "id=\"scalebar\"") != NULL);
     /* every polygon is closed: 3 elements -> 3 'z' inside the paths */
     AQ_CHECK(count(s, "z\"/>") == 3);
     AQ_CHECK(strstr(s, "M500001,6000000 500001,6000001 ") != NULL); /* interface 1->4 */
@@ -86,7 +89,7 @@ int main(void) {
   /* without a boundary: no boundary paths */
   AQ_CHECK(aq_svg_write(path, m, NULL, &d) == AQ_OK);
   s = aq_test_read_file(path);
-  AQ_CHECK(s && !strstr(s, "interfaces") && count(s, "<path") == 3);
+  AQ_CHECK(s && !strstr(s, "interfaces") && count(s, "<path id=\"domain") == 3);
   free(s);
 
   /* a missing folder: AQ_ERR_IO naming the path, nothing created */
