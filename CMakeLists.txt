@@ -157,6 +157,29 @@ else()
 endif()
 target_link_libraries(aq_io PUBLIC aq_extrude aq_layers aq_src2d)
 
+# The 3D picture (io/aq_render.h): VTK's rendering modules, off-screen,
+# through GLX on Debian's VTK (hence X11: the adapter opens the display
+# itself so that a missing one is a status, not an abort).  Without them
+# io/aq_render_stub.c reports AQ_ERR_UNAVAILABLE.
+set(AQ_VTK_RENDER_COMPONENTS CommonTransforms FiltersCore FiltersExtraction FiltersGeneral FiltersGeometry
+  RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle IOImage)
+set(AQ_WITH_VTK_RENDER_FOUND FALSE)
+if(AQ_WITH_VTK_FOUND)
+  find_package(VTK QUIET COMPONENTS ${AQ_VTK_RENDER_COMPONENTS})
+  find_package(X11 QUIET)
+  if(VTK_FOUND AND X11_FOUND)
+    set(AQ_WITH_VTK_RENDER_FOUND TRUE)
+    target_sources(aq_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io/aq_render_adapter.cpp)
+    target_compile_definitions(aq_io PRIVATE AQ_HAVE_VTK_RENDER=1)
+    list(TRANSFORM AQ_VTK_RENDER_COMPONENTS PREPEND VTK:: OUTPUT_VARIABLE _aq_vtk_render_targets)
+    target_link_libraries(aq_io PRIVATE ${_aq_vtk_render_targets} X11::X11)
+    # the object factories (OpenGL2 render window, FreeType text) register
+    # themselves only through VTK's autoinit
+    vtk_module_autoinit(TARGETS aq_io MODULES ${_aq_vtk_render_targets})
+  endif()
+endif()
+message(STATUS "aqmesh: VTK rendering (mesh3d.png) = ${AQ_WITH_VTK_RENDER_FOUND}")
+
 # --- the public library ---------------------------------------------------------
 # aqmesh::aqmesh is everything a program needs: include/aqmesh.h and the
 # four module libraries behind it.
@@ -189,6 +212,8 @@ list(FILTER aq_public_headers EXCLUDE REGEX "_(internal|priv)\\.h$")
 install(FILES ${aq_public_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/aqmesh)
 install(EXPORT aqmeshTargets NAMESPACE aqmesh:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aqmesh)
 set(AQ_CONFIG_VTK ${AQ_WITH_VTK_FOUND})
+set(AQ_CONFIG_VTK_RENDER ${AQ_WITH_VTK_RENDER_FOUND})
+string(REPLACE ";" " " AQ_CONFIG_VTK_RENDER_COMPONENTS "${AQ_VTK_RENDER_COMPONENTS}")
 set(AQ_CONFIG_GDAL ${AQ_WITH_GDAL_FOUND})
 configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/aqmeshConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/aqmeshConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aqmesh)

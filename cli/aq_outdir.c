@@ -18,7 +18,8 @@
  * nothing else may be replaced. */
 static int is_aqmesh_name(const char *n) {
   static const char *const names[] = {"mesh2d.vtu", "mesh2d.svg", "mesh2d.msh", "mesh3d.vtu",
-                                      "mesh3d.msh", "report.json", "rivers.json", "mf6"};
+                                      "mesh3d.msh", "mesh3d.png", "mesh3d_section.png", "report.json",
+                                      "rivers.json", "mf6"};
   for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
     if (!strcmp(n, names[i])) return 1;
   size_t len = strlen(n);

@@ -15,6 +15,7 @@
 
 #include "aq_msh.h"
 #include "aq_outdir.h"
+#include "aq_render.h"
 #include "aq_river_json.h"
 #include "aq_svg.h"
 #include "aq_tri.h"
@@ -89,6 +90,29 @@ static void name_final_file(const aq_run *r, const aq_outdir *o, aq_diag *d) {
   memcpy(d->file, buf, sizeof buf);
 }
 
+/* --png: the 3D pictures (io/aq_render.h).  Without an X display or VTK's
+ * rendering they are left out with a warning: the meshes are the run's
+ * work, the pictures only show it. */
+static aq_status write_png(aq_run *r, const char *dir, aq_diag *d) {
+  char *png = NULL, *sec = NULL;
+  aq_status s = join(dir, "mesh3d.png", &png, d);
+  if (!s) s = join(dir, "mesh3d_section.png", &sec, d);
+  aq_render_info info;
+  if (!s) s = aq_render_mesh3d_png(png, sec, r->res.p3d.mesh, r->res.p2d.model, NULL, &info, d);
+  if (!s)
+    aq_run_progress(r, "wrote %s/mesh3d.png and mesh3d_section.png: %d materials, vertical "
+                    "exaggeration %gx (%.3f s)", r->opt.outdir, (int)info.nmaterials,
+                    info.exaggeration, info.seconds);
+  if (s == AQ_ERR_UNAVAILABLE) {
+    fprintf(stderr, "aqmesh: warning: no 3D picture: %s\n", d->msg);
+    aq_diag_clear(d);
+    s = AQ_OK;
+  }
+  free(png);
+  free(sec);
+  return s;
+}
+
 /* The 3D files: mesh3d.vtu, the boundary sets and, with --mf6, mf6/. */
 static aq_status write_3d(aq_run *r, const char *dir, aq_diag *d) {
   char *p3d = NULL;
@@ -98,6 +122,7 @@ static aq_status write_3d(aq_run *r, const char *dir, aq_diag *d) {
   if (!s) aq_run_progress(r, "wrote %s/mesh3d.vtu", r->opt.outdir);
   free(p3d);
   if (!s) s = write_bsets(r, dir, d);
+  if (!s && r->opt.png) s = write_png(r, dir, d);
   if (!s && r->opt.mf6) {
     aq_mf6_opts mo = {r->opt.mf6_xt3d};
     s = aq_mf6_write(dir, &r->res.mf6, r->res.p2d.model, &mo, d);
@@ -123,6 +148,7 @@ static aq_status write_outputs(aq_run *r, aq_diag *d) {
   /* the title is the model's file name (aq_svg.h); the CRS is not known
    * here yet (NULL: the map says so) */
   aq_svg_opts so = aq_svg_opts_default();
+  if (r->opt.svg_elements > 0) so.detail_max = r->opt.svg_elements;
   if (!s) s = aq_svg_write_map(psvg, r->res.p2d.mesh, r->res.p2d.bnd, r->res.p2d.model, &so, d);
   if (!s) aq_run_progress(r, "wrote %s/mesh2d.svg", r->opt.outdir);
   if (!s && r->res.rivers.net) {

@@ -30,6 +30,10 @@ typedef struct aq_run_opts {
   int msh;                 /* --msh: 1 binary, --msh-ascii: 2; 0 none       */
   int mf6;                 /* --mf6: write DIR/mf6/, a MODFLOW 6 simulation  */
   int mf6_xt3d;            /* 1; --mf6-no-xt3d leaves NPF's XT3D out         */
+  int png;                 /* --png: mesh3d.png and mesh3d_section.png (VTK,
+                              needs an X server; skipped with a warning)    */
+  int32_t svg_elements;    /* --svg-elements N: elements drawn one by one in
+                              mesh2d.svg up to N (0: AQ_SVG_DETAIL_MAX)      */
 } aq_run_opts;
 
 

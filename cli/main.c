@@ -6,6 +6,7 @@
  * Without MODEL the bundled example (examples/basin.aqm) is meshed. */
 #include <errno.h>
 #include <signal.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -50,6 +51,13 @@ static void usage(FILE *f) {
           "  --mf6                   also write DIR/mf6/, a steady-state MODFLOW 6\n"
           "                          simulation of the layered mesh (run mf6 there)\n"
           "  --mf6-no-xt3d           the same without NPF's XT3D option\n"
+          "  --png                   with layers, also DIR/mesh3d.png (an exploded oblique\n"
+          "                          view of the layers by material) and\n"
+          "                          DIR/mesh3d_section.png (a vertical section), drawn\n"
+          "                          off-screen with VTK; needs an X server (xvfb-run -a),\n"
+          "                          without one they are skipped with a warning\n"
+          "  --svg-elements N        draw the elements one by one in mesh2d.svg up to N\n"
+          "                          (default 50000; above, filled domains and an inset)\n"
           "  -q, --quiet             no progress messages\n"
           "  -h, --help              this text\n"
           "  --version               print the version\n",
@@ -164,6 +172,7 @@ int main(int argc, char **argv) {
     if (!strcmp(a, "--no-feature-size")) { o->feature_size = 0; continue; }
     if (!strcmp(a, "--no-frame")) { o->world_frame = 1; continue; }
     if (!strcmp(a, "--mf6")) { o->mf6 = 1; continue; }
+    if (!strcmp(a, "--png")) { o->png = 1; continue; }
     if (!strcmp(a, "--mf6-no-xt3d")) { o->mf6 = 1; o->mf6_xt3d = 0; continue; }
     if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
       if (!next) return bad_arg("%s needs a folder", a);
@@ -173,6 +182,14 @@ int main(int argc, char **argv) {
       if (next && !strcmp(next, "quad")) o->elements = AQ_ELEM_QUAD;
       else if (next && !strcmp(next, "tri")) o->elements = AQ_ELEM_TRI;
       else return bad_arg("--elements takes quad or tri, not '%s'", next ? next : "");
+      i++; continue;
+    }
+    if (!strcmp(a, "--svg-elements")) {
+      char *end = NULL;
+      long n = next ? strtol(next, &end, 10) : 0;
+      if (!next || *end || n < 1 || n > INT32_MAX)
+        return bad_arg("--svg-elements takes a positive element count, not '%s'", next ? next : "");
+      o->svg_elements = (int32_t)n;
       i++; continue;
     }
     if (!strcmp(a, "--compress")) {
