@@ -9,6 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build="${AQ_BUILD_DIR:-build}"
 packages=(cmake g++ make libvtk9-dev libtet1.5-dev libgdal-dev python3 python3-vtk9 gmsh python3-gmsh libgfortran5
+  xvfb xauth # an X server for VTK's off-screen rendering of mesh3d.png (tests/cli/pictures.cmake)
   clang libclang-rt-14-dev) # clang: the sanitizer and fuzzer builds (.ci/sanitize.sh, .ci/fuzz.sh)
 
 echo "== aqmesh: checking Debian packages"

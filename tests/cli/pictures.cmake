@@ -1,0 +1,47 @@
+# CLI tests of the pictures (tests/cli/pictures.py, VTK's Python for the
+# .vtu and PNG readers): mesh2d.svg of the basin with its fixed heads is
+# valid XML whose legend names the model's domains, with their materials
+# and element counts as in mesh2d.vtu, and marks every river, boundary and
+# well; the basin refined to about 200,000 quads stays under 2 MB (filled
+# domains and an inset); --png under xvfb-run writes mesh3d.png and
+# mesh3d_section.png of the expected size, not blank, for the basin and a
+# model whose top layer pinches out; without a display the run still
+# succeeds, warns and writes no PNG.
+aq_python_with(_aq_picpy "import vtk" AQ_VTK_PYTHON)
+set(_pic ${CMAKE_CURRENT_LIST_DIR}/pictures.py)
+set(_picout ${CMAKE_CURRENT_BINARY_DIR}/cli_out/pictures)
+if(NOT _aq_picpy)
+  add_test(NAME cli_pictures COMMAND sh -c "echo 'no Python with VTK (Debian: python3-vtk9)'; exit 1")
+  return()
+endif()
+set(_aq_bm6 "'${AQ_EXAMPLES}/basin.aqm' '${AQ_CLI_DATA}/mf6/basin.aqm-extra'")
+
+add_test(NAME cli_pictures_svg_basin
+  COMMAND sh -c "rm -rf '${_picout}/svg' && mkdir -p '${_picout}' && cat ${_aq_bm6} > '${_picout}/basin_mf6.aqm' && '$<TARGET_FILE:aqmesh>' '${_picout}/basin_mf6.aqm' -o '${_picout}/svg' --quiet && '${_aq_picpy}' '${_pic}' svg '${_picout}/basin_mf6.aqm' '${_picout}/svg'")
+set_tests_properties(cli_pictures_svg_basin PROPERTIES LABELS quick)
+
+# every spacing / 8: about 200,000 quads (the issue's size bound: 2 MB)
+add_test(NAME cli_pictures_svg_200k
+  COMMAND sh -c "rm -rf '${_picout}/big' && mkdir -p '${_picout}' && awk '$1 == \"point\" { $5 = $5 / 8 } { print }' ${_aq_bm6} > '${_picout}/basin_200k.aqm' && '$<TARGET_FILE:aqmesh>' '${_picout}/basin_200k.aqm' -o '${_picout}/big' --quiet && '${_aq_picpy}' '${_pic}' svg '${_picout}/basin_200k.aqm' '${_picout}/big' --big --max-bytes 2000000")
+set_tests_properties(cli_pictures_svg_200k PROPERTIES LABELS sweep)
+
+# No display: the run succeeds, says why there is no picture, writes none.
+add_test(NAME cli_pictures_png_no_display
+  COMMAND sh -c "rm -rf '${_picout}/nodisp' && env -u DISPLAY '$<TARGET_FILE:aqmesh>' '${AQ_EXAMPLES}/basin.aqm' -o '${_picout}/nodisp' --quiet --png 2> '${_picout}/nodisp.err' && grep -q 'warning: no 3D picture' '${_picout}/nodisp.err' && test -f '${_picout}/nodisp/mesh3d.vtu' && ! test -e '${_picout}/nodisp/mesh3d.png'")
+set_tests_properties(cli_pictures_png_no_display PROPERTIES LABELS quick)
+
+find_program(AQ_XVFB_RUN xvfb-run)
+function(aq_png_test name model)
+  if(NOT AQ_WITH_VTK_RENDER_FOUND)
+    set(cmd "echo 'SKIPPED: built without VTK rendering'; exit 77")
+  elseif(NOT AQ_XVFB_RUN)
+    set(cmd "echo 'SKIPPED: no xvfb-run (Debian: xvfb xauth)'; exit 77")
+  else()
+    set(out "${_picout}/png_${name}")
+    set(cmd "rm -rf '${out}' && '${AQ_XVFB_RUN}' -a -s '-screen 0 1600x1200x24' '$<TARGET_FILE:aqmesh>' '${model}' -o '${out}' --quiet --png && '${_aq_picpy}' '${_pic}' png '${out}/mesh3d.png' 1600 1000 && '${_aq_picpy}' '${_pic}' png '${out}/mesh3d_section.png' 1600 1000")
+  endif()
+  add_test(NAME cli_pictures_png_${name} COMMAND sh -c "${cmd}")
+  set_tests_properties(cli_pictures_png_${name} PROPERTIES LABELS quick SKIP_RETURN_CODE 77)
+endfunction()
+aq_png_test(basin ${AQ_EXAMPLES}/basin.aqm)
+aq_png_test(zones_pinch ${AQ_CLI_DATA}/models/zones_pinch.aqm)
