@@ -57,7 +57,7 @@ static void usage(FILE *f) {
           "                          off-screen with VTK; needs an X server (xvfb-run -a),\n"
           "                          without one they are skipped with a warning\n"
           "  --svg-elements N        draw the elements one by one in mesh2d.svg up to N\n"
-          "                          (default 50000; above, filled domains and an inset)\n"
+          "                          (default 25000; above, filled domains and an inset)\n"
           "  -q, --quiet             no progress messages\n"
           "  -h, --help              this text\n"
           "  --version               print the version\n",

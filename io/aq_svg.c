@@ -255,22 +255,44 @@ static double draw_legend(svg_out *o, const aq_mesh2d *m, const aq_boundary *b, 
  * The inset of a big mesh
  * ------------------------------------------------------------------------- */
 
-/* A square window of about AQ_SVG_INSET_ELEMS elements around the first
- * well, else the model point of smallest spacing, else the middle. */
-static void inset_window(const aq_mesh2d *m, const aq_model *md, const double box[4],
-                         double win[3]) {
-  double w = box[1] - box[0], h = box[3] - box[2];
-  double side = sqrt((double)AQ_SVG_INSET_ELEMS * w * h / (m->nelems > 0 ? m->nelems : 1));
-  side = fmin(side, fmin(w, h));
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
+/* A square window holding about AQ_SVG_INSET_ELEMS element centres around
+ * the first well, else the model point of smallest spacing, else the
+ * middle (counted, not estimated: spacing is often finest there).
+ * AQ_ERR_NOMEM. */
+static aq_status inset_window(const aq_mesh2d *m, const aq_model *md, const double box[4],
+                              double win[3]) {
   double cx = 0.5 * (box[0] + box[1]), cy = 0.5 * (box[2] + box[3]);
   int32_t at = -1;
   if (md && md->nwells > 0) at = md->well_pt[0];
-  for (int32_t i = 0; md && at < 0 && i < md->npoints; i++)
+  for (int32_t i = 0; md && md->nwells == 0 && i < md->npoints; i++)
     if (at < 0 || md->point_spacing[i] < md->point_spacing[at]) at = i;
   if (at >= 0) { cx = md->point_xy[2 * at]; cy = md->point_xy[2 * at + 1]; }
+  double *dist = malloc(((size_t)m->nelems + 1) * sizeof *dist);
+  if (!dist) return AQ_ERR_NOMEM;
+  for (int32_t e = 0; e < m->nelems; e++) {
+    const int32_t *c = m->conn + 4 * e;
+    int nv = c[3] >= 0 ? 4 : 3;
+    double x = 0, y = 0;
+    for (int j = 0; j < nv; j++) {
+      x += m->xy[2 * c[j]] / nv;
+      y += m->xy[2 * c[j] + 1] / nv;
+    }
+    dist[e] = fmax(fabs(x - cx), fabs(y - cy));
+  }
+  qsort(dist, (size_t)m->nelems, sizeof *dist, cmp_double);
+  int32_t k = m->nelems < AQ_SVG_INSET_ELEMS ? m->nelems - 1 : AQ_SVG_INSET_ELEMS - 1;
+  double side = fmin(2 * (k >= 0 ? dist[k] : 0), fmin(box[1] - box[0], box[3] - box[2]));
+  free(dist);
+  if (!(side > 0)) side = fmax(box[1] - box[0], box[3] - box[2]);
   win[0] = fmax(box[0], fmin(cx - side / 2, box[1] - side));
   win[1] = fmax(box[2], fmin(cy - side / 2, box[3] - side));
   win[2] = side;
+  return AQ_OK;
 }
 
 /* keep[e] = 1 for elements whose box meets the window. */
@@ -290,9 +312,9 @@ static void inset_keep(const aq_mesh2d *m, const double win[3], uint8_t *keep) {
 }
 
 /* The inset at page position (x, y) and its window marked on the map. */
-static void draw_inset(svg_out *o, const aq_mesh2d *m, const aq_boundary *b, const svg_groups *g,
-                       const uint8_t *keep, const double win[3], double amax, double s, double x,
-                       double y) {
+static void draw_inset(svg_out *o, const aq_mesh2d *m, const aq_boundary *b, const aq_model *md,
+                       const svg_groups *g, const uint8_t *keep, const double win[3], double amax,
+                       double s, double x, double y) {
   double u = 1 / s, S = AQ_SVG_INSET_PX * u, si = AQ_SVG_INSET_PX / win[2];
   svg_out_fmt(o, "<rect id=\"inset-window\" x=\"%.10g\" y=\"%.10g\" width=\"%.10g\" height=\"%.10g\" "
                  "fill=\"none\" stroke=\"black\" stroke-width=\"%.6g\" stroke-dasharray=\"%.6g %.6g\"/>\n",
@@ -309,9 +331,13 @@ static void draw_inset(svg_out *o, const aq_mesh2d *m, const aq_boundary *b, con
   svg_out_set_precision(o, si, amax);
   svg_draw_elements(o, m, g, keep, 0.6, si, "inset-");
   if (b) {
-    svg_draw_bnd(o, b, 0, 1.6, si, "inset-outer");
-    svg_draw_bnd(o, b, 1, 2.6, si, "inset-interfaces");
+    svg_draw_bnd(o, b, 0, 1.6, si, "inset-outer", win);
+    svg_draw_bnd(o, b, 1, 2.6, si, "inset-interfaces", win);
   }
+  for (int32_t w = 0; md && w < md->nwells; w++) /* wells, as on the map */
+    svg_out_fmt(o, "<circle cx=\"%.12g\" cy=\"%.12g\" r=\"%.6g\" fill=\"white\" stroke=\"black\" "
+                   "stroke-width=\"%.6g\"/>\n", md->point_xy[2 * md->well_pt[w]],
+                md->point_xy[2 * md->well_pt[w] + 1], 5 / si, 2 / si);
   svg_out_set_precision(o, s, amax);
   svg_out_fmt(o, "</g></svg>\n<rect x=\"%.10g\" y=\"%.10g\" width=\"%.10g\" height=\"%.10g\" "
                  "fill=\"none\" stroke=\"black\" stroke-width=\"%.6g\"/>\n", x, y, S, S, u);
@@ -370,8 +396,8 @@ static aq_status draw_page(svg_out *o, const page *p, const aq_mesh2d *m, const 
     svg_draw_elements(o, m, g, NULL, elem_px < 1.5 ? 0 : fmin(0.6, 0.08 * elem_px), s, "");
   }
   if (b) {
-    svg_draw_bnd(o, b, 0, 1.6, s, "outer");
-    svg_draw_bnd(o, b, 1, 2.6, s, "interfaces");
+    svg_draw_bnd(o, b, 0, 1.6, s, "outer", NULL);
+    svg_draw_bnd(o, b, 1, 2.6, s, "interfaces", NULL);
   }
   svg_out_str(o, "</g>\n");
   if (!st && md) st = svg_draw_features(o, md, m, s, d);
@@ -384,9 +410,9 @@ static aq_status draw_page(svg_out *o, const page *p, const aq_mesh2d *m, const 
   py = draw_legend(o, m, b, md, ntri, nquad, big, px, py, u);
   if (big) {
     double win[3];
-    inset_window(m, md, box, win);
+    if (inset_window(m, md, box, win)) return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory");
     inset_keep(m, win, keep);
-    draw_inset(o, m, b, g, keep, win, amax, s, px, py + 30 * u);
+    draw_inset(o, m, b, md, g, keep, win, amax, s, px, py + 30 * u);
   }
   return AQ_OK;
 }

@@ -38,11 +38,10 @@
  * at 50,000 quads the detailed map is about 1.6 MB and renders in about
  * 0.9 s, and elements are below 3 px on the map, too small to tell apart;
  * at 177,000 it was 10.7 MB and 17 s. */
-#define AQ_SVG_DETAIL_MAX 50000
-/* Elements in the zoomed inset of a big mesh: a few thousand keep the
- * inset readable (about 8 px per element on its 360 px) and the file
- * small. */
-#define AQ_SVG_INSET_ELEMS 2000
+#define AQ_SVG_DETAIL_MAX 25000
+/* Elements in the zoomed inset of a big mesh: about 25 x 25 keep each
+ * one readable (about 14 px on the inset's 360 px) and the file small. */
+#define AQ_SVG_INSET_ELEMS 600
 
 typedef struct aq_svg_opts {
   const char *title;  /* In, not owned, may be NULL: the model's file name without its folder */

@@ -118,10 +118,16 @@ aq_status svg_draw_domain_fills(svg_out *o, const aq_boundary *b, int32_t nd) {
 }
 
 void svg_draw_bnd(svg_out *o, const aq_boundary *b, int interfaces, double px, double s,
-                  const char *id) {
+                  const char *id, const double *win) {
   int any = 0;
   for (int32_t k = 0; k < b->nedges; k++) {
     if ((b->edge_right[k] >= 0) != interfaces) continue;
+    if (win) {
+      const double *p = b->xy + 2 * b->edge[2 * k], *q = b->xy + 2 * b->edge[2 * k + 1];
+      if (fmax(p[0], q[0]) < win[0] || fmin(p[0], q[0]) > win[0] + win[2] ||
+          fmax(p[1], q[1]) < win[1] || fmin(p[1], q[1]) > win[1] + win[2])
+        continue;
+    }
     if (!any)
       svg_out_fmt(o, "<path id=\"%s\" fill=\"none\" stroke=\"%s\" stroke-width=\"%.6g\" "
                      "stroke-linecap=\"round\" d=\"", id,

@@ -63,9 +63,10 @@ void svg_draw_elements(svg_out *o, const aq_mesh2d *m, const svg_groups *g, cons
 /* Each domain filled whole from its boundary loops in b (big meshes).
  * AQ_ERR_NOMEM. */
 aq_status svg_draw_domain_fills(svg_out *o, const aq_boundary *b, int32_t ndomains);
-/* Boundary edges of b: the outline (right < 0) or the interfaces. */
+/* Boundary edges of b: the outline (right < 0) or the interfaces; with
+ * win (x0, y0, side; may be NULL) only the edges that meet that square. */
 void svg_draw_bnd(svg_out *o, const aq_boundary *b, int interfaces, double px, double s,
-                  const char *id);
+                  const char *id, const double *win);
 /* The model's rivers (named), fixed-head chains (named, with the head) and
  * wells (marked, with their point id).  m is the mesh the chains follow.
  * AQ_ERR_NOMEM. */

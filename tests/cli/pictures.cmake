@@ -23,7 +23,7 @@ set_tests_properties(cli_pictures_svg_basin PROPERTIES LABELS quick)
 # every spacing / 8: about 200,000 quads (the issue's size bound: 2 MB)
 add_test(NAME cli_pictures_svg_200k
   COMMAND sh -c "rm -rf '${_picout}/big' && mkdir -p '${_picout}' && awk '$1 == \"point\" { $5 = $5 / 8 } { print }' ${_aq_bm6} > '${_picout}/basin_200k.aqm' && '$<TARGET_FILE:aqmesh>' '${_picout}/basin_200k.aqm' -o '${_picout}/big' --quiet && '${_aq_picpy}' '${_pic}' svg '${_picout}/basin_200k.aqm' '${_picout}/big' --big --max-bytes 2000000")
-set_tests_properties(cli_pictures_svg_200k PROPERTIES LABELS sweep)
+set_tests_properties(cli_pictures_svg_200k PROPERTIES LABELS quick)  # about 10 s
 
 # No display: the run succeeds, says why there is no picture, writes none.
 add_test(NAME cli_pictures_png_no_display
