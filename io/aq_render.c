@@ -19,7 +19,7 @@
 /* Gap between layers as a share of the exaggerated height over the
  * layers: enough to see each layer's top, small enough to keep them
  * together. */
-#define AQ_RENDER_GAP_SHARE 0.5
+#define AQ_RENDER_GAP_SHARE 1.0
 
 static double now(void) {
   struct timespec ts;

@@ -123,6 +123,10 @@ vtkSmartPointer<vtkActor> mat_actor(vtkAlgorithmOutput *port, vtkLookupTable *lu
   map->ScalarVisibilityOn();
   auto a = vtkSmartPointer<vtkActor>::New();
   a->SetMapper(map);
+  // some ambient light: the top faces, lit at a grazing angle, keep the
+  // legend's colours recognisable
+  a->GetProperty()->SetAmbient(0.35);
+  a->GetProperty()->SetDiffuse(0.7);
   if (edges) {
     a->GetProperty()->EdgeVisibilityOn();
     a->GetProperty()->SetEdgeColor(0.15, 0.15, 0.15);
