@@ -8,9 +8,10 @@
  *                          check                              (aq_pipeline2d.h)
  *   aq_pipeline3d_run()    layers, the 3D mesh and its checks;
  *   aq_pipeline3d_check_volume()  the TetGen comparison      (aq_pipeline3d.h)
- *   aq_mesh2d_write_vtu(), aq_mesh3d_write_vtu(), aq_svg_write(),
- *   aq_river_write_json()        outputs                      (aq_vtk.h,
- *                                aq_svg.h, aq_river_json.h)
+ *   aq_mesh2d_write_vtu(), aq_mesh3d_write_vtu(), aq_svg_write_map(),
+ *   aq_river_write_json(), aq_render_mesh3d_png()
+ *                                outputs                      (aq_vtk.h,
+ *                                aq_svg.h, aq_river_json.h, aq_render.h)
  * Every function that can fail returns an aq_status and fills an aq_diag
  * (file, line, message); the library never prints and never exits.
  * CMake: find_package(aqmesh) and link aqmesh::aqmesh.
@@ -29,6 +30,7 @@
 #include "aq_pipeline3d.h"
 #include "aq_vtk.h"
 #include "aq_svg.h"
+#include "aq_render.h"
 #include "aq_river_json.h"
 
 #endif /* AQMESH_H */
