@@ -34,10 +34,12 @@
 #include "aq_types.h"
 
 /* Elements drawn one by one up to this count.  Measured in headless
- * Chromium on the basin example refined (docs/benchmarks.md, "pictures"):
- * at 50,000 quads the detailed map is about 1.6 MB and renders in about
- * 0.9 s, and elements are below 3 px on the map, too small to tell apart;
- * at 177,000 it was 10.7 MB and 17 s. */
+ * Chromium (page load to the map drawn on a 1700 x 1150 canvas, median of
+ * 5, a shared 2-core machine) on the basin example with its spacing
+ * divided (docs/benchmarks.md, "Pictures"): 24,556 quads give 0.84 MB and
+ * 0.8-1.2 s, elements about 6 px wide on the 1200 px map; 49,971 give
+ * 1.6 MB and 1.4-2.4 s, elements about 4 px, a grey texture with their
+ * edges.  Above it the filled map with the inset takes 0.3-0.7 s. */
 #define AQ_SVG_DETAIL_MAX 25000
 /* Elements in the zoomed inset of a big mesh: about 25 x 25 keep each
  * one readable (about 14 px on the inset's 360 px) and the file small. */

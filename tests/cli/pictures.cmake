@@ -20,10 +20,11 @@ add_test(NAME cli_pictures_svg_basin
   COMMAND sh -c "rm -rf '${_picout}/svg' && mkdir -p '${_picout}' && cat ${_aq_bm6} > '${_picout}/basin_mf6.aqm' && '$<TARGET_FILE:aqmesh>' '${_picout}/basin_mf6.aqm' -o '${_picout}/svg' --quiet && '${_aq_picpy}' '${_pic}' svg '${_picout}/basin_mf6.aqm' '${_picout}/svg'")
 set_tests_properties(cli_pictures_svg_basin PROPERTIES LABELS quick)
 
-# every spacing / 8: about 200,000 quads (the issue's size bound: 2 MB)
+# every spacing / 8: about 200,000 quads (the size bound of issue 21: 2 MB);
+# without the layers, which the map does not show
 add_test(NAME cli_pictures_svg_200k
-  COMMAND sh -c "rm -rf '${_picout}/big' && mkdir -p '${_picout}' && awk '$1 == \"point\" { $5 = $5 / 8 } { print }' ${_aq_bm6} > '${_picout}/basin_200k.aqm' && '$<TARGET_FILE:aqmesh>' '${_picout}/basin_200k.aqm' -o '${_picout}/big' --quiet && '${_aq_picpy}' '${_pic}' svg '${_picout}/basin_200k.aqm' '${_picout}/big' --big --max-bytes 2000000")
-set_tests_properties(cli_pictures_svg_200k PROPERTIES LABELS quick)  # about 10 s
+  COMMAND sh -c "rm -rf '${_picout}/big' && mkdir -p '${_picout}' && awk '$1 == \"layer\" || $1 == \"surface\" { next } $1 == \"point\" { $5 = $5 / 8 } { print }' ${_aq_bm6} > '${_picout}/basin_200k.aqm' && '$<TARGET_FILE:aqmesh>' '${_picout}/basin_200k.aqm' -o '${_picout}/big' --quiet && '${_aq_picpy}' '${_pic}' svg '${_picout}/basin_200k.aqm' '${_picout}/big' --big --max-bytes 2000000")
+set_tests_properties(cli_pictures_svg_200k PROPERTIES LABELS quick)  # about 7 s
 
 # No display: the run succeeds, says why there is no picture, writes none.
 add_test(NAME cli_pictures_png_no_display
