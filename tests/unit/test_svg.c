@@ -86,6 +86,20 @@ int main(void) {
   free(s);
   AQ_CHECK(files_with_prefix(dir, "mesh.svg.tmp") == 0);
 
+  /* a CRS name is shown; above detail_max the domains are filled from
+   * the boundary's loops and the elements are only in the inset */
+  aq_svg_opts so = aq_svg_opts_default();
+  so.crs = "ETRS89 / UTM zone 32N";
+  so.title = "two & three.aqm";
+  so.detail_max = 2;
+  AQ_CHECK(aq_svg_write_map(path, m, &b, NULL, &so, &d) == AQ_OK);
+  s = aq_test_read_file(path);
+  AQ_CHECK(s && strstr(s, "CRS: ETRS89 / UTM zone 32N") && !strstr(s, "CRS: unknown"));
+  AQ_CHECK(s && strstr(s, "<title>two &amp; three.aqm</title>"));  /* escaped */
+  AQ_CHECK(s && count(s, "id=\"inset\"") == 1 && count(s, "id=\"inset-domain") >= 1);
+  AQ_CHECK(s && strstr(s, "fill-rule=\"evenodd\""));
+  free(s);
+
   /* without a boundary: no boundary paths */
   AQ_CHECK(aq_svg_write(path, m, NULL, &d) == AQ_OK);
   s = aq_test_read_file(path);
