@@ -42,7 +42,9 @@ function(aq_png_test name model)
     set(cmd "rm -rf '${out}' && '${AQ_XVFB_RUN}' -a -s '-screen 0 1600x1200x24' '$<TARGET_FILE:aqmesh>' '${model}' -o '${out}' --quiet --png && '${_aq_picpy}' '${_pic}' png '${out}/mesh3d.png' 1600 1000 && '${_aq_picpy}' '${_pic}' png '${out}/mesh3d_section.png' 1600 1000")
   endif()
   add_test(NAME cli_pictures_png_${name} COMMAND sh -c "${cmd}")
-  set_tests_properties(cli_pictures_png_${name} PROPERTIES LABELS quick SKIP_RETURN_CODE 77)
+  # one X server at a time: xvfb-run -a picks its display number racily
+  set_tests_properties(cli_pictures_png_${name} PROPERTIES LABELS quick SKIP_RETURN_CODE 77
+    RESOURCE_LOCK aq_xvfb)
 endfunction()
 aq_png_test(basin ${AQ_EXAMPLES}/basin.aqm)
 aq_png_test(zones_pinch ${AQ_CLI_DATA}/models/zones_pinch.aqm)
