@@ -13,6 +13,7 @@
 #include "aq_report.h"
 #include "aq_quad.h"
 #include "aq_river.h"
+#include "aq_ticker.h"
 #include "aq_types.h"
 #include "aq_vtk.h"
 
@@ -30,6 +31,7 @@ typedef struct aq_run_opts {
   int msh;                 /* --msh: 1 binary, --msh-ascii: 2; 0 none       */
   int mf6;                 /* --mf6: write DIR/mf6/, a MODFLOW 6 simulation  */
   int mf6_xt3d;            /* 1; --mf6-no-xt3d leaves NPF's XT3D out         */
+  int threads;             /* worker threads (--threads; default: all cores)  */
   int png;                 /* --png: mesh3d.png and mesh3d_section.png (VTK,
                               needs an X server; skipped with a warning)    */
   int32_t svg_elements;    /* --svg-elements N: elements drawn one by one in
@@ -42,10 +44,18 @@ typedef struct aq_run_opts {
 typedef struct aq_run {
   aq_run_opts opt;
   aq_results res;
+  aq_ticker *ticker;       /* the live progress line (NULL: none)            */
 } aq_run;
 
 /* Print a progress line to stderr unless quiet. */
 void aq_run_progress(const aq_run *r, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* Print a warning line to stderr, also when quiet. */
+void aq_run_warn(const aq_run *r, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 2, 3)))
 #endif
