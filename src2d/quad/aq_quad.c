@@ -412,10 +412,29 @@ static aq_status phase_repair_finish(quad_run *r) {
   return s;
 }
 
+/* A corner of quad q inside the boundary's box, for a message that names
+ * where the quad is (a folded quad's other corners may lie far away). */
+static const double *corner_inside(const aq_mesh2d *m, const aq_boundary *bnd, const int32_t *q) {
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  for (int32_t i = 0; bnd && i < bnd->nnodes; i++)
+    for (int k = 0; k < 2; k++) {
+      lo[k] = fmin(lo[k], bnd->xy[2 * i + k]);
+      hi[k] = fmax(hi[k], bnd->xy[2 * i + k]);
+    }
+  for (int j = 0; j < 4; j++) {
+    const double *p = m->xy + 2 * q[j];
+    if (p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1]) return p;
+  }
+  return m->xy + 2 * q[0];
+}
+
 /* Phase 6: every element a convex quad, else AQ_ERR_QUAD naming the
- * domain. */
-static aq_status phase_check(const aq_mesh2d *m, aq_diag *d) {
+ * domain and where. */
+static aq_status phase_check(const aq_mesh2d *m, const aq_boundary *bnd, aq_diag *d) {
   const double *x = m->xy;
+  /* positions in the model's coordinates: the stage runs in the frame */
+  double ox = bnd ? bnd->frame_origin[0] : 0.0, oy = bnd ? bnd->frame_origin[1] : 0.0;
+  double sc = bnd && bnd->frame_scale > 0.0 ? bnd->frame_scale : 1.0;
   for (int32_t e = 0; e < m->nelems; e++) {
     const int32_t *q = m->conn + 4 * e;
     if (q[3] < 0)
@@ -423,9 +442,14 @@ static aq_status phase_check(const aq_mesh2d *m, aq_diag *d) {
                          (int)m->elem_domain[e]);
     if (aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]) <=
         AQ_QUAD_CONVEX_SJ)
+    {
+      const double *p = corner_inside(m, bnd, q);
       return aq_diag_set(d, AQ_ERR_QUAD, NULL, 0,
-                         "domain %d: quad %d is not convex after smoothing",
-                         (int)m->elem_domain[e], (int)e);
+                         "domain %d: a quad near (%.9g, %.9g) is not convex after smoothing "
+                         "(a defect of aqmesh on a valid model: please report it with the "
+                         "model; --elements tri meshes it meanwhile)",
+                         (int)m->elem_domain[e], ox + sc * p[0], oy + sc * p[1]);
+    }
   }
   return AQ_OK;
 }
@@ -478,7 +502,7 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   if (s == AQ_OK) s = phase_settle(&r);
   if (s == AQ_OK) s = phase_late(&r);
   if (s == AQ_OK) s = phase_repair_finish(&r);
-  if (s == AQ_OK) s = phase_check(m, d);
+  if (s == AQ_OK) s = phase_check(m, bnd, d);
   if (stats) s = fill_stats(&r, stats, s);
   aq_q_ctx_free(&r.q);
   free(r.tris);
