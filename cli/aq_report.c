@@ -182,6 +182,16 @@ static void write_volume(aq_json *j, const aq_volume_check *v, double bound) {
   aq_json_end_object(j);
 }
 
+/* "threads": asked for (--threads) and that ran (at most one per
+ * domain); the mesh is the same whatever they are. */
+static void write_threads(aq_json *j, const aq_results *r) {
+  aq_json_key(j, "threads");
+  aq_json_begin_object(j);
+  aq_json_kv_int(j, "requested", r->threads);
+  aq_json_kv_int(j, "ran", r->p2d.threads);
+  aq_json_end_object(j);
+}
+
 static void write_seconds(aq_json *j, const aq_results *r) {
   aq_json_key(j, "seconds");
   aq_json_begin_object(j);
@@ -360,6 +370,7 @@ aq_status aq_report_write(const aq_results *r, const char *path, aq_diag *d) {
   aq_json_kv_string(&j, "model", r->source->path);
   aq_json_kv_string(&j, "elements", r->p2d.qstats ? "quad" : "tri");
   aq_json_kv_string(&j, "frame", aq_frame_kind_name(r->p2d.frame.kind));
+  write_threads(&j, r);
   write_boundary(&j, r);
   write_mesh2d(&j, r);
   aq_json_key(&j, "domains");

@@ -18,6 +18,8 @@ typedef struct aq_results {
   aq_volume_check *volume;    /* volume check figures, with --check-volume  */
   aq_mf6 mf6;                 /* --mf6: the MODFLOW 6 grid (nlay 0 without) */
   double volume_bound;        /* the relative bound the check was held to   */
+  int threads;                /* --threads (the 2D stages' threads that ran
+                                 are p2d.threads)                          */
   double t_volume, t_write;
 } aq_results;
 

@@ -209,6 +209,8 @@ aq_status aq_run_all(aq_run *r, aq_diag *d) {
   po.parity_control = r->opt.parity_control;
   po.feature_size = r->opt.feature_size;
   po.world_frame = r->opt.world_frame;
+  po.threads = r->opt.threads;
+  r->res.threads = r->opt.threads;
   aq_pipeline2d *p = &r->res.p2d;
   s = aq_pipeline2d_run(src, &po, p, d);
   if (p->bnd) {

@@ -30,6 +30,8 @@ typedef struct aq_run_opts {
   int msh;                 /* --msh: 1 binary, --msh-ascii: 2; 0 none       */
   int mf6;                 /* --mf6: write DIR/mf6/, a MODFLOW 6 simulation  */
   int mf6_xt3d;            /* 1; --mf6-no-xt3d leaves NPF's XT3D out         */
+  int threads;             /* --threads N: threads meshing the domains (>= 1;
+                              default: the online processors)               */
 } aq_run_opts;
 
 

@@ -2,6 +2,7 @@
  *
  *   aqmesh [MODEL.aqm] [-o DIR] [--elements quad|tri] [--compress lz4|zlib|none]
  *          [--check-volume] [--no-feature-size] [--msh | --msh-ascii] [--mf6] [--quiet]
+ *          [--threads N]
  *
  * Without MODEL the bundled example (examples/basin.aqm) is meshed. */
 #include <errno.h>
@@ -22,6 +23,15 @@
 #define AQ_EXAMPLES_DIR "examples"
 #endif
 #define AQ_DEFAULT_MODEL AQ_EXAMPLES_DIR "/basin.aqm"
+/* Most threads --threads takes (the library meshes with at most as many
+ * threads as domains anyway). */
+#define AQ_MAX_THREADS 64
+
+/* The default of --threads: every online processor. */
+static int online_cpus(void) {
+  long n = sysconf(_SC_NPROCESSORS_ONLN);
+  return n < 1 ? 1 : (n > AQ_MAX_THREADS ? AQ_MAX_THREADS : (int)n);
+}
 
 static void usage(FILE *f) {
   fprintf(f,
@@ -50,10 +60,12 @@ static void usage(FILE *f) {
           "  --mf6                   also write DIR/mf6/, a steady-state MODFLOW 6\n"
           "                          simulation of the layered mesh (run mf6 there)\n"
           "  --mf6-no-xt3d           the same without NPF's XT3D option\n"
+          "  --threads N             mesh the domains on N threads (default: all online\n"
+          "                          processors, here %d); the mesh is the same whatever N\n"
           "  -q, --quiet             no progress messages\n"
           "  -h, --help              this text\n"
           "  --version               print the version\n",
-          AQ_DEFAULT_MODEL);
+          AQ_DEFAULT_MODEL, online_cpus());
 }
 
 static int bad_arg(const char *fmt, const char *arg) {
@@ -149,6 +161,7 @@ int main(int argc, char **argv) {
   o->parity_control = 1;
   o->feature_size = 1;
   o->mf6_xt3d = 1;
+  o->threads = online_cpus();
 
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
@@ -173,6 +186,14 @@ int main(int argc, char **argv) {
       if (next && !strcmp(next, "quad")) o->elements = AQ_ELEM_QUAD;
       else if (next && !strcmp(next, "tri")) o->elements = AQ_ELEM_TRI;
       else return bad_arg("--elements takes quad or tri, not '%s'", next ? next : "");
+      i++; continue;
+    }
+    if (!strcmp(a, "--threads")) {
+      char *end = NULL;
+      long n = next ? strtol(next, &end, 10) : 0;
+      if (!next || end == next || *end || n < 1 || n > AQ_MAX_THREADS)
+        return bad_arg("--threads takes a number from 1 to 64, not '%s'", next ? next : "");
+      o->threads = (int)n;
       i++; continue;
     }
     if (!strcmp(a, "--compress")) {
