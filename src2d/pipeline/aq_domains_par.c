@@ -10,7 +10,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "aq_subdomain.h"
+#include "aq_subdomain_internal.h"
 
 /* Most threads one call starts (the thread ids live on the stack); more
  * threads than domains would have nothing to do anyway. */

@@ -3,9 +3,9 @@
  *
  * Once the boundary is discretised (aq_boundary_build: an interface is
  * discretised once, for both its domains) the domains are independent:
- * each gets its own sub-boundary (aq_subdomain.h), its own constrained
- * Delaunay mesh (aq_tri_mesh) and, for quads, its own conversion
- * (aq_quad_convert).  Interface nodes are shared, so they must come out
+ * each gets its own sub-boundary (aq_subdomain_internal.h), its own
+ * constrained Delaunay mesh (aq_tri_mesh) and, for quads, its own
+ * conversion (aq_quad_convert).  Interface nodes are shared, so they must come out
  * of every domain where they went in: the quad stage may slide a boundary
  * node along its segment while smoothing, which is kept for outer
  * segments (one domain owns them) and switched off for interface nodes

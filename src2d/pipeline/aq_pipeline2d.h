@@ -12,9 +12,9 @@
  *      are wanted);
  *   4. quads, domain by domain: aq_mesh2d_check of the triangles (with
  *      parity), then aq_quad_convert; the domains merged into one mesh
- *      (the same whatever the thread count); then back to world coordinates and the file's
- *      domain order, and aq_mesh2d_check of the final mesh there (all-quad,
- *      or parity for triangles);
+ *      (the same whatever the thread count); then back to world
+ *      coordinates and the file's domain order, and aq_mesh2d_check of
+ *      the final mesh there (all-quad, or parity for triangles);
  *   5. aq_coverage_check of the final mesh against the model as read (the
  *      model with the banks when a reach has a width: its domains end at
  *      banks the source does not contain).

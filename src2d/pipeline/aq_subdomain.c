@@ -1,5 +1,5 @@
-/* aq_subdomain.c -- one domain's sub-boundary (see aq_subdomain.h). */
-#include "aq_subdomain.h"
+/* aq_subdomain.c -- one domain's sub-boundary (see aq_subdomain_internal.h). */
+#include "aq_subdomain_internal.h"
 
 #include <stdlib.h>
 #include <string.h>

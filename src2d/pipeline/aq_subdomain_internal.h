@@ -1,5 +1,5 @@
-/* aq_subdomain.h -- one domain's part of a discretised boundary, as an
- * aq_boundary of its own (ndomains 1), so that the triangle and quad
+/* aq_subdomain_internal.h -- one domain's part of a discretised boundary, as
+ * an aq_boundary of its own (ndomains 1), so that the triangle and quad
  * stages can mesh each domain apart (aq_domains_par.h).
  *
  * The sub-boundary holds the domain's loop nodes (in increasing global
@@ -15,8 +15,8 @@
  *     edge must stay one edge, shared with the neighbour's own mesh.
  * aq_subdomain_for_tri / _for_quad switch between them.
  */
-#ifndef AQ_SUBDOMAIN_H
-#define AQ_SUBDOMAIN_H
+#ifndef AQ_SUBDOMAIN_INTERNAL_H
+#define AQ_SUBDOMAIN_INTERNAL_H
 
 #include <stdint.h>
 
@@ -44,4 +44,4 @@ void aq_subdomain_free(aq_subdomain *s);
 const aq_boundary *aq_subdomain_for_tri(aq_subdomain *s);
 const aq_boundary *aq_subdomain_for_quad(aq_subdomain *s);
 
-#endif /* AQ_SUBDOMAIN_H */
+#endif /* AQ_SUBDOMAIN_INTERNAL_H */
