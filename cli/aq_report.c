@@ -204,6 +204,17 @@ static void write_seconds(aq_json *j, const aq_results *r) {
   aq_json_kv_double(j, "boundary_sets", r->p3d.t_bsets);
   aq_json_kv_double(j, "volume_check", r->t_volume);
   aq_json_kv_double(j, "write", r->t_write);
+  /* CPU seconds per domain (file order): what the threads share out,
+   * measured on each thread's own clock */
+  aq_json_key(j, "domains_cpu");
+  aq_json_begin_array(j);
+  for (int32_t dom = 0; r->p2d.cpu_tri && dom < r->p2d.model->ndomains; dom++) {
+    aq_json_begin_object(j);
+    aq_json_kv_double(j, "triangles", r->p2d.cpu_tri[dom]);
+    aq_json_kv_double(j, "quads", r->p2d.cpu_quad ? r->p2d.cpu_quad[dom] : 0.0);
+    aq_json_end_object(j);
+  }
+  aq_json_end_array(j);
   aq_json_end_object(j);
 }
 

@@ -22,6 +22,7 @@ typedef struct dom_slot {
   aq_mesh2d *mesh;      /* the domain's mesh, in the sub-boundary's numbers */
   aq_quad_stats qs;
   int32_t tris, tri_nodes;
+  double cpu[2];        /* CPU seconds of its triangles and of its quads   */
   aq_status st;
   aq_diag diag;
 } dom_slot;
@@ -36,11 +37,12 @@ typedef struct dom_pool {
   pthread_mutex_t lock; /* guards next                                     */
 } dom_pool;
 
-static double now(void) {
+static double clock_s(clockid_t id) {
   struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
+  clock_gettime(id, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
+static double now(void) { return clock_s(CLOCK_MONOTONIC); }
 
 int aq_domains_online_cpus(void) {
   long n = sysconf(_SC_NPROCESSORS_ONLN);
@@ -105,7 +107,9 @@ static void *worker(void *arg) {
     if (k < 0) return NULL;
     dom_slot *s = &p->slots[p->order[k]];
     if (s->st) continue; /* failed in an earlier stage */
+    double c0 = clock_s(CLOCK_THREAD_CPUTIME_ID);
     s->st = p->phase == 0 ? tri_phase(p, p->order[k]) : quad_phase(p, p->order[k]);
+    s->cpu[p->phase] = clock_s(CLOCK_THREAD_CPUTIME_ID) - c0;
     if (s->st && s->diag.status == AQ_OK) aq_diag_set(&s->diag, s->st, NULL, 0, "out of memory");
   }
 }
@@ -249,11 +253,15 @@ static aq_status tri_figures(const dom_slot *slots, int32_t nd, int32_t nb, int3
                              aq_domains_result *r) {
   r->tris_per_domain = calloc((size_t)nd + 1, sizeof(int32_t));
   r->tri_nodes_per_domain = calloc((size_t)nd + 1, sizeof(int32_t));
-  if (!r->tris_per_domain || !r->tri_nodes_per_domain) return AQ_ERR_NOMEM;
+  r->cpu_tri = calloc((size_t)nd + 1, sizeof(double));
+  r->cpu_quad = calloc((size_t)nd + 1, sizeof(double));
+  if (!r->tris_per_domain || !r->tri_nodes_per_domain || !r->cpu_tri || !r->cpu_quad)
+    return AQ_ERR_NOMEM;
   r->tri_nodes_total = nb + nw;
   for (int32_t dom = 0; dom < nd; dom++) {
     r->tris_per_domain[dom] = slots[dom].tris;
     r->tri_nodes_per_domain[dom] = slots[dom].tri_nodes;
+    r->cpu_tri[dom] = slots[dom].cpu[0];
     r->tri_nodes_total += own_nodes(&slots[dom]);
   }
   return AQ_OK;
@@ -307,7 +315,10 @@ aq_status aq_domains_mesh(const aq_boundary *g, const aq_domains_opts *o, aq_dom
   if (!st && o->quads) {
     r->qstats = calloc((size_t)nd + 1, sizeof *r->qstats);
     if (!r->qstats) st = AQ_ERR_NOMEM;
-    for (int32_t dom = 0; dom < nd && !st; dom++) r->qstats[dom] = p.slots[dom].qs;
+    for (int32_t dom = 0; dom < nd && !st; dom++) {
+      r->qstats[dom] = p.slots[dom].qs;
+      r->cpu_quad[dom] = p.slots[dom].cpu[1];
+    }
   }
   if (!st) st = merge(g, p.slots, &r->mesh);
   if (st == AQ_ERR_NOMEM && (!d || d->status != AQ_ERR_NOMEM)) aq_diag_set(d, st, NULL, 0, "out of memory");
@@ -327,5 +338,7 @@ void aq_domains_result_free(aq_domains_result *r) {
   free(r->tris_per_domain);
   free(r->tri_nodes_per_domain);
   free(r->qstats);
+  free(r->cpu_tri);
+  free(r->cpu_quad);
   memset(r, 0, sizeof *r);
 }

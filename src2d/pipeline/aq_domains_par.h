@@ -51,6 +51,10 @@ typedef struct aq_domains_result {
   aq_quad_stats *qstats;         /* [ndomains]; NULL without quads           */
   int threads;                   /* threads that ran                         */
   double t_tri, t_quad;          /* wall seconds of each stage               */
+  double *cpu_tri, *cpu_quad;    /* [ndomains] CPU seconds of each domain's
+                                    triangles and quads (its thread's clock:
+                                    what the threads could share, whatever
+                                    else runs on the machine)              */
 } aq_domains_result;
 
 /* Mesh every domain of bnd (a boundary as aq_boundary_build gives it).

@@ -81,6 +81,8 @@ static aq_status mesh_all(aq_pipeline2d *p, const aq_pipeline2d_opts *o, aq_diag
   p->tri_nodes_total = r.tri_nodes_total;
   p->qstats = r.qstats;
   p->threads = r.threads;
+  p->cpu_tri = r.cpu_tri;
+  p->cpu_quad = r.cpu_quad;
   p->t_tri = r.t_tri;
   p->t_quad = r.t_quad;
   return s;
@@ -96,6 +98,8 @@ static aq_status permute_results(aq_pipeline2d *p, const int32_t *order) {
   if (!s && p->tri_nodes_per_domain)
     s = aq_domain_permute_values(p->tri_nodes_per_domain, sizeof(int32_t), nd, order);
   if (!s && p->qstats) s = aq_domain_permute_values(p->qstats, sizeof *p->qstats, nd, order);
+  if (!s && p->cpu_tri) s = aq_domain_permute_values(p->cpu_tri, sizeof(double), nd, order);
+  if (!s && p->cpu_quad) s = aq_domain_permute_values(p->cpu_quad, sizeof(double), nd, order);
   return s;
 }
 
@@ -167,6 +171,8 @@ void aq_pipeline2d_free(aq_pipeline2d *p) {
   free(p->tris_per_domain);
   free(p->tri_nodes_per_domain);
   free(p->qstats);
+  free(p->cpu_tri);
+  free(p->cpu_quad);
   aq_coverage_free(&p->coverage);
   memset(p, 0, sizeof *p);
 }

@@ -66,6 +66,8 @@ typedef struct aq_pipeline2d {
   int coverage_of_source;     /* 1: against the source itself; 0: against
                                  the model with river banks               */
   int threads;                /* threads that meshed the domains           */
+  double *cpu_tri, *cpu_quad; /* [ndomains] CPU seconds of each domain's
+                                 triangles and quads (aq_domains_par.h)    */
   double t_boundary, t_tri, t_quad, t_coverage; /* seconds per stage      */
 } aq_pipeline2d;
 
