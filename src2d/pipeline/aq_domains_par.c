@@ -10,6 +10,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "aq_quad_resmooth.h"
 #include "aq_subdomain_internal.h"
 
 /* Most threads one call starts (the thread ids live on the stack); more
@@ -248,6 +249,34 @@ static aq_status merge(const aq_boundary *g, const dom_slot *slots, aq_mesh2d **
   return AQ_OK;
 }
 
+/* The merged quads smoothed again from the interface nodes, which could
+ * not slide while each domain was converted alone; then every domain's
+ * quality figures anew.  Serial, so the same whatever the threads. */
+static aq_status resmooth(const aq_boundary *g, const aq_domains_opts *o, aq_mesh2d *m,
+                          aq_quad_stats *qs) {
+  uint8_t *seed = calloc((size_t)m->nnodes + 1, 1);
+  if (!seed) return AQ_ERR_NOMEM;
+  int any = 0;
+  for (int32_t v = 0; v < g->nnodes; v++) {
+    int k = m->node_kind[v], sg = m->node_seg[v];
+    seed[v] = (uint8_t)((k == AQ_NODE_LINE || k == AQ_NODE_CURVE) && sg >= 0 && g->seg_right[sg] >= 0);
+    any |= seed[v];
+  }
+  int passes = o->quad.smoothing_passes;
+  aq_status st = any && passes > 0 ? aq_quad_resmooth(m, g, passes, seed) : AQ_OK;
+  free(seed);
+  for (int32_t dom = 0; dom < m->ndomains && !st && any; dom++) {
+    aq_quad_stats q;
+    st = aq_quad_quality(m, dom, &q);
+    qs[dom].sj_min = q.sj_min;
+    qs[dom].sj_mean = q.sj_mean;
+    qs[dom].sj_ge_0_5 = q.sj_ge_0_5;
+    qs[dom].irregular_share = q.irregular_share;
+    qs[dom].max_angle_deg = q.max_angle_deg;
+  }
+  return st;
+}
+
 /* Figures of the triangle stage into r. */
 static aq_status tri_figures(const dom_slot *slots, int32_t nd, int32_t nb, int32_t nw,
                              aq_domains_result *r) {
@@ -321,6 +350,11 @@ aq_status aq_domains_mesh(const aq_boundary *g, const aq_domains_opts *o, aq_dom
     }
   }
   if (!st) st = merge(g, p.slots, &r->mesh);
+  if (!st && o->quads) {
+    double t0 = now();
+    st = resmooth(g, o, r->mesh, r->qstats);
+    r->t_quad += now() - t0;
+  }
   if (st == AQ_ERR_NOMEM && (!d || d->status != AQ_ERR_NOMEM)) aq_diag_set(d, st, NULL, 0, "out of memory");
   for (int32_t dom = 0; dom < nd; dom++) {
     aq_mesh2d_destroy(p.slots[dom].mesh);

@@ -11,7 +11,9 @@
  * segments (one domain owns them) and switched off for interface nodes
  * (their segment is hidden from the quad stage, node_seg -1, and put back
  * afterwards); the merge checks that no interface node moved.  The quad
- * stage adds template points only on outer edges.
+ * stage adds template points only on outer edges.  Once merged, the quads
+ * are smoothed again from the interface nodes (aq_quad_resmooth.h), on one
+ * thread, seeing both sides as a conversion of the whole mesh would.
  *
  * The merged mesh numbers the boundary nodes first, in the boundary's
  * order, then the wells in the boundary's order (as aq_tri_mesh does),
