@@ -182,16 +182,6 @@ static void write_volume(aq_json *j, const aq_volume_check *v, double bound) {
   aq_json_end_object(j);
 }
 
-/* "threads": asked for (--threads) and that ran (at most one per
- * domain); the mesh is the same whatever they are. */
-static void write_threads(aq_json *j, const aq_results *r) {
-  aq_json_key(j, "threads");
-  aq_json_begin_object(j);
-  aq_json_kv_int(j, "requested", r->threads);
-  aq_json_kv_int(j, "ran", r->p2d.threads);
-  aq_json_end_object(j);
-}
-
 static void write_seconds(aq_json *j, const aq_results *r) {
   aq_json_key(j, "seconds");
   aq_json_begin_object(j);
@@ -381,7 +371,6 @@ aq_status aq_report_write(const aq_results *r, const char *path, aq_diag *d) {
   aq_json_kv_string(&j, "model", r->source->path);
   aq_json_kv_string(&j, "elements", r->p2d.qstats ? "quad" : "tri");
   aq_json_kv_string(&j, "frame", aq_frame_kind_name(r->p2d.frame.kind));
-  write_threads(&j, r);
   write_boundary(&j, r);
   write_mesh2d(&j, r);
   aq_json_key(&j, "domains");
@@ -394,6 +383,9 @@ aq_status aq_report_write(const aq_results *r, const char *path, aq_diag *d) {
   write_names(&j, r);
   if (r->p3d.mesh) write_bsets(&j, r);
   if (r->mf6.nlay) write_mf6(&j, r);
+  aq_json_kv_int(&j, "threads", r->threads);
+  /* the threads that meshed the 2D domains: at most one per domain */
+  aq_json_kv_int(&j, "domain_threads", r->p2d.threads);
   write_seconds(&j, r);
   aq_json_end_object(&j);
   s = aq_json_status(&j, path, d);

@@ -23,15 +23,6 @@
 #define AQ_EXAMPLES_DIR "examples"
 #endif
 #define AQ_DEFAULT_MODEL AQ_EXAMPLES_DIR "/basin.aqm"
-/* Most threads --threads takes (the library meshes with at most as many
- * threads as domains anyway). */
-#define AQ_MAX_THREADS 64
-
-/* The default of --threads: every online processor. */
-static int online_cpus(void) {
-  long n = sysconf(_SC_NPROCESSORS_ONLN);
-  return n < 1 ? 1 : (n > AQ_MAX_THREADS ? AQ_MAX_THREADS : (int)n);
-}
 
 static void usage(FILE *f) {
   fprintf(f,
@@ -60,12 +51,14 @@ static void usage(FILE *f) {
           "  --mf6                   also write DIR/mf6/, a steady-state MODFLOW 6\n"
           "                          simulation of the layered mesh (run mf6 there)\n"
           "  --mf6-no-xt3d           the same without NPF's XT3D option\n"
-          "  --threads N             mesh the domains on N threads (default: all online\n"
-          "                          processors, here %d); the mesh is the same whatever N\n"
-          "  -q, --quiet             no progress messages\n"
+          "  --threads N             worker threads (default: all cores); the results are\n"
+          "                          the same for every N\n"
+          "  -q, --quiet             no progress messages (warnings and errors still print;\n"
+          "                          without it, a stage running over a second shows a\n"
+          "                          live line with its time when stderr is a terminal)\n"
           "  -h, --help              this text\n"
           "  --version               print the version\n",
-          AQ_DEFAULT_MODEL, online_cpus());
+          AQ_DEFAULT_MODEL);
 }
 
 static int bad_arg(const char *fmt, const char *arg) {
@@ -161,7 +154,8 @@ int main(int argc, char **argv) {
   o->parity_control = 1;
   o->feature_size = 1;
   o->mf6_xt3d = 1;
-  o->threads = online_cpus();
+  long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+  o->threads = ncpu >= 1 && ncpu <= 256 ? (int)ncpu : 1;
 
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
@@ -191,8 +185,8 @@ int main(int argc, char **argv) {
     if (!strcmp(a, "--threads")) {
       char *end = NULL;
       long n = next ? strtol(next, &end, 10) : 0;
-      if (!next || end == next || *end || n < 1 || n > AQ_MAX_THREADS)
-        return bad_arg("--threads takes a number from 1 to 64, not '%s'", next ? next : "");
+      if (!next || *end || n < 1 || n > 256)
+        return bad_arg("--threads takes a number of threads from 1 to 256, not '%s'", next ? next : "");
       o->threads = (int)n;
       i++; continue;
     }

@@ -303,6 +303,7 @@ static aq_status run_stages(dom_pool *p, int threads, aq_domains_result *r, aq_d
   if (!work) return AQ_ERR_NOMEM;
   estimate_work(p->g, work);
   sort_by_work(p->order, work, nd);
+  if (p->o->stage) p->o->stage(p->o->stage_user, "triangles");
   double t0 = now();
   r->threads = run_phase(p, 0, threads);
   r->t_tri = now() - t0;
@@ -311,6 +312,7 @@ static aq_status run_stages(dom_pool *p, int threads, aq_domains_result *r, aq_d
   if (!st && p->o->quads) {
     for (int32_t dom = 0; dom < nd; dom++) work[dom] = p->slots[dom].tris; /* now known */
     sort_by_work(p->order, work, nd);
+    if (p->o->stage) p->o->stage(p->o->stage_user, "quads");
     t0 = now();
     int n = run_phase(p, 1, threads);
     if (n > r->threads) r->threads = n;

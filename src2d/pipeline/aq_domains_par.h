@@ -42,6 +42,10 @@ typedef struct aq_domains_opts {
                            parity (AQ_CHECK_PARITY) before converting them     */
   aq_tri_opts tri;      /* In: for aq_tri_mesh                                 */
   aq_quad_opts quad;    /* In: for aq_quad_convert                             */
+  void (*stage)(void *user, const char *name); /* In: NULL, or called on the
+                           calling thread as each stage begins: "triangles",
+                           "quads" (for progress)                            */
+  void *stage_user;     /* In: passed to stage, not owned                      */
 } aq_domains_opts;
 
 /* Results, owned by the struct (aq_domains_result_free). */

@@ -16,7 +16,7 @@ static double now(void) {
 }
 
 aq_pipeline2d_opts aq_pipeline2d_opts_default(void) {
-  aq_pipeline2d_opts o = {-1, 1, 1, 0, 1};
+  aq_pipeline2d_opts o = {.elements = -1, .parity_control = 1, .feature_size = 1, .threads = 1};
   return o;
 }
 
@@ -49,9 +49,14 @@ aq_status aq_mesh2d_nodes_per_domain(const aq_mesh2d *m, int32_t *out) {
 
 static aq_status nomem(aq_diag *d) { return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory"); }
 
+static void stage(const aq_pipeline2d_opts *o, const char *name) {
+  if (o->stage) o->stage(o->stage_user, name);
+}
+
 /* The boundary, then triangles and quads domain by domain
  * (aq_domains_par.h) on o->threads threads. */
 static aq_status mesh_all(aq_pipeline2d *p, const aq_pipeline2d_opts *o, aq_diag *d) {
+  stage(o, "boundary");
   double t0 = now();
   aq_boundary_opts bo = aq_boundary_opts_default();
   bo.parity_control = o->parity_control;
@@ -63,6 +68,8 @@ static aq_status mesh_all(aq_pipeline2d *p, const aq_pipeline2d_opts *o, aq_diag
   aq_domains_opts dopt;
   memset(&dopt, 0, sizeof dopt);
   dopt.threads = o->threads;
+  dopt.stage = o->stage; /* "triangles", "quads" */
+  dopt.stage_user = o->stage_user;
   dopt.quads = p->elements == AQ_ELEM_QUAD;
   /* the quad stage's input is checked per domain; the final mesh
    * (triangles or quads) once, back in world coordinates */
@@ -149,9 +156,11 @@ aq_status aq_pipeline2d_run(const aq_model *source, const aq_pipeline2d_opts *op
   if (s) return nomem(d);
   /* the final mesh's check, on what the later stages get: conformity,
    * orientation, the boundary, and all-quad or parity */
+  stage(&o, "check");
   int flags = p->elements == AQ_ELEM_QUAD ? AQ_CHECK_ALLQUAD : (o.parity_control ? AQ_CHECK_PARITY : 0);
   s = aq_mesh2d_check(p->mesh, p->bnd, flags, d);
   if (s) return s;
+  stage(&o, "coverage");
   double t0 = now();
   int width = 0;
   for (int32_t i = 0; i < source->nrivers; i++) width |= source->river_width[i] > 0;

@@ -7,9 +7,10 @@ Meshes every model in quad and tri mode with --threads 1 and --threads 2
 (--compress none, so that the .vtu files are plain bytes) and compares the
 two output folders: every file byte for byte, except report.json, which
 must be equal once its wall times ("seconds") and its thread counts
-("threads") are left out.  The thread counts themselves are checked: the
-run asked for 1 or 2 threads and, with 2 threads on a model of two or more
-domains, 2 ran (else the comparison would not show anything).  Exit 0 when
+("threads", "domain_threads") are left out.  The thread counts themselves
+are checked: the run asked for 1 or 2 threads and, with 2 threads on a
+model of two or more domains, 2 meshed the domains (else the comparison
+would not show anything).  Exit 0 when
 all agree, 1 with the differences named.
 """
 import json
@@ -44,15 +45,16 @@ def compare(a, b, label, threads_b):
         if f == "report.json":
             ra, rb = json.load(open(pa)), json.load(open(pb))
             ta, tb = ra.pop("threads", None), rb.pop("threads", None)
+            da, db = ra.pop("domain_threads", None), rb.pop("domain_threads", None)
             ra.pop("seconds", None)
             rb.pop("seconds", None)
             nd = len(ra.get("domains", []))
-            if not ta or ta.get("requested") != 1 or ta.get("ran") != 1:
-                bad.append("%s: the 1-thread run reports threads %s" % (label, ta))
-            want = min(threads_b, nd)
-            if not tb or tb.get("requested") != threads_b or tb.get("ran") != want:
-                bad.append("%s: the %d-thread run reports threads %s (%d domains)" %
-                           (label, threads_b, tb, nd))
+            if ta != 1 or da != 1:
+                bad.append("%s: the 1-thread run reports threads %s, domain_threads %s" %
+                           (label, ta, da))
+            if tb != threads_b or db != min(threads_b, nd):
+                bad.append("%s: the %d-thread run reports threads %s, domain_threads %s "
+                           "(%d domains)" % (label, threads_b, tb, db, nd))
             if ra != rb:
                 keys = sorted(k for k in set(ra) | set(rb) if ra.get(k) != rb.get(k))
                 bad.append("%s: report.json differs in %s" % (label, keys))
