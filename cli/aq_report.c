@@ -384,9 +384,10 @@ aq_status aq_report_write(const aq_results *r, const char *path, aq_diag *d) {
   if (r->p3d.mesh) write_bsets(&j, r);
   if (r->mf6.nlay) write_mf6(&j, r);
   aq_json_kv_int(&j, "threads", r->threads);
-  /* the threads that meshed the 2D domains: at most one per domain */
-  aq_json_kv_int(&j, "domain_threads", r->p2d.threads);
   write_seconds(&j, r);
+  /* the threads that meshed the 2D domains (at most one per domain):
+   * with the timings, as what may differ between runs of one model */
+  aq_json_kv_int(&j, "domain_threads", r->p2d.threads);
   aq_json_end_object(&j);
   s = aq_json_status(&j, path, d);
   if (s) {
