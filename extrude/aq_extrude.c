@@ -228,21 +228,22 @@ static void emit_plain_range(const ctx *X, aq_mesh3d *m, int32_t s0, int32_t s1,
   }
 }
 
+/* 3D node n: 2D node i at level k. */
+static void put_node(const ctx *X, aq_mesh3d *m, size_t n, size_t i, size_t k) {
+  double z = X->st->z[k * (size_t)X->m2->nnodes + i];
+  m->xyz[3 * n] = X->m2->xy[2 * i];
+  m->xyz[3 * n + 1] = X->m2->xy[2 * i + 1];
+  m->xyz[3 * n + 2] = z;
+  m->elevation[n] = z;
+  m->node2d[n] = (int32_t)i;
+  m->node_level[n] = (int32_t)k;
+}
+
 /* Nodes of levels k0 .. k1-1 without a merge map: node k * n2 + i. */
 static void nodes_plain_range(const ctx *X, aq_mesh3d *m, int32_t k0, int32_t k1) {
-  const aq_mesh2d *m2 = X->m2;
-  size_t n2 = (size_t)m2->nnodes;
+  size_t n2 = (size_t)X->m2->nnodes;
   for (size_t k = (size_t)k0; k < (size_t)k1; k++)
-    for (size_t i = 0; i < n2; i++) {
-      size_t n = k * n2 + i;
-      double z = X->st->z[n];
-      m->xyz[3 * n] = m2->xy[2 * i];
-      m->xyz[3 * n + 1] = m2->xy[2 * i + 1];
-      m->xyz[3 * n + 2] = z;
-      m->elevation[n] = z;
-      m->node2d[n] = (int32_t)i;
-      m->node_level[n] = (int32_t)k;
-    }
+    for (size_t i = 0; i < n2; i++) put_node(X, m, k * n2 + i, i, k);
 }
 
 /* One share of the plain fill: levels [k0, k1) of nodes, sublayers
@@ -388,15 +389,8 @@ static aq_status fill_nodes(const ctx *X, aq_mesh3d *m, int64_t nn, aq_diag *d) 
   size_t n2 = (size_t)m2->nnodes, next = 0;
   for (size_t k = 0; k < (size_t)st->nlevels; k++)
     for (size_t i = 0; i < n2; i++) {
-      if (X->map && (size_t)X->map[k * n2 + i] != next) continue; /* merged */
-      double z = st->z[k * n2 + i];
-      m->xyz[3 * next] = m2->xy[2 * i];
-      m->xyz[3 * next + 1] = m2->xy[2 * i + 1];
-      m->xyz[3 * next + 2] = z;
-      m->elevation[next] = z;
-      m->node2d[next] = (int32_t)i;
-      m->node_level[next] = (int32_t)k;
-      next++;
+      if ((size_t)X->map[k * n2 + i] != next) continue; /* merged */
+      put_node(X, m, next++, i, k);
     }
   return AQ_OK;
 }
