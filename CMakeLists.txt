@@ -124,12 +124,7 @@ target_include_directories(aq_src2d PUBLIC $<INSTALL_INTERFACE:include/aqmesh>)
 # 2D stages: no FP contraction anywhere in them, whatever the compiler.
 target_compile_options(aq_src2d PRIVATE ${AQ_WARN} -ffp-contract=off -fno-fast-math)
 target_compile_definitions(aq_src2d PRIVATE _POSIX_C_SOURCE=200809L)
-# POSIX threads: the domains are meshed in parallel (aq_domains_par.c).
-# PUBLIC, so that every consumer of the static library links them too
-# (glibc >= 2.34 has them in libc; older ones and other systems do not).
-set(THREADS_PREFER_PTHREAD_FLAG ON)
-find_package(Threads REQUIRED)
-target_link_libraries(aq_src2d PUBLIC m Threads::Threads)
+target_link_libraries(aq_src2d PUBLIC m)
 
 aq_module(aq_layers layers)
 target_link_libraries(aq_layers PUBLIC aq_src2d)

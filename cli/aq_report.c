@@ -194,17 +194,6 @@ static void write_seconds(aq_json *j, const aq_results *r) {
   aq_json_kv_double(j, "boundary_sets", r->p3d.t_bsets);
   aq_json_kv_double(j, "volume_check", r->t_volume);
   aq_json_kv_double(j, "write", r->t_write);
-  /* CPU seconds per domain (file order): what the threads share out,
-   * measured on each thread's own clock */
-  aq_json_key(j, "domains_cpu");
-  aq_json_begin_array(j);
-  for (int32_t dom = 0; r->p2d.cpu_tri && dom < r->p2d.model->ndomains; dom++) {
-    aq_json_begin_object(j);
-    aq_json_kv_double(j, "triangles", r->p2d.cpu_tri[dom]);
-    aq_json_kv_double(j, "quads", r->p2d.cpu_quad ? r->p2d.cpu_quad[dom] : 0.0);
-    aq_json_end_object(j);
-  }
-  aq_json_end_array(j);
   aq_json_end_object(j);
 }
 
@@ -385,9 +374,6 @@ aq_status aq_report_write(const aq_results *r, const char *path, aq_diag *d) {
   if (r->mf6.nlay) write_mf6(&j, r);
   aq_json_kv_int(&j, "threads", r->threads);
   write_seconds(&j, r);
-  /* the threads that meshed the 2D domains (at most one per domain):
-   * with the timings, as what may differ between runs of one model */
-  aq_json_kv_int(&j, "domain_threads", r->p2d.threads);
   aq_json_end_object(&j);
   s = aq_json_status(&j, path, d);
   if (s) {

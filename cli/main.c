@@ -2,7 +2,6 @@
  *
  *   aqmesh [MODEL.aqm] [-o DIR] [--elements quad|tri] [--compress lz4|zlib|none]
  *          [--check-volume] [--no-feature-size] [--msh | --msh-ascii] [--mf6] [--quiet]
- *          [--threads N]
  *   aqmesh import ZONES -o MODEL.aqm [options]     (aq_import_cli.h)
  *
  * Without MODEL the bundled example (examples/basin.aqm) is meshed. */

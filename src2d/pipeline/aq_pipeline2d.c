@@ -7,7 +7,7 @@
 #include <time.h>
 
 #include "aq_domain_order.h"
-#include "aq_domains_par.h"
+#include "aq_tri.h"
 
 static double now(void) {
   struct timespec ts;
@@ -16,7 +16,7 @@ static double now(void) {
 }
 
 aq_pipeline2d_opts aq_pipeline2d_opts_default(void) {
-  aq_pipeline2d_opts o = {.elements = -1, .parity_control = 1, .feature_size = 1, .threads = 1};
+  aq_pipeline2d_opts o = {.elements = -1, .parity_control = 1, .feature_size = 1};
   return o;
 }
 
@@ -53,9 +53,8 @@ static void stage(const aq_pipeline2d_opts *o, const char *name) {
   if (o->stage) o->stage(o->stage_user, name);
 }
 
-/* The boundary, then triangles and quads domain by domain
- * (aq_domains_par.h) on o->threads threads. */
-static aq_status mesh_all(aq_pipeline2d *p, const aq_pipeline2d_opts *o, aq_diag *d) {
+/* Triangles: boundary, Delaunay mesh, its check and its counts. */
+static aq_status triangles(aq_pipeline2d *p, const aq_pipeline2d_opts *o, aq_diag *d) {
   stage(o, "boundary");
   double t0 = now();
   aq_boundary_opts bo = aq_boundary_opts_default();
@@ -65,34 +64,45 @@ static aq_status mesh_all(aq_pipeline2d *p, const aq_pipeline2d_opts *o, aq_diag
   if (s) return s;
   aq_frame_tag(&p->frame, p->bnd);
   p->t_boundary = now() - t0;
-  aq_domains_opts dopt;
-  memset(&dopt, 0, sizeof dopt);
-  dopt.threads = o->threads;
-  dopt.stage = o->stage; /* "triangles", "quads" */
-  dopt.stage_user = o->stage_user;
-  dopt.quads = p->elements == AQ_ELEM_QUAD;
-  /* the quad stage's input is checked per domain; the final mesh
-   * (triangles or quads) once, back in world coordinates */
-  dopt.check_parity = o->parity_control;
-  dopt.tri = aq_tri_opts_default();
-  if (p->model->smoothing >= 0) dopt.tri.smoothing_passes = p->model->smoothing;
+  stage(o, "triangles");
+  t0 = now();
+  aq_tri_opts to = aq_tri_opts_default();
+  if (p->model->smoothing >= 0) to.smoothing_passes = p->model->smoothing;
   /* quad output: rows of right-angled triangles, which pair into squares */
-  dopt.tri.square_points = dopt.quads;
-  dopt.quad = aq_quad_opts_default();
-  if (p->model->smoothing >= 0) dopt.quad.smoothing_passes = p->model->smoothing;
-  aq_domains_result r;
-  s = aq_domains_mesh(p->bnd, &dopt, &r, d);
-  p->mesh = r.mesh;
-  p->tris_per_domain = r.tris_per_domain;
-  p->tri_nodes_per_domain = r.tri_nodes_per_domain;
-  p->tri_nodes_total = r.tri_nodes_total;
-  p->qstats = r.qstats;
-  p->threads = r.threads;
-  p->cpu_tri = r.cpu_tri;
-  p->cpu_quad = r.cpu_quad;
-  p->t_tri = r.t_tri;
-  p->t_quad = r.t_quad;
-  return s;
+  to.square_points = p->elements == AQ_ELEM_QUAD;
+  s = aq_tri_mesh(p->bnd, &to, &p->mesh, d);
+  if (s) return s;
+  p->t_tri = now() - t0;
+  /* the quad stage's input is checked here; the final mesh (triangles
+   * or quads) once, back in world coordinates (aq_pipeline2d_run) */
+  if (p->elements == AQ_ELEM_QUAD) {
+    s = aq_mesh2d_check(p->mesh, p->bnd, o->parity_control ? AQ_CHECK_PARITY : 0, d);
+    if (s) return s;
+  }
+  int32_t nd = p->model->ndomains;
+  p->tris_per_domain = calloc((size_t)nd + 1, sizeof(int32_t));
+  p->tri_nodes_per_domain = calloc((size_t)nd + 1, sizeof(int32_t));
+  if (!p->tris_per_domain || !p->tri_nodes_per_domain) return nomem(d);
+  for (int32_t e = 0; e < p->mesh->nelems; e++) p->tris_per_domain[p->mesh->elem_domain[e]]++;
+  if (aq_mesh2d_nodes_per_domain(p->mesh, p->tri_nodes_per_domain)) return nomem(d);
+  p->tri_nodes_total = p->mesh->nnodes;
+  return AQ_OK;
+}
+
+/* Triangles and quads of p->model (in whatever domain order it has). */
+static aq_status mesh_all(aq_pipeline2d *p, const aq_pipeline2d_opts *o, aq_diag *d) {
+  aq_status s = triangles(p, o, d);
+  if (s || p->elements != AQ_ELEM_QUAD) return s;
+  stage(o, "quads");
+  double t0 = now();
+  p->qstats = calloc((size_t)p->model->ndomains + 1, sizeof *p->qstats);
+  if (!p->qstats) return nomem(d);
+  aq_quad_opts qo = aq_quad_opts_default();
+  if (p->model->smoothing >= 0) qo.smoothing_passes = p->model->smoothing;
+  s = aq_quad_convert(p->mesh, p->bnd, &qo, p->qstats, d);
+  if (s) return s;
+  p->t_quad = now() - t0;
+  return AQ_OK;
 }
 
 /* Every result renumbered by `order` (see aq_domain_order.h). */
@@ -105,8 +115,6 @@ static aq_status permute_results(aq_pipeline2d *p, const int32_t *order) {
   if (!s && p->tri_nodes_per_domain)
     s = aq_domain_permute_values(p->tri_nodes_per_domain, sizeof(int32_t), nd, order);
   if (!s && p->qstats) s = aq_domain_permute_values(p->qstats, sizeof *p->qstats, nd, order);
-  if (!s && p->cpu_tri) s = aq_domain_permute_values(p->cpu_tri, sizeof(double), nd, order);
-  if (!s && p->cpu_quad) s = aq_domain_permute_values(p->cpu_quad, sizeof(double), nd, order);
   return s;
 }
 
@@ -180,8 +188,6 @@ void aq_pipeline2d_free(aq_pipeline2d *p) {
   free(p->tris_per_domain);
   free(p->tri_nodes_per_domain);
   free(p->qstats);
-  free(p->cpu_tri);
-  free(p->cpu_quad);
   aq_coverage_free(&p->coverage);
   memset(p, 0, sizeof *p);
 }

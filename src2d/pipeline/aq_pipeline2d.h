@@ -7,14 +7,11 @@
  *   2. in the model's own frame (aq_frame.h) and in a canonical domain
  *      order (aq_domain_order.h): aq_boundary_build (parity control and
  *      the feature-size limit unless switched off);
- *   3. domain by domain, on opts->threads threads (aq_domains_par.h):
- *      aq_tri_mesh of the domain's sub-boundary (square mode when quads
- *      are wanted);
- *   4. quads, domain by domain: aq_mesh2d_check of the triangles (with
- *      parity), then aq_quad_convert; the domains merged into one mesh
- *      (the same whatever the thread count); then back to world
- *      coordinates and the file's domain order, and aq_mesh2d_check of
- *      the final mesh there (all-quad, or parity for triangles);
+ *   3. aq_tri_mesh (square mode when quads are wanted);
+ *   4. quads: aq_mesh2d_check of the triangles (with parity), then
+ *      aq_quad_convert; then back to world coordinates and the file's
+ *      domain order, and aq_mesh2d_check of the final mesh there (all-quad,
+ *      or parity for triangles);
  *   5. aq_coverage_check of the final mesh against the model as read (the
  *      model with the banks when a reach has a width: its domains end at
  *      banks the source does not contain).
@@ -47,8 +44,6 @@ typedef struct aq_pipeline2d_opts {
                        * the calling thread, as each stage begins: "boundary",
                        * "triangles", "quads", "check", "coverage" (for progress)   */
   void *stage_user;   /* In: passed to stage, not owned                             */
-  int threads;        /* In: threads meshing the domains (default 1; 0: the online
-                       * processors); the mesh is the same whatever the number   */
 } aq_pipeline2d_opts;
 
 aq_pipeline2d_opts aq_pipeline2d_opts_default(void);
@@ -69,9 +64,6 @@ typedef struct aq_pipeline2d {
   aq_coverage coverage;       /* the final mesh against the model          */
   int coverage_of_source;     /* 1: against the source itself; 0: against
                                  the model with river banks               */
-  int threads;                /* threads that meshed the domains           */
-  double *cpu_tri, *cpu_quad; /* [ndomains] CPU seconds of each domain's
-                                 triangles and quads (aq_domains_par.h)    */
   double t_boundary, t_tri, t_quad, t_coverage; /* seconds per stage      */
 } aq_pipeline2d;
 

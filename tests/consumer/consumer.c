@@ -1,6 +1,5 @@
 /* consumer.c -- mesh a model through the installed library: read it, run
- * the 2D pipeline on two threads (the package must bring the thread
- * library along), print what came out.  Exit 0 when every domain is all
+ * the 2D pipeline, print what came out.  Exit 0 when every domain is all
  * quads and whole (the pipeline's own checks), 1 otherwise. */
 #include <stdio.h>
 
@@ -16,16 +15,14 @@ int main(int argc, char **argv) {
   aq_diag d;
   aq_diag_clear(&d);
   aq_status s = aq_model_read(argv[1], &md, &d);
-  aq_pipeline2d_opts o = aq_pipeline2d_opts_default();
-  o.threads = 2;
-  if (!s) s = aq_pipeline2d_run(md, &o, &p, &d);
+  if (!s) s = aq_pipeline2d_run(md, NULL, &p, &d);
   if (s) {
     char msg[1600];
     aq_diag_format(&d, msg, sizeof msg);
     fprintf(stderr, "%s\n", msg);
   } else {
-    printf("%s: %d domains (%d threads), %d quads, %d triangles, coverage error %.1e\n",
-           argv[1], (int)p.mesh->ndomains, p.threads, (int)aq_mesh2d_count_quads(p.mesh, -1),
+    printf("%s: %d domains, %d quads, %d triangles, coverage error %.1e\n", argv[1],
+           (int)p.mesh->ndomains, (int)aq_mesh2d_count_quads(p.mesh, -1),
            (int)aq_mesh2d_count_tris(p.mesh, -1), p.coverage.max_rel_error);
   }
   aq_pipeline2d_free(&p);
