@@ -483,11 +483,78 @@ static double chain_len(const aq_mesh2d *m, const int32_t *c, int32_t n, double 
   return s[n - 1];
 }
 
+/* Elements around nodes (CSR, incidence()). */
+typedef struct node_elems {
+  const int32_t *start, *list;
+} node_elems;
+
+/* 1 if a-w is an edge of exactly one element (a mesh boundary edge). */
+static int boundary_edge(const aq_mesh2d *m, const node_elems *ne, int32_t a, int32_t w) {
+  int n = 0;
+  for (int32_t k = ne->start[a]; k < ne->start[a + 1]; k++) {
+    int32_t e = ne->list[k], nv = elem_nv(m, e), i = elem_pos(m, e, a);
+    n += m->conn[4 * e + (i + 1) % nv] == w || m->conn[4 * e + (i + nv - 1) % nv] == w;
+  }
+  return n == 1;
+}
+
+/* From boundary node a towards boundary node b along the mesh boundary
+ * through nodes the quad stage added on outer edges (numbered from
+ * nbnodes on; a bank is an outer edge).  Out: out[] the added nodes in
+ * order, *n their count (0: a-b is a mesh edge itself).  0 when no such
+ * path exists. */
+static int added_between(const aq_mesh2d *m, const node_elems *ne, int32_t a, int32_t b,
+                         int32_t *out, int32_t cap, int32_t *n) {
+  for (int32_t k = ne->start[a]; k < ne->start[a + 1]; k++) {
+    int32_t e = ne->list[k], nv = elem_nv(m, e), i = elem_pos(m, e, a);
+    for (int side = 0; side < 2; side++) {
+      int32_t w = m->conn[4 * e + (side ? (i + 1) % nv : (i + nv - 1) % nv)];
+      if (!boundary_edge(m, ne, a, w)) continue;
+      if (w == b) { *n = 0; return 1; }
+      int32_t prev = a, cur = w, cnt = 0;
+      while (cur >= m->nbnodes && cnt < cap) { /* an added node: two boundary edges */
+        out[cnt++] = cur;
+        int32_t next = -1;
+        for (int32_t t = ne->start[cur]; t < ne->start[cur + 1] && next < 0; t++) {
+          int32_t f = ne->list[t], fv = elem_nv(m, f), j = elem_pos(m, f, cur);
+          for (int sd = 0; sd < 2 && next < 0; sd++) {
+            int32_t u = m->conn[4 * f + (sd ? (j + 1) % fv : (j + fv - 1) % fv)];
+            if (u != prev && boundary_edge(m, ne, cur, u)) next = u;
+          }
+        }
+        if (next < 0) break;
+        prev = cur;
+        cur = next;
+      }
+      if (cur == b && cnt > 0) { *n = cnt; return 1; }
+    }
+  }
+  return 0;
+}
+
+/* A bank chain c[0..n] from the boundary with the nodes the quad stage
+ * added on its edges (template points) put in between.  Out: out[], the
+ * new length - 1 in *n_out. */
+static void chain_with_added(const aq_mesh2d *m, const node_elems *ne, const int32_t *c, int32_t n,
+                             int32_t *out, int32_t cap, int32_t *n_out) {
+  int32_t k = 0;
+  out[k++] = c[0];
+  for (int32_t i = 0; i < n; i++) {
+    int32_t na = 0;
+    if (k < cap && !added_between(m, ne, c[i], c[i + 1], out + k, cap - k - 1, &na)) na = 0;
+    k += na;
+    out[k++] = c[i + 1];
+  }
+  *n_out = k - 1;
+}
+
 /* The 1D nodes of one piece of a width reach (excluding its first point). */
 static aq_status width_piece(netbuf *nb, const aq_boundary *b, const loop_index *x,
                              const aq_model *tm, const aq_river_map *mp, const aq_mesh2d *m,
-                             int32_t k, const double *ca, const double *cb, aq_diag *d) {
-  int32_t cap = b->nnodes + 2;
+                             const node_elems *ne, int32_t k, const double *ca, const double *cb,
+                             aq_diag *d) {
+  /* (room for the nodes the quad stage added on the banks) */
+  int32_t cap = b->nnodes + (m->nnodes - m->nbnodes) + 2;
   int32_t *L = malloc((size_t)cap * sizeof *L), *R = malloc((size_t)cap * sizeof *R);
   double *sl = malloc((size_t)cap * sizeof *sl), *sr = malloc((size_t)cap * sizeof *sr);
   aq_status s = AQ_OK;
@@ -500,6 +567,11 @@ static aq_status width_piece(netbuf *nb, const aq_boundary *b, const loop_index 
     s = aq_diag_set(d, AQ_ERR_INTERNAL, tm->path, 0, "river bank of piece %d not found in the boundary", (int)k);
     goto done;
   }
+  /* the template points the quad stage put on a bank are bank nodes too */
+  memcpy(sl, L, ((size_t)nl + 1) * sizeof *L); /* (sl, sr: scratch until chain_len) */
+  chain_with_added(m, ne, (const int32_t *)sl, nl, L, cap, &nl);
+  memcpy(sr, R, ((size_t)nr + 1) * sizeof *R);
+  chain_with_added(m, ne, (const int32_t *)sr, nr, R, cap, &nr);
   double tl = chain_len(m, L, nl + 1, sl), tr = chain_len(m, R, nr + 1, sr);
   int left_primary = nl >= nr;
   int32_t np = left_primary ? nl : nr;
@@ -576,6 +648,7 @@ aq_status aq_river_build_net(const aq_model *tm, const aq_river_map *mp, const a
       if (origin[v] != v) clist[cstart[origin[v] + 1]++] = v;
   }
   int32_t nover = mp->ndomains_in > 0 ? mp->ndomains_in : tm->ndomains;
+  node_elems ne = {istart, ilist};
   int32_t cap_el = 0, nel = 0;
   for (int32_t r = 0; r < mp->nreaches && !s; r++) {
     int32_t k0 = mp->reach_start[r], k1 = mp->reach_start[r + 1];
@@ -598,7 +671,7 @@ aq_status aq_river_build_net(const aq_model *tm, const aq_river_map *mp, const a
       for (int32_t k = k0; k < k1 && !s; k++) {
         if ((s = width_point(&nb, &x, mp, mp->cl_xy + 2 * k, k))) break;
         if (k + 1 < k1)
-          s = width_piece(&nb, b, &x, tm, mp, m, k, mp->cl_xy + 2 * k, mp->cl_xy + 2 * k + 2, d);
+          s = width_piece(&nb, b, &x, tm, mp, m, &ne, k, mp->cl_xy + 2 * k, mp->cl_xy + 2 * k + 2, d);
       }
     }
     net->node_start[r + 1] = net->nnodes;
