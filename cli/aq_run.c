@@ -141,6 +141,12 @@ static aq_status write_3d(aq_run *r, const char *dir, aq_diag *d) {
   if (!s && r->opt.mf6) {
     aq_mf6_opts mo = {r->opt.mf6_xt3d};
     s = aq_mf6_write(dir, &r->res.mf6, r->res.p2d.model, &mo, d);
+    /* MODFLOW 6's DISV has no CRS option: model.prj beside model.disv, as
+     * GIS programs look for a NAME.prj beside NAME.* */
+    char *prj = NULL;
+    if (!s && r->crs_wkt) s = join(dir, "mf6/model.prj", &prj, d);
+    if (!s && prj) s = aq_crs_write_prj(prj, r->res.source->crs, d);
+    free(prj);
     if (!s) aq_run_progress(r, "wrote %s/mf6/ (run it there with mf6)", r->opt.outdir);
   }
   return s;

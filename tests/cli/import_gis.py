@@ -407,6 +407,11 @@ def case_example():
             check(a is not None and "UTM zone 33N" in a.GetValue(0), "example", "%s: no CRS field data" % f)
         prj = open(os.path.join(OUT, "example_mesh", "mesh2d.prj")).read()
         check("UTM_Zone_33N" in prj, "example", "mesh2d.prj: " + prj[:80])
+        # MODFLOW 6 has no CRS option: the simulation gets mf6/model.prj
+        rc, err, _ = run([model, "-o", os.path.join(OUT, "example_mf6"), "--quiet", "--mf6"])
+        mprj = os.path.join(OUT, "example_mf6", "mf6", "model.prj")
+        check(rc == 0 and os.path.exists(mprj) and "UTM_Zone_33N" in open(mprj).read(), "example",
+              "no mf6/model.prj with the crs: " + err)
     # a DEM in another CRS than the model's is refused by the program
     from osgeo import gdal
     gdal.UseExceptions()
