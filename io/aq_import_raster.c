@@ -7,11 +7,12 @@
 
 #include "aq_import_ogr.h"
 
-/* The tokens of a surface raster line: name and path (into buffers). */
-static int parse_line(const char *line, char *name, char *path, size_t n) {
+/* The tokens of a surface raster line: name (buffer of nn bytes) and path
+ * (np bytes). */
+static int parse_line(const char *line, char *name, size_t nn, char *path, size_t np) {
   char kw[16], kind[16], rest[8];
   char fmt[64];
-  snprintf(fmt, sizeof fmt, "%%15s %%%zus %%15s %%%zus %%7s", n - 1, n - 1);
+  snprintf(fmt, sizeof fmt, "%%15s %%%zus %%15s %%%zus %%7s", nn - 1, np - 1);
   int k = sscanf(line, fmt, kw, name, kind, path, rest);
   if (k < 4 || strcmp(kw, "surface") || strcmp(kind, "raster")) return 0;
   return k == 4 || rest[0] == '#';
@@ -64,7 +65,7 @@ aq_status aq_import_raster_line(const char *line, const char *model, const char 
                                 char ***log, int32_t *nlog, aq_diag *d) {
   *out = NULL;
   char name[256], path[1024], dir[1024], full[2304], dst[2304], stem[1024];
-  if (!crs || !parse_line(line, name, path, sizeof path)) return AQ_OK;
+  if (!crs || !parse_line(line, name, sizeof name, path, sizeof path)) return AQ_OK;
   folder_of(model, dir, sizeof dir);
   snprintf(full, sizeof full, "%s%s", path[0] == '/' ? "" : dir, path);
   GDALAllRegister();
@@ -102,7 +103,7 @@ aq_status aq_import_raster_line(const char *line, const char *model, const char 
   (void)log;
   (void)nlog;
   *out = NULL;
-  if (!crs || !parse_line(line, name, path, sizeof path)) return AQ_OK;
+  if (!crs || !parse_line(line, name, sizeof name, path, sizeof path)) return AQ_OK;
   return aq_diag_set(d, AQ_ERR_UNAVAILABLE, path, 0, "built without GDAL: cannot check the raster");
 }
 #endif

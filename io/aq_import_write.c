@@ -39,7 +39,8 @@ static void put(text *t, int kind, int32_t ref, const char *fmt, ...) {
   for (;;) {
     va_list ap;
     va_start(ap, fmt);
-    int k = vsnprintf(t->s + t->n, t->cap - t->n, fmt, ap);
+    /* (no buffer yet: measure into NULL, not NULL + 0) */
+    int k = vsnprintf(t->s ? t->s + t->n : NULL, t->cap - t->n, fmt, ap);
     va_end(ap);
     if (k >= 0 && (size_t)k < t->cap - t->n) {
       t->n += (size_t)k;

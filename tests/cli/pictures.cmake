@@ -45,6 +45,14 @@ function(aq_png_test name model)
   # one X server at a time: xvfb-run -a picks its display number racily
   set_tests_properties(cli_pictures_png_${name} PROPERTIES LABELS quick SKIP_RETURN_CODE 77
     RESOURCE_LOCK aq_xvfb)
+  if(AQ_SANITIZE)
+    # Mesa's GL driver, which VTK loads for the picture, leaves 112 bytes
+    # that LeakSanitizer finds only after the driver is unloaded, with no
+    # frame to suppress it by: these two runs check memory errors and
+    # undefined behaviour, not leaks (every other test checks leaks too)
+    set_tests_properties(cli_pictures_png_${name} PROPERTIES
+      ENVIRONMENT "ASAN_OPTIONS=abort_on_error=1:detect_leaks=0")
+  endif()
 endfunction()
 aq_png_test(basin ${AQ_EXAMPLES}/basin.aqm)
 aq_png_test(zones_pinch ${AQ_CLI_DATA}/models/zones_pinch.aqm)
