@@ -428,60 +428,44 @@ double aq_bspline_arclen(const aq_bspline *s, double u0, double u1) {
   return total;
 }
 
-double aq_bspline_param_at_length(const aq_bspline *s, double u0, double len) {
+/* The parameter at arc length len from u0 walking in direction dir (+1:
+ * increasing u, -1: decreasing), clamped at the open curve's end: the
+ * bracket [near, far] grows from the speed at u0, then Newton's method
+ * safeguarded by bisection.  The expressions are those of the forward walk
+ * times dir, so dir = +1 computes exactly what the forward walk did. */
+static double param_along(const aq_bspline *s, double u0, double len, double dir) {
   if (len <= 0.0) return u0;
-  /* bracket [lo, hi] locally: grow a step from the speed at u0 */
+  double end = dir > 0.0 ? s->umax : s->umin;
   double sp0 = speed(s, u0);
   double step = sp0 > 0.0 ? 1.5 * len / sp0 : 0.01 * (s->umax - s->umin);
-  double lo = u0, hi = u0 + step, cur_hi = aq_bspline_arclen(s, u0, hi);
-  while (cur_hi < len) {
-    if (!s->closed && hi >= s->umax) return s->umax;
-    double nh = hi + 2.0 * (hi - u0);
-    if (!s->closed && nh > s->umax) nh = s->umax;
-    cur_hi += aq_bspline_arclen(s, hi, nh);
-    hi = nh;
+  double near = u0, far = u0 + dir * step, cur_far = dir * aq_bspline_arclen(s, u0, far);
+  while (cur_far < len) {
+    if (!s->closed && dir * (far - end) >= 0.0) return end;
+    double nf = far + 2.0 * (far - u0);
+    if (!s->closed && dir * (nf - end) > 0.0) nf = end;
+    cur_far += dir * aq_bspline_arclen(s, far, nf);
+    far = nf;
   }
-  double u = u0 + (hi - u0) * len / cur_hi;
-  double cur = aq_bspline_arclen(s, u0, u);
+  double u = u0 + (far - u0) * len / cur_far;
+  double cur = dir * aq_bspline_arclen(s, u0, u);
   double tol = 1e-12 * len;
   for (int it = 0; it < 60; it++) {
-    double f = cur - len;
+    double f = cur - len; /* > 0: u went too far */
     if (fabs(f) <= tol) break;
-    if (f < 0.0) lo = u; else hi = u;
+    if (f < 0.0) near = u; else far = u;
     double sp = speed(s, u);
-    double nu = sp > 0.0 ? u - f / sp : 0.5 * (lo + hi);
-    if (!(nu > lo && nu < hi)) nu = 0.5 * (lo + hi);
-    cur += aq_bspline_arclen(s, u, nu);
+    double nu = sp > 0.0 ? u - dir * f / sp : 0.5 * (near + far);
+    if (!(dir * (nu - near) > 0.0 && dir * (far - nu) > 0.0)) nu = 0.5 * (near + far);
+    cur += dir * aq_bspline_arclen(s, u, nu);
     u = nu;
   }
   return u;
 }
 
+double aq_bspline_param_at_length(const aq_bspline *s, double u0, double len) {
+  return param_along(s, u0, len, 1.0);
+}
+
 double aq_bspline_param_before_length(const aq_bspline *s, double u0, double len) {
-  if (len <= 0.0) return u0;
-  /* the mirror of aq_bspline_param_at_length: bracket [lo, hi] below u0 */
-  double sp0 = speed(s, u0);
-  double step = sp0 > 0.0 ? 1.5 * len / sp0 : 0.01 * (s->umax - s->umin);
-  double hi = u0, lo = u0 - step, cur_lo = aq_bspline_arclen(s, lo, u0);
-  while (cur_lo < len) {
-    if (!s->closed && lo <= s->umin) return s->umin;
-    double nl = lo - 2.0 * (u0 - lo);
-    if (!s->closed && nl < s->umin) nl = s->umin;
-    cur_lo += aq_bspline_arclen(s, nl, lo);
-    lo = nl;
-  }
-  double u = u0 - (u0 - lo) * len / cur_lo;
-  double cur = aq_bspline_arclen(s, u, u0);
-  double tol = 1e-12 * len;
-  for (int it = 0; it < 60; it++) {
-    double f = cur - len; /* > 0: u went too far back */
-    if (fabs(f) <= tol) break;
-    if (f > 0.0) lo = u; else hi = u;
-    double sp = speed(s, u);
-    double nu = sp > 0.0 ? u + f / sp : 0.5 * (lo + hi);
-    if (!(nu > lo && nu < hi)) nu = 0.5 * (lo + hi);
-    cur += aq_bspline_arclen(s, nu, u);
-    u = nu;
-  }
-  return u;
+  return param_along(s, u0, len, -1.0);
 }
