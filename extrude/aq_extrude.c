@@ -414,11 +414,9 @@ static aq_status fill_cells(const ctx *X, aq_mesh3d *m, int64_t ncells, int64_t 
   emitter F = {0, 0, 0, 0, m, 0, 0, 0, 0, 0, NULL, 0, 1};
   if (X->map) {
     emit_all(&F, X);
-  } else {
-    const aq_mesh2d *m2 = X->m2;
-    int64_t nt = 0;
-    for (int32_t e = 0; e < m2->nelems; e++) nt += m2->conn[4 * (size_t)e + 3] < 0;
-    plain_parallel(X, m, X->st->nlevels - 1, 8 * (m2->nelems - nt) + 6 * nt, 0, X->nthreads);
+  } else { /* every sublayer has the same cells: count_cells' total over them */
+    int32_t nsub = X->st->nlevels - 1;
+    plain_parallel(X, m, nsub, nconn / nsub, 0, X->nthreads);
     F.nc = ncells;
   }
   m->ncells = (int32_t)F.nc;

@@ -153,12 +153,13 @@ static double flat_scale(const double *xyz, int32_t n) {
  * volume oracle, run on every 3D mesh, has passed by then).  Say where,
  * and what the modeller can do, after TetGen's own reason. */
 static aq_status explain_tetgen_failure(int32_t material, const aq_region_pieces *P, int32_t k,
-                                        aq_diag *d) {
+                                        double zscale, aq_diag *d) {
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   for (int32_t i = P->pt_start[k]; i < P->pt_start[k + 1]; i++)
     for (int j = 0; j < 3; j++) {
-      lo[j] = fmin(lo[j], P->xyz[3 * (size_t)i + j]);
-      hi[j] = fmax(hi[j], P->xyz[3 * (size_t)i + j]);
+      double c = P->xyz[3 * (size_t)i + j] / (j == 2 ? zscale : 1.0); /* z was stretched */
+      lo[j] = fmin(lo[j], c);
+      hi[j] = fmax(hi[j], c);
     }
   char reason[sizeof d->msg];
   snprintf(reason, sizeof reason, "%s", d ? d->msg : "TetGen failed");
@@ -194,8 +195,7 @@ static aq_status measure_region(const aq_region_faces *F, aq_volume_check *v, in
     for (int32_t i = p0; i < p0 + np; i++) P->xyz[3 * (size_t)i + 2] *= scale;
     st = aq_tetgen_volume(np, P->xyz + 3 * (size_t)p0, P->tri_start[k + 1] - t0,
                           P->tri + 3 * (size_t)t0, &vol, &nt, d);
-    for (int32_t i = p0; i < p0 + np; i++) P->xyz[3 * (size_t)i + 2] /= scale;
-    if (st == AQ_ERR_EXTERNAL) return explain_tetgen_failure(v->material[r], P, k, d);
+    if (st == AQ_ERR_EXTERNAL) return explain_tetgen_failure(v->material[r], P, k, scale, d);
     if (st != AQ_OK) return st;
     vol /= scale;
     v->tetgen_volume[r] += P->sign[k] * vol; /* a cavity's volume counts against */
