@@ -61,6 +61,27 @@ static aq_status join(const char *dir, const char *name, char **out, aq_diag *d)
 }
 
 /* The boundary sets beside mesh3d.vtu, one OpenGeoSys boundary mesh each. */
+/* The model's crs as DIR/name (ESRI WKT: GIS programs look for a
+ * NAME.prj beside NAME.*). */
+static aq_status write_prj_file(aq_run *r, const char *dir, const char *name, aq_diag *d) {
+  char *path = NULL;
+  aq_status s = join(dir, name, &path, d);
+  if (!s) s = aq_crs_write_prj(path, r->res.source->crs, d);
+  free(path);
+  return s;
+}
+
+/* mesh2d.prj and, with layers, mesh3d.prj beside the .vtu files. */
+static aq_status write_prj(aq_run *r, const char *dir, aq_diag *d) {
+  const char *names[2] = {"mesh2d.prj", "mesh3d.prj"};
+  aq_status s = AQ_OK;
+  for (int i = 0; i < (r->res.p3d.mesh ? 2 : 1) && !s; i++) {
+    s = write_prj_file(r, dir, names[i], d);
+    if (!s) aq_run_progress(r, "wrote %s/%s", r->opt.outdir, names[i]);
+  }
+  return s;
+}
+
 static aq_status write_bsets(aq_run *r, const char *dir, aq_diag *d) {
   const aq_bsets *b = &r->res.p3d.bsets;
   aq_status s = AQ_OK;
@@ -141,31 +162,13 @@ static aq_status write_3d(aq_run *r, const char *dir, aq_diag *d) {
   if (!s && r->opt.mf6) {
     aq_mf6_opts mo = {r->opt.mf6_xt3d};
     s = aq_mf6_write(dir, &r->res.mf6, r->res.p2d.model, &mo, d);
-    /* MODFLOW 6's DISV has no CRS option: model.prj beside model.disv, as
-     * GIS programs look for a NAME.prj beside NAME.* */
-    char *prj = NULL;
-    if (!s && r->crs_wkt) s = join(dir, "mf6/model.prj", &prj, d);
-    if (!s && prj) s = aq_crs_write_prj(prj, r->res.source->crs, d);
-    free(prj);
+    /* MODFLOW 6's DISV has no CRS option: model.prj beside model.disv */
+    if (!s && r->crs_wkt) s = write_prj_file(r, dir, "mf6/model.prj", d);
     if (!s) aq_run_progress(r, "wrote %s/mf6/ (run it there with mf6)", r->opt.outdir);
   }
   return s;
 }
 
-/* The model's crs beside the .vtu files: mesh2d.prj and, with layers,
- * mesh3d.prj (GIS programs look for NAME.prj beside NAME.*). */
-static aq_status write_prj(aq_run *r, const char *dir, aq_diag *d) {
-  const char *names[2] = {"mesh2d.prj", "mesh3d.prj"};
-  aq_status s = AQ_OK;
-  for (int i = 0; i < (r->res.p3d.mesh ? 2 : 1) && !s; i++) {
-    char *path = NULL;
-    s = join(dir, names[i], &path, d);
-    if (!s) s = aq_crs_write_prj(path, r->res.source->crs, d);
-    if (!s) aq_run_progress(r, "wrote %s/%s", r->opt.outdir, names[i]);
-    free(path);
-  }
-  return s;
-}
 
 /* The model's crs (aq_crs.h): a geographic one (degrees) is refused, since
  * the spacings and the mesh are in lengths; *wkt for the outputs. */
