@@ -1,21 +1,45 @@
-# Valid models that once failed (issue 20): each meshes in quad and in tri
-# mode, and the report's invariants hold (tests/cli/check_report.py).
+# Valid models that once failed or are hard (issue 20): each meshes in quad
+# and in tri mode, the report's invariants hold (tests/cli/check_report.py),
+# and, for the straight-edged ones, the mesh agrees with the model file as
+# VTK's reader sees it (tests/cli/check_mesh_area.py: per-domain area from
+# the file's own coordinates, every cell convex and counter-clockwise,
+# wells are nodes).
 #   well_curve: a well between a curved interface's chord and its arc
+#     (curved: no area check)
 #   hole_touches_outer, holes_touch: holes touching a loop at one vertex
 #   well_near_corner_*, wells_cluster_*: wells next to a corner, quads folded
 #     after the repair rounds (the last four positions: even after the
 #     untangling smoother, until the boundary's spacing was limited by
 #     the distance to a near well)
+#   wedge_1deg, wedge_1deg_in_square: a graded 1-degree wedge, alone and
+#     meeting a second domain along an interface
+#   hole_near_edge: a hole 0.05 from the outer edge (spacing 5)
+#   holes_close: two holes 0.05 apart (spacing 5)
+aq_python_with(_aq_areapy "import vtk" AQ_VTK_PYTHON)
+if(NOT _aq_areapy)
+  # no silent skip: the test fails and says what is missing
+  add_test(NAME cli_regression_models COMMAND sh -c "echo 'no Python with VTK (Debian: python3-vtk9)'; exit 1")
+  return()
+endif()
 set(_aq_regr_models well_curve hole_touches_outer holes_touch
   well_near_corner_0p28_0p4 well_near_corner_0p4_2 well_near_corner_0p4_0p1
   well_near_corner_0p28_0p28 well_near_corner_0p5_0p1 well_near_corner_0p5_0p2
   well_near_corner_0p5_0p28
-  wells_cluster_09 wells_cluster_12 wells_cluster_16)
+  wells_cluster_09 wells_cluster_12 wells_cluster_16
+  wedge_1deg wedge_1deg_in_square hole_near_edge holes_close)
 foreach(_m ${_aq_regr_models})
+  set(_f ${AQ_CLI_DATA}/models/${_m}.aqm)
+  set(_smin 0.5)
+  if(_m STREQUAL "wedge_1deg")
+    set(_smin 0.3) # the 1-degree tip: its last edges are 0.35 of the spacing
+  endif()
   foreach(_e quad tri)
     set(_o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/regr_${_m}_${_e})
-    add_test(NAME cli_regression_${_m}_${_e}
-      COMMAND sh -c "rm -rf '${_o}' && '$<TARGET_FILE:aqmesh>' '${AQ_CLI_DATA}/models/${_m}.aqm' -o '${_o}' --elements ${_e} --quiet && '${Python3_EXECUTABLE}' '${CMAKE_CURRENT_LIST_DIR}/check_report.py' '${_o}' --elements ${_e}")
+    set(_cmd "rm -rf '${_o}' && '$<TARGET_FILE:aqmesh>' '${_f}' -o '${_o}' --elements ${_e} --quiet && '${Python3_EXECUTABLE}' '${CMAKE_CURRENT_LIST_DIR}/check_report.py' '${_o}' --elements ${_e} --spacing-min ${_smin}")
+    if(NOT _m STREQUAL "well_curve")
+      set(_cmd "${_cmd} && '${_aq_areapy}' '${CMAKE_CURRENT_LIST_DIR}/check_mesh_area.py' '${_f}' '${_o}' --elements ${_e}")
+    endif()
+    add_test(NAME cli_regression_${_m}_${_e} COMMAND sh -c "${_cmd}")
     set_tests_properties(cli_regression_${_m}_${_e} PROPERTIES LABELS quick)
   endforeach()
 endforeach()
