@@ -21,6 +21,7 @@
 #include "aq_meta.h"
 #include "aq_pipeline2d.h"
 #include "aq_randmodel.h"
+#include "aq_quad_test.h"
 #include "aq_test.h"
 
 /* The regression models, in tests/data/models/. */
@@ -32,15 +33,6 @@ static char *model_text(const char *file) {
   return t;
 }
 
-static aq_status mesh_text(const char *name, const char *text, int elements, aq_model **src,
-                           aq_pipeline2d *p, aq_diag *d) {
-  memset(p, 0, sizeof *p);
-  aq_status s = aq_model_parse(text, name, src, d);
-  if (s) return s;
-  aq_pipeline2d_opts o = aq_pipeline2d_opts_default();
-  o.elements = elements;
-  return aq_pipeline2d_run(*src, &o, p, d);
-}
 
 /* Mesh `text` in both modes; every domain's mesh area against the
  * closed form want[dom] (relative tol). */
@@ -50,7 +42,7 @@ static void whole(const char *name, const char *text, const double *want, double
     aq_pipeline2d p;
     aq_diag d;
     aq_diag_clear(&d);
-    aq_status s = mesh_text(name, text, el ? AQ_ELEM_TRI : AQ_ELEM_QUAD, &src, &p, &d);
+    aq_status s = aq_test_mesh_text(name, text, el ? AQ_ELEM_TRI : AQ_ELEM_QUAD, &src, &p, &d);
     AQ_CHECK_MSG(s == AQ_OK, "%s (%s): %s", name, el ? "tri" : "quad", d.msg);
     for (int32_t dom = 0; s == AQ_OK && dom < src->ndomains; dom++) {
       double a = p.coverage.mesh_area[dom] + p.coverage.chord_area[dom];
@@ -110,7 +102,7 @@ static void oracle_refuses(void) {
   aq_pipeline2d p;
   aq_diag d;
   aq_diag_clear(&d);
-  aq_status s = mesh_text("nest", t_nest, AQ_ELEM_TRI, &src, &p, &d);
+  aq_status s = aq_test_mesh_text("nest", t_nest, AQ_ELEM_TRI, &src, &p, &d);
   AQ_CHECK_MSG(s == AQ_OK, "nest: %s", d.msg);
   if (s) { aq_pipeline2d_free(&p); aq_model_destroy(src); free(t_nest); return; }
   aq_mesh2d *m = p.mesh;
@@ -170,7 +162,7 @@ static void circle(void) {
     aq_pipeline2d p;
     aq_diag d;
     aq_diag_clear(&d);
-    aq_status s = mesh_text("circle", text, el ? AQ_ELEM_TRI : AQ_ELEM_QUAD, &src, &p, &d);
+    aq_status s = aq_test_mesh_text("circle", text, el ? AQ_ELEM_TRI : AQ_ELEM_QUAD, &src, &p, &d);
     AQ_CHECK_MSG(s == AQ_OK, "circle: %s", d.msg);
     if (s == AQ_OK) {
       const aq_coverage *c = &p.coverage;

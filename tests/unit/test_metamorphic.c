@@ -75,13 +75,9 @@ static result mesh(const char *name, const char *text, int elements, char *err, 
   memset(&r, 0, sizeof r);
   aq_model *src = NULL;
   aq_pipeline2d p;
-  memset(&p, 0, sizeof p);
   aq_diag d;
   aq_diag_clear(&d);
-  aq_status s = aq_model_parse(text, name, &src, &d);
-  aq_pipeline2d_opts o = aq_pipeline2d_opts_default();
-  o.elements = elements;
-  if (!s) s = aq_pipeline2d_run(src, &o, &p, &d);
+  aq_status s = aq_test_mesh_text(name, text, elements, &src, &p, &d);
   if (s) {
     snprintf(err, nerr, "%s", d.msg);
   } else {

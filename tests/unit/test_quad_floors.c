@@ -26,6 +26,7 @@
 #include <string.h>
 
 #include "aq_pipeline2d.h"
+#include "aq_quad_test.h"
 #include "aq_test.h"
 
 #ifndef M_PI
@@ -122,11 +123,7 @@ static void measure(const char *what, const char *text, figs *f) {
   aq_diag_clear(&d);
   aq_model *src = NULL;
   aq_pipeline2d p;
-  memset(&p, 0, sizeof p);
-  aq_status s = aq_model_parse(text, what, &src, &d);
-  aq_pipeline2d_opts o = aq_pipeline2d_opts_default();
-  o.elements = AQ_ELEM_QUAD;
-  if (s == AQ_OK) s = aq_pipeline2d_run(src, &o, &p, &d);
+  aq_status s = aq_test_mesh_text(what, text, AQ_ELEM_QUAD, &src, &p, &d);
   AQ_CHECK_MSG(s == AQ_OK, "%s: %s", what, d.msg);
   const aq_mesh2d *m = s == AQ_OK ? p.mesh : NULL;
   double *th = m ? input_corners(src, m) : NULL;

@@ -25,6 +25,7 @@
 
 #include "aq_pipeline2d.h"
 #include "aq_randmodel.h"
+#include "aq_quad_test.h"
 #include "aq_test.h"
 
 #ifndef M_PI
@@ -93,11 +94,7 @@ static void check_one(family *f, const char *what, const char *text, int quad) {
   aq_diag_clear(&d);
   aq_model *src = NULL;
   aq_pipeline2d p;
-  memset(&p, 0, sizeof p);
-  aq_status s = aq_model_parse(text, what, &src, &d);
-  aq_pipeline2d_opts o = aq_pipeline2d_opts_default();
-  o.elements = quad ? AQ_ELEM_QUAD : AQ_ELEM_TRI;
-  if (s == AQ_OK) s = aq_pipeline2d_run(src, &o, &p, &d);
+  aq_status s = aq_test_mesh_text(what, text, quad ? AQ_ELEM_QUAD : AQ_ELEM_TRI, &src, &p, &d);
   f->runs++;
   AQ_CHECK_MSG(s == AQ_OK, "%s (%s): %s", what, quad ? "quad" : "tri", d.msg);
   if (s != AQ_OK) {

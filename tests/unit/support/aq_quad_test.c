@@ -2,6 +2,7 @@
 #include "aq_quad_test.h"
 
 #include <stdlib.h>
+#include <string.h>
 
 #include "aq_quad_mesh_internal.h"
 #include "aq_quad_tuning.h"
@@ -34,4 +35,15 @@ void aq_quad_test_targets(const char *what, const aq_quad_worst *w) {
                AQ_QUAD_TARGET_IRREGULAR);
   AQ_CHECK_MSG(w->grow <= AQ_QUAD_TARGET_NODE_GROWTH, "%s: node growth %.2f%% > %.0f%%", what,
                100.0 * w->grow, 100.0 * AQ_QUAD_TARGET_NODE_GROWTH);
+}
+
+aq_status aq_test_mesh_text(const char *name, const char *text, int elements, aq_model **src,
+                            aq_pipeline2d *p, aq_diag *d) {
+  memset(p, 0, sizeof *p);
+  *src = NULL;
+  aq_status s = aq_model_parse(text, name, src, d);
+  if (s) return s;
+  aq_pipeline2d_opts o = aq_pipeline2d_opts_default();
+  o.elements = elements;
+  return aq_pipeline2d_run(*src, &o, p, d);
 }

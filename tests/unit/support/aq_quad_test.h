@@ -2,6 +2,7 @@
 #ifndef AQ_QUAD_TEST_H
 #define AQ_QUAD_TEST_H
 
+#include "aq_pipeline2d.h"
 #include "aq_types.h"
 
 /* Sum over the nodes of m of the clean-up's valence cost
@@ -23,5 +24,12 @@ typedef struct aq_quad_worst {
  * share of good quads, largest angle, irregular share, node growth: the
  * clean-up gives back what the templates of leftover triangles add). */
 void aq_quad_test_targets(const char *what, const aq_quad_worst *w);
+
+/* Parse model `text` (named `name` in messages) and run the program's 2D
+ * pipeline on it with elements (aq_elements).  Out: *src and *p, which
+ * the caller frees in every case (aq_model_destroy, aq_pipeline2d_free);
+ * d names what failed. */
+aq_status aq_test_mesh_text(const char *name, const char *text, int elements, aq_model **src,
+                            aq_pipeline2d *p, aq_diag *d);
 
 #endif /* AQ_QUAD_TEST_H */
