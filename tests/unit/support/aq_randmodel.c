@@ -368,13 +368,20 @@ char *aq_randmodel_holes(uint64_t seed, int nholes) {
   return mb_text(&b, title);
 }
 
+/* The corners of the 100 x 100 square of spacing 5 the well families use. */
+static const double well_square[4][2] = {{0, 0}, {100, 0}, {100, 100}, {0, 100}};
+
+/* That square as the one domain of b. */
+static void well_square_domain(mb *b) {
+  int A = mb_domain(b);
+  for (int k = 0; k < 4; k++) mb_loop_pt(b, mb_point(b, well_square[k][0], well_square[k][1], 5.0));
+  mb_loop_end(b, A);
+}
+
 char *aq_randmodel_well_near_corner(double x, double y) {
   mb b;
   mb_init(&b);
-  int A = mb_domain(&b);
-  const double c[4][2] = {{0, 0}, {100, 0}, {100, 100}, {0, 100}};
-  for (int k = 0; k < 4; k++) mb_loop_pt(&b, mb_point(&b, c[k][0], c[k][1], 5.0));
-  mb_loop_end(&b, A);
+  well_square_domain(&b);
   ipush(&b.wells, mb_point(&b, x, y, 5.0));
   char title[96];
   snprintf(title, sizeof title, "square 100 x 100, spacing 5, a well at (%g, %g)", x, y);
@@ -385,10 +392,8 @@ char *aq_randmodel_well_cluster(uint64_t seed) {
   rng r = {seed ^ 0x3c1057e5ULL};
   mb b;
   mb_init(&b);
-  int A = mb_domain(&b);
-  const double c[4][2] = {{0, 0}, {100, 0}, {100, 100}, {0, 100}};
-  for (int k = 0; k < 4; k++) mb_loop_pt(&b, mb_point(&b, c[k][0], c[k][1], 5.0));
-  mb_loop_end(&b, A);
+  well_square_domain(&b);
+  const double(*c)[2] = well_square;
   /* a cluster within 8 of a point near a random corner; wells at least
    * 0.05 apart and 0.05 inside the square */
   const double *k = c[rint_(&r, 0, 3)];
