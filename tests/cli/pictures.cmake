@@ -56,3 +56,8 @@ function(aq_png_test name model)
 endfunction()
 aq_png_test(basin ${AQ_EXAMPLES}/basin.aqm)
 aq_png_test(zones_pinch ${AQ_CLI_DATA}/models/zones_pinch.aqm)
+# a bad --svg-elements is refused before any meshing: exit 2, the reason,
+# no output folder
+add_test(NAME cli_pictures_bad_svg_elements_is_refused
+  COMMAND sh -c "rm -rf '${_picout}/badsvg' && out=$('$<TARGET_FILE:aqmesh>' '${AQ_EXAMPLES}/basin.aqm' -o '${_picout}/badsvg' --svg-elements 0 2>&1); test $? -eq 2 && echo \"$out\" | grep -q -- \"--svg-elements takes a positive element count, not '0'\" && test ! -e '${_picout}/badsvg'")
+set_tests_properties(cli_pictures_bad_svg_elements_is_refused PROPERTIES LABELS quick)
