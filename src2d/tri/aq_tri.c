@@ -204,6 +204,8 @@ aq_status aq_tri_mesh_timed(const aq_boundary *b, const aq_tri_opts *opts,
     /* square mode: smoothing towards equilateral shapes would spoil the
      * right angles (the quad stage smooths instead) */
     st = aq_tri_smooth(&c, o.interior_points && !o.square_points ? o.smoothing_passes : 0);
+    if (st == AQ_OK && o.interior_points && !o.square_points && o.smoothing_passes > 0)
+      aq_tri_repair_angles(&c);
   }
   if (st == AQ_OK) {
     tm[3] = lap(&t0);

@@ -1,5 +1,6 @@
 /* aq_tri_internal.h -- the working triangulation of aq_tri (private to
- * aq_tri.c, aq_cdt.c, aq_cdt_recover.c, aq_refine.c, aq_tri_smooth.c).
+ * aq_tri.c, aq_cdt.c, aq_cdt_recover.c, aq_refine.c, aq_tri_smooth.c,
+ * aq_tri_angles.c).
  *
  * Flat arrays, no per-triangle allocation.  Triangle t has vertices
  * tv[3t..3t+2] (CCW); its edge e joins tv[3t+e] and tv[3t+(e+1)%3], and
@@ -172,6 +173,12 @@ double aq_hgrid_limit(const aq_hgrid *g, const aq_cdt *c, const double p[2], dou
 /* `passes` passes of Laplacian smoothing of interior points that never
  * invert a triangle, each followed by Lawson flips. */
 aq_status aq_tri_smooth(aq_cdt *c, int passes);
+
+/* --- aq_tri_angles.c -------------------------------------------------------- */
+/* Move interior points of triangles with an angle under AQ_TRI_REPAIR_DEG
+ * where that raises their star's smallest angle, then Lawson flips; never
+ * inverts a triangle, never moves boundary nodes or wells. */
+void aq_tri_repair_angles(aq_cdt *c);
 
 /* --- aq_tri.c ---------------------------------------------------------------- */
 struct aq_tri_opts;

@@ -33,5 +33,18 @@
  * the feature size when below its model spacing by this relative margin
  * (rounding of equal values must not count). */
 #define AQ_GRADE_LOWERED 1e-9
+/* Angle repair (aq_tri_angles.c): interior points of triangles with an
+ * angle under this many degrees try to raise their star's smallest angle;
+ * a little above the 20 degrees asked of tri mode (issue 20), so that a
+ * triangle just over it is not left where a move would help. */
+#define AQ_TRI_REPAIR_DEG 24.0
+/* Rounds of the repair (each followed by Lawson flips): after the first
+ * the flips seldom open new chances, so a few bound the cost. */
+#define AQ_TRI_REPAIR_ROUNDS 4
+/* A move must raise the star's smallest angle by this many radians
+ * (about 0.006 degrees), so rounding cannot make points wander. */
+#define AQ_TRI_REPAIR_GAIN 1e-4
+/* Stars of more triangles are left as they are (no buffer beyond it). */
+#define AQ_TRI_REPAIR_MAX_STAR 64
 
 #endif

@@ -14,7 +14,9 @@
  * the square's area, every well a node at its own coordinates.  The
  * quality figures (the scaled Jacobian's minimum, the largest corner at
  * a node on the square's sides) are printed per family; the worst scaled
- * Jacobian must reach min(0.30, sin 90 degrees) = 0.30 (issue 20, item 3).
+ * Jacobian must reach min(0.30, sin 90 degrees) = 0.30, and in tri mode
+ * the smallest angle 20 degrees (the square's corners are 90 degrees, so
+ * no input corner excuses less; issue 20, item 3).
  *
  * Switches: --sweep (the whole grid, 200 cluster seeds), --shard K N.
  */
@@ -33,6 +35,7 @@
 #endif
 #define SIDE 100.0
 #define SJ_FLOOR 0.30 /* min(0.30, sin theta), theta = 90 degrees here */
+#define TRI_FLOOR_DEG 20.0 /* tri mode, away from input corners under 40 degrees */
 
 typedef struct family {
   const char *name;
@@ -193,5 +196,7 @@ int main(int argc, char **argv) {
   print_family(&fc);
   AQ_CHECK_MSG(fw.sj_min >= SJ_FLOOR, "wells near a corner: sj min %.3f", fw.sj_min);
   AQ_CHECK_MSG(fc.sj_min >= SJ_FLOOR, "well clusters: sj min %.3f", fc.sj_min);
+  AQ_CHECK_MSG(fw.tri_min_deg >= TRI_FLOOR_DEG, "wells near a corner: smallest angle %.2f", fw.tri_min_deg);
+  AQ_CHECK_MSG(fc.tri_min_deg >= TRI_FLOOR_DEG, "well clusters: smallest angle %.2f", fc.tri_min_deg);
   return aq_test_result("test_quad_wells");
 }
