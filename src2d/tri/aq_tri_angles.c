@@ -35,6 +35,20 @@ static double tri_min_angle(const double a[2], const double b[2], const double c
   return best;
 }
 
+/* 1 if triangle a, b, c has an angle under the one of tangent tan_lim
+ * (below 90 degrees): at a corner of dot > 0, angle < lim means
+ * cross < tan(lim) dot.  No trigonometry: every triangle is asked. */
+static int has_small_angle(const double a[2], const double b[2], const double c[2], double tan_lim) {
+  const double *p[3] = {a, b, c};
+  for (int i = 0; i < 3; i++) {
+    const double *o = p[i], *u = p[(i + 1) % 3], *w = p[(i + 2) % 3];
+    double ux = u[0] - o[0], uy = u[1] - o[1], wx = w[0] - o[0], wy = w[1] - o[1];
+    double dot = ux * wx + uy * wy;
+    if (dot > 0.0 && ux * wy - uy * wx < tan_lim * dot) return 1;
+  }
+  return 0;
+}
+
 /* The star of interior point v: the far edges (a_k, b_k), CCW seen from
  * v.  Returns their number, 0 if the star is not a closed fan. */
 static int star_edges(const aq_cdt *c, int32_t v, int32_t *ea, int32_t *eb) {
@@ -109,13 +123,13 @@ static int improve_point(aq_cdt *c, int32_t v) {
 
 void aq_tri_repair_angles(aq_cdt *c) {
   const int32_t first = c->frame + 3; /* first free interior point */
-  const double lim = AQ_TRI_REPAIR_DEG * TRI_PI / 180.0;
+  const double tan_lim = tan(AQ_TRI_REPAIR_DEG * TRI_PI / 180.0);
   for (int round = 0; round < AQ_TRI_REPAIR_ROUNDS; round++) {
     int moved = 0;
     for (int32_t t = 0; t < c->nt; t++) {
       if (c->tdom[t] < 0 || (c->tf[t] & AQ_TF_DEAD)) continue;
       const int32_t *tv = c->tv + 3 * t;
-      if (tri_min_angle(c->xy + 2 * tv[0], c->xy + 2 * tv[1], c->xy + 2 * tv[2]) >= lim) continue;
+      if (!has_small_angle(c->xy + 2 * tv[0], c->xy + 2 * tv[1], c->xy + 2 * tv[2], tan_lim)) continue;
       for (int i = 0; i < 3; i++)
         if (tv[i] >= first) moved += improve_point(c, tv[i]);
     }
