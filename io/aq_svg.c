@@ -255,9 +255,30 @@ static double draw_legend(svg_out *o, const aq_mesh2d *m, const aq_boundary *b, 
  * The inset of a big mesh
  * ------------------------------------------------------------------------- */
 
-static int cmp_double(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return x < y ? -1 : x > y;
+/* The k-th smallest of a[0..n) (0-based), by quickselect with the median
+ * of three as pivot (reorders a): linear on average where a full sort of
+ * every element's distance took most of the map's time on big meshes. */
+static double kth_smallest(double *a, int32_t n, int32_t k) {
+  int32_t lo = 0, hi = n - 1;
+  while (lo < hi) {
+    int32_t mid = lo + (hi - lo) / 2;
+    double x = a[lo], y = a[mid], z = a[hi];
+    double piv = x < y ? (y < z ? y : (x < z ? z : x)) : (x < z ? x : (y < z ? z : y));
+    int32_t i = lo, j = hi;
+    while (i <= j) {
+      while (a[i] < piv) i++;
+      while (a[j] > piv) j--;
+      if (i <= j) {
+        double t = a[i];
+        a[i++] = a[j];
+        a[j--] = t;
+      }
+    }
+    if (k <= j) hi = j;
+    else if (k >= i) lo = i;
+    else return a[k];
+  }
+  return a[k];
 }
 
 /* A square window holding about AQ_SVG_INSET_ELEMS element centres around
@@ -284,9 +305,9 @@ static aq_status inset_window(const aq_mesh2d *m, const aq_model *md, const doub
     }
     dist[e] = fmax(fabs(x - cx), fabs(y - cy));
   }
-  qsort(dist, (size_t)m->nelems, sizeof *dist, cmp_double);
   int32_t k = m->nelems < AQ_SVG_INSET_ELEMS ? m->nelems - 1 : AQ_SVG_INSET_ELEMS - 1;
-  double side = fmin(2 * (k >= 0 ? dist[k] : 0), fmin(box[1] - box[0], box[3] - box[2]));
+  double dk = k >= 0 ? kth_smallest(dist, m->nelems, k) : 0;
+  double side = fmin(2 * dk, fmin(box[1] - box[0], box[3] - box[2]));
   free(dist);
   if (!(side > 0)) side = fmax(box[1] - box[0], box[3] - box[2]);
   win[0] = fmax(box[0], fmin(cx - side / 2, box[1] - side));
