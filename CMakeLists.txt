@@ -124,7 +124,10 @@ target_include_directories(aq_src2d PUBLIC $<INSTALL_INTERFACE:include/aqmesh>)
 # 2D stages: no FP contraction anywhere in them, whatever the compiler.
 target_compile_options(aq_src2d PRIVATE ${AQ_WARN} -ffp-contract=off -fno-fast-math)
 target_compile_definitions(aq_src2d PRIVATE _POSIX_C_SOURCE=200809L)
-target_link_libraries(aq_src2d PUBLIC m)
+# threads: the final checks side by side (aq_pipeline2d), the parallel
+# extrusion (aq_extrude_threads)
+find_package(Threads REQUIRED)
+target_link_libraries(aq_src2d PUBLIC m Threads::Threads)
 
 aq_module(aq_layers layers)
 target_link_libraries(aq_layers PUBLIC aq_src2d)
@@ -141,7 +144,6 @@ if(AQ_WITH_TETGEN_FOUND)
 else()
   aq_module(aq_extrude extrude)
 endif()
-find_package(Threads REQUIRED) # the parallel extrusion (aq_extrude_threads)
 target_link_libraries(aq_extrude PUBLIC aq_layers aq_src2d Threads::Threads)
 
 # io/: every file aqmesh writes or reads (.vtu 2D and 3D, SVG, JSON, atomic

@@ -320,6 +320,7 @@ aq_status aq_run_all(aq_run *r, aq_diag *d) {
   po.parity_control = r->opt.parity_control;
   po.feature_size = r->opt.feature_size;
   po.world_frame = r->opt.world_frame;
+  po.threads = r->opt.threads;
   po.stage = aq_ticker_stage;
   po.stage_user = r->ticker;
   aq_pipeline2d *p = &r->res.p2d;

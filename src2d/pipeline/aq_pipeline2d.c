@@ -1,6 +1,7 @@
 /* aq_pipeline2d.c -- the 2D pipeline as one call (see aq_pipeline2d.h). */
 #include "aq_pipeline2d.h"
 
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,7 +17,7 @@ static double now(void) {
 }
 
 aq_pipeline2d_opts aq_pipeline2d_opts_default(void) {
-  aq_pipeline2d_opts o = {.elements = -1, .parity_control = 1, .feature_size = 1};
+  aq_pipeline2d_opts o = {.elements = -1, .parity_control = 1, .feature_size = 1, .threads = 1};
   return o;
 }
 
@@ -132,6 +133,50 @@ static void name_domain(aq_diag *d, const aq_model *m, const int32_t *order) {
   }
 }
 
+/* The coverage check, on a thread of its own or not. */
+typedef struct coverage_job {
+  aq_pipeline2d *p;
+  const aq_model *against;
+  aq_diag d;
+  aq_status s;
+} coverage_job;
+
+static void *coverage_run(void *arg) {
+  coverage_job *j = arg;
+  double t0 = now();
+  j->s = aq_coverage_check(j->p->mesh, j->against, &j->p->coverage, &j->d);
+  j->p->t_coverage = now() - t0;
+  return NULL;
+}
+
+/* The final mesh's check, on what the later stages get (conformity,
+ * orientation, the boundary, all-quad or parity), and the coverage check
+ * against the model.  Both only read the mesh, so with two threads they
+ * run side by side; the mesh check's failure is reported first either
+ * way, as when they run one after the other. */
+static aq_status final_checks(aq_pipeline2d *p, const aq_model *source, const aq_pipeline2d_opts *o,
+                              aq_diag *d) {
+  int width = 0;
+  for (int32_t i = 0; i < source->nrivers; i++) width |= source->river_width[i] > 0;
+  p->coverage_of_source = !width;
+  coverage_job job = {p, width ? p->model : source, {0}, AQ_OK};
+  aq_diag_clear(&job.d);
+  pthread_t th;
+  int apart = o->threads >= 2 && pthread_create(&th, NULL, coverage_run, &job) == 0;
+  stage(o, "check");
+  int flags = p->elements == AQ_ELEM_QUAD ? AQ_CHECK_ALLQUAD : (o->parity_control ? AQ_CHECK_PARITY : 0);
+  aq_status s = aq_mesh2d_check(p->mesh, p->bnd, flags, d);
+  if (apart) {
+    pthread_join(th, NULL);
+  } else if (!s) {
+    stage(o, "coverage");
+    coverage_run(&job);
+  }
+  if (s) return s;
+  if (job.s && d) *d = job.d;
+  return job.s;
+}
+
 aq_status aq_pipeline2d_run(const aq_model *source, const aq_pipeline2d_opts *opts,
                             aq_pipeline2d *p, aq_diag *d) {
   aq_pipeline2d_opts o = opts ? *opts : aq_pipeline2d_opts_default();
@@ -162,20 +207,7 @@ aq_status aq_pipeline2d_run(const aq_model *source, const aq_pipeline2d_opts *op
   }
   free(order); free(back);
   if (s) return nomem(d);
-  /* the final mesh's check, on what the later stages get: conformity,
-   * orientation, the boundary, and all-quad or parity */
-  stage(&o, "check");
-  int flags = p->elements == AQ_ELEM_QUAD ? AQ_CHECK_ALLQUAD : (o.parity_control ? AQ_CHECK_PARITY : 0);
-  s = aq_mesh2d_check(p->mesh, p->bnd, flags, d);
-  if (s) return s;
-  stage(&o, "coverage");
-  double t0 = now();
-  int width = 0;
-  for (int32_t i = 0; i < source->nrivers; i++) width |= source->river_width[i] > 0;
-  p->coverage_of_source = !width;
-  s = aq_coverage_check(p->mesh, width ? p->model : source, &p->coverage, d);
-  p->t_coverage = now() - t0;
-  return s;
+  return final_checks(p, source, &o, d);
 }
 
 void aq_pipeline2d_free(aq_pipeline2d *p) {
