@@ -42,18 +42,6 @@ static char *make_name(const char *attr, const char *prefix, long long fid, int 
   return s;
 }
 
-/* Make names[i] unique among names[0..i) by a suffix -2, -3, ... (make_name
- * leaves room for it). */
-static void uniquify(char **names, int32_t i) {
-  size_t base = strlen(names[i]);
-  for (int k = 2; k < 1000000; k++) {
-    int dup = 0;
-    for (int32_t j = 0; j < i && !dup; j++) dup = !strcmp(names[j], names[i]);
-    if (!dup) return;
-    snprintf(names[i] + base, 8, "-%d", k);
-  }
-}
-
 static aq_status names_and_spacing(aq_import_state *st, aq_diag *d) {
   const aq_import_data *g = &st->data;
   double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
@@ -78,7 +66,7 @@ static aq_status names_and_spacing(aq_import_state *st, aq_diag *d) {
     for (int32_t q = p - 1; q >= 0 && g->part_fid[q] == g->part_fid[p]; q--) part++;
     if (!(st->part_name[p] = make_name(g->part_name[p], "zone", (long long)g->part_fid[p], part)))
       return AQ_ERR_NOMEM;
-    uniquify(st->part_name, p);
+    aq_import_uniquify_(st->part_name, p);
   }
   return AQ_OK;
 }
@@ -132,6 +120,18 @@ static aq_status line_ends(aq_import_state *st, const aq_import_lines *l, const 
   return AQ_OK;
 }
 
+/* Does river line i follow the outline instead of interfaces? */
+static int on_outline(const aq_import_state *st, const aq_import_lines *l, int32_t i,
+                      const int32_t *ends) {
+  int32_t *v = NULL, n = 0;
+  aq_diag quiet;
+  aq_diag_clear(&quiet);
+  aq_status s = aq_topo_path(&st->topo, ends[2 * i], ends[2 * i + 1], 1, &l->xy[2 * l->start[i]],
+                             l->start[i + 1] - l->start[i], &v, &n, &quiet);
+  free(v);
+  return s == AQ_OK;
+}
+
 static aq_status follow(aq_import_state *st, const aq_import_lines *l, const int32_t *ends,
                         int river, aq_import_chainref *out, aq_diag *d) {
   const char *path = river ? st->o->rivers : st->o->boundaries;
@@ -144,13 +144,24 @@ static aq_status follow(aq_import_state *st, const aq_import_lines *l, const int
     c->value = l->value[i];
     aq_status s = aq_topo_path(&st->topo, ends[2 * i], ends[2 * i + 1], river ? 2 : 1,
                                &l->xy[2 * l->start[i]], l->start[i + 1] - l->start[i], &c->v, &c->n, d);
+    if (s == AQ_ERR_GEOMETRY && river && on_outline(st, l, i, ends))
+      return aq_diag_set(d, s, path, 0,
+                         "river feature %lld runs along the outer boundary of the zones: a model "
+                         "river lies on an interface between two domains (water exchanged with "
+                         "the land on both sides), and the outline has land on one side only; "
+                         "add the zone beyond the river to the data, or give a fixed head "
+                         "there with --boundaries", (long long)l->fid[i]);
     if (s == AQ_ERR_GEOMETRY && river)
       return aq_diag_set(d, s, path, 0,
                          "river feature %lld follows no chain of zone borders between two zones "
                          "(within the snap tolerance %g)%s: make the river a border (split the "
-                         "zone along it), or raise --snap if it is digitised beside the border",
+                         "zone along it)%s, or raise --snap if it is digitised beside the border",
                          (long long)l->fid[i], st->topo.tol,
-                         isnan(c->value) || c->value <= 0 ? " and has no width" : "");
+                         isnan(c->value) || c->value <= 0 ? " and has no width" : "",
+                         isnan(c->value) || c->value <= 0
+                             ? ", give it a width (--width-field: the import cuts a zone along a "
+                               "river with a width that crosses it)"
+                             : "");
     if (s == AQ_ERR_GEOMETRY)
       return aq_diag_set(d, s, path, 0,
                          "boundary feature %lld does not follow the outer boundary of the zones "
@@ -186,11 +197,16 @@ static aq_status lines(aq_import_state *st, aq_diag *d) {
   return s;
 }
 
+/* The snap tolerance: --snap, or a fraction of the smallest spacing. */
+static double snap_tol(const aq_import_state *st) {
+  double minsp = INFINITY;
+  for (int32_t p = 0; p < st->data.nparts; p++) minsp = fmin(minsp, st->part_spacing[p]);
+  return st->o->snap > 0 ? st->o->snap : AQ_IMPORT_SNAP_FRACTION * minsp;
+}
+
 static aq_status topology(aq_import_state *st, aq_diag *d) {
   const aq_import_data *g = &st->data;
-  double minsp = INFINITY;
-  for (int32_t p = 0; p < g->nparts; p++) minsp = fmin(minsp, st->part_spacing[p]);
-  double tol = st->o->snap > 0 ? st->o->snap : AQ_IMPORT_SNAP_FRACTION * minsp;
+  double tol = snap_tol(st);
   aq_topo_input in = {g->nparts, g->part_fid, st->part_spacing, g->part_ring_start,
                       g->nrings, g->ring_start, g->xy};
   aq_status s = aq_topo_build(&in, tol, &st->topo, d);
@@ -237,6 +253,7 @@ aq_status aq_import_run(const aq_import_opts *o, aq_import_result *r, aq_diag *d
   r->well_features = st.data.well_features;
   r->vertices_read = st.data.nrings ? st.data.ring_start[st.data.nrings] : 0;
   if (!s) s = names_and_spacing(&st, d);
+  if (!s && st.data.rivers.n) s = aq_import_cut_(&st, snap_tol(&st), d);
   if (!s) s = wells(&st, d);
   if (!s) s = topology(&st, d);
   if (!s) s = lines(&st, d);

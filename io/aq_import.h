@@ -3,7 +3,9 @@
  *
  * The zone polygons become domains (one per polygon part) whose shared
  * borders are interface edges (aq_import_topo.h: snapping, the missing
- * vertices, overlaps and gaps refused with their location); each border
+ * vertices, overlaps and gaps refused with their location), after the
+ * zones that a river with a width crosses are cut along it into two
+ * domains each (aq_import_cut.c: NAME_a, NAME_b, ...); each border
  * between characteristic points is simplified (aq_import_simplify.h,
  * Douglas-Peucker at AQ_IMPORT_DP_FRACTION of the local spacing unless
  * --simplify or --keep-vertices) and written as `curve`s through the kept

@@ -54,6 +54,17 @@ typedef struct aq_import_state {
   char *layers_text;         /* the --layers lines (rasters reprojected), owned */
 } aq_import_state;
 
+/* Cut every zone that a river with a width crosses (through its inside,
+ * from border to border) along the river line into two domains of the
+ * same material, named NAME_a, NAME_b, ... (aq_import_cut.c); tol: the
+ * snap tolerance.  AQ_ERR_MODEL naming the feature and the point for a
+ * line that ends inside a zone or runs to one of its holes; AQ_ERR_NOMEM. */
+aq_status aq_import_cut_(aq_import_state *st, double tol, aq_diag *d);
+
+/* Make names[i] unique among names[0..i) by a suffix -2, -3, ... (names[i]
+ * needs 8 bytes of room past its end). */
+void aq_import_uniquify_(char **names, int32_t i);
+
 /* Refine the kept vertices where simplified borders cross or come within
  * the snap tolerance of each other (aq_import_clear.c).  Out: *refined,
  * vertices kept for it.  AQ_ERR_NOMEM. */

@@ -273,7 +273,7 @@ static aq_status make_text(aq_import_state *st, text *x, aq_import_result *r, aq
   if (!pid) return AQ_ERR_NOMEM;
   put(x, L_OTHER, 0, "aqmesh 1\n");
   put(x, L_OTHER, 0, "# written by aqmesh import from %s: %d zone features (%d polygon parts), "
-      "%d vertices\n", st->o->zones, (int)g->features, (int)g->nparts, (int)r->vertices_read);
+      "%d vertices\n", st->o->zones, (int)g->features, (int)r->zone_parts, (int)r->vertices_read);
   if (g->crs) put(x, L_OTHER, 0, g->crs[0] == 'E' && !strchr(g->crs, '[') ? "crs %s\n" : "crs \"%s\"\n", g->crs);
   for (int32_t v = 0; v < t->nv; v++)
     if (t->vflag[v] & AQ_TOPO_KEEP) {

@@ -433,8 +433,90 @@ def case_example():
     mesh(m34, "example_dem34w")
 
 
+def loop_area(m, lp):
+    pts = [m["points"][i] for i in lp]
+    return 0.5 * abs(sum(p[0] * q[1] - q[0] * p[1] for p, q in zip(pts, pts[1:] + pts[:1])))
+
+
+def mesh_area(grid):
+    a = 0.0
+    for c in range(grid.GetNumberOfCells()):
+        cell = grid.GetCell(c)
+        pts = [grid.GetPoint(cell.GetPointId(k))[:2] for k in range(cell.GetNumberOfPoints())]
+        a += 0.5 * abs(sum(p[0] * q[1] - q[0] * p[1] for p, q in zip(pts, pts[1:] + pts[:1])))
+    return a
+
+
+def figures(name, m, rep, err, features):
+    tris = sum(d["triangles_left"] for d in rep["domains"])
+    sj = min(d["sj_min"] for d in rep["domains"])
+    print("%s: features read %s, points written %d, domains %d; mesh %d quads, %d triangles left, "
+          "worst scaled Jacobian %.3f" % (name, features, len(m["points"]), len(m["domains"]),
+                                          rep["mesh2d"]["quads"], tris, sj))
+
+
+def case_cut():
+    """Rivers with a width through the inside of a zone: the zone is cut
+    along the line into two domains of its material, the river an
+    interface between them; one ending inside the zone, one without a
+    width, and one along the outline are refused."""
+    path = os.path.join(OUT, "cut.gpkg")
+    layer_file(path, "zones", ogr.wkbPolygon, [(poly(square(0, 0, 200, 100)), {"mat": 3, "name": "Zone"})],
+               fields=(("mat", ogr.OFTInteger), ("name", ogr.OFTString)))
+    W = 4.0
+    riv = lambda lname, pts, w: layer_file(path, lname, ogr.wkbLineString, [(line(pts), {"w": w} if w else {})],
+                                           fields=(("w", ogr.OFTReal),))
+    riv("straight", [(100, 0), (100, 50), (100, 100)], W)
+    riv("dangling", [(100, 0), (100, 60)], W)
+    riv("nowidth", [(100, 0), (100, 100)], None)
+    riv("outline", [(0, 0), (200, 0)], W)
+    opts = ["--material-field", "mat", "--name-field", "name", "--spacing", "10", "--rivers", path,
+            "--width-field", "w", "--river-layer"]
+    model, err, _ = imp("cut_straight", path, ["--layer", "zones"] + opts + ["straight"])
+    m = parse_aqm(model)
+    names = sorted(d["name"] for d in m["domains"])
+    check(names == ["Zone_a", "Zone_b"] and all(d["material"] == 3 for d in m["domains"]), "cut_straight",
+          "domains %r" % m["domains"])
+    area = sum(loop_area(m, d["loops"][0]) for d in m["domains"])
+    check(abs(area - 20000) < 1e-6, "cut_straight", "the pieces' areas sum to %.9g, not 20000" % area)
+    check(len(m["rivers"]) == 1 and m["rivers"][0][1] == W, "cut_straight", "rivers %r" % m["rivers"])
+    if m["rivers"]:
+        pts = [m["points"][i] for i in m["rivers"][0][2]]
+        check(all(abs(p[0] - 100) < 1e-9 for p in pts) and {pts[0][1], pts[-1][1]} == {0.0, 100.0},
+              "cut_straight", "river points %r" % pts)
+        uses = edge_uses(m)
+        rv = m["rivers"][0][2]
+        check(all(uses.get((min(a, b), max(a, b))) == 2 for a, b in zip(rv, rv[1:])), "cut_straight",
+              "a river edge is no interface")
+    check("cut along it" in err, "cut_straight", "no log line for the cut: " + err)
+    rep, grid = mesh(model, "cut_straight")  # the run's river oracle checks rivers.json (rc 0)
+    if grid:
+        a = mesh_area(grid)  # the overland mesh ends at the banks: the strip W x 100 is not meshed
+        check(abs(a - (20000 - W * 100)) < 1e-6 * 20000, "cut_straight", "mesh area %.9g, want %.9g" % (a, 20000 - W * 100))
+        check(os.path.exists(os.path.join(OUT, "cut_straight_mesh", "rivers.json")), "cut_straight", "no rivers.json")
+        figures("cut_straight", m, rep, err, "1 zone, 1 river")
+    imp("cut_dangling", path, ["--layer", "zones"] + opts + ["dangling"], False,
+        want=("river feature 1", "ends inside zone Zone", "100.000 60.000", "extend the line"))
+    imp("cut_nowidth", path, ["--layer", "zones"] + opts + ["nowidth"], False, want=("river feature 1", "no width", "--width-field"))
+    imp("cut_outline", path, ["--layer", "zones"] + opts + ["outline"], False,
+        want=("river feature 1", "outer boundary", "--boundaries"))
+    # along a border between two zones, then through the second one
+    z = two_squares("cut_mixed")
+    rm = layer_file(os.path.join(OUT, "cut_mixed_riv.gpkg"), "rivers", ogr.wkbLineString,
+                    [(line([(100, 0), (100, 40), (160, 40), (200, 40)]), {"w": W})], fields=(("w", ogr.OFTReal),))
+    model, err, _ = imp("cut_mixed", z, ZOPT + ["--rivers", rm, "--width-field", "w"])
+    m = parse_aqm(model)
+    names = sorted(d["name"] for d in m["domains"])
+    check(names == ["A", "B_a", "B_b"], "cut_mixed", "domains %r" % names)
+    area = sum(loop_area(m, d["loops"][0]) for d in m["domains"] if d["name"] != "A")
+    check(abs(area - 10000) < 1e-6, "cut_mixed", "B's pieces' areas sum to %.9g, not 10000" % area)
+    rep, grid = mesh(model, "cut_mixed")
+    if grid:
+        figures("cut_mixed", m, rep, err, "2 zones, 1 river")
+
+
 CASES = {"example": case_example, "strip": case_strip, "shared": case_shared_border, "gap_overlap": case_gap_overlap, "hole": case_hole_filled,
-         "long": case_long_border, "rwb": case_rivers_wells_boundary, "crs": case_crs}
+         "long": case_long_border, "rwb": case_rivers_wells_boundary, "crs": case_crs, "cut": case_cut}
 for k, fn in CASES.items():
     if not ONLY or k in ONLY:
         try:
