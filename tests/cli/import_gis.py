@@ -515,8 +515,40 @@ def case_cut():
         figures("cut_mixed", m, rep, err, "2 zones, 1 river")
 
 
+def case_wide_gaps():
+    """Gaps wider than the spacing (the gap window looks only up to half
+    of it) between zones that touch elsewhere: enclosed by the two zones,
+    refused with a point on its border and both feature ids; open to the
+    outside, the outline (accepted, meshed)."""
+    for name, b, ok in (("gap_enclosed", [(100, 0), (200, 0), (200, 100), (100, 100), (100, 80), (130, 80), (130, 20),
+                                          (100, 20)], False),
+                        ("gap_open", [(100, 0), (200, 0), (200, 100), (130, 100), (130, 20), (100, 20)], True)):
+        path = os.path.join(OUT, name + ".gpkg")
+        layer_file(path, "zones", ogr.wkbPolygon, [(poly(square(0, 0, 100, 100)), {}), (poly(b), {})])
+        model, err, _ = imp(name, path, ["--spacing", "10"], ok,
+                            want=() if ok else ("gap between zones", "belongs to no zone"))
+        if ok:
+            m = parse_aqm(model)
+            inter = [k for k, n in edge_uses(m).items() if n == 2]
+            ys = sorted(m["points"][i][1] for k in inter for i in k)
+            check(ys and min(ys) == 0 and max(ys) == 20 and all(m["points"][i][0] == 100 for k in inter for i in k),
+                  name, "the interface is not x = 100, y 0..20: %r" % inter)
+            rep, grid = mesh(model, name)
+            if grid:
+                a = mesh_area(grid)
+                check(abs(a - (10000 + 100 * 100 - 30 * 80)) < 1e-6 * 20000, name, "mesh area %.9g" % a)
+                figures(name, m, rep, err, "2 zones")
+        else:
+            import re
+            at = re.search(r"passes (-?[0-9.]+) (-?[0-9.]+)", err)
+            on = at and (abs(float(at.group(1)) - 100) < 1e-6 or abs(float(at.group(1)) - 130) < 1e-6 or
+                         float(at.group(2)) in (20.0, 80.0))
+            check(on, name, "the location is not on the gap's border: " + err)
+            check("features 1 and 2" in err or "features 2 and 1" in err, name, "not both feature ids: " + err)
+
+
 CASES = {"example": case_example, "strip": case_strip, "shared": case_shared_border, "gap_overlap": case_gap_overlap, "hole": case_hole_filled,
-         "long": case_long_border, "rwb": case_rivers_wells_boundary, "crs": case_crs, "cut": case_cut}
+         "long": case_long_border, "rwb": case_rivers_wells_boundary, "crs": case_crs, "cut": case_cut, "gaps": case_wide_gaps}
 for k, fn in CASES.items():
     if not ONLY or k in ONLY:
         try:
