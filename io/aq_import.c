@@ -231,7 +231,7 @@ static void state_free(aq_import_state *st) {
   free(st->part_spacing);
   free(st->well_sp);
   free(st->chain_tol);
-  free(st->chain_tight);
+  free(st->slot_tight);
   free(st->layers_text);
   aq_topo_free(&st->topo);
   aq_import_data_free(&st->data);

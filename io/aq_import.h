@@ -19,8 +19,10 @@
  * (a log line says so); a geographic CRS is refused unless opts.crs names
  * a projected one to reproject to.  The written file is read back with
  * aq_model_parse before it is written, and where the model reader finds
- * simplified borders that cross or touch, their tolerance is halved
- * there (up to AQ_IMPORT_MAX_TIGHTEN times, then every vertex is kept).
+ * simplified borders that cross or touch, the tolerance is halved there
+ * only: under the curve it names, or on the pieces of borders near the
+ * point it names (up to AQ_IMPORT_MAX_TIGHTEN times, then those vertices
+ * are kept).
  * Before that, chords of simplified borders that cross or come within the
  * snap tolerance of each other keep their farthest dropped vertex, only
  * there, until none does.
@@ -70,7 +72,7 @@ typedef struct aq_import_result {
   int32_t domains, curves, rivers, wells, boundaries;
   int32_t refined;            /* vertices kept where simplified borders would
                                  cross or touch (aq_import_clear.c)        */
-  int32_t tightened;          /* borders whose tolerance was tightened     */
+  int32_t tightened;          /* rounds that tightened the tolerance somewhere */
   double seconds;             /* wall time of the whole import            */
   int32_t nlog;
   char **log;                 /* [nlog] messages for the user (reprojections, ...) */

@@ -4,7 +4,7 @@
  * cross nor come within the snap tolerance of each other; a chord that
  * does keeps its farthest dropped vertex (one more Douglas-Peucker step,
  * only there), until none does.  What is left to the model reader (curves
- * bulging once discretised) tightens whole borders (aq_import_write.c). */
+ * bulging once discretised) tightens the borders there (aq_import_write.c). */
 #include <math.h>
 #include <stdlib.h>
 

@@ -26,10 +26,15 @@
 /* A curve is sampled this many times per span to check that it stays within
  * the tolerance of the data (else its run is written straight). */
 #define AQ_IMPORT_CURVE_SAMPLES 8
-/* A border the model reader refuses once simplified (crossing or touching
- * another) has its tolerance halved at most this many times; then it keeps
- * every vertex and is written straight. */
+/* Where the model reader refuses a simplified border (crossing or touching
+ * another), the tolerance there -- under the curve it names, or on the
+ * pieces of borders near the point it names -- is halved at most this many
+ * times; then those vertices are kept and written straight. */
 #define AQ_IMPORT_MAX_TIGHTEN 6
+/* "Near the point": the pieces of borders whose chord or data pass within
+ * this many spacings of it (the point's own), where a chord that crosses
+ * or touches there must lie. */
+#define AQ_IMPORT_TIGHTEN_REACH 2.0
 
 /* A river or boundary found along the borders. */
 typedef struct aq_import_chainref {
@@ -50,7 +55,7 @@ typedef struct aq_import_state {
   aq_import_chainref *riv, *bnd;
   double *well_sp;           /* [nwells]                               */
   double *chain_tol;         /* [nchains] <0: keep every vertex         */
-  int32_t *chain_tight;      /* [nchains] times tightened               */
+  uint8_t *slot_tight;       /* [chain slots] times the tolerance there was halved */
   char *layers_text;         /* the --layers lines (rasters reprojected), owned */
 } aq_import_state;
 

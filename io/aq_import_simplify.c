@@ -19,24 +19,32 @@ double aq_simplify_turn(const double *a, const double *b, const double *c) {
   return fabs(atan2(ux * vy - uy * vx, ux * vx + uy * vy)) * 180.0 / PI_;
 }
 
-/* Douglas-Peucker on [i0, i1] (both kept already). */
+/* Point i's tolerance: tol, or tol_each[i] (< 0: the point is kept). */
+static double tol_of(const double *tol_each, double tol, int32_t i) { return tol_each ? tol_each[i] : tol; }
+
+/* Douglas-Peucker on [i0, i1] (both kept already): while a point between
+ * two kept ones lies farther from their chord than its tolerance, keep the
+ * one farthest in units of its own tolerance (with one tolerance: the
+ * farthest, the classic rule). */
 static aq_status dp(const double *vxy, const int32_t *idx, int32_t i0, int32_t i1, double tol,
-                    uint8_t *keep, int32_t *stack) {
+                    const double *tol_each, uint8_t *keep, int32_t *stack) {
   int32_t n = 0;
   stack[n++] = i0;
   stack[n++] = i1;
   while (n > 0) {
     int32_t b = stack[--n], a = stack[--n];
     double worst = -1;
-    int32_t at = -1;
+    int32_t at = -1, over = 0;
     for (int32_t i = a + 1; i < b; i++) {
       double dd = seg_dist(&vxy[2 * idx[i]], &vxy[2 * idx[a]], &vxy[2 * idx[b]]);
-      if (dd > worst) {
-        worst = dd;
+      double ti = tol_of(tol_each, tol, i), r = ti < 0 ? INFINITY : ti > 0 ? dd / ti : dd > 0 ? INFINITY : 0;
+      over |= ti < 0 || dd > ti;
+      if (r > worst) {
+        worst = r;
         at = i;
       }
     }
-    if (at < 0 || worst <= tol) continue;
+    if (at < 0 || !over) continue;
     keep[at] = 1;
     stack[n++] = a;
     stack[n++] = at;
@@ -60,8 +68,8 @@ static int32_t farthest(const double *vxy, const int32_t *idx, int32_t a, int32_
   return at;
 }
 
-aq_status aq_simplify_dp(const double *vxy, const int32_t *idx, int32_t n, double tol,
-                         uint8_t *keep) {
+static aq_status simplify(const double *vxy, const int32_t *idx, int32_t n, double tol,
+                          const double *tol_each, uint8_t *keep) {
   for (int32_t i = 0; i < n; i++) keep[i] = 0;
   if (n <= 0) return AQ_OK;
   keep[0] = keep[n - 1] = 1;
@@ -86,12 +94,25 @@ aq_status aq_simplify_dp(const double *vxy, const int32_t *idx, int32_t n, doubl
     }
     if (at >= 0) keep[at] = 1;
     int32_t lo = at >= 0 && at < m ? at : m, hi = at >= 0 && at > m ? at : m;
-    s = dp(vxy, idx, 0, lo, tol, keep, stack);
-    if (!s && hi != lo) s = dp(vxy, idx, lo, hi, tol, keep, stack);
-    if (!s) s = dp(vxy, idx, hi, n - 1, tol, keep, stack);
+    s = dp(vxy, idx, 0, lo, tol, tol_each, keep, stack);
+    if (!s && hi != lo) s = dp(vxy, idx, lo, hi, tol, tol_each, keep, stack);
+    if (!s) s = dp(vxy, idx, hi, n - 1, tol, tol_each, keep, stack);
   } else {
-    s = dp(vxy, idx, 0, n - 1, tol, keep, stack);
+    s = dp(vxy, idx, 0, n - 1, tol, tol_each, keep, stack);
   }
   free(stack);
+  return s;
+}
+
+aq_status aq_simplify_dp(const double *vxy, const int32_t *idx, int32_t n, double tol,
+                         uint8_t *keep) {
+  return simplify(vxy, idx, n, tol, NULL, keep);
+}
+
+aq_status aq_simplify_dp_local(const double *vxy, const int32_t *idx, int32_t n, const double *tol,
+                               uint8_t *keep) {
+  aq_status s = simplify(vxy, idx, n, 0, tol, keep);
+  for (int32_t i = 0; !s && i < n; i++)
+    if (tol[i] < 0) keep[i] = 1;
   return s;
 }

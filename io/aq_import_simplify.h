@@ -17,6 +17,13 @@
 aq_status aq_simplify_dp(const double *vxy, const int32_t *idx, int32_t n, double tol,
                          uint8_t *keep);
 
+/* The same with a tolerance per point, tol[n] (In, caller's): every
+ * dropped point i lies within tol[i] of its chord; a point with tol[i] < 0
+ * is kept.  With all tol[i] equal, the rule of aq_simplify_dp.
+ * AQ_ERR_NOMEM. */
+aq_status aq_simplify_dp_local(const double *vxy, const int32_t *idx, int32_t n, const double *tol,
+                               uint8_t *keep);
+
 /* Turning angle at b (degrees, 0: straight on) of the path a -> b -> c. */
 double aq_simplify_turn(const double *a, const double *b, const double *c);
 

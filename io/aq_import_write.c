@@ -28,6 +28,7 @@ typedef struct text {
   int nl_cap;
   uint8_t *kind;          /* [line] L_*                            */
   int32_t *ref;           /* [line] vertex, chain or ring          */
+  int32_t *ref2;          /* [line] a curve: its last chain slot (its first: ref) */
   int nomem;
 } text;
 
@@ -61,35 +62,52 @@ static void put(text *t, int kind, int32_t ref, const char *fmt, ...) {
     uint8_t *nk = realloc(t->kind, (size_t)t->nl_cap);
     int32_t *nr = nk ? realloc(t->ref, (size_t)t->nl_cap * sizeof *nr) : NULL;
     if (nk) t->kind = nk;
-    if (!nr) {
+    if (nr) t->ref = nr;
+    int32_t *nr2 = nr ? realloc(t->ref2, (size_t)t->nl_cap * sizeof *nr2) : NULL;
+    if (!nr2) {
       t->nomem = 1;
       return;
     }
-    t->ref = nr;
+    t->ref2 = nr2;
   }
   t->line++;
   t->kind[t->line] = (uint8_t)kind;
   t->ref[t->line] = ref;
+  t->ref2[t->line] = ref;
 }
 
 /* ---- simplification ---------------------------------------------------- */
 
+/* The tolerance at slot i of chain c: the chain's, halved each time the
+ * reader refused the model near that slot; < 0 (keep the vertex) past
+ * AQ_IMPORT_MAX_TIGHTEN halvings or with --keep-vertices. */
+static double slot_tol(const aq_import_state *st, int32_t c, int32_t i) {
+  if (st->chain_tol[c] < 0 || st->slot_tight[i] > AQ_IMPORT_MAX_TIGHTEN) return -1;
+  return ldexp(st->chain_tol[c], -(int)st->slot_tight[i]);
+}
+
 static aq_status simplify_all(aq_import_state *st) {
   aq_topo *t = &st->topo;
   uint8_t *keep = malloc((size_t)t->chain_start[t->nchains] + 1);
-  if (!keep) return AQ_ERR_NOMEM;
+  double *tol = malloc(((size_t)t->chain_start[t->nchains] + 1) * sizeof *tol);
+  if (!keep || !tol) {
+    free(keep);
+    free(tol);
+    return AQ_ERR_NOMEM;
+  }
   for (int32_t v = 0; v < t->nv; v++)
     t->vflag[v] = (uint8_t)((t->vflag[v] & AQ_TOPO_CHAR) | ((t->vflag[v] & AQ_TOPO_CHAR) ? AQ_TOPO_KEEP : 0));
   aq_status s = AQ_OK;
   for (int32_t c = 0; c < t->nchains && !s; c++) {
     int32_t k0 = t->chain_start[c], n = t->chain_start[c + 1] - k0;
     const int32_t *idx = &t->chain_v[k0];
-    if (st->chain_tol[c] < 0) memset(keep, 1, (size_t)n);
-    else s = aq_simplify_dp(t->vxy, idx, n, st->chain_tol[c], keep);
+    for (int32_t i = 0; i < n; i++) tol[i] = slot_tol(st, c, k0 + i);
+    s = aq_simplify_dp_local(t->vxy, idx, n, tol, keep);
     for (int32_t i = 0; i < n; i++)
       if (keep[i]) t->vflag[idx[i]] |= AQ_TOPO_KEEP;
   }
   free(keep);
+  free(tol);
   return s;
 }
 
@@ -228,10 +246,15 @@ static void put_curves(text *x, const aq_import_state *st, const int32_t *pid, i
     if (!corner) continue;
     nruns++;
     int32_t a = run0, b = i;
-    if (b - a >= 2 && curve_fits(t, k, ki, a, b, st->chain_tol[c], &x->nomem)) {
-      put(x, L_CURVE, c, "curve");
+    /* the run's tolerance: the least of its slots (< 0: every vertex kept there, straight) */
+    int32_t lo = ki[a] < ki[b] ? ki[a] : ki[b], hi = ki[a] < ki[b] ? ki[b] : ki[a];
+    double tol = INFINITY;
+    for (int32_t j = lo; j <= hi && tol >= 0; j++) tol = fmin(tol, slot_tol(st, c, j));
+    if (b - a >= 2 && tol >= 0 && curve_fits(t, k, ki, a, b, tol, &x->nomem)) {
+      put(x, L_CURVE, lo, "curve");
       for (int32_t j = a; j <= b; j++) put(x, L_OTHER, 0, " %d", (int)pid[k[j]]);
-      put(x, L_CURVE, c, "\n");
+      put(x, L_CURVE, lo, "\n");
+      if (!x->nomem) x->ref2[x->line] = hi;
       (*ncurves)++;
     }
     run0 = i;
@@ -260,6 +283,7 @@ static aq_status load_layers(aq_import_state *st, aq_diag *d) {
   fclose(f);
   free(x.kind);
   free(x.ref);
+  free(x.ref2);
   if (!s && x.nomem) s = AQ_ERR_NOMEM;
   if (s) free(x.s);
   else st->layers_text = x.s;
@@ -314,32 +338,55 @@ static aq_status make_text(aq_import_state *st, text *x, aq_import_result *r, aq
 
 /* ---- tightening where the reader refuses the geometry --------------------- */
 
-static int tighten_chain(aq_import_state *st, int32_t c) {
-  if (st->chain_tol[c] < 0) return 0;
-  if (++st->chain_tight[c] > AQ_IMPORT_MAX_TIGHTEN) st->chain_tol[c] = -1;
-  else st->chain_tol[c] *= 0.5;
-  return 1;
+/* Halve the tolerance at chain slots lo..hi.  Out: the slots tightened. */
+static int32_t tighten_slots(aq_import_state *st, int32_t lo, int32_t hi) {
+  int32_t n = 0;
+  for (int32_t i = lo; i <= hi; i++)
+    if (st->slot_tight[i] <= AQ_IMPORT_MAX_TIGHTEN) {
+      st->slot_tight[i]++;
+      n++;
+    }
+  return n;
 }
 
-/* Tighten the chains the refused line names (a curve: its chain; a loop:
- * the chains of its ring; a point: the chains near it; else all). */
+/* The pieces of chain c between consecutive kept vertices whose chord or
+ * data pass within r of p: their slots halved (a piece that is one edge
+ * has nothing to drop and is left). */
+static int32_t tighten_near(aq_import_state *st, int32_t c, const double *p, double r) {
+  const aq_topo *t = &st->topo;
+  int32_t n = 0, a = t->chain_start[c];
+  for (int32_t b = a + 1; b < t->chain_start[c + 1]; b++) {
+    if (!(t->vflag[t->chain_v[b]] & AQ_TOPO_KEEP) && b + 1 < t->chain_start[c + 1]) continue;
+    int near = aq_grid_seg_dist(p, &t->vxy[2 * t->chain_v[a]], &t->vxy[2 * t->chain_v[b]], NULL) <= r;
+    for (int32_t i = a + 1; i < b && !near; i++)
+      near = hypot(t->vxy[2 * t->chain_v[i]] - p[0], t->vxy[2 * t->chain_v[i] + 1] - p[1]) <= r;
+    if (near && b - a >= 2) n += tighten_slots(st, a + 1, b - 1);
+    a = b;
+  }
+  return n;
+}
+
+/* Tighten where the refused line points: a curve, the slots under it; a
+ * point, the pieces of borders near it; a loop, the chains of its ring;
+ * anything else, every chain.  Out: the slots tightened (0: nothing left
+ * to tighten). */
 static int32_t tighten(aq_import_state *st, const text *x, int line) {
   const aq_topo *t = &st->topo;
   int kind = line > 0 && line <= x->line ? x->kind[line] : L_OTHER;
   int32_t ref = line > 0 && line <= x->line ? x->ref[line] : -1, n = 0;
-  if (kind == L_CURVE) return tighten_chain(st, ref);
+  if (kind == L_CURVE) return tighten_slots(st, ref, x->ref2[line]);
   for (int32_t c = 0; c < t->nchains; c++) {
+    if (kind == L_POINT) {
+      n += tighten_near(st, c, &t->vxy[2 * ref], AQ_IMPORT_TIGHTEN_REACH * t->vsp[ref]);
+      continue;
+    }
     int hit = kind == L_OTHER;
     for (int32_t i = t->chain_start[c]; i < t->chain_start[c + 1] && !hit; i++) {
       int32_t v = t->chain_v[i];
-      if (kind == L_POINT)
-        hit = hypot(t->vxy[2 * v] - t->vxy[2 * ref], t->vxy[2 * v + 1] - t->vxy[2 * ref + 1]) <=
-              2 * t->vsp[ref];
-      else
-        for (int32_t k = t->ring_start[ref]; k < t->ring_start[ref + 1] && !hit; k++)
-          hit = t->ring_v[k] == v && !(t->vflag[v] & AQ_TOPO_CHAR);
+      for (int32_t k = t->ring_start[ref]; k < t->ring_start[ref + 1] && !hit; k++)
+        hit = t->ring_v[k] == v && !(t->vflag[v] & AQ_TOPO_CHAR);
     }
-    if (hit) n += tighten_chain(st, c);
+    if (hit) n += tighten_slots(st, t->chain_start[c], t->chain_start[c + 1] - 1);
   }
   return n;
 }
@@ -347,8 +394,8 @@ static int32_t tighten(aq_import_state *st, const text *x, int line) {
 static aq_status init_tol(aq_import_state *st) {
   const aq_topo *t = &st->topo;
   st->chain_tol = malloc(((size_t)t->nchains + 1) * sizeof *st->chain_tol);
-  st->chain_tight = calloc((size_t)t->nchains + 1, sizeof *st->chain_tight);
-  if (!st->chain_tol || !st->chain_tight) return AQ_ERR_NOMEM;
+  st->slot_tight = calloc((size_t)t->chain_start[t->nchains] + 1, sizeof *st->slot_tight);
+  if (!st->chain_tol || !st->slot_tight) return AQ_ERR_NOMEM;
   for (int32_t c = 0; c < t->nchains; c++) {
     double sp = INFINITY;
     for (int32_t i = t->chain_start[c]; i < t->chain_start[c + 1]; i++)
@@ -405,6 +452,7 @@ aq_status aq_import_write_(aq_import_state *st, aq_import_result *r, aq_diag *d)
       free(x.s);
       free(x.kind);
       free(x.ref);
+      free(x.ref2);
       continue;
     } else if (s != AQ_ERR_NOMEM && rd.status != AQ_OK) {
       char l[200] = "";
@@ -417,6 +465,7 @@ aq_status aq_import_write_(aq_import_state *st, aq_import_result *r, aq_diag *d)
     free(x.s);
     free(x.kind);
     free(x.ref);
+    free(x.ref2);
     break;
   }
   return s;

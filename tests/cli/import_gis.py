@@ -367,6 +367,29 @@ def case_strip():
     npts = len(parse_aqm(model)["points"])
     check(npts < 400, "strip", "%d points written for the strip (refined too far)" % npts)
     mesh(model, "strip")
+    # the tightening is local: the strip narrow (3 m) only for x < 500, 200 m
+    # wide past x = 1000; the borders there keep about the points they keep
+    # when the strip is wide everywhere (halving a whole border's tolerance
+    # twice would keep twice as many on these 20 m waves)
+    far = {}
+    for name, narrow in (("strip_local", True), ("strip_wide", False)):
+        ramp = lambda x: 0.0 if not narrow else max(0.0, min(1.0, (x - 500) / 500.0))
+        c2 = [(x, y + (3 + 2 * math.sin(x / 7.0)) * (1 - ramp(x)) + 200 * ramp(x) if narrow else y + 200)
+              for x, y in b1]
+        path = os.path.join(OUT, name + ".gpkg")
+        layer_file(path, "zones", ogr.wkbPolygon,
+                   [(poly([(0, 0), (n, 0)] + list(reversed(b1))), {}), (poly(b1 + list(reversed(c2))), {}),
+                    (poly(c2 + [(n, 500), (0, 500)]), {})])
+        model, err, _ = imp(name, path, ["--spacing", "100"])
+        m = parse_aqm(model)
+        far[name] = sum(1 for p in m["points"].values() if 1200 < p[0] < n and 0 < p[1] < 500)
+        if narrow:
+            mesh(model, name)
+    print("strip: %d points; border far from the narrow part: %d points (%d when wide everywhere)" %
+          (npts, far["strip_local"], far["strip_wide"]))
+    check(far["strip_local"] <= far["strip_wide"] + 2, "strip_local",
+          "the border far from the narrow part keeps %d points, %d when the strip is wide everywhere" %
+          (far["strip_local"], far["strip_wide"]))
 
 
 def case_example():

@@ -190,6 +190,39 @@ static void test_dp(void) {
   AQ_CHECK(fabs(aq_simplify_turn((double[]){0, 0}, (double[]){1, 0}, (double[]){1, 1}) - 90) < 1e-9);
 }
 
+/* A tolerance per point (the import's local tightening): the zigzag of
+ * test_dp at 2, but 0.5 on points 20..30 and "keep" (< 0) at 80. */
+static void test_dp_local(void) {
+  double xy[2 * 101], tol[101];
+  int32_t idx[101];
+  uint8_t keep[101], keep2[101];
+  for (int i = 0; i <= 100; i++) {
+    xy[2 * i] = i;
+    xy[2 * i + 1] = i == 50 ? 5 : (i % 2 ? 1 : 0);
+    idx[i] = i;
+    tol[i] = 2;
+  }
+  AQ_CHECK(aq_simplify_dp_local(xy, idx, 101, tol, keep) == AQ_OK);
+  AQ_CHECK(aq_simplify_dp(xy, idx, 101, 2, keep2) == AQ_OK);
+  AQ_CHECK_MSG(!memcmp(keep, keep2, sizeof keep), "one tolerance everywhere: not the points of aq_simplify_dp");
+  for (int i = 20; i <= 30; i++) tol[i] = 0.5;
+  tol[80] = -1;
+  AQ_CHECK(aq_simplify_dp_local(xy, idx, 101, tol, keep) == AQ_OK);
+  int last = 0, inside = 0, outside = 0;
+  for (int i = 1; i <= 100; i++) {
+    if (!keep[i]) continue;
+    for (int k = last + 1; k < i; k++)
+      AQ_CHECK_MSG(seg_dist(&xy[2 * k], &xy[2 * last], &xy[2 * i]) <= tol[k], "point %d off its chord", k);
+    last = i;
+    if (i >= 20 && i <= 30) inside++;
+    else if (i < 100 && i != 80) outside++;
+  }
+  /* amplitude 1 > 0.5: at least every other point of 20..30 kept; elsewhere
+   * as few as at 2 (test_dp: at most 9 in all), plus the ends of 20..30 */
+  AQ_CHECK_MSG(inside >= 5 && outside <= 12 && keep[80], "kept %d in 20..30, %d elsewhere, 80: %d", inside,
+               outside, keep[80]);
+}
+
 static void test_crs_statement(void) {
   const char *base = "aqmesh 1\npoint 1 0 0 10\npoint 2 100 0 10\npoint 3 0 100 10\n"
                      "domain a material 1\nloop 1 2 3\n";
@@ -278,6 +311,7 @@ int main(void) {
   test_add_point_path();
   test_enclosed_gap();
   test_dp();
+  test_dp_local();
   test_crs_statement();
   test_geojson_import();
   return aq_test_result("test_import");
