@@ -109,12 +109,21 @@ static aq_status line_ends(aq_import_state *st, const aq_import_lines *l, const 
     for (int k = 0; k < 2; k++) {
       int32_t at = k ? l->start[i + 1] - 1 : l->start[i];
       aq_status s = aq_topo_add_point(&st->topo, l->xy[2 * at], l->xy[2 * at + 1], &ends[2 * i + k], d);
+      int32_t p = 0;
+      while (s == AQ_ERR_GEOMETRY && p < st->data.nparts && !in_part(&st->data, p, &l->xy[2 * at])) p++;
+      if (s == AQ_ERR_GEOMETRY && p == st->data.nparts)
+        return aq_diag_set(d, s, path, 0,
+                           "%s feature %lld: its %s end %.3f %.3f lies outside every zone: end the "
+                           "line on the zones' border (clip it to the zones)", what,
+                           (long long)l->fid[i], k ? "last" : "first", l->xy[2 * at], l->xy[2 * at + 1]);
       if (s == AQ_ERR_GEOMETRY)
         return aq_diag_set(d, s, path, 0,
                            "%s feature %lld: its %s end %.3f %.3f is on no zone border (within the "
                            "snap tolerance %g); a %s must run along zone borders: make it one (split "
-                           "the zone along it) or raise --snap", what, (long long)l->fid[i],
-                           k ? "last" : "first", l->xy[2 * at], l->xy[2 * at + 1], st->topo.tol, what);
+                           "the zone along it%s) or raise --snap", what, (long long)l->fid[i],
+                           k ? "last" : "first", l->xy[2 * at], l->xy[2 * at + 1], st->topo.tol, what,
+                           l == &st->data.rivers ? ", or give the river a width and let it cross the "
+                                                   "zone from border to border" : "");
       if (s) return s;
     }
   return AQ_OK;

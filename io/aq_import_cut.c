@@ -88,7 +88,13 @@ static int splits(const aq_import_data *g, int32_t p, const double *pl, int32_t 
     for (int32_t i = 0; i + 1 < n; i++) {
       const double *a = &pl[2 * i], *b = &pl[2 * i + 2];
       if (ring_dist(g, r, a) <= tol && push(s, i, 0, 0)) return 1;
+      double x0 = fmin(a[0], b[0]) - tol, x1 = fmax(a[0], b[0]) + tol;
+      double y0 = fmin(a[1], b[1]) - tol, y1 = fmax(a[1], b[1]) + tol;
       for (int32_t k = k0, j = k1 - 1; k < k1; j = k++) {
+        const double *e0 = P(g, j), *e1 = P(g, k);
+        if (fmax(e0[0], e1[0]) < x0 || fmin(e0[0], e1[0]) > x1 || fmax(e0[1], e1[1]) < y0 ||
+            fmin(e0[1], e1[1]) > y1)
+          continue; /* the boxes apart: no crossing, no vertex within tol */
         double u, o1 = aq_orient2d(a, b, P(g, j)), o2 = aq_orient2d(a, b, P(g, k));
         double o3 = aq_orient2d(P(g, j), P(g, k), a), o4 = aq_orient2d(P(g, j), P(g, k), b);
         if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0)) &&

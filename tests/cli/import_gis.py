@@ -493,6 +493,7 @@ def case_cut():
     riv("dangling", [(100, 0), (100, 60)], W)
     riv("nowidth", [(100, 0), (100, 100)], None)
     riv("outline", [(0, 0), (200, 0)], W)
+    riv("beyond", [(100, -20), (100, 100)], W)
     opts = ["--material-field", "mat", "--name-field", "name", "--spacing", "10", "--rivers", path,
             "--width-field", "w", "--river-layer"]
     model, err, _ = imp("cut_straight", path, ["--layer", "zones"] + opts + ["straight"])
@@ -521,6 +522,8 @@ def case_cut():
     imp("cut_dangling", path, ["--layer", "zones"] + opts + ["dangling"], False,
         want=("river feature 1", "ends inside zone Zone", "100.000 60.000", "extend the line"))
     imp("cut_nowidth", path, ["--layer", "zones"] + opts + ["nowidth"], False, want=("river feature 1", "no width", "--width-field"))
+    imp("cut_beyond", path, ["--layer", "zones"] + opts + ["beyond"], False,
+        want=("river feature 1", "100.000 -20.000", "outside every zone", "clip"))
     imp("cut_outline", path, ["--layer", "zones"] + opts + ["outline"], False,
         want=("river feature 1", "outer boundary", "--boundaries"))
     # along a border between two zones, then through the second one
@@ -536,6 +539,33 @@ def case_cut():
     rep, grid = mesh(model, "cut_mixed")
     if grid:
         figures("cut_mixed", m, rep, err, "2 zones, 1 river")
+    # a bent river through a zone with a hole and its neighbour, crossed by
+    # a second one: four cuts, the hole kept in the piece it lies in
+    path = os.path.join(OUT, "cut_net.gpkg")
+    layer_file(path, "zones", ogr.wkbPolygon,
+               [(poly(square(0, 0, 100, 100), list(reversed(square(20, 20, 40, 40)))), {"mat": 1, "name": "A"}),
+                (poly(square(100, 0, 200, 100)), {"mat": 2, "name": "B"})],
+               fields=(("mat", ogr.OFTInteger), ("name", ogr.OFTString)))
+    layer_file(path, "rivers", ogr.wkbLineString,
+               [(line([(0, 50), (30, 55), (60, 45), (100, 52), (140, 58), (200, 60)]), {"w": 3.0}),
+                (line([(150, 0), (150, 100)]), {"w": 2.0})], fields=(("w", ogr.OFTReal),))
+    model, err, _ = imp("cut_net", path, ["--layer", "zones", "--material-field", "mat", "--name-field", "name",
+                                          "--spacing", "5", "--rivers", path, "--river-layer", "rivers",
+                                          "--width-field", "w"])
+    m = parse_aqm(model)
+    names = [d["name"] for d in m["domains"]]
+    check(sorted(names) == ["A_a", "A_b", "B_a", "B_b", "B_c", "B_d"], "cut_net", "domains %r" % names)
+    for zone, want in (("A", 10000 - 400), ("B", 10000)):
+        got = sum(loop_area(m, d["loops"][0]) - sum(loop_area(m, h) for h in d["loops"][1:])
+                  for d in m["domains"] if d["name"].startswith(zone + "_"))
+        check(abs(got - want) < 1e-6, "cut_net", "zone %s's pieces: area %.9g, want %g" % (zone, got, want))
+    uses = edge_uses(m)
+    for rname, w, rv in m["rivers"]:
+        check(all(uses.get((min(a, b), max(a, b))) == 2 for a, b in zip(rv, rv[1:])), "cut_net",
+              "river %s: an edge is no interface" % rname)
+    rep, grid = mesh(model, "cut_net")
+    if grid:
+        figures("cut_net", m, rep, err, "2 zones (one with a hole), 2 rivers")
 
 
 def case_wide_gaps():
