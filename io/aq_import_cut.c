@@ -15,6 +15,17 @@
 #include "aq_import_internal.h"
 #include "aq_predicates.h"
 
+/* A cut must keep the river this far from the rest of the zone's border:
+ * this fraction of the zone's spacing (and at least half the river's
+ * width, where its banks go).  Nearer, one of the two pieces would be a
+ * sliver no element fits in -- a river digitised beside a border rather
+ * than on it, which --snap or the data should fix. */
+#define AQ_IMPORT_CUT_NEAR 0.5
+/* ... except within this many such distances of where the river enters
+ * and leaves the zone, where it meets the border by construction (at an
+ * angle down to about asin(1/4), 15 degrees). */
+#define AQ_IMPORT_CUT_END 4.0
+
 /* A zone is cut at most this many times by all rivers together: each cut
  * turns one interior run of a river into a border, so this only guards
  * against a loop that makes no progress. */
@@ -78,32 +89,80 @@ static int cmp_double(const void *a, const void *b) {
   return x < y ? -1 : x > y;
 }
 
+/* The edges of one part's rings in a grid (item k: the edge from the
+ * vertex before k in its ring to k), for the queries along a river. */
+typedef struct edges {
+  const aq_import_data *g;
+  int32_t p;
+  aq_grid grid;
+  /* a query */
+  const double *a, *b;  /* the segment, or the point (b NULL) */
+  double tol;
+  int32_t seg;          /* its index along the line */
+  dbuf *s;
+  int fail;
+} edges;
+
+static int32_t prev_of(const aq_import_data *g, int32_t p, int32_t k) {
+  for (int32_t r = g->part_ring_start[p]; r < g->part_ring_start[p + 1]; r++)
+    if (k >= g->ring_start[r] && k < g->ring_start[r + 1]) return k == g->ring_start[r] ? g->ring_start[r + 1] - 1 : k - 1;
+  return k;
+}
+
+static aq_status edges_init(edges *e, const aq_import_data *g, int32_t p, double tol) {
+  int32_t k0 = g->ring_start[g->part_ring_start[p]], k1 = g->ring_start[g->part_ring_start[p + 1]];
+  e->g = g;
+  e->p = p;
+  e->tol = tol;
+  aq_status s = aq_grid_init(&e->grid, aq_grid_cell_size(&g->xy[2 * k0], k1 - k0, 4 * tol), k1 - k0);
+  for (int32_t k = k0; k < k1 && !s; k++) {
+    const double *u = P(g, prev_of(g, p, k)), *v = P(g, k);
+    s = aq_grid_add(&e->grid, k, fmin(u[0], v[0]), fmin(u[1], v[1]), fmax(u[0], v[0]), fmax(u[1], v[1]));
+  }
+  return s;
+}
+
+static int near_visit(int32_t k, void *ctx) {
+  edges *e = ctx;
+  return aq_grid_seg_dist(e->a, P(e->g, prev_of(e->g, e->p, k)), P(e->g, k), NULL) <= e->tol;
+}
+
+/* Is q within tol of part p's border? */
+static int on_border(edges *e, const double *q) {
+  e->a = q;
+  e->b = NULL;
+  return aq_grid_query(&e->grid, q[0] - e->tol, q[1] - e->tol, q[0] + e->tol, q[1] + e->tol, near_visit, e);
+}
+
+/* Segment a-b against edge j-k: a crossing, or vertex k within tol. */
+static int seg_visit(int32_t k, void *ctx) {
+  edges *e = ctx;
+  const double *a = e->a, *b = e->b, *pj = P(e->g, prev_of(e->g, e->p, k)), *pk = P(e->g, k);
+  double u, o1 = aq_orient2d(a, b, pj), o2 = aq_orient2d(a, b, pk);
+  double o3 = aq_orient2d(pj, pk, a), o4 = aq_orient2d(pj, pk, b);
+  if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0)))
+    e->fail |= push(e->s, e->seg + o3 / (o3 - o4), 0, 0);
+  if (aq_grid_seg_dist(pk, a, b, &u) <= e->tol && u > 0 && u < 1) e->fail |= push(e->s, e->seg + u, 0, 0);
+  return e->fail;
+}
+
 /* Parameters along the line where it meets a ring of part p: crossings,
  * its vertices on a ring, the rings' vertices on it; and both ends. */
-static int splits(const aq_import_data *g, int32_t p, const double *pl, int32_t n, double tol, dbuf *s) {
+static int splits(edges *e, const double *pl, int32_t n, dbuf *s) {
   s->n = 0;
   if (push(s, 0, 0, 0) || push(s, n - 1, 0, 0)) return 1;
-  for (int32_t r = g->part_ring_start[p]; r < g->part_ring_start[p + 1]; r++) {
-    int32_t k0 = g->ring_start[r], k1 = g->ring_start[r + 1];
-    for (int32_t i = 0; i + 1 < n; i++) {
-      const double *a = &pl[2 * i], *b = &pl[2 * i + 2];
-      if (ring_dist(g, r, a) <= tol && push(s, i, 0, 0)) return 1;
-      double x0 = fmin(a[0], b[0]) - tol, x1 = fmax(a[0], b[0]) + tol;
-      double y0 = fmin(a[1], b[1]) - tol, y1 = fmax(a[1], b[1]) + tol;
-      for (int32_t k = k0, j = k1 - 1; k < k1; j = k++) {
-        const double *e0 = P(g, j), *e1 = P(g, k);
-        if (fmax(e0[0], e1[0]) < x0 || fmin(e0[0], e1[0]) > x1 || fmax(e0[1], e1[1]) < y0 ||
-            fmin(e0[1], e1[1]) > y1)
-          continue; /* the boxes apart: no crossing, no vertex within tol */
-        double u, o1 = aq_orient2d(a, b, P(g, j)), o2 = aq_orient2d(a, b, P(g, k));
-        double o3 = aq_orient2d(P(g, j), P(g, k), a), o4 = aq_orient2d(P(g, j), P(g, k), b);
-        if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0)) &&
-            push(s, i + o3 / (o3 - o4), 0, 0))
-          return 1;
-        if (aq_grid_seg_dist(P(g, k), a, b, &u) <= tol && u > 0 && u < 1 && push(s, i + u, 0, 0)) return 1;
-      }
-    }
+  e->s = s;
+  e->fail = 0;
+  for (int32_t i = 0; i + 1 < n && !e->fail; i++) {
+    const double *a = &pl[2 * i], *b = &pl[2 * i + 2];
+    if (on_border(e, a) && push(s, i, 0, 0)) return 1;
+    e->a = a;
+    e->b = b;
+    e->seg = i;
+    aq_grid_query(&e->grid, fmin(a[0], b[0]) - e->tol, fmin(a[1], b[1]) - e->tol, fmax(a[0], b[0]) + e->tol,
+                  fmax(a[1], b[1]) + e->tol, seg_visit, e);
   }
+  if (e->fail) return 1;
   qsort(s->a, (size_t)s->n, sizeof *s->a, cmp_double);
   int32_t m = 0;
   for (int32_t i = 0; i < s->n; i++)
@@ -311,25 +370,65 @@ static aq_status dangling(const cutter *c, const aq_import_lines *l, int32_t i, 
 static int interior_run(const cutter *c, int32_t p, const double *pl, int32_t n, dbuf *s, double *sa,
                         double *sb) {
   const aq_import_data *g = &c->st->data;
-  if (splits(g, p, pl, n, c->tol, s)) return -1;
-  int32_t ka = -1;
-  for (int32_t k = 0; k + 1 < s->n; k++) {
-    double m[2], border = INFINITY;
+  edges e;
+  memset(&e, 0, sizeof e);
+  if (edges_init(&e, g, p, c->tol) || splits(&e, pl, n, s)) {
+    aq_grid_free(&e.grid);
+    return -1;
+  }
+  int32_t ka = -1, found = 0;
+  for (int32_t k = 0; k + 1 < s->n && !found; k++) {
+    double m[2];
     at(pl, n, 0.5 * (s->a[k] + s->a[k + 1]), m);
-    for (int32_t r = g->part_ring_start[p]; r < g->part_ring_start[p + 1]; r++)
-      border = fmin(border, ring_dist(g, r, m));
-    int in = border > c->tol && inside(g, p, m);
+    int in = !on_border(&e, m) && inside(g, p, m);
     if (in && ka < 0) ka = k;
     if (!in && ka >= 0) {
       *sa = s->a[ka];
       *sb = s->a[k];
-      return 1;
+      found = 1;
     }
   }
-  if (ka < 0) return 0;
+  aq_grid_free(&e.grid);
+  if (found || ka < 0) return found;
   *sa = s->a[ka];
   *sb = s->a[s->n - 1];
   return 1;
+}
+
+/* The first point of the run [sa, sb] of line pl within `near` of part
+ * p's border farther than AQ_IMPORT_CUT_END x near from its ends A and B
+ * (the nearest approach of two polylines that do not cross is at a vertex
+ * of one of them): 1 and *q, *dist; 0 when none. */
+static int beside(const aq_import_data *g, int32_t p, const double *pl, int32_t n, double sa, double sb,
+                  const double *A, const double *B, double near, double *q, double *dist) {
+  double end = AQ_IMPORT_CUT_END * near;
+  int32_t i0 = (int32_t)floor(sa), i1 = (int32_t)ceil(sb);
+  for (int32_t i = i0; i < i1 && i + 1 < n; i++) {
+    double q0[2], q1[2];
+    at(pl, n, fmax(sa, (double)i), q0);
+    at(pl, n, fmin(sb, (double)(i + 1)), q1);
+    for (int32_t r = g->part_ring_start[p]; r < g->part_ring_start[p + 1]; r++)
+      for (int32_t k = g->ring_start[r]; k < g->ring_start[r + 1]; k++) {
+        double u, dd = aq_grid_seg_dist(P(g, k), q0, q1, &u);
+        double f[2] = {q0[0] + u * (q1[0] - q0[0]), q0[1] + u * (q1[1] - q0[1])};
+        if (dd < near && hypot(f[0] - A[0], f[1] - A[1]) > end && hypot(f[0] - B[0], f[1] - B[1]) > end) {
+          q[0] = f[0];
+          q[1] = f[1];
+          *dist = dd;
+          return 1;
+        }
+      }
+    if (i == i0) continue;
+    double dd = INFINITY; /* the run's own vertex q0 against the rings */
+    for (int32_t r = g->part_ring_start[p]; r < g->part_ring_start[p + 1]; r++) dd = fmin(dd, ring_dist(g, r, q0));
+    if (dd < near && hypot(q0[0] - A[0], q0[1] - A[1]) > end && hypot(q0[0] - B[0], q0[1] - B[1]) > end) {
+      q[0] = q0[0];
+      q[1] = q0[1];
+      *dist = dd;
+      return 1;
+    }
+  }
+  return 0;
 }
 
 /* Cut part p along the run [sa, sb] of line i. */
@@ -353,6 +452,14 @@ static aq_status cut_part(cutter *c, const aq_import_lines *l, int32_t i, int32_
                            (long long)l->fid[i], c->st->part_name[p], q[0], q[1]);
     return dangling(c, l, i, p, q, d);
   }
+  double near = fmax(AQ_IMPORT_CUT_NEAR * c->st->part_spacing[p], 0.5 * l->value[i]), qb[2], dist;
+  if (beside(g, p, pl, n, sa, sb, A, B, near, qb, &dist))
+    return aq_diag_set(d, AQ_ERR_MODEL, c->st->o->rivers, 0,
+                       "river feature %lld (with a width) runs %.3g from the border of zone %s at "
+                       "%.3f %.3f, inside it: cutting the zone along it would leave a strip narrower "
+                       "than %.3g (half the spacing, or half the river's width); put the river on "
+                       "the border (within the snap tolerance %g, --snap) or farther from it",
+                       (long long)l->fid[i], dist, c->st->part_name[p], qb[0], qb[1], near, c->tol);
   dbuf chain = {0};
   int fail = 0;
   for (int32_t k = (int32_t)floor(sa) + 1; k < sb && !fail; k++) {

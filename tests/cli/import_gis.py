@@ -539,6 +539,12 @@ def case_cut():
     rep, grid = mesh(model, "cut_mixed")
     if grid:
         figures("cut_mixed", m, rep, err, "2 zones, 1 river")
+    # digitised beside the border (0.05 off, the snap tolerance 0.01): no
+    # sliver zone, refused with the place
+    rb = layer_file(os.path.join(OUT, "cut_beside.gpkg"), "rivers", ogr.wkbLineString,
+                    [(line([(100.05, 0), (100.05, 100)]), {"w": W})], fields=(("w", ogr.OFTReal),))
+    imp("cut_beside", z, ZOPT + ["--rivers", rb, "--width-field", "w"], False,
+        want=("river feature 1", "runs 0.05 from the border of zone B at 100.050", "--snap"))
     # a bent river through a zone with a hole and its neighbour, crossed by
     # a second one: four cuts, the hole kept in the piece it lies in
     path = os.path.join(OUT, "cut_net.gpkg")
