@@ -204,7 +204,7 @@ static void test_dp_local(void) {
   }
   AQ_CHECK(aq_simplify_dp_local(xy, idx, 101, tol, keep) == AQ_OK);
   AQ_CHECK(aq_simplify_dp(xy, idx, 101, 2, keep2) == AQ_OK);
-  AQ_CHECK_MSG(!memcmp(keep, keep2, sizeof keep), "one tolerance everywhere: not the points of aq_simplify_dp");
+  AQ_CHECK_MSG(!memcmp(keep, keep2, sizeof keep), "one tolerance: not the points of aq_simplify_dp");
   for (int i = 20; i <= 30; i++) tol[i] = 0.5;
   tol[80] = -1;
   AQ_CHECK(aq_simplify_dp_local(xy, idx, 101, tol, keep) == AQ_OK);
