@@ -3,7 +3,9 @@
  *
  * The zone polygons become domains (one per polygon part) whose shared
  * borders are interface edges (aq_import_topo.h: snapping, the missing
- * vertices, overlaps and gaps refused with their location); each border
+ * vertices, overlaps and gaps refused with their location), after the
+ * zones that a river with a width crosses are cut along it into two
+ * domains each (aq_import_cut.c: NAME_a, NAME_b, ...); each border
  * between characteristic points is simplified (aq_import_simplify.h,
  * Douglas-Peucker at AQ_IMPORT_DP_FRACTION of the local spacing unless
  * --simplify or --keep-vertices) and written as `curve`s through the kept
@@ -17,8 +19,10 @@
  * (a log line says so); a geographic CRS is refused unless opts.crs names
  * a projected one to reproject to.  The written file is read back with
  * aq_model_parse before it is written, and where the model reader finds
- * simplified borders that cross or touch, their tolerance is halved
- * there (up to AQ_IMPORT_MAX_TIGHTEN times, then every vertex is kept).
+ * simplified borders that cross or touch, the tolerance is halved there
+ * only: under the curve it names, or on the pieces of borders near the
+ * point it names (up to AQ_IMPORT_MAX_TIGHTEN times, then those vertices
+ * are kept).
  * Before that, chords of simplified borders that cross or come within the
  * snap tolerance of each other keep their farthest dropped vertex, only
  * there, until none does.
@@ -68,7 +72,7 @@ typedef struct aq_import_result {
   int32_t domains, curves, rivers, wells, boundaries;
   int32_t refined;            /* vertices kept where simplified borders would
                                  cross or touch (aq_import_clear.c)        */
-  int32_t tightened;          /* borders whose tolerance was tightened     */
+  int32_t tightened;          /* rounds that tightened the tolerance somewhere */
   double seconds;             /* wall time of the whole import            */
   int32_t nlog;
   char **log;                 /* [nlog] messages for the user (reprojections, ...) */

@@ -26,10 +26,15 @@
 /* A curve is sampled this many times per span to check that it stays within
  * the tolerance of the data (else its run is written straight). */
 #define AQ_IMPORT_CURVE_SAMPLES 8
-/* A border the model reader refuses once simplified (crossing or touching
- * another) has its tolerance halved at most this many times; then it keeps
- * every vertex and is written straight. */
+/* Where the model reader refuses a simplified border (crossing or touching
+ * another), the tolerance there -- under the curve it names, or on the
+ * pieces of borders near the point it names -- is halved at most this many
+ * times; then those vertices are kept and written straight. */
 #define AQ_IMPORT_MAX_TIGHTEN 6
+/* "Near the point": the pieces of borders whose chord or data pass within
+ * this many spacings of it (the point's own), where a chord that crosses
+ * or touches there must lie. */
+#define AQ_IMPORT_TIGHTEN_REACH 2.0
 
 /* A river or boundary found along the borders. */
 typedef struct aq_import_chainref {
@@ -50,9 +55,20 @@ typedef struct aq_import_state {
   aq_import_chainref *riv, *bnd;
   double *well_sp;           /* [nwells]                               */
   double *chain_tol;         /* [nchains] <0: keep every vertex         */
-  int32_t *chain_tight;      /* [nchains] times tightened               */
+  uint8_t *slot_tight;       /* [chain slots] times the tolerance there was halved */
   char *layers_text;         /* the --layers lines (rasters reprojected), owned */
 } aq_import_state;
+
+/* Cut every zone that a river with a width crosses (through its inside,
+ * from border to border) along the river line into two domains of the
+ * same material, named NAME_a, NAME_b, ... (aq_import_cut.c); tol: the
+ * snap tolerance.  AQ_ERR_MODEL naming the feature and the point for a
+ * line that ends inside a zone or runs to one of its holes; AQ_ERR_NOMEM. */
+aq_status aq_import_cut_(aq_import_state *st, double tol, aq_diag *d);
+
+/* Make names[i] unique among names[0..i) by a suffix -2, -3, ... (names[i]
+ * needs 8 bytes of room past its end). */
+void aq_import_uniquify_(char **names, int32_t i);
 
 /* Refine the kept vertices where simplified borders cross or come within
  * the snap tolerance of each other (aq_import_clear.c).  Out: *refined,

@@ -367,6 +367,29 @@ def case_strip():
     npts = len(parse_aqm(model)["points"])
     check(npts < 400, "strip", "%d points written for the strip (refined too far)" % npts)
     mesh(model, "strip")
+    # the tightening is local: the strip narrow (3 m) only for x < 500, 200 m
+    # wide past x = 1000; the borders there keep about the points they keep
+    # when the strip is wide everywhere (halving a whole border's tolerance
+    # twice would keep twice as many on these 20 m waves)
+    far = {}
+    for name, narrow in (("strip_local", True), ("strip_wide", False)):
+        ramp = lambda x: 0.0 if not narrow else max(0.0, min(1.0, (x - 500) / 500.0))
+        c2 = [(x, y + (3 + 2 * math.sin(x / 7.0)) * (1 - ramp(x)) + 200 * ramp(x) if narrow else y + 200)
+              for x, y in b1]
+        path = os.path.join(OUT, name + ".gpkg")
+        layer_file(path, "zones", ogr.wkbPolygon,
+                   [(poly([(0, 0), (n, 0)] + list(reversed(b1))), {}), (poly(b1 + list(reversed(c2))), {}),
+                    (poly(c2 + [(n, 500), (0, 500)]), {})])
+        model, err, _ = imp(name, path, ["--spacing", "100"])
+        m = parse_aqm(model)
+        far[name] = sum(1 for p in m["points"].values() if 1200 < p[0] < n and 0 < p[1] < 500)
+        if narrow:
+            mesh(model, name)
+    print("strip: %d points; border far from the narrow part: %d points (%d when wide everywhere)" %
+          (npts, far["strip_local"], far["strip_wide"]))
+    check(far["strip_local"] <= far["strip_wide"] + 2, "strip_local",
+          "the border far from the narrow part keeps %d points, %d when the strip is wide everywhere" %
+          (far["strip_local"], far["strip_wide"]))
 
 
 def case_example():
@@ -433,8 +456,158 @@ def case_example():
     mesh(m34, "example_dem34w")
 
 
+def loop_area(m, lp):
+    pts = [m["points"][i] for i in lp]
+    return 0.5 * abs(sum(p[0] * q[1] - q[0] * p[1] for p, q in zip(pts, pts[1:] + pts[:1])))
+
+
+def mesh_area(grid):
+    a = 0.0
+    for c in range(grid.GetNumberOfCells()):
+        cell = grid.GetCell(c)
+        pts = [grid.GetPoint(cell.GetPointId(k))[:2] for k in range(cell.GetNumberOfPoints())]
+        a += 0.5 * abs(sum(p[0] * q[1] - q[0] * p[1] for p, q in zip(pts, pts[1:] + pts[:1])))
+    return a
+
+
+def figures(name, m, rep, err, features):
+    tris = sum(d["triangles_left"] for d in rep["domains"])
+    sj = min(d["sj_min"] for d in rep["domains"])
+    print("%s: features read %s, points written %d, domains %d; mesh %d quads, %d triangles left, "
+          "worst scaled Jacobian %.3f" % (name, features, len(m["points"]), len(m["domains"]),
+                                          rep["mesh2d"]["quads"], tris, sj))
+
+
+def case_cut():
+    """Rivers with a width through the inside of a zone: the zone is cut
+    along the line into two domains of its material, the river an
+    interface between them; one ending inside the zone, one without a
+    width, and one along the outline are refused."""
+    path = os.path.join(OUT, "cut.gpkg")
+    layer_file(path, "zones", ogr.wkbPolygon, [(poly(square(0, 0, 200, 100)), {"mat": 3, "name": "Zone"})],
+               fields=(("mat", ogr.OFTInteger), ("name", ogr.OFTString)))
+    W = 4.0
+    riv = lambda lname, pts, w: layer_file(path, lname, ogr.wkbLineString, [(line(pts), {"w": w} if w else {})],
+                                           fields=(("w", ogr.OFTReal),))
+    riv("straight", [(100, 0), (100, 50), (100, 100)], W)
+    riv("dangling", [(100, 0), (100, 60)], W)
+    riv("nowidth", [(100, 0), (100, 100)], None)
+    riv("outline", [(0, 0), (200, 0)], W)
+    riv("beyond", [(100, -20), (100, 100)], W)
+    opts = ["--material-field", "mat", "--name-field", "name", "--spacing", "10", "--rivers", path,
+            "--width-field", "w", "--river-layer"]
+    model, err, _ = imp("cut_straight", path, ["--layer", "zones"] + opts + ["straight"])
+    m = parse_aqm(model)
+    names = sorted(d["name"] for d in m["domains"])
+    check(names == ["Zone_a", "Zone_b"] and all(d["material"] == 3 for d in m["domains"]), "cut_straight",
+          "domains %r" % m["domains"])
+    area = sum(loop_area(m, d["loops"][0]) for d in m["domains"])
+    check(abs(area - 20000) < 1e-6, "cut_straight", "the pieces' areas sum to %.9g, not 20000" % area)
+    check(len(m["rivers"]) == 1 and m["rivers"][0][1] == W, "cut_straight", "rivers %r" % m["rivers"])
+    if m["rivers"]:
+        pts = [m["points"][i] for i in m["rivers"][0][2]]
+        check(all(abs(p[0] - 100) < 1e-9 for p in pts) and {pts[0][1], pts[-1][1]} == {0.0, 100.0},
+              "cut_straight", "river points %r" % pts)
+        uses = edge_uses(m)
+        rv = m["rivers"][0][2]
+        check(all(uses.get((min(a, b), max(a, b))) == 2 for a, b in zip(rv, rv[1:])), "cut_straight",
+              "a river edge is no interface")
+    check("cut along it" in err, "cut_straight", "no log line for the cut: " + err)
+    rep, grid = mesh(model, "cut_straight")  # the run's river oracle checks rivers.json (rc 0)
+    if grid:
+        a = mesh_area(grid)  # the overland mesh ends at the banks: the strip W x 100 is not meshed
+        check(abs(a - (20000 - W * 100)) < 1e-6 * 20000, "cut_straight", "mesh area %.9g, want %.9g" % (a, 20000 - W * 100))
+        check(os.path.exists(os.path.join(OUT, "cut_straight_mesh", "rivers.json")), "cut_straight", "no rivers.json")
+        figures("cut_straight", m, rep, err, "1 zone, 1 river")
+    imp("cut_dangling", path, ["--layer", "zones"] + opts + ["dangling"], False,
+        want=("river feature 1", "ends inside zone Zone", "100.000 60.000", "extend the line"))
+    imp("cut_nowidth", path, ["--layer", "zones"] + opts + ["nowidth"], False, want=("river feature 1", "no width", "--width-field"))
+    imp("cut_beyond", path, ["--layer", "zones"] + opts + ["beyond"], False,
+        want=("river feature 1", "100.000 -20.000", "outside every zone", "clip"))
+    imp("cut_outline", path, ["--layer", "zones"] + opts + ["outline"], False,
+        want=("river feature 1", "outer boundary", "--boundaries"))
+    # along a border between two zones, then through the second one
+    z = two_squares("cut_mixed")
+    rm = layer_file(os.path.join(OUT, "cut_mixed_riv.gpkg"), "rivers", ogr.wkbLineString,
+                    [(line([(100, 0), (100, 40), (160, 40), (200, 40)]), {"w": W})], fields=(("w", ogr.OFTReal),))
+    model, err, _ = imp("cut_mixed", z, ZOPT + ["--rivers", rm, "--width-field", "w"])
+    m = parse_aqm(model)
+    names = sorted(d["name"] for d in m["domains"])
+    check(names == ["A", "B_a", "B_b"], "cut_mixed", "domains %r" % names)
+    area = sum(loop_area(m, d["loops"][0]) for d in m["domains"] if d["name"] != "A")
+    check(abs(area - 10000) < 1e-6, "cut_mixed", "B's pieces' areas sum to %.9g, not 10000" % area)
+    rep, grid = mesh(model, "cut_mixed")
+    if grid:
+        figures("cut_mixed", m, rep, err, "2 zones, 1 river")
+    # digitised beside the border (0.05 off, the snap tolerance 0.01): no
+    # sliver zone, refused with the place
+    rb = layer_file(os.path.join(OUT, "cut_beside.gpkg"), "rivers", ogr.wkbLineString,
+                    [(line([(100.05, 0), (100.05, 100)]), {"w": W})], fields=(("w", ogr.OFTReal),))
+    imp("cut_beside", z, ZOPT + ["--rivers", rb, "--width-field", "w"], False,
+        want=("river feature 1", "runs 0.05 from the border of zone B at 100.050", "--snap"))
+    # a bent river through a zone with a hole and its neighbour, crossed by
+    # a second one: four cuts, the hole kept in the piece it lies in
+    path = os.path.join(OUT, "cut_net.gpkg")
+    layer_file(path, "zones", ogr.wkbPolygon,
+               [(poly(square(0, 0, 100, 100), list(reversed(square(20, 20, 40, 40)))), {"mat": 1, "name": "A"}),
+                (poly(square(100, 0, 200, 100)), {"mat": 2, "name": "B"})],
+               fields=(("mat", ogr.OFTInteger), ("name", ogr.OFTString)))
+    layer_file(path, "rivers", ogr.wkbLineString,
+               [(line([(0, 50), (30, 55), (60, 45), (100, 52), (140, 58), (200, 60)]), {"w": 3.0}),
+                (line([(150, 0), (150, 100)]), {"w": 2.0})], fields=(("w", ogr.OFTReal),))
+    model, err, _ = imp("cut_net", path, ["--layer", "zones", "--material-field", "mat", "--name-field", "name",
+                                          "--spacing", "5", "--rivers", path, "--river-layer", "rivers",
+                                          "--width-field", "w"])
+    m = parse_aqm(model)
+    names = [d["name"] for d in m["domains"]]
+    check(sorted(names) == ["A_a", "A_b", "B_a", "B_b", "B_c", "B_d"], "cut_net", "domains %r" % names)
+    for zone, want in (("A", 10000 - 400), ("B", 10000)):
+        got = sum(loop_area(m, d["loops"][0]) - sum(loop_area(m, h) for h in d["loops"][1:])
+                  for d in m["domains"] if d["name"].startswith(zone + "_"))
+        check(abs(got - want) < 1e-6, "cut_net", "zone %s's pieces: area %.9g, want %g" % (zone, got, want))
+    uses = edge_uses(m)
+    for rname, w, rv in m["rivers"]:
+        check(all(uses.get((min(a, b), max(a, b))) == 2 for a, b in zip(rv, rv[1:])), "cut_net",
+              "river %s: an edge is no interface" % rname)
+    rep, grid = mesh(model, "cut_net")
+    if grid:
+        figures("cut_net", m, rep, err, "2 zones (one with a hole), 2 rivers")
+
+
+def case_wide_gaps():
+    """Gaps wider than the spacing (the gap window looks only up to half
+    of it) between zones that touch elsewhere: enclosed by the two zones,
+    refused with a point on its border and both feature ids; open to the
+    outside, the outline (accepted, meshed)."""
+    for name, b, ok in (("gap_enclosed", [(100, 0), (200, 0), (200, 100), (100, 100), (100, 80), (130, 80), (130, 20),
+                                          (100, 20)], False),
+                        ("gap_open", [(100, 0), (200, 0), (200, 100), (130, 100), (130, 20), (100, 20)], True)):
+        path = os.path.join(OUT, name + ".gpkg")
+        layer_file(path, "zones", ogr.wkbPolygon, [(poly(square(0, 0, 100, 100)), {}), (poly(b), {})])
+        model, err, _ = imp(name, path, ["--spacing", "10"], ok,
+                            want=() if ok else ("gap between zones", "belongs to no zone"))
+        if ok:
+            m = parse_aqm(model)
+            inter = [k for k, n in edge_uses(m).items() if n == 2]
+            ys = sorted(m["points"][i][1] for k in inter for i in k)
+            check(ys and min(ys) == 0 and max(ys) == 20 and all(m["points"][i][0] == 100 for k in inter for i in k),
+                  name, "the interface is not x = 100, y 0..20: %r" % inter)
+            rep, grid = mesh(model, name)
+            if grid:
+                a = mesh_area(grid)
+                check(abs(a - (10000 + 100 * 100 - 30 * 80)) < 1e-6 * 20000, name, "mesh area %.9g" % a)
+                figures(name, m, rep, err, "2 zones")
+        else:
+            import re
+            at = re.search(r"passes (-?[0-9.]+) (-?[0-9.]+)", err)
+            on = at and (abs(float(at.group(1)) - 100) < 1e-6 or abs(float(at.group(1)) - 130) < 1e-6 or
+                         float(at.group(2)) in (20.0, 80.0))
+            check(on, name, "the location is not on the gap's border: " + err)
+            check("features 1 and 2" in err or "features 2 and 1" in err, name, "not both feature ids: " + err)
+
+
 CASES = {"example": case_example, "strip": case_strip, "shared": case_shared_border, "gap_overlap": case_gap_overlap, "hole": case_hole_filled,
-         "long": case_long_border, "rwb": case_rivers_wells_boundary, "crs": case_crs}
+         "long": case_long_border, "rwb": case_rivers_wells_boundary, "crs": case_crs, "cut": case_cut, "gaps": case_wide_gaps}
 for k, fn in CASES.items():
     if not ONLY or k in ONLY:
         try:
