@@ -361,20 +361,6 @@ static aq_status check_zero(ctx *c, int32_t r, const int32_t *edge, const int32_
   return AQ_OK;
 }
 
-/* Straight-through slack at inner point v of reach r (AQ_RIVER_STRAIGHT_SIN). */
-static double straight_slack(const ctx *c, int32_t r, int32_t v, double h) {
-  const aq_model *md = c->s->md;
-  int32_t k0 = md->river_start[r], n = md->river_start[r + 1] - k0;
-  if (v <= 0 || v >= n - 1) return 0;
-  const double *a = md->point_xy + 2 * md->river_pts[k0 + v - 1];
-  const double *p = md->point_xy + 2 * md->river_pts[k0 + v];
-  const double *b = md->point_xy + 2 * md->river_pts[k0 + v + 1];
-  double ux = p[0] - a[0], uy = p[1] - a[1], wx = b[0] - p[0], wy = b[1] - p[1];
-  double lu = hypot(ux, uy), lw = hypot(wx, wy);
-  double sn = (ux * wy - uy * wx) / (lu * lw), cs = (ux * wx + uy * wy) / (lu * lw);
-  return fabs(sn) < AQ_RIVER_STRAIGHT_SIN && cs > 0 ? h * (1 - cs) : 0;
-}
-
 /* Half width of the reach with a width along source edge p-q, 0 if none. */
 static double edge_half_width(const aq_model *md, int32_t p, int32_t q) {
   for (int32_t r = 0; r < md->nrivers; r++) {
@@ -403,9 +389,13 @@ static int meet(const double *a, const double *u, const double *b, const double 
  * the bank line (the piece offset by h) meets the next edge around the
  * point on that side offset by its own half width (0 for an interface or
  * outline edge, h' for an edge of a reach with width W' = 2h'); at an
- * inner centreline point that edge is the next piece (a mitre), and a
- * nearly straight turn gives the foot point.  Out: x; returns 0 when the
- * side's domain has no such edge (x is then the foot point). */
+ * inner centreline point that edge is the next piece (a mitre).  A turn
+ * under AQ_RIVER_STRAIGHT_SIN has no mitre: the banks join at the two
+ * offset foot points, which become one, their midpoint, when the half
+ * widths are equal (AQ_RIVER_EQUAL_HALF_WIDTH); the piece's corner is then
+ * that midpoint (up to h (1 - cos turn) / 2 off the bank line), else its
+ * own foot point.  Out: x; returns 0 when the side's domain has no such
+ * edge (x is then the foot point). */
 static int bank_corner(const ctx *c, int32_t r, int32_t e, int end, int sd, double *x) {
   const aq_model *md = c->s->md;
   int32_t k0 = md->river_start[r], n = md->river_start[r + 1] - k0;
@@ -460,20 +450,46 @@ static int bank_corner(const ctx *c, int32_t r, int32_t e, int end, int sd, doub
   w2[0] /= lw;
   w2[1] /= lw;
   double y[2];
-  if (!meet(o1, u, o2, w2, y)) return 1; /* straight through: the foot point */
+  if (!meet(o1, u, o2, w2, y)) { /* straight through: the foot point, or the feet's midpoint */
+    if (fabs(h - ho) <= AQ_RIVER_EQUAL_HALF_WIDTH * (h + ho)) {
+      x[0] = 0.5 * (o1[0] + o2[0]);
+      x[1] = 0.5 * (o1[1] + o2[1]);
+    }
+    return 1;
+  }
   x[0] = y[0];
   x[1] = y[1];
   return 1;
 }
 
 /* One centreline piece's banks: corners a (at point e) and b, per side
- * (0 right, 1 left); ok[side] 0 when a corner could not be placed. */
-typedef struct piece_banks { double a[2][2], b[2][2]; int ok[2]; } piece_banks;
+ * (0 right, 1 left); ok[side] 0 when a corner could not be placed;
+ * off[side] how far the farther corner is off the bank line (the piece
+ * offset by h): a bank is straight from corner to corner, so none of its
+ * nodes is farther off than that (a joint at a straight turn, else 0 up
+ * to rounding). */
+typedef struct piece_banks { double a[2][2], b[2][2], off[2]; int ok[2]; } piece_banks;
+
+/* Distance of x from the line of piece e of reach r, and its side (+1
+ * left, -1 right). */
+static double piece_dist(const ctx *c, int32_t r, int32_t e, const double *x, int *side) {
+  const aq_model *md = c->s->md;
+  int32_t k0 = md->river_start[r];
+  const double *a = md->point_xy + 2 * md->river_pts[k0 + e];
+  const double *b = md->point_xy + 2 * md->river_pts[k0 + e + 1];
+  double L = hypot(b[0] - a[0], b[1] - a[1]);
+  double cr = ((b[0] - a[0]) * (x[1] - a[1]) - (b[1] - a[1]) * (x[0] - a[0])) / L;
+  *side = cr > 0 ? 1 : -1;
+  return fabs(cr);
+}
 
 static void piece_banks_make(const ctx *c, int32_t r, int32_t e, piece_banks *pb) {
+  double h = 0.5 * c->s->md->river_width[r];
   for (int s = 0; s < 2; s++) {
-    int sd = s ? 1 : -1;
+    int sd = s ? 1 : -1, side;
     pb->ok[s] = bank_corner(c, r, e, 0, sd, pb->a[s]) & bank_corner(c, r, e, 1, sd, pb->b[s]);
+    pb->off[s] = fmax(fabs(piece_dist(c, r, e, pb->a[s], &side) - h),
+                      fabs(piece_dist(c, r, e, pb->b[s], &side) - h));
   }
 }
 
@@ -481,14 +497,7 @@ static void piece_banks_make(const ctx *c, int32_t r, int32_t e, piece_banks *pb
  * (+1 left, -1 right) and fraction along the bank from corner a to b. */
 static void on_bank(const ctx *c, int32_t r, int32_t e, const piece_banks *pb, const double *x,
                     double *dist, int *side, double *F) {
-  const aq_model *md = c->s->md;
-  int32_t k0 = md->river_start[r];
-  const double *a = md->point_xy + 2 * md->river_pts[k0 + e];
-  const double *b = md->point_xy + 2 * md->river_pts[k0 + e + 1];
-  double L = hypot(b[0] - a[0], b[1] - a[1]);
-  double cr = ((b[0] - a[0]) * (x[1] - a[1]) - (b[1] - a[1]) * (x[0] - a[0])) / L;
-  *dist = fabs(cr);
-  *side = cr > 0 ? 1 : -1;
+  *dist = piece_dist(c, r, e, x, side);
   int s = *side > 0;
   const double *A = pb->a[s], *B = pb->b[s];
   double bx = B[0] - A[0], by = B[1] - A[1], l2 = bx * bx + by * by;
@@ -530,7 +539,7 @@ static aq_status check_width(ctx *c, int32_t r, const int32_t *edge, const int32
         int32_t e = cand[q];
         double dist, F;
         on_bank(c, r, e, &pbs[q], x, &dist, &side, &F);
-        double tol = tol0 + fmax(straight_slack(c, r, e, h), straight_slack(c, r, e + 1, h));
+        double tol = tol0 + pbs[q].off[side > 0];
         double err = fabs(dist - h);
         if (err > tol) { why = why ? why : 1; continue; }
         double lb = hypot(pbs[q].b[side > 0][0] - pbs[q].a[side > 0][0],

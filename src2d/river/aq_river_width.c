@@ -7,7 +7,9 @@
  * the edges at J are sorted counter-clockwise; between two consecutive
  * edges lies a sector (one domain, or outside).  The sector's corner is
  * where the two edges, each offset by its h into the sector, meet (a mitre;
- * nearly straight sectors give the two offset foot points instead).  So:
+ * nearly straight sectors give the two offset foot points instead, or one
+ * point, their midpoint, when the two half widths are equal: the river
+ * oracle, aq_river_check.c, rebuilds the same corners).  So:
  *   - an ordinary centreline point gives one bank point on each side;
  *   - a junction (three or more width edges) gives one corner per domain
  *     and the corners, in counter-clockwise order, outline the junction
