@@ -23,6 +23,10 @@ foreach(src ${unit_tests})
       add_test(NAME ${name}_${shard} COMMAND ${name} ${shard} 4)
       set_tests_properties(${name}_${shard} PROPERTIES LABELS sweep)
     endforeach()
+  elseif(name STREQUAL "test_river_sweep")
+    # perturbed width-river models in quad and tri mode (about a minute)
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES LABELS sweep)
   elseif(name STREQUAL "test_quad" OR name STREQUAL "test_quad_wells")
     # the default run (test_quad: 12 polar models; test_quad_wells: seven
     # well positions, eight clusters) is quick; --sweep is the wide one
