@@ -119,7 +119,9 @@ static aq_status permute_results(aq_pipeline2d *p, const int32_t *order) {
 }
 
 /* A stage's message "domain K: ..." names a domain by its index in the
- * canonical order: name it as the file does, at its statement's line. */
+ * canonical order: name it as the file does, at its statement's line.
+ * order: the canonical order (canonical domain K is file domain
+ * order[K]); m in the file's order. */
 static void name_domain(aq_diag *d, const aq_model *m, const int32_t *order) {
   int k, n = 0;
   if (!d || sscanf(d->msg, "domain %d:%n", &k, &n) != 1 || n == 0 || k < 0 || k >= m->ndomains) return;
@@ -156,7 +158,7 @@ aq_status aq_pipeline2d_run(const aq_model *source, const aq_pipeline2d_opts *op
   aq_domain_order_invert(order, nd, back);
   s = permute_results(p, back);
   if (sm) {
-    name_domain(d, p->model, back);
+    name_domain(d, p->model, order);
     free(order); free(back);
     return sm;
   }
