@@ -394,8 +394,10 @@ static int meet(const double *a, const double *u, const double *b, const double 
  * offset foot points, which become one, their midpoint, when the half
  * widths are equal (AQ_RIVER_EQUAL_HALF_WIDTH); the piece's corner is then
  * that midpoint (up to h (1 - cos turn) / 2 off the bank line), else its
- * own foot point.  Out: x; returns 0 when the side's domain has no such
- * edge (x is then the foot point). */
+ * own foot point.  So is a mitre of two different widths at an obtuse
+ * sector lying farther than AQ_RIVER_MITRE_LIMIT times the larger half
+ * width from the point: the banks step at their feet.  Out: x; returns 0
+ * when the side's domain has no such edge (x is then the foot point). */
 static int bank_corner(const ctx *c, int32_t r, int32_t e, int end, int sd, double *x) {
   const aq_model *md = c->s->md;
   int32_t k0 = md->river_start[r], n = md->river_start[r + 1] - k0;
@@ -457,6 +459,11 @@ static int bank_corner(const ctx *c, int32_t r, int32_t e, int end, int sd, doub
     }
     return 1;
   }
+  /* two widths meeting nearly straight (an obtuse sector) whose mitre
+   * lies far out: the step at the feet (AQ_RIVER_MITRE_LIMIT) */
+  double dt = (end ? -1 : 1) * (u[0] * w2[0] + u[1] * w2[1]);
+  if (h > 0 && ho > 0 && dt < 0 && hypot(y[0] - pp[0], y[1] - pp[1]) > AQ_RIVER_MITRE_LIMIT * fmax(h, ho))
+    return 1;
   x[0] = y[0];
   x[1] = y[1];
   return 1;

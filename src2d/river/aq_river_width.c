@@ -8,8 +8,11 @@
  * edges lies a sector (one domain, or outside).  The sector's corner is
  * where the two edges, each offset by its h into the sector, meet (a mitre;
  * nearly straight sectors give the two offset foot points instead, or one
- * point, their midpoint, when the two half widths are equal: the river
- * oracle, aq_river_check.c, rebuilds the same corners).  So:
+ * point, their midpoint, when the two half widths are equal; so do two
+ * different width edges at an obtuse sector whose mitre lies beyond
+ * AQ_RIVER_MITRE_LIMIT larger half widths from the point, a step instead
+ * of a corner far along the narrower reach; the river oracle,
+ * aq_river_check.c, rebuilds the same corners).  So:
  *   - an ordinary centreline point gives one bank point on each side;
  *   - a junction (three or more width edges) gives one corner per domain
  *     and the corners, in counter-clockwise order, outline the junction
@@ -242,16 +245,24 @@ static aq_status sector_corner(wctx *c, apt *a, int32_t i) {
     double rx = hj * nj[0] - hi * ni[0], ry = hj * nj[1] - hi * ni[1];
     double sp = (rx * uj[1] - ry * uj[0]) / cr; /* along edge i */
     double tp = (rx * ui[1] - ry * ui[0]) / cr; /* along edge j */
-    if ((cr > 0 && (sp >= li || tp >= lj)) || sp >= li || tp >= lj) {
+    double far = hypot(hi * ni[0] + sp * ui[0], hi * ni[1] + sp * ui[1]);
+    if (hi > 0 && hj > 0 && dt < 0 && far > AQ_RIVER_MITRE_LIMIT * fmax(hi, hj)) {
+      /* two widths meeting nearly straight: a step at the feet, as when
+       * straight through (the mitre would run far along the narrower) */
+      X[0][0] = J[0] + hi * ni[0]; X[0][1] = J[1] + hi * ni[1];
+      X[1][0] = J[0] + hj * nj[0]; X[1][1] = J[1] + hj * nj[1];
+      nx = 2;
+    } else if ((cr > 0 && (sp >= li || tp >= lj)) || sp >= li || tp >= lj) {
       return aq_diag_set(c->d, AQ_ERR_GEOMETRY, m->path, m->river_line[owner],
                          "river '%s': width %g is too large at point %d (the bank corner lies "
                          "beyond edge %d-%d)", rname(c, owner), 2 * (hi > hj ? hi : hj),
                          (int)m->point_id[a->p], (int)m->point_id[a->p],
                          (int)m->point_id[sp >= li ? a->nbr[i] : a->nbr[j]]);
+    } else {
+      X[0][0] = J[0] + hi * ni[0] + sp * ui[0];
+      X[0][1] = J[1] + hi * ni[1] + sp * ui[1];
+      nx = 1;
     }
-    X[0][0] = J[0] + hi * ni[0] + sp * ui[0];
-    X[0][1] = J[1] + hi * ni[1] + sp * ui[1];
-    nx = 1;
   }
   for (int q = 0; q < nx; q++) {
     int32_t t = (X[q][0] == J[0] && X[q][1] == J[1]) ? a->p : add_point(c, a, X[q][0], X[q][1], owner);
