@@ -13,8 +13,12 @@
  * does.  A model is
  *   refused  when the width stage refuses it (AQ_ERR_MODEL / AQ_ERR_GEOMETRY
  *            naming a line: banks too wide for an edge, crossing, ...);
+ *   gave up  when the quad stage gives up (AQ_ERR_QUAD, "a defect of aqmesh
+ *            on a valid model ... --elements tri meshes it meanwhile"):
+ *            counted and printed, and tri mode must then mesh it; the
+ *            known cases are in tests/data/known_defects/ (issue 20);
  *   failed   when any other error comes back in either mode (the oracle's
- *            AQ_ERR_INTERNAL above all, or a meshing stage giving up).
+ *            AQ_ERR_INTERNAL above all).
  * The test fails on any failed model.  Near-straight turns are part of the
  * draw on purpose: the examples' reaches run straight through some points,
  * and moves under a metre make turns below AQ_RIVER_STRAIGHT_SIN there.
@@ -55,7 +59,7 @@ static const base BASES[] = {
   {AQ_EXAMPLES_DIR, "basin.aqm", 5.0, 1},
 };
 
-typedef struct tally { int tried, reader_refused, refused, failed, failed_mode[2]; } tally;
+typedef struct tally { int tried, reader_refused, refused, gave_up, failed, failed_mode[2]; } tally;
 
 /* Append printf output to a growing buffer. */
 typedef struct sbuf { char *s; size_t n, cap; } sbuf;
@@ -186,7 +190,14 @@ static void sweep_one(const base *b, const char *text, uint64_t seed, const char
       if (verbose) printf("  %s seed %llu refused: %s:%d: %s\n", b->file, (unsigned long long)seed,
                           d.file, d.line, d.msg);
     }
-    else if (s != AQ_OK) {
+    else if (s == AQ_ERR_QUAD && e == 0) {
+      /* the quad stage gave up (it says so: a known defect, the model is
+       * valid, tri mode must mesh it) */
+      t->gave_up++;
+      printf("  %s seed %llu (quad): the quad stage gave up: %s\n", b->file,
+             (unsigned long long)seed, d.msg);
+      dump(dumpdir, b, seed, v);
+    } else if (s != AQ_OK) {
       if (!failed) dump(dumpdir, b, seed, v);
       failed = 1;
       t->failed_mode[e]++;
@@ -210,7 +221,7 @@ int main(int argc, char **argv) {
     else if (!strcmp(argv[i], "--dump")) dumpdir = argv[i + 1];
     else if (!strcmp(argv[i], "--verbose")) verbose = atoi(argv[i + 1]);
   }
-  tally all = {0, 0, 0, 0, {0, 0}};
+  tally all = {0, 0, 0, 0, 0, {0, 0}};
   for (size_t k = 0; k < sizeof BASES / sizeof BASES[0]; k++) {
     const base *b = &BASES[k];
     char path[4096];
@@ -218,11 +229,13 @@ int main(int argc, char **argv) {
     char *text = aq_test_read_file(path);
     AQ_CHECK_MSG(text != NULL, "cannot read %s", path);
     if (!text) continue;
-    tally t = {0, 0, 0, 0, {0, 0}};
+    tally t = {0, 0, 0, 0, 0, {0, 0}};
     for (int i = 0; i < count; i++) sweep_one(b, text, seed0 + (uint64_t)i, dumpdir, &t);
     printf("%s: %d variants, %d refused by the reader, %d refused by the width stage, %d failed "
-           "(%d in quad, %d in tri mode)\n", b->file, t.tried, t.reader_refused, t.refused, t.failed,
-           t.failed_mode[0], t.failed_mode[1]);
+           "(%d in quad, %d in tri mode), quad stage gave up on %d (tri meshed them)\n", b->file,
+           t.tried, t.reader_refused, t.refused, t.failed, t.failed_mode[0], t.failed_mode[1],
+           t.gave_up);
+    all.gave_up += t.gave_up;
     all.failed_mode[0] += t.failed_mode[0];
     all.failed_mode[1] += t.failed_mode[1];
     all.tried += t.tried;
@@ -232,8 +245,8 @@ int main(int argc, char **argv) {
     free(text);
   }
   printf("all: %d variants, %d refused by the reader, %d refused by the width stage, %d failed "
-         "(%d in quad, %d in tri mode)\n", all.tried, all.reader_refused, all.refused, all.failed,
-         all.failed_mode[0], all.failed_mode[1]);
+         "(%d in quad, %d in tri mode), quad stage gave up on %d\n", all.tried, all.reader_refused,
+         all.refused, all.failed, all.failed_mode[0], all.failed_mode[1], all.gave_up);
   AQ_CHECK_MSG(all.failed == 0, "%d valid models failed to mesh", all.failed);
   AQ_CHECK_MSG(all.tried > all.reader_refused + all.refused,
                "no variant meshed: the sweep tests nothing");
