@@ -2,12 +2,14 @@
  * 20), label `sweep`.
  *
  * Perturbed copies of the width-river models (examples/three_reaches_width,
- * tests/data/good/river_interface, tests/data/models/river_width_corner):
- * each point statement is moved with probability 1/3 by a log-uniform
- * distance of 0.01 to 50 m (in a random direction), each river width is
- * redrawn with probability 1/2 uniformly in 10 to 120 m; both ranges are
- * scaled by the model's size factor (1 for the 4 km basins, 0.05 for the
- * 20 m river_interface).  Each text the reader accepts runs the library's
+ * tests/data/good/river_interface, tests/data/models/river_width_corner)
+ * and of examples/basin with a width on every reach: each point statement
+ * is moved with probability 1/3 by a log-uniform distance of 0.01 to 50 m
+ * (in a random direction), each river width is redrawn with probability
+ * 1/2 uniformly in 10 to 120 m (always, for the basin's new widths), and
+ * `option fill-rivers` is flipped half the time; both ranges are scaled
+ * by the model's size factor (1 for the 4 km basins, 5 for the 25 km
+ * basin, 0.05 for the 20 m river_interface).  Each text the reader accepts runs the library's
  * 2D pipeline and the rivers (aq_pipeline2d_run, aq_pipeline2d_rivers: the
  * river oracle against the model) in quad and in tri mode, as the program
  * does.  A model is
