@@ -343,19 +343,28 @@ static void search(sp_ctx *c, sp_move *cur, int dsum, const int32_t *need, int n
         quads[nq] = g;
         done[nq++] = 0;
       }
-      const int js[6] = {kx, kx, (kx + 3) & 3, (kx + 3) & 3, (kx + 2) & 3, (kx + 1) & 3};
-      const int is[6] = {1, 2, 1, 2, 1, 2};
+      static const int js[6] = {0, 0, 3, 3, 2, 1}, is[6] = {1, 2, 1, 2, 1, 2};
+      /* the cost changes of g's corners losing (dm) or gaining (dp) a
+       * quad, for swap_do's first test made here: most swaps fail it,
+       * and the valences stay as they are while g's swaps are tried
+       * (each is undone before the next) */
+      int dm[4], dp[4];
+      for (int l4 = 0; l4 < 4; l4++) {
+        dm[l4] = cost_dv(c, q[l4], -1);
+        dp[l4] = cost_dv(c, q[l4], 1);
+      }
+      /* worth making: a fall to at least the best's gain, or, with
+       * swaps to come, a rise small enough to go on from */
+      int rest = c->max_len - depth - 1;
       for (int t = 0; t < 6; t++) {
-        int j = js[t], i = is[t];
+        int j = (kx + js[t]) & 3, i = is[t];
         uint8_t bit = (uint8_t)(1u << (2 * j + i - 1));
         if (done[o] & bit) continue;
         done[o] |= bit;
+        int max_d = rest > 0 ? AQ_QUAD_SEQ_RISE - dsum : 1 - best->gain - dsum;
+        if (dm[j] + dm[(j + 1) & 3] + dp[(j + 1 + i) & 3] - 2 >= max_d) continue; /* (as swap_do) */
         sp_swap sw;
         int d;
-        /* worth making: a fall to at least the best's gain, or, with
-         * swaps to come, a rise small enough to go on from */
-        int rest = c->max_len - depth - 1;
-        int max_d = rest > 0 ? AQ_QUAD_SEQ_RISE - dsum : 1 - best->gain - dsum;
         if (!swap_do(c, g, j, i, max_d, &sw, &d)) continue;
         add_changed(c, &sw);
         cur->e[depth] = g;
