@@ -27,6 +27,7 @@ typedef struct sm_ctx {
   const int32_t *start, *end, *list; /* node -> (element*4 + corner), shared */
   int32_t *bn;             /* [2 nnodes] boundary neighbours on the same segment (-1) */
   uint8_t *movable;        /* 0 fixed, 1 interior, 2 on a segment */
+  double dir[8][2];        /* the pattern search's directions, 45 degrees apart */
 } sm_ctx;
 
 static double quad_sj(const aq_mesh2d *m, int32_t e) {
@@ -102,6 +103,11 @@ static aq_status sm_init(sm_ctx *c, aq_q_ctx *ctx) {
   c->bn = aq_big_alloc((size_t)(2 * nn + 2) * sizeof *c->bn);
   c->movable = aq_big_calloc((size_t)nn + 1, 1);
   if (!c->bn || !c->movable) return AQ_ERR_NOMEM;
+  /* (once per smoothing, not per optimised node: the same values) */
+  for (int d = 0; d < 8; d++) {
+    c->dir[d][0] = cos(d * AQ_QUAD_DEG(45.0));
+    c->dir[d][1] = sin(d * AQ_QUAD_DEG(45.0));
+  }
   for (int32_t v = 0; v < 2 * nn; v++) c->bn[v] = -1;
   /* boundary neighbours: edges used by one element or by two domains */
   const int32_t *nbr = t->nbr;
@@ -291,8 +297,9 @@ static double u_towards(const sm_ctx *c, int32_t v, const double t[2]) {
  * guesses (the smoothing target, the mean of its edge neighbours, the
  * mean of its quads' far corners, the centre of its ring of nodes), so
  * the search can start from an untangled place. */
-static void optimise_node(sm_ctx *c, int32_t v) {
+static int optimise_node(sm_ctx *c, int32_t v) {
   aq_mesh2d *m = c->m;
+  double x0 = m->xy[2 * v], y0 = m->xy[2 * v + 1], u0 = m->node_u[v];
   double best = local_min(c, v);
   if (c->movable[v] == 1 && best <= 0.0) {
     double cand[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};
@@ -337,13 +344,10 @@ static void optimise_node(sm_ctx *c, int32_t v) {
     len += hypot(m->xy[2 * a] - m->xy[2 * v], m->xy[2 * a + 1] - m->xy[2 * v + 1]);
     n++;
   }
-  if (!n) return;
-  double step = 0.2 * len / n, dir[8][2];
+  if (!n) return 0;
+  double step = 0.2 * len / n;
+  const double(*dir)[2] = c->dir;
   int32_t first = 0;
-  for (int d = 0; d < 8; d++) {
-    dir[d][0] = cos(d * AQ_QUAD_DEG(45.0));
-    dir[d][1] = sin(d * AQ_QUAD_DEG(45.0));
-  }
   for (int it = 0; it < 24 && step > 1e-4 * len / n; it++) {
     int improved = 0;
     for (int d = 0; d < 8; d++) {
@@ -363,6 +367,7 @@ static void optimise_node(sm_ctx *c, int32_t v) {
     }
     if (!improved) step *= 0.5;
   }
+  return m->xy[2 * v] != x0 || m->xy[2 * v + 1] != y0 || m->node_u[v] != u0;
 }
 
 /* Nodes the first pass visits with a seed: the seeds and the nodes of
@@ -416,13 +421,32 @@ static int smooth_node(sm_ctx *c, int32_t v, uint8_t *active, uint8_t *ring) {
   return 1;
 }
 
+/* The nodes of the quads around v may now have other results: still[]
+ * cleared (v moved). */
+static void unsettle(const sm_ctx *c, int32_t v, uint8_t *still) {
+  for (int32_t k = c->start[v]; k < c->end[v]; k++) {
+    const int32_t *q = c->m->conn + 4 * (c->list[k] >> 2);
+    for (int j = 0; j < 4; j++) still[q[j]] = 0;
+  }
+}
+
 /* The worst quads (the ring's only, if ring is not NULL): local
  * optimisation of their nodes, in rounds over the list of poor quads
- * found once.  AQ_ERR_NOMEM. */
+ * found once.  optimise_node depends only on v and the nodes of its
+ * quads, so a node it left where it was is not optimised again until
+ * one of those moves (still[v]: the same search would start from the
+ * same place and find nothing again; the mesh is the same bit for bit,
+ * a small saving: 15 M of 2,060 M instructions of the smoothing on the
+ * 50,000-quad basin).  AQ_ERR_NOMEM. */
 static aq_status optimise_poor(sm_ctx *c, const uint8_t *ring) {
   aq_mesh2d *m = c->m;
   int32_t nbad = 0, *bad = aq_big_alloc(sizeof(int32_t) * ((size_t)m->nelems + 1));
-  if (!bad) return AQ_ERR_NOMEM;
+  uint8_t *still = aq_big_calloc((size_t)m->nnodes + 1, 1);
+  if (!bad || !still) {
+    free(bad);
+    free(still);
+    return AQ_ERR_NOMEM;
+  }
   for (int32_t e = 0; e < m->nelems; e++) {
     const int32_t *q = m->conn + 4 * e;
     if (ring && !(ring[q[0]] | ring[q[1]] | ring[q[2]] | ring[q[3]])) continue;
@@ -434,10 +458,13 @@ static aq_status optimise_poor(sm_ctx *c, const uint8_t *ring) {
       if (quad_sj(m, e) >= AQ_SMOOTH_POOR) continue;
       for (int j = 0; j < 4; j++) {
         int32_t v = m->conn[4 * e + j];
-        if (c->movable[v]) optimise_node(c, v);
+        if (!c->movable[v] || still[v]) continue;
+        if (optimise_node(c, v)) unsettle(c, v, still);
+        else still[v] = 1;
       }
     }
   free(bad);
+  free(still);
   return AQ_OK;
 }
 
