@@ -21,6 +21,22 @@
 
 #include "aq_quad_smooth_internal.h"
 
+/* Quads around a node whose fixed parts the pattern search keeps (a node
+ * with more is evaluated the plain way). */
+#define SM_FIXED_MAXQ 16
+
+/* What the pattern search on one node v does not move, per quad of v's
+ * list (a, b, d: the corners after, opposite and before v): a and d,
+ * the edges b - a and b - d and their squared lengths.  The moving
+ * corners are then computed from these as corner_fast computes them, so
+ * the values are the same bit for bit. */
+typedef struct sm_fixed {
+  int n; /* quads kept; 0: none (the plain evaluation) */
+  double a[SM_FIXED_MAXQ][2], d[SM_FIXED_MAXQ][2];
+  double ab[SM_FIXED_MAXQ][2], db[SM_FIXED_MAXQ][2];
+  double lab[SM_FIXED_MAXQ], ldb[SM_FIXED_MAXQ];
+} sm_fixed;
+
 typedef struct sm_ctx {
   aq_mesh2d *m;
   const aq_boundary *bnd;
@@ -28,6 +44,7 @@ typedef struct sm_ctx {
   int32_t *bn;             /* [2 nnodes] boundary neighbours on the same segment (-1) */
   uint8_t *movable;        /* 0 fixed, 1 interior, 2 on a segment */
   double dir[8][2];        /* the pattern search's directions, 45 degrees apart */
+  sm_fixed fx;             /* the node the pattern search is on */
 } sm_ctx;
 
 static double quad_sj(const aq_mesh2d *m, int32_t e) {
@@ -66,9 +83,49 @@ static double local_min(const sm_ctx *c, int32_t v) {
   return q;
 }
 
+/* c->fx for node v (its quads' other corners stay where they are while
+ * the pattern search moves v). */
+static void fixed_init(sm_ctx *c, int32_t v) {
+  const double *x = c->m->xy;
+  int32_t k0 = c->start[v], nk = c->end[v] - k0;
+  sm_fixed *f = &c->fx;
+  f->n = 0;
+  if (nk > SM_FIXED_MAXQ) return;
+  for (int32_t r = 0; r < nk; r++) {
+    int32_t li = c->list[k0 + r];
+    const int32_t *e = c->m->conn + 4 * (li >> 2);
+    int i = li & 3;
+    const double *pa = x + 2 * e[(i + 1) & 3], *pb = x + 2 * e[(i + 2) & 3], *pd = x + 2 * e[(i + 3) & 3];
+    for (int l = 0; l < 2; l++) {
+      f->a[r][l] = pa[l];
+      f->d[r][l] = pd[l];
+      f->ab[r][l] = pb[l] - pa[l];
+      f->db[r][l] = pb[l] - pd[l];
+    }
+    f->lab[r] = f->ab[r][0] * f->ab[r][0] + f->ab[r][1] * f->ab[r][1];
+    f->ldb[r] = f->db[r][0] * f->db[r][0] + f->db[r][1] * f->db[r][1];
+  }
+  f->n = nk;
+}
+
+/* moving_corners of quad r of c->fx with v at p: corner_fast's three
+ * values, from the kept edges (v - a = -(a - v) exactly, so the cross
+ * products and squared lengths are corner_fast's). */
+static inline double fixed_corners(const sm_fixed *f, int r, const double *p) {
+  double ax = f->a[r][0] - p[0], ay = f->a[r][1] - p[1];
+  double dx = f->d[r][0] - p[0], dy = f->d[r][1] - p[1];
+  double sa = ax * ax + ay * ay, sd = dx * dx + dy * dy;
+  double l0 = sa * sd, l1 = f->lab[r] * sa, l3 = sd * f->ldb[r];
+  double s = l0 > 0.0 ? (ax * dy - ay * dx) / sqrt(l0) : -1.0;
+  double s1 = l1 > 0.0 ? (f->ab[r][1] * ax - f->ab[r][0] * ay) / sqrt(l1) : -1.0;
+  double s3 = l3 > 0.0 ? (dy * f->db[r][0] - dx * f->db[r][1]) / sqrt(l3) : -1.0;
+  if (s1 < s) s = s1;
+  return s3 < s ? s3 : s;
+}
+
 /* local_min, but it may stop as soon as it finds a corner at or below
  * thr (the value returned is then one at or below thr, not the
- * minimum).  The search starts at the quad *first of v's list (the one
+ * minimum), from c->fx when that holds v's quads.  The search starts at the quad *first of v's list (the one
  * that was worst last time, which is likely worst again) and leaves the
  * worst one found there. */
 static double local_min_above(const sm_ctx *c, int32_t v, double thr, int32_t *first) {
@@ -76,7 +133,8 @@ static double local_min_above(const sm_ctx *c, int32_t v, double thr, int32_t *f
   double q = 1.0;
   for (int32_t r = 0; r < nk; r++) {
     int32_t k = k0 + (*first + r) % nk;
-    double s = moving_corners(c, c->list[k]);
+    double s = c->fx.n ? fixed_corners(&c->fx, (int)(k - k0), c->m->xy + 2 * v)
+                       : moving_corners(c, c->list[k]);
     if (s < q) {
       q = s;
       if (q <= thr) {
@@ -347,6 +405,7 @@ static int optimise_node(sm_ctx *c, int32_t v) {
   if (!n) return 0;
   double step = 0.2 * len / n;
   const double(*dir)[2] = c->dir;
+  fixed_init(c, v);
   int32_t first = 0;
   for (int it = 0; it < 24 && step > 1e-4 * len / n; it++) {
     int improved = 0;
@@ -367,6 +426,7 @@ static int optimise_node(sm_ctx *c, int32_t v) {
     }
     if (!improved) step *= 0.5;
   }
+  c->fx.n = 0;
   return m->xy[2 * v] != x0 || m->xy[2 * v + 1] != y0 || m->node_u[v] != u0;
 }
 
