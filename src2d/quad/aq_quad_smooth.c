@@ -110,14 +110,19 @@ static void fixed_init(sm_ctx *c, int32_t v) {
 
 /* moving_corners of quad r of c->fx with v at p: corner_fast's three
  * values, from the kept edges (v - a = -(a - v) exactly, so the cross
- * products and squared lengths are corner_fast's). */
-static inline double fixed_corners(const sm_fixed *f, int r, const double *p) {
+ * products and squared lengths are corner_fast's); it may stop at the
+ * first corner at or below thr (then returned). */
+static inline double fixed_corners(const sm_fixed *f, int r, const double *p, double thr) {
   double ax = f->a[r][0] - p[0], ay = f->a[r][1] - p[1];
   double dx = f->d[r][0] - p[0], dy = f->d[r][1] - p[1];
   double sa = ax * ax + ay * ay, sd = dx * dx + dy * dy;
-  double l0 = sa * sd, l1 = f->lab[r] * sa, l3 = sd * f->ldb[r];
+  double l0 = sa * sd;
   double s = l0 > 0.0 ? (ax * dy - ay * dx) / sqrt(l0) : -1.0;
+  if (s <= thr) return s;
+  double l1 = f->lab[r] * sa;
   double s1 = l1 > 0.0 ? (f->ab[r][1] * ax - f->ab[r][0] * ay) / sqrt(l1) : -1.0;
+  if (s1 <= thr) return s1;
+  double l3 = sd * f->ldb[r];
   double s3 = l3 > 0.0 ? (dy * f->db[r][0] - dx * f->db[r][1]) / sqrt(l3) : -1.0;
   if (s1 < s) s = s1;
   return s3 < s ? s3 : s;
@@ -125,24 +130,27 @@ static inline double fixed_corners(const sm_fixed *f, int r, const double *p) {
 
 /* local_min, but it may stop as soon as it finds a corner at or below
  * thr (the value returned is then one at or below thr, not the
- * minimum), from c->fx when that holds v's quads.  The search starts at the quad *first of v's list (the one
- * that was worst last time, which is likely worst again) and leaves the
- * worst one found there. */
+ * minimum), from c->fx when that holds v's quads.  The search starts at
+ * the quad *first of v's list and leaves there the one it stopped at or,
+ * if it did not stop, the worst one: likely the one to fail the next
+ * step (the order changes only the cost, not the result). */
 static double local_min_above(const sm_ctx *c, int32_t v, double thr, int32_t *first) {
-  int32_t k0 = c->start[v], nk = c->end[v] - k0;
+  int32_t k0 = c->start[v], nk = c->end[v] - k0, worst = *first;
   double q = 1.0;
   for (int32_t r = 0; r < nk; r++) {
     int32_t k = k0 + (*first + r) % nk;
-    double s = c->fx.n ? fixed_corners(&c->fx, (int)(k - k0), c->m->xy + 2 * v)
+    double s = c->fx.n ? fixed_corners(&c->fx, (int)(k - k0), c->m->xy + 2 * v, thr)
                        : moving_corners(c, c->list[k]);
     if (s < q) {
       q = s;
+      worst = k - k0;
       if (q <= thr) {
-        *first = k - k0;
+        *first = worst;
         return q;
       }
     }
   }
+  *first = worst;
   return q;
 }
 
