@@ -130,17 +130,18 @@ static inline double fixed_corners(const sm_fixed *f, int r, const double *p, do
 
 /* local_min, but it may stop as soon as it finds a corner at or below
  * thr (the value returned is then one at or below thr, not the
- * minimum), from c->fx when that holds v's quads.  The search starts at
+ * minimum), from c->fx with v at p when c->fx holds v's quads (else
+ * with v where it is).  The search starts at
  * the quad *first of v's list and leaves there the one it stopped at or,
  * if it did not stop, the worst one: likely the one to fail the next
  * step (the order changes only the cost, not the result). */
-static double local_min_above(const sm_ctx *c, int32_t v, double thr, int32_t *first) {
+static double local_min_above(const sm_ctx *c, int32_t v, const double *p, double thr,
+                              int32_t *first) {
   int32_t k0 = c->start[v], nk = c->end[v] - k0, worst = *first;
   double q = 1.0;
   for (int32_t r = 0; r < nk; r++) {
     int32_t k = k0 + (*first + r) % nk;
-    double s = c->fx.n ? fixed_corners(&c->fx, (int)(k - k0), c->m->xy + 2 * v, thr)
-                       : moving_corners(c, c->list[k]);
+    double s = c->fx.n ? fixed_corners(&c->fx, (int)(k - k0), p, thr) : moving_corners(c, c->list[k]);
     if (s < q) {
       q = s;
       worst = k - k0;
@@ -313,10 +314,17 @@ static int try_move(sm_ctx *c, int32_t v, const double xy[2], double u, double *
 static int try_better(sm_ctx *c, int32_t v, const double xy[2], double u, double best, double *q,
                       int32_t *first) {
   aq_mesh2d *m = c->m;
-  double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u[v], nx, ny;
-  place(c, v, xy, u, &nx, &ny);
-  double nq = local_min_above(c, v, best + 1e-9, first);
+  double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u[v], nx = xy[0], ny = xy[1];
+  /* an interior node with its quads kept is judged at xy before it is
+   * put there (place would only copy xy); a segment node is placed */
+  int at_xy = c->fx.n && c->movable[v] == 1;
+  if (!at_xy) place(c, v, xy, u, &nx, &ny);
+  double nq = local_min_above(c, v, at_xy ? xy : m->xy + 2 * v, best + 1e-9, first);
   int keep = nq > best + 1e-9;
+  if (keep && at_xy) {
+    m->xy[2 * v] = nx;
+    m->xy[2 * v + 1] = ny;
+  }
   if (keep) {
     double lmin = shortest_edge(c, v), lfloor = AQ_SMOOTH_EDGE_FLOOR * m->spacing[v];
     if (lmin < lfloor) {
