@@ -59,14 +59,22 @@ static inline double corner_fast(const double *a, const double *b, const double 
 }
 
 /* Worst of the three corners of a quad that move with its corner node:
- * corner entry li (4 * element + corner) of the node's list. */
+ * corner entry li (4 * element + corner) of the node's list.  The four
+ * edges are computed once (corner_fast's operations, so the values are
+ * its values bit for bit: v - a = -(a - v) exactly). */
 static inline double moving_corners(const sm_ctx *c, int32_t li) {
   const double *x = c->m->xy;
   const int32_t *e = c->m->conn + 4 * (li >> 2);
   int i = li & 3;
-  const double *p0 = x + 2 * e[i], *p1 = x + 2 * e[(i + 1) & 3];
-  const double *p2 = x + 2 * e[(i + 2) & 3], *p3 = x + 2 * e[(i + 3) & 3];
-  double s = corner_fast(p3, p0, p1), s1 = corner_fast(p0, p1, p2), s3 = corner_fast(p2, p3, p0);
+  const double *p = x + 2 * e[i], *pa = x + 2 * e[(i + 1) & 3];
+  const double *pb = x + 2 * e[(i + 2) & 3], *pd = x + 2 * e[(i + 3) & 3];
+  double ax = pa[0] - p[0], ay = pa[1] - p[1], dx = pd[0] - p[0], dy = pd[1] - p[1];
+  double abx = pb[0] - pa[0], aby = pb[1] - pa[1], dbx = pb[0] - pd[0], dby = pb[1] - pd[1];
+  double sa = ax * ax + ay * ay, sd = dx * dx + dy * dy;
+  double l0 = sa * sd, l1 = (abx * abx + aby * aby) * sa, l3 = sd * (dbx * dbx + dby * dby);
+  double s = l0 > 0.0 ? (ax * dy - ay * dx) / sqrt(l0) : -1.0;
+  double s1 = l1 > 0.0 ? (aby * ax - abx * ay) / sqrt(l1) : -1.0;
+  double s3 = l3 > 0.0 ? (dy * dbx - dx * dby) / sqrt(l3) : -1.0;
   if (s1 < s) s = s1;
   return s3 < s ? s3 : s;
 }
