@@ -36,6 +36,8 @@ typedef struct sp_ctx {
   const aq_q_bnd_index *bix;
   const aq_q_topo *t;
   int32_t *val;     /* [nn] quads at the node, kept up to date */
+  int8_t *dcost;    /* [2 nn] cost change of the node losing (2v) or gaining (2v + 1)
+                     * a quad, kept with val (the searches ask it millions of times) */
   int8_t *ideal;    /* [nn] */
   uint8_t *touched; /* [ne] changed, or next to a change, in this pass */
   uint8_t *again;   /* [nn] nodes of those quads: visited in the next pass */
@@ -93,9 +95,29 @@ typedef struct sp_swap {
   int32_t e, f, save[8], lose[2], gain[2];
 } sp_swap;
 
-/* cost change of node v gaining dv quads */
+/* cost change of node v gaining dv (-1 or 1) quads */
 static inline int cost_dv(const sp_ctx *c, int32_t v, int dv) {
-  return aq_q_valence_cost(c->m, v, c->val[v] + dv, c->ideal[v]) - cost(c, v);
+  return c->dcost[2 * v + (dv > 0)];
+}
+
+/* c->dcost of v from its valence now */
+static inline void set_dcost(sp_ctx *c, int32_t v) {
+  int now = cost(c, v);
+  c->dcost[2 * v] = (int8_t)(aq_q_valence_cost(c->m, v, c->val[v] - 1, c->ideal[v]) - now);
+  c->dcost[2 * v + 1] = (int8_t)(aq_q_valence_cost(c->m, v, c->val[v] + 1, c->ideal[v]) - now);
+}
+
+/* val of u and w one less, of p and r one more (dv = 1; dv = -1 the
+ * other way), and their dcost */
+static void val_change(sp_ctx *c, int32_t u, int32_t w, int32_t p, int32_t r, int dv) {
+  c->val[u] -= dv;
+  c->val[w] -= dv;
+  c->val[p] += dv;
+  c->val[r] += dv;
+  set_dcost(c, u);
+  set_dcost(c, w);
+  set_dcost(c, p);
+  set_dcost(c, r);
 }
 
 /* 1 if quad g is one the tentative swaps changed */
@@ -157,10 +179,7 @@ static int swap_do(sp_ctx *c, int32_t e, int j, int i, int max_d, sp_swap *s, in
   s->gain[0] = p;
   s->gain[1] = r;
   aq_q_hexagon_split(h, i, qe, qf);
-  c->val[u]--;
-  c->val[w]--;
-  c->val[p]++;
-  c->val[r]++;
+  val_change(c, u, w, p, r, 1);
   *dc = cost(c, u) + cost(c, w) + cost(c, p) + cost(c, r) - before;
   return 1;
 }
@@ -168,10 +187,7 @@ static int swap_do(sp_ctx *c, int32_t e, int j, int i, int max_d, sp_swap *s, in
 static void swap_undo(sp_ctx *c, const sp_swap *s) {
   memcpy(c->m->conn + 4 * s->e, s->save, 4 * sizeof(int32_t));
   memcpy(c->m->conn + 4 * s->f, s->save + 4, 4 * sizeof(int32_t));
-  c->val[s->lose[0]]++;
-  c->val[s->lose[1]]++;
-  c->val[s->gain[0]]--;
-  c->val[s->gain[1]]--;
+  val_change(c, s->lose[0], s->lose[1], s->gain[0], s->gain[1], -1);
 }
 
 /* The changed quads c->ch judged with the interior nodes of their
@@ -425,6 +441,7 @@ aq_status aq_quad_swap_sequences(aq_q_ctx *ctx, int max_len, uint8_t **near, int
   c.max_len = max_len < 1 ? 1 : max_len > AQ_QUAD_SEQ_MAX ? AQ_QUAD_SEQ_MAX : max_len;
   aq_status s = AQ_OK;
   c.val = aq_big_alloc(sizeof(int32_t) * ((size_t)nn + 1));
+  c.dcost = aq_big_alloc(2 * (size_t)nn + 2);
   c.ideal = aq_big_alloc((size_t)nn + 1);
   c.touched = aq_big_alloc((size_t)ne + 1);
   c.again = aq_big_calloc((size_t)nn + 1, 1);
@@ -433,9 +450,10 @@ aq_status aq_quad_swap_sequences(aq_q_ctx *ctx, int max_len, uint8_t **near, int
   int32_t *old = aq_big_alloc(sizeof(int32_t) * (4 * (size_t)ne + 1));
   uint8_t *visit = aq_big_alloc((size_t)nn + 1);
   uint8_t *nf = *near;
-  if (s == AQ_OK && (!c.val || !c.ideal || !c.touched || !c.again || !c.changed || !old || !visit)) s = AQ_ERR_NOMEM;
+  if (s == AQ_OK && (!c.val || !c.dcost || !c.ideal || !c.touched || !c.again || !c.changed || !old || !visit)) s = AQ_ERR_NOMEM;
   int any = 0; /* an irregular interior node */
   if (s == AQ_OK) s = aq_q_valences(m, c.val, c.ideal);
+  for (int32_t v = 0; s == AQ_OK && v < nn; v++) set_dcost(&c, v);
   if (s == AQ_OK) {
     for (int32_t v = 0; v < nn && !any; v++) any = m->node_kind[v] == AQ_NODE_INTERIOR && c.val[v] != 4;
     if (any && !nf && !(nf = aq_big_calloc((size_t)nn + 1, 1))) s = AQ_ERR_NOMEM;
@@ -465,6 +483,7 @@ aq_status aq_quad_swap_sequences(aq_q_ctx *ctx, int max_len, uint8_t **near, int
   }
   *near = nf;
   free(c.val);
+  free(c.dcost);
   free(c.ideal);
   free(c.touched);
   free(c.again);
