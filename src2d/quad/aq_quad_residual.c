@@ -317,8 +317,11 @@ static int32_t alt_bfs(aq_qt *c, int32_t r, int goal, double qmin, int32_t *endn
         }
       }
     }
+    /* the neighbour order: from (rot + x % 3 if rot > 0) % 3 on, the
+     * remainders taken once per position, not once per neighbour */
+    int j0 = (rot % 3 + (rot > 0 ? (int)(x % 3) : 0)) % 3;
     for (int jj = 0; jj < 3; jj++) {
-      int j = (jj + rot + (int)(x % 3) * (rot > 0)) % 3;
+      int j = j0 + jj < 3 ? j0 + jj : j0 + jj - 3;
       if (!c->open[3 * x + j]) continue;
       int32_t n = c->nbr[3 * x + j];
       if (c->stamp[n] == c->cur) continue;
