@@ -62,7 +62,7 @@ static inline double corner_fast(const double *a, const double *b, const double 
  * corner entry li (4 * element + corner) of the node's list.  The four
  * edges are computed once (corner_fast's operations, so the values are
  * its values bit for bit: v - a = -(a - v) exactly). */
-static inline double moving_corners(const sm_ctx *c, int32_t li) {
+static inline double moving_corners_sa(const sm_ctx *c, int32_t li, double *sa_out) {
   const double *x = c->m->xy;
   const int32_t *e = c->m->conn + 4 * (li >> 2);
   int i = li & 3;
@@ -75,8 +75,14 @@ static inline double moving_corners(const sm_ctx *c, int32_t li) {
   double s = l0 > 0.0 ? (ax * dy - ay * dx) / sqrt(l0) : -1.0;
   double s1 = l1 > 0.0 ? (aby * ax - abx * ay) / sqrt(l1) : -1.0;
   double s3 = l3 > 0.0 ? (dy * dbx - dx * dby) / sqrt(l3) : -1.0;
+  *sa_out = sa;
   if (s1 < s) s = s1;
   return s3 < s ? s3 : s;
+}
+
+static inline double moving_corners(const sm_ctx *c, int32_t li) {
+  double sa;
+  return moving_corners_sa(c, li, &sa);
 }
 
 /* Worst scaled Jacobian over the corners that move with v: in each quad
@@ -88,6 +94,20 @@ static double local_min(const sm_ctx *c, int32_t v) {
     double s = moving_corners(c, c->list[k]);
     if (s < q) q = s;
   }
+  return q;
+}
+
+/* local_min, and *lmin = shortest_edge(c, v) from the same pass (the
+ * squared length of the edge to the next corner is the one
+ * moving_corners takes, bit for bit). */
+static double local_min_edge(const sm_ctx *c, int32_t v, double *lmin) {
+  double q = 1.0, best = INFINITY;
+  for (int32_t k = c->start[v]; k < c->end[v]; k++) {
+    double sa, s = moving_corners_sa(c, c->list[k], &sa);
+    if (s < q) q = s;
+    if (sa < best) best = sa;
+  }
+  *lmin = sqrt(best);
   return q;
 }
 
@@ -296,16 +316,16 @@ static int try_move(sm_ctx *c, int32_t v, const double xy[2], double u, double *
   aq_mesh2d *m = c->m;
   double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u[v], nx, ny;
   place(c, v, xy, u, &nx, &ny);
-  double q = local_min(c, v);
-  double lmin = shortest_edge(c, v), lfloor = AQ_SMOOTH_EDGE_FLOOR * m->spacing[v];
+  double lmin, q = local_min_edge(c, v, &lmin), lfloor = AQ_SMOOTH_EDGE_FLOOR * m->spacing[v];
   /* the common case: good enough whatever the old place was like */
   if (q >= floor_q && q > 0.0 && lmin >= lfloor) return 1;
   /* otherwise compare with the old place */
   m->xy[2 * v] = ox;
   m->xy[2 * v + 1] = oy;
   m->node_u[v] = ou;
-  if (isnan(*old_q)) *old_q = local_min(c, v);
-  double lmin0 = shortest_edge(c, v);
+  double lmin0;
+  if (isnan(*old_q)) *old_q = local_min_edge(c, v, &lmin0);
+  else lmin0 = shortest_edge(c, v);
   double need = *old_q < floor_q ? *old_q : floor_q;
   int collapse = lmin < lfloor && lmin < lmin0;
   if (collapse || q < need - 1e-12 || !(q > 0.0 || q > *old_q + 1e-12)) return 0;
