@@ -21,12 +21,30 @@
 
 #include "aq_quad_smooth_internal.h"
 
+/* Quads around a node whose fixed parts the pattern search keeps (a node
+ * with more is evaluated the plain way). */
+#define SM_FIXED_MAXQ 16
+
+/* What the pattern search on one node v does not move, per quad of v's
+ * list (a, b, d: the corners after, opposite and before v): a and d,
+ * the edges b - a and b - d and their squared lengths.  The moving
+ * corners are then computed from these as corner_fast computes them, so
+ * the values are the same bit for bit. */
+typedef struct sm_fixed {
+  int n; /* quads kept; 0: none (the plain evaluation) */
+  double a[SM_FIXED_MAXQ][2], d[SM_FIXED_MAXQ][2];
+  double ab[SM_FIXED_MAXQ][2], db[SM_FIXED_MAXQ][2];
+  double lab[SM_FIXED_MAXQ], ldb[SM_FIXED_MAXQ];
+} sm_fixed;
+
 typedef struct sm_ctx {
   aq_mesh2d *m;
   const aq_boundary *bnd;
   const int32_t *start, *end, *list; /* node -> (element*4 + corner), shared */
   int32_t *bn;             /* [2 nnodes] boundary neighbours on the same segment (-1) */
   uint8_t *movable;        /* 0 fixed, 1 interior, 2 on a segment */
+  double dir[8][2];        /* the pattern search's directions, 45 degrees apart */
+  sm_fixed fx;             /* the node the pattern search is on */
 } sm_ctx;
 
 static double quad_sj(const aq_mesh2d *m, int32_t e) {
@@ -41,16 +59,30 @@ static inline double corner_fast(const double *a, const double *b, const double 
 }
 
 /* Worst of the three corners of a quad that move with its corner node:
- * corner entry li (4 * element + corner) of the node's list. */
-static inline double moving_corners(const sm_ctx *c, int32_t li) {
+ * corner entry li (4 * element + corner) of the node's list.  The four
+ * edges are computed once (corner_fast's operations, so the values are
+ * its values bit for bit: v - a = -(a - v) exactly). */
+static inline double moving_corners_sa(const sm_ctx *c, int32_t li, double *sa_out) {
   const double *x = c->m->xy;
   const int32_t *e = c->m->conn + 4 * (li >> 2);
   int i = li & 3;
-  const double *p0 = x + 2 * e[i], *p1 = x + 2 * e[(i + 1) & 3];
-  const double *p2 = x + 2 * e[(i + 2) & 3], *p3 = x + 2 * e[(i + 3) & 3];
-  double s = corner_fast(p3, p0, p1), s1 = corner_fast(p0, p1, p2), s3 = corner_fast(p2, p3, p0);
+  const double *p = x + 2 * e[i], *pa = x + 2 * e[(i + 1) & 3];
+  const double *pb = x + 2 * e[(i + 2) & 3], *pd = x + 2 * e[(i + 3) & 3];
+  double ax = pa[0] - p[0], ay = pa[1] - p[1], dx = pd[0] - p[0], dy = pd[1] - p[1];
+  double abx = pb[0] - pa[0], aby = pb[1] - pa[1], dbx = pb[0] - pd[0], dby = pb[1] - pd[1];
+  double sa = ax * ax + ay * ay, sd = dx * dx + dy * dy;
+  double l0 = sa * sd, l1 = (abx * abx + aby * aby) * sa, l3 = sd * (dbx * dbx + dby * dby);
+  double s = l0 > 0.0 ? (ax * dy - ay * dx) / sqrt(l0) : -1.0;
+  double s1 = l1 > 0.0 ? (aby * ax - abx * ay) / sqrt(l1) : -1.0;
+  double s3 = l3 > 0.0 ? (dy * dbx - dx * dby) / sqrt(l3) : -1.0;
+  *sa_out = sa;
   if (s1 < s) s = s1;
   return s3 < s ? s3 : s;
+}
+
+static inline double moving_corners(const sm_ctx *c, int32_t li) {
+  double sa;
+  return moving_corners_sa(c, li, &sa);
 }
 
 /* Worst scaled Jacobian over the corners that move with v: in each quad
@@ -65,25 +97,89 @@ static double local_min(const sm_ctx *c, int32_t v) {
   return q;
 }
 
+/* local_min, and *lmin = shortest_edge(c, v) from the same pass (the
+ * squared length of the edge to the next corner is the one
+ * moving_corners takes, bit for bit). */
+static double local_min_edge(const sm_ctx *c, int32_t v, double *lmin) {
+  double q = 1.0, best = INFINITY;
+  for (int32_t k = c->start[v]; k < c->end[v]; k++) {
+    double sa, s = moving_corners_sa(c, c->list[k], &sa);
+    if (s < q) q = s;
+    if (sa < best) best = sa;
+  }
+  *lmin = sqrt(best);
+  return q;
+}
+
+/* c->fx for node v (its quads' other corners stay where they are while
+ * the pattern search moves v). */
+static void fixed_init(sm_ctx *c, int32_t v) {
+  const double *x = c->m->xy;
+  int32_t k0 = c->start[v], nk = c->end[v] - k0;
+  sm_fixed *f = &c->fx;
+  f->n = 0;
+  if (nk > SM_FIXED_MAXQ) return;
+  for (int32_t r = 0; r < nk; r++) {
+    int32_t li = c->list[k0 + r];
+    const int32_t *e = c->m->conn + 4 * (li >> 2);
+    int i = li & 3;
+    const double *pa = x + 2 * e[(i + 1) & 3], *pb = x + 2 * e[(i + 2) & 3], *pd = x + 2 * e[(i + 3) & 3];
+    for (int l = 0; l < 2; l++) {
+      f->a[r][l] = pa[l];
+      f->d[r][l] = pd[l];
+      f->ab[r][l] = pb[l] - pa[l];
+      f->db[r][l] = pb[l] - pd[l];
+    }
+    f->lab[r] = f->ab[r][0] * f->ab[r][0] + f->ab[r][1] * f->ab[r][1];
+    f->ldb[r] = f->db[r][0] * f->db[r][0] + f->db[r][1] * f->db[r][1];
+  }
+  f->n = nk;
+}
+
+/* moving_corners of quad r of c->fx with v at p: corner_fast's three
+ * values, from the kept edges (v - a = -(a - v) exactly, so the cross
+ * products and squared lengths are corner_fast's); it may stop at the
+ * first corner at or below thr (then returned). */
+static inline double fixed_corners(const sm_fixed *f, int r, const double *p, double thr) {
+  double ax = f->a[r][0] - p[0], ay = f->a[r][1] - p[1];
+  double dx = f->d[r][0] - p[0], dy = f->d[r][1] - p[1];
+  double sa = ax * ax + ay * ay, sd = dx * dx + dy * dy;
+  double l0 = sa * sd;
+  double s = l0 > 0.0 ? (ax * dy - ay * dx) / sqrt(l0) : -1.0;
+  if (s <= thr) return s;
+  double l1 = f->lab[r] * sa;
+  double s1 = l1 > 0.0 ? (f->ab[r][1] * ax - f->ab[r][0] * ay) / sqrt(l1) : -1.0;
+  if (s1 <= thr) return s1;
+  double l3 = sd * f->ldb[r];
+  double s3 = l3 > 0.0 ? (dy * f->db[r][0] - dx * f->db[r][1]) / sqrt(l3) : -1.0;
+  if (s1 < s) s = s1;
+  return s3 < s ? s3 : s;
+}
+
 /* local_min, but it may stop as soon as it finds a corner at or below
  * thr (the value returned is then one at or below thr, not the
- * minimum).  The search starts at the quad *first of v's list (the one
- * that was worst last time, which is likely worst again) and leaves the
- * worst one found there. */
-static double local_min_above(const sm_ctx *c, int32_t v, double thr, int32_t *first) {
-  int32_t k0 = c->start[v], nk = c->end[v] - k0;
+ * minimum), from c->fx with v at p when c->fx holds v's quads (else
+ * with v where it is).  The search starts at
+ * the quad *first of v's list and leaves there the one it stopped at or,
+ * if it did not stop, the worst one: likely the one to fail the next
+ * step (the order changes only the cost, not the result). */
+static double local_min_above(const sm_ctx *c, int32_t v, const double *p, double thr,
+                              int32_t *first) {
+  int32_t k0 = c->start[v], nk = c->end[v] - k0, worst = *first;
   double q = 1.0;
   for (int32_t r = 0; r < nk; r++) {
     int32_t k = k0 + (*first + r) % nk;
-    double s = moving_corners(c, c->list[k]);
+    double s = c->fx.n ? fixed_corners(&c->fx, (int)(k - k0), p, thr) : moving_corners(c, c->list[k]);
     if (s < q) {
       q = s;
+      worst = k - k0;
       if (q <= thr) {
-        *first = k - k0;
+        *first = worst;
         return q;
       }
     }
   }
+  *first = worst;
   return q;
 }
 
@@ -102,6 +198,11 @@ static aq_status sm_init(sm_ctx *c, aq_q_ctx *ctx) {
   c->bn = aq_big_alloc((size_t)(2 * nn + 2) * sizeof *c->bn);
   c->movable = aq_big_calloc((size_t)nn + 1, 1);
   if (!c->bn || !c->movable) return AQ_ERR_NOMEM;
+  /* (once per smoothing, not per optimised node: the same values) */
+  for (int d = 0; d < 8; d++) {
+    c->dir[d][0] = cos(d * AQ_QUAD_DEG(45.0));
+    c->dir[d][1] = sin(d * AQ_QUAD_DEG(45.0));
+  }
   for (int32_t v = 0; v < 2 * nn; v++) c->bn[v] = -1;
   /* boundary neighbours: edges used by one element or by two domains */
   const int32_t *nbr = t->nbr;
@@ -215,16 +316,16 @@ static int try_move(sm_ctx *c, int32_t v, const double xy[2], double u, double *
   aq_mesh2d *m = c->m;
   double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u[v], nx, ny;
   place(c, v, xy, u, &nx, &ny);
-  double q = local_min(c, v);
-  double lmin = shortest_edge(c, v), lfloor = AQ_SMOOTH_EDGE_FLOOR * m->spacing[v];
+  double lmin, q = local_min_edge(c, v, &lmin), lfloor = AQ_SMOOTH_EDGE_FLOOR * m->spacing[v];
   /* the common case: good enough whatever the old place was like */
   if (q >= floor_q && q > 0.0 && lmin >= lfloor) return 1;
   /* otherwise compare with the old place */
   m->xy[2 * v] = ox;
   m->xy[2 * v + 1] = oy;
   m->node_u[v] = ou;
-  if (isnan(*old_q)) *old_q = local_min(c, v);
-  double lmin0 = shortest_edge(c, v);
+  double lmin0;
+  if (isnan(*old_q)) *old_q = local_min_edge(c, v, &lmin0);
+  else lmin0 = shortest_edge(c, v);
   double need = *old_q < floor_q ? *old_q : floor_q;
   int collapse = lmin < lfloor && lmin < lmin0;
   if (collapse || q < need - 1e-12 || !(q > 0.0 || q > *old_q + 1e-12)) return 0;
@@ -241,10 +342,17 @@ static int try_move(sm_ctx *c, int32_t v, const double xy[2], double u, double *
 static int try_better(sm_ctx *c, int32_t v, const double xy[2], double u, double best, double *q,
                       int32_t *first) {
   aq_mesh2d *m = c->m;
-  double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u[v], nx, ny;
-  place(c, v, xy, u, &nx, &ny);
-  double nq = local_min_above(c, v, best + 1e-9, first);
+  double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u[v], nx = xy[0], ny = xy[1];
+  /* an interior node with its quads kept is judged at xy before it is
+   * put there (place would only copy xy); a segment node is placed */
+  int at_xy = c->fx.n && c->movable[v] == 1;
+  if (!at_xy) place(c, v, xy, u, &nx, &ny);
+  double nq = local_min_above(c, v, at_xy ? xy : m->xy + 2 * v, best + 1e-9, first);
   int keep = nq > best + 1e-9;
+  if (keep && at_xy) {
+    m->xy[2 * v] = nx;
+    m->xy[2 * v + 1] = ny;
+  }
   if (keep) {
     double lmin = shortest_edge(c, v), lfloor = AQ_SMOOTH_EDGE_FLOOR * m->spacing[v];
     if (lmin < lfloor) {
@@ -291,8 +399,9 @@ static double u_towards(const sm_ctx *c, int32_t v, const double t[2]) {
  * guesses (the smoothing target, the mean of its edge neighbours, the
  * mean of its quads' far corners, the centre of its ring of nodes), so
  * the search can start from an untangled place. */
-static void optimise_node(sm_ctx *c, int32_t v) {
+static int optimise_node(sm_ctx *c, int32_t v) {
   aq_mesh2d *m = c->m;
+  double x0 = m->xy[2 * v], y0 = m->xy[2 * v + 1], u0 = m->node_u[v];
   double best = local_min(c, v);
   if (c->movable[v] == 1 && best <= 0.0) {
     double cand[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};
@@ -337,13 +446,11 @@ static void optimise_node(sm_ctx *c, int32_t v) {
     len += hypot(m->xy[2 * a] - m->xy[2 * v], m->xy[2 * a + 1] - m->xy[2 * v + 1]);
     n++;
   }
-  if (!n) return;
-  double step = 0.2 * len / n, dir[8][2];
+  if (!n) return 0;
+  double step = 0.2 * len / n;
+  const double(*dir)[2] = c->dir;
+  fixed_init(c, v);
   int32_t first = 0;
-  for (int d = 0; d < 8; d++) {
-    dir[d][0] = cos(d * AQ_QUAD_DEG(45.0));
-    dir[d][1] = sin(d * AQ_QUAD_DEG(45.0));
-  }
   for (int it = 0; it < 24 && step > 1e-4 * len / n; it++) {
     int improved = 0;
     for (int d = 0; d < 8; d++) {
@@ -363,6 +470,8 @@ static void optimise_node(sm_ctx *c, int32_t v) {
     }
     if (!improved) step *= 0.5;
   }
+  c->fx.n = 0;
+  return m->xy[2 * v] != x0 || m->xy[2 * v + 1] != y0 || m->node_u[v] != u0;
 }
 
 /* Nodes the first pass visits with a seed: the seeds and the nodes of
@@ -416,13 +525,32 @@ static int smooth_node(sm_ctx *c, int32_t v, uint8_t *active, uint8_t *ring) {
   return 1;
 }
 
+/* The nodes of the quads around v may now have other results: still[]
+ * cleared (v moved). */
+static void unsettle(const sm_ctx *c, int32_t v, uint8_t *still) {
+  for (int32_t k = c->start[v]; k < c->end[v]; k++) {
+    const int32_t *q = c->m->conn + 4 * (c->list[k] >> 2);
+    for (int j = 0; j < 4; j++) still[q[j]] = 0;
+  }
+}
+
 /* The worst quads (the ring's only, if ring is not NULL): local
  * optimisation of their nodes, in rounds over the list of poor quads
- * found once.  AQ_ERR_NOMEM. */
+ * found once.  optimise_node depends only on v and the nodes of its
+ * quads, so a node it left where it was is not optimised again until
+ * one of those moves (still[v]: the same search would start from the
+ * same place and find nothing again; the mesh is the same bit for bit,
+ * a small saving: 15 M of 2,060 M instructions of the smoothing on the
+ * 50,000-quad basin).  AQ_ERR_NOMEM. */
 static aq_status optimise_poor(sm_ctx *c, const uint8_t *ring) {
   aq_mesh2d *m = c->m;
   int32_t nbad = 0, *bad = aq_big_alloc(sizeof(int32_t) * ((size_t)m->nelems + 1));
-  if (!bad) return AQ_ERR_NOMEM;
+  uint8_t *still = aq_big_calloc((size_t)m->nnodes + 1, 1);
+  if (!bad || !still) {
+    free(bad);
+    free(still);
+    return AQ_ERR_NOMEM;
+  }
   for (int32_t e = 0; e < m->nelems; e++) {
     const int32_t *q = m->conn + 4 * e;
     if (ring && !(ring[q[0]] | ring[q[1]] | ring[q[2]] | ring[q[3]])) continue;
@@ -434,10 +562,13 @@ static aq_status optimise_poor(sm_ctx *c, const uint8_t *ring) {
       if (quad_sj(m, e) >= AQ_SMOOTH_POOR) continue;
       for (int j = 0; j < 4; j++) {
         int32_t v = m->conn[4 * e + j];
-        if (c->movable[v]) optimise_node(c, v);
+        if (!c->movable[v] || still[v]) continue;
+        if (optimise_node(c, v)) unsettle(c, v, still);
+        else still[v] = 1;
       }
     }
   free(bad);
+  free(still);
   return AQ_OK;
 }
 

@@ -36,6 +36,8 @@ typedef struct sp_ctx {
   const aq_q_bnd_index *bix;
   const aq_q_topo *t;
   int32_t *val;     /* [nn] quads at the node, kept up to date */
+  int8_t *dcost;    /* [2 nn] cost change of the node losing (2v) or gaining (2v + 1)
+                     * a quad, kept with val (the searches ask it millions of times) */
   int8_t *ideal;    /* [nn] */
   uint8_t *touched; /* [ne] changed, or next to a change, in this pass */
   uint8_t *again;   /* [nn] nodes of those quads: visited in the next pass */
@@ -93,9 +95,29 @@ typedef struct sp_swap {
   int32_t e, f, save[8], lose[2], gain[2];
 } sp_swap;
 
-/* cost change of node v gaining dv quads */
+/* cost change of node v gaining dv (-1 or 1) quads */
 static inline int cost_dv(const sp_ctx *c, int32_t v, int dv) {
-  return aq_q_valence_cost(c->m, v, c->val[v] + dv, c->ideal[v]) - cost(c, v);
+  return c->dcost[2 * v + (dv > 0)];
+}
+
+/* c->dcost of v from its valence now */
+static inline void set_dcost(sp_ctx *c, int32_t v) {
+  int now = cost(c, v);
+  c->dcost[2 * v] = (int8_t)(aq_q_valence_cost(c->m, v, c->val[v] - 1, c->ideal[v]) - now);
+  c->dcost[2 * v + 1] = (int8_t)(aq_q_valence_cost(c->m, v, c->val[v] + 1, c->ideal[v]) - now);
+}
+
+/* val of u and w one less, of p and r one more (dv = 1; dv = -1 the
+ * other way), and their dcost */
+static void val_change(sp_ctx *c, int32_t u, int32_t w, int32_t p, int32_t r, int dv) {
+  c->val[u] -= dv;
+  c->val[w] -= dv;
+  c->val[p] += dv;
+  c->val[r] += dv;
+  set_dcost(c, u);
+  set_dcost(c, w);
+  set_dcost(c, p);
+  set_dcost(c, r);
 }
 
 /* 1 if quad g is one the tentative swaps changed */
@@ -157,10 +179,7 @@ static int swap_do(sp_ctx *c, int32_t e, int j, int i, int max_d, sp_swap *s, in
   s->gain[0] = p;
   s->gain[1] = r;
   aq_q_hexagon_split(h, i, qe, qf);
-  c->val[u]--;
-  c->val[w]--;
-  c->val[p]++;
-  c->val[r]++;
+  val_change(c, u, w, p, r, 1);
   *dc = cost(c, u) + cost(c, w) + cost(c, p) + cost(c, r) - before;
   return 1;
 }
@@ -168,10 +187,7 @@ static int swap_do(sp_ctx *c, int32_t e, int j, int i, int max_d, sp_swap *s, in
 static void swap_undo(sp_ctx *c, const sp_swap *s) {
   memcpy(c->m->conn + 4 * s->e, s->save, 4 * sizeof(int32_t));
   memcpy(c->m->conn + 4 * s->f, s->save + 4, 4 * sizeof(int32_t));
-  c->val[s->lose[0]]++;
-  c->val[s->lose[1]]++;
-  c->val[s->gain[0]]--;
-  c->val[s->gain[1]]--;
+  val_change(c, s->lose[0], s->lose[1], s->gain[0], s->gain[1], -1);
 }
 
 /* The changed quads c->ch judged with the interior nodes of their
@@ -343,19 +359,28 @@ static void search(sp_ctx *c, sp_move *cur, int dsum, const int32_t *need, int n
         quads[nq] = g;
         done[nq++] = 0;
       }
-      const int js[6] = {kx, kx, (kx + 3) & 3, (kx + 3) & 3, (kx + 2) & 3, (kx + 1) & 3};
-      const int is[6] = {1, 2, 1, 2, 1, 2};
+      static const int js[6] = {0, 0, 3, 3, 2, 1}, is[6] = {1, 2, 1, 2, 1, 2};
+      /* the cost changes of g's corners losing (dm) or gaining (dp) a
+       * quad, for swap_do's first test made here: most swaps fail it,
+       * and the valences stay as they are while g's swaps are tried
+       * (each is undone before the next) */
+      int dm[4], dp[4];
+      for (int l4 = 0; l4 < 4; l4++) {
+        dm[l4] = cost_dv(c, q[l4], -1);
+        dp[l4] = cost_dv(c, q[l4], 1);
+      }
+      /* worth making: a fall to at least the best's gain, or, with
+       * swaps to come, a rise small enough to go on from */
+      int rest = c->max_len - depth - 1;
       for (int t = 0; t < 6; t++) {
-        int j = js[t], i = is[t];
+        int j = (kx + js[t]) & 3, i = is[t];
         uint8_t bit = (uint8_t)(1u << (2 * j + i - 1));
         if (done[o] & bit) continue;
         done[o] |= bit;
+        int max_d = rest > 0 ? AQ_QUAD_SEQ_RISE - dsum : 1 - best->gain - dsum;
+        if (dm[j] + dm[(j + 1) & 3] + dp[(j + 1 + i) & 3] - 2 >= max_d) continue; /* (as swap_do) */
         sp_swap sw;
         int d;
-        /* worth making: a fall to at least the best's gain, or, with
-         * swaps to come, a rise small enough to go on from */
-        int rest = c->max_len - depth - 1;
-        int max_d = rest > 0 ? AQ_QUAD_SEQ_RISE - dsum : 1 - best->gain - dsum;
         if (!swap_do(c, g, j, i, max_d, &sw, &d)) continue;
         add_changed(c, &sw);
         cur->e[depth] = g;
@@ -416,6 +441,7 @@ aq_status aq_quad_swap_sequences(aq_q_ctx *ctx, int max_len, uint8_t **near, int
   c.max_len = max_len < 1 ? 1 : max_len > AQ_QUAD_SEQ_MAX ? AQ_QUAD_SEQ_MAX : max_len;
   aq_status s = AQ_OK;
   c.val = aq_big_alloc(sizeof(int32_t) * ((size_t)nn + 1));
+  c.dcost = aq_big_alloc(2 * (size_t)nn + 2);
   c.ideal = aq_big_alloc((size_t)nn + 1);
   c.touched = aq_big_alloc((size_t)ne + 1);
   c.again = aq_big_calloc((size_t)nn + 1, 1);
@@ -424,9 +450,10 @@ aq_status aq_quad_swap_sequences(aq_q_ctx *ctx, int max_len, uint8_t **near, int
   int32_t *old = aq_big_alloc(sizeof(int32_t) * (4 * (size_t)ne + 1));
   uint8_t *visit = aq_big_alloc((size_t)nn + 1);
   uint8_t *nf = *near;
-  if (s == AQ_OK && (!c.val || !c.ideal || !c.touched || !c.again || !c.changed || !old || !visit)) s = AQ_ERR_NOMEM;
+  if (s == AQ_OK && (!c.val || !c.dcost || !c.ideal || !c.touched || !c.again || !c.changed || !old || !visit)) s = AQ_ERR_NOMEM;
   int any = 0; /* an irregular interior node */
   if (s == AQ_OK) s = aq_q_valences(m, c.val, c.ideal);
+  for (int32_t v = 0; s == AQ_OK && v < nn; v++) set_dcost(&c, v);
   if (s == AQ_OK) {
     for (int32_t v = 0; v < nn && !any; v++) any = m->node_kind[v] == AQ_NODE_INTERIOR && c.val[v] != 4;
     if (any && !nf && !(nf = aq_big_calloc((size_t)nn + 1, 1))) s = AQ_ERR_NOMEM;
@@ -456,6 +483,7 @@ aq_status aq_quad_swap_sequences(aq_q_ctx *ctx, int max_len, uint8_t **near, int
   }
   *near = nf;
   free(c.val);
+  free(c.dcost);
   free(c.ideal);
   free(c.touched);
   free(c.again);
