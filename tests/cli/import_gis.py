@@ -14,6 +14,7 @@ border.  Refused fixtures must name the feature id and a location.
 import json
 import math
 import os
+import resource
 import subprocess
 import sys
 import time
@@ -66,9 +67,14 @@ def line(pts):
 
 
 def run(args):
-    t0 = time.time()
+    """Exit code, stderr and the CPU seconds (user + system) the program
+    took: CPU time, not wall time, so that a loaded machine (CI runs the
+    tests two at a time) does not fail the import's time limit."""
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     p = subprocess.run([AQ] + args, capture_output=True, text=True)
-    return p.returncode, p.stderr, time.time() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+    return p.returncode, p.stderr, cpu
 
 
 def parse_aqm(path):
@@ -260,7 +266,7 @@ def case_long_border():
     m = parse_aqm(model)
     npts = len(m["points"])
     check(npts < 200, "long", "%d points written for a 5000-vertex border" % npts)
-    check(secs < 1.0, "long", "import took %.2f s" % secs)
+    check(secs < 1.0, "long", "import took %.2f s of CPU" % secs)
     rep, grid = mesh(model, "long")
     worst_node = worst_mid = 0.0
     if grid:
