@@ -132,8 +132,25 @@ target_link_libraries(aq_src2d PUBLIC m Threads::Threads)
 aq_module(aq_layers layers)
 target_link_libraries(aq_layers PUBLIC aq_src2d)
 if(AQ_WITH_GDAL_FOUND)
-  target_compile_definitions(aq_layers PRIVATE AQ_HAVE_GDAL=1)
-  target_link_libraries(aq_layers PRIVATE GDAL::GDAL)
+  # GDAL is opened with dlopen() on first use (layers/aq_gdal.h): its
+  # headers here, its library by soname at run time, so that the ~90
+  # libraries it pulls in load only in runs that read rasters, a crs or
+  # GIS data
+  get_target_property(_aq_gdal_inc GDAL::GDAL INTERFACE_INCLUDE_DIRECTORIES)
+  get_target_property(_aq_gdal_lib GDAL::GDAL IMPORTED_LOCATION)
+  if(NOT _aq_gdal_lib)
+    set(_aq_gdal_lib ${GDAL_LIBRARY})
+  endif()
+  file(REAL_PATH "${_aq_gdal_lib}" _aq_gdal_real)
+  set(AQ_GDAL_LIBRARY "${_aq_gdal_real}")
+  execute_process(COMMAND ${CMAKE_OBJDUMP} -p "${_aq_gdal_real}" OUTPUT_VARIABLE _aq_od ERROR_QUIET)
+  if(_aq_od MATCHES "SONAME +([^ \n]+)")
+    set(AQ_GDAL_LIBRARY "${CMAKE_MATCH_1}")
+  endif()
+  message(STATUS "aqmesh: GDAL opened at run time as ${AQ_GDAL_LIBRARY}")
+  target_compile_definitions(aq_layers PRIVATE AQ_HAVE_GDAL=1 AQ_GDAL_LIBRARY="${AQ_GDAL_LIBRARY}")
+  target_include_directories(aq_layers PUBLIC ${_aq_gdal_inc})
+  target_link_libraries(aq_layers PRIVATE ${CMAKE_DL_LIBS} Threads::Threads)
 endif()
 
 if(AQ_WITH_TETGEN_FOUND)
@@ -163,7 +180,6 @@ target_link_libraries(aq_io PUBLIC aq_extrude aq_layers aq_src2d)
 # vector data (aq_import.h), through GDAL's plain C API
 if(AQ_WITH_GDAL_FOUND)
   target_compile_definitions(aq_io PRIVATE AQ_HAVE_GDAL=1)
-  target_link_libraries(aq_io PRIVATE GDAL::GDAL)
 endif()
 
 # The 3D picture (io/aq_render.h): VTK's rendering modules, off-screen,

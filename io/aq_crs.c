@@ -7,13 +7,11 @@
 #include "aq_atomic.h"
 
 #ifdef AQ_HAVE_GDAL
-#include <cpl_conv.h>
-#include <cpl_error.h>
-#include <gdal.h>
-#include <ogr_srs_api.h>
+#include "aq_gdal.h"
 
 /* A spatial reference from the model's text; NULL with d set. */
 static OGRSpatialReferenceH srs_of(const char *crs, aq_diag *d) {
+  if (aq_gdal_load(d) != AQ_OK) return NULL;
   OGRSpatialReferenceH h = OSRNewSpatialReference(NULL);
   if (!h) {
     aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory (spatial reference)");
@@ -83,7 +81,8 @@ aq_status aq_crs_write_prj(const char *path, const char *crs, aq_diag *d) {
 }
 
 aq_status aq_crs_check_raster(const char *path, const char *crs, aq_diag *d) {
-  GDALAllRegister();
+  aq_status ls = aq_gdal_load(d);
+  if (ls) return ls;
   CPLPushErrorHandler(CPLQuietErrorHandler);
   GDALDatasetH ds = GDALOpen(path, GA_ReadOnly);
   CPLPopErrorHandler();

@@ -53,11 +53,7 @@ void aq_import_data_free(aq_import_data *g) {
 }
 
 #ifdef AQ_HAVE_GDAL
-#include <cpl_conv.h>
-#include <cpl_error.h>
-#include <gdal.h>
-#include <ogr_api.h>
-#include <ogr_srs_api.h>
+#include "aq_gdal.h"
 
 /* Grow a[] (element size es) to hold n items; capacities double. */
 static int grow(void **a, size_t es, int32_t n, int32_t *cap) {
@@ -408,7 +404,8 @@ static aq_status read_other(const char *path, const char *layer, OGRSpatialRefer
 
 aq_status aq_import_read(const aq_import_opts *o, aq_import_data *g, aq_diag *d) {
   memset(g, 0, sizeof *g);
-  GDALAllRegister();
+  aq_status ls = aq_gdal_load(d);
+  if (ls) return ls;
   CPLPushErrorHandler(CPLQuietErrorHandler);
   CPLErrorReset();
   src z;

@@ -19,10 +19,7 @@ static int parse_line(const char *line, char *name, size_t nn, char *path, size_
 }
 
 #ifdef AQ_HAVE_GDAL
-#include <cpl_error.h>
-#include <gdal.h>
-#include <gdal_utils.h>
-#include <ogr_srs_api.h>
+#include "aq_gdal.h"
 
 /* Folder of path with a trailing '/', or "" (into buf). */
 static void folder_of(const char *path, char *buf, size_t n) {
@@ -68,7 +65,8 @@ aq_status aq_import_raster_line(const char *line, const char *model, const char 
   if (!crs || !parse_line(line, name, sizeof name, path, sizeof path)) return AQ_OK;
   folder_of(model, dir, sizeof dir);
   snprintf(full, sizeof full, "%s%s", path[0] == '/' ? "" : dir, path);
-  GDALAllRegister();
+  aq_status ls = aq_gdal_load(d);
+  if (ls) return ls;
   CPLPushErrorHandler(CPLQuietErrorHandler);
   GDALDatasetH ds = GDALOpen(full, GA_ReadOnly);
   aq_status s = ds ? AQ_OK : aq_diag_set(d, AQ_ERR_IO, full, 0, "GDAL cannot open the raster");

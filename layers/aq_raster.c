@@ -14,8 +14,7 @@
 #include "aq_raster.h"
 
 #ifdef AQ_HAVE_GDAL
-#include <cpl_error.h>
-#include <gdal.h>
+#include "aq_gdal.h"
 
 /* The last GDAL message, or a fallback. */
 static const char *gdal_msg(const char *fallback) {
@@ -58,12 +57,13 @@ aq_status aq_raster_open(const char *path, aq_raster **out, aq_diag *d) {
   FILE *f = fopen(path, "rb");
   if (!f) return aq_diag_set(d, AQ_ERR_IO, path, 0, "cannot open the raster file");
   fclose(f);
+  aq_status ls = aq_gdal_load(d);
+  if (ls) return ls;
 
   aq_raster *r = calloc(1, sizeof *r);
   if (!r) return aq_diag_set(d, AQ_ERR_NOMEM, path, 0, "out of memory");
   CPLPushErrorHandler(CPLQuietErrorHandler);
   CPLErrorReset();
-  GDALAllRegister();
   aq_status s;
   GDALDatasetH ds = GDALOpen(path, GA_ReadOnly);
   if (!ds) {
