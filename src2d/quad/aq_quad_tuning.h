@@ -263,6 +263,14 @@
  * folded) are pushed up by the untangling objective: a folded corner is
  * driven out with a margin, not to just above zero. */
 #define AQ_QUAD_UNTANGLE_TARGET 0.3
+/* How far the untangler may take a node from where it found it, times
+ * the mean edge length of its star then (and never out of the box of
+ * its star's other corners): a fold is opened by moves of up to about an
+ * edge (half an edge was too little for tests/data/models/wells_cluster_16.aqm
+ * with --no-feature-size, which then needed the midpoint split); an
+ * unbounded search threw nodes of a hopeless fold up to 1e8 away and out
+ * of the domain. */
+#define AQ_QUAD_UNTANGLE_REACH 1.0
 /* Unfold-then-repair tries after the second start (aq_quad.c): a well
  * cluster by a corner (tests/data/models/wells_cluster_16.aqm) needed
  * two; more did not open the cases still failing. */

@@ -7,7 +7,9 @@
  * move that lowers the number of the node's quads not convex, or keeps
  * it and lowers the squared shortfalls of their corners (node_score).
  * Nodes near a bad quad are swept in turn until no quad is bad or
- * nothing improves.
+ * nothing improves.  Every move is bounded (in_bounds): on a fold that
+ * cannot be opened the unbounded search walked nodes up to 1e8 away, out
+ * of the domain, and left the mesh worse than it found it.
  */
 #include "aq_quad_untangle_internal.h"
 
@@ -21,6 +23,9 @@ typedef struct untangle {
   aq_mesh2d *m;
   int32_t *start, *list; /* node -> quads (CSR) */
   uint8_t *active;       /* [nnodes] node moved in this sweep */
+  double *x0;            /* [2*nnodes] positions at entry */
+  double *reach;         /* [nnodes] how far a node may go from x0, or -1
+                          * before its first move (set then) */
 } untangle;
 
 static double quad_sj(const aq_mesh2d *m, const int32_t *q) {
@@ -63,7 +68,48 @@ static double node_score(const untangle *u, int32_t v, int32_t *nbad) {
   return f;
 }
 
-/* Pattern search on node v's position; 1 if it moved. */
+/* Worst corner of v's quads (scaled Jacobian of the corners), the
+ * second criterion after the count of bad quads: a move may not make
+ * the worst corner of the star worse while that count stays. */
+static double star_worst(const untangle *u, int32_t v) {
+  const double *x = u->m->xy;
+  double w = 1.0;
+  for (int32_t i = u->start[v]; i < u->start[v + 1]; i++) {
+    const int32_t *q = u->m->conn + 4 * u->list[i];
+    if (q[0] < 0 || q[3] < 0) continue;
+    for (int j = 0; j < 4; j++) {
+      double c = corner_sj(x + 2 * q[(j + 3) & 3], x + 2 * q[j], x + 2 * q[(j + 1) & 3]);
+      if (c < w) w = c;
+    }
+  }
+  return w;
+}
+
+/* 1 if p lies within reach of v's entry position and inside the box of
+ * the other corners of v's quads: the bound that keeps a node from
+ * being thrown out of its star (before it, the search walked nodes of
+ * a hopeless fold up to 1e8 away). */
+static int in_bounds(const untangle *u, int32_t v, const double *p) {
+  const double *o = u->x0 + 2 * v;
+  if (hypot(p[0] - o[0], p[1] - o[1]) > u->reach[v]) return 0;
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  for (int32_t i = u->start[v]; i < u->start[v + 1]; i++) {
+    const int32_t *q = u->m->conn + 4 * u->list[i];
+    for (int j = 0; j < 4; j++) {
+      if (q[j] < 0 || q[j] == v) continue;
+      for (int k = 0; k < 2; k++) {
+        lo[k] = fmin(lo[k], u->m->xy[2 * q[j] + k]);
+        hi[k] = fmax(hi[k], u->m->xy[2 * q[j] + k]);
+      }
+    }
+  }
+  return p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1];
+}
+
+/* Pattern search on node v's position; 1 if it moved.  A step is taken
+ * if it stays in bounds (in_bounds) and lowers the number of v's quads
+ * not convex, or keeps it, does not lower the star's worst corner and
+ * raises node_score. */
 static int move_node(untangle *u, int32_t v) {
   aq_mesh2d *m = u->m;
   double *p = m->xy + 2 * v, len = 0;
@@ -80,18 +126,20 @@ static int move_node(untangle *u, int32_t v) {
   static const double dir[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1},
                                    {0.7071, 0.7071}, {-0.7071, 0.7071},
                                    {0.7071, -0.7071}, {-0.7071, -0.7071}};
+  if (u->reach[v] < 0) u->reach[v] = AQ_QUAD_UNTANGLE_REACH * len / nl;
   double h = AQ_QUAD_UNTANGLE_STEP * len / nl, h_end = AQ_QUAD_UNTANGLE_STOP * h;
   int32_t nb = 0, nw = 0;
-  double best = node_score(u, v, &nb), x0 = p[0], y0 = p[1];
+  double best = node_score(u, v, &nb), worst = star_worst(u, v), x0 = p[0], y0 = p[1];
   while (h > h_end) {
     int better = 0;
     for (int k = 0; k < 8; k++) {
       double ox = p[0], oy = p[1];
       p[0] = ox + h * dir[k][0];
       p[1] = oy + h * dir[k][1];
-
-      double w = node_score(u, v, &nw);
-      if (nw < nb || (nw == nb && w > best + 1e-12)) best = w, nb = nw, better = 1;
+      int ok = in_bounds(u, v, p);
+      double w = ok ? node_score(u, v, &nw) : 0.0, ww = ok ? star_worst(u, v) : 0.0;
+      if (ok && (nw < nb || (nw == nb && ww >= worst && w > best + 1e-12)))
+        best = w, nb = nw, worst = ww, better = 1;
       else p[0] = ox, p[1] = oy;
     }
     if (!better) h *= 0.5;
@@ -131,7 +179,13 @@ aq_status aq_quad_untangle(aq_q_ctx *ctx, int32_t *nbad) {
   u.start = calloc(nn + 2, sizeof *u.start);
   u.list = malloc(((size_t)m->nelems * 4 + 1) * sizeof *u.list);
   u.active = malloc(nn + 1);
-  aq_status s = (u.start && u.list && u.active) ? AQ_OK : AQ_ERR_NOMEM;
+  u.x0 = malloc((2 * nn + 2) * sizeof *u.x0);
+  u.reach = malloc((nn + 1) * sizeof *u.reach);
+  aq_status s = (u.start && u.list && u.active && u.x0 && u.reach) ? AQ_OK : AQ_ERR_NOMEM;
+  if (s == AQ_OK) {
+    memcpy(u.x0, m->xy, 2 * nn * sizeof *u.x0);
+    for (size_t v = 0; v < nn; v++) u.reach[v] = -1.0;
+  }
   for (int32_t e = 0; s == AQ_OK && e < m->nelems; e++)
     for (int j = 0; j < 4; j++)
       if (m->conn[4 * e + j] >= 0) u.start[m->conn[4 * e + j] + 1]++;
@@ -143,8 +197,10 @@ aq_status aq_quad_untangle(aq_q_ctx *ctx, int32_t *nbad) {
     }
   for (size_t v = nn; s == AQ_OK && v > 0; v--) u.start[v] = u.start[v - 1];
   if (s == AQ_OK) u.start[0] = 0;
+  int32_t nbad0 = -1;
   for (int sweep = 0; s == AQ_OK && sweep < AQ_QUAD_UNTANGLE_SWEEPS; sweep++) {
     *nbad = mark_region(&u);
+    if (nbad0 < 0) nbad0 = *nbad;
     if (*nbad == 0) break;
     int moved = 0;
     for (int32_t v = 0; v < m->nnodes; v++)
@@ -152,6 +208,13 @@ aq_status aq_quad_untangle(aq_q_ctx *ctx, int32_t *nbad) {
     if (!moved) break;
   }
   if (s == AQ_OK && *nbad) *nbad = mark_region(&u);
+  /* never worse than it began: more quads not convex, back to the entry */
+  if (s == AQ_OK && *nbad > nbad0) {
+    memcpy(m->xy, u.x0, 2 * nn * sizeof *u.x0);
+    *nbad = nbad0;
+  }
+  free(u.x0);
+  free(u.reach);
   free(u.start);
   free(u.list);
   free(u.active);
