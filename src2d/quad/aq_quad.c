@@ -16,6 +16,11 @@
  *     quad still not convex then gets the untangling smoother
  *     (aq_quad_untangle.c), after a ring split of every well left in
  *     only two quads; neither runs on any other mesh;
+ *   5b the safety net (safety_net), only where a quad is still not
+ *     convex (or convex by less than the frame's snapping could undo):
+ *     the ring split of each such quad and the bounded untangler, then,
+ *     if that is not enough, the midpoint split of the stage's input
+ *     triangles (aq_quad_net.c), convex by construction;
  *   6 phase_check, and the figures per domain.
  */
 #include <math.h>
@@ -28,6 +33,7 @@
 #include "aq_quad_ctx_internal.h"
 #include "aq_quad_front_internal.h"
 #include "aq_quad_mixed_internal.h"
+#include "aq_quad_net_internal.h"
 #include "aq_quad_residual_internal.h"
 #include "aq_quad_ring_internal.h"
 #include "aq_quad_smooth_internal.h"
@@ -187,6 +193,10 @@ typedef struct quad_run {
   aq_q_ctx q;             /* the steps' shared context                   */
   aq_q_clean_opts first;  /* clean-up on unsmoothed positions            */
   aq_q_clean_opts later;  /* clean-ups after a smoothing                 */
+  aq_q_mesh_copy tri;     /* the triangle mesh as given (the safety net's
+                           * start)                                       */
+  int net;                /* 0 none, 1 ring split of folds, 2 the midpoint
+                           * split of the triangle mesh                   */
 } quad_run;
 
 /* Phase 1, pairing: narrow tips opened, advancing front, residual
@@ -343,6 +353,26 @@ static int any_not_convex(const aq_mesh2d *m) {
   return 0;
 }
 
+/* 1 if a quad is not convex, or has a corner whose turn a move of its
+ * ends by AQ_QUAD_NET_SNAP could undo (what the safety net is for: the
+ * model's points and wells go back to their exact coordinates after the
+ * stage, which ran on them snapped, and a convex corner on an edge a few
+ * snaps long came out reflex in the model's coordinates). */
+static int net_needed(const aq_mesh2d *m) {
+  const double *x = m->xy;
+  for (int32_t e = 0; e < m->nelems; e++) {
+    const int32_t *q = m->conn + 4 * e;
+    if (q[0] < 0 || q[3] < 0) continue;
+    for (int j = 0; j < 4; j++) {
+      const double *a = x + 2 * q[(j + 3) & 3], *b = x + 2 * q[j], *c = x + 2 * q[(j + 1) & 3];
+      double ux = c[0] - b[0], uy = c[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
+      double lu = hypot(ux, uy), lv = hypot(vx, vy), cr = ux * vy - uy * vx;
+      if (cr <= AQ_QUAD_CONVEX_SJ * lu * lv || cr <= AQ_QUAD_NET_SNAP * (lu + lv)) return 1;
+    }
+  }
+  return 0;
+}
+
 /* Folds the repair rounds left: the ring split of quads with a folded
  * boundary corner and of doublets, wells in two quads ring split, then
  * the untangling smoother. */
@@ -353,6 +383,35 @@ static aq_status unfold(quad_run *r) {
   r->q.topo.valid = 0;
   if (s == AQ_OK) s = aq_quad_ring_well_doublets(&r->q, &nwell);
   if (s == AQ_OK) s = aq_quad_untangle(&r->q, &nbad);
+  return s;
+}
+
+/* The safety net, for folds every step before left (it runs on no other
+ * mesh): first local, the ring split of each quad still not convex (a
+ * dart: the split's edge into it halves the reflex corner) and the
+ * bounded untangler on what that leaves; then, if a quad is still not
+ * convex, the midpoint split of the triangle mesh (aq_quad_net.c), convex
+ * by construction, with a smoothing kept only if it leaves every quad
+ * convex. */
+static aq_status safety_net(quad_run *r) {
+  int nfold = 0;
+  int32_t nbad = 0;
+  aq_status s = aq_quad_ring_folds(&r->q, &nfold);
+  r->q.topo.valid = 0;
+  r->net = 1;
+  if (s == AQ_OK && any_not_convex(r->m)) s = aq_quad_untangle(&r->q, &nbad);
+  if (s != AQ_OK || !net_needed(r->m) || !r->tri.m.xy) return s;
+  memset(r->tpts, 0, sizeof *r->tpts * (size_t)r->m->ndomains);
+  s = aq_quad_net_split(&r->q, &r->tri);
+  r->net = 2;
+  aq_q_mesh_copy split;
+  memset(&split, 0, sizeof split);
+  if (s == AQ_OK && r->o.smoothing_passes > 0 && aq_q_mesh_save(&split, r->m) == AQ_OK) {
+    s = aq_quad_smooth(&r->q, r->o.smoothing_passes, NULL);
+    if (s == AQ_OK && net_needed(r->m)) s = aq_q_mesh_restore(&split, r->m);
+    r->q.topo.valid = 0;
+  }
+  aq_q_mesh_copy_free(&split);
   return s;
 }
 
@@ -407,6 +466,7 @@ static aq_status phase_repair_finish(quad_run *r) {
     if (s == AQ_OK && any_not_convex(r->m)) s = repair_rounds(r);
   }
   if (s == AQ_OK && any_not_convex(r->m)) s = unfold(r);
+  if (s == AQ_OK && net_needed(r->m)) s = safety_net(r);
   aq_q_mesh_copy_free(&before);
   free(tp0);
   return s;
@@ -467,6 +527,7 @@ static aq_status fill_stats(const quad_run *r, aq_quad_stats *stats, aq_status s
     st->residual_after_combination = r->resid ? r->resid[dd] : 0;
     st->moves = r->moves ? r->moves[dd] : 0;
     st->template_points = r->tpts ? r->tpts[dd] : 0;
+    st->safety_net = r->net;
   }
   return s;
 }
@@ -496,6 +557,7 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   r.moves = calloc((size_t)nd + 1, sizeof *r.moves);
   aq_status s = (!r.tris || !r.resid || !r.tpts || !r.moves) ? AQ_ERR_NOMEM : AQ_OK;
   if (s == AQ_OK) s = aq_q_ctx_init(&r.q, m, bnd, r.tpts);
+  if (s == AQ_OK) s = aq_q_mesh_save(&r.tri, m);
   if (s == AQ_OK) s = phase_pair(&r);
   /* phase 2: the leftover triangles removed by templates */
   if (s == AQ_OK) s = aq_quad_remove_triangles(&r.q, d);
@@ -505,6 +567,7 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   if (s == AQ_OK) s = phase_check(m, bnd, d);
   if (stats) s = fill_stats(&r, stats, s);
   aq_q_ctx_free(&r.q);
+  aq_q_mesh_copy_free(&r.tri);
   free(r.tris);
   free(r.resid);
   free(r.tpts);

@@ -33,6 +33,12 @@ typedef struct aq_quad_stats {
   double sj_min, sj_mean, sj_ge_0_5; /* scaled Jacobian: min, mean, share >= 0.5 */
   double irregular_share;            /* interior nodes with valence != 4  */
   double max_angle_deg;              /* largest interior angle            */
+  int32_t safety_net;                /* what the stage's safety net did (the
+                                      * same in every domain): 0 nothing (no
+                                      * fold was left), 1 the local repair
+                                      * (ring split of folds, bounded
+                                      * untangler), 2 the midpoint split of
+                                      * the triangle mesh                  */
 } aq_quad_stats;
 
 /* Convert `m` (triangles) in place to an all-quad mesh.  bnd is the

@@ -260,6 +260,29 @@ aq_status aq_quad_ring_repair(aq_q_ctx *ctx, int *nsplit) {
   return s;
 }
 
+aq_status aq_quad_ring_folds(aq_q_ctx *ctx, int *nsplit) {
+  aq_mesh2d *m = ctx->m;
+  const double *x = m->xy;
+  *nsplit = 0;
+  int32_t ne = m->nelems;
+  for (int32_t e = 0; e < ne; e++) {
+    int32_t q[4];
+    memcpy(q, m->conn + 4 * e, sizeof q);
+    if (q[0] < 0 || q[3] < 0 ||
+        aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]) > AQ_QUAD_CONVEX_SJ)
+      continue;
+    int done = 0;
+    aq_status s = ring_split(m, q, e, -1, -1, 0, AQ_QUAD_RING_NEED, &done);
+    x = m->xy; /* (the split may have grown the arrays) */
+    if (s != AQ_OK) return s;
+    if (done) {
+      (*nsplit)++;
+      if (ctx->tpts) ctx->tpts[m->elem_domain[e]] += 4;
+    }
+  }
+  return AQ_OK;
+}
+
 aq_status aq_quad_ring_well_doublets(aq_q_ctx *ctx, int *nsplit) {
   aq_mesh2d *m = ctx->m;
   *nsplit = 0;

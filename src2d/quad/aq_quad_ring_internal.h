@@ -21,4 +21,12 @@ aq_status aq_quad_ring_repair(aq_q_ctx *ctx, int *nsplit);
  * not renumbered.  AQ_ERR_NOMEM. */
 aq_status aq_quad_ring_well_doublets(aq_q_ctx *ctx, int *nsplit);
 
+/* Ring split of every quad that is not convex (a dart: a reflex corner
+ * at any node, which the split's edge into the quad halves), made only
+ * where all five quads come out convex (above AQ_QUAD_RING_NEED); a
+ * self-intersecting quad never passes.  *nsplit: quads split; the new
+ * nodes are counted in ctx->tpts.  Nodes are not renumbered; ctx->topo
+ * is stale afterwards.  AQ_ERR_NOMEM. */
+aq_status aq_quad_ring_folds(aq_q_ctx *ctx, int *nsplit);
+
 #endif /* AQ_QUAD_RING_INTERNAL_H */

@@ -275,6 +275,13 @@
  * cluster by a corner (tests/data/models/wells_cluster_16.aqm) needed
  * two; more did not open the cases still failing. */
 #define AQ_QUAD_UNFOLD_TRIES 3
+/* --- the safety net (aq_quad.c, aq_quad_net.c) --------------------------- */
+
+/* How far a node may move after the stage, in the frame's units: the
+ * frame snaps model points and wells to a grid of 2^-20 (aq_frame.h), and
+ * they go back to their exact coordinates, up to 2^-21 away; a corner
+ * must keep its turn under twice that. */
+#define AQ_QUAD_NET_SNAP 0x1p-20
 
 #define AQ_QUAD_TARGET_MAX_ANGLE 165.0
 #define AQ_QUAD_TARGET_IRREGULAR 0.20
