@@ -16,7 +16,16 @@
  * a node on the square's sides) are printed per family; the worst scaled
  * Jacobian must reach min(0.30, sin 90 degrees) = 0.30 (issue 20, item 3).
  *
- * Switches: --sweep (the whole grid, 200 cluster seeds), --shard K N.
+ * With the feature size (the default) the quad stage's safety net must
+ * never act on these models.  With --no-feature-size the spacing is not
+ * limited to the local feature size (the upstream fix that made these
+ * models mesh): the quad stage's own safety net (aq_quad.c, safety_net)
+ * must then keep every quad convex by itself.  Only quad mode runs then,
+ * and the scaled Jacobian's floor is convexity (every corner checked
+ * above); the minimum and what the net did are printed.
+ *
+ * Switches: --sweep (the whole grid, 200 cluster seeds), --shard K N,
+ * --no-feature-size.
  */
 #include <math.h>
 #include <stdio.h>
@@ -39,6 +48,8 @@ typedef struct family {
   int runs, fails;
   double sj_min, bnd_max_deg; /* quad mode, over the family */
   double tri_min_deg;         /* tri mode: smallest angle     */
+  int net[3];                 /* quad runs by what the safety net did */
+  double sj_min_net;          /* sj min over the runs it acted on     */
 } family;
 
 static int on_side(const double *p) {
@@ -89,12 +100,15 @@ static int conform_faults(const aq_mesh2d *m) {
 }
 
 /* One model in one mode: the properties above, the figures into f. */
-static void check_one(family *f, const char *what, const char *text, int quad) {
+static void check_one(family *f, const char *what, const char *text, int quad, int feature_size) {
   aq_diag d;
   aq_diag_clear(&d);
   aq_model *src = NULL;
   aq_pipeline2d p;
-  aq_status s = aq_test_mesh_text(what, text, quad ? AQ_ELEM_QUAD : AQ_ELEM_TRI, &src, &p, &d);
+  aq_pipeline2d_opts o = aq_pipeline2d_opts_default();
+  o.elements = quad ? AQ_ELEM_QUAD : AQ_ELEM_TRI;
+  o.feature_size = feature_size;
+  aq_status s = aq_test_mesh_text_opts(what, text, &o, &src, &p, &d);
   f->runs++;
   AQ_CHECK_MSG(s == AQ_OK, "%s (%s): %s", what, quad ? "quad" : "tri", d.msg);
   if (s != AQ_OK) {
@@ -121,7 +135,10 @@ static void check_one(family *f, const char *what, const char *text, int quad) {
       if (k == 3 && deg < f->tri_min_deg) f->tri_min_deg = deg;
     }
     if (k == 4 && sj < f->sj_min) f->sj_min = sj;
+    if (k == 4 && p.qstats && p.qstats[0].safety_net && sj < f->sj_min_net) f->sj_min_net = sj;
   }
+  if (quad && p.qstats && p.qstats[0].safety_net >= 0 && p.qstats[0].safety_net <= 2)
+    f->net[p.qstats[0].safety_net]++;
   AQ_CHECK_MSG(wrong_kind == 0, "%s: %d elements are not %s", what, wrong_kind, quad ? "quads" : "triangles");
   AQ_CHECK_MSG(not_convex == 0, "%s (%s): %d corners not convex", what, quad ? "quad" : "tri", not_convex);
   AQ_CHECK_MSG(fabs(area - SIDE * SIDE) <= 1e-9 * SIDE * SIDE, "%s: area %.12g", what, area);
@@ -139,9 +156,12 @@ static void check_one(family *f, const char *what, const char *text, int quad) {
 }
 
 static void print_family(const family *f) {
-  printf("%-22s %4d runs, %d failed; quads: sj min %.3f, largest corner at a side node %.1f deg; "
+  printf("%-22s %4d runs, %d failed; quads: sj min %.4f, largest corner at a side node %.1f deg; "
          "triangles: smallest angle %.1f deg\n",
          f->name, f->runs, f->fails, f->sj_min, f->bnd_max_deg, f->tri_min_deg);
+  printf("%-22s safety net: %d quad meshes without it, %d local repair, %d midpoint split "
+         "(sj min over these %.4f)\n",
+         "", f->net[0], f->net[1], f->net[2], f->net[1] + f->net[2] ? f->sj_min_net : 0.0);
 }
 
 static void family_init(family *f, const char *name) {
@@ -149,12 +169,14 @@ static void family_init(family *f, const char *name) {
   f->name = name;
   f->sj_min = 1.0;
   f->tri_min_deg = 180.0;
+  f->sj_min_net = 1.0;
 }
 
 int main(int argc, char **argv) {
-  int sweep = 0, shard = 0, nshard = 1;
+  int sweep = 0, shard = 0, nshard = 1, feature_size = 1;
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--sweep")) sweep = 1;
+    else if (!strcmp(argv[i], "--no-feature-size")) feature_size = 0;
     else if (!strcmp(argv[i], "--shard") && i + 2 < argc) {
       shard = atoi(argv[i + 1]);
       nshard = atoi(argv[i + 2]);
@@ -177,7 +199,7 @@ int main(int argc, char **argv) {
     char *t = aq_randmodel_well_near_corner(x, y), what[64];
     AQ_CHECK(t != NULL);
     snprintf(what, sizeof what, "well at (%g, %g)", x, y);
-    for (int quad = 1; t && quad >= 0; quad--) check_one(&fw, what, t, quad);
+    for (int quad = 1; t && quad >= !feature_size; quad--) check_one(&fw, what, t, quad, feature_size);
     free(t);
   }
   int nseed = sweep ? 200 : 8;
@@ -186,12 +208,21 @@ int main(int argc, char **argv) {
     char *t = aq_randmodel_well_cluster((uint64_t)i), what[64];
     AQ_CHECK(t != NULL);
     snprintf(what, sizeof what, "well cluster seed %d", i);
-    for (int quad = 1; t && quad >= 0; quad--) check_one(&fc, what, t, quad);
+    for (int quad = 1; t && quad >= !feature_size; quad--) check_one(&fc, what, t, quad, feature_size);
     free(t);
   }
   print_family(&fw);
   print_family(&fc);
-  AQ_CHECK_MSG(fw.sj_min >= SJ_FLOOR, "wells near a corner: sj min %.3f", fw.sj_min);
-  AQ_CHECK_MSG(fc.sj_min >= SJ_FLOOR, "well clusters: sj min %.3f", fc.sj_min);
+  /* with the feature size these models mesh without the safety net,
+   * which acts only where a fold is left (their meshes are the same as
+   * before it existed) */
+  if (feature_size) {
+    AQ_CHECK_MSG(fw.net[1] + fw.net[2] == 0, "wells near a corner: the safety net acted %d times", fw.net[1] + fw.net[2]);
+    AQ_CHECK_MSG(fc.net[1] + fc.net[2] == 0, "well clusters: the safety net acted %d times", fc.net[1] + fc.net[2]);
+  }
+  /* without the feature size the floor is convexity (strictly > 0) */
+  double floor = feature_size ? SJ_FLOOR : 0.0;
+  AQ_CHECK_MSG(fw.sj_min >= floor && fw.sj_min > 0.0, "wells near a corner: sj min %.3f", fw.sj_min);
+  AQ_CHECK_MSG(fc.sj_min >= floor && fc.sj_min > 0.0, "well clusters: sj min %.3f", fc.sj_min);
   return aq_test_result("test_quad_wells");
 }

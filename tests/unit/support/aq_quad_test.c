@@ -39,11 +39,16 @@ void aq_quad_test_targets(const char *what, const aq_quad_worst *w) {
 
 aq_status aq_test_mesh_text(const char *name, const char *text, int elements, aq_model **src,
                             aq_pipeline2d *p, aq_diag *d) {
+  aq_pipeline2d_opts o = aq_pipeline2d_opts_default();
+  o.elements = elements;
+  return aq_test_mesh_text_opts(name, text, &o, src, p, d);
+}
+
+aq_status aq_test_mesh_text_opts(const char *name, const char *text, const aq_pipeline2d_opts *o,
+                                 aq_model **src, aq_pipeline2d *p, aq_diag *d) {
   memset(p, 0, sizeof *p);
   *src = NULL;
   aq_status s = aq_model_parse(text, name, src, d);
   if (s) return s;
-  aq_pipeline2d_opts o = aq_pipeline2d_opts_default();
-  o.elements = elements;
-  return aq_pipeline2d_run(*src, &o, p, d);
+  return aq_pipeline2d_run(*src, o, p, d);
 }

@@ -32,4 +32,8 @@ void aq_quad_test_targets(const char *what, const aq_quad_worst *w);
 aq_status aq_test_mesh_text(const char *name, const char *text, int elements, aq_model **src,
                             aq_pipeline2d *p, aq_diag *d);
 
+/* The same with the pipeline's options o (e.g. the feature size off). */
+aq_status aq_test_mesh_text_opts(const char *name, const char *text, const aq_pipeline2d_opts *o,
+                                 aq_model **src, aq_pipeline2d *p, aq_diag *d);
+
 #endif /* AQ_QUAD_TEST_H */
