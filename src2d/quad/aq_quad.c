@@ -354,10 +354,12 @@ static int any_not_convex(const aq_mesh2d *m) {
 }
 
 /* 1 if a quad is not convex, or has a corner whose turn a move of its
- * ends by AQ_QUAD_NET_SNAP could undo (what the safety net is for: the
- * model's points and wells go back to their exact coordinates after the
- * stage, which ran on them snapped, and a convex corner on an edge a few
- * snaps long came out reflex in the model's coordinates). */
+ * model points and boundary nodes by AQ_QUAD_NET_SNAP could undo (what
+ * the safety net is for too: those go back to their exact coordinates
+ * after the stage, which ran on them snapped, and a convex corner at a
+ * well on an edge a few snaps long to an interior node came out reflex
+ * in the model's coordinates: a well cluster near a corner, seed 6 of
+ * test_quad_wells, with --no-feature-size). */
 static int net_needed(const aq_mesh2d *m) {
   const double *x = m->xy;
   for (int32_t e = 0; e < m->nelems; e++) {
@@ -367,7 +369,14 @@ static int net_needed(const aq_mesh2d *m) {
       const double *a = x + 2 * q[(j + 3) & 3], *b = x + 2 * q[j], *c = x + 2 * q[(j + 1) & 3];
       double ux = c[0] - b[0], uy = c[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
       double lu = hypot(ux, uy), lv = hypot(vx, vy), cr = ux * vy - uy * vx;
-      if (cr <= AQ_QUAD_CONVEX_SJ * lu * lv || cr <= AQ_QUAD_NET_SNAP * (lu + lv)) return 1;
+      if (cr <= AQ_QUAD_CONVEX_SJ * lu * lv) return 1;
+      /* a move of d at one end of an edge of length l turns it by d / l:
+       * only model points and boundary nodes move when the result goes
+       * back to the model's coordinates, and an edge between two of them
+       * is the model's own there */
+      int ma = m->node_kind[q[(j + 3) & 3]] != AQ_NODE_INTERIOR, mb = m->node_kind[q[j]] != AQ_NODE_INTERIOR;
+      int mc = m->node_kind[q[(j + 1) & 3]] != AQ_NODE_INTERIOR;
+      if (cr <= AQ_QUAD_NET_SNAP * ((mb != mc) * lv + (mb != ma) * lu)) return 1;
     }
   }
   return 0;
@@ -393,7 +402,7 @@ static aq_status unfold(quad_run *r) {
  * convex, the midpoint split of the triangle mesh (aq_quad_net.c), convex
  * by construction, with a smoothing kept only if it leaves every quad
  * convex. */
-static aq_status safety_net(quad_run *r) {
+static aq_status net_try(quad_run *r) {
   int nfold = 0;
   int32_t nbad = 0;
   aq_status s = aq_quad_ring_folds(&r->q, &nfold);
@@ -412,6 +421,31 @@ static aq_status safety_net(quad_run *r) {
     r->q.topo.valid = 0;
   }
   aq_q_mesh_copy_free(&split);
+  return s;
+}
+
+/* The safety net (net_try) from a mesh that may pass phase_check and only
+ * be fragile (net_needed): if the net's mesh is not convex and the one it
+ * began from was, the net is undone (on the polar width models of
+ * test_river, whose curved banks the midpoint split follows, its mesh
+ * failed where the one before it passed). */
+static aq_status safety_net(quad_run *r) {
+  aq_q_mesh_copy before;
+  memset(&before, 0, sizeof before);
+  int32_t nd = r->m->ndomains, *tp0 = malloc(((size_t)nd + 1) * sizeof *tp0);
+  aq_status s = tp0 ? AQ_OK : AQ_ERR_NOMEM;
+  int convex0 = !any_not_convex(r->m);
+  if (s == AQ_OK && convex0) s = aq_q_mesh_save(&before, r->m);
+  if (s == AQ_OK) memcpy(tp0, r->tpts, (size_t)nd * sizeof *tp0);
+  if (s == AQ_OK) s = net_try(r);
+  if (s == AQ_OK && convex0 && any_not_convex(r->m)) {
+    s = aq_q_mesh_restore(&before, r->m);
+    memcpy(r->tpts, tp0, (size_t)nd * sizeof *tp0);
+    r->q.topo.valid = 0;
+    r->net = -r->net;
+  }
+  aq_q_mesh_copy_free(&before);
+  free(tp0);
   return s;
 }
 

@@ -38,7 +38,9 @@ typedef struct aq_quad_stats {
                                       * fold was left), 1 the local repair
                                       * (ring split of folds, bounded
                                       * untangler), 2 the midpoint split of
-                                      * the triangle mesh                  */
+                                      * the triangle mesh; -1, -2 that was
+                                      * tried on a convex but fragile mesh
+                                      * and undone (not convex)            */
 } aq_quad_stats;
 
 /* Convert `m` (triangles) in place to an all-quad mesh.  bnd is the

@@ -118,6 +118,10 @@ static void check_one(family *f, const char *what, const char *text, int quad, i
     return;
   }
   const aq_mesh2d *m = p.mesh;
+  /* what the safety net left in the mesh (undone, < 0, is nothing) */
+  int net = quad && p.qstats && p.qstats[0].safety_net > 0 && p.qstats[0].safety_net <= 2
+                ? p.qstats[0].safety_net
+                : 0;
   double area = 0.0;
   int wrong_kind = 0, not_convex = 0;
   for (int32_t e = 0; e < m->nelems; e++) {
@@ -135,10 +139,9 @@ static void check_one(family *f, const char *what, const char *text, int quad, i
       if (k == 3 && deg < f->tri_min_deg) f->tri_min_deg = deg;
     }
     if (k == 4 && sj < f->sj_min) f->sj_min = sj;
-    if (k == 4 && p.qstats && p.qstats[0].safety_net && sj < f->sj_min_net) f->sj_min_net = sj;
+    if (k == 4 && net > 0 && sj < f->sj_min_net) f->sj_min_net = sj;
   }
-  if (quad && p.qstats && p.qstats[0].safety_net >= 0 && p.qstats[0].safety_net <= 2)
-    f->net[p.qstats[0].safety_net]++;
+  if (quad) f->net[net]++;
   AQ_CHECK_MSG(wrong_kind == 0, "%s: %d elements are not %s", what, wrong_kind, quad ? "quads" : "triangles");
   AQ_CHECK_MSG(not_convex == 0, "%s (%s): %d corners not convex", what, quad ? "quad" : "tri", not_convex);
   AQ_CHECK_MSG(fabs(area - SIDE * SIDE) <= 1e-9 * SIDE * SIDE, "%s: area %.12g", what, area);
