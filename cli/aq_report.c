@@ -49,6 +49,9 @@ static void write_domain(aq_json *j, const aq_results *r, int32_t dom) {
     aq_json_kv_double(j, "sj_ge_0_5", q->sj_ge_0_5);
     aq_json_kv_double(j, "irregular_share", q->irregular_share);
     aq_json_kv_double(j, "max_angle_deg", q->max_angle_deg);
+    /* what the quad stage's safety net did (aq_quad_stats.safety_net):
+     * 2 means the mesh is the midpoint split of the triangles */
+    aq_json_kv_int(j, "safety_net", q->safety_net);
   }
   aq_json_end_object(j);
 }

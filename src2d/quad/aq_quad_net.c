@@ -4,8 +4,12 @@
  * It runs only when the pairing, the clean-ups, the repair rounds, the
  * bounded untangler and the ring split of folds all leave a quad not
  * convex (aq_quad.c), so no mesh that meshes without it changes.  It
- * gives up the stage's spacing (three quads per triangle, about 1.5
- * times the nodes of the paired mesh) for a mesh valid by construction.
+ * gives up the stage's spacing for a mesh valid by construction: the
+ * triangles are first paired greedily where the pair's quad is convex
+ * and good (AQ_QUAD_NET_PAIR_SJ), each such quad split into four at its
+ * edge middles and vertex centroid (the bimedians of a convex quad cross
+ * inside it, so the four are convex), every other triangle into three.
+ * Every edge but a pair's diagonal is split, so the mesh is conforming.
  */
 #include "aq_quad_net_internal.h"
 
@@ -53,27 +57,120 @@ static aq_status add_mid(aq_q_ctx *ctx, int32_t a, int32_t b, int32_t *out) {
   return aq_q_add_node(m, xy, kind, seg, u, 0.5 * (m->spacing[a] + m->spacing[b]), out);
 }
 
-/* Middle node of every edge of the triangles: mid[3t + j] for edge j
- * (corners j, j+1) of triangle t. */
-static aq_status add_mids(aq_q_ctx *ctx, int32_t nt, int32_t *mid) {
+/* One split's work: the triangles' edges sorted (E), the middle node of
+ * edge j of triangle t (mid[3t + j], -1 for a pair's diagonal) and the
+ * pairing (mate[t], -1 if none). */
+typedef struct net_work {
+  net_edge *E;
+  int32_t *mid, *mate;
+} net_work;
+
+/* Corners of the quad of triangle t and its mate n across t's edge j
+ * (counter-clockwise: a, d, b, c as aq_quad.c's build_quads makes it). */
+static void pair_quad(const aq_mesh2d *m, int32_t t, int j, int32_t n, int32_t q[4]) {
+  const int32_t *ct = m->conn + 4 * t;
+  int32_t a = ct[j], b = ct[(j + 1) % 3], d = -1;
+  for (int k = 0; k < 3; k++)
+    if (m->conn[4 * n + k] != a && m->conn[4 * n + k] != b) d = m->conn[4 * n + k];
+  q[0] = a, q[1] = d, q[2] = b, q[3] = ct[(j + 2) % 3];
+}
+
+/* Greedy pairing over the sorted edges: each interior edge of two
+ * triangles of one domain, in the edges' order, pairs them if both are
+ * free and their quad has a scaled Jacobian of AQ_QUAD_NET_PAIR_SJ or
+ * more; its two mid entries become -1. */
+static void pair_up(aq_q_ctx *ctx, int32_t nt, net_work *w) {
+  const aq_mesh2d *m = ctx->m;
+  for (int32_t t = 0; t < nt; t++) w->mate[t] = -1;
+  for (int32_t i = 0; i + 1 < 3 * nt; i++) {
+    const net_edge *e = w->E + i, *f = w->E + i + 1;
+    if (e->a != f->a || e->b != f->b || (i + 2 < 3 * nt && e[2].a == e->a && e[2].b == e->b)) continue;
+    int32_t t = e->t / 3, n = f->t / 3;
+    if (w->mate[t] >= 0 || w->mate[n] >= 0 || m->elem_domain[t] != m->elem_domain[n] ||
+        aq_q_ctx_bnd_edge(ctx, e->a, e->b) >= 0)
+      continue;
+    int32_t q[4];
+    pair_quad(m, t, e->t % 3, n, q);
+    const double *x = m->xy;
+    if (aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]) < AQ_QUAD_NET_PAIR_SJ)
+      continue;
+    w->mate[t] = n, w->mate[n] = t;
+    w->mid[e->t] = w->mid[f->t] = -1;
+  }
+}
+
+/* Middle node of every edge that is not a pair's diagonal. */
+static aq_status add_mids(aq_q_ctx *ctx, int32_t nt, net_work *w) {
   aq_mesh2d *m = ctx->m;
-  net_edge *E = aq_big_alloc(((size_t)3 * nt + 1) * sizeof *E);
-  if (!E) return AQ_ERR_NOMEM;
-  for (int32_t t = 0; t < nt; t++)
-    for (int j = 0; j < 3; j++) {
-      int32_t a = m->conn[4 * t + j], b = m->conn[4 * t + (j + 1) % 3];
-      E[3 * t + j] = (net_edge){a < b ? a : b, a < b ? b : a, 3 * t + j};
-    }
-  qsort(E, (size_t)3 * nt, sizeof *E, cmp_edge);
   aq_status s = AQ_OK;
   for (int32_t i = 0; s == AQ_OK && i < 3 * nt;) {
     int32_t k = i, v = -1;
-    s = add_mid(ctx, E[i].a, E[i].b, &v);
-    while (k < 3 * nt && E[k].a == E[i].a && E[k].b == E[i].b) mid[E[k++].t] = v;
-    if (s == AQ_OK && ctx->tpts) ctx->tpts[m->elem_domain[E[i].t / 3]]++;
+    if (w->mid[w->E[i].t] != -1) s = add_mid(ctx, w->E[i].a, w->E[i].b, &v);
+    if (s == AQ_OK && v >= 0 && ctx->tpts) ctx->tpts[m->elem_domain[w->E[i].t / 3]]++;
+    while (k < 3 * nt && w->E[k].a == w->E[i].a && w->E[k].b == w->E[i].b) {
+      if (w->mid[w->E[k].t] != -1) w->mid[w->E[k].t] = v;
+      k++;
+    }
     i = k;
   }
-  free(E);
+  return s;
+}
+
+/* The middle node of edge u-v of triangle t. */
+static int32_t mid_of(const aq_mesh2d *m, const net_work *w, int32_t t, int32_t u, int32_t v) {
+  const int32_t *c = m->conn + 4 * t;
+  for (int j = 0; j < 3; j++) {
+    int32_t a = c[j], b = c[(j + 1) % 3];
+    if ((a == u && b == v) || (a == v && b == u)) return w->mid[3 * t + j];
+  }
+  return -1;
+}
+
+/* The split of polygon p (n corners, 3 or 4, counter-clockwise; pm[i]
+ * the middle of edge p[i]-p[i+1]) around a new node at its vertex
+ * centroid: n quads into conn/dom at *ne. */
+static aq_status split_poly(aq_q_ctx *ctx, const int32_t *p, const int32_t *pm, int n, int32_t dom,
+                            int32_t *conn, int32_t *edom, int32_t *ne) {
+  aq_mesh2d *m = ctx->m;
+  double g[2] = {0.0, 0.0}, sp = 0.0;
+  for (int i = 0; i < n; i++) {
+    g[0] += m->xy[2 * p[i]] / n;
+    g[1] += m->xy[2 * p[i] + 1] / n;
+    sp += m->spacing[p[i]] / n;
+  }
+  int32_t c = -1;
+  aq_status s = aq_q_add_node(m, g, AQ_NODE_INTERIOR, -1, 0.0, sp, &c);
+  if (s != AQ_OK) return s;
+  if (ctx->tpts) ctx->tpts[dom]++;
+  for (int i = 0; i < n; i++) {
+    int32_t *q = conn + 4 * (*ne);
+    q[0] = p[i], q[1] = pm[i], q[2] = c, q[3] = pm[(i + n - 1) % n];
+    edom[(*ne)++] = dom;
+  }
+  return AQ_OK;
+}
+
+/* Every pair into four quads, every other triangle into three. */
+static aq_status build(aq_q_ctx *ctx, int32_t nt, const net_work *w, int32_t *conn, int32_t *edom,
+                       int32_t *ne) {
+  aq_mesh2d *m = ctx->m;
+  aq_status s = AQ_OK;
+  *ne = 0;
+  for (int32_t t = 0; s == AQ_OK && t < nt; t++) {
+    int32_t n = w->mate[t], p[4], pm[4];
+    if (n >= 0 && n < t) continue;
+    int k = n < 0 ? 3 : 4;
+    if (n < 0) memcpy(p, m->conn + 4 * t, 3 * sizeof *p);
+    for (int j = 0; n >= 0 && j < 3; j++)
+      if (w->mid[3 * t + j] == -1) pair_quad(m, t, j, n, p);
+    for (int i = 0; i < k; i++) {
+      int32_t u = p[i], v = p[(i + 1) % k];
+      pm[i] = mid_of(m, w, t, u, v);
+      if (pm[i] < 0 && n >= 0) pm[i] = mid_of(m, w, n, u, v);
+      if (pm[i] < 0) return AQ_ERR_INTERNAL;
+    }
+    s = split_poly(ctx, p, pm, k, m->elem_domain[t], conn, edom, ne);
+  }
   return s;
 }
 
@@ -82,40 +179,38 @@ aq_status aq_quad_net_split(aq_q_ctx *ctx, const aq_q_mesh_copy *tri) {
   aq_status s = aq_q_mesh_restore(tri, m);
   ctx->topo.valid = 0;
   if (s != AQ_OK) return s;
-  int32_t nt = m->nelems;
+  int32_t nt = m->nelems, ne = 0;
   for (int32_t t = 0; t < nt; t++)
     if (m->conn[4 * t] < 0 || m->conn[4 * t + 3] >= 0) return AQ_ERR_INTERNAL;
-  int32_t *mid = aq_big_alloc(((size_t)3 * nt + 1) * sizeof *mid);
-  int32_t *cen = aq_big_alloc(((size_t)nt + 1) * sizeof *cen);
-  s = (mid && cen) ? add_mids(ctx, nt, mid) : AQ_ERR_NOMEM;
-  for (int32_t t = 0; s == AQ_OK && t < nt; t++) {
-    const int32_t *c = m->conn + 4 * t;
-    double g[2] = {0.0, 0.0}, sp = 0.0;
+  net_work w;
+  w.E = aq_big_alloc(((size_t)3 * nt + 1) * sizeof *w.E);
+  w.mid = aq_big_alloc(((size_t)3 * nt + 1) * sizeof *w.mid);
+  w.mate = aq_big_alloc(((size_t)nt + 1) * sizeof *w.mate);
+  int32_t *conn = aq_big_alloc(((size_t)12 * nt + 4) * sizeof *conn);
+  int32_t *edom = aq_big_alloc(((size_t)3 * nt + 1) * sizeof *edom);
+  s = (w.E && w.mid && w.mate && conn && edom) ? AQ_OK : AQ_ERR_NOMEM;
+  for (int32_t t = 0; s == AQ_OK && t < nt; t++)
     for (int j = 0; j < 3; j++) {
-      g[0] += m->xy[2 * c[j]] / 3.0;
-      g[1] += m->xy[2 * c[j] + 1] / 3.0;
-      sp += m->spacing[c[j]] / 3.0;
+      int32_t a = m->conn[4 * t + j], b = m->conn[4 * t + (j + 1) % 3];
+      w.E[3 * t + j] = (net_edge){a < b ? a : b, a < b ? b : a, 3 * t + j};
+      w.mid[3 * t + j] = 0;
     }
-    s = aq_q_add_node(m, g, AQ_NODE_INTERIOR, -1, 0.0, sp, &cen[t]);
-    if (s == AQ_OK && ctx->tpts) ctx->tpts[m->elem_domain[t]]++;
+  if (s == AQ_OK) {
+    qsort(w.E, (size_t)3 * nt, sizeof *w.E, cmp_edge);
+    pair_up(ctx, nt, &w);
+    s = add_mids(ctx, nt, &w);
   }
-  if (s == AQ_OK && m->cap_elems < 3 * nt) s = aq_mesh2d_reserve(m, m->cap_nodes, 3 * nt + 16);
-  /* quads of triangle t at corner j: (c_j, mid of edge j, centroid, mid
-   * of edge j-1), counter-clockwise like the triangle; written from the
-   * last triangle down so that slot t is read before it is overwritten */
-  for (int32_t t = nt - 1; s == AQ_OK && t >= 0; t--) {
-    int32_t c[3] = {m->conn[4 * t], m->conn[4 * t + 1], m->conn[4 * t + 2]}, dom = m->elem_domain[t];
-    for (int j = 0; j < 3; j++) {
-      int32_t *q = m->conn + 4 * (3 * t + j);
-      q[0] = c[j];
-      q[1] = mid[3 * t + j];
-      q[2] = cen[t];
-      q[3] = mid[3 * t + (j + 2) % 3];
-      m->elem_domain[3 * t + j] = dom;
-    }
+  if (s == AQ_OK) s = build(ctx, nt, &w, conn, edom, &ne);
+  if (s == AQ_OK && m->cap_elems < ne) s = aq_mesh2d_reserve(m, m->cap_nodes, ne + 16);
+  if (s == AQ_OK) {
+    memcpy(m->conn, conn, (size_t)4 * ne * sizeof *conn);
+    memcpy(m->elem_domain, edom, (size_t)ne * sizeof *edom);
+    m->nelems = ne;
   }
-  if (s == AQ_OK) m->nelems = 3 * nt;
-  free(mid);
-  free(cen);
+  free(w.E);
+  free(w.mid);
+  free(w.mate);
+  free(conn);
+  free(edom);
   return s;
 }

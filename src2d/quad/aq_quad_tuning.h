@@ -282,6 +282,11 @@
  * they go back to their exact coordinates, up to 2^-21 away; a corner
  * must keep its turn under twice that. */
 #define AQ_QUAD_NET_SNAP 0x1p-20
+/* The midpoint split pairs two triangles into one quad (split into four)
+ * where that quad's scaled Jacobian reaches this (the stage's "good"
+ * quads), else splits each triangle into three: fewer and squarer quads
+ * where the triangles allow it. */
+#define AQ_QUAD_NET_PAIR_SJ 0.5
 
 #define AQ_QUAD_TARGET_MAX_ANGLE 165.0
 #define AQ_QUAD_TARGET_IRREGULAR 0.20
