@@ -157,12 +157,13 @@ static aq_status build(aq_q_ctx *ctx, int32_t nt, const net_work *w, int32_t *co
   aq_status s = AQ_OK;
   *ne = 0;
   for (int32_t t = 0; s == AQ_OK && t < nt; t++) {
-    int32_t n = w->mate[t], p[4], pm[4];
+    int32_t n = w->mate[t], p[4] = {-1, -1, -1, -1}, pm[4];
     if (n >= 0 && n < t) continue;
     int k = n < 0 ? 3 : 4;
     if (n < 0) memcpy(p, m->conn + 4 * t, 3 * sizeof *p);
     for (int j = 0; n >= 0 && j < 3; j++)
       if (w->mid[3 * t + j] == -1) pair_quad(m, t, j, n, p);
+    if (p[0] < 0 || p[1] < 0) return AQ_ERR_INTERNAL;
     for (int i = 0; i < k; i++) {
       int32_t u = p[i], v = p[(i + 1) % k];
       pm[i] = mid_of(m, w, t, u, v);
