@@ -68,23 +68,6 @@ static double node_score(const untangle *u, int32_t v, int32_t *nbad) {
   return f;
 }
 
-/* Worst corner of v's quads (scaled Jacobian of the corners), the
- * second criterion after the count of bad quads: a move may not make
- * the worst corner of the star worse while that count stays. */
-static double star_worst(const untangle *u, int32_t v) {
-  const double *x = u->m->xy;
-  double w = 1.0;
-  for (int32_t i = u->start[v]; i < u->start[v + 1]; i++) {
-    const int32_t *q = u->m->conn + 4 * u->list[i];
-    if (q[0] < 0 || q[3] < 0) continue;
-    for (int j = 0; j < 4; j++) {
-      double c = corner_sj(x + 2 * q[(j + 3) & 3], x + 2 * q[j], x + 2 * q[(j + 1) & 3]);
-      if (c < w) w = c;
-    }
-  }
-  return w;
-}
-
 /* 1 if p lies within reach of v's entry position and inside the box of
  * the other corners of v's quads: the bound that keeps a node from
  * being thrown out of its star (before it, the search walked nodes of
@@ -108,8 +91,10 @@ static int in_bounds(const untangle *u, int32_t v, const double *p) {
 
 /* Pattern search on node v's position; 1 if it moved.  A step is taken
  * if it stays in bounds (in_bounds) and lowers the number of v's quads
- * not convex, or keeps it, does not lower the star's worst corner and
- * raises node_score. */
+ * not convex, or keeps it and raises node_score.  (Refusing also steps
+ * that lower the star's worst corner was tried: it changed the meshes of
+ * models the unbounded search had untangled, wells_cluster_16.aqm with
+ * --no-feature-size from sj min 0.088 to 0.003.) */
 static int move_node(untangle *u, int32_t v) {
   aq_mesh2d *m = u->m;
   double *p = m->xy + 2 * v, len = 0;
@@ -129,7 +114,7 @@ static int move_node(untangle *u, int32_t v) {
   if (u->reach[v] < 0) u->reach[v] = AQ_QUAD_UNTANGLE_REACH * len / nl;
   double h = AQ_QUAD_UNTANGLE_STEP * len / nl, h_end = AQ_QUAD_UNTANGLE_STOP * h;
   int32_t nb = 0, nw = 0;
-  double best = node_score(u, v, &nb), worst = star_worst(u, v), x0 = p[0], y0 = p[1];
+  double best = node_score(u, v, &nb), x0 = p[0], y0 = p[1];
   while (h > h_end) {
     int better = 0;
     for (int k = 0; k < 8; k++) {
@@ -137,9 +122,8 @@ static int move_node(untangle *u, int32_t v) {
       p[0] = ox + h * dir[k][0];
       p[1] = oy + h * dir[k][1];
       int ok = in_bounds(u, v, p);
-      double w = ok ? node_score(u, v, &nw) : 0.0, ww = ok ? star_worst(u, v) : 0.0;
-      if (ok && (nw < nb || (nw == nb && ww >= worst && w > best + 1e-12)))
-        best = w, nb = nw, worst = ww, better = 1;
+      double w = ok ? node_score(u, v, &nw) : 0.0;
+      if (ok && (nw < nb || (nw == nb && w > best + 1e-12))) best = w, nb = nw, better = 1;
       else p[0] = ox, p[1] = oy;
     }
     if (!better) h *= 0.5;

@@ -13,8 +13,7 @@
  * positions where a quad is still folded, as long as that improves).
  * Bounded: a node stays within AQ_QUAD_UNTANGLE_REACH of its star's mean
  * edge length from where it was at entry and inside the box of its
- * star's other corners, a step never lowers the worst corner of its star
- * while the count of bad quads stays, and boundary nodes never move; if
+ * star's other corners, and boundary nodes never move; if
  * the call ends with more quads not convex than it began with, every
  * position goes back to where it was.
  * Only positions change, and only when a quad is not convex.
