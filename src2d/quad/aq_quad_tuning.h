@@ -263,10 +263,30 @@
  * folded) are pushed up by the untangling objective: a folded corner is
  * driven out with a margin, not to just above zero. */
 #define AQ_QUAD_UNTANGLE_TARGET 0.3
+/* How far the untangler may take a node from where it found it, times
+ * the mean edge length of its star then (and never out of the box of
+ * its star's other corners): a fold is opened by moves of up to about an
+ * edge (half an edge was too little for tests/data/models/wells_cluster_16.aqm
+ * with --no-feature-size, which then needed the midpoint split); an
+ * unbounded search threw nodes of a hopeless fold up to 1e8 away and out
+ * of the domain. */
+#define AQ_QUAD_UNTANGLE_REACH 1.0
 /* Unfold-then-repair tries after the second start (aq_quad.c): a well
  * cluster by a corner (tests/data/models/wells_cluster_16.aqm) needed
  * two; more did not open the cases still failing. */
 #define AQ_QUAD_UNFOLD_TRIES 3
+/* --- the safety net (aq_quad.c, aq_quad_net.c) --------------------------- */
+
+/* How far a node may move after the stage, in the frame's units: the
+ * frame snaps model points and wells to a grid of 2^-20 (aq_frame.h), and
+ * they go back to their exact coordinates, up to 2^-21 away; a corner
+ * must keep its turn under twice that. */
+#define AQ_QUAD_NET_SNAP 0x1p-20
+/* The midpoint split pairs two triangles into one quad (split into four)
+ * where that quad's scaled Jacobian reaches this (the stage's "good"
+ * quads), else splits each triangle into three: fewer and squarer quads
+ * where the triangles allow it. */
+#define AQ_QUAD_NET_PAIR_SJ 0.5
 
 #define AQ_QUAD_TARGET_MAX_ANGLE 165.0
 #define AQ_QUAD_TARGET_IRREGULAR 0.20
