@@ -304,6 +304,46 @@ static aq_status split_outer_edge(const aq_mesh2d *m, const aq_boundary *b, edge
   return AQ_OK;
 }
 
+/* The entry of a->b if edge {a, b} is used twice and unmatched, a->b by
+ * an element of L and b->a by one of R; else -1. */
+static int32_t pair_directed(const aq_mesh2d *m, const edge_index *x, int32_t a, int32_t b,
+                             int32_t L, int32_t R) {
+  int32_t first, last;
+  edge_find(x, a, b, &first, &last);
+  if (last - first != 2 || x->matched[first] || x->matched[first + 1]) return -1;
+  int32_t f = find_directed(m, x, first, last, a), r = find_directed(m, x, first, last, b);
+  if (f < 0 || r < 0 || m->elem_domain[key_he(x->key[f]) / 4] != L ||
+      m->elem_domain[key_he(x->key[r]) / 4] != R)
+    return -1;
+  return f;
+}
+
+/* Interface edge k (p->q, left L, right R) unused by the elements: *ok = 1
+ * if it is split at one added boundary node v on its segment instead (the
+ * quad stage's safety net splits every edge at its middle), p->v and
+ * v->q each used by L that way and by R the other way; both pieces are
+ * then marked matched. */
+static void split_interface_edge(const aq_mesh2d *m, const aq_boundary *b, edge_index *x,
+                                 int32_t k, int *ok) {
+  int32_t p = b->edge[2 * k], q = b->edge[2 * k + 1], L = b->edge_left[k], R = b->edge_right[k];
+  int32_t seg = b->edge_seg ? b->edge_seg[k] : -1;
+  *ok = 0;
+  /* p -> v lies in p's bucket (v >= nbnodes > p) */
+  for (int32_t i = x->start[p]; i < x->start[p + 1]; i++) {
+    int32_t v = key_hi(x->key[i]);
+    if (!added_bnd_node(m, v, seg) || pair_directed(m, x, p, v, L, R) < 0 ||
+        pair_directed(m, x, v, q, L, R) < 0)
+      continue;
+    int32_t f, l;
+    edge_find(x, p, v, &f, &l);
+    x->matched[f] = x->matched[f + 1] = 1;
+    edge_find(x, v, q, &f, &l);
+    x->matched[f] = x->matched[f + 1] = 1;
+    *ok = 1;
+    return;
+  }
+}
+
 static aq_status check_boundary_edges(const aq_mesh2d *m, const aq_boundary *b, edge_index *x,
                                      int32_t **next, aq_diag *d) {
   for (int32_t k = 0; k < b->nedges; k++) {
@@ -315,6 +355,11 @@ static aq_status check_boundary_edges(const aq_mesh2d *m, const aq_boundary *b, 
       int ok = 0;
       if (split_outer_edge(m, b, x, k, next, &ok) != AQ_OK)
         return aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory in the mesh checker");
+      if (ok) continue;
+    }
+    if (R >= 0 && last == first) { /* perhaps split at its middle */
+      int ok = 0;
+      split_interface_edge(m, b, x, k, &ok);
       if (ok) continue;
     }
     if (last - first != want)
