@@ -8,6 +8,9 @@
  *     rejects a triangle; an inverted triangle, a node out of range, a
  *     repeated node, a free edge missing from the boundary, a boundary edge
  *     without an element or listed against its direction are rejected;
+ *   - an interface edge split at one added boundary node, each half used
+ *     by both domains, is accepted, but not at an interior node or with
+ *     one domain on both sides of a half;
  *   - outer edges split by added boundary nodes are accepted, but not when
  *     split by an interior node or a node of the boundary itself, or when a
  *     piece is missing;
@@ -216,6 +219,43 @@ static void a_split_outer_edge_missing_a_piece_is_rejected(pair *p) {
   p->m->nelems = 1;
   AQ_CHECK(check(p->m, &p->f.b, 0, "edge 0 (0->1, left domain 0, right -1) is used by 0") == 0);
   p->m->nelems = 2;
+  AQ_CHECK(check(p->m, &p->f.b, 0, NULL) == 1);
+}
+
+/* ---------------------------------------------------------------------------
+ * Two domains whose interface 1->4 is split at an added node 6 (the quad
+ * stage's safety net splits every edge at its middle)
+ * ------------------------------------------------------------------------- */
+
+static void interface_split_at_its_middle(pair *p) {
+  const double xy[] = {0, 0, 1, 0, 2, 0, 2, 1, 1, 1, 0, 1, 1, 0.5};
+  const int32_t c[] = {0, 1, 6, -1, 0, 6, 5, -1, 6, 4, 5, -1, 1, 2, 6, -1, 2, 3, 6, -1, 3, 4, 6, -1};
+  const int32_t dom[] = {0, 0, 0, 1, 1, 1};
+  p->m = make_mesh(2, 7, xy, 6, c, dom);
+  p->m->nbnodes = 6;
+  p->m->node_kind[6] = AQ_NODE_LINE;
+  const int32_t e[] = {0, 1, -1, 1, 2, -1, 2, 3, -1, 3, 4, -1, 4, 5, -1, 5, 0, -1, 1, 4, 1};
+  const int32_t l[] = {0, 1, 1, 1, 0, 0, 0};
+  const int32_t dls[] = {0, 1, 2}, ls[] = {0, 4, 8}, ln[] = {0, 1, 4, 5, 1, 2, 3, 4};
+  bnd_init(&p->f, 2, 6, 7, e, l, 2, dls, ls, ln);
+}
+
+static void an_interface_split_at_an_added_node_is_accepted(const pair *p) {
+  AQ_CHECK(check(p->m, &p->f.b, 0, NULL) == 1);
+}
+
+static void an_interface_split_at_an_interior_node_is_rejected(pair *p) {
+  p->m->node_kind[6] = AQ_NODE_INTERIOR;
+  AQ_CHECK(check(p->m, &p->f.b, 0, "interface boundary edge 6 (1->4, left domain 0, right 1) is used by 0") == 0);
+  p->m->node_kind[6] = AQ_NODE_LINE;
+}
+
+/* the right side's triangle at 6->1 in the left domain: the interface's
+ * halves must be used by both domains */
+static void a_split_interface_with_one_domain_on_a_half_is_rejected(pair *p) {
+  p->m->elem_domain[3] = 0;
+  AQ_CHECK(check(p->m, &p->f.b, 0, "left domain 1") == 0);
+  p->m->elem_domain[3] = 1;
   AQ_CHECK(check(p->m, &p->f.b, 0, NULL) == 1);
 }
 
@@ -598,6 +638,12 @@ int main(void) {
   an_outer_edge_split_by_an_interior_node_is_rejected(&p);
   an_outer_edge_split_by_a_node_of_the_boundary_itself_is_rejected(&p);
   a_split_outer_edge_missing_a_piece_is_rejected(&p);
+  aq_mesh2d_destroy(p.m);
+
+  interface_split_at_its_middle(&p);
+  an_interface_split_at_an_added_node_is_accepted(&p);
+  an_interface_split_at_an_interior_node_is_rejected(&p);
+  a_split_interface_with_one_domain_on_a_half_is_rejected(&p);
   aq_mesh2d_destroy(p.m);
 
   two_quads_two_domains(&p);
