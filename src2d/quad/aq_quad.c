@@ -26,6 +26,7 @@
 
 #include "aq_quad_cleanup_internal.h"
 #include "aq_quad_ctx_internal.h"
+#include "aq_quad_floor_internal.h"
 #include "aq_quad_front_internal.h"
 #include "aq_quad_mixed_internal.h"
 #include "aq_quad_residual_internal.h"
@@ -502,6 +503,9 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   if (s == AQ_OK) s = phase_settle(&r);
   if (s == AQ_OK) s = phase_late(&r);
   if (s == AQ_OK) s = phase_repair_finish(&r);
+  int32_t nfloor = 0;
+  r.q.topo.valid = 0; /* (rebuilt: the repairs may have renumbered) */
+  if (s == AQ_OK && r.o.cleanup && !any_not_convex(m)) s = aq_quad_floor(&r.q, &nfloor);
   if (s == AQ_OK) s = phase_check(m, bnd, d);
   if (stats) s = fill_stats(&r, stats, s);
   aq_q_ctx_free(&r.q);

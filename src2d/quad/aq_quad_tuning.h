@@ -272,4 +272,43 @@
 #define AQ_QUAD_TARGET_IRREGULAR 0.20
 #define AQ_QUAD_TARGET_NODE_GROWTH 0.02
 
-#endif /* AQ_QUAD_TUNING_H */
+/* --- floor step (aq_quad_floor.c) --------------------------------------- */
+
+/* Quality floor the step works towards: the sj the tests require of a
+ * quad without a sharper input corner (issue 20, item 3). */
+#define AQ_QUAD_FLOOR_SJ 0.30
+/* An obtuse boundary corner counts as AQ_QUAD_FLOOR_SJ at this angle (a
+ * corner over 165 degrees at a boundary or interface node is refused by
+ * the same tests), so the search opens such corners too. */
+#define AQ_QUAD_FLOOR_BND_DEG 165.0
+/* Rings of quads around a poor quad whose nodes move with it: a thin
+ * wedge's tip needed the nodes of three quads on each side moved
+ * together (one node at a time, the smoother stops where two must move
+ * at once). */
+#define AQ_QUAD_FLOOR_RINGS 3
+/* Sharpness of the soft minimum exp(-k s) summed over the corners: at 60
+ * a corner 0.05 above the worst weighs e^-3 of it, so the search lifts
+ * the worst few corners together instead of trading one for another. */
+#define AQ_QUAD_FLOOR_SOFTMIN 60.0
+/* Compass search: first step as a share of the node's shortest edge (or
+ * of its room on its segment), halved when a sweep finds no better
+ * move, stopped below AQ_QUAD_FLOOR_MIN_STEP of it or after
+ * AQ_QUAD_FLOOR_SWEEPS sweeps (the wedges of test_quad_floors settle in
+ * under 300). */
+#define AQ_QUAD_FLOOR_STEP 0.1
+#define AQ_QUAD_FLOOR_MIN_STEP 1e-3
+#define AQ_QUAD_FLOOR_SWEEPS 400
+/* A node's shortest edge may not shrink below this share of what it was
+ * (the sj sees angles only, not an edge collapsing). */
+#define AQ_QUAD_FLOOR_EDGE 0.05
+/* More poor quads than this: the step is skipped (its cost is per node
+ * and sweep; meshes with that many are not thin wedges). */
+#define AQ_QUAD_FLOOR_MAX_POOR 500
+/* A sliding boundary node keeps this share of its room from either
+ * boundary neighbour. */
+#define AQ_QUAD_FLOOR_SEG_MARGIN 0.02
+/* A quad may end this much under its old value (rounding) and still
+ * count as not worse. */
+#define AQ_QUAD_FLOOR_SLACK 1e-12
+
+#endif

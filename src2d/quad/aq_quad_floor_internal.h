@@ -1,0 +1,22 @@
+/* aq_quad_floor_internal.h -- the floor step of the quad stage: joint
+ * max-min smoothing around the quads under the quality floor
+ * (aq_quad*.c only). */
+#ifndef AQ_QUAD_FLOOR_INTERNAL_H
+#define AQ_QUAD_FLOOR_INTERNAL_H
+
+#include "aq_quad_ctx_internal.h"
+
+/* Where a quad's worst corner (corners that are the model's own, at a
+ * model point between two boundary edges, not counted; an obtuse corner
+ * at a boundary node counted as AQ_QUAD_FLOOR_SJ at
+ * AQ_QUAD_FLOOR_BND_DEG) is under AQ_QUAD_FLOOR_SJ, the nodes within
+ * AQ_QUAD_FLOOR_RINGS rings of it are moved together (interior nodes
+ * freely, boundary nodes along their segment) by a compass search on a
+ * soft minimum of those corners.  Kept only if no quad there ends under
+ * the smaller of its old value and AQ_QUAD_FLOOR_SJ and every quad stays
+ * convex; else the positions are put back.  The connectivity is not
+ * changed.  ctx->topo: built here if not valid.  *moved: nodes moved
+ * (0 if nothing was kept).  AQ_ERR_NOMEM. */
+aq_status aq_quad_floor(aq_q_ctx *ctx, int32_t *moved);
+
+#endif /* AQ_QUAD_FLOOR_INTERNAL_H */
