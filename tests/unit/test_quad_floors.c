@@ -9,13 +9,12 @@
  *     points 16 times closer than the spacing (once: sj 0.003, corners of
  *     179.8 degrees at boundary nodes): both floors asserted per quad;
  *   - wedges (triangles 100 long, spacing 5) with tips of 1 to 5, 7, 10
- *     and 20 degrees: the worst quad >= min(0.30, sin theta) asserted
- *     (the tip in one quad; at 3 to 5 degrees the ring split once left it
- *     in four, sj 0.012 to 0.020); the quads under their own floor and
- *     the largest boundary corner are printed, not asserted: the thin
- *     part of a wedge still has a few poor quads away from the tip, with
- *     corners up to 178 degrees at boundary nodes (issue 20, item 3,
- *     open there).
+ *     and 20 degrees: both floors asserted per quad, and the worst quad
+ *     >= min(0.30, sin theta) (the tip in one quad; at 3 to 5 degrees the
+ *     ring split once left it in four, sj 0.012 to 0.020).  Before the
+ *     quad stage's floor step (aq_quad_floor.c) the wedges of 1 to 7
+ *     degrees had 2 to 5 quads under their floor (worst by 0.04 to 0.26)
+ *     and corners of up to 177.9 degrees at boundary nodes.
  * Figures are measured here from the mesh: sj from the corners, the
  * boundary nodes as the ends of edges in one element, the input corners
  * from the model's own points (the nodes at their coordinates).
@@ -175,6 +174,9 @@ int main(void) {
     double want = fmin(SJ_CAP, sin(held[i] * M_PI / 180.0));
     AQ_CHECK_MSG(f.quads > 0 && f.sj_min >= want * (1.0 - 1e-6), "%s: sj min %.4f, want %.4f", what,
                  f.sj_min, want);
+    AQ_CHECK_MSG(f.below == 0, "%s: %d quads under the floor (worst by %.4f)", what, f.below,
+                 -f.worst_margin);
+    AQ_CHECK_MSG(f.bnd_max_deg <= MAX_BND_DEG, "%s: boundary corner %.1f", what, f.bnd_max_deg);
   }
   return aq_test_result("test_quad_floors");
 }
