@@ -111,7 +111,7 @@ static aq_status fl_init(fl_ctx *c, aq_q_ctx *ctx) {
   if (!c->bn || !c->onb || !c->mark) return AQ_ERR_NOMEM;
   for (int32_t v = 0; v < 2 * nn; v++) c->bn[v] = -1;
   for (int32_t e = 0; e < m->nelems; e++)
-    for (int j = 0; m->conn[4 * e] >= 0 && m->conn[4 * e + 3] >= 0 && j < 4; j++) {
+    for (int j = 0; j < 4; j++) {
       if (!is_bnd_edge(c, e, j)) continue;
       int32_t ends[2] = {m->conn[4 * e + j], m->conn[4 * e + ((j + 1) & 3)]};
       for (int s = 0; s < 2; s++) {
@@ -160,7 +160,7 @@ static int32_t collect(fl_ctx *c, int32_t *vars, int32_t *nvars) {
   int32_t npoor = 0, n = 0;
   for (int32_t e = 0; e < m->nelems; e++) {
     const int32_t *q = m->conn + 4 * e;
-    if (q[0] < 0 || q[3] < 0 || quad_value(c, e) >= AQ_QUAD_FLOOR_SJ) continue;
+    if (quad_value(c, e) >= AQ_QUAD_FLOOR_SJ) continue;
     if (++npoor > AQ_QUAD_FLOOR_MAX_POOR) return -1;
     for (int j = 0; j < 4; j++)
       if (!c->mark[q[j]]) {
@@ -281,6 +281,8 @@ static int patch_ok(const fl_ctx *c, const int32_t *vars, int32_t nv, const doub
 aq_status aq_quad_floor(aq_q_ctx *ctx, int32_t *moved) {
   *moved = 0;
   aq_mesh2d *m = ctx->m;
+  for (int32_t e = 0; e < m->nelems; e++) /* (all quads, none dead: else nothing to do here) */
+    if (m->conn[4 * e] < 0 || m->conn[4 * e + 3] < 0) return AQ_OK;
   fl_ctx c;
   aq_status s = fl_init(&c, ctx);
   int32_t nn = m->nnodes, nv = 0;

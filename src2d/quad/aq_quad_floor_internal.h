@@ -15,7 +15,8 @@
  * soft minimum of those corners.  Kept only if no quad there ends under
  * the smaller of its old value and AQ_QUAD_FLOOR_SJ and every quad stays
  * convex; else the positions are put back.  The connectivity is not
- * changed.  ctx->topo: built here if not valid.  *moved: nodes moved
+ * changed; a mesh with a triangle or a dead element slot is left as it
+ * is.  ctx->topo: built here if not valid.  *moved: nodes moved
  * (0 if nothing was kept).  AQ_ERR_NOMEM. */
 aq_status aq_quad_floor(aq_q_ctx *ctx, int32_t *moved);
 
