@@ -37,6 +37,8 @@ typedef struct fl_ctx {
   uint8_t *onb;     /* [nn] node on a boundary or interface edge */
   uint8_t *mark;    /* [nn] bit 1: in the patch; bits 2 and 4: see sweep */
   double bnd_scale; /* sj of an obtuse boundary corner is multiplied by this */
+  const double *old; /* [nelems] quad values before the search (patch
+                        only), NULL: moves are not held to them */
 } fl_ctx;
 
 static int is_bnd_edge(const fl_ctx *c, int32_t e, int j) {
@@ -77,10 +79,16 @@ static double node_terms(const fl_ctx *c, int32_t v) {
   return sum;
 }
 
-/* 1 if every quad at v is convex. */
-static int node_convex(const fl_ctx *c, int32_t v) {
-  for (int32_t k = c->t->start[v]; k < c->t->end[v]; k++)
-    if (aq_q_quad_sj(c->m->xy, c->m->conn + 4 * (c->t->list[k] >> 2)) <= AQ_QUAD_CONVEX_SJ) return 0;
+
+/* 1 if every quad at v is convex and (with c->old) none is under the
+ * smaller of its value before the search and AQ_QUAD_FLOOR_SJ. */
+static int node_ok(const fl_ctx *c, int32_t v) {
+  for (int32_t k = c->t->start[v]; k < c->t->end[v]; k++) {
+    int32_t e = c->t->list[k] >> 2;
+    if (aq_q_quad_sj(c->m->xy, c->m->conn + 4 * e) <= AQ_QUAD_CONVEX_SJ ||
+        (c->old && quad_value(c, e) < fmin(c->old[e], AQ_QUAD_FLOOR_SJ) - AQ_QUAD_FLOOR_SLACK))
+      return 0;
+  }
   return 1;
 }
 
@@ -204,7 +212,7 @@ static int try_move(fl_ctx *c, int32_t v, double x, double y, double u, double e
   }
   m->xy[2 * v] = x;
   m->xy[2 * v + 1] = y;
-  if (node_convex(c, v) && shortest_edge(c, v) > emin && node_terms(c, v) < before) return 1;
+  if (node_ok(c, v) && shortest_edge(c, v) > emin && node_terms(c, v) < before) return 1;
   m->xy[2 * v] = ox;
   m->xy[2 * v + 1] = oy;
   if (m->node_kind[v] != AQ_NODE_INTERIOR) m->node_u[v] = ou;
@@ -278,6 +286,40 @@ static int patch_ok(const fl_ctx *c, const int32_t *vars, int32_t nv, const doub
   return 1;
 }
 
+/* The compass search over the patch (see the file comment). */
+static void search(fl_ctx *c, const int32_t *vars, int32_t nv, const double *scale, const double *emin) {
+  double step = 1.0;
+  int all = 1;
+  for (int k = 0; k < AQ_QUAD_FLOOR_SWEEPS && step >= AQ_QUAD_FLOOR_MIN_STEP; k++) {
+    all = !sweep(c, vars, nv, scale, emin, step, all);
+    if (all) step *= 0.5; /* (then every node again) */
+  }
+}
+
+static void restore(aq_mesh2d *m, const int32_t *vars, int32_t nv, const double *save) {
+  for (int32_t i = 0; i < nv; i++) {
+    m->xy[2 * vars[i]] = save[3 * i];
+    m->xy[2 * vars[i] + 1] = save[3 * i + 1];
+    if (m->node_kind[vars[i]] != AQ_NODE_INTERIOR) m->node_u[vars[i]] = save[3 * i + 2];
+  }
+}
+
+/* The search, first free (moves held only to convexity: on the graded
+ * wedge of tests/data/models it ends with 11 quads under the floor, held
+ * per move 15), then, if that left a quad worse under the floor, again
+ * from the start with every move held to the quads' old values; what
+ * that leaves always passes. */
+static void run(fl_ctx *c, const int32_t *vars, int32_t nv, const double *scale, const double *emin,
+                const double *save, const double *old) {
+  c->old = NULL;
+  search(c, vars, nv, scale, emin);
+  if (patch_ok(c, vars, nv, old)) return;
+  restore(c->m, vars, nv, save);
+  c->old = old;
+  search(c, vars, nv, scale, emin);
+  if (!patch_ok(c, vars, nv, old)) restore(c->m, vars, nv, save); /* (rounding) */
+}
+
 aq_status aq_quad_floor(aq_q_ctx *ctx, int32_t *moved) {
   *moved = 0;
   aq_mesh2d *m = ctx->m;
@@ -308,22 +350,9 @@ aq_status aq_quad_floor(aq_q_ctx *ctx, int32_t *moved) {
       save[3 * i + 2] = m->node_u ? m->node_u[v] : 0.0;
     }
     patch_store(&c, vars, nv, old);
-    double step = 1.0;
-    int all = 1;
-    for (int k = 0; k < AQ_QUAD_FLOOR_SWEEPS && step >= AQ_QUAD_FLOOR_MIN_STEP; k++) {
-      all = !sweep(&c, vars, nv, scale, emin, step, all);
-      if (all) step *= 0.5; /* (then every node again) */
-    }
-    if (patch_ok(&c, vars, nv, old)) {
-      for (int32_t i = 0; i < nv; i++)
-        *moved += m->xy[2 * vars[i]] != save[3 * i] || m->xy[2 * vars[i] + 1] != save[3 * i + 1];
-    } else {
-      for (int32_t i = 0; i < nv; i++) {
-        m->xy[2 * vars[i]] = save[3 * i];
-        m->xy[2 * vars[i] + 1] = save[3 * i + 1];
-        if (m->node_kind[vars[i]] != AQ_NODE_INTERIOR) m->node_u[vars[i]] = save[3 * i + 2];
-      }
-    }
+    run(&c, vars, nv, scale, emin, save, old);
+    for (int32_t i = 0; i < nv; i++)
+      *moved += m->xy[2 * vars[i]] != save[3 * i] || m->xy[2 * vars[i] + 1] != save[3 * i + 1];
   }
   free(scale);
   free(emin);
