@@ -20,8 +20,9 @@
  * wedge's tip) is not counted, as no move changes it; an obtuse corner
  * at a boundary node is scaled so that AQ_QUAD_FLOOR_BND_DEG counts as
  * AQ_QUAD_FLOOR_SJ.  The result is judged by the hard minimum: if any
- * quad of the patch ends under min(its old value, AQ_QUAD_FLOOR_SJ), or
- * a move would make a quad not convex, everything goes back.
+ * quad of the patch ends under min(its old value, AQ_QUAD_FLOOR_SJ), the
+ * search runs again from the start with every move held to that (a move
+ * that would make a quad not convex is never made).
  */
 #include <math.h>
 #include <stdlib.h>

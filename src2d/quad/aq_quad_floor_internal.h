@@ -14,7 +14,9 @@
  * freely, boundary nodes along their segment) by a compass search on a
  * soft minimum of those corners.  Kept only if no quad there ends under
  * the smaller of its old value and AQ_QUAD_FLOOR_SJ and every quad stays
- * convex; else the positions are put back.  The connectivity is not
+ * convex; else the search runs again from the start with every move
+ * held to that (and what rounding still breaks is put back).  The
+ * connectivity is not
  * changed; a mesh with a triangle or a dead element slot is left as it
  * is.  ctx->topo: built here if not valid.  *moved: nodes moved
  * (0 if nothing was kept).  AQ_ERR_NOMEM. */
