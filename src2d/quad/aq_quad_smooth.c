@@ -51,12 +51,11 @@ static double quad_sj(const aq_mesh2d *m, int32_t e) {
   return aq_q_quad_sj(m->xy, m->conn + 4 * e);
 }
 
-/* Normalised cross product at corner b of a-b-c (one square root). */
-static inline double corner_fast(const double *a, const double *b, const double *c) {
-  double ux = c[0] - b[0], uy = c[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
-  double l2 = (ux * ux + uy * uy) * (vx * vx + vy * vy);
-  return l2 > 0.0 ? (ux * vy - uy * vx) / sqrt(l2) : -1.0;
-}
+/* The corner measure of this file ("corner_fast" below): at corner b of
+ * a-b-c, with u = c - b and v = a - b, the normalised cross product
+ * (u.x v.y - u.y v.x) / sqrt(|u|^2 |v|^2), one square root, -1 for a
+ * zero edge.  The functions below compute it from shared edges, with
+ * these operations in this order, so the values are the same bit for bit. */
 
 /* Worst of the three corners of a quad that move with its corner node:
  * corner entry li (4 * element + corner) of the node's list.  The four
