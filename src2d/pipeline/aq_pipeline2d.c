@@ -100,6 +100,7 @@ static aq_status mesh_all(aq_pipeline2d *p, const aq_pipeline2d_opts *o, aq_diag
   if (!p->qstats) return nomem(d);
   aq_quad_opts qo = aq_quad_opts_default();
   if (p->model->smoothing >= 0) qo.smoothing_passes = p->model->smoothing;
+  qo.threads = o->threads;
   s = aq_quad_convert(p->mesh, p->bnd, &qo, p->qstats, d);
   if (s) return s;
   p->t_quad = now() - t0;

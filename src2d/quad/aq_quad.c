@@ -48,6 +48,7 @@ aq_quad_opts aq_quad_opts_default(void) {
   o.smoothing_passes = AQ_QUAD_SMOOTH_PASSES;
   o.cleanup = 1;
   o.swap_sequences = AQ_QUAD_SEQ_MAX;
+  o.threads = 1;
   return o;
 }
 
@@ -592,6 +593,7 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   r.moves = calloc((size_t)nd + 1, sizeof *r.moves);
   aq_status s = (!r.tris || !r.resid || !r.tpts || !r.moves) ? AQ_ERR_NOMEM : AQ_OK;
   if (s == AQ_OK) s = aq_q_ctx_init(&r.q, m, bnd, r.tpts);
+  r.q.threads = r.o.threads > 1 ? r.o.threads : 1;
   if (s == AQ_OK) s = aq_q_mesh_save(&r.tri, m);
   if (s == AQ_OK) s = phase_pair(&r);
   /* phase 2: the leftover triangles removed by templates */

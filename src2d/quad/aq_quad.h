@@ -19,6 +19,10 @@ typedef struct aq_quad_opts {
   int swap_sequences;   /* In: longest sequence of diagonal swaps the
                          * clean-up's last step tries, 0 (none) to 3
                          * (default): fewer irregular nodes, more time  */
+  int threads;          /* In: 1 (default) or more: threads for the steps
+                         * that work on the domains side by side (the
+                         * smoothing); the mesh is the same bit for bit
+                         * whatever the count                            */
 } aq_quad_opts;
 
 aq_quad_opts aq_quad_opts_default(void);

@@ -8,6 +8,7 @@ aq_status aq_q_ctx_init(aq_q_ctx *c, aq_mesh2d *m, const aq_boundary *bnd, int32
   c->m = m;
   c->bnd = bnd;
   c->tpts = tpts;
+  c->threads = 1;
   return aq_q_bnd_index_build(&c->bix, bnd);
 }
 

@@ -25,6 +25,9 @@ typedef struct aq_q_ctx {
   aq_q_topo topo;         /* owned: see aq_q_topo                          */
   int32_t *tpts;          /* In/Out: [ndomains] points added, or NULL
                            * (borrowed)                                   */
+  int threads;            /* In: threads a step may use for the domains
+                           * side by side (1 after aq_q_ctx_init; the
+                           * result is the same for any count)            */
 } aq_q_ctx;
 
 /* Zero c, borrow m, bnd and tpts, build the boundary-edge index.

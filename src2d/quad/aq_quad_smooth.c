@@ -14,11 +14,26 @@
  * makes a quad non-convex.  A pass visits only the nodes near a node
  * that moved in the pass before, so regions that are already regular
  * (square points) cost one pass.
+ *
+ * Domains side by side (aq_par.h): a pass visits nodes, a poor-quad
+ * round poor quads, in a fixed order, and each visit reads and moves only
+ * the nodes of the quads around the nodes it is on.  Nodes whose quads
+ * all lie in one domain are that domain's; the others (on interfaces)
+ * form the shared group, and so does a poor quad with such a node.  Two
+ * visits of different domains touch no common node, except shared nodes
+ * they only read, so between two visits of the shared group the visits
+ * can run for every domain at once (each domain's in order), and the
+ * shared group's run alone at their place in the order: the result is
+ * the one of the plain order bit for bit, whatever the thread count.  Flags
+ * of a shared node may be set from two domains at once: those writes are
+ * atomic (mark_flag, clear_flag), and their result does not depend on the
+ * order.
  */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "aq_par.h"
 #include "aq_quad_smooth_internal.h"
 
 /* Quads around a node whose fixed parts the pattern search keeps (a node
@@ -44,8 +59,26 @@ typedef struct sm_ctx {
   int32_t *bn;             /* [2 nnodes] boundary neighbours on the same segment (-1) */
   uint8_t *movable;        /* 0 fixed, 1 interior, 2 on a segment */
   double dir[8][2];        /* the pattern search's directions, 45 degrees apart */
-  sm_fixed fx;             /* the node the pattern search is on */
+  sm_fixed fx;             /* the node the pattern search is on (per thread) */
+  /* the domains side by side (file comment); owned by the first context,
+   * shared by its per-thread copies */
+  int32_t *cls;            /* [nnodes] the domain of all of v's quads, or
+                              -1: the shared group (several domains)    */
+  int32_t nd;              /* domains                                    */
+  int threads;             /* threads for the domains (>= 1)             */
 } sm_ctx;
+
+/* Set bits in flag[w] (atomically for a shared node: two domains' threads
+ * may set them at once; the result does not depend on the order). */
+static inline void mark_flag(const sm_ctx *c, uint8_t *flag, int32_t w, uint8_t bits) {
+  if (c->cls[w] < 0) __atomic_fetch_or(flag + w, bits, __ATOMIC_RELAXED);
+  else flag[w] |= bits;
+}
+
+static inline void clear_flag(const sm_ctx *c, uint8_t *flag, int32_t w) {
+  if (c->cls[w] < 0) __atomic_store_n(flag + w, 0, __ATOMIC_RELAXED);
+  else flag[w] = 0;
+}
 
 static double quad_sj(const aq_mesh2d *m, int32_t e) {
   return aq_q_quad_sj(m->xy, m->conn + 4 * e);
@@ -182,6 +215,24 @@ static double local_min_above(const sm_ctx *c, int32_t v, const double *p, doubl
   return q;
 }
 
+/* c->cls from the mesh (file comment).  AQ_ERR_NOMEM. */
+static aq_status sm_domains(sm_ctx *c) {
+  const aq_mesh2d *m = c->m;
+  int32_t nn = m->nnodes, nd = m->ndomains > 0 ? m->ndomains : 1;
+  c->nd = nd;
+  c->cls = aq_big_alloc(sizeof(int32_t) * ((size_t)nn + 1));
+  if (!c->cls) return AQ_ERR_NOMEM;
+  for (int32_t v = 0; v < nn; v++) {
+    int32_t k0 = c->start[v], cl = -2;
+    if (k0 < c->end[v]) cl = m->elem_domain[c->list[k0] >> 2];
+    for (int32_t k = k0 + 1; k < c->end[v] && cl >= 0; k++)
+      if (m->elem_domain[c->list[k] >> 2] != cl) cl = -1;
+    if (cl >= nd || cl < -1) cl = -1; /* (no quad, or not a domain of the mesh: alone) */
+    c->cls[v] = cl;
+  }
+  return AQ_OK;
+}
+
 static aq_status sm_init(sm_ctx *c, aq_q_ctx *ctx) {
   aq_mesh2d *m = ctx->m;
   const aq_boundary *bnd = ctx->bnd;
@@ -227,13 +278,15 @@ static aq_status sm_init(sm_ctx *c, aq_q_ctx *ctx) {
              c->bn[2 * v] >= 0 && c->bn[2 * v + 1] >= 0)
       c->movable[v] = 2;
   }
-  return AQ_OK;
+  c->threads = ctx->threads > 1 ? ctx->threads : 1;
+  return sm_domains(c);
 }
 
 /* (start and list belong to the shared topology) */
 static void sm_free(sm_ctx *c) {
   free(c->bn);
   free(c->movable);
+  free(c->cls);
 }
 
 /* Smoothing target of v (see file comment). */
@@ -519,7 +572,7 @@ static int smooth_node(sm_ctx *c, int32_t v, uint8_t *active, uint8_t *ring) {
   if (dx * dx + dy * dy <= 1e-5 * (lx * lx + ly * ly)) return 0;
   for (int32_t k = k0; k < c->end[v]; k++) {
     const int32_t *q = m->conn + 4 * (c->list[k] >> 2);
-    for (int j = 0; j < 4; j++) active[q[j]] |= 2;
+    for (int j = 0; j < 4; j++) mark_flag(c, active, q[j], 2);
   }
   return 1;
 }
@@ -529,7 +582,81 @@ static int smooth_node(sm_ctx *c, int32_t v, uint8_t *active, uint8_t *ring) {
 static void unsettle(const sm_ctx *c, int32_t v, uint8_t *still) {
   for (int32_t k = c->start[v]; k < c->end[v]; k++) {
     const int32_t *q = c->m->conn + 4 * (c->list[k] >> 2);
-    for (int j = 0; j < 4; j++) still[q[j]] = 0;
+    for (int j = 0; j < 4; j++) clear_flag(c, still, q[j]);
+  }
+}
+
+/* Work of one pass or poor-quad round, done by domains side by side
+ * (file comment).  A unit is a node (pass) or a poor quad (round); the
+ * units of one domain keep their order, a unit of the shared group (-1)
+ * runs alone, on the calling thread, between the units before and after
+ * it. */
+typedef struct sm_job {
+  sm_ctx *ctx;            /* [threads] copies of one context (own fx)     */
+  uint8_t *active, *ring; /* pass: as in aq_quad_smooth                   */
+  int *moved;             /* [threads] pass: a node moved far enough      */
+  uint8_t *still;         /* round: see optimise_poor                     */
+  void (*unit)(struct sm_job *j, sm_ctx *c, int worker, int32_t u);
+  int32_t *units, *grp;   /* [n] the units in order and their groups      */
+  int32_t *sorted, *gstart; /* scratch: a run's units by group ([nd + 1]) */
+  int32_t *gorder;        /* scratch: a run's groups, most units first    */
+} sm_job;
+
+/* A pass unit: node v. */
+static void pass_unit(sm_job *j, sm_ctx *c, int worker, int32_t v) {
+  if (smooth_node(c, v, j->active, j->ring)) j->moved[worker] = 1;
+}
+
+/* A round unit: poor quad e (its nodes not left still, once, in order). */
+static void poor_unit(sm_job *j, sm_ctx *c, int worker, int32_t e) {
+  const aq_mesh2d *m = c->m;
+  if (quad_sj(m, e) >= AQ_SMOOTH_POOR) return;
+  for (int k = 0; k < 4; k++) {
+    int32_t v = m->conn[4 * e + k];
+    if (!c->movable[v] || j->still[v]) continue;
+    if (optimise_node(c, v)) unsettle(c, v, j->still);
+    else j->still[v] = 1;
+  }
+}
+
+static void run_group(void *arg, int32_t g, int worker) {
+  sm_job *j = arg;
+  for (int32_t i = j->gstart[g]; i < j->gstart[g + 1]; i++) j->unit(j, &j->ctx[worker], worker, j->sorted[i]);
+}
+
+/* Units [a, b) (none of the shared group), by domains side by side. */
+static void run_parallel(sm_job *j, int32_t a, int32_t b) {
+  sm_ctx *c = j->ctx;
+  int32_t nd = c->nd;
+  if (c->threads < 2 || b - a < AQ_SMOOTH_PAR_MIN_UNITS) {
+    for (int32_t i = a; i < b; i++) j->unit(j, c, 0, j->units[i]);
+    return;
+  }
+  memset(j->gstart, 0, sizeof(int32_t) * ((size_t)nd + 1));
+  for (int32_t i = a; i < b; i++) j->gstart[j->grp[i] + 1]++;
+  int32_t ng = 0;
+  for (int32_t g = 0; g < nd; g++) {
+    int32_t n = j->gstart[g + 1], k = ng++;
+    for (; k > 0 && j->gstart[j->gorder[k - 1] + 1] < n; k--) j->gorder[k] = j->gorder[k - 1];
+    j->gorder[k] = g;
+  }
+  while (ng > 0 && j->gstart[j->gorder[ng - 1] + 1] == 0) ng--;
+  for (int32_t g = 0; g < nd; g++) j->gstart[g + 1] += j->gstart[g];
+  for (int32_t i = a; i < b; i++) j->sorted[j->gstart[j->grp[i]]++] = j->units[i];
+  for (int32_t g = nd; g > 0; g--) j->gstart[g] = j->gstart[g - 1];
+  j->gstart[0] = 0;
+  aq_par_for(c->threads, ng, j->gorder, run_group, j);
+}
+
+/* Every unit of j->units[0 .. n) (file comment). */
+static void run_units(sm_job *j, int32_t n) {
+  int32_t a = 0;
+  while (a < n) {
+    int32_t b = a;
+    while (b < n && j->grp[b] >= 0) b++;
+    run_parallel(j, a, b);
+    for (; b < n && j->grp[b] < 0; b++) j->unit(j, j->ctx, 0, j->units[b]);
+    a = b;
   }
 }
 
@@ -540,41 +667,85 @@ static void unsettle(const sm_ctx *c, int32_t v, uint8_t *still) {
  * one of those moves (still[v]: the same search would start from the
  * same place and find nothing again; the mesh is the same bit for bit,
  * a small saving: 15 M of 2,060 M instructions of the smoothing on the
- * 50,000-quad basin).  AQ_ERR_NOMEM. */
-static aq_status optimise_poor(sm_ctx *c, const uint8_t *ring) {
+ * 50,000-quad basin).  A poor quad with a node of several domains is a
+ * unit of the shared group.  AQ_ERR_NOMEM. */
+static aq_status optimise_poor(sm_job *j, const uint8_t *ring) {
+  sm_ctx *c = j->ctx;
   aq_mesh2d *m = c->m;
-  int32_t nbad = 0, *bad = aq_big_alloc(sizeof(int32_t) * ((size_t)m->nelems + 1));
+  int32_t nbad = 0;
   uint8_t *still = aq_big_calloc((size_t)m->nnodes + 1, 1);
-  if (!bad || !still) {
-    free(bad);
-    free(still);
-    return AQ_ERR_NOMEM;
-  }
+  if (!still) return AQ_ERR_NOMEM;
   for (int32_t e = 0; e < m->nelems; e++) {
     const int32_t *q = m->conn + 4 * e;
     if (ring && !(ring[q[0]] | ring[q[1]] | ring[q[2]] | ring[q[3]])) continue;
-    if (quad_sj(m, e) < AQ_SMOOTH_POOR) bad[nbad++] = e;
+    if (quad_sj(m, e) >= AQ_SMOOTH_POOR) continue;
+    int32_t g = m->elem_domain[e];
+    for (int k = 0; k < 4; k++)
+      if (c->cls[q[k]] < 0) g = -1;
+    j->units[nbad] = e;
+    j->grp[nbad++] = g;
   }
-  for (int round = 0; round < AQ_SMOOTH_POOR_ROUNDS; round++)
-    for (int32_t i = 0; i < nbad; i++) {
-      int32_t e = bad[i];
-      if (quad_sj(m, e) >= AQ_SMOOTH_POOR) continue;
-      for (int j = 0; j < 4; j++) {
-        int32_t v = m->conn[4 * e + j];
-        if (!c->movable[v] || still[v]) continue;
-        if (optimise_node(c, v)) unsettle(c, v, still);
-        else still[v] = 1;
-      }
-    }
-  free(bad);
+  j->still = still;
+  j->unit = poor_unit;
+  for (int round = 0; round < AQ_SMOOTH_POOR_ROUNDS; round++) run_units(j, nbad);
   free(still);
+  return AQ_OK;
+}
+
+/* One pass: the active movable nodes, ascending.  Returns 1 if a node
+ * moved far enough to visit its neighbours again. */
+static int smooth_pass(sm_job *j) {
+  sm_ctx *c = j->ctx;
+  const aq_mesh2d *m = c->m;
+  int32_t n = 0;
+  for (int32_t v = 0; v < m->nnodes; v++) {
+    if (!c->movable[v] || !(j->active[v] & 1)) continue;
+    j->units[n] = v;
+    j->grp[n++] = c->cls[v];
+  }
+  j->unit = pass_unit;
+  memset(j->moved, 0, sizeof(int) * (size_t)c->threads);
+  run_units(j, n);
+  int any = 0;
+  for (int t = 0; t < c->threads; t++) any |= j->moved[t];
+  return any;
+}
+
+static void job_free(sm_job *j) {
+  free(j->ctx);
+  free(j->moved);
+  free(j->units);
+  free(j->grp);
+  free(j->sorted);
+  free(j->gstart);
+  free(j->gorder);
+}
+
+/* The job's arrays for c (units: at most one per node or element). */
+static aq_status job_init(sm_job *j, const sm_ctx *c) {
+  size_t n = (size_t)(c->m->nnodes > c->m->nelems ? c->m->nnodes : c->m->nelems) + 1;
+  memset(j, 0, sizeof *j);
+  j->ctx = malloc(sizeof(sm_ctx) * (size_t)c->threads);
+  j->moved = calloc((size_t)c->threads, sizeof(int));
+  j->units = aq_big_alloc(sizeof(int32_t) * n);
+  j->grp = aq_big_alloc(sizeof(int32_t) * n);
+  j->sorted = c->threads > 1 ? aq_big_alloc(sizeof(int32_t) * n) : NULL;
+  j->gstart = malloc(sizeof(int32_t) * ((size_t)c->nd + 1));
+  j->gorder = malloc(sizeof(int32_t) * ((size_t)c->nd + 1));
+  if (!j->ctx || !j->moved || !j->units || !j->grp || (c->threads > 1 && !j->sorted) || !j->gstart ||
+      !j->gorder)
+    return AQ_ERR_NOMEM;
+  for (int t = 0; t < c->threads; t++) j->ctx[t] = *c;
   return AQ_OK;
 }
 
 aq_status aq_quad_smooth(aq_q_ctx *ctx, int passes, const uint8_t *seed) {
   aq_mesh2d *m = ctx->m;
   sm_ctx c;
+  sm_job j;
   aq_status s = sm_init(&c, ctx);
+  if (s == AQ_OK) s = job_init(&j, &c);
+  else memset(&j, 0, sizeof j);
   /* active[v] & 1: v is visited in this pass; & 2: in the next one (v or
    * a node of a quad around it moved by more than 0.3% of an edge:
    * chasing smaller moves kept tens of thousands of nodes busy on a
@@ -583,30 +754,25 @@ aq_status aq_quad_smooth(aq_q_ctx *ctx, int passes, const uint8_t *seed) {
   /* seed, the nodes of the quads around seeds, and every node that moves */
   uint8_t *ring = s == AQ_OK && seed ? aq_big_calloc((size_t)m->nnodes + 1, 1) : NULL;
   if (s == AQ_OK && (!active || (seed && !ring))) s = AQ_ERR_NOMEM;
-  if (s != AQ_OK) {
-    free(active);
-    free(ring);
-    sm_free(&c);
-    return s;
-  }
-  if (ring) {
-    seed_ring(&c, seed, ring);
-    memcpy(active, ring, (size_t)m->nnodes);
-  } else {
-    memset(active, 1, (size_t)m->nnodes + 1);
-  }
-  for (int p = 0; p < passes; p++) {
-    int any = 0;
-    for (int32_t v = 0; v < m->nnodes; v++) {
-      if (!c.movable[v] || !(active[v] & 1)) continue;
-      any |= smooth_node(&c, v, active, ring);
+  if (s == AQ_OK) {
+    j.active = active;
+    j.ring = ring;
+    if (ring) {
+      seed_ring(&c, seed, ring);
+      memcpy(active, ring, (size_t)m->nnodes);
+    } else {
+      memset(active, 1, (size_t)m->nnodes + 1);
     }
-    for (int32_t v = 0; v < m->nnodes; v++) active[v] >>= 1;
-    if (!any) break;
+    for (int p = 0; p < passes; p++) {
+      int any = smooth_pass(&j);
+      for (int32_t v = 0; v < m->nnodes; v++) active[v] >>= 1;
+      if (!any) break;
+    }
+    s = optimise_poor(&j, ring);
   }
   free(active);
-  s = optimise_poor(&c, ring);
   free(ring);
+  job_free(&j);
   sm_free(&c);
   return s;
 }

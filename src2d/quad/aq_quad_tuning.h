@@ -200,6 +200,11 @@
 #define AQ_SMOOTH_EDGE_FLOOR 0.2
 /* Rounds of the pattern search over the poor quads. */
 #define AQ_SMOOTH_POOR_ROUNDS 3
+/* With threads, a run of smoothing units (nodes or poor quads) between two
+ * units of the shared group is split by domains only when it has at least
+ * this many: a thread costs tens of microseconds to start, more than a
+ * short run takes on one. */
+#define AQ_SMOOTH_PAR_MIN_UNITS 512
 
 /* --- the driver's schedule (aq_quad.c) -------------------------------- */
 
