@@ -24,4 +24,34 @@ typedef void (*aq_par_fn)(void *arg, int32_t item, int worker);
  * number of threads that ran. */
 int aq_par_for(int threads, int32_t n, const int32_t *order, aq_par_fn fn, void *arg);
 
+/* A sequence of work units in a fixed order, each in a group (a domain)
+ * or in the group -1, run so that the result is the sequence's own:
+ * between two units of group -1, the units of each group run in their
+ * order, the groups side by side; a unit of group -1 runs alone, after
+ * every unit before it and before every unit after it.  This holds when
+ * two units of different groups (not -1) touch no common data but data
+ * they only read, which no unit of a group other than -1 writes.  The
+ * struct holds the scratch of the runs (owned; aq_par_seq_free). */
+typedef struct aq_par_seq {
+  int32_t cap, ngroups;
+  int32_t *sorted;        /* [cap] a run's units by group                */
+  int32_t *gstart;        /* [ngroups + 1] each group's share of sorted  */
+  int32_t *gorder;        /* [ngroups] a run's groups, most units first  */
+  const int32_t *units;   /* the sequence of the call being run (borrowed) */
+  aq_par_fn fn;           /* fn(arg, unit, worker) for one unit          */
+  void *arg;
+} aq_par_seq;
+
+/* Scratch for sequences of up to cap units in ngroups groups.
+ * AQ_ERR_NOMEM (s can then still be freed). */
+int aq_par_seq_init(aq_par_seq *s, int32_t cap, int32_t ngroups);
+void aq_par_seq_free(aq_par_seq *s);
+
+/* Run units[0 .. n) (grp[i]: the group of units[i], -1 or in [0,
+ * ngroups)) as above, calling fn(arg, units[i], worker).  A run of
+ * consecutive units outside group -1 shorter than min_par (or any run,
+ * with threads < 2) runs on the calling thread, worker 0, in order. */
+void aq_par_seq_run(aq_par_seq *s, int threads, int32_t n, const int32_t *units, const int32_t *grp,
+                    int32_t min_par, aq_par_fn fn, void *arg);
+
 #endif /* AQ_PAR_H */

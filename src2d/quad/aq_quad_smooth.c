@@ -216,20 +216,11 @@ static double local_min_above(const sm_ctx *c, int32_t v, const double *p, doubl
 }
 
 /* c->cls from the mesh (file comment).  AQ_ERR_NOMEM. */
-static aq_status sm_domains(sm_ctx *c) {
-  const aq_mesh2d *m = c->m;
-  int32_t nn = m->nnodes, nd = m->ndomains > 0 ? m->ndomains : 1;
-  c->nd = nd;
-  c->cls = aq_big_alloc(sizeof(int32_t) * ((size_t)nn + 1));
+static aq_status sm_domains(sm_ctx *c, const aq_q_topo *t) {
+  c->nd = c->m->ndomains > 0 ? c->m->ndomains : 1;
+  c->cls = aq_big_alloc(sizeof(int32_t) * ((size_t)c->m->nnodes + 1));
   if (!c->cls) return AQ_ERR_NOMEM;
-  for (int32_t v = 0; v < nn; v++) {
-    int32_t k0 = c->start[v], cl = -2;
-    if (k0 < c->end[v]) cl = m->elem_domain[c->list[k0] >> 2];
-    for (int32_t k = k0 + 1; k < c->end[v] && cl >= 0; k++)
-      if (m->elem_domain[c->list[k] >> 2] != cl) cl = -1;
-    if (cl >= nd || cl < -1) cl = -1; /* (no quad, or not a domain of the mesh: alone) */
-    c->cls[v] = cl;
-  }
+  aq_q_node_domains(t, c->m, c->cls);
   return AQ_OK;
 }
 
@@ -279,7 +270,7 @@ static aq_status sm_init(sm_ctx *c, aq_q_ctx *ctx) {
       c->movable[v] = 2;
   }
   c->threads = ctx->threads > 1 ? ctx->threads : 1;
-  return sm_domains(c);
+  return sm_domains(c, t);
 }
 
 /* (start and list belong to the shared topology) */
@@ -587,28 +578,27 @@ static void unsettle(const sm_ctx *c, int32_t v, uint8_t *still) {
 }
 
 /* Work of one pass or poor-quad round, done by domains side by side
- * (file comment).  A unit is a node (pass) or a poor quad (round); the
- * units of one domain keep their order, a unit of the shared group (-1)
- * runs alone, on the calling thread, between the units before and after
- * it. */
+ * (file comment, aq_par_seq_run).  A unit is a node (pass) or a poor
+ * quad (round), in the group of its domain or in the shared group. */
 typedef struct sm_job {
   sm_ctx *ctx;            /* [threads] copies of one context (own fx)     */
   uint8_t *active, *ring; /* pass: as in aq_quad_smooth                   */
   int *moved;             /* [threads] pass: a node moved far enough      */
   uint8_t *still;         /* round: see optimise_poor                     */
-  void (*unit)(struct sm_job *j, sm_ctx *c, int worker, int32_t u);
-  int32_t *units, *grp;   /* [n] the units in order and their groups      */
-  int32_t *sorted, *gstart; /* scratch: a run's units by group ([nd + 1]) */
-  int32_t *gorder;        /* scratch: a run's groups, most units first    */
+  int32_t *units, *grp;   /* the units in order and their groups          */
+  aq_par_seq seq;         /* the runs' scratch                            */
 } sm_job;
 
 /* A pass unit: node v. */
-static void pass_unit(sm_job *j, sm_ctx *c, int worker, int32_t v) {
-  if (smooth_node(c, v, j->active, j->ring)) j->moved[worker] = 1;
+static void pass_unit(void *arg, int32_t v, int worker) {
+  sm_job *j = arg;
+  if (smooth_node(&j->ctx[worker], v, j->active, j->ring)) j->moved[worker] = 1;
 }
 
 /* A round unit: poor quad e (its nodes not left still, once, in order). */
-static void poor_unit(sm_job *j, sm_ctx *c, int worker, int32_t e) {
+static void poor_unit(void *arg, int32_t e, int worker) {
+  sm_job *j = arg;
+  sm_ctx *c = &j->ctx[worker];
   const aq_mesh2d *m = c->m;
   if (quad_sj(m, e) >= AQ_SMOOTH_POOR) return;
   for (int k = 0; k < 4; k++) {
@@ -619,45 +609,8 @@ static void poor_unit(sm_job *j, sm_ctx *c, int worker, int32_t e) {
   }
 }
 
-static void run_group(void *arg, int32_t g, int worker) {
-  sm_job *j = arg;
-  for (int32_t i = j->gstart[g]; i < j->gstart[g + 1]; i++) j->unit(j, &j->ctx[worker], worker, j->sorted[i]);
-}
-
-/* Units [a, b) (none of the shared group), by domains side by side. */
-static void run_parallel(sm_job *j, int32_t a, int32_t b) {
-  sm_ctx *c = j->ctx;
-  int32_t nd = c->nd;
-  if (c->threads < 2 || b - a < AQ_SMOOTH_PAR_MIN_UNITS) {
-    for (int32_t i = a; i < b; i++) j->unit(j, c, 0, j->units[i]);
-    return;
-  }
-  memset(j->gstart, 0, sizeof(int32_t) * ((size_t)nd + 1));
-  for (int32_t i = a; i < b; i++) j->gstart[j->grp[i] + 1]++;
-  int32_t ng = 0;
-  for (int32_t g = 0; g < nd; g++) {
-    int32_t n = j->gstart[g + 1], k = ng++;
-    for (; k > 0 && j->gstart[j->gorder[k - 1] + 1] < n; k--) j->gorder[k] = j->gorder[k - 1];
-    j->gorder[k] = g;
-  }
-  while (ng > 0 && j->gstart[j->gorder[ng - 1] + 1] == 0) ng--;
-  for (int32_t g = 0; g < nd; g++) j->gstart[g + 1] += j->gstart[g];
-  for (int32_t i = a; i < b; i++) j->sorted[j->gstart[j->grp[i]]++] = j->units[i];
-  for (int32_t g = nd; g > 0; g--) j->gstart[g] = j->gstart[g - 1];
-  j->gstart[0] = 0;
-  aq_par_for(c->threads, ng, j->gorder, run_group, j);
-}
-
-/* Every unit of j->units[0 .. n) (file comment). */
-static void run_units(sm_job *j, int32_t n) {
-  int32_t a = 0;
-  while (a < n) {
-    int32_t b = a;
-    while (b < n && j->grp[b] >= 0) b++;
-    run_parallel(j, a, b);
-    for (; b < n && j->grp[b] < 0; b++) j->unit(j, j->ctx, 0, j->units[b]);
-    a = b;
-  }
+static void run_units(sm_job *j, int32_t n, aq_par_fn fn, int32_t min_par) {
+  aq_par_seq_run(&j->seq, j->ctx->threads, n, j->units, j->grp, min_par, fn, j);
 }
 
 /* The worst quads (the ring's only, if ring is not NULL): local
@@ -686,8 +639,7 @@ static aq_status optimise_poor(sm_job *j, const uint8_t *ring) {
     j->grp[nbad++] = g;
   }
   j->still = still;
-  j->unit = poor_unit;
-  for (int round = 0; round < AQ_SMOOTH_POOR_ROUNDS; round++) run_units(j, nbad);
+  for (int round = 0; round < AQ_SMOOTH_POOR_ROUNDS; round++) run_units(j, nbad, poor_unit, AQ_SMOOTH_PAR_MIN_QUADS);
   free(still);
   return AQ_OK;
 }
@@ -703,9 +655,8 @@ static int smooth_pass(sm_job *j) {
     j->units[n] = v;
     j->grp[n++] = c->cls[v];
   }
-  j->unit = pass_unit;
   memset(j->moved, 0, sizeof(int) * (size_t)c->threads);
-  run_units(j, n);
+  run_units(j, n, pass_unit, AQ_SMOOTH_PAR_MIN_NODES);
   int any = 0;
   for (int t = 0; t < c->threads; t++) any |= j->moved[t];
   return any;
@@ -716,9 +667,7 @@ static void job_free(sm_job *j) {
   free(j->moved);
   free(j->units);
   free(j->grp);
-  free(j->sorted);
-  free(j->gstart);
-  free(j->gorder);
+  aq_par_seq_free(&j->seq);
 }
 
 /* The job's arrays for c (units: at most one per node or element). */
@@ -729,12 +678,8 @@ static aq_status job_init(sm_job *j, const sm_ctx *c) {
   j->moved = calloc((size_t)c->threads, sizeof(int));
   j->units = aq_big_alloc(sizeof(int32_t) * n);
   j->grp = aq_big_alloc(sizeof(int32_t) * n);
-  j->sorted = c->threads > 1 ? aq_big_alloc(sizeof(int32_t) * n) : NULL;
-  j->gstart = malloc(sizeof(int32_t) * ((size_t)c->nd + 1));
-  j->gorder = malloc(sizeof(int32_t) * ((size_t)c->nd + 1));
-  if (!j->ctx || !j->moved || !j->units || !j->grp || (c->threads > 1 && !j->sorted) || !j->gstart ||
-      !j->gorder)
-    return AQ_ERR_NOMEM;
+  int seq = aq_par_seq_init(&j->seq, c->threads > 1 ? (int32_t)n : 0, c->nd);
+  if (!j->ctx || !j->moved || !j->units || !j->grp || !seq) return AQ_ERR_NOMEM;
   for (int t = 0; t < c->threads; t++) j->ctx[t] = *c;
   return AQ_OK;
 }

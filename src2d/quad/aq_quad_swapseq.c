@@ -19,12 +19,22 @@
  * swap: the topology lists are those of the start of the pass, and the
  * quads the tentative swaps changed are looked at besides them.  A pass
  * makes only moves whose quads no earlier move of the pass touched.
+ *
+ * Domains side by side (aq_par.h): a swap joins two quads of one domain,
+ * and a search from a node reads and changes only quads and nodes a few
+ * steps from it (AQ_QUAD_SEQ_REACH bounds them).  The searches from nodes
+ * farther than that from every interface node are their domain's; two of
+ * different domains then touch nothing in common, so they run for every
+ * domain at once, and the others alone at their place in the order
+ * (aq_par_seq_run): the result is the one of the plain order bit for bit,
+ * whatever the thread count.
  */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "aq_par.h"
 #include "aq_quad_swapseq_internal.h"
 
 /* (thresholds: aq_quad_tuning.h) */
@@ -426,6 +436,37 @@ static int improve_at(sp_ctx *c, int32_t v, uint8_t *near) {
   return 1;
 }
 
+/* One pass's searches by domains side by side (file comment): per-thread
+ * copies of the context (their own tentative swaps). */
+typedef struct sp_job {
+  sp_ctx *ctx;     /* [threads] */
+  int32_t *made;   /* [threads] sequences made */
+  uint8_t *near;
+} sp_job;
+
+static void search_unit(void *arg, int32_t v, int worker) {
+  sp_job *j = arg;
+  sp_ctx *c = &j->ctx[worker];
+  if (c->val[v] == 4 || c->val[v] == 0) return;
+  j->made[worker] += improve_at(c, v, j->near);
+}
+
+/* The pass's units (the interior nodes to visit, ascending) and their
+ * groups: a node within AQ_QUAD_SEQ_REACH steps of an interface node is
+ * in the shared group; band: scratch.  AQ_ERR_NOMEM. */
+static aq_status pass_units(const sp_ctx *c, const uint8_t *visit, const int32_t *cls, uint8_t *band,
+                            int threads, int32_t *units, int32_t *grp, int32_t *n) {
+  const aq_mesh2d *m = c->m;
+  if (threads > 1 && aq_q_near_shared(c->t, m, cls, AQ_QUAD_SEQ_REACH, band) != AQ_OK) return AQ_ERR_NOMEM;
+  *n = 0;
+  for (int32_t v = 0; v < m->nnodes; v++) {
+    if (!visit[v] || m->node_kind[v] != AQ_NODE_INTERIOR) continue;
+    units[*n] = v;
+    grp[(*n)++] = threads > 1 && !band[v] ? cls[v] : -1;
+  }
+  return AQ_OK;
+}
+
 aq_status aq_quad_swap_sequences(aq_q_ctx *ctx, int max_len, uint8_t **near, int32_t *made) {
   aq_mesh2d *m = ctx->m;
   aq_q_topo *t = &ctx->topo;
@@ -458,9 +499,25 @@ aq_status aq_quad_swap_sequences(aq_q_ctx *ctx, int max_len, uint8_t **near, int
     for (int32_t v = 0; v < nn && !any; v++) any = m->node_kind[v] == AQ_NODE_INTERIOR && c.val[v] != 4;
     if (any && !nf && !(nf = aq_big_calloc((size_t)nn + 1, 1))) s = AQ_ERR_NOMEM;
   }
+  /* the domains side by side (file comment) */
+  int threads = ctx->threads > 1 && m->ndomains > 1 ? ctx->threads : 1;
+  sp_ctx *copies = s == AQ_OK && any ? malloc(sizeof(sp_ctx) * (size_t)threads) : NULL;
+  int32_t *madeby = s == AQ_OK && any ? calloc((size_t)threads, sizeof(int32_t)) : NULL;
+  int32_t *units = s == AQ_OK && any ? aq_big_alloc(sizeof(int32_t) * ((size_t)nn + 1)) : NULL;
+  int32_t *grp = s == AQ_OK && any ? aq_big_alloc(sizeof(int32_t) * ((size_t)nn + 1)) : NULL;
+  int32_t *cls = s == AQ_OK && any && threads > 1 ? aq_big_alloc(sizeof(int32_t) * ((size_t)nn + 1)) : NULL;
+  uint8_t *band = s == AQ_OK && any && threads > 1 ? aq_big_alloc((size_t)nn + 1) : NULL;
+  aq_par_seq seq;
+  int seq_ok = aq_par_seq_init(&seq, threads > 1 ? nn : 0, m->ndomains);
+  if (s == AQ_OK && any && (!copies || !madeby || !units || !grp || (threads > 1 && (!cls || !band)) || !seq_ok))
+    s = AQ_ERR_NOMEM;
   for (int pass = 0; pass < AQ_QUAD_SEQ_PASSES && s == AQ_OK && any; pass++) {
     if (!t->valid) s = aq_q_topo_build(t, m);
     if (s != AQ_OK) break;
+    if (pass == 0) {
+      for (int w = 0; w < threads; w++) copies[w] = c;
+      if (threads > 1) aq_q_node_domains(t, m, cls);
+    }
     memset(c.touched, 0, (size_t)ne);
     memset(c.changed, 0, (size_t)ne);
     memcpy(old, m->conn, sizeof(int32_t) * 4 * (size_t)ne);
@@ -468,11 +525,13 @@ aq_status aq_quad_swap_sequences(aq_q_ctx *ctx, int max_len, uint8_t **near, int
     if (pass == 0) memset(visit, 1, (size_t)nn);
     else memcpy(visit, c.again, (size_t)nn);
     memset(c.again, 0, (size_t)nn);
-    int32_t n = 0;
-    for (int32_t v = 0; v < nn; v++) {
-      if (!visit[v] || m->node_kind[v] != AQ_NODE_INTERIOR || c.val[v] == 4 || c.val[v] == 0) continue;
-      n += improve_at(&c, v, nf);
-    }
+    int32_t nu = 0, n = 0;
+    s = pass_units(&c, visit, cls, band, threads, units, grp, &nu);
+    if (s != AQ_OK) break;
+    memset(madeby, 0, sizeof(int32_t) * (size_t)threads);
+    sp_job job = {copies, madeby, nf};
+    aq_par_seq_run(&seq, threads, nu, units, grp, AQ_QUAD_SEQ_PAR_MIN_UNITS, search_unit, &job);
+    for (int w = 0; w < threads; w++) n += madeby[w];
     if (!n) break;
     *made += n;
     s = aq_q_topo_update(t, m, c.changed, old);
@@ -490,5 +549,12 @@ aq_status aq_quad_swap_sequences(aq_q_ctx *ctx, int max_len, uint8_t **near, int
   free(c.changed);
   free(old);
   free(visit);
+  free(copies);
+  free(madeby);
+  free(units);
+  free(grp);
+  free(cls);
+  free(band);
+  aq_par_seq_free(&seq);
   return s;
 }

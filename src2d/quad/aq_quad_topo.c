@@ -200,3 +200,49 @@ aq_status aq_q_topo_check(const aq_q_topo *t, const aq_mesh2d *m) {
   }
   return AQ_OK;
 }
+
+void aq_q_node_domains(const aq_q_topo *t, const aq_mesh2d *m, int32_t *cls) {
+  int32_t nd = m->ndomains > 0 ? m->ndomains : 1;
+  for (int32_t v = 0; v < m->nnodes; v++) {
+    int32_t k0 = t->start[v], cl = -1;
+    if (k0 < t->end[v]) cl = m->elem_domain[t->list[k0] >> 2];
+    for (int32_t k = k0 + 1; k < t->end[v] && cl >= 0; k++)
+      if (m->elem_domain[t->list[k] >> 2] != cl) cl = -1;
+    cls[v] = cl >= 0 && cl < nd ? cl : -1;
+  }
+}
+
+aq_status aq_q_near_shared(const aq_q_topo *t, const aq_mesh2d *m, const int32_t *cls, int reach,
+                           uint8_t *near) {
+  int32_t nn = m->nnodes, head = 0, tail = 0;
+  int32_t *queue = aq_big_alloc(sizeof(int32_t) * ((size_t)nn + 1));
+  uint8_t *dist = aq_big_alloc((size_t)nn + 1);
+  if (!queue || !dist) {
+    free(queue);
+    free(dist);
+    return AQ_ERR_NOMEM;
+  }
+  /* breadth first from every shared node (dist: steps, up to reach) */
+  for (int32_t v = 0; v < nn; v++) {
+    near[v] = cls[v] < 0;
+    dist[v] = 0;
+    if (cls[v] < 0) queue[tail++] = v;
+  }
+  while (head < tail) {
+    int32_t v = queue[head++];
+    if (dist[v] >= reach) continue;
+    for (int32_t i = t->start[v]; i < t->end[v]; i++) {
+      const int32_t *q = m->conn + 4 * (t->list[i] >> 2);
+      int k = nverts(q);
+      for (int j = 0; j < k; j++)
+        if (!near[q[j]]) {
+          near[q[j]] = 1;
+          dist[q[j]] = (uint8_t)(dist[v] + 1);
+          queue[tail++] = q[j];
+        }
+    }
+  }
+  free(queue);
+  free(dist);
+  return AQ_OK;
+}

@@ -41,4 +41,16 @@ aq_status aq_q_topo_update(aq_q_topo *t, const aq_mesh2d *m, const uint8_t *chan
 aq_status aq_q_topo_check(const aq_q_topo *t, const aq_mesh2d *m);
 void aq_q_topo_free(aq_q_topo *t);
 
+/* The domain of each node for steps that work on domains side by side:
+ * cls[v] (Out, [nnodes], caller's) the domain of all the elements at v,
+ * or -1 where they lie in several domains (interface nodes), where v has
+ * none, or where it is not a domain of m (0 .. ndomains - 1). */
+void aq_q_node_domains(const aq_q_topo *t, const aq_mesh2d *m, int32_t *cls);
+
+/* near[v] (Out, [nnodes], caller's) = 1 for every node within `reach`
+ * steps of a node with cls[v] = -1 (a step: to another corner of an
+ * element at the node), else 0.  AQ_ERR_NOMEM. */
+aq_status aq_q_near_shared(const aq_q_topo *t, const aq_mesh2d *m, const int32_t *cls, int reach,
+                           uint8_t *near);
+
 #endif /* AQ_QUAD_TOPO_INTERNAL_H */

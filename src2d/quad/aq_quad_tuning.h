@@ -181,6 +181,20 @@
 #define AQ_QUAD_SEQ_RISE 4
 /* Passes over the irregular nodes at most. */
 #define AQ_QUAD_SEQ_PASSES 6
+/* Steps (to another corner of a quad at the node) within which a search
+ * of swap sequences from a node reads or changes anything.  Each quad
+ * changes at most once per pass (a move on a quad an earlier move touched
+ * is refused), so a quad's corners now are within 2 steps of its corners
+ * at the start of the pass; a swap at a node k steps away reaches k + 6
+ * (its quad, the neighbour across, the hexagon), three swaps 18, and the
+ * relaxed positions and the quads they look at 2 more: 20.  With a margin,
+ * the searches from nodes farther than this from every interface node run
+ * for the domains side by side. */
+#define AQ_QUAD_SEQ_REACH 24
+/* Such searches, between two near an interface, run side by side only
+ * when there are at least this many (threads cost tens of microseconds
+ * to start). */
+#define AQ_QUAD_SEQ_PAR_MIN_UNITS 256
 
 /* --- smoothing (aq_quad_smooth.c) ------------------------------------- */
 
@@ -200,11 +214,14 @@
 #define AQ_SMOOTH_EDGE_FLOOR 0.2
 /* Rounds of the pattern search over the poor quads. */
 #define AQ_SMOOTH_POOR_ROUNDS 3
-/* With threads, a run of smoothing units (nodes or poor quads) between two
- * units of the shared group is split by domains only when it has at least
- * this many: a thread costs tens of microseconds to start, more than a
- * short run takes on one. */
-#define AQ_SMOOTH_PAR_MIN_UNITS 512
+/* With threads, a run of smoothing visits between two visits of the
+ * shared group is split by domains only when it has at least this many
+ * nodes (a pass: well under a microsecond each) or poor quads (a round:
+ * a pattern search on each of four nodes, tens of microseconds): a thread
+ * costs tens of microseconds to start, more than a short run takes on
+ * one. */
+#define AQ_SMOOTH_PAR_MIN_NODES 512
+#define AQ_SMOOTH_PAR_MIN_QUADS 16
 
 /* --- the driver's schedule (aq_quad.c) -------------------------------- */
 

@@ -9,7 +9,7 @@
  * coordinate, the connectivity and the element domains must be equal
  * (memcmp).  So that the comparison sees domains really smoothed side by
  * side, at least a few models must be large enough that a run of visits
- * between two shared ones is split by domains (AQ_SMOOTH_PAR_MIN_UNITS
+ * between two shared ones is split by domains (AQ_SMOOTH_PAR_MIN_NODES
  * interior nodes in one run at the least). */
 #include <stdio.h>
 #include <stdlib.h>
@@ -71,7 +71,7 @@ int main(void) {
     }
     if (m1) printf("%-24s %2d domains %7d nodes %7d quads\n", what, (int)m1->ndomains, (int)m1->nnodes,
                    (int)m1->nelems);
-    if (m1 && m1->ndomains >= 2 && m1->nnodes - m1->nbnodes >= 4 * AQ_SMOOTH_PAR_MIN_UNITS) large++;
+    if (m1 && m1->ndomains >= 2 && m1->nnodes - m1->nbnodes >= 4 * AQ_SMOOTH_PAR_MIN_NODES) large++;
     aq_pipeline2d_free(&p1);
     aq_model_destroy(s1);
     free(text);
