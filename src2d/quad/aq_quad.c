@@ -32,6 +32,7 @@
 #include "aq_quad_cleanup_internal.h"
 #include "aq_quad_ctx_internal.h"
 #include "aq_quad_floor_internal.h"
+#include "aq_quad_strip_internal.h"
 #include "aq_quad_front_internal.h"
 #include "aq_quad_mixed_internal.h"
 #include "aq_quad_net_internal.h"
@@ -196,6 +197,7 @@ typedef struct quad_run {
   aq_q_clean_opts later;  /* clean-ups after a smoothing                 */
   aq_q_mesh_copy tri;     /* the triangle mesh as given (the safety net's
                            * start)                                       */
+  int32_t ladders;        /* thin tips joined along their ladder         */
   int net;                /* 0 none, 1 ring split of folds, 2 the midpoint
                            * split of the triangle mesh                   */
 } quad_run;
@@ -221,7 +223,9 @@ static aq_status phase_pair(quad_run *r) {
     aq_qt_free(&c);
     return s;
   }
-  s = aq_quad_front_combine(&c);
+  int32_t nstrip = 0;
+  s = aq_quad_strip_pair(&c, &nstrip);
+  if (s == AQ_OK) s = aq_quad_front_combine(&c);
   for (int32_t t = 0; s == AQ_OK && t < c.nt; t++)
     if (c.mate[t] < 0) r->resid[m->elem_domain[t]]++;
   if (s == AQ_OK) s = aq_quad_residual_move(&c);
@@ -249,6 +253,9 @@ static aq_status phase_pair(quad_run *r) {
   for (int32_t dd = 0; dd < nd; dd++) r->moves[dd] = c.moves[dd];
   if (s == AQ_OK) s = build_quads(m, &c);
   aq_qt_free(&c);
+  int32_t njoin = 0;
+  if (s == AQ_OK) s = aq_quad_strip_join(&r->q, &njoin);
+  r->ladders = njoin;
   return s;
 }
 
@@ -292,14 +299,14 @@ static aq_status phase_late(quad_run *r) {
 
 /* 1 if a quad is not convex or has a boundary corner smoothing cannot
  * open. */
-static int needs_repair(const aq_mesh2d *m) {
+static int needs_repair(const aq_mesh2d *m, const aq_q_bnd_index *bix) {
   const double *x = m->xy;
   for (int32_t e = 0; e < m->nelems; e++) {
     const int32_t *q = m->conn + 4 * e;
     if (q[3] < 0) continue;
     if (aq_quad_scaled_jacobian(x + 2 * q[0], x + 2 * q[1], x + 2 * q[2], x + 2 * q[3]) <=
             AQ_QUAD_CONVEX_SJ ||
-        aq_q_quad_flat_corner(m, q) >= 0)
+        aq_q_quad_flat_corner_bix(m, bix, q) >= 0)
       return 1;
   }
   return 0;
@@ -455,7 +462,7 @@ static aq_status repair_rounds(quad_run *r) {
   aq_status s = AQ_OK;
   int repairs = 0, fin_done = 0;
   while (s == AQ_OK && r->o.cleanup) {
-    if (!needs_repair(r->m)) {
+    if (!needs_repair(r->m, &r->q.bix)) {
       if (fin_done) break;
       fin_done = 1;
       int32_t nseq = 0;
@@ -483,7 +490,7 @@ static aq_status repair_rounds(quad_run *r) {
 static aq_status phase_repair_finish(quad_run *r) {
   aq_q_mesh_copy before;
   memset(&before, 0, sizeof before);
-  aq_status s = r->o.cleanup && needs_repair(r->m) ? aq_q_mesh_save(&before, r->m) : AQ_OK;
+  aq_status s = r->o.cleanup && needs_repair(r->m, &r->q.bix) ? aq_q_mesh_save(&before, r->m) : AQ_OK;
   int32_t *tp0 = NULL, nd = r->m->ndomains;
   if (s == AQ_OK && before.m.xy && (tp0 = malloc(((size_t)nd + 1) * sizeof *tp0)))
     memcpy(tp0, r->tpts, (size_t)nd * sizeof *tp0);
@@ -598,6 +605,14 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   if (s == AQ_OK) s = aq_quad_remove_triangles(&r.q, d);
   if (s == AQ_OK) s = phase_settle(&r);
   if (s == AQ_OK) s = phase_late(&r);
+  /* a ladder's spine nodes, moved along the strip by the smoothing,
+   * leave corners near 180 degrees at its side nodes that a repair would
+   * re-split: the floor step first puts them back across from the side
+   * nodes */
+  int32_t nladder = 0;
+  r.q.topo.valid = 0;
+  if (s == AQ_OK && r.ladders > 0 && r.o.cleanup && !any_not_convex(m)) s = aq_quad_floor(&r.q, &nladder);
+  r.q.topo.valid = 0;
   if (s == AQ_OK) s = phase_repair_finish(&r);
   int32_t nfloor = 0;
   r.q.topo.valid = 0; /* (rebuilt: the repairs may have renumbered) */

@@ -322,3 +322,19 @@ aq_status aq_q_mesh_restore(const aq_q_mesh_copy *c, aq_mesh2d *m) {
   copy_items(m, &c->m);
   return AQ_OK;
 }
+
+int aq_q_quad_flat_corner_bix(const aq_mesh2d *m, const aq_q_bnd_index *ix, const int32_t *q) {
+  const double *x = m->xy;
+  for (int i = 0; i < 4; i++) {
+    int32_t v = q[i], a = q[(i + 3) & 3], b = q[(i + 1) & 3];
+    if (m->node_kind[v] == AQ_NODE_INTERIOR || !aq_q_corner_flat(x + 2 * a, x + 2 * v, x + 2 * b))
+      continue;
+    const double *pa = x + 2 * a, *pv = x + 2 * v, *pb = x + 2 * b;
+    int acute = (pa[0] - pv[0]) * (pb[0] - pv[0]) + (pa[1] - pv[1]) * (pb[1] - pv[1]) > 0.0;
+    if (ix && m->node_kind[v] == AQ_NODE_FIXED && acute && aq_q_corner_sj(pa, pv, pb) > 0.0 &&
+        aq_q_bnd_edge(ix, m->nbnodes, a, v) >= 0 && aq_q_bnd_edge(ix, m->nbnodes, v, b) >= 0)
+      continue; /* (the model's own corner) */
+    return i;
+  }
+  return -1;
+}

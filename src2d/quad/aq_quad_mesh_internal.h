@@ -128,6 +128,15 @@ static inline int aq_q_quad_flat_corner(const aq_mesh2d *m, const int32_t *q) {
   return -1;
 }
 
+/* As aq_q_quad_flat_corner, but an acute corner (a sliver) at a model
+ * point (a fixed node) between two boundary or interface edges of q is
+ * not counted: it is the model's own corner, which no re-split opens (a
+ * split with a neighbour only halves it) and no smoothing moves.  Thin
+ * tips under 5.7 degrees (AQ_QUAD_SLIVER_SJ) kept whole in one quad were
+ * re-split each repair round (test_quad_floors).  ix may be NULL (then
+ * as aq_q_quad_flat_corner). */
+int aq_q_quad_flat_corner_bix(const aq_mesh2d *m, const aq_q_bnd_index *ix, const int32_t *q);
+
 /* Scaled Jacobian of quad q (node ids into xy). */
 static inline double aq_q_quad_sj(const double *xy, const int32_t *q) {
   double r = 1.0;

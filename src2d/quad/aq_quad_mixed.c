@@ -347,8 +347,8 @@ static aq_status apply_template(aq_q_rm *r, int32_t t, int j, int k, int32_t *ad
 
 /* Corner index of quad e at a boundary node whose angle is nearly
  * straight or reflex (it cannot be repaired by smoothing), or -1. */
-static int flat_corner(const aq_mesh2d *m, int32_t e) {
-  return aq_q_quad_flat_corner(m, m->conn + 4 * e);
+static int flat_corner(const aq_q_rm *r, int32_t e) {
+  return aq_q_quad_flat_corner_bix(r->m, r->bix, r->m->conn + 4 * e);
 }
 
 /* Repair quad e with a flat boundary corner k: merged with a quad
@@ -893,7 +893,7 @@ static aq_status repair_flat_corners(aq_q_rm *r, int32_t *tpts) {
     int32_t ne_round = m->nelems;
     for (int32_t e = 0; e < ne_round && s == AQ_OK; e++) {
       if (aq_q_nverts(m, e) != 4) continue;
-      int k = flat_corner(m, e);
+      int k = flat_corner(r, e);
       if (k < 0) continue;
       int done = 0;
       int32_t dummy = 0;
@@ -927,7 +927,7 @@ aq_status aq_quad_remove_triangles(aq_q_ctx *ctx, aq_diag *d) {
     if (aq_q_nverts(m, e) == 3) {
       ntri[m->elem_domain[e]]++;
       work = 1;
-    } else if (!work && flat_corner(m, e) >= 0) {
+    } else if (!work && aq_q_quad_flat_corner_bix(m, &ctx->bix, m->conn + 4 * e) >= 0) {
       work = 1;
     }
   }

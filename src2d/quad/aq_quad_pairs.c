@@ -91,7 +91,7 @@ static double pair_quality_now(const aq_qt *c, int32_t t, int j) {
   /* a corner at a node that cannot move freely must not be (nearly)
    * straight or reflex: smoothing could never repair it */
   const int32_t q[4] = {a, dd, b, cc};
-  if (aq_q_quad_flat_corner(c->m, q) >= 0) return AQ_QUAD_INVALID;
+  if (aq_q_quad_flat_corner_bix(c->m, c->bix, q) >= 0) return AQ_QUAD_INVALID;
   return aq_quad_scaled_jacobian(x + 2 * a, x + 2 * dd, x + 2 * b, x + 2 * cc);
 }
 

@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "aq_quad_strip_internal.h"
 #include "aq_quad_tip_internal.h"
 
 /* 1 if corner j of triangle t is a narrow tip: a model point whose two
@@ -61,8 +62,8 @@ aq_status aq_quad_open_tips(aq_q_ctx *ctx, int32_t *added) {
     for (int j = 0; j < 3 && s == AQ_OK; j++) {
       int32_t c = m->conn[4 * t + j];
       if (split[t] || c >= m->nbnodes || m->node_kind[c] != AQ_NODE_FIXED ||
-          !is_tip(m, bix, t, j))
-        continue;
+          !is_tip(m, bix, t, j) || aq_quad_strip_at_tip(m, bix, nbr, t, j))
+        continue; /* (a ladder's tip stays as it is: aq_quad_strip.c) */
       const int32_t *q = m->conn + 4 * t;
       int32_t a = q[(j + 1) % 3], b = q[(j + 2) % 3];
       int32_t dom = m->elem_domain[t], t1 = nbr[4 * t + (j + 1) % 3]; /* across (a, b) */

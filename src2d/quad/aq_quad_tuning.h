@@ -76,6 +76,31 @@
  * wedge halved between two quads keeps only sin(angle / 2). */
 #define AQ_QUAD_TIP_MAX_ANGLE AQ_QUAD_DEG(40.0)
 
+/* A thin tip with at least this many strip triangles beyond its own (one
+ * boundary edge, no interior node) is a ladder (aq_quad_strip.c): its
+ * strip is paired in order and the tip is not opened.  Two: one pair
+ * beyond the tip already fixes the phase of the ladder. */
+#define AQ_QUAD_STRIP_MIN 2
+/* ... and a tip under this angle: a thin one, whose strip stays narrower
+ * than the spacing far from the tip (at 26 and 34 degrees, in
+ * tests/data/models hole_touches_outer and odd_enclosed, the strip is
+ * short and the front's pairing better). */
+#define AQ_QUAD_STRIP_MAX_ANGLE AQ_QUAD_DEG(10.0)
+/* The join along a ladder (aq_quad_strip_join) moves its first and last
+ * node this share of the way to the next along the spine: at the edge's
+ * middle the tip quad's corner there would be straight; a quarter keeps
+ * them apart when the ladder has one quad. */
+#define AQ_QUAD_STRIP_SHIFT 0.25
+/* ... and at most this share of the crossed edge's length: the corners
+ * at the edge's ends are then about 135 degrees (atan(1/2 / share) off
+ * straight), under the 162.5-degree limit of a boundary corner however
+ * thin the strip. */
+#define AQ_QUAD_STRIP_WIDTH_SHIFT 0.5
+/* A crossed edge's ends are moved to face each other only on a straight
+ * segment that ends at the tip: its end there within this share of the
+ * node's distance from the tip (rounding). */
+#define AQ_QUAD_STRIP_END_TOL 1e-9
+
 /* --- mixed mesh (aq_quad_mixed.c, aq_quad_hex.c) ----------------------- */
 
 /* Template quality (the worst scaled Jacobian of its quads, before

@@ -15,6 +15,10 @@
  *     quad stage's floor step (aq_quad_floor.c) the wedges of 1 to 7
  *     degrees had 2 to 5 quads under their floor (worst by 0.04 to 0.26)
  *     and corners of up to 177.9 degrees at boundary nodes.
+ *   - thin wedges of 0.5 to 5 degrees turned by 17 and 33 degrees, and
+ *     graded ones (spacing 0.2 at the tip), both floors asserted per quad
+ *     (the ladder of aq_quad_strip.c); the graded 0.5-degree wedge and
+ *     graded thin wedges beside a second domain are measured only.
  * Figures are measured here from the mesh: sj from the corners, the
  * boundary nodes as the ends of edges in one element, the input corners
  * from the model's own points (the nodes at their coordinates).
@@ -34,17 +38,25 @@
 #define SJ_CAP 0.30
 #define MAX_BND_DEG 165.0
 
-/* Model text: a triangle wedge with tip angle deg, or the circle. */
-static char *wedge_text(double deg) {
-  char *t = malloc(512);
+/* Model text: a triangle wedge with tip angle deg, turned by rot
+ * degrees, spacing h0 at the tip and 5 at the far end (graded when h0 is
+ * not 5); square: a second domain around it (the wedge's upper side an
+ * interface), as tests/data/models/wedge_1deg_in_square.aqm. */
+static char *wedge_model(double deg, double rot, double h0, int square) {
+  char *t = malloc(1024);
   if (!t) return NULL;
-  double a = deg * M_PI / 180.0;
-  snprintf(t, 512,
-           "aqmesh 1\npoint 1 0 0 5\npoint 2 100 0 5\npoint 3 %.17g %.17g 5\n"
-           "domain d material 1\nloop 1 2 3\n",
-           100.0 * cos(a), 100.0 * sin(a));
+  double a = deg * M_PI / 180.0, r = rot * M_PI / 180.0, c = cos(r), sn = sin(r);
+  double p[4][2] = {{100.0, 0.0}, {100.0 * cos(a), 100.0 * sin(a)}, {100.0, 100.0}, {0.0, 100.0}};
+  int n = snprintf(t, 1024, "aqmesh 1\npoint 1 0 0 %.17g\n", h0);
+  for (int i = 0; i < (square ? 4 : 2); i++)
+    n += snprintf(t + n, 1024 - (size_t)n, "point %d %.17g %.17g 5\n", i + 2,
+                  c * p[i][0] - sn * p[i][1], sn * p[i][0] + c * p[i][1]);
+  snprintf(t + n, 1024 - (size_t)n, "domain d material 1\nloop 1 2 3\n%s",
+           square ? "domain rest material 2\nloop 1 3 4 5\n" : "");
   return t;
 }
+
+static char *wedge_text(double deg) { return wedge_model(deg, 0.0, 5.0, 0); }
 
 static char *circle_text(int n, double h) {
   size_t cap = (size_t)n * 64 + 256, len = 0;
@@ -145,7 +157,7 @@ static void measure(const char *what, const char *text, figs *f) {
     f->worst_margin = fmin(f->worst_margin, margin);
     f->below += margin < 0.0;
   }
-  printf("%-26s %6d quads: sj min %.4f, %d under the floor (worst by %.4f), largest corner at a "
+  printf("%-34s %6d quads: sj min %.4f, %d under the floor (worst by %.4f), largest corner at a "
          "boundary node %.1f deg\n",
          what, f->quads, f->sj_min, f->below, f->worst_margin < 0 ? -f->worst_margin : 0.0,
          f->bnd_max_deg);
@@ -177,6 +189,42 @@ int main(void) {
     AQ_CHECK_MSG(f.below == 0, "%s: %d quads under the floor (worst by %.4f)", what, f.below,
                  -f.worst_margin);
     AQ_CHECK_MSG(f.bnd_max_deg <= MAX_BND_DEG, "%s: boundary corner %.1f", what, f.bnd_max_deg);
+  }
+  /* thin tips in every direction and graded (spacing 0.2 at the tip, 5
+   * at the far end): the strip near the tip is paired as a ladder
+   * (aq_quad_strip.c).  Before it, straight wedges turned by 17 or 33
+   * degrees had 1 to 39 quads under their floor and graded ones 3 to 50
+   * (boundary corners up to 174 degrees). */
+  static const double thin[] = {0.5, 1, 1.5, 2, 3, 5};
+  static const double turn[] = {0, 17, 33};
+  for (int i = 0; i < (int)(sizeof thin / sizeof thin[0]); i++)
+    for (int k = 0; k < 6; k++) {
+      double rot = turn[k % 3], h0 = k < 3 ? 5.0 : 0.2;
+      if ((k == 0 && thin[i] >= 1.0) || (k >= 3 && thin[i] < 1.0))
+        continue; /* (the straight wedge, above; graded 0.5: open, below) */
+      char what[64];
+      snprintf(what, sizeof what, "%s wedge of %g deg, turned %g", h0 < 5.0 ? "graded" : "straight",
+               thin[i], rot);
+      t = wedge_model(thin[i], rot, h0, 0);
+      AQ_CHECK(t != NULL);
+      if (t) measure(what, t, &f);
+      free(t);
+      AQ_CHECK_MSG(f.below == 0, "%s: %d quads under the floor (worst by %.4f)", what, f.below,
+                   -f.worst_margin);
+      AQ_CHECK_MSG(f.bnd_max_deg <= MAX_BND_DEG, "%s: boundary corner %.1f", what, f.bnd_max_deg);
+    }
+  /* not held yet, measured only (docs/tests.md): tips of 0.5 degrees,
+   * and thin tips between two domains (the wedge's side an interface) */
+  static const struct { double deg, h0; int square; } open_[] = {
+      {0.5, 0.2, 0}, {1, 0.2, 1}, {1.5, 0.2, 1}, {2, 0.2, 1}};
+  for (int i = 0; i < (int)(sizeof open_ / sizeof open_[0]); i++) {
+    char what[64];
+    snprintf(what, sizeof what, "(open) %s%g deg%s", open_[i].h0 < 5.0 ? "graded " : "", open_[i].deg,
+             open_[i].square ? " in a square" : "");
+    t = wedge_model(open_[i].deg, 0.0, open_[i].h0, open_[i].square);
+    AQ_CHECK(t != NULL);
+    if (t) measure(what, t, &f);
+    free(t);
   }
   return aq_test_result("test_quad_floors");
 }

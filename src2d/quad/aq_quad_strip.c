@@ -1,0 +1,474 @@
+/* aq_quad_strip.c -- the triangle strips of thin tips, paired as a
+ * ladder.
+ *
+ * Near a thin tip with no interior node the triangles form a strip
+ * between the two sides: each has one boundary edge and its other two
+ * edges cross the strip.  Paired two by two in order, the strip becomes
+ * a ladder of quads with two nodes on each side.  The advancing front
+ * pairs each strip triangle with the better of its two neighbours, in
+ * triangle order, and so leaves single triangles in the middle of the
+ * strip (tests: test_quad_floors, graded and turned wedges of 0.5 to 3
+ * degrees); the residual steps then join them across the strip, which
+ * leaves quads with three nodes on one side (corners of 170 to 178
+ * degrees at boundary nodes) and re-split quads far under the floor.
+ * So the strip beyond each thin tip is paired in order before the front,
+ * from the tip outwards.  The tip triangle itself stays unpaired (a
+ * pair with its neighbour would put a straight corner on the side), as
+ * does the residual at the strip's far end; after the pairing the two
+ * are joined along the ladder (aq_quad_strip_join): the crossed edges
+ * made to face each other, a spine node in the middle of each, every
+ * ladder quad split in two along the spine and the tip triangle one quad
+ * that keeps the whole tip angle.  (The parity of the strip leaves no
+ * other way: the tip triangle has an odd boundary, and only a path to
+ * another residual makes it even.)
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aq_quad_strip_internal.h"
+#include "aq_quad_topo_internal.h"
+
+/* Adjacency in one of the two forms the quad stage uses. */
+typedef struct walk {
+  const aq_mesh2d *m;
+  const aq_q_bnd_index *bix;
+  const int32_t *nbr;  /* triangle across edge j: nbr[stride t + j]   */
+  int stride;          /* 4 (aq_q_adjacency) or 3 (aq_qt)             */
+  const aq_boundary *bnd; /* may be NULL                               */
+} walk;
+
+/* 1 if edge j of element t is closed: a boundary or interface edge. */
+static int closed(const walk *w, int32_t t, int j) {
+  int32_t n = w->nbr[w->stride * t + j];
+  if (n < 0 || w->m->elem_domain[n] != w->m->elem_domain[t]) return 1;
+  const int32_t *q = w->m->conn + 4 * t;
+  int k = q[3] >= 0 ? 4 : 3;
+  return aq_q_bnd_edge(w->bix, w->m->nbnodes, q[j], q[(j + 1) % k]) >= 0;
+}
+
+/* The open edge of strip triangle t other than the one to from; -1 if t
+ * is not a strip triangle (one closed edge, no interior node). */
+static int strip_exit(const walk *w, int32_t t, int32_t from) {
+  const int32_t *q = w->m->conn + 4 * t;
+  int nclosed = 0, exit = -1, entered = 0;
+  for (int j = 0; j < 3; j++) {
+    if (w->m->node_kind[q[j]] == AQ_NODE_INTERIOR) return -1;
+    if (closed(w, t, j)) nclosed++;
+    else if (w->nbr[w->stride * t + j] == from) entered = 1;
+    else exit = j;
+  }
+  return nclosed == 1 && entered ? exit : -1;
+}
+
+/* The strip beyond tip triangle t0 (its open edge je): up to cap
+ * triangles into out (NULL: only counted); *after (may be NULL): the
+ * triangle where the walk stopped (-1 none).  Returns the count. */
+static int32_t strip_walk(const walk *w, int32_t t0, int je, int32_t *out, int32_t cap,
+                          int32_t *after) {
+  int32_t prev = t0, cur = w->nbr[w->stride * t0 + je], n = 0;
+  while (cur >= 0 && cur != t0 && n < cap) {
+    int ex = strip_exit(w, cur, prev);
+    if (ex < 0) break;
+    if (out) out[n] = cur;
+    n++;
+    prev = cur;
+    cur = w->nbr[w->stride * cur + ex];
+  }
+  if (after) *after = cur == t0 ? -1 : cur;
+  return n;
+}
+
+/* Open edge of t0 if corner j is a thin tip (both edges there closed),
+ * else -1. */
+static int tip_edge(const walk *w, int32_t t, int j) {
+  const aq_mesh2d *m = w->m;
+  const int32_t *q = m->conn + 4 * t;
+  int32_t c = q[j], a = q[(j + 1) % 3], b = q[(j + 2) % 3];
+  if (q[3] >= 0 || m->node_kind[c] != AQ_NODE_FIXED) return -1;
+  /* both sides outer edges (no element beyond): the side nodes must be
+   * free to slide (face_rungs); at an interface the other domain's
+   * elements would deform, and the floors held less often than with the
+   * front's pairing (wedge_1deg_in_square) */
+  if (w->nbr[w->stride * t + j] >= 0 || w->nbr[w->stride * t + (j + 2) % 3] >= 0 ||
+      closed(w, t, (j + 1) % 3))
+    return -1;
+  const double *pc = m->xy + 2 * c, *pa = m->xy + 2 * a, *pb = m->xy + 2 * b;
+  double ux = pa[0] - pc[0], uy = pa[1] - pc[1], vx = pb[0] - pc[0], vy = pb[1] - pc[1];
+  if (atan2(ux * vy - uy * vx, ux * vx + uy * vy) > AQ_QUAD_STRIP_MAX_ANGLE) return -1;
+  return (j + 1) % 3;
+}
+
+/* Close every edge of unpaired triangle t (both sides). */
+static void hold(aq_qt *c, int32_t t) {
+  for (int j = 0; j < 3; j++) {
+    int32_t n = c->nbr[3 * t + j];
+    c->open[3 * t + j] = 0;
+    for (int k = 0; n >= 0 && k < 3; k++)
+      if (c->nbr[3 * n + k] == t) c->open[3 * n + k] = 0;
+  }
+  aq_qt_forget(c, t);
+}
+
+/* 1 if triangles a and b (neighbours) form a convex quad (its corners
+ * at the side nodes may still be nearly straight: the crossed edges are
+ * slanted until aq_quad_strip_join makes them face each other, so the
+ * pair quality, which refuses those, is not asked). */
+static int pair_convex(const walk *w, int32_t a, int32_t b) {
+  int k = 0;
+  while (k < 3 && w->nbr[w->stride * a + k] != b) k++;
+  if (k == 3) return 0;
+  const int32_t *ca = w->m->conn + 4 * a, *cb = w->m->conn + 4 * b;
+  int32_t u = ca[k], v = ca[(k + 1) % 3], d = -1;
+  for (int i = 0; i < 3; i++)
+    if (cb[i] != u && cb[i] != v) d = cb[i];
+  const int32_t q[4] = {u, d, v, ca[(k + 2) % 3]};
+  return d >= 0 && aq_q_quad_sj(w->m->xy, q) > AQ_QUAD_CONVEX_SJ;
+}
+
+/* The ladder beyond tip triangle t (open edge je) in chain (room for
+ * every triangle): the strip's length, 0 if it is no ladder (shorter
+ * than AQ_QUAD_STRIP_MIN, a pair not convex, or no far residual in the
+ * domain); *far: the far residual (the strip's last triangle when the
+ * strip is odd, else the triangle beyond it). */
+static int32_t ladder(const walk *w, int32_t t, int je, int32_t *chain, int32_t *far) {
+  int32_t after = -1, n = strip_walk(w, t, je, chain, w->m->nelems, &after);
+  if (n < AQ_QUAD_STRIP_MIN) return 0;
+  *far = n % 2 ? chain[n - 1] : after;
+  if (*far < 0 || w->m->conn[4 * *far + 3] >= 0 || w->m->elem_domain[*far] != w->m->elem_domain[t])
+    return 0;
+  for (int32_t i = 0; i + 1 < n; i += 2) /* (all or nothing: a ladder with a gap is none) */
+    if (!pair_convex(w, chain[i], chain[i + 1])) return 0;
+  return n;
+}
+
+int aq_quad_strip_at_tip(const aq_mesh2d *m, const aq_q_bnd_index *bix, const int32_t *nbr,
+                         int32_t t, int j) {
+  walk w = {m, bix, nbr, 4, NULL};
+  int je = tip_edge(&w, t, j);
+  if (je < 0) return 0;
+  int32_t *chain = malloc(((size_t)m->nelems + 1) * sizeof *chain), far = -1;
+  int yes = chain && ladder(&w, t, je, chain, &far) > 0; /* (no memory: the tip is opened) */
+  free(chain);
+  return yes;
+}
+
+aq_status aq_quad_strip_pair(aq_qt *c, int32_t *paired) {
+  *paired = 0;
+  walk w = {c->m, c->bix, c->nbr, 3, c->bnd};
+  int32_t *chain = NULL;
+  for (int32_t t = 0; t < c->nt; t++)
+    for (int j = 0; j < 3; j++) {
+      int je = c->mate[t] < 0 ? tip_edge(&w, t, j) : -1;
+      if (je < 0) continue;
+      if (!chain) chain = malloc(((size_t)c->nt + 1) * sizeof *chain);
+      if (!chain) return AQ_ERR_NOMEM;
+      int32_t far = -1, n = ladder(&w, t, je, chain, &far), np = n / 2, ok = n > 0 && c->mate[far] < 0;
+      for (int32_t i = 0; i < np && ok; i++) ok = c->mate[chain[2 * i]] < 0 && c->mate[chain[2 * i + 1]] < 0;
+      if (!ok) continue;
+      for (int32_t i = 0; i < np; i++) {
+        c->mate[chain[2 * i]] = chain[2 * i + 1];
+        c->mate[chain[2 * i + 1]] = chain[2 * i];
+      }
+      *paired += np;
+      hold(c, t);
+      hold(c, far);
+      break;
+    }
+  free(chain);
+  return AQ_OK;
+}
+
+/* --- the join of a ladder's tip triangle to the residual beyond it ---- */
+
+/* 1 if edge j of quad e is a rung of a ladder: the edges beside it
+ * closed, the one across open, no interior node. */
+static int ladder_quad(const walk *w, int32_t e, int j) {
+  const int32_t *q = w->m->conn + 4 * e;
+  for (int k = 0; k < 4; k++)
+    if (w->m->node_kind[q[k]] == AQ_NODE_INTERIOR) return 0;
+  return closed(w, e, (j + 1) & 3) && closed(w, e, (j + 3) & 3) && !closed(w, e, (j + 2) & 3);
+}
+
+/* Edge of element e (k corners) joining p and q, -1 if none. */
+static int edge_of(const aq_mesh2d *m, int32_t e, int k, int32_t p, int32_t q) {
+  for (int j = 0; j < k; j++) {
+    int32_t a = m->conn[4 * e + j], b = m->conn[4 * e + (j + 1) % k];
+    if ((a == p && b == q) || (a == q && b == p)) return j;
+  }
+  return -1;
+}
+
+/* The path from tip triangle t (open edge je) through ladder quads to
+ * the first triangle: path[0] = t, path[1..n-2] quads, path[n-1] that
+ * triangle, ent[i] the edge of path[i] towards path[i - 1] (ent[0]: je).
+ * Returns n, 0 if the path leaves the ladder first or has no quad. */
+static int32_t ladder_path(const walk *w, int32_t t, int je, int32_t *path, int *ent, int32_t cap) {
+  const aq_mesh2d *m = w->m;
+  int32_t n = 1, prev = t, p = m->conn[4 * t + je], q = m->conn[4 * t + (je + 1) % 3];
+  path[0] = t;
+  ent[0] = je;
+  while (n < cap) {
+    int32_t e = w->nbr[4 * prev + (n == 1 ? je : (ent[n - 1] + 2) & 3)];
+    if (e < 0 || e == t || m->elem_domain[e] != m->elem_domain[t]) return 0;
+    int k = aq_q_nverts(m, e), j = k ? edge_of(m, e, k, p, q) : -1;
+    if (j < 0) return 0;
+    path[n] = e;
+    ent[n++] = j;
+    if (k == 3) return n >= 3 ? n : 0;
+    if (!ladder_quad(w, e, j)) return 0;
+    p = m->conn[4 * e + ((j + 2) & 3)];
+    q = m->conn[4 * e + ((j + 3) & 3)];
+    prev = e;
+  }
+  return 0;
+}
+
+/* Middle of edge j of element e (k corners). */
+static void edge_mid(const aq_mesh2d *m, int32_t e, int k, int j, double *out) {
+  const double *a = m->xy + 2 * m->conn[4 * e + j], *b = m->xy + 2 * m->conn[4 * e + (j + 1) % k];
+  out[0] = 0.5 * (a[0] + b[0]);
+  out[1] = 0.5 * (a[1] + b[1]);
+}
+
+/* 1 if the last triangle of the path is a corner of the boundary beyond
+ * its entry edge (its other two edges closed, its apex not interior):
+ * it is then merged with the last ladder quad, split from the last
+ * spine node to that apex (a node in the middle of its entry edge would
+ * leave the apex a straight corner, as at the middle of a wedge's far
+ * edge). */
+static int absorbs(const walk *w, const int32_t *path, const int *ent, int32_t n) {
+  int32_t r = path[n - 1];
+  int j = ent[n - 1];
+  return closed(w, r, (j + 1) % 3) && closed(w, r, (j + 2) % 3) &&
+         w->m->node_kind[w->m->conn[4 * r + (j + 2) % 3]] != AQ_NODE_INTERIOR;
+}
+
+/* The quads of the join along path (n elements), the new nodes numbered
+ * from x0, in the order of the element slots they go to (see join).
+ * Returns the quad count. */
+static int32_t join_quads(const aq_mesh2d *m, const int32_t *path, const int *ent, int32_t n,
+                          int absorb, int32_t x0, int32_t *out) {
+  int32_t nq = 0, last = absorb ? n - 2 : n - 1; /* the last element on its own */
+  for (int32_t i = 0; i <= last; i++) {
+    const int32_t *c = m->conn + 4 * path[i];
+    int j = ent[i];
+    if (i == 0 || i == n - 1) { /* a triangle: its entry edge gets its node */
+      int32_t x = i == 0 ? x0 : x0 + n - 2;
+      int32_t q[4] = {c[j], x, c[(j + 1) % 3], c[(j + 2) % 3]};
+      memcpy(out + 4 * nq++, q, sizeof q);
+      continue;
+    }
+    int32_t q0 = c[j], q1 = c[(j + 1) & 3], q2 = c[(j + 2) & 3], q3 = c[(j + 3) & 3];
+    int32_t xa = x0 + i - 1, xb = x0 + i; /* on the entry and the exit edge */
+    if (i == last) { /* the far triangle's apex instead of xb */
+      const int32_t *r = m->conn + 4 * path[n - 1];
+      xb = r[(ent[n - 1] + 2) % 3];
+    }
+    int32_t a[4] = {q0, xa, xb, q3}, b[4] = {xa, q1, q2, xb};
+    memcpy(out + 4 * nq++, a, sizeof a);
+    memcpy(out + 4 * nq++, b, sizeof b);
+  }
+  return nq;
+}
+
+/* Position of spine node i of nx (mid: the middles of the crossed edges,
+ * len: their lengths, end: the far apex when absorbed, else NULL). */
+static void spine_node(const double *mid, const double *len, int32_t i, int32_t nx, const double *end,
+                       double *x) {
+  x[0] = mid[2 * i];
+  x[1] = mid[2 * i + 1];
+  for (int d = 0; d < 2; d++) {
+    if ((d == 0 && i != 0) || (d == 1 && (i != nx - 1 || end))) continue;
+    const double *o = d == 0 ? (nx > 1 ? mid + 2 : end) : mid + 2 * (nx - 2);
+    double dx = o[0] - mid[2 * i], dy = o[1] - mid[2 * i + 1], l = hypot(dx, dy);
+    double sh = fmin(AQ_QUAD_STRIP_SHIFT * l, AQ_QUAD_STRIP_WIDTH_SHIFT * len[i]);
+    if (l > 0.0) {
+      x[0] += sh * dx / l;
+      x[1] += sh * dy / l;
+    }
+  }
+}
+
+/* Parameter on its straight segment that puts boundary node v at
+ * distance d from tip node c, an end of that segment; NAN if v is not on
+ * such a segment. */
+static double u_at(const walk *w, int32_t v, int32_t c, double d) {
+  const aq_mesh2d *m = w->m;
+  if (!w->bnd || m->node_kind[v] != AQ_NODE_LINE || m->node_seg[v] < 0) return NAN;
+  int32_t sg = m->node_seg[v];
+  if (w->bnd->seg_curved[sg] || w->bnd->seg_right[sg] >= 0) return NAN; /* (an interface stays) */
+  double uc = aq_q_node_u_on_seg(m, w->bnd, c, sg, NAN), pc[2];
+  aq_boundary_eval(w->bnd, sg, uc, pc);
+  const double *x = m->xy + 2 * v, *xc = m->xy + 2 * c;
+  double dv = hypot(x[0] - xc[0], x[1] - xc[1]);
+  if (!(dv > 0.0) || hypot(pc[0] - xc[0], pc[1] - xc[1]) > AQ_QUAD_STRIP_END_TOL * dv) return NAN;
+  return uc + (m->node_u[v] - uc) * d / dv; /* (linear in u on a straight segment) */
+}
+
+/* The crossed edges made to face each other: both ends of each moved
+ * along their sides to the mean of their distances from the tip c (in a
+ * strip paired from a zigzag of triangles every crossed edge is slanted
+ * by half a spacing, which leaves corners near 180 degrees at its ends).
+ * Only nodes on a straight outer segment from c move (a moved interface
+ * node would deform the other domain's elements: wedge_1deg_in_square
+ * then ended in the safety net); where one end cannot move, the other
+ * goes to its distance.
+ * The nodes moved, with their old position and parameter, in mv / old. */
+static int32_t face_rungs(const walk *w, aq_mesh2d *m, const int32_t *path, const int *ent, int32_t nx,
+                          int32_t c, int32_t *mv, double *old) {
+  int32_t n = 0;
+  const double *xc = m->xy + 2 * c;
+  for (int32_t i = 0; i < nx; i++) {
+    int32_t e = path[i];
+    int k = aq_q_nverts(m, e), j = i == 0 ? ent[0] : (ent[i] + 2) & 3;
+    int32_t v[2] = {m->conn[4 * e + j], m->conn[4 * e + (j + 1) % k]};
+    double dv[2], u[2];
+    for (int s = 0; s < 2; s++) dv[s] = hypot(m->xy[2 * v[s]] - xc[0], m->xy[2 * v[s] + 1] - xc[1]);
+    for (int s = 0; s < 2; s++) u[s] = u_at(w, v[s], c, 0.5 * (dv[0] + dv[1]));
+    if (isnan(u[0]) != isnan(u[1])) /* one end stays: the other faces it */
+      for (int s = 0; s < 2; s++)
+        if (!isnan(u[s])) u[s] = u_at(w, v[s], c, dv[1 - s]);
+    for (int s = 0; s < 2; s++) {
+      if (isnan(u[s])) continue;
+      mv[n] = v[s];
+      old[3 * n] = m->xy[2 * v[s]];
+      old[3 * n + 1] = m->xy[2 * v[s] + 1];
+      old[3 * n + 2] = m->node_u[v[s]];
+      n++;
+      m->node_u[v[s]] = u[s];
+      aq_boundary_eval(w->bnd, m->node_seg[v[s]], u[s], m->xy + 2 * v[s]);
+    }
+  }
+  return n;
+}
+
+static void unface(aq_mesh2d *m, const int32_t *mv, const double *old, int32_t n) {
+  for (int32_t i = 0; i < n; i++) {
+    m->xy[2 * mv[i]] = old[3 * i];
+    m->xy[2 * mv[i] + 1] = old[3 * i + 1];
+    m->node_u[mv[i]] = old[3 * i + 2];
+  }
+}
+
+/* 1 if every element outside path (n) at a moved node (mark) is still
+ * convex (a moved interface node is in the other domain's elements). */
+static int others_ok(const aq_mesh2d *m, const uint8_t *mark, const int32_t *path, int32_t n) {
+  for (int32_t e = 0; e < m->nelems; e++) {
+    int k = aq_q_nverts(m, e), at = 0;
+    const int32_t *q = m->conn + 4 * e;
+    for (int j = 0; j < k; j++) at |= mark[q[j]];
+    if (!at) continue;
+    int inpath = 0;
+    for (int32_t i = 0; i < n && !inpath; i++) inpath = path[i] == e;
+    if (inpath) continue;
+    if (k == 4 && aq_q_quad_sj(m->xy, q) <= AQ_QUAD_CONVEX_SJ) return 0;
+    if (k == 3) {
+      const double *a = m->xy + 2 * q[0], *b = m->xy + 2 * q[1], *d = m->xy + 2 * q[2];
+      if ((b[0] - a[0]) * (d[1] - a[1]) - (b[1] - a[1]) * (d[0] - a[0]) <= 0.0) return 0;
+    }
+  }
+  return 1;
+}
+
+/* Join along path (absorb: the far triangle merged with the last ladder
+ * quad) if every new quad is convex; *made 1 if made.  Slots:
+ * the tip quad in the tip triangle's, each ladder quad's two in its own
+ * and a new one (the last, when absorbing, in its own and the far
+ * triangle's), the far quad in the far triangle's. */
+static aq_status join(const walk *w, aq_mesh2d *m, const int32_t *path, const int *ent, int32_t n,
+                      int absorb, int32_t c, int32_t *quads, int *made) {
+  *made = 0;
+  int32_t nx = absorb ? n - 2 : n - 1, x0 = m->nnodes; /* a node on each crossed edge */
+  aq_status s = aq_mesh2d_reserve(m, m->nnodes + nx + 16, m->nelems + n + 16);
+  if (s != AQ_OK) return s;
+  double *mid = malloc(((size_t)9 * nx + 3) * sizeof *mid), *len = mid ? mid + 2 * nx : NULL;
+  double *old = mid ? len + nx : NULL; /* [6 nx] */
+  int32_t *mv = malloc(((size_t)2 * nx + 1) * sizeof *mv);
+  uint8_t *mark = calloc((size_t)m->nnodes + 1, 1);
+  if (!mid || !mv || !mark) {
+    free(mid);
+    free(mv);
+    free(mark);
+    return AQ_ERR_NOMEM;
+  }
+  int32_t nmv = face_rungs(w, m, path, ent, nx, c, mv, old);
+  for (int32_t i = 0; i < nmv; i++) mark[mv[i]] = 1;
+  for (int32_t i = 0; i < nx; i++) {
+    int32_t e = path[i];
+    int k = aq_q_nverts(m, e), j = i == 0 ? ent[0] : (ent[i] + 2) & 3;
+    const double *a = m->xy + 2 * m->conn[4 * e + j], *b = m->xy + 2 * m->conn[4 * e + (j + 1) % k];
+    edge_mid(m, e, k, j, mid + 2 * i);
+    len[i] = hypot(b[0] - a[0], b[1] - a[1]);
+  }
+  const int32_t *r = m->conn + 4 * path[n - 1];
+  const double *end = absorb ? m->xy + 2 * r[(ent[n - 1] + 2) % 3] : NULL;
+  for (int32_t i = 0; i < nx; i++) spine_node(mid, len, i, nx, end, m->xy + 2 * (x0 + i));
+  int32_t nq = join_quads(m, path, ent, n, absorb, x0, quads);
+  int ok = others_ok(m, mark, path, n);
+  for (int32_t i = 0; i < nq && ok; i++) ok = aq_q_quad_sj(m->xy, quads + 4 * i) > AQ_QUAD_CONVEX_SJ;
+  if (!ok) unface(m, mv, old, nmv);
+  int32_t dom = m->elem_domain[path[0]];
+  for (int32_t i = 0; ok && s == AQ_OK && i < nx; i++) {
+    int32_t v, e = path[i], j = i == 0 ? ent[0] : (ent[i] + 2) & 3;
+    int k = aq_q_nverts(m, e);
+    double p[2] = {m->xy[2 * (x0 + i)], m->xy[2 * (x0 + i) + 1]};
+    double h = 0.5 * (m->spacing[m->conn[4 * e + j]] + m->spacing[m->conn[4 * e + (j + 1) % k]]);
+    s = aq_q_add_node(m, p, AQ_NODE_INTERIOR, -1, 0.0, h, &v);
+  }
+  int32_t last = absorb ? n - 2 : n - 1;
+  for (int32_t i = 0, k = 0; ok && s == AQ_OK && i <= last; i++) {
+    int two = i > 0 && i < n - 1;
+    s = aq_q_add_elem(m, dom, quads + 4 * k++, path[i]);
+    if (two && s == AQ_OK) s = aq_q_add_elem(m, dom, quads + 4 * k++, absorb && i == last ? path[n - 1] : -1);
+  }
+  free(mid);
+  free(mv);
+  free(mark);
+  *made = ok && s == AQ_OK;
+  return s;
+}
+
+aq_status aq_quad_strip_join(aq_q_ctx *ctx, int32_t *joined) {
+  aq_mesh2d *m = ctx->m;
+  *joined = 0;
+  int32_t *nbr = NULL, *path = NULL, *quads = NULL;
+  int *ent = NULL;
+  aq_status s = AQ_OK;
+  for (int32_t t = 0; s == AQ_OK && t < m->nelems; t++) {
+    if (aq_q_nverts(m, t) != 3) continue;
+    for (int j = 0; j < 3 && s == AQ_OK; j++) {
+      if (!nbr) {
+        s = aq_q_adjacency(m, &nbr);
+        int32_t cap = m->nelems + 1;
+        if (s == AQ_OK && !path) {
+          path = malloc((size_t)cap * sizeof *path);
+          ent = malloc((size_t)cap * sizeof *ent);
+          quads = malloc((size_t)8 * cap * sizeof *quads);
+          if (!path || !ent || !quads) s = AQ_ERR_NOMEM;
+        }
+        if (s != AQ_OK) break;
+      }
+      walk w = {m, &ctx->bix, nbr, 4, ctx->bnd};
+      int je = tip_edge(&w, t, j);
+      int32_t n = je >= 0 ? ladder_path(&w, t, je, path, ent, m->nelems) : 0;
+      if (n == 0) continue;
+      int made = 0, ab = absorbs(&w, path, ent, n);
+      s = join(&w, m, path, ent, n, ab, m->conn[4 * t + j], quads, &made);
+      if (s == AQ_OK && !made && ab) /* (its apex is in line with a side) */
+        s = join(&w, m, path, ent, n, ab = 0, m->conn[4 * t + j], quads, &made);
+      if (made) {
+        (*joined)++;
+        if (ctx->tpts) ctx->tpts[m->elem_domain[t]] += n - 1 - ab;
+        free(nbr); /* (the elements changed: rebuilt for the next tip) */
+        nbr = NULL;
+        break;
+      }
+    }
+  }
+  free(nbr);
+  free(path);
+  free(ent);
+  free(quads);
+  return s;
+}
