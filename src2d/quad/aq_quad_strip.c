@@ -432,7 +432,7 @@ static aq_status join(const walk *w, aq_mesh2d *m, const int32_t *path, const in
 aq_status aq_quad_strip_join(aq_q_ctx *ctx, int32_t *joined) {
   aq_mesh2d *m = ctx->m;
   *joined = 0;
-  int32_t *nbr = NULL, *path = NULL, *quads = NULL;
+  int32_t *nbr = NULL, *path = NULL, *quads = NULL, cap = 0; /* (path's room) */
   int *ent = NULL;
   aq_status s = AQ_OK;
   for (int32_t t = 0; s == AQ_OK && t < m->nelems; t++) {
@@ -440,8 +440,8 @@ aq_status aq_quad_strip_join(aq_q_ctx *ctx, int32_t *joined) {
     for (int j = 0; j < 3 && s == AQ_OK; j++) {
       if (!nbr) {
         s = aq_q_adjacency(m, &nbr);
-        int32_t cap = m->nelems + 1;
         if (s == AQ_OK && !path) {
+          cap = m->nelems + 1;
           path = malloc((size_t)cap * sizeof *path);
           ent = malloc((size_t)cap * sizeof *ent);
           quads = malloc((size_t)8 * cap * sizeof *quads);
@@ -451,7 +451,7 @@ aq_status aq_quad_strip_join(aq_q_ctx *ctx, int32_t *joined) {
       }
       walk w = {m, &ctx->bix, nbr, 4, ctx->bnd};
       int je = tip_edge(&w, t, j);
-      int32_t n = je >= 0 ? ladder_path(&w, t, je, path, ent, m->nelems) : 0;
+      int32_t n = je >= 0 ? ladder_path(&w, t, je, path, ent, cap) : 0;
       if (n == 0) continue;
       int made = 0, ab = absorbs(&w, path, ent, n);
       s = join(&w, m, path, ent, n, ab, m->conn[4 * t + j], quads, &made);
