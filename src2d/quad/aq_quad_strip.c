@@ -36,11 +36,32 @@ typedef struct walk {
   const int32_t *nbr;  /* triangle across edge j: nbr[stride t + j]   */
   int stride;          /* 4 (aq_q_adjacency) or 3 (aq_qt)             */
   const aq_boundary *bnd; /* may be NULL                               */
+  /* the joins (aq_quad_strip_join): nbr was built before the joins made
+   * so far; an element they changed (dirty, or numbered from nclean on)
+   * must not be looked at through it, and *stale is then set */
+  const uint8_t *dirty; /* NULL: nbr is the mesh's now               */
+  int32_t nclean;
+  int *stale;
 } walk;
+
+/* 1 if element e changed since nbr was built (*stale set). */
+static int changed_since(const walk *w, int32_t e) {
+  if (!w->dirty || (e < w->nclean && !w->dirty[e])) return 0;
+  *w->stale = 1;
+  return 1;
+}
+
+/* The element across edge j of t, -1 if none (or if t or it changed
+ * since nbr was built: see walk). */
+static int32_t nb(const walk *w, int32_t t, int j) {
+  if (changed_since(w, t)) return -1;
+  int32_t n = w->nbr[w->stride * t + j];
+  return n >= 0 && changed_since(w, n) ? -1 : n;
+}
 
 /* 1 if edge j of element t is closed: a boundary or interface edge. */
 static int closed(const walk *w, int32_t t, int j) {
-  int32_t n = w->nbr[w->stride * t + j];
+  int32_t n = nb(w, t, j);
   if (n < 0 || w->m->elem_domain[n] != w->m->elem_domain[t]) return 1;
   const int32_t *q = w->m->conn + 4 * t;
   int k = q[3] >= 0 ? 4 : 3;
@@ -55,7 +76,7 @@ static int strip_exit(const walk *w, int32_t t, int32_t from) {
   for (int j = 0; j < 3; j++) {
     if (w->m->node_kind[q[j]] == AQ_NODE_INTERIOR) return -1;
     if (closed(w, t, j)) nclosed++;
-    else if (w->nbr[w->stride * t + j] == from) entered = 1;
+    else if (nb(w, t, j) == from) entered = 1;
     else exit = j;
   }
   return nclosed == 1 && entered ? exit : -1;
@@ -66,14 +87,14 @@ static int strip_exit(const walk *w, int32_t t, int32_t from) {
  * triangle where the walk stopped (-1 none).  Returns the count. */
 static int32_t strip_walk(const walk *w, int32_t t0, int je, int32_t *out, int32_t cap,
                           int32_t *after) {
-  int32_t prev = t0, cur = w->nbr[w->stride * t0 + je], n = 0;
+  int32_t prev = t0, cur = nb(w, t0, je), n = 0;
   while (cur >= 0 && cur != t0 && n < cap) {
     int ex = strip_exit(w, cur, prev);
     if (ex < 0) break;
     if (out) out[n] = cur;
     n++;
     prev = cur;
-    cur = w->nbr[w->stride * cur + ex];
+    cur = nb(w, cur, ex);
   }
   if (after) *after = cur == t0 ? -1 : cur;
   return n;
@@ -90,7 +111,7 @@ static int tip_edge(const walk *w, int32_t t, int j) {
    * free to slide (face_rungs); at an interface the other domain's
    * elements would deform, and the floors held less often than with the
    * front's pairing (wedge_1deg_in_square) */
-  if (w->nbr[w->stride * t + j] >= 0 || w->nbr[w->stride * t + (j + 2) % 3] >= 0 ||
+  if (nb(w, t, j) >= 0 || nb(w, t, (j + 2) % 3) >= 0 ||
       closed(w, t, (j + 1) % 3))
     return -1;
   const double *pc = m->xy + 2 * c, *pa = m->xy + 2 * a, *pb = m->xy + 2 * b;
@@ -116,7 +137,7 @@ static void hold(aq_qt *c, int32_t t) {
  * pair quality, which refuses those, is not asked). */
 static int pair_convex(const walk *w, int32_t a, int32_t b) {
   int k = 0;
-  while (k < 3 && w->nbr[w->stride * a + k] != b) k++;
+  while (k < 3 && nb(w, a, k) != b) k++;
   if (k == 3) return 0;
   const int32_t *ca = w->m->conn + 4 * a, *cb = w->m->conn + 4 * b;
   int32_t u = ca[k], v = ca[(k + 1) % 3], d = -1;
@@ -144,7 +165,7 @@ static int32_t ladder(const walk *w, int32_t t, int je, int32_t *chain, int32_t 
 
 int aq_quad_strip_at_tip(const aq_mesh2d *m, const aq_q_bnd_index *bix, const int32_t *nbr,
                          int32_t t, int j) {
-  walk w = {m, bix, nbr, 4, NULL};
+  walk w = {m, bix, nbr, 4, NULL, NULL, 0, NULL};
   int je = tip_edge(&w, t, j);
   if (je < 0) return 0;
   int32_t *chain = malloc(((size_t)m->nelems + 1) * sizeof *chain), far = -1;
@@ -155,7 +176,7 @@ int aq_quad_strip_at_tip(const aq_mesh2d *m, const aq_q_bnd_index *bix, const in
 
 aq_status aq_quad_strip_pair(aq_qt *c, int32_t *paired) {
   *paired = 0;
-  walk w = {c->m, c->bix, c->nbr, 3, c->bnd};
+  walk w = {c->m, c->bix, c->nbr, 3, c->bnd, NULL, 0, NULL};
   int32_t *chain = NULL;
   for (int32_t t = 0; t < c->nt; t++)
     for (int j = 0; j < 3; j++) {
@@ -209,7 +230,7 @@ static int32_t ladder_path(const walk *w, int32_t t, int je, int32_t *path, int 
   path[0] = t;
   ent[0] = je;
   while (n < cap) {
-    int32_t e = w->nbr[4 * prev + (n == 1 ? je : (ent[n - 1] + 2) & 3)];
+    int32_t e = nb(w, prev, n == 1 ? je : (ent[n - 1] + 2) & 3);
     if (e < 0 || e == t || m->elem_domain[e] != m->elem_domain[t]) return 0;
     int k = aq_q_nverts(m, e), j = k ? edge_of(m, e, k, p, q) : -1;
     if (j < 0) return 0;
@@ -351,21 +372,40 @@ static void unface(aq_mesh2d *m, const int32_t *mv, const double *old, int32_t n
   }
 }
 
-/* 1 if every element outside path (n) at a moved node (mark) is still
- * convex (a moved interface node is in the other domain's elements). */
-static int others_ok(const aq_mesh2d *m, const uint8_t *mark, const int32_t *path, int32_t n) {
-  for (int32_t e = 0; e < m->nelems; e++) {
-    int k = aq_q_nverts(m, e), at = 0;
-    const int32_t *q = m->conn + 4 * e;
-    for (int j = 0; j < k; j++) at |= mark[q[j]];
-    if (!at) continue;
-    int inpath = 0;
-    for (int32_t i = 0; i < n && !inpath; i++) inpath = path[i] == e;
-    if (inpath) continue;
-    if (k == 4 && aq_q_quad_sj(m->xy, q) <= AQ_QUAD_CONVEX_SJ) return 0;
-    if (k == 3) {
-      const double *a = m->xy + 2 * q[0], *b = m->xy + 2 * q[1], *d = m->xy + 2 * q[2];
-      if ((b[0] - a[0]) * (d[1] - a[1]) - (b[1] - a[1]) * (d[0] - a[0]) <= 0.0) return 0;
+/* 1 if element e (not in path) is still convex (quad) or positive
+ * (triangle). */
+static int still_sound(const aq_mesh2d *m, int32_t e, const int32_t *path, int32_t n) {
+  for (int32_t i = 0; i < n; i++)
+    if (path[i] == e) return 1;
+  int k = aq_q_nverts(m, e);
+  const int32_t *q = m->conn + 4 * e;
+  if (k == 4) return aq_q_quad_sj(m->xy, q) > AQ_QUAD_CONVEX_SJ;
+  const double *a = m->xy + 2 * q[0], *b = m->xy + 2 * q[1], *d = m->xy + 2 * q[2];
+  return (b[0] - a[0]) * (d[1] - a[1]) - (b[1] - a[1]) * (d[0] - a[0]) > 0.0;
+}
+
+/* 1 if every element outside path (n) at the moved nodes mv (nmv) is
+ * still sound.  A moved node is on an outer segment (face_rungs), so its
+ * elements are a fan from one boundary edge to the other, walked across
+ * the edges at the node from a path element that has it. */
+static int others_ok(const walk *w, const aq_mesh2d *m, const int32_t *mv, int32_t nmv,
+                     const int32_t *path, int32_t n) {
+  for (int32_t i = 0; i < nmv; i++) {
+    int32_t v = mv[i], e0 = -1;
+    for (int32_t p = 0; p < n && e0 < 0; p++)
+      for (int k = 0; k < aq_q_nverts(m, path[p]); k++)
+        if (m->conn[4 * path[p] + k] == v) e0 = path[p];
+    for (int dir = 0; dir < 2 && e0 >= 0; dir++) {
+      int32_t e = e0;
+      for (int32_t steps = 0; steps <= m->nelems; steps++) {
+        int k = aq_q_nverts(m, e), c = 0;
+        while (c < k && m->conn[4 * e + c] != v) c++;
+        if (c == k) return 0; /* (a broken fan: refuse the join) */
+        int32_t f = nb(w, e, dir ? c : (c + k - 1) % k);
+        if (f < 0 || f == e0) break;
+        if (!still_sound(m, f, path, n)) return 0;
+        e = f;
+      }
     }
   }
   return 1;
@@ -385,15 +425,12 @@ static aq_status join(const walk *w, aq_mesh2d *m, const int32_t *path, const in
   double *mid = malloc(((size_t)9 * nx + 3) * sizeof *mid), *len = mid ? mid + 2 * nx : NULL;
   double *old = mid ? len + nx : NULL; /* [6 nx] */
   int32_t *mv = malloc(((size_t)2 * nx + 1) * sizeof *mv);
-  uint8_t *mark = calloc((size_t)m->nnodes + 1, 1);
-  if (!mid || !mv || !mark) {
+  if (!mid || !mv) {
     free(mid);
     free(mv);
-    free(mark);
     return AQ_ERR_NOMEM;
   }
   int32_t nmv = face_rungs(w, m, path, ent, nx, c, mv, old);
-  for (int32_t i = 0; i < nmv; i++) mark[mv[i]] = 1;
   for (int32_t i = 0; i < nx; i++) {
     int32_t e = path[i];
     int k = aq_q_nverts(m, e), j = i == 0 ? ent[0] : (ent[i] + 2) & 3;
@@ -405,7 +442,7 @@ static aq_status join(const walk *w, aq_mesh2d *m, const int32_t *path, const in
   const double *end = absorb ? m->xy + 2 * r[(ent[n - 1] + 2) % 3] : NULL;
   for (int32_t i = 0; i < nx; i++) spine_node(mid, len, i, nx, end, m->xy + 2 * (x0 + i));
   int32_t nq = join_quads(m, path, ent, n, absorb, x0, quads);
-  int ok = others_ok(m, mark, path, n);
+  int ok = others_ok(w, m, mv, nmv, path, n) && !*w->stale;
   for (int32_t i = 0; i < nq && ok; i++) ok = aq_q_quad_sj(m->xy, quads + 4 * i) > AQ_QUAD_CONVEX_SJ;
   if (!ok) unface(m, mv, old, nmv);
   int32_t dom = m->elem_domain[path[0]];
@@ -424,22 +461,40 @@ static aq_status join(const walk *w, aq_mesh2d *m, const int32_t *path, const in
   }
   free(mid);
   free(mv);
-  free(mark);
   *made = ok && s == AQ_OK;
   return s;
 }
 
+/* The adjacency of the mesh now into *nbr (replacing it), nothing dirty
+ * (the joins so far are in it). */
+static aq_status fresh_adjacency(aq_mesh2d *m, int32_t **nbr, uint8_t **dirty, int32_t *nclean) {
+  free(*nbr);
+  *nbr = NULL;
+  free(*dirty);
+  *nclean = m->nelems;
+  *dirty = calloc((size_t)m->nelems + 1, 1);
+  if (!*dirty) return AQ_ERR_NOMEM;
+  return aq_q_adjacency(m, nbr);
+}
+
+/* Every thin tip in element order, each joined along its ladder if it has
+ * one.  The adjacency is built once and kept while the joins are apart:
+ * a tip whose look at the mesh meets an element an earlier join changed
+ * (walk.stale) is looked at again on a fresh adjacency, so every tip
+ * sees the mesh as it is and the cost stays linear in the elements when
+ * the tips are apart. */
 aq_status aq_quad_strip_join(aq_q_ctx *ctx, int32_t *joined) {
   aq_mesh2d *m = ctx->m;
   *joined = 0;
-  int32_t *nbr = NULL, *path = NULL, *quads = NULL, cap = 0; /* (path's room) */
+  int32_t *nbr = NULL, *path = NULL, *quads = NULL, cap = 0, nclean = 0; /* (path's room) */
+  uint8_t *dirty = NULL;
   int *ent = NULL;
   aq_status s = AQ_OK;
   for (int32_t t = 0; s == AQ_OK && t < m->nelems; t++) {
     if (aq_q_nverts(m, t) != 3) continue;
     for (int j = 0; j < 3 && s == AQ_OK; j++) {
       if (!nbr) {
-        s = aq_q_adjacency(m, &nbr);
+        s = fresh_adjacency(m, &nbr, &dirty, &nclean);
         if (s == AQ_OK && !path) {
           cap = m->nelems + 1;
           path = malloc((size_t)cap * sizeof *path);
@@ -449,24 +504,34 @@ aq_status aq_quad_strip_join(aq_q_ctx *ctx, int32_t *joined) {
         }
         if (s != AQ_OK) break;
       }
-      walk w = {m, &ctx->bix, nbr, 4, ctx->bnd};
+      int stale = 0;
+      walk w = {m, &ctx->bix, nbr, 4, ctx->bnd, dirty, nclean, &stale};
       int je = tip_edge(&w, t, j);
-      int32_t n = je >= 0 ? ladder_path(&w, t, je, path, ent, cap) : 0;
-      if (n == 0) continue;
-      int made = 0, ab = absorbs(&w, path, ent, n);
-      s = join(&w, m, path, ent, n, ab, m->conn[4 * t + j], quads, &made);
-      if (s == AQ_OK && !made && ab) /* (its apex is in line with a side) */
-        s = join(&w, m, path, ent, n, ab = 0, m->conn[4 * t + j], quads, &made);
+      int32_t n = je >= 0 && !stale ? ladder_path(&w, t, je, path, ent, cap) : 0;
+      int made = 0, ab = 0;
+      if (n > 0 && !stale) {
+        ab = absorbs(&w, path, ent, n);
+        if (!stale) s = join(&w, m, path, ent, n, ab, m->conn[4 * t + j], quads, &made);
+        if (s == AQ_OK && !made && ab && !stale) /* (its apex is in line with a side) */
+          s = join(&w, m, path, ent, n, ab = 0, m->conn[4 * t + j], quads, &made);
+      }
+      if (stale && !made) { /* this corner again, on the mesh as it is */
+        free(nbr);
+        nbr = NULL;
+        j--;
+        continue;
+      }
       if (made) {
         (*joined)++;
         if (ctx->tpts) ctx->tpts[m->elem_domain[t]] += n - 1 - ab;
-        free(nbr); /* (the elements changed: rebuilt for the next tip) */
-        nbr = NULL;
+        for (int32_t i = 0; i < n; i++)
+          if (path[i] < nclean) dirty[path[i]] = 1;
         break;
       }
     }
   }
   free(nbr);
+  free(dirty);
   free(path);
   free(ent);
   free(quads);
