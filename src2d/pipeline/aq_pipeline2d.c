@@ -230,18 +230,6 @@ aq_status aq_pipeline2d_rivers(const aq_model *source, aq_pipeline2d *p, aq_rive
                                aq_diag *d) {
   memset(r, 0, sizeof *r);
   aq_status s;
-  /* the quad stage's last safety net splits every edge at its middle; the
-   * river network is built from the boundary's own nodes and cannot map
-   * the added middles of banks and interfaces yet: say so, rather than
-   * let the river oracle call it an internal inconsistency */
-  /* (the split is of the whole mesh, so every domain says the same: no
-   * domain is named) */
-  if (p->qstats && source->nrivers > 0 && p->model->ndomains > 0 && p->qstats[0].safety_net == 2)
-    return aq_diag_set(d, AQ_ERR_QUAD, p->model->path, 0,
-                       "the quad stage could only make quads by splitting the whole triangle "
-                       "mesh (a fold it could not repair), which the rivers' 1D network cannot "
-                       "follow yet (a defect of aqmesh on a valid model: please report it with "
-                       "the model; --elements tri meshes it meanwhile)");
   if (p->model->river_nodes == AQ_RIVER_SPLIT) {
     s = aq_river_split_nodes(p->mesh, p->bnd, p->model, &r->origin, d);
     if (s) return s;

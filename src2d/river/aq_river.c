@@ -124,13 +124,183 @@ aq_status aq_river_reach_nodes(const aq_boundary *b, const aq_model *md, int32_t
 }
 
 /* ---------------------------------------------------------------------------
+ * Mesh nodes along boundary edges
+ * ------------------------------------------------------------------------- */
+
+static int elem_nv(const aq_mesh2d *m, int32_t e) { return m->conn[4 * e + 3] >= 0 ? 4 : 3; }
+
+/* Position of node v in element e, or -1. */
+static int elem_pos(const aq_mesh2d *m, int32_t e, int32_t v) {
+  for (int j = 0; j < elem_nv(m, e); j++)
+    if (m->conn[4 * e + j] == v) return j;
+  return -1;
+}
+
+/* Elements around each river node (CSR over all mesh nodes). */
+static aq_status incidence(const aq_mesh2d *m, const uint8_t *want, int32_t nwant,
+                           int32_t **start_out, int32_t **list_out) {
+  int32_t *start = calloc((size_t)m->nnodes + 2, sizeof *start);
+  if (!start) return AQ_ERR_NOMEM;
+  for (int32_t e = 0; e < m->nelems; e++)
+    for (int j = 0; j < elem_nv(m, e); j++) {
+      int32_t v = m->conn[4 * e + j];
+      if (v < nwant && want[v]) start[v + 2]++;
+    }
+  for (int32_t v = 0; v < m->nnodes; v++) start[v + 2] += start[v + 1];
+  int32_t *list = malloc(((size_t)start[m->nnodes + 1] + 1) * sizeof *list);
+  if (!list) {
+    free(start);
+    return AQ_ERR_NOMEM;
+  }
+  for (int32_t e = 0; e < m->nelems; e++)
+    for (int j = 0; j < elem_nv(m, e); j++) {
+      int32_t v = m->conn[4 * e + j];
+      if (v < nwant && want[v]) list[start[v + 1]++] = e;
+    }
+  *start_out = start;
+  *list_out = list;
+  return AQ_OK;
+}
+
+/* Elements around nodes (CSR, incidence()). */
+typedef struct node_elems {
+  const int32_t *start, *list;
+} node_elems;
+
+/* 1 if a-w is an edge of exactly one element (a mesh boundary edge) or
+ * of two elements of different domains (an interface edge: a bank of a
+ * filled strip, or an edge the quad stage's safety net split). */
+static int boundary_edge(const aq_mesh2d *m, const node_elems *ne, int32_t a, int32_t w) {
+  int n = 0;
+  int32_t dom[2] = {-1, -1};
+  for (int32_t k = ne->start[a]; k < ne->start[a + 1]; k++) {
+    int32_t e = ne->list[k], nv = elem_nv(m, e), i = elem_pos(m, e, a);
+    if (m->conn[4 * e + (i + 1) % nv] == w || m->conn[4 * e + (i + nv - 1) % nv] == w) {
+      if (n < 2) dom[n] = m->elem_domain[e];
+      n++;
+    }
+  }
+  return n == 1 || (n == 2 && dom[0] != dom[1]);
+}
+
+/* From boundary node a towards boundary node b along the mesh boundary
+ * or an interface through nodes the quad stage added on boundary edges
+ * (numbered from nbnodes on: template points on outer edges, and the
+ * middles of the safety net's split on any boundary edge).  Out: out[] the added nodes in
+ * order, *n their count (0: a-b is a mesh edge itself).  0 when no such
+ * path exists. */
+static int added_between(const aq_mesh2d *m, const node_elems *ne, int32_t a, int32_t b,
+                         int32_t *out, int32_t cap, int32_t *n) {
+  for (int32_t k = ne->start[a]; k < ne->start[a + 1]; k++) {
+    int32_t e = ne->list[k], nv = elem_nv(m, e), i = elem_pos(m, e, a);
+    for (int side = 0; side < 2; side++) {
+      int32_t w = m->conn[4 * e + (side ? (i + 1) % nv : (i + nv - 1) % nv)];
+      if (!boundary_edge(m, ne, a, w)) continue;
+      if (w == b) { *n = 0; return 1; }
+      int32_t prev = a, cur = w, cnt = 0;
+      while (cur >= m->nbnodes && cnt < cap) { /* an added node: two boundary edges */
+        out[cnt++] = cur;
+        int32_t next = -1;
+        for (int32_t t = ne->start[cur]; t < ne->start[cur + 1] && next < 0; t++) {
+          int32_t f = ne->list[t], fv = elem_nv(m, f), j = elem_pos(m, f, cur);
+          for (int sd = 0; sd < 2 && next < 0; sd++) {
+            int32_t u = m->conn[4 * f + (sd ? (j + 1) % fv : (j + fv - 1) % fv)];
+            if (u != prev && boundary_edge(m, ne, cur, u)) next = u;
+          }
+        }
+        if (next < 0) break;
+        prev = cur;
+        cur = next;
+      }
+      if (cur == b && cnt > 0) { *n = cnt; return 1; }
+    }
+  }
+  return 0;
+}
+
+/* A bank chain c[0..n] from the boundary with the nodes the quad stage
+ * added on its edges (template points) put in between.  Out: out[], the
+ * new length - 1 in *n_out. */
+static void chain_with_added(const aq_mesh2d *m, const node_elems *ne, const int32_t *c, int32_t n,
+                             int32_t *out, int32_t cap, int32_t *n_out) {
+  int32_t k = 0;
+  out[k++] = c[0];
+  for (int32_t i = 0; i < n; i++) {
+    int32_t na = 0;
+    if (k < cap && !added_between(m, ne, c[i], c[i + 1], out + k, cap - k - 1, &na)) na = 0;
+    k += na;
+    out[k++] = c[i + 1];
+  }
+  *n_out = k - 1;
+}
+
+/* The mesh as the quad stage left it, before any river-node split: conn
+ * mapped through origin (NULL: m itself), with the elements around every
+ * node.  m's arrays are borrowed; conn, start and list are owned. */
+typedef struct mesh_view {
+  aq_mesh2d m;
+  int32_t *conn;
+  node_elems ne;
+  int32_t *start, *list;
+} mesh_view;
+
+static void view_free(mesh_view *v) { free(v->conn); free(v->start); free(v->list); }
+
+static aq_status view_build(const aq_mesh2d *m, const int32_t *origin, mesh_view *v) {
+  memset(v, 0, sizeof *v);
+  v->m = *m;
+  uint8_t *all = malloc((size_t)m->nnodes + 1);
+  if (origin) v->conn = malloc(((size_t)4 * m->nelems + 1) * sizeof *v->conn);
+  if (!all || (origin && !v->conn)) {
+    free(all);
+    view_free(v);
+    return AQ_ERR_NOMEM;
+  }
+  memset(all, 1, (size_t)m->nnodes + 1);
+  if (origin) {
+    for (int32_t i = 0; i < 4 * m->nelems; i++) v->conn[i] = m->conn[i] < 0 ? -1 : origin[m->conn[i]];
+    v->m.conn = v->conn;
+  }
+  aq_status s = incidence(&v->m, all, m->nnodes, &v->start, &v->list);
+  free(all);
+  v->ne.start = v->start;
+  v->ne.list = v->list;
+  if (s) view_free(v);
+  return s;
+}
+
+/* The mesh nodes of width-0 reach r: the boundary nodes of its chain with
+ * the nodes the quad stage added on its edges in between (the safety
+ * net's middles, on interface edges).  v: the unsplit view.  Out: *nodes
+ * (caller frees), *n. */
+static aq_status mesh_chain_of_reach(const aq_boundary *b, const loop_index *x, const aq_model *md,
+                                     int32_t r, const mesh_view *v, int32_t **nodes, int32_t *n,
+                                     aq_diag *d) {
+  int32_t *ch = NULL, nc = 0;
+  aq_status s = chain_of_reach(b, x, md, r, &ch, &nc, d);
+  if (s) return s;
+  int32_t cap = nc + (v->m.nnodes - v->m.nbnodes) + 2;
+  int32_t *out = malloc((size_t)cap * sizeof *out);
+  if (!out) {
+    free(ch);
+    return AQ_ERR_NOMEM;
+  }
+  int32_t k = 0;
+  if (nc > 0) chain_with_added(&v->m, &v->ne, ch, nc - 1, out, cap, &k);
+  free(ch);
+  *nodes = out;
+  *n = nc > 0 ? k + 1 : 0;
+  return AQ_OK;
+}
+
+/* ---------------------------------------------------------------------------
  * River edges of all width-0 reaches (sorted undirected node pairs)
  * ------------------------------------------------------------------------- */
 
 typedef struct river_set {
   uint64_t *edge;   /* sorted keys lo | hi << 32                          */
   int32_t nedge;
-  uint8_t *is_node; /* [b->nnodes] 1 if a river node                       */
+  uint8_t *is_node; /* [m->nnodes] 1 if a river node                       */
 } river_set;
 
 static uint64_t ekey(int32_t a, int32_t b) {
@@ -156,10 +326,13 @@ static int has_edge(const river_set *rs, int32_t a, int32_t b) {
 
 static void river_set_free(river_set *rs) { free(rs->edge); free(rs->is_node); }
 
-static aq_status river_set_build(const aq_boundary *b, const aq_model *md, river_set *rs,
-                                 aq_diag *d) {
+/* The river nodes and edges of mesh m (origin: of its split, or NULL),
+ * in the ids of the unsplit mesh, with the nodes the quad stage added on
+ * river edges. */
+static aq_status river_set_build(const aq_boundary *b, const aq_model *md, const aq_mesh2d *m,
+                                 const int32_t *origin, river_set *rs, aq_diag *d) {
   memset(rs, 0, sizeof *rs);
-  rs->is_node = calloc((size_t)b->nnodes + 1, 1);
+  rs->is_node = calloc((size_t)m->nnodes + 1, 1);
   size_t cap = 16;
   rs->edge = malloc(cap * sizeof *rs->edge);
   if (!rs->is_node || !rs->edge) {
@@ -167,7 +340,13 @@ static aq_status river_set_build(const aq_boundary *b, const aq_model *md, river
     return AQ_ERR_NOMEM;
   }
   loop_index x;
+  mesh_view v;
   if (loop_index_build(b, md->npoints, &x)) {
+    river_set_free(rs);
+    return AQ_ERR_NOMEM;
+  }
+  if (view_build(m, origin, &v)) {
+    loop_index_free(&x);
     river_set_free(rs);
     return AQ_ERR_NOMEM;
   }
@@ -175,7 +354,7 @@ static aq_status river_set_build(const aq_boundary *b, const aq_model *md, river
   for (int32_t r = 0; r < md->nrivers && !s; r++) {
     if (md->river_width[r] > 0) continue;
     int32_t *ch = NULL, n = 0;
-    if ((s = chain_of_reach(b, &x, md, r, &ch, &n, d))) break;
+    if ((s = mesh_chain_of_reach(b, &x, md, r, &v, &ch, &n, d))) break;
     for (int32_t i = 0; i < n; i++) rs->is_node[ch[i]] = 1;
     for (int32_t i = 0; i + 1 < n && !s; i++) {
       if ((size_t)rs->nedge == cap) {
@@ -188,6 +367,7 @@ static aq_status river_set_build(const aq_boundary *b, const aq_model *md, river
     free(ch);
   }
   loop_index_free(&x);
+  view_free(&v);
   if (s) {
     river_set_free(rs);
     return s;
@@ -199,15 +379,6 @@ static aq_status river_set_build(const aq_boundary *b, const aq_model *md, river
 /* ---------------------------------------------------------------------------
  * Split river nodes
  * ------------------------------------------------------------------------- */
-
-static int elem_nv(const aq_mesh2d *m, int32_t e) { return m->conn[4 * e + 3] >= 0 ? 4 : 3; }
-
-/* Position of node v in element e, or -1. */
-static int elem_pos(const aq_mesh2d *m, int32_t e, int32_t v) {
-  for (int j = 0; j < elem_nv(m, e); j++)
-    if (m->conn[4 * e + j] == v) return j;
-  return -1;
-}
 
 static int32_t uf_find(int32_t *p, int32_t i) {
   while (p[i] != i) i = p[i] = p[p[i]];
@@ -260,46 +431,20 @@ static int32_t bank_groups(const aq_mesh2d *m, const river_set *rs, const int32_
   return ng;
 }
 
-/* Elements around each river node (CSR over all mesh nodes). */
-static aq_status incidence(const aq_mesh2d *m, const uint8_t *want, int32_t nwant,
-                           int32_t **start_out, int32_t **list_out) {
-  int32_t *start = calloc((size_t)m->nnodes + 2, sizeof *start);
-  if (!start) return AQ_ERR_NOMEM;
-  for (int32_t e = 0; e < m->nelems; e++)
-    for (int j = 0; j < elem_nv(m, e); j++) {
-      int32_t v = m->conn[4 * e + j];
-      if (v < nwant && want[v]) start[v + 2]++;
-    }
-  for (int32_t v = 0; v < m->nnodes; v++) start[v + 2] += start[v + 1];
-  int32_t *list = malloc(((size_t)start[m->nnodes + 1] + 1) * sizeof *list);
-  if (!list) {
-    free(start);
-    return AQ_ERR_NOMEM;
-  }
-  for (int32_t e = 0; e < m->nelems; e++)
-    for (int j = 0; j < elem_nv(m, e); j++) {
-      int32_t v = m->conn[4 * e + j];
-      if (v < nwant && want[v]) list[start[v + 1]++] = e;
-    }
-  *start_out = start;
-  *list_out = list;
-  return AQ_OK;
-}
-
 aq_status aq_river_split_nodes(aq_mesh2d *m, const aq_boundary *b, const aq_model *md,
                                int32_t **origin, aq_diag *d) {
   if (origin) *origin = NULL;
   if (!m || !b || !md || m->nbnodes < b->nnodes)
     return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "aq_river_split_nodes: bad argument");
   river_set rs;
-  aq_status s = river_set_build(b, md, &rs, d);
+  aq_status s = river_set_build(b, md, m, NULL, &rs, d);
   if (s) return s;
   int32_t *start = NULL, *inc = NULL, *orig = NULL, *uf = NULL, *grp = NULL, *copy = NULL;
-  if ((s = incidence(m, rs.is_node, b->nnodes, &start, &inc))) goto done;
-  int32_t maxk = 0;
-  for (int32_t v = 0; v < b->nnodes; v++)
-    if (start[v + 1] - start[v] > maxk) maxk = start[v + 1] - start[v];
   int32_t n0 = m->nnodes;
+  if ((s = incidence(m, rs.is_node, n0, &start, &inc))) goto done;
+  int32_t maxk = 0;
+  for (int32_t v = 0; v < n0; v++)
+    if (start[v + 1] - start[v] > maxk) maxk = start[v + 1] - start[v];
   orig = malloc(((size_t)n0 + 1) * sizeof *orig);
   uf = malloc(((size_t)maxk + 1) * sizeof *uf);
   grp = malloc(((size_t)maxk + 1) * sizeof *grp);
@@ -308,7 +453,7 @@ aq_status aq_river_split_nodes(aq_mesh2d *m, const aq_boundary *b, const aq_mode
   for (int32_t v = 0; v < n0; v++) orig[v] = v;
   /* pass 1: count the copies */
   int32_t extra = 0;
-  for (int32_t v = 0; v < b->nnodes; v++) {
+  for (int32_t v = 0; v < n0; v++) {
     if (!rs.is_node[v]) continue;
     int32_t k = start[v + 1] - start[v];
     int32_t ng = bank_groups(m, &rs, orig, v, inc + start[v], k, uf, grp);
@@ -320,7 +465,7 @@ aq_status aq_river_split_nodes(aq_mesh2d *m, const aq_boundary *b, const aq_mode
   orig = o2;
   /* pass 2: renumber (group membership uses original ids, so the order of
    * processing does not matter) */
-  for (int32_t v = 0; v < b->nnodes; v++) {
+  for (int32_t v = 0; v < n0; v++) {
     if (!rs.is_node[v]) continue;
     const int32_t *iv = inc + start[v];
     int32_t k = start[v + 1] - start[v];
@@ -356,8 +501,14 @@ aq_status aq_river_check_split(const aq_mesh2d *m, const aq_boundary *b, const a
   aq_status s = aq_mesh2d_check(m, NULL, 0, d);
   if (s) return s;
   if (!origin) return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "aq_river_check_split: no origin");
+  for (int32_t v = 0; v < m->nnodes; v++) {
+    int32_t o = origin[v];
+    if (o < 0 || o > v || origin[o] != o || m->xy[2 * v] != m->xy[2 * o] ||
+        m->xy[2 * v + 1] != m->xy[2 * o + 1])
+      return aq_diag_set(d, AQ_ERR_INTERNAL, NULL, 0, "split: node %d is a bad copy of %d", (int)v, (int)o);
+  }
   river_set rs;
-  if ((s = river_set_build(b, md, &rs, d))) return s;
+  if ((s = river_set_build(b, md, m, origin, &rs, d))) return s;
   size_t nh = 0;
   for (int32_t e = 0; e < m->nelems; e++) nh += (size_t)elem_nv(m, e);
   uint64_t *keys = malloc((nh + 1) * sizeof *keys);
@@ -366,16 +517,10 @@ aq_status aq_river_check_split(const aq_mesh2d *m, const aq_boundary *b, const a
     return AQ_ERR_NOMEM;
   }
   size_t nk = 0;
-  for (int32_t v = 0; v < m->nnodes && !s; v++) {
-    int32_t o = origin[v];
-    if (o < 0 || o > v || origin[o] != o || m->xy[2 * v] != m->xy[2 * o] ||
-        m->xy[2 * v + 1] != m->xy[2 * o + 1])
-      s = aq_diag_set(d, AQ_ERR_INTERNAL, NULL, 0, "split: node %d is a bad copy of %d", (int)v, (int)o);
-  }
   for (int32_t e = 0; e < m->nelems && !s; e++)
     for (int j = 0, nv = elem_nv(m, e); j < nv; j++) {
       int32_t a = m->conn[4 * e + j], c = m->conn[4 * e + (j + 1) % nv];
-      if (origin[a] < b->nnodes && origin[c] < b->nnodes && has_edge(&rs, origin[a], origin[c]))
+      if (has_edge(&rs, origin[a], origin[c]))
         keys[nk++] = ekey(a, c);
     }
   qsort(keys, nk, sizeof *keys, cmp_u64);
@@ -483,71 +628,6 @@ static double chain_len(const aq_mesh2d *m, const int32_t *c, int32_t n, double 
   return s[n - 1];
 }
 
-/* Elements around nodes (CSR, incidence()). */
-typedef struct node_elems {
-  const int32_t *start, *list;
-} node_elems;
-
-/* 1 if a-w is an edge of exactly one element (a mesh boundary edge). */
-static int boundary_edge(const aq_mesh2d *m, const node_elems *ne, int32_t a, int32_t w) {
-  int n = 0;
-  for (int32_t k = ne->start[a]; k < ne->start[a + 1]; k++) {
-    int32_t e = ne->list[k], nv = elem_nv(m, e), i = elem_pos(m, e, a);
-    n += m->conn[4 * e + (i + 1) % nv] == w || m->conn[4 * e + (i + nv - 1) % nv] == w;
-  }
-  return n == 1;
-}
-
-/* From boundary node a towards boundary node b along the mesh boundary
- * through nodes the quad stage added on outer edges (numbered from
- * nbnodes on; a bank is an outer edge).  Out: out[] the added nodes in
- * order, *n their count (0: a-b is a mesh edge itself).  0 when no such
- * path exists. */
-static int added_between(const aq_mesh2d *m, const node_elems *ne, int32_t a, int32_t b,
-                         int32_t *out, int32_t cap, int32_t *n) {
-  for (int32_t k = ne->start[a]; k < ne->start[a + 1]; k++) {
-    int32_t e = ne->list[k], nv = elem_nv(m, e), i = elem_pos(m, e, a);
-    for (int side = 0; side < 2; side++) {
-      int32_t w = m->conn[4 * e + (side ? (i + 1) % nv : (i + nv - 1) % nv)];
-      if (!boundary_edge(m, ne, a, w)) continue;
-      if (w == b) { *n = 0; return 1; }
-      int32_t prev = a, cur = w, cnt = 0;
-      while (cur >= m->nbnodes && cnt < cap) { /* an added node: two boundary edges */
-        out[cnt++] = cur;
-        int32_t next = -1;
-        for (int32_t t = ne->start[cur]; t < ne->start[cur + 1] && next < 0; t++) {
-          int32_t f = ne->list[t], fv = elem_nv(m, f), j = elem_pos(m, f, cur);
-          for (int sd = 0; sd < 2 && next < 0; sd++) {
-            int32_t u = m->conn[4 * f + (sd ? (j + 1) % fv : (j + fv - 1) % fv)];
-            if (u != prev && boundary_edge(m, ne, cur, u)) next = u;
-          }
-        }
-        if (next < 0) break;
-        prev = cur;
-        cur = next;
-      }
-      if (cur == b && cnt > 0) { *n = cnt; return 1; }
-    }
-  }
-  return 0;
-}
-
-/* A bank chain c[0..n] from the boundary with the nodes the quad stage
- * added on its edges (template points) put in between.  Out: out[], the
- * new length - 1 in *n_out. */
-static void chain_with_added(const aq_mesh2d *m, const node_elems *ne, const int32_t *c, int32_t n,
-                             int32_t *out, int32_t cap, int32_t *n_out) {
-  int32_t k = 0;
-  out[k++] = c[0];
-  for (int32_t i = 0; i < n; i++) {
-    int32_t na = 0;
-    if (k < cap && !added_between(m, ne, c[i], c[i + 1], out + k, cap - k - 1, &na)) na = 0;
-    k += na;
-    out[k++] = c[i + 1];
-  }
-  *n_out = k - 1;
-}
-
 /* The 1D nodes of one piece of a width reach (excluding its first point). */
 static aq_status width_piece(netbuf *nb, const aq_boundary *b, const loop_index *x,
                              const aq_model *tm, const aq_river_map *mp, const aq_mesh2d *m,
@@ -611,7 +691,9 @@ aq_status aq_river_build_net(const aq_model *tm, const aq_river_map *mp, const a
   aq_river_net *net = calloc(1, sizeof *net);
   netbuf nb = {net, 0, 0};
   loop_index x;
+  mesh_view view; /* the unsplit mesh, for the reaches' chains */
   memset(&x, 0, sizeof x);
+  memset(&view, 0, sizeof view);
   int32_t *cstart = NULL, *clist = NULL, *istart = NULL, *ilist = NULL, *ch = NULL;
   uint8_t *want = NULL;
   aq_status s = AQ_OK;
@@ -637,6 +719,7 @@ aq_status aq_river_build_net(const aq_model *tm, const aq_river_map *mp, const a
   /* copies of every node (CSR over origin) and elements around nodes */
   for (int32_t v = 0; v < m->nnodes; v++) want[v] = 1;
   if (!s) s = incidence(m, want, m->nnodes, &istart, &ilist);
+  if (!s && view_build(m, origin, &view)) s = AQ_ERR_NOMEM;
   if (!s && origin) {
     cstart = calloc((size_t)m->nnodes + 2, sizeof *cstart);
     clist = malloc(((size_t)m->nnodes + 1) * sizeof *clist);
@@ -658,9 +741,9 @@ aq_status aq_river_build_net(const aq_model *tm, const aq_river_map *mp, const a
     net->width[r] = mp->reach_width[r];
     if (rn >= 0) {
       int32_t n = 0;
-      if ((s = chain_of_reach(b, &x, tm, rn, &ch, &n, d))) break;
+      if ((s = mesh_chain_of_reach(b, &x, tm, rn, &view, &ch, &n, d))) break;
       for (int32_t i = 0; i < n && !s; i++) {
-        int32_t v = ch[i], p = b->model_point[v];
+        int32_t v = ch[i], p = v < b->nnodes ? b->model_point[v] : -1;
         int32_t k = p >= 0 ? slot_of(mp, k0, k1, p) : -1;
         if ((s = nb_node(&nb, m->xy[2 * v], m->xy[2 * v + 1], k >= 0 ? mp->cl_junction[k] : 0))) break;
         s = ov_of_node(&nb, m, cstart, clist, istart, ilist, v, nover);
@@ -691,6 +774,7 @@ aq_status aq_river_build_net(const aq_model *tm, const aq_river_map *mp, const a
   }
 done:
   loop_index_free(&x);
+  view_free(&view);
   free(cstart); free(clist); free(istart); free(ilist); free(want); free(ch);
   if (s == AQ_ERR_NOMEM) aq_diag_set(d, s, NULL, 0, "out of memory building the river network");
   if (s) {
