@@ -331,7 +331,7 @@ static aq_status final_step(quad_run *r, int repairs, int32_t *nseq) {
  * get the hexagon re-split of the mixed-mesh stage, then (from the
  * second round) the ring split; a clean-up and a smoothing follow. */
 static aq_status repair_round(quad_run *r, int round) {
-  aq_status s = aq_quad_remove_triangles(&r->q, r->d);
+  aq_status s = aq_quad_remove_triangles(&r->q, NULL, r->d);
   r->q.topo.valid = 0;
   if (s == AQ_OK) s = aq_quad_cleanup(&r->q, &r->first, NULL);
   int nring = 0;
@@ -396,6 +396,8 @@ static aq_status unfold(quad_run *r) {
   return s;
 }
 
+static aq_status net_split(quad_run *r);
+
 /* The safety net, for folds every step before left (it runs on no other
  * mesh): first local, the ring split of each quad still not convex (a
  * dart: the split's edge into it halves the reflex corner) and the
@@ -411,8 +413,14 @@ static aq_status net_try(quad_run *r) {
   r->net = 1;
   if (s == AQ_OK && any_not_convex(r->m)) s = aq_quad_untangle(&r->q, &nbad);
   if (s != AQ_OK || !net_needed(r->m) || !r->tri.m.xy) return s;
+  return net_split(r);
+}
+
+/* The midpoint split of the triangle mesh (aq_quad_net.c), with a
+ * smoothing kept only if it leaves every quad convex. */
+static aq_status net_split(quad_run *r) {
   memset(r->tpts, 0, sizeof *r->tpts * (size_t)r->m->ndomains);
-  s = aq_quad_net_split(&r->q, &r->tri);
+  aq_status s = aq_quad_net_split(&r->q, &r->tri);
   r->net = 2;
   aq_q_mesh_copy split;
   memset(&split, 0, sizeof split);
@@ -594,11 +602,19 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   if (s == AQ_OK) s = aq_q_ctx_init(&r.q, m, bnd, r.tpts);
   if (s == AQ_OK) s = aq_q_mesh_save(&r.tri, m);
   if (s == AQ_OK) s = phase_pair(&r);
-  /* phase 2: the leftover triangles removed by templates */
-  if (s == AQ_OK) s = aq_quad_remove_triangles(&r.q, d);
-  if (s == AQ_OK) s = phase_settle(&r);
-  if (s == AQ_OK) s = phase_late(&r);
-  if (s == AQ_OK) s = phase_repair_finish(&r);
+  /* phase 2: the leftover triangles removed by templates; a residual
+   * triangle stranded without a partner (not a parity failure) goes
+   * straight to the safety net's split, convex by construction */
+  int stranded = 0;
+  if (s == AQ_OK) s = aq_quad_remove_triangles(&r.q, &stranded, d);
+  if (s == AQ_ERR_QUAD && stranded && r.tri.m.xy) {
+    aq_diag_clear(d);
+    s = net_split(&r);
+  } else {
+    if (s == AQ_OK) s = phase_settle(&r);
+    if (s == AQ_OK) s = phase_late(&r);
+    if (s == AQ_OK) s = phase_repair_finish(&r);
+  }
   int32_t nfloor = 0;
   r.q.topo.valid = 0; /* (rebuilt: the repairs may have renumbered) */
   if (s == AQ_OK && r.o.cleanup && !any_not_convex(m)) s = aq_quad_floor(&r.q, &nfloor);

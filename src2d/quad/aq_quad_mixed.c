@@ -859,8 +859,8 @@ static aq_status convert_odd_residual(aq_q_rm *r, int32_t dom, int32_t *tpts, aq
 
 /* The other triangles of domain dom, in pairs: by templates of their
  * own where that is cheaper and good, else along a split path.
- * AQ_ERR_QUAD if a triangle has no partner. */
-static aq_status convert_pairs(aq_q_rm *r, int32_t dom, int32_t *tpts, aq_diag *d) {
+ * AQ_ERR_QUAD if a triangle has no partner (*stranded = 1). */
+static aq_status convert_pairs(aq_q_rm *r, int32_t dom, int32_t *tpts, int *stranded, aq_diag *d) {
   aq_mesh2d *m = r->m;
   aq_status s = AQ_OK;
   for (int32_t e = 0; e < m->nelems && s == AQ_OK; e++) {
@@ -873,10 +873,12 @@ static aq_status convert_pairs(aq_q_rm *r, int32_t dom, int32_t *tpts, aq_diag *
     if (done) continue;
     s = split_path(r, e, &found, tpts);
     if (s != AQ_OK) break;
-    if (!found)
+    if (!found) {
+      *stranded = 1;
       return aq_diag_set(d, AQ_ERR_QUAD, NULL, 0,
                          "domain %d: a residual triangle is not connected to any "
                          "other residual triangle of its domain", (int)dom);
+    }
   }
   return s;
 }
@@ -914,8 +916,11 @@ static void rm_free(aq_q_rm *r) {
   aq_q_elem_index_free(&r->ix);
 }
 
-aq_status aq_quad_remove_triangles(aq_q_ctx *ctx, aq_diag *d) {
+aq_status aq_quad_remove_triangles(aq_q_ctx *ctx, int *stranded, aq_diag *d) {
   aq_mesh2d *m = ctx->m;
+  int dummy = 0;
+  if (!stranded) stranded = &dummy;
+  *stranded = 0;
   int32_t *tpts = ctx->tpts;
   /* triangles per domain, and whether any quad has a flat boundary
    * corner: with neither there is nothing to do (the usual case after
@@ -944,7 +949,7 @@ aq_status aq_quad_remove_triangles(aq_q_ctx *ctx, aq_diag *d) {
   for (int32_t dom = 0; dom < m->ndomains && s == AQ_OK; dom++) {
     if (ntri[dom] == 0) continue;
     if (ntri[dom] % 2) s = convert_odd_residual(&r, dom, &tpts[dom], d);
-    if (s == AQ_OK) s = convert_pairs(&r, dom, &tpts[dom], d);
+    if (s == AQ_OK) s = convert_pairs(&r, dom, &tpts[dom], stranded, d);
   }
   if (s == AQ_OK) s = repair_flat_corners(&r, tpts);
   aq_q_compact_elems(m); /* the removed elements' slots */

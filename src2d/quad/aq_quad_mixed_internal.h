@@ -17,7 +17,9 @@
  * counts the points added (ctx->tpts must not be NULL when triangles
  * are left).  Elements are renumbered (dead slots dropped): ctx->topo is
  * not touched, the caller invalidates it.  AQ_ERR_QUAD names the
- * domain; AQ_ERR_NOMEM. */
-aq_status aq_quad_remove_triangles(aq_q_ctx *ctx, aq_diag *d);
+ * domain, with *stranded (Out, may be NULL) 1 when it is a residual
+ * triangle without a partner (not a parity failure: the triangle mesh is
+ * fine for the safety net's split); AQ_ERR_NOMEM. */
+aq_status aq_quad_remove_triangles(aq_q_ctx *ctx, int *stranded, aq_diag *d);
 
 #endif /* AQ_QUAD_MIXED_INTERNAL_H */

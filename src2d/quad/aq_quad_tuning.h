@@ -259,6 +259,14 @@
 /* The search ends when its step has shrunk by this factor (about 2^-20):
  * far below any length the mesh resolves. */
 #define AQ_QUAD_UNTANGLE_STOP 1e-6
+/* A search that takes this many steps in a row at one step length
+ * doubles it again (up to the first step): at a fold that cannot open,
+ * the search crept along a ridge by steps of 2^-15 edges, up to 850,000
+ * of them at one length (tests/data/known_defects/thin_strip_kink_slow.aqm:
+ * 6 s of untangling before the safety net's split; 1.3 s with this).
+ * 1024 leaves every example and test model mesh as it was, also with
+ * --no-feature-size (64 moved wells_cluster_16's nodes by ulps there). */
+#define AQ_QUAD_UNTANGLE_CRAWL 1024
 /* Corners below this scaled Jacobian (about 17 degrees from straight or
  * folded) are pushed up by the untangling objective: a folded corner is
  * driven out with a margin, not to just above zero. */

@@ -68,14 +68,11 @@ static double node_score(const untangle *u, int32_t v, int32_t *nbad) {
   return f;
 }
 
-/* 1 if p lies within reach of v's entry position and inside the box of
- * the other corners of v's quads: the bound that keeps a node from
- * being thrown out of its star (before it, the search walked nodes of
- * a hopeless fold up to 1e8 away). */
-static int in_bounds(const untangle *u, int32_t v, const double *p) {
-  const double *o = u->x0 + 2 * v;
-  if (hypot(p[0] - o[0], p[1] - o[1]) > u->reach[v]) return 0;
-  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+/* The box of the other corners of v's quads (they stay put while v
+ * moves: computed once per search). */
+static void star_box(const untangle *u, int32_t v, double lo[2], double hi[2]) {
+  lo[0] = lo[1] = INFINITY;
+  hi[0] = hi[1] = -INFINITY;
   for (int32_t i = u->start[v]; i < u->start[v + 1]; i++) {
     const int32_t *q = u->m->conn + 4 * u->list[i];
     for (int j = 0; j < 4; j++) {
@@ -86,6 +83,16 @@ static int in_bounds(const untangle *u, int32_t v, const double *p) {
       }
     }
   }
+}
+
+/* 1 if p lies within reach of v's entry position and inside the box of
+ * the other corners of v's quads (star_box): the bound that keeps a node
+ * from being thrown out of its star (before it, the search walked nodes
+ * of a hopeless fold up to 1e8 away). */
+static int in_bounds(const untangle *u, int32_t v, const double *p, const double lo[2],
+                     const double hi[2]) {
+  const double *o = u->x0 + 2 * v;
+  if (hypot(p[0] - o[0], p[1] - o[1]) > u->reach[v]) return 0;
   return p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1];
 }
 
@@ -113,20 +120,23 @@ static int move_node(untangle *u, int32_t v) {
                                    {0.7071, -0.7071}, {-0.7071, -0.7071}};
   if (u->reach[v] < 0) u->reach[v] = AQ_QUAD_UNTANGLE_REACH * len / nl;
   double h = AQ_QUAD_UNTANGLE_STEP * len / nl, h_end = AQ_QUAD_UNTANGLE_STOP * h;
-  int32_t nb = 0, nw = 0;
-  double best = node_score(u, v, &nb), x0 = p[0], y0 = p[1];
+  double lo[2], hi[2];
+  star_box(u, v, lo, hi);
+  int32_t nb = 0, nw = 0, run = 0;
+  double best = node_score(u, v, &nb), x0 = p[0], y0 = p[1], h0 = h;
   while (h > h_end) {
     int better = 0;
     for (int k = 0; k < 8; k++) {
       double ox = p[0], oy = p[1];
       p[0] = ox + h * dir[k][0];
       p[1] = oy + h * dir[k][1];
-      int ok = in_bounds(u, v, p);
+      int ok = in_bounds(u, v, p, lo, hi);
       double w = ok ? node_score(u, v, &nw) : 0.0;
       if (ok && (nw < nb || (nw == nb && w > best + 1e-12))) best = w, nb = nw, better = 1;
       else p[0] = ox, p[1] = oy;
     }
-    if (!better) h *= 0.5;
+    if (!better) h *= 0.5, run = 0;
+    else if (++run >= AQ_QUAD_UNTANGLE_CRAWL && h < h0) h *= 2.0, run = 0;
   }
   return p[0] != x0 || p[1] != y0;
 }

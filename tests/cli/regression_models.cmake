@@ -28,6 +28,9 @@
 #     safety net (the split of the whole triangle mesh) makes quads: the
 #     rivers' 1D network maps the middles it adds on the banks (the same
 #     checks)
+#   basin_strip_residual: a residual triangle of a river strip stranded
+#     without a partner, now given to the safety net's split (the same
+#     checks)
 aq_python_with(_aq_areapy "import vtk" AQ_VTK_PYTHON)
 if(NOT _aq_areapy)
   # no silent skip: the test fails and says what is missing
@@ -40,7 +43,7 @@ set(_aq_regr_models well_curve hole_touches_outer holes_touch
   well_near_corner_0p5_0p28
   wells_cluster_09 wells_cluster_12 wells_cluster_16
   wedge_1deg wedge_1deg_in_square hole_near_edge holes_close river_width_corner basin_width_step
-  basin_junction_spike river_width_junction_sliver)
+  basin_junction_spike river_width_junction_sliver basin_strip_residual)
 foreach(_m ${_aq_regr_models})
   set(_f ${AQ_CLI_DATA}/models/${_m}.aqm)
   set(_smin 0.5)
@@ -50,7 +53,7 @@ foreach(_m ${_aq_regr_models})
   foreach(_e quad tri)
     set(_o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/regr_${_m}_${_e})
     set(_cmd "rm -rf '${_o}' && '$<TARGET_FILE:aqmesh>' '${_f}' -o '${_o}' --elements ${_e} --quiet && '${Python3_EXECUTABLE}' '${CMAKE_CURRENT_LIST_DIR}/check_report.py' '${_o}' --elements ${_e} --spacing-min ${_smin}")
-    if(_m MATCHES "^(river_width_corner|basin_width_step|basin_junction_spike|river_width_junction_sliver)$")
+    if(_m MATCHES "^(river_width_corner|basin_width_step|basin_junction_spike|river_width_junction_sliver|basin_strip_residual)$")
       set(_cmd "${_cmd} --rivers && '${_aq_areapy}' '${CMAKE_CURRENT_LIST_DIR}/check_river_banks.py' '${_f}' '${_o}'")
     elseif(NOT _m STREQUAL "well_curve")
       set(_cmd "${_cmd} && '${_aq_areapy}' '${CMAKE_CURRENT_LIST_DIR}/check_mesh_area.py' '${_f}' '${_o}' --elements ${_e}")
