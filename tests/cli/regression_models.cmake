@@ -31,6 +31,11 @@
 #   basin_strip_residual: a residual triangle of a river strip stranded
 #     without a partner, now given to the safety net's split (the same
 #     checks)
+#   thin_strip_kink_river, thin_strip_kink_river_split: a width-0 river
+#     (river-nodes shared, split) on an interface the safety net's split
+#     halves: tests/cli/check_river_line.py checks that every mesh node on
+#     the river is a 1D node (VTK's reading of the mesh against the file's
+#     polyline) and, split, that the banks are apart, besides the area check
 aq_python_with(_aq_areapy "import vtk" AQ_VTK_PYTHON)
 if(NOT _aq_areapy)
   # no silent skip: the test fails and says what is missing
@@ -43,7 +48,8 @@ set(_aq_regr_models well_curve hole_touches_outer holes_touch
   well_near_corner_0p5_0p28
   wells_cluster_09 wells_cluster_12 wells_cluster_16
   wedge_1deg wedge_1deg_in_square hole_near_edge holes_close river_width_corner basin_width_step
-  basin_junction_spike river_width_junction_sliver basin_strip_residual)
+  basin_junction_spike river_width_junction_sliver basin_strip_residual
+  thin_strip_kink_river thin_strip_kink_river_split)
 foreach(_m ${_aq_regr_models})
   set(_f ${AQ_CLI_DATA}/models/${_m}.aqm)
   set(_smin 0.5)
@@ -55,6 +61,8 @@ foreach(_m ${_aq_regr_models})
     set(_cmd "rm -rf '${_o}' && '$<TARGET_FILE:aqmesh>' '${_f}' -o '${_o}' --elements ${_e} --quiet && '${Python3_EXECUTABLE}' '${CMAKE_CURRENT_LIST_DIR}/check_report.py' '${_o}' --elements ${_e} --spacing-min ${_smin}")
     if(_m MATCHES "^(river_width_corner|basin_width_step|basin_junction_spike|river_width_junction_sliver|basin_strip_residual)$")
       set(_cmd "${_cmd} --rivers && '${_aq_areapy}' '${CMAKE_CURRENT_LIST_DIR}/check_river_banks.py' '${_f}' '${_o}'")
+    elseif(_m MATCHES "^thin_strip_kink_river")
+      set(_cmd "${_cmd} --rivers && '${_aq_areapy}' '${CMAKE_CURRENT_LIST_DIR}/check_river_line.py' '${_f}' '${_o}' && '${_aq_areapy}' '${CMAKE_CURRENT_LIST_DIR}/check_mesh_area.py' '${_f}' '${_o}' --elements ${_e}")
     elseif(NOT _m STREQUAL "well_curve")
       set(_cmd "${_cmd} && '${_aq_areapy}' '${CMAKE_CURRENT_LIST_DIR}/check_mesh_area.py' '${_f}' '${_o}' --elements ${_e}")
     endif()
