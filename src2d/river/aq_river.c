@@ -5,7 +5,11 @@
  * boundary loop of either domain, the nodes between P's node and Q's node
  * (no other model point lies between them) are the river nodes of that
  * edge.  Walking loops instead of segments works for straight edges and
- * for runs of curved edges alike.
+ * for runs of curved edges alike.  The quad stage may add nodes on those
+ * edges (template points on outer edges; its safety net's split halves
+ * every edge, interfaces too): the mesh's chains walk through them
+ * (added_between), in the mesh as it was before any river-node split
+ * (mesh_view).
  */
 #include <math.h>
 #include <stdlib.h>

@@ -6,7 +6,8 @@
  *
  *   width 0  the reach lies ON interface edges between two domains.  Its
  *            1D nodes are the boundary nodes along those edges, in reach
- *            order.  With `option river-nodes shared` each 1D node maps to
+ *            order, with the nodes the quad stage added on them (the
+ *            middles of its safety net's split) in between.  With `option river-nodes shared` each 1D node maps to
  *            the one mesh node at its position (one overland entry per
  *            domain touching the node, all with the same node id).  With
  *            `river-nodes split`, aq_river_split_nodes() gives every bank
@@ -129,7 +130,8 @@ aq_status aq_river_reach_nodes(const aq_boundary *b, const aq_model *md, int32_t
                                int32_t **nodes, int32_t *n, aq_diag *d);
 
 /* `river-nodes split`: after the 2D mesh is final (aq_quad_convert), give
- * every bank its own node at each node of md's (width-0) reaches.  Around
+ * every bank its own node at each node of md's (width-0) reaches (also
+ * at the nodes the quad stage added on their edges).  Around
  * a river node, elements are grouped; two groups join across any element
  * edge that is not a river edge (so where a reach ends inside the basin
  * and the interface goes on without a river, both sides keep sharing the
