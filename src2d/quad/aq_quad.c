@@ -20,7 +20,9 @@
  *     convex (or convex by less than the frame's snapping could undo):
  *     the ring split of each such quad and the bounded untangler, then,
  *     if that is not enough, the midpoint split of the stage's input
- *     triangles (aq_quad_net.c), convex by construction;
+ *     triangles (aq_quad_net.c), convex by construction; the same split
+ *     also where a removal of leftover triangles (phase 2, a repair
+ *     round) strands one without a partner;
  *   6 phase_check, and the figures per domain.
  */
 #include <math.h>
@@ -198,6 +200,8 @@ typedef struct quad_run {
                            * start)                                       */
   int net;                /* 0 none, 1 ring split of folds, 2 the midpoint
                            * split of the triangle mesh                   */
+  int stranded;           /* a removal of leftover triangles stranded one
+                           * without a partner (its AQ_ERR_QUAD)          */
 } quad_run;
 
 /* Phase 1, pairing: narrow tips opened, advancing front, residual
@@ -331,7 +335,7 @@ static aq_status final_step(quad_run *r, int repairs, int32_t *nseq) {
  * get the hexagon re-split of the mixed-mesh stage, then (from the
  * second round) the ring split; a clean-up and a smoothing follow. */
 static aq_status repair_round(quad_run *r, int round) {
-  aq_status s = aq_quad_remove_triangles(&r->q, NULL, r->d);
+  aq_status s = aq_quad_remove_triangles(&r->q, &r->stranded, r->d);
   r->q.topo.valid = 0;
   if (s == AQ_OK) s = aq_quad_cleanup(&r->q, &r->first, NULL);
   int nring = 0;
@@ -602,18 +606,17 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   if (s == AQ_OK) s = aq_q_ctx_init(&r.q, m, bnd, r.tpts);
   if (s == AQ_OK) s = aq_q_mesh_save(&r.tri, m);
   if (s == AQ_OK) s = phase_pair(&r);
-  /* phase 2: the leftover triangles removed by templates; a residual
-   * triangle stranded without a partner (not a parity failure) goes
-   * straight to the safety net's split, convex by construction */
-  int stranded = 0;
-  if (s == AQ_OK) s = aq_quad_remove_triangles(&r.q, &stranded, d);
-  if (s == AQ_ERR_QUAD && stranded && r.tri.m.xy) {
+  /* phase 2: the leftover triangles removed by templates */
+  if (s == AQ_OK) s = aq_quad_remove_triangles(&r.q, &r.stranded, d);
+  if (s == AQ_OK) s = phase_settle(&r);
+  if (s == AQ_OK) s = phase_late(&r);
+  if (s == AQ_OK) s = phase_repair_finish(&r);
+  /* a residual triangle stranded without a partner (in phase 2 or a
+   * repair round; not a parity failure) ends in the safety net's split,
+   * convex by construction, instead of the stage */
+  if (s == AQ_ERR_QUAD && r.stranded && r.tri.m.xy) {
     aq_diag_clear(d);
     s = net_split(&r);
-  } else {
-    if (s == AQ_OK) s = phase_settle(&r);
-    if (s == AQ_OK) s = phase_late(&r);
-    if (s == AQ_OK) s = phase_repair_finish(&r);
   }
   int32_t nfloor = 0;
   r.q.topo.valid = 0; /* (rebuilt: the repairs may have renumbered) */
