@@ -23,6 +23,19 @@
 #   basin_width_step: the basin with a width on every reach, two of them
 #     meeting nearly straight with different widths, whose mitre made a
 #     junction polygon with 1-degree corners (the same checks)
+#   basin_junction_spike, river_width_junction_sliver: junction polygons
+#     with corners under 8 degrees where the quad stage folds and only its
+#     safety net (the split of the whole triangle mesh) makes quads: the
+#     rivers' 1D network maps the middles it adds on the banks (the same
+#     checks)
+#   basin_strip_residual: a residual triangle of a river strip stranded
+#     without a partner, now given to the safety net's split (the same
+#     checks)
+#   thin_strip_kink_river, thin_strip_kink_river_split: a width-0 river
+#     (river-nodes shared, split) on an interface the safety net's split
+#     halves: tests/cli/check_river_line.py checks that every mesh node on
+#     the river is a 1D node (VTK's reading of the mesh against the file's
+#     polyline) and, split, that the banks are apart, besides the area check
 aq_python_with(_aq_areapy "import vtk" AQ_VTK_PYTHON)
 if(NOT _aq_areapy)
   # no silent skip: the test fails and says what is missing
@@ -34,7 +47,9 @@ set(_aq_regr_models well_curve hole_touches_outer holes_touch
   well_near_corner_0p28_0p28 well_near_corner_0p5_0p1 well_near_corner_0p5_0p2
   well_near_corner_0p5_0p28
   wells_cluster_09 wells_cluster_12 wells_cluster_16
-  wedge_1deg wedge_1deg_in_square hole_near_edge holes_close river_width_corner basin_width_step)
+  wedge_1deg wedge_1deg_in_square hole_near_edge holes_close river_width_corner basin_width_step
+  basin_junction_spike river_width_junction_sliver basin_strip_residual
+  thin_strip_kink_river thin_strip_kink_river_split)
 foreach(_m ${_aq_regr_models})
   set(_f ${AQ_CLI_DATA}/models/${_m}.aqm)
   set(_smin 0.5)
@@ -44,8 +59,10 @@ foreach(_m ${_aq_regr_models})
   foreach(_e quad tri)
     set(_o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/regr_${_m}_${_e})
     set(_cmd "rm -rf '${_o}' && '$<TARGET_FILE:aqmesh>' '${_f}' -o '${_o}' --elements ${_e} --quiet && '${Python3_EXECUTABLE}' '${CMAKE_CURRENT_LIST_DIR}/check_report.py' '${_o}' --elements ${_e} --spacing-min ${_smin}")
-    if(_m STREQUAL "river_width_corner" OR _m STREQUAL "basin_width_step")
+    if(_m MATCHES "^(river_width_corner|basin_width_step|basin_junction_spike|river_width_junction_sliver|basin_strip_residual)$")
       set(_cmd "${_cmd} --rivers && '${_aq_areapy}' '${CMAKE_CURRENT_LIST_DIR}/check_river_banks.py' '${_f}' '${_o}'")
+    elseif(_m MATCHES "^thin_strip_kink_river")
+      set(_cmd "${_cmd} --rivers && '${_aq_areapy}' '${CMAKE_CURRENT_LIST_DIR}/check_river_line.py' '${_f}' '${_o}' && '${_aq_areapy}' '${CMAKE_CURRENT_LIST_DIR}/check_mesh_area.py' '${_f}' '${_o}' --elements ${_e}")
     elseif(NOT _m STREQUAL "well_curve")
       set(_cmd "${_cmd} && '${_aq_areapy}' '${CMAKE_CURRENT_LIST_DIR}/check_mesh_area.py' '${_f}' '${_o}' --elements ${_e}")
     endif()
