@@ -63,20 +63,22 @@ typedef struct sm_ctx {
   /* the domains side by side (file comment); owned by the first context,
    * shared by its per-thread copies */
   int32_t *cls;            /* [nnodes] the domain of all of v's quads, or
-                              -1: the shared group (several domains)    */
+                              -1: the shared group (several domains);
+                              NULL with one thread (nothing to group)  */
   int32_t nd;              /* domains                                    */
-  int threads;             /* threads for the domains (>= 1)             */
+  int threads;             /* threads for the domains (>= 1; 1 with one
+                              domain)                                   */
 } sm_ctx;
 
 /* Set bits in flag[w] (atomically for a shared node: two domains' threads
  * may set them at once; the result does not depend on the order). */
 static inline void mark_flag(const sm_ctx *c, uint8_t *flag, int32_t w, uint8_t bits) {
-  if (c->cls[w] < 0) __atomic_fetch_or(flag + w, bits, __ATOMIC_RELAXED);
+  if (c->cls && c->cls[w] < 0) __atomic_fetch_or(flag + w, bits, __ATOMIC_RELAXED);
   else flag[w] |= bits;
 }
 
 static inline void clear_flag(const sm_ctx *c, uint8_t *flag, int32_t w) {
-  if (c->cls[w] < 0) __atomic_store_n(flag + w, 0, __ATOMIC_RELAXED);
+  if (c->cls && c->cls[w] < 0) __atomic_store_n(flag + w, 0, __ATOMIC_RELAXED);
   else flag[w] = 0;
 }
 
@@ -215,9 +217,12 @@ static double local_min_above(const sm_ctx *c, int32_t v, const double *p, doubl
   return q;
 }
 
-/* c->cls from the mesh (file comment).  AQ_ERR_NOMEM. */
-static aq_status sm_domains(sm_ctx *c, const aq_q_topo *t) {
+/* c->nd, c->threads and, with several threads, c->cls (file comment).
+ * AQ_ERR_NOMEM. */
+static aq_status sm_domains(sm_ctx *c, const aq_q_ctx *ctx, const aq_q_topo *t) {
   c->nd = c->m->ndomains > 0 ? c->m->ndomains : 1;
+  c->threads = ctx->threads > 1 && c->nd > 1 ? ctx->threads : 1;
+  if (c->threads == 1) return AQ_OK; /* (every unit then runs in order, ungrouped) */
   c->cls = aq_big_alloc(sizeof(int32_t) * ((size_t)c->m->nnodes + 1));
   if (!c->cls) return AQ_ERR_NOMEM;
   aq_q_node_domains(t, c->m, c->cls);
@@ -269,8 +274,7 @@ static aq_status sm_init(sm_ctx *c, aq_q_ctx *ctx) {
              c->bn[2 * v] >= 0 && c->bn[2 * v + 1] >= 0)
       c->movable[v] = 2;
   }
-  c->threads = ctx->threads > 1 ? ctx->threads : 1;
-  return sm_domains(c, t);
+  return sm_domains(c, ctx, t);
 }
 
 /* (start and list belong to the shared topology) */
@@ -632,8 +636,8 @@ static aq_status optimise_poor(sm_job *j, const uint8_t *ring) {
     const int32_t *q = m->conn + 4 * e;
     if (ring && !(ring[q[0]] | ring[q[1]] | ring[q[2]] | ring[q[3]])) continue;
     if (quad_sj(m, e) >= AQ_SMOOTH_POOR) continue;
-    int32_t g = m->elem_domain[e];
-    for (int k = 0; k < 4; k++)
+    int32_t g = c->cls ? m->elem_domain[e] : 0;
+    for (int k = 0; k < 4 && c->cls; k++)
       if (c->cls[q[k]] < 0) g = -1;
     j->units[nbad] = e;
     j->grp[nbad++] = g;
@@ -653,7 +657,7 @@ static int smooth_pass(sm_job *j) {
   for (int32_t v = 0; v < m->nnodes; v++) {
     if (!c->movable[v] || !(j->active[v] & 1)) continue;
     j->units[n] = v;
-    j->grp[n++] = c->cls[v];
+    j->grp[n++] = c->cls ? c->cls[v] : 0;
   }
   memset(j->moved, 0, sizeof(int) * (size_t)c->threads);
   run_units(j, n, pass_unit, AQ_SMOOTH_PAR_MIN_NODES);
