@@ -720,10 +720,12 @@ aq_status aq_river_build_net(const aq_model *tm, const aq_river_map *mp, const a
   nb.cap_nodes = 1;
   for (int32_t i = 0; i < tm->ndomains && !s; i++)
     if (!(net->domain_name[i] = strdup(tm->domain_name[i]))) s = AQ_ERR_NOMEM;
-  /* copies of every node (CSR over origin) and elements around nodes */
-  for (int32_t v = 0; v < m->nnodes; v++) want[v] = 1;
-  if (!s) s = incidence(m, want, m->nnodes, &istart, &ilist);
+  /* copies of every node (CSR over origin) and elements around nodes
+   * (the unsplit view's when m is not split: the same) */
   if (!s && view_build(m, origin, &view)) s = AQ_ERR_NOMEM;
+  for (int32_t v = 0; v < m->nnodes && origin; v++) want[v] = 1;
+  if (!s && origin) s = incidence(m, want, m->nnodes, &istart, &ilist);
+  const int32_t *ist = origin ? istart : view.start, *ili = origin ? ilist : view.list;
   if (!s && origin) {
     cstart = calloc((size_t)m->nnodes + 2, sizeof *cstart);
     clist = malloc(((size_t)m->nnodes + 1) * sizeof *clist);
@@ -735,7 +737,7 @@ aq_status aq_river_build_net(const aq_model *tm, const aq_river_map *mp, const a
       if (origin[v] != v) clist[cstart[origin[v] + 1]++] = v;
   }
   int32_t nover = mp->ndomains_in > 0 ? mp->ndomains_in : tm->ndomains;
-  node_elems ne = {istart, ilist};
+  node_elems ne = {ist, ili};
   int32_t cap_el = 0, nel = 0;
   for (int32_t r = 0; r < mp->nreaches && !s; r++) {
     int32_t k0 = mp->reach_start[r], k1 = mp->reach_start[r + 1];
@@ -750,7 +752,7 @@ aq_status aq_river_build_net(const aq_model *tm, const aq_river_map *mp, const a
         int32_t v = ch[i], p = v < b->nnodes ? b->model_point[v] : -1;
         int32_t k = p >= 0 ? slot_of(mp, k0, k1, p) : -1;
         if ((s = nb_node(&nb, m->xy[2 * v], m->xy[2 * v + 1], k >= 0 ? mp->cl_junction[k] : 0))) break;
-        s = ov_of_node(&nb, m, cstart, clist, istart, ilist, v, nover);
+        s = ov_of_node(&nb, m, cstart, clist, ist, ili, v, nover);
       }
       free(ch);
       ch = NULL;
