@@ -626,7 +626,6 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   int32_t nladder = 0;
   r.q.topo.valid = 0;
   if (s == AQ_OK && r.ladders > 0 && r.o.cleanup && !any_not_convex(m)) s = aq_quad_floor(&r.q, &nladder);
-  r.q.topo.valid = 0;
   if (s == AQ_OK) s = phase_repair_finish(&r);
   /* a residual triangle stranded without a partner (in phase 2 or a
    * repair round; not a parity failure) ends in the safety net's split,
