@@ -42,8 +42,8 @@ typedef struct aq_par_seq {
   void *arg;
 } aq_par_seq;
 
-/* Scratch for sequences of up to cap units in ngroups groups.
- * AQ_ERR_NOMEM (s can then still be freed). */
+/* Scratch for sequences of up to cap units in ngroups groups.  Returns
+ * 1, or 0 out of memory (s can then still be freed). */
 int aq_par_seq_init(aq_par_seq *s, int32_t cap, int32_t ngroups);
 void aq_par_seq_free(aq_par_seq *s);
 

@@ -44,10 +44,11 @@ typedef struct aq_pipeline2d_opts {
                        * the calling thread, as each stage begins: "boundary",
                        * "triangles", "quads", "check", "coverage" (for progress)   */
   void *stage_user;   /* In: passed to stage, not owned                             */
-  int threads;        /* In: 1 (default) one thread; 2 or more: the quad stage smooths
-                       * the domains side by side, and the final mesh check and the
-                       * coverage check run side by side (the same results bit for
-                       * bit; a failure of the mesh check is the one reported first) */
+  int threads;        /* In: 1 (default) one thread; 2 or more: the quad stage's
+                       * smoothing and swap sequences work on the domains side by
+                       * side, and the final mesh check and the coverage check run
+                       * side by side (the same results bit for bit; a failure of
+                       * the mesh check is the one reported first)                  */
 } aq_pipeline2d_opts;
 
 aq_pipeline2d_opts aq_pipeline2d_opts_default(void);

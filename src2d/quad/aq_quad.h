@@ -21,8 +21,8 @@ typedef struct aq_quad_opts {
                          * (default): fewer irregular nodes, more time  */
   int threads;          /* In: 1 (default) or more: threads for the steps
                          * that work on the domains side by side (the
-                         * smoothing); the mesh is the same bit for bit
-                         * whatever the count                            */
+                         * smoothing and the swap sequences); the mesh is
+                         * the same bit for bit whatever the count       */
 } aq_quad_opts;
 
 aq_quad_opts aq_quad_opts_default(void);
