@@ -21,9 +21,6 @@
 #include "aq_randmodel.h"
 #include "aq_test.h"
 
-/* The model of the family (aq_randmodel_family numbering) and seed. */
-static char *model_text(int family, uint64_t seed) { return aq_randmodel_family(family, seed); }
-
 /* Mesh text with `threads`; NULL on failure (reported). */
 static aq_mesh2d *mesh_with(const char *what, const char *text, int threads, aq_pipeline2d *p,
                             aq_model **src) {
@@ -49,7 +46,7 @@ int main(void) {
   int large = 0, compared = 0;
   for (size_t i = 0; i < sizeof families / sizeof families[0]; i++) {
     uint64_t seed = 101 + 7 * (uint64_t)i;
-    char *text = model_text(families[i], seed);
+    char *text = aq_randmodel_family(families[i], seed);
     AQ_CHECK_MSG(text != NULL, "family %d seed %llu: no model", families[i], (unsigned long long)seed);
     if (!text) continue;
     char what[64];
