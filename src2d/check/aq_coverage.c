@@ -24,6 +24,14 @@ typedef struct cv_mesh {
 
 static int nv_of(const aq_mesh2d *m, int32_t e) { return m->conn[4 * e + 3] >= 0 ? 4 : 3; }
 
+/* Half-edge key in the bucket of its smaller node lo: the other node,
+ * the domain, and 1 when the half-edge runs towards lo.  Its twin in the
+ * same domain has the same key but for the last bit. */
+static uint64_t he_key(int32_t a, int32_t b, int32_t dom) {
+  return a < b ? ((uint64_t)(uint32_t)b << 32) | ((uint64_t)(uint32_t)dom << 1)
+               : ((uint64_t)(uint32_t)a << 32) | ((uint64_t)(uint32_t)dom << 1) | 1u;
+}
+
 /* Half-edges bucketed by their smaller node; a half-edge bounds its
  * domain when no half-edge of the same domain runs the other way. */
 static int find_bounding(cv_mesh *c) {
@@ -31,35 +39,42 @@ static int find_bounding(cv_mesh *c) {
   int32_t nn = m->nnodes, nh = 0;
   int32_t *start = calloc((size_t)nn + 1, sizeof *start);
   if (!start) return 0;
-  for (int32_t e = 0; e < m->nelems; e++)
-    for (int j = 0, nv = nv_of(m, e); j < nv; j++) {
-      int32_t a = m->conn[4 * e + j], b = m->conn[4 * e + (j + 1) % nv];
+  for (int32_t e = 0; e < m->nelems; e++) {
+    const int32_t *v = m->conn + 4 * e;
+    int nv = nv_of(m, e);
+    for (int j = 0; j < nv; j++) {
+      int32_t a = v[j], b = v[j + 1 < nv ? j + 1 : 0];
       start[(a < b ? a : b) + 1]++;
-      nh++;
     }
+    nh += nv;
+  }
   for (int32_t i = 0; i < nn; i++) start[i + 1] += start[i];
-  int32_t *he = malloc((size_t)nh * sizeof *he), *fill = malloc((size_t)nn * sizeof *fill);
+  uint64_t *key = malloc(((size_t)nh + 1) * sizeof *key);
+  int32_t *fill = malloc(((size_t)nn + 1) * sizeof *fill);
   int32_t *bcount = calloc((size_t)nn + 1, sizeof *bcount);
-  uint8_t *isb = calloc((size_t)nh + 1, 1);
-  int ok = he && fill && bcount && isb;
+  uint8_t *isb = malloc((size_t)nh + 1);
+  int ok = key && fill && bcount && isb;
   if (ok) {
     memcpy(fill, start, (size_t)nn * sizeof *fill);
-    for (int32_t e = 0; e < m->nelems; e++)
+    for (int32_t e = 0; e < m->nelems; e++) {
+      const int32_t *v = m->conn + 4 * e;
       for (int j = 0, nv = nv_of(m, e); j < nv; j++) {
-        int32_t a = m->conn[4 * e + j], b = m->conn[4 * e + (j + 1) % nv];
-        he[fill[a < b ? a : b]++] = 4 * e + j;
+        int32_t a = v[j], b = v[j + 1 < nv ? j + 1 : 0];
+        key[fill[a < b ? a : b]++] = he_key(a, b, m->elem_domain[e]);
       }
+    }
     c->nb = 0;
     for (int32_t lo = 0; lo < nn; lo++)
       for (int32_t i = start[lo]; i < start[lo + 1]; i++) {
-        int32_t e = he[i] / 4, j = he[i] % 4, nv = nv_of(m, e);
-        int32_t a = m->conn[4 * e + j], b = m->conn[4 * e + (j + 1) % nv], twin = 0;
-        for (int32_t k = start[lo]; k < start[lo + 1] && !twin; k++) {
-          int32_t f = he[k] / 4, i2 = he[k] % 4, nf = nv_of(m, f);
-          twin = m->elem_domain[f] == m->elem_domain[e] && m->conn[4 * f + i2] == b &&
-                 m->conn[4 * f + (i2 + 1) % nf] == a;
+        uint64_t twin = key[i] ^ 1u;
+        int32_t k = start[lo];
+        while (k < start[lo + 1] && key[k] != twin) k++;
+        isb[i] = k == start[lo + 1];
+        if (isb[i]) {
+          int32_t other = (int32_t)(key[i] >> 32);
+          bcount[((key[i] & 1u) ? other : lo) + 1]++;
+          c->nb++;
         }
-        if (!twin) { isb[i] = 1; bcount[a + 1]++; c->nb++; }
       }
     c->be = malloc(((size_t)c->nb + 1) * sizeof *c->be);
     ok = c->be != NULL;
@@ -67,16 +82,17 @@ static int find_bounding(cv_mesh *c) {
   if (ok) {
     for (int32_t i = 0; i < nn; i++) bcount[i + 1] += bcount[i];
     memcpy(fill, bcount, (size_t)nn * sizeof *fill);
-    for (int32_t i = 0; i < nh; i++) {
-      if (!isb[i]) continue;
-      int32_t e = he[i] / 4, j = he[i] % 4, nv = nv_of(m, e);
-      int32_t a = m->conn[4 * e + j], b = m->conn[4 * e + (j + 1) % nv];
-      c->be[fill[a]++] = (bedge){a, b, m->elem_domain[e], 0};
-    }
+    for (int32_t lo = 0; lo < nn; lo++)
+      for (int32_t i = start[lo]; i < start[lo + 1]; i++) {
+        if (!isb[i]) continue;
+        int32_t other = (int32_t)(key[i] >> 32), dom = (int32_t)((uint32_t)key[i] >> 1);
+        int32_t a = (key[i] & 1u) ? other : lo, b = (key[i] & 1u) ? lo : other;
+        c->be[fill[a]++] = (bedge){a, b, dom, 0};
+      }
     c->bstart = bcount;
     bcount = NULL;
   }
-  free(start); free(he); free(fill); free(bcount); free(isb);
+  free(start); free(key); free(fill); free(bcount); free(isb);
   return ok;
 }
 
