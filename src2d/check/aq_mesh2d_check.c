@@ -47,10 +47,13 @@ typedef struct edge_index {
 
 static int elem_nv(const aq_mesh2d *m, int32_t e) { return m->conn[4 * e + 3] >= 0 ? 4 : 3; }
 
-static void edge_nodes(const aq_mesh2d *m, int32_t he, int32_t *a, int32_t *b) {
-  int32_t e = he / 4, j = he % 4, nv = elem_nv(m, e);
-  *a = m->conn[4 * e + j];
-  *b = m->conn[4 * e + (j + 1) % nv];
+/* Half-edge he = 4 e + j (he >= 0): element e's edge j, from node j to
+ * the next (shifts and a compare: this runs per half-edge, twice). */
+static inline void edge_nodes(const aq_mesh2d *m, int32_t he, int32_t *a, int32_t *b) {
+  const int32_t *v = m->conn + (he & ~3);
+  int j = he & 3, next = j + 1 < elem_nv(m, he >> 2) ? j + 1 : 0;
+  *a = v[j];
+  *b = v[next];
 }
 
 static int32_t key_hi(uint64_t k) { return (int32_t)(k >> 32); }
