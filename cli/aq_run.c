@@ -5,6 +5,7 @@
 #include "aq_run.h"
 
 #include <errno.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -203,8 +204,43 @@ static aq_status check_crs(aq_run *r, aq_diag *d) {
   return s;
 }
 
+/* The map (mesh2d.svg), on a thread of its own beside the other writers
+ * when there are two: it only reads the 2D results, as they do. */
+typedef struct svg_job {
+  const aq_run *r;
+  const char *path;
+  aq_svg_opts so;
+  aq_diag d;
+  aq_status s;
+} svg_job;
+
+static void *svg_run(void *arg) {
+  svg_job *j = arg;
+  const aq_pipeline2d *p = &j->r->res.p2d;
+  j->s = aq_svg_write_map(j->path, p->mesh, p->bnd, p->model, &j->so, &j->d);
+  return NULL;
+}
+
+/* The 2D files but the map (write_outputs). */
+static aq_status write_2d(aq_run *r, const char *dir, const char *p2d, aq_diag *d) {
+  aq_status s = aq_mesh2d_write_vtu_crs(p2d, r->res.p2d.mesh, r->res.p2d.model->domain_material,
+                                        r->crs_wkt, r->opt.compress, d);
+  if (!s) aq_run_progress(r, "wrote %s/mesh2d.vtu", r->opt.outdir);
+  if (!s && r->crs_wkt) s = write_prj(r, dir, d);
+  if (!s && r->res.rivers.net) {
+    char *priv = NULL;
+    s = join(dir, "rivers.json", &priv, d);
+    if (!s) s = aq_river_write_json(priv, r->res.rivers.net, r->res.p3d.mesh != NULL,
+                                    r->res.rivers.origin, d);
+    if (!s) aq_run_progress(r, "wrote %s/rivers.json", r->opt.outdir);
+    free(priv);
+  }
+  return s;
+}
+
 /* Every file of the run into the staging folder (aq_outdir.h), then the
- * folder into place: the outputs appear together or not at all. */
+ * folder into place: the outputs appear together or not at all.  The
+ * first failure in the order vtu, prj, rivers, map, 3D, msh is reported. */
 static aq_status write_outputs(aq_run *r, aq_diag *d) {
   aq_ticker_stage(r->ticker, "writing");
   double t0 = now();
@@ -216,25 +252,22 @@ static aq_status write_outputs(aq_run *r, aq_diag *d) {
   s = join(dir, "mesh2d.vtu", &p2d, d);
   if (!s) s = join(dir, "mesh2d.svg", &psvg, d);
   if (!s) s = join(dir, "report.json", &prep, d);
-  if (!s) s = aq_mesh2d_write_vtu_crs(p2d, r->res.p2d.mesh, r->res.p2d.model->domain_material,
-                                      r->crs_wkt, r->opt.compress, d);
-  if (!s) aq_run_progress(r, "wrote %s/mesh2d.vtu", r->opt.outdir);
-  if (!s && r->crs_wkt) s = write_prj(r, dir, d);
   /* the title is the model's file name (aq_svg.h); the CRS as the model
    * gives it (NULL: the map says it is unknown) */
-  aq_svg_opts so = aq_svg_opts_default();
-  so.crs = r->res.source ? r->res.source->crs : NULL;
-  if (r->opt.svg_elements > 0) so.detail_max = r->opt.svg_elements;
-  if (!s) s = aq_svg_write_map(psvg, r->res.p2d.mesh, r->res.p2d.bnd, r->res.p2d.model, &so, d);
-  if (!s) aq_run_progress(r, "wrote %s/mesh2d.svg", r->opt.outdir);
-  if (!s && r->res.rivers.net) {
-    char *priv = NULL;
-    s = join(dir, "rivers.json", &priv, d);
-    if (!s) s = aq_river_write_json(priv, r->res.rivers.net, r->res.p3d.mesh != NULL,
-                                    r->res.rivers.origin, d);
-    if (!s) aq_run_progress(r, "wrote %s/rivers.json", r->opt.outdir);
-    free(priv);
+  svg_job map = {r, psvg, aq_svg_opts_default(), {0}, AQ_OK};
+  map.so.crs = r->res.source ? r->res.source->crs : NULL;
+  if (r->opt.svg_elements > 0) map.so.detail_max = r->opt.svg_elements;
+  aq_diag_clear(&map.d);
+  pthread_t th;
+  int apart = !s && r->opt.threads >= 2 && pthread_create(&th, NULL, svg_run, &map) == 0;
+  if (!s) s = write_2d(r, dir, p2d, d);
+  if (apart) pthread_join(th, NULL);
+  else if (!s) svg_run(&map);
+  if (!s && map.s) {
+    s = map.s;
+    if (d) *d = map.d;
   }
+  if (!s) aq_run_progress(r, "wrote %s/mesh2d.svg", r->opt.outdir);
   if (!s && r->res.p3d.mesh) s = write_3d(r, dir, d);
   if (!s && r->opt.msh) s = write_msh(r, dir, d);
   r->res.t_write = now() - t0;
