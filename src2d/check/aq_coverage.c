@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "aq_alloc.h"
 #include "aq_coverage_internal.h"
 
 typedef struct bedge { int32_t a, b, dom; int used; } bedge;
@@ -37,7 +38,7 @@ static uint64_t he_key(int32_t a, int32_t b, int32_t dom) {
 static int find_bounding(cv_mesh *c) {
   const aq_mesh2d *m = c->m;
   int32_t nn = m->nnodes, nh = 0;
-  int32_t *start = calloc((size_t)nn + 1, sizeof *start);
+  int32_t *start = aq_big_calloc((size_t)nn + 1, sizeof *start);
   if (!start) return 0;
   for (int32_t e = 0; e < m->nelems; e++) {
     const int32_t *v = m->conn + 4 * e;
@@ -49,10 +50,10 @@ static int find_bounding(cv_mesh *c) {
     nh += nv;
   }
   for (int32_t i = 0; i < nn; i++) start[i + 1] += start[i];
-  uint64_t *key = malloc(((size_t)nh + 1) * sizeof *key);
-  int32_t *fill = malloc(((size_t)nn + 1) * sizeof *fill);
-  int32_t *bcount = calloc((size_t)nn + 1, sizeof *bcount);
-  uint8_t *isb = malloc((size_t)nh + 1);
+  uint64_t *key = aq_big_alloc(((size_t)nh + 1) * sizeof *key);
+  int32_t *fill = aq_big_alloc(((size_t)nn + 1) * sizeof *fill);
+  int32_t *bcount = aq_big_calloc((size_t)nn + 1, sizeof *bcount);
+  uint8_t *isb = aq_big_alloc((size_t)nh + 1);
   int ok = key && fill && bcount && isb;
   if (ok) {
     memcpy(fill, start, (size_t)nn * sizeof *fill);
@@ -76,7 +77,7 @@ static int find_bounding(cv_mesh *c) {
           c->nb++;
         }
       }
-    c->be = malloc(((size_t)c->nb + 1) * sizeof *c->be);
+    c->be = aq_big_alloc(((size_t)c->nb + 1) * sizeof *c->be);
     ok = c->be != NULL;
   }
   if (ok) {
@@ -291,7 +292,7 @@ aq_status aq_coverage_check(const aq_mesh2d *m, const aq_model *md, aq_coverage 
   cv->mesh_area = calloc((size_t)nd + 1, sizeof(double));
   cv->chord_area = calloc((size_t)nd + 1, sizeof(double));
   cv->rel_error = calloc((size_t)nd + 1, sizeof(double));
-  c.node_dom = malloc(((size_t)m->nnodes + 1) * sizeof *c.node_dom);
+  c.node_dom = aq_big_alloc(((size_t)m->nnodes + 1) * sizeof *c.node_dom);
   if (!fault || !perim || !cv->model_area || !cv->mesh_area || !cv->chord_area ||
       !cv->rel_error || !c.node_dom || !cv_model_init(&g, md) || !find_bounding(&c) ||
       !find_points(&c, md, &dup)) {

@@ -29,6 +29,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 
+#include "aq_alloc.h"
 #include "aq_boundary.h"
 #include "aq_predicates.h"
 #include "aq_types.h"
@@ -70,9 +71,9 @@ static aq_status edge_index_build(const aq_mesh2d *m, edge_index *x) {
   int32_t n = m->nnodes;
   size_t nhalf = 0;
   for (int32_t e = 0; e < m->nelems; e++) nhalf += (size_t)elem_nv(m, e);
-  x->start = calloc((size_t)n + 1, sizeof *x->start);
-  x->key = malloc((nhalf ? nhalf : 1) * sizeof *x->key);
-  x->matched = calloc(nhalf ? nhalf : 1, 1);
+  x->start = aq_big_calloc((size_t)n + 1, sizeof *x->start);
+  x->key = aq_big_alloc((nhalf ? nhalf : 1) * sizeof *x->key);
+  x->matched = aq_big_calloc(nhalf ? nhalf : 1, 1);
   if (!x->start || !x->key || !x->matched) return AQ_ERR_NOMEM;
   for (int32_t e = 0; e < m->nelems; e++)
     for (int j = 0, nv = elem_nv(m, e); j < nv; j++) {
@@ -81,7 +82,7 @@ static aq_status edge_index_build(const aq_mesh2d *m, edge_index *x) {
       x->start[(a < b ? a : b) + 1]++;
     }
   for (int32_t i = 0; i < n; i++) x->start[i + 1] += x->start[i];
-  int32_t *fill = malloc(((size_t)n + 1) * sizeof *fill);
+  int32_t *fill = aq_big_alloc(((size_t)n + 1) * sizeof *fill);
   if (!fill) return AQ_ERR_NOMEM;
   for (int32_t i = 0; i <= n; i++) fill[i] = x->start[i];
   for (int32_t e = 0; e < m->nelems; e++)
@@ -453,8 +454,8 @@ static int32_t loop_edges(const aq_boundary *b, int32_t l) {
 static aq_status check_parity(const aq_mesh2d *m, const aq_boundary *b, aq_diag *d) {
   int32_t nd = m->ndomains;
   int32_t *start = calloc((size_t)nd + 1, sizeof *start);
-  int32_t *order = malloc(((size_t)m->nelems + 1) * sizeof *order);
-  int32_t *stamp = malloc(((size_t)m->nnodes + 1) * sizeof *stamp);
+  int32_t *order = aq_big_alloc(((size_t)m->nelems + 1) * sizeof *order);
+  int32_t *stamp = aq_big_alloc(((size_t)m->nnodes + 1) * sizeof *stamp);
   aq_status st = AQ_OK;
   if (!start || !order || !stamp) {
     st = aq_diag_set(d, AQ_ERR_NOMEM, NULL, 0, "out of memory in the parity check");
