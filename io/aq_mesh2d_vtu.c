@@ -1,10 +1,13 @@
 /* aq_mesh2d_vtu.c -- write a 2D triangle/quad mesh through aq_vtk_write.
  *
  * The mesh's 4-slot connectivity becomes compact VTK offsets/conn; the
- * domain array is passed to VTK as is (no copy), points get z = 0.
+ * domain array is passed to VTK as is (no copy), points get z = 0.  The
+ * copies are big arrays (aq_alloc.h): their first touch is most of the
+ * cost of making them.
  */
 #include <stdlib.h>
 
+#include "aq_alloc.h"
 #include "aq_types.h"
 #include "aq_vtk.h"
 
@@ -32,10 +35,10 @@ aq_status aq_mesh2d_write_vtu_crs(const char *path, const struct aq_mesh2d *m,
   }
 
   aq_status s = AQ_ERR_NOMEM;
-  double *xyz = malloc(((size_t)3 * nn + 1) * sizeof *xyz);
-  uint8_t *types = malloc((size_t)ne + 1);
-  int32_t *offsets = malloc(((size_t)ne + 1) * sizeof *offsets);
-  int32_t *conn = malloc(((size_t)4 * ne + 1) * sizeof *conn);
+  double *xyz = aq_big_alloc(((size_t)3 * nn + 1) * sizeof *xyz);
+  uint8_t *types = aq_big_alloc((size_t)ne + 1);
+  int32_t *offsets = aq_big_alloc(((size_t)ne + 1) * sizeof *offsets);
+  int32_t *conn = aq_big_alloc(((size_t)4 * ne + 1) * sizeof *conn);
   int32_t *mat = domain_material ? malloc(((size_t)ne + 1) * sizeof *mat) : NULL;
   if (!xyz || !types || !offsets || !conn || (domain_material && !mat)) {
     aq_diag_set(d, s, path, 0, "out of memory writing the 2D mesh");
