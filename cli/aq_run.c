@@ -371,7 +371,7 @@ aq_status aq_run_all(aq_run *r, aq_diag *d) {
                     (int)p->tri_nodes_total, p->t_tri);
   }
   if (s) return s;
-  if (p->qstats) {
+  if (p->qstats && !r->opt.quiet) { /* (a pass over the mesh, for this line only) */
     aq_quad_stats all;
     aq_quad_quality(p->mesh, -1, &all);
     aq_run_progress(r, "quads: %d quads, %d nodes, 0 triangles left, scaled Jacobian min %.3f mean %.3f (%.3f s)",
