@@ -1,4 +1,5 @@
 /* aq_quad_mesh.c -- mesh primitives of the quad stage (aq_quad_mesh_internal.h). */
+#include "aq_alloc.h"
 #include "aq_quad_mesh_internal.h"
 
 #include <math.h>
@@ -294,17 +295,23 @@ static void copy_items(aq_mesh2d *dst, const aq_mesh2d *src) {
   dst->nelems = src->nelems;
 }
 
+/* The copy is only read back by aq_q_mesh_restore, never worked on: big
+ * arrays (aq_alloc.h) spare its first-touch page faults (the stage saves
+ * the whole triangle mesh at entry, for the safety net).  The working
+ * mesh's own arrays stay plain: 2 MiB-aligned node arrays side by side
+ * map node i of each to the same cache sets, which cost the quad stage a
+ * third more time when tried. */
 aq_status aq_q_mesh_save(aq_q_mesh_copy *c, const aq_mesh2d *m) {
   memset(c, 0, sizeof *c);
   size_t nn = (size_t)m->nnodes + 1, ne = (size_t)m->nelems + 1;
   c->m = *m;
-  c->m.xy = malloc(2 * nn * sizeof *c->m.xy);
-  c->m.spacing = malloc(nn * sizeof *c->m.spacing);
-  c->m.node_kind = malloc(nn * sizeof *c->m.node_kind);
-  c->m.node_seg = malloc(nn * sizeof *c->m.node_seg);
-  c->m.node_u = malloc(nn * sizeof *c->m.node_u);
-  c->m.conn = malloc(4 * ne * sizeof *c->m.conn);
-  c->m.elem_domain = malloc(ne * sizeof *c->m.elem_domain);
+  c->m.xy = aq_big_alloc(2 * nn * sizeof *c->m.xy);
+  c->m.spacing = aq_big_alloc(nn * sizeof *c->m.spacing);
+  c->m.node_kind = aq_big_alloc(nn * sizeof *c->m.node_kind);
+  c->m.node_seg = aq_big_alloc(nn * sizeof *c->m.node_seg);
+  c->m.node_u = aq_big_alloc(nn * sizeof *c->m.node_u);
+  c->m.conn = aq_big_alloc(4 * ne * sizeof *c->m.conn);
+  c->m.elem_domain = aq_big_alloc(ne * sizeof *c->m.elem_domain);
   if (!c->m.xy || !c->m.spacing || !c->m.node_kind || !c->m.node_seg || !c->m.node_u ||
       !c->m.conn || !c->m.elem_domain) {
     aq_q_mesh_copy_free(c);
