@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.18)
 project(aqmesh VERSION 0.1.0 LANGUAGES C CXX)
+include(GNUInstallDirs) # the install folders, also compiled into io/ (the picture module)
 
 # ---------------------------------------------------------------------------
 # Options
@@ -184,7 +185,12 @@ endif()
 
 # The 3D picture (io/aq_render.h): VTK's rendering modules, off-screen,
 # through GLX on Debian's VTK (hence X11: the adapter opens the display
-# itself so that a missing one is a status, not an abort).  Without them
+# itself so that a missing one is a status, not an abort).  They and the
+# libraries they pull in (GL, GLEW, X11, FreeType, MPI, ...: ~50 of them,
+# ~20 ms of dynamic loading before main) are linked only by the shared
+# module aqmesh_render.so (io/aq_render_adapter.cpp), which
+# io/aq_render_module.c opens with dlopen() when a picture is asked for;
+# the library and the program link none of them.  Without them
 # io/aq_render_stub.c reports AQ_ERR_UNAVAILABLE.
 set(AQ_VTK_RENDER_COMPONENTS CommonTransforms FiltersCore FiltersExtraction FiltersGeneral FiltersGeometry
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle IOImage)
@@ -194,13 +200,36 @@ if(AQ_WITH_VTK_FOUND)
   find_package(X11 QUIET)
   if(VTK_FOUND AND X11_FOUND)
     set(AQ_WITH_VTK_RENDER_FOUND TRUE)
-    target_sources(aq_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io/aq_render_adapter.cpp)
-    target_compile_definitions(aq_io PRIVATE AQ_HAVE_VTK_RENDER=1)
+    add_library(aqmesh_render MODULE ${CMAKE_CURRENT_SOURCE_DIR}/io/aq_render_adapter.cpp
+      ${CMAKE_CURRENT_SOURCE_DIR}/src2d/core/aq_status.c) # its own aq_diag_set: it links no aqmesh library
+    # aqmesh_render.so in the build folder's top (where aq_render_module.c
+    # looks), only its entry point exported
+    set_target_properties(aqmesh_render PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+      C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+    target_include_directories(aqmesh_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io
+      ${CMAKE_CURRENT_SOURCE_DIR}/extrude ${CMAKE_CURRENT_SOURCE_DIR}/layers ${src2d_dirs})
+    target_compile_options(aqmesh_render PRIVATE ${AQ_WARN})
+    target_compile_definitions(aqmesh_render PRIVATE _POSIX_C_SOURCE=200809L)
     list(TRANSFORM AQ_VTK_RENDER_COMPONENTS PREPEND VTK:: OUTPUT_VARIABLE _aq_vtk_render_targets)
-    target_link_libraries(aq_io PRIVATE ${_aq_vtk_render_targets} X11::X11)
+    target_link_libraries(aqmesh_render PRIVATE ${_aq_vtk_render_targets} X11::X11)
+    if(NOT AQ_SANITIZE AND NOT AQ_FUZZ)
+      # every symbol resolved by its own libraries, none expected from the
+      # program (the sanitizers' runtime is the program's: not there)
+      target_link_options(aqmesh_render PRIVATE -Wl,--no-undefined)
+    endif()
     # the object factories (OpenGL2 render window, FreeType text) register
     # themselves only through VTK's autoinit
-    vtk_module_autoinit(TARGETS aq_io MODULES ${_aq_vtk_render_targets})
+    vtk_module_autoinit(TARGETS aqmesh_render MODULES ${_aq_vtk_render_targets})
+    # where aq_render_module.c looks for it (aq_render_priv.h): beside an
+    # installed program, in this build folder, in the install location
+    file(RELATIVE_PATH _aq_render_from_bin ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/aqmesh)
+    target_compile_definitions(aq_io PRIVATE AQ_HAVE_VTK_RENDER=1
+      AQ_RENDER_MODULE_FROM_BIN="${_aq_render_from_bin}/$<TARGET_FILE_NAME:aqmesh_render>"
+      AQ_RENDER_MODULE_BUILD="$<TARGET_FILE:aqmesh_render>"
+      AQ_RENDER_MODULE_INSTALL="${CMAKE_INSTALL_FULL_LIBDIR}/aqmesh/$<TARGET_FILE_NAME:aqmesh_render>")
+    target_link_libraries(aq_io PRIVATE ${CMAKE_DL_LIBS})
+    # whatever links aq_io (the program, the tests) gets the module built
+    add_dependencies(aq_io aqmesh_render)
   endif()
 endif()
 message(STATUS "aqmesh: VTK rendering (mesh3d.png) = ${AQ_WITH_VTK_RENDER_FOUND}")
@@ -225,9 +254,12 @@ target_link_libraries(aqmesh PRIVATE aq_io aq_extrude aq_layers aq_src2d Threads
 
 # --- install: the program, the libraries, the public headers, a CMake package ---
 # (private headers, *_internal.h and *_priv.h, stay in the source tree)
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS aqmesh RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(AQ_WITH_VTK_RENDER_FOUND)
+  # the picture module: loaded at run time, never linked (not exported)
+  install(TARGETS aqmesh_render LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/aqmesh)
+endif()
 install(TARGETS aqmesh_lib aq_io aq_extrude aq_layers aq_src2d EXPORT aqmeshTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 file(GLOB_RECURSE aq_public_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/*.h
@@ -237,8 +269,6 @@ list(FILTER aq_public_headers EXCLUDE REGEX "_(internal|priv)\\.h$")
 install(FILES ${aq_public_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/aqmesh)
 install(EXPORT aqmeshTargets NAMESPACE aqmesh:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aqmesh)
 set(AQ_CONFIG_VTK ${AQ_WITH_VTK_FOUND})
-set(AQ_CONFIG_VTK_RENDER ${AQ_WITH_VTK_RENDER_FOUND})
-string(REPLACE ";" " " AQ_CONFIG_VTK_RENDER_COMPONENTS "${AQ_VTK_RENDER_COMPONENTS}")
 set(AQ_CONFIG_GDAL ${AQ_WITH_GDAL_FOUND})
 configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/aqmeshConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/aqmeshConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aqmesh)

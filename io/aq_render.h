@@ -10,10 +10,22 @@
  * section: the mesh cut by a vertical plane through the middle along the
  * longer horizontal axis, seen square on, at the same exaggeration.
  *
+ * The drawing is a separate shared module, aqmesh_render.so, which links
+ * VTK's rendering, GL and X11 so that neither the library nor a program
+ * linking it does: it is opened with dlopen() by each call (and closed
+ * after), looked for in this order, the first found wins:
+ *   - $AQMESH_RENDER_MODULE when set and not empty (that file only);
+ *   - beside the running executable as installed:
+ *     <bindir>/../<libdir>/aqmesh/aqmesh_render.so;
+ *   - the build folder it was built in (a path compiled in);
+ *   - the install location, <CMAKE_INSTALL_FULL_LIBDIR>/aqmesh/ (compiled in).
+ * (aq_render_priv.h has the reasons and the module's function table.)
+ *
  * Debian's VTK 9.1 renders through GLX: off-screen rendering still needs
  * an X server (`xvfb-run -a aqmesh ...` on a machine without a display).
- * Without one, or in a build without VTK's rendering modules, the call
- * returns AQ_ERR_UNAVAILABLE and writes nothing; callers may go on.
+ * Without one, in a build without VTK's rendering modules, or when the
+ * module cannot be found or loaded (d gives the loader's reason), the
+ * call returns AQ_ERR_UNAVAILABLE and writes nothing; callers may go on.
  * Files are written whole or not at all (aq_atomic.h).
  */
 #ifndef AQ_RENDER_H
@@ -56,8 +68,9 @@ double aq_render_exaggeration(const aq_mesh3d *m);
  * model, for the layer and material names) to `path` and, when
  * section_path is not NULL, the vertical section to section_path.  o (In)
  * may be NULL (defaults); info (Out) may be NULL.  AQ_ERR_UNAVAILABLE (no
- * VTK rendering in this build, or no X display: d says which), AQ_ERR_IO,
- * AQ_ERR_NOMEM, AQ_ERR_ARG (empty mesh), AQ_ERR_INTERNAL (a VTK error). */
+ * VTK rendering in this build, no loadable picture module, or no X
+ * display: d says which), AQ_ERR_IO, AQ_ERR_NOMEM, AQ_ERR_ARG (empty
+ * mesh), AQ_ERR_INTERNAL (a VTK error). */
 aq_status aq_render_mesh3d_png(const char *path, const char *section_path, const aq_mesh3d *m,
                                const aq_model *md, const aq_render_opts *o, aq_render_info *info,
                                aq_diag *d);

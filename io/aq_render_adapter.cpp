@@ -1,5 +1,8 @@
-// aq_render_adapter.cpp -- aq_render_vtk (aq_render_priv.h) with VTK's
-// rendering modules: the layered mesh drawn off-screen into PNG files.
+// aq_render_adapter.cpp -- the shared module aqmesh_render.so
+// (aq_render_priv.h): the layered mesh drawn off-screen into PNG files
+// with VTK's rendering modules.  aq_render_module.c opens it with dlopen()
+// when a picture is asked for and calls it through the table returned by
+// its one exported function, aq_render_module_table().
 //
 // C interface, C++ inside: every exception is caught and becomes a
 // status.  Debian's VTK 9.1 renders through GLX (vtkXOpenGLRenderWindow),
@@ -320,10 +323,8 @@ aq_status render_all(const aq_render_scene *sc, Display *dpy, const char *png,
   return st;
 }
 
-}  // namespace
-
-extern "C" aq_status aq_render_vtk(const aq_render_scene *sc, const char *png,
-                                   const char *section_png, aq_diag *d) {
+aq_status render(const aq_render_scene *sc, const char *png, const char *section_png,
+                 aq_diag *d) {
   // GLX needs an X server; vtkXOpenGLRenderWindow would abort() without one.
   Display *dpy = XOpenDisplay(nullptr);
   if (!dpy)
@@ -342,4 +343,15 @@ extern "C" aq_status aq_render_vtk(const aq_render_scene *sc, const char *png,
   }
   XCloseDisplay(dpy);
   return st;
+}
+
+const aq_render_module kModule = {AQ_RENDER_MODULE_ABI, sizeof(aq_render_scene), sizeof(aq_diag),
+                                  render};
+
+}  // namespace
+
+// The module's only exported symbol (the rest is built hidden).
+extern "C" __attribute__((visibility("default"))) const aq_render_module *
+aq_render_module_table(void) {
+  return &kModule;
 }

@@ -6,7 +6,8 @@
 # domains and an inset); --png under xvfb-run writes mesh3d.png and
 # mesh3d_section.png of the expected size, not blank, for the basin and a
 # model whose top layer pinches out; without a display the run still
-# succeeds, warns and writes no PNG.
+# succeeds, warns and writes no PNG; so it does when the picture module
+# (aqmesh_render.so, io/aq_render_priv.h) cannot be loaded.
 aq_python_with(_aq_picpy "import vtk" AQ_VTK_PYTHON)
 set(_pic ${CMAKE_CURRENT_LIST_DIR}/pictures.py)
 set(_picout ${CMAKE_CURRENT_BINARY_DIR}/cli_out/pictures)
@@ -31,7 +32,22 @@ add_test(NAME cli_pictures_png_no_display
   COMMAND sh -c "rm -rf '${_picout}/nodisp' && env -u DISPLAY '$<TARGET_FILE:aqmesh>' '${AQ_EXAMPLES}/basin.aqm' -o '${_picout}/nodisp' --quiet --png 2> '${_picout}/nodisp.err' && grep -q 'warning: no 3D picture' '${_picout}/nodisp.err' && test -f '${_picout}/nodisp/mesh3d.vtu' && ! test -e '${_picout}/nodisp/mesh3d.png'")
 set_tests_properties(cli_pictures_png_no_display PROPERTIES LABELS quick)
 
+# No picture module (AQMESH_RENDER_MODULE names a file that is not there):
+# the same, and the warning names the file and the loader's reason.  With
+# a display when there is one, so that the module is the only thing missing.
 find_program(AQ_XVFB_RUN xvfb-run)
+set(_aq_nomod_x "")
+if(AQ_XVFB_RUN)
+  set(_aq_nomod_x "'${AQ_XVFB_RUN}' -a")
+endif()
+set(_aq_nomod "rm -rf '${_picout}/nomod' && AQMESH_RENDER_MODULE='${_picout}/none/aqmesh_render.so' ${_aq_nomod_x} '$<TARGET_FILE:aqmesh>' '${AQ_EXAMPLES}/basin.aqm' -o '${_picout}/nomod' --quiet --png 2> '${_picout}/nomod.err' && cat '${_picout}/nomod.err' && grep -q 'warning: no 3D picture: cannot load the 3D picture module .*none/aqmesh_render.so: cannot open shared object file' '${_picout}/nomod.err' && test -f '${_picout}/nomod/mesh3d.vtu' && test -f '${_picout}/nomod/report.json' && ! test -e '${_picout}/nomod/mesh3d.png' && ! test -e '${_picout}/nomod/mesh3d_section.png'")
+if(NOT AQ_WITH_VTK_RENDER_FOUND)
+  set(_aq_nomod "echo 'SKIPPED: built without VTK rendering (no module to look for)'; exit 77")
+endif()
+add_test(NAME cli_pictures_png_no_module COMMAND sh -c "${_aq_nomod}")
+set_tests_properties(cli_pictures_png_no_module PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(cli_pictures_png_no_module PROPERTIES LABELS quick RESOURCE_LOCK aq_xvfb)
+
 function(aq_png_test name model)
   if(NOT AQ_WITH_VTK_RENDER_FOUND)
     set(cmd "echo 'SKIPPED: built without VTK rendering'; exit 77")
