@@ -29,7 +29,7 @@ set_tests_properties(cli_pictures_svg_200k PROPERTIES LABELS quick)  # about 7 s
 
 # No display: the run succeeds, says why there is no picture, writes none.
 add_test(NAME cli_pictures_png_no_display
-  COMMAND sh -c "rm -rf '${_picout}/nodisp' && env -u DISPLAY '$<TARGET_FILE:aqmesh>' '${AQ_EXAMPLES}/basin.aqm' -o '${_picout}/nodisp' --quiet --png 2> '${_picout}/nodisp.err' && grep -q 'warning: no 3D picture' '${_picout}/nodisp.err' && test -f '${_picout}/nodisp/mesh3d.vtu' && ! test -e '${_picout}/nodisp/mesh3d.png'")
+  COMMAND sh -c "rm -rf '${_picout}/nodisp' && mkdir -p '${_picout}' && env -u DISPLAY '$<TARGET_FILE:aqmesh>' '${AQ_EXAMPLES}/basin.aqm' -o '${_picout}/nodisp' --quiet --png 2> '${_picout}/nodisp.err' && grep -q 'warning: no 3D picture' '${_picout}/nodisp.err' && test -f '${_picout}/nodisp/mesh3d.vtu' && ! test -e '${_picout}/nodisp/mesh3d.png'")
 set_tests_properties(cli_pictures_png_no_display PROPERTIES LABELS quick)
 
 # No picture module (AQMESH_RENDER_MODULE names a file that is not there):
@@ -40,7 +40,7 @@ set(_aq_nomod_x "")
 if(AQ_XVFB_RUN)
   set(_aq_nomod_x "'${AQ_XVFB_RUN}' -a")
 endif()
-set(_aq_nomod "rm -rf '${_picout}/nomod' && AQMESH_RENDER_MODULE='${_picout}/none/aqmesh_render.so' ${_aq_nomod_x} '$<TARGET_FILE:aqmesh>' '${AQ_EXAMPLES}/basin.aqm' -o '${_picout}/nomod' --quiet --png 2> '${_picout}/nomod.err' && cat '${_picout}/nomod.err' && grep -q 'warning: no 3D picture: cannot load the 3D picture module .*none/aqmesh_render.so: cannot open shared object file' '${_picout}/nomod.err' && test -f '${_picout}/nomod/mesh3d.vtu' && test -f '${_picout}/nomod/report.json' && ! test -e '${_picout}/nomod/mesh3d.png' && ! test -e '${_picout}/nomod/mesh3d_section.png'")
+set(_aq_nomod "rm -rf '${_picout}/nomod' && mkdir -p '${_picout}' && AQMESH_RENDER_MODULE='${_picout}/none/aqmesh_render.so' ${_aq_nomod_x} '$<TARGET_FILE:aqmesh>' '${AQ_EXAMPLES}/basin.aqm' -o '${_picout}/nomod' --quiet --png 2> '${_picout}/nomod.err' && cat '${_picout}/nomod.err' && grep -q 'warning: no 3D picture: cannot load the 3D picture module .*none/aqmesh_render.so: cannot open shared object file' '${_picout}/nomod.err' && test -f '${_picout}/nomod/mesh3d.vtu' && test -f '${_picout}/nomod/report.json' && ! test -e '${_picout}/nomod/mesh3d.png' && ! test -e '${_picout}/nomod/mesh3d_section.png'")
 if(NOT AQ_WITH_VTK_RENDER_FOUND)
   set(_aq_nomod "echo 'SKIPPED: built without VTK rendering (no module to look for)'; exit 77")
 endif()
