@@ -622,10 +622,12 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   /* a ladder's spine nodes, moved along the strip by the smoothing,
    * leave corners near 180 degrees at its side nodes that a repair would
    * re-split: the floor step first puts them back across from the side
-   * nodes */
+   * nodes, and lifts the ladder's quads the smoothing left under
+   * AQ_QUAD_FLOOR_LADDER_SJ */
   int32_t nladder = 0;
   r.q.topo.valid = 0;
-  if (s == AQ_OK && r.ladders > 0 && r.o.cleanup && !any_not_convex(m)) s = aq_quad_floor(&r.q, &nladder);
+  if (s == AQ_OK && r.ladders > 0 && r.o.cleanup && !any_not_convex(m))
+    s = aq_quad_floor(&r.q, AQ_QUAD_FLOOR_LADDER_SJ, &nladder);
   if (s == AQ_OK) s = phase_repair_finish(&r);
   /* a residual triangle stranded without a partner (in phase 2 or a
    * repair round; not a parity failure) ends in the safety net's split,
@@ -636,7 +638,7 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   }
   int32_t nfloor = 0;
   r.q.topo.valid = 0; /* (rebuilt: the repairs may have renumbered) */
-  if (s == AQ_OK && r.o.cleanup && !any_not_convex(m)) s = aq_quad_floor(&r.q, &nfloor);
+  if (s == AQ_OK && r.o.cleanup && !any_not_convex(m)) s = aq_quad_floor(&r.q, AQ_QUAD_FLOOR_SJ, &nfloor);
   if (s == AQ_OK) s = phase_check(m, bnd, d);
   if (stats) s = fill_stats(&r, stats, s);
   aq_q_ctx_free(&r.q);

@@ -28,6 +28,10 @@ typedef struct aq_q_ctx {
   int threads;            /* In: threads a step may use for the domains
                            * side by side (1 after aq_q_ctx_init; the
                            * result is the same for any count)            */
+  uint8_t *ladder_tip;    /* owned: [m->nbnodes] 1 at the model point of a
+                           * tip joined along its ladder
+                           * (aq_quad_strip_join; boundary nodes are never
+                           * renumbered), or NULL: none                   */
 } aq_q_ctx;
 
 /* Zero c, borrow m, bnd and tpts, build the boundary-edge index.

@@ -11,8 +11,9 @@
  * of 168 to 178 degrees at boundary nodes, although positions with every
  * such quad over 0.30 exist for the same connectivity.
  *
- * So the nodes within AQ_QUAD_FLOOR_RINGS rings of every poor quad move
- * together: a compass search on a soft minimum of the corner values
+ * So the nodes within AQ_QUAD_FLOOR_RINGS rings of every poor quad (under
+ * the caller's threshold: AQ_QUAD_FLOOR_SJ, or more after a ladder's
+ * join) move together: a compass search on a soft minimum of the corner values
  * (sum of exp(-k s)), which unlike the hard minimum improves when the
  * second-worst corner does, so moving one node after another still
  * reaches positions that need several to move.  A corner that is the
@@ -38,6 +39,7 @@ typedef struct fl_ctx {
   uint8_t *onb;     /* [nn] node on a boundary or interface edge */
   uint8_t *mark;    /* [nn] bit 1: in the patch; bits 2 and 4: see sweep */
   double bnd_scale; /* sj of an obtuse boundary corner is multiplied by this */
+  double poor;      /* a quad under this value is poor (the patch's seeds) */
   const double *old; /* [nelems] quad values before the search (patch
                         only), NULL: moves are not held to them */
 } fl_ctx;
@@ -169,7 +171,7 @@ static int32_t collect(fl_ctx *c, int32_t *vars, int32_t *nvars) {
   int32_t npoor = 0, n = 0;
   for (int32_t e = 0; e < m->nelems; e++) {
     const int32_t *q = m->conn + 4 * e;
-    if (quad_value(c, e) >= AQ_QUAD_FLOOR_SJ) continue;
+    if (quad_value(c, e) >= c->poor) continue;
     if (++npoor > AQ_QUAD_FLOOR_MAX_POOR) return -1;
     for (int j = 0; j < 4; j++)
       if (!c->mark[q[j]]) {
@@ -321,17 +323,23 @@ static void run(fl_ctx *c, const int32_t *vars, int32_t nv, const double *scale,
   if (!patch_ok(c, vars, nv, old)) restore(c->m, vars, nv, save); /* (rounding) */
 }
 
-aq_status aq_quad_floor(aq_q_ctx *ctx, int32_t *moved) {
+aq_status aq_quad_floor(aq_q_ctx *ctx, double poor, int32_t *moved) {
   *moved = 0;
   aq_mesh2d *m = ctx->m;
   for (int32_t e = 0; e < m->nelems; e++) /* (all quads, none dead: else nothing to do here) */
     if (m->conn[4 * e] < 0 || m->conn[4 * e + 3] < 0) return AQ_OK;
   fl_ctx c;
   aq_status s = fl_init(&c, ctx);
+  c.poor = poor;
   int32_t nn = m->nnodes, nv = 0;
   int32_t *vars = s == AQ_OK ? malloc(((size_t)nn + 1) * sizeof *vars) : NULL;
   if (s == AQ_OK && !vars) s = AQ_ERR_NOMEM;
   int32_t npoor = s == AQ_OK ? collect(&c, vars, &nv) : 0;
+  if (npoor < 0 && poor > AQ_QUAD_FLOOR_SJ) { /* too many: the floor's own quads only */
+    memset(c.mark, 0, (size_t)nn + 1);
+    c.poor = AQ_QUAD_FLOOR_SJ;
+    npoor = collect(&c, vars, &nv);
+  }
   double *scale = NULL, *emin = NULL, *save = NULL, *old = NULL;
   if (s == AQ_OK && npoor > 0 && nv > 0) {
     scale = malloc(((size_t)nv + 1) * sizeof *scale);

@@ -9,8 +9,9 @@
 /* Where a quad's worst corner (corners that are the model's own, at a
  * model point between two boundary edges, not counted; an obtuse corner
  * at a boundary node counted as AQ_QUAD_FLOOR_SJ at
- * AQ_QUAD_FLOOR_BND_DEG) is under AQ_QUAD_FLOOR_SJ, the nodes within
- * AQ_QUAD_FLOOR_RINGS rings of it are moved together (interior nodes
+ * AQ_QUAD_FLOOR_BND_DEG) is under poor (AQ_QUAD_FLOOR_SJ, or more; if
+ * more than AQ_QUAD_FLOOR_MAX_POOR quads are, AQ_QUAD_FLOOR_SJ), the
+ * nodes within AQ_QUAD_FLOOR_RINGS rings of it are moved together (interior nodes
  * freely, boundary nodes along their segment) by a compass search on a
  * soft minimum of those corners.  Kept only if no quad there ends under
  * the smaller of its old value and AQ_QUAD_FLOOR_SJ and every quad stays
@@ -20,6 +21,6 @@
  * changed; a mesh with a triangle or a dead element slot is left as it
  * is.  ctx->topo: built here if not valid.  *moved: nodes moved
  * (0 if nothing was kept).  AQ_ERR_NOMEM. */
-aq_status aq_quad_floor(aq_q_ctx *ctx, int32_t *moved);
+aq_status aq_quad_floor(aq_q_ctx *ctx, double poor, int32_t *moved);
 
 #endif /* AQ_QUAD_FLOOR_INTERNAL_H */

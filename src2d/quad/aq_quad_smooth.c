@@ -15,6 +15,19 @@
  * that moved in the pass before, so regions that are already regular
  * (square points) cost one pass.
  *
+ * The tip of a ladder (a thin tip joined along its ladder,
+ * aq_quad_strip.c, ctx->ladder_tip), held whole in one quad, has the
+ * corner sin(theta) there whatever its two side nodes do as they slide
+ * along its straight sides; counted in their moves, it made that the
+ * floor of every quad at them (the old worst value), so they slid until
+ * the quads beside the tip were nearly as poor, and the pattern search on
+ * those took the next ring down in turn (the graded 0.5-degree wedge of
+ * test_quad_floors: the joined ladder's worst quad went from 0.70 to
+ * 0.016 in one smoothing, 64 quads under the floor at the end).  So that
+ * corner is not counted in the moves of those side nodes.  (Only at
+ * ladders: at a thin tip the front paired, the graded 5-degree wedge
+ * turned by 17 degrees, the freer slide ended better, 0.70 against 0.48.)
+ *
  * Domains side by side (aq_par.h): a pass visits nodes, a poor-quad
  * round poor quads, in a fixed order, and each visit reads and moves only
  * the nodes of the quads around the nodes it is on.  Nodes whose quads
@@ -58,6 +71,8 @@ typedef struct sm_ctx {
   const int32_t *start, *end, *list; /* node -> (element*4 + corner), shared */
   int32_t *bn;             /* [2 nnodes] boundary neighbours on the same segment (-1) */
   uint8_t *movable;        /* 0 fixed, 1 interior, 2 on a segment */
+  uint8_t *tip;            /* [nnodes] or NULL (no ladder tip in one quad):
+                              TIP_CORNER, TIP_SIDE (see thin_tips) */
   double dir[8][2];        /* the pattern search's directions, 45 degrees apart */
   sm_fixed fx;             /* the node the pattern search is on (per thread) */
   /* the domains side by side (file comment); owned by the first context,
@@ -81,6 +96,12 @@ static inline void clear_flag(const sm_ctx *c, uint8_t *flag, int32_t w) {
   if (c->cls && c->cls[w] < 0) __atomic_store_n(flag + w, 0, __ATOMIC_RELAXED);
   else flag[w] = 0;
 }
+
+/* c->tip bits: a ladder tip's model point, in one quad (its corner there
+ * is not counted in its side nodes' moves: file comment); a side node of
+ * such a quad sliding on a straight segment from the tip. */
+#define TIP_CORNER 1
+#define TIP_SIDE 2
 
 static double quad_sj(const aq_mesh2d *m, int32_t e) {
   return aq_q_quad_sj(m->xy, m->conn + 4 * e);
@@ -114,18 +135,42 @@ static inline double moving_corners_sa(const sm_ctx *c, int32_t li, double *sa_o
   return s3 < s ? s3 : s;
 }
 
-static inline double moving_corners(const sm_ctx *c, int32_t li) {
-  double sa;
-  return moving_corners_sa(c, li, &sa);
+/* moving_corners_sa of a TIP_SIDE node: a corner beside it at a
+ * TIP_CORNER node counts as 1 (its value does not change as the node
+ * slides). */
+static double side_corners_sa(const sm_ctx *c, int32_t li, double *sa_out) {
+  const double *x = c->m->xy;
+  const int32_t *e = c->m->conn + 4 * (li >> 2);
+  int i = li & 3;
+  const double *p = x + 2 * e[i], *pa = x + 2 * e[(i + 1) & 3];
+  const double *pb = x + 2 * e[(i + 2) & 3], *pd = x + 2 * e[(i + 3) & 3];
+  double ax = pa[0] - p[0], ay = pa[1] - p[1], dx = pd[0] - p[0], dy = pd[1] - p[1];
+  double abx = pb[0] - pa[0], aby = pb[1] - pa[1], dbx = pb[0] - pd[0], dby = pb[1] - pd[1];
+  double sa = ax * ax + ay * ay, sd = dx * dx + dy * dy;
+  double l0 = sa * sd, l1 = (abx * abx + aby * aby) * sa, l3 = sd * (dbx * dbx + dby * dby);
+  double s = l0 > 0.0 ? (ax * dy - ay * dx) / sqrt(l0) : -1.0;
+  double s1 = l1 > 0.0 ? (aby * ax - abx * ay) / sqrt(l1) : -1.0;
+  double s3 = l3 > 0.0 ? (dy * dbx - dx * dby) / sqrt(l3) : -1.0;
+  *sa_out = sa;
+  if (c->tip[e[(i + 1) & 3]] & TIP_CORNER) s1 = 1.0;
+  if (c->tip[e[(i + 3) & 3]] & TIP_CORNER) s3 = 1.0;
+  if (s1 < s) s = s1;
+  return s3 < s ? s3 : s;
+}
+
+/* The corners that move with node v in its list entry li (moving_corners_sa,
+ * or side_corners_sa for a TIP_SIDE node). */
+static inline double corners_of(const sm_ctx *c, int32_t v, int32_t li, double *sa) {
+  return c->tip && (c->tip[v] & TIP_SIDE) ? side_corners_sa(c, li, sa) : moving_corners_sa(c, li, sa);
 }
 
 /* Worst scaled Jacobian over the corners that move with v: in each quad
  * around v, the corner at v and the two beside it (the opposite corner
  * does not depend on v, so a move is judged the same way). */
 static double local_min(const sm_ctx *c, int32_t v) {
-  double q = 1.0;
+  double q = 1.0, sa;
   for (int32_t k = c->start[v]; k < c->end[v]; k++) {
-    double s = moving_corners(c, c->list[k]);
+    double s = corners_of(c, v, c->list[k], &sa);
     if (s < q) q = s;
   }
   return q;
@@ -133,11 +178,11 @@ static double local_min(const sm_ctx *c, int32_t v) {
 
 /* local_min, and *lmin = shortest_edge(c, v) from the same pass (the
  * squared length of the edge to the next corner is the one
- * moving_corners takes, bit for bit). */
+ * moving_corners_sa takes, bit for bit). */
 static double local_min_edge(const sm_ctx *c, int32_t v, double *lmin) {
   double q = 1.0, best = INFINITY;
   for (int32_t k = c->start[v]; k < c->end[v]; k++) {
-    double sa, s = moving_corners_sa(c, c->list[k], &sa);
+    double sa, s = corners_of(c, v, c->list[k], &sa);
     if (s < q) q = s;
     if (sa < best) best = sa;
   }
@@ -152,7 +197,7 @@ static void fixed_init(sm_ctx *c, int32_t v) {
   int32_t k0 = c->start[v], nk = c->end[v] - k0;
   sm_fixed *f = &c->fx;
   f->n = 0;
-  if (nk > SM_FIXED_MAXQ) return;
+  if (nk > SM_FIXED_MAXQ || (c->tip && (c->tip[v] & TIP_SIDE))) return; /* (plain: corners_of) */
   for (int32_t r = 0; r < nk; r++) {
     int32_t li = c->list[k0 + r];
     const int32_t *e = c->m->conn + 4 * (li >> 2);
@@ -170,7 +215,7 @@ static void fixed_init(sm_ctx *c, int32_t v) {
   f->n = nk;
 }
 
-/* moving_corners of quad r of c->fx with v at p: corner_fast's three
+/* moving_corners_sa of quad r of c->fx with v at p: corner_fast's three
  * values, from the kept edges (v - a = -(a - v) exactly, so the cross
  * products and squared lengths are corner_fast's); it may stop at the
  * first corner at or below thr (then returned). */
@@ -200,10 +245,10 @@ static inline double fixed_corners(const sm_fixed *f, int r, const double *p, do
 static double local_min_above(const sm_ctx *c, int32_t v, const double *p, double thr,
                               int32_t *first) {
   int32_t k0 = c->start[v], nk = c->end[v] - k0, worst = *first;
-  double q = 1.0;
+  double q = 1.0, sa;
   for (int32_t r = 0; r < nk; r++) {
     int32_t k = k0 + (*first + r) % nk;
-    double s = c->fx.n ? fixed_corners(&c->fx, (int)(k - k0), p, thr) : moving_corners(c, c->list[k]);
+    double s = c->fx.n ? fixed_corners(&c->fx, (int)(k - k0), p, thr) : corners_of(c, v, c->list[k], &sa);
     if (s < q) {
       q = s;
       worst = k - k0;
@@ -215,6 +260,32 @@ static double local_min_above(const sm_ctx *c, int32_t v, const double *p, doubl
   }
   *first = worst;
   return q;
+}
+
+/* c->tip: every ladder tip (ladder_tip, see aq_q_ctx; NULL: none) still
+ * in one quad whose corner there is thin (under AQ_QUAD_STRIP_MAX_ANGLE),
+ * and the side nodes beside it on straight segments (sliding there does
+ * not change that corner); NULL if there is none.  AQ_ERR_NOMEM. */
+static aq_status thin_tips(sm_ctx *c, const uint8_t *ladder_tip) {
+  const aq_mesh2d *m = c->m;
+  for (int32_t v = 0; ladder_tip && c->bnd && v < m->nbnodes; v++) {
+    if (!ladder_tip[v] || m->node_kind[v] != AQ_NODE_FIXED || c->end[v] - c->start[v] != 1) continue;
+    int32_t li = c->list[c->start[v]], i = li & 3;
+    const int32_t *q = m->conn + 4 * (li >> 2);
+    int32_t a = q[(i + 1) & 3], d = q[(i + 3) & 3];
+    const double *pa = m->xy + 2 * a, *pv = m->xy + 2 * v, *pd = m->xy + 2 * d;
+    double dot = (pa[0] - pv[0]) * (pd[0] - pv[0]) + (pa[1] - pv[1]) * (pd[1] - pv[1]);
+    double sj = aq_q_corner_sj(pd, pv, pa);
+    if (!(dot > 0.0 && sj > 0.0 && sj < sin(AQ_QUAD_STRIP_MAX_ANGLE))) continue;
+    if (!c->tip && !(c->tip = aq_big_calloc((size_t)m->nnodes + 1, 1))) return AQ_ERR_NOMEM;
+    c->tip[v] |= TIP_CORNER;
+    int32_t side[2] = {a, d};
+    for (int s = 0; s < 2; s++)
+      if (c->movable[side[s]] == 2 && m->node_kind[side[s]] == AQ_NODE_LINE &&
+          !c->bnd->seg_curved[m->node_seg[side[s]]])
+        c->tip[side[s]] |= TIP_SIDE;
+  }
+  return AQ_OK;
 }
 
 /* c->nd, c->threads and, with several threads, c->cls (file comment).
@@ -274,13 +345,15 @@ static aq_status sm_init(sm_ctx *c, aq_q_ctx *ctx) {
              c->bn[2 * v] >= 0 && c->bn[2 * v + 1] >= 0)
       c->movable[v] = 2;
   }
-  return sm_domains(c, ctx, t);
+  aq_status s = thin_tips(c, ctx->ladder_tip);
+  return s == AQ_OK ? sm_domains(c, ctx, t) : s;
 }
 
 /* (start and list belong to the shared topology) */
 static void sm_free(sm_ctx *c) {
   free(c->bn);
   free(c->movable);
+  free(c->tip);
   free(c->cls);
 }
 

@@ -508,12 +508,13 @@ aq_status aq_quad_strip_join(aq_q_ctx *ctx, int32_t *joined) {
       walk w = {m, &ctx->bix, nbr, 4, ctx->bnd, dirty, nclean, &stale};
       int je = tip_edge(&w, t, j);
       int32_t n = je >= 0 && !stale ? ladder_path(&w, t, je, path, ent, cap) : 0;
+      int32_t tip = m->conn[4 * t + j]; /* (the join rewrites t's slot) */
       int made = 0, ab = 0;
       if (n > 0 && !stale) {
         ab = absorbs(&w, path, ent, n);
-        if (!stale) s = join(&w, m, path, ent, n, ab, m->conn[4 * t + j], quads, &made);
+        if (!stale) s = join(&w, m, path, ent, n, ab, tip, quads, &made);
         if (s == AQ_OK && !made && ab && !stale) /* (its apex is in line with a side) */
-          s = join(&w, m, path, ent, n, ab = 0, m->conn[4 * t + j], quads, &made);
+          s = join(&w, m, path, ent, n, ab = 0, tip, quads, &made);
       }
       if (stale && !made) { /* this corner again, on the mesh as it is */
         free(nbr);
@@ -521,7 +522,10 @@ aq_status aq_quad_strip_join(aq_q_ctx *ctx, int32_t *joined) {
         j--;
         continue;
       }
-      if (made) {
+      if (made && !ctx->ladder_tip && !(ctx->ladder_tip = calloc((size_t)m->nbnodes + 1, 1)))
+        s = AQ_ERR_NOMEM;
+      if (made && s == AQ_OK) {
+        if (tip < m->nbnodes) ctx->ladder_tip[tip] = 1; /* (a model point: always) */
         (*joined)++;
         if (ctx->tpts) ctx->tpts[m->elem_domain[t]] += n - 1 - ab;
         for (int32_t i = 0; i < n; i++)

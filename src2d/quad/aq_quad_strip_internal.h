@@ -33,7 +33,8 @@ aq_status aq_quad_strip_pair(aq_qt *c, int32_t *paired);
  * moved AQ_QUAD_STRIP_SHIFT of the way to the next along the spine, so
  * the two end quads are convex), the tip triangle and the far one become
  * one quad each and every ladder quad two.  Made only if every new quad
- * is convex.  *joined: joins made; ctx->tpts counts the new nodes.
+ * is convex.  *joined: joins made; ctx->tpts counts the new nodes and
+ * ctx->ladder_tip marks each joined tip's model point (allocated here).
  * AQ_ERR_NOMEM. */
 aq_status aq_quad_strip_join(aq_q_ctx *ctx, int32_t *joined);
 

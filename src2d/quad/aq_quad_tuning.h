@@ -352,6 +352,13 @@
 /* Quality floor the step works towards: the sj the tests require of a
  * quad without a sharper input corner (issue 20, item 3). */
 #define AQ_QUAD_FLOOR_SJ 0.30
+/* The floor step after a ladder's join (aq_quad.c) also starts from the
+ * quads under this (the smoothing's poor quads, AQ_SMOOTH_POOR): the
+ * smoothing leaves a graded ladder's quads near the tip at 0.80 to 0.95
+ * (tests/data/models/wedge_1deg: mean sj 0.947; from 0.8: 0.969, the
+ * largest boundary corner 135 -> 126.5 degrees).  With more than
+ * AQ_QUAD_FLOOR_MAX_POOR of them it starts from AQ_QUAD_FLOOR_SJ's. */
+#define AQ_QUAD_FLOOR_LADDER_SJ 0.8
 /* An obtuse boundary corner counts as AQ_QUAD_FLOOR_SJ at this angle (a
  * corner over 165 degrees at a boundary or interface node is refused by
  * the same tests), so the search opens such corners too. */

@@ -17,8 +17,11 @@
  *     and corners of up to 177.9 degrees at boundary nodes.
  *   - thin wedges of 0.5 to 5 degrees turned by 17 and 33 degrees, and
  *     graded ones (spacing 0.2 at the tip), both floors asserted per quad
- *     (the ladder of aq_quad_strip.c); the graded 0.5-degree wedge and
- *     graded thin wedges beside a second domain are measured only.
+ *     (the ladder of aq_quad_strip.c); graded thin wedges beside a second
+ *     domain are measured only.  The graded 0.5-degree wedge had 64 quads
+ *     under its floor (worst by 0.28, corners of 173 degrees at boundary
+ *     nodes) while the smoothing counted the tip's own corner in the
+ *     moves of the side nodes beside it (aq_quad_smooth.c).
  * Figures are measured here from the mesh: sj from the corners, the
  * boundary nodes as the ends of edges in one element, the input corners
  * from the model's own points (the nodes at their coordinates).
@@ -80,7 +83,10 @@ static double corner_deg(const double *a, const double *b, const double *c) {
   return g < 0 ? g + 360.0 : g;
 }
 
-typedef struct figs { double sj_min, worst_margin, bnd_max_deg; int below, quads; } figs;
+typedef struct figs {
+  double sj_min, worst_margin, bnd_max_deg, sj_rest, sj_sum; /* sj_rest: quads without a thin corner */
+  int below, quads;
+} figs;
 
 /* Per node: the input corner there (360: not a model point of a loop). */
 static double *input_corners(const aq_model *src, const aq_mesh2d *m) {
@@ -130,6 +136,7 @@ static void measure(const char *what, const char *text, figs *f) {
   memset(f, 0, sizeof *f);
   f->sj_min = 1.0;
   f->worst_margin = 1.0;
+  f->sj_rest = 1.0;
   aq_diag d;
   aq_diag_clear(&d);
   aq_model *src = NULL;
@@ -152,15 +159,17 @@ static void measure(const char *what, const char *text, figs *f) {
     }
     f->quads++;
     f->sj_min = fmin(f->sj_min, sj);
+    f->sj_sum += sj;
+    if (floor_ >= SJ_CAP) f->sj_rest = fmin(f->sj_rest, sj);
     /* (relative slack: a tip in one quad is exactly at sin theta) */
     double margin = sj - floor_ * (1.0 - 1e-6);
     f->worst_margin = fmin(f->worst_margin, margin);
     f->below += margin < 0.0;
   }
-  printf("%-34s %6d quads: sj min %.4f, %d under the floor (worst by %.4f), largest corner at a "
-         "boundary node %.1f deg\n",
-         what, f->quads, f->sj_min, f->below, f->worst_margin < 0 ? -f->worst_margin : 0.0,
-         f->bnd_max_deg);
+  printf("%-34s %6d quads: sj min %.4f (%.4f without a thin corner, mean %.4f), %d under the "
+         "floor (worst by %.4f), largest corner at a boundary node %.1f deg\n",
+         what, f->quads, f->sj_min, f->sj_rest, f->quads ? f->sj_sum / f->quads : 0.0, f->below,
+         f->worst_margin < 0 ? -f->worst_margin : 0.0, f->bnd_max_deg);
   free(th);
   free(bn);
   aq_pipeline2d_free(&p);
@@ -196,12 +205,13 @@ int main(void) {
    * degrees had 1 to 39 quads under their floor and graded ones 3 to 50
    * (boundary corners up to 174 degrees). */
   static const double thin[] = {0.5, 1, 1.5, 2, 3, 5};
+  /* (and the graded 0.5-degree wedges: the tip's corner counted in the
+   * smoothing of its side nodes left 64 quads under the floor, turned 0) */
   static const double turn[] = {0, 17, 33};
   for (int i = 0; i < (int)(sizeof thin / sizeof thin[0]); i++)
     for (int k = 0; k < 6; k++) {
       double rot = turn[k % 3], h0 = k < 3 ? 5.0 : 0.2;
-      if ((k == 0 && thin[i] >= 1.0) || (k >= 3 && thin[i] < 1.0))
-        continue; /* (the straight wedge, above; graded 0.5: open, below) */
+      if (k == 0 && thin[i] >= 1.0) continue; /* (the straight wedge, above) */
       char what[64];
       snprintf(what, sizeof what, "%s wedge of %g deg, turned %g", h0 < 5.0 ? "graded" : "straight",
                thin[i], rot);
@@ -213,10 +223,10 @@ int main(void) {
                    -f.worst_margin);
       AQ_CHECK_MSG(f.bnd_max_deg <= MAX_BND_DEG, "%s: boundary corner %.1f", what, f.bnd_max_deg);
     }
-  /* not held yet, measured only (docs/tests.md): tips of 0.5 degrees,
-   * and thin tips between two domains (the wedge's side an interface) */
+  /* not held yet, measured only (docs/tests.md): thin tips between two
+   * domains (the wedge's side an interface) */
   static const struct { double deg, h0; int square; } open_[] = {
-      {0.5, 0.2, 0}, {1, 0.2, 1}, {1.5, 0.2, 1}, {2, 0.2, 1}};
+      {0.5, 0.2, 1}, {1, 0.2, 1}, {1.5, 0.2, 1}, {2, 0.2, 1}};
   for (int i = 0; i < (int)(sizeof open_ / sizeof open_[0]); i++) {
     char what[64];
     snprintf(what, sizeof what, "(open) %s%g deg%s", open_[i].h0 < 5.0 ? "graded " : "", open_[i].deg,
