@@ -382,14 +382,7 @@ static int net_needed(const aq_mesh2d *m) {
       const double *a = x + 2 * q[(j + 3) & 3], *b = x + 2 * q[j], *c = x + 2 * q[(j + 1) & 3];
       double ux = c[0] - b[0], uy = c[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
       double lu = hypot(ux, uy), lv = hypot(vx, vy), cr = ux * vy - uy * vx;
-      if (cr <= AQ_QUAD_CONVEX_SJ * lu * lv) return 1;
-      /* a move of d at one end of an edge of length l turns it by d / l:
-       * only model points and boundary nodes move when the result goes
-       * back to the model's coordinates, and an edge between two of them
-       * is the model's own there */
-      int ma = m->node_kind[q[(j + 3) & 3]] != AQ_NODE_INTERIOR, mb = m->node_kind[q[j]] != AQ_NODE_INTERIOR;
-      int mc = m->node_kind[q[(j + 1) & 3]] != AQ_NODE_INTERIOR;
-      if (cr <= AQ_QUAD_NET_SNAP * ((mb != mc) * lv + (mb != ma) * lu)) return 1;
+      if (cr <= AQ_QUAD_CONVEX_SJ * lu * lv || aq_q_corner_fragile(m, q, j, cr, lu, lv)) return 1;
     }
   }
   return 0;
@@ -627,7 +620,7 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   int32_t nladder = 0;
   r.q.topo.valid = 0;
   if (s == AQ_OK && r.ladders > 0 && r.o.cleanup && !any_not_convex(m))
-    s = aq_quad_floor(&r.q, AQ_QUAD_FLOOR_LADDER_SJ, &nladder);
+    s = aq_quad_floor(&r.q, 1, &nladder);
   if (s == AQ_OK) s = phase_repair_finish(&r);
   /* a residual triangle stranded without a partner (in phase 2 or a
    * repair round; not a parity failure) ends in the safety net's split,
@@ -638,7 +631,7 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   }
   int32_t nfloor = 0;
   r.q.topo.valid = 0; /* (rebuilt: the repairs may have renumbered) */
-  if (s == AQ_OK && r.o.cleanup && !any_not_convex(m)) s = aq_quad_floor(&r.q, AQ_QUAD_FLOOR_SJ, &nfloor);
+  if (s == AQ_OK && r.o.cleanup && !any_not_convex(m)) s = aq_quad_floor(&r.q, 0, &nfloor);
   if (s == AQ_OK) s = phase_check(m, bnd, d);
   if (stats) s = fill_stats(&r, stats, s);
   aq_q_ctx_free(&r.q);

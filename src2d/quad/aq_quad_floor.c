@@ -12,8 +12,8 @@
  * such quad over 0.30 exist for the same connectivity.
  *
  * So the nodes within AQ_QUAD_FLOOR_RINGS rings of every poor quad (under
- * the caller's threshold: AQ_QUAD_FLOOR_SJ, or more after a ladder's
- * join) move together: a compass search on a soft minimum of the corner values
+ * AQ_QUAD_FLOOR_SJ, or AQ_QUAD_FLOOR_LADDER_SJ in the early step after a
+ * ladder's join) move together: a compass search on a soft minimum of the corner values
  * (sum of exp(-k s)), which unlike the hard minimum improves when the
  * second-worst corner does, so moving one node after another still
  * reaches positions that need several to move.  A corner that is the
@@ -40,6 +40,7 @@ typedef struct fl_ctx {
   uint8_t *mark;    /* [nn] bit 1: in the patch; bits 2 and 4: see sweep */
   double bnd_scale; /* sj of an obtuse boundary corner is multiplied by this */
   double poor;      /* a quad under this value is poor (the patch's seeds) */
+  int guard;        /* moves may not add fragile corners (node_fragile) */
   const double *old; /* [nelems] quad values before the search (patch
                         only), NULL: moves are not held to them */
 } fl_ctx;
@@ -82,6 +83,22 @@ static double node_terms(const fl_ctx *c, int32_t v) {
   return sum;
 }
 
+
+/* Corners of the quads at v that the frame's snapping could turn
+ * (aq_q_corner_fragile: what sends a mesh to the safety net). */
+static int node_fragile(const fl_ctx *c, int32_t v) {
+  const aq_mesh2d *m = c->m;
+  int n = 0;
+  for (int32_t k = c->t->start[v]; k < c->t->end[v]; k++) {
+    const int32_t *q = m->conn + 4 * (c->t->list[k] >> 2);
+    for (int j = 0; j < 4; j++) {
+      const double *a = m->xy + 2 * q[(j + 3) & 3], *b = m->xy + 2 * q[j], *d = m->xy + 2 * q[(j + 1) & 3];
+      double ux = d[0] - b[0], uy = d[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
+      n += aq_q_corner_fragile(m, q, j, ux * vy - uy * vx, hypot(ux, uy), hypot(vx, vy));
+    }
+  }
+  return n;
+}
 
 /* 1 if every quad at v is convex and (with c->old) none is under the
  * smaller of its value before the search and AQ_QUAD_FLOOR_SJ. */
@@ -200,12 +217,16 @@ static int32_t collect(fl_ctx *c, int32_t *vars, int32_t *nvars) {
 }
 
 /* Try v at xy (interior) or parameter u (segment node): kept if every
- * quad at v stays convex, its shortest edge above emin and the soft
- * minimum drops.  1 if kept. */
+ * quad at v stays convex, its shortest edge above emin, the soft minimum
+ * drops and (c->guard) no more corners there are fragile (node_fragile:
+ * in test_quad_floors' graded 0.5-degree wedge in a square, the early
+ * step moved a spine node to 1e-6 of a side node, 1/17 of the strip's
+ * width, and the mesh went to the safety net).  1 if kept. */
 static int try_move(fl_ctx *c, int32_t v, double x, double y, double u, double emin,
                     double before) {
   aq_mesh2d *m = c->m;
   double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u ? m->node_u[v] : 0.0;
+  int fragile = c->guard ? node_fragile(c, v) : 0;
   if (m->node_kind[v] != AQ_NODE_INTERIOR) {
     double p[2];
     aq_boundary_eval(c->bnd, m->node_seg[v], u, p);
@@ -215,7 +236,9 @@ static int try_move(fl_ctx *c, int32_t v, double x, double y, double u, double e
   }
   m->xy[2 * v] = x;
   m->xy[2 * v + 1] = y;
-  if (node_ok(c, v) && shortest_edge(c, v) > emin && node_terms(c, v) < before) return 1;
+  if (node_ok(c, v) && shortest_edge(c, v) > emin && node_terms(c, v) < before &&
+      (!c->guard || node_fragile(c, v) <= fragile))
+    return 1;
   m->xy[2 * v] = ox;
   m->xy[2 * v + 1] = oy;
   if (m->node_kind[v] != AQ_NODE_INTERIOR) m->node_u[v] = ou;
@@ -323,19 +346,20 @@ static void run(fl_ctx *c, const int32_t *vars, int32_t nv, const double *scale,
   if (!patch_ok(c, vars, nv, old)) restore(c->m, vars, nv, save); /* (rounding) */
 }
 
-aq_status aq_quad_floor(aq_q_ctx *ctx, double poor, int32_t *moved) {
+aq_status aq_quad_floor(aq_q_ctx *ctx, int early, int32_t *moved) {
   *moved = 0;
   aq_mesh2d *m = ctx->m;
   for (int32_t e = 0; e < m->nelems; e++) /* (all quads, none dead: else nothing to do here) */
     if (m->conn[4 * e] < 0 || m->conn[4 * e + 3] < 0) return AQ_OK;
   fl_ctx c;
   aq_status s = fl_init(&c, ctx);
-  c.poor = poor;
+  c.poor = early ? AQ_QUAD_FLOOR_LADDER_SJ : AQ_QUAD_FLOOR_SJ;
+  c.guard = early;
   int32_t nn = m->nnodes, nv = 0;
   int32_t *vars = s == AQ_OK ? malloc(((size_t)nn + 1) * sizeof *vars) : NULL;
   if (s == AQ_OK && !vars) s = AQ_ERR_NOMEM;
   int32_t npoor = s == AQ_OK ? collect(&c, vars, &nv) : 0;
-  if (npoor < 0 && poor > AQ_QUAD_FLOOR_SJ) { /* too many: the floor's own quads only */
+  if (npoor < 0 && c.poor > AQ_QUAD_FLOOR_SJ) { /* too many: the floor's own quads only */
     memset(c.mark, 0, (size_t)nn + 1);
     c.poor = AQ_QUAD_FLOOR_SJ;
     npoor = collect(&c, vars, &nv);

@@ -106,6 +106,20 @@ static inline double aq_q_corner_sj(const double *a, const double *b, const doub
   return (ux * vy - uy * vx) / (lu * lv);
 }
 
+/* 1 if the turn of corner j of quad q (cr: its cross product, lu, lv:
+ * its edges to the next and the previous corner) is one a move of its
+ * model points and boundary nodes by AQ_QUAD_NET_SNAP could undo (those
+ * go back to their exact coordinates after the stage; a move of d at one
+ * end of an edge of length l turns it by d / l, and only an edge between
+ * an interior node and another one turns: an edge between two is the
+ * model's own there). */
+static inline int aq_q_corner_fragile(const aq_mesh2d *m, const int32_t *q, int j, double cr, double lu,
+                                      double lv) {
+  int ma = m->node_kind[q[(j + 3) & 3]] != AQ_NODE_INTERIOR, mb = m->node_kind[q[j]] != AQ_NODE_INTERIOR;
+  int mc = m->node_kind[q[(j + 1) & 3]] != AQ_NODE_INTERIOR;
+  return cr <= AQ_QUAD_NET_SNAP * ((mb != mc) * lv + (mb != ma) * lu);
+}
+
 /* 1 if corner b of a-b-c must not be formed at a boundary node: reflex,
  * nearly straight (obtuse with sj below AQ_QUAD_FLAT_SJ), or a sliver
  * (sj at most AQ_QUAD_SLIVER_SJ). */

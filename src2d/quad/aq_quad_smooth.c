@@ -269,14 +269,20 @@ static double local_min_above(const sm_ctx *c, int32_t v, const double *p, doubl
 static aq_status thin_tips(sm_ctx *c, const uint8_t *ladder_tip) {
   const aq_mesh2d *m = c->m;
   for (int32_t v = 0; ladder_tip && c->bnd && v < m->nbnodes; v++) {
-    if (!ladder_tip[v] || m->node_kind[v] != AQ_NODE_FIXED || c->end[v] - c->start[v] != 1) continue;
-    int32_t li = c->list[c->start[v]], i = li & 3;
-    const int32_t *q = m->conn + 4 * (li >> 2);
-    int32_t a = q[(i + 1) & 3], d = q[(i + 3) & 3];
-    const double *pa = m->xy + 2 * a, *pv = m->xy + 2 * v, *pd = m->xy + 2 * d;
-    double dot = (pa[0] - pv[0]) * (pd[0] - pv[0]) + (pa[1] - pv[1]) * (pd[1] - pv[1]);
-    double sj = aq_q_corner_sj(pd, pv, pa);
-    if (!(dot > 0.0 && sj > 0.0 && sj < sin(AQ_QUAD_STRIP_MAX_ANGLE))) continue;
+    if (!ladder_tip[v] || m->node_kind[v] != AQ_NODE_FIXED) continue;
+    int32_t a = -1, d = -1;
+    for (int32_t k = c->start[v]; k < c->end[v] && a < 0; k++) {
+      int32_t li = c->list[k], i = li & 3;
+      const int32_t *q = m->conn + 4 * (li >> 2);
+      const double *pa = m->xy + 2 * q[(i + 1) & 3], *pv = m->xy + 2 * v, *pd = m->xy + 2 * q[(i + 3) & 3];
+      double dot = (pa[0] - pv[0]) * (pd[0] - pv[0]) + (pa[1] - pv[1]) * (pd[1] - pv[1]);
+      double sj = aq_q_corner_sj(pd, pv, pa);
+      if (dot > 0.0 && sj > 0.0 && sj < sin(AQ_QUAD_STRIP_MAX_ANGLE)) {
+        a = q[(i + 1) & 3];
+        d = q[(i + 3) & 3];
+      }
+    }
+    if (a < 0) continue;
     if (!c->tip && !(c->tip = aq_big_calloc((size_t)m->nnodes + 1, 1))) return AQ_ERR_NOMEM;
     c->tip[v] |= TIP_CORNER;
     int32_t side[2] = {a, d};

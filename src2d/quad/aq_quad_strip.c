@@ -107,12 +107,17 @@ static int tip_edge(const walk *w, int32_t t, int j) {
   const int32_t *q = m->conn + 4 * t;
   int32_t c = q[j], a = q[(j + 1) % 3], b = q[(j + 2) % 3];
   if (q[3] >= 0 || m->node_kind[c] != AQ_NODE_FIXED) return -1;
-  /* both sides outer edges (no element beyond): the side nodes must be
-   * free to slide (face_rungs); at an interface the other domain's
-   * elements would deform, and the floors held less often than with the
-   * front's pairing (wedge_1deg_in_square) */
-  if (nb(w, t, j) >= 0 || nb(w, t, (j + 2) % 3) >= 0 ||
-      closed(w, t, (j + 1) % 3))
+  /* both sides closed and at least one an outer edge (no element
+   * beyond): its side nodes slide to face the other side's (face_rungs;
+   * an interface node stays, as the other domain's elements would
+   * deform).  One side an interface: wedge_1deg_in_square (its wedge's
+   * mean sj 0.60 -> 0.91) and the graded wedges of 0.5 to 2 degrees in a
+   * square of test_quad_floors, 5 to 27 quads under the floor before,
+   * none now.  Both interfaces: nothing would slide (basin_junction_spike
+   * then left the safety net but with worst quads of 0.36 instead of
+   * 0.74 in four domains). */
+  if (!closed(w, t, j) || !closed(w, t, (j + 2) % 3) ||
+      (nb(w, t, j) >= 0 && nb(w, t, (j + 2) % 3) >= 0) || closed(w, t, (j + 1) % 3))
     return -1;
   const double *pc = m->xy + 2 * c, *pa = m->xy + 2 * a, *pb = m->xy + 2 * b;
   double ux = pa[0] - pc[0], uy = pa[1] - pc[1], vx = pb[0] - pc[0], vy = pb[1] - pc[1];
@@ -324,7 +329,9 @@ static double u_at(const walk *w, int32_t v, int32_t c, double d) {
   const double *x = m->xy + 2 * v, *xc = m->xy + 2 * c;
   double dv = hypot(x[0] - xc[0], x[1] - xc[1]);
   if (!(dv > 0.0) || hypot(pc[0] - xc[0], pc[1] - xc[1]) > AQ_QUAD_STRIP_END_TOL * dv) return NAN;
-  return uc + (m->node_u[v] - uc) * d / dv; /* (linear in u on a straight segment) */
+  double u = uc + (m->node_u[v] - uc) * d / dv; /* (linear in u on a straight segment) */
+  return u > 0.0 && u < 1.0 ? u : NAN; /* (not past the segment's end: a side node facing the
+                                        * far corner, wedge_model(1.5, 0, 0.2, 1)) */
 }
 
 /* The crossed edges made to face each other: both ends of each moved

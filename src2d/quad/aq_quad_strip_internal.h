@@ -8,7 +8,8 @@
 
 /* 1 if corner j of triangle t of ctx's triangle mesh is the tip of a
  * ladder: a model point under AQ_QUAD_STRIP_MAX_ANGLE whose two edges in
- * t are outer boundary edges, at least AQ_QUAD_STRIP_MIN strip triangles
+ * t are boundary or interface edges, at least one an outer one (no
+ * element beyond), at least AQ_QUAD_STRIP_MIN strip triangles
  * beyond t (across its third edge, one after another: one boundary edge,
  * no interior node) that pair two by two into convex quads, and a
  * triangle of the domain left for the far end.  nbr: the adjacency of

@@ -17,11 +17,14 @@
  *     and corners of up to 177.9 degrees at boundary nodes.
  *   - thin wedges of 0.5 to 5 degrees turned by 17 and 33 degrees, and
  *     graded ones (spacing 0.2 at the tip), both floors asserted per quad
- *     (the ladder of aq_quad_strip.c); graded thin wedges beside a second
- *     domain are measured only.  The graded 0.5-degree wedge had 64 quads
- *     under its floor (worst by 0.28, corners of 173 degrees at boundary
- *     nodes) while the smoothing counted the tip's own corner in the
- *     moves of the side nodes beside it (aq_quad_smooth.c).
+ *     (the ladder of aq_quad_strip.c).  The graded 0.5-degree wedge had 64
+ *     quads under its floor (worst by 0.28, corners of 173 degrees at
+ *     boundary nodes) while the smoothing counted the tip's own corner in
+ *     the moves of the side nodes beside it (aq_quad_smooth.c);
+ *   - graded thin wedges of 0.5 to 5 degrees in a square, a second domain
+ *     beside them (the wedge's upper side an interface), both floors
+ *     asserted per quad: 5 to 27 quads under the floor (worst by 0.03 to
+ *     0.23) while the ladder needed both sides outer edges.
  * Figures are measured here from the mesh: sj from the corners, the
  * boundary nodes as the ends of edges in one element, the input corners
  * from the model's own points (the nodes at their coordinates).
@@ -223,18 +226,19 @@ int main(void) {
                    -f.worst_margin);
       AQ_CHECK_MSG(f.bnd_max_deg <= MAX_BND_DEG, "%s: boundary corner %.1f", what, f.bnd_max_deg);
     }
-  /* not held yet, measured only (docs/tests.md): thin tips between two
-   * domains (the wedge's side an interface) */
-  static const struct { double deg, h0; int square; } open_[] = {
-      {0.5, 0.2, 1}, {1, 0.2, 1}, {1.5, 0.2, 1}, {2, 0.2, 1}};
-  for (int i = 0; i < (int)(sizeof open_ / sizeof open_[0]); i++) {
+  /* thin tips between two domains (the wedge's upper side an interface,
+   * its lower one outer): the ladder slides the outer side's nodes to
+   * face the interface's */
+  for (int i = 0; i < (int)(sizeof thin / sizeof thin[0]); i++) {
     char what[64];
-    snprintf(what, sizeof what, "(open) %s%g deg%s", open_[i].h0 < 5.0 ? "graded " : "", open_[i].deg,
-             open_[i].square ? " in a square" : "");
-    t = wedge_model(open_[i].deg, 0.0, open_[i].h0, open_[i].square);
+    snprintf(what, sizeof what, "graded wedge of %g deg in a square", thin[i]);
+    t = wedge_model(thin[i], 0.0, 0.2, 1);
     AQ_CHECK(t != NULL);
     if (t) measure(what, t, &f);
     free(t);
+    AQ_CHECK_MSG(f.below == 0, "%s: %d quads under the floor (worst by %.4f)", what, f.below,
+                 -f.worst_margin);
+    AQ_CHECK_MSG(f.bnd_max_deg <= MAX_BND_DEG, "%s: boundary corner %.1f", what, f.bnd_max_deg);
   }
   return aq_test_result("test_quad_floors");
 }
