@@ -8,7 +8,8 @@
 
 /* 1 if corner j of triangle t of ctx's triangle mesh is the tip of a
  * ladder: a model point under AQ_QUAD_STRIP_MAX_ANGLE whose two edges in
- * t are outer boundary edges, at least AQ_QUAD_STRIP_MIN strip triangles
+ * t are boundary or interface edges, at least one an outer one (no
+ * element beyond), at least AQ_QUAD_STRIP_MIN strip triangles
  * beyond t (across its third edge, one after another: one boundary edge,
  * no interior node) that pair two by two into convex quads, and a
  * triangle of the domain left for the far end.  nbr: the adjacency of
@@ -33,7 +34,8 @@ aq_status aq_quad_strip_pair(aq_qt *c, int32_t *paired);
  * moved AQ_QUAD_STRIP_SHIFT of the way to the next along the spine, so
  * the two end quads are convex), the tip triangle and the far one become
  * one quad each and every ladder quad two.  Made only if every new quad
- * is convex.  *joined: joins made; ctx->tpts counts the new nodes.
+ * is convex.  *joined: joins made; ctx->tpts counts the new nodes and
+ * ctx->ladder_tip marks each joined tip's model point (allocated here).
  * AQ_ERR_NOMEM. */
 aq_status aq_quad_strip_join(aq_q_ctx *ctx, int32_t *joined);
 
