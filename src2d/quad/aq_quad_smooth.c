@@ -113,11 +113,12 @@ static double quad_sj(const aq_mesh2d *m, int32_t e) {
  * zero edge.  The functions below compute it from shared edges, with
  * these operations in this order, so the values are the same bit for bit. */
 
-/* Worst of the three corners of a quad that move with its corner node:
+/* Worst of the three corners of a quad that move with its corner node
+ * (with tip_side, side_corners_sa below):
  * corner entry li (4 * element + corner) of the node's list.  The four
  * edges are computed once (corner_fast's operations, so the values are
  * its values bit for bit: v - a = -(a - v) exactly). */
-static inline double moving_corners_sa(const sm_ctx *c, int32_t li, double *sa_out) {
+static inline double corners_sa(const sm_ctx *c, int32_t li, double *sa_out, int tip_side) {
   const double *x = c->m->xy;
   const int32_t *e = c->m->conn + 4 * (li >> 2);
   int i = li & 3;
@@ -131,31 +132,21 @@ static inline double moving_corners_sa(const sm_ctx *c, int32_t li, double *sa_o
   double s1 = l1 > 0.0 ? (aby * ax - abx * ay) / sqrt(l1) : -1.0;
   double s3 = l3 > 0.0 ? (dy * dbx - dx * dby) / sqrt(l3) : -1.0;
   *sa_out = sa;
+  if (tip_side && (c->tip[e[(i + 1) & 3]] & TIP_CORNER)) s1 = 1.0;
+  if (tip_side && (c->tip[e[(i + 3) & 3]] & TIP_CORNER)) s3 = 1.0;
   if (s1 < s) s = s1;
   return s3 < s ? s3 : s;
+}
+
+static inline double moving_corners_sa(const sm_ctx *c, int32_t li, double *sa_out) {
+  return corners_sa(c, li, sa_out, 0);
 }
 
 /* moving_corners_sa of a TIP_SIDE node: a corner beside it at a
  * TIP_CORNER node counts as 1 (its value does not change as the node
  * slides). */
 static double side_corners_sa(const sm_ctx *c, int32_t li, double *sa_out) {
-  const double *x = c->m->xy;
-  const int32_t *e = c->m->conn + 4 * (li >> 2);
-  int i = li & 3;
-  const double *p = x + 2 * e[i], *pa = x + 2 * e[(i + 1) & 3];
-  const double *pb = x + 2 * e[(i + 2) & 3], *pd = x + 2 * e[(i + 3) & 3];
-  double ax = pa[0] - p[0], ay = pa[1] - p[1], dx = pd[0] - p[0], dy = pd[1] - p[1];
-  double abx = pb[0] - pa[0], aby = pb[1] - pa[1], dbx = pb[0] - pd[0], dby = pb[1] - pd[1];
-  double sa = ax * ax + ay * ay, sd = dx * dx + dy * dy;
-  double l0 = sa * sd, l1 = (abx * abx + aby * aby) * sa, l3 = sd * (dbx * dbx + dby * dby);
-  double s = l0 > 0.0 ? (ax * dy - ay * dx) / sqrt(l0) : -1.0;
-  double s1 = l1 > 0.0 ? (aby * ax - abx * ay) / sqrt(l1) : -1.0;
-  double s3 = l3 > 0.0 ? (dy * dbx - dx * dby) / sqrt(l3) : -1.0;
-  *sa_out = sa;
-  if (c->tip[e[(i + 1) & 3]] & TIP_CORNER) s1 = 1.0;
-  if (c->tip[e[(i + 3) & 3]] & TIP_CORNER) s3 = 1.0;
-  if (s1 < s) s = s1;
-  return s3 < s ? s3 : s;
+  return corners_sa(c, li, sa_out, 1);
 }
 
 /* The corners that move with node v in its list entry li (moving_corners_sa,
