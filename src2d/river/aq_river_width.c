@@ -504,6 +504,18 @@ static void free_ctx(wctx *c) {
   free(c->nds); free(c->ndnames); free(c->loop_of_dom); free(c->lb.v);
 }
 
+void aq_river_map_free(aq_river_map *mp) {
+  if (!mp) return;
+  for (int32_t r = 0; r < mp->nreaches; r++) free(mp->reach_name ? mp->reach_name[r] : NULL);
+  free(mp->reach_name); free(mp->reach_width); free(mp->cl_xy);
+  free(mp->point_new); free(mp->reach_new); free(mp->reach_start); free(mp->cl_point);
+  free(mp->cl_junction); free(mp->left_a); free(mp->left_b); free(mp->right_a);
+  free(mp->right_b); free(mp->cl_new); free(mp->left_dom); free(mp->right_dom); free(mp->corner_start);
+  free(mp->corner_pt); free(mp->corner_dom); free(mp->strip_domain);
+  free(mp->junction_domain); free(mp->junction_point);
+  memset(mp, 0, sizeof *mp);
+}
+
 static aq_status map_alloc(aq_river_map *mp, const aq_model *in) {
   memset(mp, 0, sizeof *mp);
   int32_t nr = in->nrivers, ns = in->river_start[nr], np = in->npoints;
