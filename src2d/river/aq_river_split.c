@@ -148,6 +148,51 @@ static int32_t bank_groups(const aq_mesh2d *m, const river_set *rs, const int32_
   return ng;
 }
 
+/* Pass 1: the copies the split adds, one per bank group beyond the
+ * first of every river node below n0. */
+static int32_t count_copies(const aq_mesh2d *m, const river_set *rs, const int32_t *orig, int32_t n0,
+                            const int32_t *start, const int32_t *inc, int32_t *uf, int32_t *grp) {
+  int32_t extra = 0;
+  for (int32_t v = 0; v < n0; v++) {
+    if (!rs->is_node[v]) continue;
+    int32_t k = start[v + 1] - start[v];
+    int32_t ng = bank_groups(m, rs, orig, v, inc + start[v], k, uf, grp);
+    if (ng > 1) extra += ng - 1;
+  }
+  return extra;
+}
+
+/* A new node at v with v's attributes (room reserved); returns its id. */
+static int32_t copy_node(aq_mesh2d *m, int32_t v) {
+  int32_t c = m->nnodes++;
+  m->xy[2 * c] = m->xy[2 * v];
+  m->xy[2 * c + 1] = m->xy[2 * v + 1];
+  m->spacing[c] = m->spacing[v];
+  m->node_kind[c] = m->node_kind[v];
+  m->node_seg[c] = m->node_seg[v];
+  m->node_u[c] = m->node_u[v];
+  return c;
+}
+
+/* Pass 2 for river node v (elements iv[0..k)): every bank group after
+ * the first gets a copy of v, and its elements are renumbered to it.
+ * Group membership uses original ids (orig), so the order in which the
+ * nodes are split does not matter. */
+static void split_node(aq_mesh2d *m, const river_set *rs, int32_t *orig, int32_t v,
+                       const int32_t *iv, int32_t k, int32_t *uf, int32_t *grp, int32_t *copy) {
+  int32_t ng = bank_groups(m, rs, orig, v, iv, k, uf, grp);
+  copy[0] = v;
+  for (int32_t g = 1; g < ng; g++) {
+    int32_t c = copy_node(m, v);
+    orig[c] = v;
+    copy[g] = c;
+  }
+  for (int32_t i = 0; i < k && ng > 1; i++) {
+    int pos = rv_elem_pos(m, iv[i], v);
+    if (pos >= 0) m->conn[4 * iv[i] + pos] = copy[grp[i]];
+  }
+}
+
 aq_status aq_river_split_nodes(aq_mesh2d *m, const aq_boundary *b, const aq_model *md,
                                int32_t **origin, aq_diag *d) {
   if (origin) *origin = NULL;
@@ -168,42 +213,13 @@ aq_status aq_river_split_nodes(aq_mesh2d *m, const aq_boundary *b, const aq_mode
   copy = malloc(((size_t)maxk + 1) * sizeof *copy);
   if (!orig || !uf || !grp || !copy) { s = AQ_ERR_NOMEM; goto done; }
   for (int32_t v = 0; v < n0; v++) orig[v] = v;
-  /* pass 1: count the copies */
-  int32_t extra = 0;
-  for (int32_t v = 0; v < n0; v++) {
-    if (!rs.is_node[v]) continue;
-    int32_t k = start[v + 1] - start[v];
-    int32_t ng = bank_groups(m, &rs, orig, v, inc + start[v], k, uf, grp);
-    if (ng > 1) extra += ng - 1;
-  }
+  int32_t extra = count_copies(m, &rs, orig, n0, start, inc, uf, grp);
   if ((s = aq_mesh2d_reserve(m, n0 + extra, m->nelems))) goto done;
   int32_t *o2 = realloc(orig, ((size_t)n0 + (size_t)extra + 1) * sizeof *o2);
   if (!o2) { s = AQ_ERR_NOMEM; goto done; }
   orig = o2;
-  /* pass 2: renumber (group membership uses original ids, so the order of
-   * processing does not matter) */
-  for (int32_t v = 0; v < n0; v++) {
-    if (!rs.is_node[v]) continue;
-    const int32_t *iv = inc + start[v];
-    int32_t k = start[v + 1] - start[v];
-    int32_t ng = bank_groups(m, &rs, orig, v, iv, k, uf, grp);
-    copy[0] = v;
-    for (int32_t g = 1; g < ng; g++) {
-      int32_t c = m->nnodes++;
-      m->xy[2 * c] = m->xy[2 * v];
-      m->xy[2 * c + 1] = m->xy[2 * v + 1];
-      m->spacing[c] = m->spacing[v];
-      m->node_kind[c] = m->node_kind[v];
-      m->node_seg[c] = m->node_seg[v];
-      m->node_u[c] = m->node_u[v];
-      orig[c] = v;
-      copy[g] = c;
-    }
-    for (int32_t i = 0; i < k && ng > 1; i++) {
-      int pos = rv_elem_pos(m, iv[i], v);
-      if (pos >= 0) m->conn[4 * iv[i] + pos] = copy[grp[i]];
-    }
-  }
+  for (int32_t v = 0; v < n0; v++)
+    if (rs.is_node[v]) split_node(m, &rs, orig, v, inc + start[v], start[v + 1] - start[v], uf, grp, copy);
 done:
   river_set_free(&rs);
   free(start); free(inc); free(uf); free(grp); free(copy);
