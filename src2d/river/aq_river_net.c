@@ -158,22 +158,68 @@ static aq_status width_point(netbuf *nb, const loop_index *x, const aq_river_map
   return s;
 }
 
-aq_status aq_river_build_net(const aq_model *tm, const aq_river_map *mp, const aq_boundary *b,
-                             const aq_mesh2d *m, const int32_t *origin, aq_river_net **out,
-                             aq_diag *d) {
-  if (out) *out = NULL;
-  if (!tm || !mp || !b || !m || !out)
-    return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "aq_river_build_net: bad argument");
-  aq_river_net *net = calloc(1, sizeof *net);
-  netbuf nb = {net, 0, 0};
-  loop_index x;
-  mesh_view view; /* the unsplit mesh, for the reaches' chains */
-  memset(&x, 0, sizeof x);
-  memset(&view, 0, sizeof view);
-  int32_t *cstart = NULL, *clist = NULL, *istart = NULL, *ilist = NULL, *ch = NULL;
-  uint8_t *want = NULL;
-  aq_status s = AQ_OK;
-  if (!net) return AQ_ERR_NOMEM;
+/* What the reaches' 1D nodes are looked up in.  All owned (ctx_free). */
+typedef struct net_ctx {
+  const aq_model *tm;     /* the transformed model (not owned)              */
+  const aq_river_map *mp; /* what aq_river_apply_width did (not owned)      */
+  const aq_boundary *b;   /* (not owned)                                    */
+  const aq_mesh2d *m;     /* the mesh, split or not (not owned)             */
+  loop_index x;           /* the boundary nodes in b's loops                */
+  mesh_view view;         /* the unsplit mesh, for the reaches' chains      */
+  int32_t *cstart, *clist;/* split only: the copies of every node (CSR)     */
+  int32_t *istart, *ilist;/* split only: the elements around every node     */
+  node_elems ne;          /* elements around m's nodes (the view's unsplit) */
+  int32_t nover;          /* domains with overland entries                  */
+} net_ctx;
+
+static void ctx_free(net_ctx *c) {
+  rv_loop_index_free(&c->x);
+  rv_view_free(&c->view);
+  free(c->cstart); free(c->clist); free(c->istart); free(c->ilist);
+}
+
+/* The copies of every node (CSR over origin) and the elements around the
+ * nodes of the split mesh. */
+static aq_status ctx_split_lists(net_ctx *c, const int32_t *origin) {
+  const aq_mesh2d *m = c->m;
+  uint8_t *want = calloc((size_t)m->nnodes + 1, 1);
+  if (!want) return AQ_ERR_NOMEM;
+  for (int32_t v = 0; v < m->nnodes; v++) want[v] = 1;
+  aq_status s = rv_incidence(m, want, m->nnodes, &c->istart, &c->ilist);
+  free(want);
+  if (s) return s;
+  c->ne.start = c->istart;
+  c->ne.list = c->ilist;
+  c->cstart = calloc((size_t)m->nnodes + 2, sizeof *c->cstart);
+  c->clist = malloc(((size_t)m->nnodes + 1) * sizeof *c->clist);
+  if (!c->cstart || !c->clist) return AQ_ERR_NOMEM;
+  for (int32_t v = 0; v < m->nnodes; v++)
+    if (origin[v] != v) c->cstart[origin[v] + 2]++;
+  for (int32_t v = 0; v < m->nnodes; v++) c->cstart[v + 2] += c->cstart[v + 1];
+  for (int32_t v = 0; v < m->nnodes; v++)
+    if (origin[v] != v) c->clist[c->cstart[origin[v] + 1]++] = v;
+  return AQ_OK;
+}
+
+/* Fill *c (zeroed first, so that ctx_free applies after any error). */
+static aq_status ctx_build(net_ctx *c, const aq_model *tm, const aq_river_map *mp,
+                           const aq_boundary *b, const aq_mesh2d *m, const int32_t *origin) {
+  memset(c, 0, sizeof *c);
+  c->tm = tm;
+  c->mp = mp;
+  c->b = b;
+  c->m = m;
+  c->nover = mp->ndomains_in > 0 ? mp->ndomains_in : tm->ndomains;
+  if (rv_loop_index_build(b, tm->npoints, &c->x)) return AQ_ERR_NOMEM;
+  if (rv_view_build(m, origin, &c->view)) return AQ_ERR_NOMEM;
+  /* not split: the unsplit view's elements around nodes are m's */
+  c->ne = c->view.ne;
+  return origin ? ctx_split_lists(c, origin) : AQ_OK;
+}
+
+/* The network's per-reach and per-domain arrays; the domain names. */
+static aq_status net_alloc(aq_river_net *net, const aq_model *tm, const aq_river_map *mp,
+                           const int32_t *origin) {
   net->split = tm->river_nodes == AQ_RIVER_SPLIT && origin != NULL;
   net->nreaches = mp->nreaches;
   net->ndomains = tm->ndomains;
@@ -183,77 +229,97 @@ aq_status aq_river_build_net(const aq_model *tm, const aq_river_map *mp, const a
   net->elem_start = calloc((size_t)mp->nreaches + 1, sizeof *net->elem_start);
   net->domain_name = calloc((size_t)tm->ndomains + 1, sizeof *net->domain_name);
   net->ov_start = calloc(1, sizeof *net->ov_start);
-  want = calloc((size_t)m->nnodes + 1, 1);
   if (!net->name || !net->width || !net->node_start || !net->elem_start || !net->domain_name ||
-      !net->ov_start || !want || rv_loop_index_build(b, tm->npoints, &x)) {
-    s = AQ_ERR_NOMEM;
-    goto done;
+      !net->ov_start)
+    return AQ_ERR_NOMEM;
+  for (int32_t i = 0; i < tm->ndomains; i++)
+    if (!(net->domain_name[i] = strdup(tm->domain_name[i]))) return AQ_ERR_NOMEM;
+  return AQ_OK;
+}
+
+/* The 1D nodes of width-0 reach r: the mesh nodes of its chain, each with
+ * every copy of it and every domain around it. */
+static aq_status zero_reach_nodes(netbuf *nb, const net_ctx *c, int32_t r, aq_diag *d) {
+  const aq_river_map *mp = c->mp;
+  const aq_mesh2d *m = c->m;
+  int32_t k0 = mp->reach_start[r], k1 = mp->reach_start[r + 1];
+  int32_t *ch = NULL, n = 0;
+  aq_status s = rv_mesh_chain_of_reach(c->b, &c->x, c->tm, mp->reach_new[r], &c->view, &ch, &n, d);
+  if (s) return s;
+  for (int32_t i = 0; i < n && !s; i++) {
+    int32_t v = ch[i], p = v < c->b->nnodes ? c->b->model_point[v] : -1;
+    int32_t k = p >= 0 ? slot_of(mp, k0, k1, p) : -1;
+    if ((s = nb_node(nb, m->xy[2 * v], m->xy[2 * v + 1], k >= 0 ? mp->cl_junction[k] : 0))) break;
+    s = ov_of_node(nb, m, c->cstart, c->clist, c->ne.start, c->ne.list, v, c->nover);
   }
-  nb.cap_nodes = 1;
-  for (int32_t i = 0; i < tm->ndomains && !s; i++)
-    if (!(net->domain_name[i] = strdup(tm->domain_name[i]))) s = AQ_ERR_NOMEM;
-  /* copies of every node (CSR over origin) and elements around nodes
-   * (the unsplit view's when m is not split: the same) */
-  if (!s && rv_view_build(m, origin, &view)) s = AQ_ERR_NOMEM;
-  for (int32_t v = 0; v < m->nnodes && origin; v++) want[v] = 1;
-  if (!s && origin) s = rv_incidence(m, want, m->nnodes, &istart, &ilist);
-  const int32_t *ist = origin ? istart : view.start, *ili = origin ? ilist : view.list;
-  if (!s && origin) {
-    cstart = calloc((size_t)m->nnodes + 2, sizeof *cstart);
-    clist = malloc(((size_t)m->nnodes + 1) * sizeof *clist);
-    if (!cstart || !clist) s = AQ_ERR_NOMEM;
-    for (int32_t v = 0; v < m->nnodes && !s; v++)
-      if (origin[v] != v) cstart[origin[v] + 2]++;
-    for (int32_t v = 0; v < m->nnodes && !s; v++) cstart[v + 2] += cstart[v + 1];
-    for (int32_t v = 0; v < m->nnodes && !s; v++)
-      if (origin[v] != v) clist[cstart[origin[v] + 1]++] = v;
+  free(ch);
+  return s;
+}
+
+/* The 1D nodes of width reach r: every centreline point with its corners,
+ * and the pieces between them. */
+static aq_status width_reach_nodes(netbuf *nb, const net_ctx *c, int32_t r, aq_diag *d) {
+  const aq_river_map *mp = c->mp;
+  int32_t k0 = mp->reach_start[r], k1 = mp->reach_start[r + 1];
+  aq_status s = AQ_OK;
+  for (int32_t k = k0; k < k1 && !s; k++) {
+    if ((s = width_point(nb, &c->x, mp, mp->cl_xy + 2 * k, k))) break;
+    if (k + 1 < k1)
+      s = width_piece(nb, c->b, &c->x, c->tm, mp, c->m, &c->ne, k, mp->cl_xy + 2 * k,
+                      mp->cl_xy + 2 * k + 2, d);
   }
-  int32_t nover = mp->ndomains_in > 0 ? mp->ndomains_in : tm->ndomains;
-  node_elems ne = {ist, ili};
-  int32_t cap_el = 0, nel = 0;
-  for (int32_t r = 0; r < mp->nreaches && !s; r++) {
-    int32_t k0 = mp->reach_start[r], k1 = mp->reach_start[r + 1];
-    int32_t first = net->nnodes;
-    int32_t rn = mp->reach_new[r];
-    if (!(net->name[r] = strdup(mp->reach_name[r]))) { s = AQ_ERR_NOMEM; break; }
-    net->width[r] = mp->reach_width[r];
-    if (rn >= 0) {
-      int32_t n = 0;
-      if ((s = rv_mesh_chain_of_reach(b, &x, tm, rn, &view, &ch, &n, d))) break;
-      for (int32_t i = 0; i < n && !s; i++) {
-        int32_t v = ch[i], p = v < b->nnodes ? b->model_point[v] : -1;
-        int32_t k = p >= 0 ? slot_of(mp, k0, k1, p) : -1;
-        if ((s = nb_node(&nb, m->xy[2 * v], m->xy[2 * v + 1], k >= 0 ? mp->cl_junction[k] : 0))) break;
-        s = ov_of_node(&nb, m, cstart, clist, ist, ili, v, nover);
-      }
-      free(ch);
-      ch = NULL;
-    } else {
-      for (int32_t k = k0; k < k1 && !s; k++) {
-        if ((s = width_point(&nb, &x, mp, mp->cl_xy + 2 * k, k))) break;
-        if (k + 1 < k1)
-          s = width_piece(&nb, b, &x, tm, mp, m, &ne, k, mp->cl_xy + 2 * k, mp->cl_xy + 2 * k + 2, d);
-      }
-    }
-    net->node_start[r + 1] = net->nnodes;
-    int32_t nn = net->nnodes - first;
-    if (!s && nel + nn + 1 >= cap_el) {
-      int32_t c = 2 * (nel + nn) + 16;
-      int32_t *e = realloc(net->elem, 2 * (size_t)c * sizeof *e);
-      if (!e) s = AQ_ERR_NOMEM;
-      else { net->elem = e; cap_el = c; }
-    }
-    for (int32_t i = 0; i + 1 < nn && !s; i++) {
-      net->elem[2 * nel] = i;
-      net->elem[2 * nel + 1] = i + 1;
-      nel++;
-    }
-    net->elem_start[r + 1] = nel;
+  return s;
+}
+
+/* The 1D elements of reach r, whose nodes start at 1D node first: one
+ * between each two consecutive nodes, numbered within the reach.
+ * *cap_el: room in net->elem, grown here. */
+static aq_status reach_elems(aq_river_net *net, int32_t r, int32_t first, int32_t *cap_el) {
+  int32_t nel = net->elem_start[r], nn = net->nnodes - first;
+  if (nel + nn + 1 >= *cap_el) {
+    int32_t c = 2 * (nel + nn) + 16;
+    int32_t *e = realloc(net->elem, 2 * (size_t)c * sizeof *e);
+    if (!e) return AQ_ERR_NOMEM;
+    net->elem = e;
+    *cap_el = c;
   }
-done:
-  rv_loop_index_free(&x);
-  rv_view_free(&view);
-  free(cstart); free(clist); free(istart); free(ilist); free(want); free(ch);
+  for (int32_t i = 0; i + 1 < nn; i++) {
+    net->elem[2 * nel] = i;
+    net->elem[2 * nel + 1] = i + 1;
+    nel++;
+  }
+  net->elem_start[r + 1] = nel;
+  return AQ_OK;
+}
+
+/* Reach r: its name, width, 1D nodes and elements. */
+static aq_status add_reach(netbuf *nb, const net_ctx *c, int32_t r, int32_t *cap_el, aq_diag *d) {
+  aq_river_net *net = nb->n;
+  const aq_river_map *mp = c->mp;
+  int32_t first = net->nnodes;
+  if (!(net->name[r] = strdup(mp->reach_name[r]))) return AQ_ERR_NOMEM;
+  net->width[r] = mp->reach_width[r];
+  aq_status s = mp->reach_new[r] >= 0 ? zero_reach_nodes(nb, c, r, d) : width_reach_nodes(nb, c, r, d);
+  net->node_start[r + 1] = net->nnodes;
+  return s ? s : reach_elems(net, r, first, cap_el);
+}
+
+aq_status aq_river_build_net(const aq_model *tm, const aq_river_map *mp, const aq_boundary *b,
+                             const aq_mesh2d *m, const int32_t *origin, aq_river_net **out,
+                             aq_diag *d) {
+  if (out) *out = NULL;
+  if (!tm || !mp || !b || !m || !out)
+    return aq_diag_set(d, AQ_ERR_ARG, NULL, 0, "aq_river_build_net: bad argument");
+  aq_river_net *net = calloc(1, sizeof *net);
+  if (!net) return AQ_ERR_NOMEM;
+  netbuf nb = {net, 1, 0};
+  net_ctx c;
+  memset(&c, 0, sizeof c);
+  aq_status s = net_alloc(net, tm, mp, origin);
+  if (!s) s = ctx_build(&c, tm, mp, b, m, origin);
+  int32_t cap_el = 0;
+  for (int32_t r = 0; r < mp->nreaches && !s; r++) s = add_reach(&nb, &c, r, &cap_el, d);
+  ctx_free(&c);
   if (s == AQ_ERR_NOMEM) aq_diag_set(d, s, NULL, 0, "out of memory building the river network");
   if (s) {
     aq_river_net_destroy(net);
