@@ -105,7 +105,10 @@ void rv_chain_with_added(const aq_mesh2d *m, const node_elems *ne, const int32_t
   *n_out = k - 1;
 }
 
-void rv_view_free(mesh_view *v) { free(v->conn); free(v->start); free(v->list); }
+void rv_view_free(mesh_view *v) {
+  free(v->conn); free(v->start); free(v->list);
+  memset(v, 0, sizeof *v); /* a second call (after a failed build) frees nothing */
+}
 
 aq_status rv_view_build(const aq_mesh2d *m, const int32_t *origin, mesh_view *v) {
   memset(v, 0, sizeof *v);

@@ -15,6 +15,7 @@
 
 void rv_loop_index_free(loop_index *x) {
   free(x->pnode); free(x->start); free(x->slot); free(x->loop_of);
+  memset(x, 0, sizeof *x); /* a second call (after a failed build) frees nothing */
 }
 
 aq_status rv_loop_index_build(const aq_boundary *b, int32_t npoints, loop_index *x) {

@@ -28,7 +28,8 @@ typedef struct loop_index {
 } loop_index;
 
 /* Build *x for b and a model of npoints points (AQ_ERR_NOMEM leaves
- * nothing to free). */
+ * nothing to free).  rv_loop_index_free zeroes *x: calling it again, or
+ * after a failed build, is safe. */
 aq_status rv_loop_index_build(const aq_boundary *b, int32_t npoints, loop_index *x);
 void rv_loop_index_free(loop_index *x);
 
@@ -78,7 +79,8 @@ typedef struct mesh_view {
   int32_t *start, *list;
 } mesh_view;
 
-/* Build *v (AQ_ERR_NOMEM leaves nothing to free). */
+/* Build *v (AQ_ERR_NOMEM leaves nothing to free).  rv_view_free zeroes
+ * *v: calling it again, or after a failed build, is safe. */
 aq_status rv_view_build(const aq_mesh2d *m, const int32_t *origin, mesh_view *v);
 void rv_view_free(mesh_view *v);
 
