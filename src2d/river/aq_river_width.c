@@ -206,66 +206,96 @@ static int32_t add_point(wctx *c, apt *a, double x, double y, int32_t owner) {
 
 static const char *rname(const wctx *c, int32_t r) { return r >= 0 ? c->in->river_name[r] : "?"; }
 
-/* Corner of sector i at a (edges i and i+1). */
-static aq_status sector_corner(wctx *c, apt *a, int32_t i) {
-  const aq_model *m = c->in;
+/* The two edges of sector i at a point: unit directions from the point,
+ * normals into the sector, lengths and half widths. */
+typedef struct sector_edges {
+  const double *J;           /* the point                                */
+  double ui[2], uj[2];       /* edges i and i+1, away from J             */
+  double ni[2], nj[2];       /* left of edge i, right of edge j: inwards */
+  double li, lj, hi, hj;     /* their lengths and half widths            */
+} sector_edges;
+
+static sector_edges sector_edges_of(const aq_model *m, const apt *a, int32_t i) {
+  sector_edges g;
   int32_t j = (i + 1) % a->k;
-  const double *J = m->point_xy + 2 * a->p;
-  const double *Pi = m->point_xy + 2 * a->nbr[i], *Pj = m->point_xy + 2 * a->nbr[j];
-  double li = hypot(Pi[0] - J[0], Pi[1] - J[1]), lj = hypot(Pj[0] - J[0], Pj[1] - J[1]);
-  double ui[2] = {(Pi[0] - J[0]) / li, (Pi[1] - J[1]) / li};
-  double uj[2] = {(Pj[0] - J[0]) / lj, (Pj[1] - J[1]) / lj};
-  double ni[2] = {-ui[1], ui[0]};  /* left of edge i: into the sector  */
-  double nj[2] = {uj[1], -uj[0]};  /* right of edge j: into the sector */
-  double hi = a->h[i], hj = a->h[j];
-  sector *s = &a->sec[i];
-  s->np = 0;
-  int32_t owner = a->reach[j] >= 0 && (a->reach[i] < 0 || a->h[j] > a->h[i]) ? a->reach[j] : a->reach[i];
-  if (hi == 0 && hj == 0) {
-    s->pt[s->np++] = a->p;
-    return AQ_OK;
-  }
+  g.J = m->point_xy + 2 * a->p;
+  const double *J = g.J, *Pi = m->point_xy + 2 * a->nbr[i], *Pj = m->point_xy + 2 * a->nbr[j];
+  g.li = hypot(Pi[0] - J[0], Pi[1] - J[1]);
+  g.lj = hypot(Pj[0] - J[0], Pj[1] - J[1]);
+  g.ui[0] = (Pi[0] - J[0]) / g.li; g.ui[1] = (Pi[1] - J[1]) / g.li;
+  g.uj[0] = (Pj[0] - J[0]) / g.lj; g.uj[1] = (Pj[1] - J[1]) / g.lj;
+  g.ni[0] = -g.ui[1]; g.ni[1] = g.ui[0];
+  g.nj[0] = g.uj[1]; g.nj[1] = -g.uj[0];
+  g.hi = a->h[i];
+  g.hj = a->h[j];
+  return g;
+}
+
+/* The corner points of sector i at a where a width edge meets it (see the
+ * file comment): the mitre, or the two foot points (one, their midpoint,
+ * when the half widths are equal).  Out: X[0..*nx). */
+static aq_status corner_points(wctx *c, const apt *a, int32_t i, int32_t owner, const sector_edges *g,
+                               double X[2][2], int *nx) {
+  const aq_model *m = c->in;
+  const double *J = g->J, *ui = g->ui, *uj = g->uj, *ni = g->ni, *nj = g->nj;
+  double hi = g->hi, hj = g->hj, li = g->li, lj = g->lj;
   double cr = ui[0] * uj[1] - ui[1] * uj[0], dt = ui[0] * uj[0] + ui[1] * uj[1];
-  double X[2][2];
-  int nx = 0;
   if (fabs(cr) < AQ_RIVER_STRAIGHT_SIN && dt < 0) { /* straight through: the two foot points */
     X[0][0] = J[0] + hi * ni[0]; X[0][1] = J[1] + hi * ni[1];
     X[1][0] = J[0] + hj * nj[0]; X[1][1] = J[1] + hj * nj[1];
-    nx = 2;
+    *nx = 2;
     if (fabs(hi - hj) <= AQ_RIVER_EQUAL_HALF_WIDTH * (hi + hj)) {
       X[0][0] = 0.5 * (X[0][0] + X[1][0]);
       X[0][1] = 0.5 * (X[0][1] + X[1][1]);
-      nx = 1;
+      *nx = 1;
     }
-  } else if (fabs(cr) < AQ_RIVER_OVERLAP_SIN) {
+    return AQ_OK;
+  }
+  if (fabs(cr) < AQ_RIVER_OVERLAP_SIN)
     return aq_diag_set(c->d, AQ_ERR_GEOMETRY, m->path, m->river_line[owner],
                        "river '%s': edges at point %d overlap", rname(c, owner), (int)m->point_id[a->p]);
+  /* J + hi ni + s ui = J + hj nj + t uj */
+  double rx = hj * nj[0] - hi * ni[0], ry = hj * nj[1] - hi * ni[1];
+  double sp = (rx * uj[1] - ry * uj[0]) / cr; /* along edge i */
+  double tp = (rx * ui[1] - ry * ui[0]) / cr; /* along edge j */
+  double far = hypot(hi * ni[0] + sp * ui[0], hi * ni[1] + sp * ui[1]);
+  if (hi > 0 && hj > 0 && dt < 0 && far > AQ_RIVER_MITRE_LIMIT * fmax(hi, hj)) {
+    /* two widths meeting nearly straight: a step at the feet, as when
+     * straight through (the mitre would run far along the narrower) */
+    X[0][0] = J[0] + hi * ni[0]; X[0][1] = J[1] + hi * ni[1];
+    X[1][0] = J[0] + hj * nj[0]; X[1][1] = J[1] + hj * nj[1];
+    *nx = 2;
+  } else if ((cr > 0 && (sp >= li || tp >= lj)) || sp >= li || tp >= lj) {
+    return aq_diag_set(c->d, AQ_ERR_GEOMETRY, m->path, m->river_line[owner],
+                       "river '%s': width %g is too large at point %d (the bank corner lies "
+                       "beyond edge %d-%d)", rname(c, owner), 2 * (hi > hj ? hi : hj),
+                       (int)m->point_id[a->p], (int)m->point_id[a->p],
+                       (int)m->point_id[sp >= li ? a->nbr[i] : a->nbr[(i + 1) % a->k]]);
   } else {
-    /* J + hi ni + s ui = J + hj nj + t uj */
-    double rx = hj * nj[0] - hi * ni[0], ry = hj * nj[1] - hi * ni[1];
-    double sp = (rx * uj[1] - ry * uj[0]) / cr; /* along edge i */
-    double tp = (rx * ui[1] - ry * ui[0]) / cr; /* along edge j */
-    double far = hypot(hi * ni[0] + sp * ui[0], hi * ni[1] + sp * ui[1]);
-    if (hi > 0 && hj > 0 && dt < 0 && far > AQ_RIVER_MITRE_LIMIT * fmax(hi, hj)) {
-      /* two widths meeting nearly straight: a step at the feet, as when
-       * straight through (the mitre would run far along the narrower) */
-      X[0][0] = J[0] + hi * ni[0]; X[0][1] = J[1] + hi * ni[1];
-      X[1][0] = J[0] + hj * nj[0]; X[1][1] = J[1] + hj * nj[1];
-      nx = 2;
-    } else if ((cr > 0 && (sp >= li || tp >= lj)) || sp >= li || tp >= lj) {
-      return aq_diag_set(c->d, AQ_ERR_GEOMETRY, m->path, m->river_line[owner],
-                         "river '%s': width %g is too large at point %d (the bank corner lies "
-                         "beyond edge %d-%d)", rname(c, owner), 2 * (hi > hj ? hi : hj),
-                         (int)m->point_id[a->p], (int)m->point_id[a->p],
-                         (int)m->point_id[sp >= li ? a->nbr[i] : a->nbr[j]]);
-    } else {
-      X[0][0] = J[0] + hi * ni[0] + sp * ui[0];
-      X[0][1] = J[1] + hi * ni[1] + sp * ui[1];
-      nx = 1;
-    }
+    X[0][0] = J[0] + hi * ni[0] + sp * ui[0];
+    X[0][1] = J[1] + hi * ni[1] + sp * ui[1];
+    *nx = 1;
   }
+  return AQ_OK;
+}
+
+/* Corner of sector i at a (edges i and i+1). */
+static aq_status sector_corner(wctx *c, apt *a, int32_t i) {
+  int32_t j = (i + 1) % a->k;
+  sector_edges g = sector_edges_of(c->in, a, i);
+  sector *s = &a->sec[i];
+  s->np = 0;
+  int32_t owner = a->reach[j] >= 0 && (a->reach[i] < 0 || a->h[j] > a->h[i]) ? a->reach[j] : a->reach[i];
+  if (g.hi == 0 && g.hj == 0) {
+    s->pt[s->np++] = a->p;
+    return AQ_OK;
+  }
+  double X[2][2];
+  int nx = 0;
+  aq_status st = corner_points(c, a, i, owner, &g, X, &nx);
+  if (st) return st;
   for (int q = 0; q < nx; q++) {
-    int32_t t = (X[q][0] == J[0] && X[q][1] == J[1]) ? a->p : add_point(c, a, X[q][0], X[q][1], owner);
+    int32_t t = (X[q][0] == g.J[0] && X[q][1] == g.J[1]) ? a->p : add_point(c, a, X[q][0], X[q][1], owner);
     if (t < 0) return nomem(c);
     if (s->np == 0 || s->pt[s->np - 1] != t) s->pt[s->np++] = t;
   }
@@ -309,16 +339,13 @@ static int by_angle(const void *x, const void *y) {
   return (a->ang > b->ang) - (a->ang < b->ang);
 }
 
-/* Build the edges, sectors and corners of every point touching a width edge. */
-static aq_status build_points(wctx *c) {
+/* Every point's neighbours along the loops: directed pairs p << 32 | q,
+ * sorted, each once.  Out: *dir_out (caller frees), *nd_out. */
+static aq_status loop_neighbours(wctx *c, uint64_t **dir_out, size_t *nd_out) {
   const aq_model *m = c->in;
   int32_t nl = m->loop_start[m->nloops];
-  /* neighbours of every point, from the loops */
   uint64_t *dir = malloc(2 * ((size_t)nl + 1) * sizeof *dir);
-  int32_t *ldom = malloc(((size_t)m->nloops + 1) * sizeof *ldom);
-  if (!dir || !ldom) { free(dir); free(ldom); return nomem(c); }
-  for (int32_t dm = 0; dm < m->ndomains; dm++)
-    for (int32_t l = m->domain_loop_start[dm]; l < m->domain_loop_start[dm + 1]; l++) ldom[l] = dm;
+  if (!dir) return nomem(c);
   size_t nd = 0;
   for (int32_t l = 0; l < m->nloops; l++) {
     int32_t s0 = m->loop_start[l], n = m->loop_start[l + 1] - s0;
@@ -332,54 +359,56 @@ static aq_status build_points(wctx *c) {
   size_t u = 0;
   for (size_t i = 0; i < nd; i++)
     if (u == 0 || dir[i] != dir[u - 1]) dir[u++] = dir[i];
-  nd = u;
-  aq_status s = AQ_OK;
-  c->pts = calloc((size_t)m->npoints + 1, sizeof *c->pts);
-  if (!c->pts) s = nomem(c);
-  for (size_t i = 0; i < nd && !s;) {
-    int32_t p = (int32_t)(dir[i] >> 32);
-    size_t j = i;
-    int32_t w = 0;
-    while (j < nd && (int32_t)(dir[j] >> 32) == p) {
-      if (width_reach(c, p, (int32_t)(dir[j] & 0xffffffffu)) >= 0) w++;
-      j++;
-    }
-    if (w > 0) {
-      apt *a = &c->pts[c->npts++]; /* counted first: free_ctx frees a partial one */
-      a->p = p;
-      a->k = (int32_t)(j - i);
-      a->w = w;
-      nbr_ang *na = malloc((size_t)a->k * sizeof *na);
-      a->nbr = malloc((size_t)a->k * sizeof *a->nbr);
-      a->h = malloc((size_t)a->k * sizeof *a->h);
-      a->reach = malloc((size_t)a->k * sizeof *a->reach);
-      a->sec = calloc((size_t)a->k, sizeof *a->sec);
-      if (!na || !a->nbr || !a->h || !a->reach || !a->sec) {
-        free(na);
-        s = nomem(c);
-        break;
-      }
-      c->aff[p] = c->npts - 1;
-      const double *J = m->point_xy + 2 * p;
-      for (int32_t t = 0; t < a->k; t++) {
-        int32_t q = (int32_t)(dir[i + (size_t)t] & 0xffffffffu);
-        na[t].q = q;
-        na[t].ang = atan2(m->point_xy[2 * q + 1] - J[1], m->point_xy[2 * q] - J[0]);
-      }
-      qsort(na, (size_t)a->k, sizeof *na, by_angle);
-      for (int32_t t = 0; t < a->k; t++) {
-        a->nbr[t] = na[t].q;
-        a->reach[t] = width_reach(c, p, na[t].q);
-        a->h[t] = a->reach[t] >= 0 ? 0.5 * m->river_width[a->reach[t]] : 0.0;
-        a->sec[t].dom = -1;
-      }
-      free(na);
-    }
-    i = j;
+  *dir_out = dir;
+  *nd_out = u;
+  return AQ_OK;
+}
+
+/* Point p, touching w width edges, with its k edges to the neighbours
+ * dir[0..k) (low halves): the next entry of c->pts, the edges in
+ * counter-clockwise order with their reaches and half widths, the
+ * sectors without owner yet. */
+static aq_status apt_make(wctx *c, int32_t p, const uint64_t *dir, int32_t k, int32_t w) {
+  const aq_model *m = c->in;
+  apt *a = &c->pts[c->npts++]; /* counted first: free_ctx frees a partial one */
+  a->p = p;
+  a->k = k;
+  a->w = w;
+  nbr_ang *na = malloc((size_t)a->k * sizeof *na);
+  a->nbr = malloc((size_t)a->k * sizeof *a->nbr);
+  a->h = malloc((size_t)a->k * sizeof *a->h);
+  a->reach = malloc((size_t)a->k * sizeof *a->reach);
+  a->sec = calloc((size_t)a->k, sizeof *a->sec);
+  if (!na || !a->nbr || !a->h || !a->reach || !a->sec) {
+    free(na);
+    return nomem(c);
   }
-  free(dir);
-  /* sector owners: loop ... A, J, B ... owns the sector from J->B to J->A */
-  for (int32_t l = 0; l < m->nloops && !s; l++) {
+  c->aff[p] = c->npts - 1;
+  const double *J = m->point_xy + 2 * p;
+  for (int32_t t = 0; t < a->k; t++) {
+    int32_t q = (int32_t)(dir[t] & 0xffffffffu);
+    na[t].q = q;
+    na[t].ang = atan2(m->point_xy[2 * q + 1] - J[1], m->point_xy[2 * q] - J[0]);
+  }
+  qsort(na, (size_t)a->k, sizeof *na, by_angle);
+  for (int32_t t = 0; t < a->k; t++) {
+    a->nbr[t] = na[t].q;
+    a->reach[t] = width_reach(c, p, na[t].q);
+    a->h[t] = a->reach[t] >= 0 ? 0.5 * m->river_width[a->reach[t]] : 0.0;
+    a->sec[t].dom = -1;
+  }
+  free(na);
+  return AQ_OK;
+}
+
+/* Sector owners: loop ... A, J, B ... owns the sector from J->B to J->A. */
+static aq_status sector_owners(wctx *c) {
+  const aq_model *m = c->in;
+  int32_t *ldom = malloc(((size_t)m->nloops + 1) * sizeof *ldom);
+  if (!ldom) return nomem(c);
+  for (int32_t dm = 0; dm < m->ndomains; dm++)
+    for (int32_t l = m->domain_loop_start[dm]; l < m->domain_loop_start[dm + 1]; l++) ldom[l] = dm;
+  for (int32_t l = 0; l < m->nloops; l++) {
     int32_t s0 = m->loop_start[l], n = m->loop_start[l + 1] - s0;
     for (int32_t k = 0; k < n; k++) {
       int32_t J = m->loop_pts[s0 + k];
@@ -391,6 +420,30 @@ static aq_status build_points(wctx *c) {
     }
   }
   free(ldom);
+  return AQ_OK;
+}
+
+/* Build the edges, sectors and corners of every point touching a width edge. */
+static aq_status build_points(wctx *c) {
+  uint64_t *dir = NULL;
+  size_t nd = 0;
+  aq_status s = loop_neighbours(c, &dir, &nd);
+  if (s) return s;
+  c->pts = calloc((size_t)c->in->npoints + 1, sizeof *c->pts);
+  if (!c->pts) s = nomem(c);
+  for (size_t i = 0; i < nd && !s;) {
+    int32_t p = (int32_t)(dir[i] >> 32);
+    size_t j = i;
+    int32_t w = 0;
+    while (j < nd && (int32_t)(dir[j] >> 32) == p) {
+      if (width_reach(c, p, (int32_t)(dir[j] & 0xffffffffu)) >= 0) w++;
+      j++;
+    }
+    if (w > 0) s = apt_make(c, p, dir + i, (int32_t)(j - i), w);
+    i = j;
+  }
+  free(dir);
+  if (!s) s = sector_owners(c);
   for (int32_t i = 0; i < c->npts && !s; i++) {
     apt *a = &c->pts[i];
     a->first_new = c->np_tab;
