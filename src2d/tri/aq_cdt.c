@@ -421,19 +421,35 @@ void aq_cdt_flip(aq_cdt *c, int32_t t, int e) {
   c->vtri[b] = u;
 }
 
-/* Flip handle h if its edge is not locally Delaunay; returns 1 if flipped
- * (then pushes the four outer edges of the new pair on c->stk). */
-static int lawson_edge(aq_cdt *c, int32_t h, int domains_only) {
-  int32_t t = h / 3, e = h % 3;
+/* 1 if edge a->b of the positive triangles (a, b, c) and (b, a, d) is
+ * certainly locally Delaunay: both angles opposite it are acute, so they
+ * sum to less than 180 degrees and d lies strictly outside the circle
+ * through a, b, c (aq_incircle < 0).  Each dot product is certified
+ * positive with the orient2d filter's bound, which holds for it as well
+ * (the same two products of differences, added instead of subtracted).
+ * 0: the incircle predicate decides.  Most edges of a good mesh pass,
+ * for half the cost of the incircle filter. */
+static inline int acute_pair(const double *a, const double *b, const double *c, const double *d) {
+  double l = (a[0] - c[0]) * (b[0] - c[0]), r = (a[1] - c[1]) * (b[1] - c[1]);
+  if (!(l + r > AQ_ORIENT_BOUND * (fabs(l) + fabs(r)))) return 0;
+  l = (a[0] - d[0]) * (b[0] - d[0]);
+  r = (a[1] - d[1]) * (b[1] - d[1]);
+  return l + r > AQ_ORIENT_BOUND * (fabs(l) + fabs(r));
+}
+
+/* Flip edge e of triangle t if it is not locally Delaunay; returns 1 if
+ * flipped (then pushes the four outer edges of the new pair on c->stk). */
+static inline int lawson_te(aq_cdt *c, int32_t t, int e, int domains_only) {
   if (c->tf[t] & (AQ_TF_DEAD | (1 << e))) return 0;
-  int32_t n = c->tn[h];
+  int32_t n = c->tn[3 * t + e];
   if (n < 0) return 0;
-  int32_t u = n / 3;
+  int32_t u = aq_cdt_tri_of(n), j = n - 3 * u;
   if (domains_only && (c->tdom[t] < 0 || c->tdom[u] < 0)) return 0;
   const int32_t *v = c->tv + 3 * t;
-  int32_t d = c->tv[3 * u + aq_cdt_prevv(n % 3)];
-  const double *xy = c->xy;
-  if (aq_incircle_inline(xy + 2 * v[0], xy + 2 * v[1], xy + 2 * v[2], xy + 2 * d) <= 0) return 0;
+  const double *xy = c->xy, *pd = xy + 2 * c->tv[3 * u + aq_cdt_prevv(j)];
+  if (acute_pair(xy + 2 * v[e], xy + 2 * v[aq_cdt_nextv(e)], xy + 2 * v[aq_cdt_prevv(e)], pd))
+    return 0;
+  if (aq_incircle_inline(xy + 2 * v[0], xy + 2 * v[1], xy + 2 * v[2], pd) <= 0) return 0;
   aq_cdt_flip(c, t, e);
   if (buf_room(&c->stk, &c->cap_stk, c->nstk, 4)) {
     c->stk[c->nstk++] = 3 * t;
@@ -442,6 +458,25 @@ static int lawson_edge(aq_cdt *c, int32_t h, int domains_only) {
     c->stk[c->nstk++] = 3 * u + 1;
   }
   return 1;
+}
+
+/* 1 if lawson_te(c, t, e, .) would certainly do nothing: the sweep's
+ * test, inlined, for edge e of live triangle t (in a domain when
+ * domains_only) with neighbour handle n >= 0. */
+static inline int lawson_keeps(const aq_cdt *c, int32_t t, int e, int32_t n, int domains_only) {
+  if (c->tf[t] & (1 << e)) return 1;
+  int32_t u = aq_cdt_tri_of(n);
+  if (domains_only && c->tdom[u] < 0) return 1;
+  const int32_t *v = c->tv + 3 * t;
+  const double *xy = c->xy;
+  return acute_pair(xy + 2 * v[e], xy + 2 * v[aq_cdt_nextv(e)], xy + 2 * v[aq_cdt_prevv(e)],
+                    xy + 2 * c->tv[3 * u + aq_cdt_prevv(n - 3 * u)]);
+}
+
+/* The same for handle h (from the stack). */
+static int lawson_edge(aq_cdt *c, int32_t h, int domains_only) {
+  int32_t t = aq_cdt_tri_of(h);
+  return lawson_te(c, t, h - 3 * t, domains_only);
 }
 
 int64_t aq_cdt_lawson(aq_cdt *c, int domains_only) {
@@ -454,9 +489,11 @@ int64_t aq_cdt_lawson(aq_cdt *c, int domains_only) {
     if (c->tf[t] & AQ_TF_DEAD) continue;
     if (domains_only && c->tdom[t] < 0) continue;
     for (int e = 0; e < 3; e++) {
+      /* each edge once, from its lower triangle: n / 3 < t is n < 3t, and
+       * so is n < 0 (t >= 0) */
       int32_t n = c->tn[3 * t + e];
-      if (n < 0 || n / 3 < t) continue;
-      flips += lawson_edge(c, 3 * t + e, domains_only);
+      if (n < 3 * t || lawson_keeps(c, t, e, n, domains_only)) continue;
+      flips += lawson_te(c, t, e, domains_only);
       while (c->nstk > 0 && flips < limit) flips += lawson_edge(c, c->stk[--c->nstk], domains_only);
     }
   }
