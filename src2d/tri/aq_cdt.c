@@ -191,28 +191,37 @@ int32_t aq_cdt_locate(aq_cdt *c, const double p[2], int32_t start, int block) {
     if (t >= c->nt) return -1;
   }
   const double *xy = c->xy;
+  const int32_t *tv = c->tv, *tn = c->tn;
+  const uint8_t *tf = c->tf;
   int32_t from = -1; /* edge handle we entered through (known positive) */
   int64_t guard = 4 * (int64_t)c->nt + 64;
+  aq_cdt rs = {.rng = c->rng}; /* the random state in a local */
+  int32_t found = -1;
   while (guard-- > 0) {
-    const int32_t *v = c->tv + 3 * t;
-    int r = (int)(rnd(c) % 3u), moved = 0;
-    for (int k = 0; k < 3; k++) {
-      int e = (r + k) % 3;
+    const int32_t *v = tv + 3 * t;
+    int e = (int)(rnd(&rs) % 3u), moved = 0;
+    for (int k = 0; k < 3; k++, e = aq_cdt_nextv(e)) {
       if (3 * t + e == from) continue;
       const double *a = xy + 2 * v[e], *b = xy + 2 * v[aq_cdt_nextv(e)];
       if (aq_orient2d_inline(a, b, p) < 0) {
-        if (block && (c->tf[t] & (1 << e))) return -1;
-        int32_t n = c->tn[3 * t + e];
-        if (n < 0) return -1;
+        int32_t n = tn[3 * t + e];
+        if ((block && (tf[t] & (1 << e))) || n < 0) {
+          c->rng = rs.rng;
+          return -1;
+        }
         from = n;
-        t = n / 3;
+        t = aq_cdt_tri_of(n);
         moved = 1;
         break;
       }
     }
-    if (!moved) return t;
+    if (!moved) {
+      found = t;
+      break;
+    }
   }
-  return -1;
+  c->rng = rs.rng;
+  return found;
 }
 
 /* ------------------------------------------------------------------------
@@ -226,7 +235,9 @@ static int reject(aq_cdt *c) {
 }
 
 /* Grow the cavity from t0 through edges whose far triangle's
- * circumcircle strictly contains p.  0, or -AQ_ERR_NOMEM. */
+ * circumcircle strictly contains p.  0, or -AQ_ERR_NOMEM.  The buffers
+ * and counts live in locals: a store through the uint8_t flags may alias
+ * anything, so members would be reloaded after each one. */
 static inline int grow_cavity(aq_cdt *c, int32_t t0, const double *p) {
   const int cons = c->constrained;
   const int32_t *tv = c->tv, *tn = c->tn;
@@ -236,30 +247,43 @@ static inline int grow_cavity(aq_cdt *c, int32_t t0, const double *p) {
   c->nstk = 0;
   if (!buf_room(&c->cav, &c->cap_cav, 0, 16) || !buf_room(&c->stk, &c->cap_stk, 0, 16))
     return -AQ_ERR_NOMEM;
-  c->cav[c->ncav++] = t0;
-  c->stk[c->nstk++] = t0;
+  int32_t *cav = c->cav, *stk = c->stk;
+  int32_t ncav = 0, nstk = 0, cap_cav = c->cap_cav, cap_stk = c->cap_stk;
+  cav[ncav++] = t0;
+  stk[nstk++] = t0;
   tf[t0] |= AQ_TF_CAV;
-  while (c->nstk > 0) {
-    int32_t t = c->stk[--c->nstk];
+  while (nstk > 0) {
+    int32_t t = stk[--nstk];
+    /* t's constrained bits: the loop only flags other triangles */
+    const int tcons = cons ? tf[t] & AQ_TF_CMASK : 0;
     for (int e = 0; e < 3; e++) {
-      if (cons && (tf[t] & (1 << e))) continue;
+      if (tcons & (1 << e)) continue;
       int32_t n = tn[3 * t + e];
       if (n < 0) continue;
-      int32_t u = n / 3;
+      int32_t u = aq_cdt_tri_of(n);
       if (tf[u] & AQ_TF_CAV) continue;
       const int32_t *w = tv + 3 * u;
       if (aq_incircle_inline(xy + 2 * w[0], xy + 2 * w[1], xy + 2 * w[2], p) > 0) {
-        if (!buf_room(&c->cav, &c->cap_cav, c->ncav, 1) ||
-            !buf_room(&c->stk, &c->cap_stk, c->nstk, 1)) {
-          reject(c);
-          return -AQ_ERR_NOMEM;
+        if (ncav >= cap_cav || nstk >= cap_stk) {
+          c->ncav = ncav;
+          c->nstk = nstk;
+          if (!buf_room(&c->cav, &c->cap_cav, ncav, 1) || !buf_room(&c->stk, &c->cap_stk, nstk, 1)) {
+            reject(c);
+            return -AQ_ERR_NOMEM;
+          }
+          cav = c->cav;
+          stk = c->stk;
+          cap_cav = c->cap_cav;
+          cap_stk = c->cap_stk;
         }
         tf[u] |= AQ_TF_CAV;
-        c->cav[c->ncav++] = u;
-        c->stk[c->nstk++] = u;
+        cav[ncav++] = u;
+        stk[nstk++] = u;
       }
     }
   }
+  c->ncav = ncav;
+  c->nstk = nstk;
   return 0;
 }
 
@@ -271,26 +295,30 @@ static inline int cavity_boundary(aq_cdt *c, const double *p, double min_dist) {
   const int32_t *tv = c->tv, *tn = c->tn;
   const uint8_t *tf = c->tf;
   const double *xy = c->xy;
+  const int32_t ncav = c->ncav, *cav = c->cav;
   c->nce = 0;
-  if (c->cap_ce < c->ncav + 2) {
-    int32_t want = 2 * (c->ncav + 2) + 32;
+  if (c->cap_ce < ncav + 2) {
+    int32_t want = 2 * (ncav + 2) + 32;
     if (!grow((void **)&c->ce, (size_t)want, sizeof(aq_cav_edge))) {
       reject(c);
       return -AQ_ERR_NOMEM;
     }
     c->cap_ce = want;
   }
-  for (int32_t i = 0; i < c->ncav; i++) {
-    int32_t t = c->cav[i];
+  aq_cav_edge *ce0 = c->ce;
+  int32_t nce = 0;
+  for (int32_t i = 0; i < ncav; i++) {
+    int32_t t = cav[i];
+    const int tc = tf[t];
     for (int e = 0; e < 3; e++) {
       int32_t n = tn[3 * t + e];
-      if (n >= 0 && (tf[n / 3] & AQ_TF_CAV) && !(cons && (tf[t] & (1 << e)))) continue;
-      if (c->nce >= c->ncav + 2) return reject(c); /* not a disc */
-      aq_cav_edge *ce = c->ce + c->nce++;
+      if (n >= 0 && (tf[aq_cdt_tri_of(n)] & AQ_TF_CAV) && !(cons && (tc & (1 << e)))) continue;
+      if (nce >= ncav + 2) return reject(c); /* not a disc */
+      aq_cav_edge *ce = ce0 + nce++;
       ce->a = tv[3 * t + e];
       ce->b = tv[3 * t + aq_cdt_nextv(e)];
       ce->outer = n;
-      ce->cons = (tf[t] >> e) & 1;
+      ce->cons = (tc >> e) & 1;
       const double *a = xy + 2 * ce->a, *b = xy + 2 * ce->b;
       double o = aq_orient2d_inline(a, b, p);
       if (!(o > 0)) return reject(c);
@@ -301,7 +329,8 @@ static inline int cavity_boundary(aq_cdt *c, const double *p, double min_dist) {
       }
     }
   }
-  if (c->nce != c->ncav + 2) return reject(c);
+  if (nce != ncav + 2) return reject(c);
+  c->nce = nce;
   return AQ_INS_OK;
 }
 
@@ -312,18 +341,20 @@ static inline int star_slots(aq_cdt *c) {
     reject(c);
     return -AQ_ERR_NOMEM;
   }
-  for (int32_t i = 0; i < c->ncav; i++) c->newt[i] = c->cav[i];
-  for (int32_t i = c->ncav; i < c->nce; i++) {
+  int32_t *newt = c->newt;
+  const int32_t ncav = c->ncav, nce = c->nce;
+  memcpy(newt, c->cav, sizeof(int32_t) * (size_t)ncav);
+  for (int32_t i = ncav; i < nce; i++) {
     int32_t s = new_slot(c);
     if (s < 0) {
-      for (int32_t j = c->ncav; j < i; j++) {
-        c->tf[c->newt[j]] = AQ_TF_DEAD;
-        c->freel[c->nfree++] = c->newt[j];
+      for (int32_t j = ncav; j < i; j++) {
+        c->tf[newt[j]] = AQ_TF_DEAD;
+        c->freel[c->nfree++] = newt[j];
       }
       reject(c);
       return -AQ_ERR_NOMEM;
     }
-    c->newt[i] = s;
+    newt[i] = s;
   }
   return 0;
 }
@@ -332,31 +363,35 @@ static inline int star_slots(aq_cdt *c) {
 static inline void star_fill(aq_cdt *c, int32_t ip, int32_t dom) {
   int32_t *tv = c->tv, *tn = c->tn; /* after star_slots: arrays may have moved */
   uint8_t *tf = c->tf;
-  c->nnew = c->nce;
-  c->nlive += c->nce - c->ncav;
-  for (int32_t k = 0; k < c->nce; k++) {
-    const aq_cav_edge *ce = c->ce + k;
-    int32_t s = c->newt[k];
+  int32_t *tdom = c->tdom, *scratch = c->scratch, *vtri = c->vtri;
+  uint32_t *tstamp = c->tstamp;
+  const int32_t *newt = c->newt;
+  const aq_cav_edge *ce0 = c->ce;
+  const int32_t nce = c->nce;
+  c->nnew = nce;
+  c->nlive += nce - c->ncav;
+  for (int32_t k = 0; k < nce; k++) {
+    const aq_cav_edge *ce = ce0 + k;
+    int32_t s = newt[k];
     tv[3 * s] = ce->a;
     tv[3 * s + 1] = ce->b;
     tv[3 * s + 2] = ip;
     tf[s] = (uint8_t)(ce->cons ? AQ_TF_C0 : 0);
-    c->tdom[s] = dom;
-    c->tstamp[s]++;
+    tdom[s] = dom;
+    tstamp[s]++;
     tn[3 * s] = ce->outer;
     if (ce->outer >= 0) tn[ce->outer] = 3 * s;
-    c->scratch[ce->a] = k;
-    c->vtri[ce->a] = s;
+    scratch[ce->a] = k;
+    vtri[ce->a] = s;
   }
-  for (int32_t k = 0; k < c->nce; k++) {
-    int32_t s = c->newt[k];
-    int32_t j = c->scratch[c->ce[k].b];
-    int32_t sj = c->newt[j];
+  for (int32_t k = 0; k < nce; k++) {
+    int32_t s = newt[k];
+    int32_t sj = newt[scratch[ce0[k].b]];
     tn[3 * s + 1] = 3 * sj + 2;
     tn[3 * sj + 2] = 3 * s + 1;
   }
-  c->vtri[ip] = c->newt[0];
-  c->last = c->newt[0];
+  vtri[ip] = newt[0];
+  c->last = newt[0];
 }
 
 int aq_cdt_insert(aq_cdt *c, int32_t ip, int32_t start, int block, double min_dist) {
