@@ -12,16 +12,58 @@
 #include "aq_predicates.h"
 #include "aq_tri_internal.h"
 
-/* Position of point v after the pending move (points below `first`
- * never move). */
-static inline void moved(const double *xy, const float *disp, int32_t first, int32_t v,
-                         double out[2]) {
-  out[0] = xy[2 * v];
-  out[1] = xy[2 * v + 1];
-  if (v >= first) {
-    out[0] += (double)disp[2 * (v - first)];
-    out[1] += (double)disp[2 * (v - first) + 1];
+/* The displacement sums of one pass: for every interior point, the sum
+ * over its domain triangles (in triangle order) of the two edge vectors
+ * from it, each triangle's sum rounded to float. */
+static void accumulate(const aq_cdt *c, int32_t first, float *disp, float *cnt) {
+  const double *xy = c->xy;
+  const int32_t *tv = c->tv, *tdom = c->tdom;
+  const uint8_t *tf = c->tf;
+  const int32_t nt = c->nt;
+  for (int32_t t = 0; t < nt; t++) {
+    if (tdom[t] < 0 || (tf[t] & AQ_TF_DEAD)) continue;
+    const int32_t *v = tv + 3 * t;
+    const double *q[3] = {xy + 2 * v[0], xy + 2 * v[1], xy + 2 * v[2]};
+    for (int i = 0; i < 3; i++) {
+      int32_t p = v[i] - first;
+      if (p < 0) continue;
+      const double *o = q[i], *a = q[aq_cdt_nextv(i)], *b = q[aq_cdt_prevv(i)];
+      disp[2 * p] += (float)((a[0] - o[0]) + (b[0] - o[0]));
+      disp[2 * p + 1] += (float)((a[1] - o[1]) + (b[1] - o[1]));
+      cnt[p] += 2.0f;
+    }
   }
+}
+
+/* Cancel the moves of the points of triangles that the pending move
+ * (positions nxy) would invert, until none would; nxy follows.  Returns
+ * 1 if triangles still invert after the rounds. */
+static int cancel_inversions(const aq_cdt *c, int32_t first, float *disp, double *nxy) {
+  const double *xy = c->xy;
+  const int32_t *tv = c->tv, *tdom = c->tdom;
+  const uint8_t *tf = c->tf;
+  const int32_t nt = c->nt;
+  int changed = 1, rounds = 0;
+  while (changed && rounds++ < 100) {
+    changed = 0;
+    for (int32_t t = 0; t < nt; t++) {
+      if (tdom[t] < 0 || (tf[t] & AQ_TF_DEAD)) continue;
+      const int32_t *v = tv + 3 * t;
+      if (v[0] < first && v[1] < first && v[2] < first) continue;
+      if (aq_orient2d_inline(nxy + 2 * v[0], nxy + 2 * v[1], nxy + 2 * v[2]) > 0) continue;
+      for (int i = 0; i < 3; i++) {
+        int32_t p = v[i] - first;
+        if (p < 0 || (disp[2 * p] == 0 && disp[2 * p + 1] == 0)) continue;
+        disp[2 * p] = 0;
+        disp[2 * p + 1] = 0;
+        /* the same sum as every pending position: xy + (double)disp */
+        nxy[2 * v[i]] = xy[2 * v[i]] + (double)disp[2 * p];
+        nxy[2 * v[i] + 1] = xy[2 * v[i] + 1] + (double)disp[2 * p + 1];
+        changed = 1;
+      }
+    }
+  }
+  return changed;
 }
 
 aq_status aq_tri_smooth(aq_cdt *c, int passes) {
@@ -31,67 +73,40 @@ aq_status aq_tri_smooth(aq_cdt *c, int passes) {
   if (np <= first) return AQ_OK;
   size_t n = (size_t)(np - first);
   /* displacements relative to the point itself: float is plenty even at
-   * UTM coordinates, and a third of the memory of absolute sums */
+   * UTM coordinates, and a third of the memory of absolute sums; nxy:
+   * every point where the pending move puts it, so that the inversion
+   * test reads positions instead of adding each one per triangle */
   float *disp = malloc(sizeof(float) * 2 * n);
   float *cnt = malloc(sizeof(float) * n);
-  if (!disp || !cnt) {
+  double *nxy = malloc(sizeof(double) * 2 * (size_t)np);
+  if (!disp || !cnt || !nxy) {
     free(disp);
     free(cnt);
+    free(nxy);
     return AQ_ERR_NOMEM;
   }
+  memcpy(nxy, c->xy, sizeof(double) * 2 * (size_t)first); /* never move */
   for (int pass = 0; pass < passes; pass++) {
     memset(disp, 0, sizeof(float) * 2 * n);
     memset(cnt, 0, sizeof(float) * n);
     double *xy = c->xy;
-    for (int32_t t = 0; t < c->nt; t++) {
-      if (c->tdom[t] < 0 || (c->tf[t] & AQ_TF_DEAD)) continue;
-      const int32_t *v = c->tv + 3 * t;
-      for (int i = 0; i < 3; i++) {
-        int32_t p = v[i] - first;
-        if (p < 0) continue;
-        int32_t a = v[aq_cdt_nextv(i)], b = v[aq_cdt_prevv(i)];
-        double px = xy[2 * v[i]], py = xy[2 * v[i] + 1];
-        disp[2 * p] += (float)((xy[2 * a] - px) + (xy[2 * b] - px));
-        disp[2 * p + 1] += (float)((xy[2 * a + 1] - py) + (xy[2 * b + 1] - py));
-        cnt[p] += 2.0f;
-      }
-    }
+    accumulate(c, first, disp, cnt);
     for (size_t p = 0; p < n; p++) {
       if (cnt[p] > 0) {
         disp[2 * p] /= cnt[p];
         disp[2 * p + 1] /= cnt[p];
       }
+      nxy[2 * (first + p)] = xy[2 * (first + p)] + (double)disp[2 * p];
+      nxy[2 * (first + p) + 1] = xy[2 * (first + p) + 1] + (double)disp[2 * p + 1];
     }
     /* cancel the moves of the points of triangles that would invert */
-    int changed = 1, rounds = 0;
-    while (changed && rounds++ < 100) {
-      changed = 0;
-      for (int32_t t = 0; t < c->nt; t++) {
-        if (c->tdom[t] < 0 || (c->tf[t] & AQ_TF_DEAD)) continue;
-        const int32_t *v = c->tv + 3 * t;
-        if (v[0] < first && v[1] < first && v[2] < first) continue;
-        double p0[2], p1[2], p2[2];
-        moved(xy, disp, first, v[0], p0);
-        moved(xy, disp, first, v[1], p1);
-        moved(xy, disp, first, v[2], p2);
-        if (aq_orient2d_inline(p0, p1, p2) > 0) continue;
-        for (int i = 0; i < 3; i++) {
-          int32_t p = v[i] - first;
-          if (p < 0 || (disp[2 * p] == 0 && disp[2 * p + 1] == 0)) continue;
-          disp[2 * p] = 0;
-          disp[2 * p + 1] = 0;
-          changed = 1;
-        }
-      }
-    }
-    if (changed) break; /* cannot happen: with no move the mesh is the old one */
-    for (size_t p = 0; p < n; p++) {
-      xy[2 * (first + p)] += (double)disp[2 * p];
-      xy[2 * (first + p) + 1] += (double)disp[2 * p + 1];
-    }
+    if (cancel_inversions(c, first, disp, nxy))
+      break; /* cannot happen: with no move the mesh is the old one */
+    memcpy(xy + 2 * (size_t)first, nxy + 2 * (size_t)first, sizeof(double) * 2 * n);
     aq_cdt_lawson(c, 1);
   }
   free(disp);
   free(cnt);
+  free(nxy);
   return AQ_OK;
 }
