@@ -456,20 +456,23 @@ void aq_cdt_flip(aq_cdt *c, int32_t t, int e) {
   c->vtri[b] = u;
 }
 
+/* 1 if the angle at o of triangle (o, a, b) is certainly acute: the dot
+ * product of a - o and b - o is certified positive with the orient2d
+ * filter's bound, which holds for it as well (the same two products of
+ * differences, added instead of subtracted). */
+static inline int acute_at(const double *o, const double *a, const double *b) {
+  double l = (a[0] - o[0]) * (b[0] - o[0]), r = (a[1] - o[1]) * (b[1] - o[1]);
+  return l + r > AQ_ORIENT_BOUND * (fabs(l) + fabs(r));
+}
+
 /* 1 if edge a->b of the positive triangles (a, b, c) and (b, a, d) is
  * certainly locally Delaunay: both angles opposite it are acute, so they
  * sum to less than 180 degrees and d lies strictly outside the circle
- * through a, b, c (aq_incircle < 0).  Each dot product is certified
- * positive with the orient2d filter's bound, which holds for it as well
- * (the same two products of differences, added instead of subtracted).
- * 0: the incircle predicate decides.  Most edges of a good mesh pass,
- * for half the cost of the incircle filter. */
+ * through a, b, c (aq_incircle < 0).  0: the incircle predicate decides.
+ * Most edges of a good mesh pass, for half the cost of the incircle
+ * filter. */
 static inline int acute_pair(const double *a, const double *b, const double *c, const double *d) {
-  double l = (a[0] - c[0]) * (b[0] - c[0]), r = (a[1] - c[1]) * (b[1] - c[1]);
-  if (!(l + r > AQ_ORIENT_BOUND * (fabs(l) + fabs(r)))) return 0;
-  l = (a[0] - d[0]) * (b[0] - d[0]);
-  r = (a[1] - d[1]) * (b[1] - d[1]);
-  return l + r > AQ_ORIENT_BOUND * (fabs(l) + fabs(r));
+  return acute_at(c, a, b) && acute_at(d, a, b);
 }
 
 /* Flip edge e of triangle t if it is not locally Delaunay; returns 1 if
@@ -495,10 +498,16 @@ static inline int lawson_te(aq_cdt *c, int32_t t, int e, int domains_only) {
   return 1;
 }
 
+#if defined(__GNUC__)
+#define AQ_INLINE inline __attribute__((always_inline))
+#else
+#define AQ_INLINE inline
+#endif
+
 /* 1 if lawson_te(c, t, e, .) would certainly do nothing: the sweep's
  * test, inlined, for edge e of live triangle t (in a domain when
  * domains_only) with neighbour handle n >= 0. */
-static inline int lawson_keeps(const aq_cdt *c, int32_t t, int e, int32_t n, int domains_only) {
+static AQ_INLINE int lawson_keeps(const aq_cdt *c, int32_t t, int e, int32_t n, int domains_only) {
   if (c->tf[t] & (1 << e)) return 1;
   int32_t u = aq_cdt_tri_of(n);
   if (domains_only && c->tdom[u] < 0) return 1;
@@ -514,6 +523,18 @@ static int lawson_edge(aq_cdt *c, int32_t h, int domains_only) {
   return lawson_te(c, t, h - 3 * t, domains_only);
 }
 
+/* Edge e of live triangle t in the sweep, tested from its lower triangle
+ * only (n / 3 < t is n < 3t, and so is n < 0 as t >= 0), and the flips it
+ * sets off; returns the new flip count.  Inlined for each constant e. */
+static AQ_INLINE int64_t sweep_edge(aq_cdt *c, int32_t t, int e, int domains_only, int64_t flips,
+                                    int64_t limit) {
+  int32_t n = c->tn[3 * t + e];
+  if (n < 3 * t || lawson_keeps(c, t, e, n, domains_only)) return flips;
+  flips += lawson_te(c, t, e, domains_only);
+  while (c->nstk > 0 && flips < limit) flips += lawson_edge(c, c->stk[--c->nstk], domains_only);
+  return flips;
+}
+
 int64_t aq_cdt_lawson(aq_cdt *c, int domains_only) {
   /* sweep the triangles in memory order; each flip's consequences are
    * settled at once through a small stack */
@@ -523,14 +544,9 @@ int64_t aq_cdt_lawson(aq_cdt *c, int domains_only) {
   for (int32_t t = 0; t < c->nt && flips < limit; t++) {
     if (c->tf[t] & AQ_TF_DEAD) continue;
     if (domains_only && c->tdom[t] < 0) continue;
-    for (int e = 0; e < 3; e++) {
-      /* each edge once, from its lower triangle: n / 3 < t is n < 3t, and
-       * so is n < 0 (t >= 0) */
-      int32_t n = c->tn[3 * t + e];
-      if (n < 3 * t || lawson_keeps(c, t, e, n, domains_only)) continue;
-      flips += lawson_te(c, t, e, domains_only);
-      while (c->nstk > 0 && flips < limit) flips += lawson_edge(c, c->stk[--c->nstk], domains_only);
-    }
+    flips = sweep_edge(c, t, 0, domains_only, flips, limit);
+    flips = sweep_edge(c, t, 1, domains_only, flips, limit);
+    flips = sweep_edge(c, t, 2, domains_only, flips, limit);
   }
   return flips;
 }

@@ -12,9 +12,19 @@
 #include "aq_predicates.h"
 #include "aq_tri_internal.h"
 
+/* Add the two edge vectors from corner o (point first + p, p >= 0) of a
+ * triangle to its sums, rounded to float. */
+static inline void add_corner(float *disp, float *cnt, int32_t p, const double *o, const double *a,
+                              const double *b) {
+  disp[2 * p] += (float)((a[0] - o[0]) + (b[0] - o[0]));
+  disp[2 * p + 1] += (float)((a[1] - o[1]) + (b[1] - o[1]));
+  cnt[p] += 2.0f;
+}
+
 /* The displacement sums of one pass: for every interior point, the sum
  * over its domain triangles (in triangle order) of the two edge vectors
- * from it, each triangle's sum rounded to float. */
+ * from it, each triangle's sum rounded to float.  Corners written out
+ * (no loop over them) so that each point is loaded once. */
 static void accumulate(const aq_cdt *c, int32_t first, float *disp, float *cnt) {
   const double *xy = c->xy;
   const int32_t *tv = c->tv, *tdom = c->tdom;
@@ -23,15 +33,10 @@ static void accumulate(const aq_cdt *c, int32_t first, float *disp, float *cnt) 
   for (int32_t t = 0; t < nt; t++) {
     if (tdom[t] < 0 || (tf[t] & AQ_TF_DEAD)) continue;
     const int32_t *v = tv + 3 * t;
-    const double *q[3] = {xy + 2 * v[0], xy + 2 * v[1], xy + 2 * v[2]};
-    for (int i = 0; i < 3; i++) {
-      int32_t p = v[i] - first;
-      if (p < 0) continue;
-      const double *o = q[i], *a = q[aq_cdt_nextv(i)], *b = q[aq_cdt_prevv(i)];
-      disp[2 * p] += (float)((a[0] - o[0]) + (b[0] - o[0]));
-      disp[2 * p + 1] += (float)((a[1] - o[1]) + (b[1] - o[1]));
-      cnt[p] += 2.0f;
-    }
+    const double *q0 = xy + 2 * v[0], *q1 = xy + 2 * v[1], *q2 = xy + 2 * v[2];
+    if (v[0] >= first) add_corner(disp, cnt, v[0] - first, q0, q1, q2);
+    if (v[1] >= first) add_corner(disp, cnt, v[1] - first, q1, q2, q0);
+    if (v[2] >= first) add_corner(disp, cnt, v[2] - first, q2, q0, q1);
   }
 }
 
