@@ -498,12 +498,6 @@ static inline int lawson_te(aq_cdt *c, int32_t t, int e, int domains_only) {
   return 1;
 }
 
-#if defined(__GNUC__)
-#define AQ_INLINE inline __attribute__((always_inline))
-#else
-#define AQ_INLINE inline
-#endif
-
 /* 1 if lawson_te(c, t, e, .) would certainly do nothing: the sweep's
  * test, inlined, for edge e of live triangle t (in a domain when
  * domains_only) with neighbour handle n >= 0. */

@@ -73,7 +73,7 @@ static front_item front_pop(front_queue *hp) {
 
 /* rho^2 where rho = R sqrt(3) / h of triangle t (h: mean of its
  * vertices' spacing): 1 for an equilateral triangle of side h. */
-static double tri_rho2(const aq_cdt *c, int32_t t) {
+static AQ_INLINE double tri_rho2(const aq_cdt *c, int32_t t) {
   const int32_t *v = c->tv + 3 * t;
   const double *a = c->xy + 2 * v[0], *b = c->xy + 2 * v[1], *p = c->xy + 2 * v[2];
   double abx = b[0] - a[0], aby = b[1] - a[1];
@@ -88,18 +88,18 @@ static double tri_rho2(const aq_cdt *c, int32_t t) {
 }
 
 /* Is triangle t (not accepted) on the front? */
-static int on_front(const aq_cdt *c, int32_t t) {
+static AQ_INLINE int on_front(const aq_cdt *c, int32_t t) {
   if (c->tf[t] & AQ_TF_CMASK) return 1;
   for (int e = 0; e < 3; e++) {
     int32_t n = c->tn[3 * t + e];
-    if (n >= 0 && (c->tf[n / 3] & AQ_TF_ACCEPT)) return 1;
+    if (n >= 0 && (c->tf[aq_cdt_tri_of(n)] & AQ_TF_ACCEPT)) return 1;
   }
   return 0;
 }
 
 /* Queue t if it is a domain triangle, not accepted, not queued, on the
  * front. */
-static int consider(aq_cdt *c, front_queue *hp, int32_t t) {
+static AQ_INLINE int consider(aq_cdt *c, front_queue *hp, int32_t t) {
   if (c->tdom[t] < 0 || (c->tf[t] & (AQ_TF_ACCEPT | AQ_TF_HEAP | AQ_TF_DEAD))) return 1;
   if (!on_front(c, t)) return 1;
   c->tf[t] |= AQ_TF_HEAP;
@@ -111,7 +111,7 @@ static int accept_tri(aq_cdt *c, front_queue *hp, int32_t t) {
   c->tf[t] |= AQ_TF_ACCEPT;
   for (int e = 0; e < 3; e++) {
     int32_t n = c->tn[3 * t + e];
-    if (n >= 0 && !consider(c, hp, n / 3)) return 0;
+    if (n >= 0 && !consider(c, hp, aq_cdt_tri_of(n))) return 0;
   }
   return 1;
 }
@@ -133,7 +133,7 @@ static void circumcentre(const aq_cdt *c, int32_t t, double cc[2]) {
 static int front_edge(const aq_cdt *c, int32_t t, int e, int32_t *ia, int32_t *ib, double *len,
                       double nrm[2]) {
   int32_t n = c->tn[3 * t + e];
-  int front = ((c->tf[t] >> e) & 1) || (n >= 0 && (c->tf[n / 3] & AQ_TF_ACCEPT));
+  int front = ((c->tf[t] >> e) & 1) || (n >= 0 && (c->tf[aq_cdt_tri_of(n)] & AQ_TF_ACCEPT));
   if (!front) return 0;
   *ia = c->tv[3 * t + e];
   *ib = c->tv[3 * t + aq_cdt_nextv(e)];
@@ -371,7 +371,7 @@ static inline int queue_new(aq_cdt *c, front_queue *hp) {
     int32_t s = c->newt[k];
     if (c->tf[s] & AQ_TF_ACCEPT) {
       int32_t n = c->tn[3 * s];
-      if (n >= 0 && !consider(c, hp, n / 3)) return 0;
+      if (n >= 0 && !consider(c, hp, aq_cdt_tri_of(n))) return 0;
     } else if (!consider(c, hp, s)) {
       return 0;
     }

@@ -135,6 +135,14 @@ aq_status aq_cdt_hilbert_sort(const aq_cdt *c, int32_t *idx, int32_t n);
 
 static inline int32_t aq_cdt_nextv(int e) { return e == 2 ? 0 : e + 1; }
 static inline int32_t aq_cdt_prevv(int e) { return e == 0 ? 2 : e - 1; }
+/* Inlined whatever the compiler's estimate (the small tests of the hot
+ * loops, each called from a few places). */
+#if defined(__GNUC__)
+#define AQ_INLINE inline __attribute__((always_inline))
+#else
+#define AQ_INLINE inline
+#endif
+
 /* Triangle of edge handle h >= 0 (h / 3 in unsigned arithmetic: a
  * multiply and a shift, where signed division also fixes the sign). */
 static inline int32_t aq_cdt_tri_of(int32_t h) { return (int32_t)((uint32_t)h / 3u); }
