@@ -35,18 +35,19 @@ static double tri_min_angle(const double a[2], const double b[2], const double c
   return best;
 }
 
-/* 1 if triangle a, b, c has an angle under the one of tangent tan_lim
- * (below 90 degrees): at a corner of dot > 0, angle < lim means
- * cross < tan(lim) dot.  No trigonometry: every triangle is asked. */
-static int has_small_angle(const double a[2], const double b[2], const double c[2], double tan_lim) {
-  const double *p[3] = {a, b, c};
-  for (int i = 0; i < 3; i++) {
-    const double *o = p[i], *u = p[(i + 1) % 3], *w = p[(i + 2) % 3];
-    double ux = u[0] - o[0], uy = u[1] - o[1], wx = w[0] - o[0], wy = w[1] - o[1];
-    double dot = ux * wx + uy * wy;
-    if (dot > 0.0 && ux * wy - uy * wx < tan_lim * dot) return 1;
-  }
-  return 0;
+/* 1 if the angle at o of triangle (o, u, w) is under the one of tangent
+ * tan_lim (below 90 degrees): angle < lim means cross < tan(lim) dot,
+ * at a corner of dot > 0. */
+static inline int small_at(const double *o, const double *u, const double *w, double tan_lim) {
+  double ux = u[0] - o[0], uy = u[1] - o[1], wx = w[0] - o[0], wy = w[1] - o[1];
+  double dot = ux * wx + uy * wy;
+  return dot > 0.0 && ux * wy - uy * wx < tan_lim * dot;
+}
+
+/* 1 if triangle a, b, c has an angle under the one of tangent tan_lim.
+ * No trigonometry: every triangle is asked. */
+static inline int has_small_angle(const double a[2], const double b[2], const double c[2], double tan_lim) {
+  return small_at(a, b, c, tan_lim) || small_at(b, c, a, tan_lim) || small_at(c, a, b, tan_lim);
 }
 
 /* The star of interior point v: the far edges (a_k, b_k), CCW seen from
@@ -129,7 +130,8 @@ void aq_tri_repair_angles(aq_cdt *c) {
     for (int32_t t = 0; t < c->nt; t++) {
       if (c->tdom[t] < 0 || (c->tf[t] & AQ_TF_DEAD)) continue;
       const int32_t *tv = c->tv + 3 * t;
-      if (!has_small_angle(c->xy + 2 * tv[0], c->xy + 2 * tv[1], c->xy + 2 * tv[2], tan_lim)) continue;
+      const double *xy = c->xy;
+      if (!has_small_angle(xy + 2 * tv[0], xy + 2 * tv[1], xy + 2 * tv[2], tan_lim)) continue;
       for (int i = 0; i < 3; i++)
         if (tv[i] >= first) moved += improve_point(c, tv[i]);
     }
