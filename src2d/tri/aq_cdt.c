@@ -145,6 +145,7 @@ void aq_cdt_free(aq_cdt *c) {
   free(c->tstamp);
   free(c->freel);
   free(c->cav);
+  free(c->cbnd);
   free(c->stk);
   free(c->ce);
   free(c->newt);
@@ -234,10 +235,25 @@ static int reject(aq_cdt *c) {
   return AQ_INS_REJECT;
 }
 
+/* Room for the cavity buffers (cav, stk, cbnd) to hold n entries; 0 on
+ * OOM. */
+static int cavity_room(aq_cdt *c, int32_t n) {
+  if (!buf_room(&c->cav, &c->cap_cav, 0, n) || !buf_room(&c->stk, &c->cap_stk, 0, n)) return 0;
+  if (c->cap_cbnd < n) {
+    int32_t want = c->cap_cav > n ? c->cap_cav : n;
+    if (!grow((void **)&c->cbnd, (size_t)want, 1)) return 0;
+    c->cap_cbnd = want;
+  }
+  return 1;
+}
+
 /* Grow the cavity from t0 through edges whose far triangle's
- * circumcircle strictly contains p.  0, or -AQ_ERR_NOMEM.  The buffers
- * and counts live in locals: a store through the uint8_t flags may alias
- * anything, so members would be reloaded after each one. */
+ * circumcircle strictly contains p, and note in c->cbnd which edges of
+ * each cavity triangle bound it (a far triangle once refused is refused
+ * from every side: the test depends on it and p only).  0, or
+ * -AQ_ERR_NOMEM.  The buffers and counts live in locals: a store through
+ * the uint8_t flags may alias anything, so members would be reloaded
+ * after each one.  The stack holds cav indices. */
 static inline int grow_cavity(aq_cdt *c, int32_t t0, const double *p) {
   const int cons = c->constrained;
   const int32_t *tv = c->tv, *tn = c->tn;
@@ -245,42 +261,51 @@ static inline int grow_cavity(aq_cdt *c, int32_t t0, const double *p) {
   const double *xy = c->xy;
   c->ncav = 0;
   c->nstk = 0;
-  if (!buf_room(&c->cav, &c->cap_cav, 0, 16) || !buf_room(&c->stk, &c->cap_stk, 0, 16))
-    return -AQ_ERR_NOMEM;
+  if (!cavity_room(c, 16)) return -AQ_ERR_NOMEM;
   int32_t *cav = c->cav, *stk = c->stk;
-  int32_t ncav = 0, nstk = 0, cap_cav = c->cap_cav, cap_stk = c->cap_stk;
+  uint8_t *cbnd = c->cbnd;
+  int32_t ncav = 0, nstk = 0, cap = c->cap_cav < c->cap_stk ? c->cap_cav : c->cap_stk;
+  if (c->cap_cbnd < cap) cap = c->cap_cbnd;
   cav[ncav++] = t0;
-  stk[nstk++] = t0;
+  stk[nstk++] = 0;
   tf[t0] |= AQ_TF_CAV;
   while (nstk > 0) {
-    int32_t t = stk[--nstk];
+    int32_t i = stk[--nstk], t = cav[i];
     /* t's constrained bits: the loop only flags other triangles */
     const int tcons = cons ? tf[t] & AQ_TF_CMASK : 0;
+    int bnd = tcons;
     for (int e = 0; e < 3; e++) {
       if (tcons & (1 << e)) continue;
       int32_t n = tn[3 * t + e];
-      if (n < 0) continue;
+      if (n < 0) {
+        bnd |= 1 << e;
+        continue;
+      }
       int32_t u = aq_cdt_tri_of(n);
       if (tf[u] & AQ_TF_CAV) continue;
       const int32_t *w = tv + 3 * u;
-      if (aq_incircle_inline(xy + 2 * w[0], xy + 2 * w[1], xy + 2 * w[2], p) > 0) {
-        if (ncav >= cap_cav || nstk >= cap_stk) {
-          c->ncav = ncav;
-          c->nstk = nstk;
-          if (!buf_room(&c->cav, &c->cap_cav, ncav, 1) || !buf_room(&c->stk, &c->cap_stk, nstk, 1)) {
-            reject(c);
-            return -AQ_ERR_NOMEM;
-          }
-          cav = c->cav;
-          stk = c->stk;
-          cap_cav = c->cap_cav;
-          cap_stk = c->cap_stk;
-        }
-        tf[u] |= AQ_TF_CAV;
-        cav[ncav++] = u;
-        stk[nstk++] = u;
+      if (!(aq_incircle_inline(xy + 2 * w[0], xy + 2 * w[1], xy + 2 * w[2], p) > 0)) {
+        bnd |= 1 << e;
+        continue;
       }
+      if (ncav >= cap) {
+        c->ncav = ncav;
+        c->nstk = nstk;
+        if (!cavity_room(c, ncav + 1)) {
+          reject(c);
+          return -AQ_ERR_NOMEM;
+        }
+        cav = c->cav;
+        stk = c->stk;
+        cbnd = c->cbnd;
+        cap = c->cap_cav < c->cap_stk ? c->cap_cav : c->cap_stk;
+        if (c->cap_cbnd < cap) cap = c->cap_cbnd;
+      }
+      tf[u] |= AQ_TF_CAV;
+      stk[nstk++] = ncav;
+      cav[ncav++] = u;
     }
+    cbnd[i] = (uint8_t)bnd;
   }
   c->ncav = ncav;
   c->nstk = nstk;
@@ -291,9 +316,8 @@ static inline int grow_cavity(aq_cdt *c, int32_t t0, const double *p) {
  * on its left (a constrained one at least min_dist away) and the cavity
  * must be a disc.  AQ_INS_OK, AQ_INS_REJECT or -AQ_ERR_NOMEM. */
 static inline int cavity_boundary(aq_cdt *c, const double *p, double min_dist) {
-  const int cons = c->constrained;
   const int32_t *tv = c->tv, *tn = c->tn;
-  const uint8_t *tf = c->tf;
+  const uint8_t *tf = c->tf, *cbnd = c->cbnd;
   const double *xy = c->xy;
   const int32_t ncav = c->ncav, *cav = c->cav;
   c->nce = 0;
@@ -308,16 +332,17 @@ static inline int cavity_boundary(aq_cdt *c, const double *p, double min_dist) {
   aq_cav_edge *ce0 = c->ce;
   int32_t nce = 0;
   for (int32_t i = 0; i < ncav; i++) {
+    const int bnd = cbnd[i];
+    if (!bnd) continue;
     int32_t t = cav[i];
     const int tc = tf[t];
     for (int e = 0; e < 3; e++) {
-      int32_t n = tn[3 * t + e];
-      if (n >= 0 && (tf[aq_cdt_tri_of(n)] & AQ_TF_CAV) && !(cons && (tc & (1 << e)))) continue;
+      if (!(bnd & (1 << e))) continue;
       if (nce >= ncav + 2) return reject(c); /* not a disc */
       aq_cav_edge *ce = ce0 + nce++;
       ce->a = tv[3 * t + e];
       ce->b = tv[3 * t + aq_cdt_nextv(e)];
-      ce->outer = n;
+      ce->outer = tn[3 * t + e];
       ce->cons = (tc >> e) & 1;
       const double *a = xy + 2 * ce->a, *b = xy + 2 * ce->b;
       double o = aq_orient2d_inline(a, b, p);

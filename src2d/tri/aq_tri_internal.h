@@ -80,6 +80,8 @@ typedef struct aq_cdt {
 
   /* insertion buffers (owned, reused) */
   int32_t *cav; int32_t ncav, cap_cav;
+  uint8_t *cbnd; int32_t cap_cbnd; /* [cap_cbnd] per cav entry: bit e set
+                                      when its edge e bounds the cavity */
   int32_t *stk; int32_t nstk, cap_stk;
   aq_cav_edge *ce; int32_t nce, cap_ce;
   int32_t *newt; int32_t nnew, cap_new; /* triangles made by the last insertion */
