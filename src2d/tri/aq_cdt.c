@@ -238,6 +238,7 @@ static int reject(aq_cdt *c) {
 /* Room for the cavity buffers (cav, stk, cbnd) to hold n entries; 0 on
  * OOM. */
 static int cavity_room(aq_cdt *c, int32_t n) {
+  if (n <= c->cap_cav && n <= c->cap_stk && n <= c->cap_cbnd) return 1;
   if (!buf_room(&c->cav, &c->cap_cav, 0, n) || !buf_room(&c->stk, &c->cap_stk, 0, n)) return 0;
   if (c->cap_cbnd < n) {
     int32_t want = c->cap_cav > n ? c->cap_cav : n;

@@ -46,17 +46,21 @@ typedef struct front_queue {
   int64_t head, n, cap; /* items a[(head + i) % cap], i < n */
 } front_queue;
 
-static int front_push(front_queue *hp, int32_t t, uint32_t stamp) {
-  if (hp->n >= hp->cap) {
-    int64_t want = hp->cap * 2 + 4096;
-    front_item *p = malloc(sizeof(front_item) * (size_t)want);
-    if (!p) return 0;
-    for (int64_t i = 0; i < hp->n; i++) p[i] = hp->a[(hp->head + i) % hp->cap];
-    free(hp->a);
-    hp->a = p;
-    hp->head = 0;
-    hp->cap = want;
-  }
+/* Double the ring's capacity, keeping the items in order; 0 on OOM. */
+static int front_grow(front_queue *hp) {
+  int64_t want = hp->cap * 2 + 4096;
+  front_item *p = malloc(sizeof(front_item) * (size_t)want);
+  if (!p) return 0;
+  for (int64_t i = 0; i < hp->n; i++) p[i] = hp->a[(hp->head + i) % hp->cap];
+  free(hp->a);
+  hp->a = p;
+  hp->head = 0;
+  hp->cap = want;
+  return 1;
+}
+
+static AQ_INLINE int front_push(front_queue *hp, int32_t t, uint32_t stamp) {
+  if (hp->n >= hp->cap && !front_grow(hp)) return 0;
   int64_t i = hp->head + hp->n++;
   if (i >= hp->cap) i -= hp->cap;
   hp->a[i].t = t;
@@ -281,7 +285,7 @@ static int near_vertex(const aq_cdt *c, int32_t t, const double p[2], double lim
     if ((q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) < lim * lim) return 1;
     int32_t n = c->tn[3 * t + k];
     if (n < 0) continue;
-    const int32_t *w = c->tv + 3 * (n / 3);
+    const int32_t *w = c->tv + 3 * aq_cdt_tri_of(n);
     for (int l = 0; l < 3; l++) {
       const double *r = c->xy + 2 * w[l];
       if ((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) < lim * lim) return 1;
