@@ -80,10 +80,12 @@ aq_status aq_tri_smooth(aq_cdt *c, int passes) {
   /* displacements relative to the point itself: float is plenty even at
    * UTM coordinates, and a third of the memory of absolute sums; nxy:
    * every point where the pending move puts it, so that the inversion
-   * test reads positions instead of adding each one per triangle */
+   * test reads positions instead of adding each one per triangle; once
+   * accepted it becomes c->xy (same capacity) and the old array the next
+   * pass's nxy */
   float *disp = malloc(sizeof(float) * 2 * n);
   float *cnt = malloc(sizeof(float) * n);
-  double *nxy = malloc(sizeof(double) * 2 * (size_t)np);
+  double *nxy = malloc(sizeof(double) * 2 * (size_t)c->cap_p); /* swaps with c->xy */
   if (!disp || !cnt || !nxy) {
     free(disp);
     free(cnt);
@@ -107,7 +109,8 @@ aq_status aq_tri_smooth(aq_cdt *c, int passes) {
     /* cancel the moves of the points of triangles that would invert */
     if (cancel_inversions(c, first, disp, nxy))
       break; /* cannot happen: with no move the mesh is the old one */
-    memcpy(xy + 2 * (size_t)first, nxy + 2 * (size_t)first, sizeof(double) * 2 * n);
+    c->xy = nxy; /* the new positions; the old array holds the same fixed points */
+    nxy = xy;
     aq_cdt_lawson(c, 1);
   }
   free(disp);
