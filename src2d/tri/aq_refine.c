@@ -77,19 +77,22 @@ static front_item front_pop(front_queue *hp) {
 
 /* rho^2 where rho = R sqrt(3) / h of triangle t (h: mean of its
  * vertices' spacing): 1 for an equilateral triangle of side h. */
-static AQ_INLINE double tri_rho2(const aq_cdt *c, int32_t t) {
-  const int32_t *v = c->tv + 3 * t;
-  const double *a = c->xy + 2 * v[0], *b = c->xy + 2 * v[1], *p = c->xy + 2 * v[2];
+static AQ_INLINE double tri_rho2_of(const double *xy, const double *hh, const int32_t *tv,
+                                     int32_t t) {
+  const int32_t *v = tv + 3 * t;
+  const double *a = xy + 2 * v[0], *b = xy + 2 * v[1], *p = xy + 2 * v[2];
   double abx = b[0] - a[0], aby = b[1] - a[1];
   double bcx = p[0] - b[0], bcy = p[1] - b[1];
   double cax = a[0] - p[0], cay = a[1] - p[1];
   double area2 = aby * cax - abx * cay; /* cross(ab, ac) */
   double l2 = (abx * abx + aby * aby) * (bcx * bcx + bcy * bcy) * (cax * cax + cay * cay);
-  double h = (c->h[v[0]] + c->h[v[1]] + c->h[v[2]]) * (1.0 / 3.0);
+  double h = (hh[v[0]] + hh[v[1]] + hh[v[2]]) * (1.0 / 3.0);
   if (!(area2 > 0)) return 1e300;
   /* R^2 = l2 / (4 area2^2), rho^2 = 3 R^2 / h^2 */
   return 0.75 * l2 / (area2 * area2 * h * h);
 }
+
+static double tri_rho2(const aq_cdt *c, int32_t t) { return tri_rho2_of(c->xy, c->h, c->tv, t); }
 
 /* Is triangle t (not accepted) on the front? */
 static AQ_INLINE int on_front(const aq_cdt *c, int32_t t) {
@@ -367,13 +370,18 @@ static inline int32_t place_point(aq_cdt *c, sq_field *F, int square, int32_t t,
 /* The triangles the last insertion made: good ones flagged, the others
  * queued, and so is an accepted one's outer neighbour.  0 when out of memory. */
 static inline int queue_new(aq_cdt *c, front_queue *hp) {
-  for (int32_t k = 0; k < c->nnew; k++) {
-    int32_t s = c->newt[k];
-    if (tri_rho2(c, s) < AQ_RHO_ACCEPT * AQ_RHO_ACCEPT) c->tf[s] |= AQ_TF_ACCEPT;
+  /* the arrays in locals: a store through the uint8_t flags may alias
+   * the members, which would be loaded again for every triangle */
+  const int32_t *newt = c->newt, nnew = c->nnew, *tv = c->tv;
+  const double *xy = c->xy, *hh = c->h;
+  uint8_t *tf = c->tf;
+  for (int32_t k = 0; k < nnew; k++) {
+    int32_t s = newt[k];
+    if (tri_rho2_of(xy, hh, tv, s) < AQ_RHO_ACCEPT * AQ_RHO_ACCEPT) tf[s] |= AQ_TF_ACCEPT;
   }
-  for (int32_t k = 0; k < c->nnew; k++) {
-    int32_t s = c->newt[k];
-    if (c->tf[s] & AQ_TF_ACCEPT) {
+  for (int32_t k = 0; k < nnew; k++) {
+    int32_t s = newt[k];
+    if (tf[s] & AQ_TF_ACCEPT) {
       int32_t n = c->tn[3 * s];
       if (n >= 0 && !consider(c, hp, aq_cdt_tri_of(n))) return 0;
     } else if (!consider(c, hp, s)) {
