@@ -8,16 +8,30 @@
  * and wells never move. */
 #include <stdlib.h>
 #include <string.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "aq_predicates.h"
 #include "aq_tri_internal.h"
 
 /* Add the two edge vectors from corner o (point first + p, p >= 0) of a
- * triangle to its sums, rounded to float. */
+ * triangle to its sums, rounded to float.  With SSE2, x and y go side by
+ * side through the same IEEE operations (subtract, add, round to float,
+ * add in float: element-wise, so the sums are the scalar ones bit for
+ * bit). */
 static inline void add_corner(float *disp, float *cnt, int32_t p, const double *o, const double *a,
                               const double *b) {
+#if defined(__SSE2__)
+  __m128d vo = _mm_loadu_pd(o);
+  __m128d sum = _mm_add_pd(_mm_sub_pd(_mm_loadu_pd(a), vo), _mm_sub_pd(_mm_loadu_pd(b), vo));
+  __m64 *d = (__m64 *)(void *)(disp + 2 * p);
+  __m128 acc = _mm_loadl_pi(_mm_setzero_ps(), d);
+  _mm_storel_pi(d, _mm_add_ps(acc, _mm_cvtpd_ps(sum)));
+#else
   disp[2 * p] += (float)((a[0] - o[0]) + (b[0] - o[0]));
   disp[2 * p + 1] += (float)((a[1] - o[1]) + (b[1] - o[1]));
+#endif
   cnt[p] += 2.0f;
 }
 
