@@ -14,6 +14,10 @@
 #include <sys/mman.h>
 #endif
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "aq_predicates.h"
 #include "aq_tri_internal.h"
 
@@ -482,6 +486,7 @@ void aq_cdt_flip(aq_cdt *c, int32_t t, int e) {
   c->vtri[b] = u;
 }
 
+#if !defined(__SSE2__)
 /* 1 if the angle at o of triangle (o, a, b) is certainly acute: the dot
  * product of a - o and b - o is certified positive with the orient2d
  * filter's bound, which holds for it as well (the same two products of
@@ -490,6 +495,7 @@ static inline int acute_at(const double *o, const double *a, const double *b) {
   double l = (a[0] - o[0]) * (b[0] - o[0]), r = (a[1] - o[1]) * (b[1] - o[1]);
   return l + r > AQ_ORIENT_BOUND * (fabs(l) + fabs(r));
 }
+#endif
 
 /* 1 if edge a->b of the positive triangles (a, b, c) and (b, a, d) is
  * certainly locally Delaunay: both angles opposite it are acute, so they
@@ -498,7 +504,20 @@ static inline int acute_at(const double *o, const double *a, const double *b) {
  * Most edges of a good mesh pass, for half the cost of the incircle
  * filter. */
 static inline int acute_pair(const double *a, const double *b, const double *c, const double *d) {
+#if defined(__SSE2__)
+  /* both corners side by side, each certified as acute_at below does
+   * (element-wise: the same products, sums and bounds) */
+  __m128d va = _mm_loadu_pd(a), vb = _mm_loadu_pd(b), vc = _mm_loadu_pd(c), vd = _mm_loadu_pd(d);
+  __m128d pc = _mm_mul_pd(_mm_sub_pd(va, vc), _mm_sub_pd(vb, vc)); /* l, r at c */
+  __m128d pd = _mm_mul_pd(_mm_sub_pd(va, vd), _mm_sub_pd(vb, vd)); /* l, r at d */
+  __m128d l = _mm_unpacklo_pd(pc, pd), r = _mm_unpackhi_pd(pc, pd);
+  __m128d abs = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
+  __m128d sum = _mm_add_pd(_mm_and_pd(l, abs), _mm_and_pd(r, abs));
+  __m128d ok = _mm_cmpgt_pd(_mm_add_pd(l, r), _mm_mul_pd(_mm_set1_pd(AQ_ORIENT_BOUND), sum));
+  return _mm_movemask_pd(ok) == 3;
+#else
   return acute_at(c, a, b) && acute_at(d, a, b);
+#endif
 }
 
 /* Flip edge e of triangle t if it is not locally Delaunay; returns 1 if
