@@ -280,19 +280,21 @@ static int square_point(const aq_cdt *c, const sq_field *F, int32_t t, int which
 }
 
 /* 1 if p is nearer than lim to a vertex of triangle t or of its three
- * neighbours (a square point where two fronts meet). */
+ * neighbours (a square point where two fronts meet).  A neighbour shares
+ * two vertices with t: only its apex is asked besides t's own. */
 static int near_vertex(const aq_cdt *c, int32_t t, const double p[2], double lim) {
   const int32_t *v = c->tv + 3 * t;
+  const double lim2 = lim * lim;
   for (int k = 0; k < 3; k++) {
     const double *q = c->xy + 2 * v[k];
-    if ((q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) < lim * lim) return 1;
+    if ((q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) < lim2) return 1;
+  }
+  for (int k = 0; k < 3; k++) {
     int32_t n = c->tn[3 * t + k];
     if (n < 0) continue;
-    const int32_t *w = c->tv + 3 * aq_cdt_tri_of(n);
-    for (int l = 0; l < 3; l++) {
-      const double *r = c->xy + 2 * w[l];
-      if ((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) < lim * lim) return 1;
-    }
+    int32_t u = aq_cdt_tri_of(n);
+    const double *r = c->xy + 2 * c->tv[3 * u + aq_cdt_prevv(n - 3 * u)];
+    if ((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) < lim2) return 1;
   }
   return 0;
 }
