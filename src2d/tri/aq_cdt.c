@@ -175,12 +175,13 @@ static int32_t new_slot(aq_cdt *c) {
   return c->nt++;
 }
 
-static inline uint32_t rnd(aq_cdt *c) {
-  uint32_t x = c->rng;
+/* xorshift32 step of the walk's random state. */
+static inline uint32_t rnd(uint32_t *state) {
+  uint32_t x = *state;
   x ^= x << 13;
   x ^= x >> 17;
   x ^= x << 5;
-  c->rng = x;
+  *state = x;
   return x;
 }
 
@@ -200,18 +201,18 @@ int32_t aq_cdt_locate(aq_cdt *c, const double p[2], int32_t start, int block) {
   const uint8_t *tf = c->tf;
   int32_t from = -1; /* edge handle we entered through (known positive) */
   int64_t guard = 4 * (int64_t)c->nt + 64;
-  aq_cdt rs = {.rng = c->rng}; /* the random state in a local */
+  uint32_t rng = c->rng; /* the random state in a local */
   int32_t found = -1;
   while (guard-- > 0) {
     const int32_t *v = tv + 3 * t;
-    int e = (int)(rnd(&rs) % 3u), moved = 0;
+    int e = (int)(rnd(&rng) % 3u), moved = 0;
     for (int k = 0; k < 3; k++, e = aq_cdt_nextv(e)) {
       if (3 * t + e == from) continue;
       const double *a = xy + 2 * v[e], *b = xy + 2 * v[aq_cdt_nextv(e)];
       if (aq_orient2d_inline(a, b, p) < 0) {
         int32_t n = tn[3 * t + e];
         if ((block && (tf[t] & (1 << e))) || n < 0) {
-          c->rng = rs.rng;
+          c->rng = rng;
           return -1;
         }
         from = n;
@@ -225,7 +226,7 @@ int32_t aq_cdt_locate(aq_cdt *c, const double p[2], int32_t start, int block) {
       break;
     }
   }
-  c->rng = rs.rng;
+  c->rng = rng;
   return found;
 }
 
