@@ -14,6 +14,10 @@
 #include <sys/mman.h>
 #endif
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "aq_predicates.h"
 #include "aq_tri_internal.h"
 
@@ -145,6 +149,7 @@ void aq_cdt_free(aq_cdt *c) {
   free(c->tstamp);
   free(c->freel);
   free(c->cav);
+  free(c->cbnd);
   free(c->stk);
   free(c->ce);
   free(c->newt);
@@ -170,12 +175,13 @@ static int32_t new_slot(aq_cdt *c) {
   return c->nt++;
 }
 
-static inline uint32_t rnd(aq_cdt *c) {
-  uint32_t x = c->rng;
+/* xorshift32 step of the walk's random state. */
+static inline uint32_t rnd(uint32_t *state) {
+  uint32_t x = *state;
   x ^= x << 13;
   x ^= x >> 17;
   x ^= x << 5;
-  c->rng = x;
+  *state = x;
   return x;
 }
 
@@ -191,28 +197,37 @@ int32_t aq_cdt_locate(aq_cdt *c, const double p[2], int32_t start, int block) {
     if (t >= c->nt) return -1;
   }
   const double *xy = c->xy;
+  const int32_t *tv = c->tv, *tn = c->tn;
+  const uint8_t *tf = c->tf;
   int32_t from = -1; /* edge handle we entered through (known positive) */
   int64_t guard = 4 * (int64_t)c->nt + 64;
+  uint32_t rng = c->rng; /* the random state in a local */
+  int32_t found = -1;
   while (guard-- > 0) {
-    const int32_t *v = c->tv + 3 * t;
-    int r = (int)(rnd(c) % 3u), moved = 0;
-    for (int k = 0; k < 3; k++) {
-      int e = (r + k) % 3;
+    const int32_t *v = tv + 3 * t;
+    int e = (int)(rnd(&rng) % 3u), moved = 0;
+    for (int k = 0; k < 3; k++, e = aq_cdt_nextv(e)) {
       if (3 * t + e == from) continue;
       const double *a = xy + 2 * v[e], *b = xy + 2 * v[aq_cdt_nextv(e)];
       if (aq_orient2d_inline(a, b, p) < 0) {
-        if (block && (c->tf[t] & (1 << e))) return -1;
-        int32_t n = c->tn[3 * t + e];
-        if (n < 0) return -1;
+        int32_t n = tn[3 * t + e];
+        if ((block && (tf[t] & (1 << e))) || n < 0) {
+          c->rng = rng;
+          return -1;
+        }
         from = n;
-        t = n / 3;
+        t = aq_cdt_tri_of(n);
         moved = 1;
         break;
       }
     }
-    if (!moved) return t;
+    if (!moved) {
+      found = t;
+      break;
+    }
   }
-  return -1;
+  c->rng = rng;
+  return found;
 }
 
 /* ------------------------------------------------------------------------
@@ -225,8 +240,26 @@ static int reject(aq_cdt *c) {
   return AQ_INS_REJECT;
 }
 
+/* Room for the cavity buffers (cav, stk, cbnd) to hold n entries; 0 on
+ * OOM. */
+static int cavity_room(aq_cdt *c, int32_t n) {
+  if (n <= c->cap_cav && n <= c->cap_stk && n <= c->cap_cbnd) return 1;
+  if (!buf_room(&c->cav, &c->cap_cav, 0, n) || !buf_room(&c->stk, &c->cap_stk, 0, n)) return 0;
+  if (c->cap_cbnd < n) {
+    int32_t want = c->cap_cav > n ? c->cap_cav : n;
+    if (!grow((void **)&c->cbnd, (size_t)want, 1)) return 0;
+    c->cap_cbnd = want;
+  }
+  return 1;
+}
+
 /* Grow the cavity from t0 through edges whose far triangle's
- * circumcircle strictly contains p.  0, or -AQ_ERR_NOMEM. */
+ * circumcircle strictly contains p, and note in c->cbnd which edges of
+ * each cavity triangle bound it (a far triangle once refused is refused
+ * from every side: the test depends on it and p only).  0, or
+ * -AQ_ERR_NOMEM.  The buffers and counts live in locals: a store through
+ * the uint8_t flags may alias anything, so members would be reloaded
+ * after each one.  The stack holds cav indices. */
 static inline int grow_cavity(aq_cdt *c, int32_t t0, const double *p) {
   const int cons = c->constrained;
   const int32_t *tv = c->tv, *tn = c->tn;
@@ -234,32 +267,54 @@ static inline int grow_cavity(aq_cdt *c, int32_t t0, const double *p) {
   const double *xy = c->xy;
   c->ncav = 0;
   c->nstk = 0;
-  if (!buf_room(&c->cav, &c->cap_cav, 0, 16) || !buf_room(&c->stk, &c->cap_stk, 0, 16))
-    return -AQ_ERR_NOMEM;
-  c->cav[c->ncav++] = t0;
-  c->stk[c->nstk++] = t0;
+  if (!cavity_room(c, 16)) return -AQ_ERR_NOMEM;
+  int32_t *cav = c->cav, *stk = c->stk;
+  uint8_t *cbnd = c->cbnd;
+  int32_t ncav = 0, nstk = 0, cap = c->cap_cav < c->cap_stk ? c->cap_cav : c->cap_stk;
+  if (c->cap_cbnd < cap) cap = c->cap_cbnd;
+  cav[ncav++] = t0;
+  stk[nstk++] = 0;
   tf[t0] |= AQ_TF_CAV;
-  while (c->nstk > 0) {
-    int32_t t = c->stk[--c->nstk];
+  while (nstk > 0) {
+    int32_t i = stk[--nstk], t = cav[i];
+    /* t's constrained bits: the loop only flags other triangles */
+    const int tcons = cons ? tf[t] & AQ_TF_CMASK : 0;
+    int bnd = tcons;
     for (int e = 0; e < 3; e++) {
-      if (cons && (tf[t] & (1 << e))) continue;
+      if (tcons & (1 << e)) continue;
       int32_t n = tn[3 * t + e];
-      if (n < 0) continue;
-      int32_t u = n / 3;
+      if (n < 0) {
+        bnd |= 1 << e;
+        continue;
+      }
+      int32_t u = aq_cdt_tri_of(n);
       if (tf[u] & AQ_TF_CAV) continue;
       const int32_t *w = tv + 3 * u;
-      if (aq_incircle_inline(xy + 2 * w[0], xy + 2 * w[1], xy + 2 * w[2], p) > 0) {
-        if (!buf_room(&c->cav, &c->cap_cav, c->ncav, 1) ||
-            !buf_room(&c->stk, &c->cap_stk, c->nstk, 1)) {
+      if (!(aq_incircle_inline(xy + 2 * w[0], xy + 2 * w[1], xy + 2 * w[2], p) > 0)) {
+        bnd |= 1 << e;
+        continue;
+      }
+      if (ncav >= cap) {
+        c->ncav = ncav;
+        c->nstk = nstk;
+        if (!cavity_room(c, ncav + 1)) {
           reject(c);
           return -AQ_ERR_NOMEM;
         }
-        tf[u] |= AQ_TF_CAV;
-        c->cav[c->ncav++] = u;
-        c->stk[c->nstk++] = u;
+        cav = c->cav;
+        stk = c->stk;
+        cbnd = c->cbnd;
+        cap = c->cap_cav < c->cap_stk ? c->cap_cav : c->cap_stk;
+        if (c->cap_cbnd < cap) cap = c->cap_cbnd;
       }
+      tf[u] |= AQ_TF_CAV;
+      stk[nstk++] = ncav;
+      cav[ncav++] = u;
     }
+    cbnd[i] = (uint8_t)bnd;
   }
+  c->ncav = ncav;
+  c->nstk = nstk;
   return 0;
 }
 
@@ -267,30 +322,34 @@ static inline int grow_cavity(aq_cdt *c, int32_t t0, const double *p) {
  * on its left (a constrained one at least min_dist away) and the cavity
  * must be a disc.  AQ_INS_OK, AQ_INS_REJECT or -AQ_ERR_NOMEM. */
 static inline int cavity_boundary(aq_cdt *c, const double *p, double min_dist) {
-  const int cons = c->constrained;
   const int32_t *tv = c->tv, *tn = c->tn;
-  const uint8_t *tf = c->tf;
+  const uint8_t *tf = c->tf, *cbnd = c->cbnd;
   const double *xy = c->xy;
+  const int32_t ncav = c->ncav, *cav = c->cav;
   c->nce = 0;
-  if (c->cap_ce < c->ncav + 2) {
-    int32_t want = 2 * (c->ncav + 2) + 32;
+  if (c->cap_ce < ncav + 2) {
+    int32_t want = 2 * (ncav + 2) + 32;
     if (!grow((void **)&c->ce, (size_t)want, sizeof(aq_cav_edge))) {
       reject(c);
       return -AQ_ERR_NOMEM;
     }
     c->cap_ce = want;
   }
-  for (int32_t i = 0; i < c->ncav; i++) {
-    int32_t t = c->cav[i];
+  aq_cav_edge *ce0 = c->ce;
+  int32_t nce = 0;
+  for (int32_t i = 0; i < ncav; i++) {
+    const int bnd = cbnd[i];
+    if (!bnd) continue;
+    int32_t t = cav[i];
+    const int tc = tf[t];
     for (int e = 0; e < 3; e++) {
-      int32_t n = tn[3 * t + e];
-      if (n >= 0 && (tf[n / 3] & AQ_TF_CAV) && !(cons && (tf[t] & (1 << e)))) continue;
-      if (c->nce >= c->ncav + 2) return reject(c); /* not a disc */
-      aq_cav_edge *ce = c->ce + c->nce++;
+      if (!(bnd & (1 << e))) continue;
+      if (nce >= ncav + 2) return reject(c); /* not a disc */
+      aq_cav_edge *ce = ce0 + nce++;
       ce->a = tv[3 * t + e];
       ce->b = tv[3 * t + aq_cdt_nextv(e)];
-      ce->outer = n;
-      ce->cons = (tf[t] >> e) & 1;
+      ce->outer = tn[3 * t + e];
+      ce->cons = (tc >> e) & 1;
       const double *a = xy + 2 * ce->a, *b = xy + 2 * ce->b;
       double o = aq_orient2d_inline(a, b, p);
       if (!(o > 0)) return reject(c);
@@ -301,7 +360,8 @@ static inline int cavity_boundary(aq_cdt *c, const double *p, double min_dist) {
       }
     }
   }
-  if (c->nce != c->ncav + 2) return reject(c);
+  if (nce != ncav + 2) return reject(c);
+  c->nce = nce;
   return AQ_INS_OK;
 }
 
@@ -312,18 +372,20 @@ static inline int star_slots(aq_cdt *c) {
     reject(c);
     return -AQ_ERR_NOMEM;
   }
-  for (int32_t i = 0; i < c->ncav; i++) c->newt[i] = c->cav[i];
-  for (int32_t i = c->ncav; i < c->nce; i++) {
+  int32_t *newt = c->newt;
+  const int32_t ncav = c->ncav, nce = c->nce;
+  memcpy(newt, c->cav, sizeof(int32_t) * (size_t)ncav);
+  for (int32_t i = ncav; i < nce; i++) {
     int32_t s = new_slot(c);
     if (s < 0) {
-      for (int32_t j = c->ncav; j < i; j++) {
-        c->tf[c->newt[j]] = AQ_TF_DEAD;
-        c->freel[c->nfree++] = c->newt[j];
+      for (int32_t j = ncav; j < i; j++) {
+        c->tf[newt[j]] = AQ_TF_DEAD;
+        c->freel[c->nfree++] = newt[j];
       }
       reject(c);
       return -AQ_ERR_NOMEM;
     }
-    c->newt[i] = s;
+    newt[i] = s;
   }
   return 0;
 }
@@ -332,31 +394,35 @@ static inline int star_slots(aq_cdt *c) {
 static inline void star_fill(aq_cdt *c, int32_t ip, int32_t dom) {
   int32_t *tv = c->tv, *tn = c->tn; /* after star_slots: arrays may have moved */
   uint8_t *tf = c->tf;
-  c->nnew = c->nce;
-  c->nlive += c->nce - c->ncav;
-  for (int32_t k = 0; k < c->nce; k++) {
-    const aq_cav_edge *ce = c->ce + k;
-    int32_t s = c->newt[k];
+  int32_t *tdom = c->tdom, *scratch = c->scratch, *vtri = c->vtri;
+  uint32_t *tstamp = c->tstamp;
+  const int32_t *newt = c->newt;
+  const aq_cav_edge *ce0 = c->ce;
+  const int32_t nce = c->nce;
+  c->nnew = nce;
+  c->nlive += nce - c->ncav;
+  for (int32_t k = 0; k < nce; k++) {
+    const aq_cav_edge *ce = ce0 + k;
+    int32_t s = newt[k];
     tv[3 * s] = ce->a;
     tv[3 * s + 1] = ce->b;
     tv[3 * s + 2] = ip;
     tf[s] = (uint8_t)(ce->cons ? AQ_TF_C0 : 0);
-    c->tdom[s] = dom;
-    c->tstamp[s]++;
+    tdom[s] = dom;
+    tstamp[s]++;
     tn[3 * s] = ce->outer;
     if (ce->outer >= 0) tn[ce->outer] = 3 * s;
-    c->scratch[ce->a] = k;
-    c->vtri[ce->a] = s;
+    scratch[ce->a] = k;
+    vtri[ce->a] = s;
   }
-  for (int32_t k = 0; k < c->nce; k++) {
-    int32_t s = c->newt[k];
-    int32_t j = c->scratch[c->ce[k].b];
-    int32_t sj = c->newt[j];
+  for (int32_t k = 0; k < nce; k++) {
+    int32_t s = newt[k];
+    int32_t sj = newt[scratch[ce0[k].b]];
     tn[3 * s + 1] = 3 * sj + 2;
     tn[3 * sj + 2] = 3 * s + 1;
   }
-  c->vtri[ip] = c->newt[0];
-  c->last = c->newt[0];
+  vtri[ip] = newt[0];
+  c->last = newt[0];
 }
 
 int aq_cdt_insert(aq_cdt *c, int32_t ip, int32_t start, int block, double min_dist) {
@@ -421,19 +487,53 @@ void aq_cdt_flip(aq_cdt *c, int32_t t, int e) {
   c->vtri[b] = u;
 }
 
-/* Flip handle h if its edge is not locally Delaunay; returns 1 if flipped
- * (then pushes the four outer edges of the new pair on c->stk). */
-static int lawson_edge(aq_cdt *c, int32_t h, int domains_only) {
-  int32_t t = h / 3, e = h % 3;
+#if !defined(__SSE2__)
+/* 1 if the angle at o of triangle (o, a, b) is certainly acute: the dot
+ * product of a - o and b - o is certified positive with the orient2d
+ * filter's bound, which holds for it as well (the same two products of
+ * differences, added instead of subtracted). */
+static inline int acute_at(const double *o, const double *a, const double *b) {
+  double l = (a[0] - o[0]) * (b[0] - o[0]), r = (a[1] - o[1]) * (b[1] - o[1]);
+  return l + r > AQ_ORIENT_BOUND * (fabs(l) + fabs(r));
+}
+#endif
+
+/* 1 if edge a->b of the positive triangles (a, b, c) and (b, a, d) is
+ * certainly locally Delaunay: both angles opposite it are acute, so they
+ * sum to less than 180 degrees and d lies strictly outside the circle
+ * through a, b, c (aq_incircle < 0).  0: the incircle predicate decides.
+ * Most edges of a good mesh pass, for half the cost of the incircle
+ * filter. */
+static inline int acute_pair(const double *a, const double *b, const double *c, const double *d) {
+#if defined(__SSE2__)
+  /* both corners side by side, each certified as acute_at below does
+   * (element-wise: the same products, sums and bounds) */
+  __m128d va = _mm_loadu_pd(a), vb = _mm_loadu_pd(b), vc = _mm_loadu_pd(c), vd = _mm_loadu_pd(d);
+  __m128d pc = _mm_mul_pd(_mm_sub_pd(va, vc), _mm_sub_pd(vb, vc)); /* l, r at c */
+  __m128d pd = _mm_mul_pd(_mm_sub_pd(va, vd), _mm_sub_pd(vb, vd)); /* l, r at d */
+  __m128d l = _mm_unpacklo_pd(pc, pd), r = _mm_unpackhi_pd(pc, pd);
+  __m128d abs = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
+  __m128d sum = _mm_add_pd(_mm_and_pd(l, abs), _mm_and_pd(r, abs));
+  __m128d ok = _mm_cmpgt_pd(_mm_add_pd(l, r), _mm_mul_pd(_mm_set1_pd(AQ_ORIENT_BOUND), sum));
+  return _mm_movemask_pd(ok) == 3;
+#else
+  return acute_at(c, a, b) && acute_at(d, a, b);
+#endif
+}
+
+/* Flip edge e of triangle t if it is not locally Delaunay; returns 1 if
+ * flipped (then pushes the four outer edges of the new pair on c->stk). */
+static inline int lawson_te(aq_cdt *c, int32_t t, int e, int domains_only) {
   if (c->tf[t] & (AQ_TF_DEAD | (1 << e))) return 0;
-  int32_t n = c->tn[h];
+  int32_t n = c->tn[3 * t + e];
   if (n < 0) return 0;
-  int32_t u = n / 3;
+  int32_t u = aq_cdt_tri_of(n), j = n - 3 * u;
   if (domains_only && (c->tdom[t] < 0 || c->tdom[u] < 0)) return 0;
   const int32_t *v = c->tv + 3 * t;
-  int32_t d = c->tv[3 * u + aq_cdt_prevv(n % 3)];
-  const double *xy = c->xy;
-  if (aq_incircle_inline(xy + 2 * v[0], xy + 2 * v[1], xy + 2 * v[2], xy + 2 * d) <= 0) return 0;
+  const double *xy = c->xy, *pd = xy + 2 * c->tv[3 * u + aq_cdt_prevv(j)];
+  if (acute_pair(xy + 2 * v[e], xy + 2 * v[aq_cdt_nextv(e)], xy + 2 * v[aq_cdt_prevv(e)], pd))
+    return 0;
+  if (aq_incircle_inline(xy + 2 * v[0], xy + 2 * v[1], xy + 2 * v[2], pd) <= 0) return 0;
   aq_cdt_flip(c, t, e);
   if (buf_room(&c->stk, &c->cap_stk, c->nstk, 4)) {
     c->stk[c->nstk++] = 3 * t;
@@ -442,6 +542,37 @@ static int lawson_edge(aq_cdt *c, int32_t h, int domains_only) {
     c->stk[c->nstk++] = 3 * u + 1;
   }
   return 1;
+}
+
+/* 1 if lawson_te(c, t, e, .) would certainly do nothing: the sweep's
+ * test, inlined, for edge e of live triangle t (in a domain when
+ * domains_only) with neighbour handle n >= 0. */
+static AQ_INLINE int lawson_keeps(const aq_cdt *c, int32_t t, int e, int32_t n, int domains_only) {
+  if (c->tf[t] & (1 << e)) return 1;
+  int32_t u = aq_cdt_tri_of(n);
+  if (domains_only && c->tdom[u] < 0) return 1;
+  const int32_t *v = c->tv + 3 * t;
+  const double *xy = c->xy;
+  return acute_pair(xy + 2 * v[e], xy + 2 * v[aq_cdt_nextv(e)], xy + 2 * v[aq_cdt_prevv(e)],
+                    xy + 2 * c->tv[3 * u + aq_cdt_prevv(n - 3 * u)]);
+}
+
+/* The same for handle h (from the stack). */
+static int lawson_edge(aq_cdt *c, int32_t h, int domains_only) {
+  int32_t t = aq_cdt_tri_of(h);
+  return lawson_te(c, t, h - 3 * t, domains_only);
+}
+
+/* Edge e of live triangle t in the sweep, tested from its lower triangle
+ * only (n / 3 < t is n < 3t, and so is n < 0 as t >= 0), and the flips it
+ * sets off; returns the new flip count.  Inlined for each constant e. */
+static AQ_INLINE int64_t sweep_edge(aq_cdt *c, int32_t t, int e, int domains_only, int64_t flips,
+                                    int64_t limit) {
+  int32_t n = c->tn[3 * t + e];
+  if (n < 3 * t || lawson_keeps(c, t, e, n, domains_only)) return flips;
+  flips += lawson_te(c, t, e, domains_only);
+  while (c->nstk > 0 && flips < limit) flips += lawson_edge(c, c->stk[--c->nstk], domains_only);
+  return flips;
 }
 
 int64_t aq_cdt_lawson(aq_cdt *c, int domains_only) {
@@ -453,12 +584,9 @@ int64_t aq_cdt_lawson(aq_cdt *c, int domains_only) {
   for (int32_t t = 0; t < c->nt && flips < limit; t++) {
     if (c->tf[t] & AQ_TF_DEAD) continue;
     if (domains_only && c->tdom[t] < 0) continue;
-    for (int e = 0; e < 3; e++) {
-      int32_t n = c->tn[3 * t + e];
-      if (n < 0 || n / 3 < t) continue;
-      flips += lawson_edge(c, 3 * t + e, domains_only);
-      while (c->nstk > 0 && flips < limit) flips += lawson_edge(c, c->stk[--c->nstk], domains_only);
-    }
+    flips = sweep_edge(c, t, 0, domains_only, flips, limit);
+    flips = sweep_edge(c, t, 1, domains_only, flips, limit);
+    flips = sweep_edge(c, t, 2, domains_only, flips, limit);
   }
   return flips;
 }

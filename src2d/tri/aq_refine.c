@@ -46,17 +46,21 @@ typedef struct front_queue {
   int64_t head, n, cap; /* items a[(head + i) % cap], i < n */
 } front_queue;
 
-static int front_push(front_queue *hp, int32_t t, uint32_t stamp) {
-  if (hp->n >= hp->cap) {
-    int64_t want = hp->cap * 2 + 4096;
-    front_item *p = malloc(sizeof(front_item) * (size_t)want);
-    if (!p) return 0;
-    for (int64_t i = 0; i < hp->n; i++) p[i] = hp->a[(hp->head + i) % hp->cap];
-    free(hp->a);
-    hp->a = p;
-    hp->head = 0;
-    hp->cap = want;
-  }
+/* Double the ring's capacity, keeping the items in order; 0 on OOM. */
+static int front_grow(front_queue *hp) {
+  int64_t want = hp->cap * 2 + 4096;
+  front_item *p = malloc(sizeof(front_item) * (size_t)want);
+  if (!p) return 0;
+  for (int64_t i = 0; i < hp->n; i++) p[i] = hp->a[(hp->head + i) % hp->cap];
+  free(hp->a);
+  hp->a = p;
+  hp->head = 0;
+  hp->cap = want;
+  return 1;
+}
+
+static AQ_INLINE int front_push(front_queue *hp, int32_t t, uint32_t stamp) {
+  if (hp->n >= hp->cap && !front_grow(hp)) return 0;
   int64_t i = hp->head + hp->n++;
   if (i >= hp->cap) i -= hp->cap;
   hp->a[i].t = t;
@@ -73,33 +77,36 @@ static front_item front_pop(front_queue *hp) {
 
 /* rho^2 where rho = R sqrt(3) / h of triangle t (h: mean of its
  * vertices' spacing): 1 for an equilateral triangle of side h. */
-static double tri_rho2(const aq_cdt *c, int32_t t) {
-  const int32_t *v = c->tv + 3 * t;
-  const double *a = c->xy + 2 * v[0], *b = c->xy + 2 * v[1], *p = c->xy + 2 * v[2];
+static AQ_INLINE double tri_rho2_of(const double *xy, const double *hh, const int32_t *tv,
+                                     int32_t t) {
+  const int32_t *v = tv + 3 * t;
+  const double *a = xy + 2 * v[0], *b = xy + 2 * v[1], *p = xy + 2 * v[2];
   double abx = b[0] - a[0], aby = b[1] - a[1];
   double bcx = p[0] - b[0], bcy = p[1] - b[1];
   double cax = a[0] - p[0], cay = a[1] - p[1];
   double area2 = aby * cax - abx * cay; /* cross(ab, ac) */
   double l2 = (abx * abx + aby * aby) * (bcx * bcx + bcy * bcy) * (cax * cax + cay * cay);
-  double h = (c->h[v[0]] + c->h[v[1]] + c->h[v[2]]) * (1.0 / 3.0);
+  double h = (hh[v[0]] + hh[v[1]] + hh[v[2]]) * (1.0 / 3.0);
   if (!(area2 > 0)) return 1e300;
   /* R^2 = l2 / (4 area2^2), rho^2 = 3 R^2 / h^2 */
   return 0.75 * l2 / (area2 * area2 * h * h);
 }
 
+static double tri_rho2(const aq_cdt *c, int32_t t) { return tri_rho2_of(c->xy, c->h, c->tv, t); }
+
 /* Is triangle t (not accepted) on the front? */
-static int on_front(const aq_cdt *c, int32_t t) {
+static AQ_INLINE int on_front(const aq_cdt *c, int32_t t) {
   if (c->tf[t] & AQ_TF_CMASK) return 1;
   for (int e = 0; e < 3; e++) {
     int32_t n = c->tn[3 * t + e];
-    if (n >= 0 && (c->tf[n / 3] & AQ_TF_ACCEPT)) return 1;
+    if (n >= 0 && (c->tf[aq_cdt_tri_of(n)] & AQ_TF_ACCEPT)) return 1;
   }
   return 0;
 }
 
 /* Queue t if it is a domain triangle, not accepted, not queued, on the
  * front. */
-static int consider(aq_cdt *c, front_queue *hp, int32_t t) {
+static AQ_INLINE int consider(aq_cdt *c, front_queue *hp, int32_t t) {
   if (c->tdom[t] < 0 || (c->tf[t] & (AQ_TF_ACCEPT | AQ_TF_HEAP | AQ_TF_DEAD))) return 1;
   if (!on_front(c, t)) return 1;
   c->tf[t] |= AQ_TF_HEAP;
@@ -111,7 +118,7 @@ static int accept_tri(aq_cdt *c, front_queue *hp, int32_t t) {
   c->tf[t] |= AQ_TF_ACCEPT;
   for (int e = 0; e < 3; e++) {
     int32_t n = c->tn[3 * t + e];
-    if (n >= 0 && !consider(c, hp, n / 3)) return 0;
+    if (n >= 0 && !consider(c, hp, aq_cdt_tri_of(n))) return 0;
   }
   return 1;
 }
@@ -133,7 +140,7 @@ static void circumcentre(const aq_cdt *c, int32_t t, double cc[2]) {
 static int front_edge(const aq_cdt *c, int32_t t, int e, int32_t *ia, int32_t *ib, double *len,
                       double nrm[2]) {
   int32_t n = c->tn[3 * t + e];
-  int front = ((c->tf[t] >> e) & 1) || (n >= 0 && (c->tf[n / 3] & AQ_TF_ACCEPT));
+  int front = ((c->tf[t] >> e) & 1) || (n >= 0 && (c->tf[aq_cdt_tri_of(n)] & AQ_TF_ACCEPT));
   if (!front) return 0;
   *ia = c->tv[3 * t + e];
   *ib = c->tv[3 * t + aq_cdt_nextv(e)];
@@ -273,19 +280,21 @@ static int square_point(const aq_cdt *c, const sq_field *F, int32_t t, int which
 }
 
 /* 1 if p is nearer than lim to a vertex of triangle t or of its three
- * neighbours (a square point where two fronts meet). */
+ * neighbours (a square point where two fronts meet).  A neighbour shares
+ * two vertices with t: only its apex is asked besides t's own. */
 static int near_vertex(const aq_cdt *c, int32_t t, const double p[2], double lim) {
   const int32_t *v = c->tv + 3 * t;
+  const double lim2 = lim * lim;
   for (int k = 0; k < 3; k++) {
     const double *q = c->xy + 2 * v[k];
-    if ((q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) < lim * lim) return 1;
+    if ((q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) < lim2) return 1;
+  }
+  for (int k = 0; k < 3; k++) {
     int32_t n = c->tn[3 * t + k];
     if (n < 0) continue;
-    const int32_t *w = c->tv + 3 * (n / 3);
-    for (int l = 0; l < 3; l++) {
-      const double *r = c->xy + 2 * w[l];
-      if ((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) < lim * lim) return 1;
-    }
+    int32_t u = aq_cdt_tri_of(n);
+    const double *r = c->xy + 2 * c->tv[3 * u + aq_cdt_prevv(n - 3 * u)];
+    if ((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) < lim2) return 1;
   }
   return 0;
 }
@@ -363,15 +372,20 @@ static inline int32_t place_point(aq_cdt *c, sq_field *F, int square, int32_t t,
 /* The triangles the last insertion made: good ones flagged, the others
  * queued, and so is an accepted one's outer neighbour.  0 when out of memory. */
 static inline int queue_new(aq_cdt *c, front_queue *hp) {
-  for (int32_t k = 0; k < c->nnew; k++) {
-    int32_t s = c->newt[k];
-    if (tri_rho2(c, s) < AQ_RHO_ACCEPT * AQ_RHO_ACCEPT) c->tf[s] |= AQ_TF_ACCEPT;
+  /* the arrays in locals: a store through the uint8_t flags may alias
+   * the members, which would be loaded again for every triangle */
+  const int32_t *newt = c->newt, nnew = c->nnew, *tv = c->tv;
+  const double *xy = c->xy, *hh = c->h;
+  uint8_t *tf = c->tf;
+  for (int32_t k = 0; k < nnew; k++) {
+    int32_t s = newt[k];
+    if (tri_rho2_of(xy, hh, tv, s) < AQ_RHO_ACCEPT * AQ_RHO_ACCEPT) tf[s] |= AQ_TF_ACCEPT;
   }
-  for (int32_t k = 0; k < c->nnew; k++) {
-    int32_t s = c->newt[k];
-    if (c->tf[s] & AQ_TF_ACCEPT) {
+  for (int32_t k = 0; k < nnew; k++) {
+    int32_t s = newt[k];
+    if (tf[s] & AQ_TF_ACCEPT) {
       int32_t n = c->tn[3 * s];
-      if (n >= 0 && !consider(c, hp, n / 3)) return 0;
+      if (n >= 0 && !consider(c, hp, aq_cdt_tri_of(n))) return 0;
     } else if (!consider(c, hp, s)) {
       return 0;
     }

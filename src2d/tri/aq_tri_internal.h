@@ -80,6 +80,8 @@ typedef struct aq_cdt {
 
   /* insertion buffers (owned, reused) */
   int32_t *cav; int32_t ncav, cap_cav;
+  uint8_t *cbnd; int32_t cap_cbnd; /* [cap_cbnd] per cav entry: bit e set
+                                      when its edge e bounds the cavity */
   int32_t *stk; int32_t nstk, cap_stk;
   aq_cav_edge *ce; int32_t nce, cap_ce;
   int32_t *newt; int32_t nnew, cap_new; /* triangles made by the last insertion */
@@ -135,6 +137,17 @@ aq_status aq_cdt_hilbert_sort(const aq_cdt *c, int32_t *idx, int32_t n);
 
 static inline int32_t aq_cdt_nextv(int e) { return e == 2 ? 0 : e + 1; }
 static inline int32_t aq_cdt_prevv(int e) { return e == 0 ? 2 : e - 1; }
+/* Inlined whatever the compiler's estimate (the small tests of the hot
+ * loops, each called from a few places). */
+#if defined(__GNUC__)
+#define AQ_INLINE inline __attribute__((always_inline))
+#else
+#define AQ_INLINE inline
+#endif
+
+/* Triangle of edge handle h >= 0 (h / 3 in unsigned arithmetic: a
+ * multiply and a shift, where signed division also fixes the sign). */
+static inline int32_t aq_cdt_tri_of(int32_t h) { return (int32_t)((uint32_t)h / 3u); }
 
 /* --- aq_cdt_recover.c ------------------------------------------------------ */
 
