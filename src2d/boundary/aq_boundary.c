@@ -24,6 +24,7 @@ aq_boundary_opts aq_boundary_opts_default(void) {
   aq_boundary_opts o;
   o.parity_control = 1;
   o.feature_size = 1;
+  o.thin_tips = 0;
   return o;
 }
 
@@ -130,11 +131,11 @@ static aq_status copy_features(const aq_model *m, const aq_ganalysis *a, aq_boun
 }
 
 /* The spacing limited to the local feature size; the wells' model spacing kept. */
-static aq_status limit_to_features(const aq_model *m, const aq_ganalysis *a, aq_boundary *b) {
+static aq_status limit_to_features(const aq_model *m, const aq_ganalysis *a, int thin_tips, aq_boundary *b) {
   b->well_spacing_model = malloc(sizeof(double) * ((size_t)m->nwells + 1));
   if (!b->well_spacing_model) return AQ_ERR_NOMEM;
   memcpy(b->well_spacing_model, b->well_spacing, sizeof(double) * (size_t)m->nwells);
-  aq_status st = aq_feature_limit(m, a, b->geom, b->well_spacing);
+  aq_status st = aq_feature_limit(m, a, b->geom, b->well_spacing, thin_tips);
   if (st == AQ_OK) b->spacing_grade = AQ_FS_GRADE;
   return st;
 }
@@ -188,7 +189,7 @@ static aq_status fill_boundary(const aq_model *m, const aq_boundary_opts *o, con
   int32_t *ne = malloc(sizeof(int32_t) * ((size_t)a->nedges + 1));
   double *ideal = malloc(sizeof(double) * ((size_t)a->nedges + 1));
   aq_status st = ne && ideal && alloc_boundary(m, a, b) ? copy_features(m, a, b) : AQ_ERR_NOMEM;
-  if (!st && o->feature_size) st = limit_to_features(m, a, b);
+  if (!st && o->feature_size) st = limit_to_features(m, a, o->thin_tips, b);
   if (!st) {
     aq_discretise_counts(a, b->geom, ne, ideal);
     if (o->parity_control) st = control_parity(m, a, ideal, ne, b, d);

@@ -103,9 +103,12 @@ aq_status aq_parity_control(const aq_model *m, const aq_ganalysis *a,
 
 /* Limit g's spacing to the local feature size (fills g->lim_start,
  * lim_s, lim_h, point_h) and well_spacing[m->nwells] (In/Out, may be
- * NULL) to the wells' distance to the boundary.  AQ_ERR_NOMEM. */
+ * NULL) to the wells' distance to the boundary.  thin_tips: 1 lets the
+ * two sides of a corner under AQ_FS_THIN_DEG limit each other beyond the
+ * tip's length (tri mode), 0 never (the corner's sides are one feature).
+ * AQ_ERR_NOMEM. */
 aq_status aq_feature_limit(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g,
-                           double *well_spacing);
+                           double *well_spacing, int thin_tips);
 /* 1 if piece i (pt entry i to i+1) has a limited spacing table. */
 int aq_bgeom_limited(const aq_bgeom *g, int32_t i);
 /* Limited spacing of piece i at arc length sl from its start. */

@@ -33,6 +33,33 @@
 /* A point on the cone's edge, within this cosine, counts as outside it
  * (the cone's edge points are computed with rounding). */
 #define AQ_FS_CONE_SLACK 1e-9
+/* Thin tips (tri mode only, aq_feature.c): the two sides of a corner
+ * under this angle limit each other's spacing (the strip between them is
+ * as wide as its boundary edges), so triangles away from the tip keep
+ * their 20 degrees; 40: the corners issue 20 exempts are those under it. */
+#define AQ_FS_THIN_DEG 25
+/* Its sine, sin(AQ_FS_THIN_DEG * pi / 180) as a double. */
+#define AQ_FS_THIN_SIN 0.42261826174069944
+/* ... and only where the other side runs beside the point: its part
+ * nearest the point reaches this share of the point's distance to the
+ * tip (a wedge's foot lies at cos(angle) > 0.76 of it; a short edge that
+ * turns away at once is no wedge). */
+#define AQ_FS_THIN_REACH 0.5
+/* The tip's length, in the tip point's spacing: the first boundary edge
+ * from the tip is as long as the spacing asks there, and the spacing
+ * follows the width only beyond it (finite node count: about
+ * ln(L / tip) / sin(angle) per side). */
+#define AQ_FS_TIP 1.0
+/* ... at most this share of its edge, so that a short edge keeps a part
+ * that follows the width (two thin ends leave a fifth between them). */
+#define AQ_FS_TIP_MAX 0.4
+/* The tip's spacing, in its length: the integral of 1/h over the tip is
+ * 0.8, so rounding of the edge count puts the first node past the tip's
+ * end (into the part that follows the width), never inside it. */
+#define AQ_FS_TIP_STRETCH 1.25
+/* The two samples at a tip's end are this share of its length apart (a
+ * jump in the spacing table; the node placement needs a length > 0). */
+#define AQ_FS_TIP_GAP 1e-9
 /* Discretisation: a piece whose end spacings differ by less than this
  * relative amount has constant spacing (the log formula would cancel). */
 #define AQ_SPACING_CONSTANT_REL 1e-12

@@ -68,6 +68,14 @@ typedef struct fs_grid {
   int32_t nw;
   int32_t *wstart;     /* [nx*ny+1] */
   int32_t *wl;         /* wells per cell */
+  /* thin tips (tri mode, aq_feature_tip.c): the sides of a corner under
+   * AQ_FS_THIN_DEG limit each other beyond the tip's length */
+  int thin;            /* 1: on */
+  int allow_thin;      /* the current sample is outside every tip zone */
+  int32_t probe;       /* >= 0: only the corner at this model point counts */
+  const double *pxy;   /* [2 npoints] model points (borrowed)     */
+  const double *ph;    /* [npoints] model spacing (borrowed)      */
+  double *elen;        /* [nedges] model edge lengths (owned)     */
 } fs_grid;
 
 static int sub_push(fs_grid *G, const double a[2], const double b[2], int32_t e) {
@@ -282,6 +290,33 @@ static int edges_adjacent(const aq_ganalysis *a, int32_t e, int32_t f) {
          a->eb[e] == a->eb[f];
 }
 
+/* Length of the tip of the corner at model point P on edge e: the first
+ * boundary edge from a thin tip spans it (one triangle, the tip's own,
+ * as thin as the corner), capped so a short edge keeps a graded part. */
+static double tip_length(const fs_grid *G, int32_t P, int32_t e) {
+  return fmin(AQ_FS_TIP * G->ph[P], AQ_FS_TIP_MAX * G->elen[e]);
+}
+
+/* Does sub-edge [sa, sb] of edge f (adjacent to e), at distance d from p
+ * on e, come from a thin corner between them: f nearer than
+ * sin(AQ_FS_THIN_DEG) times p's distance r to a shared point P, the
+ * sub-edge reaching AQ_FS_THIN_REACH r from P (f runs beside p, not a
+ * short edge that turns away), and r past P's tip length (a curved
+ * side's chord is shorter than its arc: half of it)? */
+static int thin_side(const fs_grid *G, const double p[2], int32_t e, const fs_sub *sub, double d) {
+  const aq_ganalysis *a = G->a;
+  int32_t ends[2] = {a->ea[e], a->eb[e]}, f = sub->e;
+  for (int k = 0; k < 2; k++) {
+    int32_t P = ends[k];
+    if ((P != a->ea[f] && P != a->eb[f]) || (G->probe >= 0 && P != G->probe)) continue;
+    const double *x = G->pxy + 2 * P;
+    double r = hypot(p[0] - x[0], p[1] - x[1]);
+    double reach = fmax(hypot(sub->a[0] - x[0], sub->a[1] - x[1]), hypot(sub->b[0] - x[0], sub->b[1] - x[1]));
+    if (d < AQ_FS_THIN_SIN * r && reach >= AQ_FS_THIN_REACH * r && r >= 0.5 * tip_length(G, P, e)) return 1;
+  }
+  return 0;
+}
+
 /* Local feature size at p on model edge e (tangent t along e's a->b), or
  * with e < 0 the plain distance to the boundary (wells); only distances
  * below rmax are looked for (rmax returned if none). */
@@ -307,9 +342,12 @@ static double grid_lfs(fs_grid *G, const double p[2], const double t[2], int32_t
           f = f < 0.0 ? 0.0 : (f > 1.0 ? 1.0 : f);
           d = hypot(a[0] + f * ex - p[0], a[1] + f * ey - p[1]);
         } else {
-          if (edges_adjacent(G->a, e, s->e)) continue;
+          int adj = edges_adjacent(G->a, e, s->e);
+          if (adj ? !(G->thin && G->allow_thin && s->e != e) : G->probe >= 0) continue;
           if (outer && !clip_half(p, nrm, a, b)) continue;
           d = seg_dist_outside_cone(p, t, a, b);
+          /* the other side of a thin corner, beyond the corner's tip */
+          if (adj && !thin_side(G, p, e, s, d)) continue;
         }
         if (d < best) best = d;
       }
@@ -356,7 +394,7 @@ static int32_t heap_pop(fs_heap *H, int32_t *pos) {
  * linked (length ds), and a piece's end samples are linked to their model
  * point's node (length 0).  Dijkstra from the smallest values. */
 static int grade(int32_t nv, double *h, const int32_t *nb_start, const int32_t *nb,
-                 const double *nbl, double grade_per_len) {
+                 const double *nbl, const int8_t *frozen, double grade_per_len) {
   int32_t *pos = malloc(sizeof(int32_t) * ((size_t)nv + 1));
   fs_heap H = {malloc(sizeof(int32_t) * ((size_t)nv + 1)), 0, h};
   if (!pos || !H.a) { free(pos); free(H.a); return 0; }
@@ -366,7 +404,7 @@ static int grade(int32_t nv, double *h, const int32_t *nb_start, const int32_t *
     for (int32_t k = nb_start[v]; k < nb_start[v + 1]; k++) {
       int32_t w = nb[k];
       double hv = h[v] + grade_per_len * nbl[k];
-      if (pos[w] >= 0 && hv < h[w]) { h[w] = hv; heap_up(&H, pos[w], pos); }
+      if (pos[w] >= 0 && !frozen[w] && hv < h[w]) { h[w] = hv; heap_up(&H, pos[w], pos); }
     }
   }
   free(pos);
@@ -381,9 +419,10 @@ typedef struct fs_samples {
   int32_t ns, cap;
   int32_t *nb_start, *nb; /* graph: samples, then model points        */
   double *nbl;         /* link lengths                                */
+  int8_t *fz;          /* [ns + npoints] 1: frozen (a thin tip), not graded */
 } fs_samples;
 
-static int push_sample(fs_samples *S, double sl, double hs, double h0) {
+static int push_sample(fs_samples *S, double sl, double hs, double h0, int frozen) {
   if (S->ns + 1 >= S->cap) {
     int32_t nc = 2 * S->cap + 1024;
     double *s2 = realloc(S->ss, sizeof(double) * (size_t)nc);
@@ -392,42 +431,108 @@ static int push_sample(fs_samples *S, double sl, double hs, double h0) {
     if (h2) S->hs = h2;
     double *h3 = realloc(S->h0, sizeof(double) * (size_t)nc);
     if (h3) S->h0 = h3;
-    if (!s2 || !h2 || !h3) return 0;
+    int8_t *f4 = realloc(S->fz, (size_t)nc);
+    if (f4) S->fz = f4;
+    if (!s2 || !h2 || !h3 || !f4) return 0;
     S->cap = nc;
   }
   S->ss[S->ns] = sl;
   S->hs[S->ns] = hs;
   S->h0[S->ns] = h0;
+  S->fz[S->ns] = (int8_t)frozen;
   S->ns++;
   return 1;
 }
 
-/* Walk piece i (edge k of segment s) in steps of half the limited spacing. */
+/* Position and tangent (along the model edge's a->b) at arc length sl of
+ * piece i, its parameter in *u (curves; in: the parameter at *sl0). */
+static void piece_xt(const aq_bgeom *g, const aq_bspline *sp, int32_t i, int up, double sgn, double sl,
+                     double u, double x[2], double t[2]) {
+  piece_point(g, sp, i, u, sl, x, t);
+  if (sp && !up) { t[0] = -t[0]; t[1] = -t[1]; } /* along the piece */
+  t[0] *= sgn;
+  t[1] *= sgn;
+}
+
+/* Parameter at arc length sl from piece i's start (straight: unused). */
+static double piece_u(const aq_bgeom *g, const aq_bspline *sp, int32_t i, int up, double sl) {
+  if (!sp) return 0.0;
+  double u = up ? aq_bspline_param_at_length(sp, g->pt_u[i], sl) : aq_bspline_param_before_length(sp, g->pt_u[i], sl);
+  return (up ? u > g->pt_u[i + 1] : u < g->pt_u[i + 1]) ? g->pt_u[i + 1] : u;
+}
+
+/* Is the corner at model point P (an end of e) thin, seen from x on e
+ * at the tip's end: an edge sharing P nearer than sin(AQ_FS_THIN_DEG)
+ * times x's distance to P (outside the cone, in front of an outer edge)? */
+static int thin_probe(fs_grid *G, const double x[2], const double t[2], int32_t e, int32_t P) {
+  double r = hypot(x[0] - G->pxy[2 * P], x[1] - G->pxy[2 * P + 1]);
+  G->allow_thin = 1;
+  G->probe = P;
+  double d = grid_lfs(G, x, t, e, AQ_FS_THIN_SIN * r);
+  G->allow_thin = 0;
+  G->probe = -1;
+  return d < AQ_FS_THIN_SIN * r;
+}
+
+/* The tip zones of piece i: [0, *z0) and (*z1, L] (none: 0 and L). */
+static void tip_zones(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, const aq_bspline *sp, int32_t k,
+                      int32_t i, int up, double sgn, double *z0, double *z1) {
+  int32_t e = a->seg_edges[k];
+  double L = g->pt_s[i + 1] - g->pt_s[i], x[2], t[2];
+  *z0 = 0.0;
+  *z1 = L;
+  if (!G->thin || !(L > 0.0)) return;
+  int32_t P0 = g->pt_point[i], P1 = g->pt_point[i + 1];
+  double r0 = tip_length(G, P0, e), r1 = tip_length(G, P1, e);
+  piece_xt(g, sp, i, up, sgn, r0, piece_u(g, sp, i, up, r0), x, t);
+  if (thin_probe(G, x, t, e, P0)) *z0 = r0;
+  piece_xt(g, sp, i, up, sgn, L - r1, piece_u(g, sp, i, up, L - r1), x, t);
+  if (thin_probe(G, x, t, e, P1)) *z1 = L - r1;
+}
+
+/* Walk piece i (edge k of segment s) in steps of half the limited spacing.
+ * Thin tips: the samples of a tip zone keep a spacing of
+ * AQ_FS_TIP_STRETCH times its length, frozen (not graded from the
+ * width beyond it), and the zone's end is sampled on both sides of the
+ * jump. */
 static int sample_piece(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, const aq_bspline *sp,
                         int32_t k, int32_t i, fs_samples *S) {
   int32_t e = a->seg_edges[k];
   double L = g->pt_s[i + 1] - g->pt_s[i], hP = g->pt_h[i], hQ = g->pt_h[i + 1];
-  double u = g->pt_u[i], sl = 0.0;
+  double u = g->pt_u[i], sl = 0.0, z0, z1;
   int up = g->pt_u[i + 1] >= g->pt_u[i];
   /* tangent along the model edge's a->b: the piece runs it a->b when fwd */
   double sgn = a->seg_efwd[k] ? 1.0 : -1.0;
+  tip_zones(G, a, g, sp, k, i, up, sgn, &z0, &z1);
   S->ps_start[i] = S->ns;
   for (;;) {
     double x[2], t[2];
-    piece_point(g, sp, i, u, sl, x, t);
-    if (sp && !up) { t[0] = -t[0]; t[1] = -t[1]; } /* along the piece */
-    t[0] *= sgn;
-    t[1] *= sgn;
+    piece_xt(g, sp, i, up, sgn, sl, u, x, t);
     double hl = L > 0.0 ? hP + (hQ - hP) * sl / L : hP;
+    int tip = sl < z0 || sl > z1;
+    if (sl == z0 && z0 > 0.0 && !push_sample(S, z0 * (1.0 - AQ_FS_TIP_GAP), INFINITY, AQ_FS_TIP_STRETCH * z0, 1))
+      return 0;
+    G->allow_thin = !tip;
     double lfs = grid_lfs(G, x, t, e, hl / AQ_FS_FACTOR);
+    G->allow_thin = 0;
     lfs = grid_well_dist(G, x, -1, lfs);
     double hlim = fmax(fmin(hl, AQ_FS_FACTOR * lfs), AQ_FS_FLOOR * hl);
     /* only what the feature size lowered is graded: the model's own
      * spacing stays as given where no thin feature asks for less */
-    if (!push_sample(S, sl, hlim < hl * (1.0 - AQ_FS_CHANGED) ? hlim : INFINITY, hl)) return 0;
+    int lowered = hlim < hl * (1.0 - AQ_FS_CHANGED);
+    if (tip && !lowered) {
+      if (!push_sample(S, sl, INFINITY, AQ_FS_TIP_STRETCH * (sl < z0 ? z0 : L - z1), 1)) return 0;
+    } else if (!push_sample(S, sl, lowered ? hlim : INFINITY, hl, 0)) {
+      return 0;
+    }
+    if (sl == z1 && z1 < L && !push_sample(S, z1 + AQ_FS_TIP_GAP * (L - z1), INFINITY, AQ_FS_TIP_STRETCH * (L - z1), 1))
+      return 0;
     if (sl >= L) break;
     double step = 0.5 * hlim;
     if (sl + step > L - 0.25 * step) step = L - sl;
+    /* a tip zone's end is a sample */
+    double stop = sl < z0 ? z0 : sl < z1 ? z1 : L;
+    if (stop < L && sl + step >= stop) step = stop - sl;
     /* along the piece, which may run against the curve's parameter */
     double u1 = !sp ? 0.0 : up ? aq_bspline_param_at_length(sp, u, step)
                                : aq_bspline_param_before_length(sp, u, step);
@@ -436,7 +541,8 @@ static int sample_piece(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, co
       if (up ? u1 > g->pt_u[i + 1] : u1 < g->pt_u[i + 1]) u1 = g->pt_u[i + 1];
       u = u1;
     }
-    sl = sl + step >= L ? L : sl + step;
+    if (stop < L && step == stop - sl) sl = stop;
+    else sl = sl + step >= L ? L : sl + step;
     if (sl >= L && sp) u = g->pt_u[i + 1];
   }
   return 1;
@@ -493,8 +599,11 @@ static int build_graph(const aq_model *m, const aq_ganalysis *a, const aq_bgeom 
   S->nb_start = calloc((size_t)nv + 2, sizeof(int32_t));
   double *hv = realloc(S->hs, sizeof(double) * ((size_t)nv + 1));
   if (hv) S->hs = hv;
-  if (!S->nb_start || !hv) return 0;
+  int8_t *fz = realloc(S->fz, (size_t)nv + 1);
+  if (fz) S->fz = fz;
+  if (!S->nb_start || !hv || !fz) return 0;
   for (int32_t p = 0; p < m->npoints; p++) S->hs[S->ns + p] = INFINITY;
+  for (int32_t p = 0; p < m->npoints; p++) S->fz[S->ns + p] = 0;
   link_pass(a, g, S, 0);
   for (int32_t v = 0; v < nv; v++) S->nb_start[v + 1] += S->nb_start[v];
   S->nb = malloc(sizeof(int32_t) * ((size_t)S->nb_start[nv] + 1));
@@ -537,12 +646,29 @@ static int keep_limited(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g, c
   return 1;
 }
 
+/* Length of every model edge (its piece's arc length), for the tips. */
+static double *edge_lengths(const aq_ganalysis *a, const aq_bgeom *g) {
+  double *l = calloc((size_t)a->nedges + 1, sizeof(double));
+  if (!l) return NULL;
+  for (int32_t s = 0; s < a->nsegs; s++)
+    for (int32_t k = a->seg_start[s]; k < a->seg_start[s + 1]; k++) {
+      int32_t i = g->pt_start[s] + (k - a->seg_start[s]);
+      l[a->seg_edges[k]] = g->pt_s[i + 1] - g->pt_s[i];
+    }
+  return l;
+}
+
 aq_status aq_feature_limit(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g,
-                           double *well_spacing) {
+                           double *well_spacing, int thin_tips) {
   aq_status st = AQ_ERR_NOMEM;
   fs_grid G;
   memset(&G, 0, sizeof G);
   G.a = a;
+  G.thin = thin_tips;
+  G.probe = -1;
+  G.pxy = m->point_xy;
+  G.ph = m->point_spacing;
+  if (thin_tips && !(G.elen = edge_lengths(a, g))) return AQ_ERR_NOMEM;
   fs_samples S;
   memset(&S, 0, sizeof S);
   int32_t npt = g->pt_start[g->nsegs]; /* entries of the pt_* arrays */
@@ -552,7 +678,7 @@ aq_status aq_feature_limit(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g
   for (int32_t e = 0; e < a->nedges; e++) outer[e] = a->eloop_r[e] < 0;
   G.outer = outer;
   if (!grid_build(&G, a, g) || !wells_build(&G, m) || !sample_all(&G, a, g, &S) || !build_graph(m, a, g, &S) ||
-      !grade(S.ns + m->npoints, S.hs, S.nb_start, S.nb, S.nbl, AQ_FS_GRADE) || !keep_limited(m, a, g, &S))
+      !grade(S.ns + m->npoints, S.hs, S.nb_start, S.nb, S.nbl, S.fz, AQ_FS_GRADE) || !keep_limited(m, a, g, &S))
     goto done;
   /* wells: limited by their distance to the boundary */
   for (int32_t w = 0; w < m->nwells && well_spacing; w++) {
@@ -565,7 +691,7 @@ aq_status aq_feature_limit(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g
   st = AQ_OK;
 done:
   free(G.sub); free(G.cstart); free(G.cl); free(G.mark); free(G.wstart); free(G.wl);
-  free(outer); free(S.ps_start); free(S.ss); free(S.hs); free(S.h0);
+  free(outer); free(S.ps_start); free(S.ss); free(S.hs); free(S.h0); free(S.fz); free(G.elen);
   free(S.nb_start); free(S.nb); free(S.nbl);
   return st;
 }

@@ -61,6 +61,9 @@ static aq_status triangles(aq_pipeline2d *p, const aq_pipeline2d_opts *o, aq_dia
   aq_boundary_opts bo = aq_boundary_opts_default();
   bo.parity_control = o->parity_control;
   bo.feature_size = o->feature_size && p->model->feature_size;
+  /* triangles follow a thin wedge's width up to its tip; quads keep the
+   * boundary their stage's floors were tuned on */
+  bo.thin_tips = p->elements != AQ_ELEM_QUAD;
   aq_status s = aq_boundary_build(&p->frame.view, &bo, &p->bnd, d);
   if (s) return s;
   aq_frame_tag(&p->frame, p->bnd);
