@@ -36,13 +36,16 @@
 /* Thin tips (tri mode only, aq_feature.c): the two sides of a corner
  * under this angle limit each other's spacing (the strip between them is
  * as wide as its boundary edges), so triangles away from the tip keep
- * their 20 degrees; 40: the corners issue 20 exempts are those under it. */
-#define AQ_FS_THIN_DEG 25
+ * their 20 degrees.  Wider corners need no help (their triangles were
+ * over 20 degrees already), and at 25 degrees a river junction's bank
+ * corners (tests/data/models/basin_strip_residual.aqm) lost 1.3 degrees
+ * of their smallest angle. */
+#define AQ_FS_THIN_DEG 20.0
 /* Its sine, sin(AQ_FS_THIN_DEG * pi / 180) as a double. */
-#define AQ_FS_THIN_SIN 0.42261826174069944
+#define AQ_FS_THIN_SIN 0.3420201433256687
 /* ... and only where the other side runs beside the point: its part
  * nearest the point reaches this share of the point's distance to the
- * tip (a wedge's foot lies at cos(angle) > 0.76 of it; a short edge that
+ * tip (a wedge's foot lies at cos(angle) > 0.93 of it; a short edge that
  * turns away at once is no wedge). */
 #define AQ_FS_THIN_REACH 0.5
 /* The tip's length, in the tip point's spacing: the first boundary edge

@@ -165,6 +165,7 @@ static aq_boundary *build_text(const char *text, const char *what) {
 static void the_cone_cosine_literal_is_the_cosine_of_its_angle(void) {
   const double pi = 3.14159265358979323846;
   AQ_CHECK(cos(AQ_FS_CONE_DEG * pi / 180.0) == AQ_FS_CONE);
+  AQ_CHECK(sin(AQ_FS_THIN_DEG * pi / 180.0) == AQ_FS_THIN_SIN);
 }
 
 /* ---- the spec's example ---------------------------------------------------------------- */
