@@ -146,27 +146,8 @@ static int front_edge(const aq_cdt *c, int32_t t, int e, int32_t *ia, int32_t *i
   return 1;
 }
 
-/* Front edge a-b much longer than the spacing at its finer end s (the
- * tip edge of a thin wedge, seen from the domain beside it): the point of
- * the equilateral triangle on the edge's first spacing from s, if inside
- * t's circumcircle (so the insertion destroys t).  The bisector's point
- * would leave a fan of slivers around s; this one leaves one thin
- * triangle on the long edge, and the spacing grows away from s. */
-static int long_edge_point(const aq_cdt *c, int32_t ia, int32_t ib, double len, const double nrm[2],
-                           const double cc[2], double x[2]) {
-  double ha = c->h[ia], hb = c->h[ib], hs = fmin(ha, hb);
-  if (!(len > AQ_LONG_FRONT_EDGE * hs)) return 0;
-  const double *s = c->xy + 2 * (ha <= hb ? ia : ib), *o = c->xy + 2 * (ha <= hb ? ib : ia);
-  double ux = (o[0] - s[0]) / len, uy = (o[1] - s[1]) / len;
-  x[0] = s[0] + hs * (0.5 * ux + 0.8660254037844386 * nrm[0]);
-  x[1] = s[1] + hs * (0.5 * uy + 0.8660254037844386 * nrm[1]);
-  double rr = hypot(cc[0] - s[0], cc[1] - s[1]);
-  return hypot(x[0] - cc[0], x[1] - cc[1]) < rr;
-}
-
-/* The new point for front triangle t; 0 if t has no front edge.  long_edges:
- * a long front edge takes long_edge_point (tri mode). */
-static int frontal_point(const aq_cdt *c, int32_t t, int long_edges, double x[2]) {
+/* The new point for front triangle t; 0 if t has no front edge. */
+static int frontal_point(const aq_cdt *c, int32_t t, double x[2]) {
   double cc[2];
   circumcentre(c, t, cc);
   double best_q = -1e300, best[2] = {0, 0};
@@ -195,7 +176,6 @@ static int frontal_point(const aq_cdt *c, int32_t t, int long_edges, double x[2]
       best_q = q / len;
       best[0] = mx + d * nx;
       best[1] = my + d * ny;
-      if (long_edges) (void)long_edge_point(c, ia, ib, len, nrm, cc, best);
       found = 1;
     }
   }
@@ -375,7 +355,7 @@ static inline int32_t place_point(aq_cdt *c, sq_field *F, int square, int32_t t,
       tl = -1;
   }
   if (tl >= 0) return tl;
-  if (!room || !frontal_point(c, t, !square, x)) return -1;
+  if (!room || !frontal_point(c, t, x)) return -1;
   tl = aq_cdt_locate(c, x, t, 1);
   return tl < 0 || c->tdom[tl] != c->tdom[t] ? -1 : tl;
 }

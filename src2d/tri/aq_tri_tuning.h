@@ -29,12 +29,6 @@
  * with an axis of the square field runs along it (cos 22.5 degrees, to 5
  * digits: the value the meshes were made with, so not an exact cosine). */
 #define AQ_SQUARE_AXIS_COS 0.92388
-/* Tri mode: a front edge longer than this many spacings of its finer end
- * gets its point beside that end (aq_refine.c, long_edge_point): a thin
- * wedge's tip edge is a spacing of the tip long, 1 / sin(angle) spacings
- * of its other end (57 at 1 degree); the boundary's own edges are within
- * a factor 1.5 of their ends' spacing. */
-#define AQ_LONG_FRONT_EDGE 4.0
 /* Spacing grade (aq_tri_grade.c): a node's spacing counts as lowered by
  * the feature size when below its model spacing by this relative margin
  * (rounding of equal values must not count). */
