@@ -58,7 +58,8 @@
 #define AQ_FS_TIP_MAX 0.4
 /* The tip's spacing, in its length: the integral of 1/h over the tip is
  * 0.8, so rounding of the edge count puts the first node past the tip's
- * end (into the part that follows the width), never inside it. */
+ * end (into the part that follows the width), not inside it, on every
+ * piece of 6 edges or more (parity's extra edge included). */
 #define AQ_FS_TIP_STRETCH 1.25
 /* The two samples at a tip's end are this share of its length apart (a
  * jump in the spacing table; the node placement needs a length > 0). */

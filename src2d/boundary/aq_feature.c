@@ -491,26 +491,28 @@ static void tip_zones(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, cons
 }
 
 /* Walk piece i (edge k of segment s) in steps of half the limited spacing.
- * Thin tips: the samples of a tip zone keep a spacing of
- * AQ_FS_TIP_STRETCH times its length, frozen (not graded from the
+ * Thin tips: the samples of a tip zone [0, z0) or (z1, L] keep a spacing
+ * of AQ_FS_TIP_STRETCH times its length, frozen (not graded from the
  * width beyond it), and the zone's end is sampled on both sides of the
- * jump. */
-static int sample_piece(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, const aq_bspline *sp,
-                        int32_t k, int32_t i, fs_samples *S) {
+ * jump, unless frz says otherwise (bit 1: the start zone is frozen, bit 2:
+ * the end zone); a zone not frozen only keeps the corner's other side
+ * from limiting it.  *mixed: bit 1 (2) when something else (a
+ * non-adjacent edge, a well) lowers a sample of a frozen start (end) zone. */
+static int walk_piece(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, const aq_bspline *sp,
+                      int32_t k, int32_t i, double z0, double z1, int frz, fs_samples *S, int *mixed) {
   int32_t e = a->seg_edges[k];
   double L = g->pt_s[i + 1] - g->pt_s[i], hP = g->pt_h[i], hQ = g->pt_h[i + 1];
-  double u = g->pt_u[i], sl = 0.0, z0, z1;
+  double u = g->pt_u[i], sl = 0.0;
   int up = g->pt_u[i + 1] >= g->pt_u[i];
   /* tangent along the model edge's a->b: the piece runs it a->b when fwd */
   double sgn = a->seg_efwd[k] ? 1.0 : -1.0;
-  tip_zones(G, a, g, sp, k, i, up, sgn, &z0, &z1);
   S->ps_start[i] = S->ns;
   for (;;) {
     double x[2], t[2];
     piece_xt(g, sp, i, up, sgn, sl, u, x, t);
     double hl = L > 0.0 ? hP + (hQ - hP) * sl / L : hP;
-    int tip = sl < z0 || sl > z1;
-    if (sl == z0 && z0 > 0.0 && !push_sample(S, z0 * (1.0 - AQ_FS_TIP_GAP), INFINITY, AQ_FS_TIP_STRETCH * z0, 1))
+    int tip = sl < z0 || sl > z1, frozen = (sl < z0 && (frz & 1)) || (sl > z1 && (frz & 2));
+    if (sl == z0 && (frz & 1) && z0 > 0.0 && !push_sample(S, z0 * (1.0 - AQ_FS_TIP_GAP), INFINITY, AQ_FS_TIP_STRETCH * z0, 1))
       return 0;
     G->allow_thin = !tip;
     double lfs = grid_lfs(G, x, t, e, hl / AQ_FS_FACTOR);
@@ -520,12 +522,13 @@ static int sample_piece(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, co
     /* only what the feature size lowered is graded: the model's own
      * spacing stays as given where no thin feature asks for less */
     int lowered = hlim < hl * (1.0 - AQ_FS_CHANGED);
-    if (tip && !lowered) {
+    if (frozen && lowered) *mixed |= sl < z0 ? 1 : 2;
+    if (frozen && !lowered) {
       if (!push_sample(S, sl, INFINITY, AQ_FS_TIP_STRETCH * (sl < z0 ? z0 : L - z1), 1)) return 0;
     } else if (!push_sample(S, sl, lowered ? hlim : INFINITY, hl, 0)) {
       return 0;
     }
-    if (sl == z1 && z1 < L && !push_sample(S, z1 + AQ_FS_TIP_GAP * (L - z1), INFINITY, AQ_FS_TIP_STRETCH * (L - z1), 1))
+    if (sl == z1 && (frz & 2) && z1 < L && !push_sample(S, z1 + AQ_FS_TIP_GAP * (L - z1), INFINITY, AQ_FS_TIP_STRETCH * (L - z1), 1))
       return 0;
     if (sl >= L) break;
     double step = 0.5 * hlim;
@@ -544,6 +547,27 @@ static int sample_piece(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, co
     if (stop < L && step == stop - sl) sl = stop;
     else sl = sl + step >= L ? L : sl + step;
     if (sl >= L && sp) u = g->pt_u[i + 1];
+  }
+  return 1;
+}
+
+/* Sample piece i; a tip zone that something else limits too is not
+ * frozen (a frozen tip beside a lowered sample would make boundary edges
+ * far shorter than the spacing between them), and the piece walked again. */
+static int sample_piece(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, const aq_bspline *sp,
+                        int32_t k, int32_t i, fs_samples *S) {
+  double z0, z1;
+  int up = g->pt_u[i + 1] >= g->pt_u[i];
+  tip_zones(G, a, g, sp, k, i, up, a->seg_efwd[k] ? 1.0 : -1.0, &z0, &z1);
+  int32_t first = S->ns;
+  int frz = 3;
+  for (int pass = 0; pass < 3; pass++) {
+    int mixed = 0;
+    S->ns = first;
+    S->ps_start[i] = first;
+    if (!walk_piece(G, a, g, sp, k, i, z0, z1, frz, S, &mixed)) return 0;
+    if (!mixed) break;
+    frz &= ~mixed;
   }
   return 1;
 }
