@@ -38,7 +38,7 @@ typedef struct aq_boundary_opts {
   int parity_control;  /* In: 1 (default) makes every domain even; 0 skips it (tests) */
   int feature_size;    /* In: 1 (default) limits the spacing to the local feature
                           size (aq_feature.c); 0 keeps the model's spacing */
-  int thin_tips;       /* In: 1 lets the sides of a thin corner (under 40
+  int thin_tips;       /* In: 1 lets the sides of a thin corner (under 20
                           degrees) limit each other's spacing beyond the
                           tip (triangle meshes: 20 degrees along thin
                           wedges); 0 (default) never: the quad stage is

@@ -18,6 +18,16 @@
  * between them, and the quads made of them folded), and a well's own
  * spacing is limited by its distance to the boundary and to the nearest
  * other well (a cluster of wells closer than the spacing).
+ * Thin tips (tri mode only, aq_boundary_opts.thin_tips): the quad stage
+ * is tuned on the rule above, but triangles along a thin wedge then span
+ * it with angles of the wedge's own size.  With thin tips the other side
+ * of a corner under AQ_FS_THIN_DEG does limit a point p on one side (at
+ * distance r from the corner point P) where it runs beside p (nearer than
+ * r sin AQ_FS_THIN_DEG, reaching AQ_FS_THIN_REACH r from P) and r is past
+ * the tip's length (AQ_FS_TIP times P's spacing): the spacing follows the
+ * width out of the tip, geometrically, and the tip is one boundary edge
+ * whose samples are frozen at AQ_FS_TIP_STRETCH times its length (the
+ * grading does not lower them; a probe at each piece end finds the tip).
  * The spacing becomes h' = min(h, AQ_FS_FACTOR * lfs), never below
  * AQ_FS_FLOOR * h, and what it lowered is then graded: h'(p) <= h'(q) +
  * AQ_FS_GRADE * (distance along the boundary) for every limited q, so
