@@ -1,16 +1,18 @@
-# Tri mode along thin features (issue 20 item 3): a graded 1-degree wedge
-# and a thin strip meshed with --elements tri; every triangle that touches
+# Tri mode along thin features (issue 20 item 3): a graded 1-degree wedge,
+# a thin strip, a thin lens under a curve and a needle triangle (two thin
+# tips) meshed with --elements tri; every triangle that touches
 # no model point has all its angles >= 20 degrees
 # (tests/cli/thin_tri_angles.py: the model file's points and VTK's reading
 # of mesh2d.vtu).  Before the thin-tip limit (aq_feature.c) the wedge had
-# 47 such triangles under 20 degrees, the worst 0.98.  Label quick.
+# 47 such triangles under 20 degrees, the worst 0.98 (lens 5.3, needle
+# 2.3).  Label quick.
 aq_python_with(_aq_tt_py "import vtk" AQ_VTK_PYTHON)
 if(NOT _aq_tt_py)
   add_test(NAME cli_thin_tri COMMAND sh -c "echo 'no Python with VTK (Debian: python3-vtk9)'; exit 1")
   return()
 endif()
 set(_cmd "true")
-foreach(_m wedge_1deg thin_strip)
+foreach(_m wedge_1deg thin_strip thin_lens_curve thin_needle)
   set(_f ${AQ_CLI_DATA}/models/${_m}.aqm)
   set(_o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/thin_tri_${_m})
   set(_cmd "${_cmd} && rm -rf '${_o}' && '$<TARGET_FILE:aqmesh>' '${_f}' -o '${_o}' --elements tri --compress none --quiet && '${_aq_tt_py}' '${CMAKE_CURRENT_LIST_DIR}/thin_tri_angles.py' '${_f}' '${_o}' 20")
