@@ -21,30 +21,51 @@ aq_pipeline2d_opts aq_pipeline2d_opts_default(void) {
   return o;
 }
 
+static int cmp_pair(const void *x, const void *y) {
+  const int64_t a = *(const int64_t *)x, b = *(const int64_t *)y;
+  return (a > b) - (a < b);
+}
+
 aq_status aq_mesh2d_nodes_per_domain(const aq_mesh2d *m, int32_t *out) {
-  /* elements grouped by domain (counting sort), so one mark array and
-   * one pass count every domain: a node on an interface counts in each */
+  /* one pass: a node counts for the first domain that uses it; the uses
+   * by other domains (interface nodes only, a few thousand) are listed
+   * as (node, domain) pairs and counted once each afterwards */
   int32_t nd = m->ndomains;
-  int32_t *start = calloc((size_t)nd + 1, sizeof *start);
-  int32_t *order = malloc(((size_t)m->nelems + 1) * sizeof *order);
   int32_t *mark = malloc(((size_t)m->nnodes + 1) * sizeof *mark);
-  if (!start || !order || !mark) {
-    free(start); free(order); free(mark);
+  size_t n = 0, cap = 1024;
+  int64_t *other = malloc(cap * sizeof *other);
+  if (!mark || !other) {
+    free(mark); free(other);
     return AQ_ERR_NOMEM;
   }
-  for (int32_t e = 0; e < m->nelems; e++) start[m->elem_domain[e] + 1]++;
-  for (int32_t i = 0; i < nd; i++) start[i + 1] += start[i];
-  for (int32_t e = 0; e < m->nelems; e++) order[start[m->elem_domain[e]]++] = e;
   for (int32_t i = 0; i < m->nnodes; i++) mark[i] = -1;
   for (int32_t i = 0; i < nd; i++) out[i] = 0;
-  for (int32_t k = 0; k < m->nelems; k++) {
-    int32_t e = order[k], dom = m->elem_domain[e];
+  for (int32_t e = 0; e < m->nelems; e++) {
+    int32_t dom = m->elem_domain[e];
     for (int j = 0; j < 4; j++) {
       int32_t v = m->conn[4 * e + j];
-      if (v >= 0 && mark[v] != dom) { mark[v] = dom; out[dom]++; }
+      if (v < 0 || mark[v] == dom) continue;
+      if (mark[v] < 0) {
+        mark[v] = dom;
+        out[dom]++;
+        continue;
+      }
+      if (n == cap) {
+        int64_t *p = realloc(other, 2 * cap * sizeof *other);
+        if (!p) {
+          free(mark); free(other);
+          return AQ_ERR_NOMEM;
+        }
+        other = p;
+        cap *= 2;
+      }
+      other[n++] = (int64_t)v * nd + dom;
     }
   }
-  free(start); free(order); free(mark);
+  qsort(other, n, sizeof *other, cmp_pair);
+  for (size_t k = 0; k < n; k++)
+    if (k == 0 || other[k] != other[k - 1]) out[other[k] % nd]++;
+  free(mark); free(other);
   return AQ_OK;
 }
 
