@@ -5,7 +5,9 @@
 
 report.json: every domain has an even boundary edge count, every loop an
 even edge count, the kinds are known, and (quad) zero triangles left with
-quad counts that add up; mesh2d.vtu and mesh2d.svg exist and are not
+quad counts that add up; (tri, VTK's Python module at hand, river nodes
+not split) each domain's node count is the number of points its cells use
+in mesh2d.vtu as VTK reads it; mesh2d.vtu and mesh2d.svg exist and are not
 empty; with --layers, mesh3d.vtu exists; with a mesh3d block, the volume
 oracle's figures are there, every layer within its bound and the layers'
 cells adding up to the mesh's.  Exit 1 with a message on the
@@ -60,6 +62,28 @@ if elements == "quad":
 else:
     if r["mesh2d"]["quads"] != 0:
         fail("quads in a triangle mesh")
+# tri mode: each domain's node count is the number of distinct points of
+# its cells in mesh2d.vtu as VTK reads it (skipped without VTK's Python
+# module, and with split river nodes, which add copies after the count)
+try:
+    import vtk
+except ImportError:
+    vtk = None
+rv_path = os.path.join(out, "rivers.json")
+split_nodes = os.path.isfile(rv_path) and json.load(open(rv_path)).get("river_nodes") == "split"
+if elements == "tri" and vtk is not None and not split_nodes:
+    rd = vtk.vtkXMLUnstructuredGridReader()
+    rd.SetFileName(os.path.join(out, "mesh2d.vtu"))
+    rd.Update()
+    g = rd.GetOutput()
+    dom = g.GetCellData().GetArray("DomainIDs")
+    used = [set() for _ in r["domains"]]
+    for c in range(g.GetNumberOfCells()):
+        ids = g.GetCell(c).GetPointIds()
+        used[int(dom.GetValue(c))].update(ids.GetId(k) for k in range(ids.GetNumberOfIds()))
+    for d, u in zip(r["domains"], used):
+        if d["nodes"] != len(u):
+            fail("domain %s: report.json says %d nodes, its cells in mesh2d.vtu use %d" % (d["name"], d["nodes"], len(u)))
 if "mesh3d" in r:
     m3 = r["mesh3d"]
     vo = m3.get("volume_oracle")
