@@ -204,11 +204,12 @@ static aq_status check_crs(aq_run *r, aq_diag *d) {
   return s;
 }
 
-/* The map (mesh2d.svg), on a thread of its own beside the other writers
- * when there are two: it only reads the 2D results, as they do. */
+/* The map (mesh2d.svg) and rivers.json, on a thread of their own beside
+ * the .vtu and .prj writers when there are two: they only read the 2D
+ * results and the river network, as those do. */
 typedef struct svg_job {
   const aq_run *r;
-  const char *path;
+  const char *dir, *path;
   aq_svg_opts so;
   aq_diag d;
   aq_status s;
@@ -216,31 +217,31 @@ typedef struct svg_job {
 
 static void *svg_run(void *arg) {
   svg_job *j = arg;
-  const aq_pipeline2d *p = &j->r->res.p2d;
+  const aq_run *r = j->r;
+  const aq_pipeline2d *p = &r->res.p2d;
   j->s = aq_svg_write_map(j->path, p->mesh, p->bnd, p->model, &j->so, &j->d);
+  if (!j->s && r->res.rivers.net) {
+    char *priv = NULL;
+    j->s = join(j->dir, "rivers.json", &priv, &j->d);
+    if (!j->s) j->s = aq_river_write_json(priv, r->res.rivers.net, r->res.p3d.mesh != NULL,
+                                          r->res.rivers.origin, &j->d);
+    free(priv);
+  }
   return NULL;
 }
 
-/* The 2D files but the map (write_outputs). */
+/* The .vtu and .prj files of the 2D mesh (write_outputs). */
 static aq_status write_2d(aq_run *r, const char *dir, const char *p2d, aq_diag *d) {
   aq_status s = aq_mesh2d_write_vtu_crs(p2d, r->res.p2d.mesh, r->res.p2d.model->domain_material,
                                         r->crs_wkt, r->opt.compress, d);
   if (!s) aq_run_progress(r, "wrote %s/mesh2d.vtu", r->opt.outdir);
   if (!s && r->crs_wkt) s = write_prj(r, dir, d);
-  if (!s && r->res.rivers.net) {
-    char *priv = NULL;
-    s = join(dir, "rivers.json", &priv, d);
-    if (!s) s = aq_river_write_json(priv, r->res.rivers.net, r->res.p3d.mesh != NULL,
-                                    r->res.rivers.origin, d);
-    if (!s) aq_run_progress(r, "wrote %s/rivers.json", r->opt.outdir);
-    free(priv);
-  }
   return s;
 }
 
 /* Every file of the run into the staging folder (aq_outdir.h), then the
  * folder into place: the outputs appear together or not at all.  The
- * first failure in the order vtu, prj, rivers, map, 3D, msh is reported. */
+ * first failure in the order vtu, prj, map, rivers, 3D, msh is reported. */
 static aq_status write_outputs(aq_run *r, aq_diag *d) {
   aq_ticker_stage(r->ticker, "writing");
   double t0 = now();
@@ -254,7 +255,7 @@ static aq_status write_outputs(aq_run *r, aq_diag *d) {
   if (!s) s = join(dir, "report.json", &prep, d);
   /* the title is the model's file name (aq_svg.h); the CRS as the model
    * gives it (NULL: the map says it is unknown) */
-  svg_job map = {r, psvg, aq_svg_opts_default(), {0}, AQ_OK};
+  svg_job map = {r, dir, psvg, aq_svg_opts_default(), {0}, AQ_OK};
   map.so.crs = r->res.source ? r->res.source->crs : NULL;
   if (r->opt.svg_elements > 0) map.so.detail_max = r->opt.svg_elements;
   aq_diag_clear(&map.d);
@@ -268,6 +269,7 @@ static aq_status write_outputs(aq_run *r, aq_diag *d) {
     if (d) *d = map.d;
   }
   if (!s) aq_run_progress(r, "wrote %s/mesh2d.svg", r->opt.outdir);
+  if (!s && r->res.rivers.net) aq_run_progress(r, "wrote %s/rivers.json", r->opt.outdir);
   if (!s && r->res.p3d.mesh) s = write_3d(r, dir, d);
   if (!s && r->opt.msh) s = write_msh(r, dir, d);
   r->res.t_write = now() - t0;
