@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "aq_river_check_internal.h"
+#include "aq_river_keys_internal.h"
 
 /* ---------------------------------------------------------------------------
  * What the source model says
@@ -45,7 +46,7 @@ static void src_edges(src_info *s, kd *t, int32_t *last) {
       for (int32_t k = md->loop_start[l]; k < md->loop_start[l + 1]; k++) {
         int32_t p = md->loop_pts[k];
         int32_t q = md->loop_pts[k + 1 < md->loop_start[l + 1] ? k + 1 : md->loop_start[l]];
-        t[s->nedge].k = ((uint64_t)(uint32_t)p << 32) | (uint32_t)q;
+        t[s->nedge].k = rv_directed_key(p, q);
         t[s->nedge++].d = dom;
         if (last[p] != dom) { last[p] = dom; s->pd_start[p + 2]++; }
       }
@@ -103,14 +104,8 @@ static int src_init(src_info *s, const aq_model *md) {
 }
 
 int32_t rc_src_left(const src_info *s, int32_t p, int32_t q) {
-  uint64_t k = ((uint64_t)(uint32_t)p << 32) | (uint32_t)q;
-  int32_t lo = 0, hi = s->nedge;
-  while (lo < hi) {
-    int32_t mid = (lo + hi) / 2;
-    if (s->ekey[mid] < k) lo = mid + 1;
-    else hi = mid;
-  }
-  return lo < s->nedge && s->ekey[lo] == k ? s->edom[lo] : -1;
+  int32_t i = rv_find_key(s->ekey, s->nedge, rv_directed_key(p, q));
+  return i >= 0 ? s->edom[i] : -1;
 }
 
 static int src_point_has(const src_info *s, int32_t p, int32_t dom) {

@@ -80,12 +80,6 @@ typedef struct wctx {
   int32_t ncor, ncor_cap; /* corners in the map so far, room            */
 } wctx;
 
-/* Undirected edge key: lo | hi << 32. */
-static inline uint64_t rw_key2(int32_t a, int32_t b) {
-  uint32_t lo = (uint32_t)(a < b ? a : b), hi = (uint32_t)(a < b ? b : a);
-  return ((uint64_t)hi << 32) | lo;
-}
-
 /* Index of neighbour q among a's edges. */
 static inline int32_t rw_edge_ix(const apt *a, int32_t q) {
   for (int32_t t = 0; t < a->k; t++)

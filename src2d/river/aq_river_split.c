@@ -9,6 +9,7 @@
 
 #include "aq_river.h"
 #include "aq_river_chain_internal.h"
+#include "aq_river_keys_internal.h"
 
 /* ---------------------------------------------------------------------------
  * River edges of all width-0 reaches (sorted undirected node pairs)
@@ -20,25 +21,8 @@ typedef struct river_set {
   uint8_t *is_node; /* [m->nnodes] 1 if a river node                       */
 } river_set;
 
-static uint64_t ekey(int32_t a, int32_t b) {
-  uint32_t lo = (uint32_t)(a < b ? a : b), hi = (uint32_t)(a < b ? b : a);
-  return ((uint64_t)hi << 32) | lo;
-}
-
-static int cmp_u64(const void *a, const void *b) {
-  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
-  return (x > y) - (x < y);
-}
-
 static int has_edge(const river_set *rs, int32_t a, int32_t b) {
-  uint64_t k = ekey(a, b);
-  int32_t lo = 0, hi = rs->nedge;
-  while (lo < hi) {
-    int32_t mid = (lo + hi) / 2;
-    if (rs->edge[mid] < k) lo = mid + 1;
-    else hi = mid;
-  }
-  return lo < rs->nedge && rs->edge[lo] == k;
+  return rv_find_key(rs->edge, rs->nedge, rv_undirected_key(a, b)) >= 0;
 }
 
 static void river_set_free(river_set *rs) { free(rs->edge); free(rs->is_node); }
@@ -79,7 +63,7 @@ static aq_status river_set_build(const aq_boundary *b, const aq_model *md, const
         if (!ne) s = AQ_ERR_NOMEM;
         else { rs->edge = ne; cap *= 2; }
       }
-      if (!s) rs->edge[rs->nedge++] = ekey(ch[i], ch[i + 1]);
+      if (!s) rs->edge[rs->nedge++] = rv_undirected_key(ch[i], ch[i + 1]);
     }
     free(ch);
   }
@@ -89,7 +73,7 @@ static aq_status river_set_build(const aq_boundary *b, const aq_model *md, const
     river_set_free(rs);
     return s;
   }
-  qsort(rs->edge, (size_t)rs->nedge, sizeof *rs->edge, cmp_u64);
+  qsort(rs->edge, (size_t)rs->nedge, sizeof *rs->edge, rv_cmp_key);
   return AQ_OK;
 }
 
@@ -254,9 +238,9 @@ aq_status aq_river_check_split(const aq_mesh2d *m, const aq_boundary *b, const a
     for (int j = 0, nv = rv_elem_nv(m, e); j < nv; j++) {
       int32_t a = m->conn[4 * e + j], c = m->conn[4 * e + (j + 1) % nv];
       if (has_edge(&rs, origin[a], origin[c]))
-        keys[nk++] = ekey(a, c);
+        keys[nk++] = rv_undirected_key(a, c);
     }
-  qsort(keys, nk, sizeof *keys, cmp_u64);
+  qsort(keys, nk, sizeof *keys, rv_cmp_key);
   for (size_t i = 0; i + 1 < nk && !s; i++)
     if (keys[i] == keys[i + 1])
       s = aq_diag_set(d, AQ_ERR_INTERNAL, NULL, 0,

@@ -52,6 +52,7 @@
 
 #include "aq_river.h"
 #include "aq_river_internal.h"
+#include "aq_river_keys_internal.h"
 
 aq_status rw_nomem(wctx *c) {
   return aq_diag_set(c->d, AQ_ERR_NOMEM, c->in->path, 0, "out of memory applying river widths");
@@ -158,7 +159,7 @@ static aq_status collect_width_edges(wctx *c) {
   for (int32_t r = 0; r < m->nrivers; r++) {
     if (!(m->river_width[r] > 0)) continue;
     for (int32_t k = m->river_start[r]; k + 1 < m->river_start[r + 1]; k++) {
-      c->ekeys[idx] = rw_key2(m->river_pts[k], m->river_pts[k + 1]);
+      c->ekeys[idx] = rv_undirected_key(m->river_pts[k], m->river_pts[k + 1]);
       c->ereach[idx] = r;
       idx++;
     }

@@ -10,26 +10,16 @@
 
 #include "aq_river.h"
 #include "aq_river_internal.h"
+#include "aq_river_keys_internal.h"
 
 /* ---------------------------------------------------------------------------
  * Width edges, and the point table
  * ------------------------------------------------------------------------- */
 
-static int cmp_u64(const void *a, const void *b) {
-  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
-  return (x > y) - (x < y);
-}
-
 /* Reach whose width edge is a-b, or -1. */
 static int32_t width_reach(const wctx *c, int32_t a, int32_t b) {
-  uint64_t k = rw_key2(a, b);
-  int32_t lo = 0, hi = c->nekeys;
-  while (lo < hi) {
-    int32_t mid = (lo + hi) / 2;
-    if (c->ekeys[mid] < k) lo = mid + 1;
-    else hi = mid;
-  }
-  return lo < c->nekeys && c->ekeys[lo] == k ? c->ereach[lo] : -1;
+  int32_t i = rv_find_key(c->ekeys, c->nekeys, rv_undirected_key(a, b));
+  return i >= 0 ? c->ereach[i] : -1;
 }
 
 static int cmp_i32(const void *a, const void *b) {
@@ -251,7 +241,7 @@ static aq_status loop_neighbours(wctx *c, uint64_t **dir_out, size_t *nd_out) {
       dir[nd++] = ((uint64_t)q << 32) | p;
     }
   }
-  qsort(dir, nd, sizeof *dir, cmp_u64);
+  qsort(dir, nd, sizeof *dir, rv_cmp_key);
   size_t u = 0;
   for (size_t i = 0; i < nd; i++)
     if (u == 0 || dir[i] != dir[u - 1]) dir[u++] = dir[i];
