@@ -179,28 +179,28 @@ static void measure(const char *what, const char *text, figs *f) {
   aq_model_destroy(src);
 }
 
+/* Measure the model text (taken: freed here) and assert both floors:
+ * no quad under its sj floor, no boundary-node corner over MAX_BND_DEG. */
+static void check_floors(const char *what, char *text, figs *f) {
+  AQ_CHECK(text != NULL);
+  if (text) measure(what, text, f);
+  free(text);
+  AQ_CHECK_MSG(f->below == 0, "%s: %d quads under the floor (worst by %.4f)", what, f->below,
+               -f->worst_margin);
+  AQ_CHECK_MSG(f->bnd_max_deg <= MAX_BND_DEG, "%s: boundary corner %.1f", what, f->bnd_max_deg);
+}
+
 int main(void) {
   figs f;
-  char *t = circle_text(2000, 0.5);
-  AQ_CHECK(t != NULL);
-  if (t) measure("circle of 2000 points", t, &f);
-  free(t);
-  AQ_CHECK_MSG(f.below == 0, "circle: %d quads under the floor", f.below);
-  AQ_CHECK_MSG(f.bnd_max_deg <= MAX_BND_DEG, "circle: boundary corner %.1f", f.bnd_max_deg);
+  check_floors("circle of 2000 points", circle_text(2000, 0.5), &f);
   static const double held[] = {1, 2, 3, 4, 5, 7, 10, 20};
   for (int i = 0; i < (int)(sizeof held / sizeof held[0]); i++) {
     char what[48];
     snprintf(what, sizeof what, "wedge of %g degrees", held[i]);
-    t = wedge_text(held[i]);
-    AQ_CHECK(t != NULL);
-    if (t) measure(what, t, &f);
-    free(t);
+    check_floors(what, wedge_text(held[i]), &f);
     double want = fmin(SJ_CAP, sin(held[i] * M_PI / 180.0));
     AQ_CHECK_MSG(f.quads > 0 && f.sj_min >= want * (1.0 - 1e-6), "%s: sj min %.4f, want %.4f", what,
                  f.sj_min, want);
-    AQ_CHECK_MSG(f.below == 0, "%s: %d quads under the floor (worst by %.4f)", what, f.below,
-                 -f.worst_margin);
-    AQ_CHECK_MSG(f.bnd_max_deg <= MAX_BND_DEG, "%s: boundary corner %.1f", what, f.bnd_max_deg);
   }
   /* thin tips in every direction and graded (spacing 0.2 at the tip, 5
    * at the far end): the strip near the tip is paired as a ladder
@@ -218,13 +218,7 @@ int main(void) {
       char what[64];
       snprintf(what, sizeof what, "%s wedge of %g deg, turned %g", h0 < 5.0 ? "graded" : "straight",
                thin[i], rot);
-      t = wedge_model(thin[i], rot, h0, 0);
-      AQ_CHECK(t != NULL);
-      if (t) measure(what, t, &f);
-      free(t);
-      AQ_CHECK_MSG(f.below == 0, "%s: %d quads under the floor (worst by %.4f)", what, f.below,
-                   -f.worst_margin);
-      AQ_CHECK_MSG(f.bnd_max_deg <= MAX_BND_DEG, "%s: boundary corner %.1f", what, f.bnd_max_deg);
+      check_floors(what, wedge_model(thin[i], rot, h0, 0), &f);
     }
   /* thin tips between two domains (the wedge's upper side an interface,
    * its lower one outer): the ladder slides the outer side's nodes to
@@ -232,13 +226,7 @@ int main(void) {
   for (int i = 0; i < (int)(sizeof thin / sizeof thin[0]); i++) {
     char what[64];
     snprintf(what, sizeof what, "graded wedge of %g deg in a square", thin[i]);
-    t = wedge_model(thin[i], 0.0, 0.2, 1);
-    AQ_CHECK(t != NULL);
-    if (t) measure(what, t, &f);
-    free(t);
-    AQ_CHECK_MSG(f.below == 0, "%s: %d quads under the floor (worst by %.4f)", what, f.below,
-                 -f.worst_margin);
-    AQ_CHECK_MSG(f.bnd_max_deg <= MAX_BND_DEG, "%s: boundary corner %.1f", what, f.bnd_max_deg);
+    check_floors(what, wedge_model(thin[i], 0.0, 0.2, 1), &f);
   }
   return aq_test_result("test_quad_floors");
 }
