@@ -240,6 +240,12 @@ static int reject(aq_cdt *c) {
   return AQ_INS_REJECT;
 }
 
+/* Entries the cavity buffers (cav, stk, cbnd) all have room for. */
+static inline int32_t cavity_cap(const aq_cdt *c) {
+  int32_t cap = c->cap_cav < c->cap_stk ? c->cap_cav : c->cap_stk;
+  return c->cap_cbnd < cap ? c->cap_cbnd : cap;
+}
+
 /* Room for the cavity buffers (cav, stk, cbnd) to hold n entries; 0 on
  * OOM. */
 static int cavity_room(aq_cdt *c, int32_t n) {
@@ -270,8 +276,7 @@ static inline int grow_cavity(aq_cdt *c, int32_t t0, const double *p) {
   if (!cavity_room(c, 16)) return -AQ_ERR_NOMEM;
   int32_t *cav = c->cav, *stk = c->stk;
   uint8_t *cbnd = c->cbnd;
-  int32_t ncav = 0, nstk = 0, cap = c->cap_cav < c->cap_stk ? c->cap_cav : c->cap_stk;
-  if (c->cap_cbnd < cap) cap = c->cap_cbnd;
+  int32_t ncav = 0, nstk = 0, cap = cavity_cap(c);
   cav[ncav++] = t0;
   stk[nstk++] = 0;
   tf[t0] |= AQ_TF_CAV;
@@ -304,8 +309,7 @@ static inline int grow_cavity(aq_cdt *c, int32_t t0, const double *p) {
         cav = c->cav;
         stk = c->stk;
         cbnd = c->cbnd;
-        cap = c->cap_cav < c->cap_stk ? c->cap_cav : c->cap_stk;
-        if (c->cap_cbnd < cap) cap = c->cap_cbnd;
+        cap = cavity_cap(c);
       }
       tf[u] |= AQ_TF_CAV;
       stk[nstk++] = ncav;
