@@ -39,7 +39,7 @@ aq_status aq_mesh2d_write_vtu_crs(const char *path, const struct aq_mesh2d *m,
   uint8_t *types = aq_big_alloc((size_t)ne + 1);
   int32_t *offsets = aq_big_alloc(((size_t)ne + 1) * sizeof *offsets);
   int32_t *conn = aq_big_alloc(((size_t)4 * ne + 1) * sizeof *conn);
-  int32_t *mat = domain_material ? malloc(((size_t)ne + 1) * sizeof *mat) : NULL;
+  int32_t *mat = domain_material ? aq_big_alloc(((size_t)ne + 1) * sizeof *mat) : NULL;
   if (!xyz || !types || !offsets || !conn || (domain_material && !mat)) {
     aq_diag_set(d, s, path, 0, "out of memory writing the 2D mesh");
     goto done;
