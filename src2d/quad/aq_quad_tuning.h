@@ -101,6 +101,30 @@
  * node's distance from the tip (rounding). */
 #define AQ_QUAD_STRIP_END_TOL 1e-9
 
+/* A triangle whose apex, a boundary node, lies nearer the outer or
+ * interface edge across than this share of the edge's length is a pinch
+ * (aq_quad_pinch.c): the edge is split at the apex's foot.  The pinch of
+ * tests/data/models/thin_strip_pinch.aqm is 1.2e-7 (--no-feature-size)
+ * and 1.3e-4 of its edge; a sliver of a strip merely thinner than the
+ * spacing is far higher (thin_strip_rotated with --no-feature-size: 0.17). */
+#define AQ_QUAD_PINCH_FLAT 1e-3
+/* ... with the apex's foot at least this share of the edge from either
+ * end (nearer an end, that end is the apex's partner). */
+#define AQ_QUAD_PINCH_MARGIN 0.1
+/* A strip triangle whose apex is nearer its closed edge than this share
+ * of the edge is a sliver of a pinch (aq_quad_strip_chains): paired by
+ * the front, a zigzag of such slivers gives quads with corners near 0 and
+ * 180 degrees that no smoothing opens (their nodes are all on the
+ * boundary).  The slivers of a 0.5 m strip under a 3 m spacing
+ * (thin_strip_rotated with --no-feature-size) are 0.17 high and mesh as
+ * they are; a pinch's are far flatter. */
+#define AQ_QUAD_CHAIN_PINCH 0.02
+/* Chains shorter than this are left to the front. */
+#define AQ_QUAD_CHAIN_MIN 4
+/* A chain's ladder quads, faced, must reach this (the stage's "good"
+ * quads): a trapezoid across a wedge of a few degrees is near 1. */
+#define AQ_QUAD_CHAIN_SJ 0.5
+
 /* --- mixed mesh (aq_quad_mixed.c, aq_quad_hex.c) ----------------------- */
 
 /* Template quality (the worst scaled Jacobian of its quads, before
