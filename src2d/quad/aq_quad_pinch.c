@@ -91,83 +91,103 @@ static aq_status split_mid(aq_q_ctx *c, int32_t t, int j, int32_t sg) {
 }
 
 /* A pinch split on an interface changes the parity of both domains'
- * triangle counts, on an outer edge of one: each domain it changed gets
- * one more boundary node in the middle of an outer edge, the one longest
- * for its spacing among those whose triangle has an interior apex
- * (parity control's choice: where one more node disturbs the spacing
- * least; an apex on the boundary may be a strip's, whose ladder the node
- * would break), among the triangles no split changed (the adjacency is
- * theirs).  A domain without one stays odd (the pairing's odd-domain
- * step takes it). */
-static aq_status mend_parity(aq_q_ctx *c, const int32_t *nbr, int32_t ne, const uint8_t *done,
-                             const uint8_t *flip) {
-  aq_mesh2d *m = c->m;
-  for (int32_t dom = 0; dom < m->ndomains; dom++) {
-    if (!flip[dom]) continue;
-    int32_t best = -1, bsg = -1;
-    int bj = 0;
-    double bq = 0.0;
-    for (int32_t t = 0; t < ne; t++) {
-      const int32_t *q = m->conn + 4 * t;
-      if (q[3] >= 0 || q[0] < 0 || done[t] || m->elem_domain[t] != dom) continue;
-      for (int j = 0; j < 3; j++) {
-        int32_t a = q[j], b = q[(j + 1) % 3], be = nbr[4 * t + j] < 0 ? aq_q_ctx_bnd_edge(c, a, b) : -1;
-        if (be < 0 || !c->bnd->edge_seg || c->bnd->edge_seg[be] < 0 ||
-            m->node_kind[q[(j + 2) % 3]] != AQ_NODE_INTERIOR)
-          continue;
-        double l = hypot(m->xy[2 * b] - m->xy[2 * a], m->xy[2 * b + 1] - m->xy[2 * a + 1]);
-        double h = 0.5 * (m->spacing[a] + m->spacing[b]), sc = h > 0.0 ? l / h : 0.0;
-        if (sc > bq) {
-          bq = sc;
-          best = t;
-          bj = j;
-          bsg = c->bnd->edge_seg[be];
-        }
+ * triangle counts, on an outer edge of one's: each domain it changed gets
+ * one more boundary node in the middle of an outer edge (parity
+ * control's choice: the one longest for its spacing, where one more node
+ * disturbs the spacing least), of a triangle no split changes; first
+ * among those with an interior apex (an apex on the boundary may be a
+ * strip's, whose ladder the node would break), then among those whose
+ * apex is at least AQ_QUAD_PINCH_MEND_H of the edge above it (not a
+ * sliver: a strip with no interior node, thin_strip_pinch with the strip
+ * 0.3 wide and --no-feature-size).  *t, *j, *sg: the edge, t -1 if none. */
+static void mend_edge(const aq_q_ctx *c, const int32_t *nbr, int32_t ne, const uint8_t *done, int32_t dom,
+                      int32_t *bt, int *bj, int32_t *bsg) {
+  const aq_mesh2d *m = c->m;
+  double bq = 0.0;
+  *bt = -1;
+  for (int32_t t = 0; t < ne; t++) {
+    const int32_t *q = m->conn + 4 * t;
+    if (q[3] >= 0 || q[0] < 0 || done[t] || m->elem_domain[t] != dom) continue;
+    for (int j = 0; j < 3; j++) {
+      int32_t a = q[j], b = q[(j + 1) % 3], v = q[(j + 2) % 3];
+      int32_t be = nbr[4 * t + j] < 0 ? aq_q_ctx_bnd_edge(c, a, b) : -1;
+      if (be < 0 || !c->bnd->edge_seg || c->bnd->edge_seg[be] < 0) continue;
+      const double *pa = m->xy + 2 * a, *pb = m->xy + 2 * b, *pv = m->xy + 2 * v;
+      double dx = pb[0] - pa[0], dy = pb[1] - pa[1], l2 = dx * dx + dy * dy;
+      double ht = l2 > 0.0 ? (dx * (pv[1] - pa[1]) - dy * (pv[0] - pa[0])) / l2 : 0.0;
+      int tier = m->node_kind[v] == AQ_NODE_INTERIOR ? 2 : ht >= AQ_QUAD_PINCH_MEND_H;
+      double h = 0.5 * (m->spacing[a] + m->spacing[b]), sc = h > 0.0 ? sqrt(l2) / h : 0.0;
+      if (tier > 0 && tier * 1e6 + sc > bq) {
+        bq = tier * 1e6 + sc;
+        *bt = t;
+        *bj = j;
+        *bsg = c->bnd->edge_seg[be];
       }
-    }
-    if (best >= 0) {
-      aq_status s = split_mid(c, best, bj, bsg);
-      if (s != AQ_OK) return s;
-      if (c->tpts) c->tpts[dom]++;
     }
   }
-  return AQ_OK;
 }
 
-aq_status aq_quad_pinch_split(aq_q_ctx *ctx) {
-  aq_mesh2d *m = ctx->m;
-  int32_t nsplit = 0;
-  if (!ctx->bnd) return AQ_OK;
-  int32_t *nbr = NULL, ne = m->nelems;
-  uint8_t *done = NULL; /* triangles a split changed: the adjacency is stale there */
-  uint8_t *flip = NULL; /* [ndomains] 1: the splits changed the domain's parity */
-  aq_status s = AQ_OK;
-  for (int32_t t = 0; s == AQ_OK && t < ne; t++) {
-    if (aq_q_nverts(m, t) != 3 || (done && done[t])) continue;
+/* The pinch splits found (up to cap: t, j, n, sg in is[4 k], tau in
+ * ts[k]) with the triangles they change in done and the domains whose
+ * parity they change in flip; returns the count. */
+static int32_t find_pinches(const aq_q_ctx *c, const int32_t *nbr, int32_t ne, uint8_t *done, uint8_t *flip,
+                            int32_t *is, double *ts) {
+  const aq_mesh2d *m = c->m;
+  int32_t k = 0;
+  for (int32_t t = 0; t < ne; t++) {
+    if (aq_q_nverts(m, t) != 3 || done[t]) continue;
     for (int j = 0; j < 3; j++) {
-      if (!nbr && ((s = aq_q_adjacency(m, &nbr)) != AQ_OK || !(done = calloc((size_t)ne + 1, 1)) ||
-                   !(flip = calloc((size_t)m->ndomains + 1, 1)))) {
-        if (s == AQ_OK) s = AQ_ERR_NOMEM;
-        break;
-      }
       int32_t n = nbr[4 * t + j], sg = -1;
       double tau = 0.0;
-      if ((n >= 0 && done[n]) || !pinch_edge(ctx, t, j, n, &tau, &sg)) continue;
-      s = split(ctx, t, j, n, tau, sg);
+      if ((n >= 0 && done[n]) || !pinch_edge(c, t, j, n, &tau, &sg)) continue;
       done[t] = 1;
       flip[m->elem_domain[t]] ^= 1;
       if (n >= 0) {
         done[n] = 1;
         flip[m->elem_domain[n]] ^= 1;
       }
-      nsplit++;
-      if (ctx->tpts) ctx->tpts[m->elem_domain[t]]++;
+      int32_t e[4] = {t, j, n, sg};
+      memcpy(is + 4 * k, e, sizeof e);
+      ts[k++] = tau;
       break;
     }
   }
-  if (s == AQ_OK && nsplit > 0) s = mend_parity(ctx, nbr, ne, done, flip);
+  return k;
+}
+
+aq_status aq_quad_pinch_split(aq_q_ctx *ctx) {
+  aq_mesh2d *m = ctx->m;
+  if (!ctx->bnd) return AQ_OK;
+  int32_t *nbr = NULL, ne = m->nelems, nd = m->ndomains;
+  aq_status s = aq_q_adjacency(m, &nbr);
+  uint8_t *done = calloc((size_t)ne + 1, 1); /* triangles a split changes */
+  uint8_t *flip = calloc((size_t)nd + 1, 1); /* 1: the splits change the domain's parity */
+  int32_t *is = malloc(((size_t)4 * ne + 4) * sizeof *is), *mend = malloc(((size_t)3 * nd + 3) * sizeof *mend);
+  double *ts = malloc(((size_t)ne + 1) * sizeof *ts);
+  if (s == AQ_OK && (!done || !flip || !is || !ts || !mend)) s = AQ_ERR_NOMEM;
+  int32_t np = s == AQ_OK ? find_pinches(ctx, nbr, ne, done, flip, is, ts) : 0;
+  int ok = np > 0; /* (every domain the splits make odd has its mend, or no split is made) */
+  for (int32_t d = 0; ok && d < nd; d++) {
+    int j = 0;
+    mend[3 * d] = -1;
+    if (flip[d]) mend_edge(ctx, nbr, ne, done, d, &mend[3 * d], &j, &mend[3 * d + 2]);
+    mend[3 * d + 1] = j;
+    ok = !flip[d] || mend[3 * d] >= 0;
+  }
+  for (int32_t k = 0; ok && s == AQ_OK && k < np; k++) {
+    s = split(ctx, is[4 * k], is[4 * k + 1], is[4 * k + 2], ts[k], is[4 * k + 3]);
+    if (ctx->tpts) ctx->tpts[m->elem_domain[is[4 * k]]]++;
+  }
+  for (int32_t d = 0; ok && s == AQ_OK && d < nd; d++)
+    if (mend[3 * d] >= 0) {
+      s = split_mid(ctx, mend[3 * d], mend[3 * d + 1], mend[3 * d + 2]);
+      if (ctx->tpts) ctx->tpts[d]++;
+    }
   free(nbr);
   free(done);
   free(flip);
+  free(is);
+  free(ts);
+  free(mend);
   return s;
 }

@@ -18,7 +18,8 @@
  * can leave the sides' node counts between the pinch and the next fixed
  * rung unequal (it did in thin_strip_pinch.aqm).  Triangle counts change (and a domain's parity with them:
  * a domain whose parity the splits changed gets one more node in the
- * middle of one of its outer edges, see aq_quad_pinch.c).  ctx->tpts
+ * middle of one of its outer edges, see aq_quad_pinch.c; where a domain
+ * has none to take it, no split is made).  ctx->tpts
  * counts the new nodes.  AQ_ERR_NOMEM. */
 aq_status aq_quad_pinch_split(aq_q_ctx *ctx);
 

@@ -111,6 +111,10 @@
 /* ... with the apex's foot at least this share of the edge from either
  * end (nearer an end, that end is the apex's partner). */
 #define AQ_QUAD_PINCH_MARGIN 0.1
+/* The parity mend of a pinch split (aq_quad_pinch.c) takes an outer edge
+ * of a triangle with an interior apex, else of one whose apex is at least
+ * this share of the edge above it (not a sliver of a strip). */
+#define AQ_QUAD_PINCH_MEND_H 0.3
 /* A strip triangle whose apex is nearer its closed edge than this share
  * of the edge is a sliver of a pinch (aq_quad_strip_chains): paired by
  * the front, a zigzag of such slivers gives quads with corners near 0 and
