@@ -33,6 +33,8 @@ typedef struct geom {
   int32_t *dtouch, ndt;
   uint8_t *dtouched;
   int32_t on_edge;       /* edge the query point lies on, or -1 */
+  double near_r;         /* > 0: pairs() looks for points this near an edge
+                          * (aq_model_geom_near_) instead of contacts     */
 } geom;
 
 static const double *P(const aq_model *m, int32_t i) { return m->point_xy + 2 * i; }
@@ -181,6 +183,7 @@ static int32_t bvh_build(geom *g, int32_t start, int32_t count) {
 }
 
 static aq_status build_bvh(geom *g) {
+  double r = g->near_r > 0.0 ? g->near_r : 0.0; /* (boxes grown by it) */
   size_t n = (size_t)g->e.n;
   g->ebb = malloc((4 * n + 4) * sizeof *g->ebb);
   g->cen = malloc((2 * n + 2) * sizeof *g->cen);
@@ -190,10 +193,10 @@ static aq_status build_bvh(geom *g) {
   for (int32_t i = 0; i < g->e.n; i++) {
     const double *a = P(g->m, g->e.a[i]), *b = P(g->m, g->e.b[i]);
     double *bb = g->ebb + 4 * i;
-    bb[0] = fmin(a[0], b[0]);
-    bb[1] = fmin(a[1], b[1]);
-    bb[2] = fmax(a[0], b[0]);
-    bb[3] = fmax(a[1], b[1]);
+    bb[0] = fmin(a[0], b[0]) - r;
+    bb[1] = fmin(a[1], b[1]) - r;
+    bb[2] = fmax(a[0], b[0]) + r;
+    bb[3] = fmax(a[1], b[1]) + r;
     g->cen[2 * i] = 0.5 * (bb[0] + bb[2]);
     g->cen[2 * i + 1] = 0.5 * (bb[1] + bb[3]);
     g->order[i] = i;
@@ -275,6 +278,35 @@ static aq_status test_pair(geom *g, int32_t i, int32_t j) {
   return AQ_OK;
 }
 
+/* Squared distance from p to segment a-b. */
+static double dist2_seg(const double *p, const double *a, const double *b) {
+  double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
+  double t = l2 > 0.0 ? ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2 : 0.0;
+  t = t < 0.0 ? 0.0 : t > 1.0 ? 1.0 : t;
+  double ex = a[0] + t * dx - p[0], ey = a[1] + t * dy - p[1];
+  return ex * ex + ey * ey;
+}
+
+/* 1 if edges i and j share no point and an end of one lies within
+ * g->near_r of the other. */
+static int near_pair(const geom *g, int32_t i, int32_t j) {
+  int32_t pi[2] = {g->e.a[i], g->e.b[i]}, pj[2] = {g->e.a[j], g->e.b[j]};
+  if (pi[0] == pj[0] || pi[0] == pj[1] || pi[1] == pj[0] || pi[1] == pj[1]) return 0;
+  double r2 = g->near_r * g->near_r;
+  for (int s = 0; s < 2; s++)
+    if (dist2_seg(P(g->m, pi[s]), P(g->m, pj[0]), P(g->m, pj[1])) < r2 ||
+        dist2_seg(P(g->m, pj[s]), P(g->m, pi[0]), P(g->m, pi[1])) < r2)
+      return 1;
+  return 0;
+}
+
+/* The test of a pair: a contact (test_pair), or with g->near_r a point
+ * that near (AQ_ERR_GEOMETRY with no message: the search stops). */
+static aq_status pair_test(geom *g, int32_t i, int32_t j) {
+  if (g->near_r > 0.0) return near_pair(g, i, j) ? AQ_ERR_GEOMETRY : AQ_OK;
+  return test_pair(g, i, j);
+}
+
 /* Test every pair of edges below nodes x and y (x == y: pairs within x). */
 static aq_status pairs(geom *g, int32_t x, int32_t y) {
   const bvh_node *A = &g->nodes[x], *B = &g->nodes[y];
@@ -285,7 +317,7 @@ static aq_status pairs(geom *g, int32_t x, int32_t y) {
       int32_t i = g->order[u];
       for (int32_t v = (x == y ? u + 1 : B->start); v < B->start + B->count; v++) {
         int32_t j = g->order[v];
-        if (boxes_meet(g->ebb + 4 * i, g->ebb + 4 * j) && (s = test_pair(g, i, j))) return s;
+        if (boxes_meet(g->ebb + 4 * i, g->ebb + 4 * j) && (s = pair_test(g, i, j))) return s;
       }
     }
     return AQ_OK;
@@ -575,4 +607,16 @@ aq_status aq_model_geom_check_(aq_model *m, const char *file, aq_diag *d) {
   if (!s) s = check_wells(&g);
   geom_free(&g);
   return s;
+}
+
+int aq_model_geom_near_(aq_model *m, double r) {
+  geom g;
+  memset(&g, 0, sizeof g);
+  g.m = m;
+  g.near_r = r;
+  aq_status s = aq_edges_build(m, &g.e);
+  if (!s) s = build_bvh(&g);
+  if (!s) s = check_crossings(&g);
+  geom_free(&g);
+  return s == AQ_OK ? 0 : s == AQ_ERR_GEOMETRY ? 1 : -1;
 }

@@ -38,6 +38,10 @@ aq_status aq_model_check_spacings_(const aq_model *m, const char *file, aq_diag 
  * outer loop, interface directions, areas, overlaps, wells (fills
  * well_domain).  AQ_OK, AQ_ERR_GEOMETRY or AQ_ERR_NOMEM with d filled. */
 aq_status aq_model_geom_check_(aq_model *m, const char *file, aq_diag *d);
+/* 1 if a loop point lies within r of a loop edge (its chord) that shares
+ * no point with one of the edges at it, 0 if none, -1 out of memory;
+ * through the same edge hierarchy as the checks. */
+int aq_model_geom_near_(aq_model *m, double r);
 
 /* --- boundary, material and units statements (aq_model_hydro.c) -------- */
 struct aq_tok;

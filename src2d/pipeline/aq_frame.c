@@ -41,6 +41,11 @@ static void fill_view(const aq_model *m, aq_frame *f) {
 static int view_ok(const aq_model *m, aq_frame *f) {
   aq_diag scratch;
   if (aq_model_geom_check_(&f->view, m->path, &scratch) != AQ_OK) return 0;
+  /* a gap between a point and an edge that the snapping could change by a
+   * large share (a pinch: the mesh is made for the snapped gap and its
+   * nodes go back to the exact one, which turns the corners across it) */
+  double near = AQ_FRAME_NEAR * ldexp(1.0, -AQ_FRAME_BITS);
+  if (f->kind == AQ_FRAME_SNAPPED && aq_model_geom_near_(&f->view, near) != 0) return 0;
   if (memcmp(f->view.loop_pts, m->loop_pts, sizeof(int32_t) * (size_t)m->loop_start[m->nloops]))
     return 0;
   return m->nwells == 0 ||

@@ -21,7 +21,8 @@
  * few units of a rounding boundary (for a model of size L translated by D
  * the odds per coordinate are about D / L * 2^-32).  The snapping moves a
  * point by at most 2^-21 L (1.2 cm on a 25 km basin); when the snapped
- * model is no longer valid (points that close), the frame falls back to
+ * model is no longer valid (points that close), or has a point within
+ * AQ_FRAME_NEAR grid steps of an edge across, the frame falls back to
  * unsnapped frame coordinates, then to the world coordinates themselves.
  *
  * After the 2D stages, aq_frame_restore maps the boundary and the mesh back
@@ -40,6 +41,14 @@
 /* Frame coordinates are multiples of 2^-AQ_FRAME_BITS, spacings keep
  * AQ_FRAME_BITS significant bits. */
 #define AQ_FRAME_BITS 20
+/* The snapped frame is not used when a loop point lies within this many
+ * grid steps of a loop edge across (a pinch, issue 20): a snapping move
+ * of half a step turns a corner across such a gap by up to 1/128 rad
+ * (0.45 degrees) once the nodes are back at the model's coordinates; a
+ * 2.6e-7 m gap under a 40 m model (0.007 steps) turned the quads there
+ * to scaled Jacobians of 0.008.  Models with points that near are rare
+ * (the regression models' nearest, holes_close, are 524 steps apart). */
+#define AQ_FRAME_NEAR 64.0
 
 typedef enum aq_frame_kind {
   AQ_FRAME_SNAPPED = 0,  /* normalised and snapped: canonical bits        */
