@@ -337,8 +337,9 @@
 /* A search that takes this many steps in a row at one step length
  * doubles it again (up to the first step): at a fold that cannot open,
  * the search crept along a ridge by steps of 2^-15 edges, up to 850,000
- * of them at one length (tests/data/known_defects/thin_strip_kink_slow.aqm:
- * 6 s of untangling before the safety net's split; 7.2 s -> 1.8 s in all).
+ * of them at one length (tests/data/models/thin_strip_pinch.aqm, before
+ * its pinch was meshed as a ladder: 6 s of untangling before the safety
+ * net's split; 7.2 s -> 1.8 s in all).
  * 1024 leaves every example and test model mesh as it was, also with
  * --no-feature-size (64 moved wells_cluster_16's nodes by ulps there). */
 #define AQ_QUAD_UNTANGLE_CRAWL 1024

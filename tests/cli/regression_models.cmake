@@ -31,9 +31,13 @@
 #   basin_strip_residual: a residual triangle of a river strip stranded
 #     without a partner, now given to the safety net's split (the same
 #     checks)
+#   thin_strip_pinch: a model point 2.6e-7 m from the edge across a 0.5 m
+#     strip (the quad stage once made 6,904 quads with sj 0.000 there
+#     through its safety net, and failed with --no-feature-size)
 #   thin_strip_kink_river, thin_strip_kink_river_split: a width-0 river
-#     (river-nodes shared, split) on an interface the safety net's split
-#     halves: tests/cli/check_river_line.py checks that every mesh node on
+#     (river-nodes shared, split) on the pinch's interface, where the quad
+#     stage adds a node (once the safety net's split halved every edge):
+#     tests/cli/check_river_line.py checks that every mesh node on
 #     the river is a 1D node (VTK's reading of the mesh against the file's
 #     polyline) and, split, that the banks are apart, besides the area check
 aq_python_with(_aq_areapy "import vtk" AQ_VTK_PYTHON)
@@ -49,7 +53,7 @@ set(_aq_regr_models well_curve hole_touches_outer holes_touch
   wells_cluster_09 wells_cluster_12 wells_cluster_16
   wedge_1deg wedge_1deg_in_square hole_near_edge holes_close river_width_corner basin_width_step
   basin_junction_spike river_width_junction_sliver basin_strip_residual
-  thin_strip_kink_river thin_strip_kink_river_split)
+  thin_strip_pinch thin_strip_kink_river thin_strip_kink_river_split)
 foreach(_m ${_aq_regr_models})
   set(_f ${AQ_CLI_DATA}/models/${_m}.aqm)
   set(_smin 0.5)

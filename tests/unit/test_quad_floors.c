@@ -25,9 +25,18 @@
  *     beside them (the wedge's upper side an interface), both floors
  *     asserted per quad: 5 to 27 quads under the floor (worst by 0.03 to
  *     0.23) while the ladder needed both sides outer edges.
+ *   - a pinch, tests/data/models/thin_strip_pinch.aqm (a model point
+ *     2.6e-7 m from the edge across a 0.5 m strip), copies of it turned,
+ *     moved and with its loops reversed, and generated ones of other
+ *     widths, gaps and places of the pinch, with and without the
+ *     feature-size limit: both floors per quad, and the quad count at most
+ *     AQ_PINCH_COUNT times half the triangle count of the same model in
+ *     tri mode (the safety net's global split made 6,904 quads from 3,228
+ *     triangles, sj 0.000; with --no-feature-size the stage failed).
  * Figures are measured here from the mesh: sj from the corners, the
- * boundary nodes as the ends of edges in one element, the input corners
- * from the model's own points (the nodes at their coordinates).
+ * boundary nodes as the ends of edges in one element or between elements
+ * of two domains (interface nodes), the input corners from the model's
+ * own points (the nodes at their coordinates).
  */
 #include <math.h>
 #include <stdio.h>
@@ -43,6 +52,9 @@
 #endif
 #define SJ_CAP 0.30
 #define MAX_BND_DEG 165.0
+/* A pinch's quads at most this many times half its tri-mode triangles
+ * (pairing makes one quad of two triangles; the net's split four to six). */
+#define AQ_PINCH_COUNT 1.5
 
 /* Model text: a triangle wedge with tip angle deg, turned by rot
  * degrees, spacing h0 at the tip and 5 at the far end (graded when h0 is
@@ -110,32 +122,39 @@ static double *input_corners(const aq_model *src, const aq_mesh2d *m) {
   return th;
 }
 
-/* Nodes on the mesh's boundary: ends of edges in one element. */
-static int cmp_key(const void *x, const void *y) {
-  const int64_t a = *(const int64_t *)x, b = *(const int64_t *)y;
-  return a < b ? -1 : a > b;
+/* Nodes on the mesh's boundary: ends of edges in one element, or in two
+ * of different domains (an interface). */
+typedef struct edge_use {
+  int64_t key; /* the edge's nodes, lower first, 31 bits each */
+  int32_t dom;
+} edge_use;
+static int cmp_use(const void *x, const void *y) {
+  const edge_use *a = x, *b = y;
+  return a->key < b->key ? -1 : a->key > b->key;
 }
 static uint8_t *boundary_nodes(const aq_mesh2d *m) {
   uint8_t *b = calloc((size_t)m->nnodes + 1, 1);
-  int64_t *k = malloc(sizeof *k * (size_t)(4 * m->nelems + 1));
+  edge_use *k = malloc(sizeof *k * (size_t)(4 * m->nelems + 1));
   size_t n = 0;
   for (int32_t e = 0; b && k && e < m->nelems; e++)
     for (int j = 0; j < 4; j++) {
       int64_t p = m->conn[4 * e + j], q = m->conn[4 * e + ((j + 1) & 3)];
-      k[n++] = p < q ? p * 2147483648LL + q : q * 2147483648LL + p;
+      k[n].key = p < q ? p * 2147483648LL + q : q * 2147483648LL + p;
+      k[n++].dom = m->elem_domain[e];
     }
-  if (k) qsort(k, n, sizeof *k, cmp_key);
+  if (k) qsort(k, n, sizeof *k, cmp_use);
   for (size_t i = 0; b && k && i < n;) {
     size_t j = i + 1;
-    while (j < n && k[j] == k[i]) j++;
-    if (j - i == 1) b[k[i] / 2147483648LL] = b[k[i] % 2147483648LL] = 1;
+    while (j < n && k[j].key == k[i].key) j++;
+    if (j - i == 1 || k[i].dom != k[i + 1].dom)
+      b[k[i].key / 2147483648LL] = b[k[i].key % 2147483648LL] = 1;
     i = j;
   }
   free(k);
   return b;
 }
 
-static void measure(const char *what, const char *text, figs *f) {
+static void measure_opts(const char *what, const char *text, int feature_size, figs *f) {
   memset(f, 0, sizeof *f);
   f->sj_min = 1.0;
   f->worst_margin = 1.0;
@@ -144,7 +163,10 @@ static void measure(const char *what, const char *text, figs *f) {
   aq_diag_clear(&d);
   aq_model *src = NULL;
   aq_pipeline2d p;
-  aq_status s = aq_test_mesh_text(what, text, AQ_ELEM_QUAD, &src, &p, &d);
+  aq_pipeline2d_opts o = aq_pipeline2d_opts_default();
+  o.elements = AQ_ELEM_QUAD;
+  o.feature_size = feature_size;
+  aq_status s = aq_test_mesh_text_opts(what, text, &o, &src, &p, &d);
   AQ_CHECK_MSG(s == AQ_OK, "%s: %s", what, d.msg);
   const aq_mesh2d *m = s == AQ_OK ? p.mesh : NULL;
   double *th = m ? input_corners(src, m) : NULL;
@@ -179,6 +201,8 @@ static void measure(const char *what, const char *text, figs *f) {
   aq_model_destroy(src);
 }
 
+static void measure(const char *what, const char *text, figs *f) { measure_opts(what, text, 1, f); }
+
 /* Measure the model text (taken: freed here) and assert both floors:
  * no quad under its sj floor, no boundary-node corner over MAX_BND_DEG. */
 static void check_floors(const char *what, char *text, figs *f) {
@@ -188,6 +212,114 @@ static void check_floors(const char *what, char *text, figs *f) {
   AQ_CHECK_MSG(f->below == 0, "%s: %d quads under the floor (worst by %.4f)", what, f->below,
                -f->worst_margin);
   AQ_CHECK_MSG(f->bnd_max_deg <= MAX_BND_DEG, "%s: boundary corner %.1f", what, f->bnd_max_deg);
+}
+
+/* Triangles of text meshed in tri mode (-1 if it fails). */
+static int32_t tri_count(const char *what, const char *text, int feature_size) {
+  aq_diag d;
+  aq_diag_clear(&d);
+  aq_model *src = NULL;
+  aq_pipeline2d p;
+  aq_pipeline2d_opts o = aq_pipeline2d_opts_default();
+  o.elements = AQ_ELEM_TRI;
+  o.feature_size = feature_size;
+  aq_status s = aq_test_mesh_text_opts(what, text, &o, &src, &p, &d);
+  AQ_CHECK_MSG(s == AQ_OK, "%s (tri): %s", what, d.msg);
+  int32_t n = s == AQ_OK ? p.mesh->nelems : -1;
+  aq_pipeline2d_free(&p);
+  aq_model_destroy(src);
+  return n;
+}
+
+/* A copy of model text with every point turned by rot degrees about the
+ * origin and moved by (tx, ty), and (rev) every loop reversed.  Owned by
+ * the caller; NULL without memory. */
+static char *pinch_copy(const char *text, double rot, double tx, double ty, int rev) {
+  size_t cap = strlen(text) * 2 + 4096, n = 0;
+  char *out = malloc(cap);
+  double c = cos(rot * M_PI / 180.0), sn = sin(rot * M_PI / 180.0);
+  for (const char *l = text; out && *l;) {
+    const char *e = strchr(l, '\n');
+    size_t len = e ? (size_t)(e - l) : strlen(l);
+    char line[512], tok[64][32];
+    snprintf(line, sizeof line, "%.*s", (int)(len < 511 ? len : 511), l);
+    int id, nt = 0;
+    double x, y, h;
+    if (sscanf(line, "point %d %lf %lf %lf", &id, &x, &y, &h) == 4)
+      n += (size_t)snprintf(out + n, cap - n, "point %d %.9f %.9f %g\n", id, tx + c * x - sn * y,
+                            ty + sn * x + c * y, h);
+    else if (rev && strncmp(line, "loop ", 5) == 0) {
+      for (char *t = strtok(line + 5, " \t"); t && nt < 64; t = strtok(NULL, " \t"))
+        snprintf(tok[nt++], sizeof tok[0], "%s", t);
+      n += (size_t)snprintf(out + n, cap - n, "loop");
+      for (int i = nt - 1; i >= 0; i--) n += (size_t)snprintf(out + n, cap - n, " %s", tok[i]);
+      n += (size_t)snprintf(out + n, cap - n, "\n");
+    } else
+      n += (size_t)snprintf(out + n, cap - n, "%s\n", line);
+    l = e ? e + 1 : l + len;
+  }
+  return out;
+}
+
+/* Model text: a strip of width w and 40 long under a domain 8 wide
+ * (spacing graded 0.3 -> 3 as in thin_strip_pinch.aqm), its lower side's
+ * third point lifted to gap g under the upper side at share t of the
+ * upper side's middle edge, turned by rot degrees, loops reversed if rev.
+ * Owned by the caller. */
+static char *pinch_model(double w, double t, double g, double rot, int rev) {
+  static const double L[4] = {0.0, 40.0 / 3.0, 80.0 / 3.0, 40.0}, H[4] = {0.3, 1.2, 2.1, 3.0};
+  char *out = malloc(4096);
+  size_t n = 0;
+  double c = cos(rot * M_PI / 180.0), sn = sin(rot * M_PI / 180.0);
+  if (!out) return NULL;
+  n += (size_t)snprintf(out + n, 4096 - n, "aqmesh 1\n");
+  for (int k = 0; k < 12; k++) {
+    double x = L[k % 4], y = k < 4 ? 0.0 : k < 8 ? w : 8.0;
+    if (k == 2) {
+      x = L[1] + t * (L[2] - L[1]);
+      y = w - g;
+    }
+    n += (size_t)snprintf(out + n, 4096 - n, "point %d %.9f %.9f %g\n", k + 1, c * x - sn * y, sn * x + c * y,
+                          H[k % 4]);
+  }
+  snprintf(out + n, 4096 - n, "domain thin material 1\nloop %s\ndomain wide material 2\nloop %s\n",
+           rev ? "5 6 7 8 4 3 2 1" : "1 2 3 4 8 7 6 5", rev ? "9 10 11 12 8 7 6 5" : "5 6 7 8 12 11 10 9");
+  return out;
+}
+
+/* The pinch: both floors and the quad count against half the tri-mode
+ * triangles, in both feature-size modes, for copies of text. */
+static void check_pinch(const char *text) {
+  static const double cp[][4] = {{0, 0, 0, 0}, {0, 0, 0, 1}, {90, 0, 0, 0},     {-63, 5000, -2000, 0},
+                                 {180, 0, 0, 1}, {12.5, 1e5, 3e5, 0}, {45, -7, 3, 1}};
+  /* generated ones: width, share, gap, turn, reversed */
+  static const double gen[][5] = {{0.5, 0.935, 2.6e-7, 30, 0}, {0.3, 0.935, 2.6e-7, 30, 0},
+                                  {1.0, 0.935, 2.6e-7, 30, 0}, {0.7, 0.6, 1e-6, -40, 1}};
+  int ncp = (int)(sizeof cp / sizeof cp[0]), ngen = (int)(sizeof gen / sizeof gen[0]);
+  for (int i = 0; i < ncp + ngen; i++)
+    for (int fs = 1; fs >= 0; fs--) {
+      char what[128];
+      const double *g = gen[i < ncp ? 0 : i - ncp];
+      if (i < ncp)
+        snprintf(what, sizeof what, "pinch turned %g, moved (%g, %g)%s%s", cp[i][0], cp[i][1], cp[i][2],
+                 cp[i][3] ? ", reversed" : "", fs ? "" : ", no feature size");
+      else
+        snprintf(what, sizeof what, "pinch %g wide, at %g, gap %g, turned %g%s%s", g[0], g[1], g[2], g[3],
+                 g[4] ? ", reversed" : "", fs ? "" : ", no feature size");
+      char *t = i < ncp ? pinch_copy(text, cp[i][0], cp[i][1], cp[i][2], (int)cp[i][3])
+                        : pinch_model(g[0], g[1], g[2], g[3], (int)g[4]);
+      AQ_CHECK(t != NULL);
+      if (!t) continue;
+      figs f;
+      measure_opts(what, t, fs, &f);
+      int32_t ntri = tri_count(what, t, fs);
+      free(t);
+      AQ_CHECK_MSG(f.below == 0, "%s: %d quads under the floor (worst by %.4f)", what, f.below,
+                   -f.worst_margin);
+      AQ_CHECK_MSG(f.bnd_max_deg <= MAX_BND_DEG, "%s: boundary corner %.1f", what, f.bnd_max_deg);
+      AQ_CHECK_MSG(f.quads > 0 && ntri > 0 && f.quads <= AQ_PINCH_COUNT * 0.5 * ntri,
+                   "%s: %d quads from %d triangles in tri mode", what, f.quads, (int)ntri);
+    }
 }
 
 int main(void) {
@@ -228,5 +360,10 @@ int main(void) {
     snprintf(what, sizeof what, "graded wedge of %g deg in a square", thin[i]);
     check_floors(what, wedge_model(thin[i], 0.0, 0.2, 1), &f);
   }
+  /* a pinch (aq_quad_pinch.c, aq_quad_strip_chains) */
+  char *pinch = aq_test_read_file(AQ_TEST_DATA "/models/thin_strip_pinch.aqm");
+  AQ_CHECK_MSG(pinch != NULL, "cannot read thin_strip_pinch.aqm");
+  if (pinch) check_pinch(pinch);
+  free(pinch);
   return aq_test_result("test_quad_floors");
 }
