@@ -3,6 +3,9 @@
  *
  * The schedule, as named phases (thresholds: aq_quad_tuning.h):
  *   1 phase_pair: narrow tips at model points opened (aq_quad_tip.c) ->
+ *     a pinch's sliver split at its apex's foot (aq_quad_pinch.c) ->
+ *     the strips of thin tips and the chains of slivers around a pinch
+ *     paired as ladders (aq_quad_strip.c, aq_quad_chain.c) ->
  *     advancing-front pairing -> residual movement (augmenting paths) ->
  *     the single residual of an odd domain moved to an outer edge ->
  *     quads built from the pairs;
@@ -31,6 +34,7 @@
 
 #include "aq_quad.h"
 
+#include "aq_quad_chain_internal.h"
 #include "aq_quad_cleanup_internal.h"
 #include "aq_quad_ctx_internal.h"
 #include "aq_quad_floor_internal.h"
@@ -233,7 +237,7 @@ static aq_status phase_pair(quad_run *r) {
   int32_t nstrip = 0;
   s = aq_quad_strip_pair(&c, &nstrip);
   int32_t nchain = 0;
-  if (s == AQ_OK) s = aq_quad_strip_chains(&c, &nchain);
+  if (s == AQ_OK) s = aq_quad_chain_pair(&c, &nchain);
   if (s == AQ_OK) s = aq_quad_front_combine(&c);
   for (int32_t t = 0; s == AQ_OK && t < c.nt; t++)
     if (c.mate[t] < 0) r->resid[m->elem_domain[t]]++;

@@ -5,7 +5,7 @@
  * under a 0.5 m strip) leaves a sliver triangle whose edge passes over
  * the point.  A quad mesh of the strip there is a ladder, each rung from
  * a node on one side to one facing it on the other; the point needs one
- * of its own, and a node of the other side moved there would leave the
+ * of its own, and a node of the other side moved there can leave the
  * two sides' counts between the pinch and the next fixed rung unequal (a
  * quad with three nodes on one side: a straight corner).  So the edge is
  * split at the foot of the point.
@@ -27,7 +27,7 @@ static int pinch_edge(const aq_q_ctx *c, int32_t t, int j, int32_t n, double *ta
   const aq_mesh2d *m = c->m;
   const int32_t *q = m->conn + 4 * t;
   int32_t a = q[j], b = q[(j + 1) % 3], v = q[(j + 2) % 3];
-  if (m->node_kind[v] == AQ_NODE_INTERIOR || !c->bnd) return 0;
+  if (v >= m->nbnodes || !c->bnd) return 0; /* (a loop's node: a well near an edge is no pinch) */
   if (n >= 0 && m->elem_domain[n] == m->elem_domain[t]) return 0; /* (an outer or interface edge) */
   int32_t be = aq_q_ctx_bnd_edge(c, a, b);
   if (be < 0 || !c->bnd->edge_seg || c->bnd->edge_seg[be] < 0) return 0;

@@ -1,26 +1,27 @@
-/* aq_quad_pinch_internal.h -- step 1a'' of the quad stage: a pinch's
- * sliver split at the foot of its apex (aq_quad*.c only). */
+/* aq_quad_pinch_internal.h -- a step of the quad stage before the
+ * pairing: a pinch's sliver split at the foot of its apex (aq_quad*.c
+ * only). */
 #ifndef AQ_QUAD_PINCH_INTERNAL_H
 #define AQ_QUAD_PINCH_INTERNAL_H
 
 #include "aq_quad_ctx_internal.h"
 
-/* On ctx's triangle mesh: every triangle whose apex, a boundary node,
- * lies within AQ_QUAD_PINCH_FLAT of the length of the edge across, that
- * edge an outer or interface edge on a straight segment (a pinch: a
- * model point almost on the edge across, the strip between them
- * narrowing to nothing) and the foot of the apex inside the edge's
- * middle (AQ_QUAD_PINCH_MARGIN from either end), has that edge split at
- * the foot: a new boundary node there (on the edge's segment), the
- * triangle and the one across (another domain's, if any) two each.  The
- * apex then has a partner across the pinch for the rung of a ladder
- * (aq_quad_strip_chains); a node of the other side moved there instead
- * can leave the sides' node counts between the pinch and the next fixed
- * rung unequal (it did in thin_strip_pinch.aqm).  Triangle counts change (and a domain's parity with them:
- * a domain whose parity the splits changed gets one more node in the
- * middle of one of its outer edges, see aq_quad_pinch.c; where a domain
- * has none to take it, no split is made).  ctx->tpts
- * counts the new nodes.  AQ_ERR_NOMEM. */
+/* On ctx's triangle mesh: every triangle whose apex, a node of the
+ * boundary's loops (not a well), lies within AQ_QUAD_PINCH_FLAT of the
+ * length of the edge across, that edge an outer or interface edge on a
+ * straight segment (a pinch: a model point almost on the edge across, the
+ * strip between them narrowing to nothing) and the apex's foot inside the
+ * edge's middle (AQ_QUAD_PINCH_MARGIN from either end), has that edge
+ * split at the foot: a new boundary node there (on the edge's segment),
+ * the triangle and the one across (another domain's, if any) two each.
+ * The apex then has a partner across the pinch for a ladder's rung
+ * (aq_quad_chain_pair); a node of the other side moved there instead can
+ * leave the sides' node counts between the pinch and the next fixed rung
+ * unequal (it did in thin_strip_pinch.aqm).  A domain whose triangle
+ * count's parity the splits change gets one more node in the middle of
+ * one of its outer edges (see aq_quad_pinch.c); where a domain has none
+ * to take it, no split is made.  ctx->tpts counts the new nodes.
+ * AQ_ERR_NOMEM. */
 aq_status aq_quad_pinch_split(aq_q_ctx *ctx);
 
 #endif /* AQ_QUAD_PINCH_INTERNAL_H */

@@ -39,18 +39,4 @@ aq_status aq_quad_strip_pair(aq_qt *c, int32_t *paired);
  * AQ_ERR_NOMEM. */
 aq_status aq_quad_strip_join(aq_q_ctx *ctx, int32_t *joined);
 
-/* A pinch (a strip narrowing to almost nothing away from a tip: a model
- * point nearly on the edge across, tests/data/models/thin_strip_pinch.aqm):
- * every chain of unpaired strip triangles (one boundary or interface
- * edge, no interior node, one after another across their other edges)
- * that holds a sliver (apex under AQ_QUAD_CHAIN_PINCH of its closed edge
- * over it) and is at least AQ_QUAD_CHAIN_MIN long is paired in order as
- * a ladder, each pair's closed edges opposite, its rungs made to face
- * (one end slid along its straight segment to the foot of the other,
- * an outer node before an interface one), if then every quad is at least
- * AQ_QUAD_CHAIN_SJ and every triangle at a moved node positive (else the
- * chain is left to the front as before).  *paired: pairs made.
- * AQ_ERR_NOMEM. */
-aq_status aq_quad_strip_chains(aq_qt *c, int32_t *paired);
-
 #endif /* AQ_QUAD_STRIP_INTERNAL_H */

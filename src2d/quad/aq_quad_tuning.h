@@ -116,7 +116,7 @@
  * this share of the edge above it (not a sliver of a strip). */
 #define AQ_QUAD_PINCH_MEND_H 0.3
 /* A strip triangle whose apex is nearer its closed edge than this share
- * of the edge is a sliver of a pinch (aq_quad_strip_chains): paired by
+ * of the edge is a sliver of a pinch (aq_quad_chain_pair): paired by
  * the front, a zigzag of such slivers gives quads with corners near 0 and
  * 180 degrees that no smoothing opens (their nodes are all on the
  * boundary).  The slivers of a 0.5 m strip under a 3 m spacing

@@ -360,7 +360,7 @@ int main(void) {
     snprintf(what, sizeof what, "graded wedge of %g deg in a square", thin[i]);
     check_floors(what, wedge_model(thin[i], 0.0, 0.2, 1), &f);
   }
-  /* a pinch (aq_quad_pinch.c, aq_quad_strip_chains) */
+  /* a pinch (aq_quad_pinch.c, aq_quad_chain.c) */
   char *pinch = aq_test_read_file(AQ_TEST_DATA "/models/thin_strip_pinch.aqm");
   AQ_CHECK_MSG(pinch != NULL, "cannot read thin_strip_pinch.aqm");
   if (pinch) check_pinch(pinch);

@@ -1,0 +1,25 @@
+/* aq_quad_chain_internal.h -- step 1a' of the quad stage (after the ladders of thin tips): the chain of
+ * slivers around a pinch paired as a ladder (aq_quad*.c only). */
+#ifndef AQ_QUAD_CHAIN_INTERNAL_H
+#define AQ_QUAD_CHAIN_INTERNAL_H
+
+#include "aq_quad_pairs_internal.h"
+
+/* A pinch (a strip narrowing to almost nothing away from a tip: a model
+ * point nearly on the edge across, tests/data/models/thin_strip_pinch.aqm):
+ * in every chain of unpaired strip triangles (one boundary or interface
+ * edge, no interior node, one after another across their other edges)
+ * each run whose neighbours pair into ladder quads (their closed edges on
+ * opposite sides), that is at least AQ_QUAD_CHAIN_MIN long and holds a
+ * sliver (apex under AQ_QUAD_CHAIN_PINCH of its closed edge over it), is
+ * paired in order from its end nearer its flattest sliver (an odd run
+ * leaves its other end to the front), every rung made to face (one end
+ * slid along its straight segment to the foot of the other, an outer node
+ * before an interface one), if then every quad is at least
+ * AQ_QUAD_CHAIN_SJ and every triangle at a moved node positive (else the
+ * run is left to the front as before).  The pairs' other edges are closed
+ * (c->open) so the residual movement does not re-pair them.  *paired:
+ * pairs made.  AQ_ERR_NOMEM. */
+aq_status aq_quad_chain_pair(aq_qt *c, int32_t *paired);
+
+#endif /* AQ_QUAD_CHAIN_INTERNAL_H */
