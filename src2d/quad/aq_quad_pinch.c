@@ -155,6 +155,131 @@ static int32_t find_pinches(const aq_q_ctx *c, const int32_t *nbr, int32_t ne, u
   return k;
 }
 
+/* --- side nodes without a partner across ------------------------------ */
+
+/* 1 if edge j of triangle t is closed (outer, interface, boundary). */
+static int closed_e(const aq_q_ctx *c, const int32_t *nbr, int32_t t, int j) {
+  const aq_mesh2d *m = c->m;
+  int32_t n = nbr[4 * t + j];
+  if (n < 0 || m->elem_domain[n] != m->elem_domain[t]) return 1;
+  const int32_t *q = m->conn + 4 * t;
+  return aq_q_ctx_bnd_edge(c, q[j], q[(j + 1) % 3]) >= 0;
+}
+
+/* The closed edge of t if t is a sliver of a strip (one closed edge, its
+ * nodes the loops', its apex under AQ_QUAD_PINCH_MISMATCH_FLAT of that
+ * edge over it), else -1. */
+static int sliver_edge(const aq_q_ctx *c, const int32_t *nbr, int32_t t) {
+  const aq_mesh2d *m = c->m;
+  const int32_t *q = m->conn + 4 * t;
+  int jc = -1, nc = 0;
+  if (q[0] < 0 || q[3] >= 0) return -1;
+  for (int j = 0; j < 3; j++) {
+    if (q[j] >= m->nbnodes) return -1;
+    if (closed_e(c, nbr, t, j)) nc++, jc = j;
+  }
+  if (nc != 1) return -1;
+  const double *a = m->xy + 2 * q[jc], *b = m->xy + 2 * q[(jc + 1) % 3], *v = m->xy + 2 * q[(jc + 2) % 3];
+  double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
+  return l2 > 0.0 && (dx * (v[1] - a[1]) - dy * (v[0] - a[0])) / l2 < AQ_QUAD_PINCH_MISMATCH_FLAT ? jc : -1;
+}
+
+/* Share along edge j of t (from its first node) of the foot of point x. */
+static double foot_on(const aq_mesh2d *m, int32_t t, int j, const double *x) {
+  const int32_t *q = m->conn + 4 * t;
+  const double *a = m->xy + 2 * q[j], *b = m->xy + 2 * q[(j + 1) % 3];
+  double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
+  return l2 > 0.0 ? ((x[0] - a[0]) * dx + (x[1] - a[1]) * dy) / l2 : NAN;
+}
+
+/* A mismatch of the sides' node counts: slivers a and b (neighbours
+ * across an edge x-u) with their closed edges both at x, so x has no
+ * partner across; its partner goes on the closed edge at u of the sliver
+ * d beyond b (or beyond a) that holds x's foot.  Found: 1, the split in
+ * rec (d, its edge, the triangle across it, the segment, the triangle to
+ * flip with the half at u) and *tau. */
+static int mismatch(const aq_q_ctx *c, const int32_t *nbr, const uint8_t *done, int32_t a, int32_t b,
+                    int32_t rec[5], double *tau) {
+  const aq_mesh2d *m = c->m;
+  int ja = sliver_edge(c, nbr, a), jb = sliver_edge(c, nbr, b);
+  if (ja < 0 || jb < 0) return 0;
+  const int32_t *qa = m->conn + 4 * a, *qb = m->conn + 4 * b;
+  int32_t x = -1;
+  for (int i = 0; i < 2; i++)
+    for (int k = 0; k < 2; k++)
+      if (qa[(ja + i) % 3] == qb[(jb + k) % 3]) x = qa[(ja + i) % 3];
+  if (x < 0) return 0; /* (their closed edges on opposite sides) */
+  for (int side = 0; side < 2; side++) {
+    int32_t t = side ? a : b, o = side ? b : a; /* d lies beyond t, away from o */
+    const int32_t *qt = m->conn + 4 * t;
+    for (int k = 0; k < 3; k++) {
+      int32_t d = nbr[4 * t + k];
+      if (d < 0 || d == o || closed_e(c, nbr, t, k) || done[d]) continue;
+      int jd = sliver_edge(c, nbr, d);
+      int32_t nd = jd >= 0 ? nbr[4 * d + jd] : -1, be = -1;
+      if (jd < 0 || (nd >= 0 && (done[nd] || m->elem_domain[nd] == m->elem_domain[d]))) continue;
+      const int32_t *qd = m->conn + 4 * d;
+      be = aq_q_ctx_bnd_edge(c, qd[jd], qd[(jd + 1) % 3]);
+      if (be < 0 || !c->bnd->edge_seg || c->bnd->edge_seg[be] < 0 || c->bnd->seg_curved[c->bnd->edge_seg[be]])
+        continue;
+      double f = foot_on(m, d, jd, m->xy + 2 * x);
+      if (!(f > 0.0 && f < 1.0) || (qd[jd] != qt[(k + 1) % 3] && qd[(jd + 1) % 3] != qt[(k + 1) % 3] &&
+                                     qd[jd] != qt[k] && qd[(jd + 1) % 3] != qt[k]))
+        continue;
+      *tau = fmin(fmax(f, AQ_QUAD_PINCH_MARGIN), 1.0 - AQ_QUAD_PINCH_MARGIN);
+      int32_t r[5] = {d, jd, nd, c->bnd->edge_seg[be], t};
+      memcpy(rec, r, sizeof r);
+      return 1;
+    }
+  }
+  return 0;
+}
+
+/* Mismatches (see mismatch) among the slivers no split changes: up to
+ * ne, recorded in is (5 each) and ts, the triangles they change in done,
+ * the domains whose parity they change in flip. */
+static int32_t find_mismatches(const aq_q_ctx *c, const int32_t *nbr, int32_t ne, uint8_t *done,
+                               uint8_t *flip, int32_t *is, double *ts) {
+  const aq_mesh2d *m = c->m;
+  int32_t k = 0;
+  for (int32_t a = 0; a < ne; a++)
+    for (int j = 0; j < 3 && !done[a]; j++) {
+      int32_t b = nbr[4 * a + j], r[5];
+      double tau;
+      if (b <= a || done[b] || closed_e(c, nbr, a, j) || !mismatch(c, nbr, done, a, b, r, &tau)) continue;
+      done[a] = done[b] = done[r[0]] = 1;
+      flip[m->elem_domain[r[0]]] ^= 1;
+      if (r[2] >= 0) {
+        done[r[2]] = 1;
+        flip[m->elem_domain[r[2]]] ^= 1;
+      }
+      memcpy(is + 5 * k, r, sizeof r);
+      ts[k++] = tau;
+    }
+  return k;
+}
+
+/* Triangles t and h (sharing an edge) flipped to the other diagonal if
+ * both new ones are positive. */
+static void flip_pair(aq_mesh2d *m, int32_t t, int32_t h) {
+  int32_t *qt = m->conn + 4 * t, *qh = m->conn + 4 * h;
+  for (int k = 0; k < 3; k++)
+    for (int l = 0; l < 3; l++)
+      if (qt[k] == qh[(l + 1) % 3] && qt[(k + 1) % 3] == qh[l]) {
+        int32_t s0 = qt[k], s1 = qt[(k + 1) % 3], ot = qt[(k + 2) % 3], oh = qh[(l + 2) % 3];
+        int32_t n1[3] = {s0, oh, ot}, n2[3] = {oh, s1, ot};
+        const double *x = m->xy;
+        double c1 = (x[2 * oh] - x[2 * s0]) * (x[2 * ot + 1] - x[2 * s0 + 1]) -
+                    (x[2 * oh + 1] - x[2 * s0 + 1]) * (x[2 * ot] - x[2 * s0]);
+        double c2 = (x[2 * s1] - x[2 * oh]) * (x[2 * ot + 1] - x[2 * oh + 1]) -
+                    (x[2 * s1 + 1] - x[2 * oh + 1]) * (x[2 * ot] - x[2 * oh]);
+        if (c1 <= 0.0 || c2 <= 0.0) return;
+        memcpy(qt, n1, sizeof n1);
+        memcpy(qh, n2, sizeof n2);
+        return;
+      }
+}
+
 aq_status aq_quad_pinch_split(aq_q_ctx *ctx) {
   aq_mesh2d *m = ctx->m;
   if (!ctx->bnd) return AQ_OK;
@@ -166,6 +291,10 @@ aq_status aq_quad_pinch_split(aq_q_ctx *ctx) {
   double *ts = malloc(((size_t)ne + 1) * sizeof *ts);
   if (s == AQ_OK && (!done || !flip || !is || !ts || !mend)) s = AQ_ERR_NOMEM;
   int32_t np = s == AQ_OK ? find_pinches(ctx, nbr, ne, done, flip, is, ts) : 0;
+  int32_t *ms = malloc(((size_t)5 * ne + 5) * sizeof *ms);
+  double *mt = malloc(((size_t)ne + 1) * sizeof *mt);
+  if (s == AQ_OK && (!ms || !mt)) s = AQ_ERR_NOMEM;
+  int32_t nm = s == AQ_OK && np > 0 ? find_mismatches(ctx, nbr, ne, done, flip, ms, mt) : 0;
   int ok = np > 0; /* (every domain the splits make odd has its mend, or no split is made) */
   for (int32_t d = 0; ok && d < nd; d++) {
     int j = 0;
@@ -178,6 +307,16 @@ aq_status aq_quad_pinch_split(aq_q_ctx *ctx) {
     s = split(ctx, is[4 * k], is[4 * k + 1], is[4 * k + 2], ts[k], is[4 * k + 3]);
     if (ctx->tpts) ctx->tpts[m->elem_domain[is[4 * k]]]++;
   }
+  for (int32_t k = 0; ok && s == AQ_OK && k < nm; k++) { /* the partner, then the flip that joins it */
+    const int32_t *r = ms + 5 * k, *qd = m->conn + 4 * r[0];
+    int32_t u = qd[r[1]] == m->conn[4 * r[4]] || qd[r[1]] == m->conn[4 * r[4] + 1] ||
+                        qd[r[1]] == m->conn[4 * r[4] + 2]
+                    ? qd[r[1]] : qd[(r[1] + 1) % 3];
+    int32_t half = qd[r[1]] == u ? r[0] : m->nelems; /* (split: the first half in d's slot) */
+    s = split(ctx, r[0], r[1], r[2], mt[k], r[3]);
+    if (s == AQ_OK) flip_pair(m, r[4], half);
+    if (ctx->tpts) ctx->tpts[m->elem_domain[r[0]]]++;
+  }
   for (int32_t d = 0; ok && s == AQ_OK && d < nd; d++)
     if (mend[3 * d] >= 0) {
       s = split_mid(ctx, mend[3 * d], mend[3 * d + 1], mend[3 * d + 2]);
@@ -189,5 +328,7 @@ aq_status aq_quad_pinch_split(aq_q_ctx *ctx) {
   free(is);
   free(ts);
   free(mend);
+  free(ms);
+  free(mt);
   return s;
 }

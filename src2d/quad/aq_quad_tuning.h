@@ -123,8 +123,18 @@
  * (thin_strip_rotated with --no-feature-size) are 0.17 high and mesh as
  * they are; a pinch's are far flatter. */
 #define AQ_QUAD_CHAIN_PINCH 0.02
-/* Chains shorter than this are left to the front. */
-#define AQ_QUAD_CHAIN_MIN 4
+/* Runs shorter than this are left to the front (one pair: a run of
+ * slivers between two mismatches next to a pinch, three long in
+ * thin_strip_pinch turned to put the pinch at 0.3 of its edge, left its
+ * slivers to the front). */
+#define AQ_QUAD_CHAIN_MIN 2
+/* A side node without a partner across (two slivers' closed edges at it,
+ * aq_quad_pinch.c) gets one where both slivers are flatter than this
+ * (their apex under this share of their closed edge over it): a run of
+ * the chain ends there, and what the front pairs of a strip that thin
+ * has corners near 180 degrees (thin_strip_pinch with the pinch at 0.3:
+ * a mismatch between slivers of 0.063 next to the pinch's run). */
+#define AQ_QUAD_PINCH_MISMATCH_FLAT 0.1
 /* A chain's ladder quads, faced, must reach this (the stage's "good"
  * quads): a trapezoid across a wedge of a few degrees is near 1. */
 #define AQ_QUAD_CHAIN_SJ 0.5

@@ -27,8 +27,9 @@
  *     0.23) while the ladder needed both sides outer edges.
  *   - a pinch, tests/data/models/thin_strip_pinch.aqm (a model point
  *     2.6e-7 m from the edge across a 0.5 m strip), copies of it turned,
- *     moved and with its loops reversed, and generated ones of other
- *     widths, gaps and places of the pinch, with and without the
+ *     moved and with its loops reversed, and seven generated ones of
+ *     other widths (0.3 to 1), gaps (2.6e-7 to 1e-4) and places of the
+ *     pinch along its edge (0.3 to 0.935), with and without the
  *     feature-size limit: both floors per quad, and the quad count at most
  *     AQ_PINCH_COUNT times half the triangle count of the same model in
  *     tri mode (the safety net's global split made 6,904 quads from 3,228
@@ -294,7 +295,9 @@ static void check_pinch(const char *text) {
                                  {180, 0, 0, 1}, {12.5, 1e5, 3e5, 0}, {45, -7, 3, 1}};
   /* generated ones: width, share, gap, turn, reversed */
   static const double gen[][5] = {{0.5, 0.935, 2.6e-7, 30, 0}, {0.3, 0.935, 2.6e-7, 30, 0},
-                                  {1.0, 0.935, 2.6e-7, 30, 0}, {0.7, 0.6, 1e-6, -40, 1}};
+                                  {1.0, 0.935, 2.6e-7, 30, 0}, {0.7, 0.6, 1e-6, -40, 1},
+                                  {0.5, 0.5, 2.6e-7, 30, 0},   {1.0, 0.3, 2.6e-7, 30, 0},
+                                  {1.0, 0.3, 1e-4, 30, 0}};
   int ncp = (int)(sizeof cp / sizeof cp[0]), ngen = (int)(sizeof gen / sizeof gen[0]);
   for (int i = 0; i < ncp + ngen; i++)
     for (int fs = 1; fs >= 0; fs--) {
