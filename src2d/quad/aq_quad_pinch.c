@@ -8,7 +8,11 @@
  * of its own, and a node of the other side moved there can leave the
  * two sides' counts between the pinch and the next fixed rung unequal (a
  * quad with three nodes on one side: a straight corner).  So the edge is
- * split at the foot of the point.
+ * split at the foot of the point.  For the same reason, where the slivers
+ * around a pinch leave a side node without a partner (two slivers'
+ * closed edges at it), the edge across gets one at its foot, joined to it
+ * by a flip.  The parity these splits change is mended on an outer edge
+ * (mend_edge), or none is made.
  */
 #include <math.h>
 #include <stdlib.h>

@@ -17,7 +17,11 @@
  * The apex then has a partner across the pinch for a ladder's rung
  * (aq_quad_chain_pair); a node of the other side moved there instead can
  * leave the sides' node counts between the pinch and the next fixed rung
- * unequal (it did in thin_strip_pinch.aqm).  A domain whose triangle
+ * unequal (it did in thin_strip_pinch.aqm).  Likewise, with such a split,
+ * every side node whose two slivers (apex under
+ * AQ_QUAD_PINCH_MISMATCH_FLAT of their closed edge) both have their
+ * closed edges at it gets a partner at its foot on the closed edge of the
+ * sliver beyond, joined to it by a flip.  A domain whose triangle
  * count's parity the splits change gets one more node in the middle of
  * one of its outer edges (see aq_quad_pinch.c); where a domain has none
  * to take it, no split is made.  ctx->tpts counts the new nodes.
