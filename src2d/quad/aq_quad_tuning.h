@@ -101,6 +101,44 @@
  * node's distance from the tip (rounding). */
 #define AQ_QUAD_STRIP_END_TOL 1e-9
 
+/* A triangle whose apex, a boundary node, lies nearer the outer or
+ * interface edge across than this share of the edge's length is a pinch
+ * (aq_quad_pinch.c): the edge is split at the apex's foot.  The pinch of
+ * tests/data/models/thin_strip_pinch.aqm is 1.2e-7 (--no-feature-size)
+ * and 1.3e-4 of its edge; a sliver of a strip merely thinner than the
+ * spacing is far higher (thin_strip_rotated with --no-feature-size: 0.17). */
+#define AQ_QUAD_PINCH_FLAT 1e-3
+/* ... with the apex's foot at least this share of the edge from either
+ * end (nearer an end, that end is the apex's partner). */
+#define AQ_QUAD_PINCH_MARGIN 0.1
+/* The parity mend of a pinch split (aq_quad_pinch.c) takes an outer edge
+ * of a triangle with an interior apex, else of one whose apex is at least
+ * this share of the edge above it (not a sliver of a strip). */
+#define AQ_QUAD_PINCH_MEND_H 0.3
+/* A strip triangle whose apex is nearer its closed edge than this share
+ * of the edge is a sliver of a pinch (aq_quad_chain_pair): paired by
+ * the front, a zigzag of such slivers gives quads with corners near 0 and
+ * 180 degrees that no smoothing opens (their nodes are all on the
+ * boundary).  The slivers of a 0.5 m strip under a 3 m spacing
+ * (thin_strip_rotated with --no-feature-size) are 0.17 high and mesh as
+ * they are; a pinch's are far flatter. */
+#define AQ_QUAD_CHAIN_PINCH 0.02
+/* Runs shorter than this are left to the front (one pair: a run of
+ * slivers between two mismatches next to a pinch, three long in
+ * thin_strip_pinch turned to put the pinch at 0.3 of its edge, left its
+ * slivers to the front). */
+#define AQ_QUAD_CHAIN_MIN 2
+/* A side node without a partner across (two slivers' closed edges at it,
+ * aq_quad_pinch.c) gets one where both slivers are flatter than this
+ * (their apex under this share of their closed edge over it): a run of
+ * the chain ends there, and what the front pairs of a strip that thin
+ * has corners near 180 degrees (thin_strip_pinch with the pinch at 0.3:
+ * a mismatch between slivers of 0.063 next to the pinch's run). */
+#define AQ_QUAD_PINCH_MISMATCH_FLAT 0.1
+/* A chain's ladder quads, faced, must reach this (the stage's "good"
+ * quads): a trapezoid across a wedge of a few degrees is near 1. */
+#define AQ_QUAD_CHAIN_SJ 0.5
+
 /* --- mixed mesh (aq_quad_mixed.c, aq_quad_hex.c) ----------------------- */
 
 /* Template quality (the worst scaled Jacobian of its quads, before
@@ -309,8 +347,9 @@
 /* A search that takes this many steps in a row at one step length
  * doubles it again (up to the first step): at a fold that cannot open,
  * the search crept along a ridge by steps of 2^-15 edges, up to 850,000
- * of them at one length (tests/data/known_defects/thin_strip_kink_slow.aqm:
- * 6 s of untangling before the safety net's split; 7.2 s -> 1.8 s in all).
+ * of them at one length (tests/data/models/thin_strip_pinch.aqm, before
+ * its pinch was meshed as a ladder: 6 s of untangling before the safety
+ * net's split; 7.2 s -> 1.8 s in all).
  * 1024 leaves every example and test model mesh as it was, also with
  * --no-feature-size (64 moved wells_cluster_16's nodes by ulps there). */
 #define AQ_QUAD_UNTANGLE_CRAWL 1024
