@@ -9,6 +9,7 @@
 #include "aq_types.h"
 #include "aq_tri.h"
 #include "aq_tri_internal.h"
+#include "aq_tri_tuning.h"
 
 aq_tri_opts aq_tri_opts_default(void) {
   aq_tri_opts o;
@@ -205,7 +206,12 @@ aq_status aq_tri_mesh_timed(const aq_boundary *b, const aq_tri_opts *opts,
      * right angles (the quad stage smooths instead) */
     st = aq_tri_smooth(&c, o.interior_points && !o.square_points ? o.smoothing_passes : 0);
     if (st == AQ_OK && o.interior_points && !o.square_points && o.smoothing_passes > 0)
-      aq_tri_repair_angles(&c);
+      aq_tri_repair_angles(&c, NULL);
+    /* what the front and the moves left under 20 degrees */
+    for (int k = 0; k < AQ_TRI_QUALITY_ROUNDS && st == AQ_OK && o.interior_points && !o.square_points; k++) {
+      st = aq_tri_refine_quality(&c, b->kind);
+      if (st == AQ_OK && k + 1 < AQ_TRI_QUALITY_ROUNDS) aq_tri_repair_angles(&c, b->kind);
+    }
   }
   if (st == AQ_OK) {
     tm[3] = lap(&t0);

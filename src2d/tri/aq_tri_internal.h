@@ -117,6 +117,12 @@ int32_t aq_cdt_locate(aq_cdt *c, const double p[2], int32_t start, int block);
  * is rejected.  Returns AQ_INS_OK (c->newt lists the new triangles),
  * AQ_INS_REJECT (nothing changed) or -AQ_ERR_NOMEM. */
 int aq_cdt_insert(aq_cdt *c, int32_t ip, int32_t start, int block, double min_dist);
+/* aq_cdt_insert of ip into triangle t0 (which contains it) that first
+ * asks keep(c, ip, user) with the cavity in c->cav[0..ncav) and its
+ * boundary in c->ce[0..nce) (the new triangles are (a, b, ip) for each
+ * cavity edge): 0 refuses the point (AQ_INS_REJECT, nothing changed). */
+int aq_cdt_insert_if(aq_cdt *c, int32_t ip, int32_t t0, double min_dist,
+                     int (*keep)(const aq_cdt *c, int32_t ip, void *user), void *user);
 
 /* Flip edge e of triangle t (both triangles must form a strictly convex
  * quad); keeps constrained bits, neighbours and vtri consistent.  On
@@ -190,8 +196,17 @@ aq_status aq_tri_smooth(aq_cdt *c, int passes);
 /* --- aq_tri_angles.c -------------------------------------------------------- */
 /* Move interior points of triangles with an angle under AQ_TRI_REPAIR_DEG
  * where that raises their star's smallest angle, then Lawson flips; never
- * inverts a triangle, never moves boundary nodes or wells. */
-void aq_tri_repair_angles(aq_cdt *c);
+ * inverts a triangle, never moves boundary nodes or wells.  kind (In, may
+ * be NULL): the boundary nodes' AQ_NODE_* kinds; given, the angles at
+ * model points and wells do not count (they are the model's). */
+void aq_tri_repair_angles(aq_cdt *c, const int8_t *kind);
+
+/* --- aq_tri_quality.c ------------------------------------------------------- */
+/* Off-centre points into the domain triangles with an angle under
+ * AQ_TRI_QUALITY_DEG that touch no model point or well (kind: the
+ * boundary nodes' AQ_NODE_* kinds, In, may be NULL: all fixed).  Never
+ * splits a boundary edge; a bounded number of insertions.  AQ_ERR_NOMEM. */
+aq_status aq_tri_refine_quality(aq_cdt *c, const int8_t *kind);
 
 /* --- aq_tri.c ---------------------------------------------------------------- */
 struct aq_tri_opts;

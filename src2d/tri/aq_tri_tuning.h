@@ -46,5 +46,24 @@
 #define AQ_TRI_REPAIR_GAIN 1e-4
 /* Stars of more triangles are left as they are (no buffer beyond it). */
 #define AQ_TRI_REPAIR_MAX_STAR 64
+/* Quality refinement (aq_tri_quality.c): triangles away from model points
+ * with an angle under this many degrees get an off-centre point (the 20
+ * degrees asked of tri mode, issue 20). */
+#define AQ_TRI_QUALITY_DEG 20.0
+/* The off-centre is the apex of the isosceles triangle of this angle on
+ * the bad triangle's shortest edge (or the circumcentre when nearer):
+ * 60 degrees makes the new triangle on that edge equilateral. */
+#define AQ_TRI_QUALITY_APEX_DEG 60.0
+/* A point nearer a boundary edge than this many times the edge it was
+ * placed on is refused (boundary edges are never split; the angle test
+ * of the insertion refuses most such points anyway). */
+#define AQ_TRI_QUALITY_BND_DIST 0.1
+/* Insertions per bad triangle at the start, plus a constant: the step
+ * ends even where a boundary cannot be met. */
+#define AQ_TRI_QUALITY_MAX_PER_BAD 50
+#define AQ_TRI_QUALITY_MAX_EXTRA 1000
+/* Rounds of the quality refinement, a repair of the free angles between
+ * two (points the insertions left where a move now helps). */
+#define AQ_TRI_QUALITY_ROUNDS 2
 
 #endif

@@ -5,14 +5,19 @@
 # (tests/cli/thin_tri_angles.py: the model file's points and VTK's reading
 # of mesh2d.vtu).  Before the thin-tip limit (aq_feature.c) the wedge had
 # 47 such triangles under 20 degrees, the worst 0.98 (lens 5.3, needle
-# 2.3).  Label quick.
+# 2.3).  The graded wedges of 0.5 to 3 degrees inside a square (a second
+# domain around the wedge, the wedge's upper side an interface) kept a fan
+# of 10.6 to 16.8 degree triangles in the square at the node where its
+# boundary steps from the tip edge to edges 1 / sin(angle) times shorter,
+# until the quality refinement (src2d/tri/aq_tri_quality.c).  Label quick.
 aq_python_with(_aq_tt_py "import vtk" AQ_VTK_PYTHON)
 if(NOT _aq_tt_py)
   add_test(NAME cli_thin_tri COMMAND sh -c "echo 'no Python with VTK (Debian: python3-vtk9)'; exit 1")
   return()
 endif()
 set(_cmd "true")
-foreach(_m wedge_1deg thin_strip thin_lens_curve thin_needle)
+foreach(_m wedge_1deg thin_strip thin_lens_curve thin_needle wedge_0p5deg_in_square
+    wedge_1deg_in_square wedge_1p5deg_in_square wedge_2deg_in_square wedge_3deg_in_square)
   set(_f ${AQ_CLI_DATA}/models/${_m}.aqm)
   set(_o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/thin_tri_${_m})
   set(_cmd "${_cmd} && rm -rf '${_o}' && '$<TARGET_FILE:aqmesh>' '${_f}' -o '${_o}' --elements tri --compress none --quiet && '${_aq_tt_py}' '${CMAKE_CURRENT_LIST_DIR}/thin_tri_angles.py' '${_f}' '${_o}' 20")
