@@ -442,18 +442,6 @@ int aq_cdt_insert(aq_cdt *c, int32_t ip, int32_t start, int block, double min_di
   return AQ_INS_OK;
 }
 
-int aq_cdt_insert_if(aq_cdt *c, int32_t ip, int32_t t0, double min_dist,
-                     int (*keep)(const aq_cdt *c, int32_t ip, void *user), void *user) {
-  int r = grow_cavity(c, t0, c->xy + 2 * ip);
-  if (r == 0) r = cavity_boundary(c, c->xy + 2 * ip, min_dist);
-  if (r != AQ_INS_OK) return r;
-  if (!keep(c, ip, user)) return reject(c);
-  int32_t dom = c->tdom[t0];
-  if ((r = star_slots(c)) != 0) return r;
-  star_fill(c, ip, dom);
-  return AQ_INS_OK;
-}
-
 /* ------------------------------------------------------------------------
  * Flips
  * ------------------------------------------------------------------------ */

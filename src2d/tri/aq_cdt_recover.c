@@ -121,6 +121,20 @@ static aq_status recover_one(aq_cdt *c, int32_t a, int32_t b, int32_t **q, int32
   return aq_cdt_find_edge(c, a, b) >= 0 ? AQ_OK : AQ_ERR_MESH;
 }
 
+aq_status aq_cdt_constrain_edge(aq_cdt *c, int32_t a, int32_t b) {
+  int32_t *q = NULL, cap = 0;
+  aq_status st = AQ_OK;
+  int32_t h = aq_cdt_find_edge(c, a, b);
+  if (h < 0) {
+    st = recover_one(c, a, b, &q, &cap);
+    h = aq_cdt_find_edge(c, a, b);
+  }
+  free(q);
+  if (st == AQ_OK && h < 0) st = AQ_ERR_MESH;
+  if (st == AQ_OK) set_constrained(c, h);
+  return st;
+}
+
 aq_status aq_cdt_recover(aq_cdt *c, const aq_boundary *b, aq_diag *d) {
   int32_t *q = NULL, cap = 0;
   aq_status st = AQ_OK;

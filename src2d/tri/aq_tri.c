@@ -1,6 +1,7 @@
 /* aq_tri.c -- driver of the triangle stage: boundary nodes inserted in
  * Hilbert order, boundary edges recovered, wells inserted, domains
- * marked, interior points, smoothing, and the aq_mesh2d output. */
+ * marked, graded fans (tri mode), interior points, smoothing, and the
+ * aq_mesh2d output. */
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -9,7 +10,6 @@
 #include "aq_types.h"
 #include "aq_tri.h"
 #include "aq_tri_internal.h"
-#include "aq_tri_tuning.h"
 
 aq_tri_opts aq_tri_opts_default(void) {
   aq_tri_opts o;
@@ -198,7 +198,10 @@ aq_status aq_tri_mesh_timed(const aq_boundary *b, const aq_tri_opts *opts,
   }
   if (st == AQ_OK) {
     tm[1] = lap(&t0);
-    if (o.interior_points) st = aq_refine_frontal(&c, o.square_points, d);
+    /* tri mode: graded fans where boundary edges jump in length, which
+     * the front does not grade (aq_tri_fan.c) */
+    if (o.interior_points && !o.square_points) st = aq_tri_seed_fans(&c, b);
+    if (st == AQ_OK && o.interior_points) st = aq_refine_frontal(&c, o.square_points, d);
   }
   if (st == AQ_OK) {
     tm[2] = lap(&t0);
@@ -206,12 +209,7 @@ aq_status aq_tri_mesh_timed(const aq_boundary *b, const aq_tri_opts *opts,
      * right angles (the quad stage smooths instead) */
     st = aq_tri_smooth(&c, o.interior_points && !o.square_points ? o.smoothing_passes : 0);
     if (st == AQ_OK && o.interior_points && !o.square_points && o.smoothing_passes > 0)
-      aq_tri_repair_angles(&c, NULL);
-    /* what the front and the moves left under 20 degrees */
-    for (int k = 0; k < AQ_TRI_QUALITY_ROUNDS && st == AQ_OK && o.interior_points && !o.square_points; k++) {
-      st = aq_tri_refine_quality(&c, b->kind);
-      if (st == AQ_OK && k + 1 < AQ_TRI_QUALITY_ROUNDS) aq_tri_repair_angles(&c, b->kind);
-    }
+      aq_tri_repair_angles(&c);
   }
   if (st == AQ_OK) {
     tm[3] = lap(&t0);

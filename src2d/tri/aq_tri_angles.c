@@ -18,7 +18,6 @@
 #include "aq_predicates.h"
 #include "aq_tri_internal.h"
 #include "aq_tri_tuning.h"
-#include "aq_types.h"
 
 #define TRI_PI 3.14159265358979323846
 
@@ -73,44 +72,25 @@ static int star_edges(const aq_cdt *c, int32_t v, int32_t *ea, int32_t *eb) {
   return n;
 }
 
-/* 1 if u is a model point or a well by kind (the boundary nodes'
- * AQ_NODE_* kinds); never when kind is NULL. */
-static int fixed_node(const aq_cdt *c, const int8_t *kind, int32_t u) {
-  if (!kind) return 0;
-  return u < c->nbnd ? kind[u] == AQ_NODE_FIXED : u < c->nfixed;
-}
-
-/* Smallest angle of the star with v at p (0 if a triangle inverts); with
- * kind the angles at model points and wells do not count. */
+/* Smallest angle of the star with v at p (0 if a triangle inverts). */
 static double star_quality(const aq_cdt *c, const double p[2], const int32_t *ea, const int32_t *eb,
-                           int n, const int8_t *kind) {
+                           int n) {
   double q = TRI_PI;
   for (int k = 0; k < n && q > 0.0; k++) {
     const double *a = c->xy + 2 * ea[k], *b = c->xy + 2 * eb[k];
     if (aq_orient2d_inline(p, a, b) <= 0.0) return 0.0;
-    if (!kind) {
-      q = fmin(q, tri_min_angle(p, a, b));
-      continue;
-    }
-    const double *w[3] = {p, a, b};
-    const int fx[3] = {0, fixed_node(c, kind, ea[k]), fixed_node(c, kind, eb[k])};
-    for (int i = 0; i < 3; i++) {
-      if (fx[i]) continue;
-      const double *o = w[i], *u = w[(i + 1) % 3], *z = w[(i + 2) % 3];
-      double ux = u[0] - o[0], uy = u[1] - o[1], zx = z[0] - o[0], zy = z[1] - o[1];
-      q = fmin(q, atan2(ux * zy - uy * zx, ux * zx + uy * zy));
-    }
+    q = fmin(q, tri_min_angle(p, a, b));
   }
   return q;
 }
 
 /* Move v to the best candidate if it raises its star's smallest angle. */
-static int improve_point(aq_cdt *c, int32_t v, const int8_t *kind) {
+static int improve_point(aq_cdt *c, int32_t v) {
   int32_t ea[AQ_TRI_REPAIR_MAX_STAR], eb[AQ_TRI_REPAIR_MAX_STAR];
   int n = star_edges(c, v, ea, eb);
   if (n < 3) return 0;
   double *x = c->xy + 2 * v, best[2] = {x[0], x[1]};
-  double q0 = star_quality(c, x, ea, eb, n, kind), qbest = q0;
+  double q0 = star_quality(c, x, ea, eb, n), qbest = q0;
   double mean[2] = {0.0, 0.0};
   const double s3 = 0.8660254037844386; /* sin 60 degrees */
   for (int k = 0; k <= n; k++) {
@@ -128,7 +108,7 @@ static int improve_point(aq_cdt *c, int32_t v, const int8_t *kind) {
     }
     for (int half = 0; half < 2; half++) {
       double p[2] = {half ? 0.5 * (x[0] + cand[0]) : cand[0], half ? 0.5 * (x[1] + cand[1]) : cand[1]};
-      double q = star_quality(c, p, ea, eb, n, kind);
+      double q = star_quality(c, p, ea, eb, n);
       if (q > qbest) {
         qbest = q;
         best[0] = p[0];
@@ -142,8 +122,8 @@ static int improve_point(aq_cdt *c, int32_t v, const int8_t *kind) {
   return 1;
 }
 
-void aq_tri_repair_angles(aq_cdt *c, const int8_t *kind) {
-  const int32_t first = c->frame + 3; /* first free interior point */
+void aq_tri_repair_angles(aq_cdt *c) {
+  const int32_t first = c->frame + 3 + c->nseed; /* first free interior point */
   const double tan_lim = tan(AQ_TRI_REPAIR_DEG * TRI_PI / 180.0);
   for (int round = 0; round < AQ_TRI_REPAIR_ROUNDS; round++) {
     int moved = 0;
@@ -153,7 +133,7 @@ void aq_tri_repair_angles(aq_cdt *c, const int8_t *kind) {
       const double *xy = c->xy;
       if (!has_small_angle(xy + 2 * tv[0], xy + 2 * tv[1], xy + 2 * tv[2], tan_lim)) continue;
       for (int i = 0; i < 3; i++)
-        if (tv[i] >= first) moved += improve_point(c, tv[i], kind);
+        if (tv[i] >= first) moved += improve_point(c, tv[i]);
     }
     if (!moved) break;
     aq_cdt_lawson(c, 1);

@@ -55,6 +55,8 @@ typedef struct aq_cdt {
   int32_t nbnd;      /* boundary nodes                                    */
   int32_t nfixed;    /* boundary nodes + wells (never move)               */
   int32_t frame;     /* index of the first of the 3 frame vertices        */
+  int32_t nseed;     /* fan spokes right after the frame (aq_tri_fan.c):
+                        never moved by the smoothing or the repair        */
   double grade;      /* > 0: the spacing of a new point grows by at most
                         this per unit length from each node the feature
                         size limited (the boundary's spacing_grade,
@@ -117,12 +119,6 @@ int32_t aq_cdt_locate(aq_cdt *c, const double p[2], int32_t start, int block);
  * is rejected.  Returns AQ_INS_OK (c->newt lists the new triangles),
  * AQ_INS_REJECT (nothing changed) or -AQ_ERR_NOMEM. */
 int aq_cdt_insert(aq_cdt *c, int32_t ip, int32_t start, int block, double min_dist);
-/* aq_cdt_insert of ip into triangle t0 (which contains it) that first
- * asks keep(c, ip, user) with the cavity in c->cav[0..ncav) and its
- * boundary in c->ce[0..nce) (the new triangles are (a, b, ip) for each
- * cavity edge): 0 refuses the point (AQ_INS_REJECT, nothing changed). */
-int aq_cdt_insert_if(aq_cdt *c, int32_t ip, int32_t t0, double min_dist,
-                     int (*keep)(const aq_cdt *c, int32_t ip, void *user), void *user);
 
 /* Flip edge e of triangle t (both triangles must form a strictly convex
  * quad); keeps constrained bits, neighbours and vtri consistent.  On
@@ -161,6 +157,10 @@ struct aq_boundary;
 /* Make every boundary edge an edge of the triangulation by flips and mark
  * it constrained.  AQ_ERR_MESH (d filled) if an edge cannot be recovered. */
 aq_status aq_cdt_recover(aq_cdt *c, const struct aq_boundary *b, aq_diag *d);
+/* Make a-b an edge by flips (within a domain: it may cross no
+ * constrained edge) and mark it constrained.  AQ_ERR_MESH if it cannot
+ * be recovered (flips may have been made), AQ_ERR_NOMEM. */
+aq_status aq_cdt_constrain_edge(aq_cdt *c, int32_t a, int32_t b);
 /* Flood-fill domains from every boundary edge; triangles outside every
  * domain keep tdom = -1.  AQ_ERR_MESH if a domain is not closed or two
  * domains meet without a constraint between them. */
@@ -196,17 +196,16 @@ aq_status aq_tri_smooth(aq_cdt *c, int passes);
 /* --- aq_tri_angles.c -------------------------------------------------------- */
 /* Move interior points of triangles with an angle under AQ_TRI_REPAIR_DEG
  * where that raises their star's smallest angle, then Lawson flips; never
- * inverts a triangle, never moves boundary nodes or wells.  kind (In, may
- * be NULL): the boundary nodes' AQ_NODE_* kinds; given, the angles at
- * model points and wells do not count (they are the model's). */
-void aq_tri_repair_angles(aq_cdt *c, const int8_t *kind);
+ * inverts a triangle, never moves boundary nodes or wells. */
+void aq_tri_repair_angles(aq_cdt *c);
 
-/* --- aq_tri_quality.c ------------------------------------------------------- */
-/* Off-centre points into the domain triangles with an angle under
- * AQ_TRI_QUALITY_DEG that touch no model point or well (kind: the
- * boundary nodes' AQ_NODE_* kinds, In, may be NULL: all fixed).  Never
- * splits a boundary edge; a bounded number of insertions.  AQ_ERR_NOMEM. */
-aq_status aq_tri_refine_quality(aq_cdt *c, const int8_t *kind);
+/* --- aq_tri_fan.c ----------------------------------------------------------- */
+/* Tri mode, after the domains are marked and before the front: a graded
+ * fan of constrained spokes into each corner at a line or curve node
+ * whose two boundary edges differ in length by more than AQ_FAN_RATIO
+ * (c->nseed counts the spokes; none unless c has no interior point yet).
+ * AQ_ERR_NOMEM. */
+aq_status aq_tri_seed_fans(aq_cdt *c, const struct aq_boundary *b);
 
 /* --- aq_tri.c ---------------------------------------------------------------- */
 struct aq_tri_opts;

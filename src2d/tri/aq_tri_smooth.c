@@ -87,7 +87,7 @@ static int cancel_inversions(const aq_cdt *c, int32_t first, float *disp, double
 
 aq_status aq_tri_smooth(aq_cdt *c, int passes) {
   if (passes <= 0) return AQ_OK;
-  const int32_t first = c->frame + 3; /* first free interior point */
+  const int32_t first = c->frame + 3 + c->nseed; /* first free interior point */
   const int32_t np = c->np;
   if (np <= first) return AQ_OK;
   size_t n = (size_t)(np - first);

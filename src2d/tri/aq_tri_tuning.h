@@ -22,6 +22,25 @@
 /* The front stops after this many points per estimated triangle (plus
  * 10000): a guard against a spacing field that never closes. */
 #define AQ_REFINE_MAX_POINTS_PER_EST 4.0
+/* Fans (aq_tri_fan.c): a corner at a line or curve node whose two
+ * boundary edges differ in length by more than this ratio gets one (the
+ * front grades a ratio of 4 within 180 degrees; beside a thin wedge's
+ * tip edge the ratio is 1 / sin(angle), 57 at 1 degree). */
+#define AQ_FAN_RATIO 4.0
+/* ... with a triangle per this many degrees of the corner: 30 degrees
+ * and a growth of 2 per triangle give angles of 30, 26 and 124. */
+#define AQ_FAN_STEP_DEG 30.0
+/* ... and at least one per this growth of the spokes' length (at 30
+ * degrees a growth of 2.2 leaves an angle of 20.5: the 0.5-degree wedge,
+ * a ratio of 114, takes 7 triangles). */
+#define AQ_FAN_MAX_GROWTH 2.0
+/* ... in corners up to this many degrees (a line node's is 180, a curve
+ * node's a little more or less). */
+#define AQ_FAN_MAX_CORNER_DEG 200.0
+/* The spokes' spacing, in their length: a fan triangle's circumradius
+ * is about 1.2 times its inner spoke, and with 1.5 the front accepts it
+ * as it is. */
+#define AQ_FAN_H 1.5
 /* Square placement: a point within this fraction of h of a vertex is
  * dropped (it would only make a short edge for the quad pairing). */
 #define AQ_SQUARE_NEAR_VERTEX 0.55
@@ -46,24 +65,5 @@
 #define AQ_TRI_REPAIR_GAIN 1e-4
 /* Stars of more triangles are left as they are (no buffer beyond it). */
 #define AQ_TRI_REPAIR_MAX_STAR 64
-/* Quality refinement (aq_tri_quality.c): triangles away from model points
- * with an angle under this many degrees get an off-centre point (the 20
- * degrees asked of tri mode, issue 20). */
-#define AQ_TRI_QUALITY_DEG 20.0
-/* The off-centre is the apex of the isosceles triangle of this angle on
- * the bad triangle's shortest edge (or the circumcentre when nearer):
- * 60 degrees makes the new triangle on that edge equilateral. */
-#define AQ_TRI_QUALITY_APEX_DEG 60.0
-/* A point nearer a boundary edge than this many times the edge it was
- * placed on is refused (boundary edges are never split; the angle test
- * of the insertion refuses most such points anyway). */
-#define AQ_TRI_QUALITY_BND_DIST 0.1
-/* Insertions per bad triangle at the start, plus a constant: the step
- * ends even where a boundary cannot be met. */
-#define AQ_TRI_QUALITY_MAX_PER_BAD 50
-#define AQ_TRI_QUALITY_MAX_EXTRA 1000
-/* Rounds of the quality refinement, a repair of the free angles between
- * two (points the insertions left where a move now helps). */
-#define AQ_TRI_QUALITY_ROUNDS 2
 
 #endif

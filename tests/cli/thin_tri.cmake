@@ -1,15 +1,19 @@
 # Tri mode along thin features (issue 20 item 3): a graded 1-degree wedge,
 # a thin strip, a thin lens under a curve and a needle triangle (two thin
-# tips) meshed with --elements tri; every triangle that touches
-# no model point has all its angles >= 20 degrees
+# tips) meshed with --elements tri; every angle is >= 20 degrees but those
+# at model points whose corner is under 40 degrees
 # (tests/cli/thin_tri_angles.py: the model file's points and VTK's reading
-# of mesh2d.vtu).  Before the thin-tip limit (aq_feature.c) the wedge had
-# 47 such triangles under 20 degrees, the worst 0.98 (lens 5.3, needle
-# 2.3).  The graded wedges of 0.5 to 3 degrees inside a square (a second
-# domain around the wedge, the wedge's upper side an interface) kept a fan
-# of 10.6 to 16.8 degree triangles in the square at the node where its
-# boundary steps from the tip edge to edges 1 / sin(angle) times shorter,
-# until the quality refinement (src2d/tri/aq_tri_quality.c).  Label quick.
+# of mesh2d.vtu and its DomainIDs).  Before the thin-tip limit
+# (aq_feature.c) the wedge had 47 triangles under 20 degrees away from its
+# tip, the worst 0.98 (lens 5.3, needle 2.3).  The graded wedges of 0.5 to
+# 3 degrees inside a square (a second domain around the wedge, the wedge's
+# upper side an interface) kept a fan of 10.6 to 16.8 degree triangles in
+# the square at the node where its boundary steps from the tip edge to
+# edges 1 / sin(angle) times shorter, until the graded fans
+# (src2d/tri/aq_tri_fan.c);
+# a fix that squashed the square's triangles at the tip (1.2 degrees at
+# its 89-degree corner) passed the first rule, which exempted every
+# triangle touching a model point.  Label quick.
 aq_python_with(_aq_tt_py "import vtk" AQ_VTK_PYTHON)
 if(NOT _aq_tt_py)
   add_test(NAME cli_thin_tri COMMAND sh -c "echo 'no Python with VTK (Debian: python3-vtk9)'; exit 1")

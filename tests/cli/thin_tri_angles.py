@@ -1,11 +1,19 @@
 """Smallest angle of the triangles of a tri-mode mesh2d.vtu away from the
-model's points (issue 20 item 3): every triangle that touches none of the
-model file's points must have all its angles >= MIN_DEG.
+model's sharp corners (issue 20 item 3: "a minimum angle >= 20 degrees away
+from input corners under 40"): every angle of every triangle must be
+>= MIN_DEG, except the angle at a model point whose corner in the
+triangle's domain is under SHARP_DEG (40).
 
 Independent of aqmesh: the points come from the model file's `point`
-lines, the mesh from VTK's reader.  Every model point (a corner of the
-input, whatever its angle) must be a mesh node; the triangles touching one
-are exempt (a thin wedge's tip triangle is as thin as the wedge).
+lines, the mesh and its domains (DomainIDs) from VTK's reader, a corner
+is the sum of the angles at the point of its domain's triangles.  Every
+model point must be a mesh node.  Only the sharp corner's own angle is
+exempt (a thin wedge's tip triangle is as thin as the wedge); the other
+angles of a triangle at a model point count, and so do all angles at a
+model point of a wider corner (the square around a thin wedge meets the
+tip at 89 degrees, and its triangles there must not be squashed: the
+first rule, which exempted every triangle touching a model point, let a
+fix pass that made 1-degree angles there).
 
 usage: thin_tri_angles.py MODEL.aqm OUTDIR [MIN_DEG]   (exit 1 on failure)
 """
@@ -13,6 +21,8 @@ import math
 import sys
 
 import vtk
+
+SHARP_DEG = 40.0  # issue 20: "away from input corners under 40"
 
 
 def model_points(path):
@@ -59,24 +69,35 @@ def main():
             print(f"FAIL: model point {p} is no mesh node")
             return 1
         corners.add(best[1])
-    ntri = nfree = 0
-    worst = (180.0, None)
+    dom = g.GetCellData().GetArray('DomainIDs')
+    if dom is None:
+        print("FAIL: no DomainIDs in mesh2d.vtu")
+        return 1
+    tris, corner = [], {}
     for e in range(g.GetNumberOfCells()):
         c = g.GetCell(e)
         if c.GetCellType() != vtk.VTK_TRIANGLE:
             print("FAIL: a cell that is not a triangle (run with --elements tri)")
             return 1
         ids = [c.GetPointId(k) for k in range(3)]
-        ntri += 1
-        if corners & set(ids):
-            continue
-        nfree += 1
-        a = min(angles(*(xy[i] for i in ids)))
-        if a < worst[0]:
-            worst = (a, [xy[i] for i in ids])
-    print(f"{model}: {ntri} triangles, {nfree} away from the model's points, "
-          f"smallest angle there {worst[0]:.2f} deg (want >= {min_deg})")
-    if nfree == 0 or worst[0] < min_deg:
+        an = angles(*(xy[i] for i in ids))
+        tris.append((ids, an, dom.GetValue(e)))
+        for k in range(3):
+            if ids[k] in corners:
+                key = (ids[k], dom.GetValue(e))
+                corner[key] = corner.get(key, 0.0) + an[k]
+    sharp = {key for key, a in corner.items() if a < SHARP_DEG}
+    nexempt = 0
+    worst = (180.0, None)
+    for ids, an, d in tris:
+        for k in range(3):
+            if (ids[k], d) in sharp:
+                nexempt += 1
+            elif an[k] < worst[0]:
+                worst = (an[k], [xy[i] for i in ids])
+    print(f"{model}: {len(tris)} triangles, {nexempt} angles at {len(sharp)} sharp corners "
+          f"exempt, smallest other angle {worst[0]:.2f} deg (want >= {min_deg})")
+    if not tris or worst[0] < min_deg:
         print(f"FAIL: worst triangle {worst[1]}")
         return 1
     return 0
