@@ -91,7 +91,10 @@ static int fan_at(aq_cdt *c, int32_t t, int i, double phi, int32_t ia, int32_t i
   for (int k = 1; k < n; k++) {
     double r = l * pow(g, k), th = th0 + dir * phi * k / n;
     double x[2] = {P[0] + r * cos(th), P[1] + r * sin(th)};
-    int32_t tl = aq_cdt_locate(c, x, t, 1);
+    /* the walk starts at the long edge, in the part of the corner the
+     * constrained spokes so far have not closed off */
+    int32_t he = la < lb ? aq_cdt_find_edge(c, last, p) : aq_cdt_find_edge(c, p, last);
+    int32_t tl = aq_cdt_locate(c, x, he >= 0 ? aq_cdt_tri_of(he) : t, 1);
     if (tl < 0 || c->tdom[tl] != dom) continue;
     double h = fmin(AQ_FAN_H * r, hmax);
     int32_t ip = aq_cdt_add_point(c, x[0], x[1], h);
@@ -109,8 +112,6 @@ static int fan_at(aq_cdt *c, int32_t t, int i, double phi, int32_t ia, int32_t i
     if (st == AQ_OK) st = aq_cdt_constrain_edge(c, prev, ip);
     if (st == AQ_ERR_NOMEM) return 0;
     prev = ip;
-    /* t may be gone: start the next walk from the new point */
-    t = c->vtri[ip];
   }
   if (prev == (la < lb ? ia : ib)) return 1;
   return aq_cdt_constrain_edge(c, prev, last) == AQ_ERR_NOMEM ? 0 : 2;

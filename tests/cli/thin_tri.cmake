@@ -10,7 +10,9 @@
 # upper side an interface) kept a fan of 10.6 to 16.8 degree triangles in
 # the square at the node where its boundary steps from the tip edge to
 # edges 1 / sin(angle) times shorter, until the graded fans
-# (src2d/tri/aq_tri_fan.c);
+# (src2d/tri/aq_tri_fan.c); so did the 1-degree wedge turned by 33
+# degrees (12.5), inside a larger square (13.0) and the needle and the
+# lens as inner loops of a square (12.3, 15.1);
 # a fix that squashed the square's triangles at the tip (1.2 degrees at
 # its 89-degree corner) passed the first rule, which exempted every
 # triangle touching a model point.  Label quick.
@@ -21,7 +23,8 @@ if(NOT _aq_tt_py)
 endif()
 set(_cmd "true")
 foreach(_m wedge_1deg thin_strip thin_lens_curve thin_needle wedge_0p5deg_in_square
-    wedge_1deg_in_square wedge_1p5deg_in_square wedge_2deg_in_square wedge_3deg_in_square)
+    wedge_1deg_in_square wedge_1p5deg_in_square wedge_2deg_in_square wedge_3deg_in_square
+    wedge_1deg_turned_in_square wedge_1deg_inside_square needle_in_square lens_in_square)
   set(_f ${AQ_CLI_DATA}/models/${_m}.aqm)
   set(_o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/thin_tri_${_m})
   set(_cmd "${_cmd} && rm -rf '${_o}' && '$<TARGET_FILE:aqmesh>' '${_f}' -o '${_o}' --elements tri --compress none --quiet && '${_aq_tt_py}' '${CMAKE_CURRENT_LIST_DIR}/thin_tri_angles.py' '${_f}' '${_o}' 20")
