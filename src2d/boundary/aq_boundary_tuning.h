@@ -53,8 +53,9 @@
  * follows the width only beyond it (finite node count: about
  * ln(L / tip) / sin(angle) per side). */
 #define AQ_FS_TIP 1.0
-/* ... at most this share of its edge, so that a short edge keeps a part
- * that follows the width (two thin ends leave a fifth between them). */
+/* ... at most this share of the shortest model edge at the tip point, so
+ * that a short edge keeps a part that follows the width (two thin ends
+ * leave a fifth between them), and the same on both sides of the tip. */
 #define AQ_FS_TIP_MAX 0.4
 /* The tip's spacing, in its length: the integral of 1/h over the tip is
  * 0.8, so rounding of the edge count puts the first node past the tip's

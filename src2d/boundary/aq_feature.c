@@ -182,7 +182,7 @@ static void tip_zones(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, cons
   *z1 = L;
   if (!G->thin || !(L > 0.0)) return;
   int32_t P0 = g->pt_point[i], P1 = g->pt_point[i + 1];
-  double r0 = aq_fs_tip_length(G, P0, e), r1 = aq_fs_tip_length(G, P1, e);
+  double r0 = aq_fs_tip_length(G, P0), r1 = aq_fs_tip_length(G, P1);
   piece_xt(g, sp, i, up, sgn, r0, piece_u(g, sp, i, up, r0), x, t);
   if (thin_probe(G, x, t, e, P0)) *z0 = r0;
   piece_xt(g, sp, i, up, sgn, L - r1, piece_u(g, sp, i, up, L - r1), x, t);
@@ -381,6 +381,22 @@ static double *edge_lengths(const aq_ganalysis *a, const aq_bgeom *g) {
   return l;
 }
 
+/* The shortest model edge at each of the npoints points, which caps the
+ * tip's length there: a thin corner's tip is then as long on both sides
+ * (capped by each side's own length, the spike of a river junction in
+ * tests/data/models/basin_junction_spike.aqm had its first nodes 6.4 and
+ * 9.8 from the tip, and slivers between them). */
+static double *point_edge_min(const aq_ganalysis *a, const double *elen, int32_t npoints) {
+  double *l = malloc(sizeof(double) * ((size_t)npoints + 1));
+  if (!l) return NULL;
+  for (int32_t p = 0; p < npoints; p++) l[p] = INFINITY;
+  for (int32_t e = 0; e < a->nedges; e++) {
+    l[a->ea[e]] = fmin(l[a->ea[e]], elen[e]);
+    l[a->eb[e]] = fmin(l[a->eb[e]], elen[e]);
+  }
+  return l;
+}
+
 aq_status aq_feature_limit(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g,
                            double *well_spacing, int thin_tips) {
   aq_status st = AQ_ERR_NOMEM;
@@ -391,7 +407,10 @@ aq_status aq_feature_limit(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g
   G.probe = -1;
   G.pxy = m->point_xy;
   G.ph = m->point_spacing;
-  if (thin_tips && !(G.elen = edge_lengths(a, g))) return AQ_ERR_NOMEM;
+  if (thin_tips && (!(G.elen = edge_lengths(a, g)) || !(G.pelen = point_edge_min(a, G.elen, m->npoints)))) {
+    free(G.elen);
+    return AQ_ERR_NOMEM;
+  }
   fs_samples S;
   memset(&S, 0, sizeof S);
   int32_t npt = g->pt_start[g->nsegs]; /* entries of the pt_* arrays */
@@ -414,7 +433,7 @@ aq_status aq_feature_limit(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g
   st = AQ_OK;
 done:
   free(G.sub); free(G.cstart); free(G.cl); free(G.mark); free(G.wstart); free(G.wl);
-  free(outer); free(S.ps_start); free(S.ss); free(S.hs); free(S.h0); free(S.fz); free(G.elen);
+  free(outer); free(S.ps_start); free(S.ss); free(S.hs); free(S.h0); free(S.fz); free(G.elen); free(G.pelen);
   free(S.nb_start); free(S.nb); free(S.nbl);
   return st;
 }

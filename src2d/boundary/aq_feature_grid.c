@@ -225,8 +225,8 @@ static int edges_adjacent(const aq_ganalysis *a, int32_t e, int32_t f) {
 /* Length of the tip of the corner at model point P on edge e: the first
  * boundary edge from a thin tip spans it (one triangle, the tip's own,
  * as thin as the corner), capped so a short edge keeps a graded part. */
-double aq_fs_tip_length(const fs_grid *G, int32_t P, int32_t e) {
-  return fmin(AQ_FS_TIP * G->ph[P], AQ_FS_TIP_MAX * G->elen[e]);
+double aq_fs_tip_length(const fs_grid *G, int32_t P) {
+  return fmin(AQ_FS_TIP * G->ph[P], AQ_FS_TIP_MAX * G->pelen[P]);
 }
 
 /* Does sub-edge [sa, sb] of edge f (adjacent to e), at distance d from p
@@ -244,7 +244,7 @@ static int thin_side(const fs_grid *G, const double p[2], int32_t e, const fs_su
     const double *x = G->pxy + 2 * P;
     double r = hypot(p[0] - x[0], p[1] - x[1]);
     double reach = fmax(hypot(sub->a[0] - x[0], sub->a[1] - x[1]), hypot(sub->b[0] - x[0], sub->b[1] - x[1]));
-    if (d < AQ_FS_THIN_SIN * r && reach >= AQ_FS_THIN_REACH * r && r >= 0.5 * aq_fs_tip_length(G, P, e)) return 1;
+    if (d < AQ_FS_THIN_SIN * r && reach >= AQ_FS_THIN_REACH * r && r >= 0.5 * aq_fs_tip_length(G, P)) return 1;
   }
   return 0;
 }

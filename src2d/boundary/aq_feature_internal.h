@@ -37,6 +37,8 @@ typedef struct fs_grid {
   const double *pxy;   /* [2 npoints] model points (borrowed)     */
   const double *ph;    /* [npoints] model spacing (borrowed)      */
   double *elen;        /* [nedges] model edge lengths (owned)     */
+  double *pelen;       /* [npoints] shortest model edge at each point
+                          (owned)                                  */
 } fs_grid;
 
 /* Cut every model edge into sub-edges and bucket them (G->a, G->outer,
@@ -50,9 +52,9 @@ double aq_fs_grid_lfs(fs_grid *G, const double p[2], const double t[2], int32_t 
 /* Distance from p to the nearest well other than model point self (-1:
  * none excluded); rmax if none is nearer. */
 double aq_fs_grid_well_dist(const fs_grid *G, const double p[2], int32_t self, double rmax);
-/* Length of the tip of the corner at model point P on edge e (thin
- * tips: its first boundary edge). */
-double aq_fs_tip_length(const fs_grid *G, int32_t P, int32_t e);
+/* Length of the tip of the corner at model point P (thin tips: the
+ * first boundary edge of each side), the same on every edge at P. */
+double aq_fs_tip_length(const fs_grid *G, int32_t P);
 /* Position and unit tangent at arc length sl of piece i (segment s). */
 void aq_fs_piece_point(const aq_bgeom *g, const aq_bspline *sp, int32_t i, double u, double sl,
                         double x[2], double t[2]);
