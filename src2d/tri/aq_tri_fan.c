@@ -50,7 +50,7 @@ static double corner_ccw(const aq_cdt *c, int32_t t, int i, int32_t *b) {
   int32_t v = c->tv[3 * t + i], u = t;
   int j = i;
   double sum = 0.0;
-  for (int guard = 0; guard < AQ_TRI_REPAIR_MAX_STAR; guard++) {
+  for (int guard = 0; guard < AQ_FAN_MAX_STAR; guard++) {
     sum += angle_at(c, u, j);
     int e = aq_cdt_prevv(j); /* the edge ending at v */
     if ((c->tf[u] >> e) & 1) {

@@ -41,6 +41,9 @@
  * is about 1.2 times its inner spoke, and with 1.5 the front accepts it
  * as it is. */
 #define AQ_FAN_H 1.5
+/* A corner's walk gives up after this many triangles (a guard: before
+ * the front a boundary node's star may hold many long triangles). */
+#define AQ_FAN_MAX_STAR 4096
 /* Square placement: a point within this fraction of h of a vertex is
  * dropped (it would only make a short edge for the quad pairing). */
 #define AQ_SQUARE_NEAR_VERTEX 0.55
