@@ -1,6 +1,7 @@
 /* aq_tri.c -- driver of the triangle stage: boundary nodes inserted in
  * Hilbert order, boundary edges recovered, wells inserted, domains
- * marked, interior points, smoothing, and the aq_mesh2d output. */
+ * marked, graded fans (tri mode), interior points, smoothing, and the
+ * aq_mesh2d output. */
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -197,7 +198,10 @@ aq_status aq_tri_mesh_timed(const aq_boundary *b, const aq_tri_opts *opts,
   }
   if (st == AQ_OK) {
     tm[1] = lap(&t0);
-    if (o.interior_points) st = aq_refine_frontal(&c, o.square_points, d);
+    /* tri mode: graded fans where boundary edges jump in length, which
+     * the front does not grade (aq_tri_fan.c) */
+    if (o.interior_points && !o.square_points) st = aq_tri_seed_fans(&c, b);
+    if (st == AQ_OK && o.interior_points) st = aq_refine_frontal(&c, o.square_points, d);
   }
   if (st == AQ_OK) {
     tm[2] = lap(&t0);

@@ -123,7 +123,7 @@ static int improve_point(aq_cdt *c, int32_t v) {
 }
 
 void aq_tri_repair_angles(aq_cdt *c) {
-  const int32_t first = c->frame + 3; /* first free interior point */
+  const int32_t first = c->frame + 3 + c->nseed; /* first free interior point */
   const double tan_lim = tan(AQ_TRI_REPAIR_DEG * TRI_PI / 180.0);
   for (int round = 0; round < AQ_TRI_REPAIR_ROUNDS; round++) {
     int moved = 0;
