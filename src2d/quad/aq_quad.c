@@ -223,7 +223,8 @@ static aq_status phase_pair(quad_run *r) {
   for (int32_t e = 0; s == AQ_OK && e < m->nelems; e++) r->tris[m->elem_domain[e]]++;
   int32_t ntips = 0;
   if (s == AQ_OK) s = aq_quad_open_tips(&r->q, &ntips);
-  if (s == AQ_OK) s = aq_quad_pinch_split(&r->q);
+  int pinch = 0;
+  if (s == AQ_OK) s = aq_quad_pinch_split(&r->q, &pinch);
   /* room for the trial node the residual movement's template checks
    * write past the last node */
   if (s == AQ_OK && m->nnodes + 1 > m->cap_nodes) s = aq_mesh2d_reserve(m, m->nnodes + 16, m->cap_elems);
@@ -237,7 +238,7 @@ static aq_status phase_pair(quad_run *r) {
   int32_t nstrip = 0;
   s = aq_quad_strip_pair(&c, &nstrip);
   int32_t nchain = 0;
-  if (s == AQ_OK) s = aq_quad_chain_pair(&c, &nchain);
+  if (s == AQ_OK) s = aq_quad_chain_pair(&c, pinch, &nchain);
   if (s == AQ_OK) s = aq_quad_front_combine(&c);
   for (int32_t t = 0; s == AQ_OK && t < c.nt; t++)
     if (c.mate[t] < 0) r->resid[m->elem_domain[t]]++;

@@ -233,8 +233,9 @@ static void ladder_run(const walk *w, const int32_t *chain, int32_t n, int32_t l
   while (*hi + 1 < n && ladder_pair(w, chain[*hi], chain[*hi + 1], q, r)) (*hi)++;
 }
 
-aq_status aq_quad_chain_pair(aq_qt *c, int32_t *paired) {
+aq_status aq_quad_chain_pair(aq_qt *c, int pinch, int32_t *paired) {
   *paired = 0;
+  double flat = pinch ? AQ_QUAD_CHAIN_PINCH_NEAR : AQ_QUAD_CHAIN_PINCH;
   walk w = {c, c->m, c->bnd};
   int32_t *chain = NULL, *mv = NULL;
   double *old = NULL;
@@ -243,7 +244,7 @@ aq_status aq_quad_chain_pair(aq_qt *c, int32_t *paired) {
   for (int32_t t = 0; t < c->nt; t++) {
     int e[2];
     if ((seen && seen[t]) || c->mate[t] >= 0 || !strip_tri(&w, t, e) ||
-        chain_flatness(&w, t) >= AQ_QUAD_CHAIN_PINCH)
+        chain_flatness(&w, t) >= flat)
       continue;
     if (!chain) {
       chain = malloc(((size_t)c->nt + 1) * sizeof *chain);
@@ -265,7 +266,7 @@ aq_status aq_quad_chain_pair(aq_qt *c, int32_t *paired) {
       int32_t f = lo; /* the flattest: the pinch */
       for (int32_t i = lo + 1; i <= hi; i++)
         if (chain_flatness(&w, chain[i]) < chain_flatness(&w, chain[f])) f = i;
-      if (chain_flatness(&w, chain[f]) >= AQ_QUAD_CHAIN_PINCH || hi - lo + 1 < AQ_QUAD_CHAIN_MIN) continue;
+      if (chain_flatness(&w, chain[f]) >= flat || hi - lo + 1 < AQ_QUAD_CHAIN_MIN) continue;
       /* an odd run leaves its end away from the pinch to the front: at
        * the pinch's end the pairing must begin, or the rung there (to the
        * node across the pinch) is a quad's diagonal */

@@ -11,7 +11,8 @@
  * edge, no interior node, one after another across their other edges)
  * each run whose neighbours pair into ladder quads (their closed edges on
  * opposite sides), that is at least AQ_QUAD_CHAIN_MIN long and holds a
- * sliver (apex under AQ_QUAD_CHAIN_PINCH of its closed edge over it), is
+ * sliver (apex under AQ_QUAD_CHAIN_PINCH of its closed edge over it, or
+ * AQ_QUAD_CHAIN_PINCH_NEAR where pinch, aq_quad_pinch_split's, is 1), is
  * paired in order from its end nearer its flattest sliver (an odd run
  * leaves its other end to the front), every rung made to face (one end
  * slid along its straight segment to the foot of the other, an outer node
@@ -20,6 +21,6 @@
  * run is left to the front as before).  The pairs' other edges are closed
  * (c->open) so the residual movement does not re-pair them.  *paired:
  * pairs made.  AQ_ERR_NOMEM. */
-aq_status aq_quad_chain_pair(aq_qt *c, int32_t *paired);
+aq_status aq_quad_chain_pair(aq_qt *c, int pinch, int32_t *paired);
 
 #endif /* AQ_QUAD_CHAIN_INTERNAL_H */

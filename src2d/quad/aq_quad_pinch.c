@@ -25,8 +25,13 @@ static double seg_u(const aq_q_ctx *c, int32_t v, int32_t sg, double uref) {
   return aq_q_node_u_on_seg(c->m, c->bnd, v, sg, uref);
 }
 
-/* 1 if edge j of triangle t (its neighbour n across, -1 none) is a pinch
- * edge; *tau: the apex's foot on it, as a share from its first node. */
+/* 3 if edge j of triangle t (its neighbour n across, -1 none) is a pinch
+ * edge to split; if its apex is a model point over it nearer than
+ * AQ_QUAD_PINCH_SEEN of the model's spacing that needs no split: 2 where
+ * the apex is at least AQ_QUAD_PINCH_FLAT of the edge over it (the
+ * feature-size limit graded the strip down to the gap), 1 where it is
+ * flatter (its foot near an end); else 0.  *tau: the apex's foot on it,
+ * as a share from its first node. */
 static int pinch_edge(const aq_q_ctx *c, int32_t t, int j, int32_t n, double *tau, int32_t *seg) {
   const aq_mesh2d *m = c->m;
   const int32_t *q = m->conn + 4 * t;
@@ -42,7 +47,12 @@ static int pinch_edge(const aq_q_ctx *c, int32_t t, int j, int32_t n, double *ta
   if (!(l2 > 0.0)) return 0;
   double h = (dx * (pv[1] - pa[1]) - dy * (pv[0] - pa[0])) / l2; /* (height / length, > 0) */
   *tau = ((pv[0] - pa[0]) * dx + (pv[1] - pa[1]) * dy) / l2;
-  return h < AQ_QUAD_PINCH_FLAT && *tau > AQ_QUAD_PINCH_MARGIN && *tau < 1.0 - AQ_QUAD_PINCH_MARGIN;
+  if (h < AQ_QUAD_PINCH_FLAT && *tau > AQ_QUAD_PINCH_MARGIN && *tau < 1.0 - AQ_QUAD_PINCH_MARGIN) return 3;
+  if (m->node_kind[v] != AQ_NODE_FIXED || !(*tau >= 0.0 && *tau <= 1.0)) return 0;
+  const aq_boundary *bd = c->bnd; /* (the model's spacing: the feature-size limit grades it down) */
+  double sp = bd->spacing_model && v < bd->nnodes ? bd->spacing_model[v] : m->spacing[v];
+  if (!(h * sqrt(l2) < AQ_QUAD_PINCH_SEEN * sp)) return 0;
+  return h >= AQ_QUAD_PINCH_FLAT ? 2 : 1;
 }
 
 /* Split edge j of triangle t (neighbour n across, -1 none) at share tau:
@@ -133,9 +143,10 @@ static void mend_edge(const aq_q_ctx *c, const int32_t *nbr, int32_t ne, const u
 
 /* The pinch splits found (up to cap: t, j, n, sg in is[4 k], tau in
  * ts[k]) with the triangles they change in done and the domains whose
- * parity they change in flip; returns the count. */
+ * parity they change in flip; returns the count.  *seen: the highest
+ * pinch_edge kind found. */
 static int32_t find_pinches(const aq_q_ctx *c, const int32_t *nbr, int32_t ne, uint8_t *done, uint8_t *flip,
-                            int32_t *is, double *ts) {
+                            int32_t *is, double *ts, int *seen) {
   const aq_mesh2d *m = c->m;
   int32_t k = 0;
   for (int32_t t = 0; t < ne; t++) {
@@ -143,7 +154,9 @@ static int32_t find_pinches(const aq_q_ctx *c, const int32_t *nbr, int32_t ne, u
     for (int j = 0; j < 3; j++) {
       int32_t n = nbr[4 * t + j], sg = -1;
       double tau = 0.0;
-      if ((n >= 0 && done[n]) || !pinch_edge(c, t, j, n, &tau, &sg)) continue;
+      int kind = n >= 0 && done[n] ? 0 : pinch_edge(c, t, j, n, &tau, &sg);
+      *seen = kind > *seen ? kind : *seen;
+      if (kind < 3) continue;
       done[t] = 1;
       flip[m->elem_domain[t]] ^= 1;
       if (n >= 0) {
@@ -284,8 +297,9 @@ static void flip_pair(aq_mesh2d *m, int32_t t, int32_t h) {
       }
 }
 
-aq_status aq_quad_pinch_split(aq_q_ctx *ctx) {
+aq_status aq_quad_pinch_split(aq_q_ctx *ctx, int *pinch) {
   aq_mesh2d *m = ctx->m;
+  *pinch = 0;
   if (!ctx->bnd) return AQ_OK;
   int32_t *nbr = NULL, ne = m->nelems, nd = m->ndomains;
   aq_status s = aq_q_adjacency(m, &nbr);
@@ -294,12 +308,14 @@ aq_status aq_quad_pinch_split(aq_q_ctx *ctx) {
   int32_t *is = malloc(((size_t)4 * ne + 4) * sizeof *is), *mend = malloc(((size_t)3 * nd + 3) * sizeof *mend);
   double *ts = malloc(((size_t)ne + 1) * sizeof *ts);
   if (s == AQ_OK && (!done || !flip || !is || !ts || !mend)) s = AQ_ERR_NOMEM;
-  int32_t np = s == AQ_OK ? find_pinches(ctx, nbr, ne, done, flip, is, ts) : 0;
+  int seen = 0;
+  int32_t np = s == AQ_OK ? find_pinches(ctx, nbr, ne, done, flip, is, ts, &seen) : 0;
   int32_t *ms = malloc(((size_t)5 * ne + 5) * sizeof *ms);
   double *mt = malloc(((size_t)ne + 1) * sizeof *mt);
   if (s == AQ_OK && (!ms || !mt)) s = AQ_ERR_NOMEM;
-  int32_t nm = s == AQ_OK && np > 0 ? find_mismatches(ctx, nbr, ne, done, flip, ms, mt) : 0;
-  int ok = np > 0; /* (every domain the splits make odd has its mend, or no split is made) */
+  *pinch = seen > 0;
+  int32_t nm = s == AQ_OK && seen >= 2 ? find_mismatches(ctx, nbr, ne, done, flip, ms, mt) : 0;
+  int ok = np + nm > 0; /* (every domain the splits make odd has its mend, or no split is made) */
   for (int32_t d = 0; ok && d < nd; d++) {
     int j = 0;
     mend[3 * d] = -1;

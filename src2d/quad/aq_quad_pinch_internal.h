@@ -24,8 +24,12 @@
  * sliver beyond, joined to it by a flip.  A domain whose triangle
  * count's parity the splits change gets one more node in the middle of
  * one of its outer edges (see aq_quad_pinch.c); where a domain has none
- * to take it, no split is made.  ctx->tpts counts the new nodes.
- * AQ_ERR_NOMEM. */
-aq_status aq_quad_pinch_split(aq_q_ctx *ctx);
+ * to take it, no split is made.  The partners are also given where a
+ * model point is over such an edge nearer than AQ_QUAD_PINCH_SEEN of the
+ * model's spacing there and needs no split (its foot near an end, or the
+ * feature-size limit grading the strip down to it).  ctx->tpts counts
+ * the new nodes.  *pinch (Out): 1 if the mesh has a pinch (split or
+ * not), for aq_quad_chain_pair.  AQ_ERR_NOMEM. */
+aq_status aq_quad_pinch_split(aq_q_ctx *ctx, int *pinch);
 
 #endif /* AQ_QUAD_PINCH_INTERNAL_H */

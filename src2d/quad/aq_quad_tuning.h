@@ -111,6 +111,15 @@
 /* ... with the apex's foot at least this share of the edge from either
  * end (nearer an end, that end is the apex's partner). */
 #define AQ_QUAD_PINCH_MARGIN 0.1
+/* A model point nearer an edge across than this share of the model's
+ * spacing there (before the feature-size limit) is a pinch too where it
+ * needs no split, its height over the edge at least AQ_QUAD_PINCH_FLAT of
+ * the edge (the limit grades the strip down to the gap: 1e-4 m under a
+ * 0.3 to 0.5 m strip with spacing 2.1 is 0.06 to 0.07 of its edge, 5e-5
+ * of the spacing): the side nodes around it get their partners across
+ * (AQ_QUAD_PINCH_MISMATCH_FLAT) all the same.  A strip's own corner
+ * points are far from it (0.4 m under spacing 1.2 to 2.1: 0.085). */
+#define AQ_QUAD_PINCH_SEEN 0.01
 /* The parity mend of a pinch split (aq_quad_pinch.c) takes an outer edge
  * of a triangle with an interior apex, else of one whose apex is at least
  * this share of the edge above it (not a sliver of a strip). */
@@ -123,6 +132,15 @@
  * (thin_strip_rotated with --no-feature-size) are 0.17 high and mesh as
  * they are; a pinch's are far flatter. */
 #define AQ_QUAD_CHAIN_PINCH 0.02
+/* ... and this where the mesh has a pinch (aq_quad_pinch_split): the
+ * feature-size limit grades the strip down to the gap, its slivers then
+ * 0.06 to 0.08 high beside a gap of 1e-4 m, which the front paired and
+ * the residual paths re-paired into quads with three nodes on a side
+ * (the safety net).  Not in every mesh: the tips of needle_in_square and
+ * wedge_1deg_inside_square, paired as chains, got boundary corners of
+ * 171.5 and 166.1 degrees (161.6 and 142.8 by the front, the needle's
+ * through the safety net). */
+#define AQ_QUAD_CHAIN_PINCH_NEAR 0.1
 /* Runs shorter than this are left to the front (one pair: a run of
  * slivers between two mismatches next to a pinch, three long in
  * thin_strip_pinch turned to put the pinch at 0.3 of its edge, left its
@@ -133,8 +151,11 @@
  * (their apex under this share of their closed edge over it): a run of
  * the chain ends there, and what the front pairs of a strip that thin
  * has corners near 180 degrees (thin_strip_pinch with the pinch at 0.3:
- * a mismatch between slivers of 0.063 next to the pinch's run). */
-#define AQ_QUAD_PINCH_MISMATCH_FLAT 0.1
+ * a mismatch between slivers of 0.063 next to the pinch's run; with the
+ * feature-size limit, where the strip is graded down to the pinch,
+ * slivers of 0.18 beside it, the pinch at 0.3 of its edge: 0.1 left
+ * them to the front, the safety net). */
+#define AQ_QUAD_PINCH_MISMATCH_FLAT 0.3
 /* A chain's ladder quads, faced, must reach this (the stage's "good"
  * quads): a trapezoid across a wedge of a few degrees is near 1. */
 #define AQ_QUAD_CHAIN_SJ 0.5

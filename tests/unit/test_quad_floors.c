@@ -27,10 +27,13 @@
  *     0.23) while the ladder needed both sides outer edges.
  *   - a pinch, tests/data/models/thin_strip_pinch.aqm (a model point
  *     2.6e-7 m from the edge across a 0.5 m strip), copies of it turned,
- *     moved and with its loops reversed, and seven generated ones of
+ *     moved and with its loops reversed, and sixteen generated ones of
  *     other widths (0.3 to 1), gaps (2.6e-7 to 1e-4) and places of the
- *     pinch along its edge (0.3 to 0.935), with and without the
- *     feature-size limit: both floors per quad, and the quad count at most
+ *     pinch along its edge (0.2 to 0.935), with and without the
+ *     feature-size limit (with it, nine of them went to the safety net or
+ *     to sj 0.212 until the chain took slivers up to 0.1 high and the
+ *     mismatch partners slivers up to 0.3, also at a pinch the limit
+ *     grades down to, not split): both floors per quad, and the quad count at most
  *     AQ_PINCH_COUNT times half the triangle count of the same model in
  *     tri mode (the safety net's global split made 6,904 quads from 3,228
  *     triangles, sj 0.000; with --no-feature-size the stage failed).
@@ -297,7 +300,16 @@ static void check_pinch(const char *text) {
   static const double gen[][5] = {{0.5, 0.935, 2.6e-7, 30, 0}, {0.3, 0.935, 2.6e-7, 30, 0},
                                   {1.0, 0.935, 2.6e-7, 30, 0}, {0.7, 0.6, 1e-6, -40, 1},
                                   {0.5, 0.5, 2.6e-7, 30, 0},   {1.0, 0.3, 2.6e-7, 30, 0},
-                                  {1.0, 0.3, 1e-4, 30, 0}};
+                                  {1.0, 0.3, 1e-4, 30, 0},
+                                  /* the feature-size limit grading the strip down
+                                   * to gaps of 1e-4 or 5e-5 (their slivers 0.06 to
+                                   * 0.08 high, no split), and feet near a node: the
+                                   * safety net (sj 0.000 to 0.092) or sj 0.212 */
+                                  {0.3, 0.3, 1e-4, 30, 0},     {0.3, 0.5, 2.6e-7, 30, 0},
+                                  {0.3, 0.5, 1e-4, 30, 0},     {0.5, 0.3, 2.6e-7, 30, 0},
+                                  {0.5, 0.3, 1e-4, 30, 0},     {0.5, 0.5, 1e-4, 30, 0},
+                                  {0.5, 0.935, 1e-4, 30, 0},   {1.0, 0.5, 1e-4, 30, 0},
+                                  {0.4, 0.2, 5e-5, 150, 0}};
   int ncp = (int)(sizeof cp / sizeof cp[0]), ngen = (int)(sizeof gen / sizeof gen[0]);
   for (int i = 0; i < ncp + ngen; i++)
     for (int fs = 1; fs >= 0; fs--) {
