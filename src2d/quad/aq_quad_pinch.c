@@ -12,7 +12,10 @@
  * around a pinch leave a side node without a partner (two slivers'
  * closed edges at it), the edge across gets one at its foot, joined to it
  * by a flip.  The parity these splits change is mended on an outer edge
- * (mend_edge), or none is made.
+ * (mend_edge), or none is made.  The feature-size limit can grade the
+ * strip down to a gap too wide for the split (1e-4 m: slivers 0.06 of
+ * their edge); a model point that near the edge across for the model's
+ * spacing gets the side nodes' partners all the same.
  */
 #include <math.h>
 #include <stdlib.h>
