@@ -211,6 +211,26 @@ static int chain_try(const walk *w, aq_mesh2d *m, const int32_t *run, int32_t n,
   return ok;
 }
 
+/* A run [*lo, *hi] that chain_try refused as a whole, its pinch f at
+ * one end: the longest part from that end (halved until it passes, at
+ * least AQ_QUAD_CHAIN_MIN) paired instead, *lo, *hi, *ph set to it; 1 if
+ * one passed.  (One quad under AQ_QUAD_CHAIN_SJ far along the strip, at
+ * a model corner, left the whole run to the front.) */
+static int chain_part(const walk *w, aq_mesh2d *m, const int32_t *chain, int32_t *lo, int32_t *hi, int32_t f,
+                      int *ph, int32_t *mv, double *old) {
+  if (f != *lo && f != *hi) return 0;
+  for (int32_t len = (*hi - *lo + 1) / 2 / 2 * 2; len >= AQ_QUAD_CHAIN_MIN && len >= 2; len = len / 2 / 2 * 2) {
+    int32_t a = f == *lo ? *lo : *hi - len + 1;
+    if (chain_try(w, m, chain + a, len, 0, mv, old)) {
+      *lo = a;
+      *hi = a + len - 1;
+      *ph = 0;
+      return 1;
+    }
+  }
+  return 0;
+}
+
 /* Every edge of paired triangle t but the one to its mate closed (both
  * sides): the residual movement's paths, which re-pair what they cross,
  * do not enter the ladder (a path through it put the pinch's rung back
@@ -271,7 +291,9 @@ aq_status aq_quad_chain_pair(aq_qt *c, int pinch, int32_t *paired) {
        * the pinch's end the pairing must begin, or the rung there (to the
        * node across the pinch) is a quad's diagonal */
       int ph = (hi - lo) % 2 == 0 && f - lo > hi - f;
-      if (!chain_try(&w, c->m, chain + lo, hi - lo + 1, ph, mv, old)) continue;
+      if (!chain_try(&w, c->m, chain + lo, hi - lo + 1, ph, mv, old) &&
+          !chain_part(&w, c->m, chain, &lo, &hi, f, &ph, mv, old))
+        continue;
       for (int32_t i = lo + ph; i + 1 <= hi; i += 2) {
         c->mate[chain[i]] = chain[i + 1];
         c->mate[chain[i + 1]] = chain[i];

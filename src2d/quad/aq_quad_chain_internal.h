@@ -18,7 +18,8 @@
  * slid along its straight segment to the foot of the other, an outer node
  * before an interface one), if then every quad is at least
  * AQ_QUAD_CHAIN_SJ and every triangle at a moved node positive (else the
- * run is left to the front as before).  The pairs' other edges are closed
+ * longest part from its pinch's end that passes, halving, if the pinch is
+ * at an end; else the run is left to the front as before).  The pairs' other edges are closed
  * (c->open) so the residual movement does not re-pair them.  *paired:
  * pairs made.  AQ_ERR_NOMEM. */
 aq_status aq_quad_chain_pair(aq_qt *c, int pinch, int32_t *paired);

@@ -309,7 +309,10 @@ static void check_pinch(const char *text) {
                                   {0.3, 0.5, 1e-4, 30, 0},     {0.5, 0.3, 2.6e-7, 30, 0},
                                   {0.5, 0.3, 1e-4, 30, 0},     {0.5, 0.5, 1e-4, 30, 0},
                                   {0.5, 0.935, 1e-4, 30, 0},   {1.0, 0.5, 1e-4, 30, 0},
-                                  {0.4, 0.2, 5e-5, 150, 0}};
+                                  {0.4, 0.2, 5e-5, 150, 0},
+                                  /* a run refused whole for one quad far along
+                                   * (without the limit: the safety net, sj 0.000) */
+                                  {0.3, 0.8, 1e-5, 30, 0}};
   int ncp = (int)(sizeof cp / sizeof cp[0]), ngen = (int)(sizeof gen / sizeof gen[0]);
   for (int i = 0; i < ncp + ngen; i++)
     for (int fs = 1; fs >= 0; fs--) {
