@@ -377,6 +377,10 @@ aq_status aq_report_write(const aq_results *r, const char *path, aq_diag *d) {
   if (r->mf6.nlay) write_mf6(&j, r);
   aq_json_kv_int(&j, "threads", r->threads);
   write_seconds(&j, r);
+  /* the threads that made the 2D domains' triangles (at most one per
+   * domain; 0: one mesh of the whole): after the timings, as what may
+   * differ between runs of one model */
+  aq_json_kv_int(&j, "triangle_threads", r->p2d.tri_threads);
   aq_json_end_object(&j);
   s = aq_json_status(&j, path, d);
   if (s) {

@@ -9,6 +9,7 @@
 
 #include "aq_domain_order.h"
 #include "aq_tri.h"
+#include "aq_tri_domains.h"
 
 static double now(void) {
   struct timespec ts;
@@ -95,7 +96,10 @@ static aq_status triangles(aq_pipeline2d *p, const aq_pipeline2d_opts *o, aq_dia
   if (p->model->smoothing >= 0) to.smoothing_passes = p->model->smoothing;
   /* quad output: rows of right-angled triangles, which pair into squares */
   to.square_points = p->elements == AQ_ELEM_QUAD;
-  s = aq_tri_mesh(p->bnd, &to, &p->mesh, d);
+  /* tri mode: domain by domain on o->threads threads, merged, the same
+   * mesh for every thread count; square mode: one mesh of the whole
+   * (aq_tri_domains.h) */
+  s = aq_tri_domains_mesh(p->bnd, &to, o->threads, &p->mesh, &p->tri_threads, d);
   if (s) return s;
   p->t_tri = now() - t0;
   /* the quad stage's input is checked here; the final mesh (triangles

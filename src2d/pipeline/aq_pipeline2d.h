@@ -7,7 +7,10 @@
  *   2. in the model's own frame (aq_frame.h) and in a canonical domain
  *      order (aq_domain_order.h): aq_boundary_build (parity control and
  *      the feature-size limit unless switched off);
- *   3. aq_tri_mesh (square mode when quads are wanted);
+ *   3. triangles: for triangle output domain by domain on opts->threads
+ *      threads, merged into one mesh numbered the same whatever the
+ *      threads; for quads one aq_tri_mesh of the whole in square mode
+ *      (aq_tri_domains.h);
  *   4. quads: aq_mesh2d_check of the triangles (with parity), then
  *      aq_quad_convert; then back to world coordinates and the file's
  *      domain order, and aq_mesh2d_check of the final mesh there (all-quad,
@@ -44,7 +47,8 @@ typedef struct aq_pipeline2d_opts {
                        * the calling thread, as each stage begins: "boundary",
                        * "triangles", "quads", "check", "coverage" (for progress)   */
   void *stage_user;   /* In: passed to stage, not owned                             */
-  int threads;        /* In: 1 (default) one thread; 2 or more: the quad stage's
+  int threads;        /* In: 1 (default) one thread; 2 or more: triangle output's
+                       * domains are triangulated side by side, the quad stage's
                        * smoothing and swap sequences work on the domains side by
                        * side, and the final mesh check and the coverage check run
                        * side by side (the same results bit for bit; a failure of
@@ -65,6 +69,9 @@ typedef struct aq_pipeline2d {
   int32_t *tris_per_domain;   /* [ndomains] triangles of the Delaunay mesh */
   int32_t *tri_nodes_per_domain; /* [ndomains] its nodes per domain        */
   int32_t tri_nodes_total;    /* nodes of the triangle mesh                */
+  int tri_threads;            /* threads that made the domains' triangles
+                                 (0: one mesh of the whole, aq_tri_domains.h);
+                                 what differs between runs, never the mesh */
   aq_quad_stats *qstats;      /* [ndomains], NULL for triangles            */
   aq_coverage coverage;       /* the final mesh against the model          */
   int coverage_of_source;     /* 1: against the source itself; 0: against
