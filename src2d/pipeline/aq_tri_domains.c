@@ -3,15 +3,11 @@
 #include "aq_tri_domains.h"
 
 #include <math.h>
-#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "aq_par.h"
 #include "aq_subdomain_internal.h"
-
-/* Most threads one call starts (their ids live on the stack); more
- * threads than domains would have nothing to do anyway. */
-#define AQ_TRI_DOMAINS_MAX_THREADS 64
 
 /* One domain's work and result; each thread writes only its domains'. */
 typedef struct dom_slot {
@@ -25,40 +21,16 @@ typedef struct dom_pool {
   const aq_boundary *g;
   const aq_tri_opts *o;
   dom_slot *slots;
-  int32_t *order;       /* domains, largest first                          */
-  int32_t n, next;      /* domains; the next one in `order` to take        */
-  pthread_mutex_t lock; /* guards next                                     */
 } dom_pool;
 
-static void mesh_domain(dom_pool *p, int32_t dom) {
+/* aq_par_fn: domain dom into its own slot. */
+static void mesh_domain(void *arg, int32_t dom, int worker) {
+  (void)worker;
+  dom_pool *p = arg;
   dom_slot *s = &p->slots[dom];
   aq_diag_clear(&s->diag);
   s->st = aq_subdomain_build(p->g, dom, &s->sub);
   if (!s->st) s->st = aq_tri_mesh(&s->sub.b, p->o, &s->mesh, &s->diag);
-}
-
-static void *worker(void *arg) {
-  dom_pool *p = arg;
-  for (;;) {
-    pthread_mutex_lock(&p->lock);
-    int32_t k = p->next < p->n ? p->next++ : -1;
-    pthread_mutex_unlock(&p->lock);
-    if (k < 0) return NULL;
-    mesh_domain(p, p->order[k]);
-  }
-}
-
-/* Every domain on `threads` threads (the caller is one of them; a thread
- * that cannot be started leaves its share to the others).  Returns the
- * threads that ran. */
-static int run_pool(dom_pool *p, int threads) {
-  pthread_t th[AQ_TRI_DOMAINS_MAX_THREADS];
-  int n = 0;
-  for (int i = 1; i < threads && i < AQ_TRI_DOMAINS_MAX_THREADS; i++)
-    if (pthread_create(&th[n], NULL, worker, p) == 0) n++;
-  worker(p);
-  for (int i = 0; i < n; i++) pthread_join(th[i], NULL);
-  return n + 1;
 }
 
 /* Work of each domain before it is meshed: its area (the loops' signed
@@ -187,21 +159,14 @@ static aq_status merge(const aq_boundary *g, dom_slot *slots, aq_mesh2d **out, a
 static aq_status mesh_apart(const aq_boundary *g, const aq_tri_opts *o, int threads,
                             aq_mesh2d **out, int *failed, int *ran, aq_diag *d) {
   int32_t nd = g->ndomains;
-  dom_pool p;
-  memset(&p, 0, sizeof p);
-  p.g = g;
-  p.o = o;
-  p.n = nd;
-  p.slots = calloc((size_t)nd + 1, sizeof *p.slots);
-  p.order = malloc(((size_t)nd + 1) * sizeof *p.order);
+  dom_pool p = {.g = g, .o = o, .slots = calloc((size_t)nd + 1, sizeof(dom_slot))};
+  int32_t *order = malloc(((size_t)nd + 1) * sizeof *order);
   double *work = malloc(((size_t)nd + 1) * sizeof *work);
-  aq_status st = p.slots && p.order && work ? AQ_OK : AQ_ERR_NOMEM;
-  if (!st && pthread_mutex_init(&p.lock, NULL) != 0) st = AQ_ERR_NOMEM;
+  aq_status st = p.slots && order && work ? AQ_OK : AQ_ERR_NOMEM;
   if (!st) {
     estimate_work(g, work);
-    sort_by_work(p.order, work, nd);
-    *ran = run_pool(&p, threads > nd ? nd : threads);
-    pthread_mutex_destroy(&p.lock);
+    sort_by_work(order, work, nd);
+    *ran = aq_par_for(threads > nd ? nd : threads, nd, order, mesh_domain, &p);
     for (int32_t dom = 0; dom < nd; dom++) *failed |= p.slots[dom].st != AQ_OK;
     if (!*failed) st = merge(g, p.slots, out, d);
   }
@@ -210,7 +175,7 @@ static aq_status mesh_apart(const aq_boundary *g, const aq_tri_opts *o, int thre
     aq_subdomain_free(&p.slots[dom].sub);
   }
   free(p.slots);
-  free(p.order);
+  free(order);
   free(work);
   return st;
 }
