@@ -13,6 +13,8 @@
 typedef struct dom_slot {
   aq_subdomain sub;
   aq_mesh2d *mesh; /* the domain's triangles, in the sub-boundary's numbers */
+  int32_t first_own, e0; /* where its interior nodes and its triangles go
+                            in the merged mesh                          */
   aq_status st;
   aq_diag diag;
 } dom_slot;
@@ -21,6 +23,7 @@ typedef struct dom_pool {
   const aq_boundary *g;
   const aq_tri_opts *o;
   dom_slot *slots;
+  aq_mesh2d *m; /* the merged mesh, once the domains are meshed */
 } dom_pool;
 
 /* aq_par_fn: domain dom into its own slot. */
@@ -110,17 +113,47 @@ static void fixed_nodes(const aq_boundary *g, int32_t nw, aq_mesh2d *m) {
   }
 }
 
-/* One mesh of all domains (numbering: aq_tri_domains.h).  Each domain's
- * mesh is freed as soon as it is copied (the peak: the merged mesh and
- * one domain's). */
-static aq_status merge(const aq_boundary *g, dom_slot *slots, aq_mesh2d **out, aq_diag *d) {
+/* aq_par_fn: domain dom's interior nodes and triangles into the merged
+ * mesh at its offsets (the domains' ranges are disjoint), its own mesh
+ * freed once copied. */
+static void copy_domain(void *arg, int32_t dom, int worker) {
+  (void)worker;
+  dom_pool *p = arg;
+  dom_slot *s = &p->slots[dom];
+  aq_mesh2d *m = p->m;
+  const aq_mesh2d *dm = s->mesh;
+  int32_t lf = s->sub.b.nnodes + s->sub.b.nwells, own = own_nodes(s), fo = s->first_own, nb = p->g->nnodes;
+  memcpy(m->xy + 2 * (size_t)fo, dm->xy + 2 * (size_t)lf, 2 * sizeof(double) * (size_t)own);
+  memcpy(m->spacing + fo, dm->spacing + lf, sizeof(double) * (size_t)own);
+  memcpy(m->node_kind + fo, dm->node_kind + lf, (size_t)own);
+  memcpy(m->node_seg + fo, dm->node_seg + lf, sizeof(int32_t) * (size_t)own);
+  memcpy(m->node_u + fo, dm->node_u + lf, sizeof(double) * (size_t)own);
+  int32_t *conn = m->conn + 4 * (size_t)s->e0, *edom = m->elem_domain + s->e0;
+  for (int32_t e = 0; e < dm->nelems; e++) {
+    for (int j = 0; j < 4; j++) {
+      int32_t k = dm->conn[4 * e + j];
+      conn[4 * e + j] = k < 0 ? -1 : global_node(s, nb, fo, k);
+    }
+    edom[e] = dom;
+  }
+  aq_mesh2d_destroy(s->mesh);
+  s->mesh = NULL;
+}
+
+/* One mesh of all domains (numbering: aq_tri_domains.h), the domains
+ * copied on `threads` threads in `order`.  Out: p->m. */
+static aq_status merge(dom_pool *p, int threads, const int32_t *order, aq_diag *d) {
+  const aq_boundary *g = p->g;
   int32_t nd = g->ndomains, nw = g->nwells > 0 ? g->nwells : 0, nn = g->nnodes + nw, ne = 0;
   for (int32_t dom = 0; dom < nd; dom++) {
-    if (!fixed_in_place(g, &slots[dom]))
+    dom_slot *s = &p->slots[dom];
+    if (!fixed_in_place(g, s))
       return aq_diag_set(d, AQ_ERR_INTERNAL, NULL, 0,
                          "domain %d: the triangle stage moved a boundary node or a well", (int)dom);
-    nn += own_nodes(&slots[dom]);
-    ne += slots[dom].mesh->nelems;
+    s->first_own = nn;
+    s->e0 = ne;
+    nn += own_nodes(s);
+    ne += s->mesh->nelems;
   }
   aq_mesh2d *m = aq_mesh2d_new(nd, nn + 1, ne + 1);
   if (!m) return AQ_ERR_NOMEM;
@@ -128,29 +161,8 @@ static aq_status merge(const aq_boundary *g, dom_slot *slots, aq_mesh2d **out, a
   m->nbnodes = g->nnodes;
   m->nelems = ne;
   fixed_nodes(g, nw, m);
-  int32_t first_own = g->nnodes + nw, e0 = 0;
-  for (int32_t dom = 0; dom < nd; dom++) {
-    dom_slot *s = &slots[dom];
-    const aq_mesh2d *dm = s->mesh;
-    int32_t lf = s->sub.b.nnodes + s->sub.b.nwells, own = own_nodes(s);
-    memcpy(m->xy + 2 * (size_t)first_own, dm->xy + 2 * (size_t)lf, 2 * sizeof(double) * (size_t)own);
-    memcpy(m->spacing + first_own, dm->spacing + lf, sizeof(double) * (size_t)own);
-    memcpy(m->node_kind + first_own, dm->node_kind + lf, (size_t)own);
-    memcpy(m->node_seg + first_own, dm->node_seg + lf, sizeof(int32_t) * (size_t)own);
-    memcpy(m->node_u + first_own, dm->node_u + lf, sizeof(double) * (size_t)own);
-    for (int32_t e = 0; e < dm->nelems; e++) {
-      for (int j = 0; j < 4; j++) {
-        int32_t k = dm->conn[4 * e + j];
-        m->conn[4 * (e0 + e) + j] = k < 0 ? -1 : global_node(s, g->nnodes, first_own, k);
-      }
-      m->elem_domain[e0 + e] = dom;
-    }
-    first_own += own;
-    e0 += dm->nelems;
-    aq_mesh2d_destroy(s->mesh);
-    s->mesh = NULL;
-  }
-  *out = m;
+  p->m = m;
+  aq_par_for(threads, nd, order, copy_domain, p);
   return AQ_OK;
 }
 
@@ -166,9 +178,11 @@ static aq_status mesh_apart(const aq_boundary *g, const aq_tri_opts *o, int thre
   if (!st) {
     estimate_work(g, work);
     sort_by_work(order, work, nd);
-    *ran = aq_par_for(threads > nd ? nd : threads, nd, order, mesh_domain, &p);
+    int nt = threads > nd ? nd : threads;
+    *ran = aq_par_for(nt, nd, order, mesh_domain, &p);
     for (int32_t dom = 0; dom < nd; dom++) *failed |= p.slots[dom].st != AQ_OK;
-    if (!*failed) st = merge(g, p.slots, out, d);
+    if (!*failed) st = merge(&p, nt, order, d);
+    if (!st && !*failed) *out = p.m;
   }
   for (int32_t dom = 0; p.slots && dom < nd; dom++) {
     aq_mesh2d_destroy(p.slots[dom].mesh);
