@@ -158,20 +158,28 @@ static uint8_t *boundary_nodes(const aq_mesh2d *m) {
   return b;
 }
 
+/* Mesh text with the given elements and feature-size mode (a failure is
+ * a failed check); src and p as aq_test_mesh_text_opts gives them. */
+static aq_status mesh_as(const char *what, const char *text, int elements, int feature_size,
+                         aq_model **src, aq_pipeline2d *p) {
+  aq_diag d;
+  aq_diag_clear(&d);
+  aq_pipeline2d_opts o = aq_pipeline2d_opts_default();
+  o.elements = elements;
+  o.feature_size = feature_size;
+  aq_status s = aq_test_mesh_text_opts(what, text, &o, src, p, &d);
+  AQ_CHECK_MSG(s == AQ_OK, "%s (%s): %s", what, elements == AQ_ELEM_TRI ? "tri" : "quad", d.msg);
+  return s;
+}
+
 static void measure_opts(const char *what, const char *text, int feature_size, figs *f) {
   memset(f, 0, sizeof *f);
   f->sj_min = 1.0;
   f->worst_margin = 1.0;
   f->sj_rest = 1.0;
-  aq_diag d;
-  aq_diag_clear(&d);
   aq_model *src = NULL;
   aq_pipeline2d p;
-  aq_pipeline2d_opts o = aq_pipeline2d_opts_default();
-  o.elements = AQ_ELEM_QUAD;
-  o.feature_size = feature_size;
-  aq_status s = aq_test_mesh_text_opts(what, text, &o, &src, &p, &d);
-  AQ_CHECK_MSG(s == AQ_OK, "%s: %s", what, d.msg);
+  aq_status s = mesh_as(what, text, AQ_ELEM_QUAD, feature_size, &src, &p);
   const aq_mesh2d *m = s == AQ_OK ? p.mesh : NULL;
   double *th = m ? input_corners(src, m) : NULL;
   uint8_t *bn = m ? boundary_nodes(m) : NULL;
@@ -220,15 +228,9 @@ static void check_floors(const char *what, char *text, figs *f) {
 
 /* Triangles of text meshed in tri mode (-1 if it fails). */
 static int32_t tri_count(const char *what, const char *text, int feature_size) {
-  aq_diag d;
-  aq_diag_clear(&d);
   aq_model *src = NULL;
   aq_pipeline2d p;
-  aq_pipeline2d_opts o = aq_pipeline2d_opts_default();
-  o.elements = AQ_ELEM_TRI;
-  o.feature_size = feature_size;
-  aq_status s = aq_test_mesh_text_opts(what, text, &o, &src, &p, &d);
-  AQ_CHECK_MSG(s == AQ_OK, "%s (tri): %s", what, d.msg);
+  aq_status s = mesh_as(what, text, AQ_ELEM_TRI, feature_size, &src, &p);
   int32_t n = s == AQ_OK ? p.mesh->nelems : -1;
   aq_pipeline2d_free(&p);
   aq_model_destroy(src);
