@@ -18,8 +18,8 @@
  *   gave up  when the quad stage gives up (AQ_ERR_QUAD, "a defect of aqmesh
  *            on a valid model ... --elements tri meshes it meanwhile"):
  *            counted and printed, and tri mode must then mesh it (a
- *            case found goes to tests/data/known_defects/ until fixed;
- *            none is there today, issue 20);
+ *            case found goes to tests/data/known_defects/ until fixed,
+ *            issue 20);
  *   failed   when any other error comes back in either mode (the oracle's
  *            AQ_ERR_INTERNAL above all).
  * The test fails on any failed model.  Near-straight turns are part of the
