@@ -26,13 +26,15 @@ static int put(const char *dir, const char *name, unsigned long seed, char *text
 
 int main(int argc, char **argv) {
   if (argc < 2) {
-    fprintf(stderr, "usage: aq_randmodel_dump OUTDIR [N]\n");
+    fprintf(stderr, "usage: aq_randmodel_dump OUTDIR [NPOLAR [NOTHER [--graded|-] [SEED_OFFSET]]]\n");
     return 2;
   }
   int npolar = argc > 2 ? atoi(argv[2]) : 2, nother = argc > 3 ? atoi(argv[3]) : 2, bad = 0;
   int graded = argc > 4 && !strcmp(argv[4], "--graded");
+  /* (an offset explores other seeds than the tests' own) */
+  uint64_t off = argc > 5 ? (uint64_t)strtoull(argv[5], NULL, 10) : 0;
   for (int i = 0; i < npolar; i++) {
-    uint64_t seed = 1001 + (uint64_t)i;
+    uint64_t seed = 1001 + off + (uint64_t)i;
     aq_model *m = NULL;
     char *text = NULL;
     aq_diag d;
@@ -45,7 +47,7 @@ int main(int argc, char **argv) {
     bad |= put(argv[1], "polar", (unsigned long)seed, text);
   }
   for (int i = 0; i < nother; i++) {
-    uint64_t seed = 2000 + (uint64_t)i;
+    uint64_t seed = 2000 + off + (uint64_t)i;
     bad |= put(argv[1], "grid", (unsigned long)seed, aq_randmodel_grid(seed, 3, 3));
     bad |= put(argv[1], "touching", (unsigned long)seed, aq_randmodel_touching(seed));
     bad |= put(argv[1], "holes", (unsigned long)seed, aq_randmodel_holes(seed, 3));
