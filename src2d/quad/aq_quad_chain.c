@@ -55,6 +55,7 @@ static int strip_tri(const walk *w, int32_t t, int e[2]) {
   for (int j = 0; j < 3; j++) {
     if (w->m->node_kind[q[j]] == AQ_NODE_INTERIOR) return 0;
     if (closed(w, t, j)) nc++;
+    else if (no == 2) return 0; /* (no closed edge: not in a strip) */
     else e[no++] = j;
   }
   return nc == 1 && no == 2;
