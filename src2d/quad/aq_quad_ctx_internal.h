@@ -39,6 +39,12 @@ typedef struct aq_q_ctx {
 aq_status aq_q_ctx_init(aq_q_ctx *c, aq_mesh2d *m, const aq_boundary *bnd, int32_t *tpts);
 void aq_q_ctx_free(aq_q_ctx *c);
 
+/* The middle node of edge a-b into ctx->m (*out): on its boundary segment
+ * (the mean of its ends' parameters there, LINE or CURVE) if it is a
+ * boundary edge with one, its midpoint (FIXED) on one without, else the
+ * edge's midpoint (INTERIOR); spacing the ends' mean.  AQ_ERR_NOMEM. */
+aq_status aq_q_add_edge_mid(aq_q_ctx *ctx, int32_t a, int32_t b, int32_t *out);
+
 /* Boundary edge joining mesh nodes a, b, or -1. */
 static inline int32_t aq_q_ctx_bnd_edge(const aq_q_ctx *c, int32_t a, int32_t b) {
   return aq_q_bnd_edge(&c->bix, c->m->nbnodes, a, b);

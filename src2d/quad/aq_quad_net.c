@@ -29,34 +29,6 @@ static int cmp_edge(const void *p, const void *q) {
   return (x->t > y->t) - (x->t < y->t);
 }
 
-static int on_seg(const aq_mesh2d *m, int32_t v, int32_t s) {
-  return (m->node_kind[v] == AQ_NODE_LINE || m->node_kind[v] == AQ_NODE_CURVE) &&
-         m->node_seg[v] == s;
-}
-
-/* The middle node of edge a-b: on its boundary segment if it is a
- * boundary edge, else the edge's midpoint. */
-static aq_status add_mid(aq_q_ctx *ctx, int32_t a, int32_t b, int32_t *out) {
-  aq_mesh2d *m = ctx->m;
-  const aq_boundary *bnd = ctx->bnd;
-  double xy[2] = {0.5 * (m->xy[2 * a] + m->xy[2 * b]), 0.5 * (m->xy[2 * a + 1] + m->xy[2 * b + 1])};
-  int kind = AQ_NODE_INTERIOR;
-  int32_t seg = -1;
-  double u = 0.0;
-  int32_t be = aq_q_ctx_bnd_edge(ctx, a, b);
-  if (be >= 0) {
-    kind = AQ_NODE_FIXED; /* a boundary edge without a segment keeps its midpoint */
-    if (bnd->edge_seg && bnd->edge_seg[be] >= 0) {
-      seg = bnd->edge_seg[be];
-      double ra = on_seg(m, b, seg) ? m->node_u[b] : NAN, rb = on_seg(m, a, seg) ? m->node_u[a] : NAN;
-      u = 0.5 * (aq_q_node_u_on_seg(m, bnd, a, seg, ra) + aq_q_node_u_on_seg(m, bnd, b, seg, rb));
-      aq_boundary_eval(bnd, seg, u, xy);
-      kind = bnd->seg_curved && bnd->seg_curved[seg] ? AQ_NODE_CURVE : AQ_NODE_LINE;
-    }
-  }
-  return aq_q_add_node(m, xy, kind, seg, u, 0.5 * (m->spacing[a] + m->spacing[b]), out);
-}
-
 /* One split's work: the triangles' edges sorted (E), the middle node of
  * edge j of triangle t (mid[3t + j], -1 for a pair's diagonal) and the
  * pairing (mate[t], -1 if none). */
@@ -105,7 +77,7 @@ static aq_status add_mids(aq_q_ctx *ctx, int32_t nt, net_work *w) {
   aq_status s = AQ_OK;
   for (int32_t i = 0; s == AQ_OK && i < 3 * nt;) {
     int32_t k = i, v = -1;
-    if (w->mid[w->E[i].t] != -1) s = add_mid(ctx, w->E[i].a, w->E[i].b, &v);
+    if (w->mid[w->E[i].t] != -1) s = aq_q_add_edge_mid(ctx, w->E[i].a, w->E[i].b, &v);
     if (s == AQ_OK && v >= 0 && ctx->tpts) ctx->tpts[m->elem_domain[w->E[i].t / 3]]++;
     while (k < 3 * nt && w->E[k].a == w->E[i].a && w->E[k].b == w->E[i].b) {
       if (w->mid[w->E[k].t] != -1) w->mid[w->E[k].t] = v;

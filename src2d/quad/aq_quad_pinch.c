@@ -88,19 +88,11 @@ static aq_status split(aq_q_ctx *c, int32_t t, int j, int32_t n, double tau, int
 }
 
 /* Split outer edge j of triangle t at its middle (on its segment). */
-static aq_status split_mid(aq_q_ctx *c, int32_t t, int j, int32_t sg) {
+static aq_status split_mid(aq_q_ctx *c, int32_t t, int j) {
   aq_mesh2d *m = c->m;
   const int32_t *q = m->conn + 4 * t;
-  int32_t a = q[j], b = q[(j + 1) % 3];
-  double ra = (m->node_kind[b] == AQ_NODE_LINE || m->node_kind[b] == AQ_NODE_CURVE) && m->node_seg[b] == sg
-                  ? m->node_u[b] : NAN;
-  double rb = (m->node_kind[a] == AQ_NODE_LINE || m->node_kind[a] == AQ_NODE_CURVE) && m->node_seg[a] == sg
-                  ? m->node_u[a] : NAN;
-  double ua = seg_u(c, a, sg, ra), ub = seg_u(c, b, sg, rb), xy[2];
-  aq_boundary_eval(c->bnd, sg, 0.5 * (ua + ub), xy);
-  int32_t v = q[(j + 2) % 3], p;
-  aq_status s = aq_q_add_node(m, xy, c->bnd->seg_curved[sg] ? AQ_NODE_CURVE : AQ_NODE_LINE, sg,
-                              0.5 * (ua + ub), 0.5 * (m->spacing[a] + m->spacing[b]), &p);
+  int32_t a = q[j], b = q[(j + 1) % 3], v = q[(j + 2) % 3], p;
+  aq_status s = aq_q_add_edge_mid(c, a, b, &p);
   int32_t t1[4] = {a, p, v, -1}, t2[4] = {p, b, v, -1};
   if (s == AQ_OK) s = aq_q_add_elem(m, m->elem_domain[t], t1, t);
   if (s == AQ_OK) s = aq_q_add_elem(m, m->elem_domain[t], t2, -1);
@@ -116,9 +108,9 @@ static aq_status split_mid(aq_q_ctx *c, int32_t t, int j, int32_t sg) {
  * strip's, whose ladder the node would break), then among those whose
  * apex is at least AQ_QUAD_PINCH_MEND_H of the edge above it (not a
  * sliver: a strip with no interior node, thin_strip_pinch with the strip
- * 0.3 wide and --no-feature-size).  *t, *j, *sg: the edge, t -1 if none. */
+ * 0.3 wide and --no-feature-size).  *t, *j: the edge, t -1 if none. */
 static void mend_edge(const aq_q_ctx *c, const int32_t *nbr, int32_t ne, const uint8_t *done, int32_t dom,
-                      int32_t *bt, int *bj, int32_t *bsg) {
+                      int32_t *bt, int *bj) {
   const aq_mesh2d *m = c->m;
   double bq = 0.0;
   *bt = -1;
@@ -138,7 +130,6 @@ static void mend_edge(const aq_q_ctx *c, const int32_t *nbr, int32_t ne, const u
         bq = tier * 1e6 + sc;
         *bt = t;
         *bj = j;
-        *bsg = c->bnd->edge_seg[be];
       }
     }
   }
@@ -308,7 +299,7 @@ aq_status aq_quad_pinch_split(aq_q_ctx *ctx, int *pinch) {
   aq_status s = aq_q_adjacency(m, &nbr);
   uint8_t *done = calloc((size_t)ne + 1, 1); /* triangles a split changes */
   uint8_t *flip = calloc((size_t)nd + 1, 1); /* 1: the splits change the domain's parity */
-  int32_t *is = malloc(((size_t)4 * ne + 4) * sizeof *is), *mend = malloc(((size_t)3 * nd + 3) * sizeof *mend);
+  int32_t *is = malloc(((size_t)4 * ne + 4) * sizeof *is), *mend = malloc(((size_t)2 * nd + 2) * sizeof *mend);
   double *ts = malloc(((size_t)ne + 1) * sizeof *ts);
   if (s == AQ_OK && (!done || !flip || !is || !ts || !mend)) s = AQ_ERR_NOMEM;
   int seen = 0;
@@ -321,10 +312,10 @@ aq_status aq_quad_pinch_split(aq_q_ctx *ctx, int *pinch) {
   int ok = np + nm > 0; /* (every domain the splits make odd has its mend, or no split is made) */
   for (int32_t d = 0; ok && d < nd; d++) {
     int j = 0;
-    mend[3 * d] = -1;
-    if (flip[d]) mend_edge(ctx, nbr, ne, done, d, &mend[3 * d], &j, &mend[3 * d + 2]);
-    mend[3 * d + 1] = j;
-    ok = !flip[d] || mend[3 * d] >= 0;
+    mend[2 * d] = -1;
+    if (flip[d]) mend_edge(ctx, nbr, ne, done, d, &mend[2 * d], &j);
+    mend[2 * d + 1] = j;
+    ok = !flip[d] || mend[2 * d] >= 0;
   }
   for (int32_t k = 0; ok && s == AQ_OK && k < np; k++) {
     s = split(ctx, is[4 * k], is[4 * k + 1], is[4 * k + 2], ts[k], is[4 * k + 3]);
@@ -341,8 +332,8 @@ aq_status aq_quad_pinch_split(aq_q_ctx *ctx, int *pinch) {
     if (ctx->tpts) ctx->tpts[m->elem_domain[r[0]]]++;
   }
   for (int32_t d = 0; ok && s == AQ_OK && d < nd; d++)
-    if (mend[3 * d] >= 0) {
-      s = split_mid(ctx, mend[3 * d], mend[3 * d + 1], mend[3 * d + 2]);
+    if (mend[2 * d] >= 0) {
+      s = split_mid(ctx, mend[2 * d], mend[2 * d + 1]);
       if (ctx->tpts) ctx->tpts[d]++;
     }
   free(nbr);
