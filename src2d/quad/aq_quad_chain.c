@@ -33,10 +33,7 @@ static int32_t nb(const walk *w, int32_t t, int j) { return w->c->nbr[3 * t + j]
 
 /* 1 if edge j of triangle t is closed: a boundary or interface edge. */
 static int closed(const walk *w, int32_t t, int j) {
-  int32_t n = nb(w, t, j);
-  if (n < 0 || w->m->elem_domain[n] != w->m->elem_domain[t]) return 1;
-  const int32_t *q = w->m->conn + 4 * t;
-  return aq_q_bnd_edge(w->c->bix, w->m->nbnodes, q[j], q[(j + 1) % 3]) >= 0;
+  return aq_q_edge_closed(w->m, w->c->bix, t, j, nb(w, t, j));
 }
 
 /* 1 if triangle t is positive. */
@@ -47,18 +44,9 @@ static int positive(const aq_mesh2d *m, int32_t t) {
 }
 
 
-/* 1 if t is a strip triangle (one closed edge, no interior node), its two
- * open edges in e. */
+/* 1 if t is a strip triangle (aq_q_strip_tri), its two open edges in e. */
 static int strip_tri(const walk *w, int32_t t, int e[2]) {
-  const int32_t *q = w->m->conn + 4 * t;
-  int nc = 0, no = 0;
-  for (int j = 0; j < 3; j++) {
-    if (w->m->node_kind[q[j]] == AQ_NODE_INTERIOR) return 0;
-    if (closed(w, t, j)) nc++;
-    else if (no == 2) return 0; /* (no closed edge: not in a strip) */
-    else e[no++] = j;
-  }
-  return nc == 1 && no == 2;
+  return aq_q_strip_tri(w->m, w->c->bix, t, w->c->nbr + 3 * t, NULL, e);
 }
 
 /* The chain's neighbour of unpaired strip triangle t other than prev

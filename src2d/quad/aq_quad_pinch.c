@@ -170,26 +170,20 @@ static int32_t find_pinches(const aq_q_ctx *c, const int32_t *nbr, int32_t ne, u
 
 /* 1 if edge j of triangle t is closed (outer, interface, boundary). */
 static int closed_e(const aq_q_ctx *c, const int32_t *nbr, int32_t t, int j) {
-  const aq_mesh2d *m = c->m;
-  int32_t n = nbr[4 * t + j];
-  if (n < 0 || m->elem_domain[n] != m->elem_domain[t]) return 1;
-  const int32_t *q = m->conn + 4 * t;
-  return aq_q_ctx_bnd_edge(c, q[j], q[(j + 1) % 3]) >= 0;
+  return aq_q_edge_closed(c->m, &c->bix, t, j, nbr[4 * t + j]);
 }
 
-/* The closed edge of t if t is a sliver of a strip (one closed edge, its
- * nodes the loops', its apex under AQ_QUAD_PINCH_MISMATCH_FLAT of that
- * edge over it), else -1. */
+/* The closed edge of t if t is a sliver of a strip: a strip triangle
+ * (aq_q_strip_tri) with its nodes the loops' (not a well's, which is no
+ * interior node either: a well near an edge is no pinch), its apex under
+ * AQ_QUAD_PINCH_MISMATCH_FLAT of that edge over it; else -1. */
 static int sliver_edge(const aq_q_ctx *c, const int32_t *nbr, int32_t t) {
   const aq_mesh2d *m = c->m;
   const int32_t *q = m->conn + 4 * t;
-  int jc = -1, nc = 0;
-  if (q[0] < 0 || q[3] >= 0) return -1;
-  for (int j = 0; j < 3; j++) {
-    if (q[j] >= m->nbnodes) return -1;
-    if (closed_e(c, nbr, t, j)) nc++, jc = j;
-  }
-  if (nc != 1) return -1;
+  int jc = -1;
+  if (q[0] < 0 || q[3] >= 0 || q[0] >= m->nbnodes || q[1] >= m->nbnodes || q[2] >= m->nbnodes ||
+      !aq_q_strip_tri(m, &c->bix, t, nbr + 4 * t, &jc, NULL))
+    return -1;
   const double *a = m->xy + 2 * q[jc], *b = m->xy + 2 * q[(jc + 1) % 3], *v = m->xy + 2 * q[(jc + 2) % 3];
   double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
   return l2 > 0.0 && (dx * (v[1] - a[1]) - dy * (v[0] - a[0])) / l2 < AQ_QUAD_PINCH_MISMATCH_FLAT ? jc : -1;

@@ -61,25 +61,19 @@ static int32_t nb(const walk *w, int32_t t, int j) {
 
 /* 1 if edge j of element t is closed: a boundary or interface edge. */
 static int closed(const walk *w, int32_t t, int j) {
-  int32_t n = nb(w, t, j);
-  if (n < 0 || w->m->elem_domain[n] != w->m->elem_domain[t]) return 1;
-  const int32_t *q = w->m->conn + 4 * t;
-  int k = q[3] >= 0 ? 4 : 3;
-  return aq_q_bnd_edge(w->bix, w->m->nbnodes, q[j], q[(j + 1) % k]) >= 0;
+  return aq_q_edge_closed(w->m, w->bix, t, j, nb(w, t, j));
 }
 
 /* The open edge of strip triangle t other than the one to from; -1 if t
- * is not a strip triangle (one closed edge, no interior node). */
+ * is not a strip triangle (aq_q_strip_tri) or from is not across exactly
+ * one of its open edges.  (Walked only on an adjacency with no join in
+ * it, where nb marks nothing stale.) */
 static int strip_exit(const walk *w, int32_t t, int32_t from) {
-  const int32_t *q = w->m->conn + 4 * t;
-  int nclosed = 0, exit = -1, entered = 0;
-  for (int j = 0; j < 3; j++) {
-    if (w->m->node_kind[q[j]] == AQ_NODE_INTERIOR) return -1;
-    if (closed(w, t, j)) nclosed++;
-    else if (nb(w, t, j) == from) entered = 1;
-    else exit = j;
-  }
-  return nclosed == 1 && entered ? exit : -1;
+  int32_t n[3] = {nb(w, t, 0), nb(w, t, 1), nb(w, t, 2)};
+  int o[2];
+  if (!aq_q_strip_tri(w->m, w->bix, t, n, NULL, o)) return -1;
+  int in0 = n[o[0]] == from, in1 = n[o[1]] == from;
+  return in0 == in1 ? -1 : in0 ? o[1] : o[0];
 }
 
 /* The strip beyond tip triangle t0 (its open edge je): up to cap

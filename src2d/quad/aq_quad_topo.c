@@ -246,3 +246,24 @@ aq_status aq_q_near_shared(const aq_q_topo *t, const aq_mesh2d *m, const int32_t
   free(dist);
   return AQ_OK;
 }
+
+int aq_q_edge_closed(const aq_mesh2d *m, const aq_q_bnd_index *ix, int32_t t, int j, int32_t n) {
+  if (n < 0 || m->elem_domain[n] != m->elem_domain[t]) return 1;
+  const int32_t *q = m->conn + 4 * t;
+  return aq_q_bnd_edge(ix, m->nbnodes, q[j], q[(j + 1) % nverts(q)]) >= 0;
+}
+
+int aq_q_strip_tri(const aq_mesh2d *m, const aq_q_bnd_index *ix, int32_t t, const int32_t nb[3], int *jc,
+                   int open[2]) {
+  const int32_t *q = m->conn + 4 * t;
+  int nc = 0, no = 0, c = -1, o[3];
+  for (int j = 0; j < 3; j++) {
+    if (m->node_kind[q[j]] == AQ_NODE_INTERIOR) return 0;
+    if (aq_q_edge_closed(m, ix, t, j, nb[j])) nc++, c = j;
+    else o[no++] = j;
+  }
+  if (nc != 1) return 0;
+  if (jc) *jc = c;
+  if (open) open[0] = o[0], open[1] = o[1];
+  return 1;
+}

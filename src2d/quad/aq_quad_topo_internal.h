@@ -41,6 +41,26 @@ aq_status aq_q_topo_update(aq_q_topo *t, const aq_mesh2d *m, const uint8_t *chan
 aq_status aq_q_topo_check(const aq_q_topo *t, const aq_mesh2d *m);
 void aq_q_topo_free(aq_q_topo *t);
 
+/* Closed edges and strip triangles, the question the strip pairing
+ * (aq_quad_strip.c), the pinch's chain (aq_quad_chain.c), the pinch
+ * splits (aq_quad_pinch.c) and the mixed-mesh paths (aq_quad_mixed.c)
+ * ask of the mesh.  Each walks its own adjacency (the pairing's three
+ * neighbours a triangle, aq_q_adjacency's four, or one masked where the
+ * ladder joins changed the mesh), so the elements across are the
+ * caller's. */
+
+/* 1 if edge j of live element t (3 or 4 corners) is closed, n being the
+ * element across it (-1 none): nothing of t's domain across (an outer or
+ * interface edge), or an edge of the boundary (ix). */
+int aq_q_edge_closed(const aq_mesh2d *m, const aq_q_bnd_index *ix, int32_t t, int j, int32_t n);
+
+/* 1 if triangle t is a strip triangle: no interior node and exactly one
+ * closed edge (aq_q_edge_closed, nb[j] the element across edge j).  Out
+ * when 1 (each may be NULL): *jc that edge, open[0], open[1] the other
+ * two in order. */
+int aq_q_strip_tri(const aq_mesh2d *m, const aq_q_bnd_index *ix, int32_t t, const int32_t nb[3], int *jc,
+                   int open[2]);
+
 /* The domain of each node for steps that work on domains side by side:
  * cls[v] (Out, [nnodes], caller's) the domain of all the elements at v,
  * or -1 where they lie in several domains (interface nodes), where v has
