@@ -39,10 +39,22 @@ typedef struct aq_q_ctx {
 aq_status aq_q_ctx_init(aq_q_ctx *c, aq_mesh2d *m, const aq_boundary *bnd, int32_t *tpts);
 void aq_q_ctx_free(aq_q_ctx *c);
 
-/* The middle node of edge a-b into ctx->m (*out): on its boundary segment
- * (the mean of its ends' parameters there, LINE or CURVE) if it is a
- * boundary edge with one, its midpoint (FIXED) on one without, else the
- * edge's midpoint (INTERIOR); spacing the ends' mean.  AQ_ERR_NOMEM. */
+/* Where the middle node of edge a-b of m goes, be being its boundary
+ * edge in bnd (< 0: none, and bnd may then be NULL): on be's segment if
+ * it has one, at the mean of the ends' parameters there (LINE or CURVE,
+ * Out *seg, *u), else at the edge's midpoint with kind `plain` (*seg -1,
+ * *u 0).  Out xy; returns the kind. */
+int aq_q_edge_mid_at(const aq_mesh2d *m, const aq_boundary *bnd, int32_t a, int32_t b, int32_t be, int plain,
+                     double xy[2], int32_t *seg, double *u);
+
+/* That node added to m (*out), its spacing the ends' mean.  AQ_ERR_NOMEM. */
+aq_status aq_q_add_mid(aq_mesh2d *m, const aq_boundary *bnd, int32_t a, int32_t b, int32_t be, int plain,
+                       int32_t *out);
+
+/* The middle node of edge a-b into ctx->m (*out, aq_q_add_mid): on its
+ * boundary segment if it is a boundary edge with one, its midpoint
+ * (FIXED) on one without, else the edge's midpoint (INTERIOR).
+ * AQ_ERR_NOMEM. */
 aq_status aq_q_add_edge_mid(aq_q_ctx *ctx, int32_t a, int32_t b, int32_t *out);
 
 /* Boundary edge joining mesh nodes a, b, or -1. */

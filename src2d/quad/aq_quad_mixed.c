@@ -38,11 +38,7 @@ typedef struct aq_q_rm {
 
 /* Edge j of element e may be crossed (same domain, not a boundary edge). */
 static int rm_open(const aq_q_rm *r, int32_t e, int j) {
-  int32_t n = r->nbr[4 * e + j];
-  if (n < 0 || r->m->elem_domain[n] != r->m->elem_domain[e]) return 0;
-  int k = aq_q_nverts(r->m, e);
-  int32_t a = r->m->conn[4 * e + j], b = r->m->conn[4 * e + (j + 1) % k];
-  return aq_q_bnd_edge(r->bix, r->m->nbnodes, a, b) < 0;
+  return !aq_q_edge_closed(r->m, r->bix, e, j, r->nbr[4 * e + j]);
 }
 
 /* Outer edge: no neighbour and (with a boundary) an edge with no domain on
@@ -252,48 +248,22 @@ static double tmpl_best(aq_q_rm *r, int32_t t, int *jb, int *kb, int *cost) {
   return bq;
 }
 
-/* 1 if node v lies inside segment s (not at one of its ends). */
-static int on_seg(const aq_mesh2d *m, int32_t v, int32_t s) {
-  return (m->node_kind[v] == AQ_NODE_LINE || m->node_kind[v] == AQ_NODE_CURVE) &&
-         m->node_seg[v] == s;
-}
-
 /* Where a template puts its node on outer edge j of element t (bnd edge
  * be, -2 without bnd): the middle of the edge's parameter interval on
- * its segment (*seg, *u, *kind), or of the edge itself without one. */
-static void bnd_mid(const aq_q_rm *r, int32_t t, int j, int32_t be, double xy[2], int *kind,
-                    int32_t *seg, double *u) {
+ * its segment, or of the edge itself without one (aq_q_edge_mid_at). */
+static void bnd_mid(const aq_q_rm *r, int32_t t, int j, int32_t be, double xy[2]) {
   const aq_mesh2d *m = r->m;
-  const aq_boundary *bnd = r->bnd;
-  int32_t a = m->conn[4 * t + j], b = m->conn[4 * t + (j + 1) % aq_q_nverts(m, t)];
-  xy[0] = 0.5 * (m->xy[2 * a] + m->xy[2 * b]);
-  xy[1] = 0.5 * (m->xy[2 * a + 1] + m->xy[2 * b + 1]);
-  *kind = AQ_NODE_FIXED;
-  *seg = -1;
-  *u = 0.0;
-  if (be < 0 || !bnd->edge_seg || bnd->edge_seg[be] < 0) return;
-  int32_t s = bnd->edge_seg[be];
-  int curved = bnd->seg_curved && bnd->seg_curved[s];
-  /* (each end's reference: the other end's parameter, when that is a
-   * node inside s) */
-  double ra = on_seg(m, b, s) ? m->node_u[b] : NAN, rb = on_seg(m, a, s) ? m->node_u[a] : NAN;
-  double ua = aq_q_node_u_on_seg(m, bnd, a, s, ra), ub = aq_q_node_u_on_seg(m, bnd, b, s, rb);
-  *seg = s;
-  *u = 0.5 * (ua + ub);
-  aq_boundary_eval(bnd, s, *u, xy);
-  *kind = curved ? AQ_NODE_CURVE : AQ_NODE_LINE;
+  int32_t a = m->conn[4 * t + j], b = m->conn[4 * t + (j + 1) % aq_q_nverts(m, t)], seg;
+  double u;
+  aq_q_edge_mid_at(m, r->bnd, a, b, be, AQ_NODE_FIXED, xy, &seg, &u);
 }
 
 /* New boundary node on outer edge j of element t (bnd edge be, -2
- * without bnd), placed by bnd_mid. */
+ * without bnd), placed as bnd_mid places it. */
 static aq_status add_bnd_mid(aq_q_rm *r, int32_t t, int j, int32_t be, int32_t *mv) {
   aq_mesh2d *m = r->m;
   int32_t a = m->conn[4 * t + j], b = m->conn[4 * t + (j + 1) % aq_q_nverts(m, t)];
-  double xy[2], u;
-  int kind;
-  int32_t seg;
-  bnd_mid(r, t, j, be, xy, &kind, &seg, &u);
-  return aq_q_add_node(m, xy, kind, seg, u, 0.5 * (m->spacing[a] + m->spacing[b]), mv);
+  return aq_q_add_mid(m, r->bnd, a, b, be, AQ_NODE_FIXED, mv);
 }
 
 /* 1 if the template node of outer edge j of element t lies near the
@@ -302,10 +272,8 @@ static aq_status add_bnd_mid(aq_q_rm *r, int32_t t, int j, int32_t be, int32_t *
 static int bnd_mid_near(const aq_q_rm *r, int32_t t, int j) {
   const aq_mesh2d *m = r->m;
   int32_t a = m->conn[4 * t + j], b = m->conn[4 * t + (j + 1) % aq_q_nverts(m, t)];
-  double xy[2], u;
-  int kind;
-  int32_t seg;
-  bnd_mid(r, t, j, rm_outer(r, t, j), xy, &kind, &seg, &u);
+  double xy[2];
+  bnd_mid(r, t, j, rm_outer(r, t, j), xy);
   double mx = 0.5 * (m->xy[2 * a] + m->xy[2 * b]), my = 0.5 * (m->xy[2 * a + 1] + m->xy[2 * b + 1]);
   double len = hypot(m->xy[2 * b] - m->xy[2 * a], m->xy[2 * b + 1] - m->xy[2 * a + 1]);
   return hypot(xy[0] - mx, xy[1] - my) <= AQ_QUAD_MID_NEAR * len;
@@ -625,11 +593,9 @@ static double far_eval(aq_q_rm *r, const int32_t *path, int n, int jo, int *cost
   int flats[AQ_QUAD_FAR_MAX + 2][12];
   for (int i = 1; i < n; i++) {
     int32_t e = path[i], v = ids[i] = m->nnodes + i - 1;
-    int j = i + 1 < n ? edge_to(r, e, path[i + 1]) : -1, kind;
-    int32_t seg;
-    double u;
+    int j = i + 1 < n ? edge_to(r, e, path[i + 1]) : -1;
     if (i + 1 == n) {
-      bnd_mid(r, e, jo, rm_outer(r, e, jo), m->xy + 2 * v, &kind, &seg, &u);
+      bnd_mid(r, e, jo, rm_outer(r, e, jo), m->xy + 2 * v);
     } else if (j >= 0) {
       int32_t a = m->conn[4 * e + j], b = m->conn[4 * e + (j + 1) % 4];
       m->xy[2 * v] = 0.5 * (m->xy[2 * a] + m->xy[2 * b]);
