@@ -91,28 +91,6 @@ static int fixed_in_place(const aq_boundary *g, const dom_slot *s) {
   return 1;
 }
 
-/* The whole boundary's nodes and wells into m, as aq_tri_mesh numbers
- * and marks them. */
-static void fixed_nodes(const aq_boundary *g, int32_t nw, aq_mesh2d *m) {
-  for (int32_t v = 0; v < g->nnodes; v++) {
-    m->xy[2 * v] = g->xy[2 * v];
-    m->xy[2 * v + 1] = g->xy[2 * v + 1];
-    m->spacing[v] = g->spacing[v];
-    m->node_kind[v] = g->kind ? g->kind[v] : AQ_NODE_FIXED;
-    m->node_seg[v] = g->seg ? g->seg[v] : -1;
-    m->node_u[v] = g->u ? g->u[v] : 0.0;
-  }
-  for (int32_t w = 0; w < nw; w++) {
-    int32_t v = g->nnodes + w;
-    m->xy[2 * v] = g->well_xy[2 * w];
-    m->xy[2 * v + 1] = g->well_xy[2 * w + 1];
-    m->spacing[v] = g->well_spacing ? g->well_spacing[w] : g->spacing[0];
-    m->node_kind[v] = AQ_NODE_FIXED;
-    m->node_seg[v] = -1;
-    m->node_u[v] = 0.0;
-  }
-}
-
 /* aq_par_fn: domain dom's interior nodes and triangles into the merged
  * mesh at its offsets (the domains' ranges are disjoint), its own mesh
  * freed once copied. */
@@ -160,7 +138,7 @@ static aq_status merge(dom_pool *p, int threads, const int32_t *order, aq_diag *
   m->nnodes = nn;
   m->nbnodes = g->nnodes;
   m->nelems = ne;
-  fixed_nodes(g, nw, m);
+  aq_tri_fixed_nodes(g, nw, m->xy, m->spacing, m->node_kind, m->node_seg, m->node_u);
   p->m = m;
   aq_par_for(threads, nd, order, copy_domain, p);
   return AQ_OK;

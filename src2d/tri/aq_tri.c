@@ -62,16 +62,11 @@ static aq_status make_output(aq_cdt *c, const aq_boundary *b, aq_mesh2d **out) {
   memmove(c->xy + 2 * (size_t)f, c->xy + 2 * (size_t)(f + 3),
           sizeof(double) * 2 * (size_t)(nn - f));
   memmove(c->h + f, c->h + f + 3, sizeof(double) * (size_t)(nn - f));
-  for (int32_t i = 0; i < nn; i++) {
-    if (i < b->nnodes) {
-      kind[i] = b->kind ? b->kind[i] : AQ_NODE_FIXED;
-      seg[i] = b->seg ? b->seg[i] : -1;
-      u[i] = b->u ? b->u[i] : 0.0;
-    } else {
-      kind[i] = (int8_t)(i < f ? AQ_NODE_FIXED : AQ_NODE_INTERIOR);
-      seg[i] = -1;
-      u[i] = 0.0;
-    }
+  aq_tri_fixed_nodes(b, f - b->nnodes, NULL, NULL, kind, seg, u);
+  for (int32_t i = f; i < nn; i++) {
+    kind[i] = AQ_NODE_INTERIOR;
+    seg[i] = -1;
+    u[i] = 0.0;
   }
   m->ndomains = b->ndomains;
   m->nnodes = nn;
@@ -109,13 +104,7 @@ static aq_status init_cdt(aq_cdt *c, const aq_boundary *b, int32_t nw) {
   double *hh = malloc(sizeof(double) * (size_t)nfixed);
   aq_status st = xy && hh ? AQ_OK : AQ_ERR_NOMEM;
   if (!st) {
-    memcpy(xy, b->xy, sizeof(double) * 2 * (size_t)b->nnodes);
-    memcpy(hh, b->spacing, sizeof(double) * (size_t)b->nnodes);
-    for (int32_t w = 0; w < nw; w++) {
-      xy[2 * (b->nnodes + w)] = b->well_xy[2 * w];
-      xy[2 * (b->nnodes + w) + 1] = b->well_xy[2 * w + 1];
-      hh[b->nnodes + w] = b->well_spacing ? b->well_spacing[w] : b->spacing[0];
-    }
+    aq_tri_fixed_nodes(b, nw, xy, hh, NULL, NULL, NULL);
     st = aq_cdt_init(c, nfixed, xy, hh, nfixed + 16, 2 * nfixed + 16);
   }
   free(xy);
@@ -132,6 +121,25 @@ static aq_status init_cdt(aq_cdt *c, const aq_boundary *b, int32_t nw) {
     for (int32_t w = 0; w < nw && b->well_spacing_model; w++) c->h0[b->nnodes + w] = b->well_spacing_model[w];
   }
   return AQ_OK;
+}
+
+void aq_tri_fixed_nodes(const aq_boundary *b, int32_t nw, double *xy, double *h, int8_t *kind, int32_t *seg,
+                        double *u) {
+  int32_t nb = b->nnodes;
+  if (xy) {
+    memcpy(xy, b->xy, sizeof(double) * 2 * (size_t)nb);
+    memcpy(h, b->spacing, sizeof(double) * (size_t)nb);
+    for (int32_t w = 0; w < nw; w++) {
+      xy[2 * (nb + w)] = b->well_xy[2 * w];
+      xy[2 * (nb + w) + 1] = b->well_xy[2 * w + 1];
+      h[nb + w] = b->well_spacing ? b->well_spacing[w] : b->spacing[0];
+    }
+  }
+  for (int32_t v = 0; kind && v < nb + nw; v++) {
+    kind[v] = v < nb && b->kind ? b->kind[v] : AQ_NODE_FIXED;
+    seg[v] = v < nb && b->seg ? b->seg[v] : -1;
+    u[v] = v < nb && b->u ? b->u[v] : 0.0;
+  }
 }
 
 /* Boundary nodes in Hilbert order, plain Bowyer-Watson. */

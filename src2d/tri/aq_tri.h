@@ -27,4 +27,13 @@ aq_tri_opts aq_tri_opts_default(void);
 aq_status aq_tri_mesh(const aq_boundary *bnd, const aq_tri_opts *opts,
                       aq_mesh2d **out, aq_diag *d);
 
+/* The fixed nodes as aq_tri_mesh lays them out: bnd's boundary nodes in
+ * its order, then its first nw wells.  Out, for bnd->nnodes + nw nodes
+ * (caller's arrays; xy with h, or kind with seg and u, may be NULL):
+ * positions xy[2 v], spacing h (a well's own, else the first boundary
+ * node's), kinds, segments and parameters (bnd's, FIXED, -1 and 0 where
+ * it has none; a well FIXED, -1, 0). */
+void aq_tri_fixed_nodes(const aq_boundary *bnd, int32_t nw, double *xy, double *h, int8_t *kind, int32_t *seg,
+                        double *u);
+
 #endif /* AQ_TRI_H */
