@@ -162,14 +162,10 @@ static uint8_t *boundary_nodes(const aq_mesh2d *m) {
  * a failed check); src and p as aq_test_mesh_text_opts gives them. */
 static aq_status mesh_as(const char *what, const char *text, int elements, int feature_size,
                          aq_model **src, aq_pipeline2d *p) {
-  aq_diag d;
-  aq_diag_clear(&d);
   aq_pipeline2d_opts o = aq_pipeline2d_opts_default();
   o.elements = elements;
   o.feature_size = feature_size;
-  aq_status s = aq_test_mesh_text_opts(what, text, &o, src, p, &d);
-  AQ_CHECK_MSG(s == AQ_OK, "%s (%s): %s", what, elements == AQ_ELEM_TRI ? "tri" : "quad", d.msg);
-  return s;
+  return aq_test_mesh_text_checked(what, text, &o, src, p);
 }
 
 static void measure_opts(const char *what, const char *text, int feature_size, figs *f) {

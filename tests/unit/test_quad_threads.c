@@ -24,14 +24,10 @@
 /* Mesh text with `threads`; NULL on failure (reported). */
 static aq_mesh2d *mesh_with(const char *what, const char *text, int threads, aq_pipeline2d *p,
                             aq_model **src) {
-  aq_diag d;
-  aq_diag_clear(&d);
   aq_pipeline2d_opts o = aq_pipeline2d_opts_default();
   o.elements = AQ_ELEM_QUAD;
   o.threads = threads;
-  aq_status s = aq_test_mesh_text_opts(what, text, &o, src, p, &d);
-  AQ_CHECK_MSG(s == AQ_OK, "%s, %d threads: %s", what, threads, d.msg);
-  return s == AQ_OK ? p->mesh : NULL;
+  return aq_test_mesh_text_checked(what, text, &o, src, p) == AQ_OK ? p->mesh : NULL;
 }
 
 static int same_mesh(const aq_mesh2d *a, const aq_mesh2d *b) {

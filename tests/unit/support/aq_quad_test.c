@@ -52,3 +52,13 @@ aq_status aq_test_mesh_text_opts(const char *name, const char *text, const aq_pi
   if (s) return s;
   return aq_pipeline2d_run(*src, o, p, d);
 }
+
+aq_status aq_test_mesh_text_checked(const char *name, const char *text, const aq_pipeline2d_opts *o,
+                                    aq_model **src, aq_pipeline2d *p) {
+  aq_diag d;
+  aq_diag_clear(&d);
+  aq_status s = aq_test_mesh_text_opts(name, text, o, src, p, &d);
+  AQ_CHECK_MSG(s == AQ_OK, "%s (%s, feature size %s, %d threads): %s", name,
+               o->elements == AQ_ELEM_TRI ? "tri" : "quad", o->feature_size ? "on" : "off", o->threads, d.msg);
+  return s;
+}

@@ -36,4 +36,10 @@ aq_status aq_test_mesh_text(const char *name, const char *text, int elements, aq
 aq_status aq_test_mesh_text_opts(const char *name, const char *text, const aq_pipeline2d_opts *o,
                                  aq_model **src, aq_pipeline2d *p, aq_diag *d);
 
+/* aq_test_mesh_text_opts with a failure a failed check (AQ_CHECK_MSG:
+ * name, the elements, the feature-size mode, the threads and d's
+ * message).  Out as there. */
+aq_status aq_test_mesh_text_checked(const char *name, const char *text, const aq_pipeline2d_opts *o,
+                                    aq_model **src, aq_pipeline2d *p);
+
 #endif /* AQ_QUAD_TEST_H */
