@@ -11,7 +11,12 @@
  * split at the foot of the point.  For the same reason, where the slivers
  * around a pinch leave a side node without a partner (two slivers'
  * closed edges at it), the edge across gets one at its foot, joined to it
- * by a flip.  The parity these splits change is mended on an outer edge
+ * by a flip; at a strip's end, where the end's corner triangle leaves
+ * one side a node more than the other, that node gets one the same way
+ * (else the ladder slid it onto the end's corner and left the corner
+ * triangle over, degenerate, for a template that spoilt the end: sj 0.15
+ * and corners of 171 degrees, then the safety net).  The parity these
+ * splits change is mended on an outer edge
  * (mend_edge), or none is made.  The feature-size limit can grade the
  * strip down to a gap too wide for the split (1e-4 m: slivers 0.06 of
  * their edge); a model point that near the edge across for the model's
@@ -246,6 +251,55 @@ static int mismatch(const aq_q_ctx *c, const int32_t *nbr, const uint8_t *done, 
   return 0;
 }
 
+/* 1 if the corner of t at its node k has a sine of at least
+ * AQ_QUAD_PINCH_END_SJ (a strip's end, not a tip). */
+static int square_corner(const aq_mesh2d *m, const int32_t *q, int k) {
+  const double *a = m->xy + 2 * q[(k + 2) % 3], *b = m->xy + 2 * q[k], *d = m->xy + 2 * q[(k + 1) % 3];
+  double ux = d[0] - b[0], uy = d[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
+  double l = hypot(ux, uy) * hypot(vx, vy);
+  return l > 0.0 && (ux * vy - uy * vx) / l >= AQ_QUAD_PINCH_END_SJ;
+}
+
+/* A mismatch at a strip's end: t a corner triangle there (its nodes the
+ * loops', two closed edges meeting at a corner of at least
+ * AQ_QUAD_PINCH_END_SJ, the strip's end and a side), its open edge x-p to
+ * a sliver d whose closed edge is at p and whose apex is x: the rungs p-q
+ * (the end) and p-x share p, so x has no partner across; its partner
+ * goes on d's closed edge at x's foot (d's halves then pair, the one at p
+ * with t, the other with the strip's next sliver).  Found: 1, the split
+ * in rec as mismatch's (no triangle to flip: -1) and *tau.  (A ladder
+ * slid x onto the end's corner q instead, the triangle t left over
+ * degenerate: tests/data/models/pinch_far_end_net.aqm, --no-feature-size.) */
+static int end_mismatch(const aq_q_ctx *c, const int32_t *nbr, const uint8_t *done, int32_t t, int32_t rec[5],
+                        double *tau) {
+  const aq_mesh2d *m = c->m;
+  const int32_t *qt = m->conn + 4 * t;
+  int jo = -1, nc = 0;
+  if (qt[0] < 0 || qt[3] >= 0 || done[t]) return 0;
+  for (int j = 0; j < 3; j++) {
+    if (qt[j] >= m->nbnodes) return 0;
+    if (closed_e(c, nbr, t, j)) nc++;
+    else jo = j;
+  }
+  if (nc != 2 || !square_corner(m, qt, (jo + 2) % 3)) return 0;
+  int32_t d = nbr[4 * t + jo];
+  int jd = d >= 0 && !done[d] ? sliver_edge(c, nbr, d) : -1;
+  if (jd < 0) return 0;
+  const int32_t *qd = m->conn + 4 * d;
+  int32_t x = qd[(jd + 2) % 3], nd = nbr[4 * d + jd]; /* (d's apex) */
+  if ((x != qt[jo] && x != qt[(jo + 1) % 3]) || (nd >= 0 && (done[nd] || m->elem_domain[nd] == m->elem_domain[d])))
+    return 0;
+  int32_t be = aq_q_ctx_bnd_edge(c, qd[jd], qd[(jd + 1) % 3]);
+  if (be < 0 || !c->bnd->edge_seg || c->bnd->edge_seg[be] < 0 || c->bnd->seg_curved[c->bnd->edge_seg[be]])
+    return 0;
+  double f = foot_on(m, d, jd, m->xy + 2 * x);
+  if (!(f > 0.0 && f < 1.0)) return 0;
+  *tau = fmin(fmax(f, AQ_QUAD_PINCH_MARGIN), 1.0 - AQ_QUAD_PINCH_MARGIN);
+  int32_t r[5] = {d, jd, nd, c->bnd->edge_seg[be], -1};
+  memcpy(rec, r, sizeof r);
+  return 1;
+}
+
 /* Mismatches (see mismatch) among the slivers no split changes: up to
  * ne, recorded in is (5 each) and ts, the triangles they change in done,
  * the domains whose parity they change in flip. */
@@ -267,6 +321,19 @@ static int32_t find_mismatches(const aq_q_ctx *c, const int32_t *nbr, int32_t ne
       memcpy(is + 5 * k, r, sizeof r);
       ts[k++] = tau;
     }
+  for (int32_t t = 0; t < ne; t++) { /* and at the strips' ends */
+    int32_t r[5];
+    double tau;
+    if (!end_mismatch(c, nbr, done, t, r, &tau)) continue;
+    done[t] = done[r[0]] = 1;
+    flip[m->elem_domain[r[0]]] ^= 1;
+    if (r[2] >= 0) {
+      done[r[2]] = 1;
+      flip[m->elem_domain[r[2]]] ^= 1;
+    }
+    memcpy(is + 5 * k, r, sizeof r);
+    ts[k++] = tau;
+  }
   return k;
 }
 
@@ -323,12 +390,12 @@ aq_status aq_quad_pinch_split(aq_q_ctx *ctx, int *pinch) {
   }
   for (int32_t k = 0; ok && s == AQ_OK && k < nm; k++) { /* the partner, then the flip that joins it */
     const int32_t *r = ms + 5 * k, *qd = m->conn + 4 * r[0];
-    int32_t u = qd[r[1]] == m->conn[4 * r[4]] || qd[r[1]] == m->conn[4 * r[4] + 1] ||
-                        qd[r[1]] == m->conn[4 * r[4] + 2]
+    int32_t u = r[4] >= 0 && (qd[r[1]] == m->conn[4 * r[4]] || qd[r[1]] == m->conn[4 * r[4] + 1] ||
+                              qd[r[1]] == m->conn[4 * r[4] + 2])
                     ? qd[r[1]] : qd[(r[1] + 1) % 3];
     int32_t half = qd[r[1]] == u ? r[0] : m->nelems; /* (split: the first half in d's slot) */
     s = split(ctx, r[0], r[1], r[2], mt[k], r[3]);
-    if (s == AQ_OK) flip_pair(m, r[4], half);
+    if (s == AQ_OK && r[4] >= 0) flip_pair(m, r[4], half);
     if (ctx->tpts) ctx->tpts[m->elem_domain[r[0]]]++;
   }
   for (int32_t d = 0; ok && s == AQ_OK && d < nd; d++)

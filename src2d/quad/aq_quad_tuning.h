@@ -156,6 +156,11 @@
  * slivers of 0.18 beside it, the pinch at 0.3 of its edge: 0.1 left
  * them to the front, the safety net). */
 #define AQ_QUAD_PINCH_MISMATCH_FLAT 0.3
+/* A strip's end: a corner triangle whose two closed edges meet at a
+ * corner with at least this sine (30 degrees; a strip's square end is
+ * near 90, a thin tip, which aq_quad_strip.c pairs, far under 30) gets
+ * the partner of its open edge's extra node (aq_quad_pinch.c). */
+#define AQ_QUAD_PINCH_END_SJ 0.5
 /* A chain's ladder quads, faced, must reach this (the stage's "good"
  * quads): a trapezoid across a wedge of a few degrees is near 1. */
 #define AQ_QUAD_CHAIN_SJ 0.5
