@@ -34,6 +34,10 @@
 #   thin_strip_pinch: a model point 2.6e-7 m from the edge across a 0.5 m
 #     strip (the quad stage once made 6,904 quads with sj 0.000 there
 #     through its safety net, and failed with --no-feature-size)
+#   pinch_far_end_net: a model point 1e-4 m from the edge across a 0.4 m
+#     strip, whose far end went to the safety net with --no-feature-size
+#     (sj 0.0001, a corner of 180 degrees): the same checks here, the
+#     floors in test_quad_floors
 #   thin_strip_kink_river, thin_strip_kink_river_split: a width-0 river
 #     (river-nodes shared, split) on the pinch's interface, where the quad
 #     stage adds a node (once the safety net's split halved every edge):
@@ -53,7 +57,7 @@ set(_aq_regr_models well_curve hole_touches_outer holes_touch
   wells_cluster_09 wells_cluster_12 wells_cluster_16
   wedge_1deg wedge_1deg_in_square hole_near_edge holes_close river_width_corner basin_width_step
   basin_junction_spike river_width_junction_sliver basin_strip_residual
-  thin_strip_pinch thin_strip_kink_river thin_strip_kink_river_split)
+  thin_strip_pinch pinch_far_end_net thin_strip_kink_river thin_strip_kink_river_split)
 foreach(_m ${_aq_regr_models})
   set(_f ${AQ_CLI_DATA}/models/${_m}.aqm)
   set(_smin 0.5)

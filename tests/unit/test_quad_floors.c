@@ -27,13 +27,16 @@
  *     0.23) while the ladder needed both sides outer edges.
  *   - a pinch, tests/data/models/thin_strip_pinch.aqm (a model point
  *     2.6e-7 m from the edge across a 0.5 m strip), copies of it turned,
- *     moved and with its loops reversed, and sixteen generated ones of
+ *     moved and with its loops reversed, and eighteen generated ones of
  *     other widths (0.3 to 1), gaps (2.6e-7 to 1e-4) and places of the
- *     pinch along its edge (0.2 to 0.935), with and without the
+ *     pinch along its edge (0.2 to 0.935; one of them
+ *     tests/data/models/pinch_far_end_net.aqm, whose far end went to the
+ *     safety net without the feature-size limit), with and without the
  *     feature-size limit (with it, nine of them went to the safety net or
  *     to sj 0.212 until the chain took slivers up to 0.1 high and the
  *     mismatch partners slivers up to 0.3, also at a pinch the limit
- *     grades down to, not split): both floors per quad, and the quad count at most
+ *     grades down to, not split): both floors per quad, no safety net
+ *     (aq_quad_stats.safety_net 0 in every domain), and the quad count at most
  *     AQ_PINCH_COUNT times half the triangle count of the same model in
  *     tri mode (the safety net's global split made 6,904 quads from 3,228
  *     triangles, sj 0.000; with --no-feature-size the stage failed).
@@ -105,6 +108,7 @@ static double corner_deg(const double *a, const double *b, const double *c) {
 typedef struct figs {
   double sj_min, worst_margin, bnd_max_deg, sj_rest, sj_sum; /* sj_rest: quads without a thin corner */
   int below, quads;
+  int net; /* the quad stage's safety net in a domain (report.json's safety_net) */
 } figs;
 
 /* Per node: the input corner there (360: not a model point of a loop). */
@@ -203,6 +207,8 @@ static void measure_opts(const char *what, const char *text, int feature_size, f
     f->worst_margin = fmin(f->worst_margin, margin);
     f->below += margin < 0.0;
   }
+  for (int32_t d = 0; m && p.qstats && d < m->ndomains; d++)
+    if (p.qstats[d].safety_net != 0) f->net = 1;
   printf("%-34s %6d quads: sj min %.4f (%.4f without a thin corner, mean %.4f), %d under the "
          "floor (worst by %.4f), largest corner at a boundary node %.1f deg\n",
          what, f->quads, f->sj_min, f->sj_rest, f->quads ? f->sj_sum / f->quads : 0.0, f->below,
@@ -314,7 +320,11 @@ static void check_pinch(const char *text) {
                                   {0.4, 0.2, 5e-5, 150, 0},
                                   /* a run refused whole for one quad far along
                                    * (without the limit: the safety net, sj 0.000) */
-                                  {0.3, 0.8, 1e-5, 30, 0}};
+                                  {0.3, 0.8, 1e-5, 30, 0},
+                                  /* tests/data/models/pinch_far_end_net.aqm: the
+                                   * far end's side node without a partner (without
+                                   * the limit: the safety net, sj 0.0001) */
+                                  {0.4, 0.4, 1e-4, 30, 0}};
   int ncp = (int)(sizeof cp / sizeof cp[0]), ngen = (int)(sizeof gen / sizeof gen[0]);
   for (int i = 0; i < ncp + ngen; i++)
     for (int fs = 1; fs >= 0; fs--) {
@@ -337,6 +347,7 @@ static void check_pinch(const char *text) {
       AQ_CHECK_MSG(f.below == 0, "%s: %d quads under the floor (worst by %.4f)", what, f.below,
                    -f.worst_margin);
       AQ_CHECK_MSG(f.bnd_max_deg <= MAX_BND_DEG, "%s: boundary corner %.1f", what, f.bnd_max_deg);
+      AQ_CHECK_MSG(!f.net, "%s: the quad stage's safety net ran", what);
       AQ_CHECK_MSG(f.quads > 0 && ntri > 0 && f.quads <= AQ_PINCH_COUNT * 0.5 * ntri,
                    "%s: %d quads from %d triangles in tri mode", what, f.quads, (int)ntri);
     }
