@@ -8,7 +8,10 @@
  *     paired as ladders (aq_quad_strip.c, aq_quad_chain.c) ->
  *     advancing-front pairing -> residual movement (augmenting paths) ->
  *     the single residual of an odd domain moved to an outer edge ->
- *     quads built from the pairs;
+ *     quads built from the pairs; once more from the triangle mesh
+ *     (pair_again) where a chain's ladder left a strip end's corner
+ *     triangle over, the pinch step then giving that end's extra node a
+ *     partner across;
  *   2 leftover triangles removed by templates (aq_quad_mixed.c);
  *   3 phase_settle: clean-up, a first smoothing, clean-up again (swaps
  *     and collapses are judged on smoothed shapes), smoothing;
@@ -238,7 +241,8 @@ static aq_status phase_pair(quad_run *r) {
   int32_t nstrip = 0;
   s = aq_quad_strip_pair(&c, &nstrip);
   int32_t nchain = 0;
-  if (s == AQ_OK) s = aq_quad_chain_pair(&c, pinch, &nchain);
+  /* (asked for the ends only on the first try) */
+  if (s == AQ_OK) s = aq_quad_chain_pair(&c, pinch, &nchain, r->q.end_req ? NULL : &r->q.end_req);
   if (s == AQ_OK) s = aq_quad_front_combine(&c);
   for (int32_t t = 0; s == AQ_OK && t < c.nt; t++)
     if (c.mate[t] < 0) r->resid[m->elem_domain[t]]++;
@@ -271,6 +275,28 @@ static aq_status phase_pair(quad_run *r) {
   if (s == AQ_OK) s = aq_quad_strip_join(&r->q, &njoin);
   r->ladders = njoin;
   return s;
+}
+
+/* Phase 1 once more, where the chain's ladders left a strip's corner
+ * triangle over (r->q.end_req): from the triangle mesh as given, the
+ * pinch step then giving the extra node of each such end a partner
+ * across (aq_quad_pinch_split); the first try's counts and ladder tips
+ * dropped.  (Its leftover, degenerate where the ladder slid the extra
+ * node onto the corner, went to a template that spoilt the end, and the
+ * split path to the next leftover crossed the pinch's rung, a node put a
+ * few snaps from its model point: the safety net.) */
+static aq_status pair_again(quad_run *r) {
+  int32_t nd = r->m->ndomains;
+  aq_status s = aq_q_mesh_restore(&r->tri, r->m);
+  r->q.topo.valid = 0;
+  free(r->q.ladder_tip);
+  r->q.ladder_tip = NULL;
+  r->ladders = 0;
+  memset(r->tris, 0, sizeof *r->tris * (size_t)nd);
+  memset(r->resid, 0, sizeof *r->resid * (size_t)nd);
+  memset(r->tpts, 0, sizeof *r->tpts * (size_t)nd);
+  memset(r->moves, 0, sizeof *r->moves * (size_t)nd);
+  return s == AQ_OK ? phase_pair(r) : s;
 }
 
 /* Phase 3, settling: clean-up, a first smoothing, clean-up again (swaps
@@ -617,6 +643,7 @@ aq_status aq_quad_convert(aq_mesh2d *m, const aq_boundary *bnd,
   r.q.threads = r.o.threads > 1 ? r.o.threads : 1;
   if (s == AQ_OK) s = aq_q_mesh_save(&r.tri, m);
   if (s == AQ_OK) s = phase_pair(&r);
+  if (s == AQ_OK && r.q.end_req && r.tri.m.xy) s = pair_again(&r);
   /* phase 2: the leftover triangles removed by templates */
   if (s == AQ_OK) s = aq_quad_remove_triangles(&r.q, &r.stranded, d);
   if (s == AQ_OK) s = phase_settle(&r);

@@ -254,7 +254,36 @@ static void ladder_run(const walk *w, const int32_t *chain, int32_t n, int32_t l
   while (*hi + 1 < n && ladder_pair(w, chain[*hi], chain[*hi + 1], q, r)) (*hi)++;
 }
 
-aq_status aq_quad_chain_pair(aq_qt *c, int pinch, int32_t *paired) {
+/* The corner node of t if t is an unpaired corner triangle (its nodes
+ * the loops', two closed edges: a strip's end and a side), else -1. */
+static int32_t corner_left(const walk *w, int32_t t) {
+  if (t < 0 || w->c->mate[t] >= 0) return -1;
+  const int32_t *q = w->m->conn + 4 * t;
+  int nc = 0, jo = -1;
+  for (int j = 0; j < 3; j++) {
+    if (q[j] >= w->m->nbnodes) return -1;
+    if (closed(w, t, j)) nc++;
+    else jo = j;
+  }
+  return nc == 2 ? q[(jo + 2) % 3] : -1;
+}
+
+/* The corner triangles beside the pairs of run [lo, hi] (from lo + ph):
+ * their one open edge is a paired triangle's, so they are left over;
+ * their corner nodes set in *ends (allocated [m->nbnodes] on the first
+ * one; ends NULL: not asked). */
+static aq_status mark_ends(const walk *w, const int32_t *chain, int32_t lo, int32_t hi, uint8_t **ends) {
+  for (int32_t i = lo; ends && i <= hi; i++)
+    for (int j = 0; w->c->mate[chain[i]] >= 0 && j < 3; j++) { /* (an odd run's last is not paired) */
+      int32_t v = closed(w, chain[i], j) ? -1 : corner_left(w, nb(w, chain[i], j));
+      if (v < 0) continue;
+      if (!*ends && !(*ends = calloc((size_t)w->m->nbnodes + 1, 1))) return AQ_ERR_NOMEM;
+      (*ends)[v] = 1;
+    }
+  return AQ_OK;
+}
+
+aq_status aq_quad_chain_pair(aq_qt *c, int pinch, int32_t *paired, uint8_t **ends) {
   *paired = 0;
   double flat = pinch ? AQ_QUAD_CHAIN_PINCH_NEAR : AQ_QUAD_CHAIN_PINCH;
   walk w = {c, c->m, c->bnd};
@@ -301,6 +330,13 @@ aq_status aq_quad_chain_pair(aq_qt *c, int pinch, int32_t *paired) {
         seal(c, chain[i], chain[i + 1]);
         seal(c, chain[i + 1], chain[i]);
         (*paired)++;
+      }
+      if (mark_ends(&w, chain, lo + ph, hi, ends) != AQ_OK) {
+        free(chain);
+        free(mv);
+        free(old);
+        free(seen);
+        return AQ_ERR_NOMEM;
       }
       moved = 1;
     }

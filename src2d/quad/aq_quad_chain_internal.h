@@ -21,7 +21,13 @@
  * longest part from its pinch's end that passes, halving, if the pinch is
  * at an end; else the run is left to the front as before).  The pairs' other edges are closed
  * (c->open) so the residual movement does not re-pair them.  *paired:
- * pairs made.  AQ_ERR_NOMEM. */
-aq_status aq_quad_chain_pair(aq_qt *c, int pinch, int32_t *paired);
+ * pairs made.  ends (may be NULL: not asked): *ends (In/Out, NULL or
+ * [m->nbnodes], owned by the caller; allocated here on the first one)
+ * set to 1 at the corner node of every corner triangle (a strip's end:
+ * two closed edges) beside a run's pairs, which is then left over, the
+ * strip's sides a node apart between the run and the end (the ladder
+ * slid the extra node onto the corner: the pinch step can give it a
+ * partner on a second try, aq_quad_pinch_split).  AQ_ERR_NOMEM. */
+aq_status aq_quad_chain_pair(aq_qt *c, int pinch, int32_t *paired, uint8_t **ends);
 
 #endif /* AQ_QUAD_CHAIN_INTERNAL_H */

@@ -18,6 +18,7 @@ void aq_q_ctx_free(aq_q_ctx *c) {
   aq_q_bnd_index_free(&c->bix);
   aq_q_topo_free(&c->topo);
   free(c->ladder_tip);
+  free(c->end_req);
   memset(c, 0, sizeof *c);
 }
 

@@ -32,6 +32,11 @@ typedef struct aq_q_ctx {
                            * tip joined along its ladder
                            * (aq_quad_strip_join; boundary nodes are never
                            * renumbered), or NULL: none                   */
+  uint8_t *end_req;       /* owned: [m->nbnodes] 1 at the corner node of a
+                           * strip's end whose corner triangle a ladder of
+                           * the chain left over (aq_quad_chain_pair), for
+                           * the pinch step of the pairing's second try
+                           * (aq_quad_pinch_split), or NULL: none         */
 } aq_q_ctx;
 
 /* Zero c, borrow m, bnd and tpts, build the boundary-edge index.

@@ -11,11 +11,15 @@
  * split at the foot of the point.  For the same reason, where the slivers
  * around a pinch leave a side node without a partner (two slivers'
  * closed edges at it), the edge across gets one at its foot, joined to it
- * by a flip; at a strip's end, where the end's corner triangle leaves
- * one side a node more than the other, that node gets one the same way
- * (else the ladder slid it onto the end's corner and left the corner
- * triangle over, degenerate, for a template that spoilt the end: sj 0.15
- * and corners of 171 degrees, then the safety net).  The parity these
+ * by a flip; at a strip's end where the chain's ladder left the corner
+ * triangle over on a first try (one side a node more than the other
+ * between the run and the end), that node gets one the same way (the
+ * ladder slid it onto the end's corner and left the corner triangle
+ * degenerate, for a template that spoilt the end: sj 0.15 and corners of
+ * 171 degrees, then the safety net).  Only there: where the ladder's
+ * pairing ends with the corner's neighbour, the geometry is the same and
+ * the end needs no partner (a partner there took 8 of 315 generated
+ * pinches under the floors).  The parity these
  * splits change is mended on an outer edge
  * (mend_edge), or none is made.  The feature-size limit can grade the
  * strip down to a gap too wide for the split (1e-4 m: slivers 0.06 of
@@ -262,7 +266,8 @@ static int square_corner(const aq_mesh2d *m, const int32_t *q, int k) {
 
 /* A mismatch at a strip's end: t a corner triangle there (its nodes the
  * loops', two closed edges meeting at a corner of at least
- * AQ_QUAD_PINCH_END_SJ, the strip's end and a side), its open edge x-p to
+ * AQ_QUAD_PINCH_END_SJ, the strip's end and a side, that corner node set
+ * in c->end_req, non-NULL), its open edge x-p to
  * a sliver d whose closed edge is at p and whose apex is x: the rungs p-q
  * (the end) and p-x share p, so x has no partner across; its partner
  * goes on d's closed edge at x's foot (d's halves then pair, the one at p
@@ -281,7 +286,7 @@ static int end_mismatch(const aq_q_ctx *c, const int32_t *nbr, const uint8_t *do
     if (closed_e(c, nbr, t, j)) nc++;
     else jo = j;
   }
-  if (nc != 2 || !square_corner(m, qt, (jo + 2) % 3)) return 0;
+  if (nc != 2 || !c->end_req[qt[(jo + 2) % 3]] || !square_corner(m, qt, (jo + 2) % 3)) return 0;
   int32_t d = nbr[4 * t + jo];
   int jd = d >= 0 && !done[d] ? sliver_edge(c, nbr, d) : -1;
   if (jd < 0) return 0;
@@ -303,11 +308,11 @@ static int end_mismatch(const aq_q_ctx *c, const int32_t *nbr, const uint8_t *do
 /* Mismatches (see mismatch) among the slivers no split changes: up to
  * ne, recorded in is (5 each) and ts, the triangles they change in done,
  * the domains whose parity they change in flip. */
-static int32_t find_mismatches(const aq_q_ctx *c, const int32_t *nbr, int32_t ne, uint8_t *done,
+static int32_t find_mismatches(const aq_q_ctx *c, const int32_t *nbr, int32_t ne, int mids, uint8_t *done,
                                uint8_t *flip, int32_t *is, double *ts) {
   const aq_mesh2d *m = c->m;
   int32_t k = 0;
-  for (int32_t a = 0; a < ne; a++)
+  for (int32_t a = 0; mids && a < ne; a++)
     for (int j = 0; j < 3 && !done[a]; j++) {
       int32_t b = nbr[4 * a + j], r[5];
       double tau;
@@ -321,7 +326,7 @@ static int32_t find_mismatches(const aq_q_ctx *c, const int32_t *nbr, int32_t ne
       memcpy(is + 5 * k, r, sizeof r);
       ts[k++] = tau;
     }
-  for (int32_t t = 0; t < ne; t++) { /* and at the strips' ends */
+  for (int32_t t = 0; c->end_req && t < ne; t++) { /* and at the strips' ends the chain asked for */
     int32_t r[5];
     double tau;
     if (!end_mismatch(c, nbr, done, t, r, &tau)) continue;
@@ -375,7 +380,9 @@ aq_status aq_quad_pinch_split(aq_q_ctx *ctx, int *pinch) {
   double *mt = malloc(((size_t)ne + 1) * sizeof *mt);
   if (s == AQ_OK && (!ms || !mt)) s = AQ_ERR_NOMEM;
   *pinch = seen > 0;
-  int32_t nm = s == AQ_OK && seen >= 2 ? find_mismatches(ctx, nbr, ne, done, flip, ms, mt) : 0;
+  int32_t nm = s == AQ_OK && (seen >= 2 || ctx->end_req)
+                   ? find_mismatches(ctx, nbr, ne, seen >= 2, done, flip, ms, mt)
+                   : 0;
   int ok = np + nm > 0; /* (every domain the splits make odd has its mend, or no split is made) */
   for (int32_t d = 0; ok && d < nd; d++) {
     int j = 0;

@@ -21,10 +21,12 @@
  * every side node whose two slivers (apex under
  * AQ_QUAD_PINCH_MISMATCH_FLAT of their closed edge) both have their
  * closed edges at it gets a partner at its foot on the closed edge of the
- * sliver beyond, joined to it by a flip, and at a strip's end (a corner
- * triangle, AQ_QUAD_PINCH_END_SJ, whose open edge's node is the apex of
- * the sliver beyond, its closed edge at the other node) that node gets a
- * partner at its foot on that closed edge.  A domain whose triangle
+ * sliver beyond, joined to it by a flip; and at a strip's end whose
+ * corner node is set in ctx->end_req (the chain's ladder left its corner
+ * triangle over on a first try, aq_quad_chain_pair; AQ_QUAD_PINCH_END_SJ),
+ * the corner triangle's open edge's node that is the apex of the sliver
+ * beyond (its closed edge at the other node) gets a partner at its foot
+ * on that closed edge.  A domain whose triangle
  * count's parity the splits change gets one more node in the middle of
  * one of its outer edges (see aq_quad_pinch.c); where a domain has none
  * to take it, no split is made.  The partners are also given where a
