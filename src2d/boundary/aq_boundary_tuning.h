@@ -62,6 +62,19 @@
  * end (into the part that follows the width), not inside it, on every
  * piece of 6 edges or more (parity's extra edge included). */
 #define AQ_FS_TIP_STRETCH 1.25
+/* A tip that another feature limits below its spacing is shortened to
+ * this share under the length whose spacing meets the limit (the limit
+ * grows towards the tip, so the shorter zone is met; the margin keeps the
+ * comparison away from rounding) ... */
+#define AQ_FS_TIP_SHORTEN_MARGIN 0.01
+/* ... but not below this share of its length (a well or an edge at the
+ * tip: the zone is then not frozen, the spacing graded from the limit). */
+#define AQ_FS_TIP_SHORTEN_MAX 0.1
+/* Walks of a piece while its tip zones shorten (then the zone is not
+ * frozen), and rounds over all pieces while a tip shortened (every side
+ * of a corner the same tip). */
+#define AQ_FS_TIP_PASSES 4
+#define AQ_FS_TIP_ROUNDS 4
 /* The two samples at a tip's end are this share of its length apart (a
  * jump in the spacing table; the node placement needs a length > 0). */
 #define AQ_FS_TIP_GAP 1e-9

@@ -196,9 +196,12 @@ static void tip_zones(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, cons
  * jump, unless frz says otherwise (bit 1: the start zone is frozen, bit 2:
  * the end zone); a zone not frozen only keeps the corner's other side
  * from limiting it.  *mixed: bit 1 (2) when something else (a
- * non-adjacent edge, a well) lowers a sample of a frozen start (end) zone. */
+ * non-adjacent edge, a well) lowers a sample of a frozen start (end) zone
+ * below the tip's own spacing (a limit above it the tip meets), hmin[0]
+ * (hmin[1]) the lowest such limit. */
 static int walk_piece(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, const aq_bspline *sp,
-                      int32_t k, int32_t i, double z0, double z1, int frz, fs_samples *S, int *mixed) {
+                      int32_t k, int32_t i, double z0, double z1, int frz, fs_samples *S, int *mixed,
+                      double hmin[2]) {
   int32_t e = a->seg_edges[k];
   double L = g->pt_s[i + 1] - g->pt_s[i], hP = g->pt_h[i], hQ = g->pt_h[i + 1];
   double u = g->pt_u[i], sl = 0.0;
@@ -211,7 +214,7 @@ static int walk_piece(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, cons
     piece_xt(g, sp, i, up, sgn, sl, u, x, t);
     double hl = L > 0.0 ? hP + (hQ - hP) * sl / L : hP;
     int tip = sl < z0 || sl > z1, frozen = (sl < z0 && (frz & 1)) || (sl > z1 && (frz & 2));
-    if (sl == z0 && (frz & 1) && z0 > 0.0 && !push_sample(S, z0 * (1.0 - AQ_FS_TIP_GAP), INFINITY, AQ_FS_TIP_STRETCH * z0, 1))
+    if (sl == z0 && (frz & 1) && z0 > 0.0 && !push_sample(S, z0 * (1.0 - AQ_FS_TIP_GAP), AQ_FS_TIP_STRETCH * z0, AQ_FS_TIP_STRETCH * z0, 1))
       return 0;
     G->allow_thin = !tip;
     double lfs = aq_fs_grid_lfs(G, x, t, e, hl / AQ_FS_FACTOR);
@@ -221,13 +224,18 @@ static int walk_piece(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, cons
     /* only what the feature size lowered is graded: the model's own
      * spacing stays as given where no thin feature asks for less */
     int lowered = hlim < hl * (1.0 - AQ_FS_CHANGED);
-    if (frozen && lowered) *mixed |= sl < z0 ? 1 : 2;
-    if (frozen && !lowered) {
-      if (!push_sample(S, sl, INFINITY, AQ_FS_TIP_STRETCH * (sl < z0 ? z0 : L - z1), 1)) return 0;
+    /* a limit no lower than the frozen tip's own spacing is met by it */
+    double tip_h = AQ_FS_TIP_STRETCH * (sl < z0 ? z0 : L - z1);
+    if (frozen && lowered && hlim < tip_h) {
+      *mixed |= sl < z0 ? 1 : 2;
+      hmin[sl < z0 ? 0 : 1] = fmin(hmin[sl < z0 ? 0 : 1], hlim);
+    }
+    if (frozen && (!lowered || hlim >= tip_h)) {
+      if (!push_sample(S, sl, tip_h, tip_h, 1)) return 0;
     } else if (!push_sample(S, sl, lowered ? hlim : INFINITY, hl, 0)) {
       return 0;
     }
-    if (sl == z1 && (frz & 2) && z1 < L && !push_sample(S, z1 + AQ_FS_TIP_GAP * (L - z1), INFINITY, AQ_FS_TIP_STRETCH * (L - z1), 1))
+    if (sl == z1 && (frz & 2) && z1 < L && !push_sample(S, z1 + AQ_FS_TIP_GAP * (L - z1), AQ_FS_TIP_STRETCH * (L - z1), AQ_FS_TIP_STRETCH * (L - z1), 1))
       return 0;
     if (sl >= L) break;
     double step = 0.5 * hlim;
@@ -250,32 +258,65 @@ static int walk_piece(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, cons
   return 1;
 }
 
-/* Sample piece i; a tip zone that something else limits too is not
- * frozen (a frozen tip beside a lowered sample would make boundary edges
- * far shorter than the spacing between them), and the piece walked again. */
+/* Shorten the tip at model point P so that its spacing stays under the
+ * limit h another feature sets in it (the tip is the corner's: every side
+ * at P is sampled again, G->tip_changed). */
+static void shorten_tip(fs_grid *G, int32_t P, double h) {
+  double t = h / AQ_FS_TIP_STRETCH * (1.0 - AQ_FS_TIP_SHORTEN_MARGIN);
+  if (t < G->ptip[P]) {
+    G->ptip[P] = t;
+    G->tip_changed = 1;
+  }
+}
+
+/* Sample piece i.  A frozen tip zone that something else limits below the
+ * tip's spacing is shortened until its spacing meets that limit, on every
+ * side of its corner (before, only that side's zone was not frozen: in a
+ * river junction's 2-degree corner the other side, whose neighbour an
+ * edge at the tip point hides, kept a frozen 17 m tip edge beside edges
+ * graded from 7 m, triangles of 1.5 degrees,
+ * tests/data/models/river_width_junction_sliver.aqm); a zone that would
+ * have to shrink below AQ_FS_TIP_SHORTEN_MAX of its length is not frozen
+ * (a frozen tip beside a lowered sample would make boundary edges far
+ * shorter than the spacing between them), and the piece walked again. */
 static int sample_piece(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, const aq_bspline *sp,
                         int32_t k, int32_t i, fs_samples *S) {
   double z0, z1;
   int up = g->pt_u[i + 1] >= g->pt_u[i];
-  tip_zones(G, a, g, sp, k, i, up, a->seg_efwd[k] ? 1.0 : -1.0, &z0, &z1);
-  int32_t first = S->ns;
+  int32_t first = S->ns, ends[2] = {g->pt_point[i], g->pt_point[i + 1]};
   int frz = 3;
-  for (int pass = 0; pass < 3; pass++) {
+  for (int pass = 0; pass < AQ_FS_TIP_PASSES; pass++) {
     int mixed = 0;
+    double hmin[2] = {INFINITY, INFINITY};
+    tip_zones(G, a, g, sp, k, i, up, a->seg_efwd[k] ? 1.0 : -1.0, &z0, &z1);
     S->ns = first;
     S->ps_start[i] = first;
-    if (!walk_piece(G, a, g, sp, k, i, z0, z1, frz, S, &mixed)) return 0;
+    if (!walk_piece(G, a, g, sp, k, i, z0, z1, frz, S, &mixed, hmin)) return 0;
     if (!mixed) break;
-    frz &= ~mixed;
+    for (int e = 0; e < 2; e++) {
+      if (!(mixed & (1 << e))) continue;
+      double len = e ? g->pt_s[i + 1] - g->pt_s[i] - z1 : z0;
+      if (pass + 1 < AQ_FS_TIP_PASSES && hmin[e] >= AQ_FS_TIP_SHORTEN_MAX * AQ_FS_TIP_STRETCH * len)
+        shorten_tip(G, ends[e], hmin[e]);
+      else
+        frz &= ~(1 << e);
+    }
   }
   return 1;
 }
 
+/* Every piece, again while a tip got shorter (its corner's other sides
+ * may have been sampled with the longer one; tips only shorten). */
 static int sample_all(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, fs_samples *S) {
-  for (int32_t s = 0; s < a->nsegs; s++) {
-    const aq_bspline *sp = a->seg_curve[s] >= 0 ? g->spline[a->seg_curve[s]] : NULL;
-    for (int32_t k = a->seg_start[s]; k < a->seg_start[s + 1]; k++)
-      if (!sample_piece(G, a, g, sp, k, g->pt_start[s] + (k - a->seg_start[s]), S)) return 0;
+  for (int round = 0; round < AQ_FS_TIP_ROUNDS; round++) {
+    G->tip_changed = 0;
+    S->ns = 0;
+    for (int32_t s = 0; s < a->nsegs; s++) {
+      const aq_bspline *sp = a->seg_curve[s] >= 0 ? g->spline[a->seg_curve[s]] : NULL;
+      for (int32_t k = a->seg_start[s]; k < a->seg_start[s + 1]; k++)
+        if (!sample_piece(G, a, g, sp, k, g->pt_start[s] + (k - a->seg_start[s]), S)) return 0;
+    }
+    if (!G->tip_changed) break;
   }
   return 1;
 }
@@ -312,6 +353,16 @@ static void link_pass(const aq_ganalysis *a, const aq_bgeom *g, fs_samples *S, i
       for (int k = 0; k < 2; k++) {
         link(S, pass, ends[k], pts[k], 0.0);
         link(S, pass, pts[k], ends[k], 0.0);
+        /* a frozen tip: its point is graded from the spacing beyond it too
+         * (the other edges at the point then meet the interior's grading
+         * from there, not the tip's long edge) */
+        int32_t j = ends[k], step = k ? -1 : 1;
+        while (S->fz[j] && j + step >= j0 && j + step < jend) j += step;
+        if (j != ends[k] && !S->fz[j]) {
+          double l = fabs(S->ss[j] - S->ss[ends[k]]);
+          link(S, pass, j, pts[k], l);
+          link(S, pass, pts[k], j, l);
+        }
       }
     }
 }
@@ -407,10 +458,12 @@ aq_status aq_feature_limit(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g
   G.probe = -1;
   G.pxy = m->point_xy;
   G.ph = m->point_spacing;
-  if (thin_tips && (!(G.elen = edge_lengths(a, g)) || !(G.pelen = point_edge_min(a, G.elen, m->npoints)))) {
+  if (thin_tips && (!(G.elen = edge_lengths(a, g)) || !(G.ptip = point_edge_min(a, G.elen, m->npoints)))) {
     free(G.elen);
     return AQ_ERR_NOMEM;
   }
+  for (int32_t p = 0; thin_tips && p < m->npoints; p++)
+    G.ptip[p] = fmin(AQ_FS_TIP * G.ph[p], AQ_FS_TIP_MAX * G.ptip[p]);
   fs_samples S;
   memset(&S, 0, sizeof S);
   int32_t npt = g->pt_start[g->nsegs]; /* entries of the pt_* arrays */
@@ -433,7 +486,7 @@ aq_status aq_feature_limit(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g
   st = AQ_OK;
 done:
   free(G.sub); free(G.cstart); free(G.cl); free(G.mark); free(G.wstart); free(G.wl);
-  free(outer); free(S.ps_start); free(S.ss); free(S.hs); free(S.h0); free(S.fz); free(G.elen); free(G.pelen);
+  free(outer); free(S.ps_start); free(S.ss); free(S.hs); free(S.h0); free(S.fz); free(G.elen); free(G.ptip);
   free(S.nb_start); free(S.nb); free(S.nbl);
   return st;
 }

@@ -226,7 +226,7 @@ static int edges_adjacent(const aq_ganalysis *a, int32_t e, int32_t f) {
  * boundary edge from a thin tip spans it (one triangle, the tip's own,
  * as thin as the corner), capped so a short edge keeps a graded part. */
 double aq_fs_tip_length(const fs_grid *G, int32_t P) {
-  return fmin(AQ_FS_TIP * G->ph[P], AQ_FS_TIP_MAX * G->pelen[P]);
+  return G->ptip[P];
 }
 
 /* Does sub-edge [sa, sb] of edge f (adjacent to e), at distance d from p

@@ -37,8 +37,11 @@ typedef struct fs_grid {
   const double *pxy;   /* [2 npoints] model points (borrowed)     */
   const double *ph;    /* [npoints] model spacing (borrowed)      */
   double *elen;        /* [nedges] model edge lengths (owned)     */
-  double *pelen;       /* [npoints] shortest model edge at each point
-                          (owned)                                  */
+  double *ptip;        /* [npoints] tip length at each point: the
+                          spacing's, capped by the shortest model edge
+                          there, shortened where another feature limits
+                          the tip (owned)                          */
+  int tip_changed;     /* a tip got shorter in this sampling round */
 } fs_grid;
 
 /* Cut every model edge into sub-edges and bucket them (G->a, G->outer,

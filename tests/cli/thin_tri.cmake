@@ -29,4 +29,15 @@ foreach(_m wedge_1deg thin_strip thin_lens_curve thin_needle wedge_0p5deg_in_squ
   set(_o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/thin_tri_${_m})
   set(_cmd "${_cmd} && rm -rf '${_o}' && '$<TARGET_FILE:aqmesh>' '${_f}' -o '${_o}' --elements tri --compress none --quiet && '${_aq_tt_py}' '${CMAKE_CURRENT_LIST_DIR}/thin_tri_angles.py' '${_f}' '${_o}' 20")
 endforeach()
+# Reaches with a width (--domain-corners: the corners the river stage
+# makes from the banks count as input corners): basin_junction_spike, a
+# junction polygon with a 7.7-degree spike whose far side an edge at the
+# spike's point hid, so that one side of the spike kept its frozen tip
+# and the other was graded from the width (13.1 degrees beside the spike
+# until the tip was shortened on both sides, aq_feature.c).
+foreach(_m basin_junction_spike)
+  set(_f ${AQ_CLI_DATA}/models/${_m}.aqm)
+  set(_o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/thin_tri_${_m})
+  set(_cmd "${_cmd} && rm -rf '${_o}' && '$<TARGET_FILE:aqmesh>' '${_f}' -o '${_o}' --elements tri --compress none --quiet && '${_aq_tt_py}' '${CMAKE_CURRENT_LIST_DIR}/thin_tri_angles.py' --domain-corners '${_f}' '${_o}' 20")
+endforeach()
 add_test(NAME cli_thin_tri COMMAND sh -c "${_cmd}")

@@ -15,7 +15,16 @@ tip at 89 degrees, and its triangles there must not be squashed: the
 first rule, which exempted every triangle touching a model point, let a
 fix pass that made 1-degree angles there).
 
-usage: thin_tri_angles.py MODEL.aqm OUTDIR [MIN_DEG]   (exit 1 on failure)
+With --domain-corners (models whose reaches have a width), the corners
+also include every node on a domain's boundary whose corner in that domain
+is under SHARP_DEG: the river stage makes the banks and the junction
+polygons, whose corners are not in the model file; a boundary node's
+corner is the turn of the domain's boundary there, which the boundary
+nodes fix, not the triangles.  Model points that are no mesh node (the
+centrelines of such reaches, inside their strips) are then skipped.
+
+usage: thin_tri_angles.py [--domain-corners] MODEL.aqm OUTDIR [MIN_DEG]
+       (exit 1 on failure)
 """
 import math
 import sys
@@ -43,9 +52,24 @@ def angles(a, b, c):
     return out
 
 
+def domain_boundary_nodes(g, dom):
+    """Nodes on an edge that only one triangle of its domain has."""
+    count = {}
+    for e in range(g.GetNumberOfCells()):
+        c = g.GetCell(e)
+        ids = [c.GetPointId(k) for k in range(c.GetNumberOfPoints())]
+        for k in range(len(ids)):
+            key = (min(ids[k], ids[k - 1]), max(ids[k], ids[k - 1]), dom.GetValue(e))
+            count[key] = count.get(key, 0) + 1
+    return {i for (a, b, d), n in count.items() if n == 1 for i in (a, b)}
+
+
 def main():
-    model, outdir = sys.argv[1], sys.argv[2]
-    min_deg = float(sys.argv[3]) if len(sys.argv) > 3 else 20.0
+    args = sys.argv[1:]
+    domain_corners = '--domain-corners' in args
+    args = [a for a in args if a != '--domain-corners']
+    model, outdir = args[0], args[1]
+    min_deg = float(args[2]) if len(args) > 2 else 20.0
     r = vtk.vtkXMLUnstructuredGridReader()
     r.SetFileName(outdir + '/mesh2d.vtu')
     r.Update()
@@ -65,6 +89,8 @@ def main():
                     d = math.hypot(xy[i][0] - p[0], xy[i][1] - p[1])
                     if d <= 1e-9 * span and (best is None or d < best[0]):
                         best = (d, i)
+        if best is None and domain_corners:
+            continue
         if best is None:
             print(f"FAIL: model point {p} is no mesh node")
             return 1
@@ -74,6 +100,8 @@ def main():
         print("FAIL: no DomainIDs in mesh2d.vtu")
         return 1
     tris, corner = [], {}
+    if domain_corners:
+        corners |= domain_boundary_nodes(g, dom)
     for e in range(g.GetNumberOfCells()):
         c = g.GetCell(e)
         if c.GetCellType() != vtk.VTK_TRIANGLE:
