@@ -37,10 +37,16 @@
  *     AQ_PINCH_COUNT times half the triangle count of the same model in
  *     tri mode (the safety net's global split made 6,904 quads from 3,228
  *     triangles, sj 0.000; with --no-feature-size the stage failed).
+ *   - a river junction's spike, tests/data/models/basin_junction_spike.aqm
+ *     (reaches with a width; the 7.7-degree corner is one the river stage
+ *     makes from the banks, so the input corners are those of the model
+ *     the pipeline meshed, aq_pipeline2d.model): both floors per quad (its
+ *     tip quad at sin 7.7 = 0.134; the safety net still makes its quads).
  * Figures are measured here from the mesh: sj from the corners, the
  * boundary nodes as the ends of edges in one element or between elements
  * of two domains (interface nodes), the input corners from the model's
- * own points (the nodes at their coordinates).
+ * own points (the nodes at their coordinates), with river widths those
+ * of the model with the banks.
  */
 #include <math.h>
 #include <stdio.h>
@@ -107,7 +113,10 @@ typedef struct figs {
   int below, quads;
 } figs;
 
-/* Per node: the input corner there (360: not a model point of a loop). */
+/* Per node: the input corner there (360: not a model point of a loop),
+ * src the model the pipeline meshed (aq_pipeline2d.model: with river
+ * widths the loops along the banks and the junction polygons the river
+ * stage made, whose corners are not in the model file). */
 static double *input_corners(const aq_model *src, const aq_mesh2d *m) {
   double *th = malloc(sizeof *th * (size_t)(m->nnodes + 1));
   if (!th) return NULL;
@@ -181,7 +190,8 @@ static void measure_opts(const char *what, const char *text, int feature_size, f
   aq_pipeline2d p;
   aq_status s = mesh_as(what, text, AQ_ELEM_QUAD, feature_size, &src, &p);
   const aq_mesh2d *m = s == AQ_OK ? p.mesh : NULL;
-  double *th = m ? input_corners(src, m) : NULL;
+  /* the corners of the model meshed: with river widths, the banks' */
+  double *th = m ? input_corners(p.model, m) : NULL;
   uint8_t *bn = m ? boundary_nodes(m) : NULL;
   for (int32_t e = 0; m && th && bn && e < m->nelems; e++) {
     const int32_t *q = m->conn + 4 * e;
@@ -381,6 +391,11 @@ int main(void) {
     check_floors(what, wedge_model(thin[i], 0.0, 0.2, 1), &f);
   }
   /* a pinch (aq_quad_pinch.c, aq_quad_chain.c) */
+  /* a river junction's 7.7-degree spike (a corner the river stage makes
+   * from the banks): its quad at sin 7.7 = 0.134, no boundary corner
+   * over 165 (in quad mode through the safety net: the net is not
+   * asserted here) */
+  check_floors("basin_junction_spike.aqm", aq_test_read_file(AQ_TEST_DATA "/models/basin_junction_spike.aqm"), &f);
   char *pinch = aq_test_read_file(AQ_TEST_DATA "/models/thin_strip_pinch.aqm");
   AQ_CHECK_MSG(pinch != NULL, "cannot read thin_strip_pinch.aqm");
   if (pinch) check_pinch(pinch);
