@@ -26,10 +26,11 @@
  * draw on purpose: the examples' reaches run straight through some points,
  * and moves under a metre make turns below AQ_RIVER_STRAIGHT_SIN there.
  *
- *   test_river_sweep [--count N] [--seed S] [--dump DIR] [--verbose 1]
+ *   test_river_sweep [--count N] [--seed S] [--dump DIR] [--keep DIR] [--verbose 1]
  * N variants per model (default 100), seeds S.. (default 1); --dump writes
- * every failed text to DIR/sweep_<model>_<seed>.aqm; --verbose 1 prints
- * every refusal's message.
+ * every failed text to DIR/sweep_<model>_<seed>.aqm, --keep every text the
+ * reader accepts (to mesh them with the program and compare); --verbose 1
+ * prints every refusal's message.
  */
 #include <math.h>
 #include <stdarg.h>
@@ -169,6 +170,7 @@ static void dump(const char *dir, const base *b, uint64_t seed, const char *text
 }
 
 static int verbose = 0; /* --verbose: print every refusal */
+static const char *keepdir = NULL; /* --keep: every accepted text */
 
 static void sweep_one(const base *b, const char *text, uint64_t seed, const char *dumpdir,
                       tally *t) {
@@ -184,6 +186,7 @@ static void sweep_one(const base *b, const char *text, uint64_t seed, const char
     free(v);
     return;
   }
+  dump(keepdir, b, seed, v);
   int refused = 0, failed = 0;
   for (int e = 0; e < 2 && !refused; e++) {
     aq_diag_clear(&d);
@@ -223,6 +226,7 @@ int main(int argc, char **argv) {
     else if (!strcmp(argv[i], "--seed")) seed0 = strtoull(argv[i + 1], NULL, 10);
     else if (!strcmp(argv[i], "--dump")) dumpdir = argv[i + 1];
     else if (!strcmp(argv[i], "--verbose")) verbose = atoi(argv[i + 1]);
+    else if (!strcmp(argv[i], "--keep")) keepdir = argv[i + 1];
   }
   tally all = {0, 0, 0, 0, 0, {0, 0}};
   for (size_t k = 0; k < sizeof BASES / sizeof BASES[0]; k++) {
