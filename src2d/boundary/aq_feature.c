@@ -28,6 +28,9 @@
  * width out of the tip, geometrically, and the tip is one boundary edge
  * whose samples are frozen at AQ_FS_TIP_STRETCH times its length (the
  * grading does not lower them; a probe at each piece end finds the tip).
+ * A tip is its corner's, as long on every side: where another feature
+ * limits a tip below its spacing the tip is shortened (on every side),
+ * and a frozen tip still grades its point from the spacing beyond it.
  * The spacing becomes h' = min(h, AQ_FS_FACTOR * lfs), never below
  * AQ_FS_FLOOR * h, and what it lowered is then graded: h'(p) <= h'(q) +
  * AQ_FS_GRADE * (distance along the boundary) for every limited q, so
