@@ -206,22 +206,61 @@ static void fixed_init(sm_ctx *c, int32_t v) {
   f->n = nk;
 }
 
+/* A corner's side of a threshold t > 0 without its square root and
+ * division: corner_fast's value is s = cr / sqrt(l) from the computed
+ * cross product cr and product of squared lengths l.  If cr * cr >=
+ * t^2 (1 + SM_SURE) l, the computed s is above t; if cr <= 0 or cr * cr
+ * <= t^2 (1 - SM_SURE) l, it is at or below t: the rounding of the two
+ * products, of t^2 (1 +- SM_SURE), of the root and of the quotient moves
+ * the ratio by under 1e-15 relative, far below SM_SURE, so these say
+ * what the exact evaluation would for certain (in between, the caller
+ * evaluates it).  l is kept between SM_L_MIN and SM_L_MAX (edges of
+ * 1e-50 to 1e50) so that no product under- or overflows, and t above
+ * SM_T_MIN so that t^2 l stays a normal number. */
+#define SM_SURE 1e-9
+#define SM_L_MIN 1e-200
+#define SM_L_MAX 1e200
+#define SM_T_MIN 1e-20
+
+/* t^2 (1 + SM_SURE) for sure_above (t > 0) */
+static inline double k_above(double t) { return t * t * (1.0 + SM_SURE); }
+
+/* t^2 (1 - SM_SURE) for sure_at_or_below, 0 if t is too small for it */
+static inline double k_below(double t) { return t > SM_T_MIN ? t * t * (1.0 - SM_SURE) : 0.0; }
+
+/* 1 if cr / sqrt(l), as corner_fast computes it, is above t for certain
+ * (k = k_above(t)). */
+static inline int sure_above(double cr, double l, double k) {
+  return cr > 0.0 && l > SM_L_MIN && l < SM_L_MAX && cr * cr >= k * l;
+}
+
+/* 1 if it is at or below t for certain (k = k_below(t); 0: never). */
+static inline int sure_at_or_below(double cr, double l, double k) {
+  if (k <= 0.0) return 0;
+  if (!(l > 0.0)) return 1; /* (corner_fast's -1) */
+  return cr <= 0.0 || (l > SM_L_MIN && l < SM_L_MAX && cr * cr <= k * l);
+}
+
 /* moving_corners_sa of quad r of c->fx with v at p: corner_fast's three
  * values, from the kept edges (v - a = -(a - v) exactly, so the cross
  * products and squared lengths are corner_fast's); it may stop at the
- * first corner at or below thr (then returned). */
-static inline double fixed_corners(const sm_fixed *f, int r, const double *p, double thr) {
+ * first corner at or below thr (then returned, or -1 when that is
+ * certain without evaluating it: kb = k_below(thr)). */
+static inline double fixed_corners(const sm_fixed *f, int r, const double *p, double thr, double kb) {
   double ax = f->a[r][0] - p[0], ay = f->a[r][1] - p[1];
   double dx = f->d[r][0] - p[0], dy = f->d[r][1] - p[1];
   double sa = ax * ax + ay * ay, sd = dx * dx + dy * dy;
-  double l0 = sa * sd;
-  double s = l0 > 0.0 ? (ax * dy - ay * dx) / sqrt(l0) : -1.0;
+  double l0 = sa * sd, c0 = ax * dy - ay * dx;
+  if (sure_at_or_below(c0, l0, kb)) return -1.0;
+  double s = l0 > 0.0 ? c0 / sqrt(l0) : -1.0;
   if (s <= thr) return s;
-  double l1 = f->lab[r] * sa;
-  double s1 = l1 > 0.0 ? (f->ab[r][1] * ax - f->ab[r][0] * ay) / sqrt(l1) : -1.0;
+  double l1 = f->lab[r] * sa, c1 = f->ab[r][1] * ax - f->ab[r][0] * ay;
+  if (sure_at_or_below(c1, l1, kb)) return -1.0;
+  double s1 = l1 > 0.0 ? c1 / sqrt(l1) : -1.0;
   if (s1 <= thr) return s1;
-  double l3 = sd * f->ldb[r];
-  double s3 = l3 > 0.0 ? (dy * f->db[r][0] - dx * f->db[r][1]) / sqrt(l3) : -1.0;
+  double l3 = sd * f->ldb[r], c3 = dy * f->db[r][0] - dx * f->db[r][1];
+  if (sure_at_or_below(c3, l3, kb)) return -1.0;
+  double s3 = l3 > 0.0 ? c3 / sqrt(l3) : -1.0;
   if (s1 < s) s = s1;
   return s3 < s ? s3 : s;
 }
@@ -235,14 +274,13 @@ static inline double fixed_corners(const sm_fixed *f, int r, const double *p, do
  * step (the order changes only the cost, not the result). */
 static double local_min_above(const sm_ctx *c, int32_t v, const double *p, double thr,
                               int32_t *first) {
-  int32_t k0 = c->start[v], nk = c->end[v] - k0, worst = *first;
-  double q = 1.0, sa;
-  for (int32_t r = 0; r < nk; r++) {
-    int32_t k = k0 + (*first + r) % nk;
-    double s = c->fx.n ? fixed_corners(&c->fx, (int)(k - k0), p, thr) : corners_of(c, v, c->list[k], &sa);
+  int32_t k0 = c->start[v], nk = c->end[v] - k0, worst = *first, r = *first;
+  double q = 1.0, sa, kb = k_below(thr);
+  for (int32_t n = 0; n < nk; n++, r = r + 1 == nk ? 0 : r + 1) {
+    double s = c->fx.n ? fixed_corners(&c->fx, (int)r, p, thr, kb) : corners_of(c, v, c->list[k0 + r], &sa);
     if (s < q) {
       q = s;
-      worst = k - k0;
+      worst = r;
       if (q <= thr) {
         *first = worst;
         return q;
@@ -251,6 +289,37 @@ static double local_min_above(const sm_ctx *c, int32_t v, const double *p, doubl
   }
   *first = worst;
   return q;
+}
+
+/* 1 if every corner local_min counts at v is above floor_q for certain
+ * (ka = k_above(floor_q), sure_above), and then *lmin =
+ * shortest_edge(c, v) (from the same squared lengths corners_sa takes,
+ * bit for bit); 0 if that is not certain (*lmin not set).  The common
+ * case of a smoothing move, without corners_sa's roots and divisions. */
+static int clears_floor(const sm_ctx *c, int32_t v, double ka, double *lmin) {
+  const double *x = c->m->xy;
+  int tip_side = c->tip && (c->tip[v] & TIP_SIDE);
+  double best = INFINITY;
+  for (int32_t k = c->start[v]; k < c->end[v]; k++) {
+    int32_t li = c->list[k];
+    const int32_t *e = c->m->conn + 4 * (li >> 2);
+    int i = li & 3;
+    const double *p = x + 2 * e[i], *pa = x + 2 * e[(i + 1) & 3];
+    const double *pb = x + 2 * e[(i + 2) & 3], *pd = x + 2 * e[(i + 3) & 3];
+    double ax = pa[0] - p[0], ay = pa[1] - p[1], dx = pd[0] - p[0], dy = pd[1] - p[1];
+    double abx = pb[0] - pa[0], aby = pb[1] - pa[1], dbx = pb[0] - pd[0], dby = pb[1] - pd[1];
+    double sa = ax * ax + ay * ay, sd = dx * dx + dy * dy;
+    if (!sure_above(ax * dy - ay * dx, sa * sd, ka)) return 0;
+    if (!(tip_side && (c->tip[e[(i + 1) & 3]] & TIP_CORNER)) &&
+        !sure_above(aby * ax - abx * ay, (abx * abx + aby * aby) * sa, ka))
+      return 0;
+    if (!(tip_side && (c->tip[e[(i + 3) & 3]] & TIP_CORNER)) &&
+        !sure_above(dy * dbx - dx * dby, sd * (dbx * dbx + dby * dby), ka))
+      return 0;
+    if (sa < best) best = sa;
+  }
+  *lmin = sqrt(best);
+  return 1;
 }
 
 /* c->tip: every ladder tip (ladder_tip, see aq_q_ctx; NULL: none) still
@@ -433,8 +502,11 @@ static int try_move(sm_ctx *c, int32_t v, const double xy[2], double u, double *
   aq_mesh2d *m = c->m;
   double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u[v], nx, ny;
   place(c, v, xy, u, &nx, &ny);
-  double lmin, q = local_min_edge(c, v, &lmin), lfloor = AQ_SMOOTH_EDGE_FLOOR * m->spacing[v];
-  /* the common case: good enough whatever the old place was like */
+  double lmin, lfloor = AQ_SMOOTH_EDGE_FLOOR * m->spacing[v];
+  /* the common case: good enough whatever the old place was like (told
+   * first without the exact corner values when it is certain) */
+  if (floor_q > 0.0 && clears_floor(c, v, k_above(floor_q), &lmin) && lmin >= lfloor) return 1;
+  double q = local_min_edge(c, v, &lmin);
   if (q >= floor_q && q > 0.0 && lmin >= lfloor) return 1;
   /* otherwise compare with the old place */
   m->xy[2 * v] = ox;
