@@ -229,16 +229,15 @@ static inline double k_above(double t) { return t * t * (1.0 + SM_SURE); }
 static inline double k_below(double t) { return t > SM_T_MIN ? t * t * (1.0 - SM_SURE) : 0.0; }
 
 /* 1 if cr / sqrt(l), as corner_fast computes it, is above t for certain
- * (k = k_above(t)). */
+ * (k = k_above(t)).  (Bitwise &, |: no branch per test.) */
 static inline int sure_above(double cr, double l, double k) {
-  return cr > 0.0 && l > SM_L_MIN && l < SM_L_MAX && cr * cr >= k * l;
+  return (cr > 0.0) & (l > SM_L_MIN) & (l < SM_L_MAX) & (cr * cr >= k * l);
 }
 
-/* 1 if it is at or below t for certain (k = k_below(t); 0: never). */
+/* 1 if it is at or below t for certain (k = k_below(t) > 0, so t > 0:
+ * cr <= 0 gives a value of at most 0, or corner_fast's -1 if l is 0). */
 static inline int sure_at_or_below(double cr, double l, double k) {
-  if (k <= 0.0) return 0;
-  if (!(l > 0.0)) return 1; /* (corner_fast's -1) */
-  return cr <= 0.0 || (l > SM_L_MIN && l < SM_L_MAX && cr * cr <= k * l);
+  return (cr <= 0.0) | ((l > SM_L_MIN) & (l < SM_L_MAX) & (cr * cr <= k * l));
 }
 
 /* moving_corners_sa of quad r of c->fx with v at p: corner_fast's three
@@ -251,15 +250,15 @@ static inline double fixed_corners(const sm_fixed *f, int r, const double *p, do
   double dx = f->d[r][0] - p[0], dy = f->d[r][1] - p[1];
   double sa = ax * ax + ay * ay, sd = dx * dx + dy * dy;
   double l0 = sa * sd, c0 = ax * dy - ay * dx;
-  if (sure_at_or_below(c0, l0, kb)) return -1.0;
+  if (kb > 0.0 && sure_at_or_below(c0, l0, kb)) return -1.0;
   double s = l0 > 0.0 ? c0 / sqrt(l0) : -1.0;
   if (s <= thr) return s;
   double l1 = f->lab[r] * sa, c1 = f->ab[r][1] * ax - f->ab[r][0] * ay;
-  if (sure_at_or_below(c1, l1, kb)) return -1.0;
+  if (kb > 0.0 && sure_at_or_below(c1, l1, kb)) return -1.0;
   double s1 = l1 > 0.0 ? c1 / sqrt(l1) : -1.0;
   if (s1 <= thr) return s1;
   double l3 = sd * f->ldb[r], c3 = dy * f->db[r][0] - dx * f->db[r][1];
-  if (sure_at_or_below(c3, l3, kb)) return -1.0;
+  if (kb > 0.0 && sure_at_or_below(c3, l3, kb)) return -1.0;
   double s3 = l3 > 0.0 ? c3 / sqrt(l3) : -1.0;
   if (s1 < s) s = s1;
   return s3 < s ? s3 : s;
@@ -583,6 +582,48 @@ static double u_towards(const sm_ctx *c, int32_t v, const double t[2]) {
   return u;
 }
 
+/* shortest_edge(c, v) with v at p, from c->fx (the same squared
+ * lengths: the edge to the corner after v is a - p). */
+static double fixed_shortest(const sm_fixed *f, const double *p) {
+  double best = INFINITY;
+  for (int r = 0; r < f->n; r++) {
+    double dx = f->a[r][0] - p[0], dy = f->a[r][1] - p[1];
+    double l2 = dx * dx + dy * dy;
+    if (l2 < best) best = l2;
+  }
+  return sqrt(best);
+}
+
+/* The pattern search of optimise_node for an interior node whose quads
+ * c->fx holds, from its place with worst quality best: try_better's
+ * steps with v's place kept here and put in the mesh once at the end
+ * (the same comparisons of the same values, so the same moves bit for
+ * bit; no other visit reads v meanwhile, see the file comment). */
+static void search_fixed(sm_ctx *c, int32_t v, double step, double stop, double best) {
+  aq_mesh2d *m = c->m;
+  const sm_fixed *f = &c->fx;
+  const double(*dir)[2] = c->dir;
+  double p[2] = {m->xy[2 * v], m->xy[2 * v + 1]}, lfloor = AQ_SMOOTH_EDGE_FLOOR * m->spacing[v];
+  int32_t first = 0;
+  for (int it = 0; it < 24 && step > stop; it++) {
+    int improved = 0;
+    for (int d = 0; d < 8 && !improved; d++) {
+      double xy[2] = {p[0] + step * dir[d][0], p[1] + step * dir[d][1]};
+      double thr = best + 1e-9, nq = local_min_above(c, v, xy, thr, &first);
+      if (!(nq > thr)) continue;
+      double lmin = fixed_shortest(f, xy);
+      if (lmin < lfloor && lmin < fixed_shortest(f, p)) continue;
+      p[0] = xy[0];
+      p[1] = xy[1];
+      best = nq;
+      improved = 1;
+    }
+    if (!improved) step *= 0.5;
+  }
+  m->xy[2 * v] = p[0];
+  m->xy[2 * v + 1] = p[1];
+}
+
 /* Local pattern search on v maximising the worst quality around it.  A
  * free node at a folded quad first jumps to the best of a few global
  * guesses (the smoothing target, the mean of its edge neighbours, the
@@ -639,6 +680,11 @@ static int optimise_node(sm_ctx *c, int32_t v) {
   double step = 0.2 * len / n;
   const double(*dir)[2] = c->dir;
   fixed_init(c, v);
+  if (c->fx.n && c->movable[v] == 1) {
+    search_fixed(c, v, step, 1e-4 * len / n, best);
+    c->fx.n = 0;
+    return m->xy[2 * v] != x0 || m->xy[2 * v + 1] != y0 || m->node_u[v] != u0;
+  }
   int32_t first = 0;
   for (int it = 0; it < 24 && step > 1e-4 * len / n; it++) {
     int improved = 0;
