@@ -277,10 +277,9 @@ static int fixed_sure_below(const sm_fixed *f, const double *p, double kb, int32
     double ax = f->a[r][0] - p[0], ay = f->a[r][1] - p[1];
     double dx = f->d[r][0] - p[0], dy = f->d[r][1] - p[1];
     double sa = ax * ax + ay * ay, sd = dx * dx + dy * dy;
-    int below = sure_at_or_below(ax * dy - ay * dx, sa * sd, kb) |
-                sure_at_or_below(f->ab[r][1] * ax - f->ab[r][0] * ay, f->lab[r] * sa, kb) |
-                sure_at_or_below(dy * f->db[r][0] - dx * f->db[r][1], sd * f->ldb[r], kb);
-    if (below) {
+    if (sure_at_or_below(ax * dy - ay * dx, sa * sd, kb) ||
+        sure_at_or_below(f->ab[r][1] * ax - f->ab[r][0] * ay, f->lab[r] * sa, kb) ||
+        sure_at_or_below(dy * f->db[r][0] - dx * f->db[r][1], sd * f->ldb[r], kb)) {
       *first = r;
       return 1;
     }
@@ -803,7 +802,10 @@ static int smooth_node(sm_ctx *c, int32_t v, uint8_t *active, uint8_t *ring) {
   if (dx * dx + dy * dy <= 1e-5 * (lx * lx + ly * ly)) return 0;
   for (int32_t k = k0; k < c->end[v]; k++) {
     const int32_t *q = m->conn + 4 * (c->list[k] >> 2);
-    for (int j = 0; j < 4; j++) mark_flag(c, active, q[j], 2);
+    if (!c->cls) /* (one thread: no shared node) */
+      for (int j = 0; j < 4; j++) active[q[j]] |= 2;
+    else
+      for (int j = 0; j < 4; j++) mark_flag(c, active, q[j], 2);
   }
   return 1;
 }
