@@ -363,6 +363,25 @@ static int clears_floor(const sm_ctx *c, int32_t v, double ka, double *lmin) {
   return 1;
 }
 
+/* 1 if every corner of quad q is above t for certain (k = k_above(t)):
+ * aq_q_corner_sj's value cr / (sqrt(su) sqrt(sv)) has two more
+ * roundings than corner_fast's, still far below SM_SURE.  Most quads
+ * are not poor: the search for poor quads skips them without their four
+ * roots and divisions. */
+static int quad_clears(const double *xy, const int32_t *q, double k) {
+  for (int i = 0; i < 4; i++) {
+    const double *a = xy + 2 * q[(i + 3) & 3], *b = xy + 2 * q[i], *cc = xy + 2 * q[(i + 1) & 3];
+    double ux = cc[0] - b[0], uy = cc[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
+    if (!sure_above(ux * vy - uy * vx, (ux * ux + uy * uy) * (vx * vx + vy * vy), k)) return 0;
+  }
+  return 1;
+}
+
+/* 1 if quad e is not poor (sj at least AQ_SMOOTH_POOR). */
+static int not_poor(const aq_mesh2d *m, int32_t e) {
+  return quad_clears(m->xy, m->conn + 4 * e, k_above(AQ_SMOOTH_POOR)) || quad_sj(m, e) >= AQ_SMOOTH_POOR;
+}
+
 /* c->tip: every ladder tip (ladder_tip, see aq_q_ctx; NULL: none) still
  * in one quad whose corner there is thin (under AQ_QUAD_STRIP_MAX_ANGLE),
  * and the side nodes beside it on straight segments (sliding there does
@@ -842,7 +861,7 @@ static void poor_unit(void *arg, int32_t e, int worker) {
   sm_job *j = arg;
   sm_ctx *c = &j->ctx[worker];
   const aq_mesh2d *m = c->m;
-  if (quad_sj(m, e) >= AQ_SMOOTH_POOR) return;
+  if (not_poor(m, e)) return;
   for (int k = 0; k < 4; k++) {
     int32_t v = m->conn[4 * e + k];
     if (!c->movable[v] || j->still[v]) continue;
@@ -873,7 +892,7 @@ static aq_status optimise_poor(sm_job *j, const uint8_t *ring) {
   for (int32_t e = 0; e < m->nelems; e++) {
     const int32_t *q = m->conn + 4 * e;
     if (ring && !(ring[q[0]] | ring[q[1]] | ring[q[2]] | ring[q[3]])) continue;
-    if (quad_sj(m, e) >= AQ_SMOOTH_POOR) continue;
+    if (not_poor(m, e)) continue;
     int32_t g = c->cls ? m->elem_domain[e] : 0;
     for (int k = 0; k < 4 && c->cls; k++)
       if (c->cls[q[k]] < 0) g = -1;
