@@ -243,23 +243,19 @@ static inline int sure_at_or_below(double cr, double l, double k) {
 /* moving_corners_sa of quad r of c->fx with v at p: corner_fast's three
  * values, from the kept edges (v - a = -(a - v) exactly, so the cross
  * products and squared lengths are corner_fast's); it may stop at the
- * first corner at or below thr (then returned, or -1 when that is
- * certain without evaluating it: kb = k_below(thr)). */
-static inline double fixed_corners(const sm_fixed *f, int r, const double *p, double thr, double kb) {
+ * first corner at or below thr (then returned). */
+static inline double fixed_corners(const sm_fixed *f, int r, const double *p, double thr) {
   double ax = f->a[r][0] - p[0], ay = f->a[r][1] - p[1];
   double dx = f->d[r][0] - p[0], dy = f->d[r][1] - p[1];
   double sa = ax * ax + ay * ay, sd = dx * dx + dy * dy;
-  double l0 = sa * sd, c0 = ax * dy - ay * dx;
-  if (kb > 0.0 && sure_at_or_below(c0, l0, kb)) return -1.0;
-  double s = l0 > 0.0 ? c0 / sqrt(l0) : -1.0;
+  double l0 = sa * sd;
+  double s = l0 > 0.0 ? (ax * dy - ay * dx) / sqrt(l0) : -1.0;
   if (s <= thr) return s;
-  double l1 = f->lab[r] * sa, c1 = f->ab[r][1] * ax - f->ab[r][0] * ay;
-  if (kb > 0.0 && sure_at_or_below(c1, l1, kb)) return -1.0;
-  double s1 = l1 > 0.0 ? c1 / sqrt(l1) : -1.0;
+  double l1 = f->lab[r] * sa;
+  double s1 = l1 > 0.0 ? (f->ab[r][1] * ax - f->ab[r][0] * ay) / sqrt(l1) : -1.0;
   if (s1 <= thr) return s1;
-  double l3 = sd * f->ldb[r], c3 = dy * f->db[r][0] - dx * f->db[r][1];
-  if (kb > 0.0 && sure_at_or_below(c3, l3, kb)) return -1.0;
-  double s3 = l3 > 0.0 ? c3 / sqrt(l3) : -1.0;
+  double l3 = sd * f->ldb[r];
+  double s3 = l3 > 0.0 ? (dy * f->db[r][0] - dx * f->db[r][1]) / sqrt(l3) : -1.0;
   if (s1 < s) s = s1;
   return s3 < s ? s3 : s;
 }
@@ -268,9 +264,9 @@ static inline double fixed_corners(const sm_fixed *f, int r, const double *p, do
  * at p is at or below thr for certain (kb = k_below(thr) > 0), without a
  * root or division; *first: the quad of that corner (where the next
  * search starts).  Most steps of the pattern search are refused, most
- * of them at a corner this tells (on the 50,000-quad basin 93% of 3.0 M
- * steps, found 3.5 quads deep on average after the exact values of
- * those before). */
+ * of them at a corner this tells (on the 50,000-quad basin about 93% of
+ * 3.0 M steps, found on average about 3.5 quads into the node's list,
+ * after the exact values of the quads before). */
 static int fixed_sure_below(const sm_fixed *f, const double *p, double kb, int32_t *first) {
   int32_t nk = f->n, r = *first;
   for (int32_t n = 0; n < nk; n++, r = r + 1 == nk ? 0 : r + 1) {
@@ -287,19 +283,13 @@ static int fixed_sure_below(const sm_fixed *f, const double *p, double kb, int32
   return 0;
 }
 
-/* local_min, but it may stop as soon as it finds a corner at or below
- * thr (the value returned is then one at or below thr, not the
- * minimum), from c->fx with v at p when c->fx holds v's quads (else
- * with v where it is).  The search starts at
- * the quad *first of v's list and leaves there the one it stopped at or,
- * if it did not stop, the worst one: likely the one to fail the next
- * step (the order changes only the cost, not the result). */
-/* local_min_above from c->fx's quads f with v at p, exact values only. */
+/* local_min_above from c->fx's quads f with v at p, exact values only
+ * (fixed_corners). */
 static inline double fixed_min_above(const sm_fixed *f, const double *p, double thr, int32_t *first) {
   int32_t nk = f->n, worst = *first, r = *first;
   double q = 1.0;
   for (int32_t n = 0; n < nk; n++, r = r + 1 == nk ? 0 : r + 1) {
-    double s = fixed_corners(f, (int)r, p, thr, 0.0);
+    double s = fixed_corners(f, (int)r, p, thr);
     if (s < q) {
       q = s;
       worst = r;
@@ -310,6 +300,13 @@ static inline double fixed_min_above(const sm_fixed *f, const double *p, double 
   return q;
 }
 
+/* local_min, but it may stop as soon as it finds a corner at or below
+ * thr (the value returned is then one at or below thr, not the
+ * minimum), from c->fx with v at p when c->fx holds v's quads (else
+ * with v where it is).  The search starts at
+ * the quad *first of v's list and leaves there the one it stopped at or,
+ * if it did not stop, the worst one: likely the one to fail the next
+ * step (the order changes only the cost, not the result). */
 static double local_min_above(const sm_ctx *c, int32_t v, const double *p, double thr,
                               int32_t *first) {
   int32_t k0 = c->start[v], nk = c->end[v] - k0, worst = *first, r = *first;
@@ -318,7 +315,7 @@ static double local_min_above(const sm_ctx *c, int32_t v, const double *p, doubl
    * each corner tested once) */
   if (c->fx.n && kb > 0.0 && fixed_sure_below(&c->fx, p, kb, first)) return -1.0;
   for (int32_t n = 0; n < nk; n++, r = r + 1 == nk ? 0 : r + 1) {
-    double s = c->fx.n ? fixed_corners(&c->fx, (int)r, p, thr, 0.0) : corners_of(c, v, c->list[k0 + r], &sa);
+    double s = c->fx.n ? fixed_corners(&c->fx, (int)r, p, thr) : corners_of(c, v, c->list[k0 + r], &sa);
     if (s < q) {
       q = s;
       worst = r;
