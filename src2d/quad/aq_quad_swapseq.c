@@ -86,8 +86,59 @@ static inline int cost(const sp_ctx *c, int32_t v) {
   return aq_q_valence_cost(c->m, v, c->val[v], c->ideal[v]);
 }
 
+/* 1 if quads_at(c, v, ...) cannot pass cap: v's list and the changed
+ * quads hold at most cap quads together (then a scan of the two in
+ * quads_at's order sees what quads_at would return, without building it). */
+static inline int few_at(const sp_ctx *c, int32_t v, int cap) {
+  return c->t->end[v] - c->t->start[v] + c->nch <= cap;
+}
+
+/* The quad (not e) with the directed edge (w, u), jf its edge there;
+ * -1 if none: the first such quad in quads_at(c, u, ...)'s order (the
+ * list's quads, then the changed ones), and -1 too if that would pass
+ * AQ_QUAD_SEQ_MAXQ quads. */
+static int32_t quad_across(const sp_ctx *c, int32_t e, int32_t u, int32_t w, int *jf) {
+  const int32_t *conn = c->m->conn;
+  int32_t f = -1;
+  if (few_at(c, u, AQ_QUAD_SEQ_MAXQ)) {
+    int32_t n = c->t->end[u] - c->t->start[u];
+    for (int32_t k = 0; k < n + c->nch && f < 0; k++) {
+      int32_t g = k < n ? c->t->list[c->t->start[u] + k] >> 2 : c->ch[k - n];
+      if (g == e) continue;
+      const int32_t *q = conn + 4 * g;
+      for (int l = 0; l < 4; l++)
+        if (q[l] == w && q[(l + 1) & 3] == u) {
+          f = g;
+          *jf = l;
+        }
+    }
+    return f;
+  }
+  int32_t qs[AQ_QUAD_SEQ_MAXQ];
+  int n = quads_at(c, u, qs, AQ_QUAD_SEQ_MAXQ);
+  for (int k = 0; k < n && f < 0; k++) {
+    if (qs[k] == e) continue;
+    const int32_t *q = conn + 4 * qs[k];
+    for (int l = 0; l < 4; l++)
+      if (q[l] == w && q[(l + 1) & 3] == u) {
+        f = qs[k];
+        *jf = l;
+      }
+  }
+  return f;
+}
+
 /* 1 if p and r are joined by an edge now (or if that cannot be told). */
 static int joined(const sp_ctx *c, int32_t p, int32_t r) {
+  if (few_at(c, p, AQ_QUAD_SEQ_MAXQ)) { /* (a quad without p matches nothing) */
+    int32_t n = c->t->end[p] - c->t->start[p];
+    for (int32_t k = 0; k < n + c->nch; k++) {
+      const int32_t *q = c->m->conn + 4 * (k < n ? c->t->list[c->t->start[p] + k] >> 2 : c->ch[k - n]);
+      for (int j = 0; j < 4; j++)
+        if (q[j] == p && (q[(j + 1) & 3] == r || q[(j + 3) & 3] == r)) return 1;
+    }
+    return 0;
+  }
   int32_t qs[AQ_QUAD_SEQ_MAXQ];
   int n = quads_at(c, p, qs, AQ_QUAD_SEQ_MAXQ);
   if (n < 0) return 1;
@@ -161,17 +212,7 @@ static int swap_do(sp_ctx *c, int32_t e, int j, int i, int max_d, sp_swap *s, in
         jf = l;
       }
   } else {
-    int32_t qs[AQ_QUAD_SEQ_MAXQ];
-    int n = quads_at(c, u, qs, AQ_QUAD_SEQ_MAXQ);
-    for (int k = 0; k < n && f < 0; k++) {
-      if (qs[k] == e) continue;
-      const int32_t *q = m->conn + 4 * qs[k];
-      for (int l = 0; l < 4; l++)
-        if (q[l] == w && q[(l + 1) & 3] == u) {
-          f = qs[k];
-          jf = l;
-        }
-    }
+    f = quad_across(c, e, u, w, &jf);
   }
   if (f < 0 || m->elem_domain[f] != m->elem_domain[e]) return 0;
   int32_t *qf = m->conn + 4 * f;
