@@ -206,6 +206,40 @@ static void fixed_init(sm_ctx *c, int32_t v) {
   f->n = nk;
 }
 
+/* A corner's side of a threshold t > 0 without its square root and
+ * division: corner_fast's value is s = cr / sqrt(l) from the computed
+ * cross product cr and product of squared lengths l.  If cr * cr >=
+ * t^2 (1 + SM_SURE) l, the computed s is above t; if cr <= 0 or cr * cr
+ * <= t^2 (1 - SM_SURE) l, it is at or below t: the rounding of the two
+ * products, of t^2 (1 +- SM_SURE), of the root and of the quotient moves
+ * the ratio by under 1e-15 relative, far below SM_SURE, so these say
+ * what the exact evaluation would for certain (in between, the caller
+ * evaluates it).  l is kept between SM_L_MIN and SM_L_MAX (edges of
+ * 1e-50 to 1e50) so that no product under- or overflows, and t above
+ * SM_T_MIN so that t^2 l stays a normal number. */
+#define SM_SURE 1e-9
+#define SM_L_MIN 1e-200
+#define SM_L_MAX 1e200
+#define SM_T_MIN 1e-20
+
+/* t^2 (1 + SM_SURE) for sure_above (t > 0) */
+static inline double k_above(double t) { return t * t * (1.0 + SM_SURE); }
+
+/* t^2 (1 - SM_SURE) for sure_at_or_below, 0 if t is too small for it */
+static inline double k_below(double t) { return t > SM_T_MIN ? t * t * (1.0 - SM_SURE) : 0.0; }
+
+/* 1 if cr / sqrt(l), as corner_fast computes it, is above t for certain
+ * (k = k_above(t)).  (Bitwise &, |: no branch per test.) */
+static inline int sure_above(double cr, double l, double k) {
+  return (cr > 0.0) & (l > SM_L_MIN) & (l < SM_L_MAX) & (cr * cr >= k * l);
+}
+
+/* 1 if it is at or below t for certain (k = k_below(t) > 0, so t > 0:
+ * cr <= 0 gives a value of at most 0, or corner_fast's -1 if l is 0). */
+static inline int sure_at_or_below(double cr, double l, double k) {
+  return (cr <= 0.0) | ((l > SM_L_MIN) & (l < SM_L_MAX) & (cr * cr <= k * l));
+}
+
 /* moving_corners_sa of quad r of c->fx with v at p: corner_fast's three
  * values, from the kept edges (v - a = -(a - v) exactly, so the cross
  * products and squared lengths are corner_fast's); it may stop at the
@@ -226,6 +260,46 @@ static inline double fixed_corners(const sm_fixed *f, int r, const double *p, do
   return s3 < s ? s3 : s;
 }
 
+/* 1 if a corner fixed_corners computes in one of c->fx's quads with v
+ * at p is at or below thr for certain (kb = k_below(thr) > 0), without a
+ * root or division; *first: the quad of that corner (where the next
+ * search starts).  Most steps of the pattern search are refused, most
+ * of them at a corner this tells (on the 50,000-quad basin about 93% of
+ * 3.0 M steps, found on average about 3.5 quads into the node's list,
+ * after the exact values of the quads before). */
+static int fixed_sure_below(const sm_fixed *f, const double *p, double kb, int32_t *first) {
+  int32_t nk = f->n, r = *first;
+  for (int32_t n = 0; n < nk; n++, r = r + 1 == nk ? 0 : r + 1) {
+    double ax = f->a[r][0] - p[0], ay = f->a[r][1] - p[1];
+    double dx = f->d[r][0] - p[0], dy = f->d[r][1] - p[1];
+    double sa = ax * ax + ay * ay, sd = dx * dx + dy * dy;
+    if (sure_at_or_below(ax * dy - ay * dx, sa * sd, kb) ||
+        sure_at_or_below(f->ab[r][1] * ax - f->ab[r][0] * ay, f->lab[r] * sa, kb) ||
+        sure_at_or_below(dy * f->db[r][0] - dx * f->db[r][1], sd * f->ldb[r], kb)) {
+      *first = r;
+      return 1;
+    }
+  }
+  return 0;
+}
+
+/* local_min_above from c->fx's quads f with v at p, exact values only
+ * (fixed_corners). */
+static inline double fixed_min_above(const sm_fixed *f, const double *p, double thr, int32_t *first) {
+  int32_t nk = f->n, worst = *first, r = *first;
+  double q = 1.0;
+  for (int32_t n = 0; n < nk; n++, r = r + 1 == nk ? 0 : r + 1) {
+    double s = fixed_corners(f, (int)r, p, thr);
+    if (s < q) {
+      q = s;
+      worst = r;
+      if (q <= thr) break;
+    }
+  }
+  *first = worst;
+  return q;
+}
+
 /* local_min, but it may stop as soon as it finds a corner at or below
  * thr (the value returned is then one at or below thr, not the
  * minimum), from c->fx with v at p when c->fx holds v's quads (else
@@ -235,14 +309,16 @@ static inline double fixed_corners(const sm_fixed *f, int r, const double *p, do
  * step (the order changes only the cost, not the result). */
 static double local_min_above(const sm_ctx *c, int32_t v, const double *p, double thr,
                               int32_t *first) {
-  int32_t k0 = c->start[v], nk = c->end[v] - k0, worst = *first;
-  double q = 1.0, sa;
-  for (int32_t r = 0; r < nk; r++) {
-    int32_t k = k0 + (*first + r) % nk;
-    double s = c->fx.n ? fixed_corners(&c->fx, (int)(k - k0), p, thr) : corners_of(c, v, c->list[k], &sa);
+  int32_t k0 = c->start[v], nk = c->end[v] - k0, worst = *first, r = *first;
+  double q = 1.0, sa, kb = k_below(thr);
+  /* a refusal told without exact values first (then the exact values,
+   * each corner tested once) */
+  if (c->fx.n && kb > 0.0 && fixed_sure_below(&c->fx, p, kb, first)) return -1.0;
+  for (int32_t n = 0; n < nk; n++, r = r + 1 == nk ? 0 : r + 1) {
+    double s = c->fx.n ? fixed_corners(&c->fx, (int)r, p, thr) : corners_of(c, v, c->list[k0 + r], &sa);
     if (s < q) {
       q = s;
-      worst = k - k0;
+      worst = r;
       if (q <= thr) {
         *first = worst;
         return q;
@@ -251,6 +327,56 @@ static double local_min_above(const sm_ctx *c, int32_t v, const double *p, doubl
   }
   *first = worst;
   return q;
+}
+
+/* 1 if every corner local_min counts at v is above floor_q for certain
+ * (ka = k_above(floor_q), sure_above), and then *lmin =
+ * shortest_edge(c, v) (from the same squared lengths corners_sa takes,
+ * bit for bit); 0 if that is not certain (*lmin not set).  The common
+ * case of a smoothing move, without corners_sa's roots and divisions. */
+static int clears_floor(const sm_ctx *c, int32_t v, double ka, double *lmin) {
+  const double *x = c->m->xy;
+  int tip_side = c->tip && (c->tip[v] & TIP_SIDE);
+  double best = INFINITY;
+  for (int32_t k = c->start[v]; k < c->end[v]; k++) {
+    int32_t li = c->list[k];
+    const int32_t *e = c->m->conn + 4 * (li >> 2);
+    int i = li & 3;
+    const double *p = x + 2 * e[i], *pa = x + 2 * e[(i + 1) & 3];
+    const double *pb = x + 2 * e[(i + 2) & 3], *pd = x + 2 * e[(i + 3) & 3];
+    double ax = pa[0] - p[0], ay = pa[1] - p[1], dx = pd[0] - p[0], dy = pd[1] - p[1];
+    double abx = pb[0] - pa[0], aby = pb[1] - pa[1], dbx = pb[0] - pd[0], dby = pb[1] - pd[1];
+    double sa = ax * ax + ay * ay, sd = dx * dx + dy * dy;
+    if (!sure_above(ax * dy - ay * dx, sa * sd, ka)) return 0;
+    if (!(tip_side && (c->tip[e[(i + 1) & 3]] & TIP_CORNER)) &&
+        !sure_above(aby * ax - abx * ay, (abx * abx + aby * aby) * sa, ka))
+      return 0;
+    if (!(tip_side && (c->tip[e[(i + 3) & 3]] & TIP_CORNER)) &&
+        !sure_above(dy * dbx - dx * dby, sd * (dbx * dbx + dby * dby), ka))
+      return 0;
+    if (sa < best) best = sa;
+  }
+  *lmin = sqrt(best);
+  return 1;
+}
+
+/* 1 if every corner of quad q is above t for certain (k = k_above(t)):
+ * aq_q_corner_sj's value cr / (sqrt(su) sqrt(sv)) has two more
+ * roundings than corner_fast's, still far below SM_SURE.  Most quads
+ * are not poor: the search for poor quads skips them without their four
+ * roots and divisions. */
+static int quad_clears(const double *xy, const int32_t *q, double k) {
+  for (int i = 0; i < 4; i++) {
+    const double *a = xy + 2 * q[(i + 3) & 3], *b = xy + 2 * q[i], *cc = xy + 2 * q[(i + 1) & 3];
+    double ux = cc[0] - b[0], uy = cc[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
+    if (!sure_above(ux * vy - uy * vx, (ux * ux + uy * uy) * (vx * vx + vy * vy), k)) return 0;
+  }
+  return 1;
+}
+
+/* 1 if quad e is not poor (sj at least AQ_SMOOTH_POOR). */
+static int not_poor(const aq_mesh2d *m, int32_t e) {
+  return quad_clears(m->xy, m->conn + 4 * e, k_above(AQ_SMOOTH_POOR)) || quad_sj(m, e) >= AQ_SMOOTH_POOR;
 }
 
 /* c->tip: every ladder tip (ladder_tip, see aq_q_ctx; NULL: none) still
@@ -433,8 +559,11 @@ static int try_move(sm_ctx *c, int32_t v, const double xy[2], double u, double *
   aq_mesh2d *m = c->m;
   double ox = m->xy[2 * v], oy = m->xy[2 * v + 1], ou = m->node_u[v], nx, ny;
   place(c, v, xy, u, &nx, &ny);
-  double lmin, q = local_min_edge(c, v, &lmin), lfloor = AQ_SMOOTH_EDGE_FLOOR * m->spacing[v];
-  /* the common case: good enough whatever the old place was like */
+  double lmin, lfloor = AQ_SMOOTH_EDGE_FLOOR * m->spacing[v];
+  /* the common case: good enough whatever the old place was like (told
+   * first without the exact corner values when it is certain) */
+  if (floor_q > 0.0 && clears_floor(c, v, k_above(floor_q), &lmin) && lmin >= lfloor) return 1;
+  double q = local_min_edge(c, v, &lmin);
   if (q >= floor_q && q > 0.0 && lmin >= lfloor) return 1;
   /* otherwise compare with the old place */
   m->xy[2 * v] = ox;
@@ -511,6 +640,53 @@ static double u_towards(const sm_ctx *c, int32_t v, const double t[2]) {
   return u;
 }
 
+/* shortest_edge(c, v) with v at p, from c->fx (the same squared
+ * lengths: the edge to the corner after v is a - p). */
+static double fixed_shortest(const sm_fixed *f, const double *p) {
+  double best = INFINITY;
+  for (int r = 0; r < f->n; r++) {
+    double dx = f->a[r][0] - p[0], dy = f->a[r][1] - p[1];
+    double l2 = dx * dx + dy * dy;
+    if (l2 < best) best = l2;
+  }
+  return sqrt(best);
+}
+
+/* The pattern search of optimise_node for an interior node whose quads
+ * c->fx holds, from its place with worst quality best: try_better's
+ * steps with v's place kept here and put in the mesh once at the end
+ * (the same comparisons of the same values, so the same moves bit for
+ * bit; no other visit reads v meanwhile, see the file comment). */
+static void search_fixed(sm_ctx *c, int32_t v, double step, double stop, double best) {
+  aq_mesh2d *m = c->m;
+  const sm_fixed *f = &c->fx;
+  const double(*dir)[2] = c->dir;
+  double p[2] = {m->xy[2 * v], m->xy[2 * v + 1]}, lfloor = AQ_SMOOTH_EDGE_FLOOR * m->spacing[v];
+  /* where each direction's test starts: the quad that refused its last
+   * step (the quad that refuses depends on the direction; the order
+   * changes only the cost) */
+  int32_t first[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  for (int it = 0; it < 24 && step > stop; it++) {
+    int improved = 0;
+    for (int d = 0; d < 8 && !improved; d++) {
+      double xy[2] = {p[0] + step * dir[d][0], p[1] + step * dir[d][1]};
+      double thr = best + 1e-9, kb = k_below(thr);
+      if (kb > 0.0 && fixed_sure_below(f, xy, kb, first + d)) continue;
+      double nq = fixed_min_above(f, xy, thr, first + d);
+      if (!(nq > thr)) continue;
+      double lmin = fixed_shortest(f, xy);
+      if (lmin < lfloor && lmin < fixed_shortest(f, p)) continue;
+      p[0] = xy[0];
+      p[1] = xy[1];
+      best = nq;
+      improved = 1;
+    }
+    if (!improved) step *= 0.5;
+  }
+  m->xy[2 * v] = p[0];
+  m->xy[2 * v + 1] = p[1];
+}
+
 /* Local pattern search on v maximising the worst quality around it.  A
  * free node at a folded quad first jumps to the best of a few global
  * guesses (the smoothing target, the mean of its edge neighbours, the
@@ -567,6 +743,11 @@ static int optimise_node(sm_ctx *c, int32_t v) {
   double step = 0.2 * len / n;
   const double(*dir)[2] = c->dir;
   fixed_init(c, v);
+  if (c->fx.n && c->movable[v] == 1) {
+    search_fixed(c, v, step, 1e-4 * len / n, best);
+    c->fx.n = 0;
+    return m->xy[2 * v] != x0 || m->xy[2 * v + 1] != y0 || m->node_u[v] != u0;
+  }
   int32_t first = 0;
   for (int it = 0; it < 24 && step > 1e-4 * len / n; it++) {
     int improved = 0;
@@ -637,7 +818,10 @@ static int smooth_node(sm_ctx *c, int32_t v, uint8_t *active, uint8_t *ring) {
   if (dx * dx + dy * dy <= 1e-5 * (lx * lx + ly * ly)) return 0;
   for (int32_t k = k0; k < c->end[v]; k++) {
     const int32_t *q = m->conn + 4 * (c->list[k] >> 2);
-    for (int j = 0; j < 4; j++) mark_flag(c, active, q[j], 2);
+    if (!c->cls) /* (one thread: no shared node) */
+      for (int j = 0; j < 4; j++) active[q[j]] |= 2;
+    else
+      for (int j = 0; j < 4; j++) mark_flag(c, active, q[j], 2);
   }
   return 1;
 }
@@ -674,7 +858,7 @@ static void poor_unit(void *arg, int32_t e, int worker) {
   sm_job *j = arg;
   sm_ctx *c = &j->ctx[worker];
   const aq_mesh2d *m = c->m;
-  if (quad_sj(m, e) >= AQ_SMOOTH_POOR) return;
+  if (not_poor(m, e)) return;
   for (int k = 0; k < 4; k++) {
     int32_t v = m->conn[4 * e + k];
     if (!c->movable[v] || j->still[v]) continue;
@@ -705,7 +889,7 @@ static aq_status optimise_poor(sm_job *j, const uint8_t *ring) {
   for (int32_t e = 0; e < m->nelems; e++) {
     const int32_t *q = m->conn + 4 * e;
     if (ring && !(ring[q[0]] | ring[q[1]] | ring[q[2]] | ring[q[3]])) continue;
-    if (quad_sj(m, e) >= AQ_SMOOTH_POOR) continue;
+    if (not_poor(m, e)) continue;
     int32_t g = c->cls ? m->elem_domain[e] : 0;
     for (int k = 0; k < 4 && c->cls; k++)
       if (c->cls[q[k]] < 0) g = -1;
