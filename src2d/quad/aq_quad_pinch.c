@@ -24,7 +24,12 @@
  * (mend_edge), or none is made.  The feature-size limit can grade the
  * strip down to a gap too wide for the split (1e-4 m: slivers 0.06 of
  * their edge); a model point that near the edge across for the model's
- * spacing gets the side nodes' partners all the same.
+ * spacing gets the side nodes' partners all the same.  A model point
+ * further off, but still that near for the model's spacing, with no
+ * narrower pinch beside it (a gap of 1e-2 m under a spacing of 2.1:
+ * 0.005 of the edge across, tests/data/models/pinch_wide_gap_net.aqm),
+ * is split by a wider limit, and so are its neighbours' slivers: without
+ * a partner across, its quads folded and went to the safety net.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -38,13 +43,14 @@ static double seg_u(const aq_q_ctx *c, int32_t v, int32_t sg, double uref) {
 }
 
 /* 3 if edge j of triangle t (its neighbour n across, -1 none) is a pinch
- * edge to split; if its apex is a model point over it nearer than
+ * edge to split, its apex under flat (AQ_QUAD_PINCH_FLAT, or _WIDE where
+ * mark_wide says) of the edge over it; if its apex is a model point over it nearer than
  * AQ_QUAD_PINCH_SEEN of the model's spacing that needs no split: 2 where
  * the apex is at least AQ_QUAD_PINCH_FLAT of the edge over it (the
  * feature-size limit graded the strip down to the gap), 1 where it is
  * flatter (its foot near an end); else 0.  *tau: the apex's foot on it,
  * as a share from its first node. */
-static int pinch_edge(const aq_q_ctx *c, int32_t t, int j, int32_t n, double *tau, int32_t *seg) {
+static int pinch_edge(const aq_q_ctx *c, int32_t t, int j, int32_t n, double flat, double *tau, int32_t *seg) {
   const aq_mesh2d *m = c->m;
   const int32_t *q = m->conn + 4 * t;
   int32_t a = q[j], b = q[(j + 1) % 3], v = q[(j + 2) % 3];
@@ -59,7 +65,7 @@ static int pinch_edge(const aq_q_ctx *c, int32_t t, int j, int32_t n, double *ta
   if (!(l2 > 0.0)) return 0;
   double h = (dx * (pv[1] - pa[1]) - dy * (pv[0] - pa[0])) / l2; /* (height / length, > 0) */
   *tau = ((pv[0] - pa[0]) * dx + (pv[1] - pa[1]) * dy) / l2;
-  if (h < AQ_QUAD_PINCH_FLAT && *tau > AQ_QUAD_PINCH_MARGIN && *tau < 1.0 - AQ_QUAD_PINCH_MARGIN) return 3;
+  if (h < flat && *tau > AQ_QUAD_PINCH_MARGIN && *tau < 1.0 - AQ_QUAD_PINCH_MARGIN) return 3;
   if (m->node_kind[v] != AQ_NODE_FIXED || !(*tau >= 0.0 && *tau <= 1.0)) return 0;
   const aq_boundary *bd = c->bnd; /* (the model's spacing: the feature-size limit grades it down) */
   double sp = bd->spacing_model && v < bd->nnodes ? bd->spacing_model[v] : m->spacing[v];
@@ -144,12 +150,64 @@ static void mend_edge(const aq_q_ctx *c, const int32_t *nbr, int32_t ne, const u
   }
 }
 
+/* 1 if the apex of triangle t lies nearer the line of its edge j than
+ * AQ_QUAD_PINCH_SEEN of the model's spacing there. */
+static int near_for_spacing(const aq_q_ctx *c, int32_t t, int j) {
+  const aq_mesh2d *m = c->m;
+  const int32_t *q = m->conn + 4 * t;
+  int32_t v = q[(j + 2) % 3];
+  const double *pa = m->xy + 2 * q[j], *pb = m->xy + 2 * q[(j + 1) % 3], *pv = m->xy + 2 * v;
+  double dx = pb[0] - pa[0], dy = pb[1] - pa[1], l = sqrt(dx * dx + dy * dy);
+  double sp = c->bnd->spacing_model && v < c->bnd->nnodes ? c->bnd->spacing_model[v] : m->spacing[v];
+  return l > 0.0 && fabs(dx * (pv[1] - pa[1]) - dy * (pv[0] - pa[0])) / l < AQ_QUAD_PINCH_SEEN * sp;
+}
+
+/* Sets bit to in wide at every node of a triangle with a node whose
+ * bit from is set. */
+static void spread(const aq_mesh2d *m, int32_t ne, uint8_t *wide, uint8_t from, uint8_t to) {
+  for (int32_t t = 0; t < ne; t++) {
+    const int32_t *q = m->conn + 4 * t;
+    if (aq_q_nverts(m, t) != 3 || !((wide[q[0]] | wide[q[1]] | wide[q[2]]) & from)) continue;
+    for (int i = 0; i < 3; i++) wide[q[i]] |= to;
+  }
+}
+
+/* The nodes whose pinch edges are split by AQ_QUAD_PINCH_WIDE, bit 1 or 2
+ * of wide (zeroed, a byte per node; bits 4 and 8 are scratch): a model
+ * point (2) that is the apex of a pinch edge by that limit and nearer
+ * its edge than AQ_QUAD_PINCH_SEEN of the model's spacing, and the nodes
+ * of the triangles at it (1: the side nodes beside it, whose slivers get
+ * their split with it); not where a pinch by AQ_QUAD_PINCH_FLAT is or a
+ * triangle away (4, 8): that pinch's split and partners already hold the
+ * strip there (the strip's corner point 0.87 m from a pinch of 1e-3 m,
+ * marked, changed 6 of 420 generated meshes, 3 a little worse). */
+static void mark_wide(const aq_q_ctx *c, const int32_t *nbr, int32_t ne, uint8_t *wide) {
+  const aq_mesh2d *m = c->m;
+  for (int32_t t = 0; t < ne; t++) /* (pinches by the narrow limit: 4, the nodes a triangle away 8) */
+    for (int j = 0; aq_q_nverts(m, t) == 3 && j < 3; j++) {
+      int32_t sg = -1;
+      double tau = 0.0;
+      if (pinch_edge(c, t, j, nbr[4 * t + j], AQ_QUAD_PINCH_FLAT, &tau, &sg) == 3)
+        wide[m->conn[4 * t + (j + 2) % 3]] = 4;
+    }
+  spread(m, ne, wide, 4, 8);
+  for (int32_t t = 0; t < ne; t++)
+    for (int j = 0; aq_q_nverts(m, t) == 3 && j < 3; j++) {
+      int32_t v = m->conn[4 * t + (j + 2) % 3], sg = -1;
+      double tau = 0.0;
+      if (m->node_kind[v] != AQ_NODE_FIXED || (wide[v] & 12)) continue; /* (a narrow pinch near) */
+      if (pinch_edge(c, t, j, nbr[4 * t + j], AQ_QUAD_PINCH_WIDE, &tau, &sg) == 3 && near_for_spacing(c, t, j))
+        wide[v] |= 2;
+    }
+  spread(m, ne, wide, 2, 1);
+}
+
 /* The pinch splits found (up to cap: t, j, n, sg in is[4 k], tau in
  * ts[k]) with the triangles they change in done and the domains whose
  * parity they change in flip; returns the count.  *seen: the highest
  * pinch_edge kind found. */
-static int32_t find_pinches(const aq_q_ctx *c, const int32_t *nbr, int32_t ne, uint8_t *done, uint8_t *flip,
-                            int32_t *is, double *ts, int *seen) {
+static int32_t find_pinches(const aq_q_ctx *c, const int32_t *nbr, int32_t ne, const uint8_t *wide,
+                            uint8_t *done, uint8_t *flip, int32_t *is, double *ts, int *seen) {
   const aq_mesh2d *m = c->m;
   int32_t k = 0;
   for (int32_t t = 0; t < ne; t++) {
@@ -157,7 +215,8 @@ static int32_t find_pinches(const aq_q_ctx *c, const int32_t *nbr, int32_t ne, u
     for (int j = 0; j < 3; j++) {
       int32_t n = nbr[4 * t + j], sg = -1;
       double tau = 0.0;
-      int kind = n >= 0 && done[n] ? 0 : pinch_edge(c, t, j, n, &tau, &sg);
+      double flat = wide[m->conn[4 * t + (j + 2) % 3]] & 3 ? AQ_QUAD_PINCH_WIDE : AQ_QUAD_PINCH_FLAT;
+      int kind = n >= 0 && done[n] ? 0 : pinch_edge(c, t, j, n, flat, &tau, &sg);
       *seen = kind > *seen ? kind : *seen;
       if (kind < 3) continue;
       done[t] = 1;
@@ -367,9 +426,11 @@ aq_status aq_quad_pinch_split(aq_q_ctx *ctx, int *pinch) {
   uint8_t *flip = calloc((size_t)nd + 1, 1); /* 1: the splits change the domain's parity */
   int32_t *is = malloc(((size_t)4 * ne + 4) * sizeof *is), *mend = malloc(((size_t)2 * nd + 2) * sizeof *mend);
   double *ts = malloc(((size_t)ne + 1) * sizeof *ts);
-  if (s == AQ_OK && (!done || !flip || !is || !ts || !mend)) s = AQ_ERR_NOMEM;
+  uint8_t *wide = calloc((size_t)m->nnodes + 1, 1); /* mark_wide's */
+  if (s == AQ_OK && (!done || !flip || !is || !ts || !mend || !wide)) s = AQ_ERR_NOMEM;
   int seen = 0;
-  int32_t np = s == AQ_OK ? find_pinches(ctx, nbr, ne, done, flip, is, ts, &seen) : 0;
+  if (s == AQ_OK) mark_wide(ctx, nbr, ne, wide);
+  int32_t np = s == AQ_OK ? find_pinches(ctx, nbr, ne, wide, done, flip, is, ts, &seen) : 0;
   int32_t *ms = malloc(((size_t)5 * ne + 5) * sizeof *ms);
   double *mt = malloc(((size_t)ne + 1) * sizeof *mt);
   if (s == AQ_OK && (!ms || !mt)) s = AQ_ERR_NOMEM;
@@ -409,6 +470,7 @@ aq_status aq_quad_pinch_split(aq_q_ctx *ctx, int *pinch) {
   free(flip);
   free(is);
   free(ts);
+  free(wide);
   free(mend);
   free(ms);
   free(mt);

@@ -108,6 +108,18 @@
  * and 1.3e-4 of its edge; a sliver of a strip merely thinner than the
  * spacing is far higher (thin_strip_rotated with --no-feature-size: 0.17). */
 #define AQ_QUAD_PINCH_FLAT 1e-3
+/* ... and this for a model point nearer the edge across than
+ * AQ_QUAD_PINCH_SEEN of the model's spacing with no such pinch a
+ * triangle away, and for the nodes of the triangles at it (mark_wide in
+ * aq_quad_pinch.c): a gap of 1e-2 m under a strip of 0.3 to 1 m with
+ * spacing 2.1 is 0.005 of its edge, the side nodes' slivers beside it
+ * 0.008 to 0.02; unsplit, 26 of 105 such generated pinches missed the
+ * floors with --no-feature-size (22 through the safety net,
+ * tests/data/models/pinch_wide_gap_net.aqm).  This limit for every
+ * triangle split slivers of 0.009 to 0.019 in strips of 0.3 m with gaps
+ * of 1e-3 and 1e-4 m that mesh well unsplit (7 of 210 then under the
+ * floors) and changed thin_strip_pinch and river_width_junction_sliver. */
+#define AQ_QUAD_PINCH_WIDE 0.02
 /* ... with the apex's foot at least this share of the edge from either
  * end (nearer an end, that end is the apex's partner). */
 #define AQ_QUAD_PINCH_MARGIN 0.1
