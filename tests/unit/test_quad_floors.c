@@ -27,11 +27,13 @@
  *     0.23) while the ladder needed both sides outer edges.
  *   - a pinch, tests/data/models/thin_strip_pinch.aqm (a model point
  *     2.6e-7 m from the edge across a 0.5 m strip), copies of it turned,
- *     moved and with its loops reversed, and eighteen generated ones of
- *     other widths (0.3 to 1), gaps (2.6e-7 to 1e-4) and places of the
+ *     moved and with its loops reversed, and twenty-four generated ones of
+ *     other widths (0.3 to 1), gaps (2.6e-7 to 1e-2) and places of the
  *     pinch along its edge (0.2 to 0.935; one of them
  *     tests/data/models/pinch_far_end_net.aqm, whose far end went to the
- *     safety net without the feature-size limit), with and without the
+ *     safety net without the feature-size limit; six of gap 1e-2, one of
+ *     them tests/data/models/pinch_wide_gap_net.aqm, whose point had no
+ *     partner across: the safety net, sj 0.015, or refused), with and without the
  *     feature-size limit (with it, nine of them went to the safety net or
  *     to sj 0.212 until the chain took slivers up to 0.1 high and the
  *     mismatch partners slivers up to 0.3, also at a pinch the limit
@@ -330,7 +332,15 @@ static void check_pinch(const char *text) {
                                   /* tests/data/models/pinch_far_end_net.aqm: the
                                    * far end's side node without a partner (without
                                    * the limit: the safety net, sj 0.0001) */
-                                  {0.4, 0.4, 1e-4, 30, 0}};
+                                  {0.4, 0.4, 1e-4, 30, 0},
+                                  /* gaps of 1e-2 (0.005 of the edge across, not
+                                   * split until AQ_QUAD_PINCH_WIDE; without the
+                                   * limit the safety net, sj 0.015 to 0.09, or
+                                   * refused); the first is
+                                   * tests/data/models/pinch_wide_gap_net.aqm */
+                                  {0.4, 0.935, 1e-2, 30, 0},   {0.3, 0.4, 1e-2, 150, 0},
+                                  {0.5, 0.8, 1e-2, 30, 0},     {0.5, 0.8, 1e-2, -40, 0},
+                                  {0.7, 0.6, 1e-2, 150, 0},    {1.0, 0.4, 1e-2, -40, 1}};
   int ncp = (int)(sizeof cp / sizeof cp[0]), ngen = (int)(sizeof gen / sizeof gen[0]);
   for (int i = 0; i < ncp + ngen; i++)
     for (int fs = 1; fs >= 0; fs--) {
