@@ -358,6 +358,21 @@ static int end_mismatch(const aq_q_ctx *c, const int32_t *nbr, const uint8_t *do
   return 1;
 }
 
+/* Mismatch r (see mismatch) recorded as the k-th: the triangles it splits
+ * done, the parity of their domains flipped; returns k + 1. */
+static int32_t record_mismatch(const aq_mesh2d *m, const int32_t r[5], double tau, uint8_t *done, uint8_t *flip,
+                               int32_t *is, double *ts, int32_t k) {
+  done[r[0]] = 1;
+  flip[m->elem_domain[r[0]]] ^= 1;
+  if (r[2] >= 0) {
+    done[r[2]] = 1;
+    flip[m->elem_domain[r[2]]] ^= 1;
+  }
+  memcpy(is + 5 * k, r, 5 * sizeof *r);
+  ts[k] = tau;
+  return k + 1;
+}
+
 /* Mismatches (see mismatch) among the slivers no split changes: up to
  * ne, recorded in is (5 each) and ts, the triangles they change in done,
  * the domains whose parity they change in flip. */
@@ -370,27 +385,15 @@ static int32_t find_mismatches(const aq_q_ctx *c, const int32_t *nbr, int32_t ne
       int32_t b = nbr[4 * a + j], r[5];
       double tau;
       if (b <= a || done[b] || closed_e(c, nbr, a, j) || !mismatch(c, nbr, done, a, b, r, &tau)) continue;
-      done[a] = done[b] = done[r[0]] = 1;
-      flip[m->elem_domain[r[0]]] ^= 1;
-      if (r[2] >= 0) {
-        done[r[2]] = 1;
-        flip[m->elem_domain[r[2]]] ^= 1;
-      }
-      memcpy(is + 5 * k, r, sizeof r);
-      ts[k++] = tau;
+      done[a] = done[b] = 1;
+      k = record_mismatch(m, r, tau, done, flip, is, ts, k);
     }
   for (int32_t t = 0; c->end_req && t < ne; t++) { /* and at the strips' ends the chain asked for */
     int32_t r[5];
     double tau;
     if (!end_mismatch(c, nbr, done, t, r, &tau)) continue;
-    done[t] = done[r[0]] = 1;
-    flip[m->elem_domain[r[0]]] ^= 1;
-    if (r[2] >= 0) {
-      done[r[2]] = 1;
-      flip[m->elem_domain[r[2]]] ^= 1;
-    }
-    memcpy(is + 5 * k, r, sizeof r);
-    ts[k++] = tau;
+    done[t] = 1;
+    k = record_mismatch(m, r, tau, done, flip, is, ts, k);
   }
   return k;
 }
