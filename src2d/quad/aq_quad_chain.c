@@ -246,14 +246,7 @@ static void ladder_run(const walk *w, const int32_t *chain, int32_t n, int32_t l
  * the loops', two closed edges: a strip's end and a side), else -1. */
 static int32_t corner_left(const walk *w, int32_t t) {
   if (t < 0 || w->c->mate[t] >= 0) return -1;
-  const int32_t *q = w->m->conn + 4 * t;
-  int nc = 0, jo = -1;
-  for (int j = 0; j < 3; j++) {
-    if (q[j] >= w->m->nbnodes) return -1;
-    if (closed(w, t, j)) nc++;
-    else jo = j;
-  }
-  return nc == 2 ? q[(jo + 2) % 3] : -1;
+  return aq_q_corner_tri(w->m, w->c->bix, t, w->c->nbr + 3 * t, NULL);
 }
 
 /* The corner triangles beside the pairs of run [lo, hi] (from lo + ph):

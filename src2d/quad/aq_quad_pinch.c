@@ -308,15 +308,6 @@ static int mismatch(const aq_q_ctx *c, const int32_t *nbr, const uint8_t *done, 
   return 0;
 }
 
-/* 1 if the corner of t at its node k has a sine of at least
- * AQ_QUAD_PINCH_END_SJ (a strip's end, not a tip). */
-static int square_corner(const aq_mesh2d *m, const int32_t *q, int k) {
-  const double *a = m->xy + 2 * q[(k + 2) % 3], *b = m->xy + 2 * q[k], *d = m->xy + 2 * q[(k + 1) % 3];
-  double ux = d[0] - b[0], uy = d[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
-  double l = hypot(ux, uy) * hypot(vx, vy);
-  return l > 0.0 && (ux * vy - uy * vx) / l >= AQ_QUAD_PINCH_END_SJ;
-}
-
 /* A mismatch at a strip's end: t a corner triangle there (its nodes the
  * loops', two closed edges meeting at a corner of at least
  * AQ_QUAD_PINCH_END_SJ, the strip's end and a side, that corner node set
@@ -332,14 +323,12 @@ static int end_mismatch(const aq_q_ctx *c, const int32_t *nbr, const uint8_t *do
                         double *tau) {
   const aq_mesh2d *m = c->m;
   const int32_t *qt = m->conn + 4 * t;
-  int jo = -1, nc = 0;
+  int jo = -1;
   if (qt[0] < 0 || qt[3] >= 0 || done[t]) return 0;
-  for (int j = 0; j < 3; j++) {
-    if (qt[j] >= m->nbnodes) return 0;
-    if (closed_e(c, nbr, t, j)) nc++;
-    else jo = j;
-  }
-  if (nc != 2 || !c->end_req[qt[(jo + 2) % 3]] || !square_corner(m, qt, (jo + 2) % 3)) return 0;
+  int32_t corner = aq_q_corner_tri(m, &c->bix, t, nbr + 4 * t, &jo);
+  if (corner < 0 || !c->end_req[corner]) return 0;
+  const double *xy = m->xy; /* (a strip's end, not a tip) */
+  if (aq_q_corner_sj(xy + 2 * qt[(jo + 1) % 3], xy + 2 * corner, xy + 2 * qt[jo]) < AQ_QUAD_PINCH_END_SJ) return 0;
   int32_t d = nbr[4 * t + jo];
   int jd = d >= 0 && !done[d] ? sliver_edge(c, nbr, d) : -1;
   if (jd < 0) return 0;

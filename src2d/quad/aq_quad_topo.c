@@ -267,3 +267,16 @@ int aq_q_strip_tri(const aq_mesh2d *m, const aq_q_bnd_index *ix, int32_t t, cons
   if (open) open[0] = o[0], open[1] = o[1];
   return 1;
 }
+
+int32_t aq_q_corner_tri(const aq_mesh2d *m, const aq_q_bnd_index *ix, int32_t t, const int32_t nb[3], int *jo) {
+  const int32_t *q = m->conn + 4 * t;
+  int nc = 0, o = -1;
+  for (int j = 0; j < 3; j++) {
+    if (q[j] >= m->nbnodes) return -1;
+    if (aq_q_edge_closed(m, ix, t, j, nb[j])) nc++;
+    else o = j;
+  }
+  if (nc != 2) return -1;
+  if (jo) *jo = o;
+  return q[(o + 2) % 3];
+}

@@ -61,6 +61,13 @@ int aq_q_edge_closed(const aq_mesh2d *m, const aq_q_bnd_index *ix, int32_t t, in
 int aq_q_strip_tri(const aq_mesh2d *m, const aq_q_bnd_index *ix, int32_t t, const int32_t nb[3], int *jc,
                    int open[2]);
 
+/* The corner node of triangle t if t is a corner triangle: its nodes the
+ * loops' (below m->nbnodes: no interior node, no well) and two closed
+ * edges (a strip's end and a side, meeting at that node), else -1.  Out
+ * when found (may be NULL): *jo the open edge (the corner is its far
+ * node, q[(jo + 2) % 3]). */
+int32_t aq_q_corner_tri(const aq_mesh2d *m, const aq_q_bnd_index *ix, int32_t t, const int32_t nb[3], int *jo);
+
 /* The domain of each node for steps that work on domains side by side:
  * cls[v] (Out, [nnodes], caller's) the domain of all the elements at v,
  * or -1 where they lie in several domains (interface nodes), where v has
