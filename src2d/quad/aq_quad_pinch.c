@@ -173,32 +173,29 @@ static void spread(const aq_mesh2d *m, int32_t ne, uint8_t *wide, uint8_t from, 
 }
 
 /* The nodes whose pinch edges are split by AQ_QUAD_PINCH_WIDE, bit 1 or 2
- * of wide (zeroed, a byte per node; bits 4 and 8 are scratch): a model
- * point (2) that is the apex of a pinch edge by that limit and nearer
- * its edge than AQ_QUAD_PINCH_SEEN of the model's spacing, and the nodes
- * of the triangles at it (1: the side nodes beside it, whose slivers get
- * their split with it); not where a pinch by AQ_QUAD_PINCH_FLAT is or a
- * triangle away (4, 8): that pinch's split and partners already hold the
- * strip there (the strip's corner point 0.87 m from a pinch of 1e-3 m,
- * marked, changed 6 of 420 generated meshes, 3 a little worse). */
+ * of wide (zeroed, a byte per node; bits 4, 8 and 16 are scratch): a
+ * model point (2) that is the apex of a pinch edge by that limit and
+ * nearer its edge than AQ_QUAD_PINCH_SEEN of the model's spacing (16),
+ * and the nodes of the triangles at it (1: the side nodes beside it,
+ * whose slivers get their split with it); not where a pinch by
+ * AQ_QUAD_PINCH_FLAT is or a triangle away (4, 8): that pinch's split and
+ * partners already hold the strip there (the strip's corner point 0.87 m
+ * from a pinch of 1e-3 m, marked, changed 6 of 420 generated meshes, 3 a
+ * little worse).  One walk over the edges: a pinch edge by the narrow
+ * limit is one by the wide limit too. */
 static void mark_wide(const aq_q_ctx *c, const int32_t *nbr, int32_t ne, uint8_t *wide) {
   const aq_mesh2d *m = c->m;
-  for (int32_t t = 0; t < ne; t++) /* (pinches by the narrow limit: 4, the nodes a triangle away 8) */
-    for (int j = 0; aq_q_nverts(m, t) == 3 && j < 3; j++) {
-      int32_t sg = -1;
-      double tau = 0.0;
-      if (pinch_edge(c, t, j, nbr[4 * t + j], AQ_QUAD_PINCH_FLAT, &tau, &sg) == 3)
-        wide[m->conn[4 * t + (j + 2) % 3]] = 4;
-    }
-  spread(m, ne, wide, 4, 8);
   for (int32_t t = 0; t < ne; t++)
     for (int j = 0; aq_q_nverts(m, t) == 3 && j < 3; j++) {
       int32_t v = m->conn[4 * t + (j + 2) % 3], sg = -1;
       double tau = 0.0;
-      if (m->node_kind[v] != AQ_NODE_FIXED || (wide[v] & 12)) continue; /* (a narrow pinch near) */
-      if (pinch_edge(c, t, j, nbr[4 * t + j], AQ_QUAD_PINCH_WIDE, &tau, &sg) == 3 && near_for_spacing(c, t, j))
-        wide[v] |= 2;
+      if (pinch_edge(c, t, j, nbr[4 * t + j], AQ_QUAD_PINCH_WIDE, &tau, &sg) != 3) continue;
+      if (pinch_edge(c, t, j, nbr[4 * t + j], AQ_QUAD_PINCH_FLAT, &tau, &sg) == 3) wide[v] |= 4;
+      else if (m->node_kind[v] == AQ_NODE_FIXED && near_for_spacing(c, t, j)) wide[v] |= 16;
     }
+  spread(m, ne, wide, 4, 8);
+  for (int32_t v = 0; v < m->nnodes; v++) /* (not with a narrow pinch near) */
+    if ((wide[v] & 16) && !(wide[v] & 12)) wide[v] |= 2;
   spread(m, ne, wide, 2, 1);
 }
 
