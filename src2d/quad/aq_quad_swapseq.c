@@ -93,39 +93,33 @@ static inline int few_at(const sp_ctx *c, int32_t v, int cap) {
   return c->t->end[v] - c->t->start[v] + c->nch <= cap;
 }
 
+/* The edge l of quad q from w to u (q[l] = w, q[l + 1] = u), -1 if none. */
+static inline int directed_edge(const int32_t *q, int32_t w, int32_t u) {
+  int lf = -1; /* (the last, as the scans always took) */
+  for (int l = 0; l < 4; l++)
+    if (q[l] == w && q[(l + 1) & 3] == u) lf = l;
+  return lf;
+}
+
 /* The quad (not e) with the directed edge (w, u), jf its edge there;
  * -1 if none: the first such quad in quads_at(c, u, ...)'s order (the
  * list's quads, then the changed ones), and -1 too if that would pass
  * AQ_QUAD_SEQ_MAXQ quads. */
 static int32_t quad_across(const sp_ctx *c, int32_t e, int32_t u, int32_t w, int *jf) {
   const int32_t *conn = c->m->conn;
-  int32_t f = -1;
   if (few_at(c, u, AQ_QUAD_SEQ_MAXQ)) {
     int32_t n = c->t->end[u] - c->t->start[u];
-    for (int32_t k = 0; k < n + c->nch && f < 0; k++) {
+    for (int32_t k = 0; k < n + c->nch; k++) {
       int32_t g = k < n ? c->t->list[c->t->start[u] + k] >> 2 : c->ch[k - n];
-      if (g == e) continue;
-      const int32_t *q = conn + 4 * g;
-      for (int l = 0; l < 4; l++)
-        if (q[l] == w && q[(l + 1) & 3] == u) {
-          f = g;
-          *jf = l;
-        }
+      if (g != e && (*jf = directed_edge(conn + 4 * g, w, u)) >= 0) return g;
     }
-    return f;
+    return -1;
   }
   int32_t qs[AQ_QUAD_SEQ_MAXQ];
   int n = quads_at(c, u, qs, AQ_QUAD_SEQ_MAXQ);
-  for (int k = 0; k < n && f < 0; k++) {
-    if (qs[k] == e) continue;
-    const int32_t *q = conn + 4 * qs[k];
-    for (int l = 0; l < 4; l++)
-      if (q[l] == w && q[(l + 1) & 3] == u) {
-        f = qs[k];
-        *jf = l;
-      }
-  }
-  return f;
+  for (int k = 0; k < n; k++)
+    if (qs[k] != e && (*jf = directed_edge(conn + 4 * qs[k], w, u)) >= 0) return qs[k];
+  return -1;
 }
 
 /* 1 if p and r are joined by an edge now (or if that cannot be told). */
@@ -205,12 +199,7 @@ static int swap_do(sp_ctx *c, int32_t e, int j, int i, int max_d, sp_swap *s, in
   int32_t fa = c->t->nbr[4 * e + j];
   if (!is_changed(c, e) && fa >= 0 && !is_changed(c, fa)) {
     /* neither changed: the neighbour of the start of the pass */
-    const int32_t *q = m->conn + 4 * fa;
-    for (int l = 0; l < 4; l++)
-      if (q[l] == w && q[(l + 1) & 3] == u) {
-        f = fa;
-        jf = l;
-      }
+    if ((jf = directed_edge(m->conn + 4 * fa, w, u)) >= 0) f = fa;
   } else {
     f = quad_across(c, e, u, w, &jf);
   }
