@@ -107,12 +107,17 @@ static int tip_edge(const walk *w, int32_t t, int j) {
    * deform).  One side an interface: wedge_1deg_in_square (its wedge's
    * mean sj 0.60 -> 0.91) and the graded wedges of 0.5 to 2 degrees in a
    * square of test_quad_floors, 5 to 27 quads under the floor before,
-   * none now.  Both interfaces: nothing would slide (basin_junction_spike
-   * then left the safety net but with worst quads of 0.36 instead of
-   * 0.74 in four domains). */
-  if (!closed(w, t, j) || !closed(w, t, (j + 2) % 3) ||
-      (nb(w, t, j) >= 0 && nb(w, t, (j + 2) % 3) >= 0) || closed(w, t, (j + 1) % 3))
-    return -1;
+   * none now.  Both interfaces, nothing slides: only between two
+   * different domains, as at the junction polygons the river stage makes
+   * between the banks (basin_junction_spike and
+   * river_width_junction_sliver went to the safety net's global split
+   * without the ladder: 14,858 and 18,772 quads instead of 3,595 and
+   * 4,532); a thin tip inside one domain (lens_in_square,
+   * needle_in_square, wedge_1deg_inside_square) keeps the tip opening
+   * of aq_quad_tip.c it was tuned on. */
+  if (!closed(w, t, j) || !closed(w, t, (j + 2) % 3) || closed(w, t, (j + 1) % 3)) return -1;
+  int32_t n0 = nb(w, t, j), n2 = nb(w, t, (j + 2) % 3);
+  if (n0 >= 0 && n2 >= 0 && m->elem_domain[n0] == m->elem_domain[n2]) return -1;
   const double *pc = m->xy + 2 * c, *pa = m->xy + 2 * a, *pb = m->xy + 2 * b;
   double ux = pa[0] - pc[0], uy = pa[1] - pc[1], vx = pb[0] - pc[0], vy = pb[1] - pc[1];
   if (atan2(ux * vy - uy * vx, ux * vx + uy * vy) > AQ_QUAD_STRIP_MAX_ANGLE) return -1;
@@ -154,11 +159,23 @@ static int pair_convex(const walk *w, int32_t a, int32_t b) {
 static int32_t ladder(const walk *w, int32_t t, int je, int32_t *chain, int32_t *far) {
   int32_t after = -1, n = strip_walk(w, t, je, chain, w->m->nelems, &after);
   if (n < AQ_QUAD_STRIP_MIN) return 0;
+  /* all or nothing (a ladder with a gap is none), but between two
+   * interfaces (a junction polygon, see tip_edge), whose ladder ends
+   * before its first pair not convex, at a fan of the strip (two edges in
+   * a row on one side): that pair's first triangle is its far residual,
+   * and the strip beyond is the front's or another tip's ladder's
+   * (river_width_junction_sliver: one fan in a strip of 24 between tips
+   * of 2.0 and 0.85 degrees, the two ladders meeting at it) */
+  int jt = (je + 2) % 3, cut = nb(w, t, jt) >= 0 && nb(w, t, (jt + 2) % 3) >= 0;
+  for (int32_t i = 0; i + 1 < n; i += 2)
+    if (!pair_convex(w, chain[i], chain[i + 1])) {
+      if (!cut || i < 2) return 0;
+      n = i + 1;
+      break;
+    }
   *far = n % 2 ? chain[n - 1] : after;
   if (*far < 0 || w->m->conn[4 * *far + 3] >= 0 || w->m->elem_domain[*far] != w->m->elem_domain[t])
     return 0;
-  for (int32_t i = 0; i + 1 < n; i += 2) /* (all or nothing: a ladder with a gap is none) */
-    if (!pair_convex(w, chain[i], chain[i + 1])) return 0;
   return n;
 }
 

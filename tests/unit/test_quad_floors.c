@@ -369,8 +369,20 @@ static void check_pinch(const char *text) {
     }
 }
 
-int main(void) {
+int main(int argc, char **argv) {
   figs f;
+  /* test_quad_floors FILE...: the figures of each model file, printed
+   * (with "net" when the safety net made its quads), nothing asserted;
+   * for before/after counts over generated models */
+  if (argc > 1) {
+    for (int i = 1; i < argc; i++) {
+      char *text = aq_test_read_file(argv[i]);
+      if (text) measure(argv[i], text, &f);
+      printf("%s: below %d net %d\n", argv[i], text ? f.below : -1, text ? f.net : -1);
+      free(text);
+    }
+    return 0;
+  }
   check_floors("circle of 2000 points", circle_text(2000, 0.5), &f);
   static const double held[] = {1, 2, 3, 4, 5, 7, 10, 20};
   for (int i = 0; i < (int)(sizeof held / sizeof held[0]); i++) {
@@ -410,9 +422,20 @@ int main(void) {
   /* a pinch (aq_quad_pinch.c, aq_quad_chain.c) */
   /* a river junction's 7.7-degree spike (a corner the river stage makes
    * from the banks): its quad at sin 7.7 = 0.134, no boundary corner
-   * over 165 (in quad mode through the safety net: the net is not
-   * asserted here) */
+   * over 165, and no safety net: the junction polygon's tips, both of
+   * whose sides are interfaces, are paired as ladders (before: the net's
+   * global split, 14,858 quads).  river_width_junction_sliver's junction
+   * polygon (tips of 0.85 and 2.0 degrees, both sides interfaces) has no
+   * net either (before: 18,772 quads); its floors are measured, not yet
+   * asserted (7 quads under the floor, worst by 0.234, a boundary corner
+   * of 169.5 degrees, in the middle of its ladders: issue 20 item 3). */
   check_floors("basin_junction_spike.aqm", aq_test_read_file(AQ_TEST_DATA "/models/basin_junction_spike.aqm"), &f);
+  AQ_CHECK_MSG(!f.net, "basin_junction_spike.aqm: the quad stage's safety net made the quads");
+  char *sliver = aq_test_read_file(AQ_TEST_DATA "/models/river_width_junction_sliver.aqm");
+  AQ_CHECK(sliver != NULL);
+  if (sliver) measure("river_width_junction_sliver.aqm", sliver, &f);
+  free(sliver);
+  AQ_CHECK_MSG(!f.net, "river_width_junction_sliver.aqm: the quad stage's safety net made the quads");
   char *pinch = aq_test_read_file(AQ_TEST_DATA "/models/thin_strip_pinch.aqm");
   AQ_CHECK_MSG(pinch != NULL, "cannot read thin_strip_pinch.aqm");
   if (pinch) check_pinch(pinch);
