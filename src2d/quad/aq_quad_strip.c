@@ -20,7 +20,11 @@
  * ladder quad split in two along the spine and the tip triangle one quad
  * that keeps the whole tip angle.  (The parity of the strip leaves no
  * other way: the tip triangle has an odd boundary, and only a path to
- * another residual makes it even.)
+ * another residual makes it even.)  At the tip of a junction polygon
+ * (both sides interfaces, to two domains) the ladder may end at a fan of
+ * the strip, two edges in a row on one side, and the interface nodes
+ * slide too, as far as the other domains' elements allow (tip_edge,
+ * ladder, cut_moves).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -42,6 +46,8 @@ typedef struct walk {
   const uint8_t *dirty; /* NULL: nbr is the mesh's now               */
   int32_t nclean;
   int *stale;
+  int iface;            /* 1: the tip's two sides are both interfaces, whose
+                         * nodes then slide too (face_rungs)               */
 } walk;
 
 /* 1 if element e changed since nbr was built (*stale set). */
@@ -107,14 +113,17 @@ static int tip_edge(const walk *w, int32_t t, int j) {
    * deform).  One side an interface: wedge_1deg_in_square (its wedge's
    * mean sj 0.60 -> 0.91) and the graded wedges of 0.5 to 2 degrees in a
    * square of test_quad_floors, 5 to 27 quads under the floor before,
-   * none now.  Both interfaces, nothing slides: only between two
-   * different domains, as at the junction polygons the river stage makes
-   * between the banks (basin_junction_spike and
+   * none now.  Both sides interfaces: only between two different
+   * domains, as at the junction polygons the river stage makes between
+   * the banks, where the interface nodes slide, each as far as the other
+   * domains' elements at it allow (cut_moves).  basin_junction_spike and
    * river_width_junction_sliver went to the safety net's global split
-   * without the ladder: 14,858 and 18,772 quads instead of 3,595 and
-   * 4,532); a thin tip inside one domain (lens_in_square,
-   * needle_in_square, wedge_1deg_inside_square) keeps the tip opening
-   * of aq_quad_tip.c it was tuned on. */
+   * without the ladder (14,858 and 18,772 quads instead of 3,594 and
+   * 4,528), and the sliver's ladder without the slide had rungs so
+   * slanted across its strip that 7 quads stayed under the floor.  A thin
+   * tip inside one domain (lens_in_square, needle_in_square,
+   * wedge_1deg_inside_square) keeps the tip opening of aq_quad_tip.c it
+   * was tuned on. */
   if (!closed(w, t, j) || !closed(w, t, (j + 2) % 3) || closed(w, t, (j + 1) % 3)) return -1;
   int32_t n0 = nb(w, t, j), n2 = nb(w, t, (j + 2) % 3);
   if (n0 >= 0 && n2 >= 0 && m->elem_domain[n0] == m->elem_domain[n2]) return -1;
@@ -181,7 +190,7 @@ static int32_t ladder(const walk *w, int32_t t, int je, int32_t *chain, int32_t 
 
 int aq_quad_strip_at_tip(const aq_mesh2d *m, const aq_q_bnd_index *bix, const int32_t *nbr,
                          int32_t t, int j) {
-  walk w = {m, bix, nbr, 4, NULL, NULL, 0, NULL};
+  walk w = {m, bix, nbr, 4, NULL, NULL, 0, NULL, 0};
   int je = tip_edge(&w, t, j);
   if (je < 0) return 0;
   int32_t *chain = malloc(((size_t)m->nelems + 1) * sizeof *chain), far = -1;
@@ -192,7 +201,7 @@ int aq_quad_strip_at_tip(const aq_mesh2d *m, const aq_q_bnd_index *bix, const in
 
 aq_status aq_quad_strip_pair(aq_qt *c, int32_t *paired) {
   *paired = 0;
-  walk w = {c->m, c->bix, c->nbr, 3, c->bnd, NULL, 0, NULL};
+  walk w = {c->m, c->bix, c->nbr, 3, c->bnd, NULL, 0, NULL, 0};
   int32_t *chain = NULL;
   for (int32_t t = 0; t < c->nt; t++)
     for (int j = 0; j < 3; j++) {
@@ -334,7 +343,8 @@ static double u_at(const walk *w, int32_t v, int32_t c, double d) {
   const aq_mesh2d *m = w->m;
   if (!w->bnd || m->node_kind[v] != AQ_NODE_LINE || m->node_seg[v] < 0) return NAN;
   int32_t sg = m->node_seg[v];
-  if (w->bnd->seg_curved[sg] || w->bnd->seg_right[sg] >= 0) return NAN; /* (an interface stays) */
+  /* (an interface stays, but where both sides are interfaces) */
+  if (w->bnd->seg_curved[sg] || (w->bnd->seg_right[sg] >= 0 && !w->iface)) return NAN;
   double uc = aq_q_node_u_on_seg(m, w->bnd, c, sg, NAN), pc[2];
   aq_boundary_eval(w->bnd, sg, uc, pc);
   const double *x = m->xy + 2 * v, *xc = m->xy + 2 * c;
@@ -351,8 +361,9 @@ static double u_at(const walk *w, int32_t v, int32_t c, double d) {
  * by half a spacing, which leaves corners near 180 degrees at its ends).
  * Only nodes on a straight outer segment from c move (a moved interface
  * node would deform the other domain's elements: wedge_1deg_in_square
- * then ended in the safety net); where one end cannot move, the other
- * goes to its distance.
+ * then ended in the safety net), or, between two interfaces (w->iface),
+ * on a straight interface segment from c, as far as cut_moves then
+ * allows; where one end cannot move, the other goes to its distance.
  * The nodes moved, with their old position and parameter, in mv / old. */
 static int32_t face_rungs(const walk *w, aq_mesh2d *m, const int32_t *path, const int *ent, int32_t nx,
                           int32_t c, int32_t *mv, double *old) {
@@ -390,42 +401,98 @@ static void unface(aq_mesh2d *m, const int32_t *mv, const double *old, int32_t n
   }
 }
 
-/* 1 if element e (not in path) is still convex (quad) or positive
- * (triangle). */
-static int still_sound(const aq_mesh2d *m, int32_t e, const int32_t *path, int32_t n) {
-  for (int32_t i = 0; i < n; i++)
-    if (path[i] == e) return 1;
-  int k = aq_q_nverts(m, e);
-  const int32_t *q = m->conn + 4 * e;
-  if (k == 4) return aq_q_quad_sj(m->xy, q) > AQ_QUAD_CONVEX_SJ;
-  const double *a = m->xy + 2 * q[0], *b = m->xy + 2 * q[1], *d = m->xy + 2 * q[2];
-  return (b[0] - a[0]) * (d[1] - a[1]) - (b[1] - a[1]) * (d[0] - a[0]) > 0.0;
+/* The elements outside a path at one node: the worst quad's scaled
+ * Jacobian (1 without one), whether a triangle is not positive, and
+ * whether the fan is broken (the node missing from an element of it). */
+typedef struct fan {
+  double qmin;
+  int tri_bad, broken;
+} fan;
+
+/* The fan of node v outside path (n).  A moved node is on a straight
+ * segment (face_rungs), so its elements are a fan from one boundary edge
+ * to the other (an interface: across the other domain's elements too),
+ * walked across the edges at the node from a path element that has it. */
+static fan fan_at(const walk *w, const aq_mesh2d *m, int32_t v, const int32_t *path, int32_t n) {
+  fan r = {1.0, 0, 0};
+  int32_t e0 = -1;
+  for (int32_t p = 0; p < n && e0 < 0; p++)
+    for (int k = 0; k < aq_q_nverts(m, path[p]); k++)
+      if (m->conn[4 * path[p] + k] == v) e0 = path[p];
+  for (int dir = 0; dir < 2 && e0 >= 0 && !r.broken; dir++) {
+    int32_t e = e0;
+    for (int32_t steps = 0; steps <= m->nelems; steps++) {
+      int k = aq_q_nverts(m, e), c = 0;
+      while (c < k && m->conn[4 * e + c] != v) c++;
+      if (c == k) {
+        r.broken = 1;
+        break;
+      }
+      int32_t f = nb(w, e, dir ? c : (c + k - 1) % k), inpath = 0;
+      if (f < 0 || f == e0) break;
+      for (int32_t i = 0; i < n && !inpath; i++) inpath = path[i] == f;
+      const int32_t *q = m->conn + 4 * f;
+      if (!inpath && aq_q_nverts(m, f) == 4) r.qmin = fmin(r.qmin, aq_q_quad_sj(m->xy, q));
+      if (!inpath && aq_q_nverts(m, f) == 3) {
+        const double *a = m->xy + 2 * q[0], *b = m->xy + 2 * q[1], *d = m->xy + 2 * q[2];
+        if (!((b[0] - a[0]) * (d[1] - a[1]) - (b[1] - a[1]) * (d[0] - a[0]) > 0.0)) r.tri_bad = 1;
+      }
+      e = f;
+    }
+  }
+  return r;
 }
 
 /* 1 if every element outside path (n) at the moved nodes mv (nmv) is
- * still sound.  A moved node is on an outer segment (face_rungs), so its
- * elements are a fan from one boundary edge to the other, walked across
- * the edges at the node from a path element that has it. */
+ * still sound: quads convex, triangles positive (fan_at). */
 static int others_ok(const walk *w, const aq_mesh2d *m, const int32_t *mv, int32_t nmv,
                      const int32_t *path, int32_t n) {
   for (int32_t i = 0; i < nmv; i++) {
-    int32_t v = mv[i], e0 = -1;
-    for (int32_t p = 0; p < n && e0 < 0; p++)
-      for (int k = 0; k < aq_q_nverts(m, path[p]); k++)
-        if (m->conn[4 * path[p] + k] == v) e0 = path[p];
-    for (int dir = 0; dir < 2 && e0 >= 0; dir++) {
-      int32_t e = e0;
-      for (int32_t steps = 0; steps <= m->nelems; steps++) {
-        int k = aq_q_nverts(m, e), c = 0;
-        while (c < k && m->conn[4 * e + c] != v) c++;
-        if (c == k) return 0; /* (a broken fan: refuse the join) */
-        int32_t f = nb(w, e, dir ? c : (c + k - 1) % k);
-        if (f < 0 || f == e0) break;
-        if (!still_sound(m, f, path, n)) return 0;
-        e = f;
-      }
+    fan f = fan_at(w, m, mv[i], path, n);
+    if (f.broken || f.tri_bad || !(f.qmin > AQ_QUAD_CONVEX_SJ)) return 0;
+  }
+  return 1;
+}
+
+/* 1 if the elements outside path at v are fine: no broken fan or
+ * triangle not positive, and quads convex or no worse than before (q0:
+ * fan_at's qmin then; a neighbour's quad with a straight corner at an
+ * interface node is not the ladder's to mend). */
+static int fan_fine(const walk *w, const aq_mesh2d *m, int32_t v, const int32_t *path, int32_t n, double q0) {
+  fan f = fan_at(w, m, v, path, n);
+  return !f.broken && !f.tri_bad && (f.qmin > AQ_QUAD_CONVEX_SJ || f.qmin >= q0);
+}
+
+/* Where both sides are interfaces (w->iface), the moves face_rungs made
+ * of the mv's nodes (old: their positions and parameters before) are
+ * made node by node, cut back to half, a quarter, an eighth or none
+ * until the other domains' elements at the node are fine (fan_fine): an
+ * interface node's move deforms the elements beyond it, and in a thin
+ * neighbour the whole move can fold one.  q0 [nmv]: the fans' worst
+ * before.  1 if every moved node's fan is fine at the end. */
+static int cut_moves(const walk *w, aq_mesh2d *m, const int32_t *mv, const double *old, int32_t nmv,
+                     const int32_t *path, int32_t n, double *q0) {
+  double *u1 = q0 + nmv;
+  for (int32_t i = 0; i < nmv; i++) { /* all back first: the fans as they were */
+    u1[i] = m->node_u[mv[i]];
+    m->xy[2 * mv[i]] = old[3 * i];
+    m->xy[2 * mv[i] + 1] = old[3 * i + 1];
+    m->node_u[mv[i]] = old[3 * i + 2];
+  }
+  for (int32_t i = 0; i < nmv; i++) q0[i] = fan_at(w, m, mv[i], path, n).qmin;
+  for (int32_t i = 0; i < nmv; i++) {
+    int32_t v = mv[i];
+    for (double f = 1.0; f >= AQ_QUAD_STRIP_CUT_MIN; f *= 0.5) {
+      m->node_u[v] = old[3 * i + 2] + f * (u1[i] - old[3 * i + 2]);
+      aq_boundary_eval(w->bnd, m->node_seg[v], m->node_u[v], m->xy + 2 * v);
+      if (fan_fine(w, m, v, path, n, q0[i])) break;
+      m->xy[2 * v] = old[3 * i];
+      m->xy[2 * v + 1] = old[3 * i + 1];
+      m->node_u[v] = old[3 * i + 2];
     }
   }
+  for (int32_t i = 0; i < nmv; i++)
+    if (!fan_fine(w, m, mv[i], path, n, q0[i])) return 0;
   return 1;
 }
 
@@ -449,6 +516,15 @@ static aq_status join(const walk *w, aq_mesh2d *m, const int32_t *path, const in
     return AQ_ERR_NOMEM;
   }
   int32_t nmv = face_rungs(w, m, path, ent, nx, c, mv, old);
+  double *q0 = w->iface ? malloc(((size_t)2 * nmv + 2) * sizeof *q0) : NULL;
+  if (w->iface && !q0) {
+    unface(m, mv, old, nmv);
+    free(mid);
+    free(mv);
+    return AQ_ERR_NOMEM;
+  }
+  int fans = w->iface ? cut_moves(w, m, mv, old, nmv, path, n, q0) : 1;
+  free(q0);
   for (int32_t i = 0; i < nx; i++) {
     int32_t e = path[i];
     int k = aq_q_nverts(m, e), j = i == 0 ? ent[0] : (ent[i] + 2) & 3;
@@ -460,7 +536,7 @@ static aq_status join(const walk *w, aq_mesh2d *m, const int32_t *path, const in
   const double *end = absorb ? m->xy + 2 * r[(ent[n - 1] + 2) % 3] : NULL;
   for (int32_t i = 0; i < nx; i++) spine_node(mid, len, i, nx, end, m->xy + 2 * (x0 + i));
   int32_t nq = join_quads(m, path, ent, n, absorb, x0, quads);
-  int ok = others_ok(w, m, mv, nmv, path, n) && !*w->stale;
+  int ok = (w->iface ? fans : others_ok(w, m, mv, nmv, path, n)) && !*w->stale;
   for (int32_t i = 0; i < nq && ok; i++) ok = aq_q_quad_sj(m->xy, quads + 4 * i) > AQ_QUAD_CONVEX_SJ;
   if (!ok) unface(m, mv, old, nmv);
   int32_t dom = m->elem_domain[path[0]];
@@ -523,8 +599,9 @@ aq_status aq_quad_strip_join(aq_q_ctx *ctx, int32_t *joined) {
         if (s != AQ_OK) break;
       }
       int stale = 0;
-      walk w = {m, &ctx->bix, nbr, 4, ctx->bnd, dirty, nclean, &stale};
+      walk w = {m, &ctx->bix, nbr, 4, ctx->bnd, dirty, nclean, &stale, 0};
       int je = tip_edge(&w, t, j);
+      if (je >= 0) w.iface = nb(&w, t, j) >= 0 && nb(&w, t, (j + 2) % 3) >= 0;
       int32_t n = je >= 0 && !stale ? ladder_path(&w, t, je, path, ent, cap) : 0;
       int32_t tip = m->conn[4 * t + j]; /* (the join rewrites t's slot) */
       int made = 0, ab = 0;
@@ -533,6 +610,12 @@ aq_status aq_quad_strip_join(aq_q_ctx *ctx, int32_t *joined) {
         if (!stale) s = join(&w, m, path, ent, n, ab, tip, quads, &made);
         if (s == AQ_OK && !made && ab && !stale) /* (its apex is in line with a side) */
           s = join(&w, m, path, ent, n, ab = 0, tip, quads, &made);
+        if (s == AQ_OK && !made && w.iface && !stale) { /* the interfaces' nodes where they are */
+          w.iface = 0;
+          ab = absorbs(&w, path, ent, n);
+          s = join(&w, m, path, ent, n, ab, tip, quads, &made);
+          if (s == AQ_OK && !made && ab && !stale) s = join(&w, m, path, ent, n, ab = 0, tip, quads, &made);
+        }
       }
       if (stale && !made) { /* this corner again, on the mesh as it is */
         free(nbr);

@@ -100,6 +100,10 @@
  * segment that ends at the tip: its end there within this share of the
  * node's distance from the tip (rounding). */
 #define AQ_QUAD_STRIP_END_TOL 1e-9
+/* The smallest share of its move an interface node of a ladder between
+ * two interfaces keeps before it stays where it is (aq_quad_strip.c,
+ * cut_moves: halved from the whole move, 1, 1/2, 1/4, 1/8). */
+#define AQ_QUAD_STRIP_CUT_MIN 0.125
 
 /* A triangle whose apex, a boundary node, lies nearer the outer or
  * interface edge across than this share of the edge's length is a pinch

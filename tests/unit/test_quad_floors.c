@@ -42,11 +42,18 @@
  *     AQ_PINCH_COUNT times half the triangle count of the same model in
  *     tri mode (the safety net's global split made 6,904 quads from 3,228
  *     triangles, sj 0.000; with --no-feature-size the stage failed).
- *   - a river junction's spike, tests/data/models/basin_junction_spike.aqm
- *     (reaches with a width; the 7.7-degree corner is one the river stage
- *     makes from the banks, so the input corners are those of the model
- *     the pipeline meshed, aq_pipeline2d.model): both floors per quad (its
- *     tip quad at sin 7.7 = 0.134; the safety net still makes its quads).
+ *   - river junctions, tests/data/models/basin_junction_spike.aqm and
+ *     river_width_junction_sliver.aqm (reaches with a width; the spike's
+ *     7.7-degree corner and the sliver's junction polygon of 0.85, 177.1
+ *     and 2.0 degrees are corners the river stage makes from the banks,
+ *     so the input corners are those of the model the pipeline meshed,
+ *     aq_pipeline2d.model): both floors per quad (the spike's tip quad at
+ *     sin 7.7 = 0.134) and no safety net (its global split made 14,858
+ *     and 18,772 quads, the sliver's with 27 under the floor).
+ * With model files as arguments (test_quad_floors FILE...) it prints the
+ * figures of each, "below N net M", and asserts nothing: for counts
+ * before and after a change over generated models (test_river_sweep
+ * --keep DIR).
  * Figures are measured here from the mesh: sj from the corners, the
  * boundary nodes as the ends of edges in one element or between elements
  * of two domains (interface nodes), the input corners from the model's
@@ -420,22 +427,23 @@ int main(int argc, char **argv) {
     check_floors(what, wedge_model(thin[i], 0.0, 0.2, 1), &f);
   }
   /* a pinch (aq_quad_pinch.c, aq_quad_chain.c) */
-  /* a river junction's 7.7-degree spike (a corner the river stage makes
-   * from the banks): its quad at sin 7.7 = 0.134, no boundary corner
-   * over 165, and no safety net: the junction polygon's tips, both of
-   * whose sides are interfaces, are paired as ladders (before: the net's
-   * global split, 14,858 quads).  river_width_junction_sliver's junction
-   * polygon (tips of 0.85 and 2.0 degrees, both sides interfaces) has no
-   * net either (before: 18,772 quads); its floors are measured, not yet
-   * asserted (7 quads under the floor, worst by 0.234, a boundary corner
-   * of 169.5 degrees, in the middle of its ladders: issue 20 item 3). */
-  check_floors("basin_junction_spike.aqm", aq_test_read_file(AQ_TEST_DATA "/models/basin_junction_spike.aqm"), &f);
-  AQ_CHECK_MSG(!f.net, "basin_junction_spike.aqm: the quad stage's safety net made the quads");
-  char *sliver = aq_test_read_file(AQ_TEST_DATA "/models/river_width_junction_sliver.aqm");
-  AQ_CHECK(sliver != NULL);
-  if (sliver) measure("river_width_junction_sliver.aqm", sliver, &f);
-  free(sliver);
-  AQ_CHECK_MSG(!f.net, "river_width_junction_sliver.aqm: the quad stage's safety net made the quads");
+  /* river junctions: basin_junction_spike's 7.7-degree spike (a corner
+   * the river stage makes from the banks: its quad at sin 7.7 = 0.134)
+   * and river_width_junction_sliver's junction polygon, a triangle of
+   * 0.85, 177.1 and 2.0 degrees; both tips' sides are interfaces.  Both
+   * floors per quad and no safety net: the junction polygon's tips are
+   * paired as ladders, whose interface nodes slide to face each other
+   * (before: the net's global split, 14,858 and 18,772 quads, and on the
+   * sliver 27 quads under the floor, worst by 0.207, and boundary corners
+   * of up to 168.8 degrees; with the ladders but no sliding, 7 under the
+   * floor, worst by 0.234, and 169.5 degrees) */
+  static const char *const junctions[] = {"basin_junction_spike.aqm", "river_width_junction_sliver.aqm"};
+  for (int i = 0; i < 2; i++) {
+    char path[256];
+    snprintf(path, sizeof path, "%s/models/%s", AQ_TEST_DATA, junctions[i]);
+    check_floors(junctions[i], aq_test_read_file(path), &f);
+    AQ_CHECK_MSG(!f.net, "%s: the quad stage's safety net made the quads", junctions[i]);
+  }
   char *pinch = aq_test_read_file(AQ_TEST_DATA "/models/thin_strip_pinch.aqm");
   AQ_CHECK_MSG(pinch != NULL, "cannot read thin_strip_pinch.aqm");
   if (pinch) check_pinch(pinch);
