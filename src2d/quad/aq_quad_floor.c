@@ -20,7 +20,15 @@
  * model's own (a model point between two boundary edges of the quad: a
  * wedge's tip) is not counted, as no move changes it; an obtuse corner
  * at a boundary node is scaled so that AQ_QUAD_FLOOR_BND_DEG counts as
- * AQ_QUAD_FLOOR_SJ.  The result is judged by the hard minimum: if any
+ * AQ_QUAD_FLOOR_SJ.  A quad is poor by that value or by its own corners
+ * (under_floor): the scale counts a boundary corner of 162.5 to 165
+ * degrees (sj 0.26 to 0.30) as meeting the floor, and such a quad was
+ * left alone (tests/data/models/pinch_w03_feature_floor.aqm: a pinch's
+ * ladder quad at sj 0.284, a 163.5-degree corner at the model point,
+ * after the smoothing had slid the rung's interface node off the point's
+ * foot to lift the other domain's quads and could not slide it back, the
+ * rung then shorter than its edge floor).  The result is judged by the
+ * hard minimum: if any
  * quad of the patch ends under min(its old value, AQ_QUAD_FLOOR_SJ), the
  * search runs again from the start with every move held to that (a move
  * that would make a quad not convex is never made).
@@ -50,8 +58,9 @@ static int is_bnd_edge(const fl_ctx *c, int32_t e, int j) {
   return f < 0 || c->m->elem_domain[f] != c->m->elem_domain[e];
 }
 
-/* Value of corner j of quad e (2.0: the model's own corner, not counted). */
-static double corner_value(const fl_ctx *c, int32_t e, int j) {
+/* Value of corner j of quad e (2.0: the model's own corner, not counted;
+ * an obtuse corner at a boundary node times scale). */
+static double corner_scaled(const fl_ctx *c, int32_t e, int j, double scale) {
   const aq_mesh2d *m = c->m;
   const int32_t *q = m->conn + 4 * e;
   int32_t v = q[j];
@@ -60,14 +69,28 @@ static double corner_value(const fl_ctx *c, int32_t e, int j) {
   const double *a = m->xy + 2 * q[(j + 3) & 3], *b = m->xy + 2 * v, *d = m->xy + 2 * q[(j + 1) & 3];
   double s = aq_q_corner_sj(a, b, d);
   if (c->onb[v] && s > 0.0 && (a[0] - b[0]) * (d[0] - b[0]) + (a[1] - b[1]) * (d[1] - b[1]) < 0.0)
-    s *= c->bnd_scale;
+    s *= scale;
   return s;
+}
+
+/* The search's value of corner j of quad e (corner_scaled by c->bnd_scale). */
+static double corner_value(const fl_ctx *c, int32_t e, int j) {
+  return corner_scaled(c, e, j, c->bnd_scale);
 }
 
 static double quad_value(const fl_ctx *c, int32_t e) {
   double r = 1.0;
   for (int j = 0; j < 4; j++) r = fmin(r, corner_value(c, e, j));
   return r;
+}
+
+/* 1 if quad e is under the floor itself, its obtuse boundary corners
+ * unscaled (corner_scaled by 1): c->bnd_scale counts a boundary corner of
+ * 162.5 to 165 degrees, sj 0.26 to 0.30, as meeting AQ_QUAD_FLOOR_SJ. */
+static int under_floor(const fl_ctx *c, int32_t e) {
+  for (int j = 0; j < 4; j++)
+    if (corner_scaled(c, e, j, 1.0) < AQ_QUAD_FLOOR_SJ) return 1;
+  return 0;
 }
 
 /* Soft-minimum terms of the quads at v. */
@@ -188,7 +211,7 @@ static int32_t collect(fl_ctx *c, int32_t *vars, int32_t *nvars) {
   int32_t npoor = 0, n = 0;
   for (int32_t e = 0; e < m->nelems; e++) {
     const int32_t *q = m->conn + 4 * e;
-    if (quad_value(c, e) >= c->poor) continue;
+    if (quad_value(c, e) >= c->poor && !under_floor(c, e)) continue;
     if (++npoor > AQ_QUAD_FLOOR_MAX_POOR) return -1;
     for (int j = 0; j < 4; j++)
       if (!c->mark[q[j]]) {

@@ -438,7 +438,9 @@
 #define AQ_QUAD_FLOOR_LADDER_SJ 0.8
 /* An obtuse boundary corner counts as AQ_QUAD_FLOOR_SJ at this angle (a
  * corner over 165 degrees at a boundary or interface node is refused by
- * the same tests), so the search opens such corners too. */
+ * the same tests), so the search opens such corners too.  (Only in the
+ * search's value: a quad whose own sj is under AQ_QUAD_FLOOR_SJ is poor
+ * whatever its corners, aq_quad_floor.c.) */
 #define AQ_QUAD_FLOOR_BND_DEG 165.0
 /* Rings of quads around a poor quad whose nodes move with it: a thin
  * wedge's tip needed the nodes of three quads on each side moved
