@@ -42,6 +42,10 @@
 #     m strip, not split there, whose quads went to the safety net with
 #     --no-feature-size (sj 0.015, a corner of 179.1 degrees): the same
 #     checks here, the floors in test_quad_floors
+#   pinch_w03_feature_floor: a model point 1e-4 m from the edge across a
+#     0.3 m strip, whose ladder quad at the point had sj 0.284 and a
+#     corner of 163.5 degrees with the feature-size limit: the same checks
+#     here, the floors in test_quad_floors
 #   thin_strip_kink_river, thin_strip_kink_river_split: a width-0 river
 #     (river-nodes shared, split) on the pinch's interface, where the quad
 #     stage adds a node (once the safety net's split halved every edge):
@@ -61,7 +65,8 @@ set(_aq_regr_models well_curve hole_touches_outer holes_touch
   wells_cluster_09 wells_cluster_12 wells_cluster_16
   wedge_1deg wedge_1deg_in_square hole_near_edge holes_close river_width_corner basin_width_step
   basin_junction_spike river_width_junction_sliver basin_strip_residual
-  thin_strip_pinch pinch_far_end_net pinch_wide_gap_net thin_strip_kink_river thin_strip_kink_river_split)
+  thin_strip_pinch pinch_far_end_net pinch_wide_gap_net pinch_w03_feature_floor
+  thin_strip_kink_river thin_strip_kink_river_split)
 foreach(_m ${_aq_regr_models})
   set(_f ${AQ_CLI_DATA}/models/${_m}.aqm)
   set(_smin 0.5)

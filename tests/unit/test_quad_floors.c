@@ -27,13 +27,16 @@
  *     0.23) while the ladder needed both sides outer edges.
  *   - a pinch, tests/data/models/thin_strip_pinch.aqm (a model point
  *     2.6e-7 m from the edge across a 0.5 m strip), copies of it turned,
- *     moved and with its loops reversed, and twenty-four generated ones of
+ *     moved and with its loops reversed, and twenty-five generated ones of
  *     other widths (0.3 to 1), gaps (2.6e-7 to 1e-2) and places of the
  *     pinch along its edge (0.2 to 0.935; one of them
  *     tests/data/models/pinch_far_end_net.aqm, whose far end went to the
  *     safety net without the feature-size limit; six of gap 1e-2, one of
  *     them tests/data/models/pinch_wide_gap_net.aqm, whose point had no
- *     partner across: the safety net, sj 0.015, or refused), with and without the
+ *     partner across: the safety net, sj 0.015, or refused; and
+ *     tests/data/models/pinch_w03_feature_floor.aqm, sj 0.284 with the
+ *     feature-size limit until the floor step picked a quad by its own
+ *     corners), with and without the
  *     feature-size limit (with it, nine of them went to the safety net or
  *     to sj 0.212 until the chain took slivers up to 0.1 high and the
  *     mismatch partners slivers up to 0.3, also at a pinch the limit
@@ -340,7 +343,12 @@ static void check_pinch(const char *text) {
                                    * tests/data/models/pinch_wide_gap_net.aqm */
                                   {0.4, 0.935, 1e-2, 30, 0},   {0.3, 0.4, 1e-2, 150, 0},
                                   {0.5, 0.8, 1e-2, 30, 0},     {0.5, 0.8, 1e-2, -40, 0},
-                                  {0.7, 0.6, 1e-2, 150, 0},    {1.0, 0.4, 1e-2, -40, 1}};
+                                  {0.7, 0.6, 1e-2, 150, 0},    {1.0, 0.4, 1e-2, -40, 1},
+                                  /* tests/data/models/pinch_w03_feature_floor.aqm:
+                                   * with the limit, a ladder quad at the point at
+                                   * sj 0.284 (a corner of 163.5 degrees) that the
+                                   * floor step did not pick (aq_quad_floor.c) */
+                                  {0.3, 0.4, 1e-4, 150, 0}};
   int ncp = (int)(sizeof cp / sizeof cp[0]), ngen = (int)(sizeof gen / sizeof gen[0]);
   for (int i = 0; i < ncp + ngen; i++)
     for (int fs = 1; fs >= 0; fs--) {
