@@ -31,6 +31,10 @@
  * A tip is its corner's, as long on every side: where another feature
  * limits a tip below its spacing the tip is shortened (on every side),
  * and a frozen tip still grades its point from the spacing beyond it.
+ * With thin tips the graded spacing is also spread in the plane, the tri
+ * stage's rule for the interior (aq_feature_spread.c: the grading along
+ * the boundary goes around a thin tip, and the bank beside it stayed
+ * coarser than the interior next to it).
  * The spacing becomes h' = min(h, AQ_FS_FACTOR * lfs), never below
  * AQ_FS_FLOOR * h, and what it lowered is then graded: h'(p) <= h'(q) +
  * AQ_FS_GRADE * (distance along the boundary) for every limited q, so
@@ -118,13 +122,14 @@ static int grade(int32_t nv, double *h, const int32_t *nb_start, const int32_t *
 typedef struct fs_samples {
   int32_t *ps_start;   /* [npt] first sample of each piece            */
   double *ss, *hs, *h0;/* [ns] arc length in the piece, limited spacing (INFINITY: not lowered), model spacing */
+  double *xs;          /* [2 ns] position (thin tips: the spread in the plane) */
   int32_t ns, cap;
   int32_t *nb_start, *nb; /* graph: samples, then model points        */
   double *nbl;         /* link lengths                                */
   int8_t *fz;          /* [ns + npoints] 1: frozen (a thin tip), not graded */
 } fs_samples;
 
-static int push_sample(fs_samples *S, double sl, double hs, double h0, int frozen) {
+static int push_sample(fs_samples *S, const double x[2], double sl, double hs, double h0, int frozen) {
   if (S->ns + 1 >= S->cap) {
     int32_t nc = 2 * S->cap + 1024;
     double *s2 = realloc(S->ss, sizeof(double) * (size_t)nc);
@@ -135,13 +140,17 @@ static int push_sample(fs_samples *S, double sl, double hs, double h0, int froze
     if (h3) S->h0 = h3;
     int8_t *f4 = realloc(S->fz, (size_t)nc);
     if (f4) S->fz = f4;
-    if (!s2 || !h2 || !h3 || !f4) return 0;
+    double *x5 = realloc(S->xs, sizeof(double) * 2 * (size_t)nc);
+    if (x5) S->xs = x5;
+    if (!s2 || !h2 || !h3 || !f4 || !x5) return 0;
     S->cap = nc;
   }
   S->ss[S->ns] = sl;
   S->hs[S->ns] = hs;
   S->h0[S->ns] = h0;
   S->fz[S->ns] = (int8_t)frozen;
+  S->xs[2 * S->ns] = x[0];
+  S->xs[2 * S->ns + 1] = x[1];
   S->ns++;
   return 1;
 }
@@ -217,7 +226,7 @@ static int walk_piece(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, cons
     piece_xt(g, sp, i, up, sgn, sl, u, x, t);
     double hl = L > 0.0 ? hP + (hQ - hP) * sl / L : hP;
     int tip = sl < z0 || sl > z1, frozen = (sl < z0 && (frz & 1)) || (sl > z1 && (frz & 2));
-    if (sl == z0 && (frz & 1) && z0 > 0.0 && !push_sample(S, z0 * (1.0 - AQ_FS_TIP_GAP), AQ_FS_TIP_STRETCH * z0, AQ_FS_TIP_STRETCH * z0, 1))
+    if (sl == z0 && (frz & 1) && z0 > 0.0 && !push_sample(S, x, z0 * (1.0 - AQ_FS_TIP_GAP), AQ_FS_TIP_STRETCH * z0, AQ_FS_TIP_STRETCH * z0, 1))
       return 0;
     G->allow_thin = !tip;
     double lfs = aq_fs_grid_lfs(G, x, t, e, hl / AQ_FS_FACTOR);
@@ -234,11 +243,11 @@ static int walk_piece(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, cons
       hmin[sl < z0 ? 0 : 1] = fmin(hmin[sl < z0 ? 0 : 1], hlim);
     }
     if (frozen && (!lowered || hlim >= tip_h)) {
-      if (!push_sample(S, sl, tip_h, tip_h, 1)) return 0;
-    } else if (!push_sample(S, sl, lowered ? hlim : INFINITY, hl, 0)) {
+      if (!push_sample(S, x, sl, tip_h, tip_h, 1)) return 0;
+    } else if (!push_sample(S, x, sl, lowered ? hlim : INFINITY, hl, 0)) {
       return 0;
     }
-    if (sl == z1 && (frz & 2) && z1 < L && !push_sample(S, z1 + AQ_FS_TIP_GAP * (L - z1), AQ_FS_TIP_STRETCH * (L - z1), AQ_FS_TIP_STRETCH * (L - z1), 1))
+    if (sl == z1 && (frz & 2) && z1 < L && !push_sample(S, x, z1 + AQ_FS_TIP_GAP * (L - z1), AQ_FS_TIP_STRETCH * (L - z1), AQ_FS_TIP_STRETCH * (L - z1), 1))
       return 0;
     if (sl >= L) break;
     double step = 0.5 * hlim;
@@ -392,6 +401,25 @@ static int build_graph(const aq_model *m, const aq_ganalysis *a, const aq_bgeom 
   return 1;
 }
 
+/* Thin tips: the graded spacing spread in the plane as well, the tri
+ * stage's rule for the interior (aq_feature_spread.c); samples, then the
+ * model points, as in the graph. */
+static int spread_thin(const aq_model *m, fs_samples *S) {
+  int32_t n = S->ns + m->npoints;
+  double *xy = malloc(sizeof(double) * 2 * ((size_t)n + 1)), *h0 = malloc(sizeof(double) * ((size_t)n + 1));
+  int ok = xy && h0;
+  if (ok) {
+    memcpy(xy, S->xs, sizeof(double) * 2 * (size_t)S->ns);
+    memcpy(xy + 2 * (size_t)S->ns, m->point_xy, sizeof(double) * 2 * (size_t)m->npoints);
+    memcpy(h0, S->h0, sizeof(double) * (size_t)S->ns);
+    memcpy(h0 + S->ns, m->point_spacing, sizeof(double) * (size_t)m->npoints);
+    ok = aq_fs_spread(n, xy, S->hs, h0, S->fz, AQ_FS_GRADE);
+  }
+  free(xy);
+  free(h0);
+  return ok;
+}
+
 /* Keep the tables of the pieces the limit changed, and the model points'
  * limited spacing. */
 static int keep_limited(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g, const fs_samples *S) {
@@ -476,7 +504,8 @@ aq_status aq_feature_limit(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g
   for (int32_t e = 0; e < a->nedges; e++) outer[e] = a->eloop_r[e] < 0;
   G.outer = outer;
   if (!aq_fs_grid_build(&G, a, g) || !aq_fs_wells_build(&G, m) || !sample_all(&G, a, g, &S) || !build_graph(m, a, g, &S) ||
-      !grade(S.ns + m->npoints, S.hs, S.nb_start, S.nb, S.nbl, S.fz, AQ_FS_GRADE) || !keep_limited(m, a, g, &S))
+      !grade(S.ns + m->npoints, S.hs, S.nb_start, S.nb, S.nbl, S.fz, AQ_FS_GRADE) ||
+      (thin_tips && !spread_thin(m, &S)) || !keep_limited(m, a, g, &S))
     goto done;
   /* wells: limited by their distance to the boundary */
   for (int32_t w = 0; w < m->nwells && well_spacing; w++) {
@@ -489,7 +518,7 @@ aq_status aq_feature_limit(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g
   st = AQ_OK;
 done:
   free(G.sub); free(G.cstart); free(G.cl); free(G.mark); free(G.wstart); free(G.wl);
-  free(outer); free(S.ps_start); free(S.ss); free(S.hs); free(S.h0); free(S.fz); free(G.elen); free(G.ptip);
+  free(outer); free(S.ps_start); free(S.ss); free(S.hs); free(S.h0); free(S.fz); free(S.xs); free(G.elen); free(G.ptip);
   free(S.nb_start); free(S.nb); free(S.nbl);
   return st;
 }

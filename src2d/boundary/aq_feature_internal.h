@@ -58,6 +58,12 @@ double aq_fs_grid_well_dist(const fs_grid *G, const double p[2], int32_t self, d
 /* Length of the tip of the corner at model point P (thin tips: the
  * first boundary edge of each side), the same on every edge at P. */
 double aq_fs_tip_length(const fs_grid *G, int32_t P);
+/* Thin tips: every entry (sample or model point at xy[2v]) not frozen
+ * (fz) gets h[v] = min(h[v], min over limited q (h[q] < h0[q]) of
+ * h[q] + grade |v - q|), the tri stage's interior rule
+ * (aq_feature_spread.c); 0 on OOM. */
+int aq_fs_spread(int32_t n, const double *xy, double *h, const double *h0, const int8_t *fz,
+                 double grade);
 /* Position and unit tangent at arc length sl of piece i (segment s). */
 void aq_fs_piece_point(const aq_bgeom *g, const aq_bspline *sp, int32_t i, double u, double sl,
                         double x[2], double t[2]);
