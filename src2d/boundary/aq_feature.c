@@ -129,9 +129,11 @@ typedef struct fs_samples {
   int8_t *fz;          /* [ns + npoints] 1: frozen (a thin tip), not graded */
 } fs_samples;
 
-static int push_sample(fs_samples *S, const double x[2], double sl, double hs, double h0, int frozen) {
-  if (S->ns + 1 >= S->cap) {
+/* Room for n more samples; 0 on OOM. */
+static int reserve_samples(fs_samples *S, int32_t n) {
+  if (S->ns + n >= S->cap) {
     int32_t nc = 2 * S->cap + 1024;
+    if (nc <= S->ns + n) nc = S->ns + n + 1;
     double *s2 = realloc(S->ss, sizeof(double) * (size_t)nc);
     if (s2) S->ss = s2;
     double *h2 = realloc(S->hs, sizeof(double) * (size_t)nc);
@@ -145,6 +147,11 @@ static int push_sample(fs_samples *S, const double x[2], double sl, double hs, d
     if (!s2 || !h2 || !h3 || !f4 || !x5) return 0;
     S->cap = nc;
   }
+  return 1;
+}
+
+static int push_sample(fs_samples *S, const double x[2], double sl, double hs, double h0, int frozen) {
+  if (!reserve_samples(S, 1)) return 0;
   S->ss[S->ns] = sl;
   S->hs[S->ns] = hs;
   S->h0[S->ns] = h0;
@@ -317,20 +324,76 @@ static int sample_piece(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, co
   return 1;
 }
 
-/* Every piece, again while a tip got shorter (its corner's other sides
- * may have been sampled with the longer one; tips only shorten). */
-static int sample_all(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, fs_samples *S) {
-  for (int round = 0; round < AQ_FS_TIP_ROUNDS; round++) {
-    G->tip_changed = 0;
-    S->ns = 0;
-    for (int32_t s = 0; s < a->nsegs; s++) {
-      const aq_bspline *sp = a->seg_curve[s] >= 0 ? g->spline[a->seg_curve[s]] : NULL;
-      for (int32_t k = a->seg_start[s]; k < a->seg_start[s + 1]; k++)
-        if (!sample_piece(G, a, g, sp, k, g->pt_start[s] + (k - a->seg_start[s]), S)) return 0;
+/* Append the n samples of P from j0 to S; 0 on OOM. */
+static int copy_samples(fs_samples *S, const fs_samples *P, int32_t j0, int32_t n) {
+  if (!reserve_samples(S, n)) return 0;
+  memcpy(S->ss + S->ns, P->ss + j0, sizeof(double) * (size_t)n);
+  memcpy(S->hs + S->ns, P->hs + j0, sizeof(double) * (size_t)n);
+  memcpy(S->h0 + S->ns, P->h0 + j0, sizeof(double) * (size_t)n);
+  memcpy(S->fz + S->ns, P->fz + j0, (size_t)n);
+  memcpy(S->xs + 2 * (size_t)S->ns, P->xs + 2 * (size_t)j0, sizeof(double) * 2 * (size_t)n);
+  S->ns += n;
+  return 1;
+}
+
+/* Swap the sample arrays of S and P (the round before's). */
+static void swap_samples(fs_samples *S, fs_samples *P) {
+  fs_samples t = *P;
+  P->ss = S->ss; P->hs = S->hs; P->h0 = S->h0; P->fz = S->fz; P->xs = S->xs; P->cap = S->cap;
+  S->ss = t.ss; S->hs = t.hs; S->h0 = t.h0; S->fz = t.fz; S->xs = t.xs; S->cap = t.cap;
+}
+
+/* Piece i of segment s in this round: walked again if a tip at one of its
+ * ends changed since it was walked (tip[2i..2i+1]: the tips then), else
+ * its samples copied from the round before (at st[i], cnt[i] of P). */
+static int sample_or_copy(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, int32_t s, int32_t k,
+                          int round, fs_samples *S, const fs_samples *P, double *tip, int32_t *st,
+                          int32_t *cnt) {
+  int32_t i = g->pt_start[s] + (k - a->seg_start[s]), P0 = g->pt_point[i], P1 = g->pt_point[i + 1];
+  int32_t first = S->ns;
+  if (round > 0 && tip[2 * i] == G->ptip[P0] && tip[2 * i + 1] == G->ptip[P1]) {
+    if (!copy_samples(S, P, st[i], cnt[i])) return 0;
+    S->ps_start[i] = first;
+  } else {
+    if (G->thin) {
+      tip[2 * i] = G->ptip[P0];
+      tip[2 * i + 1] = G->ptip[P1];
     }
+    const aq_bspline *sp = a->seg_curve[s] >= 0 ? g->spline[a->seg_curve[s]] : NULL;
+    if (!sample_piece(G, a, g, sp, k, i, S)) return 0;
+  }
+  st[i] = first;
+  cnt[i] = S->ns - first;
+  return 1;
+}
+
+/* Every piece, then again while a tip got shorter (its corner's other
+ * sides may have been sampled with the longer one; tips only shorten).
+ * A piece's samples depend on the tips at its two ends only (tip_zones,
+ * and thin_side in the grid's queries), so a later round walks only the
+ * pieces at points whose tips changed since they were walked, and copies
+ * the others' samples (the same ones, in the same order: the same bits).
+ * A piece copied has made no tip shorter when it was walked, or its tip
+ * would differ now, so the rounds end as when every piece is walked. */
+static int sample_all(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, fs_samples *S) {
+  int32_t npt = g->pt_start[g->nsegs];
+  fs_samples P;
+  memset(&P, 0, sizeof P);
+  double *tip = malloc(sizeof(double) * 2 * ((size_t)npt + 1));
+  int32_t *st = malloc(sizeof(int32_t) * ((size_t)npt + 1)), *cnt = malloc(sizeof(int32_t) * ((size_t)npt + 1));
+  int ok = tip && st && cnt;
+  for (int round = 0; ok && round < AQ_FS_TIP_ROUNDS; round++) {
+    G->tip_changed = 0;
+    if (round > 0) swap_samples(S, &P);
+    S->ns = 0;
+    for (int32_t s = 0; ok && s < a->nsegs; s++)
+      for (int32_t k = a->seg_start[s]; ok && k < a->seg_start[s + 1]; k++)
+        ok = sample_or_copy(G, a, g, s, k, round, S, &P, tip, st, cnt);
     if (!G->tip_changed) break;
   }
-  return 1;
+  free(P.ss); free(P.hs); free(P.h0); free(P.fz); free(P.xs);
+  free(tip); free(st); free(cnt);
+  return ok;
 }
 
 /* End (exclusive) of piece i's samples, in segment s: where the next
