@@ -22,122 +22,165 @@
  * plane is one along the boundary too, which is never shorter).  Frozen
  * tip samples keep their spacing.
  *
- * Cost: the limited entries bucketed in a uniform grid about one entry
- * per cell; a query searches rings of cells and stops when the ring's
- * distance times the grade exceeds the best value, so it looks within
- * 1 / grade times its result: a few cells per sample. */
+ * Cost: the limited entries (a thin wedge's samples crowd at its tip, so
+ * a uniform grid put hundreds in a cell and a query scanned them all) in
+ * a k-d tree whose nodes keep their box and their smallest spacing; a
+ * query skips a node whose smallest spacing plus the grade times its
+ * box's distance cannot beat the best so far: O(n log n) build, about
+ * O(log n) per sample.  The result is the exact minimum (a margin covers
+ * the bound's rounding, SP_SLACK). */
 #include <math.h>
 #include <stdlib.h>
 
 #include "aq_feature_internal.h"
 
-typedef struct sp_grid {
-  double x0, y0, cs;
-  int32_t nx, ny;
-  int32_t *cstart, *node;
-} sp_grid;
+/* Entries per leaf: a few distance tests beat another level. */
+#define SP_LEAF 8
+/* A node's bound (sqrt) may round above a value of its entries (hypot)
+ * by a few units in the last place; it is skipped only beyond this
+ * relative margin, so the minimum is exact. */
+#define SP_SLACK 1e-12
 
-static int32_t sp_cell(double v, double lo, double cs, int32_t n) {
-  double c = (v - lo) / cs;
-  if (!(c > 0.0)) return 0;
-  if (c >= (double)n) return n - 1;
-  return (int32_t)c;
-}
+typedef struct sp_node {
+  double lo[2], hi[2], hmin; /* box and smallest spacing of the entries */
+  int32_t a, b;              /* entries idx[a..b)                      */
+  int32_t kid;               /* first of two children, -1: a leaf      */
+} sp_node;
 
-static int limited(const double *h, const double *h0, int32_t v) {
-  return h[v] < h0[v] * (1.0 - AQ_FS_CHANGED);
-}
+typedef struct sp_tree {
+  sp_node *nd;
+  int32_t nn;
+  int32_t *idx; /* entry numbers, grouped by node */
+} sp_tree;
 
-/* Bucket the limited entries; 0 on OOM (*nlim: how many, 0: no grid). */
-static int sp_build(sp_grid *g, int32_t n, const double *xy, const double *h, const double *h0,
-                    int32_t *nlim) {
-  double X0 = INFINITY, X1 = -INFINITY, Y0 = INFINITY, Y1 = -INFINITY;
-  int32_t m = 0;
-  for (int32_t v = 0; v < n; v++) {
-    if (!limited(h, h0, v)) continue;
-    m++;
-    X0 = fmin(X0, xy[2 * v]); X1 = fmax(X1, xy[2 * v]);
-    Y0 = fmin(Y0, xy[2 * v + 1]); Y1 = fmax(Y1, xy[2 * v + 1]);
+/* Partial sort of idx[a..b) so that idx[m] has its coordinate `ax` in
+ * place (quickselect, the middle as pivot: deterministic). */
+static void select_mid(int32_t *idx, int32_t a, int32_t b, int32_t m, const double *xy, int ax) {
+  int32_t lo = a, hi = b - 1;
+  while (lo < hi) {
+    double piv = xy[2 * idx[lo + (hi - lo) / 2] + ax];
+    int32_t i = lo, j = hi;
+    while (i <= j) {
+      while (xy[2 * idx[i] + ax] < piv) i++;
+      while (xy[2 * idx[j] + ax] > piv) j--;
+      if (i <= j) { int32_t t = idx[i]; idx[i] = idx[j]; idx[j] = t; i++; j--; }
+    }
+    if (m <= j) hi = j;
+    else if (m >= i) lo = i;
+    else break;
   }
+}
+
+/* Node k over idx[a..b): its box and smallest spacing, split at the
+ * median of the box's longer side while more than SP_LEAF entries. */
+static void sp_build_node(sp_tree *T, int32_t k, int32_t a, int32_t b, const double *xy, const double *h) {
+  sp_node *n = &T->nd[k];
+  n->a = a;
+  n->b = b;
+  n->kid = -1;
+  n->lo[0] = n->lo[1] = INFINITY;
+  n->hi[0] = n->hi[1] = -INFINITY;
+  n->hmin = INFINITY;
+  /* (comparisons, not fmin and fmax: those are library calls here) */
+  for (int32_t j = a; j < b; j++) {
+    const double *x = xy + 2 * T->idx[j];
+    for (int d = 0; d < 2; d++) {
+      if (x[d] < n->lo[d]) n->lo[d] = x[d];
+      if (x[d] > n->hi[d]) n->hi[d] = x[d];
+    }
+    if (h[T->idx[j]] < n->hmin) n->hmin = h[T->idx[j]];
+  }
+  if (b - a <= SP_LEAF) return;
+  int ax = n->hi[1] - n->lo[1] > n->hi[0] - n->lo[0];
+  int32_t m = a + (b - a) / 2, kid = T->nn;
+  select_mid(T->idx, a, b, m, xy, ax);
+  T->nn += 2;
+  n->kid = kid; /* (n may move no more: the node array is not grown) */
+  sp_build_node(T, kid, a, m, xy, h);
+  sp_build_node(T, kid + 1, m, b, xy, h);
+}
+
+/* The tree of the limited entries; 0 on OOM (*nlim: how many). */
+static int sp_build(sp_tree *T, int32_t n, const double *xy, const double *h, const double *h0, int32_t *nlim) {
+  int32_t m = 0;
+  for (int32_t v = 0; v < n; v++) m += h[v] < h0[v] * (1.0 - AQ_FS_CHANGED);
   *nlim = m;
   if (m == 0) return 1;
-  double W = X1 - X0, H = Y1 - Y0, ext = fmax(W, H), cs = sqrt(W * H / m);
-  if (!(cs > ext / m)) cs = ext / m; /* entries along a line */
-  if (!(cs > 0.0)) cs = 1.0;         /* a single place */
-  double fx = W / cs + 1.0, fy = H / cs + 1.0, cap = 4.0 * m + 16.0;
-  if (fx * fy > cap) cs *= sqrt(fx * fy / cap);
-  g->nx = (int32_t)(W / cs) + 1;
-  g->ny = (int32_t)(H / cs) + 1;
-  g->x0 = X0;
-  g->y0 = Y0;
-  g->cs = cs;
-  size_t nc = (size_t)g->nx * (size_t)g->ny;
-  g->cstart = calloc(nc + 1, sizeof(int32_t));
-  g->node = malloc(sizeof(int32_t) * (size_t)m);
-  if (!g->cstart || !g->node) return 0;
-  for (int pass = 0; pass < 2; pass++) {
-    for (int32_t v = 0; v < n; v++) {
-      if (!limited(h, h0, v)) continue;
-      size_t k = (size_t)sp_cell(xy[2 * v + 1], Y0, cs, g->ny) * (size_t)g->nx +
-                 (size_t)sp_cell(xy[2 * v], X0, cs, g->nx);
-      if (pass == 0) g->cstart[k + 1]++;
-      else g->node[g->cstart[k]++] = v;
-    }
-    if (pass == 0) for (size_t k = 0; k < nc; k++) g->cstart[k + 1] += g->cstart[k];
-    else { for (size_t k = nc; k > 0; k--) g->cstart[k] = g->cstart[k - 1]; g->cstart[0] = 0; }
-  }
+  T->idx = malloc(sizeof(int32_t) * (size_t)m);
+  /* a binary tree with leaves of at least SP_LEAF / 2 entries */
+  T->nd = malloc(sizeof(sp_node) * (4 * (size_t)m / SP_LEAF + 4));
+  if (!T->idx || !T->nd) return 0;
+  m = 0;
+  for (int32_t v = 0; v < n; v++)
+    if (h[v] < h0[v] * (1.0 - AQ_FS_CHANGED)) T->idx[m++] = v;
+  T->nn = 1;
+  sp_build_node(T, 0, 0, m, xy, h);
   return 1;
 }
 
-/* min(hp, min over limited q of hq[q] + grade |p - q|), rings of cells
- * around p until their distance alone makes the bound. */
-static double sp_query(const sp_grid *g, const double *xy, const double *hq, const double p[2],
-                       double hp, double grade) {
-  int32_t cx = sp_cell(p[0], g->x0, g->cs, g->nx), cy = sp_cell(p[1], g->y0, g->cs, g->ny);
-  double ox = fmax(0.0, fmax(g->x0 - p[0], p[0] - (g->x0 + g->nx * g->cs)));
-  double oy = fmax(0.0, fmax(g->y0 - p[1], p[1] - (g->y0 + g->ny * g->cs)));
-  double off = fmax(ox, oy);
-  int32_t kmax = g->nx > g->ny ? g->nx : g->ny;
-  for (int32_t k = 0; k <= kmax; k++) {
-    double dmin = fmax(off, k > 0 ? (double)(k - 1) * g->cs : 0.0);
-    if (grade * dmin >= hp) break;
-    for (int32_t iy = cy - k; iy <= cy + k; iy++) {
-      if (iy < 0 || iy >= g->ny) continue;
-      int edge_row = iy == cy - k || iy == cy + k;
-      for (int32_t ix = cx - k; ix <= cx + k; ix += edge_row ? 1 : 2 * k) {
-        if (ix >= 0 && ix < g->nx) {
-          size_t cell = (size_t)iy * (size_t)g->nx + (size_t)ix;
-          for (int32_t j = g->cstart[cell]; j < g->cstart[cell + 1]; j++) {
-            int32_t v = g->node[j];
-            double hv = hq[v] + grade * hypot(p[0] - xy[2 * v], p[1] - xy[2 * v + 1]);
-            if (hv < hp) hp = hv;
-          }
-        }
-        if (k == 0) break;
+/* Lower bound of h[q] + grade |p - q| over node n's entries (sqrt, not
+ * the slower hypot of the values themselves: the query allows for the
+ * rounding with SP_SLACK). */
+static double sp_bound(const sp_node *n, const double p[2], double grade) {
+  double dx = p[0] < n->lo[0] ? n->lo[0] - p[0] : p[0] > n->hi[0] ? p[0] - n->hi[0] : 0.0;
+  double dy = p[1] < n->lo[1] ? n->lo[1] - p[1] : p[1] > n->hi[1] ? p[1] - n->hi[1] : 0.0;
+  return n->hmin + grade * sqrt(dx * dx + dy * dy);
+}
+
+/* min(hp, min over the entries q of h[q] + grade |p - q|); a node is
+ * skipped when its bound exceeds the best by more than rounding. */
+static double sp_query(const sp_tree *T, const double *xy, const double *h, const double p[2], double hp,
+                       double grade, int32_t *stack, double *sb) {
+  int32_t top = 0;
+  stack[top] = 0;
+  sb[top++] = sp_bound(&T->nd[0], p, grade);
+  while (top > 0) {
+    top--;
+    if (sb[top] * (1.0 - SP_SLACK) >= hp) continue;
+    const sp_node *n = &T->nd[stack[top]];
+    if (n->kid < 0) {
+      for (int32_t j = n->a; j < n->b; j++) {
+        int32_t v = T->idx[j];
+        double hv = h[v] + grade * hypot(p[0] - xy[2 * v], p[1] - xy[2 * v + 1]);
+        if (hv < hp) hp = hv;
       }
+      continue;
     }
+    /* the nearer child last, so that it is searched first */
+    double b0 = sp_bound(&T->nd[n->kid], p, grade), b1 = sp_bound(&T->nd[n->kid + 1], p, grade);
+    int near1 = b1 < b0;
+    stack[top] = n->kid + !near1; /* the farther */
+    sb[top++] = near1 ? b0 : b1;
+    stack[top] = n->kid + near1;
+    sb[top++] = near1 ? b1 : b0;
   }
   return hp;
 }
 
 int aq_fs_spread(int32_t n, const double *xy, double *h, const double *h0, const int8_t *fz,
                  double grade) {
-  sp_grid g = {0};
+  sp_tree T = {0};
   int32_t nlim = 0;
   /* the sources' values as the grading left them: one pass, since a
    * value spread in the plane is graded in the plane already */
   double *hq = malloc(sizeof(double) * ((size_t)n + 1));
-  int ok = hq && sp_build(&g, n, xy, h, h0, &nlim);
+  /* depth-first: at most one pending sibling per level, 64 levels */
+  int32_t *stack = malloc(sizeof(int32_t) * 2 * 64);
+  double *sb = malloc(sizeof(double) * 2 * 64); /* their bounds */
+  int ok = hq && stack && sb;
+  if (ok) for (int32_t v = 0; v < n; v++) hq[v] = h[v];
+  ok = ok && sp_build(&T, n, xy, hq, h0, &nlim);
   if (ok && nlim > 0) {
-    for (int32_t v = 0; v < n; v++) hq[v] = h[v];
     for (int32_t v = 0; v < n; v++) {
       if (fz[v]) continue;
-      double hp = fmin(h[v], h0[v]), hn = sp_query(&g, xy, hq, xy + 2 * v, hp, grade);
+      double hp = fmin(h[v], h0[v]), hn = sp_query(&T, xy, hq, xy + 2 * v, hp, grade, stack, sb);
       if (hn < hp) h[v] = hn;
     }
   }
   free(hq);
-  free(g.cstart);
-  free(g.node);
+  free(stack);
+  free(sb);
+  free(T.nd);
+  free(T.idx);
   return ok;
 }
