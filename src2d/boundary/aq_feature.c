@@ -52,8 +52,12 @@
  * within the radius where it could still limit the spacing (h / factor),
  * which visits a few cells.  The grading is Dijkstra's algorithm over the
  * samples (a binary heap): O(n log n) in the number of samples, which is
- * about twice the number of boundary nodes.  Nothing depends on absolute
- * sizes: every length is relative to the spacing or the model's box.
+ * about twice the number of boundary nodes.  With thin tips a round that
+ * shortened a tip is followed by another, which walks only the pieces at
+ * the points whose tips changed (sample_all), and the spread in the plane
+ * is a k-d tree query per sample (aq_feature_spread.c).  Nothing depends
+ * on absolute sizes: every length is relative to the spacing or the
+ * model's box.
  */
 #include <math.h>
 #include <stdlib.h>
