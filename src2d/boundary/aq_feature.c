@@ -31,6 +31,10 @@
  * A tip is its corner's, as long on every side: where another feature
  * limits a tip below its spacing the tip is shortened (on every side),
  * and a frozen tip still grades its point from the spacing beyond it.
+ * With thin tips the graded spacing is also spread in the plane, the tri
+ * stage's rule for the interior (aq_feature_spread.c: the grading along
+ * the boundary goes around a thin tip, and the bank beside it stayed
+ * coarser than the interior next to it).
  * The spacing becomes h' = min(h, AQ_FS_FACTOR * lfs), never below
  * AQ_FS_FLOOR * h, and what it lowered is then graded: h'(p) <= h'(q) +
  * AQ_FS_GRADE * (distance along the boundary) for every limited q, so
@@ -48,8 +52,12 @@
  * within the radius where it could still limit the spacing (h / factor),
  * which visits a few cells.  The grading is Dijkstra's algorithm over the
  * samples (a binary heap): O(n log n) in the number of samples, which is
- * about twice the number of boundary nodes.  Nothing depends on absolute
- * sizes: every length is relative to the spacing or the model's box.
+ * about twice the number of boundary nodes.  With thin tips a round that
+ * shortened a tip is followed by another, which walks only the pieces at
+ * the points whose tips changed (sample_all), and the spread in the plane
+ * is a k-d tree query per sample (aq_feature_spread.c).  Nothing depends
+ * on absolute sizes: every length is relative to the spacing or the
+ * model's box.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -118,15 +126,18 @@ static int grade(int32_t nv, double *h, const int32_t *nb_start, const int32_t *
 typedef struct fs_samples {
   int32_t *ps_start;   /* [npt] first sample of each piece            */
   double *ss, *hs, *h0;/* [ns] arc length in the piece, limited spacing (INFINITY: not lowered), model spacing */
+  double *xs;          /* [2 ns] position (thin tips: the spread in the plane) */
   int32_t ns, cap;
   int32_t *nb_start, *nb; /* graph: samples, then model points        */
   double *nbl;         /* link lengths                                */
   int8_t *fz;          /* [ns + npoints] 1: frozen (a thin tip), not graded */
 } fs_samples;
 
-static int push_sample(fs_samples *S, double sl, double hs, double h0, int frozen) {
-  if (S->ns + 1 >= S->cap) {
+/* Room for n more samples; 0 on OOM. */
+static int reserve_samples(fs_samples *S, int32_t n) {
+  if (S->ns + n >= S->cap) {
     int32_t nc = 2 * S->cap + 1024;
+    if (nc <= S->ns + n) nc = S->ns + n + 1;
     double *s2 = realloc(S->ss, sizeof(double) * (size_t)nc);
     if (s2) S->ss = s2;
     double *h2 = realloc(S->hs, sizeof(double) * (size_t)nc);
@@ -135,13 +146,22 @@ static int push_sample(fs_samples *S, double sl, double hs, double h0, int froze
     if (h3) S->h0 = h3;
     int8_t *f4 = realloc(S->fz, (size_t)nc);
     if (f4) S->fz = f4;
-    if (!s2 || !h2 || !h3 || !f4) return 0;
+    double *x5 = realloc(S->xs, sizeof(double) * 2 * (size_t)nc);
+    if (x5) S->xs = x5;
+    if (!s2 || !h2 || !h3 || !f4 || !x5) return 0;
     S->cap = nc;
   }
+  return 1;
+}
+
+static int push_sample(fs_samples *S, const double x[2], double sl, double hs, double h0, int frozen) {
+  if (!reserve_samples(S, 1)) return 0;
   S->ss[S->ns] = sl;
   S->hs[S->ns] = hs;
   S->h0[S->ns] = h0;
   S->fz[S->ns] = (int8_t)frozen;
+  S->xs[2 * S->ns] = x[0];
+  S->xs[2 * S->ns + 1] = x[1];
   S->ns++;
   return 1;
 }
@@ -217,7 +237,7 @@ static int walk_piece(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, cons
     piece_xt(g, sp, i, up, sgn, sl, u, x, t);
     double hl = L > 0.0 ? hP + (hQ - hP) * sl / L : hP;
     int tip = sl < z0 || sl > z1, frozen = (sl < z0 && (frz & 1)) || (sl > z1 && (frz & 2));
-    if (sl == z0 && (frz & 1) && z0 > 0.0 && !push_sample(S, z0 * (1.0 - AQ_FS_TIP_GAP), AQ_FS_TIP_STRETCH * z0, AQ_FS_TIP_STRETCH * z0, 1))
+    if (sl == z0 && (frz & 1) && z0 > 0.0 && !push_sample(S, x, z0 * (1.0 - AQ_FS_TIP_GAP), AQ_FS_TIP_STRETCH * z0, AQ_FS_TIP_STRETCH * z0, 1))
       return 0;
     G->allow_thin = !tip;
     double lfs = aq_fs_grid_lfs(G, x, t, e, hl / AQ_FS_FACTOR);
@@ -234,11 +254,11 @@ static int walk_piece(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, cons
       hmin[sl < z0 ? 0 : 1] = fmin(hmin[sl < z0 ? 0 : 1], hlim);
     }
     if (frozen && (!lowered || hlim >= tip_h)) {
-      if (!push_sample(S, sl, tip_h, tip_h, 1)) return 0;
-    } else if (!push_sample(S, sl, lowered ? hlim : INFINITY, hl, 0)) {
+      if (!push_sample(S, x, sl, tip_h, tip_h, 1)) return 0;
+    } else if (!push_sample(S, x, sl, lowered ? hlim : INFINITY, hl, 0)) {
       return 0;
     }
-    if (sl == z1 && (frz & 2) && z1 < L && !push_sample(S, z1 + AQ_FS_TIP_GAP * (L - z1), AQ_FS_TIP_STRETCH * (L - z1), AQ_FS_TIP_STRETCH * (L - z1), 1))
+    if (sl == z1 && (frz & 2) && z1 < L && !push_sample(S, x, z1 + AQ_FS_TIP_GAP * (L - z1), AQ_FS_TIP_STRETCH * (L - z1), AQ_FS_TIP_STRETCH * (L - z1), 1))
       return 0;
     if (sl >= L) break;
     double step = 0.5 * hlim;
@@ -308,20 +328,76 @@ static int sample_piece(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, co
   return 1;
 }
 
-/* Every piece, again while a tip got shorter (its corner's other sides
- * may have been sampled with the longer one; tips only shorten). */
-static int sample_all(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, fs_samples *S) {
-  for (int round = 0; round < AQ_FS_TIP_ROUNDS; round++) {
-    G->tip_changed = 0;
-    S->ns = 0;
-    for (int32_t s = 0; s < a->nsegs; s++) {
-      const aq_bspline *sp = a->seg_curve[s] >= 0 ? g->spline[a->seg_curve[s]] : NULL;
-      for (int32_t k = a->seg_start[s]; k < a->seg_start[s + 1]; k++)
-        if (!sample_piece(G, a, g, sp, k, g->pt_start[s] + (k - a->seg_start[s]), S)) return 0;
+/* Append the n samples of P from j0 to S; 0 on OOM. */
+static int copy_samples(fs_samples *S, const fs_samples *P, int32_t j0, int32_t n) {
+  if (!reserve_samples(S, n)) return 0;
+  memcpy(S->ss + S->ns, P->ss + j0, sizeof(double) * (size_t)n);
+  memcpy(S->hs + S->ns, P->hs + j0, sizeof(double) * (size_t)n);
+  memcpy(S->h0 + S->ns, P->h0 + j0, sizeof(double) * (size_t)n);
+  memcpy(S->fz + S->ns, P->fz + j0, (size_t)n);
+  memcpy(S->xs + 2 * (size_t)S->ns, P->xs + 2 * (size_t)j0, sizeof(double) * 2 * (size_t)n);
+  S->ns += n;
+  return 1;
+}
+
+/* Swap the sample arrays of S and P (the round before's). */
+static void swap_samples(fs_samples *S, fs_samples *P) {
+  fs_samples t = *P;
+  P->ss = S->ss; P->hs = S->hs; P->h0 = S->h0; P->fz = S->fz; P->xs = S->xs; P->cap = S->cap;
+  S->ss = t.ss; S->hs = t.hs; S->h0 = t.h0; S->fz = t.fz; S->xs = t.xs; S->cap = t.cap;
+}
+
+/* Piece i of segment s in this round: walked again if a tip at one of its
+ * ends changed since it was walked (tip[2i..2i+1]: the tips then), else
+ * its samples copied from the round before (at st[i], cnt[i] of P). */
+static int sample_or_copy(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, int32_t s, int32_t k,
+                          int round, fs_samples *S, const fs_samples *P, double *tip, int32_t *st,
+                          int32_t *cnt) {
+  int32_t i = g->pt_start[s] + (k - a->seg_start[s]), P0 = g->pt_point[i], P1 = g->pt_point[i + 1];
+  int32_t first = S->ns;
+  if (round > 0 && tip[2 * i] == G->ptip[P0] && tip[2 * i + 1] == G->ptip[P1]) {
+    if (!copy_samples(S, P, st[i], cnt[i])) return 0;
+    S->ps_start[i] = first;
+  } else {
+    if (G->thin) {
+      tip[2 * i] = G->ptip[P0];
+      tip[2 * i + 1] = G->ptip[P1];
     }
+    const aq_bspline *sp = a->seg_curve[s] >= 0 ? g->spline[a->seg_curve[s]] : NULL;
+    if (!sample_piece(G, a, g, sp, k, i, S)) return 0;
+  }
+  st[i] = first;
+  cnt[i] = S->ns - first;
+  return 1;
+}
+
+/* Every piece, then again while a tip got shorter (its corner's other
+ * sides may have been sampled with the longer one; tips only shorten).
+ * A piece's samples depend on the tips at its two ends only (tip_zones,
+ * and thin_side in the grid's queries), so a later round walks only the
+ * pieces at points whose tips changed since they were walked, and copies
+ * the others' samples (the same ones, in the same order: the same bits).
+ * A piece copied has made no tip shorter when it was walked, or its tip
+ * would differ now, so the rounds end as when every piece is walked. */
+static int sample_all(fs_grid *G, const aq_ganalysis *a, const aq_bgeom *g, fs_samples *S) {
+  int32_t npt = g->pt_start[g->nsegs];
+  fs_samples P;
+  memset(&P, 0, sizeof P);
+  double *tip = malloc(sizeof(double) * 2 * ((size_t)npt + 1));
+  int32_t *st = malloc(sizeof(int32_t) * ((size_t)npt + 1)), *cnt = malloc(sizeof(int32_t) * ((size_t)npt + 1));
+  int ok = tip && st && cnt;
+  for (int round = 0; ok && round < AQ_FS_TIP_ROUNDS; round++) {
+    G->tip_changed = 0;
+    if (round > 0) swap_samples(S, &P);
+    S->ns = 0;
+    for (int32_t s = 0; ok && s < a->nsegs; s++)
+      for (int32_t k = a->seg_start[s]; ok && k < a->seg_start[s + 1]; k++)
+        ok = sample_or_copy(G, a, g, s, k, round, S, &P, tip, st, cnt);
     if (!G->tip_changed) break;
   }
-  return 1;
+  free(P.ss); free(P.hs); free(P.h0); free(P.fz); free(P.xs);
+  free(tip); free(st); free(cnt);
+  return ok;
 }
 
 /* End (exclusive) of piece i's samples, in segment s: where the next
@@ -390,6 +466,25 @@ static int build_graph(const aq_model *m, const aq_ganalysis *a, const aq_bgeom 
   for (int32_t v = nv; v > 0; v--) S->nb_start[v] = S->nb_start[v - 1];
   S->nb_start[0] = 0;
   return 1;
+}
+
+/* Thin tips: the graded spacing spread in the plane as well, the tri
+ * stage's rule for the interior (aq_feature_spread.c); samples, then the
+ * model points, as in the graph. */
+static int spread_thin(const aq_model *m, fs_samples *S) {
+  int32_t n = S->ns + m->npoints;
+  double *xy = malloc(sizeof(double) * 2 * ((size_t)n + 1)), *h0 = malloc(sizeof(double) * ((size_t)n + 1));
+  int ok = xy && h0;
+  if (ok) {
+    memcpy(xy, S->xs, sizeof(double) * 2 * (size_t)S->ns);
+    memcpy(xy + 2 * (size_t)S->ns, m->point_xy, sizeof(double) * 2 * (size_t)m->npoints);
+    memcpy(h0, S->h0, sizeof(double) * (size_t)S->ns);
+    memcpy(h0 + S->ns, m->point_spacing, sizeof(double) * (size_t)m->npoints);
+    ok = aq_fs_spread(n, xy, S->hs, h0, S->fz, AQ_FS_GRADE);
+  }
+  free(xy);
+  free(h0);
+  return ok;
 }
 
 /* Keep the tables of the pieces the limit changed, and the model points'
@@ -476,7 +571,8 @@ aq_status aq_feature_limit(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g
   for (int32_t e = 0; e < a->nedges; e++) outer[e] = a->eloop_r[e] < 0;
   G.outer = outer;
   if (!aq_fs_grid_build(&G, a, g) || !aq_fs_wells_build(&G, m) || !sample_all(&G, a, g, &S) || !build_graph(m, a, g, &S) ||
-      !grade(S.ns + m->npoints, S.hs, S.nb_start, S.nb, S.nbl, S.fz, AQ_FS_GRADE) || !keep_limited(m, a, g, &S))
+      !grade(S.ns + m->npoints, S.hs, S.nb_start, S.nb, S.nbl, S.fz, AQ_FS_GRADE) ||
+      (thin_tips && !spread_thin(m, &S)) || !keep_limited(m, a, g, &S))
     goto done;
   /* wells: limited by their distance to the boundary */
   for (int32_t w = 0; w < m->nwells && well_spacing; w++) {
@@ -489,7 +585,7 @@ aq_status aq_feature_limit(const aq_model *m, const aq_ganalysis *a, aq_bgeom *g
   st = AQ_OK;
 done:
   free(G.sub); free(G.cstart); free(G.cl); free(G.mark); free(G.wstart); free(G.wl);
-  free(outer); free(S.ps_start); free(S.ss); free(S.hs); free(S.h0); free(S.fz); free(G.elen); free(G.ptip);
+  free(outer); free(S.ps_start); free(S.ss); free(S.hs); free(S.h0); free(S.fz); free(S.xs); free(G.elen); free(G.ptip);
   free(S.nb_start); free(S.nb); free(S.nbl);
   return st;
 }
