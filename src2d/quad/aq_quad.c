@@ -228,9 +228,12 @@ static aq_status phase_pair(quad_run *r) {
   if (s == AQ_OK) s = aq_quad_open_tips(&r->q, &ntips);
   int pinch = 0;
   if (s == AQ_OK) s = aq_quad_pinch_split(&r->q, &pinch);
-  /* room for the trial node the residual movement's template checks
-   * write past the last node */
-  if (s == AQ_OK && m->nnodes + 1 > m->cap_nodes) s = aq_mesh2d_reserve(m, m->nnodes + 16, m->cap_elems);
+  /* room for the trial nodes the residual movement's template checks
+   * write past the last node, one per thread on its domains */
+  int32_t trials = r->q.threads < nd ? r->q.threads : nd;
+  if (trials < 1) trials = 1;
+  if (s == AQ_OK && m->nnodes + trials > m->cap_nodes)
+    s = aq_mesh2d_reserve(m, m->nnodes + 15 + trials, m->cap_elems);
   aq_qt c;
   memset(&c, 0, sizeof c);
   if (s == AQ_OK) s = aq_qt_init(&c, &r->q);

@@ -31,6 +31,7 @@ aq_status aq_qt_init(aq_qt *c, const aq_q_ctx *ctx) {
   c->bnd = ctx->bnd;
   c->bix = &ctx->bix;
   c->nt = m->nelems;
+  c->threads = ctx->threads > 1 ? ctx->threads : 1;
   size_t nt = (size_t)c->nt + 1;
   c->nbr = aq_big_alloc(3 * nt * sizeof *c->nbr);
   c->open = aq_big_alloc(3 * nt);
@@ -105,8 +106,91 @@ void aq_qt_forget(aq_qt *c, int32_t t) {
   for (int k = 0; k < 3; k++) {
     c->pq[3 * t + k] = NAN;
     int32_t n = c->nbr[3 * t + k];
-    if (n < 0) continue;
+    if (n < 0 || (c->par && c->m->elem_domain[n] != c->m->elem_domain[t])) continue;
     for (int l = 0; l < 3; l++)
       if (c->nbr[3 * n + l] == t) c->pq[3 * n + l] = NAN;
   }
+}
+
+/* An edge side across an interface: its nodes (lower first), triangle
+ * and edge. */
+typedef struct qt_half {
+  int32_t a, b, t, j;
+} qt_half;
+
+static int half_cmp(const void *pa, const void *pb) {
+  const qt_half *x = pa, *y = pb;
+  if (x->a != y->a) return x->a < y->a ? -1 : 1;
+  if (x->b != y->b) return x->b < y->b ? -1 : 1;
+  return (x->t > y->t) - (x->t < y->t);
+}
+
+/* 1 if edge j of t is across an interface by c->nbr (the neighbour it
+ * names may be out of date, but it is of the other domain still: a flip
+ * keeps every triangle in its domain). */
+static int across(const aq_qt *c, int32_t t, int j) {
+  int32_t n = c->nbr[3 * t + j];
+  return n >= 0 && c->m->elem_domain[n] != c->m->elem_domain[t];
+}
+
+/* The half-edges whose link a flip may have left out of date: the
+ * interface edges of every flipped triangle (its links were copied from
+ * the triangles it replaced) and, on the other side, the triangle its
+ * link names if that one was not flipped (it still holds the edge: only
+ * its own domain's flips change it); out: NULL to count. */
+static size_t stale_halves(const aq_qt *c, qt_half *out) {
+  const int32_t *conn = c->m->conn;
+  size_t n = 0;
+  for (int32_t t = 0; t < c->nt; t++) {
+    if (!c->flipped[t]) continue;
+    for (int j = 0; j < 3; j++) {
+      if (!across(c, t, j)) continue;
+      int32_t a = conn[4 * t + j], b = conn[4 * t + (j + 1) % 3], o = c->nbr[3 * t + j];
+      qt_half k = {a < b ? a : b, a < b ? b : a, t, j};
+      if (out) out[n] = k;
+      n++;
+      if (c->flipped[o]) continue; /* (it is in the list by itself) */
+      for (int l = 0; l < 3; l++)
+        if (conn[4 * o + l] == b && conn[4 * o + (l + 1) % 3] == a) {
+          k.t = o;
+          k.j = l;
+          if (out) out[n] = k;
+          n++;
+        }
+    }
+  }
+  return n;
+}
+
+aq_status aq_qt_relink_interfaces(aq_qt *c) {
+  int any = 0;
+  for (int32_t t = 0; t < c->nt && !any; t++) any = c->flipped[t];
+  if (!any) return AQ_OK; /* (nothing left undone) */
+  size_t nh = stale_halves(c, NULL);
+  qt_half *h = aq_big_alloc(sizeof *h * (nh + 1));
+  if (!h) return AQ_ERR_NOMEM;
+  stale_halves(c, h);
+  qsort(h, nh, sizeof *h, half_cmp);
+  /* each edge's sides, one per domain (the other side's triangle may
+   * have been named twice) */
+  for (size_t i = 0, e; i < nh; i = e) {
+    for (e = i + 1; e < nh && h[e].a == h[i].a && h[e].b == h[i].b; e++) continue;
+    size_t o = i + 1;
+    while (o < e && h[o].t == h[i].t) o++;
+    if (o == e) continue;
+    c->nbr[3 * h[i].t + h[i].j] = h[o].t;
+    c->nbr[3 * h[o].t + h[o].j] = h[i].t;
+  }
+  free(h);
+  /* the qualities aq_qt_forget left across (c->par) */
+  for (int32_t t = 0; t < c->nt; t++) {
+    if (!c->flipped[t]) continue;
+    for (int k = 0; k < 3; k++) {
+      if (!across(c, t, k)) continue;
+      int32_t n = c->nbr[3 * t + k];
+      for (int l = 0; l < 3; l++)
+        if (c->nbr[3 * n + l] == t) c->pq[3 * n + l] = NAN;
+    }
+  }
+  return AQ_OK;
 }

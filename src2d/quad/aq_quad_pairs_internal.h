@@ -40,6 +40,16 @@ typedef struct aq_qt {
   double *pq;              /* [3nt] cached aq_qt_pair_quality, NAN: unknown */
   int32_t moves_total;
   int32_t *moves;          /* [ndomains] residual-movement steps          */
+  int threads;             /* threads for the residual movement's domains
+                              (ctx->threads, at least 1)                 */
+  /* the residual movement's domains side by side (aq_quad_residual.c):
+   * a worker's copy of this struct has par = 1 (a flip and
+   * aq_qt_forget leave the triangles of other domains alone, fixed up
+   * after the domains' run) and trial = the worker's index (its trial
+   * node is m->nnodes + trial); 0 and 0 otherwise */
+  int par;
+  int32_t trial;
+  uint8_t *flipped;        /* [nt] with par: 1 where a flip changed t, or NULL */
 } aq_qt;
 
 /* Pairing state of ctx's triangle mesh, nothing paired.  AQ_ERR_NOMEM
@@ -57,7 +67,17 @@ double aq_qt_pair_quality(const aq_qt *c, int32_t t, int j);
 void aq_qt_mark_bnode(aq_qt *c, int32_t t);
 
 /* Drop the cached pair qualities of triangle t and of its neighbours
- * towards t (t's nodes or neighbours changed). */
+ * towards t (t's nodes or neighbours changed); with c->par, only of the
+ * neighbours in t's domain. */
 void aq_qt_forget(aq_qt *c, int32_t t);
+
+/* After domains ran side by side with c->par (aq_quad_residual.c; c->flipped
+ * set): what their flips left undone across interface edges (an edge
+ * between triangles of two domains, never open) -- each such edge's two
+ * triangles linked again in c->nbr, and the cached qualities
+ * (aq_qt_forget) of the edges towards a flipped triangle from another
+ * domain dropped.  The state is then the one the flips give one domain
+ * after another.  AQ_ERR_NOMEM. */
+aq_status aq_qt_relink_interfaces(aq_qt *c);
 
 #endif /* AQ_QUAD_PAIRS_INTERNAL_H */

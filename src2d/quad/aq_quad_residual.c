@@ -25,6 +25,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "aq_par.h"
 #include "aq_quad_residual_internal.h"
 
 #include "aq_quad_hex_internal.h"
@@ -68,7 +69,7 @@ static void pair_quad(const aq_qt *c, int32_t t, int32_t q[4]) {
  * accepted untried rather than written past the arrays). */
 static double template_quality(const aq_qt *c, int32_t x, int j) {
   aq_mesh2d *m = c->m;
-  int32_t mv = m->nnodes;
+  int32_t mv = m->nnodes + c->trial; /* (the worker's own slot) */
   if (mv >= m->cap_nodes) return 1.0;
   int32_t a = m->conn[4 * x + j], b = m->conn[4 * x + (j + 1) % 3];
   m->xy[2 * mv] = 0.5 * (m->xy[2 * a] + m->xy[2 * b]);
@@ -139,7 +140,7 @@ static int flip_pair(aq_qt *c, int32_t n) {
       c->nbr[3 * t + k] = onb[e];
       c->open[3 * t + k] = oop[e];
       int32_t o = onb[e];
-      if (o >= 0) {
+      if (o >= 0 && (!c->par || m->elem_domain[o] == m->elem_domain[t])) {
         int32_t a = q[e], b = q[(e + 1) & 3];
         for (int l = 0; l < 3; l++)
           if (m->conn[4 * o + l] == b && m->conn[4 * o + (l + 1) % 3] == a) c->nbr[3 * o + l] = t;
@@ -150,6 +151,7 @@ static int flip_pair(aq_qt *c, int32_t n) {
   }
   aq_qt_forget(c, n);
   aq_qt_forget(c, np);
+  if (c->flipped) c->flipped[n] = c->flipped[np] = 1;
   return 1;
 }
 
@@ -371,9 +373,10 @@ static void pair_along(aq_qt *c, int32_t *cnt, int32_t dom, int32_t y, int32_t e
 /* Round 1: each residual with others in its domain combines where it
  * is, walks towards the nearest one, or is paired by a systematic search
  * from where the walk stopped (first with the quality floor). */
-static void pair_nearby(aq_qt *c, int32_t *cnt) {
+static void pair_nearby(aq_qt *c, int32_t *cnt, const int32_t *tl, int32_t nl) {
   aq_mesh2d *m = c->m;
-  for (int32_t r = 0; r < c->nt; r++) {
+  for (int32_t i = 0; i < nl; i++) {
+    int32_t r = tl[i];
     if (c->mate[r] >= 0) continue;
     int32_t dom = m->elem_domain[r];
     if (cnt[dom] < 2) continue;
@@ -402,9 +405,10 @@ static void pair_nearby(aq_qt *c, int32_t *cnt) {
 /* Round 2: still unpaired: change the graph by flipping the diagonal of
  * a neighbouring quad (the paper's diagonal exchange), then search
  * again, up to AQ_QUAD_FLIP_ATTEMPTS times per residual. */
-static void pair_by_flips(aq_qt *c, int32_t *cnt) {
+static void pair_by_flips(aq_qt *c, int32_t *cnt, const int32_t *tl, int32_t nl) {
   aq_mesh2d *m = c->m;
-  for (int32_t r = 0; r < c->nt; r++) {
+  for (int32_t i = 0; i < nl; i++) {
+    int32_t r = tl[i];
     if (c->mate[r] >= 0 || cnt[m->elem_domain[r]] < 2) continue;
     int32_t x = r, dom = m->elem_domain[r];
     for (int attempt = 0; attempt < AQ_QUAD_FLIP_ATTEMPTS && x >= 0 && c->mate[x] < 0; attempt++) {
@@ -439,35 +443,36 @@ static void pair_by_flips(aq_qt *c, int32_t *cnt) {
 
 /* Round 3: residuals whose search failed (alternating paths through odd
  * cycles are missed by a plain BFS): retry from the others' new
- * positions with other neighbour orders, up to AQ_QUAD_RETRY_ROUNDS. */
-static void pair_retry(aq_qt *c, int32_t *cnt) {
+ * positions with other neighbour orders, up to AQ_QUAD_RETRY_ROUNDS
+ * (the driver's loop; this is one round in one domain: the residuals
+ * tried counted in *left, those paired in *fixed). */
+static void pair_retry(aq_qt *c, int32_t *cnt, const int32_t *tl, int32_t nl, int round, int32_t *left,
+                       int32_t *fixed) {
   aq_mesh2d *m = c->m;
-  for (int round = 1; round < AQ_QUAD_RETRY_ROUNDS; round++) {
-    int left = 0, fixed = 0;
-    for (int32_t r = 0; r < c->nt; r++) {
-      if (c->mate[r] >= 0 || cnt[m->elem_domain[r]] < 2) continue;
-      left++;
-      if (combine_here(c, r)) {
-        cnt[m->elem_domain[r]] -= 2;
-        fixed++;
-        continue;
-      }
-      int32_t endn = -1;
-      int dummy;
-      int32_t y = alt_bfs(c, r, 0, round % 2 ? AQ_QUAD_QMIN_VALID : AQ_QUAD_QMIN, &endn, &dummy, round);
-      if (y < 0) continue;
-      pair_along(c, cnt, m->elem_domain[r], y, endn);
-      fixed++;
+  for (int32_t i = 0; i < nl; i++) {
+    int32_t r = tl[i];
+    if (c->mate[r] >= 0 || cnt[m->elem_domain[r]] < 2) continue;
+    (*left)++;
+    if (combine_here(c, r)) {
+      cnt[m->elem_domain[r]] -= 2;
+      (*fixed)++;
+      continue;
     }
-    if (fixed == 0 || left == fixed) break;
+    int32_t endn = -1;
+    int dummy;
+    int32_t y = alt_bfs(c, r, 0, round % 2 ? AQ_QUAD_QMIN_VALID : AQ_QUAD_QMIN, &endn, &dummy, round);
+    if (y < 0) continue;
+    pair_along(c, cnt, m->elem_domain[r], y, endn);
+    (*fixed)++;
   }
 }
 
 /* Round 4, last resort: allow quads with a straight corner at a boundary
  * node (the clean-up's diagonal swaps repair them). */
-static void pair_any(aq_qt *c, int32_t *cnt) {
+static void pair_any(aq_qt *c, int32_t *cnt, const int32_t *tl, int32_t nl) {
   aq_mesh2d *m = c->m;
-  for (int32_t r = 0; r < c->nt; r++) {
+  for (int32_t i = 0; i < nl; i++) {
+    int32_t r = tl[i];
     if (c->mate[r] >= 0 || cnt[m->elem_domain[r]] < 2) continue;
     int32_t endn = -1;
     int dummy;
@@ -483,9 +488,10 @@ static void pair_any(aq_qt *c, int32_t *cnt) {
  * outer edge.  A residual with no other within AQ_QUAD_FAR_HOPS moves
  * next to an outer edge where the template works (if it can without poor
  * pairs). */
-static void move_far_to_outer(aq_qt *c, const int32_t *cnt) {
+static void move_far_to_outer(aq_qt *c, const int32_t *cnt, const int32_t *tl, int32_t nl) {
   aq_mesh2d *m = c->m;
-  for (int32_t r = 0; r < c->nt; r++) {
+  for (int32_t i = 0; i < nl; i++) {
+    int32_t r = tl[i];
     if (c->mate[r] >= 0 || cnt[m->elem_domain[r]] < 2 || residual_within(c, r, AQ_QUAD_FAR_HOPS))
       continue;
     int32_t endn = -1;
@@ -497,21 +503,127 @@ static void move_far_to_outer(aq_qt *c, const int32_t *cnt) {
   }
 }
 
+/* The domains side by side (aq_par.h): every round looks at a domain's
+ * residuals in their order, and a residual's searches, walks and flips
+ * follow open edges only, which never leave its domain; so a domain's
+ * rounds read and change only its own triangles' pairs, stamps, BFS
+ * links and cached qualities, and the rounds of the domains can run at
+ * once.  What they share has a copy per worker (the BFS queue, the stamp
+ * counter, synchronised between rounds, and the trial node past the
+ * last node); the one change a domain makes to another's triangles, a
+ * flip's link across an interface edge and the cached quality there, is
+ * left to aq_qt_relink_interfaces after the run (aq_qt.par).  The result
+ * is the one of the plain order bit for bit, whatever the thread count.
+ * The stages: 0 rounds 1 and 2, 1 one round of round 3, 2 rounds 4
+ * and 5. */
+typedef struct rs_job {
+  aq_qt *w;              /* [workers] copies of the pairing state       */
+  int32_t *cnt;          /* [domains + 1] residuals per domain          */
+  const int32_t *tl;     /* triangles by domain: tl[ts[d] .. ts[d + 1]) */
+  const int32_t *ts;
+  int stage, round;
+  int32_t *left, *fixed; /* [domains] stage 1's counts                  */
+} rs_job;
+
+static void rs_unit(void *arg, int32_t d, int worker) {
+  rs_job *j = arg;
+  aq_qt *c = &j->w[worker];
+  const int32_t *tl = j->tl + j->ts[d];
+  int32_t nl = j->ts[d + 1] - j->ts[d];
+  if (j->stage == 0) {
+    pair_nearby(c, j->cnt, tl, nl);
+    pair_by_flips(c, j->cnt, tl, nl);
+  } else if (j->stage == 1) {
+    pair_retry(c, j->cnt, tl, nl, j->round, &j->left[d], &j->fixed[d]);
+  } else {
+    pair_any(c, j->cnt, tl, nl);
+    move_far_to_outer(c, j->cnt, tl, nl);
+  }
+}
+
+/* One stage for every domain (order: the domains, largest first), the
+ * workers' stamp counters starting from c's and c's the largest after. */
+static void rs_stage(rs_job *j, aq_qt *c, int workers, int32_t nd, const int32_t *order) {
+  for (int w = 0; w < workers; w++) j->w[w].cur = c->cur;
+  aq_par_for(workers, nd, order, rs_unit, j);
+  for (int w = 0; w < workers; w++)
+    if (j->w[w].cur > c->cur) c->cur = j->w[w].cur;
+}
+
+/* Triangles by domain (ascending in each) into tl and ts[0 .. nd], and
+ * the domains by size, largest first, into order. */
+static void by_domain(const aq_qt *c, int32_t nd, int32_t *tl, int32_t *ts, int32_t *order) {
+  const int32_t *dom = c->m->elem_domain;
+  memset(ts, 0, sizeof(int32_t) * ((size_t)nd + 1));
+  for (int32_t t = 0; t < c->nt; t++) ts[dom[t] + 1]++;
+  for (int32_t d = 0; d < nd; d++) {
+    int32_t k = d;
+    for (; k > 0 && ts[order[k - 1] + 1] < ts[d + 1]; k--) order[k] = order[k - 1];
+    order[k] = d;
+  }
+  for (int32_t d = 0; d < nd; d++) ts[d + 1] += ts[d];
+  for (int32_t t = 0; t < c->nt; t++) tl[ts[dom[t]]++] = t;
+  for (int32_t d = nd; d > 0; d--) ts[d] = ts[d - 1];
+  ts[0] = 0;
+}
+
 aq_status aq_quad_residual_move(aq_qt *c) {
   aq_mesh2d *m = c->m;
+  int32_t nd = m->ndomains > 0 ? m->ndomains : 1;
+  for (int32_t t = 0; t < c->nt; t++)
+    if (m->elem_domain[t] >= nd) nd = m->elem_domain[t] + 1;
+  int workers = c->threads < nd ? c->threads : (int)nd;
+  if (workers < 1 || m->nnodes + workers > m->cap_nodes) workers = 1; /* (a trial node each) */
   /* residuals per domain: a domain's last residual is not searched for a
    * partner (it goes to an outer edge) */
-  int32_t *cnt = calloc((size_t)m->ndomains + 1, sizeof *cnt);
-  if (!cnt) return AQ_ERR_NOMEM;
-  for (int32_t t = 0; t < c->nt; t++)
-    if (c->mate[t] < 0) cnt[m->elem_domain[t]]++;
-  pair_nearby(c, cnt);
-  pair_by_flips(c, cnt);
-  pair_retry(c, cnt);
-  pair_any(c, cnt);
-  move_far_to_outer(c, cnt);
+  int32_t *cnt = calloc((size_t)nd + 1, sizeof *cnt);
+  int32_t *ts = calloc((size_t)nd + 1, sizeof *ts), *order = calloc((size_t)nd, sizeof *order);
+  int32_t *left = calloc((size_t)nd, sizeof *left), *fixed = calloc((size_t)nd, sizeof *fixed);
+  int32_t *tl = aq_big_alloc(sizeof(int32_t) * ((size_t)c->nt + 1));
+  uint8_t *flipped = aq_big_calloc((size_t)c->nt + 1, 1);
+  aq_qt *w = calloc((size_t)workers, sizeof *w);
+  aq_status s = cnt && ts && order && left && fixed && tl && flipped && w ? AQ_OK : AQ_ERR_NOMEM;
+  for (int k = 0; s == AQ_OK && k < workers; k++) {
+    w[k] = *c;
+    w[k].par = 1;
+    w[k].trial = k;
+    w[k].flipped = flipped;
+    if (k > 0 && !(w[k].queue = aq_big_alloc(sizeof(int32_t) * ((size_t)c->nt + 1)))) s = AQ_ERR_NOMEM;
+  }
+  if (s == AQ_OK) {
+    for (int32_t t = 0; t < c->nt; t++)
+      if (c->mate[t] < 0) cnt[m->elem_domain[t]]++;
+    by_domain(c, nd, tl, ts, order);
+    rs_job j = {w, cnt, tl, ts, 0, 0, left, fixed};
+    rs_stage(&j, c, workers, nd, order);
+    j.stage = 1;
+    for (j.round = 1; j.round < AQ_QUAD_RETRY_ROUNDS; j.round++) {
+      memset(left, 0, sizeof(int32_t) * (size_t)nd);
+      memset(fixed, 0, sizeof(int32_t) * (size_t)nd);
+      rs_stage(&j, c, workers, nd, order);
+      int32_t nleft = 0, nfixed = 0;
+      for (int32_t d = 0; d < nd; d++) {
+        nleft += left[d];
+        nfixed += fixed[d];
+      }
+      if (nfixed == 0 || nleft == nfixed) break;
+    }
+    j.stage = 2;
+    rs_stage(&j, c, workers, nd, order);
+    c->flipped = flipped;
+    s = aq_qt_relink_interfaces(c);
+    c->flipped = NULL;
+  }
+  for (int k = 1; w && k < workers; k++) free(w[k].queue);
+  free(w);
+  free(flipped);
+  free(tl);
+  free(fixed);
+  free(left);
+  free(order);
+  free(ts);
   free(cnt);
-  return AQ_OK;
+  return s;
 }
 
 int32_t aq_quad_residual_to_outer(aq_qt *c, int32_t r, int *edge) {
