@@ -269,20 +269,30 @@ static double relaxed(sp_ctx *c, int apply, uint8_t *near) {
     old[2 * a] = m->xy[2 * mv[a]];
     old[2 * a + 1] = m->xy[2 * mv[a] + 1];
   }
+  /* each moved node's edge neighbours, in the order the sweeps add them
+   * (the connectivity does not change while they run) */
+  int32_t nbv[AQ_QUAD_SEQ_NODES * 8 * AQ_QUAD_SEQ_MAXQ];
+  int nb0[AQ_QUAD_SEQ_NODES + 1];
+  nb0[0] = 0;
+  for (int a = 0; a < nm; a++) {
+    int cnt = nb0[a];
+    for (int k = 0; k < na[a]; k++) {
+      const int32_t *q = m->conn + 4 * around[a][k];
+      for (int j = 0; j < 4; j++)
+        if (q[j] == mv[a]) {
+          nbv[cnt++] = q[(j + 1) & 3];
+          nbv[cnt++] = q[(j + 3) & 3];
+        }
+    }
+    nb0[a + 1] = cnt;
+  }
   for (int it = 0; it < AQ_QUAD_SEQ_SWEEPS; it++) {
     for (int a = 0; a < nm; a++) {
       double sx = 0.0, sy = 0.0;
-      int cnt = 0;
-      for (int k = 0; k < na[a]; k++) {
-        const int32_t *q = m->conn + 4 * around[a][k];
-        for (int j = 0; j < 4; j++)
-          if (q[j] == mv[a]) {
-            int32_t nb[2] = {q[(j + 1) & 3], q[(j + 3) & 3]};
-            for (int b = 0; b < 2; b++, cnt++) {
-              sx += m->xy[2 * nb[b]];
-              sy += m->xy[2 * nb[b] + 1];
-            }
-          }
+      int cnt = nb0[a + 1] - nb0[a];
+      for (int b = nb0[a]; b < nb0[a + 1]; b++) {
+        sx += m->xy[2 * nbv[b]];
+        sy += m->xy[2 * nbv[b] + 1];
       }
       np[2 * a] = cnt ? sx / cnt : old[2 * a];
       np[2 * a + 1] = cnt ? sy / cnt : old[2 * a + 1];
