@@ -70,25 +70,17 @@ static double ring_quality(const double *x, const int32_t *p, double g[4][2]) {
   return q;
 }
 
-/* Ring split of the CCW quad p0..p3: the inner quad goes to slot e, the
- * first ring quad to slot f if f >= 0, node v (interior, unused once the
- * split is made) becomes the first inner node if v >= 0, kept where it
- * is if fix0 (a well).  *done = 1 if
- * made, which needs the worst scaled Jacobian of the five quads above
- * `need`.  The inner nodes start halfway to the centroid and are improved
- * by a pattern search on the worst of the five quads.  AQ_ERR_NOMEM. */
-static aq_status ring_split(aq_mesh2d *m, const int32_t p[4], int32_t e, int32_t f0,
-                            int32_t v0, int fix0, double need, int *done) {
-  *done = 0;
+/* The inner nodes g of the ring split of p (see ring_split), g[0] kept
+ * at v0 if fix0; returns the worst scaled Jacobian of the five quads. */
+static double ring_place(const aq_mesh2d *m, const int32_t p[4], int32_t v0, int fix0,
+                         double g[4][2]) {
   const double *x = m->xy;
-  double c[2] = {0.0, 0.0}, sp = 0.0, size = 0.0;
+  double c[2] = {0.0, 0.0}, size = 0.0;
   for (int i = 0; i < 4; i++) {
     c[0] += 0.25 * x[2 * p[i]];
     c[1] += 0.25 * x[2 * p[i] + 1];
-    sp += 0.25 * m->spacing[p[i]];
   }
   for (int i = 0; i < 4; i++) size += 0.25 * hypot(x[2 * p[i]] - c[0], x[2 * p[i] + 1] - c[1]);
-  double g[4][2];
   for (int i = 0; i < 4; i++) {
     double t = bad_bnd_corner(m, p, i) ? 0.3 : 0.5;
     g[i][0] = c[0] + t * (x[2 * p[i]] - c[0]);
@@ -117,7 +109,22 @@ static aq_status ring_split(aq_mesh2d *m, const int32_t p[4], int32_t e, int32_t
       }
     if (!better) h *= 0.5;
   }
-  if (q <= need) return AQ_OK;
+  return q;
+}
+
+/* Ring split of the CCW quad p0..p3: the inner quad goes to slot e, the
+ * first ring quad to slot f if f >= 0, node v (interior, unused once the
+ * split is made) becomes the first inner node if v >= 0, kept where it
+ * is if fix0 (a well).  *done = 1 if
+ * made, which needs the worst scaled Jacobian of the five quads above
+ * `need`.  The inner nodes start halfway to the centroid and are improved
+ * by a pattern search on the worst of the five quads.  AQ_ERR_NOMEM. */
+static aq_status ring_split(aq_mesh2d *m, const int32_t p[4], int32_t e, int32_t f0,
+                            int32_t v0, int fix0, double need, int *done) {
+  *done = 0;
+  double sp = 0.0, g[4][2];
+  for (int i = 0; i < 4; i++) sp += 0.25 * m->spacing[p[i]];
+  if (ring_place(m, p, v0, fix0, g) <= need) return AQ_OK;
   if (m->nnodes + 4 > m->cap_nodes || m->nelems + 4 > m->cap_elems) {
     aq_status s = aq_mesh2d_reserve(m, m->cap_nodes * 2 + 16, m->cap_elems * 2 + 16);
     if (s != AQ_OK) return s;
@@ -145,6 +152,72 @@ static aq_status ring_split(aq_mesh2d *m, const int32_t p[4], int32_t e, int32_t
   memcpy(m->conn + 4 * e, gv, sizeof gv);
   *done = 1;
   return AQ_OK;
+}
+
+/* Corner of quad q (not convex) at a model point under
+ * AQ_QUAD_TIP_MAX_ANGLE, the narrowest, or -1: the ring split would
+ * halve it (a junction polygon of two triangles with a straight corner
+ * at a bank node beside a corner of 27 to 35 degrees, in width variants
+ * of test_river_sweep: both halves under the floor sin 17.5 = 0.30). */
+static int narrow_model_corner(const aq_mesh2d *m, const int32_t *q) {
+  const double *x = m->xy;
+  int best = -1;
+  double ba = AQ_QUAD_TIP_MAX_ANGLE;
+  for (int i = 0; i < 4; i++) {
+    if (q[i] >= m->nbnodes || m->node_kind[q[i]] != AQ_NODE_FIXED) continue;
+    double cr, dt;
+    corner_cd(x + 2 * q[(i + 3) & 3], x + 2 * q[i], x + 2 * q[(i + 1) & 3], &cr, &dt);
+    double a = atan2(cr, dt);
+    if (cr > 0.0 && a < ba) ba = a, best = i;
+  }
+  return best;
+}
+
+/* The split of quad e = q that keeps its narrow corner k whole: with a
+ * new interior node g, the quad (q[k-1], q[k], q[k+1], g) holds the
+ * corner and the rest (q[k+1], q[k+2], q[k-1], g), reflex at g, is ring
+ * split (six quads, five new interior nodes).  g is the best of a grid
+ * over the parallelogram at the corner, judged by the worst of the six
+ * quads, which must be above AQ_QUAD_RING_NEED (*done = 1 if made).
+ * AQ_ERR_NOMEM. */
+static aq_status keep_split(aq_mesh2d *m, const int32_t q[4], int32_t e, int k, int *done) {
+  *done = 0;
+  if (m->nnodes + 5 > m->cap_nodes || m->nelems + 5 > m->cap_elems) {
+    aq_status s = aq_mesh2d_reserve(m, m->cap_nodes * 2 + 16, m->cap_elems * 2 + 16);
+    if (s != AQ_OK) return s;
+  }
+  int32_t a = q[k], b = q[(k + 1) & 3], c = q[(k + 2) & 3], d = q[(k + 3) & 3], gv = m->nnodes;
+  int32_t p[4] = {b, c, d, gv};
+  double *x = m->xy, best = -INFINITY, bg[2] = {0.0, 0.0}, g[4][2];
+  m->node_kind[gv] = AQ_NODE_INTERIOR; /* (a trial node past the count until made) */
+  m->node_seg[gv] = -1;
+  m->node_u[gv] = 0.0;
+  m->spacing[gv] = 0.25 * (m->spacing[a] + m->spacing[b] + m->spacing[c] + m->spacing[d]);
+  for (int i = 1; i < AQ_QUAD_RING_KEEP_GRID; i++)
+    for (int j = 1; j < AQ_QUAD_RING_KEEP_GRID; j++) {
+      double s_ = (double)i / AQ_QUAD_RING_KEEP_GRID, t = (double)j / AQ_QUAD_RING_KEEP_GRID;
+      for (int l = 0; l < 2; l++)
+        x[2 * gv + l] = x[2 * a + l] + s_ * (x[2 * b + l] - x[2 * a + l]) + t * (x[2 * d + l] - x[2 * a + l]);
+      double v = aq_quad_scaled_jacobian(x + 2 * d, x + 2 * a, x + 2 * b, x + 2 * gv);
+      if (v <= best) continue;
+      v = fmin(v, ring_place(m, p, -1, 0, g));
+      if (v > best) best = v, bg[0] = x[2 * gv], bg[1] = x[2 * gv + 1];
+    }
+  if (best <= AQ_QUAD_RING_NEED) return AQ_OK;
+  x[2 * gv] = bg[0];
+  x[2 * gv + 1] = bg[1];
+  m->nnodes++;
+  int32_t r = m->nelems++, qa[4] = {d, a, b, gv};
+  m->elem_domain[r] = m->elem_domain[e];
+  memcpy(m->conn + 4 * r, p, sizeof p);
+  memcpy(m->conn + 4 * e, qa, sizeof qa);
+  aq_status s = ring_split(m, p, r, -1, -1, 0, AQ_QUAD_RING_NEED, done);
+  if (s == AQ_OK && !*done) { /* (the same search as above: not expected) */
+    memcpy(m->conn + 4 * e, q, 4 * sizeof *q);
+    m->nelems--;
+    m->nnodes--;
+  }
+  return s;
 }
 
 /* Doublets left by the clean-up (an interior node v in exactly two
@@ -242,8 +315,14 @@ aq_status aq_quad_ring_repair(aq_q_ctx *ctx, int *nsplit) {
     for (int i = 0; i < 4 && !bad; i++) bad = bad_bnd_corner(m, q, i);
     if (!bad || narrow_tip_quad(m, q)) continue;
     int32_t dom = m->elem_domain[e];
-    int done = 0;
-    aq_status s = ring_split(m, q, e, -1, -1, 0, AQ_QUAD_RING_NEED, &done);
+    int done = 0, k = narrow_model_corner(m, q);
+    aq_status s = k >= 0 ? keep_split(m, q, e, k, &done) : AQ_OK;
+    if (s == AQ_OK && done) {
+      (*nsplit)++;
+      if (tpts) tpts[dom] += 5;
+      continue;
+    }
+    if (s == AQ_OK) s = ring_split(m, q, e, -1, -1, 0, AQ_QUAD_RING_NEED, &done);
     if (s != AQ_OK) return s;
     if (done) {
       (*nsplit)++;

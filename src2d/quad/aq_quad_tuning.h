@@ -211,6 +211,11 @@
  * is never valid: any improvement is taken). */
 #define AQ_QUAD_RING_NEED 0.02
 #define AQ_QUAD_RING_DOUBLET_NEED (-0.9)
+/* The split that keeps a narrow model corner whole (aq_quad_ring.c)
+ * tries its extra node on a grid of this many steps per side of the
+ * corner's parallelogram (then the smoothing and the floor step move it;
+ * the junction polygons it is for are one or two quads before it). */
+#define AQ_QUAD_RING_KEEP_GRID 10
 
 /* --- clean-up (aq_quad_cleanup.c) ------------------------------------- */
 
