@@ -126,17 +126,6 @@ static int flip_pair(aq_qt *c, int32_t n) {
         }
     }
   }
-  /* the new diagonal would halve a model point's narrow corner that the
-   * quad holds whole (both its edges there closed: a tip triangle, as
-   * aq_quad_tip.c keeps in one quad; halved, a corner of 32.7 degrees in
-   * a width variant of test_river_sweep left two quads under sin 17.5) */
-  for (int i = 1; i < 4; i += 2) {
-    const double *a = x + 2 * q[i - 1], *b = x + 2 * q[i], *d = x + 2 * q[(i + 1) & 3];
-    double ux = d[0] - b[0], uy = d[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
-    if (!oop[i - 1] && !oop[i] && q[i] < m->nbnodes && m->node_kind[q[i]] == AQ_NODE_FIXED &&
-        atan2(ux * vy - uy * vx, ux * vx + uy * vy) < AQ_QUAD_TIP_MAX_ANGLE)
-      return 0;
-  }
   /* new triangles: n = (q1, q2, q3), np = (q3, q0, q1) */
   int32_t tri[2] = {n, np};
   int32_t nodes[2][3] = {{q[1], q[2], q[3]}, {q[3], q[0], q[1]}};
