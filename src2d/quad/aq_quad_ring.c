@@ -154,15 +154,15 @@ static aq_status ring_split(aq_mesh2d *m, const int32_t p[4], int32_t e, int32_t
   return AQ_OK;
 }
 
-/* Corner of quad q (not convex) at a model point under
- * AQ_QUAD_TIP_MAX_ANGLE, the narrowest, or -1: the ring split would
- * halve it (a junction polygon of two triangles with a straight corner
- * at a bank node beside a corner of 27 to 35 degrees, in width variants
- * of test_river_sweep: both halves under the floor sin 17.5 = 0.30). */
+/* Corner of quad q at a model point under AQ_QUAD_HALVED_FLOOR_ANGLE,
+ * the narrowest, or -1: the ring split would halve it into two corners
+ * under the floor (a junction polygon of two triangles with a straight
+ * corner at a bank node beside one of 27 to 35 degrees, in width
+ * variants of test_river_sweep). */
 static int narrow_model_corner(const aq_mesh2d *m, const int32_t *q) {
   const double *x = m->xy;
   int best = -1;
-  double ba = AQ_QUAD_TIP_MAX_ANGLE;
+  double ba = AQ_QUAD_HALVED_FLOOR_ANGLE;
   for (int i = 0; i < 4; i++) {
     if (q[i] >= m->nbnodes || m->node_kind[q[i]] != AQ_NODE_FIXED) continue;
     double cr, dt;

@@ -438,6 +438,14 @@
 /* Quality floor the step works towards: the sj the tests require of a
  * quad without a sharper input corner (issue 20, item 3). */
 #define AQ_QUAD_FLOOR_SJ 0.30
+/* The corner whose sine is AQ_QUAD_FLOOR_SJ (17.46 degrees): the
+ * clean-up's swaps (aq_quad_cleanup.c) leave no part under it of a
+ * narrow model corner one quad holds whole, and a model point's corner
+ * under twice it, halved between two quads, leaves both under the
+ * floor: the ring split (aq_quad_ring.c) does not halve a corner that
+ * narrow. */
+#define AQ_QUAD_FLOOR_ANGLE asin(AQ_QUAD_FLOOR_SJ)
+#define AQ_QUAD_HALVED_FLOOR_ANGLE (2.0 * AQ_QUAD_FLOOR_ANGLE)
 /* The floor step after a ladder's join (aq_quad.c) also starts from the
  * quads under this (the smoothing's poor quads, AQ_SMOOTH_POOR): the
  * smoothing leaves a graded ladder's quads near the tip at 0.80 to 0.95
