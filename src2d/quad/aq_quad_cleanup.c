@@ -249,6 +249,29 @@ static double relaxed_q(cl_ctx *c, int32_t e, int32_t f, const int32_t *h, const
   return worst;
 }
 
+/* 1 if the chord (h[k], h[k+3]) of the (counter-clockwise) hexagon h
+ * splits a narrow corner (under AQ_QUAD_TIP_MAX_ANGLE, which the tip
+ * step keeps in one quad) that the hexagon holds whole at h[k], a model
+ * point, and leaves a part of it under AQ_QUAD_FLOOR_ANGLE (no smoothing
+ * moves a model point: a 37.1-degree corner of a width variant of
+ * test_river_sweep went to 20.3 and 16.8 for a swap that repaired the
+ * quad beside it, and stayed so). */
+static int chord_under_floor(const cl_ctx *c, const int32_t *h, int k) {
+  const aq_mesh2d *m = c->m;
+  int32_t v = h[k], nx = h[(k + 1) % 6], pv = h[(k + 5) % 6];
+  if (v >= m->nbnodes || m->node_kind[v] != AQ_NODE_FIXED ||
+      aq_q_bnd_edge(c->bix, m->nbnodes, v, nx) < 0 || aq_q_bnd_edge(c->bix, m->nbnodes, pv, v) < 0)
+    return 0;
+  const double *b = m->xy + 2 * v, *p[3] = {m->xy + 2 * nx, m->xy + 2 * h[(k + 3) % 6], m->xy + 2 * pv};
+  double ang[3]; /* (next, v, chord), (chord, v, previous), (next, v, previous) */
+  for (int s = 0; s < 3; s++) {
+    const double *d = p[s == 1 ? 1 : 0], *a = p[s == 0 ? 1 : 2];
+    double ux = d[0] - b[0], uy = d[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
+    ang[s] = atan2(ux * vy - uy * vx, ux * vx + uy * vy);
+  }
+  return ang[2] > 0.0 && ang[2] < AQ_QUAD_TIP_MAX_ANGLE && fmin(ang[0], ang[1]) < AQ_QUAD_FLOOR_ANGLE;
+}
+
 /* Diagonal swap across edge j of e; returns 1 if applied. */
 static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_t *en,
                     const int32_t *li, double *eq) {
@@ -309,6 +332,7 @@ static int try_swap(cl_ctx *c, int32_t e, int j, const int32_t *st, const int32_
   int best_relax = 0;
   for (int i = 1; i < 3; i++) { /* chord (h[i], h[i+3]) */
     if (vgain[i] <= 0 && !walk[i] && old_q > AQ_QUAD_POOR_SJ && !wedge) continue; /* could only be a repair */
+    if (chord_under_floor(c, h, i) || chord_under_floor(c, h, i + 3)) continue;
     int32_t q0[4], q1[4];
     aq_q_hexagon_split(h, i, q0, q1);
     double nq = fmin(qsj(m, q0), qsj(m, q1));
