@@ -8,7 +8,9 @@
  * the inner quad g0..g3.  Each corner node gets an edge into the quad,
  * which halves its angle; the inner nodes are
  * placed by a small pattern search on the worst of the five quads.  A
- * split is made only if all five quads are convex.
+ * split is made only if all five quads are convex.  A quad with a model
+ * corner too narrow to halve keeps it in one quad and the rest, reflex
+ * at the new node there, is ring split (keep_split).
  */
 #include <math.h>
 #include <stdlib.h>

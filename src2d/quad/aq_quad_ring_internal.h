@@ -10,7 +10,9 @@
  * AQ_QUAD_TIP_MAX_ANGLE at such a node (the split would halve that narrow
  * corner): the quad becomes four ring quads and an inner
  * quad (four new interior nodes, counted in ctx->tpts[dom] if tpts is not
- * NULL; *nsplit quads split).  Conforming: no edge changes.  Nodes may be
+ * NULL; *nsplit quads split); one with a corner at a model point under
+ * AQ_QUAD_HALVED_FLOOR_ANGLE keeps that corner in one quad and ring
+ * splits the rest (six quads, five new interior nodes, counted too).  Conforming: no edge changes.  Nodes may be
  * renumbered: the caller invalidates ctx->topo.  AQ_ERR_NOMEM. */
 aq_status aq_quad_ring_repair(aq_q_ctx *ctx, int *nsplit);
 
