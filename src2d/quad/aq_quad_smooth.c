@@ -39,8 +39,9 @@
  * shared group's run alone at their place in the order: the result is
  * the one of the plain order bit for bit, whatever the thread count.  Flags
  * of a shared node may be set from two domains at once: those writes are
- * atomic (mark_flag, clear_flag), and their result does not depend on the
- * order.
+ * atomic (clear_flag), and their result does not depend on the order.  A
+ * pass flags the quads of a node that moved (near): the quads of a
+ * domain's node are that domain's, so no two domains write one flag.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -50,13 +51,8 @@
 #include "aq_quad_smooth_corner_internal.h"
 #include "aq_quad_smooth_internal.h"
 
-/* Set bits in flag[w] (atomically for a shared node: two domains' threads
- * may set them at once; the result does not depend on the order). */
-static inline void mark_flag(const sm_ctx *c, uint8_t *flag, int32_t w, uint8_t bits) {
-  if (c->cls && c->cls[w] < 0) __atomic_fetch_or(flag + w, bits, __ATOMIC_RELAXED);
-  else flag[w] |= bits;
-}
-
+/* Clear flag[w] (atomically for a shared node: two domains' threads may
+ * write it at once; the result does not depend on the order). */
 static inline void clear_flag(const sm_ctx *c, uint8_t *flag, int32_t w) {
   if (c->cls && c->cls[w] < 0) __atomic_store_n(flag + w, 0, __ATOMIC_RELAXED);
   else flag[w] = 0;
@@ -470,8 +466,9 @@ static void seed_ring(const sm_ctx *c, const uint8_t *seed, uint8_t *ring) {
 
 /* One smoothing move of node v (to its target, else halfway); ring (if
  * not NULL) gets v if it moved.  Returns 1 if it moved far enough that
- * its neighbours are visited again (then flagged in active with 2). */
-static int smooth_node(sm_ctx *c, int32_t v, uint8_t *active, uint8_t *ring) {
+ * the nodes of its quads are visited again (its quads then flagged in
+ * near[]: see smooth_pass). */
+static int smooth_node(sm_ctx *c, int32_t v, uint8_t *near, uint8_t *ring) {
   aq_mesh2d *m = c->m;
   double x0 = m->xy[2 * v], y0 = m->xy[2 * v + 1];
   double t[2];
@@ -499,13 +496,7 @@ static int smooth_node(sm_ctx *c, int32_t v, uint8_t *active, uint8_t *ring) {
   int32_t w = m->conn[4 * e0 + ((i0 + 1) & 3)];
   double lx = m->xy[2 * w] - x0, ly = m->xy[2 * w + 1] - y0;
   if (dx * dx + dy * dy <= 1e-5 * (lx * lx + ly * ly)) return 0;
-  for (int32_t k = k0; k < c->end[v]; k++) {
-    const int32_t *q = m->conn + 4 * (c->list[k] >> 2);
-    if (!c->cls) /* (one thread: no shared node) */
-      for (int j = 0; j < 4; j++) active[q[j]] |= 2;
-    else
-      for (int j = 0; j < 4; j++) mark_flag(c, active, q[j], 2);
-  }
+  for (int32_t k = k0; k < c->end[v]; k++) near[c->list[k] >> 2] = 1;
   return 1;
 }
 
@@ -524,6 +515,7 @@ static void unsettle(const sm_ctx *c, int32_t v, uint8_t *still) {
 typedef struct sm_job {
   sm_ctx *ctx;            /* [threads] copies of one context (own fx)     */
   uint8_t *active, *ring; /* pass: as in aq_quad_smooth                   */
+  uint8_t *near;          /* [nelems] pass: see smooth_pass               */
   int *moved;             /* [threads] pass: a node moved far enough      */
   uint8_t *still;         /* round: see optimise_poor                     */
   int32_t *units, *grp;   /* the units in order and their groups          */
@@ -533,7 +525,7 @@ typedef struct sm_job {
 /* A pass unit: node v. */
 static void pass_unit(void *arg, int32_t v, int worker) {
   sm_job *j = arg;
-  if (smooth_node(&j->ctx[worker], v, j->active, j->ring)) j->moved[worker] = 1;
+  if (smooth_node(&j->ctx[worker], v, j->near, j->ring)) j->moved[worker] = 1;
 }
 
 /* A round unit: poor quad e (its nodes not left still, once, in order). */
@@ -586,13 +578,18 @@ static aq_status optimise_poor(sm_job *j, const uint8_t *ring) {
 }
 
 /* One pass: the active movable nodes, ascending.  Returns 1 if a node
- * moved far enough to visit its neighbours again. */
+ * moved far enough to visit its neighbours again.  Then active holds the
+ * nodes of the next pass: those of the quads flagged in near (a quad of
+ * a node that moved far enough), near is cleared.  (Flagging the quads,
+ * and their nodes once after the pass, instead of the 16 node entries
+ * of the 4 quads of every node that moves: 85 M of the sweeps' 733 M
+ * instructions on the 50,000-quad basin went there; the same nodes.) */
 static int smooth_pass(sm_job *j) {
   sm_ctx *c = j->ctx;
   const aq_mesh2d *m = c->m;
   int32_t n = 0;
   for (int32_t v = 0; v < m->nnodes; v++) {
-    if (!c->movable[v] || !(j->active[v] & 1)) continue;
+    if (!c->movable[v] || !j->active[v]) continue;
     j->units[n] = v;
     j->grp[n++] = c->cls ? c->cls[v] : 0;
   }
@@ -600,6 +597,13 @@ static int smooth_pass(sm_job *j) {
   run_units(j, n, pass_unit, AQ_SMOOTH_PAR_MIN_NODES);
   int any = 0;
   for (int t = 0; t < c->threads; t++) any |= j->moved[t];
+  memset(j->active, 0, (size_t)m->nnodes);
+  for (int32_t e = 0; e < m->nelems; e++)
+    if (j->near[e]) {
+      const int32_t *q = m->conn + 4 * e;
+      j->active[q[0]] = j->active[q[1]] = j->active[q[2]] = j->active[q[3]] = 1;
+      j->near[e] = 0;
+    }
   return any;
 }
 
@@ -632,31 +636,32 @@ aq_status aq_quad_smooth(aq_q_ctx *ctx, int passes, const uint8_t *seed) {
   aq_status s = sm_init(&c, ctx);
   if (s == AQ_OK) s = job_init(&j, &c);
   else memset(&j, 0, sizeof j);
-  /* active[v] & 1: v is visited in this pass; & 2: in the next one (v or
+  /* active[v]: v is visited in this pass; in the next one if near flags a
+   * quad of v after it (smooth_pass: v or
    * a node of a quad around it moved by more than 0.3% of an edge:
    * chasing smaller moves kept tens of thousands of nodes busy on a
    * regular grid; 1% already changed the worst quads of some models) */
   uint8_t *active = s == AQ_OK ? aq_big_alloc((size_t)m->nnodes + 1) : NULL;
   /* seed, the nodes of the quads around seeds, and every node that moves */
   uint8_t *ring = s == AQ_OK && seed ? aq_big_calloc((size_t)m->nnodes + 1, 1) : NULL;
-  if (s == AQ_OK && (!active || (seed && !ring))) s = AQ_ERR_NOMEM;
+  uint8_t *near = s == AQ_OK ? aq_big_calloc((size_t)m->nelems + 1, 1) : NULL;
+  if (s == AQ_OK && (!active || !near || (seed && !ring))) s = AQ_ERR_NOMEM;
   if (s == AQ_OK) {
     j.active = active;
     j.ring = ring;
+    j.near = near;
     if (ring) {
       seed_ring(&c, seed, ring);
       memcpy(active, ring, (size_t)m->nnodes);
     } else {
       memset(active, 1, (size_t)m->nnodes + 1);
     }
-    for (int p = 0; p < passes; p++) {
-      int any = smooth_pass(&j);
-      for (int32_t v = 0; v < m->nnodes; v++) active[v] >>= 1;
-      if (!any) break;
-    }
+    for (int p = 0; p < passes; p++)
+      if (!smooth_pass(&j)) break;
     s = optimise_poor(&j, ring);
   }
   free(active);
+  free(near);
   free(ring);
   job_free(&j);
   sm_free(&c);
