@@ -33,6 +33,7 @@
 #include <stdlib.h>
 
 #include "aq_feature_internal.h"
+#include "aq_select.h"
 
 /* Entries per leaf: a few distance tests beat another level. */
 #define SP_LEAF 8
@@ -52,24 +53,6 @@ typedef struct sp_tree {
   int32_t nn;
   int32_t *idx; /* entry numbers, grouped by node */
 } sp_tree;
-
-/* Partial sort of idx[a..b) so that idx[m] has its coordinate `ax` in
- * place (quickselect, the middle as pivot: deterministic). */
-static void select_mid(int32_t *idx, int32_t a, int32_t b, int32_t m, const double *xy, int ax) {
-  int32_t lo = a, hi = b - 1;
-  while (lo < hi) {
-    double piv = xy[2 * idx[lo + (hi - lo) / 2] + ax];
-    int32_t i = lo, j = hi;
-    while (i <= j) {
-      while (xy[2 * idx[i] + ax] < piv) i++;
-      while (xy[2 * idx[j] + ax] > piv) j--;
-      if (i <= j) { int32_t t = idx[i]; idx[i] = idx[j]; idx[j] = t; i++; j--; }
-    }
-    if (m <= j) hi = j;
-    else if (m >= i) lo = i;
-    else break;
-  }
-}
 
 /* Node k over idx[a..b): its box and smallest spacing, split at the
  * median of the box's longer side while more than SP_LEAF entries. */
@@ -93,7 +76,7 @@ static void sp_build_node(sp_tree *T, int32_t k, int32_t a, int32_t b, const dou
   if (b - a <= SP_LEAF) return;
   int ax = n->hi[1] - n->lo[1] > n->hi[0] - n->lo[0];
   int32_t m = a + (b - a) / 2, kid = T->nn;
-  select_mid(T->idx, a, b, m, xy, ax);
+  aq_select_kth(T->idx, a, b - 1, m, xy, ax);
   T->nn += 2;
   n->kid = kid; /* (n may move no more: the node array is not grown) */
   sp_build_node(T, kid, a, m, xy, h);

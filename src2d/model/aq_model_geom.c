@@ -13,6 +13,7 @@
 #include "aq_model.h"
 #include "aq_model_priv.h"
 #include "aq_predicates.h"
+#include "aq_select.h"
 
 typedef struct geom {
   aq_model *m;
@@ -131,26 +132,6 @@ typedef struct bvh_node {
   int32_t start, count; /* range of g->order                           */
 } bvh_node;
 
-/* Reorder a[lo..hi] so that a[k] has the k-th smallest key (Hoare). */
-static void select_k(int32_t *a, int32_t lo, int32_t hi, int32_t k, const double *cen, int axis) {
-  while (lo < hi) {
-    double pv = cen[2 * a[lo + (hi - lo) / 2] + axis];
-    int32_t i = lo, j = hi;
-    while (i <= j) {
-      while (cen[2 * a[i] + axis] < pv) i++;
-      while (cen[2 * a[j] + axis] > pv) j--;
-      if (i <= j) {
-        int32_t t = a[i];
-        a[i++] = a[j];
-        a[j--] = t;
-      }
-    }
-    if (k <= j) hi = j;
-    else if (k >= i) lo = i;
-    else return;
-  }
-}
-
 static int32_t bvh_build(geom *g, int32_t start, int32_t count) {
   int32_t id = g->nnodes++;
   bvh_node *nd = &g->nodes[id];
@@ -174,7 +155,7 @@ static int32_t bvh_build(geom *g, int32_t start, int32_t count) {
   if (count <= AQ_BVH_LEAF) return id;
   int axis = (c[2] - c[0]) >= (c[3] - c[1]) ? 0 : 1;
   int32_t half = count / 2;
-  select_k(g->order, start, start + count - 1, start + half, g->cen, axis);
+  aq_select_kth(g->order, start, start + count - 1, start + half, g->cen, axis);
   int32_t l = bvh_build(g, start, half);
   int32_t r = bvh_build(g, start + half, count - half);
   g->nodes[id].left = l;
