@@ -100,10 +100,36 @@ static double template_quality(const aq_qt *c, int32_t x, int j) {
   return best;
 }
 
+/* 1 if the new diagonal (q[i], q[i+2]) splits a narrow corner (under
+ * AQ_QUAD_TIP_MAX_ANGLE) at q[i], a model point whose two quad edges are
+ * closed (a tip triangle, as aq_quad_tip.c keeps in one quad), into one
+ * part at AQ_QUAD_FLOOR_ANGLE and one under it.  No step moves a model
+ * point, and no later step rejoins such a corner (its one quad is sound):
+ * in a width variant of test_river_sweep, 32.7 degrees went to 19.4 and
+ * 13.2 and stayed so.  A split leaving both parts under the floor is
+ * allowed: later steps rejoin it (basin_width_step.aqm: 21.7 degrees to
+ * 13.1 and 8.7), and refusing it changed that mesh. */
+static int splits_sound_tip(const aq_mesh2d *m, const int32_t *q, int i) {
+  int32_t v = q[i];
+  if (v >= m->nbnodes || m->node_kind[v] != AQ_NODE_FIXED) return 0;
+  const double *b = m->xy + 2 * v;
+  const double *p[3] = {m->xy + 2 * q[(i + 1) & 3], m->xy + 2 * q[(i + 2) & 3], m->xy + 2 * q[(i + 3) & 3]};
+  double ang[3]; /* (next, v, diagonal), (diagonal, v, previous), (next, v, previous) */
+  for (int s = 0; s < 3; s++) {
+    const double *d = p[s == 1 ? 1 : 0], *a = p[s == 0 ? 1 : 2];
+    double ux = d[0] - b[0], uy = d[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
+    ang[s] = atan2(ux * vy - uy * vx, ux * vx + uy * vy);
+  }
+  return ang[2] > 0.0 && ang[2] < AQ_QUAD_TIP_MAX_ANGLE && fmin(ang[0], ang[1]) < AQ_QUAD_FLOOR_ANGLE &&
+         fmax(ang[0], ang[1]) >= AQ_QUAD_FLOOR_ANGLE;
+}
+
 /* Flip the diagonal of the quad made of n and its partner (it must be
  * strictly convex); afterwards the two new triangles are each other's
- * partners.  Returns 1 if flipped. */
-static int flip_pair(aq_qt *c, int32_t n) {
+ * partners.  Returns 1 if flipped.  Out (if not NULL): *split_tip, 1 if
+ * the flip split a narrow model corner as splits_sound_tip says (the
+ * caller undoes it). */
+static int flip_pair(aq_qt *c, int32_t n, int *split_tip) {
   aq_mesh2d *m = c->m;
   int32_t np = c->mate[n], q[4];
   pair_quad(c, n, q);
@@ -126,6 +152,10 @@ static int flip_pair(aq_qt *c, int32_t n) {
           oop[i] = c->open[3 * t + k];
         }
     }
+  }
+  if (split_tip) {
+    *split_tip = 0;
+    for (int i = 1; i < 4; i += 2) *split_tip |= !oop[i - 1] && !oop[i] && splits_sound_tip(m, q, i);
   }
   /* new triangles: n = (q1, q2, q3), np = (q3, q0, q1) */
   int32_t tri[2] = {n, np};
@@ -415,11 +445,14 @@ static void pair_by_flips(aq_qt *c, int32_t *cnt, const int32_t *tl, int32_t nl)
       int j = (attempt + (int)(x % 3)) % 3;
       if (!c->open[3 * x + j]) continue;
       int32_t n = c->nbr[3 * x + j];
-      if (c->mate[n] < 0 || !flip_pair(c, n)) continue;
+      int split_tip = 0;
+      if (c->mate[n] < 0 || !flip_pair(c, n, &split_tip)) continue;
       /* the edge of x now belongs to one of the two new triangles */
       int32_t t1 = c->nbr[3 * x + j], t2 = c->mate[t1];
-      if (aq_qt_pair_quality(c, x, j) <= AQ_QUAD_INVALID) {
-        flip_pair(c, t1); /* undo */
+      /* undone rather than refused: the flip and its undo leave the same
+       * marks as main's undone flips, so no other mesh changes */
+      if (split_tip || aq_qt_pair_quality(c, x, j) <= AQ_QUAD_INVALID) {
+        flip_pair(c, t1, NULL); /* undo */
         continue;
       }
       c->mate[t1] = x;
