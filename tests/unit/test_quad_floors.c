@@ -445,15 +445,19 @@ int main(int argc, char **argv) {
    * sliver 27 quads under the floor, worst by 0.207, and boundary corners
    * of up to 168.8 degrees; with the ladders but no sliding, 7 under the
    * floor, worst by 0.234, and 169.5 degrees) */
-  /* and two width variants of test_river_sweep whose narrow model
+  /* and three width variants of test_river_sweep whose narrow model
    * corners were split under the floor: basin_width_corner_swap's 37.1
    * degrees by a clean-up swap (then 12.4 in three quads: 3 under the
    * floor, worst by 0.086) and three_reaches_width_junction_ring's 27.3,
    * in a junction polygon, by the ring split of a quad with a straight
-   * bank corner (2 under the floor, worst by 0.064) */
+   * bank corner (2 under the floor, worst by 0.064); and
+   * basin_width_tip_flip_sweep83's 32.7, held by a tip triangle, by the
+   * residual movement's flip into 19.4 and 13.2 (2 under the floor,
+   * worst by 0.019) */
   static const char *const junctions[] = {"basin_junction_spike.aqm", "river_width_junction_sliver.aqm",
                                           "basin_width_corner_swap.aqm",
-                                          "three_reaches_width_junction_ring.aqm"};
+                                          "three_reaches_width_junction_ring.aqm",
+                                          "basin_width_tip_flip_sweep83.aqm"};
   for (int i = 0; i < (int)(sizeof junctions / sizeof junctions[0]); i++) {
     char path[256];
     snprintf(path, sizeof path, "%s/models/%s", AQ_TEST_DATA, junctions[i]);
