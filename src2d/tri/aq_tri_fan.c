@@ -88,6 +88,7 @@ static int fan_at(aq_cdt *c, int32_t t, int i, double phi, int32_t ia, int32_t i
   double th0 = la < lb ? atan2(A[1] - P[1], A[0] - P[0]) : atan2(B[1] - P[1], B[0] - P[0]);
   double dir = la < lb ? 1.0 : -1.0, hmax = fmax(c->h[ia], c->h[ib]);
   int32_t dom = c->tdom[t], prev = la < lb ? ia : ib, last = la < lb ? ib : ia;
+  int kprev = 0; /* the spoke prev is (0: the short edge) */
   for (int k = 1; k < n; k++) {
     double r = l * pow(g, k), th = th0 + dir * phi * k / n;
     double x[2] = {P[0] + r * cos(th), P[1] + r * sin(th)};
@@ -112,8 +113,15 @@ static int fan_at(aq_cdt *c, int32_t t, int i, double phi, int32_t ia, int32_t i
     if (st == AQ_OK) st = aq_cdt_constrain_edge(c, prev, ip);
     if (st == AQ_ERR_NOMEM) return 0;
     prev = ip;
+    kprev = k;
   }
   if (prev == (la < lb ? ia : ib)) return 1;
+  /* The outer edge to the long edge's far end only when the fan's last
+   * spoke stands: from an earlier one (the last spokes refused, near the
+   * boundary) it would cut across the far end's own corner, and a
+   * 40.3-degree river junction corner there was split 24 + 16 degrees
+   * (test_river_sweep's basin variants); the front fills that part. */
+  if (kprev != n - 1) return 2;
   return aq_cdt_constrain_edge(c, prev, last) == AQ_ERR_NOMEM ? 0 : 2;
 }
 
