@@ -43,6 +43,16 @@
 #define AQ_FS_THIN_DEG 20.0
 /* Its sine, sin(AQ_FS_THIN_DEG * pi / 180) as a double. */
 #define AQ_FS_THIN_SIN 0.3420201433256687
+/* Wedges (tri mode, aq_feature_grid.c): the two sides of a corner under
+ * this angle but not thin (no frozen tip) also limit each other beyond
+ * half the tip's length.  A 30 to 38 degree river junction corner, its
+ * sides graded along the boundary only, kept one triangle with its three
+ * nodes on the boundary spanning the wedge, of 18.4 to 18.7 degrees
+ * (test_river_sweep's basin variants); 40 degrees is where the angle
+ * check (tests/cli/thin_tri_angles.py) stops exempting a corner. */
+#define AQ_FS_WEDGE_DEG 40.0
+/* Its sine, sin(AQ_FS_WEDGE_DEG * pi / 180) as a double. */
+#define AQ_FS_WEDGE_SIN 0.6427876096865393
 /* ... and only where the other side runs beside the point: its part
  * nearest the point reaches this share of the point's distance to the
  * tip (a wedge's foot lies at cos(angle) > 0.93 of it; a short edge that

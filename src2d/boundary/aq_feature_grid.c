@@ -244,7 +244,8 @@ static int thin_side(const fs_grid *G, const double p[2], int32_t e, const fs_su
     const double *x = G->pxy + 2 * P;
     double r = hypot(p[0] - x[0], p[1] - x[1]);
     double reach = fmax(hypot(sub->a[0] - x[0], sub->a[1] - x[1]), hypot(sub->b[0] - x[0], sub->b[1] - x[1]));
-    if (d < AQ_FS_THIN_SIN * r && reach >= AQ_FS_THIN_REACH * r && r >= 0.5 * aq_fs_tip_length(G, P)) return 1;
+    double sine = G->probe >= 0 ? AQ_FS_THIN_SIN : AQ_FS_WEDGE_SIN; /* a tip only at a thin corner */
+    if (d < sine * r && reach >= AQ_FS_THIN_REACH * r && r >= 0.5 * aq_fs_tip_length(G, P)) return 1;
   }
   return 0;
 }
