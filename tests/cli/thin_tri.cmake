@@ -43,9 +43,15 @@ endforeach()
 # around the tip, got edges of 5.5 and 9.2 m where the interior, graded
 # in the plane, wanted 3, and a triangle of 19.55 degrees on the bank,
 # until the boundary's grading was spread in the plane too,
-# aq_feature_spread.c).
+# aq_feature_spread.c); basin_width_corner_swap, a 37.1-degree junction
+# corner whose two sides, graded along the boundary only, left one
+# triangle with its three nodes on the boundary spanning the wedge (18.57
+# degrees until the sides of corners under 40 degrees limited each other
+# too, aq_feature_grid.c; 24.50 after), and basin_junction_fan_sweep13
+# (a 40.3-degree junction corner split 24 + 16 by a graded fan's outer
+# edge, 16.18; aq_tri_fan.c).
 foreach(_m basin_junction_spike basin_junction_tip_sweep16 river_width_junction_tips_sweep18
-    river_width_junction_sliver)
+    river_width_junction_sliver basin_width_corner_swap basin_junction_fan_sweep13)
   set(_f ${AQ_CLI_DATA}/models/${_m}.aqm)
   set(_o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/thin_tri_${_m})
   set(_cmd "${_cmd} && rm -rf '${_o}' && '$<TARGET_FILE:aqmesh>' '${_f}' -o '${_o}' --elements tri --compress none --quiet && '${_aq_tt_py}' '${CMAKE_CURRENT_LIST_DIR}/thin_tri_angles.py' --domain-corners '${_f}' '${_o}' 20")
