@@ -36,8 +36,9 @@
 /* Thin tips (tri mode only, aq_feature.c): the two sides of a corner
  * under this angle limit each other's spacing (the strip between them is
  * as wide as its boundary edges), so triangles away from the tip keep
- * their 20 degrees.  Wider corners need no help (their triangles were
- * over 20 degrees already), and at 25 degrees a river junction's bank
+ * their 20 degrees.  Wider corners get no tip (their triangles were
+ * over 20 degrees already; up to AQ_FS_WEDGE_DEG their sides still limit
+ * each other, below), and at 25 degrees a river junction's bank
  * corners (tests/data/models/basin_strip_residual.aqm) lost 1.3 degrees
  * of their smallest angle. */
 #define AQ_FS_THIN_DEG 20.0

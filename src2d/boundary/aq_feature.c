@@ -28,6 +28,8 @@
  * width out of the tip, geometrically, and the tip is one boundary edge
  * whose samples are frozen at AQ_FS_TIP_STRETCH times its length (the
  * grading does not lower them; a probe at each piece end finds the tip).
+ * The sides of a wider corner, under AQ_FS_WEDGE_DEG, limit each other
+ * the same way beyond half the tip's length, without a frozen tip.
  * A tip is its corner's, as long on every side: where another feature
  * limits a tip below its spacing the tip is shortened (on every side),
  * and a frozen tip still grades its point from the spacing beyond it.
