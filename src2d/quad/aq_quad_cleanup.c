@@ -259,17 +259,10 @@ static double relaxed_q(cl_ctx *c, int32_t e, int32_t f, const int32_t *h, const
 static int chord_under_floor(const cl_ctx *c, const int32_t *h, int k) {
   const aq_mesh2d *m = c->m;
   int32_t v = h[k], nx = h[(k + 1) % 6], pv = h[(k + 5) % 6];
-  if (v >= m->nbnodes || m->node_kind[v] != AQ_NODE_FIXED ||
-      aq_q_bnd_edge(c->bix, m->nbnodes, v, nx) < 0 || aq_q_bnd_edge(c->bix, m->nbnodes, pv, v) < 0)
-    return 0;
-  const double *b = m->xy + 2 * v, *p[3] = {m->xy + 2 * nx, m->xy + 2 * h[(k + 3) % 6], m->xy + 2 * pv};
-  double ang[3]; /* (next, v, chord), (chord, v, previous), (next, v, previous) */
-  for (int s = 0; s < 3; s++) {
-    const double *d = p[s == 1 ? 1 : 0], *a = p[s == 0 ? 1 : 2];
-    double ux = d[0] - b[0], uy = d[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
-    ang[s] = atan2(ux * vy - uy * vx, ux * vx + uy * vy);
-  }
-  return ang[2] > 0.0 && ang[2] < AQ_QUAD_TIP_MAX_ANGLE && fmin(ang[0], ang[1]) < AQ_QUAD_FLOOR_ANGLE;
+  double lo, hi;
+  return v < m->nbnodes && aq_q_bnd_edge(c->bix, m->nbnodes, v, nx) >= 0 &&
+         aq_q_bnd_edge(c->bix, m->nbnodes, pv, v) >= 0 &&
+         aq_q_narrow_split(m, v, nx, h[(k + 3) % 6], pv, &lo, &hi) && lo < AQ_QUAD_FLOOR_ANGLE;
 }
 
 /* Diagonal swap across edge j of e; returns 1 if applied. */

@@ -345,3 +345,19 @@ int aq_q_quad_flat_corner_bix(const aq_mesh2d *m, const aq_q_bnd_index *ix, cons
   }
   return -1;
 }
+
+int aq_q_narrow_split(const aq_mesh2d *m, int32_t v, int32_t nx, int32_t dg, int32_t pv, double *lo,
+                      double *hi) {
+  if (v >= m->nbnodes || m->node_kind[v] != AQ_NODE_FIXED) return 0;
+  const double *b = m->xy + 2 * v, *p[3] = {m->xy + 2 * nx, m->xy + 2 * dg, m->xy + 2 * pv};
+  double ang[3]; /* (next, v, chord), (chord, v, previous), (next, v, previous) */
+  for (int s = 0; s < 3; s++) {
+    const double *d = p[s == 1 ? 1 : 0], *a = p[s == 0 ? 1 : 2];
+    double ux = d[0] - b[0], uy = d[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
+    ang[s] = atan2(ux * vy - uy * vx, ux * vx + uy * vy);
+  }
+  if (!(ang[2] > 0.0 && ang[2] < AQ_QUAD_TIP_MAX_ANGLE)) return 0;
+  *lo = fmin(ang[0], ang[1]);
+  *hi = fmax(ang[0], ang[1]);
+  return 1;
+}

@@ -199,4 +199,15 @@ aq_status aq_q_mesh_save(aq_q_mesh_copy *c, const aq_mesh2d *m);
 aq_status aq_q_mesh_restore(const aq_q_mesh_copy *c, aq_mesh2d *m);
 void aq_q_mesh_copy_free(aq_q_mesh_copy *c);
 
+/* The split of a narrow model corner by a chord: v a model point (below
+ * m->nbnodes, AQ_NODE_FIXED) whose corner (nx, v, pv), counter-clockwise
+ * from nx, is over 0 and under AQ_QUAD_TIP_MAX_ANGLE (the tip step keeps
+ * such a corner in one quad), cut by the chord from v to dg.  Returns 1
+ * then, with the smaller part's angle in *lo and the larger's in *hi
+ * (radians); else 0.  The clean-up's swaps and the residual movement's
+ * flips refuse a chord that leaves a part under AQ_QUAD_FLOOR_ANGLE,
+ * which no step mends (model points do not move). */
+int aq_q_narrow_split(const aq_mesh2d *m, int32_t v, int32_t nx, int32_t dg, int32_t pv, double *lo,
+                      double *hi);
+
 #endif /* AQ_QUAD_MESH_INTERNAL_H */

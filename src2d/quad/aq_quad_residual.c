@@ -110,18 +110,9 @@ static double template_quality(const aq_qt *c, int32_t x, int j) {
  * allowed: later steps rejoin it (basin_width_step.aqm: 21.7 degrees to
  * 13.1 and 8.7), and refusing it changed that mesh. */
 static int splits_sound_tip(const aq_mesh2d *m, const int32_t *q, int i) {
-  int32_t v = q[i];
-  if (v >= m->nbnodes || m->node_kind[v] != AQ_NODE_FIXED) return 0;
-  const double *b = m->xy + 2 * v;
-  const double *p[3] = {m->xy + 2 * q[(i + 1) & 3], m->xy + 2 * q[(i + 2) & 3], m->xy + 2 * q[(i + 3) & 3]};
-  double ang[3]; /* (next, v, diagonal), (diagonal, v, previous), (next, v, previous) */
-  for (int s = 0; s < 3; s++) {
-    const double *d = p[s == 1 ? 1 : 0], *a = p[s == 0 ? 1 : 2];
-    double ux = d[0] - b[0], uy = d[1] - b[1], vx = a[0] - b[0], vy = a[1] - b[1];
-    ang[s] = atan2(ux * vy - uy * vx, ux * vx + uy * vy);
-  }
-  return ang[2] > 0.0 && ang[2] < AQ_QUAD_TIP_MAX_ANGLE && fmin(ang[0], ang[1]) < AQ_QUAD_FLOOR_ANGLE &&
-         fmax(ang[0], ang[1]) >= AQ_QUAD_FLOOR_ANGLE;
+  double lo, hi;
+  return aq_q_narrow_split(m, q[i], q[(i + 1) & 3], q[(i + 2) & 3], q[(i + 3) & 3], &lo, &hi) &&
+         lo < AQ_QUAD_FLOOR_ANGLE && hi >= AQ_QUAD_FLOOR_ANGLE;
 }
 
 /* Flip the diagonal of the quad made of n and its partner (it must be
