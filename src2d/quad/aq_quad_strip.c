@@ -571,6 +571,20 @@ static aq_status fresh_adjacency(aq_mesh2d *m, int32_t **nbr, uint8_t **dirty, i
   return aq_q_adjacency(m, nbr);
 }
 
+/* join, its last triangle's apex absorbed where absorbs says so, and
+ * again without if that made nothing (the apex in line with a side);
+ * nothing is tried once the walk finds its neighbours stale.  *ab: 1 if
+ * the join made absorbed the apex. */
+static aq_status join_either(const walk *w, aq_mesh2d *m, const int32_t *path, const int *ent, int32_t n,
+                             int32_t tip, int32_t *quads, int *made, int *ab) {
+  aq_status s = AQ_OK;
+  *made = 0;
+  *ab = absorbs(w, path, ent, n);
+  if (!*w->stale) s = join(w, m, path, ent, n, *ab, tip, quads, made);
+  if (s == AQ_OK && !*made && *ab && !*w->stale) s = join(w, m, path, ent, n, *ab = 0, tip, quads, made);
+  return s;
+}
+
 /* Every thin tip in element order, each joined along its ladder if it has
  * one.  The adjacency is built once and kept while the joins are apart:
  * a tip whose look at the mesh meets an element an earlier join changed
@@ -606,15 +620,10 @@ aq_status aq_quad_strip_join(aq_q_ctx *ctx, int32_t *joined) {
       int32_t tip = m->conn[4 * t + j]; /* (the join rewrites t's slot) */
       int made = 0, ab = 0;
       if (n > 0 && !stale) {
-        ab = absorbs(&w, path, ent, n);
-        if (!stale) s = join(&w, m, path, ent, n, ab, tip, quads, &made);
-        if (s == AQ_OK && !made && ab && !stale) /* (its apex is in line with a side) */
-          s = join(&w, m, path, ent, n, ab = 0, tip, quads, &made);
+        s = join_either(&w, m, path, ent, n, tip, quads, &made, &ab);
         if (s == AQ_OK && !made && w.iface && !stale) { /* the interfaces' nodes where they are */
           w.iface = 0;
-          ab = absorbs(&w, path, ent, n);
-          s = join(&w, m, path, ent, n, ab, tip, quads, &made);
-          if (s == AQ_OK && !made && ab && !stale) s = join(&w, m, path, ent, n, ab = 0, tip, quads, &made);
+          s = join_either(&w, m, path, ent, n, tip, quads, &made, &ab);
         }
       }
       if (stale && !made) { /* this corner again, on the mesh as it is */
